@@ -1,0 +1,806 @@
+//! URDF → [`Model`]: strict parsing, validation with clear errors, fixed joints merged.
+//!
+//! The loader reads the XML with `roxmltree`, which keeps every element's position, so each error
+//! names the file, the line, the element and the reason. (urdf-rs, the crate first chosen for this,
+//! silently drops unparsable tokens — `xyz="1 abc 2 3"` reads as `[1, 2, 3]` — and keeps no positions;
+//! it is used in the tests as an independent parser that must agree with this one on valid files.)
+//!
+//! What is accepted:
+//! - joint types `revolute`, `continuous`, `prismatic` (one coordinate each) and `fixed` (merged
+//!   into the parent body; the child link stays available as a named frame); `floating` and
+//!   `planar` inside the tree are rejected, the root always gets the free-flyer joint;
+//! - arbitrary `<origin xyz rpy>` and `<axis xyz>` (normalised; a zero axis is an error);
+//! - links without `<inertial>` are massless (URDF's rule), and so are links with `mass 0` and an
+//!   all-zero `<inertia>` (the usual frame-only link); a movable joint whose whole subtree
+//!   is massless is rejected (its row of the mass matrix would be zero);
+//! - our extension `<dynamics armature="…">` (rotor inertia reflected to the joint, kg·m²);
+//! - `mimic` is ignored: mimic joints are independent coordinates (Pinocchio's default).
+//!
+//! Joint order is Pinocchio's (measured with `pin` 4.1): depth-first from the root, the children
+//! of a link visited in the lexicographic order of their joint names (urdfdom keeps joints in a
+//! name-sorted map). For URDFs whose sibling joints are declared in name order, as ours, this is
+//! the declaration order.
+
+use crate::model::{
+    Body, Frame, Joint, JointKind, JointLimits, Model, FREE_FLYER_NQ, FREE_FLYER_NV,
+};
+use crate::spatial::{Inertia, Symmetric3, Transform, Vector3};
+use std::collections::HashMap;
+use std::fmt;
+use std::path::Path;
+
+/// What went wrong, for programs that react to errors; the message is in [`LoadError`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ErrorKind {
+    /// The file could not be read.
+    Io,
+    /// Not well-formed XML, or the root element is not `<robot>`.
+    MalformedXml,
+    /// A required element or attribute is absent.
+    MissingElement,
+    /// A number could not be parsed, or a vector has the wrong number of components.
+    InvalidNumber,
+    /// A number is NaN or infinite.
+    NonFiniteNumber,
+    /// An `<inertial>` without `<mass>`.
+    MissingMass,
+    /// A mass that is zero or negative.
+    NonPositiveMass,
+    /// An inertia tensor that no rigid body can have (negative principal moment, triangle inequality).
+    NonPhysicalInertia,
+    /// A joint names a link that does not exist.
+    UnknownLink,
+    /// Two links or two joints share a name.
+    DuplicateName,
+    /// A link is the child of more than one joint.
+    MultipleParents,
+    /// The joints form a cycle.
+    Cycle,
+    /// More than one link has no parent joint.
+    MultipleRoots,
+    /// No link without a parent joint (or no links at all).
+    NoRoot,
+    /// A joint type that cannot be modelled (`floating`, `planar`, unknown).
+    UnsupportedJoint,
+    /// A joint axis of zero length.
+    ZeroAxis,
+    /// A `<limit>` with `lower > upper` or a negative velocity/effort.
+    InvalidLimit,
+    /// A movable joint that moves no mass.
+    MasslessSubtree,
+    /// A negative `armature`.
+    InvalidArmature,
+}
+
+/// A URDF that cannot be turned into a model: where and why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadError {
+    /// The file (or the label given to [`load_urdf_str`]).
+    pub file: String,
+    /// 1-based line of the offending element, when known.
+    pub line: Option<u32>,
+    /// The element, e.g. `joint "knee" <axis>`.
+    pub element: String,
+    /// What went wrong.
+    pub kind: ErrorKind,
+    /// Why, in words.
+    pub reason: String,
+}
+
+impl fmt::Display for LoadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.line {
+            Some(line) => write!(
+                f,
+                "{}:{}: {}: {}",
+                self.file, line, self.element, self.reason
+            ),
+            None => write!(f, "{}: {}: {}", self.file, self.element, self.reason),
+        }
+    }
+}
+
+impl std::error::Error for LoadError {}
+
+/// Reads and validates a URDF file.
+pub fn load_urdf_file(path: &Path) -> Result<Model, LoadError> {
+    let label = path.display().to_string();
+    let xml = std::fs::read_to_string(path).map_err(|e| LoadError {
+        file: label.clone(),
+        line: None,
+        element: "file".into(),
+        kind: ErrorKind::Io,
+        reason: format!("cannot read: {e}"),
+    })?;
+    load_urdf_str(&xml, &label)
+}
+
+/// Parses and validates URDF text; `file_label` names it in errors.
+pub fn load_urdf_str(xml: &str, file_label: &str) -> Result<Model, LoadError> {
+    let doc = roxmltree::Document::parse(xml).map_err(|e| LoadError {
+        file: file_label.into(),
+        line: Some(e.pos().row),
+        element: "xml".into(),
+        kind: ErrorKind::MalformedXml,
+        reason: format!("malformed XML: {e}"),
+    })?;
+    let parser = Parser {
+        doc: &doc,
+        file: file_label,
+    };
+    let raw = parser.read_robot()?;
+    build_model(&parser, raw)
+}
+
+/// A link as read from the file.
+struct RawLink<'a> {
+    name: String,
+    node: roxmltree::Node<'a, 'a>,
+    /// Inertia about the link frame's origin, in the link frame.
+    inertia: Option<Inertia<f64>>,
+}
+
+/// The type of a joint as read from the file.
+enum RawJointType {
+    Movable(JointKind),
+    Fixed,
+}
+
+/// A joint as read from the file.
+struct RawJoint<'a> {
+    name: String,
+    node: roxmltree::Node<'a, 'a>,
+    kind: RawJointType,
+    parent: usize,
+    child: usize,
+    origin: Transform<f64>,
+    limits: JointLimits,
+    damping: f64,
+    friction: f64,
+    armature: f64,
+}
+
+struct RawRobot<'a> {
+    name: String,
+    node: roxmltree::Node<'a, 'a>,
+    links: Vec<RawLink<'a>>,
+    joints: Vec<RawJoint<'a>>,
+}
+
+struct Parser<'a> {
+    doc: &'a roxmltree::Document<'a>,
+    file: &'a str,
+}
+
+impl<'a> Parser<'a> {
+    fn error(
+        &self,
+        node: roxmltree::Node,
+        element: impl Into<String>,
+        kind: ErrorKind,
+        reason: impl Into<String>,
+    ) -> LoadError {
+        LoadError {
+            file: self.file.into(),
+            line: Some(self.doc.text_pos_at(node.range().start).row),
+            element: element.into(),
+            kind,
+            reason: reason.into(),
+        }
+    }
+
+    fn read_robot(&self) -> Result<RawRobot<'a>, LoadError> {
+        let root = self.doc.root_element();
+        if root.tag_name().name() != "robot" {
+            return Err(self.error(
+                root,
+                format!("<{}>", root.tag_name().name()),
+                ErrorKind::MalformedXml,
+                "the root element must be <robot>",
+            ));
+        }
+        let name = root.attribute("name").unwrap_or("robot").to_string();
+        let mut links = Vec::new();
+        let mut link_index: HashMap<String, usize> = HashMap::new();
+        for node in root.children().filter(|n| n.has_tag_name("link")) {
+            let link_name = self.required_attribute(node, "link", "name")?.to_string();
+            let element = format!("link \"{link_name}\"");
+            if link_index.insert(link_name.clone(), links.len()).is_some() {
+                return Err(self.error(
+                    node,
+                    element,
+                    ErrorKind::DuplicateName,
+                    "a link with this name already exists",
+                ));
+            }
+            let inertia = match child(node, "inertial") {
+                Some(inertial) => Some(self.read_inertial(inertial, &element)?),
+                None => None,
+            };
+            links.push(RawLink {
+                name: link_name,
+                node,
+                inertia,
+            });
+        }
+        let mut joints = Vec::new();
+        let mut joint_names: HashMap<String, ()> = HashMap::new();
+        for node in root.children().filter(|n| n.has_tag_name("joint")) {
+            let joint_name = self.required_attribute(node, "joint", "name")?.to_string();
+            let element = format!("joint \"{joint_name}\"");
+            if joint_names.insert(joint_name.clone(), ()).is_some() {
+                return Err(self.error(
+                    node,
+                    element,
+                    ErrorKind::DuplicateName,
+                    "a joint with this name already exists",
+                ));
+            }
+            joints.push(self.read_joint(node, joint_name, &link_index)?);
+        }
+        Ok(RawRobot {
+            name,
+            node: root,
+            links,
+            joints,
+        })
+    }
+
+    fn required_attribute(
+        &self,
+        node: roxmltree::Node<'a, 'a>,
+        element: &str,
+        attr: &str,
+    ) -> Result<&'a str, LoadError> {
+        node.attribute(attr).ok_or_else(|| {
+            self.error(
+                node,
+                element,
+                ErrorKind::MissingElement,
+                format!("missing attribute `{attr}`"),
+            )
+        })
+    }
+
+    /// A strictly parsed list of `N` finite numbers.
+    fn numbers<const N: usize>(
+        &self,
+        node: roxmltree::Node,
+        element: &str,
+        attr: &str,
+        text: &str,
+    ) -> Result<[f64; N], LoadError> {
+        let tokens: Vec<&str> = text.split_whitespace().collect();
+        if tokens.len() != N {
+            return Err(self.error(
+                node,
+                element,
+                ErrorKind::InvalidNumber,
+                format!(
+                    "`{attr}` must hold {N} number(s), found {} in \"{text}\"",
+                    tokens.len()
+                ),
+            ));
+        }
+        let mut out = [0.0; N];
+        for (o, t) in out.iter_mut().zip(&tokens) {
+            let x: f64 = t.parse().map_err(|_| {
+                self.error(
+                    node,
+                    element,
+                    ErrorKind::InvalidNumber,
+                    format!("`{attr}`: \"{t}\" is not a number"),
+                )
+            })?;
+            if !x.is_finite() {
+                return Err(self.error(
+                    node,
+                    element,
+                    ErrorKind::NonFiniteNumber,
+                    format!("`{attr}` is {t}: numbers must be finite"),
+                ));
+            }
+            *o = x;
+        }
+        Ok(out)
+    }
+
+    /// An optional attribute holding `N` numbers, with a default.
+    fn numbers_or<const N: usize>(
+        &self,
+        node: roxmltree::Node,
+        element: &str,
+        attr: &str,
+        default: [f64; N],
+    ) -> Result<[f64; N], LoadError> {
+        match node.attribute(attr) {
+            Some(text) => self.numbers::<N>(node, element, attr, text),
+            None => Ok(default),
+        }
+    }
+
+    fn number_or(
+        &self,
+        node: roxmltree::Node,
+        element: &str,
+        attr: &str,
+        default: f64,
+    ) -> Result<f64, LoadError> {
+        Ok(self.numbers_or::<1>(node, element, attr, [default])?[0])
+    }
+
+    fn read_origin(
+        &self,
+        parent: roxmltree::Node,
+        element: &str,
+    ) -> Result<Transform<f64>, LoadError> {
+        match child(parent, "origin") {
+            None => Ok(Transform::identity()),
+            Some(o) => {
+                let element = format!("{element} <origin>");
+                let xyz = self.numbers_or::<3>(o, &element, "xyz", [0.0; 3])?;
+                let rpy = self.numbers_or::<3>(o, &element, "rpy", [0.0; 3])?;
+                Ok(Transform::from_xyz_rpy(xyz, rpy))
+            }
+        }
+    }
+
+    /// `<inertial>` → inertia about the link frame's origin, in the link frame.
+    fn read_inertial(
+        &self,
+        inertial: roxmltree::Node,
+        link: &str,
+    ) -> Result<Inertia<f64>, LoadError> {
+        let origin = self.read_origin(inertial, &format!("{link} <inertial>"))?;
+        let mass_node = child(inertial, "mass").ok_or_else(|| {
+            self.error(
+                inertial,
+                format!("{link} <inertial>"),
+                ErrorKind::MissingMass,
+                "<inertial> has no <mass>",
+            )
+        })?;
+        let mass_element = format!("{link} <mass>");
+        let mass_text = mass_node.attribute("value").ok_or_else(|| {
+            self.error(
+                mass_node,
+                &mass_element,
+                ErrorKind::MissingMass,
+                "<mass> has no `value`",
+            )
+        })?;
+        let [mass] = self.numbers::<1>(mass_node, &mass_element, "value", mass_text)?;
+        let inertia_element = format!("{link} <inertia>");
+        let node = child(inertial, "inertia").ok_or_else(|| {
+            self.error(
+                inertial,
+                format!("{link} <inertial>"),
+                ErrorKind::MissingElement,
+                "<inertial> has no <inertia>",
+            )
+        })?;
+        let mut c = [0.0; 6];
+        for (k, attr) in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"]
+            .iter()
+            .enumerate()
+        {
+            let text = self.required_attribute(node, &inertia_element, attr)?;
+            c[k] = self.numbers::<1>(node, &inertia_element, attr, text)?[0];
+        }
+        // `mass 0` with an all-zero tensor is the common way of writing a frame-only link
+        // (panda, ur5, …): massless, exactly like an omitted <inertial>.
+        let explicitly_massless = mass == 0.0 && c.iter().all(|x| *x == 0.0);
+        if mass <= 0.0 && !explicitly_massless {
+            return Err(self.error(
+                mass_node,
+                mass_element,
+                ErrorKind::NonPositiveMass,
+                format!(
+                    "mass must be positive, found {mass} kg (a massless link omits <inertial> or gives mass 0 with a zero <inertia>)"
+                ),
+            ));
+        }
+        let tensor = Symmetric3(c);
+        check_physical_inertia(&tensor).map_err(|why| {
+            self.error(node, &inertia_element, ErrorKind::NonPhysicalInertia, why)
+        })?;
+        // Inertia about the CoM in the inertial frame → link frame, then about the link origin.
+        let at_com = tensor.rotate(&origin.rotation);
+        Ok(Inertia::from_mass_com_inertia(
+            mass,
+            origin.translation,
+            at_com,
+        ))
+    }
+
+    fn read_joint(
+        &self,
+        node: roxmltree::Node<'a, 'a>,
+        name: String,
+        links: &HashMap<String, usize>,
+    ) -> Result<RawJoint<'a>, LoadError> {
+        let element = format!("joint \"{name}\"");
+        let type_name = self.required_attribute(node, &element, "type")?;
+        let link_of = |tag: &str| -> Result<usize, LoadError> {
+            let n = child(node, tag).ok_or_else(|| {
+                self.error(
+                    node,
+                    &element,
+                    ErrorKind::MissingElement,
+                    format!("missing <{tag}>"),
+                )
+            })?;
+            let link = self.required_attribute(n, &format!("{element} <{tag}>"), "link")?;
+            links.get(link).copied().ok_or_else(|| {
+                self.error(
+                    n,
+                    format!("{element} <{tag}>"),
+                    ErrorKind::UnknownLink,
+                    format!("no link named \"{link}\""),
+                )
+            })
+        };
+        let parent = link_of("parent")?;
+        let child_link = link_of("child")?;
+        let origin = self.read_origin(node, &element)?;
+        // The axis matters for movable joints only (fixed joints often carry `xyz="0 0 0"`).
+        let movable = matches!(type_name, "revolute" | "continuous" | "prismatic");
+        let axis = match child(node, "axis").filter(|_| movable) {
+            None => Vector3([1.0, 0.0, 0.0]),
+            Some(a) => {
+                let axis_element = format!("{element} <axis>");
+                let xyz = self.numbers_or::<3>(a, &axis_element, "xyz", [1.0, 0.0, 0.0])?;
+                let norm = (xyz[0] * xyz[0] + xyz[1] * xyz[1] + xyz[2] * xyz[2]).sqrt();
+                if norm < 1e-12 {
+                    return Err(self.error(
+                        a,
+                        axis_element,
+                        ErrorKind::ZeroAxis,
+                        "the joint axis has zero length",
+                    ));
+                }
+                Vector3(xyz.map(|x| x / norm))
+            }
+        };
+        let kind = match type_name {
+            "revolute" => RawJointType::Movable(JointKind::Revolute { axis, continuous: false }),
+            "continuous" => RawJointType::Movable(JointKind::Revolute { axis, continuous: true }),
+            "prismatic" => RawJointType::Movable(JointKind::Prismatic { axis }),
+            "fixed" => RawJointType::Fixed,
+            "floating" | "planar" => {
+                return Err(self.error(
+                    node,
+                    element,
+                    ErrorKind::UnsupportedJoint,
+                    format!("`{type_name}` joints are not supported inside the tree (the root gets a free-flyer joint)"),
+                ))
+            }
+            other => {
+                return Err(self.error(
+                    node,
+                    element,
+                    ErrorKind::UnsupportedJoint,
+                    format!("unknown joint type `{other}` (expected revolute, continuous, prismatic or fixed)"),
+                ))
+            }
+        };
+        let limits = self.read_limits(node, &element, type_name)?;
+        let (mut damping, mut friction, mut armature) = (0.0, 0.0, 0.0);
+        if let Some(d) = child(node, "dynamics") {
+            let d_element = format!("{element} <dynamics>");
+            damping = self.number_or(d, &d_element, "damping", 0.0)?;
+            friction = self.number_or(d, &d_element, "friction", 0.0)?;
+            armature = self.number_or(d, &d_element, "armature", 0.0)?;
+            if armature < 0.0 {
+                return Err(self.error(
+                    d,
+                    d_element,
+                    ErrorKind::InvalidArmature,
+                    format!("`armature` must be non-negative (kg·m² or kg), found {armature}"),
+                ));
+            }
+        }
+        Ok(RawJoint {
+            name,
+            node,
+            kind,
+            parent,
+            child: child_link,
+            origin,
+            limits,
+            damping,
+            friction,
+            armature,
+        })
+    }
+
+    fn read_limits(
+        &self,
+        joint: roxmltree::Node,
+        element: &str,
+        type_name: &str,
+    ) -> Result<JointLimits, LoadError> {
+        let needs_limit = matches!(type_name, "revolute" | "prismatic");
+        let Some(l) = child(joint, "limit") else {
+            if needs_limit {
+                return Err(self.error(
+                    joint,
+                    element,
+                    ErrorKind::MissingElement,
+                    format!("a {type_name} joint needs <limit>"),
+                ));
+            }
+            return Ok(JointLimits::default());
+        };
+        let l_element = format!("{element} <limit>");
+        let optional = |attr: &str| -> Result<Option<f64>, LoadError> {
+            match l.attribute(attr) {
+                Some(t) => Ok(Some(self.numbers::<1>(l, &l_element, attr, t)?[0])),
+                None => Ok(None),
+            }
+        };
+        let (mut lower, mut upper) = (optional("lower")?, optional("upper")?);
+        let (velocity, effort) = (optional("velocity")?, optional("effort")?);
+        if needs_limit {
+            // URDF: lower/upper default to 0; effort and velocity are required.
+            lower = Some(lower.unwrap_or(0.0));
+            upper = Some(upper.unwrap_or(0.0));
+            for (attr, value) in [("effort", effort), ("velocity", velocity)] {
+                if value.is_none() {
+                    return Err(self.error(
+                        l,
+                        &l_element,
+                        ErrorKind::MissingElement,
+                        format!("missing attribute `{attr}`"),
+                    ));
+                }
+            }
+        } else if type_name == "continuous" {
+            // Position limits of a continuous joint are meaningless: drop them.
+            lower = None;
+            upper = None;
+        }
+        if let (Some(lo), Some(up)) = (lower, upper) {
+            if lo > up {
+                return Err(self.error(
+                    l,
+                    &l_element,
+                    ErrorKind::InvalidLimit,
+                    format!("lower limit {lo} exceeds upper limit {up}"),
+                ));
+            }
+        }
+        for (attr, value) in [("velocity", velocity), ("effort", effort)] {
+            if let Some(v) = value {
+                if v < 0.0 {
+                    return Err(self.error(
+                        l,
+                        &l_element,
+                        ErrorKind::InvalidLimit,
+                        format!("`{attr}` must be non-negative, found {v}"),
+                    ));
+                }
+            }
+        }
+        Ok(JointLimits {
+            lower,
+            upper,
+            velocity,
+            effort,
+        })
+    }
+}
+
+/// The first child element with this tag.
+fn child<'a>(node: roxmltree::Node<'a, 'a>, tag: &str) -> Option<roxmltree::Node<'a, 'a>> {
+    node.children().find(|n| n.has_tag_name(tag))
+}
+
+/// A rotational inertia is physical when its principal moments are non-negative and satisfy the
+/// triangle inequality (each at most the sum of the other two), up to a relative tolerance.
+fn check_physical_inertia(i: &Symmetric3<f64>) -> Result<(), String> {
+    let m = nalgebra::Matrix3::from_fn(|r, c| i.get(r, c));
+    let eig = nalgebra::SymmetricEigen::new(m).eigenvalues;
+    let mut l = [eig[0], eig[1], eig[2]];
+    l.sort_by(|a, b| a.total_cmp(b));
+    let tol = 1e-9 * l[2].abs().max(1e-300);
+    if l[0] < -tol {
+        return Err(format!(
+            "not positive semi-definite: principal moments {:.6e}, {:.6e}, {:.6e} kg·m²",
+            l[0], l[1], l[2]
+        ));
+    }
+    if l[0] + l[1] < l[2] - tol {
+        return Err(format!(
+            "violates the triangle inequality: principal moments {:.6e} + {:.6e} < {:.6e} kg·m²",
+            l[0], l[1], l[2]
+        ));
+    }
+    Ok(())
+}
+
+/// Tree checks, Pinocchio's joint order, fixed-joint merging.
+fn build_model(p: &Parser, raw: RawRobot) -> Result<Model, LoadError> {
+    let robot_element = format!("robot \"{}\"", raw.name);
+    if raw.links.is_empty() {
+        return Err(p.error(
+            raw.node,
+            robot_element,
+            ErrorKind::NoRoot,
+            "the robot has no links",
+        ));
+    }
+    // One parent per link.
+    let mut parent_joint: Vec<Option<usize>> = vec![None; raw.links.len()];
+    for (k, j) in raw.joints.iter().enumerate() {
+        if let Some(prev) = parent_joint[j.child] {
+            return Err(p.error(
+                j.node,
+                format!("joint \"{}\"", j.name),
+                ErrorKind::MultipleParents,
+                format!(
+                    "link \"{}\" is already the child of joint \"{}\"",
+                    raw.links[j.child].name, raw.joints[prev].name
+                ),
+            ));
+        }
+        parent_joint[j.child] = Some(k);
+    }
+    let roots: Vec<usize> = (0..raw.links.len())
+        .filter(|&l| parent_joint[l].is_none())
+        .collect();
+    let root = match roots.as_slice() {
+        [] => {
+            return Err(p.error(
+                raw.node,
+                robot_element,
+                ErrorKind::NoRoot,
+                "every link is the child of a joint, so the joints form a cycle and there is no root link",
+            ))
+        }
+        [r] => *r,
+        many => {
+            let names: Vec<String> = many.iter().map(|&l| format!("\"{}\"", raw.links[l].name)).collect();
+            return Err(p.error(
+                raw.links[many[1]].node,
+                format!("link \"{}\"", raw.links[many[1]].name),
+                ErrorKind::MultipleRoots,
+                format!("several links have no parent joint ({}); a URDF must be one tree", names.join(", ")),
+            ));
+        }
+    };
+    // Children of each link, in the lexicographic order of the joint names.
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); raw.links.len()];
+    for (k, j) in raw.joints.iter().enumerate() {
+        children[j.parent].push(k);
+    }
+    for c in &mut children {
+        c.sort_by(|&a, &b| {
+            raw.joints[a]
+                .name
+                .as_bytes()
+                .cmp(raw.joints[b].name.as_bytes())
+        });
+    }
+
+    let mut builder = TreeBuilder {
+        raw: &raw,
+        children: &children,
+        bodies: vec![Body {
+            name: raw.links[root].name.clone(),
+            parent: None,
+            joint: None,
+            placement: Transform::identity(),
+            inertia: Inertia::zero(),
+        }],
+        frames: Vec::new(),
+        visited: vec![false; raw.links.len()],
+    };
+    builder.visit(root, 0, Transform::identity());
+    if let Some(l) = builder.visited.iter().position(|v| !v) {
+        let j = parent_joint[l].expect("a non-root link has a parent joint");
+        return Err(p.error(
+            raw.joints[j].node,
+            format!("joint \"{}\"", raw.joints[j].name),
+            ErrorKind::Cycle,
+            format!(
+                "link \"{}\" is not reachable from the root \"{}\": the joints form a cycle",
+                raw.links[l].name, raw.links[root].name
+            ),
+        ));
+    }
+    let TreeBuilder { bodies, frames, .. } = builder;
+
+    // Every movable joint must move some mass.
+    let mut subtree_mass: Vec<f64> = bodies.iter().map(|b| b.inertia.mass).collect();
+    for b in (1..bodies.len()).rev() {
+        let parent = bodies[b].parent.expect("non-root body has a parent");
+        subtree_mass[parent] += subtree_mass[b];
+    }
+    for (b, body) in bodies.iter().enumerate().skip(1) {
+        if subtree_mass[b] <= 0.0 {
+            let joint = body.joint.as_ref().expect("non-root body has a joint");
+            let node = raw
+                .joints
+                .iter()
+                .find(|j| j.name == joint.name)
+                .expect("joint exists")
+                .node;
+            return Err(p.error(
+                node,
+                format!("joint \"{}\"", joint.name),
+                ErrorKind::MasslessSubtree,
+                "this movable joint moves no mass (no <inertial> in its subtree): the mass matrix would be singular",
+            ));
+        }
+    }
+    if subtree_mass[0] <= 0.0 {
+        return Err(p.error(
+            raw.node,
+            robot_element,
+            ErrorKind::MasslessSubtree,
+            "the robot has no mass",
+        ));
+    }
+    let n = bodies.len() - 1;
+    Ok(Model {
+        name: raw.name.clone(),
+        bodies,
+        frames,
+        nq: FREE_FLYER_NQ + n,
+        nv: FREE_FLYER_NV + n,
+        gravity: Vector3(Model::GRAVITY),
+    })
+}
+
+struct TreeBuilder<'r, 'a> {
+    raw: &'r RawRobot<'a>,
+    children: &'r [Vec<usize>],
+    bodies: Vec<Body>,
+    frames: Vec<Frame>,
+    visited: Vec<bool>,
+}
+
+impl TreeBuilder<'_, '_> {
+    /// Visits `link`, welded to `body` at `placement` (link frame in body frame).
+    fn visit(&mut self, link: usize, body: usize, placement: Transform<f64>) {
+        self.visited[link] = true;
+        let raw_link = &self.raw.links[link];
+        self.frames.push(Frame {
+            name: raw_link.name.clone(),
+            body,
+            placement,
+        });
+        if let Some(inertia) = &raw_link.inertia {
+            self.bodies[body].inertia += inertia.transformed(&placement);
+        }
+        for &k in &self.children[link] {
+            let j = &self.raw.joints[k];
+            let joint_placement = placement.compose(&j.origin);
+            match &j.kind {
+                RawJointType::Fixed => self.visit(j.child, body, joint_placement),
+                RawJointType::Movable(kind) => {
+                    let index = self.bodies.len();
+                    let dof = index - 1;
+                    self.bodies.push(Body {
+                        name: self.raw.links[j.child].name.clone(),
+                        parent: Some(body),
+                        joint: Some(Joint {
+                            name: j.name.clone(),
+                            kind: *kind,
+                            idx_q: FREE_FLYER_NQ + dof,
+                            idx_v: FREE_FLYER_NV + dof,
+                            armature: j.armature,
+                            limits: j.limits,
+                            damping: j.damping,
+                            friction: j.friction,
+                        }),
+                        placement: joint_placement,
+                        inertia: Inertia::zero(),
+                    });
+                    self.visit(j.child, index, Transform::identity());
+                }
+            }
+        }
+    }
+}
