@@ -575,11 +575,12 @@ def pinocchio_self_check(robot, model, parm, states, pin_q, rand_arm) -> Row:
 # --------------------------------------------------------------------------
 
 
-def print_table(rows: list[Row], threshold: float) -> bool:
+def print_table(rows: list[Row], threshold: float) -> tuple[int, int]:
+    """Prints the table; returns (passed, failed) over its cells and row errors."""
     keys = [("total_mass", "mass")] + QUANTITIES
     width = max(len(r.label) for r in rows)
     print(f"\n{'':<{width}}  " + "  ".join(f"{h:>10}" for _, h in keys))
-    ok = True
+    passed = failed = 0
     for r in rows:
         cells = []
         for key, _ in keys:
@@ -588,9 +589,10 @@ def print_table(rows: list[Row], threshold: float) -> bool:
                 continue
             err, _ = r.worst[key]
             bad = not err <= threshold
-            ok &= not bad
+            passed += not bad
+            failed += bad
             cells.append(f"{err:9.2e}" + ("*" if bad else " "))
-        ok &= r.error is None
+        failed += r.error is not None
         print(f"{r.label:<{width}}  " + "  ".join(cells) + ("  ERROR" if r.error else ""))
     print(f"\nworst relative error (inf-norm, over all states); * = above {threshold:.0e}")
     for r in rows:
@@ -599,7 +601,7 @@ def print_table(rows: list[Row], threshold: float) -> bool:
                 print(f"  {r.label} {key}: {err:.3e} at state {i}")
         if r.error:
             print(f"  {r.label}: {r.error}")
-    return ok
+    return passed, failed
 
 
 def main() -> int:
@@ -652,9 +654,11 @@ def main() -> int:
             rows += check_robot(robot, args, parm)
         except CheckError as e:
             rows.append(Row(f"{robot}", error=str(e)))
-    ok = print_table(rows, args.threshold)
-    print("PASS" if ok else "FAIL")
-    return 0 if ok else 1
+    passed, failed = print_table(rows, args.threshold)
+    print("PASS" if failed == 0 else "FAIL")
+    # One line in the form test-result readers understand: one check per table cell.
+    print(f"crosscheck: {passed} passed, {failed} failed")
+    return 0 if failed == 0 else 1
 
 
 if __name__ == "__main__":
