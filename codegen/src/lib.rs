@@ -6,11 +6,14 @@
 //! - [`eval`] evaluates the reference algorithms on states given as JSON (`cargo xtask eval`).
 
 pub mod algorithms;
+pub mod catalogue;
 pub mod cli;
+pub mod emit;
 pub mod eval;
 pub mod model;
 pub mod scalar;
 pub mod spatial;
+pub mod symbolic;
 pub mod urdf;
 
 pub use model::Model;

@@ -127,6 +127,8 @@ pub struct Frame {
     pub body: usize,
     /// Placement of the frame in the body frame.
     pub placement: Transform<f64>,
+    /// A marker: a link with no inertia and no child joints (a contact point, a sensor, a tool tip).
+    pub is_marker: bool,
 }
 
 /// An immutable kinematic tree with a free-flyer root.

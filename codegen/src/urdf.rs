@@ -766,10 +766,12 @@ impl TreeBuilder<'_, '_> {
     fn visit(&mut self, link: usize, body: usize, placement: Transform<f64>) {
         self.visited[link] = true;
         let raw_link = &self.raw.links[link];
+        let is_marker = raw_link.inertia.is_none() && self.children[link].is_empty();
         self.frames.push(Frame {
             name: raw_link.name.clone(),
             body,
             placement,
+            is_marker,
         });
         if let Some(inertia) = &raw_link.inertia {
             self.bodies[body].inertia += inertia.transformed(&placement);

@@ -40,12 +40,15 @@ impl Rng {
 
 /// Path of a file in the repository.
 pub fn repo_path(relative: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join(relative)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(relative)
 }
 
 /// Our humanoid (`robots/humanoid.urdf`), armature as the file says.
 pub fn humanoid() -> Model {
-    codegen::urdf::load_urdf_file(&repo_path("robots/humanoid.urdf")).expect("robots/humanoid.urdf loads")
+    codegen::urdf::load_urdf_file(&repo_path("robots/humanoid.urdf"))
+        .expect("robots/humanoid.urdf loads")
 }
 
 /// A random state `(q, v, a)`: base anywhere in [−1, 1]³ with a uniformly random orientation,
@@ -80,11 +83,26 @@ pub fn random_state(model: &Model, rng: &mut Rng) -> (Vec<f64>, Vec<f64>, Vec<f6
 pub fn random_urdf(rng: &mut Rng) -> String {
     let links = 2 + rng.below(8);
     let mut xml = String::from("<robot name=\"random\">\n");
-    let vec3 = |rng: &mut Rng, s: f64| format!("{:.6} {:.6} {:.6}", rng.uniform(-s, s), rng.uniform(-s, s), rng.uniform(-s, s));
+    let vec3 = |rng: &mut Rng, s: f64| {
+        format!(
+            "{:.6} {:.6} {:.6}",
+            rng.uniform(-s, s),
+            rng.uniform(-s, s),
+            rng.uniform(-s, s)
+        )
+    };
     for l in 0..links {
         let mass = rng.uniform(0.2, 5.0);
-        let (x, y, z) = (rng.uniform(0.05, 0.5), rng.uniform(0.05, 0.5), rng.uniform(0.05, 0.5));
-        let (ixx, iyy, izz) = (mass * (y * y + z * z) / 12.0, mass * (x * x + z * z) / 12.0, mass * (x * x + y * y) / 12.0);
+        let (x, y, z) = (
+            rng.uniform(0.05, 0.5),
+            rng.uniform(0.05, 0.5),
+            rng.uniform(0.05, 0.5),
+        );
+        let (ixx, iyy, izz) = (
+            mass * (y * y + z * z) / 12.0,
+            mass * (x * x + z * z) / 12.0,
+            mass * (x * x + y * y) / 12.0,
+        );
         xml += &format!(
             "  <link name=\"l{l}\"><inertial><origin xyz=\"{}\" rpy=\"{}\"/><mass value=\"{mass:.6}\"/>\
              <inertia ixx=\"{ixx:.8}\" ixy=\"0\" ixz=\"0\" iyy=\"{iyy:.8}\" iyz=\"0\" izz=\"{izz:.8}\"/></inertial></link>\n",
@@ -132,7 +150,10 @@ pub fn random_robot(rng: &mut Rng) -> Model {
 pub fn relative_error(a: &[f64], b: &[f64], floor: f64) -> f64 {
     assert_eq!(a.len(), b.len());
     let scale = b.iter().fold(floor, |m, x| m.max(x.abs()));
-    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
 }
 
 /// A matrix flattened row by row.
@@ -142,5 +163,7 @@ pub fn flat(m: &Matrix<f64>) -> Vec<f64> {
 
 /// `m · x`.
 pub fn mat_vec(m: &Matrix<f64>, x: &[f64]) -> Vec<f64> {
-    m.iter().map(|row| row.iter().zip(x).map(|(a, b)| a * b).sum()).collect()
+    m.iter()
+        .map(|row| row.iter().zip(x).map(|(a, b)| a * b).sum())
+        .collect()
 }

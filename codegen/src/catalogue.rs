@@ -1,0 +1,223 @@
+//! The functions the generator emits for a robot: each reference algorithm recorded on symbols.
+
+use crate::algorithms::{
+    aba::aba, centroidal, centroidal_derivative, com, crba, frames, rnea::rnea, Matrix,
+};
+use crate::model::Model;
+use crate::symbolic::{record, Function, Output, Sym};
+
+const Q: (&str, &str) = ("q", "NQ");
+const V: (&str, &str) = ("v", "NV");
+
+fn matrix_output(name: &str, m: &Matrix<Sym>) -> Output {
+    Output {
+        name: name.into(),
+        rows: m.len(),
+        cols: m[0].len(),
+        is_matrix: true,
+        nodes: m.iter().flatten().map(|s| s.0).collect(),
+    }
+}
+
+fn vector_output(name: &str, v: &[Sym]) -> Output {
+    Output {
+        name: name.into(),
+        rows: 1,
+        cols: v.len(),
+        is_matrix: false,
+        nodes: v.iter().map(|s| s.0).collect(),
+    }
+}
+
+/// Records `body` on symbolic inputs `args` (name, size constant) and wraps it as a [`Function`].
+fn function(
+    model: &Model,
+    name: &str,
+    doc: String,
+    args: &[(&str, &str)],
+    body: impl FnOnce(&[Vec<Sym>]) -> Vec<Output>,
+) -> Function {
+    let sizes: Vec<usize> = args
+        .iter()
+        .map(|(_, n)| if *n == "NQ" { model.nq } else { model.nv })
+        .collect();
+    let (graph, outputs) = record(|| {
+        let inputs: Vec<Vec<Sym>> = sizes
+            .iter()
+            .enumerate()
+            .map(|(k, &len)| Sym::inputs(k as u16, len))
+            .collect();
+        body(&inputs)
+    });
+    Function {
+        name: name.into(),
+        doc,
+        inputs: args
+            .iter()
+            .zip(&sizes)
+            .map(|((a, n), &len)| (a.to_string(), len, n.to_string()))
+            .collect(),
+        outputs,
+        graph,
+    }
+}
+
+const STATE_DOC: &str = "`q` = `[p_base (world, m), quaternion (x, y, z, w), joint positions]`; \
+`v` = `[v_lin (base frame, m/s), ω (base frame, rad/s), joint rates]`.";
+
+/// The contact frames emitted by default: marker links (no inertia, no children), e.g. toe and heel.
+pub fn default_contact_frames(model: &Model) -> Vec<String> {
+    model
+        .frames
+        .iter()
+        .filter(|f| f.is_marker)
+        .map(|f| f.name.clone())
+        .collect()
+}
+
+/// Every function of the generated crate, for `model` and the named contact frames.
+pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Function>, String> {
+    let mut out = vec![
+        function(
+            model,
+            "centroidal_map",
+            format!(
+                "Centroidal momentum matrix `A_G(q)` (6 × NV, rows `[linear; angular]`): `h_G = A_G · v`, \
+                 momentum about the whole-body centre of mass, axes aligned with the world frame \
+                 (kg·m/s, kg·m²/s). {STATE_DOC}"
+            ),
+            &[Q],
+            |i| vec![matrix_output("out", &centroidal::centroidal_map(model, &i[0]))],
+        ),
+        function(
+            model,
+            "centroidal_map_time_variation",
+            format!(
+                "True time derivative `Ȧ_G(q, v)` of the centroidal momentum matrix along `q̇ = v` (6 × NV, \
+                 rows `[linear; angular]`, CoM, world-aligned axes): `ḣ_G = Ȧ_G · v + A_G · v̇`, \
+                 `Ȧ_G(q, 0) = 0` (Pinocchio's `dccrba`). {STATE_DOC}"
+            ),
+            &[Q, V],
+            |i| vec![matrix_output("out", &centroidal_derivative::centroidal_map_time_variation(model, &i[0], &i[1]))],
+        ),
+        function(
+            model,
+            "centroidal_map_and_time_variation",
+            format!(
+                "`A_G(q)` into `map` and `Ȧ_G(q, v)` into `rate`, computed together (shared kinematics and \
+                 composite inertias); see `centroidal_map` and `centroidal_map_time_variation`. {STATE_DOC}"
+            ),
+            &[Q, V],
+            |i| {
+                let (map, rate) = centroidal_derivative::centroidal_map_and_time_variation(model, &i[0], &i[1]);
+                vec![matrix_output("map", &map), matrix_output("rate", &rate)]
+            },
+        ),
+        function(
+            model,
+            "centroidal_momentum",
+            format!(
+                "Centroidal momentum `h_G = [m·v_com (kg·m/s); k_G (kg·m²/s)]` about the whole-body centre of \
+                 mass, axes aligned with the world frame. {STATE_DOC}"
+            ),
+            &[Q, V],
+            |i| vec![vector_output("out", &centroidal::centroidal_momentum(model, &i[0], &i[1]).to_array())],
+        ),
+        function(
+            model,
+            "center_of_mass",
+            format!("Whole-body centre of mass in the world frame (m). {STATE_DOC}"),
+            &[Q],
+            |i| vec![vector_output("out", &com::center_of_mass(model, &i[0]).0)],
+        ),
+        function(
+            model,
+            "mass_matrix",
+            format!(
+                "Joint-space mass matrix `M(q)` (NV × NV, both triangles filled, armature on the joint diagonal; \
+                 kg, kg·m, kg·m²). {STATE_DOC}"
+            ),
+            &[Q],
+            |i| vec![matrix_output("out", &crba::mass_matrix(model, &i[0]))],
+        ),
+        function(
+            model,
+            "rnea",
+            format!(
+                "Inverse dynamics `τ = M(q)·a + nle(q, v)`, gravity `(0, 0, −9.81)` m/s² and armature included; \
+                 `τ[0..6]` is the wrench on the base in the base frame `[force (N); moment (N·m)]`, then joint \
+                 torques (N·m) or forces (N). `a = v̇` (base part: spatial acceleration in the base frame). \
+                 {STATE_DOC}"
+            ),
+            &[Q, V, ("a", "NV")],
+            |i| vec![vector_output("out", &rnea(model, &i[0], &i[1], &i[2]))],
+        ),
+        function(
+            model,
+            "aba",
+            format!(
+                "Forward dynamics `v̇ = M(q)⁻¹ (τ − nle(q, v))` (articulated-body algorithm), gravity and armature \
+                 included; `tau[0..6]` is a wrench on the base in the base frame, the first six outputs the base's \
+                 spatial acceleration in the base frame. {STATE_DOC}"
+            ),
+            &[Q, V, ("tau", "NV")],
+            |i| vec![vector_output("out", &aba(model, &i[0], &i[1], &i[2]))],
+        ),
+    ];
+    for name in contact_frames {
+        let f = model
+            .frame_index(name)
+            .ok_or_else(|| format!("no frame named \"{name}\""))?;
+        let ident = rust_identifier(name);
+        out.push(function(
+            model,
+            &format!("{ident}_position"),
+            format!("Position of frame `{name}` in the world frame (m). {STATE_DOC}"),
+            &[Q],
+            |i| {
+                vec![vector_output(
+                    "out",
+                    &frames::frame_placement(model, &i[0], f).translation.0,
+                )]
+            },
+        ));
+        out.push(function(
+            model,
+            &format!("{ident}_velocity"),
+            format!(
+                "Velocity of frame `{name}`, LOCAL_WORLD_ALIGNED: `[velocity of its origin (m/s); angular velocity \
+                 (rad/s)]`, world coordinates. {STATE_DOC}"
+            ),
+            &[Q, V],
+            |i| vec![vector_output("out", &frames::frame_velocity(model, &i[0], &i[1], f).to_array())],
+        ));
+        out.push(function(
+            model,
+            &format!("{ident}_jacobian"),
+            format!(
+                "Jacobian of frame `{name}` (6 × NV, LOCAL_WORLD_ALIGNED): `{ident}_velocity = J · v`. {STATE_DOC}"
+            ),
+            &[Q],
+            |i| vec![matrix_output("out", &frames::frame_jacobian(model, &i[0], f))],
+        ));
+    }
+    Ok(out)
+}
+
+/// A URDF name as a Rust identifier (lower case, non-alphanumerics as `_`).
+pub fn rust_identifier(name: &str) -> String {
+    let mut s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if s.starts_with(|c: char| c.is_ascii_digit()) {
+        s.insert(0, '_');
+    }
+    s
+}

@@ -1,0 +1,6 @@
+//! From recorded functions to source: Rust (the generated crate) and, for the cross-check, CasADi.
+
+pub mod casadi;
+pub mod crate_writer;
+pub mod ops;
+pub mod rust;

@@ -1,0 +1,74 @@
+//! Rigid-body dynamics of the robot `humanoid`, generated from `robots/humanoid.urdf` by `cargo xtask codegen`
+//! (do not edit). Straight-line code: no loops, no heap, no panics, no `unsafe`, `no_std`, `libm` only.
+//!
+//! Modules [`f64`] and [`f32`] hold the same functions in each precision. Every function takes
+//! fixed-size arrays and writes its result into `out` (row-major, `out[row][col]`).
+//!
+//! # Conventions (Pinocchio's)
+//! - `q` (length [`NQ`]) = `[p_base (3, world frame, m), base quaternion (x, y, z, w), joint positions]`;
+//! - `v` (length [`NV`]) = `[v_lin (3), ω (3), joint rates]`, the base twist expressed in the **base frame**,
+//!   linear first (`ṗ = R·v_lin`); `a = v̇` componentwise;
+//! - joint order: [`JOINT_NAMES`]; joint `k` is `q[7 + k]` and `v[6 + k]`;
+//! - gravity `(0, 0, −9.81)` m/s² in the world frame;
+//! - centroidal quantities are about the whole-body centre of mass with world-aligned axes, rows
+//!   `[linear; angular]`; `h_G = A_G·v`, `ḣ_G = Ȧ_G·v + A_G·v̇`;
+//! - the mass matrix is full (both triangles); armature ([`ARMATURE`]) is on its joint diagonal, in RNEA
+//!   and in ABA, not in the CMM;
+//! - frame velocities and Jacobians are LOCAL_WORLD_ALIGNED (origin velocity and angular velocity in world
+//!   coordinates).
+//!
+//! # Functions (operation counts in `OPS.md`)
+//! | function | operations |
+//! |---|---:|
+//! | [`f64::centroidal_map`] | 4999 |
+//! | [`f64::centroidal_map_time_variation`] | 8938 |
+//! | [`f64::centroidal_map_and_time_variation`] | 9793 |
+//! | [`f64::centroidal_momentum`] | 4894 |
+//! | [`f64::center_of_mass`] | 1186 |
+//! | [`f64::mass_matrix`] | 6281 |
+//! | [`f64::rnea`] | 3897 |
+//! | [`f64::aba`] | 8453 |
+//! | [`f64::right_heel_position`] | 261 |
+//! | [`f64::right_heel_velocity`] | 468 |
+//! | [`f64::right_heel_jacobian`] | 444 |
+//! | [`f64::right_toe_position`] | 261 |
+//! | [`f64::right_toe_velocity`] | 468 |
+//! | [`f64::right_toe_jacobian`] | 444 |
+//! | [`f64::left_heel_position`] | 261 |
+//! | [`f64::left_heel_velocity`] | 468 |
+//! | [`f64::left_heel_jacobian`] | 444 |
+//! | [`f64::left_toe_position`] | 261 |
+//! | [`f64::left_toe_velocity`] | 468 |
+//! | [`f64::left_toe_jacobian`] | 444 |
+#![no_std]
+#![forbid(unsafe_code)]
+#![allow(
+    clippy::excessive_precision,
+    clippy::unreadable_literal,
+    clippy::approx_constant,
+    clippy::too_many_lines,
+    clippy::neg_multiply,
+    clippy::double_parens,
+    clippy::identity_op,
+    clippy::just_underscores_and_digits
+)]
+
+pub mod f32;
+pub mod f64;
+
+/// Robot name (URDF `<robot name>`).
+pub const ROBOT_NAME: &str = "humanoid";
+/// Number of configuration coordinates: 7 (base position + quaternion) + joints.
+pub const NQ: usize = 25;
+/// Number of velocity coordinates: 6 (base twist) + joints.
+pub const NV: usize = 24;
+/// Number of actuated joints.
+pub const NUM_JOINTS: usize = 18;
+/// Joint names in order: joint `k` is `q[7 + k]`, `v[6 + k]`.
+pub const JOINT_NAMES: [&str; NUM_JOINTS] = ["a01_right_hip_yaw", "a02_right_hip_abad", "a03_right_hip_pitch", "a04_right_knee", "a05_right_ankle", "a06_left_hip_yaw", "a07_left_hip_abad", "a08_left_hip_pitch", "a09_left_knee", "a10_left_ankle", "a11_right_shoulder_pitch", "a12_right_shoulder_abad", "a13_right_shoulder_yaw", "a14_right_elbow", "a15_left_shoulder_pitch", "a16_left_shoulder_abad", "a17_left_shoulder_yaw", "a18_left_elbow"];
+/// Contact frames with generated position / velocity / Jacobian functions (`<name>_position`, …).
+pub const CONTACT_FRAMES: [&str; 4] = ["right_heel", "right_toe", "left_heel", "left_toe"];
+/// Total mass [kg].
+pub const TOTAL_MASS: f64 = 24.888550000000006;
+/// Armature per velocity coordinate [kg·m²] (zero for the base), as used by `mass_matrix`, `rnea`, `aba`.
+pub const ARMATURE: [f64; NV] = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.00606276, 0.00606276, 0.0199728, 0.0798912, 0.02425104, 0.00606276, 0.00606276, 0.0199728, 0.0798912, 0.02425104, 0.00606276, 0.00606276, 0.00606276, 0.01364121, 0.00606276, 0.00606276, 0.00606276, 0.01364121];
