@@ -1,6 +1,6 @@
 //! Writes a standalone `no_std` crate for one robot: `Cargo.toml`, `src/lib.rs` (sizes, names,
 //! conventions), `src/f64/*.rs` and `src/f32/*.rs` (one function per file, so the compiler's
-//! codegen units spread them over the cores), and `OPS.md`.
+//! codegen units spread them over the cores), `OPS.md` and `rustfmt.toml`.
 
 use super::ops;
 use super::rust::{function_file, Precision};
@@ -48,6 +48,9 @@ pub fn write_crate(dir: &Path, spec: &CrateSpec) -> std::io::Result<()> {
         std::fs::write(module_dir.join("mod.rs"), module)?;
     }
     std::fs::write(dir.join("Cargo.toml"), cargo_toml(spec))?;
+    // The emitter's formatting (prettyplease) is the canonical one: `cargo fmt` must not touch it,
+    // or the staleness check of CI would fail.
+    std::fs::write(dir.join("rustfmt.toml"), "disable_all_formatting = true\n")?;
     std::fs::write(src.join("lib.rs"), lib_rs(spec))?;
     let casadi = (spec.model.name == "humanoid").then_some(&ops::CASADI_HUMANOID[..]);
     std::fs::write(
