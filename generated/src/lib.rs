@@ -20,26 +20,26 @@
 //! # Functions (operation counts in `OPS.md`)
 //! | function | operations |
 //! |---|---:|
-//! | [`f64::centroidal_map`] | 4999 |
-//! | [`f64::centroidal_map_time_variation`] | 8938 |
-//! | [`f64::centroidal_map_and_time_variation`] | 9793 |
-//! | [`f64::centroidal_momentum`] | 4894 |
-//! | [`f64::center_of_mass`] | 1186 |
-//! | [`f64::mass_matrix`] | 6281 |
-//! | [`f64::rnea`] | 3897 |
-//! | [`f64::aba`] | 8453 |
-//! | [`f64::right_heel_position`] | 261 |
-//! | [`f64::right_heel_velocity`] | 468 |
-//! | [`f64::right_heel_jacobian`] | 444 |
-//! | [`f64::right_toe_position`] | 261 |
-//! | [`f64::right_toe_velocity`] | 468 |
-//! | [`f64::right_toe_jacobian`] | 444 |
-//! | [`f64::left_heel_position`] | 261 |
-//! | [`f64::left_heel_velocity`] | 468 |
-//! | [`f64::left_heel_jacobian`] | 444 |
-//! | [`f64::left_toe_position`] | 261 |
-//! | [`f64::left_toe_velocity`] | 468 |
-//! | [`f64::left_toe_jacobian`] | 444 |
+//! | [`f64::centroidal_map`] | 2747 |
+//! | [`f64::centroidal_map_time_variation`] | 8810 |
+//! | [`f64::centroidal_map_and_time_variation`] | 9665 |
+//! | [`f64::centroidal_momentum`] | 2020 |
+//! | [`f64::center_of_mass`] | 308 |
+//! | [`f64::mass_matrix`] | 2198 |
+//! | [`f64::rnea`] | 3755 |
+//! | [`f64::aba`] | 8068 |
+//! | [`f64::right_heel_position`] | 253 |
+//! | [`f64::right_heel_velocity`] | 445 |
+//! | [`f64::right_heel_jacobian`] | 403 |
+//! | [`f64::right_toe_position`] | 253 |
+//! | [`f64::right_toe_velocity`] | 445 |
+//! | [`f64::right_toe_jacobian`] | 403 |
+//! | [`f64::left_heel_position`] | 253 |
+//! | [`f64::left_heel_velocity`] | 445 |
+//! | [`f64::left_heel_jacobian`] | 403 |
+//! | [`f64::left_toe_position`] | 253 |
+//! | [`f64::left_toe_velocity`] | 445 |
+//! | [`f64::left_toe_jacobian`] | 403 |
 #![no_std]
 #![forbid(unsafe_code)]
 #![allow(

@@ -414,6 +414,7 @@ def compile_c(cfile: Path, cc: str) -> tuple[float, str | None]:
                              capture_output=True, text=True)
         if pic.returncode != 0:
             return dt, "linking a shared library failed:\n" + "\n".join(pic.stderr.splitlines()[-10:])
+        print(f"note: {obj.name} did not link into a shared library; {so.name} was rebuilt with -fPIC")
     return dt, None
 
 
@@ -476,13 +477,20 @@ def main() -> int:
         lengths = {}
         for g in graphs.values():
             for arg, n in g["inputs"]:
+                if arg not in ("q", "v", "a", "tau"):
+                    print(f"error: {g['name']}: unknown input `{arg}` (expected q, v, a, tau)")
+                    print(f"casadi crosscheck: 0 passed, {len(names)} failed")
+                    return 1
                 if lengths.setdefault(arg, n) != n:
-                    raise SystemExit(f"error: input `{arg}` has length {n} in {g['name']}, "
-                                     f"{lengths[arg]} elsewhere")
+                    print(f"error: input `{arg}` has length {n} in {g['name']}, {lengths[arg]} elsewhere")
+                    print(f"casadi crosscheck: 0 passed, {len(names)} failed")
+                    return 1
         nq = lengths.get("q")
-        nv = lengths.get("v", lengths.get("a", lengths.get("tau", (nq or 1) - 1)))
-        if nq is None:
-            raise SystemExit("error: no graph has an input `q`")
+        if nq is None or nq < 7:
+            print("error: no graph has an input `q` of a floating base (nq >= 7)")
+            print(f"casadi crosscheck: 0 passed, {len(names)} failed")
+            return 1
+        nv = lengths.get("v", lengths.get("a", lengths.get("tau", nq - 1)))
         states = sample_states(args.states, nq, nv, args.seed)
 
         # Build the CasADi functions.

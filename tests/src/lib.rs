@@ -170,16 +170,29 @@ pub fn mat_vec(m: &Matrix<f64>, x: &[f64]) -> Vec<f64> {
 
 /// The reference value of the catalogue function `name` (flattened row-major, outputs concatenated),
 /// for `cargo xtask codegen`'s function names; `a` feeds RNEA, `tau` feeds ABA.
-pub fn reference_output(model: &Model, name: &str, q: &[f64], v: &[f64], a: &[f64], tau: &[f64]) -> Vec<f64> {
-    use codegen::algorithms::{aba::aba, centroidal, centroidal_derivative, com, crba, frames, rnea::rnea};
+pub fn reference_output(
+    model: &Model,
+    name: &str,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    tau: &[f64],
+) -> Vec<f64> {
+    use codegen::algorithms::{
+        aba::aba, centroidal, centroidal_derivative, com, crba, frames, rnea::rnea,
+    };
     match name {
         "centroidal_map" => flat(&centroidal::centroidal_map(model, q)),
-        "centroidal_map_time_variation" => flat(&centroidal_derivative::centroidal_map_time_variation(model, q, v)),
+        "centroidal_map_time_variation" => flat(
+            &centroidal_derivative::centroidal_map_time_variation(model, q, v),
+        ),
         "centroidal_map_and_time_variation" => {
             let (m, r) = centroidal_derivative::centroidal_map_and_time_variation(model, q, v);
             [flat(&m), flat(&r)].concat()
         }
-        "centroidal_momentum" => centroidal::centroidal_momentum(model, q, v).to_array().to_vec(),
+        "centroidal_momentum" => centroidal::centroidal_momentum(model, q, v)
+            .to_array()
+            .to_vec(),
         "center_of_mass" => com::center_of_mass(model, q).0.to_vec(),
         "mass_matrix" => flat(&crba::mass_matrix(model, q)),
         "rnea" => rnea(model, q, v, a),
@@ -192,12 +205,19 @@ pub fn reference_output(model: &Model, name: &str, q: &[f64], v: &[f64], a: &[f6
                 .find_map(|(k, f)| {
                     let prefix = format!("{}_", codegen::catalogue::rust_identifier(&f.name));
                     let kind = name.strip_prefix(&prefix)?;
-                    ["position", "velocity", "jacobian"].contains(&kind).then_some((k, kind))
+                    ["position", "velocity", "jacobian"]
+                        .contains(&kind)
+                        .then_some((k, kind))
                 })
                 .unwrap_or_else(|| panic!("no reference for function {name}"));
             match kind {
-                "position" => frames::frame_placement(model, q, frame).translation.0.to_vec(),
-                "velocity" => frames::frame_velocity(model, q, v, frame).to_array().to_vec(),
+                "position" => frames::frame_placement(model, q, frame)
+                    .translation
+                    .0
+                    .to_vec(),
+                "velocity" => frames::frame_velocity(model, q, v, frame)
+                    .to_array()
+                    .to_vec(),
                 _ => flat(&frames::frame_jacobian(model, q, frame)),
             }
         }

@@ -39,18 +39,20 @@ fn simplification_rules() {
         let zero = Sym::zero();
         let one = Sym::one();
         vec![
-            x * zero,              // 0
-            x * one,               // x
-            x + zero,              // x
-            x - x,                 // 0
-            -(-x),                 // x
+            x * zero,                // 0
+            x * one,                 // x
+            x + zero,                // x
+            x - x,                   // 0
+            -(-x),                   // x
             x * Sym::constant(-1.0), // -x
-            (-x) * (-y),           // x*y
-            y * x,                 // x*y (canonical order)
+            (-x) * (-y),             // x*y
+            y * x,                   // x*y (canonical order)
             x.sin(),
-            x.sin(),               // the same node
-            Sym::constant(2.0) * Sym::constant(3.0), // 6
-            x - (-y),              // x + y
+            x.sin(),                                       // the same node
+            Sym::constant(2.0) * Sym::constant(3.0),       // 6
+            x - (-y),                                      // x + y
+            Sym::constant(2.0) * x - (x + x),              // 0
+            Sym::constant(3.0) * (Sym::constant(5.0) * x), // 15·x
         ]
     });
     let n = |s: Sym| graph.node(s.0);
@@ -65,4 +67,12 @@ fn simplification_rules() {
     assert_eq!(out[8], out[9]);
     assert_eq!(n(out[10]).constant(), Some(6.0));
     assert!(matches!(n(out[11]), Node::Add(..)));
+    assert_eq!(n(out[12]).constant(), Some(0.0));
+    match n(out[13]) {
+        Node::Mul(a, b) => {
+            let (c, y) = if a == x.0 { (b, a) } else { (a, b) };
+            assert_eq!((graph.node(c).constant(), y), (Some(15.0), x.0));
+        }
+        other => panic!("3·(5·x) is {other:?}"),
+    }
 }

@@ -2,12 +2,17 @@
 //!
 //! Both are about the whole-body centre of mass with axes aligned with the world frame,
 //! rows `[linear; angular]`, so that `h_G = A_G · v` (Orin & Goswami; Pinocchio's `ccrba`).
+//! [`world_inertias`] and [`momentum_columns`] are the world-frame pieces the time derivative uses.
 
-use super::kinematics::{joint_velocity_range, world_kinematics, WorldKinematics};
+use super::com::subtree_masses;
+use super::kinematics::{
+    forward_kinematics, joint_velocity_range, local_composite_inertias, local_motion_subspace,
+    local_velocities, WorldKinematics,
+};
 use super::{zeros, Matrix};
 use crate::model::Model;
 use crate::scalar::Scalar;
-use crate::spatial::{Force, Inertia, Vector3};
+use crate::spatial::{Force, Inertia, Transform, Vector3};
 
 /// Body inertias and composite (subtree) inertias in world coordinates.
 #[derive(Clone, Debug)]
@@ -61,12 +66,30 @@ pub fn momentum_columns<S: Scalar>(
 ///
 /// `A_G · v` is the momentum of the robot about its CoM, world-aligned axes. Its first block is
 /// `A_G[0:3, 0:3] = m·R_base` and `A_G[3:6, 0:3] = 0`. Armature does not enter.
+///
+/// Pinocchio's `ccrba`: composite inertias in local frames ([`local_composite_inertias`]); column `k`
+/// of body `b` is `Yᶜ_b · S_k`, moved to the frame at the CoM with world axes by `(oR_b, op_b − c)`.
 pub fn centroidal_map<S: Scalar>(model: &Model, q: &[S]) -> Matrix<S> {
-    let kin = world_kinematics(model, q, None);
-    let inertias = world_inertias(model, &kin);
-    let com = com_from_inertias(model, &inertias);
-    let columns = momentum_columns(model, &kin, &inertias);
-    columns_to_matrix(columns.iter().map(|f| f.shift_to_point(&com)), model.nv)
+    let placements = forward_kinematics(model, q);
+    let composite = local_composite_inertias(model, &placements);
+    let base = &placements.world[0];
+    let com = base
+        .rotation
+        .mul_vec(&composite[0].first_moment)
+        .scale(S::constant(1.0 / model.total_mass()))
+        + base.translation;
+    let mut columns = vec![Force::zero(); model.nv];
+    for b in 0..model.bodies.len() {
+        let x = &placements.world[b];
+        let to_com = Transform::new(x.rotation, x.translation - com);
+        for (s, k) in local_motion_subspace::<S>(model, b)
+            .iter()
+            .zip(joint_velocity_range(model, b))
+        {
+            columns[k] = to_com.act_force(&composite[b].mul_motion(s));
+        }
+    }
+    columns_to_matrix(columns.into_iter(), model.nv)
 }
 
 /// Writes momentum columns as a 6 × nv row-major matrix.
@@ -84,21 +107,37 @@ pub fn columns_to_matrix<S: Scalar>(
 }
 
 /// The centroidal momentum `h_G = [m·v_com; k_G]` about the CoM, world-aligned axes, computed
-/// directly as the sum of the body momenta `Σ oYᵢ · ovᵢ` (not through `A_G`).
+/// directly (not through `A_G`): body momenta `Yᵢ vᵢ` in local frames, summed leaves-to-root
+/// (`f_λ += λXᵢ* fᵢ`), then moved from the base frame to the CoM frame.
 pub fn centroidal_momentum<S: Scalar>(model: &Model, q: &[S], v: &[S]) -> Force<S> {
-    let kin = world_kinematics(model, q, Some(v));
-    let velocities = kin.velocities.as_ref().expect("velocities were requested");
-    let mut total = Force::zero();
-    let mut first_moment = Vector3::zero();
-    for (body, (x, twist)) in model
+    let placements = forward_kinematics(model, q);
+    let velocities = local_velocities(model, &placements, v);
+    let masses = subtree_masses(model);
+    let mut momentum: Vec<Force<S>> = model
         .bodies
         .iter()
-        .zip(kin.placements.world.iter().zip(velocities))
-    {
-        let world_inertia = body.inertia.cast::<S>().transformed(x);
-        first_moment += world_inertia.first_moment;
-        total += world_inertia.mul_motion(twist);
+        .zip(&velocities)
+        .map(|(b, twist)| b.inertia.cast::<S>().mul_motion(twist))
+        .collect();
+    let mut first_moment: Vec<Vector3<S>> = model
+        .bodies
+        .iter()
+        .map(|b| b.inertia.first_moment.cast())
+        .collect();
+    for b in (1..model.bodies.len()).rev() {
+        let parent = model.bodies[b].parent.expect("non-root body has a parent");
+        let x = &placements.local[b];
+        let f = x.act_force(&momentum[b]);
+        momentum[parent] += f;
+        let h = x.rotation.mul_vec(&first_moment[b]) + x.translation.scale(S::constant(masses[b]));
+        first_moment[parent] += h;
     }
-    let com = first_moment.scale(S::constant(1.0 / model.total_mass()));
-    total.shift_to_point(&com)
+    // In the base frame: the CoM is at h₀ / m; the frame at the CoM with world axes is (R₀, R₀ h₀ / m).
+    let base = &placements.world[0];
+    let com_offset = base
+        .rotation
+        .mul_vec(&first_moment[0])
+        .scale(S::constant(1.0 / model.total_mass()));
+    let rotated = Transform::new(base.rotation, Vector3::zero()).act_force(&momentum[0]);
+    rotated.shift_to_point(&com_offset)
 }

@@ -5,15 +5,36 @@ use crate::model::Model;
 use crate::scalar::Scalar;
 use crate::spatial::Vector3;
 
+/// Mass of each body's subtree [kg] (constants of the model).
+pub fn subtree_masses(model: &Model) -> Vec<f64> {
+    let mut m: Vec<f64> = model.bodies.iter().map(|b| b.inertia.mass).collect();
+    for b in (1..model.bodies.len()).rev() {
+        let parent = model.bodies[b].parent.expect("non-root body has a parent");
+        m[parent] += m[b];
+    }
+    m
+}
+
 /// The whole-body centre of mass in the world frame [m]: `Σ mᵢ cᵢ / Σ mᵢ`.
+///
+/// Pinocchio's recursion: the first moment of each subtree is accumulated leaves-to-root in local
+/// frames, `hᵢ += λRⱼ hⱼ + mⱼ λpⱼ`, then `c = R₀ h₀ / m + p₀`, with `R₀ h₀` rotated by the base quaternion directly. No world
+/// rotations are composed.
 pub fn center_of_mass<S: Scalar>(model: &Model, q: &[S]) -> Vector3<S> {
     let placements = forward_kinematics(model, q);
-    let mut first_moment = Vector3::zero();
-    for (body, x) in model.bodies.iter().zip(&placements.world) {
-        // oXi applied to h = m c: R h + m p.
-        let h: Vector3<S> = body.inertia.first_moment.cast();
-        first_moment +=
-            x.rotation.mul_vec(&h) + x.translation.scale(S::constant(body.inertia.mass));
+    let masses = subtree_masses(model);
+    let mut first_moment: Vec<Vector3<S>> = model
+        .bodies
+        .iter()
+        .map(|b| b.inertia.first_moment.cast())
+        .collect();
+    for b in (1..model.bodies.len()).rev() {
+        let parent = model.bodies[b].parent.expect("non-root body has a parent");
+        let x = &placements.local[b];
+        let moved =
+            x.rotation.mul_vec(&first_moment[b]) + x.translation.scale(S::constant(masses[b]));
+        first_moment[parent] += moved;
     }
-    first_moment.scale(S::constant(1.0 / model.total_mass()))
+    let rotated = first_moment[0].rotated_by_quaternion(q[3], q[4], q[5], q[6]);
+    rotated.scale(S::constant(1.0 / model.total_mass())) + Vector3([q[0], q[1], q[2]])
 }

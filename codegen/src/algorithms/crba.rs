@@ -1,31 +1,42 @@
 //! Joint-space mass matrix `M(q)` (composite rigid-body algorithm), full and symmetric.
 
-use super::centroidal::world_inertias;
-use super::kinematics::{joint_velocity_range, world_kinematics};
+use super::kinematics::{
+    forward_kinematics, joint_velocity_range, local_composite_inertias, local_motion_subspace,
+};
 use super::{zeros, Matrix};
 use crate::model::Model;
 use crate::scalar::Scalar;
 
 /// The full symmetric nv × nv mass matrix, armature on the joint diagonal.
 ///
-/// In world coordinates: `M[j, k] = oSⱼ · (oYᶜ_b(k) · oSₖ)` for `j` on the path from the root to
-/// `k`'s body (CRBA with the composite inertias of [`world_inertias`]). Unlike Pinocchio's C++
-/// `crba`, both triangles are filled.
+/// Featherstone's CRBA in local frames: composite inertias `Yᶜ` ([`local_composite_inertias`]); for each
+/// joint column `k` of body `b`, `F = Yᶜ_b S_k` is carried up the chain (`F ← λXⱼ* F`) and
+/// `M[j, k] = S_jᵀ F` at each ancestor. Unlike Pinocchio's C++ `crba`, both triangles are filled.
 pub fn mass_matrix<S: Scalar>(model: &Model, q: &[S]) -> Matrix<S> {
-    let kin = world_kinematics(model, q, None);
-    let inertias = world_inertias(model, &kin);
+    let placements = forward_kinematics(model, q);
+    let composite = local_composite_inertias(model, &placements);
+    let subspaces: Vec<_> = (0..model.bodies.len())
+        .map(|b| local_motion_subspace::<S>(model, b))
+        .collect();
     let mut m = zeros(model.nv, model.nv);
     for b in 0..model.bodies.len() {
-        for (s_k, k) in kin.subspaces[b].iter().zip(joint_velocity_range(model, b)) {
-            let f = inertias.composite[b].mul_motion(s_k);
-            for &a in &model.ancestors(b) {
-                for (s_j, j) in kin.subspaces[a].iter().zip(joint_velocity_range(model, a)) {
-                    if a == b && j > k {
-                        continue; // the upper part of this body's own block comes from symmetry
+        for (s_k, k) in subspaces[b].iter().zip(joint_velocity_range(model, b)) {
+            let mut f = composite[b].mul_motion(s_k);
+            let mut a = b;
+            loop {
+                for (s_j, j) in subspaces[a].iter().zip(joint_velocity_range(model, a)) {
+                    if a != b || j <= k {
+                        let x = s_j.dot(&f);
+                        m[j][k] = x;
+                        m[k][j] = x;
                     }
-                    let x = s_j.dot(&f);
-                    m[j][k] = x;
-                    m[k][j] = x;
+                }
+                match model.bodies[a].parent {
+                    Some(p) => {
+                        f = placements.local[a].act_force(&f);
+                        a = p;
+                    }
+                    None => break,
                 }
             }
         }

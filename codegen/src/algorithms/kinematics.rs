@@ -2,7 +2,7 @@
 
 use crate::model::{Model, FREE_FLYER_NQ, FREE_FLYER_NV};
 use crate::scalar::Scalar;
-use crate::spatial::{Matrix3, Motion, Transform, Vector3};
+use crate::spatial::{Inertia, Matrix3, Motion, Transform, Vector3};
 
 /// Placements of every body for one configuration.
 #[derive(Clone, Debug)]
@@ -46,6 +46,41 @@ pub fn forward_kinematics<S: Scalar>(model: &Model, q: &[S]) -> Placements<S> {
         world.push(w);
     }
     Placements { local, world }
+}
+
+/// Composite (subtree) inertias in local frames: `Yᶜᵢ = Yᵢ + Σ_children λXⱼ · Yᶜⱼ`, each in its body's frame.
+pub fn local_composite_inertias<S: Scalar>(
+    model: &Model,
+    placements: &Placements<S>,
+) -> Vec<Inertia<S>> {
+    let mut composite: Vec<Inertia<S>> = model.bodies.iter().map(|b| b.inertia.cast()).collect();
+    for b in (1..model.bodies.len()).rev() {
+        let parent = model.bodies[b].parent.expect("non-root body has a parent");
+        let moved = composite[b].transformed(&placements.local[b]);
+        composite[parent] += moved;
+    }
+    composite
+}
+
+/// Body spatial velocities in their own frames: `vᵢ = λXᵢ⁻¹ v_λ + Sᵢ q̇ᵢ`, `v₀ = v[0..6]`.
+pub fn local_velocities<S: Scalar>(
+    model: &Model,
+    placements: &Placements<S>,
+    v: &[S],
+) -> Vec<Motion<S>> {
+    assert_eq!(v.len(), model.nv, "v must have nv = {} entries", model.nv);
+    let mut out: Vec<Motion<S>> = Vec::with_capacity(model.bodies.len());
+    for (b, body) in model.bodies.iter().enumerate() {
+        let twist = match (&body.joint, body.parent) {
+            (Some(joint), Some(p)) => {
+                placements.local[b].inverse_act_motion(&out[p])
+                    + joint.kind.motion_subspace().scale(v[joint.idx_v])
+            }
+            _ => Motion::from_array([v[0], v[1], v[2], v[3], v[4], v[5]]),
+        };
+        out.push(twist);
+    }
+    out
 }
 
 /// The velocity coordinates of body `b`'s joint: `idx_v .. idx_v + nv_joint`.

@@ -95,6 +95,22 @@ impl<S: Scalar> Matrix3<S> {
     /// With a constant axis along x, y or z the symbolic scalar folds this to the familiar
     /// sparse elementary rotation.
     pub fn axis_angle(axis: &Vector3<f64>, sin: S, cos: S) -> Self {
+        // Along ±x, ±y or ±z: the elementary rotation, written directly so that the fixed entry is
+        // exactly 1 (Rodrigues would give the symbolic `(1 − cos) + cos`).
+        let nonzero: Vec<usize> = (0..3).filter(|&i| axis[i] != 0.0).collect();
+        if let [i] = nonzero[..] {
+            if axis[i].abs() == 1.0 {
+                let s = if axis[i] > 0.0 { sin } else { -sin };
+                let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+                let mut r = Self::zero();
+                r.0[i][i] = S::one();
+                r.0[j][j] = cos;
+                r.0[k][k] = cos;
+                r.0[k][j] = s;
+                r.0[j][k] = -s;
+                return r;
+            }
+        }
         let k: Vector3<S> = axis.cast();
         let one_minus_cos = S::one() - cos;
         let mut r = Self::zero();

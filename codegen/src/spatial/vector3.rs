@@ -40,6 +40,14 @@ impl<S: Scalar> Vector3<S> {
     pub fn scale(&self, s: S) -> Self {
         Vector3([self.0[0] * s, self.0[1] * s, self.0[2] * s])
     }
+    /// `self` rotated by the unit quaternion `(x, y, z, w)`: `v + w·t + u × t` with `t = 2 u × v`
+    /// (cheaper than building the rotation matrix when only one vector is rotated).
+    #[inline]
+    pub fn rotated_by_quaternion(&self, x: S, y: S, z: S, w: S) -> Self {
+        let u = Vector3([x, y, z]);
+        let t = u.cross(self).scale(S::constant(2.0));
+        *self + t.scale(w) + u.cross(&t)
+    }
     /// Squared Euclidean norm.
     #[inline]
     pub fn norm_squared(&self) -> S {

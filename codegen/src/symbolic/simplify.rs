@@ -1,7 +1,8 @@
 //! Simplification rules applied as each node is built, before it is interned.
 //!
 //! Every rule is exact in real arithmetic; in floating point, each either is exact too
-//! (`x + 0`, `x · 1`, sign moves, operand order) or removes a rounding (constant folding).
+//! (`x + 0`, `x · 1`, `x + x = 2x`, sign moves, operand order) or changes a rounding by at most
+//! one unit in the last place (constant folding, `c₁·(c₂·y) = (c₁c₂)·y`).
 
 use super::graph::{Graph, Node, NodeId};
 
@@ -53,6 +54,11 @@ pub fn add(g: &mut Graph, a: NodeId, b: NodeId) -> NodeId {
     let (a_abs, a_neg) = strip_sign(g, a);
     let (b_abs, b_neg) = strip_sign(g, b);
     match (a_neg, b_neg) {
+        (false, false) if a == b => {
+            // x + x = 2·x (exact), so that 2·x − (x + x) folds to 0.
+            let two = g.constant(2.0);
+            mul(g, two, a)
+        }
         (false, false) => {
             let (x, y) = ordered(a, b);
             g.intern(Node::Add(x, y))
@@ -103,6 +109,31 @@ pub fn mul(g: &mut Graph, a: NodeId, b: NodeId) -> NodeId {
     }
     let (a_abs, a_neg) = strip_sign(g, a);
     let (b_abs, b_neg) = strip_sign(g, b);
+    // c₁·(c₂·y) = (c₁c₂)·y.
+    let folded = match (
+        g.constant_value(a_abs),
+        g.node(b_abs),
+        g.constant_value(b_abs),
+        g.node(a_abs),
+    ) {
+        (Some(c1), Node::Mul(p, r), _, _) | (_, _, Some(c1), Node::Mul(p, r)) => {
+            match (g.constant_value(p), g.constant_value(r)) {
+                (Some(c2), None) => Some((c1 * c2, r)),
+                (None, Some(c2)) => Some((c1 * c2, p)),
+                _ => None,
+            }
+        }
+        _ => None,
+    };
+    if let Some((c, y)) = folded {
+        let c = g.constant(c);
+        let product = mul(g, c, y);
+        return if a_neg != b_neg {
+            neg(g, product)
+        } else {
+            product
+        };
+    }
     let (x, y) = ordered(a_abs, b_abs);
     let product = g.intern(Node::Mul(x, y));
     if a_neg != b_neg {
