@@ -63,8 +63,8 @@ fn operand(f: &Function, id: NodeId, p: Precision) -> TokenStream {
 }
 
 /// Largest number of operations in one emitted Rust function. Longer functions are split into
-/// `#[inline(never)]` parts that pass the values crossing a boundary through a small work array
-/// (slots reused once a value is dead). Measured: rustc's stack overflows on ~10 000-statement
+/// `#[inline(never)]` parts; each part returns, as an array, the values later parts read (an array
+/// built from its elements, so nothing is zero-filled first). Measured: rustc's stack overflows on ~10 000-statement
 /// functions in debug builds, and optimisation time grows faster than linearly with function size.
 pub const MAX_OPERATIONS_PER_PART: usize = 1500;
 
@@ -131,6 +131,26 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
     for (k, &i) in operations.iter().enumerate() {
         part_of[i] = k / part_size;
     }
+    // sin and cos of the same angle come from one `sincos` call (one argument reduction), emitted
+    // where the first of the two is; the second lives in the same part.
+    let mut trig_of: std::collections::HashMap<NodeId, (Option<usize>, Option<usize>)> = Default::default();
+    for &i in &operations {
+        match nodes[i] {
+            Node::Sin(a) => trig_of.entry(a).or_default().0 = Some(i),
+            Node::Cos(a) => trig_of.entry(a).or_default().1 = Some(i),
+            _ => {}
+        }
+    }
+    let mut sincos_pair: std::collections::HashMap<usize, (usize, usize)> = Default::default();
+    let mut second_of_pair = vec![false; nodes.len()];
+    for (&_, &(sin, cos)) in &trig_of {
+        if let (Some(s), Some(c)) = (sin, cos) {
+            let (first, second) = (s.min(c), s.max(c));
+            sincos_pair.insert(first, (s, c));
+            second_of_pair[second] = true;
+            part_of[second] = part_of[first];
+        }
+    }
 
     // Values used in a later part than their own: their last using part.
     let mut last_use = vec![usize::MAX; nodes.len()];
@@ -146,27 +166,15 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
             }
         }
     }
-    // Work-array slots, reused once a value's last reader has loaded it.
-    let mut slot = vec![usize::MAX; nodes.len()];
-    let mut free: Vec<usize> = Vec::new();
-    let mut slots = 0;
-    for part in 0..parts {
-        for &i in &operations {
-            if last_use[i] == part {
-                free.push(slot[i]);
-            }
-        }
-        free.sort_unstable_by(|a, b| b.cmp(a));
-        for &i in &operations {
-            if part_of[i] == part && last_use[i] != usize::MAX {
-                slot[i] = free.pop().unwrap_or_else(|| {
-                    slots += 1;
-                    slots - 1
-                });
-            }
+    // The values each part hands on: defined there, read by a later part (in id order).
+    let mut carried: Vec<Vec<usize>> = vec![Vec::new(); parts];
+    let mut carried_index = vec![usize::MAX; nodes.len()];
+    for &i in &operations {
+        if last_use[i] != usize::MAX {
+            carried_index[i] = carried[part_of[i]].len();
+            carried[part_of[i]].push(i);
         }
     }
-
     let mut args = Vec::new();
     let mut arg_names = Vec::new();
     for (name, _, size) in &f.inputs {
@@ -199,36 +207,42 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
         }
     }
 
+    let carried_name = |part: usize| ident(&format!("from_part_{part}"));
     let bodies: Vec<Vec<TokenStream>> = (0..parts)
         .map(|part| {
             let mut body = Vec::new();
-            if parts > 1 {
-                // Load the earlier parts' values this part reads.
-                let mut loaded = std::collections::BTreeSet::new();
-                for &i in operations.iter().filter(|&&i| part_of[i] == part) {
-                    for a in nodes[i].operands() {
-                        let a = a as usize;
-                        if is_operation(&nodes[a]) && part_of[a] < part && loaded.insert(a) {
-                            let (var, s) =
-                                (ident(&format!("x{a}")), Literal::usize_unsuffixed(slot[a]));
-                            body.push(quote!(let #var: #t = w[#s];));
-                        }
+            // Read the earlier parts' values this part uses.
+            let mut loaded = std::collections::BTreeSet::new();
+            for &i in operations.iter().filter(|&&i| part_of[i] == part) {
+                for a in nodes[i].operands() {
+                    let a = a as usize;
+                    if is_operation(&nodes[a]) && part_of[a] < part && loaded.insert(a) {
+                        let (var, from) = (ident(&format!("x{a}")), carried_name(part_of[a]));
+                        let index = Literal::usize_unsuffixed(carried_index[a]);
+                        body.push(quote!(let #var: #t = #from[#index];));
                     }
                 }
             }
             for &i in operations.iter().filter(|&&i| part_of[i] == part) {
+                if second_of_pair[i] {
+                    continue;
+                }
+                if let Some(&(s, c)) = sincos_pair.get(&i) {
+                    let (vs, vc) = (ident(&format!("x{s}")), ident(&format!("x{c}")));
+                    let Node::Sin(angle) = nodes[s] else { unreachable!("sin node") };
+                    let (func, angle) = (p.libm("sincos"), operand(f, angle, p));
+                    body.push(quote!(let (#vs, #vc): (#t, #t) = #func(#angle);));
+                    continue;
+                }
                 let var = ident(&format!("x{i}"));
                 let expr = expression(f, nodes[i], p);
                 body.push(quote!(let #var: #t = #expr;));
             }
-            for &i in operations
-                .iter()
-                .filter(|&&i| part_of[i] == part && last_use[i] != usize::MAX)
-            {
-                let (var, s) = (ident(&format!("x{i}")), Literal::usize_unsuffixed(slot[i]));
-                body.push(quote!(w[#s] = #var;));
-            }
             body.extend(writes_of_part[part].iter().cloned());
+            if !carried[part].is_empty() {
+                let values = carried[part].iter().map(|&i| ident(&format!("x{i}")));
+                body.push(quote!([#(#values),*]));
+            }
             body
         })
         .collect();
@@ -250,27 +264,39 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
             }
         };
     }
-    let slots = Literal::usize_unsuffixed(slots.max(1));
-    let zero = p.literal(0.0);
-    let part_names: Vec<Ident> = (0..parts)
-        .map(|k| ident(&format!("{}_part_{k}", f.name)))
-        .collect();
-    let part_items = part_names.iter().zip(&bodies).map(|(part, body)| {
+    let part_names: Vec<Ident> = (0..parts).map(|k| ident(&format!("{}_part_{k}", f.name))).collect();
+    let part_items = (0..parts).map(|k| {
+        let part = &part_names[k];
+        let body = &bodies[k];
+        let len = Literal::usize_unsuffixed(carried[k].len());
+        let inputs = (0..k).map(|j| {
+            let (from, len) = (carried_name(j), Literal::usize_unsuffixed(carried[j].len()));
+            quote!(#from: &[#t; #len])
+        });
+        let returns = (!carried[k].is_empty()).then(|| quote!(-> [#t; #len]));
         quote! {
             #[inline(never)]
             #[allow(unused_variables)]
-            fn #part(#(#args),*, w: &mut [#t; #slots]) {
+            fn #part(#(#args),*, #(#inputs),*) #returns {
                 #(#body)*
             }
         }
     });
-    let calls = part_names
-        .iter()
-        .map(|part| quote!(#part(#(#arg_names),*, &mut w);));
+    let calls = (0..parts).map(|k| {
+        let (part, result) = (&part_names[k], carried_name(k));
+        let earlier = (0..k).map(|j| {
+            let from = carried_name(j);
+            quote!(&#from)
+        });
+        if carried[k].is_empty() {
+            quote!(#part(#(#arg_names),*, #(#earlier),*);)
+        } else {
+            quote!(let #result = #part(#(#arg_names),*, #(#earlier),*);)
+        }
+    });
     quote! {
         #(#[doc = #doc_lines])*
         pub fn #name(#(#args),*) {
-            let mut w = [#zero; #slots];
             #(#calls)*
             #(#direct_writes)*
         }

@@ -8,13 +8,39 @@ pub fn aba(
     tau: &[f32; crate::NV],
     out: &mut [f32; crate::NV],
 ) {
-    let mut w = [0f32; 292];
-    aba_part_0(q, v, tau, out, &mut w);
-    aba_part_1(q, v, tau, out, &mut w);
-    aba_part_2(q, v, tau, out, &mut w);
-    aba_part_3(q, v, tau, out, &mut w);
-    aba_part_4(q, v, tau, out, &mut w);
-    aba_part_5(q, v, tau, out, &mut w);
+    let from_part_0 = aba_part_0(q, v, tau, out);
+    let from_part_1 = aba_part_1(q, v, tau, out, &from_part_0);
+    let from_part_2 = aba_part_2(q, v, tau, out, &from_part_0, &from_part_1);
+    let from_part_3 = aba_part_3(
+        q,
+        v,
+        tau,
+        out,
+        &from_part_0,
+        &from_part_1,
+        &from_part_2,
+    );
+    let from_part_4 = aba_part_4(
+        q,
+        v,
+        tau,
+        out,
+        &from_part_0,
+        &from_part_1,
+        &from_part_2,
+        &from_part_3,
+    );
+    aba_part_5(
+        q,
+        v,
+        tau,
+        out,
+        &from_part_0,
+        &from_part_1,
+        &from_part_2,
+        &from_part_3,
+        &from_part_4,
+    );
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -23,8 +49,7 @@ fn aba_part_0(
     v: &[f32; crate::NV],
     tau: &[f32; crate::NV],
     out: &mut [f32; crate::NV],
-    w: &mut [f32; 292],
-) {
+) -> [f32; 205] {
     let x74: f32 = q[3] * q[3];
     let x75: f32 = q[4] * q[4];
     let x78: f32 = q[3] * q[5];
@@ -36,20 +61,17 @@ fn aba_part_0(
     let x102: f32 = x74 + x75;
     let x103: f32 = 2f32 * x102;
     let x104: f32 = 1f32 - x103;
-    let x112: f32 = libm::sinf(q[7]);
-    let x113: f32 = libm::cosf(q[7]);
+    let (x112, x113): (f32, f32) = libm::sincosf(q[7]);
     let x115: f32 = 0.9848077f32 * x113;
     let x116: f32 = 0.9848077f32 * x112;
     let x118: f32 = 0.17364825f32 * x113;
     let x119: f32 = 0.17364825f32 * x112;
-    let x215: f32 = libm::sinf(q[8]);
-    let x216: f32 = libm::cosf(q[8]);
+    let (x215, x216): (f32, f32) = libm::sincosf(q[8]);
     let x218: f32 = 0.42261797f32 * x215;
     let x219: f32 = 0.42261797f32 * x216;
     let x220: f32 = 0.90630794f32 * x215;
     let x221: f32 = 0.90630794f32 * x216;
-    let x295: f32 = libm::sinf(q[9]);
-    let x296: f32 = libm::cosf(q[9]);
+    let (x295, x296): (f32, f32) = libm::sincosf(q[9]);
     let x298: f32 = 0.96592593f32 * x296;
     let x299: f32 = 0.25881866f32 * x295;
     let x300: f32 = x298 + x299;
@@ -57,24 +79,19 @@ fn aba_part_0(
     let x302: f32 = 0.25881866f32 * x296;
     let x304: f32 = x301 - x302;
     let x306: f32 = x302 - x301;
-    let x338: f32 = libm::sinf(q[10]);
-    let x339: f32 = libm::cosf(q[10]);
-    let x373: f32 = libm::sinf(q[11]);
-    let x374: f32 = libm::cosf(q[11]);
-    let x407: f32 = libm::sinf(q[12]);
-    let x408: f32 = libm::cosf(q[12]);
+    let (x338, x339): (f32, f32) = libm::sincosf(q[10]);
+    let (x373, x374): (f32, f32) = libm::sincosf(q[11]);
+    let (x407, x408): (f32, f32) = libm::sincosf(q[12]);
     let x410: f32 = 0.9848077f32 * x408;
     let x411: f32 = 0.9848077f32 * x407;
     let x413: f32 = 0.17364825f32 * x408;
     let x414: f32 = 0.17364825f32 * x407;
-    let x461: f32 = libm::sinf(q[13]);
-    let x462: f32 = libm::cosf(q[13]);
+    let (x461, x462): (f32, f32) = libm::sincosf(q[13]);
     let x464: f32 = 0.42261797f32 * x461;
     let x465: f32 = 0.42261797f32 * x462;
     let x466: f32 = 0.90630794f32 * x461;
     let x467: f32 = 0.90630794f32 * x462;
-    let x523: f32 = libm::sinf(q[14]);
-    let x524: f32 = libm::cosf(q[14]);
+    let (x523, x524): (f32, f32) = libm::sincosf(q[14]);
     let x526: f32 = 0.96592593f32 * x524;
     let x527: f32 = 0.25881866f32 * x523;
     let x528: f32 = x526 + x527;
@@ -82,26 +99,16 @@ fn aba_part_0(
     let x530: f32 = 0.25881866f32 * x524;
     let x532: f32 = x529 - x530;
     let x534: f32 = x530 - x529;
-    let x568: f32 = libm::sinf(q[15]);
-    let x569: f32 = libm::cosf(q[15]);
-    let x601: f32 = libm::sinf(q[16]);
-    let x602: f32 = libm::cosf(q[16]);
-    let x637: f32 = libm::sinf(q[17]);
-    let x638: f32 = libm::cosf(q[17]);
-    let x687: f32 = libm::sinf(q[18]);
-    let x688: f32 = libm::cosf(q[18]);
-    let x723: f32 = libm::sinf(q[19]);
-    let x724: f32 = libm::cosf(q[19]);
-    let x758: f32 = libm::sinf(q[20]);
-    let x759: f32 = libm::cosf(q[20]);
-    let x792: f32 = libm::sinf(q[21]);
-    let x793: f32 = libm::cosf(q[21]);
-    let x825: f32 = libm::sinf(q[22]);
-    let x826: f32 = libm::cosf(q[22]);
-    let x852: f32 = libm::sinf(q[23]);
-    let x853: f32 = libm::cosf(q[23]);
-    let x885: f32 = libm::sinf(q[24]);
-    let x886: f32 = libm::cosf(q[24]);
+    let (x568, x569): (f32, f32) = libm::sincosf(q[15]);
+    let (x601, x602): (f32, f32) = libm::sincosf(q[16]);
+    let (x637, x638): (f32, f32) = libm::sincosf(q[17]);
+    let (x687, x688): (f32, f32) = libm::sincosf(q[18]);
+    let (x723, x724): (f32, f32) = libm::sincosf(q[19]);
+    let (x758, x759): (f32, f32) = libm::sincosf(q[20]);
+    let (x792, x793): (f32, f32) = libm::sincosf(q[21]);
+    let (x825, x826): (f32, f32) = libm::sincosf(q[22]);
+    let (x852, x853): (f32, f32) = libm::sincosf(q[23]);
+    let (x885, x886): (f32, f32) = libm::sincosf(q[24]);
     let x928: f32 = v[0] * 8.52f32;
     let x929: f32 = v[1] * 8.52f32;
     let x930: f32 = v[2] * 8.52f32;
@@ -1370,211 +1377,213 @@ fn aba_part_0(
     let x2531: f32 = 0.015211161f32 * x2521;
     let x2533: f32 = x2520 * 0.05433528f32;
     let x2535: f32 = x2531 + x2533;
-    w[0] = x98;
-    w[1] = x100;
-    w[2] = x104;
-    w[3] = x112;
-    w[4] = x113;
-    w[5] = x115;
-    w[6] = x116;
-    w[7] = x118;
-    w[8] = x119;
-    w[9] = x215;
-    w[10] = x216;
-    w[11] = x218;
-    w[12] = x219;
-    w[13] = x220;
-    w[14] = x221;
-    w[15] = x300;
-    w[16] = x304;
-    w[17] = x306;
-    w[18] = x338;
-    w[19] = x339;
-    w[20] = x373;
-    w[21] = x374;
-    w[22] = x407;
-    w[23] = x408;
-    w[24] = x410;
-    w[25] = x411;
-    w[26] = x413;
-    w[27] = x414;
-    w[28] = x461;
-    w[29] = x462;
-    w[30] = x464;
-    w[31] = x465;
-    w[32] = x466;
-    w[33] = x467;
-    w[34] = x528;
-    w[35] = x532;
-    w[36] = x534;
-    w[37] = x568;
-    w[38] = x569;
-    w[39] = x601;
-    w[40] = x602;
-    w[41] = x637;
-    w[42] = x638;
-    w[43] = x687;
-    w[44] = x688;
-    w[45] = x723;
-    w[46] = x724;
-    w[47] = x758;
-    w[48] = x759;
-    w[49] = x792;
-    w[50] = x793;
-    w[51] = x825;
-    w[52] = x826;
-    w[53] = x852;
-    w[54] = x853;
-    w[55] = x885;
-    w[56] = x886;
-    w[57] = x982;
-    w[58] = x985;
-    w[59] = x988;
-    w[60] = x1007;
-    w[61] = x1008;
-    w[62] = x1009;
-    w[63] = x1075;
-    w[64] = x1076;
-    w[65] = x1078;
-    w[66] = x1079;
-    w[67] = x1140;
-    w[68] = x1143;
-    w[69] = x1146;
-    w[70] = x1165;
-    w[71] = x1166;
-    w[72] = x1167;
-    w[73] = x1222;
-    w[74] = x1223;
-    w[75] = x1225;
-    w[76] = x1226;
-    w[77] = x1282;
-    w[78] = x1285;
-    w[79] = x1288;
-    w[80] = x1307;
-    w[81] = x1308;
-    w[82] = x1309;
-    w[83] = x1345;
-    w[84] = x1347;
-    w[85] = x1348;
-    w[86] = x1350;
-    w[87] = x1410;
-    w[88] = x1413;
-    w[89] = x1416;
-    w[90] = x1435;
-    w[91] = x1436;
-    w[92] = x1437;
-    w[93] = x1470;
-    w[94] = x1472;
-    w[95] = x1473;
-    w[96] = x1475;
-    w[97] = x1535;
-    w[98] = x1538;
-    w[99] = x1541;
-    w[100] = x1560;
-    w[101] = x1561;
-    w[102] = x1562;
-    w[103] = x1592;
-    w[104] = x1594;
-    w[105] = x1595;
-    w[106] = x1597;
-    w[107] = x1633;
-    w[108] = x1636;
-    w[109] = x1639;
-    w[110] = x1658;
-    w[111] = x1659;
-    w[112] = x1660;
-    w[113] = x1698;
-    w[114] = x1699;
-    w[115] = x1701;
-    w[116] = x1702;
-    w[117] = x1767;
-    w[118] = x1770;
-    w[119] = x1773;
-    w[120] = x1792;
-    w[121] = x1793;
-    w[122] = x1794;
-    w[123] = x1838;
-    w[124] = x1839;
-    w[125] = x1841;
-    w[126] = x1842;
-    w[127] = x1896;
-    w[128] = x1899;
-    w[129] = x1902;
-    w[130] = x1921;
-    w[131] = x1922;
-    w[132] = x1923;
-    w[133] = x1949;
-    w[134] = x1951;
-    w[135] = x1952;
-    w[136] = x1954;
-    w[137] = x2007;
-    w[138] = x2010;
-    w[139] = x2013;
-    w[140] = x2032;
-    w[141] = x2033;
-    w[142] = x2034;
-    w[143] = x2057;
-    w[144] = x2059;
-    w[145] = x2060;
-    w[146] = x2062;
-    w[147] = x2115;
-    w[148] = x2118;
-    w[149] = x2121;
-    w[150] = x2140;
-    w[151] = x2141;
-    w[152] = x2142;
-    w[153] = x2164;
-    w[154] = x2166;
-    w[155] = x2167;
-    w[156] = x2169;
-    w[157] = x2204;
-    w[158] = x2207;
-    w[159] = x2210;
-    w[160] = x2229;
-    w[161] = x2230;
-    w[162] = x2231;
-    w[163] = x2242;
-    w[164] = x2244;
-    w[165] = x2250;
-    w[166] = x2251;
-    w[167] = x2255;
-    w[168] = x2272;
-    w[169] = x2274;
-    w[170] = x2275;
-    w[171] = x2277;
-    w[172] = x2279;
-    w[173] = x2320;
-    w[174] = x2328;
-    w[175] = x2337;
-    w[176] = x2340;
-    w[177] = x2343;
-    w[178] = x2362;
-    w[179] = x2363;
-    w[180] = x2364;
-    w[181] = x2388;
-    w[182] = x2397;
-    w[183] = x2398;
-    w[184] = x2400;
-    w[185] = x2401;
-    w[186] = x2462;
-    w[187] = x2465;
-    w[188] = x2468;
-    w[189] = x2487;
-    w[190] = x2488;
-    w[191] = x2489;
-    w[192] = x2509;
-    w[193] = x2513;
-    w[194] = x2516;
-    w[195] = x2520;
-    w[196] = x2521;
-    w[197] = x2522;
-    w[198] = x2523;
-    w[199] = x2525;
-    w[200] = x2526;
-    w[201] = x2528;
-    w[202] = x2529;
-    w[203] = x2530;
-    w[204] = x2535;
+    [
+        x98,
+        x100,
+        x104,
+        x112,
+        x113,
+        x115,
+        x116,
+        x118,
+        x119,
+        x215,
+        x216,
+        x218,
+        x219,
+        x220,
+        x221,
+        x300,
+        x304,
+        x306,
+        x338,
+        x339,
+        x373,
+        x374,
+        x407,
+        x408,
+        x410,
+        x411,
+        x413,
+        x414,
+        x461,
+        x462,
+        x464,
+        x465,
+        x466,
+        x467,
+        x528,
+        x532,
+        x534,
+        x568,
+        x569,
+        x601,
+        x602,
+        x637,
+        x638,
+        x687,
+        x688,
+        x723,
+        x724,
+        x758,
+        x759,
+        x792,
+        x793,
+        x825,
+        x826,
+        x852,
+        x853,
+        x885,
+        x886,
+        x982,
+        x985,
+        x988,
+        x1007,
+        x1008,
+        x1009,
+        x1075,
+        x1076,
+        x1078,
+        x1079,
+        x1140,
+        x1143,
+        x1146,
+        x1165,
+        x1166,
+        x1167,
+        x1222,
+        x1223,
+        x1225,
+        x1226,
+        x1282,
+        x1285,
+        x1288,
+        x1307,
+        x1308,
+        x1309,
+        x1345,
+        x1347,
+        x1348,
+        x1350,
+        x1410,
+        x1413,
+        x1416,
+        x1435,
+        x1436,
+        x1437,
+        x1470,
+        x1472,
+        x1473,
+        x1475,
+        x1535,
+        x1538,
+        x1541,
+        x1560,
+        x1561,
+        x1562,
+        x1592,
+        x1594,
+        x1595,
+        x1597,
+        x1633,
+        x1636,
+        x1639,
+        x1658,
+        x1659,
+        x1660,
+        x1698,
+        x1699,
+        x1701,
+        x1702,
+        x1767,
+        x1770,
+        x1773,
+        x1792,
+        x1793,
+        x1794,
+        x1838,
+        x1839,
+        x1841,
+        x1842,
+        x1896,
+        x1899,
+        x1902,
+        x1921,
+        x1922,
+        x1923,
+        x1949,
+        x1951,
+        x1952,
+        x1954,
+        x2007,
+        x2010,
+        x2013,
+        x2032,
+        x2033,
+        x2034,
+        x2057,
+        x2059,
+        x2060,
+        x2062,
+        x2115,
+        x2118,
+        x2121,
+        x2140,
+        x2141,
+        x2142,
+        x2164,
+        x2166,
+        x2167,
+        x2169,
+        x2204,
+        x2207,
+        x2210,
+        x2229,
+        x2230,
+        x2231,
+        x2242,
+        x2244,
+        x2250,
+        x2251,
+        x2255,
+        x2272,
+        x2274,
+        x2275,
+        x2277,
+        x2279,
+        x2320,
+        x2328,
+        x2337,
+        x2340,
+        x2343,
+        x2362,
+        x2363,
+        x2364,
+        x2388,
+        x2397,
+        x2398,
+        x2400,
+        x2401,
+        x2462,
+        x2465,
+        x2468,
+        x2487,
+        x2488,
+        x2489,
+        x2509,
+        x2513,
+        x2516,
+        x2520,
+        x2521,
+        x2522,
+        x2523,
+        x2525,
+        x2526,
+        x2528,
+        x2529,
+        x2530,
+        x2535,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -1583,36 +1592,36 @@ fn aba_part_1(
     v: &[f32; crate::NV],
     tau: &[f32; crate::NV],
     out: &mut [f32; crate::NV],
-    w: &mut [f32; 292],
-) {
-    let x2516: f32 = w[194];
-    let x2521: f32 = w[196];
-    let x2520: f32 = w[195];
-    let x2528: f32 = w[201];
-    let x2535: f32 = w[204];
-    let x2529: f32 = w[202];
-    let x2530: f32 = w[203];
-    let x2388: f32 = w[181];
-    let x2513: f32 = w[193];
-    let x2509: f32 = w[192];
-    let x759: f32 = w[48];
-    let x758: f32 = w[47];
-    let x2242: f32 = w[163];
-    let x2244: f32 = w[164];
-    let x2250: f32 = w[165];
-    let x2251: f32 = w[166];
-    let x793: f32 = w[50];
-    let x792: f32 = w[49];
-    let x2279: f32 = w[172];
-    let x2320: f32 = w[173];
-    let x2328: f32 = w[174];
-    let x2255: f32 = w[167];
-    let x826: f32 = w[52];
-    let x825: f32 = w[51];
-    let x853: f32 = w[54];
-    let x852: f32 = w[53];
-    let x886: f32 = w[56];
-    let x885: f32 = w[55];
+    from_part_0: &[f32; 205],
+) -> [f32; 93] {
+    let x2516: f32 = from_part_0[194];
+    let x2521: f32 = from_part_0[196];
+    let x2520: f32 = from_part_0[195];
+    let x2528: f32 = from_part_0[201];
+    let x2535: f32 = from_part_0[204];
+    let x2529: f32 = from_part_0[202];
+    let x2530: f32 = from_part_0[203];
+    let x2388: f32 = from_part_0[181];
+    let x2513: f32 = from_part_0[193];
+    let x2509: f32 = from_part_0[192];
+    let x759: f32 = from_part_0[48];
+    let x758: f32 = from_part_0[47];
+    let x2242: f32 = from_part_0[163];
+    let x2244: f32 = from_part_0[164];
+    let x2250: f32 = from_part_0[165];
+    let x2251: f32 = from_part_0[166];
+    let x793: f32 = from_part_0[50];
+    let x792: f32 = from_part_0[49];
+    let x2279: f32 = from_part_0[172];
+    let x2320: f32 = from_part_0[173];
+    let x2328: f32 = from_part_0[174];
+    let x2255: f32 = from_part_0[167];
+    let x826: f32 = from_part_0[52];
+    let x825: f32 = from_part_0[51];
+    let x853: f32 = from_part_0[54];
+    let x852: f32 = from_part_0[53];
+    let x886: f32 = from_part_0[56];
+    let x885: f32 = from_part_0[55];
     let x2536: f32 = x2516 * 0.05433528f32;
     let x2538: f32 = 0.00015422163f32 * x2521;
     let x2539: f32 = x2536 + x2538;
@@ -2958,99 +2967,101 @@ fn aba_part_1(
     let x4208: f32 = x4207 - x4205;
     let x4209: f32 = x2769 * x4161;
     let x4211: f32 = x2771 * x4164;
-    w[163] = x2582;
-    w[164] = x2585;
-    w[165] = x2588;
-    w[166] = x2607;
-    w[167] = x2608;
-    w[172] = x2609;
-    w[173] = x2643;
-    w[174] = x2645;
-    w[181] = x2646;
-    w[192] = x2648;
-    w[193] = x2718;
-    w[194] = x2721;
-    w[195] = x2724;
-    w[196] = x2743;
-    w[201] = x2744;
-    w[202] = x2745;
-    w[203] = x2766;
-    w[204] = x2768;
-    w[205] = x2769;
-    w[206] = x2771;
-    w[207] = x2869;
-    w[208] = x2870;
-    w[209] = x2872;
-    w[210] = x2873;
-    w[211] = x2977;
-    w[212] = x2978;
-    w[213] = x2980;
-    w[214] = x2981;
-    w[215] = x3088;
-    w[216] = x3090;
-    w[217] = x3091;
-    w[218] = x3093;
-    w[219] = x3181;
-    w[220] = x3373;
-    w[221] = x3443;
-    w[222] = x3445;
-    w[223] = x3450;
-    w[224] = x3452;
-    w[225] = x3453;
-    w[226] = x3482;
-    w[227] = x3483;
-    w[228] = x3716;
-    w[229] = x3761;
-    w[230] = x3763;
-    w[231] = x3765;
-    w[232] = x3766;
-    w[233] = x3767;
-    w[234] = x3798;
-    w[235] = x3799;
-    w[236] = x3984;
-    w[237] = x4075;
-    w[238] = x4080;
-    w[239] = x4082;
-    w[240] = x4084;
-    w[241] = x4085;
-    w[242] = x4106;
-    w[243] = x4107;
-    w[244] = x4108;
-    w[245] = x4109;
-    w[246] = x4110;
-    w[247] = x4111;
-    w[248] = x4113;
-    w[249] = x4114;
-    w[250] = x4124;
-    w[251] = x4125;
-    w[252] = x4126;
-    w[253] = x4127;
-    w[254] = x4128;
-    w[255] = x4129;
-    w[256] = x4139;
-    w[257] = x4140;
-    w[258] = x4141;
-    w[259] = x4142;
-    w[260] = x4143;
-    w[261] = x4144;
-    w[262] = x4145;
-    w[263] = x4146;
-    w[264] = x4147;
-    w[265] = x4160;
-    w[266] = x4161;
-    w[267] = x4162;
-    w[268] = x4163;
-    w[269] = x4164;
-    w[270] = x4165;
-    w[271] = x4190;
-    w[272] = x4191;
-    w[273] = x4192;
-    w[274] = x4196;
-    w[275] = x4200;
-    w[276] = x4204;
-    w[277] = x4208;
-    w[278] = x4209;
-    w[279] = x4211;
+    [
+        x2582,
+        x2585,
+        x2588,
+        x2607,
+        x2608,
+        x2609,
+        x2643,
+        x2645,
+        x2646,
+        x2648,
+        x2718,
+        x2721,
+        x2724,
+        x2743,
+        x2744,
+        x2745,
+        x2766,
+        x2768,
+        x2769,
+        x2771,
+        x2869,
+        x2870,
+        x2872,
+        x2873,
+        x2977,
+        x2978,
+        x2980,
+        x2981,
+        x3088,
+        x3090,
+        x3091,
+        x3093,
+        x3181,
+        x3373,
+        x3443,
+        x3445,
+        x3450,
+        x3452,
+        x3453,
+        x3482,
+        x3483,
+        x3716,
+        x3761,
+        x3763,
+        x3765,
+        x3766,
+        x3767,
+        x3798,
+        x3799,
+        x3984,
+        x4075,
+        x4080,
+        x4082,
+        x4084,
+        x4085,
+        x4106,
+        x4107,
+        x4108,
+        x4109,
+        x4110,
+        x4111,
+        x4113,
+        x4114,
+        x4124,
+        x4125,
+        x4126,
+        x4127,
+        x4128,
+        x4129,
+        x4139,
+        x4140,
+        x4141,
+        x4142,
+        x4143,
+        x4144,
+        x4145,
+        x4146,
+        x4147,
+        x4160,
+        x4161,
+        x4162,
+        x4163,
+        x4164,
+        x4165,
+        x4190,
+        x4191,
+        x4192,
+        x4196,
+        x4200,
+        x4204,
+        x4208,
+        x4209,
+        x4211,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -3059,110 +3070,111 @@ fn aba_part_2(
     v: &[f32; crate::NV],
     tau: &[f32; crate::NV],
     out: &mut [f32; crate::NV],
-    w: &mut [f32; 292],
-) {
-    let x4211: f32 = w[279];
-    let x4209: f32 = w[278];
-    let x2769: f32 = w[205];
-    let x4162: f32 = w[267];
-    let x2771: f32 = w[206];
-    let x4165: f32 = w[270];
-    let x4196: f32 = w[274];
-    let x4208: f32 = w[277];
-    let x4200: f32 = w[275];
-    let x4204: f32 = w[276];
-    let x4106: f32 = w[242];
-    let x4190: f32 = w[271];
-    let x4107: f32 = w[243];
-    let x4191: f32 = w[272];
-    let x4108: f32 = w[244];
-    let x4192: f32 = w[273];
-    let x4109: f32 = w[245];
-    let x4110: f32 = w[246];
-    let x4111: f32 = w[247];
-    let x4113: f32 = w[248];
-    let x4114: f32 = w[249];
-    let x4075: f32 = w[237];
-    let x3984: f32 = w[236];
-    let x4080: f32 = w[238];
-    let x4082: f32 = w[239];
-    let x4084: f32 = w[240];
-    let x4085: f32 = w[241];
-    let x793: f32 = w[50];
-    let x4124: f32 = w[250];
-    let x792: f32 = w[49];
-    let x4126: f32 = w[252];
-    let x4125: f32 = w[251];
-    let x4128: f32 = w[254];
-    let x4129: f32 = w[255];
-    let x4139: f32 = w[256];
-    let x4145: f32 = w[262];
-    let x4140: f32 = w[257];
-    let x4146: f32 = w[263];
-    let x4141: f32 = w[258];
-    let x4147: f32 = w[264];
-    let x4142: f32 = w[259];
-    let x4144: f32 = w[261];
-    let x4160: f32 = w[265];
-    let x4161: f32 = w[266];
-    let x4164: f32 = w[269];
-    let x4127: f32 = w[253];
-    let x4143: f32 = w[260];
-    let x4163: f32 = w[268];
-    let x982: f32 = w[57];
-    let x985: f32 = w[58];
-    let x988: f32 = w[59];
-    let x1007: f32 = w[60];
-    let x1008: f32 = w[61];
-    let x1009: f32 = w[62];
-    let x2744: f32 = w[201];
-    let x2643: f32 = w[173];
-    let x2645: f32 = w[174];
-    let x2646: f32 = w[181];
-    let x2648: f32 = w[192];
-    let x2718: f32 = w[193];
-    let x2721: f32 = w[194];
-    let x2724: f32 = w[195];
-    let x2743: f32 = w[196];
-    let x2745: f32 = w[202];
-    let x759: f32 = w[48];
-    let x758: f32 = w[47];
-    let x2582: f32 = w[163];
-    let x2585: f32 = w[164];
-    let x2588: f32 = w[165];
-    let x2607: f32 = w[166];
-    let x2608: f32 = w[167];
-    let x2609: f32 = w[172];
-    let x2522: f32 = w[197];
-    let x2523: f32 = w[198];
-    let x2525: f32 = w[199];
-    let x2526: f32 = w[200];
-    let x724: f32 = w[46];
-    let x723: f32 = w[45];
-    let x2462: f32 = w[186];
-    let x2465: f32 = w[187];
-    let x2468: f32 = w[188];
-    let x2487: f32 = w[189];
-    let x2488: f32 = w[190];
-    let x2489: f32 = w[191];
-    let x2397: f32 = w[182];
-    let x2398: f32 = w[183];
-    let x2400: f32 = w[184];
-    let x2401: f32 = w[185];
-    let x688: f32 = w[44];
-    let x687: f32 = w[43];
-    let x2337: f32 = w[175];
-    let x2340: f32 = w[176];
-    let x2343: f32 = w[177];
-    let x2362: f32 = w[178];
-    let x2363: f32 = w[179];
-    let x2364: f32 = w[180];
-    let x2272: f32 = w[168];
-    let x2274: f32 = w[169];
-    let x2275: f32 = w[170];
-    let x2277: f32 = w[171];
-    let x638: f32 = w[42];
-    let x637: f32 = w[41];
+    from_part_0: &[f32; 205],
+    from_part_1: &[f32; 93],
+) -> [f32; 59] {
+    let x4211: f32 = from_part_1[92];
+    let x4209: f32 = from_part_1[91];
+    let x2769: f32 = from_part_1[18];
+    let x4162: f32 = from_part_1[80];
+    let x2771: f32 = from_part_1[19];
+    let x4165: f32 = from_part_1[83];
+    let x4196: f32 = from_part_1[87];
+    let x4208: f32 = from_part_1[90];
+    let x4200: f32 = from_part_1[88];
+    let x4204: f32 = from_part_1[89];
+    let x4106: f32 = from_part_1[55];
+    let x4190: f32 = from_part_1[84];
+    let x4107: f32 = from_part_1[56];
+    let x4191: f32 = from_part_1[85];
+    let x4108: f32 = from_part_1[57];
+    let x4192: f32 = from_part_1[86];
+    let x4109: f32 = from_part_1[58];
+    let x4110: f32 = from_part_1[59];
+    let x4111: f32 = from_part_1[60];
+    let x4113: f32 = from_part_1[61];
+    let x4114: f32 = from_part_1[62];
+    let x4075: f32 = from_part_1[50];
+    let x3984: f32 = from_part_1[49];
+    let x4080: f32 = from_part_1[51];
+    let x4082: f32 = from_part_1[52];
+    let x4084: f32 = from_part_1[53];
+    let x4085: f32 = from_part_1[54];
+    let x793: f32 = from_part_0[50];
+    let x4124: f32 = from_part_1[63];
+    let x792: f32 = from_part_0[49];
+    let x4126: f32 = from_part_1[65];
+    let x4125: f32 = from_part_1[64];
+    let x4128: f32 = from_part_1[67];
+    let x4129: f32 = from_part_1[68];
+    let x4139: f32 = from_part_1[69];
+    let x4145: f32 = from_part_1[75];
+    let x4140: f32 = from_part_1[70];
+    let x4146: f32 = from_part_1[76];
+    let x4141: f32 = from_part_1[71];
+    let x4147: f32 = from_part_1[77];
+    let x4142: f32 = from_part_1[72];
+    let x4144: f32 = from_part_1[74];
+    let x4160: f32 = from_part_1[78];
+    let x4161: f32 = from_part_1[79];
+    let x4164: f32 = from_part_1[82];
+    let x4127: f32 = from_part_1[66];
+    let x4143: f32 = from_part_1[73];
+    let x4163: f32 = from_part_1[81];
+    let x982: f32 = from_part_0[57];
+    let x985: f32 = from_part_0[58];
+    let x988: f32 = from_part_0[59];
+    let x1007: f32 = from_part_0[60];
+    let x1008: f32 = from_part_0[61];
+    let x1009: f32 = from_part_0[62];
+    let x2744: f32 = from_part_1[14];
+    let x2643: f32 = from_part_1[6];
+    let x2645: f32 = from_part_1[7];
+    let x2646: f32 = from_part_1[8];
+    let x2648: f32 = from_part_1[9];
+    let x2718: f32 = from_part_1[10];
+    let x2721: f32 = from_part_1[11];
+    let x2724: f32 = from_part_1[12];
+    let x2743: f32 = from_part_1[13];
+    let x2745: f32 = from_part_1[15];
+    let x759: f32 = from_part_0[48];
+    let x758: f32 = from_part_0[47];
+    let x2582: f32 = from_part_1[0];
+    let x2585: f32 = from_part_1[1];
+    let x2588: f32 = from_part_1[2];
+    let x2607: f32 = from_part_1[3];
+    let x2608: f32 = from_part_1[4];
+    let x2609: f32 = from_part_1[5];
+    let x2522: f32 = from_part_0[197];
+    let x2523: f32 = from_part_0[198];
+    let x2525: f32 = from_part_0[199];
+    let x2526: f32 = from_part_0[200];
+    let x724: f32 = from_part_0[46];
+    let x723: f32 = from_part_0[45];
+    let x2462: f32 = from_part_0[186];
+    let x2465: f32 = from_part_0[187];
+    let x2468: f32 = from_part_0[188];
+    let x2487: f32 = from_part_0[189];
+    let x2488: f32 = from_part_0[190];
+    let x2489: f32 = from_part_0[191];
+    let x2397: f32 = from_part_0[182];
+    let x2398: f32 = from_part_0[183];
+    let x2400: f32 = from_part_0[184];
+    let x2401: f32 = from_part_0[185];
+    let x688: f32 = from_part_0[44];
+    let x687: f32 = from_part_0[43];
+    let x2337: f32 = from_part_0[175];
+    let x2340: f32 = from_part_0[176];
+    let x2343: f32 = from_part_0[177];
+    let x2362: f32 = from_part_0[178];
+    let x2363: f32 = from_part_0[179];
+    let x2364: f32 = from_part_0[180];
+    let x2272: f32 = from_part_0[168];
+    let x2274: f32 = from_part_0[169];
+    let x2275: f32 = from_part_0[170];
+    let x2277: f32 = from_part_0[171];
+    let x638: f32 = from_part_0[42];
+    let x637: f32 = from_part_0[41];
     let x4212: f32 = x4211 - x4209;
     let x4213: f32 = x2769 * x4162;
     let x4215: f32 = x2771 * x4165;
@@ -4508,65 +4520,67 @@ fn aba_part_2(
     let x5827: f32 = x637 * x5542;
     let x5828: f32 = x5826 + x5827;
     let x5829: f32 = x637 * x5540;
-    w[57] = x4528;
-    w[58] = x4529;
-    w[59] = x4530;
-    w[60] = x4531;
-    w[61] = x4532;
-    w[62] = x4533;
-    w[163] = x4534;
-    w[164] = x4683;
-    w[165] = x4749;
-    w[166] = x4751;
-    w[167] = x4757;
-    w[172] = x4759;
-    w[175] = x4760;
-    w[176] = x4788;
-    w[177] = x4789;
-    w[178] = x5026;
-    w[179] = x5069;
-    w[180] = x5071;
-    w[186] = x5073;
-    w[187] = x5074;
-    w[188] = x5075;
-    w[189] = x5106;
-    w[190] = x5107;
-    w[191] = x5292;
-    w[193] = x5381;
-    w[194] = x5386;
-    w[195] = x5388;
-    w[196] = x5390;
-    w[201] = x5391;
-    w[202] = x5420;
-    w[242] = x5421;
-    w[243] = x5541;
-    w[244] = x5542;
-    w[245] = x5543;
-    w[246] = x5544;
-    w[247] = x5545;
-    w[250] = x5805;
-    w[251] = x5806;
-    w[252] = x5807;
-    w[253] = x5808;
-    w[254] = x5809;
-    w[255] = x5810;
-    w[256] = x5811;
-    w[257] = x5812;
-    w[258] = x5813;
-    w[259] = x5814;
-    w[260] = x5815;
-    w[261] = x5816;
-    w[262] = x5817;
-    w[263] = x5818;
-    w[264] = x5819;
-    w[265] = x5820;
-    w[266] = x5821;
-    w[267] = x5822;
-    w[268] = x5823;
-    w[269] = x5824;
-    w[270] = x5825;
-    w[271] = x5828;
-    w[272] = x5829;
+    [
+        x4528,
+        x4529,
+        x4530,
+        x4531,
+        x4532,
+        x4533,
+        x4534,
+        x4683,
+        x4749,
+        x4751,
+        x4757,
+        x4759,
+        x4760,
+        x4788,
+        x4789,
+        x5026,
+        x5069,
+        x5071,
+        x5073,
+        x5074,
+        x5075,
+        x5106,
+        x5107,
+        x5292,
+        x5381,
+        x5386,
+        x5388,
+        x5390,
+        x5391,
+        x5420,
+        x5421,
+        x5541,
+        x5542,
+        x5543,
+        x5544,
+        x5545,
+        x5805,
+        x5806,
+        x5807,
+        x5808,
+        x5809,
+        x5810,
+        x5811,
+        x5812,
+        x5813,
+        x5814,
+        x5815,
+        x5816,
+        x5817,
+        x5818,
+        x5819,
+        x5820,
+        x5821,
+        x5822,
+        x5823,
+        x5824,
+        x5825,
+        x5828,
+        x5829,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -4575,92 +4589,94 @@ fn aba_part_3(
     v: &[f32; crate::NV],
     tau: &[f32; crate::NV],
     out: &mut [f32; crate::NV],
-    w: &mut [f32; 292],
-) {
-    let x638: f32 = w[42];
-    let x5542: f32 = w[244];
-    let x5829: f32 = w[272];
-    let x5543: f32 = w[245];
-    let x637: f32 = w[41];
-    let x5545: f32 = w[247];
-    let x5541: f32 = w[243];
-    let x5828: f32 = w[271];
-    let x5544: f32 = w[246];
-    let x4528: f32 = w[57];
-    let x4529: f32 = w[58];
-    let x4530: f32 = w[59];
-    let x4531: f32 = w[60];
-    let x4532: f32 = w[61];
-    let x4533: f32 = w[62];
-    let x2230: f32 = w[161];
-    let x2164: f32 = w[153];
-    let x2166: f32 = w[154];
-    let x2167: f32 = w[155];
-    let x2169: f32 = w[156];
-    let x2204: f32 = w[157];
-    let x2207: f32 = w[158];
-    let x2210: f32 = w[159];
-    let x2229: f32 = w[160];
-    let x2231: f32 = w[162];
-    let x602: f32 = w[40];
-    let x601: f32 = w[39];
-    let x2115: f32 = w[147];
-    let x2118: f32 = w[148];
-    let x2121: f32 = w[149];
-    let x2140: f32 = w[150];
-    let x2141: f32 = w[151];
-    let x2142: f32 = w[152];
-    let x2057: f32 = w[143];
-    let x2059: f32 = w[144];
-    let x2060: f32 = w[145];
-    let x2062: f32 = w[146];
-    let x569: f32 = w[38];
-    let x568: f32 = w[37];
-    let x2007: f32 = w[137];
-    let x2010: f32 = w[138];
-    let x2013: f32 = w[139];
-    let x2032: f32 = w[140];
-    let x2033: f32 = w[141];
-    let x2034: f32 = w[142];
-    let x1949: f32 = w[133];
-    let x1951: f32 = w[134];
-    let x1952: f32 = w[135];
-    let x1954: f32 = w[136];
-    let x528: f32 = w[34];
-    let x532: f32 = w[35];
-    let x534: f32 = w[36];
-    let x1896: f32 = w[127];
-    let x1899: f32 = w[128];
-    let x1902: f32 = w[129];
-    let x1921: f32 = w[130];
-    let x1922: f32 = w[131];
-    let x1923: f32 = w[132];
-    let x1838: f32 = w[123];
-    let x1839: f32 = w[124];
-    let x1841: f32 = w[125];
-    let x1842: f32 = w[126];
-    let x464: f32 = w[30];
-    let x465: f32 = w[31];
-    let x462: f32 = w[29];
-    let x461: f32 = w[28];
-    let x466: f32 = w[32];
-    let x467: f32 = w[33];
-    let x1767: f32 = w[117];
-    let x1770: f32 = w[118];
-    let x1773: f32 = w[119];
-    let x1792: f32 = w[120];
-    let x1793: f32 = w[121];
-    let x1794: f32 = w[122];
-    let x1698: f32 = w[113];
-    let x1699: f32 = w[114];
-    let x1701: f32 = w[115];
-    let x1702: f32 = w[116];
-    let x410: f32 = w[24];
-    let x411: f32 = w[25];
-    let x407: f32 = w[22];
-    let x408: f32 = w[23];
-    let x413: f32 = w[26];
-    let x414: f32 = w[27];
+    from_part_0: &[f32; 205],
+    from_part_1: &[f32; 93],
+    from_part_2: &[f32; 59],
+) -> [f32; 64] {
+    let x638: f32 = from_part_0[42];
+    let x5542: f32 = from_part_2[32];
+    let x5829: f32 = from_part_2[58];
+    let x5543: f32 = from_part_2[33];
+    let x637: f32 = from_part_0[41];
+    let x5545: f32 = from_part_2[35];
+    let x5541: f32 = from_part_2[31];
+    let x5828: f32 = from_part_2[57];
+    let x5544: f32 = from_part_2[34];
+    let x4528: f32 = from_part_2[0];
+    let x4529: f32 = from_part_2[1];
+    let x4530: f32 = from_part_2[2];
+    let x4531: f32 = from_part_2[3];
+    let x4532: f32 = from_part_2[4];
+    let x4533: f32 = from_part_2[5];
+    let x2230: f32 = from_part_0[161];
+    let x2164: f32 = from_part_0[153];
+    let x2166: f32 = from_part_0[154];
+    let x2167: f32 = from_part_0[155];
+    let x2169: f32 = from_part_0[156];
+    let x2204: f32 = from_part_0[157];
+    let x2207: f32 = from_part_0[158];
+    let x2210: f32 = from_part_0[159];
+    let x2229: f32 = from_part_0[160];
+    let x2231: f32 = from_part_0[162];
+    let x602: f32 = from_part_0[40];
+    let x601: f32 = from_part_0[39];
+    let x2115: f32 = from_part_0[147];
+    let x2118: f32 = from_part_0[148];
+    let x2121: f32 = from_part_0[149];
+    let x2140: f32 = from_part_0[150];
+    let x2141: f32 = from_part_0[151];
+    let x2142: f32 = from_part_0[152];
+    let x2057: f32 = from_part_0[143];
+    let x2059: f32 = from_part_0[144];
+    let x2060: f32 = from_part_0[145];
+    let x2062: f32 = from_part_0[146];
+    let x569: f32 = from_part_0[38];
+    let x568: f32 = from_part_0[37];
+    let x2007: f32 = from_part_0[137];
+    let x2010: f32 = from_part_0[138];
+    let x2013: f32 = from_part_0[139];
+    let x2032: f32 = from_part_0[140];
+    let x2033: f32 = from_part_0[141];
+    let x2034: f32 = from_part_0[142];
+    let x1949: f32 = from_part_0[133];
+    let x1951: f32 = from_part_0[134];
+    let x1952: f32 = from_part_0[135];
+    let x1954: f32 = from_part_0[136];
+    let x528: f32 = from_part_0[34];
+    let x532: f32 = from_part_0[35];
+    let x534: f32 = from_part_0[36];
+    let x1896: f32 = from_part_0[127];
+    let x1899: f32 = from_part_0[128];
+    let x1902: f32 = from_part_0[129];
+    let x1921: f32 = from_part_0[130];
+    let x1922: f32 = from_part_0[131];
+    let x1923: f32 = from_part_0[132];
+    let x1838: f32 = from_part_0[123];
+    let x1839: f32 = from_part_0[124];
+    let x1841: f32 = from_part_0[125];
+    let x1842: f32 = from_part_0[126];
+    let x464: f32 = from_part_0[30];
+    let x465: f32 = from_part_0[31];
+    let x462: f32 = from_part_0[29];
+    let x461: f32 = from_part_0[28];
+    let x466: f32 = from_part_0[32];
+    let x467: f32 = from_part_0[33];
+    let x1767: f32 = from_part_0[117];
+    let x1770: f32 = from_part_0[118];
+    let x1773: f32 = from_part_0[119];
+    let x1792: f32 = from_part_0[120];
+    let x1793: f32 = from_part_0[121];
+    let x1794: f32 = from_part_0[122];
+    let x1698: f32 = from_part_0[113];
+    let x1699: f32 = from_part_0[114];
+    let x1701: f32 = from_part_0[115];
+    let x1702: f32 = from_part_0[116];
+    let x410: f32 = from_part_0[24];
+    let x411: f32 = from_part_0[25];
+    let x407: f32 = from_part_0[22];
+    let x408: f32 = from_part_0[23];
+    let x413: f32 = from_part_0[26];
+    let x414: f32 = from_part_0[27];
     let x5831: f32 = x638 * x5542;
     let x5832: f32 = x5831 - x5829;
     let x5833: f32 = x638 * x5543;
@@ -6006,70 +6022,72 @@ fn aba_part_3(
     let x7527: f32 = x408 * x7482;
     let x7528: f32 = x7526 + x7527;
     let x7529: f32 = x413 * x7478;
-    w[57] = x5855;
-    w[58] = x5856;
-    w[59] = x5857;
-    w[60] = x5858;
-    w[61] = x5859;
-    w[62] = x5860;
-    w[117] = x5864;
-    w[118] = x6019;
-    w[119] = x6023;
-    w[120] = x6026;
-    w[121] = x6056;
-    w[122] = x6057;
-    w[127] = x6312;
-    w[128] = x6317;
-    w[129] = x6319;
-    w[130] = x6321;
-    w[131] = x6322;
-    w[132] = x6352;
-    w[137] = x6353;
-    w[138] = x6556;
-    w[139] = x6641;
-    w[140] = x6643;
-    w[141] = x6645;
-    w[142] = x6646;
-    w[147] = x6647;
-    w[148] = x6681;
-    w[149] = x6682;
-    w[150] = x7104;
-    w[151] = x7192;
-    w[152] = x7194;
-    w[155] = x7199;
-    w[156] = x7201;
-    w[157] = x7202;
-    w[158] = x7252;
-    w[159] = x7253;
-    w[160] = x7300;
-    w[161] = x7301;
-    w[162] = x7302;
-    w[243] = x7303;
-    w[244] = x7304;
-    w[245] = x7305;
-    w[246] = x7371;
-    w[247] = x7372;
-    w[271] = x7373;
-    w[272] = x7374;
-    w[273] = x7375;
-    w[274] = x7376;
-    w[275] = x7431;
-    w[276] = x7434;
-    w[277] = x7440;
-    w[278] = x7443;
-    w[279] = x7449;
-    w[280] = x7455;
-    w[281] = x7482;
-    w[282] = x7485;
-    w[283] = x7491;
-    w[284] = x7496;
-    w[285] = x7502;
-    w[286] = x7509;
-    w[287] = x7512;
-    w[288] = x7518;
-    w[289] = x7525;
-    w[290] = x7528;
-    w[291] = x7529;
+    [
+        x5855,
+        x5856,
+        x5857,
+        x5858,
+        x5859,
+        x5860,
+        x5864,
+        x6019,
+        x6023,
+        x6026,
+        x6056,
+        x6057,
+        x6312,
+        x6317,
+        x6319,
+        x6321,
+        x6322,
+        x6352,
+        x6353,
+        x6556,
+        x6641,
+        x6643,
+        x6645,
+        x6646,
+        x6647,
+        x6681,
+        x6682,
+        x7104,
+        x7192,
+        x7194,
+        x7199,
+        x7201,
+        x7202,
+        x7252,
+        x7253,
+        x7300,
+        x7301,
+        x7302,
+        x7303,
+        x7304,
+        x7305,
+        x7371,
+        x7372,
+        x7373,
+        x7374,
+        x7375,
+        x7376,
+        x7431,
+        x7434,
+        x7440,
+        x7443,
+        x7449,
+        x7455,
+        x7482,
+        x7485,
+        x7491,
+        x7496,
+        x7502,
+        x7509,
+        x7512,
+        x7518,
+        x7525,
+        x7528,
+        x7529,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -6078,129 +6096,132 @@ fn aba_part_4(
     v: &[f32; crate::NV],
     tau: &[f32; crate::NV],
     out: &mut [f32; crate::NV],
-    w: &mut [f32; 292],
-) {
-    let x414: f32 = w[27];
-    let x7482: f32 = w[281];
-    let x7529: f32 = w[291];
-    let x7485: f32 = w[282];
-    let x410: f32 = w[24];
-    let x7491: f32 = w[283];
-    let x411: f32 = w[25];
-    let x7496: f32 = w[284];
-    let x7502: f32 = w[285];
-    let x407: f32 = w[22];
-    let x408: f32 = w[23];
-    let x413: f32 = w[26];
-    let x7300: f32 = w[160];
-    let x7301: f32 = w[161];
-    let x7302: f32 = w[162];
-    let x7303: f32 = w[243];
-    let x7304: f32 = w[244];
-    let x7305: f32 = w[245];
-    let x7434: f32 = w[276];
-    let x7440: f32 = w[277];
-    let x7431: f32 = w[275];
-    let x7443: f32 = w[278];
-    let x7449: f32 = w[279];
-    let x7455: f32 = w[280];
-    let x7509: f32 = w[286];
-    let x7512: f32 = w[287];
-    let x7518: f32 = w[288];
-    let x7525: f32 = w[289];
-    let x7528: f32 = w[290];
-    let x5805: f32 = w[250];
-    let x5806: f32 = w[251];
-    let x5807: f32 = w[252];
-    let x5808: f32 = w[253];
-    let x5809: f32 = w[254];
-    let x5810: f32 = w[255];
-    let x5811: f32 = w[256];
-    let x5812: f32 = w[257];
-    let x5813: f32 = w[258];
-    let x5814: f32 = w[259];
-    let x5815: f32 = w[260];
-    let x5816: f32 = w[261];
-    let x5817: f32 = w[262];
-    let x5818: f32 = w[263];
-    let x5819: f32 = w[264];
-    let x5820: f32 = w[265];
-    let x5821: f32 = w[266];
-    let x5822: f32 = w[267];
-    let x5823: f32 = w[268];
-    let x5824: f32 = w[269];
-    let x5825: f32 = w[270];
-    let x7371: f32 = w[246];
-    let x7372: f32 = w[247];
-    let x7373: f32 = w[271];
-    let x7374: f32 = w[272];
-    let x7375: f32 = w[273];
-    let x7376: f32 = w[274];
-    let x5855: f32 = w[57];
-    let x5856: f32 = w[58];
-    let x5857: f32 = w[59];
-    let x5858: f32 = w[60];
-    let x5859: f32 = w[61];
-    let x5860: f32 = w[62];
-    let x1659: f32 = w[111];
-    let x1592: f32 = w[103];
-    let x1594: f32 = w[104];
-    let x1595: f32 = w[105];
-    let x1597: f32 = w[106];
-    let x1633: f32 = w[107];
-    let x1636: f32 = w[108];
-    let x1639: f32 = w[109];
-    let x1658: f32 = w[110];
-    let x1660: f32 = w[112];
-    let x374: f32 = w[21];
-    let x373: f32 = w[20];
-    let x1535: f32 = w[97];
-    let x1538: f32 = w[98];
-    let x1541: f32 = w[99];
-    let x1560: f32 = w[100];
-    let x1561: f32 = w[101];
-    let x1562: f32 = w[102];
-    let x1470: f32 = w[93];
-    let x1472: f32 = w[94];
-    let x1473: f32 = w[95];
-    let x1475: f32 = w[96];
-    let x339: f32 = w[19];
-    let x338: f32 = w[18];
-    let x1410: f32 = w[87];
-    let x1413: f32 = w[88];
-    let x1416: f32 = w[89];
-    let x1435: f32 = w[90];
-    let x1436: f32 = w[91];
-    let x1437: f32 = w[92];
-    let x1345: f32 = w[83];
-    let x1347: f32 = w[84];
-    let x1348: f32 = w[85];
-    let x1350: f32 = w[86];
-    let x300: f32 = w[15];
-    let x304: f32 = w[16];
-    let x306: f32 = w[17];
-    let x1282: f32 = w[77];
-    let x1285: f32 = w[78];
-    let x1288: f32 = w[79];
-    let x1307: f32 = w[80];
-    let x1308: f32 = w[81];
-    let x1309: f32 = w[82];
-    let x1222: f32 = w[73];
-    let x1223: f32 = w[74];
-    let x1225: f32 = w[75];
-    let x1226: f32 = w[76];
-    let x218: f32 = w[11];
-    let x219: f32 = w[12];
-    let x216: f32 = w[10];
-    let x215: f32 = w[9];
-    let x220: f32 = w[13];
-    let x221: f32 = w[14];
-    let x1140: f32 = w[67];
-    let x1143: f32 = w[68];
-    let x1146: f32 = w[69];
-    let x1165: f32 = w[70];
-    let x1166: f32 = w[71];
-    let x1167: f32 = w[72];
+    from_part_0: &[f32; 205],
+    from_part_1: &[f32; 93],
+    from_part_2: &[f32; 59],
+    from_part_3: &[f32; 64],
+) -> [f32; 77] {
+    let x414: f32 = from_part_0[27];
+    let x7482: f32 = from_part_3[53];
+    let x7529: f32 = from_part_3[63];
+    let x7485: f32 = from_part_3[54];
+    let x410: f32 = from_part_0[24];
+    let x7491: f32 = from_part_3[55];
+    let x411: f32 = from_part_0[25];
+    let x7496: f32 = from_part_3[56];
+    let x7502: f32 = from_part_3[57];
+    let x407: f32 = from_part_0[22];
+    let x408: f32 = from_part_0[23];
+    let x413: f32 = from_part_0[26];
+    let x7300: f32 = from_part_3[35];
+    let x7301: f32 = from_part_3[36];
+    let x7302: f32 = from_part_3[37];
+    let x7303: f32 = from_part_3[38];
+    let x7304: f32 = from_part_3[39];
+    let x7305: f32 = from_part_3[40];
+    let x7434: f32 = from_part_3[48];
+    let x7440: f32 = from_part_3[49];
+    let x7431: f32 = from_part_3[47];
+    let x7443: f32 = from_part_3[50];
+    let x7449: f32 = from_part_3[51];
+    let x7455: f32 = from_part_3[52];
+    let x7509: f32 = from_part_3[58];
+    let x7512: f32 = from_part_3[59];
+    let x7518: f32 = from_part_3[60];
+    let x7525: f32 = from_part_3[61];
+    let x7528: f32 = from_part_3[62];
+    let x5805: f32 = from_part_2[36];
+    let x5806: f32 = from_part_2[37];
+    let x5807: f32 = from_part_2[38];
+    let x5808: f32 = from_part_2[39];
+    let x5809: f32 = from_part_2[40];
+    let x5810: f32 = from_part_2[41];
+    let x5811: f32 = from_part_2[42];
+    let x5812: f32 = from_part_2[43];
+    let x5813: f32 = from_part_2[44];
+    let x5814: f32 = from_part_2[45];
+    let x5815: f32 = from_part_2[46];
+    let x5816: f32 = from_part_2[47];
+    let x5817: f32 = from_part_2[48];
+    let x5818: f32 = from_part_2[49];
+    let x5819: f32 = from_part_2[50];
+    let x5820: f32 = from_part_2[51];
+    let x5821: f32 = from_part_2[52];
+    let x5822: f32 = from_part_2[53];
+    let x5823: f32 = from_part_2[54];
+    let x5824: f32 = from_part_2[55];
+    let x5825: f32 = from_part_2[56];
+    let x7371: f32 = from_part_3[41];
+    let x7372: f32 = from_part_3[42];
+    let x7373: f32 = from_part_3[43];
+    let x7374: f32 = from_part_3[44];
+    let x7375: f32 = from_part_3[45];
+    let x7376: f32 = from_part_3[46];
+    let x5855: f32 = from_part_3[0];
+    let x5856: f32 = from_part_3[1];
+    let x5857: f32 = from_part_3[2];
+    let x5858: f32 = from_part_3[3];
+    let x5859: f32 = from_part_3[4];
+    let x5860: f32 = from_part_3[5];
+    let x1659: f32 = from_part_0[111];
+    let x1592: f32 = from_part_0[103];
+    let x1594: f32 = from_part_0[104];
+    let x1595: f32 = from_part_0[105];
+    let x1597: f32 = from_part_0[106];
+    let x1633: f32 = from_part_0[107];
+    let x1636: f32 = from_part_0[108];
+    let x1639: f32 = from_part_0[109];
+    let x1658: f32 = from_part_0[110];
+    let x1660: f32 = from_part_0[112];
+    let x374: f32 = from_part_0[21];
+    let x373: f32 = from_part_0[20];
+    let x1535: f32 = from_part_0[97];
+    let x1538: f32 = from_part_0[98];
+    let x1541: f32 = from_part_0[99];
+    let x1560: f32 = from_part_0[100];
+    let x1561: f32 = from_part_0[101];
+    let x1562: f32 = from_part_0[102];
+    let x1470: f32 = from_part_0[93];
+    let x1472: f32 = from_part_0[94];
+    let x1473: f32 = from_part_0[95];
+    let x1475: f32 = from_part_0[96];
+    let x339: f32 = from_part_0[19];
+    let x338: f32 = from_part_0[18];
+    let x1410: f32 = from_part_0[87];
+    let x1413: f32 = from_part_0[88];
+    let x1416: f32 = from_part_0[89];
+    let x1435: f32 = from_part_0[90];
+    let x1436: f32 = from_part_0[91];
+    let x1437: f32 = from_part_0[92];
+    let x1345: f32 = from_part_0[83];
+    let x1347: f32 = from_part_0[84];
+    let x1348: f32 = from_part_0[85];
+    let x1350: f32 = from_part_0[86];
+    let x300: f32 = from_part_0[15];
+    let x304: f32 = from_part_0[16];
+    let x306: f32 = from_part_0[17];
+    let x1282: f32 = from_part_0[77];
+    let x1285: f32 = from_part_0[78];
+    let x1288: f32 = from_part_0[79];
+    let x1307: f32 = from_part_0[80];
+    let x1308: f32 = from_part_0[81];
+    let x1309: f32 = from_part_0[82];
+    let x1222: f32 = from_part_0[73];
+    let x1223: f32 = from_part_0[74];
+    let x1225: f32 = from_part_0[75];
+    let x1226: f32 = from_part_0[76];
+    let x218: f32 = from_part_0[11];
+    let x219: f32 = from_part_0[12];
+    let x216: f32 = from_part_0[10];
+    let x215: f32 = from_part_0[9];
+    let x220: f32 = from_part_0[13];
+    let x221: f32 = from_part_0[14];
+    let x1140: f32 = from_part_0[67];
+    let x1143: f32 = from_part_0[68];
+    let x1146: f32 = from_part_0[69];
+    let x1165: f32 = from_part_0[70];
+    let x1166: f32 = from_part_0[71];
+    let x1167: f32 = from_part_0[72];
     let x7530: f32 = x414 * x7482;
     let x7532: f32 = x7529 - x7530;
     let x7533: f32 = 0.9848077f32 * x7485;
@@ -7546,83 +7567,85 @@ fn aba_part_4(
     let x9173: f32 = 0.00606276f32 + x9124;
     let x9174: f32 = 1f32 / x9173;
     let x9175: f32 = tau[6] - x9172;
-    w[57] = x7787;
-    w[58] = x7788;
-    w[59] = x7789;
-    w[60] = x7790;
-    w[61] = x7791;
-    w[62] = x7792;
-    w[67] = x7793;
-    w[68] = x7794;
-    w[69] = x7795;
-    w[70] = x7796;
-    w[71] = x7797;
-    w[72] = x7798;
-    w[77] = x7799;
-    w[78] = x7800;
-    w[79] = x7801;
-    w[80] = x7802;
-    w[81] = x7803;
-    w[82] = x7804;
-    w[87] = x7805;
-    w[88] = x7806;
-    w[89] = x7807;
-    w[90] = x7857;
-    w[91] = x7858;
-    w[92] = x7859;
-    w[97] = x7860;
-    w[98] = x7861;
-    w[99] = x7862;
-    w[100] = x7863;
-    w[101] = x7990;
-    w[102] = x7994;
-    w[105] = x7997;
-    w[106] = x8026;
-    w[107] = x8027;
-    w[108] = x8265;
-    w[109] = x8270;
-    w[110] = x8272;
-    w[111] = x8274;
-    w[112] = x8275;
-    w[160] = x8304;
-    w[161] = x8305;
-    w[162] = x8499;
-    w[243] = x8573;
-    w[244] = x8575;
-    w[245] = x8577;
-    w[246] = x8578;
-    w[247] = x8579;
-    w[250] = x8611;
-    w[251] = x8612;
-    w[252] = x8808;
-    w[253] = x8814;
-    w[254] = x8823;
-    w[255] = x9025;
-    w[256] = x9029;
-    w[257] = x9034;
-    w[258] = x9110;
-    w[259] = x9111;
-    w[260] = x9112;
-    w[261] = x9113;
-    w[262] = x9114;
-    w[263] = x9115;
-    w[264] = x9116;
-    w[265] = x9117;
-    w[266] = x9118;
-    w[267] = x9119;
-    w[268] = x9120;
-    w[269] = x9121;
-    w[270] = x9122;
-    w[271] = x9123;
-    w[272] = x9124;
-    w[273] = x9167;
-    w[274] = x9168;
-    w[275] = x9169;
-    w[276] = x9170;
-    w[277] = x9171;
-    w[278] = x9172;
-    w[279] = x9174;
-    w[280] = x9175;
+    [
+        x7787,
+        x7788,
+        x7789,
+        x7790,
+        x7791,
+        x7792,
+        x7793,
+        x7794,
+        x7795,
+        x7796,
+        x7797,
+        x7798,
+        x7799,
+        x7800,
+        x7801,
+        x7802,
+        x7803,
+        x7804,
+        x7805,
+        x7806,
+        x7807,
+        x7857,
+        x7858,
+        x7859,
+        x7860,
+        x7861,
+        x7862,
+        x7863,
+        x7990,
+        x7994,
+        x7997,
+        x8026,
+        x8027,
+        x8265,
+        x8270,
+        x8272,
+        x8274,
+        x8275,
+        x8304,
+        x8305,
+        x8499,
+        x8573,
+        x8575,
+        x8577,
+        x8578,
+        x8579,
+        x8611,
+        x8612,
+        x8808,
+        x8814,
+        x8823,
+        x9025,
+        x9029,
+        x9034,
+        x9110,
+        x9111,
+        x9112,
+        x9113,
+        x9114,
+        x9115,
+        x9116,
+        x9117,
+        x9118,
+        x9119,
+        x9120,
+        x9121,
+        x9122,
+        x9123,
+        x9124,
+        x9167,
+        x9168,
+        x9169,
+        x9170,
+        x9171,
+        x9172,
+        x9174,
+        x9175,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -7631,289 +7654,293 @@ fn aba_part_5(
     v: &[f32; crate::NV],
     tau: &[f32; crate::NV],
     out: &mut [f32; crate::NV],
-    w: &mut [f32; 292],
+    from_part_0: &[f32; 205],
+    from_part_1: &[f32; 93],
+    from_part_2: &[f32; 59],
+    from_part_3: &[f32; 64],
+    from_part_4: &[f32; 77],
 ) {
-    let x9114: f32 = w[262];
-    let x9174: f32 = w[279];
-    let x9116: f32 = w[264];
-    let x9034: f32 = w[257];
-    let x9110: f32 = w[258];
-    let x8808: f32 = w[252];
-    let x8814: f32 = w[253];
-    let x9111: f32 = w[259];
-    let x8823: f32 = w[254];
-    let x9112: f32 = w[260];
-    let x9121: f32 = w[269];
-    let x9123: f32 = w[271];
-    let x9124: f32 = w[272];
-    let x9025: f32 = w[255];
-    let x9113: f32 = w[261];
-    let x9115: f32 = w[263];
-    let x9029: f32 = w[256];
-    let x9117: f32 = w[265];
-    let x9118: f32 = w[266];
-    let x9119: f32 = w[267];
-    let x9120: f32 = w[268];
-    let x9122: f32 = w[270];
-    let x1075: f32 = w[63];
-    let x1076: f32 = w[64];
-    let x1078: f32 = w[65];
-    let x1079: f32 = w[66];
-    let x9167: f32 = w[273];
-    let x9168: f32 = w[274];
-    let x9169: f32 = w[275];
-    let x9170: f32 = w[276];
-    let x9171: f32 = w[277];
-    let x9172: f32 = w[278];
-    let x9175: f32 = w[280];
-    let x115: f32 = w[5];
-    let x116: f32 = w[6];
-    let x112: f32 = w[3];
-    let x113: f32 = w[4];
-    let x118: f32 = w[7];
-    let x119: f32 = w[8];
-    let x7787: f32 = w[57];
-    let x7788: f32 = w[58];
-    let x7789: f32 = w[59];
-    let x7790: f32 = w[60];
-    let x7791: f32 = w[61];
-    let x7792: f32 = w[62];
-    let x7793: f32 = w[67];
-    let x7794: f32 = w[68];
-    let x7795: f32 = w[69];
-    let x7796: f32 = w[70];
-    let x7797: f32 = w[71];
-    let x7798: f32 = w[72];
-    let x7799: f32 = w[77];
-    let x7800: f32 = w[78];
-    let x7801: f32 = w[79];
-    let x7802: f32 = w[80];
-    let x7803: f32 = w[81];
-    let x7804: f32 = w[82];
-    let x7805: f32 = w[87];
-    let x7806: f32 = w[88];
-    let x7807: f32 = w[89];
-    let x7857: f32 = w[90];
-    let x7858: f32 = w[91];
-    let x7859: f32 = w[92];
-    let x7860: f32 = w[97];
-    let x7861: f32 = w[98];
-    let x7862: f32 = w[99];
-    let x98: f32 = w[0];
-    let x100: f32 = w[1];
-    let x104: f32 = w[2];
-    let x218: f32 = w[11];
-    let x216: f32 = w[10];
-    let x220: f32 = w[13];
-    let x219: f32 = w[12];
-    let x215: f32 = w[9];
-    let x221: f32 = w[14];
-    let x1222: f32 = w[73];
-    let x1223: f32 = w[74];
-    let x1225: f32 = w[75];
-    let x1226: f32 = w[76];
-    let x8499: f32 = w[162];
-    let x8573: f32 = w[243];
-    let x8575: f32 = w[244];
-    let x8577: f32 = w[245];
-    let x8578: f32 = w[246];
-    let x8579: f32 = w[247];
-    let x8612: f32 = w[251];
-    let x8611: f32 = w[250];
-    let x300: f32 = w[15];
-    let x306: f32 = w[17];
-    let x304: f32 = w[16];
-    let x1345: f32 = w[83];
-    let x1347: f32 = w[84];
-    let x1348: f32 = w[85];
-    let x1350: f32 = w[86];
-    let x8265: f32 = w[108];
-    let x8270: f32 = w[109];
-    let x8272: f32 = w[110];
-    let x8274: f32 = w[111];
-    let x8275: f32 = w[112];
-    let x8305: f32 = w[161];
-    let x8304: f32 = w[160];
-    let x339: f32 = w[19];
-    let x338: f32 = w[18];
-    let x1470: f32 = w[93];
-    let x1472: f32 = w[94];
-    let x1473: f32 = w[95];
-    let x1475: f32 = w[96];
-    let x7990: f32 = w[101];
-    let x7994: f32 = w[102];
-    let x7997: f32 = w[105];
-    let x8027: f32 = w[107];
-    let x8026: f32 = w[106];
-    let x374: f32 = w[21];
-    let x373: f32 = w[20];
-    let x1592: f32 = w[103];
-    let x1594: f32 = w[104];
-    let x7863: f32 = w[100];
-    let x410: f32 = w[24];
-    let x407: f32 = w[22];
-    let x413: f32 = w[26];
-    let x411: f32 = w[25];
-    let x408: f32 = w[23];
-    let x414: f32 = w[27];
-    let x1698: f32 = w[113];
-    let x1699: f32 = w[114];
-    let x1701: f32 = w[115];
-    let x1702: f32 = w[116];
-    let x7192: f32 = w[151];
-    let x7194: f32 = w[152];
-    let x7104: f32 = w[150];
-    let x7199: f32 = w[155];
-    let x7201: f32 = w[156];
-    let x7202: f32 = w[157];
-    let x7253: f32 = w[159];
-    let x7252: f32 = w[158];
-    let x464: f32 = w[30];
-    let x462: f32 = w[29];
-    let x466: f32 = w[32];
-    let x465: f32 = w[31];
-    let x461: f32 = w[28];
-    let x467: f32 = w[33];
-    let x1838: f32 = w[123];
-    let x1839: f32 = w[124];
-    let x1841: f32 = w[125];
-    let x1842: f32 = w[126];
-    let x6556: f32 = w[138];
-    let x6641: f32 = w[139];
-    let x6643: f32 = w[140];
-    let x6645: f32 = w[141];
-    let x6646: f32 = w[142];
-    let x6647: f32 = w[147];
-    let x6682: f32 = w[149];
-    let x6681: f32 = w[148];
-    let x528: f32 = w[34];
-    let x534: f32 = w[36];
-    let x532: f32 = w[35];
-    let x1949: f32 = w[133];
-    let x1951: f32 = w[134];
-    let x1952: f32 = w[135];
-    let x1954: f32 = w[136];
-    let x6312: f32 = w[127];
-    let x6317: f32 = w[128];
-    let x6319: f32 = w[129];
-    let x6321: f32 = w[130];
-    let x6322: f32 = w[131];
-    let x6353: f32 = w[137];
-    let x6352: f32 = w[132];
-    let x569: f32 = w[38];
-    let x568: f32 = w[37];
-    let x2057: f32 = w[143];
-    let x2059: f32 = w[144];
-    let x2060: f32 = w[145];
-    let x2062: f32 = w[146];
-    let x6019: f32 = w[118];
-    let x6023: f32 = w[119];
-    let x6026: f32 = w[120];
-    let x6057: f32 = w[122];
-    let x6056: f32 = w[121];
-    let x602: f32 = w[40];
-    let x601: f32 = w[39];
-    let x2164: f32 = w[153];
-    let x2166: f32 = w[154];
-    let x5864: f32 = w[117];
-    let x638: f32 = w[42];
-    let x637: f32 = w[41];
-    let x2272: f32 = w[168];
-    let x2274: f32 = w[169];
-    let x2275: f32 = w[170];
-    let x2277: f32 = w[171];
-    let x5381: f32 = w[193];
-    let x5292: f32 = w[191];
-    let x5386: f32 = w[194];
-    let x5388: f32 = w[195];
-    let x5390: f32 = w[196];
-    let x5391: f32 = w[201];
-    let x5421: f32 = w[242];
-    let x5420: f32 = w[202];
-    let x688: f32 = w[44];
-    let x687: f32 = w[43];
-    let x2397: f32 = w[182];
-    let x2398: f32 = w[183];
-    let x2400: f32 = w[184];
-    let x2401: f32 = w[185];
-    let x5026: f32 = w[178];
-    let x5069: f32 = w[179];
-    let x5071: f32 = w[180];
-    let x5073: f32 = w[186];
-    let x5074: f32 = w[187];
-    let x5075: f32 = w[188];
-    let x5107: f32 = w[190];
-    let x5106: f32 = w[189];
-    let x724: f32 = w[46];
-    let x723: f32 = w[45];
-    let x2522: f32 = w[197];
-    let x2523: f32 = w[198];
-    let x2525: f32 = w[199];
-    let x2526: f32 = w[200];
-    let x4749: f32 = w[165];
-    let x4751: f32 = w[166];
-    let x4683: f32 = w[164];
-    let x4757: f32 = w[167];
-    let x4759: f32 = w[172];
-    let x4760: f32 = w[175];
-    let x4789: f32 = w[177];
-    let x4788: f32 = w[176];
-    let x759: f32 = w[48];
-    let x758: f32 = w[47];
-    let x2643: f32 = w[173];
-    let x2645: f32 = w[174];
-    let x2646: f32 = w[181];
-    let x2648: f32 = w[192];
-    let x4534: f32 = w[163];
-    let x793: f32 = w[50];
-    let x792: f32 = w[49];
-    let x2766: f32 = w[203];
-    let x2768: f32 = w[204];
-    let x2769: f32 = w[205];
-    let x2771: f32 = w[206];
-    let x4075: f32 = w[237];
-    let x3984: f32 = w[236];
-    let x4080: f32 = w[238];
-    let x4082: f32 = w[239];
-    let x4084: f32 = w[240];
-    let x4085: f32 = w[241];
-    let x4114: f32 = w[249];
-    let x4113: f32 = w[248];
-    let x826: f32 = w[52];
-    let x825: f32 = w[51];
-    let x2869: f32 = w[207];
-    let x2870: f32 = w[208];
-    let x2872: f32 = w[209];
-    let x2873: f32 = w[210];
-    let x3716: f32 = w[228];
-    let x3761: f32 = w[229];
-    let x3763: f32 = w[230];
-    let x3765: f32 = w[231];
-    let x3766: f32 = w[232];
-    let x3767: f32 = w[233];
-    let x3799: f32 = w[235];
-    let x3798: f32 = w[234];
-    let x853: f32 = w[54];
-    let x852: f32 = w[53];
-    let x2977: f32 = w[211];
-    let x2978: f32 = w[212];
-    let x2980: f32 = w[213];
-    let x2981: f32 = w[214];
-    let x3443: f32 = w[221];
-    let x3445: f32 = w[222];
-    let x3373: f32 = w[220];
-    let x3450: f32 = w[223];
-    let x3452: f32 = w[224];
-    let x3453: f32 = w[225];
-    let x3483: f32 = w[227];
-    let x3482: f32 = w[226];
-    let x886: f32 = w[56];
-    let x885: f32 = w[55];
-    let x3088: f32 = w[215];
-    let x3090: f32 = w[216];
-    let x3091: f32 = w[217];
-    let x3093: f32 = w[218];
-    let x3181: f32 = w[219];
+    let x9114: f32 = from_part_4[58];
+    let x9174: f32 = from_part_4[75];
+    let x9116: f32 = from_part_4[60];
+    let x9034: f32 = from_part_4[53];
+    let x9110: f32 = from_part_4[54];
+    let x8808: f32 = from_part_4[48];
+    let x8814: f32 = from_part_4[49];
+    let x9111: f32 = from_part_4[55];
+    let x8823: f32 = from_part_4[50];
+    let x9112: f32 = from_part_4[56];
+    let x9121: f32 = from_part_4[65];
+    let x9123: f32 = from_part_4[67];
+    let x9124: f32 = from_part_4[68];
+    let x9025: f32 = from_part_4[51];
+    let x9113: f32 = from_part_4[57];
+    let x9115: f32 = from_part_4[59];
+    let x9029: f32 = from_part_4[52];
+    let x9117: f32 = from_part_4[61];
+    let x9118: f32 = from_part_4[62];
+    let x9119: f32 = from_part_4[63];
+    let x9120: f32 = from_part_4[64];
+    let x9122: f32 = from_part_4[66];
+    let x1075: f32 = from_part_0[63];
+    let x1076: f32 = from_part_0[64];
+    let x1078: f32 = from_part_0[65];
+    let x1079: f32 = from_part_0[66];
+    let x9167: f32 = from_part_4[69];
+    let x9168: f32 = from_part_4[70];
+    let x9169: f32 = from_part_4[71];
+    let x9170: f32 = from_part_4[72];
+    let x9171: f32 = from_part_4[73];
+    let x9172: f32 = from_part_4[74];
+    let x9175: f32 = from_part_4[76];
+    let x115: f32 = from_part_0[5];
+    let x116: f32 = from_part_0[6];
+    let x112: f32 = from_part_0[3];
+    let x113: f32 = from_part_0[4];
+    let x118: f32 = from_part_0[7];
+    let x119: f32 = from_part_0[8];
+    let x7787: f32 = from_part_4[0];
+    let x7788: f32 = from_part_4[1];
+    let x7789: f32 = from_part_4[2];
+    let x7790: f32 = from_part_4[3];
+    let x7791: f32 = from_part_4[4];
+    let x7792: f32 = from_part_4[5];
+    let x7793: f32 = from_part_4[6];
+    let x7794: f32 = from_part_4[7];
+    let x7795: f32 = from_part_4[8];
+    let x7796: f32 = from_part_4[9];
+    let x7797: f32 = from_part_4[10];
+    let x7798: f32 = from_part_4[11];
+    let x7799: f32 = from_part_4[12];
+    let x7800: f32 = from_part_4[13];
+    let x7801: f32 = from_part_4[14];
+    let x7802: f32 = from_part_4[15];
+    let x7803: f32 = from_part_4[16];
+    let x7804: f32 = from_part_4[17];
+    let x7805: f32 = from_part_4[18];
+    let x7806: f32 = from_part_4[19];
+    let x7807: f32 = from_part_4[20];
+    let x7857: f32 = from_part_4[21];
+    let x7858: f32 = from_part_4[22];
+    let x7859: f32 = from_part_4[23];
+    let x7860: f32 = from_part_4[24];
+    let x7861: f32 = from_part_4[25];
+    let x7862: f32 = from_part_4[26];
+    let x98: f32 = from_part_0[0];
+    let x100: f32 = from_part_0[1];
+    let x104: f32 = from_part_0[2];
+    let x218: f32 = from_part_0[11];
+    let x216: f32 = from_part_0[10];
+    let x220: f32 = from_part_0[13];
+    let x219: f32 = from_part_0[12];
+    let x215: f32 = from_part_0[9];
+    let x221: f32 = from_part_0[14];
+    let x1222: f32 = from_part_0[73];
+    let x1223: f32 = from_part_0[74];
+    let x1225: f32 = from_part_0[75];
+    let x1226: f32 = from_part_0[76];
+    let x8499: f32 = from_part_4[40];
+    let x8573: f32 = from_part_4[41];
+    let x8575: f32 = from_part_4[42];
+    let x8577: f32 = from_part_4[43];
+    let x8578: f32 = from_part_4[44];
+    let x8579: f32 = from_part_4[45];
+    let x8612: f32 = from_part_4[47];
+    let x8611: f32 = from_part_4[46];
+    let x300: f32 = from_part_0[15];
+    let x306: f32 = from_part_0[17];
+    let x304: f32 = from_part_0[16];
+    let x1345: f32 = from_part_0[83];
+    let x1347: f32 = from_part_0[84];
+    let x1348: f32 = from_part_0[85];
+    let x1350: f32 = from_part_0[86];
+    let x8265: f32 = from_part_4[33];
+    let x8270: f32 = from_part_4[34];
+    let x8272: f32 = from_part_4[35];
+    let x8274: f32 = from_part_4[36];
+    let x8275: f32 = from_part_4[37];
+    let x8305: f32 = from_part_4[39];
+    let x8304: f32 = from_part_4[38];
+    let x339: f32 = from_part_0[19];
+    let x338: f32 = from_part_0[18];
+    let x1470: f32 = from_part_0[93];
+    let x1472: f32 = from_part_0[94];
+    let x1473: f32 = from_part_0[95];
+    let x1475: f32 = from_part_0[96];
+    let x7990: f32 = from_part_4[28];
+    let x7994: f32 = from_part_4[29];
+    let x7997: f32 = from_part_4[30];
+    let x8027: f32 = from_part_4[32];
+    let x8026: f32 = from_part_4[31];
+    let x374: f32 = from_part_0[21];
+    let x373: f32 = from_part_0[20];
+    let x1592: f32 = from_part_0[103];
+    let x1594: f32 = from_part_0[104];
+    let x7863: f32 = from_part_4[27];
+    let x410: f32 = from_part_0[24];
+    let x407: f32 = from_part_0[22];
+    let x413: f32 = from_part_0[26];
+    let x411: f32 = from_part_0[25];
+    let x408: f32 = from_part_0[23];
+    let x414: f32 = from_part_0[27];
+    let x1698: f32 = from_part_0[113];
+    let x1699: f32 = from_part_0[114];
+    let x1701: f32 = from_part_0[115];
+    let x1702: f32 = from_part_0[116];
+    let x7192: f32 = from_part_3[28];
+    let x7194: f32 = from_part_3[29];
+    let x7104: f32 = from_part_3[27];
+    let x7199: f32 = from_part_3[30];
+    let x7201: f32 = from_part_3[31];
+    let x7202: f32 = from_part_3[32];
+    let x7253: f32 = from_part_3[34];
+    let x7252: f32 = from_part_3[33];
+    let x464: f32 = from_part_0[30];
+    let x462: f32 = from_part_0[29];
+    let x466: f32 = from_part_0[32];
+    let x465: f32 = from_part_0[31];
+    let x461: f32 = from_part_0[28];
+    let x467: f32 = from_part_0[33];
+    let x1838: f32 = from_part_0[123];
+    let x1839: f32 = from_part_0[124];
+    let x1841: f32 = from_part_0[125];
+    let x1842: f32 = from_part_0[126];
+    let x6556: f32 = from_part_3[19];
+    let x6641: f32 = from_part_3[20];
+    let x6643: f32 = from_part_3[21];
+    let x6645: f32 = from_part_3[22];
+    let x6646: f32 = from_part_3[23];
+    let x6647: f32 = from_part_3[24];
+    let x6682: f32 = from_part_3[26];
+    let x6681: f32 = from_part_3[25];
+    let x528: f32 = from_part_0[34];
+    let x534: f32 = from_part_0[36];
+    let x532: f32 = from_part_0[35];
+    let x1949: f32 = from_part_0[133];
+    let x1951: f32 = from_part_0[134];
+    let x1952: f32 = from_part_0[135];
+    let x1954: f32 = from_part_0[136];
+    let x6312: f32 = from_part_3[12];
+    let x6317: f32 = from_part_3[13];
+    let x6319: f32 = from_part_3[14];
+    let x6321: f32 = from_part_3[15];
+    let x6322: f32 = from_part_3[16];
+    let x6353: f32 = from_part_3[18];
+    let x6352: f32 = from_part_3[17];
+    let x569: f32 = from_part_0[38];
+    let x568: f32 = from_part_0[37];
+    let x2057: f32 = from_part_0[143];
+    let x2059: f32 = from_part_0[144];
+    let x2060: f32 = from_part_0[145];
+    let x2062: f32 = from_part_0[146];
+    let x6019: f32 = from_part_3[7];
+    let x6023: f32 = from_part_3[8];
+    let x6026: f32 = from_part_3[9];
+    let x6057: f32 = from_part_3[11];
+    let x6056: f32 = from_part_3[10];
+    let x602: f32 = from_part_0[40];
+    let x601: f32 = from_part_0[39];
+    let x2164: f32 = from_part_0[153];
+    let x2166: f32 = from_part_0[154];
+    let x5864: f32 = from_part_3[6];
+    let x638: f32 = from_part_0[42];
+    let x637: f32 = from_part_0[41];
+    let x2272: f32 = from_part_0[168];
+    let x2274: f32 = from_part_0[169];
+    let x2275: f32 = from_part_0[170];
+    let x2277: f32 = from_part_0[171];
+    let x5381: f32 = from_part_2[24];
+    let x5292: f32 = from_part_2[23];
+    let x5386: f32 = from_part_2[25];
+    let x5388: f32 = from_part_2[26];
+    let x5390: f32 = from_part_2[27];
+    let x5391: f32 = from_part_2[28];
+    let x5421: f32 = from_part_2[30];
+    let x5420: f32 = from_part_2[29];
+    let x688: f32 = from_part_0[44];
+    let x687: f32 = from_part_0[43];
+    let x2397: f32 = from_part_0[182];
+    let x2398: f32 = from_part_0[183];
+    let x2400: f32 = from_part_0[184];
+    let x2401: f32 = from_part_0[185];
+    let x5026: f32 = from_part_2[15];
+    let x5069: f32 = from_part_2[16];
+    let x5071: f32 = from_part_2[17];
+    let x5073: f32 = from_part_2[18];
+    let x5074: f32 = from_part_2[19];
+    let x5075: f32 = from_part_2[20];
+    let x5107: f32 = from_part_2[22];
+    let x5106: f32 = from_part_2[21];
+    let x724: f32 = from_part_0[46];
+    let x723: f32 = from_part_0[45];
+    let x2522: f32 = from_part_0[197];
+    let x2523: f32 = from_part_0[198];
+    let x2525: f32 = from_part_0[199];
+    let x2526: f32 = from_part_0[200];
+    let x4749: f32 = from_part_2[8];
+    let x4751: f32 = from_part_2[9];
+    let x4683: f32 = from_part_2[7];
+    let x4757: f32 = from_part_2[10];
+    let x4759: f32 = from_part_2[11];
+    let x4760: f32 = from_part_2[12];
+    let x4789: f32 = from_part_2[14];
+    let x4788: f32 = from_part_2[13];
+    let x759: f32 = from_part_0[48];
+    let x758: f32 = from_part_0[47];
+    let x2643: f32 = from_part_1[6];
+    let x2645: f32 = from_part_1[7];
+    let x2646: f32 = from_part_1[8];
+    let x2648: f32 = from_part_1[9];
+    let x4534: f32 = from_part_2[6];
+    let x793: f32 = from_part_0[50];
+    let x792: f32 = from_part_0[49];
+    let x2766: f32 = from_part_1[16];
+    let x2768: f32 = from_part_1[17];
+    let x2769: f32 = from_part_1[18];
+    let x2771: f32 = from_part_1[19];
+    let x4075: f32 = from_part_1[50];
+    let x3984: f32 = from_part_1[49];
+    let x4080: f32 = from_part_1[51];
+    let x4082: f32 = from_part_1[52];
+    let x4084: f32 = from_part_1[53];
+    let x4085: f32 = from_part_1[54];
+    let x4114: f32 = from_part_1[62];
+    let x4113: f32 = from_part_1[61];
+    let x826: f32 = from_part_0[52];
+    let x825: f32 = from_part_0[51];
+    let x2869: f32 = from_part_1[20];
+    let x2870: f32 = from_part_1[21];
+    let x2872: f32 = from_part_1[22];
+    let x2873: f32 = from_part_1[23];
+    let x3716: f32 = from_part_1[41];
+    let x3761: f32 = from_part_1[42];
+    let x3763: f32 = from_part_1[43];
+    let x3765: f32 = from_part_1[44];
+    let x3766: f32 = from_part_1[45];
+    let x3767: f32 = from_part_1[46];
+    let x3799: f32 = from_part_1[48];
+    let x3798: f32 = from_part_1[47];
+    let x853: f32 = from_part_0[54];
+    let x852: f32 = from_part_0[53];
+    let x2977: f32 = from_part_1[24];
+    let x2978: f32 = from_part_1[25];
+    let x2980: f32 = from_part_1[26];
+    let x2981: f32 = from_part_1[27];
+    let x3443: f32 = from_part_1[34];
+    let x3445: f32 = from_part_1[35];
+    let x3373: f32 = from_part_1[33];
+    let x3450: f32 = from_part_1[36];
+    let x3452: f32 = from_part_1[37];
+    let x3453: f32 = from_part_1[38];
+    let x3483: f32 = from_part_1[40];
+    let x3482: f32 = from_part_1[39];
+    let x886: f32 = from_part_0[56];
+    let x885: f32 = from_part_0[55];
+    let x3088: f32 = from_part_1[28];
+    let x3090: f32 = from_part_1[29];
+    let x3091: f32 = from_part_1[30];
+    let x3093: f32 = from_part_1[31];
+    let x3181: f32 = from_part_1[32];
     let x9176: f32 = x9114 * x9174;
     let x9177: f32 = x9116 * x9174;
     let x9178: f32 = x9034 * x9174;

@@ -7,13 +7,42 @@ pub fn centroidal_map_time_variation(
     v: &[f32; crate::NV],
     out: &mut [[f32; crate::NV]; 6],
 ) {
-    let mut w = [0f32; 650];
-    centroidal_map_time_variation_part_0(q, v, out, &mut w);
-    centroidal_map_time_variation_part_1(q, v, out, &mut w);
-    centroidal_map_time_variation_part_2(q, v, out, &mut w);
-    centroidal_map_time_variation_part_3(q, v, out, &mut w);
-    centroidal_map_time_variation_part_4(q, v, out, &mut w);
-    centroidal_map_time_variation_part_5(q, v, out, &mut w);
+    let from_part_0 = centroidal_map_time_variation_part_0(q, v, out);
+    let from_part_1 = centroidal_map_time_variation_part_1(q, v, out, &from_part_0);
+    let from_part_2 = centroidal_map_time_variation_part_2(
+        q,
+        v,
+        out,
+        &from_part_0,
+        &from_part_1,
+    );
+    let from_part_3 = centroidal_map_time_variation_part_3(
+        q,
+        v,
+        out,
+        &from_part_0,
+        &from_part_1,
+        &from_part_2,
+    );
+    let from_part_4 = centroidal_map_time_variation_part_4(
+        q,
+        v,
+        out,
+        &from_part_0,
+        &from_part_1,
+        &from_part_2,
+        &from_part_3,
+    );
+    centroidal_map_time_variation_part_5(
+        q,
+        v,
+        out,
+        &from_part_0,
+        &from_part_1,
+        &from_part_2,
+        &from_part_3,
+        &from_part_4,
+    );
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -21,8 +50,7 @@ fn centroidal_map_time_variation_part_0(
     q: &[f32; crate::NQ],
     v: &[f32; crate::NV],
     out: &mut [[f32; crate::NV]; 6],
-    w: &mut [f32; 650],
-) {
+) -> [f32; 400] {
     let x50: f32 = q[3] * q[3];
     let x51: f32 = q[4] * q[4];
     let x52: f32 = q[5] * q[5];
@@ -53,8 +81,7 @@ fn centroidal_map_time_variation_part_0(
     let x78: f32 = x50 + x51;
     let x79: f32 = 2f32 * x78;
     let x80: f32 = 1f32 - x79;
-    let x88: f32 = libm::sinf(q[7]);
-    let x89: f32 = libm::cosf(q[7]);
+    let (x88, x89): (f32, f32) = libm::sincosf(q[7]);
     let x91: f32 = 0.9848077f32 * x89;
     let x92: f32 = 0.9848077f32 * x88;
     let x94: f32 = 0.17364825f32 * x89;
@@ -116,8 +143,7 @@ fn centroidal_map_time_variation_part_0(
     let x183: f32 = q[0] - x160;
     let x184: f32 = q[1] - x171;
     let x185: f32 = q[2] - x181;
-    let x191: f32 = libm::sinf(q[8]);
-    let x192: f32 = libm::cosf(q[8]);
+    let (x191, x192): (f32, f32) = libm::sincosf(q[8]);
     let x194: f32 = 0.42261797f32 * x191;
     let x195: f32 = 0.42261797f32 * x192;
     let x196: f32 = 0.90630794f32 * x191;
@@ -173,8 +199,7 @@ fn centroidal_map_time_variation_part_0(
     let x263: f32 = x183 - x249;
     let x264: f32 = x184 - x255;
     let x265: f32 = x185 - x261;
-    let x271: f32 = libm::sinf(q[9]);
-    let x272: f32 = libm::cosf(q[9]);
+    let (x271, x272): (f32, f32) = libm::sincosf(q[9]);
     let x274: f32 = 0.96592593f32 * x272;
     let x275: f32 = 0.25881866f32 * x271;
     let x276: f32 = x274 + x275;
@@ -212,8 +237,7 @@ fn centroidal_map_time_variation_part_0(
     let x310: f32 = x263 + x303;
     let x311: f32 = x264 + x306;
     let x312: f32 = x265 + x309;
-    let x314: f32 = libm::sinf(q[10]);
-    let x315: f32 = libm::cosf(q[10]);
+    let (x314, x315): (f32, f32) = libm::sincosf(q[10]);
     let x317: f32 = x285 * x315;
     let x318: f32 = x288 * x314;
     let x320: f32 = x317 - x318;
@@ -238,8 +262,7 @@ fn centroidal_map_time_variation_part_0(
     let x345: f32 = x310 - x339;
     let x346: f32 = x311 - x341;
     let x347: f32 = x312 - x343;
-    let x349: f32 = libm::sinf(q[11]);
-    let x350: f32 = libm::cosf(q[11]);
+    let (x349, x350): (f32, f32) = libm::sincosf(q[11]);
     let x352: f32 = x320 * x350;
     let x353: f32 = x323 * x349;
     let x355: f32 = x352 - x353;
@@ -264,8 +287,7 @@ fn centroidal_map_time_variation_part_0(
     let x380: f32 = x345 - x374;
     let x381: f32 = x346 - x376;
     let x382: f32 = x347 - x378;
-    let x383: f32 = libm::sinf(q[12]);
-    let x384: f32 = libm::cosf(q[12]);
+    let (x383, x384): (f32, f32) = libm::sincosf(q[12]);
     let x386: f32 = 0.9848077f32 * x384;
     let x387: f32 = 0.9848077f32 * x383;
     let x389: f32 = 0.17364825f32 * x384;
@@ -309,8 +331,7 @@ fn centroidal_map_time_variation_part_0(
     let x434: f32 = q[0] + x429;
     let x435: f32 = q[1] + x431;
     let x436: f32 = q[2] + x433;
-    let x437: f32 = libm::sinf(q[13]);
-    let x438: f32 = libm::cosf(q[13]);
+    let (x437, x438): (f32, f32) = libm::sincosf(q[13]);
     let x440: f32 = 0.42261797f32 * x437;
     let x441: f32 = 0.42261797f32 * x438;
     let x442: f32 = 0.90630794f32 * x437;
@@ -360,8 +381,7 @@ fn centroidal_map_time_variation_part_0(
     let x495: f32 = x434 - x485;
     let x496: f32 = x435 - x489;
     let x497: f32 = x436 - x493;
-    let x499: f32 = libm::sinf(q[14]);
-    let x500: f32 = libm::cosf(q[14]);
+    let (x499, x500): (f32, f32) = libm::sincosf(q[14]);
     let x502: f32 = 0.96592593f32 * x500;
     let x503: f32 = 0.25881866f32 * x499;
     let x504: f32 = x502 + x503;
@@ -399,8 +419,7 @@ fn centroidal_map_time_variation_part_0(
     let x541: f32 = x495 + x532;
     let x542: f32 = x496 + x536;
     let x543: f32 = x497 + x540;
-    let x544: f32 = libm::sinf(q[15]);
-    let x545: f32 = libm::cosf(q[15]);
+    let (x544, x545): (f32, f32) = libm::sincosf(q[15]);
     let x547: f32 = x513 * x545;
     let x548: f32 = x516 * x544;
     let x550: f32 = x547 - x548;
@@ -425,8 +444,7 @@ fn centroidal_map_time_variation_part_0(
     let x574: f32 = x541 - x568;
     let x575: f32 = x542 - x570;
     let x576: f32 = x543 - x572;
-    let x577: f32 = libm::sinf(q[16]);
-    let x578: f32 = libm::cosf(q[16]);
+    let (x577, x578): (f32, f32) = libm::sincosf(q[16]);
     let x580: f32 = x550 * x578;
     let x581: f32 = x553 * x577;
     let x583: f32 = x580 - x581;
@@ -451,8 +469,7 @@ fn centroidal_map_time_variation_part_0(
     let x607: f32 = x574 - x601;
     let x608: f32 = x575 - x603;
     let x609: f32 = x576 - x605;
-    let x613: f32 = libm::sinf(q[17]);
-    let x614: f32 = libm::cosf(q[17]);
+    let (x613, x614): (f32, f32) = libm::sincosf(q[17]);
     let x616: f32 = x62 * x614;
     let x617: f32 = x66 * x613;
     let x619: f32 = x616 - x617;
@@ -489,8 +506,7 @@ fn centroidal_map_time_variation_part_0(
     let x659: f32 = q[0] + x645;
     let x660: f32 = q[1] + x652;
     let x661: f32 = q[2] + x658;
-    let x663: f32 = libm::sinf(q[18]);
-    let x664: f32 = libm::cosf(q[18]);
+    let (x663, x664): (f32, f32) = libm::sincosf(q[18]);
     let x666: f32 = x64 * x664;
     let x667: f32 = x622 * x663;
     let x668: f32 = x666 + x667;
@@ -515,8 +531,7 @@ fn centroidal_map_time_variation_part_0(
     let x695: f32 = x659 - x689;
     let x696: f32 = x660 - x691;
     let x697: f32 = x661 - x693;
-    let x699: f32 = libm::sinf(q[19]);
-    let x700: f32 = libm::cosf(q[19]);
+    let (x699, x700): (f32, f32) = libm::sincosf(q[19]);
     let x702: f32 = x619 * x700;
     let x703: f32 = x668 * x699;
     let x704: f32 = x702 + x703;
@@ -541,8 +556,7 @@ fn centroidal_map_time_variation_part_0(
     let x730: f32 = x695 - x724;
     let x731: f32 = x696 - x726;
     let x732: f32 = x697 - x728;
-    let x734: f32 = libm::sinf(q[20]);
-    let x735: f32 = libm::cosf(q[20]);
+    let (x734, x735): (f32, f32) = libm::sincosf(q[20]);
     let x737: f32 = x704 * x735;
     let x738: f32 = x672 * x734;
     let x740: f32 = x737 - x738;
@@ -567,8 +581,7 @@ fn centroidal_map_time_variation_part_0(
     let x765: f32 = x730 - x759;
     let x766: f32 = x731 - x761;
     let x767: f32 = x732 - x763;
-    let x768: f32 = libm::sinf(q[21]);
-    let x769: f32 = libm::cosf(q[21]);
+    let (x768, x769): (f32, f32) = libm::sincosf(q[21]);
     let x771: f32 = x62 * x769;
     let x772: f32 = x66 * x768;
     let x774: f32 = x771 - x772;
@@ -596,8 +609,7 @@ fn centroidal_map_time_variation_part_0(
     let x798: f32 = q[0] + x793;
     let x799: f32 = q[1] + x795;
     let x800: f32 = q[2] + x797;
-    let x801: f32 = libm::sinf(q[22]);
-    let x802: f32 = libm::cosf(q[22]);
+    let (x801, x802): (f32, f32) = libm::sincosf(q[22]);
     let x804: f32 = x64 * x802;
     let x805: f32 = x777 * x801;
     let x806: f32 = x804 + x805;
@@ -619,8 +631,7 @@ fn centroidal_map_time_variation_part_0(
     let x825: f32 = x689 + x798;
     let x826: f32 = x691 + x799;
     let x827: f32 = x693 + x800;
-    let x828: f32 = libm::sinf(q[23]);
-    let x829: f32 = libm::cosf(q[23]);
+    let (x828, x829): (f32, f32) = libm::sincosf(q[23]);
     let x831: f32 = x774 * x829;
     let x832: f32 = x806 * x828;
     let x833: f32 = x831 + x832;
@@ -645,8 +656,7 @@ fn centroidal_map_time_variation_part_0(
     let x858: f32 = x825 - x852;
     let x859: f32 = x826 - x854;
     let x860: f32 = x827 - x856;
-    let x861: f32 = libm::sinf(q[24]);
-    let x862: f32 = libm::cosf(q[24]);
+    let (x861, x862): (f32, f32) = libm::sincosf(q[24]);
     let x864: f32 = x833 * x862;
     let x865: f32 = x810 * x861;
     let x867: f32 = x864 - x865;
@@ -1492,406 +1502,408 @@ fn centroidal_map_time_variation_part_0(
     let x1826: f32 = x1824 + x1825;
     let x1827: f32 = x227 * x1774;
     let x1828: f32 = x1826 + x1827;
-    w[0] = x62;
-    w[1] = x63;
-    w[2] = x64;
-    w[3] = x65;
-    w[4] = x66;
-    w[5] = x67;
-    w[6] = x68;
-    w[7] = x71;
-    w[8] = x72;
-    w[9] = x73;
-    w[10] = x74;
-    w[11] = x75;
-    w[12] = x76;
-    w[13] = x77;
-    w[14] = x80;
-    w[15] = x113;
-    w[16] = x130;
-    w[17] = x146;
-    w[18] = x201;
-    w[19] = x206;
-    w[20] = x216;
-    w[21] = x221;
-    w[22] = x227;
-    w[23] = x231;
-    w[24] = x236;
-    w[25] = x242;
-    w[26] = x263;
-    w[27] = x264;
-    w[28] = x265;
-    w[29] = x285;
-    w[30] = x288;
-    w[31] = x291;
-    w[32] = x294;
-    w[33] = x297;
-    w[34] = x300;
-    w[35] = x310;
-    w[36] = x311;
-    w[37] = x312;
-    w[38] = x320;
-    w[39] = x323;
-    w[40] = x327;
-    w[41] = x330;
-    w[42] = x334;
-    w[43] = x337;
-    w[44] = x345;
-    w[45] = x346;
-    w[46] = x347;
-    w[47] = x355;
-    w[48] = x358;
-    w[49] = x362;
-    w[50] = x365;
-    w[51] = x369;
-    w[52] = x372;
-    w[53] = x380;
-    w[54] = x381;
-    w[55] = x382;
-    w[56] = x396;
-    w[57] = x403;
-    w[58] = x408;
-    w[59] = x415;
-    w[60] = x420;
-    w[61] = x427;
-    w[62] = x434;
-    w[63] = x435;
-    w[64] = x436;
-    w[65] = x445;
-    w[66] = x450;
-    w[67] = x456;
-    w[68] = x458;
-    w[69] = x463;
-    w[70] = x469;
-    w[71] = x471;
-    w[72] = x476;
-    w[73] = x482;
-    w[74] = x495;
-    w[75] = x496;
-    w[76] = x497;
-    w[77] = x513;
-    w[78] = x516;
-    w[79] = x519;
-    w[80] = x522;
-    w[81] = x525;
-    w[82] = x528;
-    w[83] = x541;
-    w[84] = x542;
-    w[85] = x543;
-    w[86] = x550;
-    w[87] = x553;
-    w[88] = x557;
-    w[89] = x560;
-    w[90] = x564;
-    w[91] = x567;
-    w[92] = x574;
-    w[93] = x575;
-    w[94] = x576;
-    w[95] = x583;
-    w[96] = x586;
-    w[97] = x590;
-    w[98] = x593;
-    w[99] = x597;
-    w[100] = x600;
-    w[101] = x607;
-    w[102] = x608;
-    w[103] = x609;
-    w[104] = x619;
-    w[105] = x622;
-    w[106] = x626;
-    w[107] = x629;
-    w[108] = x633;
-    w[109] = x636;
-    w[110] = x659;
-    w[111] = x660;
-    w[112] = x661;
-    w[113] = x668;
-    w[114] = x672;
-    w[115] = x675;
-    w[116] = x679;
-    w[117] = x682;
-    w[118] = x686;
-    w[119] = x695;
-    w[120] = x696;
-    w[121] = x697;
-    w[122] = x704;
-    w[123] = x708;
-    w[124] = x711;
-    w[125] = x715;
-    w[126] = x718;
-    w[127] = x722;
-    w[128] = x730;
-    w[129] = x731;
-    w[130] = x732;
-    w[131] = x740;
-    w[132] = x743;
-    w[133] = x747;
-    w[134] = x750;
-    w[135] = x754;
-    w[136] = x757;
-    w[137] = x765;
-    w[138] = x766;
-    w[139] = x767;
-    w[140] = x774;
-    w[141] = x777;
-    w[142] = x781;
-    w[143] = x784;
-    w[144] = x788;
-    w[145] = x791;
-    w[146] = x798;
-    w[147] = x799;
-    w[148] = x800;
-    w[149] = x806;
-    w[150] = x810;
-    w[151] = x813;
-    w[152] = x817;
-    w[153] = x820;
-    w[154] = x824;
-    w[155] = x825;
-    w[156] = x826;
-    w[157] = x827;
-    w[158] = x833;
-    w[159] = x837;
-    w[160] = x840;
-    w[161] = x844;
-    w[162] = x847;
-    w[163] = x851;
-    w[164] = x858;
-    w[165] = x859;
-    w[166] = x860;
-    w[167] = x867;
-    w[168] = x870;
-    w[169] = x874;
-    w[170] = x877;
-    w[171] = x881;
-    w[172] = x884;
-    w[173] = x891;
-    w[174] = x892;
-    w[175] = x893;
-    w[176] = x896;
-    w[177] = x899;
-    w[178] = x902;
-    w[179] = x905;
-    w[180] = x908;
-    w[181] = x911;
-    w[182] = x914;
-    w[183] = x917;
-    w[184] = x920;
-    w[185] = x923;
-    w[186] = x926;
-    w[187] = x929;
-    w[188] = x932;
-    w[189] = x935;
-    w[190] = x938;
-    w[191] = x941;
-    w[192] = x944;
-    w[193] = x947;
-    w[194] = x950;
-    w[195] = x953;
-    w[196] = x956;
-    w[197] = x959;
-    w[198] = x962;
-    w[199] = x965;
-    w[200] = x968;
-    w[201] = x971;
-    w[202] = x974;
-    w[203] = x977;
-    w[204] = x980;
-    w[205] = x983;
-    w[206] = x986;
-    w[207] = x989;
-    w[208] = x992;
-    w[209] = x995;
-    w[210] = x998;
-    w[211] = x1001;
-    w[212] = x1004;
-    w[213] = x1007;
-    w[214] = x1010;
-    w[215] = x1013;
-    w[216] = x1016;
-    w[217] = x1019;
-    w[218] = x1022;
-    w[219] = x1025;
-    w[220] = x1028;
-    w[221] = x1031;
-    w[222] = x1034;
-    w[223] = x1037;
-    w[224] = x1040;
-    w[225] = x1043;
-    w[226] = x1046;
-    w[227] = x1049;
-    w[228] = x1052;
-    w[229] = x1055;
-    w[230] = x1058;
-    w[231] = x1061;
-    w[232] = x1064;
-    w[233] = x1067;
-    w[234] = x1070;
-    w[235] = x1073;
-    w[236] = x1076;
-    w[237] = x1079;
-    w[238] = x1082;
-    w[239] = x1125;
-    w[240] = x1126;
-    w[241] = x1127;
-    w[242] = x1128;
-    w[243] = x1129;
-    w[244] = x1130;
-    w[245] = x1137;
-    w[246] = x1138;
-    w[247] = x1139;
-    w[248] = x1140;
-    w[249] = x1141;
-    w[250] = x1142;
-    w[251] = x1149;
-    w[252] = x1150;
-    w[253] = x1151;
-    w[254] = x1152;
-    w[255] = x1153;
-    w[256] = x1154;
-    w[257] = x1161;
-    w[258] = x1162;
-    w[259] = x1163;
-    w[260] = x1164;
-    w[261] = x1165;
-    w[262] = x1166;
-    w[263] = x1173;
-    w[264] = x1174;
-    w[265] = x1175;
-    w[266] = x1176;
-    w[267] = x1177;
-    w[268] = x1178;
-    w[269] = x1185;
-    w[270] = x1186;
-    w[271] = x1187;
-    w[272] = x1188;
-    w[273] = x1189;
-    w[274] = x1190;
-    w[275] = x1197;
-    w[276] = x1198;
-    w[277] = x1199;
-    w[278] = x1200;
-    w[279] = x1201;
-    w[280] = x1202;
-    w[281] = x1209;
-    w[282] = x1210;
-    w[283] = x1211;
-    w[284] = x1212;
-    w[285] = x1213;
-    w[286] = x1214;
-    w[287] = x1221;
-    w[288] = x1222;
-    w[289] = x1223;
-    w[290] = x1224;
-    w[291] = x1225;
-    w[292] = x1226;
-    w[293] = x1233;
-    w[294] = x1234;
-    w[295] = x1235;
-    w[296] = x1236;
-    w[297] = x1237;
-    w[298] = x1238;
-    w[299] = x1245;
-    w[300] = x1246;
-    w[301] = x1247;
-    w[302] = x1248;
-    w[303] = x1249;
-    w[304] = x1250;
-    w[305] = x1257;
-    w[306] = x1258;
-    w[307] = x1259;
-    w[308] = x1260;
-    w[309] = x1261;
-    w[310] = x1262;
-    w[311] = x1269;
-    w[312] = x1270;
-    w[313] = x1271;
-    w[314] = x1272;
-    w[315] = x1273;
-    w[316] = x1274;
-    w[317] = x1281;
-    w[318] = x1282;
-    w[319] = x1283;
-    w[320] = x1284;
-    w[321] = x1285;
-    w[322] = x1286;
-    w[323] = x1293;
-    w[324] = x1294;
-    w[325] = x1295;
-    w[326] = x1296;
-    w[327] = x1297;
-    w[328] = x1298;
-    w[329] = x1305;
-    w[330] = x1306;
-    w[331] = x1307;
-    w[332] = x1308;
-    w[333] = x1309;
-    w[334] = x1310;
-    w[335] = x1317;
-    w[336] = x1318;
-    w[337] = x1319;
-    w[338] = x1320;
-    w[339] = x1321;
-    w[340] = x1322;
-    w[341] = x1329;
-    w[342] = x1330;
-    w[343] = x1331;
-    w[344] = x1332;
-    w[345] = x1333;
-    w[346] = x1334;
-    w[347] = x1341;
-    w[348] = x1342;
-    w[349] = x1343;
-    w[350] = x1344;
-    w[351] = x1345;
-    w[352] = x1346;
-    w[353] = x1378;
-    w[354] = x1379;
-    w[355] = x1380;
-    w[356] = x1536;
-    w[357] = x1537;
-    w[358] = x1538;
-    w[359] = x1539;
-    w[360] = x1540;
-    w[361] = x1541;
-    w[362] = x1558;
-    w[363] = x1565;
-    w[364] = x1572;
-    w[365] = x1578;
-    w[366] = x1579;
-    w[367] = x1580;
-    w[368] = x1585;
-    w[369] = x1591;
-    w[370] = x1597;
-    w[371] = x1602;
-    w[372] = x1608;
-    w[373] = x1614;
-    w[374] = x1619;
-    w[375] = x1625;
-    w[376] = x1631;
-    w[377] = x1713;
-    w[378] = x1714;
-    w[379] = x1715;
-    w[380] = x1716;
-    w[381] = x1717;
-    w[382] = x1718;
-    w[383] = x1733;
-    w[384] = x1738;
-    w[385] = x1743;
-    w[386] = x1747;
-    w[387] = x1748;
-    w[388] = x1749;
-    w[389] = x1758;
-    w[390] = x1766;
-    w[391] = x1774;
-    w[392] = x1781;
-    w[393] = x1788;
-    w[394] = x1796;
-    w[395] = x1803;
-    w[396] = x1810;
-    w[397] = x1818;
-    w[398] = x1823;
-    w[399] = x1828;
+    [
+        x62,
+        x63,
+        x64,
+        x65,
+        x66,
+        x67,
+        x68,
+        x71,
+        x72,
+        x73,
+        x74,
+        x75,
+        x76,
+        x77,
+        x80,
+        x113,
+        x130,
+        x146,
+        x201,
+        x206,
+        x216,
+        x221,
+        x227,
+        x231,
+        x236,
+        x242,
+        x263,
+        x264,
+        x265,
+        x285,
+        x288,
+        x291,
+        x294,
+        x297,
+        x300,
+        x310,
+        x311,
+        x312,
+        x320,
+        x323,
+        x327,
+        x330,
+        x334,
+        x337,
+        x345,
+        x346,
+        x347,
+        x355,
+        x358,
+        x362,
+        x365,
+        x369,
+        x372,
+        x380,
+        x381,
+        x382,
+        x396,
+        x403,
+        x408,
+        x415,
+        x420,
+        x427,
+        x434,
+        x435,
+        x436,
+        x445,
+        x450,
+        x456,
+        x458,
+        x463,
+        x469,
+        x471,
+        x476,
+        x482,
+        x495,
+        x496,
+        x497,
+        x513,
+        x516,
+        x519,
+        x522,
+        x525,
+        x528,
+        x541,
+        x542,
+        x543,
+        x550,
+        x553,
+        x557,
+        x560,
+        x564,
+        x567,
+        x574,
+        x575,
+        x576,
+        x583,
+        x586,
+        x590,
+        x593,
+        x597,
+        x600,
+        x607,
+        x608,
+        x609,
+        x619,
+        x622,
+        x626,
+        x629,
+        x633,
+        x636,
+        x659,
+        x660,
+        x661,
+        x668,
+        x672,
+        x675,
+        x679,
+        x682,
+        x686,
+        x695,
+        x696,
+        x697,
+        x704,
+        x708,
+        x711,
+        x715,
+        x718,
+        x722,
+        x730,
+        x731,
+        x732,
+        x740,
+        x743,
+        x747,
+        x750,
+        x754,
+        x757,
+        x765,
+        x766,
+        x767,
+        x774,
+        x777,
+        x781,
+        x784,
+        x788,
+        x791,
+        x798,
+        x799,
+        x800,
+        x806,
+        x810,
+        x813,
+        x817,
+        x820,
+        x824,
+        x825,
+        x826,
+        x827,
+        x833,
+        x837,
+        x840,
+        x844,
+        x847,
+        x851,
+        x858,
+        x859,
+        x860,
+        x867,
+        x870,
+        x874,
+        x877,
+        x881,
+        x884,
+        x891,
+        x892,
+        x893,
+        x896,
+        x899,
+        x902,
+        x905,
+        x908,
+        x911,
+        x914,
+        x917,
+        x920,
+        x923,
+        x926,
+        x929,
+        x932,
+        x935,
+        x938,
+        x941,
+        x944,
+        x947,
+        x950,
+        x953,
+        x956,
+        x959,
+        x962,
+        x965,
+        x968,
+        x971,
+        x974,
+        x977,
+        x980,
+        x983,
+        x986,
+        x989,
+        x992,
+        x995,
+        x998,
+        x1001,
+        x1004,
+        x1007,
+        x1010,
+        x1013,
+        x1016,
+        x1019,
+        x1022,
+        x1025,
+        x1028,
+        x1031,
+        x1034,
+        x1037,
+        x1040,
+        x1043,
+        x1046,
+        x1049,
+        x1052,
+        x1055,
+        x1058,
+        x1061,
+        x1064,
+        x1067,
+        x1070,
+        x1073,
+        x1076,
+        x1079,
+        x1082,
+        x1125,
+        x1126,
+        x1127,
+        x1128,
+        x1129,
+        x1130,
+        x1137,
+        x1138,
+        x1139,
+        x1140,
+        x1141,
+        x1142,
+        x1149,
+        x1150,
+        x1151,
+        x1152,
+        x1153,
+        x1154,
+        x1161,
+        x1162,
+        x1163,
+        x1164,
+        x1165,
+        x1166,
+        x1173,
+        x1174,
+        x1175,
+        x1176,
+        x1177,
+        x1178,
+        x1185,
+        x1186,
+        x1187,
+        x1188,
+        x1189,
+        x1190,
+        x1197,
+        x1198,
+        x1199,
+        x1200,
+        x1201,
+        x1202,
+        x1209,
+        x1210,
+        x1211,
+        x1212,
+        x1213,
+        x1214,
+        x1221,
+        x1222,
+        x1223,
+        x1224,
+        x1225,
+        x1226,
+        x1233,
+        x1234,
+        x1235,
+        x1236,
+        x1237,
+        x1238,
+        x1245,
+        x1246,
+        x1247,
+        x1248,
+        x1249,
+        x1250,
+        x1257,
+        x1258,
+        x1259,
+        x1260,
+        x1261,
+        x1262,
+        x1269,
+        x1270,
+        x1271,
+        x1272,
+        x1273,
+        x1274,
+        x1281,
+        x1282,
+        x1283,
+        x1284,
+        x1285,
+        x1286,
+        x1293,
+        x1294,
+        x1295,
+        x1296,
+        x1297,
+        x1298,
+        x1305,
+        x1306,
+        x1307,
+        x1308,
+        x1309,
+        x1310,
+        x1317,
+        x1318,
+        x1319,
+        x1320,
+        x1321,
+        x1322,
+        x1329,
+        x1330,
+        x1331,
+        x1332,
+        x1333,
+        x1334,
+        x1341,
+        x1342,
+        x1343,
+        x1344,
+        x1345,
+        x1346,
+        x1378,
+        x1379,
+        x1380,
+        x1536,
+        x1537,
+        x1538,
+        x1539,
+        x1540,
+        x1541,
+        x1558,
+        x1565,
+        x1572,
+        x1578,
+        x1579,
+        x1580,
+        x1585,
+        x1591,
+        x1597,
+        x1602,
+        x1608,
+        x1614,
+        x1619,
+        x1625,
+        x1631,
+        x1713,
+        x1714,
+        x1715,
+        x1716,
+        x1717,
+        x1718,
+        x1733,
+        x1738,
+        x1743,
+        x1747,
+        x1748,
+        x1749,
+        x1758,
+        x1766,
+        x1774,
+        x1781,
+        x1788,
+        x1796,
+        x1803,
+        x1810,
+        x1818,
+        x1823,
+        x1828,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -1899,150 +1911,150 @@ fn centroidal_map_time_variation_part_1(
     q: &[f32; crate::NQ],
     v: &[f32; crate::NV],
     out: &mut [[f32; crate::NV]; 6],
-    w: &mut [f32; 650],
-) {
-    let x231: f32 = w[23];
-    let x1758: f32 = w[389];
-    let x236: f32 = w[24];
-    let x1766: f32 = w[390];
-    let x242: f32 = w[25];
-    let x1774: f32 = w[391];
-    let x216: f32 = w[20];
-    let x1781: f32 = w[392];
-    let x221: f32 = w[21];
-    let x1788: f32 = w[393];
-    let x227: f32 = w[22];
-    let x1796: f32 = w[394];
-    let x1803: f32 = w[395];
-    let x1810: f32 = w[396];
-    let x1818: f32 = w[397];
-    let x263: f32 = w[26];
-    let x264: f32 = w[27];
-    let x265: f32 = w[28];
-    let x1823: f32 = w[398];
-    let x1828: f32 = w[399];
-    let x1733: f32 = w[383];
-    let x1738: f32 = w[384];
-    let x1743: f32 = w[385];
-    let x285: f32 = w[29];
-    let x206: f32 = w[19];
-    let x288: f32 = w[30];
-    let x291: f32 = w[31];
-    let x294: f32 = w[32];
-    let x297: f32 = w[33];
-    let x300: f32 = w[34];
-    let x310: f32 = w[35];
-    let x311: f32 = w[36];
-    let x312: f32 = w[37];
-    let x320: f32 = w[38];
-    let x323: f32 = w[39];
-    let x327: f32 = w[40];
-    let x330: f32 = w[41];
-    let x334: f32 = w[42];
-    let x337: f32 = w[43];
-    let x345: f32 = w[44];
-    let x346: f32 = w[45];
-    let x347: f32 = w[46];
-    let x355: f32 = w[47];
-    let x358: f32 = w[48];
-    let x362: f32 = w[49];
-    let x365: f32 = w[50];
-    let x369: f32 = w[51];
-    let x372: f32 = w[52];
-    let x380: f32 = w[53];
-    let x381: f32 = w[54];
-    let x382: f32 = w[55];
-    let x396: f32 = w[56];
-    let x403: f32 = w[57];
-    let x1558: f32 = w[362];
-    let x408: f32 = w[58];
-    let x415: f32 = w[59];
-    let x1565: f32 = w[363];
-    let x420: f32 = w[60];
-    let x427: f32 = w[61];
-    let x1572: f32 = w[364];
-    let x434: f32 = w[62];
-    let x435: f32 = w[63];
-    let x436: f32 = w[64];
-    let x1585: f32 = w[368];
-    let x1591: f32 = w[369];
-    let x1597: f32 = w[370];
-    let x1602: f32 = w[371];
-    let x1608: f32 = w[372];
-    let x1614: f32 = w[373];
-    let x1619: f32 = w[374];
-    let x1625: f32 = w[375];
-    let x1631: f32 = w[376];
-    let x113: f32 = w[15];
-    let x130: f32 = w[16];
-    let x146: f32 = w[17];
-    let x445: f32 = w[65];
-    let x450: f32 = w[66];
-    let x456: f32 = w[67];
-    let x458: f32 = w[68];
-    let x463: f32 = w[69];
-    let x469: f32 = w[70];
-    let x471: f32 = w[71];
-    let x476: f32 = w[72];
-    let x482: f32 = w[73];
-    let x495: f32 = w[74];
-    let x496: f32 = w[75];
-    let x497: f32 = w[76];
-    let x513: f32 = w[77];
-    let x516: f32 = w[78];
-    let x519: f32 = w[79];
-    let x522: f32 = w[80];
-    let x525: f32 = w[81];
-    let x528: f32 = w[82];
-    let x541: f32 = w[83];
-    let x542: f32 = w[84];
-    let x543: f32 = w[85];
-    let x550: f32 = w[86];
-    let x553: f32 = w[87];
-    let x557: f32 = w[88];
-    let x560: f32 = w[89];
-    let x564: f32 = w[90];
-    let x567: f32 = w[91];
-    let x574: f32 = w[92];
-    let x575: f32 = w[93];
-    let x576: f32 = w[94];
-    let x583: f32 = w[95];
-    let x586: f32 = w[96];
-    let x590: f32 = w[97];
-    let x593: f32 = w[98];
-    let x597: f32 = w[99];
-    let x600: f32 = w[100];
-    let x607: f32 = w[101];
-    let x608: f32 = w[102];
-    let x609: f32 = w[103];
-    let x619: f32 = w[104];
-    let x63: f32 = w[1];
-    let x622: f32 = w[105];
-    let x626: f32 = w[106];
-    let x71: f32 = w[7];
-    let x629: f32 = w[107];
-    let x633: f32 = w[108];
-    let x76: f32 = w[12];
-    let x636: f32 = w[109];
-    let x659: f32 = w[110];
-    let x660: f32 = w[111];
-    let x661: f32 = w[112];
-    let x64: f32 = w[2];
-    let x77: f32 = w[13];
-    let x668: f32 = w[113];
-    let x672: f32 = w[114];
-    let x675: f32 = w[115];
-    let x679: f32 = w[116];
-    let x682: f32 = w[117];
-    let x686: f32 = w[118];
-    let x695: f32 = w[119];
-    let x696: f32 = w[120];
-    let x697: f32 = w[121];
-    let x704: f32 = w[122];
-    let x708: f32 = w[123];
-    let x711: f32 = w[124];
-    let x715: f32 = w[125];
-    let x718: f32 = w[126];
+    from_part_0: &[f32; 400],
+) -> [f32; 111] {
+    let x231: f32 = from_part_0[23];
+    let x1758: f32 = from_part_0[389];
+    let x236: f32 = from_part_0[24];
+    let x1766: f32 = from_part_0[390];
+    let x242: f32 = from_part_0[25];
+    let x1774: f32 = from_part_0[391];
+    let x216: f32 = from_part_0[20];
+    let x1781: f32 = from_part_0[392];
+    let x221: f32 = from_part_0[21];
+    let x1788: f32 = from_part_0[393];
+    let x227: f32 = from_part_0[22];
+    let x1796: f32 = from_part_0[394];
+    let x1803: f32 = from_part_0[395];
+    let x1810: f32 = from_part_0[396];
+    let x1818: f32 = from_part_0[397];
+    let x263: f32 = from_part_0[26];
+    let x264: f32 = from_part_0[27];
+    let x265: f32 = from_part_0[28];
+    let x1823: f32 = from_part_0[398];
+    let x1828: f32 = from_part_0[399];
+    let x1733: f32 = from_part_0[383];
+    let x1738: f32 = from_part_0[384];
+    let x1743: f32 = from_part_0[385];
+    let x285: f32 = from_part_0[29];
+    let x206: f32 = from_part_0[19];
+    let x288: f32 = from_part_0[30];
+    let x291: f32 = from_part_0[31];
+    let x294: f32 = from_part_0[32];
+    let x297: f32 = from_part_0[33];
+    let x300: f32 = from_part_0[34];
+    let x310: f32 = from_part_0[35];
+    let x311: f32 = from_part_0[36];
+    let x312: f32 = from_part_0[37];
+    let x320: f32 = from_part_0[38];
+    let x323: f32 = from_part_0[39];
+    let x327: f32 = from_part_0[40];
+    let x330: f32 = from_part_0[41];
+    let x334: f32 = from_part_0[42];
+    let x337: f32 = from_part_0[43];
+    let x345: f32 = from_part_0[44];
+    let x346: f32 = from_part_0[45];
+    let x347: f32 = from_part_0[46];
+    let x355: f32 = from_part_0[47];
+    let x358: f32 = from_part_0[48];
+    let x362: f32 = from_part_0[49];
+    let x365: f32 = from_part_0[50];
+    let x369: f32 = from_part_0[51];
+    let x372: f32 = from_part_0[52];
+    let x380: f32 = from_part_0[53];
+    let x381: f32 = from_part_0[54];
+    let x382: f32 = from_part_0[55];
+    let x396: f32 = from_part_0[56];
+    let x403: f32 = from_part_0[57];
+    let x1558: f32 = from_part_0[362];
+    let x408: f32 = from_part_0[58];
+    let x415: f32 = from_part_0[59];
+    let x1565: f32 = from_part_0[363];
+    let x420: f32 = from_part_0[60];
+    let x427: f32 = from_part_0[61];
+    let x1572: f32 = from_part_0[364];
+    let x434: f32 = from_part_0[62];
+    let x435: f32 = from_part_0[63];
+    let x436: f32 = from_part_0[64];
+    let x1585: f32 = from_part_0[368];
+    let x1591: f32 = from_part_0[369];
+    let x1597: f32 = from_part_0[370];
+    let x1602: f32 = from_part_0[371];
+    let x1608: f32 = from_part_0[372];
+    let x1614: f32 = from_part_0[373];
+    let x1619: f32 = from_part_0[374];
+    let x1625: f32 = from_part_0[375];
+    let x1631: f32 = from_part_0[376];
+    let x113: f32 = from_part_0[15];
+    let x130: f32 = from_part_0[16];
+    let x146: f32 = from_part_0[17];
+    let x445: f32 = from_part_0[65];
+    let x450: f32 = from_part_0[66];
+    let x456: f32 = from_part_0[67];
+    let x458: f32 = from_part_0[68];
+    let x463: f32 = from_part_0[69];
+    let x469: f32 = from_part_0[70];
+    let x471: f32 = from_part_0[71];
+    let x476: f32 = from_part_0[72];
+    let x482: f32 = from_part_0[73];
+    let x495: f32 = from_part_0[74];
+    let x496: f32 = from_part_0[75];
+    let x497: f32 = from_part_0[76];
+    let x513: f32 = from_part_0[77];
+    let x516: f32 = from_part_0[78];
+    let x519: f32 = from_part_0[79];
+    let x522: f32 = from_part_0[80];
+    let x525: f32 = from_part_0[81];
+    let x528: f32 = from_part_0[82];
+    let x541: f32 = from_part_0[83];
+    let x542: f32 = from_part_0[84];
+    let x543: f32 = from_part_0[85];
+    let x550: f32 = from_part_0[86];
+    let x553: f32 = from_part_0[87];
+    let x557: f32 = from_part_0[88];
+    let x560: f32 = from_part_0[89];
+    let x564: f32 = from_part_0[90];
+    let x567: f32 = from_part_0[91];
+    let x574: f32 = from_part_0[92];
+    let x575: f32 = from_part_0[93];
+    let x576: f32 = from_part_0[94];
+    let x583: f32 = from_part_0[95];
+    let x586: f32 = from_part_0[96];
+    let x590: f32 = from_part_0[97];
+    let x593: f32 = from_part_0[98];
+    let x597: f32 = from_part_0[99];
+    let x600: f32 = from_part_0[100];
+    let x607: f32 = from_part_0[101];
+    let x608: f32 = from_part_0[102];
+    let x609: f32 = from_part_0[103];
+    let x619: f32 = from_part_0[104];
+    let x63: f32 = from_part_0[1];
+    let x622: f32 = from_part_0[105];
+    let x626: f32 = from_part_0[106];
+    let x71: f32 = from_part_0[7];
+    let x629: f32 = from_part_0[107];
+    let x633: f32 = from_part_0[108];
+    let x76: f32 = from_part_0[12];
+    let x636: f32 = from_part_0[109];
+    let x659: f32 = from_part_0[110];
+    let x660: f32 = from_part_0[111];
+    let x661: f32 = from_part_0[112];
+    let x64: f32 = from_part_0[2];
+    let x77: f32 = from_part_0[13];
+    let x668: f32 = from_part_0[113];
+    let x672: f32 = from_part_0[114];
+    let x675: f32 = from_part_0[115];
+    let x679: f32 = from_part_0[116];
+    let x682: f32 = from_part_0[117];
+    let x686: f32 = from_part_0[118];
+    let x695: f32 = from_part_0[119];
+    let x696: f32 = from_part_0[120];
+    let x697: f32 = from_part_0[121];
+    let x704: f32 = from_part_0[122];
+    let x708: f32 = from_part_0[123];
+    let x711: f32 = from_part_0[124];
+    let x715: f32 = from_part_0[125];
+    let x718: f32 = from_part_0[126];
     let x1829: f32 = x231 * x1758;
     let x1830: f32 = x236 * x1766;
     let x1831: f32 = x1829 + x1830;
@@ -3512,117 +3524,119 @@ fn centroidal_map_time_variation_part_1(
     let x3572: f32 = x679 * 0.05433528f32;
     let x3574: f32 = x3571 - x3572;
     let x3575: f32 = x718 * 0.00015422163f32;
-    w[22] = x1899;
-    w[25] = x1900;
-    w[26] = x1901;
-    w[27] = x1902;
-    w[28] = x1903;
-    w[29] = x1904;
-    w[30] = x1941;
-    w[31] = x1942;
-    w[32] = x1943;
-    w[33] = x2076;
-    w[34] = x2077;
-    w[35] = x2078;
-    w[36] = x2079;
-    w[37] = x2080;
-    w[38] = x2081;
-    w[39] = x2118;
-    w[40] = x2119;
-    w[41] = x2120;
-    w[42] = x2253;
-    w[43] = x2254;
-    w[44] = x2255;
-    w[45] = x2256;
-    w[46] = x2257;
-    w[47] = x2258;
-    w[48] = x2282;
-    w[49] = x2283;
-    w[50] = x2284;
-    w[51] = x2386;
-    w[52] = x2387;
-    w[53] = x2388;
-    w[54] = x2389;
-    w[55] = x2390;
-    w[56] = x2391;
-    w[57] = x2422;
-    w[58] = x2423;
-    w[59] = x2424;
-    w[60] = x2577;
-    w[61] = x2578;
-    w[62] = x2579;
-    w[63] = x2580;
-    w[64] = x2581;
-    w[67] = x2582;
-    w[70] = x2605;
-    w[73] = x2606;
-    w[74] = x2607;
-    w[75] = x2739;
-    w[76] = x2740;
-    w[77] = x2741;
-    w[78] = x2742;
-    w[79] = x2743;
-    w[80] = x2744;
-    w[81] = x2767;
-    w[82] = x2768;
-    w[83] = x2769;
-    w[84] = x2901;
-    w[85] = x2902;
-    w[86] = x2903;
-    w[87] = x2904;
-    w[88] = x2905;
-    w[89] = x2906;
-    w[90] = x2929;
-    w[91] = x2930;
-    w[92] = x2931;
-    w[93] = x3063;
-    w[94] = x3064;
-    w[95] = x3065;
-    w[96] = x3066;
-    w[97] = x3067;
-    w[98] = x3068;
-    w[99] = x3084;
-    w[100] = x3085;
-    w[101] = x3086;
-    w[102] = x3188;
-    w[103] = x3189;
-    w[105] = x3190;
-    w[107] = x3191;
-    w[109] = x3192;
-    w[110] = x3193;
-    w[111] = x3207;
-    w[112] = x3215;
-    w[113] = x3222;
-    w[115] = x3231;
-    w[117] = x3232;
-    w[119] = x3233;
-    w[120] = x3236;
-    w[121] = x3242;
-    w[362] = x3250;
-    w[363] = x3256;
-    w[364] = x3261;
-    w[368] = x3267;
-    w[369] = x3273;
-    w[370] = x3278;
-    w[371] = x3284;
-    w[372] = x3369;
-    w[373] = x3370;
-    w[374] = x3371;
-    w[375] = x3372;
-    w[376] = x3373;
-    w[383] = x3374;
-    w[384] = x3411;
-    w[385] = x3412;
-    w[389] = x3413;
-    w[390] = x3546;
-    w[391] = x3547;
-    w[392] = x3548;
-    w[393] = x3549;
-    w[394] = x3550;
-    w[395] = x3551;
-    w[396] = x3568;
-    w[397] = x3574;
-    w[398] = x3575;
+    [
+        x1899,
+        x1900,
+        x1901,
+        x1902,
+        x1903,
+        x1904,
+        x1941,
+        x1942,
+        x1943,
+        x2076,
+        x2077,
+        x2078,
+        x2079,
+        x2080,
+        x2081,
+        x2118,
+        x2119,
+        x2120,
+        x2253,
+        x2254,
+        x2255,
+        x2256,
+        x2257,
+        x2258,
+        x2282,
+        x2283,
+        x2284,
+        x2386,
+        x2387,
+        x2388,
+        x2389,
+        x2390,
+        x2391,
+        x2422,
+        x2423,
+        x2424,
+        x2577,
+        x2578,
+        x2579,
+        x2580,
+        x2581,
+        x2582,
+        x2605,
+        x2606,
+        x2607,
+        x2739,
+        x2740,
+        x2741,
+        x2742,
+        x2743,
+        x2744,
+        x2767,
+        x2768,
+        x2769,
+        x2901,
+        x2902,
+        x2903,
+        x2904,
+        x2905,
+        x2906,
+        x2929,
+        x2930,
+        x2931,
+        x3063,
+        x3064,
+        x3065,
+        x3066,
+        x3067,
+        x3068,
+        x3084,
+        x3085,
+        x3086,
+        x3188,
+        x3189,
+        x3190,
+        x3191,
+        x3192,
+        x3193,
+        x3207,
+        x3215,
+        x3222,
+        x3231,
+        x3232,
+        x3233,
+        x3236,
+        x3242,
+        x3250,
+        x3256,
+        x3261,
+        x3267,
+        x3273,
+        x3278,
+        x3284,
+        x3369,
+        x3370,
+        x3371,
+        x3372,
+        x3373,
+        x3374,
+        x3411,
+        x3412,
+        x3413,
+        x3546,
+        x3547,
+        x3548,
+        x3549,
+        x3550,
+        x3551,
+        x3568,
+        x3574,
+        x3575,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -3630,305 +3644,306 @@ fn centroidal_map_time_variation_part_2(
     q: &[f32; crate::NQ],
     v: &[f32; crate::NV],
     out: &mut [[f32; crate::NV]; 6],
-    w: &mut [f32; 650],
-) {
-    let x722: f32 = w[127];
-    let x3575: f32 = w[398];
-    let x686: f32 = w[118];
-    let x730: f32 = w[128];
-    let x731: f32 = w[129];
-    let x732: f32 = w[130];
-    let x3568: f32 = w[396];
-    let x3574: f32 = w[397];
-    let x704: f32 = w[122];
-    let x708: f32 = w[123];
-    let x672: f32 = w[114];
-    let x711: f32 = w[124];
-    let x715: f32 = w[125];
-    let x679: f32 = w[116];
-    let x718: f32 = w[126];
-    let x740: f32 = w[131];
-    let x743: f32 = w[132];
-    let x747: f32 = w[133];
-    let x750: f32 = w[134];
-    let x754: f32 = w[135];
-    let x757: f32 = w[136];
-    let x765: f32 = w[137];
-    let x766: f32 = w[138];
-    let x767: f32 = w[139];
-    let x774: f32 = w[140];
-    let x3207: f32 = w[111];
-    let x777: f32 = w[141];
-    let x781: f32 = w[142];
-    let x3215: f32 = w[112];
-    let x784: f32 = w[143];
-    let x788: f32 = w[144];
-    let x3222: f32 = w[113];
-    let x791: f32 = w[145];
-    let x798: f32 = w[146];
-    let x799: f32 = w[147];
-    let x800: f32 = w[148];
-    let x3236: f32 = w[120];
-    let x3242: f32 = w[121];
-    let x3250: f32 = w[362];
-    let x3256: f32 = w[363];
-    let x3261: f32 = w[364];
-    let x3267: f32 = w[368];
-    let x3273: f32 = w[369];
-    let x3278: f32 = w[370];
-    let x3284: f32 = w[371];
-    let x64: f32 = w[2];
-    let x71: f32 = w[7];
-    let x77: f32 = w[13];
-    let x806: f32 = w[149];
-    let x810: f32 = w[150];
-    let x813: f32 = w[151];
-    let x817: f32 = w[152];
-    let x820: f32 = w[153];
-    let x824: f32 = w[154];
-    let x825: f32 = w[155];
-    let x826: f32 = w[156];
-    let x827: f32 = w[157];
-    let x833: f32 = w[158];
-    let x837: f32 = w[159];
-    let x840: f32 = w[160];
-    let x844: f32 = w[161];
-    let x847: f32 = w[162];
-    let x851: f32 = w[163];
-    let x858: f32 = w[164];
-    let x859: f32 = w[165];
-    let x860: f32 = w[166];
-    let x867: f32 = w[167];
-    let x870: f32 = w[168];
-    let x874: f32 = w[169];
-    let x877: f32 = w[170];
-    let x881: f32 = w[171];
-    let x884: f32 = w[172];
-    let x891: f32 = w[173];
-    let x892: f32 = w[174];
-    let x893: f32 = w[175];
-    let x1378: f32 = w[353];
-    let x1379: f32 = w[354];
-    let x1380: f32 = w[355];
-    let x1536: f32 = w[356];
-    let x1537: f32 = w[357];
-    let x1538: f32 = w[358];
-    let x1539: f32 = w[359];
-    let x1540: f32 = w[360];
-    let x1541: f32 = w[361];
-    let x3411: f32 = w[384];
-    let x3412: f32 = w[385];
-    let x3413: f32 = w[389];
-    let x3546: f32 = w[390];
-    let x3547: f32 = w[391];
-    let x3548: f32 = w[392];
-    let x3549: f32 = w[393];
-    let x3550: f32 = w[394];
-    let x3551: f32 = w[395];
-    let x3231: f32 = w[115];
-    let x3232: f32 = w[117];
-    let x3233: f32 = w[119];
-    let x3369: f32 = w[372];
-    let x3370: f32 = w[373];
-    let x3371: f32 = w[374];
-    let x3372: f32 = w[375];
-    let x3373: f32 = w[376];
-    let x3374: f32 = w[383];
-    let x2929: f32 = w[90];
-    let x3084: f32 = w[99];
-    let x2930: f32 = w[91];
-    let x3085: f32 = w[100];
-    let x2931: f32 = w[92];
-    let x3086: f32 = w[101];
-    let x3063: f32 = w[93];
-    let x3188: f32 = w[102];
-    let x3064: f32 = w[94];
-    let x3189: f32 = w[103];
-    let x3065: f32 = w[95];
-    let x3190: f32 = w[105];
-    let x3066: f32 = w[96];
-    let x3191: f32 = w[107];
-    let x3067: f32 = w[97];
-    let x3192: f32 = w[109];
-    let x3068: f32 = w[98];
-    let x3193: f32 = w[110];
-    let x2767: f32 = w[81];
-    let x2768: f32 = w[82];
-    let x2769: f32 = w[83];
-    let x2901: f32 = w[84];
-    let x2902: f32 = w[85];
-    let x2903: f32 = w[86];
-    let x2904: f32 = w[87];
-    let x2905: f32 = w[88];
-    let x2906: f32 = w[89];
-    let x2605: f32 = w[70];
-    let x2606: f32 = w[73];
-    let x2607: f32 = w[74];
-    let x2739: f32 = w[75];
-    let x2740: f32 = w[76];
-    let x2741: f32 = w[77];
-    let x2742: f32 = w[78];
-    let x2743: f32 = w[79];
-    let x2744: f32 = w[80];
-    let x2422: f32 = w[57];
-    let x2423: f32 = w[58];
-    let x2424: f32 = w[59];
-    let x2577: f32 = w[60];
-    let x2578: f32 = w[61];
-    let x2579: f32 = w[62];
-    let x2580: f32 = w[63];
-    let x2581: f32 = w[64];
-    let x2582: f32 = w[67];
-    let x2118: f32 = w[39];
-    let x2282: f32 = w[48];
-    let x2119: f32 = w[40];
-    let x2283: f32 = w[49];
-    let x2120: f32 = w[41];
-    let x2284: f32 = w[50];
-    let x2253: f32 = w[42];
-    let x2386: f32 = w[51];
-    let x2254: f32 = w[43];
-    let x2387: f32 = w[52];
-    let x2255: f32 = w[44];
-    let x2388: f32 = w[53];
-    let x2256: f32 = w[45];
-    let x2389: f32 = w[54];
-    let x2257: f32 = w[46];
-    let x2390: f32 = w[55];
-    let x2258: f32 = w[47];
-    let x2391: f32 = w[56];
-    let x1941: f32 = w[30];
-    let x1942: f32 = w[31];
-    let x1943: f32 = w[32];
-    let x2076: f32 = w[33];
-    let x2077: f32 = w[34];
-    let x2078: f32 = w[35];
-    let x2079: f32 = w[36];
-    let x2080: f32 = w[37];
-    let x2081: f32 = w[38];
-    let x1747: f32 = w[386];
-    let x1748: f32 = w[387];
-    let x1749: f32 = w[388];
-    let x1899: f32 = w[22];
-    let x1900: f32 = w[25];
-    let x1901: f32 = w[26];
-    let x1902: f32 = w[27];
-    let x1903: f32 = w[28];
-    let x1904: f32 = w[29];
-    let x1578: f32 = w[365];
-    let x1579: f32 = w[366];
-    let x1580: f32 = w[367];
-    let x1713: f32 = w[377];
-    let x1714: f32 = w[378];
-    let x1715: f32 = w[379];
-    let x1716: f32 = w[380];
-    let x1717: f32 = w[381];
-    let x1718: f32 = w[382];
-    let x62: f32 = w[0];
-    let x67: f32 = w[5];
-    let x74: f32 = w[10];
-    let x75: f32 = w[11];
-    let x68: f32 = w[6];
-    let x63: f32 = w[1];
-    let x76: f32 = w[12];
-    let x65: f32 = w[3];
-    let x72: f32 = w[8];
-    let x80: f32 = w[14];
-    let x73: f32 = w[9];
-    let x66: f32 = w[4];
-    let x896: f32 = w[176];
-    let x899: f32 = w[177];
-    let x902: f32 = w[178];
-    let x905: f32 = w[179];
-    let x908: f32 = w[180];
-    let x911: f32 = w[181];
-    let x914: f32 = w[182];
-    let x917: f32 = w[183];
-    let x920: f32 = w[184];
-    let x923: f32 = w[185];
-    let x926: f32 = w[186];
-    let x929: f32 = w[187];
-    let x146: f32 = w[17];
-    let x130: f32 = w[16];
-    let x113: f32 = w[15];
-    let x932: f32 = w[188];
-    let x935: f32 = w[189];
-    let x938: f32 = w[190];
-    let x231: f32 = w[23];
-    let x216: f32 = w[20];
-    let x201: f32 = w[18];
-    let x941: f32 = w[191];
-    let x944: f32 = w[192];
-    let x947: f32 = w[193];
-    let x236: f32 = w[24];
-    let x221: f32 = w[21];
-    let x206: f32 = w[19];
-    let x950: f32 = w[194];
-    let x953: f32 = w[195];
-    let x956: f32 = w[196];
-    let x959: f32 = w[197];
-    let x962: f32 = w[198];
-    let x965: f32 = w[199];
-    let x968: f32 = w[200];
-    let x971: f32 = w[201];
-    let x974: f32 = w[202];
-    let x977: f32 = w[203];
-    let x980: f32 = w[204];
-    let x983: f32 = w[205];
-    let x471: f32 = w[71];
-    let x458: f32 = w[68];
-    let x445: f32 = w[65];
-    let x986: f32 = w[206];
-    let x989: f32 = w[207];
-    let x992: f32 = w[208];
-    let x476: f32 = w[72];
-    let x463: f32 = w[69];
-    let x450: f32 = w[66];
-    let x995: f32 = w[209];
-    let x998: f32 = w[210];
-    let x1001: f32 = w[211];
-    let x1004: f32 = w[212];
-    let x1007: f32 = w[213];
-    let x1010: f32 = w[214];
-    let x1013: f32 = w[215];
-    let x1016: f32 = w[216];
-    let x1019: f32 = w[217];
-    let x1022: f32 = w[218];
-    let x1025: f32 = w[219];
-    let x1028: f32 = w[220];
-    let x633: f32 = w[108];
-    let x626: f32 = w[106];
-    let x619: f32 = w[104];
-    let x1031: f32 = w[221];
-    let x1034: f32 = w[222];
-    let x1037: f32 = w[223];
-    let x1040: f32 = w[224];
-    let x1043: f32 = w[225];
-    let x1046: f32 = w[226];
-    let x1049: f32 = w[227];
-    let x1052: f32 = w[228];
-    let x1055: f32 = w[229];
-    let x1058: f32 = w[230];
-    let x1061: f32 = w[231];
-    let x1064: f32 = w[232];
-    let x1067: f32 = w[233];
-    let x1070: f32 = w[234];
-    let x1073: f32 = w[235];
-    let x1076: f32 = w[236];
-    let x1079: f32 = w[237];
-    let x1082: f32 = w[238];
-    let x1125: f32 = w[239];
-    let x1126: f32 = w[240];
-    let x1127: f32 = w[241];
-    let x1129: f32 = w[243];
-    let x1130: f32 = w[244];
-    let x1128: f32 = w[242];
-    let x1137: f32 = w[245];
-    let x1138: f32 = w[246];
-    let x1139: f32 = w[247];
-    let x1141: f32 = w[249];
-    let x1142: f32 = w[250];
-    let x1140: f32 = w[248];
+    from_part_0: &[f32; 400],
+    from_part_1: &[f32; 111],
+) -> [f32; 287] {
+    let x722: f32 = from_part_0[127];
+    let x3575: f32 = from_part_1[110];
+    let x686: f32 = from_part_0[118];
+    let x730: f32 = from_part_0[128];
+    let x731: f32 = from_part_0[129];
+    let x732: f32 = from_part_0[130];
+    let x3568: f32 = from_part_1[108];
+    let x3574: f32 = from_part_1[109];
+    let x704: f32 = from_part_0[122];
+    let x708: f32 = from_part_0[123];
+    let x672: f32 = from_part_0[114];
+    let x711: f32 = from_part_0[124];
+    let x715: f32 = from_part_0[125];
+    let x679: f32 = from_part_0[116];
+    let x718: f32 = from_part_0[126];
+    let x740: f32 = from_part_0[131];
+    let x743: f32 = from_part_0[132];
+    let x747: f32 = from_part_0[133];
+    let x750: f32 = from_part_0[134];
+    let x754: f32 = from_part_0[135];
+    let x757: f32 = from_part_0[136];
+    let x765: f32 = from_part_0[137];
+    let x766: f32 = from_part_0[138];
+    let x767: f32 = from_part_0[139];
+    let x774: f32 = from_part_0[140];
+    let x3207: f32 = from_part_1[78];
+    let x777: f32 = from_part_0[141];
+    let x781: f32 = from_part_0[142];
+    let x3215: f32 = from_part_1[79];
+    let x784: f32 = from_part_0[143];
+    let x788: f32 = from_part_0[144];
+    let x3222: f32 = from_part_1[80];
+    let x791: f32 = from_part_0[145];
+    let x798: f32 = from_part_0[146];
+    let x799: f32 = from_part_0[147];
+    let x800: f32 = from_part_0[148];
+    let x3236: f32 = from_part_1[84];
+    let x3242: f32 = from_part_1[85];
+    let x3250: f32 = from_part_1[86];
+    let x3256: f32 = from_part_1[87];
+    let x3261: f32 = from_part_1[88];
+    let x3267: f32 = from_part_1[89];
+    let x3273: f32 = from_part_1[90];
+    let x3278: f32 = from_part_1[91];
+    let x3284: f32 = from_part_1[92];
+    let x64: f32 = from_part_0[2];
+    let x71: f32 = from_part_0[7];
+    let x77: f32 = from_part_0[13];
+    let x806: f32 = from_part_0[149];
+    let x810: f32 = from_part_0[150];
+    let x813: f32 = from_part_0[151];
+    let x817: f32 = from_part_0[152];
+    let x820: f32 = from_part_0[153];
+    let x824: f32 = from_part_0[154];
+    let x825: f32 = from_part_0[155];
+    let x826: f32 = from_part_0[156];
+    let x827: f32 = from_part_0[157];
+    let x833: f32 = from_part_0[158];
+    let x837: f32 = from_part_0[159];
+    let x840: f32 = from_part_0[160];
+    let x844: f32 = from_part_0[161];
+    let x847: f32 = from_part_0[162];
+    let x851: f32 = from_part_0[163];
+    let x858: f32 = from_part_0[164];
+    let x859: f32 = from_part_0[165];
+    let x860: f32 = from_part_0[166];
+    let x867: f32 = from_part_0[167];
+    let x870: f32 = from_part_0[168];
+    let x874: f32 = from_part_0[169];
+    let x877: f32 = from_part_0[170];
+    let x881: f32 = from_part_0[171];
+    let x884: f32 = from_part_0[172];
+    let x891: f32 = from_part_0[173];
+    let x892: f32 = from_part_0[174];
+    let x893: f32 = from_part_0[175];
+    let x1378: f32 = from_part_0[353];
+    let x1379: f32 = from_part_0[354];
+    let x1380: f32 = from_part_0[355];
+    let x1536: f32 = from_part_0[356];
+    let x1537: f32 = from_part_0[357];
+    let x1538: f32 = from_part_0[358];
+    let x1539: f32 = from_part_0[359];
+    let x1540: f32 = from_part_0[360];
+    let x1541: f32 = from_part_0[361];
+    let x3411: f32 = from_part_1[99];
+    let x3412: f32 = from_part_1[100];
+    let x3413: f32 = from_part_1[101];
+    let x3546: f32 = from_part_1[102];
+    let x3547: f32 = from_part_1[103];
+    let x3548: f32 = from_part_1[104];
+    let x3549: f32 = from_part_1[105];
+    let x3550: f32 = from_part_1[106];
+    let x3551: f32 = from_part_1[107];
+    let x3231: f32 = from_part_1[81];
+    let x3232: f32 = from_part_1[82];
+    let x3233: f32 = from_part_1[83];
+    let x3369: f32 = from_part_1[93];
+    let x3370: f32 = from_part_1[94];
+    let x3371: f32 = from_part_1[95];
+    let x3372: f32 = from_part_1[96];
+    let x3373: f32 = from_part_1[97];
+    let x3374: f32 = from_part_1[98];
+    let x2929: f32 = from_part_1[60];
+    let x3084: f32 = from_part_1[69];
+    let x2930: f32 = from_part_1[61];
+    let x3085: f32 = from_part_1[70];
+    let x2931: f32 = from_part_1[62];
+    let x3086: f32 = from_part_1[71];
+    let x3063: f32 = from_part_1[63];
+    let x3188: f32 = from_part_1[72];
+    let x3064: f32 = from_part_1[64];
+    let x3189: f32 = from_part_1[73];
+    let x3065: f32 = from_part_1[65];
+    let x3190: f32 = from_part_1[74];
+    let x3066: f32 = from_part_1[66];
+    let x3191: f32 = from_part_1[75];
+    let x3067: f32 = from_part_1[67];
+    let x3192: f32 = from_part_1[76];
+    let x3068: f32 = from_part_1[68];
+    let x3193: f32 = from_part_1[77];
+    let x2767: f32 = from_part_1[51];
+    let x2768: f32 = from_part_1[52];
+    let x2769: f32 = from_part_1[53];
+    let x2901: f32 = from_part_1[54];
+    let x2902: f32 = from_part_1[55];
+    let x2903: f32 = from_part_1[56];
+    let x2904: f32 = from_part_1[57];
+    let x2905: f32 = from_part_1[58];
+    let x2906: f32 = from_part_1[59];
+    let x2605: f32 = from_part_1[42];
+    let x2606: f32 = from_part_1[43];
+    let x2607: f32 = from_part_1[44];
+    let x2739: f32 = from_part_1[45];
+    let x2740: f32 = from_part_1[46];
+    let x2741: f32 = from_part_1[47];
+    let x2742: f32 = from_part_1[48];
+    let x2743: f32 = from_part_1[49];
+    let x2744: f32 = from_part_1[50];
+    let x2422: f32 = from_part_1[33];
+    let x2423: f32 = from_part_1[34];
+    let x2424: f32 = from_part_1[35];
+    let x2577: f32 = from_part_1[36];
+    let x2578: f32 = from_part_1[37];
+    let x2579: f32 = from_part_1[38];
+    let x2580: f32 = from_part_1[39];
+    let x2581: f32 = from_part_1[40];
+    let x2582: f32 = from_part_1[41];
+    let x2118: f32 = from_part_1[15];
+    let x2282: f32 = from_part_1[24];
+    let x2119: f32 = from_part_1[16];
+    let x2283: f32 = from_part_1[25];
+    let x2120: f32 = from_part_1[17];
+    let x2284: f32 = from_part_1[26];
+    let x2253: f32 = from_part_1[18];
+    let x2386: f32 = from_part_1[27];
+    let x2254: f32 = from_part_1[19];
+    let x2387: f32 = from_part_1[28];
+    let x2255: f32 = from_part_1[20];
+    let x2388: f32 = from_part_1[29];
+    let x2256: f32 = from_part_1[21];
+    let x2389: f32 = from_part_1[30];
+    let x2257: f32 = from_part_1[22];
+    let x2390: f32 = from_part_1[31];
+    let x2258: f32 = from_part_1[23];
+    let x2391: f32 = from_part_1[32];
+    let x1941: f32 = from_part_1[6];
+    let x1942: f32 = from_part_1[7];
+    let x1943: f32 = from_part_1[8];
+    let x2076: f32 = from_part_1[9];
+    let x2077: f32 = from_part_1[10];
+    let x2078: f32 = from_part_1[11];
+    let x2079: f32 = from_part_1[12];
+    let x2080: f32 = from_part_1[13];
+    let x2081: f32 = from_part_1[14];
+    let x1747: f32 = from_part_0[386];
+    let x1748: f32 = from_part_0[387];
+    let x1749: f32 = from_part_0[388];
+    let x1899: f32 = from_part_1[0];
+    let x1900: f32 = from_part_1[1];
+    let x1901: f32 = from_part_1[2];
+    let x1902: f32 = from_part_1[3];
+    let x1903: f32 = from_part_1[4];
+    let x1904: f32 = from_part_1[5];
+    let x1578: f32 = from_part_0[365];
+    let x1579: f32 = from_part_0[366];
+    let x1580: f32 = from_part_0[367];
+    let x1713: f32 = from_part_0[377];
+    let x1714: f32 = from_part_0[378];
+    let x1715: f32 = from_part_0[379];
+    let x1716: f32 = from_part_0[380];
+    let x1717: f32 = from_part_0[381];
+    let x1718: f32 = from_part_0[382];
+    let x62: f32 = from_part_0[0];
+    let x67: f32 = from_part_0[5];
+    let x74: f32 = from_part_0[10];
+    let x75: f32 = from_part_0[11];
+    let x68: f32 = from_part_0[6];
+    let x63: f32 = from_part_0[1];
+    let x76: f32 = from_part_0[12];
+    let x65: f32 = from_part_0[3];
+    let x72: f32 = from_part_0[8];
+    let x80: f32 = from_part_0[14];
+    let x73: f32 = from_part_0[9];
+    let x66: f32 = from_part_0[4];
+    let x896: f32 = from_part_0[176];
+    let x899: f32 = from_part_0[177];
+    let x902: f32 = from_part_0[178];
+    let x905: f32 = from_part_0[179];
+    let x908: f32 = from_part_0[180];
+    let x911: f32 = from_part_0[181];
+    let x914: f32 = from_part_0[182];
+    let x917: f32 = from_part_0[183];
+    let x920: f32 = from_part_0[184];
+    let x923: f32 = from_part_0[185];
+    let x926: f32 = from_part_0[186];
+    let x929: f32 = from_part_0[187];
+    let x146: f32 = from_part_0[17];
+    let x130: f32 = from_part_0[16];
+    let x113: f32 = from_part_0[15];
+    let x932: f32 = from_part_0[188];
+    let x935: f32 = from_part_0[189];
+    let x938: f32 = from_part_0[190];
+    let x231: f32 = from_part_0[23];
+    let x216: f32 = from_part_0[20];
+    let x201: f32 = from_part_0[18];
+    let x941: f32 = from_part_0[191];
+    let x944: f32 = from_part_0[192];
+    let x947: f32 = from_part_0[193];
+    let x236: f32 = from_part_0[24];
+    let x221: f32 = from_part_0[21];
+    let x206: f32 = from_part_0[19];
+    let x950: f32 = from_part_0[194];
+    let x953: f32 = from_part_0[195];
+    let x956: f32 = from_part_0[196];
+    let x959: f32 = from_part_0[197];
+    let x962: f32 = from_part_0[198];
+    let x965: f32 = from_part_0[199];
+    let x968: f32 = from_part_0[200];
+    let x971: f32 = from_part_0[201];
+    let x974: f32 = from_part_0[202];
+    let x977: f32 = from_part_0[203];
+    let x980: f32 = from_part_0[204];
+    let x983: f32 = from_part_0[205];
+    let x471: f32 = from_part_0[71];
+    let x458: f32 = from_part_0[68];
+    let x445: f32 = from_part_0[65];
+    let x986: f32 = from_part_0[206];
+    let x989: f32 = from_part_0[207];
+    let x992: f32 = from_part_0[208];
+    let x476: f32 = from_part_0[72];
+    let x463: f32 = from_part_0[69];
+    let x450: f32 = from_part_0[66];
+    let x995: f32 = from_part_0[209];
+    let x998: f32 = from_part_0[210];
+    let x1001: f32 = from_part_0[211];
+    let x1004: f32 = from_part_0[212];
+    let x1007: f32 = from_part_0[213];
+    let x1010: f32 = from_part_0[214];
+    let x1013: f32 = from_part_0[215];
+    let x1016: f32 = from_part_0[216];
+    let x1019: f32 = from_part_0[217];
+    let x1022: f32 = from_part_0[218];
+    let x1025: f32 = from_part_0[219];
+    let x1028: f32 = from_part_0[220];
+    let x633: f32 = from_part_0[108];
+    let x626: f32 = from_part_0[106];
+    let x619: f32 = from_part_0[104];
+    let x1031: f32 = from_part_0[221];
+    let x1034: f32 = from_part_0[222];
+    let x1037: f32 = from_part_0[223];
+    let x1040: f32 = from_part_0[224];
+    let x1043: f32 = from_part_0[225];
+    let x1046: f32 = from_part_0[226];
+    let x1049: f32 = from_part_0[227];
+    let x1052: f32 = from_part_0[228];
+    let x1055: f32 = from_part_0[229];
+    let x1058: f32 = from_part_0[230];
+    let x1061: f32 = from_part_0[231];
+    let x1064: f32 = from_part_0[232];
+    let x1067: f32 = from_part_0[233];
+    let x1070: f32 = from_part_0[234];
+    let x1073: f32 = from_part_0[235];
+    let x1076: f32 = from_part_0[236];
+    let x1079: f32 = from_part_0[237];
+    let x1082: f32 = from_part_0[238];
+    let x1125: f32 = from_part_0[239];
+    let x1126: f32 = from_part_0[240];
+    let x1127: f32 = from_part_0[241];
+    let x1129: f32 = from_part_0[243];
+    let x1130: f32 = from_part_0[244];
+    let x1128: f32 = from_part_0[242];
+    let x1137: f32 = from_part_0[245];
+    let x1138: f32 = from_part_0[246];
+    let x1139: f32 = from_part_0[247];
+    let x1141: f32 = from_part_0[249];
+    let x1142: f32 = from_part_0[250];
+    let x1140: f32 = from_part_0[248];
     let x3576: f32 = x722 * 0.015211161f32;
     let x3577: f32 = x3575 + x3576;
     let x3578: f32 = x686 * 0.05433528f32;
@@ -5398,293 +5413,295 @@ fn centroidal_map_time_variation_part_2(
     let x5806: f32 = x1137 * x1579;
     let x5807: f32 = x1138 * x1578;
     let x5808: f32 = x5806 + x5807;
-    w[1] = x3584;
-    w[3] = x3585;
-    w[5] = x3586;
-    w[8] = x3719;
-    w[10] = x3720;
-    w[12] = x3721;
-    w[111] = x3722;
-    w[112] = x3723;
-    w[113] = x3724;
-    w[120] = x3771;
-    w[121] = x3772;
-    w[122] = x3773;
-    w[124] = x3941;
-    w[126] = x3942;
-    w[128] = x3943;
-    w[129] = x3944;
-    w[130] = x3945;
-    w[131] = x3946;
-    w[132] = x3966;
-    w[133] = x3967;
-    w[134] = x3968;
-    w[135] = x4091;
-    w[136] = x4092;
-    w[137] = x4093;
-    w[138] = x4094;
-    w[139] = x4095;
-    w[141] = x4096;
-    w[143] = x4119;
-    w[145] = x4120;
-    w[146] = x4121;
-    w[147] = x4253;
-    w[148] = x4254;
-    w[149] = x4255;
-    w[151] = x4256;
-    w[153] = x4257;
-    w[155] = x4258;
-    w[156] = x4285;
-    w[157] = x4286;
-    w[158] = x4287;
-    w[160] = x4419;
-    w[162] = x4420;
-    w[164] = x4421;
-    w[165] = x4422;
-    w[166] = x4423;
-    w[167] = x4424;
-    w[168] = x4449;
-    w[169] = x4450;
-    w[170] = x4451;
-    w[171] = x4583;
-    w[172] = x4584;
-    w[173] = x4585;
-    w[174] = x4586;
-    w[175] = x4587;
-    w[353] = x4588;
-    w[354] = x4590;
-    w[355] = x4591;
-    w[356] = x4592;
-    w[357] = x4593;
-    w[358] = x4594;
-    w[359] = x4595;
-    w[360] = x4596;
-    w[361] = x4597;
-    w[362] = x4598;
-    w[363] = x4600;
-    w[364] = x4601;
-    w[368] = x4602;
-    w[369] = x4603;
-    w[370] = x4604;
-    w[371] = x4605;
-    w[377] = x4606;
-    w[378] = x4607;
-    w[379] = x4608;
-    w[380] = x4610;
-    w[381] = x4611;
-    w[382] = x4612;
-    w[396] = x4613;
-    w[397] = x4614;
-    w[398] = x4615;
-    w[399] = x4616;
-    w[400] = x4617;
-    w[401] = x4618;
-    w[402] = x4629;
-    w[403] = x4630;
-    w[404] = x4631;
-    w[405] = x4632;
-    w[406] = x4633;
-    w[407] = x4634;
-    w[408] = x4635;
-    w[409] = x4636;
-    w[410] = x4637;
-    w[411] = x4638;
-    w[412] = x4639;
-    w[413] = x4640;
-    w[414] = x4641;
-    w[415] = x4642;
-    w[416] = x4643;
-    w[417] = x4644;
-    w[418] = x4645;
-    w[419] = x4646;
-    w[420] = x4647;
-    w[421] = x4648;
-    w[422] = x4649;
-    w[423] = x4650;
-    w[424] = x4651;
-    w[425] = x4652;
-    w[426] = x4653;
-    w[427] = x4654;
-    w[428] = x4655;
-    w[429] = x4667;
-    w[430] = x4668;
-    w[431] = x4669;
-    w[432] = x4670;
-    w[433] = x4671;
-    w[434] = x4672;
-    w[435] = x4673;
-    w[436] = x4674;
-    w[437] = x4675;
-    w[438] = x4677;
-    w[439] = x4678;
-    w[440] = x4679;
-    w[441] = x4680;
-    w[442] = x4681;
-    w[443] = x4682;
-    w[444] = x4683;
-    w[445] = x4684;
-    w[446] = x4685;
-    w[447] = x4687;
-    w[448] = x4688;
-    w[449] = x4689;
-    w[450] = x4690;
-    w[451] = x4691;
-    w[452] = x4692;
-    w[453] = x4693;
-    w[454] = x4694;
-    w[455] = x4695;
-    w[456] = x4697;
-    w[457] = x4698;
-    w[458] = x4699;
-    w[459] = x4700;
-    w[460] = x4701;
-    w[461] = x4702;
-    w[462] = x4703;
-    w[463] = x4704;
-    w[464] = x4705;
-    w[465] = x4716;
-    w[466] = x4717;
-    w[467] = x4718;
-    w[468] = x4719;
-    w[469] = x4720;
-    w[470] = x4721;
-    w[471] = x4722;
-    w[472] = x4723;
-    w[473] = x4724;
-    w[474] = x4725;
-    w[475] = x4726;
-    w[476] = x4727;
-    w[477] = x4728;
-    w[478] = x4729;
-    w[479] = x4730;
-    w[480] = x4731;
-    w[481] = x4732;
-    w[482] = x4733;
-    w[483] = x4734;
-    w[484] = x4735;
-    w[485] = x4736;
-    w[486] = x4737;
-    w[487] = x4738;
-    w[488] = x4739;
-    w[489] = x4740;
-    w[490] = x4741;
-    w[491] = x4742;
-    w[492] = x4743;
-    w[493] = x4744;
-    w[494] = x4745;
-    w[495] = x4746;
-    w[496] = x4747;
-    w[497] = x4748;
-    w[498] = x4749;
-    w[499] = x4750;
-    w[500] = x4751;
-    w[501] = x4753;
-    w[502] = x4754;
-    w[503] = x4755;
-    w[504] = x4756;
-    w[505] = x4757;
-    w[506] = x4758;
-    w[507] = x4759;
-    w[508] = x4760;
-    w[509] = x4761;
-    w[510] = x4763;
-    w[511] = x4764;
-    w[512] = x4765;
-    w[513] = x4766;
-    w[514] = x4768;
-    w[515] = x4769;
-    w[516] = x4779;
-    w[517] = x4780;
-    w[518] = x4781;
-    w[519] = x4791;
-    w[520] = x4792;
-    w[521] = x4793;
-    w[522] = x4806;
-    w[523] = x4807;
-    w[524] = x4808;
-    w[525] = x4839;
-    w[526] = x4840;
-    w[527] = x4841;
-    w[528] = x4872;
-    w[529] = x4873;
-    w[530] = x4874;
-    w[531] = x4914;
-    w[532] = x4915;
-    w[533] = x4916;
-    w[534] = x4956;
-    w[535] = x4957;
-    w[536] = x4958;
-    w[537] = x4998;
-    w[538] = x4999;
-    w[539] = x5000;
-    w[540] = x5040;
-    w[541] = x5041;
-    w[542] = x5042;
-    w[543] = x5082;
-    w[544] = x5083;
-    w[545] = x5084;
-    w[546] = x5124;
-    w[547] = x5125;
-    w[548] = x5126;
-    w[549] = x5166;
-    w[550] = x5167;
-    w[551] = x5168;
-    w[552] = x5208;
-    w[553] = x5209;
-    w[554] = x5210;
-    w[555] = x5250;
-    w[556] = x5251;
-    w[557] = x5252;
-    w[558] = x5292;
-    w[559] = x5293;
-    w[560] = x5294;
-    w[561] = x5334;
-    w[562] = x5335;
-    w[563] = x5336;
-    w[564] = x5376;
-    w[565] = x5377;
-    w[566] = x5378;
-    w[567] = x5418;
-    w[568] = x5419;
-    w[569] = x5420;
-    w[570] = x5460;
-    w[571] = x5461;
-    w[572] = x5462;
-    w[573] = x5502;
-    w[574] = x5503;
-    w[575] = x5504;
-    w[576] = x5544;
-    w[577] = x5545;
-    w[578] = x5546;
-    w[579] = x5586;
-    w[580] = x5587;
-    w[581] = x5588;
-    w[582] = x5628;
-    w[583] = x5629;
-    w[584] = x5630;
-    w[585] = x5670;
-    w[586] = x5671;
-    w[587] = x5672;
-    w[588] = x5736;
-    w[589] = x5737;
-    w[590] = x5738;
-    w[591] = x5739;
-    w[592] = x5740;
-    w[593] = x5741;
-    w[594] = x5754;
-    w[595] = x5755;
-    w[596] = x5756;
-    w[597] = x5793;
-    w[598] = x5794;
-    w[599] = x5795;
-    w[600] = x5796;
-    w[601] = x5797;
-    w[602] = x5798;
-    w[603] = x5800;
-    w[604] = x5802;
-    w[605] = x5804;
-    w[606] = x5805;
-    w[607] = x5808;
+    [
+        x3584,
+        x3585,
+        x3586,
+        x3719,
+        x3720,
+        x3721,
+        x3722,
+        x3723,
+        x3724,
+        x3771,
+        x3772,
+        x3773,
+        x3941,
+        x3942,
+        x3943,
+        x3944,
+        x3945,
+        x3946,
+        x3966,
+        x3967,
+        x3968,
+        x4091,
+        x4092,
+        x4093,
+        x4094,
+        x4095,
+        x4096,
+        x4119,
+        x4120,
+        x4121,
+        x4253,
+        x4254,
+        x4255,
+        x4256,
+        x4257,
+        x4258,
+        x4285,
+        x4286,
+        x4287,
+        x4419,
+        x4420,
+        x4421,
+        x4422,
+        x4423,
+        x4424,
+        x4449,
+        x4450,
+        x4451,
+        x4583,
+        x4584,
+        x4585,
+        x4586,
+        x4587,
+        x4588,
+        x4590,
+        x4591,
+        x4592,
+        x4593,
+        x4594,
+        x4595,
+        x4596,
+        x4597,
+        x4598,
+        x4600,
+        x4601,
+        x4602,
+        x4603,
+        x4604,
+        x4605,
+        x4606,
+        x4607,
+        x4608,
+        x4610,
+        x4611,
+        x4612,
+        x4613,
+        x4614,
+        x4615,
+        x4616,
+        x4617,
+        x4618,
+        x4629,
+        x4630,
+        x4631,
+        x4632,
+        x4633,
+        x4634,
+        x4635,
+        x4636,
+        x4637,
+        x4638,
+        x4639,
+        x4640,
+        x4641,
+        x4642,
+        x4643,
+        x4644,
+        x4645,
+        x4646,
+        x4647,
+        x4648,
+        x4649,
+        x4650,
+        x4651,
+        x4652,
+        x4653,
+        x4654,
+        x4655,
+        x4667,
+        x4668,
+        x4669,
+        x4670,
+        x4671,
+        x4672,
+        x4673,
+        x4674,
+        x4675,
+        x4677,
+        x4678,
+        x4679,
+        x4680,
+        x4681,
+        x4682,
+        x4683,
+        x4684,
+        x4685,
+        x4687,
+        x4688,
+        x4689,
+        x4690,
+        x4691,
+        x4692,
+        x4693,
+        x4694,
+        x4695,
+        x4697,
+        x4698,
+        x4699,
+        x4700,
+        x4701,
+        x4702,
+        x4703,
+        x4704,
+        x4705,
+        x4716,
+        x4717,
+        x4718,
+        x4719,
+        x4720,
+        x4721,
+        x4722,
+        x4723,
+        x4724,
+        x4725,
+        x4726,
+        x4727,
+        x4728,
+        x4729,
+        x4730,
+        x4731,
+        x4732,
+        x4733,
+        x4734,
+        x4735,
+        x4736,
+        x4737,
+        x4738,
+        x4739,
+        x4740,
+        x4741,
+        x4742,
+        x4743,
+        x4744,
+        x4745,
+        x4746,
+        x4747,
+        x4748,
+        x4749,
+        x4750,
+        x4751,
+        x4753,
+        x4754,
+        x4755,
+        x4756,
+        x4757,
+        x4758,
+        x4759,
+        x4760,
+        x4761,
+        x4763,
+        x4764,
+        x4765,
+        x4766,
+        x4768,
+        x4769,
+        x4779,
+        x4780,
+        x4781,
+        x4791,
+        x4792,
+        x4793,
+        x4806,
+        x4807,
+        x4808,
+        x4839,
+        x4840,
+        x4841,
+        x4872,
+        x4873,
+        x4874,
+        x4914,
+        x4915,
+        x4916,
+        x4956,
+        x4957,
+        x4958,
+        x4998,
+        x4999,
+        x5000,
+        x5040,
+        x5041,
+        x5042,
+        x5082,
+        x5083,
+        x5084,
+        x5124,
+        x5125,
+        x5126,
+        x5166,
+        x5167,
+        x5168,
+        x5208,
+        x5209,
+        x5210,
+        x5250,
+        x5251,
+        x5252,
+        x5292,
+        x5293,
+        x5294,
+        x5334,
+        x5335,
+        x5336,
+        x5376,
+        x5377,
+        x5378,
+        x5418,
+        x5419,
+        x5420,
+        x5460,
+        x5461,
+        x5462,
+        x5502,
+        x5503,
+        x5504,
+        x5544,
+        x5545,
+        x5546,
+        x5586,
+        x5587,
+        x5588,
+        x5628,
+        x5629,
+        x5630,
+        x5670,
+        x5671,
+        x5672,
+        x5736,
+        x5737,
+        x5738,
+        x5739,
+        x5740,
+        x5741,
+        x5754,
+        x5755,
+        x5756,
+        x5793,
+        x5794,
+        x5795,
+        x5796,
+        x5797,
+        x5798,
+        x5800,
+        x5802,
+        x5804,
+        x5805,
+        x5808,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -5692,310 +5709,312 @@ fn centroidal_map_time_variation_part_3(
     q: &[f32; crate::NQ],
     v: &[f32; crate::NV],
     out: &mut [[f32; crate::NV]; 6],
-    w: &mut [f32; 650],
-) {
-    let x1137: f32 = w[245];
-    let x1580: f32 = w[367];
-    let x1139: f32 = w[247];
-    let x1578: f32 = w[365];
-    let x5800: f32 = w[603];
-    let x1138: f32 = w[246];
-    let x1579: f32 = w[366];
-    let x5802: f32 = w[604];
-    let x5805: f32 = w[606];
-    let x5804: f32 = w[605];
-    let x5793: f32 = w[597];
-    let x5794: f32 = w[598];
-    let x5808: f32 = w[607];
-    let x5795: f32 = w[599];
-    let x5796: f32 = w[600];
-    let x5797: f32 = w[601];
-    let x5798: f32 = w[602];
-    let x1149: f32 = w[251];
-    let x1150: f32 = w[252];
-    let x1151: f32 = w[253];
-    let x1153: f32 = w[255];
-    let x1749: f32 = w[388];
-    let x1154: f32 = w[256];
-    let x1748: f32 = w[387];
-    let x1747: f32 = w[386];
-    let x1152: f32 = w[254];
-    let x1900: f32 = w[25];
-    let x1901: f32 = w[26];
-    let x1902: f32 = w[27];
-    let x1903: f32 = w[28];
-    let x1904: f32 = w[29];
-    let x1899: f32 = w[22];
-    let x1161: f32 = w[257];
-    let x1162: f32 = w[258];
-    let x1163: f32 = w[259];
-    let x1165: f32 = w[261];
-    let x1943: f32 = w[32];
-    let x1166: f32 = w[262];
-    let x1942: f32 = w[31];
-    let x1941: f32 = w[30];
-    let x1164: f32 = w[260];
-    let x2077: f32 = w[34];
-    let x2078: f32 = w[35];
-    let x2079: f32 = w[36];
-    let x2080: f32 = w[37];
-    let x2081: f32 = w[38];
-    let x2076: f32 = w[33];
-    let x1173: f32 = w[263];
-    let x1174: f32 = w[264];
-    let x1175: f32 = w[265];
-    let x1177: f32 = w[267];
-    let x2120: f32 = w[41];
-    let x1178: f32 = w[268];
-    let x2119: f32 = w[40];
-    let x2118: f32 = w[39];
-    let x1176: f32 = w[266];
-    let x2254: f32 = w[43];
-    let x2255: f32 = w[44];
-    let x2256: f32 = w[45];
-    let x2257: f32 = w[46];
-    let x2258: f32 = w[47];
-    let x2253: f32 = w[42];
-    let x1185: f32 = w[269];
-    let x1186: f32 = w[270];
-    let x1187: f32 = w[271];
-    let x1189: f32 = w[273];
-    let x2284: f32 = w[50];
-    let x1190: f32 = w[274];
-    let x2283: f32 = w[49];
-    let x2282: f32 = w[48];
-    let x1188: f32 = w[272];
-    let x2387: f32 = w[52];
-    let x2388: f32 = w[53];
-    let x2389: f32 = w[54];
-    let x2390: f32 = w[55];
-    let x2391: f32 = w[56];
-    let x2386: f32 = w[51];
-    let x1197: f32 = w[275];
-    let x1198: f32 = w[276];
-    let x1199: f32 = w[277];
-    let x1201: f32 = w[279];
-    let x2424: f32 = w[59];
-    let x1202: f32 = w[280];
-    let x2423: f32 = w[58];
-    let x2422: f32 = w[57];
-    let x1200: f32 = w[278];
-    let x2578: f32 = w[61];
-    let x2579: f32 = w[62];
-    let x2580: f32 = w[63];
-    let x2581: f32 = w[64];
-    let x2582: f32 = w[67];
-    let x2577: f32 = w[60];
-    let x1209: f32 = w[281];
-    let x1210: f32 = w[282];
-    let x1211: f32 = w[283];
-    let x1213: f32 = w[285];
-    let x2607: f32 = w[74];
-    let x1214: f32 = w[286];
-    let x2606: f32 = w[73];
-    let x2605: f32 = w[70];
-    let x1212: f32 = w[284];
-    let x2740: f32 = w[76];
-    let x2741: f32 = w[77];
-    let x2742: f32 = w[78];
-    let x2743: f32 = w[79];
-    let x2744: f32 = w[80];
-    let x2739: f32 = w[75];
-    let x1221: f32 = w[287];
-    let x1222: f32 = w[288];
-    let x1223: f32 = w[289];
-    let x1225: f32 = w[291];
-    let x2769: f32 = w[83];
-    let x1226: f32 = w[292];
-    let x2768: f32 = w[82];
-    let x2767: f32 = w[81];
-    let x1224: f32 = w[290];
-    let x2902: f32 = w[85];
-    let x2903: f32 = w[86];
-    let x2904: f32 = w[87];
-    let x2905: f32 = w[88];
-    let x2906: f32 = w[89];
-    let x2901: f32 = w[84];
-    let x1233: f32 = w[293];
-    let x1234: f32 = w[294];
-    let x1235: f32 = w[295];
-    let x1237: f32 = w[297];
-    let x2931: f32 = w[92];
-    let x1238: f32 = w[298];
-    let x2930: f32 = w[91];
-    let x2929: f32 = w[90];
-    let x1236: f32 = w[296];
-    let x3064: f32 = w[94];
-    let x3065: f32 = w[95];
-    let x3066: f32 = w[96];
-    let x3067: f32 = w[97];
-    let x3068: f32 = w[98];
-    let x3063: f32 = w[93];
-    let x1245: f32 = w[299];
-    let x1246: f32 = w[300];
-    let x1247: f32 = w[301];
-    let x1249: f32 = w[303];
-    let x3086: f32 = w[101];
-    let x1250: f32 = w[304];
-    let x3085: f32 = w[100];
-    let x3084: f32 = w[99];
-    let x1248: f32 = w[302];
-    let x3189: f32 = w[103];
-    let x3190: f32 = w[105];
-    let x3191: f32 = w[107];
-    let x3192: f32 = w[109];
-    let x3193: f32 = w[110];
-    let x3188: f32 = w[102];
-    let x1257: f32 = w[305];
-    let x1258: f32 = w[306];
-    let x1259: f32 = w[307];
-    let x1261: f32 = w[309];
-    let x3233: f32 = w[119];
-    let x1262: f32 = w[310];
-    let x3232: f32 = w[117];
-    let x3231: f32 = w[115];
-    let x1260: f32 = w[308];
-    let x3370: f32 = w[373];
-    let x3371: f32 = w[374];
-    let x3372: f32 = w[375];
-    let x3373: f32 = w[376];
-    let x3374: f32 = w[383];
-    let x3369: f32 = w[372];
-    let x1269: f32 = w[311];
-    let x1270: f32 = w[312];
-    let x1271: f32 = w[313];
-    let x1273: f32 = w[315];
-    let x3413: f32 = w[389];
-    let x1274: f32 = w[316];
-    let x3412: f32 = w[385];
-    let x3411: f32 = w[384];
-    let x1272: f32 = w[314];
-    let x3547: f32 = w[391];
-    let x3548: f32 = w[392];
-    let x3549: f32 = w[393];
-    let x3550: f32 = w[394];
-    let x3551: f32 = w[395];
-    let x3546: f32 = w[390];
-    let x1281: f32 = w[317];
-    let x1282: f32 = w[318];
-    let x1283: f32 = w[319];
-    let x1285: f32 = w[321];
-    let x3586: f32 = w[5];
-    let x1286: f32 = w[322];
-    let x3585: f32 = w[3];
-    let x3584: f32 = w[1];
-    let x1284: f32 = w[320];
-    let x3720: f32 = w[10];
-    let x3721: f32 = w[12];
-    let x3722: f32 = w[111];
-    let x3723: f32 = w[112];
-    let x3724: f32 = w[113];
-    let x3719: f32 = w[8];
-    let x1293: f32 = w[323];
-    let x1294: f32 = w[324];
-    let x1295: f32 = w[325];
-    let x1297: f32 = w[327];
-    let x3773: f32 = w[122];
-    let x1298: f32 = w[328];
-    let x3772: f32 = w[121];
-    let x3771: f32 = w[120];
-    let x1296: f32 = w[326];
-    let x3942: f32 = w[126];
-    let x3943: f32 = w[128];
-    let x3944: f32 = w[129];
-    let x3945: f32 = w[130];
-    let x3946: f32 = w[131];
-    let x3941: f32 = w[124];
-    let x1305: f32 = w[329];
-    let x1306: f32 = w[330];
-    let x1307: f32 = w[331];
-    let x1309: f32 = w[333];
-    let x3968: f32 = w[134];
-    let x1310: f32 = w[334];
-    let x3967: f32 = w[133];
-    let x3966: f32 = w[132];
-    let x1308: f32 = w[332];
-    let x4092: f32 = w[136];
-    let x4093: f32 = w[137];
-    let x4094: f32 = w[138];
-    let x4095: f32 = w[139];
-    let x4096: f32 = w[141];
-    let x4091: f32 = w[135];
-    let x1317: f32 = w[335];
-    let x1318: f32 = w[336];
-    let x1319: f32 = w[337];
-    let x1321: f32 = w[339];
-    let x4121: f32 = w[146];
-    let x1322: f32 = w[340];
-    let x4120: f32 = w[145];
-    let x4119: f32 = w[143];
-    let x1320: f32 = w[338];
-    let x4254: f32 = w[148];
-    let x4255: f32 = w[149];
-    let x4256: f32 = w[151];
-    let x4257: f32 = w[153];
-    let x4258: f32 = w[155];
-    let x4253: f32 = w[147];
-    let x1329: f32 = w[341];
-    let x1330: f32 = w[342];
-    let x1331: f32 = w[343];
-    let x1333: f32 = w[345];
-    let x4287: f32 = w[158];
-    let x1334: f32 = w[346];
-    let x4286: f32 = w[157];
-    let x4285: f32 = w[156];
-    let x1332: f32 = w[344];
-    let x4420: f32 = w[162];
-    let x4421: f32 = w[164];
-    let x4422: f32 = w[165];
-    let x4423: f32 = w[166];
-    let x4424: f32 = w[167];
-    let x4419: f32 = w[160];
-    let x1341: f32 = w[347];
-    let x1342: f32 = w[348];
-    let x1343: f32 = w[349];
-    let x1345: f32 = w[351];
-    let x4451: f32 = w[170];
-    let x1346: f32 = w[352];
-    let x4450: f32 = w[169];
-    let x4449: f32 = w[168];
-    let x1344: f32 = w[350];
-    let x4584: f32 = w[172];
-    let x4585: f32 = w[173];
-    let x4586: f32 = w[174];
-    let x4587: f32 = w[175];
-    let x4588: f32 = w[353];
-    let x4583: f32 = w[171];
-    let x5670: f32 = w[585];
-    let x5671: f32 = w[586];
-    let x5672: f32 = w[587];
-    let x5736: f32 = w[588];
-    let x5737: f32 = w[589];
-    let x5738: f32 = w[590];
-    let x5739: f32 = w[591];
-    let x5740: f32 = w[592];
-    let x5741: f32 = w[593];
-    let x5754: f32 = w[594];
-    let x5755: f32 = w[595];
-    let x5756: f32 = w[596];
-    let x75: f32 = w[11];
-    let x1129: f32 = w[243];
-    let x68: f32 = w[6];
-    let x1130: f32 = w[244];
-    let x62: f32 = w[0];
-    let x1128: f32 = w[242];
-    let x4754: f32 = w[502];
-    let x4755: f32 = w[503];
-    let x4753: f32 = w[501];
-    let x4764: f32 = w[511];
-    let x4765: f32 = w[512];
-    let x4763: f32 = w[510];
-    let x4769: f32 = w[515];
-    let x4768: f32 = w[514];
-    let x4766: f32 = w[513];
-    let x77: f32 = w[13];
-    let x71: f32 = w[7];
-    let x64: f32 = w[2];
+    from_part_0: &[f32; 400],
+    from_part_1: &[f32; 111],
+    from_part_2: &[f32; 287],
+) -> [f32; 188] {
+    let x1137: f32 = from_part_0[245];
+    let x1580: f32 = from_part_0[367];
+    let x1139: f32 = from_part_0[247];
+    let x1578: f32 = from_part_0[365];
+    let x5800: f32 = from_part_2[282];
+    let x1138: f32 = from_part_0[246];
+    let x1579: f32 = from_part_0[366];
+    let x5802: f32 = from_part_2[283];
+    let x5805: f32 = from_part_2[285];
+    let x5804: f32 = from_part_2[284];
+    let x5793: f32 = from_part_2[276];
+    let x5794: f32 = from_part_2[277];
+    let x5808: f32 = from_part_2[286];
+    let x5795: f32 = from_part_2[278];
+    let x5796: f32 = from_part_2[279];
+    let x5797: f32 = from_part_2[280];
+    let x5798: f32 = from_part_2[281];
+    let x1149: f32 = from_part_0[251];
+    let x1150: f32 = from_part_0[252];
+    let x1151: f32 = from_part_0[253];
+    let x1153: f32 = from_part_0[255];
+    let x1749: f32 = from_part_0[388];
+    let x1154: f32 = from_part_0[256];
+    let x1748: f32 = from_part_0[387];
+    let x1747: f32 = from_part_0[386];
+    let x1152: f32 = from_part_0[254];
+    let x1900: f32 = from_part_1[1];
+    let x1901: f32 = from_part_1[2];
+    let x1902: f32 = from_part_1[3];
+    let x1903: f32 = from_part_1[4];
+    let x1904: f32 = from_part_1[5];
+    let x1899: f32 = from_part_1[0];
+    let x1161: f32 = from_part_0[257];
+    let x1162: f32 = from_part_0[258];
+    let x1163: f32 = from_part_0[259];
+    let x1165: f32 = from_part_0[261];
+    let x1943: f32 = from_part_1[8];
+    let x1166: f32 = from_part_0[262];
+    let x1942: f32 = from_part_1[7];
+    let x1941: f32 = from_part_1[6];
+    let x1164: f32 = from_part_0[260];
+    let x2077: f32 = from_part_1[10];
+    let x2078: f32 = from_part_1[11];
+    let x2079: f32 = from_part_1[12];
+    let x2080: f32 = from_part_1[13];
+    let x2081: f32 = from_part_1[14];
+    let x2076: f32 = from_part_1[9];
+    let x1173: f32 = from_part_0[263];
+    let x1174: f32 = from_part_0[264];
+    let x1175: f32 = from_part_0[265];
+    let x1177: f32 = from_part_0[267];
+    let x2120: f32 = from_part_1[17];
+    let x1178: f32 = from_part_0[268];
+    let x2119: f32 = from_part_1[16];
+    let x2118: f32 = from_part_1[15];
+    let x1176: f32 = from_part_0[266];
+    let x2254: f32 = from_part_1[19];
+    let x2255: f32 = from_part_1[20];
+    let x2256: f32 = from_part_1[21];
+    let x2257: f32 = from_part_1[22];
+    let x2258: f32 = from_part_1[23];
+    let x2253: f32 = from_part_1[18];
+    let x1185: f32 = from_part_0[269];
+    let x1186: f32 = from_part_0[270];
+    let x1187: f32 = from_part_0[271];
+    let x1189: f32 = from_part_0[273];
+    let x2284: f32 = from_part_1[26];
+    let x1190: f32 = from_part_0[274];
+    let x2283: f32 = from_part_1[25];
+    let x2282: f32 = from_part_1[24];
+    let x1188: f32 = from_part_0[272];
+    let x2387: f32 = from_part_1[28];
+    let x2388: f32 = from_part_1[29];
+    let x2389: f32 = from_part_1[30];
+    let x2390: f32 = from_part_1[31];
+    let x2391: f32 = from_part_1[32];
+    let x2386: f32 = from_part_1[27];
+    let x1197: f32 = from_part_0[275];
+    let x1198: f32 = from_part_0[276];
+    let x1199: f32 = from_part_0[277];
+    let x1201: f32 = from_part_0[279];
+    let x2424: f32 = from_part_1[35];
+    let x1202: f32 = from_part_0[280];
+    let x2423: f32 = from_part_1[34];
+    let x2422: f32 = from_part_1[33];
+    let x1200: f32 = from_part_0[278];
+    let x2578: f32 = from_part_1[37];
+    let x2579: f32 = from_part_1[38];
+    let x2580: f32 = from_part_1[39];
+    let x2581: f32 = from_part_1[40];
+    let x2582: f32 = from_part_1[41];
+    let x2577: f32 = from_part_1[36];
+    let x1209: f32 = from_part_0[281];
+    let x1210: f32 = from_part_0[282];
+    let x1211: f32 = from_part_0[283];
+    let x1213: f32 = from_part_0[285];
+    let x2607: f32 = from_part_1[44];
+    let x1214: f32 = from_part_0[286];
+    let x2606: f32 = from_part_1[43];
+    let x2605: f32 = from_part_1[42];
+    let x1212: f32 = from_part_0[284];
+    let x2740: f32 = from_part_1[46];
+    let x2741: f32 = from_part_1[47];
+    let x2742: f32 = from_part_1[48];
+    let x2743: f32 = from_part_1[49];
+    let x2744: f32 = from_part_1[50];
+    let x2739: f32 = from_part_1[45];
+    let x1221: f32 = from_part_0[287];
+    let x1222: f32 = from_part_0[288];
+    let x1223: f32 = from_part_0[289];
+    let x1225: f32 = from_part_0[291];
+    let x2769: f32 = from_part_1[53];
+    let x1226: f32 = from_part_0[292];
+    let x2768: f32 = from_part_1[52];
+    let x2767: f32 = from_part_1[51];
+    let x1224: f32 = from_part_0[290];
+    let x2902: f32 = from_part_1[55];
+    let x2903: f32 = from_part_1[56];
+    let x2904: f32 = from_part_1[57];
+    let x2905: f32 = from_part_1[58];
+    let x2906: f32 = from_part_1[59];
+    let x2901: f32 = from_part_1[54];
+    let x1233: f32 = from_part_0[293];
+    let x1234: f32 = from_part_0[294];
+    let x1235: f32 = from_part_0[295];
+    let x1237: f32 = from_part_0[297];
+    let x2931: f32 = from_part_1[62];
+    let x1238: f32 = from_part_0[298];
+    let x2930: f32 = from_part_1[61];
+    let x2929: f32 = from_part_1[60];
+    let x1236: f32 = from_part_0[296];
+    let x3064: f32 = from_part_1[64];
+    let x3065: f32 = from_part_1[65];
+    let x3066: f32 = from_part_1[66];
+    let x3067: f32 = from_part_1[67];
+    let x3068: f32 = from_part_1[68];
+    let x3063: f32 = from_part_1[63];
+    let x1245: f32 = from_part_0[299];
+    let x1246: f32 = from_part_0[300];
+    let x1247: f32 = from_part_0[301];
+    let x1249: f32 = from_part_0[303];
+    let x3086: f32 = from_part_1[71];
+    let x1250: f32 = from_part_0[304];
+    let x3085: f32 = from_part_1[70];
+    let x3084: f32 = from_part_1[69];
+    let x1248: f32 = from_part_0[302];
+    let x3189: f32 = from_part_1[73];
+    let x3190: f32 = from_part_1[74];
+    let x3191: f32 = from_part_1[75];
+    let x3192: f32 = from_part_1[76];
+    let x3193: f32 = from_part_1[77];
+    let x3188: f32 = from_part_1[72];
+    let x1257: f32 = from_part_0[305];
+    let x1258: f32 = from_part_0[306];
+    let x1259: f32 = from_part_0[307];
+    let x1261: f32 = from_part_0[309];
+    let x3233: f32 = from_part_1[83];
+    let x1262: f32 = from_part_0[310];
+    let x3232: f32 = from_part_1[82];
+    let x3231: f32 = from_part_1[81];
+    let x1260: f32 = from_part_0[308];
+    let x3370: f32 = from_part_1[94];
+    let x3371: f32 = from_part_1[95];
+    let x3372: f32 = from_part_1[96];
+    let x3373: f32 = from_part_1[97];
+    let x3374: f32 = from_part_1[98];
+    let x3369: f32 = from_part_1[93];
+    let x1269: f32 = from_part_0[311];
+    let x1270: f32 = from_part_0[312];
+    let x1271: f32 = from_part_0[313];
+    let x1273: f32 = from_part_0[315];
+    let x3413: f32 = from_part_1[101];
+    let x1274: f32 = from_part_0[316];
+    let x3412: f32 = from_part_1[100];
+    let x3411: f32 = from_part_1[99];
+    let x1272: f32 = from_part_0[314];
+    let x3547: f32 = from_part_1[103];
+    let x3548: f32 = from_part_1[104];
+    let x3549: f32 = from_part_1[105];
+    let x3550: f32 = from_part_1[106];
+    let x3551: f32 = from_part_1[107];
+    let x3546: f32 = from_part_1[102];
+    let x1281: f32 = from_part_0[317];
+    let x1282: f32 = from_part_0[318];
+    let x1283: f32 = from_part_0[319];
+    let x1285: f32 = from_part_0[321];
+    let x3586: f32 = from_part_2[2];
+    let x1286: f32 = from_part_0[322];
+    let x3585: f32 = from_part_2[1];
+    let x3584: f32 = from_part_2[0];
+    let x1284: f32 = from_part_0[320];
+    let x3720: f32 = from_part_2[4];
+    let x3721: f32 = from_part_2[5];
+    let x3722: f32 = from_part_2[6];
+    let x3723: f32 = from_part_2[7];
+    let x3724: f32 = from_part_2[8];
+    let x3719: f32 = from_part_2[3];
+    let x1293: f32 = from_part_0[323];
+    let x1294: f32 = from_part_0[324];
+    let x1295: f32 = from_part_0[325];
+    let x1297: f32 = from_part_0[327];
+    let x3773: f32 = from_part_2[11];
+    let x1298: f32 = from_part_0[328];
+    let x3772: f32 = from_part_2[10];
+    let x3771: f32 = from_part_2[9];
+    let x1296: f32 = from_part_0[326];
+    let x3942: f32 = from_part_2[13];
+    let x3943: f32 = from_part_2[14];
+    let x3944: f32 = from_part_2[15];
+    let x3945: f32 = from_part_2[16];
+    let x3946: f32 = from_part_2[17];
+    let x3941: f32 = from_part_2[12];
+    let x1305: f32 = from_part_0[329];
+    let x1306: f32 = from_part_0[330];
+    let x1307: f32 = from_part_0[331];
+    let x1309: f32 = from_part_0[333];
+    let x3968: f32 = from_part_2[20];
+    let x1310: f32 = from_part_0[334];
+    let x3967: f32 = from_part_2[19];
+    let x3966: f32 = from_part_2[18];
+    let x1308: f32 = from_part_0[332];
+    let x4092: f32 = from_part_2[22];
+    let x4093: f32 = from_part_2[23];
+    let x4094: f32 = from_part_2[24];
+    let x4095: f32 = from_part_2[25];
+    let x4096: f32 = from_part_2[26];
+    let x4091: f32 = from_part_2[21];
+    let x1317: f32 = from_part_0[335];
+    let x1318: f32 = from_part_0[336];
+    let x1319: f32 = from_part_0[337];
+    let x1321: f32 = from_part_0[339];
+    let x4121: f32 = from_part_2[29];
+    let x1322: f32 = from_part_0[340];
+    let x4120: f32 = from_part_2[28];
+    let x4119: f32 = from_part_2[27];
+    let x1320: f32 = from_part_0[338];
+    let x4254: f32 = from_part_2[31];
+    let x4255: f32 = from_part_2[32];
+    let x4256: f32 = from_part_2[33];
+    let x4257: f32 = from_part_2[34];
+    let x4258: f32 = from_part_2[35];
+    let x4253: f32 = from_part_2[30];
+    let x1329: f32 = from_part_0[341];
+    let x1330: f32 = from_part_0[342];
+    let x1331: f32 = from_part_0[343];
+    let x1333: f32 = from_part_0[345];
+    let x4287: f32 = from_part_2[38];
+    let x1334: f32 = from_part_0[346];
+    let x4286: f32 = from_part_2[37];
+    let x4285: f32 = from_part_2[36];
+    let x1332: f32 = from_part_0[344];
+    let x4420: f32 = from_part_2[40];
+    let x4421: f32 = from_part_2[41];
+    let x4422: f32 = from_part_2[42];
+    let x4423: f32 = from_part_2[43];
+    let x4424: f32 = from_part_2[44];
+    let x4419: f32 = from_part_2[39];
+    let x1341: f32 = from_part_0[347];
+    let x1342: f32 = from_part_0[348];
+    let x1343: f32 = from_part_0[349];
+    let x1345: f32 = from_part_0[351];
+    let x4451: f32 = from_part_2[47];
+    let x1346: f32 = from_part_0[352];
+    let x4450: f32 = from_part_2[46];
+    let x4449: f32 = from_part_2[45];
+    let x1344: f32 = from_part_0[350];
+    let x4584: f32 = from_part_2[49];
+    let x4585: f32 = from_part_2[50];
+    let x4586: f32 = from_part_2[51];
+    let x4587: f32 = from_part_2[52];
+    let x4588: f32 = from_part_2[53];
+    let x4583: f32 = from_part_2[48];
+    let x5670: f32 = from_part_2[264];
+    let x5671: f32 = from_part_2[265];
+    let x5672: f32 = from_part_2[266];
+    let x5736: f32 = from_part_2[267];
+    let x5737: f32 = from_part_2[268];
+    let x5738: f32 = from_part_2[269];
+    let x5739: f32 = from_part_2[270];
+    let x5740: f32 = from_part_2[271];
+    let x5741: f32 = from_part_2[272];
+    let x5754: f32 = from_part_2[273];
+    let x5755: f32 = from_part_2[274];
+    let x5756: f32 = from_part_2[275];
+    let x75: f32 = from_part_0[11];
+    let x1129: f32 = from_part_0[243];
+    let x68: f32 = from_part_0[6];
+    let x1130: f32 = from_part_0[244];
+    let x62: f32 = from_part_0[0];
+    let x1128: f32 = from_part_0[242];
+    let x4754: f32 = from_part_2[181];
+    let x4755: f32 = from_part_2[182];
+    let x4753: f32 = from_part_2[180];
+    let x4764: f32 = from_part_2[190];
+    let x4765: f32 = from_part_2[191];
+    let x4763: f32 = from_part_2[189];
+    let x4769: f32 = from_part_2[194];
+    let x4768: f32 = from_part_2[193];
+    let x4766: f32 = from_part_2[192];
+    let x77: f32 = from_part_0[13];
+    let x71: f32 = from_part_0[7];
+    let x64: f32 = from_part_0[2];
     let x5809: f32 = x1137 * x1580;
     let x5810: f32 = x1139 * x1578;
     let x5811: f32 = x5809 + x5810;
@@ -7465,200 +7484,202 @@ fn centroidal_map_time_variation_part_3(
     let x7479: f32 = x64 * x1130;
     let x7480: f32 = x77 * x1128;
     let x7481: f32 = x7479 - x7480;
-    w[1] = x6090;
-    w[3] = x6091;
-    w[5] = x6092;
-    w[8] = x6156;
-    w[10] = x6157;
-    w[12] = x6158;
-    w[22] = x6159;
-    w[25] = x6160;
-    w[26] = x6161;
-    w[27] = x6510;
-    w[28] = x6511;
-    w[29] = x6512;
-    w[30] = x6576;
-    w[31] = x6577;
-    w[32] = x6578;
-    w[33] = x6579;
-    w[34] = x6580;
-    w[35] = x6581;
-    w[36] = x6846;
-    w[37] = x6847;
-    w[38] = x6848;
-    w[39] = x6912;
-    w[40] = x6913;
-    w[41] = x6914;
-    w[42] = x6915;
-    w[43] = x6916;
-    w[44] = x6917;
-    w[45] = x7182;
-    w[46] = x7183;
-    w[47] = x7184;
-    w[57] = x7248;
-    w[58] = x7249;
-    w[59] = x7250;
-    w[60] = x7251;
-    w[61] = x7252;
-    w[62] = x7253;
-    w[63] = x7254;
-    w[64] = x7255;
-    w[67] = x7256;
-    w[70] = x7257;
-    w[73] = x7258;
-    w[74] = x7259;
-    w[75] = x7260;
-    w[76] = x7261;
-    w[77] = x7262;
-    w[78] = x7263;
-    w[79] = x7264;
-    w[80] = x7265;
-    w[81] = x7266;
-    w[82] = x7267;
-    w[83] = x7268;
-    w[84] = x7269;
-    w[85] = x7270;
-    w[86] = x7271;
-    w[87] = x7272;
-    w[88] = x7273;
-    w[89] = x7274;
-    w[90] = x7275;
-    w[91] = x7276;
-    w[92] = x7277;
-    w[93] = x7278;
-    w[94] = x7279;
-    w[95] = x7280;
-    w[96] = x7290;
-    w[97] = x7291;
-    w[98] = x7292;
-    w[111] = x7293;
-    w[112] = x7294;
-    w[113] = x7295;
-    w[115] = x7296;
-    w[117] = x7297;
-    w[119] = x7298;
-    w[132] = x7299;
-    w[133] = x7300;
-    w[134] = x7301;
-    w[135] = x7302;
-    w[136] = x7303;
-    w[137] = x7304;
-    w[138] = x7305;
-    w[139] = x7306;
-    w[141] = x7307;
-    w[143] = x7308;
-    w[145] = x7309;
-    w[146] = x7310;
-    w[147] = x7311;
-    w[148] = x7312;
-    w[149] = x7313;
-    w[151] = x7314;
-    w[153] = x7315;
-    w[155] = x7316;
-    w[156] = x7326;
-    w[157] = x7327;
-    w[158] = x7328;
-    w[160] = x7329;
-    w[162] = x7330;
-    w[164] = x7331;
-    w[165] = x7332;
-    w[166] = x7333;
-    w[167] = x7334;
-    w[365] = x7335;
-    w[366] = x7336;
-    w[367] = x7337;
-    w[372] = x7338;
-    w[373] = x7339;
-    w[374] = x7340;
-    w[375] = x7341;
-    w[376] = x7342;
-    w[383] = x7343;
-    w[384] = x7344;
-    w[385] = x7345;
-    w[386] = x7346;
-    w[387] = x7347;
-    w[388] = x7348;
-    w[389] = x7349;
-    w[390] = x7350;
-    w[391] = x7351;
-    w[392] = x7352;
-    w[393] = x7353;
-    w[394] = x7354;
-    w[395] = x7355;
-    w[513] = x7356;
-    w[514] = x7357;
-    w[515] = x7358;
-    w[585] = x7359;
-    w[586] = x7360;
-    w[587] = x7361;
-    w[588] = x7371;
-    w[589] = x7372;
-    w[590] = x7373;
-    w[591] = x7374;
-    w[592] = x7375;
-    w[593] = x7376;
-    w[594] = x7377;
-    w[595] = x7378;
-    w[596] = x7379;
-    w[597] = x7380;
-    w[598] = x7381;
-    w[599] = x7382;
-    w[600] = x7383;
-    w[601] = x7384;
-    w[602] = x7385;
-    w[603] = x7386;
-    w[604] = x7387;
-    w[605] = x7388;
-    w[606] = x7389;
-    w[607] = x7390;
-    w[608] = x7391;
-    w[609] = x7392;
-    w[610] = x7393;
-    w[611] = x7394;
-    w[612] = x7395;
-    w[613] = x7396;
-    w[614] = x7397;
-    w[615] = x7398;
-    w[616] = x7399;
-    w[617] = x7400;
-    w[618] = x7401;
-    w[619] = x7402;
-    w[620] = x7403;
-    w[621] = x7404;
-    w[622] = x7405;
-    w[623] = x7406;
-    w[624] = x7407;
-    w[625] = x7408;
-    w[626] = x7409;
-    w[627] = x7410;
-    w[628] = x7411;
-    w[629] = x7412;
-    w[630] = x7413;
-    w[631] = x7414;
-    w[632] = x7415;
-    w[633] = x7416;
-    w[634] = x7417;
-    w[635] = x7418;
-    w[636] = x7421;
-    w[637] = x7424;
-    w[638] = x7427;
-    w[639] = x7428;
-    w[640] = x7429;
-    w[641] = x7431;
-    w[642] = x7432;
-    w[643] = x7434;
-    w[644] = x7435;
-    w[645] = x7442;
-    w[646] = x7445;
-    w[647] = x7448;
-    w[648] = x7478;
-    w[649] = x7481;
     out[0][0] = x7437;
     out[1][0] = x7438;
     out[2][0] = x7439;
     out[3][0] = x7473;
     out[4][0] = x7474;
     out[5][0] = x7475;
+    [
+        x6090,
+        x6091,
+        x6092,
+        x6156,
+        x6157,
+        x6158,
+        x6159,
+        x6160,
+        x6161,
+        x6510,
+        x6511,
+        x6512,
+        x6576,
+        x6577,
+        x6578,
+        x6579,
+        x6580,
+        x6581,
+        x6846,
+        x6847,
+        x6848,
+        x6912,
+        x6913,
+        x6914,
+        x6915,
+        x6916,
+        x6917,
+        x7182,
+        x7183,
+        x7184,
+        x7248,
+        x7249,
+        x7250,
+        x7251,
+        x7252,
+        x7253,
+        x7254,
+        x7255,
+        x7256,
+        x7257,
+        x7258,
+        x7259,
+        x7260,
+        x7261,
+        x7262,
+        x7263,
+        x7264,
+        x7265,
+        x7266,
+        x7267,
+        x7268,
+        x7269,
+        x7270,
+        x7271,
+        x7272,
+        x7273,
+        x7274,
+        x7275,
+        x7276,
+        x7277,
+        x7278,
+        x7279,
+        x7280,
+        x7290,
+        x7291,
+        x7292,
+        x7293,
+        x7294,
+        x7295,
+        x7296,
+        x7297,
+        x7298,
+        x7299,
+        x7300,
+        x7301,
+        x7302,
+        x7303,
+        x7304,
+        x7305,
+        x7306,
+        x7307,
+        x7308,
+        x7309,
+        x7310,
+        x7311,
+        x7312,
+        x7313,
+        x7314,
+        x7315,
+        x7316,
+        x7326,
+        x7327,
+        x7328,
+        x7329,
+        x7330,
+        x7331,
+        x7332,
+        x7333,
+        x7334,
+        x7335,
+        x7336,
+        x7337,
+        x7338,
+        x7339,
+        x7340,
+        x7341,
+        x7342,
+        x7343,
+        x7344,
+        x7345,
+        x7346,
+        x7347,
+        x7348,
+        x7349,
+        x7350,
+        x7351,
+        x7352,
+        x7353,
+        x7354,
+        x7355,
+        x7356,
+        x7357,
+        x7358,
+        x7359,
+        x7360,
+        x7361,
+        x7371,
+        x7372,
+        x7373,
+        x7374,
+        x7375,
+        x7376,
+        x7377,
+        x7378,
+        x7379,
+        x7380,
+        x7381,
+        x7382,
+        x7383,
+        x7384,
+        x7385,
+        x7386,
+        x7387,
+        x7388,
+        x7389,
+        x7390,
+        x7391,
+        x7392,
+        x7393,
+        x7394,
+        x7395,
+        x7396,
+        x7397,
+        x7398,
+        x7399,
+        x7400,
+        x7401,
+        x7402,
+        x7403,
+        x7404,
+        x7405,
+        x7406,
+        x7407,
+        x7408,
+        x7409,
+        x7410,
+        x7411,
+        x7412,
+        x7413,
+        x7414,
+        x7415,
+        x7416,
+        x7417,
+        x7418,
+        x7421,
+        x7424,
+        x7427,
+        x7428,
+        x7429,
+        x7431,
+        x7432,
+        x7434,
+        x7435,
+        x7442,
+        x7445,
+        x7448,
+        x7478,
+        x7481,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -7666,328 +7687,331 @@ fn centroidal_map_time_variation_part_4(
     q: &[f32; crate::NQ],
     v: &[f32; crate::NV],
     out: &mut [[f32; crate::NV]; 6],
-    w: &mut [f32; 650],
-) {
-    let x71: f32 = w[7];
-    let x1128: f32 = w[242];
-    let x64: f32 = w[2];
-    let x1129: f32 = w[243];
-    let x77: f32 = w[13];
-    let x7408: f32 = w[625];
-    let x7409: f32 = w[626];
-    let x7407: f32 = w[624];
-    let x7478: f32 = w[648];
-    let x7481: f32 = w[649];
-    let x4754: f32 = w[502];
-    let x4755: f32 = w[503];
-    let x4753: f32 = w[501];
-    let x4764: f32 = w[511];
-    let x4765: f32 = w[512];
-    let x4763: f32 = w[510];
-    let x4781: f32 = w[518];
-    let x7417: f32 = w[634];
-    let x4780: f32 = w[517];
-    let x7418: f32 = w[635];
-    let x4779: f32 = w[516];
-    let x7416: f32 = w[633];
-    let x80: f32 = w[14];
-    let x73: f32 = w[9];
-    let x1130: f32 = w[244];
-    let x66: f32 = w[4];
-    let x4793: f32 = w[521];
-    let x4792: f32 = w[520];
-    let x4791: f32 = w[519];
-    let x902: f32 = w[178];
-    let x899: f32 = w[177];
-    let x896: f32 = w[176];
-    let x75: f32 = w[11];
-    let x1126: f32 = w[240];
-    let x68: f32 = w[6];
-    let x1127: f32 = w[241];
-    let x62: f32 = w[0];
-    let x1125: f32 = w[239];
-    let x7429: f32 = w[640];
-    let x7428: f32 = w[639];
-    let x7432: f32 = w[642];
-    let x7431: f32 = w[641];
-    let x7435: f32 = w[644];
-    let x7434: f32 = w[643];
-    let x7410: f32 = w[627];
-    let x7411: f32 = w[628];
-    let x7412: f32 = w[629];
-    let x7413: f32 = w[630];
-    let x7414: f32 = w[631];
-    let x7415: f32 = w[632];
-    let x7442: f32 = w[645];
-    let x7445: f32 = w[646];
-    let x7448: f32 = w[647];
-    let x4756: f32 = w[504];
-    let x7421: f32 = w[636];
-    let x4757: f32 = w[505];
-    let x7424: f32 = w[637];
-    let x4758: f32 = w[506];
-    let x7427: f32 = w[638];
-    let x4759: f32 = w[507];
-    let x4760: f32 = w[508];
-    let x4761: f32 = w[509];
-    let x4808: f32 = w[524];
-    let x4807: f32 = w[523];
-    let x4806: f32 = w[522];
-    let x911: f32 = w[181];
-    let x908: f32 = w[180];
-    let x905: f32 = w[179];
-    let x4841: f32 = w[527];
-    let x4840: f32 = w[526];
-    let x4839: f32 = w[525];
-    let x920: f32 = w[184];
-    let x917: f32 = w[183];
-    let x914: f32 = w[182];
-    let x4874: f32 = w[530];
-    let x4873: f32 = w[529];
-    let x4872: f32 = w[528];
-    let x929: f32 = w[187];
-    let x1141: f32 = w[249];
-    let x926: f32 = w[186];
-    let x1142: f32 = w[250];
-    let x923: f32 = w[185];
-    let x1140: f32 = w[248];
-    let x146: f32 = w[17];
-    let x1138: f32 = w[246];
-    let x130: f32 = w[16];
-    let x1139: f32 = w[247];
-    let x113: f32 = w[15];
-    let x1137: f32 = w[245];
-    let x7399: f32 = w[616];
-    let x7400: f32 = w[617];
-    let x7398: f32 = w[615];
-    let x7401: f32 = w[618];
-    let x7402: f32 = w[619];
-    let x7403: f32 = w[620];
-    let x7404: f32 = w[621];
-    let x7405: f32 = w[622];
-    let x7406: f32 = w[623];
-    let x4744: f32 = w[493];
-    let x4745: f32 = w[494];
-    let x4743: f32 = w[492];
-    let x4746: f32 = w[495];
-    let x4747: f32 = w[496];
-    let x4748: f32 = w[497];
-    let x4749: f32 = w[498];
-    let x4750: f32 = w[499];
-    let x4751: f32 = w[500];
-    let x4916: f32 = w[533];
-    let x4915: f32 = w[532];
-    let x4914: f32 = w[531];
-    let x938: f32 = w[190];
-    let x1153: f32 = w[255];
-    let x935: f32 = w[189];
-    let x1154: f32 = w[256];
-    let x932: f32 = w[188];
-    let x1152: f32 = w[254];
-    let x231: f32 = w[23];
-    let x1150: f32 = w[252];
-    let x216: f32 = w[20];
-    let x1151: f32 = w[253];
-    let x201: f32 = w[18];
-    let x1149: f32 = w[251];
-    let x7390: f32 = w[607];
-    let x7391: f32 = w[608];
-    let x7389: f32 = w[606];
-    let x7392: f32 = w[609];
-    let x7393: f32 = w[610];
-    let x7394: f32 = w[611];
-    let x7395: f32 = w[612];
-    let x7396: f32 = w[613];
-    let x7397: f32 = w[614];
-    let x4735: f32 = w[484];
-    let x4736: f32 = w[485];
-    let x4734: f32 = w[483];
-    let x4737: f32 = w[486];
-    let x4738: f32 = w[487];
-    let x4739: f32 = w[488];
-    let x4740: f32 = w[489];
-    let x4741: f32 = w[490];
-    let x4742: f32 = w[491];
-    let x4958: f32 = w[536];
-    let x4957: f32 = w[535];
-    let x4956: f32 = w[534];
-    let x947: f32 = w[193];
-    let x1165: f32 = w[261];
-    let x944: f32 = w[192];
-    let x1166: f32 = w[262];
-    let x941: f32 = w[191];
-    let x1164: f32 = w[260];
-    let x236: f32 = w[24];
-    let x1162: f32 = w[258];
-    let x221: f32 = w[21];
-    let x1163: f32 = w[259];
-    let x206: f32 = w[19];
-    let x1161: f32 = w[257];
-    let x7381: f32 = w[598];
-    let x7382: f32 = w[599];
-    let x7380: f32 = w[597];
-    let x7383: f32 = w[600];
-    let x7384: f32 = w[601];
-    let x7385: f32 = w[602];
-    let x7386: f32 = w[603];
-    let x7387: f32 = w[604];
-    let x7388: f32 = w[605];
-    let x4726: f32 = w[475];
-    let x4727: f32 = w[476];
-    let x4725: f32 = w[474];
-    let x4728: f32 = w[477];
-    let x4729: f32 = w[478];
-    let x4730: f32 = w[479];
-    let x4731: f32 = w[480];
-    let x4732: f32 = w[481];
-    let x4733: f32 = w[482];
-    let x5000: f32 = w[539];
-    let x4999: f32 = w[538];
-    let x4998: f32 = w[537];
-    let x956: f32 = w[196];
-    let x1177: f32 = w[267];
-    let x953: f32 = w[195];
-    let x1178: f32 = w[268];
-    let x950: f32 = w[194];
-    let x1176: f32 = w[266];
-    let x1174: f32 = w[264];
-    let x1175: f32 = w[265];
-    let x1173: f32 = w[263];
-    let x7372: f32 = w[589];
-    let x7373: f32 = w[590];
-    let x7371: f32 = w[588];
-    let x7374: f32 = w[591];
-    let x7375: f32 = w[592];
-    let x7376: f32 = w[593];
-    let x7377: f32 = w[594];
-    let x7378: f32 = w[595];
-    let x7379: f32 = w[596];
-    let x4717: f32 = w[466];
-    let x4718: f32 = w[467];
-    let x4716: f32 = w[465];
-    let x4719: f32 = w[468];
-    let x4720: f32 = w[469];
-    let x4721: f32 = w[470];
-    let x4722: f32 = w[471];
-    let x4723: f32 = w[472];
-    let x4724: f32 = w[473];
-    let x5042: f32 = w[542];
-    let x5041: f32 = w[541];
-    let x5040: f32 = w[540];
-    let x965: f32 = w[199];
-    let x1189: f32 = w[273];
-    let x962: f32 = w[198];
-    let x1190: f32 = w[274];
-    let x959: f32 = w[197];
-    let x1188: f32 = w[272];
-    let x1186: f32 = w[270];
-    let x1187: f32 = w[271];
-    let x1185: f32 = w[269];
-    let x6091: f32 = w[3];
-    let x6092: f32 = w[5];
-    let x6090: f32 = w[1];
-    let x6156: f32 = w[8];
-    let x6157: f32 = w[10];
-    let x6158: f32 = w[12];
-    let x6159: f32 = w[22];
-    let x6160: f32 = w[25];
-    let x6161: f32 = w[26];
-    let x2283: f32 = w[49];
-    let x2284: f32 = w[50];
-    let x2282: f32 = w[48];
-    let x2386: f32 = w[51];
-    let x2387: f32 = w[52];
-    let x2388: f32 = w[53];
-    let x2389: f32 = w[54];
-    let x2390: f32 = w[55];
-    let x2391: f32 = w[56];
-    let x5084: f32 = w[545];
-    let x5083: f32 = w[544];
-    let x5082: f32 = w[543];
-    let x974: f32 = w[202];
-    let x1201: f32 = w[279];
-    let x971: f32 = w[201];
-    let x1202: f32 = w[280];
-    let x968: f32 = w[200];
-    let x1200: f32 = w[278];
-    let x1198: f32 = w[276];
-    let x1199: f32 = w[277];
-    let x1197: f32 = w[275];
-    let x7354: f32 = w[394];
-    let x7355: f32 = w[395];
-    let x7353: f32 = w[393];
-    let x7356: f32 = w[513];
-    let x7357: f32 = w[514];
-    let x7358: f32 = w[515];
-    let x7359: f32 = w[585];
-    let x7360: f32 = w[586];
-    let x7361: f32 = w[587];
-    let x4698: f32 = w[457];
-    let x4699: f32 = w[458];
-    let x4697: f32 = w[456];
-    let x4700: f32 = w[459];
-    let x4701: f32 = w[460];
-    let x4702: f32 = w[461];
-    let x4703: f32 = w[462];
-    let x4704: f32 = w[463];
-    let x4705: f32 = w[464];
-    let x5126: f32 = w[548];
-    let x5125: f32 = w[547];
-    let x5124: f32 = w[546];
-    let x983: f32 = w[205];
-    let x1213: f32 = w[285];
-    let x980: f32 = w[204];
-    let x1214: f32 = w[286];
-    let x977: f32 = w[203];
-    let x1212: f32 = w[284];
-    let x471: f32 = w[71];
-    let x1210: f32 = w[282];
-    let x458: f32 = w[68];
-    let x1211: f32 = w[283];
-    let x445: f32 = w[65];
-    let x1209: f32 = w[281];
-    let x7345: f32 = w[385];
-    let x7346: f32 = w[386];
-    let x7344: f32 = w[384];
-    let x7347: f32 = w[387];
-    let x7348: f32 = w[388];
-    let x7349: f32 = w[389];
-    let x7350: f32 = w[390];
-    let x7351: f32 = w[391];
-    let x7352: f32 = w[392];
-    let x4688: f32 = w[448];
-    let x4689: f32 = w[449];
-    let x4687: f32 = w[447];
-    let x4690: f32 = w[450];
-    let x4691: f32 = w[451];
-    let x4692: f32 = w[452];
-    let x4693: f32 = w[453];
-    let x4694: f32 = w[454];
-    let x4695: f32 = w[455];
-    let x5168: f32 = w[551];
-    let x5167: f32 = w[550];
-    let x5166: f32 = w[549];
-    let x992: f32 = w[208];
-    let x1225: f32 = w[291];
-    let x989: f32 = w[207];
-    let x1226: f32 = w[292];
-    let x986: f32 = w[206];
-    let x1224: f32 = w[290];
-    let x476: f32 = w[72];
-    let x1222: f32 = w[288];
-    let x463: f32 = w[69];
-    let x1223: f32 = w[289];
-    let x450: f32 = w[66];
-    let x1221: f32 = w[287];
-    let x7336: f32 = w[366];
-    let x7337: f32 = w[367];
-    let x7335: f32 = w[365];
-    let x7338: f32 = w[372];
-    let x7339: f32 = w[373];
-    let x7340: f32 = w[374];
-    let x7341: f32 = w[375];
-    let x7342: f32 = w[376];
-    let x7343: f32 = w[383];
+    from_part_0: &[f32; 400],
+    from_part_1: &[f32; 111],
+    from_part_2: &[f32; 287],
+    from_part_3: &[f32; 188],
+) -> [f32; 13] {
+    let x71: f32 = from_part_0[7];
+    let x1128: f32 = from_part_0[242];
+    let x64: f32 = from_part_0[2];
+    let x1129: f32 = from_part_0[243];
+    let x77: f32 = from_part_0[13];
+    let x7408: f32 = from_part_3[163];
+    let x7409: f32 = from_part_3[164];
+    let x7407: f32 = from_part_3[162];
+    let x7478: f32 = from_part_3[186];
+    let x7481: f32 = from_part_3[187];
+    let x4754: f32 = from_part_2[181];
+    let x4755: f32 = from_part_2[182];
+    let x4753: f32 = from_part_2[180];
+    let x4764: f32 = from_part_2[190];
+    let x4765: f32 = from_part_2[191];
+    let x4763: f32 = from_part_2[189];
+    let x4781: f32 = from_part_2[197];
+    let x7417: f32 = from_part_3[172];
+    let x4780: f32 = from_part_2[196];
+    let x7418: f32 = from_part_3[173];
+    let x4779: f32 = from_part_2[195];
+    let x7416: f32 = from_part_3[171];
+    let x80: f32 = from_part_0[14];
+    let x73: f32 = from_part_0[9];
+    let x1130: f32 = from_part_0[244];
+    let x66: f32 = from_part_0[4];
+    let x4793: f32 = from_part_2[200];
+    let x4792: f32 = from_part_2[199];
+    let x4791: f32 = from_part_2[198];
+    let x902: f32 = from_part_0[178];
+    let x899: f32 = from_part_0[177];
+    let x896: f32 = from_part_0[176];
+    let x75: f32 = from_part_0[11];
+    let x1126: f32 = from_part_0[240];
+    let x68: f32 = from_part_0[6];
+    let x1127: f32 = from_part_0[241];
+    let x62: f32 = from_part_0[0];
+    let x1125: f32 = from_part_0[239];
+    let x7429: f32 = from_part_3[178];
+    let x7428: f32 = from_part_3[177];
+    let x7432: f32 = from_part_3[180];
+    let x7431: f32 = from_part_3[179];
+    let x7435: f32 = from_part_3[182];
+    let x7434: f32 = from_part_3[181];
+    let x7410: f32 = from_part_3[165];
+    let x7411: f32 = from_part_3[166];
+    let x7412: f32 = from_part_3[167];
+    let x7413: f32 = from_part_3[168];
+    let x7414: f32 = from_part_3[169];
+    let x7415: f32 = from_part_3[170];
+    let x7442: f32 = from_part_3[183];
+    let x7445: f32 = from_part_3[184];
+    let x7448: f32 = from_part_3[185];
+    let x4756: f32 = from_part_2[183];
+    let x7421: f32 = from_part_3[174];
+    let x4757: f32 = from_part_2[184];
+    let x7424: f32 = from_part_3[175];
+    let x4758: f32 = from_part_2[185];
+    let x7427: f32 = from_part_3[176];
+    let x4759: f32 = from_part_2[186];
+    let x4760: f32 = from_part_2[187];
+    let x4761: f32 = from_part_2[188];
+    let x4808: f32 = from_part_2[203];
+    let x4807: f32 = from_part_2[202];
+    let x4806: f32 = from_part_2[201];
+    let x911: f32 = from_part_0[181];
+    let x908: f32 = from_part_0[180];
+    let x905: f32 = from_part_0[179];
+    let x4841: f32 = from_part_2[206];
+    let x4840: f32 = from_part_2[205];
+    let x4839: f32 = from_part_2[204];
+    let x920: f32 = from_part_0[184];
+    let x917: f32 = from_part_0[183];
+    let x914: f32 = from_part_0[182];
+    let x4874: f32 = from_part_2[209];
+    let x4873: f32 = from_part_2[208];
+    let x4872: f32 = from_part_2[207];
+    let x929: f32 = from_part_0[187];
+    let x1141: f32 = from_part_0[249];
+    let x926: f32 = from_part_0[186];
+    let x1142: f32 = from_part_0[250];
+    let x923: f32 = from_part_0[185];
+    let x1140: f32 = from_part_0[248];
+    let x146: f32 = from_part_0[17];
+    let x1138: f32 = from_part_0[246];
+    let x130: f32 = from_part_0[16];
+    let x1139: f32 = from_part_0[247];
+    let x113: f32 = from_part_0[15];
+    let x1137: f32 = from_part_0[245];
+    let x7399: f32 = from_part_3[154];
+    let x7400: f32 = from_part_3[155];
+    let x7398: f32 = from_part_3[153];
+    let x7401: f32 = from_part_3[156];
+    let x7402: f32 = from_part_3[157];
+    let x7403: f32 = from_part_3[158];
+    let x7404: f32 = from_part_3[159];
+    let x7405: f32 = from_part_3[160];
+    let x7406: f32 = from_part_3[161];
+    let x4744: f32 = from_part_2[172];
+    let x4745: f32 = from_part_2[173];
+    let x4743: f32 = from_part_2[171];
+    let x4746: f32 = from_part_2[174];
+    let x4747: f32 = from_part_2[175];
+    let x4748: f32 = from_part_2[176];
+    let x4749: f32 = from_part_2[177];
+    let x4750: f32 = from_part_2[178];
+    let x4751: f32 = from_part_2[179];
+    let x4916: f32 = from_part_2[212];
+    let x4915: f32 = from_part_2[211];
+    let x4914: f32 = from_part_2[210];
+    let x938: f32 = from_part_0[190];
+    let x1153: f32 = from_part_0[255];
+    let x935: f32 = from_part_0[189];
+    let x1154: f32 = from_part_0[256];
+    let x932: f32 = from_part_0[188];
+    let x1152: f32 = from_part_0[254];
+    let x231: f32 = from_part_0[23];
+    let x1150: f32 = from_part_0[252];
+    let x216: f32 = from_part_0[20];
+    let x1151: f32 = from_part_0[253];
+    let x201: f32 = from_part_0[18];
+    let x1149: f32 = from_part_0[251];
+    let x7390: f32 = from_part_3[145];
+    let x7391: f32 = from_part_3[146];
+    let x7389: f32 = from_part_3[144];
+    let x7392: f32 = from_part_3[147];
+    let x7393: f32 = from_part_3[148];
+    let x7394: f32 = from_part_3[149];
+    let x7395: f32 = from_part_3[150];
+    let x7396: f32 = from_part_3[151];
+    let x7397: f32 = from_part_3[152];
+    let x4735: f32 = from_part_2[163];
+    let x4736: f32 = from_part_2[164];
+    let x4734: f32 = from_part_2[162];
+    let x4737: f32 = from_part_2[165];
+    let x4738: f32 = from_part_2[166];
+    let x4739: f32 = from_part_2[167];
+    let x4740: f32 = from_part_2[168];
+    let x4741: f32 = from_part_2[169];
+    let x4742: f32 = from_part_2[170];
+    let x4958: f32 = from_part_2[215];
+    let x4957: f32 = from_part_2[214];
+    let x4956: f32 = from_part_2[213];
+    let x947: f32 = from_part_0[193];
+    let x1165: f32 = from_part_0[261];
+    let x944: f32 = from_part_0[192];
+    let x1166: f32 = from_part_0[262];
+    let x941: f32 = from_part_0[191];
+    let x1164: f32 = from_part_0[260];
+    let x236: f32 = from_part_0[24];
+    let x1162: f32 = from_part_0[258];
+    let x221: f32 = from_part_0[21];
+    let x1163: f32 = from_part_0[259];
+    let x206: f32 = from_part_0[19];
+    let x1161: f32 = from_part_0[257];
+    let x7381: f32 = from_part_3[136];
+    let x7382: f32 = from_part_3[137];
+    let x7380: f32 = from_part_3[135];
+    let x7383: f32 = from_part_3[138];
+    let x7384: f32 = from_part_3[139];
+    let x7385: f32 = from_part_3[140];
+    let x7386: f32 = from_part_3[141];
+    let x7387: f32 = from_part_3[142];
+    let x7388: f32 = from_part_3[143];
+    let x4726: f32 = from_part_2[154];
+    let x4727: f32 = from_part_2[155];
+    let x4725: f32 = from_part_2[153];
+    let x4728: f32 = from_part_2[156];
+    let x4729: f32 = from_part_2[157];
+    let x4730: f32 = from_part_2[158];
+    let x4731: f32 = from_part_2[159];
+    let x4732: f32 = from_part_2[160];
+    let x4733: f32 = from_part_2[161];
+    let x5000: f32 = from_part_2[218];
+    let x4999: f32 = from_part_2[217];
+    let x4998: f32 = from_part_2[216];
+    let x956: f32 = from_part_0[196];
+    let x1177: f32 = from_part_0[267];
+    let x953: f32 = from_part_0[195];
+    let x1178: f32 = from_part_0[268];
+    let x950: f32 = from_part_0[194];
+    let x1176: f32 = from_part_0[266];
+    let x1174: f32 = from_part_0[264];
+    let x1175: f32 = from_part_0[265];
+    let x1173: f32 = from_part_0[263];
+    let x7372: f32 = from_part_3[127];
+    let x7373: f32 = from_part_3[128];
+    let x7371: f32 = from_part_3[126];
+    let x7374: f32 = from_part_3[129];
+    let x7375: f32 = from_part_3[130];
+    let x7376: f32 = from_part_3[131];
+    let x7377: f32 = from_part_3[132];
+    let x7378: f32 = from_part_3[133];
+    let x7379: f32 = from_part_3[134];
+    let x4717: f32 = from_part_2[145];
+    let x4718: f32 = from_part_2[146];
+    let x4716: f32 = from_part_2[144];
+    let x4719: f32 = from_part_2[147];
+    let x4720: f32 = from_part_2[148];
+    let x4721: f32 = from_part_2[149];
+    let x4722: f32 = from_part_2[150];
+    let x4723: f32 = from_part_2[151];
+    let x4724: f32 = from_part_2[152];
+    let x5042: f32 = from_part_2[221];
+    let x5041: f32 = from_part_2[220];
+    let x5040: f32 = from_part_2[219];
+    let x965: f32 = from_part_0[199];
+    let x1189: f32 = from_part_0[273];
+    let x962: f32 = from_part_0[198];
+    let x1190: f32 = from_part_0[274];
+    let x959: f32 = from_part_0[197];
+    let x1188: f32 = from_part_0[272];
+    let x1186: f32 = from_part_0[270];
+    let x1187: f32 = from_part_0[271];
+    let x1185: f32 = from_part_0[269];
+    let x6091: f32 = from_part_3[1];
+    let x6092: f32 = from_part_3[2];
+    let x6090: f32 = from_part_3[0];
+    let x6156: f32 = from_part_3[3];
+    let x6157: f32 = from_part_3[4];
+    let x6158: f32 = from_part_3[5];
+    let x6159: f32 = from_part_3[6];
+    let x6160: f32 = from_part_3[7];
+    let x6161: f32 = from_part_3[8];
+    let x2283: f32 = from_part_1[25];
+    let x2284: f32 = from_part_1[26];
+    let x2282: f32 = from_part_1[24];
+    let x2386: f32 = from_part_1[27];
+    let x2387: f32 = from_part_1[28];
+    let x2388: f32 = from_part_1[29];
+    let x2389: f32 = from_part_1[30];
+    let x2390: f32 = from_part_1[31];
+    let x2391: f32 = from_part_1[32];
+    let x5084: f32 = from_part_2[224];
+    let x5083: f32 = from_part_2[223];
+    let x5082: f32 = from_part_2[222];
+    let x974: f32 = from_part_0[202];
+    let x1201: f32 = from_part_0[279];
+    let x971: f32 = from_part_0[201];
+    let x1202: f32 = from_part_0[280];
+    let x968: f32 = from_part_0[200];
+    let x1200: f32 = from_part_0[278];
+    let x1198: f32 = from_part_0[276];
+    let x1199: f32 = from_part_0[277];
+    let x1197: f32 = from_part_0[275];
+    let x7354: f32 = from_part_3[118];
+    let x7355: f32 = from_part_3[119];
+    let x7353: f32 = from_part_3[117];
+    let x7356: f32 = from_part_3[120];
+    let x7357: f32 = from_part_3[121];
+    let x7358: f32 = from_part_3[122];
+    let x7359: f32 = from_part_3[123];
+    let x7360: f32 = from_part_3[124];
+    let x7361: f32 = from_part_3[125];
+    let x4698: f32 = from_part_2[136];
+    let x4699: f32 = from_part_2[137];
+    let x4697: f32 = from_part_2[135];
+    let x4700: f32 = from_part_2[138];
+    let x4701: f32 = from_part_2[139];
+    let x4702: f32 = from_part_2[140];
+    let x4703: f32 = from_part_2[141];
+    let x4704: f32 = from_part_2[142];
+    let x4705: f32 = from_part_2[143];
+    let x5126: f32 = from_part_2[227];
+    let x5125: f32 = from_part_2[226];
+    let x5124: f32 = from_part_2[225];
+    let x983: f32 = from_part_0[205];
+    let x1213: f32 = from_part_0[285];
+    let x980: f32 = from_part_0[204];
+    let x1214: f32 = from_part_0[286];
+    let x977: f32 = from_part_0[203];
+    let x1212: f32 = from_part_0[284];
+    let x471: f32 = from_part_0[71];
+    let x1210: f32 = from_part_0[282];
+    let x458: f32 = from_part_0[68];
+    let x1211: f32 = from_part_0[283];
+    let x445: f32 = from_part_0[65];
+    let x1209: f32 = from_part_0[281];
+    let x7345: f32 = from_part_3[109];
+    let x7346: f32 = from_part_3[110];
+    let x7344: f32 = from_part_3[108];
+    let x7347: f32 = from_part_3[111];
+    let x7348: f32 = from_part_3[112];
+    let x7349: f32 = from_part_3[113];
+    let x7350: f32 = from_part_3[114];
+    let x7351: f32 = from_part_3[115];
+    let x7352: f32 = from_part_3[116];
+    let x4688: f32 = from_part_2[127];
+    let x4689: f32 = from_part_2[128];
+    let x4687: f32 = from_part_2[126];
+    let x4690: f32 = from_part_2[129];
+    let x4691: f32 = from_part_2[130];
+    let x4692: f32 = from_part_2[131];
+    let x4693: f32 = from_part_2[132];
+    let x4694: f32 = from_part_2[133];
+    let x4695: f32 = from_part_2[134];
+    let x5168: f32 = from_part_2[230];
+    let x5167: f32 = from_part_2[229];
+    let x5166: f32 = from_part_2[228];
+    let x992: f32 = from_part_0[208];
+    let x1225: f32 = from_part_0[291];
+    let x989: f32 = from_part_0[207];
+    let x1226: f32 = from_part_0[292];
+    let x986: f32 = from_part_0[206];
+    let x1224: f32 = from_part_0[290];
+    let x476: f32 = from_part_0[72];
+    let x1222: f32 = from_part_0[288];
+    let x463: f32 = from_part_0[69];
+    let x1223: f32 = from_part_0[289];
+    let x450: f32 = from_part_0[66];
+    let x1221: f32 = from_part_0[287];
+    let x7336: f32 = from_part_3[100];
+    let x7337: f32 = from_part_3[101];
+    let x7335: f32 = from_part_3[99];
+    let x7338: f32 = from_part_3[102];
+    let x7339: f32 = from_part_3[103];
+    let x7340: f32 = from_part_3[104];
+    let x7341: f32 = from_part_3[105];
+    let x7342: f32 = from_part_3[106];
+    let x7343: f32 = from_part_3[107];
     let x7482: f32 = x71 * x1128;
     let x7483: f32 = x64 * x1129;
     let x7484: f32 = x7482 - x7483;
@@ -9457,19 +9481,6 @@ fn centroidal_map_time_variation_part_4(
     let x8972: f32 = x463 * x7342;
     let x8973: f32 = x8971 + x8972;
     let x8974: f32 = x476 * x7343;
-    w[0] = x8937;
-    w[1] = x8938;
-    w[3] = x8939;
-    w[4] = x8942;
-    w[5] = x8945;
-    w[6] = x8948;
-    w[8] = x8958;
-    w[9] = x8959;
-    w[10] = x8960;
-    w[11] = x8965;
-    w[12] = x8970;
-    w[14] = x8973;
-    w[15] = x8974;
     out[0][1] = x7494;
     out[0][2] = x7551;
     out[0][3] = x7674;
@@ -9542,6 +9553,21 @@ fn centroidal_map_time_variation_part_4(
     out[5][10] = x8636;
     out[5][11] = x8777;
     out[5][12] = x8918;
+    [
+        x8937,
+        x8938,
+        x8939,
+        x8942,
+        x8945,
+        x8948,
+        x8958,
+        x8959,
+        x8960,
+        x8965,
+        x8970,
+        x8973,
+        x8974,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -9549,369 +9575,373 @@ fn centroidal_map_time_variation_part_5(
     q: &[f32; crate::NQ],
     v: &[f32; crate::NV],
     out: &mut [[f32; crate::NV]; 6],
-    w: &mut [f32; 650],
+    from_part_0: &[f32; 400],
+    from_part_1: &[f32; 111],
+    from_part_2: &[f32; 287],
+    from_part_3: &[f32; 188],
+    from_part_4: &[f32; 13],
 ) {
-    let x8973: f32 = w[14];
-    let x8974: f32 = w[15];
-    let x992: f32 = w[208];
-    let x7336: f32 = w[366];
-    let x989: f32 = w[207];
-    let x7337: f32 = w[367];
-    let x986: f32 = w[206];
-    let x7335: f32 = w[365];
-    let x8965: f32 = w[11];
-    let x8970: f32 = w[12];
-    let x8937: f32 = w[0];
-    let x8938: f32 = w[1];
-    let x8939: f32 = w[3];
-    let x4678: f32 = w[439];
-    let x8948: f32 = w[6];
-    let x4679: f32 = w[440];
-    let x8945: f32 = w[5];
-    let x8942: f32 = w[4];
-    let x4677: f32 = w[438];
-    let x4680: f32 = w[441];
-    let x4681: f32 = w[442];
-    let x4682: f32 = w[443];
-    let x4683: f32 = w[444];
-    let x4684: f32 = w[445];
-    let x4685: f32 = w[446];
-    let x8958: f32 = w[8];
-    let x8959: f32 = w[9];
-    let x8960: f32 = w[10];
-    let x4764: f32 = w[511];
-    let x4765: f32 = w[512];
-    let x4763: f32 = w[510];
-    let x5210: f32 = w[554];
-    let x7417: f32 = w[634];
-    let x5209: f32 = w[553];
-    let x7418: f32 = w[635];
-    let x5208: f32 = w[552];
-    let x7416: f32 = w[633];
-    let x1001: f32 = w[211];
-    let x1237: f32 = w[297];
-    let x998: f32 = w[210];
-    let x1238: f32 = w[298];
-    let x995: f32 = w[209];
-    let x1236: f32 = w[296];
-    let x476: f32 = w[72];
-    let x1234: f32 = w[294];
-    let x463: f32 = w[69];
-    let x1235: f32 = w[295];
-    let x450: f32 = w[66];
-    let x1233: f32 = w[293];
-    let x7327: f32 = w[157];
-    let x7328: f32 = w[158];
-    let x7326: f32 = w[156];
-    let x7329: f32 = w[160];
-    let x7330: f32 = w[162];
-    let x7331: f32 = w[164];
-    let x7332: f32 = w[165];
-    let x7333: f32 = w[166];
-    let x7334: f32 = w[167];
-    let x4668: f32 = w[430];
-    let x4669: f32 = w[431];
-    let x4667: f32 = w[429];
-    let x4670: f32 = w[432];
-    let x4671: f32 = w[433];
-    let x4672: f32 = w[434];
-    let x4673: f32 = w[435];
-    let x4674: f32 = w[436];
-    let x4675: f32 = w[437];
-    let x5252: f32 = w[557];
-    let x5251: f32 = w[556];
-    let x5250: f32 = w[555];
-    let x1010: f32 = w[214];
-    let x1249: f32 = w[303];
-    let x1007: f32 = w[213];
-    let x1250: f32 = w[304];
-    let x1004: f32 = w[212];
-    let x1248: f32 = w[302];
-    let x1246: f32 = w[300];
-    let x1247: f32 = w[301];
-    let x1245: f32 = w[299];
-    let x6511: f32 = w[28];
-    let x6512: f32 = w[29];
-    let x6510: f32 = w[27];
-    let x6576: f32 = w[30];
-    let x6577: f32 = w[31];
-    let x6578: f32 = w[32];
-    let x6579: f32 = w[33];
-    let x6580: f32 = w[34];
-    let x6581: f32 = w[35];
-    let x3085: f32 = w[100];
-    let x3086: f32 = w[101];
-    let x3084: f32 = w[99];
-    let x3188: f32 = w[102];
-    let x3189: f32 = w[103];
-    let x3190: f32 = w[105];
-    let x3191: f32 = w[107];
-    let x3192: f32 = w[109];
-    let x3193: f32 = w[110];
-    let x5294: f32 = w[560];
-    let x5293: f32 = w[559];
-    let x5292: f32 = w[558];
-    let x1019: f32 = w[217];
-    let x1261: f32 = w[309];
-    let x1016: f32 = w[216];
-    let x1262: f32 = w[310];
-    let x1013: f32 = w[215];
-    let x1260: f32 = w[308];
-    let x77: f32 = w[13];
-    let x1258: f32 = w[306];
-    let x71: f32 = w[7];
-    let x1259: f32 = w[307];
-    let x64: f32 = w[2];
-    let x1257: f32 = w[305];
-    let x7309: f32 = w[145];
-    let x7310: f32 = w[146];
-    let x7308: f32 = w[143];
-    let x7311: f32 = w[147];
-    let x7312: f32 = w[148];
-    let x7313: f32 = w[149];
-    let x7314: f32 = w[151];
-    let x7315: f32 = w[153];
-    let x7316: f32 = w[155];
-    let x4648: f32 = w[421];
-    let x4649: f32 = w[422];
-    let x4647: f32 = w[420];
-    let x4650: f32 = w[423];
-    let x4651: f32 = w[424];
-    let x4652: f32 = w[425];
-    let x4653: f32 = w[426];
-    let x4654: f32 = w[427];
-    let x4655: f32 = w[428];
-    let x5336: f32 = w[563];
-    let x5335: f32 = w[562];
-    let x5334: f32 = w[561];
-    let x1028: f32 = w[220];
-    let x1273: f32 = w[315];
-    let x1025: f32 = w[219];
-    let x1274: f32 = w[316];
-    let x1022: f32 = w[218];
-    let x1272: f32 = w[314];
-    let x633: f32 = w[108];
-    let x1270: f32 = w[312];
-    let x626: f32 = w[106];
-    let x1271: f32 = w[313];
-    let x619: f32 = w[104];
-    let x1269: f32 = w[311];
-    let x7300: f32 = w[133];
-    let x7301: f32 = w[134];
-    let x7299: f32 = w[132];
-    let x7302: f32 = w[135];
-    let x7303: f32 = w[136];
-    let x7304: f32 = w[137];
-    let x7305: f32 = w[138];
-    let x7306: f32 = w[139];
-    let x7307: f32 = w[141];
-    let x4639: f32 = w[412];
-    let x4640: f32 = w[413];
-    let x4638: f32 = w[411];
-    let x4641: f32 = w[414];
-    let x4642: f32 = w[415];
-    let x4643: f32 = w[416];
-    let x4644: f32 = w[417];
-    let x4645: f32 = w[418];
-    let x4646: f32 = w[419];
-    let x5378: f32 = w[566];
-    let x5377: f32 = w[565];
-    let x5376: f32 = w[564];
-    let x1037: f32 = w[223];
-    let x1285: f32 = w[321];
-    let x1034: f32 = w[222];
-    let x1286: f32 = w[322];
-    let x1031: f32 = w[221];
-    let x1284: f32 = w[320];
-    let x686: f32 = w[118];
-    let x1282: f32 = w[318];
-    let x679: f32 = w[116];
-    let x1283: f32 = w[319];
-    let x672: f32 = w[114];
-    let x1281: f32 = w[317];
-    let x7291: f32 = w[97];
-    let x7292: f32 = w[98];
-    let x7290: f32 = w[96];
-    let x7293: f32 = w[111];
-    let x7294: f32 = w[112];
-    let x7295: f32 = w[113];
-    let x7296: f32 = w[115];
-    let x7297: f32 = w[117];
-    let x7298: f32 = w[119];
-    let x4630: f32 = w[403];
-    let x4631: f32 = w[404];
-    let x4629: f32 = w[402];
-    let x4632: f32 = w[405];
-    let x4633: f32 = w[406];
-    let x4634: f32 = w[407];
-    let x4635: f32 = w[408];
-    let x4636: f32 = w[409];
-    let x4637: f32 = w[410];
-    let x5420: f32 = w[569];
-    let x5419: f32 = w[568];
-    let x5418: f32 = w[567];
-    let x1046: f32 = w[226];
-    let x1297: f32 = w[327];
-    let x1043: f32 = w[225];
-    let x1298: f32 = w[328];
-    let x1040: f32 = w[224];
-    let x1296: f32 = w[326];
-    let x722: f32 = w[127];
-    let x1294: f32 = w[324];
-    let x715: f32 = w[125];
-    let x1295: f32 = w[325];
-    let x708: f32 = w[123];
-    let x1293: f32 = w[323];
-    let x6847: f32 = w[37];
-    let x6848: f32 = w[38];
-    let x6846: f32 = w[36];
-    let x6912: f32 = w[39];
-    let x6913: f32 = w[40];
-    let x6914: f32 = w[41];
-    let x6915: f32 = w[42];
-    let x6916: f32 = w[43];
-    let x6917: f32 = w[44];
-    let x3772: f32 = w[121];
-    let x3773: f32 = w[122];
-    let x3771: f32 = w[120];
-    let x3941: f32 = w[124];
-    let x3942: f32 = w[126];
-    let x3943: f32 = w[128];
-    let x3944: f32 = w[129];
-    let x3945: f32 = w[130];
-    let x3946: f32 = w[131];
-    let x5462: f32 = w[572];
-    let x5461: f32 = w[571];
-    let x5460: f32 = w[570];
-    let x1055: f32 = w[229];
-    let x1309: f32 = w[333];
-    let x1052: f32 = w[228];
-    let x1310: f32 = w[334];
-    let x1049: f32 = w[227];
-    let x1308: f32 = w[332];
-    let x1306: f32 = w[330];
-    let x1307: f32 = w[331];
-    let x1305: f32 = w[329];
-    let x7273: f32 = w[88];
-    let x7274: f32 = w[89];
-    let x7272: f32 = w[87];
-    let x7275: f32 = w[90];
-    let x7276: f32 = w[91];
-    let x7277: f32 = w[92];
-    let x7278: f32 = w[93];
-    let x7279: f32 = w[94];
-    let x7280: f32 = w[95];
-    let x4611: f32 = w[381];
-    let x4612: f32 = w[382];
-    let x4610: f32 = w[380];
-    let x4613: f32 = w[396];
-    let x4614: f32 = w[397];
-    let x4615: f32 = w[398];
-    let x4616: f32 = w[399];
-    let x4617: f32 = w[400];
-    let x4618: f32 = w[401];
-    let x5504: f32 = w[575];
-    let x5503: f32 = w[574];
-    let x5502: f32 = w[573];
-    let x1064: f32 = w[232];
-    let x1321: f32 = w[339];
-    let x1061: f32 = w[231];
-    let x1322: f32 = w[340];
-    let x1058: f32 = w[230];
-    let x1320: f32 = w[338];
-    let x788: f32 = w[144];
-    let x1318: f32 = w[336];
-    let x781: f32 = w[142];
-    let x1319: f32 = w[337];
-    let x774: f32 = w[140];
-    let x1317: f32 = w[335];
-    let x7264: f32 = w[79];
-    let x7265: f32 = w[80];
-    let x7263: f32 = w[78];
-    let x7266: f32 = w[81];
-    let x7267: f32 = w[82];
-    let x7268: f32 = w[83];
-    let x7269: f32 = w[84];
-    let x7270: f32 = w[85];
-    let x7271: f32 = w[86];
-    let x4601: f32 = w[364];
-    let x4602: f32 = w[368];
-    let x4600: f32 = w[363];
-    let x4603: f32 = w[369];
-    let x4604: f32 = w[370];
-    let x4605: f32 = w[371];
-    let x4606: f32 = w[377];
-    let x4607: f32 = w[378];
-    let x4608: f32 = w[379];
-    let x5546: f32 = w[578];
-    let x5545: f32 = w[577];
-    let x5544: f32 = w[576];
-    let x1073: f32 = w[235];
-    let x1333: f32 = w[345];
-    let x1070: f32 = w[234];
-    let x1334: f32 = w[346];
-    let x1067: f32 = w[233];
-    let x1332: f32 = w[344];
-    let x824: f32 = w[154];
-    let x1330: f32 = w[342];
-    let x817: f32 = w[152];
-    let x1331: f32 = w[343];
-    let x810: f32 = w[150];
-    let x1329: f32 = w[341];
-    let x7255: f32 = w[64];
-    let x7256: f32 = w[67];
-    let x7254: f32 = w[63];
-    let x7257: f32 = w[70];
-    let x7258: f32 = w[73];
-    let x7259: f32 = w[74];
-    let x7260: f32 = w[75];
-    let x7261: f32 = w[76];
-    let x7262: f32 = w[77];
-    let x4591: f32 = w[355];
-    let x4592: f32 = w[356];
-    let x4590: f32 = w[354];
-    let x4593: f32 = w[357];
-    let x4594: f32 = w[358];
-    let x4595: f32 = w[359];
-    let x4596: f32 = w[360];
-    let x4597: f32 = w[361];
-    let x4598: f32 = w[362];
-    let x5588: f32 = w[581];
-    let x5587: f32 = w[580];
-    let x5586: f32 = w[579];
-    let x1082: f32 = w[238];
-    let x1345: f32 = w[351];
-    let x1079: f32 = w[237];
-    let x1346: f32 = w[352];
-    let x1076: f32 = w[236];
-    let x1344: f32 = w[350];
-    let x851: f32 = w[163];
-    let x1342: f32 = w[348];
-    let x844: f32 = w[161];
-    let x1343: f32 = w[349];
-    let x837: f32 = w[159];
-    let x1341: f32 = w[347];
-    let x7183: f32 = w[46];
-    let x7184: f32 = w[47];
-    let x7182: f32 = w[45];
-    let x7248: f32 = w[57];
-    let x7249: f32 = w[58];
-    let x7250: f32 = w[59];
-    let x7251: f32 = w[60];
-    let x7252: f32 = w[61];
-    let x7253: f32 = w[62];
-    let x4450: f32 = w[169];
-    let x4451: f32 = w[170];
-    let x4449: f32 = w[168];
-    let x4583: f32 = w[171];
-    let x4584: f32 = w[172];
-    let x4585: f32 = w[173];
-    let x4586: f32 = w[174];
-    let x4587: f32 = w[175];
-    let x4588: f32 = w[353];
-    let x5630: f32 = w[584];
-    let x5629: f32 = w[583];
-    let x5628: f32 = w[582];
+    let x8973: f32 = from_part_4[11];
+    let x8974: f32 = from_part_4[12];
+    let x992: f32 = from_part_0[208];
+    let x7336: f32 = from_part_3[100];
+    let x989: f32 = from_part_0[207];
+    let x7337: f32 = from_part_3[101];
+    let x986: f32 = from_part_0[206];
+    let x7335: f32 = from_part_3[99];
+    let x8965: f32 = from_part_4[9];
+    let x8970: f32 = from_part_4[10];
+    let x8937: f32 = from_part_4[0];
+    let x8938: f32 = from_part_4[1];
+    let x8939: f32 = from_part_4[2];
+    let x4678: f32 = from_part_2[118];
+    let x8948: f32 = from_part_4[5];
+    let x4679: f32 = from_part_2[119];
+    let x8945: f32 = from_part_4[4];
+    let x8942: f32 = from_part_4[3];
+    let x4677: f32 = from_part_2[117];
+    let x4680: f32 = from_part_2[120];
+    let x4681: f32 = from_part_2[121];
+    let x4682: f32 = from_part_2[122];
+    let x4683: f32 = from_part_2[123];
+    let x4684: f32 = from_part_2[124];
+    let x4685: f32 = from_part_2[125];
+    let x8958: f32 = from_part_4[6];
+    let x8959: f32 = from_part_4[7];
+    let x8960: f32 = from_part_4[8];
+    let x4764: f32 = from_part_2[190];
+    let x4765: f32 = from_part_2[191];
+    let x4763: f32 = from_part_2[189];
+    let x5210: f32 = from_part_2[233];
+    let x7417: f32 = from_part_3[172];
+    let x5209: f32 = from_part_2[232];
+    let x7418: f32 = from_part_3[173];
+    let x5208: f32 = from_part_2[231];
+    let x7416: f32 = from_part_3[171];
+    let x1001: f32 = from_part_0[211];
+    let x1237: f32 = from_part_0[297];
+    let x998: f32 = from_part_0[210];
+    let x1238: f32 = from_part_0[298];
+    let x995: f32 = from_part_0[209];
+    let x1236: f32 = from_part_0[296];
+    let x476: f32 = from_part_0[72];
+    let x1234: f32 = from_part_0[294];
+    let x463: f32 = from_part_0[69];
+    let x1235: f32 = from_part_0[295];
+    let x450: f32 = from_part_0[66];
+    let x1233: f32 = from_part_0[293];
+    let x7327: f32 = from_part_3[91];
+    let x7328: f32 = from_part_3[92];
+    let x7326: f32 = from_part_3[90];
+    let x7329: f32 = from_part_3[93];
+    let x7330: f32 = from_part_3[94];
+    let x7331: f32 = from_part_3[95];
+    let x7332: f32 = from_part_3[96];
+    let x7333: f32 = from_part_3[97];
+    let x7334: f32 = from_part_3[98];
+    let x4668: f32 = from_part_2[109];
+    let x4669: f32 = from_part_2[110];
+    let x4667: f32 = from_part_2[108];
+    let x4670: f32 = from_part_2[111];
+    let x4671: f32 = from_part_2[112];
+    let x4672: f32 = from_part_2[113];
+    let x4673: f32 = from_part_2[114];
+    let x4674: f32 = from_part_2[115];
+    let x4675: f32 = from_part_2[116];
+    let x5252: f32 = from_part_2[236];
+    let x5251: f32 = from_part_2[235];
+    let x5250: f32 = from_part_2[234];
+    let x1010: f32 = from_part_0[214];
+    let x1249: f32 = from_part_0[303];
+    let x1007: f32 = from_part_0[213];
+    let x1250: f32 = from_part_0[304];
+    let x1004: f32 = from_part_0[212];
+    let x1248: f32 = from_part_0[302];
+    let x1246: f32 = from_part_0[300];
+    let x1247: f32 = from_part_0[301];
+    let x1245: f32 = from_part_0[299];
+    let x6511: f32 = from_part_3[10];
+    let x6512: f32 = from_part_3[11];
+    let x6510: f32 = from_part_3[9];
+    let x6576: f32 = from_part_3[12];
+    let x6577: f32 = from_part_3[13];
+    let x6578: f32 = from_part_3[14];
+    let x6579: f32 = from_part_3[15];
+    let x6580: f32 = from_part_3[16];
+    let x6581: f32 = from_part_3[17];
+    let x3085: f32 = from_part_1[70];
+    let x3086: f32 = from_part_1[71];
+    let x3084: f32 = from_part_1[69];
+    let x3188: f32 = from_part_1[72];
+    let x3189: f32 = from_part_1[73];
+    let x3190: f32 = from_part_1[74];
+    let x3191: f32 = from_part_1[75];
+    let x3192: f32 = from_part_1[76];
+    let x3193: f32 = from_part_1[77];
+    let x5294: f32 = from_part_2[239];
+    let x5293: f32 = from_part_2[238];
+    let x5292: f32 = from_part_2[237];
+    let x1019: f32 = from_part_0[217];
+    let x1261: f32 = from_part_0[309];
+    let x1016: f32 = from_part_0[216];
+    let x1262: f32 = from_part_0[310];
+    let x1013: f32 = from_part_0[215];
+    let x1260: f32 = from_part_0[308];
+    let x77: f32 = from_part_0[13];
+    let x1258: f32 = from_part_0[306];
+    let x71: f32 = from_part_0[7];
+    let x1259: f32 = from_part_0[307];
+    let x64: f32 = from_part_0[2];
+    let x1257: f32 = from_part_0[305];
+    let x7309: f32 = from_part_3[82];
+    let x7310: f32 = from_part_3[83];
+    let x7308: f32 = from_part_3[81];
+    let x7311: f32 = from_part_3[84];
+    let x7312: f32 = from_part_3[85];
+    let x7313: f32 = from_part_3[86];
+    let x7314: f32 = from_part_3[87];
+    let x7315: f32 = from_part_3[88];
+    let x7316: f32 = from_part_3[89];
+    let x4648: f32 = from_part_2[100];
+    let x4649: f32 = from_part_2[101];
+    let x4647: f32 = from_part_2[99];
+    let x4650: f32 = from_part_2[102];
+    let x4651: f32 = from_part_2[103];
+    let x4652: f32 = from_part_2[104];
+    let x4653: f32 = from_part_2[105];
+    let x4654: f32 = from_part_2[106];
+    let x4655: f32 = from_part_2[107];
+    let x5336: f32 = from_part_2[242];
+    let x5335: f32 = from_part_2[241];
+    let x5334: f32 = from_part_2[240];
+    let x1028: f32 = from_part_0[220];
+    let x1273: f32 = from_part_0[315];
+    let x1025: f32 = from_part_0[219];
+    let x1274: f32 = from_part_0[316];
+    let x1022: f32 = from_part_0[218];
+    let x1272: f32 = from_part_0[314];
+    let x633: f32 = from_part_0[108];
+    let x1270: f32 = from_part_0[312];
+    let x626: f32 = from_part_0[106];
+    let x1271: f32 = from_part_0[313];
+    let x619: f32 = from_part_0[104];
+    let x1269: f32 = from_part_0[311];
+    let x7300: f32 = from_part_3[73];
+    let x7301: f32 = from_part_3[74];
+    let x7299: f32 = from_part_3[72];
+    let x7302: f32 = from_part_3[75];
+    let x7303: f32 = from_part_3[76];
+    let x7304: f32 = from_part_3[77];
+    let x7305: f32 = from_part_3[78];
+    let x7306: f32 = from_part_3[79];
+    let x7307: f32 = from_part_3[80];
+    let x4639: f32 = from_part_2[91];
+    let x4640: f32 = from_part_2[92];
+    let x4638: f32 = from_part_2[90];
+    let x4641: f32 = from_part_2[93];
+    let x4642: f32 = from_part_2[94];
+    let x4643: f32 = from_part_2[95];
+    let x4644: f32 = from_part_2[96];
+    let x4645: f32 = from_part_2[97];
+    let x4646: f32 = from_part_2[98];
+    let x5378: f32 = from_part_2[245];
+    let x5377: f32 = from_part_2[244];
+    let x5376: f32 = from_part_2[243];
+    let x1037: f32 = from_part_0[223];
+    let x1285: f32 = from_part_0[321];
+    let x1034: f32 = from_part_0[222];
+    let x1286: f32 = from_part_0[322];
+    let x1031: f32 = from_part_0[221];
+    let x1284: f32 = from_part_0[320];
+    let x686: f32 = from_part_0[118];
+    let x1282: f32 = from_part_0[318];
+    let x679: f32 = from_part_0[116];
+    let x1283: f32 = from_part_0[319];
+    let x672: f32 = from_part_0[114];
+    let x1281: f32 = from_part_0[317];
+    let x7291: f32 = from_part_3[64];
+    let x7292: f32 = from_part_3[65];
+    let x7290: f32 = from_part_3[63];
+    let x7293: f32 = from_part_3[66];
+    let x7294: f32 = from_part_3[67];
+    let x7295: f32 = from_part_3[68];
+    let x7296: f32 = from_part_3[69];
+    let x7297: f32 = from_part_3[70];
+    let x7298: f32 = from_part_3[71];
+    let x4630: f32 = from_part_2[82];
+    let x4631: f32 = from_part_2[83];
+    let x4629: f32 = from_part_2[81];
+    let x4632: f32 = from_part_2[84];
+    let x4633: f32 = from_part_2[85];
+    let x4634: f32 = from_part_2[86];
+    let x4635: f32 = from_part_2[87];
+    let x4636: f32 = from_part_2[88];
+    let x4637: f32 = from_part_2[89];
+    let x5420: f32 = from_part_2[248];
+    let x5419: f32 = from_part_2[247];
+    let x5418: f32 = from_part_2[246];
+    let x1046: f32 = from_part_0[226];
+    let x1297: f32 = from_part_0[327];
+    let x1043: f32 = from_part_0[225];
+    let x1298: f32 = from_part_0[328];
+    let x1040: f32 = from_part_0[224];
+    let x1296: f32 = from_part_0[326];
+    let x722: f32 = from_part_0[127];
+    let x1294: f32 = from_part_0[324];
+    let x715: f32 = from_part_0[125];
+    let x1295: f32 = from_part_0[325];
+    let x708: f32 = from_part_0[123];
+    let x1293: f32 = from_part_0[323];
+    let x6847: f32 = from_part_3[19];
+    let x6848: f32 = from_part_3[20];
+    let x6846: f32 = from_part_3[18];
+    let x6912: f32 = from_part_3[21];
+    let x6913: f32 = from_part_3[22];
+    let x6914: f32 = from_part_3[23];
+    let x6915: f32 = from_part_3[24];
+    let x6916: f32 = from_part_3[25];
+    let x6917: f32 = from_part_3[26];
+    let x3772: f32 = from_part_2[10];
+    let x3773: f32 = from_part_2[11];
+    let x3771: f32 = from_part_2[9];
+    let x3941: f32 = from_part_2[12];
+    let x3942: f32 = from_part_2[13];
+    let x3943: f32 = from_part_2[14];
+    let x3944: f32 = from_part_2[15];
+    let x3945: f32 = from_part_2[16];
+    let x3946: f32 = from_part_2[17];
+    let x5462: f32 = from_part_2[251];
+    let x5461: f32 = from_part_2[250];
+    let x5460: f32 = from_part_2[249];
+    let x1055: f32 = from_part_0[229];
+    let x1309: f32 = from_part_0[333];
+    let x1052: f32 = from_part_0[228];
+    let x1310: f32 = from_part_0[334];
+    let x1049: f32 = from_part_0[227];
+    let x1308: f32 = from_part_0[332];
+    let x1306: f32 = from_part_0[330];
+    let x1307: f32 = from_part_0[331];
+    let x1305: f32 = from_part_0[329];
+    let x7273: f32 = from_part_3[55];
+    let x7274: f32 = from_part_3[56];
+    let x7272: f32 = from_part_3[54];
+    let x7275: f32 = from_part_3[57];
+    let x7276: f32 = from_part_3[58];
+    let x7277: f32 = from_part_3[59];
+    let x7278: f32 = from_part_3[60];
+    let x7279: f32 = from_part_3[61];
+    let x7280: f32 = from_part_3[62];
+    let x4611: f32 = from_part_2[73];
+    let x4612: f32 = from_part_2[74];
+    let x4610: f32 = from_part_2[72];
+    let x4613: f32 = from_part_2[75];
+    let x4614: f32 = from_part_2[76];
+    let x4615: f32 = from_part_2[77];
+    let x4616: f32 = from_part_2[78];
+    let x4617: f32 = from_part_2[79];
+    let x4618: f32 = from_part_2[80];
+    let x5504: f32 = from_part_2[254];
+    let x5503: f32 = from_part_2[253];
+    let x5502: f32 = from_part_2[252];
+    let x1064: f32 = from_part_0[232];
+    let x1321: f32 = from_part_0[339];
+    let x1061: f32 = from_part_0[231];
+    let x1322: f32 = from_part_0[340];
+    let x1058: f32 = from_part_0[230];
+    let x1320: f32 = from_part_0[338];
+    let x788: f32 = from_part_0[144];
+    let x1318: f32 = from_part_0[336];
+    let x781: f32 = from_part_0[142];
+    let x1319: f32 = from_part_0[337];
+    let x774: f32 = from_part_0[140];
+    let x1317: f32 = from_part_0[335];
+    let x7264: f32 = from_part_3[46];
+    let x7265: f32 = from_part_3[47];
+    let x7263: f32 = from_part_3[45];
+    let x7266: f32 = from_part_3[48];
+    let x7267: f32 = from_part_3[49];
+    let x7268: f32 = from_part_3[50];
+    let x7269: f32 = from_part_3[51];
+    let x7270: f32 = from_part_3[52];
+    let x7271: f32 = from_part_3[53];
+    let x4601: f32 = from_part_2[64];
+    let x4602: f32 = from_part_2[65];
+    let x4600: f32 = from_part_2[63];
+    let x4603: f32 = from_part_2[66];
+    let x4604: f32 = from_part_2[67];
+    let x4605: f32 = from_part_2[68];
+    let x4606: f32 = from_part_2[69];
+    let x4607: f32 = from_part_2[70];
+    let x4608: f32 = from_part_2[71];
+    let x5546: f32 = from_part_2[257];
+    let x5545: f32 = from_part_2[256];
+    let x5544: f32 = from_part_2[255];
+    let x1073: f32 = from_part_0[235];
+    let x1333: f32 = from_part_0[345];
+    let x1070: f32 = from_part_0[234];
+    let x1334: f32 = from_part_0[346];
+    let x1067: f32 = from_part_0[233];
+    let x1332: f32 = from_part_0[344];
+    let x824: f32 = from_part_0[154];
+    let x1330: f32 = from_part_0[342];
+    let x817: f32 = from_part_0[152];
+    let x1331: f32 = from_part_0[343];
+    let x810: f32 = from_part_0[150];
+    let x1329: f32 = from_part_0[341];
+    let x7255: f32 = from_part_3[37];
+    let x7256: f32 = from_part_3[38];
+    let x7254: f32 = from_part_3[36];
+    let x7257: f32 = from_part_3[39];
+    let x7258: f32 = from_part_3[40];
+    let x7259: f32 = from_part_3[41];
+    let x7260: f32 = from_part_3[42];
+    let x7261: f32 = from_part_3[43];
+    let x7262: f32 = from_part_3[44];
+    let x4591: f32 = from_part_2[55];
+    let x4592: f32 = from_part_2[56];
+    let x4590: f32 = from_part_2[54];
+    let x4593: f32 = from_part_2[57];
+    let x4594: f32 = from_part_2[58];
+    let x4595: f32 = from_part_2[59];
+    let x4596: f32 = from_part_2[60];
+    let x4597: f32 = from_part_2[61];
+    let x4598: f32 = from_part_2[62];
+    let x5588: f32 = from_part_2[260];
+    let x5587: f32 = from_part_2[259];
+    let x5586: f32 = from_part_2[258];
+    let x1082: f32 = from_part_0[238];
+    let x1345: f32 = from_part_0[351];
+    let x1079: f32 = from_part_0[237];
+    let x1346: f32 = from_part_0[352];
+    let x1076: f32 = from_part_0[236];
+    let x1344: f32 = from_part_0[350];
+    let x851: f32 = from_part_0[163];
+    let x1342: f32 = from_part_0[348];
+    let x844: f32 = from_part_0[161];
+    let x1343: f32 = from_part_0[349];
+    let x837: f32 = from_part_0[159];
+    let x1341: f32 = from_part_0[347];
+    let x7183: f32 = from_part_3[28];
+    let x7184: f32 = from_part_3[29];
+    let x7182: f32 = from_part_3[27];
+    let x7248: f32 = from_part_3[30];
+    let x7249: f32 = from_part_3[31];
+    let x7250: f32 = from_part_3[32];
+    let x7251: f32 = from_part_3[33];
+    let x7252: f32 = from_part_3[34];
+    let x7253: f32 = from_part_3[35];
+    let x4450: f32 = from_part_2[46];
+    let x4451: f32 = from_part_2[47];
+    let x4449: f32 = from_part_2[45];
+    let x4583: f32 = from_part_2[48];
+    let x4584: f32 = from_part_2[49];
+    let x4585: f32 = from_part_2[50];
+    let x4586: f32 = from_part_2[51];
+    let x4587: f32 = from_part_2[52];
+    let x4588: f32 = from_part_2[53];
+    let x5630: f32 = from_part_2[263];
+    let x5629: f32 = from_part_2[262];
+    let x5628: f32 = from_part_2[261];
     let x8975: f32 = x8973 + x8974;
     let x8976: f32 = x992 * x7336;
     let x8977: f32 = x989 * x7337;

@@ -3,17 +3,12 @@
 ///
 /// Generated straight-line code: 2747 operations (1287 add/sub, 1403 mul, 0 div, 21 neg, 36 sin/cos, 0 sqrt).
 pub fn centroidal_map(q: &[f64; crate::NQ], out: &mut [[f64; 24]; 6]) {
-    let mut w = [0f64; 275];
-    centroidal_map_part_0(q, out, &mut w);
-    centroidal_map_part_1(q, out, &mut w);
+    let from_part_0 = centroidal_map_part_0(q, out);
+    centroidal_map_part_1(q, out, &from_part_0);
 }
 #[inline(never)]
 #[allow(unused_variables)]
-fn centroidal_map_part_0(
-    q: &[f64; crate::NQ],
-    out: &mut [[f64; 24]; 6],
-    w: &mut [f64; 275],
-) {
+fn centroidal_map_part_0(q: &[f64; crate::NQ], out: &mut [[f64; 24]; 6]) -> [f64; 275] {
     let x26: f64 = q[3] * q[3];
     let x27: f64 = q[4] * q[4];
     let x28: f64 = q[5] * q[5];
@@ -44,8 +39,7 @@ fn centroidal_map_part_0(
     let x54: f64 = x26 + x27;
     let x55: f64 = 2f64 * x54;
     let x56: f64 = 1f64 - x55;
-    let x64: f64 = libm::sin(q[7]);
-    let x65: f64 = libm::cos(q[7]);
+    let (x64, x65): (f64, f64) = libm::sincos(q[7]);
     let x67: f64 = 0.9848077400232231f64 * x65;
     let x68: f64 = 0.9848077400232231f64 * x64;
     let x70: f64 = 0.1736482513311082f64 * x65;
@@ -107,8 +101,7 @@ fn centroidal_map_part_0(
     let x159: f64 = q[0] - x136;
     let x160: f64 = q[1] - x147;
     let x161: f64 = q[2] - x157;
-    let x167: f64 = libm::sin(q[8]);
-    let x168: f64 = libm::cos(q[8]);
+    let (x167, x168): (f64, f64) = libm::sincos(q[8]);
     let x170: f64 = 0.4226179780676262f64 * x167;
     let x171: f64 = 0.4226179780676262f64 * x168;
     let x172: f64 = 0.9063079193155223f64 * x167;
@@ -164,8 +157,7 @@ fn centroidal_map_part_0(
     let x239: f64 = x159 - x225;
     let x240: f64 = x160 - x231;
     let x241: f64 = x161 - x237;
-    let x247: f64 = libm::sin(q[9]);
-    let x248: f64 = libm::cos(q[9]);
+    let (x247, x248): (f64, f64) = libm::sincos(q[9]);
     let x250: f64 = 0.9659259266588012f64 * x248;
     let x251: f64 = 0.25881867051728746f64 * x247;
     let x252: f64 = x250 + x251;
@@ -203,8 +195,7 @@ fn centroidal_map_part_0(
     let x286: f64 = x239 + x279;
     let x287: f64 = x240 + x282;
     let x288: f64 = x241 + x285;
-    let x290: f64 = libm::sin(q[10]);
-    let x291: f64 = libm::cos(q[10]);
+    let (x290, x291): (f64, f64) = libm::sincos(q[10]);
     let x293: f64 = x261 * x291;
     let x294: f64 = x264 * x290;
     let x296: f64 = x293 - x294;
@@ -229,8 +220,7 @@ fn centroidal_map_part_0(
     let x321: f64 = x286 - x315;
     let x322: f64 = x287 - x317;
     let x323: f64 = x288 - x319;
-    let x325: f64 = libm::sin(q[11]);
-    let x326: f64 = libm::cos(q[11]);
+    let (x325, x326): (f64, f64) = libm::sincos(q[11]);
     let x328: f64 = x296 * x326;
     let x329: f64 = x299 * x325;
     let x331: f64 = x328 - x329;
@@ -255,8 +245,7 @@ fn centroidal_map_part_0(
     let x356: f64 = x321 - x350;
     let x357: f64 = x322 - x352;
     let x358: f64 = x323 - x354;
-    let x359: f64 = libm::sin(q[12]);
-    let x360: f64 = libm::cos(q[12]);
+    let (x359, x360): (f64, f64) = libm::sincos(q[12]);
     let x362: f64 = 0.9848077400232231f64 * x360;
     let x363: f64 = 0.9848077400232231f64 * x359;
     let x365: f64 = 0.1736482513311082f64 * x360;
@@ -300,8 +289,7 @@ fn centroidal_map_part_0(
     let x410: f64 = q[0] + x405;
     let x411: f64 = q[1] + x407;
     let x412: f64 = q[2] + x409;
-    let x413: f64 = libm::sin(q[13]);
-    let x414: f64 = libm::cos(q[13]);
+    let (x413, x414): (f64, f64) = libm::sincos(q[13]);
     let x416: f64 = 0.4226179780676262f64 * x413;
     let x417: f64 = 0.4226179780676262f64 * x414;
     let x418: f64 = 0.9063079193155223f64 * x413;
@@ -351,8 +339,7 @@ fn centroidal_map_part_0(
     let x471: f64 = x410 - x461;
     let x472: f64 = x411 - x465;
     let x473: f64 = x412 - x469;
-    let x475: f64 = libm::sin(q[14]);
-    let x476: f64 = libm::cos(q[14]);
+    let (x475, x476): (f64, f64) = libm::sincos(q[14]);
     let x478: f64 = 0.9659259266588012f64 * x476;
     let x479: f64 = 0.25881867051728746f64 * x475;
     let x480: f64 = x478 + x479;
@@ -390,8 +377,7 @@ fn centroidal_map_part_0(
     let x517: f64 = x471 + x508;
     let x518: f64 = x472 + x512;
     let x519: f64 = x473 + x516;
-    let x520: f64 = libm::sin(q[15]);
-    let x521: f64 = libm::cos(q[15]);
+    let (x520, x521): (f64, f64) = libm::sincos(q[15]);
     let x523: f64 = x489 * x521;
     let x524: f64 = x492 * x520;
     let x526: f64 = x523 - x524;
@@ -416,8 +402,7 @@ fn centroidal_map_part_0(
     let x550: f64 = x517 - x544;
     let x551: f64 = x518 - x546;
     let x552: f64 = x519 - x548;
-    let x553: f64 = libm::sin(q[16]);
-    let x554: f64 = libm::cos(q[16]);
+    let (x553, x554): (f64, f64) = libm::sincos(q[16]);
     let x556: f64 = x526 * x554;
     let x557: f64 = x529 * x553;
     let x559: f64 = x556 - x557;
@@ -442,8 +427,7 @@ fn centroidal_map_part_0(
     let x583: f64 = x550 - x577;
     let x584: f64 = x551 - x579;
     let x585: f64 = x552 - x581;
-    let x589: f64 = libm::sin(q[17]);
-    let x590: f64 = libm::cos(q[17]);
+    let (x589, x590): (f64, f64) = libm::sincos(q[17]);
     let x592: f64 = x38 * x590;
     let x593: f64 = x42 * x589;
     let x595: f64 = x592 - x593;
@@ -480,8 +464,7 @@ fn centroidal_map_part_0(
     let x635: f64 = q[0] + x621;
     let x636: f64 = q[1] + x628;
     let x637: f64 = q[2] + x634;
-    let x639: f64 = libm::sin(q[18]);
-    let x640: f64 = libm::cos(q[18]);
+    let (x639, x640): (f64, f64) = libm::sincos(q[18]);
     let x642: f64 = x40 * x640;
     let x643: f64 = x598 * x639;
     let x644: f64 = x642 + x643;
@@ -506,8 +489,7 @@ fn centroidal_map_part_0(
     let x671: f64 = x635 - x665;
     let x672: f64 = x636 - x667;
     let x673: f64 = x637 - x669;
-    let x675: f64 = libm::sin(q[19]);
-    let x676: f64 = libm::cos(q[19]);
+    let (x675, x676): (f64, f64) = libm::sincos(q[19]);
     let x678: f64 = x595 * x676;
     let x679: f64 = x644 * x675;
     let x680: f64 = x678 + x679;
@@ -532,8 +514,7 @@ fn centroidal_map_part_0(
     let x706: f64 = x671 - x700;
     let x707: f64 = x672 - x702;
     let x708: f64 = x673 - x704;
-    let x710: f64 = libm::sin(q[20]);
-    let x711: f64 = libm::cos(q[20]);
+    let (x710, x711): (f64, f64) = libm::sincos(q[20]);
     let x713: f64 = x680 * x711;
     let x714: f64 = x648 * x710;
     let x716: f64 = x713 - x714;
@@ -558,8 +539,7 @@ fn centroidal_map_part_0(
     let x741: f64 = x706 - x735;
     let x742: f64 = x707 - x737;
     let x743: f64 = x708 - x739;
-    let x744: f64 = libm::sin(q[21]);
-    let x745: f64 = libm::cos(q[21]);
+    let (x744, x745): (f64, f64) = libm::sincos(q[21]);
     let x747: f64 = x38 * x745;
     let x748: f64 = x42 * x744;
     let x750: f64 = x747 - x748;
@@ -587,8 +567,7 @@ fn centroidal_map_part_0(
     let x774: f64 = q[0] + x769;
     let x775: f64 = q[1] + x771;
     let x776: f64 = q[2] + x773;
-    let x777: f64 = libm::sin(q[22]);
-    let x778: f64 = libm::cos(q[22]);
+    let (x777, x778): (f64, f64) = libm::sincos(q[22]);
     let x780: f64 = x40 * x778;
     let x781: f64 = x753 * x777;
     let x782: f64 = x780 + x781;
@@ -610,8 +589,7 @@ fn centroidal_map_part_0(
     let x801: f64 = x665 + x774;
     let x802: f64 = x667 + x775;
     let x803: f64 = x669 + x776;
-    let x804: f64 = libm::sin(q[23]);
-    let x805: f64 = libm::cos(q[23]);
+    let (x804, x805): (f64, f64) = libm::sincos(q[23]);
     let x807: f64 = x750 * x805;
     let x808: f64 = x782 * x804;
     let x809: f64 = x807 + x808;
@@ -636,8 +614,7 @@ fn centroidal_map_part_0(
     let x834: f64 = x801 - x828;
     let x835: f64 = x802 - x830;
     let x836: f64 = x803 - x832;
-    let x837: f64 = libm::sin(q[24]);
-    let x838: f64 = libm::cos(q[24]);
+    let (x837, x838): (f64, f64) = libm::sincos(q[24]);
     let x840: f64 = x809 * x838;
     let x841: f64 = x786 * x837;
     let x843: f64 = x840 - x841;
@@ -1388,564 +1365,566 @@ fn centroidal_map_part_0(
     let x1988: f64 = x1985 - x1986;
     let x1989: f64 = 0.1736482513311082f64 * x1957;
     let x1991: f64 = x1988 - x1989;
-    w[0] = x38;
-    w[1] = x39;
-    w[2] = x40;
-    w[3] = x41;
-    w[4] = x42;
-    w[5] = x43;
-    w[6] = x44;
-    w[7] = x47;
-    w[8] = x48;
-    w[9] = x49;
-    w[10] = x50;
-    w[11] = x51;
-    w[12] = x52;
-    w[13] = x53;
-    w[14] = x56;
-    w[15] = x64;
-    w[16] = x65;
-    w[17] = x67;
-    w[18] = x68;
-    w[19] = x70;
-    w[20] = x71;
-    w[21] = x77;
-    w[22] = x84;
-    w[23] = x89;
-    w[24] = x94;
-    w[25] = x101;
-    w[26] = x106;
-    w[27] = x111;
-    w[28] = x118;
-    w[29] = x122;
-    w[30] = x159;
-    w[31] = x160;
-    w[32] = x161;
-    w[33] = x167;
-    w[34] = x168;
-    w[35] = x170;
-    w[36] = x171;
-    w[37] = x172;
-    w[38] = x173;
-    w[39] = x177;
-    w[40] = x182;
-    w[41] = x188;
-    w[42] = x192;
-    w[43] = x197;
-    w[44] = x203;
-    w[45] = x207;
-    w[46] = x212;
-    w[47] = x218;
-    w[48] = x239;
-    w[49] = x240;
-    w[50] = x241;
-    w[51] = x252;
-    w[52] = x256;
-    w[53] = x258;
-    w[54] = x261;
-    w[55] = x264;
-    w[56] = x267;
-    w[57] = x270;
-    w[58] = x273;
-    w[59] = x276;
-    w[60] = x286;
-    w[61] = x287;
-    w[62] = x288;
-    w[63] = x290;
-    w[64] = x291;
-    w[65] = x296;
-    w[66] = x299;
-    w[67] = x303;
-    w[68] = x306;
-    w[69] = x310;
-    w[70] = x313;
-    w[71] = x321;
-    w[72] = x322;
-    w[73] = x323;
-    w[74] = x325;
-    w[75] = x326;
-    w[76] = x331;
-    w[77] = x334;
-    w[78] = x338;
-    w[79] = x341;
-    w[80] = x345;
-    w[81] = x348;
-    w[82] = x356;
-    w[83] = x357;
-    w[84] = x358;
-    w[85] = x359;
-    w[86] = x360;
-    w[87] = x362;
-    w[88] = x363;
-    w[89] = x365;
-    w[90] = x366;
-    w[91] = x372;
-    w[92] = x379;
-    w[93] = x384;
-    w[94] = x391;
-    w[95] = x396;
-    w[96] = x403;
-    w[97] = x410;
-    w[98] = x411;
-    w[99] = x412;
-    w[100] = x421;
-    w[101] = x426;
-    w[102] = x432;
-    w[103] = x434;
-    w[104] = x439;
-    w[105] = x445;
-    w[106] = x447;
-    w[107] = x452;
-    w[108] = x458;
-    w[109] = x471;
-    w[110] = x472;
-    w[111] = x473;
-    w[112] = x489;
-    w[113] = x492;
-    w[114] = x495;
-    w[115] = x498;
-    w[116] = x501;
-    w[117] = x504;
-    w[118] = x517;
-    w[119] = x518;
-    w[120] = x519;
-    w[121] = x526;
-    w[122] = x529;
-    w[123] = x533;
-    w[124] = x536;
-    w[125] = x540;
-    w[126] = x543;
-    w[127] = x550;
-    w[128] = x551;
-    w[129] = x552;
-    w[130] = x559;
-    w[131] = x562;
-    w[132] = x566;
-    w[133] = x569;
-    w[134] = x573;
-    w[135] = x576;
-    w[136] = x583;
-    w[137] = x584;
-    w[138] = x585;
-    w[139] = x595;
-    w[140] = x598;
-    w[141] = x602;
-    w[142] = x605;
-    w[143] = x609;
-    w[144] = x612;
-    w[145] = x635;
-    w[146] = x636;
-    w[147] = x637;
-    w[148] = x644;
-    w[149] = x648;
-    w[150] = x651;
-    w[151] = x655;
-    w[152] = x658;
-    w[153] = x662;
-    w[154] = x671;
-    w[155] = x672;
-    w[156] = x673;
-    w[157] = x680;
-    w[158] = x684;
-    w[159] = x687;
-    w[160] = x691;
-    w[161] = x694;
-    w[162] = x698;
-    w[163] = x706;
-    w[164] = x707;
-    w[165] = x708;
-    w[166] = x716;
-    w[167] = x719;
-    w[168] = x723;
-    w[169] = x726;
-    w[170] = x730;
-    w[171] = x733;
-    w[172] = x741;
-    w[173] = x742;
-    w[174] = x743;
-    w[175] = x750;
-    w[176] = x753;
-    w[177] = x757;
-    w[178] = x760;
-    w[179] = x764;
-    w[180] = x767;
-    w[181] = x774;
-    w[182] = x775;
-    w[183] = x776;
-    w[184] = x782;
-    w[185] = x786;
-    w[186] = x789;
-    w[187] = x793;
-    w[188] = x796;
-    w[189] = x800;
-    w[190] = x801;
-    w[191] = x802;
-    w[192] = x803;
-    w[193] = x809;
-    w[194] = x813;
-    w[195] = x816;
-    w[196] = x820;
-    w[197] = x823;
-    w[198] = x827;
-    w[199] = x834;
-    w[200] = x835;
-    w[201] = x836;
-    w[202] = x843;
-    w[203] = x846;
-    w[204] = x850;
-    w[205] = x853;
-    w[206] = x857;
-    w[207] = x860;
-    w[208] = x867;
-    w[209] = x868;
-    w[210] = x869;
-    w[211] = x1055;
-    w[212] = x1061;
-    w[213] = x1063;
-    w[214] = x1064;
-    w[215] = x1075;
-    w[216] = x1124;
-    w[217] = x1127;
-    w[218] = x1128;
-    w[219] = x1129;
-    w[220] = x1185;
-    w[221] = x1188;
-    w[222] = x1190;
-    w[223] = x1192;
-    w[224] = x1193;
-    w[225] = x1361;
-    w[226] = x1366;
-    w[227] = x1368;
-    w[228] = x1369;
-    w[229] = x1377;
-    w[230] = x1424;
-    w[231] = x1426;
-    w[232] = x1427;
-    w[233] = x1428;
-    w[234] = x1484;
-    w[235] = x1486;
-    w[236] = x1488;
-    w[237] = x1490;
-    w[238] = x1491;
-    w[239] = x1573;
-    w[240] = x1574;
-    w[241] = x1575;
-    w[242] = x1576;
-    w[243] = x1577;
-    w[244] = x1578;
-    w[245] = x1579;
-    w[246] = x1580;
-    w[247] = x1581;
-    w[248] = x1634;
-    w[249] = x1636;
-    w[250] = x1640;
-    w[251] = x1703;
-    w[252] = x1706;
-    w[253] = x1709;
-    w[254] = x1711;
-    w[255] = x1712;
-    w[256] = x1795;
-    w[257] = x1796;
-    w[258] = x1797;
-    w[259] = x1799;
-    w[260] = x1812;
-    w[261] = x1950;
-    w[262] = x1954;
-    w[263] = x1955;
-    w[264] = x1957;
-    w[265] = x1958;
-    w[266] = x1959;
-    w[267] = x1960;
-    w[268] = x1967;
-    w[269] = x1970;
-    w[270] = x1976;
-    w[271] = x1981;
-    w[272] = x1982;
-    w[273] = x1984;
-    w[274] = x1991;
+    [
+        x38,
+        x39,
+        x40,
+        x41,
+        x42,
+        x43,
+        x44,
+        x47,
+        x48,
+        x49,
+        x50,
+        x51,
+        x52,
+        x53,
+        x56,
+        x64,
+        x65,
+        x67,
+        x68,
+        x70,
+        x71,
+        x77,
+        x84,
+        x89,
+        x94,
+        x101,
+        x106,
+        x111,
+        x118,
+        x122,
+        x159,
+        x160,
+        x161,
+        x167,
+        x168,
+        x170,
+        x171,
+        x172,
+        x173,
+        x177,
+        x182,
+        x188,
+        x192,
+        x197,
+        x203,
+        x207,
+        x212,
+        x218,
+        x239,
+        x240,
+        x241,
+        x252,
+        x256,
+        x258,
+        x261,
+        x264,
+        x267,
+        x270,
+        x273,
+        x276,
+        x286,
+        x287,
+        x288,
+        x290,
+        x291,
+        x296,
+        x299,
+        x303,
+        x306,
+        x310,
+        x313,
+        x321,
+        x322,
+        x323,
+        x325,
+        x326,
+        x331,
+        x334,
+        x338,
+        x341,
+        x345,
+        x348,
+        x356,
+        x357,
+        x358,
+        x359,
+        x360,
+        x362,
+        x363,
+        x365,
+        x366,
+        x372,
+        x379,
+        x384,
+        x391,
+        x396,
+        x403,
+        x410,
+        x411,
+        x412,
+        x421,
+        x426,
+        x432,
+        x434,
+        x439,
+        x445,
+        x447,
+        x452,
+        x458,
+        x471,
+        x472,
+        x473,
+        x489,
+        x492,
+        x495,
+        x498,
+        x501,
+        x504,
+        x517,
+        x518,
+        x519,
+        x526,
+        x529,
+        x533,
+        x536,
+        x540,
+        x543,
+        x550,
+        x551,
+        x552,
+        x559,
+        x562,
+        x566,
+        x569,
+        x573,
+        x576,
+        x583,
+        x584,
+        x585,
+        x595,
+        x598,
+        x602,
+        x605,
+        x609,
+        x612,
+        x635,
+        x636,
+        x637,
+        x644,
+        x648,
+        x651,
+        x655,
+        x658,
+        x662,
+        x671,
+        x672,
+        x673,
+        x680,
+        x684,
+        x687,
+        x691,
+        x694,
+        x698,
+        x706,
+        x707,
+        x708,
+        x716,
+        x719,
+        x723,
+        x726,
+        x730,
+        x733,
+        x741,
+        x742,
+        x743,
+        x750,
+        x753,
+        x757,
+        x760,
+        x764,
+        x767,
+        x774,
+        x775,
+        x776,
+        x782,
+        x786,
+        x789,
+        x793,
+        x796,
+        x800,
+        x801,
+        x802,
+        x803,
+        x809,
+        x813,
+        x816,
+        x820,
+        x823,
+        x827,
+        x834,
+        x835,
+        x836,
+        x843,
+        x846,
+        x850,
+        x853,
+        x857,
+        x860,
+        x867,
+        x868,
+        x869,
+        x1055,
+        x1061,
+        x1063,
+        x1064,
+        x1075,
+        x1124,
+        x1127,
+        x1128,
+        x1129,
+        x1185,
+        x1188,
+        x1190,
+        x1192,
+        x1193,
+        x1361,
+        x1366,
+        x1368,
+        x1369,
+        x1377,
+        x1424,
+        x1426,
+        x1427,
+        x1428,
+        x1484,
+        x1486,
+        x1488,
+        x1490,
+        x1491,
+        x1573,
+        x1574,
+        x1575,
+        x1576,
+        x1577,
+        x1578,
+        x1579,
+        x1580,
+        x1581,
+        x1634,
+        x1636,
+        x1640,
+        x1703,
+        x1706,
+        x1709,
+        x1711,
+        x1712,
+        x1795,
+        x1796,
+        x1797,
+        x1799,
+        x1812,
+        x1950,
+        x1954,
+        x1955,
+        x1957,
+        x1958,
+        x1959,
+        x1960,
+        x1967,
+        x1970,
+        x1976,
+        x1981,
+        x1982,
+        x1984,
+        x1991,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
 fn centroidal_map_part_1(
     q: &[f64; crate::NQ],
     out: &mut [[f64; 24]; 6],
-    w: &mut [f64; 275],
+    from_part_0: &[f64; 275],
 ) {
-    let x362: f64 = w[87];
-    let x1955: f64 = w[263];
-    let x363: f64 = w[88];
-    let x1958: f64 = w[265];
-    let x1959: f64 = w[266];
-    let x1957: f64 = w[264];
-    let x1960: f64 = w[267];
-    let x359: f64 = w[85];
-    let x1954: f64 = w[262];
-    let x360: f64 = w[86];
-    let x365: f64 = w[89];
-    let x366: f64 = w[90];
-    let x1991: f64 = w[274];
-    let x1967: f64 = w[268];
-    let x1970: f64 = w[269];
-    let x1976: f64 = w[270];
-    let x1573: f64 = w[239];
-    let x1981: f64 = w[271];
-    let x1574: f64 = w[240];
-    let x1982: f64 = w[272];
-    let x1575: f64 = w[241];
-    let x1984: f64 = w[273];
-    let x1576: f64 = w[242];
-    let x1577: f64 = w[243];
-    let x1578: f64 = w[244];
-    let x1579: f64 = w[245];
-    let x1580: f64 = w[246];
-    let x1581: f64 = w[247];
-    let x326: f64 = w[75];
-    let x325: f64 = w[74];
-    let x291: f64 = w[64];
-    let x290: f64 = w[63];
-    let x252: f64 = w[51];
-    let x256: f64 = w[52];
-    let x258: f64 = w[53];
-    let x167: f64 = w[33];
-    let x171: f64 = w[36];
-    let x168: f64 = w[34];
-    let x173: f64 = w[38];
-    let x170: f64 = w[35];
-    let x172: f64 = w[37];
-    let x67: f64 = w[17];
-    let x68: f64 = w[18];
-    let x64: f64 = w[15];
-    let x65: f64 = w[16];
-    let x70: f64 = w[19];
-    let x71: f64 = w[20];
-    let x38: f64 = w[0];
-    let x40: f64 = w[2];
-    let x42: f64 = w[4];
-    let x44: f64 = w[6];
-    let x47: f64 = w[7];
-    let x49: f64 = w[9];
-    let x51: f64 = w[11];
-    let x53: f64 = w[13];
-    let x56: f64 = w[14];
-    let x43: f64 = w[5];
-    let x50: f64 = w[10];
-    let x39: f64 = w[1];
-    let x52: f64 = w[12];
-    let x41: f64 = w[3];
-    let x48: f64 = w[8];
-    let x159: f64 = w[30];
-    let x160: f64 = w[31];
-    let x161: f64 = w[32];
-    let x77: f64 = w[21];
-    let x84: f64 = w[22];
-    let x94: f64 = w[24];
-    let x101: f64 = w[25];
-    let x111: f64 = w[27];
-    let x118: f64 = w[28];
-    let x89: f64 = w[23];
-    let x106: f64 = w[26];
-    let x122: f64 = w[29];
-    let x239: f64 = w[48];
-    let x240: f64 = w[49];
-    let x241: f64 = w[50];
-    let x182: f64 = w[40];
-    let x188: f64 = w[41];
-    let x197: f64 = w[43];
-    let x203: f64 = w[44];
-    let x212: f64 = w[46];
-    let x218: f64 = w[47];
-    let x177: f64 = w[39];
-    let x192: f64 = w[42];
-    let x207: f64 = w[45];
-    let x286: f64 = w[60];
-    let x287: f64 = w[61];
-    let x288: f64 = w[62];
-    let x261: f64 = w[54];
-    let x264: f64 = w[55];
-    let x267: f64 = w[56];
-    let x270: f64 = w[57];
-    let x273: f64 = w[58];
-    let x276: f64 = w[59];
-    let x321: f64 = w[71];
-    let x322: f64 = w[72];
-    let x323: f64 = w[73];
-    let x296: f64 = w[65];
-    let x299: f64 = w[66];
-    let x303: f64 = w[67];
-    let x306: f64 = w[68];
-    let x310: f64 = w[69];
-    let x313: f64 = w[70];
-    let x356: f64 = w[82];
-    let x357: f64 = w[83];
-    let x358: f64 = w[84];
-    let x331: f64 = w[76];
-    let x334: f64 = w[77];
-    let x338: f64 = w[78];
-    let x341: f64 = w[79];
-    let x345: f64 = w[80];
-    let x348: f64 = w[81];
-    let x410: f64 = w[97];
-    let x411: f64 = w[98];
-    let x412: f64 = w[99];
-    let x1812: f64 = w[260];
-    let x372: f64 = w[91];
-    let x379: f64 = w[92];
-    let x1950: f64 = w[261];
-    let x384: f64 = w[93];
-    let x391: f64 = w[94];
-    let x396: f64 = w[95];
-    let x403: f64 = w[96];
-    let x471: f64 = w[109];
-    let x472: f64 = w[110];
-    let x473: f64 = w[111];
-    let x426: f64 = w[101];
-    let x1795: f64 = w[256];
-    let x432: f64 = w[102];
-    let x439: f64 = w[104];
-    let x445: f64 = w[105];
-    let x452: f64 = w[107];
-    let x458: f64 = w[108];
-    let x421: f64 = w[100];
-    let x1796: f64 = w[257];
-    let x1797: f64 = w[258];
-    let x1799: f64 = w[259];
-    let x434: f64 = w[103];
-    let x447: f64 = w[106];
-    let x517: f64 = w[118];
-    let x518: f64 = w[119];
-    let x519: f64 = w[120];
-    let x489: f64 = w[112];
-    let x1706: f64 = w[252];
-    let x492: f64 = w[113];
-    let x1703: f64 = w[251];
-    let x495: f64 = w[114];
-    let x498: f64 = w[115];
-    let x501: f64 = w[116];
-    let x504: f64 = w[117];
-    let x1709: f64 = w[253];
-    let x1711: f64 = w[254];
-    let x1712: f64 = w[255];
-    let x550: f64 = w[127];
-    let x551: f64 = w[128];
-    let x552: f64 = w[129];
-    let x526: f64 = w[121];
-    let x1636: f64 = w[249];
-    let x529: f64 = w[122];
-    let x1634: f64 = w[248];
-    let x533: f64 = w[123];
-    let x536: f64 = w[124];
-    let x540: f64 = w[125];
-    let x543: f64 = w[126];
-    let x1640: f64 = w[250];
-    let x583: f64 = w[136];
-    let x584: f64 = w[137];
-    let x585: f64 = w[138];
-    let x559: f64 = w[130];
-    let x562: f64 = w[131];
-    let x566: f64 = w[132];
-    let x569: f64 = w[133];
-    let x573: f64 = w[134];
-    let x576: f64 = w[135];
-    let x635: f64 = w[145];
-    let x636: f64 = w[146];
-    let x637: f64 = w[147];
-    let x595: f64 = w[139];
-    let x1486: f64 = w[235];
-    let x598: f64 = w[140];
-    let x1484: f64 = w[234];
-    let x602: f64 = w[141];
-    let x605: f64 = w[142];
-    let x609: f64 = w[143];
-    let x612: f64 = w[144];
-    let x1488: f64 = w[236];
-    let x1490: f64 = w[237];
-    let x1491: f64 = w[238];
-    let x671: f64 = w[154];
-    let x672: f64 = w[155];
-    let x673: f64 = w[156];
-    let x1377: f64 = w[229];
-    let x644: f64 = w[148];
-    let x648: f64 = w[149];
-    let x1424: f64 = w[230];
-    let x651: f64 = w[150];
-    let x655: f64 = w[151];
-    let x658: f64 = w[152];
-    let x662: f64 = w[153];
-    let x1426: f64 = w[231];
-    let x1427: f64 = w[232];
-    let x1428: f64 = w[233];
-    let x706: f64 = w[163];
-    let x707: f64 = w[164];
-    let x708: f64 = w[165];
-    let x680: f64 = w[157];
-    let x684: f64 = w[158];
-    let x1361: f64 = w[225];
-    let x687: f64 = w[159];
-    let x691: f64 = w[160];
-    let x694: f64 = w[161];
-    let x698: f64 = w[162];
-    let x1366: f64 = w[226];
-    let x1368: f64 = w[227];
-    let x1369: f64 = w[228];
-    let x741: f64 = w[172];
-    let x742: f64 = w[173];
-    let x743: f64 = w[174];
-    let x716: f64 = w[166];
-    let x719: f64 = w[167];
-    let x723: f64 = w[168];
-    let x726: f64 = w[169];
-    let x730: f64 = w[170];
-    let x733: f64 = w[171];
-    let x774: f64 = w[181];
-    let x775: f64 = w[182];
-    let x776: f64 = w[183];
-    let x750: f64 = w[175];
-    let x1188: f64 = w[221];
-    let x753: f64 = w[176];
-    let x1185: f64 = w[220];
-    let x757: f64 = w[177];
-    let x760: f64 = w[178];
-    let x764: f64 = w[179];
-    let x767: f64 = w[180];
-    let x1190: f64 = w[222];
-    let x1192: f64 = w[223];
-    let x1193: f64 = w[224];
-    let x801: f64 = w[190];
-    let x802: f64 = w[191];
-    let x803: f64 = w[192];
-    let x1075: f64 = w[215];
-    let x782: f64 = w[184];
-    let x786: f64 = w[185];
-    let x1124: f64 = w[216];
-    let x789: f64 = w[186];
-    let x793: f64 = w[187];
-    let x796: f64 = w[188];
-    let x800: f64 = w[189];
-    let x1127: f64 = w[217];
-    let x1128: f64 = w[218];
-    let x1129: f64 = w[219];
-    let x834: f64 = w[199];
-    let x835: f64 = w[200];
-    let x836: f64 = w[201];
-    let x809: f64 = w[193];
-    let x813: f64 = w[194];
-    let x1055: f64 = w[211];
-    let x816: f64 = w[195];
-    let x820: f64 = w[196];
-    let x823: f64 = w[197];
-    let x827: f64 = w[198];
-    let x1061: f64 = w[212];
-    let x1063: f64 = w[213];
-    let x1064: f64 = w[214];
-    let x867: f64 = w[208];
-    let x868: f64 = w[209];
-    let x869: f64 = w[210];
-    let x843: f64 = w[202];
-    let x846: f64 = w[203];
-    let x850: f64 = w[204];
-    let x853: f64 = w[205];
-    let x857: f64 = w[206];
-    let x860: f64 = w[207];
+    let x362: f64 = from_part_0[87];
+    let x1955: f64 = from_part_0[263];
+    let x363: f64 = from_part_0[88];
+    let x1958: f64 = from_part_0[265];
+    let x1959: f64 = from_part_0[266];
+    let x1957: f64 = from_part_0[264];
+    let x1960: f64 = from_part_0[267];
+    let x359: f64 = from_part_0[85];
+    let x1954: f64 = from_part_0[262];
+    let x360: f64 = from_part_0[86];
+    let x365: f64 = from_part_0[89];
+    let x366: f64 = from_part_0[90];
+    let x1991: f64 = from_part_0[274];
+    let x1967: f64 = from_part_0[268];
+    let x1970: f64 = from_part_0[269];
+    let x1976: f64 = from_part_0[270];
+    let x1573: f64 = from_part_0[239];
+    let x1981: f64 = from_part_0[271];
+    let x1574: f64 = from_part_0[240];
+    let x1982: f64 = from_part_0[272];
+    let x1575: f64 = from_part_0[241];
+    let x1984: f64 = from_part_0[273];
+    let x1576: f64 = from_part_0[242];
+    let x1577: f64 = from_part_0[243];
+    let x1578: f64 = from_part_0[244];
+    let x1579: f64 = from_part_0[245];
+    let x1580: f64 = from_part_0[246];
+    let x1581: f64 = from_part_0[247];
+    let x326: f64 = from_part_0[75];
+    let x325: f64 = from_part_0[74];
+    let x291: f64 = from_part_0[64];
+    let x290: f64 = from_part_0[63];
+    let x252: f64 = from_part_0[51];
+    let x256: f64 = from_part_0[52];
+    let x258: f64 = from_part_0[53];
+    let x167: f64 = from_part_0[33];
+    let x171: f64 = from_part_0[36];
+    let x168: f64 = from_part_0[34];
+    let x173: f64 = from_part_0[38];
+    let x170: f64 = from_part_0[35];
+    let x172: f64 = from_part_0[37];
+    let x67: f64 = from_part_0[17];
+    let x68: f64 = from_part_0[18];
+    let x64: f64 = from_part_0[15];
+    let x65: f64 = from_part_0[16];
+    let x70: f64 = from_part_0[19];
+    let x71: f64 = from_part_0[20];
+    let x38: f64 = from_part_0[0];
+    let x40: f64 = from_part_0[2];
+    let x42: f64 = from_part_0[4];
+    let x44: f64 = from_part_0[6];
+    let x47: f64 = from_part_0[7];
+    let x49: f64 = from_part_0[9];
+    let x51: f64 = from_part_0[11];
+    let x53: f64 = from_part_0[13];
+    let x56: f64 = from_part_0[14];
+    let x43: f64 = from_part_0[5];
+    let x50: f64 = from_part_0[10];
+    let x39: f64 = from_part_0[1];
+    let x52: f64 = from_part_0[12];
+    let x41: f64 = from_part_0[3];
+    let x48: f64 = from_part_0[8];
+    let x159: f64 = from_part_0[30];
+    let x160: f64 = from_part_0[31];
+    let x161: f64 = from_part_0[32];
+    let x77: f64 = from_part_0[21];
+    let x84: f64 = from_part_0[22];
+    let x94: f64 = from_part_0[24];
+    let x101: f64 = from_part_0[25];
+    let x111: f64 = from_part_0[27];
+    let x118: f64 = from_part_0[28];
+    let x89: f64 = from_part_0[23];
+    let x106: f64 = from_part_0[26];
+    let x122: f64 = from_part_0[29];
+    let x239: f64 = from_part_0[48];
+    let x240: f64 = from_part_0[49];
+    let x241: f64 = from_part_0[50];
+    let x182: f64 = from_part_0[40];
+    let x188: f64 = from_part_0[41];
+    let x197: f64 = from_part_0[43];
+    let x203: f64 = from_part_0[44];
+    let x212: f64 = from_part_0[46];
+    let x218: f64 = from_part_0[47];
+    let x177: f64 = from_part_0[39];
+    let x192: f64 = from_part_0[42];
+    let x207: f64 = from_part_0[45];
+    let x286: f64 = from_part_0[60];
+    let x287: f64 = from_part_0[61];
+    let x288: f64 = from_part_0[62];
+    let x261: f64 = from_part_0[54];
+    let x264: f64 = from_part_0[55];
+    let x267: f64 = from_part_0[56];
+    let x270: f64 = from_part_0[57];
+    let x273: f64 = from_part_0[58];
+    let x276: f64 = from_part_0[59];
+    let x321: f64 = from_part_0[71];
+    let x322: f64 = from_part_0[72];
+    let x323: f64 = from_part_0[73];
+    let x296: f64 = from_part_0[65];
+    let x299: f64 = from_part_0[66];
+    let x303: f64 = from_part_0[67];
+    let x306: f64 = from_part_0[68];
+    let x310: f64 = from_part_0[69];
+    let x313: f64 = from_part_0[70];
+    let x356: f64 = from_part_0[82];
+    let x357: f64 = from_part_0[83];
+    let x358: f64 = from_part_0[84];
+    let x331: f64 = from_part_0[76];
+    let x334: f64 = from_part_0[77];
+    let x338: f64 = from_part_0[78];
+    let x341: f64 = from_part_0[79];
+    let x345: f64 = from_part_0[80];
+    let x348: f64 = from_part_0[81];
+    let x410: f64 = from_part_0[97];
+    let x411: f64 = from_part_0[98];
+    let x412: f64 = from_part_0[99];
+    let x1812: f64 = from_part_0[260];
+    let x372: f64 = from_part_0[91];
+    let x379: f64 = from_part_0[92];
+    let x1950: f64 = from_part_0[261];
+    let x384: f64 = from_part_0[93];
+    let x391: f64 = from_part_0[94];
+    let x396: f64 = from_part_0[95];
+    let x403: f64 = from_part_0[96];
+    let x471: f64 = from_part_0[109];
+    let x472: f64 = from_part_0[110];
+    let x473: f64 = from_part_0[111];
+    let x426: f64 = from_part_0[101];
+    let x1795: f64 = from_part_0[256];
+    let x432: f64 = from_part_0[102];
+    let x439: f64 = from_part_0[104];
+    let x445: f64 = from_part_0[105];
+    let x452: f64 = from_part_0[107];
+    let x458: f64 = from_part_0[108];
+    let x421: f64 = from_part_0[100];
+    let x1796: f64 = from_part_0[257];
+    let x1797: f64 = from_part_0[258];
+    let x1799: f64 = from_part_0[259];
+    let x434: f64 = from_part_0[103];
+    let x447: f64 = from_part_0[106];
+    let x517: f64 = from_part_0[118];
+    let x518: f64 = from_part_0[119];
+    let x519: f64 = from_part_0[120];
+    let x489: f64 = from_part_0[112];
+    let x1706: f64 = from_part_0[252];
+    let x492: f64 = from_part_0[113];
+    let x1703: f64 = from_part_0[251];
+    let x495: f64 = from_part_0[114];
+    let x498: f64 = from_part_0[115];
+    let x501: f64 = from_part_0[116];
+    let x504: f64 = from_part_0[117];
+    let x1709: f64 = from_part_0[253];
+    let x1711: f64 = from_part_0[254];
+    let x1712: f64 = from_part_0[255];
+    let x550: f64 = from_part_0[127];
+    let x551: f64 = from_part_0[128];
+    let x552: f64 = from_part_0[129];
+    let x526: f64 = from_part_0[121];
+    let x1636: f64 = from_part_0[249];
+    let x529: f64 = from_part_0[122];
+    let x1634: f64 = from_part_0[248];
+    let x533: f64 = from_part_0[123];
+    let x536: f64 = from_part_0[124];
+    let x540: f64 = from_part_0[125];
+    let x543: f64 = from_part_0[126];
+    let x1640: f64 = from_part_0[250];
+    let x583: f64 = from_part_0[136];
+    let x584: f64 = from_part_0[137];
+    let x585: f64 = from_part_0[138];
+    let x559: f64 = from_part_0[130];
+    let x562: f64 = from_part_0[131];
+    let x566: f64 = from_part_0[132];
+    let x569: f64 = from_part_0[133];
+    let x573: f64 = from_part_0[134];
+    let x576: f64 = from_part_0[135];
+    let x635: f64 = from_part_0[145];
+    let x636: f64 = from_part_0[146];
+    let x637: f64 = from_part_0[147];
+    let x595: f64 = from_part_0[139];
+    let x1486: f64 = from_part_0[235];
+    let x598: f64 = from_part_0[140];
+    let x1484: f64 = from_part_0[234];
+    let x602: f64 = from_part_0[141];
+    let x605: f64 = from_part_0[142];
+    let x609: f64 = from_part_0[143];
+    let x612: f64 = from_part_0[144];
+    let x1488: f64 = from_part_0[236];
+    let x1490: f64 = from_part_0[237];
+    let x1491: f64 = from_part_0[238];
+    let x671: f64 = from_part_0[154];
+    let x672: f64 = from_part_0[155];
+    let x673: f64 = from_part_0[156];
+    let x1377: f64 = from_part_0[229];
+    let x644: f64 = from_part_0[148];
+    let x648: f64 = from_part_0[149];
+    let x1424: f64 = from_part_0[230];
+    let x651: f64 = from_part_0[150];
+    let x655: f64 = from_part_0[151];
+    let x658: f64 = from_part_0[152];
+    let x662: f64 = from_part_0[153];
+    let x1426: f64 = from_part_0[231];
+    let x1427: f64 = from_part_0[232];
+    let x1428: f64 = from_part_0[233];
+    let x706: f64 = from_part_0[163];
+    let x707: f64 = from_part_0[164];
+    let x708: f64 = from_part_0[165];
+    let x680: f64 = from_part_0[157];
+    let x684: f64 = from_part_0[158];
+    let x1361: f64 = from_part_0[225];
+    let x687: f64 = from_part_0[159];
+    let x691: f64 = from_part_0[160];
+    let x694: f64 = from_part_0[161];
+    let x698: f64 = from_part_0[162];
+    let x1366: f64 = from_part_0[226];
+    let x1368: f64 = from_part_0[227];
+    let x1369: f64 = from_part_0[228];
+    let x741: f64 = from_part_0[172];
+    let x742: f64 = from_part_0[173];
+    let x743: f64 = from_part_0[174];
+    let x716: f64 = from_part_0[166];
+    let x719: f64 = from_part_0[167];
+    let x723: f64 = from_part_0[168];
+    let x726: f64 = from_part_0[169];
+    let x730: f64 = from_part_0[170];
+    let x733: f64 = from_part_0[171];
+    let x774: f64 = from_part_0[181];
+    let x775: f64 = from_part_0[182];
+    let x776: f64 = from_part_0[183];
+    let x750: f64 = from_part_0[175];
+    let x1188: f64 = from_part_0[221];
+    let x753: f64 = from_part_0[176];
+    let x1185: f64 = from_part_0[220];
+    let x757: f64 = from_part_0[177];
+    let x760: f64 = from_part_0[178];
+    let x764: f64 = from_part_0[179];
+    let x767: f64 = from_part_0[180];
+    let x1190: f64 = from_part_0[222];
+    let x1192: f64 = from_part_0[223];
+    let x1193: f64 = from_part_0[224];
+    let x801: f64 = from_part_0[190];
+    let x802: f64 = from_part_0[191];
+    let x803: f64 = from_part_0[192];
+    let x1075: f64 = from_part_0[215];
+    let x782: f64 = from_part_0[184];
+    let x786: f64 = from_part_0[185];
+    let x1124: f64 = from_part_0[216];
+    let x789: f64 = from_part_0[186];
+    let x793: f64 = from_part_0[187];
+    let x796: f64 = from_part_0[188];
+    let x800: f64 = from_part_0[189];
+    let x1127: f64 = from_part_0[217];
+    let x1128: f64 = from_part_0[218];
+    let x1129: f64 = from_part_0[219];
+    let x834: f64 = from_part_0[199];
+    let x835: f64 = from_part_0[200];
+    let x836: f64 = from_part_0[201];
+    let x809: f64 = from_part_0[193];
+    let x813: f64 = from_part_0[194];
+    let x1055: f64 = from_part_0[211];
+    let x816: f64 = from_part_0[195];
+    let x820: f64 = from_part_0[196];
+    let x823: f64 = from_part_0[197];
+    let x827: f64 = from_part_0[198];
+    let x1061: f64 = from_part_0[212];
+    let x1063: f64 = from_part_0[213];
+    let x1064: f64 = from_part_0[214];
+    let x867: f64 = from_part_0[208];
+    let x868: f64 = from_part_0[209];
+    let x869: f64 = from_part_0[210];
+    let x843: f64 = from_part_0[202];
+    let x846: f64 = from_part_0[203];
+    let x850: f64 = from_part_0[204];
+    let x853: f64 = from_part_0[205];
+    let x857: f64 = from_part_0[206];
+    let x860: f64 = from_part_0[207];
     let x1992: f64 = x362 * x1955;
     let x1993: f64 = x363 * x1958;
     let x1995: f64 = x1992 - x1993;

@@ -8,14 +8,64 @@ pub fn centroidal_map_and_time_variation(
     map: &mut [[f64; crate::NV]; 6],
     rate: &mut [[f64; crate::NV]; 6],
 ) {
-    let mut w = [0f64; 690];
-    centroidal_map_and_time_variation_part_0(q, v, map, rate, &mut w);
-    centroidal_map_and_time_variation_part_1(q, v, map, rate, &mut w);
-    centroidal_map_and_time_variation_part_2(q, v, map, rate, &mut w);
-    centroidal_map_and_time_variation_part_3(q, v, map, rate, &mut w);
-    centroidal_map_and_time_variation_part_4(q, v, map, rate, &mut w);
-    centroidal_map_and_time_variation_part_5(q, v, map, rate, &mut w);
-    centroidal_map_and_time_variation_part_6(q, v, map, rate, &mut w);
+    let from_part_0 = centroidal_map_and_time_variation_part_0(q, v, map, rate);
+    let from_part_1 = centroidal_map_and_time_variation_part_1(
+        q,
+        v,
+        map,
+        rate,
+        &from_part_0,
+    );
+    let from_part_2 = centroidal_map_and_time_variation_part_2(
+        q,
+        v,
+        map,
+        rate,
+        &from_part_0,
+        &from_part_1,
+    );
+    let from_part_3 = centroidal_map_and_time_variation_part_3(
+        q,
+        v,
+        map,
+        rate,
+        &from_part_0,
+        &from_part_1,
+        &from_part_2,
+    );
+    let from_part_4 = centroidal_map_and_time_variation_part_4(
+        q,
+        v,
+        map,
+        rate,
+        &from_part_0,
+        &from_part_1,
+        &from_part_2,
+        &from_part_3,
+    );
+    let from_part_5 = centroidal_map_and_time_variation_part_5(
+        q,
+        v,
+        map,
+        rate,
+        &from_part_0,
+        &from_part_1,
+        &from_part_2,
+        &from_part_3,
+        &from_part_4,
+    );
+    centroidal_map_and_time_variation_part_6(
+        q,
+        v,
+        map,
+        rate,
+        &from_part_0,
+        &from_part_1,
+        &from_part_2,
+        &from_part_3,
+        &from_part_4,
+        &from_part_5,
+    );
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -24,8 +74,7 @@ fn centroidal_map_and_time_variation_part_0(
     v: &[f64; crate::NV],
     map: &mut [[f64; crate::NV]; 6],
     rate: &mut [[f64; crate::NV]; 6],
-    w: &mut [f64; 690],
-) {
+) -> [f64; 393] {
     let x50: f64 = q[3] * q[3];
     let x51: f64 = q[4] * q[4];
     let x52: f64 = q[5] * q[5];
@@ -56,8 +105,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x78: f64 = x50 + x51;
     let x79: f64 = 2f64 * x78;
     let x80: f64 = 1f64 - x79;
-    let x88: f64 = libm::sin(q[7]);
-    let x89: f64 = libm::cos(q[7]);
+    let (x88, x89): (f64, f64) = libm::sincos(q[7]);
     let x91: f64 = 0.9848077400232231f64 * x89;
     let x92: f64 = 0.9848077400232231f64 * x88;
     let x94: f64 = 0.1736482513311082f64 * x89;
@@ -119,8 +167,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x183: f64 = q[0] - x160;
     let x184: f64 = q[1] - x171;
     let x185: f64 = q[2] - x181;
-    let x191: f64 = libm::sin(q[8]);
-    let x192: f64 = libm::cos(q[8]);
+    let (x191, x192): (f64, f64) = libm::sincos(q[8]);
     let x194: f64 = 0.4226179780676262f64 * x191;
     let x195: f64 = 0.4226179780676262f64 * x192;
     let x196: f64 = 0.9063079193155223f64 * x191;
@@ -176,8 +223,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x263: f64 = x183 - x249;
     let x264: f64 = x184 - x255;
     let x265: f64 = x185 - x261;
-    let x271: f64 = libm::sin(q[9]);
-    let x272: f64 = libm::cos(q[9]);
+    let (x271, x272): (f64, f64) = libm::sincos(q[9]);
     let x274: f64 = 0.9659259266588012f64 * x272;
     let x275: f64 = 0.25881867051728746f64 * x271;
     let x276: f64 = x274 + x275;
@@ -215,8 +261,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x310: f64 = x263 + x303;
     let x311: f64 = x264 + x306;
     let x312: f64 = x265 + x309;
-    let x314: f64 = libm::sin(q[10]);
-    let x315: f64 = libm::cos(q[10]);
+    let (x314, x315): (f64, f64) = libm::sincos(q[10]);
     let x317: f64 = x285 * x315;
     let x318: f64 = x288 * x314;
     let x320: f64 = x317 - x318;
@@ -241,8 +286,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x345: f64 = x310 - x339;
     let x346: f64 = x311 - x341;
     let x347: f64 = x312 - x343;
-    let x349: f64 = libm::sin(q[11]);
-    let x350: f64 = libm::cos(q[11]);
+    let (x349, x350): (f64, f64) = libm::sincos(q[11]);
     let x352: f64 = x320 * x350;
     let x353: f64 = x323 * x349;
     let x355: f64 = x352 - x353;
@@ -267,8 +311,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x380: f64 = x345 - x374;
     let x381: f64 = x346 - x376;
     let x382: f64 = x347 - x378;
-    let x383: f64 = libm::sin(q[12]);
-    let x384: f64 = libm::cos(q[12]);
+    let (x383, x384): (f64, f64) = libm::sincos(q[12]);
     let x386: f64 = 0.9848077400232231f64 * x384;
     let x387: f64 = 0.9848077400232231f64 * x383;
     let x389: f64 = 0.1736482513311082f64 * x384;
@@ -312,8 +355,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x434: f64 = q[0] + x429;
     let x435: f64 = q[1] + x431;
     let x436: f64 = q[2] + x433;
-    let x437: f64 = libm::sin(q[13]);
-    let x438: f64 = libm::cos(q[13]);
+    let (x437, x438): (f64, f64) = libm::sincos(q[13]);
     let x440: f64 = 0.4226179780676262f64 * x437;
     let x441: f64 = 0.4226179780676262f64 * x438;
     let x442: f64 = 0.9063079193155223f64 * x437;
@@ -363,8 +405,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x495: f64 = x434 - x485;
     let x496: f64 = x435 - x489;
     let x497: f64 = x436 - x493;
-    let x499: f64 = libm::sin(q[14]);
-    let x500: f64 = libm::cos(q[14]);
+    let (x499, x500): (f64, f64) = libm::sincos(q[14]);
     let x502: f64 = 0.9659259266588012f64 * x500;
     let x503: f64 = 0.25881867051728746f64 * x499;
     let x504: f64 = x502 + x503;
@@ -402,8 +443,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x541: f64 = x495 + x532;
     let x542: f64 = x496 + x536;
     let x543: f64 = x497 + x540;
-    let x544: f64 = libm::sin(q[15]);
-    let x545: f64 = libm::cos(q[15]);
+    let (x544, x545): (f64, f64) = libm::sincos(q[15]);
     let x547: f64 = x513 * x545;
     let x548: f64 = x516 * x544;
     let x550: f64 = x547 - x548;
@@ -428,8 +468,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x574: f64 = x541 - x568;
     let x575: f64 = x542 - x570;
     let x576: f64 = x543 - x572;
-    let x577: f64 = libm::sin(q[16]);
-    let x578: f64 = libm::cos(q[16]);
+    let (x577, x578): (f64, f64) = libm::sincos(q[16]);
     let x580: f64 = x550 * x578;
     let x581: f64 = x553 * x577;
     let x583: f64 = x580 - x581;
@@ -454,8 +493,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x607: f64 = x574 - x601;
     let x608: f64 = x575 - x603;
     let x609: f64 = x576 - x605;
-    let x613: f64 = libm::sin(q[17]);
-    let x614: f64 = libm::cos(q[17]);
+    let (x613, x614): (f64, f64) = libm::sincos(q[17]);
     let x616: f64 = x62 * x614;
     let x617: f64 = x66 * x613;
     let x619: f64 = x616 - x617;
@@ -492,8 +530,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x659: f64 = q[0] + x645;
     let x660: f64 = q[1] + x652;
     let x661: f64 = q[2] + x658;
-    let x663: f64 = libm::sin(q[18]);
-    let x664: f64 = libm::cos(q[18]);
+    let (x663, x664): (f64, f64) = libm::sincos(q[18]);
     let x666: f64 = x64 * x664;
     let x667: f64 = x622 * x663;
     let x668: f64 = x666 + x667;
@@ -518,8 +555,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x695: f64 = x659 - x689;
     let x696: f64 = x660 - x691;
     let x697: f64 = x661 - x693;
-    let x699: f64 = libm::sin(q[19]);
-    let x700: f64 = libm::cos(q[19]);
+    let (x699, x700): (f64, f64) = libm::sincos(q[19]);
     let x702: f64 = x619 * x700;
     let x703: f64 = x668 * x699;
     let x704: f64 = x702 + x703;
@@ -544,8 +580,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x730: f64 = x695 - x724;
     let x731: f64 = x696 - x726;
     let x732: f64 = x697 - x728;
-    let x734: f64 = libm::sin(q[20]);
-    let x735: f64 = libm::cos(q[20]);
+    let (x734, x735): (f64, f64) = libm::sincos(q[20]);
     let x737: f64 = x704 * x735;
     let x738: f64 = x672 * x734;
     let x740: f64 = x737 - x738;
@@ -570,8 +605,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x765: f64 = x730 - x759;
     let x766: f64 = x731 - x761;
     let x767: f64 = x732 - x763;
-    let x768: f64 = libm::sin(q[21]);
-    let x769: f64 = libm::cos(q[21]);
+    let (x768, x769): (f64, f64) = libm::sincos(q[21]);
     let x771: f64 = x62 * x769;
     let x772: f64 = x66 * x768;
     let x774: f64 = x771 - x772;
@@ -599,8 +633,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x798: f64 = q[0] + x793;
     let x799: f64 = q[1] + x795;
     let x800: f64 = q[2] + x797;
-    let x801: f64 = libm::sin(q[22]);
-    let x802: f64 = libm::cos(q[22]);
+    let (x801, x802): (f64, f64) = libm::sincos(q[22]);
     let x804: f64 = x64 * x802;
     let x805: f64 = x777 * x801;
     let x806: f64 = x804 + x805;
@@ -622,8 +655,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x825: f64 = x689 + x798;
     let x826: f64 = x691 + x799;
     let x827: f64 = x693 + x800;
-    let x828: f64 = libm::sin(q[23]);
-    let x829: f64 = libm::cos(q[23]);
+    let (x828, x829): (f64, f64) = libm::sincos(q[23]);
     let x831: f64 = x774 * x829;
     let x832: f64 = x806 * x828;
     let x833: f64 = x831 + x832;
@@ -648,8 +680,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x858: f64 = x825 - x852;
     let x859: f64 = x826 - x854;
     let x860: f64 = x827 - x856;
-    let x861: f64 = libm::sin(q[24]);
-    let x862: f64 = libm::cos(q[24]);
+    let (x861, x862): (f64, f64) = libm::sincos(q[24]);
     let x864: f64 = x833 * x862;
     let x865: f64 = x810 * x861;
     let x867: f64 = x864 - x865;
@@ -1407,399 +1438,401 @@ fn centroidal_map_and_time_variation_part_0(
     let x1704: f64 = x1702 + x1703;
     let x1705: f64 = 2f64 * x1693;
     let x1706: f64 = x184 * x1574;
-    w[0] = x62;
-    w[1] = x63;
-    w[2] = x64;
-    w[3] = x65;
-    w[4] = x66;
-    w[5] = x67;
-    w[6] = x68;
-    w[7] = x71;
-    w[8] = x72;
-    w[9] = x73;
-    w[10] = x74;
-    w[11] = x75;
-    w[12] = x76;
-    w[13] = x77;
-    w[14] = x80;
-    w[15] = x113;
-    w[16] = x130;
-    w[17] = x146;
-    w[18] = x185;
-    w[19] = x201;
-    w[20] = x206;
-    w[21] = x212;
-    w[22] = x216;
-    w[23] = x221;
-    w[24] = x227;
-    w[25] = x231;
-    w[26] = x236;
-    w[27] = x242;
-    w[28] = x263;
-    w[29] = x264;
-    w[30] = x265;
-    w[31] = x285;
-    w[32] = x288;
-    w[33] = x291;
-    w[34] = x294;
-    w[35] = x297;
-    w[36] = x300;
-    w[37] = x310;
-    w[38] = x311;
-    w[39] = x312;
-    w[40] = x320;
-    w[41] = x323;
-    w[42] = x327;
-    w[43] = x330;
-    w[44] = x334;
-    w[45] = x337;
-    w[46] = x345;
-    w[47] = x346;
-    w[48] = x347;
-    w[49] = x355;
-    w[50] = x358;
-    w[51] = x362;
-    w[52] = x365;
-    w[53] = x369;
-    w[54] = x372;
-    w[55] = x380;
-    w[56] = x381;
-    w[57] = x382;
-    w[58] = x396;
-    w[59] = x403;
-    w[60] = x408;
-    w[61] = x415;
-    w[62] = x420;
-    w[63] = x427;
-    w[64] = x434;
-    w[65] = x435;
-    w[66] = x436;
-    w[67] = x445;
-    w[68] = x450;
-    w[69] = x456;
-    w[70] = x458;
-    w[71] = x463;
-    w[72] = x469;
-    w[73] = x471;
-    w[74] = x476;
-    w[75] = x482;
-    w[76] = x495;
-    w[77] = x496;
-    w[78] = x497;
-    w[79] = x513;
-    w[80] = x516;
-    w[81] = x519;
-    w[82] = x522;
-    w[83] = x525;
-    w[84] = x528;
-    w[85] = x541;
-    w[86] = x542;
-    w[87] = x543;
-    w[88] = x550;
-    w[89] = x553;
-    w[90] = x557;
-    w[91] = x560;
-    w[92] = x564;
-    w[93] = x567;
-    w[94] = x574;
-    w[95] = x575;
-    w[96] = x576;
-    w[97] = x583;
-    w[98] = x586;
-    w[99] = x590;
-    w[100] = x593;
-    w[101] = x597;
-    w[102] = x600;
-    w[103] = x607;
-    w[104] = x608;
-    w[105] = x609;
-    w[106] = x619;
-    w[107] = x622;
-    w[108] = x626;
-    w[109] = x629;
-    w[110] = x633;
-    w[111] = x636;
-    w[112] = x659;
-    w[113] = x660;
-    w[114] = x661;
-    w[115] = x668;
-    w[116] = x672;
-    w[117] = x675;
-    w[118] = x679;
-    w[119] = x682;
-    w[120] = x686;
-    w[121] = x695;
-    w[122] = x696;
-    w[123] = x697;
-    w[124] = x704;
-    w[125] = x708;
-    w[126] = x711;
-    w[127] = x715;
-    w[128] = x718;
-    w[129] = x722;
-    w[130] = x730;
-    w[131] = x731;
-    w[132] = x732;
-    w[133] = x740;
-    w[134] = x743;
-    w[135] = x747;
-    w[136] = x750;
-    w[137] = x754;
-    w[138] = x757;
-    w[139] = x765;
-    w[140] = x766;
-    w[141] = x767;
-    w[142] = x774;
-    w[143] = x777;
-    w[144] = x781;
-    w[145] = x784;
-    w[146] = x788;
-    w[147] = x791;
-    w[148] = x798;
-    w[149] = x799;
-    w[150] = x800;
-    w[151] = x806;
-    w[152] = x810;
-    w[153] = x813;
-    w[154] = x817;
-    w[155] = x820;
-    w[156] = x824;
-    w[157] = x825;
-    w[158] = x826;
-    w[159] = x827;
-    w[160] = x833;
-    w[161] = x837;
-    w[162] = x840;
-    w[163] = x844;
-    w[164] = x847;
-    w[165] = x851;
-    w[166] = x858;
-    w[167] = x859;
-    w[168] = x860;
-    w[169] = x867;
-    w[170] = x870;
-    w[171] = x874;
-    w[172] = x877;
-    w[173] = x881;
-    w[174] = x884;
-    w[175] = x891;
-    w[176] = x892;
-    w[177] = x893;
-    w[178] = x896;
-    w[179] = x899;
-    w[180] = x902;
-    w[181] = x905;
-    w[182] = x908;
-    w[183] = x911;
-    w[184] = x914;
-    w[185] = x917;
-    w[186] = x920;
-    w[187] = x923;
-    w[188] = x926;
-    w[189] = x929;
-    w[190] = x932;
-    w[191] = x935;
-    w[192] = x938;
-    w[193] = x941;
-    w[194] = x944;
-    w[195] = x947;
-    w[196] = x950;
-    w[197] = x953;
-    w[198] = x956;
-    w[199] = x959;
-    w[200] = x962;
-    w[201] = x965;
-    w[202] = x968;
-    w[203] = x971;
-    w[204] = x974;
-    w[205] = x977;
-    w[206] = x980;
-    w[207] = x983;
-    w[208] = x986;
-    w[209] = x989;
-    w[210] = x992;
-    w[211] = x995;
-    w[212] = x998;
-    w[213] = x1001;
-    w[214] = x1004;
-    w[215] = x1007;
-    w[216] = x1010;
-    w[217] = x1013;
-    w[218] = x1016;
-    w[219] = x1019;
-    w[220] = x1022;
-    w[221] = x1025;
-    w[222] = x1028;
-    w[223] = x1031;
-    w[224] = x1034;
-    w[225] = x1037;
-    w[226] = x1040;
-    w[227] = x1043;
-    w[228] = x1046;
-    w[229] = x1049;
-    w[230] = x1052;
-    w[231] = x1055;
-    w[232] = x1058;
-    w[233] = x1061;
-    w[234] = x1064;
-    w[235] = x1067;
-    w[236] = x1070;
-    w[237] = x1073;
-    w[238] = x1076;
-    w[239] = x1079;
-    w[240] = x1082;
-    w[241] = x1125;
-    w[242] = x1126;
-    w[243] = x1127;
-    w[244] = x1128;
-    w[245] = x1129;
-    w[246] = x1130;
-    w[247] = x1137;
-    w[248] = x1138;
-    w[249] = x1139;
-    w[250] = x1140;
-    w[251] = x1141;
-    w[252] = x1142;
-    w[253] = x1149;
-    w[254] = x1150;
-    w[255] = x1151;
-    w[256] = x1152;
-    w[257] = x1153;
-    w[258] = x1154;
-    w[259] = x1161;
-    w[260] = x1162;
-    w[261] = x1163;
-    w[262] = x1164;
-    w[263] = x1165;
-    w[264] = x1166;
-    w[265] = x1173;
-    w[266] = x1174;
-    w[267] = x1175;
-    w[268] = x1176;
-    w[269] = x1177;
-    w[270] = x1178;
-    w[271] = x1185;
-    w[272] = x1186;
-    w[273] = x1187;
-    w[274] = x1188;
-    w[275] = x1189;
-    w[276] = x1190;
-    w[277] = x1197;
-    w[278] = x1198;
-    w[279] = x1199;
-    w[280] = x1200;
-    w[281] = x1201;
-    w[282] = x1202;
-    w[283] = x1209;
-    w[284] = x1210;
-    w[285] = x1211;
-    w[286] = x1212;
-    w[287] = x1213;
-    w[288] = x1214;
-    w[289] = x1221;
-    w[290] = x1222;
-    w[291] = x1223;
-    w[292] = x1224;
-    w[293] = x1225;
-    w[294] = x1226;
-    w[295] = x1233;
-    w[296] = x1234;
-    w[297] = x1235;
-    w[298] = x1236;
-    w[299] = x1237;
-    w[300] = x1238;
-    w[301] = x1245;
-    w[302] = x1246;
-    w[303] = x1247;
-    w[304] = x1248;
-    w[305] = x1249;
-    w[306] = x1250;
-    w[307] = x1257;
-    w[308] = x1258;
-    w[309] = x1259;
-    w[310] = x1260;
-    w[311] = x1261;
-    w[312] = x1262;
-    w[313] = x1269;
-    w[314] = x1270;
-    w[315] = x1271;
-    w[316] = x1272;
-    w[317] = x1273;
-    w[318] = x1274;
-    w[319] = x1281;
-    w[320] = x1282;
-    w[321] = x1283;
-    w[322] = x1284;
-    w[323] = x1285;
-    w[324] = x1286;
-    w[325] = x1293;
-    w[326] = x1294;
-    w[327] = x1295;
-    w[328] = x1296;
-    w[329] = x1297;
-    w[330] = x1298;
-    w[331] = x1305;
-    w[332] = x1306;
-    w[333] = x1307;
-    w[334] = x1308;
-    w[335] = x1309;
-    w[336] = x1310;
-    w[337] = x1317;
-    w[338] = x1318;
-    w[339] = x1319;
-    w[340] = x1320;
-    w[341] = x1321;
-    w[342] = x1322;
-    w[343] = x1329;
-    w[344] = x1330;
-    w[345] = x1331;
-    w[346] = x1332;
-    w[347] = x1333;
-    w[348] = x1334;
-    w[349] = x1341;
-    w[350] = x1342;
-    w[351] = x1343;
-    w[352] = x1344;
-    w[353] = x1345;
-    w[354] = x1346;
-    w[355] = x1378;
-    w[356] = x1379;
-    w[357] = x1380;
-    w[358] = x1536;
-    w[359] = x1537;
-    w[360] = x1538;
-    w[361] = x1539;
-    w[362] = x1540;
-    w[363] = x1541;
-    w[364] = x1558;
-    w[365] = x1565;
-    w[366] = x1567;
-    w[367] = x1572;
-    w[368] = x1578;
-    w[369] = x1579;
-    w[370] = x1580;
-    w[371] = x1585;
-    w[372] = x1591;
-    w[373] = x1597;
-    w[374] = x1602;
-    w[375] = x1608;
-    w[376] = x1614;
-    w[377] = x1619;
-    w[378] = x1625;
-    w[379] = x1631;
-    w[380] = x1686;
-    w[381] = x1687;
-    w[382] = x1688;
-    w[383] = x1689;
-    w[384] = x1690;
-    w[385] = x1691;
-    w[386] = x1695;
-    w[387] = x1697;
-    w[388] = x1698;
-    w[389] = x1701;
-    w[390] = x1704;
-    w[391] = x1705;
-    w[392] = x1706;
+    [
+        x62,
+        x63,
+        x64,
+        x65,
+        x66,
+        x67,
+        x68,
+        x71,
+        x72,
+        x73,
+        x74,
+        x75,
+        x76,
+        x77,
+        x80,
+        x113,
+        x130,
+        x146,
+        x185,
+        x201,
+        x206,
+        x212,
+        x216,
+        x221,
+        x227,
+        x231,
+        x236,
+        x242,
+        x263,
+        x264,
+        x265,
+        x285,
+        x288,
+        x291,
+        x294,
+        x297,
+        x300,
+        x310,
+        x311,
+        x312,
+        x320,
+        x323,
+        x327,
+        x330,
+        x334,
+        x337,
+        x345,
+        x346,
+        x347,
+        x355,
+        x358,
+        x362,
+        x365,
+        x369,
+        x372,
+        x380,
+        x381,
+        x382,
+        x396,
+        x403,
+        x408,
+        x415,
+        x420,
+        x427,
+        x434,
+        x435,
+        x436,
+        x445,
+        x450,
+        x456,
+        x458,
+        x463,
+        x469,
+        x471,
+        x476,
+        x482,
+        x495,
+        x496,
+        x497,
+        x513,
+        x516,
+        x519,
+        x522,
+        x525,
+        x528,
+        x541,
+        x542,
+        x543,
+        x550,
+        x553,
+        x557,
+        x560,
+        x564,
+        x567,
+        x574,
+        x575,
+        x576,
+        x583,
+        x586,
+        x590,
+        x593,
+        x597,
+        x600,
+        x607,
+        x608,
+        x609,
+        x619,
+        x622,
+        x626,
+        x629,
+        x633,
+        x636,
+        x659,
+        x660,
+        x661,
+        x668,
+        x672,
+        x675,
+        x679,
+        x682,
+        x686,
+        x695,
+        x696,
+        x697,
+        x704,
+        x708,
+        x711,
+        x715,
+        x718,
+        x722,
+        x730,
+        x731,
+        x732,
+        x740,
+        x743,
+        x747,
+        x750,
+        x754,
+        x757,
+        x765,
+        x766,
+        x767,
+        x774,
+        x777,
+        x781,
+        x784,
+        x788,
+        x791,
+        x798,
+        x799,
+        x800,
+        x806,
+        x810,
+        x813,
+        x817,
+        x820,
+        x824,
+        x825,
+        x826,
+        x827,
+        x833,
+        x837,
+        x840,
+        x844,
+        x847,
+        x851,
+        x858,
+        x859,
+        x860,
+        x867,
+        x870,
+        x874,
+        x877,
+        x881,
+        x884,
+        x891,
+        x892,
+        x893,
+        x896,
+        x899,
+        x902,
+        x905,
+        x908,
+        x911,
+        x914,
+        x917,
+        x920,
+        x923,
+        x926,
+        x929,
+        x932,
+        x935,
+        x938,
+        x941,
+        x944,
+        x947,
+        x950,
+        x953,
+        x956,
+        x959,
+        x962,
+        x965,
+        x968,
+        x971,
+        x974,
+        x977,
+        x980,
+        x983,
+        x986,
+        x989,
+        x992,
+        x995,
+        x998,
+        x1001,
+        x1004,
+        x1007,
+        x1010,
+        x1013,
+        x1016,
+        x1019,
+        x1022,
+        x1025,
+        x1028,
+        x1031,
+        x1034,
+        x1037,
+        x1040,
+        x1043,
+        x1046,
+        x1049,
+        x1052,
+        x1055,
+        x1058,
+        x1061,
+        x1064,
+        x1067,
+        x1070,
+        x1073,
+        x1076,
+        x1079,
+        x1082,
+        x1125,
+        x1126,
+        x1127,
+        x1128,
+        x1129,
+        x1130,
+        x1137,
+        x1138,
+        x1139,
+        x1140,
+        x1141,
+        x1142,
+        x1149,
+        x1150,
+        x1151,
+        x1152,
+        x1153,
+        x1154,
+        x1161,
+        x1162,
+        x1163,
+        x1164,
+        x1165,
+        x1166,
+        x1173,
+        x1174,
+        x1175,
+        x1176,
+        x1177,
+        x1178,
+        x1185,
+        x1186,
+        x1187,
+        x1188,
+        x1189,
+        x1190,
+        x1197,
+        x1198,
+        x1199,
+        x1200,
+        x1201,
+        x1202,
+        x1209,
+        x1210,
+        x1211,
+        x1212,
+        x1213,
+        x1214,
+        x1221,
+        x1222,
+        x1223,
+        x1224,
+        x1225,
+        x1226,
+        x1233,
+        x1234,
+        x1235,
+        x1236,
+        x1237,
+        x1238,
+        x1245,
+        x1246,
+        x1247,
+        x1248,
+        x1249,
+        x1250,
+        x1257,
+        x1258,
+        x1259,
+        x1260,
+        x1261,
+        x1262,
+        x1269,
+        x1270,
+        x1271,
+        x1272,
+        x1273,
+        x1274,
+        x1281,
+        x1282,
+        x1283,
+        x1284,
+        x1285,
+        x1286,
+        x1293,
+        x1294,
+        x1295,
+        x1296,
+        x1297,
+        x1298,
+        x1305,
+        x1306,
+        x1307,
+        x1308,
+        x1309,
+        x1310,
+        x1317,
+        x1318,
+        x1319,
+        x1320,
+        x1321,
+        x1322,
+        x1329,
+        x1330,
+        x1331,
+        x1332,
+        x1333,
+        x1334,
+        x1341,
+        x1342,
+        x1343,
+        x1344,
+        x1345,
+        x1346,
+        x1378,
+        x1379,
+        x1380,
+        x1536,
+        x1537,
+        x1538,
+        x1539,
+        x1540,
+        x1541,
+        x1558,
+        x1565,
+        x1567,
+        x1572,
+        x1578,
+        x1579,
+        x1580,
+        x1585,
+        x1591,
+        x1597,
+        x1602,
+        x1608,
+        x1614,
+        x1619,
+        x1625,
+        x1631,
+        x1686,
+        x1687,
+        x1688,
+        x1689,
+        x1690,
+        x1691,
+        x1695,
+        x1697,
+        x1698,
+        x1701,
+        x1704,
+        x1705,
+        x1706,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -1808,139 +1841,139 @@ fn centroidal_map_and_time_variation_part_1(
     v: &[f64; crate::NV],
     map: &mut [[f64; crate::NV]; 6],
     rate: &mut [[f64; crate::NV]; 6],
-    w: &mut [f64; 690],
-) {
-    let x185: f64 = w[18];
-    let x1567: f64 = w[366];
-    let x1706: f64 = w[392];
-    let x1695: f64 = w[386];
-    let x1698: f64 = w[388];
-    let x1697: f64 = w[387];
-    let x1705: f64 = w[391];
-    let x1686: f64 = w[380];
-    let x1687: f64 = w[381];
-    let x1701: f64 = w[389];
-    let x1688: f64 = w[382];
-    let x1704: f64 = w[390];
-    let x1689: f64 = w[383];
-    let x1690: f64 = w[384];
-    let x1691: f64 = w[385];
-    let x201: f64 = w[19];
-    let x206: f64 = w[20];
-    let x212: f64 = w[21];
-    let x216: f64 = w[22];
-    let x221: f64 = w[23];
-    let x227: f64 = w[24];
-    let x231: f64 = w[25];
-    let x236: f64 = w[26];
-    let x242: f64 = w[27];
-    let x263: f64 = w[28];
-    let x264: f64 = w[29];
-    let x265: f64 = w[30];
-    let x285: f64 = w[31];
-    let x288: f64 = w[32];
-    let x291: f64 = w[33];
-    let x294: f64 = w[34];
-    let x297: f64 = w[35];
-    let x300: f64 = w[36];
-    let x310: f64 = w[37];
-    let x311: f64 = w[38];
-    let x312: f64 = w[39];
-    let x320: f64 = w[40];
-    let x323: f64 = w[41];
-    let x327: f64 = w[42];
-    let x330: f64 = w[43];
-    let x334: f64 = w[44];
-    let x337: f64 = w[45];
-    let x345: f64 = w[46];
-    let x346: f64 = w[47];
-    let x347: f64 = w[48];
-    let x355: f64 = w[49];
-    let x358: f64 = w[50];
-    let x362: f64 = w[51];
-    let x365: f64 = w[52];
-    let x369: f64 = w[53];
-    let x372: f64 = w[54];
-    let x380: f64 = w[55];
-    let x381: f64 = w[56];
-    let x382: f64 = w[57];
-    let x396: f64 = w[58];
-    let x403: f64 = w[59];
-    let x1558: f64 = w[364];
-    let x408: f64 = w[60];
-    let x415: f64 = w[61];
-    let x1565: f64 = w[365];
-    let x420: f64 = w[62];
-    let x427: f64 = w[63];
-    let x1572: f64 = w[367];
-    let x434: f64 = w[64];
-    let x435: f64 = w[65];
-    let x436: f64 = w[66];
-    let x1585: f64 = w[371];
-    let x1591: f64 = w[372];
-    let x1597: f64 = w[373];
-    let x1602: f64 = w[374];
-    let x1608: f64 = w[375];
-    let x1614: f64 = w[376];
-    let x1619: f64 = w[377];
-    let x1625: f64 = w[378];
-    let x1631: f64 = w[379];
-    let x113: f64 = w[15];
-    let x130: f64 = w[16];
-    let x146: f64 = w[17];
-    let x445: f64 = w[67];
-    let x450: f64 = w[68];
-    let x456: f64 = w[69];
-    let x458: f64 = w[70];
-    let x463: f64 = w[71];
-    let x469: f64 = w[72];
-    let x471: f64 = w[73];
-    let x476: f64 = w[74];
-    let x482: f64 = w[75];
-    let x495: f64 = w[76];
-    let x496: f64 = w[77];
-    let x497: f64 = w[78];
-    let x513: f64 = w[79];
-    let x516: f64 = w[80];
-    let x519: f64 = w[81];
-    let x522: f64 = w[82];
-    let x525: f64 = w[83];
-    let x528: f64 = w[84];
-    let x541: f64 = w[85];
-    let x542: f64 = w[86];
-    let x543: f64 = w[87];
-    let x550: f64 = w[88];
-    let x553: f64 = w[89];
-    let x557: f64 = w[90];
-    let x560: f64 = w[91];
-    let x564: f64 = w[92];
-    let x567: f64 = w[93];
-    let x574: f64 = w[94];
-    let x575: f64 = w[95];
-    let x576: f64 = w[96];
-    let x583: f64 = w[97];
-    let x586: f64 = w[98];
-    let x590: f64 = w[99];
-    let x593: f64 = w[100];
-    let x597: f64 = w[101];
-    let x600: f64 = w[102];
-    let x607: f64 = w[103];
-    let x608: f64 = w[104];
-    let x609: f64 = w[105];
-    let x619: f64 = w[106];
-    let x63: f64 = w[1];
-    let x622: f64 = w[107];
-    let x626: f64 = w[108];
-    let x71: f64 = w[7];
-    let x629: f64 = w[109];
-    let x633: f64 = w[110];
-    let x76: f64 = w[12];
-    let x636: f64 = w[111];
-    let x659: f64 = w[112];
-    let x660: f64 = w[113];
-    let x661: f64 = w[114];
-    let x64: f64 = w[2];
-    let x77: f64 = w[13];
+    from_part_0: &[f64; 393],
+) -> [f64; 116] {
+    let x185: f64 = from_part_0[18];
+    let x1567: f64 = from_part_0[366];
+    let x1706: f64 = from_part_0[392];
+    let x1695: f64 = from_part_0[386];
+    let x1698: f64 = from_part_0[388];
+    let x1697: f64 = from_part_0[387];
+    let x1705: f64 = from_part_0[391];
+    let x1686: f64 = from_part_0[380];
+    let x1687: f64 = from_part_0[381];
+    let x1701: f64 = from_part_0[389];
+    let x1688: f64 = from_part_0[382];
+    let x1704: f64 = from_part_0[390];
+    let x1689: f64 = from_part_0[383];
+    let x1690: f64 = from_part_0[384];
+    let x1691: f64 = from_part_0[385];
+    let x201: f64 = from_part_0[19];
+    let x206: f64 = from_part_0[20];
+    let x212: f64 = from_part_0[21];
+    let x216: f64 = from_part_0[22];
+    let x221: f64 = from_part_0[23];
+    let x227: f64 = from_part_0[24];
+    let x231: f64 = from_part_0[25];
+    let x236: f64 = from_part_0[26];
+    let x242: f64 = from_part_0[27];
+    let x263: f64 = from_part_0[28];
+    let x264: f64 = from_part_0[29];
+    let x265: f64 = from_part_0[30];
+    let x285: f64 = from_part_0[31];
+    let x288: f64 = from_part_0[32];
+    let x291: f64 = from_part_0[33];
+    let x294: f64 = from_part_0[34];
+    let x297: f64 = from_part_0[35];
+    let x300: f64 = from_part_0[36];
+    let x310: f64 = from_part_0[37];
+    let x311: f64 = from_part_0[38];
+    let x312: f64 = from_part_0[39];
+    let x320: f64 = from_part_0[40];
+    let x323: f64 = from_part_0[41];
+    let x327: f64 = from_part_0[42];
+    let x330: f64 = from_part_0[43];
+    let x334: f64 = from_part_0[44];
+    let x337: f64 = from_part_0[45];
+    let x345: f64 = from_part_0[46];
+    let x346: f64 = from_part_0[47];
+    let x347: f64 = from_part_0[48];
+    let x355: f64 = from_part_0[49];
+    let x358: f64 = from_part_0[50];
+    let x362: f64 = from_part_0[51];
+    let x365: f64 = from_part_0[52];
+    let x369: f64 = from_part_0[53];
+    let x372: f64 = from_part_0[54];
+    let x380: f64 = from_part_0[55];
+    let x381: f64 = from_part_0[56];
+    let x382: f64 = from_part_0[57];
+    let x396: f64 = from_part_0[58];
+    let x403: f64 = from_part_0[59];
+    let x1558: f64 = from_part_0[364];
+    let x408: f64 = from_part_0[60];
+    let x415: f64 = from_part_0[61];
+    let x1565: f64 = from_part_0[365];
+    let x420: f64 = from_part_0[62];
+    let x427: f64 = from_part_0[63];
+    let x1572: f64 = from_part_0[367];
+    let x434: f64 = from_part_0[64];
+    let x435: f64 = from_part_0[65];
+    let x436: f64 = from_part_0[66];
+    let x1585: f64 = from_part_0[371];
+    let x1591: f64 = from_part_0[372];
+    let x1597: f64 = from_part_0[373];
+    let x1602: f64 = from_part_0[374];
+    let x1608: f64 = from_part_0[375];
+    let x1614: f64 = from_part_0[376];
+    let x1619: f64 = from_part_0[377];
+    let x1625: f64 = from_part_0[378];
+    let x1631: f64 = from_part_0[379];
+    let x113: f64 = from_part_0[15];
+    let x130: f64 = from_part_0[16];
+    let x146: f64 = from_part_0[17];
+    let x445: f64 = from_part_0[67];
+    let x450: f64 = from_part_0[68];
+    let x456: f64 = from_part_0[69];
+    let x458: f64 = from_part_0[70];
+    let x463: f64 = from_part_0[71];
+    let x469: f64 = from_part_0[72];
+    let x471: f64 = from_part_0[73];
+    let x476: f64 = from_part_0[74];
+    let x482: f64 = from_part_0[75];
+    let x495: f64 = from_part_0[76];
+    let x496: f64 = from_part_0[77];
+    let x497: f64 = from_part_0[78];
+    let x513: f64 = from_part_0[79];
+    let x516: f64 = from_part_0[80];
+    let x519: f64 = from_part_0[81];
+    let x522: f64 = from_part_0[82];
+    let x525: f64 = from_part_0[83];
+    let x528: f64 = from_part_0[84];
+    let x541: f64 = from_part_0[85];
+    let x542: f64 = from_part_0[86];
+    let x543: f64 = from_part_0[87];
+    let x550: f64 = from_part_0[88];
+    let x553: f64 = from_part_0[89];
+    let x557: f64 = from_part_0[90];
+    let x560: f64 = from_part_0[91];
+    let x564: f64 = from_part_0[92];
+    let x567: f64 = from_part_0[93];
+    let x574: f64 = from_part_0[94];
+    let x575: f64 = from_part_0[95];
+    let x576: f64 = from_part_0[96];
+    let x583: f64 = from_part_0[97];
+    let x586: f64 = from_part_0[98];
+    let x590: f64 = from_part_0[99];
+    let x593: f64 = from_part_0[100];
+    let x597: f64 = from_part_0[101];
+    let x600: f64 = from_part_0[102];
+    let x607: f64 = from_part_0[103];
+    let x608: f64 = from_part_0[104];
+    let x609: f64 = from_part_0[105];
+    let x619: f64 = from_part_0[106];
+    let x63: f64 = from_part_0[1];
+    let x622: f64 = from_part_0[107];
+    let x626: f64 = from_part_0[108];
+    let x71: f64 = from_part_0[7];
+    let x629: f64 = from_part_0[109];
+    let x633: f64 = from_part_0[110];
+    let x76: f64 = from_part_0[12];
+    let x636: f64 = from_part_0[111];
+    let x659: f64 = from_part_0[112];
+    let x660: f64 = from_part_0[113];
+    let x661: f64 = from_part_0[114];
+    let x64: f64 = from_part_0[2];
+    let x77: f64 = from_part_0[13];
     let x1707: f64 = x185 * x1567;
     let x1708: f64 = x1706 + x1707;
     let x1709: f64 = 2f64 * x1695;
@@ -3322,122 +3355,124 @@ fn centroidal_map_and_time_variation_part_1(
     let x3353: f64 = 2f64 * x3352;
     let x3354: f64 = 2f64 * x3348;
     let x3355: f64 = x659 * x3220;
-    w[18] = x1713;
-    w[21] = x1714;
-    w[24] = x1715;
-    w[27] = x1716;
-    w[28] = x1717;
-    w[29] = x1718;
-    w[30] = x1747;
-    w[31] = x1748;
-    w[32] = x1749;
-    w[33] = x1899;
-    w[34] = x1900;
-    w[35] = x1901;
-    w[36] = x1902;
-    w[37] = x1903;
-    w[38] = x1904;
-    w[39] = x1941;
-    w[40] = x1942;
-    w[41] = x1943;
-    w[42] = x2076;
-    w[43] = x2077;
-    w[44] = x2078;
-    w[45] = x2079;
-    w[46] = x2080;
-    w[47] = x2081;
-    w[48] = x2118;
-    w[49] = x2119;
-    w[50] = x2120;
-    w[51] = x2253;
-    w[52] = x2254;
-    w[53] = x2255;
-    w[54] = x2256;
-    w[55] = x2257;
-    w[56] = x2258;
-    w[57] = x2282;
-    w[58] = x2283;
-    w[59] = x2284;
-    w[60] = x2386;
-    w[61] = x2387;
-    w[62] = x2388;
-    w[63] = x2389;
-    w[64] = x2390;
-    w[65] = x2391;
-    w[66] = x2422;
-    w[69] = x2423;
-    w[72] = x2424;
-    w[75] = x2577;
-    w[76] = x2578;
-    w[77] = x2579;
-    w[78] = x2580;
-    w[79] = x2581;
-    w[80] = x2582;
-    w[81] = x2605;
-    w[82] = x2606;
-    w[83] = x2607;
-    w[84] = x2739;
-    w[85] = x2740;
-    w[86] = x2741;
-    w[87] = x2742;
-    w[88] = x2743;
-    w[89] = x2744;
-    w[90] = x2767;
-    w[91] = x2768;
-    w[92] = x2769;
-    w[93] = x2901;
-    w[94] = x2902;
-    w[95] = x2903;
-    w[96] = x2904;
-    w[97] = x2905;
-    w[98] = x2906;
-    w[99] = x2929;
-    w[100] = x2930;
-    w[101] = x2931;
-    w[102] = x3063;
-    w[103] = x3064;
-    w[104] = x3065;
-    w[105] = x3066;
-    w[107] = x3067;
-    w[109] = x3068;
-    w[111] = x3084;
-    w[364] = x3085;
-    w[365] = x3086;
-    w[366] = x3188;
-    w[367] = x3189;
-    w[371] = x3190;
-    w[372] = x3191;
-    w[373] = x3192;
-    w[374] = x3193;
-    w[375] = x3207;
-    w[376] = x3213;
-    w[377] = x3215;
-    w[378] = x3220;
-    w[379] = x3222;
-    w[380] = x3227;
-    w[381] = x3231;
-    w[382] = x3232;
-    w[383] = x3233;
-    w[384] = x3236;
-    w[385] = x3242;
-    w[386] = x3250;
-    w[387] = x3256;
-    w[388] = x3261;
-    w[389] = x3267;
-    w[390] = x3273;
-    w[391] = x3278;
-    w[392] = x3284;
-    w[393] = x3342;
-    w[394] = x3343;
-    w[395] = x3344;
-    w[396] = x3345;
-    w[397] = x3346;
-    w[398] = x3347;
-    w[399] = x3349;
-    w[400] = x3351;
-    w[401] = x3353;
-    w[402] = x3354;
-    w[403] = x3355;
+    [
+        x1713,
+        x1714,
+        x1715,
+        x1716,
+        x1717,
+        x1718,
+        x1747,
+        x1748,
+        x1749,
+        x1899,
+        x1900,
+        x1901,
+        x1902,
+        x1903,
+        x1904,
+        x1941,
+        x1942,
+        x1943,
+        x2076,
+        x2077,
+        x2078,
+        x2079,
+        x2080,
+        x2081,
+        x2118,
+        x2119,
+        x2120,
+        x2253,
+        x2254,
+        x2255,
+        x2256,
+        x2257,
+        x2258,
+        x2282,
+        x2283,
+        x2284,
+        x2386,
+        x2387,
+        x2388,
+        x2389,
+        x2390,
+        x2391,
+        x2422,
+        x2423,
+        x2424,
+        x2577,
+        x2578,
+        x2579,
+        x2580,
+        x2581,
+        x2582,
+        x2605,
+        x2606,
+        x2607,
+        x2739,
+        x2740,
+        x2741,
+        x2742,
+        x2743,
+        x2744,
+        x2767,
+        x2768,
+        x2769,
+        x2901,
+        x2902,
+        x2903,
+        x2904,
+        x2905,
+        x2906,
+        x2929,
+        x2930,
+        x2931,
+        x3063,
+        x3064,
+        x3065,
+        x3066,
+        x3067,
+        x3068,
+        x3084,
+        x3085,
+        x3086,
+        x3188,
+        x3189,
+        x3190,
+        x3191,
+        x3192,
+        x3193,
+        x3207,
+        x3213,
+        x3215,
+        x3220,
+        x3222,
+        x3227,
+        x3231,
+        x3232,
+        x3233,
+        x3236,
+        x3242,
+        x3250,
+        x3256,
+        x3261,
+        x3267,
+        x3273,
+        x3278,
+        x3284,
+        x3342,
+        x3343,
+        x3344,
+        x3345,
+        x3346,
+        x3347,
+        x3349,
+        x3351,
+        x3353,
+        x3354,
+        x3355,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -3446,241 +3481,242 @@ fn centroidal_map_and_time_variation_part_2(
     v: &[f64; crate::NV],
     map: &mut [[f64; crate::NV]; 6],
     rate: &mut [[f64; crate::NV]; 6],
-    w: &mut [f64; 690],
-) {
-    let x660: f64 = w[113];
-    let x3213: f64 = w[376];
-    let x3355: f64 = w[403];
-    let x659: f64 = w[112];
-    let x3227: f64 = w[380];
-    let x661: f64 = w[114];
-    let x3349: f64 = w[399];
-    let x3220: f64 = w[378];
-    let x3351: f64 = w[400];
-    let x3354: f64 = w[402];
-    let x3353: f64 = w[401];
-    let x3342: f64 = w[393];
-    let x3343: f64 = w[394];
-    let x3344: f64 = w[395];
-    let x3345: f64 = w[396];
-    let x3346: f64 = w[397];
-    let x3347: f64 = w[398];
-    let x619: f64 = w[106];
-    let x668: f64 = w[115];
-    let x672: f64 = w[116];
-    let x626: f64 = w[108];
-    let x675: f64 = w[117];
-    let x679: f64 = w[118];
-    let x633: f64 = w[110];
-    let x682: f64 = w[119];
-    let x686: f64 = w[120];
-    let x695: f64 = w[121];
-    let x696: f64 = w[122];
-    let x697: f64 = w[123];
-    let x704: f64 = w[124];
-    let x708: f64 = w[125];
-    let x711: f64 = w[126];
-    let x715: f64 = w[127];
-    let x718: f64 = w[128];
-    let x722: f64 = w[129];
-    let x730: f64 = w[130];
-    let x731: f64 = w[131];
-    let x732: f64 = w[132];
-    let x740: f64 = w[133];
-    let x743: f64 = w[134];
-    let x747: f64 = w[135];
-    let x750: f64 = w[136];
-    let x754: f64 = w[137];
-    let x757: f64 = w[138];
-    let x765: f64 = w[139];
-    let x766: f64 = w[140];
-    let x767: f64 = w[141];
-    let x774: f64 = w[142];
-    let x3207: f64 = w[375];
-    let x777: f64 = w[143];
-    let x781: f64 = w[144];
-    let x3215: f64 = w[377];
-    let x784: f64 = w[145];
-    let x788: f64 = w[146];
-    let x3222: f64 = w[379];
-    let x791: f64 = w[147];
-    let x798: f64 = w[148];
-    let x799: f64 = w[149];
-    let x800: f64 = w[150];
-    let x3236: f64 = w[384];
-    let x3242: f64 = w[385];
-    let x3250: f64 = w[386];
-    let x3256: f64 = w[387];
-    let x3261: f64 = w[388];
-    let x3267: f64 = w[389];
-    let x3273: f64 = w[390];
-    let x3278: f64 = w[391];
-    let x3284: f64 = w[392];
-    let x64: f64 = w[2];
-    let x71: f64 = w[7];
-    let x77: f64 = w[13];
-    let x806: f64 = w[151];
-    let x810: f64 = w[152];
-    let x813: f64 = w[153];
-    let x817: f64 = w[154];
-    let x820: f64 = w[155];
-    let x824: f64 = w[156];
-    let x825: f64 = w[157];
-    let x826: f64 = w[158];
-    let x827: f64 = w[159];
-    let x833: f64 = w[160];
-    let x837: f64 = w[161];
-    let x840: f64 = w[162];
-    let x844: f64 = w[163];
-    let x847: f64 = w[164];
-    let x851: f64 = w[165];
-    let x858: f64 = w[166];
-    let x859: f64 = w[167];
-    let x860: f64 = w[168];
-    let x867: f64 = w[169];
-    let x870: f64 = w[170];
-    let x874: f64 = w[171];
-    let x877: f64 = w[172];
-    let x881: f64 = w[173];
-    let x884: f64 = w[174];
-    let x891: f64 = w[175];
-    let x892: f64 = w[176];
-    let x893: f64 = w[177];
-    let x1378: f64 = w[355];
-    let x1379: f64 = w[356];
-    let x1380: f64 = w[357];
-    let x1536: f64 = w[358];
-    let x1537: f64 = w[359];
-    let x1538: f64 = w[360];
-    let x1539: f64 = w[361];
-    let x1540: f64 = w[362];
-    let x1541: f64 = w[363];
-    let x3231: f64 = w[381];
-    let x3232: f64 = w[382];
-    let x3233: f64 = w[383];
-    let x2929: f64 = w[99];
-    let x3084: f64 = w[111];
-    let x2930: f64 = w[100];
-    let x3085: f64 = w[364];
-    let x2931: f64 = w[101];
-    let x3086: f64 = w[365];
-    let x3063: f64 = w[102];
-    let x3188: f64 = w[366];
-    let x3064: f64 = w[103];
-    let x3189: f64 = w[367];
-    let x3065: f64 = w[104];
-    let x3190: f64 = w[371];
-    let x3066: f64 = w[105];
-    let x3191: f64 = w[372];
-    let x3067: f64 = w[107];
-    let x3192: f64 = w[373];
-    let x3068: f64 = w[109];
-    let x3193: f64 = w[374];
-    let x2767: f64 = w[90];
-    let x2768: f64 = w[91];
-    let x2769: f64 = w[92];
-    let x2901: f64 = w[93];
-    let x2902: f64 = w[94];
-    let x2903: f64 = w[95];
-    let x2904: f64 = w[96];
-    let x2905: f64 = w[97];
-    let x2906: f64 = w[98];
-    let x2605: f64 = w[81];
-    let x2606: f64 = w[82];
-    let x2607: f64 = w[83];
-    let x2739: f64 = w[84];
-    let x2740: f64 = w[85];
-    let x2741: f64 = w[86];
-    let x2742: f64 = w[87];
-    let x2743: f64 = w[88];
-    let x2744: f64 = w[89];
-    let x2422: f64 = w[66];
-    let x2423: f64 = w[69];
-    let x2424: f64 = w[72];
-    let x2577: f64 = w[75];
-    let x2578: f64 = w[76];
-    let x2579: f64 = w[77];
-    let x2580: f64 = w[78];
-    let x2581: f64 = w[79];
-    let x2582: f64 = w[80];
-    let x2118: f64 = w[48];
-    let x2282: f64 = w[57];
-    let x2119: f64 = w[49];
-    let x2283: f64 = w[58];
-    let x2120: f64 = w[50];
-    let x2284: f64 = w[59];
-    let x2253: f64 = w[51];
-    let x2386: f64 = w[60];
-    let x2254: f64 = w[52];
-    let x2387: f64 = w[61];
-    let x2255: f64 = w[53];
-    let x2388: f64 = w[62];
-    let x2256: f64 = w[54];
-    let x2389: f64 = w[63];
-    let x2257: f64 = w[55];
-    let x2390: f64 = w[64];
-    let x2258: f64 = w[56];
-    let x2391: f64 = w[65];
-    let x1941: f64 = w[39];
-    let x1942: f64 = w[40];
-    let x1943: f64 = w[41];
-    let x2076: f64 = w[42];
-    let x2077: f64 = w[43];
-    let x2078: f64 = w[44];
-    let x2079: f64 = w[45];
-    let x2080: f64 = w[46];
-    let x2081: f64 = w[47];
-    let x1747: f64 = w[30];
-    let x1748: f64 = w[31];
-    let x1749: f64 = w[32];
-    let x1899: f64 = w[33];
-    let x1900: f64 = w[34];
-    let x1901: f64 = w[35];
-    let x1902: f64 = w[36];
-    let x1903: f64 = w[37];
-    let x1904: f64 = w[38];
-    let x1578: f64 = w[368];
-    let x1579: f64 = w[369];
-    let x1580: f64 = w[370];
-    let x1713: f64 = w[18];
-    let x1714: f64 = w[21];
-    let x1715: f64 = w[24];
-    let x1716: f64 = w[27];
-    let x1717: f64 = w[28];
-    let x1718: f64 = w[29];
-    let x62: f64 = w[0];
-    let x67: f64 = w[5];
-    let x74: f64 = w[10];
-    let x75: f64 = w[11];
-    let x68: f64 = w[6];
-    let x63: f64 = w[1];
-    let x76: f64 = w[12];
-    let x65: f64 = w[3];
-    let x72: f64 = w[8];
-    let x80: f64 = w[14];
-    let x73: f64 = w[9];
-    let x66: f64 = w[4];
-    let x896: f64 = w[178];
-    let x899: f64 = w[179];
-    let x902: f64 = w[180];
-    let x905: f64 = w[181];
-    let x908: f64 = w[182];
-    let x911: f64 = w[183];
-    let x914: f64 = w[184];
-    let x917: f64 = w[185];
-    let x920: f64 = w[186];
-    let x923: f64 = w[187];
-    let x926: f64 = w[188];
-    let x929: f64 = w[189];
-    let x146: f64 = w[17];
-    let x130: f64 = w[16];
-    let x113: f64 = w[15];
-    let x932: f64 = w[190];
-    let x935: f64 = w[191];
-    let x938: f64 = w[192];
-    let x231: f64 = w[25];
-    let x216: f64 = w[22];
-    let x201: f64 = w[19];
+    from_part_0: &[f64; 393],
+    from_part_1: &[f64; 116],
+) -> [f64; 255] {
+    let x660: f64 = from_part_0[113];
+    let x3213: f64 = from_part_1[88];
+    let x3355: f64 = from_part_1[115];
+    let x659: f64 = from_part_0[112];
+    let x3227: f64 = from_part_1[92];
+    let x661: f64 = from_part_0[114];
+    let x3349: f64 = from_part_1[111];
+    let x3220: f64 = from_part_1[90];
+    let x3351: f64 = from_part_1[112];
+    let x3354: f64 = from_part_1[114];
+    let x3353: f64 = from_part_1[113];
+    let x3342: f64 = from_part_1[105];
+    let x3343: f64 = from_part_1[106];
+    let x3344: f64 = from_part_1[107];
+    let x3345: f64 = from_part_1[108];
+    let x3346: f64 = from_part_1[109];
+    let x3347: f64 = from_part_1[110];
+    let x619: f64 = from_part_0[106];
+    let x668: f64 = from_part_0[115];
+    let x672: f64 = from_part_0[116];
+    let x626: f64 = from_part_0[108];
+    let x675: f64 = from_part_0[117];
+    let x679: f64 = from_part_0[118];
+    let x633: f64 = from_part_0[110];
+    let x682: f64 = from_part_0[119];
+    let x686: f64 = from_part_0[120];
+    let x695: f64 = from_part_0[121];
+    let x696: f64 = from_part_0[122];
+    let x697: f64 = from_part_0[123];
+    let x704: f64 = from_part_0[124];
+    let x708: f64 = from_part_0[125];
+    let x711: f64 = from_part_0[126];
+    let x715: f64 = from_part_0[127];
+    let x718: f64 = from_part_0[128];
+    let x722: f64 = from_part_0[129];
+    let x730: f64 = from_part_0[130];
+    let x731: f64 = from_part_0[131];
+    let x732: f64 = from_part_0[132];
+    let x740: f64 = from_part_0[133];
+    let x743: f64 = from_part_0[134];
+    let x747: f64 = from_part_0[135];
+    let x750: f64 = from_part_0[136];
+    let x754: f64 = from_part_0[137];
+    let x757: f64 = from_part_0[138];
+    let x765: f64 = from_part_0[139];
+    let x766: f64 = from_part_0[140];
+    let x767: f64 = from_part_0[141];
+    let x774: f64 = from_part_0[142];
+    let x3207: f64 = from_part_1[87];
+    let x777: f64 = from_part_0[143];
+    let x781: f64 = from_part_0[144];
+    let x3215: f64 = from_part_1[89];
+    let x784: f64 = from_part_0[145];
+    let x788: f64 = from_part_0[146];
+    let x3222: f64 = from_part_1[91];
+    let x791: f64 = from_part_0[147];
+    let x798: f64 = from_part_0[148];
+    let x799: f64 = from_part_0[149];
+    let x800: f64 = from_part_0[150];
+    let x3236: f64 = from_part_1[96];
+    let x3242: f64 = from_part_1[97];
+    let x3250: f64 = from_part_1[98];
+    let x3256: f64 = from_part_1[99];
+    let x3261: f64 = from_part_1[100];
+    let x3267: f64 = from_part_1[101];
+    let x3273: f64 = from_part_1[102];
+    let x3278: f64 = from_part_1[103];
+    let x3284: f64 = from_part_1[104];
+    let x64: f64 = from_part_0[2];
+    let x71: f64 = from_part_0[7];
+    let x77: f64 = from_part_0[13];
+    let x806: f64 = from_part_0[151];
+    let x810: f64 = from_part_0[152];
+    let x813: f64 = from_part_0[153];
+    let x817: f64 = from_part_0[154];
+    let x820: f64 = from_part_0[155];
+    let x824: f64 = from_part_0[156];
+    let x825: f64 = from_part_0[157];
+    let x826: f64 = from_part_0[158];
+    let x827: f64 = from_part_0[159];
+    let x833: f64 = from_part_0[160];
+    let x837: f64 = from_part_0[161];
+    let x840: f64 = from_part_0[162];
+    let x844: f64 = from_part_0[163];
+    let x847: f64 = from_part_0[164];
+    let x851: f64 = from_part_0[165];
+    let x858: f64 = from_part_0[166];
+    let x859: f64 = from_part_0[167];
+    let x860: f64 = from_part_0[168];
+    let x867: f64 = from_part_0[169];
+    let x870: f64 = from_part_0[170];
+    let x874: f64 = from_part_0[171];
+    let x877: f64 = from_part_0[172];
+    let x881: f64 = from_part_0[173];
+    let x884: f64 = from_part_0[174];
+    let x891: f64 = from_part_0[175];
+    let x892: f64 = from_part_0[176];
+    let x893: f64 = from_part_0[177];
+    let x1378: f64 = from_part_0[355];
+    let x1379: f64 = from_part_0[356];
+    let x1380: f64 = from_part_0[357];
+    let x1536: f64 = from_part_0[358];
+    let x1537: f64 = from_part_0[359];
+    let x1538: f64 = from_part_0[360];
+    let x1539: f64 = from_part_0[361];
+    let x1540: f64 = from_part_0[362];
+    let x1541: f64 = from_part_0[363];
+    let x3231: f64 = from_part_1[93];
+    let x3232: f64 = from_part_1[94];
+    let x3233: f64 = from_part_1[95];
+    let x2929: f64 = from_part_1[69];
+    let x3084: f64 = from_part_1[78];
+    let x2930: f64 = from_part_1[70];
+    let x3085: f64 = from_part_1[79];
+    let x2931: f64 = from_part_1[71];
+    let x3086: f64 = from_part_1[80];
+    let x3063: f64 = from_part_1[72];
+    let x3188: f64 = from_part_1[81];
+    let x3064: f64 = from_part_1[73];
+    let x3189: f64 = from_part_1[82];
+    let x3065: f64 = from_part_1[74];
+    let x3190: f64 = from_part_1[83];
+    let x3066: f64 = from_part_1[75];
+    let x3191: f64 = from_part_1[84];
+    let x3067: f64 = from_part_1[76];
+    let x3192: f64 = from_part_1[85];
+    let x3068: f64 = from_part_1[77];
+    let x3193: f64 = from_part_1[86];
+    let x2767: f64 = from_part_1[60];
+    let x2768: f64 = from_part_1[61];
+    let x2769: f64 = from_part_1[62];
+    let x2901: f64 = from_part_1[63];
+    let x2902: f64 = from_part_1[64];
+    let x2903: f64 = from_part_1[65];
+    let x2904: f64 = from_part_1[66];
+    let x2905: f64 = from_part_1[67];
+    let x2906: f64 = from_part_1[68];
+    let x2605: f64 = from_part_1[51];
+    let x2606: f64 = from_part_1[52];
+    let x2607: f64 = from_part_1[53];
+    let x2739: f64 = from_part_1[54];
+    let x2740: f64 = from_part_1[55];
+    let x2741: f64 = from_part_1[56];
+    let x2742: f64 = from_part_1[57];
+    let x2743: f64 = from_part_1[58];
+    let x2744: f64 = from_part_1[59];
+    let x2422: f64 = from_part_1[42];
+    let x2423: f64 = from_part_1[43];
+    let x2424: f64 = from_part_1[44];
+    let x2577: f64 = from_part_1[45];
+    let x2578: f64 = from_part_1[46];
+    let x2579: f64 = from_part_1[47];
+    let x2580: f64 = from_part_1[48];
+    let x2581: f64 = from_part_1[49];
+    let x2582: f64 = from_part_1[50];
+    let x2118: f64 = from_part_1[24];
+    let x2282: f64 = from_part_1[33];
+    let x2119: f64 = from_part_1[25];
+    let x2283: f64 = from_part_1[34];
+    let x2120: f64 = from_part_1[26];
+    let x2284: f64 = from_part_1[35];
+    let x2253: f64 = from_part_1[27];
+    let x2386: f64 = from_part_1[36];
+    let x2254: f64 = from_part_1[28];
+    let x2387: f64 = from_part_1[37];
+    let x2255: f64 = from_part_1[29];
+    let x2388: f64 = from_part_1[38];
+    let x2256: f64 = from_part_1[30];
+    let x2389: f64 = from_part_1[39];
+    let x2257: f64 = from_part_1[31];
+    let x2390: f64 = from_part_1[40];
+    let x2258: f64 = from_part_1[32];
+    let x2391: f64 = from_part_1[41];
+    let x1941: f64 = from_part_1[15];
+    let x1942: f64 = from_part_1[16];
+    let x1943: f64 = from_part_1[17];
+    let x2076: f64 = from_part_1[18];
+    let x2077: f64 = from_part_1[19];
+    let x2078: f64 = from_part_1[20];
+    let x2079: f64 = from_part_1[21];
+    let x2080: f64 = from_part_1[22];
+    let x2081: f64 = from_part_1[23];
+    let x1747: f64 = from_part_1[6];
+    let x1748: f64 = from_part_1[7];
+    let x1749: f64 = from_part_1[8];
+    let x1899: f64 = from_part_1[9];
+    let x1900: f64 = from_part_1[10];
+    let x1901: f64 = from_part_1[11];
+    let x1902: f64 = from_part_1[12];
+    let x1903: f64 = from_part_1[13];
+    let x1904: f64 = from_part_1[14];
+    let x1578: f64 = from_part_0[368];
+    let x1579: f64 = from_part_0[369];
+    let x1580: f64 = from_part_0[370];
+    let x1713: f64 = from_part_1[0];
+    let x1714: f64 = from_part_1[1];
+    let x1715: f64 = from_part_1[2];
+    let x1716: f64 = from_part_1[3];
+    let x1717: f64 = from_part_1[4];
+    let x1718: f64 = from_part_1[5];
+    let x62: f64 = from_part_0[0];
+    let x67: f64 = from_part_0[5];
+    let x74: f64 = from_part_0[10];
+    let x75: f64 = from_part_0[11];
+    let x68: f64 = from_part_0[6];
+    let x63: f64 = from_part_0[1];
+    let x76: f64 = from_part_0[12];
+    let x65: f64 = from_part_0[3];
+    let x72: f64 = from_part_0[8];
+    let x80: f64 = from_part_0[14];
+    let x73: f64 = from_part_0[9];
+    let x66: f64 = from_part_0[4];
+    let x896: f64 = from_part_0[178];
+    let x899: f64 = from_part_0[179];
+    let x902: f64 = from_part_0[180];
+    let x905: f64 = from_part_0[181];
+    let x908: f64 = from_part_0[182];
+    let x911: f64 = from_part_0[183];
+    let x914: f64 = from_part_0[184];
+    let x917: f64 = from_part_0[185];
+    let x920: f64 = from_part_0[186];
+    let x923: f64 = from_part_0[187];
+    let x926: f64 = from_part_0[188];
+    let x929: f64 = from_part_0[189];
+    let x146: f64 = from_part_0[17];
+    let x130: f64 = from_part_0[16];
+    let x113: f64 = from_part_0[15];
+    let x932: f64 = from_part_0[190];
+    let x935: f64 = from_part_0[191];
+    let x938: f64 = from_part_0[192];
+    let x231: f64 = from_part_0[25];
+    let x216: f64 = from_part_0[22];
+    let x201: f64 = from_part_0[19];
     let x3356: f64 = x660 * x3213;
     let x3357: f64 = x3355 + x3356;
     let x3358: f64 = x659 * x3227;
@@ -5062,261 +5098,6 @@ fn centroidal_map_and_time_variation_part_2(
     let x4951: f64 = x231 * x4734;
     let x4952: f64 = x4950 - x4951;
     let x4953: f64 = x216 * x4734;
-    w[1] = x3369;
-    w[3] = x3370;
-    w[5] = x3371;
-    w[8] = x3372;
-    w[10] = x3373;
-    w[12] = x3374;
-    w[112] = x3411;
-    w[113] = x3412;
-    w[114] = x3413;
-    w[115] = x3546;
-    w[117] = x3547;
-    w[119] = x3548;
-    w[121] = x3549;
-    w[122] = x3550;
-    w[123] = x3551;
-    w[124] = x3584;
-    w[126] = x3585;
-    w[128] = x3586;
-    w[130] = x3719;
-    w[131] = x3720;
-    w[132] = x3721;
-    w[133] = x3722;
-    w[134] = x3723;
-    w[135] = x3724;
-    w[136] = x3771;
-    w[137] = x3772;
-    w[138] = x3773;
-    w[139] = x3941;
-    w[140] = x3942;
-    w[141] = x3943;
-    w[143] = x3944;
-    w[145] = x3945;
-    w[147] = x3946;
-    w[148] = x3966;
-    w[149] = x3967;
-    w[150] = x3968;
-    w[151] = x4091;
-    w[153] = x4092;
-    w[155] = x4093;
-    w[157] = x4094;
-    w[158] = x4095;
-    w[159] = x4096;
-    w[160] = x4119;
-    w[162] = x4120;
-    w[164] = x4121;
-    w[166] = x4253;
-    w[167] = x4254;
-    w[168] = x4255;
-    w[169] = x4256;
-    w[170] = x4257;
-    w[171] = x4258;
-    w[172] = x4285;
-    w[173] = x4286;
-    w[174] = x4287;
-    w[175] = x4419;
-    w[176] = x4420;
-    w[177] = x4421;
-    w[375] = x4422;
-    w[376] = x4423;
-    w[377] = x4424;
-    w[378] = x4449;
-    w[379] = x4450;
-    w[380] = x4451;
-    w[384] = x4583;
-    w[385] = x4584;
-    w[386] = x4585;
-    w[387] = x4586;
-    w[388] = x4587;
-    w[389] = x4588;
-    w[390] = x4590;
-    w[391] = x4591;
-    w[392] = x4592;
-    w[393] = x4593;
-    w[394] = x4594;
-    w[395] = x4595;
-    w[396] = x4596;
-    w[397] = x4597;
-    w[398] = x4598;
-    w[399] = x4600;
-    w[400] = x4601;
-    w[401] = x4602;
-    w[402] = x4603;
-    w[403] = x4604;
-    w[404] = x4605;
-    w[405] = x4606;
-    w[406] = x4607;
-    w[407] = x4608;
-    w[408] = x4610;
-    w[409] = x4611;
-    w[410] = x4612;
-    w[411] = x4613;
-    w[412] = x4614;
-    w[413] = x4615;
-    w[414] = x4616;
-    w[415] = x4617;
-    w[416] = x4618;
-    w[417] = x4629;
-    w[418] = x4630;
-    w[419] = x4631;
-    w[420] = x4632;
-    w[421] = x4633;
-    w[422] = x4634;
-    w[423] = x4635;
-    w[424] = x4636;
-    w[425] = x4637;
-    w[426] = x4638;
-    w[427] = x4639;
-    w[428] = x4640;
-    w[429] = x4641;
-    w[430] = x4642;
-    w[431] = x4643;
-    w[432] = x4644;
-    w[433] = x4645;
-    w[434] = x4646;
-    w[435] = x4647;
-    w[436] = x4648;
-    w[437] = x4649;
-    w[438] = x4650;
-    w[439] = x4651;
-    w[440] = x4652;
-    w[441] = x4653;
-    w[442] = x4654;
-    w[443] = x4655;
-    w[444] = x4667;
-    w[445] = x4668;
-    w[446] = x4669;
-    w[447] = x4670;
-    w[448] = x4671;
-    w[449] = x4672;
-    w[450] = x4673;
-    w[451] = x4674;
-    w[452] = x4675;
-    w[453] = x4677;
-    w[454] = x4678;
-    w[455] = x4679;
-    w[456] = x4680;
-    w[457] = x4681;
-    w[458] = x4682;
-    w[459] = x4683;
-    w[460] = x4684;
-    w[461] = x4685;
-    w[462] = x4687;
-    w[463] = x4688;
-    w[464] = x4689;
-    w[465] = x4690;
-    w[466] = x4691;
-    w[467] = x4692;
-    w[468] = x4693;
-    w[469] = x4694;
-    w[470] = x4695;
-    w[471] = x4697;
-    w[472] = x4698;
-    w[473] = x4699;
-    w[474] = x4700;
-    w[475] = x4701;
-    w[476] = x4702;
-    w[477] = x4703;
-    w[478] = x4704;
-    w[479] = x4705;
-    w[480] = x4716;
-    w[481] = x4717;
-    w[482] = x4718;
-    w[483] = x4719;
-    w[484] = x4720;
-    w[485] = x4721;
-    w[486] = x4722;
-    w[487] = x4723;
-    w[488] = x4724;
-    w[489] = x4725;
-    w[490] = x4726;
-    w[491] = x4727;
-    w[492] = x4728;
-    w[493] = x4729;
-    w[494] = x4730;
-    w[495] = x4731;
-    w[496] = x4732;
-    w[497] = x4733;
-    w[498] = x4734;
-    w[499] = x4735;
-    w[500] = x4736;
-    w[501] = x4737;
-    w[502] = x4738;
-    w[503] = x4739;
-    w[504] = x4740;
-    w[505] = x4741;
-    w[506] = x4742;
-    w[507] = x4743;
-    w[508] = x4744;
-    w[509] = x4745;
-    w[510] = x4746;
-    w[511] = x4747;
-    w[512] = x4748;
-    w[513] = x4749;
-    w[514] = x4750;
-    w[515] = x4751;
-    w[516] = x4753;
-    w[517] = x4754;
-    w[518] = x4755;
-    w[519] = x4756;
-    w[520] = x4757;
-    w[521] = x4758;
-    w[522] = x4759;
-    w[523] = x4760;
-    w[524] = x4761;
-    w[525] = x4763;
-    w[526] = x4764;
-    w[527] = x4765;
-    w[528] = x4766;
-    w[529] = x4768;
-    w[530] = x4769;
-    w[531] = x4772;
-    w[532] = x4775;
-    w[533] = x4778;
-    w[534] = x4779;
-    w[535] = x4780;
-    w[536] = x4781;
-    w[537] = x4784;
-    w[538] = x4787;
-    w[539] = x4790;
-    w[540] = x4791;
-    w[541] = x4792;
-    w[542] = x4793;
-    w[543] = x4796;
-    w[544] = x4799;
-    w[545] = x4802;
-    w[546] = x4806;
-    w[547] = x4807;
-    w[548] = x4808;
-    w[549] = x4833;
-    w[550] = x4834;
-    w[551] = x4835;
-    w[552] = x4839;
-    w[553] = x4840;
-    w[554] = x4841;
-    w[555] = x4866;
-    w[556] = x4867;
-    w[557] = x4868;
-    w[558] = x4872;
-    w[559] = x4873;
-    w[560] = x4874;
-    w[561] = x4899;
-    w[562] = x4900;
-    w[563] = x4901;
-    w[564] = x4914;
-    w[565] = x4915;
-    w[566] = x4916;
-    w[567] = x4941;
-    w[568] = x4942;
-    w[569] = x4943;
-    w[570] = x4944;
-    w[571] = x4945;
-    w[572] = x4946;
-    w[573] = x4949;
-    w[574] = x4952;
-    w[575] = x4953;
     map[0][0] = x4766;
     map[0][1] = x4779;
     map[0][2] = x4791;
@@ -5338,6 +5119,263 @@ fn centroidal_map_and_time_variation_part_2(
     map[2][4] = x4841;
     map[2][5] = x4874;
     map[2][6] = x4916;
+    [
+        x3369,
+        x3370,
+        x3371,
+        x3372,
+        x3373,
+        x3374,
+        x3411,
+        x3412,
+        x3413,
+        x3546,
+        x3547,
+        x3548,
+        x3549,
+        x3550,
+        x3551,
+        x3584,
+        x3585,
+        x3586,
+        x3719,
+        x3720,
+        x3721,
+        x3722,
+        x3723,
+        x3724,
+        x3771,
+        x3772,
+        x3773,
+        x3941,
+        x3942,
+        x3943,
+        x3944,
+        x3945,
+        x3946,
+        x3966,
+        x3967,
+        x3968,
+        x4091,
+        x4092,
+        x4093,
+        x4094,
+        x4095,
+        x4096,
+        x4119,
+        x4120,
+        x4121,
+        x4253,
+        x4254,
+        x4255,
+        x4256,
+        x4257,
+        x4258,
+        x4285,
+        x4286,
+        x4287,
+        x4419,
+        x4420,
+        x4421,
+        x4422,
+        x4423,
+        x4424,
+        x4449,
+        x4450,
+        x4451,
+        x4583,
+        x4584,
+        x4585,
+        x4586,
+        x4587,
+        x4588,
+        x4590,
+        x4591,
+        x4592,
+        x4593,
+        x4594,
+        x4595,
+        x4596,
+        x4597,
+        x4598,
+        x4600,
+        x4601,
+        x4602,
+        x4603,
+        x4604,
+        x4605,
+        x4606,
+        x4607,
+        x4608,
+        x4610,
+        x4611,
+        x4612,
+        x4613,
+        x4614,
+        x4615,
+        x4616,
+        x4617,
+        x4618,
+        x4629,
+        x4630,
+        x4631,
+        x4632,
+        x4633,
+        x4634,
+        x4635,
+        x4636,
+        x4637,
+        x4638,
+        x4639,
+        x4640,
+        x4641,
+        x4642,
+        x4643,
+        x4644,
+        x4645,
+        x4646,
+        x4647,
+        x4648,
+        x4649,
+        x4650,
+        x4651,
+        x4652,
+        x4653,
+        x4654,
+        x4655,
+        x4667,
+        x4668,
+        x4669,
+        x4670,
+        x4671,
+        x4672,
+        x4673,
+        x4674,
+        x4675,
+        x4677,
+        x4678,
+        x4679,
+        x4680,
+        x4681,
+        x4682,
+        x4683,
+        x4684,
+        x4685,
+        x4687,
+        x4688,
+        x4689,
+        x4690,
+        x4691,
+        x4692,
+        x4693,
+        x4694,
+        x4695,
+        x4697,
+        x4698,
+        x4699,
+        x4700,
+        x4701,
+        x4702,
+        x4703,
+        x4704,
+        x4705,
+        x4716,
+        x4717,
+        x4718,
+        x4719,
+        x4720,
+        x4721,
+        x4722,
+        x4723,
+        x4724,
+        x4725,
+        x4726,
+        x4727,
+        x4728,
+        x4729,
+        x4730,
+        x4731,
+        x4732,
+        x4733,
+        x4734,
+        x4735,
+        x4736,
+        x4737,
+        x4738,
+        x4739,
+        x4740,
+        x4741,
+        x4742,
+        x4743,
+        x4744,
+        x4745,
+        x4746,
+        x4747,
+        x4748,
+        x4749,
+        x4750,
+        x4751,
+        x4753,
+        x4754,
+        x4755,
+        x4756,
+        x4757,
+        x4758,
+        x4759,
+        x4760,
+        x4761,
+        x4763,
+        x4764,
+        x4765,
+        x4766,
+        x4768,
+        x4769,
+        x4772,
+        x4775,
+        x4778,
+        x4779,
+        x4780,
+        x4781,
+        x4784,
+        x4787,
+        x4790,
+        x4791,
+        x4792,
+        x4793,
+        x4796,
+        x4799,
+        x4802,
+        x4806,
+        x4807,
+        x4808,
+        x4833,
+        x4834,
+        x4835,
+        x4839,
+        x4840,
+        x4841,
+        x4866,
+        x4867,
+        x4868,
+        x4872,
+        x4873,
+        x4874,
+        x4899,
+        x4900,
+        x4901,
+        x4914,
+        x4915,
+        x4916,
+        x4941,
+        x4942,
+        x4943,
+        x4944,
+        x4945,
+        x4946,
+        x4949,
+        x4952,
+        x4953,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -5346,395 +5384,397 @@ fn centroidal_map_and_time_variation_part_3(
     v: &[f64; crate::NV],
     map: &mut [[f64; crate::NV]; 6],
     rate: &mut [[f64; crate::NV]; 6],
-    w: &mut [f64; 690],
-) {
-    let x201: f64 = w[19];
-    let x4735: f64 = w[499];
-    let x4953: f64 = w[575];
-    let x4944: f64 = w[570];
-    let x4949: f64 = w[573];
-    let x4945: f64 = w[571];
-    let x4952: f64 = w[574];
-    let x4946: f64 = w[572];
-    let x4737: f64 = w[501];
-    let x216: f64 = w[22];
-    let x4738: f64 = w[502];
-    let x231: f64 = w[25];
-    let x4739: f64 = w[503];
-    let x4740: f64 = w[504];
-    let x4741: f64 = w[505];
-    let x4742: f64 = w[506];
-    let x938: f64 = w[192];
-    let x935: f64 = w[191];
-    let x4736: f64 = w[500];
-    let x932: f64 = w[190];
-    let x4734: f64 = w[498];
-    let x941: f64 = w[193];
-    let x944: f64 = w[194];
-    let x947: f64 = w[195];
-    let x236: f64 = w[26];
-    let x4726: f64 = w[490];
-    let x221: f64 = w[23];
-    let x4727: f64 = w[491];
-    let x206: f64 = w[20];
-    let x4725: f64 = w[489];
-    let x4728: f64 = w[492];
-    let x4729: f64 = w[493];
-    let x4730: f64 = w[494];
-    let x4731: f64 = w[495];
-    let x4732: f64 = w[496];
-    let x4733: f64 = w[497];
-    let x950: f64 = w[196];
-    let x953: f64 = w[197];
-    let x956: f64 = w[198];
-    let x4717: f64 = w[481];
-    let x4718: f64 = w[482];
-    let x4716: f64 = w[480];
-    let x4719: f64 = w[483];
-    let x4720: f64 = w[484];
-    let x4721: f64 = w[485];
-    let x4722: f64 = w[486];
-    let x4723: f64 = w[487];
-    let x4724: f64 = w[488];
-    let x959: f64 = w[199];
-    let x962: f64 = w[200];
-    let x965: f64 = w[201];
-    let x2283: f64 = w[58];
-    let x2284: f64 = w[59];
-    let x2282: f64 = w[57];
-    let x2386: f64 = w[60];
-    let x2387: f64 = w[61];
-    let x2388: f64 = w[62];
-    let x2389: f64 = w[63];
-    let x2390: f64 = w[64];
-    let x2391: f64 = w[65];
-    let x968: f64 = w[202];
-    let x971: f64 = w[203];
-    let x974: f64 = w[204];
-    let x146: f64 = w[17];
-    let x4698: f64 = w[472];
-    let x130: f64 = w[16];
-    let x4699: f64 = w[473];
-    let x113: f64 = w[15];
-    let x4697: f64 = w[471];
-    let x4700: f64 = w[474];
-    let x4701: f64 = w[475];
-    let x4702: f64 = w[476];
-    let x4703: f64 = w[477];
-    let x4704: f64 = w[478];
-    let x4705: f64 = w[479];
-    let x977: f64 = w[205];
-    let x980: f64 = w[206];
-    let x983: f64 = w[207];
-    let x471: f64 = w[73];
-    let x4688: f64 = w[463];
-    let x458: f64 = w[70];
-    let x4689: f64 = w[464];
-    let x445: f64 = w[67];
-    let x4687: f64 = w[462];
-    let x4690: f64 = w[465];
-    let x4691: f64 = w[466];
-    let x4692: f64 = w[467];
-    let x4693: f64 = w[468];
-    let x4694: f64 = w[469];
-    let x4695: f64 = w[470];
-    let x986: f64 = w[208];
-    let x989: f64 = w[209];
-    let x992: f64 = w[210];
-    let x476: f64 = w[74];
-    let x4678: f64 = w[454];
-    let x463: f64 = w[71];
-    let x4679: f64 = w[455];
-    let x450: f64 = w[68];
-    let x4677: f64 = w[453];
-    let x4680: f64 = w[456];
-    let x4681: f64 = w[457];
-    let x4682: f64 = w[458];
-    let x4683: f64 = w[459];
-    let x4684: f64 = w[460];
-    let x4685: f64 = w[461];
-    let x995: f64 = w[211];
-    let x998: f64 = w[212];
-    let x1001: f64 = w[213];
-    let x4668: f64 = w[445];
-    let x4669: f64 = w[446];
-    let x4667: f64 = w[444];
-    let x4670: f64 = w[447];
-    let x4671: f64 = w[448];
-    let x4672: f64 = w[449];
-    let x4673: f64 = w[450];
-    let x4674: f64 = w[451];
-    let x4675: f64 = w[452];
-    let x1004: f64 = w[214];
-    let x1007: f64 = w[215];
-    let x1010: f64 = w[216];
-    let x3085: f64 = w[364];
-    let x3086: f64 = w[365];
-    let x3084: f64 = w[111];
-    let x3188: f64 = w[366];
-    let x3189: f64 = w[367];
-    let x3190: f64 = w[371];
-    let x3191: f64 = w[372];
-    let x3192: f64 = w[373];
-    let x3193: f64 = w[374];
-    let x1013: f64 = w[217];
-    let x1016: f64 = w[218];
-    let x1019: f64 = w[219];
-    let x77: f64 = w[13];
-    let x4648: f64 = w[436];
-    let x71: f64 = w[7];
-    let x4649: f64 = w[437];
-    let x64: f64 = w[2];
-    let x4647: f64 = w[435];
-    let x4650: f64 = w[438];
-    let x4651: f64 = w[439];
-    let x4652: f64 = w[440];
-    let x4653: f64 = w[441];
-    let x4654: f64 = w[442];
-    let x4655: f64 = w[443];
-    let x1022: f64 = w[220];
-    let x1025: f64 = w[221];
-    let x1028: f64 = w[222];
-    let x633: f64 = w[110];
-    let x4639: f64 = w[427];
-    let x626: f64 = w[108];
-    let x4640: f64 = w[428];
-    let x619: f64 = w[106];
-    let x4638: f64 = w[426];
-    let x4641: f64 = w[429];
-    let x4642: f64 = w[430];
-    let x4643: f64 = w[431];
-    let x4644: f64 = w[432];
-    let x4645: f64 = w[433];
-    let x4646: f64 = w[434];
-    let x1031: f64 = w[223];
-    let x1034: f64 = w[224];
-    let x1037: f64 = w[225];
-    let x686: f64 = w[120];
-    let x4630: f64 = w[418];
-    let x679: f64 = w[118];
-    let x4631: f64 = w[419];
-    let x672: f64 = w[116];
-    let x4629: f64 = w[417];
-    let x4632: f64 = w[420];
-    let x4633: f64 = w[421];
-    let x4634: f64 = w[422];
-    let x4635: f64 = w[423];
-    let x4636: f64 = w[424];
-    let x4637: f64 = w[425];
-    let x1040: f64 = w[226];
-    let x1043: f64 = w[227];
-    let x1046: f64 = w[228];
-    let x722: f64 = w[129];
-    let x3772: f64 = w[137];
-    let x715: f64 = w[127];
-    let x3773: f64 = w[138];
-    let x708: f64 = w[125];
-    let x3771: f64 = w[136];
-    let x3941: f64 = w[139];
-    let x3942: f64 = w[140];
-    let x3943: f64 = w[141];
-    let x3944: f64 = w[143];
-    let x3945: f64 = w[145];
-    let x3946: f64 = w[147];
-    let x1049: f64 = w[229];
-    let x1052: f64 = w[230];
-    let x1055: f64 = w[231];
-    let x4611: f64 = w[409];
-    let x4612: f64 = w[410];
-    let x4610: f64 = w[408];
-    let x4613: f64 = w[411];
-    let x4614: f64 = w[412];
-    let x4615: f64 = w[413];
-    let x4616: f64 = w[414];
-    let x4617: f64 = w[415];
-    let x4618: f64 = w[416];
-    let x1058: f64 = w[232];
-    let x1061: f64 = w[233];
-    let x1064: f64 = w[234];
-    let x788: f64 = w[146];
-    let x4601: f64 = w[400];
-    let x781: f64 = w[144];
-    let x4602: f64 = w[401];
-    let x774: f64 = w[142];
-    let x4600: f64 = w[399];
-    let x4603: f64 = w[402];
-    let x4604: f64 = w[403];
-    let x4605: f64 = w[404];
-    let x4606: f64 = w[405];
-    let x4607: f64 = w[406];
-    let x4608: f64 = w[407];
-    let x1067: f64 = w[235];
-    let x1070: f64 = w[236];
-    let x1073: f64 = w[237];
-    let x824: f64 = w[156];
-    let x4591: f64 = w[391];
-    let x817: f64 = w[154];
-    let x4592: f64 = w[392];
-    let x810: f64 = w[152];
-    let x4590: f64 = w[390];
-    let x4593: f64 = w[393];
-    let x4594: f64 = w[394];
-    let x4595: f64 = w[395];
-    let x4596: f64 = w[396];
-    let x4597: f64 = w[397];
-    let x4598: f64 = w[398];
-    let x1076: f64 = w[238];
-    let x1079: f64 = w[239];
-    let x1082: f64 = w[240];
-    let x851: f64 = w[165];
-    let x4450: f64 = w[379];
-    let x844: f64 = w[163];
-    let x4451: f64 = w[380];
-    let x837: f64 = w[161];
-    let x4449: f64 = w[378];
-    let x4583: f64 = w[384];
-    let x4584: f64 = w[385];
-    let x4585: f64 = w[386];
-    let x4586: f64 = w[387];
-    let x4587: f64 = w[388];
-    let x4588: f64 = w[389];
-    let x1125: f64 = w[241];
-    let x1126: f64 = w[242];
-    let x1127: f64 = w[243];
-    let x1129: f64 = w[245];
-    let x1380: f64 = w[357];
-    let x1130: f64 = w[246];
-    let x1379: f64 = w[356];
-    let x1378: f64 = w[355];
-    let x1128: f64 = w[244];
-    let x1537: f64 = w[359];
-    let x1538: f64 = w[360];
-    let x1539: f64 = w[361];
-    let x1540: f64 = w[362];
-    let x1541: f64 = w[363];
-    let x1536: f64 = w[358];
-    let x1137: f64 = w[247];
-    let x1138: f64 = w[248];
-    let x1139: f64 = w[249];
-    let x1141: f64 = w[251];
-    let x1580: f64 = w[370];
-    let x1142: f64 = w[252];
-    let x1579: f64 = w[369];
-    let x1578: f64 = w[368];
-    let x1140: f64 = w[250];
-    let x1714: f64 = w[21];
-    let x1715: f64 = w[24];
-    let x1716: f64 = w[27];
-    let x1717: f64 = w[28];
-    let x1718: f64 = w[29];
-    let x1713: f64 = w[18];
-    let x1149: f64 = w[253];
-    let x1150: f64 = w[254];
-    let x1151: f64 = w[255];
-    let x1153: f64 = w[257];
-    let x1749: f64 = w[32];
-    let x1154: f64 = w[258];
-    let x1748: f64 = w[31];
-    let x1747: f64 = w[30];
-    let x1152: f64 = w[256];
-    let x1900: f64 = w[34];
-    let x1901: f64 = w[35];
-    let x1902: f64 = w[36];
-    let x1903: f64 = w[37];
-    let x1904: f64 = w[38];
-    let x1899: f64 = w[33];
-    let x1161: f64 = w[259];
-    let x1162: f64 = w[260];
-    let x1163: f64 = w[261];
-    let x1165: f64 = w[263];
-    let x1943: f64 = w[41];
-    let x1166: f64 = w[264];
-    let x1942: f64 = w[40];
-    let x1941: f64 = w[39];
-    let x1164: f64 = w[262];
-    let x2077: f64 = w[43];
-    let x2078: f64 = w[44];
-    let x2079: f64 = w[45];
-    let x2080: f64 = w[46];
-    let x2081: f64 = w[47];
-    let x2076: f64 = w[42];
-    let x1173: f64 = w[265];
-    let x1174: f64 = w[266];
-    let x1175: f64 = w[267];
-    let x1177: f64 = w[269];
-    let x2120: f64 = w[50];
-    let x1178: f64 = w[270];
-    let x2119: f64 = w[49];
-    let x2118: f64 = w[48];
-    let x1176: f64 = w[268];
-    let x2254: f64 = w[52];
-    let x2255: f64 = w[53];
-    let x2256: f64 = w[54];
-    let x2257: f64 = w[55];
-    let x2258: f64 = w[56];
-    let x2253: f64 = w[51];
-    let x1185: f64 = w[271];
-    let x1186: f64 = w[272];
-    let x1187: f64 = w[273];
-    let x1189: f64 = w[275];
-    let x1190: f64 = w[276];
-    let x1188: f64 = w[274];
-    let x1197: f64 = w[277];
-    let x1198: f64 = w[278];
-    let x1199: f64 = w[279];
-    let x1201: f64 = w[281];
-    let x2424: f64 = w[72];
-    let x1202: f64 = w[282];
-    let x2423: f64 = w[69];
-    let x2422: f64 = w[66];
-    let x1200: f64 = w[280];
-    let x2578: f64 = w[76];
-    let x2579: f64 = w[77];
-    let x2580: f64 = w[78];
-    let x2581: f64 = w[79];
-    let x2582: f64 = w[80];
-    let x2577: f64 = w[75];
-    let x1209: f64 = w[283];
-    let x1210: f64 = w[284];
-    let x1211: f64 = w[285];
-    let x1213: f64 = w[287];
-    let x2607: f64 = w[83];
-    let x1214: f64 = w[288];
-    let x2606: f64 = w[82];
-    let x2605: f64 = w[81];
-    let x1212: f64 = w[286];
-    let x2740: f64 = w[85];
-    let x2741: f64 = w[86];
-    let x2742: f64 = w[87];
-    let x2743: f64 = w[88];
-    let x2744: f64 = w[89];
-    let x2739: f64 = w[84];
-    let x1221: f64 = w[289];
-    let x1222: f64 = w[290];
-    let x1223: f64 = w[291];
-    let x1225: f64 = w[293];
-    let x2769: f64 = w[92];
-    let x1226: f64 = w[294];
-    let x2768: f64 = w[91];
-    let x2767: f64 = w[90];
-    let x1224: f64 = w[292];
-    let x2902: f64 = w[94];
-    let x2903: f64 = w[95];
-    let x2904: f64 = w[96];
-    let x2905: f64 = w[97];
-    let x2906: f64 = w[98];
-    let x2901: f64 = w[93];
-    let x1233: f64 = w[295];
-    let x1234: f64 = w[296];
-    let x1235: f64 = w[297];
-    let x1237: f64 = w[299];
-    let x2931: f64 = w[101];
-    let x1238: f64 = w[300];
-    let x2930: f64 = w[100];
-    let x2929: f64 = w[99];
-    let x1236: f64 = w[298];
-    let x3064: f64 = w[103];
-    let x3065: f64 = w[104];
-    let x3066: f64 = w[105];
-    let x3067: f64 = w[107];
-    let x3068: f64 = w[109];
-    let x3063: f64 = w[102];
+    from_part_0: &[f64; 393],
+    from_part_1: &[f64; 116],
+    from_part_2: &[f64; 255],
+) -> [f64; 193] {
+    let x201: f64 = from_part_0[19];
+    let x4735: f64 = from_part_2[178];
+    let x4953: f64 = from_part_2[254];
+    let x4944: f64 = from_part_2[249];
+    let x4949: f64 = from_part_2[252];
+    let x4945: f64 = from_part_2[250];
+    let x4952: f64 = from_part_2[253];
+    let x4946: f64 = from_part_2[251];
+    let x4737: f64 = from_part_2[180];
+    let x216: f64 = from_part_0[22];
+    let x4738: f64 = from_part_2[181];
+    let x231: f64 = from_part_0[25];
+    let x4739: f64 = from_part_2[182];
+    let x4740: f64 = from_part_2[183];
+    let x4741: f64 = from_part_2[184];
+    let x4742: f64 = from_part_2[185];
+    let x938: f64 = from_part_0[192];
+    let x935: f64 = from_part_0[191];
+    let x4736: f64 = from_part_2[179];
+    let x932: f64 = from_part_0[190];
+    let x4734: f64 = from_part_2[177];
+    let x941: f64 = from_part_0[193];
+    let x944: f64 = from_part_0[194];
+    let x947: f64 = from_part_0[195];
+    let x236: f64 = from_part_0[26];
+    let x4726: f64 = from_part_2[169];
+    let x221: f64 = from_part_0[23];
+    let x4727: f64 = from_part_2[170];
+    let x206: f64 = from_part_0[20];
+    let x4725: f64 = from_part_2[168];
+    let x4728: f64 = from_part_2[171];
+    let x4729: f64 = from_part_2[172];
+    let x4730: f64 = from_part_2[173];
+    let x4731: f64 = from_part_2[174];
+    let x4732: f64 = from_part_2[175];
+    let x4733: f64 = from_part_2[176];
+    let x950: f64 = from_part_0[196];
+    let x953: f64 = from_part_0[197];
+    let x956: f64 = from_part_0[198];
+    let x4717: f64 = from_part_2[160];
+    let x4718: f64 = from_part_2[161];
+    let x4716: f64 = from_part_2[159];
+    let x4719: f64 = from_part_2[162];
+    let x4720: f64 = from_part_2[163];
+    let x4721: f64 = from_part_2[164];
+    let x4722: f64 = from_part_2[165];
+    let x4723: f64 = from_part_2[166];
+    let x4724: f64 = from_part_2[167];
+    let x959: f64 = from_part_0[199];
+    let x962: f64 = from_part_0[200];
+    let x965: f64 = from_part_0[201];
+    let x2283: f64 = from_part_1[34];
+    let x2284: f64 = from_part_1[35];
+    let x2282: f64 = from_part_1[33];
+    let x2386: f64 = from_part_1[36];
+    let x2387: f64 = from_part_1[37];
+    let x2388: f64 = from_part_1[38];
+    let x2389: f64 = from_part_1[39];
+    let x2390: f64 = from_part_1[40];
+    let x2391: f64 = from_part_1[41];
+    let x968: f64 = from_part_0[202];
+    let x971: f64 = from_part_0[203];
+    let x974: f64 = from_part_0[204];
+    let x146: f64 = from_part_0[17];
+    let x4698: f64 = from_part_2[151];
+    let x130: f64 = from_part_0[16];
+    let x4699: f64 = from_part_2[152];
+    let x113: f64 = from_part_0[15];
+    let x4697: f64 = from_part_2[150];
+    let x4700: f64 = from_part_2[153];
+    let x4701: f64 = from_part_2[154];
+    let x4702: f64 = from_part_2[155];
+    let x4703: f64 = from_part_2[156];
+    let x4704: f64 = from_part_2[157];
+    let x4705: f64 = from_part_2[158];
+    let x977: f64 = from_part_0[205];
+    let x980: f64 = from_part_0[206];
+    let x983: f64 = from_part_0[207];
+    let x471: f64 = from_part_0[73];
+    let x4688: f64 = from_part_2[142];
+    let x458: f64 = from_part_0[70];
+    let x4689: f64 = from_part_2[143];
+    let x445: f64 = from_part_0[67];
+    let x4687: f64 = from_part_2[141];
+    let x4690: f64 = from_part_2[144];
+    let x4691: f64 = from_part_2[145];
+    let x4692: f64 = from_part_2[146];
+    let x4693: f64 = from_part_2[147];
+    let x4694: f64 = from_part_2[148];
+    let x4695: f64 = from_part_2[149];
+    let x986: f64 = from_part_0[208];
+    let x989: f64 = from_part_0[209];
+    let x992: f64 = from_part_0[210];
+    let x476: f64 = from_part_0[74];
+    let x4678: f64 = from_part_2[133];
+    let x463: f64 = from_part_0[71];
+    let x4679: f64 = from_part_2[134];
+    let x450: f64 = from_part_0[68];
+    let x4677: f64 = from_part_2[132];
+    let x4680: f64 = from_part_2[135];
+    let x4681: f64 = from_part_2[136];
+    let x4682: f64 = from_part_2[137];
+    let x4683: f64 = from_part_2[138];
+    let x4684: f64 = from_part_2[139];
+    let x4685: f64 = from_part_2[140];
+    let x995: f64 = from_part_0[211];
+    let x998: f64 = from_part_0[212];
+    let x1001: f64 = from_part_0[213];
+    let x4668: f64 = from_part_2[124];
+    let x4669: f64 = from_part_2[125];
+    let x4667: f64 = from_part_2[123];
+    let x4670: f64 = from_part_2[126];
+    let x4671: f64 = from_part_2[127];
+    let x4672: f64 = from_part_2[128];
+    let x4673: f64 = from_part_2[129];
+    let x4674: f64 = from_part_2[130];
+    let x4675: f64 = from_part_2[131];
+    let x1004: f64 = from_part_0[214];
+    let x1007: f64 = from_part_0[215];
+    let x1010: f64 = from_part_0[216];
+    let x3085: f64 = from_part_1[79];
+    let x3086: f64 = from_part_1[80];
+    let x3084: f64 = from_part_1[78];
+    let x3188: f64 = from_part_1[81];
+    let x3189: f64 = from_part_1[82];
+    let x3190: f64 = from_part_1[83];
+    let x3191: f64 = from_part_1[84];
+    let x3192: f64 = from_part_1[85];
+    let x3193: f64 = from_part_1[86];
+    let x1013: f64 = from_part_0[217];
+    let x1016: f64 = from_part_0[218];
+    let x1019: f64 = from_part_0[219];
+    let x77: f64 = from_part_0[13];
+    let x4648: f64 = from_part_2[115];
+    let x71: f64 = from_part_0[7];
+    let x4649: f64 = from_part_2[116];
+    let x64: f64 = from_part_0[2];
+    let x4647: f64 = from_part_2[114];
+    let x4650: f64 = from_part_2[117];
+    let x4651: f64 = from_part_2[118];
+    let x4652: f64 = from_part_2[119];
+    let x4653: f64 = from_part_2[120];
+    let x4654: f64 = from_part_2[121];
+    let x4655: f64 = from_part_2[122];
+    let x1022: f64 = from_part_0[220];
+    let x1025: f64 = from_part_0[221];
+    let x1028: f64 = from_part_0[222];
+    let x633: f64 = from_part_0[110];
+    let x4639: f64 = from_part_2[106];
+    let x626: f64 = from_part_0[108];
+    let x4640: f64 = from_part_2[107];
+    let x619: f64 = from_part_0[106];
+    let x4638: f64 = from_part_2[105];
+    let x4641: f64 = from_part_2[108];
+    let x4642: f64 = from_part_2[109];
+    let x4643: f64 = from_part_2[110];
+    let x4644: f64 = from_part_2[111];
+    let x4645: f64 = from_part_2[112];
+    let x4646: f64 = from_part_2[113];
+    let x1031: f64 = from_part_0[223];
+    let x1034: f64 = from_part_0[224];
+    let x1037: f64 = from_part_0[225];
+    let x686: f64 = from_part_0[120];
+    let x4630: f64 = from_part_2[97];
+    let x679: f64 = from_part_0[118];
+    let x4631: f64 = from_part_2[98];
+    let x672: f64 = from_part_0[116];
+    let x4629: f64 = from_part_2[96];
+    let x4632: f64 = from_part_2[99];
+    let x4633: f64 = from_part_2[100];
+    let x4634: f64 = from_part_2[101];
+    let x4635: f64 = from_part_2[102];
+    let x4636: f64 = from_part_2[103];
+    let x4637: f64 = from_part_2[104];
+    let x1040: f64 = from_part_0[226];
+    let x1043: f64 = from_part_0[227];
+    let x1046: f64 = from_part_0[228];
+    let x722: f64 = from_part_0[129];
+    let x3772: f64 = from_part_2[25];
+    let x715: f64 = from_part_0[127];
+    let x3773: f64 = from_part_2[26];
+    let x708: f64 = from_part_0[125];
+    let x3771: f64 = from_part_2[24];
+    let x3941: f64 = from_part_2[27];
+    let x3942: f64 = from_part_2[28];
+    let x3943: f64 = from_part_2[29];
+    let x3944: f64 = from_part_2[30];
+    let x3945: f64 = from_part_2[31];
+    let x3946: f64 = from_part_2[32];
+    let x1049: f64 = from_part_0[229];
+    let x1052: f64 = from_part_0[230];
+    let x1055: f64 = from_part_0[231];
+    let x4611: f64 = from_part_2[88];
+    let x4612: f64 = from_part_2[89];
+    let x4610: f64 = from_part_2[87];
+    let x4613: f64 = from_part_2[90];
+    let x4614: f64 = from_part_2[91];
+    let x4615: f64 = from_part_2[92];
+    let x4616: f64 = from_part_2[93];
+    let x4617: f64 = from_part_2[94];
+    let x4618: f64 = from_part_2[95];
+    let x1058: f64 = from_part_0[232];
+    let x1061: f64 = from_part_0[233];
+    let x1064: f64 = from_part_0[234];
+    let x788: f64 = from_part_0[146];
+    let x4601: f64 = from_part_2[79];
+    let x781: f64 = from_part_0[144];
+    let x4602: f64 = from_part_2[80];
+    let x774: f64 = from_part_0[142];
+    let x4600: f64 = from_part_2[78];
+    let x4603: f64 = from_part_2[81];
+    let x4604: f64 = from_part_2[82];
+    let x4605: f64 = from_part_2[83];
+    let x4606: f64 = from_part_2[84];
+    let x4607: f64 = from_part_2[85];
+    let x4608: f64 = from_part_2[86];
+    let x1067: f64 = from_part_0[235];
+    let x1070: f64 = from_part_0[236];
+    let x1073: f64 = from_part_0[237];
+    let x824: f64 = from_part_0[156];
+    let x4591: f64 = from_part_2[70];
+    let x817: f64 = from_part_0[154];
+    let x4592: f64 = from_part_2[71];
+    let x810: f64 = from_part_0[152];
+    let x4590: f64 = from_part_2[69];
+    let x4593: f64 = from_part_2[72];
+    let x4594: f64 = from_part_2[73];
+    let x4595: f64 = from_part_2[74];
+    let x4596: f64 = from_part_2[75];
+    let x4597: f64 = from_part_2[76];
+    let x4598: f64 = from_part_2[77];
+    let x1076: f64 = from_part_0[238];
+    let x1079: f64 = from_part_0[239];
+    let x1082: f64 = from_part_0[240];
+    let x851: f64 = from_part_0[165];
+    let x4450: f64 = from_part_2[61];
+    let x844: f64 = from_part_0[163];
+    let x4451: f64 = from_part_2[62];
+    let x837: f64 = from_part_0[161];
+    let x4449: f64 = from_part_2[60];
+    let x4583: f64 = from_part_2[63];
+    let x4584: f64 = from_part_2[64];
+    let x4585: f64 = from_part_2[65];
+    let x4586: f64 = from_part_2[66];
+    let x4587: f64 = from_part_2[67];
+    let x4588: f64 = from_part_2[68];
+    let x1125: f64 = from_part_0[241];
+    let x1126: f64 = from_part_0[242];
+    let x1127: f64 = from_part_0[243];
+    let x1129: f64 = from_part_0[245];
+    let x1380: f64 = from_part_0[357];
+    let x1130: f64 = from_part_0[246];
+    let x1379: f64 = from_part_0[356];
+    let x1378: f64 = from_part_0[355];
+    let x1128: f64 = from_part_0[244];
+    let x1537: f64 = from_part_0[359];
+    let x1538: f64 = from_part_0[360];
+    let x1539: f64 = from_part_0[361];
+    let x1540: f64 = from_part_0[362];
+    let x1541: f64 = from_part_0[363];
+    let x1536: f64 = from_part_0[358];
+    let x1137: f64 = from_part_0[247];
+    let x1138: f64 = from_part_0[248];
+    let x1139: f64 = from_part_0[249];
+    let x1141: f64 = from_part_0[251];
+    let x1580: f64 = from_part_0[370];
+    let x1142: f64 = from_part_0[252];
+    let x1579: f64 = from_part_0[369];
+    let x1578: f64 = from_part_0[368];
+    let x1140: f64 = from_part_0[250];
+    let x1714: f64 = from_part_1[1];
+    let x1715: f64 = from_part_1[2];
+    let x1716: f64 = from_part_1[3];
+    let x1717: f64 = from_part_1[4];
+    let x1718: f64 = from_part_1[5];
+    let x1713: f64 = from_part_1[0];
+    let x1149: f64 = from_part_0[253];
+    let x1150: f64 = from_part_0[254];
+    let x1151: f64 = from_part_0[255];
+    let x1153: f64 = from_part_0[257];
+    let x1749: f64 = from_part_1[8];
+    let x1154: f64 = from_part_0[258];
+    let x1748: f64 = from_part_1[7];
+    let x1747: f64 = from_part_1[6];
+    let x1152: f64 = from_part_0[256];
+    let x1900: f64 = from_part_1[10];
+    let x1901: f64 = from_part_1[11];
+    let x1902: f64 = from_part_1[12];
+    let x1903: f64 = from_part_1[13];
+    let x1904: f64 = from_part_1[14];
+    let x1899: f64 = from_part_1[9];
+    let x1161: f64 = from_part_0[259];
+    let x1162: f64 = from_part_0[260];
+    let x1163: f64 = from_part_0[261];
+    let x1165: f64 = from_part_0[263];
+    let x1943: f64 = from_part_1[17];
+    let x1166: f64 = from_part_0[264];
+    let x1942: f64 = from_part_1[16];
+    let x1941: f64 = from_part_1[15];
+    let x1164: f64 = from_part_0[262];
+    let x2077: f64 = from_part_1[19];
+    let x2078: f64 = from_part_1[20];
+    let x2079: f64 = from_part_1[21];
+    let x2080: f64 = from_part_1[22];
+    let x2081: f64 = from_part_1[23];
+    let x2076: f64 = from_part_1[18];
+    let x1173: f64 = from_part_0[265];
+    let x1174: f64 = from_part_0[266];
+    let x1175: f64 = from_part_0[267];
+    let x1177: f64 = from_part_0[269];
+    let x2120: f64 = from_part_1[26];
+    let x1178: f64 = from_part_0[270];
+    let x2119: f64 = from_part_1[25];
+    let x2118: f64 = from_part_1[24];
+    let x1176: f64 = from_part_0[268];
+    let x2254: f64 = from_part_1[28];
+    let x2255: f64 = from_part_1[29];
+    let x2256: f64 = from_part_1[30];
+    let x2257: f64 = from_part_1[31];
+    let x2258: f64 = from_part_1[32];
+    let x2253: f64 = from_part_1[27];
+    let x1185: f64 = from_part_0[271];
+    let x1186: f64 = from_part_0[272];
+    let x1187: f64 = from_part_0[273];
+    let x1189: f64 = from_part_0[275];
+    let x1190: f64 = from_part_0[276];
+    let x1188: f64 = from_part_0[274];
+    let x1197: f64 = from_part_0[277];
+    let x1198: f64 = from_part_0[278];
+    let x1199: f64 = from_part_0[279];
+    let x1201: f64 = from_part_0[281];
+    let x2424: f64 = from_part_1[44];
+    let x1202: f64 = from_part_0[282];
+    let x2423: f64 = from_part_1[43];
+    let x2422: f64 = from_part_1[42];
+    let x1200: f64 = from_part_0[280];
+    let x2578: f64 = from_part_1[46];
+    let x2579: f64 = from_part_1[47];
+    let x2580: f64 = from_part_1[48];
+    let x2581: f64 = from_part_1[49];
+    let x2582: f64 = from_part_1[50];
+    let x2577: f64 = from_part_1[45];
+    let x1209: f64 = from_part_0[283];
+    let x1210: f64 = from_part_0[284];
+    let x1211: f64 = from_part_0[285];
+    let x1213: f64 = from_part_0[287];
+    let x2607: f64 = from_part_1[53];
+    let x1214: f64 = from_part_0[288];
+    let x2606: f64 = from_part_1[52];
+    let x2605: f64 = from_part_1[51];
+    let x1212: f64 = from_part_0[286];
+    let x2740: f64 = from_part_1[55];
+    let x2741: f64 = from_part_1[56];
+    let x2742: f64 = from_part_1[57];
+    let x2743: f64 = from_part_1[58];
+    let x2744: f64 = from_part_1[59];
+    let x2739: f64 = from_part_1[54];
+    let x1221: f64 = from_part_0[289];
+    let x1222: f64 = from_part_0[290];
+    let x1223: f64 = from_part_0[291];
+    let x1225: f64 = from_part_0[293];
+    let x2769: f64 = from_part_1[62];
+    let x1226: f64 = from_part_0[294];
+    let x2768: f64 = from_part_1[61];
+    let x2767: f64 = from_part_1[60];
+    let x1224: f64 = from_part_0[292];
+    let x2902: f64 = from_part_1[64];
+    let x2903: f64 = from_part_1[65];
+    let x2904: f64 = from_part_1[66];
+    let x2905: f64 = from_part_1[67];
+    let x2906: f64 = from_part_1[68];
+    let x2901: f64 = from_part_1[63];
+    let x1233: f64 = from_part_0[295];
+    let x1234: f64 = from_part_0[296];
+    let x1235: f64 = from_part_0[297];
+    let x1237: f64 = from_part_0[299];
+    let x2931: f64 = from_part_1[71];
+    let x1238: f64 = from_part_0[300];
+    let x2930: f64 = from_part_1[70];
+    let x2929: f64 = from_part_1[69];
+    let x1236: f64 = from_part_0[298];
+    let x3064: f64 = from_part_1[73];
+    let x3065: f64 = from_part_1[74];
+    let x3066: f64 = from_part_1[75];
+    let x3067: f64 = from_part_1[76];
+    let x3068: f64 = from_part_1[77];
+    let x3063: f64 = from_part_1[72];
     let x4954: f64 = x201 * x4735;
     let x4955: f64 = x4953 - x4954;
     let x4956: f64 = x4944 - x4949;
@@ -7116,199 +7156,6 @@ fn centroidal_map_and_time_variation_part_3(
     let x6447: f64 = x6444 - x6445;
     let x6448: f64 = x1236 * x3067;
     let x6450: f64 = x6432 - x6448;
-    w[18] = x4956;
-    w[21] = x4957;
-    w[24] = x4958;
-    w[27] = x4983;
-    w[28] = x4984;
-    w[29] = x4985;
-    w[30] = x4998;
-    w[31] = x4999;
-    w[32] = x5000;
-    w[33] = x5025;
-    w[34] = x5026;
-    w[35] = x5027;
-    w[36] = x5040;
-    w[37] = x5041;
-    w[38] = x5042;
-    w[39] = x5067;
-    w[40] = x5068;
-    w[41] = x5069;
-    w[42] = x5082;
-    w[43] = x5083;
-    w[44] = x5084;
-    w[45] = x5109;
-    w[46] = x5110;
-    w[47] = x5111;
-    w[48] = x5124;
-    w[49] = x5125;
-    w[50] = x5126;
-    w[51] = x5151;
-    w[52] = x5152;
-    w[53] = x5153;
-    w[54] = x5166;
-    w[55] = x5167;
-    w[56] = x5168;
-    w[66] = x5193;
-    w[69] = x5194;
-    w[72] = x5195;
-    w[75] = x5208;
-    w[76] = x5209;
-    w[77] = x5210;
-    w[78] = x5235;
-    w[79] = x5236;
-    w[80] = x5237;
-    w[81] = x5250;
-    w[82] = x5251;
-    w[83] = x5252;
-    w[84] = x5277;
-    w[85] = x5278;
-    w[86] = x5279;
-    w[87] = x5292;
-    w[88] = x5293;
-    w[89] = x5294;
-    w[90] = x5319;
-    w[91] = x5320;
-    w[92] = x5321;
-    w[93] = x5334;
-    w[94] = x5335;
-    w[95] = x5336;
-    w[96] = x5361;
-    w[97] = x5362;
-    w[98] = x5363;
-    w[107] = x5376;
-    w[355] = x5377;
-    w[356] = x5378;
-    w[357] = x5403;
-    w[358] = x5404;
-    w[359] = x5405;
-    w[360] = x5418;
-    w[361] = x5419;
-    w[362] = x5420;
-    w[363] = x5445;
-    w[368] = x5446;
-    w[369] = x5447;
-    w[370] = x5460;
-    w[570] = x5461;
-    w[571] = x5462;
-    w[572] = x5487;
-    w[573] = x5488;
-    w[574] = x5489;
-    w[575] = x5502;
-    w[576] = x5503;
-    w[577] = x5504;
-    w[578] = x5529;
-    w[579] = x5530;
-    w[580] = x5531;
-    w[581] = x5544;
-    w[582] = x5545;
-    w[583] = x5546;
-    w[584] = x5571;
-    w[585] = x5572;
-    w[586] = x5573;
-    w[587] = x5586;
-    w[588] = x5587;
-    w[589] = x5588;
-    w[590] = x5613;
-    w[591] = x5614;
-    w[592] = x5615;
-    w[593] = x5628;
-    w[594] = x5629;
-    w[595] = x5630;
-    w[596] = x5655;
-    w[597] = x5656;
-    w[598] = x5657;
-    w[599] = x5670;
-    w[600] = x5671;
-    w[601] = x5672;
-    w[602] = x5736;
-    w[603] = x5737;
-    w[604] = x5738;
-    w[605] = x5739;
-    w[606] = x5740;
-    w[607] = x5741;
-    w[608] = x5754;
-    w[609] = x5755;
-    w[610] = x5756;
-    w[611] = x5820;
-    w[612] = x5821;
-    w[613] = x5822;
-    w[614] = x5823;
-    w[615] = x5824;
-    w[616] = x5825;
-    w[617] = x5838;
-    w[618] = x5839;
-    w[619] = x5840;
-    w[620] = x5904;
-    w[621] = x5905;
-    w[622] = x5906;
-    w[623] = x5907;
-    w[624] = x5908;
-    w[625] = x5909;
-    w[626] = x5922;
-    w[627] = x5923;
-    w[628] = x5924;
-    w[629] = x5988;
-    w[630] = x5989;
-    w[631] = x5990;
-    w[632] = x5991;
-    w[633] = x5992;
-    w[634] = x5993;
-    w[635] = x6006;
-    w[636] = x6007;
-    w[637] = x6008;
-    w[638] = x6072;
-    w[639] = x6073;
-    w[640] = x6074;
-    w[641] = x6075;
-    w[642] = x6076;
-    w[643] = x6077;
-    w[644] = x6090;
-    w[645] = x6091;
-    w[646] = x6092;
-    w[647] = x6156;
-    w[648] = x6157;
-    w[649] = x6158;
-    w[650] = x6159;
-    w[651] = x6160;
-    w[652] = x6161;
-    w[653] = x6174;
-    w[654] = x6175;
-    w[655] = x6176;
-    w[656] = x6240;
-    w[657] = x6241;
-    w[658] = x6242;
-    w[659] = x6243;
-    w[660] = x6244;
-    w[661] = x6245;
-    w[662] = x6258;
-    w[663] = x6259;
-    w[664] = x6260;
-    w[665] = x6324;
-    w[666] = x6325;
-    w[667] = x6326;
-    w[668] = x6327;
-    w[669] = x6328;
-    w[670] = x6329;
-    w[671] = x6342;
-    w[672] = x6343;
-    w[673] = x6344;
-    w[674] = x6408;
-    w[675] = x6409;
-    w[676] = x6410;
-    w[677] = x6411;
-    w[678] = x6412;
-    w[679] = x6413;
-    w[680] = x6426;
-    w[681] = x6427;
-    w[682] = x6428;
-    w[683] = x6434;
-    w[684] = x6435;
-    w[685] = x6439;
-    w[686] = x6443;
-    w[687] = x6447;
-    w[688] = x6448;
-    w[689] = x6450;
     map[0][7] = x4956;
     map[0][8] = x4998;
     map[0][9] = x5040;
@@ -7360,6 +7207,201 @@ fn centroidal_map_and_time_variation_part_3(
     map[2][21] = x5546;
     map[2][22] = x5588;
     map[2][23] = x5630;
+    [
+        x4956,
+        x4957,
+        x4958,
+        x4983,
+        x4984,
+        x4985,
+        x4998,
+        x4999,
+        x5000,
+        x5025,
+        x5026,
+        x5027,
+        x5040,
+        x5041,
+        x5042,
+        x5067,
+        x5068,
+        x5069,
+        x5082,
+        x5083,
+        x5084,
+        x5109,
+        x5110,
+        x5111,
+        x5124,
+        x5125,
+        x5126,
+        x5151,
+        x5152,
+        x5153,
+        x5166,
+        x5167,
+        x5168,
+        x5193,
+        x5194,
+        x5195,
+        x5208,
+        x5209,
+        x5210,
+        x5235,
+        x5236,
+        x5237,
+        x5250,
+        x5251,
+        x5252,
+        x5277,
+        x5278,
+        x5279,
+        x5292,
+        x5293,
+        x5294,
+        x5319,
+        x5320,
+        x5321,
+        x5334,
+        x5335,
+        x5336,
+        x5361,
+        x5362,
+        x5363,
+        x5376,
+        x5377,
+        x5378,
+        x5403,
+        x5404,
+        x5405,
+        x5418,
+        x5419,
+        x5420,
+        x5445,
+        x5446,
+        x5447,
+        x5460,
+        x5461,
+        x5462,
+        x5487,
+        x5488,
+        x5489,
+        x5502,
+        x5503,
+        x5504,
+        x5529,
+        x5530,
+        x5531,
+        x5544,
+        x5545,
+        x5546,
+        x5571,
+        x5572,
+        x5573,
+        x5586,
+        x5587,
+        x5588,
+        x5613,
+        x5614,
+        x5615,
+        x5628,
+        x5629,
+        x5630,
+        x5655,
+        x5656,
+        x5657,
+        x5670,
+        x5671,
+        x5672,
+        x5736,
+        x5737,
+        x5738,
+        x5739,
+        x5740,
+        x5741,
+        x5754,
+        x5755,
+        x5756,
+        x5820,
+        x5821,
+        x5822,
+        x5823,
+        x5824,
+        x5825,
+        x5838,
+        x5839,
+        x5840,
+        x5904,
+        x5905,
+        x5906,
+        x5907,
+        x5908,
+        x5909,
+        x5922,
+        x5923,
+        x5924,
+        x5988,
+        x5989,
+        x5990,
+        x5991,
+        x5992,
+        x5993,
+        x6006,
+        x6007,
+        x6008,
+        x6072,
+        x6073,
+        x6074,
+        x6075,
+        x6076,
+        x6077,
+        x6090,
+        x6091,
+        x6092,
+        x6156,
+        x6157,
+        x6158,
+        x6159,
+        x6160,
+        x6161,
+        x6174,
+        x6175,
+        x6176,
+        x6240,
+        x6241,
+        x6242,
+        x6243,
+        x6244,
+        x6245,
+        x6258,
+        x6259,
+        x6260,
+        x6324,
+        x6325,
+        x6326,
+        x6327,
+        x6328,
+        x6329,
+        x6342,
+        x6343,
+        x6344,
+        x6408,
+        x6409,
+        x6410,
+        x6411,
+        x6412,
+        x6413,
+        x6426,
+        x6427,
+        x6428,
+        x6434,
+        x6435,
+        x6439,
+        x6443,
+        x6447,
+        x6448,
+        x6450,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -7368,312 +7410,315 @@ fn centroidal_map_and_time_variation_part_4(
     v: &[f64; crate::NV],
     map: &mut [[f64; crate::NV]; 6],
     rate: &mut [[f64; crate::NV]; 6],
-    w: &mut [f64; 690],
-) {
-    let x1238: f64 = w[300];
-    let x3065: f64 = w[104];
-    let x1236: f64 = w[298];
-    let x3068: f64 = w[109];
-    let x1237: f64 = w[299];
-    let x3063: f64 = w[102];
-    let x3064: f64 = w[103];
-    let x3066: f64 = w[105];
-    let x6448: f64 = w[688];
-    let x6434: f64 = w[683];
-    let x6435: f64 = w[684];
-    let x6439: f64 = w[685];
-    let x6447: f64 = w[687];
-    let x6443: f64 = w[686];
-    let x6450: f64 = w[689];
-    let x1233: f64 = w[295];
-    let x2929: f64 = w[99];
-    let x1234: f64 = w[296];
-    let x2930: f64 = w[100];
-    let x1235: f64 = w[297];
-    let x2931: f64 = w[101];
-    let x1245: f64 = w[301];
-    let x1246: f64 = w[302];
-    let x1247: f64 = w[303];
-    let x1249: f64 = w[305];
-    let x3086: f64 = w[365];
-    let x1250: f64 = w[306];
-    let x3085: f64 = w[364];
-    let x3084: f64 = w[111];
-    let x1248: f64 = w[304];
-    let x3189: f64 = w[367];
-    let x3190: f64 = w[371];
-    let x3191: f64 = w[372];
-    let x3192: f64 = w[373];
-    let x3193: f64 = w[374];
-    let x3188: f64 = w[366];
-    let x1257: f64 = w[307];
-    let x1258: f64 = w[308];
-    let x1259: f64 = w[309];
-    let x1261: f64 = w[311];
-    let x3233: f64 = w[383];
-    let x1262: f64 = w[312];
-    let x3232: f64 = w[382];
-    let x3231: f64 = w[381];
-    let x1260: f64 = w[310];
-    let x3370: f64 = w[3];
-    let x3371: f64 = w[5];
-    let x3372: f64 = w[8];
-    let x3373: f64 = w[10];
-    let x3374: f64 = w[12];
-    let x3369: f64 = w[1];
-    let x1269: f64 = w[313];
-    let x1270: f64 = w[314];
-    let x1271: f64 = w[315];
-    let x1273: f64 = w[317];
-    let x3413: f64 = w[114];
-    let x1274: f64 = w[318];
-    let x3412: f64 = w[113];
-    let x3411: f64 = w[112];
-    let x1272: f64 = w[316];
-    let x3547: f64 = w[117];
-    let x3548: f64 = w[119];
-    let x3549: f64 = w[121];
-    let x3550: f64 = w[122];
-    let x3551: f64 = w[123];
-    let x3546: f64 = w[115];
-    let x1281: f64 = w[319];
-    let x1282: f64 = w[320];
-    let x1283: f64 = w[321];
-    let x1285: f64 = w[323];
-    let x3586: f64 = w[128];
-    let x1286: f64 = w[324];
-    let x3585: f64 = w[126];
-    let x3584: f64 = w[124];
-    let x1284: f64 = w[322];
-    let x3720: f64 = w[131];
-    let x3721: f64 = w[132];
-    let x3722: f64 = w[133];
-    let x3723: f64 = w[134];
-    let x3724: f64 = w[135];
-    let x3719: f64 = w[130];
-    let x1293: f64 = w[325];
-    let x1294: f64 = w[326];
-    let x1295: f64 = w[327];
-    let x1297: f64 = w[329];
-    let x3773: f64 = w[138];
-    let x1298: f64 = w[330];
-    let x3772: f64 = w[137];
-    let x3771: f64 = w[136];
-    let x1296: f64 = w[328];
-    let x3942: f64 = w[140];
-    let x3943: f64 = w[141];
-    let x3944: f64 = w[143];
-    let x3945: f64 = w[145];
-    let x3946: f64 = w[147];
-    let x3941: f64 = w[139];
-    let x1305: f64 = w[331];
-    let x1306: f64 = w[332];
-    let x1307: f64 = w[333];
-    let x1309: f64 = w[335];
-    let x3968: f64 = w[150];
-    let x1310: f64 = w[336];
-    let x3967: f64 = w[149];
-    let x3966: f64 = w[148];
-    let x1308: f64 = w[334];
-    let x4092: f64 = w[153];
-    let x4093: f64 = w[155];
-    let x4094: f64 = w[157];
-    let x4095: f64 = w[158];
-    let x4096: f64 = w[159];
-    let x4091: f64 = w[151];
-    let x1317: f64 = w[337];
-    let x1318: f64 = w[338];
-    let x1319: f64 = w[339];
-    let x1321: f64 = w[341];
-    let x4121: f64 = w[164];
-    let x1322: f64 = w[342];
-    let x4120: f64 = w[162];
-    let x4119: f64 = w[160];
-    let x1320: f64 = w[340];
-    let x4254: f64 = w[167];
-    let x4255: f64 = w[168];
-    let x4256: f64 = w[169];
-    let x4257: f64 = w[170];
-    let x4258: f64 = w[171];
-    let x4253: f64 = w[166];
-    let x1329: f64 = w[343];
-    let x1330: f64 = w[344];
-    let x1331: f64 = w[345];
-    let x1333: f64 = w[347];
-    let x4287: f64 = w[174];
-    let x1334: f64 = w[348];
-    let x4286: f64 = w[173];
-    let x4285: f64 = w[172];
-    let x1332: f64 = w[346];
-    let x4420: f64 = w[176];
-    let x4421: f64 = w[177];
-    let x4422: f64 = w[375];
-    let x4423: f64 = w[376];
-    let x4424: f64 = w[377];
-    let x4419: f64 = w[175];
-    let x1341: f64 = w[349];
-    let x1342: f64 = w[350];
-    let x1343: f64 = w[351];
-    let x1345: f64 = w[353];
-    let x4451: f64 = w[380];
-    let x1346: f64 = w[354];
-    let x4450: f64 = w[379];
-    let x4449: f64 = w[378];
-    let x1344: f64 = w[352];
-    let x4584: f64 = w[385];
-    let x4585: f64 = w[386];
-    let x4586: f64 = w[387];
-    let x4587: f64 = w[388];
-    let x4588: f64 = w[389];
-    let x4583: f64 = w[384];
-    let x5670: f64 = w[599];
-    let x5671: f64 = w[600];
-    let x5672: f64 = w[601];
-    let x5736: f64 = w[602];
-    let x5737: f64 = w[603];
-    let x5738: f64 = w[604];
-    let x5739: f64 = w[605];
-    let x5740: f64 = w[606];
-    let x5741: f64 = w[607];
-    let x6426: f64 = w[680];
-    let x6427: f64 = w[681];
-    let x6428: f64 = w[682];
-    let x6342: f64 = w[671];
-    let x6343: f64 = w[672];
-    let x6344: f64 = w[673];
-    let x6408: f64 = w[674];
-    let x6409: f64 = w[675];
-    let x6410: f64 = w[676];
-    let x6411: f64 = w[677];
-    let x6412: f64 = w[678];
-    let x6413: f64 = w[679];
-    let x6258: f64 = w[662];
-    let x6259: f64 = w[663];
-    let x6260: f64 = w[664];
-    let x6324: f64 = w[665];
-    let x6325: f64 = w[666];
-    let x6326: f64 = w[667];
-    let x6327: f64 = w[668];
-    let x6328: f64 = w[669];
-    let x6329: f64 = w[670];
-    let x6174: f64 = w[653];
-    let x6175: f64 = w[654];
-    let x6176: f64 = w[655];
-    let x6240: f64 = w[656];
-    let x6241: f64 = w[657];
-    let x6242: f64 = w[658];
-    let x6243: f64 = w[659];
-    let x6244: f64 = w[660];
-    let x6245: f64 = w[661];
-    let x6006: f64 = w[635];
-    let x6090: f64 = w[644];
-    let x6007: f64 = w[636];
-    let x6091: f64 = w[645];
-    let x6008: f64 = w[637];
-    let x6092: f64 = w[646];
-    let x6072: f64 = w[638];
-    let x6156: f64 = w[647];
-    let x6073: f64 = w[639];
-    let x6157: f64 = w[648];
-    let x6074: f64 = w[640];
-    let x6158: f64 = w[649];
-    let x6075: f64 = w[641];
-    let x6159: f64 = w[650];
-    let x6076: f64 = w[642];
-    let x6160: f64 = w[651];
-    let x6077: f64 = w[643];
-    let x6161: f64 = w[652];
-    let x5922: f64 = w[626];
-    let x5923: f64 = w[627];
-    let x5924: f64 = w[628];
-    let x5988: f64 = w[629];
-    let x5989: f64 = w[630];
-    let x5990: f64 = w[631];
-    let x5991: f64 = w[632];
-    let x5992: f64 = w[633];
-    let x5993: f64 = w[634];
-    let x5838: f64 = w[617];
-    let x5839: f64 = w[618];
-    let x5840: f64 = w[619];
-    let x5904: f64 = w[620];
-    let x5905: f64 = w[621];
-    let x5906: f64 = w[622];
-    let x5907: f64 = w[623];
-    let x5908: f64 = w[624];
-    let x5909: f64 = w[625];
-    let x5754: f64 = w[608];
-    let x5755: f64 = w[609];
-    let x5756: f64 = w[610];
-    let x5820: f64 = w[611];
-    let x5821: f64 = w[612];
-    let x5822: f64 = w[613];
-    let x5823: f64 = w[614];
-    let x5824: f64 = w[615];
-    let x5825: f64 = w[616];
-    let x75: f64 = w[11];
-    let x1129: f64 = w[245];
-    let x68: f64 = w[6];
-    let x1130: f64 = w[246];
-    let x62: f64 = w[0];
-    let x1128: f64 = w[244];
-    let x4754: f64 = w[517];
-    let x4755: f64 = w[518];
-    let x4753: f64 = w[516];
-    let x4764: f64 = w[526];
-    let x4765: f64 = w[527];
-    let x4763: f64 = w[525];
-    let x4769: f64 = w[530];
-    let x4768: f64 = w[529];
-    let x4766: f64 = w[528];
-    let x77: f64 = w[13];
-    let x71: f64 = w[7];
-    let x64: f64 = w[2];
-    let x4781: f64 = w[536];
-    let x4780: f64 = w[535];
-    let x4779: f64 = w[534];
-    let x80: f64 = w[14];
-    let x73: f64 = w[9];
-    let x66: f64 = w[4];
-    let x4793: f64 = w[542];
-    let x4792: f64 = w[541];
-    let x4791: f64 = w[540];
-    let x902: f64 = w[180];
-    let x899: f64 = w[179];
-    let x896: f64 = w[178];
-    let x1126: f64 = w[242];
-    let x1127: f64 = w[243];
-    let x1125: f64 = w[241];
-    let x4756: f64 = w[519];
-    let x4757: f64 = w[520];
-    let x4758: f64 = w[521];
-    let x4759: f64 = w[522];
-    let x4760: f64 = w[523];
-    let x4761: f64 = w[524];
-    let x4808: f64 = w[548];
-    let x4807: f64 = w[547];
-    let x4806: f64 = w[546];
-    let x911: f64 = w[183];
-    let x908: f64 = w[182];
-    let x905: f64 = w[181];
-    let x4841: f64 = w[554];
-    let x4840: f64 = w[553];
-    let x4839: f64 = w[552];
-    let x920: f64 = w[186];
-    let x917: f64 = w[185];
-    let x914: f64 = w[184];
-    let x4874: f64 = w[560];
-    let x4873: f64 = w[559];
-    let x4872: f64 = w[558];
-    let x929: f64 = w[189];
-    let x1141: f64 = w[251];
-    let x926: f64 = w[188];
-    let x1142: f64 = w[252];
-    let x923: f64 = w[187];
-    let x1140: f64 = w[250];
-    let x146: f64 = w[17];
-    let x1138: f64 = w[248];
-    let x130: f64 = w[16];
-    let x1139: f64 = w[249];
+    from_part_0: &[f64; 393],
+    from_part_1: &[f64; 116],
+    from_part_2: &[f64; 255],
+    from_part_3: &[f64; 193],
+) -> [f64; 160] {
+    let x1238: f64 = from_part_0[300];
+    let x3065: f64 = from_part_1[74];
+    let x1236: f64 = from_part_0[298];
+    let x3068: f64 = from_part_1[77];
+    let x1237: f64 = from_part_0[299];
+    let x3063: f64 = from_part_1[72];
+    let x3064: f64 = from_part_1[73];
+    let x3066: f64 = from_part_1[75];
+    let x6448: f64 = from_part_3[191];
+    let x6434: f64 = from_part_3[186];
+    let x6435: f64 = from_part_3[187];
+    let x6439: f64 = from_part_3[188];
+    let x6447: f64 = from_part_3[190];
+    let x6443: f64 = from_part_3[189];
+    let x6450: f64 = from_part_3[192];
+    let x1233: f64 = from_part_0[295];
+    let x2929: f64 = from_part_1[69];
+    let x1234: f64 = from_part_0[296];
+    let x2930: f64 = from_part_1[70];
+    let x1235: f64 = from_part_0[297];
+    let x2931: f64 = from_part_1[71];
+    let x1245: f64 = from_part_0[301];
+    let x1246: f64 = from_part_0[302];
+    let x1247: f64 = from_part_0[303];
+    let x1249: f64 = from_part_0[305];
+    let x3086: f64 = from_part_1[80];
+    let x1250: f64 = from_part_0[306];
+    let x3085: f64 = from_part_1[79];
+    let x3084: f64 = from_part_1[78];
+    let x1248: f64 = from_part_0[304];
+    let x3189: f64 = from_part_1[82];
+    let x3190: f64 = from_part_1[83];
+    let x3191: f64 = from_part_1[84];
+    let x3192: f64 = from_part_1[85];
+    let x3193: f64 = from_part_1[86];
+    let x3188: f64 = from_part_1[81];
+    let x1257: f64 = from_part_0[307];
+    let x1258: f64 = from_part_0[308];
+    let x1259: f64 = from_part_0[309];
+    let x1261: f64 = from_part_0[311];
+    let x3233: f64 = from_part_1[95];
+    let x1262: f64 = from_part_0[312];
+    let x3232: f64 = from_part_1[94];
+    let x3231: f64 = from_part_1[93];
+    let x1260: f64 = from_part_0[310];
+    let x3370: f64 = from_part_2[1];
+    let x3371: f64 = from_part_2[2];
+    let x3372: f64 = from_part_2[3];
+    let x3373: f64 = from_part_2[4];
+    let x3374: f64 = from_part_2[5];
+    let x3369: f64 = from_part_2[0];
+    let x1269: f64 = from_part_0[313];
+    let x1270: f64 = from_part_0[314];
+    let x1271: f64 = from_part_0[315];
+    let x1273: f64 = from_part_0[317];
+    let x3413: f64 = from_part_2[8];
+    let x1274: f64 = from_part_0[318];
+    let x3412: f64 = from_part_2[7];
+    let x3411: f64 = from_part_2[6];
+    let x1272: f64 = from_part_0[316];
+    let x3547: f64 = from_part_2[10];
+    let x3548: f64 = from_part_2[11];
+    let x3549: f64 = from_part_2[12];
+    let x3550: f64 = from_part_2[13];
+    let x3551: f64 = from_part_2[14];
+    let x3546: f64 = from_part_2[9];
+    let x1281: f64 = from_part_0[319];
+    let x1282: f64 = from_part_0[320];
+    let x1283: f64 = from_part_0[321];
+    let x1285: f64 = from_part_0[323];
+    let x3586: f64 = from_part_2[17];
+    let x1286: f64 = from_part_0[324];
+    let x3585: f64 = from_part_2[16];
+    let x3584: f64 = from_part_2[15];
+    let x1284: f64 = from_part_0[322];
+    let x3720: f64 = from_part_2[19];
+    let x3721: f64 = from_part_2[20];
+    let x3722: f64 = from_part_2[21];
+    let x3723: f64 = from_part_2[22];
+    let x3724: f64 = from_part_2[23];
+    let x3719: f64 = from_part_2[18];
+    let x1293: f64 = from_part_0[325];
+    let x1294: f64 = from_part_0[326];
+    let x1295: f64 = from_part_0[327];
+    let x1297: f64 = from_part_0[329];
+    let x3773: f64 = from_part_2[26];
+    let x1298: f64 = from_part_0[330];
+    let x3772: f64 = from_part_2[25];
+    let x3771: f64 = from_part_2[24];
+    let x1296: f64 = from_part_0[328];
+    let x3942: f64 = from_part_2[28];
+    let x3943: f64 = from_part_2[29];
+    let x3944: f64 = from_part_2[30];
+    let x3945: f64 = from_part_2[31];
+    let x3946: f64 = from_part_2[32];
+    let x3941: f64 = from_part_2[27];
+    let x1305: f64 = from_part_0[331];
+    let x1306: f64 = from_part_0[332];
+    let x1307: f64 = from_part_0[333];
+    let x1309: f64 = from_part_0[335];
+    let x3968: f64 = from_part_2[35];
+    let x1310: f64 = from_part_0[336];
+    let x3967: f64 = from_part_2[34];
+    let x3966: f64 = from_part_2[33];
+    let x1308: f64 = from_part_0[334];
+    let x4092: f64 = from_part_2[37];
+    let x4093: f64 = from_part_2[38];
+    let x4094: f64 = from_part_2[39];
+    let x4095: f64 = from_part_2[40];
+    let x4096: f64 = from_part_2[41];
+    let x4091: f64 = from_part_2[36];
+    let x1317: f64 = from_part_0[337];
+    let x1318: f64 = from_part_0[338];
+    let x1319: f64 = from_part_0[339];
+    let x1321: f64 = from_part_0[341];
+    let x4121: f64 = from_part_2[44];
+    let x1322: f64 = from_part_0[342];
+    let x4120: f64 = from_part_2[43];
+    let x4119: f64 = from_part_2[42];
+    let x1320: f64 = from_part_0[340];
+    let x4254: f64 = from_part_2[46];
+    let x4255: f64 = from_part_2[47];
+    let x4256: f64 = from_part_2[48];
+    let x4257: f64 = from_part_2[49];
+    let x4258: f64 = from_part_2[50];
+    let x4253: f64 = from_part_2[45];
+    let x1329: f64 = from_part_0[343];
+    let x1330: f64 = from_part_0[344];
+    let x1331: f64 = from_part_0[345];
+    let x1333: f64 = from_part_0[347];
+    let x4287: f64 = from_part_2[53];
+    let x1334: f64 = from_part_0[348];
+    let x4286: f64 = from_part_2[52];
+    let x4285: f64 = from_part_2[51];
+    let x1332: f64 = from_part_0[346];
+    let x4420: f64 = from_part_2[55];
+    let x4421: f64 = from_part_2[56];
+    let x4422: f64 = from_part_2[57];
+    let x4423: f64 = from_part_2[58];
+    let x4424: f64 = from_part_2[59];
+    let x4419: f64 = from_part_2[54];
+    let x1341: f64 = from_part_0[349];
+    let x1342: f64 = from_part_0[350];
+    let x1343: f64 = from_part_0[351];
+    let x1345: f64 = from_part_0[353];
+    let x4451: f64 = from_part_2[62];
+    let x1346: f64 = from_part_0[354];
+    let x4450: f64 = from_part_2[61];
+    let x4449: f64 = from_part_2[60];
+    let x1344: f64 = from_part_0[352];
+    let x4584: f64 = from_part_2[64];
+    let x4585: f64 = from_part_2[65];
+    let x4586: f64 = from_part_2[66];
+    let x4587: f64 = from_part_2[67];
+    let x4588: f64 = from_part_2[68];
+    let x4583: f64 = from_part_2[63];
+    let x5670: f64 = from_part_3[102];
+    let x5671: f64 = from_part_3[103];
+    let x5672: f64 = from_part_3[104];
+    let x5736: f64 = from_part_3[105];
+    let x5737: f64 = from_part_3[106];
+    let x5738: f64 = from_part_3[107];
+    let x5739: f64 = from_part_3[108];
+    let x5740: f64 = from_part_3[109];
+    let x5741: f64 = from_part_3[110];
+    let x6426: f64 = from_part_3[183];
+    let x6427: f64 = from_part_3[184];
+    let x6428: f64 = from_part_3[185];
+    let x6342: f64 = from_part_3[174];
+    let x6343: f64 = from_part_3[175];
+    let x6344: f64 = from_part_3[176];
+    let x6408: f64 = from_part_3[177];
+    let x6409: f64 = from_part_3[178];
+    let x6410: f64 = from_part_3[179];
+    let x6411: f64 = from_part_3[180];
+    let x6412: f64 = from_part_3[181];
+    let x6413: f64 = from_part_3[182];
+    let x6258: f64 = from_part_3[165];
+    let x6259: f64 = from_part_3[166];
+    let x6260: f64 = from_part_3[167];
+    let x6324: f64 = from_part_3[168];
+    let x6325: f64 = from_part_3[169];
+    let x6326: f64 = from_part_3[170];
+    let x6327: f64 = from_part_3[171];
+    let x6328: f64 = from_part_3[172];
+    let x6329: f64 = from_part_3[173];
+    let x6174: f64 = from_part_3[156];
+    let x6175: f64 = from_part_3[157];
+    let x6176: f64 = from_part_3[158];
+    let x6240: f64 = from_part_3[159];
+    let x6241: f64 = from_part_3[160];
+    let x6242: f64 = from_part_3[161];
+    let x6243: f64 = from_part_3[162];
+    let x6244: f64 = from_part_3[163];
+    let x6245: f64 = from_part_3[164];
+    let x6006: f64 = from_part_3[138];
+    let x6090: f64 = from_part_3[147];
+    let x6007: f64 = from_part_3[139];
+    let x6091: f64 = from_part_3[148];
+    let x6008: f64 = from_part_3[140];
+    let x6092: f64 = from_part_3[149];
+    let x6072: f64 = from_part_3[141];
+    let x6156: f64 = from_part_3[150];
+    let x6073: f64 = from_part_3[142];
+    let x6157: f64 = from_part_3[151];
+    let x6074: f64 = from_part_3[143];
+    let x6158: f64 = from_part_3[152];
+    let x6075: f64 = from_part_3[144];
+    let x6159: f64 = from_part_3[153];
+    let x6076: f64 = from_part_3[145];
+    let x6160: f64 = from_part_3[154];
+    let x6077: f64 = from_part_3[146];
+    let x6161: f64 = from_part_3[155];
+    let x5922: f64 = from_part_3[129];
+    let x5923: f64 = from_part_3[130];
+    let x5924: f64 = from_part_3[131];
+    let x5988: f64 = from_part_3[132];
+    let x5989: f64 = from_part_3[133];
+    let x5990: f64 = from_part_3[134];
+    let x5991: f64 = from_part_3[135];
+    let x5992: f64 = from_part_3[136];
+    let x5993: f64 = from_part_3[137];
+    let x5838: f64 = from_part_3[120];
+    let x5839: f64 = from_part_3[121];
+    let x5840: f64 = from_part_3[122];
+    let x5904: f64 = from_part_3[123];
+    let x5905: f64 = from_part_3[124];
+    let x5906: f64 = from_part_3[125];
+    let x5907: f64 = from_part_3[126];
+    let x5908: f64 = from_part_3[127];
+    let x5909: f64 = from_part_3[128];
+    let x5754: f64 = from_part_3[111];
+    let x5755: f64 = from_part_3[112];
+    let x5756: f64 = from_part_3[113];
+    let x5820: f64 = from_part_3[114];
+    let x5821: f64 = from_part_3[115];
+    let x5822: f64 = from_part_3[116];
+    let x5823: f64 = from_part_3[117];
+    let x5824: f64 = from_part_3[118];
+    let x5825: f64 = from_part_3[119];
+    let x75: f64 = from_part_0[11];
+    let x1129: f64 = from_part_0[245];
+    let x68: f64 = from_part_0[6];
+    let x1130: f64 = from_part_0[246];
+    let x62: f64 = from_part_0[0];
+    let x1128: f64 = from_part_0[244];
+    let x4754: f64 = from_part_2[196];
+    let x4755: f64 = from_part_2[197];
+    let x4753: f64 = from_part_2[195];
+    let x4764: f64 = from_part_2[205];
+    let x4765: f64 = from_part_2[206];
+    let x4763: f64 = from_part_2[204];
+    let x4769: f64 = from_part_2[209];
+    let x4768: f64 = from_part_2[208];
+    let x4766: f64 = from_part_2[207];
+    let x77: f64 = from_part_0[13];
+    let x71: f64 = from_part_0[7];
+    let x64: f64 = from_part_0[2];
+    let x4781: f64 = from_part_2[215];
+    let x4780: f64 = from_part_2[214];
+    let x4779: f64 = from_part_2[213];
+    let x80: f64 = from_part_0[14];
+    let x73: f64 = from_part_0[9];
+    let x66: f64 = from_part_0[4];
+    let x4793: f64 = from_part_2[221];
+    let x4792: f64 = from_part_2[220];
+    let x4791: f64 = from_part_2[219];
+    let x902: f64 = from_part_0[180];
+    let x899: f64 = from_part_0[179];
+    let x896: f64 = from_part_0[178];
+    let x1126: f64 = from_part_0[242];
+    let x1127: f64 = from_part_0[243];
+    let x1125: f64 = from_part_0[241];
+    let x4756: f64 = from_part_2[198];
+    let x4757: f64 = from_part_2[199];
+    let x4758: f64 = from_part_2[200];
+    let x4759: f64 = from_part_2[201];
+    let x4760: f64 = from_part_2[202];
+    let x4761: f64 = from_part_2[203];
+    let x4808: f64 = from_part_2[227];
+    let x4807: f64 = from_part_2[226];
+    let x4806: f64 = from_part_2[225];
+    let x911: f64 = from_part_0[183];
+    let x908: f64 = from_part_0[182];
+    let x905: f64 = from_part_0[181];
+    let x4841: f64 = from_part_2[233];
+    let x4840: f64 = from_part_2[232];
+    let x4839: f64 = from_part_2[231];
+    let x920: f64 = from_part_0[186];
+    let x917: f64 = from_part_0[185];
+    let x914: f64 = from_part_0[184];
+    let x4874: f64 = from_part_2[239];
+    let x4873: f64 = from_part_2[238];
+    let x4872: f64 = from_part_2[237];
+    let x929: f64 = from_part_0[189];
+    let x1141: f64 = from_part_0[251];
+    let x926: f64 = from_part_0[188];
+    let x1142: f64 = from_part_0[252];
+    let x923: f64 = from_part_0[187];
+    let x1140: f64 = from_part_0[250];
+    let x146: f64 = from_part_0[17];
+    let x1138: f64 = from_part_0[248];
+    let x130: f64 = from_part_0[16];
+    let x1139: f64 = from_part_0[249];
     let x6451: f64 = x1238 * x3065;
     let x6452: f64 = x1236 * x3068;
     let x6454: f64 = x6451 - x6452;
@@ -9055,166 +9100,6 @@ fn centroidal_map_and_time_variation_part_4(
     let x7941: f64 = x146 * x1138;
     let x7942: f64 = x130 * x1139;
     let x7943: f64 = x7941 - x7942;
-    w[0] = x6510;
-    w[1] = x6511;
-    w[3] = x6512;
-    w[4] = x6576;
-    w[5] = x6577;
-    w[6] = x6578;
-    w[8] = x6579;
-    w[9] = x6580;
-    w[10] = x6581;
-    w[11] = x6846;
-    w[12] = x6847;
-    w[14] = x6848;
-    w[99] = x6912;
-    w[100] = x6913;
-    w[101] = x6914;
-    w[102] = x6915;
-    w[103] = x6916;
-    w[104] = x6917;
-    w[105] = x7182;
-    w[109] = x7183;
-    w[112] = x7184;
-    w[113] = x7248;
-    w[114] = x7249;
-    w[115] = x7250;
-    w[117] = x7251;
-    w[119] = x7252;
-    w[121] = x7253;
-    w[122] = x7254;
-    w[123] = x7255;
-    w[124] = x7256;
-    w[126] = x7257;
-    w[128] = x7258;
-    w[130] = x7259;
-    w[131] = x7260;
-    w[132] = x7261;
-    w[133] = x7262;
-    w[134] = x7263;
-    w[135] = x7264;
-    w[148] = x7265;
-    w[149] = x7266;
-    w[150] = x7267;
-    w[151] = x7268;
-    w[153] = x7269;
-    w[155] = x7270;
-    w[157] = x7271;
-    w[158] = x7272;
-    w[159] = x7273;
-    w[160] = x7274;
-    w[162] = x7275;
-    w[164] = x7276;
-    w[166] = x7277;
-    w[167] = x7278;
-    w[168] = x7279;
-    w[169] = x7280;
-    w[170] = x7290;
-    w[171] = x7291;
-    w[172] = x7292;
-    w[173] = x7293;
-    w[174] = x7294;
-    w[175] = x7295;
-    w[176] = x7296;
-    w[177] = x7297;
-    w[178] = x7298;
-    w[179] = x7299;
-    w[180] = x7300;
-    w[181] = x7301;
-    w[182] = x7302;
-    w[183] = x7303;
-    w[184] = x7304;
-    w[185] = x7305;
-    w[186] = x7306;
-    w[241] = x7307;
-    w[242] = x7308;
-    w[243] = x7309;
-    w[244] = x7310;
-    w[245] = x7311;
-    w[246] = x7312;
-    w[375] = x7313;
-    w[376] = x7314;
-    w[377] = x7315;
-    w[381] = x7316;
-    w[382] = x7326;
-    w[383] = x7327;
-    w[516] = x7328;
-    w[517] = x7329;
-    w[518] = x7330;
-    w[519] = x7331;
-    w[520] = x7332;
-    w[521] = x7333;
-    w[522] = x7334;
-    w[523] = x7335;
-    w[524] = x7336;
-    w[599] = x7337;
-    w[600] = x7338;
-    w[601] = x7339;
-    w[602] = x7340;
-    w[603] = x7341;
-    w[604] = x7342;
-    w[605] = x7343;
-    w[606] = x7344;
-    w[607] = x7345;
-    w[608] = x7346;
-    w[609] = x7347;
-    w[610] = x7348;
-    w[611] = x7349;
-    w[612] = x7350;
-    w[613] = x7351;
-    w[614] = x7352;
-    w[615] = x7353;
-    w[616] = x7354;
-    w[617] = x7355;
-    w[618] = x7356;
-    w[619] = x7357;
-    w[620] = x7358;
-    w[621] = x7359;
-    w[622] = x7360;
-    w[623] = x7361;
-    w[624] = x7371;
-    w[625] = x7372;
-    w[626] = x7373;
-    w[627] = x7374;
-    w[628] = x7375;
-    w[629] = x7376;
-    w[630] = x7377;
-    w[631] = x7378;
-    w[632] = x7379;
-    w[633] = x7380;
-    w[634] = x7381;
-    w[635] = x7382;
-    w[636] = x7383;
-    w[637] = x7384;
-    w[638] = x7385;
-    w[639] = x7386;
-    w[640] = x7387;
-    w[641] = x7388;
-    w[642] = x7389;
-    w[643] = x7390;
-    w[653] = x7391;
-    w[654] = x7392;
-    w[655] = x7393;
-    w[656] = x7394;
-    w[657] = x7395;
-    w[658] = x7396;
-    w[659] = x7397;
-    w[660] = x7398;
-    w[661] = x7399;
-    w[662] = x7400;
-    w[663] = x7401;
-    w[664] = x7402;
-    w[665] = x7403;
-    w[666] = x7404;
-    w[667] = x7405;
-    w[668] = x7406;
-    w[669] = x7416;
-    w[670] = x7417;
-    w[671] = x7418;
-    w[672] = x7934;
-    w[673] = x7937;
-    w[674] = x7940;
-    w[675] = x7943;
     rate[0][0] = x7437;
     rate[0][1] = x7494;
     rate[0][2] = x7551;
@@ -9251,6 +9136,168 @@ fn centroidal_map_and_time_variation_part_4(
     rate[5][3] = x7703;
     rate[5][4] = x7817;
     rate[5][5] = x7931;
+    [
+        x6510,
+        x6511,
+        x6512,
+        x6576,
+        x6577,
+        x6578,
+        x6579,
+        x6580,
+        x6581,
+        x6846,
+        x6847,
+        x6848,
+        x6912,
+        x6913,
+        x6914,
+        x6915,
+        x6916,
+        x6917,
+        x7182,
+        x7183,
+        x7184,
+        x7248,
+        x7249,
+        x7250,
+        x7251,
+        x7252,
+        x7253,
+        x7254,
+        x7255,
+        x7256,
+        x7257,
+        x7258,
+        x7259,
+        x7260,
+        x7261,
+        x7262,
+        x7263,
+        x7264,
+        x7265,
+        x7266,
+        x7267,
+        x7268,
+        x7269,
+        x7270,
+        x7271,
+        x7272,
+        x7273,
+        x7274,
+        x7275,
+        x7276,
+        x7277,
+        x7278,
+        x7279,
+        x7280,
+        x7290,
+        x7291,
+        x7292,
+        x7293,
+        x7294,
+        x7295,
+        x7296,
+        x7297,
+        x7298,
+        x7299,
+        x7300,
+        x7301,
+        x7302,
+        x7303,
+        x7304,
+        x7305,
+        x7306,
+        x7307,
+        x7308,
+        x7309,
+        x7310,
+        x7311,
+        x7312,
+        x7313,
+        x7314,
+        x7315,
+        x7316,
+        x7326,
+        x7327,
+        x7328,
+        x7329,
+        x7330,
+        x7331,
+        x7332,
+        x7333,
+        x7334,
+        x7335,
+        x7336,
+        x7337,
+        x7338,
+        x7339,
+        x7340,
+        x7341,
+        x7342,
+        x7343,
+        x7344,
+        x7345,
+        x7346,
+        x7347,
+        x7348,
+        x7349,
+        x7350,
+        x7351,
+        x7352,
+        x7353,
+        x7354,
+        x7355,
+        x7356,
+        x7357,
+        x7358,
+        x7359,
+        x7360,
+        x7361,
+        x7371,
+        x7372,
+        x7373,
+        x7374,
+        x7375,
+        x7376,
+        x7377,
+        x7378,
+        x7379,
+        x7380,
+        x7381,
+        x7382,
+        x7383,
+        x7384,
+        x7385,
+        x7386,
+        x7387,
+        x7388,
+        x7389,
+        x7390,
+        x7391,
+        x7392,
+        x7393,
+        x7394,
+        x7395,
+        x7396,
+        x7397,
+        x7398,
+        x7399,
+        x7400,
+        x7401,
+        x7402,
+        x7403,
+        x7404,
+        x7405,
+        x7406,
+        x7416,
+        x7417,
+        x7418,
+        x7934,
+        x7937,
+        x7940,
+        x7943,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -9259,344 +9306,348 @@ fn centroidal_map_and_time_variation_part_5(
     v: &[f64; crate::NV],
     map: &mut [[f64; crate::NV]; 6],
     rate: &mut [[f64; crate::NV]; 6],
-    w: &mut [f64; 690],
-) {
-    let x113: f64 = w[15];
-    let x1139: f64 = w[249];
-    let x146: f64 = w[17];
-    let x1137: f64 = w[247];
-    let x130: f64 = w[16];
-    let x1138: f64 = w[248];
-    let x7934: f64 = w[672];
-    let x7943: f64 = w[675];
-    let x7937: f64 = w[673];
-    let x7940: f64 = w[674];
-    let x1141: f64 = w[251];
-    let x1142: f64 = w[252];
-    let x1140: f64 = w[250];
-    let x7399: f64 = w[661];
-    let x7400: f64 = w[662];
-    let x7398: f64 = w[660];
-    let x7401: f64 = w[663];
-    let x7402: f64 = w[664];
-    let x7403: f64 = w[665];
-    let x7404: f64 = w[666];
-    let x7405: f64 = w[667];
-    let x7406: f64 = w[668];
-    let x929: f64 = w[189];
-    let x926: f64 = w[188];
-    let x923: f64 = w[187];
-    let x4744: f64 = w[508];
-    let x4745: f64 = w[509];
-    let x4743: f64 = w[507];
-    let x4746: f64 = w[510];
-    let x4747: f64 = w[511];
-    let x4748: f64 = w[512];
-    let x4749: f64 = w[513];
-    let x4750: f64 = w[514];
-    let x4751: f64 = w[515];
-    let x4764: f64 = w[526];
-    let x4765: f64 = w[527];
-    let x4763: f64 = w[525];
-    let x4916: f64 = w[566];
-    let x7417: f64 = w[670];
-    let x4915: f64 = w[565];
-    let x7418: f64 = w[671];
-    let x4914: f64 = w[564];
-    let x7416: f64 = w[669];
-    let x938: f64 = w[192];
-    let x1153: f64 = w[257];
-    let x935: f64 = w[191];
-    let x1154: f64 = w[258];
-    let x932: f64 = w[190];
-    let x1152: f64 = w[256];
-    let x231: f64 = w[25];
-    let x1150: f64 = w[254];
-    let x216: f64 = w[22];
-    let x1151: f64 = w[255];
-    let x201: f64 = w[19];
-    let x1149: f64 = w[253];
-    let x7390: f64 = w[643];
-    let x7391: f64 = w[653];
-    let x7389: f64 = w[642];
-    let x7392: f64 = w[654];
-    let x7393: f64 = w[655];
-    let x7394: f64 = w[656];
-    let x7395: f64 = w[657];
-    let x7396: f64 = w[658];
-    let x7397: f64 = w[659];
-    let x4735: f64 = w[499];
-    let x4736: f64 = w[500];
-    let x4734: f64 = w[498];
-    let x4737: f64 = w[501];
-    let x4738: f64 = w[502];
-    let x4739: f64 = w[503];
-    let x4740: f64 = w[504];
-    let x4741: f64 = w[505];
-    let x4742: f64 = w[506];
-    let x4958: f64 = w[24];
-    let x4957: f64 = w[21];
-    let x4956: f64 = w[18];
-    let x947: f64 = w[195];
-    let x1165: f64 = w[263];
-    let x944: f64 = w[194];
-    let x1166: f64 = w[264];
-    let x941: f64 = w[193];
-    let x1164: f64 = w[262];
-    let x236: f64 = w[26];
-    let x1162: f64 = w[260];
-    let x221: f64 = w[23];
-    let x1163: f64 = w[261];
-    let x206: f64 = w[20];
-    let x1161: f64 = w[259];
-    let x7381: f64 = w[634];
-    let x7382: f64 = w[635];
-    let x7380: f64 = w[633];
-    let x7383: f64 = w[636];
-    let x7384: f64 = w[637];
-    let x7385: f64 = w[638];
-    let x7386: f64 = w[639];
-    let x7387: f64 = w[640];
-    let x7388: f64 = w[641];
-    let x4726: f64 = w[490];
-    let x4727: f64 = w[491];
-    let x4725: f64 = w[489];
-    let x4728: f64 = w[492];
-    let x4729: f64 = w[493];
-    let x4730: f64 = w[494];
-    let x4731: f64 = w[495];
-    let x4732: f64 = w[496];
-    let x4733: f64 = w[497];
-    let x5000: f64 = w[32];
-    let x4999: f64 = w[31];
-    let x4998: f64 = w[30];
-    let x956: f64 = w[198];
-    let x1177: f64 = w[269];
-    let x953: f64 = w[197];
-    let x1178: f64 = w[270];
-    let x950: f64 = w[196];
-    let x1176: f64 = w[268];
-    let x1174: f64 = w[266];
-    let x1175: f64 = w[267];
-    let x1173: f64 = w[265];
-    let x7372: f64 = w[625];
-    let x7373: f64 = w[626];
-    let x7371: f64 = w[624];
-    let x7374: f64 = w[627];
-    let x7375: f64 = w[628];
-    let x7376: f64 = w[629];
-    let x7377: f64 = w[630];
-    let x7378: f64 = w[631];
-    let x7379: f64 = w[632];
-    let x4717: f64 = w[481];
-    let x4718: f64 = w[482];
-    let x4716: f64 = w[480];
-    let x4719: f64 = w[483];
-    let x4720: f64 = w[484];
-    let x4721: f64 = w[485];
-    let x4722: f64 = w[486];
-    let x4723: f64 = w[487];
-    let x4724: f64 = w[488];
-    let x5042: f64 = w[38];
-    let x5041: f64 = w[37];
-    let x5040: f64 = w[36];
-    let x965: f64 = w[201];
-    let x1189: f64 = w[275];
-    let x962: f64 = w[200];
-    let x1190: f64 = w[276];
-    let x959: f64 = w[199];
-    let x1188: f64 = w[274];
-    let x1186: f64 = w[272];
-    let x1187: f64 = w[273];
-    let x1185: f64 = w[271];
-    let x6091: f64 = w[645];
-    let x6092: f64 = w[646];
-    let x6090: f64 = w[644];
-    let x6156: f64 = w[647];
-    let x6157: f64 = w[648];
-    let x6158: f64 = w[649];
-    let x6159: f64 = w[650];
-    let x6160: f64 = w[651];
-    let x6161: f64 = w[652];
-    let x2283: f64 = w[58];
-    let x2284: f64 = w[59];
-    let x2282: f64 = w[57];
-    let x2386: f64 = w[60];
-    let x2387: f64 = w[61];
-    let x2388: f64 = w[62];
-    let x2389: f64 = w[63];
-    let x2390: f64 = w[64];
-    let x2391: f64 = w[65];
-    let x5084: f64 = w[44];
-    let x5083: f64 = w[43];
-    let x5082: f64 = w[42];
-    let x974: f64 = w[204];
-    let x1201: f64 = w[281];
-    let x971: f64 = w[203];
-    let x1202: f64 = w[282];
-    let x968: f64 = w[202];
-    let x1200: f64 = w[280];
-    let x1198: f64 = w[278];
-    let x1199: f64 = w[279];
-    let x1197: f64 = w[277];
-    let x7354: f64 = w[616];
-    let x7355: f64 = w[617];
-    let x7353: f64 = w[615];
-    let x7356: f64 = w[618];
-    let x7357: f64 = w[619];
-    let x7358: f64 = w[620];
-    let x7359: f64 = w[621];
-    let x7360: f64 = w[622];
-    let x7361: f64 = w[623];
-    let x4698: f64 = w[472];
-    let x4699: f64 = w[473];
-    let x4697: f64 = w[471];
-    let x4700: f64 = w[474];
-    let x4701: f64 = w[475];
-    let x4702: f64 = w[476];
-    let x4703: f64 = w[477];
-    let x4704: f64 = w[478];
-    let x4705: f64 = w[479];
-    let x5126: f64 = w[50];
-    let x5125: f64 = w[49];
-    let x5124: f64 = w[48];
-    let x983: f64 = w[207];
-    let x1213: f64 = w[287];
-    let x980: f64 = w[206];
-    let x1214: f64 = w[288];
-    let x977: f64 = w[205];
-    let x1212: f64 = w[286];
-    let x471: f64 = w[73];
-    let x1210: f64 = w[284];
-    let x458: f64 = w[70];
-    let x1211: f64 = w[285];
-    let x445: f64 = w[67];
-    let x1209: f64 = w[283];
-    let x7345: f64 = w[607];
-    let x7346: f64 = w[608];
-    let x7344: f64 = w[606];
-    let x7347: f64 = w[609];
-    let x7348: f64 = w[610];
-    let x7349: f64 = w[611];
-    let x7350: f64 = w[612];
-    let x7351: f64 = w[613];
-    let x7352: f64 = w[614];
-    let x4688: f64 = w[463];
-    let x4689: f64 = w[464];
-    let x4687: f64 = w[462];
-    let x4690: f64 = w[465];
-    let x4691: f64 = w[466];
-    let x4692: f64 = w[467];
-    let x4693: f64 = w[468];
-    let x4694: f64 = w[469];
-    let x4695: f64 = w[470];
-    let x5168: f64 = w[56];
-    let x5167: f64 = w[55];
-    let x5166: f64 = w[54];
-    let x992: f64 = w[210];
-    let x1225: f64 = w[293];
-    let x989: f64 = w[209];
-    let x1226: f64 = w[294];
-    let x986: f64 = w[208];
-    let x1224: f64 = w[292];
-    let x476: f64 = w[74];
-    let x1222: f64 = w[290];
-    let x463: f64 = w[71];
-    let x1223: f64 = w[291];
-    let x450: f64 = w[68];
-    let x1221: f64 = w[289];
-    let x7336: f64 = w[524];
-    let x7337: f64 = w[599];
-    let x7335: f64 = w[523];
-    let x7338: f64 = w[600];
-    let x7339: f64 = w[601];
-    let x7340: f64 = w[602];
-    let x7341: f64 = w[603];
-    let x7342: f64 = w[604];
-    let x7343: f64 = w[605];
-    let x4678: f64 = w[454];
-    let x4679: f64 = w[455];
-    let x4677: f64 = w[453];
-    let x4680: f64 = w[456];
-    let x4681: f64 = w[457];
-    let x4682: f64 = w[458];
-    let x4683: f64 = w[459];
-    let x4684: f64 = w[460];
-    let x4685: f64 = w[461];
-    let x5210: f64 = w[77];
-    let x5209: f64 = w[76];
-    let x5208: f64 = w[75];
-    let x1001: f64 = w[213];
-    let x1237: f64 = w[299];
-    let x998: f64 = w[212];
-    let x1238: f64 = w[300];
-    let x995: f64 = w[211];
-    let x1236: f64 = w[298];
-    let x1234: f64 = w[296];
-    let x1235: f64 = w[297];
-    let x1233: f64 = w[295];
-    let x7327: f64 = w[383];
-    let x7328: f64 = w[516];
-    let x7326: f64 = w[382];
-    let x7329: f64 = w[517];
-    let x7330: f64 = w[518];
-    let x7331: f64 = w[519];
-    let x7332: f64 = w[520];
-    let x7333: f64 = w[521];
-    let x7334: f64 = w[522];
-    let x4668: f64 = w[445];
-    let x4669: f64 = w[446];
-    let x4667: f64 = w[444];
-    let x4670: f64 = w[447];
-    let x4671: f64 = w[448];
-    let x4672: f64 = w[449];
-    let x4673: f64 = w[450];
-    let x4674: f64 = w[451];
-    let x4675: f64 = w[452];
-    let x5252: f64 = w[83];
-    let x5251: f64 = w[82];
-    let x5250: f64 = w[81];
-    let x1010: f64 = w[216];
-    let x1249: f64 = w[305];
-    let x1007: f64 = w[215];
-    let x1250: f64 = w[306];
-    let x1004: f64 = w[214];
-    let x1248: f64 = w[304];
-    let x1246: f64 = w[302];
-    let x1247: f64 = w[303];
-    let x1245: f64 = w[301];
-    let x6511: f64 = w[1];
-    let x6512: f64 = w[3];
-    let x6510: f64 = w[0];
-    let x6576: f64 = w[4];
-    let x6577: f64 = w[5];
-    let x6578: f64 = w[6];
-    let x6579: f64 = w[8];
-    let x6580: f64 = w[9];
-    let x6581: f64 = w[10];
-    let x3085: f64 = w[364];
-    let x3086: f64 = w[365];
-    let x3084: f64 = w[111];
-    let x3188: f64 = w[366];
-    let x3189: f64 = w[367];
-    let x3190: f64 = w[371];
-    let x3191: f64 = w[372];
-    let x3192: f64 = w[373];
-    let x3193: f64 = w[374];
-    let x5294: f64 = w[89];
-    let x5293: f64 = w[88];
-    let x5292: f64 = w[87];
-    let x1019: f64 = w[219];
-    let x1261: f64 = w[311];
-    let x1016: f64 = w[218];
-    let x1262: f64 = w[312];
-    let x1013: f64 = w[217];
-    let x1260: f64 = w[310];
-    let x77: f64 = w[13];
-    let x1258: f64 = w[308];
-    let x71: f64 = w[7];
-    let x1259: f64 = w[309];
-    let x64: f64 = w[2];
+    from_part_0: &[f64; 393],
+    from_part_1: &[f64; 116],
+    from_part_2: &[f64; 255],
+    from_part_3: &[f64; 193],
+    from_part_4: &[f64; 160],
+) -> [f64; 5] {
+    let x113: f64 = from_part_0[15];
+    let x1139: f64 = from_part_0[249];
+    let x146: f64 = from_part_0[17];
+    let x1137: f64 = from_part_0[247];
+    let x130: f64 = from_part_0[16];
+    let x1138: f64 = from_part_0[248];
+    let x7934: f64 = from_part_4[156];
+    let x7943: f64 = from_part_4[159];
+    let x7937: f64 = from_part_4[157];
+    let x7940: f64 = from_part_4[158];
+    let x1141: f64 = from_part_0[251];
+    let x1142: f64 = from_part_0[252];
+    let x1140: f64 = from_part_0[250];
+    let x7399: f64 = from_part_4[145];
+    let x7400: f64 = from_part_4[146];
+    let x7398: f64 = from_part_4[144];
+    let x7401: f64 = from_part_4[147];
+    let x7402: f64 = from_part_4[148];
+    let x7403: f64 = from_part_4[149];
+    let x7404: f64 = from_part_4[150];
+    let x7405: f64 = from_part_4[151];
+    let x7406: f64 = from_part_4[152];
+    let x929: f64 = from_part_0[189];
+    let x926: f64 = from_part_0[188];
+    let x923: f64 = from_part_0[187];
+    let x4744: f64 = from_part_2[187];
+    let x4745: f64 = from_part_2[188];
+    let x4743: f64 = from_part_2[186];
+    let x4746: f64 = from_part_2[189];
+    let x4747: f64 = from_part_2[190];
+    let x4748: f64 = from_part_2[191];
+    let x4749: f64 = from_part_2[192];
+    let x4750: f64 = from_part_2[193];
+    let x4751: f64 = from_part_2[194];
+    let x4764: f64 = from_part_2[205];
+    let x4765: f64 = from_part_2[206];
+    let x4763: f64 = from_part_2[204];
+    let x4916: f64 = from_part_2[245];
+    let x7417: f64 = from_part_4[154];
+    let x4915: f64 = from_part_2[244];
+    let x7418: f64 = from_part_4[155];
+    let x4914: f64 = from_part_2[243];
+    let x7416: f64 = from_part_4[153];
+    let x938: f64 = from_part_0[192];
+    let x1153: f64 = from_part_0[257];
+    let x935: f64 = from_part_0[191];
+    let x1154: f64 = from_part_0[258];
+    let x932: f64 = from_part_0[190];
+    let x1152: f64 = from_part_0[256];
+    let x231: f64 = from_part_0[25];
+    let x1150: f64 = from_part_0[254];
+    let x216: f64 = from_part_0[22];
+    let x1151: f64 = from_part_0[255];
+    let x201: f64 = from_part_0[19];
+    let x1149: f64 = from_part_0[253];
+    let x7390: f64 = from_part_4[136];
+    let x7391: f64 = from_part_4[137];
+    let x7389: f64 = from_part_4[135];
+    let x7392: f64 = from_part_4[138];
+    let x7393: f64 = from_part_4[139];
+    let x7394: f64 = from_part_4[140];
+    let x7395: f64 = from_part_4[141];
+    let x7396: f64 = from_part_4[142];
+    let x7397: f64 = from_part_4[143];
+    let x4735: f64 = from_part_2[178];
+    let x4736: f64 = from_part_2[179];
+    let x4734: f64 = from_part_2[177];
+    let x4737: f64 = from_part_2[180];
+    let x4738: f64 = from_part_2[181];
+    let x4739: f64 = from_part_2[182];
+    let x4740: f64 = from_part_2[183];
+    let x4741: f64 = from_part_2[184];
+    let x4742: f64 = from_part_2[185];
+    let x4958: f64 = from_part_3[2];
+    let x4957: f64 = from_part_3[1];
+    let x4956: f64 = from_part_3[0];
+    let x947: f64 = from_part_0[195];
+    let x1165: f64 = from_part_0[263];
+    let x944: f64 = from_part_0[194];
+    let x1166: f64 = from_part_0[264];
+    let x941: f64 = from_part_0[193];
+    let x1164: f64 = from_part_0[262];
+    let x236: f64 = from_part_0[26];
+    let x1162: f64 = from_part_0[260];
+    let x221: f64 = from_part_0[23];
+    let x1163: f64 = from_part_0[261];
+    let x206: f64 = from_part_0[20];
+    let x1161: f64 = from_part_0[259];
+    let x7381: f64 = from_part_4[127];
+    let x7382: f64 = from_part_4[128];
+    let x7380: f64 = from_part_4[126];
+    let x7383: f64 = from_part_4[129];
+    let x7384: f64 = from_part_4[130];
+    let x7385: f64 = from_part_4[131];
+    let x7386: f64 = from_part_4[132];
+    let x7387: f64 = from_part_4[133];
+    let x7388: f64 = from_part_4[134];
+    let x4726: f64 = from_part_2[169];
+    let x4727: f64 = from_part_2[170];
+    let x4725: f64 = from_part_2[168];
+    let x4728: f64 = from_part_2[171];
+    let x4729: f64 = from_part_2[172];
+    let x4730: f64 = from_part_2[173];
+    let x4731: f64 = from_part_2[174];
+    let x4732: f64 = from_part_2[175];
+    let x4733: f64 = from_part_2[176];
+    let x5000: f64 = from_part_3[8];
+    let x4999: f64 = from_part_3[7];
+    let x4998: f64 = from_part_3[6];
+    let x956: f64 = from_part_0[198];
+    let x1177: f64 = from_part_0[269];
+    let x953: f64 = from_part_0[197];
+    let x1178: f64 = from_part_0[270];
+    let x950: f64 = from_part_0[196];
+    let x1176: f64 = from_part_0[268];
+    let x1174: f64 = from_part_0[266];
+    let x1175: f64 = from_part_0[267];
+    let x1173: f64 = from_part_0[265];
+    let x7372: f64 = from_part_4[118];
+    let x7373: f64 = from_part_4[119];
+    let x7371: f64 = from_part_4[117];
+    let x7374: f64 = from_part_4[120];
+    let x7375: f64 = from_part_4[121];
+    let x7376: f64 = from_part_4[122];
+    let x7377: f64 = from_part_4[123];
+    let x7378: f64 = from_part_4[124];
+    let x7379: f64 = from_part_4[125];
+    let x4717: f64 = from_part_2[160];
+    let x4718: f64 = from_part_2[161];
+    let x4716: f64 = from_part_2[159];
+    let x4719: f64 = from_part_2[162];
+    let x4720: f64 = from_part_2[163];
+    let x4721: f64 = from_part_2[164];
+    let x4722: f64 = from_part_2[165];
+    let x4723: f64 = from_part_2[166];
+    let x4724: f64 = from_part_2[167];
+    let x5042: f64 = from_part_3[14];
+    let x5041: f64 = from_part_3[13];
+    let x5040: f64 = from_part_3[12];
+    let x965: f64 = from_part_0[201];
+    let x1189: f64 = from_part_0[275];
+    let x962: f64 = from_part_0[200];
+    let x1190: f64 = from_part_0[276];
+    let x959: f64 = from_part_0[199];
+    let x1188: f64 = from_part_0[274];
+    let x1186: f64 = from_part_0[272];
+    let x1187: f64 = from_part_0[273];
+    let x1185: f64 = from_part_0[271];
+    let x6091: f64 = from_part_3[148];
+    let x6092: f64 = from_part_3[149];
+    let x6090: f64 = from_part_3[147];
+    let x6156: f64 = from_part_3[150];
+    let x6157: f64 = from_part_3[151];
+    let x6158: f64 = from_part_3[152];
+    let x6159: f64 = from_part_3[153];
+    let x6160: f64 = from_part_3[154];
+    let x6161: f64 = from_part_3[155];
+    let x2283: f64 = from_part_1[34];
+    let x2284: f64 = from_part_1[35];
+    let x2282: f64 = from_part_1[33];
+    let x2386: f64 = from_part_1[36];
+    let x2387: f64 = from_part_1[37];
+    let x2388: f64 = from_part_1[38];
+    let x2389: f64 = from_part_1[39];
+    let x2390: f64 = from_part_1[40];
+    let x2391: f64 = from_part_1[41];
+    let x5084: f64 = from_part_3[20];
+    let x5083: f64 = from_part_3[19];
+    let x5082: f64 = from_part_3[18];
+    let x974: f64 = from_part_0[204];
+    let x1201: f64 = from_part_0[281];
+    let x971: f64 = from_part_0[203];
+    let x1202: f64 = from_part_0[282];
+    let x968: f64 = from_part_0[202];
+    let x1200: f64 = from_part_0[280];
+    let x1198: f64 = from_part_0[278];
+    let x1199: f64 = from_part_0[279];
+    let x1197: f64 = from_part_0[277];
+    let x7354: f64 = from_part_4[109];
+    let x7355: f64 = from_part_4[110];
+    let x7353: f64 = from_part_4[108];
+    let x7356: f64 = from_part_4[111];
+    let x7357: f64 = from_part_4[112];
+    let x7358: f64 = from_part_4[113];
+    let x7359: f64 = from_part_4[114];
+    let x7360: f64 = from_part_4[115];
+    let x7361: f64 = from_part_4[116];
+    let x4698: f64 = from_part_2[151];
+    let x4699: f64 = from_part_2[152];
+    let x4697: f64 = from_part_2[150];
+    let x4700: f64 = from_part_2[153];
+    let x4701: f64 = from_part_2[154];
+    let x4702: f64 = from_part_2[155];
+    let x4703: f64 = from_part_2[156];
+    let x4704: f64 = from_part_2[157];
+    let x4705: f64 = from_part_2[158];
+    let x5126: f64 = from_part_3[26];
+    let x5125: f64 = from_part_3[25];
+    let x5124: f64 = from_part_3[24];
+    let x983: f64 = from_part_0[207];
+    let x1213: f64 = from_part_0[287];
+    let x980: f64 = from_part_0[206];
+    let x1214: f64 = from_part_0[288];
+    let x977: f64 = from_part_0[205];
+    let x1212: f64 = from_part_0[286];
+    let x471: f64 = from_part_0[73];
+    let x1210: f64 = from_part_0[284];
+    let x458: f64 = from_part_0[70];
+    let x1211: f64 = from_part_0[285];
+    let x445: f64 = from_part_0[67];
+    let x1209: f64 = from_part_0[283];
+    let x7345: f64 = from_part_4[100];
+    let x7346: f64 = from_part_4[101];
+    let x7344: f64 = from_part_4[99];
+    let x7347: f64 = from_part_4[102];
+    let x7348: f64 = from_part_4[103];
+    let x7349: f64 = from_part_4[104];
+    let x7350: f64 = from_part_4[105];
+    let x7351: f64 = from_part_4[106];
+    let x7352: f64 = from_part_4[107];
+    let x4688: f64 = from_part_2[142];
+    let x4689: f64 = from_part_2[143];
+    let x4687: f64 = from_part_2[141];
+    let x4690: f64 = from_part_2[144];
+    let x4691: f64 = from_part_2[145];
+    let x4692: f64 = from_part_2[146];
+    let x4693: f64 = from_part_2[147];
+    let x4694: f64 = from_part_2[148];
+    let x4695: f64 = from_part_2[149];
+    let x5168: f64 = from_part_3[32];
+    let x5167: f64 = from_part_3[31];
+    let x5166: f64 = from_part_3[30];
+    let x992: f64 = from_part_0[210];
+    let x1225: f64 = from_part_0[293];
+    let x989: f64 = from_part_0[209];
+    let x1226: f64 = from_part_0[294];
+    let x986: f64 = from_part_0[208];
+    let x1224: f64 = from_part_0[292];
+    let x476: f64 = from_part_0[74];
+    let x1222: f64 = from_part_0[290];
+    let x463: f64 = from_part_0[71];
+    let x1223: f64 = from_part_0[291];
+    let x450: f64 = from_part_0[68];
+    let x1221: f64 = from_part_0[289];
+    let x7336: f64 = from_part_4[91];
+    let x7337: f64 = from_part_4[92];
+    let x7335: f64 = from_part_4[90];
+    let x7338: f64 = from_part_4[93];
+    let x7339: f64 = from_part_4[94];
+    let x7340: f64 = from_part_4[95];
+    let x7341: f64 = from_part_4[96];
+    let x7342: f64 = from_part_4[97];
+    let x7343: f64 = from_part_4[98];
+    let x4678: f64 = from_part_2[133];
+    let x4679: f64 = from_part_2[134];
+    let x4677: f64 = from_part_2[132];
+    let x4680: f64 = from_part_2[135];
+    let x4681: f64 = from_part_2[136];
+    let x4682: f64 = from_part_2[137];
+    let x4683: f64 = from_part_2[138];
+    let x4684: f64 = from_part_2[139];
+    let x4685: f64 = from_part_2[140];
+    let x5210: f64 = from_part_3[38];
+    let x5209: f64 = from_part_3[37];
+    let x5208: f64 = from_part_3[36];
+    let x1001: f64 = from_part_0[213];
+    let x1237: f64 = from_part_0[299];
+    let x998: f64 = from_part_0[212];
+    let x1238: f64 = from_part_0[300];
+    let x995: f64 = from_part_0[211];
+    let x1236: f64 = from_part_0[298];
+    let x1234: f64 = from_part_0[296];
+    let x1235: f64 = from_part_0[297];
+    let x1233: f64 = from_part_0[295];
+    let x7327: f64 = from_part_4[82];
+    let x7328: f64 = from_part_4[83];
+    let x7326: f64 = from_part_4[81];
+    let x7329: f64 = from_part_4[84];
+    let x7330: f64 = from_part_4[85];
+    let x7331: f64 = from_part_4[86];
+    let x7332: f64 = from_part_4[87];
+    let x7333: f64 = from_part_4[88];
+    let x7334: f64 = from_part_4[89];
+    let x4668: f64 = from_part_2[124];
+    let x4669: f64 = from_part_2[125];
+    let x4667: f64 = from_part_2[123];
+    let x4670: f64 = from_part_2[126];
+    let x4671: f64 = from_part_2[127];
+    let x4672: f64 = from_part_2[128];
+    let x4673: f64 = from_part_2[129];
+    let x4674: f64 = from_part_2[130];
+    let x4675: f64 = from_part_2[131];
+    let x5252: f64 = from_part_3[44];
+    let x5251: f64 = from_part_3[43];
+    let x5250: f64 = from_part_3[42];
+    let x1010: f64 = from_part_0[216];
+    let x1249: f64 = from_part_0[305];
+    let x1007: f64 = from_part_0[215];
+    let x1250: f64 = from_part_0[306];
+    let x1004: f64 = from_part_0[214];
+    let x1248: f64 = from_part_0[304];
+    let x1246: f64 = from_part_0[302];
+    let x1247: f64 = from_part_0[303];
+    let x1245: f64 = from_part_0[301];
+    let x6511: f64 = from_part_4[1];
+    let x6512: f64 = from_part_4[2];
+    let x6510: f64 = from_part_4[0];
+    let x6576: f64 = from_part_4[3];
+    let x6577: f64 = from_part_4[4];
+    let x6578: f64 = from_part_4[5];
+    let x6579: f64 = from_part_4[6];
+    let x6580: f64 = from_part_4[7];
+    let x6581: f64 = from_part_4[8];
+    let x3085: f64 = from_part_1[79];
+    let x3086: f64 = from_part_1[80];
+    let x3084: f64 = from_part_1[78];
+    let x3188: f64 = from_part_1[81];
+    let x3189: f64 = from_part_1[82];
+    let x3190: f64 = from_part_1[83];
+    let x3191: f64 = from_part_1[84];
+    let x3192: f64 = from_part_1[85];
+    let x3193: f64 = from_part_1[86];
+    let x5294: f64 = from_part_3[50];
+    let x5293: f64 = from_part_3[49];
+    let x5292: f64 = from_part_3[48];
+    let x1019: f64 = from_part_0[219];
+    let x1261: f64 = from_part_0[311];
+    let x1016: f64 = from_part_0[218];
+    let x1262: f64 = from_part_0[312];
+    let x1013: f64 = from_part_0[217];
+    let x1260: f64 = from_part_0[310];
+    let x77: f64 = from_part_0[13];
+    let x1258: f64 = from_part_0[308];
+    let x71: f64 = from_part_0[7];
+    let x1259: f64 = from_part_0[309];
+    let x64: f64 = from_part_0[2];
     let x7944: f64 = x113 * x1139;
     let x7945: f64 = x146 * x1137;
     let x7946: f64 = x7944 - x7945;
@@ -10978,11 +11029,6 @@ fn centroidal_map_and_time_variation_part_5(
     let x9352: f64 = x71 * x1259;
     let x9353: f64 = x9351 - x9352;
     let x9354: f64 = x64 * x1259;
-    w[0] = x9344;
-    w[1] = x9347;
-    w[3] = x9350;
-    w[4] = x9353;
-    w[5] = x9354;
     rate[0][6] = x8043;
     rate[0][7] = x8184;
     rate[0][8] = x8325;
@@ -11043,6 +11089,7 @@ fn centroidal_map_and_time_variation_part_5(
     rate[5][13] = x9059;
     rate[5][14] = x9200;
     rate[5][15] = x9341;
+    [x9344, x9347, x9350, x9353, x9354]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -11051,399 +11098,404 @@ fn centroidal_map_and_time_variation_part_6(
     v: &[f64; crate::NV],
     map: &mut [[f64; crate::NV]; 6],
     rate: &mut [[f64; crate::NV]; 6],
-    w: &mut [f64; 690],
+    from_part_0: &[f64; 393],
+    from_part_1: &[f64; 116],
+    from_part_2: &[f64; 255],
+    from_part_3: &[f64; 193],
+    from_part_4: &[f64; 160],
+    from_part_5: &[f64; 5],
 ) {
-    let x77: f64 = w[13];
-    let x1257: f64 = w[307];
-    let x9354: f64 = w[5];
-    let x71: f64 = w[7];
-    let x64: f64 = w[2];
-    let x1258: f64 = w[308];
-    let x9344: f64 = w[0];
-    let x9353: f64 = w[4];
-    let x9347: f64 = w[1];
-    let x9350: f64 = w[3];
-    let x1261: f64 = w[311];
-    let x1262: f64 = w[312];
-    let x1260: f64 = w[310];
-    let x7309: f64 = w[243];
-    let x7310: f64 = w[244];
-    let x7308: f64 = w[242];
-    let x7311: f64 = w[245];
-    let x7312: f64 = w[246];
-    let x7313: f64 = w[375];
-    let x7314: f64 = w[376];
-    let x7315: f64 = w[377];
-    let x7316: f64 = w[381];
-    let x1019: f64 = w[219];
-    let x1016: f64 = w[218];
-    let x1013: f64 = w[217];
-    let x4648: f64 = w[436];
-    let x4649: f64 = w[437];
-    let x4647: f64 = w[435];
-    let x4650: f64 = w[438];
-    let x4651: f64 = w[439];
-    let x4652: f64 = w[440];
-    let x4653: f64 = w[441];
-    let x4654: f64 = w[442];
-    let x4655: f64 = w[443];
-    let x4764: f64 = w[526];
-    let x4765: f64 = w[527];
-    let x4763: f64 = w[525];
-    let x5336: f64 = w[95];
-    let x7417: f64 = w[670];
-    let x5335: f64 = w[94];
-    let x7418: f64 = w[671];
-    let x5334: f64 = w[93];
-    let x7416: f64 = w[669];
-    let x1028: f64 = w[222];
-    let x1273: f64 = w[317];
-    let x1025: f64 = w[221];
-    let x1274: f64 = w[318];
-    let x1022: f64 = w[220];
-    let x1272: f64 = w[316];
-    let x633: f64 = w[110];
-    let x1270: f64 = w[314];
-    let x626: f64 = w[108];
-    let x1271: f64 = w[315];
-    let x619: f64 = w[106];
-    let x1269: f64 = w[313];
-    let x7300: f64 = w[180];
-    let x7301: f64 = w[181];
-    let x7299: f64 = w[179];
-    let x7302: f64 = w[182];
-    let x7303: f64 = w[183];
-    let x7304: f64 = w[184];
-    let x7305: f64 = w[185];
-    let x7306: f64 = w[186];
-    let x7307: f64 = w[241];
-    let x4639: f64 = w[427];
-    let x4640: f64 = w[428];
-    let x4638: f64 = w[426];
-    let x4641: f64 = w[429];
-    let x4642: f64 = w[430];
-    let x4643: f64 = w[431];
-    let x4644: f64 = w[432];
-    let x4645: f64 = w[433];
-    let x4646: f64 = w[434];
-    let x5378: f64 = w[356];
-    let x5377: f64 = w[355];
-    let x5376: f64 = w[107];
-    let x1037: f64 = w[225];
-    let x1285: f64 = w[323];
-    let x1034: f64 = w[224];
-    let x1286: f64 = w[324];
-    let x1031: f64 = w[223];
-    let x1284: f64 = w[322];
-    let x686: f64 = w[120];
-    let x1282: f64 = w[320];
-    let x679: f64 = w[118];
-    let x1283: f64 = w[321];
-    let x672: f64 = w[116];
-    let x1281: f64 = w[319];
-    let x7291: f64 = w[171];
-    let x7292: f64 = w[172];
-    let x7290: f64 = w[170];
-    let x7293: f64 = w[173];
-    let x7294: f64 = w[174];
-    let x7295: f64 = w[175];
-    let x7296: f64 = w[176];
-    let x7297: f64 = w[177];
-    let x7298: f64 = w[178];
-    let x4630: f64 = w[418];
-    let x4631: f64 = w[419];
-    let x4629: f64 = w[417];
-    let x4632: f64 = w[420];
-    let x4633: f64 = w[421];
-    let x4634: f64 = w[422];
-    let x4635: f64 = w[423];
-    let x4636: f64 = w[424];
-    let x4637: f64 = w[425];
-    let x5420: f64 = w[362];
-    let x5419: f64 = w[361];
-    let x5418: f64 = w[360];
-    let x1046: f64 = w[228];
-    let x1297: f64 = w[329];
-    let x1043: f64 = w[227];
-    let x1298: f64 = w[330];
-    let x1040: f64 = w[226];
-    let x1296: f64 = w[328];
-    let x722: f64 = w[129];
-    let x1294: f64 = w[326];
-    let x715: f64 = w[127];
-    let x1295: f64 = w[327];
-    let x708: f64 = w[125];
-    let x1293: f64 = w[325];
-    let x6847: f64 = w[12];
-    let x6848: f64 = w[14];
-    let x6846: f64 = w[11];
-    let x6912: f64 = w[99];
-    let x6913: f64 = w[100];
-    let x6914: f64 = w[101];
-    let x6915: f64 = w[102];
-    let x6916: f64 = w[103];
-    let x6917: f64 = w[104];
-    let x3772: f64 = w[137];
-    let x3773: f64 = w[138];
-    let x3771: f64 = w[136];
-    let x3941: f64 = w[139];
-    let x3942: f64 = w[140];
-    let x3943: f64 = w[141];
-    let x3944: f64 = w[143];
-    let x3945: f64 = w[145];
-    let x3946: f64 = w[147];
-    let x5462: f64 = w[571];
-    let x5461: f64 = w[570];
-    let x5460: f64 = w[370];
-    let x1055: f64 = w[231];
-    let x1309: f64 = w[335];
-    let x1052: f64 = w[230];
-    let x1310: f64 = w[336];
-    let x1049: f64 = w[229];
-    let x1308: f64 = w[334];
-    let x1306: f64 = w[332];
-    let x1307: f64 = w[333];
-    let x1305: f64 = w[331];
-    let x7273: f64 = w[159];
-    let x7274: f64 = w[160];
-    let x7272: f64 = w[158];
-    let x7275: f64 = w[162];
-    let x7276: f64 = w[164];
-    let x7277: f64 = w[166];
-    let x7278: f64 = w[167];
-    let x7279: f64 = w[168];
-    let x7280: f64 = w[169];
-    let x4611: f64 = w[409];
-    let x4612: f64 = w[410];
-    let x4610: f64 = w[408];
-    let x4613: f64 = w[411];
-    let x4614: f64 = w[412];
-    let x4615: f64 = w[413];
-    let x4616: f64 = w[414];
-    let x4617: f64 = w[415];
-    let x4618: f64 = w[416];
-    let x5504: f64 = w[577];
-    let x5503: f64 = w[576];
-    let x5502: f64 = w[575];
-    let x1064: f64 = w[234];
-    let x1321: f64 = w[341];
-    let x1061: f64 = w[233];
-    let x1322: f64 = w[342];
-    let x1058: f64 = w[232];
-    let x1320: f64 = w[340];
-    let x788: f64 = w[146];
-    let x1318: f64 = w[338];
-    let x781: f64 = w[144];
-    let x1319: f64 = w[339];
-    let x774: f64 = w[142];
-    let x1317: f64 = w[337];
-    let x7264: f64 = w[135];
-    let x7265: f64 = w[148];
-    let x7263: f64 = w[134];
-    let x7266: f64 = w[149];
-    let x7267: f64 = w[150];
-    let x7268: f64 = w[151];
-    let x7269: f64 = w[153];
-    let x7270: f64 = w[155];
-    let x7271: f64 = w[157];
-    let x4601: f64 = w[400];
-    let x4602: f64 = w[401];
-    let x4600: f64 = w[399];
-    let x4603: f64 = w[402];
-    let x4604: f64 = w[403];
-    let x4605: f64 = w[404];
-    let x4606: f64 = w[405];
-    let x4607: f64 = w[406];
-    let x4608: f64 = w[407];
-    let x5546: f64 = w[583];
-    let x5545: f64 = w[582];
-    let x5544: f64 = w[581];
-    let x1073: f64 = w[237];
-    let x1333: f64 = w[347];
-    let x1070: f64 = w[236];
-    let x1334: f64 = w[348];
-    let x1067: f64 = w[235];
-    let x1332: f64 = w[346];
-    let x824: f64 = w[156];
-    let x1330: f64 = w[344];
-    let x817: f64 = w[154];
-    let x1331: f64 = w[345];
-    let x810: f64 = w[152];
-    let x1329: f64 = w[343];
-    let x7255: f64 = w[123];
-    let x7256: f64 = w[124];
-    let x7254: f64 = w[122];
-    let x7257: f64 = w[126];
-    let x7258: f64 = w[128];
-    let x7259: f64 = w[130];
-    let x7260: f64 = w[131];
-    let x7261: f64 = w[132];
-    let x7262: f64 = w[133];
-    let x4591: f64 = w[391];
-    let x4592: f64 = w[392];
-    let x4590: f64 = w[390];
-    let x4593: f64 = w[393];
-    let x4594: f64 = w[394];
-    let x4595: f64 = w[395];
-    let x4596: f64 = w[396];
-    let x4597: f64 = w[397];
-    let x4598: f64 = w[398];
-    let x5588: f64 = w[589];
-    let x5587: f64 = w[588];
-    let x5586: f64 = w[587];
-    let x1082: f64 = w[240];
-    let x1345: f64 = w[353];
-    let x1079: f64 = w[239];
-    let x1346: f64 = w[354];
-    let x1076: f64 = w[238];
-    let x1344: f64 = w[352];
-    let x851: f64 = w[165];
-    let x1342: f64 = w[350];
-    let x844: f64 = w[163];
-    let x1343: f64 = w[351];
-    let x837: f64 = w[161];
-    let x1341: f64 = w[349];
-    let x7183: f64 = w[109];
-    let x7184: f64 = w[112];
-    let x7182: f64 = w[105];
-    let x7248: f64 = w[113];
-    let x7249: f64 = w[114];
-    let x7250: f64 = w[115];
-    let x7251: f64 = w[117];
-    let x7252: f64 = w[119];
-    let x7253: f64 = w[121];
-    let x4450: f64 = w[379];
-    let x4451: f64 = w[380];
-    let x4449: f64 = w[378];
-    let x4583: f64 = w[384];
-    let x4584: f64 = w[385];
-    let x4585: f64 = w[386];
-    let x4586: f64 = w[387];
-    let x4587: f64 = w[388];
-    let x4588: f64 = w[389];
-    let x5630: f64 = w[595];
-    let x5629: f64 = w[594];
-    let x5628: f64 = w[593];
-    let x4769: f64 = w[530];
-    let x4768: f64 = w[529];
-    let x4766: f64 = w[528];
-    let x4772: f64 = w[531];
-    let x4775: f64 = w[532];
-    let x4778: f64 = w[533];
-    let x4781: f64 = w[536];
-    let x4780: f64 = w[535];
-    let x4779: f64 = w[534];
-    let x4784: f64 = w[537];
-    let x4787: f64 = w[538];
-    let x4790: f64 = w[539];
-    let x4793: f64 = w[542];
-    let x4792: f64 = w[541];
-    let x4791: f64 = w[540];
-    let x4796: f64 = w[543];
-    let x4799: f64 = w[544];
-    let x4802: f64 = w[545];
-    let x4808: f64 = w[548];
-    let x4807: f64 = w[547];
-    let x4806: f64 = w[546];
-    let x4833: f64 = w[549];
-    let x4834: f64 = w[550];
-    let x4835: f64 = w[551];
-    let x4841: f64 = w[554];
-    let x4840: f64 = w[553];
-    let x4839: f64 = w[552];
-    let x4866: f64 = w[555];
-    let x4867: f64 = w[556];
-    let x4868: f64 = w[557];
-    let x4874: f64 = w[560];
-    let x4873: f64 = w[559];
-    let x4872: f64 = w[558];
-    let x4899: f64 = w[561];
-    let x4900: f64 = w[562];
-    let x4901: f64 = w[563];
-    let x4916: f64 = w[566];
-    let x4915: f64 = w[565];
-    let x4914: f64 = w[564];
-    let x4941: f64 = w[567];
-    let x4942: f64 = w[568];
-    let x4943: f64 = w[569];
-    let x4958: f64 = w[24];
-    let x4957: f64 = w[21];
-    let x4956: f64 = w[18];
-    let x4983: f64 = w[27];
-    let x4984: f64 = w[28];
-    let x4985: f64 = w[29];
-    let x5000: f64 = w[32];
-    let x4999: f64 = w[31];
-    let x4998: f64 = w[30];
-    let x5025: f64 = w[33];
-    let x5026: f64 = w[34];
-    let x5027: f64 = w[35];
-    let x5042: f64 = w[38];
-    let x5041: f64 = w[37];
-    let x5040: f64 = w[36];
-    let x5067: f64 = w[39];
-    let x5068: f64 = w[40];
-    let x5069: f64 = w[41];
-    let x5084: f64 = w[44];
-    let x5083: f64 = w[43];
-    let x5082: f64 = w[42];
-    let x5109: f64 = w[45];
-    let x5110: f64 = w[46];
-    let x5111: f64 = w[47];
-    let x5126: f64 = w[50];
-    let x5125: f64 = w[49];
-    let x5124: f64 = w[48];
-    let x5151: f64 = w[51];
-    let x5152: f64 = w[52];
-    let x5153: f64 = w[53];
-    let x5168: f64 = w[56];
-    let x5167: f64 = w[55];
-    let x5166: f64 = w[54];
-    let x5193: f64 = w[66];
-    let x5194: f64 = w[69];
-    let x5195: f64 = w[72];
-    let x5210: f64 = w[77];
-    let x5209: f64 = w[76];
-    let x5208: f64 = w[75];
-    let x5235: f64 = w[78];
-    let x5236: f64 = w[79];
-    let x5237: f64 = w[80];
-    let x5252: f64 = w[83];
-    let x5251: f64 = w[82];
-    let x5250: f64 = w[81];
-    let x5277: f64 = w[84];
-    let x5278: f64 = w[85];
-    let x5279: f64 = w[86];
-    let x5294: f64 = w[89];
-    let x5293: f64 = w[88];
-    let x5292: f64 = w[87];
-    let x5319: f64 = w[90];
-    let x5320: f64 = w[91];
-    let x5321: f64 = w[92];
-    let x5361: f64 = w[96];
-    let x5362: f64 = w[97];
-    let x5363: f64 = w[98];
-    let x5403: f64 = w[357];
-    let x5404: f64 = w[358];
-    let x5405: f64 = w[359];
-    let x5445: f64 = w[363];
-    let x5446: f64 = w[368];
-    let x5447: f64 = w[369];
-    let x5487: f64 = w[572];
-    let x5488: f64 = w[573];
-    let x5489: f64 = w[574];
-    let x5529: f64 = w[578];
-    let x5530: f64 = w[579];
-    let x5531: f64 = w[580];
-    let x5571: f64 = w[584];
-    let x5572: f64 = w[585];
-    let x5573: f64 = w[586];
-    let x5613: f64 = w[590];
-    let x5614: f64 = w[591];
-    let x5615: f64 = w[592];
-    let x5655: f64 = w[596];
-    let x5656: f64 = w[597];
-    let x5657: f64 = w[598];
+    let x77: f64 = from_part_0[13];
+    let x1257: f64 = from_part_0[307];
+    let x9354: f64 = from_part_5[4];
+    let x71: f64 = from_part_0[7];
+    let x64: f64 = from_part_0[2];
+    let x1258: f64 = from_part_0[308];
+    let x9344: f64 = from_part_5[0];
+    let x9353: f64 = from_part_5[3];
+    let x9347: f64 = from_part_5[1];
+    let x9350: f64 = from_part_5[2];
+    let x1261: f64 = from_part_0[311];
+    let x1262: f64 = from_part_0[312];
+    let x1260: f64 = from_part_0[310];
+    let x7309: f64 = from_part_4[73];
+    let x7310: f64 = from_part_4[74];
+    let x7308: f64 = from_part_4[72];
+    let x7311: f64 = from_part_4[75];
+    let x7312: f64 = from_part_4[76];
+    let x7313: f64 = from_part_4[77];
+    let x7314: f64 = from_part_4[78];
+    let x7315: f64 = from_part_4[79];
+    let x7316: f64 = from_part_4[80];
+    let x1019: f64 = from_part_0[219];
+    let x1016: f64 = from_part_0[218];
+    let x1013: f64 = from_part_0[217];
+    let x4648: f64 = from_part_2[115];
+    let x4649: f64 = from_part_2[116];
+    let x4647: f64 = from_part_2[114];
+    let x4650: f64 = from_part_2[117];
+    let x4651: f64 = from_part_2[118];
+    let x4652: f64 = from_part_2[119];
+    let x4653: f64 = from_part_2[120];
+    let x4654: f64 = from_part_2[121];
+    let x4655: f64 = from_part_2[122];
+    let x4764: f64 = from_part_2[205];
+    let x4765: f64 = from_part_2[206];
+    let x4763: f64 = from_part_2[204];
+    let x5336: f64 = from_part_3[56];
+    let x7417: f64 = from_part_4[154];
+    let x5335: f64 = from_part_3[55];
+    let x7418: f64 = from_part_4[155];
+    let x5334: f64 = from_part_3[54];
+    let x7416: f64 = from_part_4[153];
+    let x1028: f64 = from_part_0[222];
+    let x1273: f64 = from_part_0[317];
+    let x1025: f64 = from_part_0[221];
+    let x1274: f64 = from_part_0[318];
+    let x1022: f64 = from_part_0[220];
+    let x1272: f64 = from_part_0[316];
+    let x633: f64 = from_part_0[110];
+    let x1270: f64 = from_part_0[314];
+    let x626: f64 = from_part_0[108];
+    let x1271: f64 = from_part_0[315];
+    let x619: f64 = from_part_0[106];
+    let x1269: f64 = from_part_0[313];
+    let x7300: f64 = from_part_4[64];
+    let x7301: f64 = from_part_4[65];
+    let x7299: f64 = from_part_4[63];
+    let x7302: f64 = from_part_4[66];
+    let x7303: f64 = from_part_4[67];
+    let x7304: f64 = from_part_4[68];
+    let x7305: f64 = from_part_4[69];
+    let x7306: f64 = from_part_4[70];
+    let x7307: f64 = from_part_4[71];
+    let x4639: f64 = from_part_2[106];
+    let x4640: f64 = from_part_2[107];
+    let x4638: f64 = from_part_2[105];
+    let x4641: f64 = from_part_2[108];
+    let x4642: f64 = from_part_2[109];
+    let x4643: f64 = from_part_2[110];
+    let x4644: f64 = from_part_2[111];
+    let x4645: f64 = from_part_2[112];
+    let x4646: f64 = from_part_2[113];
+    let x5378: f64 = from_part_3[62];
+    let x5377: f64 = from_part_3[61];
+    let x5376: f64 = from_part_3[60];
+    let x1037: f64 = from_part_0[225];
+    let x1285: f64 = from_part_0[323];
+    let x1034: f64 = from_part_0[224];
+    let x1286: f64 = from_part_0[324];
+    let x1031: f64 = from_part_0[223];
+    let x1284: f64 = from_part_0[322];
+    let x686: f64 = from_part_0[120];
+    let x1282: f64 = from_part_0[320];
+    let x679: f64 = from_part_0[118];
+    let x1283: f64 = from_part_0[321];
+    let x672: f64 = from_part_0[116];
+    let x1281: f64 = from_part_0[319];
+    let x7291: f64 = from_part_4[55];
+    let x7292: f64 = from_part_4[56];
+    let x7290: f64 = from_part_4[54];
+    let x7293: f64 = from_part_4[57];
+    let x7294: f64 = from_part_4[58];
+    let x7295: f64 = from_part_4[59];
+    let x7296: f64 = from_part_4[60];
+    let x7297: f64 = from_part_4[61];
+    let x7298: f64 = from_part_4[62];
+    let x4630: f64 = from_part_2[97];
+    let x4631: f64 = from_part_2[98];
+    let x4629: f64 = from_part_2[96];
+    let x4632: f64 = from_part_2[99];
+    let x4633: f64 = from_part_2[100];
+    let x4634: f64 = from_part_2[101];
+    let x4635: f64 = from_part_2[102];
+    let x4636: f64 = from_part_2[103];
+    let x4637: f64 = from_part_2[104];
+    let x5420: f64 = from_part_3[68];
+    let x5419: f64 = from_part_3[67];
+    let x5418: f64 = from_part_3[66];
+    let x1046: f64 = from_part_0[228];
+    let x1297: f64 = from_part_0[329];
+    let x1043: f64 = from_part_0[227];
+    let x1298: f64 = from_part_0[330];
+    let x1040: f64 = from_part_0[226];
+    let x1296: f64 = from_part_0[328];
+    let x722: f64 = from_part_0[129];
+    let x1294: f64 = from_part_0[326];
+    let x715: f64 = from_part_0[127];
+    let x1295: f64 = from_part_0[327];
+    let x708: f64 = from_part_0[125];
+    let x1293: f64 = from_part_0[325];
+    let x6847: f64 = from_part_4[10];
+    let x6848: f64 = from_part_4[11];
+    let x6846: f64 = from_part_4[9];
+    let x6912: f64 = from_part_4[12];
+    let x6913: f64 = from_part_4[13];
+    let x6914: f64 = from_part_4[14];
+    let x6915: f64 = from_part_4[15];
+    let x6916: f64 = from_part_4[16];
+    let x6917: f64 = from_part_4[17];
+    let x3772: f64 = from_part_2[25];
+    let x3773: f64 = from_part_2[26];
+    let x3771: f64 = from_part_2[24];
+    let x3941: f64 = from_part_2[27];
+    let x3942: f64 = from_part_2[28];
+    let x3943: f64 = from_part_2[29];
+    let x3944: f64 = from_part_2[30];
+    let x3945: f64 = from_part_2[31];
+    let x3946: f64 = from_part_2[32];
+    let x5462: f64 = from_part_3[74];
+    let x5461: f64 = from_part_3[73];
+    let x5460: f64 = from_part_3[72];
+    let x1055: f64 = from_part_0[231];
+    let x1309: f64 = from_part_0[335];
+    let x1052: f64 = from_part_0[230];
+    let x1310: f64 = from_part_0[336];
+    let x1049: f64 = from_part_0[229];
+    let x1308: f64 = from_part_0[334];
+    let x1306: f64 = from_part_0[332];
+    let x1307: f64 = from_part_0[333];
+    let x1305: f64 = from_part_0[331];
+    let x7273: f64 = from_part_4[46];
+    let x7274: f64 = from_part_4[47];
+    let x7272: f64 = from_part_4[45];
+    let x7275: f64 = from_part_4[48];
+    let x7276: f64 = from_part_4[49];
+    let x7277: f64 = from_part_4[50];
+    let x7278: f64 = from_part_4[51];
+    let x7279: f64 = from_part_4[52];
+    let x7280: f64 = from_part_4[53];
+    let x4611: f64 = from_part_2[88];
+    let x4612: f64 = from_part_2[89];
+    let x4610: f64 = from_part_2[87];
+    let x4613: f64 = from_part_2[90];
+    let x4614: f64 = from_part_2[91];
+    let x4615: f64 = from_part_2[92];
+    let x4616: f64 = from_part_2[93];
+    let x4617: f64 = from_part_2[94];
+    let x4618: f64 = from_part_2[95];
+    let x5504: f64 = from_part_3[80];
+    let x5503: f64 = from_part_3[79];
+    let x5502: f64 = from_part_3[78];
+    let x1064: f64 = from_part_0[234];
+    let x1321: f64 = from_part_0[341];
+    let x1061: f64 = from_part_0[233];
+    let x1322: f64 = from_part_0[342];
+    let x1058: f64 = from_part_0[232];
+    let x1320: f64 = from_part_0[340];
+    let x788: f64 = from_part_0[146];
+    let x1318: f64 = from_part_0[338];
+    let x781: f64 = from_part_0[144];
+    let x1319: f64 = from_part_0[339];
+    let x774: f64 = from_part_0[142];
+    let x1317: f64 = from_part_0[337];
+    let x7264: f64 = from_part_4[37];
+    let x7265: f64 = from_part_4[38];
+    let x7263: f64 = from_part_4[36];
+    let x7266: f64 = from_part_4[39];
+    let x7267: f64 = from_part_4[40];
+    let x7268: f64 = from_part_4[41];
+    let x7269: f64 = from_part_4[42];
+    let x7270: f64 = from_part_4[43];
+    let x7271: f64 = from_part_4[44];
+    let x4601: f64 = from_part_2[79];
+    let x4602: f64 = from_part_2[80];
+    let x4600: f64 = from_part_2[78];
+    let x4603: f64 = from_part_2[81];
+    let x4604: f64 = from_part_2[82];
+    let x4605: f64 = from_part_2[83];
+    let x4606: f64 = from_part_2[84];
+    let x4607: f64 = from_part_2[85];
+    let x4608: f64 = from_part_2[86];
+    let x5546: f64 = from_part_3[86];
+    let x5545: f64 = from_part_3[85];
+    let x5544: f64 = from_part_3[84];
+    let x1073: f64 = from_part_0[237];
+    let x1333: f64 = from_part_0[347];
+    let x1070: f64 = from_part_0[236];
+    let x1334: f64 = from_part_0[348];
+    let x1067: f64 = from_part_0[235];
+    let x1332: f64 = from_part_0[346];
+    let x824: f64 = from_part_0[156];
+    let x1330: f64 = from_part_0[344];
+    let x817: f64 = from_part_0[154];
+    let x1331: f64 = from_part_0[345];
+    let x810: f64 = from_part_0[152];
+    let x1329: f64 = from_part_0[343];
+    let x7255: f64 = from_part_4[28];
+    let x7256: f64 = from_part_4[29];
+    let x7254: f64 = from_part_4[27];
+    let x7257: f64 = from_part_4[30];
+    let x7258: f64 = from_part_4[31];
+    let x7259: f64 = from_part_4[32];
+    let x7260: f64 = from_part_4[33];
+    let x7261: f64 = from_part_4[34];
+    let x7262: f64 = from_part_4[35];
+    let x4591: f64 = from_part_2[70];
+    let x4592: f64 = from_part_2[71];
+    let x4590: f64 = from_part_2[69];
+    let x4593: f64 = from_part_2[72];
+    let x4594: f64 = from_part_2[73];
+    let x4595: f64 = from_part_2[74];
+    let x4596: f64 = from_part_2[75];
+    let x4597: f64 = from_part_2[76];
+    let x4598: f64 = from_part_2[77];
+    let x5588: f64 = from_part_3[92];
+    let x5587: f64 = from_part_3[91];
+    let x5586: f64 = from_part_3[90];
+    let x1082: f64 = from_part_0[240];
+    let x1345: f64 = from_part_0[353];
+    let x1079: f64 = from_part_0[239];
+    let x1346: f64 = from_part_0[354];
+    let x1076: f64 = from_part_0[238];
+    let x1344: f64 = from_part_0[352];
+    let x851: f64 = from_part_0[165];
+    let x1342: f64 = from_part_0[350];
+    let x844: f64 = from_part_0[163];
+    let x1343: f64 = from_part_0[351];
+    let x837: f64 = from_part_0[161];
+    let x1341: f64 = from_part_0[349];
+    let x7183: f64 = from_part_4[19];
+    let x7184: f64 = from_part_4[20];
+    let x7182: f64 = from_part_4[18];
+    let x7248: f64 = from_part_4[21];
+    let x7249: f64 = from_part_4[22];
+    let x7250: f64 = from_part_4[23];
+    let x7251: f64 = from_part_4[24];
+    let x7252: f64 = from_part_4[25];
+    let x7253: f64 = from_part_4[26];
+    let x4450: f64 = from_part_2[61];
+    let x4451: f64 = from_part_2[62];
+    let x4449: f64 = from_part_2[60];
+    let x4583: f64 = from_part_2[63];
+    let x4584: f64 = from_part_2[64];
+    let x4585: f64 = from_part_2[65];
+    let x4586: f64 = from_part_2[66];
+    let x4587: f64 = from_part_2[67];
+    let x4588: f64 = from_part_2[68];
+    let x5630: f64 = from_part_3[98];
+    let x5629: f64 = from_part_3[97];
+    let x5628: f64 = from_part_3[96];
+    let x4769: f64 = from_part_2[209];
+    let x4768: f64 = from_part_2[208];
+    let x4766: f64 = from_part_2[207];
+    let x4772: f64 = from_part_2[210];
+    let x4775: f64 = from_part_2[211];
+    let x4778: f64 = from_part_2[212];
+    let x4781: f64 = from_part_2[215];
+    let x4780: f64 = from_part_2[214];
+    let x4779: f64 = from_part_2[213];
+    let x4784: f64 = from_part_2[216];
+    let x4787: f64 = from_part_2[217];
+    let x4790: f64 = from_part_2[218];
+    let x4793: f64 = from_part_2[221];
+    let x4792: f64 = from_part_2[220];
+    let x4791: f64 = from_part_2[219];
+    let x4796: f64 = from_part_2[222];
+    let x4799: f64 = from_part_2[223];
+    let x4802: f64 = from_part_2[224];
+    let x4808: f64 = from_part_2[227];
+    let x4807: f64 = from_part_2[226];
+    let x4806: f64 = from_part_2[225];
+    let x4833: f64 = from_part_2[228];
+    let x4834: f64 = from_part_2[229];
+    let x4835: f64 = from_part_2[230];
+    let x4841: f64 = from_part_2[233];
+    let x4840: f64 = from_part_2[232];
+    let x4839: f64 = from_part_2[231];
+    let x4866: f64 = from_part_2[234];
+    let x4867: f64 = from_part_2[235];
+    let x4868: f64 = from_part_2[236];
+    let x4874: f64 = from_part_2[239];
+    let x4873: f64 = from_part_2[238];
+    let x4872: f64 = from_part_2[237];
+    let x4899: f64 = from_part_2[240];
+    let x4900: f64 = from_part_2[241];
+    let x4901: f64 = from_part_2[242];
+    let x4916: f64 = from_part_2[245];
+    let x4915: f64 = from_part_2[244];
+    let x4914: f64 = from_part_2[243];
+    let x4941: f64 = from_part_2[246];
+    let x4942: f64 = from_part_2[247];
+    let x4943: f64 = from_part_2[248];
+    let x4958: f64 = from_part_3[2];
+    let x4957: f64 = from_part_3[1];
+    let x4956: f64 = from_part_3[0];
+    let x4983: f64 = from_part_3[3];
+    let x4984: f64 = from_part_3[4];
+    let x4985: f64 = from_part_3[5];
+    let x5000: f64 = from_part_3[8];
+    let x4999: f64 = from_part_3[7];
+    let x4998: f64 = from_part_3[6];
+    let x5025: f64 = from_part_3[9];
+    let x5026: f64 = from_part_3[10];
+    let x5027: f64 = from_part_3[11];
+    let x5042: f64 = from_part_3[14];
+    let x5041: f64 = from_part_3[13];
+    let x5040: f64 = from_part_3[12];
+    let x5067: f64 = from_part_3[15];
+    let x5068: f64 = from_part_3[16];
+    let x5069: f64 = from_part_3[17];
+    let x5084: f64 = from_part_3[20];
+    let x5083: f64 = from_part_3[19];
+    let x5082: f64 = from_part_3[18];
+    let x5109: f64 = from_part_3[21];
+    let x5110: f64 = from_part_3[22];
+    let x5111: f64 = from_part_3[23];
+    let x5126: f64 = from_part_3[26];
+    let x5125: f64 = from_part_3[25];
+    let x5124: f64 = from_part_3[24];
+    let x5151: f64 = from_part_3[27];
+    let x5152: f64 = from_part_3[28];
+    let x5153: f64 = from_part_3[29];
+    let x5168: f64 = from_part_3[32];
+    let x5167: f64 = from_part_3[31];
+    let x5166: f64 = from_part_3[30];
+    let x5193: f64 = from_part_3[33];
+    let x5194: f64 = from_part_3[34];
+    let x5195: f64 = from_part_3[35];
+    let x5210: f64 = from_part_3[38];
+    let x5209: f64 = from_part_3[37];
+    let x5208: f64 = from_part_3[36];
+    let x5235: f64 = from_part_3[39];
+    let x5236: f64 = from_part_3[40];
+    let x5237: f64 = from_part_3[41];
+    let x5252: f64 = from_part_3[44];
+    let x5251: f64 = from_part_3[43];
+    let x5250: f64 = from_part_3[42];
+    let x5277: f64 = from_part_3[45];
+    let x5278: f64 = from_part_3[46];
+    let x5279: f64 = from_part_3[47];
+    let x5294: f64 = from_part_3[50];
+    let x5293: f64 = from_part_3[49];
+    let x5292: f64 = from_part_3[48];
+    let x5319: f64 = from_part_3[51];
+    let x5320: f64 = from_part_3[52];
+    let x5321: f64 = from_part_3[53];
+    let x5361: f64 = from_part_3[57];
+    let x5362: f64 = from_part_3[58];
+    let x5363: f64 = from_part_3[59];
+    let x5403: f64 = from_part_3[63];
+    let x5404: f64 = from_part_3[64];
+    let x5405: f64 = from_part_3[65];
+    let x5445: f64 = from_part_3[69];
+    let x5446: f64 = from_part_3[70];
+    let x5447: f64 = from_part_3[71];
+    let x5487: f64 = from_part_3[75];
+    let x5488: f64 = from_part_3[76];
+    let x5489: f64 = from_part_3[77];
+    let x5529: f64 = from_part_3[81];
+    let x5530: f64 = from_part_3[82];
+    let x5531: f64 = from_part_3[83];
+    let x5571: f64 = from_part_3[87];
+    let x5572: f64 = from_part_3[88];
+    let x5573: f64 = from_part_3[89];
+    let x5613: f64 = from_part_3[93];
+    let x5614: f64 = from_part_3[94];
+    let x5615: f64 = from_part_3[95];
+    let x5655: f64 = from_part_3[99];
+    let x5656: f64 = from_part_3[100];
+    let x5657: f64 = from_part_3[101];
     let x9355: f64 = x77 * x1257;
     let x9356: f64 = x9354 - x9355;
     let x9357: f64 = x71 * x1257;

@@ -7,9 +7,8 @@ pub fn centroidal_momentum(
     v: &[f64; crate::NV],
     out: &mut [f64; 6],
 ) {
-    let mut w = [0f64; 183];
-    centroidal_momentum_part_0(q, v, out, &mut w);
-    centroidal_momentum_part_1(q, v, out, &mut w);
+    let from_part_0 = centroidal_momentum_part_0(q, v, out);
+    centroidal_momentum_part_1(q, v, out, &from_part_0);
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -17,8 +16,7 @@ fn centroidal_momentum_part_0(
     q: &[f64; crate::NQ],
     v: &[f64; crate::NV],
     out: &mut [f64; 6],
-    w: &mut [f64; 183],
-) {
+) -> [f64; 183] {
     let x50: f64 = q[3] * q[3];
     let x51: f64 = q[4] * q[4];
     let x52: f64 = q[5] * q[5];
@@ -49,20 +47,17 @@ fn centroidal_momentum_part_0(
     let x78: f64 = x50 + x51;
     let x79: f64 = 2f64 * x78;
     let x80: f64 = 1f64 - x79;
-    let x88: f64 = libm::sin(q[7]);
-    let x89: f64 = libm::cos(q[7]);
+    let (x88, x89): (f64, f64) = libm::sincos(q[7]);
     let x91: f64 = 0.9848077400232231f64 * x89;
     let x92: f64 = 0.9848077400232231f64 * x88;
     let x94: f64 = 0.1736482513311082f64 * x89;
     let x95: f64 = 0.1736482513311082f64 * x88;
-    let x191: f64 = libm::sin(q[8]);
-    let x192: f64 = libm::cos(q[8]);
+    let (x191, x192): (f64, f64) = libm::sincos(q[8]);
     let x194: f64 = 0.4226179780676262f64 * x191;
     let x195: f64 = 0.4226179780676262f64 * x192;
     let x196: f64 = 0.9063079193155223f64 * x191;
     let x197: f64 = 0.9063079193155223f64 * x192;
-    let x271: f64 = libm::sin(q[9]);
-    let x272: f64 = libm::cos(q[9]);
+    let (x271, x272): (f64, f64) = libm::sincos(q[9]);
     let x274: f64 = 0.9659259266588012f64 * x272;
     let x275: f64 = 0.25881867051728746f64 * x271;
     let x276: f64 = x274 + x275;
@@ -70,24 +65,19 @@ fn centroidal_momentum_part_0(
     let x278: f64 = 0.25881867051728746f64 * x272;
     let x280: f64 = x277 - x278;
     let x282: f64 = x278 - x277;
-    let x314: f64 = libm::sin(q[10]);
-    let x315: f64 = libm::cos(q[10]);
-    let x349: f64 = libm::sin(q[11]);
-    let x350: f64 = libm::cos(q[11]);
-    let x383: f64 = libm::sin(q[12]);
-    let x384: f64 = libm::cos(q[12]);
+    let (x314, x315): (f64, f64) = libm::sincos(q[10]);
+    let (x349, x350): (f64, f64) = libm::sincos(q[11]);
+    let (x383, x384): (f64, f64) = libm::sincos(q[12]);
     let x386: f64 = 0.9848077400232231f64 * x384;
     let x387: f64 = 0.9848077400232231f64 * x383;
     let x389: f64 = 0.1736482513311082f64 * x384;
     let x390: f64 = 0.1736482513311082f64 * x383;
-    let x437: f64 = libm::sin(q[13]);
-    let x438: f64 = libm::cos(q[13]);
+    let (x437, x438): (f64, f64) = libm::sincos(q[13]);
     let x440: f64 = 0.4226179780676262f64 * x437;
     let x441: f64 = 0.4226179780676262f64 * x438;
     let x442: f64 = 0.9063079193155223f64 * x437;
     let x443: f64 = 0.9063079193155223f64 * x438;
-    let x499: f64 = libm::sin(q[14]);
-    let x500: f64 = libm::cos(q[14]);
+    let (x499, x500): (f64, f64) = libm::sincos(q[14]);
     let x502: f64 = 0.9659259266588012f64 * x500;
     let x503: f64 = 0.25881867051728746f64 * x499;
     let x504: f64 = x502 + x503;
@@ -95,26 +85,16 @@ fn centroidal_momentum_part_0(
     let x506: f64 = 0.25881867051728746f64 * x500;
     let x508: f64 = x505 - x506;
     let x510: f64 = x506 - x505;
-    let x544: f64 = libm::sin(q[15]);
-    let x545: f64 = libm::cos(q[15]);
-    let x577: f64 = libm::sin(q[16]);
-    let x578: f64 = libm::cos(q[16]);
-    let x613: f64 = libm::sin(q[17]);
-    let x614: f64 = libm::cos(q[17]);
-    let x663: f64 = libm::sin(q[18]);
-    let x664: f64 = libm::cos(q[18]);
-    let x699: f64 = libm::sin(q[19]);
-    let x700: f64 = libm::cos(q[19]);
-    let x734: f64 = libm::sin(q[20]);
-    let x735: f64 = libm::cos(q[20]);
-    let x768: f64 = libm::sin(q[21]);
-    let x769: f64 = libm::cos(q[21]);
-    let x801: f64 = libm::sin(q[22]);
-    let x802: f64 = libm::cos(q[22]);
-    let x828: f64 = libm::sin(q[23]);
-    let x829: f64 = libm::cos(q[23]);
-    let x861: f64 = libm::sin(q[24]);
-    let x862: f64 = libm::cos(q[24]);
+    let (x544, x545): (f64, f64) = libm::sincos(q[15]);
+    let (x577, x578): (f64, f64) = libm::sincos(q[16]);
+    let (x613, x614): (f64, f64) = libm::sincos(q[17]);
+    let (x663, x664): (f64, f64) = libm::sincos(q[18]);
+    let (x699, x700): (f64, f64) = libm::sincos(q[19]);
+    let (x734, x735): (f64, f64) = libm::sincos(q[20]);
+    let (x768, x769): (f64, f64) = libm::sincos(q[21]);
+    let (x801, x802): (f64, f64) = libm::sincos(q[22]);
+    let (x828, x829): (f64, f64) = libm::sincos(q[23]);
+    let (x861, x862): (f64, f64) = libm::sincos(q[24]);
     let x894: f64 = v[5] * 0.082f64;
     let x896: f64 = v[4] * 0.05735f64;
     let x898: f64 = x896 - x894;
@@ -1029,189 +1009,191 @@ fn centroidal_momentum_part_0(
     let x2135: f64 = x1261 * 0.05433527999999999f64;
     let x2137: f64 = x1266 * 0.00015422163639999999f64;
     let x2138: f64 = x2135 + x2137;
-    w[0] = x62;
-    w[1] = x64;
-    w[2] = x66;
-    w[3] = x68;
-    w[4] = x71;
-    w[5] = x73;
-    w[6] = x75;
-    w[7] = x77;
-    w[8] = x80;
-    w[9] = x88;
-    w[10] = x89;
-    w[11] = x91;
-    w[12] = x92;
-    w[13] = x94;
-    w[14] = x95;
-    w[15] = x191;
-    w[16] = x192;
-    w[17] = x194;
-    w[18] = x195;
-    w[19] = x196;
-    w[20] = x197;
-    w[21] = x276;
-    w[22] = x280;
-    w[23] = x282;
-    w[24] = x314;
-    w[25] = x315;
-    w[26] = x349;
-    w[27] = x350;
-    w[28] = x383;
-    w[29] = x384;
-    w[30] = x386;
-    w[31] = x387;
-    w[32] = x389;
-    w[33] = x390;
-    w[34] = x437;
-    w[35] = x438;
-    w[36] = x440;
-    w[37] = x441;
-    w[38] = x442;
-    w[39] = x443;
-    w[40] = x504;
-    w[41] = x508;
-    w[42] = x510;
-    w[43] = x544;
-    w[44] = x545;
-    w[45] = x577;
-    w[46] = x578;
-    w[47] = x613;
-    w[48] = x614;
-    w[49] = x663;
-    w[50] = x664;
-    w[51] = x699;
-    w[52] = x700;
-    w[53] = x734;
-    w[54] = x735;
-    w[55] = x768;
-    w[56] = x769;
-    w[57] = x801;
-    w[58] = x802;
-    w[59] = x828;
-    w[60] = x829;
-    w[61] = x861;
-    w[62] = x862;
-    w[63] = x1237;
-    w[64] = x1254;
-    w[65] = x1258;
-    w[66] = x1261;
-    w[67] = x1265;
-    w[68] = x1266;
-    w[69] = x1272;
-    w[70] = x1276;
-    w[71] = x1279;
-    w[72] = x1283;
-    w[73] = x1286;
-    w[74] = x1287;
-    w[75] = x1295;
-    w[76] = x1298;
-    w[77] = x1302;
-    w[78] = x1305;
-    w[79] = x1306;
-    w[80] = x1310;
-    w[81] = x1314;
-    w[82] = x1318;
-    w[83] = x1321;
-    w[84] = x1325;
-    w[85] = x1326;
-    w[86] = x1335;
-    w[87] = x1339;
-    w[88] = x1342;
-    w[89] = x1346;
-    w[90] = x1347;
-    w[91] = x1353;
-    w[92] = x1357;
-    w[93] = x1360;
-    w[94] = x1364;
-    w[95] = x1367;
-    w[96] = x1368;
-    w[97] = x1391;
-    w[98] = x1392;
-    w[99] = x1393;
-    w[100] = x1428;
-    w[101] = x1429;
-    w[102] = x1430;
-    w[103] = x1460;
-    w[104] = x1461;
-    w[105] = x1462;
-    w[106] = x1495;
-    w[107] = x1496;
-    w[108] = x1497;
-    w[109] = x1520;
-    w[110] = x1521;
-    w[111] = x1522;
-    w[112] = x1557;
-    w[113] = x1558;
-    w[114] = x1559;
-    w[115] = x1589;
-    w[116] = x1590;
-    w[117] = x1591;
-    w[118] = x1624;
-    w[119] = x1625;
-    w[120] = x1626;
-    w[121] = x1656;
-    w[122] = x1657;
-    w[123] = x1658;
-    w[124] = x1691;
-    w[125] = x1692;
-    w[126] = x1693;
-    w[127] = x1713;
-    w[128] = x1714;
-    w[129] = x1715;
-    w[130] = x1731;
-    w[131] = x1732;
-    w[132] = x1733;
-    w[133] = x1755;
-    w[134] = x1756;
-    w[135] = x1757;
-    w[136] = x1795;
-    w[137] = x1796;
-    w[138] = x1797;
-    w[139] = x1814;
-    w[140] = x1815;
-    w[141] = x1816;
-    w[142] = x1846;
-    w[143] = x1847;
-    w[144] = x1848;
-    w[145] = x1865;
-    w[146] = x1866;
-    w[147] = x1867;
-    w[148] = x1897;
-    w[149] = x1898;
-    w[150] = x1899;
-    w[151] = x1916;
-    w[152] = x1917;
-    w[153] = x1918;
-    w[154] = x1948;
-    w[155] = x1949;
-    w[156] = x1950;
-    w[157] = x1962;
-    w[158] = x1963;
-    w[159] = x1964;
-    w[160] = x1980;
-    w[161] = x1981;
-    w[162] = x1982;
-    w[163] = x1994;
-    w[164] = x2012;
-    w[165] = x2013;
-    w[166] = x2014;
-    w[167] = x2035;
-    w[168] = x2043;
-    w[169] = x2047;
-    w[170] = x2048;
-    w[171] = x2049;
-    w[172] = x2079;
-    w[173] = x2080;
-    w[174] = x2081;
-    w[175] = x2114;
-    w[176] = x2115;
-    w[177] = x2116;
-    w[178] = x2127;
-    w[179] = x2128;
-    w[180] = x2129;
-    w[181] = x2134;
-    w[182] = x2138;
+    [
+        x62,
+        x64,
+        x66,
+        x68,
+        x71,
+        x73,
+        x75,
+        x77,
+        x80,
+        x88,
+        x89,
+        x91,
+        x92,
+        x94,
+        x95,
+        x191,
+        x192,
+        x194,
+        x195,
+        x196,
+        x197,
+        x276,
+        x280,
+        x282,
+        x314,
+        x315,
+        x349,
+        x350,
+        x383,
+        x384,
+        x386,
+        x387,
+        x389,
+        x390,
+        x437,
+        x438,
+        x440,
+        x441,
+        x442,
+        x443,
+        x504,
+        x508,
+        x510,
+        x544,
+        x545,
+        x577,
+        x578,
+        x613,
+        x614,
+        x663,
+        x664,
+        x699,
+        x700,
+        x734,
+        x735,
+        x768,
+        x769,
+        x801,
+        x802,
+        x828,
+        x829,
+        x861,
+        x862,
+        x1237,
+        x1254,
+        x1258,
+        x1261,
+        x1265,
+        x1266,
+        x1272,
+        x1276,
+        x1279,
+        x1283,
+        x1286,
+        x1287,
+        x1295,
+        x1298,
+        x1302,
+        x1305,
+        x1306,
+        x1310,
+        x1314,
+        x1318,
+        x1321,
+        x1325,
+        x1326,
+        x1335,
+        x1339,
+        x1342,
+        x1346,
+        x1347,
+        x1353,
+        x1357,
+        x1360,
+        x1364,
+        x1367,
+        x1368,
+        x1391,
+        x1392,
+        x1393,
+        x1428,
+        x1429,
+        x1430,
+        x1460,
+        x1461,
+        x1462,
+        x1495,
+        x1496,
+        x1497,
+        x1520,
+        x1521,
+        x1522,
+        x1557,
+        x1558,
+        x1559,
+        x1589,
+        x1590,
+        x1591,
+        x1624,
+        x1625,
+        x1626,
+        x1656,
+        x1657,
+        x1658,
+        x1691,
+        x1692,
+        x1693,
+        x1713,
+        x1714,
+        x1715,
+        x1731,
+        x1732,
+        x1733,
+        x1755,
+        x1756,
+        x1757,
+        x1795,
+        x1796,
+        x1797,
+        x1814,
+        x1815,
+        x1816,
+        x1846,
+        x1847,
+        x1848,
+        x1865,
+        x1866,
+        x1867,
+        x1897,
+        x1898,
+        x1899,
+        x1916,
+        x1917,
+        x1918,
+        x1948,
+        x1949,
+        x1950,
+        x1962,
+        x1963,
+        x1964,
+        x1980,
+        x1981,
+        x1982,
+        x1994,
+        x2012,
+        x2013,
+        x2014,
+        x2035,
+        x2043,
+        x2047,
+        x2048,
+        x2049,
+        x2079,
+        x2080,
+        x2081,
+        x2114,
+        x2115,
+        x2116,
+        x2127,
+        x2128,
+        x2129,
+        x2134,
+        x2138,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -1219,191 +1201,191 @@ fn centroidal_momentum_part_1(
     q: &[f64; crate::NQ],
     v: &[f64; crate::NV],
     out: &mut [f64; 6],
-    w: &mut [f64; 183],
+    from_part_0: &[f64; 183],
 ) {
-    let x1265: f64 = w[67];
-    let x1261: f64 = w[66];
-    let x2127: f64 = w[178];
-    let x2134: f64 = w[181];
-    let x2128: f64 = w[179];
-    let x2138: f64 = w[182];
-    let x2129: f64 = w[180];
-    let x1266: f64 = w[68];
-    let x1237: f64 = w[63];
-    let x1258: f64 = w[65];
-    let x1254: f64 = w[64];
-    let x1276: f64 = w[70];
-    let x1272: f64 = w[69];
-    let x1279: f64 = w[71];
-    let x1286: f64 = w[73];
-    let x1287: f64 = w[74];
-    let x1283: f64 = w[72];
-    let x1295: f64 = w[75];
-    let x1298: f64 = w[76];
-    let x1305: f64 = w[78];
-    let x1306: f64 = w[79];
-    let x1302: f64 = w[77];
-    let x1994: f64 = w[163];
-    let x2035: f64 = w[167];
-    let x2043: f64 = w[168];
-    let x1310: f64 = w[80];
-    let x1314: f64 = w[81];
-    let x1318: f64 = w[82];
-    let x1325: f64 = w[84];
-    let x1321: f64 = w[83];
-    let x1326: f64 = w[85];
-    let x1335: f64 = w[86];
-    let x1339: f64 = w[87];
-    let x1347: f64 = w[90];
-    let x1346: f64 = w[89];
-    let x1342: f64 = w[88];
-    let x1357: f64 = w[92];
-    let x1353: f64 = w[91];
-    let x1360: f64 = w[93];
-    let x1367: f64 = w[95];
-    let x1368: f64 = w[96];
-    let x1364: f64 = w[94];
-    let x862: f64 = w[62];
-    let x861: f64 = w[61];
-    let x829: f64 = w[60];
-    let x828: f64 = w[59];
-    let x802: f64 = w[58];
-    let x801: f64 = w[57];
-    let x769: f64 = w[56];
-    let x768: f64 = w[55];
-    let x1391: f64 = w[97];
-    let x1392: f64 = w[98];
-    let x1393: f64 = w[99];
-    let x1428: f64 = w[100];
-    let x1429: f64 = w[101];
-    let x1430: f64 = w[102];
-    let x735: f64 = w[54];
-    let x734: f64 = w[53];
-    let x700: f64 = w[52];
-    let x699: f64 = w[51];
-    let x2079: f64 = w[172];
-    let x2080: f64 = w[173];
-    let x2081: f64 = w[174];
-    let x2114: f64 = w[175];
-    let x2115: f64 = w[176];
-    let x2116: f64 = w[177];
-    let x664: f64 = w[50];
-    let x663: f64 = w[49];
-    let x2012: f64 = w[164];
-    let x2013: f64 = w[165];
-    let x2014: f64 = w[166];
-    let x2047: f64 = w[169];
-    let x2048: f64 = w[170];
-    let x2049: f64 = w[171];
-    let x614: f64 = w[48];
-    let x613: f64 = w[47];
-    let x578: f64 = w[46];
-    let x1962: f64 = w[157];
-    let x577: f64 = w[45];
-    let x1964: f64 = w[159];
-    let x1980: f64 = w[160];
-    let x1982: f64 = w[162];
-    let x1963: f64 = w[158];
-    let x1981: f64 = w[161];
-    let x1916: f64 = w[151];
-    let x1917: f64 = w[152];
-    let x1918: f64 = w[153];
-    let x1948: f64 = w[154];
-    let x1949: f64 = w[155];
-    let x1950: f64 = w[156];
-    let x545: f64 = w[44];
-    let x544: f64 = w[43];
-    let x1865: f64 = w[145];
-    let x1866: f64 = w[146];
-    let x1867: f64 = w[147];
-    let x1897: f64 = w[148];
-    let x1898: f64 = w[149];
-    let x1899: f64 = w[150];
-    let x504: f64 = w[40];
-    let x508: f64 = w[41];
-    let x510: f64 = w[42];
-    let x1814: f64 = w[139];
-    let x1815: f64 = w[140];
-    let x1816: f64 = w[141];
-    let x1846: f64 = w[142];
-    let x1847: f64 = w[143];
-    let x1848: f64 = w[144];
-    let x440: f64 = w[36];
-    let x441: f64 = w[37];
-    let x438: f64 = w[35];
-    let x437: f64 = w[34];
-    let x442: f64 = w[38];
-    let x443: f64 = w[39];
-    let x1755: f64 = w[133];
-    let x1756: f64 = w[134];
-    let x1757: f64 = w[135];
-    let x1795: f64 = w[136];
-    let x1796: f64 = w[137];
-    let x1797: f64 = w[138];
-    let x386: f64 = w[30];
-    let x387: f64 = w[31];
-    let x383: f64 = w[28];
-    let x384: f64 = w[29];
-    let x389: f64 = w[32];
-    let x390: f64 = w[33];
-    let x350: f64 = w[27];
-    let x1713: f64 = w[127];
-    let x349: f64 = w[26];
-    let x1715: f64 = w[129];
-    let x1731: f64 = w[130];
-    let x1733: f64 = w[132];
-    let x1714: f64 = w[128];
-    let x1732: f64 = w[131];
-    let x1656: f64 = w[121];
-    let x1657: f64 = w[122];
-    let x1658: f64 = w[123];
-    let x1691: f64 = w[124];
-    let x1692: f64 = w[125];
-    let x1693: f64 = w[126];
-    let x315: f64 = w[25];
-    let x314: f64 = w[24];
-    let x1589: f64 = w[115];
-    let x1590: f64 = w[116];
-    let x1591: f64 = w[117];
-    let x1624: f64 = w[118];
-    let x1625: f64 = w[119];
-    let x1626: f64 = w[120];
-    let x276: f64 = w[21];
-    let x280: f64 = w[22];
-    let x282: f64 = w[23];
-    let x1520: f64 = w[109];
-    let x1521: f64 = w[110];
-    let x1522: f64 = w[111];
-    let x1557: f64 = w[112];
-    let x1558: f64 = w[113];
-    let x1559: f64 = w[114];
-    let x194: f64 = w[17];
-    let x195: f64 = w[18];
-    let x192: f64 = w[16];
-    let x191: f64 = w[15];
-    let x196: f64 = w[19];
-    let x197: f64 = w[20];
-    let x1460: f64 = w[103];
-    let x1461: f64 = w[104];
-    let x1462: f64 = w[105];
-    let x1495: f64 = w[106];
-    let x1496: f64 = w[107];
-    let x1497: f64 = w[108];
-    let x91: f64 = w[11];
-    let x92: f64 = w[12];
-    let x88: f64 = w[9];
-    let x89: f64 = w[10];
-    let x94: f64 = w[13];
-    let x95: f64 = w[14];
-    let x62: f64 = w[0];
-    let x64: f64 = w[1];
-    let x66: f64 = w[2];
-    let x68: f64 = w[3];
-    let x71: f64 = w[4];
-    let x73: f64 = w[5];
-    let x75: f64 = w[6];
-    let x77: f64 = w[7];
-    let x80: f64 = w[8];
+    let x1265: f64 = from_part_0[67];
+    let x1261: f64 = from_part_0[66];
+    let x2127: f64 = from_part_0[178];
+    let x2134: f64 = from_part_0[181];
+    let x2128: f64 = from_part_0[179];
+    let x2138: f64 = from_part_0[182];
+    let x2129: f64 = from_part_0[180];
+    let x1266: f64 = from_part_0[68];
+    let x1237: f64 = from_part_0[63];
+    let x1258: f64 = from_part_0[65];
+    let x1254: f64 = from_part_0[64];
+    let x1276: f64 = from_part_0[70];
+    let x1272: f64 = from_part_0[69];
+    let x1279: f64 = from_part_0[71];
+    let x1286: f64 = from_part_0[73];
+    let x1287: f64 = from_part_0[74];
+    let x1283: f64 = from_part_0[72];
+    let x1295: f64 = from_part_0[75];
+    let x1298: f64 = from_part_0[76];
+    let x1305: f64 = from_part_0[78];
+    let x1306: f64 = from_part_0[79];
+    let x1302: f64 = from_part_0[77];
+    let x1994: f64 = from_part_0[163];
+    let x2035: f64 = from_part_0[167];
+    let x2043: f64 = from_part_0[168];
+    let x1310: f64 = from_part_0[80];
+    let x1314: f64 = from_part_0[81];
+    let x1318: f64 = from_part_0[82];
+    let x1325: f64 = from_part_0[84];
+    let x1321: f64 = from_part_0[83];
+    let x1326: f64 = from_part_0[85];
+    let x1335: f64 = from_part_0[86];
+    let x1339: f64 = from_part_0[87];
+    let x1347: f64 = from_part_0[90];
+    let x1346: f64 = from_part_0[89];
+    let x1342: f64 = from_part_0[88];
+    let x1357: f64 = from_part_0[92];
+    let x1353: f64 = from_part_0[91];
+    let x1360: f64 = from_part_0[93];
+    let x1367: f64 = from_part_0[95];
+    let x1368: f64 = from_part_0[96];
+    let x1364: f64 = from_part_0[94];
+    let x862: f64 = from_part_0[62];
+    let x861: f64 = from_part_0[61];
+    let x829: f64 = from_part_0[60];
+    let x828: f64 = from_part_0[59];
+    let x802: f64 = from_part_0[58];
+    let x801: f64 = from_part_0[57];
+    let x769: f64 = from_part_0[56];
+    let x768: f64 = from_part_0[55];
+    let x1391: f64 = from_part_0[97];
+    let x1392: f64 = from_part_0[98];
+    let x1393: f64 = from_part_0[99];
+    let x1428: f64 = from_part_0[100];
+    let x1429: f64 = from_part_0[101];
+    let x1430: f64 = from_part_0[102];
+    let x735: f64 = from_part_0[54];
+    let x734: f64 = from_part_0[53];
+    let x700: f64 = from_part_0[52];
+    let x699: f64 = from_part_0[51];
+    let x2079: f64 = from_part_0[172];
+    let x2080: f64 = from_part_0[173];
+    let x2081: f64 = from_part_0[174];
+    let x2114: f64 = from_part_0[175];
+    let x2115: f64 = from_part_0[176];
+    let x2116: f64 = from_part_0[177];
+    let x664: f64 = from_part_0[50];
+    let x663: f64 = from_part_0[49];
+    let x2012: f64 = from_part_0[164];
+    let x2013: f64 = from_part_0[165];
+    let x2014: f64 = from_part_0[166];
+    let x2047: f64 = from_part_0[169];
+    let x2048: f64 = from_part_0[170];
+    let x2049: f64 = from_part_0[171];
+    let x614: f64 = from_part_0[48];
+    let x613: f64 = from_part_0[47];
+    let x578: f64 = from_part_0[46];
+    let x1962: f64 = from_part_0[157];
+    let x577: f64 = from_part_0[45];
+    let x1964: f64 = from_part_0[159];
+    let x1980: f64 = from_part_0[160];
+    let x1982: f64 = from_part_0[162];
+    let x1963: f64 = from_part_0[158];
+    let x1981: f64 = from_part_0[161];
+    let x1916: f64 = from_part_0[151];
+    let x1917: f64 = from_part_0[152];
+    let x1918: f64 = from_part_0[153];
+    let x1948: f64 = from_part_0[154];
+    let x1949: f64 = from_part_0[155];
+    let x1950: f64 = from_part_0[156];
+    let x545: f64 = from_part_0[44];
+    let x544: f64 = from_part_0[43];
+    let x1865: f64 = from_part_0[145];
+    let x1866: f64 = from_part_0[146];
+    let x1867: f64 = from_part_0[147];
+    let x1897: f64 = from_part_0[148];
+    let x1898: f64 = from_part_0[149];
+    let x1899: f64 = from_part_0[150];
+    let x504: f64 = from_part_0[40];
+    let x508: f64 = from_part_0[41];
+    let x510: f64 = from_part_0[42];
+    let x1814: f64 = from_part_0[139];
+    let x1815: f64 = from_part_0[140];
+    let x1816: f64 = from_part_0[141];
+    let x1846: f64 = from_part_0[142];
+    let x1847: f64 = from_part_0[143];
+    let x1848: f64 = from_part_0[144];
+    let x440: f64 = from_part_0[36];
+    let x441: f64 = from_part_0[37];
+    let x438: f64 = from_part_0[35];
+    let x437: f64 = from_part_0[34];
+    let x442: f64 = from_part_0[38];
+    let x443: f64 = from_part_0[39];
+    let x1755: f64 = from_part_0[133];
+    let x1756: f64 = from_part_0[134];
+    let x1757: f64 = from_part_0[135];
+    let x1795: f64 = from_part_0[136];
+    let x1796: f64 = from_part_0[137];
+    let x1797: f64 = from_part_0[138];
+    let x386: f64 = from_part_0[30];
+    let x387: f64 = from_part_0[31];
+    let x383: f64 = from_part_0[28];
+    let x384: f64 = from_part_0[29];
+    let x389: f64 = from_part_0[32];
+    let x390: f64 = from_part_0[33];
+    let x350: f64 = from_part_0[27];
+    let x1713: f64 = from_part_0[127];
+    let x349: f64 = from_part_0[26];
+    let x1715: f64 = from_part_0[129];
+    let x1731: f64 = from_part_0[130];
+    let x1733: f64 = from_part_0[132];
+    let x1714: f64 = from_part_0[128];
+    let x1732: f64 = from_part_0[131];
+    let x1656: f64 = from_part_0[121];
+    let x1657: f64 = from_part_0[122];
+    let x1658: f64 = from_part_0[123];
+    let x1691: f64 = from_part_0[124];
+    let x1692: f64 = from_part_0[125];
+    let x1693: f64 = from_part_0[126];
+    let x315: f64 = from_part_0[25];
+    let x314: f64 = from_part_0[24];
+    let x1589: f64 = from_part_0[115];
+    let x1590: f64 = from_part_0[116];
+    let x1591: f64 = from_part_0[117];
+    let x1624: f64 = from_part_0[118];
+    let x1625: f64 = from_part_0[119];
+    let x1626: f64 = from_part_0[120];
+    let x276: f64 = from_part_0[21];
+    let x280: f64 = from_part_0[22];
+    let x282: f64 = from_part_0[23];
+    let x1520: f64 = from_part_0[109];
+    let x1521: f64 = from_part_0[110];
+    let x1522: f64 = from_part_0[111];
+    let x1557: f64 = from_part_0[112];
+    let x1558: f64 = from_part_0[113];
+    let x1559: f64 = from_part_0[114];
+    let x194: f64 = from_part_0[17];
+    let x195: f64 = from_part_0[18];
+    let x192: f64 = from_part_0[16];
+    let x191: f64 = from_part_0[15];
+    let x196: f64 = from_part_0[19];
+    let x197: f64 = from_part_0[20];
+    let x1460: f64 = from_part_0[103];
+    let x1461: f64 = from_part_0[104];
+    let x1462: f64 = from_part_0[105];
+    let x1495: f64 = from_part_0[106];
+    let x1496: f64 = from_part_0[107];
+    let x1497: f64 = from_part_0[108];
+    let x91: f64 = from_part_0[11];
+    let x92: f64 = from_part_0[12];
+    let x88: f64 = from_part_0[9];
+    let x89: f64 = from_part_0[10];
+    let x94: f64 = from_part_0[13];
+    let x95: f64 = from_part_0[14];
+    let x62: f64 = from_part_0[0];
+    let x64: f64 = from_part_0[1];
+    let x66: f64 = from_part_0[2];
+    let x68: f64 = from_part_0[3];
+    let x71: f64 = from_part_0[4];
+    let x73: f64 = from_part_0[5];
+    let x75: f64 = from_part_0[6];
+    let x77: f64 = from_part_0[7];
+    let x80: f64 = from_part_0[8];
     let x2140: f64 = x1265 * 0.00015422163639999999f64;
     let x2141: f64 = x1261 * 0.015211161635999998f64;
     let x2142: f64 = x2140 - x2141;

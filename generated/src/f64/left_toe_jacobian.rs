@@ -57,8 +57,7 @@ pub fn left_toe_jacobian(q: &[f64; crate::NQ], out: &mut [[f64; 24]; 6]) {
     let x223: f64 = x89 * 0.07499f64;
     let x229: f64 = x106 * 0.07499f64;
     let x235: f64 = x122 * 0.07499f64;
-    let x359: f64 = libm::sin(q[12]);
-    let x360: f64 = libm::cos(q[12]);
+    let (x359, x360): (f64, f64) = libm::sincos(q[12]);
     let x362: f64 = 0.9848077400232231f64 * x360;
     let x363: f64 = 0.9848077400232231f64 * x359;
     let x365: f64 = 0.1736482513311082f64 * x360;
@@ -102,8 +101,7 @@ pub fn left_toe_jacobian(q: &[f64; crate::NQ], out: &mut [[f64; 24]; 6]) {
     let x410: f64 = q[0] + x405;
     let x411: f64 = q[1] + x407;
     let x412: f64 = q[2] + x409;
-    let x413: f64 = libm::sin(q[13]);
-    let x414: f64 = libm::cos(q[13]);
+    let (x413, x414): (f64, f64) = libm::sincos(q[13]);
     let x416: f64 = 0.4226179780676262f64 * x413;
     let x417: f64 = 0.4226179780676262f64 * x414;
     let x418: f64 = 0.9063079193155223f64 * x413;
@@ -153,8 +151,7 @@ pub fn left_toe_jacobian(q: &[f64; crate::NQ], out: &mut [[f64; 24]; 6]) {
     let x471: f64 = x410 - x461;
     let x472: f64 = x411 - x465;
     let x473: f64 = x412 - x469;
-    let x475: f64 = libm::sin(q[14]);
-    let x476: f64 = libm::cos(q[14]);
+    let (x475, x476): (f64, f64) = libm::sincos(q[14]);
     let x478: f64 = 0.9659259266588012f64 * x476;
     let x479: f64 = 0.25881867051728746f64 * x475;
     let x480: f64 = x478 + x479;
@@ -192,8 +189,7 @@ pub fn left_toe_jacobian(q: &[f64; crate::NQ], out: &mut [[f64; 24]; 6]) {
     let x517: f64 = x471 + x508;
     let x518: f64 = x472 + x512;
     let x519: f64 = x473 + x516;
-    let x520: f64 = libm::sin(q[15]);
-    let x521: f64 = libm::cos(q[15]);
+    let (x520, x521): (f64, f64) = libm::sincos(q[15]);
     let x523: f64 = x489 * x521;
     let x524: f64 = x492 * x520;
     let x526: f64 = x523 - x524;
@@ -218,8 +214,7 @@ pub fn left_toe_jacobian(q: &[f64; crate::NQ], out: &mut [[f64; 24]; 6]) {
     let x550: f64 = x517 - x544;
     let x551: f64 = x518 - x546;
     let x552: f64 = x519 - x548;
-    let x553: f64 = libm::sin(q[16]);
-    let x554: f64 = libm::cos(q[16]);
+    let (x553, x554): (f64, f64) = libm::sincos(q[16]);
     let x556: f64 = x526 * x554;
     let x557: f64 = x529 * x553;
     let x559: f64 = x556 - x557;

@@ -61,8 +61,7 @@ pub fn left_toe_velocity(
     let x247: f64 = x113 * 0.07499f64;
     let x253: f64 = x130 * 0.07499f64;
     let x259: f64 = x146 * 0.07499f64;
-    let x383: f64 = libm::sin(q[12]);
-    let x384: f64 = libm::cos(q[12]);
+    let (x383, x384): (f64, f64) = libm::sincos(q[12]);
     let x386: f64 = 0.9848077400232231f64 * x384;
     let x387: f64 = 0.9848077400232231f64 * x383;
     let x389: f64 = 0.1736482513311082f64 * x384;
@@ -106,8 +105,7 @@ pub fn left_toe_velocity(
     let x434: f64 = q[0] + x429;
     let x435: f64 = q[1] + x431;
     let x436: f64 = q[2] + x433;
-    let x437: f64 = libm::sin(q[13]);
-    let x438: f64 = libm::cos(q[13]);
+    let (x437, x438): (f64, f64) = libm::sincos(q[13]);
     let x440: f64 = 0.4226179780676262f64 * x437;
     let x441: f64 = 0.4226179780676262f64 * x438;
     let x442: f64 = 0.9063079193155223f64 * x437;
@@ -157,8 +155,7 @@ pub fn left_toe_velocity(
     let x495: f64 = x434 - x485;
     let x496: f64 = x435 - x489;
     let x497: f64 = x436 - x493;
-    let x499: f64 = libm::sin(q[14]);
-    let x500: f64 = libm::cos(q[14]);
+    let (x499, x500): (f64, f64) = libm::sincos(q[14]);
     let x502: f64 = 0.9659259266588012f64 * x500;
     let x503: f64 = 0.25881867051728746f64 * x499;
     let x504: f64 = x502 + x503;
@@ -196,8 +193,7 @@ pub fn left_toe_velocity(
     let x541: f64 = x495 + x532;
     let x542: f64 = x496 + x536;
     let x543: f64 = x497 + x540;
-    let x544: f64 = libm::sin(q[15]);
-    let x545: f64 = libm::cos(q[15]);
+    let (x544, x545): (f64, f64) = libm::sincos(q[15]);
     let x547: f64 = x513 * x545;
     let x548: f64 = x516 * x544;
     let x550: f64 = x547 - x548;
@@ -222,8 +218,7 @@ pub fn left_toe_velocity(
     let x574: f64 = x541 - x568;
     let x575: f64 = x542 - x570;
     let x576: f64 = x543 - x572;
-    let x577: f64 = libm::sin(q[16]);
-    let x578: f64 = libm::cos(q[16]);
+    let (x577, x578): (f64, f64) = libm::sincos(q[16]);
     let x580: f64 = x550 * x578;
     let x581: f64 = x553 * x577;
     let x583: f64 = x580 - x581;

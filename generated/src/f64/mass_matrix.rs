@@ -3,9 +3,8 @@
 ///
 /// Generated straight-line code: 2198 operations (1034 add/sub, 1119 mul, 0 div, 9 neg, 36 sin/cos, 0 sqrt).
 pub fn mass_matrix(q: &[f64; crate::NQ], out: &mut [[f64; 24]; 24]) {
-    let mut w = [0f64; 168];
-    mass_matrix_part_0(q, out, &mut w);
-    mass_matrix_part_1(q, out, &mut w);
+    let from_part_0 = mass_matrix_part_0(q, out);
+    mass_matrix_part_1(q, out, &from_part_0);
     out[0][0] = 24.88855f64;
     out[0][1] = 0f64;
     out[0][2] = 0f64;
@@ -274,25 +273,18 @@ pub fn mass_matrix(q: &[f64; crate::NQ], out: &mut [[f64; 24]; 24]) {
 }
 #[inline(never)]
 #[allow(unused_variables)]
-fn mass_matrix_part_0(
-    q: &[f64; crate::NQ],
-    out: &mut [[f64; 24]; 24],
-    w: &mut [f64; 168],
-) {
-    let x64: f64 = libm::sin(q[7]);
-    let x65: f64 = libm::cos(q[7]);
+fn mass_matrix_part_0(q: &[f64; crate::NQ], out: &mut [[f64; 24]; 24]) -> [f64; 168] {
+    let (x64, x65): (f64, f64) = libm::sincos(q[7]);
     let x67: f64 = 0.9848077400232231f64 * x65;
     let x68: f64 = 0.9848077400232231f64 * x64;
     let x70: f64 = 0.1736482513311082f64 * x65;
     let x71: f64 = 0.1736482513311082f64 * x64;
-    let x167: f64 = libm::sin(q[8]);
-    let x168: f64 = libm::cos(q[8]);
+    let (x167, x168): (f64, f64) = libm::sincos(q[8]);
     let x170: f64 = 0.4226179780676262f64 * x167;
     let x171: f64 = 0.4226179780676262f64 * x168;
     let x172: f64 = 0.9063079193155223f64 * x167;
     let x173: f64 = 0.9063079193155223f64 * x168;
-    let x247: f64 = libm::sin(q[9]);
-    let x248: f64 = libm::cos(q[9]);
+    let (x247, x248): (f64, f64) = libm::sincos(q[9]);
     let x250: f64 = 0.9659259266588012f64 * x248;
     let x251: f64 = 0.25881867051728746f64 * x247;
     let x252: f64 = x250 + x251;
@@ -300,24 +292,19 @@ fn mass_matrix_part_0(
     let x254: f64 = 0.25881867051728746f64 * x248;
     let x256: f64 = x253 - x254;
     let x258: f64 = x254 - x253;
-    let x290: f64 = libm::sin(q[10]);
-    let x291: f64 = libm::cos(q[10]);
-    let x325: f64 = libm::sin(q[11]);
-    let x326: f64 = libm::cos(q[11]);
-    let x359: f64 = libm::sin(q[12]);
-    let x360: f64 = libm::cos(q[12]);
+    let (x290, x291): (f64, f64) = libm::sincos(q[10]);
+    let (x325, x326): (f64, f64) = libm::sincos(q[11]);
+    let (x359, x360): (f64, f64) = libm::sincos(q[12]);
     let x362: f64 = 0.9848077400232231f64 * x360;
     let x363: f64 = 0.9848077400232231f64 * x359;
     let x365: f64 = 0.1736482513311082f64 * x360;
     let x366: f64 = 0.1736482513311082f64 * x359;
-    let x413: f64 = libm::sin(q[13]);
-    let x414: f64 = libm::cos(q[13]);
+    let (x413, x414): (f64, f64) = libm::sincos(q[13]);
     let x416: f64 = 0.4226179780676262f64 * x413;
     let x417: f64 = 0.4226179780676262f64 * x414;
     let x418: f64 = 0.9063079193155223f64 * x413;
     let x419: f64 = 0.9063079193155223f64 * x414;
-    let x475: f64 = libm::sin(q[14]);
-    let x476: f64 = libm::cos(q[14]);
+    let (x475, x476): (f64, f64) = libm::sincos(q[14]);
     let x478: f64 = 0.9659259266588012f64 * x476;
     let x479: f64 = 0.25881867051728746f64 * x475;
     let x480: f64 = x478 + x479;
@@ -325,26 +312,16 @@ fn mass_matrix_part_0(
     let x482: f64 = 0.25881867051728746f64 * x476;
     let x484: f64 = x481 - x482;
     let x486: f64 = x482 - x481;
-    let x520: f64 = libm::sin(q[15]);
-    let x521: f64 = libm::cos(q[15]);
-    let x553: f64 = libm::sin(q[16]);
-    let x554: f64 = libm::cos(q[16]);
-    let x589: f64 = libm::sin(q[17]);
-    let x590: f64 = libm::cos(q[17]);
-    let x639: f64 = libm::sin(q[18]);
-    let x640: f64 = libm::cos(q[18]);
-    let x675: f64 = libm::sin(q[19]);
-    let x676: f64 = libm::cos(q[19]);
-    let x710: f64 = libm::sin(q[20]);
-    let x711: f64 = libm::cos(q[20]);
-    let x744: f64 = libm::sin(q[21]);
-    let x745: f64 = libm::cos(q[21]);
-    let x777: f64 = libm::sin(q[22]);
-    let x778: f64 = libm::cos(q[22]);
-    let x804: f64 = libm::sin(q[23]);
-    let x805: f64 = libm::cos(q[23]);
-    let x837: f64 = libm::sin(q[24]);
-    let x838: f64 = libm::cos(q[24]);
+    let (x520, x521): (f64, f64) = libm::sincos(q[15]);
+    let (x553, x554): (f64, f64) = libm::sincos(q[16]);
+    let (x589, x590): (f64, f64) = libm::sincos(q[17]);
+    let (x639, x640): (f64, f64) = libm::sincos(q[18]);
+    let (x675, x676): (f64, f64) = libm::sincos(q[19]);
+    let (x710, x711): (f64, f64) = libm::sincos(q[20]);
+    let (x744, x745): (f64, f64) = libm::sincos(q[21]);
+    let (x777, x778): (f64, f64) = libm::sincos(q[22]);
+    let (x804, x805): (f64, f64) = libm::sincos(q[23]);
+    let (x837, x838): (f64, f64) = libm::sincos(q[24]);
     let x992: f64 = x838 * 0.002075637942f64;
     let x995: f64 = x837 * 0.020267020665f64;
     let x997: f64 = x992 + x995;
@@ -1378,174 +1355,6 @@ fn mass_matrix_part_0(
     let x2391: f64 = 0.4226179780676262f64 * x2326;
     let x2393: f64 = x172 * x2328;
     let x2394: f64 = x2393 - x2391;
-    w[0] = x64;
-    w[1] = x65;
-    w[2] = x67;
-    w[3] = x68;
-    w[4] = x70;
-    w[5] = x71;
-    w[6] = x167;
-    w[7] = x168;
-    w[8] = x170;
-    w[9] = x171;
-    w[10] = x172;
-    w[11] = x173;
-    w[12] = x252;
-    w[13] = x256;
-    w[14] = x258;
-    w[15] = x290;
-    w[16] = x291;
-    w[17] = x359;
-    w[18] = x360;
-    w[19] = x362;
-    w[20] = x363;
-    w[21] = x365;
-    w[22] = x366;
-    w[23] = x413;
-    w[24] = x414;
-    w[25] = x416;
-    w[26] = x417;
-    w[27] = x418;
-    w[28] = x419;
-    w[29] = x480;
-    w[30] = x484;
-    w[31] = x486;
-    w[32] = x520;
-    w[33] = x521;
-    w[34] = x589;
-    w[35] = x590;
-    w[36] = x639;
-    w[37] = x640;
-    w[38] = x675;
-    w[39] = x676;
-    w[40] = x744;
-    w[41] = x745;
-    w[42] = x777;
-    w[43] = x778;
-    w[44] = x804;
-    w[45] = x805;
-    w[46] = x997;
-    w[47] = x1002;
-    w[48] = x1013;
-    w[49] = x1025;
-    w[50] = x1042;
-    w[51] = x1064;
-    w[52] = x1068;
-    w[53] = x1069;
-    w[54] = x1070;
-    w[55] = x1075;
-    w[56] = x1094;
-    w[57] = x1119;
-    w[58] = x1127;
-    w[59] = x1133;
-    w[60] = x1137;
-    w[61] = x1145;
-    w[62] = x1156;
-    w[63] = x1192;
-    w[64] = x1197;
-    w[65] = x1213;
-    w[66] = x1223;
-    w[67] = x1266;
-    w[68] = x1269;
-    w[69] = x1274;
-    w[70] = x1280;
-    w[71] = x1310;
-    w[72] = x1315;
-    w[73] = x1325;
-    w[74] = x1338;
-    w[75] = x1352;
-    w[76] = x1369;
-    w[77] = x1373;
-    w[78] = x1376;
-    w[79] = x1377;
-    w[80] = x1420;
-    w[81] = x1422;
-    w[82] = x1426;
-    w[83] = x1432;
-    w[84] = x1436;
-    w[85] = x1444;
-    w[86] = x1455;
-    w[87] = x1490;
-    w[88] = x1495;
-    w[89] = x1509;
-    w[90] = x1519;
-    w[91] = x1540;
-    w[92] = x1544;
-    w[93] = x1549;
-    w[94] = x1557;
-    w[95] = x1582;
-    w[96] = x1584;
-    w[97] = x1591;
-    w[98] = x1624;
-    w[99] = x1640;
-    w[100] = x1642;
-    w[101] = x1643;
-    w[102] = x1650;
-    w[103] = x1662;
-    w[104] = x1671;
-    w[105] = x1690;
-    w[106] = x1703;
-    w[107] = x1706;
-    w[108] = x1711;
-    w[109] = x1714;
-    w[110] = x1719;
-    w[111] = x1731;
-    w[112] = x1739;
-    w[113] = x1795;
-    w[114] = x1796;
-    w[115] = x1812;
-    w[116] = x1830;
-    w[117] = x1844;
-    w[118] = x1858;
-    w[119] = x1950;
-    w[120] = x1960;
-    w[121] = x2005;
-    w[122] = x2014;
-    w[123] = x2032;
-    w[124] = x2130;
-    w[125] = x2131;
-    w[126] = x2132;
-    w[127] = x2133;
-    w[128] = x2134;
-    w[129] = x2135;
-    w[130] = x2136;
-    w[131] = x2137;
-    w[132] = x2138;
-    w[133] = x2139;
-    w[134] = x2140;
-    w[135] = x2147;
-    w[136] = x2175;
-    w[137] = x2188;
-    w[138] = x2190;
-    w[139] = x2191;
-    w[140] = x2198;
-    w[141] = x2208;
-    w[142] = x2219;
-    w[143] = x2237;
-    w[144] = x2247;
-    w[145] = x2249;
-    w[146] = x2254;
-    w[147] = x2258;
-    w[148] = x2263;
-    w[149] = x2275;
-    w[150] = x2284;
-    w[151] = x2323;
-    w[152] = x2324;
-    w[153] = x2329;
-    w[154] = x2335;
-    w[155] = x2340;
-    w[156] = x2349;
-    w[157] = x2350;
-    w[158] = x2351;
-    w[159] = x2356;
-    w[160] = x2361;
-    w[161] = x2366;
-    w[162] = x2370;
-    w[163] = x2374;
-    w[164] = x2378;
-    w[165] = x2384;
-    w[166] = x2390;
-    w[167] = x2394;
     out[0][16] = x1499;
     out[0][20] = x1201;
     out[16][0] = x1499;
@@ -1562,182 +1371,352 @@ fn mass_matrix_part_0(
     out[22][21] = x1119;
     out[22][23] = x1025;
     out[23][22] = x1025;
+    [
+        x64,
+        x65,
+        x67,
+        x68,
+        x70,
+        x71,
+        x167,
+        x168,
+        x170,
+        x171,
+        x172,
+        x173,
+        x252,
+        x256,
+        x258,
+        x290,
+        x291,
+        x359,
+        x360,
+        x362,
+        x363,
+        x365,
+        x366,
+        x413,
+        x414,
+        x416,
+        x417,
+        x418,
+        x419,
+        x480,
+        x484,
+        x486,
+        x520,
+        x521,
+        x589,
+        x590,
+        x639,
+        x640,
+        x675,
+        x676,
+        x744,
+        x745,
+        x777,
+        x778,
+        x804,
+        x805,
+        x997,
+        x1002,
+        x1013,
+        x1025,
+        x1042,
+        x1064,
+        x1068,
+        x1069,
+        x1070,
+        x1075,
+        x1094,
+        x1119,
+        x1127,
+        x1133,
+        x1137,
+        x1145,
+        x1156,
+        x1192,
+        x1197,
+        x1213,
+        x1223,
+        x1266,
+        x1269,
+        x1274,
+        x1280,
+        x1310,
+        x1315,
+        x1325,
+        x1338,
+        x1352,
+        x1369,
+        x1373,
+        x1376,
+        x1377,
+        x1420,
+        x1422,
+        x1426,
+        x1432,
+        x1436,
+        x1444,
+        x1455,
+        x1490,
+        x1495,
+        x1509,
+        x1519,
+        x1540,
+        x1544,
+        x1549,
+        x1557,
+        x1582,
+        x1584,
+        x1591,
+        x1624,
+        x1640,
+        x1642,
+        x1643,
+        x1650,
+        x1662,
+        x1671,
+        x1690,
+        x1703,
+        x1706,
+        x1711,
+        x1714,
+        x1719,
+        x1731,
+        x1739,
+        x1795,
+        x1796,
+        x1812,
+        x1830,
+        x1844,
+        x1858,
+        x1950,
+        x1960,
+        x2005,
+        x2014,
+        x2032,
+        x2130,
+        x2131,
+        x2132,
+        x2133,
+        x2134,
+        x2135,
+        x2136,
+        x2137,
+        x2138,
+        x2139,
+        x2140,
+        x2147,
+        x2175,
+        x2188,
+        x2190,
+        x2191,
+        x2198,
+        x2208,
+        x2219,
+        x2237,
+        x2247,
+        x2249,
+        x2254,
+        x2258,
+        x2263,
+        x2275,
+        x2284,
+        x2323,
+        x2324,
+        x2329,
+        x2335,
+        x2340,
+        x2349,
+        x2350,
+        x2351,
+        x2356,
+        x2361,
+        x2366,
+        x2370,
+        x2374,
+        x2378,
+        x2384,
+        x2390,
+        x2394,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
 fn mass_matrix_part_1(
     q: &[f64; crate::NQ],
     out: &mut [[f64; 24]; 24],
-    w: &mut [f64; 168],
+    from_part_0: &[f64; 168],
 ) {
-    let x173: f64 = w[11];
-    let x2329: f64 = w[153];
-    let x2394: f64 = w[167];
-    let x2356: f64 = w[159];
-    let x170: f64 = w[8];
-    let x2361: f64 = w[160];
-    let x171: f64 = w[9];
-    let x2366: f64 = w[161];
-    let x168: f64 = w[7];
-    let x167: f64 = w[6];
-    let x172: f64 = w[10];
-    let x2374: f64 = w[163];
-    let x2378: f64 = w[164];
-    let x2370: f64 = w[162];
-    let x2384: f64 = w[165];
-    let x2390: f64 = w[166];
-    let x2335: f64 = w[154];
-    let x2349: f64 = w[156];
-    let x2340: f64 = w[155];
-    let x2350: f64 = w[157];
-    let x2351: f64 = w[158];
-    let x67: f64 = w[2];
-    let x68: f64 = w[3];
-    let x64: f64 = w[0];
-    let x65: f64 = w[1];
-    let x70: f64 = w[4];
-    let x71: f64 = w[5];
-    let x2130: f64 = w[124];
-    let x2131: f64 = w[125];
-    let x2132: f64 = w[126];
-    let x2133: f64 = w[127];
-    let x2134: f64 = w[128];
-    let x2135: f64 = w[129];
-    let x2136: f64 = w[130];
-    let x2137: f64 = w[131];
-    let x2138: f64 = w[132];
-    let x2323: f64 = w[151];
-    let x256: f64 = w[13];
-    let x2247: f64 = w[144];
-    let x2263: f64 = w[148];
-    let x258: f64 = w[14];
-    let x2249: f64 = w[145];
-    let x2258: f64 = w[147];
-    let x2275: f64 = w[149];
-    let x2254: f64 = w[146];
-    let x2284: f64 = w[150];
-    let x2191: f64 = w[139];
-    let x2190: f64 = w[138];
-    let x2188: f64 = w[137];
-    let x2237: f64 = w[143];
-    let x252: f64 = w[12];
-    let x2198: f64 = w[140];
-    let x2208: f64 = w[141];
-    let x2219: f64 = w[142];
-    let x2140: f64 = w[134];
-    let x2139: f64 = w[133];
-    let x2175: f64 = w[136];
-    let x291: f64 = w[16];
-    let x2147: f64 = w[135];
-    let x290: f64 = w[15];
-    let x1812: f64 = w[115];
-    let x362: f64 = w[19];
-    let x363: f64 = w[20];
-    let x1950: f64 = w[119];
-    let x359: f64 = w[17];
-    let x360: f64 = w[18];
-    let x365: f64 = w[21];
-    let x366: f64 = w[22];
-    let x2005: f64 = w[121];
-    let x2014: f64 = w[122];
-    let x2032: f64 = w[123];
-    let x416: f64 = w[25];
-    let x1795: f64 = w[113];
-    let x414: f64 = w[24];
-    let x413: f64 = w[23];
-    let x418: f64 = w[27];
-    let x1830: f64 = w[116];
-    let x1844: f64 = w[117];
-    let x1858: f64 = w[118];
-    let x484: f64 = w[30];
-    let x1703: f64 = w[106];
-    let x1719: f64 = w[110];
-    let x486: f64 = w[31];
-    let x1706: f64 = w[107];
-    let x1714: f64 = w[109];
-    let x1731: f64 = w[111];
-    let x1711: f64 = w[108];
-    let x1739: f64 = w[112];
-    let x417: f64 = w[26];
-    let x419: f64 = w[28];
-    let x1643: f64 = w[101];
-    let x1642: f64 = w[100];
-    let x1640: f64 = w[99];
-    let x1690: f64 = w[105];
-    let x480: f64 = w[29];
-    let x1650: f64 = w[102];
-    let x1662: f64 = w[103];
-    let x1671: f64 = w[104];
-    let x1584: f64 = w[96];
-    let x1582: f64 = w[95];
-    let x1624: f64 = w[98];
-    let x521: f64 = w[33];
-    let x1591: f64 = w[97];
-    let x520: f64 = w[32];
-    let x1495: f64 = w[88];
-    let x1540: f64 = w[91];
-    let x1544: f64 = w[92];
-    let x1509: f64 = w[89];
-    let x1549: f64 = w[93];
-    let x1490: f64 = w[87];
-    let x1519: f64 = w[90];
-    let x1557: f64 = w[94];
-    let x1377: f64 = w[79];
-    let x640: f64 = w[37];
-    let x1436: f64 = w[84];
-    let x639: f64 = w[36];
-    let x1432: f64 = w[83];
-    let x1426: f64 = w[82];
-    let x589: f64 = w[34];
-    let x590: f64 = w[35];
-    let x1455: f64 = w[86];
-    let x1444: f64 = w[85];
-    let x1373: f64 = w[77];
-    let x1422: f64 = w[81];
-    let x1369: f64 = w[76];
-    let x1376: f64 = w[78];
-    let x1420: f64 = w[80];
-    let x1352: f64 = w[75];
-    let x676: f64 = w[39];
-    let x1315: f64 = w[72];
-    let x675: f64 = w[38];
-    let x1325: f64 = w[73];
-    let x1310: f64 = w[71];
-    let x1338: f64 = w[74];
-    let x1197: f64 = w[64];
-    let x1266: f64 = w[67];
-    let x1269: f64 = w[68];
-    let x1213: f64 = w[65];
-    let x1274: f64 = w[69];
-    let x1192: f64 = w[63];
-    let x1223: f64 = w[66];
-    let x1280: f64 = w[70];
-    let x1075: f64 = w[55];
-    let x778: f64 = w[43];
-    let x1137: f64 = w[60];
-    let x777: f64 = w[42];
-    let x1133: f64 = w[59];
-    let x1127: f64 = w[58];
-    let x744: f64 = w[40];
-    let x745: f64 = w[41];
-    let x1156: f64 = w[62];
-    let x1145: f64 = w[61];
-    let x1070: f64 = w[54];
-    let x1069: f64 = w[53];
-    let x1094: f64 = w[56];
-    let x1068: f64 = w[52];
-    let x1064: f64 = w[51];
-    let x1119: f64 = w[57];
-    let x1042: f64 = w[50];
-    let x805: f64 = w[45];
-    let x1002: f64 = w[47];
-    let x804: f64 = w[44];
-    let x1013: f64 = w[48];
-    let x997: f64 = w[46];
-    let x1025: f64 = w[49];
-    let x2324: f64 = w[152];
-    let x1960: f64 = w[120];
-    let x1796: f64 = w[114];
+    let x173: f64 = from_part_0[11];
+    let x2329: f64 = from_part_0[153];
+    let x2394: f64 = from_part_0[167];
+    let x2356: f64 = from_part_0[159];
+    let x170: f64 = from_part_0[8];
+    let x2361: f64 = from_part_0[160];
+    let x171: f64 = from_part_0[9];
+    let x2366: f64 = from_part_0[161];
+    let x168: f64 = from_part_0[7];
+    let x167: f64 = from_part_0[6];
+    let x172: f64 = from_part_0[10];
+    let x2374: f64 = from_part_0[163];
+    let x2378: f64 = from_part_0[164];
+    let x2370: f64 = from_part_0[162];
+    let x2384: f64 = from_part_0[165];
+    let x2390: f64 = from_part_0[166];
+    let x2335: f64 = from_part_0[154];
+    let x2349: f64 = from_part_0[156];
+    let x2340: f64 = from_part_0[155];
+    let x2350: f64 = from_part_0[157];
+    let x2351: f64 = from_part_0[158];
+    let x67: f64 = from_part_0[2];
+    let x68: f64 = from_part_0[3];
+    let x64: f64 = from_part_0[0];
+    let x65: f64 = from_part_0[1];
+    let x70: f64 = from_part_0[4];
+    let x71: f64 = from_part_0[5];
+    let x2130: f64 = from_part_0[124];
+    let x2131: f64 = from_part_0[125];
+    let x2132: f64 = from_part_0[126];
+    let x2133: f64 = from_part_0[127];
+    let x2134: f64 = from_part_0[128];
+    let x2135: f64 = from_part_0[129];
+    let x2136: f64 = from_part_0[130];
+    let x2137: f64 = from_part_0[131];
+    let x2138: f64 = from_part_0[132];
+    let x2323: f64 = from_part_0[151];
+    let x256: f64 = from_part_0[13];
+    let x2247: f64 = from_part_0[144];
+    let x2263: f64 = from_part_0[148];
+    let x258: f64 = from_part_0[14];
+    let x2249: f64 = from_part_0[145];
+    let x2258: f64 = from_part_0[147];
+    let x2275: f64 = from_part_0[149];
+    let x2254: f64 = from_part_0[146];
+    let x2284: f64 = from_part_0[150];
+    let x2191: f64 = from_part_0[139];
+    let x2190: f64 = from_part_0[138];
+    let x2188: f64 = from_part_0[137];
+    let x2237: f64 = from_part_0[143];
+    let x252: f64 = from_part_0[12];
+    let x2198: f64 = from_part_0[140];
+    let x2208: f64 = from_part_0[141];
+    let x2219: f64 = from_part_0[142];
+    let x2140: f64 = from_part_0[134];
+    let x2139: f64 = from_part_0[133];
+    let x2175: f64 = from_part_0[136];
+    let x291: f64 = from_part_0[16];
+    let x2147: f64 = from_part_0[135];
+    let x290: f64 = from_part_0[15];
+    let x1812: f64 = from_part_0[115];
+    let x362: f64 = from_part_0[19];
+    let x363: f64 = from_part_0[20];
+    let x1950: f64 = from_part_0[119];
+    let x359: f64 = from_part_0[17];
+    let x360: f64 = from_part_0[18];
+    let x365: f64 = from_part_0[21];
+    let x366: f64 = from_part_0[22];
+    let x2005: f64 = from_part_0[121];
+    let x2014: f64 = from_part_0[122];
+    let x2032: f64 = from_part_0[123];
+    let x416: f64 = from_part_0[25];
+    let x1795: f64 = from_part_0[113];
+    let x414: f64 = from_part_0[24];
+    let x413: f64 = from_part_0[23];
+    let x418: f64 = from_part_0[27];
+    let x1830: f64 = from_part_0[116];
+    let x1844: f64 = from_part_0[117];
+    let x1858: f64 = from_part_0[118];
+    let x484: f64 = from_part_0[30];
+    let x1703: f64 = from_part_0[106];
+    let x1719: f64 = from_part_0[110];
+    let x486: f64 = from_part_0[31];
+    let x1706: f64 = from_part_0[107];
+    let x1714: f64 = from_part_0[109];
+    let x1731: f64 = from_part_0[111];
+    let x1711: f64 = from_part_0[108];
+    let x1739: f64 = from_part_0[112];
+    let x417: f64 = from_part_0[26];
+    let x419: f64 = from_part_0[28];
+    let x1643: f64 = from_part_0[101];
+    let x1642: f64 = from_part_0[100];
+    let x1640: f64 = from_part_0[99];
+    let x1690: f64 = from_part_0[105];
+    let x480: f64 = from_part_0[29];
+    let x1650: f64 = from_part_0[102];
+    let x1662: f64 = from_part_0[103];
+    let x1671: f64 = from_part_0[104];
+    let x1584: f64 = from_part_0[96];
+    let x1582: f64 = from_part_0[95];
+    let x1624: f64 = from_part_0[98];
+    let x521: f64 = from_part_0[33];
+    let x1591: f64 = from_part_0[97];
+    let x520: f64 = from_part_0[32];
+    let x1495: f64 = from_part_0[88];
+    let x1540: f64 = from_part_0[91];
+    let x1544: f64 = from_part_0[92];
+    let x1509: f64 = from_part_0[89];
+    let x1549: f64 = from_part_0[93];
+    let x1490: f64 = from_part_0[87];
+    let x1519: f64 = from_part_0[90];
+    let x1557: f64 = from_part_0[94];
+    let x1377: f64 = from_part_0[79];
+    let x640: f64 = from_part_0[37];
+    let x1436: f64 = from_part_0[84];
+    let x639: f64 = from_part_0[36];
+    let x1432: f64 = from_part_0[83];
+    let x1426: f64 = from_part_0[82];
+    let x589: f64 = from_part_0[34];
+    let x590: f64 = from_part_0[35];
+    let x1455: f64 = from_part_0[86];
+    let x1444: f64 = from_part_0[85];
+    let x1373: f64 = from_part_0[77];
+    let x1422: f64 = from_part_0[81];
+    let x1369: f64 = from_part_0[76];
+    let x1376: f64 = from_part_0[78];
+    let x1420: f64 = from_part_0[80];
+    let x1352: f64 = from_part_0[75];
+    let x676: f64 = from_part_0[39];
+    let x1315: f64 = from_part_0[72];
+    let x675: f64 = from_part_0[38];
+    let x1325: f64 = from_part_0[73];
+    let x1310: f64 = from_part_0[71];
+    let x1338: f64 = from_part_0[74];
+    let x1197: f64 = from_part_0[64];
+    let x1266: f64 = from_part_0[67];
+    let x1269: f64 = from_part_0[68];
+    let x1213: f64 = from_part_0[65];
+    let x1274: f64 = from_part_0[69];
+    let x1192: f64 = from_part_0[63];
+    let x1223: f64 = from_part_0[66];
+    let x1280: f64 = from_part_0[70];
+    let x1075: f64 = from_part_0[55];
+    let x778: f64 = from_part_0[43];
+    let x1137: f64 = from_part_0[60];
+    let x777: f64 = from_part_0[42];
+    let x1133: f64 = from_part_0[59];
+    let x1127: f64 = from_part_0[58];
+    let x744: f64 = from_part_0[40];
+    let x745: f64 = from_part_0[41];
+    let x1156: f64 = from_part_0[62];
+    let x1145: f64 = from_part_0[61];
+    let x1070: f64 = from_part_0[54];
+    let x1069: f64 = from_part_0[53];
+    let x1094: f64 = from_part_0[56];
+    let x1068: f64 = from_part_0[52];
+    let x1064: f64 = from_part_0[51];
+    let x1119: f64 = from_part_0[57];
+    let x1042: f64 = from_part_0[50];
+    let x805: f64 = from_part_0[45];
+    let x1002: f64 = from_part_0[47];
+    let x804: f64 = from_part_0[44];
+    let x1013: f64 = from_part_0[48];
+    let x997: f64 = from_part_0[46];
+    let x1025: f64 = from_part_0[49];
+    let x2324: f64 = from_part_0[152];
+    let x1960: f64 = from_part_0[120];
+    let x1796: f64 = from_part_0[114];
     let x2395: f64 = x173 * x2329;
     let x2396: f64 = x2394 + x2395;
     let x2397: f64 = 0.9063079193155223f64 * x2356;

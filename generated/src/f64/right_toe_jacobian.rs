@@ -33,8 +33,7 @@ pub fn right_toe_jacobian(q: &[f64; crate::NQ], out: &mut [[f64; 24]; 6]) {
     let x54: f64 = x26 + x27;
     let x55: f64 = 2f64 * x54;
     let x56: f64 = 1f64 - x55;
-    let x64: f64 = libm::sin(q[7]);
-    let x65: f64 = libm::cos(q[7]);
+    let (x64, x65): (f64, f64) = libm::sincos(q[7]);
     let x67: f64 = 0.9848077400232231f64 * x65;
     let x68: f64 = 0.9848077400232231f64 * x64;
     let x70: f64 = 0.1736482513311082f64 * x65;
@@ -96,8 +95,7 @@ pub fn right_toe_jacobian(q: &[f64; crate::NQ], out: &mut [[f64; 24]; 6]) {
     let x159: f64 = q[0] - x136;
     let x160: f64 = q[1] - x147;
     let x161: f64 = q[2] - x157;
-    let x167: f64 = libm::sin(q[8]);
-    let x168: f64 = libm::cos(q[8]);
+    let (x167, x168): (f64, f64) = libm::sincos(q[8]);
     let x170: f64 = 0.4226179780676262f64 * x167;
     let x171: f64 = 0.4226179780676262f64 * x168;
     let x172: f64 = 0.9063079193155223f64 * x167;
@@ -153,8 +151,7 @@ pub fn right_toe_jacobian(q: &[f64; crate::NQ], out: &mut [[f64; 24]; 6]) {
     let x239: f64 = x159 - x225;
     let x240: f64 = x160 - x231;
     let x241: f64 = x161 - x237;
-    let x247: f64 = libm::sin(q[9]);
-    let x248: f64 = libm::cos(q[9]);
+    let (x247, x248): (f64, f64) = libm::sincos(q[9]);
     let x250: f64 = 0.9659259266588012f64 * x248;
     let x251: f64 = 0.25881867051728746f64 * x247;
     let x252: f64 = x250 + x251;
@@ -192,8 +189,7 @@ pub fn right_toe_jacobian(q: &[f64; crate::NQ], out: &mut [[f64; 24]; 6]) {
     let x286: f64 = x239 + x279;
     let x287: f64 = x240 + x282;
     let x288: f64 = x241 + x285;
-    let x290: f64 = libm::sin(q[10]);
-    let x291: f64 = libm::cos(q[10]);
+    let (x290, x291): (f64, f64) = libm::sincos(q[10]);
     let x293: f64 = x261 * x291;
     let x294: f64 = x264 * x290;
     let x296: f64 = x293 - x294;
@@ -218,8 +214,7 @@ pub fn right_toe_jacobian(q: &[f64; crate::NQ], out: &mut [[f64; 24]; 6]) {
     let x321: f64 = x286 - x315;
     let x322: f64 = x287 - x317;
     let x323: f64 = x288 - x319;
-    let x325: f64 = libm::sin(q[11]);
-    let x326: f64 = libm::cos(q[11]);
+    let (x325, x326): (f64, f64) = libm::sincos(q[11]);
     let x328: f64 = x296 * x326;
     let x329: f64 = x299 * x325;
     let x331: f64 = x328 - x329;

@@ -37,8 +37,7 @@ pub fn right_toe_velocity(
     let x78: f64 = x50 + x51;
     let x79: f64 = 2f64 * x78;
     let x80: f64 = 1f64 - x79;
-    let x88: f64 = libm::sin(q[7]);
-    let x89: f64 = libm::cos(q[7]);
+    let (x88, x89): (f64, f64) = libm::sincos(q[7]);
     let x91: f64 = 0.9848077400232231f64 * x89;
     let x92: f64 = 0.9848077400232231f64 * x88;
     let x94: f64 = 0.1736482513311082f64 * x89;
@@ -100,8 +99,7 @@ pub fn right_toe_velocity(
     let x183: f64 = q[0] - x160;
     let x184: f64 = q[1] - x171;
     let x185: f64 = q[2] - x181;
-    let x191: f64 = libm::sin(q[8]);
-    let x192: f64 = libm::cos(q[8]);
+    let (x191, x192): (f64, f64) = libm::sincos(q[8]);
     let x194: f64 = 0.4226179780676262f64 * x191;
     let x195: f64 = 0.4226179780676262f64 * x192;
     let x196: f64 = 0.9063079193155223f64 * x191;
@@ -157,8 +155,7 @@ pub fn right_toe_velocity(
     let x263: f64 = x183 - x249;
     let x264: f64 = x184 - x255;
     let x265: f64 = x185 - x261;
-    let x271: f64 = libm::sin(q[9]);
-    let x272: f64 = libm::cos(q[9]);
+    let (x271, x272): (f64, f64) = libm::sincos(q[9]);
     let x274: f64 = 0.9659259266588012f64 * x272;
     let x275: f64 = 0.25881867051728746f64 * x271;
     let x276: f64 = x274 + x275;
@@ -196,8 +193,7 @@ pub fn right_toe_velocity(
     let x310: f64 = x263 + x303;
     let x311: f64 = x264 + x306;
     let x312: f64 = x265 + x309;
-    let x314: f64 = libm::sin(q[10]);
-    let x315: f64 = libm::cos(q[10]);
+    let (x314, x315): (f64, f64) = libm::sincos(q[10]);
     let x317: f64 = x285 * x315;
     let x318: f64 = x288 * x314;
     let x320: f64 = x317 - x318;
@@ -222,8 +218,7 @@ pub fn right_toe_velocity(
     let x345: f64 = x310 - x339;
     let x346: f64 = x311 - x341;
     let x347: f64 = x312 - x343;
-    let x349: f64 = libm::sin(q[11]);
-    let x350: f64 = libm::cos(q[11]);
+    let (x349, x350): (f64, f64) = libm::sincos(q[11]);
     let x352: f64 = x320 * x350;
     let x353: f64 = x323 * x349;
     let x355: f64 = x352 - x353;

@@ -8,10 +8,9 @@ pub fn rnea(
     a: &[f64; crate::NV],
     out: &mut [f64; crate::NV],
 ) {
-    let mut w = [0f64; 179];
-    rnea_part_0(q, v, a, out, &mut w);
-    rnea_part_1(q, v, a, out, &mut w);
-    rnea_part_2(q, v, a, out, &mut w);
+    let from_part_0 = rnea_part_0(q, v, a, out);
+    let from_part_1 = rnea_part_1(q, v, a, out, &from_part_0);
+    rnea_part_2(q, v, a, out, &from_part_0, &from_part_1);
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -20,8 +19,7 @@ fn rnea_part_0(
     v: &[f64; crate::NV],
     a: &[f64; crate::NV],
     out: &mut [f64; crate::NV],
-    w: &mut [f64; 179],
-) {
+) -> [f64; 112] {
     let x74: f64 = q[3] * q[3];
     let x75: f64 = q[4] * q[4];
     let x78: f64 = q[3] * q[5];
@@ -33,20 +31,17 @@ fn rnea_part_0(
     let x102: f64 = x74 + x75;
     let x103: f64 = 2f64 * x102;
     let x104: f64 = 1f64 - x103;
-    let x112: f64 = libm::sin(q[7]);
-    let x113: f64 = libm::cos(q[7]);
+    let (x112, x113): (f64, f64) = libm::sincos(q[7]);
     let x115: f64 = 0.9848077400232231f64 * x113;
     let x116: f64 = 0.9848077400232231f64 * x112;
     let x118: f64 = 0.1736482513311082f64 * x113;
     let x119: f64 = 0.1736482513311082f64 * x112;
-    let x215: f64 = libm::sin(q[8]);
-    let x216: f64 = libm::cos(q[8]);
+    let (x215, x216): (f64, f64) = libm::sincos(q[8]);
     let x218: f64 = 0.4226179780676262f64 * x215;
     let x219: f64 = 0.4226179780676262f64 * x216;
     let x220: f64 = 0.9063079193155223f64 * x215;
     let x221: f64 = 0.9063079193155223f64 * x216;
-    let x295: f64 = libm::sin(q[9]);
-    let x296: f64 = libm::cos(q[9]);
+    let (x295, x296): (f64, f64) = libm::sincos(q[9]);
     let x298: f64 = 0.9659259266588012f64 * x296;
     let x299: f64 = 0.25881867051728746f64 * x295;
     let x300: f64 = x298 + x299;
@@ -54,24 +49,19 @@ fn rnea_part_0(
     let x302: f64 = 0.25881867051728746f64 * x296;
     let x304: f64 = x301 - x302;
     let x306: f64 = x302 - x301;
-    let x338: f64 = libm::sin(q[10]);
-    let x339: f64 = libm::cos(q[10]);
-    let x373: f64 = libm::sin(q[11]);
-    let x374: f64 = libm::cos(q[11]);
-    let x407: f64 = libm::sin(q[12]);
-    let x408: f64 = libm::cos(q[12]);
+    let (x338, x339): (f64, f64) = libm::sincos(q[10]);
+    let (x373, x374): (f64, f64) = libm::sincos(q[11]);
+    let (x407, x408): (f64, f64) = libm::sincos(q[12]);
     let x410: f64 = 0.9848077400232231f64 * x408;
     let x411: f64 = 0.9848077400232231f64 * x407;
     let x413: f64 = 0.1736482513311082f64 * x408;
     let x414: f64 = 0.1736482513311082f64 * x407;
-    let x461: f64 = libm::sin(q[13]);
-    let x462: f64 = libm::cos(q[13]);
+    let (x461, x462): (f64, f64) = libm::sincos(q[13]);
     let x464: f64 = 0.4226179780676262f64 * x461;
     let x465: f64 = 0.4226179780676262f64 * x462;
     let x466: f64 = 0.9063079193155223f64 * x461;
     let x467: f64 = 0.9063079193155223f64 * x462;
-    let x523: f64 = libm::sin(q[14]);
-    let x524: f64 = libm::cos(q[14]);
+    let (x523, x524): (f64, f64) = libm::sincos(q[14]);
     let x526: f64 = 0.9659259266588012f64 * x524;
     let x527: f64 = 0.25881867051728746f64 * x523;
     let x528: f64 = x526 + x527;
@@ -79,26 +69,16 @@ fn rnea_part_0(
     let x530: f64 = 0.25881867051728746f64 * x524;
     let x532: f64 = x529 - x530;
     let x534: f64 = x530 - x529;
-    let x568: f64 = libm::sin(q[15]);
-    let x569: f64 = libm::cos(q[15]);
-    let x601: f64 = libm::sin(q[16]);
-    let x602: f64 = libm::cos(q[16]);
-    let x637: f64 = libm::sin(q[17]);
-    let x638: f64 = libm::cos(q[17]);
-    let x687: f64 = libm::sin(q[18]);
-    let x688: f64 = libm::cos(q[18]);
-    let x723: f64 = libm::sin(q[19]);
-    let x724: f64 = libm::cos(q[19]);
-    let x758: f64 = libm::sin(q[20]);
-    let x759: f64 = libm::cos(q[20]);
-    let x792: f64 = libm::sin(q[21]);
-    let x793: f64 = libm::cos(q[21]);
-    let x825: f64 = libm::sin(q[22]);
-    let x826: f64 = libm::cos(q[22]);
-    let x852: f64 = libm::sin(q[23]);
-    let x853: f64 = libm::cos(q[23]);
-    let x885: f64 = libm::sin(q[24]);
-    let x886: f64 = libm::cos(q[24]);
+    let (x568, x569): (f64, f64) = libm::sincos(q[15]);
+    let (x601, x602): (f64, f64) = libm::sincos(q[16]);
+    let (x637, x638): (f64, f64) = libm::sincos(q[17]);
+    let (x687, x688): (f64, f64) = libm::sincos(q[18]);
+    let (x723, x724): (f64, f64) = libm::sincos(q[19]);
+    let (x758, x759): (f64, f64) = libm::sincos(q[20]);
+    let (x792, x793): (f64, f64) = libm::sincos(q[21]);
+    let (x825, x826): (f64, f64) = libm::sincos(q[22]);
+    let (x852, x853): (f64, f64) = libm::sincos(q[23]);
+    let (x885, x886): (f64, f64) = libm::sincos(q[24]);
     let x921: f64 = x98 * 19.62f64;
     let x922: f64 = x100 * 19.62f64;
     let x923: f64 = x104 * 9.81f64;
@@ -1274,118 +1254,120 @@ fn rnea_part_0(
     let x2401: f64 = x2328 + x2377;
     let x2402: f64 = x2366 + x2396;
     let x2403: f64 = x2367 + x2397;
-    w[0] = x112;
-    w[1] = x113;
-    w[2] = x115;
-    w[3] = x116;
-    w[4] = x118;
-    w[5] = x119;
-    w[6] = x215;
-    w[7] = x216;
-    w[8] = x218;
-    w[9] = x219;
-    w[10] = x220;
-    w[11] = x221;
-    w[12] = x300;
-    w[13] = x304;
-    w[14] = x306;
-    w[15] = x338;
-    w[16] = x339;
-    w[17] = x373;
-    w[18] = x374;
-    w[19] = x407;
-    w[20] = x408;
-    w[21] = x410;
-    w[22] = x411;
-    w[23] = x413;
-    w[24] = x414;
-    w[25] = x461;
-    w[26] = x462;
-    w[27] = x464;
-    w[28] = x465;
-    w[29] = x466;
-    w[30] = x467;
-    w[31] = x528;
-    w[32] = x532;
-    w[33] = x534;
-    w[34] = x568;
-    w[35] = x569;
-    w[36] = x601;
-    w[37] = x602;
-    w[38] = x637;
-    w[39] = x638;
-    w[40] = x687;
-    w[41] = x688;
-    w[42] = x723;
-    w[43] = x724;
-    w[44] = x758;
-    w[45] = x759;
-    w[46] = x792;
-    w[47] = x793;
-    w[48] = x825;
-    w[49] = x826;
-    w[50] = x852;
-    w[51] = x853;
-    w[52] = x885;
-    w[53] = x886;
-    w[54] = x924;
-    w[55] = x925;
-    w[56] = x926;
-    w[57] = x1068;
-    w[58] = x1069;
-    w[59] = x1070;
-    w[60] = x1071;
-    w[61] = x1072;
-    w[62] = x1073;
-    w[63] = x1337;
-    w[64] = x1338;
-    w[65] = x1339;
-    w[66] = x1340;
-    w[67] = x1341;
-    w[68] = x1342;
-    w[69] = x1580;
-    w[70] = x1581;
-    w[71] = x1582;
-    w[72] = x1583;
-    w[73] = x1584;
-    w[74] = x1585;
-    w[75] = x1791;
-    w[76] = x1792;
-    w[77] = x1793;
-    w[78] = x1794;
-    w[79] = x1795;
-    w[80] = x1796;
-    w[81] = x2000;
-    w[82] = x2001;
-    w[83] = x2002;
-    w[84] = x2003;
-    w[85] = x2004;
-    w[86] = x2005;
-    w[87] = x2160;
-    w[88] = x2161;
-    w[89] = x2162;
-    w[90] = x2163;
-    w[91] = x2164;
-    w[92] = x2165;
-    w[93] = x2175;
-    w[94] = x2182;
-    w[95] = x2186;
-    w[96] = x2191;
-    w[97] = x2198;
-    w[98] = x2199;
-    w[99] = x2220;
-    w[100] = x2233;
-    w[101] = x2240;
-    w[102] = x2241;
-    w[103] = x2242;
-    w[104] = x2243;
-    w[105] = x2368;
-    w[106] = x2398;
-    w[107] = x2399;
-    w[108] = x2400;
-    w[109] = x2401;
-    w[110] = x2402;
-    w[111] = x2403;
+    [
+        x112,
+        x113,
+        x115,
+        x116,
+        x118,
+        x119,
+        x215,
+        x216,
+        x218,
+        x219,
+        x220,
+        x221,
+        x300,
+        x304,
+        x306,
+        x338,
+        x339,
+        x373,
+        x374,
+        x407,
+        x408,
+        x410,
+        x411,
+        x413,
+        x414,
+        x461,
+        x462,
+        x464,
+        x465,
+        x466,
+        x467,
+        x528,
+        x532,
+        x534,
+        x568,
+        x569,
+        x601,
+        x602,
+        x637,
+        x638,
+        x687,
+        x688,
+        x723,
+        x724,
+        x758,
+        x759,
+        x792,
+        x793,
+        x825,
+        x826,
+        x852,
+        x853,
+        x885,
+        x886,
+        x924,
+        x925,
+        x926,
+        x1068,
+        x1069,
+        x1070,
+        x1071,
+        x1072,
+        x1073,
+        x1337,
+        x1338,
+        x1339,
+        x1340,
+        x1341,
+        x1342,
+        x1580,
+        x1581,
+        x1582,
+        x1583,
+        x1584,
+        x1585,
+        x1791,
+        x1792,
+        x1793,
+        x1794,
+        x1795,
+        x1796,
+        x2000,
+        x2001,
+        x2002,
+        x2003,
+        x2004,
+        x2005,
+        x2160,
+        x2161,
+        x2162,
+        x2163,
+        x2164,
+        x2165,
+        x2175,
+        x2182,
+        x2186,
+        x2191,
+        x2198,
+        x2199,
+        x2220,
+        x2233,
+        x2240,
+        x2241,
+        x2242,
+        x2243,
+        x2368,
+        x2398,
+        x2399,
+        x2400,
+        x2401,
+        x2402,
+        x2403,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -1394,46 +1376,46 @@ fn rnea_part_1(
     v: &[f64; crate::NV],
     a: &[f64; crate::NV],
     out: &mut [f64; crate::NV],
-    w: &mut [f64; 179],
-) {
-    let x2368: f64 = w[105];
-    let x2398: f64 = w[106];
-    let x2198: f64 = w[97];
-    let x2191: f64 = w[96];
-    let x2199: f64 = w[98];
-    let x2175: f64 = w[93];
-    let x2182: f64 = w[94];
-    let x2186: f64 = w[95];
-    let x464: f64 = w[27];
-    let x462: f64 = w[26];
-    let x466: f64 = w[29];
-    let x465: f64 = w[28];
-    let x461: f64 = w[25];
-    let x467: f64 = w[30];
-    let x2243: f64 = w[104];
-    let x2242: f64 = w[103];
-    let x2233: f64 = w[100];
-    let x2240: f64 = w[101];
-    let x2241: f64 = w[102];
-    let x2220: f64 = w[99];
-    let x528: f64 = w[31];
-    let x534: f64 = w[33];
-    let x532: f64 = w[32];
-    let x569: f64 = w[35];
-    let x568: f64 = w[34];
-    let x602: f64 = w[37];
-    let x601: f64 = w[36];
-    let x638: f64 = w[39];
-    let x637: f64 = w[38];
-    let x924: f64 = w[54];
-    let x925: f64 = w[55];
-    let x926: f64 = w[56];
-    let x688: f64 = w[41];
-    let x687: f64 = w[40];
-    let x724: f64 = w[43];
-    let x723: f64 = w[42];
-    let x759: f64 = w[45];
-    let x758: f64 = w[44];
+    from_part_0: &[f64; 112],
+) -> [f64; 82] {
+    let x2368: f64 = from_part_0[105];
+    let x2398: f64 = from_part_0[106];
+    let x2198: f64 = from_part_0[97];
+    let x2191: f64 = from_part_0[96];
+    let x2199: f64 = from_part_0[98];
+    let x2175: f64 = from_part_0[93];
+    let x2182: f64 = from_part_0[94];
+    let x2186: f64 = from_part_0[95];
+    let x464: f64 = from_part_0[27];
+    let x462: f64 = from_part_0[26];
+    let x466: f64 = from_part_0[29];
+    let x465: f64 = from_part_0[28];
+    let x461: f64 = from_part_0[25];
+    let x467: f64 = from_part_0[30];
+    let x2243: f64 = from_part_0[104];
+    let x2242: f64 = from_part_0[103];
+    let x2233: f64 = from_part_0[100];
+    let x2240: f64 = from_part_0[101];
+    let x2241: f64 = from_part_0[102];
+    let x2220: f64 = from_part_0[99];
+    let x528: f64 = from_part_0[31];
+    let x534: f64 = from_part_0[33];
+    let x532: f64 = from_part_0[32];
+    let x569: f64 = from_part_0[35];
+    let x568: f64 = from_part_0[34];
+    let x602: f64 = from_part_0[37];
+    let x601: f64 = from_part_0[36];
+    let x638: f64 = from_part_0[39];
+    let x637: f64 = from_part_0[38];
+    let x924: f64 = from_part_0[54];
+    let x925: f64 = from_part_0[55];
+    let x926: f64 = from_part_0[56];
+    let x688: f64 = from_part_0[41];
+    let x687: f64 = from_part_0[40];
+    let x724: f64 = from_part_0[43];
+    let x723: f64 = from_part_0[42];
+    let x759: f64 = from_part_0[45];
+    let x758: f64 = from_part_0[44];
     let x2404: f64 = x2368 + x2398;
     let x2405: f64 = 0.07499f64 * x2198;
     let x2407: f64 = 0.07499f64 * x2191;
@@ -2686,88 +2668,90 @@ fn rnea_part_1(
     let x3941: f64 = x3859 * 0.35839f64;
     let x3942: f64 = x3861 * 0.000038671289999999996f64;
     let x3944: f64 = x3851 * 0.020267020665f64;
-    w[55] = x2404;
-    w[93] = x2632;
-    w[94] = x2633;
-    w[95] = x2634;
-    w[96] = x2635;
-    w[97] = x2636;
-    w[98] = x2637;
-    w[99] = x2827;
-    w[100] = x2828;
-    w[101] = x2829;
-    w[102] = x2830;
-    w[103] = x2831;
-    w[104] = x2832;
-    w[105] = x3016;
-    w[106] = x3017;
-    w[112] = x3018;
-    w[113] = x3019;
-    w[114] = x3020;
-    w[115] = x3021;
-    w[116] = x3168;
-    w[117] = x3169;
-    w[118] = x3170;
-    w[119] = x3171;
-    w[120] = x3172;
-    w[121] = x3173;
-    w[122] = x3174;
-    w[123] = x3176;
-    w[124] = x3182;
-    w[125] = x3183;
-    w[126] = x3187;
-    w[127] = x3204;
-    w[128] = x3206;
-    w[129] = x3212;
-    w[130] = x3213;
-    w[131] = x3217;
-    w[132] = x3255;
-    w[133] = x3296;
-    w[134] = x3304;
-    w[135] = x3312;
-    w[136] = x3350;
-    w[137] = x3358;
-    w[138] = x3395;
-    w[139] = x3396;
-    w[140] = x3397;
-    w[141] = x3398;
-    w[142] = x3399;
-    w[143] = x3400;
-    w[144] = x3604;
-    w[145] = x3605;
-    w[146] = x3606;
-    w[147] = x3607;
-    w[148] = x3608;
-    w[149] = x3609;
-    w[150] = x3804;
-    w[151] = x3805;
-    w[152] = x3806;
-    w[153] = x3807;
-    w[154] = x3808;
-    w[155] = x3809;
-    w[156] = x3815;
-    w[157] = x3819;
-    w[158] = x3822;
-    w[159] = x3826;
-    w[160] = x3829;
-    w[161] = x3830;
-    w[162] = x3836;
-    w[163] = x3851;
-    w[164] = x3858;
-    w[165] = x3859;
-    w[166] = x3860;
-    w[167] = x3861;
-    w[168] = x3893;
-    w[169] = x3894;
-    w[170] = x3895;
-    w[171] = x3936;
-    w[172] = x3937;
-    w[173] = x3938;
-    w[174] = x3939;
-    w[175] = x3940;
-    w[176] = x3941;
-    w[177] = x3942;
-    w[178] = x3944;
+    [
+        x2404,
+        x2632,
+        x2633,
+        x2634,
+        x2635,
+        x2636,
+        x2637,
+        x2827,
+        x2828,
+        x2829,
+        x2830,
+        x2831,
+        x2832,
+        x3016,
+        x3017,
+        x3018,
+        x3019,
+        x3020,
+        x3021,
+        x3168,
+        x3169,
+        x3170,
+        x3171,
+        x3172,
+        x3173,
+        x3174,
+        x3176,
+        x3182,
+        x3183,
+        x3187,
+        x3204,
+        x3206,
+        x3212,
+        x3213,
+        x3217,
+        x3255,
+        x3296,
+        x3304,
+        x3312,
+        x3350,
+        x3358,
+        x3395,
+        x3396,
+        x3397,
+        x3398,
+        x3399,
+        x3400,
+        x3604,
+        x3605,
+        x3606,
+        x3607,
+        x3608,
+        x3609,
+        x3804,
+        x3805,
+        x3806,
+        x3807,
+        x3808,
+        x3809,
+        x3815,
+        x3819,
+        x3822,
+        x3826,
+        x3829,
+        x3830,
+        x3836,
+        x3851,
+        x3858,
+        x3859,
+        x3860,
+        x3861,
+        x3893,
+        x3894,
+        x3895,
+        x3936,
+        x3937,
+        x3938,
+        x3939,
+        x3940,
+        x3941,
+        x3942,
+        x3944,
+    ]
 }
 #[inline(never)]
 #[allow(unused_variables)]
@@ -2776,187 +2760,188 @@ fn rnea_part_2(
     v: &[f64; crate::NV],
     a: &[f64; crate::NV],
     out: &mut [f64; crate::NV],
-    w: &mut [f64; 179],
+    from_part_0: &[f64; 112],
+    from_part_1: &[f64; 82],
 ) {
-    let x3944: f64 = w[178];
-    let x3942: f64 = w[177];
-    let x3860: f64 = w[166];
-    let x3861: f64 = w[167];
-    let x3851: f64 = w[163];
-    let x3939: f64 = w[174];
-    let x3940: f64 = w[175];
-    let x3941: f64 = w[176];
-    let x3859: f64 = w[165];
-    let x3836: f64 = w[162];
-    let x3858: f64 = w[164];
-    let x3830: f64 = w[161];
-    let x3895: f64 = w[170];
-    let x3829: f64 = w[160];
-    let x3894: f64 = w[169];
-    let x3893: f64 = w[168];
-    let x3826: f64 = w[159];
-    let x3938: f64 = w[173];
-    let x3937: f64 = w[172];
-    let x3936: f64 = w[171];
-    let x3815: f64 = w[156];
-    let x3822: f64 = w[158];
-    let x3819: f64 = w[157];
-    let x3174: f64 = w[122];
-    let x3176: f64 = w[123];
-    let x3182: f64 = w[124];
-    let x3183: f64 = w[125];
-    let x793: f64 = w[47];
-    let x792: f64 = w[46];
-    let x3204: f64 = w[127];
-    let x3206: f64 = w[128];
-    let x3212: f64 = w[129];
-    let x3213: f64 = w[130];
-    let x924: f64 = w[54];
-    let x926: f64 = w[56];
-    let x3255: f64 = w[132];
-    let x3296: f64 = w[133];
-    let x3304: f64 = w[134];
-    let x3312: f64 = w[135];
-    let x3350: f64 = w[136];
-    let x3358: f64 = w[137];
-    let x3187: f64 = w[126];
-    let x826: f64 = w[49];
-    let x825: f64 = w[48];
-    let x3217: f64 = w[131];
-    let x853: f64 = w[51];
-    let x852: f64 = w[50];
-    let x886: f64 = w[53];
-    let x885: f64 = w[52];
-    let x1068: f64 = w[57];
-    let x1069: f64 = w[58];
-    let x1070: f64 = w[59];
-    let x1071: f64 = w[60];
-    let x1072: f64 = w[61];
-    let x1073: f64 = w[62];
-    let x759: f64 = w[45];
-    let x758: f64 = w[44];
-    let x3804: f64 = w[150];
-    let x3805: f64 = w[151];
-    let x3806: f64 = w[152];
-    let x3807: f64 = w[153];
-    let x3808: f64 = w[154];
-    let x3809: f64 = w[155];
-    let x724: f64 = w[43];
-    let x723: f64 = w[42];
-    let x3604: f64 = w[144];
-    let x3605: f64 = w[145];
-    let x3606: f64 = w[146];
-    let x3607: f64 = w[147];
-    let x3608: f64 = w[148];
-    let x3609: f64 = w[149];
-    let x688: f64 = w[41];
-    let x687: f64 = w[40];
-    let x3395: f64 = w[138];
-    let x3396: f64 = w[139];
-    let x3397: f64 = w[140];
-    let x3398: f64 = w[141];
-    let x3399: f64 = w[142];
-    let x3400: f64 = w[143];
-    let x638: f64 = w[39];
-    let x637: f64 = w[38];
-    let x602: f64 = w[37];
-    let x3168: f64 = w[116];
-    let x601: f64 = w[36];
-    let x3170: f64 = w[118];
-    let x3171: f64 = w[119];
-    let x3173: f64 = w[121];
-    let x3169: f64 = w[117];
-    let x3172: f64 = w[120];
-    let x3016: f64 = w[105];
-    let x3017: f64 = w[106];
-    let x3018: f64 = w[112];
-    let x3019: f64 = w[113];
-    let x3020: f64 = w[114];
-    let x3021: f64 = w[115];
-    let x569: f64 = w[35];
-    let x568: f64 = w[34];
-    let x2827: f64 = w[99];
-    let x2828: f64 = w[100];
-    let x2829: f64 = w[101];
-    let x2830: f64 = w[102];
-    let x2831: f64 = w[103];
-    let x2832: f64 = w[104];
-    let x528: f64 = w[31];
-    let x532: f64 = w[32];
-    let x534: f64 = w[33];
-    let x2632: f64 = w[93];
-    let x2633: f64 = w[94];
-    let x2634: f64 = w[95];
-    let x2635: f64 = w[96];
-    let x2636: f64 = w[97];
-    let x2637: f64 = w[98];
-    let x464: f64 = w[27];
-    let x465: f64 = w[28];
-    let x462: f64 = w[26];
-    let x461: f64 = w[25];
-    let x466: f64 = w[29];
-    let x467: f64 = w[30];
-    let x2399: f64 = w[107];
-    let x2400: f64 = w[108];
-    let x2401: f64 = w[109];
-    let x2402: f64 = w[110];
-    let x2403: f64 = w[111];
-    let x2404: f64 = w[55];
-    let x410: f64 = w[21];
-    let x411: f64 = w[22];
-    let x407: f64 = w[19];
-    let x408: f64 = w[20];
-    let x413: f64 = w[23];
-    let x414: f64 = w[24];
-    let x374: f64 = w[18];
-    let x2160: f64 = w[87];
-    let x373: f64 = w[17];
-    let x2162: f64 = w[89];
-    let x2163: f64 = w[90];
-    let x2165: f64 = w[92];
-    let x2161: f64 = w[88];
-    let x2164: f64 = w[91];
-    let x2000: f64 = w[81];
-    let x2001: f64 = w[82];
-    let x2002: f64 = w[83];
-    let x2003: f64 = w[84];
-    let x2004: f64 = w[85];
-    let x2005: f64 = w[86];
-    let x339: f64 = w[16];
-    let x338: f64 = w[15];
-    let x1791: f64 = w[75];
-    let x1792: f64 = w[76];
-    let x1793: f64 = w[77];
-    let x1794: f64 = w[78];
-    let x1795: f64 = w[79];
-    let x1796: f64 = w[80];
-    let x300: f64 = w[12];
-    let x304: f64 = w[13];
-    let x306: f64 = w[14];
-    let x1580: f64 = w[69];
-    let x1581: f64 = w[70];
-    let x1582: f64 = w[71];
-    let x1583: f64 = w[72];
-    let x1584: f64 = w[73];
-    let x1585: f64 = w[74];
-    let x218: f64 = w[8];
-    let x219: f64 = w[9];
-    let x216: f64 = w[7];
-    let x215: f64 = w[6];
-    let x220: f64 = w[10];
-    let x221: f64 = w[11];
-    let x1337: f64 = w[63];
-    let x1338: f64 = w[64];
-    let x1339: f64 = w[65];
-    let x1340: f64 = w[66];
-    let x1341: f64 = w[67];
-    let x1342: f64 = w[68];
-    let x115: f64 = w[2];
-    let x116: f64 = w[3];
-    let x112: f64 = w[0];
-    let x113: f64 = w[1];
-    let x118: f64 = w[4];
-    let x119: f64 = w[5];
+    let x3944: f64 = from_part_1[81];
+    let x3942: f64 = from_part_1[80];
+    let x3860: f64 = from_part_1[69];
+    let x3861: f64 = from_part_1[70];
+    let x3851: f64 = from_part_1[66];
+    let x3939: f64 = from_part_1[77];
+    let x3940: f64 = from_part_1[78];
+    let x3941: f64 = from_part_1[79];
+    let x3859: f64 = from_part_1[68];
+    let x3836: f64 = from_part_1[65];
+    let x3858: f64 = from_part_1[67];
+    let x3830: f64 = from_part_1[64];
+    let x3895: f64 = from_part_1[73];
+    let x3829: f64 = from_part_1[63];
+    let x3894: f64 = from_part_1[72];
+    let x3893: f64 = from_part_1[71];
+    let x3826: f64 = from_part_1[62];
+    let x3938: f64 = from_part_1[76];
+    let x3937: f64 = from_part_1[75];
+    let x3936: f64 = from_part_1[74];
+    let x3815: f64 = from_part_1[59];
+    let x3822: f64 = from_part_1[61];
+    let x3819: f64 = from_part_1[60];
+    let x3174: f64 = from_part_1[25];
+    let x3176: f64 = from_part_1[26];
+    let x3182: f64 = from_part_1[27];
+    let x3183: f64 = from_part_1[28];
+    let x793: f64 = from_part_0[47];
+    let x792: f64 = from_part_0[46];
+    let x3204: f64 = from_part_1[30];
+    let x3206: f64 = from_part_1[31];
+    let x3212: f64 = from_part_1[32];
+    let x3213: f64 = from_part_1[33];
+    let x924: f64 = from_part_0[54];
+    let x926: f64 = from_part_0[56];
+    let x3255: f64 = from_part_1[35];
+    let x3296: f64 = from_part_1[36];
+    let x3304: f64 = from_part_1[37];
+    let x3312: f64 = from_part_1[38];
+    let x3350: f64 = from_part_1[39];
+    let x3358: f64 = from_part_1[40];
+    let x3187: f64 = from_part_1[29];
+    let x826: f64 = from_part_0[49];
+    let x825: f64 = from_part_0[48];
+    let x3217: f64 = from_part_1[34];
+    let x853: f64 = from_part_0[51];
+    let x852: f64 = from_part_0[50];
+    let x886: f64 = from_part_0[53];
+    let x885: f64 = from_part_0[52];
+    let x1068: f64 = from_part_0[57];
+    let x1069: f64 = from_part_0[58];
+    let x1070: f64 = from_part_0[59];
+    let x1071: f64 = from_part_0[60];
+    let x1072: f64 = from_part_0[61];
+    let x1073: f64 = from_part_0[62];
+    let x759: f64 = from_part_0[45];
+    let x758: f64 = from_part_0[44];
+    let x3804: f64 = from_part_1[53];
+    let x3805: f64 = from_part_1[54];
+    let x3806: f64 = from_part_1[55];
+    let x3807: f64 = from_part_1[56];
+    let x3808: f64 = from_part_1[57];
+    let x3809: f64 = from_part_1[58];
+    let x724: f64 = from_part_0[43];
+    let x723: f64 = from_part_0[42];
+    let x3604: f64 = from_part_1[47];
+    let x3605: f64 = from_part_1[48];
+    let x3606: f64 = from_part_1[49];
+    let x3607: f64 = from_part_1[50];
+    let x3608: f64 = from_part_1[51];
+    let x3609: f64 = from_part_1[52];
+    let x688: f64 = from_part_0[41];
+    let x687: f64 = from_part_0[40];
+    let x3395: f64 = from_part_1[41];
+    let x3396: f64 = from_part_1[42];
+    let x3397: f64 = from_part_1[43];
+    let x3398: f64 = from_part_1[44];
+    let x3399: f64 = from_part_1[45];
+    let x3400: f64 = from_part_1[46];
+    let x638: f64 = from_part_0[39];
+    let x637: f64 = from_part_0[38];
+    let x602: f64 = from_part_0[37];
+    let x3168: f64 = from_part_1[19];
+    let x601: f64 = from_part_0[36];
+    let x3170: f64 = from_part_1[21];
+    let x3171: f64 = from_part_1[22];
+    let x3173: f64 = from_part_1[24];
+    let x3169: f64 = from_part_1[20];
+    let x3172: f64 = from_part_1[23];
+    let x3016: f64 = from_part_1[13];
+    let x3017: f64 = from_part_1[14];
+    let x3018: f64 = from_part_1[15];
+    let x3019: f64 = from_part_1[16];
+    let x3020: f64 = from_part_1[17];
+    let x3021: f64 = from_part_1[18];
+    let x569: f64 = from_part_0[35];
+    let x568: f64 = from_part_0[34];
+    let x2827: f64 = from_part_1[7];
+    let x2828: f64 = from_part_1[8];
+    let x2829: f64 = from_part_1[9];
+    let x2830: f64 = from_part_1[10];
+    let x2831: f64 = from_part_1[11];
+    let x2832: f64 = from_part_1[12];
+    let x528: f64 = from_part_0[31];
+    let x532: f64 = from_part_0[32];
+    let x534: f64 = from_part_0[33];
+    let x2632: f64 = from_part_1[1];
+    let x2633: f64 = from_part_1[2];
+    let x2634: f64 = from_part_1[3];
+    let x2635: f64 = from_part_1[4];
+    let x2636: f64 = from_part_1[5];
+    let x2637: f64 = from_part_1[6];
+    let x464: f64 = from_part_0[27];
+    let x465: f64 = from_part_0[28];
+    let x462: f64 = from_part_0[26];
+    let x461: f64 = from_part_0[25];
+    let x466: f64 = from_part_0[29];
+    let x467: f64 = from_part_0[30];
+    let x2399: f64 = from_part_0[107];
+    let x2400: f64 = from_part_0[108];
+    let x2401: f64 = from_part_0[109];
+    let x2402: f64 = from_part_0[110];
+    let x2403: f64 = from_part_0[111];
+    let x2404: f64 = from_part_1[0];
+    let x410: f64 = from_part_0[21];
+    let x411: f64 = from_part_0[22];
+    let x407: f64 = from_part_0[19];
+    let x408: f64 = from_part_0[20];
+    let x413: f64 = from_part_0[23];
+    let x414: f64 = from_part_0[24];
+    let x374: f64 = from_part_0[18];
+    let x2160: f64 = from_part_0[87];
+    let x373: f64 = from_part_0[17];
+    let x2162: f64 = from_part_0[89];
+    let x2163: f64 = from_part_0[90];
+    let x2165: f64 = from_part_0[92];
+    let x2161: f64 = from_part_0[88];
+    let x2164: f64 = from_part_0[91];
+    let x2000: f64 = from_part_0[81];
+    let x2001: f64 = from_part_0[82];
+    let x2002: f64 = from_part_0[83];
+    let x2003: f64 = from_part_0[84];
+    let x2004: f64 = from_part_0[85];
+    let x2005: f64 = from_part_0[86];
+    let x339: f64 = from_part_0[16];
+    let x338: f64 = from_part_0[15];
+    let x1791: f64 = from_part_0[75];
+    let x1792: f64 = from_part_0[76];
+    let x1793: f64 = from_part_0[77];
+    let x1794: f64 = from_part_0[78];
+    let x1795: f64 = from_part_0[79];
+    let x1796: f64 = from_part_0[80];
+    let x300: f64 = from_part_0[12];
+    let x304: f64 = from_part_0[13];
+    let x306: f64 = from_part_0[14];
+    let x1580: f64 = from_part_0[69];
+    let x1581: f64 = from_part_0[70];
+    let x1582: f64 = from_part_0[71];
+    let x1583: f64 = from_part_0[72];
+    let x1584: f64 = from_part_0[73];
+    let x1585: f64 = from_part_0[74];
+    let x218: f64 = from_part_0[8];
+    let x219: f64 = from_part_0[9];
+    let x216: f64 = from_part_0[7];
+    let x215: f64 = from_part_0[6];
+    let x220: f64 = from_part_0[10];
+    let x221: f64 = from_part_0[11];
+    let x1337: f64 = from_part_0[63];
+    let x1338: f64 = from_part_0[64];
+    let x1339: f64 = from_part_0[65];
+    let x1340: f64 = from_part_0[66];
+    let x1341: f64 = from_part_0[67];
+    let x1342: f64 = from_part_0[68];
+    let x115: f64 = from_part_0[2];
+    let x116: f64 = from_part_0[3];
+    let x112: f64 = from_part_0[0];
+    let x113: f64 = from_part_0[1];
+    let x118: f64 = from_part_0[4];
+    let x119: f64 = from_part_0[5];
     let x3946: f64 = x3944 - x3942;
     let x3947: f64 = x3860 * 0.020267020665f64;
     let x3949: f64 = x3861 * 0.002075637942f64;
