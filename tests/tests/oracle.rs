@@ -227,7 +227,8 @@ fn armature_enters_the_mass_matrix_only(model: &Model, rng: &mut Rng) {
 }
 
 /// Free flight (no gravity, no torque) conserves h_G along a trajectory integrated with ABA:
-/// classical RK4 on the embedding (p, R ∈ ℝ⁹, joints, v), 0.1 s in 20 steps.
+/// classical RK4 on the embedding (p, R ∈ ℝ⁹, joints, v) over 0.1 s; the drift must be below 1e-9
+/// or shrink like RK4's truncation error (≥ 8× from 20 to 40 steps), and below 1e-6 in any case.
 fn free_flight_conserves_momentum(model: &Model, rng: &mut Rng) {
     let mut weightless = model.clone();
     weightless.gravity = Vector3([0.0; 3]);
@@ -256,26 +257,29 @@ fn free_flight_conserves_momentum(model: &Model, rng: &mut Rng) {
         out
     };
     let base = kinematics::base_placement(&q);
-    let mut y: Vec<f64> = q[0..3].to_vec();
-    y.extend(base.rotation.0.iter().flatten());
-    y.extend_from_slice(&q[7..]);
-    y.extend_from_slice(&v);
-    let axpy = |x: &[f64], s: f64, d: &[f64]| -> Vec<f64> {
-        x.iter().zip(d).map(|(a, b)| a + s * b).collect()
-    };
-    let dt = 0.005;
-    for _ in 0..20 {
-        let k1 = rate(&y);
-        let k2 = rate(&axpy(&y, dt / 2.0, &k1));
-        let k3 = rate(&axpy(&y, dt / 2.0, &k2));
-        let k4 = rate(&axpy(&y, dt, &k3));
-        for i in 0..y.len() {
-            y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    let mut y0: Vec<f64> = q[0..3].to_vec();
+    y0.extend(base.rotation.0.iter().flatten());
+    y0.extend_from_slice(&q[7..]);
+    y0.extend_from_slice(&v);
+    let axpy = |x: &[f64], s: f64, d: &[f64]| -> Vec<f64> { x.iter().zip(d).map(|(a, b)| a + s * b).collect() };
+    let drift = |steps: usize| -> f64 {
+        let dt = 0.1 / steps as f64;
+        let mut y = y0.clone();
+        for _ in 0..steps {
+            let k1 = rate(&y);
+            let k2 = rate(&axpy(&y, dt / 2.0, &k1));
+            let k3 = rate(&axpy(&y, dt / 2.0, &k2));
+            let k4 = rate(&axpy(&y, dt, &k3));
+            for i in 0..y.len() {
+                y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
         }
-    }
-    let h1 = centroidal::centroidal_momentum(&weightless, &to_q(&y), &y[12 + nj..]).to_array();
-    let e = relative_error(&h1, &h0, 1.0);
-    assert!(e < 1e-8, "h_G drift in free flight: {e:e}");
+        let h1 = centroidal::centroidal_momentum(&weightless, &to_q(&y), &y[12 + nj..]).to_array();
+        relative_error(&h1, &h0, 1.0)
+    };
+    // RK4's truncation error shrinks 16× when the step halves; a dynamics error does not shrink.
+    let (coarse, fine) = (drift(20), drift(40));
+    assert!(fine < 1e-6 && fine <= (coarse / 8.0).max(1e-9), "h_G drift in free flight: {coarse:e} (20 steps), {fine:e} (40 steps)");
 }
 
 /// One proptest per check, in module `cases`, named after the check.
