@@ -20,15 +20,44 @@ macro_rules! bench_all {
     ($group:expr, $m:ident, $T:ty, $q:expr, $v:expr, $a:expr) => {{
         let (q, v, a): ([$T; NQ], [$T; NV], [$T; NV]) = ($q, $v, $a);
         let g = &mut $group;
-        g.bench_function("centroidal_map", |b| { let mut o = [[0.0; NV]; 6]; b.iter(|| $m::centroidal_map(black_box(&q), &mut o)) });
-        g.bench_function("centroidal_map_time_variation", |b| { let mut o = [[0.0; NV]; 6]; b.iter(|| $m::centroidal_map_time_variation(black_box(&q), black_box(&v), &mut o)) });
-        g.bench_function("centroidal_map_and_time_variation", |b| { let (mut m, mut r) = ([[0.0; NV]; 6], [[0.0; NV]; 6]); b.iter(|| $m::centroidal_map_and_time_variation(black_box(&q), black_box(&v), &mut m, &mut r)) });
-        g.bench_function("centroidal_momentum", |b| { let mut o = [0.0; 6]; b.iter(|| $m::centroidal_momentum(black_box(&q), black_box(&v), &mut o)) });
-        g.bench_function("center_of_mass", |b| { let mut o = [0.0; 3]; b.iter(|| $m::center_of_mass(black_box(&q), &mut o)) });
-        g.bench_function("mass_matrix", |b| { let mut o = [[0.0; NV]; NV]; b.iter(|| $m::mass_matrix(black_box(&q), &mut o)) });
-        g.bench_function("rnea", |b| { let mut o = [0.0; NV]; b.iter(|| $m::rnea(black_box(&q), black_box(&v), black_box(&a), &mut o)) });
-        g.bench_function("aba", |b| { let mut o = [0.0; NV]; b.iter(|| $m::aba(black_box(&q), black_box(&v), black_box(&a), &mut o)) });
-        g.bench_function("right_toe_jacobian", |b| { let mut o = [[0.0; NV]; 6]; b.iter(|| $m::right_toe_jacobian(black_box(&q), &mut o)) });
+        g.bench_function("centroidal_map", |b| {
+            let mut o = [[0.0; NV]; 6];
+            b.iter(|| $m::centroidal_map(black_box(&q), &mut o))
+        });
+        g.bench_function("centroidal_map_time_variation", |b| {
+            let mut o = [[0.0; NV]; 6];
+            b.iter(|| $m::centroidal_map_time_variation(black_box(&q), black_box(&v), &mut o))
+        });
+        g.bench_function("centroidal_map_and_time_variation", |b| {
+            let (mut m, mut r) = ([[0.0; NV]; 6], [[0.0; NV]; 6]);
+            b.iter(|| {
+                $m::centroidal_map_and_time_variation(black_box(&q), black_box(&v), &mut m, &mut r)
+            })
+        });
+        g.bench_function("centroidal_momentum", |b| {
+            let mut o = [0.0; 6];
+            b.iter(|| $m::centroidal_momentum(black_box(&q), black_box(&v), &mut o))
+        });
+        g.bench_function("center_of_mass", |b| {
+            let mut o = [0.0; 3];
+            b.iter(|| $m::center_of_mass(black_box(&q), &mut o))
+        });
+        g.bench_function("mass_matrix", |b| {
+            let mut o = [[0.0; NV]; NV];
+            b.iter(|| $m::mass_matrix(black_box(&q), &mut o))
+        });
+        g.bench_function("rnea", |b| {
+            let mut o = [0.0; NV];
+            b.iter(|| $m::rnea(black_box(&q), black_box(&v), black_box(&a), &mut o))
+        });
+        g.bench_function("aba", |b| {
+            let mut o = [0.0; NV];
+            b.iter(|| $m::aba(black_box(&q), black_box(&v), black_box(&a), &mut o))
+        });
+        g.bench_function("right_toe_jacobian", |b| {
+            let mut o = [[0.0; NV]; 6];
+            b.iter(|| $m::right_toe_jacobian(black_box(&q), &mut o))
+        });
     }};
 }
 
@@ -38,7 +67,14 @@ fn bench(c: &mut Criterion) {
     bench_all!(g, g64, f64, q, v, a);
     g.finish();
     let mut g = c.benchmark_group("generated_f32");
-    bench_all!(g, g32, f32, q.map(|x| x as f32), v.map(|x| x as f32), a.map(|x| x as f32));
+    bench_all!(
+        g,
+        g32,
+        f32,
+        q.map(|x| x as f32),
+        v.map(|x| x as f32),
+        a.map(|x| x as f32)
+    );
     g.finish();
 }
 

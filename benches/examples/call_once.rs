@@ -14,11 +14,26 @@ fn main() {
     for k in 0..n {
         q[7] = k as f64 * 1e-3;
         match args[1].as_str() {
-            "centroidal_map" => { g::centroidal_map(&q, &mut m6); s += m6[3][7]; }
-            "mass_matrix" => { g::mass_matrix(&q, &mut mm); s += mm[7][7]; }
-            "aba" => { g::aba(&q, &v, &v, &mut o); s += o[7]; }
-            "rnea" => { g::rnea(&q, &v, &v, &mut o); s += o[7]; }
-            "sincos" => { let (a, b) = libm::sincos(q[7]); s += a + b; }
+            "centroidal_map" => {
+                g::centroidal_map(&q, &mut m6);
+                s += m6[3][7];
+            }
+            "mass_matrix" => {
+                g::mass_matrix(&q, &mut mm);
+                s += mm[7][7];
+            }
+            "aba" => {
+                g::aba(&q, &v, &v, &mut o);
+                s += o[7];
+            }
+            "rnea" => {
+                g::rnea(&q, &v, &v, &mut o);
+                s += o[7];
+            }
+            "sincos" => {
+                let (a, b) = libm::sincos(q[7]);
+                s += a + b;
+            }
             _ => panic!(),
         }
     }

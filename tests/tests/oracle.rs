@@ -261,7 +261,9 @@ fn free_flight_conserves_momentum(model: &Model, rng: &mut Rng) {
     y0.extend(base.rotation.0.iter().flatten());
     y0.extend_from_slice(&q[7..]);
     y0.extend_from_slice(&v);
-    let axpy = |x: &[f64], s: f64, d: &[f64]| -> Vec<f64> { x.iter().zip(d).map(|(a, b)| a + s * b).collect() };
+    let axpy = |x: &[f64], s: f64, d: &[f64]| -> Vec<f64> {
+        x.iter().zip(d).map(|(a, b)| a + s * b).collect()
+    };
     let drift = |steps: usize| -> f64 {
         let dt = 0.1 / steps as f64;
         let mut y = y0.clone();
@@ -279,7 +281,10 @@ fn free_flight_conserves_momentum(model: &Model, rng: &mut Rng) {
     };
     // RK4's truncation error shrinks 16× when the step halves; a dynamics error does not shrink.
     let (coarse, fine) = (drift(20), drift(40));
-    assert!(fine < 1e-6 && fine <= (coarse / 8.0).max(1e-9), "h_G drift in free flight: {coarse:e} (20 steps), {fine:e} (40 steps)");
+    assert!(
+        fine < 1e-6 && fine <= (coarse / 8.0).max(1e-9),
+        "h_G drift in free flight: {coarse:e} (20 steps), {fine:e} (40 steps)"
+    );
 }
 
 /// One proptest per check, in module `cases`, named after the check.

@@ -122,6 +122,9 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
     let t = ident(p.type_name());
     let live = f.live();
     let nodes = f.graph.nodes();
+    // Creation order (the algorithm's order). Measured with callgrind on the humanoid: a depth-first
+    // schedule from the outputs executes 4–12 % more instructions (A_G 7232 vs 6483, ABA 18071 vs
+    // 16428 per call), so the graph's own order is kept.
     let operations: Vec<usize> = (0..nodes.len())
         .filter(|&i| live[i] && is_operation(&nodes[i]))
         .collect();
@@ -133,7 +136,8 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
     }
     // sin and cos of the same angle come from one `sincos` call (one argument reduction), emitted
     // where the first of the two is; the second lives in the same part.
-    let mut trig_of: std::collections::HashMap<NodeId, (Option<usize>, Option<usize>)> = Default::default();
+    let mut trig_of: std::collections::HashMap<NodeId, (Option<usize>, Option<usize>)> =
+        Default::default();
     for &i in &operations {
         match nodes[i] {
             Node::Sin(a) => trig_of.entry(a).or_default().0 = Some(i),
@@ -143,9 +147,17 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
     }
     let mut sincos_pair: std::collections::HashMap<usize, (usize, usize)> = Default::default();
     let mut second_of_pair = vec![false; nodes.len()];
+    let mut position = vec![usize::MAX; nodes.len()];
+    for (k, &i) in operations.iter().enumerate() {
+        position[i] = k;
+    }
     for (&_, &(sin, cos)) in &trig_of {
         if let (Some(s), Some(c)) = (sin, cos) {
-            let (first, second) = (s.min(c), s.max(c));
+            let (first, second) = if position[s] < position[c] {
+                (s, c)
+            } else {
+                (c, s)
+            };
             sincos_pair.insert(first, (s, c));
             second_of_pair[second] = true;
             part_of[second] = part_of[first];
@@ -229,7 +241,9 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
                 }
                 if let Some(&(s, c)) = sincos_pair.get(&i) {
                     let (vs, vc) = (ident(&format!("x{s}")), ident(&format!("x{c}")));
-                    let Node::Sin(angle) = nodes[s] else { unreachable!("sin node") };
+                    let Node::Sin(angle) = nodes[s] else {
+                        unreachable!("sin node")
+                    };
                     let (func, angle) = (p.libm("sincos"), operand(f, angle, p));
                     body.push(quote!(let (#vs, #vc): (#t, #t) = #func(#angle);));
                     continue;
@@ -264,7 +278,9 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
             }
         };
     }
-    let part_names: Vec<Ident> = (0..parts).map(|k| ident(&format!("{}_part_{k}", f.name))).collect();
+    let part_names: Vec<Ident> = (0..parts)
+        .map(|k| ident(&format!("{}_part_{k}", f.name)))
+        .collect();
     let part_items = (0..parts).map(|k| {
         let part = &part_names[k];
         let body = &bodies[k];
