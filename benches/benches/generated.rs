@@ -78,5 +78,40 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench);
+/// CMM + dCMM (fused) over 4096 environments, f32: a scalar loop against the `f32x8` batch.
+fn bench_batch(c: &mut Criterion) {
+    const N: usize = 4096;
+    let (q, v, _) = state();
+    let q: Vec<[f32; NQ]> = (0..N)
+        .map(|k| {
+            let mut x = q.map(|e| e as f32);
+            x[7] += k as f32 * 1e-4;
+            x
+        })
+        .collect();
+    let v: Vec<[f32; NV]> = vec![v.map(|e| e as f32); N];
+    let (mut map, mut rate) = (vec![[[0.0f32; NV]; 6]; N], vec![[[0.0f32; NV]; 6]; N]);
+    let mut g = c.benchmark_group("cmm_and_dcmm_4096_envs_f32");
+    g.throughput(criterion::Throughput::Elements(N as u64));
+    g.bench_function("scalar_loop", |b| {
+        b.iter(|| {
+            for k in 0..N {
+                g32::centroidal_map_and_time_variation(&q[k], &v[k], &mut map[k], &mut rate[k]);
+            }
+        })
+    });
+    g.bench_function("batch_f32x8", |b| {
+        b.iter(|| {
+            humanoid_dynamics::batch::f32::centroidal_map_and_time_variation(
+                black_box(&q),
+                &v,
+                &mut map,
+                &mut rate,
+            )
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, bench_batch);
 criterion_main!(benches);

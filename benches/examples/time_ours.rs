@@ -4,7 +4,7 @@
 //! method and the same command line:
 //!
 //! * `time_ours time [FUNCTION...]` — per function: calibrate a loop of K calls to ~2 ms, run it 31
-//!   times, print the median ns per call as JSON `{function: ns}` (all functions if none given);
+//!   times (same method as `bench_time` in `benches/compare/bench_common.h`), print the median ns per call as JSON `{function: ns}` (all functions if none given);
 //! * `time_ours count FUNCTION N` — call FUNCTION N times (for `valgrind --tool=callgrind`);
 //! * `time_ours check` — outputs at state 0 as JSON `{function: [values, row-major]}`;
 //! * `time_ours list` — the function names.
@@ -18,6 +18,7 @@ use std::time::Instant;
 const NSTATES: usize = 64;
 const REPS: usize = 31;
 const TARGET_NS: f64 = 2.0e6;
+const CAL_NS: f64 = 0.5e6;
 
 const FUNCTIONS: [&str; 8] = [
     "centroidal_map",
@@ -154,16 +155,22 @@ fn run_loop(f: usize, st: &[State], o: &mut Out, k: usize, sink: &mut f64) -> f6
     dt
 }
 
-/// Calibrate K so that one loop takes ~2 ms, then the median over 31 loops of ns per call.
+/// K doubled until one loop takes >= 0.5 ms, then scaled so that a loop takes ~2 ms (from the fastest
+/// of 3 loops, robust to preemption); the median over 31 loops of ns per call.
 fn time_fn(f: usize, st: &[State], o: &mut Out, sink: &mut f64) -> f64 {
     let mut k = 1usize;
-    let k = loop {
-        let dt = run_loop(f, st, o, k, sink);
-        if dt >= TARGET_NS {
-            break ((k as f64 * TARGET_NS / dt).round() as usize).max(1);
+    let mut dt;
+    loop {
+        dt = run_loop(f, st, o, k, sink);
+        if dt >= CAL_NS {
+            break;
         }
         k *= 2;
-    };
+    }
+    for _ in 0..2 {
+        dt = dt.min(run_loop(f, st, o, k, sink));
+    }
+    let k = ((k as f64 * TARGET_NS / dt).round() as usize).max(1);
     let mut per_call: Vec<f64> = (0..REPS)
         .map(|_| run_loop(f, st, o, k, sink) / k as f64)
         .collect();

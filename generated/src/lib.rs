@@ -2,7 +2,9 @@
 //! (do not edit). Straight-line code: no loops, no heap, no panics, no `unsafe`, `no_std`, `libm` only.
 //!
 //! Modules [`f64`] and [`f32`] hold the same functions in each precision. Every function takes
-//! fixed-size arrays and writes its result into `out` (row-major, `out[row][col]`).
+//! fixed-size arrays and writes its result into `out` (row-major, `out[row][col]`). With the
+//! feature `simd`, `f32x8` holds them again on `wide::f32x8` values, one environment per lane
+//! (structure of arrays), and `batch` runs them over slices of environments.
 //!
 //! # Conventions (Pinocchio's)
 //! - `q` (length [`NQ`]) = `[p_base (3, world frame, m), base quaternion (x, y, z, w), joint positions]`;
@@ -55,6 +57,11 @@
 
 pub mod f32;
 pub mod f64;
+/// Slices of environments through the SIMD lanes: `batch::f32::*`, 8 environments per `f32x8` (feature `simd`).
+#[cfg(feature = "simd")]
+pub mod batch;
+#[cfg(feature = "simd")]
+pub mod f32x8;
 
 /// Robot name (URDF `<robot name>`).
 pub const ROBOT_NAME: &str = "humanoid";

@@ -261,3 +261,75 @@ fn print_f32_error_distribution() {
         println!("{k:40} {v:.2e}");
     }
 }
+
+/// The SIMD batch path (feature `simd`: `batch::f32`, 8 environments per `f32x8`) against the
+/// reference, on 13 environments (one full group of 8 and a padded group of 5).
+#[test]
+fn simd_batches_match_reference() {
+    use humanoid_dynamics::batch::f32 as b;
+    let model = humanoid();
+    let mut rng = Rng::new(42);
+    let round = |x: Vec<f64>| -> Vec<f64> { x.iter().map(|&e| e as f32 as f64).collect() };
+    let states: Vec<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> = (0..13)
+        .map(|_| {
+            let (q, v, a) = random_state(&model, &mut rng);
+            let (q, v, a) = (round(q), round(v), round(a));
+            let tau = round(rnea(&model, &q, &v, &a));
+            (q, v, a, tau)
+        })
+        .collect();
+    let q: Vec<[f32; NQ]> = states.iter().map(|s| arr32(&s.0)).collect();
+    let v: Vec<[f32; NV]> = states.iter().map(|s| arr32(&s.1)).collect();
+    let a: Vec<[f32; NV]> = states.iter().map(|s| arr32(&s.2)).collect();
+    let tau: Vec<[f32; NV]> = states.iter().map(|s| arr32(&s.3)).collect();
+    let n = states.len();
+    let check = |name: &str, got: Vec<Vec<f64>>, bound: f64| {
+        for (k, (qs, vs, as_, ts)) in states.iter().enumerate() {
+            let expected = oracle_tests::reference_output(&model, name, qs, vs, as_, ts);
+            let e = relative_error(&got[k], &expected, 1e-300);
+            assert!(e <= bound, "batch {name}, environment {k}: {e:e}");
+        }
+    };
+    let mut m6 = vec![[[0.0f32; NV]; 6]; n];
+    let mut m6b = vec![[[0.0f32; NV]; 6]; n];
+    assert_eq!(b::centroidal_map(&q, &mut m6), n);
+    check("centroidal_map", m6.iter().map(up_m).collect(), 1e-5);
+    assert_eq!(b::centroidal_map_time_variation(&q, &v, &mut m6), n);
+    check(
+        "centroidal_map_time_variation",
+        m6.iter().map(up_m).collect(),
+        1e-5,
+    );
+    assert_eq!(
+        b::centroidal_map_and_time_variation(&q, &v, &mut m6, &mut m6b),
+        n
+    );
+    check(
+        "centroidal_map_and_time_variation",
+        m6.iter()
+            .zip(&m6b)
+            .map(|(x, y)| [up_m(x), up_m(y)].concat())
+            .collect(),
+        1e-5,
+    );
+    let mut v6 = vec![[0.0f32; 6]; n];
+    assert_eq!(b::centroidal_momentum(&q, &v, &mut v6), n);
+    check("centroidal_momentum", v6.iter().map(up).collect(), 1e-5);
+    let mut v3 = vec![[0.0f32; 3]; n];
+    assert_eq!(b::center_of_mass(&q, &mut v3), n);
+    check("center_of_mass", v3.iter().map(up).collect(), 1e-5);
+    let mut mm = vec![[[0.0f32; NV]; NV]; n];
+    assert_eq!(b::mass_matrix(&q, &mut mm), n);
+    check("mass_matrix", mm.iter().map(up_m).collect(), 1e-5);
+    let mut vn = vec![[0.0f32; NV]; n];
+    assert_eq!(b::rnea(&q, &v, &a, &mut vn), n);
+    check("rnea", vn.iter().map(up).collect(), 1e-5);
+    assert_eq!(b::aba(&q, &v, &tau, &mut vn), n);
+    check("aba", vn.iter().map(up).collect(), 1e-4);
+    assert_eq!(b::right_toe_jacobian(&q, &mut m6), n);
+    check("right_toe_jacobian", m6.iter().map(up_m).collect(), 1e-5);
+    // Slices of different lengths: the shortest decides, nothing is written past it.
+    let mut short = vec![[[7.0f32; NV]; 6]; 3];
+    assert_eq!(b::centroidal_map(&q, &mut short), 3);
+    assert_eq!(b::centroidal_map(&q[..0], &mut short), 0);
+}

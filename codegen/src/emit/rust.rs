@@ -5,40 +5,89 @@ use crate::symbolic::{Function, Node, NodeId};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 
-/// The floating-point type of an emitted module.
+/// The number type of an emitted module.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Precision {
-    /// `f64`, `libm::{sin, cos, sqrt}`.
+    /// `f64`, `libm::{sincos, sin, cos, sqrt}`.
     F64,
-    /// `f32`, `libm::{sinf, cosf, sqrtf}`; constants rounded to the nearest `f32`.
+    /// `f32`, `libm::{sincosf, sinf, cosf, sqrtf}`; constants rounded to the nearest `f32`.
     F32,
+    /// `wide::f64x4`: four environments per value, one per SIMD lane (structure of arrays).
+    F64x4,
+    /// `wide::f32x8`: eight environments per value, one per SIMD lane.
+    F32x8,
 }
 
 impl Precision {
-    /// `f64` or `f32`.
+    /// Every precision the crate emits, in order. (`F64x4` is supported by the emitter but not emitted:
+    /// it would add another ~40 s to the crate's build for a lane type nobody uses yet.)
+    pub const ALL: [Precision; 3] = [Precision::F64, Precision::F32, Precision::F32x8];
+
+    /// The module name: `f64`, `f32`, `f64x4`, `f32x8`.
     pub fn type_name(&self) -> &'static str {
         match self {
             Precision::F64 => "f64",
             Precision::F32 => "f32",
+            Precision::F64x4 => "f64x4",
+            Precision::F32x8 => "f32x8",
+        }
+    }
+    /// Whether values are SIMD lanes (`wide`).
+    pub fn is_simd(&self) -> bool {
+        matches!(self, Precision::F64x4 | Precision::F32x8)
+    }
+    /// The scalar of one lane.
+    pub fn scalar(&self) -> Precision {
+        match self {
+            Precision::F64 | Precision::F64x4 => Precision::F64,
+            Precision::F32 | Precision::F32x8 => Precision::F32,
+        }
+    }
+    /// The Rust type of a value.
+    pub fn type_tokens(&self) -> TokenStream {
+        let name = ident(self.type_name());
+        if self.is_simd() {
+            quote!(wide::#name)
+        } else {
+            quote!(#name)
         }
     }
     fn literal(&self, x: f64) -> TokenStream {
-        let lit = match self {
+        let lit = match self.scalar() {
             Precision::F64 => Literal::f64_suffixed(x.abs()),
-            Precision::F32 => Literal::f32_suffixed((x as f32).abs()),
+            _ => Literal::f32_suffixed((x as f32).abs()),
         };
-        if x.is_sign_negative() {
+        let lit = if x.is_sign_negative() {
             quote!((-#lit))
         } else {
             quote!(#lit)
+        };
+        if self.is_simd() {
+            let t = self.type_tokens();
+            quote!(#t::splat(#lit))
+        } else {
+            lit
         }
     }
-    fn libm(&self, f: &str) -> TokenStream {
+    /// `sin`, `cos` or `sqrt` of `a`.
+    fn unary(&self, f: &str, a: TokenStream) -> TokenStream {
+        if self.is_simd() {
+            let m = ident(f);
+            return quote!(#a.#m());
+        }
         let name = match self {
             Precision::F64 => ident(f),
-            Precision::F32 => ident(&format!("{f}f")),
+            _ => ident(&format!("{f}f")),
         };
-        quote!(libm::#name)
+        quote!(libm::#name(#a))
+    }
+    /// `(sin a, cos a)` from one argument reduction.
+    fn sincos(&self, a: TokenStream) -> TokenStream {
+        match self {
+            Precision::F64 => quote!(libm::sincos(#a)),
+            Precision::F32 => quote!(libm::sincosf(#a)),
+            _ => quote!(#a.sin_cos()),
+        }
     }
 }
 
@@ -77,13 +126,12 @@ fn expression(f: &Function, node: Node, p: Precision) -> TokenStream {
             quote!(-#a)
         }
         Node::Sin(a) | Node::Cos(a) | Node::Sqrt(a) => {
-            let func = p.libm(match node {
+            let name = match node {
                 Node::Sin(_) => "sin",
                 Node::Cos(_) => "cos",
                 _ => "sqrt",
-            });
-            let a = o(a);
-            quote!(#func(#a))
+            };
+            p.unary(name, o(a))
         }
         Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
             let (a, b) = (o(a), o(b));
@@ -119,7 +167,7 @@ fn output_write(out: &crate::symbolic::Output, k: usize, value: TokenStream) -> 
 
 /// The function as Rust items: the public function and, when it is long, its parts.
 pub fn function_item(f: &Function, p: Precision) -> TokenStream {
-    let t = ident(p.type_name());
+    let t = p.type_tokens();
     let live = f.live();
     let nodes = f.graph.nodes();
     // Creation order (the algorithm's order). Measured with callgrind on the humanoid: a depth-first
@@ -244,8 +292,8 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
                     let Node::Sin(angle) = nodes[s] else {
                         unreachable!("sin node")
                     };
-                    let (func, angle) = (p.libm("sincos"), operand(f, angle, p));
-                    body.push(quote!(let (#vs, #vc): (#t, #t) = #func(#angle);));
+                    let call = p.sincos(operand(f, angle, p));
+                    body.push(quote!(let (#vs, #vc): (#t, #t) = #call;));
                     continue;
                 }
                 let var = ident(&format!("x{i}"));

@@ -1,0 +1,241 @@
+// Timing / instruction-count harness of Pinocchio's algorithms, the C++ side of
+// benches/compare/run.sh; same states, timing method and command line as
+// benches/examples/time_ours.rs:
+//   pinocchio_bench MODEL.txt time [FUNCTION...] | count FUNCTION N | check | list
+// The templates are instantiated here, from the `pin` wheel's headers, without
+// PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION, and nothing of the wheel is linked: the model comes from
+// dump_model.py (plain numbers) and is rebuilt with addJoint / appendBodyToJoint.
+//
+// Instantiating Pinocchio's templates costs minutes of compiler front-end time and GBs of memory,
+// so this one file is compiled as three translation units that `make -j` can build in parallel:
+// -DBENCH_PART=0 (model loading, main), 1 (centroidal algorithms), 2 (CoM, CRBA, RNEA, ABA).
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <pinocchio/multibody.hpp>
+#if BENCH_PART == 1
+#include <pinocchio/algorithm/centroidal.hpp>
+#elif BENCH_PART == 2
+#include <pinocchio/algorithm/aba.hpp>
+#include <pinocchio/algorithm/center-of-mass.hpp>
+#include <pinocchio/algorithm/crba.hpp>
+#include <pinocchio/algorithm/rnea.hpp>
+#endif
+
+#include "bench_common.h"
+
+namespace pin = pinocchio;
+
+struct Bench {
+  const pin::Model& model;
+  pin::Data data;
+  std::vector<Eigen::VectorXd> q, v, a;
+  double sink = 0;
+  Bench(const pin::Model& m, const bench_state* st) : model(m), data(m) {
+    for (int k = 0; k < BENCH_NSTATES; ++k) {
+      q.push_back(Eigen::Map<const Eigen::VectorXd>(st[k].q, BENCH_NQ));
+      v.push_back(Eigen::Map<const Eigen::VectorXd>(st[k].v, BENCH_NV));
+      a.push_back(Eigen::Map<const Eigen::VectorXd>(st[k].a, BENCH_NV));
+    }
+  }
+};
+
+// One call of each algorithm on state i; returns one output element (for the sink).
+#define ALGO(NAME, BODY)                                                  \
+  struct NAME##_t {                                                       \
+    static inline double call(Bench& b, long i) {                         \
+      const pin::Model& model = b.model;                                  \
+      pin::Data& data = b.data;                                           \
+      const Eigen::VectorXd& q = b.q[i & (BENCH_NSTATES - 1)];            \
+      const Eigen::VectorXd& v = b.v[i & (BENCH_NSTATES - 1)];            \
+      const Eigen::VectorXd& a = b.a[i & (BENCH_NSTATES - 1)];            \
+      (void)v;                                                            \
+      (void)a;                                                            \
+      BODY                                                                \
+    }                                                                     \
+  };
+
+template <class A>
+double loop(void* p, long k) {
+  Bench& b = *static_cast<Bench*>(p);
+  double acc = 0, t0 = bench_now_ns();
+  for (long i = 0; i < k; ++i) acc += A::call(b, i);
+  double dt = bench_now_ns() - t0;
+  b.sink += acc;
+  return dt;
+}
+
+template <class A>
+void count(Bench& b, long n) {
+  for (long i = 0; i < n; ++i) b.sink += A::call(b, i);
+}
+
+struct Entry {
+  const char* name;
+  bench_loop_fn loop;
+  void (*count)(Bench&, long);
+  double (*call)(Bench&, long);
+};
+#define E(NAME) {#NAME, loop<NAME##_t>, count<NAME##_t>, NAME##_t::call}
+extern const Entry ENTRIES_CENTROIDAL[], ENTRIES_DYNAMICS[];
+extern const int N_CENTROIDAL, N_DYNAMICS;
+
+#if BENCH_PART == 1
+ALGO(computeCentroidalMap, { return pin::computeCentroidalMap(model, data, q)(3, 7); })
+ALGO(ccrba, { return pin::ccrba(model, data, q, v)(3, 7); })
+ALGO(dccrba, {
+  pin::dccrba(model, data, q, v);
+  return data.dAg(3, 7) + data.Ag(3, 7);
+})
+ALGO(computeCentroidalMomentum, { return pin::computeCentroidalMomentum(model, data, q, v).angular()[1]; })
+const Entry ENTRIES_CENTROIDAL[] = {E(computeCentroidalMap), E(ccrba), E(dccrba), E(computeCentroidalMomentum)};
+const int N_CENTROIDAL = sizeof ENTRIES_CENTROIDAL / sizeof ENTRIES_CENTROIDAL[0];
+#elif BENCH_PART == 2
+ALGO(centerOfMass, { return pin::centerOfMass(model, data, q, false)[2]; })
+ALGO(crba, { return pin::crba(model, data, q)(7, 7); })
+ALGO(rnea, { return pin::rnea(model, data, q, v, a)[7]; })
+ALGO(aba, { return pin::aba(model, data, q, v, a)[7]; })
+const Entry ENTRIES_DYNAMICS[] = {E(centerOfMass), E(crba), E(rnea), E(aba)};
+const int N_DYNAMICS = sizeof ENTRIES_DYNAMICS / sizeof ENTRIES_DYNAMICS[0];
+#endif
+
+#if BENCH_PART == 0
+static void fail(const std::string& msg) {
+  std::fprintf(stderr, "pinocchio_bench: %s\n", msg.c_str());
+  std::exit(1);
+}
+
+static pin::Model load_model(const char* path) {
+  std::ifstream in(path);
+  if (!in) fail(std::string("cannot open ") + path);
+  std::string magic;
+  int version, nq, nv, nj;
+  in >> magic >> version >> nq >> nv >> nj;
+  if (magic != "pinocchio-model" || version != 1) fail("bad model file");
+  pin::Model model;
+  for (int i = 0; i < nj; ++i) {
+    std::string name, type;
+    int parent;
+    Eigen::Vector3d axis, p, lever;
+    Eigen::Matrix3d R, I;
+    double mass;
+    in >> name >> type >> parent;
+    for (int k = 0; k < 3; ++k) in >> axis[k];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) in >> R(r, c);
+    for (int k = 0; k < 3; ++k) in >> p[k];
+    in >> mass;
+    for (int k = 0; k < 3; ++k) in >> lever[k];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) in >> I(r, c);
+    if (!in) fail("truncated model file");
+    const pin::SE3 placement(R, p);
+    pin::JointIndex id;
+    if (type == "FreeFlyer") id = model.addJoint(parent, pin::JointModelFreeFlyer(), placement, name);
+    else if (type == "RX") id = model.addJoint(parent, pin::JointModelRX(), placement, name);
+    else if (type == "RY") id = model.addJoint(parent, pin::JointModelRY(), placement, name);
+    else if (type == "RZ") id = model.addJoint(parent, pin::JointModelRZ(), placement, name);
+    else if (type == "RevoluteUnaligned")
+      id = model.addJoint(parent, pin::JointModelRevoluteUnaligned(axis), placement, name);
+    else if (type == "PX") id = model.addJoint(parent, pin::JointModelPX(), placement, name);
+    else if (type == "PY") id = model.addJoint(parent, pin::JointModelPY(), placement, name);
+    else if (type == "PZ") id = model.addJoint(parent, pin::JointModelPZ(), placement, name);
+    else if (type == "PrismaticUnaligned")
+      id = model.addJoint(parent, pin::JointModelPrismaticUnaligned(axis), placement, name);
+    else fail("unsupported joint type " + type);
+    model.appendBodyToJoint(id, pin::Inertia(mass, lever, I), pin::SE3::Identity());
+  }
+  for (int k = 0; k < model.nv; ++k) in >> model.armature[k];
+  if (!in) fail("truncated armature");
+  if (model.nq != nq || model.nv != nv || nq != BENCH_NQ || nv != BENCH_NV) fail("nq / nv mismatch");
+  return model;
+}
+
+static std::vector<const Entry*> entries() {
+  std::vector<const Entry*> all;
+  for (int i = 0; i < N_CENTROIDAL; ++i) all.push_back(&ENTRIES_CENTROIDAL[i]);
+  for (int i = 0; i < N_DYNAMICS; ++i) all.push_back(&ENTRIES_DYNAMICS[i]);
+  return all;
+}
+
+static const Entry& find(const char* name) {
+  for (const Entry* e : entries())
+    if (!std::strcmp(e->name, name)) return *e;
+  fail(std::string("unknown function ") + name);
+  std::abort();
+}
+
+template <class M>
+static void print_rowmajor(const M& m, bool& first) {
+  for (Eigen::Index r = 0; r < m.rows(); ++r)
+    for (Eigen::Index c = 0; c < m.cols(); ++c) {
+      std::printf("%s%.17g", first ? "" : ",", double(m(r, c)));
+      first = false;
+    }
+}
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr,
+                 "usage: pinocchio_bench MODEL.txt time [FUNCTION...] | count FUNCTION N | check | list\n");
+    return 2;
+  }
+  static bench_state st[BENCH_NSTATES];
+  bench_states(st);
+  const pin::Model model = load_model(argv[1]);
+  Bench b(model, st);
+  const std::string mode = argv[2];
+  if (mode == "time") {
+    std::printf("{");
+    const std::vector<const Entry*> all = entries();
+    int n = argc > 3 ? argc - 3 : int(all.size());
+    for (int i = 0; i < n; ++i) {
+      const Entry& e = argc > 3 ? find(argv[3 + i]) : *all[i];
+      double ns = bench_time(e.loop, &b);
+      std::printf("%s\"%s\": %.2f", i ? ", " : "", e.name, ns);
+    }
+    std::printf("}\n");
+    std::fprintf(stderr, "sink %g\n", b.sink);
+  } else if (mode == "count" && argc == 5) {
+    find(argv[3]).count(b, std::atol(argv[4]));
+    std::printf("%g\n", b.sink);
+  } else if (mode == "check") {
+    // outputs at state 0, row-major; dccrba gives [Ag; dAg];
+    // crba's strict lower triangle (not computed by Pinocchio) is filled from the upper one.
+    pin::Data& d = b.data;
+    std::printf("{");
+    const std::vector<const Entry*> all = entries();
+    for (size_t i = 0; i < all.size(); ++i) {
+      const Entry& e = *all[i];
+      e.call(b, 0);
+      std::printf("%s\"%s\": [", i ? ", " : "", e.name);
+      bool first = true;
+      const std::string n = e.name;
+      if (n == "computeCentroidalMap" || n == "ccrba") print_rowmajor(d.Ag, first);
+      else if (n == "dccrba") {
+        print_rowmajor(d.Ag, first);
+        print_rowmajor(d.dAg, first);
+      } else if (n == "computeCentroidalMomentum") print_rowmajor(d.hg.toVector(), first);
+      else if (n == "centerOfMass") print_rowmajor(d.com[0], first);
+      else if (n == "crba") {
+        Eigen::MatrixXd M = d.M;
+        M.triangularView<Eigen::StrictlyLower>() = M.transpose().triangularView<Eigen::StrictlyLower>();
+        print_rowmajor(M, first);
+      } else if (n == "rnea") print_rowmajor(d.tau, first);
+      else print_rowmajor(d.ddq, first);
+      std::printf("]");
+    }
+    std::printf("}\n");
+  } else if (mode == "list") {
+    for (const Entry* e : entries()) std::puts(e->name);
+  } else {
+    fail("bad arguments");
+  }
+  return 0;
+}
+#endif  // BENCH_PART == 0
