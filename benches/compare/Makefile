@@ -6,8 +6,12 @@
 SRC := $(dir $(lastword $(MAKEFILE_LIST)))
 OUT ?= target/bench-compare
 CASADI_SRC ?= $(OUT)/casadi-c
-CC ?= gcc
-CXX ?= g++
+ifeq ($(origin CC),default)
+CC := gcc
+endif
+ifeq ($(origin CXX),default)
+CXX := g++
+endif
 FUNCS := centroidal_map centroidal_map_time_variation centroidal_map_and_time_variation \
          centroidal_momentum center_of_mass mass_matrix rnea aba
 MARCH_native := -march=native
@@ -45,11 +49,8 @@ $(eval $(call casadi_variant,native))
 $(eval $(call casadi_variant,v3))
 
 define pinocchio_variant
-$(OUT)/pinocchio-$(1)/part%.o: $(SRC)pinocchio_bench.cpp $(SRC)bench_common.h $(OUT)/pinocchio-$(1)/flags
-	$(CXX) $(CXXFLAGS_PIN) $(MARCH_$(1)) -DBENCH_PART=$$* -c $$< -o $$@
-$(OUT)/pinocchio-$(1)/pinocchio_bench: $(OUT)/pinocchio-$(1)/part0.o $(OUT)/pinocchio-$(1)/part1.o \
-		$(OUT)/pinocchio-$(1)/part2.o
-	$(CXX) $$^ -o $$@
+$(OUT)/pinocchio-$(1)/pinocchio_bench: $(SRC)pinocchio_bench.cpp $(SRC)bench_common.h $(OUT)/pinocchio-$(1)/flags
+	$(CXX) $(CXXFLAGS_PIN) $(MARCH_$(1)) $$< -o $$@.tmp && mv $$@.tmp $$@
 endef
 $(eval $(call pinocchio_variant,native))
 $(eval $(call pinocchio_variant,v3))

@@ -5,10 +5,9 @@
 // The templates are instantiated here, from the `pin` wheel's headers, without
 // PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION, and nothing of the wheel is linked: the model comes from
 // dump_model.py (plain numbers) and is rebuilt with addJoint / appendBodyToJoint.
-//
-// Instantiating Pinocchio's templates costs minutes of compiler front-end time and GBs of memory,
-// so this one file is compiled as three translation units that `make -j` can build in parallel:
-// -DBENCH_PART=0 (model loading, main), 1 (centroidal algorithms), 2 (CoM, CRBA, RNEA, ABA).
+// Instantiating the templates takes g++ about 3 minutes (mostly front end) and 4 GB: the Makefile
+// builds it once per variant (native, x86-64-v3) and reuses it. (Split into translation units, it
+// costs more CPU time in all: each one instantiates much of the joint machinery again.)
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -18,14 +17,11 @@
 #include <vector>
 
 #include <pinocchio/multibody.hpp>
-#if BENCH_PART == 1
-#include <pinocchio/algorithm/centroidal.hpp>
-#elif BENCH_PART == 2
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/center-of-mass.hpp>
+#include <pinocchio/algorithm/centroidal.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
-#endif
 
 #include "bench_common.h"
 
@@ -61,7 +57,7 @@ struct Bench {
   };
 
 template <class A>
-double loop(void* p, long k) {
+static double loop(void* p, long k) {
   Bench& b = *static_cast<Bench*>(p);
   double acc = 0, t0 = bench_now_ns();
   for (long i = 0; i < k; ++i) acc += A::call(b, i);
@@ -71,7 +67,7 @@ double loop(void* p, long k) {
 }
 
 template <class A>
-void count(Bench& b, long n) {
+static void count(Bench& b, long n) {
   for (long i = 0; i < n; ++i) b.sink += A::call(b, i);
 }
 
@@ -82,10 +78,6 @@ struct Entry {
   double (*call)(Bench&, long);
 };
 #define E(NAME) {#NAME, loop<NAME##_t>, count<NAME##_t>, NAME##_t::call}
-extern const Entry ENTRIES_CENTROIDAL[], ENTRIES_DYNAMICS[];
-extern const int N_CENTROIDAL, N_DYNAMICS;
-
-#if BENCH_PART == 1
 ALGO(computeCentroidalMap, { return pin::computeCentroidalMap(model, data, q)(3, 7); })
 ALGO(ccrba, { return pin::ccrba(model, data, q, v)(3, 7); })
 ALGO(dccrba, {
@@ -93,18 +85,15 @@ ALGO(dccrba, {
   return data.dAg(3, 7) + data.Ag(3, 7);
 })
 ALGO(computeCentroidalMomentum, { return pin::computeCentroidalMomentum(model, data, q, v).angular()[1]; })
-const Entry ENTRIES_CENTROIDAL[] = {E(computeCentroidalMap), E(ccrba), E(dccrba), E(computeCentroidalMomentum)};
-const int N_CENTROIDAL = sizeof ENTRIES_CENTROIDAL / sizeof ENTRIES_CENTROIDAL[0];
-#elif BENCH_PART == 2
 ALGO(centerOfMass, { return pin::centerOfMass(model, data, q, false)[2]; })
 ALGO(crba, { return pin::crba(model, data, q)(7, 7); })
 ALGO(rnea, { return pin::rnea(model, data, q, v, a)[7]; })
 ALGO(aba, { return pin::aba(model, data, q, v, a)[7]; })
-const Entry ENTRIES_DYNAMICS[] = {E(centerOfMass), E(crba), E(rnea), E(aba)};
-const int N_DYNAMICS = sizeof ENTRIES_DYNAMICS / sizeof ENTRIES_DYNAMICS[0];
-#endif
+static const Entry ENTRIES[] = {
+    E(computeCentroidalMap), E(ccrba), E(dccrba), E(computeCentroidalMomentum),
+    E(centerOfMass), E(crba), E(rnea), E(aba),
+};
 
-#if BENCH_PART == 0
 static void fail(const std::string& msg) {
   std::fprintf(stderr, "pinocchio_bench: %s\n", msg.c_str());
   std::exit(1);
@@ -158,8 +147,7 @@ static pin::Model load_model(const char* path) {
 
 static std::vector<const Entry*> entries() {
   std::vector<const Entry*> all;
-  for (int i = 0; i < N_CENTROIDAL; ++i) all.push_back(&ENTRIES_CENTROIDAL[i]);
-  for (int i = 0; i < N_DYNAMICS; ++i) all.push_back(&ENTRIES_DYNAMICS[i]);
+  for (const Entry& e : ENTRIES) all.push_back(&e);
   return all;
 }
 
@@ -238,4 +226,3 @@ int main(int argc, char** argv) {
   }
   return 0;
 }
-#endif  // BENCH_PART == 0

@@ -4,7 +4,8 @@
 //! method and the same command line:
 //!
 //! * `time_ours time [FUNCTION...]` — per function: calibrate a loop of K calls to ~2 ms, run it 31
-//!   times (same method as `bench_time` in `benches/compare/bench_common.h`), print the median ns per call as JSON `{function: ns}` (all functions if none given);
+//!   times, print the median ns per call as JSON `{function: ns}` (all functions if none given);
+//!   the same method as `bench_time` in `benches/compare/bench_common.h`;
 //! * `time_ours count FUNCTION N` — call FUNCTION N times (for `valgrind --tool=callgrind`);
 //! * `time_ours check` — outputs at state 0 as JSON `{function: [values, row-major]}`;
 //! * `time_ours list` — the function names.

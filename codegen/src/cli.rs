@@ -3,6 +3,7 @@
 //! ```text
 //! codegen ROBOT.urdf [--out DIR] [--name CRATE] [--frames F1,F2,...]   write the generated crate
 //! export-graphs ROBOT.urdf --out DIR [--frames ...] the expression graphs as JSON (CasADi cross-check)
+//! bench-compare [ARGS...]                           ours vs CasADi-C vs Pinocchio (benches/compare/run.sh)
 //! model ROBOT.urdf                                  describe the model (JSON)
 //! eval  ROBOT.urdf --states STATES.json|-           evaluate the reference algorithms (JSON)
 //!       [--armature on|off] [--armature-values a1,a2,...]
@@ -27,6 +28,10 @@ usage:
       inertia and without children, such as toe and heel points).
   export-graphs ROBOT.urdf --out DIR [--frames F1,F2,...]
       Write each function's expression graph as JSON (DIR/NAME.json), for tests/casadi/.
+  bench-compare [ARGS...]
+      Build and time, in one run, the generated code, CasADi-generated C of the same graphs and
+      Pinocchio C++ on the humanoid; print ns/call, ratios and callgrind instruction counts
+      (benches/compare/run.sh; see benches/compare/README.md).
   model ROBOT.urdf
       Print the model as JSON: nq, nv, total mass, joints (order, axes, limits, armature), frames.
   eval ROBOT.urdf --states STATES.json [--armature on|off] [--armature-values A1,A2,...]
@@ -70,6 +75,7 @@ fn dispatch(args: &[String]) -> Result<String, String> {
         Some("eval") => eval_command(&args[1..]),
         Some("codegen") => codegen_command(&args[1..]),
         Some("export-graphs") => export_command(&args[1..]),
+        Some("bench-compare") => bench_compare_command(&args[1..]),
         Some("help") | Some("--help") | Some("-h") | None => Ok(USAGE.to_string()),
         Some(other) => Err(format!("unknown command `{other}`\n{USAGE}")),
     }
@@ -216,4 +222,21 @@ fn export_command(args: &[String]) -> Result<String, String> {
         functions.len(),
         out.display()
     ))
+}
+
+fn bench_compare_command(args: &[String]) -> Result<String, String> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("codegen/ has a parent");
+    let status = std::process::Command::new("bash")
+        .arg(root.join("benches/compare/run.sh"))
+        .args(args)
+        .current_dir(root)
+        .status()
+        .map_err(|e| format!("bash benches/compare/run.sh: {e}"))?;
+    if status.success() {
+        Ok(String::new())
+    } else {
+        Err(format!("benches/compare/run.sh failed ({status})"))
+    }
 }

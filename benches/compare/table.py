@@ -1,0 +1,263 @@
+"""The table of benches/compare/run.sh: reads RESULTS_DIR (written by run.sh), prints the table and
+writes it, with the details, to TABLE.md.
+
+    python3 table.py RESULTS_DIR TABLE.md
+
+Exit status 3 if an implementation's outputs disagree with ours (the table says which).
+
+Inputs: time_<impl>_r<k>.json ({function: median ns per call} per timing round), callgrind.tsv
+(impl, function, N, Ir of the whole run, Ir in libm), check_<impl>.json (outputs at state 0), status.tsv
+(stage, ok|failed|skipped, seconds, reason), load_before.txt / load_after.txt.
+"""
+import datetime
+import json
+import platform
+import re
+import statistics
+import subprocess
+import sys
+from pathlib import Path
+
+IMPLS = ("ours", "casadi", "pinocchio")
+LABEL = {"ours": "ours", "casadi": "CasADi-C", "pinocchio": "Pinocchio"}
+
+# (row label, ours function, CasADi functions (summed), Pinocchio candidates (the fastest is
+#  shown), target for ours/CasADi-C or None)
+ROWS = [
+    ("CMM A_G", "centroidal_map", ["centroidal_map"], ["computeCentroidalMap", "ccrba"], 0.5),
+    ("dCMM dA_G", "centroidal_map_time_variation", ["centroidal_map_time_variation"], ["dccrba"], 0.5),
+    ("fused A_G + dA_G", "centroidal_map_and_time_variation",
+     ["centroidal_map", "centroidal_map_time_variation"], ["dccrba"], None),
+    ("h_G", "centroidal_momentum", ["centroidal_momentum"], ["computeCentroidalMomentum"], 0.6),
+    ("CoM", "center_of_mass", ["center_of_mass"], ["centerOfMass"], 0.7),
+    ("CRBA M", "mass_matrix", ["mass_matrix"], ["crba"], 0.6),
+    ("RNEA", "rnea", ["rnea"], ["rnea"], 0.7),
+    ("ABA", "aba", ["aba"], ["aba"], 0.5),
+]
+# Pinocchio output -> ours, for the value check (dccrba gives [A_G; dA_G], like ours fused)
+PIN_CHECK = {
+    "computeCentroidalMap": "centroidal_map",
+    "ccrba": "centroidal_map",
+    "dccrba": "centroidal_map_and_time_variation",
+    "computeCentroidalMomentum": "centroidal_momentum",
+    "centerOfMass": "center_of_mass",
+    "crba": "mass_matrix",
+    "rnea": "rnea",
+    "aba": "aba",
+}
+CHECK_TOL = 1e-9
+
+
+def sh(*cmd: str) -> str:
+    try:
+        out = subprocess.run(cmd, capture_output=True, text=True, timeout=30)
+        return (out.stdout or out.stderr).strip()
+    except (OSError, subprocess.SubprocessError):
+        return "n/a"
+
+
+def first_line(*cmd: str) -> str:
+    return sh(*cmd).splitlines()[0] if sh(*cmd) else "n/a"
+
+
+def cpu_model() -> str:
+    for line in sh("lscpu").splitlines():
+        if line.startswith("Model name:"):
+            return line.split(":", 1)[1].strip()
+    return platform.processor() or "n/a"
+
+
+def load_json(p: Path):
+    try:
+        return json.loads(p.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def main() -> int:
+    res, table_path = Path(sys.argv[1]), Path(sys.argv[2])
+
+    status = {}
+    for line in (res / "status.tsv").read_text().splitlines() if (res / "status.tsv").exists() else []:
+        parts = line.split("\t") + [""] * 4
+        status[parts[0]] = (parts[1], parts[2], parts[3])
+
+    # timing: median over rounds of the per-round medians
+    rounds = {impl: [] for impl in IMPLS}
+    for impl in IMPLS:
+        for p in sorted(res.glob(f"time_{impl}_r*.json"), key=lambda p: int(re.sub(r"\D", "", p.stem.split("_r")[-1]))):
+            d = load_json(p)
+            if d:
+                rounds[impl].append(d)
+    ns = {impl: {} for impl in IMPLS}
+    for impl in IMPLS:
+        for f in {k for r in rounds[impl] for k in r}:
+            ns[impl][f] = statistics.median(r[f] for r in rounds[impl] if f in r)
+
+    # callgrind: (Ir(2000) - Ir(1000)) / 1000
+    irs = {}
+    if (res / "callgrind.tsv").exists():
+        for line in (res / "callgrind.tsv").read_text().splitlines():
+            impl, f, n, ir, lm = (line.split("\t") + ["0"])[:5]
+            irs[(impl, f, int(n))] = (int(ir), int(lm or 0))
+    instr = {impl: {} for impl in IMPLS}
+    instr_libm = {impl: {} for impl in IMPLS}
+    for (impl, f, n), (ir, lm) in irs.items():
+        if n == 1000 and (impl, f, 2000) in irs:
+            ir2, lm2 = irs[(impl, f, 2000)]
+            instr[impl][f] = (ir2 - ir) / 1000.0
+            instr_libm[impl][f] = (lm2 - lm) / 1000.0
+
+    # value check against ours
+    checks = {impl: load_json(res / f"check_{impl}.json") for impl in IMPLS}
+    check_lines = []
+    disagree = False
+    if checks["ours"]:
+        for impl in ("casadi", "pinocchio"):
+            c = checks[impl]
+            if not c:
+                continue
+            worst, bad = 0.0, []
+            for f, vals in c.items():
+                ref = checks["ours"].get(PIN_CHECK.get(f, f) if impl == "pinocchio" else f)
+                if ref is None or len(ref) != len(vals):
+                    bad.append(f"{f} (shape)")
+                    continue
+                scale = max(max(abs(y) for y in ref), 1e-300)
+                err = max(abs(x - y) for x, y in zip(vals, ref)) / scale
+                worst = max(worst, err)
+                if not err <= CHECK_TOL:
+                    bad.append(f"{f} ({err:.1e})")
+            verdict = "agree" if not bad else "DISAGREE: " + ", ".join(bad)
+            disagree = disagree or bool(bad)
+            check_lines.append(f"{LABEL[impl]} vs ours at state 0: max rel. difference {worst:.1e} ({verdict})")
+
+    def pick_pin(cands):
+        have = [c for c in cands if c in ns["pinocchio"]]
+        if not have:
+            have = [c for c in cands if c in instr["pinocchio"]]
+        if not have:
+            return None
+        return min(have, key=lambda c: ns["pinocchio"].get(c, float("inf")))
+
+    def fmt_ns(x):
+        return "n/a" if x is None else f"{x:,.0f}"
+
+    def fmt_i(x):
+        return "n/a" if x is None else f"{x:,.0f}"
+
+    def fmt_r(x):
+        return "n/a" if x is None else f"{x:.2f}"
+
+    def div(a, b):
+        return None if a is None or b is None or b == 0 else a / b
+
+    def sum_or_none(xs):
+        return None if any(x is None for x in xs) else sum(xs)
+
+    header = ["function", "ours ns", "CasADi-C ns", "Pinocchio ns", "ours/CasADi", "ours/Pinocchio",
+              "ours instr", "CasADi instr", "Pinocchio instr", "instr ours/CasADi", "target ≤", "met (time / instr)"]
+    rows = []
+    for label, ours_f, cas_fs, pin_cands, target in ROWS:
+        o_ns = ns["ours"].get(ours_f)
+        c_ns = sum_or_none([ns["casadi"].get(f) for f in cas_fs]) if ns["casadi"] else None
+        pf = pick_pin(pin_cands)
+        p_ns = ns["pinocchio"].get(pf) if pf else None
+        o_i = instr["ours"].get(ours_f)
+        c_i = sum_or_none([instr["casadi"].get(f) for f in cas_fs]) if instr["casadi"] else None
+        p_i = instr["pinocchio"].get(pf) if pf else None
+        r_t, r_i = div(o_ns, c_ns), div(o_i, c_i)
+        if target is None:
+            met = "—"
+        else:
+            met = " / ".join("n/a" if r is None else ("met" if r <= target else "missed") for r in (r_t, r_i))
+        name = f"{label} (`{ours_f}`)"
+        pin_label = fmt_ns(p_ns) + (f" `{pf}`" if pf else "")
+        cas_label = fmt_ns(c_ns) + (" (sum of 2)" if len(cas_fs) > 1 and c_ns is not None else "")
+        rows.append([name, fmt_ns(o_ns), cas_label, pin_label, fmt_r(r_t), fmt_r(div(o_ns, p_ns)),
+                     fmt_i(o_i), fmt_i(c_i), fmt_i(p_i), fmt_r(r_i),
+                     "—" if target is None else f"{target:.1f}", met])
+
+    def md_table(header, rows):
+        widths = [max(len(str(r[i])) for r in [header] + rows) for i in range(len(header))]
+        line = lambda r: "| " + " | ".join(str(c).ljust(w) for c, w in zip(r, widths)) + " |"
+        sep = "|" + "|".join("-" * (w + 2) for w in widths) + "|"
+        return "\n".join([line(header), sep] + [line(r) for r in rows])
+
+    load_b = (res / "load_before.txt").read_text().split()[:3] if (res / "load_before.txt").exists() else ["?"]
+    load_a = (res / "load_after.txt").read_text().split()[:3] if (res / "load_after.txt").exists() else ["?"]
+    now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
+    meta = [
+        f"date: {now}; machine: {cpu_model()}, {sh('nproc')} CPUs; kernel {platform.release()}",
+        f"compilers: {first_line('gcc', '--version')}; {first_line('g++', '--version')}; {first_line('rustc', '--version')}; "
+        f"{first_line('valgrind', '--version')}",
+        f"timing: median ns per call, f64, one call, 64 states cycled; per function 31 loops of ~2 ms, "
+        f"median; then the median over {max((len(v) for v in rounds.values()), default=0)} interleaved rounds; "
+        f"load average before {' '.join(load_b)}, after {' '.join(load_a)}",
+        "builds: timing -march=native / -C target-cpu=native; instructions (callgrind, (Ir(2000 calls) − Ir(1000)) / 1000) "
+        "on -march=x86-64-v3 / -C target-cpu=x86-64-v3 builds",
+    ]
+    notes = [
+        "ratios < 1: ours is faster. `target ≤`: our goal for ours/CasADi-C; `met` judges the wall-clock ratio "
+        "and the (noise-free) instruction ratio separately.",
+        "fused row: ours `centroidal_map_and_time_variation` vs CasADi `centroidal_map` + `centroidal_map_time_variation` "
+        "(two calls summed); Pinocchio's `dccrba` computes A_G and dA_G together, so it is the same number in the dCMM row.",
+        "Pinocchio: `crba` fills the upper triangle only (ours and CasADi: full matrix); `centerOfMass(..., false)` "
+        "(no subtree CoMs); `computeCentroidalMomentum(q, v)` and `centerOfMass(q)` include their forward kinematics; "
+        "CMM shows the faster of `computeCentroidalMap` and `ccrba`.",
+    ]
+    fused = "centroidal_map_and_time_variation"
+    if fused in ns["casadi"] or fused in instr["casadi"]:
+        o_ns, c_ns = ns["ours"].get(fused), ns["casadi"].get(fused)
+        o_i, c_i = instr["ours"].get(fused), instr["casadi"].get(fused)
+        notes.append(f"fused, like for like: CasADi-C of our fused graph (`{fused}`, one function) takes {fmt_ns(c_ns)} ns, "
+                     f"{fmt_i(c_i)} instructions: ours/CasADi {fmt_r(div(o_ns, c_ns))} in time, {fmt_r(div(o_i, c_i))} in instructions.")
+    failed = [(k, v) for k, v in status.items() if v[0] in ("failed", "skipped")]
+    for k, (st, _, why) in failed:
+        notes.append(f"stage `{k}` {st}: {why}")
+    missing = [LABEL[i] for i in IMPLS if not ns[i] and not instr[i]]
+    if missing:
+        notes.append("no numbers for: " + ", ".join(missing) + " (see the failed stages above and target/bench-compare/logs/)")
+
+    # instructions outside the maths library (sin/cos): the generated code itself
+    xrows = []
+    for label, ours_f, cas_fs, pin_cands, _ in ROWS:
+        pf = pick_pin(pin_cands)
+        def excl(impl, fs):
+            vals = [(instr[impl].get(f), instr_libm[impl].get(f)) for f in fs]
+            if not fs or any(a is None or b is None for a, b in vals):
+                return None, None
+            return sum(a - b for a, b in vals), sum(b for _, b in vals)
+        (o, ol), (c, cl), (p, pl) = excl("ours", [ours_f]), excl("casadi", cas_fs), excl("pinocchio", [pf] if pf else [])
+        xrows.append([f"{label}", fmt_i(o), fmt_i(c), fmt_i(p), fmt_r(div(o, c)), fmt_i(ol), fmt_i(cl), fmt_i(pl)])
+    xheader = ["function", "ours", "CasADi-C", "Pinocchio", "ours/CasADi", "ours libm", "CasADi libm", "Pinocchio libm"]
+
+    table = md_table(header, rows)
+    out = ["# bench-compare: generated Rust vs CasADi-C vs Pinocchio (humanoid, f64, one call)", ""]
+    out += [f"- {m}" for m in meta] + [""] + [table, ""]
+    out += [f"- {n}" for n in notes + check_lines] + [""]
+    if any(instr_libm[i] for i in IMPLS):
+        out += ["Instructions per call outside the maths library (sin/cos: glibc's libm for CasADi-C and Pinocchio, "
+                "the `libm` crate for ours), and inside it:", "", md_table(xheader, xrows), ""]
+
+    # details
+    det = ["## Details", "", "Per-round medians (ns per call):", ""]
+    all_f = sorted({f for i in IMPLS for r in rounds[i] for f in r})
+    hdr = ["implementation", "function"] + [f"round {k + 1}" for k in range(max((len(v) for v in rounds.values()), default=0))] + ["instr/call", "of which libm"]
+    drows = []
+    for impl in IMPLS:
+        for f in sorted({f for r in rounds[impl] for f in r} | set(instr[impl])):
+            drows.append([LABEL[impl], f] + [fmt_ns(r.get(f)) for r in rounds[impl]] +
+                         [""] * (len(hdr) - 4 - len(rounds[impl])) + [fmt_i(instr[impl].get(f)), fmt_i(instr_libm[impl].get(f))])
+    det += [md_table(hdr, drows), "", "Stages (seconds):", ""]
+    det += [md_table(["stage", "status", "s", "note"], [[k, v[0], v[1], v[2].replace("|", "/")] for k, v in status.items()]), ""]
+    del all_f
+
+    text = "\n".join(out)
+    print(text)
+    table_path.write_text(text + "\n" + "\n".join(det) + "\n")
+    return 3 if disagree else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
