@@ -4,7 +4,7 @@
 //! rows `[linear; angular]`, so that `h_G = A_G · v` (Orin & Goswami; Pinocchio's `ccrba`).
 //! [`world_inertias`] and [`momentum_columns`] are the world-frame pieces the time derivative uses.
 
-use super::com::subtree_masses;
+use super::com::base_frame_first_moment;
 use super::kinematics::{
     forward_kinematics, joint_velocity_range, local_composite_inertias, local_motion_subspace,
     local_velocities, WorldKinematics,
@@ -112,31 +112,23 @@ pub fn columns_to_matrix<S: Scalar>(
 pub fn centroidal_momentum<S: Scalar>(model: &Model, q: &[S], v: &[S]) -> Force<S> {
     let placements = forward_kinematics(model, q);
     let velocities = local_velocities(model, &placements, v);
-    let masses = subtree_masses(model);
     let mut momentum: Vec<Force<S>> = model
         .bodies
         .iter()
         .zip(&velocities)
         .map(|(b, twist)| b.inertia.cast::<S>().mul_motion(twist))
         .collect();
-    let mut first_moment: Vec<Vector3<S>> = model
-        .bodies
-        .iter()
-        .map(|b| b.inertia.first_moment.cast())
-        .collect();
     for b in (1..model.bodies.len()).rev() {
         let parent = model.bodies[b].parent.expect("non-root body has a parent");
-        let x = &placements.local[b];
-        let f = x.act_force(&momentum[b]);
+        let f = placements.local[b].act_force(&momentum[b]);
         momentum[parent] += f;
-        let h = x.rotation.mul_vec(&first_moment[b]) + x.translation.scale(S::constant(masses[b]));
-        first_moment[parent] += h;
     }
+    let first_moment = base_frame_first_moment(model, &placements);
     // In the base frame: the CoM is at h₀ / m; the frame at the CoM with world axes is (R₀, R₀ h₀ / m).
     let base = &placements.world[0];
     let com_offset = base
         .rotation
-        .mul_vec(&first_moment[0])
+        .mul_vec(&first_moment)
         .scale(S::constant(1.0 / model.total_mass()));
     let rotated = Transform::new(base.rotation, Vector3::zero()).act_force(&momentum[0]);
     rotated.shift_to_point(&com_offset)

@@ -1,6 +1,6 @@
 //! Centre of mass of the whole robot.
 
-use super::kinematics::forward_kinematics;
+use super::kinematics::{forward_kinematics, Placements};
 use crate::model::Model;
 use crate::scalar::Scalar;
 use crate::spatial::Vector3;
@@ -15,13 +15,9 @@ pub fn subtree_masses(model: &Model) -> Vec<f64> {
     m
 }
 
-/// The whole-body centre of mass in the world frame [m]: `Σ mᵢ cᵢ / Σ mᵢ`.
-///
-/// Pinocchio's recursion: the first moment of each subtree is accumulated leaves-to-root in local
-/// frames, `hᵢ += λRⱼ hⱼ + mⱼ λpⱼ`, then `c = R₀ h₀ / m + p₀`, with `R₀ h₀` rotated by the base quaternion directly. No world
-/// rotations are composed.
-pub fn center_of_mass<S: Scalar>(model: &Model, q: &[S]) -> Vector3<S> {
-    let placements = forward_kinematics(model, q);
+/// The first moment `Σ mⱼ cⱼ` of the whole robot in the base frame [kg·m]: each subtree's
+/// accumulated leaves-to-root in local frames, `hᵢ += λRⱼ hⱼ + mⱼ λpⱼ` (Pinocchio's recursion).
+pub fn base_frame_first_moment<S: Scalar>(model: &Model, placements: &Placements<S>) -> Vector3<S> {
     let masses = subtree_masses(model);
     let mut first_moment: Vec<Vector3<S>> = model
         .bodies
@@ -35,6 +31,16 @@ pub fn center_of_mass<S: Scalar>(model: &Model, q: &[S]) -> Vector3<S> {
             x.rotation.mul_vec(&first_moment[b]) + x.translation.scale(S::constant(masses[b]));
         first_moment[parent] += moved;
     }
-    let rotated = first_moment[0].rotated_by_quaternion(q[3], q[4], q[5], q[6]);
+    first_moment[0]
+}
+
+/// The whole-body centre of mass in the world frame [m]: `Σ mᵢ cᵢ / Σ mᵢ`.
+///
+/// `c = R₀ h₀ / m + p₀` with `h₀` from [`base_frame_first_moment`] and `R₀ h₀` rotated by the base
+/// quaternion directly: no world rotations are composed.
+pub fn center_of_mass<S: Scalar>(model: &Model, q: &[S]) -> Vector3<S> {
+    let placements = forward_kinematics(model, q);
+    let rotated =
+        base_frame_first_moment(model, &placements).rotated_by_quaternion(q[3], q[4], q[5], q[6]);
     rotated.scale(S::constant(1.0 / model.total_mass())) + Vector3([q[0], q[1], q[2]])
 }
