@@ -233,6 +233,9 @@ proptest! {
     }
 }
 
+/// A diagnostic, not a check (ignored by default): prints the worst f32 error of every function over
+/// 2000 states, and cond(M) where ABA's exceeds 1e-5 — how the ABA bound above was chosen.
+/// `cargo test -p oracle-tests --test generated print_f32 -- --ignored --nocapture`.
 #[test]
 #[ignore]
 fn print_f32_error_distribution() {
