@@ -52,7 +52,9 @@
     clippy::neg_multiply,
     clippy::double_parens,
     clippy::identity_op,
-    clippy::just_underscores_and_digits
+    clippy::just_underscores_and_digits,
+    clippy::too_many_arguments,
+    clippy::type_complexity
 )]
 
 pub mod f32;

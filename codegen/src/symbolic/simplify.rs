@@ -4,6 +4,10 @@
 //! (`x + 0`, `x · 1`, `x + x = 2x`, sign moves, operand order) or changes a rounding by at most
 //! one unit in the last place (constant folding, `c₁·(c₂·y) = (c₁c₂)·y`).
 
+// Float comparisons are written as guards (`x if x == 0.0`) on purpose: they read as the rule they
+// implement and make the treatment of −0.0 (equal to 0.0) explicit.
+#![allow(clippy::redundant_guards)]
+
 use super::graph::{Graph, Node, NodeId};
 
 /// `−a`.
