@@ -46,11 +46,6 @@ pub trait Scalar:
     fn one() -> Self {
         Self::constant(1.0)
     }
-    /// `self * self`.
-    #[inline]
-    fn squared(self) -> Self {
-        self * self
-    }
 }
 
 impl Scalar for f64 {

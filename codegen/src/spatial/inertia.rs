@@ -70,10 +70,6 @@ impl<S: Scalar> Inertia<S> {
                 - Symmetric3::skew_product_sum(&m.linear, &self.first_moment),
         }
     }
-    /// The centre of mass `h / m` (undefined for zero mass).
-    pub fn center_of_mass(&self) -> Vector3<S> {
-        self.first_moment.scale(S::one() / self.mass)
-    }
     /// As the 6×6 matrix blocks: `[[m·1, −[h]×], [[h]×, I_o]]`.
     pub fn to_matrix(&self) -> [[S; 6]; 6] {
         let mut out = [[S::zero(); 6]; 6];

@@ -22,14 +22,6 @@ impl<S: Scalar> Matrix3<S> {
     pub fn constant(m: [[f64; 3]; 3]) -> Self {
         Matrix3(m.map(|r| r.map(S::constant)))
     }
-    /// Builds the matrix from its three columns.
-    pub fn from_columns(c: [Vector3<S>; 3]) -> Self {
-        Matrix3([
-            [c[0][0], c[1][0], c[2][0]],
-            [c[0][1], c[1][1], c[2][1]],
-            [c[0][2], c[1][2], c[2][2]],
-        ])
-    }
     /// Column `j`.
     pub fn column(&self, j: usize) -> Vector3<S> {
         Vector3([self.0[0][j], self.0[1][j], self.0[2][j]])

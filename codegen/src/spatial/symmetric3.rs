@@ -44,10 +44,6 @@ impl<S: Scalar> Symmetric3<S> {
     pub fn from_fn(mut f: impl FnMut(usize, usize) -> S) -> Self {
         Symmetric3(UPPER.map(|(i, j)| f(i, j)))
     }
-    /// The symmetric part of a general matrix, assuming it is symmetric (reads the upper triangle).
-    pub fn from_upper(m: &Matrix3<S>) -> Self {
-        Self::from_fn(|i, j| m.0[i][j])
-    }
     /// As a full matrix.
     pub fn to_matrix(&self) -> Matrix3<S> {
         let mut m = Matrix3::zero();
@@ -79,10 +75,6 @@ impl<S: Scalar> Symmetric3<S> {
     /// `a bᵀ + b aᵀ`.
     pub fn symmetric_outer(a: &Vector3<S>, b: &Vector3<S>) -> Self {
         Self::from_fn(|i, j| a[i] * b[j] + b[i] * a[j])
-    }
-    /// `s · a aᵀ`.
-    pub fn scaled_outer(a: &Vector3<S>, s: S) -> Self {
-        Self::from_fn(|i, j| a[i] * a[j] * s)
     }
     /// `[a]×[b]× + [b]×[a]× = a bᵀ + b aᵀ − 2 (a·b) I`.
     pub fn skew_product_sum(a: &Vector3<S>, b: &Vector3<S>) -> Self {
