@@ -1,0 +1,1 @@
+//! PPO as in rsl_rl: Gaussian MLP actors, critics, running observation normalisation, GAE, adaptive KL.

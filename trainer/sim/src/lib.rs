@@ -1,0 +1,1 @@
+//! Batched simulation of N humanoids on the generated dynamics (`humanoid-dynamics`).
