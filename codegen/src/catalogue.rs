@@ -1,7 +1,7 @@
 //! The functions the generator emits for a robot: each reference algorithm recorded on symbols.
 
 use crate::algorithms::{
-    aba::aba, centroidal, centroidal_derivative, com, crba, frames, rnea::rnea, Matrix,
+    aba::aba, centroidal, centroidal_derivative, com, crba, frames, kinematics, rnea::rnea, Matrix,
 };
 use crate::model::Model;
 use crate::symbolic::{record, Function, Output, Sym};
@@ -162,6 +162,29 @@ pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Functio
             ),
             &[Q, V, ("tau", "NV")],
             |i| vec![vector_output("out", &aba(model, &i[0], &i[1], &i[2]))],
+        ),
+        function(
+            model,
+            "body_placements",
+            format!(
+                "World placement of every body (row `b` = body `b` of `BODY_NAMES`): `[R (body → world, \
+                 row-major, 9 values), origin position in the world frame (m, 3 values)]`; a point `p_b` in \
+                 body `b`'s frame is at `R·p_b + origin` in the world. {STATE_DOC}"
+            ),
+            &[Q],
+            |i| {
+                let placements = kinematics::forward_kinematics(model, &i[0]);
+                let rows: Matrix<Sym> = placements
+                    .world
+                    .iter()
+                    .map(|t| {
+                        let mut row: Vec<Sym> = t.rotation.0.iter().flatten().copied().collect();
+                        row.extend_from_slice(&t.translation.0);
+                        row
+                    })
+                    .collect();
+                vec![matrix_output("out", &rows)]
+            },
         ),
     ];
     for name in contact_frames {

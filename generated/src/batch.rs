@@ -225,6 +225,22 @@ pub mod f32 {
         }
         n
     }
+    /// World placement of every body (row `b` = body `b` of `BODY_NAMES`): `[R (body → world, row-major, 9 values), origin position in the world frame (m, 3 values)]`; a point `p_b` in body `b`'s frame is at `R·p_b + origin` in the world, for every environment (see [`crate::f32x8::body_placements`]); returns the number computed.
+    pub fn body_placements(q: &[[f32; NQ]], out: &mut [[[f32; 12]; 19]]) -> usize {
+        let n = [q.len(), out.len()].into_iter().min().unwrap_or(0);
+        let q = q.get(..n).unwrap_or(&[]);
+        let out = match out.get_mut(..n) {
+            Some(s) => s,
+            None => return 0,
+        };
+        for (q, out) in q.chunks(8).zip(out.chunks_mut(8)) {
+            let q_lanes = gather(q);
+            let mut out_lanes = [[wide::f32x8::splat(0.0); 12]; 19];
+            crate::f32x8::body_placements(&q_lanes, &mut out_lanes);
+            scatter_matrix(&out_lanes, out);
+        }
+        n
+    }
     /// Position of frame `right_heel` in the world frame (m), for every environment (see [`crate::f32x8::right_heel_position`]); returns the number computed.
     pub fn right_heel_position(q: &[[f32; NQ]], out: &mut [[f32; 3]]) -> usize {
         let n = [q.len(), out.len()].into_iter().min().unwrap_or(0);

@@ -30,6 +30,7 @@
 //! | [`f64::mass_matrix`] | 2198 |
 //! | [`f64::rnea`] | 3755 |
 //! | [`f64::aba`] | 8068 |
+//! | [`f64::body_placements`] | 648 |
 //! | [`f64::right_heel_position`] | 253 |
 //! | [`f64::right_heel_velocity`] | 445 |
 //! | [`f64::right_heel_jacobian`] | 403 |
@@ -81,3 +82,13 @@ pub const CONTACT_FRAMES: [&str; 4] = ["right_heel", "right_toe", "left_heel", "
 pub const TOTAL_MASS: f64 = 24.888550000000006;
 /// Armature per velocity coordinate [kg·m²] (zero for the base), as used by `mass_matrix`, `rnea`, `aba`.
 pub const ARMATURE: [f64; NV] = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.00606276, 0.00606276, 0.0199728, 0.0798912, 0.02425104, 0.00606276, 0.00606276, 0.0199728, 0.0798912, 0.02425104, 0.00606276, 0.00606276, 0.00606276, 0.01364121, 0.00606276, 0.00606276, 0.00606276, 0.01364121];
+/// Number of bodies: the base, then one per joint (links welded by fixed joints are merged into their parent).
+pub const NUM_BODIES: usize = 19;
+/// Body names (URDF link carrying each body's joint; index 0 is the base), the rows of `body_placements`.
+pub const BODY_NAMES: [&str; NUM_BODIES] = ["base", "right_hip_yaw", "right_hip_abad", "right_upper_leg", "right_lower_leg", "right_foot", "left_hip_yaw", "left_hip_abad", "left_upper_leg", "left_lower_leg", "left_foot", "right_shoulder", "right_shoulder_2", "right_upper_arm", "right_lower_arm", "left_shoulder", "left_shoulder_2", "left_upper_arm", "left_lower_arm"];
+/// Index of the parent body of each body (the base's entry is 0, it has none).
+pub const BODY_PARENTS: [usize; NUM_BODIES] = [0, 0, 1, 2, 3, 4, 0, 6, 7, 8, 9, 0, 11, 12, 13, 0, 15, 16, 17];
+/// Mass of each body and everything welded to it [kg].
+pub const BODY_MASSES: [f64; NUM_BODIES] = [8.52, 0.84563, 1.20868, 2.64093, 0.35435, 0.280951, 0.84563, 1.20868, 2.64093, 0.35435, 0.280951, 0.788506, 0.80125, 0.905588, 0.35839, 0.788506, 0.80125, 0.905588, 0.35839];
+/// Centre of mass of each body (welded links included) in its own frame [m].
+pub const BODY_COMS: [[f64; 3]; NUM_BODIES] = [[0.009896, 0.004771, 0.100522], [-0.064842, 3.6e-5, -0.06309], [0.067232, 0.013018, 0.0001831], [0.0132054, -0.026986400000000004, -0.096021], [0.00528, -0.0014762, -0.13201], [0.022623, 0.0, -0.012826], [-0.064842, -3.6e-5, -0.06309], [0.067232, -0.013018, 0.0001831], [0.0132054, 0.026986400000000004, -0.096021], [0.00528, 0.0014762, -0.13201], [0.022623, 0.0, -0.012826], [0.009265, -0.052623, -0.0001249], [0.0006041, -0.0001221, -0.082361], [0.0001703, 0.016797, -0.06], [-0.005791562102737242, -0.00010790281536873238, -0.05655018461731633], [0.009265, 0.052623, -0.0001249], [0.0006041, 0.0001221, -0.082361], [0.0001703, -0.016797, -0.06], [-0.005791562102737242, 0.00010790281536873238, -0.05655018461731633]];

@@ -197,6 +197,15 @@ pub fn reference_output(
         "mass_matrix" => flat(&crba::mass_matrix(model, q)),
         "rnea" => rnea(model, q, v, a),
         "aba" => aba(model, q, v, tau),
+        "body_placements" => codegen::algorithms::kinematics::forward_kinematics(model, q)
+            .world
+            .iter()
+            .flat_map(|t| {
+                let mut row: Vec<f64> = t.rotation.0.iter().flatten().copied().collect();
+                row.extend_from_slice(&t.translation.0);
+                row
+            })
+            .collect(),
         _ => {
             let (frame, kind) = model
                 .frames

@@ -128,6 +128,21 @@ fn cases(q: &[f64], v: &[f64], a: &[f64]) -> Vec<Case> {
         vv,
         tt
     );
+    {
+        // Body placements: rotation and origin of every body, against the reference forward kinematics.
+        let (mut o64, mut o32) = (
+            [[0.0f64; 12]; humanoid_dynamics::NUM_BODIES],
+            [[0.0f32; 12]; humanoid_dynamics::NUM_BODIES],
+        );
+        g64::body_placements(&q64, &mut o64);
+        g32::body_placements(&q32, &mut o32);
+        out.push(Case {
+            name: "body_placements".into(),
+            reference: oracle_tests::reference_output(&model, "body_placements", q, v, a, &tau),
+            f64: flat_m(&o64),
+            f32: up_m(&o32),
+        });
+    }
     // Contact frames, by name through the frame table.
     type Pos64 = fn(&[f64; NQ], &mut [f64; 3]);
     type Pos32 = fn(&[f32; NQ], &mut [f32; 3]);

@@ -174,6 +174,16 @@ pub const CONTACT_FRAMES: [&str; {nf}] = {frame_names};
 pub const TOTAL_MASS: f64 = {mass:?};
 /// Armature per velocity coordinate [kg·m²] (zero for the base), as used by `mass_matrix`, `rnea`, `aba`.
 pub const ARMATURE: [f64; NV] = [{armature}];
+/// Number of bodies: the base, then one per joint (links welded by fixed joints are merged into their parent).
+pub const NUM_BODIES: usize = {nb};
+/// Body names (URDF link carrying each body's joint; index 0 is the base), the rows of `body_placements`.
+pub const BODY_NAMES: [&str; NUM_BODIES] = {body_names};
+/// Index of the parent body of each body (the base's entry is 0, it has none).
+pub const BODY_PARENTS: [usize; NUM_BODIES] = [{body_parents}];
+/// Mass of each body and everything welded to it [kg].
+pub const BODY_MASSES: [f64; NUM_BODIES] = [{body_masses}];
+/// Centre of mass of each body (welded links included) in its own frame [m].
+pub const BODY_COMS: [[f64; 3]; NUM_BODIES] = [{body_coms}];
 "#,
         robot = m.name,
         source = spec.source,
@@ -186,7 +196,30 @@ pub const ARMATURE: [f64; NV] = [{armature}];
         frame_names = string_array(spec.contact_frames),
         mass = m.total_mass(),
         armature = armature.join(", "),
+        nb = m.bodies.len(),
+        body_names = string_array(&m.bodies.iter().map(|b| b.name.clone()).collect::<Vec<_>>()),
+        body_parents = m.bodies.iter().map(|b| b.parent.unwrap_or(0).to_string()).collect::<Vec<_>>().join(", "),
+        body_masses = m.bodies.iter().map(|b| format!("{:?}", b.inertia.mass)).collect::<Vec<_>>().join(", "),
+        body_coms = m
+            .bodies
+            .iter()
+            .map(|b| {
+                let c = body_center_of_mass(&b.inertia);
+                format!("[{:?}, {:?}, {:?}]", c[0], c[1], c[2])
+            })
+            .collect::<Vec<_>>()
+            .join(", "),
     )
+}
+
+/// `h / m` of a body's inertia, or the origin for a massless body.
+fn body_center_of_mass(inertia: &crate::spatial::Inertia<f64>) -> [f64; 3] {
+    if inertia.mass > 0.0 {
+        let h = inertia.first_moment.0;
+        [h[0] / inertia.mass, h[1] / inertia.mass, h[2] / inertia.mass]
+    } else {
+        [0.0; 3]
+    }
 }
 
 /// `src/batch.rs`: one wrapper per function and lane type, over slices of environments.
