@@ -1,0 +1,8 @@
+//! The humanoid task: commands, gait phase, observations, rewards, terminations.
+
+pub mod commands;
+pub mod gait;
+pub mod observations;
+pub mod rewards;
+pub mod terminations;
+pub mod view;

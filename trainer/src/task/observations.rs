@@ -1,0 +1,346 @@
+//! Observation layouts (paper-system.md §2): which terms, in which order, with which noise.
+//!
+//! Terms are concatenated in order, unscaled and unclipped (normalisation happens in the networks).
+//! Actor groups add zero-mean Gaussian noise per element and step with the listed σ; critics are clean.
+//! Joint terms use the policies' joint orders ([`crate::joint_order`]).
+
+use super::gait::phase_features;
+use super::view::{ActionHistory, RobotView};
+use crate::joint_order::{ARM_ORDER, LAB_ORDER, LEG_ORDER};
+use crate::rng::Rng;
+use serde::Serialize;
+
+/// A set of joints in a policy order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Joints {
+    /// The 10 leg joints, leg-agent order.
+    Legs,
+    /// The 8 arm joints, arm-agent order.
+    Arms,
+    /// All 18 joints, Lab order.
+    All,
+}
+
+impl Joints {
+    /// Pinocchio indices in this order.
+    pub fn order(self) -> &'static [usize] {
+        match self {
+            Joints::Legs => &LEG_ORDER,
+            Joints::Arms => &ARM_ORDER,
+            Joints::All => &LAB_ORDER,
+        }
+    }
+}
+
+/// One observation term.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObsTerm {
+    /// World z of the base [m] (1).
+    BaseHeight,
+    /// Base CoM velocity, base frame [m/s] (3).
+    BaseLinVel,
+    /// Base yaw [rad] (1).
+    BaseHeading,
+    /// Base angular velocity, base frame [rad/s] (3).
+    BaseAngVel,
+    /// Gravity direction in the base frame (3).
+    ProjectedGravity,
+    /// Command `(v_x, v_y, ω_z)` (3).
+    VelocityCommands,
+    /// `(sin 2πφ, cos 2πφ)` (2).
+    Phase,
+    /// Absolute joint positions [rad].
+    JointPos(Joints),
+    /// Joint velocities [rad/s].
+    JointVel(Joints),
+    /// The previous raw action on these joints.
+    LastAction(Joints),
+    /// Mixed-frame CAM `[(Rᵀk)_x, (Rᵀk)_y, k_z]` (3).
+    Cam,
+    /// Mixed-frame reference CAM (3).
+    CamReference,
+}
+
+impl ObsTerm {
+    /// Number of values.
+    pub fn dim(self) -> usize {
+        match self {
+            ObsTerm::BaseHeight | ObsTerm::BaseHeading => 1,
+            ObsTerm::Phase => 2,
+            ObsTerm::JointPos(j) | ObsTerm::JointVel(j) | ObsTerm::LastAction(j) => j.order().len(),
+            _ => 3,
+        }
+    }
+    /// The term's name (the paper's).
+    pub fn name(self) -> String {
+        let joints = |j: Joints| match j {
+            Joints::Legs => "leg_",
+            Joints::Arms => "arm_",
+            Joints::All => "",
+        };
+        match self {
+            ObsTerm::BaseHeight => "base_height".into(),
+            ObsTerm::BaseLinVel => "base_lin_vel".into(),
+            ObsTerm::BaseHeading => "base_heading".into(),
+            ObsTerm::BaseAngVel => "base_ang_vel".into(),
+            ObsTerm::ProjectedGravity => "projected_gravity".into(),
+            ObsTerm::VelocityCommands => "velocity_commands".into(),
+            ObsTerm::Phase => "phase_sin_cos".into(),
+            ObsTerm::JointPos(j) => format!("{}joint_pos", joints(j)),
+            ObsTerm::JointVel(j) => format!("{}joint_vel", joints(j)),
+            ObsTerm::LastAction(j) => format!("last_{}action", joints(j)),
+            ObsTerm::Cam => "CAM".into(),
+            ObsTerm::CamReference => "CAM_des".into(),
+        }
+    }
+}
+
+/// A term with its noise σ (0 = none).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct LayoutTerm {
+    /// The term.
+    pub term: ObsTerm,
+    /// Standard deviation of the additive Gaussian noise (actor groups only).
+    pub noise: f64,
+}
+
+/// An observation group: its terms in order.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ObservationLayout {
+    /// Group name (e.g. "leg_actor").
+    pub name: String,
+    /// Terms in order.
+    pub terms: Vec<LayoutTerm>,
+}
+
+/// Where each term lies in the observation vector: `(name, start, length)`.
+pub type TermRanges = Vec<(String, usize, usize)>;
+
+impl ObservationLayout {
+    fn new(name: &str, terms: &[(ObsTerm, f64)]) -> Self {
+        ObservationLayout {
+            name: name.into(),
+            terms: terms.iter().map(|&(term, noise)| LayoutTerm { term, noise }).collect(),
+        }
+    }
+
+    /// The leg actor, 49 values (§2.1).
+    pub fn leg_actor() -> Self {
+        use ObsTerm::*;
+        Self::new(
+            "leg_actor",
+            &[
+                (BaseHeight, 0.05),
+                (BaseLinVel, 0.05),
+                (BaseHeading, 0.01),
+                (BaseAngVel, 0.05),
+                (ProjectedGravity, 0.05),
+                (VelocityCommands, 0.0),
+                (Phase, 0.0),
+                (JointPos(Joints::Legs), 0.05),
+                (JointVel(Joints::Legs), 1.0),
+                (LastAction(Joints::Legs), 0.1),
+                (Cam, 0.1),
+            ],
+        )
+    }
+    /// The arm actor, 41 values (§2.2): no command, no phase, no leg joints.
+    pub fn arm_actor() -> Self {
+        use ObsTerm::*;
+        Self::new(
+            "arm_actor",
+            &[
+                (BaseHeight, 0.05),
+                (BaseLinVel, 0.05),
+                (BaseHeading, 0.01),
+                (BaseAngVel, 0.05),
+                (ProjectedGravity, 0.05),
+                (JointPos(Joints::Arms), 0.05),
+                (JointVel(Joints::Arms), 1.0),
+                (LastAction(Joints::Arms), 0.1),
+                (Cam, 0.1),
+                (CamReference, 0.0),
+            ],
+        )
+    }
+    /// The centralised critic of both agents, 76 values (§2.3), clean.
+    pub fn critic() -> Self {
+        use ObsTerm::*;
+        Self::new(
+            "critic",
+            &[
+                (BaseHeight, 0.0),
+                (BaseLinVel, 0.0),
+                (BaseHeading, 0.0),
+                (BaseAngVel, 0.0),
+                (ProjectedGravity, 0.0),
+                (VelocityCommands, 0.0),
+                (Phase, 0.0),
+                (JointPos(Joints::All), 0.0),
+                (JointVel(Joints::All), 0.0),
+                (LastAction(Joints::Legs), 0.0),
+                (LastAction(Joints::Arms), 0.0),
+                (Cam, 0.0),
+                (CamReference, 0.0),
+            ],
+        )
+    }
+    /// The single-agent actor, 76 values (§2.4): terms 0–15, all joints, last action (18, no noise), CAM, CAM_des.
+    pub fn single_agent_actor() -> Self {
+        use ObsTerm::*;
+        Self::new(
+            "actor",
+            &[
+                (BaseHeight, 0.05),
+                (BaseLinVel, 0.05),
+                (BaseHeading, 0.01),
+                (BaseAngVel, 0.05),
+                (ProjectedGravity, 0.05),
+                (VelocityCommands, 0.0),
+                (Phase, 0.0),
+                (JointPos(Joints::All), 0.05),
+                (JointVel(Joints::All), 1.0),
+                (LastAction(Joints::All), 0.0),
+                (Cam, 0.1),
+                (CamReference, 0.0),
+            ],
+        )
+    }
+    /// The fixed-arm actor, 49 values (§2.4): as the leg actor (no CAM_des).
+    pub fn fixed_arms_actor() -> Self {
+        let mut l = Self::leg_actor();
+        l.name = "actor".into();
+        l
+    }
+    /// The same terms without noise, named `name` (critics, DTDE critics).
+    pub fn clean(&self, name: &str) -> Self {
+        ObservationLayout {
+            name: name.into(),
+            terms: self.terms.iter().map(|t| LayoutTerm { term: t.term, noise: 0.0 }).collect(),
+        }
+    }
+
+    /// Number of values.
+    pub fn dim(&self) -> usize {
+        self.terms.iter().map(|t| t.term.dim()).sum()
+    }
+    /// `(name, start, length)` of every term.
+    pub fn ranges(&self) -> TermRanges {
+        let mut start = 0;
+        self.terms
+            .iter()
+            .map(|t| {
+                let r = (t.term.name(), start, t.term.dim());
+                start += t.term.dim();
+                r
+            })
+            .collect()
+    }
+
+    /// Writes the observation into `out` (length [`Self::dim`]); adds noise from `rng` when `noisy`.
+    pub fn fill(
+        &self,
+        view: &RobotView,
+        command: &[f64; 3],
+        phase: f64,
+        actions: &ActionHistory,
+        noisy: bool,
+        rng: &mut Rng,
+        out: &mut [f32],
+    ) {
+        let mut k = 0;
+        for t in &self.terms {
+            let start = k;
+            let mut push = |x: f64| {
+                out[k] = x as f32;
+                k += 1;
+            };
+            match t.term {
+                ObsTerm::BaseHeight => push(view.base_height),
+                ObsTerm::BaseLinVel => view.base_lin_vel.iter().for_each(|&x| push(x)),
+                ObsTerm::BaseHeading => push(view.heading),
+                ObsTerm::BaseAngVel => view.base_ang_vel.iter().for_each(|&x| push(x)),
+                ObsTerm::ProjectedGravity => view.projected_gravity.iter().for_each(|&x| push(x)),
+                ObsTerm::VelocityCommands => command.iter().for_each(|&x| push(x)),
+                ObsTerm::Phase => phase_features(phase).iter().for_each(|&x| push(x)),
+                ObsTerm::JointPos(j) => j.order().iter().for_each(|&i| push(view.joint_pos[i])),
+                ObsTerm::JointVel(j) => j.order().iter().for_each(|&i| push(view.joint_vel[i])),
+                // `current` is the action of the step just simulated: the "last action" of the next decision.
+                ObsTerm::LastAction(j) => j.order().iter().for_each(|&i| push(actions.current[i])),
+                ObsTerm::Cam => view.cam.iter().for_each(|&x| push(x)),
+                ObsTerm::CamReference => view.cam_reference.iter().for_each(|&x| push(x)),
+            }
+            if noisy && t.noise > 0.0 {
+                for o in &mut out[start..k] {
+                    *o += (t.noise * rng.normal()) as f32;
+                }
+            }
+        }
+        debug_assert_eq!(k, self.dim());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::robot::DEFAULT_JOINT_POSITIONS;
+
+    #[test]
+    fn sizes_match_the_paper() {
+        assert_eq!(ObservationLayout::leg_actor().dim(), 49);
+        assert_eq!(ObservationLayout::arm_actor().dim(), 41);
+        assert_eq!(ObservationLayout::critic().dim(), 76);
+        assert_eq!(ObservationLayout::single_agent_actor().dim(), 76);
+        assert_eq!(ObservationLayout::fixed_arms_actor().dim(), 49);
+    }
+
+    #[test]
+    fn index_ranges_match_the_paper_tables() {
+        let r = ObservationLayout::leg_actor().ranges();
+        let find = |r: &TermRanges, n: &str| r.iter().find(|x| x.0 == n).map(|x| (x.1, x.2)).unwrap();
+        assert_eq!(find(&r, "phase_sin_cos"), (14, 2));
+        assert_eq!(find(&r, "leg_joint_pos"), (16, 10));
+        assert_eq!(find(&r, "last_leg_action"), (36, 10));
+        assert_eq!(find(&r, "CAM"), (46, 3));
+        let r = ObservationLayout::arm_actor().ranges();
+        assert_eq!(find(&r, "arm_joint_pos"), (11, 8));
+        assert_eq!(find(&r, "CAM_des"), (38, 3));
+        let r = ObservationLayout::critic().ranges();
+        assert_eq!(find(&r, "joint_pos"), (16, 18));
+        assert_eq!(find(&r, "joint_vel"), (34, 18));
+        assert_eq!(find(&r, "last_leg_action"), (52, 10));
+        assert_eq!(find(&r, "last_arm_action"), (62, 8));
+        assert_eq!(find(&r, "CAM_des"), (73, 3));
+    }
+
+    #[test]
+    fn values_land_where_the_layout_says_and_noise_only_in_actors() {
+        let mut view = RobotView { base_height: 0.6, joint_pos: DEFAULT_JOINT_POSITIONS, ..Default::default() };
+        view.joint_vel[3] = 2.5; // right knee: leg order index 6, Lab index 12
+        view.cam = [1.0, 2.0, 3.0];
+        let mut actions = ActionHistory::default();
+        let mut a = [0.0; 18];
+        a[14] = 0.7; // left shoulder pitch: arm order index 1
+        actions.push(&a);
+        let mut rng = Rng::new(0, 0);
+        let critic = ObservationLayout::critic();
+        let mut out = vec![0.0f32; critic.dim()];
+        critic.fill(&view, &[0.5, 0.0, 0.1], 0.25, &actions, true, &mut rng, &mut out);
+        assert_eq!(out[0], 0.6);
+        assert_eq!(out[11..14], [0.5, 0.0, 0.1]);
+        assert!((out[14] - 1.0).abs() < 1e-7 && out[15].abs() < 1e-7);
+        assert_eq!(out[34 + 12], 2.5);
+        assert_eq!(out[62 + 1], 0.7);
+        assert_eq!(out[70..73], [1.0, 2.0, 3.0]);
+        let leg = ObservationLayout::leg_actor();
+        let mut clean = vec![0.0f32; 49];
+        let mut noisy = vec![0.0f32; 49];
+        leg.fill(&view, &[0.5, 0.0, 0.1], 0.25, &actions, false, &mut rng, &mut clean);
+        leg.fill(&view, &[0.5, 0.0, 0.1], 0.25, &actions, true, &mut rng, &mut noisy);
+        assert_eq!(clean[26 + 6], 2.5);
+        assert_ne!(clean[0], noisy[0]);
+        assert_eq!(clean[11..16], noisy[11..16]); // command and phase carry no noise
+    }
+}
