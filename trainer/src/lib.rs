@@ -1,5 +1,6 @@
 //! The humanoid task of the paper (observations, rewards, terminations, commands) and its multi-agent training.
 
+pub mod config;
 pub mod joint_order;
 pub mod rng;
 pub mod robot;

@@ -1,0 +1,256 @@
+//! Training configuration: the variant (the paper's method or a baseline), the task, the simulator
+//! options and each agent's PPO settings. JSON files; absent fields take the defaults, unknown fields
+//! are an error, and `key=value` overrides (dotted paths) apply on top.
+
+use crate::task::commands::CommandConfig;
+use multi_agent_ppo::PpoConfig;
+use serde::{Deserialize, Serialize};
+
+/// Which system is trained (paper-system.md §5.5).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Variant {
+    /// The paper's method: leg and arm agents, decentralised actors, centralised critics (76).
+    Ctde,
+    /// Decentralised critics: each critic sees its own actor's observation (without noise).
+    Dtde,
+    /// Centralised actors and critics: both actors see the 76-value observation.
+    Ctce,
+    /// One agent for all 18 joints (76 → 18), the combined reward of §3.5, limits 10 / 5 / 0.7.
+    SingleAgent,
+    /// Legs only (49 → 10), arms locked at 0, leg rewards only, limits 10 / 5 / 0.7.
+    FixedArms,
+    /// As CTDE, but the arm agent has no CAM terms (the "With Arms w/o CAM" comparison).
+    NoCam,
+}
+
+impl Variant {
+    /// Parses the snake_case name.
+    pub fn parse(name: &str) -> Result<Self, String> {
+        serde_json::from_value(serde_json::Value::String(name.into())).map_err(|_| {
+            format!("unknown variant \"{name}\" (ctde, dtde, ctce, single_agent, fixed_arms, no_cam)")
+        })
+    }
+    /// Whether the variant has separate leg and arm agents.
+    pub fn is_multi_agent(self) -> bool {
+        !matches!(self, Variant::SingleAgent | Variant::FixedArms)
+    }
+}
+
+/// The task's settings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TaskConfig {
+    /// Velocity commands.
+    pub commands: CommandConfig,
+    /// Episode length [s] (5; the time-out fires after `round(5/0.02) = 250` steps, on the 251st, audit D1).
+    pub episode_length_s: f64,
+    /// Policy steps per footstep (18).
+    pub step_period: u32,
+    /// Gaussian noise on the actor observations (on in training).
+    pub observation_noise: bool,
+    /// Start every environment at a random episode step U{0, …, 249} (rsl_rl `init_at_random_ep_len`).
+    pub random_initial_episode_step: bool,
+    /// The leg group's base termination (off in the survival experiment).
+    pub base_termination: bool,
+}
+
+impl Default for TaskConfig {
+    fn default() -> Self {
+        TaskConfig {
+            commands: CommandConfig::default(),
+            episode_length_s: 5.0,
+            step_period: crate::task::gait::STEP_PERIOD,
+            observation_noise: true,
+            random_initial_episode_step: true,
+            base_termination: true,
+        }
+    }
+}
+
+/// The simulator options a training run chooses (the rest is the paper's [`humanoid_sim::SimConfig`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimOptions {
+    /// Random base pushes every 2–4 s (§4.3).
+    pub pushes: bool,
+    /// Friction drawn per environment (U(0.6, 1.0)·0.8); off: 0.8·0.8.
+    pub randomize_friction: bool,
+    /// Base mass offset U(−2, 2) kg per environment.
+    pub randomize_base_mass: bool,
+    /// The legs' knee–ankle motor-space coupling (§1.4).
+    pub knee_ankle_coupling: bool,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        SimOptions { pushes: true, randomize_friction: true, randomize_base_mass: true, knee_ankle_coupling: true }
+    }
+}
+
+/// A training run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrainConfig {
+    /// What is trained.
+    pub variant: Variant,
+    /// Parallel environments.
+    pub num_envs: usize,
+    /// Policy steps collected per environment and iteration.
+    pub steps_per_env: usize,
+    /// Iterations of collection + learning.
+    pub max_iterations: usize,
+    /// A checkpoint every this many iterations (and at the end).
+    pub save_interval: usize,
+    /// Run seed.
+    pub seed: u64,
+    /// Worker threads (0: all cores).
+    pub threads: usize,
+    /// The task.
+    pub task: TaskConfig,
+    /// Simulator options.
+    pub sim: SimOptions,
+    /// The leg agent's PPO (also the single-agent and fixed-arm baselines').
+    pub leg: PpoConfig,
+    /// The arm agent's PPO.
+    pub arm: PpoConfig,
+}
+
+impl TrainConfig {
+    /// The paper's run: 4096 environments × 24 steps, 1000 iterations, checkpoints every 200, seed 42,
+    /// [256, 256, 256] networks (paper-system.md §5.1).
+    pub fn paper() -> Self {
+        TrainConfig {
+            variant: Variant::Ctde,
+            num_envs: 4096,
+            steps_per_env: 24,
+            max_iterations: 1000,
+            save_interval: 200,
+            seed: 42,
+            threads: 0,
+            task: TaskConfig::default(),
+            sim: SimOptions::default(),
+            leg: PpoConfig::paper_leg(),
+            arm: PpoConfig::paper_arm(),
+        }
+    }
+
+    /// The default for a 2-core CPU: the paper's algorithm and hyper-parameters with fewer environments
+    /// and smaller networks, so that an iteration takes seconds, not minutes.
+    pub fn cpu() -> Self {
+        let mut c = Self::paper();
+        c.num_envs = 1024;
+        c.max_iterations = 500;
+        c.save_interval = 50;
+        for p in [&mut c.leg, &mut c.arm] {
+            p.actor_hidden_dims = vec![128, 128, 128];
+            p.critic_hidden_dims = vec![128, 128, 128];
+        }
+        c
+    }
+
+    /// Parses a JSON file's text (on top of [`TrainConfig::cpu`]), then `key=value` overrides.
+    pub fn from_json_with_overrides(text: Option<&str>, overrides: &[String]) -> Result<Self, String> {
+        let mut value = serde_json::to_value(Self::cpu()).map_err(|e| e.to_string())?;
+        if let Some(text) = text {
+            let file: serde_json::Value = serde_json::from_str(text).map_err(|e| format!("config JSON: {e}"))?;
+            merge(&mut value, file);
+        }
+        for o in overrides {
+            let (path, raw) = o
+                .split_once('=')
+                .ok_or_else(|| format!("override \"{o}\": expected key=value (e.g. num_envs=256)"))?;
+            let parsed: serde_json::Value =
+                serde_json::from_str(raw).unwrap_or_else(|_| serde_json::Value::String(raw.to_string()));
+            set_path(&mut value, path, parsed).map_err(|e| format!("override \"{o}\": {e}"))?;
+        }
+        let config: TrainConfig = serde_json::from_value(value).map_err(|e| format!("config: {e}"))?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// Checks sizes and the nested configs.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.num_envs == 0 || self.steps_per_env == 0 {
+            return Err("num_envs and steps_per_env must be ≥ 1".into());
+        }
+        if self.save_interval == 0 {
+            return Err("save_interval must be ≥ 1".into());
+        }
+        if !(self.task.episode_length_s.is_finite() && self.task.episode_length_s > 0.0) || self.task.step_period == 0 {
+            return Err("task.episode_length_s must be > 0 and task.step_period ≥ 1".into());
+        }
+        self.task.commands.validate()?;
+        self.leg.validate().map_err(|e| format!("leg: {e}"))?;
+        self.arm.validate().map_err(|e| format!("arm: {e}"))?;
+        Ok(())
+    }
+}
+
+impl Default for TrainConfig {
+    fn default() -> Self {
+        Self::cpu()
+    }
+}
+
+fn merge(base: &mut serde_json::Value, over: serde_json::Value) {
+    match (base, over) {
+        (serde_json::Value::Object(b), serde_json::Value::Object(o)) => {
+            for (k, v) in o {
+                match b.get_mut(&k) {
+                    Some(slot) => merge(slot, v),
+                    None => {
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (slot, v) => *slot = v,
+    }
+}
+
+fn set_path(value: &mut serde_json::Value, path: &str, new: serde_json::Value) -> Result<(), String> {
+    let mut cursor = value;
+    let parts: Vec<&str> = path.split('.').collect();
+    for (i, part) in parts.iter().enumerate() {
+        let obj = cursor.as_object_mut().ok_or_else(|| format!("\"{}\" is not a section", parts[..i].join(".")))?;
+        if !obj.contains_key(*part) {
+            return Err(format!("no setting \"{}\"", parts[..=i].join(".")));
+        }
+        if i + 1 == parts.len() {
+            obj.insert(part.to_string(), new);
+            return Ok(());
+        }
+        cursor = obj.get_mut(*part).expect("checked");
+    }
+    Err("empty key".into())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_and_overrides() {
+        let p = TrainConfig::paper();
+        assert_eq!((p.num_envs, p.steps_per_env, p.leg.actor_hidden_dims.len()), (4096, 24, 3));
+        let c = TrainConfig::from_json_with_overrides(
+            Some(r#"{"num_envs": 64, "arm": {"gamma": 0.95}}"#),
+            &["variant=single_agent".into(), "leg.learning_rate=0.001".into(), "task.observation_noise=false".into()],
+        )
+        .unwrap();
+        assert_eq!(c.num_envs, 64);
+        assert_eq!(c.arm.gamma, 0.95);
+        assert_eq!(c.arm.learning_rate, 1e-5);
+        assert_eq!(c.variant, Variant::SingleAgent);
+        assert_eq!(c.leg.learning_rate, 0.001);
+        assert!(!c.task.observation_noise);
+        let e = TrainConfig::from_json_with_overrides(None, &["num_env=3".into()]).unwrap_err();
+        assert!(e.contains("no setting \"num_env\""), "{e}");
+        let e = TrainConfig::from_json_with_overrides(Some(r#"{"variant": "ctdx"}"#), &[]).unwrap_err();
+        assert!(e.contains("variant"), "{e}");
+        assert!(TrainConfig::from_json_with_overrides(None, &["num_envs=0".into()]).is_err());
+        assert_eq!(Variant::parse("fixed_arms").unwrap(), Variant::FixedArms);
+        assert!(Variant::parse("x").is_err());
+    }
+}
