@@ -4,7 +4,8 @@
 //! Modules [`f64`] and [`f32`] hold the same functions in each precision. Every function takes
 //! fixed-size arrays and writes its result into `out` (row-major, `out[row][col]`). With the
 //! feature `simd`, `f32x8` holds them again on `wide::f32x8` values, one environment per lane
-//! (structure of arrays), and `batch` runs them over slices of environments.
+//! (structure of arrays), and `batch` runs them over slices of environments. The `f32` functions
+//! take sine and cosine from [`trig`], computed in `f32` only (the same bits on every target).
 //!
 //! # Conventions (Pinocchio's)
 //! - `q` (length [`NQ`]) = `[p_base (3, world frame, m), base quaternion (x, y, z, w), joint positions]`;
@@ -60,6 +61,7 @@
 
 pub mod f32;
 pub mod f64;
+pub mod trig;
 /// Slices of environments through the SIMD lanes: `batch::f32::*`, 8 environments per `f32x8` (feature `simd`).
 #[cfg(feature = "simd")]
 pub mod batch;

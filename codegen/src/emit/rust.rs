@@ -1,5 +1,7 @@
 //! A [`Function`] as straight-line Rust: one `let` per live operation, no loops, no heap, no
-//! panics (constant indices into fixed-size arrays), `libm` for `sin`, `cos`, `sqrt`.
+//! panics (constant indices into fixed-size arrays). `f64` uses `libm` for `sin`, `cos`, `sqrt`; `f32` uses the
+//! generated crate's own f32-only `trig` module for `sin`, `cos` (libm's f32 trig computes in f64, which is
+//! soft-float on an FPU without double precision, e.g. a Cortex-M4F) and `libm::sqrtf`.
 
 use crate::symbolic::{Function, Node, NodeId};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
@@ -10,7 +12,8 @@ use quote::quote;
 pub enum Precision {
     /// `f64`, `libm::{sincos, sin, cos, sqrt}`.
     F64,
-    /// `f32`, `libm::{sincosf, sinf, cosf, sqrtf}`; constants rounded to the nearest `f32`.
+    /// `f32`, `crate::trig::{sincos_f32, sin_f32, cos_f32}` and `libm::sqrtf`; constants rounded to the
+    /// nearest `f32`.
     F32,
     /// `wide::f64x4`: four environments per value, one per SIMD lane (structure of arrays).
     F64x4,
@@ -75,17 +78,26 @@ impl Precision {
             let m = ident(f);
             return quote!(#a.#m());
         }
-        let name = match self {
-            Precision::F64 => ident(f),
-            _ => ident(&format!("{f}f")),
-        };
-        quote!(libm::#name(#a))
+        match (self, f) {
+            (Precision::F64, _) => {
+                let name = ident(f);
+                quote!(libm::#name(#a))
+            }
+            (_, "sin" | "cos") => {
+                let name = ident(&format!("{f}_f32"));
+                quote!(crate::trig::#name(#a))
+            }
+            _ => {
+                let name = ident(&format!("{f}f"));
+                quote!(libm::#name(#a))
+            }
+        }
     }
     /// `(sin a, cos a)` from one argument reduction.
     fn sincos(&self, a: TokenStream) -> TokenStream {
         match self {
             Precision::F64 => quote!(libm::sincos(#a)),
-            Precision::F32 => quote!(libm::sincosf(#a)),
+            Precision::F32 => quote!(crate::trig::sincos_f32(#a)),
             _ => quote!(#a.sin_cos()),
         }
     }

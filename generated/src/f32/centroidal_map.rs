@@ -39,7 +39,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x54: f32 = x26 + x27;
     let x55: f32 = 2f32 * x54;
     let x56: f32 = 1f32 - x55;
-    let (x64, x65): (f32, f32) = libm::sincosf(q[7]);
+    let (x64, x65): (f32, f32) = crate::trig::sincos_f32(q[7]);
     let x67: f32 = 0.9848077f32 * x65;
     let x68: f32 = 0.9848077f32 * x64;
     let x70: f32 = 0.17364825f32 * x65;
@@ -101,7 +101,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x159: f32 = q[0] - x136;
     let x160: f32 = q[1] - x147;
     let x161: f32 = q[2] - x157;
-    let (x167, x168): (f32, f32) = libm::sincosf(q[8]);
+    let (x167, x168): (f32, f32) = crate::trig::sincos_f32(q[8]);
     let x170: f32 = 0.42261797f32 * x167;
     let x171: f32 = 0.42261797f32 * x168;
     let x172: f32 = 0.90630794f32 * x167;
@@ -157,7 +157,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x239: f32 = x159 - x225;
     let x240: f32 = x160 - x231;
     let x241: f32 = x161 - x237;
-    let (x247, x248): (f32, f32) = libm::sincosf(q[9]);
+    let (x247, x248): (f32, f32) = crate::trig::sincos_f32(q[9]);
     let x250: f32 = 0.96592593f32 * x248;
     let x251: f32 = 0.25881866f32 * x247;
     let x252: f32 = x250 + x251;
@@ -195,7 +195,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x286: f32 = x239 + x279;
     let x287: f32 = x240 + x282;
     let x288: f32 = x241 + x285;
-    let (x290, x291): (f32, f32) = libm::sincosf(q[10]);
+    let (x290, x291): (f32, f32) = crate::trig::sincos_f32(q[10]);
     let x293: f32 = x261 * x291;
     let x294: f32 = x264 * x290;
     let x296: f32 = x293 - x294;
@@ -220,7 +220,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x321: f32 = x286 - x315;
     let x322: f32 = x287 - x317;
     let x323: f32 = x288 - x319;
-    let (x325, x326): (f32, f32) = libm::sincosf(q[11]);
+    let (x325, x326): (f32, f32) = crate::trig::sincos_f32(q[11]);
     let x328: f32 = x296 * x326;
     let x329: f32 = x299 * x325;
     let x331: f32 = x328 - x329;
@@ -245,7 +245,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x356: f32 = x321 - x350;
     let x357: f32 = x322 - x352;
     let x358: f32 = x323 - x354;
-    let (x359, x360): (f32, f32) = libm::sincosf(q[12]);
+    let (x359, x360): (f32, f32) = crate::trig::sincos_f32(q[12]);
     let x362: f32 = 0.9848077f32 * x360;
     let x363: f32 = 0.9848077f32 * x359;
     let x365: f32 = 0.17364825f32 * x360;
@@ -289,7 +289,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x410: f32 = q[0] + x405;
     let x411: f32 = q[1] + x407;
     let x412: f32 = q[2] + x409;
-    let (x413, x414): (f32, f32) = libm::sincosf(q[13]);
+    let (x413, x414): (f32, f32) = crate::trig::sincos_f32(q[13]);
     let x416: f32 = 0.42261797f32 * x413;
     let x417: f32 = 0.42261797f32 * x414;
     let x418: f32 = 0.90630794f32 * x413;
@@ -339,7 +339,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x471: f32 = x410 - x461;
     let x472: f32 = x411 - x465;
     let x473: f32 = x412 - x469;
-    let (x475, x476): (f32, f32) = libm::sincosf(q[14]);
+    let (x475, x476): (f32, f32) = crate::trig::sincos_f32(q[14]);
     let x478: f32 = 0.96592593f32 * x476;
     let x479: f32 = 0.25881866f32 * x475;
     let x480: f32 = x478 + x479;
@@ -377,7 +377,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x517: f32 = x471 + x508;
     let x518: f32 = x472 + x512;
     let x519: f32 = x473 + x516;
-    let (x520, x521): (f32, f32) = libm::sincosf(q[15]);
+    let (x520, x521): (f32, f32) = crate::trig::sincos_f32(q[15]);
     let x523: f32 = x489 * x521;
     let x524: f32 = x492 * x520;
     let x526: f32 = x523 - x524;
@@ -402,7 +402,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x550: f32 = x517 - x544;
     let x551: f32 = x518 - x546;
     let x552: f32 = x519 - x548;
-    let (x553, x554): (f32, f32) = libm::sincosf(q[16]);
+    let (x553, x554): (f32, f32) = crate::trig::sincos_f32(q[16]);
     let x556: f32 = x526 * x554;
     let x557: f32 = x529 * x553;
     let x559: f32 = x556 - x557;
@@ -427,7 +427,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x583: f32 = x550 - x577;
     let x584: f32 = x551 - x579;
     let x585: f32 = x552 - x581;
-    let (x589, x590): (f32, f32) = libm::sincosf(q[17]);
+    let (x589, x590): (f32, f32) = crate::trig::sincos_f32(q[17]);
     let x592: f32 = x38 * x590;
     let x593: f32 = x42 * x589;
     let x595: f32 = x592 - x593;
@@ -464,7 +464,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x635: f32 = q[0] + x621;
     let x636: f32 = q[1] + x628;
     let x637: f32 = q[2] + x634;
-    let (x639, x640): (f32, f32) = libm::sincosf(q[18]);
+    let (x639, x640): (f32, f32) = crate::trig::sincos_f32(q[18]);
     let x642: f32 = x40 * x640;
     let x643: f32 = x598 * x639;
     let x644: f32 = x642 + x643;
@@ -489,7 +489,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x671: f32 = x635 - x665;
     let x672: f32 = x636 - x667;
     let x673: f32 = x637 - x669;
-    let (x675, x676): (f32, f32) = libm::sincosf(q[19]);
+    let (x675, x676): (f32, f32) = crate::trig::sincos_f32(q[19]);
     let x678: f32 = x595 * x676;
     let x679: f32 = x644 * x675;
     let x680: f32 = x678 + x679;
@@ -514,7 +514,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x706: f32 = x671 - x700;
     let x707: f32 = x672 - x702;
     let x708: f32 = x673 - x704;
-    let (x710, x711): (f32, f32) = libm::sincosf(q[20]);
+    let (x710, x711): (f32, f32) = crate::trig::sincos_f32(q[20]);
     let x713: f32 = x680 * x711;
     let x714: f32 = x648 * x710;
     let x716: f32 = x713 - x714;
@@ -539,7 +539,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x741: f32 = x706 - x735;
     let x742: f32 = x707 - x737;
     let x743: f32 = x708 - x739;
-    let (x744, x745): (f32, f32) = libm::sincosf(q[21]);
+    let (x744, x745): (f32, f32) = crate::trig::sincos_f32(q[21]);
     let x747: f32 = x38 * x745;
     let x748: f32 = x42 * x744;
     let x750: f32 = x747 - x748;
@@ -567,7 +567,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x774: f32 = q[0] + x769;
     let x775: f32 = q[1] + x771;
     let x776: f32 = q[2] + x773;
-    let (x777, x778): (f32, f32) = libm::sincosf(q[22]);
+    let (x777, x778): (f32, f32) = crate::trig::sincos_f32(q[22]);
     let x780: f32 = x40 * x778;
     let x781: f32 = x753 * x777;
     let x782: f32 = x780 + x781;
@@ -589,7 +589,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x801: f32 = x665 + x774;
     let x802: f32 = x667 + x775;
     let x803: f32 = x669 + x776;
-    let (x804, x805): (f32, f32) = libm::sincosf(q[23]);
+    let (x804, x805): (f32, f32) = crate::trig::sincos_f32(q[23]);
     let x807: f32 = x750 * x805;
     let x808: f32 = x782 * x804;
     let x809: f32 = x807 + x808;
@@ -614,7 +614,7 @@ fn centroidal_map_part_0(q: &[f32; crate::NQ], out: &mut [[f32; 24]; 6]) -> [f32
     let x834: f32 = x801 - x828;
     let x835: f32 = x802 - x830;
     let x836: f32 = x803 - x832;
-    let (x837, x838): (f32, f32) = libm::sincosf(q[24]);
+    let (x837, x838): (f32, f32) = crate::trig::sincos_f32(q[24]);
     let x840: f32 = x809 * x838;
     let x841: f32 = x786 * x837;
     let x843: f32 = x840 - x841;

@@ -105,7 +105,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x78: f32 = x50 + x51;
     let x79: f32 = 2f32 * x78;
     let x80: f32 = 1f32 - x79;
-    let (x88, x89): (f32, f32) = libm::sincosf(q[7]);
+    let (x88, x89): (f32, f32) = crate::trig::sincos_f32(q[7]);
     let x91: f32 = 0.9848077f32 * x89;
     let x92: f32 = 0.9848077f32 * x88;
     let x94: f32 = 0.17364825f32 * x89;
@@ -167,7 +167,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x183: f32 = q[0] - x160;
     let x184: f32 = q[1] - x171;
     let x185: f32 = q[2] - x181;
-    let (x191, x192): (f32, f32) = libm::sincosf(q[8]);
+    let (x191, x192): (f32, f32) = crate::trig::sincos_f32(q[8]);
     let x194: f32 = 0.42261797f32 * x191;
     let x195: f32 = 0.42261797f32 * x192;
     let x196: f32 = 0.90630794f32 * x191;
@@ -223,7 +223,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x263: f32 = x183 - x249;
     let x264: f32 = x184 - x255;
     let x265: f32 = x185 - x261;
-    let (x271, x272): (f32, f32) = libm::sincosf(q[9]);
+    let (x271, x272): (f32, f32) = crate::trig::sincos_f32(q[9]);
     let x274: f32 = 0.96592593f32 * x272;
     let x275: f32 = 0.25881866f32 * x271;
     let x276: f32 = x274 + x275;
@@ -261,7 +261,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x310: f32 = x263 + x303;
     let x311: f32 = x264 + x306;
     let x312: f32 = x265 + x309;
-    let (x314, x315): (f32, f32) = libm::sincosf(q[10]);
+    let (x314, x315): (f32, f32) = crate::trig::sincos_f32(q[10]);
     let x317: f32 = x285 * x315;
     let x318: f32 = x288 * x314;
     let x320: f32 = x317 - x318;
@@ -286,7 +286,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x345: f32 = x310 - x339;
     let x346: f32 = x311 - x341;
     let x347: f32 = x312 - x343;
-    let (x349, x350): (f32, f32) = libm::sincosf(q[11]);
+    let (x349, x350): (f32, f32) = crate::trig::sincos_f32(q[11]);
     let x352: f32 = x320 * x350;
     let x353: f32 = x323 * x349;
     let x355: f32 = x352 - x353;
@@ -311,7 +311,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x380: f32 = x345 - x374;
     let x381: f32 = x346 - x376;
     let x382: f32 = x347 - x378;
-    let (x383, x384): (f32, f32) = libm::sincosf(q[12]);
+    let (x383, x384): (f32, f32) = crate::trig::sincos_f32(q[12]);
     let x386: f32 = 0.9848077f32 * x384;
     let x387: f32 = 0.9848077f32 * x383;
     let x389: f32 = 0.17364825f32 * x384;
@@ -355,7 +355,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x434: f32 = q[0] + x429;
     let x435: f32 = q[1] + x431;
     let x436: f32 = q[2] + x433;
-    let (x437, x438): (f32, f32) = libm::sincosf(q[13]);
+    let (x437, x438): (f32, f32) = crate::trig::sincos_f32(q[13]);
     let x440: f32 = 0.42261797f32 * x437;
     let x441: f32 = 0.42261797f32 * x438;
     let x442: f32 = 0.90630794f32 * x437;
@@ -405,7 +405,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x495: f32 = x434 - x485;
     let x496: f32 = x435 - x489;
     let x497: f32 = x436 - x493;
-    let (x499, x500): (f32, f32) = libm::sincosf(q[14]);
+    let (x499, x500): (f32, f32) = crate::trig::sincos_f32(q[14]);
     let x502: f32 = 0.96592593f32 * x500;
     let x503: f32 = 0.25881866f32 * x499;
     let x504: f32 = x502 + x503;
@@ -443,7 +443,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x541: f32 = x495 + x532;
     let x542: f32 = x496 + x536;
     let x543: f32 = x497 + x540;
-    let (x544, x545): (f32, f32) = libm::sincosf(q[15]);
+    let (x544, x545): (f32, f32) = crate::trig::sincos_f32(q[15]);
     let x547: f32 = x513 * x545;
     let x548: f32 = x516 * x544;
     let x550: f32 = x547 - x548;
@@ -468,7 +468,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x574: f32 = x541 - x568;
     let x575: f32 = x542 - x570;
     let x576: f32 = x543 - x572;
-    let (x577, x578): (f32, f32) = libm::sincosf(q[16]);
+    let (x577, x578): (f32, f32) = crate::trig::sincos_f32(q[16]);
     let x580: f32 = x550 * x578;
     let x581: f32 = x553 * x577;
     let x583: f32 = x580 - x581;
@@ -493,7 +493,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x607: f32 = x574 - x601;
     let x608: f32 = x575 - x603;
     let x609: f32 = x576 - x605;
-    let (x613, x614): (f32, f32) = libm::sincosf(q[17]);
+    let (x613, x614): (f32, f32) = crate::trig::sincos_f32(q[17]);
     let x616: f32 = x62 * x614;
     let x617: f32 = x66 * x613;
     let x619: f32 = x616 - x617;
@@ -530,7 +530,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x659: f32 = q[0] + x645;
     let x660: f32 = q[1] + x652;
     let x661: f32 = q[2] + x658;
-    let (x663, x664): (f32, f32) = libm::sincosf(q[18]);
+    let (x663, x664): (f32, f32) = crate::trig::sincos_f32(q[18]);
     let x666: f32 = x64 * x664;
     let x667: f32 = x622 * x663;
     let x668: f32 = x666 + x667;
@@ -555,7 +555,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x695: f32 = x659 - x689;
     let x696: f32 = x660 - x691;
     let x697: f32 = x661 - x693;
-    let (x699, x700): (f32, f32) = libm::sincosf(q[19]);
+    let (x699, x700): (f32, f32) = crate::trig::sincos_f32(q[19]);
     let x702: f32 = x619 * x700;
     let x703: f32 = x668 * x699;
     let x704: f32 = x702 + x703;
@@ -580,7 +580,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x730: f32 = x695 - x724;
     let x731: f32 = x696 - x726;
     let x732: f32 = x697 - x728;
-    let (x734, x735): (f32, f32) = libm::sincosf(q[20]);
+    let (x734, x735): (f32, f32) = crate::trig::sincos_f32(q[20]);
     let x737: f32 = x704 * x735;
     let x738: f32 = x672 * x734;
     let x740: f32 = x737 - x738;
@@ -605,7 +605,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x765: f32 = x730 - x759;
     let x766: f32 = x731 - x761;
     let x767: f32 = x732 - x763;
-    let (x768, x769): (f32, f32) = libm::sincosf(q[21]);
+    let (x768, x769): (f32, f32) = crate::trig::sincos_f32(q[21]);
     let x771: f32 = x62 * x769;
     let x772: f32 = x66 * x768;
     let x774: f32 = x771 - x772;
@@ -633,7 +633,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x798: f32 = q[0] + x793;
     let x799: f32 = q[1] + x795;
     let x800: f32 = q[2] + x797;
-    let (x801, x802): (f32, f32) = libm::sincosf(q[22]);
+    let (x801, x802): (f32, f32) = crate::trig::sincos_f32(q[22]);
     let x804: f32 = x64 * x802;
     let x805: f32 = x777 * x801;
     let x806: f32 = x804 + x805;
@@ -655,7 +655,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x825: f32 = x689 + x798;
     let x826: f32 = x691 + x799;
     let x827: f32 = x693 + x800;
-    let (x828, x829): (f32, f32) = libm::sincosf(q[23]);
+    let (x828, x829): (f32, f32) = crate::trig::sincos_f32(q[23]);
     let x831: f32 = x774 * x829;
     let x832: f32 = x806 * x828;
     let x833: f32 = x831 + x832;
@@ -680,7 +680,7 @@ fn centroidal_map_and_time_variation_part_0(
     let x858: f32 = x825 - x852;
     let x859: f32 = x826 - x854;
     let x860: f32 = x827 - x856;
-    let (x861, x862): (f32, f32) = libm::sincosf(q[24]);
+    let (x861, x862): (f32, f32) = crate::trig::sincos_f32(q[24]);
     let x864: f32 = x833 * x862;
     let x865: f32 = x810 * x861;
     let x867: f32 = x864 - x865;

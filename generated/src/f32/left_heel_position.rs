@@ -57,7 +57,7 @@ pub fn left_heel_position(q: &[f32; crate::NQ], out: &mut [f32; 3]) {
     let x223: f32 = x89 * 0.07499f32;
     let x229: f32 = x106 * 0.07499f32;
     let x235: f32 = x122 * 0.07499f32;
-    let (x359, x360): (f32, f32) = libm::sincosf(q[12]);
+    let (x359, x360): (f32, f32) = crate::trig::sincos_f32(q[12]);
     let x362: f32 = 0.9848077f32 * x360;
     let x363: f32 = 0.9848077f32 * x359;
     let x365: f32 = 0.17364825f32 * x360;
@@ -101,7 +101,7 @@ pub fn left_heel_position(q: &[f32; crate::NQ], out: &mut [f32; 3]) {
     let x410: f32 = q[0] + x405;
     let x411: f32 = q[1] + x407;
     let x412: f32 = q[2] + x409;
-    let (x413, x414): (f32, f32) = libm::sincosf(q[13]);
+    let (x413, x414): (f32, f32) = crate::trig::sincos_f32(q[13]);
     let x416: f32 = 0.42261797f32 * x413;
     let x417: f32 = 0.42261797f32 * x414;
     let x418: f32 = 0.90630794f32 * x413;
@@ -151,7 +151,7 @@ pub fn left_heel_position(q: &[f32; crate::NQ], out: &mut [f32; 3]) {
     let x471: f32 = x410 - x461;
     let x472: f32 = x411 - x465;
     let x473: f32 = x412 - x469;
-    let (x475, x476): (f32, f32) = libm::sincosf(q[14]);
+    let (x475, x476): (f32, f32) = crate::trig::sincos_f32(q[14]);
     let x478: f32 = 0.96592593f32 * x476;
     let x479: f32 = 0.25881866f32 * x475;
     let x480: f32 = x478 + x479;
@@ -189,7 +189,7 @@ pub fn left_heel_position(q: &[f32; crate::NQ], out: &mut [f32; 3]) {
     let x517: f32 = x471 + x508;
     let x518: f32 = x472 + x512;
     let x519: f32 = x473 + x516;
-    let (x520, x521): (f32, f32) = libm::sincosf(q[15]);
+    let (x520, x521): (f32, f32) = crate::trig::sincos_f32(q[15]);
     let x523: f32 = x489 * x521;
     let x524: f32 = x492 * x520;
     let x526: f32 = x523 - x524;
@@ -214,7 +214,7 @@ pub fn left_heel_position(q: &[f32; crate::NQ], out: &mut [f32; 3]) {
     let x550: f32 = x517 - x544;
     let x551: f32 = x518 - x546;
     let x552: f32 = x519 - x548;
-    let (x553, x554): (f32, f32) = libm::sincosf(q[16]);
+    let (x553, x554): (f32, f32) = crate::trig::sincos_f32(q[16]);
     let x556: f32 = x526 * x554;
     let x557: f32 = x529 * x553;
     let x559: f32 = x556 - x557;

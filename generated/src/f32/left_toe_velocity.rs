@@ -61,7 +61,7 @@ pub fn left_toe_velocity(
     let x247: f32 = x113 * 0.07499f32;
     let x253: f32 = x130 * 0.07499f32;
     let x259: f32 = x146 * 0.07499f32;
-    let (x383, x384): (f32, f32) = libm::sincosf(q[12]);
+    let (x383, x384): (f32, f32) = crate::trig::sincos_f32(q[12]);
     let x386: f32 = 0.9848077f32 * x384;
     let x387: f32 = 0.9848077f32 * x383;
     let x389: f32 = 0.17364825f32 * x384;
@@ -105,7 +105,7 @@ pub fn left_toe_velocity(
     let x434: f32 = q[0] + x429;
     let x435: f32 = q[1] + x431;
     let x436: f32 = q[2] + x433;
-    let (x437, x438): (f32, f32) = libm::sincosf(q[13]);
+    let (x437, x438): (f32, f32) = crate::trig::sincos_f32(q[13]);
     let x440: f32 = 0.42261797f32 * x437;
     let x441: f32 = 0.42261797f32 * x438;
     let x442: f32 = 0.90630794f32 * x437;
@@ -155,7 +155,7 @@ pub fn left_toe_velocity(
     let x495: f32 = x434 - x485;
     let x496: f32 = x435 - x489;
     let x497: f32 = x436 - x493;
-    let (x499, x500): (f32, f32) = libm::sincosf(q[14]);
+    let (x499, x500): (f32, f32) = crate::trig::sincos_f32(q[14]);
     let x502: f32 = 0.96592593f32 * x500;
     let x503: f32 = 0.25881866f32 * x499;
     let x504: f32 = x502 + x503;
@@ -193,7 +193,7 @@ pub fn left_toe_velocity(
     let x541: f32 = x495 + x532;
     let x542: f32 = x496 + x536;
     let x543: f32 = x497 + x540;
-    let (x544, x545): (f32, f32) = libm::sincosf(q[15]);
+    let (x544, x545): (f32, f32) = crate::trig::sincos_f32(q[15]);
     let x547: f32 = x513 * x545;
     let x548: f32 = x516 * x544;
     let x550: f32 = x547 - x548;
@@ -218,7 +218,7 @@ pub fn left_toe_velocity(
     let x574: f32 = x541 - x568;
     let x575: f32 = x542 - x570;
     let x576: f32 = x543 - x572;
-    let (x577, x578): (f32, f32) = libm::sincosf(q[16]);
+    let (x577, x578): (f32, f32) = crate::trig::sincos_f32(q[16]);
     let x580: f32 = x550 * x578;
     let x581: f32 = x553 * x577;
     let x583: f32 = x580 - x581;

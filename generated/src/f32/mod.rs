@@ -16,6 +16,8 @@ mod rnea;
 pub use rnea::rnea;
 mod aba;
 pub use aba::aba;
+mod body_placements;
+pub use body_placements::body_placements;
 mod right_heel_position;
 pub use right_heel_position::right_heel_position;
 mod right_heel_velocity;

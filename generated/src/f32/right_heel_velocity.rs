@@ -37,7 +37,7 @@ pub fn right_heel_velocity(
     let x78: f32 = x50 + x51;
     let x79: f32 = 2f32 * x78;
     let x80: f32 = 1f32 - x79;
-    let (x88, x89): (f32, f32) = libm::sincosf(q[7]);
+    let (x88, x89): (f32, f32) = crate::trig::sincos_f32(q[7]);
     let x91: f32 = 0.9848077f32 * x89;
     let x92: f32 = 0.9848077f32 * x88;
     let x94: f32 = 0.17364825f32 * x89;
@@ -99,7 +99,7 @@ pub fn right_heel_velocity(
     let x183: f32 = q[0] - x160;
     let x184: f32 = q[1] - x171;
     let x185: f32 = q[2] - x181;
-    let (x191, x192): (f32, f32) = libm::sincosf(q[8]);
+    let (x191, x192): (f32, f32) = crate::trig::sincos_f32(q[8]);
     let x194: f32 = 0.42261797f32 * x191;
     let x195: f32 = 0.42261797f32 * x192;
     let x196: f32 = 0.90630794f32 * x191;
@@ -155,7 +155,7 @@ pub fn right_heel_velocity(
     let x263: f32 = x183 - x249;
     let x264: f32 = x184 - x255;
     let x265: f32 = x185 - x261;
-    let (x271, x272): (f32, f32) = libm::sincosf(q[9]);
+    let (x271, x272): (f32, f32) = crate::trig::sincos_f32(q[9]);
     let x274: f32 = 0.96592593f32 * x272;
     let x275: f32 = 0.25881866f32 * x271;
     let x276: f32 = x274 + x275;
@@ -193,7 +193,7 @@ pub fn right_heel_velocity(
     let x310: f32 = x263 + x303;
     let x311: f32 = x264 + x306;
     let x312: f32 = x265 + x309;
-    let (x314, x315): (f32, f32) = libm::sincosf(q[10]);
+    let (x314, x315): (f32, f32) = crate::trig::sincos_f32(q[10]);
     let x317: f32 = x285 * x315;
     let x318: f32 = x288 * x314;
     let x320: f32 = x317 - x318;
@@ -218,7 +218,7 @@ pub fn right_heel_velocity(
     let x345: f32 = x310 - x339;
     let x346: f32 = x311 - x341;
     let x347: f32 = x312 - x343;
-    let (x349, x350): (f32, f32) = libm::sincosf(q[11]);
+    let (x349, x350): (f32, f32) = crate::trig::sincos_f32(q[11]);
     let x352: f32 = x320 * x350;
     let x353: f32 = x323 * x349;
     let x355: f32 = x352 - x353;

@@ -33,7 +33,7 @@ pub fn right_toe_position(q: &[f32; crate::NQ], out: &mut [f32; 3]) {
     let x54: f32 = x26 + x27;
     let x55: f32 = 2f32 * x54;
     let x56: f32 = 1f32 - x55;
-    let (x64, x65): (f32, f32) = libm::sincosf(q[7]);
+    let (x64, x65): (f32, f32) = crate::trig::sincos_f32(q[7]);
     let x67: f32 = 0.9848077f32 * x65;
     let x68: f32 = 0.9848077f32 * x64;
     let x70: f32 = 0.17364825f32 * x65;
@@ -95,7 +95,7 @@ pub fn right_toe_position(q: &[f32; crate::NQ], out: &mut [f32; 3]) {
     let x159: f32 = q[0] - x136;
     let x160: f32 = q[1] - x147;
     let x161: f32 = q[2] - x157;
-    let (x167, x168): (f32, f32) = libm::sincosf(q[8]);
+    let (x167, x168): (f32, f32) = crate::trig::sincos_f32(q[8]);
     let x170: f32 = 0.42261797f32 * x167;
     let x171: f32 = 0.42261797f32 * x168;
     let x172: f32 = 0.90630794f32 * x167;
@@ -151,7 +151,7 @@ pub fn right_toe_position(q: &[f32; crate::NQ], out: &mut [f32; 3]) {
     let x239: f32 = x159 - x225;
     let x240: f32 = x160 - x231;
     let x241: f32 = x161 - x237;
-    let (x247, x248): (f32, f32) = libm::sincosf(q[9]);
+    let (x247, x248): (f32, f32) = crate::trig::sincos_f32(q[9]);
     let x250: f32 = 0.96592593f32 * x248;
     let x251: f32 = 0.25881866f32 * x247;
     let x252: f32 = x250 + x251;
@@ -189,7 +189,7 @@ pub fn right_toe_position(q: &[f32; crate::NQ], out: &mut [f32; 3]) {
     let x286: f32 = x239 + x279;
     let x287: f32 = x240 + x282;
     let x288: f32 = x241 + x285;
-    let (x290, x291): (f32, f32) = libm::sincosf(q[10]);
+    let (x290, x291): (f32, f32) = crate::trig::sincos_f32(q[10]);
     let x293: f32 = x261 * x291;
     let x294: f32 = x264 * x290;
     let x296: f32 = x293 - x294;
@@ -214,7 +214,7 @@ pub fn right_toe_position(q: &[f32; crate::NQ], out: &mut [f32; 3]) {
     let x321: f32 = x286 - x315;
     let x322: f32 = x287 - x317;
     let x323: f32 = x288 - x319;
-    let (x325, x326): (f32, f32) = libm::sincosf(q[11]);
+    let (x325, x326): (f32, f32) = crate::trig::sincos_f32(q[11]);
     let x328: f32 = x296 * x326;
     let x329: f32 = x299 * x325;
     let x331: f32 = x328 - x329;
