@@ -1,0 +1,274 @@
+//! One PPO learner as rsl_rl's `algorithms/ppo.py`: acting and storing transitions, time-out
+//! bootstrapping, GAE returns, and the epochs × minibatches update with the adaptive-KL learning rate.
+
+use serde::{Deserialize, Serialize};
+
+use crate::backend::{ActorCriticBackend, Minibatch};
+use crate::config::{LearningRateSchedule, PpoConfig};
+use crate::ppo_loss::{gaussian_log_prob, LossCoefficients};
+use crate::rng::Rng;
+use crate::storage::{AdvantageStats, RolloutStorage};
+use crate::Error;
+
+/// Means over all minibatch updates of one [`Ppo::update`], plus the state after it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct UpdateStats {
+    pub value_loss: f64,
+    pub surrogate_loss: f64,
+    pub entropy: f64,
+    /// Mean KL over the minibatches (each measured before its optimiser step).
+    pub kl: f64,
+    /// Mean gradient norm before clipping.
+    pub grad_norm: f64,
+    /// Learning rate after the update.
+    pub learning_rate: f64,
+    /// Mean action std after the update.
+    pub action_std: f64,
+    /// Raw advantages of this rollout (before normalisation).
+    pub advantage_mean: f64,
+    pub advantage_variance: f64,
+}
+
+/// What a checkpoint stores of a learner besides the model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PpoState {
+    pub learning_rate: f64,
+    pub rng: [u64; 4],
+}
+
+/// A PPO learner: model, rollout storage, config, learning rate and its own random stream (action noise
+/// and minibatch permutations).
+pub struct Ppo<B: ActorCriticBackend> {
+    pub config: PpoConfig,
+    pub model: B,
+    pub storage: RolloutStorage,
+    pub learning_rate: f64,
+    rng: Rng,
+    noise: Vec<f32>,
+    advantage_stats: AdvantageStats,
+    // Minibatch gather buffers.
+    mb_actor_obs: Vec<f32>,
+    mb_critic_obs: Vec<f32>,
+    mb_actions: Vec<f32>,
+    mb_mean: Vec<f32>,
+    mb_log_prob: Vec<f32>,
+    mb_adv: Vec<f32>,
+    mb_values: Vec<f32>,
+    mb_returns: Vec<f32>,
+}
+
+impl<B: ActorCriticBackend> Ppo<B> {
+    /// A learner for `num_envs` environments and rollouts of `num_steps` steps. `rng` drives the action
+    /// noise and the minibatch permutations.
+    pub fn new(config: PpoConfig, model: B, num_envs: usize, num_steps: usize, rng: Rng) -> Result<Self, Error> {
+        config.validate()?;
+        if num_envs == 0 || num_steps == 0 {
+            return Err(Error::InvalidConfig("num_envs and steps_per_env must be ≥ 1".into()));
+        }
+        if num_envs * num_steps < config.num_mini_batches {
+            return Err(Error::InvalidConfig(format!(
+                "{} transitions per rollout cannot fill {} minibatches",
+                num_envs * num_steps,
+                config.num_mini_batches
+            )));
+        }
+        let storage = RolloutStorage::new(num_steps, num_envs, model.actor_obs_dim(), model.critic_obs_dim(), model.action_dim());
+        Ok(Self {
+            learning_rate: config.learning_rate,
+            config,
+            model,
+            storage,
+            rng,
+            noise: Vec::new(),
+            advantage_stats: AdvantageStats::default(),
+            mb_actor_obs: Vec::new(),
+            mb_critic_obs: Vec::new(),
+            mb_actions: Vec::new(),
+            mb_mean: Vec::new(),
+            mb_log_prob: Vec::new(),
+            mb_adv: Vec::new(),
+            mb_values: Vec::new(),
+            mb_returns: Vec::new(),
+        })
+    }
+
+    /// Samples actions a = μ + σ·ε for all envs from `actor_obs` `[num_envs, actor_obs_dim]`, evaluates
+    /// V(`critic_obs` `[num_envs, critic_obs_dim]`) (both forward passes in training mode, so both normalisers
+    /// update, as rsl_rl's `act`), records the transition and writes the actions `[num_envs, action_dim]`.
+    pub fn act(&mut self, actor_obs: &[f32], critic_obs: &[f32], actions_out: &mut [f32]) -> Result<(), Error> {
+        let s = &mut self.storage;
+        let (n, a) = (s.num_envs, s.action_dim);
+        if s.step >= s.num_steps {
+            return Err(Error::Shape("rollout storage is full: call update() first".into()));
+        }
+        if actor_obs.len() != n * s.actor_obs_dim || critic_obs.len() != n * s.critic_obs_dim || actions_out.len() != n * a {
+            return Err(Error::Shape(format!(
+                "act: got {} actor obs, {} critic obs, {} action slots for {n} envs of dims {}, {}, {a}",
+                actor_obs.len(),
+                critic_obs.len(),
+                actions_out.len(),
+                s.actor_obs_dim,
+                s.critic_obs_dim
+            )));
+        }
+        let t = s.step;
+        let range = |dim: usize| t * n * dim..(t + 1) * n * dim;
+        let mean = &mut s.action_mean[range(a)];
+        self.model.actor_mean(actor_obs, n, true, mean)?;
+        self.model.values(critic_obs, n, true, &mut s.values[range(1)])?;
+        let std = self.model.action_std();
+        if t == 0 {
+            s.action_std.copy_from_slice(&std);
+        }
+        self.noise.resize(n * a, 0.0);
+        self.rng.fill_standard_normal(&mut self.noise);
+        let actions = &mut s.actions[range(a)];
+        for i in 0..n * a {
+            actions[i] = mean[i] + std[i % a] * self.noise[i];
+        }
+        for e in 0..n {
+            let row = e * a..(e + 1) * a;
+            s.log_probs[t * n + e] = gaussian_log_prob(&actions[row.clone()], &mean[row], &std) as f32;
+        }
+        s.actor_obs[range(s.actor_obs_dim)].copy_from_slice(actor_obs);
+        s.critic_obs[range(s.critic_obs_dim)].copy_from_slice(critic_obs);
+        actions_out.copy_from_slice(actions);
+        Ok(())
+    }
+
+    /// Stores the env's answer to the last [`Ppo::act`]: `rewards`, `dones` (any reset) and `time_outs`
+    /// `[num_envs]`. Time-out bootstrapping as rsl_rl: r ← r + γ·V(s_t)·1[time_out], with V(s_t) the value
+    /// computed in `act` (the pre-step observation), whether or not the env also terminated.
+    pub fn process_env_step(&mut self, rewards: &[f32], dones: &[bool], time_outs: &[bool]) -> Result<(), Error> {
+        let s = &mut self.storage;
+        let n = s.num_envs;
+        if rewards.len() != n || dones.len() != n || time_outs.len() != n {
+            return Err(Error::Shape(format!("process_env_step: expected {n} rewards, dones and time_outs")));
+        }
+        if let Some(e) = rewards.iter().position(|r| !r.is_finite()) {
+            return Err(Error::NonFinite(format!("reward of env {e} is {}", rewards[e])));
+        }
+        let t = s.step;
+        let gamma = self.config.gamma as f32;
+        for e in 0..n {
+            let i = t * n + e;
+            let bootstrap = if time_outs[e] { gamma * s.values[i] } else { 0.0 };
+            s.rewards[i] = rewards[e] + bootstrap;
+            s.dones[i] = if dones[e] { 1.0 } else { 0.0 };
+        }
+        s.step += 1;
+        Ok(())
+    }
+
+    /// GAE returns after a full rollout, bootstrapped with V(`last_critic_obs`) (a training-mode critic
+    /// pass, as rsl_rl's `compute_returns`, so the critic normaliser sees it).
+    pub fn compute_returns(&mut self, last_critic_obs: &[f32]) -> Result<AdvantageStats, Error> {
+        let n = self.storage.num_envs;
+        let mut last = vec![0f32; n];
+        self.model.values(last_critic_obs, n, true, &mut last)?;
+        self.advantage_stats = self.storage.compute_returns(&last, self.config.gamma, self.config.lam)?;
+        Ok(self.advantage_stats)
+    }
+
+    /// The PPO update: one random permutation of the T·N transitions, reused for every epoch (rsl_rl),
+    /// split into `num_mini_batches` minibatches of ⌊T·N / num_mini_batches⌋ (the remainder is dropped, as
+    /// rsl_rl). Per minibatch: forward pass, KL, learning-rate adaptation (which applies to this same step),
+    /// backward, clipping, Adam. Clears the storage.
+    pub fn update(&mut self) -> Result<UpdateStats, Error> {
+        if self.storage.step != self.storage.num_steps {
+            return Err(Error::Shape("update() before the rollout is full".into()));
+        }
+        let c = self.config.clone();
+        let coef = LossCoefficients {
+            clip: c.clip_param,
+            value_loss_coef: c.value_loss_coef,
+            entropy_coef: c.entropy_coef,
+            use_clipped_value_loss: c.use_clipped_value_loss,
+        };
+        let total = self.storage.batch_size();
+        let mb_size = total / c.num_mini_batches;
+        let perm = self.rng.permutation(c.num_mini_batches * mb_size);
+        let mut stats = UpdateStats::default();
+        let mut count = 0usize;
+        for _epoch in 0..c.num_learning_epochs {
+            for m in 0..c.num_mini_batches {
+                let idx = &perm[m * mb_size..(m + 1) * mb_size];
+                self.gather(idx);
+                let mb = Minibatch {
+                    batch: mb_size,
+                    actor_obs: &self.mb_actor_obs,
+                    critic_obs: &self.mb_critic_obs,
+                    actions: &self.mb_actions,
+                    old_log_prob: &self.mb_log_prob,
+                    old_mean: &self.mb_mean,
+                    old_std: &self.storage.action_std,
+                    advantages: &self.mb_adv,
+                    old_values: &self.mb_values,
+                    returns: &self.mb_returns,
+                };
+                let fwd = self.model.minibatch_forward(&mb, &coef)?;
+                if c.schedule == LearningRateSchedule::Adaptive {
+                    if fwd.kl > c.desired_kl * 2.0 {
+                        self.learning_rate = (self.learning_rate / c.learning_rate_factor).max(c.min_learning_rate);
+                    } else if fwd.kl < c.desired_kl / 2.0 && fwd.kl > 0.0 {
+                        self.learning_rate = (self.learning_rate * c.learning_rate_factor).min(c.max_learning_rate);
+                    }
+                }
+                let norm = self.model.minibatch_step(self.learning_rate, c.max_grad_norm)?;
+                stats.value_loss += fwd.loss.value;
+                stats.surrogate_loss += fwd.loss.surrogate;
+                stats.entropy += fwd.loss.entropy;
+                stats.kl += fwd.kl;
+                stats.grad_norm += norm;
+                count += 1;
+            }
+        }
+        let k = count.max(1) as f64;
+        stats.value_loss /= k;
+        stats.surrogate_loss /= k;
+        stats.entropy /= k;
+        stats.kl /= k;
+        stats.grad_norm /= k;
+        stats.learning_rate = self.learning_rate;
+        let std = self.model.action_std();
+        stats.action_std = std.iter().map(|&s| s as f64).sum::<f64>() / std.len() as f64;
+        stats.advantage_mean = self.advantage_stats.mean;
+        stats.advantage_variance = self.advantage_stats.variance;
+        self.storage.step = 0;
+        Ok(stats)
+    }
+
+    fn gather(&mut self, idx: &[usize]) {
+        let s = &self.storage;
+        let gather_rows = |src: &[f32], dim: usize, dst: &mut Vec<f32>| {
+            dst.clear();
+            dst.reserve(idx.len() * dim);
+            for &i in idx {
+                dst.extend_from_slice(&src[i * dim..(i + 1) * dim]);
+            }
+        };
+        gather_rows(&s.actor_obs, s.actor_obs_dim, &mut self.mb_actor_obs);
+        gather_rows(&s.critic_obs, s.critic_obs_dim, &mut self.mb_critic_obs);
+        gather_rows(&s.actions, s.action_dim, &mut self.mb_actions);
+        gather_rows(&s.action_mean, s.action_dim, &mut self.mb_mean);
+        gather_rows(&s.log_probs, 1, &mut self.mb_log_prob);
+        gather_rows(&s.advantages, 1, &mut self.mb_adv);
+        gather_rows(&s.values, 1, &mut self.mb_values);
+        gather_rows(&s.returns, 1, &mut self.mb_returns);
+    }
+
+    /// Learning rate and random stream, for checkpoints.
+    pub fn state(&self) -> PpoState {
+        PpoState { learning_rate: self.learning_rate, rng: self.rng.state() }
+    }
+
+    pub fn load_state(&mut self, s: &PpoState) -> Result<(), Error> {
+        if !(s.learning_rate.is_finite() && s.learning_rate > 0.0) {
+            return Err(Error::InvalidConfig(format!("checkpoint learning rate {}", s.learning_rate)));
+        }
+        self.rng = Rng::from_state(s.rng).map_err(Error::InvalidConfig)?;
+        self.learning_rate = s.learning_rate;
+        self.storage.step = 0;
+        Ok(())
+    }
+}
