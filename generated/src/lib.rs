@@ -84,6 +84,14 @@ pub const CONTACT_FRAMES: [&str; 4] = ["right_heel", "right_toe", "left_heel", "
 pub const TOTAL_MASS: f64 = 24.888550000000006;
 /// Armature per velocity coordinate [kg·m²] (zero for the base), as used by `mass_matrix`, `rnea`, `aba`.
 pub const ARMATURE: [f64; NV] = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.00606276, 0.00606276, 0.0199728, 0.0798912, 0.02425104, 0.00606276, 0.00606276, 0.0199728, 0.0798912, 0.02425104, 0.00606276, 0.00606276, 0.00606276, 0.01364121, 0.00606276, 0.00606276, 0.00606276, 0.01364121];
+/// URDF `<limit lower>` of each joint [rad or m] (`f64::NEG_INFINITY` where the URDF gives none).
+pub const JOINT_LOWER_LIMITS: [f64; NUM_JOINTS] = [-1.0, -1.2, -1.5, 0.0, -0.8, -1.0, -1.2, -1.5, 0.0, -0.8, -3.14, -3.14, -3.14, -2.3, -3.14, -0.1, -3.14, -2.3];
+/// URDF `<limit upper>` of each joint [rad or m] (`f64::INFINITY` where the URDF gives none).
+pub const JOINT_UPPER_LIMITS: [f64; NUM_JOINTS] = [1.0, 1.2, 1.5, 2.2, 0.8, 1.0, 1.2, 1.5, 2.2, 0.8, 3.14, 0.1, 3.14, 1.7, 3.14, 3.14, 3.14, 1.7];
+/// URDF `<limit velocity>` of each joint [rad/s or m/s] (`f64::INFINITY` where the URDF gives none).
+pub const JOINT_VELOCITY_LIMITS: [f64; NUM_JOINTS] = [48.0, 48.0, 40.0, 20.0, 24.0, 48.0, 48.0, 40.0, 20.0, 24.0, 50.0, 50.0, 50.0, 50.0, 50.0, 50.0, 50.0, 50.0];
+/// URDF `<limit effort>` of each joint [N·m or N] (`f64::INFINITY` where the URDF gives none).
+pub const JOINT_EFFORT_LIMITS: [f64; NUM_JOINTS] = [34.0, 34.0, 72.0, 144.0, 68.0, 34.0, 34.0, 72.0, 144.0, 68.0, 34.0, 34.0, 34.0, 55.0, 34.0, 34.0, 34.0, 55.0];
 /// Number of bodies: the base, then one per joint (links welded by fixed joints are merged into their parent).
 pub const NUM_BODIES: usize = 19;
 /// Body names (URDF link carrying each body's joint; index 0 is the base), the rows of `body_placements`.

@@ -178,6 +178,14 @@ pub const CONTACT_FRAMES: [&str; {nf}] = {frame_names};
 pub const TOTAL_MASS: f64 = {mass:?};
 /// Armature per velocity coordinate [kg·m²] (zero for the base), as used by `mass_matrix`, `rnea`, `aba`.
 pub const ARMATURE: [f64; NV] = [{armature}];
+/// URDF `<limit lower>` of each joint [rad or m] (`f64::NEG_INFINITY` where the URDF gives none).
+pub const JOINT_LOWER_LIMITS: [f64; NUM_JOINTS] = [{lower}];
+/// URDF `<limit upper>` of each joint [rad or m] (`f64::INFINITY` where the URDF gives none).
+pub const JOINT_UPPER_LIMITS: [f64; NUM_JOINTS] = [{upper}];
+/// URDF `<limit velocity>` of each joint [rad/s or m/s] (`f64::INFINITY` where the URDF gives none).
+pub const JOINT_VELOCITY_LIMITS: [f64; NUM_JOINTS] = [{velocity}];
+/// URDF `<limit effort>` of each joint [N·m or N] (`f64::INFINITY` where the URDF gives none).
+pub const JOINT_EFFORT_LIMITS: [f64; NUM_JOINTS] = [{effort}];
 /// Number of bodies: the base, then one per joint (links welded by fixed joints are merged into their parent).
 pub const NUM_BODIES: usize = {nb};
 /// Body names (URDF link carrying each body's joint; index 0 is the base), the rows of `body_placements`.
@@ -200,6 +208,10 @@ pub const BODY_COMS: [[f64; 3]; NUM_BODIES] = [{body_coms}];
         frame_names = string_array(spec.contact_frames),
         mass = m.total_mass(),
         armature = armature.join(", "),
+        lower = limit_list(m, |l| l.lower, "f64::NEG_INFINITY"),
+        upper = limit_list(m, |l| l.upper, "f64::INFINITY"),
+        velocity = limit_list(m, |l| l.velocity, "f64::INFINITY"),
+        effort = limit_list(m, |l| l.effort, "f64::INFINITY"),
         nb = m.bodies.len(),
         body_names = string_array(&m.bodies.iter().map(|b| b.name.clone()).collect::<Vec<_>>()),
         body_parents = m.bodies.iter().map(|b| b.parent.unwrap_or(0).to_string()).collect::<Vec<_>>().join(", "),
@@ -214,6 +226,18 @@ pub const BODY_COMS: [[f64; 3]; NUM_BODIES] = [{body_coms}];
             .collect::<Vec<_>>()
             .join(", "),
     )
+}
+
+/// One URDF limit of every joint as a Rust array body, `missing` where the URDF has none.
+fn limit_list(
+    m: &crate::model::Model,
+    pick: impl Fn(&crate::model::JointLimits) -> Option<f64>,
+    missing: &str,
+) -> String {
+    m.joints()
+        .map(|j| pick(&j.limits).map_or(missing.to_string(), |x| format!("{x:?}")))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// `h / m` of a body's inertia, or the origin for a massless body.
