@@ -1,6 +1,7 @@
 //! The humanoid task of the paper (observations, rewards, terminations, commands) and its multi-agent training.
 
 pub mod config;
+pub mod env;
 pub mod joint_order;
 pub mod rng;
 pub mod robot;

@@ -1,0 +1,449 @@
+//! The humanoid environment: the simulator plus the task, vectorised over N robots, for one or two
+//! agents (the variant decides).
+//!
+//! Step order per policy step (audit D1): store the actions (history shift) → the simulator's
+//! `decimation` physics steps (PD each step) → episode counter + 1 → the robot views (phase, contacts,
+//! CAM) → terminations → rewards (on the pre-reset state) → resets of finished environments (new
+//! command, zeroed action history, fresh view) → observations on request.
+//!
+//! Deviation from the released code, on purpose: after a reset the view (and so the CAM and CAM_des the
+//! first observation carries) is recomputed; the released code keeps the previous episode's (audit D2,
+//! "stale CAM after reset").
+
+use crate::config::{TrainConfig, Variant};
+use crate::joint_order::{ARM_ORDER, LAB_ORDER, LEG_ORDER, NUM_JOINTS};
+use crate::rng::Rng;
+use crate::robot::{soft_position_limits, soft_torque_limits, DEFAULT_JOINT_POSITIONS, SINGLE_AGENT_DEFAULT_JOINT_POSITIONS};
+use crate::task::gait::phase;
+use crate::task::observations::{LayoutTerm, ObsTerm, ObservationLayout};
+use crate::task::rewards::{RewardContext, RewardSet};
+use crate::task::robot_view::robot_view;
+use crate::task::terminations::{self, BaseLimits, Terminations};
+use crate::task::view::{ActionHistory, RobotView};
+use humanoid_sim::{SimConfig, Simulator};
+use rayon::prelude::*;
+
+/// Which termination flag an agent's termination penalty reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TerminationGroup {
+    /// Illegal contact or base termination.
+    Leg,
+    /// Illegal contact.
+    Arm,
+}
+
+/// One agent of the environment.
+#[derive(Clone, Debug)]
+pub struct Agent {
+    /// "leg", "arm" or "single".
+    pub name: String,
+    /// Its actor's observation.
+    pub actor: ObservationLayout,
+    /// Its critic's observation.
+    pub critic: ObservationLayout,
+    /// Pinocchio indices of the joints its actions drive, in action order.
+    pub action_joints: Vec<usize>,
+    /// Its reward.
+    pub reward: RewardSet,
+    /// Its termination flag.
+    pub termination: TerminationGroup,
+}
+
+impl Agent {
+    /// Number of actions.
+    pub fn num_actions(&self) -> usize {
+        self.action_joints.len()
+    }
+}
+
+/// The noise σ of a term in an actor (for centralised actors built from the critic's terms).
+fn actor_noise(term: ObsTerm) -> f64 {
+    match term {
+        ObsTerm::BaseHeight | ObsTerm::BaseLinVel | ObsTerm::BaseAngVel | ObsTerm::ProjectedGravity | ObsTerm::JointPos(_) => 0.05,
+        ObsTerm::BaseHeading => 0.01,
+        ObsTerm::JointVel(_) => 1.0,
+        ObsTerm::LastAction(_) | ObsTerm::Cam => 0.1,
+        ObsTerm::VelocityCommands | ObsTerm::Phase | ObsTerm::CamReference => 0.0,
+    }
+}
+
+/// The agents of `variant` (paper-system.md §2, §3, §5.5).
+pub fn agents(variant: Variant) -> Vec<Agent> {
+    let critic = ObservationLayout::critic();
+    let centralised_actor = |name: &str| ObservationLayout {
+        name: name.into(),
+        terms: critic.terms.iter().map(|t| LayoutTerm { term: t.term, noise: actor_noise(t.term) }).collect(),
+    };
+    let leg = |actor: ObservationLayout, critic: ObservationLayout| Agent {
+        name: "leg".into(),
+        actor,
+        critic,
+        action_joints: LEG_ORDER.to_vec(),
+        reward: RewardSet::leg(),
+        termination: TerminationGroup::Leg,
+    };
+    let arm = |actor: ObservationLayout, critic: ObservationLayout, reward: RewardSet| Agent {
+        name: "arm".into(),
+        actor,
+        critic,
+        action_joints: ARM_ORDER.to_vec(),
+        reward,
+        termination: TerminationGroup::Arm,
+    };
+    match variant {
+        Variant::Ctde => vec![
+            leg(ObservationLayout::leg_actor(), critic.clone()),
+            arm(ObservationLayout::arm_actor(), critic.clone(), RewardSet::arm()),
+        ],
+        Variant::NoCam => vec![
+            leg(ObservationLayout::leg_actor(), critic.clone()),
+            arm(ObservationLayout::arm_actor(), critic.clone(), RewardSet::arm_without_cam()),
+        ],
+        Variant::Dtde => {
+            let (l, a) = (ObservationLayout::leg_actor(), ObservationLayout::arm_actor());
+            let (lc, ac) = (l.clean("leg_critic"), a.clean("arm_critic"));
+            vec![leg(l, lc), arm(a, ac, RewardSet::arm())]
+        }
+        Variant::Ctce => vec![
+            leg(centralised_actor("leg_actor"), critic.clone()),
+            arm(centralised_actor("arm_actor"), critic.clone(), RewardSet::arm()),
+        ],
+        Variant::SingleAgent => {
+            let actor = ObservationLayout::single_agent_actor();
+            let critic = actor.clean("critic");
+            vec![Agent {
+                name: "single".into(),
+                actor,
+                critic,
+                action_joints: LAB_ORDER.to_vec(),
+                reward: RewardSet::single_agent(),
+                termination: TerminationGroup::Leg,
+            }]
+        }
+        Variant::FixedArms => {
+            let actor = ObservationLayout::fixed_arms_actor();
+            let critic = actor.clean("critic");
+            vec![Agent {
+                name: "leg".into(),
+                actor,
+                critic,
+                action_joints: LEG_ORDER.to_vec(),
+                reward: RewardSet::fixed_arms(),
+                termination: TerminationGroup::Leg,
+            }]
+        }
+    }
+}
+
+/// The default pose (action offsets) of `variant`: the modular task's, elbows 0 for the single agent,
+/// arms at 0 for the fixed-arm baseline.
+pub fn default_pose(variant: Variant) -> [f64; NUM_JOINTS] {
+    match variant {
+        Variant::SingleAgent => SINGLE_AGENT_DEFAULT_JOINT_POSITIONS,
+        Variant::FixedArms => {
+            let mut p = DEFAULT_JOINT_POSITIONS;
+            for &k in &ARM_ORDER {
+                p[k] = 0.0;
+            }
+            p
+        }
+        _ => DEFAULT_JOINT_POSITIONS,
+    }
+}
+
+/// One finished episode, for logging.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EpisodeRecord {
+    /// Policy steps it lasted.
+    pub length: u32,
+    /// Per agent, per reward term: the episode's sum of `w · f · dt`.
+    pub reward_sums: Vec<Vec<f64>>,
+    /// It ended by time-out (not by a termination).
+    pub time_out: bool,
+}
+
+/// The outcome of one step for every environment.
+#[derive(Clone, Debug, Default)]
+pub struct StepOutcome {
+    /// Per agent, per environment: the reward.
+    pub rewards: Vec<Vec<f32>>,
+    /// Per environment: the episode ended (any reason).
+    pub dones: Vec<bool>,
+    /// Per environment: it ended by time-out.
+    pub time_outs: Vec<bool>,
+    /// Episodes that ended in this step.
+    pub finished: Vec<EpisodeRecord>,
+    /// Environments the simulator reset because of a non-finite action or state, this step.
+    pub nan_resets: usize,
+}
+
+/// Per-environment task state (the simulator holds the physical state).
+#[derive(Clone, Debug)]
+struct TaskState {
+    command: [f64; 3],
+    episode_step: u32,
+    actions: ActionHistory,
+    rng: Rng,
+    view: RobotView,
+    /// Per agent, per term.
+    sums: Vec<Vec<f64>>,
+}
+
+/// N humanoids with the task of one variant.
+pub struct HumanoidEnv {
+    sim: Simulator,
+    agents: Vec<Agent>,
+    variant: Variant,
+    states: Vec<TaskState>,
+    config: TrainConfig,
+    default_pose: [f64; NUM_JOINTS],
+    soft_limits: ([f64; NUM_JOINTS], [f64; NUM_JOINTS]),
+    soft_torque_limits: [f64; NUM_JOINTS],
+    base_limits: BaseLimits,
+    max_episode_steps: u32,
+    policy_dt: f64,
+    sim_actions: Vec<f64>,
+    nan_resets_total: u64,
+}
+
+impl HumanoidEnv {
+    /// Builds the simulator (`config.num_envs` robots, seed `config.seed`) and the task.
+    pub fn new(config: &TrainConfig) -> Result<Self, String> {
+        config.validate()?;
+        let variant = config.variant;
+        let default_pose = default_pose(variant);
+        let mut sim_config = SimConfig { default_joint_pos: default_pose, ..SimConfig::default() };
+        sim_config.pushes.enabled = config.sim.pushes;
+        sim_config.actuators.knee_ankle_coupling = config.sim.knee_ankle_coupling;
+        if !config.sim.randomize_friction {
+            // The robot material at the top of its range: μ = 1.0 · 0.8 (ground, multiply).
+            sim_config.friction.robot_range = [1.0, 1.0];
+        }
+        if !config.sim.randomize_base_mass {
+            sim_config.base_mass_offset_range = [0.0, 0.0];
+        }
+        if variant == Variant::FixedArms {
+            return Err("variant fixed_arms needs locked arm joints in the simulator (not yet available)".into());
+        }
+        let policy_dt = sim_config.physics_dt * sim_config.decimation as f64;
+        let sim = Simulator::new(sim_config, config.num_envs, config.seed).map_err(|e| e.to_string())?;
+        let agents = agents(variant);
+        let max_episode_steps = (config.task.episode_length_s / policy_dt).round() as u32;
+        let mut env = HumanoidEnv {
+            sim,
+            agents,
+            variant,
+            states: Vec::new(),
+            config: config.clone(),
+            default_pose,
+            soft_limits: soft_position_limits(),
+            soft_torque_limits: soft_torque_limits(),
+            base_limits: if variant.is_multi_agent() { BaseLimits::MODULAR } else { BaseLimits::BASELINE },
+            max_episode_steps,
+            policy_dt,
+            sim_actions: vec![0.0; config.num_envs * NUM_JOINTS],
+            nan_resets_total: 0,
+        };
+        let seed = config.seed;
+        env.states = (0..config.num_envs)
+            .map(|i| {
+                let mut rng = Rng::new(seed ^ 0x7461_736b, i as u64); // "task"
+                let command = config.task.commands.sample(&mut rng);
+                let episode_step = if config.task.random_initial_episode_step {
+                    rng.below(max_episode_steps as u64) as u32
+                } else {
+                    0
+                };
+                TaskState {
+                    command,
+                    episode_step,
+                    actions: ActionHistory::default(),
+                    rng,
+                    view: RobotView::default(),
+                    sums: env.agents.iter().map(|a| vec![0.0; a.reward.terms.len()]).collect(),
+                }
+            })
+            .collect();
+        let sim_states = env.sim.states();
+        env.states.par_iter_mut().zip(sim_states.par_iter()).for_each(|(t, s)| t.view = robot_view(s, &t.command));
+        Ok(env)
+    }
+
+    /// Number of environments.
+    pub fn num_envs(&self) -> usize {
+        self.states.len()
+    }
+    /// The agents.
+    pub fn agents(&self) -> &[Agent] {
+        &self.agents
+    }
+    /// The variant.
+    pub fn variant(&self) -> Variant {
+        self.variant
+    }
+    /// The simulator (read-only).
+    pub fn simulator(&self) -> &Simulator {
+        &self.sim
+    }
+    /// The simulator, e.g. for the survival experiment's impulses.
+    pub fn simulator_mut(&mut self) -> &mut Simulator {
+        &mut self.sim
+    }
+    /// Policy time step [s].
+    pub fn policy_dt(&self) -> f64 {
+        self.policy_dt
+    }
+    /// Episode length in policy steps (the time-out fires one step later, audit D1).
+    pub fn max_episode_steps(&self) -> u32 {
+        self.max_episode_steps
+    }
+    /// The default pose (action offsets), Pinocchio order.
+    pub fn default_pose(&self) -> &[f64; NUM_JOINTS] {
+        &self.default_pose
+    }
+    /// The view of environment `env` after the last step.
+    pub fn view(&self, env: usize) -> &RobotView {
+        &self.states[env].view
+    }
+    /// The command of environment `env`.
+    pub fn command(&self, env: usize) -> [f64; 3] {
+        self.states[env].command
+    }
+    /// Sets every environment's command (e.g. `play` at a fixed speed); takes effect in the next step's
+    /// rewards and observations.
+    pub fn set_command(&mut self, command: [f64; 3]) {
+        for s in &mut self.states {
+            s.command = command;
+        }
+    }
+    /// Total environments reset for non-finite values since construction.
+    pub fn nan_resets_total(&self) -> u64 {
+        self.nan_resets_total
+    }
+
+    /// Writes agent `agent`'s actor (or critic) observations of every environment into `out`
+    /// (`num_envs × dim`, environment-major). Actor noise is drawn anew on every call when the task's
+    /// `observation_noise` is on (audit D7).
+    pub fn observations(&mut self, agent: usize, critic: bool, out: &mut [f32]) {
+        let a = &self.agents[agent];
+        let layout = if critic { &a.critic } else { &a.actor };
+        let dim = layout.dim();
+        let noisy = !critic && self.config.task.observation_noise;
+        let step_period = self.config.task.step_period;
+        out.par_chunks_mut(dim).zip(self.states.par_iter_mut()).for_each(|(o, s)| {
+            let phi = phase(s.episode_step, step_period);
+            layout.fill(&s.view, &s.command, phi, &s.actions, noisy, &mut s.rng, o);
+        });
+    }
+
+    /// One policy step. `actions[agent]` holds `num_envs × num_actions` raw actions (environment-major).
+    pub fn step(&mut self, actions: &[Vec<f32>]) -> Result<StepOutcome, String> {
+        let n = self.num_envs();
+        if actions.len() != self.agents.len() {
+            return Err(format!("{} action sets for {} agents", actions.len(), self.agents.len()));
+        }
+        for (a, agent) in actions.iter().zip(&self.agents) {
+            if a.len() != n * agent.num_actions() {
+                return Err(format!("agent {}: {} actions, expected {}", agent.name, a.len(), n * agent.num_actions()));
+            }
+        }
+        // Actions → history and simulator offsets (Pinocchio order).
+        let agents = &self.agents;
+        self.sim_actions.par_chunks_mut(NUM_JOINTS).zip(self.states.par_iter_mut()).enumerate().for_each(
+            |(i, (offsets, s))| {
+                let mut full = [0.0; NUM_JOINTS];
+                for (agent, a) in agents.iter().zip(actions) {
+                    let m = agent.num_actions();
+                    for (j, &k) in agent.action_joints.iter().enumerate() {
+                        full[k] = f64::from(a[i * m + j]);
+                    }
+                }
+                offsets.copy_from_slice(&full);
+                s.actions.push(&full);
+            },
+        );
+        self.sim.step(&self.sim_actions).map_err(|e| e.to_string())?;
+        let nan_resets = self.sim.take_nan_resets().len();
+        self.nan_resets_total += nan_resets as u64;
+
+        // Views, terminations and rewards.
+        let (sim_states, dt) = (self.sim.states(), self.policy_dt);
+        let (limits, base_termination, max_steps) =
+            (self.base_limits, self.config.task.base_termination, self.max_episode_steps);
+        let step_period = self.config.task.step_period;
+        let (default_pose, soft, torque) = (&self.default_pose, &self.soft_limits, &self.soft_torque_limits);
+        let per_env: Vec<(Terminations, Vec<f32>)> = self
+            .states
+            .par_iter_mut()
+            .zip(sim_states.par_iter())
+            .map(|(s, sim_state)| {
+                s.episode_step += 1;
+                s.view = robot_view(sim_state, &s.command);
+                let mut t = terminations::evaluate(&s.view, &limits, base_termination, s.episode_step, max_steps);
+                if sim_state.nan_reset || !s.view.is_finite() {
+                    // The simulator already reset this robot; end the episode without a penalty.
+                    t.time_out = true;
+                }
+                let phi = phase(s.episode_step, step_period);
+                let mut rewards = Vec::with_capacity(agents.len());
+                for (agent, sums) in agents.iter().zip(&mut s.sums) {
+                    let ctx = RewardContext {
+                        command: s.command,
+                        phase: phi,
+                        actions: &s.actions,
+                        terminated: match agent.termination {
+                            TerminationGroup::Leg => t.leg,
+                            TerminationGroup::Arm => t.arm,
+                        },
+                        default_joint_pos: default_pose,
+                        soft_limits: soft,
+                        soft_torque_limits: torque,
+                    };
+                    let mut terms = vec![0.0; agent.reward.terms.len()];
+                    let r = agent.reward.evaluate(&s.view, &ctx, dt, &mut terms);
+                    for (acc, x) in sums.iter_mut().zip(&terms) {
+                        *acc += x;
+                    }
+                    rewards.push(if r.is_finite() { r as f32 } else { 0.0 });
+                }
+                (t, rewards)
+            })
+            .collect();
+
+        let mut outcome = StepOutcome {
+            rewards: vec![vec![0.0; n]; self.agents.len()],
+            dones: vec![false; n],
+            time_outs: vec![false; n],
+            finished: Vec::new(),
+            nan_resets,
+        };
+        let mut done_ids = Vec::new();
+        for (i, (t, r)) in per_env.into_iter().enumerate() {
+            for (a, x) in r.into_iter().enumerate() {
+                outcome.rewards[a][i] = x;
+            }
+            if t.done() {
+                outcome.dones[i] = true;
+                outcome.time_outs[i] = t.time_out;
+                done_ids.push(i);
+            }
+        }
+        // Resets.
+        self.sim.reset(&done_ids).map_err(|e| e.to_string())?;
+        let commands = self.config.task.commands.clone();
+        for &i in &done_ids {
+            let s = &mut self.states[i];
+            outcome.finished.push(EpisodeRecord {
+                length: s.episode_step,
+                reward_sums: s.sums.clone(),
+                time_out: outcome.time_outs[i],
+            });
+            s.sums.iter_mut().for_each(|v| v.iter_mut().for_each(|x| *x = 0.0));
+            s.episode_step = 0;
+            s.actions.clear();
+            s.command = commands.sample(&mut s.rng);
+            s.view = robot_view(&self.sim.states()[i], &s.command);
+        }
+        Ok(outcome)
+    }
+}

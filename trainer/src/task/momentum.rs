@@ -1,0 +1,112 @@
+//! The CAM terms of the observations and rewards (paper-system.md §6.4, audit D2), from the generated
+//! f32 code — the same function and precision the firmware's onboard estimate runs.
+
+use humanoid_dynamics::{NQ, NV};
+
+/// CAM quantities of one robot.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CamTerms {
+    /// `[(Rᵀk)_x, (Rᵀk)_y, k_z]` [kg·m²/s]: k the centroidal angular momentum (world-aligned axes).
+    pub cam: [f64; 3],
+    /// The reference CAM `A_G·v̂` (`v̂ = [c_vx, c_vy, 0, 0, 0, c_ωz, 0…]`) in the same mixed frame.
+    pub cam_reference: [f64; 3],
+    /// `Σ_{i∈{x,y}} (Rᵀk)_i·(Rᵀk̇)_i`, `k̇ = (Ȧ_G·v + A_G·v̇)_angular`.
+    pub cam_xy_growth: f64,
+}
+
+/// Computes [`CamTerms`] at `(q, v, v̇)` for `command`, in f32 (as onboard).
+pub fn cam_terms(q: &[f64; NQ], v: &[f64; NV], v_dot: &[f64; NV], command: &[f64; 3]) -> CamTerms {
+    let q32: [f32; NQ] = core::array::from_fn(|i| q[i] as f32);
+    let v32: [f32; NV] = core::array::from_fn(|i| v[i] as f32);
+    let a32: [f32; NV] = core::array::from_fn(|i| v_dot[i] as f32);
+    let (mut map, mut rate) = ([[0.0f32; NV]; 6], [[0.0f32; NV]; 6]);
+    humanoid_dynamics::f32::centroidal_map_and_time_variation(&q32, &v32, &mut map, &mut rate);
+    let k: [f32; 3] = core::array::from_fn(|r| (0..NV).map(|c| map[3 + r][c] * v32[c]).sum());
+    let kdot: [f32; 3] =
+        core::array::from_fn(|r| (0..NV).map(|c| rate[3 + r][c] * v32[c] + map[3 + r][c] * a32[c]).sum());
+    let c = command.map(|x| x as f32);
+    let kref: [f32; 3] = core::array::from_fn(|r| map[3 + r][0] * c[0] + map[3 + r][1] * c[1] + map[3 + r][5] * c[2]);
+    let rot = crate::task::robot_view::rotation_from_quaternion([q[3], q[4], q[5], q[6]]);
+    let base = |x: [f32; 3]| -> [f64; 2] {
+        core::array::from_fn(|i| (rot[0][i] as f32 * x[0] + rot[1][i] as f32 * x[1] + rot[2][i] as f32 * x[2]) as f64)
+    };
+    let (kb, kdb, krb) = (base(k), base(kdot), base(kref));
+    CamTerms {
+        cam: [kb[0], kb[1], k[2] as f64],
+        cam_reference: [krb[0], krb[1], kref[2] as f64],
+        cam_xy_growth: kb[0] * kdb[0] + kb[1] * kdb[1],
+    }
+}
+
+/// The centroidal angular momentum split by the column blocks of `A_G` (paper-system.md §6.4, item 4):
+/// `[base (columns 0–5), legs (6–15), arms (16–23)]`, each `A_G[3..6, block]·v[block]`, world-aligned
+/// axes about the whole-body CoM [kg·m²/s]. The three add up to `k`. For plots and evaluations.
+pub fn cam_decomposition(q: &[f64; NQ], v: &[f64; NV]) -> [[f64; 3]; 3] {
+    let mut map = [[0.0; NV]; 6];
+    humanoid_dynamics::f64::centroidal_map(q, &mut map);
+    let blocks = [0..6, 6..16, 16..24];
+    let mut out = [[0.0; 3]; 3];
+    for (o, cols) in out.iter_mut().zip(blocks) {
+        for (r, x) in o.iter_mut().enumerate() {
+            *x = cols.clone().map(|c| map[3 + r][c] * v[c]).sum();
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn state() -> ([f64; NQ], [f64; NV]) {
+        let mut q = [0.0; NQ];
+        let yaw: f64 = 0.7;
+        q[2] = 0.65;
+        q[5] = (yaw / 2.0).sin();
+        q[6] = (yaw / 2.0).cos();
+        for k in 0..18 {
+            q[7 + k] = 0.1 * ((k as f64) * 0.7).sin();
+        }
+        let v: [f64; NV] = core::array::from_fn(|i| 0.3 * ((i as f64) * 1.3).cos());
+        (q, v)
+    }
+
+    #[test]
+    fn decomposition_adds_up_to_the_momentum() {
+        let (q, v) = state();
+        let parts = cam_decomposition(&q, &v);
+        let mut h = [0.0; 6];
+        humanoid_dynamics::f64::centroidal_momentum(&q, &v, &mut h);
+        for r in 0..3 {
+            let sum = parts[0][r] + parts[1][r] + parts[2][r];
+            assert!((sum - h[3 + r]).abs() < 1e-12, "{sum} vs {}", h[3 + r]);
+        }
+    }
+
+    #[test]
+    fn cam_terms_match_f64_within_f32_precision() {
+        let (q, v) = state();
+        let a: [f64; NV] = core::array::from_fn(|i| 0.5 * ((i as f64) * 0.4).sin());
+        let command = [0.5, -0.2, 0.8];
+        let t = cam_terms(&q, &v, &a, &command);
+        // f64 reference: h = A v, k in world; mixed frame = (Rᵀk)_xy, k_z.
+        let (mut map, mut rate) = ([[0.0; NV]; 6], [[0.0; NV]; 6]);
+        humanoid_dynamics::f64::centroidal_map_and_time_variation(&q, &v, &mut map, &mut rate);
+        let k: [f64; 3] = core::array::from_fn(|r| (0..NV).map(|c| map[3 + r][c] * v[c]).sum());
+        let kdot: [f64; 3] =
+            core::array::from_fn(|r| (0..NV).map(|c| rate[3 + r][c] * v[c] + map[3 + r][c] * a[c]).sum());
+        let kref: [f64; 3] =
+            core::array::from_fn(|r| map[3 + r][0] * command[0] + map[3 + r][1] * command[1] + map[3 + r][5] * command[2]);
+        let rot = crate::task::robot_view::rotation_from_quaternion([q[3], q[4], q[5], q[6]]);
+        let base = |x: [f64; 3]| -> [f64; 3] { core::array::from_fn(|i| rot[0][i] * x[0] + rot[1][i] * x[1] + rot[2][i] * x[2]) };
+        let (kb, kdb, krb) = (base(k), base(kdot), base(kref));
+        let expected_cam = [kb[0], kb[1], k[2]];
+        let expected_ref = [krb[0], krb[1], kref[2]];
+        for i in 0..3 {
+            assert!((t.cam[i] - expected_cam[i]).abs() < 1e-5 * (1.0 + expected_cam[i].abs()), "cam {i}");
+            assert!((t.cam_reference[i] - expected_ref[i]).abs() < 1e-5 * (1.0 + expected_ref[i].abs()), "ref {i}");
+        }
+        let growth = kb[0] * kdb[0] + kb[1] * kdb[1];
+        assert!((t.cam_xy_growth - growth).abs() < 1e-4 * (1.0 + growth.abs()), "{} vs {growth}", t.cam_xy_growth);
+    }
+}
