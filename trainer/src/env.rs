@@ -154,6 +154,8 @@ pub fn default_pose(variant: Variant) -> [f64; NUM_JOINTS] {
 /// One finished episode, for logging.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EpisodeRecord {
+    /// The environment.
+    pub env: usize,
     /// Policy steps it lasted.
     pub length: u32,
     /// Per agent, per reward term: the episode's sum of `w · f · dt`.
@@ -192,6 +194,7 @@ struct TaskState {
 /// N humanoids with the task of one variant.
 pub struct HumanoidEnv {
     sim: Simulator,
+    sim_config: SimConfig,
     agents: Vec<Agent>,
     variant: Variant,
     states: Vec<TaskState>,
@@ -222,15 +225,15 @@ impl HumanoidEnv {
         if !config.sim.randomize_base_mass {
             sim_config.base_mass_offset_range = [0.0, 0.0];
         }
-        if variant == Variant::FixedArms {
-            return Err("variant fixed_arms needs locked arm joints in the simulator (not yet available)".into());
-        }
+        // Fixed arms: the arm joints get no agent; their PD holds them at 0 (see `default_pose`). The
+        // released baseline welds them in its URDF instead; ours stay joints under the arm gains.
         let policy_dt = sim_config.physics_dt * sim_config.decimation as f64;
-        let sim = Simulator::new(sim_config, config.num_envs, config.seed).map_err(|e| e.to_string())?;
+        let sim = Simulator::new(sim_config.clone(), config.num_envs, config.seed).map_err(|e| e.to_string())?;
         let agents = agents(variant);
         let max_episode_steps = (config.task.episode_length_s / policy_dt).round() as u32;
         let mut env = HumanoidEnv {
             sim,
+            sim_config,
             agents,
             variant,
             states: Vec::new(),
@@ -244,29 +247,40 @@ impl HumanoidEnv {
             sim_actions: vec![0.0; config.num_envs * NUM_JOINTS],
             nan_resets_total: 0,
         };
-        let seed = config.seed;
-        env.states = (0..config.num_envs)
+        env.init_task_states(config.seed);
+        Ok(env)
+    }
+
+    /// Starts over from `seed`: a new simulator (new friction, base masses, push timers, reset states) and
+    /// new task states (commands, random initial episode steps when configured).
+    pub fn restart(&mut self, seed: u64) -> Result<(), String> {
+        self.sim = Simulator::new(self.sim_config.clone(), self.num_envs(), seed).map_err(|e| e.to_string())?;
+        self.init_task_states(seed);
+        Ok(())
+    }
+
+    fn init_task_states(&mut self, seed: u64) {
+        let n = self.sim.num_envs();
+        let (config, max_steps) = (&self.config, self.max_episode_steps);
+        let num_terms: Vec<usize> = self.agents.iter().map(|a| a.reward.terms.len()).collect();
+        self.states = (0..n)
             .map(|i| {
                 let mut rng = Rng::new(seed ^ 0x7461_736b, i as u64); // "task"
                 let command = config.task.commands.sample(&mut rng);
-                let episode_step = if config.task.random_initial_episode_step {
-                    rng.below(max_episode_steps as u64) as u32
-                } else {
-                    0
-                };
+                let episode_step =
+                    if config.task.random_initial_episode_step { rng.below(max_steps as u64) as u32 } else { 0 };
                 TaskState {
                     command,
                     episode_step,
                     actions: ActionHistory::default(),
                     rng,
                     view: RobotView::default(),
-                    sums: env.agents.iter().map(|a| vec![0.0; a.reward.terms.len()]).collect(),
+                    sums: num_terms.iter().map(|&k| vec![0.0; k]).collect(),
                 }
             })
             .collect();
-        let sim_states = env.sim.states();
-        env.states.par_iter_mut().zip(sim_states.par_iter()).for_each(|(t, s)| t.view = robot_view(s, &t.command));
-        Ok(env)
+        let sim_states = self.sim.states();
+        self.states.par_iter_mut().zip(sim_states.par_iter()).for_each(|(t, s)| t.view = robot_view(s, &t.command));
     }
 
     /// Number of environments.
@@ -434,6 +448,7 @@ impl HumanoidEnv {
         for &i in &done_ids {
             let s = &mut self.states[i];
             outcome.finished.push(EpisodeRecord {
+                env: i,
                 length: s.episode_step,
                 reward_sums: s.sums.clone(),
                 time_out: outcome.time_outs[i],

@@ -6,3 +6,4 @@ pub mod joint_order;
 pub mod rng;
 pub mod robot;
 pub mod task;
+pub mod vec_env;

@@ -24,6 +24,7 @@ fn observation_and_action_sizes_per_variant() {
         (Variant::Ctce, vec![(76, 76, 10), (76, 76, 8)]),
         (Variant::NoCam, vec![(49, 76, 10), (41, 76, 8)]),
         (Variant::SingleAgent, vec![(76, 76, 18)]),
+        (Variant::FixedArms, vec![(49, 49, 10)]),
     ];
     for (variant, dims) in expect {
         let env = HumanoidEnv::new(&config(variant, 2)).unwrap();
