@@ -1,0 +1,325 @@
+//! One physics step of one environment: PD torques, dynamics, contact impulses, integration.
+//!
+//! Semi-implicit (symplectic) Euler with velocity-level contact:
+//! 1. `τ` = PD (coupled, clipped) + joint friction, evaluated at the current state;
+//! 2. `M(q)` (generated CRBA, armature included) and `b(q, v) = rnea(q, v, 0)` (gravity, Coriolis), plus the exact
+//!    terms of the base mass offset (a point mass at the base centre of mass);
+//! 3. `M = LᵀDL` along the tree ([`crate::tree_factorization`], packed, no fill-in), free velocity `v_f = v + dt·M⁻¹(τ − b + f_ext)`;
+//! 4. contact points closer to the ground than the margin: linear rows of the generated LOCAL_WORLD_ALIGNED
+//!    Jacobians in the contact frame, `W = J·M⁻¹·Jᵀ = Zᵀ·D⁻¹·Z` with `Z = L⁻ᵀ·Jᵀ`, impulses from
+//!    [`crate::contact_solver`], `v⁺ = v_f + M⁻¹·Jᵀ·λ`;
+//! 5. joint rates clamped to the velocity limits, then `q⁺ = q ⊕ v⁺·dt` on SE(3) × ℝ¹⁸.
+
+use crate::actuation::{friction_torques, pd_torques};
+use crate::config::SimConfig;
+use crate::contact_solver::{self, ContactProblem, MAX_ROWS};
+use crate::illegal_contact::{Proxy, NUM_ILLEGAL_CONTACT_BODIES};
+use crate::integrate::{cross, integrate, rotate_inverse};
+use crate::state::{EnvState, NUM_CONTACT_POINTS};
+use crate::tree_factorization::{TreeFactor, TreeShape};
+use humanoid_dynamics::{f64 as dynamics, BODY_COMS, NQ, NUM_JOINTS, NV};
+
+/// Fixed data derived from the generated model once.
+#[derive(Debug, Clone)]
+pub(crate) struct ModelData {
+    pub shape: TreeShape,
+    /// Velocity coordinates `[start, end)` of the leg chain each contact point moves with.
+    pub point_chain: [(usize, usize); NUM_CONTACT_POINTS],
+    pub base_com: [f64; 3],
+    pub proxies: [Proxy; NUM_ILLEGAL_CONTACT_BODIES],
+}
+
+impl ModelData {
+    pub fn new() -> Result<Self, crate::SimError> {
+        let shape = TreeShape::of_generated_model()?;
+        let mut point_chain = [(6, 6); NUM_CONTACT_POINTS];
+        for (point, chain) in point_chain.iter_mut().enumerate() {
+            let foot = ["right_foot", "left_foot"][crate::state::CONTACT_POINT_FOOT[point]];
+            let body = humanoid_dynamics::BODY_NAMES.iter().position(|&b| b == foot).ok_or_else(|| {
+                crate::SimError::InvalidConfig(format!("the generated model has no body named {foot:?}"))
+            })?;
+            if body == 0 {
+                return Err(crate::SimError::InvalidConfig(format!("{foot:?} is the base")));
+            }
+            *chain = shape.chain_of(6 + body - 1);
+        }
+        Ok(ModelData { shape, point_chain, base_com: BODY_COMS[0], proxies: crate::illegal_contact::proxies()? })
+    }
+}
+
+/// Per-thread work space (never stored in an environment).
+pub(crate) struct Scratch {
+    mass: [[f64; NV]; NV],
+    factor: TreeFactor,
+    jacobian: [[f64; NV]; 6],
+    rows: [[f64; NV]; MAX_ROWS],
+    problem: ContactProblem,
+}
+
+impl Default for Scratch {
+    fn default() -> Self {
+        Scratch {
+            mass: [[0.0; NV]; NV],
+            factor: TreeFactor::default(),
+            jacobian: [[0.0; NV]; 6],
+            rows: [[0.0; NV]; MAX_ROWS],
+            problem: ContactProblem::default(),
+        }
+    }
+}
+
+/// Contact point positions [m], world frame, at `q` (CONTACT_FRAMES order).
+pub(crate) fn contact_positions(q: &[f64; NQ]) -> [[f64; 3]; NUM_CONTACT_POINTS] {
+    let mut p = [[0.0; 3]; NUM_CONTACT_POINTS];
+    dynamics::right_heel_position(q, &mut p[0]);
+    dynamics::right_toe_position(q, &mut p[1]);
+    dynamics::left_heel_position(q, &mut p[2]);
+    dynamics::left_toe_position(q, &mut p[3]);
+    p
+}
+
+fn contact_jacobian(point: usize, q: &[f64; NQ], out: &mut [[f64; NV]; 6]) {
+    match point {
+        0 => dynamics::right_heel_jacobian(q, out),
+        1 => dynamics::right_toe_jacobian(q, out),
+        2 => dynamics::left_heel_jacobian(q, out),
+        _ => dynamics::left_toe_jacobian(q, out),
+    }
+}
+
+/// Orthonormal tangents `(t1, t2)` with `t1 × t2 = n` for a unit normal `n`.
+fn tangent_basis(n: &[f64; 3]) -> ([f64; 3], [f64; 3]) {
+    let a = if n[0].abs() < 0.9 { [1.0, 0.0, 0.0] } else { [0.0, 1.0, 0.0] };
+    let d = a[0] * n[0] + a[1] * n[1] + a[2] * n[2];
+    let t = [a[0] - d * n[0], a[1] - d * n[1], a[2] - d * n[2]];
+    let norm = (t[0] * t[0] + t[1] * t[1] + t[2] * t[2]).sqrt();
+    let t1 = [t[0] / norm, t[1] / norm, t[2] / norm];
+    let t2 = cross(n, &t1);
+    (t1, t2)
+}
+
+/// Adds the mass matrix and bias of a point mass `dm` [kg] rigidly attached at `c` (base frame) to `mass` and
+/// `bias`, exactly: with `J_c = [I, −[c]×]`, `ΔM = dm·J_cᵀJ_c` (base 6×6 block) and
+/// `Δb = dm·J_cᵀ(ω × (v_lin + ω × c) − Rᵀg)`.
+pub(crate) fn add_base_point_mass(
+    dm: f64,
+    c: &[f64; 3],
+    q: &[f64; NQ],
+    v: &[f64; NV],
+    mass: &mut [[f64; NV]; NV],
+    bias: &mut [f64; NV],
+) {
+    // [c]× and [c]×².
+    let cx = [[0.0, -c[2], c[1]], [c[2], 0.0, -c[0]], [-c[1], c[0], 0.0]];
+    for i in 0..3 {
+        mass[i][i] += dm;
+        for j in 0..3 {
+            mass[i][3 + j] -= dm * cx[i][j];
+            mass[3 + i][j] += dm * cx[i][j];
+            let mut cx2 = 0.0;
+            for k in 0..3 {
+                cx2 += cx[i][k] * cx[k][j];
+            }
+            mass[3 + i][3 + j] -= dm * cx2;
+        }
+    }
+    let v_lin = [v[0], v[1], v[2]];
+    let omega = [v[3], v[4], v[5]];
+    let point_velocity = {
+        let wc = cross(&omega, c);
+        [v_lin[0] + wc[0], v_lin[1] + wc[1], v_lin[2] + wc[2]]
+    };
+    let centripetal = cross(&omega, &point_velocity);
+    let up = rotate_inverse(&[q[3], q[4], q[5], q[6]], &[0.0, 0.0, 9.81]);
+    let a = [centripetal[0] + up[0], centripetal[1] + up[1], centripetal[2] + up[2]];
+    let moment = cross(c, &a);
+    for i in 0..3 {
+        bias[i] += dm * a[i];
+        bias[3 + i] += dm * moment[i];
+    }
+}
+
+/// Advances `env` by `config.physics_dt` with targets `env.joint_targets` and the extra base wrench `base_wrench`
+/// (`[force (N); moment (N·m)]` about the base origin, base frame). Writes `q`, `v`, `v_dot`, torques, contact
+/// forces/positions and foot flags. Returns `false` when the mass matrix is not positive definite or the new state
+/// is not finite (the caller resets the environment).
+pub(crate) fn physics_step(
+    config: &SimConfig,
+    model: &ModelData,
+    env: &mut EnvState,
+    scratch: &mut Scratch,
+    base_wrench: Option<&[f64; 6]>,
+) -> bool {
+    let dt = config.physics_dt;
+    let q = env.q;
+    let v = env.v;
+    let mut joint_q = [0.0; NUM_JOINTS];
+    let mut joint_qd = [0.0; NUM_JOINTS];
+    joint_q.copy_from_slice(&q[7..]);
+    joint_qd.copy_from_slice(&v[6..]);
+    let tau_pd = pd_torques(&config.actuators, &joint_q, &joint_qd, &env.joint_targets);
+    let tau_friction = friction_torques(&config.actuators, &joint_qd);
+
+    let mut bias = [0.0; NV];
+    dynamics::rnea(&q, &v, &[0.0; NV], &mut bias);
+    dynamics::mass_matrix(&q, &mut scratch.mass);
+    if env.base_mass_offset != 0.0 {
+        add_base_point_mass(env.base_mass_offset, &model.base_com, &q, &v, &mut scratch.mass, &mut bias);
+    }
+    let mut force = [0.0; NV];
+    for i in 0..NV {
+        force[i] = -bias[i];
+    }
+    for k in 0..NUM_JOINTS {
+        force[6 + k] += tau_pd[k] + tau_friction[k];
+    }
+    if let Some(w) = base_wrench {
+        for i in 0..6 {
+            force[i] += w[i];
+        }
+    }
+    let shape = &model.shape;
+    if !scratch.factor.factorize(shape, &scratch.mass) {
+        return false;
+    }
+    let factor = &scratch.factor;
+    let mut v_next = force;
+    factor.solve(shape, &mut v_next);
+    for i in 0..NV {
+        v_next[i] = v[i] + dt * v_next[i];
+    }
+
+    // Contact.
+    let positions = contact_positions(&q);
+    let mut active = [0usize; NUM_CONTACT_POINTS];
+    let mut normals = [[0.0; 3]; NUM_CONTACT_POINTS];
+    let mut tangents = [([0.0; 3], [0.0; 3]); NUM_CONTACT_POINTS];
+    let mut count = 0;
+    for (point, p) in positions.iter().enumerate() {
+        let (height, normal) = config.terrain.height_and_normal(p[0], p[1]);
+        let gap = (p[2] - height) * normal[2];
+        if gap < config.contact.margin {
+            let problem = &mut scratch.problem;
+            problem.normal_target[count] = if gap > 0.0 { -gap / dt } else { -config.contact.baumgarte * gap / dt };
+            active[count] = point;
+            normals[count] = normal;
+            tangents[count] = tangent_basis(&normal);
+            count += 1;
+        }
+    }
+    let mut forces = [[0.0; 3]; NUM_CONTACT_POINTS];
+    let mut warm_start = [0.0; MAX_ROWS];
+    let mut foot_contact = [false; 2];
+    if count > 0 {
+        let mut lambda = [0.0; MAX_ROWS];
+        for c in 0..count {
+            let point = active[c];
+            contact_jacobian(point, &q, &mut scratch.jacobian);
+            let directions = [normals[c], tangents[c].0, tangents[c].1];
+            for (d, direction) in directions.iter().enumerate() {
+                let row = &mut scratch.rows[3 * c + d];
+                for k in 0..NV {
+                    row[k] = direction[0] * scratch.jacobian[0][k]
+                        + direction[1] * scratch.jacobian[1][k]
+                        + direction[2] * scratch.jacobian[2][k];
+                }
+                lambda[3 * c + d] = env.warm_start[3 * point + d];
+            }
+        }
+        let n = 3 * count;
+        let problem = &mut scratch.problem;
+        problem.count = count;
+        for r in 0..n {
+            let row = &scratch.rows[r];
+            problem.free_velocity[r] = (0..NV).map(|k| row[k] * v_next[k]).sum();
+        }
+        // Z = L⁻ᵀ·Jᵀ (rows of `scratch.rows` overwritten), W = Zᵀ·D⁻¹·Z.
+        // Z rows are non-zero on the base and the point's leg chain only.
+        for r in 0..n {
+            factor.solve_lt_on_chain(shape, model.point_chain[active[r / 3]], &mut scratch.rows[r]);
+        }
+        let mut inverse_d = [0.0; NV];
+        for k in 0..NV {
+            inverse_d[k] = 1.0 / factor.pivot(shape, k);
+        }
+        for r in 0..n {
+            let chain_r = model.point_chain[active[r / 3]];
+            for c in r..n {
+                let chain_c = model.point_chain[active[c / 3]];
+                let (zr, zc) = (&scratch.rows[r], &scratch.rows[c]);
+                let mut w = 0.0;
+                for k in 0..6 {
+                    w += zr[k] * inverse_d[k] * zc[k];
+                }
+                if chain_r == chain_c {
+                    for k in chain_r.0..chain_r.1 {
+                        w += zr[k] * inverse_d[k] * zc[k];
+                    }
+                }
+                problem.delassus[r][c] = w;
+                problem.delassus[c][r] = w;
+            }
+        }
+        contact_solver::solve(
+            problem,
+            env.friction_coefficient,
+            config.contact.iterations,
+            config.contact.regularization,
+            &mut lambda,
+        );
+        // v⁺ = v_f + L⁻¹·D⁻¹·Z·λ.
+        let mut dv = [0.0; NV];
+        for r in 0..n {
+            let l = lambda[r];
+            if l != 0.0 {
+                let z = &scratch.rows[r];
+                for k in 0..NV {
+                    dv[k] += z[k] * l;
+                }
+            }
+        }
+        factor.solve_d(shape, &mut dv);
+        factor.solve_l(shape, &mut dv);
+        for k in 0..NV {
+            v_next[k] += dv[k];
+        }
+        for c in 0..count {
+            let point = active[c];
+            let (n_dir, (t1, t2)) = (normals[c], tangents[c]);
+            let (ln, l1, l2) = (lambda[3 * c], lambda[3 * c + 1], lambda[3 * c + 2]);
+            for k in 0..3 {
+                forces[point][k] = (n_dir[k] * ln + t1[k] * l1 + t2[k] * l2) / dt;
+            }
+            warm_start[3 * point..3 * point + 3].copy_from_slice(&lambda[3 * c..3 * c + 3]);
+            // Normal force > 0 on one of the foot's points (audit D4).
+            if ln > 0.0 {
+                foot_contact[crate::state::CONTACT_POINT_FOOT[point]] = true;
+            }
+        }
+    }
+
+    for k in 0..NUM_JOINTS {
+        let limit = config.actuators.velocity_limit[k];
+        v_next[6 + k] = v_next[6 + k].clamp(-limit, limit);
+    }
+    let mut q_next = q;
+    integrate(&mut q_next, &v_next, dt);
+    if !(q_next.iter().all(|x| x.is_finite()) && v_next.iter().all(|x| x.is_finite() && x.abs() < DIVERGED_VELOCITY)) {
+        return false;
+    }
+    for i in 0..NV {
+        env.v_dot[i] = (v_next[i] - v[i]) / dt;
+    }
+    env.q = q_next;
+    env.v = v_next;
+    env.joint_torques = tau_pd;
+    env.friction_torques = tau_friction;
+    env.contact_forces = forces;
+    env.contact_positions = positions;
+    env.warm_start = warm_start;
+    env.foot_contact = foot_contact;
+    true
+}
+
+/// A base or joint speed above this [m/s, rad/s] counts as a diverged simulation (reset and reported like NaN).
+pub(crate) const DIVERGED_VELOCITY: f64 = 1.0e4;
