@@ -151,7 +151,12 @@ impl TrainConfig {
 
     /// Parses a JSON file's text (on top of [`TrainConfig::cpu`]), then `key=value` overrides.
     pub fn from_json_with_overrides(text: Option<&str>, overrides: &[String]) -> Result<Self, String> {
-        let mut value = serde_json::to_value(Self::cpu()).map_err(|e| e.to_string())?;
+        Self::from_json_with_overrides_on(Self::cpu(), text, overrides)
+    }
+
+    /// As [`TrainConfig::from_json_with_overrides`], on top of `base`.
+    pub fn from_json_with_overrides_on(base: Self, text: Option<&str>, overrides: &[String]) -> Result<Self, String> {
+        let mut value = serde_json::to_value(base).map_err(|e| e.to_string())?;
         if let Some(text) = text {
             let file: serde_json::Value = serde_json::from_str(text).map_err(|e| format!("config JSON: {e}"))?;
             merge(&mut value, file);

@@ -1,8 +1,11 @@
 //! The humanoid task of the paper (observations, rewards, terminations, commands) and its multi-agent training.
 
+pub mod cli;
 pub mod config;
 pub mod env;
+pub mod evaluate;
 pub mod joint_order;
+pub mod policy;
 pub mod rng;
 pub mod robot;
 pub mod task;

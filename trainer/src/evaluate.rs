@@ -1,0 +1,204 @@
+//! Deterministic rollouts of trained policies and what they are judged by: velocity tracking, falls,
+//! the CAM split by limbs, and whether the arms swing against the legs.
+
+use crate::env::HumanoidEnv;
+use crate::joint_order::NUM_JOINTS;
+use crate::policy::Policies;
+use crate::task::momentum::cam_decomposition;
+use crate::task::rewards::negsqrd_exp;
+
+/// Pinocchio indices of the right and left hip pitch and shoulder pitch.
+const HIP_PITCH: [usize; 2] = [2, 7];
+const SHOULDER_PITCH: [usize; 2] = [10, 14];
+
+/// One recorded step of environment 0.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StepRecord {
+    /// Time [s].
+    pub time: f64,
+    /// Command `[v_x, v_y, ω_z]`.
+    pub command: [f64; 3],
+    /// Base CoM velocity (base frame) x, y and yaw rate.
+    pub velocity: [f64; 3],
+    /// Base height [m].
+    pub base_height: f64,
+    /// World-z CAM of base, legs, arms (columns 0–5, 6–15, 16–23 of A_G) [kg·m²/s].
+    pub cam_z: [f64; 3],
+    /// Joint positions [rad] (Pinocchio order).
+    pub joint_pos: [f64; NUM_JOINTS],
+    /// Foot contacts (right, left).
+    pub foot_contact: [bool; 2],
+}
+
+/// What a rollout measured.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct RolloutSummary {
+    /// Environments × seconds simulated.
+    pub num_envs: usize,
+    /// Seconds per environment.
+    pub seconds: f64,
+    /// Mean over steps and environments of `Σ_{x,y} negsqrd_exp((c−v)/(1+|c|))/2`: the linear
+    /// velocity-tracking reward as a fraction of its maximum (1 = perfect).
+    pub tracking_fraction: f64,
+    /// Same for the yaw rate.
+    pub yaw_tracking_fraction: f64,
+    /// Episodes that ended by a termination (falls, illegal contact).
+    pub falls: usize,
+    /// Environments that never fell.
+    pub survivors: usize,
+    /// Pearson correlation of `(q_R − q_L)` shoulder pitch with `(q_R − q_L)` hip pitch over environment
+    /// 0's rollout: negative = each arm swings against the leg on its side (the human gait pattern).
+    pub arm_leg_correlation: f64,
+    /// Correlation of the arms' world-z CAM with the legs' (negative = the arms cancel the legs' yaw momentum).
+    pub arm_leg_cam_correlation: f64,
+    /// Mean speed (norm of the base's planar velocity) [m/s].
+    pub mean_speed: f64,
+    /// Environment 0's steps.
+    pub trace: Vec<StepRecord>,
+}
+
+fn correlation(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len().min(y.len()) as f64;
+    if n < 2.0 {
+        return f64::NAN;
+    }
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+    for (a, b) in x.iter().zip(y) {
+        sxy += (a - mx) * (b - my);
+        sxx += (a - mx) * (a - mx);
+        syy += (b - my) * (b - my);
+    }
+    sxy / (sxx * syy).sqrt()
+}
+
+/// Runs `policies` deterministically in `env` for `seconds`, counting falls (environments that fall are
+/// reset by the environment and keep going).
+pub fn rollout(env: &mut HumanoidEnv, policies: &mut Policies, seconds: f64) -> Result<RolloutSummary, String> {
+    let n = env.num_envs();
+    let steps = (seconds / env.policy_dt()).round() as usize;
+    let mut s = RolloutSummary { num_envs: n, seconds, ..Default::default() };
+    let mut fell = vec![false; n];
+    let (mut track, mut yaw, mut speed) = (0.0, 0.0, 0.0);
+    for k in 0..steps {
+        let actions = policies.act(env)?;
+        let out = env.step(&actions)?;
+        for i in 0..n {
+            if out.dones[i] && !out.time_outs[i] {
+                s.falls += 1;
+                fell[i] = true;
+            }
+        }
+        for i in 0..n {
+            let v = env.view(i);
+            let c = env.command(i);
+            track += (0..2).map(|j| negsqrd_exp((c[j] - v.base_lin_vel[j]) / (1.0 + c[j].abs()), 1.0)).sum::<f64>() / 2.0;
+            yaw += negsqrd_exp((c[2] - v.base_ang_vel[2]) / (1.0 + c[2].abs()), 1.0);
+            speed += v.base_lin_vel[0].hypot(v.base_lin_vel[1]);
+        }
+        let st = &env.simulator().states()[0];
+        let v = env.view(0);
+        let parts = cam_decomposition(&st.q, &st.v);
+        s.trace.push(StepRecord {
+            time: (k + 1) as f64 * env.policy_dt(),
+            command: env.command(0),
+            velocity: [v.base_lin_vel[0], v.base_lin_vel[1], v.base_ang_vel[2]],
+            base_height: v.base_height,
+            cam_z: [parts[0][2], parts[1][2], parts[2][2]],
+            joint_pos: v.joint_pos,
+            foot_contact: v.foot_contact,
+        });
+    }
+    let samples = (steps * n).max(1) as f64;
+    s.tracking_fraction = track / samples;
+    s.yaw_tracking_fraction = yaw / samples;
+    s.mean_speed = speed / samples;
+    s.survivors = fell.iter().filter(|&&f| !f).count();
+    let diff = |idx: [usize; 2]| -> Vec<f64> { s.trace.iter().map(|r| r.joint_pos[idx[0]] - r.joint_pos[idx[1]]).collect() };
+    s.arm_leg_correlation = correlation(&diff(SHOULDER_PITCH), &diff(HIP_PITCH));
+    let legs: Vec<f64> = s.trace.iter().map(|r| r.cam_z[1]).collect();
+    let arms: Vec<f64> = s.trace.iter().map(|r| r.cam_z[2]).collect();
+    s.arm_leg_cam_correlation = correlation(&arms, &legs);
+    Ok(s)
+}
+
+/// The trace as CSV (one row per step).
+pub fn trace_csv(trace: &[StepRecord]) -> String {
+    let mut out = String::from(
+        "time,cmd_vx,cmd_vy,cmd_wz,vx,vy,wz,base_height,cam_z_base,cam_z_legs,cam_z_arms,hip_pitch_r,hip_pitch_l,shoulder_pitch_r,shoulder_pitch_l,contact_r,contact_l\n",
+    );
+    for r in trace {
+        out.push_str(&format!(
+            "{:.3},{},{},{},{:.5},{:.5},{:.5},{:.5},{:.6},{:.6},{:.6},{:.5},{:.5},{:.5},{:.5},{},{}\n",
+            r.time,
+            r.command[0],
+            r.command[1],
+            r.command[2],
+            r.velocity[0],
+            r.velocity[1],
+            r.velocity[2],
+            r.base_height,
+            r.cam_z[0],
+            r.cam_z[1],
+            r.cam_z[2],
+            r.joint_pos[HIP_PITCH[0]],
+            r.joint_pos[HIP_PITCH[1]],
+            r.joint_pos[SHOULDER_PITCH[0]],
+            r.joint_pos[SHOULDER_PITCH[1]],
+            r.foot_contact[0] as u8,
+            r.foot_contact[1] as u8
+        ));
+    }
+    out
+}
+
+/// The CAM decomposition plot of a trace (PNG): world-z CAM of base, legs, arms and their sum; planar
+/// velocity against the command; hip and shoulder pitch.
+pub fn plot_trace(path: &std::path::Path, trace: &[StepRecord]) -> Result<(), String> {
+    use multi_agent_ppo::plot::{render_png, Panel, Series};
+    let series = |label: &str, f: &dyn Fn(&StepRecord) -> f64| Series {
+        label: label.into(),
+        points: trace.iter().map(|r| (r.time, f(r))).collect(),
+    };
+    let panels = vec![
+        Panel {
+            title: "CAM z (world) by limbs".into(),
+            series: vec![
+                series("base", &|r| r.cam_z[0]),
+                series("legs", &|r| r.cam_z[1]),
+                series("arms", &|r| r.cam_z[2]),
+                series("total", &|r| r.cam_z.iter().sum()),
+            ],
+        },
+        Panel {
+            title: "forward velocity".into(),
+            series: vec![series("command", &|r| r.command[0]), series("vx", &|r| r.velocity[0])],
+        },
+        Panel {
+            title: "pitch angles (r - l)".into(),
+            series: vec![
+                series("hip", &|r| r.joint_pos[HIP_PITCH[0]] - r.joint_pos[HIP_PITCH[1]]),
+                series("shoulder", &|r| r.joint_pos[SHOULDER_PITCH[0]] - r.joint_pos[SHOULDER_PITCH[1]]),
+            ],
+        },
+        Panel {
+            title: "base height".into(),
+            series: vec![series("height", &|r| r.base_height)],
+        },
+    ];
+    render_png(path, &panels, 2, 640, 360).map_err(|e| e.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::correlation;
+
+    #[test]
+    fn correlation_signs() {
+        let x: Vec<f64> = (0..100).map(|i| (i as f64 * 0.3).sin()).collect();
+        let y: Vec<f64> = x.iter().map(|v| -2.0 * v + 1.0).collect();
+        assert!((correlation(&x, &y) + 1.0).abs() < 1e-12);
+        assert!((correlation(&x, &x) - 1.0).abs() < 1e-12);
+        assert!(correlation(&x[..1], &y[..1]).is_nan());
+    }
+}
