@@ -14,7 +14,7 @@ use crate::actuation::{friction_torques, pd_torques};
 use crate::config::SimConfig;
 use crate::contact_solver::{self, ContactProblem, MAX_ROWS};
 use crate::illegal_contact::{Proxy, NUM_ILLEGAL_CONTACT_BODIES};
-use crate::integrate::{cross, integrate, rotate_inverse};
+use crate::integrate::{cross, integrate};
 use crate::state::{EnvState, NUM_CONTACT_POINTS};
 use crate::tree_factorization::{TreeFactor, TreeShape};
 use humanoid_dynamics::{f64 as dynamics, BODY_COMS, NQ, NUM_JOINTS, NV};
@@ -98,47 +98,6 @@ fn tangent_basis(n: &[f64; 3]) -> ([f64; 3], [f64; 3]) {
     (t1, t2)
 }
 
-/// Adds the mass matrix and bias of a point mass `dm` [kg] rigidly attached at `c` (base frame) to `mass` and
-/// `bias`, exactly: with `J_c = [I, −[c]×]`, `ΔM = dm·J_cᵀJ_c` (base 6×6 block) and
-/// `Δb = dm·J_cᵀ(ω × (v_lin + ω × c) − Rᵀg)`.
-pub(crate) fn add_base_point_mass(
-    dm: f64,
-    c: &[f64; 3],
-    q: &[f64; NQ],
-    v: &[f64; NV],
-    mass: &mut [[f64; NV]; NV],
-    bias: &mut [f64; NV],
-) {
-    // [c]× and [c]×².
-    let cx = [[0.0, -c[2], c[1]], [c[2], 0.0, -c[0]], [-c[1], c[0], 0.0]];
-    for i in 0..3 {
-        mass[i][i] += dm;
-        for j in 0..3 {
-            mass[i][3 + j] -= dm * cx[i][j];
-            mass[3 + i][j] += dm * cx[i][j];
-            let mut cx2 = 0.0;
-            for k in 0..3 {
-                cx2 += cx[i][k] * cx[k][j];
-            }
-            mass[3 + i][3 + j] -= dm * cx2;
-        }
-    }
-    let v_lin = [v[0], v[1], v[2]];
-    let omega = [v[3], v[4], v[5]];
-    let point_velocity = {
-        let wc = cross(&omega, c);
-        [v_lin[0] + wc[0], v_lin[1] + wc[1], v_lin[2] + wc[2]]
-    };
-    let centripetal = cross(&omega, &point_velocity);
-    let up = rotate_inverse(&[q[3], q[4], q[5], q[6]], &[0.0, 0.0, 9.81]);
-    let a = [centripetal[0] + up[0], centripetal[1] + up[1], centripetal[2] + up[2]];
-    let moment = cross(c, &a);
-    for i in 0..3 {
-        bias[i] += dm * a[i];
-        bias[3 + i] += dm * moment[i];
-    }
-}
-
 /// Advances `env` by `config.physics_dt` with targets `env.joint_targets` and the extra base wrench `base_wrench`
 /// (`[force (N); moment (N·m)]` about the base origin, base frame). Writes `q`, `v`, `v_dot`, torques, contact
 /// forces/positions and foot flags. Returns `false` when the mass matrix is not positive definite or the new state
@@ -161,11 +120,7 @@ pub(crate) fn physics_step(
     let tau_friction = friction_torques(&config.actuators, &joint_qd);
 
     let mut bias = [0.0; NV];
-    dynamics::rnea(&q, &v, &[0.0; NV], &mut bias);
-    dynamics::mass_matrix(&q, &mut scratch.mass);
-    if env.base_mass_offset != 0.0 {
-        add_base_point_mass(env.base_mass_offset, &model.base_com, &q, &v, &mut scratch.mass, &mut bias);
-    }
+    crate::free_dynamics::mass_matrix_and_bias(&q, &v, env.base_mass_offset, &mut scratch.mass, &mut bias);
     let mut force = [0.0; NV];
     for i in 0..NV {
         force[i] = -bias[i];

@@ -138,6 +138,20 @@ impl Simulator {
         Ok(())
     }
 
+    /// Sets a persistent force [N] at the base centre of mass and torque [N·m], both in the **base frame**, applied
+    /// during every physics step until changed (zero to remove). For experiments (e.g. a ramped push); the task's
+    /// random pushes use impulses.
+    pub fn set_base_force(&mut self, env: usize, force: [f64; 3], torque: [f64; 3]) -> Result<(), SimError> {
+        self.check_index(env)?;
+        if !force.iter().chain(torque.iter()).all(|x| x.is_finite()) {
+            return Err(SimError::InvalidValue(format!("base force {force:?} / {torque:?} is not finite")));
+        }
+        let e = &mut self.envs[env];
+        e.base_force[..3].copy_from_slice(&force);
+        e.base_force[3..].copy_from_slice(&torque);
+        Ok(())
+    }
+
     /// The environments reset because of non-finite actions or state since the last call (in step order; an
     /// environment appears once per event).
     pub fn take_nan_resets(&mut self) -> Vec<usize> {
@@ -210,25 +224,32 @@ fn step_env(config: &SimConfig, model: &ModelData, env: &mut EnvState, action: &
                 impulse[i] += p[i];
             }
         }
-        let wrench = if random_push.is_some() || external.is_some() {
+        if random_push.is_some() || external.is_some() {
             env.applied_impulse = Some(AppliedImpulse {
                 linear: [impulse[0], impulse[1], impulse[2]],
                 angular: [impulse[3], impulse[4], impulse[5]],
                 random_push: random_push.is_some(),
                 external: external.is_some(),
             });
-            // Force at the base CoM c and torque → wrench about the base origin: [f; c × f + τ], per unit time.
-            let c = model.base_com;
-            let f = [impulse[0], impulse[1], impulse[2]];
-            let m = crate::integrate::cross(&c, &f);
-            let inv = 1.0 / config.physics_dt;
-            Some([f[0] * inv, f[1] * inv, f[2] * inv, (m[0] + impulse[3]) * inv, (m[1] + impulse[4]) * inv, (m[2] + impulse[5]) * inv])
-        } else {
-            None
-        };
+        }
+        // The impulse acts as impulse/dt during the first physics step, on top of the persistent base force.
+        let inverse_dt = 1.0 / config.physics_dt;
+        let mut first = env.base_force;
+        for i in 0..6 {
+            first[i] += impulse[i] * inverse_dt;
+        }
+        let first_wrench = base_wrench_at_origin(&model.base_com, &first);
+        let later_wrench = base_wrench_at_origin(&model.base_com, &env.base_force);
+        let has_force = env.base_force.iter().any(|&x| x != 0.0);
         let mut ok = true;
         for s in 0..config.decimation {
-            let w = if s == 0 { wrench.as_ref() } else { None };
+            let w = if s == 0 && (has_force || env.applied_impulse.is_some()) {
+                Some(&first_wrench)
+            } else if has_force {
+                Some(&later_wrench)
+            } else {
+                None
+            };
             if !physics_step(config, model, env, scratch, w) {
                 ok = false;
                 break;
@@ -258,4 +279,12 @@ fn step_env(config: &SimConfig, model: &ModelData, env: &mut EnvState, action: &
             env.push_timer = env.rng.uniform(p.interval[0], p.interval[1]);
         }
     }
+}
+
+/// A force and torque `[f; τ]` at the base centre of mass `c` (base frame) as the wrench about the base origin
+/// `[f; c × f + τ]` (what the generated dynamics take in `τ[0..6]`).
+fn base_wrench_at_origin(c: &[f64; 3], force_torque: &[f64; 6]) -> [f64; 6] {
+    let f = [force_torque[0], force_torque[1], force_torque[2]];
+    let m = crate::integrate::cross(c, &f);
+    [f[0], f[1], f[2], m[0] + force_torque[3], m[1] + force_torque[4], m[2] + force_torque[5]]
 }

@@ -72,6 +72,9 @@ pub struct EnvState {
     /// Impulses waiting for the first physics step of the next policy step: `[linear; angular]`, base frame.
     pub(crate) pending_push: Option<[f64; 6]>,
     pub(crate) pending_external: Option<[f64; 6]>,
+    /// Persistent force and torque at the base centre of mass, base frame, `[N; N·m]` (see
+    /// [`crate::Simulator::set_base_force`]).
+    pub(crate) base_force: [f64; 6],
     /// Contact impulses of the last physics step per point (contact frame), the solver's warm start.
     pub(crate) warm_start: [f64; MAX_ROWS],
 }
@@ -126,6 +129,7 @@ impl EnvState {
             push_timer: 0.0,
             pending_push: None,
             pending_external: None,
+            base_force: [0.0; 6],
             warm_start: [0.0; MAX_ROWS],
         }
     }
