@@ -14,27 +14,21 @@ pub struct CamTerms {
     pub cam_xy_growth: f64,
 }
 
-/// Computes [`CamTerms`] at `(q, v, v̇)` for `command`, in f32 (as onboard).
+/// Computes [`CamTerms`] at `(q, v, v̇)` for `command` with the onboard estimator ([`cam_estimator`],
+/// f32: the firmware's code and precision). Inputs the estimator refuses (non-finite, non-unit
+/// quaternion) give NaN terms, which the environment treats as a non-finite state.
 pub fn cam_terms(q: &[f64; NQ], v: &[f64; NV], v_dot: &[f64; NV], command: &[f64; 3]) -> CamTerms {
     let q32: [f32; NQ] = core::array::from_fn(|i| q[i] as f32);
     let v32: [f32; NV] = core::array::from_fn(|i| v[i] as f32);
     let a32: [f32; NV] = core::array::from_fn(|i| v_dot[i] as f32);
-    let (mut map, mut rate) = ([[0.0f32; NV]; 6], [[0.0f32; NV]; 6]);
-    humanoid_dynamics::f32::centroidal_map_and_time_variation(&q32, &v32, &mut map, &mut rate);
-    let k: [f32; 3] = core::array::from_fn(|r| (0..NV).map(|c| map[3 + r][c] * v32[c]).sum());
-    let kdot: [f32; 3] =
-        core::array::from_fn(|r| (0..NV).map(|c| rate[3 + r][c] * v32[c] + map[3 + r][c] * a32[c]).sum());
-    let c = command.map(|x| x as f32);
-    let kref: [f32; 3] = core::array::from_fn(|r| map[3 + r][0] * c[0] + map[3 + r][1] * c[1] + map[3 + r][5] * c[2]);
-    let rot = crate::task::robot_view::rotation_from_quaternion([q[3], q[4], q[5], q[6]]);
-    let base = |x: [f32; 3]| -> [f64; 2] {
-        core::array::from_fn(|i| (rot[0][i] as f32 * x[0] + rot[1][i] as f32 * x[1] + rot[2][i] as f32 * x[2]) as f64)
-    };
-    let (kb, kdb, krb) = (base(k), base(kdot), base(kref));
-    CamTerms {
-        cam: [kb[0], kb[1], k[2] as f64],
-        cam_reference: [krb[0], krb[1], kref[2] as f64],
-        cam_xy_growth: kb[0] * kdb[0] + kb[1] * kdb[1],
+    let c = cam_estimator::VelocityCommand { vx: command[0] as f32, vy: command[1] as f32, wz: command[2] as f32 };
+    match (cam_estimator::cam_rate(&q32, &v32, &a32), cam_estimator::reference_cam(&q32, &c)) {
+        (Ok(rate), Ok(reference)) => CamTerms {
+            cam: [rate.cam_base[0].into(), rate.cam_base[1].into(), rate.cam_world[2].into()],
+            cam_reference: reference.mixed_cam.map(f64::from),
+            cam_xy_growth: rate.damping_product().into(),
+        },
+        _ => CamTerms { cam: [f64::NAN; 3], cam_reference: [f64::NAN; 3], cam_xy_growth: f64::NAN },
     }
 }
 
