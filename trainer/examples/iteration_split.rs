@@ -1,0 +1,81 @@
+//! Where a PPO iteration's time goes: simulation (the simulator's physics steps), the task (views with
+//! the CAM estimator, rewards, observations), policy inference (+ storage) and learning.
+//!
+//! `cargo run --release -p trainer --example iteration_split -- [paper|cpu] [ITERATIONS]`
+//! (`paper`: 4096 envs × 24 steps, 3×256 networks; `cpu`: the 2-core default). Prints seconds per
+//! iteration of each part, measured in this run, after one warm-up iteration.
+
+use multi_agent_ppo::runner::{InformationStructure, Runner, RunnerConfig};
+use std::time::Instant;
+use trainer::config::TrainConfig;
+use trainer::env::HumanoidEnv;
+use trainer::vec_env::HumanoidVecEnv;
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let preset = args.first().map(String::as_str).unwrap_or("cpu");
+    let iterations: usize = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(3);
+    let config = match preset {
+        "paper" => TrainConfig::paper(),
+        "cpu" => TrainConfig::cpu(),
+        other => {
+            eprintln!("unknown preset {other} (paper | cpu)");
+            std::process::exit(2);
+        }
+    };
+    let steps = config.steps_per_env;
+    let n = config.num_envs;
+
+    // Simulation alone and simulation + task, with zero actions (same work per step as in training).
+    let mut env = HumanoidEnv::new(&config).expect("environment");
+    let zero: Vec<f64> = vec![0.0; n * 18];
+    let t = Instant::now();
+    for _ in 0..steps {
+        env.simulator_mut().step(&zero).expect("step");
+    }
+    let sim = t.elapsed().as_secs_f64();
+    let actions: Vec<Vec<f32>> = env.agents().iter().map(|a| vec![0.0; n * a.num_actions()]).collect();
+    let mut obs: Vec<(Vec<f32>, Vec<f32>)> =
+        env.agents().iter().map(|a| (vec![0.0; n * a.actor.dim()], vec![0.0; n * a.critic.dim()])).collect();
+    let t = Instant::now();
+    for _ in 0..steps {
+        env.step(&actions).expect("step");
+        for (i, (a, c)) in obs.iter_mut().enumerate() {
+            env.observations(i, false, a);
+            env.observations(i, true, c);
+        }
+    }
+    let env_and_task = t.elapsed().as_secs_f64();
+
+    // Whole iterations through the runner.
+    let agent_cfgs: Vec<_> = env.agents().iter().map(|a| if a.name == "arm" { config.arm.clone() } else { config.leg.clone() }).collect();
+    let rc = RunnerConfig {
+        steps_per_env: steps,
+        seed: config.seed,
+        information: InformationStructure::Ctde,
+        save_interval: 0,
+        log_dir: None,
+        plot_interval: 0,
+        progress: false,
+        episode_buffer_len: 100,
+    };
+    let mut runner = Runner::new(HumanoidVecEnv::new(env), rc, agent_cfgs).expect("runner");
+    runner.run_iteration().expect("warm-up");
+    let (mut collect, mut learn) = (0.0, 0.0);
+    for _ in 0..iterations {
+        let s = runner.run_iteration().expect("iteration");
+        collect += s.collection_time;
+        learn += s.learning_time;
+    }
+    let (collect, learn) = (collect / iterations as f64, learn / iterations as f64);
+    let task = env_and_task - sim;
+    let inference = (collect - env_and_task).max(0.0);
+    let total = collect + learn;
+    println!("preset {preset}: {n} envs × {steps} steps = {} samples per iteration, {} threads", n * steps, rayon::current_num_threads());
+    println!("| part | s / iteration | share |");
+    println!("|---|---:|---:|");
+    for (name, t) in [("simulation (physics)", sim), ("task (views + CAM, rewards, observations)", task), ("policy inference + storage", inference), ("learning (GAE + PPO updates)", learn)] {
+        println!("| {name} | {t:.3} | {:.0} % |", 100.0 * t / total);
+    }
+    println!("| iteration | {total:.3} | {:.0} env-steps/s |", (n * steps) as f64 / total);
+}
