@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)]
 //! Validation of the physics (issue 6, item 7): momentum in free flight, a drop without energy gain, standing,
 //! the friction cone, slip onset, terrain, and a million random physics steps without NaN.
 
