@@ -40,12 +40,28 @@ impl Default for ContactProblem {
 /// Solves `problem` for the impulses `lambda` (contact frame, N·s; its first `3·count` entries are the warm start on
 /// entry and the result on return) with friction coefficient `mu`, `iterations` Gauss–Seidel sweeps and relative
 /// compliance `regularization`.
+///
+/// When the warm start had every point sticking, first tries that case again: the linear system `(W + R)·λ = u* − u_free` (target
+/// normal velocities, zero slip) by Cholesky. If its solution has `λ_n ≥ 0` and lies inside every cone, it is the
+/// exact solution of the complementarity problem and is returned (the common case of a robot standing or in
+/// stance). Otherwise projected Gauss–Seidel runs from the warm start.
 pub fn solve(problem: &ContactProblem, mu: f64, iterations: usize, regularization: f64, lambda: &mut [f64; MAX_ROWS]) {
     let n = 3 * problem.count;
     let w = &problem.delassus;
     let mut compliance = [0.0; MAX_ROWS];
     for r in 0..n {
         compliance[r] = regularization * w[r][r];
+    }
+    // Only worth trying when the warm start (last step's impulses) had every point pressing and inside its cone.
+    let was_sticking = (0..problem.count).all(|i| {
+        let (ln, l1, l2) = (lambda[3 * i], lambda[3 * i + 1], lambda[3 * i + 2]);
+        ln > 0.0 && l1 * l1 + l2 * l2 < 0.98 * mu * mu * ln * ln
+    });
+    if was_sticking {
+        if let Some(sticking) = all_sticking(problem, &compliance, mu) {
+            lambda[..n].copy_from_slice(&sticking[..n]);
+            return;
+        }
     }
     // Keep the warm start inside the cone.
     for i in 0..problem.count {
@@ -96,6 +112,60 @@ pub fn solve(problem: &ContactProblem, mu: f64, iterations: usize, regularizatio
     }
 }
 
+/// The solution of `(W + R)·λ = u* − u_free` if it is positive definite and the solution is inside every cone.
+fn all_sticking(problem: &ContactProblem, compliance: &[f64; MAX_ROWS], mu: f64) -> Option<[f64; MAX_ROWS]> {
+    let n = 3 * problem.count;
+    let mut a = [[0.0; MAX_ROWS]; MAX_ROWS];
+    let mut x = [0.0; MAX_ROWS];
+    for r in 0..n {
+        a[r][..n].copy_from_slice(&problem.delassus[r][..n]);
+        a[r][r] += compliance[r];
+        let target = if r % 3 == 0 { problem.normal_target[r / 3] } else { 0.0 };
+        x[r] = target - problem.free_velocity[r];
+    }
+    // In-place Cholesky a = G·Gᵀ (lower triangle).
+    for j in 0..n {
+        let mut d = a[j][j];
+        for k in 0..j {
+            d -= a[j][k] * a[j][k];
+        }
+        if !(d > 0.0) {
+            return None;
+        }
+        let d = d.sqrt();
+        a[j][j] = d;
+        let inverse = 1.0 / d;
+        for i in j + 1..n {
+            let mut v = a[i][j];
+            for k in 0..j {
+                v -= a[i][k] * a[j][k];
+            }
+            a[i][j] = v * inverse;
+        }
+    }
+    for i in 0..n {
+        let mut v = x[i];
+        for k in 0..i {
+            v -= a[i][k] * x[k];
+        }
+        x[i] = v / a[i][i];
+    }
+    for i in (0..n).rev() {
+        let mut v = x[i];
+        for k in i + 1..n {
+            v -= a[k][i] * x[k];
+        }
+        x[i] = v / a[i][i];
+    }
+    for i in 0..problem.count {
+        let (ln, l1, l2) = (x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+        if !(ln >= 0.0) || l1 * l1 + l2 * l2 > mu * mu * ln * ln {
+            return None;
+        }
+    }
+    Some(x)
+}
+
 /// Projects `(λ_n, λ_t1, λ_t2)` onto `λ_n ≥ 0`, `‖λ_t‖ ≤ μ·λ_n` (radial projection of the tangential part).
 fn project(point: &mut [f64], mu: f64) {
     if point[0] <= 0.0 {
@@ -143,6 +213,48 @@ mod tests {
         solve(&p, 0.5, 20, 0.0, &mut lambda);
         assert!((lambda[0] - 1.0).abs() < 1e-12);
         assert!((lambda[1] + 0.5).abs() < 1e-12);
+    }
+
+    /// Two points on a rigid body (coupled rows): the direct sticking solution satisfies the equations exactly and
+    /// PGS converges to the same impulses.
+    #[test]
+    fn direct_sticking_solution_matches_gauss_seidel() {
+        let mut p = ContactProblem { count: 2, ..Default::default() };
+        let w = [
+            [2.0, 0.1, 0.0, 0.8, 0.0, 0.1],
+            [0.1, 1.5, 0.2, 0.0, 0.4, 0.0],
+            [0.0, 0.2, 1.7, 0.1, 0.0, 0.3],
+            [0.8, 0.0, 0.1, 2.2, 0.1, 0.0],
+            [0.0, 0.4, 0.0, 0.1, 1.4, 0.2],
+            [0.1, 0.0, 0.3, 0.0, 0.2, 1.6],
+        ];
+        for r in 0..6 {
+            p.delassus[r][..6].copy_from_slice(&w[r]);
+        }
+        p.free_velocity[..6].copy_from_slice(&[-1.0, 0.1, -0.05, -0.8, -0.1, 0.02]);
+        let compliance = [0.0; MAX_ROWS];
+        let direct = all_sticking(&p, &compliance, 1.0).expect("sticking");
+        for r in 0..6 {
+            let u: f64 = p.free_velocity[r] + (0..6).map(|c| w[r][c] * direct[c]).sum::<f64>();
+            assert!(u.abs() < 1e-12, "row {r}: {u}");
+        }
+        // Gauss–Seidel alone (a tighter cone would reject the direct path, so compare through the iteration).
+        let mut lambda = [0.0; MAX_ROWS];
+        let mut q = p.clone();
+        q.count = 2;
+        let n = 6;
+        let mut u = [0.0; MAX_ROWS];
+        for _ in 0..200 {
+            for r in 0..n {
+                u[r] = q.free_velocity[r] + (0..n).map(|c| w[r][c] * lambda[c]).sum::<f64>();
+                lambda[r] -= u[r] / w[r][r];
+            }
+        }
+        for r in 0..6 {
+            assert!((lambda[r] - direct[r]).abs() < 1e-9);
+        }
+        // With μ too small for sticking, the direct path is rejected.
+        assert!(all_sticking(&p, &compliance, 0.01).is_none());
     }
 
     #[test]

@@ -16,7 +16,7 @@ use crate::contact_solver::{self, ContactProblem, MAX_ROWS};
 use crate::illegal_contact::{Proxy, NUM_ILLEGAL_CONTACT_BODIES};
 use crate::integrate::{cross, integrate};
 use crate::state::{EnvState, NUM_CONTACT_POINTS};
-use crate::tree_factorization::{TreeFactor, TreeShape};
+use crate::tree_factorization::{gather, PathVector, TreeFactor, TreeShape, PATH_WIDTH};
 use humanoid_dynamics::{f64 as dynamics, BODY_COMS, NQ, NUM_JOINTS, NV};
 
 /// Fixed data derived from the generated model once.
@@ -52,7 +52,7 @@ pub(crate) struct Scratch {
     mass: [[f64; NV]; NV],
     factor: TreeFactor,
     jacobian: [[f64; NV]; 6],
-    rows: [[f64; NV]; MAX_ROWS],
+    rows: [PathVector; MAX_ROWS],
     problem: ContactProblem,
 }
 
@@ -62,7 +62,7 @@ impl Default for Scratch {
             mass: [[0.0; NV]; NV],
             factor: TreeFactor::default(),
             jacobian: [[0.0; NV]; 6],
-            rows: [[0.0; NV]; MAX_ROWS],
+            rows: [[0.0; PATH_WIDTH]; MAX_ROWS],
             problem: ContactProblem::default(),
         }
     }
@@ -167,17 +167,20 @@ pub(crate) fn physics_step(
     let mut foot_contact = [false; 2];
     if count > 0 {
         let mut lambda = [0.0; MAX_ROWS];
+        // Contact rows on the point's root path (base + its leg chain; the Jacobian is zero elsewhere).
         for c in 0..count {
             let point = active[c];
+            let chain = model.point_chain[point];
             contact_jacobian(point, &q, &mut scratch.jacobian);
             let directions = [normals[c], tangents[c].0, tangents[c].1];
             for (d, direction) in directions.iter().enumerate() {
-                let row = &mut scratch.rows[3 * c + d];
+                let mut row = [0.0; NV];
                 for k in 0..NV {
                     row[k] = direction[0] * scratch.jacobian[0][k]
                         + direction[1] * scratch.jacobian[1][k]
                         + direction[2] * scratch.jacobian[2][k];
                 }
+                scratch.rows[3 * c + d] = gather(&row, chain);
                 lambda[3 * c + d] = env.warm_start[3 * point + d];
             }
         }
@@ -185,31 +188,25 @@ pub(crate) fn physics_step(
         let problem = &mut scratch.problem;
         problem.count = count;
         for r in 0..n {
+            let path_v = gather(&v_next, model.point_chain[active[r / 3]]);
             let row = &scratch.rows[r];
-            problem.free_velocity[r] = (0..NV).map(|k| row[k] * v_next[k]).sum();
+            problem.free_velocity[r] = (0..PATH_WIDTH).map(|t| row[t] * path_v[t]).sum();
         }
-        // Z = L⁻ᵀ·Jᵀ (rows of `scratch.rows` overwritten), W = Zᵀ·D⁻¹·Z.
-        // Z rows are non-zero on the base and the point's leg chain only.
+        // Z = L⁻ᵀ·Jᵀ on each row's path, W = Zᵀ·D⁻¹·Z (points on different legs share only the base).
         for r in 0..n {
-            factor.solve_lt_on_chain(shape, model.point_chain[active[r / 3]], &mut scratch.rows[r]);
+            factor.solve_lt_path(model.point_chain[active[r / 3]], &mut scratch.rows[r]);
         }
-        let mut inverse_d = [0.0; NV];
-        for k in 0..NV {
-            inverse_d[k] = 1.0 / factor.pivot(shape, k);
-        }
+        let inverse_pivots = factor_inverse_pivots(factor);
         for r in 0..n {
             let chain_r = model.point_chain[active[r / 3]];
+            let path_d = gather(&inverse_pivots, chain_r);
             for c in r..n {
                 let chain_c = model.point_chain[active[c / 3]];
                 let (zr, zc) = (&scratch.rows[r], &scratch.rows[c]);
+                let width = if chain_r == chain_c { PATH_WIDTH } else { 6 };
                 let mut w = 0.0;
-                for k in 0..6 {
-                    w += zr[k] * inverse_d[k] * zc[k];
-                }
-                if chain_r == chain_c {
-                    for k in chain_r.0..chain_r.1 {
-                        w += zr[k] * inverse_d[k] * zc[k];
-                    }
+                for t in 0..width {
+                    w += zr[t] * path_d[t] * zc[t];
                 }
                 problem.delassus[r][c] = w;
                 problem.delassus[c][r] = w;
@@ -227,13 +224,17 @@ pub(crate) fn physics_step(
         for r in 0..n {
             let l = lambda[r];
             if l != 0.0 {
+                let chain = model.point_chain[active[r / 3]];
                 let z = &scratch.rows[r];
-                for k in 0..NV {
-                    dv[k] += z[k] * l;
+                for t in 0..6 {
+                    dv[t] += z[t] * l;
+                }
+                for (t, k) in (chain.0..chain.1).enumerate() {
+                    dv[k] += z[6 + t] * l;
                 }
             }
         }
-        factor.solve_d(shape, &mut dv);
+        factor.solve_d(&mut dv);
         factor.solve_l(shape, &mut dv);
         for k in 0..NV {
             v_next[k] += dv[k];
@@ -278,3 +279,12 @@ pub(crate) fn physics_step(
 
 /// A base or joint speed above this [m/s, rad/s] counts as a diverged simulation (reset and reported like NaN).
 pub(crate) const DIVERGED_VELOCITY: f64 = 1.0e4;
+
+/// `1/D[k]` for every coordinate.
+fn factor_inverse_pivots(factor: &TreeFactor) -> [f64; NV] {
+    let mut out = [0.0; NV];
+    for (k, x) in out.iter_mut().enumerate() {
+        *x = 1.0 / factor.pivot(k);
+    }
+    out
+}
