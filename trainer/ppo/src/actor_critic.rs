@@ -169,6 +169,13 @@ impl<T: Real> ActorCritic<T> {
     }
 }
 
+impl ActorCritic<f32> {
+    /// The deterministic actor (mean network and its normaliser) for [`crate::onnx::export_actor`].
+    pub fn actor_export(&self) -> crate::onnx::ActorExport {
+        crate::onnx::ActorExport { mean: self.actor.clone(), normalizer: self.actor_normalizer.clone() }
+    }
+}
+
 fn check_minibatch(mb: &Minibatch<'_>, a: usize) -> Result<(), Error> {
     let b = mb.batch;
     let ok = mb.actions.len() >= b * a

@@ -46,3 +46,13 @@ pub fn for_each_row<T: Send, F: Fn(usize, &mut [T]) + Sync>(data: &mut [T], widt
         });
     }
 }
+
+/// Runs `f` on consecutive chunks of `data` (in parallel for large slices); for kernels that vectorise
+/// over a slice.
+pub fn for_each_chunk<T: Send, F: Fn(&mut [T]) + Sync>(data: &mut [T], f: F) {
+    if data.len() < PARALLEL_THRESHOLD {
+        f(data);
+    } else {
+        data.par_chunks_mut(CHUNK).for_each(&f);
+    }
+}

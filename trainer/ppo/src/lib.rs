@@ -8,16 +8,23 @@
 pub mod actor_critic;
 pub mod adam;
 pub mod backend;
+pub mod checkpoint;
 pub mod config;
 pub mod elementwise;
+pub mod env;
 pub mod fast_exp;
 pub mod mlp;
 pub mod normalizer;
+pub mod onnx;
+pub mod plot;
 pub mod ppo;
 pub mod ppo_loss;
 pub mod real;
 pub mod rng;
+pub mod run_log;
+pub mod runner;
 pub mod storage;
+pub mod toy;
 
 pub use actor_critic::ActorCritic;
 pub use backend::ActorCriticBackend;

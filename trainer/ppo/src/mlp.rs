@@ -6,7 +6,8 @@
 //! stores its weight as `[out, in]` row-major (PyTorch's `nn.Linear.weight` layout, so exported weights need
 //! no transpose) followed by its bias `[out]`; all layers live in one flat parameter vector in that order.
 
-use crate::elementwise::{for_each_row, zip_in_place};
+use rayon::prelude::*;
+
 use crate::real::Real;
 use crate::rng::Rng;
 use crate::Error;
@@ -39,7 +40,8 @@ pub struct MlpWorkspace<T> {
     activations: Vec<Vec<T>>,
     delta: Vec<T>,
     delta_next: Vec<T>,
-    ones: Vec<T>,
+    /// Per row block, the weight gradients before they are summed.
+    partial_grads: Vec<Vec<T>>,
 }
 
 impl<T: Real> Mlp<T> {
@@ -124,6 +126,9 @@ impl<T: Real> Mlp<T> {
     /// Forward pass on the first `batch` rows of the workspace input (write them with
     /// [`MlpWorkspace::input_mut`] first). Returns the output `[batch, output_dim]`, or a shape error if
     /// the workspace was not prepared for this network and batch size.
+    ///
+    /// The batch is cut into blocks of [`ROWS_PER_TASK`] rows that run through all layers as independent
+    /// rayon tasks (single-threaded GEMMs inside), so the result does not depend on the thread count.
     pub fn forward<'w>(&self, ws: &'w mut MlpWorkspace<T>, batch: usize) -> Result<&'w [T], Error> {
         if ws.activations.len() != self.sizes.len()
             || batch > ws.capacity
@@ -135,53 +140,140 @@ impl<T: Real> Mlp<T> {
             )));
         }
         let layers = self.num_layers();
-        for l in 0..layers {
-            let (i, o) = (self.sizes[l], self.sizes[l + 1]);
-            let (w, b) = self.layer(l);
-            let (before, after) = ws.activations.split_at_mut(l + 1);
-            let x = &before[l][..batch * i];
-            let y = &mut after[0][..batch * o];
-            for_each_row(y, o, |_, row| row.copy_from_slice(b));
-            T::gemm(batch, i, o, T::ONE, x, false, w, true, T::ONE, y);
-            if l + 1 < layers {
-                crate::elementwise::map_in_place(y, |v| *v = v.elu());
+        let mut blocks = row_blocks(&mut ws.activations, &self.sizes, batch);
+        let run = |block: &mut Vec<&mut [T]>| {
+            let rows = block[0].len() / self.sizes[0];
+            for l in 0..layers {
+                let (i, o) = (self.sizes[l], self.sizes[l + 1]);
+                let (w, b) = self.layer(l);
+                let (before, after) = block.split_at_mut(l + 1);
+                let (x, y) = (&*before[l], &mut *after[0]);
+                for row in y.chunks_exact_mut(o) {
+                    row.copy_from_slice(b);
+                }
+                T::gemm(rows, i, o, T::ONE, x, false, w, true, T::ONE, y);
+                if l + 1 < layers {
+                    T::elu_in_place(y);
+                }
             }
+        };
+        if blocks.len() == 1 {
+            run(&mut blocks[0]);
+        } else {
+            blocks.par_iter_mut().for_each(run);
         }
         Ok(&ws.activations[layers][..batch * self.output_dim()])
     }
 
     /// Backward pass for the last [`Mlp::forward`] on `ws` with the same `batch`: given dL/d(output)
     /// `[batch, output_dim]`, writes dL/d(parameters) into `grads` (overwritten, same layout and length as
-    /// [`Mlp::params`]). The input gradient is not computed.
+    /// [`Mlp::params`]). The input gradient is not computed. Row blocks run as parallel tasks, each
+    /// producing partial weight gradients that are then summed in block order (deterministic).
     pub fn backward(&self, ws: &mut MlpWorkspace<T>, batch: usize, grad_output: &[T], grads: &mut [T]) {
         assert_eq!(grads.len(), self.params.len(), "gradient buffer length");
         assert!(grad_output.len() >= batch * self.output_dim(), "grad_output length");
+        assert!(batch <= ws.capacity, "backward batch larger than the workspace");
         let layers = self.num_layers();
-        let MlpWorkspace { activations, delta, delta_next, ones, .. } = ws;
-        delta[..batch * self.output_dim()].copy_from_slice(&grad_output[..batch * self.output_dim()]);
-        for l in (0..layers).rev() {
-            let (i, o) = (self.sizes[l], self.sizes[l + 1]);
-            let off = self.layer_offset(l);
-            let d = &delta[..batch * o];
-            let x = &activations[l][..batch * i];
-            let (gw, gb) = grads[off..off + o * i + o].split_at_mut(o * i);
-            // dW = δᵀ·X  ([o, batch]·[batch, i]); db = 1ᵀ·δ.
-            T::gemm(o, batch, i, T::ONE, d, true, x, false, T::ZERO, gw);
-            T::gemm(1, batch, o, T::ONE, &ones[..batch], false, d, false, T::ZERO, gb);
-            if l > 0 {
-                // δ_prev = (δ·W) ⊙ ELU'(pre-activation); ELU' = 1 where the output is > 0, else output + 1.
-                let (w, _) = self.layer(l);
-                let dn = &mut delta_next[..batch * i];
-                T::gemm(batch, o, i, T::ONE, d, false, w, false, T::ZERO, dn);
-                zip_in_place(dn, x, |g, &y| {
-                    if !(y > T::ZERO) {
-                        *g *= y + T::ONE;
+        let n_params = self.params.len();
+        let widest = *self.sizes.iter().max().expect("sizes");
+        let n_blocks = batch.div_ceil(ROWS_PER_TASK).max(1);
+        if ws.partial_grads.len() < n_blocks || ws.partial_grads.iter().any(|p| p.len() != n_params) {
+            ws.partial_grads = vec![vec![T::ZERO; n_params]; n_blocks];
+        }
+        let MlpWorkspace { activations, delta, delta_next, partial_grads, .. } = ws;
+        let acts = row_blocks_shared(activations, &self.sizes, batch);
+        let deltas = delta[..batch * widest].chunks_mut(ROWS_PER_TASK * widest);
+        let deltas_next = delta_next[..batch * widest].chunks_mut(ROWS_PER_TASK * widest);
+        let outs = grad_output[..batch * self.output_dim()].chunks(ROWS_PER_TASK * self.output_dim());
+        let mut tasks: Vec<_> = acts
+            .into_iter()
+            .zip(deltas)
+            .zip(deltas_next)
+            .zip(outs)
+            .zip(partial_grads.iter_mut())
+            .map(|((((a, d), dn), g_out), part)| (a, d, dn, g_out, part))
+            .collect();
+        let run = |(acts, delta, delta_next, g_out, part): &mut (Vec<&[T]>, &mut [T], &mut [T], &[T], &mut Vec<T>)| {
+            let rows = acts[0].len() / self.sizes[0];
+            // δ of the current layer lives in `cur`, the previous layer's is written into `next`.
+            let (mut cur, mut next): (&mut [T], &mut [T]) = (&mut **delta, &mut **delta_next);
+            cur[..rows * self.output_dim()].copy_from_slice(g_out);
+            for l in (0..layers).rev() {
+                let (i, o) = (self.sizes[l], self.sizes[l + 1]);
+                let off = self.layer_offset(l);
+                let x = acts[l];
+                let d = &cur[..rows * o];
+                let (gw, gb) = part[off..off + o * i + o].split_at_mut(o * i);
+                // dW = δᵀ·X  ([o, rows]·[rows, i]); db = column sums of δ.
+                T::gemm(o, rows, i, T::ONE, d, true, x, false, T::ZERO, gw);
+                gb.iter_mut().for_each(|g| *g = T::ZERO);
+                for row in d.chunks_exact(o) {
+                    for (g, &v) in gb.iter_mut().zip(row) {
+                        *g += v;
                     }
-                });
-                std::mem::swap(delta, delta_next);
+                }
+                if l > 0 {
+                    // δ_prev = (δ·W) ⊙ ELU'(pre-activation); ELU' = 1 where the output is > 0, else output + 1.
+                    let (w, _) = self.layer(l);
+                    let dn = &mut next[..rows * i];
+                    T::gemm(rows, o, i, T::ONE, d, false, w, false, T::ZERO, dn);
+                    for (g, &y) in dn.iter_mut().zip(x) {
+                        if !(y > T::ZERO) {
+                            *g *= y + T::ONE;
+                        }
+                    }
+                    std::mem::swap(&mut cur, &mut next);
+                }
             }
+        };
+        if tasks.len() == 1 {
+            run(&mut tasks[0]);
+        } else {
+            tasks.par_iter_mut().for_each(run);
+        }
+        drop(tasks);
+        // Sum the partial gradients in block order.
+        let parts = &partial_grads[..n_blocks];
+        grads.par_chunks_mut(4096).enumerate().for_each(|(c, out)| {
+            let range = c * 4096..c * 4096 + out.len();
+            out.copy_from_slice(&parts[0][range.clone()]);
+            for p in &parts[1..] {
+                for (g, &v) in out.iter_mut().zip(&p[range.clone()]) {
+                    *g += v;
+                }
+            }
+        });
+    }
+}
+
+/// Rows per parallel task in [`Mlp::forward`] and [`Mlp::backward`]. Fixed, so results are independent of
+/// the number of threads.
+pub const ROWS_PER_TASK: usize = 1024;
+
+/// Splits every layer buffer's first `batch` rows into blocks of [`ROWS_PER_TASK`] rows; returns, per
+/// block, one mutable slice per layer.
+fn row_blocks<'a, T>(activations: &'a mut [Vec<T>], sizes: &[usize], batch: usize) -> Vec<Vec<&'a mut [T]>> {
+    let n_blocks = batch.div_ceil(ROWS_PER_TASK).max(1);
+    let mut blocks: Vec<Vec<&'a mut [T]>> = (0..n_blocks).map(|_| Vec::with_capacity(sizes.len())).collect();
+    for (buf, &w) in activations.iter_mut().zip(sizes) {
+        for (b, chunk) in buf[..batch * w].chunks_mut(ROWS_PER_TASK * w).enumerate() {
+            blocks[b].push(chunk);
         }
     }
+    blocks.retain(|b| b.len() == sizes.len());
+    blocks
+}
+
+fn row_blocks_shared<'a, T>(activations: &'a [Vec<T>], sizes: &[usize], batch: usize) -> Vec<Vec<&'a [T]>> {
+    let n_blocks = batch.div_ceil(ROWS_PER_TASK).max(1);
+    let mut blocks: Vec<Vec<&'a [T]>> = (0..n_blocks).map(|_| Vec::with_capacity(sizes.len())).collect();
+    for (buf, &w) in activations.iter().zip(sizes) {
+        for (b, chunk) in buf[..batch * w].chunks(ROWS_PER_TASK * w).enumerate() {
+            blocks[b].push(chunk);
+        }
+    }
+    blocks.retain(|b| b.len() == sizes.len());
+    blocks
 }
 
 impl<T: Real> MlpWorkspace<T> {
@@ -197,7 +289,7 @@ impl<T: Real> MlpWorkspace<T> {
         let widest = sizes.iter().copied().max().unwrap_or(1);
         self.delta = vec![T::ZERO; widest * cap];
         self.delta_next = vec![T::ZERO; widest * cap];
-        self.ones = vec![T::ONE; cap];
+        self.partial_grads = Vec::new();
     }
 
     /// The input rows `[batch, input_dim]` for the next forward pass (grows the workspace if needed).
@@ -211,5 +303,43 @@ impl<T: Real> MlpWorkspace<T> {
         let last = self.activations.last().expect("workspace used before forward");
         let width = last.len() / self.capacity.max(1);
         &last[..batch * width]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A batch spanning several row blocks gives the same outputs and summed gradients as the blocks run
+    /// one by one (each a single-block call).
+    #[test]
+    fn multi_block_forward_and_backward_equal_block_by_block() {
+        let mut rng = Rng::seed_from_u64(9);
+        let net = Mlp::<f64>::new(&[3, 8, 5, 2], MlpInit::PyTorchDefault, &mut rng).unwrap();
+        let batch = 2 * ROWS_PER_TASK + 300;
+        let x: Vec<f64> = (0..batch * 3).map(|_| 4.0 * rng.uniform_f64() - 2.0).collect();
+        let gy: Vec<f64> = (0..batch * 2).map(|_| rng.uniform_f64() - 0.5).collect();
+        let mut ws = net.workspace(batch);
+        ws.input_mut(net.sizes(), batch).copy_from_slice(&x);
+        let y = net.forward(&mut ws, batch).unwrap().to_vec();
+        let mut g = vec![0.0; net.params().len()];
+        net.backward(&mut ws, batch, &gy, &mut g);
+        let mut g_sum = vec![0.0; g.len()];
+        let mut small = net.workspace(ROWS_PER_TASK);
+        for start in (0..batch).step_by(ROWS_PER_TASK) {
+            let rows = ROWS_PER_TASK.min(batch - start);
+            small.input_mut(net.sizes(), rows).copy_from_slice(&x[start * 3..(start + rows) * 3]);
+            let yb = net.forward(&mut small, rows).unwrap();
+            for (a, b) in yb.iter().zip(&y[start * 2..(start + rows) * 2]) {
+                assert!((a - b).abs() < 1e-12);
+            }
+            let mut gb = vec![0.0; g.len()];
+            net.backward(&mut small, rows, &gy[start * 2..(start + rows) * 2], &mut gb);
+            g_sum.iter_mut().zip(&gb).for_each(|(s, v)| *s += v);
+        }
+        for (a, b) in g.iter().zip(&g_sum) {
+            assert!((a - b).abs() < 1e-9 * (1.0 + b.abs()), "{a} vs {b}");
+        }
+        assert!(net.forward(&mut small, batch).is_err(), "a too small workspace must be an error");
     }
 }

@@ -29,9 +29,10 @@ pub trait Real:
     fn exp(self) -> Self;
     fn ln(self) -> Self;
     fn sqrt(self) -> Self;
-    /// ELU with α = 1: `x` for `x > 0`, `exp(x) − 1` otherwise. `f32` uses the branch-free polynomial exp
-    /// of [`crate::fast_exp`] (vectorisable, ≤ 2 ulp on the negative half-line); `f64` uses `f64::exp`.
-    fn elu(self) -> Self;
+    /// ELU with α = 1 in place: `x` for `x > 0`, `exp(x) − 1` otherwise. `f32` uses the branch-free
+    /// polynomial exp of [`crate::fast_exp`] (the loop vectorises; ≤ 2 ulp on the negative half-line);
+    /// `f64` uses `f64::exp_m1`.
+    fn elu_in_place(x: &mut [Self]);
     /// C = α·op(A)·op(B) + β·C for contiguous row-major matrices: C is m×n; op(A) is m×k (A stored m×k,
     /// or k×m when `transpose_a`); op(B) is k×n (B stored k×n, or n×k when `transpose_b`).
     /// Panics if a slice is shorter than its stated shape (an internal invariant, checked before the
@@ -61,7 +62,7 @@ fn strides(rows: usize, cols: usize, transpose: bool) -> (isize, isize) {
 }
 
 macro_rules! impl_real {
-    ($t:ty, $gemm:path, $elu:expr) => {
+    ($t:ty, $gemm:path) => {
         impl Real for $t {
             const ZERO: Self = 0.0;
             const ONE: Self = 1.0;
@@ -85,10 +86,8 @@ macro_rules! impl_real {
             fn sqrt(self) -> Self {
                 <$t>::sqrt(self)
             }
-            #[inline(always)]
-            fn elu(self) -> Self {
-                let f: fn($t) -> $t = $elu;
-                f(self)
+            fn elu_in_place(x: &mut [Self]) {
+                <$t as EluKernel>::elu_kernel(x)
             }
             fn gemm(
                 m: usize,
@@ -133,15 +132,33 @@ macro_rules! impl_real {
     };
 }
 
-impl_real!(f32, matrixmultiply::sgemm, |x: f32| {
-    let e = crate::fast_exp::exp_f32(if x > 0.0 { 0.0 } else { x });
-    if x > 0.0 {
-        x
-    } else {
-        e - 1.0
+trait EluKernel: Sized {
+    fn elu_kernel(x: &mut [Self]);
+}
+
+impl EluKernel for f32 {
+    #[inline]
+    fn elu_kernel(x: &mut [f32]) {
+        // Branch-free body (a select, no call) so that LLVM vectorises the loop with baseline SSE2.
+        for v in x.iter_mut() {
+            let e = crate::fast_exp::exp_f32(v.min(0.0)) - 1.0;
+            *v = if *v > 0.0 { *v } else { e };
+        }
     }
-});
-impl_real!(f64, matrixmultiply::dgemm, |x: f64| if x > 0.0 { x } else { x.exp_m1() });
+}
+
+impl EluKernel for f64 {
+    fn elu_kernel(x: &mut [f64]) {
+        for v in x.iter_mut() {
+            if *v <= 0.0 {
+                *v = v.exp_m1();
+            }
+        }
+    }
+}
+
+impl_real!(f32, matrixmultiply::sgemm);
+impl_real!(f64, matrixmultiply::dgemm);
 
 #[cfg(test)]
 mod tests {
