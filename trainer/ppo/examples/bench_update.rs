@@ -20,6 +20,7 @@ fn time_best<F: FnMut()>(repeats: usize, mut f: F) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn case(name: &str, hidden: &[usize], actor_obs: usize, critic_obs: usize, actions: usize, minibatch: usize, infer_batch: usize, repeats: usize) {
     let config = PpoConfig { actor_hidden_dims: hidden.to_vec(), critic_hidden_dims: hidden.to_vec(), ..PpoConfig::paper_leg() };
     let mut rng = Rng::seed_from_u64(1);

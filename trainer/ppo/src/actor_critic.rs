@@ -144,8 +144,8 @@ impl<T: Real> ActorCritic<T> {
         if !loss.total.is_finite() {
             return Err(Error::NonFinite(format!("PPO loss is not finite: {loss:?}")));
         }
-        self.actor.backward(&mut self.actor_ws, b, &self.mean_grad, &mut self.actor_grad);
-        self.critic.backward(&mut self.critic_ws, b, &self.value_grad, &mut self.critic_grad);
+        self.actor.backward(&mut self.actor_ws, b, &self.mean_grad, &mut self.actor_grad)?;
+        self.critic.backward(&mut self.critic_ws, b, &self.value_grad, &mut self.critic_grad)?;
         self.pending_batch = Some(b);
         Ok(MinibatchForward { loss, kl })
     }
@@ -164,7 +164,7 @@ impl<T: Real> ActorCritic<T> {
             &mut [self.actor.params_mut(), self.critic.params_mut(), &mut self.std],
             &[&self.actor_grad, &self.critic_grad, &self.std_grad],
             learning_rate,
-        );
+        )?;
         Ok(norm)
     }
 }

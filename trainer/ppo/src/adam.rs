@@ -30,10 +30,15 @@ impl<T: Real> Adam<T> {
     }
 
     /// One step with learning rate `lr`: m ← β₁m + (1−β₁)g, v ← β₂v + (1−β₂)g²,
-    /// p ← p − lr/(1−β₁ᵗ) · m / (√v/√(1−β₂ᵗ) + eps). Groups must match the lengths given to `new`
-    /// (internal invariant).
-    pub fn step(&mut self, params: &mut [&mut [T]], grads: &[&[T]], lr: f64) {
-        assert_eq!(params.len(), self.exp_avg.len(), "Adam group count");
+    /// p ← p − lr/(1−β₁ᵗ) · m / (√v/√(1−β₂ᵗ) + eps). Errors (and changes nothing) unless the groups
+    /// match the lengths given to `new`.
+    pub fn step(&mut self, params: &mut [&mut [T]], grads: &[&[T]], lr: f64) -> Result<(), crate::Error> {
+        let lens_ok = params.len() == self.exp_avg.len()
+            && grads.len() == params.len()
+            && params.iter().zip(grads).zip(&self.exp_avg).all(|((p, g), m)| p.len() == g.len() && p.len() == m.len());
+        if !lens_ok {
+            return Err(crate::Error::Shape("Adam: parameter, gradient and moment groups differ in number or length".into()));
+        }
         self.step += 1;
         let t = self.step as i32;
         let step_size = T::from_f64(lr / (1.0 - self.beta1.powi(t)));
@@ -42,7 +47,6 @@ impl<T: Real> Adam<T> {
         let (one_b1, one_b2) = (T::ONE - b1, T::ONE - b2);
         for (g_idx, (p, g)) in params.iter_mut().zip(grads).enumerate() {
             let (m, v) = (&mut self.exp_avg[g_idx], &mut self.exp_avg_sq[g_idx]);
-            assert!(p.len() == g.len() && p.len() == m.len(), "Adam group length");
             for i in 0..p.len() {
                 let gi = g[i];
                 m[i] = b1 * m[i] + one_b1 * gi;
@@ -50,6 +54,7 @@ impl<T: Real> Adam<T> {
                 p[i] -= step_size * m[i] / (v[i].sqrt() / bc2_sqrt + eps);
             }
         }
+        Ok(())
     }
 }
 
@@ -76,11 +81,12 @@ mod tests {
         // With bias correction the first step is lr·g/(|g| + eps') ≈ lr·sign(g).
         let mut adam = Adam::<f64>::new(&[3]);
         let mut p = vec![1.0, 2.0, 3.0];
-        adam.step(&mut [&mut p], &[&[0.5, -2.0, 1e-3]], 0.1);
+        adam.step(&mut [&mut p], &[&[0.5, -2.0, 1e-3]], 0.1).unwrap();
         assert!((p[0] - 0.9).abs() < 1e-6 && (p[1] - 2.1).abs() < 1e-6 && (p[2] - 2.9).abs() < 1e-4);
         // Second step, by hand: m = 0.09·0.5 + 0.1·0.5 … for a constant gradient the step stays ≈ lr.
-        adam.step(&mut [&mut p], &[&[0.5, -2.0, 1e-3]], 0.1);
+        adam.step(&mut [&mut p], &[&[0.5, -2.0, 1e-3]], 0.1).unwrap();
         assert!((p[0] - 0.8).abs() < 1e-6);
+        assert!(adam.step(&mut [&mut p[..2]], &[&[0.5, -2.0]], 0.1).is_err());
     }
 
     #[test]

@@ -43,7 +43,7 @@ impl<'de> Deserialize<'de> for ExactF32s {
 }
 
 fn decode_hex_words(text: &str) -> Result<Vec<u32>, String> {
-    if text.len() % 8 != 0 || !text.is_ascii() {
+    if !text.len().is_multiple_of(8) || !text.is_ascii() {
         return Err("hex float string length is not a multiple of 8".into());
     }
     (0..text.len() / 8).map(|i| u32::from_str_radix(&text[i * 8..i * 8 + 8], 16).map_err(|e| format!("bad hex float: {e}"))).collect()
@@ -66,7 +66,7 @@ impl Serialize for HexBytes {
 impl<'de> Deserialize<'de> for HexBytes {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let text = String::deserialize(d)?;
-        if text.len() % 2 != 0 || !text.is_ascii() {
+        if !text.len().is_multiple_of(2) || !text.is_ascii() {
             return Err(serde::de::Error::custom("hex byte string of odd length"));
         }
         (0..text.len() / 2)

@@ -5,6 +5,9 @@
 //!
 //! See `README.md` in this crate for the API tour, the rsl_rl-faithful choices and measured numbers.
 
+// Index loops over parallel arrays (agents, envs, features) read more plainly than zipped iterators here.
+#![allow(clippy::needless_range_loop)]
+
 pub mod actor_critic;
 pub mod adam;
 pub mod backend;

@@ -109,8 +109,12 @@ impl<T: Real> Mlp<T> {
         self.sizes.windows(2).take(l).map(|w| w[0] * w[1] + w[1]).sum()
     }
 
-    /// Layer `l`'s weight `[out, in]` row-major and bias `[out]`.
-    pub fn layer(&self, l: usize) -> (&[T], &[T]) {
+    /// Layer `l`'s weight `[out, in]` row-major and bias `[out]`, `None` if `l ≥ num_layers()`.
+    pub fn layer(&self, l: usize) -> Option<(&[T], &[T])> {
+        (l < self.num_layers()).then(|| self.layer_slices(l))
+    }
+
+    fn layer_slices(&self, l: usize) -> (&[T], &[T]) {
         let (i, o) = (self.sizes[l], self.sizes[l + 1]);
         let off = self.layer_offset(l);
         (&self.params[off..off + o * i], &self.params[off + o * i..off + o * i + o])
@@ -145,7 +149,7 @@ impl<T: Real> Mlp<T> {
             let rows = block[0].len() / self.sizes[0];
             for l in 0..layers {
                 let (i, o) = (self.sizes[l], self.sizes[l + 1]);
-                let (w, b) = self.layer(l);
+                let (w, b) = self.layer_slices(l);
                 let (before, after) = block.split_at_mut(l + 1);
                 let (x, y) = (&*before[l], &mut *after[0]);
                 for row in y.chunks_exact_mut(o) {
@@ -169,10 +173,18 @@ impl<T: Real> Mlp<T> {
     /// `[batch, output_dim]`, writes dL/d(parameters) into `grads` (overwritten, same layout and length as
     /// [`Mlp::params`]). The input gradient is not computed. Row blocks run as parallel tasks, each
     /// producing partial weight gradients that are then summed in block order (deterministic).
-    pub fn backward(&self, ws: &mut MlpWorkspace<T>, batch: usize, grad_output: &[T], grads: &mut [T]) {
-        assert_eq!(grads.len(), self.params.len(), "gradient buffer length");
-        assert!(grad_output.len() >= batch * self.output_dim(), "grad_output length");
-        assert!(batch <= ws.capacity, "backward batch larger than the workspace");
+    /// Errors on buffer lengths that do not match the network, the batch or the workspace.
+    pub fn backward(&self, ws: &mut MlpWorkspace<T>, batch: usize, grad_output: &[T], grads: &mut [T]) -> Result<(), Error> {
+        if grads.len() != self.params.len() || grad_output.len() < batch * self.output_dim() || batch > ws.capacity || ws.activations.len() != self.sizes.len() {
+            return Err(Error::Shape(format!(
+                "MLP backward: {} gradient slots for {} parameters, {} output gradients for batch {batch} × {}, workspace capacity {}",
+                grads.len(),
+                self.params.len(),
+                grad_output.len(),
+                self.output_dim(),
+                ws.capacity
+            )));
+        }
         let layers = self.num_layers();
         let n_params = self.params.len();
         let widest = *self.sizes.iter().max().expect("sizes");
@@ -193,7 +205,7 @@ impl<T: Real> Mlp<T> {
             .zip(partial_grads.iter_mut())
             .map(|((((a, d), dn), g_out), part)| (a, d, dn, g_out, part))
             .collect();
-        let run = |(acts, delta, delta_next, g_out, part): &mut (Vec<&[T]>, &mut [T], &mut [T], &[T], &mut Vec<T>)| {
+        let run = |(acts, delta, delta_next, g_out, part): &mut BackwardTask<'_, T>| {
             let rows = acts[0].len() / self.sizes[0];
             // δ of the current layer lives in `cur`, the previous layer's is written into `next`.
             let (mut cur, mut next): (&mut [T], &mut [T]) = (&mut **delta, &mut **delta_next);
@@ -214,11 +226,11 @@ impl<T: Real> Mlp<T> {
                 }
                 if l > 0 {
                     // δ_prev = (δ·W) ⊙ ELU'(pre-activation); ELU' = 1 where the output is > 0, else output + 1.
-                    let (w, _) = self.layer(l);
+                    let (w, _) = self.layer_slices(l);
                     let dn = &mut next[..rows * i];
                     T::gemm(rows, o, i, T::ONE, d, false, w, false, T::ZERO, dn);
                     for (g, &y) in dn.iter_mut().zip(x) {
-                        if !(y > T::ZERO) {
+                        if y <= T::ZERO {
                             *g *= y + T::ONE;
                         }
                     }
@@ -243,8 +255,13 @@ impl<T: Real> Mlp<T> {
                 }
             }
         });
+        Ok(())
     }
 }
+
+/// One row block of the backward pass: its activations per layer, two δ buffers, its output gradient and
+/// its partial parameter gradients.
+type BackwardTask<'a, T> = (Vec<&'a [T]>, &'a mut [T], &'a mut [T], &'a [T], &'a mut Vec<T>);
 
 /// Rows per parallel task in [`Mlp::forward`] and [`Mlp::backward`]. Fixed, so results are independent of
 /// the number of threads.
@@ -323,7 +340,7 @@ mod tests {
         ws.input_mut(net.sizes(), batch).copy_from_slice(&x);
         let y = net.forward(&mut ws, batch).unwrap().to_vec();
         let mut g = vec![0.0; net.params().len()];
-        net.backward(&mut ws, batch, &gy, &mut g);
+        net.backward(&mut ws, batch, &gy, &mut g).unwrap();
         let mut g_sum = vec![0.0; g.len()];
         let mut small = net.workspace(ROWS_PER_TASK);
         for start in (0..batch).step_by(ROWS_PER_TASK) {
@@ -334,7 +351,7 @@ mod tests {
                 assert!((a - b).abs() < 1e-12);
             }
             let mut gb = vec![0.0; g.len()];
-            net.backward(&mut small, rows, &gy[start * 2..(start + rows) * 2], &mut gb);
+            net.backward(&mut small, rows, &gy[start * 2..(start + rows) * 2], &mut gb).unwrap();
             g_sum.iter_mut().zip(&gb).for_each(|(s, v)| *s += v);
         }
         for (a, b) in g.iter().zip(&g_sum) {

@@ -165,7 +165,7 @@ pub fn actor_onnx_bytes(actor: &ActorExport, graph_name: &str) -> Result<Vec<u8>
     let layers = net.num_layers();
     for l in 0..layers {
         let (i, o) = (net.sizes()[l], net.sizes()[l + 1]);
-        let (w, b) = net.layer(l);
+        let (w, b) = net.layer(l).expect("l < num_layers");
         let (wn, bn) = (format!("layer{l}.weight"), format!("layer{l}.bias"));
         field_bytes(&mut graph, 5, &tensor(&wn, &[o, i], w));
         field_bytes(&mut graph, 5, &tensor(&bn, &[o], b));

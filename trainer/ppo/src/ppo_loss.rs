@@ -2,9 +2,11 @@
 //! state-independent std, with its exact gradient (PyTorch's subgradient conventions: `torch.max` splits
 //! the gradient in half on ties, `clamp` passes it on the closed interval).
 //!
+//! ```text
 //! L = mean_i max(−Âᵢ rᵢ, −Âᵢ clip(rᵢ, 1−ε, 1+ε))
 //!   + c_v · mean_i max((vᵢ − Rᵢ)², (v_oldᵢ + clip(vᵢ − v_oldᵢ, −ε, ε) − Rᵢ)²)     (or mean (vᵢ − Rᵢ)²)
 //!   − c_e · mean_i H(σ),
+//! ```
 //! with rᵢ = exp(log π(aᵢ|μᵢ,σ) − log π_old(aᵢ)), log π = Σⱼ −(aⱼ−μⱼ)²/(2σⱼ²) − ln σⱼ − ½ln 2π and
 //! H = Σⱼ ½ + ½ ln 2π + ln σⱼ (log-probability and entropy summed over action dimensions).
 
@@ -107,18 +109,17 @@ pub fn ppo_loss<T: Real>(input: &LossInputs<'_, T>, coef: &LossCoefficients, gra
 
         let v = input.values[i].to_f64();
         let (v_old, ret) = (input.old_values[i] as f64, input.returns[i] as f64);
-        let dl_dv;
-        if coef.use_clipped_value_loss {
+        let dl_dv = if coef.use_clipped_value_loss {
             let dv = v - v_old;
             let v_clipped = v_old + dv.clamp(-coef.clip, coef.clip);
             let (l1, l2) = ((v - ret).powi(2), (v_clipped - ret).powi(2));
             value_sum += l1.max(l2);
             let pass = if (-coef.clip..=coef.clip).contains(&dv) { 1.0 } else { 0.0 };
-            dl_dv = max_grad_weight(l1, l2) * 2.0 * (v - ret) + max_grad_weight(l2, l1) * 2.0 * (v_clipped - ret) * pass;
+            max_grad_weight(l1, l2) * 2.0 * (v - ret) + max_grad_weight(l2, l1) * 2.0 * (v_clipped - ret) * pass
         } else {
             value_sum += (v - ret).powi(2);
-            dl_dv = 2.0 * (v - ret);
-        }
+            2.0 * (v - ret)
+        };
 
         if let Some(g) = grads.as_mut() {
             let pass = if (lo..=hi).contains(&ratio) { 1.0 } else { 0.0 };

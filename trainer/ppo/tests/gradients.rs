@@ -2,6 +2,8 @@
 //! layer and the std parameter, through the full PPO loss (clipped surrogate, clipped value loss, entropy),
 //! in f64 (central differences, h = 1e-6), on a minibatch where clipping is active for part of the samples.
 
+#![allow(clippy::needless_range_loop)]
+
 use multi_agent_ppo::backend::Minibatch;
 use multi_agent_ppo::config::{ActorOutputInit, PpoConfig};
 use multi_agent_ppo::ppo_loss::LossCoefficients;
@@ -163,7 +165,7 @@ fn gradients_match_finite_differences_unclipped_value_loss_and_entropy_weight() 
 fn zero_initialised_output_layer_starts_at_zero_and_has_gradients() {
     let (model, _, _) = setup(ActorOutputInit::Zero);
     let last = model.actor.num_layers() - 1;
-    let (w, b) = model.actor.layer(last);
+    let (w, b) = model.actor.layer(last).unwrap();
     assert!(w.iter().chain(b).all(|&x| x == 0.0));
     // Hidden layers of the actor get no gradient through a zero output layer, which `check` tolerates
     // only if enough other parameters carry gradient: run the weights/bias/std comparison.
