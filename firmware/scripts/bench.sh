@@ -55,25 +55,29 @@ fi
 # --- the firmware
 cargo build --release --locked --quiet
 ELF=$FW/target/thumbv7em-none-eabihf/release/cam-firmware
-sym() { nm "$ELF" | awk -v n="$1" '$3 == n { print "0x" $1 }'; }
+sym() { nm "$1" | awk -v n="$2" '$3 == n { print "0x" $1 }'; }
 iters_a=$(grep -o 'ITERS_A: u32 = [0-9]*' src/bench.rs | grep -o '[0-9]*$')
 iters_b=$(grep -o 'ITERS_B: u32 = [0-9]*' src/bench.rs | grep -o '[0-9]*$')
 # kernel name in the report -> marker stem in src/bench.rs
 kernels=(cam_estimate:cam_estimate centroidal_map:centroidal_map reference_cam:reference_cam
          cam_estimate_and_reference:joint cam_rate:cam_rate
          generated::centroidal_momentum:gen_momentum generated::centroidal_map:gen_map)
-args=""
-for k in "${kernels[@]}"; do
-    stem=${k##*:}
-    for r in a b; do
-        s=$(sym "bench_${stem}_${r}_start"); e=$(sym "bench_${stem}_${r}_end")
-        [ -n "$s" ] && [ -n "$e" ] || { echo "bench: marker bench_${stem}_${r}_* missing in $ELF"; exit 1; }
-        args+=",r=${stem}_${r}:$s:$e"
+region_args() {  # elf -> the plugin's arguments, one region per marker pair
+    local args="" k stem r s e
+    for k in "${kernels[@]}"; do
+        stem=${k##*:}
+        for r in a b; do
+            s=$(sym "$1" "bench_${stem}_${r}_start"); e=$(sym "$1" "bench_${stem}_${r}_end")
+            [ -n "$s" ] && [ -n "$e" ] || { echo "bench: marker bench_${stem}_${r}_* missing in $1" >&2; return 1; }
+            args+=",r=${stem}_${r}:$s:$e"
+        done
     done
-done
+    echo "$args"
+}
 
-run_board() {  # board, cpu args, label
-    local log=$PLUGIN_DIR/region-$1.log out=$PLUGIN_DIR/stdout-$1.txt
+run_board() {  # board, cpu args, label, ELF
+    local log=$PLUGIN_DIR/region-$1.log out=$PLUGIN_DIR/stdout-$1.txt ELF=$4 args
+    args=$(region_args "$ELF")
     rm -f "$log"
     timeout 120 qemu-system-arm -machine "$1" $2 -nographic -semihosting-config enable=on,target=native \
         -plugin "$PLUGIN_DIR/libregion.so$args" -d plugin -D "$log" -kernel "$ELF" > "$out"
@@ -95,8 +99,13 @@ run_board() {  # board, cpu args, label
     grep '^stack ' "$out" | sed 's/^stack /  /'
     grep -q '^PASS' "$out" || { echo "bench: the firmware's bit-exact check failed on $1"; cat "$out"; exit 1; }
 }
-run_board mps2-an386 "-cpu cortex-m4" "Cortex-M4F"
-run_board mps2-an500 "" "Cortex-M7"
+run_board mps2-an386 "-cpu cortex-m4" "Cortex-M4F" "$ELF"
+run_board mps2-an500 "" "Cortex-M7, the same ELF" "$ELF"
+# The same firmware compiled for the Cortex-M7 (scheduling, double-precision FPU assumed): its own target dir.
+# RUSTFLAGS replaces the config's rustflags, so the linker script is named again.
+RUSTFLAGS="-C link-arg=-Tlink.x -C target-cpu=cortex-m7" CARGO_TARGET_DIR=$FW/target/m7 \
+    cargo build --release --locked --quiet
+run_board mps2-an500 "" "Cortex-M7, built with -C target-cpu=cortex-m7" "$FW/target/m7/thumbv7em-none-eabihf/release/cam-firmware"
 echo
 echo "Goals (M4F, f32): cam_estimate <= 4000, centroidal_map (A_G) <= 8000 instructions; stack <= 4096 bytes."
-echo "The same ELF (generic thumbv7em-none-eabihf code, single-precision FPU) runs on both boards."
+echo "The first two tables run one ELF (generic thumbv7em-none-eabihf code, single-precision FPU) on both boards."

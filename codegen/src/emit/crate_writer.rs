@@ -461,8 +461,9 @@ const C3: f32 = 2.443_315_711_809_948e-5;
 /// for larger `|x|`, NaN or ±∞. Never panics, no loops.
 #[inline]
 pub fn sincos_f32(x: f32) -> (f32, f32) {
-    // `!(a <= b)` is also true for NaN.
-    if !(x.abs() <= MAX_ARGUMENT_F32) {
+    // False for NaN too.
+    let in_range = x.abs() <= MAX_ARGUMENT_F32;
+    if !in_range {
         return (f32::NAN, f32::NAN);
     }
     let scaled = x * TWO_OVER_PI;
