@@ -5,7 +5,9 @@ position servos with the paper's gains (kp, kd) and effort limits (no knee–ank
 actuators are per joint), 4 physics steps per env-step (50 Hz policy), random targets U(±0.3) rad around the
 default pose redrawn every env-step. Runs `mujoco.rollout` with N threads over all environments at once.
 
-Usage: bench_mujoco.py [num_envs] [env_steps] [threads]  (defaults 4096 50 2). Prints one line.
+Usage: bench_mujoco.py [num_envs] [env_steps] [threads]  (defaults 4096 50 2). Prints one line: wall-clock
+env-steps/s (the benchmark figure, on an idle machine) and env-steps per CPU-second of the process (all threads,
+Python's share included; less sensitive to other load).
 """
 
 import sys
@@ -44,6 +46,7 @@ def main():
     # One rollout call per env-step (4 physics steps), carrying the state over, so that only 4 states per
     # environment are recorded at a time; the targets (actuator order = our joint order) are redrawn every call.
     elapsed = 0.0
+    cpu_start = time.process_time()
     with rollout.Rollout(nthread=threads) as runner:
         current = initial
         for step in range(env_steps + 2):
@@ -54,11 +57,13 @@ def main():
             if step >= 2:  # the first two calls warm up
                 elapsed += time.perf_counter() - start
             current = state_out[:, -1, :]
+    cpu = time.process_time() - cpu_start
     if not np.all(np.isfinite(state_out)):
         print("warning: non-finite MuJoCo states", file=sys.stderr)
     physics = num_envs * env_steps * decimation / elapsed
     print(f"mujoco {mujoco.__version__}: {num_envs} envs x {env_steps} env-steps on {threads} threads: "
-          f"{physics / decimation:.0f} env-steps/s ({physics:.0f} physics steps/s)")
+          f"{physics / decimation:.0f} env-steps/s ({physics:.0f} physics steps/s, "
+          f"{num_envs * (env_steps + 2) / cpu:.0f} env-steps per CPU-second)")
 
 
 if __name__ == "__main__":

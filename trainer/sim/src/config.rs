@@ -67,8 +67,10 @@ pub struct ContactConfig {
     /// Points closer to the ground than this gap [m] enter the solve (speculative contact: their target normal
     /// velocity is `−gap/dt`, so they land exactly on the surface instead of bouncing).
     pub margin: f64,
-    /// Projected Gauss–Seidel sweeps per physics step (fixed, for determinism and a bounded cost).
+    /// Most projected Gauss–Seidel sweeps per physics step (a bounded cost).
     pub iterations: usize,
+    /// The sweeps stop once no impulse update changes a contact velocity by more than this [m/s].
+    pub tolerance: f64,
     /// Relative compliance: `R = regularization·diag(W)` is added to the Delassus matrix `W = J·M⁻¹·Jᵀ`.
     pub regularization: f64,
 }
@@ -178,7 +180,7 @@ impl Default for ActuatorConfig {
 
 impl Default for ContactConfig {
     fn default() -> Self {
-        ContactConfig { baumgarte: 0.2, margin: 0.01, iterations: 10, regularization: 1e-4 }
+        ContactConfig { baumgarte: 0.2, margin: 0.01, iterations: 10, tolerance: 1e-4, regularization: 1e-4 }
     }
 }
 
@@ -288,6 +290,9 @@ impl SimConfig {
         }
         if c.iterations == 0 || c.iterations > 1000 {
             return bad("contact.iterations (must be in 1..=1000)", c.iterations.to_string());
+        }
+        if !(c.tolerance.is_finite() && c.tolerance >= 0.0) {
+            return bad("contact.tolerance (must be ≥ 0)", c.tolerance.to_string());
         }
         if !(c.regularization.is_finite() && c.regularization >= 0.0 && c.regularization < 1.0) {
             return bad("contact.regularization (must be in [0, 1))", c.regularization.to_string());

@@ -39,13 +39,21 @@ impl Default for ContactProblem {
 
 /// Solves `problem` for the impulses `lambda` (contact frame, N·s; its first `3·count` entries are the warm start on
 /// entry and the result on return) with friction coefficient `mu`, `iterations` Gauss–Seidel sweeps and relative
-/// compliance `regularization`.
+/// compliance `regularization`; the sweeps stop early once no impulse changes a contact velocity by more than
+/// `tolerance` [m/s] (`Δλ_r·W_rr`). Returns the number of sweeps (0 when the direct sticking solve was taken).
 ///
 /// When the warm start had every point sticking, first tries that case again: the linear system `(W + R)·λ = u* − u_free` (target
 /// normal velocities, zero slip) by Cholesky. If its solution has `λ_n ≥ 0` and lies inside every cone, it is the
 /// exact solution of the complementarity problem and is returned (the common case of a robot standing or in
 /// stance). Otherwise projected Gauss–Seidel runs from the warm start.
-pub fn solve(problem: &ContactProblem, mu: f64, iterations: usize, regularization: f64, lambda: &mut [f64; MAX_ROWS]) {
+pub fn solve(
+    problem: &ContactProblem,
+    mu: f64,
+    iterations: usize,
+    tolerance: f64,
+    regularization: f64,
+    lambda: &mut [f64; MAX_ROWS],
+) -> usize {
     let n = 3 * problem.count;
     let w = &problem.delassus;
     let mut compliance = [0.0; MAX_ROWS];
@@ -60,7 +68,7 @@ pub fn solve(problem: &ContactProblem, mu: f64, iterations: usize, regularizatio
     if was_sticking {
         if let Some(sticking) = all_sticking(problem, &compliance, mu) {
             lambda[..n].copy_from_slice(&sticking[..n]);
-            return;
+            return 0;
         }
     }
     // Keep the warm start inside the cone.
@@ -84,7 +92,8 @@ pub fn solve(problem: &ContactProblem, mu: f64, iterations: usize, regularizatio
             u[column] += compliance[column] * delta;
         }
     };
-    for _ in 0..iterations {
+    for sweep in 1..=iterations {
+        let mut largest_change: f64 = 0.0;
         for i in 0..problem.count {
             let b = 3 * i;
             let old = [lambda[b], lambda[b + 1], lambda[b + 2]];
@@ -106,10 +115,16 @@ pub fn solve(problem: &ContactProblem, mu: f64, iterations: usize, regularizatio
             }
             project(&mut lambda[b..b + 3], mu);
             for d in 0..3 {
-                apply(&mut u, b + d, lambda[b + d] - old[d]);
+                let delta = lambda[b + d] - old[d];
+                largest_change = largest_change.max((delta * w[b + d][b + d]).abs());
+                apply(&mut u, b + d, delta);
             }
         }
+        if largest_change < tolerance {
+            return sweep;
+        }
     }
+    iterations
 }
 
 /// The solution of `(W + R)·λ = u* − u_free` if it is positive definite and the solution is inside every cone.
@@ -201,7 +216,7 @@ mod tests {
     fn sticking_inside_the_cone() {
         let p = point_mass([-1.0, 0.3, 0.0]);
         let mut lambda = [0.0; MAX_ROWS];
-        solve(&p, 0.5, 20, 0.0, &mut lambda);
+        solve(&p, 0.5, 20, 1e-12, 0.0, &mut lambda);
         assert!((lambda[0] - 1.0).abs() < 1e-12);
         assert!((lambda[1] + 0.3).abs() < 1e-12);
     }
@@ -210,7 +225,7 @@ mod tests {
     fn sliding_on_the_cone_boundary() {
         let p = point_mass([-1.0, 2.0, 0.0]);
         let mut lambda = [0.0; MAX_ROWS];
-        solve(&p, 0.5, 20, 0.0, &mut lambda);
+        solve(&p, 0.5, 20, 1e-12, 0.0, &mut lambda);
         assert!((lambda[0] - 1.0).abs() < 1e-12);
         assert!((lambda[1] + 0.5).abs() < 1e-12);
     }
@@ -261,7 +276,7 @@ mod tests {
     fn separating_point_gets_no_impulse() {
         let p = point_mass([0.5, 2.0, 1.0]);
         let mut lambda = [3.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-        solve(&p, 0.5, 5, 0.0, &mut lambda);
+        solve(&p, 0.5, 5, 1e-12, 0.0, &mut lambda);
         assert_eq!(&lambda[..3], &[0.0, 0.0, 0.0]);
     }
 }

@@ -78,13 +78,40 @@ pub(crate) fn contact_positions(q: &[f64; NQ]) -> [[f64; 3]; NUM_CONTACT_POINTS]
     p
 }
 
-fn contact_jacobian(point: usize, q: &[f64; NQ], out: &mut [[f64; NV]; 6]) {
-    match point {
-        0 => dynamics::right_heel_jacobian(q, out),
-        1 => dynamics::right_toe_jacobian(q, out),
-        2 => dynamics::left_heel_jacobian(q, out),
-        _ => dynamics::left_toe_jacobian(q, out),
+/// Linear LOCAL_WORLD_ALIGNED Jacobians (world frame, 3 rows) of a foot's toe and heel on the foot's root path
+/// (see [`crate::tree_factorization::gather`]).
+pub(crate) struct FootJacobians {
+    pub toe: [PathVector; 3],
+    pub heel: [PathVector; 3],
+}
+
+/// The toe Jacobian from the generated function, and the heel's from it: both points are fixed on the foot, so
+/// `v_heel = v_toe + ω × (p_heel − p_toe)`, i.e. `J_heel = J_toe,lin − (p_heel − p_toe) × J_ω` column by column.
+/// `foot` 0 = right, 1 = left; `positions` from [`contact_positions`] at `q`; `chain` = the foot's leg chain.
+pub(crate) fn foot_point_jacobians(
+    foot: usize,
+    q: &[f64; NQ],
+    positions: &[[f64; 3]; NUM_CONTACT_POINTS],
+    chain: (usize, usize),
+    work: &mut [[f64; NV]; 6],
+) -> FootJacobians {
+    let (heel, toe) = (2 * foot, 2 * foot + 1);
+    if foot == 0 {
+        dynamics::right_toe_jacobian(q, work);
+    } else {
+        dynamics::left_toe_jacobian(q, work);
     }
+    let rows: [PathVector; 6] = core::array::from_fn(|r| gather(&work[r], chain));
+    let d = [positions[heel][0] - positions[toe][0], positions[heel][1] - positions[toe][1], positions[heel][2] - positions[toe][2]];
+    let mut heel_rows = [[0.0; PATH_WIDTH]; 3];
+    for t in 0..PATH_WIDTH {
+        let w = [rows[3][t], rows[4][t], rows[5][t]];
+        let dxw = cross(&d, &w);
+        for r in 0..3 {
+            heel_rows[r][t] = rows[r][t] - dxw[r];
+        }
+    }
+    FootJacobians { toe: [rows[0], rows[1], rows[2]], heel: heel_rows }
 }
 
 /// Orthonormal tangents `(t1, t2)` with `t1 × t2 = n` for a unit normal `n`.
@@ -167,20 +194,23 @@ pub(crate) fn physics_step(
     let mut foot_contact = [false; 2];
     if count > 0 {
         let mut lambda = [0.0; MAX_ROWS];
-        // Contact rows on the point's root path (base + its leg chain; the Jacobian is zero elsewhere).
+        // Contact rows on the point's root path (base + its leg chain; the Jacobian is zero elsewhere). One generated
+        // Jacobian per foot: the heel's follows from the toe's (same body).
+        let mut foot_jacobians: [Option<FootJacobians>; 2] = [None, None];
         for c in 0..count {
             let point = active[c];
+            let foot = crate::state::CONTACT_POINT_FOOT[point];
             let chain = model.point_chain[point];
-            contact_jacobian(point, &q, &mut scratch.jacobian);
+            let jacobians = foot_jacobians[foot].get_or_insert_with(|| {
+                foot_point_jacobians(foot, &q, &positions, chain, &mut scratch.jacobian)
+            });
+            let linear = if point % 2 == 1 { &jacobians.toe } else { &jacobians.heel };
             let directions = [normals[c], tangents[c].0, tangents[c].1];
             for (d, direction) in directions.iter().enumerate() {
-                let mut row = [0.0; NV];
-                for k in 0..NV {
-                    row[k] = direction[0] * scratch.jacobian[0][k]
-                        + direction[1] * scratch.jacobian[1][k]
-                        + direction[2] * scratch.jacobian[2][k];
+                let row = &mut scratch.rows[3 * c + d];
+                for t in 0..PATH_WIDTH {
+                    row[t] = direction[0] * linear[0][t] + direction[1] * linear[1][t] + direction[2] * linear[2][t];
                 }
-                scratch.rows[3 * c + d] = gather(&row, chain);
                 lambda[3 * c + d] = env.warm_start[3 * point + d];
             }
         }
@@ -212,10 +242,11 @@ pub(crate) fn physics_step(
                 problem.delassus[c][r] = w;
             }
         }
-        contact_solver::solve(
+        env.contact_solver_sweeps += contact_solver::solve(
             problem,
             env.friction_coefficient,
             config.contact.iterations,
+            config.contact.tolerance,
             config.contact.regularization,
             &mut lambda,
         );
@@ -287,4 +318,48 @@ fn factor_inverse_pivots(factor: &TreeFactor) -> [f64; NV] {
         *x = 1.0 / factor.pivot(k);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn heel_jacobian_from_the_toe_matches_the_generated_one() {
+        let model = ModelData::new().unwrap();
+        let mut rng = crate::rng::Rng::new(4, 4);
+        for _ in 0..10 {
+            let mut q = [0.0; NQ];
+            for x in q.iter_mut() {
+                *x = rng.uniform(-1.0, 1.0);
+            }
+            let n = (q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6]).sqrt();
+            for x in &mut q[3..7] {
+                *x /= n;
+            }
+            let positions = contact_positions(&q);
+            let mut work = [[0.0; NV]; 6];
+            for foot in 0..2 {
+                let chain = model.point_chain[2 * foot];
+                let jacobians = foot_point_jacobians(foot, &q, &positions, chain, &mut work);
+                let mut reference = [[0.0; NV]; 6];
+                if foot == 0 {
+                    dynamics::right_heel_jacobian(&q, &mut reference);
+                } else {
+                    dynamics::left_heel_jacobian(&q, &mut reference);
+                }
+                for r in 0..3 {
+                    let expected = gather(&reference[r], chain);
+                    for t in 0..PATH_WIDTH {
+                        assert!((jacobians.heel[r][t] - expected[t]).abs() < 1e-12, "foot {foot} row {r} col {t}");
+                    }
+                    // Zero outside the path: the whole reference row lives on the base and this leg.
+                    let mut outside = reference[r];
+                    outside[..6].fill(0.0);
+                    outside[chain.0..chain.1].fill(0.0);
+                    assert!(outside.iter().all(|&x| x == 0.0));
+                }
+            }
+        }
+    }
 }

@@ -211,6 +211,7 @@ impl Simulator {
 fn step_env(config: &SimConfig, model: &ModelData, env: &mut EnvState, action: &[f64], scratch: &mut Scratch) {
     env.nan_reset = false;
     env.applied_impulse = None;
+    env.contact_solver_sweeps = 0;
     let policy_dt = config.policy_dt();
     env.total_time += policy_dt;
     if action.iter().all(|a| a.is_finite()) {

@@ -64,6 +64,9 @@ pub struct EnvState {
     pub base_mass_offset: f64,
     /// Impulse delivered to the base in the last step, if any.
     pub applied_impulse: Option<AppliedImpulse>,
+    /// Gauss–Seidel sweeps the contact solver made over the physics steps of the last policy step (0 for a step
+    /// solved directly or without contact); a diagnostic of the solver's load.
+    pub contact_solver_sweeps: usize,
     /// This environment was reset during the last step because an action or the state was not finite.
     pub nan_reset: bool,
     pub(crate) rng: Rng,
@@ -125,6 +128,7 @@ impl EnvState {
             base_mass_offset: 0.0,
             applied_impulse: None,
             nan_reset: false,
+            contact_solver_sweeps: 0,
             rng,
             push_timer: 0.0,
             pending_push: None,
