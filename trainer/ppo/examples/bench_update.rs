@@ -1,7 +1,11 @@
 //! Times one PPO minibatch update (forward, loss, backward, clipping, Adam) and batched inference at the
 //! paper's sizes and at a CPU-sized setting, printing milliseconds (best of the repeats).
 //!
-//! `cargo run --release -p multi-agent-ppo --example bench_update [-- repeats]`
+//! With `full`, also times one complete PPO iteration of one agent at the paper's size: 24 rollout steps of
+//! 4096 envs (act + process_env_step with random observations and rewards), the GAE returns and the full
+//! update (5 epochs × 4 minibatches of 24 576).
+//!
+//! `cargo run --release -p multi-agent-ppo --example bench_update [-- repeats [full]]`
 
 use std::time::Instant;
 
@@ -65,10 +69,55 @@ fn case(name: &str, hidden: &[usize], actor_obs: usize, critic_obs: usize, actio
     );
 }
 
+/// Raw single-call sgemm throughput for a hidden-layer-shaped product, for context.
+fn sgemm_gflops(m: usize, k: usize, n: usize, repeats: usize) -> f64 {
+    use multi_agent_ppo::real::Real;
+    let a = vec![0.5f32; m * k];
+    let b = vec![0.25f32; k * n];
+    let mut c = vec![0f32; m * n];
+    let ms = time_best(repeats, || f32::gemm(m, k, n, 1.0, &a, false, &b, true, 0.0, &mut c));
+    2.0 * (m * k * n) as f64 / (ms * 1e6)
+}
+
+fn full_iteration(repeats: usize) {
+    use multi_agent_ppo::Ppo;
+    let (n, steps) = (4096, 24);
+    let config = PpoConfig::paper_leg();
+    let mut rng = Rng::seed_from_u64(2);
+    let model = ActorCritic::<f32>::new(&config, 49, 76, 10, &mut rng).unwrap();
+    let mut ppo = Ppo::new(config, model, n, steps, Rng::seed_from_u64(3)).unwrap();
+    let mut obs = vec![0f32; n * 49];
+    let mut cobs = vec![0f32; n * 76];
+    let mut rewards = vec![0f32; n];
+    let mut actions = vec![0f32; n * 10];
+    let dones = vec![false; n];
+    for _ in 0..repeats {
+        let t = Instant::now();
+        for _ in 0..steps {
+            rng.fill_standard_normal(&mut obs);
+            rng.fill_standard_normal(&mut cobs);
+            rng.fill_standard_normal(&mut rewards);
+            ppo.act(&obs, &cobs, &mut actions).unwrap();
+            ppo.process_env_step(&rewards, &dones, &dones).unwrap();
+        }
+        let collect = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        ppo.compute_returns(&cobs).unwrap();
+        ppo.update().unwrap();
+        let learn = t.elapsed().as_secs_f64();
+        println!("paper leg full iteration (one agent, 4096 envs × 24 steps, 5 × 4 minibatches): rollout act {collect:.2} s (random obs, no env), returns + update {learn:.2} s");
+    }
+}
+
 fn main() {
     let repeats: usize = std::env::args().nth(1).and_then(|s| s.parse().ok()).unwrap_or(5);
-    println!("threads: rayon {}, MATMUL_NUM_THREADS={:?}", rayon::current_num_threads(), std::env::var("MATMUL_NUM_THREADS").ok());
+    let full = std::env::args().nth(2).is_some_and(|s| s == "full");
+    println!("threads: rayon {}", rayon::current_num_threads());
+    println!("raw sgemm 4096×256·256ᵀ on one thread: {:.1} GFLOP/s", sgemm_gflops(4096, 256, 256, repeats * 4));
     case("paper leg", &[256, 256, 256], 49, 76, 10, 24_576, 4096, repeats);
     case("paper arm", &[256, 256, 256], 41, 76, 8, 24_576, 4096, repeats);
     case("cpu-sized leg", &[256, 128, 64], 49, 76, 10, 6_144, 1024, repeats);
+    if full {
+        full_iteration(2);
+    }
 }

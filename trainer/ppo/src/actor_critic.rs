@@ -170,6 +170,34 @@ impl<T: Real> ActorCritic<T> {
 }
 
 impl ActorCritic<f32> {
+    /// Rebuilds a model from a saved state (e.g. `(&checkpoint.agents[i].model).into()`), for evaluation
+    /// or export without the original config: networks, std, normalisers and Adam moments as saved.
+    pub fn from_state(state: &ActorCriticState) -> Result<Self, Error> {
+        let actor = Mlp::from_params(&state.actor_sizes, state.actor_params.clone())?;
+        let critic = Mlp::from_params(&state.critic_sizes, state.critic_params.clone())?;
+        if *state.critic_sizes.last().unwrap_or(&0) != 1 || state.action_std.len() != actor.output_dim() {
+            return Err(Error::Shape("saved critic must end in 1 output and the std must match the actor output".into()));
+        }
+        let mut model = Self {
+            actor_grad: vec![0.0; actor.params().len()],
+            critic_grad: vec![0.0; critic.params().len()],
+            std_grad: vec![0.0; state.action_std.len()],
+            actor_ws: actor.workspace(1),
+            critic_ws: critic.workspace(1),
+            adam: Adam::new(&[actor.params().len(), critic.params().len(), state.action_std.len()]),
+            actor,
+            critic,
+            std: state.action_std.clone(),
+            actor_normalizer: state.actor_normalizer.clone(),
+            critic_normalizer: state.critic_normalizer.clone(),
+            mean_grad: Vec::new(),
+            value_grad: Vec::new(),
+            pending_batch: None,
+        };
+        model.load_state(state)?;
+        Ok(model)
+    }
+
     /// The deterministic actor (mean network and its normaliser) for [`crate::onnx::export_actor`].
     pub fn actor_export(&self) -> crate::onnx::ActorExport {
         crate::onnx::ActorExport { mean: self.actor.clone(), normalizer: self.actor_normalizer.clone() }

@@ -86,6 +86,15 @@ fn two_plus_two_iterations_after_resume_equal_four_bitwise() {
     let fresh = Runner::new(env(), quiet(8), configs()).unwrap();
     assert_ne!(fingerprint(&fresh)[0], fingerprint(&straight)[0]);
 
+    // A model rebuilt from the checkpoint alone acts like the live one.
+    let saved = multi_agent_ppo::checkpoint::Checkpoint::read(&ck).unwrap();
+    let mut rebuilt = multi_agent_ppo::ActorCritic::<f32>::from_state(&(&saved.agents[1].model).into()).unwrap();
+    let obs: Vec<f32> = (0..5 * 6).map(|i| (i as f32 * 0.37).sin()).collect();
+    let (mut m1, mut m2) = (vec![0f32; 10], vec![0f32; 10]);
+    rebuilt.actor_mean(&obs, 5, false, &mut m1).unwrap();
+    first.learners[1].model.actor_mean(&obs, 5, false, &mut m2).unwrap();
+    assert_eq!(bits(&m1), bits(&m2));
+
     // Settings that change the learning must match the checkpoint.
     let other = RunnerConfig { steps_per_env: 9, ..quiet(8) };
     assert!(matches!(Runner::resume(env(), other, &ck), Err(Error::InvalidConfig(_))));
