@@ -29,6 +29,22 @@ pub struct UpdateStats {
     pub advantage_variance: f64,
 }
 
+/// rsl_rl's adaptive schedule for one minibatch: `lr / factor` (not below `min_learning_rate`) when
+/// KL > 2·desired_kl, `lr · factor` (not above `max_learning_rate`) when 0 < KL < desired_kl/2, else `lr`.
+/// A fixed schedule returns `lr`.
+pub fn adapt_learning_rate(lr: f64, kl: f64, c: &PpoConfig) -> f64 {
+    if c.schedule != LearningRateSchedule::Adaptive {
+        return lr;
+    }
+    if kl > c.desired_kl * 2.0 {
+        (lr / c.learning_rate_factor).max(c.min_learning_rate)
+    } else if kl < c.desired_kl / 2.0 && kl > 0.0 {
+        (lr * c.learning_rate_factor).min(c.max_learning_rate)
+    } else {
+        lr
+    }
+}
+
 /// What a checkpoint stores of a learner besides the model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PpoState {
@@ -207,13 +223,7 @@ impl<B: ActorCriticBackend> Ppo<B> {
                     returns: &self.mb_returns,
                 };
                 let fwd = self.model.minibatch_forward(&mb, &coef)?;
-                if c.schedule == LearningRateSchedule::Adaptive {
-                    if fwd.kl > c.desired_kl * 2.0 {
-                        self.learning_rate = (self.learning_rate / c.learning_rate_factor).max(c.min_learning_rate);
-                    } else if fwd.kl < c.desired_kl / 2.0 && fwd.kl > 0.0 {
-                        self.learning_rate = (self.learning_rate * c.learning_rate_factor).min(c.max_learning_rate);
-                    }
-                }
+                self.learning_rate = adapt_learning_rate(self.learning_rate, fwd.kl, &c);
                 let norm = self.model.minibatch_step(self.learning_rate, c.max_grad_norm)?;
                 stats.value_loss += fwd.loss.value;
                 stats.surrogate_loss += fwd.loss.surrogate;
@@ -270,5 +280,78 @@ impl<B: ActorCriticBackend> Ppo<B> {
         self.learning_rate = s.learning_rate;
         self.storage.step = 0;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::actor_critic::ActorCritic;
+
+    #[test]
+    fn adaptive_schedule_follows_rsl_rl() {
+        let c = PpoConfig::paper_leg();
+        assert_eq!(adapt_learning_rate(1e-3, 0.03, &c), 1e-3 / 1.5);
+        assert_eq!(adapt_learning_rate(1.2e-5, 0.03, &c), 1e-5);
+        assert_eq!(adapt_learning_rate(1e-3, 0.001, &c), 1e-3 * 1.5);
+        assert_eq!(adapt_learning_rate(9e-3, 0.001, &c), 1e-2);
+        assert_eq!(adapt_learning_rate(1e-3, 0.0, &c), 1e-3);
+        assert_eq!(adapt_learning_rate(1e-3, 0.01, &c), 1e-3);
+        assert_eq!(adapt_learning_rate(1e-3, 0.03, &PpoConfig { schedule: LearningRateSchedule::Fixed, ..c }), 1e-3);
+    }
+
+    fn learner(n: usize, steps: usize) -> Ppo<ActorCritic<f32>> {
+        let config = PpoConfig { actor_hidden_dims: vec![8], critic_hidden_dims: vec![8], num_learning_epochs: 3, num_mini_batches: 2, ..PpoConfig::paper_leg() };
+        let model = ActorCritic::new(&config, 3, 4, 2, &mut Rng::seed_from_u64(1)).unwrap();
+        Ppo::new(config, model, n, steps, Rng::seed_from_u64(2)).unwrap()
+    }
+
+    #[test]
+    fn time_out_bootstrap_normaliser_counts_and_one_permutation_per_update() {
+        let (n, steps) = (4, 3);
+        let mut ppo = learner(n, steps);
+        let mut rng = Rng::seed_from_u64(5);
+        let mut obs = vec![0f32; n * 3];
+        let mut cobs = vec![0f32; n * 4];
+        let mut actions = vec![0f32; n * 2];
+        for t in 0..steps {
+            rng.fill_standard_normal(&mut obs);
+            rng.fill_standard_normal(&mut cobs);
+            ppo.act(&obs, &cobs, &mut actions).unwrap();
+            let time_outs = [t == 1, false, false, false];
+            let dones = [t == 1, t == 2, false, false];
+            ppo.process_env_step(&[1.0, 2.0, 3.0, 4.0], &dones, &time_outs).unwrap();
+        }
+        // D15: r + γ·V(s_t) on the time-out step only, with the value computed in act.
+        let s = &ppo.storage;
+        let gamma = ppo.config.gamma as f32;
+        assert_eq!(s.rewards[n], 1.0 + gamma * s.values[n]);
+        assert_eq!(s.rewards[2 * n + 1], 2.0, "a termination without time-out is not bootstrapped");
+        assert_eq!(s.dones[n], 1.0);
+        assert!(ppo.act(&obs, &cobs, &mut actions).is_err(), "a full storage must refuse more transitions");
+        ppo.compute_returns(&cobs).unwrap();
+        let before = Rng::from_state(ppo.state().rng).unwrap();
+        ppo.update().unwrap();
+        // D12: the update draws exactly one permutation of the T·N transitions.
+        let mut expect = before;
+        expect.permutation(n * steps);
+        assert_eq!(ppo.state().rng, expect.state());
+        // D13: actor normaliser = rollout (T·N) + every minibatch of every epoch (epochs·T·N);
+        // critic additionally the bootstrap pass (N).
+        let tn = (n * steps) as u64;
+        assert_eq!(ppo.model.actor_normalizer.count, tn + 3 * tn);
+        assert_eq!(ppo.model.critic_normalizer.count, tn + n as u64 + 3 * tn);
+        assert_eq!(ppo.storage.step, 0);
+    }
+
+    #[test]
+    fn bad_step_inputs_are_errors() {
+        let mut ppo = learner(2, 2);
+        let mut a = vec![0f32; 4];
+        assert!(ppo.act(&[0.0; 5], &[0.0; 8], &mut a).is_err());
+        ppo.act(&[0.0; 6], &[0.0; 8], &mut a).unwrap();
+        assert!(matches!(ppo.process_env_step(&[f32::NAN, 0.0], &[false; 2], &[false; 2]), Err(Error::NonFinite(_))));
+        assert!(ppo.process_env_step(&[0.0], &[false; 2], &[false; 2]).is_err());
+        assert!(ppo.update().is_err(), "update before the rollout is full");
     }
 }
