@@ -217,26 +217,43 @@ pub(crate) fn physics_step(
         let n = 3 * count;
         let problem = &mut scratch.problem;
         problem.count = count;
+        // v_f and D⁻¹ on each leg's root path, gathered once per leg.
+        let inverse_pivots = factor_inverse_pivots(factor);
+        let legs = [model.point_chain[0], model.point_chain[2]];
+        let leg_of = |point: usize| crate::state::CONTACT_POINT_FOOT[point];
+        let path_v = [gather(&v_next, legs[0]), gather(&v_next, legs[1])];
+        let path_d = [gather(&inverse_pivots, legs[0]), gather(&inverse_pivots, legs[1])];
         for r in 0..n {
-            let path_v = gather(&v_next, model.point_chain[active[r / 3]]);
+            let leg = leg_of(active[r / 3]);
             let row = &scratch.rows[r];
-            problem.free_velocity[r] = (0..PATH_WIDTH).map(|t| row[t] * path_v[t]).sum();
+            let mut u = 0.0;
+            for t in 0..PATH_WIDTH {
+                u += row[t] * path_v[leg][t];
+            }
+            problem.free_velocity[r] = u;
         }
         // Z = L⁻ᵀ·Jᵀ on each row's path, W = Zᵀ·D⁻¹·Z (points on different legs share only the base).
+        let mut scaled = [[0.0; PATH_WIDTH]; MAX_ROWS];
         for r in 0..n {
-            factor.solve_lt_path(model.point_chain[active[r / 3]], &mut scratch.rows[r]);
+            let leg = leg_of(active[r / 3]);
+            factor.solve_lt_path(legs[leg], &mut scratch.rows[r]);
+            for t in 0..PATH_WIDTH {
+                scaled[r][t] = scratch.rows[r][t] * path_d[leg][t];
+            }
         }
-        let inverse_pivots = factor_inverse_pivots(factor);
         for r in 0..n {
-            let chain_r = model.point_chain[active[r / 3]];
-            let path_d = gather(&inverse_pivots, chain_r);
+            let leg_r = leg_of(active[r / 3]);
             for c in r..n {
-                let chain_c = model.point_chain[active[c / 3]];
-                let (zr, zc) = (&scratch.rows[r], &scratch.rows[c]);
-                let width = if chain_r == chain_c { PATH_WIDTH } else { 6 };
+                let (zr, zc) = (&scaled[r], &scratch.rows[c]);
                 let mut w = 0.0;
-                for t in 0..width {
-                    w += zr[t] * path_d[t] * zc[t];
+                if leg_of(active[c / 3]) == leg_r {
+                    for t in 0..PATH_WIDTH {
+                        w += zr[t] * zc[t];
+                    }
+                } else {
+                    for t in 0..6 {
+                        w += zr[t] * zc[t];
+                    }
                 }
                 problem.delassus[r][c] = w;
                 problem.delassus[c][r] = w;
