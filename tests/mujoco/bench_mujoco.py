@@ -43,27 +43,33 @@ def main():
     initial = np.tile(state, (num_envs, 1))
     rng = np.random.default_rng(0)
     datas = [mujoco.MjData(model) for _ in range(threads)]
-    # One rollout call per env-step (4 physics steps), carrying the state over, so that only 4 states per
-    # environment are recorded at a time; the targets (actuator order = our joint order) are redrawn every call.
-    elapsed = 0.0
-    cpu_start = time.process_time()
+    models = [model] * num_envs  # skip_checks wants one model per rollout
+    # Rollout calls of up to 25 env-steps (100 physics steps), the state carried over from one call to the next;
+    # the targets (actuator order = our joint order) are drawn per env-step outside the timed part. One warm-up call.
+    chunk = min(env_steps, 25)
+    state_out = np.zeros((num_envs, chunk * decimation, size))
+    elapsed, cpu, done = 0.0, 0.0, 0
     with rollout.Rollout(nthread=threads) as runner:
         current = initial
-        for step in range(env_steps + 2):
-            targets = DEFAULT_POSE + rng.uniform(-0.3, 0.3, size=(num_envs, 1, 18))
-            control = np.repeat(targets, decimation, axis=1)
-            start = time.perf_counter()
-            state_out, _ = runner.rollout(model, datas, current, control, nstep=decimation)
-            if step >= 2:  # the first two calls warm up
+        warm = True
+        while done < env_steps:
+            steps = chunk
+            targets = DEFAULT_POSE + rng.uniform(-0.3, 0.3, size=(num_envs, steps, 18))
+            control = np.ascontiguousarray(np.repeat(targets, decimation, axis=1))
+            start, cpu_start = time.perf_counter(), time.process_time()
+            runner.rollout(models, datas, current, control, nstep=steps * decimation, state=state_out, skip_checks=True)
+            if not warm:
                 elapsed += time.perf_counter() - start
-            current = state_out[:, -1, :]
-    cpu = time.process_time() - cpu_start
+                cpu += time.process_time() - cpu_start
+                done += steps
+            warm = False
+            current = np.ascontiguousarray(state_out[:, -1, :])
     if not np.all(np.isfinite(state_out)):
         print("warning: non-finite MuJoCo states", file=sys.stderr)
-    physics = num_envs * env_steps * decimation / elapsed
+    physics = num_envs * done * decimation / elapsed
     print(f"mujoco {mujoco.__version__}: {num_envs} envs x {env_steps} env-steps on {threads} threads: "
           f"{physics / decimation:.0f} env-steps/s ({physics:.0f} physics steps/s, "
-          f"{num_envs * (env_steps + 2) / cpu:.0f} env-steps per CPU-second)")
+          f"{num_envs * done / cpu:.0f} env-steps per CPU-second)")
 
 
 if __name__ == "__main__":
