@@ -230,9 +230,8 @@ impl<T: Real> Mlp<T> {
                     let dn = &mut next[..rows * i];
                     T::gemm(rows, o, i, T::ONE, d, false, w, false, T::ZERO, dn);
                     for (g, &y) in dn.iter_mut().zip(x) {
-                        if y <= T::ZERO {
-                            *g *= y + T::ONE;
-                        }
+                        // Branch-free select so the loop vectorises.
+                        *g *= if y > T::ZERO { T::ONE } else { y + T::ONE };
                     }
                     std::mem::swap(&mut cur, &mut next);
                 }
