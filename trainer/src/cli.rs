@@ -19,6 +19,9 @@ const USAGE: &str = "usage:
                  (CAM decomposition, velocity, arm and leg swing) and prints the summary
   trainer eval   --checkpoint FILE [--envs N] [--seconds S] [--command VX,VY,WZ]
                  many robots (training commands unless --command), deterministic; prints the summary
+  trainer export --checkpoint FILE [--out DIR]
+                 each actor as ONNX (normaliser inside, output = policy mean) + a JSON sidecar
+                 (observation/action layout, joint order, gains, default pose); default DIR: <checkpoint dir>/onnx
 variants: ctde (the paper's), dtde, ctce, single_agent, fixed_arms, no_cam";
 
 /// Runs the command line `args` (without the program name); the error is the message to print.
@@ -30,6 +33,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
         "train" => train(rest),
         "play" => play(rest, false),
         "eval" => play(rest, true),
+        "export" => export(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())
@@ -242,6 +246,25 @@ fn play(args: &[String], many: bool) -> Result<(), String> {
         let png = out.join("play.png");
         plot_trace(&png, &summary.trace)?;
         println!("wrote {} and {}", csv.display(), png.display());
+    }
+    Ok(())
+}
+
+fn export(args: &[String]) -> Result<(), String> {
+    let o = Options::parse(args, &["checkpoint", "out"], &[])?;
+    if !o.overrides.is_empty() {
+        return Err(format!("unexpected arguments {:?}", o.overrides));
+    }
+    let checkpoint = PathBuf::from(o.value("checkpoint").ok_or("--checkpoint FILE is required")?);
+    let mut config = config_beside(&checkpoint)?;
+    config.num_envs = 1;
+    let env = HumanoidEnv::new(&config)?;
+    let out = o
+        .value("out")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| checkpoint.parent().unwrap_or(Path::new(".")).join("onnx"));
+    for w in crate::export::export_actors(&checkpoint, &env, &out)? {
+        println!("wrote {}", w.display());
     }
     Ok(())
 }
