@@ -1,7 +1,7 @@
 //! Prints the simulator's contact-free dynamics at random states, for the MuJoCo cross-check
 //! (`tests/mujoco/crosscheck.py`). One line per state, whitespace-separated:
 //! `Δm (1) | q (25) | v (24) | τ (24) | M (24×24, row-major) | b (24) | v̇ = M⁻¹(τ − b) (24)`, generated-crate
-//! conventions, base mass offset Δm [kg] as a point mass at the base centre of mass.
+//! conventions, base mass offset Δm \[kg\] as a point mass at the base centre of mass.
 //!
 //! `cargo run --release -p humanoid-sim --example mujoco_reference -- [count] [seed]` (defaults 50, 1).
 

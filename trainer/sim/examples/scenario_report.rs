@@ -1,8 +1,8 @@
 //! Prints the contact scenarios of `humanoid_sim::scenarios` as `name value` lines, for the MuJoCo cross-check
 //! (`tests/mujoco/crosscheck.py` runs the same scenarios in MuJoCo and compares):
-//! - `rest_height`: base origin height [m] after 10 s standing with the stiff legs;
-//! - `slip_onset_mu0.05`: horizontal base force [N] at slip onset on μ = 0.05 (ramp 2 N/s after 1 s);
-//! - `paper_gains_fall_time`: time [s] to the first illegal contact with the paper's gains and zero action.
+//! - `rest_height`: base origin height \[m\] after 10 s standing with the stiff legs;
+//! - `slip_onset_mu0.05`: horizontal base force \[N\] at slip onset on μ = 0.05 (ramp 2 N/s after 1 s);
+//! - `paper_gains_fall_time`: time \[s\] to the first illegal contact with the paper's gains and zero action.
 //!
 //! `cargo run --release -p humanoid-sim --example scenario_report`
 

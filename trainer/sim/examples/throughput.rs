@@ -11,7 +11,7 @@ use humanoid_sim::rng::Rng;
 use humanoid_sim::{SimConfig, Simulator};
 use std::time::Instant;
 
-/// CPU time [s] this process has used (user + system, all threads), from /proc/self/stat (Linux clock ticks of
+/// CPU time \[s\] this process has used (user + system, all threads), from /proc/self/stat (Linux clock ticks of
 /// 1/100 s); `None` where that file is not available.
 fn process_cpu_seconds() -> Option<f64> {
     let stat = std::fs::read_to_string("/proc/self/stat").ok()?;

@@ -3,7 +3,7 @@
 use crate::config::{ActuatorConfig, LEFT_ANKLE, LEFT_KNEE, RIGHT_ANKLE, RIGHT_KNEE};
 use humanoid_dynamics::NUM_JOINTS;
 
-/// The PD torques [N·m] for joint positions `q` [rad], rates `qd` [rad/s] and position targets `target` [rad]
+/// The PD torques [N·m] for joint positions `q` \[rad\], rates `qd` [rad/s] and position targets `target` \[rad\]
 /// (target rates 0), clipped to the effort limits. Without coupling: `τ = K·(q* − q) − D·q̇`. With the knee–ankle
 /// coupling (spec §1.4), per leg the motor coordinates are `m = J·q` with `m_knee = q_knee`,
 /// `m_ankle = q_knee + q_ankle`; the PD runs on `m` with the motor gains `(K_knee + K_ankle, K_ankle)` and

@@ -33,7 +33,7 @@ pub struct ActuatorConfig {
     pub effort_limit: [f64; NUM_JOINTS],
     /// Joint rate limit per joint [rad/s]; the rates are clamped to ±this after every physics step (PhysX behaviour).
     pub velocity_limit: [f64; NUM_JOINTS],
-    /// Joint position limits `[lower, upper]` [rad] (URDF); used for the soft limits of the reset.
+    /// Joint position limits `[lower, upper]` \[rad\] (URDF); used for the soft limits of the reset.
     pub position_limit: [[f64; 2]; NUM_JOINTS],
     /// Soft position limit factor: the soft range is this fraction of the range about its midpoint (0.9).
     pub soft_position_factor: f64,
@@ -64,7 +64,7 @@ pub struct JointFriction {
 pub struct ContactConfig {
     /// Position correction: the target normal velocity is at least `−β·depth/dt` when penetrating (β ∈ [0, 1]).
     pub baumgarte: f64,
-    /// Points closer to the ground than this gap [m] enter the solve (speculative contact: their target normal
+    /// Points closer to the ground than this gap \[m\] enter the solve (speculative contact: their target normal
     /// velocity is `−gap/dt`, so they land exactly on the surface instead of bouncing).
     pub margin: f64,
     /// Most projected Gauss–Seidel sweeps per physics step (a bounded cost).
@@ -88,11 +88,11 @@ pub struct FrictionRandomization {
 /// The reset distribution (spec §4.3, `EventsDeployCfg`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ResetConfig {
-    /// Base origin height above the terrain at the spawn point [m] (0.65).
+    /// Base origin height above the terrain at the spawn point \[m\] (0.65).
     pub base_height: f64,
-    /// Yaw drawn from U(−yaw_range, yaw_range) [rad] (π); roll = pitch = 0, base velocities 0.
+    /// Yaw drawn from U(−yaw_range, yaw_range) \[rad\] (π); roll = pitch = 0, base velocities 0.
     pub yaw_range: f64,
-    /// Joint positions: default + U(−n, n) [rad] (0.1), clamped to the soft position limits.
+    /// Joint positions: default + U(−n, n) \[rad\] (0.1), clamped to the soft position limits.
     pub joint_position_noise: f64,
     /// Joint rates: U(−n, n) [rad/s] (0.1), clamped to the soft velocity limits.
     pub joint_velocity_noise: f64,
@@ -105,7 +105,7 @@ pub struct ResetConfig {
 pub struct PushConfig {
     /// Whether random pushes happen.
     pub enabled: bool,
-    /// Interval range `[low, high]` [s] (2, 4).
+    /// Interval range `[low, high]` \[s\] (2, 4).
     pub interval: [f64; 2],
     /// Linear impulse per axis drawn from U(−m, m) [N·s] (15, i.e. force 15/0.005 N for one step).
     pub max_linear_impulse: [f64; 3],
@@ -116,11 +116,11 @@ pub struct PushConfig {
 /// Everything the simulator needs; `Default` is the paper's setup.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimConfig {
-    /// Physics time step [s] (0.005, 200 Hz).
+    /// Physics time step \[s\] (0.005, 200 Hz).
     pub physics_dt: f64,
     /// Physics steps per policy step (4 → 50 Hz policy).
     pub decimation: usize,
-    /// Default joint pose [rad] = the action offset (modular task, deployment branch, spec §1.6).
+    /// Default joint pose \[rad\] = the action offset (modular task, deployment branch, spec §1.6).
     pub default_joint_pos: [f64; NUM_JOINTS],
     /// Action scale: target = default + scale·action (1.0, spec §1.5).
     pub action_scale: f64,
@@ -130,7 +130,7 @@ pub struct SimConfig {
     pub contact: ContactConfig,
     /// Friction coefficients per environment.
     pub friction: FrictionRandomization,
-    /// Base mass offset range `[low, high]` [kg] (−2, 2): a point mass at the base centre of mass, drawn once per
+    /// Base mass offset range `[low, high]` \[kg\] (−2, 2): a point mass at the base centre of mass, drawn once per
     /// environment at construction.
     pub base_mass_offset_range: [f64; 2],
     /// Reset distribution.
@@ -231,7 +231,7 @@ impl SimConfig {
         config
     }
 
-    /// Policy step [s] = `physics_dt · decimation` (0.02).
+    /// Policy step \[s\] = `physics_dt · decimation` (0.02).
     pub fn policy_dt(&self) -> f64 {
         self.physics_dt * self.decimation as f64
     }

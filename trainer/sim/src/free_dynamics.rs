@@ -5,7 +5,7 @@ use crate::integrate::{cross, rotate_inverse};
 use crate::tree_factorization::{TreeFactor, TreeShape};
 use humanoid_dynamics::{f64 as dynamics, BODY_COMS, NQ, NV};
 
-/// Adds the mass matrix and bias of a point mass `dm` [kg] rigidly attached at `c` (base frame) to `mass` and
+/// Adds the mass matrix and bias of a point mass `dm` \[kg\] rigidly attached at `c` (base frame) to `mass` and
 /// `bias`, exactly: with `J_c = [I, −[c]×]`, `ΔM = dm·J_cᵀJ_c` (base 6×6 block) and
 /// `Δb = dm·J_cᵀ(ω × (v_lin + ω × c) − Rᵀg)`.
 pub fn add_base_point_mass(
@@ -47,7 +47,7 @@ pub fn add_base_point_mass(
 }
 
 /// Mass matrix `M` (armature included) and bias `b = nle(q, v)` (gravity, Coriolis, centrifugal) of the robot with a
-/// point mass `base_mass_offset` [kg] at the base centre of mass, so that `M·v̇ + b = τ` (`τ[0..6]`: wrench on the
+/// point mass `base_mass_offset` \[kg\] at the base centre of mass, so that `M·v̇ + b = τ` (`τ[0..6]`: wrench on the
 /// base about its origin in the base frame). Conventions of the generated crate.
 pub fn mass_matrix_and_bias(
     q: &[f64; NQ],

@@ -30,9 +30,9 @@ pub const ILLEGAL_CONTACT_BODY_NAMES: [&str; NUM_ILLEGAL_CONTACT_BODIES] = [
 /// A collision proxy in the frame of a generated body.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ProxyShape {
-    /// Axis-aligned box: centre [m] and half extents [m] in the body frame.
+    /// Axis-aligned box: centre \[m\] and half extents \[m\] in the body frame.
     Box { center: [f64; 3], half_extents: [f64; 3] },
-    /// Cylinder: centre [m], unit axis, half length [m], radius [m], in the body frame.
+    /// Cylinder: centre \[m\], unit axis, half length \[m\], radius \[m\], in the body frame.
     Cylinder { center: [f64; 3], axis: [f64; 3], half_length: f64, radius: f64 },
 }
 

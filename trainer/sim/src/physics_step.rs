@@ -68,7 +68,7 @@ impl Default for Scratch {
     }
 }
 
-/// Contact point positions [m], world frame, at `q` (CONTACT_FRAMES order).
+/// Contact point positions \[m\], world frame, at `q` (CONTACT_FRAMES order).
 pub(crate) fn contact_positions(q: &[f64; NQ]) -> [[f64; 3]; NUM_CONTACT_POINTS] {
     let mut p = [[0.0; 3]; NUM_CONTACT_POINTS];
     dynamics::right_heel_position(q, &mut p[0]);

@@ -27,7 +27,7 @@ pub fn stiff_standing_config() -> SimConfig {
 }
 
 /// Places environment `env` at the default pose, upright with yaw 0, at rest, with its lowest contact point
-/// `clearance` [m] above the plane `z = 0`.
+/// `clearance` \[m\] above the plane `z = 0`.
 pub fn place_on_ground(sim: &mut Simulator, env: usize, clearance: f64) -> Result<(), SimError> {
     let mut q = sim.state(env)?.q;
     q[0] = 0.0;
@@ -43,9 +43,9 @@ pub fn place_on_ground(sim: &mut Simulator, env: usize, clearance: f64) -> Resul
 /// Outcome of [`stand`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct StandingResult {
-    /// Base origin height [m] at the end.
+    /// Base origin height \[m\] at the end.
     pub final_base_height: f64,
-    /// Time [s] at which an illegal-contact proxy first touched the ground, if it did.
+    /// Time \[s\] at which an illegal-contact proxy first touched the ground, if it did.
     pub fell_at: Option<f64>,
     /// Largest |projected gravity x or y| (tilt) seen [-].
     pub max_tilt: f64,
@@ -81,7 +81,7 @@ pub fn stand(config: SimConfig, seconds: f64) -> Result<StandingResult, SimError
     })
 }
 
-/// Horizontal force [N] at which the standing robot starts to slide: `config`'s robot stands for `settle` seconds
+/// Horizontal force \[N\] at which the standing robot starts to slide: `config`'s robot stands for `settle` seconds
 /// on ground of friction `mu`, then a force along world +x at the base centre of mass grows at `ramp_rate` [N/s];
 /// the onset is when the contact points have moved 5 mm along x on average. `None` if it never slides within
 /// `max_force`. (For the Coulomb model the onset is near `μ·m·g` as long as the robot does not tip first; choose a

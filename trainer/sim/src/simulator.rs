@@ -77,7 +77,7 @@ impl Simulator {
         self.envs.par_iter_mut().for_each(|env| reset_env(config, model, env));
     }
 
-    /// One policy step of every environment: `actions` holds `num_envs × 18` joint position offsets [rad] around
+    /// One policy step of every environment: `actions` holds `num_envs × 18` joint position offsets \[rad\] around
     /// the default pose, environment-major, joints in Pinocchio order (target = default + scale·action). Each
     /// environment runs `decimation` physics steps (PD torque from the targets, then dynamics and contact);
     /// pending impulses act during the first one. Then the push timers advance; an expired one queues a random
@@ -138,7 +138,7 @@ impl Simulator {
         Ok(())
     }
 
-    /// Sets a persistent force [N] at the base centre of mass and torque [N·m], both in the **base frame**, applied
+    /// Sets a persistent force \[N\] at the base centre of mass and torque [N·m], both in the **base frame**, applied
     /// during every physics step until changed (zero to remove). For experiments (e.g. a ramped push); the task's
     /// random pushes use impulses.
     pub fn set_base_force(&mut self, env: usize, force: [f64; 3], torque: [f64; 3]) -> Result<(), SimError> {
@@ -196,7 +196,7 @@ impl Simulator {
         Ok(())
     }
 
-    /// Sets the base mass offset of `env` [kg] (finite, > −base mass).
+    /// Sets the base mass offset of `env` \[kg\] (finite, > −base mass).
     pub fn set_base_mass_offset(&mut self, env: usize, dm: f64) -> Result<(), SimError> {
         self.check_index(env)?;
         if !(dm.is_finite() && dm > -humanoid_dynamics::BODY_MASSES[0]) {

@@ -37,15 +37,15 @@ pub struct EnvState {
     /// `(v⁺ − v)/dt` of the last physics step: the componentwise derivative of `v` (base part: spatial acceleration
     /// in the base frame), for `ḣ_G = Ȧ_G·v + A_G·v̇`. Zero after a reset.
     pub v_dot: [f64; NV],
-    /// Joint position targets [rad] of the last step (default pose + scale·action).
+    /// Joint position targets \[rad\] of the last step (default pose + scale·action).
     pub joint_targets: [f64; NUM_JOINTS],
     /// PD joint torques [N·m] of the last physics step, after the coupling and the effort clip (friction excluded).
     pub joint_torques: [f64; NUM_JOINTS],
     /// Joint friction torques [N·m] of the last physics step.
     pub friction_torques: [f64; NUM_JOINTS],
-    /// Contact force on the robot at each contact point [N], world frame, last physics step (impulse / dt).
+    /// Contact force on the robot at each contact point \[N\], world frame, last physics step (impulse / dt).
     pub contact_forces: [[f64; 3]; NUM_CONTACT_POINTS],
-    /// World position of each contact point [m] at the start of the last physics step.
+    /// World position of each contact point \[m\] at the start of the last physics step.
     pub contact_positions: [[f64; 3]; NUM_CONTACT_POINTS],
     /// Foot in contact (right, left): the normal force of one of its points was > 0 in the last physics step
     /// (audit D4).
@@ -54,13 +54,13 @@ pub struct EnvState {
     pub illegal_contact: [bool; NUM_ILLEGAL_CONTACT_BODIES],
     /// Velocity of the base centre of mass [m/s] in the base frame: `v_lin + ω × c_base`.
     pub base_com_velocity: [f64; 3],
-    /// Simulated time since the last reset [s].
+    /// Simulated time since the last reset \[s\].
     pub episode_time: f64,
-    /// Simulated time since construction [s] (not reset).
+    /// Simulated time since construction \[s\] (not reset).
     pub total_time: f64,
     /// Coulomb friction coefficient foot–ground of this environment.
     pub friction_coefficient: f64,
-    /// Mass added to the base at its centre of mass [kg].
+    /// Mass added to the base at its centre of mass \[kg\].
     pub base_mass_offset: f64,
     /// Impulse delivered to the base in the last step, if any.
     pub applied_impulse: Option<AppliedImpulse>,
@@ -70,7 +70,7 @@ pub struct EnvState {
     /// This environment was reset during the last step because an action or the state was not finite.
     pub nan_reset: bool,
     pub(crate) rng: Rng,
-    /// Time until the next random push [s].
+    /// Time until the next random push \[s\].
     pub(crate) push_timer: f64,
     /// Impulses waiting for the first physics step of the next policy step: `[linear; angular]`, base frame.
     pub(crate) pending_push: Option<[f64; 6]>,
@@ -93,7 +93,7 @@ impl EnvState {
         [self.q[3], self.q[4], self.q[5], self.q[6]]
     }
 
-    /// Joint positions [rad].
+    /// Joint positions \[rad\].
     pub fn joint_positions(&self) -> [f64; NUM_JOINTS] {
         let mut out = [0.0; NUM_JOINTS];
         out.copy_from_slice(&self.q[7..]);

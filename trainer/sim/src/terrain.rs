@@ -16,21 +16,21 @@ pub enum Terrain {
 /// `(origin[0] + i·cell_size, origin[1] + j·cell_size)`; outside the grid the edge values continue.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Heightfield {
-    /// World `(x, y)` of sample `(0, 0)` [m].
+    /// World `(x, y)` of sample `(0, 0)` \[m\].
     pub origin: [f64; 2],
-    /// Grid spacing [m] (> 0).
+    /// Grid spacing \[m\] (> 0).
     pub cell_size: f64,
     /// Samples along x (≥ 2).
     pub num_x: usize,
     /// Samples along y (≥ 2).
     pub num_y: usize,
-    /// Heights [m], `heights[j * num_x + i]`, length `num_x · num_y`.
+    /// Heights \[m\], `heights[j * num_x + i]`, length `num_x · num_y`.
     pub heights: Vec<f64>,
 }
 
 impl Heightfield {
-    /// Random rough ground: a square of side `size` [m] centred on the origin, samples every `cell_size` [m], each
-    /// height uniform in `[0, amplitude]` [m] (IsaacLab's `random_uniform` rough terrain uses 0.02–0.07 m).
+    /// Random rough ground: a square of side `size` \[m\] centred on the origin, samples every `cell_size` \[m\], each
+    /// height uniform in `[0, amplitude]` \[m\] (IsaacLab's `random_uniform` rough terrain uses 0.02–0.07 m).
     pub fn rough(size: f64, cell_size: f64, amplitude: f64, seed: u64) -> Result<Self, SimError> {
         let n = Self::samples(size, cell_size)?;
         if !(amplitude.is_finite() && amplitude >= 0.0) {
@@ -41,8 +41,8 @@ impl Heightfield {
         Ok(Heightfield { origin: [-size / 2.0, -size / 2.0], cell_size, num_x: n, num_y: n, heights })
     }
 
-    /// Stairs going up along +x: flat (height 0) for `x < start_x`, then a step of `step_height` [m] every
-    /// `step_depth` [m]. A square of side `size` centred on the origin, samples every `cell_size` [m] (the edges of
+    /// Stairs going up along +x: flat (height 0) for `x < start_x`, then a step of `step_height` \[m\] every
+    /// `step_depth` \[m\]. A square of side `size` centred on the origin, samples every `cell_size` \[m\] (the edges of
     /// the steps are ramps one cell wide, from the bilinear interpolation).
     pub fn stairs(size: f64, cell_size: f64, start_x: f64, step_depth: f64, step_height: f64) -> Result<Self, SimError> {
         let n = Self::samples(size, cell_size)?;
@@ -74,7 +74,7 @@ impl Heightfield {
         Ok(n)
     }
 
-    /// Height [m] and unit upward normal at world `(x, y)`.
+    /// Height \[m\] and unit upward normal at world `(x, y)`.
     pub fn height_and_normal(&self, x: f64, y: f64) -> (f64, [f64; 3]) {
         let max_u = (self.num_x - 1) as f64;
         let max_v = (self.num_y - 1) as f64;
@@ -98,7 +98,7 @@ impl Heightfield {
 }
 
 impl Terrain {
-    /// Height [m] and unit upward normal of the ground at world `(x, y)`.
+    /// Height \[m\] and unit upward normal of the ground at world `(x, y)`.
     #[inline]
     pub fn height_and_normal(&self, x: f64, y: f64) -> (f64, [f64; 3]) {
         match self {
@@ -107,7 +107,7 @@ impl Terrain {
         }
     }
 
-    /// Height [m] of the ground at world `(x, y)`.
+    /// Height \[m\] of the ground at world `(x, y)`.
     #[inline]
     pub fn height(&self, x: f64, y: f64) -> f64 {
         self.height_and_normal(x, y).0
