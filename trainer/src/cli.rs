@@ -11,8 +11,9 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 const USAGE: &str = "usage:
-  trainer train  [--config FILE.json] [--paper] [--out DIR] [--resume CHECKPOINT] [KEY=VALUE ...]
-                 train from scratch (or continue a checkpoint exactly); KEY=VALUE overrides any setting,
+  trainer train  [--config FILE.json] [--paper] [--out DIR] [--resume CHECKPOINT] [--minutes M] [KEY=VALUE ...]
+                 train from scratch (or continue a checkpoint exactly), for max_iterations or M minutes of
+                 wall-clock time, whichever comes first; KEY=VALUE overrides any setting,
                  e.g. variant=single_agent num_envs=256 max_iterations=100 leg.learning_rate=1e-3
   trainer play   --checkpoint FILE [--command VX,VY,WZ] [--seconds S] [--out DIR]
                  one robot, deterministic policy, no noise or pushes; writes play.csv and play.png
@@ -123,7 +124,11 @@ fn runner_config(config: &TrainConfig, out: &Path) -> RunnerConfig {
 }
 
 fn train(args: &[String]) -> Result<(), String> {
-    let o = Options::parse(args, &["config", "out", "resume"], &["paper"])?;
+    let o = Options::parse(args, &["config", "out", "resume", "minutes"], &["paper"])?;
+    let minutes: f64 = match o.value("minutes") {
+        Some(m) => m.parse().ok().filter(|m: &f64| *m > 0.0).ok_or_else(|| format!("--minutes \"{m}\": expected a number > 0"))?,
+        None => f64::INFINITY,
+    };
     let text = o.value("config").map(|p| read(Path::new(p))).transpose()?;
     let base = if o.has("paper") { TrainConfig::paper() } else { TrainConfig::cpu() };
     let config = TrainConfig::from_json_with_overrides_on(base, text.as_deref(), &o.overrides)?;
@@ -154,7 +159,7 @@ fn train(args: &[String]) -> Result<(), String> {
     };
     let start = Instant::now();
     let first = runner.iteration;
-    while runner.iteration < config.max_iterations {
+    while runner.iteration < config.max_iterations && start.elapsed().as_secs_f64() < 60.0 * minutes {
         let stats = runner.learn(1).map_err(|e| e.to_string())?;
         let done = runner.iteration - first;
         let left = config.max_iterations - runner.iteration;
