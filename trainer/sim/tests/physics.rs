@@ -242,3 +242,31 @@ fn a_million_random_physics_steps_give_no_nan() {
         assert!(s.q.iter().chain(s.v.iter()).chain(s.v_dot.iter()).all(|x| x.is_finite()));
     }
 }
+
+#[test]
+fn the_survival_experiments_largest_impulses_stay_finite() {
+    // Spec §4.4: forces up to ±70 (x, y) or torques up to ±15 (x, y), divided by dt, for one physics step, at t ≈ 1 s.
+    let grid = [-70.0, 0.0, 70.0];
+    let torques = [-15.0, 0.0, 15.0];
+    let mut sim = Simulator::new(SimConfig::evaluation(), 18, 0).unwrap();
+    let zero = vec![0.0; 18 * NUM_JOINTS];
+    for step in 0..250 {
+        if step == 51 {
+            for (i, fx) in grid.iter().enumerate() {
+                for (j, fy) in grid.iter().enumerate() {
+                    sim.apply_impulse(3 * i + j, [*fx, *fy, 0.0], [0.0; 3]).unwrap();
+                    sim.apply_impulse(9 + 3 * i + j, [0.0; 3], [torques[i], torques[j], 0.0]).unwrap();
+                }
+            }
+        }
+        sim.step(&zero).unwrap();
+        if step == 51 {
+            let s = &sim.states()[0];
+            assert_eq!(s.applied_impulse.map(|p| p.linear), Some([-70.0, -70.0, 0.0]));
+        }
+    }
+    assert_eq!(sim.nan_reset_count(), 0);
+    for s in sim.states() {
+        assert!(s.q.iter().chain(s.v.iter()).all(|x| x.is_finite()));
+    }
+}
