@@ -187,7 +187,9 @@ fn train(args: &[String]) -> Result<(), String> {
     }
     let last = out.join(format!("model_{}.json", runner.iteration));
     runner.save_checkpoint(&last).map_err(|e| e.to_string())?;
-    eprintln!("saved {} ({:.0} s)", last.display(), start.elapsed().as_secs_f64());
+    let latest = out.join("model_latest.json");
+    runner.save_checkpoint(&latest).map_err(|e| e.to_string())?;
+    eprintln!("saved {} (= {}) after {:.0} s", last.display(), latest.display(), start.elapsed().as_secs_f64());
     Ok(())
 }
 
