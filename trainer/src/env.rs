@@ -191,6 +191,24 @@ struct TaskState {
     sums: Vec<Vec<f64>>,
 }
 
+/// The saved part of a [`TaskState`] (the view is recomputed from the simulator state).
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedTaskState {
+    command: [f64; 3],
+    episode_step: u32,
+    actions: ActionHistory,
+    rng: [u64; 4],
+    sums: Vec<Vec<f64>>,
+}
+
+/// What [`HumanoidEnv::save_state`] writes.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct SavedEnv {
+    simulator: String,
+    tasks: Vec<SavedTaskState>,
+    nan_resets_total: u64,
+}
+
 /// N humanoids with the task of one variant.
 pub struct HumanoidEnv {
     sim: Simulator,
@@ -330,6 +348,55 @@ impl HumanoidEnv {
             s.command = command;
         }
     }
+    /// The whole evolving state (simulator and task: commands, episode counters, action histories, random
+    /// streams, episode sums) as bytes, for an exact resume with [`HumanoidEnv::load_state`].
+    pub fn save_state(&self) -> Result<Vec<u8>, String> {
+        let simulator = self.sim.save_state().map_err(|e| e.to_string())?;
+        let saved = SavedEnv {
+            simulator: String::from_utf8(simulator).map_err(|e| e.to_string())?,
+            tasks: self
+                .states
+                .iter()
+                .map(|t| SavedTaskState {
+                    command: t.command,
+                    episode_step: t.episode_step,
+                    actions: t.actions.clone(),
+                    rng: t.rng.state(),
+                    sums: t.sums.clone(),
+                })
+                .collect(),
+            nan_resets_total: self.nan_resets_total,
+        };
+        serde_json::to_vec(&saved).map_err(|e| format!("saving the environment: {e}"))
+    }
+
+    /// Restores a state from [`HumanoidEnv::save_state`] (same configuration and number of environments).
+    pub fn load_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        let saved: SavedEnv = serde_json::from_slice(bytes).map_err(|e| format!("environment state does not parse: {e}"))?;
+        if saved.tasks.len() != self.states.len()
+            || saved.tasks.iter().any(|t| t.sums.len() != self.agents.len())
+        {
+            return Err(format!(
+                "the saved environment has {} robots / other agents; this one {} robots, {} agents",
+                saved.tasks.len(),
+                self.states.len(),
+                self.agents.len()
+            ));
+        }
+        self.sim.load_state(saved.simulator.as_bytes()).map_err(|e| e.to_string())?;
+        for (t, s) in self.states.iter_mut().zip(saved.tasks) {
+            t.command = s.command;
+            t.episode_step = s.episode_step;
+            t.actions = s.actions;
+            t.rng = Rng::from_state(s.rng);
+            t.sums = s.sums;
+        }
+        self.nan_resets_total = saved.nan_resets_total;
+        let sim_states = self.sim.states();
+        self.states.par_iter_mut().zip(sim_states.par_iter()).for_each(|(t, s)| t.view = robot_view(s, &t.command));
+        Ok(())
+    }
+
     /// Total environments reset for non-finite values since construction.
     pub fn nan_resets_total(&self) -> u64 {
         self.nan_resets_total

@@ -6,6 +6,9 @@
 //! central). This keeps DTDE critics noise-free (the paper's DTDE critic is a clean copy of its actor's
 //! terms) and CTCE actors noisy.
 //!
+//! `save_state`/`load_state` carry the simulator and task state, so `--resume` continues bit for bit
+//! (tested in `tests/resume.rs`).
+//!
 //! Episode logs report, per reward term, the episodic sum of `w·f·dt` divided by the episode length in
 //! seconds (5 s) whatever the episode's actual length, as the paper's logger does (audit D16).
 
@@ -99,6 +102,19 @@ impl MultiAgentVecEnv for HumanoidVecEnv {
                     .collect(),
             })
             .collect();
+        Ok(())
+    }
+
+    fn save_state(&self) -> Result<Option<Vec<u8>>, Error> {
+        let mut bytes = self.env.save_state().map_err(Error::Env)?;
+        bytes.extend_from_slice(&self.nan_resets.to_le_bytes());
+        Ok(Some(bytes))
+    }
+
+    fn load_state(&mut self, state: &[u8]) -> Result<(), Error> {
+        let split = state.len().checked_sub(8).ok_or_else(|| Error::Env("environment state too short".into()))?;
+        self.env.load_state(&state[..split]).map_err(Error::Env)?;
+        self.nan_resets = u64::from_le_bytes(state[split..].try_into().expect("8 bytes"));
         Ok(())
     }
 }

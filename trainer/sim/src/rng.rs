@@ -4,7 +4,7 @@
 //! own stream and a run is reproducible for a given seed whatever the thread count.
 
 /// xoshiro256++ state (Blackman & Vigna).
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct Rng {
     s: [u64; 4],
 }

@@ -12,6 +12,16 @@ use rayon::prelude::*;
 /// Environments per parallel work item.
 const CHUNK: usize = 64;
 
+/// What [`Simulator::save_state`] writes.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Snapshot {
+    /// The configuration's `Debug` text, to refuse a state saved under another configuration.
+    config: String,
+    envs: Vec<EnvState>,
+    nan_resets: Vec<usize>,
+    nan_reset_count: u64,
+}
+
 /// N simulated humanoids. Environments hold state only; every call is deterministic for a given seed (each
 /// environment draws from its own random stream), whatever the number of threads.
 pub struct Simulator {
@@ -156,6 +166,40 @@ impl Simulator {
     /// environment appears once per event).
     pub fn take_nan_resets(&mut self) -> Vec<usize> {
         std::mem::take(&mut self.nan_resets)
+    }
+
+    /// Everything that evolves in the simulator — every environment's state, random stream, push timer, pending
+    /// impulses, persistent forces and contact warm start, and the reset counters — as bytes, for an exact resume
+    /// with [`Simulator::load_state`] (same configuration and number of environments; floats round-trip exactly).
+    pub fn save_state(&self) -> Result<Vec<u8>, SimError> {
+        let snapshot = Snapshot {
+            config: format!("{:?}", self.config),
+            envs: self.envs.clone(),
+            nan_resets: self.nan_resets.clone(),
+            nan_reset_count: self.nan_reset_count,
+        };
+        serde_json::to_vec(&snapshot).map_err(|e| SimError::InvalidValue(format!("saving the simulator state: {e}")))
+    }
+
+    /// Restores a state written by [`Simulator::save_state`]. Errors (and leaves the simulator unchanged) when the
+    /// bytes do not parse, or were saved with another configuration or number of environments.
+    pub fn load_state(&mut self, bytes: &[u8]) -> Result<(), SimError> {
+        let snapshot: Snapshot = serde_json::from_slice(bytes)
+            .map_err(|e| SimError::InvalidValue(format!("simulator state does not parse: {e}")))?;
+        if snapshot.config != format!("{:?}", self.config) {
+            return Err(SimError::InvalidConfig("the simulator state was saved with a different configuration".into()));
+        }
+        if snapshot.envs.len() != self.envs.len() {
+            return Err(SimError::InvalidConfig(format!(
+                "the simulator state has {} environments, this simulator {}",
+                snapshot.envs.len(),
+                self.envs.len()
+            )));
+        }
+        self.envs = snapshot.envs;
+        self.nan_resets = snapshot.nan_resets;
+        self.nan_reset_count = snapshot.nan_reset_count;
+        Ok(())
     }
 
     /// Total number of such resets since construction.

@@ -14,7 +14,7 @@ pub const CONTACT_POINT_NAMES: [&str; NUM_CONTACT_POINTS] = humanoid_dynamics::C
 pub const CONTACT_POINT_FOOT: [usize; NUM_CONTACT_POINTS] = [0, 0, 1, 1];
 
 /// An impulse delivered to the base during the first physics step of the last policy step.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct AppliedImpulse {
     /// Linear impulse [N·s], base frame, at the base centre of mass (force = impulse / physics_dt for one step).
     pub linear: [f64; 3],
@@ -28,7 +28,7 @@ pub struct AppliedImpulse {
 
 /// One environment. All public fields are read-only through [`crate::Simulator::state`]; they describe the state
 /// after the last policy step (or reset). Conventions are the generated crate's (Pinocchio's).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EnvState {
     /// Configuration `[p_base (world, m), quaternion (x, y, z, w), 18 joint positions (rad)]`.
     pub q: [f64; NQ],

@@ -181,3 +181,31 @@ fn random_pushes_come_every_two_to_four_seconds_and_survive_resets() {
         }
     }
 }
+
+#[test]
+fn a_saved_state_resumes_exactly() {
+    let config = SimConfig { pushes: humanoid_sim::PushConfig { interval: [0.1, 0.2], ..SimConfig::default().pushes }, ..SimConfig::default() };
+    let mut a = Simulator::new(config.clone(), 6, 11).unwrap();
+    let actions: Vec<f64> = (0..6 * 18).map(|i| 0.2 * ((i as f64) * 0.37).sin()).collect();
+    for _ in 0..7 {
+        a.step(&actions).unwrap();
+    }
+    a.apply_impulse(2, [1.0, 0.0, 0.0], [0.0; 3]).unwrap();
+    let bytes = a.save_state().unwrap();
+    let mut b = Simulator::new(config.clone(), 6, 999).unwrap();
+    b.load_state(&bytes).unwrap();
+    for _ in 0..20 {
+        a.step(&actions).unwrap();
+        b.step(&actions).unwrap();
+    }
+    assert_eq!(a.states(), b.states());
+    // another configuration or size is refused, and leaves the simulator as it was
+    let mut other = SimConfig::default();
+    other.physics_dt = 0.004;
+    let mut c = Simulator::new(other, 6, 1).unwrap();
+    let before = c.states().to_vec();
+    assert!(c.load_state(&bytes).is_err());
+    assert_eq!(c.states(), &before[..]);
+    assert!(Simulator::new(config, 5, 1).unwrap().load_state(&bytes).is_err());
+    assert!(b.load_state(b"not a state").is_err());
+}

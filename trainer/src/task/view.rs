@@ -56,7 +56,7 @@ impl RobotView {
 /// The last three raw actions of the whole robot, scattered into Pinocchio joint order (zeros for joints
 /// no agent drives): `current` = a_t, `previous` = a_{t−1}, `before_previous` = a_{t−2}. Zeroed at
 /// reset (audit D3).
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ActionHistory {
     /// a_t.
     pub current: [f64; NUM_JOINTS],
