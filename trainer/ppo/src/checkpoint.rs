@@ -184,6 +184,7 @@ pub struct AgentRecord {
 }
 
 impl AgentRecord {
+    /// The learner's learning rate and random-stream state as saved.
     pub fn ppo_state(&self) -> PpoState {
         PpoState { learning_rate: f64::from_bits(self.learning_rate_bits), rng: self.rng }
     }

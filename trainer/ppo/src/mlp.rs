@@ -87,12 +87,15 @@ impl<T: Real> Mlp<T> {
     pub fn sizes(&self) -> &[usize] {
         &self.sizes
     }
+    /// Input features (`sizes[0]`).
     pub fn input_dim(&self) -> usize {
         self.sizes[0]
     }
+    /// Output features (last entry of `sizes`).
     pub fn output_dim(&self) -> usize {
         *self.sizes.last().expect("at least two sizes")
     }
+    /// Number of `Linear` layers (`sizes.len() − 1`).
     pub fn num_layers(&self) -> usize {
         self.sizes.len() - 1
     }
@@ -100,6 +103,7 @@ impl<T: Real> Mlp<T> {
     pub fn params(&self) -> &[T] {
         &self.params
     }
+    /// All parameters, flat and writable (same layout as [`Mlp::params`]).
     pub fn params_mut(&mut self) -> &mut [T] {
         &mut self.params
     }

@@ -36,6 +36,7 @@ impl EmpiricalNormalizer {
         Self { mean: vec![0.0; dim], var: vec![1.0; dim], std: vec![1.0; dim], count: 0, eps, until, enabled }
     }
 
+    /// Number of features.
     pub fn dim(&self) -> usize {
         self.mean.len()
     }

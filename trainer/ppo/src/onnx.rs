@@ -27,9 +27,11 @@ pub struct ActorExport {
 }
 
 impl ActorExport {
+    /// Width of the `obs` input.
     pub fn obs_dim(&self) -> usize {
         self.mean.input_dim()
     }
+    /// Width of the `actions` output.
     pub fn action_dim(&self) -> usize {
         self.mean.output_dim()
     }

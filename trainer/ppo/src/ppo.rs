@@ -272,6 +272,8 @@ impl<B: ActorCriticBackend> Ppo<B> {
         PpoState { learning_rate: self.learning_rate, rng: self.rng.state() }
     }
 
+    /// Restores [`Ppo::state`] and empties the rollout storage; errors on a non-positive learning rate or
+    /// an invalid generator state.
     pub fn load_state(&mut self, s: &PpoState) -> Result<(), Error> {
         if !(s.learning_rate.is_finite() && s.learning_rate > 0.0) {
             return Err(Error::InvalidConfig(format!("checkpoint learning rate {}", s.learning_rate)));

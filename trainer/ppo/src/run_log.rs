@@ -153,9 +153,11 @@ impl RunLog {
         render_png(&self.png_path, &panels, 2, 560, 300 + 14 * self.specs.iter().map(|s| s.reward_terms.len()).max().unwrap_or(0))
     }
 
+    /// `<log_dir>/progress.csv`.
     pub fn csv_path(&self) -> &Path {
         &self.csv_path
     }
+    /// `<log_dir>/rewards.png`.
     pub fn png_path(&self) -> &Path {
         &self.png_path
     }

@@ -33,12 +33,14 @@ pub enum InformationStructure {
 }
 
 impl InformationStructure {
+    /// The observation kind the actors receive.
     pub fn actor_kind(self) -> ObservationKind {
         match self {
             Self::Ctde | Self::Dtde => ObservationKind::Local,
             Self::Ctce => ObservationKind::Central,
         }
     }
+    /// The observation kind the critics receive.
     pub fn critic_kind(self) -> ObservationKind {
         match self {
             Self::Ctde | Self::Ctce => ObservationKind::Central,

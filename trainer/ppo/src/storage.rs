@@ -47,6 +47,7 @@ pub struct AdvantageStats {
 }
 
 impl RolloutStorage {
+    /// Zeroed buffers for `num_steps × num_envs` transitions of the given dimensions.
     pub fn new(num_steps: usize, num_envs: usize, actor_obs_dim: usize, critic_obs_dim: usize, action_dim: usize) -> Self {
         let n = num_steps * num_envs;
         Self {

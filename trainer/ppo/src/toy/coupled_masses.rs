@@ -32,6 +32,7 @@ pub struct CoupledMasses {
 }
 
 impl CoupledMasses {
+    /// `num_envs` ≥ 1 environments with episodes of `max_episode_steps` ≥ 1 steps (call `reset` before use).
     pub fn new(num_envs: usize, max_episode_steps: u32) -> Result<Self, Error> {
         if num_envs == 0 || max_episode_steps == 0 {
             return Err(Error::InvalidConfig("CoupledMasses needs ≥ 1 env and ≥ 1 step per episode".into()));

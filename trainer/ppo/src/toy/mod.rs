@@ -58,19 +58,19 @@ pub(crate) fn check_actions(actions: &[&[f32]], dims: &[usize], n: usize) -> Res
 pub(crate) struct StateWriter(pub Vec<u8>);
 
 impl StateWriter {
-    pub fn u64(&mut self, v: u64) {
+    pub(crate) fn u64(&mut self, v: u64) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
-    pub fn f32s(&mut self, v: &[f32]) {
+    pub(crate) fn f32s(&mut self, v: &[f32]) {
         for x in v {
             self.0.extend_from_slice(&x.to_bits().to_le_bytes());
         }
     }
-    pub fn body(&mut self, b: &Body) {
+    pub(crate) fn body(&mut self, b: &Body) {
         self.f32s(&b.p);
         self.f32s(&b.v);
     }
-    pub fn rng(&mut self, r: &Rng) {
+    pub(crate) fn rng(&mut self, r: &Rng) {
         for w in r.state() {
             self.u64(w);
         }
@@ -84,7 +84,7 @@ pub(crate) struct StateReader<'a> {
 }
 
 impl<'a> StateReader<'a> {
-    pub fn new(bytes: &'a [u8]) -> Self {
+    pub(crate) fn new(bytes: &'a [u8]) -> Self {
         Self { bytes, at: 0 }
     }
     fn take(&mut self, n: usize) -> Result<&'a [u8], Error> {
@@ -92,26 +92,26 @@ impl<'a> StateReader<'a> {
         self.at += n;
         Ok(s)
     }
-    pub fn u64(&mut self) -> Result<u64, Error> {
+    pub(crate) fn u64(&mut self) -> Result<u64, Error> {
         Ok(u64::from_le_bytes(self.take(8)?.try_into().expect("8 bytes")))
     }
-    pub fn f32s(&mut self, out: &mut [f32]) -> Result<(), Error> {
+    pub(crate) fn f32s(&mut self, out: &mut [f32]) -> Result<(), Error> {
         for x in out.iter_mut() {
             *x = f32::from_bits(u32::from_le_bytes(self.take(4)?.try_into().expect("4 bytes")));
         }
         Ok(())
     }
-    pub fn body(&mut self) -> Result<Body, Error> {
+    pub(crate) fn body(&mut self) -> Result<Body, Error> {
         let mut b = Body::default();
         self.f32s(&mut b.p)?;
         self.f32s(&mut b.v)?;
         Ok(b)
     }
-    pub fn rng(&mut self) -> Result<Rng, Error> {
+    pub(crate) fn rng(&mut self) -> Result<Rng, Error> {
         let s = [self.u64()?, self.u64()?, self.u64()?, self.u64()?];
         Rng::from_state(s).map_err(Error::Format)
     }
-    pub fn finish(&self) -> Result<(), Error> {
+    pub(crate) fn finish(&self) -> Result<(), Error> {
         if self.at == self.bytes.len() {
             Ok(())
         } else {
