@@ -24,6 +24,7 @@ def check(data_dir: Path, stem: str) -> bool:
     onnx.checker.check_model(model, full_check=True)
     ops = {n.op_type for n in model.graph.node}
     assert ops <= ALLOWED_OPS, f"unexpected ops {ops - ALLOWED_OPS}"
+    assert {"Gemm"} <= ops, "no Gemm in the graph"
     assert model.ir_version == sidecar["ir_version"] == 8
     assert [o.version for o in model.opset_import] == [sidecar["opset"]]
     b, n_obs, n_act = shape["batch"], shape["obs_dim"], shape["action_dim"]

@@ -1,7 +1,8 @@
 //! Writes the data for the ONNX round-trip check (`tests/onnx/run.sh`) into a folder: an actor trained
 //! for a few PPO iterations on the point-mass toy (so weights and normaliser statistics are not at their
 //! initial values), exported as `policy.onnx` + `policy.json`, plus a paper-sized actor (49 → 256³ → 10,
-//! random normaliser statistics) as `paper_leg.onnx` + `paper_leg.json`; for each, `<stem>.inputs.f32`
+//! random normaliser statistics) as `paper_leg.onnx` + `paper_leg.json`, and an actor without observation
+//! normalisation (41 → 64 → 8) as `arm_unnormalized.*`; for each, `<stem>.inputs.f32`
 //! (random observations, row-major little-endian f32), `<stem>.expected.f32` (our forward pass on them) and
 //! `<stem>.shape.json`.
 //!
@@ -73,5 +74,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let meta = PolicyMetadata { policy_name: "paper_leg_random".into(), ..PolicyMetadata::default() };
     dump(&mut paper, &meta, dir, "paper_leg", 1024, 6)?;
+
+    // Without observation normalisation the graph has no Sub/Mul.
+    let raw_config = PpoConfig { normalize_actor_obs: false, actor_hidden_dims: vec![64], ..PpoConfig::paper_arm() };
+    let mut raw = ActorCritic::<f32>::new(&raw_config, 41, 76, 8, &mut rng)?;
+    // The arm preset zero-initialises the output layer; give it weights so the check is not trivial.
+    let last = raw.actor.num_layers() - 1;
+    let off = raw.actor.layer_offset(last);
+    for p in &mut raw.actor.params_mut()[off..] {
+        *p = rng.uniform_range_f32(-0.3, 0.3);
+    }
+    let meta = PolicyMetadata { policy_name: "arm_unnormalized".into(), ..PolicyMetadata::default() };
+    dump(&mut raw, &meta, dir, "arm_unnormalized", 64, 7)?;
     Ok(())
 }
