@@ -243,8 +243,12 @@ impl HumanoidEnv {
         if !config.sim.randomize_base_mass {
             sim_config.base_mass_offset_range = [0.0, 0.0];
         }
-        // Fixed arms: the arm joints get no agent; their PD holds them at 0 (see `default_pose`). The
-        // released baseline welds them in its URDF instead; ours stay joints under the arm gains.
+        // Fixed arms: welded at 0 (the released baseline's URDF makes them fixed joints; the simulator locks them).
+        if variant == Variant::FixedArms {
+            for &k in &ARM_ORDER {
+                sim_config.locked_joints[k] = true;
+            }
+        }
         let policy_dt = sim_config.physics_dt * sim_config.decimation as f64;
         let sim = Simulator::new(sim_config.clone(), config.num_envs, config.seed).map_err(|e| e.to_string())?;
         let agents = agents(variant);

@@ -104,3 +104,16 @@ fn wrong_action_sizes_are_errors_and_nan_actions_reset() {
     assert!(out.dones[0] && !out.dones[1]);
     assert_eq!(env.nan_resets_total(), 1);
 }
+
+#[test]
+fn fixed_arms_are_welded_at_zero() {
+    let mut env = HumanoidEnv::new(&config(Variant::FixedArms, 3)).unwrap();
+    let actions = vec![vec![0.3f32; 30]];
+    for _ in 0..20 {
+        env.step(&actions).unwrap();
+        for i in 0..3 {
+            let v = env.view(i);
+            assert!(trainer::joint_order::ARM_ORDER.iter().all(|&k| v.joint_pos[k] == 0.0 && v.joint_vel[k] == 0.0));
+        }
+    }
+}

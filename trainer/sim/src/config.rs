@@ -18,6 +18,10 @@ pub const LEFT_KNEE: usize = 8;
 /// Index of the left ankle (a10) in joint order.
 pub const LEFT_ANKLE: usize = 9;
 
+/// Inertia added to a locked joint's diagonal of the mass matrix [kg·m²]: 10⁶ × the largest armature, enough
+/// that the joint's acceleration is ~10⁻⁶ of what it would be free (its rate is then zeroed exactly).
+pub const LOCKED_JOINT_INERTIA: f64 = 1.0e6;
+
 /// Joint-space PD gains, limits and friction of the actuators (spec §1.4).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ActuatorConfig {
@@ -139,6 +143,10 @@ pub struct SimConfig {
     pub pushes: PushConfig,
     /// Ground: flat plane (default) or heightfield.
     pub terrain: Terrain,
+    /// Joints welded at their default position (e.g. the fixed-arm baseline's arms): no PD or friction torque, a
+    /// rotor inertia of [`LOCKED_JOINT_INERTIA`] added to their diagonal of `M` (so the rest of the robot moves as
+    /// if they were rigid), their rate set to 0 after every step, and no reset noise. All `false` by default.
+    pub locked_joints: [bool; NUM_JOINTS],
 }
 
 /// Per-joint values `[hip_yaw, hip_abad, hip_pitch, knee, ankle]` and `[shoulder_pitch, shoulder_abad,
@@ -213,6 +221,7 @@ impl Default for SimConfig {
                 max_angular_impulse: [1.5; 3],
             },
             terrain: Terrain::Plane,
+            locked_joints: [false; NUM_JOINTS],
         }
     }
 }

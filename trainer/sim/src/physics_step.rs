@@ -143,8 +143,14 @@ pub(crate) fn physics_step(
     let mut joint_qd = [0.0; NUM_JOINTS];
     joint_q.copy_from_slice(&q[7..]);
     joint_qd.copy_from_slice(&v[6..]);
-    let tau_pd = pd_torques(&config.actuators, &joint_q, &joint_qd, &env.joint_targets);
-    let tau_friction = friction_torques(&config.actuators, &joint_qd);
+    let mut tau_pd = pd_torques(&config.actuators, &joint_q, &joint_qd, &env.joint_targets);
+    let mut tau_friction = friction_torques(&config.actuators, &joint_qd);
+    for k in 0..NUM_JOINTS {
+        if config.locked_joints[k] {
+            tau_pd[k] = 0.0;
+            tau_friction[k] = 0.0;
+        }
+    }
 
     let mut bias = [0.0; NV];
     crate::free_dynamics::mass_matrix_and_bias(&q, &v, env.base_mass_offset, &mut scratch.mass, &mut bias);
@@ -158,6 +164,11 @@ pub(crate) fn physics_step(
     if let Some(w) = base_wrench {
         for i in 0..6 {
             force[i] += w[i];
+        }
+    }
+    for k in 0..NUM_JOINTS {
+        if config.locked_joints[k] {
+            scratch.mass[6 + k][6 + k] += crate::config::LOCKED_JOINT_INERTIA;
         }
     }
     let shape = &model.shape;
@@ -304,7 +315,7 @@ pub(crate) fn physics_step(
 
     for k in 0..NUM_JOINTS {
         let limit = config.actuators.velocity_limit[k];
-        v_next[6 + k] = v_next[6 + k].clamp(-limit, limit);
+        v_next[6 + k] = if config.locked_joints[k] { 0.0 } else { v_next[6 + k].clamp(-limit, limit) };
     }
     let mut q_next = q;
     integrate(&mut q_next, &v_next, dt);

@@ -37,9 +37,11 @@ pub(crate) fn reset_env(config: &SimConfig, model: &ModelData, env: &mut EnvStat
     for k in 0..NUM_JOINTS {
         let [lo, hi] = soft_position_limits(config, k);
         let noise = env.rng.uniform(-r.joint_position_noise, r.joint_position_noise);
-        env.q[7 + k] = (config.default_joint_pos[k] + noise).clamp(lo, hi);
+        let noise = if config.locked_joints[k] { 0.0 } else { noise };
+        env.q[7 + k] = if config.locked_joints[k] { config.default_joint_pos[k] } else { (config.default_joint_pos[k] + noise).clamp(lo, hi) };
         let v_limit = config.actuators.velocity_limit[k] * config.actuators.soft_velocity_factor;
-        env.v[6 + k] = env.rng.uniform(-r.joint_velocity_noise, r.joint_velocity_noise).clamp(-v_limit, v_limit);
+        let rate = env.rng.uniform(-r.joint_velocity_noise, r.joint_velocity_noise).clamp(-v_limit, v_limit);
+        env.v[6 + k] = if config.locked_joints[k] { 0.0 } else { rate };
     }
     env.joint_targets = config.default_joint_pos;
     clear_step_outputs(env);

@@ -209,3 +209,26 @@ fn a_saved_state_resumes_exactly() {
     assert!(Simulator::new(config, 5, 1).unwrap().load_state(&bytes).is_err());
     assert!(b.load_state(b"not a state").is_err());
 }
+
+#[test]
+fn locked_joints_stay_at_the_default_pose() {
+    let mut config = SimConfig::default();
+    for k in 10..18 {
+        config.locked_joints[k] = true;
+        config.default_joint_pos[k] = 0.0;
+    }
+    let mut sim = Simulator::new(config.clone(), 4, 5).unwrap();
+    let actions: Vec<f64> = (0..4 * 18).map(|i| 0.5 * ((i as f64) * 0.91).sin()).collect();
+    for _ in 0..50 {
+        sim.step(&actions).unwrap();
+        for s in sim.states() {
+            assert!(s.q[17..].iter().all(|&x| x == 0.0), "arm angles {:?}", &s.q[17..]);
+            assert!(s.v[16..].iter().all(|&x| x == 0.0));
+            assert!(s.joint_torques[10..].iter().all(|&x| x == 0.0));
+        }
+    }
+    // the legs and base moved
+    let s = &sim.states()[0];
+    assert!(s.v[..16].iter().any(|x| x.abs() > 1e-3));
+    assert!(s.q.iter().chain(s.v.iter()).all(|x| x.is_finite()));
+}
