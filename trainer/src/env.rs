@@ -12,7 +12,6 @@
 
 use crate::config::{TrainConfig, Variant};
 use crate::joint_order::{ARM_ORDER, LAB_ORDER, LEG_ORDER, NUM_JOINTS};
-use crate::rng::Rng;
 use crate::robot::{soft_position_limits, soft_torque_limits, DEFAULT_JOINT_POSITIONS, SINGLE_AGENT_DEFAULT_JOINT_POSITIONS};
 use crate::task::gait::phase;
 use crate::task::observations::{LayoutTerm, ObsTerm, ObservationLayout};
@@ -21,6 +20,7 @@ use crate::task::robot_view::robot_view;
 use crate::task::terminations::{self, BaseLimits, Terminations};
 use crate::task::view::{ActionHistory, RobotView};
 use humanoid_sim::{SimConfig, Simulator};
+use multi_agent_ppo::Rng;
 use rayon::prelude::*;
 
 /// Which termination flag an agent's termination penalty reads.
@@ -287,7 +287,7 @@ impl HumanoidEnv {
         let num_terms: Vec<usize> = self.agents.iter().map(|a| a.reward.terms.len()).collect();
         self.states = (0..n)
             .map(|i| {
-                let mut rng = Rng::new(seed ^ 0x7461_736b, i as u64); // "task"
+                let mut rng = Rng::seed_stream(seed ^ 0x7461_736b, i as u64); // "task"
                 let command = config.task.commands.sample(&mut rng);
                 let episode_step =
                     if config.task.random_initial_episode_step { rng.below(max_steps as u64) as u32 } else { 0 };
@@ -392,7 +392,7 @@ impl HumanoidEnv {
             t.command = s.command;
             t.episode_step = s.episode_step;
             t.actions = s.actions;
-            t.rng = Rng::from_state(s.rng);
+            t.rng = Rng::from_state(s.rng)?;
             t.sums = s.sums;
         }
         self.nan_resets_total = saved.nan_resets_total;

@@ -7,7 +7,6 @@ pub mod evaluate;
 pub mod export;
 pub mod joint_order;
 pub mod policy;
-pub mod rng;
 pub mod robot;
 pub mod task;
 pub mod vec_env;

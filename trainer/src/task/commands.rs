@@ -4,7 +4,7 @@
 //! its ranges; a planar speed `‖(v_x, v_y)‖ ≤ 0.2` is zeroed, and `|ω_z| ≤ 0.1` is zeroed. The paper
 //! resamples every 10 s, longer than its 5 s episodes, so a command is drawn once per episode at reset.
 
-use crate::rng::Rng;
+use multi_agent_ppo::Rng;
 use serde::{Deserialize, Serialize};
 
 /// Command ranges and dead bands.
@@ -37,6 +37,11 @@ impl Default for CommandConfig {
             resampling_time: 10.0,
         }
     }
+}
+
+/// Uniform in `[range[0], range[1])` (exactly `range[0]` for an empty range).
+fn uniform(rng: &mut Rng, range: [f64; 2]) -> f64 {
+    range[0] + (range[1] - range[0]) * rng.uniform_f64()
 }
 
 impl CommandConfig {
@@ -74,9 +79,9 @@ impl CommandConfig {
     /// Draws a command `[v_x, v_y, ω_z]`.
     pub fn sample(&self, rng: &mut Rng) -> [f64; 3] {
         let mut c = [
-            rng.range(self.lin_vel_x[0], self.lin_vel_x[1]),
-            rng.range(self.lin_vel_y[0], self.lin_vel_y[1]),
-            rng.range(self.ang_vel_z[0], self.ang_vel_z[1]),
+            uniform(rng, self.lin_vel_x),
+            uniform(rng, self.lin_vel_y),
+            uniform(rng, self.ang_vel_z),
         ];
         if c[0].hypot(c[1]) <= self.lin_vel_threshold {
             c[0] = 0.0;
@@ -96,7 +101,7 @@ mod tests {
     #[test]
     fn samples_respect_ranges_and_dead_bands() {
         let cfg = CommandConfig::default();
-        let mut rng = Rng::new(1, 2);
+        let mut rng = Rng::seed_stream(1, 2);
         let mut zeroed_lin = 0;
         for _ in 0..20_000 {
             let c = cfg.sample(&mut rng);
@@ -112,7 +117,7 @@ mod tests {
 
     #[test]
     fn fixed_commands_are_exact_and_bad_ranges_are_refused() {
-        let c = CommandConfig::fixed(0.5, 0.0, 0.0).sample(&mut Rng::new(3, 0));
+        let c = CommandConfig::fixed(0.5, 0.0, 0.0).sample(&mut Rng::seed_stream(3, 0));
         assert_eq!(c, [0.5, 0.0, 0.0]);
         let bad = CommandConfig { lin_vel_x: [1.0, -1.0], ..Default::default() };
         assert!(bad.validate().unwrap_err().contains("lin_vel_x"));

@@ -7,7 +7,7 @@
 use super::gait::phase_features;
 use super::view::{ActionHistory, RobotView};
 use crate::joint_order::{ARM_ORDER, LAB_ORDER, LEG_ORDER};
-use crate::rng::Rng;
+use multi_agent_ppo::Rng;
 use serde::Serialize;
 
 /// A set of joints in a policy order.
@@ -274,7 +274,7 @@ impl ObservationLayout {
             }
             if noisy && t.noise > 0.0 {
                 for o in &mut out[start..k] {
-                    *o += (t.noise * rng.normal()) as f32;
+                    *o += (t.noise * rng.standard_normal()) as f32;
                 }
             }
         }
@@ -324,7 +324,7 @@ mod tests {
         let mut a = [0.0; 18];
         a[14] = 0.7; // left shoulder pitch: arm order index 1
         actions.push(&a);
-        let mut rng = Rng::new(0, 0);
+        let mut rng = Rng::seed_stream(0, 0);
         let critic = ObservationLayout::critic();
         let mut out = vec![0.0f32; critic.dim()];
         critic.fill(&view, &[0.5, 0.0, 0.1], 0.25, &actions, true, &mut rng, &mut out);
