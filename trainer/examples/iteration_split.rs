@@ -5,7 +5,7 @@
 //! (`paper`: 4096 envs × 24 steps, 3×256 networks; `cpu`: the 2-core default). Prints seconds per
 //! iteration of each part, measured in this run, after one warm-up iteration.
 
-use multi_agent_ppo::runner::{InformationStructure, Runner, RunnerConfig};
+use multi_agent_ppo::runner::Runner;
 use std::time::Instant;
 use trainer::config::TrainConfig;
 use trainer::env::HumanoidEnv;
@@ -48,17 +48,8 @@ fn main() {
     let env_and_task = t.elapsed().as_secs_f64();
 
     // Whole iterations through the runner.
-    let agent_cfgs: Vec<_> = env.agents().iter().map(|a| if a.name == "arm" { config.arm.clone() } else { config.leg.clone() }).collect();
-    let rc = RunnerConfig {
-        steps_per_env: steps,
-        seed: config.seed,
-        information: InformationStructure::Ctde,
-        save_interval: 0,
-        log_dir: None,
-        plot_interval: 0,
-        progress: false,
-        episode_buffer_len: 100,
-    };
+    let agent_cfgs = trainer::training::agent_configs(&env, &config);
+    let rc = trainer::training::runner_config(&config, None);
     let mut runner = Runner::new(HumanoidVecEnv::new(env), rc, agent_cfgs).expect("runner");
     runner.run_iteration().expect("warm-up");
     let (mut collect, mut learn) = (0.0, 0.0);

@@ -7,7 +7,7 @@
 //! `.venv/bin/python tests/onnx/roundtrip.py DIR`.
 
 use multi_agent_ppo::onnx::ActorExport;
-use multi_agent_ppo::runner::{InformationStructure, Runner, RunnerConfig};
+use multi_agent_ppo::runner::Runner;
 use std::path::{Path, PathBuf};
 use trainer::config::TrainConfig;
 use trainer::env::HumanoidEnv;
@@ -28,17 +28,8 @@ fn main() {
     config.arm.actor_output_init = multi_agent_ppo::config::ActorOutputInit::PyTorchDefault;
     std::fs::write(dir.join("config.json"), serde_json::to_vec_pretty(&config).unwrap()).unwrap();
     let env = HumanoidEnv::new(&config).expect("environment");
-    let cfgs = env.agents().iter().map(|a| if a.name == "arm" { config.arm.clone() } else { config.leg.clone() }).collect();
-    let rc = RunnerConfig {
-        steps_per_env: config.steps_per_env,
-        seed: config.seed,
-        information: InformationStructure::Ctde,
-        save_interval: 0,
-        log_dir: None,
-        plot_interval: 0,
-        progress: false,
-        episode_buffer_len: 100,
-    };
+    let cfgs = trainer::training::agent_configs(&env, &config);
+    let rc = trainer::training::runner_config(&config, None);
     let mut runner = Runner::new(HumanoidVecEnv::new(env), rc, cfgs).expect("runner");
     runner.run_iteration().expect("iteration");
     let checkpoint = dir.join("model_1.json");

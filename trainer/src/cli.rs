@@ -6,7 +6,8 @@ use crate::evaluate::{plot_trace, rollout, trace_csv, RolloutSummary};
 use crate::policy::Policies;
 use crate::task::commands::CommandConfig;
 use crate::vec_env::HumanoidVecEnv;
-use multi_agent_ppo::runner::{progress_line, InformationStructure, Runner, RunnerConfig};
+use crate::training::{agent_configs, runner_config};
+use multi_agent_ppo::runner::{progress_line, Runner};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -103,26 +104,6 @@ fn set_threads(threads: usize) {
     }
 }
 
-fn agent_configs(env: &HumanoidEnv, config: &TrainConfig) -> Vec<multi_agent_ppo::PpoConfig> {
-    env.agents()
-        .iter()
-        .map(|a| if a.name == "arm" { config.arm.clone() } else { config.leg.clone() })
-        .collect()
-}
-
-fn runner_config(config: &TrainConfig, out: &Path) -> RunnerConfig {
-    RunnerConfig {
-        steps_per_env: config.steps_per_env,
-        seed: config.seed,
-        information: InformationStructure::Ctde,
-        save_interval: config.save_interval,
-        log_dir: Some(out.to_path_buf()),
-        plot_interval: 10,
-        progress: false,
-        episode_buffer_len: 100,
-    }
-}
-
 fn train(args: &[String]) -> Result<(), String> {
     let o = Options::parse(args, &["config", "out", "resume", "minutes"], &["paper"])?;
     let minutes: f64 = match o.value("minutes") {
@@ -152,7 +133,7 @@ fn train(args: &[String]) -> Result<(), String> {
         out.display()
     );
     let vec_env = HumanoidVecEnv::new(env);
-    let rc = runner_config(&config, &out);
+    let rc = runner_config(&config, Some(&out));
     let mut runner = match o.value("resume") {
         Some(ck) => Runner::resume(vec_env, rc, Path::new(ck)).map_err(|e| e.to_string())?,
         None => Runner::new(vec_env, rc, agent_cfgs).map_err(|e| e.to_string())?,

@@ -9,4 +9,5 @@ pub mod joint_order;
 pub mod policy;
 pub mod robot;
 pub mod task;
+pub mod training;
 pub mod vec_env;

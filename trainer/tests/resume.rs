@@ -2,7 +2,7 @@
 //! 4 uninterrupted ones, bit for bit (weights, optimiser, normalisers, learning rate, simulator, task).
 
 use multi_agent_ppo::env::MultiAgentVecEnv;
-use multi_agent_ppo::runner::{InformationStructure, Runner, RunnerConfig};
+use multi_agent_ppo::runner::Runner;
 use trainer::config::TrainConfig;
 use trainer::env::HumanoidEnv;
 use trainer::vec_env::HumanoidVecEnv;
@@ -21,23 +21,10 @@ fn config() -> TrainConfig {
     c
 }
 
-fn runner_config(c: &TrainConfig) -> RunnerConfig {
-    RunnerConfig {
-        steps_per_env: c.steps_per_env,
-        seed: c.seed,
-        information: InformationStructure::Ctde,
-        save_interval: 0,
-        log_dir: None,
-        plot_interval: 0,
-        progress: false,
-        episode_buffer_len: 100,
-    }
-}
-
 fn runner(c: &TrainConfig) -> Runner<HumanoidVecEnv> {
     let env = HumanoidEnv::new(c).unwrap();
-    let cfgs = vec![c.leg.clone(), c.arm.clone()];
-    Runner::new(HumanoidVecEnv::new(env), runner_config(c), cfgs).unwrap()
+    let cfgs = trainer::training::agent_configs(&env, c);
+    Runner::new(HumanoidVecEnv::new(env), trainer::training::runner_config(c, None), cfgs).unwrap()
 }
 
 fn params(r: &Runner<HumanoidVecEnv>) -> Vec<Vec<u32>> {
@@ -69,7 +56,7 @@ fn two_plus_two_iterations_equal_four() {
     first.learn(2).unwrap();
     first.save_checkpoint(&ck).unwrap();
     let env = HumanoidEnv::new(&c).unwrap();
-    let mut resumed = Runner::resume(HumanoidVecEnv::new(env), runner_config(&c), &ck).unwrap();
+    let mut resumed = Runner::resume(HumanoidVecEnv::new(env), trainer::training::runner_config(&c, None), &ck).unwrap();
     resumed.learn(2).unwrap();
 
     assert_eq!(params(&resumed), params(&straight), "learners differ after resume");
