@@ -17,18 +17,6 @@ pub fn map_in_place<T: Send, F: Fn(&mut T) + Sync>(data: &mut [T], f: F) {
     }
 }
 
-/// Applies `f(a_i, &b_i)` pairwise; `a` and `b` must have the same length (internal invariant).
-pub fn zip_in_place<T: Send, U: Sync, F: Fn(&mut T, &U) + Sync>(a: &mut [T], b: &[U], f: F) {
-    assert_eq!(a.len(), b.len(), "zip_in_place length mismatch");
-    if a.len() < PARALLEL_THRESHOLD {
-        a.iter_mut().zip(b).for_each(|(x, y)| f(x, y));
-    } else {
-        a.par_chunks_mut(CHUNK)
-            .zip(b.par_chunks(CHUNK))
-            .for_each(|(ca, cb)| ca.iter_mut().zip(cb).for_each(|(x, y)| f(x, y)));
-    }
-}
-
 /// Runs `f(row_index, row)` on each row of a row-major matrix with rows of `width` elements.
 pub fn for_each_row<T: Send, F: Fn(usize, &mut [T]) + Sync>(data: &mut [T], width: usize, f: F) {
     if width == 0 {
@@ -44,15 +32,5 @@ pub fn for_each_row<T: Send, F: Fn(usize, &mut [T]) + Sync>(data: &mut [T], widt
                 .enumerate()
                 .for_each(|(i, r)| f(t * rows_per_task + i, r))
         });
-    }
-}
-
-/// Runs `f` on consecutive chunks of `data` (in parallel for large slices); for kernels that vectorise
-/// over a slice.
-pub fn for_each_chunk<T: Send, F: Fn(&mut [T]) + Sync>(data: &mut [T], f: F) {
-    if data.len() < PARALLEL_THRESHOLD {
-        f(data);
-    } else {
-        data.par_chunks_mut(CHUNK).for_each(&f);
     }
 }
