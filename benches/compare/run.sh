@@ -109,17 +109,22 @@ else
     skip pinocchio-model "no venv"
 fi
 
-# 3. Ours: the generated crate and the harness, once with -C target-cpu=native (timing) and once
-#    with x86-64-v3 (callgrind). By default only humanoid-dynamics is built with cargo and the
-#    example is compiled with rustc against it (the `benchmarks` package also pulls in the code
-#    generator and criterion, minutes of compiling per target-cpu, none of it in the timed code).
+# 3. Ours: the generated crate and the harness, with its feature `fma` (fused multiply-adds, as gcc
+#    contracts a*b + c in the CasADi C and Pinocchio by default), once with -C target-cpu=native
+#    (timing) and once with x86-64-v3 (callgrind); and once more without `fma` (x86-64-v3, the
+#    crate's default build, bit for bit the graph's operations) for the instruction counts only.
+#    By default only humanoid-dynamics is built with cargo and the example is compiled with rustc
+#    against it (the `benchmarks` package also pulls in the code generator and criterion, minutes of
+#    compiling per target-cpu, none of it in the timed code).
 rust_build() {
-    local variant=$1 cpu=$2 td=$OUT/rust-$1
+    local variant=$1 cpu=$2 features=$3 td=$OUT/rust-$1
     if [ -n "${BENCH_COMPARE_CARGO_EXAMPLE:-}" ]; then
-        RUSTFLAGS="-C target-cpu=$cpu" cargo build --release -p benchmarks --example time_ours --target-dir "$td"
+        RUSTFLAGS="-C target-cpu=$cpu" cargo build --release -p benchmarks --example time_ours --target-dir "$td" \
+            ${features:+--features "humanoid-dynamics/$features"}
         cp "$td/release/examples/time_ours" "$td/time_ours"
     else
-        RUSTFLAGS="-C target-cpu=$cpu" cargo build --release -p humanoid-dynamics --target-dir "$td"
+        RUSTFLAGS="-C target-cpu=$cpu" cargo build --release -p humanoid-dynamics --target-dir "$td" \
+            ${features:+--features "$features"}
         local rlib=$td/release/libhumanoid_dynamics.rlib
         if [ ! -x "$td/time_ours" ] || [ "$rlib" -nt "$td/time_ours" ] ||
             [ benches/examples/time_ours.rs -nt "$td/time_ours" ]; then
@@ -130,8 +135,9 @@ rust_build() {
     fi
     "$td/time_ours" list > /dev/null
 }
-stage rust-native rust_build native native
-stage rust-v3 rust_build v3 x86-64-v3
+stage rust-native rust_build native native fma
+stage rust-v3 rust_build v3 x86-64-v3 fma
+if [ -z "${BENCH_COMPARE_NO_CALLGRIND:-}" ]; then stage rust-v3-plain rust_build v3-plain x86-64-v3 ""; fi
 
 # 4. CasADi C of our exported graphs (tests/casadi/run.sh checks it against xtask eval and compiles
 #    it with gcc -O3 -march=native -c); copied to casadi-c only where it changed, so that make
@@ -181,6 +187,7 @@ ok pinocchio-model || PIN_OK=
 declare -A BIN
 ok rust-native && BIN[ours.native]="$OUT/rust-native/time_ours"
 ok rust-v3 && BIN[ours.v3]="$OUT/rust-v3/time_ours"
+ok rust-v3-plain && BIN[ours_plain.v3]="$OUT/rust-v3-plain/time_ours"
 ok casadi && BIN[casadi.native]="$OUT/casadi-native/casadi_bench" && BIN[casadi.v3]="$OUT/casadi-v3/casadi_bench"
 if [ -n "$PIN_OK" ]; then
     BIN[pinocchio.native]="$OUT/pinocchio-native/pinocchio_bench $OUT/model.txt"
@@ -225,7 +232,7 @@ callgrind_runs() {
     command -v valgrind > /dev/null || { echo "valgrind not found (apt-get install valgrind)"; exit 1; }
     local jobs=$RES/callgrind_jobs.txt impl f n
     : > "$jobs"
-    for impl in "${IMPLS[@]}"; do
+    for impl in "${IMPLS[@]}" ours_plain; do
         [ -n "${BIN[$impl.v3]:-}" ] || continue
         for f in $(${BIN[$impl.v3]} list); do
             for n in 1000 2000; do

@@ -100,8 +100,9 @@ def main() -> int:
         for line in (res / "callgrind.tsv").read_text().splitlines():
             impl, f, n, ir, lm = (line.split("\t") + ["0"])[:5]
             irs[(impl, f, int(n))] = (int(ir), int(lm or 0))
-    instr = {impl: {} for impl in IMPLS}
-    instr_libm = {impl: {} for impl in IMPLS}
+    # "ours_plain": ours without the feature `fma` (the crate's default build), counts only
+    instr = {impl: {} for impl in IMPLS + ("ours_plain",)}
+    instr_libm = {impl: {} for impl in IMPLS + ("ours_plain",)}
     for (impl, f, n), (ir, lm) in irs.items():
         if n == 1000 and (impl, f, 2000) in irs:
             ir2, lm2 = irs[(impl, f, 2000)]
@@ -156,7 +157,8 @@ def main() -> int:
         return None if any(x is None for x in xs) else sum(xs)
 
     header = ["function", "ours ns", "CasADi-C ns", "Pinocchio ns", "ours/CasADi", "ours/Pinocchio",
-              "ours instr", "CasADi instr", "Pinocchio instr", "instr ours/CasADi", "target ≤", "met (time / instr)"]
+              "ours instr", "CasADi instr", "Pinocchio instr", "instr ours/CasADi", "ours instr no FMA",
+              "target ≤", "met (time / instr)"]
     rows = []
     for label, ours_f, cas_fs, pin_cands, target in ROWS:
         o_ns = ns["ours"].get(ours_f)
@@ -175,7 +177,7 @@ def main() -> int:
         pin_label = fmt_ns(p_ns) + (f" `{pf}`" if pf else "")
         cas_label = fmt_ns(c_ns) + (" (sum of 2)" if len(cas_fs) > 1 and c_ns is not None else "")
         rows.append([name, fmt_ns(o_ns), cas_label, pin_label, fmt_r(r_t), fmt_r(div(o_ns, p_ns)),
-                     fmt_i(o_i), fmt_i(c_i), fmt_i(p_i), fmt_r(r_i),
+                     fmt_i(o_i), fmt_i(c_i), fmt_i(p_i), fmt_r(r_i), fmt_i(instr["ours_plain"].get(ours_f)),
                      "—" if target is None else f"{target:.1f}", met])
 
     def md_table(header, rows):
@@ -195,7 +197,8 @@ def main() -> int:
         f"median; then the median over {max((len(v) for v in rounds.values()), default=0)} interleaved rounds; "
         f"load average before {' '.join(load_b)}, after {' '.join(load_a)}",
         "builds: timing -march=native / -C target-cpu=native; instructions (callgrind, (Ir(2000 calls) − Ir(1000)) / 1000) "
-        "on -march=x86-64-v3 / -C target-cpu=x86-64-v3 builds",
+        "on -march=x86-64-v3 / -C target-cpu=x86-64-v3 builds; ours with the generated crate's feature `fma` "
+        "(fused multiply-adds, as gcc contracts a*b + c by default); `ours instr no FMA`: the crate's default build",
     ]
     notes = [
         "ratios < 1: ours is faster. `target ≤`: our goal for ours/CasADi-C; `met` judges the wall-clock ratio "

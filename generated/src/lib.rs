@@ -6,6 +6,9 @@
 //! feature `simd`, `f32x8` holds them again on `wide::f32x8` values, one environment per lane
 //! (structure of arrays), and `batch` runs them over slices of environments. The `f32` functions
 //! take sine and cosine from [`trig`], computed in `f32` only (the same bits on every target).
+//! Sums of products are written as [`mul_add`] calls: by default two operations, bit for bit the
+//! graph's; with the feature `fma` (links `std`; for targets with an FMA instruction, see
+//! [`mul_add`]) one fused multiply-add each.
 //!
 //! # Conventions (Pinocchio's)
 //! - `q` (length [`NQ`]) = `[p_base (3, world frame, m), base quaternion (x, y, z, w), joint positions]`;
@@ -59,8 +62,12 @@
     clippy::type_complexity
 )]
 
+#[cfg(feature = "fma")]
+extern crate std;
+
 pub mod f32;
 pub mod f64;
+pub mod mul_add;
 pub mod trig;
 /// Slices of environments through the SIMD lanes: `batch::f32::*`, 8 environments per `f32x8` (feature `simd`).
 #[cfg(feature = "simd")]

@@ -2,5 +2,7 @@
 
 pub mod casadi;
 pub mod crate_writer;
+pub mod fusion;
 pub mod ops;
+pub mod schedule;
 pub mod rust;

@@ -3,6 +3,8 @@
 //! generated crate's own f32-only `trig` module for `sin`, `cos` (libm's f32 trig computes in f64, which is
 //! soft-float on an FPU without double precision, e.g. a Cortex-M4F) and `libm::sqrtf`.
 
+use super::fusion::{fusions, MulAdd};
+use super::schedule::{parts as split_parts, schedule};
 use crate::symbolic::{Function, Node, NodeId};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
@@ -93,6 +95,11 @@ impl Precision {
             }
         }
     }
+    /// `a·b + c` through the generated crate's `mul_add` module (fused with its feature `fma`).
+    fn mul_add(&self, a: TokenStream, b: TokenStream, c: TokenStream) -> TokenStream {
+        let name = ident(self.type_name());
+        quote!(crate::mul_add::#name(#a, #b, #c))
+    }
     /// `(sin a, cos a)` from one argument reduction.
     fn sincos(&self, a: TokenStream) -> TokenStream {
         match self {
@@ -123,15 +130,35 @@ fn operand(f: &Function, id: NodeId, p: Precision) -> TokenStream {
     }
 }
 
-/// Largest number of operations in one emitted Rust function. Longer functions are split into
-/// `#[inline(never)]` parts; each part returns, as an array, the values later parts read (an array
-/// built from its elements, so nothing is zero-filled first). Measured: rustc's stack overflows on ~10 000-statement
-/// functions in debug builds, and optimisation time grows faster than linearly with function size.
-pub const MAX_OPERATIONS_PER_PART: usize = 1500;
+/// Largest number of statements (emitted operations) in one emitted scalar (`f64`, `f32`) Rust
+/// function. Longer functions are split into `#[inline(never)]` parts; each part returns, as an
+/// array, the values later parts read (an array built from its elements, so nothing is zero-filled
+/// first), and each cut is placed where few values are live across it ([`super::schedule::parts`]).
+///
+/// Measured on the humanoid (callgrind, x86-64-v3, `fma`): the hand-over between parts is a store
+/// and a load per carried value (A_G split in two at 1 500 carried 272 values, ~30 % of its stack
+/// traffic), so splitting costs instructions: unsplit against 1 500 per part, A_G 4 826 vs 5 323,
+/// Ȧ_G 11 729 vs 13 532, ABA 9 265 vs 10 945 per call. The humanoid's largest function (the fused
+/// A_G + Ȧ_G, ~6 500 statements) stays whole at this limit; the crate's clean release build took
+/// 29 s on the loaded 2-core VM (load 4.6; 22 s with 1 500).
+pub const MAX_STATEMENTS_PER_PART: usize = 8000;
 
-/// The Rust expression of one operation node.
-fn expression(f: &Function, node: Node, p: Precision) -> TokenStream {
+/// The same for the SIMD lane types (`f32x8`, `f64x4`): LLVM's optimisation time on the vector code grows
+/// faster with function size, and the `simd` build already takes about a minute.
+pub const MAX_STATEMENTS_PER_PART_SIMD: usize = 1500;
+
+/// Variables declared by one `let` (a tuple pattern) in the emitted functions.
+const DECLARATIONS_PER_LET: usize = 256;
+
+/// The Rust expression of one operation node, or of the multiply-add it is emitted as.
+fn expression(f: &Function, node: Node, fused: Option<MulAdd>, p: Precision) -> TokenStream {
     let o = |a: NodeId| operand(f, a, p);
+    if let Some(m) = fused {
+        let (a, b, c) = (o(m.a), o(m.b), o(m.c));
+        let a = if m.negate_product { quote!(-#a) } else { a };
+        let c = if m.negate_addend { quote!(-#c) } else { c };
+        return p.mul_add(a, b, c);
+    }
     match node {
         Node::Neg(a) => {
             let a = o(a);
@@ -182,17 +209,18 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
     let t = p.type_tokens();
     let live = f.live();
     let nodes = f.graph.nodes();
-    // Creation order (the algorithm's order). Measured with callgrind on the humanoid: a depth-first
-    // schedule from the outputs executes 4–12 % more instructions (A_G 7232 vs 6483, ABA 18071 vs
-    // 16428 per call), so the graph's own order is kept.
-    let operations: Vec<usize> = (0..nodes.len())
-        .filter(|&i| live[i] && is_operation(&nodes[i]))
-        .collect();
-    let parts = operations.len().div_ceil(MAX_OPERATIONS_PER_PART).max(1);
-    let part_size = operations.len().div_ceil(parts).max(1);
+    let fusion = fusions(f, &live);
+    let operations = schedule(f, &live, &fusion);
+    let max_per_part = if p.is_simd() {
+        MAX_STATEMENTS_PER_PART_SIMD
+    } else {
+        MAX_STATEMENTS_PER_PART
+    };
+    let part_of_position = split_parts(f, &fusion, &operations, max_per_part);
+    let parts = part_of_position.last().map_or(1, |p| p + 1);
     let mut part_of = vec![usize::MAX; nodes.len()];
     for (k, &i) in operations.iter().enumerate() {
-        part_of[i] = k / part_size;
+        part_of[i] = part_of_position[k];
     }
     // sin and cos of the same angle come from one `sincos` call (one argument reduction), emitted
     // where the first of the two is; the second lives in the same part.
@@ -227,7 +255,7 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
     // Values used in a later part than their own: their last using part.
     let mut last_use = vec![usize::MAX; nodes.len()];
     for &i in &operations {
-        for a in nodes[i].operands() {
+        for a in fusion.operands(f, i) {
             let a = a as usize;
             if is_operation(&nodes[a]) && part_of[a] != part_of[i] {
                 last_use[a] = if last_use[a] == usize::MAX {
@@ -267,14 +295,16 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
     }
 
     // Output elements, by the part that computes them (None: constants and inputs, written directly).
-    let mut writes_of_part: Vec<Vec<TokenStream>> = vec![Vec::new(); parts];
+    // Each output element is written right after its value is computed, so that it does not stay
+    // live to the end of the part.
+    let mut writes_of_node: std::collections::HashMap<usize, Vec<TokenStream>> = Default::default();
     let mut direct_writes = Vec::new();
     for out in &f.outputs {
         for (k, &n) in out.nodes.iter().enumerate() {
             let write = output_write(out, k, operand(f, n, p));
             match part_of[n as usize] {
                 usize::MAX => direct_writes.push(write),
-                part => writes_of_part[part].push(write),
+                _ => writes_of_node.entry(n as usize).or_default().push(write),
             }
         }
     }
@@ -282,16 +312,22 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
     let carried_name = |part: usize| ident(&format!("from_part_{part}"));
     let bodies: Vec<Vec<TokenStream>> = (0..parts)
         .map(|part| {
-            let mut body = Vec::new();
+            // Variables are declared first, in tuples of `DECLARATIONS_PER_LET`, and assigned once
+            // below: one `let` per value would nest one debug-info scope per statement, and LLVM's
+            // DWARF writer recurses once per nesting level (it overflowed rustc's stack in debug
+            // builds of functions of a few thousand statements). Optimised code is the same.
+            let mut declared: Vec<Ident> = Vec::new();
+            let mut statements = Vec::new();
             // Read the earlier parts' values this part uses.
             let mut loaded = std::collections::BTreeSet::new();
             for &i in operations.iter().filter(|&&i| part_of[i] == part) {
-                for a in nodes[i].operands() {
+                for a in fusion.operands(f, i) {
                     let a = a as usize;
                     if is_operation(&nodes[a]) && part_of[a] < part && loaded.insert(a) {
                         let (var, from) = (ident(&format!("x{a}")), carried_name(part_of[a]));
                         let index = Literal::usize_unsuffixed(carried_index[a]);
-                        body.push(quote!(let #var: #t = #from[#index];));
+                        statements.push(quote!(#var = #from[#index];));
+                        declared.push(var);
                     }
                 }
             }
@@ -305,14 +341,32 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
                         unreachable!("sin node")
                     };
                     let call = p.sincos(operand(f, angle, p));
-                    body.push(quote!(let (#vs, #vc): (#t, #t) = #call;));
+                    statements.push(quote!((#vs, #vc) = #call;));
+                    declared.push(vs);
+                    declared.push(vc);
+                    for k in [s, c] {
+                        statements.extend(writes_of_node.get(&k).into_iter().flatten().cloned());
+                    }
                     continue;
                 }
                 let var = ident(&format!("x{i}"));
-                let expr = expression(f, nodes[i], p);
-                body.push(quote!(let #var: #t = #expr;));
+                let expr = expression(f, nodes[i], fusion.mul_add[i], p);
+                statements.push(quote!(#var = #expr;));
+                declared.push(var);
+                statements.extend(writes_of_node.get(&i).into_iter().flatten().cloned());
             }
-            body.extend(writes_of_part[part].iter().cloned());
+            let mut body: Vec<TokenStream> = declared
+                .chunks(DECLARATIONS_PER_LET)
+                .map(|names| {
+                    let types = names.iter().map(|_| t.clone());
+                    if names.len() == 1 {
+                        quote!(let #(#names)*: #t;)
+                    } else {
+                        quote!(let (#(#names),*): (#(#types),*);)
+                    }
+                })
+                .collect();
+            body.extend(statements);
             if !carried[part].is_empty() {
                 let values = carried[part].iter().map(|&i| ident(&format!("x{i}")));
                 body.push(quote!([#(#values),*]));
@@ -324,8 +378,10 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
     let name = ident(&f.name);
     let counts = f.op_counts();
     let doc = format!(
-        "{}\n\nGenerated straight-line code: {} operations ({} add/sub, {} mul, {} div, {} neg, {} sin/cos, {} sqrt).",
-        f.doc, counts.total(), counts.add, counts.mul, counts.div, counts.neg, counts.trig, counts.sqrt
+        "{}\n\nGenerated straight-line code: {} operations ({} add/sub, {} mul, {} div, {} neg, {} sin/cos, {} sqrt), \
+         {} of them as multiply-adds `a·b ± c` (fused, one rounding, with the crate feature `fma`).",
+        f.doc, counts.total(), counts.add, counts.mul, counts.div, counts.neg, counts.trig, counts.sqrt,
+        fusion.count()
     );
     let doc_lines = doc.lines().map(|l| format!(" {l}"));
     if parts == 1 {
@@ -400,5 +456,50 @@ pub fn function_file(f: &Function, p: Precision) -> String {
         #item
     };
     let parsed: syn::File = syn::parse2(file).expect("the emitter produces valid Rust");
-    prettyplease::unparse(&parsed)
+    compact_declarations(&prettyplease::unparse(&parsed))
+}
+
+/// prettyplease writes a tuple declaration one element per line (`let (\n x1,\n …): (\n f64,\n …);`):
+/// joined here into lines of at most 100 characters, which keeps the files a third of the size.
+fn compact_declarations(source: &str) -> String {
+    let mut out = String::with_capacity(source.len());
+    let mut lines = source.lines().peekable();
+    while let Some(line) = lines.next() {
+        let indent = &line[..line.len() - line.trim_start().len()];
+        if line.trim_start() != "let (" {
+            out.push_str(line);
+            out.push('\n');
+            continue;
+        }
+        // Items up to `): (`, then types up to `);`.
+        let mut names = Vec::new();
+        let mut types = Vec::new();
+        let mut in_types = false;
+        for item in lines.by_ref() {
+            match item.trim() {
+                "): (" => in_types = true,
+                ");" => break,
+                x if in_types => types.push(x.trim_end_matches(',').to_string()),
+                x => names.push(x.trim_end_matches(',').to_string()),
+            }
+        }
+        let wrap = |items: &[String], open: &str, close: &str, out: &mut String| {
+            let mut current = format!("{indent}{open}");
+            for (k, item) in items.iter().enumerate() {
+                let piece = if k + 1 < items.len() { format!("{item}, ") } else { item.clone() };
+                if current.len() + piece.len() > 100 && current.trim() != open.trim() {
+                    out.push_str(current.trim_end());
+                    out.push('\n');
+                    current = format!("{indent}    ");
+                }
+                current.push_str(&piece);
+            }
+            current.push_str(close);
+            out.push_str(&current);
+            out.push('\n');
+        };
+        wrap(&names, "let (", "): (", &mut out);
+        wrap(&types, "    ", ");", &mut out);
+    }
+    out
 }
