@@ -7,7 +7,8 @@
 #
 # Environment: BENCH_COMPARE_ROUNDS (timing rounds, default 5), BENCH_COMPARE_JOBS (parallel builds
 # and callgrind runs, default nproc), BENCH_COMPARE_NO_CALLGRIND=1 (skip the counts),
-# BENCH_COMPARE_CARGO_EXAMPLE=1 (build time_ours with `cargo build -p benchmarks --example`).
+# BENCH_COMPARE_CARGO_EXAMPLE=1 (build time_ours with `cargo build -p benchmarks --example`),
+# BENCH_COMPARE_NO_BATCH=1 (skip the SIMD batch: its build takes about a minute).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 ROOT=$PWD
@@ -139,6 +140,22 @@ stage rust-native rust_build native native fma
 stage rust-v3 rust_build v3 x86-64-v3 fma
 if [ -z "${BENCH_COMPARE_NO_CALLGRIND:-}" ]; then stage rust-v3-plain rust_build v3-plain x86-64-v3 ""; fi
 
+# 3b. The SIMD batch (features simd + fma, -C target-cpu=native: AVX2 f32x8 lanes where the CPU has
+#     them): benches/examples/time_batch.rs, A_G + dA_G over 4096 environments, f32, one core.
+batch_build() {
+    local td=$OUT/rust-batch
+    RUSTFLAGS="-C target-cpu=native" cargo build --release -p humanoid-dynamics --target-dir "$td" --features simd,fma
+    local rlib=$td/release/libhumanoid_dynamics.rlib
+    if [ ! -x "$td/time_batch" ] || [ "$rlib" -nt "$td/time_batch" ] ||
+        [ benches/examples/time_batch.rs -nt "$td/time_batch" ]; then
+        rustc --edition 2021 --crate-type bin --crate-name time_batch -C opt-level=3 -C codegen-units=16 \
+            -C target-cpu=native -L "dependency=$td/release/deps" --extern "humanoid_dynamics=$rlib" \
+            benches/examples/time_batch.rs -o "$td/time_batch"
+    fi
+    "$td/time_batch" check
+}
+if [ -z "${BENCH_COMPARE_NO_BATCH:-}" ]; then stage batch-build batch_build; else skip batch-build "BENCH_COMPARE_NO_BATCH set"; fi
+
 # 4. CasADi C of our exported graphs (tests/casadi/run.sh checks it against xtask eval and compiles
 #    it with gcc -O3 -march=native -c); copied to casadi-c only where it changed, so that make
 #    recompiles only that.
@@ -222,6 +239,17 @@ timing() {
             fi
         done
     done
+    if ok batch-build; then
+        for r in $(seq 1 "$ROUNDS"); do
+            if "$OUT/rust-batch/time_batch" time > "$RES/batch_r$r.json"; then
+                echo "round $r batch: $(cat "$RES/batch_r$r.json")"
+            else
+                echo "timing failed: batch, round $r"
+                rm -f "$RES/batch_r$r.json"
+                bad=1
+            fi
+        done
+    fi
     cat /proc/loadavg > "$RES/load_after.txt"
     exit $bad
 }

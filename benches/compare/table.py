@@ -243,6 +243,26 @@ def main() -> int:
         out += ["Instructions per call outside the maths library (sin/cos: glibc's libm for CasADi-C and Pinocchio, "
                 "the `libm` crate for ours), and inside it:", "", md_table(xheader, xrows), ""]
 
+    # the SIMD batch (stage batch-build; time_batch.rs): median over rounds, ns per environment
+    batch_rounds = [d for d in (load_json(p) for p in sorted(res.glob("batch_r*.json"))) if d]
+    if batch_rounds:
+        b = {k: statistics.median(r[k] for r in batch_rounds if k in r) for k in batch_rounds[0]}
+        c_two = sum_or_none([ns["casadi"].get(f) for f in ("centroidal_map", "centroidal_map_time_variation")]) \
+            if ns["casadi"] else None
+        c_fused = ns["casadi"].get(fused)
+        brows = []
+        for key, label in (("batch_f32x8", "ours, `batch::f32` (f32x8 lanes, features simd + fma)"),
+                           ("scalar_f32", "ours, loop of `f32::centroidal_map_and_time_variation`"),
+                           ("scalar_f64", "ours, loop of `f64::centroidal_map_and_time_variation`")):
+            x = b.get(key)
+            brows.append([label, fmt_ns(x), fmt_r(div(c_two, x)), fmt_r(div(c_fused, x))])
+        brows.append(["CasADi-C, `centroidal_map` + `centroidal_map_time_variation` (f64, serial)", fmt_ns(c_two), "1.00",
+                      fmt_r(div(c_fused, c_two))])
+        bheader = ["A_G + dA_G over 4096 environments, one core", "ns per environment",
+                   "throughput vs CasADi-C (2 calls)", "vs CasADi-C (fused graph)"]
+        out += [f"SIMD batch (median of {len(batch_rounds)} rounds; -C target-cpu=native; goal: ≥ 10× the "
+                "per-core throughput of CasADi-C serial):", "", md_table(bheader, brows), ""]
+
     # details
     det = ["## Details", "", "Per-round medians (ns per call):", ""]
     all_f = sorted({f for i in IMPLS for r in rounds[i] for f in r})

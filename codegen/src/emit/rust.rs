@@ -143,8 +143,10 @@ fn operand(f: &Function, id: NodeId, p: Precision) -> TokenStream {
 /// 29 s on the loaded 2-core VM (load 4.6; 22 s with 1 500).
 pub const MAX_STATEMENTS_PER_PART: usize = 8000;
 
-/// The same for the SIMD lane types (`f32x8`, `f64x4`): LLVM's optimisation time on the vector code grows
-/// faster with function size, and the `simd` build already takes about a minute.
+/// The same for the SIMD lane types (`f32x8`, `f64x4`). Measured (load 6–7 on the 2-core VM): 8 000
+/// here made the AVX2 batch (x86-64-v3, `fma`) ~9 % faster (A_G + Ȧ_G, 852 → 779 ns per environment) but
+/// the clean `--features simd` build for the default target (SSE2: every `f32x8` is two registers)
+/// 63 → 100 s, so the SIMD code keeps parts of 1 500.
 pub const MAX_STATEMENTS_PER_PART_SIMD: usize = 1500;
 
 /// Variables declared by one `let` (a tuple pattern) in the emitted functions.
