@@ -317,6 +317,16 @@ class PinFrames:
         return pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED).copy()
 
 
+    def body_placements(self, q: np.ndarray) -> np.ndarray:
+        """Every joint frame's world placement (Pinocchio's oMi: the free flyer = our base, then the joints in
+        order), one row each: rotation row-major (9) and translation (3), as `body_placements`."""
+        pin, model, data = self.pin, self.model, self.data
+        pin.forwardKinematics(model, data, q)
+        self.cache_key = None
+        rows = [np.concatenate([data.oMi[j].rotation.ravel(), data.oMi[j].translation]) for j in range(1, model.njoints)]
+        return np.array(rows)
+
+
 def rel_err(x: np.ndarray, y: np.ndarray) -> float:
     x, y = np.asarray(x, dtype=float).ravel(), np.asarray(y, dtype=float).ravel()
     if x.shape != y.shape or not np.all(np.isfinite(x)):
@@ -364,6 +374,10 @@ def references(g: dict, states: dict, ours: list[dict], pinf: PinFrames | None):
                 row.append(y.reshape(rows, cols) if rows > 1 and cols > 1 else y.ravel())
             refs.append(row)
         return refs, "xtask eval"
+    if name == "body_placements":
+        if pinf is None:
+            raise CheckError(f"{name}: needs Pinocchio (not importable)")
+        return [[pinf.body_placements(states["q"][s])] for s in range(n)], "pinocchio"
     frame, _, what = name.rpartition("_")
     if what in FRAME_SUFFIXES and frame:
         if pinf is None:
