@@ -63,7 +63,9 @@ pub fn write_crate(dir: &Path, spec: &CrateSpec) -> std::io::Result<()> {
         dir.join("OPS.md"),
         format!(
             "# Operation counts of `{}` (generated from `{}`)\n\nLive floating-point operations of each generated \
-             function after simplification and dead-code elimination (the same for f64 and f32).\n\n{}",
+             function after simplification and dead-code elimination (the same for f64 and f32). `multiply-adds`: how \
+             many of the products and sums are written as one `mul_add(a, b, ±c)` (one fused instruction with the \
+             feature `fma`).\n\n{}",
             spec.name,
             spec.source,
             ops::table(spec.functions, casadi)

@@ -1,5 +1,6 @@
 //! The operation-count table of a generated crate (`OPS.md`, also printed by `cargo xtask codegen`).
 
+use super::fusion::fusions;
 use crate::symbolic::Function;
 
 /// Reference op counts of CasADi SX graphs built from Pinocchio's templates, humanoid
@@ -14,13 +15,15 @@ pub const CASADI_HUMANOID: [(&str, usize); 7] = [
     ("center_of_mass", 324),
 ];
 
-/// A Markdown table: function × operation counts (and CasADi's, when given).
+/// A Markdown table: function × operation counts (and CasADi's, when given), with the number of
+/// multiply-adds `a·b ± c` the emitter writes (each one product and one sum of the counts; one
+/// instruction with the generated crate's feature `fma`).
 pub fn table(functions: &[Function], casadi: Option<&[(&str, usize)]>) -> String {
-    let mut s = String::from("| function | total | add/sub | mul | div | neg | sin/cos | sqrt |");
+    let mut s = String::from("| function | total | add/sub | mul | div | neg | sin/cos | sqrt | multiply-adds |");
     if casadi.is_some() {
         s += " CasADi (Pinocchio templates) |";
     }
-    s += "\n|---|---:|---:|---:|---:|---:|---:|---:|";
+    s += "\n|---|---:|---:|---:|---:|---:|---:|---:|---:|";
     if casadi.is_some() {
         s += "---:|";
     }
@@ -28,7 +31,7 @@ pub fn table(functions: &[Function], casadi: Option<&[(&str, usize)]>) -> String
     for f in functions {
         let c = f.op_counts();
         s += &format!(
-            "| `{}` | {} | {} | {} | {} | {} | {} | {} |",
+            "| `{}` | {} | {} | {} | {} | {} | {} | {} | {} |",
             f.name,
             c.total(),
             c.add,
@@ -36,7 +39,8 @@ pub fn table(functions: &[Function], casadi: Option<&[(&str, usize)]>) -> String
             c.div,
             c.neg,
             c.trig,
-            c.sqrt
+            c.sqrt,
+            fusions(f, &f.live()).count()
         );
         if let Some(reference) = casadi {
             match reference.iter().find(|(n, _)| *n == f.name) {

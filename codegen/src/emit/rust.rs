@@ -139,9 +139,13 @@ fn operand(f: &Function, id: NodeId, p: Precision) -> TokenStream {
 /// and a load per carried value (A_G split in two at 1 500 carried 272 values, ~30 % of its stack
 /// traffic), so splitting costs instructions: unsplit against 1 500 per part, A_G 4 826 vs 5 323,
 /// Ȧ_G 11 729 vs 13 532, ABA 9 265 vs 10 945 per call. The humanoid's largest function (the fused
-/// A_G + Ȧ_G, ~6 500 statements) stays whole at this limit; the crate's clean release build took
-/// 29 s on the loaded 2-core VM (load 4.6; 22 s with 1 500).
+/// A_G + Ȧ_G, ~6 500 statements) stays whole at this limit. For x86 without AVX the functions
+/// are emitted in parts as well (see [`function_item`]), so the default `x86_64` build compiles
+/// those.
 pub const MAX_STATEMENTS_PER_PART: usize = 8000;
+
+/// The same for x86 targets without AVX (see [`function_item`]).
+pub const MAX_STATEMENTS_PER_PART_SSE: usize = 1500;
 
 /// The same for the SIMD lane types (`f32x8`, `f64x4`). Measured (load 6–7 on the 2-core VM): 8 000
 /// here made the AVX2 batch (x86-64-v3, `fma`) ~9 % faster (A_G + Ȧ_G, 852 → 779 ns per environment) but
@@ -207,17 +211,50 @@ fn output_write(out: &crate::symbolic::Output, k: usize, value: TokenStream) -> 
 }
 
 /// The function as Rust items: the public function and, when it is long, its parts.
+///
+/// Scalar functions longer than [`MAX_STATEMENTS_PER_PART_SSE`] come twice, selected by `cfg`: whole
+/// (up to [`MAX_STATEMENTS_PER_PART`]) for every target but x86 without AVX, and in parts of
+/// [`MAX_STATEMENTS_PER_PART_SSE`] for x86 without AVX (the default `x86_64` target: 16 registers
+/// and two-operand SSE instructions, where LLVM spills more in the long functions). Measured with
+/// callgrind, default x86-64 target: whole Ȧ_G 20 231 instructions per call against 17 662 in parts,
+/// the fused A_G + Ȧ_G 22 494 against 20 692, A_G 6 830 against 6 585; with `-C target-cpu=x86-64-v3`
+/// and `fma` the other way round (A_G 4 632 whole against 5 355 in parts, Ȧ_G 12 505 against 13 501,
+/// ABA 9 311 against 10 820). Only one of the two is compiled.
 pub fn function_item(f: &Function, p: Precision) -> TokenStream {
+    if p.is_simd() {
+        return split_item(f, p, MAX_STATEMENTS_PER_PART_SIMD);
+    }
+    let whole = split_item(f, p, MAX_STATEMENTS_PER_PART);
+    let parts = split_item(f, p, MAX_STATEMENTS_PER_PART_SSE);
+    if whole.to_string() == parts.to_string() {
+        return whole;
+    }
+    let name = ident(&f.name);
+    quote! {
+        /// The function whole (every target but x86 without AVX).
+        #[cfg(not(all(any(target_arch = "x86", target_arch = "x86_64"), not(target_feature = "avx"))))]
+        mod whole {
+            #whole
+        }
+        #[cfg(not(all(any(target_arch = "x86", target_arch = "x86_64"), not(target_feature = "avx"))))]
+        pub use whole::#name;
+        /// The function in parts (x86 without AVX: fewer spills there).
+        #[cfg(all(any(target_arch = "x86", target_arch = "x86_64"), not(target_feature = "avx")))]
+        mod in_parts {
+            #parts
+        }
+        #[cfg(all(any(target_arch = "x86", target_arch = "x86_64"), not(target_feature = "avx")))]
+        pub use in_parts::#name;
+    }
+}
+
+/// [`function_item`] with at most `max_per_part` statements per emitted function.
+fn split_item(f: &Function, p: Precision, max_per_part: usize) -> TokenStream {
     let t = p.type_tokens();
     let live = f.live();
     let nodes = f.graph.nodes();
     let fusion = fusions(f, &live);
     let operations = schedule(f, &live, &fusion);
-    let max_per_part = if p.is_simd() {
-        MAX_STATEMENTS_PER_PART_SIMD
-    } else {
-        MAX_STATEMENTS_PER_PART
-    };
     let part_of_position = split_parts(f, &fusion, &operations, max_per_part);
     let parts = part_of_position.last().map_or(1, |p| p + 1);
     let mut part_of = vec![usize::MAX; nodes.len()];
