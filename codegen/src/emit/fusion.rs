@@ -10,9 +10,11 @@
 
 use crate::symbolic::{Function, Node, NodeId};
 
-/// One fused multiply-add: `sign_product · a · b + sign_addend · c`.
+/// One fused multiply-add: `sign_product · a · b + sign_addend · c`, where `product` is the node `a · b`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct MulAdd {
+    /// The product node `a · b` (emitted too: the unfused build adds it, the fused one leaves it dead).
+    pub product: NodeId,
     /// First factor.
     pub a: NodeId,
     /// Second factor.
@@ -30,14 +32,19 @@ pub struct MulAdd {
 pub struct Fusions {
     /// Per node: the multiply-add it is emitted as (additions and subtractions only).
     pub mul_add: Vec<Option<MulAdd>>,
-    /// Per node: whether it is a product that every user fuses (so it is not emitted).
+    /// Per node: whether it is a product that every user fuses and that is not emitted on its own
+    /// (see [`fusions`]'s `keep_products`).
     pub fused_away: Vec<bool>,
+    /// Whether the fused products are emitted as variables of their own (then read by the
+    /// multiply-adds as `product`).
+    pub keep_products: bool,
 }
 
 impl Fusions {
     /// The operand nodes the emitted statement of `id` reads: the multiply-add's three, else the node's own.
     pub fn operands(&self, f: &Function, id: usize) -> Vec<NodeId> {
         match self.mul_add[id] {
+            Some(m) if self.keep_products => vec![m.product, m.a, m.b, m.c],
             Some(m) => vec![m.a, m.b, m.c],
             None => f.graph.node(id as NodeId).operands().collect(),
         }
@@ -48,8 +55,10 @@ impl Fusions {
     }
 }
 
-/// Decides the fusions of `f` (live nodes only; `live` is `f.live()`).
-pub fn fusions(f: &Function, live: &[bool]) -> Fusions {
+/// Decides the fusions of `f` (live nodes only; `live` is `f.live()`). With `keep_products`, every
+/// fused product is still emitted where the graph computes it (the default build adds it; the fused
+/// build leaves it dead); without, the products exist only inside the multiply-adds.
+pub fn fusions(f: &Function, live: &[bool], keep_products: bool) -> Fusions {
     let nodes = f.graph.nodes();
     let n = nodes.len();
     let is_sum = |node: &Node| matches!(node, Node::Add(..) | Node::Sub(..));
@@ -111,6 +120,7 @@ pub fn fusions(f: &Function, live: &[bool]) -> Fusions {
         let m = m as NodeId;
         mul_add[i] = Some(match *node {
             Node::Add(x, y) => MulAdd {
+                product: m,
                 a,
                 b,
                 c: if x == m { y } else { x },
@@ -118,6 +128,7 @@ pub fn fusions(f: &Function, live: &[bool]) -> Fusions {
                 negate_addend: false,
             },
             Node::Sub(x, y) if x == m => MulAdd {
+                product: m,
                 a,
                 b,
                 c: y,
@@ -125,6 +136,7 @@ pub fn fusions(f: &Function, live: &[bool]) -> Fusions {
                 negate_addend: true,
             },
             Node::Sub(x, _) => MulAdd {
+                product: m,
                 a,
                 b,
                 c: x,
@@ -134,9 +146,13 @@ pub fn fusions(f: &Function, live: &[bool]) -> Fusions {
             _ => unreachable!("only sums choose a product"),
         });
     }
+    if keep_products {
+        candidate.iter_mut().for_each(|c| *c = false);
+    }
     Fusions {
         mul_add,
         fused_away: candidate,
+        keep_products,
     }
 }
 
@@ -168,7 +184,7 @@ mod tests {
     #[test]
     fn sums_of_products_fuse_and_the_product_disappears() {
         let f = function(|x| vec![x[0] * x[1] + x[2], x[2] - x[0] * x[3], x[1] * x[3] - x[0]]);
-        let fu = fusions(&f, &f.live());
+        let fu = fusions(&f, &f.live(), false);
         assert_eq!(fu.count(), 3);
         assert_eq!(fu.fused_away.iter().filter(|&&b| b).count(), 3);
         let signs: Vec<(bool, bool)> = f.outputs[0]
@@ -190,7 +206,7 @@ mod tests {
             let r = x[1] * x[2];
             vec![p + x[3], p, r + x[0], r * x[3]]
         });
-        let fu = fusions(&f, &f.live());
+        let fu = fusions(&f, &f.live(), false);
         assert_eq!(fu.count(), 0);
         assert!(!fu.fused_away.iter().any(|&b| b));
     }
@@ -201,7 +217,7 @@ mod tests {
             let p = x[0] * x[1];
             vec![p + x[2], x[3] - p]
         });
-        let fu = fusions(&f, &f.live());
+        let fu = fusions(&f, &f.live(), false);
         assert_eq!(fu.count(), 2);
         assert_eq!(fu.fused_away.iter().filter(|&&b| b).count(), 1);
     }
@@ -213,7 +229,7 @@ mod tests {
             let r = x[2] * x[3];
             vec![p + r]
         });
-        let fu = fusions(&f, &f.live());
+        let fu = fusions(&f, &f.live(), false);
         let m = fu.mul_add[f.outputs[0].nodes[0] as usize].expect("fused");
         assert_eq!(m.c, f.graph.nodes().iter().position(|n| matches!(n, Node::Mul(..))).unwrap() as NodeId);
         assert_eq!(fu.fused_away.iter().filter(|&&b| b).count(), 1);

@@ -40,7 +40,7 @@ pub fn table(functions: &[Function], casadi: Option<&[(&str, usize)]>) -> String
             c.neg,
             c.trig,
             c.sqrt,
-            fusions(f, &f.live()).count()
+            fusions(f, &f.live(), false).count()
         );
         if let Some(reference) = casadi {
             match reference.iter().find(|(n, _)| *n == f.name) {

@@ -95,10 +95,11 @@ impl Precision {
             }
         }
     }
-    /// `a·b + c` through the generated crate's `mul_add` module (fused with its feature `fma`).
-    fn mul_add(&self, a: TokenStream, b: TokenStream, c: TokenStream) -> TokenStream {
+    /// `a·b + c` through the generated crate's `mul_add` module: `product + c` by default (`product`
+    /// is the variable holding `a·b`), fused from `a`, `b`, `c` with its feature `fma`.
+    fn mul_add(&self, product: TokenStream, a: TokenStream, b: TokenStream, c: TokenStream) -> TokenStream {
         let name = ident(self.type_name());
-        quote!(crate::mul_add::#name(#a, #b, #c))
+        quote!(crate::mul_add::#name(#product, #a, #b, #c))
     }
     /// `(sin a, cos a)` from one argument reduction.
     fn sincos(&self, a: TokenStream) -> TokenStream {
@@ -157,13 +158,21 @@ pub const MAX_STATEMENTS_PER_PART_SIMD: usize = 1500;
 const DECLARATIONS_PER_LET: usize = 256;
 
 /// The Rust expression of one operation node, or of the multiply-add it is emitted as.
-fn expression(f: &Function, node: Node, fused: Option<MulAdd>, p: Precision) -> TokenStream {
+fn expression(f: &Function, node: Node, fused: Option<MulAdd>, keep_products: bool, p: Precision) -> TokenStream {
     let o = |a: NodeId| operand(f, a, p);
     if let Some(m) = fused {
         let (a, b, c) = (o(m.a), o(m.b), o(m.c));
         let a = if m.negate_product { quote!(-#a) } else { a };
+        let product = match (keep_products, m.negate_product) {
+            (true, false) => o(m.product),
+            (true, true) => {
+                let product = o(m.product);
+                quote!(-#product)
+            }
+            (false, _) => quote!(#a * #b),
+        };
         let c = if m.negate_addend { quote!(-#c) } else { c };
-        return p.mul_add(a, b, c);
+        return p.mul_add(product, a, b, c);
     }
     match node {
         Node::Neg(a) => {
@@ -222,10 +231,10 @@ fn output_write(out: &crate::symbolic::Output, k: usize, value: TokenStream) -> 
 /// ABA 9 311 against 10 820). Only one of the two is compiled.
 pub fn function_item(f: &Function, p: Precision) -> TokenStream {
     if p.is_simd() {
-        return split_item(f, p, MAX_STATEMENTS_PER_PART_SIMD);
+        return split_item(f, p, MAX_STATEMENTS_PER_PART_SIMD, false);
     }
-    let whole = split_item(f, p, MAX_STATEMENTS_PER_PART);
-    let parts = split_item(f, p, MAX_STATEMENTS_PER_PART_SSE);
+    let whole = split_item(f, p, MAX_STATEMENTS_PER_PART, false);
+    let parts = split_item(f, p, MAX_STATEMENTS_PER_PART_SSE, true);
     if whole.to_string() == parts.to_string() {
         return whole;
     }
@@ -248,12 +257,13 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
     }
 }
 
-/// [`function_item`] with at most `max_per_part` statements per emitted function.
-fn split_item(f: &Function, p: Precision, max_per_part: usize) -> TokenStream {
+/// [`function_item`] with at most `max_per_part` statements per emitted function; `keep_products`:
+/// see [`super::fusion::fusions`].
+fn split_item(f: &Function, p: Precision, max_per_part: usize, keep_products: bool) -> TokenStream {
     let t = p.type_tokens();
     let live = f.live();
     let nodes = f.graph.nodes();
-    let fusion = fusions(f, &live);
+    let fusion = fusions(f, &live, keep_products);
     let operations = schedule(f, &live, &fusion);
     let part_of_position = split_parts(f, &fusion, &operations, max_per_part);
     let parts = part_of_position.last().map_or(1, |p| p + 1);
@@ -389,7 +399,7 @@ fn split_item(f: &Function, p: Precision, max_per_part: usize) -> TokenStream {
                     continue;
                 }
                 let var = ident(&format!("x{i}"));
-                let expr = expression(f, nodes[i], fusion.mul_add[i], p);
+                let expr = expression(f, nodes[i], fusion.mul_add[i], fusion.keep_products, p);
                 statements.push(quote!(#var = #expr;));
                 declared.push(var);
                 statements.extend(writes_of_node.get(&i).into_iter().flatten().cloned());
@@ -440,7 +450,9 @@ fn split_item(f: &Function, p: Precision, max_per_part: usize) -> TokenStream {
         let part = &part_names[k];
         let body = &bodies[k];
         let len = Literal::usize_unsuffixed(carried[k].len());
-        let inputs = (0..k).map(|j| {
+        // Only the earlier parts that hand values on (a part can hand on nothing: a cut where no
+        // value is live across it).
+        let inputs = (0..k).filter(|&j| !carried[j].is_empty()).map(|j| {
             let (from, len) = (carried_name(j), Literal::usize_unsuffixed(carried[j].len()));
             quote!(#from: &[#t; #len])
         });
@@ -455,7 +467,7 @@ fn split_item(f: &Function, p: Precision, max_per_part: usize) -> TokenStream {
     });
     let calls = (0..parts).map(|k| {
         let (part, result) = (&part_names[k], carried_name(k));
-        let earlier = (0..k).map(|j| {
+        let earlier = (0..k).filter(|&j| !carried[j].is_empty()).map(|j| {
             let from = carried_name(j);
             quote!(&#from)
         });

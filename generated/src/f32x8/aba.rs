@@ -274,10 +274,11 @@ fn aba_part_0(
     x74 = q[3] * q[3];
     x78 = q[3] * q[5];
     x79 = q[4] * q[5];
-    x98 = crate::mul_add::f32x8(-q[4], q[6], x78);
-    x100 = crate::mul_add::f32x8(q[3], q[6], x79);
-    x102 = crate::mul_add::f32x8(q[4], q[4], x74);
+    x98 = crate::mul_add::f32x8(-q[4] * q[6], -q[4], q[6], x78);
+    x100 = crate::mul_add::f32x8(q[3] * q[6], q[3], q[6], x79);
+    x102 = crate::mul_add::f32x8(q[4] * q[4], q[4], q[4], x74);
     x104 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x102,
         -wide::f32x8::splat(2f32),
         x102,
         wide::f32x8::splat(1f32),
@@ -291,10 +292,25 @@ fn aba_part_0(
     x220 = wide::f32x8::splat(0.90630794f32) * x215;
     x221 = wide::f32x8::splat(0.90630794f32) * x216;
     x298 = wide::f32x8::splat(0.96592593f32) * x296;
-    x300 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x295, x298);
+    x300 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x295,
+        wide::f32x8::splat(0.25881866f32),
+        x295,
+        x298,
+    );
     x301 = wide::f32x8::splat(0.96592593f32) * x295;
-    x304 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x296, x301);
-    x306 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x296, -x301);
+    x304 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x296,
+        -wide::f32x8::splat(0.25881866f32),
+        x296,
+        x301,
+    );
+    x306 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x296,
+        wide::f32x8::splat(0.25881866f32),
+        x296,
+        -x301,
+    );
     x410 = wide::f32x8::splat(0.9848077f32) * x408;
     x411 = wide::f32x8::splat(0.9848077f32) * x407;
     x413 = wide::f32x8::splat(0.17364825f32) * x408;
@@ -304,349 +320,824 @@ fn aba_part_0(
     x466 = wide::f32x8::splat(0.90630794f32) * x461;
     x467 = wide::f32x8::splat(0.90630794f32) * x462;
     x526 = wide::f32x8::splat(0.96592593f32) * x524;
-    x528 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x523, x526);
+    x528 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x523,
+        wide::f32x8::splat(0.25881866f32),
+        x523,
+        x526,
+    );
     x529 = wide::f32x8::splat(0.96592593f32) * x523;
-    x532 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x524, x529);
-    x534 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x524, -x529);
+    x532 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x524,
+        -wide::f32x8::splat(0.25881866f32),
+        x524,
+        x529,
+    );
+    x534 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x524,
+        wide::f32x8::splat(0.25881866f32),
+        x524,
+        -x529,
+    );
     x931 = v[5] * wide::f32x8::splat(0.04064892f32);
-    x933 = crate::mul_add::f32x8(-v[4], wide::f32x8::splat(0.85644746f32), x931);
+    x933 = crate::mul_add::f32x8(
+        -v[4] * wide::f32x8::splat(0.85644746f32),
+        -v[4],
+        wide::f32x8::splat(0.85644746f32),
+        x931,
+    );
     x934 = v[3] * wide::f32x8::splat(0.85644746f32);
-    x936 = crate::mul_add::f32x8(-v[5], wide::f32x8::splat(0.08431392f32), x934);
+    x936 = crate::mul_add::f32x8(
+        -v[5] * wide::f32x8::splat(0.08431392f32),
+        -v[5],
+        wide::f32x8::splat(0.08431392f32),
+        x934,
+    );
     x937 = v[4] * wide::f32x8::splat(0.08431392f32);
-    x939 = crate::mul_add::f32x8(-v[3], wide::f32x8::splat(0.04064892f32), x937);
-    x940 = crate::mul_add::f32x8(v[0], wide::f32x8::splat(8.52f32), -x933);
-    x941 = crate::mul_add::f32x8(v[1], wide::f32x8::splat(8.52f32), -x936);
-    x942 = crate::mul_add::f32x8(v[2], wide::f32x8::splat(8.52f32), -x939);
+    x939 = crate::mul_add::f32x8(
+        -v[3] * wide::f32x8::splat(0.04064892f32),
+        -v[3],
+        wide::f32x8::splat(0.04064892f32),
+        x937,
+    );
+    x940 = crate::mul_add::f32x8(
+        v[0] * wide::f32x8::splat(8.52f32),
+        v[0],
+        wide::f32x8::splat(8.52f32),
+        -x933,
+    );
+    x941 = crate::mul_add::f32x8(
+        v[1] * wide::f32x8::splat(8.52f32),
+        v[1],
+        wide::f32x8::splat(8.52f32),
+        -x936,
+    );
+    x942 = crate::mul_add::f32x8(
+        v[2] * wide::f32x8::splat(8.52f32),
+        v[2],
+        wide::f32x8::splat(8.52f32),
+        -x939,
+    );
     x943 = v[3] * wide::f32x8::splat(0.23716074f32);
-    x947 = crate::mul_add::f32x8(-v[4], wide::f32x8::splat(0.0004022617f32), x943);
-    x951 = crate::mul_add::f32x8(-v[5], wide::f32x8::splat(0.008475404f32), x947);
+    x947 = crate::mul_add::f32x8(
+        -v[4] * wide::f32x8::splat(0.0004022617f32),
+        -v[4],
+        wide::f32x8::splat(0.0004022617f32),
+        x943,
+    );
+    x951 = crate::mul_add::f32x8(
+        -v[5] * wide::f32x8::splat(0.008475404f32),
+        -v[5],
+        wide::f32x8::splat(0.008475404f32),
+        x947,
+    );
     x952 = v[3] * wide::f32x8::splat(0.0004022617f32);
-    x955 = crate::mul_add::f32x8(v[4], wide::f32x8::splat(0.18987618f32), -x952);
-    x959 = crate::mul_add::f32x8(-v[5], wide::f32x8::splat(0.0040861107f32), x955);
+    x955 = crate::mul_add::f32x8(
+        v[4] * wide::f32x8::splat(0.18987618f32),
+        v[4],
+        wide::f32x8::splat(0.18987618f32),
+        -x952,
+    );
+    x959 = crate::mul_add::f32x8(
+        -v[5] * wide::f32x8::splat(0.0040861107f32),
+        -v[5],
+        wide::f32x8::splat(0.0040861107f32),
+        x955,
+    );
     x960 = v[3] * wide::f32x8::splat(0.008475404f32);
-    x964 = crate::mul_add::f32x8(v[4], wide::f32x8::splat(0.0040861107f32), x960);
-    x967 = crate::mul_add::f32x8(v[5], wide::f32x8::splat(0.08090331f32), -x964);
+    x964 = crate::mul_add::f32x8(
+        v[4] * wide::f32x8::splat(0.0040861107f32),
+        v[4],
+        wide::f32x8::splat(0.0040861107f32),
+        x960,
+    );
+    x967 = crate::mul_add::f32x8(
+        v[5] * wide::f32x8::splat(0.08090331f32),
+        v[5],
+        wide::f32x8::splat(0.08090331f32),
+        -x964,
+    );
     x968 = v[2] * wide::f32x8::splat(0.04064892f32);
-    x970 = crate::mul_add::f32x8(-v[1], wide::f32x8::splat(0.85644746f32), x968);
+    x970 = crate::mul_add::f32x8(
+        -v[1] * wide::f32x8::splat(0.85644746f32),
+        -v[1],
+        wide::f32x8::splat(0.85644746f32),
+        x968,
+    );
     x971 = v[0] * wide::f32x8::splat(0.85644746f32);
-    x973 = crate::mul_add::f32x8(-v[2], wide::f32x8::splat(0.08431392f32), x971);
+    x973 = crate::mul_add::f32x8(
+        -v[2] * wide::f32x8::splat(0.08431392f32),
+        -v[2],
+        wide::f32x8::splat(0.08431392f32),
+        x971,
+    );
     x974 = v[1] * wide::f32x8::splat(0.08431392f32);
-    x976 = crate::mul_add::f32x8(-v[0], wide::f32x8::splat(0.04064892f32), x974);
+    x976 = crate::mul_add::f32x8(
+        -v[0] * wide::f32x8::splat(0.04064892f32),
+        -v[0],
+        wide::f32x8::splat(0.04064892f32),
+        x974,
+    );
     x977 = x951 + x970;
     x978 = x959 + x973;
     x979 = x967 + x976;
     x980 = v[4] * x942;
-    x982 = crate::mul_add::f32x8(-v[5], x941, x980);
+    x982 = crate::mul_add::f32x8(-v[5] * x941, -v[5], x941, x980);
     x983 = v[5] * x940;
-    x985 = crate::mul_add::f32x8(-v[3], x942, x983);
+    x985 = crate::mul_add::f32x8(-v[3] * x942, -v[3], x942, x983);
     x986 = v[3] * x941;
-    x988 = crate::mul_add::f32x8(-v[4], x940, x986);
+    x988 = crate::mul_add::f32x8(-v[4] * x940, -v[4], x940, x986);
     x989 = v[4] * x979;
-    x991 = crate::mul_add::f32x8(-v[5], x978, x989);
+    x991 = crate::mul_add::f32x8(-v[5] * x978, -v[5], x978, x989);
     x992 = v[5] * x977;
-    x994 = crate::mul_add::f32x8(-v[3], x979, x992);
+    x994 = crate::mul_add::f32x8(-v[3] * x979, -v[3], x979, x992);
     x995 = v[3] * x978;
-    x997 = crate::mul_add::f32x8(-v[4], x977, x995);
+    x997 = crate::mul_add::f32x8(-v[4] * x977, -v[4], x977, x995);
     x998 = v[1] * x942;
-    x1000 = crate::mul_add::f32x8(-v[2], x941, x998);
+    x1000 = crate::mul_add::f32x8(-v[2] * x941, -v[2], x941, x998);
     x1001 = v[2] * x940;
-    x1003 = crate::mul_add::f32x8(-v[0], x942, x1001);
+    x1003 = crate::mul_add::f32x8(-v[0] * x942, -v[0], x942, x1001);
     x1004 = v[0] * x941;
-    x1006 = crate::mul_add::f32x8(-v[1], x940, x1004);
+    x1006 = crate::mul_add::f32x8(-v[1] * x940, -v[1], x940, x1004);
     x1007 = x991 + x1000;
     x1008 = x994 + x1003;
     x1009 = x997 + x1006;
     x1024 = v[5] * wide::f32x8::splat(0.082f32);
-    x1028 = crate::mul_add::f32x8(v[4], wide::f32x8::splat(0.05735f32), -x1024);
+    x1028 = crate::mul_add::f32x8(
+        v[4] * wide::f32x8::splat(0.05735f32),
+        v[4],
+        wide::f32x8::splat(0.05735f32),
+        -x1024,
+    );
     x1029 = v[3] * wide::f32x8::splat(0.05735f32);
-    x1033 = crate::mul_add::f32x8(v[5], wide::f32x8::splat(0.00565f32), -x1029);
+    x1033 = crate::mul_add::f32x8(
+        v[5] * wide::f32x8::splat(0.00565f32),
+        v[5],
+        wide::f32x8::splat(0.00565f32),
+        -x1029,
+    );
     x1034 = v[4] * wide::f32x8::splat(0.00565f32);
-    x1038 = crate::mul_add::f32x8(v[3], wide::f32x8::splat(0.082f32), -x1034);
+    x1038 = crate::mul_add::f32x8(
+        v[3] * wide::f32x8::splat(0.082f32),
+        v[3],
+        wide::f32x8::splat(0.082f32),
+        -x1034,
+    );
     x1039 = v[0] - x1028;
     x1040 = v[1] - x1033;
     x1041 = v[2] - x1038;
     x1042 = x115 * x1039;
-    x1044 = crate::mul_add::f32x8(x112, x1040, x1042);
-    x1046 = crate::mul_add::f32x8(x118, x1041, x1044);
+    x1044 = crate::mul_add::f32x8(x112 * x1040, x112, x1040, x1042);
+    x1046 = crate::mul_add::f32x8(x118 * x1041, x118, x1041, x1044);
     x1047 = x116 * x1039;
-    x1050 = crate::mul_add::f32x8(x113, x1040, -x1047);
-    x1053 = crate::mul_add::f32x8(-x119, x1041, x1050);
+    x1050 = crate::mul_add::f32x8(x113 * x1040, x113, x1040, -x1047);
+    x1053 = crate::mul_add::f32x8(-x119 * x1041, -x119, x1041, x1050);
     x1054 = wide::f32x8::splat(0.17364825f32) * x1039;
-    x1057 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x1041, -x1054);
+    x1057 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1041,
+        wide::f32x8::splat(0.9848077f32),
+        x1041,
+        -x1054,
+    );
     x1058 = v[3] * x115;
-    x1060 = crate::mul_add::f32x8(v[4], x112, x1058);
-    x1062 = crate::mul_add::f32x8(v[5], x118, x1060);
+    x1060 = crate::mul_add::f32x8(v[4] * x112, v[4], x112, x1058);
+    x1062 = crate::mul_add::f32x8(v[5] * x118, v[5], x118, x1060);
     x1063 = v[3] * x116;
-    x1066 = crate::mul_add::f32x8(v[4], x113, -x1063);
-    x1069 = crate::mul_add::f32x8(-v[5], x119, x1066);
+    x1066 = crate::mul_add::f32x8(v[4] * x113, v[4], x113, -x1063);
+    x1069 = crate::mul_add::f32x8(-v[5] * x119, -v[5], x119, x1066);
     x1070 = v[3] * wide::f32x8::splat(0.17364825f32);
-    x1073 = crate::mul_add::f32x8(v[5], wide::f32x8::splat(0.9848077f32), -x1070);
+    x1073 = crate::mul_add::f32x8(
+        v[5] * wide::f32x8::splat(0.9848077f32),
+        v[5],
+        wide::f32x8::splat(0.9848077f32),
+        -x1070,
+    );
     x1074 = v[6] + x1073;
     x1075 = v[6] * x1053;
     x1076 = v[6] * x1046;
     x1078 = v[6] * x1069;
     x1079 = v[6] * x1062;
     x1084 = wide::f32x8::splat(0.00003044268f32) * x1074;
-    x1088 = crate::mul_add::f32x8(x1069, wide::f32x8::splat(0.053350795f32), x1084);
+    x1088 = crate::mul_add::f32x8(
+        x1069 * wide::f32x8::splat(0.053350795f32),
+        x1069,
+        wide::f32x8::splat(0.053350795f32),
+        x1084,
+    );
     x1089 = x1062 * wide::f32x8::splat(0.053350795f32);
-    x1094 = crate::mul_add::f32x8(x1074, wide::f32x8::splat(0.05483234f32), -x1089);
+    x1094 = crate::mul_add::f32x8(
+        x1074 * wide::f32x8::splat(0.05483234f32),
+        x1074,
+        wide::f32x8::splat(0.05483234f32),
+        -x1089,
+    );
     x1095 = x1069 * wide::f32x8::splat(0.05483234f32);
-    x1098 = crate::mul_add::f32x8(wide::f32x8::splat(0.00003044268f32), x1062, x1095);
-    x1100 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x1046, -x1088);
-    x1101 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x1053, -x1094);
-    x1102 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x1057, x1098);
+    x1098 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00003044268f32) * x1062,
+        wide::f32x8::splat(0.00003044268f32),
+        x1062,
+        x1095,
+    );
+    x1100 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x1046,
+        wide::f32x8::splat(0.84563f32),
+        x1046,
+        -x1088,
+    );
+    x1101 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x1053,
+        wide::f32x8::splat(0.84563f32),
+        x1053,
+        -x1094,
+    );
+    x1102 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x1057,
+        wide::f32x8::splat(0.84563f32),
+        x1057,
+        x1098,
+    );
     x1103 = wide::f32x8::splat(0.0042221034f32) * x1062;
-    x1105 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000019739643f32), x1069, x1103);
-    x1109 = crate::mul_add::f32x8(-x1074, wide::f32x8::splat(0.0034593723f32), x1105);
+    x1105 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000019739643f32) * x1069,
+        wide::f32x8::splat(0.0000019739643f32),
+        x1069,
+        x1103,
+    );
+    x1109 = crate::mul_add::f32x8(
+        -x1074 * wide::f32x8::splat(0.0034593723f32),
+        -x1074,
+        wide::f32x8::splat(0.0034593723f32),
+        x1105,
+    );
     x1110 = wide::f32x8::splat(0.0000019739643f32) * x1062;
-    x1112 = crate::mul_add::f32x8(wide::f32x8::splat(0.007800443f32), x1069, x1110);
-    x1114 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000019206286f32), x1074, x1112);
+    x1112 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.007800443f32) * x1069,
+        wide::f32x8::splat(0.007800443f32),
+        x1069,
+        x1110,
+    );
+    x1114 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000019206286f32) * x1074,
+        wide::f32x8::splat(0.0000019206286f32),
+        x1074,
+        x1112,
+    );
     x1115 = x1062 * wide::f32x8::splat(0.0034593723f32);
-    x1118 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000019206286f32), x1069, -x1115);
-    x1120 = crate::mul_add::f32x8(wide::f32x8::splat(0.0044345427f32), x1074, x1118);
+    x1118 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000019206286f32) * x1069,
+        wide::f32x8::splat(0.0000019206286f32),
+        x1069,
+        -x1115,
+    );
+    x1120 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0044345427f32) * x1074,
+        wide::f32x8::splat(0.0044345427f32),
+        x1074,
+        x1118,
+    );
     x1121 = wide::f32x8::splat(0.00003044268f32) * x1057;
-    x1124 = crate::mul_add::f32x8(x1053, wide::f32x8::splat(0.053350795f32), x1121);
+    x1124 = crate::mul_add::f32x8(
+        x1053 * wide::f32x8::splat(0.053350795f32),
+        x1053,
+        wide::f32x8::splat(0.053350795f32),
+        x1121,
+    );
     x1125 = x1046 * wide::f32x8::splat(0.053350795f32);
-    x1129 = crate::mul_add::f32x8(x1057, wide::f32x8::splat(0.05483234f32), -x1125);
+    x1129 = crate::mul_add::f32x8(
+        x1057 * wide::f32x8::splat(0.05483234f32),
+        x1057,
+        wide::f32x8::splat(0.05483234f32),
+        -x1125,
+    );
     x1130 = x1053 * wide::f32x8::splat(0.05483234f32);
-    x1133 = crate::mul_add::f32x8(wide::f32x8::splat(0.00003044268f32), x1046, x1130);
+    x1133 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00003044268f32) * x1046,
+        wide::f32x8::splat(0.00003044268f32),
+        x1046,
+        x1130,
+    );
     x1135 = x1109 + x1124;
     x1136 = x1114 + x1129;
     x1137 = x1120 - x1133;
     x1138 = x1069 * x1102;
-    x1140 = crate::mul_add::f32x8(-x1074, x1101, x1138);
+    x1140 = crate::mul_add::f32x8(-x1074 * x1101, -x1074, x1101, x1138);
     x1141 = x1074 * x1100;
-    x1143 = crate::mul_add::f32x8(-x1062, x1102, x1141);
+    x1143 = crate::mul_add::f32x8(-x1062 * x1102, -x1062, x1102, x1141);
     x1144 = x1062 * x1101;
-    x1146 = crate::mul_add::f32x8(-x1069, x1100, x1144);
+    x1146 = crate::mul_add::f32x8(-x1069 * x1100, -x1069, x1100, x1144);
     x1147 = x1069 * x1137;
-    x1149 = crate::mul_add::f32x8(-x1074, x1136, x1147);
+    x1149 = crate::mul_add::f32x8(-x1074 * x1136, -x1074, x1136, x1147);
     x1150 = x1074 * x1135;
-    x1152 = crate::mul_add::f32x8(-x1062, x1137, x1150);
+    x1152 = crate::mul_add::f32x8(-x1062 * x1137, -x1062, x1137, x1150);
     x1153 = x1062 * x1136;
-    x1155 = crate::mul_add::f32x8(-x1069, x1135, x1153);
+    x1155 = crate::mul_add::f32x8(-x1069 * x1135, -x1069, x1135, x1153);
     x1156 = x1053 * x1102;
-    x1158 = crate::mul_add::f32x8(-x1057, x1101, x1156);
+    x1158 = crate::mul_add::f32x8(-x1057 * x1101, -x1057, x1101, x1156);
     x1159 = x1057 * x1100;
-    x1161 = crate::mul_add::f32x8(-x1046, x1102, x1159);
+    x1161 = crate::mul_add::f32x8(-x1046 * x1102, -x1046, x1102, x1159);
     x1162 = x1046 * x1101;
-    x1164 = crate::mul_add::f32x8(-x1053, x1100, x1162);
+    x1164 = crate::mul_add::f32x8(-x1053 * x1100, -x1053, x1100, x1162);
     x1165 = x1149 + x1158;
     x1166 = x1152 + x1161;
     x1167 = x1155 + x1164;
     x1181 = wide::f32x8::splat(0.07499f32) * x1062;
-    x1185 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x1074, -x1181);
-    x1188 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07499f32), x1069, x1046);
+    x1185 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x1074,
+        wide::f32x8::splat(0.06435f32),
+        x1074,
+        -x1181,
+    );
+    x1188 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07499f32) * x1069,
+        -wide::f32x8::splat(0.07499f32),
+        x1069,
+        x1046,
+    );
     x1189 = x1053 - x1185;
-    x1190 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x1069, x1057);
+    x1190 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x1069,
+        wide::f32x8::splat(0.06435f32),
+        x1069,
+        x1057,
+    );
     x1191 = wide::f32x8::splat(0.90630794f32) * x1188;
-    x1194 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x1190, x1191);
+    x1194 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x1190,
+        -wide::f32x8::splat(0.42261797f32),
+        x1190,
+        x1191,
+    );
     x1195 = x218 * x1188;
-    x1197 = crate::mul_add::f32x8(x216, x1189, x1195);
-    x1199 = crate::mul_add::f32x8(x220, x1190, x1197);
+    x1197 = crate::mul_add::f32x8(x216 * x1189, x216, x1189, x1195);
+    x1199 = crate::mul_add::f32x8(x220 * x1190, x220, x1190, x1197);
     x1200 = x219 * x1188;
-    x1203 = crate::mul_add::f32x8(-x215, x1189, x1200);
-    x1205 = crate::mul_add::f32x8(x221, x1190, x1203);
+    x1203 = crate::mul_add::f32x8(-x215 * x1189, -x215, x1189, x1200);
+    x1205 = crate::mul_add::f32x8(x221 * x1190, x221, x1190, x1203);
     x1206 = wide::f32x8::splat(0.90630794f32) * x1062;
-    x1209 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x1074, x1206);
+    x1209 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x1074,
+        -wide::f32x8::splat(0.42261797f32),
+        x1074,
+        x1206,
+    );
     x1210 = x218 * x1062;
-    x1212 = crate::mul_add::f32x8(x216, x1069, x1210);
-    x1214 = crate::mul_add::f32x8(x220, x1074, x1212);
+    x1212 = crate::mul_add::f32x8(x216 * x1069, x216, x1069, x1210);
+    x1214 = crate::mul_add::f32x8(x220 * x1074, x220, x1074, x1212);
     x1215 = x219 * x1062;
-    x1218 = crate::mul_add::f32x8(-x215, x1069, x1215);
-    x1220 = crate::mul_add::f32x8(x221, x1074, x1218);
+    x1218 = crate::mul_add::f32x8(-x215 * x1069, -x215, x1069, x1215);
+    x1220 = crate::mul_add::f32x8(x221 * x1074, x221, x1074, x1218);
     x1221 = v[7] + x1209;
     x1222 = v[7] * x1205;
     x1223 = v[7] * x1199;
     x1225 = v[7] * x1220;
     x1226 = v[7] * x1214;
     x1231 = wide::f32x8::splat(0.015734596f32) * x1220;
-    x1233 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00022130931f32), x1214, x1231);
+    x1233 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00022130931f32) * x1214,
+        -wide::f32x8::splat(0.00022130931f32),
+        x1214,
+        x1231,
+    );
     x1234 = wide::f32x8::splat(0.00022130931f32) * x1221;
-    x1236 = crate::mul_add::f32x8(-wide::f32x8::splat(0.08126197f32), x1220, x1234);
+    x1236 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.08126197f32) * x1220,
+        -wide::f32x8::splat(0.08126197f32),
+        x1220,
+        x1234,
+    );
     x1237 = wide::f32x8::splat(0.08126197f32) * x1214;
-    x1239 = crate::mul_add::f32x8(-wide::f32x8::splat(0.015734596f32), x1221, x1237);
-    x1240 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x1194, -x1233);
-    x1241 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x1199, -x1236);
-    x1242 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x1205, -x1239);
+    x1239 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.015734596f32) * x1221,
+        -wide::f32x8::splat(0.015734596f32),
+        x1221,
+        x1237,
+    );
+    x1240 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x1194,
+        wide::f32x8::splat(1.20868f32),
+        x1194,
+        -x1233,
+    );
+    x1241 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x1199,
+        wide::f32x8::splat(1.20868f32),
+        x1199,
+        -x1236,
+    );
+    x1242 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x1205,
+        wide::f32x8::splat(1.20868f32),
+        x1205,
+        -x1239,
+    );
     x1243 = wide::f32x8::splat(0.0016049278f32) * x1221;
-    x1247 = crate::mul_add::f32x8(-x1214, wide::f32x8::splat(0.0010578684f32), x1243);
-    x1251 = crate::mul_add::f32x8(-x1220, wide::f32x8::splat(0.000014879068f32), x1247);
+    x1247 = crate::mul_add::f32x8(
+        -x1214 * wide::f32x8::splat(0.0010578684f32),
+        -x1214,
+        wide::f32x8::splat(0.0010578684f32),
+        x1243,
+    );
+    x1251 = crate::mul_add::f32x8(
+        -x1220 * wide::f32x8::splat(0.000014879068f32),
+        -x1220,
+        wide::f32x8::splat(0.000014879068f32),
+        x1247,
+    );
     x1252 = x1221 * wide::f32x8::splat(0.0010578684f32);
-    x1255 = crate::mul_add::f32x8(wide::f32x8::splat(0.0069742957f32), x1214, -x1252);
-    x1259 = crate::mul_add::f32x8(-x1220, wide::f32x8::splat(0.0000028810045f32), x1255);
+    x1255 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0069742957f32) * x1214,
+        wide::f32x8::splat(0.0069742957f32),
+        x1214,
+        -x1252,
+    );
+    x1259 = crate::mul_add::f32x8(
+        -x1220 * wide::f32x8::splat(0.0000028810045f32),
+        -x1220,
+        wide::f32x8::splat(0.0000028810045f32),
+        x1255,
+    );
     x1260 = x1221 * wide::f32x8::splat(0.000014879068f32);
-    x1264 = crate::mul_add::f32x8(x1214, wide::f32x8::splat(0.0000028810045f32), x1260);
-    x1267 = crate::mul_add::f32x8(wide::f32x8::splat(0.0070682922f32), x1220, -x1264);
+    x1264 = crate::mul_add::f32x8(
+        x1214 * wide::f32x8::splat(0.0000028810045f32),
+        x1214,
+        wide::f32x8::splat(0.0000028810045f32),
+        x1260,
+    );
+    x1267 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0070682922f32) * x1220,
+        wide::f32x8::splat(0.0070682922f32),
+        x1220,
+        -x1264,
+    );
     x1268 = wide::f32x8::splat(0.015734596f32) * x1205;
-    x1270 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00022130931f32), x1199, x1268);
+    x1270 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00022130931f32) * x1199,
+        -wide::f32x8::splat(0.00022130931f32),
+        x1199,
+        x1268,
+    );
     x1271 = wide::f32x8::splat(0.00022130931f32) * x1194;
-    x1273 = crate::mul_add::f32x8(-wide::f32x8::splat(0.08126197f32), x1205, x1271);
+    x1273 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.08126197f32) * x1205,
+        -wide::f32x8::splat(0.08126197f32),
+        x1205,
+        x1271,
+    );
     x1274 = wide::f32x8::splat(0.08126197f32) * x1199;
-    x1276 = crate::mul_add::f32x8(-wide::f32x8::splat(0.015734596f32), x1194, x1274);
+    x1276 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.015734596f32) * x1194,
+        -wide::f32x8::splat(0.015734596f32),
+        x1194,
+        x1274,
+    );
     x1277 = x1251 + x1270;
     x1278 = x1259 + x1273;
     x1279 = x1267 + x1276;
     x1280 = x1214 * x1242;
-    x1282 = crate::mul_add::f32x8(-x1220, x1241, x1280);
+    x1282 = crate::mul_add::f32x8(-x1220 * x1241, -x1220, x1241, x1280);
     x1283 = x1220 * x1240;
-    x1285 = crate::mul_add::f32x8(-x1221, x1242, x1283);
+    x1285 = crate::mul_add::f32x8(-x1221 * x1242, -x1221, x1242, x1283);
     x1286 = x1221 * x1241;
-    x1288 = crate::mul_add::f32x8(-x1214, x1240, x1286);
+    x1288 = crate::mul_add::f32x8(-x1214 * x1240, -x1214, x1240, x1286);
     x1289 = x1214 * x1279;
-    x1291 = crate::mul_add::f32x8(-x1220, x1278, x1289);
+    x1291 = crate::mul_add::f32x8(-x1220 * x1278, -x1220, x1278, x1289);
     x1292 = x1220 * x1277;
-    x1294 = crate::mul_add::f32x8(-x1221, x1279, x1292);
+    x1294 = crate::mul_add::f32x8(-x1221 * x1279, -x1221, x1279, x1292);
     x1295 = x1221 * x1278;
-    x1297 = crate::mul_add::f32x8(-x1214, x1277, x1295);
+    x1297 = crate::mul_add::f32x8(-x1214 * x1277, -x1214, x1277, x1295);
     x1298 = x1199 * x1242;
-    x1300 = crate::mul_add::f32x8(-x1205, x1241, x1298);
+    x1300 = crate::mul_add::f32x8(-x1205 * x1241, -x1205, x1241, x1298);
     x1301 = x1205 * x1240;
-    x1303 = crate::mul_add::f32x8(-x1194, x1242, x1301);
+    x1303 = crate::mul_add::f32x8(-x1194 * x1242, -x1194, x1242, x1301);
     x1304 = x1194 * x1241;
-    x1306 = crate::mul_add::f32x8(-x1199, x1240, x1304);
+    x1306 = crate::mul_add::f32x8(-x1199 * x1240, -x1199, x1240, x1304);
     x1307 = x1291 + x1300;
     x1308 = x1294 + x1303;
     x1309 = x1297 + x1306;
     x1326 = wide::f32x8::splat(0.071f32) * x1214;
-    x1328 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x1221, x1326);
-    x1329 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x1220, x1194);
-    x1330 = crate::mul_add::f32x8(wide::f32x8::splat(0.071f32), x1220, x1199);
+    x1328 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x1221,
+        -wide::f32x8::splat(0.0018375f32),
+        x1221,
+        x1326,
+    );
+    x1329 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x1220,
+        -wide::f32x8::splat(0.0018375f32),
+        x1220,
+        x1194,
+    );
+    x1330 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x1220,
+        wide::f32x8::splat(0.071f32),
+        x1220,
+        x1199,
+    );
     x1331 = x1205 - x1328;
     x1332 = x300 * x1329;
-    x1334 = crate::mul_add::f32x8(x306, x1331, x1332);
+    x1334 = crate::mul_add::f32x8(x306 * x1331, x306, x1331, x1332);
     x1335 = x304 * x1329;
-    x1337 = crate::mul_add::f32x8(x300, x1331, x1335);
+    x1337 = crate::mul_add::f32x8(x300 * x1331, x300, x1331, x1335);
     x1338 = x300 * x1221;
-    x1340 = crate::mul_add::f32x8(x306, x1220, x1338);
+    x1340 = crate::mul_add::f32x8(x306 * x1220, x306, x1220, x1338);
     x1341 = x304 * x1221;
-    x1343 = crate::mul_add::f32x8(x300, x1220, x1341);
+    x1343 = crate::mul_add::f32x8(x300 * x1220, x300, x1220, x1341);
     x1344 = v[8] + x1214;
     x1345 = v[8] * x1337;
     x1347 = v[8] * x1334;
     x1348 = v[8] * x1343;
     x1350 = v[8] * x1340;
     x1355 = x1343 * wide::f32x8::splat(0.07126919f32);
-    x1360 = crate::mul_add::f32x8(x1344, wide::f32x8::splat(0.25358474f32), -x1355);
+    x1360 = crate::mul_add::f32x8(
+        x1344 * wide::f32x8::splat(0.25358474f32),
+        x1344,
+        wide::f32x8::splat(0.25358474f32),
+        -x1355,
+    );
     x1361 = x1340 * wide::f32x8::splat(0.25358474f32);
-    x1364 = crate::mul_add::f32x8(wide::f32x8::splat(0.034874536f32), x1343, x1361);
+    x1364 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.034874536f32) * x1343,
+        wide::f32x8::splat(0.034874536f32),
+        x1343,
+        x1361,
+    );
     x1366 = wide::f32x8::splat(0.034874536f32) * x1344;
-    x1369 = crate::mul_add::f32x8(x1340, wide::f32x8::splat(0.07126919f32), x1366);
-    x1370 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x1334, -x1360);
-    x1371 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x1330, x1364);
-    x1372 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x1337, -x1369);
+    x1369 = crate::mul_add::f32x8(
+        x1340 * wide::f32x8::splat(0.07126919f32),
+        x1340,
+        wide::f32x8::splat(0.07126919f32),
+        x1366,
+    );
+    x1370 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x1334,
+        wide::f32x8::splat(2.64093f32),
+        x1334,
+        -x1360,
+    );
+    x1371 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x1330,
+        wide::f32x8::splat(2.64093f32),
+        x1330,
+        x1364,
+    );
+    x1372 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x1337,
+        wide::f32x8::splat(2.64093f32),
+        x1337,
+        -x1369,
+    );
     x1373 = wide::f32x8::splat(0.043298837f32) * x1340;
-    x1375 = crate::mul_add::f32x8(wide::f32x8::splat(0.0009411382f32), x1344, x1373);
-    x1377 = crate::mul_add::f32x8(wide::f32x8::splat(0.003348688f32), x1343, x1375);
+    x1375 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0009411382f32) * x1344,
+        wide::f32x8::splat(0.0009411382f32),
+        x1344,
+        x1373,
+    );
+    x1377 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.003348688f32) * x1343,
+        wide::f32x8::splat(0.003348688f32),
+        x1343,
+        x1375,
+    );
     x1378 = wide::f32x8::splat(0.0009411382f32) * x1340;
-    x1380 = crate::mul_add::f32x8(wide::f32x8::splat(0.041836068f32), x1344, x1378);
-    x1384 = crate::mul_add::f32x8(-x1343, wide::f32x8::splat(0.006843339f32), x1380);
+    x1380 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.041836068f32) * x1344,
+        wide::f32x8::splat(0.041836068f32),
+        x1344,
+        x1378,
+    );
+    x1384 = crate::mul_add::f32x8(
+        -x1343 * wide::f32x8::splat(0.006843339f32),
+        -x1343,
+        wide::f32x8::splat(0.006843339f32),
+        x1380,
+    );
     x1385 = wide::f32x8::splat(0.003348688f32) * x1340;
-    x1388 = crate::mul_add::f32x8(-x1344, wide::f32x8::splat(0.006843339f32), x1385);
-    x1390 = crate::mul_add::f32x8(wide::f32x8::splat(0.0050577726f32), x1343, x1388);
+    x1388 = crate::mul_add::f32x8(
+        -x1344 * wide::f32x8::splat(0.006843339f32),
+        -x1344,
+        wide::f32x8::splat(0.006843339f32),
+        x1385,
+    );
+    x1390 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0050577726f32) * x1343,
+        wide::f32x8::splat(0.0050577726f32),
+        x1343,
+        x1388,
+    );
     x1391 = x1337 * wide::f32x8::splat(0.07126919f32);
-    x1395 = crate::mul_add::f32x8(x1330, wide::f32x8::splat(0.25358474f32), -x1391);
+    x1395 = crate::mul_add::f32x8(
+        x1330 * wide::f32x8::splat(0.25358474f32),
+        x1330,
+        wide::f32x8::splat(0.25358474f32),
+        -x1391,
+    );
     x1396 = x1334 * wide::f32x8::splat(0.25358474f32);
-    x1399 = crate::mul_add::f32x8(wide::f32x8::splat(0.034874536f32), x1337, x1396);
+    x1399 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.034874536f32) * x1337,
+        wide::f32x8::splat(0.034874536f32),
+        x1337,
+        x1396,
+    );
     x1401 = wide::f32x8::splat(0.034874536f32) * x1330;
-    x1404 = crate::mul_add::f32x8(x1334, wide::f32x8::splat(0.07126919f32), x1401);
+    x1404 = crate::mul_add::f32x8(
+        x1334 * wide::f32x8::splat(0.07126919f32),
+        x1334,
+        wide::f32x8::splat(0.07126919f32),
+        x1401,
+    );
     x1405 = x1377 + x1395;
     x1406 = x1384 - x1399;
     x1407 = x1390 + x1404;
     x1408 = x1344 * x1372;
-    x1410 = crate::mul_add::f32x8(-x1343, x1371, x1408);
+    x1410 = crate::mul_add::f32x8(-x1343 * x1371, -x1343, x1371, x1408);
     x1411 = x1343 * x1370;
-    x1413 = crate::mul_add::f32x8(-x1340, x1372, x1411);
+    x1413 = crate::mul_add::f32x8(-x1340 * x1372, -x1340, x1372, x1411);
     x1414 = x1340 * x1371;
-    x1416 = crate::mul_add::f32x8(-x1344, x1370, x1414);
+    x1416 = crate::mul_add::f32x8(-x1344 * x1370, -x1344, x1370, x1414);
     x1417 = x1344 * x1407;
-    x1419 = crate::mul_add::f32x8(-x1343, x1406, x1417);
+    x1419 = crate::mul_add::f32x8(-x1343 * x1406, -x1343, x1406, x1417);
     x1420 = x1343 * x1405;
-    x1422 = crate::mul_add::f32x8(-x1340, x1407, x1420);
+    x1422 = crate::mul_add::f32x8(-x1340 * x1407, -x1340, x1407, x1420);
     x1423 = x1340 * x1406;
-    x1425 = crate::mul_add::f32x8(-x1344, x1405, x1423);
+    x1425 = crate::mul_add::f32x8(-x1344 * x1405, -x1344, x1405, x1423);
     x1426 = x1330 * x1372;
-    x1428 = crate::mul_add::f32x8(-x1337, x1371, x1426);
+    x1428 = crate::mul_add::f32x8(-x1337 * x1371, -x1337, x1371, x1426);
     x1429 = x1337 * x1370;
-    x1431 = crate::mul_add::f32x8(-x1334, x1372, x1429);
+    x1431 = crate::mul_add::f32x8(-x1334 * x1372, -x1334, x1372, x1429);
     x1432 = x1334 * x1371;
-    x1434 = crate::mul_add::f32x8(-x1330, x1370, x1432);
+    x1434 = crate::mul_add::f32x8(-x1330 * x1370, -x1330, x1370, x1432);
     x1435 = x1419 + x1428;
     x1436 = x1422 + x1431;
     x1437 = x1425 + x1434;
-    x1453 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x1344, x1334);
-    x1454 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x1340, x1330);
+    x1453 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x1344,
+        -wide::f32x8::splat(0.267f32),
+        x1344,
+        x1334,
+    );
+    x1454 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x1340,
+        wide::f32x8::splat(0.267f32),
+        x1340,
+        x1330,
+    );
     x1455 = x339 * x1453;
-    x1458 = crate::mul_add::f32x8(-x338, x1337, x1455);
+    x1458 = crate::mul_add::f32x8(-x338 * x1337, -x338, x1337, x1455);
     x1459 = x338 * x1453;
-    x1461 = crate::mul_add::f32x8(x339, x1337, x1459);
+    x1461 = crate::mul_add::f32x8(x339 * x1337, x339, x1337, x1459);
     x1462 = x339 * x1340;
-    x1465 = crate::mul_add::f32x8(-x338, x1343, x1462);
+    x1465 = crate::mul_add::f32x8(-x338 * x1343, -x338, x1343, x1462);
     x1466 = x338 * x1340;
-    x1468 = crate::mul_add::f32x8(x339, x1343, x1466);
+    x1468 = crate::mul_add::f32x8(x339 * x1343, x339, x1343, x1466);
     x1469 = v[9] + x1344;
     x1470 = v[9] * x1461;
     x1472 = v[9] * x1458;
     x1473 = v[9] * x1468;
     x1475 = v[9] * x1465;
     x1480 = x1468 * wide::f32x8::splat(0.00052309147f32);
-    x1485 = crate::mul_add::f32x8(x1469, wide::f32x8::splat(0.046777744f32), -x1480);
+    x1485 = crate::mul_add::f32x8(
+        x1469 * wide::f32x8::splat(0.046777744f32),
+        x1469,
+        wide::f32x8::splat(0.046777744f32),
+        -x1480,
+    );
     x1486 = x1465 * wide::f32x8::splat(0.046777744f32);
-    x1489 = crate::mul_add::f32x8(wide::f32x8::splat(0.001870968f32), x1468, x1486);
+    x1489 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.001870968f32) * x1468,
+        wide::f32x8::splat(0.001870968f32),
+        x1468,
+        x1486,
+    );
     x1491 = wide::f32x8::splat(0.001870968f32) * x1469;
-    x1494 = crate::mul_add::f32x8(x1465, wide::f32x8::splat(0.00052309147f32), x1491);
-    x1495 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x1458, -x1485);
-    x1496 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x1454, x1489);
-    x1497 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x1461, -x1494);
+    x1494 = crate::mul_add::f32x8(
+        x1465 * wide::f32x8::splat(0.00052309147f32),
+        x1465,
+        wide::f32x8::splat(0.00052309147f32),
+        x1491,
+    );
+    x1495 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x1458,
+        wide::f32x8::splat(0.35435f32),
+        x1458,
+        -x1485,
+    );
+    x1496 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x1454,
+        wide::f32x8::splat(0.35435f32),
+        x1454,
+        x1489,
+    );
+    x1497 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x1461,
+        wide::f32x8::splat(0.35435f32),
+        x1461,
+        -x1494,
+    );
     x1498 = wide::f32x8::splat(0.008574771f32) * x1465;
-    x1500 = crate::mul_add::f32x8(wide::f32x8::splat(0.000002761923f32), x1469, x1498);
-    x1502 = crate::mul_add::f32x8(wide::f32x8::splat(0.00024698648f32), x1468, x1500);
+    x1500 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000002761923f32) * x1469,
+        wide::f32x8::splat(0.000002761923f32),
+        x1469,
+        x1498,
+    );
+    x1502 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00024698648f32) * x1468,
+        wide::f32x8::splat(0.00024698648f32),
+        x1468,
+        x1500,
+    );
     x1503 = wide::f32x8::splat(0.000002761923f32) * x1465;
-    x1505 = crate::mul_add::f32x8(wide::f32x8::splat(0.008583877f32), x1469, x1503);
-    x1509 = crate::mul_add::f32x8(-x1468, wide::f32x8::splat(0.000069053305f32), x1505);
+    x1505 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.008583877f32) * x1469,
+        wide::f32x8::splat(0.008583877f32),
+        x1469,
+        x1503,
+    );
+    x1509 = crate::mul_add::f32x8(
+        -x1468 * wide::f32x8::splat(0.000069053305f32),
+        -x1468,
+        wide::f32x8::splat(0.000069053305f32),
+        x1505,
+    );
     x1510 = wide::f32x8::splat(0.00024698648f32) * x1465;
-    x1513 = crate::mul_add::f32x8(-x1469, wide::f32x8::splat(0.000069053305f32), x1510);
-    x1515 = crate::mul_add::f32x8(wide::f32x8::splat(0.00022769027f32), x1468, x1513);
+    x1513 = crate::mul_add::f32x8(
+        -x1469 * wide::f32x8::splat(0.000069053305f32),
+        -x1469,
+        wide::f32x8::splat(0.000069053305f32),
+        x1510,
+    );
+    x1515 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00022769027f32) * x1468,
+        wide::f32x8::splat(0.00022769027f32),
+        x1468,
+        x1513,
+    );
     x1516 = x1461 * wide::f32x8::splat(0.00052309147f32);
-    x1520 = crate::mul_add::f32x8(x1454, wide::f32x8::splat(0.046777744f32), -x1516);
+    x1520 = crate::mul_add::f32x8(
+        x1454 * wide::f32x8::splat(0.046777744f32),
+        x1454,
+        wide::f32x8::splat(0.046777744f32),
+        -x1516,
+    );
     x1521 = x1458 * wide::f32x8::splat(0.046777744f32);
-    x1524 = crate::mul_add::f32x8(wide::f32x8::splat(0.001870968f32), x1461, x1521);
+    x1524 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.001870968f32) * x1461,
+        wide::f32x8::splat(0.001870968f32),
+        x1461,
+        x1521,
+    );
     x1526 = wide::f32x8::splat(0.001870968f32) * x1454;
-    x1529 = crate::mul_add::f32x8(x1458, wide::f32x8::splat(0.00052309147f32), x1526);
+    x1529 = crate::mul_add::f32x8(
+        x1458 * wide::f32x8::splat(0.00052309147f32),
+        x1458,
+        wide::f32x8::splat(0.00052309147f32),
+        x1526,
+    );
     x1530 = x1502 + x1520;
     x1531 = x1509 - x1524;
     x1532 = x1515 + x1529;
     x1533 = x1469 * x1497;
-    x1535 = crate::mul_add::f32x8(-x1468, x1496, x1533);
+    x1535 = crate::mul_add::f32x8(-x1468 * x1496, -x1468, x1496, x1533);
     x1536 = x1468 * x1495;
-    x1538 = crate::mul_add::f32x8(-x1465, x1497, x1536);
+    x1538 = crate::mul_add::f32x8(-x1465 * x1497, -x1465, x1497, x1536);
     x1539 = x1465 * x1496;
-    x1541 = crate::mul_add::f32x8(-x1469, x1495, x1539);
+    x1541 = crate::mul_add::f32x8(-x1469 * x1495, -x1469, x1495, x1539);
     x1542 = x1469 * x1532;
-    x1544 = crate::mul_add::f32x8(-x1468, x1531, x1542);
+    x1544 = crate::mul_add::f32x8(-x1468 * x1531, -x1468, x1531, x1542);
     x1545 = x1468 * x1530;
-    x1547 = crate::mul_add::f32x8(-x1465, x1532, x1545);
+    x1547 = crate::mul_add::f32x8(-x1465 * x1532, -x1465, x1532, x1545);
     x1548 = x1465 * x1531;
-    x1550 = crate::mul_add::f32x8(-x1469, x1530, x1548);
+    x1550 = crate::mul_add::f32x8(-x1469 * x1530, -x1469, x1530, x1548);
     x1551 = x1454 * x1497;
-    x1553 = crate::mul_add::f32x8(-x1461, x1496, x1551);
+    x1553 = crate::mul_add::f32x8(-x1461 * x1496, -x1461, x1496, x1551);
     x1554 = x1461 * x1495;
-    x1556 = crate::mul_add::f32x8(-x1458, x1497, x1554);
+    x1556 = crate::mul_add::f32x8(-x1458 * x1497, -x1458, x1497, x1554);
     x1557 = x1458 * x1496;
-    x1559 = crate::mul_add::f32x8(-x1454, x1495, x1557);
+    x1559 = crate::mul_add::f32x8(-x1454 * x1495, -x1454, x1495, x1557);
     x1560 = x1544 + x1553;
     x1561 = x1547 + x1556;
     x1562 = x1550 + x1559;
-    x1575 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x1469, x1458);
-    x1576 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x1465, x1454);
+    x1575 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x1469,
+        -wide::f32x8::splat(0.2785f32),
+        x1469,
+        x1458,
+    );
+    x1576 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x1465,
+        wide::f32x8::splat(0.2785f32),
+        x1465,
+        x1454,
+    );
     x1577 = x374 * x1575;
-    x1580 = crate::mul_add::f32x8(-x373, x1461, x1577);
+    x1580 = crate::mul_add::f32x8(-x373 * x1461, -x373, x1461, x1577);
     x1581 = x373 * x1575;
-    x1583 = crate::mul_add::f32x8(x374, x1461, x1581);
+    x1583 = crate::mul_add::f32x8(x374 * x1461, x374, x1461, x1581);
     x1584 = x374 * x1465;
-    x1587 = crate::mul_add::f32x8(-x373, x1468, x1584);
+    x1587 = crate::mul_add::f32x8(-x373 * x1468, -x373, x1468, x1584);
     x1588 = x373 * x1465;
-    x1590 = crate::mul_add::f32x8(x374, x1468, x1588);
+    x1590 = crate::mul_add::f32x8(x374 * x1468, x374, x1468, x1588);
     x1591 = v[10] + x1469;
     x1592 = v[10] * x1583;
     x1594 = v[10] * x1580;
@@ -655,324 +1146,749 @@ fn aba_part_0(
     x1598 = wide::f32x8::splat(0.280951f32) * x1580;
     x1600 = wide::f32x8::splat(0.280951f32) * x1583;
     x1604 = x1587 * wide::f32x8::splat(0.0036034775f32);
-    x1607 = crate::mul_add::f32x8(wide::f32x8::splat(0.0063559543f32), x1590, x1604);
-    x1610 = crate::mul_add::f32x8(-x1591, wide::f32x8::splat(0.0036034775f32), x1598);
-    x1611 = crate::mul_add::f32x8(wide::f32x8::splat(0.280951f32), x1576, x1607);
-    x1612 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0063559543f32), x1591, x1600);
+    x1607 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x1590,
+        wide::f32x8::splat(0.0063559543f32),
+        x1590,
+        x1604,
+    );
+    x1610 = crate::mul_add::f32x8(
+        -x1591 * wide::f32x8::splat(0.0036034775f32),
+        -x1591,
+        wide::f32x8::splat(0.0036034775f32),
+        x1598,
+    );
+    x1611 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.280951f32) * x1576,
+        wide::f32x8::splat(0.280951f32),
+        x1576,
+        x1607,
+    );
+    x1612 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0063559543f32) * x1591,
+        -wide::f32x8::splat(0.0063559543f32),
+        x1591,
+        x1600,
+    );
     x1613 = wide::f32x8::splat(0.00012582098f32) * x1587;
-    x1615 = crate::mul_add::f32x8(wide::f32x8::splat(0.00008152147f32), x1590, x1613);
+    x1615 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00008152147f32) * x1590,
+        wide::f32x8::splat(0.00008152147f32),
+        x1590,
+        x1613,
+    );
     x1617 = wide::f32x8::splat(0.00008152147f32) * x1587;
-    x1619 = crate::mul_add::f32x8(wide::f32x8::splat(0.0007291053f32), x1590, x1617);
+    x1619 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0007291053f32) * x1590,
+        wide::f32x8::splat(0.0007291053f32),
+        x1590,
+        x1617,
+    );
     x1622 = x1580 * wide::f32x8::splat(0.0036034775f32);
-    x1625 = crate::mul_add::f32x8(wide::f32x8::splat(0.0063559543f32), x1583, x1622);
-    x1628 = crate::mul_add::f32x8(x1576, wide::f32x8::splat(0.0036034775f32), x1615);
-    x1629 = crate::mul_add::f32x8(wide::f32x8::splat(0.0007378634f32), x1591, -x1625);
-    x1630 = crate::mul_add::f32x8(wide::f32x8::splat(0.0063559543f32), x1576, x1619);
+    x1625 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x1583,
+        wide::f32x8::splat(0.0063559543f32),
+        x1583,
+        x1622,
+    );
+    x1628 = crate::mul_add::f32x8(
+        x1576 * wide::f32x8::splat(0.0036034775f32),
+        x1576,
+        wide::f32x8::splat(0.0036034775f32),
+        x1615,
+    );
+    x1629 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0007378634f32) * x1591,
+        wide::f32x8::splat(0.0007378634f32),
+        x1591,
+        -x1625,
+    );
+    x1630 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x1576,
+        wide::f32x8::splat(0.0063559543f32),
+        x1576,
+        x1619,
+    );
     x1631 = x1591 * x1612;
-    x1633 = crate::mul_add::f32x8(-x1590, x1611, x1631);
+    x1633 = crate::mul_add::f32x8(-x1590 * x1611, -x1590, x1611, x1631);
     x1634 = x1590 * x1610;
-    x1636 = crate::mul_add::f32x8(-x1587, x1612, x1634);
+    x1636 = crate::mul_add::f32x8(-x1587 * x1612, -x1587, x1612, x1634);
     x1637 = x1587 * x1611;
-    x1639 = crate::mul_add::f32x8(-x1591, x1610, x1637);
+    x1639 = crate::mul_add::f32x8(-x1591 * x1610, -x1591, x1610, x1637);
     x1640 = x1591 * x1630;
-    x1642 = crate::mul_add::f32x8(-x1590, x1629, x1640);
+    x1642 = crate::mul_add::f32x8(-x1590 * x1629, -x1590, x1629, x1640);
     x1643 = x1590 * x1628;
-    x1645 = crate::mul_add::f32x8(-x1587, x1630, x1643);
+    x1645 = crate::mul_add::f32x8(-x1587 * x1630, -x1587, x1630, x1643);
     x1646 = x1587 * x1629;
-    x1648 = crate::mul_add::f32x8(-x1591, x1628, x1646);
+    x1648 = crate::mul_add::f32x8(-x1591 * x1628, -x1591, x1628, x1646);
     x1649 = x1576 * x1612;
-    x1651 = crate::mul_add::f32x8(-x1583, x1611, x1649);
+    x1651 = crate::mul_add::f32x8(-x1583 * x1611, -x1583, x1611, x1649);
     x1652 = x1583 * x1610;
-    x1654 = crate::mul_add::f32x8(-x1580, x1612, x1652);
+    x1654 = crate::mul_add::f32x8(-x1580 * x1612, -x1580, x1612, x1652);
     x1655 = x1580 * x1611;
-    x1657 = crate::mul_add::f32x8(-x1576, x1610, x1655);
+    x1657 = crate::mul_add::f32x8(-x1576 * x1610, -x1576, x1610, x1655);
     x1658 = x1642 + x1651;
     x1659 = x1645 + x1654;
     x1660 = x1648 + x1657;
-    x1664 = crate::mul_add::f32x8(v[4], wide::f32x8::splat(0.05735f32), x1024);
-    x1665 = crate::mul_add::f32x8(v[3], wide::f32x8::splat(0.082f32), x1034);
+    x1664 = crate::mul_add::f32x8(
+        v[4] * wide::f32x8::splat(0.05735f32),
+        v[4],
+        wide::f32x8::splat(0.05735f32),
+        x1024,
+    );
+    x1665 = crate::mul_add::f32x8(
+        v[3] * wide::f32x8::splat(0.082f32),
+        v[3],
+        wide::f32x8::splat(0.082f32),
+        x1034,
+    );
     x1667 = v[0] - x1664;
     x1668 = v[2] + x1665;
     x1669 = x410 * x1667;
-    x1671 = crate::mul_add::f32x8(x407, x1040, x1669);
-    x1673 = crate::mul_add::f32x8(x413, x1668, x1671);
+    x1671 = crate::mul_add::f32x8(x407 * x1040, x407, x1040, x1669);
+    x1673 = crate::mul_add::f32x8(x413 * x1668, x413, x1668, x1671);
     x1674 = x411 * x1667;
-    x1677 = crate::mul_add::f32x8(x408, x1040, -x1674);
-    x1680 = crate::mul_add::f32x8(-x414, x1668, x1677);
+    x1677 = crate::mul_add::f32x8(x408 * x1040, x408, x1040, -x1674);
+    x1680 = crate::mul_add::f32x8(-x414 * x1668, -x414, x1668, x1677);
     x1681 = wide::f32x8::splat(0.17364825f32) * x1667;
-    x1684 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x1668, -x1681);
+    x1684 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1668,
+        wide::f32x8::splat(0.9848077f32),
+        x1668,
+        -x1681,
+    );
     x1685 = v[3] * x410;
-    x1687 = crate::mul_add::f32x8(v[4], x407, x1685);
-    x1689 = crate::mul_add::f32x8(v[5], x413, x1687);
+    x1687 = crate::mul_add::f32x8(v[4] * x407, v[4], x407, x1685);
+    x1689 = crate::mul_add::f32x8(v[5] * x413, v[5], x413, x1687);
     x1690 = v[3] * x411;
-    x1693 = crate::mul_add::f32x8(v[4], x408, -x1690);
-    x1696 = crate::mul_add::f32x8(-v[5], x414, x1693);
+    x1693 = crate::mul_add::f32x8(v[4] * x408, v[4], x408, -x1690);
+    x1696 = crate::mul_add::f32x8(-v[5] * x414, -v[5], x414, x1693);
     x1697 = v[11] + x1073;
     x1698 = v[11] * x1680;
     x1699 = v[11] * x1673;
     x1701 = v[11] * x1696;
     x1702 = v[11] * x1689;
     x1707 = wide::f32x8::splat(0.00003044268f32) * x1697;
-    x1711 = crate::mul_add::f32x8(wide::f32x8::splat(0.053350795f32), x1696, -x1707);
+    x1711 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.053350795f32) * x1696,
+        wide::f32x8::splat(0.053350795f32),
+        x1696,
+        -x1707,
+    );
     x1712 = wide::f32x8::splat(0.053350795f32) * x1689;
-    x1716 = crate::mul_add::f32x8(wide::f32x8::splat(0.05483234f32), x1697, -x1712);
+    x1716 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05483234f32) * x1697,
+        wide::f32x8::splat(0.05483234f32),
+        x1697,
+        -x1712,
+    );
     x1717 = wide::f32x8::splat(0.05483234f32) * x1696;
-    x1721 = crate::mul_add::f32x8(wide::f32x8::splat(0.00003044268f32), x1689, -x1717);
-    x1722 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x1673, -x1711);
-    x1723 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x1680, -x1716);
-    x1724 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x1684, -x1721);
+    x1721 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00003044268f32) * x1689,
+        wide::f32x8::splat(0.00003044268f32),
+        x1689,
+        -x1717,
+    );
+    x1722 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x1673,
+        wide::f32x8::splat(0.84563f32),
+        x1673,
+        -x1711,
+    );
+    x1723 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x1680,
+        wide::f32x8::splat(0.84563f32),
+        x1680,
+        -x1716,
+    );
+    x1724 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x1684,
+        wide::f32x8::splat(0.84563f32),
+        x1684,
+        -x1721,
+    );
     x1725 = wide::f32x8::splat(0.0042221034f32) * x1689;
-    x1728 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0000019739643f32), x1696, x1725);
-    x1731 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0034593723f32), x1697, x1728);
+    x1728 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0000019739643f32) * x1696,
+        -wide::f32x8::splat(0.0000019739643f32),
+        x1696,
+        x1725,
+    );
+    x1731 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0034593723f32) * x1697,
+        -wide::f32x8::splat(0.0034593723f32),
+        x1697,
+        x1728,
+    );
     x1732 = wide::f32x8::splat(0.0000019739643f32) * x1689;
-    x1735 = crate::mul_add::f32x8(wide::f32x8::splat(0.007800443f32), x1696, -x1732);
-    x1738 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0000019206286f32), x1697, x1735);
+    x1735 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.007800443f32) * x1696,
+        wide::f32x8::splat(0.007800443f32),
+        x1696,
+        -x1732,
+    );
+    x1738 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0000019206286f32) * x1697,
+        -wide::f32x8::splat(0.0000019206286f32),
+        x1697,
+        x1735,
+    );
     x1739 = wide::f32x8::splat(0.0034593723f32) * x1689;
-    x1743 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000019206286f32), x1696, x1739);
-    x1746 = crate::mul_add::f32x8(wide::f32x8::splat(0.0044345427f32), x1697, -x1743);
+    x1743 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000019206286f32) * x1696,
+        wide::f32x8::splat(0.0000019206286f32),
+        x1696,
+        x1739,
+    );
+    x1746 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0044345427f32) * x1697,
+        wide::f32x8::splat(0.0044345427f32),
+        x1697,
+        -x1743,
+    );
     x1747 = wide::f32x8::splat(0.00003044268f32) * x1684;
-    x1751 = crate::mul_add::f32x8(wide::f32x8::splat(0.053350795f32), x1680, -x1747);
+    x1751 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.053350795f32) * x1680,
+        wide::f32x8::splat(0.053350795f32),
+        x1680,
+        -x1747,
+    );
     x1752 = wide::f32x8::splat(0.053350795f32) * x1673;
-    x1756 = crate::mul_add::f32x8(wide::f32x8::splat(0.05483234f32), x1684, -x1752);
+    x1756 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05483234f32) * x1684,
+        wide::f32x8::splat(0.05483234f32),
+        x1684,
+        -x1752,
+    );
     x1757 = wide::f32x8::splat(0.05483234f32) * x1680;
-    x1761 = crate::mul_add::f32x8(wide::f32x8::splat(0.00003044268f32), x1673, -x1757);
+    x1761 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00003044268f32) * x1673,
+        wide::f32x8::splat(0.00003044268f32),
+        x1673,
+        -x1757,
+    );
     x1762 = x1731 + x1751;
     x1763 = x1738 + x1756;
     x1764 = x1746 + x1761;
     x1765 = x1696 * x1724;
-    x1767 = crate::mul_add::f32x8(-x1697, x1723, x1765);
+    x1767 = crate::mul_add::f32x8(-x1697 * x1723, -x1697, x1723, x1765);
     x1768 = x1697 * x1722;
-    x1770 = crate::mul_add::f32x8(-x1689, x1724, x1768);
+    x1770 = crate::mul_add::f32x8(-x1689 * x1724, -x1689, x1724, x1768);
     x1771 = x1689 * x1723;
-    x1773 = crate::mul_add::f32x8(-x1696, x1722, x1771);
+    x1773 = crate::mul_add::f32x8(-x1696 * x1722, -x1696, x1722, x1771);
     x1774 = x1696 * x1764;
-    x1776 = crate::mul_add::f32x8(-x1697, x1763, x1774);
+    x1776 = crate::mul_add::f32x8(-x1697 * x1763, -x1697, x1763, x1774);
     x1777 = x1697 * x1762;
-    x1779 = crate::mul_add::f32x8(-x1689, x1764, x1777);
+    x1779 = crate::mul_add::f32x8(-x1689 * x1764, -x1689, x1764, x1777);
     x1780 = x1689 * x1763;
-    x1782 = crate::mul_add::f32x8(-x1696, x1762, x1780);
+    x1782 = crate::mul_add::f32x8(-x1696 * x1762, -x1696, x1762, x1780);
     x1783 = x1680 * x1724;
-    x1785 = crate::mul_add::f32x8(-x1684, x1723, x1783);
+    x1785 = crate::mul_add::f32x8(-x1684 * x1723, -x1684, x1723, x1783);
     x1786 = x1684 * x1722;
-    x1788 = crate::mul_add::f32x8(-x1673, x1724, x1786);
+    x1788 = crate::mul_add::f32x8(-x1673 * x1724, -x1673, x1724, x1786);
     x1789 = x1673 * x1723;
-    x1791 = crate::mul_add::f32x8(-x1680, x1722, x1789);
+    x1791 = crate::mul_add::f32x8(-x1680 * x1722, -x1680, x1722, x1789);
     x1792 = x1776 + x1785;
     x1793 = x1779 + x1788;
     x1794 = x1782 + x1791;
     x1797 = wide::f32x8::splat(0.07499f32) * x1689;
-    x1801 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x1697, -x1797);
-    x1804 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07499f32), x1696, x1673);
+    x1801 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x1697,
+        wide::f32x8::splat(0.06435f32),
+        x1697,
+        -x1797,
+    );
+    x1804 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07499f32) * x1696,
+        -wide::f32x8::splat(0.07499f32),
+        x1696,
+        x1673,
+    );
     x1805 = x1680 - x1801;
-    x1806 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x1696, x1684);
+    x1806 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x1696,
+        wide::f32x8::splat(0.06435f32),
+        x1696,
+        x1684,
+    );
     x1807 = wide::f32x8::splat(0.90630794f32) * x1804;
-    x1810 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x1806, x1807);
+    x1810 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x1806,
+        -wide::f32x8::splat(0.42261797f32),
+        x1806,
+        x1807,
+    );
     x1811 = x464 * x1804;
-    x1813 = crate::mul_add::f32x8(x462, x1805, x1811);
-    x1815 = crate::mul_add::f32x8(x466, x1806, x1813);
+    x1813 = crate::mul_add::f32x8(x462 * x1805, x462, x1805, x1811);
+    x1815 = crate::mul_add::f32x8(x466 * x1806, x466, x1806, x1813);
     x1816 = x465 * x1804;
-    x1819 = crate::mul_add::f32x8(-x461, x1805, x1816);
-    x1821 = crate::mul_add::f32x8(x467, x1806, x1819);
+    x1819 = crate::mul_add::f32x8(-x461 * x1805, -x461, x1805, x1816);
+    x1821 = crate::mul_add::f32x8(x467 * x1806, x467, x1806, x1819);
     x1822 = wide::f32x8::splat(0.90630794f32) * x1689;
-    x1825 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x1697, x1822);
+    x1825 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x1697,
+        -wide::f32x8::splat(0.42261797f32),
+        x1697,
+        x1822,
+    );
     x1826 = x464 * x1689;
-    x1828 = crate::mul_add::f32x8(x462, x1696, x1826);
-    x1830 = crate::mul_add::f32x8(x466, x1697, x1828);
+    x1828 = crate::mul_add::f32x8(x462 * x1696, x462, x1696, x1826);
+    x1830 = crate::mul_add::f32x8(x466 * x1697, x466, x1697, x1828);
     x1831 = x465 * x1689;
-    x1834 = crate::mul_add::f32x8(-x461, x1696, x1831);
-    x1836 = crate::mul_add::f32x8(x467, x1697, x1834);
+    x1834 = crate::mul_add::f32x8(-x461 * x1696, -x461, x1696, x1831);
+    x1836 = crate::mul_add::f32x8(x467 * x1697, x467, x1697, x1834);
     x1837 = v[12] + x1825;
     x1838 = v[12] * x1821;
     x1839 = v[12] * x1815;
     x1841 = v[12] * x1836;
     x1842 = v[12] * x1830;
     x1847 = wide::f32x8::splat(0.015734596f32) * x1836;
-    x1850 = crate::mul_add::f32x8(wide::f32x8::splat(0.00022130931f32), x1830, x1847);
+    x1850 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00022130931f32) * x1830,
+        wide::f32x8::splat(0.00022130931f32),
+        x1830,
+        x1847,
+    );
     x1852 = wide::f32x8::splat(0.00022130931f32) * x1837;
-    x1854 = crate::mul_add::f32x8(-wide::f32x8::splat(0.08126197f32), x1836, x1852);
+    x1854 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.08126197f32) * x1836,
+        -wide::f32x8::splat(0.08126197f32),
+        x1836,
+        x1852,
+    );
     x1855 = wide::f32x8::splat(0.08126197f32) * x1830;
-    x1858 = crate::mul_add::f32x8(wide::f32x8::splat(0.015734596f32), x1837, x1855);
-    x1859 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x1810, x1850);
-    x1860 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x1815, -x1854);
-    x1861 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x1821, -x1858);
+    x1858 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.015734596f32) * x1837,
+        wide::f32x8::splat(0.015734596f32),
+        x1837,
+        x1855,
+    );
+    x1859 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x1810,
+        wide::f32x8::splat(1.20868f32),
+        x1810,
+        x1850,
+    );
+    x1860 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x1815,
+        wide::f32x8::splat(1.20868f32),
+        x1815,
+        -x1854,
+    );
+    x1861 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x1821,
+        wide::f32x8::splat(1.20868f32),
+        x1821,
+        -x1858,
+    );
     x1862 = wide::f32x8::splat(0.0016049278f32) * x1837;
-    x1864 = crate::mul_add::f32x8(wide::f32x8::splat(0.0010578684f32), x1830, x1862);
-    x1867 = crate::mul_add::f32x8(-wide::f32x8::splat(0.000014879068f32), x1836, x1864);
+    x1864 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0010578684f32) * x1830,
+        wide::f32x8::splat(0.0010578684f32),
+        x1830,
+        x1862,
+    );
+    x1867 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000014879068f32) * x1836,
+        -wide::f32x8::splat(0.000014879068f32),
+        x1836,
+        x1864,
+    );
     x1868 = wide::f32x8::splat(0.0010578684f32) * x1837;
-    x1870 = crate::mul_add::f32x8(wide::f32x8::splat(0.0069742957f32), x1830, x1868);
-    x1872 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000028810045f32), x1836, x1870);
+    x1870 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0069742957f32) * x1830,
+        wide::f32x8::splat(0.0069742957f32),
+        x1830,
+        x1868,
+    );
+    x1872 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000028810045f32) * x1836,
+        wide::f32x8::splat(0.0000028810045f32),
+        x1836,
+        x1870,
+    );
     x1873 = wide::f32x8::splat(0.000014879068f32) * x1837;
-    x1876 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000028810045f32), x1830, -x1873);
-    x1878 = crate::mul_add::f32x8(wide::f32x8::splat(0.0070682922f32), x1836, x1876);
+    x1876 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000028810045f32) * x1830,
+        wide::f32x8::splat(0.0000028810045f32),
+        x1830,
+        -x1873,
+    );
+    x1878 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0070682922f32) * x1836,
+        wide::f32x8::splat(0.0070682922f32),
+        x1836,
+        x1876,
+    );
     x1879 = wide::f32x8::splat(0.015734596f32) * x1821;
-    x1882 = crate::mul_add::f32x8(wide::f32x8::splat(0.00022130931f32), x1815, x1879);
+    x1882 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00022130931f32) * x1815,
+        wide::f32x8::splat(0.00022130931f32),
+        x1815,
+        x1879,
+    );
     x1884 = wide::f32x8::splat(0.00022130931f32) * x1810;
-    x1886 = crate::mul_add::f32x8(-wide::f32x8::splat(0.08126197f32), x1821, x1884);
+    x1886 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.08126197f32) * x1821,
+        -wide::f32x8::splat(0.08126197f32),
+        x1821,
+        x1884,
+    );
     x1887 = wide::f32x8::splat(0.08126197f32) * x1815;
-    x1890 = crate::mul_add::f32x8(wide::f32x8::splat(0.015734596f32), x1810, x1887);
+    x1890 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.015734596f32) * x1810,
+        wide::f32x8::splat(0.015734596f32),
+        x1810,
+        x1887,
+    );
     x1891 = x1867 - x1882;
     x1892 = x1872 + x1886;
     x1893 = x1878 + x1890;
     x1894 = x1830 * x1861;
-    x1896 = crate::mul_add::f32x8(-x1836, x1860, x1894);
+    x1896 = crate::mul_add::f32x8(-x1836 * x1860, -x1836, x1860, x1894);
     x1897 = x1836 * x1859;
-    x1899 = crate::mul_add::f32x8(-x1837, x1861, x1897);
+    x1899 = crate::mul_add::f32x8(-x1837 * x1861, -x1837, x1861, x1897);
     x1900 = x1837 * x1860;
-    x1902 = crate::mul_add::f32x8(-x1830, x1859, x1900);
+    x1902 = crate::mul_add::f32x8(-x1830 * x1859, -x1830, x1859, x1900);
     x1903 = x1830 * x1893;
-    x1905 = crate::mul_add::f32x8(-x1836, x1892, x1903);
+    x1905 = crate::mul_add::f32x8(-x1836 * x1892, -x1836, x1892, x1903);
     x1906 = x1836 * x1891;
-    x1908 = crate::mul_add::f32x8(-x1837, x1893, x1906);
+    x1908 = crate::mul_add::f32x8(-x1837 * x1893, -x1837, x1893, x1906);
     x1909 = x1837 * x1892;
-    x1911 = crate::mul_add::f32x8(-x1830, x1891, x1909);
+    x1911 = crate::mul_add::f32x8(-x1830 * x1891, -x1830, x1891, x1909);
     x1912 = x1815 * x1861;
-    x1914 = crate::mul_add::f32x8(-x1821, x1860, x1912);
+    x1914 = crate::mul_add::f32x8(-x1821 * x1860, -x1821, x1860, x1912);
     x1915 = x1821 * x1859;
-    x1917 = crate::mul_add::f32x8(-x1810, x1861, x1915);
+    x1917 = crate::mul_add::f32x8(-x1810 * x1861, -x1810, x1861, x1915);
     x1918 = x1810 * x1860;
-    x1920 = crate::mul_add::f32x8(-x1815, x1859, x1918);
+    x1920 = crate::mul_add::f32x8(-x1815 * x1859, -x1815, x1859, x1918);
     x1921 = x1905 + x1914;
     x1922 = x1908 + x1917;
     x1923 = x1911 + x1920;
     x1929 = wide::f32x8::splat(0.071f32) * x1830;
-    x1932 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x1837, x1929);
-    x1933 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x1836, x1810);
-    x1934 = crate::mul_add::f32x8(wide::f32x8::splat(0.071f32), x1836, x1815);
+    x1932 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x1837,
+        wide::f32x8::splat(0.0018375f32),
+        x1837,
+        x1929,
+    );
+    x1933 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x1836,
+        wide::f32x8::splat(0.0018375f32),
+        x1836,
+        x1810,
+    );
+    x1934 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x1836,
+        wide::f32x8::splat(0.071f32),
+        x1836,
+        x1815,
+    );
     x1935 = x1821 - x1932;
     x1936 = x528 * x1933;
-    x1938 = crate::mul_add::f32x8(x534, x1935, x1936);
+    x1938 = crate::mul_add::f32x8(x534 * x1935, x534, x1935, x1936);
     x1939 = x532 * x1933;
-    x1941 = crate::mul_add::f32x8(x528, x1935, x1939);
+    x1941 = crate::mul_add::f32x8(x528 * x1935, x528, x1935, x1939);
     x1942 = x528 * x1837;
-    x1944 = crate::mul_add::f32x8(x534, x1836, x1942);
+    x1944 = crate::mul_add::f32x8(x534 * x1836, x534, x1836, x1942);
     x1945 = x532 * x1837;
-    x1947 = crate::mul_add::f32x8(x528, x1836, x1945);
+    x1947 = crate::mul_add::f32x8(x528 * x1836, x528, x1836, x1945);
     x1948 = v[13] + x1830;
     x1949 = v[13] * x1941;
     x1951 = v[13] * x1938;
     x1952 = v[13] * x1947;
     x1954 = v[13] * x1944;
     x1958 = wide::f32x8::splat(0.07126919f32) * x1947;
-    x1961 = crate::mul_add::f32x8(wide::f32x8::splat(0.25358474f32), x1948, x1958);
+    x1961 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25358474f32) * x1948,
+        wide::f32x8::splat(0.25358474f32),
+        x1948,
+        x1958,
+    );
     x1962 = wide::f32x8::splat(0.25358474f32) * x1944;
-    x1965 = crate::mul_add::f32x8(wide::f32x8::splat(0.034874536f32), x1947, x1962);
+    x1965 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.034874536f32) * x1947,
+        wide::f32x8::splat(0.034874536f32),
+        x1947,
+        x1962,
+    );
     x1967 = wide::f32x8::splat(0.034874536f32) * x1948;
-    x1969 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07126919f32), x1944, x1967);
-    x1970 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x1938, -x1961);
-    x1971 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x1934, x1965);
-    x1972 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x1941, -x1969);
+    x1969 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07126919f32) * x1944,
+        -wide::f32x8::splat(0.07126919f32),
+        x1944,
+        x1967,
+    );
+    x1970 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x1938,
+        wide::f32x8::splat(2.64093f32),
+        x1938,
+        -x1961,
+    );
+    x1971 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x1934,
+        wide::f32x8::splat(2.64093f32),
+        x1934,
+        x1965,
+    );
+    x1972 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x1941,
+        wide::f32x8::splat(2.64093f32),
+        x1941,
+        -x1969,
+    );
     x1973 = wide::f32x8::splat(0.043298837f32) * x1944;
-    x1976 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0009411382f32), x1948, x1973);
-    x1978 = crate::mul_add::f32x8(wide::f32x8::splat(0.003348688f32), x1947, x1976);
+    x1976 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0009411382f32) * x1948,
+        -wide::f32x8::splat(0.0009411382f32),
+        x1948,
+        x1973,
+    );
+    x1978 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.003348688f32) * x1947,
+        wide::f32x8::splat(0.003348688f32),
+        x1947,
+        x1976,
+    );
     x1979 = wide::f32x8::splat(0.0009411382f32) * x1944;
-    x1982 = crate::mul_add::f32x8(wide::f32x8::splat(0.041836068f32), x1948, -x1979);
-    x1984 = crate::mul_add::f32x8(wide::f32x8::splat(0.006843339f32), x1947, x1982);
+    x1982 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.041836068f32) * x1948,
+        wide::f32x8::splat(0.041836068f32),
+        x1948,
+        -x1979,
+    );
+    x1984 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.006843339f32) * x1947,
+        wide::f32x8::splat(0.006843339f32),
+        x1947,
+        x1982,
+    );
     x1985 = wide::f32x8::splat(0.003348688f32) * x1944;
-    x1987 = crate::mul_add::f32x8(wide::f32x8::splat(0.006843339f32), x1948, x1985);
-    x1989 = crate::mul_add::f32x8(wide::f32x8::splat(0.0050577726f32), x1947, x1987);
+    x1987 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.006843339f32) * x1948,
+        wide::f32x8::splat(0.006843339f32),
+        x1948,
+        x1985,
+    );
+    x1989 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0050577726f32) * x1947,
+        wide::f32x8::splat(0.0050577726f32),
+        x1947,
+        x1987,
+    );
     x1990 = wide::f32x8::splat(0.07126919f32) * x1941;
-    x1993 = crate::mul_add::f32x8(wide::f32x8::splat(0.25358474f32), x1934, x1990);
+    x1993 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25358474f32) * x1934,
+        wide::f32x8::splat(0.25358474f32),
+        x1934,
+        x1990,
+    );
     x1994 = wide::f32x8::splat(0.25358474f32) * x1938;
-    x1997 = crate::mul_add::f32x8(wide::f32x8::splat(0.034874536f32), x1941, x1994);
+    x1997 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.034874536f32) * x1941,
+        wide::f32x8::splat(0.034874536f32),
+        x1941,
+        x1994,
+    );
     x1999 = wide::f32x8::splat(0.034874536f32) * x1934;
-    x2001 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07126919f32), x1938, x1999);
+    x2001 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07126919f32) * x1938,
+        -wide::f32x8::splat(0.07126919f32),
+        x1938,
+        x1999,
+    );
     x2002 = x1978 + x1993;
     x2003 = x1984 - x1997;
     x2004 = x1989 + x2001;
     x2005 = x1948 * x1972;
-    x2007 = crate::mul_add::f32x8(-x1947, x1971, x2005);
+    x2007 = crate::mul_add::f32x8(-x1947 * x1971, -x1947, x1971, x2005);
     x2008 = x1947 * x1970;
-    x2010 = crate::mul_add::f32x8(-x1944, x1972, x2008);
+    x2010 = crate::mul_add::f32x8(-x1944 * x1972, -x1944, x1972, x2008);
     x2011 = x1944 * x1971;
-    x2013 = crate::mul_add::f32x8(-x1948, x1970, x2011);
+    x2013 = crate::mul_add::f32x8(-x1948 * x1970, -x1948, x1970, x2011);
     x2014 = x1948 * x2004;
-    x2016 = crate::mul_add::f32x8(-x1947, x2003, x2014);
+    x2016 = crate::mul_add::f32x8(-x1947 * x2003, -x1947, x2003, x2014);
     x2017 = x1947 * x2002;
-    x2019 = crate::mul_add::f32x8(-x1944, x2004, x2017);
+    x2019 = crate::mul_add::f32x8(-x1944 * x2004, -x1944, x2004, x2017);
     x2020 = x1944 * x2003;
-    x2022 = crate::mul_add::f32x8(-x1948, x2002, x2020);
+    x2022 = crate::mul_add::f32x8(-x1948 * x2002, -x1948, x2002, x2020);
     x2023 = x1934 * x1972;
-    x2025 = crate::mul_add::f32x8(-x1941, x1971, x2023);
+    x2025 = crate::mul_add::f32x8(-x1941 * x1971, -x1941, x1971, x2023);
     x2026 = x1941 * x1970;
-    x2028 = crate::mul_add::f32x8(-x1938, x1972, x2026);
+    x2028 = crate::mul_add::f32x8(-x1938 * x1972, -x1938, x1972, x2026);
     x2029 = x1938 * x1971;
-    x2031 = crate::mul_add::f32x8(-x1934, x1970, x2029);
+    x2031 = crate::mul_add::f32x8(-x1934 * x1970, -x1934, x1970, x2029);
     x2032 = x2016 + x2025;
     x2033 = x2019 + x2028;
     x2034 = x2022 + x2031;
-    x2040 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x1948, x1938);
-    x2041 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x1944, x1934);
+    x2040 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x1948,
+        -wide::f32x8::splat(0.267f32),
+        x1948,
+        x1938,
+    );
+    x2041 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x1944,
+        wide::f32x8::splat(0.267f32),
+        x1944,
+        x1934,
+    );
     x2042 = x569 * x2040;
-    x2045 = crate::mul_add::f32x8(-x568, x1941, x2042);
+    x2045 = crate::mul_add::f32x8(-x568 * x1941, -x568, x1941, x2042);
     x2046 = x568 * x2040;
-    x2048 = crate::mul_add::f32x8(x569, x1941, x2046);
+    x2048 = crate::mul_add::f32x8(x569 * x1941, x569, x1941, x2046);
     x2049 = x569 * x1944;
-    x2052 = crate::mul_add::f32x8(-x568, x1947, x2049);
+    x2052 = crate::mul_add::f32x8(-x568 * x1947, -x568, x1947, x2049);
     x2053 = x568 * x1944;
-    x2055 = crate::mul_add::f32x8(x569, x1947, x2053);
+    x2055 = crate::mul_add::f32x8(x569 * x1947, x569, x1947, x2053);
     x2056 = v[14] + x1948;
     x2057 = v[14] * x2048;
     x2059 = v[14] * x2045;
     x2060 = v[14] * x2055;
     x2062 = v[14] * x2052;
     x2066 = wide::f32x8::splat(0.00052309147f32) * x2055;
-    x2069 = crate::mul_add::f32x8(wide::f32x8::splat(0.046777744f32), x2056, x2066);
+    x2069 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.046777744f32) * x2056,
+        wide::f32x8::splat(0.046777744f32),
+        x2056,
+        x2066,
+    );
     x2070 = wide::f32x8::splat(0.046777744f32) * x2052;
-    x2073 = crate::mul_add::f32x8(wide::f32x8::splat(0.001870968f32), x2055, x2070);
+    x2073 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.001870968f32) * x2055,
+        wide::f32x8::splat(0.001870968f32),
+        x2055,
+        x2070,
+    );
     x2075 = wide::f32x8::splat(0.001870968f32) * x2056;
-    x2077 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00052309147f32), x2052, x2075);
-    x2078 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x2045, -x2069);
-    x2079 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x2041, x2073);
-    x2080 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x2048, -x2077);
+    x2077 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00052309147f32) * x2052,
+        -wide::f32x8::splat(0.00052309147f32),
+        x2052,
+        x2075,
+    );
+    x2078 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x2045,
+        wide::f32x8::splat(0.35435f32),
+        x2045,
+        -x2069,
+    );
+    x2079 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x2041,
+        wide::f32x8::splat(0.35435f32),
+        x2041,
+        x2073,
+    );
+    x2080 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x2048,
+        wide::f32x8::splat(0.35435f32),
+        x2048,
+        -x2077,
+    );
     x2081 = wide::f32x8::splat(0.008574771f32) * x2052;
-    x2084 = crate::mul_add::f32x8(-wide::f32x8::splat(0.000002761923f32), x2056, x2081);
-    x2086 = crate::mul_add::f32x8(wide::f32x8::splat(0.00024698648f32), x2055, x2084);
+    x2084 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000002761923f32) * x2056,
+        -wide::f32x8::splat(0.000002761923f32),
+        x2056,
+        x2081,
+    );
+    x2086 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00024698648f32) * x2055,
+        wide::f32x8::splat(0.00024698648f32),
+        x2055,
+        x2084,
+    );
     x2087 = wide::f32x8::splat(0.000002761923f32) * x2052;
-    x2090 = crate::mul_add::f32x8(wide::f32x8::splat(0.008583877f32), x2056, -x2087);
-    x2092 = crate::mul_add::f32x8(wide::f32x8::splat(0.000069053305f32), x2055, x2090);
+    x2090 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.008583877f32) * x2056,
+        wide::f32x8::splat(0.008583877f32),
+        x2056,
+        -x2087,
+    );
+    x2092 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000069053305f32) * x2055,
+        wide::f32x8::splat(0.000069053305f32),
+        x2055,
+        x2090,
+    );
     x2093 = wide::f32x8::splat(0.00024698648f32) * x2052;
-    x2095 = crate::mul_add::f32x8(wide::f32x8::splat(0.000069053305f32), x2056, x2093);
-    x2097 = crate::mul_add::f32x8(wide::f32x8::splat(0.00022769027f32), x2055, x2095);
+    x2095 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000069053305f32) * x2056,
+        wide::f32x8::splat(0.000069053305f32),
+        x2056,
+        x2093,
+    );
+    x2097 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00022769027f32) * x2055,
+        wide::f32x8::splat(0.00022769027f32),
+        x2055,
+        x2095,
+    );
     x2098 = wide::f32x8::splat(0.00052309147f32) * x2048;
-    x2101 = crate::mul_add::f32x8(wide::f32x8::splat(0.046777744f32), x2041, x2098);
+    x2101 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.046777744f32) * x2041,
+        wide::f32x8::splat(0.046777744f32),
+        x2041,
+        x2098,
+    );
     x2102 = wide::f32x8::splat(0.046777744f32) * x2045;
-    x2105 = crate::mul_add::f32x8(wide::f32x8::splat(0.001870968f32), x2048, x2102);
+    x2105 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.001870968f32) * x2048,
+        wide::f32x8::splat(0.001870968f32),
+        x2048,
+        x2102,
+    );
     x2107 = wide::f32x8::splat(0.001870968f32) * x2041;
-    x2109 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00052309147f32), x2045, x2107);
+    x2109 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00052309147f32) * x2045,
+        -wide::f32x8::splat(0.00052309147f32),
+        x2045,
+        x2107,
+    );
     x2110 = x2086 + x2101;
     x2111 = x2092 - x2105;
     x2112 = x2097 + x2109;
     x2113 = x2056 * x2080;
-    x2115 = crate::mul_add::f32x8(-x2055, x2079, x2113);
+    x2115 = crate::mul_add::f32x8(-x2055 * x2079, -x2055, x2079, x2113);
     x2116 = x2055 * x2078;
-    x2118 = crate::mul_add::f32x8(-x2052, x2080, x2116);
+    x2118 = crate::mul_add::f32x8(-x2052 * x2080, -x2052, x2080, x2116);
     x2119 = x2052 * x2079;
-    x2121 = crate::mul_add::f32x8(-x2056, x2078, x2119);
+    x2121 = crate::mul_add::f32x8(-x2056 * x2078, -x2056, x2078, x2119);
     x2122 = x2056 * x2112;
-    x2124 = crate::mul_add::f32x8(-x2055, x2111, x2122);
+    x2124 = crate::mul_add::f32x8(-x2055 * x2111, -x2055, x2111, x2122);
     x2125 = x2055 * x2110;
-    x2127 = crate::mul_add::f32x8(-x2052, x2112, x2125);
+    x2127 = crate::mul_add::f32x8(-x2052 * x2112, -x2052, x2112, x2125);
     x2128 = x2052 * x2111;
-    x2130 = crate::mul_add::f32x8(-x2056, x2110, x2128);
+    x2130 = crate::mul_add::f32x8(-x2056 * x2110, -x2056, x2110, x2128);
     x2131 = x2041 * x2080;
-    x2133 = crate::mul_add::f32x8(-x2048, x2079, x2131);
+    x2133 = crate::mul_add::f32x8(-x2048 * x2079, -x2048, x2079, x2131);
     x2134 = x2048 * x2078;
-    x2136 = crate::mul_add::f32x8(-x2045, x2080, x2134);
+    x2136 = crate::mul_add::f32x8(-x2045 * x2080, -x2045, x2080, x2134);
     x2137 = x2045 * x2079;
-    x2139 = crate::mul_add::f32x8(-x2041, x2078, x2137);
+    x2139 = crate::mul_add::f32x8(-x2041 * x2078, -x2041, x2078, x2137);
     x2140 = x2124 + x2133;
     x2141 = x2127 + x2136;
     x2142 = x2130 + x2139;
-    x2147 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x2056, x2045);
-    x2148 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x2052, x2041);
+    x2147 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x2056,
+        -wide::f32x8::splat(0.2785f32),
+        x2056,
+        x2045,
+    );
+    x2148 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x2052,
+        wide::f32x8::splat(0.2785f32),
+        x2052,
+        x2041,
+    );
     x2149 = x602 * x2147;
-    x2152 = crate::mul_add::f32x8(-x601, x2048, x2149);
+    x2152 = crate::mul_add::f32x8(-x601 * x2048, -x601, x2048, x2149);
     x2153 = x601 * x2147;
-    x2155 = crate::mul_add::f32x8(x602, x2048, x2153);
+    x2155 = crate::mul_add::f32x8(x602 * x2048, x602, x2048, x2153);
     x2156 = x602 * x2052;
-    x2159 = crate::mul_add::f32x8(-x601, x2055, x2156);
+    x2159 = crate::mul_add::f32x8(-x601 * x2055, -x601, x2055, x2156);
     x2160 = x601 * x2052;
-    x2162 = crate::mul_add::f32x8(x602, x2055, x2160);
+    x2162 = crate::mul_add::f32x8(x602 * x2055, x602, x2055, x2160);
     x2163 = v[15] + x2056;
     x2164 = v[15] * x2155;
     x2166 = v[15] * x2152;
@@ -981,312 +1897,708 @@ fn aba_part_0(
     x2170 = wide::f32x8::splat(0.280951f32) * x2152;
     x2172 = wide::f32x8::splat(0.280951f32) * x2155;
     x2175 = wide::f32x8::splat(0.0036034775f32) * x2159;
-    x2178 = crate::mul_add::f32x8(wide::f32x8::splat(0.0063559543f32), x2162, x2175);
-    x2181 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0036034775f32), x2163, x2170);
-    x2182 = crate::mul_add::f32x8(wide::f32x8::splat(0.280951f32), x2148, x2178);
-    x2183 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0063559543f32), x2163, x2172);
+    x2178 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x2162,
+        wide::f32x8::splat(0.0063559543f32),
+        x2162,
+        x2175,
+    );
+    x2181 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0036034775f32) * x2163,
+        -wide::f32x8::splat(0.0036034775f32),
+        x2163,
+        x2170,
+    );
+    x2182 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.280951f32) * x2148,
+        wide::f32x8::splat(0.280951f32),
+        x2148,
+        x2178,
+    );
+    x2183 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0063559543f32) * x2163,
+        -wide::f32x8::splat(0.0063559543f32),
+        x2163,
+        x2172,
+    );
     x2184 = wide::f32x8::splat(0.00012582098f32) * x2159;
-    x2186 = crate::mul_add::f32x8(wide::f32x8::splat(0.00008152147f32), x2162, x2184);
+    x2186 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00008152147f32) * x2162,
+        wide::f32x8::splat(0.00008152147f32),
+        x2162,
+        x2184,
+    );
     x2188 = wide::f32x8::splat(0.00008152147f32) * x2159;
-    x2190 = crate::mul_add::f32x8(wide::f32x8::splat(0.0007291053f32), x2162, x2188);
+    x2190 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0007291053f32) * x2162,
+        wide::f32x8::splat(0.0007291053f32),
+        x2162,
+        x2188,
+    );
     x2193 = wide::f32x8::splat(0.0036034775f32) * x2152;
-    x2196 = crate::mul_add::f32x8(wide::f32x8::splat(0.0063559543f32), x2155, x2193);
-    x2199 = crate::mul_add::f32x8(wide::f32x8::splat(0.0036034775f32), x2148, x2186);
-    x2200 = crate::mul_add::f32x8(wide::f32x8::splat(0.0007378634f32), x2163, -x2196);
-    x2201 = crate::mul_add::f32x8(wide::f32x8::splat(0.0063559543f32), x2148, x2190);
+    x2196 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x2155,
+        wide::f32x8::splat(0.0063559543f32),
+        x2155,
+        x2193,
+    );
+    x2199 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0036034775f32) * x2148,
+        wide::f32x8::splat(0.0036034775f32),
+        x2148,
+        x2186,
+    );
+    x2200 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0007378634f32) * x2163,
+        wide::f32x8::splat(0.0007378634f32),
+        x2163,
+        -x2196,
+    );
+    x2201 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x2148,
+        wide::f32x8::splat(0.0063559543f32),
+        x2148,
+        x2190,
+    );
     x2202 = x2163 * x2183;
-    x2204 = crate::mul_add::f32x8(-x2162, x2182, x2202);
+    x2204 = crate::mul_add::f32x8(-x2162 * x2182, -x2162, x2182, x2202);
     x2205 = x2162 * x2181;
-    x2207 = crate::mul_add::f32x8(-x2159, x2183, x2205);
+    x2207 = crate::mul_add::f32x8(-x2159 * x2183, -x2159, x2183, x2205);
     x2208 = x2159 * x2182;
-    x2210 = crate::mul_add::f32x8(-x2163, x2181, x2208);
+    x2210 = crate::mul_add::f32x8(-x2163 * x2181, -x2163, x2181, x2208);
     x2211 = x2163 * x2201;
-    x2213 = crate::mul_add::f32x8(-x2162, x2200, x2211);
+    x2213 = crate::mul_add::f32x8(-x2162 * x2200, -x2162, x2200, x2211);
     x2214 = x2162 * x2199;
-    x2216 = crate::mul_add::f32x8(-x2159, x2201, x2214);
+    x2216 = crate::mul_add::f32x8(-x2159 * x2201, -x2159, x2201, x2214);
     x2217 = x2159 * x2200;
-    x2219 = crate::mul_add::f32x8(-x2163, x2199, x2217);
+    x2219 = crate::mul_add::f32x8(-x2163 * x2199, -x2163, x2199, x2217);
     x2220 = x2148 * x2183;
-    x2222 = crate::mul_add::f32x8(-x2155, x2182, x2220);
+    x2222 = crate::mul_add::f32x8(-x2155 * x2182, -x2155, x2182, x2220);
     x2223 = x2155 * x2181;
-    x2225 = crate::mul_add::f32x8(-x2152, x2183, x2223);
+    x2225 = crate::mul_add::f32x8(-x2152 * x2183, -x2152, x2183, x2223);
     x2226 = x2152 * x2182;
-    x2228 = crate::mul_add::f32x8(-x2148, x2181, x2226);
+    x2228 = crate::mul_add::f32x8(-x2148 * x2181, -x2148, x2181, x2226);
     x2229 = x2213 + x2222;
     x2230 = x2216 + x2225;
     x2231 = x2219 + x2228;
     x2242 = v[5] * wide::f32x8::splat(0.17608f32);
-    x2245 = crate::mul_add::f32x8(v[4], wide::f32x8::splat(0.24657f32), x2242);
+    x2245 = crate::mul_add::f32x8(
+        v[4] * wide::f32x8::splat(0.24657f32),
+        v[4],
+        wide::f32x8::splat(0.24657f32),
+        x2242,
+    );
     x2247 = v[3] * wide::f32x8::splat(0.24657f32);
-    x2249 = crate::mul_add::f32x8(-v[5], wide::f32x8::splat(0.01346f32), x2247);
+    x2249 = crate::mul_add::f32x8(
+        -v[5] * wide::f32x8::splat(0.01346f32),
+        -v[5],
+        wide::f32x8::splat(0.01346f32),
+        x2247,
+    );
     x2250 = v[4] * wide::f32x8::splat(0.01346f32);
-    x2253 = crate::mul_add::f32x8(v[3], wide::f32x8::splat(0.17608f32), x2250);
+    x2253 = crate::mul_add::f32x8(
+        v[3] * wide::f32x8::splat(0.17608f32),
+        v[3],
+        wide::f32x8::splat(0.17608f32),
+        x2250,
+    );
     x2254 = v[0] + x2245;
     x2255 = v[1] - x2249;
     x2256 = v[2] - x2253;
     x2257 = x638 * x2254;
-    x2260 = crate::mul_add::f32x8(-x637, x2256, x2257);
+    x2260 = crate::mul_add::f32x8(-x637 * x2256, -x637, x2256, x2257);
     x2261 = x637 * x2254;
-    x2263 = crate::mul_add::f32x8(x638, x2256, x2261);
+    x2263 = crate::mul_add::f32x8(x638 * x2256, x638, x2256, x2261);
     x2264 = v[3] * x638;
-    x2267 = crate::mul_add::f32x8(-v[5], x637, x2264);
+    x2267 = crate::mul_add::f32x8(-v[5] * x637, -v[5], x637, x2264);
     x2268 = v[3] * x637;
-    x2270 = crate::mul_add::f32x8(v[5], x638, x2268);
+    x2270 = crate::mul_add::f32x8(v[5] * x638, v[5], x638, x2268);
     x2271 = v[4] + v[16];
     x2272 = v[16] * x2263;
     x2274 = v[16] * x2260;
     x2275 = v[16] * x2270;
     x2277 = v[16] * x2267;
     x2282 = x2270 * wide::f32x8::splat(0.04149355f32);
-    x2287 = crate::mul_add::f32x8(x2271, wide::f32x8::splat(0.0000984844f32), -x2282);
+    x2287 = crate::mul_add::f32x8(
+        x2271 * wide::f32x8::splat(0.0000984844f32),
+        x2271,
+        wide::f32x8::splat(0.0000984844f32),
+        -x2282,
+    );
     x2288 = x2267 * wide::f32x8::splat(0.0000984844f32);
-    x2291 = crate::mul_add::f32x8(wide::f32x8::splat(0.007305508f32), x2270, x2288);
+    x2291 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.007305508f32) * x2270,
+        wide::f32x8::splat(0.007305508f32),
+        x2270,
+        x2288,
+    );
     x2293 = wide::f32x8::splat(0.007305508f32) * x2271;
-    x2296 = crate::mul_add::f32x8(x2267, wide::f32x8::splat(0.04149355f32), x2293);
-    x2297 = crate::mul_add::f32x8(wide::f32x8::splat(0.788506f32), x2260, -x2287);
-    x2298 = crate::mul_add::f32x8(wide::f32x8::splat(0.788506f32), x2255, x2291);
-    x2299 = crate::mul_add::f32x8(wide::f32x8::splat(0.788506f32), x2263, -x2296);
+    x2296 = crate::mul_add::f32x8(
+        x2267 * wide::f32x8::splat(0.04149355f32),
+        x2267,
+        wide::f32x8::splat(0.04149355f32),
+        x2293,
+    );
+    x2297 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.788506f32) * x2260,
+        wide::f32x8::splat(0.788506f32),
+        x2260,
+        -x2287,
+    );
+    x2298 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.788506f32) * x2255,
+        wide::f32x8::splat(0.788506f32),
+        x2255,
+        x2291,
+    );
+    x2299 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.788506f32) * x2263,
+        wide::f32x8::splat(0.788506f32),
+        x2263,
+        -x2296,
+    );
     x2300 = wide::f32x8::splat(0.0029818898f32) * x2267;
-    x2302 = crate::mul_add::f32x8(wide::f32x8::splat(0.00038443776f32), x2271, x2300);
-    x2304 = crate::mul_add::f32x8(wide::f32x8::splat(0.00000091245795f32), x2270, x2302);
+    x2302 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00038443776f32) * x2271,
+        wide::f32x8::splat(0.00038443776f32),
+        x2271,
+        x2300,
+    );
+    x2304 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00000091245795f32) * x2270,
+        wide::f32x8::splat(0.00000091245795f32),
+        x2270,
+        x2302,
+    );
     x2305 = wide::f32x8::splat(0.00038443776f32) * x2267;
-    x2307 = crate::mul_add::f32x8(wide::f32x8::splat(0.0007034308f32), x2271, x2305);
-    x2311 = crate::mul_add::f32x8(-x2270, wide::f32x8::splat(0.0000051825446f32), x2307);
+    x2307 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0007034308f32) * x2271,
+        wide::f32x8::splat(0.0007034308f32),
+        x2271,
+        x2305,
+    );
+    x2311 = crate::mul_add::f32x8(
+        -x2270 * wide::f32x8::splat(0.0000051825446f32),
+        -x2270,
+        wide::f32x8::splat(0.0000051825446f32),
+        x2307,
+    );
     x2312 = wide::f32x8::splat(0.00000091245795f32) * x2267;
-    x2315 = crate::mul_add::f32x8(-x2271, wide::f32x8::splat(0.0000051825446f32), x2312);
-    x2317 = crate::mul_add::f32x8(wide::f32x8::splat(0.0028869337f32), x2270, x2315);
+    x2315 = crate::mul_add::f32x8(
+        -x2271 * wide::f32x8::splat(0.0000051825446f32),
+        -x2271,
+        wide::f32x8::splat(0.0000051825446f32),
+        x2312,
+    );
+    x2317 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0028869337f32) * x2270,
+        wide::f32x8::splat(0.0028869337f32),
+        x2270,
+        x2315,
+    );
     x2318 = x2263 * wide::f32x8::splat(0.04149355f32);
     x2320 = x2255 * wide::f32x8::splat(0.0000984844f32);
     x2322 = x2320 - x2318;
     x2323 = x2260 * wide::f32x8::splat(0.0000984844f32);
-    x2326 = crate::mul_add::f32x8(wide::f32x8::splat(0.007305508f32), x2263, x2323);
+    x2326 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.007305508f32) * x2263,
+        wide::f32x8::splat(0.007305508f32),
+        x2263,
+        x2323,
+    );
     x2328 = wide::f32x8::splat(0.007305508f32) * x2255;
-    x2331 = crate::mul_add::f32x8(x2260, wide::f32x8::splat(0.04149355f32), x2328);
+    x2331 = crate::mul_add::f32x8(
+        x2260 * wide::f32x8::splat(0.04149355f32),
+        x2260,
+        wide::f32x8::splat(0.04149355f32),
+        x2328,
+    );
     x2332 = x2304 + x2322;
     x2333 = x2311 - x2326;
     x2334 = x2317 + x2331;
     x2335 = x2271 * x2299;
-    x2337 = crate::mul_add::f32x8(-x2270, x2298, x2335);
+    x2337 = crate::mul_add::f32x8(-x2270 * x2298, -x2270, x2298, x2335);
     x2338 = x2270 * x2297;
-    x2340 = crate::mul_add::f32x8(-x2267, x2299, x2338);
+    x2340 = crate::mul_add::f32x8(-x2267 * x2299, -x2267, x2299, x2338);
     x2341 = x2267 * x2298;
-    x2343 = crate::mul_add::f32x8(-x2271, x2297, x2341);
+    x2343 = crate::mul_add::f32x8(-x2271 * x2297, -x2271, x2297, x2341);
     x2344 = x2271 * x2334;
-    x2346 = crate::mul_add::f32x8(-x2270, x2333, x2344);
+    x2346 = crate::mul_add::f32x8(-x2270 * x2333, -x2270, x2333, x2344);
     x2347 = x2270 * x2332;
-    x2349 = crate::mul_add::f32x8(-x2267, x2334, x2347);
+    x2349 = crate::mul_add::f32x8(-x2267 * x2334, -x2267, x2334, x2347);
     x2350 = x2267 * x2333;
-    x2352 = crate::mul_add::f32x8(-x2271, x2332, x2350);
+    x2352 = crate::mul_add::f32x8(-x2271 * x2332, -x2271, x2332, x2350);
     x2353 = x2255 * x2299;
-    x2355 = crate::mul_add::f32x8(-x2263, x2298, x2353);
+    x2355 = crate::mul_add::f32x8(-x2263 * x2298, -x2263, x2298, x2353);
     x2356 = x2263 * x2297;
-    x2358 = crate::mul_add::f32x8(-x2260, x2299, x2356);
+    x2358 = crate::mul_add::f32x8(-x2260 * x2299, -x2260, x2299, x2356);
     x2359 = x2260 * x2298;
-    x2361 = crate::mul_add::f32x8(-x2255, x2297, x2359);
+    x2361 = crate::mul_add::f32x8(-x2255 * x2297, -x2255, x2297, x2359);
     x2362 = x2346 + x2355;
     x2363 = x2349 + x2358;
     x2364 = x2352 + x2361;
-    x2380 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x2270, x2260);
-    x2381 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x2267, x2263);
+    x2380 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x2270,
+        wide::f32x8::splat(0.0575f32),
+        x2270,
+        x2260,
+    );
+    x2381 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x2267,
+        -wide::f32x8::splat(0.0575f32),
+        x2267,
+        x2263,
+    );
     x2382 = x688 * x2255;
-    x2384 = crate::mul_add::f32x8(x687, x2381, x2382);
+    x2384 = crate::mul_add::f32x8(x687 * x2381, x687, x2381, x2382);
     x2385 = x687 * x2255;
-    x2388 = crate::mul_add::f32x8(x688, x2381, -x2385);
+    x2388 = crate::mul_add::f32x8(x688 * x2381, x688, x2381, -x2385);
     x2389 = x688 * x2271;
-    x2391 = crate::mul_add::f32x8(x687, x2270, x2389);
+    x2391 = crate::mul_add::f32x8(x687 * x2270, x687, x2270, x2389);
     x2392 = x687 * x2271;
-    x2395 = crate::mul_add::f32x8(x688, x2270, -x2392);
+    x2395 = crate::mul_add::f32x8(x688 * x2270, x688, x2270, -x2392);
     x2396 = v[17] + x2267;
     x2397 = v[17] * x2388;
     x2398 = v[17] * x2384;
     x2400 = v[17] * x2395;
     x2401 = v[17] * x2391;
     x2407 = x2395 * wide::f32x8::splat(0.00009783263f32);
-    x2412 = crate::mul_add::f32x8(x2391, wide::f32x8::splat(0.06599175f32), -x2407);
+    x2412 = crate::mul_add::f32x8(
+        x2391 * wide::f32x8::splat(0.06599175f32),
+        x2391,
+        wide::f32x8::splat(0.06599175f32),
+        -x2407,
+    );
     x2413 = x2396 * wide::f32x8::splat(0.06599175f32);
-    x2416 = crate::mul_add::f32x8(wide::f32x8::splat(0.00048403512f32), x2395, x2413);
+    x2416 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00048403512f32) * x2395,
+        wide::f32x8::splat(0.00048403512f32),
+        x2395,
+        x2413,
+    );
     x2418 = wide::f32x8::splat(0.00048403512f32) * x2391;
-    x2421 = crate::mul_add::f32x8(x2396, wide::f32x8::splat(0.00009783263f32), x2418);
-    x2422 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x2380, -x2412);
-    x2423 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x2384, x2416);
-    x2424 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x2388, -x2421);
+    x2421 = crate::mul_add::f32x8(
+        x2396 * wide::f32x8::splat(0.00009783263f32),
+        x2396,
+        wide::f32x8::splat(0.00009783263f32),
+        x2418,
+    );
+    x2422 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x2380,
+        wide::f32x8::splat(0.80125f32),
+        x2380,
+        -x2412,
+    );
+    x2423 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x2384,
+        wide::f32x8::splat(0.80125f32),
+        x2384,
+        x2416,
+    );
+    x2424 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x2388,
+        wide::f32x8::splat(0.80125f32),
+        x2388,
+        -x2421,
+    );
     x2425 = wide::f32x8::splat(0.0064571695f32) * x2396;
-    x2427 = crate::mul_add::f32x8(wide::f32x8::splat(0.00000005910069f32), x2391, x2425);
-    x2429 = crate::mul_add::f32x8(wide::f32x8::splat(0.000039865616f32), x2395, x2427);
+    x2427 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00000005910069f32) * x2391,
+        wide::f32x8::splat(0.00000005910069f32),
+        x2391,
+        x2425,
+    );
+    x2429 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000039865616f32) * x2395,
+        wide::f32x8::splat(0.000039865616f32),
+        x2395,
+        x2427,
+    );
     x2430 = wide::f32x8::splat(0.00000005910069f32) * x2396;
-    x2432 = crate::mul_add::f32x8(wide::f32x8::splat(0.00645745f32), x2391, x2430);
-    x2436 = crate::mul_add::f32x8(-x2395, wide::f32x8::splat(0.000008057593f32), x2432);
+    x2432 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00645745f32) * x2391,
+        wide::f32x8::splat(0.00645745f32),
+        x2391,
+        x2430,
+    );
+    x2436 = crate::mul_add::f32x8(
+        -x2395 * wide::f32x8::splat(0.000008057593f32),
+        -x2395,
+        wide::f32x8::splat(0.000008057593f32),
+        x2432,
+    );
     x2437 = wide::f32x8::splat(0.000039865616f32) * x2396;
-    x2440 = crate::mul_add::f32x8(-x2391, wide::f32x8::splat(0.000008057593f32), x2437);
-    x2442 = crate::mul_add::f32x8(wide::f32x8::splat(0.00064130436f32), x2395, x2440);
+    x2440 = crate::mul_add::f32x8(
+        -x2391 * wide::f32x8::splat(0.000008057593f32),
+        -x2391,
+        wide::f32x8::splat(0.000008057593f32),
+        x2437,
+    );
+    x2442 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00064130436f32) * x2395,
+        wide::f32x8::splat(0.00064130436f32),
+        x2395,
+        x2440,
+    );
     x2443 = x2388 * wide::f32x8::splat(0.00009783263f32);
-    x2447 = crate::mul_add::f32x8(x2384, wide::f32x8::splat(0.06599175f32), -x2443);
+    x2447 = crate::mul_add::f32x8(
+        x2384 * wide::f32x8::splat(0.06599175f32),
+        x2384,
+        wide::f32x8::splat(0.06599175f32),
+        -x2443,
+    );
     x2448 = x2380 * wide::f32x8::splat(0.06599175f32);
-    x2451 = crate::mul_add::f32x8(wide::f32x8::splat(0.00048403512f32), x2388, x2448);
+    x2451 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00048403512f32) * x2388,
+        wide::f32x8::splat(0.00048403512f32),
+        x2388,
+        x2448,
+    );
     x2453 = wide::f32x8::splat(0.00048403512f32) * x2384;
-    x2456 = crate::mul_add::f32x8(x2380, wide::f32x8::splat(0.00009783263f32), x2453);
+    x2456 = crate::mul_add::f32x8(
+        x2380 * wide::f32x8::splat(0.00009783263f32),
+        x2380,
+        wide::f32x8::splat(0.00009783263f32),
+        x2453,
+    );
     x2457 = x2429 + x2447;
     x2458 = x2436 - x2451;
     x2459 = x2442 + x2456;
     x2460 = x2391 * x2424;
-    x2462 = crate::mul_add::f32x8(-x2395, x2423, x2460);
+    x2462 = crate::mul_add::f32x8(-x2395 * x2423, -x2395, x2423, x2460);
     x2463 = x2395 * x2422;
-    x2465 = crate::mul_add::f32x8(-x2396, x2424, x2463);
+    x2465 = crate::mul_add::f32x8(-x2396 * x2424, -x2396, x2424, x2463);
     x2466 = x2396 * x2423;
-    x2468 = crate::mul_add::f32x8(-x2391, x2422, x2466);
+    x2468 = crate::mul_add::f32x8(-x2391 * x2422, -x2391, x2422, x2466);
     x2469 = x2391 * x2459;
-    x2471 = crate::mul_add::f32x8(-x2395, x2458, x2469);
+    x2471 = crate::mul_add::f32x8(-x2395 * x2458, -x2395, x2458, x2469);
     x2472 = x2395 * x2457;
-    x2474 = crate::mul_add::f32x8(-x2396, x2459, x2472);
+    x2474 = crate::mul_add::f32x8(-x2396 * x2459, -x2396, x2459, x2472);
     x2475 = x2396 * x2458;
-    x2477 = crate::mul_add::f32x8(-x2391, x2457, x2475);
+    x2477 = crate::mul_add::f32x8(-x2391 * x2457, -x2391, x2457, x2475);
     x2478 = x2384 * x2424;
-    x2480 = crate::mul_add::f32x8(-x2388, x2423, x2478);
+    x2480 = crate::mul_add::f32x8(-x2388 * x2423, -x2388, x2423, x2478);
     x2481 = x2388 * x2422;
-    x2483 = crate::mul_add::f32x8(-x2380, x2424, x2481);
+    x2483 = crate::mul_add::f32x8(-x2380 * x2424, -x2380, x2424, x2481);
     x2484 = x2380 * x2423;
-    x2486 = crate::mul_add::f32x8(-x2384, x2422, x2484);
+    x2486 = crate::mul_add::f32x8(-x2384 * x2422, -x2384, x2422, x2484);
     x2487 = x2471 + x2480;
     x2488 = x2474 + x2483;
     x2489 = x2477 + x2486;
-    x2505 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x2391, x2380);
-    x2506 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x2396, x2384);
+    x2505 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x2391,
+        -wide::f32x8::splat(0.1025f32),
+        x2391,
+        x2380,
+    );
+    x2506 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x2396,
+        wide::f32x8::splat(0.1025f32),
+        x2396,
+        x2384,
+    );
     x2507 = x724 * x2505;
-    x2509 = crate::mul_add::f32x8(x723, x2506, x2507);
+    x2509 = crate::mul_add::f32x8(x723 * x2506, x723, x2506, x2507);
     x2510 = x723 * x2505;
-    x2513 = crate::mul_add::f32x8(x724, x2506, -x2510);
+    x2513 = crate::mul_add::f32x8(x724 * x2506, x724, x2506, -x2510);
     x2514 = x724 * x2396;
-    x2516 = crate::mul_add::f32x8(x723, x2391, x2514);
+    x2516 = crate::mul_add::f32x8(x723 * x2391, x723, x2391, x2514);
     x2517 = x723 * x2396;
-    x2520 = crate::mul_add::f32x8(x724, x2391, -x2517);
+    x2520 = crate::mul_add::f32x8(x724 * x2391, x724, x2391, -x2517);
     x2521 = v[18] + x2395;
     x2522 = v[18] * x2513;
     x2523 = v[18] * x2509;
     x2525 = v[18] * x2520;
     x2526 = v[18] * x2516;
     x2531 = wide::f32x8::splat(0.015211161f32) * x2521;
-    x2535 = crate::mul_add::f32x8(x2520, wide::f32x8::splat(0.05433528f32), x2531);
+    x2535 = crate::mul_add::f32x8(
+        x2520 * wide::f32x8::splat(0.05433528f32),
+        x2520,
+        wide::f32x8::splat(0.05433528f32),
+        x2531,
+    );
     x2536 = x2516 * wide::f32x8::splat(0.05433528f32);
-    x2539 = crate::mul_add::f32x8(wide::f32x8::splat(0.00015422163f32), x2521, x2536);
+    x2539 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00015422163f32) * x2521,
+        wide::f32x8::splat(0.00015422163f32),
+        x2521,
+        x2536,
+    );
     x2541 = wide::f32x8::splat(0.00015422163f32) * x2520;
-    x2543 = crate::mul_add::f32x8(-wide::f32x8::splat(0.015211161f32), x2516, x2541);
-    x2544 = crate::mul_add::f32x8(wide::f32x8::splat(0.905588f32), x2509, -x2535);
-    x2545 = crate::mul_add::f32x8(wide::f32x8::splat(0.905588f32), x2513, x2539);
-    x2546 = crate::mul_add::f32x8(x2388, wide::f32x8::splat(0.905588f32), -x2543);
+    x2543 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.015211161f32) * x2516,
+        -wide::f32x8::splat(0.015211161f32),
+        x2516,
+        x2541,
+    );
+    x2544 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.905588f32) * x2509,
+        wide::f32x8::splat(0.905588f32),
+        x2509,
+        -x2535,
+    );
+    x2545 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.905588f32) * x2513,
+        wide::f32x8::splat(0.905588f32),
+        x2513,
+        x2539,
+    );
+    x2546 = crate::mul_add::f32x8(
+        x2388 * wide::f32x8::splat(0.905588f32),
+        x2388,
+        wide::f32x8::splat(0.905588f32),
+        -x2543,
+    );
     x2547 = wide::f32x8::splat(0.0057795886f32) * x2516;
-    x2551 = crate::mul_add::f32x8(-x2520, wide::f32x8::splat(0.0000025904608f32), x2547);
-    x2553 = crate::mul_add::f32x8(wide::f32x8::splat(0.000009253298f32), x2521, x2551);
+    x2551 = crate::mul_add::f32x8(
+        -x2520 * wide::f32x8::splat(0.0000025904608f32),
+        -x2520,
+        wide::f32x8::splat(0.0000025904608f32),
+        x2547,
+    );
+    x2553 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000009253298f32) * x2521,
+        wide::f32x8::splat(0.000009253298f32),
+        x2521,
+        x2551,
+    );
     x2554 = x2516 * wide::f32x8::splat(0.0000025904608f32);
-    x2557 = crate::mul_add::f32x8(wide::f32x8::splat(0.005524113f32), x2520, -x2554);
-    x2559 = crate::mul_add::f32x8(wide::f32x8::splat(0.0009126697f32), x2521, x2557);
+    x2557 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005524113f32) * x2520,
+        wide::f32x8::splat(0.005524113f32),
+        x2520,
+        -x2554,
+    );
+    x2559 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0009126697f32) * x2521,
+        wide::f32x8::splat(0.0009126697f32),
+        x2521,
+        x2557,
+    );
     x2560 = wide::f32x8::splat(0.000009253298f32) * x2516;
-    x2562 = crate::mul_add::f32x8(wide::f32x8::splat(0.0009126697f32), x2520, x2560);
-    x2564 = crate::mul_add::f32x8(wide::f32x8::splat(0.0013875131f32), x2521, x2562);
+    x2562 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0009126697f32) * x2520,
+        wide::f32x8::splat(0.0009126697f32),
+        x2520,
+        x2560,
+    );
+    x2564 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0013875131f32) * x2521,
+        wide::f32x8::splat(0.0013875131f32),
+        x2521,
+        x2562,
+    );
     x2565 = x2388 * wide::f32x8::splat(0.015211161f32);
-    x2568 = crate::mul_add::f32x8(x2513, wide::f32x8::splat(0.05433528f32), x2565);
+    x2568 = crate::mul_add::f32x8(
+        x2513 * wide::f32x8::splat(0.05433528f32),
+        x2513,
+        wide::f32x8::splat(0.05433528f32),
+        x2565,
+    );
     x2569 = x2509 * wide::f32x8::splat(0.05433528f32);
-    x2572 = crate::mul_add::f32x8(x2388, wide::f32x8::splat(0.00015422163f32), x2569);
+    x2572 = crate::mul_add::f32x8(
+        x2388 * wide::f32x8::splat(0.00015422163f32),
+        x2388,
+        wide::f32x8::splat(0.00015422163f32),
+        x2569,
+    );
     x2574 = wide::f32x8::splat(0.00015422163f32) * x2513;
-    x2576 = crate::mul_add::f32x8(-wide::f32x8::splat(0.015211161f32), x2509, x2574);
+    x2576 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.015211161f32) * x2509,
+        -wide::f32x8::splat(0.015211161f32),
+        x2509,
+        x2574,
+    );
     x2577 = x2553 + x2568;
     x2578 = x2559 - x2572;
     x2579 = x2564 + x2576;
     x2580 = x2520 * x2546;
-    x2582 = crate::mul_add::f32x8(-x2521, x2545, x2580);
+    x2582 = crate::mul_add::f32x8(-x2521 * x2545, -x2521, x2545, x2580);
     x2583 = x2521 * x2544;
-    x2585 = crate::mul_add::f32x8(-x2516, x2546, x2583);
+    x2585 = crate::mul_add::f32x8(-x2516 * x2546, -x2516, x2546, x2583);
     x2586 = x2516 * x2545;
-    x2588 = crate::mul_add::f32x8(-x2520, x2544, x2586);
+    x2588 = crate::mul_add::f32x8(-x2520 * x2544, -x2520, x2544, x2586);
     x2589 = x2520 * x2579;
-    x2591 = crate::mul_add::f32x8(-x2521, x2578, x2589);
+    x2591 = crate::mul_add::f32x8(-x2521 * x2578, -x2521, x2578, x2589);
     x2592 = x2521 * x2577;
-    x2594 = crate::mul_add::f32x8(-x2516, x2579, x2592);
+    x2594 = crate::mul_add::f32x8(-x2516 * x2579, -x2516, x2579, x2592);
     x2595 = x2516 * x2578;
-    x2597 = crate::mul_add::f32x8(-x2520, x2577, x2595);
+    x2597 = crate::mul_add::f32x8(-x2520 * x2577, -x2520, x2577, x2595);
     x2598 = x2513 * x2546;
-    x2600 = crate::mul_add::f32x8(-x2388, x2545, x2598);
+    x2600 = crate::mul_add::f32x8(-x2388 * x2545, -x2388, x2545, x2598);
     x2601 = x2388 * x2544;
-    x2603 = crate::mul_add::f32x8(-x2509, x2546, x2601);
+    x2603 = crate::mul_add::f32x8(-x2509 * x2546, -x2509, x2546, x2601);
     x2604 = x2509 * x2545;
-    x2606 = crate::mul_add::f32x8(-x2513, x2544, x2604);
+    x2606 = crate::mul_add::f32x8(-x2513 * x2544, -x2513, x2544, x2604);
     x2607 = x2591 + x2600;
     x2608 = x2594 + x2603;
     x2609 = x2597 + x2606;
-    x2626 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x2520, x2509);
-    x2627 = crate::mul_add::f32x8(wide::f32x8::splat(0.1455f32), x2516, x2513);
+    x2626 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x2520,
+        -wide::f32x8::splat(0.1455f32),
+        x2520,
+        x2509,
+    );
+    x2627 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x2516,
+        wide::f32x8::splat(0.1455f32),
+        x2516,
+        x2513,
+    );
     x2628 = x759 * x2626;
-    x2631 = crate::mul_add::f32x8(-x758, x2388, x2628);
+    x2631 = crate::mul_add::f32x8(-x758 * x2388, -x758, x2388, x2628);
     x2632 = x758 * x2626;
-    x2634 = crate::mul_add::f32x8(x759, x2388, x2632);
+    x2634 = crate::mul_add::f32x8(x759 * x2388, x759, x2388, x2632);
     x2635 = x759 * x2516;
-    x2638 = crate::mul_add::f32x8(-x758, x2521, x2635);
+    x2638 = crate::mul_add::f32x8(-x758 * x2521, -x758, x2521, x2635);
     x2639 = x758 * x2516;
-    x2641 = crate::mul_add::f32x8(x759, x2521, x2639);
+    x2641 = crate::mul_add::f32x8(x759 * x2521, x759, x2521, x2639);
     x2642 = v[19] + x2520;
     x2643 = v[19] * x2634;
     x2645 = v[19] * x2631;
     x2646 = v[19] * x2641;
     x2648 = v[19] * x2638;
     x2653 = x2641 * wide::f32x8::splat(0.00003867129f32);
-    x2658 = crate::mul_add::f32x8(x2642, wide::f32x8::splat(0.02026702f32), -x2653);
+    x2658 = crate::mul_add::f32x8(
+        x2642 * wide::f32x8::splat(0.02026702f32),
+        x2642,
+        wide::f32x8::splat(0.02026702f32),
+        -x2653,
+    );
     x2659 = x2638 * wide::f32x8::splat(0.02026702f32);
-    x2664 = crate::mul_add::f32x8(x2641, wide::f32x8::splat(0.002075638f32), -x2659);
+    x2664 = crate::mul_add::f32x8(
+        x2641 * wide::f32x8::splat(0.002075638f32),
+        x2641,
+        wide::f32x8::splat(0.002075638f32),
+        -x2659,
+    );
     x2665 = x2642 * wide::f32x8::splat(0.002075638f32);
-    x2669 = crate::mul_add::f32x8(x2638, wide::f32x8::splat(0.00003867129f32), -x2665);
-    x2670 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x2631, -x2658);
-    x2671 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x2627, -x2664);
-    x2672 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x2634, -x2669);
+    x2669 = crate::mul_add::f32x8(
+        x2638 * wide::f32x8::splat(0.00003867129f32),
+        x2638,
+        wide::f32x8::splat(0.00003867129f32),
+        -x2665,
+    );
+    x2670 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x2631,
+        wide::f32x8::splat(0.35839f32),
+        x2631,
+        -x2658,
+    );
+    x2671 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x2627,
+        wide::f32x8::splat(0.35839f32),
+        x2627,
+        -x2664,
+    );
+    x2672 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x2634,
+        wide::f32x8::splat(0.35839f32),
+        x2634,
+        -x2669,
+    );
     x2673 = wide::f32x8::splat(0.005723087f32) * x2638;
     x2677 = crate::mul_add::f32x8(
+        -x2642 * wide::f32x8::splat(0.00000023039581f32),
         -x2642,
         wide::f32x8::splat(0.00000023039581f32),
         x2673,
     );
-    x2681 = crate::mul_add::f32x8(-x2641, wide::f32x8::splat(0.000088574736f32), x2677);
+    x2681 = crate::mul_add::f32x8(
+        -x2641 * wide::f32x8::splat(0.000088574736f32),
+        -x2641,
+        wide::f32x8::splat(0.000088574736f32),
+        x2677,
+    );
     x2682 = x2638 * wide::f32x8::splat(0.00000023039581f32);
-    x2685 = crate::mul_add::f32x8(wide::f32x8::splat(0.005736824f32), x2642, -x2682);
-    x2689 = crate::mul_add::f32x8(-x2641, wide::f32x8::splat(0.0000016502393f32), x2685);
+    x2685 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005736824f32) * x2642,
+        wide::f32x8::splat(0.005736824f32),
+        x2642,
+        -x2682,
+    );
+    x2689 = crate::mul_add::f32x8(
+        -x2641 * wide::f32x8::splat(0.0000016502393f32),
+        -x2641,
+        wide::f32x8::splat(0.0000016502393f32),
+        x2685,
+    );
     x2690 = x2638 * wide::f32x8::splat(0.000088574736f32);
-    x2694 = crate::mul_add::f32x8(x2642, wide::f32x8::splat(0.0000016502393f32), x2690);
-    x2697 = crate::mul_add::f32x8(wide::f32x8::splat(0.00012299241f32), x2641, -x2694);
+    x2694 = crate::mul_add::f32x8(
+        x2642 * wide::f32x8::splat(0.0000016502393f32),
+        x2642,
+        wide::f32x8::splat(0.0000016502393f32),
+        x2690,
+    );
+    x2697 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00012299241f32) * x2641,
+        wide::f32x8::splat(0.00012299241f32),
+        x2641,
+        -x2694,
+    );
     x2698 = x2634 * wide::f32x8::splat(0.00003867129f32);
-    x2702 = crate::mul_add::f32x8(x2627, wide::f32x8::splat(0.02026702f32), -x2698);
+    x2702 = crate::mul_add::f32x8(
+        x2627 * wide::f32x8::splat(0.02026702f32),
+        x2627,
+        wide::f32x8::splat(0.02026702f32),
+        -x2698,
+    );
     x2703 = x2631 * wide::f32x8::splat(0.02026702f32);
-    x2707 = crate::mul_add::f32x8(x2634, wide::f32x8::splat(0.002075638f32), -x2703);
+    x2707 = crate::mul_add::f32x8(
+        x2634 * wide::f32x8::splat(0.002075638f32),
+        x2634,
+        wide::f32x8::splat(0.002075638f32),
+        -x2703,
+    );
     x2708 = x2627 * wide::f32x8::splat(0.002075638f32);
-    x2712 = crate::mul_add::f32x8(x2631, wide::f32x8::splat(0.00003867129f32), -x2708);
+    x2712 = crate::mul_add::f32x8(
+        x2631 * wide::f32x8::splat(0.00003867129f32),
+        x2631,
+        wide::f32x8::splat(0.00003867129f32),
+        -x2708,
+    );
     x2713 = x2681 + x2702;
     x2714 = x2689 + x2707;
     x2715 = x2697 + x2712;
     x2716 = x2642 * x2672;
-    x2718 = crate::mul_add::f32x8(-x2641, x2671, x2716);
+    x2718 = crate::mul_add::f32x8(-x2641 * x2671, -x2641, x2671, x2716);
     x2719 = x2641 * x2670;
-    x2721 = crate::mul_add::f32x8(-x2638, x2672, x2719);
+    x2721 = crate::mul_add::f32x8(-x2638 * x2672, -x2638, x2672, x2719);
     x2722 = x2638 * x2671;
-    x2724 = crate::mul_add::f32x8(-x2642, x2670, x2722);
+    x2724 = crate::mul_add::f32x8(-x2642 * x2670, -x2642, x2670, x2722);
     x2725 = x2642 * x2715;
-    x2727 = crate::mul_add::f32x8(-x2641, x2714, x2725);
+    x2727 = crate::mul_add::f32x8(-x2641 * x2714, -x2641, x2714, x2725);
     x2728 = x2641 * x2713;
-    x2730 = crate::mul_add::f32x8(-x2638, x2715, x2728);
+    x2730 = crate::mul_add::f32x8(-x2638 * x2715, -x2638, x2715, x2728);
     x2731 = x2638 * x2714;
-    x2733 = crate::mul_add::f32x8(-x2642, x2713, x2731);
+    x2733 = crate::mul_add::f32x8(-x2642 * x2713, -x2642, x2713, x2731);
     x2734 = x2627 * x2672;
-    x2736 = crate::mul_add::f32x8(-x2634, x2671, x2734);
+    x2736 = crate::mul_add::f32x8(-x2634 * x2671, -x2634, x2671, x2734);
     x2737 = x2634 * x2670;
-    x2739 = crate::mul_add::f32x8(-x2631, x2672, x2737);
+    x2739 = crate::mul_add::f32x8(-x2631 * x2672, -x2631, x2672, x2737);
     x2740 = x2631 * x2671;
-    x2742 = crate::mul_add::f32x8(-x2627, x2670, x2740);
+    x2742 = crate::mul_add::f32x8(-x2627 * x2670, -x2627, x2670, x2740);
     x2743 = x2727 + x2736;
     x2744 = x2730 + x2739;
     x2745 = x2733 + x2742;
-    x2747 = crate::mul_add::f32x8(-v[4], wide::f32x8::splat(0.24657f32), x2242);
-    x2748 = crate::mul_add::f32x8(-v[3], wide::f32x8::splat(0.17608f32), x2250);
+    x2747 = crate::mul_add::f32x8(
+        -v[4] * wide::f32x8::splat(0.24657f32),
+        -v[4],
+        wide::f32x8::splat(0.24657f32),
+        x2242,
+    );
+    x2748 = crate::mul_add::f32x8(
+        -v[3] * wide::f32x8::splat(0.17608f32),
+        -v[3],
+        wide::f32x8::splat(0.17608f32),
+        x2250,
+    );
     x2749 = v[0] - x2747;
     x2750 = v[2] - x2748;
     x2751 = x793 * x2749;
-    x2754 = crate::mul_add::f32x8(-x792, x2750, x2751);
+    x2754 = crate::mul_add::f32x8(-x792 * x2750, -x792, x2750, x2751);
     x2755 = x792 * x2749;
-    x2757 = crate::mul_add::f32x8(x793, x2750, x2755);
+    x2757 = crate::mul_add::f32x8(x793 * x2750, x793, x2750, x2755);
     [
         x112,
         x113,
@@ -2000,282 +3312,659 @@ fn aba_part_1(
     x2229 = from_part_0[160];
     x2231 = from_part_0[162];
     x2758 = v[3] * x793;
-    x2761 = crate::mul_add::f32x8(-v[5], x792, x2758);
+    x2761 = crate::mul_add::f32x8(-v[5] * x792, -v[5], x792, x2758);
     x2762 = v[3] * x792;
-    x2764 = crate::mul_add::f32x8(v[5], x793, x2762);
+    x2764 = crate::mul_add::f32x8(v[5] * x793, v[5], x793, x2762);
     x2765 = v[4] + v[20];
     x2766 = v[20] * x2757;
     x2768 = v[20] * x2754;
     x2769 = v[20] * x2764;
     x2771 = v[20] * x2761;
     x2774 = wide::f32x8::splat(0.04149355f32) * x2764;
-    x2777 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000984844f32), x2765, x2774);
+    x2777 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000984844f32) * x2765,
+        wide::f32x8::splat(0.0000984844f32),
+        x2765,
+        x2774,
+    );
     x2778 = wide::f32x8::splat(0.0000984844f32) * x2761;
-    x2781 = crate::mul_add::f32x8(wide::f32x8::splat(0.007305508f32), x2764, x2778);
+    x2781 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.007305508f32) * x2764,
+        wide::f32x8::splat(0.007305508f32),
+        x2764,
+        x2778,
+    );
     x2783 = wide::f32x8::splat(0.007305508f32) * x2765;
-    x2785 = crate::mul_add::f32x8(-wide::f32x8::splat(0.04149355f32), x2761, x2783);
-    x2786 = crate::mul_add::f32x8(wide::f32x8::splat(0.788506f32), x2754, -x2777);
-    x2787 = crate::mul_add::f32x8(wide::f32x8::splat(0.788506f32), x2255, x2781);
-    x2788 = crate::mul_add::f32x8(wide::f32x8::splat(0.788506f32), x2757, -x2785);
+    x2785 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.04149355f32) * x2761,
+        -wide::f32x8::splat(0.04149355f32),
+        x2761,
+        x2783,
+    );
+    x2786 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.788506f32) * x2754,
+        wide::f32x8::splat(0.788506f32),
+        x2754,
+        -x2777,
+    );
+    x2787 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.788506f32) * x2255,
+        wide::f32x8::splat(0.788506f32),
+        x2255,
+        x2781,
+    );
+    x2788 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.788506f32) * x2757,
+        wide::f32x8::splat(0.788506f32),
+        x2757,
+        -x2785,
+    );
     x2789 = wide::f32x8::splat(0.0029818898f32) * x2761;
-    x2792 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00038443776f32), x2765, x2789);
-    x2794 = crate::mul_add::f32x8(wide::f32x8::splat(0.00000091245795f32), x2764, x2792);
+    x2792 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00038443776f32) * x2765,
+        -wide::f32x8::splat(0.00038443776f32),
+        x2765,
+        x2789,
+    );
+    x2794 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00000091245795f32) * x2764,
+        wide::f32x8::splat(0.00000091245795f32),
+        x2764,
+        x2792,
+    );
     x2795 = wide::f32x8::splat(0.00038443776f32) * x2761;
-    x2798 = crate::mul_add::f32x8(wide::f32x8::splat(0.0007034308f32), x2765, -x2795);
-    x2800 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000051825446f32), x2764, x2798);
+    x2798 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0007034308f32) * x2765,
+        wide::f32x8::splat(0.0007034308f32),
+        x2765,
+        -x2795,
+    );
+    x2800 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000051825446f32) * x2764,
+        wide::f32x8::splat(0.0000051825446f32),
+        x2764,
+        x2798,
+    );
     x2801 = wide::f32x8::splat(0.00000091245795f32) * x2761;
-    x2803 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000051825446f32), x2765, x2801);
-    x2805 = crate::mul_add::f32x8(wide::f32x8::splat(0.0028869337f32), x2764, x2803);
-    x2807 = crate::mul_add::f32x8(wide::f32x8::splat(0.04149355f32), x2757, x2320);
+    x2803 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000051825446f32) * x2765,
+        wide::f32x8::splat(0.0000051825446f32),
+        x2765,
+        x2801,
+    );
+    x2805 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0028869337f32) * x2764,
+        wide::f32x8::splat(0.0028869337f32),
+        x2764,
+        x2803,
+    );
+    x2807 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.04149355f32) * x2757,
+        wide::f32x8::splat(0.04149355f32),
+        x2757,
+        x2320,
+    );
     x2808 = wide::f32x8::splat(0.0000984844f32) * x2754;
-    x2811 = crate::mul_add::f32x8(wide::f32x8::splat(0.007305508f32), x2757, x2808);
-    x2814 = crate::mul_add::f32x8(-wide::f32x8::splat(0.04149355f32), x2754, x2328);
+    x2811 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.007305508f32) * x2757,
+        wide::f32x8::splat(0.007305508f32),
+        x2757,
+        x2808,
+    );
+    x2814 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.04149355f32) * x2754,
+        -wide::f32x8::splat(0.04149355f32),
+        x2754,
+        x2328,
+    );
     x2815 = x2794 + x2807;
     x2816 = x2800 - x2811;
     x2817 = x2805 + x2814;
     x2818 = x2765 * x2788;
-    x2820 = crate::mul_add::f32x8(-x2764, x2787, x2818);
+    x2820 = crate::mul_add::f32x8(-x2764 * x2787, -x2764, x2787, x2818);
     x2821 = x2764 * x2786;
-    x2823 = crate::mul_add::f32x8(-x2761, x2788, x2821);
+    x2823 = crate::mul_add::f32x8(-x2761 * x2788, -x2761, x2788, x2821);
     x2824 = x2761 * x2787;
-    x2826 = crate::mul_add::f32x8(-x2765, x2786, x2824);
+    x2826 = crate::mul_add::f32x8(-x2765 * x2786, -x2765, x2786, x2824);
     x2827 = x2765 * x2817;
-    x2829 = crate::mul_add::f32x8(-x2764, x2816, x2827);
+    x2829 = crate::mul_add::f32x8(-x2764 * x2816, -x2764, x2816, x2827);
     x2830 = x2764 * x2815;
-    x2832 = crate::mul_add::f32x8(-x2761, x2817, x2830);
+    x2832 = crate::mul_add::f32x8(-x2761 * x2817, -x2761, x2817, x2830);
     x2833 = x2761 * x2816;
-    x2835 = crate::mul_add::f32x8(-x2765, x2815, x2833);
+    x2835 = crate::mul_add::f32x8(-x2765 * x2815, -x2765, x2815, x2833);
     x2836 = x2255 * x2788;
-    x2838 = crate::mul_add::f32x8(-x2757, x2787, x2836);
+    x2838 = crate::mul_add::f32x8(-x2757 * x2787, -x2757, x2787, x2836);
     x2839 = x2757 * x2786;
-    x2841 = crate::mul_add::f32x8(-x2754, x2788, x2839);
+    x2841 = crate::mul_add::f32x8(-x2754 * x2788, -x2754, x2788, x2839);
     x2842 = x2754 * x2787;
-    x2844 = crate::mul_add::f32x8(-x2255, x2786, x2842);
+    x2844 = crate::mul_add::f32x8(-x2255 * x2786, -x2255, x2786, x2842);
     x2845 = x2829 + x2838;
     x2846 = x2832 + x2841;
     x2847 = x2835 + x2844;
-    x2852 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x2764, x2754);
-    x2853 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x2761, x2757);
+    x2852 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x2764,
+        -wide::f32x8::splat(0.0575f32),
+        x2764,
+        x2754,
+    );
+    x2853 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x2761,
+        wide::f32x8::splat(0.0575f32),
+        x2761,
+        x2757,
+    );
     x2854 = x826 * x2255;
-    x2856 = crate::mul_add::f32x8(x825, x2853, x2854);
+    x2856 = crate::mul_add::f32x8(x825 * x2853, x825, x2853, x2854);
     x2857 = x825 * x2255;
-    x2860 = crate::mul_add::f32x8(x826, x2853, -x2857);
+    x2860 = crate::mul_add::f32x8(x826 * x2853, x826, x2853, -x2857);
     x2861 = x826 * x2765;
-    x2863 = crate::mul_add::f32x8(x825, x2764, x2861);
+    x2863 = crate::mul_add::f32x8(x825 * x2764, x825, x2764, x2861);
     x2864 = x825 * x2765;
-    x2867 = crate::mul_add::f32x8(x826, x2764, -x2864);
+    x2867 = crate::mul_add::f32x8(x826 * x2764, x826, x2764, -x2864);
     x2868 = v[21] + x2761;
     x2869 = v[21] * x2860;
     x2870 = v[21] * x2856;
     x2872 = v[21] * x2867;
     x2873 = v[21] * x2863;
     x2878 = wide::f32x8::splat(0.00009783263f32) * x2867;
-    x2881 = crate::mul_add::f32x8(wide::f32x8::splat(0.06599175f32), x2863, x2878);
+    x2881 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06599175f32) * x2863,
+        wide::f32x8::splat(0.06599175f32),
+        x2863,
+        x2878,
+    );
     x2882 = wide::f32x8::splat(0.06599175f32) * x2868;
-    x2885 = crate::mul_add::f32x8(wide::f32x8::splat(0.00048403512f32), x2867, x2882);
+    x2885 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00048403512f32) * x2867,
+        wide::f32x8::splat(0.00048403512f32),
+        x2867,
+        x2882,
+    );
     x2887 = wide::f32x8::splat(0.00048403512f32) * x2863;
-    x2889 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00009783263f32), x2868, x2887);
-    x2890 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x2852, -x2881);
-    x2891 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x2856, x2885);
-    x2892 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x2860, -x2889);
+    x2889 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00009783263f32) * x2868,
+        -wide::f32x8::splat(0.00009783263f32),
+        x2868,
+        x2887,
+    );
+    x2890 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x2852,
+        wide::f32x8::splat(0.80125f32),
+        x2852,
+        -x2881,
+    );
+    x2891 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x2856,
+        wide::f32x8::splat(0.80125f32),
+        x2856,
+        x2885,
+    );
+    x2892 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x2860,
+        wide::f32x8::splat(0.80125f32),
+        x2860,
+        -x2889,
+    );
     x2893 = wide::f32x8::splat(0.0064571695f32) * x2868;
     x2896 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00000005910069f32) * x2863,
         -wide::f32x8::splat(0.00000005910069f32),
         x2863,
         x2893,
     );
-    x2898 = crate::mul_add::f32x8(wide::f32x8::splat(0.000039865616f32), x2867, x2896);
+    x2898 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000039865616f32) * x2867,
+        wide::f32x8::splat(0.000039865616f32),
+        x2867,
+        x2896,
+    );
     x2899 = wide::f32x8::splat(0.00000005910069f32) * x2868;
-    x2902 = crate::mul_add::f32x8(wide::f32x8::splat(0.00645745f32), x2863, -x2899);
-    x2904 = crate::mul_add::f32x8(wide::f32x8::splat(0.000008057593f32), x2867, x2902);
+    x2902 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00645745f32) * x2863,
+        wide::f32x8::splat(0.00645745f32),
+        x2863,
+        -x2899,
+    );
+    x2904 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000008057593f32) * x2867,
+        wide::f32x8::splat(0.000008057593f32),
+        x2867,
+        x2902,
+    );
     x2905 = wide::f32x8::splat(0.000039865616f32) * x2868;
-    x2907 = crate::mul_add::f32x8(wide::f32x8::splat(0.000008057593f32), x2863, x2905);
-    x2909 = crate::mul_add::f32x8(wide::f32x8::splat(0.00064130436f32), x2867, x2907);
+    x2907 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000008057593f32) * x2863,
+        wide::f32x8::splat(0.000008057593f32),
+        x2863,
+        x2905,
+    );
+    x2909 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00064130436f32) * x2867,
+        wide::f32x8::splat(0.00064130436f32),
+        x2867,
+        x2907,
+    );
     x2910 = wide::f32x8::splat(0.00009783263f32) * x2860;
-    x2913 = crate::mul_add::f32x8(wide::f32x8::splat(0.06599175f32), x2856, x2910);
+    x2913 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06599175f32) * x2856,
+        wide::f32x8::splat(0.06599175f32),
+        x2856,
+        x2910,
+    );
     x2914 = wide::f32x8::splat(0.06599175f32) * x2852;
-    x2917 = crate::mul_add::f32x8(wide::f32x8::splat(0.00048403512f32), x2860, x2914);
+    x2917 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00048403512f32) * x2860,
+        wide::f32x8::splat(0.00048403512f32),
+        x2860,
+        x2914,
+    );
     x2919 = wide::f32x8::splat(0.00048403512f32) * x2856;
-    x2921 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00009783263f32), x2852, x2919);
+    x2921 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00009783263f32) * x2852,
+        -wide::f32x8::splat(0.00009783263f32),
+        x2852,
+        x2919,
+    );
     x2922 = x2898 + x2913;
     x2923 = x2904 - x2917;
     x2924 = x2909 + x2921;
     x2925 = x2863 * x2892;
-    x2927 = crate::mul_add::f32x8(-x2867, x2891, x2925);
+    x2927 = crate::mul_add::f32x8(-x2867 * x2891, -x2867, x2891, x2925);
     x2928 = x2867 * x2890;
-    x2930 = crate::mul_add::f32x8(-x2868, x2892, x2928);
+    x2930 = crate::mul_add::f32x8(-x2868 * x2892, -x2868, x2892, x2928);
     x2931 = x2868 * x2891;
-    x2933 = crate::mul_add::f32x8(-x2863, x2890, x2931);
+    x2933 = crate::mul_add::f32x8(-x2863 * x2890, -x2863, x2890, x2931);
     x2934 = x2863 * x2924;
-    x2936 = crate::mul_add::f32x8(-x2867, x2923, x2934);
+    x2936 = crate::mul_add::f32x8(-x2867 * x2923, -x2867, x2923, x2934);
     x2937 = x2867 * x2922;
-    x2939 = crate::mul_add::f32x8(-x2868, x2924, x2937);
+    x2939 = crate::mul_add::f32x8(-x2868 * x2924, -x2868, x2924, x2937);
     x2940 = x2868 * x2923;
-    x2942 = crate::mul_add::f32x8(-x2863, x2922, x2940);
+    x2942 = crate::mul_add::f32x8(-x2863 * x2922, -x2863, x2922, x2940);
     x2943 = x2856 * x2892;
-    x2945 = crate::mul_add::f32x8(-x2860, x2891, x2943);
+    x2945 = crate::mul_add::f32x8(-x2860 * x2891, -x2860, x2891, x2943);
     x2946 = x2860 * x2890;
-    x2948 = crate::mul_add::f32x8(-x2852, x2892, x2946);
+    x2948 = crate::mul_add::f32x8(-x2852 * x2892, -x2852, x2892, x2946);
     x2949 = x2852 * x2891;
-    x2951 = crate::mul_add::f32x8(-x2856, x2890, x2949);
+    x2951 = crate::mul_add::f32x8(-x2856 * x2890, -x2856, x2890, x2949);
     x2952 = x2936 + x2945;
     x2953 = x2939 + x2948;
     x2954 = x2942 + x2951;
-    x2960 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x2863, x2852);
-    x2961 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x2868, x2856);
+    x2960 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x2863,
+        -wide::f32x8::splat(0.1025f32),
+        x2863,
+        x2852,
+    );
+    x2961 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x2868,
+        wide::f32x8::splat(0.1025f32),
+        x2868,
+        x2856,
+    );
     x2962 = x853 * x2960;
-    x2964 = crate::mul_add::f32x8(x852, x2961, x2962);
+    x2964 = crate::mul_add::f32x8(x852 * x2961, x852, x2961, x2962);
     x2965 = x852 * x2960;
-    x2968 = crate::mul_add::f32x8(x853, x2961, -x2965);
+    x2968 = crate::mul_add::f32x8(x853 * x2961, x853, x2961, -x2965);
     x2969 = x853 * x2868;
-    x2971 = crate::mul_add::f32x8(x852, x2863, x2969);
+    x2971 = crate::mul_add::f32x8(x852 * x2863, x852, x2863, x2969);
     x2972 = x852 * x2868;
-    x2975 = crate::mul_add::f32x8(x853, x2863, -x2972);
+    x2975 = crate::mul_add::f32x8(x853 * x2863, x853, x2863, -x2972);
     x2976 = v[22] + x2867;
     x2977 = v[22] * x2968;
     x2978 = v[22] * x2964;
     x2980 = v[22] * x2975;
     x2981 = v[22] * x2971;
     x2986 = wide::f32x8::splat(0.015211161f32) * x2976;
-    x2990 = crate::mul_add::f32x8(wide::f32x8::splat(0.05433528f32), x2975, -x2986);
+    x2990 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05433528f32) * x2975,
+        wide::f32x8::splat(0.05433528f32),
+        x2975,
+        -x2986,
+    );
     x2991 = wide::f32x8::splat(0.05433528f32) * x2971;
-    x2994 = crate::mul_add::f32x8(wide::f32x8::splat(0.00015422163f32), x2976, x2991);
+    x2994 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00015422163f32) * x2976,
+        wide::f32x8::splat(0.00015422163f32),
+        x2976,
+        x2991,
+    );
     x2996 = wide::f32x8::splat(0.00015422163f32) * x2975;
-    x2999 = crate::mul_add::f32x8(wide::f32x8::splat(0.015211161f32), x2971, x2996);
-    x3000 = crate::mul_add::f32x8(wide::f32x8::splat(0.905588f32), x2964, -x2990);
-    x3001 = crate::mul_add::f32x8(wide::f32x8::splat(0.905588f32), x2968, x2994);
-    x3002 = crate::mul_add::f32x8(wide::f32x8::splat(0.905588f32), x2860, -x2999);
+    x2999 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.015211161f32) * x2971,
+        wide::f32x8::splat(0.015211161f32),
+        x2971,
+        x2996,
+    );
+    x3000 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.905588f32) * x2964,
+        wide::f32x8::splat(0.905588f32),
+        x2964,
+        -x2990,
+    );
+    x3001 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.905588f32) * x2968,
+        wide::f32x8::splat(0.905588f32),
+        x2968,
+        x2994,
+    );
+    x3002 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.905588f32) * x2860,
+        wide::f32x8::splat(0.905588f32),
+        x2860,
+        -x2999,
+    );
     x3003 = wide::f32x8::splat(0.0057795886f32) * x2971;
-    x3005 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000025904608f32), x2975, x3003);
-    x3007 = crate::mul_add::f32x8(wide::f32x8::splat(0.000009253298f32), x2976, x3005);
+    x3005 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000025904608f32) * x2975,
+        wide::f32x8::splat(0.0000025904608f32),
+        x2975,
+        x3003,
+    );
+    x3007 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000009253298f32) * x2976,
+        wide::f32x8::splat(0.000009253298f32),
+        x2976,
+        x3005,
+    );
     x3008 = wide::f32x8::splat(0.0000025904608f32) * x2971;
-    x3010 = crate::mul_add::f32x8(wide::f32x8::splat(0.005524113f32), x2975, x3008);
-    x3013 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0009126697f32), x2976, x3010);
+    x3010 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005524113f32) * x2975,
+        wide::f32x8::splat(0.005524113f32),
+        x2975,
+        x3008,
+    );
+    x3013 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0009126697f32) * x2976,
+        -wide::f32x8::splat(0.0009126697f32),
+        x2976,
+        x3010,
+    );
     x3014 = wide::f32x8::splat(0.000009253298f32) * x2971;
-    x3017 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0009126697f32), x2975, x3014);
-    x3019 = crate::mul_add::f32x8(wide::f32x8::splat(0.0013875131f32), x2976, x3017);
+    x3017 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0009126697f32) * x2975,
+        -wide::f32x8::splat(0.0009126697f32),
+        x2975,
+        x3014,
+    );
+    x3019 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0013875131f32) * x2976,
+        wide::f32x8::splat(0.0013875131f32),
+        x2976,
+        x3017,
+    );
     x3020 = wide::f32x8::splat(0.015211161f32) * x2860;
-    x3024 = crate::mul_add::f32x8(wide::f32x8::splat(0.05433528f32), x2968, -x3020);
+    x3024 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05433528f32) * x2968,
+        wide::f32x8::splat(0.05433528f32),
+        x2968,
+        -x3020,
+    );
     x3025 = wide::f32x8::splat(0.05433528f32) * x2964;
-    x3028 = crate::mul_add::f32x8(wide::f32x8::splat(0.00015422163f32), x2860, x3025);
+    x3028 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00015422163f32) * x2860,
+        wide::f32x8::splat(0.00015422163f32),
+        x2860,
+        x3025,
+    );
     x3030 = wide::f32x8::splat(0.00015422163f32) * x2968;
-    x3033 = crate::mul_add::f32x8(wide::f32x8::splat(0.015211161f32), x2964, x3030);
+    x3033 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.015211161f32) * x2964,
+        wide::f32x8::splat(0.015211161f32),
+        x2964,
+        x3030,
+    );
     x3034 = x3007 + x3024;
     x3035 = x3013 - x3028;
     x3036 = x3019 + x3033;
     x3037 = x2975 * x3002;
-    x3039 = crate::mul_add::f32x8(-x2976, x3001, x3037);
+    x3039 = crate::mul_add::f32x8(-x2976 * x3001, -x2976, x3001, x3037);
     x3040 = x2976 * x3000;
-    x3042 = crate::mul_add::f32x8(-x2971, x3002, x3040);
+    x3042 = crate::mul_add::f32x8(-x2971 * x3002, -x2971, x3002, x3040);
     x3043 = x2971 * x3001;
-    x3045 = crate::mul_add::f32x8(-x2975, x3000, x3043);
+    x3045 = crate::mul_add::f32x8(-x2975 * x3000, -x2975, x3000, x3043);
     x3046 = x2975 * x3036;
-    x3048 = crate::mul_add::f32x8(-x2976, x3035, x3046);
+    x3048 = crate::mul_add::f32x8(-x2976 * x3035, -x2976, x3035, x3046);
     x3049 = x2976 * x3034;
-    x3051 = crate::mul_add::f32x8(-x2971, x3036, x3049);
+    x3051 = crate::mul_add::f32x8(-x2971 * x3036, -x2971, x3036, x3049);
     x3052 = x2971 * x3035;
-    x3054 = crate::mul_add::f32x8(-x2975, x3034, x3052);
+    x3054 = crate::mul_add::f32x8(-x2975 * x3034, -x2975, x3034, x3052);
     x3055 = x2968 * x3002;
-    x3057 = crate::mul_add::f32x8(-x2860, x3001, x3055);
+    x3057 = crate::mul_add::f32x8(-x2860 * x3001, -x2860, x3001, x3055);
     x3058 = x2860 * x3000;
-    x3060 = crate::mul_add::f32x8(-x2964, x3002, x3058);
+    x3060 = crate::mul_add::f32x8(-x2964 * x3002, -x2964, x3002, x3058);
     x3061 = x2964 * x3001;
-    x3063 = crate::mul_add::f32x8(-x2968, x3000, x3061);
+    x3063 = crate::mul_add::f32x8(-x2968 * x3000, -x2968, x3000, x3061);
     x3064 = x3048 + x3057;
     x3065 = x3051 + x3060;
     x3066 = x3054 + x3063;
-    x3071 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x2975, x2964);
-    x3072 = crate::mul_add::f32x8(wide::f32x8::splat(0.1455f32), x2971, x2968);
+    x3071 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x2975,
+        -wide::f32x8::splat(0.1455f32),
+        x2975,
+        x2964,
+    );
+    x3072 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x2971,
+        wide::f32x8::splat(0.1455f32),
+        x2971,
+        x2968,
+    );
     x3073 = x886 * x3071;
-    x3076 = crate::mul_add::f32x8(-x885, x2860, x3073);
+    x3076 = crate::mul_add::f32x8(-x885 * x2860, -x885, x2860, x3073);
     x3077 = x885 * x3071;
-    x3079 = crate::mul_add::f32x8(x886, x2860, x3077);
+    x3079 = crate::mul_add::f32x8(x886 * x2860, x886, x2860, x3077);
     x3080 = x886 * x2971;
-    x3083 = crate::mul_add::f32x8(-x885, x2976, x3080);
+    x3083 = crate::mul_add::f32x8(-x885 * x2976, -x885, x2976, x3080);
     x3084 = x885 * x2971;
-    x3086 = crate::mul_add::f32x8(x886, x2976, x3084);
+    x3086 = crate::mul_add::f32x8(x886 * x2976, x886, x2976, x3084);
     x3087 = v[23] + x2975;
     x3088 = v[23] * x3079;
     x3090 = v[23] * x3076;
     x3091 = v[23] * x3086;
     x3093 = v[23] * x3083;
     x3097 = wide::f32x8::splat(0.00003867129f32) * x3086;
-    x3100 = crate::mul_add::f32x8(wide::f32x8::splat(0.02026702f32), x3087, x3097);
+    x3100 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.02026702f32) * x3087,
+        wide::f32x8::splat(0.02026702f32),
+        x3087,
+        x3097,
+    );
     x3101 = wide::f32x8::splat(0.02026702f32) * x3083;
-    x3105 = crate::mul_add::f32x8(wide::f32x8::splat(0.002075638f32), x3086, -x3101);
+    x3105 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.002075638f32) * x3086,
+        wide::f32x8::splat(0.002075638f32),
+        x3086,
+        -x3101,
+    );
     x3106 = wide::f32x8::splat(0.002075638f32) * x3087;
-    x3109 = crate::mul_add::f32x8(wide::f32x8::splat(0.00003867129f32), x3083, x3106);
-    x3111 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x3076, -x3100);
-    x3112 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x3072, -x3105);
-    x3113 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x3079, x3109);
+    x3109 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00003867129f32) * x3083,
+        wide::f32x8::splat(0.00003867129f32),
+        x3083,
+        x3106,
+    );
+    x3111 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x3076,
+        wide::f32x8::splat(0.35839f32),
+        x3076,
+        -x3100,
+    );
+    x3112 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x3072,
+        wide::f32x8::splat(0.35839f32),
+        x3072,
+        -x3105,
+    );
+    x3113 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x3079,
+        wide::f32x8::splat(0.35839f32),
+        x3079,
+        x3109,
+    );
     x3114 = wide::f32x8::splat(0.005723087f32) * x3083;
-    x3116 = crate::mul_add::f32x8(wide::f32x8::splat(0.00000023039581f32), x3087, x3114);
-    x3119 = crate::mul_add::f32x8(-wide::f32x8::splat(0.000088574736f32), x3086, x3116);
+    x3116 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00000023039581f32) * x3087,
+        wide::f32x8::splat(0.00000023039581f32),
+        x3087,
+        x3114,
+    );
+    x3119 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000088574736f32) * x3086,
+        -wide::f32x8::splat(0.000088574736f32),
+        x3086,
+        x3116,
+    );
     x3120 = wide::f32x8::splat(0.00000023039581f32) * x3083;
-    x3122 = crate::mul_add::f32x8(wide::f32x8::splat(0.005736824f32), x3087, x3120);
-    x3124 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000016502393f32), x3086, x3122);
+    x3122 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005736824f32) * x3087,
+        wide::f32x8::splat(0.005736824f32),
+        x3087,
+        x3120,
+    );
+    x3124 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000016502393f32) * x3086,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3086,
+        x3122,
+    );
     x3125 = wide::f32x8::splat(0.000088574736f32) * x3083;
-    x3128 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000016502393f32), x3087, -x3125);
-    x3130 = crate::mul_add::f32x8(wide::f32x8::splat(0.00012299241f32), x3086, x3128);
+    x3128 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000016502393f32) * x3087,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3087,
+        -x3125,
+    );
+    x3130 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00012299241f32) * x3086,
+        wide::f32x8::splat(0.00012299241f32),
+        x3086,
+        x3128,
+    );
     x3131 = wide::f32x8::splat(0.00003867129f32) * x3079;
-    x3134 = crate::mul_add::f32x8(wide::f32x8::splat(0.02026702f32), x3072, x3131);
+    x3134 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.02026702f32) * x3072,
+        wide::f32x8::splat(0.02026702f32),
+        x3072,
+        x3131,
+    );
     x3135 = wide::f32x8::splat(0.02026702f32) * x3076;
-    x3139 = crate::mul_add::f32x8(wide::f32x8::splat(0.002075638f32), x3079, -x3135);
+    x3139 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.002075638f32) * x3079,
+        wide::f32x8::splat(0.002075638f32),
+        x3079,
+        -x3135,
+    );
     x3140 = wide::f32x8::splat(0.002075638f32) * x3072;
-    x3143 = crate::mul_add::f32x8(wide::f32x8::splat(0.00003867129f32), x3076, x3140);
+    x3143 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00003867129f32) * x3076,
+        wide::f32x8::splat(0.00003867129f32),
+        x3076,
+        x3140,
+    );
     x3145 = x3119 + x3134;
     x3146 = x3124 + x3139;
     x3147 = x3130 - x3143;
     x3148 = x3087 * x3113;
-    x3150 = crate::mul_add::f32x8(-x3086, x3112, x3148);
+    x3150 = crate::mul_add::f32x8(-x3086 * x3112, -x3086, x3112, x3148);
     x3151 = x3086 * x3111;
-    x3153 = crate::mul_add::f32x8(-x3083, x3113, x3151);
+    x3153 = crate::mul_add::f32x8(-x3083 * x3113, -x3083, x3113, x3151);
     x3154 = x3083 * x3112;
-    x3156 = crate::mul_add::f32x8(-x3087, x3111, x3154);
+    x3156 = crate::mul_add::f32x8(-x3087 * x3111, -x3087, x3111, x3154);
     x3157 = x3087 * x3147;
-    x3159 = crate::mul_add::f32x8(-x3086, x3146, x3157);
+    x3159 = crate::mul_add::f32x8(-x3086 * x3146, -x3086, x3146, x3157);
     x3160 = x3086 * x3145;
-    x3162 = crate::mul_add::f32x8(-x3083, x3147, x3160);
+    x3162 = crate::mul_add::f32x8(-x3083 * x3147, -x3083, x3147, x3160);
     x3163 = x3083 * x3146;
-    x3165 = crate::mul_add::f32x8(-x3087, x3145, x3163);
+    x3165 = crate::mul_add::f32x8(-x3087 * x3145, -x3087, x3145, x3163);
     x3166 = x3072 * x3113;
-    x3168 = crate::mul_add::f32x8(-x3079, x3112, x3166);
+    x3168 = crate::mul_add::f32x8(-x3079 * x3112, -x3079, x3112, x3166);
     x3169 = x3079 * x3111;
-    x3171 = crate::mul_add::f32x8(-x3076, x3113, x3169);
+    x3171 = crate::mul_add::f32x8(-x3076 * x3113, -x3076, x3113, x3169);
     x3172 = x3076 * x3112;
-    x3174 = crate::mul_add::f32x8(-x3072, x3111, x3172);
+    x3174 = crate::mul_add::f32x8(-x3072 * x3111, -x3072, x3111, x3172);
     x3175 = x3159 + x3168;
     x3176 = x3162 + x3171;
     x3177 = x3165 + x3174;
     x3181 = tau[23] - x3176;
     x3220 = x3088 * wide::f32x8::splat(0.33719322f32);
-    x3223 = crate::mul_add::f32x8(x3090, wide::f32x8::splat(0.0021708598f32), -x3220);
+    x3223 = crate::mul_add::f32x8(
+        x3090 * wide::f32x8::splat(0.0021708598f32),
+        x3090,
+        wide::f32x8::splat(0.0021708598f32),
+        -x3220,
+    );
     x3224 = x3088 * wide::f32x8::splat(0.0021708598f32);
-    x3227 = crate::mul_add::f32x8(x3090, wide::f32x8::splat(0.35816768f32), -x3224);
+    x3227 = crate::mul_add::f32x8(
+        x3090 * wide::f32x8::splat(0.35816768f32),
+        x3090,
+        wide::f32x8::splat(0.35816768f32),
+        -x3224,
+    );
     x3228 = x3091 * wide::f32x8::splat(0.00000024096545f32);
-    x3233 = crate::mul_add::f32x8(x3093, wide::f32x8::splat(0.000036945345f32), x3228);
+    x3233 = crate::mul_add::f32x8(
+        x3093 * wide::f32x8::splat(0.000036945345f32),
+        x3093,
+        wide::f32x8::splat(0.000036945345f32),
+        x3228,
+    );
     x3235 = wide::f32x8::splat(0.02026702f32) * x3091;
-    x3239 = crate::mul_add::f32x8(wide::f32x8::splat(0.002075638f32), x3093, x3235);
+    x3239 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.002075638f32) * x3093,
+        wide::f32x8::splat(0.002075638f32),
+        x3093,
+        x3235,
+    );
     x3241 = x3091 * wide::f32x8::splat(0.000038646613f32);
-    x3245 = crate::mul_add::f32x8(x3093, wide::f32x8::splat(0.00000017676196f32), x3241);
+    x3245 = crate::mul_add::f32x8(
+        x3093 * wide::f32x8::splat(0.00000017676196f32),
+        x3093,
+        wide::f32x8::splat(0.00000017676196f32),
+        x3241,
+    );
     x3247 = x3223 - x3233;
     x3248 = x3227 - x3245;
     x3249 = x3088 * wide::f32x8::splat(0.00000024096545f32);
-    x3252 = crate::mul_add::f32x8(x3090, wide::f32x8::splat(0.000038646613f32), -x3249);
+    x3252 = crate::mul_add::f32x8(
+        x3090 * wide::f32x8::splat(0.000038646613f32),
+        x3090,
+        wide::f32x8::splat(0.000038646613f32),
+        -x3249,
+    );
     x3254 = x3088 * wide::f32x8::splat(0.014267014f32);
-    x3256 = crate::mul_add::f32x8(x3090, wide::f32x8::splat(0.0014611499f32), x3254);
+    x3256 = crate::mul_add::f32x8(
+        x3090 * wide::f32x8::splat(0.0014611499f32),
+        x3090,
+        wide::f32x8::splat(0.0014611499f32),
+        x3254,
+    );
     x3257 = x3088 * wide::f32x8::splat(0.000036945345f32);
     x3260 = crate::mul_add::f32x8(
+        -x3090 * wide::f32x8::splat(0.00000017676196f32),
         -x3090,
         wide::f32x8::splat(0.00000017676196f32),
         x3257,
     );
     x3261 = x3091 * wide::f32x8::splat(0.005723087f32);
-    x3266 = crate::mul_add::f32x8(x3093, wide::f32x8::splat(0.00008857476f32), x3261);
+    x3266 = crate::mul_add::f32x8(
+        x3093 * wide::f32x8::splat(0.00008857476f32),
+        x3093,
+        wide::f32x8::splat(0.00008857476f32),
+        x3261,
+    );
     x3268 = x3091 * wide::f32x8::splat(0.00000016218765f32);
-    x3271 = crate::mul_add::f32x8(x3093, wide::f32x8::splat(0.0000011616896f32), -x3268);
+    x3271 = crate::mul_add::f32x8(
+        x3093 * wide::f32x8::splat(0.0000011616896f32),
+        x3093,
+        wide::f32x8::splat(0.0000011616896f32),
+        -x3268,
+    );
     x3272 = x3091 * wide::f32x8::splat(0.00008857476f32);
-    x3274 = crate::mul_add::f32x8(x3093, wide::f32x8::splat(0.00012299226f32), x3272);
+    x3274 = crate::mul_add::f32x8(
+        x3093 * wide::f32x8::splat(0.00012299226f32),
+        x3093,
+        wide::f32x8::splat(0.00012299226f32),
+        x3272,
+    );
     x3275 = x3252 - x3266;
     x3276 = x3256 + x3271;
     x3277 = x3260 + x3274;
@@ -2285,84 +3974,226 @@ fn aba_part_1(
     x3281 = x3175 + x3275;
     x3282 = x3176 + x3276;
     x3283 = x3177 + x3277;
-    x3295 = crate::mul_add::f32x8(-x3181, wide::f32x8::splat(1.045876f32), x3278);
-    x3296 = crate::mul_add::f32x8(x3181, wide::f32x8::splat(0.10711293f32), x3280);
-    x3297 = crate::mul_add::f32x8(x3181, wide::f32x8::splat(0.000011889535f32), x3281);
-    x3298 = crate::mul_add::f32x8(x3181, wide::f32x8::splat(0.29604778f32), x3282);
-    x3299 = crate::mul_add::f32x8(x3181, wide::f32x8::splat(0.0000851603f32), x3283);
+    x3295 = crate::mul_add::f32x8(
+        -x3181 * wide::f32x8::splat(1.045876f32),
+        -x3181,
+        wide::f32x8::splat(1.045876f32),
+        x3278,
+    );
+    x3296 = crate::mul_add::f32x8(
+        x3181 * wide::f32x8::splat(0.10711293f32),
+        x3181,
+        wide::f32x8::splat(0.10711293f32),
+        x3280,
+    );
+    x3297 = crate::mul_add::f32x8(
+        x3181 * wide::f32x8::splat(0.000011889535f32),
+        x3181,
+        wide::f32x8::splat(0.000011889535f32),
+        x3281,
+    );
+    x3298 = crate::mul_add::f32x8(
+        x3181 * wide::f32x8::splat(0.29604778f32),
+        x3181,
+        wide::f32x8::splat(0.29604778f32),
+        x3282,
+    );
+    x3299 = crate::mul_add::f32x8(
+        x3181 * wide::f32x8::splat(0.0000851603f32),
+        x3181,
+        wide::f32x8::splat(0.0000851603f32),
+        x3283,
+    );
     x3300 = x886 * wide::f32x8::splat(0.33719322f32);
     x3301 = x885 * wide::f32x8::splat(0.0021708598f32);
     x3302 = x3300 + x3301;
     x3303 = x886 * wide::f32x8::splat(0.0021708598f32);
-    x3305 = crate::mul_add::f32x8(x885, wide::f32x8::splat(0.35816768f32), x3303);
-    x3308 = crate::mul_add::f32x8(-x885, wide::f32x8::splat(0.33719322f32), x3303);
-    x3311 = crate::mul_add::f32x8(x886, wide::f32x8::splat(0.35816768f32), -x3301);
+    x3305 = crate::mul_add::f32x8(
+        x885 * wide::f32x8::splat(0.35816768f32),
+        x885,
+        wide::f32x8::splat(0.35816768f32),
+        x3303,
+    );
+    x3308 = crate::mul_add::f32x8(
+        -x885 * wide::f32x8::splat(0.33719322f32),
+        -x885,
+        wide::f32x8::splat(0.33719322f32),
+        x3303,
+    );
+    x3311 = crate::mul_add::f32x8(
+        x886 * wide::f32x8::splat(0.35816768f32),
+        x886,
+        wide::f32x8::splat(0.35816768f32),
+        -x3301,
+    );
     x3312 = x886 * x3302;
-    x3314 = crate::mul_add::f32x8(x885, x3305, x3312);
+    x3314 = crate::mul_add::f32x8(x885 * x3305, x885, x3305, x3312);
     x3315 = x885 * x3302;
-    x3318 = crate::mul_add::f32x8(x886, x3305, -x3315);
+    x3318 = crate::mul_add::f32x8(x886 * x3305, x886, x3305, -x3315);
     x3319 = x885 * x3308;
-    x3322 = crate::mul_add::f32x8(x886, x3311, -x3319);
+    x3322 = crate::mul_add::f32x8(x886 * x3311, x886, x3311, -x3319);
     x3323 = x886 * wide::f32x8::splat(0.00000024096545f32);
-    x3325 = crate::mul_add::f32x8(x885, wide::f32x8::splat(0.000038646613f32), x3323);
+    x3325 = crate::mul_add::f32x8(
+        x885 * wide::f32x8::splat(0.000038646613f32),
+        x885,
+        wide::f32x8::splat(0.000038646613f32),
+        x3323,
+    );
     x3326 = x886 * wide::f32x8::splat(0.014267014f32);
-    x3329 = crate::mul_add::f32x8(x885, wide::f32x8::splat(0.0014611499f32), -x3326);
+    x3329 = crate::mul_add::f32x8(
+        x885 * wide::f32x8::splat(0.0014611499f32),
+        x885,
+        wide::f32x8::splat(0.0014611499f32),
+        -x3326,
+    );
     x3330 = x886 * wide::f32x8::splat(0.000036945345f32);
-    x3334 = crate::mul_add::f32x8(x885, wide::f32x8::splat(0.00000017676196f32), x3330);
+    x3334 = crate::mul_add::f32x8(
+        x885 * wide::f32x8::splat(0.00000017676196f32),
+        x885,
+        wide::f32x8::splat(0.00000017676196f32),
+        x3330,
+    );
     x3336 = x885 * wide::f32x8::splat(0.00000024096545f32);
-    x3339 = crate::mul_add::f32x8(x886, wide::f32x8::splat(0.000038646613f32), -x3336);
+    x3339 = crate::mul_add::f32x8(
+        x886 * wide::f32x8::splat(0.000038646613f32),
+        x886,
+        wide::f32x8::splat(0.000038646613f32),
+        -x3336,
+    );
     x3340 = x885 * wide::f32x8::splat(0.014267014f32);
-    x3342 = crate::mul_add::f32x8(x886, wide::f32x8::splat(0.0014611499f32), x3340);
+    x3342 = crate::mul_add::f32x8(
+        x886 * wide::f32x8::splat(0.0014611499f32),
+        x886,
+        wide::f32x8::splat(0.0014611499f32),
+        x3340,
+    );
     x3343 = x885 * wide::f32x8::splat(0.000036945345f32);
-    x3346 = crate::mul_add::f32x8(-x886, wide::f32x8::splat(0.00000017676196f32), x3343);
+    x3346 = crate::mul_add::f32x8(
+        -x886 * wide::f32x8::splat(0.00000017676196f32),
+        -x886,
+        wide::f32x8::splat(0.00000017676196f32),
+        x3343,
+    );
     x3347 = x886 * x3325;
-    x3350 = crate::mul_add::f32x8(-x885, x3334, x3347);
+    x3350 = crate::mul_add::f32x8(-x885 * x3334, -x885, x3334, x3347);
     x3351 = x885 * x3325;
-    x3355 = crate::mul_add::f32x8(x886, x3334, x3351);
+    x3355 = crate::mul_add::f32x8(x886 * x3334, x886, x3334, x3351);
     x3357 = x886 * wide::f32x8::splat(0.02026702f32);
-    x3360 = crate::mul_add::f32x8(-x885, wide::f32x8::splat(0.002075638f32), x3357);
+    x3360 = crate::mul_add::f32x8(
+        -x885 * wide::f32x8::splat(0.002075638f32),
+        -x885,
+        wide::f32x8::splat(0.002075638f32),
+        x3357,
+    );
     x3361 = x885 * wide::f32x8::splat(0.02026702f32);
-    x3365 = crate::mul_add::f32x8(x886, wide::f32x8::splat(0.002075638f32), x3361);
+    x3365 = crate::mul_add::f32x8(
+        x886 * wide::f32x8::splat(0.002075638f32),
+        x886,
+        wide::f32x8::splat(0.002075638f32),
+        x3361,
+    );
     x3367 = x886 * x3339;
-    x3369 = crate::mul_add::f32x8(x885, x3346, x3367);
+    x3369 = crate::mul_add::f32x8(x885 * x3346, x885, x3346, x3367);
     x3370 = x885 * x3339;
-    x3373 = crate::mul_add::f32x8(x886, x3346, -x3370);
+    x3373 = crate::mul_add::f32x8(x886 * x3346, x886, x3346, -x3370);
     x3374 = x886 * wide::f32x8::splat(0.005723087f32);
     x3375 = x885 * wide::f32x8::splat(0.00008857476f32);
     x3377 = x3374 - x3375;
     x3378 = x886 * wide::f32x8::splat(0.00000016218765f32);
-    x3380 = crate::mul_add::f32x8(x885, wide::f32x8::splat(0.0000011616896f32), x3378);
+    x3380 = crate::mul_add::f32x8(
+        x885 * wide::f32x8::splat(0.0000011616896f32),
+        x885,
+        wide::f32x8::splat(0.0000011616896f32),
+        x3378,
+    );
     x3381 = x886 * wide::f32x8::splat(0.00008857476f32);
-    x3384 = crate::mul_add::f32x8(x885, wide::f32x8::splat(0.00012299226f32), -x3381);
-    x3387 = crate::mul_add::f32x8(x885, wide::f32x8::splat(0.005723087f32), x3381);
+    x3384 = crate::mul_add::f32x8(
+        x885 * wide::f32x8::splat(0.00012299226f32),
+        x885,
+        wide::f32x8::splat(0.00012299226f32),
+        -x3381,
+    );
+    x3387 = crate::mul_add::f32x8(
+        x885 * wide::f32x8::splat(0.005723087f32),
+        x885,
+        wide::f32x8::splat(0.005723087f32),
+        x3381,
+    );
     x3389 = x885 * wide::f32x8::splat(0.00000016218765f32);
-    x3392 = crate::mul_add::f32x8(x886, wide::f32x8::splat(0.0000011616896f32), -x3389);
-    x3394 = crate::mul_add::f32x8(x886, wide::f32x8::splat(0.00012299226f32), x3375);
+    x3392 = crate::mul_add::f32x8(
+        x886 * wide::f32x8::splat(0.0000011616896f32),
+        x886,
+        wide::f32x8::splat(0.0000011616896f32),
+        -x3389,
+    );
+    x3394 = crate::mul_add::f32x8(
+        x886 * wide::f32x8::splat(0.00012299226f32),
+        x886,
+        wide::f32x8::splat(0.00012299226f32),
+        x3375,
+    );
     x3395 = x886 * x3377;
-    x3397 = crate::mul_add::f32x8(x885, x3384, x3395);
+    x3397 = crate::mul_add::f32x8(x885 * x3384, x885, x3384, x3395);
     x3398 = x885 * x3377;
-    x3401 = crate::mul_add::f32x8(x886, x3384, -x3398);
+    x3401 = crate::mul_add::f32x8(x886 * x3384, x886, x3384, -x3398);
     x3402 = x885 * x3387;
-    x3404 = crate::mul_add::f32x8(x886, x3394, x3402);
-    x3408 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x3314, x3329);
+    x3404 = crate::mul_add::f32x8(x886 * x3394, x886, x3394, x3402);
+    x3408 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x3314,
+        -wide::f32x8::splat(0.1455f32),
+        x3314,
+        x3329,
+    );
     x3410 = x3360 + wide::f32x8::splat(0.052145746f32);
-    x3411 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x3318, x3342);
+    x3411 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x3318,
+        -wide::f32x8::splat(0.1455f32),
+        x3318,
+        x3342,
+    );
     x3418 = wide::f32x8::splat(0.1455f32) * x3329;
     x3430 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x3360,
         wide::f32x8::splat(0.1455f32),
         x3360,
         wide::f32x8::splat(0.003793603f32),
     );
-    x3431 = crate::mul_add::f32x8(x3314, wide::f32x8::splat(0.010585125f32), -x3418);
-    x3434 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3430, x3397);
-    x3435 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x3350, x3380);
-    x3436 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x3365, x3401);
+    x3431 = crate::mul_add::f32x8(
+        x3314 * wide::f32x8::splat(0.010585125f32),
+        x3314,
+        wide::f32x8::splat(0.010585125f32),
+        -x3418,
+    );
+    x3434 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3430,
+        wide::f32x8::splat(2f32),
+        x3430,
+        x3397,
+    );
+    x3435 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x3350,
+        -wide::f32x8::splat(0.1455f32),
+        x3350,
+        x3380,
+    );
+    x3436 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x3365,
+        -wide::f32x8::splat(0.1455f32),
+        x3365,
+        x3401,
+    );
     x3437 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3431,
         wide::f32x8::splat(2f32),
         x3431,
         wide::f32x8::splat(0.0040384503f32),
     );
-    x3438 = crate::mul_add::f32x8(wide::f32x8::splat(0.1455f32), x3355, x3392);
+    x3438 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x3355,
+        wide::f32x8::splat(0.1455f32),
+        x3355,
+        x3392,
+    );
     x3439 = wide::f32x8::splat(0.905588f32) + x3314;
     x3441 = wide::f32x8::splat(0.905588f32) + x3322;
     x3442 = x3408 - wide::f32x8::splat(0.05433528f32);
@@ -2378,15 +4209,25 @@ fn aba_part_1(
     x3452 = x3438 - wide::f32x8::splat(0.0009126697f32);
     x3453 = wide::f32x8::splat(0.0013875131f32) + x3404;
     x3454 = x886 * x3295;
-    x3456 = crate::mul_add::f32x8(x885, x3296, x3454);
+    x3456 = crate::mul_add::f32x8(x885 * x3296, x885, x3296, x3454);
     x3457 = x885 * x3295;
-    x3460 = crate::mul_add::f32x8(x886, x3296, -x3457);
+    x3460 = crate::mul_add::f32x8(x886 * x3296, x886, x3296, -x3457);
     x3461 = x886 * x3297;
-    x3463 = crate::mul_add::f32x8(x885, x3299, x3461);
+    x3463 = crate::mul_add::f32x8(x885 * x3299, x885, x3299, x3461);
     x3464 = x885 * x3297;
-    x3467 = crate::mul_add::f32x8(x886, x3299, -x3464);
-    x3472 = crate::mul_add::f32x8(wide::f32x8::splat(0.1455f32), x3279, x3463);
-    x3473 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x3456, x3298);
+    x3467 = crate::mul_add::f32x8(x886 * x3299, x886, x3299, -x3464);
+    x3472 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x3279,
+        wide::f32x8::splat(0.1455f32),
+        x3279,
+        x3463,
+    );
+    x3473 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x3456,
+        -wide::f32x8::splat(0.1455f32),
+        x3456,
+        x3298,
+    );
     x3474 = x3039 + x3456;
     x3475 = x3042 + x3279;
     x3476 = x3045 + x3460;
@@ -2401,58 +4242,63 @@ fn aba_part_1(
     x3486 = x3373 * x3482;
     x3488 = x3445 * x3484;
     x3491 = x3373 * x3485;
-    x3493 = crate::mul_add::f32x8(-x3443, x3484, x3439);
-    x3495 = crate::mul_add::f32x8(-x3373, x3484, x3318);
-    x3496 = crate::mul_add::f32x8(-x3445, x3485, wide::f32x8::splat(1.263978f32));
-    x3498 = crate::mul_add::f32x8(-x3373, x3486, x3441);
+    x3493 = crate::mul_add::f32x8(-x3443 * x3484, -x3443, x3484, x3439);
+    x3495 = crate::mul_add::f32x8(-x3373 * x3484, -x3373, x3484, x3318);
+    x3496 = crate::mul_add::f32x8(
+        -x3445 * x3485,
+        -x3445,
+        x3485,
+        wide::f32x8::splat(1.263978f32),
+    );
+    x3498 = crate::mul_add::f32x8(-x3373 * x3486, -x3373, x3486, x3441);
     x3503 = x3452 * x3485;
-    x3508 = crate::mul_add::f32x8(-x3450, x3484, x3350);
-    x3509 = crate::mul_add::f32x8(-x3452, x3484, x3442);
-    x3510 = crate::mul_add::f32x8(-x3453, x3484, x3443);
-    x3511 = crate::mul_add::f32x8(-x3450, x3485, x3444);
-    x3513 = crate::mul_add::f32x8(-x3453, x3485, x3445);
-    x3514 = crate::mul_add::f32x8(-x3450, x3486, x3446);
-    x3515 = crate::mul_add::f32x8(-x3452, x3486, x3447);
-    x3516 = crate::mul_add::f32x8(-x3453, x3486, x3373);
+    x3508 = crate::mul_add::f32x8(-x3450 * x3484, -x3450, x3484, x3350);
+    x3509 = crate::mul_add::f32x8(-x3452 * x3484, -x3452, x3484, x3442);
+    x3510 = crate::mul_add::f32x8(-x3453 * x3484, -x3453, x3484, x3443);
+    x3511 = crate::mul_add::f32x8(-x3450 * x3485, -x3450, x3485, x3444);
+    x3513 = crate::mul_add::f32x8(-x3453 * x3485, -x3453, x3485, x3445);
+    x3514 = crate::mul_add::f32x8(-x3450 * x3486, -x3450, x3486, x3446);
+    x3515 = crate::mul_add::f32x8(-x3452 * x3486, -x3452, x3486, x3447);
+    x3516 = crate::mul_add::f32x8(-x3453 * x3486, -x3453, x3486, x3373);
     x3517 = x3450 * x3450;
     x3519 = x3450 * x3452;
     x3521 = x3450 * x3453;
     x3523 = x3452 * x3452;
     x3525 = x3452 * x3453;
     x3527 = x3453 * x3453;
-    x3529 = crate::mul_add::f32x8(-x3482, x3517, x3448);
-    x3530 = crate::mul_add::f32x8(-x3482, x3519, x3449);
-    x3531 = crate::mul_add::f32x8(-x3482, x3521, x3450);
-    x3532 = crate::mul_add::f32x8(-x3482, x3523, x3451);
-    x3533 = crate::mul_add::f32x8(-x3482, x3525, x3452);
-    x3534 = crate::mul_add::f32x8(-x3482, x3527, x3453);
+    x3529 = crate::mul_add::f32x8(-x3482 * x3517, -x3482, x3517, x3448);
+    x3530 = crate::mul_add::f32x8(-x3482 * x3519, -x3482, x3519, x3449);
+    x3531 = crate::mul_add::f32x8(-x3482 * x3521, -x3482, x3521, x3450);
+    x3532 = crate::mul_add::f32x8(-x3482 * x3523, -x3482, x3523, x3451);
+    x3533 = crate::mul_add::f32x8(-x3482 * x3525, -x3482, x3525, x3452);
+    x3534 = crate::mul_add::f32x8(-x3482 * x3527, -x3482, x3527, x3453);
     x3535 = x2977 * x3493;
-    x3537 = crate::mul_add::f32x8(x2978, x3488, x3535);
+    x3537 = crate::mul_add::f32x8(x2978 * x3488, x2978, x3488, x3535);
     x3538 = x2977 * x3488;
-    x3542 = crate::mul_add::f32x8(x2978, x3496, x3538);
+    x3542 = crate::mul_add::f32x8(x2978 * x3496, x2978, x3496, x3538);
     x3544 = x2977 * x3495;
-    x3546 = crate::mul_add::f32x8(x2978, x3491, x3544);
+    x3546 = crate::mul_add::f32x8(x2978 * x3491, x2978, x3491, x3544);
     x3547 = x2980 * x3508;
-    x3550 = crate::mul_add::f32x8(-x2981, x3509, x3547);
+    x3550 = crate::mul_add::f32x8(-x2981 * x3509, -x2981, x3509, x3547);
     x3551 = x2980 * x3511;
-    x3553 = crate::mul_add::f32x8(x2981, x3503, x3551);
+    x3553 = crate::mul_add::f32x8(x2981 * x3503, x2981, x3503, x3551);
     x3554 = x2980 * x3514;
-    x3557 = crate::mul_add::f32x8(-x2981, x3515, x3554);
+    x3557 = crate::mul_add::f32x8(-x2981 * x3515, -x2981, x3515, x3554);
     x3558 = x3537 + x3550;
     x3559 = x3553 - x3542;
     x3560 = x3546 + x3557;
     x3561 = x2977 * x3508;
-    x3564 = crate::mul_add::f32x8(-x2978, x3511, x3561);
+    x3564 = crate::mul_add::f32x8(-x2978 * x3511, -x2978, x3511, x3561);
     x3565 = x2977 * x3509;
-    x3567 = crate::mul_add::f32x8(x2978, x3503, x3565);
+    x3567 = crate::mul_add::f32x8(x2978 * x3503, x2978, x3503, x3565);
     x3568 = x2977 * x3510;
-    x3571 = crate::mul_add::f32x8(-x2978, x3513, x3568);
+    x3571 = crate::mul_add::f32x8(-x2978 * x3513, -x2978, x3513, x3568);
     x3572 = x2980 * x3529;
-    x3575 = crate::mul_add::f32x8(-x2981, x3530, x3572);
+    x3575 = crate::mul_add::f32x8(-x2981 * x3530, -x2981, x3530, x3572);
     x3576 = x2980 * x3530;
-    x3579 = crate::mul_add::f32x8(-x2981, x3532, x3576);
+    x3579 = crate::mul_add::f32x8(-x2981 * x3532, -x2981, x3532, x3576);
     x3580 = x2980 * x3531;
-    x3583 = crate::mul_add::f32x8(-x2981, x3533, x3580);
+    x3583 = crate::mul_add::f32x8(-x2981 * x3533, -x2981, x3533, x3580);
     x3584 = x3564 + x3575;
     x3585 = x3567 + x3579;
     x3586 = x3571 + x3583;
@@ -2463,90 +4309,160 @@ fn aba_part_1(
     x3591 = x3478 + x3585;
     x3592 = x3479 + x3586;
     x3593 = x3482 * x3483;
-    x3600 = crate::mul_add::f32x8(x3443, x3593, x3587);
-    x3601 = crate::mul_add::f32x8(x3445, x3593, x3588);
-    x3602 = crate::mul_add::f32x8(x3373, x3593, x3589);
-    x3603 = crate::mul_add::f32x8(x3450, x3593, x3590);
-    x3604 = crate::mul_add::f32x8(x3452, x3593, x3591);
-    x3605 = crate::mul_add::f32x8(x3453, x3593, x3592);
+    x3600 = crate::mul_add::f32x8(x3443 * x3593, x3443, x3593, x3587);
+    x3601 = crate::mul_add::f32x8(x3445 * x3593, x3445, x3593, x3588);
+    x3602 = crate::mul_add::f32x8(x3373 * x3593, x3373, x3593, x3589);
+    x3603 = crate::mul_add::f32x8(x3450 * x3593, x3450, x3593, x3590);
+    x3604 = crate::mul_add::f32x8(x3452 * x3593, x3452, x3593, x3591);
+    x3605 = crate::mul_add::f32x8(x3453 * x3593, x3453, x3593, x3592);
     x3606 = x853 * x3493;
     x3607 = x852 * x3488;
     x3608 = x3606 + x3607;
     x3609 = x853 * x3488;
-    x3613 = crate::mul_add::f32x8(x852, x3496, x3609);
+    x3613 = crate::mul_add::f32x8(x852 * x3496, x852, x3496, x3609);
     x3615 = x853 * x3495;
-    x3617 = crate::mul_add::f32x8(x852, x3491, x3615);
-    x3619 = crate::mul_add::f32x8(x852, x3493, -x3609);
-    x3622 = crate::mul_add::f32x8(x853, x3496, -x3607);
+    x3617 = crate::mul_add::f32x8(x852 * x3491, x852, x3491, x3615);
+    x3619 = crate::mul_add::f32x8(x852 * x3493, x852, x3493, -x3609);
+    x3622 = crate::mul_add::f32x8(x853 * x3496, x853, x3496, -x3607);
     x3623 = x852 * x3495;
-    x3626 = crate::mul_add::f32x8(-x853, x3491, x3623);
+    x3626 = crate::mul_add::f32x8(-x853 * x3491, -x853, x3491, x3623);
     x3627 = x853 * x3608;
-    x3629 = crate::mul_add::f32x8(x852, x3613, x3627);
+    x3629 = crate::mul_add::f32x8(x852 * x3613, x852, x3613, x3627);
     x3630 = x852 * x3608;
-    x3633 = crate::mul_add::f32x8(-x853, x3613, x3630);
+    x3633 = crate::mul_add::f32x8(-x853 * x3613, -x853, x3613, x3630);
     x3634 = x852 * x3619;
-    x3636 = crate::mul_add::f32x8(x853, x3622, x3634);
+    x3636 = crate::mul_add::f32x8(x853 * x3622, x853, x3622, x3634);
     x3637 = x853 * x3508;
-    x3640 = crate::mul_add::f32x8(-x852, x3511, x3637);
+    x3640 = crate::mul_add::f32x8(-x852 * x3511, -x852, x3511, x3637);
     x3641 = x853 * x3509;
-    x3643 = crate::mul_add::f32x8(x852, x3503, x3641);
+    x3643 = crate::mul_add::f32x8(x852 * x3503, x852, x3503, x3641);
     x3644 = x853 * x3510;
-    x3647 = crate::mul_add::f32x8(-x852, x3513, x3644);
+    x3647 = crate::mul_add::f32x8(-x852 * x3513, -x852, x3513, x3644);
     x3648 = x852 * x3508;
-    x3650 = crate::mul_add::f32x8(x853, x3511, x3648);
+    x3650 = crate::mul_add::f32x8(x853 * x3511, x853, x3511, x3648);
     x3651 = x852 * x3509;
-    x3654 = crate::mul_add::f32x8(-x853, x3503, x3651);
+    x3654 = crate::mul_add::f32x8(-x853 * x3503, -x853, x3503, x3651);
     x3655 = x852 * x3510;
-    x3657 = crate::mul_add::f32x8(x853, x3513, x3655);
+    x3657 = crate::mul_add::f32x8(x853 * x3513, x853, x3513, x3655);
     x3658 = x853 * x3640;
-    x3661 = crate::mul_add::f32x8(-x852, x3643, x3658);
+    x3661 = crate::mul_add::f32x8(-x852 * x3643, -x852, x3643, x3658);
     x3662 = x852 * x3640;
-    x3664 = crate::mul_add::f32x8(x853, x3643, x3662);
+    x3664 = crate::mul_add::f32x8(x853 * x3643, x853, x3643, x3662);
     x3665 = x853 * x3650;
-    x3668 = crate::mul_add::f32x8(-x852, x3654, x3665);
+    x3668 = crate::mul_add::f32x8(-x852 * x3654, -x852, x3654, x3665);
     x3669 = x852 * x3650;
-    x3671 = crate::mul_add::f32x8(x853, x3654, x3669);
+    x3671 = crate::mul_add::f32x8(x853 * x3654, x853, x3654, x3669);
     x3672 = x853 * x3514;
-    x3675 = crate::mul_add::f32x8(-x852, x3515, x3672);
+    x3675 = crate::mul_add::f32x8(-x852 * x3515, -x852, x3515, x3672);
     x3676 = x852 * x3514;
-    x3678 = crate::mul_add::f32x8(x853, x3515, x3676);
+    x3678 = crate::mul_add::f32x8(x853 * x3515, x853, x3515, x3676);
     x3679 = x853 * x3529;
     x3680 = x852 * x3530;
     x3682 = x3679 - x3680;
     x3683 = x853 * x3530;
-    x3686 = crate::mul_add::f32x8(-x852, x3532, x3683);
+    x3686 = crate::mul_add::f32x8(-x852 * x3532, -x852, x3532, x3683);
     x3687 = x853 * x3531;
-    x3690 = crate::mul_add::f32x8(-x852, x3533, x3687);
-    x3692 = crate::mul_add::f32x8(x852, x3529, x3683);
-    x3694 = crate::mul_add::f32x8(x853, x3532, x3680);
+    x3690 = crate::mul_add::f32x8(-x852 * x3533, -x852, x3533, x3687);
+    x3692 = crate::mul_add::f32x8(x852 * x3529, x852, x3529, x3683);
+    x3694 = crate::mul_add::f32x8(x853 * x3532, x853, x3532, x3680);
     x3695 = x852 * x3531;
-    x3697 = crate::mul_add::f32x8(x853, x3533, x3695);
+    x3697 = crate::mul_add::f32x8(x853 * x3533, x853, x3533, x3695);
     x3698 = x853 * x3682;
-    x3701 = crate::mul_add::f32x8(-x852, x3686, x3698);
+    x3701 = crate::mul_add::f32x8(-x852 * x3686, -x852, x3686, x3698);
     x3702 = x852 * x3682;
-    x3704 = crate::mul_add::f32x8(x853, x3686, x3702);
+    x3704 = crate::mul_add::f32x8(x853 * x3686, x853, x3686, x3702);
     x3705 = x852 * x3692;
-    x3707 = crate::mul_add::f32x8(x853, x3694, x3705);
-    x3716 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x3633, x3661);
-    x3717 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x3629, x3664);
-    x3718 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x3636, x3668);
-    x3719 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x3633, x3671);
-    x3720 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x3626, x3675);
-    x3721 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x3617, x3678);
+    x3707 = crate::mul_add::f32x8(x853 * x3694, x853, x3694, x3705);
+    x3716 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x3633,
+        wide::f32x8::splat(0.1025f32),
+        x3633,
+        x3661,
+    );
+    x3717 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x3629,
+        -wide::f32x8::splat(0.1025f32),
+        x3629,
+        x3664,
+    );
+    x3718 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x3636,
+        wide::f32x8::splat(0.1025f32),
+        x3636,
+        x3668,
+    );
+    x3719 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x3633,
+        -wide::f32x8::splat(0.1025f32),
+        x3633,
+        x3671,
+    );
+    x3720 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x3626,
+        wide::f32x8::splat(0.1025f32),
+        x3626,
+        x3675,
+    );
+    x3721 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x3617,
+        -wide::f32x8::splat(0.1025f32),
+        x3617,
+        x3678,
+    );
     x3722 = wide::f32x8::splat(0.1025f32) * x3668;
     x3723 = wide::f32x8::splat(0.1025f32) * x3671;
     x3725 = wide::f32x8::splat(0.1025f32) * x3661;
     x3727 = wide::f32x8::splat(0.1025f32) * x3664;
-    x3743 = crate::mul_add::f32x8(x3636, wide::f32x8::splat(0.005253125f32), x3722);
-    x3744 = crate::mul_add::f32x8(-x3633, wide::f32x8::splat(0.005253125f32), x3723);
-    x3745 = crate::mul_add::f32x8(x3633, wide::f32x8::splat(0.005253125f32), x3725);
-    x3747 = crate::mul_add::f32x8(x3629, wide::f32x8::splat(0.005253125f32), -x3727);
+    x3743 = crate::mul_add::f32x8(
+        x3636 * wide::f32x8::splat(0.005253125f32),
+        x3636,
+        wide::f32x8::splat(0.005253125f32),
+        x3722,
+    );
+    x3744 = crate::mul_add::f32x8(
+        -x3633 * wide::f32x8::splat(0.005253125f32),
+        -x3633,
+        wide::f32x8::splat(0.005253125f32),
+        x3723,
+    );
+    x3745 = crate::mul_add::f32x8(
+        x3633 * wide::f32x8::splat(0.005253125f32),
+        x3633,
+        wide::f32x8::splat(0.005253125f32),
+        x3725,
+    );
+    x3747 = crate::mul_add::f32x8(
+        x3629 * wide::f32x8::splat(0.005253125f32),
+        x3629,
+        wide::f32x8::splat(0.005253125f32),
+        -x3727,
+    );
     x3749 = x3744 - x3745;
-    x3751 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3743, x3701);
+    x3751 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3743,
+        wide::f32x8::splat(2f32),
+        x3743,
+        x3701,
+    );
     x3752 = x3704 + x3749;
-    x3753 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x3657, x3690);
-    x3754 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3747, x3707);
-    x3755 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x3647, x3697);
+    x3753 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x3657,
+        wide::f32x8::splat(0.1025f32),
+        x3657,
+        x3690,
+    );
+    x3754 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3747,
+        wide::f32x8::splat(2f32),
+        x3747,
+        x3707,
+    );
+    x3755 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x3647,
+        -wide::f32x8::splat(0.1025f32),
+        x3647,
+        x3697,
+    );
     x3756 = wide::f32x8::splat(0.80125f32) + x3629;
     x3757 = wide::f32x8::splat(0.80125f32) + x3636;
     x3758 = wide::f32x8::splat(0.80125f32) + x3498;
@@ -2563,15 +4479,25 @@ fn aba_part_1(
     x3769 = wide::f32x8::splat(0.000008057593f32) + x3755;
     x3770 = wide::f32x8::splat(0.00064130436f32) + x3534;
     x3771 = x853 * x3600;
-    x3774 = crate::mul_add::f32x8(-x852, x3601, x3771);
+    x3774 = crate::mul_add::f32x8(-x852 * x3601, -x852, x3601, x3771);
     x3775 = x852 * x3600;
-    x3777 = crate::mul_add::f32x8(x853, x3601, x3775);
+    x3777 = crate::mul_add::f32x8(x853 * x3601, x853, x3601, x3775);
     x3778 = x853 * x3603;
-    x3781 = crate::mul_add::f32x8(-x852, x3604, x3778);
+    x3781 = crate::mul_add::f32x8(-x852 * x3604, -x852, x3604, x3778);
     x3782 = x852 * x3603;
-    x3784 = crate::mul_add::f32x8(x853, x3604, x3782);
-    x3789 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x3777, x3781);
-    x3790 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x3774, x3784);
+    x3784 = crate::mul_add::f32x8(x853 * x3604, x853, x3604, x3782);
+    x3789 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x3777,
+        wide::f32x8::splat(0.1025f32),
+        x3777,
+        x3781,
+    );
+    x3790 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x3774,
+        -wide::f32x8::splat(0.1025f32),
+        x3774,
+        x3784,
+    );
     x3791 = x2927 + x3774;
     x3792 = x2930 + x3777;
     x3793 = x2933 + x3602;
@@ -2584,60 +4510,60 @@ fn aba_part_1(
     x3800 = x3716 * x3798;
     x3801 = x3761 * x3798;
     x3802 = x3763 * x3798;
-    x3809 = crate::mul_add::f32x8(-x3716, x3800, x3756);
-    x3810 = crate::mul_add::f32x8(-x3761, x3800, x3633);
-    x3811 = crate::mul_add::f32x8(-x3763, x3800, x3617);
-    x3812 = crate::mul_add::f32x8(-x3761, x3801, x3757);
-    x3813 = crate::mul_add::f32x8(-x3763, x3801, x3626);
-    x3814 = crate::mul_add::f32x8(-x3763, x3802, x3758);
-    x3824 = crate::mul_add::f32x8(-x3765, x3800, x3716);
-    x3825 = crate::mul_add::f32x8(-x3766, x3800, x3759);
-    x3826 = crate::mul_add::f32x8(-x3767, x3800, x3760);
-    x3827 = crate::mul_add::f32x8(-x3765, x3801, x3761);
-    x3828 = crate::mul_add::f32x8(-x3766, x3801, x3719);
-    x3829 = crate::mul_add::f32x8(-x3767, x3801, x3762);
-    x3830 = crate::mul_add::f32x8(-x3765, x3802, x3763);
-    x3831 = crate::mul_add::f32x8(-x3766, x3802, x3764);
-    x3832 = crate::mul_add::f32x8(-x3767, x3802, x3516);
+    x3809 = crate::mul_add::f32x8(-x3716 * x3800, -x3716, x3800, x3756);
+    x3810 = crate::mul_add::f32x8(-x3761 * x3800, -x3761, x3800, x3633);
+    x3811 = crate::mul_add::f32x8(-x3763 * x3800, -x3763, x3800, x3617);
+    x3812 = crate::mul_add::f32x8(-x3761 * x3801, -x3761, x3801, x3757);
+    x3813 = crate::mul_add::f32x8(-x3763 * x3801, -x3763, x3801, x3626);
+    x3814 = crate::mul_add::f32x8(-x3763 * x3802, -x3763, x3802, x3758);
+    x3824 = crate::mul_add::f32x8(-x3765 * x3800, -x3765, x3800, x3716);
+    x3825 = crate::mul_add::f32x8(-x3766 * x3800, -x3766, x3800, x3759);
+    x3826 = crate::mul_add::f32x8(-x3767 * x3800, -x3767, x3800, x3760);
+    x3827 = crate::mul_add::f32x8(-x3765 * x3801, -x3765, x3801, x3761);
+    x3828 = crate::mul_add::f32x8(-x3766 * x3801, -x3766, x3801, x3719);
+    x3829 = crate::mul_add::f32x8(-x3767 * x3801, -x3767, x3801, x3762);
+    x3830 = crate::mul_add::f32x8(-x3765 * x3802, -x3765, x3802, x3763);
+    x3831 = crate::mul_add::f32x8(-x3766 * x3802, -x3766, x3802, x3764);
+    x3832 = crate::mul_add::f32x8(-x3767 * x3802, -x3767, x3802, x3516);
     x3833 = x3765 * x3765;
     x3835 = x3765 * x3766;
     x3837 = x3765 * x3767;
     x3839 = x3766 * x3766;
     x3841 = x3766 * x3767;
     x3843 = x3767 * x3767;
-    x3845 = crate::mul_add::f32x8(-x3798, x3833, x3765);
-    x3846 = crate::mul_add::f32x8(-x3798, x3835, x3766);
-    x3847 = crate::mul_add::f32x8(-x3798, x3837, x3767);
-    x3848 = crate::mul_add::f32x8(-x3798, x3839, x3768);
-    x3849 = crate::mul_add::f32x8(-x3798, x3841, x3769);
-    x3850 = crate::mul_add::f32x8(-x3798, x3843, x3770);
+    x3845 = crate::mul_add::f32x8(-x3798 * x3833, -x3798, x3833, x3765);
+    x3846 = crate::mul_add::f32x8(-x3798 * x3835, -x3798, x3835, x3766);
+    x3847 = crate::mul_add::f32x8(-x3798 * x3837, -x3798, x3837, x3767);
+    x3848 = crate::mul_add::f32x8(-x3798 * x3839, -x3798, x3839, x3768);
+    x3849 = crate::mul_add::f32x8(-x3798 * x3841, -x3798, x3841, x3769);
+    x3850 = crate::mul_add::f32x8(-x3798 * x3843, -x3798, x3843, x3770);
     x3851 = x2869 * x3810;
-    x3854 = crate::mul_add::f32x8(-x2870, x3811, x3851);
+    x3854 = crate::mul_add::f32x8(-x2870 * x3811, -x2870, x3811, x3851);
     x3855 = x2869 * x3812;
-    x3858 = crate::mul_add::f32x8(-x2870, x3813, x3855);
+    x3858 = crate::mul_add::f32x8(-x2870 * x3813, -x2870, x3813, x3855);
     x3859 = x2869 * x3813;
-    x3862 = crate::mul_add::f32x8(-x2870, x3814, x3859);
+    x3862 = crate::mul_add::f32x8(-x2870 * x3814, -x2870, x3814, x3859);
     x3863 = x2872 * x3825;
-    x3866 = crate::mul_add::f32x8(-x2873, x3826, x3863);
+    x3866 = crate::mul_add::f32x8(-x2873 * x3826, -x2873, x3826, x3863);
     x3867 = x2872 * x3828;
-    x3870 = crate::mul_add::f32x8(-x2873, x3829, x3867);
+    x3870 = crate::mul_add::f32x8(-x2873 * x3829, -x2873, x3829, x3867);
     x3871 = x2872 * x3831;
-    x3874 = crate::mul_add::f32x8(-x2873, x3832, x3871);
+    x3874 = crate::mul_add::f32x8(-x2873 * x3832, -x2873, x3832, x3871);
     x3875 = x3854 + x3866;
     x3876 = x3858 + x3870;
     x3877 = x3862 + x3874;
     x3878 = x2869 * x3827;
-    x3881 = crate::mul_add::f32x8(-x2870, x3830, x3878);
+    x3881 = crate::mul_add::f32x8(-x2870 * x3830, -x2870, x3830, x3878);
     x3882 = x2869 * x3828;
-    x3885 = crate::mul_add::f32x8(-x2870, x3831, x3882);
+    x3885 = crate::mul_add::f32x8(-x2870 * x3831, -x2870, x3831, x3882);
     x3886 = x2869 * x3829;
-    x3889 = crate::mul_add::f32x8(-x2870, x3832, x3886);
+    x3889 = crate::mul_add::f32x8(-x2870 * x3832, -x2870, x3832, x3886);
     x3890 = x2872 * x3846;
-    x3893 = crate::mul_add::f32x8(-x2873, x3847, x3890);
+    x3893 = crate::mul_add::f32x8(-x2873 * x3847, -x2873, x3847, x3890);
     x3894 = x2872 * x3848;
-    x3897 = crate::mul_add::f32x8(-x2873, x3849, x3894);
+    x3897 = crate::mul_add::f32x8(-x2873 * x3849, -x2873, x3849, x3894);
     x3898 = x2872 * x3849;
-    x3901 = crate::mul_add::f32x8(-x2873, x3850, x3898);
+    x3901 = crate::mul_add::f32x8(-x2873 * x3850, -x2873, x3850, x3898);
     x3902 = x3881 + x3893;
     x3903 = x3885 + x3897;
     x3904 = x3889 + x3901;
@@ -2648,90 +4574,160 @@ fn aba_part_1(
     x3909 = x3795 + x3903;
     x3910 = x3796 + x3904;
     x3911 = x3798 * x3799;
-    x3918 = crate::mul_add::f32x8(x3716, x3911, x3905);
-    x3919 = crate::mul_add::f32x8(x3761, x3911, x3906);
-    x3920 = crate::mul_add::f32x8(x3763, x3911, x3907);
-    x3921 = crate::mul_add::f32x8(x3765, x3911, x3908);
-    x3922 = crate::mul_add::f32x8(x3766, x3911, x3909);
-    x3923 = crate::mul_add::f32x8(x3767, x3911, x3910);
+    x3918 = crate::mul_add::f32x8(x3716 * x3911, x3716, x3911, x3905);
+    x3919 = crate::mul_add::f32x8(x3761 * x3911, x3761, x3911, x3906);
+    x3920 = crate::mul_add::f32x8(x3763 * x3911, x3763, x3911, x3907);
+    x3921 = crate::mul_add::f32x8(x3765 * x3911, x3765, x3911, x3908);
+    x3922 = crate::mul_add::f32x8(x3766 * x3911, x3766, x3911, x3909);
+    x3923 = crate::mul_add::f32x8(x3767 * x3911, x3767, x3911, x3910);
     x3924 = x826 * x3810;
-    x3927 = crate::mul_add::f32x8(-x825, x3811, x3924);
+    x3927 = crate::mul_add::f32x8(-x825 * x3811, -x825, x3811, x3924);
     x3928 = x826 * x3812;
     x3929 = x825 * x3813;
     x3931 = x3928 - x3929;
     x3932 = x826 * x3813;
-    x3935 = crate::mul_add::f32x8(-x825, x3814, x3932);
+    x3935 = crate::mul_add::f32x8(-x825 * x3814, -x825, x3814, x3932);
     x3936 = x825 * x3810;
-    x3938 = crate::mul_add::f32x8(x826, x3811, x3936);
-    x3940 = crate::mul_add::f32x8(x825, x3812, x3932);
-    x3942 = crate::mul_add::f32x8(x826, x3814, x3929);
+    x3938 = crate::mul_add::f32x8(x826 * x3811, x826, x3811, x3936);
+    x3940 = crate::mul_add::f32x8(x825 * x3812, x825, x3812, x3932);
+    x3942 = crate::mul_add::f32x8(x826 * x3814, x826, x3814, x3929);
     x3943 = x826 * x3931;
-    x3946 = crate::mul_add::f32x8(-x825, x3935, x3943);
+    x3946 = crate::mul_add::f32x8(-x825 * x3935, -x825, x3935, x3943);
     x3947 = x825 * x3931;
-    x3949 = crate::mul_add::f32x8(x826, x3935, x3947);
+    x3949 = crate::mul_add::f32x8(x826 * x3935, x826, x3935, x3947);
     x3950 = x825 * x3940;
-    x3952 = crate::mul_add::f32x8(x826, x3942, x3950);
+    x3952 = crate::mul_add::f32x8(x826 * x3942, x826, x3942, x3950);
     x3953 = x826 * x3827;
-    x3956 = crate::mul_add::f32x8(-x825, x3830, x3953);
+    x3956 = crate::mul_add::f32x8(-x825 * x3830, -x825, x3830, x3953);
     x3957 = x826 * x3828;
-    x3960 = crate::mul_add::f32x8(-x825, x3831, x3957);
+    x3960 = crate::mul_add::f32x8(-x825 * x3831, -x825, x3831, x3957);
     x3961 = x826 * x3829;
-    x3964 = crate::mul_add::f32x8(-x825, x3832, x3961);
+    x3964 = crate::mul_add::f32x8(-x825 * x3832, -x825, x3832, x3961);
     x3965 = x825 * x3827;
-    x3967 = crate::mul_add::f32x8(x826, x3830, x3965);
+    x3967 = crate::mul_add::f32x8(x826 * x3830, x826, x3830, x3965);
     x3968 = x825 * x3828;
-    x3970 = crate::mul_add::f32x8(x826, x3831, x3968);
+    x3970 = crate::mul_add::f32x8(x826 * x3831, x826, x3831, x3968);
     x3971 = x825 * x3829;
-    x3973 = crate::mul_add::f32x8(x826, x3832, x3971);
+    x3973 = crate::mul_add::f32x8(x826 * x3832, x826, x3832, x3971);
     x3974 = x826 * x3825;
-    x3977 = crate::mul_add::f32x8(-x825, x3826, x3974);
+    x3977 = crate::mul_add::f32x8(-x825 * x3826, -x825, x3826, x3974);
     x3978 = x825 * x3825;
-    x3980 = crate::mul_add::f32x8(x826, x3826, x3978);
+    x3980 = crate::mul_add::f32x8(x826 * x3826, x826, x3826, x3978);
     x3981 = x826 * x3960;
-    x3984 = crate::mul_add::f32x8(-x825, x3964, x3981);
+    x3984 = crate::mul_add::f32x8(-x825 * x3964, -x825, x3964, x3981);
     x3985 = x825 * x3960;
-    x3987 = crate::mul_add::f32x8(x826, x3964, x3985);
+    x3987 = crate::mul_add::f32x8(x826 * x3964, x826, x3964, x3985);
     x3988 = x826 * x3970;
-    x3991 = crate::mul_add::f32x8(-x825, x3973, x3988);
+    x3991 = crate::mul_add::f32x8(-x825 * x3973, -x825, x3973, x3988);
     x3992 = x825 * x3970;
-    x3994 = crate::mul_add::f32x8(x826, x3973, x3992);
+    x3994 = crate::mul_add::f32x8(x826 * x3973, x826, x3973, x3992);
     x3995 = x826 * x3846;
-    x3998 = crate::mul_add::f32x8(-x825, x3847, x3995);
+    x3998 = crate::mul_add::f32x8(-x825 * x3847, -x825, x3847, x3995);
     x3999 = x826 * x3848;
     x4000 = x825 * x3849;
     x4002 = x3999 - x4000;
     x4003 = x826 * x3849;
-    x4006 = crate::mul_add::f32x8(-x825, x3850, x4003);
+    x4006 = crate::mul_add::f32x8(-x825 * x3850, -x825, x3850, x4003);
     x4007 = x825 * x3846;
-    x4009 = crate::mul_add::f32x8(x826, x3847, x4007);
-    x4011 = crate::mul_add::f32x8(x825, x3848, x4003);
-    x4013 = crate::mul_add::f32x8(x826, x3850, x4000);
+    x4009 = crate::mul_add::f32x8(x826 * x3847, x826, x3847, x4007);
+    x4011 = crate::mul_add::f32x8(x825 * x3848, x825, x3848, x4003);
+    x4013 = crate::mul_add::f32x8(x826 * x3850, x826, x3850, x4000);
     x4014 = x826 * x4002;
-    x4017 = crate::mul_add::f32x8(-x825, x4006, x4014);
+    x4017 = crate::mul_add::f32x8(-x825 * x4006, -x825, x4006, x4014);
     x4018 = x825 * x4002;
-    x4020 = crate::mul_add::f32x8(x826, x4006, x4018);
+    x4020 = crate::mul_add::f32x8(x826 * x4006, x826, x4006, x4018);
     x4021 = x825 * x4011;
-    x4023 = crate::mul_add::f32x8(x826, x4013, x4021);
-    x4032 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x3938, x3824);
-    x4033 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x3809, x3980);
-    x4034 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x3949, x3956);
-    x4035 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x3927, x3987);
-    x4036 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x3952, x3967);
-    x4037 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x3938, x3994);
+    x4023 = crate::mul_add::f32x8(x826 * x4013, x826, x4013, x4021);
+    x4032 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x3938,
+        wide::f32x8::splat(0.0575f32),
+        x3938,
+        x3824,
+    );
+    x4033 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x3809,
+        -wide::f32x8::splat(0.0575f32),
+        x3809,
+        x3980,
+    );
+    x4034 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x3949,
+        wide::f32x8::splat(0.0575f32),
+        x3949,
+        x3956,
+    );
+    x4035 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x3927,
+        -wide::f32x8::splat(0.0575f32),
+        x3927,
+        x3987,
+    );
+    x4036 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x3952,
+        wide::f32x8::splat(0.0575f32),
+        x3952,
+        x3967,
+    );
+    x4037 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x3938,
+        -wide::f32x8::splat(0.0575f32),
+        x3938,
+        x3994,
+    );
     x4038 = wide::f32x8::splat(0.0575f32) * x3967;
     x4040 = wide::f32x8::splat(0.0575f32) * x3994;
     x4041 = wide::f32x8::splat(0.0575f32) * x3824;
     x4045 = wide::f32x8::splat(0.0575f32) * x3980;
-    x4059 = crate::mul_add::f32x8(x3952, wide::f32x8::splat(0.001653125f32), x4038);
-    x4060 = crate::mul_add::f32x8(-x3938, wide::f32x8::splat(0.001653125f32), x4040);
-    x4061 = crate::mul_add::f32x8(x3938, wide::f32x8::splat(0.001653125f32), x4041);
-    x4063 = crate::mul_add::f32x8(x3809, wide::f32x8::splat(0.001653125f32), -x4045);
+    x4059 = crate::mul_add::f32x8(
+        x3952 * wide::f32x8::splat(0.001653125f32),
+        x3952,
+        wide::f32x8::splat(0.001653125f32),
+        x4038,
+    );
+    x4060 = crate::mul_add::f32x8(
+        -x3938 * wide::f32x8::splat(0.001653125f32),
+        -x3938,
+        wide::f32x8::splat(0.001653125f32),
+        x4040,
+    );
+    x4061 = crate::mul_add::f32x8(
+        x3938 * wide::f32x8::splat(0.001653125f32),
+        x3938,
+        wide::f32x8::splat(0.001653125f32),
+        x4041,
+    );
+    x4063 = crate::mul_add::f32x8(
+        x3809 * wide::f32x8::splat(0.001653125f32),
+        x3809,
+        wide::f32x8::splat(0.001653125f32),
+        -x4045,
+    );
     x4065 = x4060 - x4061;
-    x4067 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4059, x3845);
-    x4068 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x3991, x3998);
+    x4067 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4059,
+        wide::f32x8::splat(2f32),
+        x4059,
+        x3845,
+    );
+    x4068 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x3991,
+        wide::f32x8::splat(0.0575f32),
+        x3991,
+        x3998,
+    );
     x4069 = x4009 + x4065;
-    x4070 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x3977, x4020);
-    x4071 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4063, x4023);
+    x4070 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x3977,
+        -wide::f32x8::splat(0.0575f32),
+        x3977,
+        x4020,
+    );
+    x4071 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4063,
+        wide::f32x8::splat(2f32),
+        x4063,
+        x4023,
+    );
     x4072 = wide::f32x8::splat(0.788506f32) + x3809;
     x4073 = wide::f32x8::splat(0.788506f32) + x3946;
     x4074 = wide::f32x8::splat(0.788506f32) + x3952;
@@ -2748,15 +4744,25 @@ fn aba_part_1(
     x4085 = wide::f32x8::splat(0.0000051825446f32) + x4070;
     x4086 = wide::f32x8::splat(0.0028869337f32) + x4071;
     x4087 = x826 * x3919;
-    x4090 = crate::mul_add::f32x8(-x825, x3920, x4087);
+    x4090 = crate::mul_add::f32x8(-x825 * x3920, -x825, x3920, x4087);
     x4091 = x825 * x3919;
-    x4093 = crate::mul_add::f32x8(x826, x3920, x4091);
+    x4093 = crate::mul_add::f32x8(x826 * x3920, x826, x3920, x4091);
     x4094 = x826 * x3922;
-    x4097 = crate::mul_add::f32x8(-x825, x3923, x4094);
+    x4097 = crate::mul_add::f32x8(-x825 * x3923, -x825, x3923, x4094);
     x4098 = x825 * x3922;
-    x4100 = crate::mul_add::f32x8(x826, x3923, x4098);
-    x4104 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x4093, x3921);
-    x4105 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x3918, x4100);
+    x4100 = crate::mul_add::f32x8(x826 * x3923, x826, x3923, x4098);
+    x4104 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x4093,
+        wide::f32x8::splat(0.0575f32),
+        x4093,
+        x3921,
+    );
+    x4105 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x3918,
+        -wide::f32x8::splat(0.0575f32),
+        x3918,
+        x4100,
+    );
     x4106 = x2820 + x3918;
     x4107 = x2823 + x4090;
     x4108 = x2826 + x4093;
@@ -2769,60 +4775,60 @@ fn aba_part_1(
     x4115 = x4075 * x4113;
     x4116 = x3984 * x4113;
     x4117 = x4080 * x4113;
-    x4124 = crate::mul_add::f32x8(-x4075, x4115, x4072);
-    x4125 = crate::mul_add::f32x8(-x3984, x4115, x3927);
-    x4126 = crate::mul_add::f32x8(-x4080, x4115, x3938);
-    x4127 = crate::mul_add::f32x8(-x3984, x4116, x4073);
-    x4128 = crate::mul_add::f32x8(-x4080, x4116, x3949);
-    x4129 = crate::mul_add::f32x8(-x4080, x4117, x4074);
-    x4139 = crate::mul_add::f32x8(-x4082, x4115, x4032);
-    x4140 = crate::mul_add::f32x8(-x4084, x4115, x4075);
-    x4141 = crate::mul_add::f32x8(-x4085, x4115, x4076);
-    x4142 = crate::mul_add::f32x8(-x4082, x4116, x4077);
-    x4143 = crate::mul_add::f32x8(-x4084, x4116, x3984);
-    x4144 = crate::mul_add::f32x8(-x4085, x4116, x4078);
-    x4145 = crate::mul_add::f32x8(-x4082, x4117, x4079);
-    x4146 = crate::mul_add::f32x8(-x4084, x4117, x4080);
-    x4147 = crate::mul_add::f32x8(-x4085, x4117, x4037);
+    x4124 = crate::mul_add::f32x8(-x4075 * x4115, -x4075, x4115, x4072);
+    x4125 = crate::mul_add::f32x8(-x3984 * x4115, -x3984, x4115, x3927);
+    x4126 = crate::mul_add::f32x8(-x4080 * x4115, -x4080, x4115, x3938);
+    x4127 = crate::mul_add::f32x8(-x3984 * x4116, -x3984, x4116, x4073);
+    x4128 = crate::mul_add::f32x8(-x4080 * x4116, -x4080, x4116, x3949);
+    x4129 = crate::mul_add::f32x8(-x4080 * x4117, -x4080, x4117, x4074);
+    x4139 = crate::mul_add::f32x8(-x4082 * x4115, -x4082, x4115, x4032);
+    x4140 = crate::mul_add::f32x8(-x4084 * x4115, -x4084, x4115, x4075);
+    x4141 = crate::mul_add::f32x8(-x4085 * x4115, -x4085, x4115, x4076);
+    x4142 = crate::mul_add::f32x8(-x4082 * x4116, -x4082, x4116, x4077);
+    x4143 = crate::mul_add::f32x8(-x4084 * x4116, -x4084, x4116, x3984);
+    x4144 = crate::mul_add::f32x8(-x4085 * x4116, -x4085, x4116, x4078);
+    x4145 = crate::mul_add::f32x8(-x4082 * x4117, -x4082, x4117, x4079);
+    x4146 = crate::mul_add::f32x8(-x4084 * x4117, -x4084, x4117, x4080);
+    x4147 = crate::mul_add::f32x8(-x4085 * x4117, -x4085, x4117, x4037);
     x4148 = x4082 * x4082;
     x4150 = x4082 * x4084;
     x4152 = x4082 * x4085;
     x4154 = x4084 * x4084;
     x4156 = x4084 * x4085;
     x4158 = x4085 * x4085;
-    x4160 = crate::mul_add::f32x8(-x4113, x4148, x4081);
-    x4161 = crate::mul_add::f32x8(-x4113, x4150, x4082);
-    x4162 = crate::mul_add::f32x8(-x4113, x4152, x4083);
-    x4163 = crate::mul_add::f32x8(-x4113, x4154, x4084);
-    x4164 = crate::mul_add::f32x8(-x4113, x4156, x4085);
-    x4165 = crate::mul_add::f32x8(-x4113, x4158, x4086);
+    x4160 = crate::mul_add::f32x8(-x4113 * x4148, -x4113, x4148, x4081);
+    x4161 = crate::mul_add::f32x8(-x4113 * x4150, -x4113, x4150, x4082);
+    x4162 = crate::mul_add::f32x8(-x4113 * x4152, -x4113, x4152, x4083);
+    x4163 = crate::mul_add::f32x8(-x4113 * x4154, -x4113, x4154, x4084);
+    x4164 = crate::mul_add::f32x8(-x4113 * x4156, -x4113, x4156, x4085);
+    x4165 = crate::mul_add::f32x8(-x4113 * x4158, -x4113, x4158, x4086);
     x4166 = x2766 * x4124;
-    x4169 = crate::mul_add::f32x8(x2768, x4126, -x4166);
+    x4169 = crate::mul_add::f32x8(x2768 * x4126, x2768, x4126, -x4166);
     x4170 = x2766 * x4125;
-    x4173 = crate::mul_add::f32x8(x2768, x4128, -x4170);
+    x4173 = crate::mul_add::f32x8(x2768 * x4128, x2768, x4128, -x4170);
     x4174 = x2766 * x4126;
-    x4177 = crate::mul_add::f32x8(x2768, x4129, -x4174);
+    x4177 = crate::mul_add::f32x8(x2768 * x4129, x2768, x4129, -x4174);
     x4178 = x2769 * x4139;
-    x4181 = crate::mul_add::f32x8(x2771, x4141, -x4178);
+    x4181 = crate::mul_add::f32x8(x2771 * x4141, x2771, x4141, -x4178);
     x4182 = x2769 * x4142;
-    x4185 = crate::mul_add::f32x8(x2771, x4144, -x4182);
+    x4185 = crate::mul_add::f32x8(x2771 * x4144, x2771, x4144, -x4182);
     x4186 = x2769 * x4145;
-    x4189 = crate::mul_add::f32x8(x2771, x4147, -x4186);
+    x4189 = crate::mul_add::f32x8(x2771 * x4147, x2771, x4147, -x4186);
     x4190 = x4169 + x4181;
     x4191 = x4173 + x4185;
     x4192 = x4177 + x4189;
     x4193 = x2766 * x4139;
-    x4196 = crate::mul_add::f32x8(x2768, x4145, -x4193);
+    x4196 = crate::mul_add::f32x8(x2768 * x4145, x2768, x4145, -x4193);
     x4197 = x2766 * x4140;
-    x4200 = crate::mul_add::f32x8(x2768, x4146, -x4197);
+    x4200 = crate::mul_add::f32x8(x2768 * x4146, x2768, x4146, -x4197);
     x4201 = x2766 * x4141;
-    x4204 = crate::mul_add::f32x8(x2768, x4147, -x4201);
+    x4204 = crate::mul_add::f32x8(x2768 * x4147, x2768, x4147, -x4201);
     x4205 = x2769 * x4160;
-    x4208 = crate::mul_add::f32x8(x2771, x4162, -x4205);
+    x4208 = crate::mul_add::f32x8(x2771 * x4162, x2771, x4162, -x4205);
     x4209 = x2769 * x4161;
-    x4212 = crate::mul_add::f32x8(x2771, x4164, -x4209);
+    x4212 = crate::mul_add::f32x8(x2771 * x4164, x2771, x4164, -x4209);
     x4213 = x2769 * x4162;
-    x4216 = crate::mul_add::f32x8(x2771, x4165, -x4213);
+    x4216 = crate::mul_add::f32x8(x2771 * x4165, x2771, x4165, -x4213);
     x4217 = x4196 + x4208;
     x4218 = x4200 + x4212;
     x4219 = x4204 + x4216;
@@ -2833,87 +4839,127 @@ fn aba_part_1(
     x4224 = x4110 + x4218;
     x4225 = x4111 + x4219;
     x4226 = x4113 * x4114;
-    x4233 = crate::mul_add::f32x8(x4075, x4226, x4220);
-    x4234 = crate::mul_add::f32x8(x3984, x4226, x4221);
-    x4235 = crate::mul_add::f32x8(x4080, x4226, x4222);
-    x4236 = crate::mul_add::f32x8(x4082, x4226, x4223);
-    x4237 = crate::mul_add::f32x8(x4084, x4226, x4224);
-    x4238 = crate::mul_add::f32x8(x4085, x4226, x4225);
+    x4233 = crate::mul_add::f32x8(x4075 * x4226, x4075, x4226, x4220);
+    x4234 = crate::mul_add::f32x8(x3984 * x4226, x3984, x4226, x4221);
+    x4235 = crate::mul_add::f32x8(x4080 * x4226, x4080, x4226, x4222);
+    x4236 = crate::mul_add::f32x8(x4082 * x4226, x4082, x4226, x4223);
+    x4237 = crate::mul_add::f32x8(x4084 * x4226, x4084, x4226, x4224);
+    x4238 = crate::mul_add::f32x8(x4085 * x4226, x4085, x4226, x4225);
     x4239 = x793 * x4124;
     x4240 = x792 * x4126;
     x4241 = x4239 + x4240;
     x4242 = x793 * x4125;
-    x4244 = crate::mul_add::f32x8(x792, x4128, x4242);
+    x4244 = crate::mul_add::f32x8(x792 * x4128, x792, x4128, x4242);
     x4245 = x793 * x4126;
-    x4247 = crate::mul_add::f32x8(x792, x4129, x4245);
-    x4250 = crate::mul_add::f32x8(-x792, x4124, x4245);
+    x4247 = crate::mul_add::f32x8(x792 * x4129, x792, x4129, x4245);
+    x4250 = crate::mul_add::f32x8(-x792 * x4124, -x792, x4124, x4245);
     x4251 = x792 * x4125;
-    x4254 = crate::mul_add::f32x8(x793, x4128, -x4251);
-    x4257 = crate::mul_add::f32x8(x793, x4129, -x4240);
+    x4254 = crate::mul_add::f32x8(x793 * x4128, x793, x4128, -x4251);
+    x4257 = crate::mul_add::f32x8(x793 * x4129, x793, x4129, -x4240);
     x4258 = x793 * x4241;
-    x4260 = crate::mul_add::f32x8(x792, x4247, x4258);
+    x4260 = crate::mul_add::f32x8(x792 * x4247, x792, x4247, x4258);
     x4261 = x792 * x4241;
-    x4264 = crate::mul_add::f32x8(x793, x4247, -x4261);
+    x4264 = crate::mul_add::f32x8(x793 * x4247, x793, x4247, -x4261);
     x4265 = x792 * x4250;
-    x4268 = crate::mul_add::f32x8(x793, x4257, -x4265);
+    x4268 = crate::mul_add::f32x8(x793 * x4257, x793, x4257, -x4265);
     x4269 = x793 * x4139;
-    x4271 = crate::mul_add::f32x8(x792, x4145, x4269);
+    x4271 = crate::mul_add::f32x8(x792 * x4145, x792, x4145, x4269);
     x4272 = x793 * x4140;
-    x4274 = crate::mul_add::f32x8(x792, x4146, x4272);
+    x4274 = crate::mul_add::f32x8(x792 * x4146, x792, x4146, x4272);
     x4275 = x793 * x4141;
-    x4277 = crate::mul_add::f32x8(x792, x4147, x4275);
+    x4277 = crate::mul_add::f32x8(x792 * x4147, x792, x4147, x4275);
     x4278 = x792 * x4139;
-    x4281 = crate::mul_add::f32x8(x793, x4145, -x4278);
+    x4281 = crate::mul_add::f32x8(x793 * x4145, x793, x4145, -x4278);
     x4282 = x792 * x4140;
-    x4285 = crate::mul_add::f32x8(x793, x4146, -x4282);
+    x4285 = crate::mul_add::f32x8(x793 * x4146, x793, x4146, -x4282);
     x4286 = x792 * x4141;
-    x4289 = crate::mul_add::f32x8(x793, x4147, -x4286);
+    x4289 = crate::mul_add::f32x8(x793 * x4147, x793, x4147, -x4286);
     x4290 = x793 * x4271;
-    x4292 = crate::mul_add::f32x8(x792, x4277, x4290);
+    x4292 = crate::mul_add::f32x8(x792 * x4277, x792, x4277, x4290);
     x4293 = x792 * x4271;
-    x4296 = crate::mul_add::f32x8(x793, x4277, -x4293);
+    x4296 = crate::mul_add::f32x8(x793 * x4277, x793, x4277, -x4293);
     x4297 = x793 * x4142;
-    x4299 = crate::mul_add::f32x8(x792, x4144, x4297);
+    x4299 = crate::mul_add::f32x8(x792 * x4144, x792, x4144, x4297);
     x4300 = x792 * x4142;
-    x4303 = crate::mul_add::f32x8(x793, x4144, -x4300);
+    x4303 = crate::mul_add::f32x8(x793 * x4144, x793, x4144, -x4300);
     x4304 = x793 * x4281;
-    x4306 = crate::mul_add::f32x8(x792, x4289, x4304);
+    x4306 = crate::mul_add::f32x8(x792 * x4289, x792, x4289, x4304);
     x4307 = x792 * x4281;
-    x4310 = crate::mul_add::f32x8(x793, x4289, -x4307);
+    x4310 = crate::mul_add::f32x8(x793 * x4289, x793, x4289, -x4307);
     x4311 = x793 * x4160;
     x4312 = x792 * x4162;
     x4313 = x4311 + x4312;
     x4314 = x793 * x4161;
-    x4316 = crate::mul_add::f32x8(x792, x4164, x4314);
+    x4316 = crate::mul_add::f32x8(x792 * x4164, x792, x4164, x4314);
     x4317 = x793 * x4162;
-    x4319 = crate::mul_add::f32x8(x792, x4165, x4317);
-    x4322 = crate::mul_add::f32x8(-x792, x4160, x4317);
+    x4319 = crate::mul_add::f32x8(x792 * x4165, x792, x4165, x4317);
+    x4322 = crate::mul_add::f32x8(-x792 * x4160, -x792, x4160, x4317);
     x4323 = x792 * x4161;
-    x4326 = crate::mul_add::f32x8(x793, x4164, -x4323);
-    x4329 = crate::mul_add::f32x8(x793, x4165, -x4312);
+    x4326 = crate::mul_add::f32x8(x793 * x4164, x793, x4164, -x4323);
+    x4329 = crate::mul_add::f32x8(x793 * x4165, x793, x4165, -x4312);
     x4330 = x793 * x4313;
-    x4332 = crate::mul_add::f32x8(x792, x4319, x4330);
+    x4332 = crate::mul_add::f32x8(x792 * x4319, x792, x4319, x4330);
     x4333 = x792 * x4313;
-    x4336 = crate::mul_add::f32x8(x793, x4319, -x4333);
+    x4336 = crate::mul_add::f32x8(x793 * x4319, x793, x4319, -x4333);
     x4337 = x792 * x4322;
-    x4340 = crate::mul_add::f32x8(x793, x4329, -x4337);
+    x4340 = crate::mul_add::f32x8(x793 * x4329, x793, x4329, -x4337);
     x4343 = wide::f32x8::splat(0.24657f32) * x4244;
     x4344 = wide::f32x8::splat(0.17608f32) * x4264;
     x4346 = x4343 - x4344;
     x4347 = wide::f32x8::splat(0.24657f32) * x4260;
-    x4350 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x4264, -x4347);
+    x4350 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x4264,
+        wide::f32x8::splat(0.01346f32),
+        x4264,
+        -x4347,
+    );
     x4351 = wide::f32x8::splat(0.17608f32) * x4260;
-    x4354 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x4244, x4351);
+    x4354 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x4244,
+        -wide::f32x8::splat(0.01346f32),
+        x4244,
+        x4351,
+    );
     x4355 = wide::f32x8::splat(0.24657f32) * x4127;
-    x4358 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17608f32), x4254, x4355);
-    x4361 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x4254, -x4343);
+    x4358 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17608f32) * x4254,
+        -wide::f32x8::splat(0.17608f32),
+        x4254,
+        x4355,
+    );
+    x4361 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x4254,
+        wide::f32x8::splat(0.01346f32),
+        x4254,
+        -x4343,
+    );
     x4362 = wide::f32x8::splat(0.17608f32) * x4244;
-    x4365 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x4127, x4362);
+    x4365 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x4127,
+        -wide::f32x8::splat(0.01346f32),
+        x4127,
+        x4362,
+    );
     x4366 = wide::f32x8::splat(0.24657f32) * x4254;
-    x4369 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17608f32), x4268, x4366);
+    x4369 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17608f32) * x4268,
+        -wide::f32x8::splat(0.17608f32),
+        x4268,
+        x4366,
+    );
     x4370 = wide::f32x8::splat(0.24657f32) * x4264;
-    x4373 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x4268, -x4370);
-    x4375 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x4254, x4344);
+    x4373 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x4268,
+        wide::f32x8::splat(0.01346f32),
+        x4268,
+        -x4370,
+    );
+    x4375 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x4254,
+        -wide::f32x8::splat(0.01346f32),
+        x4254,
+        x4344,
+    );
     x4376 = x4292 - x4346;
     x4377 = x4274 - x4350;
     x4378 = x4296 - x4354;
@@ -2924,59 +4970,209 @@ fn aba_part_1(
     x4383 = x4285 - x4373;
     x4384 = x4310 - x4375;
     x4385 = wide::f32x8::splat(0.24657f32) * x4299;
-    x4388 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x4306, -x4385);
+    x4388 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x4306,
+        wide::f32x8::splat(0.17608f32),
+        x4306,
+        -x4385,
+    );
     x4389 = wide::f32x8::splat(0.24657f32) * x4143;
-    x4392 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x4285, -x4389);
+    x4392 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x4285,
+        wide::f32x8::splat(0.17608f32),
+        x4285,
+        -x4389,
+    );
     x4393 = wide::f32x8::splat(0.24657f32) * x4303;
-    x4396 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x4310, -x4393);
+    x4396 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x4310,
+        wide::f32x8::splat(0.17608f32),
+        x4310,
+        -x4393,
+    );
     x4397 = wide::f32x8::splat(0.24657f32) * x4292;
-    x4400 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x4306, x4397);
+    x4400 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x4306,
+        -wide::f32x8::splat(0.01346f32),
+        x4306,
+        x4397,
+    );
     x4401 = wide::f32x8::splat(0.24657f32) * x4274;
-    x4404 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x4285, x4401);
+    x4404 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x4285,
+        -wide::f32x8::splat(0.01346f32),
+        x4285,
+        x4401,
+    );
     x4405 = wide::f32x8::splat(0.24657f32) * x4296;
-    x4408 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x4310, x4405);
+    x4408 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x4310,
+        -wide::f32x8::splat(0.01346f32),
+        x4310,
+        x4405,
+    );
     x4409 = wide::f32x8::splat(0.17608f32) * x4292;
-    x4412 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x4299, -x4409);
+    x4412 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x4299,
+        wide::f32x8::splat(0.01346f32),
+        x4299,
+        -x4409,
+    );
     x4413 = wide::f32x8::splat(0.17608f32) * x4274;
-    x4416 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x4143, -x4413);
+    x4416 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x4143,
+        wide::f32x8::splat(0.01346f32),
+        x4143,
+        -x4413,
+    );
     x4417 = wide::f32x8::splat(0.17608f32) * x4296;
-    x4420 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x4303, -x4417);
+    x4420 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x4303,
+        wide::f32x8::splat(0.01346f32),
+        x4303,
+        -x4417,
+    );
     x4421 = wide::f32x8::splat(0.24657f32) * x4358;
-    x4424 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x4369, -x4421);
+    x4424 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x4369,
+        wide::f32x8::splat(0.17608f32),
+        x4369,
+        -x4421,
+    );
     x4425 = wide::f32x8::splat(0.24657f32) * x4361;
-    x4428 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x4373, -x4425);
+    x4428 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x4373,
+        wide::f32x8::splat(0.17608f32),
+        x4373,
+        -x4425,
+    );
     x4429 = wide::f32x8::splat(0.24657f32) * x4365;
-    x4432 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x4375, -x4429);
+    x4432 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x4375,
+        wide::f32x8::splat(0.17608f32),
+        x4375,
+        -x4429,
+    );
     x4433 = wide::f32x8::splat(0.24657f32) * x4346;
-    x4436 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x4369, x4433);
+    x4436 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x4369,
+        -wide::f32x8::splat(0.01346f32),
+        x4369,
+        x4433,
+    );
     x4437 = wide::f32x8::splat(0.24657f32) * x4350;
-    x4440 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x4373, x4437);
+    x4440 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x4373,
+        -wide::f32x8::splat(0.01346f32),
+        x4373,
+        x4437,
+    );
     x4441 = wide::f32x8::splat(0.24657f32) * x4354;
-    x4444 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x4375, x4441);
+    x4444 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x4375,
+        -wide::f32x8::splat(0.01346f32),
+        x4375,
+        x4441,
+    );
     x4445 = wide::f32x8::splat(0.17608f32) * x4346;
-    x4448 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x4358, -x4445);
+    x4448 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x4358,
+        wide::f32x8::splat(0.01346f32),
+        x4358,
+        -x4445,
+    );
     x4449 = wide::f32x8::splat(0.17608f32) * x4350;
-    x4452 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x4361, -x4449);
+    x4452 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x4361,
+        wide::f32x8::splat(0.01346f32),
+        x4361,
+        -x4449,
+    );
     x4453 = wide::f32x8::splat(0.17608f32) * x4354;
-    x4456 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x4365, -x4453);
-    x4466 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x4424, x4388);
-    x4467 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x4428, x4392);
-    x4468 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x4432, x4396);
-    x4469 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x4436, x4400);
-    x4470 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x4440, x4404);
-    x4471 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x4444, x4408);
-    x4472 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x4448, x4412);
-    x4473 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x4452, x4416);
-    x4474 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x4456, x4420);
+    x4456 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x4365,
+        wide::f32x8::splat(0.01346f32),
+        x4365,
+        -x4453,
+    );
+    x4466 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x4424,
+        -wide::f32x8::splat(0.5f32),
+        x4424,
+        x4388,
+    );
+    x4467 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x4428,
+        -wide::f32x8::splat(0.5f32),
+        x4428,
+        x4392,
+    );
+    x4468 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x4432,
+        -wide::f32x8::splat(0.5f32),
+        x4432,
+        x4396,
+    );
+    x4469 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x4436,
+        -wide::f32x8::splat(0.5f32),
+        x4436,
+        x4400,
+    );
+    x4470 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x4440,
+        -wide::f32x8::splat(0.5f32),
+        x4440,
+        x4404,
+    );
+    x4471 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x4444,
+        -wide::f32x8::splat(0.5f32),
+        x4444,
+        x4408,
+    );
+    x4472 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x4448,
+        -wide::f32x8::splat(0.5f32),
+        x4448,
+        x4412,
+    );
+    x4473 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x4452,
+        -wide::f32x8::splat(0.5f32),
+        x4452,
+        x4416,
+    );
+    x4474 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x4456,
+        -wide::f32x8::splat(0.5f32),
+        x4456,
+        x4420,
+    );
     x4476 = x4467 + x4469;
     x4477 = x4468 + x4472;
     x4479 = x4471 + x4473;
-    x4481 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4466, x4332);
+    x4481 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4466,
+        wide::f32x8::splat(2f32),
+        x4466,
+        x4332,
+    );
     x4482 = x4316 + x4476;
     x4483 = x4336 + x4477;
-    x4484 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4470, x4163);
+    x4484 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4470,
+        wide::f32x8::splat(2f32),
+        x4470,
+        x4163,
+    );
     x4485 = x4326 + x4479;
-    x4486 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4474, x4340);
+    x4486 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4474,
+        wide::f32x8::splat(2f32),
+        x4474,
+        x4340,
+    );
     x4487 = wide::f32x8::splat(8.52f32) + x4260;
     x4488 = wide::f32x8::splat(8.52f32) + x4127;
     x4489 = wide::f32x8::splat(8.52f32) + x4268;
@@ -2993,19 +5189,34 @@ fn aba_part_1(
     x4500 = x4485 - wide::f32x8::splat(0.0040861107f32);
     x4501 = wide::f32x8::splat(0.08090331f32) + x4486;
     x4502 = x793 * x4233;
-    x4504 = crate::mul_add::f32x8(x792, x4235, x4502);
+    x4504 = crate::mul_add::f32x8(x792 * x4235, x792, x4235, x4502);
     x4505 = x792 * x4233;
-    x4508 = crate::mul_add::f32x8(x793, x4235, -x4505);
+    x4508 = crate::mul_add::f32x8(x793 * x4235, x793, x4235, -x4505);
     x4509 = x793 * x4236;
-    x4511 = crate::mul_add::f32x8(x792, x4238, x4509);
+    x4511 = crate::mul_add::f32x8(x792 * x4238, x792, x4238, x4509);
     x4512 = x792 * x4236;
-    x4515 = crate::mul_add::f32x8(x793, x4238, -x4512);
+    x4515 = crate::mul_add::f32x8(x793 * x4238, x793, x4238, -x4512);
     x4516 = wide::f32x8::splat(0.17608f32) * x4508;
-    x4518 = crate::mul_add::f32x8(-wide::f32x8::splat(0.24657f32), x4234, x4516);
+    x4518 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.24657f32) * x4234,
+        -wide::f32x8::splat(0.24657f32),
+        x4234,
+        x4516,
+    );
     x4519 = wide::f32x8::splat(0.24657f32) * x4504;
-    x4521 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x4508, x4519);
+    x4521 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x4508,
+        -wide::f32x8::splat(0.01346f32),
+        x4508,
+        x4519,
+    );
     x4522 = wide::f32x8::splat(0.01346f32) * x4234;
-    x4524 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17608f32), x4504, x4522);
+    x4524 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17608f32) * x4504,
+        -wide::f32x8::splat(0.17608f32),
+        x4504,
+        x4522,
+    );
     x4525 = x4511 + x4518;
     x4526 = x4237 + x4521;
     x4527 = x4515 + x4524;
@@ -3017,33 +5228,84 @@ fn aba_part_1(
     x4533 = x1009 + x4527;
     x4534 = tau[19] - x2744;
     x4544 = x2643 * wide::f32x8::splat(0.33719322f32);
-    x4547 = crate::mul_add::f32x8(x2645, wide::f32x8::splat(0.0021708598f32), -x4544);
+    x4547 = crate::mul_add::f32x8(
+        x2645 * wide::f32x8::splat(0.0021708598f32),
+        x2645,
+        wide::f32x8::splat(0.0021708598f32),
+        -x4544,
+    );
     x4548 = x2643 * wide::f32x8::splat(0.0021708598f32);
-    x4551 = crate::mul_add::f32x8(x2645, wide::f32x8::splat(0.35816768f32), -x4548);
+    x4551 = crate::mul_add::f32x8(
+        x2645 * wide::f32x8::splat(0.35816768f32),
+        x2645,
+        wide::f32x8::splat(0.35816768f32),
+        -x4548,
+    );
     x4552 = x2646 * wide::f32x8::splat(0.00000024096545f32);
-    x4554 = crate::mul_add::f32x8(x2648, wide::f32x8::splat(0.000036945345f32), x4552);
+    x4554 = crate::mul_add::f32x8(
+        x2648 * wide::f32x8::splat(0.000036945345f32),
+        x2648,
+        wide::f32x8::splat(0.000036945345f32),
+        x4552,
+    );
     x4555 = x2646 * wide::f32x8::splat(0.02026702f32);
-    x4559 = crate::mul_add::f32x8(x2648, wide::f32x8::splat(0.002075638f32), x4555);
+    x4559 = crate::mul_add::f32x8(
+        x2648 * wide::f32x8::splat(0.002075638f32),
+        x2648,
+        wide::f32x8::splat(0.002075638f32),
+        x4555,
+    );
     x4561 = x2646 * wide::f32x8::splat(0.000038646613f32);
-    x4563 = crate::mul_add::f32x8(x2648, wide::f32x8::splat(0.00000017676196f32), x4561);
+    x4563 = crate::mul_add::f32x8(
+        x2648 * wide::f32x8::splat(0.00000017676196f32),
+        x2648,
+        wide::f32x8::splat(0.00000017676196f32),
+        x4561,
+    );
     x4564 = x4547 + x4554;
     x4565 = x4551 + x4563;
     x4566 = x2643 * wide::f32x8::splat(0.00000024096545f32);
-    x4569 = crate::mul_add::f32x8(-x2645, wide::f32x8::splat(0.000038646613f32), x4566);
+    x4569 = crate::mul_add::f32x8(
+        -x2645 * wide::f32x8::splat(0.000038646613f32),
+        -x2645,
+        wide::f32x8::splat(0.000038646613f32),
+        x4566,
+    );
     x4570 = x2643 * wide::f32x8::splat(0.014267014f32);
-    x4572 = crate::mul_add::f32x8(x2645, wide::f32x8::splat(0.0014611499f32), x4570);
+    x4572 = crate::mul_add::f32x8(
+        x2645 * wide::f32x8::splat(0.0014611499f32),
+        x2645,
+        wide::f32x8::splat(0.0014611499f32),
+        x4570,
+    );
     x4573 = x2643 * wide::f32x8::splat(0.000036945345f32);
     x4576 = crate::mul_add::f32x8(
+        x2645 * wide::f32x8::splat(0.00000017676196f32),
         x2645,
         wide::f32x8::splat(0.00000017676196f32),
         -x4573,
     );
     x4577 = x2646 * wide::f32x8::splat(0.005723087f32);
-    x4581 = crate::mul_add::f32x8(x2648, wide::f32x8::splat(0.00008857476f32), x4577);
+    x4581 = crate::mul_add::f32x8(
+        x2648 * wide::f32x8::splat(0.00008857476f32),
+        x2648,
+        wide::f32x8::splat(0.00008857476f32),
+        x4577,
+    );
     x4583 = x2646 * wide::f32x8::splat(0.00000016218765f32);
-    x4586 = crate::mul_add::f32x8(-x2648, wide::f32x8::splat(0.0000011616896f32), x4583);
+    x4586 = crate::mul_add::f32x8(
+        -x2648 * wide::f32x8::splat(0.0000011616896f32),
+        -x2648,
+        wide::f32x8::splat(0.0000011616896f32),
+        x4583,
+    );
     x4587 = x2646 * wide::f32x8::splat(0.00008857476f32);
-    x4589 = crate::mul_add::f32x8(x2648, wide::f32x8::splat(0.00012299226f32), x4587);
+    x4589 = crate::mul_add::f32x8(
+        x2648 * wide::f32x8::splat(0.00012299226f32),
+        x2648,
+        wide::f32x8::splat(0.00012299226f32),
+        x4587,
+    );
     x4590 = x4569 - x4581;
     x4591 = x4572 + x4586;
     x4592 = x4576 + x4589;
@@ -3053,84 +5315,226 @@ fn aba_part_1(
     x4596 = x2743 + x4590;
     x4597 = x2744 + x4591;
     x4598 = x2745 + x4592;
-    x4608 = crate::mul_add::f32x8(-wide::f32x8::splat(1.045876f32), x4534, x4593);
-    x4609 = crate::mul_add::f32x8(wide::f32x8::splat(0.10711293f32), x4534, x4595);
-    x4610 = crate::mul_add::f32x8(-wide::f32x8::splat(0.000011889535f32), x4534, x4596);
-    x4611 = crate::mul_add::f32x8(wide::f32x8::splat(0.29604778f32), x4534, x4597);
-    x4612 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0000851603f32), x4534, x4598);
+    x4608 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(1.045876f32) * x4534,
+        -wide::f32x8::splat(1.045876f32),
+        x4534,
+        x4593,
+    );
+    x4609 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.10711293f32) * x4534,
+        wide::f32x8::splat(0.10711293f32),
+        x4534,
+        x4595,
+    );
+    x4610 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000011889535f32) * x4534,
+        -wide::f32x8::splat(0.000011889535f32),
+        x4534,
+        x4596,
+    );
+    x4611 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.29604778f32) * x4534,
+        wide::f32x8::splat(0.29604778f32),
+        x4534,
+        x4597,
+    );
+    x4612 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0000851603f32) * x4534,
+        -wide::f32x8::splat(0.0000851603f32),
+        x4534,
+        x4598,
+    );
     x4613 = x759 * wide::f32x8::splat(0.33719322f32);
     x4614 = x758 * wide::f32x8::splat(0.0021708598f32);
     x4615 = x4613 + x4614;
     x4616 = x759 * wide::f32x8::splat(0.0021708598f32);
-    x4618 = crate::mul_add::f32x8(x758, wide::f32x8::splat(0.35816768f32), x4616);
-    x4621 = crate::mul_add::f32x8(-x758, wide::f32x8::splat(0.33719322f32), x4616);
-    x4624 = crate::mul_add::f32x8(x759, wide::f32x8::splat(0.35816768f32), -x4614);
+    x4618 = crate::mul_add::f32x8(
+        x758 * wide::f32x8::splat(0.35816768f32),
+        x758,
+        wide::f32x8::splat(0.35816768f32),
+        x4616,
+    );
+    x4621 = crate::mul_add::f32x8(
+        -x758 * wide::f32x8::splat(0.33719322f32),
+        -x758,
+        wide::f32x8::splat(0.33719322f32),
+        x4616,
+    );
+    x4624 = crate::mul_add::f32x8(
+        x759 * wide::f32x8::splat(0.35816768f32),
+        x759,
+        wide::f32x8::splat(0.35816768f32),
+        -x4614,
+    );
     x4625 = x759 * x4615;
-    x4627 = crate::mul_add::f32x8(x758, x4618, x4625);
+    x4627 = crate::mul_add::f32x8(x758 * x4618, x758, x4618, x4625);
     x4628 = x758 * x4615;
-    x4631 = crate::mul_add::f32x8(x759, x4618, -x4628);
+    x4631 = crate::mul_add::f32x8(x759 * x4618, x759, x4618, -x4628);
     x4632 = x758 * x4621;
-    x4635 = crate::mul_add::f32x8(x759, x4624, -x4632);
+    x4635 = crate::mul_add::f32x8(x759 * x4624, x759, x4624, -x4632);
     x4636 = x759 * wide::f32x8::splat(0.00000024096545f32);
-    x4640 = crate::mul_add::f32x8(x758, wide::f32x8::splat(0.000038646613f32), x4636);
+    x4640 = crate::mul_add::f32x8(
+        x758 * wide::f32x8::splat(0.000038646613f32),
+        x758,
+        wide::f32x8::splat(0.000038646613f32),
+        x4636,
+    );
     x4642 = x759 * wide::f32x8::splat(0.014267014f32);
-    x4645 = crate::mul_add::f32x8(x758, wide::f32x8::splat(0.0014611499f32), -x4642);
+    x4645 = crate::mul_add::f32x8(
+        x758 * wide::f32x8::splat(0.0014611499f32),
+        x758,
+        wide::f32x8::splat(0.0014611499f32),
+        -x4642,
+    );
     x4646 = x759 * wide::f32x8::splat(0.000036945345f32);
-    x4648 = crate::mul_add::f32x8(x758, wide::f32x8::splat(0.00000017676196f32), x4646);
+    x4648 = crate::mul_add::f32x8(
+        x758 * wide::f32x8::splat(0.00000017676196f32),
+        x758,
+        wide::f32x8::splat(0.00000017676196f32),
+        x4646,
+    );
     x4649 = x758 * wide::f32x8::splat(0.00000024096545f32);
-    x4652 = crate::mul_add::f32x8(-x759, wide::f32x8::splat(0.000038646613f32), x4649);
+    x4652 = crate::mul_add::f32x8(
+        -x759 * wide::f32x8::splat(0.000038646613f32),
+        -x759,
+        wide::f32x8::splat(0.000038646613f32),
+        x4649,
+    );
     x4653 = x758 * wide::f32x8::splat(0.014267014f32);
-    x4655 = crate::mul_add::f32x8(x759, wide::f32x8::splat(0.0014611499f32), x4653);
+    x4655 = crate::mul_add::f32x8(
+        x759 * wide::f32x8::splat(0.0014611499f32),
+        x759,
+        wide::f32x8::splat(0.0014611499f32),
+        x4653,
+    );
     x4656 = x758 * wide::f32x8::splat(0.000036945345f32);
-    x4659 = crate::mul_add::f32x8(x759, wide::f32x8::splat(0.00000017676196f32), -x4656);
+    x4659 = crate::mul_add::f32x8(
+        x759 * wide::f32x8::splat(0.00000017676196f32),
+        x759,
+        wide::f32x8::splat(0.00000017676196f32),
+        -x4656,
+    );
     x4660 = x759 * x4640;
-    x4663 = crate::mul_add::f32x8(x758, x4648, -x4660);
+    x4663 = crate::mul_add::f32x8(x758 * x4648, x758, x4648, -x4660);
     x4664 = x758 * x4640;
-    x4666 = crate::mul_add::f32x8(x759, x4648, x4664);
+    x4666 = crate::mul_add::f32x8(x759 * x4648, x759, x4648, x4664);
     x4667 = x759 * wide::f32x8::splat(0.02026702f32);
-    x4670 = crate::mul_add::f32x8(-x758, wide::f32x8::splat(0.002075638f32), x4667);
+    x4670 = crate::mul_add::f32x8(
+        -x758 * wide::f32x8::splat(0.002075638f32),
+        -x758,
+        wide::f32x8::splat(0.002075638f32),
+        x4667,
+    );
     x4671 = x758 * wide::f32x8::splat(0.02026702f32);
-    x4675 = crate::mul_add::f32x8(x759, wide::f32x8::splat(0.002075638f32), x4671);
+    x4675 = crate::mul_add::f32x8(
+        x759 * wide::f32x8::splat(0.002075638f32),
+        x759,
+        wide::f32x8::splat(0.002075638f32),
+        x4671,
+    );
     x4677 = x759 * x4652;
-    x4679 = crate::mul_add::f32x8(x758, x4659, x4677);
+    x4679 = crate::mul_add::f32x8(x758 * x4659, x758, x4659, x4677);
     x4680 = x758 * x4652;
-    x4683 = crate::mul_add::f32x8(x759, x4659, -x4680);
+    x4683 = crate::mul_add::f32x8(x759 * x4659, x759, x4659, -x4680);
     x4684 = x759 * wide::f32x8::splat(0.005723087f32);
     x4685 = x758 * wide::f32x8::splat(0.00008857476f32);
     x4687 = x4684 - x4685;
     x4688 = x759 * wide::f32x8::splat(0.00000016218765f32);
-    x4692 = crate::mul_add::f32x8(x758, wide::f32x8::splat(0.0000011616896f32), x4688);
+    x4692 = crate::mul_add::f32x8(
+        x758 * wide::f32x8::splat(0.0000011616896f32),
+        x758,
+        wide::f32x8::splat(0.0000011616896f32),
+        x4688,
+    );
     x4694 = x759 * wide::f32x8::splat(0.00008857476f32);
-    x4697 = crate::mul_add::f32x8(x758, wide::f32x8::splat(0.00012299226f32), -x4694);
-    x4700 = crate::mul_add::f32x8(x758, wide::f32x8::splat(0.005723087f32), x4694);
+    x4697 = crate::mul_add::f32x8(
+        x758 * wide::f32x8::splat(0.00012299226f32),
+        x758,
+        wide::f32x8::splat(0.00012299226f32),
+        -x4694,
+    );
+    x4700 = crate::mul_add::f32x8(
+        x758 * wide::f32x8::splat(0.005723087f32),
+        x758,
+        wide::f32x8::splat(0.005723087f32),
+        x4694,
+    );
     x4702 = x758 * wide::f32x8::splat(0.00000016218765f32);
-    x4705 = crate::mul_add::f32x8(-x759, wide::f32x8::splat(0.0000011616896f32), x4702);
-    x4707 = crate::mul_add::f32x8(x759, wide::f32x8::splat(0.00012299226f32), x4685);
+    x4705 = crate::mul_add::f32x8(
+        -x759 * wide::f32x8::splat(0.0000011616896f32),
+        -x759,
+        wide::f32x8::splat(0.0000011616896f32),
+        x4702,
+    );
+    x4707 = crate::mul_add::f32x8(
+        x759 * wide::f32x8::splat(0.00012299226f32),
+        x759,
+        wide::f32x8::splat(0.00012299226f32),
+        x4685,
+    );
     x4708 = x759 * x4687;
-    x4710 = crate::mul_add::f32x8(x758, x4697, x4708);
+    x4710 = crate::mul_add::f32x8(x758 * x4697, x758, x4697, x4708);
     x4711 = x758 * x4687;
-    x4714 = crate::mul_add::f32x8(x759, x4697, -x4711);
+    x4714 = crate::mul_add::f32x8(x759 * x4697, x759, x4697, -x4711);
     x4715 = x758 * x4700;
-    x4717 = crate::mul_add::f32x8(x759, x4707, x4715);
-    x4720 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x4627, x4645);
+    x4717 = crate::mul_add::f32x8(x759 * x4707, x759, x4707, x4715);
+    x4720 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x4627,
+        -wide::f32x8::splat(0.1455f32),
+        x4627,
+        x4645,
+    );
     x4721 = wide::f32x8::splat(0.052145746f32) + x4670;
-    x4722 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x4631, x4655);
+    x4722 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x4631,
+        -wide::f32x8::splat(0.1455f32),
+        x4631,
+        x4655,
+    );
     x4728 = wide::f32x8::splat(0.1455f32) * x4645;
     x4736 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x4670,
         wide::f32x8::splat(0.1455f32),
         x4670,
         wide::f32x8::splat(0.003793603f32),
     );
-    x4737 = crate::mul_add::f32x8(wide::f32x8::splat(0.010585125f32), x4627, -x4728);
-    x4740 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4736, x4710);
-    x4741 = crate::mul_add::f32x8(wide::f32x8::splat(0.1455f32), x4663, x4692);
-    x4743 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x4675, x4714);
+    x4737 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.010585125f32) * x4627,
+        wide::f32x8::splat(0.010585125f32),
+        x4627,
+        -x4728,
+    );
+    x4740 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4736,
+        wide::f32x8::splat(2f32),
+        x4736,
+        x4710,
+    );
+    x4741 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x4663,
+        wide::f32x8::splat(0.1455f32),
+        x4663,
+        x4692,
+    );
+    x4743 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x4675,
+        -wide::f32x8::splat(0.1455f32),
+        x4675,
+        x4714,
+    );
     x4744 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4737,
         wide::f32x8::splat(2f32),
         x4737,
         wide::f32x8::splat(0.0040384503f32),
     );
-    x4745 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x4666, x4705);
+    x4745 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x4666,
+        -wide::f32x8::splat(0.1455f32),
+        x4666,
+        x4705,
+    );
     x4746 = wide::f32x8::splat(0.905588f32) + x4627;
     x4747 = wide::f32x8::splat(0.905588f32) + x4635;
     x4748 = x4720 - wide::f32x8::splat(0.05433528f32);
@@ -3146,15 +5550,25 @@ fn aba_part_1(
     x4759 = wide::f32x8::splat(0.0009126697f32) + x4745;
     x4760 = wide::f32x8::splat(0.0013875131f32) + x4717;
     x4761 = x759 * x4608;
-    x4763 = crate::mul_add::f32x8(x758, x4609, x4761);
+    x4763 = crate::mul_add::f32x8(x758 * x4609, x758, x4609, x4761);
     x4764 = x758 * x4608;
-    x4767 = crate::mul_add::f32x8(x759, x4609, -x4764);
+    x4767 = crate::mul_add::f32x8(x759 * x4609, x759, x4609, -x4764);
     x4768 = x759 * x4610;
-    x4770 = crate::mul_add::f32x8(x758, x4612, x4768);
+    x4770 = crate::mul_add::f32x8(x758 * x4612, x758, x4612, x4768);
     x4771 = x758 * x4610;
-    x4774 = crate::mul_add::f32x8(x759, x4612, -x4771);
-    x4779 = crate::mul_add::f32x8(wide::f32x8::splat(0.1455f32), x4594, x4770);
-    x4780 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x4763, x4611);
+    x4774 = crate::mul_add::f32x8(x759 * x4612, x759, x4612, -x4771);
+    x4779 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x4594,
+        wide::f32x8::splat(0.1455f32),
+        x4594,
+        x4770,
+    );
+    x4780 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x4763,
+        -wide::f32x8::splat(0.1455f32),
+        x4763,
+        x4611,
+    );
     x4781 = x2582 + x4763;
     x4782 = x2585 + x4594;
     x4783 = x2588 + x4767;
@@ -3169,58 +5583,63 @@ fn aba_part_1(
     x4792 = x4683 * x4788;
     x4794 = x4751 * x4790;
     x4797 = x4683 * x4791;
-    x4799 = crate::mul_add::f32x8(-x4749, x4790, x4746);
-    x4801 = crate::mul_add::f32x8(-x4683, x4790, x4631);
-    x4802 = crate::mul_add::f32x8(-x4751, x4791, wide::f32x8::splat(1.263978f32));
-    x4804 = crate::mul_add::f32x8(-x4683, x4792, x4747);
+    x4799 = crate::mul_add::f32x8(-x4749 * x4790, -x4749, x4790, x4746);
+    x4801 = crate::mul_add::f32x8(-x4683 * x4790, -x4683, x4790, x4631);
+    x4802 = crate::mul_add::f32x8(
+        -x4751 * x4791,
+        -x4751,
+        x4791,
+        wide::f32x8::splat(1.263978f32),
+    );
+    x4804 = crate::mul_add::f32x8(-x4683 * x4792, -x4683, x4792, x4747);
     x4809 = x4759 * x4791;
-    x4814 = crate::mul_add::f32x8(-x4757, x4790, x4663);
-    x4815 = crate::mul_add::f32x8(-x4759, x4790, x4748);
-    x4816 = crate::mul_add::f32x8(-x4760, x4790, x4749);
-    x4817 = crate::mul_add::f32x8(-x4757, x4791, x4750);
-    x4819 = crate::mul_add::f32x8(-x4760, x4791, x4751);
-    x4820 = crate::mul_add::f32x8(-x4757, x4792, x4752);
-    x4821 = crate::mul_add::f32x8(-x4759, x4792, x4753);
-    x4822 = crate::mul_add::f32x8(-x4760, x4792, x4683);
+    x4814 = crate::mul_add::f32x8(-x4757 * x4790, -x4757, x4790, x4663);
+    x4815 = crate::mul_add::f32x8(-x4759 * x4790, -x4759, x4790, x4748);
+    x4816 = crate::mul_add::f32x8(-x4760 * x4790, -x4760, x4790, x4749);
+    x4817 = crate::mul_add::f32x8(-x4757 * x4791, -x4757, x4791, x4750);
+    x4819 = crate::mul_add::f32x8(-x4760 * x4791, -x4760, x4791, x4751);
+    x4820 = crate::mul_add::f32x8(-x4757 * x4792, -x4757, x4792, x4752);
+    x4821 = crate::mul_add::f32x8(-x4759 * x4792, -x4759, x4792, x4753);
+    x4822 = crate::mul_add::f32x8(-x4760 * x4792, -x4760, x4792, x4683);
     x4823 = x4757 * x4757;
     x4825 = x4757 * x4759;
     x4827 = x4757 * x4760;
     x4829 = x4759 * x4759;
     x4831 = x4759 * x4760;
     x4833 = x4760 * x4760;
-    x4835 = crate::mul_add::f32x8(-x4788, x4823, x4754);
-    x4836 = crate::mul_add::f32x8(x4788, x4825, x4755);
-    x4838 = crate::mul_add::f32x8(-x4788, x4827, x4757);
-    x4839 = crate::mul_add::f32x8(-x4788, x4829, x4758);
-    x4840 = crate::mul_add::f32x8(-x4788, x4831, x4759);
-    x4841 = crate::mul_add::f32x8(-x4788, x4833, x4760);
+    x4835 = crate::mul_add::f32x8(-x4788 * x4823, -x4788, x4823, x4754);
+    x4836 = crate::mul_add::f32x8(x4788 * x4825, x4788, x4825, x4755);
+    x4838 = crate::mul_add::f32x8(-x4788 * x4827, -x4788, x4827, x4757);
+    x4839 = crate::mul_add::f32x8(-x4788 * x4829, -x4788, x4829, x4758);
+    x4840 = crate::mul_add::f32x8(-x4788 * x4831, -x4788, x4831, x4759);
+    x4841 = crate::mul_add::f32x8(-x4788 * x4833, -x4788, x4833, x4760);
     x4842 = x2522 * x4799;
-    x4844 = crate::mul_add::f32x8(x2523, x4794, x4842);
+    x4844 = crate::mul_add::f32x8(x2523 * x4794, x2523, x4794, x4842);
     x4845 = x2522 * x4794;
-    x4849 = crate::mul_add::f32x8(x2523, x4802, x4845);
+    x4849 = crate::mul_add::f32x8(x2523 * x4802, x2523, x4802, x4845);
     x4851 = x2522 * x4801;
-    x4853 = crate::mul_add::f32x8(x2523, x4797, x4851);
+    x4853 = crate::mul_add::f32x8(x2523 * x4797, x2523, x4797, x4851);
     x4854 = x2525 * x4814;
-    x4857 = crate::mul_add::f32x8(-x2526, x4815, x4854);
+    x4857 = crate::mul_add::f32x8(-x2526 * x4815, -x2526, x4815, x4854);
     x4858 = x2525 * x4817;
-    x4860 = crate::mul_add::f32x8(x2526, x4809, x4858);
+    x4860 = crate::mul_add::f32x8(x2526 * x4809, x2526, x4809, x4858);
     x4861 = x2525 * x4820;
-    x4864 = crate::mul_add::f32x8(-x2526, x4821, x4861);
+    x4864 = crate::mul_add::f32x8(-x2526 * x4821, -x2526, x4821, x4861);
     x4865 = x4844 + x4857;
     x4866 = x4860 - x4849;
     x4867 = x4853 + x4864;
     x4868 = x2522 * x4814;
-    x4871 = crate::mul_add::f32x8(-x2523, x4817, x4868);
+    x4871 = crate::mul_add::f32x8(-x2523 * x4817, -x2523, x4817, x4868);
     x4872 = x2522 * x4815;
-    x4874 = crate::mul_add::f32x8(x2523, x4809, x4872);
+    x4874 = crate::mul_add::f32x8(x2523 * x4809, x2523, x4809, x4872);
     x4875 = x2522 * x4816;
-    x4878 = crate::mul_add::f32x8(-x2523, x4819, x4875);
+    x4878 = crate::mul_add::f32x8(-x2523 * x4819, -x2523, x4819, x4875);
     x4879 = x2525 * x4835;
-    x4881 = crate::mul_add::f32x8(x2526, x4836, x4879);
+    x4881 = crate::mul_add::f32x8(x2526 * x4836, x2526, x4836, x4879);
     x4882 = x2525 * x4836;
-    x4886 = crate::mul_add::f32x8(x2526, x4839, x4882);
+    x4886 = crate::mul_add::f32x8(x2526 * x4839, x2526, x4839, x4882);
     x4888 = x2525 * x4838;
-    x4891 = crate::mul_add::f32x8(-x2526, x4840, x4888);
+    x4891 = crate::mul_add::f32x8(-x2526 * x4840, -x2526, x4840, x4888);
     x4892 = x4871 + x4881;
     x4893 = x4874 - x4886;
     x4894 = x4878 + x4891;
@@ -3231,90 +5650,160 @@ fn aba_part_1(
     x4899 = x4785 + x4893;
     x4900 = x4786 + x4894;
     x4901 = x4788 * x4789;
-    x4908 = crate::mul_add::f32x8(x4749, x4901, x4895);
-    x4909 = crate::mul_add::f32x8(x4751, x4901, x4896);
-    x4910 = crate::mul_add::f32x8(x4683, x4901, x4897);
-    x4911 = crate::mul_add::f32x8(x4757, x4901, x4898);
-    x4912 = crate::mul_add::f32x8(x4759, x4901, x4899);
-    x4913 = crate::mul_add::f32x8(x4760, x4901, x4900);
+    x4908 = crate::mul_add::f32x8(x4749 * x4901, x4749, x4901, x4895);
+    x4909 = crate::mul_add::f32x8(x4751 * x4901, x4751, x4901, x4896);
+    x4910 = crate::mul_add::f32x8(x4683 * x4901, x4683, x4901, x4897);
+    x4911 = crate::mul_add::f32x8(x4757 * x4901, x4757, x4901, x4898);
+    x4912 = crate::mul_add::f32x8(x4759 * x4901, x4759, x4901, x4899);
+    x4913 = crate::mul_add::f32x8(x4760 * x4901, x4760, x4901, x4900);
     x4914 = x724 * x4799;
     x4915 = x723 * x4794;
     x4916 = x4914 + x4915;
     x4917 = x724 * x4794;
-    x4921 = crate::mul_add::f32x8(x723, x4802, x4917);
+    x4921 = crate::mul_add::f32x8(x723 * x4802, x723, x4802, x4917);
     x4923 = x724 * x4801;
-    x4925 = crate::mul_add::f32x8(x723, x4797, x4923);
-    x4927 = crate::mul_add::f32x8(x723, x4799, -x4917);
-    x4930 = crate::mul_add::f32x8(x724, x4802, -x4915);
+    x4925 = crate::mul_add::f32x8(x723 * x4797, x723, x4797, x4923);
+    x4927 = crate::mul_add::f32x8(x723 * x4799, x723, x4799, -x4917);
+    x4930 = crate::mul_add::f32x8(x724 * x4802, x724, x4802, -x4915);
     x4931 = x723 * x4801;
-    x4934 = crate::mul_add::f32x8(-x724, x4797, x4931);
+    x4934 = crate::mul_add::f32x8(-x724 * x4797, -x724, x4797, x4931);
     x4935 = x724 * x4916;
-    x4937 = crate::mul_add::f32x8(x723, x4921, x4935);
+    x4937 = crate::mul_add::f32x8(x723 * x4921, x723, x4921, x4935);
     x4938 = x723 * x4916;
-    x4941 = crate::mul_add::f32x8(-x724, x4921, x4938);
+    x4941 = crate::mul_add::f32x8(-x724 * x4921, -x724, x4921, x4938);
     x4942 = x723 * x4927;
-    x4944 = crate::mul_add::f32x8(x724, x4930, x4942);
+    x4944 = crate::mul_add::f32x8(x724 * x4930, x724, x4930, x4942);
     x4945 = x724 * x4814;
-    x4948 = crate::mul_add::f32x8(-x723, x4817, x4945);
+    x4948 = crate::mul_add::f32x8(-x723 * x4817, -x723, x4817, x4945);
     x4949 = x724 * x4815;
-    x4951 = crate::mul_add::f32x8(x723, x4809, x4949);
+    x4951 = crate::mul_add::f32x8(x723 * x4809, x723, x4809, x4949);
     x4952 = x724 * x4816;
-    x4955 = crate::mul_add::f32x8(-x723, x4819, x4952);
+    x4955 = crate::mul_add::f32x8(-x723 * x4819, -x723, x4819, x4952);
     x4956 = x723 * x4814;
-    x4958 = crate::mul_add::f32x8(x724, x4817, x4956);
+    x4958 = crate::mul_add::f32x8(x724 * x4817, x724, x4817, x4956);
     x4959 = x723 * x4815;
-    x4962 = crate::mul_add::f32x8(-x724, x4809, x4959);
+    x4962 = crate::mul_add::f32x8(-x724 * x4809, -x724, x4809, x4959);
     x4963 = x723 * x4816;
-    x4965 = crate::mul_add::f32x8(x724, x4819, x4963);
+    x4965 = crate::mul_add::f32x8(x724 * x4819, x724, x4819, x4963);
     x4966 = x724 * x4948;
-    x4969 = crate::mul_add::f32x8(-x723, x4951, x4966);
+    x4969 = crate::mul_add::f32x8(-x723 * x4951, -x723, x4951, x4966);
     x4970 = x723 * x4948;
-    x4972 = crate::mul_add::f32x8(x724, x4951, x4970);
+    x4972 = crate::mul_add::f32x8(x724 * x4951, x724, x4951, x4970);
     x4973 = x724 * x4958;
-    x4976 = crate::mul_add::f32x8(-x723, x4962, x4973);
+    x4976 = crate::mul_add::f32x8(-x723 * x4962, -x723, x4962, x4973);
     x4977 = x723 * x4958;
-    x4979 = crate::mul_add::f32x8(x724, x4962, x4977);
+    x4979 = crate::mul_add::f32x8(x724 * x4962, x724, x4962, x4977);
     x4980 = x724 * x4820;
-    x4983 = crate::mul_add::f32x8(-x723, x4821, x4980);
+    x4983 = crate::mul_add::f32x8(-x723 * x4821, -x723, x4821, x4980);
     x4984 = x723 * x4820;
-    x4986 = crate::mul_add::f32x8(x724, x4821, x4984);
+    x4986 = crate::mul_add::f32x8(x724 * x4821, x724, x4821, x4984);
     x4987 = x724 * x4835;
     x4988 = x723 * x4836;
     x4989 = x4987 + x4988;
     x4990 = x724 * x4836;
-    x4994 = crate::mul_add::f32x8(x723, x4839, x4990);
+    x4994 = crate::mul_add::f32x8(x723 * x4839, x723, x4839, x4990);
     x4996 = x724 * x4838;
-    x4999 = crate::mul_add::f32x8(-x723, x4840, x4996);
-    x5001 = crate::mul_add::f32x8(x723, x4835, -x4990);
-    x5004 = crate::mul_add::f32x8(x724, x4839, -x4988);
+    x4999 = crate::mul_add::f32x8(-x723 * x4840, -x723, x4840, x4996);
+    x5001 = crate::mul_add::f32x8(x723 * x4835, x723, x4835, -x4990);
+    x5004 = crate::mul_add::f32x8(x724 * x4839, x724, x4839, -x4988);
     x5005 = x723 * x4838;
-    x5007 = crate::mul_add::f32x8(x724, x4840, x5005);
+    x5007 = crate::mul_add::f32x8(x724 * x4840, x724, x4840, x5005);
     x5008 = x724 * x4989;
-    x5010 = crate::mul_add::f32x8(x723, x4994, x5008);
+    x5010 = crate::mul_add::f32x8(x723 * x4994, x723, x4994, x5008);
     x5011 = x723 * x4989;
-    x5014 = crate::mul_add::f32x8(-x724, x4994, x5011);
+    x5014 = crate::mul_add::f32x8(-x724 * x4994, -x724, x4994, x5011);
     x5015 = x723 * x5001;
-    x5017 = crate::mul_add::f32x8(x724, x5004, x5015);
-    x5026 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x4941, x4969);
-    x5027 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x4937, x4972);
-    x5028 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x4944, x4976);
-    x5029 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x4941, x4979);
-    x5030 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x4934, x4983);
-    x5031 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x4925, x4986);
+    x5017 = crate::mul_add::f32x8(x724 * x5004, x724, x5004, x5015);
+    x5026 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x4941,
+        wide::f32x8::splat(0.1025f32),
+        x4941,
+        x4969,
+    );
+    x5027 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x4937,
+        -wide::f32x8::splat(0.1025f32),
+        x4937,
+        x4972,
+    );
+    x5028 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x4944,
+        wide::f32x8::splat(0.1025f32),
+        x4944,
+        x4976,
+    );
+    x5029 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x4941,
+        -wide::f32x8::splat(0.1025f32),
+        x4941,
+        x4979,
+    );
+    x5030 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x4934,
+        wide::f32x8::splat(0.1025f32),
+        x4934,
+        x4983,
+    );
+    x5031 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x4925,
+        -wide::f32x8::splat(0.1025f32),
+        x4925,
+        x4986,
+    );
     x5032 = wide::f32x8::splat(0.1025f32) * x4976;
     x5033 = wide::f32x8::splat(0.1025f32) * x4979;
     x5035 = wide::f32x8::splat(0.1025f32) * x4969;
     x5037 = wide::f32x8::splat(0.1025f32) * x4972;
-    x5051 = crate::mul_add::f32x8(wide::f32x8::splat(0.005253125f32), x4944, x5032);
-    x5052 = crate::mul_add::f32x8(-wide::f32x8::splat(0.005253125f32), x4941, x5033);
-    x5053 = crate::mul_add::f32x8(wide::f32x8::splat(0.005253125f32), x4941, x5035);
-    x5055 = crate::mul_add::f32x8(wide::f32x8::splat(0.005253125f32), x4937, -x5037);
+    x5051 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005253125f32) * x4944,
+        wide::f32x8::splat(0.005253125f32),
+        x4944,
+        x5032,
+    );
+    x5052 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.005253125f32) * x4941,
+        -wide::f32x8::splat(0.005253125f32),
+        x4941,
+        x5033,
+    );
+    x5053 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005253125f32) * x4941,
+        wide::f32x8::splat(0.005253125f32),
+        x4941,
+        x5035,
+    );
+    x5055 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005253125f32) * x4937,
+        wide::f32x8::splat(0.005253125f32),
+        x4937,
+        -x5037,
+    );
     x5057 = x5052 - x5053;
-    x5059 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5051, x5010);
+    x5059 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5051,
+        wide::f32x8::splat(2f32),
+        x5051,
+        x5010,
+    );
     x5060 = x5014 + x5057;
-    x5061 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x4965, x4999);
-    x5062 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5055, x5017);
-    x5063 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x4955, x5007);
+    x5061 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x4965,
+        wide::f32x8::splat(0.1025f32),
+        x4965,
+        x4999,
+    );
+    x5062 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5055,
+        wide::f32x8::splat(2f32),
+        x5055,
+        x5017,
+    );
+    x5063 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x4955,
+        -wide::f32x8::splat(0.1025f32),
+        x4955,
+        x5007,
+    );
     x5064 = wide::f32x8::splat(0.80125f32) + x4937;
     x5065 = wide::f32x8::splat(0.80125f32) + x4944;
     x5066 = wide::f32x8::splat(0.80125f32) + x4804;
@@ -3331,15 +5820,25 @@ fn aba_part_1(
     x5077 = x5063 - wide::f32x8::splat(0.000008057593f32);
     x5078 = wide::f32x8::splat(0.00064130436f32) + x4841;
     x5079 = x724 * x4908;
-    x5082 = crate::mul_add::f32x8(-x723, x4909, x5079);
+    x5082 = crate::mul_add::f32x8(-x723 * x4909, -x723, x4909, x5079);
     x5083 = x723 * x4908;
-    x5085 = crate::mul_add::f32x8(x724, x4909, x5083);
+    x5085 = crate::mul_add::f32x8(x724 * x4909, x724, x4909, x5083);
     x5086 = x724 * x4911;
-    x5089 = crate::mul_add::f32x8(-x723, x4912, x5086);
+    x5089 = crate::mul_add::f32x8(-x723 * x4912, -x723, x4912, x5086);
     x5090 = x723 * x4911;
-    x5092 = crate::mul_add::f32x8(x724, x4912, x5090);
-    x5097 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x5085, x5089);
-    x5098 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x5082, x5092);
+    x5092 = crate::mul_add::f32x8(x724 * x4912, x724, x4912, x5090);
+    x5097 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x5085,
+        wide::f32x8::splat(0.1025f32),
+        x5085,
+        x5089,
+    );
+    x5098 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x5082,
+        -wide::f32x8::splat(0.1025f32),
+        x5082,
+        x5092,
+    );
     x5099 = x2462 + x5082;
     x5100 = x2465 + x5085;
     x5101 = x2468 + x4910;
@@ -3352,60 +5851,60 @@ fn aba_part_1(
     x5108 = x5026 * x5106;
     x5109 = x5069 * x5106;
     x5110 = x5071 * x5106;
-    x5117 = crate::mul_add::f32x8(-x5026, x5108, x5064);
-    x5118 = crate::mul_add::f32x8(-x5069, x5108, x4941);
-    x5119 = crate::mul_add::f32x8(-x5071, x5108, x4925);
-    x5120 = crate::mul_add::f32x8(-x5069, x5109, x5065);
-    x5121 = crate::mul_add::f32x8(-x5071, x5109, x4934);
-    x5122 = crate::mul_add::f32x8(-x5071, x5110, x5066);
-    x5132 = crate::mul_add::f32x8(-x5073, x5108, x5026);
-    x5133 = crate::mul_add::f32x8(-x5074, x5108, x5067);
-    x5134 = crate::mul_add::f32x8(-x5075, x5108, x5068);
-    x5135 = crate::mul_add::f32x8(-x5073, x5109, x5069);
-    x5136 = crate::mul_add::f32x8(-x5074, x5109, x5029);
-    x5137 = crate::mul_add::f32x8(-x5075, x5109, x5070);
-    x5138 = crate::mul_add::f32x8(-x5073, x5110, x5071);
-    x5139 = crate::mul_add::f32x8(-x5074, x5110, x5072);
-    x5140 = crate::mul_add::f32x8(-x5075, x5110, x4822);
+    x5117 = crate::mul_add::f32x8(-x5026 * x5108, -x5026, x5108, x5064);
+    x5118 = crate::mul_add::f32x8(-x5069 * x5108, -x5069, x5108, x4941);
+    x5119 = crate::mul_add::f32x8(-x5071 * x5108, -x5071, x5108, x4925);
+    x5120 = crate::mul_add::f32x8(-x5069 * x5109, -x5069, x5109, x5065);
+    x5121 = crate::mul_add::f32x8(-x5071 * x5109, -x5071, x5109, x4934);
+    x5122 = crate::mul_add::f32x8(-x5071 * x5110, -x5071, x5110, x5066);
+    x5132 = crate::mul_add::f32x8(-x5073 * x5108, -x5073, x5108, x5026);
+    x5133 = crate::mul_add::f32x8(-x5074 * x5108, -x5074, x5108, x5067);
+    x5134 = crate::mul_add::f32x8(-x5075 * x5108, -x5075, x5108, x5068);
+    x5135 = crate::mul_add::f32x8(-x5073 * x5109, -x5073, x5109, x5069);
+    x5136 = crate::mul_add::f32x8(-x5074 * x5109, -x5074, x5109, x5029);
+    x5137 = crate::mul_add::f32x8(-x5075 * x5109, -x5075, x5109, x5070);
+    x5138 = crate::mul_add::f32x8(-x5073 * x5110, -x5073, x5110, x5071);
+    x5139 = crate::mul_add::f32x8(-x5074 * x5110, -x5074, x5110, x5072);
+    x5140 = crate::mul_add::f32x8(-x5075 * x5110, -x5075, x5110, x4822);
     x5141 = x5073 * x5073;
     x5143 = x5073 * x5074;
     x5145 = x5073 * x5075;
     x5147 = x5074 * x5074;
     x5149 = x5074 * x5075;
     x5151 = x5075 * x5075;
-    x5153 = crate::mul_add::f32x8(-x5106, x5141, x5073);
-    x5154 = crate::mul_add::f32x8(-x5106, x5143, x5074);
-    x5155 = crate::mul_add::f32x8(-x5106, x5145, x5075);
-    x5156 = crate::mul_add::f32x8(-x5106, x5147, x5076);
-    x5157 = crate::mul_add::f32x8(-x5106, x5149, x5077);
-    x5158 = crate::mul_add::f32x8(-x5106, x5151, x5078);
+    x5153 = crate::mul_add::f32x8(-x5106 * x5141, -x5106, x5141, x5073);
+    x5154 = crate::mul_add::f32x8(-x5106 * x5143, -x5106, x5143, x5074);
+    x5155 = crate::mul_add::f32x8(-x5106 * x5145, -x5106, x5145, x5075);
+    x5156 = crate::mul_add::f32x8(-x5106 * x5147, -x5106, x5147, x5076);
+    x5157 = crate::mul_add::f32x8(-x5106 * x5149, -x5106, x5149, x5077);
+    x5158 = crate::mul_add::f32x8(-x5106 * x5151, -x5106, x5151, x5078);
     x5159 = x2397 * x5118;
-    x5162 = crate::mul_add::f32x8(-x2398, x5119, x5159);
+    x5162 = crate::mul_add::f32x8(-x2398 * x5119, -x2398, x5119, x5159);
     x5163 = x2397 * x5120;
-    x5166 = crate::mul_add::f32x8(-x2398, x5121, x5163);
+    x5166 = crate::mul_add::f32x8(-x2398 * x5121, -x2398, x5121, x5163);
     x5167 = x2397 * x5121;
-    x5170 = crate::mul_add::f32x8(-x2398, x5122, x5167);
+    x5170 = crate::mul_add::f32x8(-x2398 * x5122, -x2398, x5122, x5167);
     x5171 = x2400 * x5133;
-    x5174 = crate::mul_add::f32x8(-x2401, x5134, x5171);
+    x5174 = crate::mul_add::f32x8(-x2401 * x5134, -x2401, x5134, x5171);
     x5175 = x2400 * x5136;
-    x5178 = crate::mul_add::f32x8(-x2401, x5137, x5175);
+    x5178 = crate::mul_add::f32x8(-x2401 * x5137, -x2401, x5137, x5175);
     x5179 = x2400 * x5139;
-    x5182 = crate::mul_add::f32x8(-x2401, x5140, x5179);
+    x5182 = crate::mul_add::f32x8(-x2401 * x5140, -x2401, x5140, x5179);
     x5183 = x5162 + x5174;
     x5184 = x5166 + x5178;
     x5185 = x5170 + x5182;
     x5186 = x2397 * x5135;
-    x5189 = crate::mul_add::f32x8(-x2398, x5138, x5186);
+    x5189 = crate::mul_add::f32x8(-x2398 * x5138, -x2398, x5138, x5186);
     x5190 = x2397 * x5136;
-    x5193 = crate::mul_add::f32x8(-x2398, x5139, x5190);
+    x5193 = crate::mul_add::f32x8(-x2398 * x5139, -x2398, x5139, x5190);
     x5194 = x2397 * x5137;
-    x5197 = crate::mul_add::f32x8(-x2398, x5140, x5194);
+    x5197 = crate::mul_add::f32x8(-x2398 * x5140, -x2398, x5140, x5194);
     x5198 = x2400 * x5154;
-    x5201 = crate::mul_add::f32x8(-x2401, x5155, x5198);
+    x5201 = crate::mul_add::f32x8(-x2401 * x5155, -x2401, x5155, x5198);
     x5202 = x2400 * x5156;
-    x5205 = crate::mul_add::f32x8(-x2401, x5157, x5202);
+    x5205 = crate::mul_add::f32x8(-x2401 * x5157, -x2401, x5157, x5202);
     x5206 = x2400 * x5157;
-    x5209 = crate::mul_add::f32x8(-x2401, x5158, x5206);
+    x5209 = crate::mul_add::f32x8(-x2401 * x5158, -x2401, x5158, x5206);
     x5210 = x5189 + x5201;
     x5211 = x5193 + x5205;
     x5212 = x5197 + x5209;
@@ -3416,90 +5915,160 @@ fn aba_part_1(
     x5217 = x5103 + x5211;
     x5218 = x5104 + x5212;
     x5219 = x5106 * x5107;
-    x5226 = crate::mul_add::f32x8(x5026, x5219, x5213);
-    x5227 = crate::mul_add::f32x8(x5069, x5219, x5214);
-    x5228 = crate::mul_add::f32x8(x5071, x5219, x5215);
-    x5229 = crate::mul_add::f32x8(x5073, x5219, x5216);
-    x5230 = crate::mul_add::f32x8(x5074, x5219, x5217);
-    x5231 = crate::mul_add::f32x8(x5075, x5219, x5218);
+    x5226 = crate::mul_add::f32x8(x5026 * x5219, x5026, x5219, x5213);
+    x5227 = crate::mul_add::f32x8(x5069 * x5219, x5069, x5219, x5214);
+    x5228 = crate::mul_add::f32x8(x5071 * x5219, x5071, x5219, x5215);
+    x5229 = crate::mul_add::f32x8(x5073 * x5219, x5073, x5219, x5216);
+    x5230 = crate::mul_add::f32x8(x5074 * x5219, x5074, x5219, x5217);
+    x5231 = crate::mul_add::f32x8(x5075 * x5219, x5075, x5219, x5218);
     x5232 = x688 * x5118;
-    x5235 = crate::mul_add::f32x8(-x687, x5119, x5232);
+    x5235 = crate::mul_add::f32x8(-x687 * x5119, -x687, x5119, x5232);
     x5236 = x688 * x5120;
     x5237 = x687 * x5121;
     x5239 = x5236 - x5237;
     x5240 = x688 * x5121;
-    x5243 = crate::mul_add::f32x8(-x687, x5122, x5240);
+    x5243 = crate::mul_add::f32x8(-x687 * x5122, -x687, x5122, x5240);
     x5244 = x687 * x5118;
-    x5246 = crate::mul_add::f32x8(x688, x5119, x5244);
-    x5248 = crate::mul_add::f32x8(x687, x5120, x5240);
-    x5250 = crate::mul_add::f32x8(x688, x5122, x5237);
+    x5246 = crate::mul_add::f32x8(x688 * x5119, x688, x5119, x5244);
+    x5248 = crate::mul_add::f32x8(x687 * x5120, x687, x5120, x5240);
+    x5250 = crate::mul_add::f32x8(x688 * x5122, x688, x5122, x5237);
     x5251 = x688 * x5239;
-    x5254 = crate::mul_add::f32x8(-x687, x5243, x5251);
+    x5254 = crate::mul_add::f32x8(-x687 * x5243, -x687, x5243, x5251);
     x5255 = x687 * x5239;
-    x5257 = crate::mul_add::f32x8(x688, x5243, x5255);
+    x5257 = crate::mul_add::f32x8(x688 * x5243, x688, x5243, x5255);
     x5258 = x687 * x5248;
-    x5260 = crate::mul_add::f32x8(x688, x5250, x5258);
+    x5260 = crate::mul_add::f32x8(x688 * x5250, x688, x5250, x5258);
     x5261 = x688 * x5135;
-    x5264 = crate::mul_add::f32x8(-x687, x5138, x5261);
+    x5264 = crate::mul_add::f32x8(-x687 * x5138, -x687, x5138, x5261);
     x5265 = x688 * x5136;
-    x5268 = crate::mul_add::f32x8(-x687, x5139, x5265);
+    x5268 = crate::mul_add::f32x8(-x687 * x5139, -x687, x5139, x5265);
     x5269 = x688 * x5137;
-    x5272 = crate::mul_add::f32x8(-x687, x5140, x5269);
+    x5272 = crate::mul_add::f32x8(-x687 * x5140, -x687, x5140, x5269);
     x5273 = x687 * x5135;
-    x5275 = crate::mul_add::f32x8(x688, x5138, x5273);
+    x5275 = crate::mul_add::f32x8(x688 * x5138, x688, x5138, x5273);
     x5276 = x687 * x5136;
-    x5278 = crate::mul_add::f32x8(x688, x5139, x5276);
+    x5278 = crate::mul_add::f32x8(x688 * x5139, x688, x5139, x5276);
     x5279 = x687 * x5137;
-    x5281 = crate::mul_add::f32x8(x688, x5140, x5279);
+    x5281 = crate::mul_add::f32x8(x688 * x5140, x688, x5140, x5279);
     x5282 = x688 * x5133;
-    x5285 = crate::mul_add::f32x8(-x687, x5134, x5282);
+    x5285 = crate::mul_add::f32x8(-x687 * x5134, -x687, x5134, x5282);
     x5286 = x687 * x5133;
-    x5288 = crate::mul_add::f32x8(x688, x5134, x5286);
+    x5288 = crate::mul_add::f32x8(x688 * x5134, x688, x5134, x5286);
     x5289 = x688 * x5268;
-    x5292 = crate::mul_add::f32x8(-x687, x5272, x5289);
+    x5292 = crate::mul_add::f32x8(-x687 * x5272, -x687, x5272, x5289);
     x5293 = x687 * x5268;
-    x5295 = crate::mul_add::f32x8(x688, x5272, x5293);
+    x5295 = crate::mul_add::f32x8(x688 * x5272, x688, x5272, x5293);
     x5296 = x688 * x5278;
-    x5299 = crate::mul_add::f32x8(-x687, x5281, x5296);
+    x5299 = crate::mul_add::f32x8(-x687 * x5281, -x687, x5281, x5296);
     x5300 = x687 * x5278;
-    x5302 = crate::mul_add::f32x8(x688, x5281, x5300);
+    x5302 = crate::mul_add::f32x8(x688 * x5281, x688, x5281, x5300);
     x5303 = x688 * x5154;
-    x5306 = crate::mul_add::f32x8(-x687, x5155, x5303);
+    x5306 = crate::mul_add::f32x8(-x687 * x5155, -x687, x5155, x5303);
     x5307 = x688 * x5156;
     x5308 = x687 * x5157;
     x5310 = x5307 - x5308;
     x5311 = x688 * x5157;
-    x5314 = crate::mul_add::f32x8(-x687, x5158, x5311);
+    x5314 = crate::mul_add::f32x8(-x687 * x5158, -x687, x5158, x5311);
     x5315 = x687 * x5154;
-    x5317 = crate::mul_add::f32x8(x688, x5155, x5315);
-    x5319 = crate::mul_add::f32x8(x687, x5156, x5311);
-    x5321 = crate::mul_add::f32x8(x688, x5158, x5308);
+    x5317 = crate::mul_add::f32x8(x688 * x5155, x688, x5155, x5315);
+    x5319 = crate::mul_add::f32x8(x687 * x5156, x687, x5156, x5311);
+    x5321 = crate::mul_add::f32x8(x688 * x5158, x688, x5158, x5308);
     x5322 = x688 * x5310;
-    x5325 = crate::mul_add::f32x8(-x687, x5314, x5322);
+    x5325 = crate::mul_add::f32x8(-x687 * x5314, -x687, x5314, x5322);
     x5326 = x687 * x5310;
-    x5328 = crate::mul_add::f32x8(x688, x5314, x5326);
+    x5328 = crate::mul_add::f32x8(x688 * x5314, x688, x5314, x5326);
     x5329 = x687 * x5319;
-    x5331 = crate::mul_add::f32x8(x688, x5321, x5329);
-    x5340 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x5246, x5132);
-    x5341 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x5117, x5288);
-    x5342 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x5257, x5264);
-    x5343 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x5235, x5295);
-    x5344 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x5260, x5275);
-    x5345 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x5246, x5302);
+    x5331 = crate::mul_add::f32x8(x688 * x5321, x688, x5321, x5329);
+    x5340 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x5246,
+        -wide::f32x8::splat(0.0575f32),
+        x5246,
+        x5132,
+    );
+    x5341 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x5117,
+        wide::f32x8::splat(0.0575f32),
+        x5117,
+        x5288,
+    );
+    x5342 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x5257,
+        -wide::f32x8::splat(0.0575f32),
+        x5257,
+        x5264,
+    );
+    x5343 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x5235,
+        wide::f32x8::splat(0.0575f32),
+        x5235,
+        x5295,
+    );
+    x5344 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x5260,
+        -wide::f32x8::splat(0.0575f32),
+        x5260,
+        x5275,
+    );
+    x5345 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x5246,
+        wide::f32x8::splat(0.0575f32),
+        x5246,
+        x5302,
+    );
     x5346 = wide::f32x8::splat(0.0575f32) * x5275;
     x5350 = wide::f32x8::splat(0.0575f32) * x5302;
     x5352 = wide::f32x8::splat(0.0575f32) * x5132;
     x5354 = wide::f32x8::splat(0.0575f32) * x5288;
-    x5365 = crate::mul_add::f32x8(wide::f32x8::splat(0.001653125f32), x5260, -x5346);
-    x5366 = crate::mul_add::f32x8(wide::f32x8::splat(0.001653125f32), x5246, x5350);
-    x5368 = crate::mul_add::f32x8(-wide::f32x8::splat(0.001653125f32), x5246, x5352);
-    x5369 = crate::mul_add::f32x8(wide::f32x8::splat(0.001653125f32), x5117, x5354);
+    x5365 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.001653125f32) * x5260,
+        wide::f32x8::splat(0.001653125f32),
+        x5260,
+        -x5346,
+    );
+    x5366 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.001653125f32) * x5246,
+        wide::f32x8::splat(0.001653125f32),
+        x5246,
+        x5350,
+    );
+    x5368 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.001653125f32) * x5246,
+        -wide::f32x8::splat(0.001653125f32),
+        x5246,
+        x5352,
+    );
+    x5369 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.001653125f32) * x5117,
+        wide::f32x8::splat(0.001653125f32),
+        x5117,
+        x5354,
+    );
     x5371 = x5368 - x5366;
-    x5373 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5365, x5153);
-    x5374 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x5299, x5306);
+    x5373 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5365,
+        wide::f32x8::splat(2f32),
+        x5365,
+        x5153,
+    );
+    x5374 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x5299,
+        -wide::f32x8::splat(0.0575f32),
+        x5299,
+        x5306,
+    );
     x5375 = x5317 + x5371;
-    x5376 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x5285, x5328);
-    x5377 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5369, x5331);
+    x5376 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x5285,
+        wide::f32x8::splat(0.0575f32),
+        x5285,
+        x5328,
+    );
+    x5377 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5369,
+        wide::f32x8::splat(2f32),
+        x5369,
+        x5331,
+    );
     x5378 = wide::f32x8::splat(0.788506f32) + x5117;
     x5379 = wide::f32x8::splat(0.788506f32) + x5254;
     x5380 = wide::f32x8::splat(0.788506f32) + x5260;
@@ -3516,15 +6085,25 @@ fn aba_part_1(
     x5391 = x5376 - wide::f32x8::splat(0.0000051825446f32);
     x5392 = wide::f32x8::splat(0.0028869337f32) + x5377;
     x5393 = x688 * x5227;
-    x5396 = crate::mul_add::f32x8(-x687, x5228, x5393);
+    x5396 = crate::mul_add::f32x8(-x687 * x5228, -x687, x5228, x5393);
     x5397 = x687 * x5227;
-    x5399 = crate::mul_add::f32x8(x688, x5228, x5397);
+    x5399 = crate::mul_add::f32x8(x688 * x5228, x688, x5228, x5397);
     x5400 = x688 * x5230;
-    x5403 = crate::mul_add::f32x8(-x687, x5231, x5400);
+    x5403 = crate::mul_add::f32x8(-x687 * x5231, -x687, x5231, x5400);
     x5404 = x687 * x5230;
-    x5406 = crate::mul_add::f32x8(x688, x5231, x5404);
-    x5411 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x5399, x5229);
-    x5412 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x5226, x5406);
+    x5406 = crate::mul_add::f32x8(x688 * x5231, x688, x5231, x5404);
+    x5411 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x5399,
+        -wide::f32x8::splat(0.0575f32),
+        x5399,
+        x5229,
+    );
+    x5412 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x5226,
+        wide::f32x8::splat(0.0575f32),
+        x5226,
+        x5406,
+    );
     x5413 = x2337 + x5226;
     x5414 = x2340 + x5396;
     x5415 = x2343 + x5399;
@@ -3537,60 +6116,60 @@ fn aba_part_1(
     x5422 = x5381 * x5420;
     x5423 = x5292 * x5420;
     x5424 = x5386 * x5420;
-    x5431 = crate::mul_add::f32x8(-x5381, x5422, x5378);
-    x5432 = crate::mul_add::f32x8(-x5292, x5422, x5235);
-    x5433 = crate::mul_add::f32x8(-x5386, x5422, x5246);
-    x5434 = crate::mul_add::f32x8(-x5292, x5423, x5379);
-    x5435 = crate::mul_add::f32x8(-x5386, x5423, x5257);
-    x5436 = crate::mul_add::f32x8(-x5386, x5424, x5380);
-    x5446 = crate::mul_add::f32x8(-x5388, x5422, x5340);
-    x5447 = crate::mul_add::f32x8(-x5390, x5422, x5381);
-    x5448 = crate::mul_add::f32x8(-x5391, x5422, x5382);
-    x5449 = crate::mul_add::f32x8(-x5388, x5423, x5383);
-    x5450 = crate::mul_add::f32x8(-x5390, x5423, x5292);
-    x5451 = crate::mul_add::f32x8(-x5391, x5423, x5384);
-    x5452 = crate::mul_add::f32x8(-x5388, x5424, x5385);
-    x5453 = crate::mul_add::f32x8(-x5390, x5424, x5386);
-    x5454 = crate::mul_add::f32x8(-x5391, x5424, x5345);
+    x5431 = crate::mul_add::f32x8(-x5381 * x5422, -x5381, x5422, x5378);
+    x5432 = crate::mul_add::f32x8(-x5292 * x5422, -x5292, x5422, x5235);
+    x5433 = crate::mul_add::f32x8(-x5386 * x5422, -x5386, x5422, x5246);
+    x5434 = crate::mul_add::f32x8(-x5292 * x5423, -x5292, x5423, x5379);
+    x5435 = crate::mul_add::f32x8(-x5386 * x5423, -x5386, x5423, x5257);
+    x5436 = crate::mul_add::f32x8(-x5386 * x5424, -x5386, x5424, x5380);
+    x5446 = crate::mul_add::f32x8(-x5388 * x5422, -x5388, x5422, x5340);
+    x5447 = crate::mul_add::f32x8(-x5390 * x5422, -x5390, x5422, x5381);
+    x5448 = crate::mul_add::f32x8(-x5391 * x5422, -x5391, x5422, x5382);
+    x5449 = crate::mul_add::f32x8(-x5388 * x5423, -x5388, x5423, x5383);
+    x5450 = crate::mul_add::f32x8(-x5390 * x5423, -x5390, x5423, x5292);
+    x5451 = crate::mul_add::f32x8(-x5391 * x5423, -x5391, x5423, x5384);
+    x5452 = crate::mul_add::f32x8(-x5388 * x5424, -x5388, x5424, x5385);
+    x5453 = crate::mul_add::f32x8(-x5390 * x5424, -x5390, x5424, x5386);
+    x5454 = crate::mul_add::f32x8(-x5391 * x5424, -x5391, x5424, x5345);
     x5455 = x5388 * x5388;
     x5457 = x5388 * x5390;
     x5459 = x5388 * x5391;
     x5461 = x5390 * x5390;
     x5463 = x5390 * x5391;
     x5465 = x5391 * x5391;
-    x5467 = crate::mul_add::f32x8(-x5420, x5455, x5387);
-    x5468 = crate::mul_add::f32x8(-x5420, x5457, x5388);
-    x5469 = crate::mul_add::f32x8(-x5420, x5459, x5389);
-    x5470 = crate::mul_add::f32x8(-x5420, x5461, x5390);
-    x5471 = crate::mul_add::f32x8(-x5420, x5463, x5391);
-    x5472 = crate::mul_add::f32x8(-x5420, x5465, x5392);
+    x5467 = crate::mul_add::f32x8(-x5420 * x5455, -x5420, x5455, x5387);
+    x5468 = crate::mul_add::f32x8(-x5420 * x5457, -x5420, x5457, x5388);
+    x5469 = crate::mul_add::f32x8(-x5420 * x5459, -x5420, x5459, x5389);
+    x5470 = crate::mul_add::f32x8(-x5420 * x5461, -x5420, x5461, x5390);
+    x5471 = crate::mul_add::f32x8(-x5420 * x5463, -x5420, x5463, x5391);
+    x5472 = crate::mul_add::f32x8(-x5420 * x5465, -x5420, x5465, x5392);
     x5473 = x2272 * x5431;
-    x5476 = crate::mul_add::f32x8(x2274, x5433, -x5473);
+    x5476 = crate::mul_add::f32x8(x2274 * x5433, x2274, x5433, -x5473);
     x5477 = x2272 * x5432;
-    x5480 = crate::mul_add::f32x8(x2274, x5435, -x5477);
+    x5480 = crate::mul_add::f32x8(x2274 * x5435, x2274, x5435, -x5477);
     x5481 = x2272 * x5433;
-    x5484 = crate::mul_add::f32x8(x2274, x5436, -x5481);
+    x5484 = crate::mul_add::f32x8(x2274 * x5436, x2274, x5436, -x5481);
     x5485 = x2275 * x5446;
-    x5488 = crate::mul_add::f32x8(x2277, x5448, -x5485);
+    x5488 = crate::mul_add::f32x8(x2277 * x5448, x2277, x5448, -x5485);
     x5489 = x2275 * x5449;
-    x5492 = crate::mul_add::f32x8(x2277, x5451, -x5489);
+    x5492 = crate::mul_add::f32x8(x2277 * x5451, x2277, x5451, -x5489);
     x5493 = x2275 * x5452;
-    x5496 = crate::mul_add::f32x8(x2277, x5454, -x5493);
+    x5496 = crate::mul_add::f32x8(x2277 * x5454, x2277, x5454, -x5493);
     x5497 = x5476 + x5488;
     x5498 = x5480 + x5492;
     x5499 = x5484 + x5496;
     x5500 = x2272 * x5446;
-    x5503 = crate::mul_add::f32x8(x2274, x5452, -x5500);
+    x5503 = crate::mul_add::f32x8(x2274 * x5452, x2274, x5452, -x5500);
     x5504 = x2272 * x5447;
-    x5507 = crate::mul_add::f32x8(x2274, x5453, -x5504);
+    x5507 = crate::mul_add::f32x8(x2274 * x5453, x2274, x5453, -x5504);
     x5508 = x2272 * x5448;
-    x5511 = crate::mul_add::f32x8(x2274, x5454, -x5508);
+    x5511 = crate::mul_add::f32x8(x2274 * x5454, x2274, x5454, -x5508);
     x5512 = x2275 * x5467;
-    x5515 = crate::mul_add::f32x8(x2277, x5469, -x5512);
+    x5515 = crate::mul_add::f32x8(x2277 * x5469, x2277, x5469, -x5512);
     x5516 = x2275 * x5468;
-    x5519 = crate::mul_add::f32x8(x2277, x5471, -x5516);
+    x5519 = crate::mul_add::f32x8(x2277 * x5471, x2277, x5471, -x5516);
     x5520 = x2275 * x5469;
-    x5523 = crate::mul_add::f32x8(x2277, x5472, -x5520);
+    x5523 = crate::mul_add::f32x8(x2277 * x5472, x2277, x5472, -x5520);
     x5524 = x5503 + x5515;
     x5525 = x5507 + x5519;
     x5526 = x5511 + x5523;
@@ -3601,87 +6180,127 @@ fn aba_part_1(
     x5531 = x5417 + x5525;
     x5532 = x5418 + x5526;
     x5533 = x5420 * x5421;
-    x5540 = crate::mul_add::f32x8(x5381, x5533, x5527);
-    x5541 = crate::mul_add::f32x8(x5292, x5533, x5528);
-    x5542 = crate::mul_add::f32x8(x5386, x5533, x5529);
-    x5543 = crate::mul_add::f32x8(x5388, x5533, x5530);
-    x5544 = crate::mul_add::f32x8(x5390, x5533, x5531);
-    x5545 = crate::mul_add::f32x8(x5391, x5533, x5532);
+    x5540 = crate::mul_add::f32x8(x5381 * x5533, x5381, x5533, x5527);
+    x5541 = crate::mul_add::f32x8(x5292 * x5533, x5292, x5533, x5528);
+    x5542 = crate::mul_add::f32x8(x5386 * x5533, x5386, x5533, x5529);
+    x5543 = crate::mul_add::f32x8(x5388 * x5533, x5388, x5533, x5530);
+    x5544 = crate::mul_add::f32x8(x5390 * x5533, x5390, x5533, x5531);
+    x5545 = crate::mul_add::f32x8(x5391 * x5533, x5391, x5533, x5532);
     x5546 = x638 * x5431;
     x5547 = x637 * x5433;
     x5548 = x5546 + x5547;
     x5549 = x638 * x5432;
-    x5551 = crate::mul_add::f32x8(x637, x5435, x5549);
+    x5551 = crate::mul_add::f32x8(x637 * x5435, x637, x5435, x5549);
     x5552 = x638 * x5433;
-    x5554 = crate::mul_add::f32x8(x637, x5436, x5552);
-    x5557 = crate::mul_add::f32x8(-x637, x5431, x5552);
+    x5554 = crate::mul_add::f32x8(x637 * x5436, x637, x5436, x5552);
+    x5557 = crate::mul_add::f32x8(-x637 * x5431, -x637, x5431, x5552);
     x5558 = x637 * x5432;
-    x5561 = crate::mul_add::f32x8(x638, x5435, -x5558);
-    x5564 = crate::mul_add::f32x8(x638, x5436, -x5547);
+    x5561 = crate::mul_add::f32x8(x638 * x5435, x638, x5435, -x5558);
+    x5564 = crate::mul_add::f32x8(x638 * x5436, x638, x5436, -x5547);
     x5565 = x638 * x5548;
-    x5567 = crate::mul_add::f32x8(x637, x5554, x5565);
+    x5567 = crate::mul_add::f32x8(x637 * x5554, x637, x5554, x5565);
     x5568 = x637 * x5548;
-    x5571 = crate::mul_add::f32x8(x638, x5554, -x5568);
+    x5571 = crate::mul_add::f32x8(x638 * x5554, x638, x5554, -x5568);
     x5572 = x637 * x5557;
-    x5575 = crate::mul_add::f32x8(x638, x5564, -x5572);
+    x5575 = crate::mul_add::f32x8(x638 * x5564, x638, x5564, -x5572);
     x5576 = x638 * x5446;
-    x5578 = crate::mul_add::f32x8(x637, x5452, x5576);
+    x5578 = crate::mul_add::f32x8(x637 * x5452, x637, x5452, x5576);
     x5579 = x638 * x5447;
-    x5581 = crate::mul_add::f32x8(x637, x5453, x5579);
+    x5581 = crate::mul_add::f32x8(x637 * x5453, x637, x5453, x5579);
     x5582 = x638 * x5448;
-    x5584 = crate::mul_add::f32x8(x637, x5454, x5582);
+    x5584 = crate::mul_add::f32x8(x637 * x5454, x637, x5454, x5582);
     x5585 = x637 * x5446;
-    x5588 = crate::mul_add::f32x8(x638, x5452, -x5585);
+    x5588 = crate::mul_add::f32x8(x638 * x5452, x638, x5452, -x5585);
     x5589 = x637 * x5447;
-    x5592 = crate::mul_add::f32x8(x638, x5453, -x5589);
+    x5592 = crate::mul_add::f32x8(x638 * x5453, x638, x5453, -x5589);
     x5593 = x637 * x5448;
-    x5596 = crate::mul_add::f32x8(x638, x5454, -x5593);
+    x5596 = crate::mul_add::f32x8(x638 * x5454, x638, x5454, -x5593);
     x5597 = x638 * x5578;
-    x5599 = crate::mul_add::f32x8(x637, x5584, x5597);
+    x5599 = crate::mul_add::f32x8(x637 * x5584, x637, x5584, x5597);
     x5600 = x637 * x5578;
-    x5603 = crate::mul_add::f32x8(x638, x5584, -x5600);
+    x5603 = crate::mul_add::f32x8(x638 * x5584, x638, x5584, -x5600);
     x5604 = x638 * x5449;
-    x5606 = crate::mul_add::f32x8(x637, x5451, x5604);
+    x5606 = crate::mul_add::f32x8(x637 * x5451, x637, x5451, x5604);
     x5607 = x637 * x5449;
-    x5610 = crate::mul_add::f32x8(x638, x5451, -x5607);
+    x5610 = crate::mul_add::f32x8(x638 * x5451, x638, x5451, -x5607);
     x5611 = x638 * x5588;
-    x5613 = crate::mul_add::f32x8(x637, x5596, x5611);
+    x5613 = crate::mul_add::f32x8(x637 * x5596, x637, x5596, x5611);
     x5614 = x637 * x5588;
-    x5617 = crate::mul_add::f32x8(x638, x5596, -x5614);
+    x5617 = crate::mul_add::f32x8(x638 * x5596, x638, x5596, -x5614);
     x5618 = x638 * x5467;
     x5619 = x637 * x5469;
     x5620 = x5618 + x5619;
     x5621 = x638 * x5468;
-    x5623 = crate::mul_add::f32x8(x637, x5471, x5621);
+    x5623 = crate::mul_add::f32x8(x637 * x5471, x637, x5471, x5621);
     x5624 = x638 * x5469;
-    x5626 = crate::mul_add::f32x8(x637, x5472, x5624);
-    x5629 = crate::mul_add::f32x8(-x637, x5467, x5624);
+    x5626 = crate::mul_add::f32x8(x637 * x5472, x637, x5472, x5624);
+    x5629 = crate::mul_add::f32x8(-x637 * x5467, -x637, x5467, x5624);
     x5630 = x637 * x5468;
-    x5633 = crate::mul_add::f32x8(x638, x5471, -x5630);
-    x5636 = crate::mul_add::f32x8(x638, x5472, -x5619);
+    x5633 = crate::mul_add::f32x8(x638 * x5471, x638, x5471, -x5630);
+    x5636 = crate::mul_add::f32x8(x638 * x5472, x638, x5472, -x5619);
     x5637 = x638 * x5620;
-    x5639 = crate::mul_add::f32x8(x637, x5626, x5637);
+    x5639 = crate::mul_add::f32x8(x637 * x5626, x637, x5626, x5637);
     x5640 = x637 * x5620;
-    x5643 = crate::mul_add::f32x8(x638, x5626, -x5640);
+    x5643 = crate::mul_add::f32x8(x638 * x5626, x638, x5626, -x5640);
     x5644 = x637 * x5629;
-    x5647 = crate::mul_add::f32x8(x638, x5636, -x5644);
+    x5647 = crate::mul_add::f32x8(x638 * x5636, x638, x5636, -x5644);
     x5648 = wide::f32x8::splat(0.24657f32) * x5551;
     x5649 = wide::f32x8::splat(0.17608f32) * x5571;
     x5650 = x5648 + x5649;
     x5651 = wide::f32x8::splat(0.24657f32) * x5567;
-    x5654 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x5571, -x5651);
+    x5654 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x5571,
+        wide::f32x8::splat(0.01346f32),
+        x5571,
+        -x5651,
+    );
     x5655 = wide::f32x8::splat(0.17608f32) * x5567;
-    x5659 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x5551, x5655);
+    x5659 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x5551,
+        wide::f32x8::splat(0.01346f32),
+        x5551,
+        x5655,
+    );
     x5661 = wide::f32x8::splat(0.24657f32) * x5434;
-    x5663 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x5561, x5661);
-    x5666 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x5561, -x5648);
+    x5663 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x5561,
+        wide::f32x8::splat(0.17608f32),
+        x5561,
+        x5661,
+    );
+    x5666 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x5561,
+        wide::f32x8::splat(0.01346f32),
+        x5561,
+        -x5648,
+    );
     x5667 = wide::f32x8::splat(0.17608f32) * x5551;
-    x5671 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x5434, x5667);
+    x5671 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x5434,
+        wide::f32x8::splat(0.01346f32),
+        x5434,
+        x5667,
+    );
     x5673 = wide::f32x8::splat(0.24657f32) * x5561;
-    x5675 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x5575, x5673);
+    x5675 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x5575,
+        wide::f32x8::splat(0.17608f32),
+        x5575,
+        x5673,
+    );
     x5676 = wide::f32x8::splat(0.24657f32) * x5571;
-    x5679 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x5575, -x5676);
-    x5682 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x5561, x5649);
+    x5679 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x5575,
+        wide::f32x8::splat(0.01346f32),
+        x5575,
+        -x5676,
+    );
+    x5682 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x5561,
+        wide::f32x8::splat(0.01346f32),
+        x5561,
+        x5649,
+    );
     x5684 = x5599 - x5650;
     x5685 = x5581 - x5654;
     x5686 = x5603 + x5659;
@@ -3692,59 +6311,209 @@ fn aba_part_1(
     x5691 = x5592 - x5679;
     x5692 = x5617 + x5682;
     x5693 = wide::f32x8::splat(0.24657f32) * x5606;
-    x5697 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x5613, x5693);
+    x5697 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x5613,
+        wide::f32x8::splat(0.17608f32),
+        x5613,
+        x5693,
+    );
     x5699 = wide::f32x8::splat(0.24657f32) * x5450;
-    x5703 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x5592, x5699);
+    x5703 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x5592,
+        wide::f32x8::splat(0.17608f32),
+        x5592,
+        x5699,
+    );
     x5705 = wide::f32x8::splat(0.24657f32) * x5610;
-    x5709 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x5617, x5705);
+    x5709 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x5617,
+        wide::f32x8::splat(0.17608f32),
+        x5617,
+        x5705,
+    );
     x5711 = wide::f32x8::splat(0.24657f32) * x5599;
-    x5714 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x5613, x5711);
+    x5714 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x5613,
+        -wide::f32x8::splat(0.01346f32),
+        x5613,
+        x5711,
+    );
     x5715 = wide::f32x8::splat(0.24657f32) * x5581;
-    x5718 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x5592, x5715);
+    x5718 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x5592,
+        -wide::f32x8::splat(0.01346f32),
+        x5592,
+        x5715,
+    );
     x5719 = wide::f32x8::splat(0.24657f32) * x5603;
-    x5722 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x5617, x5719);
+    x5722 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x5617,
+        -wide::f32x8::splat(0.01346f32),
+        x5617,
+        x5719,
+    );
     x5723 = wide::f32x8::splat(0.17608f32) * x5599;
-    x5725 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x5606, x5723);
+    x5725 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x5606,
+        wide::f32x8::splat(0.01346f32),
+        x5606,
+        x5723,
+    );
     x5726 = wide::f32x8::splat(0.17608f32) * x5581;
-    x5728 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x5450, x5726);
+    x5728 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x5450,
+        wide::f32x8::splat(0.01346f32),
+        x5450,
+        x5726,
+    );
     x5729 = wide::f32x8::splat(0.17608f32) * x5603;
-    x5731 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x5610, x5729);
+    x5731 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x5610,
+        wide::f32x8::splat(0.01346f32),
+        x5610,
+        x5729,
+    );
     x5732 = wide::f32x8::splat(0.24657f32) * x5663;
-    x5736 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x5675, x5732);
+    x5736 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x5675,
+        wide::f32x8::splat(0.17608f32),
+        x5675,
+        x5732,
+    );
     x5738 = wide::f32x8::splat(0.24657f32) * x5666;
-    x5742 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x5679, x5738);
+    x5742 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x5679,
+        wide::f32x8::splat(0.17608f32),
+        x5679,
+        x5738,
+    );
     x5744 = wide::f32x8::splat(0.24657f32) * x5671;
-    x5746 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x5682, x5744);
+    x5746 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x5682,
+        wide::f32x8::splat(0.17608f32),
+        x5682,
+        x5744,
+    );
     x5747 = wide::f32x8::splat(0.24657f32) * x5650;
-    x5750 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x5675, x5747);
+    x5750 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x5675,
+        -wide::f32x8::splat(0.01346f32),
+        x5675,
+        x5747,
+    );
     x5751 = wide::f32x8::splat(0.24657f32) * x5654;
-    x5754 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x5679, x5751);
+    x5754 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x5679,
+        -wide::f32x8::splat(0.01346f32),
+        x5679,
+        x5751,
+    );
     x5755 = wide::f32x8::splat(0.24657f32) * x5659;
-    x5758 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x5682, -x5755);
+    x5758 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x5682,
+        wide::f32x8::splat(0.01346f32),
+        x5682,
+        -x5755,
+    );
     x5759 = wide::f32x8::splat(0.17608f32) * x5650;
-    x5761 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x5663, x5759);
+    x5761 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x5663,
+        wide::f32x8::splat(0.01346f32),
+        x5663,
+        x5759,
+    );
     x5762 = wide::f32x8::splat(0.17608f32) * x5654;
-    x5764 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x5666, x5762);
+    x5764 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x5666,
+        wide::f32x8::splat(0.01346f32),
+        x5666,
+        x5762,
+    );
     x5765 = wide::f32x8::splat(0.17608f32) * x5659;
-    x5769 = crate::mul_add::f32x8(wide::f32x8::splat(0.01346f32), x5671, x5765);
-    x5783 = crate::mul_add::f32x8(wide::f32x8::splat(0.5f32), x5736, -x5697);
-    x5784 = crate::mul_add::f32x8(wide::f32x8::splat(0.5f32), x5742, -x5703);
-    x5785 = crate::mul_add::f32x8(wide::f32x8::splat(0.5f32), x5746, x5709);
-    x5787 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x5750, x5714);
-    x5788 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x5754, x5718);
-    x5789 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x5758, x5722);
-    x5790 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x5761, x5725);
-    x5791 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x5764, x5728);
-    x5792 = crate::mul_add::f32x8(wide::f32x8::splat(0.5f32), x5769, x5731);
+    x5769 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.01346f32) * x5671,
+        wide::f32x8::splat(0.01346f32),
+        x5671,
+        x5765,
+    );
+    x5783 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.5f32) * x5736,
+        wide::f32x8::splat(0.5f32),
+        x5736,
+        -x5697,
+    );
+    x5784 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.5f32) * x5742,
+        wide::f32x8::splat(0.5f32),
+        x5742,
+        -x5703,
+    );
+    x5785 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.5f32) * x5746,
+        wide::f32x8::splat(0.5f32),
+        x5746,
+        x5709,
+    );
+    x5787 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x5750,
+        -wide::f32x8::splat(0.5f32),
+        x5750,
+        x5714,
+    );
+    x5788 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x5754,
+        -wide::f32x8::splat(0.5f32),
+        x5754,
+        x5718,
+    );
+    x5789 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x5758,
+        -wide::f32x8::splat(0.5f32),
+        x5758,
+        x5722,
+    );
+    x5790 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x5761,
+        -wide::f32x8::splat(0.5f32),
+        x5761,
+        x5725,
+    );
+    x5791 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x5764,
+        -wide::f32x8::splat(0.5f32),
+        x5764,
+        x5728,
+    );
+    x5792 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.5f32) * x5769,
+        wide::f32x8::splat(0.5f32),
+        x5769,
+        x5731,
+    );
     x5794 = x5784 + x5787;
     x5795 = x5790 - x5785;
     x5797 = x5789 + x5791;
-    x5799 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5783, x5639);
+    x5799 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5783,
+        wide::f32x8::splat(2f32),
+        x5783,
+        x5639,
+    );
     x5800 = x5623 + x5794;
     x5801 = x5643 + x5795;
-    x5802 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5788, x5470);
+    x5802 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5788,
+        wide::f32x8::splat(2f32),
+        x5788,
+        x5470,
+    );
     x5803 = x5633 + x5797;
-    x5804 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5792, x5647);
+    x5804 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5792,
+        wide::f32x8::splat(2f32),
+        x5792,
+        x5647,
+    );
     x5805 = x4487 + x5567;
     x5806 = x4244 + x5551;
     x5807 = x4264 + x5571;
@@ -3767,19 +6536,34 @@ fn aba_part_1(
     x5824 = x4500 + x5803;
     x5825 = x4501 + x5804;
     x5826 = x638 * x5540;
-    x5828 = crate::mul_add::f32x8(x637, x5542, x5826);
+    x5828 = crate::mul_add::f32x8(x637 * x5542, x637, x5542, x5826);
     x5829 = x637 * x5540;
-    x5832 = crate::mul_add::f32x8(x638, x5542, -x5829);
+    x5832 = crate::mul_add::f32x8(x638 * x5542, x638, x5542, -x5829);
     x5833 = x638 * x5543;
-    x5835 = crate::mul_add::f32x8(x637, x5545, x5833);
+    x5835 = crate::mul_add::f32x8(x637 * x5545, x637, x5545, x5833);
     x5836 = x637 * x5543;
-    x5839 = crate::mul_add::f32x8(x638, x5545, -x5836);
+    x5839 = crate::mul_add::f32x8(x638 * x5545, x638, x5545, -x5836);
     x5840 = wide::f32x8::splat(0.17608f32) * x5832;
-    x5843 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x5541, x5840);
+    x5843 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x5541,
+        wide::f32x8::splat(0.24657f32),
+        x5541,
+        x5840,
+    );
     x5845 = wide::f32x8::splat(0.24657f32) * x5828;
-    x5847 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x5832, x5845);
+    x5847 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x5832,
+        -wide::f32x8::splat(0.01346f32),
+        x5832,
+        x5845,
+    );
     x5848 = wide::f32x8::splat(0.01346f32) * x5541;
-    x5851 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x5828, x5848);
+    x5851 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x5828,
+        wide::f32x8::splat(0.17608f32),
+        x5828,
+        x5848,
+    );
     x5852 = x5835 - x5843;
     x5853 = x5544 + x5847;
     x5854 = x5839 + x5851;
@@ -3791,17 +6575,47 @@ fn aba_part_1(
     x5860 = x4533 + x5854;
     x5864 = tau[15] - x2230;
     x5880 = x2164 * wide::f32x8::splat(0.28043136f32);
-    x5884 = crate::mul_add::f32x8(x2166, wide::f32x8::splat(0.00091654836f32), x5880);
+    x5884 = crate::mul_add::f32x8(
+        x2166 * wide::f32x8::splat(0.00091654836f32),
+        x2166,
+        wide::f32x8::splat(0.00091654836f32),
+        x5880,
+    );
     x5886 = x2164 * wide::f32x8::splat(0.00091654836f32);
-    x5888 = crate::mul_add::f32x8(x2166, wide::f32x8::splat(0.27933437f32), x5886);
+    x5888 = crate::mul_add::f32x8(
+        x2166 * wide::f32x8::splat(0.27933437f32),
+        x2166,
+        wide::f32x8::splat(0.27933437f32),
+        x5886,
+    );
     x5889 = wide::f32x8::splat(0.0036034775f32) * x2167;
-    x5892 = crate::mul_add::f32x8(wide::f32x8::splat(0.0063559543f32), x2169, -x5889);
+    x5892 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x2169,
+        wide::f32x8::splat(0.0063559543f32),
+        x2169,
+        -x5889,
+    );
     x5894 = x2164 * wide::f32x8::splat(0.0034970753f32);
-    x5898 = crate::mul_add::f32x8(-x2166, wide::f32x8::splat(0.006168278f32), x5894);
+    x5898 = crate::mul_add::f32x8(
+        -x2166 * wide::f32x8::splat(0.006168278f32),
+        -x2166,
+        wide::f32x8::splat(0.006168278f32),
+        x5894,
+    );
     x5899 = wide::f32x8::splat(0.00012582098f32) * x2167;
-    x5902 = crate::mul_add::f32x8(wide::f32x8::splat(0.00008152147f32), x2169, -x5899);
+    x5902 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00008152147f32) * x2169,
+        wide::f32x8::splat(0.00008152147f32),
+        x2169,
+        -x5899,
+    );
     x5903 = wide::f32x8::splat(0.00008152147f32) * x2167;
-    x5906 = crate::mul_add::f32x8(wide::f32x8::splat(0.0007291053f32), x2169, -x5903);
+    x5906 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0007291053f32) * x2169,
+        wide::f32x8::splat(0.0007291053f32),
+        x2169,
+        -x5903,
+    );
     x5907 = x2204 - x5884;
     x5908 = x2207 + x5892;
     x5909 = x2210 + x5888;
@@ -4286,56 +7100,148 @@ fn aba_part_2(
     x1639 = from_part_0[109];
     x1658 = from_part_0[110];
     x1660 = from_part_0[112];
-    x5922 = crate::mul_add::f32x8(-x5864, wide::f32x8::splat(0.14420311f32), x5907);
-    x5923 = crate::mul_add::f32x8(-x5864, wide::f32x8::splat(0.25435108f32), x5909);
-    x5924 = crate::mul_add::f32x8(x5864, wide::f32x8::splat(0.029527642f32), x5911);
+    x5922 = crate::mul_add::f32x8(
+        -x5864 * wide::f32x8::splat(0.14420311f32),
+        -x5864,
+        wide::f32x8::splat(0.14420311f32),
+        x5907,
+    );
+    x5923 = crate::mul_add::f32x8(
+        -x5864 * wide::f32x8::splat(0.25435108f32),
+        -x5864,
+        wide::f32x8::splat(0.25435108f32),
+        x5909,
+    );
+    x5924 = crate::mul_add::f32x8(
+        x5864 * wide::f32x8::splat(0.029527642f32),
+        x5864,
+        wide::f32x8::splat(0.029527642f32),
+        x5911,
+    );
     x5925 = x602 * wide::f32x8::splat(0.28043136f32);
     x5926 = x601 * wide::f32x8::splat(0.00091654836f32);
     x5928 = x5925 - x5926;
     x5929 = x602 * wide::f32x8::splat(0.00091654836f32);
-    x5932 = crate::mul_add::f32x8(x601, wide::f32x8::splat(0.27933437f32), -x5929);
-    x5935 = crate::mul_add::f32x8(x601, wide::f32x8::splat(0.28043136f32), x5929);
-    x5938 = crate::mul_add::f32x8(x602, wide::f32x8::splat(0.27933437f32), x5926);
+    x5932 = crate::mul_add::f32x8(
+        x601 * wide::f32x8::splat(0.27933437f32),
+        x601,
+        wide::f32x8::splat(0.27933437f32),
+        -x5929,
+    );
+    x5935 = crate::mul_add::f32x8(
+        x601 * wide::f32x8::splat(0.28043136f32),
+        x601,
+        wide::f32x8::splat(0.28043136f32),
+        x5929,
+    );
+    x5938 = crate::mul_add::f32x8(
+        x602 * wide::f32x8::splat(0.27933437f32),
+        x602,
+        wide::f32x8::splat(0.27933437f32),
+        x5926,
+    );
     x5939 = x602 * x5928;
-    x5941 = crate::mul_add::f32x8(x601, x5932, x5939);
+    x5941 = crate::mul_add::f32x8(x601 * x5932, x601, x5932, x5939);
     x5942 = x601 * x5928;
-    x5945 = crate::mul_add::f32x8(x602, x5932, -x5942);
+    x5945 = crate::mul_add::f32x8(x602 * x5932, x602, x5932, -x5942);
     x5946 = x601 * x5935;
-    x5948 = crate::mul_add::f32x8(x602, x5938, x5946);
+    x5948 = crate::mul_add::f32x8(x602 * x5938, x602, x5938, x5946);
     x5949 = x602 * wide::f32x8::splat(0.0034970753f32);
-    x5953 = crate::mul_add::f32x8(x601, wide::f32x8::splat(0.006168278f32), x5949);
+    x5953 = crate::mul_add::f32x8(
+        x601 * wide::f32x8::splat(0.006168278f32),
+        x601,
+        wide::f32x8::splat(0.006168278f32),
+        x5949,
+    );
     x5955 = x601 * wide::f32x8::splat(0.0034970753f32);
-    x5958 = crate::mul_add::f32x8(-x602, wide::f32x8::splat(0.006168278f32), x5955);
+    x5958 = crate::mul_add::f32x8(
+        -x602 * wide::f32x8::splat(0.006168278f32),
+        -x602,
+        wide::f32x8::splat(0.006168278f32),
+        x5955,
+    );
     x5959 = x602 * wide::f32x8::splat(0.0036034775f32);
-    x5961 = crate::mul_add::f32x8(x601, wide::f32x8::splat(0.0063559543f32), x5959);
+    x5961 = crate::mul_add::f32x8(
+        x601 * wide::f32x8::splat(0.0063559543f32),
+        x601,
+        wide::f32x8::splat(0.0063559543f32),
+        x5959,
+    );
     x5962 = x601 * wide::f32x8::splat(0.0036034775f32);
-    x5965 = crate::mul_add::f32x8(x602, wide::f32x8::splat(0.0063559543f32), -x5962);
+    x5965 = crate::mul_add::f32x8(
+        x602 * wide::f32x8::splat(0.0063559543f32),
+        x602,
+        wide::f32x8::splat(0.0063559543f32),
+        -x5962,
+    );
     x5966 = x602 * wide::f32x8::splat(0.00012582098f32);
     x5967 = x601 * wide::f32x8::splat(0.00008152147f32);
     x5968 = x5966 + x5967;
     x5969 = x602 * wide::f32x8::splat(0.00008152147f32);
-    x5971 = crate::mul_add::f32x8(x601, wide::f32x8::splat(0.0007291053f32), x5969);
-    x5974 = crate::mul_add::f32x8(-x601, wide::f32x8::splat(0.00012582098f32), x5969);
-    x5977 = crate::mul_add::f32x8(x602, wide::f32x8::splat(0.0007291053f32), -x5967);
+    x5971 = crate::mul_add::f32x8(
+        x601 * wide::f32x8::splat(0.0007291053f32),
+        x601,
+        wide::f32x8::splat(0.0007291053f32),
+        x5969,
+    );
+    x5974 = crate::mul_add::f32x8(
+        -x601 * wide::f32x8::splat(0.00012582098f32),
+        -x601,
+        wide::f32x8::splat(0.00012582098f32),
+        x5969,
+    );
+    x5977 = crate::mul_add::f32x8(
+        x602 * wide::f32x8::splat(0.0007291053f32),
+        x602,
+        wide::f32x8::splat(0.0007291053f32),
+        -x5967,
+    );
     x5978 = x602 * x5968;
-    x5980 = crate::mul_add::f32x8(x601, x5971, x5978);
+    x5980 = crate::mul_add::f32x8(x601 * x5971, x601, x5971, x5978);
     x5981 = x601 * x5968;
-    x5984 = crate::mul_add::f32x8(x602, x5971, -x5981);
+    x5984 = crate::mul_add::f32x8(x602 * x5971, x602, x5971, -x5981);
     x5985 = x601 * x5974;
-    x5988 = crate::mul_add::f32x8(x602, x5977, -x5985);
-    x5992 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x5941, x5953);
+    x5988 = crate::mul_add::f32x8(x602 * x5977, x602, x5977, -x5985);
+    x5992 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x5941,
+        wide::f32x8::splat(0.2785f32),
+        x5941,
+        x5953,
+    );
     x5995 = x5961 + wide::f32x8::splat(0.07824485f32);
-    x5996 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x5945, x5958);
+    x5996 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x5945,
+        -wide::f32x8::splat(0.2785f32),
+        x5945,
+        x5958,
+    );
     x5999 = wide::f32x8::splat(0.2785f32) * x5953;
     x6009 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x5961,
         wide::f32x8::splat(0.2785f32),
         x5961,
         wide::f32x8::splat(0.010895596f32),
     );
-    x6010 = crate::mul_add::f32x8(x5941, wide::f32x8::splat(0.038781125f32), x5999);
-    x6013 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6009, x5980);
-    x6014 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x5965, x5984);
+    x6010 = crate::mul_add::f32x8(
+        x5941 * wide::f32x8::splat(0.038781125f32),
+        x5941,
+        wide::f32x8::splat(0.038781125f32),
+        x5999,
+    );
+    x6013 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6009,
+        wide::f32x8::splat(2f32),
+        x6009,
+        x5980,
+    );
+    x6014 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x5965,
+        wide::f32x8::splat(0.2785f32),
+        x5965,
+        x5984,
+    );
     x6015 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6010,
         wide::f32x8::splat(2f32),
         x6010,
         wide::f32x8::splat(0.00071607606f32),
@@ -4351,15 +7257,25 @@ fn aba_part_2(
     x6026 = wide::f32x8::splat(0.008583877f32) + x6015;
     x6027 = wide::f32x8::splat(0.00022769027f32) + x5988;
     x6028 = x602 * x5922;
-    x6030 = crate::mul_add::f32x8(x601, x5923, x6028);
+    x6030 = crate::mul_add::f32x8(x601 * x5923, x601, x5923, x6028);
     x6031 = x601 * x5922;
-    x6034 = crate::mul_add::f32x8(x602, x5923, -x6031);
+    x6034 = crate::mul_add::f32x8(x602 * x5923, x602, x5923, -x6031);
     x6035 = x602 * x5910;
-    x6037 = crate::mul_add::f32x8(x601, x5912, x6035);
+    x6037 = crate::mul_add::f32x8(x601 * x5912, x601, x5912, x6035);
     x6038 = x601 * x5910;
-    x6041 = crate::mul_add::f32x8(x602, x5912, -x6038);
-    x6046 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x5908, x6037);
-    x6047 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x6030, x5924);
+    x6041 = crate::mul_add::f32x8(x602 * x5912, x602, x5912, -x6038);
+    x6046 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x5908,
+        wide::f32x8::splat(0.2785f32),
+        x5908,
+        x6037,
+    );
+    x6047 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x6030,
+        -wide::f32x8::splat(0.2785f32),
+        x6030,
+        x5924,
+    );
     x6048 = x2115 + x6030;
     x6049 = x2118 + x5908;
     x6050 = x2121 + x6034;
@@ -4371,68 +7287,83 @@ fn aba_part_2(
     x6057 = tau[14] - x6052;
     x6058 = x6019 * x6056;
     x6060 = x6023 * x6056;
-    x6065 = crate::mul_add::f32x8(-x6019, x6058, x6016);
-    x6066 = crate::mul_add::f32x8(x6023, x6058, x5945);
-    x6067 = crate::mul_add::f32x8(-x6023, x6060, x6018);
+    x6065 = crate::mul_add::f32x8(-x6019 * x6058, -x6019, x6058, x6016);
+    x6066 = crate::mul_add::f32x8(x6023 * x6058, x6023, x6058, x5945);
+    x6067 = crate::mul_add::f32x8(-x6023 * x6060, -x6023, x6060, x6018);
     x6068 = wide::f32x8::splat(0.000002761923f32) * x6058;
     x6076 = wide::f32x8::splat(0.000069053305f32) * x6060;
-    x6078 = crate::mul_add::f32x8(x6026, x6058, -x6019);
+    x6078 = crate::mul_add::f32x8(x6026 * x6058, x6026, x6058, -x6019);
     x6079 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000069053305f32) * x6058,
         wide::f32x8::splat(0.000069053305f32),
         x6058,
         -wide::f32x8::splat(0.00052309147f32),
     );
     x6080 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000002761923f32) * x6060,
         wide::f32x8::splat(0.000002761923f32),
         x6060,
         wide::f32x8::splat(0.00052309147f32),
     );
-    x6081 = crate::mul_add::f32x8(-x6026, x6060, x6023);
+    x6081 = crate::mul_add::f32x8(-x6026 * x6060, -x6026, x6060, x6023);
     x6085 = wide::f32x8::splat(0.000002761923f32) * x6026;
     x6093 = x6026 * x6026;
     x6095 = wide::f32x8::splat(0.000069053305f32) * x6026;
     x6099 = crate::mul_add::f32x8(
+        -x6056 * wide::f32x8::splat(0.000000000007628218f32),
         -x6056,
         wide::f32x8::splat(0.000000000007628218f32),
         x6024,
     );
-    x6100 = crate::mul_add::f32x8(x6056, x6085, -wide::f32x8::splat(0.000002761923f32));
+    x6100 = crate::mul_add::f32x8(
+        x6056 * x6085,
+        x6056,
+        x6085,
+        -wide::f32x8::splat(0.000002761923f32),
+    );
     x6101 = crate::mul_add::f32x8(
+        x6056 * wide::f32x8::splat(0.00000000019071991f32),
         x6056,
         wide::f32x8::splat(0.00000000019071991f32),
         x6025,
     );
-    x6102 = crate::mul_add::f32x8(-x6056, x6093, x6026);
-    x6103 = crate::mul_add::f32x8(-x6056, x6095, wide::f32x8::splat(0.000069053305f32));
+    x6102 = crate::mul_add::f32x8(-x6056 * x6093, -x6056, x6093, x6026);
+    x6103 = crate::mul_add::f32x8(
+        -x6056 * x6095,
+        -x6056,
+        x6095,
+        wide::f32x8::splat(0.000069053305f32),
+    );
     x6104 = crate::mul_add::f32x8(
+        -x6056 * wide::f32x8::splat(0.000000004768359f32),
         -x6056,
         wide::f32x8::splat(0.000000004768359f32),
         x6027,
     );
     x6105 = x2057 * x6065;
-    x6108 = crate::mul_add::f32x8(x2059, x6066, -x6105);
+    x6108 = crate::mul_add::f32x8(x2059 * x6066, x2059, x6066, -x6105);
     x6109 = x2057 * x6066;
-    x6112 = crate::mul_add::f32x8(x2059, x6067, -x6109);
+    x6112 = crate::mul_add::f32x8(x2059 * x6067, x2059, x6067, -x6109);
     x6113 = x2060 * x6068;
-    x6115 = crate::mul_add::f32x8(x2062, x6079, x6113);
+    x6115 = crate::mul_add::f32x8(x2062 * x6079, x2062, x6079, x6113);
     x6116 = x2060 * x6021;
-    x6119 = crate::mul_add::f32x8(x2062, x6022, -x6116);
+    x6119 = crate::mul_add::f32x8(x2062 * x6022, x2062, x6022, -x6116);
     x6120 = x2060 * x6080;
-    x6124 = crate::mul_add::f32x8(x2062, x6076, x6120);
+    x6124 = crate::mul_add::f32x8(x2062 * x6076, x2062, x6076, x6120);
     x6126 = x6108 + x6115;
     x6127 = x6112 - x6124;
     x6128 = x2057 * x6068;
-    x6130 = crate::mul_add::f32x8(x2059, x6080, x6128);
+    x6130 = crate::mul_add::f32x8(x2059 * x6080, x2059, x6080, x6128);
     x6131 = x2057 * x6078;
-    x6134 = crate::mul_add::f32x8(x2059, x6081, -x6131);
+    x6134 = crate::mul_add::f32x8(x2059 * x6081, x2059, x6081, -x6131);
     x6135 = x2057 * x6079;
-    x6139 = crate::mul_add::f32x8(x2059, x6076, x6135);
+    x6139 = crate::mul_add::f32x8(x2059 * x6076, x2059, x6076, x6135);
     x6141 = x2060 * x6099;
-    x6144 = crate::mul_add::f32x8(x2062, x6101, -x6141);
+    x6144 = crate::mul_add::f32x8(x2062 * x6101, x2062, x6101, -x6141);
     x6145 = x2060 * x6100;
-    x6148 = crate::mul_add::f32x8(x2062, x6103, -x6145);
+    x6148 = crate::mul_add::f32x8(x2062 * x6103, x2062, x6103, -x6145);
     x6149 = x2060 * x6101;
-    x6152 = crate::mul_add::f32x8(x2062, x6104, -x6149);
+    x6152 = crate::mul_add::f32x8(x2062 * x6104, x2062, x6104, -x6149);
     x6153 = x6130 + x6144;
     x6154 = x6134 + x6148;
     x6155 = x6152 - x6139;
@@ -4443,80 +7374,131 @@ fn aba_part_2(
     x6160 = x6052 + x6154;
     x6161 = x6053 + x6155;
     x6162 = x6056 * x6057;
-    x6170 = crate::mul_add::f32x8(-x6019, x6162, x6156);
-    x6171 = crate::mul_add::f32x8(x6023, x6162, x6158);
-    x6172 = crate::mul_add::f32x8(-wide::f32x8::splat(0.000002761923f32), x6162, x6159);
-    x6173 = crate::mul_add::f32x8(x6026, x6162, x6160);
-    x6174 = crate::mul_add::f32x8(wide::f32x8::splat(0.000069053305f32), x6162, x6161);
+    x6170 = crate::mul_add::f32x8(-x6019 * x6162, -x6019, x6162, x6156);
+    x6171 = crate::mul_add::f32x8(x6023 * x6162, x6023, x6162, x6158);
+    x6172 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000002761923f32) * x6162,
+        -wide::f32x8::splat(0.000002761923f32),
+        x6162,
+        x6159,
+    );
+    x6173 = crate::mul_add::f32x8(x6026 * x6162, x6026, x6162, x6160);
+    x6174 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000069053305f32) * x6162,
+        wide::f32x8::splat(0.000069053305f32),
+        x6162,
+        x6161,
+    );
     x6175 = x569 * x6065;
     x6176 = x568 * x6066;
     x6177 = x6175 + x6176;
     x6178 = x569 * x6066;
-    x6180 = crate::mul_add::f32x8(x568, x6067, x6178);
-    x6183 = crate::mul_add::f32x8(-x568, x6065, x6178);
-    x6186 = crate::mul_add::f32x8(x569, x6067, -x6176);
+    x6180 = crate::mul_add::f32x8(x568 * x6067, x568, x6067, x6178);
+    x6183 = crate::mul_add::f32x8(-x568 * x6065, -x568, x6065, x6178);
+    x6186 = crate::mul_add::f32x8(x569 * x6067, x569, x6067, -x6176);
     x6187 = x569 * x6177;
-    x6189 = crate::mul_add::f32x8(x568, x6180, x6187);
+    x6189 = crate::mul_add::f32x8(x568 * x6180, x568, x6180, x6187);
     x6190 = x568 * x6177;
-    x6193 = crate::mul_add::f32x8(x569, x6180, -x6190);
+    x6193 = crate::mul_add::f32x8(x569 * x6180, x569, x6180, -x6190);
     x6194 = x568 * x6183;
-    x6197 = crate::mul_add::f32x8(x569, x6186, -x6194);
+    x6197 = crate::mul_add::f32x8(x569 * x6186, x569, x6186, -x6194);
     x6198 = x569 * x6068;
-    x6201 = crate::mul_add::f32x8(x568, x6080, -x6198);
+    x6201 = crate::mul_add::f32x8(x568 * x6080, x568, x6080, -x6198);
     x6202 = x569 * x6078;
-    x6204 = crate::mul_add::f32x8(x568, x6081, x6202);
+    x6204 = crate::mul_add::f32x8(x568 * x6081, x568, x6081, x6202);
     x6205 = x569 * x6079;
-    x6208 = crate::mul_add::f32x8(-x568, x6076, x6205);
+    x6208 = crate::mul_add::f32x8(-x568 * x6076, -x568, x6076, x6205);
     x6209 = x568 * x6068;
-    x6211 = crate::mul_add::f32x8(x569, x6080, x6209);
+    x6211 = crate::mul_add::f32x8(x569 * x6080, x569, x6080, x6209);
     x6212 = x568 * x6078;
-    x6215 = crate::mul_add::f32x8(x569, x6081, -x6212);
+    x6215 = crate::mul_add::f32x8(x569 * x6081, x569, x6081, -x6212);
     x6216 = x568 * x6079;
-    x6220 = crate::mul_add::f32x8(x569, x6076, x6216);
+    x6220 = crate::mul_add::f32x8(x569 * x6076, x569, x6076, x6216);
     x6222 = x569 * x6201;
-    x6224 = crate::mul_add::f32x8(x568, x6208, x6222);
+    x6224 = crate::mul_add::f32x8(x568 * x6208, x568, x6208, x6222);
     x6225 = x568 * x6201;
-    x6228 = crate::mul_add::f32x8(x569, x6208, -x6225);
+    x6228 = crate::mul_add::f32x8(x569 * x6208, x569, x6208, -x6225);
     x6229 = x569 * x6021;
-    x6231 = crate::mul_add::f32x8(x568, x6022, x6229);
+    x6231 = crate::mul_add::f32x8(x568 * x6022, x568, x6022, x6229);
     x6232 = x568 * x6021;
-    x6235 = crate::mul_add::f32x8(x569, x6022, -x6232);
+    x6235 = crate::mul_add::f32x8(x569 * x6022, x569, x6022, -x6232);
     x6236 = x569 * x6211;
-    x6239 = crate::mul_add::f32x8(-x568, x6220, x6236);
+    x6239 = crate::mul_add::f32x8(-x568 * x6220, -x568, x6220, x6236);
     x6240 = x568 * x6211;
-    x6244 = crate::mul_add::f32x8(x569, x6220, x6240);
+    x6244 = crate::mul_add::f32x8(x569 * x6220, x569, x6220, x6240);
     x6246 = x569 * x6099;
     x6247 = x568 * x6101;
     x6248 = x6246 + x6247;
     x6249 = x569 * x6100;
-    x6251 = crate::mul_add::f32x8(x568, x6103, x6249);
+    x6251 = crate::mul_add::f32x8(x568 * x6103, x568, x6103, x6249);
     x6252 = x569 * x6101;
-    x6254 = crate::mul_add::f32x8(x568, x6104, x6252);
-    x6257 = crate::mul_add::f32x8(-x568, x6099, x6252);
+    x6254 = crate::mul_add::f32x8(x568 * x6104, x568, x6104, x6252);
+    x6257 = crate::mul_add::f32x8(-x568 * x6099, -x568, x6099, x6252);
     x6258 = x568 * x6100;
-    x6261 = crate::mul_add::f32x8(x569, x6103, -x6258);
-    x6264 = crate::mul_add::f32x8(x569, x6104, -x6247);
+    x6261 = crate::mul_add::f32x8(x569 * x6103, x569, x6103, -x6258);
+    x6264 = crate::mul_add::f32x8(x569 * x6104, x569, x6104, -x6247);
     x6265 = x569 * x6248;
-    x6267 = crate::mul_add::f32x8(x568, x6254, x6265);
+    x6267 = crate::mul_add::f32x8(x568 * x6254, x568, x6254, x6265);
     x6268 = x568 * x6248;
-    x6271 = crate::mul_add::f32x8(x569, x6254, -x6268);
+    x6271 = crate::mul_add::f32x8(x569 * x6254, x569, x6254, -x6268);
     x6272 = x568 * x6257;
-    x6275 = crate::mul_add::f32x8(x569, x6264, -x6272);
-    x6279 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x6189, x6204);
+    x6275 = crate::mul_add::f32x8(x569 * x6264, x569, x6264, -x6272);
+    x6279 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x6189,
+        -wide::f32x8::splat(0.267f32),
+        x6189,
+        x6204,
+    );
     x6281 = x6231 + wide::f32x8::splat(0.16962537f32);
-    x6282 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x6193, x6215);
+    x6282 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x6193,
+        -wide::f32x8::splat(0.267f32),
+        x6193,
+        x6215,
+    );
     x6287 = wide::f32x8::splat(0.267f32) * x6204;
     x6300 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x6231,
         wide::f32x8::splat(0.267f32),
         x6231,
         wide::f32x8::splat(0.022644987f32),
     );
-    x6301 = crate::mul_add::f32x8(x6189, wide::f32x8::splat(0.0356445f32), -x6287);
-    x6304 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6300, x6267);
-    x6305 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x6224, x6251);
-    x6306 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x6235, x6271);
-    x6307 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6301, x6102);
-    x6308 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x6228, x6261);
+    x6301 = crate::mul_add::f32x8(
+        x6189 * wide::f32x8::splat(0.0356445f32),
+        x6189,
+        wide::f32x8::splat(0.0356445f32),
+        -x6287,
+    );
+    x6304 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6300,
+        wide::f32x8::splat(2f32),
+        x6300,
+        x6267,
+    );
+    x6305 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x6224,
+        -wide::f32x8::splat(0.267f32),
+        x6224,
+        x6251,
+    );
+    x6306 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x6235,
+        wide::f32x8::splat(0.267f32),
+        x6235,
+        x6271,
+    );
+    x6307 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6301,
+        wide::f32x8::splat(2f32),
+        x6301,
+        x6102,
+    );
+    x6308 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x6228,
+        -wide::f32x8::splat(0.267f32),
+        x6228,
+        x6261,
+    );
     x6309 = wide::f32x8::splat(2.64093f32) + x6189;
     x6311 = wide::f32x8::splat(2.64093f32) + x6197;
     x6312 = x6279 - wide::f32x8::splat(0.25358474f32);
@@ -4532,15 +7514,25 @@ fn aba_part_2(
     x6322 = wide::f32x8::splat(0.006843339f32) + x6308;
     x6323 = wide::f32x8::splat(0.0050577726f32) + x6275;
     x6324 = x569 * x6170;
-    x6326 = crate::mul_add::f32x8(x568, x6171, x6324);
+    x6326 = crate::mul_add::f32x8(x568 * x6171, x568, x6171, x6324);
     x6327 = x568 * x6170;
-    x6330 = crate::mul_add::f32x8(x569, x6171, -x6327);
+    x6330 = crate::mul_add::f32x8(x569 * x6171, x569, x6171, -x6327);
     x6331 = x569 * x6172;
-    x6333 = crate::mul_add::f32x8(x568, x6174, x6331);
+    x6333 = crate::mul_add::f32x8(x568 * x6174, x568, x6174, x6331);
     x6334 = x568 * x6172;
-    x6337 = crate::mul_add::f32x8(x569, x6174, -x6334);
-    x6342 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x6157, x6333);
-    x6343 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x6326, x6173);
+    x6337 = crate::mul_add::f32x8(x569 * x6174, x569, x6174, -x6334);
+    x6342 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x6157,
+        wide::f32x8::splat(0.267f32),
+        x6157,
+        x6333,
+    );
+    x6343 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x6326,
+        -wide::f32x8::splat(0.267f32),
+        x6326,
+        x6173,
+    );
     x6344 = x2007 + x6326;
     x6345 = x2010 + x6157;
     x6346 = x2013 + x6330;
@@ -4552,51 +7544,51 @@ fn aba_part_2(
     x6353 = tau[13] - x6348;
     x6354 = x6312 * x6352;
     x6355 = x6317 * x6352;
-    x6359 = crate::mul_add::f32x8(-x6312, x6354, x6309);
-    x6360 = crate::mul_add::f32x8(-x6317, x6354, x6193);
-    x6361 = crate::mul_add::f32x8(-x6317, x6355, x6311);
-    x6368 = crate::mul_add::f32x8(-x6319, x6354, x6224);
-    x6369 = crate::mul_add::f32x8(-x6321, x6354, x6312);
-    x6370 = crate::mul_add::f32x8(-x6322, x6354, x6313);
-    x6371 = crate::mul_add::f32x8(-x6319, x6355, x6316);
-    x6372 = crate::mul_add::f32x8(-x6321, x6355, x6317);
-    x6373 = crate::mul_add::f32x8(x6322, x6355, x6244);
+    x6359 = crate::mul_add::f32x8(-x6312 * x6354, -x6312, x6354, x6309);
+    x6360 = crate::mul_add::f32x8(-x6317 * x6354, -x6317, x6354, x6193);
+    x6361 = crate::mul_add::f32x8(-x6317 * x6355, -x6317, x6355, x6311);
+    x6368 = crate::mul_add::f32x8(-x6319 * x6354, -x6319, x6354, x6224);
+    x6369 = crate::mul_add::f32x8(-x6321 * x6354, -x6321, x6354, x6312);
+    x6370 = crate::mul_add::f32x8(-x6322 * x6354, -x6322, x6354, x6313);
+    x6371 = crate::mul_add::f32x8(-x6319 * x6355, -x6319, x6355, x6316);
+    x6372 = crate::mul_add::f32x8(-x6321 * x6355, -x6321, x6355, x6317);
+    x6373 = crate::mul_add::f32x8(x6322 * x6355, x6322, x6355, x6244);
     x6375 = x6319 * x6319;
     x6377 = x6319 * x6321;
     x6379 = x6319 * x6322;
     x6381 = x6321 * x6321;
     x6383 = x6321 * x6322;
     x6385 = x6322 * x6322;
-    x6387 = crate::mul_add::f32x8(-x6352, x6375, x6318);
-    x6388 = crate::mul_add::f32x8(-x6352, x6377, x6319);
-    x6389 = crate::mul_add::f32x8(-x6352, x6379, x6320);
-    x6390 = crate::mul_add::f32x8(-x6352, x6381, x6321);
-    x6391 = crate::mul_add::f32x8(-x6352, x6383, x6322);
-    x6392 = crate::mul_add::f32x8(-x6352, x6385, x6323);
+    x6387 = crate::mul_add::f32x8(-x6352 * x6375, -x6352, x6375, x6318);
+    x6388 = crate::mul_add::f32x8(-x6352 * x6377, -x6352, x6377, x6319);
+    x6389 = crate::mul_add::f32x8(-x6352 * x6379, -x6352, x6379, x6320);
+    x6390 = crate::mul_add::f32x8(-x6352 * x6381, -x6352, x6381, x6321);
+    x6391 = crate::mul_add::f32x8(-x6352 * x6383, -x6352, x6383, x6322);
+    x6392 = crate::mul_add::f32x8(-x6352 * x6385, -x6352, x6385, x6323);
     x6393 = x1949 * x6359;
-    x6396 = crate::mul_add::f32x8(x1951, x6360, -x6393);
+    x6396 = crate::mul_add::f32x8(x1951 * x6360, x1951, x6360, -x6393);
     x6397 = x1949 * x6360;
-    x6400 = crate::mul_add::f32x8(x1951, x6361, -x6397);
+    x6400 = crate::mul_add::f32x8(x1951 * x6361, x1951, x6361, -x6397);
     x6401 = x1952 * x6368;
-    x6404 = crate::mul_add::f32x8(x1954, x6370, -x6401);
+    x6404 = crate::mul_add::f32x8(x1954 * x6370, x1954, x6370, -x6401);
     x6405 = x1952 * x6314;
-    x6408 = crate::mul_add::f32x8(x1954, x6315, -x6405);
+    x6408 = crate::mul_add::f32x8(x1954 * x6315, x1954, x6315, -x6405);
     x6409 = x1952 * x6371;
-    x6413 = crate::mul_add::f32x8(x1954, x6373, x6409);
+    x6413 = crate::mul_add::f32x8(x1954 * x6373, x1954, x6373, x6409);
     x6415 = x6396 + x6404;
     x6416 = x6400 - x6413;
     x6417 = x1949 * x6368;
-    x6420 = crate::mul_add::f32x8(x1951, x6371, -x6417);
+    x6420 = crate::mul_add::f32x8(x1951 * x6371, x1951, x6371, -x6417);
     x6421 = x1949 * x6369;
-    x6424 = crate::mul_add::f32x8(x1951, x6372, -x6421);
+    x6424 = crate::mul_add::f32x8(x1951 * x6372, x1951, x6372, -x6421);
     x6425 = x1949 * x6370;
-    x6429 = crate::mul_add::f32x8(x1951, x6373, x6425);
+    x6429 = crate::mul_add::f32x8(x1951 * x6373, x1951, x6373, x6425);
     x6431 = x1952 * x6387;
-    x6434 = crate::mul_add::f32x8(x1954, x6389, -x6431);
+    x6434 = crate::mul_add::f32x8(x1954 * x6389, x1954, x6389, -x6431);
     x6435 = x1952 * x6388;
-    x6438 = crate::mul_add::f32x8(x1954, x6391, -x6435);
+    x6438 = crate::mul_add::f32x8(x1954 * x6391, x1954, x6391, -x6435);
     x6439 = x1952 * x6389;
-    x6442 = crate::mul_add::f32x8(x1954, x6392, -x6439);
+    x6442 = crate::mul_add::f32x8(x1954 * x6392, x1954, x6392, -x6439);
     x6443 = x6420 + x6434;
     x6444 = x6424 + x6438;
     x6445 = x6442 - x6429;
@@ -4607,72 +7599,102 @@ fn aba_part_2(
     x6450 = x6348 + x6444;
     x6451 = x6349 + x6445;
     x6452 = x6352 * x6353;
-    x6458 = crate::mul_add::f32x8(x6312, x6452, x6446);
-    x6459 = crate::mul_add::f32x8(x6317, x6452, x6448);
-    x6460 = crate::mul_add::f32x8(x6319, x6452, x6449);
-    x6461 = crate::mul_add::f32x8(x6321, x6452, x6450);
-    x6462 = crate::mul_add::f32x8(x6322, x6452, x6451);
+    x6458 = crate::mul_add::f32x8(x6312 * x6452, x6312, x6452, x6446);
+    x6459 = crate::mul_add::f32x8(x6317 * x6452, x6317, x6452, x6448);
+    x6460 = crate::mul_add::f32x8(x6319 * x6452, x6319, x6452, x6449);
+    x6461 = crate::mul_add::f32x8(x6321 * x6452, x6321, x6452, x6450);
+    x6462 = crate::mul_add::f32x8(x6322 * x6452, x6322, x6452, x6451);
     x6463 = x528 * x6359;
-    x6465 = crate::mul_add::f32x8(x532, x6360, x6463);
+    x6465 = crate::mul_add::f32x8(x532 * x6360, x532, x6360, x6463);
     x6466 = x528 * x6360;
-    x6468 = crate::mul_add::f32x8(x532, x6361, x6466);
-    x6470 = crate::mul_add::f32x8(x534, x6359, x6466);
+    x6468 = crate::mul_add::f32x8(x532 * x6361, x532, x6361, x6466);
+    x6470 = crate::mul_add::f32x8(x534 * x6359, x534, x6359, x6466);
     x6471 = x534 * x6360;
-    x6473 = crate::mul_add::f32x8(x528, x6361, x6471);
+    x6473 = crate::mul_add::f32x8(x528 * x6361, x528, x6361, x6471);
     x6474 = x528 * x6465;
-    x6476 = crate::mul_add::f32x8(x532, x6468, x6474);
+    x6476 = crate::mul_add::f32x8(x532 * x6468, x532, x6468, x6474);
     x6477 = x534 * x6465;
-    x6479 = crate::mul_add::f32x8(x528, x6468, x6477);
+    x6479 = crate::mul_add::f32x8(x528 * x6468, x528, x6468, x6477);
     x6480 = x534 * x6470;
-    x6482 = crate::mul_add::f32x8(x528, x6473, x6480);
+    x6482 = crate::mul_add::f32x8(x528 * x6473, x528, x6473, x6480);
     x6483 = x528 * x6368;
-    x6485 = crate::mul_add::f32x8(x532, x6371, x6483);
+    x6485 = crate::mul_add::f32x8(x532 * x6371, x532, x6371, x6483);
     x6486 = x528 * x6369;
-    x6488 = crate::mul_add::f32x8(x532, x6372, x6486);
+    x6488 = crate::mul_add::f32x8(x532 * x6372, x532, x6372, x6486);
     x6489 = x528 * x6370;
-    x6492 = crate::mul_add::f32x8(-x532, x6373, x6489);
+    x6492 = crate::mul_add::f32x8(-x532 * x6373, -x532, x6373, x6489);
     x6493 = x534 * x6368;
-    x6495 = crate::mul_add::f32x8(x528, x6371, x6493);
+    x6495 = crate::mul_add::f32x8(x528 * x6371, x528, x6371, x6493);
     x6496 = x534 * x6369;
-    x6498 = crate::mul_add::f32x8(x528, x6372, x6496);
+    x6498 = crate::mul_add::f32x8(x528 * x6372, x528, x6372, x6496);
     x6499 = x534 * x6370;
-    x6502 = crate::mul_add::f32x8(-x528, x6373, x6499);
+    x6502 = crate::mul_add::f32x8(-x528 * x6373, -x528, x6373, x6499);
     x6503 = x528 * x6485;
-    x6505 = crate::mul_add::f32x8(x532, x6492, x6503);
+    x6505 = crate::mul_add::f32x8(x532 * x6492, x532, x6492, x6503);
     x6506 = x534 * x6485;
-    x6508 = crate::mul_add::f32x8(x528, x6492, x6506);
+    x6508 = crate::mul_add::f32x8(x528 * x6492, x528, x6492, x6506);
     x6509 = x528 * x6314;
-    x6511 = crate::mul_add::f32x8(x532, x6315, x6509);
+    x6511 = crate::mul_add::f32x8(x532 * x6315, x532, x6315, x6509);
     x6512 = x534 * x6314;
-    x6514 = crate::mul_add::f32x8(x528, x6315, x6512);
+    x6514 = crate::mul_add::f32x8(x528 * x6315, x528, x6315, x6512);
     x6515 = x528 * x6495;
-    x6517 = crate::mul_add::f32x8(x532, x6502, x6515);
+    x6517 = crate::mul_add::f32x8(x532 * x6502, x532, x6502, x6515);
     x6518 = x534 * x6495;
-    x6520 = crate::mul_add::f32x8(x528, x6502, x6518);
+    x6520 = crate::mul_add::f32x8(x528 * x6502, x528, x6502, x6518);
     x6521 = x528 * x6387;
-    x6523 = crate::mul_add::f32x8(x532, x6389, x6521);
+    x6523 = crate::mul_add::f32x8(x532 * x6389, x532, x6389, x6521);
     x6524 = x528 * x6388;
-    x6526 = crate::mul_add::f32x8(x532, x6391, x6524);
+    x6526 = crate::mul_add::f32x8(x532 * x6391, x532, x6391, x6524);
     x6527 = x528 * x6389;
-    x6529 = crate::mul_add::f32x8(x532, x6392, x6527);
-    x6531 = crate::mul_add::f32x8(x534, x6387, x6527);
+    x6529 = crate::mul_add::f32x8(x532 * x6392, x532, x6392, x6527);
+    x6531 = crate::mul_add::f32x8(x534 * x6387, x534, x6387, x6527);
     x6532 = x534 * x6388;
-    x6534 = crate::mul_add::f32x8(x528, x6391, x6532);
+    x6534 = crate::mul_add::f32x8(x528 * x6391, x528, x6391, x6532);
     x6535 = x534 * x6389;
-    x6537 = crate::mul_add::f32x8(x528, x6392, x6535);
+    x6537 = crate::mul_add::f32x8(x528 * x6392, x528, x6392, x6535);
     x6538 = x528 * x6523;
-    x6540 = crate::mul_add::f32x8(x532, x6529, x6538);
+    x6540 = crate::mul_add::f32x8(x532 * x6529, x532, x6529, x6538);
     x6541 = x534 * x6523;
-    x6543 = crate::mul_add::f32x8(x528, x6529, x6541);
+    x6543 = crate::mul_add::f32x8(x528 * x6529, x528, x6529, x6541);
     x6544 = x534 * x6531;
-    x6546 = crate::mul_add::f32x8(x528, x6537, x6544);
-    x6556 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x6479, x6505);
-    x6557 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x6479, x6488);
-    x6558 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x6476, x6508);
+    x6546 = crate::mul_add::f32x8(x528 * x6537, x528, x6537, x6544);
+    x6556 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x6479,
+        -wide::f32x8::splat(0.0018375f32),
+        x6479,
+        x6505,
+    );
+    x6557 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x6479,
+        -wide::f32x8::splat(0.071f32),
+        x6479,
+        x6488,
+    );
+    x6558 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x6476,
+        wide::f32x8::splat(0.0018375f32),
+        x6476,
+        x6508,
+    );
     x6560 = x6514 + wide::f32x8::splat(0.2326124f32);
-    x6561 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x6482, x6517);
-    x6562 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x6482, x6498);
-    x6563 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x6479, x6520);
+    x6561 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x6482,
+        -wide::f32x8::splat(0.0018375f32),
+        x6482,
+        x6517,
+    );
+    x6562 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x6482,
+        -wide::f32x8::splat(0.071f32),
+        x6482,
+        x6498,
+    );
+    x6563 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x6479,
+        wide::f32x8::splat(0.0018375f32),
+        x6479,
+        x6520,
+    );
     x6564 = wide::f32x8::splat(0.0018375f32) * x6517;
     x6566 = wide::f32x8::splat(0.0018375f32) * x6498;
     x6568 = wide::f32x8::splat(0.0018375f32) * x6520;
@@ -4680,33 +7702,104 @@ fn aba_part_2(
     x6572 = wide::f32x8::splat(0.071f32) * x6498;
     x6574 = wide::f32x8::splat(0.071f32) * x6520;
     x6576 = wide::f32x8::splat(0.0018375f32) * x6505;
-    x6578 = crate::mul_add::f32x8(wide::f32x8::splat(0.071f32), x6511, x6576);
+    x6578 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x6511,
+        wide::f32x8::splat(0.071f32),
+        x6511,
+        x6576,
+    );
     x6579 = wide::f32x8::splat(0.0018375f32) * x6488;
     x6580 = wide::f32x8::splat(0.0018375f32) * x6508;
-    x6582 = crate::mul_add::f32x8(wide::f32x8::splat(0.071f32), x6514, x6580);
+    x6582 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x6514,
+        wide::f32x8::splat(0.071f32),
+        x6514,
+        x6580,
+    );
     x6598 = crate::mul_add::f32x8(
+        x6476 * wide::f32x8::splat(0.0000033764063f32),
         x6476,
         wide::f32x8::splat(0.0000033764063f32),
         wide::f32x8::splat(0.01651548f32),
     );
-    x6613 = crate::mul_add::f32x8(x6482, wide::f32x8::splat(0.0000016882032f32), -x6564);
-    x6614 = crate::mul_add::f32x8(x6482, wide::f32x8::splat(0.00006523125f32), -x6566);
-    x6615 = crate::mul_add::f32x8(x6479, wide::f32x8::splat(0.0000016882032f32), x6568);
-    x6617 = crate::mul_add::f32x8(x6482, wide::f32x8::splat(0.00006523125f32), -x6570);
-    x6618 = crate::mul_add::f32x8(x6482, wide::f32x8::splat(0.0025205f32), -x6572);
-    x6619 = crate::mul_add::f32x8(x6479, wide::f32x8::splat(0.00006523125f32), x6574);
-    x6621 = crate::mul_add::f32x8(-x6479, wide::f32x8::splat(0.0000016882032f32), x6578);
-    x6622 = crate::mul_add::f32x8(-x6479, wide::f32x8::splat(0.00006523125f32), x6579);
-    x6623 = crate::mul_add::f32x8(wide::f32x8::splat(0.5f32), x6598, x6582);
+    x6613 = crate::mul_add::f32x8(
+        x6482 * wide::f32x8::splat(0.0000016882032f32),
+        x6482,
+        wide::f32x8::splat(0.0000016882032f32),
+        -x6564,
+    );
+    x6614 = crate::mul_add::f32x8(
+        x6482 * wide::f32x8::splat(0.00006523125f32),
+        x6482,
+        wide::f32x8::splat(0.00006523125f32),
+        -x6566,
+    );
+    x6615 = crate::mul_add::f32x8(
+        x6479 * wide::f32x8::splat(0.0000016882032f32),
+        x6479,
+        wide::f32x8::splat(0.0000016882032f32),
+        x6568,
+    );
+    x6617 = crate::mul_add::f32x8(
+        x6482 * wide::f32x8::splat(0.00006523125f32),
+        x6482,
+        wide::f32x8::splat(0.00006523125f32),
+        -x6570,
+    );
+    x6618 = crate::mul_add::f32x8(
+        x6482 * wide::f32x8::splat(0.0025205f32),
+        x6482,
+        wide::f32x8::splat(0.0025205f32),
+        -x6572,
+    );
+    x6619 = crate::mul_add::f32x8(
+        x6479 * wide::f32x8::splat(0.00006523125f32),
+        x6479,
+        wide::f32x8::splat(0.00006523125f32),
+        x6574,
+    );
+    x6621 = crate::mul_add::f32x8(
+        -x6479 * wide::f32x8::splat(0.0000016882032f32),
+        -x6479,
+        wide::f32x8::splat(0.0000016882032f32),
+        x6578,
+    );
+    x6622 = crate::mul_add::f32x8(
+        -x6479 * wide::f32x8::splat(0.00006523125f32),
+        -x6479,
+        wide::f32x8::splat(0.00006523125f32),
+        x6579,
+    );
+    x6623 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.5f32) * x6598,
+        wide::f32x8::splat(0.5f32),
+        x6598,
+        x6582,
+    );
     x6625 = x6614 + x6617;
     x6626 = x6621 - x6615;
     x6628 = x6622 - x6619;
-    x6630 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6613, x6540);
+    x6630 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6613,
+        wide::f32x8::splat(2f32),
+        x6613,
+        x6540,
+    );
     x6631 = x6526 + x6625;
     x6632 = x6543 + x6626;
-    x6633 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6618, x6390);
+    x6633 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6618,
+        wide::f32x8::splat(2f32),
+        x6618,
+        x6390,
+    );
     x6634 = x6534 + x6628;
-    x6635 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6623, x6546);
+    x6635 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6623,
+        wide::f32x8::splat(2f32),
+        x6623,
+        x6546,
+    );
     x6636 = wide::f32x8::splat(1.20868f32) + x6476;
     x6638 = wide::f32x8::splat(1.20868f32) + x6482;
     x6639 = wide::f32x8::splat(0.00022130931f32) + x6557;
@@ -4722,17 +7815,32 @@ fn aba_part_2(
     x6649 = wide::f32x8::splat(0.0000028810045f32) + x6634;
     x6650 = wide::f32x8::splat(0.0070682922f32) + x6635;
     x6651 = x528 * x6458;
-    x6653 = crate::mul_add::f32x8(x532, x6459, x6651);
+    x6653 = crate::mul_add::f32x8(x532 * x6459, x532, x6459, x6651);
     x6654 = x534 * x6458;
-    x6656 = crate::mul_add::f32x8(x528, x6459, x6654);
+    x6656 = crate::mul_add::f32x8(x528 * x6459, x528, x6459, x6654);
     x6657 = x528 * x6460;
-    x6659 = crate::mul_add::f32x8(x532, x6462, x6657);
+    x6659 = crate::mul_add::f32x8(x532 * x6462, x532, x6462, x6657);
     x6660 = x534 * x6460;
-    x6662 = crate::mul_add::f32x8(x528, x6462, x6660);
+    x6662 = crate::mul_add::f32x8(x528 * x6462, x528, x6462, x6660);
     x6667 = wide::f32x8::splat(0.071f32) * x6447;
-    x6670 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x6653, x6667);
-    x6671 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x6656, x6659);
-    x6672 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x6656, x6461);
+    x6670 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x6653,
+        wide::f32x8::splat(0.0018375f32),
+        x6653,
+        x6667,
+    );
+    x6671 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x6656,
+        -wide::f32x8::splat(0.0018375f32),
+        x6656,
+        x6659,
+    );
+    x6672 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x6656,
+        -wide::f32x8::splat(0.071f32),
+        x6656,
+        x6461,
+    );
     x6673 = x6662 + x6670;
     x6674 = x1896 + x6653;
     x6675 = x1899 + x6447;
@@ -4748,58 +7856,63 @@ fn aba_part_2(
     x6685 = x6643 * x6681;
     x6687 = x6641 * x6683;
     x6690 = x6643 * x6684;
-    x6692 = crate::mul_add::f32x8(-x6556, x6683, x6636);
-    x6694 = crate::mul_add::f32x8(-x6643, x6683, x6479);
-    x6695 = crate::mul_add::f32x8(-x6641, x6684, wide::f32x8::splat(4.484911f32));
-    x6697 = crate::mul_add::f32x8(-x6643, x6685, x6638);
+    x6692 = crate::mul_add::f32x8(-x6556 * x6683, -x6556, x6683, x6636);
+    x6694 = crate::mul_add::f32x8(-x6643 * x6683, -x6643, x6683, x6479);
+    x6695 = crate::mul_add::f32x8(
+        -x6641 * x6684,
+        -x6641,
+        x6684,
+        wide::f32x8::splat(4.484911f32),
+    );
+    x6697 = crate::mul_add::f32x8(-x6643 * x6685, -x6643, x6685, x6638);
     x6702 = x6646 * x6684;
-    x6707 = crate::mul_add::f32x8(-x6645, x6683, x6556);
-    x6708 = crate::mul_add::f32x8(-x6646, x6683, x6639);
-    x6709 = crate::mul_add::f32x8(-x6647, x6683, x6640);
-    x6710 = crate::mul_add::f32x8(-x6645, x6684, x6641);
-    x6712 = crate::mul_add::f32x8(-x6647, x6684, x6642);
-    x6713 = crate::mul_add::f32x8(-x6645, x6685, x6643);
-    x6714 = crate::mul_add::f32x8(-x6646, x6685, x6644);
-    x6715 = crate::mul_add::f32x8(-x6647, x6685, x6563);
+    x6707 = crate::mul_add::f32x8(-x6645 * x6683, -x6645, x6683, x6556);
+    x6708 = crate::mul_add::f32x8(-x6646 * x6683, -x6646, x6683, x6639);
+    x6709 = crate::mul_add::f32x8(-x6647 * x6683, -x6647, x6683, x6640);
+    x6710 = crate::mul_add::f32x8(-x6645 * x6684, -x6645, x6684, x6641);
+    x6712 = crate::mul_add::f32x8(-x6647 * x6684, -x6647, x6684, x6642);
+    x6713 = crate::mul_add::f32x8(-x6645 * x6685, -x6645, x6685, x6643);
+    x6714 = crate::mul_add::f32x8(-x6646 * x6685, -x6646, x6685, x6644);
+    x6715 = crate::mul_add::f32x8(-x6647 * x6685, -x6647, x6685, x6563);
     x6716 = x6645 * x6645;
     x6718 = x6645 * x6646;
     x6720 = x6645 * x6647;
     x6722 = x6646 * x6646;
     x6724 = x6646 * x6647;
     x6726 = x6647 * x6647;
-    x6728 = crate::mul_add::f32x8(-x6681, x6716, x6645);
-    x6729 = crate::mul_add::f32x8(-x6681, x6718, x6646);
-    x6730 = crate::mul_add::f32x8(-x6681, x6720, x6647);
-    x6731 = crate::mul_add::f32x8(-x6681, x6722, x6648);
-    x6732 = crate::mul_add::f32x8(-x6681, x6724, x6649);
-    x6733 = crate::mul_add::f32x8(-x6681, x6726, x6650);
+    x6728 = crate::mul_add::f32x8(-x6681 * x6716, -x6681, x6716, x6645);
+    x6729 = crate::mul_add::f32x8(-x6681 * x6718, -x6681, x6718, x6646);
+    x6730 = crate::mul_add::f32x8(-x6681 * x6720, -x6681, x6720, x6647);
+    x6731 = crate::mul_add::f32x8(-x6681 * x6722, -x6681, x6722, x6648);
+    x6732 = crate::mul_add::f32x8(-x6681 * x6724, -x6681, x6724, x6649);
+    x6733 = crate::mul_add::f32x8(-x6681 * x6726, -x6681, x6726, x6650);
     x6734 = x1838 * x6687;
-    x6738 = crate::mul_add::f32x8(x1839, x6694, x6734);
+    x6738 = crate::mul_add::f32x8(x1839 * x6694, x1839, x6694, x6734);
     x6740 = x1838 * x6695;
-    x6742 = crate::mul_add::f32x8(x1839, x6690, x6740);
+    x6742 = crate::mul_add::f32x8(x1839 * x6690, x1839, x6690, x6740);
     x6743 = x1838 * x6690;
-    x6747 = crate::mul_add::f32x8(x1839, x6697, x6743);
+    x6747 = crate::mul_add::f32x8(x1839 * x6697, x1839, x6697, x6743);
     x6749 = x1841 * x6708;
-    x6752 = crate::mul_add::f32x8(-x1842, x6709, x6749);
+    x6752 = crate::mul_add::f32x8(-x1842 * x6709, -x1842, x6709, x6749);
     x6753 = x1841 * x6702;
-    x6757 = crate::mul_add::f32x8(x1842, x6712, x6753);
+    x6757 = crate::mul_add::f32x8(x1842 * x6712, x1842, x6712, x6753);
     x6759 = x1841 * x6714;
-    x6762 = crate::mul_add::f32x8(-x1842, x6715, x6759);
+    x6762 = crate::mul_add::f32x8(-x1842 * x6715, -x1842, x6715, x6759);
     x6763 = x6752 - x6738;
     x6764 = x6742 - x6757;
     x6765 = x6762 - x6747;
     x6766 = x1838 * x6710;
-    x6769 = crate::mul_add::f32x8(-x1839, x6713, x6766);
+    x6769 = crate::mul_add::f32x8(-x1839 * x6713, -x1839, x6713, x6766);
     x6770 = x1838 * x6702;
-    x6774 = crate::mul_add::f32x8(x1839, x6714, x6770);
+    x6774 = crate::mul_add::f32x8(x1839 * x6714, x1839, x6714, x6770);
     x6776 = x1838 * x6712;
-    x6779 = crate::mul_add::f32x8(-x1839, x6715, x6776);
+    x6779 = crate::mul_add::f32x8(-x1839 * x6715, -x1839, x6715, x6776);
     x6780 = x1841 * x6729;
-    x6783 = crate::mul_add::f32x8(-x1842, x6730, x6780);
+    x6783 = crate::mul_add::f32x8(-x1842 * x6730, -x1842, x6730, x6780);
     x6784 = x1841 * x6731;
-    x6787 = crate::mul_add::f32x8(-x1842, x6732, x6784);
+    x6787 = crate::mul_add::f32x8(-x1842 * x6732, -x1842, x6732, x6784);
     x6788 = x1841 * x6732;
-    x6791 = crate::mul_add::f32x8(-x1842, x6733, x6788);
+    x6791 = crate::mul_add::f32x8(-x1842 * x6733, -x1842, x6733, x6788);
     x6792 = x6769 + x6783;
     x6793 = x6787 - x6774;
     x6794 = x6779 + x6791;
@@ -4810,191 +7923,321 @@ fn aba_part_2(
     x6799 = x6678 + x6793;
     x6800 = x6679 + x6794;
     x6801 = x6681 * x6682;
-    x6808 = crate::mul_add::f32x8(x6556, x6801, x6795);
-    x6809 = crate::mul_add::f32x8(x6641, x6801, x6796);
-    x6810 = crate::mul_add::f32x8(x6643, x6801, x6797);
-    x6811 = crate::mul_add::f32x8(x6645, x6801, x6798);
-    x6812 = crate::mul_add::f32x8(x6646, x6801, x6799);
-    x6813 = crate::mul_add::f32x8(x6647, x6801, x6800);
+    x6808 = crate::mul_add::f32x8(x6556 * x6801, x6556, x6801, x6795);
+    x6809 = crate::mul_add::f32x8(x6641 * x6801, x6641, x6801, x6796);
+    x6810 = crate::mul_add::f32x8(x6643 * x6801, x6643, x6801, x6797);
+    x6811 = crate::mul_add::f32x8(x6645 * x6801, x6645, x6801, x6798);
+    x6812 = crate::mul_add::f32x8(x6646 * x6801, x6646, x6801, x6799);
+    x6813 = crate::mul_add::f32x8(x6647 * x6801, x6647, x6801, x6800);
     x6814 = wide::f32x8::splat(0.90630794f32) * x6692;
-    x6817 = crate::mul_add::f32x8(-x464, x6687, x6814);
-    x6819 = crate::mul_add::f32x8(x465, x6694, x6817);
+    x6817 = crate::mul_add::f32x8(-x464 * x6687, -x464, x6687, x6814);
+    x6819 = crate::mul_add::f32x8(x465 * x6694, x465, x6694, x6817);
     x6820 = wide::f32x8::splat(0.90630794f32) * x6687;
-    x6823 = crate::mul_add::f32x8(x464, x6695, -x6820);
-    x6826 = crate::mul_add::f32x8(-x465, x6690, x6823);
+    x6823 = crate::mul_add::f32x8(x464 * x6695, x464, x6695, -x6820);
+    x6826 = crate::mul_add::f32x8(-x465 * x6690, -x465, x6690, x6823);
     x6827 = wide::f32x8::splat(0.90630794f32) * x6694;
-    x6830 = crate::mul_add::f32x8(-x464, x6690, x6827);
-    x6832 = crate::mul_add::f32x8(x465, x6697, x6830);
+    x6830 = crate::mul_add::f32x8(-x464 * x6690, -x464, x6690, x6827);
+    x6832 = crate::mul_add::f32x8(x465 * x6697, x465, x6697, x6830);
     x6833 = x462 * x6687;
-    x6837 = crate::mul_add::f32x8(x461, x6694, x6833);
+    x6837 = crate::mul_add::f32x8(x461 * x6694, x461, x6694, x6833);
     x6839 = x462 * x6695;
-    x6841 = crate::mul_add::f32x8(x461, x6690, x6839);
+    x6841 = crate::mul_add::f32x8(x461 * x6690, x461, x6690, x6839);
     x6842 = x462 * x6690;
-    x6846 = crate::mul_add::f32x8(x461, x6697, x6842);
+    x6846 = crate::mul_add::f32x8(x461 * x6697, x461, x6697, x6842);
     x6848 = wide::f32x8::splat(0.42261797f32) * x6692;
-    x6852 = crate::mul_add::f32x8(x466, x6687, x6848);
-    x6855 = crate::mul_add::f32x8(x467, x6694, -x6852);
+    x6852 = crate::mul_add::f32x8(x466 * x6687, x466, x6687, x6848);
+    x6855 = crate::mul_add::f32x8(x467 * x6694, x467, x6694, -x6852);
     x6856 = wide::f32x8::splat(0.42261797f32) * x6687;
-    x6858 = crate::mul_add::f32x8(x466, x6695, x6856);
-    x6861 = crate::mul_add::f32x8(-x467, x6690, x6858);
+    x6858 = crate::mul_add::f32x8(x466 * x6695, x466, x6695, x6856);
+    x6861 = crate::mul_add::f32x8(-x467 * x6690, -x467, x6690, x6858);
     x6862 = wide::f32x8::splat(0.42261797f32) * x6694;
-    x6866 = crate::mul_add::f32x8(x466, x6690, x6862);
-    x6869 = crate::mul_add::f32x8(x467, x6697, -x6866);
+    x6866 = crate::mul_add::f32x8(x466 * x6690, x466, x6690, x6862);
+    x6869 = crate::mul_add::f32x8(x467 * x6697, x467, x6697, -x6866);
     x6870 = wide::f32x8::splat(0.90630794f32) * x6819;
-    x6872 = crate::mul_add::f32x8(x464, x6826, x6870);
-    x6874 = crate::mul_add::f32x8(x465, x6832, x6872);
+    x6872 = crate::mul_add::f32x8(x464 * x6826, x464, x6826, x6870);
+    x6874 = crate::mul_add::f32x8(x465 * x6832, x465, x6832, x6872);
     x6875 = x462 * x6826;
-    x6878 = crate::mul_add::f32x8(-x461, x6832, x6875);
+    x6878 = crate::mul_add::f32x8(-x461 * x6832, -x461, x6832, x6875);
     x6879 = wide::f32x8::splat(0.42261797f32) * x6819;
-    x6882 = crate::mul_add::f32x8(x466, x6826, -x6879);
-    x6884 = crate::mul_add::f32x8(x467, x6832, x6882);
+    x6882 = crate::mul_add::f32x8(x466 * x6826, x466, x6826, -x6879);
+    x6884 = crate::mul_add::f32x8(x467 * x6832, x467, x6832, x6882);
     x6885 = x462 * x6841;
-    x6887 = crate::mul_add::f32x8(x461, x6846, x6885);
+    x6887 = crate::mul_add::f32x8(x461 * x6846, x461, x6846, x6885);
     x6888 = wide::f32x8::splat(0.42261797f32) * x6837;
-    x6890 = crate::mul_add::f32x8(x466, x6841, x6888);
-    x6893 = crate::mul_add::f32x8(-x467, x6846, x6890);
+    x6890 = crate::mul_add::f32x8(x466 * x6841, x466, x6841, x6888);
+    x6893 = crate::mul_add::f32x8(-x467 * x6846, -x467, x6846, x6890);
     x6894 = wide::f32x8::splat(0.42261797f32) * x6855;
-    x6897 = crate::mul_add::f32x8(x466, x6861, -x6894);
-    x6899 = crate::mul_add::f32x8(x467, x6869, x6897);
+    x6897 = crate::mul_add::f32x8(x466 * x6861, x466, x6861, -x6894);
+    x6899 = crate::mul_add::f32x8(x467 * x6869, x467, x6869, x6897);
     x6900 = wide::f32x8::splat(0.90630794f32) * x6707;
-    x6902 = crate::mul_add::f32x8(x464, x6710, x6900);
-    x6904 = crate::mul_add::f32x8(x465, x6713, x6902);
+    x6902 = crate::mul_add::f32x8(x464 * x6710, x464, x6710, x6900);
+    x6904 = crate::mul_add::f32x8(x465 * x6713, x465, x6713, x6902);
     x6905 = wide::f32x8::splat(0.90630794f32) * x6708;
-    x6908 = crate::mul_add::f32x8(-x464, x6702, x6905);
-    x6910 = crate::mul_add::f32x8(x465, x6714, x6908);
+    x6908 = crate::mul_add::f32x8(-x464 * x6702, -x464, x6702, x6905);
+    x6910 = crate::mul_add::f32x8(x465 * x6714, x465, x6714, x6908);
     x6911 = wide::f32x8::splat(0.90630794f32) * x6709;
-    x6913 = crate::mul_add::f32x8(x464, x6712, x6911);
-    x6915 = crate::mul_add::f32x8(x465, x6715, x6913);
+    x6913 = crate::mul_add::f32x8(x464 * x6712, x464, x6712, x6911);
+    x6915 = crate::mul_add::f32x8(x465 * x6715, x465, x6715, x6913);
     x6916 = x462 * x6710;
-    x6919 = crate::mul_add::f32x8(-x461, x6713, x6916);
+    x6919 = crate::mul_add::f32x8(-x461 * x6713, -x461, x6713, x6916);
     x6920 = x462 * x6702;
-    x6924 = crate::mul_add::f32x8(x461, x6714, x6920);
+    x6924 = crate::mul_add::f32x8(x461 * x6714, x461, x6714, x6920);
     x6926 = x462 * x6712;
-    x6929 = crate::mul_add::f32x8(-x461, x6715, x6926);
+    x6929 = crate::mul_add::f32x8(-x461 * x6715, -x461, x6715, x6926);
     x6930 = wide::f32x8::splat(0.42261797f32) * x6707;
-    x6933 = crate::mul_add::f32x8(x466, x6710, -x6930);
-    x6935 = crate::mul_add::f32x8(x467, x6713, x6933);
+    x6933 = crate::mul_add::f32x8(x466 * x6710, x466, x6710, -x6930);
+    x6935 = crate::mul_add::f32x8(x467 * x6713, x467, x6713, x6933);
     x6936 = wide::f32x8::splat(0.42261797f32) * x6708;
-    x6940 = crate::mul_add::f32x8(x466, x6702, x6936);
-    x6943 = crate::mul_add::f32x8(x467, x6714, -x6940);
+    x6940 = crate::mul_add::f32x8(x466 * x6702, x466, x6702, x6936);
+    x6943 = crate::mul_add::f32x8(x467 * x6714, x467, x6714, -x6940);
     x6944 = wide::f32x8::splat(0.42261797f32) * x6709;
-    x6947 = crate::mul_add::f32x8(x466, x6712, -x6944);
-    x6949 = crate::mul_add::f32x8(x467, x6715, x6947);
+    x6947 = crate::mul_add::f32x8(x466 * x6712, x466, x6712, -x6944);
+    x6949 = crate::mul_add::f32x8(x467 * x6715, x467, x6715, x6947);
     x6950 = wide::f32x8::splat(0.90630794f32) * x6904;
-    x6952 = crate::mul_add::f32x8(x464, x6910, x6950);
-    x6954 = crate::mul_add::f32x8(x465, x6915, x6952);
+    x6952 = crate::mul_add::f32x8(x464 * x6910, x464, x6910, x6950);
+    x6954 = crate::mul_add::f32x8(x465 * x6915, x465, x6915, x6952);
     x6955 = x462 * x6910;
-    x6958 = crate::mul_add::f32x8(-x461, x6915, x6955);
+    x6958 = crate::mul_add::f32x8(-x461 * x6915, -x461, x6915, x6955);
     x6959 = wide::f32x8::splat(0.42261797f32) * x6904;
-    x6962 = crate::mul_add::f32x8(x466, x6910, -x6959);
-    x6964 = crate::mul_add::f32x8(x467, x6915, x6962);
+    x6962 = crate::mul_add::f32x8(x466 * x6910, x466, x6910, -x6959);
+    x6964 = crate::mul_add::f32x8(x467 * x6915, x467, x6915, x6962);
     x6965 = wide::f32x8::splat(0.90630794f32) * x6919;
-    x6968 = crate::mul_add::f32x8(-x464, x6924, x6965);
-    x6970 = crate::mul_add::f32x8(x465, x6929, x6968);
+    x6968 = crate::mul_add::f32x8(-x464 * x6924, -x464, x6924, x6965);
+    x6970 = crate::mul_add::f32x8(x465 * x6929, x465, x6929, x6968);
     x6971 = x462 * x6924;
-    x6975 = crate::mul_add::f32x8(x461, x6929, x6971);
+    x6975 = crate::mul_add::f32x8(x461 * x6929, x461, x6929, x6971);
     x6977 = wide::f32x8::splat(0.42261797f32) * x6919;
-    x6981 = crate::mul_add::f32x8(x466, x6924, x6977);
-    x6984 = crate::mul_add::f32x8(x467, x6929, -x6981);
+    x6981 = crate::mul_add::f32x8(x466 * x6924, x466, x6924, x6977);
+    x6984 = crate::mul_add::f32x8(x467 * x6929, x467, x6929, -x6981);
     x6985 = wide::f32x8::splat(0.90630794f32) * x6935;
-    x6987 = crate::mul_add::f32x8(x464, x6943, x6985);
-    x6989 = crate::mul_add::f32x8(x465, x6949, x6987);
+    x6987 = crate::mul_add::f32x8(x464 * x6943, x464, x6943, x6985);
+    x6989 = crate::mul_add::f32x8(x465 * x6949, x465, x6949, x6987);
     x6990 = x462 * x6943;
-    x6993 = crate::mul_add::f32x8(-x461, x6949, x6990);
+    x6993 = crate::mul_add::f32x8(-x461 * x6949, -x461, x6949, x6990);
     x6994 = wide::f32x8::splat(0.42261797f32) * x6935;
-    x6997 = crate::mul_add::f32x8(x466, x6943, -x6994);
-    x6999 = crate::mul_add::f32x8(x467, x6949, x6997);
+    x6997 = crate::mul_add::f32x8(x466 * x6943, x466, x6943, -x6994);
+    x6999 = crate::mul_add::f32x8(x467 * x6949, x467, x6949, x6997);
     x7000 = wide::f32x8::splat(0.90630794f32) * x6728;
-    x7002 = crate::mul_add::f32x8(x464, x6729, x7000);
-    x7004 = crate::mul_add::f32x8(x465, x6730, x7002);
+    x7002 = crate::mul_add::f32x8(x464 * x6729, x464, x6729, x7000);
+    x7004 = crate::mul_add::f32x8(x465 * x6730, x465, x6730, x7002);
     x7005 = wide::f32x8::splat(0.90630794f32) * x6729;
-    x7007 = crate::mul_add::f32x8(x464, x6731, x7005);
-    x7009 = crate::mul_add::f32x8(x465, x6732, x7007);
+    x7007 = crate::mul_add::f32x8(x464 * x6731, x464, x6731, x7005);
+    x7009 = crate::mul_add::f32x8(x465 * x6732, x465, x6732, x7007);
     x7010 = wide::f32x8::splat(0.90630794f32) * x6730;
-    x7012 = crate::mul_add::f32x8(x464, x6732, x7010);
-    x7014 = crate::mul_add::f32x8(x465, x6733, x7012);
+    x7012 = crate::mul_add::f32x8(x464 * x6732, x464, x6732, x7010);
+    x7014 = crate::mul_add::f32x8(x465 * x6733, x465, x6733, x7012);
     x7015 = x462 * x6729;
-    x7018 = crate::mul_add::f32x8(-x461, x6730, x7015);
+    x7018 = crate::mul_add::f32x8(-x461 * x6730, -x461, x6730, x7015);
     x7019 = x462 * x6731;
-    x7022 = crate::mul_add::f32x8(-x461, x6732, x7019);
+    x7022 = crate::mul_add::f32x8(-x461 * x6732, -x461, x6732, x7019);
     x7023 = x462 * x6732;
-    x7026 = crate::mul_add::f32x8(-x461, x6733, x7023);
+    x7026 = crate::mul_add::f32x8(-x461 * x6733, -x461, x6733, x7023);
     x7027 = wide::f32x8::splat(0.42261797f32) * x6728;
-    x7030 = crate::mul_add::f32x8(x466, x6729, -x7027);
-    x7032 = crate::mul_add::f32x8(x467, x6730, x7030);
+    x7030 = crate::mul_add::f32x8(x466 * x6729, x466, x6729, -x7027);
+    x7032 = crate::mul_add::f32x8(x467 * x6730, x467, x6730, x7030);
     x7033 = wide::f32x8::splat(0.42261797f32) * x6729;
-    x7036 = crate::mul_add::f32x8(x466, x6731, -x7033);
-    x7038 = crate::mul_add::f32x8(x467, x6732, x7036);
+    x7036 = crate::mul_add::f32x8(x466 * x6731, x466, x6731, -x7033);
+    x7038 = crate::mul_add::f32x8(x467 * x6732, x467, x6732, x7036);
     x7039 = wide::f32x8::splat(0.42261797f32) * x6730;
-    x7042 = crate::mul_add::f32x8(x466, x6732, -x7039);
-    x7044 = crate::mul_add::f32x8(x467, x6733, x7042);
+    x7042 = crate::mul_add::f32x8(x466 * x6732, x466, x6732, -x7039);
+    x7044 = crate::mul_add::f32x8(x467 * x6733, x467, x6733, x7042);
     x7045 = wide::f32x8::splat(0.90630794f32) * x7004;
-    x7047 = crate::mul_add::f32x8(x464, x7009, x7045);
-    x7049 = crate::mul_add::f32x8(x465, x7014, x7047);
+    x7047 = crate::mul_add::f32x8(x464 * x7009, x464, x7009, x7045);
+    x7049 = crate::mul_add::f32x8(x465 * x7014, x465, x7014, x7047);
     x7050 = x462 * x7009;
-    x7053 = crate::mul_add::f32x8(-x461, x7014, x7050);
+    x7053 = crate::mul_add::f32x8(-x461 * x7014, -x461, x7014, x7050);
     x7054 = wide::f32x8::splat(0.42261797f32) * x7004;
-    x7057 = crate::mul_add::f32x8(x466, x7009, -x7054);
-    x7059 = crate::mul_add::f32x8(x467, x7014, x7057);
+    x7057 = crate::mul_add::f32x8(x466 * x7009, x466, x7009, -x7054);
+    x7059 = crate::mul_add::f32x8(x467 * x7014, x467, x7014, x7057);
     x7060 = x462 * x7022;
-    x7063 = crate::mul_add::f32x8(-x461, x7026, x7060);
+    x7063 = crate::mul_add::f32x8(-x461 * x7026, -x461, x7026, x7060);
     x7064 = wide::f32x8::splat(0.42261797f32) * x7018;
-    x7067 = crate::mul_add::f32x8(x466, x7022, -x7064);
-    x7069 = crate::mul_add::f32x8(x467, x7026, x7067);
+    x7067 = crate::mul_add::f32x8(x466 * x7022, x466, x7022, -x7064);
+    x7069 = crate::mul_add::f32x8(x467 * x7026, x467, x7026, x7067);
     x7070 = wide::f32x8::splat(0.42261797f32) * x7032;
-    x7073 = crate::mul_add::f32x8(x466, x7038, -x7070);
-    x7075 = crate::mul_add::f32x8(x467, x7044, x7073);
+    x7073 = crate::mul_add::f32x8(x466 * x7038, x466, x7038, -x7070);
+    x7075 = crate::mul_add::f32x8(x467 * x7044, x467, x7044, x7073);
     x7076 = wide::f32x8::splat(0.07499f32) * x6878;
     x7078 = wide::f32x8::splat(0.07499f32) * x6874;
-    x7081 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x6884, x7078);
-    x7087 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x6893, x7076);
+    x7081 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x6884,
+        -wide::f32x8::splat(0.06435f32),
+        x6884,
+        x7078,
+    );
+    x7087 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x6893,
+        -wide::f32x8::splat(0.06435f32),
+        x6893,
+        x7076,
+    );
     x7091 = wide::f32x8::splat(0.07499f32) * x6884;
-    x7094 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x6899, x7091);
+    x7094 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x6899,
+        -wide::f32x8::splat(0.06435f32),
+        x6899,
+        x7091,
+    );
     x7095 = x6954 + x7076;
     x7096 = x6958 - x7081;
-    x7097 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x6878, x6964);
-    x7098 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x6887, x6970);
+    x7097 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x6878,
+        -wide::f32x8::splat(0.06435f32),
+        x6878,
+        x6964,
+    );
+    x7098 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x6887,
+        wide::f32x8::splat(0.07499f32),
+        x6887,
+        x6970,
+    );
     x7099 = x6975 + x7087;
-    x7101 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x6887, x6984);
-    x7102 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x6893, x6989);
+    x7101 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x6887,
+        -wide::f32x8::splat(0.06435f32),
+        x6887,
+        x6984,
+    );
+    x7102 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x6893,
+        wide::f32x8::splat(0.07499f32),
+        x6893,
+        x6989,
+    );
     x7103 = x6993 - x7094;
-    x7104 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x6893, x6999);
+    x7104 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x6893,
+        -wide::f32x8::splat(0.06435f32),
+        x6893,
+        x6999,
+    );
     x7105 = wide::f32x8::splat(0.07499f32) * x6970;
     x7106 = wide::f32x8::splat(0.07499f32) * x6975;
     x7108 = wide::f32x8::splat(0.07499f32) * x6984;
     x7109 = wide::f32x8::splat(0.07499f32) * x6954;
-    x7112 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x6989, -x7109);
+    x7112 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x6989,
+        wide::f32x8::splat(0.06435f32),
+        x6989,
+        -x7109,
+    );
     x7113 = wide::f32x8::splat(0.07499f32) * x6958;
-    x7116 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x6993, -x7113);
+    x7116 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x6993,
+        wide::f32x8::splat(0.06435f32),
+        x6993,
+        -x7113,
+    );
     x7117 = wide::f32x8::splat(0.07499f32) * x6964;
-    x7120 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x6999, -x7117);
+    x7120 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x6999,
+        wide::f32x8::splat(0.06435f32),
+        x6999,
+        -x7117,
+    );
     x7121 = wide::f32x8::splat(0.06435f32) * x6970;
     x7123 = wide::f32x8::splat(0.06435f32) * x6975;
     x7124 = wide::f32x8::splat(0.06435f32) * x6984;
     x7132 = x6878 * wide::f32x8::splat(0.0056235003f32);
-    x7135 = crate::mul_add::f32x8(-x6893, wide::f32x8::splat(0.0048256065f32), x7132);
+    x7135 = crate::mul_add::f32x8(
+        -x6893 * wide::f32x8::splat(0.0048256065f32),
+        -x6893,
+        wide::f32x8::splat(0.0048256065f32),
+        x7132,
+    );
     x7136 = wide::f32x8::splat(0.07499f32) * x7081;
-    x7139 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x7094, -x7136);
+    x7139 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x7094,
+        wide::f32x8::splat(0.06435f32),
+        x7094,
+        -x7136,
+    );
     x7140 = x6878 * wide::f32x8::splat(0.0048256065f32);
-    x7144 = crate::mul_add::f32x8(x6893, wide::f32x8::splat(0.0041409223f32), -x7140);
-    x7165 = crate::mul_add::f32x8(x6887, wide::f32x8::splat(0.0028117502f32), x7105);
-    x7166 = crate::mul_add::f32x8(x7087, wide::f32x8::splat(0.037495f32), x7106);
-    x7168 = crate::mul_add::f32x8(-x6887, wide::f32x8::splat(0.0024128032f32), x7108);
-    x7169 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x7135, x7112);
-    x7170 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x7139, x7116);
-    x7171 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x7144, x7120);
-    x7172 = crate::mul_add::f32x8(x6887, wide::f32x8::splat(0.0024128032f32), x7121);
-    x7174 = crate::mul_add::f32x8(x7087, wide::f32x8::splat(0.032175f32), x7123);
-    x7175 = crate::mul_add::f32x8(x6887, wide::f32x8::splat(0.0020704612f32), -x7124);
+    x7144 = crate::mul_add::f32x8(
+        x6893 * wide::f32x8::splat(0.0041409223f32),
+        x6893,
+        wide::f32x8::splat(0.0041409223f32),
+        -x7140,
+    );
+    x7165 = crate::mul_add::f32x8(
+        x6887 * wide::f32x8::splat(0.0028117502f32),
+        x6887,
+        wide::f32x8::splat(0.0028117502f32),
+        x7105,
+    );
+    x7166 = crate::mul_add::f32x8(
+        x7087 * wide::f32x8::splat(0.037495f32),
+        x7087,
+        wide::f32x8::splat(0.037495f32),
+        x7106,
+    );
+    x7168 = crate::mul_add::f32x8(
+        -x6887 * wide::f32x8::splat(0.0024128032f32),
+        -x6887,
+        wide::f32x8::splat(0.0024128032f32),
+        x7108,
+    );
+    x7169 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x7135,
+        -wide::f32x8::splat(0.5f32),
+        x7135,
+        x7112,
+    );
+    x7170 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x7139,
+        -wide::f32x8::splat(0.5f32),
+        x7139,
+        x7116,
+    );
+    x7171 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x7144,
+        -wide::f32x8::splat(0.5f32),
+        x7144,
+        x7120,
+    );
+    x7172 = crate::mul_add::f32x8(
+        x6887 * wide::f32x8::splat(0.0024128032f32),
+        x6887,
+        wide::f32x8::splat(0.0024128032f32),
+        x7121,
+    );
+    x7174 = crate::mul_add::f32x8(
+        x7087 * wide::f32x8::splat(0.032175f32),
+        x7087,
+        wide::f32x8::splat(0.032175f32),
+        x7123,
+    );
+    x7175 = crate::mul_add::f32x8(
+        x6887 * wide::f32x8::splat(0.0020704612f32),
+        x6887,
+        wide::f32x8::splat(0.0020704612f32),
+        -x7124,
+    );
     x7177 = x7169 - x7166;
     x7178 = x7168 - x7172;
     x7180 = x7171 + x7174;
-    x7182 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7165, x7049);
+    x7182 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7165,
+        wide::f32x8::splat(2f32),
+        x7165,
+        x7049,
+    );
     x7183 = x7053 + x7177;
     x7184 = x7059 + x7178;
-    x7185 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7170, x7063);
+    x7185 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7170,
+        wide::f32x8::splat(2f32),
+        x7170,
+        x7063,
+    );
     x7186 = x7069 + x7180;
-    x7187 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7175, x7075);
+    x7187 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7175,
+        wide::f32x8::splat(2f32),
+        x7175,
+        x7075,
+    );
     x7188 = wide::f32x8::splat(0.84563f32) + x6874;
     x7189 = wide::f32x8::splat(0.84563f32) + x6887;
     x7190 = wide::f32x8::splat(0.84563f32) + x6899;
@@ -5011,26 +8254,41 @@ fn aba_part_2(
     x7201 = x7186 - wide::f32x8::splat(0.0000019206286f32);
     x7202 = wide::f32x8::splat(0.0044345427f32) + x7187;
     x7203 = wide::f32x8::splat(0.90630794f32) * x6808;
-    x7205 = crate::mul_add::f32x8(x464, x6809, x7203);
-    x7207 = crate::mul_add::f32x8(x465, x6810, x7205);
+    x7205 = crate::mul_add::f32x8(x464 * x6809, x464, x6809, x7203);
+    x7207 = crate::mul_add::f32x8(x465 * x6810, x465, x6810, x7205);
     x7208 = x462 * x6809;
-    x7211 = crate::mul_add::f32x8(-x461, x6810, x7208);
+    x7211 = crate::mul_add::f32x8(-x461 * x6810, -x461, x6810, x7208);
     x7212 = wide::f32x8::splat(0.42261797f32) * x6808;
-    x7215 = crate::mul_add::f32x8(x466, x6809, -x7212);
-    x7217 = crate::mul_add::f32x8(x467, x6810, x7215);
+    x7215 = crate::mul_add::f32x8(x466 * x6809, x466, x6809, -x7212);
+    x7217 = crate::mul_add::f32x8(x467 * x6810, x467, x6810, x7215);
     x7218 = wide::f32x8::splat(0.90630794f32) * x6811;
-    x7220 = crate::mul_add::f32x8(x464, x6812, x7218);
-    x7222 = crate::mul_add::f32x8(x465, x6813, x7220);
+    x7220 = crate::mul_add::f32x8(x464 * x6812, x464, x6812, x7218);
+    x7222 = crate::mul_add::f32x8(x465 * x6813, x465, x6813, x7220);
     x7223 = x462 * x6812;
-    x7226 = crate::mul_add::f32x8(-x461, x6813, x7223);
+    x7226 = crate::mul_add::f32x8(-x461 * x6813, -x461, x6813, x7223);
     x7227 = wide::f32x8::splat(0.42261797f32) * x6811;
-    x7230 = crate::mul_add::f32x8(x466, x6812, -x7227);
-    x7232 = crate::mul_add::f32x8(x467, x6813, x7230);
+    x7230 = crate::mul_add::f32x8(x466 * x6812, x466, x6812, -x7227);
+    x7232 = crate::mul_add::f32x8(x467 * x6813, x467, x6813, x7230);
     x7235 = wide::f32x8::splat(0.07499f32) * x7207;
-    x7239 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x7217, -x7235);
-    x7242 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x7211, x7222);
+    x7239 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x7217,
+        wide::f32x8::splat(0.06435f32),
+        x7217,
+        -x7235,
+    );
+    x7242 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x7211,
+        wide::f32x8::splat(0.07499f32),
+        x7211,
+        x7222,
+    );
     x7243 = x7226 + x7239;
-    x7244 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x7211, x7232);
+    x7244 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x7211,
+        -wide::f32x8::splat(0.06435f32),
+        x7211,
+        x7232,
+    );
     x7245 = x1767 + x7207;
     x7246 = x1770 + x7211;
     x7247 = x1773 + x7217;
@@ -5043,60 +8301,60 @@ fn aba_part_2(
     x7254 = x7192 * x7252;
     x7255 = x7194 * x7252;
     x7256 = x7104 * x7252;
-    x7263 = crate::mul_add::f32x8(-x7192, x7254, x7188);
-    x7264 = crate::mul_add::f32x8(-x7194, x7254, x6878);
-    x7265 = crate::mul_add::f32x8(-x7104, x7254, x6884);
-    x7266 = crate::mul_add::f32x8(-x7194, x7255, x7189);
-    x7267 = crate::mul_add::f32x8(-x7104, x7255, x6893);
-    x7268 = crate::mul_add::f32x8(-x7104, x7256, x7190);
-    x7278 = crate::mul_add::f32x8(-x7199, x7254, x7095);
-    x7279 = crate::mul_add::f32x8(-x7201, x7254, x7191);
-    x7280 = crate::mul_add::f32x8(-x7202, x7254, x7192);
-    x7281 = crate::mul_add::f32x8(-x7199, x7255, x7193);
-    x7282 = crate::mul_add::f32x8(x7201, x7255, x7099);
-    x7284 = crate::mul_add::f32x8(-x7202, x7255, x7194);
-    x7285 = crate::mul_add::f32x8(-x7199, x7256, x7195);
-    x7286 = crate::mul_add::f32x8(-x7201, x7256, x7196);
-    x7287 = crate::mul_add::f32x8(-x7202, x7256, x7104);
+    x7263 = crate::mul_add::f32x8(-x7192 * x7254, -x7192, x7254, x7188);
+    x7264 = crate::mul_add::f32x8(-x7194 * x7254, -x7194, x7254, x6878);
+    x7265 = crate::mul_add::f32x8(-x7104 * x7254, -x7104, x7254, x6884);
+    x7266 = crate::mul_add::f32x8(-x7194 * x7255, -x7194, x7255, x7189);
+    x7267 = crate::mul_add::f32x8(-x7104 * x7255, -x7104, x7255, x6893);
+    x7268 = crate::mul_add::f32x8(-x7104 * x7256, -x7104, x7256, x7190);
+    x7278 = crate::mul_add::f32x8(-x7199 * x7254, -x7199, x7254, x7095);
+    x7279 = crate::mul_add::f32x8(-x7201 * x7254, -x7201, x7254, x7191);
+    x7280 = crate::mul_add::f32x8(-x7202 * x7254, -x7202, x7254, x7192);
+    x7281 = crate::mul_add::f32x8(-x7199 * x7255, -x7199, x7255, x7193);
+    x7282 = crate::mul_add::f32x8(x7201 * x7255, x7201, x7255, x7099);
+    x7284 = crate::mul_add::f32x8(-x7202 * x7255, -x7202, x7255, x7194);
+    x7285 = crate::mul_add::f32x8(-x7199 * x7256, -x7199, x7256, x7195);
+    x7286 = crate::mul_add::f32x8(-x7201 * x7256, -x7201, x7256, x7196);
+    x7287 = crate::mul_add::f32x8(-x7202 * x7256, -x7202, x7256, x7104);
     x7288 = x7199 * x7199;
     x7290 = x7199 * x7201;
     x7292 = x7199 * x7202;
     x7294 = x7201 * x7201;
     x7296 = x7201 * x7202;
     x7298 = x7202 * x7202;
-    x7300 = crate::mul_add::f32x8(-x7252, x7288, x7197);
-    x7301 = crate::mul_add::f32x8(-x7252, x7290, x7198);
-    x7302 = crate::mul_add::f32x8(-x7252, x7292, x7199);
-    x7303 = crate::mul_add::f32x8(-x7252, x7294, x7200);
-    x7304 = crate::mul_add::f32x8(-x7252, x7296, x7201);
-    x7305 = crate::mul_add::f32x8(-x7252, x7298, x7202);
+    x7300 = crate::mul_add::f32x8(-x7252 * x7288, -x7252, x7288, x7197);
+    x7301 = crate::mul_add::f32x8(-x7252 * x7290, -x7252, x7290, x7198);
+    x7302 = crate::mul_add::f32x8(-x7252 * x7292, -x7252, x7292, x7199);
+    x7303 = crate::mul_add::f32x8(-x7252 * x7294, -x7252, x7294, x7200);
+    x7304 = crate::mul_add::f32x8(-x7252 * x7296, -x7252, x7296, x7201);
+    x7305 = crate::mul_add::f32x8(-x7252 * x7298, -x7252, x7298, x7202);
     x7306 = x1698 * x7263;
-    x7309 = crate::mul_add::f32x8(-x1699, x7264, x7306);
+    x7309 = crate::mul_add::f32x8(-x1699 * x7264, -x1699, x7264, x7306);
     x7310 = x1698 * x7264;
-    x7313 = crate::mul_add::f32x8(-x1699, x7266, x7310);
+    x7313 = crate::mul_add::f32x8(-x1699 * x7266, -x1699, x7266, x7310);
     x7314 = x1698 * x7265;
-    x7317 = crate::mul_add::f32x8(-x1699, x7267, x7314);
+    x7317 = crate::mul_add::f32x8(-x1699 * x7267, -x1699, x7267, x7314);
     x7318 = x1701 * x7278;
-    x7321 = crate::mul_add::f32x8(-x1702, x7279, x7318);
+    x7321 = crate::mul_add::f32x8(-x1702 * x7279, -x1702, x7279, x7318);
     x7322 = x1701 * x7281;
-    x7324 = crate::mul_add::f32x8(x1702, x7282, x7322);
+    x7324 = crate::mul_add::f32x8(x1702 * x7282, x1702, x7282, x7322);
     x7325 = x1701 * x7285;
-    x7328 = crate::mul_add::f32x8(-x1702, x7286, x7325);
+    x7328 = crate::mul_add::f32x8(-x1702 * x7286, -x1702, x7286, x7325);
     x7329 = x7309 + x7321;
     x7330 = x7313 + x7324;
     x7331 = x7317 + x7328;
     x7332 = x1698 * x7278;
-    x7335 = crate::mul_add::f32x8(-x1699, x7281, x7332);
+    x7335 = crate::mul_add::f32x8(-x1699 * x7281, -x1699, x7281, x7332);
     x7336 = x1698 * x7279;
-    x7338 = crate::mul_add::f32x8(x1699, x7282, x7336);
+    x7338 = crate::mul_add::f32x8(x1699 * x7282, x1699, x7282, x7336);
     x7339 = x1698 * x7280;
-    x7342 = crate::mul_add::f32x8(-x1699, x7284, x7339);
+    x7342 = crate::mul_add::f32x8(-x1699 * x7284, -x1699, x7284, x7339);
     x7343 = x1701 * x7300;
-    x7346 = crate::mul_add::f32x8(-x1702, x7301, x7343);
+    x7346 = crate::mul_add::f32x8(-x1702 * x7301, -x1702, x7301, x7343);
     x7347 = x1701 * x7301;
-    x7350 = crate::mul_add::f32x8(-x1702, x7303, x7347);
+    x7350 = crate::mul_add::f32x8(-x1702 * x7303, -x1702, x7303, x7347);
     x7351 = x1701 * x7302;
-    x7354 = crate::mul_add::f32x8(-x1702, x7304, x7351);
+    x7354 = crate::mul_add::f32x8(-x1702 * x7304, -x1702, x7304, x7351);
     x7355 = x7335 + x7346;
     x7356 = x7338 + x7350;
     x7357 = x7342 + x7354;
@@ -5107,157 +8365,357 @@ fn aba_part_2(
     x7362 = x7249 + x7356;
     x7363 = x7250 + x7357;
     x7364 = x7252 * x7253;
-    x7371 = crate::mul_add::f32x8(x7192, x7364, x7358);
-    x7372 = crate::mul_add::f32x8(x7194, x7364, x7359);
-    x7373 = crate::mul_add::f32x8(x7104, x7364, x7360);
-    x7374 = crate::mul_add::f32x8(x7199, x7364, x7361);
-    x7375 = crate::mul_add::f32x8(x7201, x7364, x7362);
-    x7376 = crate::mul_add::f32x8(x7202, x7364, x7363);
+    x7371 = crate::mul_add::f32x8(x7192 * x7364, x7192, x7364, x7358);
+    x7372 = crate::mul_add::f32x8(x7194 * x7364, x7194, x7364, x7359);
+    x7373 = crate::mul_add::f32x8(x7104 * x7364, x7104, x7364, x7360);
+    x7374 = crate::mul_add::f32x8(x7199 * x7364, x7199, x7364, x7361);
+    x7375 = crate::mul_add::f32x8(x7201 * x7364, x7201, x7364, x7362);
+    x7376 = crate::mul_add::f32x8(x7202 * x7364, x7202, x7364, x7363);
     x7377 = x410 * x7263;
-    x7380 = crate::mul_add::f32x8(-x411, x7264, x7377);
-    x7383 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x7265, x7380);
+    x7380 = crate::mul_add::f32x8(-x411 * x7264, -x411, x7264, x7377);
+    x7383 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x7265,
+        -wide::f32x8::splat(0.17364825f32),
+        x7265,
+        x7380,
+    );
     x7384 = x410 * x7264;
-    x7387 = crate::mul_add::f32x8(-x411, x7266, x7384);
-    x7390 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x7267, x7387);
+    x7387 = crate::mul_add::f32x8(-x411 * x7266, -x411, x7266, x7384);
+    x7390 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x7267,
+        -wide::f32x8::splat(0.17364825f32),
+        x7267,
+        x7387,
+    );
     x7391 = x410 * x7265;
-    x7394 = crate::mul_add::f32x8(-x411, x7267, x7391);
-    x7397 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x7268, x7394);
+    x7394 = crate::mul_add::f32x8(-x411 * x7267, -x411, x7267, x7391);
+    x7397 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x7268,
+        -wide::f32x8::splat(0.17364825f32),
+        x7268,
+        x7394,
+    );
     x7398 = x407 * x7263;
-    x7400 = crate::mul_add::f32x8(x408, x7264, x7398);
+    x7400 = crate::mul_add::f32x8(x408 * x7264, x408, x7264, x7398);
     x7401 = x407 * x7264;
-    x7403 = crate::mul_add::f32x8(x408, x7266, x7401);
+    x7403 = crate::mul_add::f32x8(x408 * x7266, x408, x7266, x7401);
     x7404 = x407 * x7265;
-    x7406 = crate::mul_add::f32x8(x408, x7267, x7404);
+    x7406 = crate::mul_add::f32x8(x408 * x7267, x408, x7267, x7404);
     x7407 = x413 * x7263;
-    x7410 = crate::mul_add::f32x8(-x414, x7264, x7407);
-    x7412 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7265, x7410);
+    x7410 = crate::mul_add::f32x8(-x414 * x7264, -x414, x7264, x7407);
+    x7412 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7265,
+        wide::f32x8::splat(0.9848077f32),
+        x7265,
+        x7410,
+    );
     x7413 = x413 * x7264;
-    x7416 = crate::mul_add::f32x8(-x414, x7266, x7413);
-    x7418 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7267, x7416);
+    x7416 = crate::mul_add::f32x8(-x414 * x7266, -x414, x7266, x7413);
+    x7418 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7267,
+        wide::f32x8::splat(0.9848077f32),
+        x7267,
+        x7416,
+    );
     x7419 = x413 * x7265;
-    x7422 = crate::mul_add::f32x8(-x414, x7267, x7419);
-    x7424 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7268, x7422);
+    x7422 = crate::mul_add::f32x8(-x414 * x7267, -x414, x7267, x7419);
+    x7424 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7268,
+        wide::f32x8::splat(0.9848077f32),
+        x7268,
+        x7422,
+    );
     x7425 = x410 * x7383;
-    x7428 = crate::mul_add::f32x8(-x411, x7390, x7425);
-    x7431 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x7397, x7428);
+    x7428 = crate::mul_add::f32x8(-x411 * x7390, -x411, x7390, x7425);
+    x7431 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x7397,
+        -wide::f32x8::splat(0.17364825f32),
+        x7397,
+        x7428,
+    );
     x7432 = x407 * x7383;
-    x7434 = crate::mul_add::f32x8(x408, x7390, x7432);
+    x7434 = crate::mul_add::f32x8(x408 * x7390, x408, x7390, x7432);
     x7435 = x413 * x7383;
-    x7438 = crate::mul_add::f32x8(-x414, x7390, x7435);
-    x7440 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7397, x7438);
+    x7438 = crate::mul_add::f32x8(-x414 * x7390, -x414, x7390, x7435);
+    x7440 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7397,
+        wide::f32x8::splat(0.9848077f32),
+        x7397,
+        x7438,
+    );
     x7441 = x407 * x7400;
-    x7443 = crate::mul_add::f32x8(x408, x7403, x7441);
+    x7443 = crate::mul_add::f32x8(x408 * x7403, x408, x7403, x7441);
     x7444 = x413 * x7400;
-    x7447 = crate::mul_add::f32x8(-x414, x7403, x7444);
-    x7449 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7406, x7447);
+    x7447 = crate::mul_add::f32x8(-x414 * x7403, -x414, x7403, x7444);
+    x7449 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7406,
+        wide::f32x8::splat(0.9848077f32),
+        x7406,
+        x7447,
+    );
     x7450 = x413 * x7412;
-    x7453 = crate::mul_add::f32x8(-x414, x7418, x7450);
-    x7455 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7424, x7453);
+    x7453 = crate::mul_add::f32x8(-x414 * x7418, -x414, x7418, x7450);
+    x7455 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7424,
+        wide::f32x8::splat(0.9848077f32),
+        x7424,
+        x7453,
+    );
     x7456 = x410 * x7278;
-    x7459 = crate::mul_add::f32x8(-x411, x7281, x7456);
-    x7462 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x7285, x7459);
+    x7459 = crate::mul_add::f32x8(-x411 * x7281, -x411, x7281, x7456);
+    x7462 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x7285,
+        -wide::f32x8::splat(0.17364825f32),
+        x7285,
+        x7459,
+    );
     x7463 = x410 * x7279;
-    x7465 = crate::mul_add::f32x8(x411, x7282, x7463);
-    x7468 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x7286, x7465);
+    x7465 = crate::mul_add::f32x8(x411 * x7282, x411, x7282, x7463);
+    x7468 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x7286,
+        -wide::f32x8::splat(0.17364825f32),
+        x7286,
+        x7465,
+    );
     x7469 = x410 * x7280;
-    x7472 = crate::mul_add::f32x8(-x411, x7284, x7469);
-    x7475 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x7287, x7472);
+    x7472 = crate::mul_add::f32x8(-x411 * x7284, -x411, x7284, x7469);
+    x7475 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x7287,
+        -wide::f32x8::splat(0.17364825f32),
+        x7287,
+        x7472,
+    );
     x7476 = x407 * x7278;
-    x7478 = crate::mul_add::f32x8(x408, x7281, x7476);
+    x7478 = crate::mul_add::f32x8(x408 * x7281, x408, x7281, x7476);
     x7479 = x407 * x7279;
-    x7482 = crate::mul_add::f32x8(-x408, x7282, x7479);
+    x7482 = crate::mul_add::f32x8(-x408 * x7282, -x408, x7282, x7479);
     x7483 = x407 * x7280;
-    x7485 = crate::mul_add::f32x8(x408, x7284, x7483);
+    x7485 = crate::mul_add::f32x8(x408 * x7284, x408, x7284, x7483);
     x7486 = x413 * x7278;
-    x7489 = crate::mul_add::f32x8(-x414, x7281, x7486);
-    x7491 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7285, x7489);
+    x7489 = crate::mul_add::f32x8(-x414 * x7281, -x414, x7281, x7486);
+    x7491 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7285,
+        wide::f32x8::splat(0.9848077f32),
+        x7285,
+        x7489,
+    );
     x7492 = x413 * x7279;
-    x7494 = crate::mul_add::f32x8(x414, x7282, x7492);
-    x7496 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7286, x7494);
+    x7494 = crate::mul_add::f32x8(x414 * x7282, x414, x7282, x7492);
+    x7496 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7286,
+        wide::f32x8::splat(0.9848077f32),
+        x7286,
+        x7494,
+    );
     x7497 = x413 * x7280;
-    x7500 = crate::mul_add::f32x8(-x414, x7284, x7497);
-    x7502 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7287, x7500);
+    x7500 = crate::mul_add::f32x8(-x414 * x7284, -x414, x7284, x7497);
+    x7502 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7287,
+        wide::f32x8::splat(0.9848077f32),
+        x7287,
+        x7500,
+    );
     x7503 = x410 * x7462;
-    x7506 = crate::mul_add::f32x8(-x411, x7468, x7503);
-    x7509 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x7475, x7506);
+    x7506 = crate::mul_add::f32x8(-x411 * x7468, -x411, x7468, x7503);
+    x7509 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x7475,
+        -wide::f32x8::splat(0.17364825f32),
+        x7475,
+        x7506,
+    );
     x7510 = x407 * x7462;
-    x7512 = crate::mul_add::f32x8(x408, x7468, x7510);
+    x7512 = crate::mul_add::f32x8(x408 * x7468, x408, x7468, x7510);
     x7513 = x413 * x7462;
-    x7516 = crate::mul_add::f32x8(-x414, x7468, x7513);
-    x7518 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7475, x7516);
+    x7516 = crate::mul_add::f32x8(-x414 * x7468, -x414, x7468, x7513);
+    x7518 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7475,
+        wide::f32x8::splat(0.9848077f32),
+        x7475,
+        x7516,
+    );
     x7519 = x410 * x7478;
-    x7522 = crate::mul_add::f32x8(-x411, x7482, x7519);
-    x7525 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x7485, x7522);
+    x7522 = crate::mul_add::f32x8(-x411 * x7482, -x411, x7482, x7519);
+    x7525 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x7485,
+        -wide::f32x8::splat(0.17364825f32),
+        x7485,
+        x7522,
+    );
     x7526 = x407 * x7478;
-    x7528 = crate::mul_add::f32x8(x408, x7482, x7526);
+    x7528 = crate::mul_add::f32x8(x408 * x7482, x408, x7482, x7526);
     x7529 = x413 * x7478;
-    x7532 = crate::mul_add::f32x8(-x414, x7482, x7529);
-    x7534 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7485, x7532);
+    x7532 = crate::mul_add::f32x8(-x414 * x7482, -x414, x7482, x7529);
+    x7534 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7485,
+        wide::f32x8::splat(0.9848077f32),
+        x7485,
+        x7532,
+    );
     x7535 = x410 * x7491;
-    x7538 = crate::mul_add::f32x8(-x411, x7496, x7535);
-    x7541 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x7502, x7538);
+    x7538 = crate::mul_add::f32x8(-x411 * x7496, -x411, x7496, x7535);
+    x7541 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x7502,
+        -wide::f32x8::splat(0.17364825f32),
+        x7502,
+        x7538,
+    );
     x7542 = x407 * x7491;
-    x7544 = crate::mul_add::f32x8(x408, x7496, x7542);
+    x7544 = crate::mul_add::f32x8(x408 * x7496, x408, x7496, x7542);
     x7545 = x413 * x7491;
-    x7548 = crate::mul_add::f32x8(-x414, x7496, x7545);
-    x7550 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7502, x7548);
+    x7548 = crate::mul_add::f32x8(-x414 * x7496, -x414, x7496, x7545);
+    x7550 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7502,
+        wide::f32x8::splat(0.9848077f32),
+        x7502,
+        x7548,
+    );
     x7551 = x410 * x7300;
-    x7554 = crate::mul_add::f32x8(-x411, x7301, x7551);
-    x7557 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x7302, x7554);
+    x7554 = crate::mul_add::f32x8(-x411 * x7301, -x411, x7301, x7551);
+    x7557 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x7302,
+        -wide::f32x8::splat(0.17364825f32),
+        x7302,
+        x7554,
+    );
     x7558 = x410 * x7301;
-    x7561 = crate::mul_add::f32x8(-x411, x7303, x7558);
-    x7564 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x7304, x7561);
+    x7561 = crate::mul_add::f32x8(-x411 * x7303, -x411, x7303, x7558);
+    x7564 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x7304,
+        -wide::f32x8::splat(0.17364825f32),
+        x7304,
+        x7561,
+    );
     x7565 = x410 * x7302;
-    x7568 = crate::mul_add::f32x8(-x411, x7304, x7565);
-    x7571 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x7305, x7568);
+    x7568 = crate::mul_add::f32x8(-x411 * x7304, -x411, x7304, x7565);
+    x7571 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x7305,
+        -wide::f32x8::splat(0.17364825f32),
+        x7305,
+        x7568,
+    );
     x7572 = x407 * x7300;
-    x7574 = crate::mul_add::f32x8(x408, x7301, x7572);
+    x7574 = crate::mul_add::f32x8(x408 * x7301, x408, x7301, x7572);
     x7575 = x407 * x7301;
-    x7577 = crate::mul_add::f32x8(x408, x7303, x7575);
+    x7577 = crate::mul_add::f32x8(x408 * x7303, x408, x7303, x7575);
     x7578 = x407 * x7302;
-    x7580 = crate::mul_add::f32x8(x408, x7304, x7578);
+    x7580 = crate::mul_add::f32x8(x408 * x7304, x408, x7304, x7578);
     x7581 = x413 * x7300;
-    x7584 = crate::mul_add::f32x8(-x414, x7301, x7581);
-    x7586 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7302, x7584);
+    x7584 = crate::mul_add::f32x8(-x414 * x7301, -x414, x7301, x7581);
+    x7586 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7302,
+        wide::f32x8::splat(0.9848077f32),
+        x7302,
+        x7584,
+    );
     x7587 = x413 * x7301;
-    x7590 = crate::mul_add::f32x8(-x414, x7303, x7587);
-    x7592 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7304, x7590);
+    x7590 = crate::mul_add::f32x8(-x414 * x7303, -x414, x7303, x7587);
+    x7592 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7304,
+        wide::f32x8::splat(0.9848077f32),
+        x7304,
+        x7590,
+    );
     x7593 = x413 * x7302;
-    x7596 = crate::mul_add::f32x8(-x414, x7304, x7593);
-    x7598 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7305, x7596);
+    x7596 = crate::mul_add::f32x8(-x414 * x7304, -x414, x7304, x7593);
+    x7598 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7305,
+        wide::f32x8::splat(0.9848077f32),
+        x7305,
+        x7596,
+    );
     x7599 = x410 * x7557;
-    x7602 = crate::mul_add::f32x8(-x411, x7564, x7599);
-    x7605 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x7571, x7602);
+    x7602 = crate::mul_add::f32x8(-x411 * x7564, -x411, x7564, x7599);
+    x7605 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x7571,
+        -wide::f32x8::splat(0.17364825f32),
+        x7571,
+        x7602,
+    );
     x7606 = x407 * x7557;
-    x7608 = crate::mul_add::f32x8(x408, x7564, x7606);
+    x7608 = crate::mul_add::f32x8(x408 * x7564, x408, x7564, x7606);
     x7609 = x413 * x7557;
-    x7612 = crate::mul_add::f32x8(-x414, x7564, x7609);
-    x7614 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7571, x7612);
+    x7612 = crate::mul_add::f32x8(-x414 * x7564, -x414, x7564, x7609);
+    x7614 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7571,
+        wide::f32x8::splat(0.9848077f32),
+        x7571,
+        x7612,
+    );
     x7615 = x407 * x7574;
-    x7617 = crate::mul_add::f32x8(x408, x7577, x7615);
+    x7617 = crate::mul_add::f32x8(x408 * x7577, x408, x7577, x7615);
     x7618 = x413 * x7574;
-    x7621 = crate::mul_add::f32x8(-x414, x7577, x7618);
-    x7623 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7580, x7621);
+    x7621 = crate::mul_add::f32x8(-x414 * x7577, -x414, x7577, x7618);
+    x7623 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7580,
+        wide::f32x8::splat(0.9848077f32),
+        x7580,
+        x7621,
+    );
     x7624 = x413 * x7586;
-    x7627 = crate::mul_add::f32x8(-x414, x7592, x7624);
-    x7629 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7598, x7627);
+    x7627 = crate::mul_add::f32x8(-x414 * x7592, -x414, x7592, x7624);
+    x7629 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7598,
+        wide::f32x8::splat(0.9848077f32),
+        x7598,
+        x7627,
+    );
     x7630 = wide::f32x8::splat(0.05735f32) * x7434;
     x7632 = wide::f32x8::splat(0.082f32) * x7440;
     x7634 = x7630 + x7632;
     x7636 = wide::f32x8::splat(0.05735f32) * x7431;
-    x7639 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00565f32), x7440, x7636);
+    x7639 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00565f32) * x7440,
+        -wide::f32x8::splat(0.00565f32),
+        x7440,
+        x7636,
+    );
     x7640 = wide::f32x8::splat(0.082f32) * x7431;
-    x7642 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x7434, x7640);
+    x7642 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x7434,
+        wide::f32x8::splat(0.00565f32),
+        x7434,
+        x7640,
+    );
     x7643 = wide::f32x8::splat(0.05735f32) * x7443;
-    x7647 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x7449, x7643);
-    x7651 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00565f32), x7449, x7630);
+    x7647 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x7449,
+        wide::f32x8::splat(0.082f32),
+        x7449,
+        x7643,
+    );
+    x7651 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00565f32) * x7449,
+        -wide::f32x8::splat(0.00565f32),
+        x7449,
+        x7630,
+    );
     x7652 = wide::f32x8::splat(0.082f32) * x7434;
-    x7654 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x7443, x7652);
+    x7654 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x7443,
+        wide::f32x8::splat(0.00565f32),
+        x7443,
+        x7652,
+    );
     x7655 = wide::f32x8::splat(0.05735f32) * x7449;
-    x7659 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x7455, x7655);
+    x7659 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x7455,
+        wide::f32x8::splat(0.082f32),
+        x7455,
+        x7655,
+    );
     x7661 = wide::f32x8::splat(0.05735f32) * x7440;
-    x7664 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00565f32), x7455, x7661);
-    x7665 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x7449, x7632);
+    x7664 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00565f32) * x7455,
+        -wide::f32x8::splat(0.00565f32),
+        x7455,
+        x7661,
+    );
+    x7665 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x7449,
+        wide::f32x8::splat(0.00565f32),
+        x7449,
+        x7632,
+    );
     x7666 = x7509 + x7634;
     x7667 = x7512 - x7639;
     x7668 = x7518 - x7642;
@@ -5268,59 +8726,209 @@ fn aba_part_2(
     x7673 = x7544 - x7664;
     x7674 = x7550 - x7665;
     x7675 = wide::f32x8::splat(0.05735f32) * x7525;
-    x7677 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x7541, x7675);
+    x7677 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x7541,
+        wide::f32x8::splat(0.082f32),
+        x7541,
+        x7675,
+    );
     x7678 = wide::f32x8::splat(0.05735f32) * x7528;
-    x7680 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x7544, x7678);
+    x7680 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x7544,
+        wide::f32x8::splat(0.082f32),
+        x7544,
+        x7678,
+    );
     x7681 = wide::f32x8::splat(0.05735f32) * x7534;
-    x7683 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x7550, x7681);
+    x7683 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x7550,
+        wide::f32x8::splat(0.082f32),
+        x7550,
+        x7681,
+    );
     x7684 = wide::f32x8::splat(0.05735f32) * x7509;
-    x7687 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x7541, -x7684);
+    x7687 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x7541,
+        wide::f32x8::splat(0.00565f32),
+        x7541,
+        -x7684,
+    );
     x7688 = wide::f32x8::splat(0.05735f32) * x7512;
-    x7691 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x7544, -x7688);
+    x7691 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x7544,
+        wide::f32x8::splat(0.00565f32),
+        x7544,
+        -x7688,
+    );
     x7692 = wide::f32x8::splat(0.05735f32) * x7518;
-    x7695 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x7550, -x7692);
+    x7695 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x7550,
+        wide::f32x8::splat(0.00565f32),
+        x7550,
+        -x7692,
+    );
     x7696 = wide::f32x8::splat(0.082f32) * x7509;
-    x7700 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x7525, x7696);
+    x7700 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x7525,
+        wide::f32x8::splat(0.00565f32),
+        x7525,
+        x7696,
+    );
     x7702 = wide::f32x8::splat(0.082f32) * x7512;
-    x7706 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x7528, x7702);
+    x7706 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x7528,
+        wide::f32x8::splat(0.00565f32),
+        x7528,
+        x7702,
+    );
     x7708 = wide::f32x8::splat(0.082f32) * x7518;
-    x7712 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x7534, x7708);
+    x7712 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x7534,
+        wide::f32x8::splat(0.00565f32),
+        x7534,
+        x7708,
+    );
     x7714 = wide::f32x8::splat(0.05735f32) * x7647;
-    x7718 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x7659, x7714);
+    x7718 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x7659,
+        wide::f32x8::splat(0.082f32),
+        x7659,
+        x7714,
+    );
     x7720 = wide::f32x8::splat(0.05735f32) * x7651;
-    x7722 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x7664, x7720);
+    x7722 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x7664,
+        wide::f32x8::splat(0.082f32),
+        x7664,
+        x7720,
+    );
     x7723 = wide::f32x8::splat(0.05735f32) * x7654;
-    x7725 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x7665, x7723);
+    x7725 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x7665,
+        wide::f32x8::splat(0.082f32),
+        x7665,
+        x7723,
+    );
     x7726 = wide::f32x8::splat(0.05735f32) * x7634;
-    x7729 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00565f32), x7659, x7726);
+    x7729 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00565f32) * x7659,
+        -wide::f32x8::splat(0.00565f32),
+        x7659,
+        x7726,
+    );
     x7730 = wide::f32x8::splat(0.05735f32) * x7639;
-    x7733 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x7664, -x7730);
+    x7733 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x7664,
+        wide::f32x8::splat(0.00565f32),
+        x7664,
+        -x7730,
+    );
     x7734 = wide::f32x8::splat(0.05735f32) * x7642;
-    x7737 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x7665, -x7734);
+    x7737 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x7665,
+        wide::f32x8::splat(0.00565f32),
+        x7665,
+        -x7734,
+    );
     x7738 = wide::f32x8::splat(0.082f32) * x7634;
-    x7740 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x7647, x7738);
+    x7740 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x7647,
+        wide::f32x8::splat(0.00565f32),
+        x7647,
+        x7738,
+    );
     x7741 = wide::f32x8::splat(0.082f32) * x7639;
-    x7745 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x7651, x7741);
+    x7745 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x7651,
+        wide::f32x8::splat(0.00565f32),
+        x7651,
+        x7741,
+    );
     x7747 = wide::f32x8::splat(0.082f32) * x7642;
-    x7751 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x7654, x7747);
-    x7765 = crate::mul_add::f32x8(wide::f32x8::splat(0.5f32), x7718, x7677);
-    x7766 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x7722, x7680);
-    x7767 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x7725, x7683);
-    x7768 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x7729, x7687);
-    x7769 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x7733, x7691);
-    x7770 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x7737, x7695);
-    x7771 = crate::mul_add::f32x8(wide::f32x8::splat(0.5f32), x7740, x7700);
-    x7773 = crate::mul_add::f32x8(wide::f32x8::splat(0.5f32), x7745, -x7706);
-    x7774 = crate::mul_add::f32x8(wide::f32x8::splat(0.5f32), x7751, -x7712);
+    x7751 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x7654,
+        wide::f32x8::splat(0.00565f32),
+        x7654,
+        x7747,
+    );
+    x7765 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.5f32) * x7718,
+        wide::f32x8::splat(0.5f32),
+        x7718,
+        x7677,
+    );
+    x7766 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x7722,
+        -wide::f32x8::splat(0.5f32),
+        x7722,
+        x7680,
+    );
+    x7767 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x7725,
+        -wide::f32x8::splat(0.5f32),
+        x7725,
+        x7683,
+    );
+    x7768 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x7729,
+        -wide::f32x8::splat(0.5f32),
+        x7729,
+        x7687,
+    );
+    x7769 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x7733,
+        -wide::f32x8::splat(0.5f32),
+        x7733,
+        x7691,
+    );
+    x7770 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x7737,
+        -wide::f32x8::splat(0.5f32),
+        x7737,
+        x7695,
+    );
+    x7771 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.5f32) * x7740,
+        wide::f32x8::splat(0.5f32),
+        x7740,
+        x7700,
+    );
+    x7773 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.5f32) * x7745,
+        wide::f32x8::splat(0.5f32),
+        x7745,
+        -x7706,
+    );
+    x7774 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.5f32) * x7751,
+        wide::f32x8::splat(0.5f32),
+        x7751,
+        -x7712,
+    );
     x7776 = x7766 + x7768;
     x7777 = x7767 - x7771;
     x7779 = x7770 + x7773;
-    x7781 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7765, x7605);
+    x7781 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7765,
+        wide::f32x8::splat(2f32),
+        x7765,
+        x7605,
+    );
     x7782 = x7608 + x7776;
     x7783 = x7614 + x7777;
-    x7784 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7769, x7617);
+    x7784 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7769,
+        wide::f32x8::splat(2f32),
+        x7769,
+        x7617,
+    );
     x7785 = x7623 + x7779;
-    x7786 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7774, x7629);
+    x7786 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7774,
+        wide::f32x8::splat(2f32),
+        x7774,
+        x7629,
+    );
     x7787 = x5805 + x7431;
     x7788 = x5806 + x7434;
     x7789 = x5807 + x7440;
@@ -5343,27 +8951,62 @@ fn aba_part_2(
     x7806 = x5824 + x7785;
     x7807 = x5825 + x7786;
     x7808 = x410 * x7371;
-    x7811 = crate::mul_add::f32x8(-x411, x7372, x7808);
-    x7814 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x7373, x7811);
+    x7811 = crate::mul_add::f32x8(-x411 * x7372, -x411, x7372, x7808);
+    x7814 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x7373,
+        -wide::f32x8::splat(0.17364825f32),
+        x7373,
+        x7811,
+    );
     x7815 = x407 * x7371;
-    x7817 = crate::mul_add::f32x8(x408, x7372, x7815);
+    x7817 = crate::mul_add::f32x8(x408 * x7372, x408, x7372, x7815);
     x7818 = x413 * x7371;
-    x7821 = crate::mul_add::f32x8(-x414, x7372, x7818);
-    x7823 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7373, x7821);
+    x7821 = crate::mul_add::f32x8(-x414 * x7372, -x414, x7372, x7818);
+    x7823 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7373,
+        wide::f32x8::splat(0.9848077f32),
+        x7373,
+        x7821,
+    );
     x7824 = x410 * x7374;
-    x7827 = crate::mul_add::f32x8(-x411, x7375, x7824);
-    x7830 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x7376, x7827);
+    x7827 = crate::mul_add::f32x8(-x411 * x7375, -x411, x7375, x7824);
+    x7830 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x7376,
+        -wide::f32x8::splat(0.17364825f32),
+        x7376,
+        x7827,
+    );
     x7831 = x407 * x7374;
-    x7833 = crate::mul_add::f32x8(x408, x7375, x7831);
+    x7833 = crate::mul_add::f32x8(x408 * x7375, x408, x7375, x7831);
     x7834 = x413 * x7374;
-    x7837 = crate::mul_add::f32x8(-x414, x7375, x7834);
-    x7839 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x7376, x7837);
+    x7837 = crate::mul_add::f32x8(-x414 * x7375, -x414, x7375, x7834);
+    x7839 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x7376,
+        wide::f32x8::splat(0.9848077f32),
+        x7376,
+        x7837,
+    );
     x7840 = wide::f32x8::splat(0.082f32) * x7823;
-    x7843 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x7817, x7840);
+    x7843 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x7817,
+        wide::f32x8::splat(0.05735f32),
+        x7817,
+        x7840,
+    );
     x7844 = wide::f32x8::splat(0.05735f32) * x7814;
-    x7848 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x7823, -x7844);
+    x7848 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x7823,
+        wide::f32x8::splat(0.00565f32),
+        x7823,
+        -x7844,
+    );
     x7849 = wide::f32x8::splat(0.00565f32) * x7817;
-    x7852 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x7814, x7849);
+    x7852 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x7814,
+        wide::f32x8::splat(0.082f32),
+        x7814,
+        x7849,
+    );
     x7854 = x7830 + x7843;
     x7855 = x7833 + x7848;
     x7856 = x7839 - x7852;
@@ -5375,26 +9018,71 @@ fn aba_part_2(
     x7862 = x5860 + x7856;
     x7863 = tau[10] - x1659;
     x7864 = x1592 * wide::f32x8::splat(0.28043136f32);
-    x7868 = crate::mul_add::f32x8(x1594, wide::f32x8::splat(0.00091654836f32), x7864);
+    x7868 = crate::mul_add::f32x8(
+        x1594 * wide::f32x8::splat(0.00091654836f32),
+        x1594,
+        wide::f32x8::splat(0.00091654836f32),
+        x7864,
+    );
     x7870 = x1592 * wide::f32x8::splat(0.00091654836f32);
-    x7872 = crate::mul_add::f32x8(x1594, wide::f32x8::splat(0.27933437f32), x7870);
+    x7872 = crate::mul_add::f32x8(
+        x1594 * wide::f32x8::splat(0.27933437f32),
+        x1594,
+        wide::f32x8::splat(0.27933437f32),
+        x7870,
+    );
     x7873 = x1595 * wide::f32x8::splat(0.0036034775f32);
-    x7876 = crate::mul_add::f32x8(wide::f32x8::splat(0.0063559543f32), x1597, -x7873);
+    x7876 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x1597,
+        wide::f32x8::splat(0.0063559543f32),
+        x1597,
+        -x7873,
+    );
     x7877 = x1592 * wide::f32x8::splat(0.0034970753f32);
-    x7880 = crate::mul_add::f32x8(-x1594, wide::f32x8::splat(0.006168278f32), x7877);
+    x7880 = crate::mul_add::f32x8(
+        -x1594 * wide::f32x8::splat(0.006168278f32),
+        -x1594,
+        wide::f32x8::splat(0.006168278f32),
+        x7877,
+    );
     x7881 = wide::f32x8::splat(0.00012582098f32) * x1595;
-    x7884 = crate::mul_add::f32x8(wide::f32x8::splat(0.00008152147f32), x1597, -x7881);
+    x7884 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00008152147f32) * x1597,
+        wide::f32x8::splat(0.00008152147f32),
+        x1597,
+        -x7881,
+    );
     x7885 = wide::f32x8::splat(0.00008152147f32) * x1595;
-    x7888 = crate::mul_add::f32x8(wide::f32x8::splat(0.0007291053f32), x1597, -x7885);
+    x7888 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0007291053f32) * x1597,
+        wide::f32x8::splat(0.0007291053f32),
+        x1597,
+        -x7885,
+    );
     x7889 = x1633 - x7868;
     x7890 = x1636 + x7876;
     x7891 = x1639 + x7872;
     x7892 = x1658 + x7884;
     x7893 = x1659 + x7880;
     x7894 = x1660 + x7888;
-    x7901 = crate::mul_add::f32x8(-wide::f32x8::splat(0.14420311f32), x7863, x7889);
-    x7902 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25435108f32), x7863, x7891);
-    x7903 = crate::mul_add::f32x8(wide::f32x8::splat(0.029527642f32), x7863, x7893);
+    x7901 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.14420311f32) * x7863,
+        -wide::f32x8::splat(0.14420311f32),
+        x7863,
+        x7889,
+    );
+    x7902 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25435108f32) * x7863,
+        -wide::f32x8::splat(0.25435108f32),
+        x7863,
+        x7891,
+    );
+    x7903 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.029527642f32) * x7863,
+        wide::f32x8::splat(0.029527642f32),
+        x7863,
+        x7893,
+    );
     [
         x6019,
         x6023,
@@ -6167,49 +9855,126 @@ fn aba_part_3(
     x7905 = x373 * wide::f32x8::splat(0.00091654836f32);
     x7907 = x7904 - x7905;
     x7908 = x374 * wide::f32x8::splat(0.00091654836f32);
-    x7911 = crate::mul_add::f32x8(x373, wide::f32x8::splat(0.27933437f32), -x7908);
-    x7914 = crate::mul_add::f32x8(x373, wide::f32x8::splat(0.28043136f32), x7908);
-    x7917 = crate::mul_add::f32x8(x374, wide::f32x8::splat(0.27933437f32), x7905);
+    x7911 = crate::mul_add::f32x8(
+        x373 * wide::f32x8::splat(0.27933437f32),
+        x373,
+        wide::f32x8::splat(0.27933437f32),
+        -x7908,
+    );
+    x7914 = crate::mul_add::f32x8(
+        x373 * wide::f32x8::splat(0.28043136f32),
+        x373,
+        wide::f32x8::splat(0.28043136f32),
+        x7908,
+    );
+    x7917 = crate::mul_add::f32x8(
+        x374 * wide::f32x8::splat(0.27933437f32),
+        x374,
+        wide::f32x8::splat(0.27933437f32),
+        x7905,
+    );
     x7918 = x374 * x7907;
-    x7920 = crate::mul_add::f32x8(x373, x7911, x7918);
+    x7920 = crate::mul_add::f32x8(x373 * x7911, x373, x7911, x7918);
     x7921 = x373 * x7907;
-    x7924 = crate::mul_add::f32x8(x374, x7911, -x7921);
+    x7924 = crate::mul_add::f32x8(x374 * x7911, x374, x7911, -x7921);
     x7925 = x373 * x7914;
-    x7927 = crate::mul_add::f32x8(x374, x7917, x7925);
+    x7927 = crate::mul_add::f32x8(x374 * x7917, x374, x7917, x7925);
     x7928 = x374 * wide::f32x8::splat(0.0034970753f32);
-    x7932 = crate::mul_add::f32x8(x373, wide::f32x8::splat(0.006168278f32), x7928);
+    x7932 = crate::mul_add::f32x8(
+        x373 * wide::f32x8::splat(0.006168278f32),
+        x373,
+        wide::f32x8::splat(0.006168278f32),
+        x7928,
+    );
     x7934 = x373 * wide::f32x8::splat(0.0034970753f32);
-    x7937 = crate::mul_add::f32x8(-x374, wide::f32x8::splat(0.006168278f32), x7934);
+    x7937 = crate::mul_add::f32x8(
+        -x374 * wide::f32x8::splat(0.006168278f32),
+        -x374,
+        wide::f32x8::splat(0.006168278f32),
+        x7934,
+    );
     x7938 = x374 * wide::f32x8::splat(0.0036034775f32);
-    x7940 = crate::mul_add::f32x8(x373, wide::f32x8::splat(0.0063559543f32), x7938);
+    x7940 = crate::mul_add::f32x8(
+        x373 * wide::f32x8::splat(0.0063559543f32),
+        x373,
+        wide::f32x8::splat(0.0063559543f32),
+        x7938,
+    );
     x7941 = x373 * wide::f32x8::splat(0.0036034775f32);
-    x7944 = crate::mul_add::f32x8(x374, wide::f32x8::splat(0.0063559543f32), -x7941);
+    x7944 = crate::mul_add::f32x8(
+        x374 * wide::f32x8::splat(0.0063559543f32),
+        x374,
+        wide::f32x8::splat(0.0063559543f32),
+        -x7941,
+    );
     x7945 = x374 * wide::f32x8::splat(0.00012582098f32);
     x7946 = x373 * wide::f32x8::splat(0.00008152147f32);
     x7947 = x7945 + x7946;
     x7948 = x374 * wide::f32x8::splat(0.00008152147f32);
-    x7950 = crate::mul_add::f32x8(x373, wide::f32x8::splat(0.0007291053f32), x7948);
-    x7953 = crate::mul_add::f32x8(-x373, wide::f32x8::splat(0.00012582098f32), x7948);
-    x7956 = crate::mul_add::f32x8(x374, wide::f32x8::splat(0.0007291053f32), -x7946);
+    x7950 = crate::mul_add::f32x8(
+        x373 * wide::f32x8::splat(0.0007291053f32),
+        x373,
+        wide::f32x8::splat(0.0007291053f32),
+        x7948,
+    );
+    x7953 = crate::mul_add::f32x8(
+        -x373 * wide::f32x8::splat(0.00012582098f32),
+        -x373,
+        wide::f32x8::splat(0.00012582098f32),
+        x7948,
+    );
+    x7956 = crate::mul_add::f32x8(
+        x374 * wide::f32x8::splat(0.0007291053f32),
+        x374,
+        wide::f32x8::splat(0.0007291053f32),
+        -x7946,
+    );
     x7957 = x374 * x7947;
-    x7959 = crate::mul_add::f32x8(x373, x7950, x7957);
+    x7959 = crate::mul_add::f32x8(x373 * x7950, x373, x7950, x7957);
     x7960 = x373 * x7947;
-    x7963 = crate::mul_add::f32x8(x374, x7950, -x7960);
+    x7963 = crate::mul_add::f32x8(x374 * x7950, x374, x7950, -x7960);
     x7964 = x373 * x7953;
-    x7967 = crate::mul_add::f32x8(x374, x7956, -x7964);
-    x7970 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x7920, x7932);
+    x7967 = crate::mul_add::f32x8(x374 * x7956, x374, x7956, -x7964);
+    x7970 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x7920,
+        wide::f32x8::splat(0.2785f32),
+        x7920,
+        x7932,
+    );
     x7972 = wide::f32x8::splat(0.07824485f32) + x7940;
-    x7973 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x7924, x7937);
+    x7973 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x7924,
+        -wide::f32x8::splat(0.2785f32),
+        x7924,
+        x7937,
+    );
     x7976 = wide::f32x8::splat(0.2785f32) * x7932;
     x7981 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x7940,
         wide::f32x8::splat(0.2785f32),
         x7940,
         wide::f32x8::splat(0.010895596f32),
     );
-    x7982 = crate::mul_add::f32x8(wide::f32x8::splat(0.038781125f32), x7920, x7976);
-    x7985 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7981, x7959);
-    x7986 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x7944, x7963);
+    x7982 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.038781125f32) * x7920,
+        wide::f32x8::splat(0.038781125f32),
+        x7920,
+        x7976,
+    );
+    x7985 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7981,
+        wide::f32x8::splat(2f32),
+        x7981,
+        x7959,
+    );
+    x7986 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x7944,
+        wide::f32x8::splat(0.2785f32),
+        x7944,
+        x7963,
+    );
     x7987 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7982,
         wide::f32x8::splat(2f32),
         x7982,
         wide::f32x8::splat(0.00071607606f32),
@@ -6225,15 +9990,25 @@ fn aba_part_3(
     x7997 = wide::f32x8::splat(0.008583877f32) + x7987;
     x7998 = wide::f32x8::splat(0.00022769027f32) + x7967;
     x7999 = x374 * x7901;
-    x8001 = crate::mul_add::f32x8(x373, x7902, x7999);
+    x8001 = crate::mul_add::f32x8(x373 * x7902, x373, x7902, x7999);
     x8002 = x373 * x7901;
-    x8005 = crate::mul_add::f32x8(x374, x7902, -x8002);
+    x8005 = crate::mul_add::f32x8(x374 * x7902, x374, x7902, -x8002);
     x8006 = x374 * x7892;
-    x8008 = crate::mul_add::f32x8(x373, x7894, x8006);
+    x8008 = crate::mul_add::f32x8(x373 * x7894, x373, x7894, x8006);
     x8009 = x373 * x7892;
-    x8012 = crate::mul_add::f32x8(x374, x7894, -x8009);
-    x8017 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x7890, x8008);
-    x8018 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x8001, x7903);
+    x8012 = crate::mul_add::f32x8(x374 * x7894, x374, x7894, -x8009);
+    x8017 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x7890,
+        wide::f32x8::splat(0.2785f32),
+        x7890,
+        x8008,
+    );
+    x8018 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x8001,
+        -wide::f32x8::splat(0.2785f32),
+        x8001,
+        x7903,
+    );
     x8019 = x1535 + x8001;
     x8020 = x1538 + x7890;
     x8021 = x1541 + x8005;
@@ -6245,68 +10020,83 @@ fn aba_part_3(
     x8027 = tau[9] - x8023;
     x8028 = x7990 * x8026;
     x8030 = x7994 * x8026;
-    x8035 = crate::mul_add::f32x8(-x7990, x8028, x7988);
-    x8036 = crate::mul_add::f32x8(x7994, x8028, x7924);
-    x8037 = crate::mul_add::f32x8(-x7994, x8030, x7989);
+    x8035 = crate::mul_add::f32x8(-x7990 * x8028, -x7990, x8028, x7988);
+    x8036 = crate::mul_add::f32x8(x7994 * x8028, x7994, x8028, x7924);
+    x8037 = crate::mul_add::f32x8(-x7994 * x8030, -x7994, x8030, x7989);
     x8038 = wide::f32x8::splat(0.000002761923f32) * x8028;
     x8045 = wide::f32x8::splat(0.000069053305f32) * x8030;
-    x8047 = crate::mul_add::f32x8(x7997, x8028, -x7990);
+    x8047 = crate::mul_add::f32x8(x7997 * x8028, x7997, x8028, -x7990);
     x8048 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000069053305f32) * x8028,
         -wide::f32x8::splat(0.000069053305f32),
         x8028,
         wide::f32x8::splat(0.00052309147f32),
     );
     x8049 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000002761923f32) * x8030,
         wide::f32x8::splat(0.000002761923f32),
         x8030,
         wide::f32x8::splat(0.00052309147f32),
     );
-    x8051 = crate::mul_add::f32x8(-x7997, x8030, x7994);
+    x8051 = crate::mul_add::f32x8(-x7997 * x8030, -x7997, x8030, x7994);
     x8053 = wide::f32x8::splat(0.000002761923f32) * x7997;
     x8057 = x7997 * x7997;
     x8059 = wide::f32x8::splat(0.000069053305f32) * x7997;
     x8064 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000000000007628218f32) * x8026,
         -wide::f32x8::splat(0.000000000007628218f32),
         x8026,
         x7995,
     );
-    x8065 = crate::mul_add::f32x8(-x8026, x8053, wide::f32x8::splat(0.000002761923f32));
+    x8065 = crate::mul_add::f32x8(
+        -x8026 * x8053,
+        -x8026,
+        x8053,
+        wide::f32x8::splat(0.000002761923f32),
+    );
     x8066 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00000000019071991f32) * x8026,
         wide::f32x8::splat(0.00000000019071991f32),
         x8026,
         x7996,
     );
-    x8067 = crate::mul_add::f32x8(-x8026, x8057, x7997);
-    x8068 = crate::mul_add::f32x8(x8026, x8059, -wide::f32x8::splat(0.000069053305f32));
+    x8067 = crate::mul_add::f32x8(-x8026 * x8057, -x8026, x8057, x7997);
+    x8068 = crate::mul_add::f32x8(
+        x8026 * x8059,
+        x8026,
+        x8059,
+        -wide::f32x8::splat(0.000069053305f32),
+    );
     x8069 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000000004768359f32) * x8026,
         -wide::f32x8::splat(0.000000004768359f32),
         x8026,
         x7998,
     );
     x8070 = x1470 * x8035;
-    x8073 = crate::mul_add::f32x8(x1472, x8036, -x8070);
+    x8073 = crate::mul_add::f32x8(x1472 * x8036, x1472, x8036, -x8070);
     x8074 = x1470 * x8036;
-    x8077 = crate::mul_add::f32x8(x1472, x8037, -x8074);
+    x8077 = crate::mul_add::f32x8(x1472 * x8037, x1472, x8037, -x8074);
     x8078 = x1473 * x8038;
-    x8081 = crate::mul_add::f32x8(x1475, x8048, -x8078);
+    x8081 = crate::mul_add::f32x8(x1475 * x8048, x1475, x8048, -x8078);
     x8082 = x1473 * x7992;
-    x8085 = crate::mul_add::f32x8(x1475, x7993, -x8082);
+    x8085 = crate::mul_add::f32x8(x1475 * x7993, x1475, x7993, -x8082);
     x8086 = x1473 * x8049;
-    x8088 = crate::mul_add::f32x8(x1475, x8045, x8086);
+    x8088 = crate::mul_add::f32x8(x1475 * x8045, x1475, x8045, x8086);
     x8089 = x8073 + x8081;
     x8090 = x8077 + x8088;
     x8091 = x1470 * x8038;
-    x8095 = crate::mul_add::f32x8(x1472, x8049, x8091);
+    x8095 = crate::mul_add::f32x8(x1472 * x8049, x1472, x8049, x8091);
     x8097 = x1470 * x8047;
-    x8100 = crate::mul_add::f32x8(x1472, x8051, -x8097);
+    x8100 = crate::mul_add::f32x8(x1472 * x8051, x1472, x8051, -x8097);
     x8101 = x1470 * x8048;
-    x8104 = crate::mul_add::f32x8(x1472, x8045, -x8101);
+    x8104 = crate::mul_add::f32x8(x1472 * x8045, x1472, x8045, -x8101);
     x8105 = x1473 * x8064;
-    x8108 = crate::mul_add::f32x8(x1475, x8066, -x8105);
+    x8108 = crate::mul_add::f32x8(x1475 * x8066, x1475, x8066, -x8105);
     x8109 = x1473 * x8065;
-    x8112 = crate::mul_add::f32x8(x1475, x8068, -x8109);
+    x8112 = crate::mul_add::f32x8(x1475 * x8068, x1475, x8068, -x8109);
     x8113 = x1473 * x8066;
-    x8116 = crate::mul_add::f32x8(x1475, x8069, -x8113);
+    x8116 = crate::mul_add::f32x8(x1475 * x8069, x1475, x8069, -x8113);
     x8117 = x8108 - x8095;
     x8118 = x8100 + x8112;
     x8119 = x8104 + x8116;
@@ -6317,80 +10107,131 @@ fn aba_part_3(
     x8124 = x8023 + x8118;
     x8125 = x8024 + x8119;
     x8126 = x8026 * x8027;
-    x8134 = crate::mul_add::f32x8(-x7990, x8126, x8120);
-    x8135 = crate::mul_add::f32x8(x7994, x8126, x8122);
-    x8136 = crate::mul_add::f32x8(wide::f32x8::splat(0.000002761923f32), x8126, x8123);
-    x8137 = crate::mul_add::f32x8(x7997, x8126, x8124);
-    x8138 = crate::mul_add::f32x8(-wide::f32x8::splat(0.000069053305f32), x8126, x8125);
+    x8134 = crate::mul_add::f32x8(-x7990 * x8126, -x7990, x8126, x8120);
+    x8135 = crate::mul_add::f32x8(x7994 * x8126, x7994, x8126, x8122);
+    x8136 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000002761923f32) * x8126,
+        wide::f32x8::splat(0.000002761923f32),
+        x8126,
+        x8123,
+    );
+    x8137 = crate::mul_add::f32x8(x7997 * x8126, x7997, x8126, x8124);
+    x8138 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000069053305f32) * x8126,
+        -wide::f32x8::splat(0.000069053305f32),
+        x8126,
+        x8125,
+    );
     x8139 = x339 * x8035;
     x8140 = x338 * x8036;
     x8141 = x8139 + x8140;
     x8142 = x339 * x8036;
-    x8144 = crate::mul_add::f32x8(x338, x8037, x8142);
-    x8147 = crate::mul_add::f32x8(-x338, x8035, x8142);
-    x8150 = crate::mul_add::f32x8(x339, x8037, -x8140);
+    x8144 = crate::mul_add::f32x8(x338 * x8037, x338, x8037, x8142);
+    x8147 = crate::mul_add::f32x8(-x338 * x8035, -x338, x8035, x8142);
+    x8150 = crate::mul_add::f32x8(x339 * x8037, x339, x8037, -x8140);
     x8151 = x339 * x8141;
-    x8153 = crate::mul_add::f32x8(x338, x8144, x8151);
+    x8153 = crate::mul_add::f32x8(x338 * x8144, x338, x8144, x8151);
     x8154 = x338 * x8141;
-    x8157 = crate::mul_add::f32x8(x339, x8144, -x8154);
+    x8157 = crate::mul_add::f32x8(x339 * x8144, x339, x8144, -x8154);
     x8158 = x338 * x8147;
-    x8161 = crate::mul_add::f32x8(x339, x8150, -x8158);
+    x8161 = crate::mul_add::f32x8(x339 * x8150, x339, x8150, -x8158);
     x8162 = x339 * x8038;
-    x8165 = crate::mul_add::f32x8(-x338, x8049, x8162);
+    x8165 = crate::mul_add::f32x8(-x338 * x8049, -x338, x8049, x8162);
     x8166 = x339 * x8047;
-    x8168 = crate::mul_add::f32x8(x338, x8051, x8166);
+    x8168 = crate::mul_add::f32x8(x338 * x8051, x338, x8051, x8166);
     x8169 = x339 * x8048;
-    x8171 = crate::mul_add::f32x8(x338, x8045, x8169);
+    x8171 = crate::mul_add::f32x8(x338 * x8045, x338, x8045, x8169);
     x8172 = x338 * x8038;
-    x8176 = crate::mul_add::f32x8(x339, x8049, x8172);
+    x8176 = crate::mul_add::f32x8(x339 * x8049, x339, x8049, x8172);
     x8178 = x338 * x8047;
-    x8181 = crate::mul_add::f32x8(x339, x8051, -x8178);
+    x8181 = crate::mul_add::f32x8(x339 * x8051, x339, x8051, -x8178);
     x8182 = x338 * x8048;
-    x8185 = crate::mul_add::f32x8(x339, x8045, -x8182);
+    x8185 = crate::mul_add::f32x8(x339 * x8045, x339, x8045, -x8182);
     x8186 = x339 * x8165;
-    x8188 = crate::mul_add::f32x8(x338, x8171, x8186);
+    x8188 = crate::mul_add::f32x8(x338 * x8171, x338, x8171, x8186);
     x8189 = x338 * x8165;
-    x8192 = crate::mul_add::f32x8(x339, x8171, -x8189);
+    x8192 = crate::mul_add::f32x8(x339 * x8171, x339, x8171, -x8189);
     x8193 = x339 * x7992;
-    x8195 = crate::mul_add::f32x8(x338, x7993, x8193);
+    x8195 = crate::mul_add::f32x8(x338 * x7993, x338, x7993, x8193);
     x8196 = x338 * x7992;
-    x8199 = crate::mul_add::f32x8(x339, x7993, -x8196);
+    x8199 = crate::mul_add::f32x8(x339 * x7993, x339, x7993, -x8196);
     x8200 = x339 * x8176;
-    x8203 = crate::mul_add::f32x8(x338, x8185, -x8200);
+    x8203 = crate::mul_add::f32x8(x338 * x8185, x338, x8185, -x8200);
     x8204 = x338 * x8176;
-    x8206 = crate::mul_add::f32x8(x339, x8185, x8204);
+    x8206 = crate::mul_add::f32x8(x339 * x8185, x339, x8185, x8204);
     x8207 = x339 * x8064;
     x8208 = x338 * x8066;
     x8209 = x8207 + x8208;
     x8210 = x339 * x8065;
-    x8212 = crate::mul_add::f32x8(x338, x8068, x8210);
+    x8212 = crate::mul_add::f32x8(x338 * x8068, x338, x8068, x8210);
     x8213 = x339 * x8066;
-    x8215 = crate::mul_add::f32x8(x338, x8069, x8213);
-    x8218 = crate::mul_add::f32x8(-x338, x8064, x8213);
+    x8215 = crate::mul_add::f32x8(x338 * x8069, x338, x8069, x8213);
+    x8218 = crate::mul_add::f32x8(-x338 * x8064, -x338, x8064, x8213);
     x8219 = x338 * x8065;
-    x8222 = crate::mul_add::f32x8(x339, x8068, -x8219);
-    x8225 = crate::mul_add::f32x8(x339, x8069, -x8208);
+    x8222 = crate::mul_add::f32x8(x339 * x8068, x339, x8068, -x8219);
+    x8225 = crate::mul_add::f32x8(x339 * x8069, x339, x8069, -x8208);
     x8226 = x339 * x8209;
-    x8228 = crate::mul_add::f32x8(x338, x8215, x8226);
+    x8228 = crate::mul_add::f32x8(x338 * x8215, x338, x8215, x8226);
     x8229 = x338 * x8209;
-    x8232 = crate::mul_add::f32x8(x339, x8215, -x8229);
+    x8232 = crate::mul_add::f32x8(x339 * x8215, x339, x8215, -x8229);
     x8233 = x338 * x8218;
-    x8236 = crate::mul_add::f32x8(x339, x8225, -x8233);
-    x8239 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x8153, x8168);
+    x8236 = crate::mul_add::f32x8(x339 * x8225, x339, x8225, -x8233);
+    x8239 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x8153,
+        -wide::f32x8::splat(0.267f32),
+        x8153,
+        x8168,
+    );
     x8240 = wide::f32x8::splat(0.16962537f32) + x8195;
-    x8241 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x8157, x8181);
+    x8241 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x8157,
+        -wide::f32x8::splat(0.267f32),
+        x8157,
+        x8181,
+    );
     x8246 = wide::f32x8::splat(0.267f32) * x8168;
     x8254 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x8195,
         wide::f32x8::splat(0.267f32),
         x8195,
         wide::f32x8::splat(0.022644987f32),
     );
-    x8255 = crate::mul_add::f32x8(wide::f32x8::splat(0.0356445f32), x8153, -x8246);
-    x8258 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x8254, x8228);
-    x8259 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x8188, x8212);
-    x8260 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x8199, x8232);
-    x8261 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x8255, x8067);
-    x8262 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x8192, x8222);
+    x8255 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0356445f32) * x8153,
+        wide::f32x8::splat(0.0356445f32),
+        x8153,
+        -x8246,
+    );
+    x8258 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x8254,
+        wide::f32x8::splat(2f32),
+        x8254,
+        x8228,
+    );
+    x8259 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x8188,
+        -wide::f32x8::splat(0.267f32),
+        x8188,
+        x8212,
+    );
+    x8260 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x8199,
+        wide::f32x8::splat(0.267f32),
+        x8199,
+        x8232,
+    );
+    x8261 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x8255,
+        wide::f32x8::splat(2f32),
+        x8255,
+        x8067,
+    );
+    x8262 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x8192,
+        -wide::f32x8::splat(0.267f32),
+        x8192,
+        x8222,
+    );
     x8263 = wide::f32x8::splat(2.64093f32) + x8153;
     x8264 = wide::f32x8::splat(2.64093f32) + x8161;
     x8265 = x8239 - wide::f32x8::splat(0.25358474f32);
@@ -6406,15 +10247,25 @@ fn aba_part_3(
     x8275 = x8262 - wide::f32x8::splat(0.006843339f32);
     x8276 = wide::f32x8::splat(0.0050577726f32) + x8236;
     x8277 = x339 * x8134;
-    x8279 = crate::mul_add::f32x8(x338, x8135, x8277);
+    x8279 = crate::mul_add::f32x8(x338 * x8135, x338, x8135, x8277);
     x8280 = x338 * x8134;
-    x8283 = crate::mul_add::f32x8(x339, x8135, -x8280);
+    x8283 = crate::mul_add::f32x8(x339 * x8135, x339, x8135, -x8280);
     x8284 = x339 * x8136;
-    x8286 = crate::mul_add::f32x8(x338, x8138, x8284);
+    x8286 = crate::mul_add::f32x8(x338 * x8138, x338, x8138, x8284);
     x8287 = x338 * x8136;
-    x8290 = crate::mul_add::f32x8(x339, x8138, -x8287);
-    x8295 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x8121, x8286);
-    x8296 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x8279, x8137);
+    x8290 = crate::mul_add::f32x8(x339 * x8138, x339, x8138, -x8287);
+    x8295 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x8121,
+        wide::f32x8::splat(0.267f32),
+        x8121,
+        x8286,
+    );
+    x8296 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x8279,
+        -wide::f32x8::splat(0.267f32),
+        x8279,
+        x8137,
+    );
     x8297 = x1410 + x8279;
     x8298 = x1413 + x8121;
     x8299 = x1416 + x8283;
@@ -6426,51 +10277,51 @@ fn aba_part_3(
     x8305 = tau[8] - x8301;
     x8306 = x8265 * x8304;
     x8307 = x8270 * x8304;
-    x8311 = crate::mul_add::f32x8(-x8265, x8306, x8263);
-    x8312 = crate::mul_add::f32x8(-x8270, x8306, x8157);
-    x8313 = crate::mul_add::f32x8(-x8270, x8307, x8264);
-    x8320 = crate::mul_add::f32x8(-x8272, x8306, x8188);
-    x8321 = crate::mul_add::f32x8(-x8274, x8306, x8265);
-    x8322 = crate::mul_add::f32x8(-x8275, x8306, x8266);
-    x8323 = crate::mul_add::f32x8(-x8272, x8307, x8269);
-    x8324 = crate::mul_add::f32x8(-x8274, x8307, x8270);
-    x8325 = crate::mul_add::f32x8(-x8275, x8307, x8206);
+    x8311 = crate::mul_add::f32x8(-x8265 * x8306, -x8265, x8306, x8263);
+    x8312 = crate::mul_add::f32x8(-x8270 * x8306, -x8270, x8306, x8157);
+    x8313 = crate::mul_add::f32x8(-x8270 * x8307, -x8270, x8307, x8264);
+    x8320 = crate::mul_add::f32x8(-x8272 * x8306, -x8272, x8306, x8188);
+    x8321 = crate::mul_add::f32x8(-x8274 * x8306, -x8274, x8306, x8265);
+    x8322 = crate::mul_add::f32x8(-x8275 * x8306, -x8275, x8306, x8266);
+    x8323 = crate::mul_add::f32x8(-x8272 * x8307, -x8272, x8307, x8269);
+    x8324 = crate::mul_add::f32x8(-x8274 * x8307, -x8274, x8307, x8270);
+    x8325 = crate::mul_add::f32x8(-x8275 * x8307, -x8275, x8307, x8206);
     x8326 = x8272 * x8272;
     x8328 = x8272 * x8274;
     x8330 = x8272 * x8275;
     x8332 = x8274 * x8274;
     x8334 = x8274 * x8275;
     x8336 = x8275 * x8275;
-    x8338 = crate::mul_add::f32x8(-x8304, x8326, x8271);
-    x8339 = crate::mul_add::f32x8(-x8304, x8328, x8272);
-    x8340 = crate::mul_add::f32x8(-x8304, x8330, x8273);
-    x8341 = crate::mul_add::f32x8(-x8304, x8332, x8274);
-    x8342 = crate::mul_add::f32x8(-x8304, x8334, x8275);
-    x8343 = crate::mul_add::f32x8(-x8304, x8336, x8276);
+    x8338 = crate::mul_add::f32x8(-x8304 * x8326, -x8304, x8326, x8271);
+    x8339 = crate::mul_add::f32x8(-x8304 * x8328, -x8304, x8328, x8272);
+    x8340 = crate::mul_add::f32x8(-x8304 * x8330, -x8304, x8330, x8273);
+    x8341 = crate::mul_add::f32x8(-x8304 * x8332, -x8304, x8332, x8274);
+    x8342 = crate::mul_add::f32x8(-x8304 * x8334, -x8304, x8334, x8275);
+    x8343 = crate::mul_add::f32x8(-x8304 * x8336, -x8304, x8336, x8276);
     x8344 = x1345 * x8311;
-    x8347 = crate::mul_add::f32x8(x1347, x8312, -x8344);
+    x8347 = crate::mul_add::f32x8(x1347 * x8312, x1347, x8312, -x8344);
     x8348 = x1345 * x8312;
-    x8351 = crate::mul_add::f32x8(x1347, x8313, -x8348);
+    x8351 = crate::mul_add::f32x8(x1347 * x8313, x1347, x8313, -x8348);
     x8352 = x1348 * x8320;
-    x8355 = crate::mul_add::f32x8(x1350, x8322, -x8352);
+    x8355 = crate::mul_add::f32x8(x1350 * x8322, x1350, x8322, -x8352);
     x8356 = x1348 * x8267;
-    x8359 = crate::mul_add::f32x8(x1350, x8268, -x8356);
+    x8359 = crate::mul_add::f32x8(x1350 * x8268, x1350, x8268, -x8356);
     x8360 = x1348 * x8323;
-    x8363 = crate::mul_add::f32x8(x1350, x8325, -x8360);
+    x8363 = crate::mul_add::f32x8(x1350 * x8325, x1350, x8325, -x8360);
     x8364 = x8347 + x8355;
     x8365 = x8351 + x8363;
     x8366 = x1345 * x8320;
-    x8369 = crate::mul_add::f32x8(x1347, x8323, -x8366);
+    x8369 = crate::mul_add::f32x8(x1347 * x8323, x1347, x8323, -x8366);
     x8370 = x1345 * x8321;
-    x8373 = crate::mul_add::f32x8(x1347, x8324, -x8370);
+    x8373 = crate::mul_add::f32x8(x1347 * x8324, x1347, x8324, -x8370);
     x8374 = x1345 * x8322;
-    x8377 = crate::mul_add::f32x8(x1347, x8325, -x8374);
+    x8377 = crate::mul_add::f32x8(x1347 * x8325, x1347, x8325, -x8374);
     x8378 = x1348 * x8338;
-    x8381 = crate::mul_add::f32x8(x1350, x8340, -x8378);
+    x8381 = crate::mul_add::f32x8(x1350 * x8340, x1350, x8340, -x8378);
     x8382 = x1348 * x8339;
-    x8385 = crate::mul_add::f32x8(x1350, x8342, -x8382);
+    x8385 = crate::mul_add::f32x8(x1350 * x8342, x1350, x8342, -x8382);
     x8386 = x1348 * x8340;
-    x8389 = crate::mul_add::f32x8(x1350, x8343, -x8386);
+    x8389 = crate::mul_add::f32x8(x1350 * x8343, x1350, x8343, -x8386);
     x8390 = x8369 + x8381;
     x8391 = x8373 + x8385;
     x8392 = x8377 + x8389;
@@ -6481,72 +10332,102 @@ fn aba_part_3(
     x8397 = x8301 + x8391;
     x8398 = x8302 + x8392;
     x8399 = x8304 * x8305;
-    x8405 = crate::mul_add::f32x8(x8265, x8399, x8393);
-    x8406 = crate::mul_add::f32x8(x8270, x8399, x8395);
-    x8407 = crate::mul_add::f32x8(x8272, x8399, x8396);
-    x8408 = crate::mul_add::f32x8(x8274, x8399, x8397);
-    x8409 = crate::mul_add::f32x8(x8275, x8399, x8398);
+    x8405 = crate::mul_add::f32x8(x8265 * x8399, x8265, x8399, x8393);
+    x8406 = crate::mul_add::f32x8(x8270 * x8399, x8270, x8399, x8395);
+    x8407 = crate::mul_add::f32x8(x8272 * x8399, x8272, x8399, x8396);
+    x8408 = crate::mul_add::f32x8(x8274 * x8399, x8274, x8399, x8397);
+    x8409 = crate::mul_add::f32x8(x8275 * x8399, x8275, x8399, x8398);
     x8410 = x300 * x8311;
-    x8412 = crate::mul_add::f32x8(x304, x8312, x8410);
+    x8412 = crate::mul_add::f32x8(x304 * x8312, x304, x8312, x8410);
     x8413 = x300 * x8312;
-    x8415 = crate::mul_add::f32x8(x304, x8313, x8413);
-    x8417 = crate::mul_add::f32x8(x306, x8311, x8413);
+    x8415 = crate::mul_add::f32x8(x304 * x8313, x304, x8313, x8413);
+    x8417 = crate::mul_add::f32x8(x306 * x8311, x306, x8311, x8413);
     x8418 = x306 * x8312;
-    x8420 = crate::mul_add::f32x8(x300, x8313, x8418);
+    x8420 = crate::mul_add::f32x8(x300 * x8313, x300, x8313, x8418);
     x8421 = x300 * x8412;
-    x8423 = crate::mul_add::f32x8(x304, x8415, x8421);
+    x8423 = crate::mul_add::f32x8(x304 * x8415, x304, x8415, x8421);
     x8424 = x306 * x8412;
-    x8426 = crate::mul_add::f32x8(x300, x8415, x8424);
+    x8426 = crate::mul_add::f32x8(x300 * x8415, x300, x8415, x8424);
     x8427 = x306 * x8417;
-    x8429 = crate::mul_add::f32x8(x300, x8420, x8427);
+    x8429 = crate::mul_add::f32x8(x300 * x8420, x300, x8420, x8427);
     x8430 = x300 * x8320;
-    x8432 = crate::mul_add::f32x8(x304, x8323, x8430);
+    x8432 = crate::mul_add::f32x8(x304 * x8323, x304, x8323, x8430);
     x8433 = x300 * x8321;
-    x8435 = crate::mul_add::f32x8(x304, x8324, x8433);
+    x8435 = crate::mul_add::f32x8(x304 * x8324, x304, x8324, x8433);
     x8436 = x300 * x8322;
-    x8438 = crate::mul_add::f32x8(x304, x8325, x8436);
+    x8438 = crate::mul_add::f32x8(x304 * x8325, x304, x8325, x8436);
     x8439 = x306 * x8320;
-    x8441 = crate::mul_add::f32x8(x300, x8323, x8439);
+    x8441 = crate::mul_add::f32x8(x300 * x8323, x300, x8323, x8439);
     x8442 = x306 * x8321;
-    x8444 = crate::mul_add::f32x8(x300, x8324, x8442);
+    x8444 = crate::mul_add::f32x8(x300 * x8324, x300, x8324, x8442);
     x8445 = x306 * x8322;
-    x8447 = crate::mul_add::f32x8(x300, x8325, x8445);
+    x8447 = crate::mul_add::f32x8(x300 * x8325, x300, x8325, x8445);
     x8448 = x300 * x8432;
-    x8450 = crate::mul_add::f32x8(x304, x8438, x8448);
+    x8450 = crate::mul_add::f32x8(x304 * x8438, x304, x8438, x8448);
     x8451 = x306 * x8432;
-    x8453 = crate::mul_add::f32x8(x300, x8438, x8451);
+    x8453 = crate::mul_add::f32x8(x300 * x8438, x300, x8438, x8451);
     x8454 = x300 * x8267;
-    x8456 = crate::mul_add::f32x8(x304, x8268, x8454);
+    x8456 = crate::mul_add::f32x8(x304 * x8268, x304, x8268, x8454);
     x8457 = x306 * x8267;
-    x8459 = crate::mul_add::f32x8(x300, x8268, x8457);
+    x8459 = crate::mul_add::f32x8(x300 * x8268, x300, x8268, x8457);
     x8460 = x300 * x8441;
-    x8462 = crate::mul_add::f32x8(x304, x8447, x8460);
+    x8462 = crate::mul_add::f32x8(x304 * x8447, x304, x8447, x8460);
     x8463 = x306 * x8441;
-    x8465 = crate::mul_add::f32x8(x300, x8447, x8463);
+    x8465 = crate::mul_add::f32x8(x300 * x8447, x300, x8447, x8463);
     x8466 = x300 * x8338;
-    x8468 = crate::mul_add::f32x8(x304, x8340, x8466);
+    x8468 = crate::mul_add::f32x8(x304 * x8340, x304, x8340, x8466);
     x8469 = x300 * x8339;
-    x8471 = crate::mul_add::f32x8(x304, x8342, x8469);
+    x8471 = crate::mul_add::f32x8(x304 * x8342, x304, x8342, x8469);
     x8472 = x300 * x8340;
-    x8474 = crate::mul_add::f32x8(x304, x8343, x8472);
-    x8476 = crate::mul_add::f32x8(x306, x8338, x8472);
+    x8474 = crate::mul_add::f32x8(x304 * x8343, x304, x8343, x8472);
+    x8476 = crate::mul_add::f32x8(x306 * x8338, x306, x8338, x8472);
     x8477 = x306 * x8339;
-    x8479 = crate::mul_add::f32x8(x300, x8342, x8477);
+    x8479 = crate::mul_add::f32x8(x300 * x8342, x300, x8342, x8477);
     x8480 = x306 * x8340;
-    x8482 = crate::mul_add::f32x8(x300, x8343, x8480);
+    x8482 = crate::mul_add::f32x8(x300 * x8343, x300, x8343, x8480);
     x8483 = x300 * x8468;
-    x8485 = crate::mul_add::f32x8(x304, x8474, x8483);
+    x8485 = crate::mul_add::f32x8(x304 * x8474, x304, x8474, x8483);
     x8486 = x306 * x8468;
-    x8488 = crate::mul_add::f32x8(x300, x8474, x8486);
+    x8488 = crate::mul_add::f32x8(x300 * x8474, x300, x8474, x8486);
     x8489 = x306 * x8476;
-    x8491 = crate::mul_add::f32x8(x300, x8482, x8489);
-    x8499 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x8426, x8450);
-    x8500 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x8426, x8435);
-    x8501 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x8423, x8453);
+    x8491 = crate::mul_add::f32x8(x300 * x8482, x300, x8482, x8489);
+    x8499 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x8426,
+        wide::f32x8::splat(0.0018375f32),
+        x8426,
+        x8450,
+    );
+    x8500 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x8426,
+        -wide::f32x8::splat(0.071f32),
+        x8426,
+        x8435,
+    );
+    x8501 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x8423,
+        -wide::f32x8::splat(0.0018375f32),
+        x8423,
+        x8453,
+    );
     x8502 = wide::f32x8::splat(0.2326124f32) + x8459;
-    x8503 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x8429, x8462);
-    x8504 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x8429, x8444);
-    x8505 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x8426, x8465);
+    x8503 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x8429,
+        wide::f32x8::splat(0.0018375f32),
+        x8429,
+        x8462,
+    );
+    x8504 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x8429,
+        -wide::f32x8::splat(0.071f32),
+        x8429,
+        x8444,
+    );
+    x8505 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x8426,
+        -wide::f32x8::splat(0.0018375f32),
+        x8426,
+        x8465,
+    );
     x8506 = wide::f32x8::splat(0.0018375f32) * x8462;
     x8507 = wide::f32x8::splat(0.0018375f32) * x8444;
     x8508 = wide::f32x8::splat(0.0018375f32) * x8465;
@@ -6554,33 +10435,104 @@ fn aba_part_3(
     x8511 = wide::f32x8::splat(0.071f32) * x8444;
     x8513 = wide::f32x8::splat(0.071f32) * x8465;
     x8515 = wide::f32x8::splat(0.0018375f32) * x8450;
-    x8518 = crate::mul_add::f32x8(wide::f32x8::splat(0.071f32), x8456, -x8515);
+    x8518 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x8456,
+        wide::f32x8::splat(0.071f32),
+        x8456,
+        -x8515,
+    );
     x8519 = wide::f32x8::splat(0.0018375f32) * x8435;
     x8521 = wide::f32x8::splat(0.0018375f32) * x8453;
-    x8524 = crate::mul_add::f32x8(wide::f32x8::splat(0.071f32), x8459, -x8521);
+    x8524 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x8459,
+        wide::f32x8::splat(0.071f32),
+        x8459,
+        -x8521,
+    );
     x8535 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000033764063f32) * x8423,
         wide::f32x8::splat(0.0000033764063f32),
         x8423,
         wide::f32x8::splat(0.01651548f32),
     );
-    x8547 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000016882032f32), x8429, x8506);
-    x8548 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00006523125f32), x8429, x8507);
-    x8549 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0000016882032f32), x8426, x8508);
-    x8550 = crate::mul_add::f32x8(wide::f32x8::splat(0.00006523125f32), x8429, x8509);
-    x8552 = crate::mul_add::f32x8(wide::f32x8::splat(0.0025205f32), x8429, -x8511);
-    x8553 = crate::mul_add::f32x8(wide::f32x8::splat(0.00006523125f32), x8426, -x8513);
-    x8554 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0000016882032f32), x8426, x8518);
-    x8555 = crate::mul_add::f32x8(wide::f32x8::splat(0.00006523125f32), x8426, -x8519);
-    x8556 = crate::mul_add::f32x8(wide::f32x8::splat(0.5f32), x8535, x8524);
+    x8547 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000016882032f32) * x8429,
+        wide::f32x8::splat(0.0000016882032f32),
+        x8429,
+        x8506,
+    );
+    x8548 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00006523125f32) * x8429,
+        -wide::f32x8::splat(0.00006523125f32),
+        x8429,
+        x8507,
+    );
+    x8549 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0000016882032f32) * x8426,
+        -wide::f32x8::splat(0.0000016882032f32),
+        x8426,
+        x8508,
+    );
+    x8550 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00006523125f32) * x8429,
+        wide::f32x8::splat(0.00006523125f32),
+        x8429,
+        x8509,
+    );
+    x8552 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0025205f32) * x8429,
+        wide::f32x8::splat(0.0025205f32),
+        x8429,
+        -x8511,
+    );
+    x8553 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00006523125f32) * x8426,
+        wide::f32x8::splat(0.00006523125f32),
+        x8426,
+        -x8513,
+    );
+    x8554 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0000016882032f32) * x8426,
+        -wide::f32x8::splat(0.0000016882032f32),
+        x8426,
+        x8518,
+    );
+    x8555 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00006523125f32) * x8426,
+        wide::f32x8::splat(0.00006523125f32),
+        x8426,
+        -x8519,
+    );
+    x8556 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.5f32) * x8535,
+        wide::f32x8::splat(0.5f32),
+        x8535,
+        x8524,
+    );
     x8558 = x8548 - x8550;
     x8559 = x8549 + x8554;
     x8561 = x8553 + x8555;
-    x8563 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x8547, x8485);
+    x8563 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x8547,
+        wide::f32x8::splat(2f32),
+        x8547,
+        x8485,
+    );
     x8564 = x8471 + x8558;
     x8565 = x8488 + x8559;
-    x8566 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x8552, x8341);
+    x8566 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x8552,
+        wide::f32x8::splat(2f32),
+        x8552,
+        x8341,
+    );
     x8567 = x8479 + x8561;
-    x8568 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x8556, x8491);
+    x8568 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x8556,
+        wide::f32x8::splat(2f32),
+        x8556,
+        x8491,
+    );
     x8569 = wide::f32x8::splat(1.20868f32) + x8423;
     x8570 = wide::f32x8::splat(1.20868f32) + x8429;
     x8571 = wide::f32x8::splat(0.00022130931f32) + x8500;
@@ -6596,17 +10548,32 @@ fn aba_part_3(
     x8581 = x8567 - wide::f32x8::splat(0.0000028810045f32);
     x8582 = wide::f32x8::splat(0.0070682922f32) + x8568;
     x8583 = x300 * x8405;
-    x8585 = crate::mul_add::f32x8(x304, x8406, x8583);
+    x8585 = crate::mul_add::f32x8(x304 * x8406, x304, x8406, x8583);
     x8586 = x306 * x8405;
-    x8588 = crate::mul_add::f32x8(x300, x8406, x8586);
+    x8588 = crate::mul_add::f32x8(x300 * x8406, x300, x8406, x8586);
     x8589 = x300 * x8407;
-    x8591 = crate::mul_add::f32x8(x304, x8409, x8589);
+    x8591 = crate::mul_add::f32x8(x304 * x8409, x304, x8409, x8589);
     x8592 = x306 * x8407;
-    x8594 = crate::mul_add::f32x8(x300, x8409, x8592);
+    x8594 = crate::mul_add::f32x8(x300 * x8409, x300, x8409, x8592);
     x8598 = wide::f32x8::splat(0.071f32) * x8394;
-    x8600 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x8585, x8598);
-    x8601 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x8588, x8591);
-    x8602 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x8588, x8408);
+    x8600 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x8585,
+        -wide::f32x8::splat(0.0018375f32),
+        x8585,
+        x8598,
+    );
+    x8601 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x8588,
+        wide::f32x8::splat(0.0018375f32),
+        x8588,
+        x8591,
+    );
+    x8602 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x8588,
+        -wide::f32x8::splat(0.071f32),
+        x8588,
+        x8408,
+    );
     x8603 = x8594 + x8600;
     x8604 = x1282 + x8585;
     x8605 = x1285 + x8394;
@@ -6622,58 +10589,63 @@ fn aba_part_3(
     x8615 = x8575 * x8611;
     x8617 = x8573 * x8613;
     x8620 = x8575 * x8614;
-    x8622 = crate::mul_add::f32x8(-x8499, x8613, x8569);
-    x8624 = crate::mul_add::f32x8(-x8575, x8613, x8426);
-    x8625 = crate::mul_add::f32x8(-x8573, x8614, wide::f32x8::splat(4.484911f32));
-    x8627 = crate::mul_add::f32x8(-x8575, x8615, x8570);
+    x8622 = crate::mul_add::f32x8(-x8499 * x8613, -x8499, x8613, x8569);
+    x8624 = crate::mul_add::f32x8(-x8575 * x8613, -x8575, x8613, x8426);
+    x8625 = crate::mul_add::f32x8(
+        -x8573 * x8614,
+        -x8573,
+        x8614,
+        wide::f32x8::splat(4.484911f32),
+    );
+    x8627 = crate::mul_add::f32x8(-x8575 * x8615, -x8575, x8615, x8570);
     x8632 = x8578 * x8614;
-    x8637 = crate::mul_add::f32x8(-x8577, x8613, x8499);
-    x8638 = crate::mul_add::f32x8(-x8578, x8613, x8571);
-    x8639 = crate::mul_add::f32x8(-x8579, x8613, x8572);
-    x8640 = crate::mul_add::f32x8(-x8577, x8614, x8573);
-    x8642 = crate::mul_add::f32x8(-x8579, x8614, x8574);
-    x8643 = crate::mul_add::f32x8(-x8577, x8615, x8575);
-    x8644 = crate::mul_add::f32x8(-x8578, x8615, x8576);
-    x8645 = crate::mul_add::f32x8(-x8579, x8615, x8505);
+    x8637 = crate::mul_add::f32x8(-x8577 * x8613, -x8577, x8613, x8499);
+    x8638 = crate::mul_add::f32x8(-x8578 * x8613, -x8578, x8613, x8571);
+    x8639 = crate::mul_add::f32x8(-x8579 * x8613, -x8579, x8613, x8572);
+    x8640 = crate::mul_add::f32x8(-x8577 * x8614, -x8577, x8614, x8573);
+    x8642 = crate::mul_add::f32x8(-x8579 * x8614, -x8579, x8614, x8574);
+    x8643 = crate::mul_add::f32x8(-x8577 * x8615, -x8577, x8615, x8575);
+    x8644 = crate::mul_add::f32x8(-x8578 * x8615, -x8578, x8615, x8576);
+    x8645 = crate::mul_add::f32x8(-x8579 * x8615, -x8579, x8615, x8505);
     x8646 = x8577 * x8577;
     x8648 = x8577 * x8578;
     x8650 = x8577 * x8579;
     x8652 = x8578 * x8578;
     x8654 = x8578 * x8579;
     x8656 = x8579 * x8579;
-    x8658 = crate::mul_add::f32x8(-x8611, x8646, x8577);
-    x8659 = crate::mul_add::f32x8(-x8611, x8648, x8578);
-    x8660 = crate::mul_add::f32x8(-x8611, x8650, x8579);
-    x8661 = crate::mul_add::f32x8(-x8611, x8652, x8580);
-    x8662 = crate::mul_add::f32x8(-x8611, x8654, x8581);
-    x8663 = crate::mul_add::f32x8(-x8611, x8656, x8582);
+    x8658 = crate::mul_add::f32x8(-x8611 * x8646, -x8611, x8646, x8577);
+    x8659 = crate::mul_add::f32x8(-x8611 * x8648, -x8611, x8648, x8578);
+    x8660 = crate::mul_add::f32x8(-x8611 * x8650, -x8611, x8650, x8579);
+    x8661 = crate::mul_add::f32x8(-x8611 * x8652, -x8611, x8652, x8580);
+    x8662 = crate::mul_add::f32x8(-x8611 * x8654, -x8611, x8654, x8581);
+    x8663 = crate::mul_add::f32x8(-x8611 * x8656, -x8611, x8656, x8582);
     x8664 = x1222 * x8617;
-    x8668 = crate::mul_add::f32x8(x1223, x8624, x8664);
+    x8668 = crate::mul_add::f32x8(x1223 * x8624, x1223, x8624, x8664);
     x8670 = x1222 * x8625;
-    x8672 = crate::mul_add::f32x8(x1223, x8620, x8670);
+    x8672 = crate::mul_add::f32x8(x1223 * x8620, x1223, x8620, x8670);
     x8673 = x1222 * x8620;
-    x8677 = crate::mul_add::f32x8(x1223, x8627, x8673);
+    x8677 = crate::mul_add::f32x8(x1223 * x8627, x1223, x8627, x8673);
     x8679 = x1225 * x8638;
-    x8682 = crate::mul_add::f32x8(-x1226, x8639, x8679);
+    x8682 = crate::mul_add::f32x8(-x1226 * x8639, -x1226, x8639, x8679);
     x8683 = x1225 * x8632;
-    x8687 = crate::mul_add::f32x8(x1226, x8642, x8683);
+    x8687 = crate::mul_add::f32x8(x1226 * x8642, x1226, x8642, x8683);
     x8689 = x1225 * x8644;
-    x8692 = crate::mul_add::f32x8(-x1226, x8645, x8689);
+    x8692 = crate::mul_add::f32x8(-x1226 * x8645, -x1226, x8645, x8689);
     x8693 = x8682 - x8668;
     x8694 = x8672 - x8687;
     x8695 = x8692 - x8677;
     x8696 = x1222 * x8640;
-    x8699 = crate::mul_add::f32x8(-x1223, x8643, x8696);
+    x8699 = crate::mul_add::f32x8(-x1223 * x8643, -x1223, x8643, x8696);
     x8700 = x1222 * x8632;
-    x8704 = crate::mul_add::f32x8(x1223, x8644, x8700);
+    x8704 = crate::mul_add::f32x8(x1223 * x8644, x1223, x8644, x8700);
     x8706 = x1222 * x8642;
-    x8709 = crate::mul_add::f32x8(-x1223, x8645, x8706);
+    x8709 = crate::mul_add::f32x8(-x1223 * x8645, -x1223, x8645, x8706);
     x8710 = x1225 * x8659;
-    x8713 = crate::mul_add::f32x8(-x1226, x8660, x8710);
+    x8713 = crate::mul_add::f32x8(-x1226 * x8660, -x1226, x8660, x8710);
     x8714 = x1225 * x8661;
-    x8717 = crate::mul_add::f32x8(-x1226, x8662, x8714);
+    x8717 = crate::mul_add::f32x8(-x1226 * x8662, -x1226, x8662, x8714);
     x8718 = x1225 * x8662;
-    x8721 = crate::mul_add::f32x8(-x1226, x8663, x8718);
+    x8721 = crate::mul_add::f32x8(-x1226 * x8663, -x1226, x8663, x8718);
     x8722 = x8699 + x8713;
     x8723 = x8717 - x8704;
     x8724 = x8709 + x8721;
@@ -6684,191 +10656,321 @@ fn aba_part_3(
     x8729 = x8608 + x8723;
     x8730 = x8609 + x8724;
     x8731 = x8611 * x8612;
-    x8738 = crate::mul_add::f32x8(x8499, x8731, x8725);
-    x8739 = crate::mul_add::f32x8(x8573, x8731, x8726);
-    x8740 = crate::mul_add::f32x8(x8575, x8731, x8727);
-    x8741 = crate::mul_add::f32x8(x8577, x8731, x8728);
-    x8742 = crate::mul_add::f32x8(x8578, x8731, x8729);
-    x8743 = crate::mul_add::f32x8(x8579, x8731, x8730);
+    x8738 = crate::mul_add::f32x8(x8499 * x8731, x8499, x8731, x8725);
+    x8739 = crate::mul_add::f32x8(x8573 * x8731, x8573, x8731, x8726);
+    x8740 = crate::mul_add::f32x8(x8575 * x8731, x8575, x8731, x8727);
+    x8741 = crate::mul_add::f32x8(x8577 * x8731, x8577, x8731, x8728);
+    x8742 = crate::mul_add::f32x8(x8578 * x8731, x8578, x8731, x8729);
+    x8743 = crate::mul_add::f32x8(x8579 * x8731, x8579, x8731, x8730);
     x8744 = wide::f32x8::splat(0.90630794f32) * x8622;
-    x8747 = crate::mul_add::f32x8(-x218, x8617, x8744);
-    x8749 = crate::mul_add::f32x8(x219, x8624, x8747);
+    x8747 = crate::mul_add::f32x8(-x218 * x8617, -x218, x8617, x8744);
+    x8749 = crate::mul_add::f32x8(x219 * x8624, x219, x8624, x8747);
     x8750 = wide::f32x8::splat(0.90630794f32) * x8617;
-    x8753 = crate::mul_add::f32x8(x218, x8625, -x8750);
-    x8756 = crate::mul_add::f32x8(-x219, x8620, x8753);
+    x8753 = crate::mul_add::f32x8(x218 * x8625, x218, x8625, -x8750);
+    x8756 = crate::mul_add::f32x8(-x219 * x8620, -x219, x8620, x8753);
     x8757 = wide::f32x8::splat(0.90630794f32) * x8624;
-    x8760 = crate::mul_add::f32x8(-x218, x8620, x8757);
-    x8762 = crate::mul_add::f32x8(x219, x8627, x8760);
+    x8760 = crate::mul_add::f32x8(-x218 * x8620, -x218, x8620, x8757);
+    x8762 = crate::mul_add::f32x8(x219 * x8627, x219, x8627, x8760);
     x8763 = x216 * x8617;
-    x8767 = crate::mul_add::f32x8(x215, x8624, x8763);
+    x8767 = crate::mul_add::f32x8(x215 * x8624, x215, x8624, x8763);
     x8769 = x216 * x8625;
-    x8771 = crate::mul_add::f32x8(x215, x8620, x8769);
+    x8771 = crate::mul_add::f32x8(x215 * x8620, x215, x8620, x8769);
     x8772 = x216 * x8620;
-    x8776 = crate::mul_add::f32x8(x215, x8627, x8772);
+    x8776 = crate::mul_add::f32x8(x215 * x8627, x215, x8627, x8772);
     x8778 = wide::f32x8::splat(0.42261797f32) * x8622;
-    x8782 = crate::mul_add::f32x8(x220, x8617, x8778);
-    x8785 = crate::mul_add::f32x8(x221, x8624, -x8782);
+    x8782 = crate::mul_add::f32x8(x220 * x8617, x220, x8617, x8778);
+    x8785 = crate::mul_add::f32x8(x221 * x8624, x221, x8624, -x8782);
     x8786 = wide::f32x8::splat(0.42261797f32) * x8617;
-    x8788 = crate::mul_add::f32x8(x220, x8625, x8786);
-    x8791 = crate::mul_add::f32x8(-x221, x8620, x8788);
+    x8788 = crate::mul_add::f32x8(x220 * x8625, x220, x8625, x8786);
+    x8791 = crate::mul_add::f32x8(-x221 * x8620, -x221, x8620, x8788);
     x8792 = wide::f32x8::splat(0.42261797f32) * x8624;
-    x8796 = crate::mul_add::f32x8(x220, x8620, x8792);
-    x8799 = crate::mul_add::f32x8(x221, x8627, -x8796);
+    x8796 = crate::mul_add::f32x8(x220 * x8620, x220, x8620, x8792);
+    x8799 = crate::mul_add::f32x8(x221 * x8627, x221, x8627, -x8796);
     x8800 = wide::f32x8::splat(0.90630794f32) * x8749;
-    x8802 = crate::mul_add::f32x8(x218, x8756, x8800);
-    x8804 = crate::mul_add::f32x8(x219, x8762, x8802);
+    x8802 = crate::mul_add::f32x8(x218 * x8756, x218, x8756, x8800);
+    x8804 = crate::mul_add::f32x8(x219 * x8762, x219, x8762, x8802);
     x8805 = x216 * x8756;
-    x8808 = crate::mul_add::f32x8(-x215, x8762, x8805);
+    x8808 = crate::mul_add::f32x8(-x215 * x8762, -x215, x8762, x8805);
     x8809 = wide::f32x8::splat(0.42261797f32) * x8749;
-    x8812 = crate::mul_add::f32x8(x220, x8756, -x8809);
-    x8814 = crate::mul_add::f32x8(x221, x8762, x8812);
+    x8812 = crate::mul_add::f32x8(x220 * x8756, x220, x8756, -x8809);
+    x8814 = crate::mul_add::f32x8(x221 * x8762, x221, x8762, x8812);
     x8815 = x216 * x8771;
-    x8817 = crate::mul_add::f32x8(x215, x8776, x8815);
+    x8817 = crate::mul_add::f32x8(x215 * x8776, x215, x8776, x8815);
     x8818 = wide::f32x8::splat(0.42261797f32) * x8767;
-    x8820 = crate::mul_add::f32x8(x220, x8771, x8818);
-    x8823 = crate::mul_add::f32x8(-x221, x8776, x8820);
+    x8820 = crate::mul_add::f32x8(x220 * x8771, x220, x8771, x8818);
+    x8823 = crate::mul_add::f32x8(-x221 * x8776, -x221, x8776, x8820);
     x8824 = wide::f32x8::splat(0.42261797f32) * x8785;
-    x8827 = crate::mul_add::f32x8(x220, x8791, -x8824);
-    x8829 = crate::mul_add::f32x8(x221, x8799, x8827);
+    x8827 = crate::mul_add::f32x8(x220 * x8791, x220, x8791, -x8824);
+    x8829 = crate::mul_add::f32x8(x221 * x8799, x221, x8799, x8827);
     x8830 = wide::f32x8::splat(0.90630794f32) * x8637;
-    x8832 = crate::mul_add::f32x8(x218, x8640, x8830);
-    x8834 = crate::mul_add::f32x8(x219, x8643, x8832);
+    x8832 = crate::mul_add::f32x8(x218 * x8640, x218, x8640, x8830);
+    x8834 = crate::mul_add::f32x8(x219 * x8643, x219, x8643, x8832);
     x8835 = wide::f32x8::splat(0.90630794f32) * x8638;
-    x8838 = crate::mul_add::f32x8(-x218, x8632, x8835);
-    x8840 = crate::mul_add::f32x8(x219, x8644, x8838);
+    x8838 = crate::mul_add::f32x8(-x218 * x8632, -x218, x8632, x8835);
+    x8840 = crate::mul_add::f32x8(x219 * x8644, x219, x8644, x8838);
     x8841 = wide::f32x8::splat(0.90630794f32) * x8639;
-    x8843 = crate::mul_add::f32x8(x218, x8642, x8841);
-    x8845 = crate::mul_add::f32x8(x219, x8645, x8843);
+    x8843 = crate::mul_add::f32x8(x218 * x8642, x218, x8642, x8841);
+    x8845 = crate::mul_add::f32x8(x219 * x8645, x219, x8645, x8843);
     x8846 = x216 * x8640;
-    x8849 = crate::mul_add::f32x8(-x215, x8643, x8846);
+    x8849 = crate::mul_add::f32x8(-x215 * x8643, -x215, x8643, x8846);
     x8850 = x216 * x8632;
-    x8854 = crate::mul_add::f32x8(x215, x8644, x8850);
+    x8854 = crate::mul_add::f32x8(x215 * x8644, x215, x8644, x8850);
     x8856 = x216 * x8642;
-    x8859 = crate::mul_add::f32x8(-x215, x8645, x8856);
+    x8859 = crate::mul_add::f32x8(-x215 * x8645, -x215, x8645, x8856);
     x8860 = wide::f32x8::splat(0.42261797f32) * x8637;
-    x8863 = crate::mul_add::f32x8(x220, x8640, -x8860);
-    x8865 = crate::mul_add::f32x8(x221, x8643, x8863);
+    x8863 = crate::mul_add::f32x8(x220 * x8640, x220, x8640, -x8860);
+    x8865 = crate::mul_add::f32x8(x221 * x8643, x221, x8643, x8863);
     x8866 = wide::f32x8::splat(0.42261797f32) * x8638;
-    x8870 = crate::mul_add::f32x8(x220, x8632, x8866);
-    x8873 = crate::mul_add::f32x8(x221, x8644, -x8870);
+    x8870 = crate::mul_add::f32x8(x220 * x8632, x220, x8632, x8866);
+    x8873 = crate::mul_add::f32x8(x221 * x8644, x221, x8644, -x8870);
     x8874 = wide::f32x8::splat(0.42261797f32) * x8639;
-    x8877 = crate::mul_add::f32x8(x220, x8642, -x8874);
-    x8879 = crate::mul_add::f32x8(x221, x8645, x8877);
+    x8877 = crate::mul_add::f32x8(x220 * x8642, x220, x8642, -x8874);
+    x8879 = crate::mul_add::f32x8(x221 * x8645, x221, x8645, x8877);
     x8880 = wide::f32x8::splat(0.90630794f32) * x8834;
-    x8882 = crate::mul_add::f32x8(x218, x8840, x8880);
-    x8884 = crate::mul_add::f32x8(x219, x8845, x8882);
+    x8882 = crate::mul_add::f32x8(x218 * x8840, x218, x8840, x8880);
+    x8884 = crate::mul_add::f32x8(x219 * x8845, x219, x8845, x8882);
     x8885 = x216 * x8840;
-    x8888 = crate::mul_add::f32x8(-x215, x8845, x8885);
+    x8888 = crate::mul_add::f32x8(-x215 * x8845, -x215, x8845, x8885);
     x8889 = wide::f32x8::splat(0.42261797f32) * x8834;
-    x8892 = crate::mul_add::f32x8(x220, x8840, -x8889);
-    x8894 = crate::mul_add::f32x8(x221, x8845, x8892);
+    x8892 = crate::mul_add::f32x8(x220 * x8840, x220, x8840, -x8889);
+    x8894 = crate::mul_add::f32x8(x221 * x8845, x221, x8845, x8892);
     x8895 = wide::f32x8::splat(0.90630794f32) * x8849;
-    x8898 = crate::mul_add::f32x8(-x218, x8854, x8895);
-    x8900 = crate::mul_add::f32x8(x219, x8859, x8898);
+    x8898 = crate::mul_add::f32x8(-x218 * x8854, -x218, x8854, x8895);
+    x8900 = crate::mul_add::f32x8(x219 * x8859, x219, x8859, x8898);
     x8901 = x216 * x8854;
-    x8905 = crate::mul_add::f32x8(x215, x8859, x8901);
+    x8905 = crate::mul_add::f32x8(x215 * x8859, x215, x8859, x8901);
     x8907 = wide::f32x8::splat(0.42261797f32) * x8849;
-    x8911 = crate::mul_add::f32x8(x220, x8854, x8907);
-    x8914 = crate::mul_add::f32x8(x221, x8859, -x8911);
+    x8911 = crate::mul_add::f32x8(x220 * x8854, x220, x8854, x8907);
+    x8914 = crate::mul_add::f32x8(x221 * x8859, x221, x8859, -x8911);
     x8915 = wide::f32x8::splat(0.90630794f32) * x8865;
-    x8917 = crate::mul_add::f32x8(x218, x8873, x8915);
-    x8919 = crate::mul_add::f32x8(x219, x8879, x8917);
+    x8917 = crate::mul_add::f32x8(x218 * x8873, x218, x8873, x8915);
+    x8919 = crate::mul_add::f32x8(x219 * x8879, x219, x8879, x8917);
     x8920 = x216 * x8873;
-    x8923 = crate::mul_add::f32x8(-x215, x8879, x8920);
+    x8923 = crate::mul_add::f32x8(-x215 * x8879, -x215, x8879, x8920);
     x8924 = wide::f32x8::splat(0.42261797f32) * x8865;
-    x8927 = crate::mul_add::f32x8(x220, x8873, -x8924);
-    x8929 = crate::mul_add::f32x8(x221, x8879, x8927);
+    x8927 = crate::mul_add::f32x8(x220 * x8873, x220, x8873, -x8924);
+    x8929 = crate::mul_add::f32x8(x221 * x8879, x221, x8879, x8927);
     x8930 = wide::f32x8::splat(0.90630794f32) * x8658;
-    x8932 = crate::mul_add::f32x8(x218, x8659, x8930);
-    x8934 = crate::mul_add::f32x8(x219, x8660, x8932);
+    x8932 = crate::mul_add::f32x8(x218 * x8659, x218, x8659, x8930);
+    x8934 = crate::mul_add::f32x8(x219 * x8660, x219, x8660, x8932);
     x8935 = wide::f32x8::splat(0.90630794f32) * x8659;
-    x8937 = crate::mul_add::f32x8(x218, x8661, x8935);
-    x8939 = crate::mul_add::f32x8(x219, x8662, x8937);
+    x8937 = crate::mul_add::f32x8(x218 * x8661, x218, x8661, x8935);
+    x8939 = crate::mul_add::f32x8(x219 * x8662, x219, x8662, x8937);
     x8940 = wide::f32x8::splat(0.90630794f32) * x8660;
-    x8942 = crate::mul_add::f32x8(x218, x8662, x8940);
-    x8944 = crate::mul_add::f32x8(x219, x8663, x8942);
+    x8942 = crate::mul_add::f32x8(x218 * x8662, x218, x8662, x8940);
+    x8944 = crate::mul_add::f32x8(x219 * x8663, x219, x8663, x8942);
     x8945 = x216 * x8659;
-    x8948 = crate::mul_add::f32x8(-x215, x8660, x8945);
+    x8948 = crate::mul_add::f32x8(-x215 * x8660, -x215, x8660, x8945);
     x8949 = x216 * x8661;
-    x8952 = crate::mul_add::f32x8(-x215, x8662, x8949);
+    x8952 = crate::mul_add::f32x8(-x215 * x8662, -x215, x8662, x8949);
     x8953 = x216 * x8662;
-    x8956 = crate::mul_add::f32x8(-x215, x8663, x8953);
+    x8956 = crate::mul_add::f32x8(-x215 * x8663, -x215, x8663, x8953);
     x8957 = wide::f32x8::splat(0.42261797f32) * x8658;
-    x8960 = crate::mul_add::f32x8(x220, x8659, -x8957);
-    x8962 = crate::mul_add::f32x8(x221, x8660, x8960);
+    x8960 = crate::mul_add::f32x8(x220 * x8659, x220, x8659, -x8957);
+    x8962 = crate::mul_add::f32x8(x221 * x8660, x221, x8660, x8960);
     x8963 = wide::f32x8::splat(0.42261797f32) * x8659;
-    x8966 = crate::mul_add::f32x8(x220, x8661, -x8963);
-    x8968 = crate::mul_add::f32x8(x221, x8662, x8966);
+    x8966 = crate::mul_add::f32x8(x220 * x8661, x220, x8661, -x8963);
+    x8968 = crate::mul_add::f32x8(x221 * x8662, x221, x8662, x8966);
     x8969 = wide::f32x8::splat(0.42261797f32) * x8660;
-    x8972 = crate::mul_add::f32x8(x220, x8662, -x8969);
-    x8974 = crate::mul_add::f32x8(x221, x8663, x8972);
+    x8972 = crate::mul_add::f32x8(x220 * x8662, x220, x8662, -x8969);
+    x8974 = crate::mul_add::f32x8(x221 * x8663, x221, x8663, x8972);
     x8975 = wide::f32x8::splat(0.90630794f32) * x8934;
-    x8977 = crate::mul_add::f32x8(x218, x8939, x8975);
-    x8979 = crate::mul_add::f32x8(x219, x8944, x8977);
+    x8977 = crate::mul_add::f32x8(x218 * x8939, x218, x8939, x8975);
+    x8979 = crate::mul_add::f32x8(x219 * x8944, x219, x8944, x8977);
     x8980 = x216 * x8939;
-    x8983 = crate::mul_add::f32x8(-x215, x8944, x8980);
+    x8983 = crate::mul_add::f32x8(-x215 * x8944, -x215, x8944, x8980);
     x8984 = wide::f32x8::splat(0.42261797f32) * x8934;
-    x8987 = crate::mul_add::f32x8(x220, x8939, -x8984);
-    x8989 = crate::mul_add::f32x8(x221, x8944, x8987);
+    x8987 = crate::mul_add::f32x8(x220 * x8939, x220, x8939, -x8984);
+    x8989 = crate::mul_add::f32x8(x221 * x8944, x221, x8944, x8987);
     x8990 = x216 * x8952;
-    x8993 = crate::mul_add::f32x8(-x215, x8956, x8990);
+    x8993 = crate::mul_add::f32x8(-x215 * x8956, -x215, x8956, x8990);
     x8994 = wide::f32x8::splat(0.42261797f32) * x8948;
-    x8997 = crate::mul_add::f32x8(x220, x8952, -x8994);
-    x8999 = crate::mul_add::f32x8(x221, x8956, x8997);
+    x8997 = crate::mul_add::f32x8(x220 * x8952, x220, x8952, -x8994);
+    x8999 = crate::mul_add::f32x8(x221 * x8956, x221, x8956, x8997);
     x9000 = wide::f32x8::splat(0.42261797f32) * x8962;
-    x9003 = crate::mul_add::f32x8(x220, x8968, -x9000);
-    x9005 = crate::mul_add::f32x8(x221, x8974, x9003);
+    x9003 = crate::mul_add::f32x8(x220 * x8968, x220, x8968, -x9000);
+    x9005 = crate::mul_add::f32x8(x221 * x8974, x221, x8974, x9003);
     x9006 = wide::f32x8::splat(0.07499f32) * x8808;
     x9008 = wide::f32x8::splat(0.07499f32) * x8804;
-    x9011 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x8814, x9008);
-    x9017 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x8823, x9006);
+    x9011 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x8814,
+        -wide::f32x8::splat(0.06435f32),
+        x8814,
+        x9008,
+    );
+    x9017 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x8823,
+        -wide::f32x8::splat(0.06435f32),
+        x8823,
+        x9006,
+    );
     x9021 = wide::f32x8::splat(0.07499f32) * x8814;
-    x9024 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x8829, x9021);
+    x9024 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x8829,
+        -wide::f32x8::splat(0.06435f32),
+        x8829,
+        x9021,
+    );
     x9025 = x8884 + x9006;
     x9026 = x8888 - x9011;
-    x9027 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x8808, x8894);
-    x9028 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x8817, x8900);
+    x9027 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x8808,
+        -wide::f32x8::splat(0.06435f32),
+        x8808,
+        x8894,
+    );
+    x9028 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x8817,
+        wide::f32x8::splat(0.07499f32),
+        x8817,
+        x8900,
+    );
     x9029 = x8905 + x9017;
-    x9031 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x8817, x8914);
-    x9032 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x8823, x8919);
+    x9031 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x8817,
+        -wide::f32x8::splat(0.06435f32),
+        x8817,
+        x8914,
+    );
+    x9032 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x8823,
+        wide::f32x8::splat(0.07499f32),
+        x8823,
+        x8919,
+    );
     x9033 = x8923 - x9024;
-    x9034 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x8823, x8929);
+    x9034 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x8823,
+        -wide::f32x8::splat(0.06435f32),
+        x8823,
+        x8929,
+    );
     x9035 = wide::f32x8::splat(0.07499f32) * x8900;
     x9036 = wide::f32x8::splat(0.07499f32) * x8905;
     x9038 = wide::f32x8::splat(0.07499f32) * x8914;
     x9039 = wide::f32x8::splat(0.07499f32) * x8884;
-    x9042 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x8919, -x9039);
+    x9042 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x8919,
+        wide::f32x8::splat(0.06435f32),
+        x8919,
+        -x9039,
+    );
     x9043 = wide::f32x8::splat(0.07499f32) * x8888;
-    x9046 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x8923, -x9043);
+    x9046 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x8923,
+        wide::f32x8::splat(0.06435f32),
+        x8923,
+        -x9043,
+    );
     x9047 = wide::f32x8::splat(0.07499f32) * x8894;
-    x9050 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x8929, -x9047);
+    x9050 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x8929,
+        wide::f32x8::splat(0.06435f32),
+        x8929,
+        -x9047,
+    );
     x9051 = wide::f32x8::splat(0.06435f32) * x8900;
     x9053 = wide::f32x8::splat(0.06435f32) * x8905;
     x9054 = wide::f32x8::splat(0.06435f32) * x8914;
     x9060 = wide::f32x8::splat(0.0056235003f32) * x8808;
-    x9063 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0048256065f32), x8823, x9060);
+    x9063 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0048256065f32) * x8823,
+        -wide::f32x8::splat(0.0048256065f32),
+        x8823,
+        x9060,
+    );
     x9064 = wide::f32x8::splat(0.07499f32) * x9011;
-    x9067 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x9024, -x9064);
+    x9067 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x9024,
+        wide::f32x8::splat(0.06435f32),
+        x9024,
+        -x9064,
+    );
     x9068 = wide::f32x8::splat(0.0048256065f32) * x8808;
-    x9071 = crate::mul_add::f32x8(wide::f32x8::splat(0.0041409223f32), x8823, -x9068);
-    x9087 = crate::mul_add::f32x8(wide::f32x8::splat(0.0028117502f32), x8817, x9035);
-    x9088 = crate::mul_add::f32x8(wide::f32x8::splat(0.037495f32), x9017, x9036);
-    x9090 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0024128032f32), x8817, x9038);
-    x9091 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x9063, x9042);
-    x9092 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x9067, x9046);
-    x9093 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x9071, x9050);
-    x9094 = crate::mul_add::f32x8(wide::f32x8::splat(0.0024128032f32), x8817, x9051);
-    x9096 = crate::mul_add::f32x8(wide::f32x8::splat(0.032175f32), x9017, x9053);
-    x9097 = crate::mul_add::f32x8(wide::f32x8::splat(0.0020704612f32), x8817, -x9054);
+    x9071 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0041409223f32) * x8823,
+        wide::f32x8::splat(0.0041409223f32),
+        x8823,
+        -x9068,
+    );
+    x9087 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0028117502f32) * x8817,
+        wide::f32x8::splat(0.0028117502f32),
+        x8817,
+        x9035,
+    );
+    x9088 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.037495f32) * x9017,
+        wide::f32x8::splat(0.037495f32),
+        x9017,
+        x9036,
+    );
+    x9090 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0024128032f32) * x8817,
+        -wide::f32x8::splat(0.0024128032f32),
+        x8817,
+        x9038,
+    );
+    x9091 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x9063,
+        -wide::f32x8::splat(0.5f32),
+        x9063,
+        x9042,
+    );
+    x9092 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x9067,
+        -wide::f32x8::splat(0.5f32),
+        x9067,
+        x9046,
+    );
+    x9093 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x9071,
+        -wide::f32x8::splat(0.5f32),
+        x9071,
+        x9050,
+    );
+    x9094 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0024128032f32) * x8817,
+        wide::f32x8::splat(0.0024128032f32),
+        x8817,
+        x9051,
+    );
+    x9096 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.032175f32) * x9017,
+        wide::f32x8::splat(0.032175f32),
+        x9017,
+        x9053,
+    );
+    x9097 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0020704612f32) * x8817,
+        wide::f32x8::splat(0.0020704612f32),
+        x8817,
+        -x9054,
+    );
     x9099 = x9091 - x9088;
     x9100 = x9090 - x9094;
     x9102 = x9093 + x9096;
-    x9104 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x9087, x8979);
+    x9104 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x9087,
+        wide::f32x8::splat(2f32),
+        x9087,
+        x8979,
+    );
     x9105 = x8983 + x9099;
     x9106 = x8989 + x9100;
-    x9107 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x9092, x8993);
+    x9107 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x9092,
+        wide::f32x8::splat(2f32),
+        x9092,
+        x8993,
+    );
     x9108 = x8999 + x9102;
-    x9109 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x9097, x9005);
+    x9109 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x9097,
+        wide::f32x8::splat(2f32),
+        x9097,
+        x9005,
+    );
     x9110 = wide::f32x8::splat(0.84563f32) + x8804;
     x9111 = wide::f32x8::splat(0.84563f32) + x8817;
     x9112 = wide::f32x8::splat(0.84563f32) + x8829;
@@ -6885,26 +10987,41 @@ fn aba_part_3(
     x9123 = wide::f32x8::splat(0.0000019206286f32) + x9108;
     x9124 = wide::f32x8::splat(0.0044345427f32) + x9109;
     x9125 = wide::f32x8::splat(0.90630794f32) * x8738;
-    x9127 = crate::mul_add::f32x8(x218, x8739, x9125);
-    x9129 = crate::mul_add::f32x8(x219, x8740, x9127);
+    x9127 = crate::mul_add::f32x8(x218 * x8739, x218, x8739, x9125);
+    x9129 = crate::mul_add::f32x8(x219 * x8740, x219, x8740, x9127);
     x9130 = x216 * x8739;
-    x9133 = crate::mul_add::f32x8(-x215, x8740, x9130);
+    x9133 = crate::mul_add::f32x8(-x215 * x8740, -x215, x8740, x9130);
     x9134 = wide::f32x8::splat(0.42261797f32) * x8738;
-    x9137 = crate::mul_add::f32x8(x220, x8739, -x9134);
-    x9139 = crate::mul_add::f32x8(x221, x8740, x9137);
+    x9137 = crate::mul_add::f32x8(x220 * x8739, x220, x8739, -x9134);
+    x9139 = crate::mul_add::f32x8(x221 * x8740, x221, x8740, x9137);
     x9140 = wide::f32x8::splat(0.90630794f32) * x8741;
-    x9142 = crate::mul_add::f32x8(x218, x8742, x9140);
-    x9144 = crate::mul_add::f32x8(x219, x8743, x9142);
+    x9142 = crate::mul_add::f32x8(x218 * x8742, x218, x8742, x9140);
+    x9144 = crate::mul_add::f32x8(x219 * x8743, x219, x8743, x9142);
     x9145 = x216 * x8742;
-    x9148 = crate::mul_add::f32x8(-x215, x8743, x9145);
+    x9148 = crate::mul_add::f32x8(-x215 * x8743, -x215, x8743, x9145);
     x9149 = wide::f32x8::splat(0.42261797f32) * x8741;
-    x9152 = crate::mul_add::f32x8(x220, x8742, -x9149);
-    x9154 = crate::mul_add::f32x8(x221, x8743, x9152);
+    x9152 = crate::mul_add::f32x8(x220 * x8742, x220, x8742, -x9149);
+    x9154 = crate::mul_add::f32x8(x221 * x8743, x221, x8743, x9152);
     x9157 = wide::f32x8::splat(0.07499f32) * x9129;
-    x9161 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x9139, -x9157);
-    x9164 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x9133, x9144);
+    x9161 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x9139,
+        wide::f32x8::splat(0.06435f32),
+        x9139,
+        -x9157,
+    );
+    x9164 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x9133,
+        wide::f32x8::splat(0.07499f32),
+        x9133,
+        x9144,
+    );
     x9165 = x9148 + x9161;
-    x9166 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x9133, x9154);
+    x9166 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x9133,
+        -wide::f32x8::splat(0.06435f32),
+        x9133,
+        x9154,
+    );
     x9167 = x1140 + x9129;
     x9168 = x1143 + x9133;
     x9169 = x1146 + x9139;
@@ -6917,60 +11034,60 @@ fn aba_part_3(
     x9176 = x9114 * x9174;
     x9177 = x9116 * x9174;
     x9178 = x9034 * x9174;
-    x9185 = crate::mul_add::f32x8(-x9114, x9176, x9110);
-    x9186 = crate::mul_add::f32x8(-x9116, x9176, x8808);
-    x9187 = crate::mul_add::f32x8(-x9034, x9176, x8814);
-    x9188 = crate::mul_add::f32x8(-x9116, x9177, x9111);
-    x9189 = crate::mul_add::f32x8(-x9034, x9177, x8823);
-    x9190 = crate::mul_add::f32x8(-x9034, x9178, x9112);
-    x9200 = crate::mul_add::f32x8(-x9121, x9176, x9025);
-    x9201 = crate::mul_add::f32x8(-x9123, x9176, x9113);
-    x9202 = crate::mul_add::f32x8(-x9124, x9176, x9114);
-    x9203 = crate::mul_add::f32x8(-x9121, x9177, x9115);
-    x9204 = crate::mul_add::f32x8(x9123, x9177, x9029);
-    x9206 = crate::mul_add::f32x8(-x9124, x9177, x9116);
-    x9207 = crate::mul_add::f32x8(-x9121, x9178, x9117);
-    x9208 = crate::mul_add::f32x8(-x9123, x9178, x9118);
-    x9209 = crate::mul_add::f32x8(-x9124, x9178, x9034);
+    x9185 = crate::mul_add::f32x8(-x9114 * x9176, -x9114, x9176, x9110);
+    x9186 = crate::mul_add::f32x8(-x9116 * x9176, -x9116, x9176, x8808);
+    x9187 = crate::mul_add::f32x8(-x9034 * x9176, -x9034, x9176, x8814);
+    x9188 = crate::mul_add::f32x8(-x9116 * x9177, -x9116, x9177, x9111);
+    x9189 = crate::mul_add::f32x8(-x9034 * x9177, -x9034, x9177, x8823);
+    x9190 = crate::mul_add::f32x8(-x9034 * x9178, -x9034, x9178, x9112);
+    x9200 = crate::mul_add::f32x8(-x9121 * x9176, -x9121, x9176, x9025);
+    x9201 = crate::mul_add::f32x8(-x9123 * x9176, -x9123, x9176, x9113);
+    x9202 = crate::mul_add::f32x8(-x9124 * x9176, -x9124, x9176, x9114);
+    x9203 = crate::mul_add::f32x8(-x9121 * x9177, -x9121, x9177, x9115);
+    x9204 = crate::mul_add::f32x8(x9123 * x9177, x9123, x9177, x9029);
+    x9206 = crate::mul_add::f32x8(-x9124 * x9177, -x9124, x9177, x9116);
+    x9207 = crate::mul_add::f32x8(-x9121 * x9178, -x9121, x9178, x9117);
+    x9208 = crate::mul_add::f32x8(-x9123 * x9178, -x9123, x9178, x9118);
+    x9209 = crate::mul_add::f32x8(-x9124 * x9178, -x9124, x9178, x9034);
     x9210 = x9121 * x9121;
     x9212 = x9121 * x9123;
     x9214 = x9121 * x9124;
     x9216 = x9123 * x9123;
     x9218 = x9123 * x9124;
     x9220 = x9124 * x9124;
-    x9222 = crate::mul_add::f32x8(-x9174, x9210, x9119);
-    x9223 = crate::mul_add::f32x8(-x9174, x9212, x9120);
-    x9224 = crate::mul_add::f32x8(-x9174, x9214, x9121);
-    x9225 = crate::mul_add::f32x8(-x9174, x9216, x9122);
-    x9226 = crate::mul_add::f32x8(-x9174, x9218, x9123);
-    x9227 = crate::mul_add::f32x8(-x9174, x9220, x9124);
+    x9222 = crate::mul_add::f32x8(-x9174 * x9210, -x9174, x9210, x9119);
+    x9223 = crate::mul_add::f32x8(-x9174 * x9212, -x9174, x9212, x9120);
+    x9224 = crate::mul_add::f32x8(-x9174 * x9214, -x9174, x9214, x9121);
+    x9225 = crate::mul_add::f32x8(-x9174 * x9216, -x9174, x9216, x9122);
+    x9226 = crate::mul_add::f32x8(-x9174 * x9218, -x9174, x9218, x9123);
+    x9227 = crate::mul_add::f32x8(-x9174 * x9220, -x9174, x9220, x9124);
     x9228 = x1075 * x9185;
-    x9231 = crate::mul_add::f32x8(-x1076, x9186, x9228);
+    x9231 = crate::mul_add::f32x8(-x1076 * x9186, -x1076, x9186, x9228);
     x9232 = x1075 * x9186;
-    x9235 = crate::mul_add::f32x8(-x1076, x9188, x9232);
+    x9235 = crate::mul_add::f32x8(-x1076 * x9188, -x1076, x9188, x9232);
     x9236 = x1075 * x9187;
-    x9239 = crate::mul_add::f32x8(-x1076, x9189, x9236);
+    x9239 = crate::mul_add::f32x8(-x1076 * x9189, -x1076, x9189, x9236);
     x9240 = x1078 * x9200;
-    x9243 = crate::mul_add::f32x8(-x1079, x9201, x9240);
+    x9243 = crate::mul_add::f32x8(-x1079 * x9201, -x1079, x9201, x9240);
     x9244 = x1078 * x9203;
-    x9246 = crate::mul_add::f32x8(x1079, x9204, x9244);
+    x9246 = crate::mul_add::f32x8(x1079 * x9204, x1079, x9204, x9244);
     x9247 = x1078 * x9207;
-    x9250 = crate::mul_add::f32x8(-x1079, x9208, x9247);
+    x9250 = crate::mul_add::f32x8(-x1079 * x9208, -x1079, x9208, x9247);
     x9251 = x9231 + x9243;
     x9252 = x9235 + x9246;
     x9253 = x9239 + x9250;
     x9254 = x1075 * x9200;
-    x9257 = crate::mul_add::f32x8(-x1076, x9203, x9254);
+    x9257 = crate::mul_add::f32x8(-x1076 * x9203, -x1076, x9203, x9254);
     x9258 = x1075 * x9201;
-    x9260 = crate::mul_add::f32x8(x1076, x9204, x9258);
+    x9260 = crate::mul_add::f32x8(x1076 * x9204, x1076, x9204, x9258);
     x9261 = x1075 * x9202;
-    x9264 = crate::mul_add::f32x8(-x1076, x9206, x9261);
+    x9264 = crate::mul_add::f32x8(-x1076 * x9206, -x1076, x9206, x9261);
     x9265 = x1078 * x9222;
-    x9268 = crate::mul_add::f32x8(-x1079, x9223, x9265);
+    x9268 = crate::mul_add::f32x8(-x1079 * x9223, -x1079, x9223, x9265);
     x9269 = x1078 * x9223;
-    x9272 = crate::mul_add::f32x8(-x1079, x9225, x9269);
+    x9272 = crate::mul_add::f32x8(-x1079 * x9225, -x1079, x9225, x9269);
     x9273 = x1078 * x9224;
-    x9276 = crate::mul_add::f32x8(-x1079, x9226, x9273);
+    x9276 = crate::mul_add::f32x8(-x1079 * x9226, -x1079, x9226, x9273);
     x9277 = x9257 + x9268;
     x9278 = x9260 + x9272;
     x9279 = x9264 + x9276;
@@ -6981,157 +11098,357 @@ fn aba_part_3(
     x9284 = x9171 + x9278;
     x9285 = x9172 + x9279;
     x9286 = x9174 * x9175;
-    x9293 = crate::mul_add::f32x8(x9114, x9286, x9280);
-    x9294 = crate::mul_add::f32x8(x9116, x9286, x9281);
-    x9295 = crate::mul_add::f32x8(x9034, x9286, x9282);
-    x9296 = crate::mul_add::f32x8(x9121, x9286, x9283);
-    x9297 = crate::mul_add::f32x8(x9123, x9286, x9284);
-    x9298 = crate::mul_add::f32x8(x9124, x9286, x9285);
+    x9293 = crate::mul_add::f32x8(x9114 * x9286, x9114, x9286, x9280);
+    x9294 = crate::mul_add::f32x8(x9116 * x9286, x9116, x9286, x9281);
+    x9295 = crate::mul_add::f32x8(x9034 * x9286, x9034, x9286, x9282);
+    x9296 = crate::mul_add::f32x8(x9121 * x9286, x9121, x9286, x9283);
+    x9297 = crate::mul_add::f32x8(x9123 * x9286, x9123, x9286, x9284);
+    x9298 = crate::mul_add::f32x8(x9124 * x9286, x9124, x9286, x9285);
     x9299 = x115 * x9185;
-    x9302 = crate::mul_add::f32x8(-x116, x9186, x9299);
-    x9305 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x9187, x9302);
+    x9302 = crate::mul_add::f32x8(-x116 * x9186, -x116, x9186, x9299);
+    x9305 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x9187,
+        -wide::f32x8::splat(0.17364825f32),
+        x9187,
+        x9302,
+    );
     x9306 = x115 * x9186;
-    x9309 = crate::mul_add::f32x8(-x116, x9188, x9306);
-    x9312 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x9189, x9309);
+    x9309 = crate::mul_add::f32x8(-x116 * x9188, -x116, x9188, x9306);
+    x9312 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x9189,
+        -wide::f32x8::splat(0.17364825f32),
+        x9189,
+        x9309,
+    );
     x9313 = x115 * x9187;
-    x9316 = crate::mul_add::f32x8(-x116, x9189, x9313);
-    x9319 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x9190, x9316);
+    x9316 = crate::mul_add::f32x8(-x116 * x9189, -x116, x9189, x9313);
+    x9319 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x9190,
+        -wide::f32x8::splat(0.17364825f32),
+        x9190,
+        x9316,
+    );
     x9320 = x112 * x9185;
-    x9322 = crate::mul_add::f32x8(x113, x9186, x9320);
+    x9322 = crate::mul_add::f32x8(x113 * x9186, x113, x9186, x9320);
     x9323 = x112 * x9186;
-    x9325 = crate::mul_add::f32x8(x113, x9188, x9323);
+    x9325 = crate::mul_add::f32x8(x113 * x9188, x113, x9188, x9323);
     x9326 = x112 * x9187;
-    x9328 = crate::mul_add::f32x8(x113, x9189, x9326);
+    x9328 = crate::mul_add::f32x8(x113 * x9189, x113, x9189, x9326);
     x9329 = x118 * x9185;
-    x9332 = crate::mul_add::f32x8(-x119, x9186, x9329);
-    x9334 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9187, x9332);
+    x9332 = crate::mul_add::f32x8(-x119 * x9186, -x119, x9186, x9329);
+    x9334 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9187,
+        wide::f32x8::splat(0.9848077f32),
+        x9187,
+        x9332,
+    );
     x9335 = x118 * x9186;
-    x9338 = crate::mul_add::f32x8(-x119, x9188, x9335);
-    x9340 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9189, x9338);
+    x9338 = crate::mul_add::f32x8(-x119 * x9188, -x119, x9188, x9335);
+    x9340 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9189,
+        wide::f32x8::splat(0.9848077f32),
+        x9189,
+        x9338,
+    );
     x9341 = x118 * x9187;
-    x9344 = crate::mul_add::f32x8(-x119, x9189, x9341);
-    x9346 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9190, x9344);
+    x9344 = crate::mul_add::f32x8(-x119 * x9189, -x119, x9189, x9341);
+    x9346 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9190,
+        wide::f32x8::splat(0.9848077f32),
+        x9190,
+        x9344,
+    );
     x9347 = x115 * x9305;
-    x9350 = crate::mul_add::f32x8(-x116, x9312, x9347);
-    x9353 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x9319, x9350);
+    x9350 = crate::mul_add::f32x8(-x116 * x9312, -x116, x9312, x9347);
+    x9353 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x9319,
+        -wide::f32x8::splat(0.17364825f32),
+        x9319,
+        x9350,
+    );
     x9354 = x112 * x9305;
-    x9356 = crate::mul_add::f32x8(x113, x9312, x9354);
+    x9356 = crate::mul_add::f32x8(x113 * x9312, x113, x9312, x9354);
     x9357 = x118 * x9305;
-    x9360 = crate::mul_add::f32x8(-x119, x9312, x9357);
-    x9362 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9319, x9360);
+    x9360 = crate::mul_add::f32x8(-x119 * x9312, -x119, x9312, x9357);
+    x9362 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9319,
+        wide::f32x8::splat(0.9848077f32),
+        x9319,
+        x9360,
+    );
     x9363 = x112 * x9322;
-    x9365 = crate::mul_add::f32x8(x113, x9325, x9363);
+    x9365 = crate::mul_add::f32x8(x113 * x9325, x113, x9325, x9363);
     x9366 = x118 * x9322;
-    x9369 = crate::mul_add::f32x8(-x119, x9325, x9366);
-    x9371 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9328, x9369);
+    x9369 = crate::mul_add::f32x8(-x119 * x9325, -x119, x9325, x9366);
+    x9371 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9328,
+        wide::f32x8::splat(0.9848077f32),
+        x9328,
+        x9369,
+    );
     x9372 = x118 * x9334;
-    x9375 = crate::mul_add::f32x8(-x119, x9340, x9372);
-    x9377 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9346, x9375);
+    x9375 = crate::mul_add::f32x8(-x119 * x9340, -x119, x9340, x9372);
+    x9377 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9346,
+        wide::f32x8::splat(0.9848077f32),
+        x9346,
+        x9375,
+    );
     x9378 = x115 * x9200;
-    x9381 = crate::mul_add::f32x8(-x116, x9203, x9378);
-    x9384 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x9207, x9381);
+    x9381 = crate::mul_add::f32x8(-x116 * x9203, -x116, x9203, x9378);
+    x9384 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x9207,
+        -wide::f32x8::splat(0.17364825f32),
+        x9207,
+        x9381,
+    );
     x9385 = x115 * x9201;
-    x9387 = crate::mul_add::f32x8(x116, x9204, x9385);
-    x9390 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x9208, x9387);
+    x9387 = crate::mul_add::f32x8(x116 * x9204, x116, x9204, x9385);
+    x9390 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x9208,
+        -wide::f32x8::splat(0.17364825f32),
+        x9208,
+        x9387,
+    );
     x9391 = x115 * x9202;
-    x9394 = crate::mul_add::f32x8(-x116, x9206, x9391);
-    x9397 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x9209, x9394);
+    x9394 = crate::mul_add::f32x8(-x116 * x9206, -x116, x9206, x9391);
+    x9397 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x9209,
+        -wide::f32x8::splat(0.17364825f32),
+        x9209,
+        x9394,
+    );
     x9398 = x112 * x9200;
-    x9400 = crate::mul_add::f32x8(x113, x9203, x9398);
+    x9400 = crate::mul_add::f32x8(x113 * x9203, x113, x9203, x9398);
     x9401 = x112 * x9201;
-    x9404 = crate::mul_add::f32x8(-x113, x9204, x9401);
+    x9404 = crate::mul_add::f32x8(-x113 * x9204, -x113, x9204, x9401);
     x9405 = x112 * x9202;
-    x9407 = crate::mul_add::f32x8(x113, x9206, x9405);
+    x9407 = crate::mul_add::f32x8(x113 * x9206, x113, x9206, x9405);
     x9408 = x118 * x9200;
-    x9411 = crate::mul_add::f32x8(-x119, x9203, x9408);
-    x9413 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9207, x9411);
+    x9411 = crate::mul_add::f32x8(-x119 * x9203, -x119, x9203, x9408);
+    x9413 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9207,
+        wide::f32x8::splat(0.9848077f32),
+        x9207,
+        x9411,
+    );
     x9414 = x118 * x9201;
-    x9416 = crate::mul_add::f32x8(x119, x9204, x9414);
-    x9418 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9208, x9416);
+    x9416 = crate::mul_add::f32x8(x119 * x9204, x119, x9204, x9414);
+    x9418 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9208,
+        wide::f32x8::splat(0.9848077f32),
+        x9208,
+        x9416,
+    );
     x9419 = x118 * x9202;
-    x9422 = crate::mul_add::f32x8(-x119, x9206, x9419);
-    x9424 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9209, x9422);
+    x9422 = crate::mul_add::f32x8(-x119 * x9206, -x119, x9206, x9419);
+    x9424 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9209,
+        wide::f32x8::splat(0.9848077f32),
+        x9209,
+        x9422,
+    );
     x9425 = x115 * x9384;
-    x9428 = crate::mul_add::f32x8(-x116, x9390, x9425);
-    x9431 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x9397, x9428);
+    x9428 = crate::mul_add::f32x8(-x116 * x9390, -x116, x9390, x9425);
+    x9431 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x9397,
+        -wide::f32x8::splat(0.17364825f32),
+        x9397,
+        x9428,
+    );
     x9432 = x112 * x9384;
-    x9434 = crate::mul_add::f32x8(x113, x9390, x9432);
+    x9434 = crate::mul_add::f32x8(x113 * x9390, x113, x9390, x9432);
     x9435 = x118 * x9384;
-    x9438 = crate::mul_add::f32x8(-x119, x9390, x9435);
-    x9440 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9397, x9438);
+    x9438 = crate::mul_add::f32x8(-x119 * x9390, -x119, x9390, x9435);
+    x9440 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9397,
+        wide::f32x8::splat(0.9848077f32),
+        x9397,
+        x9438,
+    );
     x9441 = x115 * x9400;
-    x9444 = crate::mul_add::f32x8(-x116, x9404, x9441);
-    x9447 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x9407, x9444);
+    x9444 = crate::mul_add::f32x8(-x116 * x9404, -x116, x9404, x9441);
+    x9447 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x9407,
+        -wide::f32x8::splat(0.17364825f32),
+        x9407,
+        x9444,
+    );
     x9448 = x112 * x9400;
-    x9450 = crate::mul_add::f32x8(x113, x9404, x9448);
+    x9450 = crate::mul_add::f32x8(x113 * x9404, x113, x9404, x9448);
     x9451 = x118 * x9400;
-    x9454 = crate::mul_add::f32x8(-x119, x9404, x9451);
-    x9456 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9407, x9454);
+    x9454 = crate::mul_add::f32x8(-x119 * x9404, -x119, x9404, x9451);
+    x9456 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9407,
+        wide::f32x8::splat(0.9848077f32),
+        x9407,
+        x9454,
+    );
     x9457 = x115 * x9413;
-    x9460 = crate::mul_add::f32x8(-x116, x9418, x9457);
-    x9463 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x9424, x9460);
+    x9460 = crate::mul_add::f32x8(-x116 * x9418, -x116, x9418, x9457);
+    x9463 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x9424,
+        -wide::f32x8::splat(0.17364825f32),
+        x9424,
+        x9460,
+    );
     x9464 = x112 * x9413;
-    x9466 = crate::mul_add::f32x8(x113, x9418, x9464);
+    x9466 = crate::mul_add::f32x8(x113 * x9418, x113, x9418, x9464);
     x9467 = x118 * x9413;
-    x9470 = crate::mul_add::f32x8(-x119, x9418, x9467);
-    x9472 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9424, x9470);
+    x9470 = crate::mul_add::f32x8(-x119 * x9418, -x119, x9418, x9467);
+    x9472 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9424,
+        wide::f32x8::splat(0.9848077f32),
+        x9424,
+        x9470,
+    );
     x9473 = x115 * x9222;
-    x9476 = crate::mul_add::f32x8(-x116, x9223, x9473);
-    x9479 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x9224, x9476);
+    x9476 = crate::mul_add::f32x8(-x116 * x9223, -x116, x9223, x9473);
+    x9479 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x9224,
+        -wide::f32x8::splat(0.17364825f32),
+        x9224,
+        x9476,
+    );
     x9480 = x115 * x9223;
-    x9483 = crate::mul_add::f32x8(-x116, x9225, x9480);
-    x9486 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x9226, x9483);
+    x9483 = crate::mul_add::f32x8(-x116 * x9225, -x116, x9225, x9480);
+    x9486 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x9226,
+        -wide::f32x8::splat(0.17364825f32),
+        x9226,
+        x9483,
+    );
     x9487 = x115 * x9224;
-    x9490 = crate::mul_add::f32x8(-x116, x9226, x9487);
-    x9493 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x9227, x9490);
+    x9490 = crate::mul_add::f32x8(-x116 * x9226, -x116, x9226, x9487);
+    x9493 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x9227,
+        -wide::f32x8::splat(0.17364825f32),
+        x9227,
+        x9490,
+    );
     x9494 = x112 * x9222;
-    x9496 = crate::mul_add::f32x8(x113, x9223, x9494);
+    x9496 = crate::mul_add::f32x8(x113 * x9223, x113, x9223, x9494);
     x9497 = x112 * x9223;
-    x9499 = crate::mul_add::f32x8(x113, x9225, x9497);
+    x9499 = crate::mul_add::f32x8(x113 * x9225, x113, x9225, x9497);
     x9500 = x112 * x9224;
-    x9502 = crate::mul_add::f32x8(x113, x9226, x9500);
+    x9502 = crate::mul_add::f32x8(x113 * x9226, x113, x9226, x9500);
     x9503 = x118 * x9222;
-    x9506 = crate::mul_add::f32x8(-x119, x9223, x9503);
-    x9508 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9224, x9506);
+    x9506 = crate::mul_add::f32x8(-x119 * x9223, -x119, x9223, x9503);
+    x9508 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9224,
+        wide::f32x8::splat(0.9848077f32),
+        x9224,
+        x9506,
+    );
     x9509 = x118 * x9223;
-    x9512 = crate::mul_add::f32x8(-x119, x9225, x9509);
-    x9514 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9226, x9512);
+    x9512 = crate::mul_add::f32x8(-x119 * x9225, -x119, x9225, x9509);
+    x9514 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9226,
+        wide::f32x8::splat(0.9848077f32),
+        x9226,
+        x9512,
+    );
     x9515 = x118 * x9224;
-    x9518 = crate::mul_add::f32x8(-x119, x9226, x9515);
-    x9520 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9227, x9518);
+    x9518 = crate::mul_add::f32x8(-x119 * x9226, -x119, x9226, x9515);
+    x9520 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9227,
+        wide::f32x8::splat(0.9848077f32),
+        x9227,
+        x9518,
+    );
     x9521 = x115 * x9479;
-    x9524 = crate::mul_add::f32x8(-x116, x9486, x9521);
-    x9527 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x9493, x9524);
+    x9524 = crate::mul_add::f32x8(-x116 * x9486, -x116, x9486, x9521);
+    x9527 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x9493,
+        -wide::f32x8::splat(0.17364825f32),
+        x9493,
+        x9524,
+    );
     x9528 = x112 * x9479;
-    x9530 = crate::mul_add::f32x8(x113, x9486, x9528);
+    x9530 = crate::mul_add::f32x8(x113 * x9486, x113, x9486, x9528);
     x9531 = x118 * x9479;
-    x9534 = crate::mul_add::f32x8(-x119, x9486, x9531);
-    x9536 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9493, x9534);
+    x9534 = crate::mul_add::f32x8(-x119 * x9486, -x119, x9486, x9531);
+    x9536 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9493,
+        wide::f32x8::splat(0.9848077f32),
+        x9493,
+        x9534,
+    );
     x9537 = x112 * x9496;
-    x9539 = crate::mul_add::f32x8(x113, x9499, x9537);
+    x9539 = crate::mul_add::f32x8(x113 * x9499, x113, x9499, x9537);
     x9540 = x118 * x9496;
-    x9543 = crate::mul_add::f32x8(-x119, x9499, x9540);
-    x9545 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9502, x9543);
+    x9543 = crate::mul_add::f32x8(-x119 * x9499, -x119, x9499, x9540);
+    x9545 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9502,
+        wide::f32x8::splat(0.9848077f32),
+        x9502,
+        x9543,
+    );
     x9546 = x118 * x9508;
-    x9549 = crate::mul_add::f32x8(-x119, x9514, x9546);
-    x9551 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9520, x9549);
+    x9549 = crate::mul_add::f32x8(-x119 * x9514, -x119, x9514, x9546);
+    x9551 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9520,
+        wide::f32x8::splat(0.9848077f32),
+        x9520,
+        x9549,
+    );
     x9552 = wide::f32x8::splat(0.05735f32) * x9356;
     x9554 = wide::f32x8::splat(0.082f32) * x9362;
     x9555 = x9554 - x9552;
     x9556 = wide::f32x8::splat(0.05735f32) * x9353;
-    x9559 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00565f32), x9362, x9556);
+    x9559 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00565f32) * x9362,
+        -wide::f32x8::splat(0.00565f32),
+        x9362,
+        x9556,
+    );
     x9560 = wide::f32x8::splat(0.082f32) * x9353;
-    x9563 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x9356, -x9560);
+    x9563 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x9356,
+        wide::f32x8::splat(0.00565f32),
+        x9356,
+        -x9560,
+    );
     x9564 = wide::f32x8::splat(0.05735f32) * x9365;
-    x9567 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x9371, -x9564);
-    x9570 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00565f32), x9371, x9552);
+    x9567 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x9371,
+        wide::f32x8::splat(0.082f32),
+        x9371,
+        -x9564,
+    );
+    x9570 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00565f32) * x9371,
+        -wide::f32x8::splat(0.00565f32),
+        x9371,
+        x9552,
+    );
     x9571 = wide::f32x8::splat(0.082f32) * x9356;
-    x9574 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x9365, -x9571);
+    x9574 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x9365,
+        wide::f32x8::splat(0.00565f32),
+        x9365,
+        -x9571,
+    );
     x9575 = wide::f32x8::splat(0.05735f32) * x9371;
-    x9578 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x9377, -x9575);
+    x9578 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x9377,
+        wide::f32x8::splat(0.082f32),
+        x9377,
+        -x9575,
+    );
     x9579 = wide::f32x8::splat(0.05735f32) * x9362;
-    x9582 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00565f32), x9377, x9579);
-    x9584 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x9371, -x9554);
+    x9582 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00565f32) * x9377,
+        -wide::f32x8::splat(0.00565f32),
+        x9377,
+        x9579,
+    );
+    x9584 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x9371,
+        wide::f32x8::splat(0.00565f32),
+        x9371,
+        -x9554,
+    );
     x9585 = x9431 - x9555;
     x9586 = x9434 - x9559;
     x9587 = x9440 - x9563;
@@ -7142,59 +11459,209 @@ fn aba_part_3(
     x9592 = x9466 - x9582;
     x9593 = x9472 - x9584;
     x9594 = wide::f32x8::splat(0.05735f32) * x9447;
-    x9597 = crate::mul_add::f32x8(-wide::f32x8::splat(0.082f32), x9463, x9594);
+    x9597 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.082f32) * x9463,
+        -wide::f32x8::splat(0.082f32),
+        x9463,
+        x9594,
+    );
     x9598 = wide::f32x8::splat(0.05735f32) * x9450;
-    x9601 = crate::mul_add::f32x8(-wide::f32x8::splat(0.082f32), x9466, x9598);
+    x9601 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.082f32) * x9466,
+        -wide::f32x8::splat(0.082f32),
+        x9466,
+        x9598,
+    );
     x9602 = wide::f32x8::splat(0.05735f32) * x9456;
-    x9605 = crate::mul_add::f32x8(-wide::f32x8::splat(0.082f32), x9472, x9602);
+    x9605 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.082f32) * x9472,
+        -wide::f32x8::splat(0.082f32),
+        x9472,
+        x9602,
+    );
     x9606 = wide::f32x8::splat(0.05735f32) * x9431;
-    x9609 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x9463, -x9606);
+    x9609 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x9463,
+        wide::f32x8::splat(0.00565f32),
+        x9463,
+        -x9606,
+    );
     x9610 = wide::f32x8::splat(0.05735f32) * x9434;
-    x9613 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x9466, -x9610);
+    x9613 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x9466,
+        wide::f32x8::splat(0.00565f32),
+        x9466,
+        -x9610,
+    );
     x9614 = wide::f32x8::splat(0.05735f32) * x9440;
-    x9617 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x9472, -x9614);
+    x9617 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x9472,
+        wide::f32x8::splat(0.00565f32),
+        x9472,
+        -x9614,
+    );
     x9618 = wide::f32x8::splat(0.082f32) * x9431;
-    x9621 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00565f32), x9447, x9618);
+    x9621 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00565f32) * x9447,
+        -wide::f32x8::splat(0.00565f32),
+        x9447,
+        x9618,
+    );
     x9622 = wide::f32x8::splat(0.082f32) * x9434;
-    x9625 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00565f32), x9450, x9622);
+    x9625 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00565f32) * x9450,
+        -wide::f32x8::splat(0.00565f32),
+        x9450,
+        x9622,
+    );
     x9626 = wide::f32x8::splat(0.082f32) * x9440;
-    x9629 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00565f32), x9456, x9626);
+    x9629 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00565f32) * x9456,
+        -wide::f32x8::splat(0.00565f32),
+        x9456,
+        x9626,
+    );
     x9630 = wide::f32x8::splat(0.05735f32) * x9567;
-    x9633 = crate::mul_add::f32x8(-wide::f32x8::splat(0.082f32), x9578, x9630);
+    x9633 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.082f32) * x9578,
+        -wide::f32x8::splat(0.082f32),
+        x9578,
+        x9630,
+    );
     x9634 = wide::f32x8::splat(0.05735f32) * x9570;
-    x9637 = crate::mul_add::f32x8(-wide::f32x8::splat(0.082f32), x9582, x9634);
+    x9637 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.082f32) * x9582,
+        -wide::f32x8::splat(0.082f32),
+        x9582,
+        x9634,
+    );
     x9638 = wide::f32x8::splat(0.05735f32) * x9574;
-    x9641 = crate::mul_add::f32x8(-wide::f32x8::splat(0.082f32), x9584, x9638);
+    x9641 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.082f32) * x9584,
+        -wide::f32x8::splat(0.082f32),
+        x9584,
+        x9638,
+    );
     x9642 = wide::f32x8::splat(0.05735f32) * x9555;
-    x9645 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x9578, -x9642);
+    x9645 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x9578,
+        wide::f32x8::splat(0.00565f32),
+        x9578,
+        -x9642,
+    );
     x9646 = wide::f32x8::splat(0.05735f32) * x9559;
-    x9649 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x9582, -x9646);
+    x9649 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x9582,
+        wide::f32x8::splat(0.00565f32),
+        x9582,
+        -x9646,
+    );
     x9650 = wide::f32x8::splat(0.05735f32) * x9563;
-    x9653 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x9584, -x9650);
+    x9653 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x9584,
+        wide::f32x8::splat(0.00565f32),
+        x9584,
+        -x9650,
+    );
     x9654 = wide::f32x8::splat(0.082f32) * x9555;
-    x9657 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00565f32), x9567, x9654);
+    x9657 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00565f32) * x9567,
+        -wide::f32x8::splat(0.00565f32),
+        x9567,
+        x9654,
+    );
     x9658 = wide::f32x8::splat(0.082f32) * x9559;
-    x9661 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00565f32), x9570, x9658);
+    x9661 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00565f32) * x9570,
+        -wide::f32x8::splat(0.00565f32),
+        x9570,
+        x9658,
+    );
     x9662 = wide::f32x8::splat(0.082f32) * x9563;
-    x9665 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00565f32), x9574, x9662);
-    x9675 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x9633, x9597);
-    x9676 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x9637, x9601);
-    x9677 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x9641, x9605);
-    x9678 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x9645, x9609);
-    x9679 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x9649, x9613);
-    x9680 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x9653, x9617);
-    x9681 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x9657, x9621);
-    x9682 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x9661, x9625);
-    x9683 = crate::mul_add::f32x8(-wide::f32x8::splat(0.5f32), x9665, x9629);
+    x9665 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00565f32) * x9574,
+        -wide::f32x8::splat(0.00565f32),
+        x9574,
+        x9662,
+    );
+    x9675 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x9633,
+        -wide::f32x8::splat(0.5f32),
+        x9633,
+        x9597,
+    );
+    x9676 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x9637,
+        -wide::f32x8::splat(0.5f32),
+        x9637,
+        x9601,
+    );
+    x9677 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x9641,
+        -wide::f32x8::splat(0.5f32),
+        x9641,
+        x9605,
+    );
+    x9678 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x9645,
+        -wide::f32x8::splat(0.5f32),
+        x9645,
+        x9609,
+    );
+    x9679 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x9649,
+        -wide::f32x8::splat(0.5f32),
+        x9649,
+        x9613,
+    );
+    x9680 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x9653,
+        -wide::f32x8::splat(0.5f32),
+        x9653,
+        x9617,
+    );
+    x9681 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x9657,
+        -wide::f32x8::splat(0.5f32),
+        x9657,
+        x9621,
+    );
+    x9682 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x9661,
+        -wide::f32x8::splat(0.5f32),
+        x9661,
+        x9625,
+    );
+    x9683 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.5f32) * x9665,
+        -wide::f32x8::splat(0.5f32),
+        x9665,
+        x9629,
+    );
     x9685 = x9676 + x9678;
     x9686 = x9677 + x9681;
     x9688 = x9680 + x9682;
-    x9690 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x9675, x9527);
+    x9690 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x9675,
+        wide::f32x8::splat(2f32),
+        x9675,
+        x9527,
+    );
     x9691 = x9530 + x9685;
     x9692 = x9536 + x9686;
-    x9693 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x9679, x9539);
+    x9693 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x9679,
+        wide::f32x8::splat(2f32),
+        x9679,
+        x9539,
+    );
     x9694 = x9545 + x9688;
-    x9695 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x9683, x9551);
+    x9695 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x9683,
+        wide::f32x8::splat(2f32),
+        x9683,
+        x9551,
+    );
     x9696 = x7787 + x9353;
     x9697 = x7788 + x9356;
     x9698 = x7789 + x9362;
@@ -7217,27 +11684,62 @@ fn aba_part_3(
     x9715 = x7806 + x9694;
     x9716 = x7807 + x9695;
     x9717 = x115 * x9293;
-    x9720 = crate::mul_add::f32x8(-x116, x9294, x9717);
-    x9723 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x9295, x9720);
+    x9720 = crate::mul_add::f32x8(-x116 * x9294, -x116, x9294, x9717);
+    x9723 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x9295,
+        -wide::f32x8::splat(0.17364825f32),
+        x9295,
+        x9720,
+    );
     x9724 = x112 * x9293;
-    x9726 = crate::mul_add::f32x8(x113, x9294, x9724);
+    x9726 = crate::mul_add::f32x8(x113 * x9294, x113, x9294, x9724);
     x9727 = x118 * x9293;
-    x9730 = crate::mul_add::f32x8(-x119, x9294, x9727);
-    x9732 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9295, x9730);
+    x9730 = crate::mul_add::f32x8(-x119 * x9294, -x119, x9294, x9727);
+    x9732 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9295,
+        wide::f32x8::splat(0.9848077f32),
+        x9295,
+        x9730,
+    );
     x9733 = x115 * x9296;
-    x9736 = crate::mul_add::f32x8(-x116, x9297, x9733);
-    x9739 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x9298, x9736);
+    x9736 = crate::mul_add::f32x8(-x116 * x9297, -x116, x9297, x9733);
+    x9739 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x9298,
+        -wide::f32x8::splat(0.17364825f32),
+        x9298,
+        x9736,
+    );
     x9740 = x112 * x9296;
-    x9742 = crate::mul_add::f32x8(x113, x9297, x9740);
+    x9742 = crate::mul_add::f32x8(x113 * x9297, x113, x9297, x9740);
     x9743 = x118 * x9296;
-    x9746 = crate::mul_add::f32x8(-x119, x9297, x9743);
-    x9748 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9298, x9746);
+    x9746 = crate::mul_add::f32x8(-x119 * x9297, -x119, x9297, x9743);
+    x9748 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9298,
+        wide::f32x8::splat(0.9848077f32),
+        x9298,
+        x9746,
+    );
     x9749 = wide::f32x8::splat(0.082f32) * x9732;
-    x9753 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x9726, -x9749);
+    x9753 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x9726,
+        wide::f32x8::splat(0.05735f32),
+        x9726,
+        -x9749,
+    );
     x9754 = wide::f32x8::splat(0.05735f32) * x9723;
-    x9758 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x9732, -x9754);
+    x9758 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x9732,
+        wide::f32x8::splat(0.00565f32),
+        x9732,
+        -x9754,
+    );
     x9759 = wide::f32x8::splat(0.00565f32) * x9726;
-    x9763 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x9723, -x9759);
+    x9763 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x9723,
+        wide::f32x8::splat(0.082f32),
+        x9723,
+        -x9759,
+    );
     x9764 = x9739 + x9753;
     x9765 = x9742 + x9758;
     x9766 = x9748 + x9763;
@@ -7260,105 +11762,105 @@ fn aba_part_3(
     x9789 = x9703 * x9785;
     x9790 = x9704 * x9785;
     x9791 = x9786 * x9786;
-    x9793 = crate::mul_add::f32x8(-x9696, x9791, x9699);
+    x9793 = crate::mul_add::f32x8(-x9696 * x9791, -x9696, x9791, x9699);
     x9794 = wide::f32x8::splat(1f32) / x9793;
     x9795 = x9786 * x9787;
-    x9797 = crate::mul_add::f32x8(-x9696, x9795, x9700);
+    x9797 = crate::mul_add::f32x8(-x9696 * x9795, -x9696, x9795, x9700);
     x9798 = x9794 * x9797;
     x9799 = x9786 * x9788;
-    x9801 = crate::mul_add::f32x8(-x9696, x9799, x9705);
+    x9801 = crate::mul_add::f32x8(-x9696 * x9799, -x9696, x9799, x9705);
     x9802 = x9794 * x9801;
     x9803 = x9786 * x9789;
-    x9805 = crate::mul_add::f32x8(-x9696, x9803, x9706);
+    x9805 = crate::mul_add::f32x8(-x9696 * x9803, -x9696, x9803, x9706);
     x9806 = x9794 * x9805;
     x9807 = x9786 * x9790;
-    x9809 = crate::mul_add::f32x8(-x9696, x9807, x9707);
+    x9809 = crate::mul_add::f32x8(-x9696 * x9807, -x9696, x9807, x9707);
     x9810 = x9794 * x9809;
     x9811 = x9787 * x9787;
-    x9813 = crate::mul_add::f32x8(-x9696, x9811, x9701);
+    x9813 = crate::mul_add::f32x8(-x9696 * x9811, -x9696, x9811, x9701);
     x9814 = x9798 * x9798;
-    x9816 = crate::mul_add::f32x8(-x9793, x9814, x9813);
+    x9816 = crate::mul_add::f32x8(-x9793 * x9814, -x9793, x9814, x9813);
     x9817 = wide::f32x8::splat(1f32) / x9816;
     x9818 = x9787 * x9788;
-    x9820 = crate::mul_add::f32x8(-x9696, x9818, x9708);
+    x9820 = crate::mul_add::f32x8(-x9696 * x9818, -x9696, x9818, x9708);
     x9821 = x9798 * x9802;
-    x9823 = crate::mul_add::f32x8(-x9793, x9821, x9820);
+    x9823 = crate::mul_add::f32x8(-x9793 * x9821, -x9793, x9821, x9820);
     x9824 = x9817 * x9823;
     x9825 = x9787 * x9789;
-    x9827 = crate::mul_add::f32x8(-x9696, x9825, x9709);
+    x9827 = crate::mul_add::f32x8(-x9696 * x9825, -x9696, x9825, x9709);
     x9828 = x9798 * x9806;
-    x9830 = crate::mul_add::f32x8(-x9793, x9828, x9827);
+    x9830 = crate::mul_add::f32x8(-x9793 * x9828, -x9793, x9828, x9827);
     x9831 = x9817 * x9830;
     x9832 = x9787 * x9790;
-    x9834 = crate::mul_add::f32x8(-x9696, x9832, x9710);
+    x9834 = crate::mul_add::f32x8(-x9696 * x9832, -x9696, x9832, x9710);
     x9835 = x9798 * x9810;
-    x9837 = crate::mul_add::f32x8(-x9793, x9835, x9834);
+    x9837 = crate::mul_add::f32x8(-x9793 * x9835, -x9793, x9835, x9834);
     x9838 = x9817 * x9837;
     x9839 = x9788 * x9788;
-    x9841 = crate::mul_add::f32x8(-x9696, x9839, x9711);
+    x9841 = crate::mul_add::f32x8(-x9696 * x9839, -x9696, x9839, x9711);
     x9842 = x9802 * x9802;
-    x9844 = crate::mul_add::f32x8(-x9793, x9842, x9841);
+    x9844 = crate::mul_add::f32x8(-x9793 * x9842, -x9793, x9842, x9841);
     x9845 = x9824 * x9824;
-    x9847 = crate::mul_add::f32x8(-x9816, x9845, x9844);
+    x9847 = crate::mul_add::f32x8(-x9816 * x9845, -x9816, x9845, x9844);
     x9848 = wide::f32x8::splat(1f32) / x9847;
     x9849 = x9788 * x9789;
-    x9851 = crate::mul_add::f32x8(-x9696, x9849, x9712);
+    x9851 = crate::mul_add::f32x8(-x9696 * x9849, -x9696, x9849, x9712);
     x9852 = x9802 * x9806;
-    x9854 = crate::mul_add::f32x8(-x9793, x9852, x9851);
+    x9854 = crate::mul_add::f32x8(-x9793 * x9852, -x9793, x9852, x9851);
     x9855 = x9824 * x9831;
-    x9857 = crate::mul_add::f32x8(-x9816, x9855, x9854);
+    x9857 = crate::mul_add::f32x8(-x9816 * x9855, -x9816, x9855, x9854);
     x9858 = x9848 * x9857;
     x9859 = x9788 * x9790;
-    x9861 = crate::mul_add::f32x8(-x9696, x9859, x9713);
+    x9861 = crate::mul_add::f32x8(-x9696 * x9859, -x9696, x9859, x9713);
     x9862 = x9802 * x9810;
-    x9864 = crate::mul_add::f32x8(-x9793, x9862, x9861);
+    x9864 = crate::mul_add::f32x8(-x9793 * x9862, -x9793, x9862, x9861);
     x9865 = x9824 * x9838;
-    x9867 = crate::mul_add::f32x8(-x9816, x9865, x9864);
+    x9867 = crate::mul_add::f32x8(-x9816 * x9865, -x9816, x9865, x9864);
     x9868 = x9848 * x9867;
     x9869 = x9789 * x9789;
-    x9871 = crate::mul_add::f32x8(-x9696, x9869, x9714);
+    x9871 = crate::mul_add::f32x8(-x9696 * x9869, -x9696, x9869, x9714);
     x9872 = x9806 * x9806;
-    x9874 = crate::mul_add::f32x8(-x9793, x9872, x9871);
+    x9874 = crate::mul_add::f32x8(-x9793 * x9872, -x9793, x9872, x9871);
     x9875 = x9831 * x9831;
-    x9877 = crate::mul_add::f32x8(-x9816, x9875, x9874);
+    x9877 = crate::mul_add::f32x8(-x9816 * x9875, -x9816, x9875, x9874);
     x9878 = x9858 * x9858;
-    x9880 = crate::mul_add::f32x8(-x9847, x9878, x9877);
+    x9880 = crate::mul_add::f32x8(-x9847 * x9878, -x9847, x9878, x9877);
     x9881 = wide::f32x8::splat(1f32) / x9880;
     x9882 = x9789 * x9790;
-    x9884 = crate::mul_add::f32x8(-x9696, x9882, x9715);
+    x9884 = crate::mul_add::f32x8(-x9696 * x9882, -x9696, x9882, x9715);
     x9885 = x9806 * x9810;
-    x9887 = crate::mul_add::f32x8(-x9793, x9885, x9884);
+    x9887 = crate::mul_add::f32x8(-x9793 * x9885, -x9793, x9885, x9884);
     x9888 = x9831 * x9838;
-    x9890 = crate::mul_add::f32x8(-x9816, x9888, x9887);
+    x9890 = crate::mul_add::f32x8(-x9816 * x9888, -x9816, x9888, x9887);
     x9891 = x9858 * x9868;
-    x9893 = crate::mul_add::f32x8(-x9847, x9891, x9890);
+    x9893 = crate::mul_add::f32x8(-x9847 * x9891, -x9847, x9891, x9890);
     x9894 = x9881 * x9893;
     x9895 = x9790 * x9790;
-    x9897 = crate::mul_add::f32x8(-x9696, x9895, x9716);
+    x9897 = crate::mul_add::f32x8(-x9696 * x9895, -x9696, x9895, x9716);
     x9898 = x9810 * x9810;
-    x9900 = crate::mul_add::f32x8(-x9793, x9898, x9897);
+    x9900 = crate::mul_add::f32x8(-x9793 * x9898, -x9793, x9898, x9897);
     x9901 = x9838 * x9838;
-    x9903 = crate::mul_add::f32x8(-x9816, x9901, x9900);
+    x9903 = crate::mul_add::f32x8(-x9816 * x9901, -x9816, x9901, x9900);
     x9904 = x9868 * x9868;
-    x9906 = crate::mul_add::f32x8(-x9847, x9904, x9903);
+    x9906 = crate::mul_add::f32x8(-x9847 * x9904, -x9847, x9904, x9903);
     x9907 = x9894 * x9894;
-    x9909 = crate::mul_add::f32x8(-x9880, x9907, x9906);
+    x9909 = crate::mul_add::f32x8(-x9880 * x9907, -x9880, x9907, x9906);
     x9910 = wide::f32x8::splat(1f32) / x9909;
-    x9912 = crate::mul_add::f32x8(-x9779, x9786, x9780);
-    x9914 = crate::mul_add::f32x8(-x9779, x9787, x9781);
-    x9916 = crate::mul_add::f32x8(-x9798, x9912, x9914);
-    x9918 = crate::mul_add::f32x8(-x9779, x9788, x9782);
-    x9920 = crate::mul_add::f32x8(-x9802, x9912, x9918);
-    x9922 = crate::mul_add::f32x8(-x9824, x9916, x9920);
-    x9924 = crate::mul_add::f32x8(-x9779, x9789, x9783);
-    x9926 = crate::mul_add::f32x8(-x9806, x9912, x9924);
-    x9928 = crate::mul_add::f32x8(-x9831, x9916, x9926);
-    x9930 = crate::mul_add::f32x8(-x9858, x9922, x9928);
-    x9932 = crate::mul_add::f32x8(-x9779, x9790, x9784);
-    x9934 = crate::mul_add::f32x8(-x9810, x9912, x9932);
-    x9936 = crate::mul_add::f32x8(-x9838, x9916, x9934);
-    x9938 = crate::mul_add::f32x8(-x9868, x9922, x9936);
-    x9940 = crate::mul_add::f32x8(-x9894, x9930, x9938);
+    x9912 = crate::mul_add::f32x8(-x9779 * x9786, -x9779, x9786, x9780);
+    x9914 = crate::mul_add::f32x8(-x9779 * x9787, -x9779, x9787, x9781);
+    x9916 = crate::mul_add::f32x8(-x9798 * x9912, -x9798, x9912, x9914);
+    x9918 = crate::mul_add::f32x8(-x9779 * x9788, -x9779, x9788, x9782);
+    x9920 = crate::mul_add::f32x8(-x9802 * x9912, -x9802, x9912, x9918);
+    x9922 = crate::mul_add::f32x8(-x9824 * x9916, -x9824, x9916, x9920);
+    x9924 = crate::mul_add::f32x8(-x9779 * x9789, -x9779, x9789, x9783);
+    x9926 = crate::mul_add::f32x8(-x9806 * x9912, -x9806, x9912, x9924);
+    x9928 = crate::mul_add::f32x8(-x9831 * x9916, -x9831, x9916, x9926);
+    x9930 = crate::mul_add::f32x8(-x9858 * x9922, -x9858, x9922, x9928);
+    x9932 = crate::mul_add::f32x8(-x9779 * x9790, -x9779, x9790, x9784);
+    x9934 = crate::mul_add::f32x8(-x9810 * x9912, -x9810, x9912, x9932);
+    x9936 = crate::mul_add::f32x8(-x9838 * x9916, -x9838, x9916, x9934);
+    x9938 = crate::mul_add::f32x8(-x9868 * x9922, -x9868, x9922, x9936);
+    x9940 = crate::mul_add::f32x8(-x9894 * x9930, -x9894, x9930, x9938);
     x9941 = x9779 * x9785;
     x9942 = x9794 * x9912;
     x9943 = x9817 * x9916;
@@ -7366,149 +11868,230 @@ fn aba_part_3(
     x9945 = x9881 * x9930;
     x9946 = x9910 * x9940;
     out[5] = x9946;
-    x9948 = crate::mul_add::f32x8(-x9894, x9946, x9945);
+    x9948 = crate::mul_add::f32x8(-x9894 * x9946, -x9894, x9946, x9945);
     out[4] = x9948;
-    x9950 = crate::mul_add::f32x8(-x9858, x9948, x9944);
-    x9952 = crate::mul_add::f32x8(-x9868, x9946, x9950);
+    x9950 = crate::mul_add::f32x8(-x9858 * x9948, -x9858, x9948, x9944);
+    x9952 = crate::mul_add::f32x8(-x9868 * x9946, -x9868, x9946, x9950);
     out[3] = x9952;
-    x9954 = crate::mul_add::f32x8(-x9824, x9952, x9943);
-    x9956 = crate::mul_add::f32x8(-x9831, x9948, x9954);
-    x9958 = crate::mul_add::f32x8(-x9838, x9946, x9956);
-    x9960 = crate::mul_add::f32x8(-x9798, x9958, x9942);
-    x9962 = crate::mul_add::f32x8(-x9802, x9952, x9960);
-    x9964 = crate::mul_add::f32x8(-x9806, x9948, x9962);
-    x9966 = crate::mul_add::f32x8(-x9810, x9946, x9964);
-    x9968 = crate::mul_add::f32x8(-x9786, x9966, x9941);
-    x9970 = crate::mul_add::f32x8(-x9787, x9958, x9968);
-    x9972 = crate::mul_add::f32x8(-x9788, x9952, x9970);
-    x9974 = crate::mul_add::f32x8(-x9789, x9948, x9972);
-    x9976 = crate::mul_add::f32x8(-x9790, x9946, x9974);
-    x9977 = crate::mul_add::f32x8(-x98, wide::f32x8::splat(19.62f32), x9976);
+    x9954 = crate::mul_add::f32x8(-x9824 * x9952, -x9824, x9952, x9943);
+    x9956 = crate::mul_add::f32x8(-x9831 * x9948, -x9831, x9948, x9954);
+    x9958 = crate::mul_add::f32x8(-x9838 * x9946, -x9838, x9946, x9956);
+    x9960 = crate::mul_add::f32x8(-x9798 * x9958, -x9798, x9958, x9942);
+    x9962 = crate::mul_add::f32x8(-x9802 * x9952, -x9802, x9952, x9960);
+    x9964 = crate::mul_add::f32x8(-x9806 * x9948, -x9806, x9948, x9962);
+    x9966 = crate::mul_add::f32x8(-x9810 * x9946, -x9810, x9946, x9964);
+    x9968 = crate::mul_add::f32x8(-x9786 * x9966, -x9786, x9966, x9941);
+    x9970 = crate::mul_add::f32x8(-x9787 * x9958, -x9787, x9958, x9968);
+    x9972 = crate::mul_add::f32x8(-x9788 * x9952, -x9788, x9952, x9970);
+    x9974 = crate::mul_add::f32x8(-x9789 * x9948, -x9789, x9948, x9972);
+    x9976 = crate::mul_add::f32x8(-x9790 * x9946, -x9790, x9946, x9974);
+    x9977 = crate::mul_add::f32x8(
+        -x98 * wide::f32x8::splat(19.62f32),
+        -x98,
+        wide::f32x8::splat(19.62f32),
+        x9976,
+    );
     out[0] = x9977;
-    x9978 = crate::mul_add::f32x8(-x100, wide::f32x8::splat(19.62f32), x9966);
+    x9978 = crate::mul_add::f32x8(
+        -x100 * wide::f32x8::splat(19.62f32),
+        -x100,
+        wide::f32x8::splat(19.62f32),
+        x9966,
+    );
     out[1] = x9978;
-    x9979 = crate::mul_add::f32x8(-x104, wide::f32x8::splat(9.81f32), x9958);
+    x9979 = crate::mul_add::f32x8(
+        -x104 * wide::f32x8::splat(9.81f32),
+        -x104,
+        wide::f32x8::splat(9.81f32),
+        x9958,
+    );
     out[2] = x9979;
     x9980 = wide::f32x8::splat(0.082f32) * x9946;
-    x9984 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x9948, -x9980);
+    x9984 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x9948,
+        wide::f32x8::splat(0.05735f32),
+        x9948,
+        -x9980,
+    );
     x9985 = wide::f32x8::splat(0.05735f32) * x9952;
-    x9989 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x9946, -x9985);
+    x9989 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x9946,
+        wide::f32x8::splat(0.00565f32),
+        x9946,
+        -x9985,
+    );
     x9990 = wide::f32x8::splat(0.00565f32) * x9948;
-    x9994 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x9952, -x9990);
+    x9994 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x9952,
+        wide::f32x8::splat(0.082f32),
+        x9952,
+        -x9990,
+    );
     x9995 = x9976 - x9984;
     x9996 = x9966 - x9989;
     x9997 = x9958 - x9994;
     x9998 = x115 * x9995;
-    x10000 = crate::mul_add::f32x8(x112, x9996, x9998);
-    x10002 = crate::mul_add::f32x8(x118, x9997, x10000);
+    x10000 = crate::mul_add::f32x8(x112 * x9996, x112, x9996, x9998);
+    x10002 = crate::mul_add::f32x8(x118 * x9997, x118, x9997, x10000);
     x10003 = x116 * x9995;
-    x10006 = crate::mul_add::f32x8(x113, x9996, -x10003);
-    x10009 = crate::mul_add::f32x8(-x119, x9997, x10006);
+    x10006 = crate::mul_add::f32x8(x113 * x9996, x113, x9996, -x10003);
+    x10009 = crate::mul_add::f32x8(-x119 * x9997, -x119, x9997, x10006);
     x10010 = wide::f32x8::splat(0.17364825f32) * x9995;
-    x10013 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9997, -x10010);
+    x10013 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9997,
+        wide::f32x8::splat(0.9848077f32),
+        x9997,
+        -x10010,
+    );
     x10014 = x115 * x9952;
-    x10016 = crate::mul_add::f32x8(x112, x9948, x10014);
-    x10018 = crate::mul_add::f32x8(x118, x9946, x10016);
+    x10016 = crate::mul_add::f32x8(x112 * x9948, x112, x9948, x10014);
+    x10018 = crate::mul_add::f32x8(x118 * x9946, x118, x9946, x10016);
     x10019 = x116 * x9952;
-    x10022 = crate::mul_add::f32x8(x113, x9948, -x10019);
-    x10025 = crate::mul_add::f32x8(-x119, x9946, x10022);
+    x10022 = crate::mul_add::f32x8(x113 * x9948, x113, x9948, -x10019);
+    x10025 = crate::mul_add::f32x8(-x119 * x9946, -x119, x9946, x10022);
     x10026 = wide::f32x8::splat(0.17364825f32) * x9952;
-    x10029 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x9946, -x10026);
+    x10029 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x9946,
+        wide::f32x8::splat(0.9848077f32),
+        x9946,
+        -x10026,
+    );
     x10030 = x1075 + x10002;
     x10031 = x10009 - x1076;
     x10032 = x1078 + x10018;
     x10033 = x10025 - x1079;
     x10034 = x9114 * x10030;
-    x10036 = crate::mul_add::f32x8(x9116, x10031, x10034);
-    x10038 = crate::mul_add::f32x8(x9034, x10013, x10036);
+    x10036 = crate::mul_add::f32x8(x9116 * x10031, x9116, x10031, x10034);
+    x10038 = crate::mul_add::f32x8(x9034 * x10013, x9034, x10013, x10036);
     x10039 = x9121 * x10032;
-    x10041 = crate::mul_add::f32x8(x9123, x10033, x10039);
-    x10043 = crate::mul_add::f32x8(x9124, x10029, x10041);
+    x10041 = crate::mul_add::f32x8(x9123 * x10033, x9123, x10033, x10039);
+    x10043 = crate::mul_add::f32x8(x9124 * x10029, x9124, x10029, x10041);
     x10044 = x10038 + x10043;
     x10045 = x9175 - x10044;
     x10046 = x9174 * x10045;
     out[6] = x10046;
     x10047 = x10029 + x10046;
     x10050 = wide::f32x8::splat(0.07499f32) * x10032;
-    x10054 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x10047, -x10050);
-    x10057 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07499f32), x10033, x10030);
+    x10054 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x10047,
+        wide::f32x8::splat(0.06435f32),
+        x10047,
+        -x10050,
+    );
+    x10057 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07499f32) * x10033,
+        -wide::f32x8::splat(0.07499f32),
+        x10033,
+        x10030,
+    );
     x10058 = x10031 - x10054;
-    x10059 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x10033, x10013);
+    x10059 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x10033,
+        wide::f32x8::splat(0.06435f32),
+        x10033,
+        x10013,
+    );
     x10060 = wide::f32x8::splat(0.90630794f32) * x10057;
-    x10063 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x10059, x10060);
+    x10063 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x10059,
+        -wide::f32x8::splat(0.42261797f32),
+        x10059,
+        x10060,
+    );
     x10064 = x218 * x10057;
-    x10066 = crate::mul_add::f32x8(x216, x10058, x10064);
-    x10068 = crate::mul_add::f32x8(x220, x10059, x10066);
+    x10066 = crate::mul_add::f32x8(x216 * x10058, x216, x10058, x10064);
+    x10068 = crate::mul_add::f32x8(x220 * x10059, x220, x10059, x10066);
     x10069 = x219 * x10057;
-    x10072 = crate::mul_add::f32x8(-x215, x10058, x10069);
-    x10074 = crate::mul_add::f32x8(x221, x10059, x10072);
+    x10072 = crate::mul_add::f32x8(-x215 * x10058, -x215, x10058, x10069);
+    x10074 = crate::mul_add::f32x8(x221 * x10059, x221, x10059, x10072);
     x10075 = wide::f32x8::splat(0.90630794f32) * x10032;
-    x10078 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x10047, x10075);
+    x10078 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x10047,
+        -wide::f32x8::splat(0.42261797f32),
+        x10047,
+        x10075,
+    );
     x10079 = x218 * x10032;
-    x10081 = crate::mul_add::f32x8(x216, x10033, x10079);
-    x10083 = crate::mul_add::f32x8(x220, x10047, x10081);
+    x10081 = crate::mul_add::f32x8(x216 * x10033, x216, x10033, x10079);
+    x10083 = crate::mul_add::f32x8(x220 * x10047, x220, x10047, x10081);
     x10084 = x219 * x10032;
-    x10087 = crate::mul_add::f32x8(-x215, x10033, x10084);
-    x10089 = crate::mul_add::f32x8(x221, x10047, x10087);
+    x10087 = crate::mul_add::f32x8(-x215 * x10033, -x215, x10033, x10084);
+    x10089 = crate::mul_add::f32x8(x221 * x10047, x221, x10047, x10087);
     x10090 = x1222 + x10068;
     x10091 = x10074 - x1223;
     x10092 = x1225 + x10083;
     x10093 = x10089 - x1226;
     x10094 = x8499 * x10063;
-    x10096 = crate::mul_add::f32x8(x8573, x10090, x10094);
-    x10098 = crate::mul_add::f32x8(x8575, x10091, x10096);
+    x10096 = crate::mul_add::f32x8(x8573 * x10090, x8573, x10090, x10094);
+    x10098 = crate::mul_add::f32x8(x8575 * x10091, x8575, x10091, x10096);
     x10099 = x8577 * x10078;
-    x10101 = crate::mul_add::f32x8(x8578, x10092, x10099);
-    x10103 = crate::mul_add::f32x8(x8579, x10093, x10101);
+    x10101 = crate::mul_add::f32x8(x8578 * x10092, x8578, x10092, x10099);
+    x10103 = crate::mul_add::f32x8(x8579 * x10093, x8579, x10093, x10101);
     x10104 = x10098 + x10103;
     x10105 = x8612 - x10104;
     x10106 = x8611 * x10105;
     out[7] = x10106;
     x10107 = x10078 + x10106;
     x10111 = wide::f32x8::splat(0.071f32) * x10092;
-    x10113 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x10107, x10111);
-    x10114 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x10093, x10063);
+    x10113 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x10107,
+        -wide::f32x8::splat(0.0018375f32),
+        x10107,
+        x10111,
+    );
+    x10114 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x10093,
+        -wide::f32x8::splat(0.0018375f32),
+        x10093,
+        x10063,
+    );
     x10116 = x10091 - x10113;
     x10117 = x300 * x10114;
-    x10119 = crate::mul_add::f32x8(x306, x10116, x10117);
+    x10119 = crate::mul_add::f32x8(x306 * x10116, x306, x10116, x10117);
     x10120 = x304 * x10114;
-    x10122 = crate::mul_add::f32x8(x300, x10116, x10120);
+    x10122 = crate::mul_add::f32x8(x300 * x10116, x300, x10116, x10120);
     x10123 = x300 * x10107;
-    x10125 = crate::mul_add::f32x8(x306, x10093, x10123);
+    x10125 = crate::mul_add::f32x8(x306 * x10093, x306, x10093, x10123);
     x10126 = x304 * x10107;
-    x10128 = crate::mul_add::f32x8(x300, x10093, x10126);
+    x10128 = crate::mul_add::f32x8(x300 * x10093, x300, x10093, x10126);
     x10129 = x10119 - x1345;
     x10130 = x1347 + x10122;
     x10131 = x10125 - x1348;
     x10132 = x1350 + x10128;
     x10133 = x8265 * x10129;
-    x10135 = crate::mul_add::f32x8(x8270, x10130, x10133);
+    x10135 = crate::mul_add::f32x8(x8270 * x10130, x8270, x10130, x10133);
     x10136 = x8272 * x10131;
-    x10138 = crate::mul_add::f32x8(x8274, x10092, x10136);
-    x10140 = crate::mul_add::f32x8(x8275, x10132, x10138);
+    x10138 = crate::mul_add::f32x8(x8274 * x10092, x8274, x10092, x10136);
+    x10140 = crate::mul_add::f32x8(x8275 * x10132, x8275, x10132, x10138);
     x10141 = x10135 + x10140;
     x10142 = x8305 - x10141;
     x10143 = x8304 * x10142;
     out[8] = x10143;
     x10144 = x10092 + x10143;
-    x10149 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x10144, x10129);
+    x10149 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x10144,
+        -wide::f32x8::splat(0.267f32),
+        x10144,
+        x10129,
+    );
     x10151 = x339 * x10149;
-    x10154 = crate::mul_add::f32x8(-x338, x10130, x10151);
+    x10154 = crate::mul_add::f32x8(-x338 * x10130, -x338, x10130, x10151);
     x10155 = x338 * x10149;
-    x10157 = crate::mul_add::f32x8(x339, x10130, x10155);
+    x10157 = crate::mul_add::f32x8(x339 * x10130, x339, x10130, x10155);
     x10158 = x339 * x10131;
-    x10161 = crate::mul_add::f32x8(-x338, x10132, x10158);
+    x10161 = crate::mul_add::f32x8(-x338 * x10132, -x338, x10132, x10158);
     x10162 = x338 * x10131;
-    x10164 = crate::mul_add::f32x8(x339, x10132, x10162);
+    x10164 = crate::mul_add::f32x8(x339 * x10132, x339, x10132, x10162);
     x10165 = x10154 - x1470;
     x10166 = x1472 + x10157;
     x10167 = x10161 - x1473;
     x10168 = x1475 + x10164;
     x10169 = x7990 * x10165;
-    x10172 = crate::mul_add::f32x8(x7994, x10166, -x10169);
+    x10172 = crate::mul_add::f32x8(x7994 * x10166, x7994, x10166, -x10169);
     x10173 = wide::f32x8::splat(0.000002761923f32) * x10167;
-    x10175 = crate::mul_add::f32x8(x7997, x10144, x10173);
+    x10175 = crate::mul_add::f32x8(x7997 * x10144, x7997, x10144, x10173);
     x10178 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000069053305f32) * x10168,
         -wide::f32x8::splat(0.000069053305f32),
         x10168,
         x10175,
@@ -7518,132 +12101,203 @@ fn aba_part_3(
     x10181 = x8026 * x10180;
     out[9] = x10181;
     x10182 = x10144 + x10181;
-    x10187 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x10182, x10165);
+    x10187 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x10182,
+        -wide::f32x8::splat(0.2785f32),
+        x10182,
+        x10165,
+    );
     x10189 = x374 * x10187;
-    x10192 = crate::mul_add::f32x8(-x373, x10166, x10189);
+    x10192 = crate::mul_add::f32x8(-x373 * x10166, -x373, x10166, x10189);
     x10193 = x373 * x10187;
-    x10195 = crate::mul_add::f32x8(x374, x10166, x10193);
+    x10195 = crate::mul_add::f32x8(x374 * x10166, x374, x10166, x10193);
     x10203 = x10192 - x1592;
     x10204 = x1594 + x10195;
     x10207 = wide::f32x8::splat(0.0036034775f32) * x10203;
-    x10211 = crate::mul_add::f32x8(wide::f32x8::splat(0.0063559543f32), x10204, x10207);
-    x10214 = crate::mul_add::f32x8(wide::f32x8::splat(0.0007378634f32), x10182, -x10211);
+    x10211 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x10204,
+        wide::f32x8::splat(0.0063559543f32),
+        x10204,
+        x10207,
+    );
+    x10214 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0007378634f32) * x10182,
+        wide::f32x8::splat(0.0007378634f32),
+        x10182,
+        -x10211,
+    );
     x10215 = x7863 - x10214;
     x10216 = wide::f32x8::splat(40.01776f32) * x10215;
     out[10] = x10216;
-    x10218 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x9948, x9980);
-    x10219 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x9952, x9990);
+    x10218 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x9948,
+        wide::f32x8::splat(0.05735f32),
+        x9948,
+        x9980,
+    );
+    x10219 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x9952,
+        wide::f32x8::splat(0.082f32),
+        x9952,
+        x9990,
+    );
     x10221 = x9976 - x10218;
     x10222 = x9958 + x10219;
     x10223 = x410 * x10221;
-    x10225 = crate::mul_add::f32x8(x407, x9996, x10223);
-    x10227 = crate::mul_add::f32x8(x413, x10222, x10225);
+    x10225 = crate::mul_add::f32x8(x407 * x9996, x407, x9996, x10223);
+    x10227 = crate::mul_add::f32x8(x413 * x10222, x413, x10222, x10225);
     x10228 = x411 * x10221;
-    x10231 = crate::mul_add::f32x8(x408, x9996, -x10228);
-    x10234 = crate::mul_add::f32x8(-x414, x10222, x10231);
+    x10231 = crate::mul_add::f32x8(x408 * x9996, x408, x9996, -x10228);
+    x10234 = crate::mul_add::f32x8(-x414 * x10222, -x414, x10222, x10231);
     x10235 = wide::f32x8::splat(0.17364825f32) * x10221;
-    x10238 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x10222, -x10235);
+    x10238 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x10222,
+        wide::f32x8::splat(0.9848077f32),
+        x10222,
+        -x10235,
+    );
     x10239 = x410 * x9952;
-    x10241 = crate::mul_add::f32x8(x407, x9948, x10239);
-    x10243 = crate::mul_add::f32x8(x413, x9946, x10241);
+    x10241 = crate::mul_add::f32x8(x407 * x9948, x407, x9948, x10239);
+    x10243 = crate::mul_add::f32x8(x413 * x9946, x413, x9946, x10241);
     x10244 = x411 * x9952;
-    x10247 = crate::mul_add::f32x8(x408, x9948, -x10244);
-    x10250 = crate::mul_add::f32x8(-x414, x9946, x10247);
+    x10247 = crate::mul_add::f32x8(x408 * x9948, x408, x9948, -x10244);
+    x10250 = crate::mul_add::f32x8(-x414 * x9946, -x414, x9946, x10247);
     x10251 = x1698 + x10227;
     x10252 = x10234 - x1699;
     x10253 = x1701 + x10243;
     x10254 = x10250 - x1702;
     x10255 = x7192 * x10251;
-    x10257 = crate::mul_add::f32x8(x7194, x10252, x10255);
-    x10259 = crate::mul_add::f32x8(x7104, x10238, x10257);
+    x10257 = crate::mul_add::f32x8(x7194 * x10252, x7194, x10252, x10255);
+    x10259 = crate::mul_add::f32x8(x7104 * x10238, x7104, x10238, x10257);
     x10260 = x7199 * x10253;
-    x10262 = crate::mul_add::f32x8(x7201, x10254, x10260);
-    x10264 = crate::mul_add::f32x8(x7202, x10029, x10262);
+    x10262 = crate::mul_add::f32x8(x7201 * x10254, x7201, x10254, x10260);
+    x10264 = crate::mul_add::f32x8(x7202 * x10029, x7202, x10029, x10262);
     x10265 = x10259 + x10264;
     x10266 = x7253 - x10265;
     x10267 = x7252 * x10266;
     out[11] = x10267;
     x10268 = x10029 + x10267;
     x10271 = wide::f32x8::splat(0.07499f32) * x10253;
-    x10275 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x10268, -x10271);
-    x10278 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07499f32), x10254, x10251);
+    x10275 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x10268,
+        wide::f32x8::splat(0.06435f32),
+        x10268,
+        -x10271,
+    );
+    x10278 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07499f32) * x10254,
+        -wide::f32x8::splat(0.07499f32),
+        x10254,
+        x10251,
+    );
     x10279 = x10252 - x10275;
-    x10280 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x10254, x10238);
+    x10280 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x10254,
+        wide::f32x8::splat(0.06435f32),
+        x10254,
+        x10238,
+    );
     x10281 = wide::f32x8::splat(0.90630794f32) * x10278;
-    x10284 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x10280, x10281);
+    x10284 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x10280,
+        -wide::f32x8::splat(0.42261797f32),
+        x10280,
+        x10281,
+    );
     x10285 = x464 * x10278;
-    x10287 = crate::mul_add::f32x8(x462, x10279, x10285);
-    x10289 = crate::mul_add::f32x8(x466, x10280, x10287);
+    x10287 = crate::mul_add::f32x8(x462 * x10279, x462, x10279, x10285);
+    x10289 = crate::mul_add::f32x8(x466 * x10280, x466, x10280, x10287);
     x10290 = x465 * x10278;
-    x10293 = crate::mul_add::f32x8(-x461, x10279, x10290);
-    x10295 = crate::mul_add::f32x8(x467, x10280, x10293);
+    x10293 = crate::mul_add::f32x8(-x461 * x10279, -x461, x10279, x10290);
+    x10295 = crate::mul_add::f32x8(x467 * x10280, x467, x10280, x10293);
     x10296 = wide::f32x8::splat(0.90630794f32) * x10253;
-    x10299 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x10268, x10296);
+    x10299 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x10268,
+        -wide::f32x8::splat(0.42261797f32),
+        x10268,
+        x10296,
+    );
     x10300 = x464 * x10253;
-    x10302 = crate::mul_add::f32x8(x462, x10254, x10300);
-    x10304 = crate::mul_add::f32x8(x466, x10268, x10302);
+    x10302 = crate::mul_add::f32x8(x462 * x10254, x462, x10254, x10300);
+    x10304 = crate::mul_add::f32x8(x466 * x10268, x466, x10268, x10302);
     x10305 = x465 * x10253;
-    x10308 = crate::mul_add::f32x8(-x461, x10254, x10305);
-    x10310 = crate::mul_add::f32x8(x467, x10268, x10308);
+    x10308 = crate::mul_add::f32x8(-x461 * x10254, -x461, x10254, x10305);
+    x10310 = crate::mul_add::f32x8(x467 * x10268, x467, x10268, x10308);
     x10311 = x1838 + x10289;
     x10312 = x10295 - x1839;
     x10313 = x1841 + x10304;
     x10314 = x10310 - x1842;
     x10315 = x6556 * x10284;
-    x10317 = crate::mul_add::f32x8(x6641, x10311, x10315);
-    x10319 = crate::mul_add::f32x8(x6643, x10312, x10317);
+    x10317 = crate::mul_add::f32x8(x6641 * x10311, x6641, x10311, x10315);
+    x10319 = crate::mul_add::f32x8(x6643 * x10312, x6643, x10312, x10317);
     x10320 = x6645 * x10299;
-    x10322 = crate::mul_add::f32x8(x6646, x10313, x10320);
-    x10324 = crate::mul_add::f32x8(x6647, x10314, x10322);
+    x10322 = crate::mul_add::f32x8(x6646 * x10313, x6646, x10313, x10320);
+    x10324 = crate::mul_add::f32x8(x6647 * x10314, x6647, x10314, x10322);
     x10325 = x10319 + x10324;
     x10326 = x6682 - x10325;
     x10327 = x6681 * x10326;
     out[12] = x10327;
     x10328 = x10299 + x10327;
     x10333 = wide::f32x8::splat(0.071f32) * x10313;
-    x10336 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x10328, x10333);
-    x10337 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x10314, x10284);
+    x10336 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x10328,
+        wide::f32x8::splat(0.0018375f32),
+        x10328,
+        x10333,
+    );
+    x10337 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x10314,
+        wide::f32x8::splat(0.0018375f32),
+        x10314,
+        x10284,
+    );
     x10339 = x10312 - x10336;
     x10340 = x528 * x10337;
-    x10342 = crate::mul_add::f32x8(x534, x10339, x10340);
+    x10342 = crate::mul_add::f32x8(x534 * x10339, x534, x10339, x10340);
     x10343 = x532 * x10337;
-    x10345 = crate::mul_add::f32x8(x528, x10339, x10343);
+    x10345 = crate::mul_add::f32x8(x528 * x10339, x528, x10339, x10343);
     x10346 = x528 * x10328;
-    x10348 = crate::mul_add::f32x8(x534, x10314, x10346);
+    x10348 = crate::mul_add::f32x8(x534 * x10314, x534, x10314, x10346);
     x10349 = x532 * x10328;
-    x10351 = crate::mul_add::f32x8(x528, x10314, x10349);
+    x10351 = crate::mul_add::f32x8(x528 * x10314, x528, x10314, x10349);
     x10352 = x10342 - x1949;
     x10353 = x1951 + x10345;
     x10354 = x10348 - x1952;
     x10355 = x1954 + x10351;
     x10356 = x6312 * x10352;
-    x10358 = crate::mul_add::f32x8(x6317, x10353, x10356);
+    x10358 = crate::mul_add::f32x8(x6317 * x10353, x6317, x10353, x10356);
     x10359 = x6319 * x10354;
-    x10361 = crate::mul_add::f32x8(x6321, x10313, x10359);
-    x10363 = crate::mul_add::f32x8(x6322, x10355, x10361);
+    x10361 = crate::mul_add::f32x8(x6321 * x10313, x6321, x10313, x10359);
+    x10363 = crate::mul_add::f32x8(x6322 * x10355, x6322, x10355, x10361);
     x10364 = x10358 + x10363;
     x10365 = x6353 - x10364;
     x10366 = x6352 * x10365;
     out[13] = x10366;
     x10367 = x10313 + x10366;
-    x10372 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x10367, x10352);
+    x10372 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x10367,
+        -wide::f32x8::splat(0.267f32),
+        x10367,
+        x10352,
+    );
     x10374 = x569 * x10372;
-    x10377 = crate::mul_add::f32x8(-x568, x10353, x10374);
+    x10377 = crate::mul_add::f32x8(-x568 * x10353, -x568, x10353, x10374);
     x10378 = x568 * x10372;
-    x10380 = crate::mul_add::f32x8(x569, x10353, x10378);
+    x10380 = crate::mul_add::f32x8(x569 * x10353, x569, x10353, x10378);
     x10381 = x569 * x10354;
-    x10384 = crate::mul_add::f32x8(-x568, x10355, x10381);
+    x10384 = crate::mul_add::f32x8(-x568 * x10355, -x568, x10355, x10381);
     x10385 = x568 * x10354;
-    x10387 = crate::mul_add::f32x8(x569, x10355, x10385);
+    x10387 = crate::mul_add::f32x8(x569 * x10355, x569, x10355, x10385);
     x10388 = x10377 - x2057;
     x10389 = x2059 + x10380;
     x10390 = x10384 - x2060;
     x10391 = x2062 + x10387;
     x10392 = x6019 * x10388;
-    x10395 = crate::mul_add::f32x8(x6023, x10389, -x10392);
+    x10395 = crate::mul_add::f32x8(x6023 * x10389, x6023, x10389, -x10392);
     x10396 = wide::f32x8::splat(0.000002761923f32) * x10390;
-    x10399 = crate::mul_add::f32x8(x6026, x10367, -x10396);
+    x10399 = crate::mul_add::f32x8(x6026 * x10367, x6026, x10367, -x10396);
     x10401 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000069053305f32) * x10391,
         wide::f32x8::splat(0.000069053305f32),
         x10391,
         x10399,
@@ -7653,119 +12307,185 @@ fn aba_part_3(
     x10404 = x6056 * x10403;
     out[14] = x10404;
     x10405 = x10367 + x10404;
-    x10410 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x10405, x10388);
+    x10410 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x10405,
+        -wide::f32x8::splat(0.2785f32),
+        x10405,
+        x10388,
+    );
     x10412 = x602 * x10410;
-    x10415 = crate::mul_add::f32x8(-x601, x10389, x10412);
+    x10415 = crate::mul_add::f32x8(-x601 * x10389, -x601, x10389, x10412);
     x10416 = x601 * x10410;
-    x10418 = crate::mul_add::f32x8(x602, x10389, x10416);
+    x10418 = crate::mul_add::f32x8(x602 * x10389, x602, x10389, x10416);
     x10426 = x10415 - x2164;
     x10427 = x2166 + x10418;
     x10430 = wide::f32x8::splat(0.0036034775f32) * x10426;
-    x10434 = crate::mul_add::f32x8(wide::f32x8::splat(0.0063559543f32), x10427, x10430);
-    x10437 = crate::mul_add::f32x8(wide::f32x8::splat(0.0007378634f32), x10405, -x10434);
+    x10434 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x10427,
+        wide::f32x8::splat(0.0063559543f32),
+        x10427,
+        x10430,
+    );
+    x10437 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0007378634f32) * x10405,
+        wide::f32x8::splat(0.0007378634f32),
+        x10405,
+        -x10434,
+    );
     x10438 = x5864 - x10437;
     x10439 = wide::f32x8::splat(40.01776f32) * x10438;
     out[15] = x10439;
     x10441 = wide::f32x8::splat(0.17608f32) * x9946;
-    x10444 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x9948, x10441);
+    x10444 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x9948,
+        wide::f32x8::splat(0.24657f32),
+        x9948,
+        x10441,
+    );
     x10446 = wide::f32x8::splat(0.24657f32) * x9952;
-    x10448 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x9946, x10446);
+    x10448 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x9946,
+        -wide::f32x8::splat(0.01346f32),
+        x9946,
+        x10446,
+    );
     x10449 = wide::f32x8::splat(0.01346f32) * x9948;
-    x10452 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x9952, x10449);
+    x10452 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x9952,
+        wide::f32x8::splat(0.17608f32),
+        x9952,
+        x10449,
+    );
     x10453 = x9976 + x10444;
     x10454 = x9966 - x10448;
     x10455 = x9958 - x10452;
     x10456 = x638 * x10453;
-    x10459 = crate::mul_add::f32x8(-x637, x10455, x10456);
+    x10459 = crate::mul_add::f32x8(-x637 * x10455, -x637, x10455, x10456);
     x10460 = x637 * x10453;
-    x10462 = crate::mul_add::f32x8(x638, x10455, x10460);
+    x10462 = crate::mul_add::f32x8(x638 * x10455, x638, x10455, x10460);
     x10463 = x638 * x9952;
-    x10466 = crate::mul_add::f32x8(-x637, x9946, x10463);
+    x10466 = crate::mul_add::f32x8(-x637 * x9946, -x637, x9946, x10463);
     x10467 = x637 * x9952;
-    x10469 = crate::mul_add::f32x8(x638, x9946, x10467);
+    x10469 = crate::mul_add::f32x8(x638 * x9946, x638, x9946, x10467);
     x10470 = x10459 - x2272;
     x10471 = x2274 + x10462;
     x10472 = x10466 - x2275;
     x10473 = x2277 + x10469;
     x10474 = x5381 * x10470;
-    x10476 = crate::mul_add::f32x8(x5292, x10454, x10474);
-    x10478 = crate::mul_add::f32x8(x5386, x10471, x10476);
+    x10476 = crate::mul_add::f32x8(x5292 * x10454, x5292, x10454, x10474);
+    x10478 = crate::mul_add::f32x8(x5386 * x10471, x5386, x10471, x10476);
     x10479 = x5388 * x10472;
-    x10481 = crate::mul_add::f32x8(x5390, x9948, x10479);
-    x10483 = crate::mul_add::f32x8(x5391, x10473, x10481);
+    x10481 = crate::mul_add::f32x8(x5390 * x9948, x5390, x9948, x10479);
+    x10483 = crate::mul_add::f32x8(x5391 * x10473, x5391, x10473, x10481);
     x10484 = x10478 + x10483;
     x10485 = x5421 - x10484;
     x10486 = x5420 * x10485;
     out[16] = x10486;
     x10487 = x9948 + x10486;
-    x10492 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x10473, x10470);
-    x10493 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x10472, x10471);
+    x10492 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x10473,
+        wide::f32x8::splat(0.0575f32),
+        x10473,
+        x10470,
+    );
+    x10493 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x10472,
+        -wide::f32x8::splat(0.0575f32),
+        x10472,
+        x10471,
+    );
     x10494 = x688 * x10454;
-    x10496 = crate::mul_add::f32x8(x687, x10493, x10494);
+    x10496 = crate::mul_add::f32x8(x687 * x10493, x687, x10493, x10494);
     x10497 = x687 * x10454;
-    x10500 = crate::mul_add::f32x8(x688, x10493, -x10497);
+    x10500 = crate::mul_add::f32x8(x688 * x10493, x688, x10493, -x10497);
     x10501 = x688 * x10487;
-    x10503 = crate::mul_add::f32x8(x687, x10473, x10501);
+    x10503 = crate::mul_add::f32x8(x687 * x10473, x687, x10473, x10501);
     x10504 = x687 * x10487;
-    x10507 = crate::mul_add::f32x8(x688, x10473, -x10504);
+    x10507 = crate::mul_add::f32x8(x688 * x10473, x688, x10473, -x10504);
     x10508 = x2397 + x10496;
     x10509 = x10500 - x2398;
     x10510 = x2400 + x10503;
     x10511 = x10507 - x2401;
     x10512 = x5026 * x10492;
-    x10514 = crate::mul_add::f32x8(x5069, x10508, x10512);
-    x10516 = crate::mul_add::f32x8(x5071, x10509, x10514);
+    x10514 = crate::mul_add::f32x8(x5069 * x10508, x5069, x10508, x10512);
+    x10516 = crate::mul_add::f32x8(x5071 * x10509, x5071, x10509, x10514);
     x10517 = x5073 * x10472;
-    x10519 = crate::mul_add::f32x8(x5074, x10510, x10517);
-    x10521 = crate::mul_add::f32x8(x5075, x10511, x10519);
+    x10519 = crate::mul_add::f32x8(x5074 * x10510, x5074, x10510, x10517);
+    x10521 = crate::mul_add::f32x8(x5075 * x10511, x5075, x10511, x10519);
     x10522 = x10516 + x10521;
     x10523 = x5107 - x10522;
     x10524 = x5106 * x10523;
     out[17] = x10524;
     x10525 = x10472 + x10524;
-    x10530 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x10510, x10492);
-    x10531 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x10525, x10508);
+    x10530 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x10510,
+        -wide::f32x8::splat(0.1025f32),
+        x10510,
+        x10492,
+    );
+    x10531 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x10525,
+        wide::f32x8::splat(0.1025f32),
+        x10525,
+        x10508,
+    );
     x10532 = x724 * x10530;
-    x10534 = crate::mul_add::f32x8(x723, x10531, x10532);
+    x10534 = crate::mul_add::f32x8(x723 * x10531, x723, x10531, x10532);
     x10535 = x723 * x10530;
-    x10538 = crate::mul_add::f32x8(x724, x10531, -x10535);
+    x10538 = crate::mul_add::f32x8(x724 * x10531, x724, x10531, -x10535);
     x10539 = x724 * x10525;
-    x10541 = crate::mul_add::f32x8(x723, x10510, x10539);
+    x10541 = crate::mul_add::f32x8(x723 * x10510, x723, x10510, x10539);
     x10542 = x723 * x10525;
-    x10545 = crate::mul_add::f32x8(x724, x10510, -x10542);
+    x10545 = crate::mul_add::f32x8(x724 * x10510, x724, x10510, -x10542);
     x10546 = x2522 + x10534;
     x10547 = x10538 - x2523;
     x10548 = x2525 + x10541;
     x10549 = x10545 - x2526;
     x10550 = x4749 * x10546;
-    x10552 = crate::mul_add::f32x8(x4751, x10547, x10550);
-    x10554 = crate::mul_add::f32x8(x4683, x10509, x10552);
+    x10552 = crate::mul_add::f32x8(x4751 * x10547, x4751, x10547, x10550);
+    x10554 = crate::mul_add::f32x8(x4683 * x10509, x4683, x10509, x10552);
     x10555 = x4757 * x10548;
-    x10557 = crate::mul_add::f32x8(x4759, x10549, x10555);
-    x10559 = crate::mul_add::f32x8(x4760, x10511, x10557);
+    x10557 = crate::mul_add::f32x8(x4759 * x10549, x4759, x10549, x10555);
+    x10559 = crate::mul_add::f32x8(x4760 * x10511, x4760, x10511, x10557);
     x10560 = x10554 + x10559;
     x10561 = x4789 - x10560;
     x10562 = x4788 * x10561;
     out[18] = x10562;
     x10563 = x10511 + x10562;
-    x10568 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x10549, x10546);
+    x10568 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x10549,
+        -wide::f32x8::splat(0.1455f32),
+        x10549,
+        x10546,
+    );
     x10570 = x759 * x10568;
-    x10573 = crate::mul_add::f32x8(-x758, x10509, x10570);
+    x10573 = crate::mul_add::f32x8(-x758 * x10509, -x758, x10509, x10570);
     x10574 = x758 * x10568;
-    x10576 = crate::mul_add::f32x8(x759, x10509, x10574);
+    x10576 = crate::mul_add::f32x8(x759 * x10509, x759, x10509, x10574);
     x10577 = x759 * x10548;
-    x10580 = crate::mul_add::f32x8(-x758, x10563, x10577);
+    x10580 = crate::mul_add::f32x8(-x758 * x10563, -x758, x10563, x10577);
     x10581 = x758 * x10548;
-    x10583 = crate::mul_add::f32x8(x759, x10563, x10581);
+    x10583 = crate::mul_add::f32x8(x759 * x10563, x759, x10563, x10581);
     x10584 = x10573 - x2643;
     x10585 = x2645 + x10576;
     x10586 = x10580 - x2646;
     x10587 = x2648 + x10583;
     x10588 = wide::f32x8::splat(0.02026702f32) * x10584;
-    x10591 = crate::mul_add::f32x8(wide::f32x8::splat(0.002075638f32), x10585, -x10588);
+    x10591 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.002075638f32) * x10585,
+        wide::f32x8::splat(0.002075638f32),
+        x10585,
+        -x10588,
+    );
     x10592 = wide::f32x8::splat(0.00000023039581f32) * x10586;
-    x10595 = crate::mul_add::f32x8(wide::f32x8::splat(0.005736824f32), x10549, -x10592);
+    x10595 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005736824f32) * x10549,
+        wide::f32x8::splat(0.005736824f32),
+        x10549,
+        -x10592,
+    );
     x10598 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0000016502393f32) * x10587,
         -wide::f32x8::splat(0.0000016502393f32),
         x10587,
         x10595,
@@ -7774,101 +12494,147 @@ fn aba_part_3(
     x10600 = x4534 - x10599;
     x10601 = wide::f32x8::splat(51.60482f32) * x10600;
     out[19] = x10601;
-    x10603 = crate::mul_add::f32x8(-wide::f32x8::splat(0.24657f32), x9948, x10441);
-    x10604 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17608f32), x9952, x10449);
+    x10603 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.24657f32) * x9948,
+        -wide::f32x8::splat(0.24657f32),
+        x9948,
+        x10441,
+    );
+    x10604 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17608f32) * x9952,
+        -wide::f32x8::splat(0.17608f32),
+        x9952,
+        x10449,
+    );
     x10605 = x9976 - x10603;
     x10606 = x9958 - x10604;
     x10607 = x793 * x10605;
-    x10610 = crate::mul_add::f32x8(-x792, x10606, x10607);
+    x10610 = crate::mul_add::f32x8(-x792 * x10606, -x792, x10606, x10607);
     x10611 = x792 * x10605;
-    x10613 = crate::mul_add::f32x8(x793, x10606, x10611);
+    x10613 = crate::mul_add::f32x8(x793 * x10606, x793, x10606, x10611);
     x10614 = x793 * x9952;
-    x10617 = crate::mul_add::f32x8(-x792, x9946, x10614);
+    x10617 = crate::mul_add::f32x8(-x792 * x9946, -x792, x9946, x10614);
     x10618 = x792 * x9952;
-    x10620 = crate::mul_add::f32x8(x793, x9946, x10618);
+    x10620 = crate::mul_add::f32x8(x793 * x9946, x793, x9946, x10618);
     x10621 = x10610 - x2766;
     x10622 = x2768 + x10613;
     x10623 = x10617 - x2769;
     x10624 = x2771 + x10620;
     x10625 = x4075 * x10621;
-    x10627 = crate::mul_add::f32x8(x3984, x10454, x10625);
-    x10629 = crate::mul_add::f32x8(x4080, x10622, x10627);
+    x10627 = crate::mul_add::f32x8(x3984 * x10454, x3984, x10454, x10625);
+    x10629 = crate::mul_add::f32x8(x4080 * x10622, x4080, x10622, x10627);
     x10630 = x4082 * x10623;
-    x10632 = crate::mul_add::f32x8(x4084, x9948, x10630);
-    x10634 = crate::mul_add::f32x8(x4085, x10624, x10632);
+    x10632 = crate::mul_add::f32x8(x4084 * x9948, x4084, x9948, x10630);
+    x10634 = crate::mul_add::f32x8(x4085 * x10624, x4085, x10624, x10632);
     x10635 = x10629 + x10634;
     x10636 = x4114 - x10635;
     x10637 = x4113 * x10636;
     out[20] = x10637;
     x10638 = x9948 + x10637;
-    x10642 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x10624, x10621);
-    x10643 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x10623, x10622);
+    x10642 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x10624,
+        -wide::f32x8::splat(0.0575f32),
+        x10624,
+        x10621,
+    );
+    x10643 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x10623,
+        wide::f32x8::splat(0.0575f32),
+        x10623,
+        x10622,
+    );
     x10644 = x826 * x10454;
-    x10646 = crate::mul_add::f32x8(x825, x10643, x10644);
+    x10646 = crate::mul_add::f32x8(x825 * x10643, x825, x10643, x10644);
     x10647 = x825 * x10454;
-    x10650 = crate::mul_add::f32x8(x826, x10643, -x10647);
+    x10650 = crate::mul_add::f32x8(x826 * x10643, x826, x10643, -x10647);
     x10651 = x826 * x10638;
-    x10653 = crate::mul_add::f32x8(x825, x10624, x10651);
+    x10653 = crate::mul_add::f32x8(x825 * x10624, x825, x10624, x10651);
     x10654 = x825 * x10638;
-    x10657 = crate::mul_add::f32x8(x826, x10624, -x10654);
+    x10657 = crate::mul_add::f32x8(x826 * x10624, x826, x10624, -x10654);
     x10658 = x2869 + x10646;
     x10659 = x10650 - x2870;
     x10660 = x2872 + x10653;
     x10661 = x10657 - x2873;
     x10662 = x3716 * x10642;
-    x10664 = crate::mul_add::f32x8(x3761, x10658, x10662);
-    x10666 = crate::mul_add::f32x8(x3763, x10659, x10664);
+    x10664 = crate::mul_add::f32x8(x3761 * x10658, x3761, x10658, x10662);
+    x10666 = crate::mul_add::f32x8(x3763 * x10659, x3763, x10659, x10664);
     x10667 = x3765 * x10623;
-    x10669 = crate::mul_add::f32x8(x3766, x10660, x10667);
-    x10671 = crate::mul_add::f32x8(x3767, x10661, x10669);
+    x10669 = crate::mul_add::f32x8(x3766 * x10660, x3766, x10660, x10667);
+    x10671 = crate::mul_add::f32x8(x3767 * x10661, x3767, x10661, x10669);
     x10672 = x10666 + x10671;
     x10673 = x3799 - x10672;
     x10674 = x3798 * x10673;
     out[21] = x10674;
     x10675 = x10623 + x10674;
-    x10680 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x10660, x10642);
-    x10681 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x10675, x10658);
+    x10680 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x10660,
+        -wide::f32x8::splat(0.1025f32),
+        x10660,
+        x10642,
+    );
+    x10681 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x10675,
+        wide::f32x8::splat(0.1025f32),
+        x10675,
+        x10658,
+    );
     x10682 = x853 * x10680;
-    x10684 = crate::mul_add::f32x8(x852, x10681, x10682);
+    x10684 = crate::mul_add::f32x8(x852 * x10681, x852, x10681, x10682);
     x10685 = x852 * x10680;
-    x10688 = crate::mul_add::f32x8(x853, x10681, -x10685);
+    x10688 = crate::mul_add::f32x8(x853 * x10681, x853, x10681, -x10685);
     x10689 = x853 * x10675;
-    x10691 = crate::mul_add::f32x8(x852, x10660, x10689);
+    x10691 = crate::mul_add::f32x8(x852 * x10660, x852, x10660, x10689);
     x10692 = x852 * x10675;
-    x10695 = crate::mul_add::f32x8(x853, x10660, -x10692);
+    x10695 = crate::mul_add::f32x8(x853 * x10660, x853, x10660, -x10692);
     x10696 = x2977 + x10684;
     x10697 = x10688 - x2978;
     x10698 = x2980 + x10691;
     x10699 = x10695 - x2981;
     x10700 = x3443 * x10696;
-    x10702 = crate::mul_add::f32x8(x3445, x10697, x10700);
-    x10704 = crate::mul_add::f32x8(x3373, x10659, x10702);
+    x10702 = crate::mul_add::f32x8(x3445 * x10697, x3445, x10697, x10700);
+    x10704 = crate::mul_add::f32x8(x3373 * x10659, x3373, x10659, x10702);
     x10705 = x3450 * x10698;
-    x10707 = crate::mul_add::f32x8(x3452, x10699, x10705);
-    x10709 = crate::mul_add::f32x8(x3453, x10661, x10707);
+    x10707 = crate::mul_add::f32x8(x3452 * x10699, x3452, x10699, x10705);
+    x10709 = crate::mul_add::f32x8(x3453 * x10661, x3453, x10661, x10707);
     x10710 = x10704 + x10709;
     x10711 = x3483 - x10710;
     x10712 = x3482 * x10711;
     out[22] = x10712;
     x10713 = x10661 + x10712;
-    x10718 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x10699, x10696);
+    x10718 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x10699,
+        -wide::f32x8::splat(0.1455f32),
+        x10699,
+        x10696,
+    );
     x10720 = x886 * x10718;
-    x10723 = crate::mul_add::f32x8(-x885, x10659, x10720);
+    x10723 = crate::mul_add::f32x8(-x885 * x10659, -x885, x10659, x10720);
     x10724 = x885 * x10718;
-    x10726 = crate::mul_add::f32x8(x886, x10659, x10724);
+    x10726 = crate::mul_add::f32x8(x886 * x10659, x886, x10659, x10724);
     x10727 = x886 * x10698;
-    x10730 = crate::mul_add::f32x8(-x885, x10713, x10727);
+    x10730 = crate::mul_add::f32x8(-x885 * x10713, -x885, x10713, x10727);
     x10731 = x885 * x10698;
-    x10733 = crate::mul_add::f32x8(x886, x10713, x10731);
+    x10733 = crate::mul_add::f32x8(x886 * x10713, x886, x10713, x10731);
     x10734 = x10723 - x3088;
     x10735 = x3090 + x10726;
     x10736 = x10730 - x3091;
     x10737 = x3093 + x10733;
     x10738 = wide::f32x8::splat(0.02026702f32) * x10734;
-    x10741 = crate::mul_add::f32x8(wide::f32x8::splat(0.002075638f32), x10735, -x10738);
+    x10741 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.002075638f32) * x10735,
+        wide::f32x8::splat(0.002075638f32),
+        x10735,
+        -x10738,
+    );
     x10742 = wide::f32x8::splat(0.00000023039581f32) * x10736;
-    x10744 = crate::mul_add::f32x8(wide::f32x8::splat(0.005736824f32), x10699, x10742);
+    x10744 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005736824f32) * x10699,
+        wide::f32x8::splat(0.005736824f32),
+        x10699,
+        x10742,
+    );
     x10746 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000016502393f32) * x10737,
         wide::f32x8::splat(0.0000016502393f32),
         x10737,
         x10744,

@@ -121,26 +121,28 @@ pub fn body_placements(q: &[wide::f32x8; crate::NQ], out: &mut [[wide::f32x8; 12
     x29 = q[3] * q[4];
     x30 = q[3] * q[5];
     x31 = q[4] * q[5];
-    x36 = crate::mul_add::f32x8(q[5], q[5], x27);
+    x36 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x27);
     x38 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x36,
         -wide::f32x8::splat(2f32),
         x36,
         wide::f32x8::splat(1f32),
     );
     out[0][0] = x38;
-    x39 = crate::mul_add::f32x8(-q[5], q[6], x29);
+    x39 = crate::mul_add::f32x8(-q[5] * q[6], -q[5], q[6], x29);
     x40 = wide::f32x8::splat(2f32) * x39;
     out[0][1] = x40;
     out[11][1] = x40;
     out[15][1] = x40;
-    x41 = crate::mul_add::f32x8(q[4], q[6], x30);
+    x41 = crate::mul_add::f32x8(q[4] * q[6], q[4], q[6], x30);
     x42 = wide::f32x8::splat(2f32) * x41;
     out[0][2] = x42;
-    x43 = crate::mul_add::f32x8(q[5], q[6], x29);
+    x43 = crate::mul_add::f32x8(q[5] * q[6], q[5], q[6], x29);
     x44 = wide::f32x8::splat(2f32) * x43;
     out[0][3] = x44;
-    x45 = crate::mul_add::f32x8(q[5], q[5], x26);
+    x45 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x26);
     x47 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x45,
         -wide::f32x8::splat(2f32),
         x45,
         wide::f32x8::splat(1f32),
@@ -148,19 +150,20 @@ pub fn body_placements(q: &[wide::f32x8; crate::NQ], out: &mut [[wide::f32x8; 12
     out[0][4] = x47;
     out[11][4] = x47;
     out[15][4] = x47;
-    x48 = crate::mul_add::f32x8(-q[3], q[6], x31);
+    x48 = crate::mul_add::f32x8(-q[3] * q[6], -q[3], q[6], x31);
     x49 = wide::f32x8::splat(2f32) * x48;
     out[0][5] = x49;
-    x50 = crate::mul_add::f32x8(-q[4], q[6], x30);
+    x50 = crate::mul_add::f32x8(-q[4] * q[6], -q[4], q[6], x30);
     x51 = wide::f32x8::splat(2f32) * x50;
     out[0][6] = x51;
-    x52 = crate::mul_add::f32x8(q[3], q[6], x31);
+    x52 = crate::mul_add::f32x8(q[3] * q[6], q[3], q[6], x31);
     x53 = wide::f32x8::splat(2f32) * x52;
     out[0][7] = x53;
     out[11][7] = x53;
     out[15][7] = x53;
     x54 = x26 + x27;
     x56 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x54,
         -wide::f32x8::splat(2f32),
         x54,
         wide::f32x8::splat(1f32),
@@ -171,50 +174,95 @@ pub fn body_placements(q: &[wide::f32x8; crate::NQ], out: &mut [[wide::f32x8; 12
     x70 = wide::f32x8::splat(0.17364825f32) * x65;
     x71 = wide::f32x8::splat(0.17364825f32) * x64;
     x73 = x38 * x67;
-    x75 = crate::mul_add::f32x8(x40, x64, x73);
-    x77 = crate::mul_add::f32x8(x42, x70, x75);
+    x75 = crate::mul_add::f32x8(x40 * x64, x40, x64, x73);
+    x77 = crate::mul_add::f32x8(x42 * x70, x42, x70, x75);
     out[1][0] = x77;
     x78 = x38 * x68;
-    x81 = crate::mul_add::f32x8(x40, x65, -x78);
-    x84 = crate::mul_add::f32x8(-x42, x71, x81);
+    x81 = crate::mul_add::f32x8(x40 * x65, x40, x65, -x78);
+    x84 = crate::mul_add::f32x8(-x42 * x71, -x42, x71, x81);
     out[1][1] = x84;
     x85 = x38 * wide::f32x8::splat(0.17364825f32);
-    x89 = crate::mul_add::f32x8(x41, wide::f32x8::splat(1.9696155f32), -x85);
+    x89 = crate::mul_add::f32x8(
+        x41 * wide::f32x8::splat(1.9696155f32),
+        x41,
+        wide::f32x8::splat(1.9696155f32),
+        -x85,
+    );
     out[1][2] = x89;
     out[6][2] = x89;
     x90 = x44 * x67;
-    x92 = crate::mul_add::f32x8(x47, x64, x90);
-    x94 = crate::mul_add::f32x8(x49, x70, x92);
+    x92 = crate::mul_add::f32x8(x47 * x64, x47, x64, x90);
+    x94 = crate::mul_add::f32x8(x49 * x70, x49, x70, x92);
     out[1][3] = x94;
     x95 = x44 * x68;
-    x98 = crate::mul_add::f32x8(x47, x65, -x95);
-    x101 = crate::mul_add::f32x8(-x49, x71, x98);
+    x98 = crate::mul_add::f32x8(x47 * x65, x47, x65, -x95);
+    x101 = crate::mul_add::f32x8(-x49 * x71, -x49, x71, x98);
     out[1][4] = x101;
     x103 = x43 * wide::f32x8::splat(0.3472965f32);
-    x106 = crate::mul_add::f32x8(x48, wide::f32x8::splat(1.9696155f32), -x103);
+    x106 = crate::mul_add::f32x8(
+        x48 * wide::f32x8::splat(1.9696155f32),
+        x48,
+        wide::f32x8::splat(1.9696155f32),
+        -x103,
+    );
     out[1][5] = x106;
     out[6][5] = x106;
     x107 = x51 * x67;
-    x109 = crate::mul_add::f32x8(x53, x64, x107);
-    x111 = crate::mul_add::f32x8(x56, x70, x109);
+    x109 = crate::mul_add::f32x8(x53 * x64, x53, x64, x107);
+    x111 = crate::mul_add::f32x8(x56 * x70, x56, x70, x109);
     out[1][6] = x111;
     x112 = x51 * x68;
-    x115 = crate::mul_add::f32x8(x53, x65, -x112);
-    x118 = crate::mul_add::f32x8(-x56, x71, x115);
+    x115 = crate::mul_add::f32x8(x53 * x65, x53, x65, -x112);
+    x118 = crate::mul_add::f32x8(-x56 * x71, -x56, x71, x115);
     out[1][7] = x118;
     x119 = x50 * wide::f32x8::splat(0.3472965f32);
-    x122 = crate::mul_add::f32x8(x56, wide::f32x8::splat(0.9848077f32), -x119);
+    x122 = crate::mul_add::f32x8(
+        x56 * wide::f32x8::splat(0.9848077f32),
+        x56,
+        wide::f32x8::splat(0.9848077f32),
+        -x119,
+    );
     out[1][8] = x122;
     out[6][8] = x122;
     x124 = x38 * wide::f32x8::splat(0.00565f32);
-    x130 = crate::mul_add::f32x8(x39, wide::f32x8::splat(0.164f32), x124);
-    x136 = crate::mul_add::f32x8(x41, wide::f32x8::splat(0.1147f32), x130);
+    x130 = crate::mul_add::f32x8(
+        x39 * wide::f32x8::splat(0.164f32),
+        x39,
+        wide::f32x8::splat(0.164f32),
+        x124,
+    );
+    x136 = crate::mul_add::f32x8(
+        x41 * wide::f32x8::splat(0.1147f32),
+        x41,
+        wide::f32x8::splat(0.1147f32),
+        x130,
+    );
     x139 = x43 * wide::f32x8::splat(0.0113f32);
-    x143 = crate::mul_add::f32x8(x47, wide::f32x8::splat(0.082f32), x139);
-    x147 = crate::mul_add::f32x8(x48, wide::f32x8::splat(0.1147f32), x143);
+    x143 = crate::mul_add::f32x8(
+        x47 * wide::f32x8::splat(0.082f32),
+        x47,
+        wide::f32x8::splat(0.082f32),
+        x139,
+    );
+    x147 = crate::mul_add::f32x8(
+        x48 * wide::f32x8::splat(0.1147f32),
+        x48,
+        wide::f32x8::splat(0.1147f32),
+        x143,
+    );
     x149 = x50 * wide::f32x8::splat(0.0113f32);
-    x153 = crate::mul_add::f32x8(x52, wide::f32x8::splat(0.164f32), x149);
-    x157 = crate::mul_add::f32x8(x56, wide::f32x8::splat(0.05735f32), x153);
+    x153 = crate::mul_add::f32x8(
+        x52 * wide::f32x8::splat(0.164f32),
+        x52,
+        wide::f32x8::splat(0.164f32),
+        x149,
+    );
+    x157 = crate::mul_add::f32x8(
+        x56 * wide::f32x8::splat(0.05735f32),
+        x56,
+        wide::f32x8::splat(0.05735f32),
+        x153,
+    );
     x159 = q[0] - x136;
     out[1][9] = x159;
     x160 = q[1] - x147;
@@ -230,45 +278,45 @@ pub fn body_placements(q: &[wide::f32x8; crate::NQ], out: &mut [[wide::f32x8; 12
     x177 = x174 - x175;
     out[2][0] = x177;
     x178 = x77 * x170;
-    x180 = crate::mul_add::f32x8(x84, x168, x178);
-    x182 = crate::mul_add::f32x8(x89, x172, x180);
+    x180 = crate::mul_add::f32x8(x84 * x168, x84, x168, x178);
+    x182 = crate::mul_add::f32x8(x89 * x172, x89, x172, x180);
     out[2][1] = x182;
     out[3][1] = x182;
     out[4][1] = x182;
     out[5][1] = x182;
     x183 = x77 * x171;
-    x186 = crate::mul_add::f32x8(-x84, x167, x183);
-    x188 = crate::mul_add::f32x8(x89, x173, x186);
+    x186 = crate::mul_add::f32x8(-x84 * x167, -x84, x167, x183);
+    x188 = crate::mul_add::f32x8(x89 * x173, x89, x173, x186);
     out[2][2] = x188;
     x189 = x94 * wide::f32x8::splat(0.90630794f32);
     x190 = x106 * wide::f32x8::splat(0.42261797f32);
     x192 = x189 - x190;
     out[2][3] = x192;
     x193 = x94 * x170;
-    x195 = crate::mul_add::f32x8(x101, x168, x193);
-    x197 = crate::mul_add::f32x8(x106, x172, x195);
+    x195 = crate::mul_add::f32x8(x101 * x168, x101, x168, x193);
+    x197 = crate::mul_add::f32x8(x106 * x172, x106, x172, x195);
     out[2][4] = x197;
     out[3][4] = x197;
     out[4][4] = x197;
     out[5][4] = x197;
     x198 = x94 * x171;
-    x201 = crate::mul_add::f32x8(-x101, x167, x198);
-    x203 = crate::mul_add::f32x8(x106, x173, x201);
+    x201 = crate::mul_add::f32x8(-x101 * x167, -x101, x167, x198);
+    x203 = crate::mul_add::f32x8(x106 * x173, x106, x173, x201);
     out[2][5] = x203;
     x204 = x111 * wide::f32x8::splat(0.90630794f32);
     x205 = x122 * wide::f32x8::splat(0.42261797f32);
     x207 = x204 - x205;
     out[2][6] = x207;
     x208 = x111 * x170;
-    x210 = crate::mul_add::f32x8(x118, x168, x208);
-    x212 = crate::mul_add::f32x8(x122, x172, x210);
+    x210 = crate::mul_add::f32x8(x118 * x168, x118, x168, x208);
+    x212 = crate::mul_add::f32x8(x122 * x172, x122, x172, x210);
     out[2][7] = x212;
     out[3][7] = x212;
     out[4][7] = x212;
     out[5][7] = x212;
     x213 = x111 * x171;
-    x216 = crate::mul_add::f32x8(-x118, x167, x213);
-    x218 = crate::mul_add::f32x8(x122, x173, x216);
+    x216 = crate::mul_add::f32x8(-x118 * x167, -x118, x167, x213);
+    x218 = crate::mul_add::f32x8(x122 * x173, x122, x173, x216);
     out[2][8] = x218;
     x220 = x77 * wide::f32x8::splat(0.06435f32);
     x223 = x89 * wide::f32x8::splat(0.07499f32);
@@ -286,34 +334,64 @@ pub fn body_placements(q: &[wide::f32x8; crate::NQ], out: &mut [[wide::f32x8; 12
     x241 = x161 - x237;
     out[2][11] = x241;
     x250 = wide::f32x8::splat(0.96592593f32) * x248;
-    x252 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x247, x250);
+    x252 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x247,
+        wide::f32x8::splat(0.25881866f32),
+        x247,
+        x250,
+    );
     x253 = wide::f32x8::splat(0.96592593f32) * x247;
-    x256 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x248, x253);
-    x258 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x248, -x253);
+    x256 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x248,
+        -wide::f32x8::splat(0.25881866f32),
+        x248,
+        x253,
+    );
+    x258 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x248,
+        wide::f32x8::splat(0.25881866f32),
+        x248,
+        -x253,
+    );
     x259 = x177 * x252;
-    x261 = crate::mul_add::f32x8(x188, x258, x259);
+    x261 = crate::mul_add::f32x8(x188 * x258, x188, x258, x259);
     out[3][0] = x261;
     x262 = x177 * x256;
-    x264 = crate::mul_add::f32x8(x188, x252, x262);
+    x264 = crate::mul_add::f32x8(x188 * x252, x188, x252, x262);
     out[3][2] = x264;
     x265 = x192 * x252;
-    x267 = crate::mul_add::f32x8(x203, x258, x265);
+    x267 = crate::mul_add::f32x8(x203 * x258, x203, x258, x265);
     out[3][3] = x267;
     x268 = x192 * x256;
-    x270 = crate::mul_add::f32x8(x203, x252, x268);
+    x270 = crate::mul_add::f32x8(x203 * x252, x203, x252, x268);
     out[3][5] = x270;
     x271 = x207 * x252;
-    x273 = crate::mul_add::f32x8(x218, x258, x271);
+    x273 = crate::mul_add::f32x8(x218 * x258, x218, x258, x271);
     out[3][6] = x273;
     x274 = x207 * x256;
-    x276 = crate::mul_add::f32x8(x218, x252, x274);
+    x276 = crate::mul_add::f32x8(x218 * x252, x218, x252, x274);
     out[3][8] = x276;
     x277 = x177 * wide::f32x8::splat(0.071f32);
-    x279 = crate::mul_add::f32x8(x182, wide::f32x8::splat(0.0018375f32), x277);
+    x279 = crate::mul_add::f32x8(
+        x182 * wide::f32x8::splat(0.0018375f32),
+        x182,
+        wide::f32x8::splat(0.0018375f32),
+        x277,
+    );
     x280 = x192 * wide::f32x8::splat(0.071f32);
-    x282 = crate::mul_add::f32x8(x197, wide::f32x8::splat(0.0018375f32), x280);
+    x282 = crate::mul_add::f32x8(
+        x197 * wide::f32x8::splat(0.0018375f32),
+        x197,
+        wide::f32x8::splat(0.0018375f32),
+        x280,
+    );
     x283 = x207 * wide::f32x8::splat(0.071f32);
-    x285 = crate::mul_add::f32x8(x212, wide::f32x8::splat(0.0018375f32), x283);
+    x285 = crate::mul_add::f32x8(
+        x212 * wide::f32x8::splat(0.0018375f32),
+        x212,
+        wide::f32x8::splat(0.0018375f32),
+        x283,
+    );
     x286 = x239 + x279;
     out[3][9] = x286;
     x287 = x240 + x282;
@@ -321,87 +399,147 @@ pub fn body_placements(q: &[wide::f32x8; crate::NQ], out: &mut [[wide::f32x8; 12
     x288 = x241 + x285;
     out[3][11] = x288;
     x293 = x261 * x291;
-    x296 = crate::mul_add::f32x8(-x264, x290, x293);
+    x296 = crate::mul_add::f32x8(-x264 * x290, -x264, x290, x293);
     out[4][0] = x296;
     x297 = x261 * x290;
-    x299 = crate::mul_add::f32x8(x264, x291, x297);
+    x299 = crate::mul_add::f32x8(x264 * x291, x264, x291, x297);
     out[4][2] = x299;
     x300 = x267 * x291;
-    x303 = crate::mul_add::f32x8(-x270, x290, x300);
+    x303 = crate::mul_add::f32x8(-x270 * x290, -x270, x290, x300);
     out[4][3] = x303;
     x304 = x267 * x290;
-    x306 = crate::mul_add::f32x8(x270, x291, x304);
+    x306 = crate::mul_add::f32x8(x270 * x291, x270, x291, x304);
     out[4][5] = x306;
     x307 = x273 * x291;
-    x310 = crate::mul_add::f32x8(-x276, x290, x307);
+    x310 = crate::mul_add::f32x8(-x276 * x290, -x276, x290, x307);
     out[4][6] = x310;
     x311 = x273 * x290;
-    x313 = crate::mul_add::f32x8(x276, x291, x311);
+    x313 = crate::mul_add::f32x8(x276 * x291, x276, x291, x311);
     out[4][8] = x313;
-    x321 = crate::mul_add::f32x8(-x264, wide::f32x8::splat(0.267f32), x286);
+    x321 = crate::mul_add::f32x8(
+        -x264 * wide::f32x8::splat(0.267f32),
+        -x264,
+        wide::f32x8::splat(0.267f32),
+        x286,
+    );
     out[4][9] = x321;
-    x322 = crate::mul_add::f32x8(-x270, wide::f32x8::splat(0.267f32), x287);
+    x322 = crate::mul_add::f32x8(
+        -x270 * wide::f32x8::splat(0.267f32),
+        -x270,
+        wide::f32x8::splat(0.267f32),
+        x287,
+    );
     out[4][10] = x322;
-    x323 = crate::mul_add::f32x8(-x276, wide::f32x8::splat(0.267f32), x288);
+    x323 = crate::mul_add::f32x8(
+        -x276 * wide::f32x8::splat(0.267f32),
+        -x276,
+        wide::f32x8::splat(0.267f32),
+        x288,
+    );
     out[4][11] = x323;
     x328 = x296 * x326;
-    x331 = crate::mul_add::f32x8(-x299, x325, x328);
+    x331 = crate::mul_add::f32x8(-x299 * x325, -x299, x325, x328);
     out[5][0] = x331;
     x332 = x296 * x325;
-    x334 = crate::mul_add::f32x8(x299, x326, x332);
+    x334 = crate::mul_add::f32x8(x299 * x326, x299, x326, x332);
     out[5][2] = x334;
     x335 = x303 * x326;
-    x338 = crate::mul_add::f32x8(-x306, x325, x335);
+    x338 = crate::mul_add::f32x8(-x306 * x325, -x306, x325, x335);
     out[5][3] = x338;
     x339 = x303 * x325;
-    x341 = crate::mul_add::f32x8(x306, x326, x339);
+    x341 = crate::mul_add::f32x8(x306 * x326, x306, x326, x339);
     out[5][5] = x341;
     x342 = x310 * x326;
-    x345 = crate::mul_add::f32x8(-x313, x325, x342);
+    x345 = crate::mul_add::f32x8(-x313 * x325, -x313, x325, x342);
     out[5][6] = x345;
     x346 = x310 * x325;
-    x348 = crate::mul_add::f32x8(x313, x326, x346);
+    x348 = crate::mul_add::f32x8(x313 * x326, x313, x326, x346);
     out[5][8] = x348;
-    x356 = crate::mul_add::f32x8(-x299, wide::f32x8::splat(0.2785f32), x321);
+    x356 = crate::mul_add::f32x8(
+        -x299 * wide::f32x8::splat(0.2785f32),
+        -x299,
+        wide::f32x8::splat(0.2785f32),
+        x321,
+    );
     out[5][9] = x356;
-    x357 = crate::mul_add::f32x8(-x306, wide::f32x8::splat(0.2785f32), x322);
+    x357 = crate::mul_add::f32x8(
+        -x306 * wide::f32x8::splat(0.2785f32),
+        -x306,
+        wide::f32x8::splat(0.2785f32),
+        x322,
+    );
     out[5][10] = x357;
-    x358 = crate::mul_add::f32x8(-x313, wide::f32x8::splat(0.2785f32), x323);
+    x358 = crate::mul_add::f32x8(
+        -x313 * wide::f32x8::splat(0.2785f32),
+        -x313,
+        wide::f32x8::splat(0.2785f32),
+        x323,
+    );
     out[5][11] = x358;
     x362 = wide::f32x8::splat(0.9848077f32) * x360;
     x363 = wide::f32x8::splat(0.9848077f32) * x359;
     x365 = wide::f32x8::splat(0.17364825f32) * x360;
     x366 = wide::f32x8::splat(0.17364825f32) * x359;
     x368 = x38 * x362;
-    x370 = crate::mul_add::f32x8(x40, x359, x368);
-    x372 = crate::mul_add::f32x8(x42, x365, x370);
+    x370 = crate::mul_add::f32x8(x40 * x359, x40, x359, x368);
+    x372 = crate::mul_add::f32x8(x42 * x365, x42, x365, x370);
     out[6][0] = x372;
     x373 = x38 * x363;
-    x376 = crate::mul_add::f32x8(x40, x360, -x373);
-    x379 = crate::mul_add::f32x8(-x42, x366, x376);
+    x376 = crate::mul_add::f32x8(x40 * x360, x40, x360, -x373);
+    x379 = crate::mul_add::f32x8(-x42 * x366, -x42, x366, x376);
     out[6][1] = x379;
     x380 = x44 * x362;
-    x382 = crate::mul_add::f32x8(x47, x359, x380);
-    x384 = crate::mul_add::f32x8(x49, x365, x382);
+    x382 = crate::mul_add::f32x8(x47 * x359, x47, x359, x380);
+    x384 = crate::mul_add::f32x8(x49 * x365, x49, x365, x382);
     out[6][3] = x384;
     x385 = x44 * x363;
-    x388 = crate::mul_add::f32x8(x47, x360, -x385);
-    x391 = crate::mul_add::f32x8(-x49, x366, x388);
+    x388 = crate::mul_add::f32x8(x47 * x360, x47, x360, -x385);
+    x391 = crate::mul_add::f32x8(-x49 * x366, -x49, x366, x388);
     out[6][4] = x391;
     x392 = x51 * x362;
-    x394 = crate::mul_add::f32x8(x53, x359, x392);
-    x396 = crate::mul_add::f32x8(x56, x365, x394);
+    x394 = crate::mul_add::f32x8(x53 * x359, x53, x359, x392);
+    x396 = crate::mul_add::f32x8(x56 * x365, x56, x365, x394);
     out[6][6] = x396;
     x397 = x51 * x363;
-    x400 = crate::mul_add::f32x8(x53, x360, -x397);
-    x403 = crate::mul_add::f32x8(-x56, x366, x400);
+    x400 = crate::mul_add::f32x8(x53 * x360, x53, x360, -x397);
+    x403 = crate::mul_add::f32x8(-x56 * x366, -x56, x366, x400);
     out[6][7] = x403;
-    x404 = crate::mul_add::f32x8(x39, wide::f32x8::splat(0.164f32), -x124);
-    x405 = crate::mul_add::f32x8(-x41, wide::f32x8::splat(0.1147f32), x404);
-    x406 = crate::mul_add::f32x8(x47, wide::f32x8::splat(0.082f32), -x139);
-    x407 = crate::mul_add::f32x8(-x48, wide::f32x8::splat(0.1147f32), x406);
-    x408 = crate::mul_add::f32x8(x52, wide::f32x8::splat(0.164f32), -x149);
-    x409 = crate::mul_add::f32x8(-x56, wide::f32x8::splat(0.05735f32), x408);
+    x404 = crate::mul_add::f32x8(
+        x39 * wide::f32x8::splat(0.164f32),
+        x39,
+        wide::f32x8::splat(0.164f32),
+        -x124,
+    );
+    x405 = crate::mul_add::f32x8(
+        -x41 * wide::f32x8::splat(0.1147f32),
+        -x41,
+        wide::f32x8::splat(0.1147f32),
+        x404,
+    );
+    x406 = crate::mul_add::f32x8(
+        x47 * wide::f32x8::splat(0.082f32),
+        x47,
+        wide::f32x8::splat(0.082f32),
+        -x139,
+    );
+    x407 = crate::mul_add::f32x8(
+        -x48 * wide::f32x8::splat(0.1147f32),
+        -x48,
+        wide::f32x8::splat(0.1147f32),
+        x406,
+    );
+    x408 = crate::mul_add::f32x8(
+        x52 * wide::f32x8::splat(0.164f32),
+        x52,
+        wide::f32x8::splat(0.164f32),
+        -x149,
+    );
+    x409 = crate::mul_add::f32x8(
+        -x56 * wide::f32x8::splat(0.05735f32),
+        -x56,
+        wide::f32x8::splat(0.05735f32),
+        x408,
+    );
     x410 = q[0] + x405;
     out[6][9] = x410;
     x411 = q[1] + x407;
@@ -412,48 +550,78 @@ pub fn body_placements(q: &[wide::f32x8; crate::NQ], out: &mut [[wide::f32x8; 12
     x417 = wide::f32x8::splat(0.42261797f32) * x414;
     x418 = wide::f32x8::splat(0.90630794f32) * x413;
     x419 = wide::f32x8::splat(0.90630794f32) * x414;
-    x421 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x372, -x175);
+    x421 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x372,
+        wide::f32x8::splat(0.90630794f32),
+        x372,
+        -x175,
+    );
     out[7][0] = x421;
     x422 = x372 * x416;
-    x424 = crate::mul_add::f32x8(x379, x414, x422);
-    x426 = crate::mul_add::f32x8(x89, x418, x424);
+    x424 = crate::mul_add::f32x8(x379 * x414, x379, x414, x422);
+    x426 = crate::mul_add::f32x8(x89 * x418, x89, x418, x424);
     out[7][1] = x426;
     out[8][1] = x426;
     out[9][1] = x426;
     out[10][1] = x426;
     x427 = x372 * x417;
-    x430 = crate::mul_add::f32x8(-x379, x413, x427);
-    x432 = crate::mul_add::f32x8(x89, x419, x430);
+    x430 = crate::mul_add::f32x8(-x379 * x413, -x379, x413, x427);
+    x432 = crate::mul_add::f32x8(x89 * x419, x89, x419, x430);
     out[7][2] = x432;
-    x434 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x384, -x190);
+    x434 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x384,
+        wide::f32x8::splat(0.90630794f32),
+        x384,
+        -x190,
+    );
     out[7][3] = x434;
     x435 = x384 * x416;
-    x437 = crate::mul_add::f32x8(x391, x414, x435);
-    x439 = crate::mul_add::f32x8(x106, x418, x437);
+    x437 = crate::mul_add::f32x8(x391 * x414, x391, x414, x435);
+    x439 = crate::mul_add::f32x8(x106 * x418, x106, x418, x437);
     out[7][4] = x439;
     out[8][4] = x439;
     out[9][4] = x439;
     out[10][4] = x439;
     x440 = x384 * x417;
-    x443 = crate::mul_add::f32x8(-x391, x413, x440);
-    x445 = crate::mul_add::f32x8(x106, x419, x443);
+    x443 = crate::mul_add::f32x8(-x391 * x413, -x391, x413, x440);
+    x445 = crate::mul_add::f32x8(x106 * x419, x106, x419, x443);
     out[7][5] = x445;
-    x447 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x396, -x205);
+    x447 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x396,
+        wide::f32x8::splat(0.90630794f32),
+        x396,
+        -x205,
+    );
     out[7][6] = x447;
     x448 = x396 * x416;
-    x450 = crate::mul_add::f32x8(x403, x414, x448);
-    x452 = crate::mul_add::f32x8(x122, x418, x450);
+    x450 = crate::mul_add::f32x8(x403 * x414, x403, x414, x448);
+    x452 = crate::mul_add::f32x8(x122 * x418, x122, x418, x450);
     out[7][7] = x452;
     out[8][7] = x452;
     out[9][7] = x452;
     out[10][7] = x452;
     x453 = x396 * x417;
-    x456 = crate::mul_add::f32x8(-x403, x413, x453);
-    x458 = crate::mul_add::f32x8(x122, x419, x456);
+    x456 = crate::mul_add::f32x8(-x403 * x413, -x403, x413, x453);
+    x458 = crate::mul_add::f32x8(x122 * x419, x122, x419, x456);
     out[7][8] = x458;
-    x461 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x372, x223);
-    x465 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x384, x229);
-    x469 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x396, x235);
+    x461 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x372,
+        wide::f32x8::splat(0.06435f32),
+        x372,
+        x223,
+    );
+    x465 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x384,
+        wide::f32x8::splat(0.06435f32),
+        x384,
+        x229,
+    );
+    x469 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x396,
+        wide::f32x8::splat(0.06435f32),
+        x396,
+        x235,
+    );
     x471 = x410 - x461;
     out[7][9] = x471;
     x472 = x411 - x465;
@@ -461,34 +629,64 @@ pub fn body_placements(q: &[wide::f32x8; crate::NQ], out: &mut [[wide::f32x8; 12
     x473 = x412 - x469;
     out[7][11] = x473;
     x478 = wide::f32x8::splat(0.96592593f32) * x476;
-    x480 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x475, x478);
+    x480 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x475,
+        wide::f32x8::splat(0.25881866f32),
+        x475,
+        x478,
+    );
     x481 = wide::f32x8::splat(0.96592593f32) * x475;
-    x484 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x476, x481);
-    x486 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x476, -x481);
+    x484 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x476,
+        -wide::f32x8::splat(0.25881866f32),
+        x476,
+        x481,
+    );
+    x486 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x476,
+        wide::f32x8::splat(0.25881866f32),
+        x476,
+        -x481,
+    );
     x487 = x421 * x480;
-    x489 = crate::mul_add::f32x8(x432, x486, x487);
+    x489 = crate::mul_add::f32x8(x432 * x486, x432, x486, x487);
     out[8][0] = x489;
     x490 = x421 * x484;
-    x492 = crate::mul_add::f32x8(x432, x480, x490);
+    x492 = crate::mul_add::f32x8(x432 * x480, x432, x480, x490);
     out[8][2] = x492;
     x493 = x434 * x480;
-    x495 = crate::mul_add::f32x8(x445, x486, x493);
+    x495 = crate::mul_add::f32x8(x445 * x486, x445, x486, x493);
     out[8][3] = x495;
     x496 = x434 * x484;
-    x498 = crate::mul_add::f32x8(x445, x480, x496);
+    x498 = crate::mul_add::f32x8(x445 * x480, x445, x480, x496);
     out[8][5] = x498;
     x499 = x447 * x480;
-    x501 = crate::mul_add::f32x8(x458, x486, x499);
+    x501 = crate::mul_add::f32x8(x458 * x486, x458, x486, x499);
     out[8][6] = x501;
     x502 = x447 * x484;
-    x504 = crate::mul_add::f32x8(x458, x480, x502);
+    x504 = crate::mul_add::f32x8(x458 * x480, x458, x480, x502);
     out[8][8] = x504;
     x505 = wide::f32x8::splat(0.071f32) * x421;
-    x508 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x426, x505);
+    x508 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x426,
+        -wide::f32x8::splat(0.0018375f32),
+        x426,
+        x505,
+    );
     x509 = wide::f32x8::splat(0.071f32) * x434;
-    x512 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x439, x509);
+    x512 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x439,
+        -wide::f32x8::splat(0.0018375f32),
+        x439,
+        x509,
+    );
     x513 = wide::f32x8::splat(0.071f32) * x447;
-    x516 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x452, x513);
+    x516 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x452,
+        -wide::f32x8::splat(0.0018375f32),
+        x452,
+        x513,
+    );
     x517 = x471 + x508;
     out[8][9] = x517;
     x518 = x472 + x512;
@@ -496,83 +694,143 @@ pub fn body_placements(q: &[wide::f32x8; crate::NQ], out: &mut [[wide::f32x8; 12
     x519 = x473 + x516;
     out[8][11] = x519;
     x523 = x489 * x521;
-    x526 = crate::mul_add::f32x8(-x492, x520, x523);
+    x526 = crate::mul_add::f32x8(-x492 * x520, -x492, x520, x523);
     out[9][0] = x526;
     x527 = x489 * x520;
-    x529 = crate::mul_add::f32x8(x492, x521, x527);
+    x529 = crate::mul_add::f32x8(x492 * x521, x492, x521, x527);
     out[9][2] = x529;
     x530 = x495 * x521;
-    x533 = crate::mul_add::f32x8(-x498, x520, x530);
+    x533 = crate::mul_add::f32x8(-x498 * x520, -x498, x520, x530);
     out[9][3] = x533;
     x534 = x495 * x520;
-    x536 = crate::mul_add::f32x8(x498, x521, x534);
+    x536 = crate::mul_add::f32x8(x498 * x521, x498, x521, x534);
     out[9][5] = x536;
     x537 = x501 * x521;
-    x540 = crate::mul_add::f32x8(-x504, x520, x537);
+    x540 = crate::mul_add::f32x8(-x504 * x520, -x504, x520, x537);
     out[9][6] = x540;
     x541 = x501 * x520;
-    x543 = crate::mul_add::f32x8(x504, x521, x541);
+    x543 = crate::mul_add::f32x8(x504 * x521, x504, x521, x541);
     out[9][8] = x543;
-    x550 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x492, x517);
+    x550 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x492,
+        -wide::f32x8::splat(0.267f32),
+        x492,
+        x517,
+    );
     out[9][9] = x550;
-    x551 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x498, x518);
+    x551 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x498,
+        -wide::f32x8::splat(0.267f32),
+        x498,
+        x518,
+    );
     out[9][10] = x551;
-    x552 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x504, x519);
+    x552 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x504,
+        -wide::f32x8::splat(0.267f32),
+        x504,
+        x519,
+    );
     out[9][11] = x552;
     x556 = x526 * x554;
-    x559 = crate::mul_add::f32x8(-x529, x553, x556);
+    x559 = crate::mul_add::f32x8(-x529 * x553, -x529, x553, x556);
     out[10][0] = x559;
     x560 = x526 * x553;
-    x562 = crate::mul_add::f32x8(x529, x554, x560);
+    x562 = crate::mul_add::f32x8(x529 * x554, x529, x554, x560);
     out[10][2] = x562;
     x563 = x533 * x554;
-    x566 = crate::mul_add::f32x8(-x536, x553, x563);
+    x566 = crate::mul_add::f32x8(-x536 * x553, -x536, x553, x563);
     out[10][3] = x566;
     x567 = x533 * x553;
-    x569 = crate::mul_add::f32x8(x536, x554, x567);
+    x569 = crate::mul_add::f32x8(x536 * x554, x536, x554, x567);
     out[10][5] = x569;
     x570 = x540 * x554;
-    x573 = crate::mul_add::f32x8(-x543, x553, x570);
+    x573 = crate::mul_add::f32x8(-x543 * x553, -x543, x553, x570);
     out[10][6] = x573;
     x574 = x540 * x553;
-    x576 = crate::mul_add::f32x8(x543, x554, x574);
+    x576 = crate::mul_add::f32x8(x543 * x554, x543, x554, x574);
     out[10][8] = x576;
-    x583 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x529, x550);
+    x583 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x529,
+        -wide::f32x8::splat(0.2785f32),
+        x529,
+        x550,
+    );
     out[10][9] = x583;
-    x584 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x536, x551);
+    x584 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x536,
+        -wide::f32x8::splat(0.2785f32),
+        x536,
+        x551,
+    );
     out[10][10] = x584;
-    x585 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x543, x552);
+    x585 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x543,
+        -wide::f32x8::splat(0.2785f32),
+        x543,
+        x552,
+    );
     out[10][11] = x585;
     x592 = x38 * x590;
-    x595 = crate::mul_add::f32x8(-x42, x589, x592);
+    x595 = crate::mul_add::f32x8(-x42 * x589, -x42, x589, x592);
     out[11][0] = x595;
     out[12][0] = x595;
     x596 = x38 * x589;
-    x598 = crate::mul_add::f32x8(x42, x590, x596);
+    x598 = crate::mul_add::f32x8(x42 * x590, x42, x590, x596);
     out[11][2] = x598;
     x599 = x44 * x590;
-    x602 = crate::mul_add::f32x8(-x49, x589, x599);
+    x602 = crate::mul_add::f32x8(-x49 * x589, -x49, x589, x599);
     out[11][3] = x602;
     out[12][3] = x602;
     x603 = x44 * x589;
-    x605 = crate::mul_add::f32x8(x49, x590, x603);
+    x605 = crate::mul_add::f32x8(x49 * x590, x49, x590, x603);
     out[11][5] = x605;
     x606 = x51 * x590;
-    x609 = crate::mul_add::f32x8(-x56, x589, x606);
+    x609 = crate::mul_add::f32x8(-x56 * x589, -x56, x589, x606);
     out[11][6] = x609;
     out[12][6] = x609;
     x610 = x51 * x589;
-    x612 = crate::mul_add::f32x8(x56, x590, x610);
+    x612 = crate::mul_add::f32x8(x56 * x590, x56, x590, x610);
     out[11][8] = x612;
     x613 = x38 * wide::f32x8::splat(0.01346f32);
-    x618 = crate::mul_add::f32x8(-x39, wide::f32x8::splat(0.35216f32), x613);
-    x621 = crate::mul_add::f32x8(x41, wide::f32x8::splat(0.49314f32), x618);
+    x618 = crate::mul_add::f32x8(
+        -x39 * wide::f32x8::splat(0.35216f32),
+        -x39,
+        wide::f32x8::splat(0.35216f32),
+        x613,
+    );
+    x621 = crate::mul_add::f32x8(
+        x41 * wide::f32x8::splat(0.49314f32),
+        x41,
+        wide::f32x8::splat(0.49314f32),
+        x618,
+    );
     x623 = x43 * wide::f32x8::splat(0.02692f32);
-    x626 = crate::mul_add::f32x8(-x47, wide::f32x8::splat(0.17608f32), x623);
-    x628 = crate::mul_add::f32x8(x48, wide::f32x8::splat(0.49314f32), x626);
+    x626 = crate::mul_add::f32x8(
+        -x47 * wide::f32x8::splat(0.17608f32),
+        -x47,
+        wide::f32x8::splat(0.17608f32),
+        x623,
+    );
+    x628 = crate::mul_add::f32x8(
+        x48 * wide::f32x8::splat(0.49314f32),
+        x48,
+        wide::f32x8::splat(0.49314f32),
+        x626,
+    );
     x629 = x50 * wide::f32x8::splat(0.02692f32);
-    x632 = crate::mul_add::f32x8(-x52, wide::f32x8::splat(0.35216f32), x629);
-    x634 = crate::mul_add::f32x8(x56, wide::f32x8::splat(0.24657f32), x632);
+    x632 = crate::mul_add::f32x8(
+        -x52 * wide::f32x8::splat(0.35216f32),
+        -x52,
+        wide::f32x8::splat(0.35216f32),
+        x629,
+    );
+    x634 = crate::mul_add::f32x8(
+        x56 * wide::f32x8::splat(0.24657f32),
+        x56,
+        wide::f32x8::splat(0.24657f32),
+        x632,
+    );
     x635 = q[0] + x621;
     out[11][9] = x635;
     x636 = q[1] + x628;
@@ -580,110 +838,185 @@ pub fn body_placements(q: &[wide::f32x8; crate::NQ], out: &mut [[wide::f32x8; 12
     x637 = q[2] + x634;
     out[11][11] = x637;
     x642 = x40 * x640;
-    x644 = crate::mul_add::f32x8(x598, x639, x642);
+    x644 = crate::mul_add::f32x8(x598 * x639, x598, x639, x642);
     out[12][1] = x644;
     x645 = x40 * x639;
-    x648 = crate::mul_add::f32x8(x598, x640, -x645);
+    x648 = crate::mul_add::f32x8(x598 * x640, x598, x640, -x645);
     out[12][2] = x648;
     out[13][2] = x648;
     x649 = x47 * x640;
-    x651 = crate::mul_add::f32x8(x605, x639, x649);
+    x651 = crate::mul_add::f32x8(x605 * x639, x605, x639, x649);
     out[12][4] = x651;
     x652 = x47 * x639;
-    x655 = crate::mul_add::f32x8(x605, x640, -x652);
+    x655 = crate::mul_add::f32x8(x605 * x640, x605, x640, -x652);
     out[12][5] = x655;
     out[13][5] = x655;
     x656 = x53 * x640;
-    x658 = crate::mul_add::f32x8(x612, x639, x656);
+    x658 = crate::mul_add::f32x8(x612 * x639, x612, x639, x656);
     out[12][7] = x658;
     x659 = x53 * x639;
-    x662 = crate::mul_add::f32x8(x612, x640, -x659);
+    x662 = crate::mul_add::f32x8(x612 * x640, x612, x640, -x659);
     out[12][8] = x662;
     out[13][8] = x662;
-    x671 = crate::mul_add::f32x8(-x39, wide::f32x8::splat(0.115f32), x635);
+    x671 = crate::mul_add::f32x8(
+        -x39 * wide::f32x8::splat(0.115f32),
+        -x39,
+        wide::f32x8::splat(0.115f32),
+        x635,
+    );
     out[12][9] = x671;
-    x672 = crate::mul_add::f32x8(-x47, wide::f32x8::splat(0.0575f32), x636);
+    x672 = crate::mul_add::f32x8(
+        -x47 * wide::f32x8::splat(0.0575f32),
+        -x47,
+        wide::f32x8::splat(0.0575f32),
+        x636,
+    );
     out[12][10] = x672;
-    x673 = crate::mul_add::f32x8(-x52, wide::f32x8::splat(0.115f32), x637);
+    x673 = crate::mul_add::f32x8(
+        -x52 * wide::f32x8::splat(0.115f32),
+        -x52,
+        wide::f32x8::splat(0.115f32),
+        x637,
+    );
     out[12][11] = x673;
     x678 = x595 * x676;
-    x680 = crate::mul_add::f32x8(x644, x675, x678);
+    x680 = crate::mul_add::f32x8(x644 * x675, x644, x675, x678);
     out[13][0] = x680;
     x681 = x595 * x675;
-    x684 = crate::mul_add::f32x8(x644, x676, -x681);
+    x684 = crate::mul_add::f32x8(x644 * x676, x644, x676, -x681);
     out[13][1] = x684;
     out[14][1] = x684;
     x685 = x602 * x676;
-    x687 = crate::mul_add::f32x8(x651, x675, x685);
+    x687 = crate::mul_add::f32x8(x651 * x675, x651, x675, x685);
     out[13][3] = x687;
     x688 = x602 * x675;
-    x691 = crate::mul_add::f32x8(x651, x676, -x688);
+    x691 = crate::mul_add::f32x8(x651 * x676, x651, x676, -x688);
     out[13][4] = x691;
     out[14][4] = x691;
     x692 = x609 * x676;
-    x694 = crate::mul_add::f32x8(x658, x675, x692);
+    x694 = crate::mul_add::f32x8(x658 * x675, x658, x675, x692);
     out[13][6] = x694;
     x695 = x609 * x675;
-    x698 = crate::mul_add::f32x8(x658, x676, -x695);
+    x698 = crate::mul_add::f32x8(x658 * x676, x658, x676, -x695);
     out[13][7] = x698;
     out[14][7] = x698;
-    x706 = crate::mul_add::f32x8(-x648, wide::f32x8::splat(0.1025f32), x671);
+    x706 = crate::mul_add::f32x8(
+        -x648 * wide::f32x8::splat(0.1025f32),
+        -x648,
+        wide::f32x8::splat(0.1025f32),
+        x671,
+    );
     out[13][9] = x706;
-    x707 = crate::mul_add::f32x8(-x655, wide::f32x8::splat(0.1025f32), x672);
+    x707 = crate::mul_add::f32x8(
+        -x655 * wide::f32x8::splat(0.1025f32),
+        -x655,
+        wide::f32x8::splat(0.1025f32),
+        x672,
+    );
     out[13][10] = x707;
-    x708 = crate::mul_add::f32x8(-x662, wide::f32x8::splat(0.1025f32), x673);
+    x708 = crate::mul_add::f32x8(
+        -x662 * wide::f32x8::splat(0.1025f32),
+        -x662,
+        wide::f32x8::splat(0.1025f32),
+        x673,
+    );
     out[13][11] = x708;
     x713 = x680 * x711;
-    x716 = crate::mul_add::f32x8(-x648, x710, x713);
+    x716 = crate::mul_add::f32x8(-x648 * x710, -x648, x710, x713);
     out[14][0] = x716;
     x717 = x680 * x710;
-    x719 = crate::mul_add::f32x8(x648, x711, x717);
+    x719 = crate::mul_add::f32x8(x648 * x711, x648, x711, x717);
     out[14][2] = x719;
     x720 = x687 * x711;
-    x723 = crate::mul_add::f32x8(-x655, x710, x720);
+    x723 = crate::mul_add::f32x8(-x655 * x710, -x655, x710, x720);
     out[14][3] = x723;
     x724 = x687 * x710;
-    x726 = crate::mul_add::f32x8(x655, x711, x724);
+    x726 = crate::mul_add::f32x8(x655 * x711, x655, x711, x724);
     out[14][5] = x726;
     x727 = x694 * x711;
-    x730 = crate::mul_add::f32x8(-x662, x710, x727);
+    x730 = crate::mul_add::f32x8(-x662 * x710, -x662, x710, x727);
     out[14][6] = x730;
     x731 = x694 * x710;
-    x733 = crate::mul_add::f32x8(x662, x711, x731);
+    x733 = crate::mul_add::f32x8(x662 * x711, x662, x711, x731);
     out[14][8] = x733;
-    x741 = crate::mul_add::f32x8(-x648, wide::f32x8::splat(0.1455f32), x706);
+    x741 = crate::mul_add::f32x8(
+        -x648 * wide::f32x8::splat(0.1455f32),
+        -x648,
+        wide::f32x8::splat(0.1455f32),
+        x706,
+    );
     out[14][9] = x741;
-    x742 = crate::mul_add::f32x8(-x655, wide::f32x8::splat(0.1455f32), x707);
+    x742 = crate::mul_add::f32x8(
+        -x655 * wide::f32x8::splat(0.1455f32),
+        -x655,
+        wide::f32x8::splat(0.1455f32),
+        x707,
+    );
     out[14][10] = x742;
-    x743 = crate::mul_add::f32x8(-x662, wide::f32x8::splat(0.1455f32), x708);
+    x743 = crate::mul_add::f32x8(
+        -x662 * wide::f32x8::splat(0.1455f32),
+        -x662,
+        wide::f32x8::splat(0.1455f32),
+        x708,
+    );
     out[14][11] = x743;
     x747 = x38 * x745;
-    x750 = crate::mul_add::f32x8(-x42, x744, x747);
+    x750 = crate::mul_add::f32x8(-x42 * x744, -x42, x744, x747);
     out[15][0] = x750;
     out[16][0] = x750;
     x751 = x38 * x744;
-    x753 = crate::mul_add::f32x8(x42, x745, x751);
+    x753 = crate::mul_add::f32x8(x42 * x745, x42, x745, x751);
     out[15][2] = x753;
     x754 = x44 * x745;
-    x757 = crate::mul_add::f32x8(-x49, x744, x754);
+    x757 = crate::mul_add::f32x8(-x49 * x744, -x49, x744, x754);
     out[15][3] = x757;
     out[16][3] = x757;
     x758 = x44 * x744;
-    x760 = crate::mul_add::f32x8(x49, x745, x758);
+    x760 = crate::mul_add::f32x8(x49 * x745, x49, x745, x758);
     out[15][5] = x760;
     x761 = x51 * x745;
-    x764 = crate::mul_add::f32x8(-x56, x744, x761);
+    x764 = crate::mul_add::f32x8(-x56 * x744, -x56, x744, x761);
     out[15][6] = x764;
     out[16][6] = x764;
     x765 = x51 * x744;
-    x767 = crate::mul_add::f32x8(x56, x745, x765);
+    x767 = crate::mul_add::f32x8(x56 * x745, x56, x745, x765);
     out[15][8] = x767;
-    x768 = crate::mul_add::f32x8(x39, wide::f32x8::splat(0.35216f32), x613);
-    x769 = crate::mul_add::f32x8(x41, wide::f32x8::splat(0.49314f32), x768);
-    x770 = crate::mul_add::f32x8(x47, wide::f32x8::splat(0.17608f32), x623);
-    x771 = crate::mul_add::f32x8(x48, wide::f32x8::splat(0.49314f32), x770);
-    x772 = crate::mul_add::f32x8(x52, wide::f32x8::splat(0.35216f32), x629);
-    x773 = crate::mul_add::f32x8(x56, wide::f32x8::splat(0.24657f32), x772);
+    x768 = crate::mul_add::f32x8(
+        x39 * wide::f32x8::splat(0.35216f32),
+        x39,
+        wide::f32x8::splat(0.35216f32),
+        x613,
+    );
+    x769 = crate::mul_add::f32x8(
+        x41 * wide::f32x8::splat(0.49314f32),
+        x41,
+        wide::f32x8::splat(0.49314f32),
+        x768,
+    );
+    x770 = crate::mul_add::f32x8(
+        x47 * wide::f32x8::splat(0.17608f32),
+        x47,
+        wide::f32x8::splat(0.17608f32),
+        x623,
+    );
+    x771 = crate::mul_add::f32x8(
+        x48 * wide::f32x8::splat(0.49314f32),
+        x48,
+        wide::f32x8::splat(0.49314f32),
+        x770,
+    );
+    x772 = crate::mul_add::f32x8(
+        x52 * wide::f32x8::splat(0.35216f32),
+        x52,
+        wide::f32x8::splat(0.35216f32),
+        x629,
+    );
+    x773 = crate::mul_add::f32x8(
+        x56 * wide::f32x8::splat(0.24657f32),
+        x56,
+        wide::f32x8::splat(0.24657f32),
+        x772,
+    );
     x774 = q[0] + x769;
     out[15][9] = x774;
     x775 = q[1] + x771;
@@ -691,82 +1024,127 @@ pub fn body_placements(q: &[wide::f32x8; crate::NQ], out: &mut [[wide::f32x8; 12
     x776 = q[2] + x773;
     out[15][11] = x776;
     x780 = x40 * x778;
-    x782 = crate::mul_add::f32x8(x753, x777, x780);
+    x782 = crate::mul_add::f32x8(x753 * x777, x753, x777, x780);
     out[16][1] = x782;
     x783 = x40 * x777;
-    x786 = crate::mul_add::f32x8(x753, x778, -x783);
+    x786 = crate::mul_add::f32x8(x753 * x778, x753, x778, -x783);
     out[16][2] = x786;
     out[17][2] = x786;
     x787 = x47 * x778;
-    x789 = crate::mul_add::f32x8(x760, x777, x787);
+    x789 = crate::mul_add::f32x8(x760 * x777, x760, x777, x787);
     out[16][4] = x789;
     x790 = x47 * x777;
-    x793 = crate::mul_add::f32x8(x760, x778, -x790);
+    x793 = crate::mul_add::f32x8(x760 * x778, x760, x778, -x790);
     out[16][5] = x793;
     out[17][5] = x793;
     x794 = x53 * x778;
-    x796 = crate::mul_add::f32x8(x767, x777, x794);
+    x796 = crate::mul_add::f32x8(x767 * x777, x767, x777, x794);
     out[16][7] = x796;
     x797 = x53 * x777;
-    x800 = crate::mul_add::f32x8(x767, x778, -x797);
+    x800 = crate::mul_add::f32x8(x767 * x778, x767, x778, -x797);
     out[16][8] = x800;
     out[17][8] = x800;
-    x801 = crate::mul_add::f32x8(x39, wide::f32x8::splat(0.115f32), x774);
+    x801 = crate::mul_add::f32x8(
+        x39 * wide::f32x8::splat(0.115f32),
+        x39,
+        wide::f32x8::splat(0.115f32),
+        x774,
+    );
     out[16][9] = x801;
-    x802 = crate::mul_add::f32x8(x47, wide::f32x8::splat(0.0575f32), x775);
+    x802 = crate::mul_add::f32x8(
+        x47 * wide::f32x8::splat(0.0575f32),
+        x47,
+        wide::f32x8::splat(0.0575f32),
+        x775,
+    );
     out[16][10] = x802;
-    x803 = crate::mul_add::f32x8(x52, wide::f32x8::splat(0.115f32), x776);
+    x803 = crate::mul_add::f32x8(
+        x52 * wide::f32x8::splat(0.115f32),
+        x52,
+        wide::f32x8::splat(0.115f32),
+        x776,
+    );
     out[16][11] = x803;
     x807 = x750 * x805;
-    x809 = crate::mul_add::f32x8(x782, x804, x807);
+    x809 = crate::mul_add::f32x8(x782 * x804, x782, x804, x807);
     out[17][0] = x809;
     x810 = x750 * x804;
-    x813 = crate::mul_add::f32x8(x782, x805, -x810);
+    x813 = crate::mul_add::f32x8(x782 * x805, x782, x805, -x810);
     out[17][1] = x813;
     out[18][1] = x813;
     x814 = x757 * x805;
-    x816 = crate::mul_add::f32x8(x789, x804, x814);
+    x816 = crate::mul_add::f32x8(x789 * x804, x789, x804, x814);
     out[17][3] = x816;
     x817 = x757 * x804;
-    x820 = crate::mul_add::f32x8(x789, x805, -x817);
+    x820 = crate::mul_add::f32x8(x789 * x805, x789, x805, -x817);
     out[17][4] = x820;
     out[18][4] = x820;
     x821 = x764 * x805;
-    x823 = crate::mul_add::f32x8(x796, x804, x821);
+    x823 = crate::mul_add::f32x8(x796 * x804, x796, x804, x821);
     out[17][6] = x823;
     x824 = x764 * x804;
-    x827 = crate::mul_add::f32x8(x796, x805, -x824);
+    x827 = crate::mul_add::f32x8(x796 * x805, x796, x805, -x824);
     out[17][7] = x827;
     out[18][7] = x827;
-    x834 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x786, x801);
+    x834 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x786,
+        -wide::f32x8::splat(0.1025f32),
+        x786,
+        x801,
+    );
     out[17][9] = x834;
-    x835 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x793, x802);
+    x835 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x793,
+        -wide::f32x8::splat(0.1025f32),
+        x793,
+        x802,
+    );
     out[17][10] = x835;
-    x836 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x800, x803);
+    x836 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x800,
+        -wide::f32x8::splat(0.1025f32),
+        x800,
+        x803,
+    );
     out[17][11] = x836;
     x840 = x809 * x838;
-    x843 = crate::mul_add::f32x8(-x786, x837, x840);
+    x843 = crate::mul_add::f32x8(-x786 * x837, -x786, x837, x840);
     out[18][0] = x843;
     x844 = x809 * x837;
-    x846 = crate::mul_add::f32x8(x786, x838, x844);
+    x846 = crate::mul_add::f32x8(x786 * x838, x786, x838, x844);
     out[18][2] = x846;
     x847 = x816 * x838;
-    x850 = crate::mul_add::f32x8(-x793, x837, x847);
+    x850 = crate::mul_add::f32x8(-x793 * x837, -x793, x837, x847);
     out[18][3] = x850;
     x851 = x816 * x837;
-    x853 = crate::mul_add::f32x8(x793, x838, x851);
+    x853 = crate::mul_add::f32x8(x793 * x838, x793, x838, x851);
     out[18][5] = x853;
     x854 = x823 * x838;
-    x857 = crate::mul_add::f32x8(-x800, x837, x854);
+    x857 = crate::mul_add::f32x8(-x800 * x837, -x800, x837, x854);
     out[18][6] = x857;
     x858 = x823 * x837;
-    x860 = crate::mul_add::f32x8(x800, x838, x858);
+    x860 = crate::mul_add::f32x8(x800 * x838, x800, x838, x858);
     out[18][8] = x860;
-    x867 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x786, x834);
+    x867 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x786,
+        -wide::f32x8::splat(0.1455f32),
+        x786,
+        x834,
+    );
     out[18][9] = x867;
-    x868 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x793, x835);
+    x868 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x793,
+        -wide::f32x8::splat(0.1455f32),
+        x793,
+        x835,
+    );
     out[18][10] = x868;
-    x869 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x800, x836);
+    x869 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x800,
+        -wide::f32x8::splat(0.1455f32),
+        x800,
+        x836,
+    );
     out[18][11] = x869;
     out[0][9] = q[0];
     out[0][10] = q[1];

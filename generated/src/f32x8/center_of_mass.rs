@@ -81,10 +81,25 @@ pub fn center_of_mass(q: &[wide::f32x8; crate::NQ], out: &mut [wide::f32x8; 3]) 
     x171 = wide::f32x8::splat(0.42261797f32) * x168;
     x173 = wide::f32x8::splat(0.90630794f32) * x168;
     x250 = wide::f32x8::splat(0.96592593f32) * x248;
-    x252 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x247, x250);
+    x252 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x247,
+        wide::f32x8::splat(0.25881866f32),
+        x247,
+        x250,
+    );
     x253 = wide::f32x8::splat(0.96592593f32) * x247;
-    x256 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x248, x253);
-    x258 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x248, -x253);
+    x256 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x248,
+        -wide::f32x8::splat(0.25881866f32),
+        x248,
+        x253,
+    );
+    x258 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x248,
+        wide::f32x8::splat(0.25881866f32),
+        x248,
+        -x253,
+    );
     x362 = wide::f32x8::splat(0.9848077f32) * x360;
     x363 = wide::f32x8::splat(0.9848077f32) * x359;
     x365 = wide::f32x8::splat(0.17364825f32) * x360;
@@ -92,37 +107,72 @@ pub fn center_of_mass(q: &[wide::f32x8; crate::NQ], out: &mut [wide::f32x8; 3]) 
     x417 = wide::f32x8::splat(0.42261797f32) * x414;
     x419 = wide::f32x8::splat(0.90630794f32) * x414;
     x478 = wide::f32x8::splat(0.96592593f32) * x476;
-    x480 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x475, x478);
+    x480 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x475,
+        wide::f32x8::splat(0.25881866f32),
+        x475,
+        x478,
+    );
     x481 = wide::f32x8::splat(0.96592593f32) * x475;
-    x484 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x476, x481);
-    x486 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x476, -x481);
+    x484 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x476,
+        -wide::f32x8::splat(0.25881866f32),
+        x476,
+        x481,
+    );
+    x486 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x476,
+        wide::f32x8::splat(0.25881866f32),
+        x476,
+        -x481,
+    );
     x908 = x838 * wide::f32x8::splat(0.002075638f32);
-    x913 = crate::mul_add::f32x8(x837, wide::f32x8::splat(0.02026702f32), x908);
+    x913 = crate::mul_add::f32x8(
+        x837 * wide::f32x8::splat(0.02026702f32),
+        x837,
+        wide::f32x8::splat(0.02026702f32),
+        x908,
+    );
     x915 = x837 * wide::f32x8::splat(0.002075638f32);
-    x918 = crate::mul_add::f32x8(-x838, wide::f32x8::splat(0.02026702f32), x915);
+    x918 = crate::mul_add::f32x8(
+        -x838 * wide::f32x8::splat(0.02026702f32),
+        -x838,
+        wide::f32x8::splat(0.02026702f32),
+        x915,
+    );
     x922 = x918 - wide::f32x8::splat(0.052145746f32);
     x923 = wide::f32x8::splat(0.00015422163f32) - x913;
     x926 = x922 - wide::f32x8::splat(0.05433528f32);
     x927 = x805 * x923;
-    x930 = crate::mul_add::f32x8(x804, wide::f32x8::splat(0.01517249f32), x927);
+    x930 = crate::mul_add::f32x8(
+        x804 * wide::f32x8::splat(0.01517249f32),
+        x804,
+        wide::f32x8::splat(0.01517249f32),
+        x927,
+    );
     x931 = x804 * x923;
-    x934 = crate::mul_add::f32x8(-x805, wide::f32x8::splat(0.01517249f32), x931);
+    x934 = crate::mul_add::f32x8(
+        -x805 * wide::f32x8::splat(0.01517249f32),
+        -x805,
+        wide::f32x8::splat(0.01517249f32),
+        x931,
+    );
     x938 = x926 - wide::f32x8::splat(0.12955774f32);
     x939 = wide::f32x8::splat(0.00048403512f32) + x930;
     x940 = wide::f32x8::splat(0.00009783263f32) + x934;
     x942 = x938 - wide::f32x8::splat(0.06599175f32);
     x943 = x778 * x940;
-    x946 = crate::mul_add::f32x8(-x777, x942, x943);
+    x946 = crate::mul_add::f32x8(-x777 * x942, -x777, x942, x943);
     x947 = x777 * x940;
-    x949 = crate::mul_add::f32x8(x778, x942, x947);
+    x949 = crate::mul_add::f32x8(x778 * x942, x778, x942, x947);
     x952 = x946 + wide::f32x8::splat(0.11875061f32);
     x953 = wide::f32x8::splat(0.007305508f32) + x939;
     x954 = wide::f32x8::splat(0.04149355f32) + x952;
     x956 = x949 - wide::f32x8::splat(0.0000984844f32);
     x957 = x745 * x953;
-    x959 = crate::mul_add::f32x8(x744, x956, x957);
+    x959 = crate::mul_add::f32x8(x744 * x956, x744, x956, x957);
     x960 = x744 * x953;
-    x963 = crate::mul_add::f32x8(x745, x956, -x960);
+    x963 = crate::mul_add::f32x8(x745 * x956, x745, x956, -x960);
     x968 = x959 + wide::f32x8::splat(0.03841126f32);
     x969 = x954 + wide::f32x8::splat(0.50248545f32);
     x970 = x963 + wide::f32x8::splat(0.70364517f32);
@@ -130,32 +180,52 @@ pub fn center_of_mass(q: &[wide::f32x8; crate::NQ], out: &mut [wide::f32x8; 3]) 
     x972 = wide::f32x8::splat(0.04064892f32) + x969;
     x973 = wide::f32x8::splat(0.85644746f32) + x970;
     x974 = x711 * wide::f32x8::splat(0.002075638f32);
-    x978 = crate::mul_add::f32x8(x710, wide::f32x8::splat(0.02026702f32), x974);
+    x978 = crate::mul_add::f32x8(
+        x710 * wide::f32x8::splat(0.02026702f32),
+        x710,
+        wide::f32x8::splat(0.02026702f32),
+        x974,
+    );
     x980 = x710 * wide::f32x8::splat(0.002075638f32);
-    x983 = crate::mul_add::f32x8(-x711, wide::f32x8::splat(0.02026702f32), x980);
+    x983 = crate::mul_add::f32x8(
+        -x711 * wide::f32x8::splat(0.02026702f32),
+        -x711,
+        wide::f32x8::splat(0.02026702f32),
+        x980,
+    );
     x984 = x983 - wide::f32x8::splat(0.052145746f32);
     x985 = wide::f32x8::splat(0.00015422163f32) - x978;
     x986 = x984 - wide::f32x8::splat(0.05433528f32);
     x987 = x676 * x985;
-    x990 = crate::mul_add::f32x8(-x675, wide::f32x8::splat(0.01517249f32), x987);
+    x990 = crate::mul_add::f32x8(
+        -x675 * wide::f32x8::splat(0.01517249f32),
+        -x675,
+        wide::f32x8::splat(0.01517249f32),
+        x987,
+    );
     x991 = x675 * x985;
-    x993 = crate::mul_add::f32x8(x676, wide::f32x8::splat(0.01517249f32), x991);
+    x993 = crate::mul_add::f32x8(
+        x676 * wide::f32x8::splat(0.01517249f32),
+        x676,
+        wide::f32x8::splat(0.01517249f32),
+        x991,
+    );
     x994 = x986 - wide::f32x8::splat(0.12955774f32);
     x995 = wide::f32x8::splat(0.00048403512f32) + x990;
     x996 = x993 - wide::f32x8::splat(0.00009783263f32);
     x997 = x994 - wide::f32x8::splat(0.06599175f32);
     x998 = x640 * x996;
-    x1001 = crate::mul_add::f32x8(-x639, x997, x998);
+    x1001 = crate::mul_add::f32x8(-x639 * x997, -x639, x997, x998);
     x1002 = x639 * x996;
-    x1004 = crate::mul_add::f32x8(x640, x997, x1002);
+    x1004 = crate::mul_add::f32x8(x640 * x997, x640, x997, x1002);
     x1006 = x1001 - wide::f32x8::splat(0.11875061f32);
     x1007 = wide::f32x8::splat(0.007305508f32) + x995;
     x1008 = x1006 - wide::f32x8::splat(0.04149355f32);
     x1009 = x1004 - wide::f32x8::splat(0.0000984844f32);
     x1010 = x590 * x1007;
-    x1012 = crate::mul_add::f32x8(x589, x1009, x1010);
+    x1012 = crate::mul_add::f32x8(x589 * x1009, x589, x1009, x1010);
     x1013 = x589 * x1007;
-    x1016 = crate::mul_add::f32x8(x590, x1009, -x1013);
+    x1016 = crate::mul_add::f32x8(x590 * x1009, x590, x1009, -x1013);
     x1018 = wide::f32x8::splat(0.03841126f32) + x1012;
     x1019 = x1008 - wide::f32x8::splat(0.50248545f32);
     x1020 = wide::f32x8::splat(0.70364517f32) + x1016;
@@ -163,47 +233,77 @@ pub fn center_of_mass(q: &[wide::f32x8; crate::NQ], out: &mut [wide::f32x8; 3]) 
     x1022 = x972 + x1019;
     x1023 = x973 + x1020;
     x1024 = x554 * wide::f32x8::splat(0.0063559543f32);
-    x1028 = crate::mul_add::f32x8(-x553, wide::f32x8::splat(0.0036034775f32), x1024);
+    x1028 = crate::mul_add::f32x8(
+        -x553 * wide::f32x8::splat(0.0036034775f32),
+        -x553,
+        wide::f32x8::splat(0.0036034775f32),
+        x1024,
+    );
     x1029 = x553 * wide::f32x8::splat(0.0063559543f32);
-    x1033 = crate::mul_add::f32x8(x554, wide::f32x8::splat(0.0036034775f32), x1029);
+    x1033 = crate::mul_add::f32x8(
+        x554 * wide::f32x8::splat(0.0036034775f32),
+        x554,
+        wide::f32x8::splat(0.0036034775f32),
+        x1029,
+    );
     x1038 = x1033 + wide::f32x8::splat(0.07824485f32);
     x1040 = wide::f32x8::splat(0.001870968f32) + x1028;
     x1042 = x1038 + wide::f32x8::splat(0.046777744f32);
     x1044 = x521 * x1040;
-    x1047 = crate::mul_add::f32x8(-x520, x1042, x1044);
+    x1047 = crate::mul_add::f32x8(-x520 * x1042, -x520, x1042, x1044);
     x1048 = x520 * x1040;
-    x1052 = crate::mul_add::f32x8(x521, x1042, x1048);
+    x1052 = crate::mul_add::f32x8(x521 * x1042, x521, x1042, x1048);
     x1057 = x1052 + wide::f32x8::splat(0.16962537f32);
     x1059 = wide::f32x8::splat(0.034874536f32) + x1047;
     x1062 = x1057 + wide::f32x8::splat(0.25358474f32);
     x1064 = x480 * x1059;
-    x1067 = crate::mul_add::f32x8(-x484, x1062, x1064);
+    x1067 = crate::mul_add::f32x8(-x484 * x1062, -x484, x1062, x1064);
     x1068 = x486 * x1059;
-    x1071 = crate::mul_add::f32x8(-x480, x1062, x1068);
+    x1071 = crate::mul_add::f32x8(-x480 * x1062, -x480, x1062, x1068);
     x1075 = x1067 + wide::f32x8::splat(0.2326124f32);
     x1077 = wide::f32x8::splat(0.08126197f32) + x1075;
     x1079 = wide::f32x8::splat(0.00022130931f32) + x1071;
     x1080 = wide::f32x8::splat(0.90630794f32) * x1077;
-    x1083 = crate::mul_add::f32x8(x413, wide::f32x8::splat(0.021146795f32), x1080);
-    x1085 = crate::mul_add::f32x8(x417, x1079, x1083);
+    x1083 = crate::mul_add::f32x8(
+        x413 * wide::f32x8::splat(0.021146795f32),
+        x413,
+        wide::f32x8::splat(0.021146795f32),
+        x1080,
+    );
+    x1085 = crate::mul_add::f32x8(x417 * x1079, x417, x1079, x1083);
     x1086 = x414 * wide::f32x8::splat(0.050037615f32);
-    x1089 = crate::mul_add::f32x8(-x413, x1079, x1086);
+    x1089 = crate::mul_add::f32x8(-x413 * x1079, -x413, x1079, x1086);
     x1090 = wide::f32x8::splat(0.42261797f32) * x1077;
-    x1094 = crate::mul_add::f32x8(x413, wide::f32x8::splat(0.045349486f32), -x1090);
-    x1096 = crate::mul_add::f32x8(x419, x1079, x1094);
+    x1094 = crate::mul_add::f32x8(
+        x413 * wide::f32x8::splat(0.045349486f32),
+        x413,
+        wide::f32x8::splat(0.045349486f32),
+        -x1090,
+    );
+    x1096 = crate::mul_add::f32x8(x419 * x1079, x419, x1079, x1094);
     x1101 = x1085 - wide::f32x8::splat(0.28860402f32);
     x1103 = x1096 - wide::f32x8::splat(0.33632347f32);
     x1105 = x1101 - wide::f32x8::splat(0.05483234f32);
     x1106 = x1089 - wide::f32x8::splat(0.00003044268f32);
     x1108 = x1103 - wide::f32x8::splat(0.053350795f32);
     x1109 = x362 * x1105;
-    x1112 = crate::mul_add::f32x8(-x363, x1106, x1109);
-    x1115 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x1108, x1112);
+    x1112 = crate::mul_add::f32x8(-x363 * x1106, -x363, x1106, x1109);
+    x1115 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x1108,
+        -wide::f32x8::splat(0.17364825f32),
+        x1108,
+        x1112,
+    );
     x1116 = x359 * x1105;
-    x1118 = crate::mul_add::f32x8(x360, x1106, x1116);
+    x1118 = crate::mul_add::f32x8(x360 * x1106, x360, x1106, x1116);
     x1119 = x365 * x1105;
-    x1122 = crate::mul_add::f32x8(-x366, x1106, x1119);
-    x1124 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x1108, x1122);
+    x1122 = crate::mul_add::f32x8(-x366 * x1106, -x366, x1106, x1119);
+    x1124 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1108,
+        wide::f32x8::splat(0.9848077f32),
+        x1108,
+        x1122,
+    );
     x1130 = x1115 - wide::f32x8::splat(0.030117556f32);
     x1131 = x1118 + wide::f32x8::splat(0.43710437f32);
     x1133 = x1124 - wide::f32x8::splat(0.30570653f32);
@@ -211,47 +311,77 @@ pub fn center_of_mass(q: &[wide::f32x8; crate::NQ], out: &mut [wide::f32x8; 3]) 
     x1135 = x1022 + x1131;
     x1136 = x1023 + x1133;
     x1137 = x326 * wide::f32x8::splat(0.0063559543f32);
-    x1140 = crate::mul_add::f32x8(-x325, wide::f32x8::splat(0.0036034775f32), x1137);
+    x1140 = crate::mul_add::f32x8(
+        -x325 * wide::f32x8::splat(0.0036034775f32),
+        -x325,
+        wide::f32x8::splat(0.0036034775f32),
+        x1137,
+    );
     x1141 = x325 * wide::f32x8::splat(0.0063559543f32);
-    x1145 = crate::mul_add::f32x8(x326, wide::f32x8::splat(0.0036034775f32), x1141);
+    x1145 = crate::mul_add::f32x8(
+        x326 * wide::f32x8::splat(0.0036034775f32),
+        x326,
+        wide::f32x8::splat(0.0036034775f32),
+        x1141,
+    );
     x1147 = wide::f32x8::splat(0.07824485f32) + x1145;
     x1149 = wide::f32x8::splat(0.001870968f32) + x1140;
     x1150 = wide::f32x8::splat(0.046777744f32) + x1147;
     x1152 = x291 * x1149;
-    x1155 = crate::mul_add::f32x8(-x290, x1150, x1152);
+    x1155 = crate::mul_add::f32x8(-x290 * x1150, -x290, x1150, x1152);
     x1156 = x290 * x1149;
-    x1160 = crate::mul_add::f32x8(x291, x1150, x1156);
+    x1160 = crate::mul_add::f32x8(x291 * x1150, x291, x1150, x1156);
     x1162 = wide::f32x8::splat(0.16962537f32) + x1160;
     x1164 = wide::f32x8::splat(0.034874536f32) + x1155;
     x1166 = wide::f32x8::splat(0.25358474f32) + x1162;
     x1168 = x252 * x1164;
-    x1171 = crate::mul_add::f32x8(-x256, x1166, x1168);
+    x1171 = crate::mul_add::f32x8(-x256 * x1166, -x256, x1166, x1168);
     x1172 = x258 * x1164;
-    x1175 = crate::mul_add::f32x8(-x252, x1166, x1172);
+    x1175 = crate::mul_add::f32x8(-x252 * x1166, -x252, x1166, x1172);
     x1177 = wide::f32x8::splat(0.2326124f32) + x1171;
     x1179 = wide::f32x8::splat(0.08126197f32) + x1177;
     x1181 = wide::f32x8::splat(0.00022130931f32) + x1175;
     x1182 = wide::f32x8::splat(0.90630794f32) * x1179;
-    x1185 = crate::mul_add::f32x8(-x167, wide::f32x8::splat(0.021146795f32), x1182);
-    x1187 = crate::mul_add::f32x8(x171, x1181, x1185);
+    x1185 = crate::mul_add::f32x8(
+        -x167 * wide::f32x8::splat(0.021146795f32),
+        -x167,
+        wide::f32x8::splat(0.021146795f32),
+        x1182,
+    );
+    x1187 = crate::mul_add::f32x8(x171 * x1181, x171, x1181, x1185);
     x1188 = x168 * wide::f32x8::splat(0.050037615f32);
-    x1192 = crate::mul_add::f32x8(x167, x1181, x1188);
+    x1192 = crate::mul_add::f32x8(x167 * x1181, x167, x1181, x1188);
     x1194 = wide::f32x8::splat(0.42261797f32) * x1179;
-    x1198 = crate::mul_add::f32x8(x167, wide::f32x8::splat(0.045349486f32), x1194);
-    x1201 = crate::mul_add::f32x8(x173, x1181, -x1198);
+    x1198 = crate::mul_add::f32x8(
+        x167 * wide::f32x8::splat(0.045349486f32),
+        x167,
+        wide::f32x8::splat(0.045349486f32),
+        x1194,
+    );
+    x1201 = crate::mul_add::f32x8(x173 * x1181, x173, x1181, -x1198);
     x1202 = x1187 - wide::f32x8::splat(0.28860402f32);
     x1203 = x1201 - wide::f32x8::splat(0.33632347f32);
     x1204 = x1202 - wide::f32x8::splat(0.05483234f32);
     x1205 = wide::f32x8::splat(0.00003044268f32) - x1192;
     x1206 = x1203 - wide::f32x8::splat(0.053350795f32);
     x1207 = x67 * x1204;
-    x1210 = crate::mul_add::f32x8(-x68, x1205, x1207);
-    x1213 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x1206, x1210);
+    x1210 = crate::mul_add::f32x8(-x68 * x1205, -x68, x1205, x1207);
+    x1213 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x1206,
+        -wide::f32x8::splat(0.17364825f32),
+        x1206,
+        x1210,
+    );
     x1214 = x64 * x1204;
-    x1216 = crate::mul_add::f32x8(x65, x1205, x1214);
+    x1216 = crate::mul_add::f32x8(x65 * x1205, x65, x1205, x1214);
     x1217 = x70 * x1204;
-    x1220 = crate::mul_add::f32x8(-x71, x1205, x1217);
-    x1222 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x1206, x1220);
+    x1220 = crate::mul_add::f32x8(-x71 * x1205, -x71, x1205, x1217);
+    x1222 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1206,
+        wide::f32x8::splat(0.9848077f32),
+        x1206,
+        x1220,
+    );
     x1224 = x1213 - wide::f32x8::splat(0.030117556f32);
     x1225 = x1216 - wide::f32x8::splat(0.43710437f32);
     x1226 = x1222 - wide::f32x8::splat(0.30570653f32);
@@ -259,30 +389,45 @@ pub fn center_of_mass(q: &[wide::f32x8; crate::NQ], out: &mut [wide::f32x8; 3]) 
     x1228 = x1135 + x1225;
     x1229 = x1136 + x1226;
     x1230 = q[4] * x1229;
-    x1232 = crate::mul_add::f32x8(-q[5], x1228, x1230);
+    x1232 = crate::mul_add::f32x8(-q[5] * x1228, -q[5], x1228, x1230);
     x1233 = q[5] * x1227;
-    x1235 = crate::mul_add::f32x8(-q[3], x1229, x1233);
+    x1235 = crate::mul_add::f32x8(-q[3] * x1229, -q[3], x1229, x1233);
     x1236 = q[3] * x1228;
-    x1238 = crate::mul_add::f32x8(-q[4], x1227, x1236);
+    x1238 = crate::mul_add::f32x8(-q[4] * x1227, -q[4], x1227, x1236);
     x1239 = wide::f32x8::splat(2f32) * x1232;
     x1240 = wide::f32x8::splat(2f32) * x1235;
     x1241 = wide::f32x8::splat(2f32) * x1238;
-    x1245 = crate::mul_add::f32x8(q[6], x1239, x1227);
-    x1246 = crate::mul_add::f32x8(q[6], x1240, x1228);
-    x1247 = crate::mul_add::f32x8(q[6], x1241, x1229);
+    x1245 = crate::mul_add::f32x8(q[6] * x1239, q[6], x1239, x1227);
+    x1246 = crate::mul_add::f32x8(q[6] * x1240, q[6], x1240, x1228);
+    x1247 = crate::mul_add::f32x8(q[6] * x1241, q[6], x1241, x1229);
     x1248 = q[4] * x1241;
-    x1250 = crate::mul_add::f32x8(-q[5], x1240, x1248);
+    x1250 = crate::mul_add::f32x8(-q[5] * x1240, -q[5], x1240, x1248);
     x1251 = q[5] * x1239;
-    x1253 = crate::mul_add::f32x8(-q[3], x1241, x1251);
+    x1253 = crate::mul_add::f32x8(-q[3] * x1241, -q[3], x1241, x1251);
     x1254 = q[3] * x1240;
-    x1256 = crate::mul_add::f32x8(-q[4], x1239, x1254);
+    x1256 = crate::mul_add::f32x8(-q[4] * x1239, -q[4], x1239, x1254);
     x1257 = x1245 + x1250;
     x1258 = x1246 + x1253;
     x1259 = x1247 + x1256;
-    x1264 = crate::mul_add::f32x8(x1257, wide::f32x8::splat(0.04017912f32), q[0]);
+    x1264 = crate::mul_add::f32x8(
+        x1257 * wide::f32x8::splat(0.04017912f32),
+        x1257,
+        wide::f32x8::splat(0.04017912f32),
+        q[0],
+    );
     out[0] = x1264;
-    x1265 = crate::mul_add::f32x8(x1258, wide::f32x8::splat(0.04017912f32), q[1]);
+    x1265 = crate::mul_add::f32x8(
+        x1258 * wide::f32x8::splat(0.04017912f32),
+        x1258,
+        wide::f32x8::splat(0.04017912f32),
+        q[1],
+    );
     out[1] = x1265;
-    x1266 = crate::mul_add::f32x8(x1259, wide::f32x8::splat(0.04017912f32), q[2]);
+    x1266 = crate::mul_add::f32x8(
+        x1259 * wide::f32x8::splat(0.04017912f32),
+        x1259,
+        wide::f32x8::splat(0.04017912f32),
+        q[2],
+    );
     out[2] = x1266;
 }

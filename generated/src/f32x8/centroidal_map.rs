@@ -266,32 +266,35 @@ fn centroidal_map_part_0(
     x29 = q[3] * q[4];
     x30 = q[3] * q[5];
     x31 = q[4] * q[5];
-    x36 = crate::mul_add::f32x8(q[5], q[5], x27);
+    x36 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x27);
     x38 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x36,
         -wide::f32x8::splat(2f32),
         x36,
         wide::f32x8::splat(1f32),
     );
-    x39 = crate::mul_add::f32x8(-q[5], q[6], x29);
+    x39 = crate::mul_add::f32x8(-q[5] * q[6], -q[5], q[6], x29);
     x40 = wide::f32x8::splat(2f32) * x39;
-    x41 = crate::mul_add::f32x8(q[4], q[6], x30);
+    x41 = crate::mul_add::f32x8(q[4] * q[6], q[4], q[6], x30);
     x42 = wide::f32x8::splat(2f32) * x41;
-    x43 = crate::mul_add::f32x8(q[5], q[6], x29);
+    x43 = crate::mul_add::f32x8(q[5] * q[6], q[5], q[6], x29);
     x44 = wide::f32x8::splat(2f32) * x43;
-    x45 = crate::mul_add::f32x8(q[5], q[5], x26);
+    x45 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x26);
     x47 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x45,
         -wide::f32x8::splat(2f32),
         x45,
         wide::f32x8::splat(1f32),
     );
-    x48 = crate::mul_add::f32x8(-q[3], q[6], x31);
+    x48 = crate::mul_add::f32x8(-q[3] * q[6], -q[3], q[6], x31);
     x49 = wide::f32x8::splat(2f32) * x48;
-    x50 = crate::mul_add::f32x8(-q[4], q[6], x30);
+    x50 = crate::mul_add::f32x8(-q[4] * q[6], -q[4], q[6], x30);
     x51 = wide::f32x8::splat(2f32) * x50;
-    x52 = crate::mul_add::f32x8(q[3], q[6], x31);
+    x52 = crate::mul_add::f32x8(q[3] * q[6], q[3], q[6], x31);
     x53 = wide::f32x8::splat(2f32) * x52;
     x54 = x26 + x27;
     x56 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x54,
         -wide::f32x8::splat(2f32),
         x54,
         wide::f32x8::splat(1f32),
@@ -301,38 +304,83 @@ fn centroidal_map_part_0(
     x70 = wide::f32x8::splat(0.17364825f32) * x65;
     x71 = wide::f32x8::splat(0.17364825f32) * x64;
     x73 = x38 * x67;
-    x75 = crate::mul_add::f32x8(x40, x64, x73);
-    x77 = crate::mul_add::f32x8(x42, x70, x75);
+    x75 = crate::mul_add::f32x8(x40 * x64, x40, x64, x73);
+    x77 = crate::mul_add::f32x8(x42 * x70, x42, x70, x75);
     x78 = x38 * x68;
-    x81 = crate::mul_add::f32x8(x40, x65, -x78);
-    x84 = crate::mul_add::f32x8(-x42, x71, x81);
+    x81 = crate::mul_add::f32x8(x40 * x65, x40, x65, -x78);
+    x84 = crate::mul_add::f32x8(-x42 * x71, -x42, x71, x81);
     x85 = x38 * wide::f32x8::splat(0.17364825f32);
-    x89 = crate::mul_add::f32x8(x41, wide::f32x8::splat(1.9696155f32), -x85);
+    x89 = crate::mul_add::f32x8(
+        x41 * wide::f32x8::splat(1.9696155f32),
+        x41,
+        wide::f32x8::splat(1.9696155f32),
+        -x85,
+    );
     x90 = x44 * x67;
-    x92 = crate::mul_add::f32x8(x47, x64, x90);
-    x94 = crate::mul_add::f32x8(x49, x70, x92);
+    x92 = crate::mul_add::f32x8(x47 * x64, x47, x64, x90);
+    x94 = crate::mul_add::f32x8(x49 * x70, x49, x70, x92);
     x95 = x44 * x68;
-    x98 = crate::mul_add::f32x8(x47, x65, -x95);
-    x101 = crate::mul_add::f32x8(-x49, x71, x98);
+    x98 = crate::mul_add::f32x8(x47 * x65, x47, x65, -x95);
+    x101 = crate::mul_add::f32x8(-x49 * x71, -x49, x71, x98);
     x103 = x43 * wide::f32x8::splat(0.3472965f32);
-    x106 = crate::mul_add::f32x8(x48, wide::f32x8::splat(1.9696155f32), -x103);
+    x106 = crate::mul_add::f32x8(
+        x48 * wide::f32x8::splat(1.9696155f32),
+        x48,
+        wide::f32x8::splat(1.9696155f32),
+        -x103,
+    );
     x107 = x51 * x67;
-    x109 = crate::mul_add::f32x8(x53, x64, x107);
-    x111 = crate::mul_add::f32x8(x56, x70, x109);
+    x109 = crate::mul_add::f32x8(x53 * x64, x53, x64, x107);
+    x111 = crate::mul_add::f32x8(x56 * x70, x56, x70, x109);
     x112 = x51 * x68;
-    x115 = crate::mul_add::f32x8(x53, x65, -x112);
-    x118 = crate::mul_add::f32x8(-x56, x71, x115);
+    x115 = crate::mul_add::f32x8(x53 * x65, x53, x65, -x112);
+    x118 = crate::mul_add::f32x8(-x56 * x71, -x56, x71, x115);
     x119 = x50 * wide::f32x8::splat(0.3472965f32);
-    x122 = crate::mul_add::f32x8(x56, wide::f32x8::splat(0.9848077f32), -x119);
+    x122 = crate::mul_add::f32x8(
+        x56 * wide::f32x8::splat(0.9848077f32),
+        x56,
+        wide::f32x8::splat(0.9848077f32),
+        -x119,
+    );
     x124 = x38 * wide::f32x8::splat(0.00565f32);
-    x130 = crate::mul_add::f32x8(x39, wide::f32x8::splat(0.164f32), x124);
-    x136 = crate::mul_add::f32x8(x41, wide::f32x8::splat(0.1147f32), x130);
+    x130 = crate::mul_add::f32x8(
+        x39 * wide::f32x8::splat(0.164f32),
+        x39,
+        wide::f32x8::splat(0.164f32),
+        x124,
+    );
+    x136 = crate::mul_add::f32x8(
+        x41 * wide::f32x8::splat(0.1147f32),
+        x41,
+        wide::f32x8::splat(0.1147f32),
+        x130,
+    );
     x139 = x43 * wide::f32x8::splat(0.0113f32);
-    x143 = crate::mul_add::f32x8(x47, wide::f32x8::splat(0.082f32), x139);
-    x147 = crate::mul_add::f32x8(x48, wide::f32x8::splat(0.1147f32), x143);
+    x143 = crate::mul_add::f32x8(
+        x47 * wide::f32x8::splat(0.082f32),
+        x47,
+        wide::f32x8::splat(0.082f32),
+        x139,
+    );
+    x147 = crate::mul_add::f32x8(
+        x48 * wide::f32x8::splat(0.1147f32),
+        x48,
+        wide::f32x8::splat(0.1147f32),
+        x143,
+    );
     x149 = x50 * wide::f32x8::splat(0.0113f32);
-    x153 = crate::mul_add::f32x8(x52, wide::f32x8::splat(0.164f32), x149);
-    x157 = crate::mul_add::f32x8(x56, wide::f32x8::splat(0.05735f32), x153);
+    x153 = crate::mul_add::f32x8(
+        x52 * wide::f32x8::splat(0.164f32),
+        x52,
+        wide::f32x8::splat(0.164f32),
+        x149,
+    );
+    x157 = crate::mul_add::f32x8(
+        x56 * wide::f32x8::splat(0.05735f32),
+        x56,
+        wide::f32x8::splat(0.05735f32),
+        x153,
+    );
     x159 = q[0] - x136;
     x160 = q[1] - x147;
     x161 = q[2] - x157;
@@ -344,29 +392,29 @@ fn centroidal_map_part_0(
     x175 = x89 * wide::f32x8::splat(0.42261797f32);
     x177 = x174 - x175;
     x178 = x77 * x170;
-    x180 = crate::mul_add::f32x8(x84, x168, x178);
-    x182 = crate::mul_add::f32x8(x89, x172, x180);
+    x180 = crate::mul_add::f32x8(x84 * x168, x84, x168, x178);
+    x182 = crate::mul_add::f32x8(x89 * x172, x89, x172, x180);
     x183 = x77 * x171;
-    x186 = crate::mul_add::f32x8(-x84, x167, x183);
-    x188 = crate::mul_add::f32x8(x89, x173, x186);
+    x186 = crate::mul_add::f32x8(-x84 * x167, -x84, x167, x183);
+    x188 = crate::mul_add::f32x8(x89 * x173, x89, x173, x186);
     x189 = x94 * wide::f32x8::splat(0.90630794f32);
     x190 = x106 * wide::f32x8::splat(0.42261797f32);
     x192 = x189 - x190;
     x193 = x94 * x170;
-    x195 = crate::mul_add::f32x8(x101, x168, x193);
-    x197 = crate::mul_add::f32x8(x106, x172, x195);
+    x195 = crate::mul_add::f32x8(x101 * x168, x101, x168, x193);
+    x197 = crate::mul_add::f32x8(x106 * x172, x106, x172, x195);
     x198 = x94 * x171;
-    x201 = crate::mul_add::f32x8(-x101, x167, x198);
-    x203 = crate::mul_add::f32x8(x106, x173, x201);
+    x201 = crate::mul_add::f32x8(-x101 * x167, -x101, x167, x198);
+    x203 = crate::mul_add::f32x8(x106 * x173, x106, x173, x201);
     x204 = x111 * wide::f32x8::splat(0.90630794f32);
     x205 = x122 * wide::f32x8::splat(0.42261797f32);
     x207 = x204 - x205;
     x208 = x111 * x170;
-    x210 = crate::mul_add::f32x8(x118, x168, x208);
-    x212 = crate::mul_add::f32x8(x122, x172, x210);
+    x210 = crate::mul_add::f32x8(x118 * x168, x118, x168, x208);
+    x212 = crate::mul_add::f32x8(x122 * x172, x122, x172, x210);
     x213 = x111 * x171;
-    x216 = crate::mul_add::f32x8(-x118, x167, x213);
-    x218 = crate::mul_add::f32x8(x122, x173, x216);
+    x216 = crate::mul_add::f32x8(-x118 * x167, -x118, x167, x213);
+    x218 = crate::mul_add::f32x8(x122 * x173, x122, x173, x216);
     x220 = x77 * wide::f32x8::splat(0.06435f32);
     x223 = x89 * wide::f32x8::splat(0.07499f32);
     x225 = x220 + x223;
@@ -380,89 +428,179 @@ fn centroidal_map_part_0(
     x240 = x160 - x231;
     x241 = x161 - x237;
     x250 = wide::f32x8::splat(0.96592593f32) * x248;
-    x252 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x247, x250);
+    x252 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x247,
+        wide::f32x8::splat(0.25881866f32),
+        x247,
+        x250,
+    );
     x253 = wide::f32x8::splat(0.96592593f32) * x247;
-    x256 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x248, x253);
-    x258 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x248, -x253);
+    x256 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x248,
+        -wide::f32x8::splat(0.25881866f32),
+        x248,
+        x253,
+    );
+    x258 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x248,
+        wide::f32x8::splat(0.25881866f32),
+        x248,
+        -x253,
+    );
     x259 = x177 * x252;
-    x261 = crate::mul_add::f32x8(x188, x258, x259);
+    x261 = crate::mul_add::f32x8(x188 * x258, x188, x258, x259);
     x262 = x177 * x256;
-    x264 = crate::mul_add::f32x8(x188, x252, x262);
+    x264 = crate::mul_add::f32x8(x188 * x252, x188, x252, x262);
     x265 = x192 * x252;
-    x267 = crate::mul_add::f32x8(x203, x258, x265);
+    x267 = crate::mul_add::f32x8(x203 * x258, x203, x258, x265);
     x268 = x192 * x256;
-    x270 = crate::mul_add::f32x8(x203, x252, x268);
+    x270 = crate::mul_add::f32x8(x203 * x252, x203, x252, x268);
     x271 = x207 * x252;
-    x273 = crate::mul_add::f32x8(x218, x258, x271);
+    x273 = crate::mul_add::f32x8(x218 * x258, x218, x258, x271);
     x274 = x207 * x256;
-    x276 = crate::mul_add::f32x8(x218, x252, x274);
+    x276 = crate::mul_add::f32x8(x218 * x252, x218, x252, x274);
     x277 = x177 * wide::f32x8::splat(0.071f32);
-    x279 = crate::mul_add::f32x8(x182, wide::f32x8::splat(0.0018375f32), x277);
+    x279 = crate::mul_add::f32x8(
+        x182 * wide::f32x8::splat(0.0018375f32),
+        x182,
+        wide::f32x8::splat(0.0018375f32),
+        x277,
+    );
     x280 = x192 * wide::f32x8::splat(0.071f32);
-    x282 = crate::mul_add::f32x8(x197, wide::f32x8::splat(0.0018375f32), x280);
+    x282 = crate::mul_add::f32x8(
+        x197 * wide::f32x8::splat(0.0018375f32),
+        x197,
+        wide::f32x8::splat(0.0018375f32),
+        x280,
+    );
     x283 = x207 * wide::f32x8::splat(0.071f32);
-    x285 = crate::mul_add::f32x8(x212, wide::f32x8::splat(0.0018375f32), x283);
+    x285 = crate::mul_add::f32x8(
+        x212 * wide::f32x8::splat(0.0018375f32),
+        x212,
+        wide::f32x8::splat(0.0018375f32),
+        x283,
+    );
     x286 = x239 + x279;
     x287 = x240 + x282;
     x288 = x241 + x285;
     x293 = x261 * x291;
-    x296 = crate::mul_add::f32x8(-x264, x290, x293);
+    x296 = crate::mul_add::f32x8(-x264 * x290, -x264, x290, x293);
     x297 = x261 * x290;
-    x299 = crate::mul_add::f32x8(x264, x291, x297);
+    x299 = crate::mul_add::f32x8(x264 * x291, x264, x291, x297);
     x300 = x267 * x291;
-    x303 = crate::mul_add::f32x8(-x270, x290, x300);
+    x303 = crate::mul_add::f32x8(-x270 * x290, -x270, x290, x300);
     x304 = x267 * x290;
-    x306 = crate::mul_add::f32x8(x270, x291, x304);
+    x306 = crate::mul_add::f32x8(x270 * x291, x270, x291, x304);
     x307 = x273 * x291;
-    x310 = crate::mul_add::f32x8(-x276, x290, x307);
+    x310 = crate::mul_add::f32x8(-x276 * x290, -x276, x290, x307);
     x311 = x273 * x290;
-    x313 = crate::mul_add::f32x8(x276, x291, x311);
-    x321 = crate::mul_add::f32x8(-x264, wide::f32x8::splat(0.267f32), x286);
-    x322 = crate::mul_add::f32x8(-x270, wide::f32x8::splat(0.267f32), x287);
-    x323 = crate::mul_add::f32x8(-x276, wide::f32x8::splat(0.267f32), x288);
+    x313 = crate::mul_add::f32x8(x276 * x291, x276, x291, x311);
+    x321 = crate::mul_add::f32x8(
+        -x264 * wide::f32x8::splat(0.267f32),
+        -x264,
+        wide::f32x8::splat(0.267f32),
+        x286,
+    );
+    x322 = crate::mul_add::f32x8(
+        -x270 * wide::f32x8::splat(0.267f32),
+        -x270,
+        wide::f32x8::splat(0.267f32),
+        x287,
+    );
+    x323 = crate::mul_add::f32x8(
+        -x276 * wide::f32x8::splat(0.267f32),
+        -x276,
+        wide::f32x8::splat(0.267f32),
+        x288,
+    );
     x328 = x296 * x326;
-    x331 = crate::mul_add::f32x8(-x299, x325, x328);
+    x331 = crate::mul_add::f32x8(-x299 * x325, -x299, x325, x328);
     x332 = x296 * x325;
-    x334 = crate::mul_add::f32x8(x299, x326, x332);
+    x334 = crate::mul_add::f32x8(x299 * x326, x299, x326, x332);
     x335 = x303 * x326;
-    x338 = crate::mul_add::f32x8(-x306, x325, x335);
+    x338 = crate::mul_add::f32x8(-x306 * x325, -x306, x325, x335);
     x339 = x303 * x325;
-    x341 = crate::mul_add::f32x8(x306, x326, x339);
+    x341 = crate::mul_add::f32x8(x306 * x326, x306, x326, x339);
     x342 = x310 * x326;
-    x345 = crate::mul_add::f32x8(-x313, x325, x342);
+    x345 = crate::mul_add::f32x8(-x313 * x325, -x313, x325, x342);
     x346 = x310 * x325;
-    x348 = crate::mul_add::f32x8(x313, x326, x346);
-    x356 = crate::mul_add::f32x8(-x299, wide::f32x8::splat(0.2785f32), x321);
-    x357 = crate::mul_add::f32x8(-x306, wide::f32x8::splat(0.2785f32), x322);
-    x358 = crate::mul_add::f32x8(-x313, wide::f32x8::splat(0.2785f32), x323);
+    x348 = crate::mul_add::f32x8(x313 * x326, x313, x326, x346);
+    x356 = crate::mul_add::f32x8(
+        -x299 * wide::f32x8::splat(0.2785f32),
+        -x299,
+        wide::f32x8::splat(0.2785f32),
+        x321,
+    );
+    x357 = crate::mul_add::f32x8(
+        -x306 * wide::f32x8::splat(0.2785f32),
+        -x306,
+        wide::f32x8::splat(0.2785f32),
+        x322,
+    );
+    x358 = crate::mul_add::f32x8(
+        -x313 * wide::f32x8::splat(0.2785f32),
+        -x313,
+        wide::f32x8::splat(0.2785f32),
+        x323,
+    );
     x362 = wide::f32x8::splat(0.9848077f32) * x360;
     x363 = wide::f32x8::splat(0.9848077f32) * x359;
     x365 = wide::f32x8::splat(0.17364825f32) * x360;
     x366 = wide::f32x8::splat(0.17364825f32) * x359;
     x368 = x38 * x362;
-    x370 = crate::mul_add::f32x8(x40, x359, x368);
-    x372 = crate::mul_add::f32x8(x42, x365, x370);
+    x370 = crate::mul_add::f32x8(x40 * x359, x40, x359, x368);
+    x372 = crate::mul_add::f32x8(x42 * x365, x42, x365, x370);
     x373 = x38 * x363;
-    x376 = crate::mul_add::f32x8(x40, x360, -x373);
-    x379 = crate::mul_add::f32x8(-x42, x366, x376);
+    x376 = crate::mul_add::f32x8(x40 * x360, x40, x360, -x373);
+    x379 = crate::mul_add::f32x8(-x42 * x366, -x42, x366, x376);
     x380 = x44 * x362;
-    x382 = crate::mul_add::f32x8(x47, x359, x380);
-    x384 = crate::mul_add::f32x8(x49, x365, x382);
+    x382 = crate::mul_add::f32x8(x47 * x359, x47, x359, x380);
+    x384 = crate::mul_add::f32x8(x49 * x365, x49, x365, x382);
     x385 = x44 * x363;
-    x388 = crate::mul_add::f32x8(x47, x360, -x385);
-    x391 = crate::mul_add::f32x8(-x49, x366, x388);
+    x388 = crate::mul_add::f32x8(x47 * x360, x47, x360, -x385);
+    x391 = crate::mul_add::f32x8(-x49 * x366, -x49, x366, x388);
     x392 = x51 * x362;
-    x394 = crate::mul_add::f32x8(x53, x359, x392);
-    x396 = crate::mul_add::f32x8(x56, x365, x394);
+    x394 = crate::mul_add::f32x8(x53 * x359, x53, x359, x392);
+    x396 = crate::mul_add::f32x8(x56 * x365, x56, x365, x394);
     x397 = x51 * x363;
-    x400 = crate::mul_add::f32x8(x53, x360, -x397);
-    x403 = crate::mul_add::f32x8(-x56, x366, x400);
-    x404 = crate::mul_add::f32x8(x39, wide::f32x8::splat(0.164f32), -x124);
-    x405 = crate::mul_add::f32x8(-x41, wide::f32x8::splat(0.1147f32), x404);
-    x406 = crate::mul_add::f32x8(x47, wide::f32x8::splat(0.082f32), -x139);
-    x407 = crate::mul_add::f32x8(-x48, wide::f32x8::splat(0.1147f32), x406);
-    x408 = crate::mul_add::f32x8(x52, wide::f32x8::splat(0.164f32), -x149);
-    x409 = crate::mul_add::f32x8(-x56, wide::f32x8::splat(0.05735f32), x408);
+    x400 = crate::mul_add::f32x8(x53 * x360, x53, x360, -x397);
+    x403 = crate::mul_add::f32x8(-x56 * x366, -x56, x366, x400);
+    x404 = crate::mul_add::f32x8(
+        x39 * wide::f32x8::splat(0.164f32),
+        x39,
+        wide::f32x8::splat(0.164f32),
+        -x124,
+    );
+    x405 = crate::mul_add::f32x8(
+        -x41 * wide::f32x8::splat(0.1147f32),
+        -x41,
+        wide::f32x8::splat(0.1147f32),
+        x404,
+    );
+    x406 = crate::mul_add::f32x8(
+        x47 * wide::f32x8::splat(0.082f32),
+        x47,
+        wide::f32x8::splat(0.082f32),
+        -x139,
+    );
+    x407 = crate::mul_add::f32x8(
+        -x48 * wide::f32x8::splat(0.1147f32),
+        -x48,
+        wide::f32x8::splat(0.1147f32),
+        x406,
+    );
+    x408 = crate::mul_add::f32x8(
+        x52 * wide::f32x8::splat(0.164f32),
+        x52,
+        wide::f32x8::splat(0.164f32),
+        -x149,
+    );
+    x409 = crate::mul_add::f32x8(
+        -x56 * wide::f32x8::splat(0.05735f32),
+        -x56,
+        wide::f32x8::splat(0.05735f32),
+        x408,
+    );
     x410 = q[0] + x405;
     x411 = q[1] + x407;
     x412 = q[2] + x409;
@@ -470,250 +608,536 @@ fn centroidal_map_part_0(
     x417 = wide::f32x8::splat(0.42261797f32) * x414;
     x418 = wide::f32x8::splat(0.90630794f32) * x413;
     x419 = wide::f32x8::splat(0.90630794f32) * x414;
-    x421 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x372, -x175);
+    x421 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x372,
+        wide::f32x8::splat(0.90630794f32),
+        x372,
+        -x175,
+    );
     x422 = x372 * x416;
-    x424 = crate::mul_add::f32x8(x379, x414, x422);
-    x426 = crate::mul_add::f32x8(x89, x418, x424);
+    x424 = crate::mul_add::f32x8(x379 * x414, x379, x414, x422);
+    x426 = crate::mul_add::f32x8(x89 * x418, x89, x418, x424);
     x427 = x372 * x417;
-    x430 = crate::mul_add::f32x8(-x379, x413, x427);
-    x432 = crate::mul_add::f32x8(x89, x419, x430);
-    x434 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x384, -x190);
+    x430 = crate::mul_add::f32x8(-x379 * x413, -x379, x413, x427);
+    x432 = crate::mul_add::f32x8(x89 * x419, x89, x419, x430);
+    x434 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x384,
+        wide::f32x8::splat(0.90630794f32),
+        x384,
+        -x190,
+    );
     x435 = x384 * x416;
-    x437 = crate::mul_add::f32x8(x391, x414, x435);
-    x439 = crate::mul_add::f32x8(x106, x418, x437);
+    x437 = crate::mul_add::f32x8(x391 * x414, x391, x414, x435);
+    x439 = crate::mul_add::f32x8(x106 * x418, x106, x418, x437);
     x440 = x384 * x417;
-    x443 = crate::mul_add::f32x8(-x391, x413, x440);
-    x445 = crate::mul_add::f32x8(x106, x419, x443);
-    x447 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x396, -x205);
+    x443 = crate::mul_add::f32x8(-x391 * x413, -x391, x413, x440);
+    x445 = crate::mul_add::f32x8(x106 * x419, x106, x419, x443);
+    x447 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x396,
+        wide::f32x8::splat(0.90630794f32),
+        x396,
+        -x205,
+    );
     x448 = x396 * x416;
-    x450 = crate::mul_add::f32x8(x403, x414, x448);
-    x452 = crate::mul_add::f32x8(x122, x418, x450);
+    x450 = crate::mul_add::f32x8(x403 * x414, x403, x414, x448);
+    x452 = crate::mul_add::f32x8(x122 * x418, x122, x418, x450);
     x453 = x396 * x417;
-    x456 = crate::mul_add::f32x8(-x403, x413, x453);
-    x458 = crate::mul_add::f32x8(x122, x419, x456);
-    x461 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x372, x223);
-    x465 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x384, x229);
-    x469 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x396, x235);
+    x456 = crate::mul_add::f32x8(-x403 * x413, -x403, x413, x453);
+    x458 = crate::mul_add::f32x8(x122 * x419, x122, x419, x456);
+    x461 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x372,
+        wide::f32x8::splat(0.06435f32),
+        x372,
+        x223,
+    );
+    x465 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x384,
+        wide::f32x8::splat(0.06435f32),
+        x384,
+        x229,
+    );
+    x469 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x396,
+        wide::f32x8::splat(0.06435f32),
+        x396,
+        x235,
+    );
     x471 = x410 - x461;
     x472 = x411 - x465;
     x473 = x412 - x469;
     x478 = wide::f32x8::splat(0.96592593f32) * x476;
-    x480 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x475, x478);
+    x480 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x475,
+        wide::f32x8::splat(0.25881866f32),
+        x475,
+        x478,
+    );
     x481 = wide::f32x8::splat(0.96592593f32) * x475;
-    x484 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x476, x481);
-    x486 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x476, -x481);
+    x484 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x476,
+        -wide::f32x8::splat(0.25881866f32),
+        x476,
+        x481,
+    );
+    x486 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x476,
+        wide::f32x8::splat(0.25881866f32),
+        x476,
+        -x481,
+    );
     x487 = x421 * x480;
-    x489 = crate::mul_add::f32x8(x432, x486, x487);
+    x489 = crate::mul_add::f32x8(x432 * x486, x432, x486, x487);
     x490 = x421 * x484;
-    x492 = crate::mul_add::f32x8(x432, x480, x490);
+    x492 = crate::mul_add::f32x8(x432 * x480, x432, x480, x490);
     x493 = x434 * x480;
-    x495 = crate::mul_add::f32x8(x445, x486, x493);
+    x495 = crate::mul_add::f32x8(x445 * x486, x445, x486, x493);
     x496 = x434 * x484;
-    x498 = crate::mul_add::f32x8(x445, x480, x496);
+    x498 = crate::mul_add::f32x8(x445 * x480, x445, x480, x496);
     x499 = x447 * x480;
-    x501 = crate::mul_add::f32x8(x458, x486, x499);
+    x501 = crate::mul_add::f32x8(x458 * x486, x458, x486, x499);
     x502 = x447 * x484;
-    x504 = crate::mul_add::f32x8(x458, x480, x502);
+    x504 = crate::mul_add::f32x8(x458 * x480, x458, x480, x502);
     x505 = wide::f32x8::splat(0.071f32) * x421;
-    x508 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x426, x505);
+    x508 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x426,
+        -wide::f32x8::splat(0.0018375f32),
+        x426,
+        x505,
+    );
     x509 = wide::f32x8::splat(0.071f32) * x434;
-    x512 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x439, x509);
+    x512 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x439,
+        -wide::f32x8::splat(0.0018375f32),
+        x439,
+        x509,
+    );
     x513 = wide::f32x8::splat(0.071f32) * x447;
-    x516 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x452, x513);
+    x516 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x452,
+        -wide::f32x8::splat(0.0018375f32),
+        x452,
+        x513,
+    );
     x517 = x471 + x508;
     x518 = x472 + x512;
     x519 = x473 + x516;
     x523 = x489 * x521;
-    x526 = crate::mul_add::f32x8(-x492, x520, x523);
+    x526 = crate::mul_add::f32x8(-x492 * x520, -x492, x520, x523);
     x527 = x489 * x520;
-    x529 = crate::mul_add::f32x8(x492, x521, x527);
+    x529 = crate::mul_add::f32x8(x492 * x521, x492, x521, x527);
     x530 = x495 * x521;
-    x533 = crate::mul_add::f32x8(-x498, x520, x530);
+    x533 = crate::mul_add::f32x8(-x498 * x520, -x498, x520, x530);
     x534 = x495 * x520;
-    x536 = crate::mul_add::f32x8(x498, x521, x534);
+    x536 = crate::mul_add::f32x8(x498 * x521, x498, x521, x534);
     x537 = x501 * x521;
-    x540 = crate::mul_add::f32x8(-x504, x520, x537);
+    x540 = crate::mul_add::f32x8(-x504 * x520, -x504, x520, x537);
     x541 = x501 * x520;
-    x543 = crate::mul_add::f32x8(x504, x521, x541);
-    x550 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x492, x517);
-    x551 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x498, x518);
-    x552 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x504, x519);
+    x543 = crate::mul_add::f32x8(x504 * x521, x504, x521, x541);
+    x550 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x492,
+        -wide::f32x8::splat(0.267f32),
+        x492,
+        x517,
+    );
+    x551 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x498,
+        -wide::f32x8::splat(0.267f32),
+        x498,
+        x518,
+    );
+    x552 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x504,
+        -wide::f32x8::splat(0.267f32),
+        x504,
+        x519,
+    );
     x556 = x526 * x554;
-    x559 = crate::mul_add::f32x8(-x529, x553, x556);
+    x559 = crate::mul_add::f32x8(-x529 * x553, -x529, x553, x556);
     x560 = x526 * x553;
-    x562 = crate::mul_add::f32x8(x529, x554, x560);
+    x562 = crate::mul_add::f32x8(x529 * x554, x529, x554, x560);
     x563 = x533 * x554;
-    x566 = crate::mul_add::f32x8(-x536, x553, x563);
+    x566 = crate::mul_add::f32x8(-x536 * x553, -x536, x553, x563);
     x567 = x533 * x553;
-    x569 = crate::mul_add::f32x8(x536, x554, x567);
+    x569 = crate::mul_add::f32x8(x536 * x554, x536, x554, x567);
     x570 = x540 * x554;
-    x573 = crate::mul_add::f32x8(-x543, x553, x570);
+    x573 = crate::mul_add::f32x8(-x543 * x553, -x543, x553, x570);
     x574 = x540 * x553;
-    x576 = crate::mul_add::f32x8(x543, x554, x574);
-    x583 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x529, x550);
-    x584 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x536, x551);
-    x585 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x543, x552);
+    x576 = crate::mul_add::f32x8(x543 * x554, x543, x554, x574);
+    x583 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x529,
+        -wide::f32x8::splat(0.2785f32),
+        x529,
+        x550,
+    );
+    x584 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x536,
+        -wide::f32x8::splat(0.2785f32),
+        x536,
+        x551,
+    );
+    x585 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x543,
+        -wide::f32x8::splat(0.2785f32),
+        x543,
+        x552,
+    );
     x592 = x38 * x590;
-    x595 = crate::mul_add::f32x8(-x42, x589, x592);
+    x595 = crate::mul_add::f32x8(-x42 * x589, -x42, x589, x592);
     x596 = x38 * x589;
-    x598 = crate::mul_add::f32x8(x42, x590, x596);
+    x598 = crate::mul_add::f32x8(x42 * x590, x42, x590, x596);
     x599 = x44 * x590;
-    x602 = crate::mul_add::f32x8(-x49, x589, x599);
+    x602 = crate::mul_add::f32x8(-x49 * x589, -x49, x589, x599);
     x603 = x44 * x589;
-    x605 = crate::mul_add::f32x8(x49, x590, x603);
+    x605 = crate::mul_add::f32x8(x49 * x590, x49, x590, x603);
     x606 = x51 * x590;
-    x609 = crate::mul_add::f32x8(-x56, x589, x606);
+    x609 = crate::mul_add::f32x8(-x56 * x589, -x56, x589, x606);
     x610 = x51 * x589;
-    x612 = crate::mul_add::f32x8(x56, x590, x610);
+    x612 = crate::mul_add::f32x8(x56 * x590, x56, x590, x610);
     x613 = x38 * wide::f32x8::splat(0.01346f32);
-    x618 = crate::mul_add::f32x8(-x39, wide::f32x8::splat(0.35216f32), x613);
-    x621 = crate::mul_add::f32x8(x41, wide::f32x8::splat(0.49314f32), x618);
+    x618 = crate::mul_add::f32x8(
+        -x39 * wide::f32x8::splat(0.35216f32),
+        -x39,
+        wide::f32x8::splat(0.35216f32),
+        x613,
+    );
+    x621 = crate::mul_add::f32x8(
+        x41 * wide::f32x8::splat(0.49314f32),
+        x41,
+        wide::f32x8::splat(0.49314f32),
+        x618,
+    );
     x623 = x43 * wide::f32x8::splat(0.02692f32);
-    x626 = crate::mul_add::f32x8(-x47, wide::f32x8::splat(0.17608f32), x623);
-    x628 = crate::mul_add::f32x8(x48, wide::f32x8::splat(0.49314f32), x626);
+    x626 = crate::mul_add::f32x8(
+        -x47 * wide::f32x8::splat(0.17608f32),
+        -x47,
+        wide::f32x8::splat(0.17608f32),
+        x623,
+    );
+    x628 = crate::mul_add::f32x8(
+        x48 * wide::f32x8::splat(0.49314f32),
+        x48,
+        wide::f32x8::splat(0.49314f32),
+        x626,
+    );
     x629 = x50 * wide::f32x8::splat(0.02692f32);
-    x632 = crate::mul_add::f32x8(-x52, wide::f32x8::splat(0.35216f32), x629);
-    x634 = crate::mul_add::f32x8(x56, wide::f32x8::splat(0.24657f32), x632);
+    x632 = crate::mul_add::f32x8(
+        -x52 * wide::f32x8::splat(0.35216f32),
+        -x52,
+        wide::f32x8::splat(0.35216f32),
+        x629,
+    );
+    x634 = crate::mul_add::f32x8(
+        x56 * wide::f32x8::splat(0.24657f32),
+        x56,
+        wide::f32x8::splat(0.24657f32),
+        x632,
+    );
     x635 = q[0] + x621;
     x636 = q[1] + x628;
     x637 = q[2] + x634;
     x642 = x40 * x640;
-    x644 = crate::mul_add::f32x8(x598, x639, x642);
+    x644 = crate::mul_add::f32x8(x598 * x639, x598, x639, x642);
     x645 = x40 * x639;
-    x648 = crate::mul_add::f32x8(x598, x640, -x645);
+    x648 = crate::mul_add::f32x8(x598 * x640, x598, x640, -x645);
     x649 = x47 * x640;
-    x651 = crate::mul_add::f32x8(x605, x639, x649);
+    x651 = crate::mul_add::f32x8(x605 * x639, x605, x639, x649);
     x652 = x47 * x639;
-    x655 = crate::mul_add::f32x8(x605, x640, -x652);
+    x655 = crate::mul_add::f32x8(x605 * x640, x605, x640, -x652);
     x656 = x53 * x640;
-    x658 = crate::mul_add::f32x8(x612, x639, x656);
+    x658 = crate::mul_add::f32x8(x612 * x639, x612, x639, x656);
     x659 = x53 * x639;
-    x662 = crate::mul_add::f32x8(x612, x640, -x659);
-    x671 = crate::mul_add::f32x8(-x39, wide::f32x8::splat(0.115f32), x635);
-    x672 = crate::mul_add::f32x8(-x47, wide::f32x8::splat(0.0575f32), x636);
-    x673 = crate::mul_add::f32x8(-x52, wide::f32x8::splat(0.115f32), x637);
+    x662 = crate::mul_add::f32x8(x612 * x640, x612, x640, -x659);
+    x671 = crate::mul_add::f32x8(
+        -x39 * wide::f32x8::splat(0.115f32),
+        -x39,
+        wide::f32x8::splat(0.115f32),
+        x635,
+    );
+    x672 = crate::mul_add::f32x8(
+        -x47 * wide::f32x8::splat(0.0575f32),
+        -x47,
+        wide::f32x8::splat(0.0575f32),
+        x636,
+    );
+    x673 = crate::mul_add::f32x8(
+        -x52 * wide::f32x8::splat(0.115f32),
+        -x52,
+        wide::f32x8::splat(0.115f32),
+        x637,
+    );
     x678 = x595 * x676;
-    x680 = crate::mul_add::f32x8(x644, x675, x678);
+    x680 = crate::mul_add::f32x8(x644 * x675, x644, x675, x678);
     x681 = x595 * x675;
-    x684 = crate::mul_add::f32x8(x644, x676, -x681);
+    x684 = crate::mul_add::f32x8(x644 * x676, x644, x676, -x681);
     x685 = x602 * x676;
-    x687 = crate::mul_add::f32x8(x651, x675, x685);
+    x687 = crate::mul_add::f32x8(x651 * x675, x651, x675, x685);
     x688 = x602 * x675;
-    x691 = crate::mul_add::f32x8(x651, x676, -x688);
+    x691 = crate::mul_add::f32x8(x651 * x676, x651, x676, -x688);
     x692 = x609 * x676;
-    x694 = crate::mul_add::f32x8(x658, x675, x692);
+    x694 = crate::mul_add::f32x8(x658 * x675, x658, x675, x692);
     x695 = x609 * x675;
-    x698 = crate::mul_add::f32x8(x658, x676, -x695);
-    x706 = crate::mul_add::f32x8(-x648, wide::f32x8::splat(0.1025f32), x671);
-    x707 = crate::mul_add::f32x8(-x655, wide::f32x8::splat(0.1025f32), x672);
-    x708 = crate::mul_add::f32x8(-x662, wide::f32x8::splat(0.1025f32), x673);
+    x698 = crate::mul_add::f32x8(x658 * x676, x658, x676, -x695);
+    x706 = crate::mul_add::f32x8(
+        -x648 * wide::f32x8::splat(0.1025f32),
+        -x648,
+        wide::f32x8::splat(0.1025f32),
+        x671,
+    );
+    x707 = crate::mul_add::f32x8(
+        -x655 * wide::f32x8::splat(0.1025f32),
+        -x655,
+        wide::f32x8::splat(0.1025f32),
+        x672,
+    );
+    x708 = crate::mul_add::f32x8(
+        -x662 * wide::f32x8::splat(0.1025f32),
+        -x662,
+        wide::f32x8::splat(0.1025f32),
+        x673,
+    );
     x713 = x680 * x711;
-    x716 = crate::mul_add::f32x8(-x648, x710, x713);
+    x716 = crate::mul_add::f32x8(-x648 * x710, -x648, x710, x713);
     x717 = x680 * x710;
-    x719 = crate::mul_add::f32x8(x648, x711, x717);
+    x719 = crate::mul_add::f32x8(x648 * x711, x648, x711, x717);
     x720 = x687 * x711;
-    x723 = crate::mul_add::f32x8(-x655, x710, x720);
+    x723 = crate::mul_add::f32x8(-x655 * x710, -x655, x710, x720);
     x724 = x687 * x710;
-    x726 = crate::mul_add::f32x8(x655, x711, x724);
+    x726 = crate::mul_add::f32x8(x655 * x711, x655, x711, x724);
     x727 = x694 * x711;
-    x730 = crate::mul_add::f32x8(-x662, x710, x727);
+    x730 = crate::mul_add::f32x8(-x662 * x710, -x662, x710, x727);
     x731 = x694 * x710;
-    x733 = crate::mul_add::f32x8(x662, x711, x731);
-    x741 = crate::mul_add::f32x8(-x648, wide::f32x8::splat(0.1455f32), x706);
-    x742 = crate::mul_add::f32x8(-x655, wide::f32x8::splat(0.1455f32), x707);
-    x743 = crate::mul_add::f32x8(-x662, wide::f32x8::splat(0.1455f32), x708);
+    x733 = crate::mul_add::f32x8(x662 * x711, x662, x711, x731);
+    x741 = crate::mul_add::f32x8(
+        -x648 * wide::f32x8::splat(0.1455f32),
+        -x648,
+        wide::f32x8::splat(0.1455f32),
+        x706,
+    );
+    x742 = crate::mul_add::f32x8(
+        -x655 * wide::f32x8::splat(0.1455f32),
+        -x655,
+        wide::f32x8::splat(0.1455f32),
+        x707,
+    );
+    x743 = crate::mul_add::f32x8(
+        -x662 * wide::f32x8::splat(0.1455f32),
+        -x662,
+        wide::f32x8::splat(0.1455f32),
+        x708,
+    );
     x747 = x38 * x745;
-    x750 = crate::mul_add::f32x8(-x42, x744, x747);
+    x750 = crate::mul_add::f32x8(-x42 * x744, -x42, x744, x747);
     x751 = x38 * x744;
-    x753 = crate::mul_add::f32x8(x42, x745, x751);
+    x753 = crate::mul_add::f32x8(x42 * x745, x42, x745, x751);
     x754 = x44 * x745;
-    x757 = crate::mul_add::f32x8(-x49, x744, x754);
+    x757 = crate::mul_add::f32x8(-x49 * x744, -x49, x744, x754);
     x758 = x44 * x744;
-    x760 = crate::mul_add::f32x8(x49, x745, x758);
+    x760 = crate::mul_add::f32x8(x49 * x745, x49, x745, x758);
     x761 = x51 * x745;
-    x764 = crate::mul_add::f32x8(-x56, x744, x761);
+    x764 = crate::mul_add::f32x8(-x56 * x744, -x56, x744, x761);
     x765 = x51 * x744;
-    x767 = crate::mul_add::f32x8(x56, x745, x765);
-    x768 = crate::mul_add::f32x8(x39, wide::f32x8::splat(0.35216f32), x613);
-    x769 = crate::mul_add::f32x8(x41, wide::f32x8::splat(0.49314f32), x768);
-    x770 = crate::mul_add::f32x8(x47, wide::f32x8::splat(0.17608f32), x623);
-    x771 = crate::mul_add::f32x8(x48, wide::f32x8::splat(0.49314f32), x770);
-    x772 = crate::mul_add::f32x8(x52, wide::f32x8::splat(0.35216f32), x629);
-    x773 = crate::mul_add::f32x8(x56, wide::f32x8::splat(0.24657f32), x772);
+    x767 = crate::mul_add::f32x8(x56 * x745, x56, x745, x765);
+    x768 = crate::mul_add::f32x8(
+        x39 * wide::f32x8::splat(0.35216f32),
+        x39,
+        wide::f32x8::splat(0.35216f32),
+        x613,
+    );
+    x769 = crate::mul_add::f32x8(
+        x41 * wide::f32x8::splat(0.49314f32),
+        x41,
+        wide::f32x8::splat(0.49314f32),
+        x768,
+    );
+    x770 = crate::mul_add::f32x8(
+        x47 * wide::f32x8::splat(0.17608f32),
+        x47,
+        wide::f32x8::splat(0.17608f32),
+        x623,
+    );
+    x771 = crate::mul_add::f32x8(
+        x48 * wide::f32x8::splat(0.49314f32),
+        x48,
+        wide::f32x8::splat(0.49314f32),
+        x770,
+    );
+    x772 = crate::mul_add::f32x8(
+        x52 * wide::f32x8::splat(0.35216f32),
+        x52,
+        wide::f32x8::splat(0.35216f32),
+        x629,
+    );
+    x773 = crate::mul_add::f32x8(
+        x56 * wide::f32x8::splat(0.24657f32),
+        x56,
+        wide::f32x8::splat(0.24657f32),
+        x772,
+    );
     x774 = q[0] + x769;
     x775 = q[1] + x771;
     x776 = q[2] + x773;
     x780 = x40 * x778;
-    x782 = crate::mul_add::f32x8(x753, x777, x780);
+    x782 = crate::mul_add::f32x8(x753 * x777, x753, x777, x780);
     x783 = x40 * x777;
-    x786 = crate::mul_add::f32x8(x753, x778, -x783);
+    x786 = crate::mul_add::f32x8(x753 * x778, x753, x778, -x783);
     x787 = x47 * x778;
-    x789 = crate::mul_add::f32x8(x760, x777, x787);
+    x789 = crate::mul_add::f32x8(x760 * x777, x760, x777, x787);
     x790 = x47 * x777;
-    x793 = crate::mul_add::f32x8(x760, x778, -x790);
+    x793 = crate::mul_add::f32x8(x760 * x778, x760, x778, -x790);
     x794 = x53 * x778;
-    x796 = crate::mul_add::f32x8(x767, x777, x794);
+    x796 = crate::mul_add::f32x8(x767 * x777, x767, x777, x794);
     x797 = x53 * x777;
-    x800 = crate::mul_add::f32x8(x767, x778, -x797);
-    x801 = crate::mul_add::f32x8(x39, wide::f32x8::splat(0.115f32), x774);
-    x802 = crate::mul_add::f32x8(x47, wide::f32x8::splat(0.0575f32), x775);
-    x803 = crate::mul_add::f32x8(x52, wide::f32x8::splat(0.115f32), x776);
+    x800 = crate::mul_add::f32x8(x767 * x778, x767, x778, -x797);
+    x801 = crate::mul_add::f32x8(
+        x39 * wide::f32x8::splat(0.115f32),
+        x39,
+        wide::f32x8::splat(0.115f32),
+        x774,
+    );
+    x802 = crate::mul_add::f32x8(
+        x47 * wide::f32x8::splat(0.0575f32),
+        x47,
+        wide::f32x8::splat(0.0575f32),
+        x775,
+    );
+    x803 = crate::mul_add::f32x8(
+        x52 * wide::f32x8::splat(0.115f32),
+        x52,
+        wide::f32x8::splat(0.115f32),
+        x776,
+    );
     x807 = x750 * x805;
-    x809 = crate::mul_add::f32x8(x782, x804, x807);
+    x809 = crate::mul_add::f32x8(x782 * x804, x782, x804, x807);
     x810 = x750 * x804;
-    x813 = crate::mul_add::f32x8(x782, x805, -x810);
+    x813 = crate::mul_add::f32x8(x782 * x805, x782, x805, -x810);
     x814 = x757 * x805;
-    x816 = crate::mul_add::f32x8(x789, x804, x814);
+    x816 = crate::mul_add::f32x8(x789 * x804, x789, x804, x814);
     x817 = x757 * x804;
-    x820 = crate::mul_add::f32x8(x789, x805, -x817);
+    x820 = crate::mul_add::f32x8(x789 * x805, x789, x805, -x817);
     x821 = x764 * x805;
-    x823 = crate::mul_add::f32x8(x796, x804, x821);
+    x823 = crate::mul_add::f32x8(x796 * x804, x796, x804, x821);
     x824 = x764 * x804;
-    x827 = crate::mul_add::f32x8(x796, x805, -x824);
-    x834 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x786, x801);
-    x835 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x793, x802);
-    x836 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x800, x803);
+    x827 = crate::mul_add::f32x8(x796 * x805, x796, x805, -x824);
+    x834 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x786,
+        -wide::f32x8::splat(0.1025f32),
+        x786,
+        x801,
+    );
+    x835 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x793,
+        -wide::f32x8::splat(0.1025f32),
+        x793,
+        x802,
+    );
+    x836 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x800,
+        -wide::f32x8::splat(0.1025f32),
+        x800,
+        x803,
+    );
     x840 = x809 * x838;
-    x843 = crate::mul_add::f32x8(-x786, x837, x840);
+    x843 = crate::mul_add::f32x8(-x786 * x837, -x786, x837, x840);
     x844 = x809 * x837;
-    x846 = crate::mul_add::f32x8(x786, x838, x844);
+    x846 = crate::mul_add::f32x8(x786 * x838, x786, x838, x844);
     x847 = x816 * x838;
-    x850 = crate::mul_add::f32x8(-x793, x837, x847);
+    x850 = crate::mul_add::f32x8(-x793 * x837, -x793, x837, x847);
     x851 = x816 * x837;
-    x853 = crate::mul_add::f32x8(x793, x838, x851);
+    x853 = crate::mul_add::f32x8(x793 * x838, x793, x838, x851);
     x854 = x823 * x838;
-    x857 = crate::mul_add::f32x8(-x800, x837, x854);
+    x857 = crate::mul_add::f32x8(-x800 * x837, -x800, x837, x854);
     x858 = x823 * x837;
-    x860 = crate::mul_add::f32x8(x800, x838, x858);
-    x867 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x786, x834);
-    x868 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x793, x835);
-    x869 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x800, x836);
+    x860 = crate::mul_add::f32x8(x800 * x838, x800, x838, x858);
+    x867 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x786,
+        -wide::f32x8::splat(0.1455f32),
+        x786,
+        x834,
+    );
+    x868 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x793,
+        -wide::f32x8::splat(0.1455f32),
+        x793,
+        x835,
+    );
+    x869 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x800,
+        -wide::f32x8::splat(0.1455f32),
+        x800,
+        x836,
+    );
     x992 = x838 * wide::f32x8::splat(0.002075638f32);
-    x997 = crate::mul_add::f32x8(x837, wide::f32x8::splat(0.02026702f32), x992);
+    x997 = crate::mul_add::f32x8(
+        x837 * wide::f32x8::splat(0.02026702f32),
+        x837,
+        wide::f32x8::splat(0.02026702f32),
+        x992,
+    );
     x999 = x837 * wide::f32x8::splat(0.002075638f32);
-    x1002 = crate::mul_add::f32x8(-x838, wide::f32x8::splat(0.02026702f32), x999);
+    x1002 = crate::mul_add::f32x8(
+        -x838 * wide::f32x8::splat(0.02026702f32),
+        -x838,
+        wide::f32x8::splat(0.02026702f32),
+        x999,
+    );
     x1005 = x1002 - wide::f32x8::splat(0.052145746f32);
     x1006 = x838 * wide::f32x8::splat(0.005723087f32);
     x1008 = x837 * wide::f32x8::splat(0.000088574736f32);
     x1010 = x1006 - x1008;
     x1011 = x838 * wide::f32x8::splat(0.00000023039581f32);
-    x1013 = crate::mul_add::f32x8(x837, wide::f32x8::splat(0.0000016502393f32), x1011);
+    x1013 = crate::mul_add::f32x8(
+        x837 * wide::f32x8::splat(0.0000016502393f32),
+        x837,
+        wide::f32x8::splat(0.0000016502393f32),
+        x1011,
+    );
     x1014 = x838 * wide::f32x8::splat(0.000088574736f32);
-    x1017 = crate::mul_add::f32x8(x837, wide::f32x8::splat(0.00012299241f32), -x1014);
-    x1020 = crate::mul_add::f32x8(x837, wide::f32x8::splat(0.005723087f32), x1014);
+    x1017 = crate::mul_add::f32x8(
+        x837 * wide::f32x8::splat(0.00012299241f32),
+        x837,
+        wide::f32x8::splat(0.00012299241f32),
+        -x1014,
+    );
+    x1020 = crate::mul_add::f32x8(
+        x837 * wide::f32x8::splat(0.005723087f32),
+        x837,
+        wide::f32x8::splat(0.005723087f32),
+        x1014,
+    );
     x1022 = x837 * wide::f32x8::splat(0.00000023039581f32);
-    x1025 = crate::mul_add::f32x8(x838, wide::f32x8::splat(0.0000016502393f32), -x1022);
-    x1027 = crate::mul_add::f32x8(x838, wide::f32x8::splat(0.00012299241f32), x1008);
+    x1025 = crate::mul_add::f32x8(
+        x838 * wide::f32x8::splat(0.0000016502393f32),
+        x838,
+        wide::f32x8::splat(0.0000016502393f32),
+        -x1022,
+    );
+    x1027 = crate::mul_add::f32x8(
+        x838 * wide::f32x8::splat(0.00012299241f32),
+        x838,
+        wide::f32x8::splat(0.00012299241f32),
+        x1008,
+    );
     x1028 = x838 * x1010;
-    x1030 = crate::mul_add::f32x8(x837, x1017, x1028);
+    x1030 = crate::mul_add::f32x8(x837 * x1017, x837, x1017, x1028);
     x1031 = x837 * x1010;
-    x1034 = crate::mul_add::f32x8(x838, x1017, -x1031);
+    x1034 = crate::mul_add::f32x8(x838 * x1017, x838, x1017, -x1031);
     x1035 = x837 * x1020;
-    x1037 = crate::mul_add::f32x8(x838, x1027, x1035);
+    x1037 = crate::mul_add::f32x8(x838 * x1027, x838, x1027, x1035);
     x1040 = x1030 + wide::f32x8::splat(0.007587206f32);
-    x1049 = crate::mul_add::f32x8(-x1002, wide::f32x8::splat(0.291f32), x1040);
-    x1050 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x997, x1034);
+    x1049 = crate::mul_add::f32x8(
+        -x1002 * wide::f32x8::splat(0.291f32),
+        -x1002,
+        wide::f32x8::splat(0.291f32),
+        x1040,
+    );
+    x1050 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x997,
+        -wide::f32x8::splat(0.1455f32),
+        x997,
+        x1034,
+    );
     x1051 = crate::mul_add::f32x8(
+        -x1002 * wide::f32x8::splat(0.291f32),
         -x1002,
         wide::f32x8::splat(0.291f32),
         wide::f32x8::splat(0.01332403f32),
@@ -728,33 +1152,63 @@ fn centroidal_map_part_0(
     x1063 = x1053 - wide::f32x8::splat(0.0009126697f32);
     x1064 = wide::f32x8::splat(0.0013875131f32) + x1037;
     x1065 = x805 * x1055;
-    x1068 = crate::mul_add::f32x8(x804, wide::f32x8::splat(0.01517249f32), x1065);
+    x1068 = crate::mul_add::f32x8(
+        x804 * wide::f32x8::splat(0.01517249f32),
+        x804,
+        wide::f32x8::splat(0.01517249f32),
+        x1065,
+    );
     x1069 = x804 * x1055;
-    x1072 = crate::mul_add::f32x8(-x805, wide::f32x8::splat(0.01517249f32), x1069);
+    x1072 = crate::mul_add::f32x8(
+        -x805 * wide::f32x8::splat(0.01517249f32),
+        -x805,
+        wide::f32x8::splat(0.01517249f32),
+        x1069,
+    );
     x1075 = x1058 - wide::f32x8::splat(0.12955774f32);
     x1076 = x805 * x1059;
     x1077 = x804 * x1060;
     x1079 = x1076 - x1077;
     x1080 = x805 * x1060;
-    x1083 = crate::mul_add::f32x8(-x804, x1062, x1080);
+    x1083 = crate::mul_add::f32x8(-x804 * x1062, -x804, x1062, x1080);
     x1084 = x805 * x1061;
-    x1087 = crate::mul_add::f32x8(-x804, x1063, x1084);
-    x1089 = crate::mul_add::f32x8(x804, x1059, x1080);
-    x1091 = crate::mul_add::f32x8(x805, x1062, x1077);
+    x1087 = crate::mul_add::f32x8(-x804 * x1063, -x804, x1063, x1084);
+    x1089 = crate::mul_add::f32x8(x804 * x1059, x804, x1059, x1080);
+    x1091 = crate::mul_add::f32x8(x805 * x1062, x805, x1062, x1077);
     x1092 = x804 * x1061;
-    x1094 = crate::mul_add::f32x8(x805, x1063, x1092);
+    x1094 = crate::mul_add::f32x8(x805 * x1063, x805, x1063, x1092);
     x1095 = x805 * x1079;
-    x1098 = crate::mul_add::f32x8(-x804, x1083, x1095);
+    x1098 = crate::mul_add::f32x8(-x804 * x1083, -x804, x1083, x1095);
     x1099 = x804 * x1079;
-    x1101 = crate::mul_add::f32x8(x805, x1083, x1099);
+    x1101 = crate::mul_add::f32x8(x805 * x1083, x805, x1083, x1099);
     x1102 = x804 * x1089;
-    x1104 = crate::mul_add::f32x8(x805, x1091, x1102);
+    x1104 = crate::mul_add::f32x8(x805 * x1091, x805, x1091, x1102);
     x1107 = x1098 + wide::f32x8::splat(0.013279669f32);
     x1108 = x1104 + wide::f32x8::splat(0.013279669f32);
-    x1118 = crate::mul_add::f32x8(-x1058, wide::f32x8::splat(0.205f32), x1107);
-    x1119 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x1068, x1087);
-    x1120 = crate::mul_add::f32x8(-x1058, wide::f32x8::splat(0.205f32), x1108);
-    x1121 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x1072, x1094);
+    x1118 = crate::mul_add::f32x8(
+        -x1058 * wide::f32x8::splat(0.205f32),
+        -x1058,
+        wide::f32x8::splat(0.205f32),
+        x1107,
+    );
+    x1119 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x1068,
+        wide::f32x8::splat(0.1025f32),
+        x1068,
+        x1087,
+    );
+    x1120 = crate::mul_add::f32x8(
+        -x1058 * wide::f32x8::splat(0.205f32),
+        -x1058,
+        wide::f32x8::splat(0.205f32),
+        x1108,
+    );
+    x1121 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x1072,
+        wide::f32x8::splat(0.1025f32),
+        x1072,
+        x1094,
+    );
     x1123 = wide::f32x8::splat(0.00048403512f32) + x1068;
     x1124 = wide::f32x8::splat(0.00009783263f32) + x1072;
     x1126 = x1075 - wide::f32x8::splat(0.06599175f32);
@@ -765,33 +1219,53 @@ fn centroidal_map_part_0(
     x1131 = wide::f32x8::splat(0.000008057593f32) + x1121;
     x1132 = wide::f32x8::splat(0.00064130436f32) + x1064;
     x1133 = x778 * x1124;
-    x1136 = crate::mul_add::f32x8(-x777, x1126, x1133);
+    x1136 = crate::mul_add::f32x8(-x777 * x1126, -x777, x1126, x1133);
     x1137 = x777 * x1124;
-    x1139 = crate::mul_add::f32x8(x778, x1126, x1137);
+    x1139 = crate::mul_add::f32x8(x778 * x1126, x778, x1126, x1137);
     x1141 = x1136 + wide::f32x8::splat(0.11875061f32);
     x1142 = x778 * x1128;
-    x1145 = crate::mul_add::f32x8(-x777, x1129, x1142);
+    x1145 = crate::mul_add::f32x8(-x777 * x1129, -x777, x1129, x1142);
     x1146 = x778 * x1130;
     x1147 = x777 * x1131;
     x1149 = x1146 - x1147;
     x1150 = x778 * x1131;
-    x1153 = crate::mul_add::f32x8(-x777, x1132, x1150);
+    x1153 = crate::mul_add::f32x8(-x777 * x1132, -x777, x1132, x1150);
     x1154 = x777 * x1128;
-    x1156 = crate::mul_add::f32x8(x778, x1129, x1154);
-    x1158 = crate::mul_add::f32x8(x777, x1130, x1150);
-    x1160 = crate::mul_add::f32x8(x778, x1132, x1147);
+    x1156 = crate::mul_add::f32x8(x778 * x1129, x778, x1129, x1154);
+    x1158 = crate::mul_add::f32x8(x777 * x1130, x777, x1130, x1150);
+    x1160 = crate::mul_add::f32x8(x778 * x1132, x778, x1132, x1147);
     x1161 = x778 * x1149;
-    x1164 = crate::mul_add::f32x8(-x777, x1153, x1161);
+    x1164 = crate::mul_add::f32x8(-x777 * x1153, -x777, x1153, x1161);
     x1165 = x777 * x1149;
-    x1167 = crate::mul_add::f32x8(x778, x1153, x1165);
+    x1167 = crate::mul_add::f32x8(x778 * x1153, x778, x1153, x1165);
     x1168 = x777 * x1158;
-    x1170 = crate::mul_add::f32x8(x778, x1160, x1168);
+    x1170 = crate::mul_add::f32x8(x778 * x1160, x778, x1160, x1168);
     x1173 = x1127 + wide::f32x8::splat(0.00682816f32);
     x1174 = x1170 + wide::f32x8::splat(0.00682816f32);
-    x1180 = crate::mul_add::f32x8(wide::f32x8::splat(0.115f32), x1136, x1173);
-    x1181 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x1123, x1145);
-    x1182 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x1139, x1167);
-    x1183 = crate::mul_add::f32x8(wide::f32x8::splat(0.115f32), x1136, x1174);
+    x1180 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.115f32) * x1136,
+        wide::f32x8::splat(0.115f32),
+        x1136,
+        x1173,
+    );
+    x1181 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x1123,
+        -wide::f32x8::splat(0.0575f32),
+        x1123,
+        x1145,
+    );
+    x1182 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x1139,
+        -wide::f32x8::splat(0.0575f32),
+        x1139,
+        x1167,
+    );
+    x1183 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.115f32) * x1136,
+        wide::f32x8::splat(0.115f32),
+        x1136,
+        x1174,
+    );
     x1185 = wide::f32x8::splat(0.007305508f32) + x1123;
     x1186 = wide::f32x8::splat(0.04149355f32) + x1141;
     x1188 = x1139 - wide::f32x8::splat(0.0000984844f32);
@@ -802,9 +1276,9 @@ fn centroidal_map_part_0(
     x1193 = wide::f32x8::splat(0.0000051825446f32) + x1182;
     x1194 = wide::f32x8::splat(0.0028869337f32) + x1183;
     x1195 = x745 * x1185;
-    x1197 = crate::mul_add::f32x8(x744, x1188, x1195);
+    x1197 = crate::mul_add::f32x8(x744 * x1188, x744, x1188, x1195);
     x1198 = x744 * x1185;
-    x1201 = crate::mul_add::f32x8(x745, x1188, -x1198);
+    x1201 = crate::mul_add::f32x8(x745 * x1188, x745, x1188, -x1198);
     x1205 = x1197 + wide::f32x8::splat(0.03841126f32);
     x1206 = x1186 + wide::f32x8::splat(0.50248545f32);
     x1207 = x1201 + wide::f32x8::splat(0.70364517f32);
@@ -812,19 +1286,19 @@ fn centroidal_map_part_0(
     x1209 = x744 * x1191;
     x1210 = x1208 + x1209;
     x1211 = x745 * x1190;
-    x1213 = crate::mul_add::f32x8(x744, x1193, x1211);
+    x1213 = crate::mul_add::f32x8(x744 * x1193, x744, x1193, x1211);
     x1214 = x745 * x1191;
-    x1216 = crate::mul_add::f32x8(x744, x1194, x1214);
-    x1219 = crate::mul_add::f32x8(-x744, x1189, x1214);
+    x1216 = crate::mul_add::f32x8(x744 * x1194, x744, x1194, x1214);
+    x1219 = crate::mul_add::f32x8(-x744 * x1189, -x744, x1189, x1214);
     x1220 = x744 * x1190;
-    x1223 = crate::mul_add::f32x8(x745, x1193, -x1220);
-    x1226 = crate::mul_add::f32x8(x745, x1194, -x1209);
+    x1223 = crate::mul_add::f32x8(x745 * x1193, x745, x1193, -x1220);
+    x1226 = crate::mul_add::f32x8(x745 * x1194, x745, x1194, -x1209);
     x1227 = x745 * x1210;
-    x1229 = crate::mul_add::f32x8(x744, x1216, x1227);
+    x1229 = crate::mul_add::f32x8(x744 * x1216, x744, x1216, x1227);
     x1230 = x744 * x1210;
-    x1233 = crate::mul_add::f32x8(x745, x1216, -x1230);
+    x1233 = crate::mul_add::f32x8(x745 * x1216, x745, x1216, -x1230);
     x1234 = x744 * x1219;
-    x1237 = crate::mul_add::f32x8(x745, x1226, -x1234);
+    x1237 = crate::mul_add::f32x8(x745 * x1226, x745, x1226, -x1234);
     x1257 = x1229 + wide::f32x8::splat(0.26197544f32);
     x1259 = x1213 - wide::f32x8::splat(0.0067634545f32);
     x1261 = x1233 - wide::f32x8::splat(0.009471064f32);
@@ -832,18 +1306,58 @@ fn centroidal_map_part_0(
     x1264 = x1223 - wide::f32x8::splat(0.12389784f32);
     x1265 = x1237 + wide::f32x8::splat(0.08899466f32);
     x1266 = wide::f32x8::splat(0.01346f32) * x1197;
-    x1268 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x1186, x1266);
-    x1270 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x1201, x1268);
+    x1268 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x1186,
+        wide::f32x8::splat(0.17608f32),
+        x1186,
+        x1266,
+    );
+    x1270 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x1201,
+        wide::f32x8::splat(0.24657f32),
+        x1201,
+        x1268,
+    );
     x1271 = wide::f32x8::splat(2f32) * x1270;
     x1273 = wide::f32x8::splat(0.01346f32) * x1186;
-    x1275 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x1197, x1273);
+    x1275 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x1197,
+        wide::f32x8::splat(0.17608f32),
+        x1197,
+        x1273,
+    );
     x1276 = wide::f32x8::splat(0.01346f32) * x1201;
-    x1278 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x1197, x1276);
+    x1278 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x1197,
+        wide::f32x8::splat(0.24657f32),
+        x1197,
+        x1276,
+    );
     x1280 = wide::f32x8::splat(0.17608f32) * x1201;
-    x1282 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x1186, x1280);
-    x1284 = crate::mul_add::f32x8(wide::f32x8::splat(0.02692f32), x1197, -x1271);
-    x1285 = crate::mul_add::f32x8(wide::f32x8::splat(0.35216f32), x1186, -x1271);
-    x1286 = crate::mul_add::f32x8(wide::f32x8::splat(0.49314f32), x1201, -x1271);
+    x1282 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x1186,
+        wide::f32x8::splat(0.24657f32),
+        x1186,
+        x1280,
+    );
+    x1284 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.02692f32) * x1197,
+        wide::f32x8::splat(0.02692f32),
+        x1197,
+        -x1271,
+    );
+    x1285 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35216f32) * x1186,
+        wide::f32x8::splat(0.35216f32),
+        x1186,
+        -x1271,
+    );
+    x1286 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.49314f32) * x1201,
+        wide::f32x8::splat(0.49314f32),
+        x1201,
+        -x1271,
+    );
     x1287 = x1257 - x1284;
     x1288 = x1259 - x1275;
     x1289 = x1261 - x1278;
@@ -860,31 +1374,77 @@ fn centroidal_map_part_0(
     x1304 = x1291 - wide::f32x8::splat(0.0040861107f32);
     x1305 = wide::f32x8::splat(0.08090331f32) + x1292;
     x1306 = x711 * wide::f32x8::splat(0.002075638f32);
-    x1310 = crate::mul_add::f32x8(x710, wide::f32x8::splat(0.02026702f32), x1306);
+    x1310 = crate::mul_add::f32x8(
+        x710 * wide::f32x8::splat(0.02026702f32),
+        x710,
+        wide::f32x8::splat(0.02026702f32),
+        x1306,
+    );
     x1312 = x710 * wide::f32x8::splat(0.002075638f32);
-    x1315 = crate::mul_add::f32x8(-x711, wide::f32x8::splat(0.02026702f32), x1312);
+    x1315 = crate::mul_add::f32x8(
+        -x711 * wide::f32x8::splat(0.02026702f32),
+        -x711,
+        wide::f32x8::splat(0.02026702f32),
+        x1312,
+    );
     x1316 = x1315 - wide::f32x8::splat(0.052145746f32);
     x1317 = x711 * wide::f32x8::splat(0.005723087f32);
     x1318 = x710 * wide::f32x8::splat(0.000088574736f32);
     x1320 = x1317 - x1318;
     x1321 = x711 * wide::f32x8::splat(0.00000023039581f32);
-    x1325 = crate::mul_add::f32x8(x710, wide::f32x8::splat(0.0000016502393f32), x1321);
+    x1325 = crate::mul_add::f32x8(
+        x710 * wide::f32x8::splat(0.0000016502393f32),
+        x710,
+        wide::f32x8::splat(0.0000016502393f32),
+        x1321,
+    );
     x1327 = x711 * wide::f32x8::splat(0.000088574736f32);
-    x1330 = crate::mul_add::f32x8(x710, wide::f32x8::splat(0.00012299241f32), -x1327);
-    x1333 = crate::mul_add::f32x8(x710, wide::f32x8::splat(0.005723087f32), x1327);
+    x1330 = crate::mul_add::f32x8(
+        x710 * wide::f32x8::splat(0.00012299241f32),
+        x710,
+        wide::f32x8::splat(0.00012299241f32),
+        -x1327,
+    );
+    x1333 = crate::mul_add::f32x8(
+        x710 * wide::f32x8::splat(0.005723087f32),
+        x710,
+        wide::f32x8::splat(0.005723087f32),
+        x1327,
+    );
     x1335 = x710 * wide::f32x8::splat(0.00000023039581f32);
-    x1338 = crate::mul_add::f32x8(-x711, wide::f32x8::splat(0.0000016502393f32), x1335);
-    x1340 = crate::mul_add::f32x8(x711, wide::f32x8::splat(0.00012299241f32), x1318);
+    x1338 = crate::mul_add::f32x8(
+        -x711 * wide::f32x8::splat(0.0000016502393f32),
+        -x711,
+        wide::f32x8::splat(0.0000016502393f32),
+        x1335,
+    );
+    x1340 = crate::mul_add::f32x8(
+        x711 * wide::f32x8::splat(0.00012299241f32),
+        x711,
+        wide::f32x8::splat(0.00012299241f32),
+        x1318,
+    );
     x1341 = x711 * x1320;
-    x1343 = crate::mul_add::f32x8(x710, x1330, x1341);
+    x1343 = crate::mul_add::f32x8(x710 * x1330, x710, x1330, x1341);
     x1344 = x710 * x1320;
-    x1347 = crate::mul_add::f32x8(x711, x1330, -x1344);
+    x1347 = crate::mul_add::f32x8(x711 * x1330, x711, x1330, -x1344);
     x1348 = x710 * x1333;
-    x1350 = crate::mul_add::f32x8(x711, x1340, x1348);
+    x1350 = crate::mul_add::f32x8(x711 * x1340, x711, x1340, x1348);
     x1351 = wide::f32x8::splat(0.007587206f32) + x1343;
-    x1357 = crate::mul_add::f32x8(-wide::f32x8::splat(0.291f32), x1315, x1351);
-    x1358 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x1310, x1347);
+    x1357 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.291f32) * x1315,
+        -wide::f32x8::splat(0.291f32),
+        x1315,
+        x1351,
+    );
+    x1358 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x1310,
+        -wide::f32x8::splat(0.1455f32),
+        x1310,
+        x1347,
+    );
     x1359 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.291f32) * x1315,
         -wide::f32x8::splat(0.291f32),
         x1315,
         wide::f32x8::splat(0.01332403f32),
@@ -899,33 +1459,63 @@ fn centroidal_map_part_0(
     x1368 = wide::f32x8::splat(0.0009126697f32) + x1360;
     x1369 = wide::f32x8::splat(0.0013875131f32) + x1350;
     x1370 = x676 * x1361;
-    x1373 = crate::mul_add::f32x8(-x675, wide::f32x8::splat(0.01517249f32), x1370);
+    x1373 = crate::mul_add::f32x8(
+        -x675 * wide::f32x8::splat(0.01517249f32),
+        -x675,
+        wide::f32x8::splat(0.01517249f32),
+        x1370,
+    );
     x1374 = x675 * x1361;
-    x1376 = crate::mul_add::f32x8(x676, wide::f32x8::splat(0.01517249f32), x1374);
+    x1376 = crate::mul_add::f32x8(
+        x676 * wide::f32x8::splat(0.01517249f32),
+        x676,
+        wide::f32x8::splat(0.01517249f32),
+        x1374,
+    );
     x1377 = x1362 - wide::f32x8::splat(0.12955774f32);
     x1378 = x676 * x1363;
     x1379 = x675 * x1364;
     x1380 = x1378 + x1379;
     x1381 = x676 * x1364;
-    x1385 = crate::mul_add::f32x8(x675, x1367, x1381);
+    x1385 = crate::mul_add::f32x8(x675 * x1367, x675, x1367, x1381);
     x1387 = x676 * x1366;
-    x1390 = crate::mul_add::f32x8(-x675, x1368, x1387);
-    x1392 = crate::mul_add::f32x8(x675, x1363, -x1381);
-    x1395 = crate::mul_add::f32x8(x676, x1367, -x1379);
+    x1390 = crate::mul_add::f32x8(-x675 * x1368, -x675, x1368, x1387);
+    x1392 = crate::mul_add::f32x8(x675 * x1363, x675, x1363, -x1381);
+    x1395 = crate::mul_add::f32x8(x676 * x1367, x676, x1367, -x1379);
     x1396 = x675 * x1366;
-    x1398 = crate::mul_add::f32x8(x676, x1368, x1396);
+    x1398 = crate::mul_add::f32x8(x676 * x1368, x676, x1368, x1396);
     x1399 = x676 * x1380;
-    x1401 = crate::mul_add::f32x8(x675, x1385, x1399);
+    x1401 = crate::mul_add::f32x8(x675 * x1385, x675, x1385, x1399);
     x1402 = x675 * x1380;
-    x1405 = crate::mul_add::f32x8(-x676, x1385, x1402);
+    x1405 = crate::mul_add::f32x8(-x676 * x1385, -x676, x1385, x1402);
     x1406 = x675 * x1392;
-    x1408 = crate::mul_add::f32x8(x676, x1395, x1406);
+    x1408 = crate::mul_add::f32x8(x676 * x1395, x676, x1395, x1406);
     x1409 = wide::f32x8::splat(0.013279669f32) + x1401;
     x1410 = wide::f32x8::splat(0.013279669f32) + x1408;
-    x1419 = crate::mul_add::f32x8(-wide::f32x8::splat(0.205f32), x1362, x1409);
-    x1420 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x1373, x1390);
-    x1421 = crate::mul_add::f32x8(-wide::f32x8::splat(0.205f32), x1362, x1410);
-    x1422 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x1376, x1398);
+    x1419 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.205f32) * x1362,
+        -wide::f32x8::splat(0.205f32),
+        x1362,
+        x1409,
+    );
+    x1420 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x1373,
+        wide::f32x8::splat(0.1025f32),
+        x1373,
+        x1390,
+    );
+    x1421 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.205f32) * x1362,
+        -wide::f32x8::splat(0.205f32),
+        x1362,
+        x1410,
+    );
+    x1422 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x1376,
+        wide::f32x8::splat(0.1025f32),
+        x1376,
+        x1398,
+    );
     x1423 = wide::f32x8::splat(0.00048403512f32) + x1373;
     x1424 = x1376 - wide::f32x8::splat(0.00009783263f32);
     x1425 = x1377 - wide::f32x8::splat(0.06599175f32);
@@ -936,33 +1526,53 @@ fn centroidal_map_part_0(
     x1430 = x1422 - wide::f32x8::splat(0.000008057593f32);
     x1431 = wide::f32x8::splat(0.00064130436f32) + x1369;
     x1432 = x640 * x1424;
-    x1435 = crate::mul_add::f32x8(-x639, x1425, x1432);
+    x1435 = crate::mul_add::f32x8(-x639 * x1425, -x639, x1425, x1432);
     x1436 = x639 * x1424;
-    x1438 = crate::mul_add::f32x8(x640, x1425, x1436);
+    x1438 = crate::mul_add::f32x8(x640 * x1425, x640, x1425, x1436);
     x1440 = x1435 - wide::f32x8::splat(0.11875061f32);
     x1441 = x640 * x1427;
-    x1444 = crate::mul_add::f32x8(-x639, x1428, x1441);
+    x1444 = crate::mul_add::f32x8(-x639 * x1428, -x639, x1428, x1441);
     x1445 = x640 * x1429;
     x1446 = x639 * x1430;
     x1448 = x1445 - x1446;
     x1449 = x640 * x1430;
-    x1452 = crate::mul_add::f32x8(-x639, x1431, x1449);
+    x1452 = crate::mul_add::f32x8(-x639 * x1431, -x639, x1431, x1449);
     x1453 = x639 * x1427;
-    x1455 = crate::mul_add::f32x8(x640, x1428, x1453);
-    x1457 = crate::mul_add::f32x8(x639, x1429, x1449);
-    x1459 = crate::mul_add::f32x8(x640, x1431, x1446);
+    x1455 = crate::mul_add::f32x8(x640 * x1428, x640, x1428, x1453);
+    x1457 = crate::mul_add::f32x8(x639 * x1429, x639, x1429, x1449);
+    x1459 = crate::mul_add::f32x8(x640 * x1431, x640, x1431, x1446);
     x1460 = x640 * x1448;
-    x1463 = crate::mul_add::f32x8(-x639, x1452, x1460);
+    x1463 = crate::mul_add::f32x8(-x639 * x1452, -x639, x1452, x1460);
     x1464 = x639 * x1448;
-    x1466 = crate::mul_add::f32x8(x640, x1452, x1464);
+    x1466 = crate::mul_add::f32x8(x640 * x1452, x640, x1452, x1464);
     x1467 = x639 * x1457;
-    x1469 = crate::mul_add::f32x8(x640, x1459, x1467);
+    x1469 = crate::mul_add::f32x8(x640 * x1459, x640, x1459, x1467);
     x1470 = wide::f32x8::splat(0.00682816f32) + x1426;
     x1471 = wide::f32x8::splat(0.00682816f32) + x1469;
-    x1480 = crate::mul_add::f32x8(-wide::f32x8::splat(0.115f32), x1435, x1470);
-    x1481 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x1423, x1444);
-    x1482 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x1438, x1466);
-    x1483 = crate::mul_add::f32x8(-wide::f32x8::splat(0.115f32), x1435, x1471);
+    x1480 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.115f32) * x1435,
+        -wide::f32x8::splat(0.115f32),
+        x1435,
+        x1470,
+    );
+    x1481 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x1423,
+        wide::f32x8::splat(0.0575f32),
+        x1423,
+        x1444,
+    );
+    x1482 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x1438,
+        wide::f32x8::splat(0.0575f32),
+        x1438,
+        x1466,
+    );
+    x1483 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.115f32) * x1435,
+        -wide::f32x8::splat(0.115f32),
+        x1435,
+        x1471,
+    );
     x1484 = wide::f32x8::splat(0.007305508f32) + x1423;
     x1485 = x1440 - wide::f32x8::splat(0.04149355f32);
     x1486 = x1438 - wide::f32x8::splat(0.0000984844f32);
@@ -973,9 +1583,9 @@ fn centroidal_map_part_0(
     x1491 = x1482 - wide::f32x8::splat(0.0000051825446f32);
     x1492 = wide::f32x8::splat(0.0028869337f32) + x1483;
     x1493 = x590 * x1484;
-    x1495 = crate::mul_add::f32x8(x589, x1486, x1493);
+    x1495 = crate::mul_add::f32x8(x589 * x1486, x589, x1486, x1493);
     x1496 = x589 * x1484;
-    x1499 = crate::mul_add::f32x8(x590, x1486, -x1496);
+    x1499 = crate::mul_add::f32x8(x590 * x1486, x590, x1486, -x1496);
     x1501 = wide::f32x8::splat(0.03841126f32) + x1495;
     x1502 = x1485 - wide::f32x8::splat(0.50248545f32);
     x1503 = wide::f32x8::splat(0.70364517f32) + x1499;
@@ -983,19 +1593,19 @@ fn centroidal_map_part_0(
     x1505 = x589 * x1489;
     x1506 = x1504 + x1505;
     x1507 = x590 * x1488;
-    x1509 = crate::mul_add::f32x8(x589, x1491, x1507);
+    x1509 = crate::mul_add::f32x8(x589 * x1491, x589, x1491, x1507);
     x1510 = x590 * x1489;
-    x1512 = crate::mul_add::f32x8(x589, x1492, x1510);
-    x1515 = crate::mul_add::f32x8(-x589, x1487, x1510);
+    x1512 = crate::mul_add::f32x8(x589 * x1492, x589, x1492, x1510);
+    x1515 = crate::mul_add::f32x8(-x589 * x1487, -x589, x1487, x1510);
     x1516 = x589 * x1488;
-    x1519 = crate::mul_add::f32x8(x590, x1491, -x1516);
-    x1522 = crate::mul_add::f32x8(x590, x1492, -x1505);
+    x1519 = crate::mul_add::f32x8(x590 * x1491, x590, x1491, -x1516);
+    x1522 = crate::mul_add::f32x8(x590 * x1492, x590, x1492, -x1505);
     x1523 = x590 * x1506;
-    x1525 = crate::mul_add::f32x8(x589, x1512, x1523);
+    x1525 = crate::mul_add::f32x8(x589 * x1512, x589, x1512, x1523);
     x1526 = x589 * x1506;
-    x1529 = crate::mul_add::f32x8(x590, x1512, -x1526);
+    x1529 = crate::mul_add::f32x8(x590 * x1512, x590, x1512, -x1526);
     x1530 = x589 * x1515;
-    x1533 = crate::mul_add::f32x8(x590, x1522, -x1530);
+    x1533 = crate::mul_add::f32x8(x590 * x1522, x590, x1522, -x1530);
     x1534 = wide::f32x8::splat(0.26197544f32) + x1525;
     x1535 = wide::f32x8::splat(0.0067634545f32) + x1509;
     x1536 = x1529 - wide::f32x8::splat(0.009471064f32);
@@ -1003,18 +1613,58 @@ fn centroidal_map_part_0(
     x1538 = wide::f32x8::splat(0.12389784f32) + x1519;
     x1539 = wide::f32x8::splat(0.08899466f32) + x1533;
     x1540 = wide::f32x8::splat(0.01346f32) * x1495;
-    x1543 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17608f32), x1485, x1540);
-    x1545 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x1499, x1543);
+    x1543 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17608f32) * x1485,
+        -wide::f32x8::splat(0.17608f32),
+        x1485,
+        x1540,
+    );
+    x1545 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x1499,
+        wide::f32x8::splat(0.24657f32),
+        x1499,
+        x1543,
+    );
     x1546 = wide::f32x8::splat(2f32) * x1545;
     x1548 = wide::f32x8::splat(0.01346f32) * x1485;
-    x1551 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17608f32), x1495, x1548);
+    x1551 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17608f32) * x1495,
+        -wide::f32x8::splat(0.17608f32),
+        x1495,
+        x1548,
+    );
     x1552 = wide::f32x8::splat(0.01346f32) * x1499;
-    x1554 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x1495, x1552);
+    x1554 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x1495,
+        wide::f32x8::splat(0.24657f32),
+        x1495,
+        x1552,
+    );
     x1557 = wide::f32x8::splat(0.17608f32) * x1499;
-    x1560 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x1485, -x1557);
-    x1562 = crate::mul_add::f32x8(wide::f32x8::splat(0.02692f32), x1495, -x1546);
-    x1563 = crate::mul_add::f32x8(wide::f32x8::splat(0.35216f32), x1485, x1546);
-    x1565 = crate::mul_add::f32x8(wide::f32x8::splat(0.49314f32), x1499, -x1546);
+    x1560 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x1485,
+        wide::f32x8::splat(0.24657f32),
+        x1485,
+        -x1557,
+    );
+    x1562 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.02692f32) * x1495,
+        wide::f32x8::splat(0.02692f32),
+        x1495,
+        -x1546,
+    );
+    x1563 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35216f32) * x1485,
+        wide::f32x8::splat(0.35216f32),
+        x1485,
+        x1546,
+    );
+    x1565 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.49314f32) * x1499,
+        wide::f32x8::splat(0.49314f32),
+        x1499,
+        -x1546,
+    );
     x1566 = x1534 - x1562;
     x1567 = x1535 - x1551;
     x1568 = x1536 - x1554;
@@ -1031,27 +1681,63 @@ fn centroidal_map_part_0(
     x1580 = x1304 + x1570;
     x1581 = x1305 + x1571;
     x1582 = x554 * wide::f32x8::splat(0.0063559543f32);
-    x1586 = crate::mul_add::f32x8(-x553, wide::f32x8::splat(0.0036034775f32), x1582);
+    x1586 = crate::mul_add::f32x8(
+        -x553 * wide::f32x8::splat(0.0036034775f32),
+        -x553,
+        wide::f32x8::splat(0.0036034775f32),
+        x1582,
+    );
     x1587 = x553 * wide::f32x8::splat(0.0063559543f32);
-    x1591 = crate::mul_add::f32x8(x554, wide::f32x8::splat(0.0036034775f32), x1587);
+    x1591 = crate::mul_add::f32x8(
+        x554 * wide::f32x8::splat(0.0036034775f32),
+        x554,
+        wide::f32x8::splat(0.0036034775f32),
+        x1587,
+    );
     x1595 = x1591 + wide::f32x8::splat(0.07824485f32);
     x1597 = x554 * wide::f32x8::splat(0.00012582098f32);
     x1598 = x553 * wide::f32x8::splat(0.00008152147f32);
     x1599 = x1597 + x1598;
     x1600 = x554 * wide::f32x8::splat(0.00008152147f32);
-    x1602 = crate::mul_add::f32x8(x553, wide::f32x8::splat(0.0007291053f32), x1600);
-    x1605 = crate::mul_add::f32x8(-x553, wide::f32x8::splat(0.00012582098f32), x1600);
-    x1608 = crate::mul_add::f32x8(x554, wide::f32x8::splat(0.0007291053f32), -x1598);
+    x1602 = crate::mul_add::f32x8(
+        x553 * wide::f32x8::splat(0.0007291053f32),
+        x553,
+        wide::f32x8::splat(0.0007291053f32),
+        x1600,
+    );
+    x1605 = crate::mul_add::f32x8(
+        -x553 * wide::f32x8::splat(0.00012582098f32),
+        -x553,
+        wide::f32x8::splat(0.00012582098f32),
+        x1600,
+    );
+    x1608 = crate::mul_add::f32x8(
+        x554 * wide::f32x8::splat(0.0007291053f32),
+        x554,
+        wide::f32x8::splat(0.0007291053f32),
+        -x1598,
+    );
     x1609 = x554 * x1599;
-    x1611 = crate::mul_add::f32x8(x553, x1602, x1609);
+    x1611 = crate::mul_add::f32x8(x553 * x1602, x553, x1602, x1609);
     x1612 = x553 * x1599;
-    x1615 = crate::mul_add::f32x8(x554, x1602, -x1612);
+    x1615 = crate::mul_add::f32x8(x554 * x1602, x554, x1602, -x1612);
     x1616 = x553 * x1605;
-    x1619 = crate::mul_add::f32x8(x554, x1608, -x1616);
+    x1619 = crate::mul_add::f32x8(x554 * x1608, x554, x1608, -x1616);
     x1622 = x1611 + wide::f32x8::splat(0.021791192f32);
-    x1630 = crate::mul_add::f32x8(x1591, wide::f32x8::splat(0.557f32), x1622);
-    x1631 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x1586, x1615);
+    x1630 = crate::mul_add::f32x8(
+        x1591 * wide::f32x8::splat(0.557f32),
+        x1591,
+        wide::f32x8::splat(0.557f32),
+        x1622,
+    );
+    x1631 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x1586,
+        wide::f32x8::splat(0.2785f32),
+        x1586,
+        x1615,
+    );
     x1632 = crate::mul_add::f32x8(
+        x1591 * wide::f32x8::splat(0.557f32),
         x1591,
         wide::f32x8::splat(0.557f32),
         wide::f32x8::splat(0.022529054f32),
@@ -1063,32 +1749,57 @@ fn centroidal_map_part_0(
     x1640 = wide::f32x8::splat(0.008583877f32) + x1632;
     x1641 = wide::f32x8::splat(0.00022769027f32) + x1619;
     x1642 = x521 * x1634;
-    x1645 = crate::mul_add::f32x8(-x520, x1636, x1642);
+    x1645 = crate::mul_add::f32x8(-x520 * x1636, -x520, x1636, x1642);
     x1646 = x520 * x1634;
-    x1650 = crate::mul_add::f32x8(x521, x1636, x1646);
+    x1650 = crate::mul_add::f32x8(x521 * x1636, x521, x1636, x1646);
     x1654 = x1650 + wide::f32x8::splat(0.16962537f32);
     x1656 = x521 * x1638;
     x1657 = x520 * x1639;
     x1658 = x1656 + x1657;
     x1659 = x521 * wide::f32x8::splat(0.000002761923f32);
-    x1662 = crate::mul_add::f32x8(x520, wide::f32x8::splat(0.000069053305f32), -x1659);
+    x1662 = crate::mul_add::f32x8(
+        x520 * wide::f32x8::splat(0.000069053305f32),
+        x520,
+        wide::f32x8::splat(0.000069053305f32),
+        -x1659,
+    );
     x1663 = x521 * x1639;
-    x1665 = crate::mul_add::f32x8(x520, x1641, x1663);
-    x1668 = crate::mul_add::f32x8(-x520, x1638, x1663);
+    x1665 = crate::mul_add::f32x8(x520 * x1641, x520, x1641, x1663);
+    x1668 = crate::mul_add::f32x8(-x520 * x1638, -x520, x1638, x1663);
     x1669 = x520 * wide::f32x8::splat(0.000002761923f32);
-    x1671 = crate::mul_add::f32x8(x521, wide::f32x8::splat(0.000069053305f32), x1669);
-    x1674 = crate::mul_add::f32x8(x521, x1641, -x1657);
+    x1671 = crate::mul_add::f32x8(
+        x521 * wide::f32x8::splat(0.000069053305f32),
+        x521,
+        wide::f32x8::splat(0.000069053305f32),
+        x1669,
+    );
+    x1674 = crate::mul_add::f32x8(x521 * x1641, x521, x1641, -x1657);
     x1675 = x521 * x1658;
-    x1677 = crate::mul_add::f32x8(x520, x1665, x1675);
+    x1677 = crate::mul_add::f32x8(x520 * x1665, x520, x1665, x1675);
     x1678 = x520 * x1658;
-    x1681 = crate::mul_add::f32x8(x521, x1665, -x1678);
+    x1681 = crate::mul_add::f32x8(x521 * x1665, x521, x1665, -x1678);
     x1682 = x520 * x1668;
-    x1685 = crate::mul_add::f32x8(x521, x1674, -x1682);
+    x1685 = crate::mul_add::f32x8(x521 * x1674, x521, x1674, -x1682);
     x1688 = x1677 + wide::f32x8::splat(0.045289975f32);
     x1689 = x1640 + wide::f32x8::splat(0.045289975f32);
-    x1697 = crate::mul_add::f32x8(x1650, wide::f32x8::splat(0.534f32), x1688);
-    x1698 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x1645, x1681);
-    x1699 = crate::mul_add::f32x8(x1650, wide::f32x8::splat(0.534f32), x1689);
+    x1697 = crate::mul_add::f32x8(
+        x1650 * wide::f32x8::splat(0.534f32),
+        x1650,
+        wide::f32x8::splat(0.534f32),
+        x1688,
+    );
+    x1698 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x1645,
+        wide::f32x8::splat(0.267f32),
+        x1645,
+        x1681,
+    );
+    x1699 = crate::mul_add::f32x8(
+        x1650 * wide::f32x8::splat(0.534f32),
+        x1650,
+        wide::f32x8::splat(0.534f32),
+        x1689,
+    );
     x1701 = x1671 + wide::f32x8::splat(0.00013966543f32);
     x1703 = wide::f32x8::splat(0.034874536f32) + x1645;
     x1706 = x1654 + wide::f32x8::splat(0.25358474f32);
@@ -1099,49 +1810,66 @@ fn centroidal_map_part_0(
     x1712 = wide::f32x8::splat(0.006843339f32) + x1701;
     x1713 = wide::f32x8::splat(0.0050577726f32) + x1685;
     x1714 = x480 * x1703;
-    x1717 = crate::mul_add::f32x8(-x484, x1706, x1714);
+    x1717 = crate::mul_add::f32x8(-x484 * x1706, -x484, x1706, x1714);
     x1718 = x486 * x1703;
-    x1721 = crate::mul_add::f32x8(-x480, x1706, x1718);
+    x1721 = crate::mul_add::f32x8(-x480 * x1706, -x480, x1706, x1718);
     x1724 = x1717 + wide::f32x8::splat(0.2326124f32);
     x1726 = x480 * x1708;
-    x1728 = crate::mul_add::f32x8(x484, x1710, x1726);
+    x1728 = crate::mul_add::f32x8(x484 * x1710, x484, x1710, x1726);
     x1729 = x480 * x1709;
-    x1731 = crate::mul_add::f32x8(x484, x1712, x1729);
+    x1731 = crate::mul_add::f32x8(x484 * x1712, x484, x1712, x1729);
     x1732 = x480 * x1710;
-    x1734 = crate::mul_add::f32x8(x484, x1713, x1732);
-    x1736 = crate::mul_add::f32x8(x486, x1708, x1732);
+    x1734 = crate::mul_add::f32x8(x484 * x1713, x484, x1713, x1732);
+    x1736 = crate::mul_add::f32x8(x486 * x1708, x486, x1708, x1732);
     x1737 = x486 * x1709;
-    x1739 = crate::mul_add::f32x8(x480, x1712, x1737);
+    x1739 = crate::mul_add::f32x8(x480 * x1712, x480, x1712, x1737);
     x1740 = x486 * x1710;
-    x1742 = crate::mul_add::f32x8(x480, x1713, x1740);
+    x1742 = crate::mul_add::f32x8(x480 * x1713, x480, x1713, x1740);
     x1743 = x480 * x1728;
-    x1745 = crate::mul_add::f32x8(x484, x1734, x1743);
+    x1745 = crate::mul_add::f32x8(x484 * x1734, x484, x1734, x1743);
     x1746 = x486 * x1728;
-    x1748 = crate::mul_add::f32x8(x480, x1734, x1746);
+    x1748 = crate::mul_add::f32x8(x480 * x1734, x480, x1734, x1746);
     x1749 = x486 * x1736;
-    x1751 = crate::mul_add::f32x8(x480, x1742, x1749);
+    x1751 = crate::mul_add::f32x8(x480 * x1742, x480, x1742, x1749);
     x1762 = x1745 + wide::f32x8::splat(0.000011061887f32);
     x1763 = x1731 + wide::f32x8::splat(0.0004274253f32);
     x1764 = x1711 + wide::f32x8::splat(0.01651548f32);
     x1765 = x1751 + wide::f32x8::splat(0.016526543f32);
     x1769 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x1717,
         wide::f32x8::splat(0.071f32),
         x1717,
         -wide::f32x8::splat(0.00013191832f32),
     );
     x1770 = wide::f32x8::splat(2f32) * x1769;
     x1776 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x1717,
         -wide::f32x8::splat(0.0018375f32),
         x1717,
         wide::f32x8::splat(0.0050972523f32),
     );
-    x1781 = crate::mul_add::f32x8(x1717, wide::f32x8::splat(0.142f32), -x1770);
+    x1781 = crate::mul_add::f32x8(
+        x1717 * wide::f32x8::splat(0.142f32),
+        x1717,
+        wide::f32x8::splat(0.142f32),
+        -x1770,
+    );
     x1783 = x1770 + wide::f32x8::splat(0.00026383664f32);
     x1786 = x1762 - x1781;
     x1787 = x1763 - x1776;
-    x1788 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x1721, x1748);
+    x1788 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x1721,
+        -wide::f32x8::splat(0.071f32),
+        x1721,
+        x1748,
+    );
     x1789 = x1764 + x1783;
-    x1790 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x1721, x1739);
+    x1790 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x1721,
+        wide::f32x8::splat(0.0018375f32),
+        x1721,
+        x1739,
+    );
     x1791 = x1765 + x1770;
     x1793 = wide::f32x8::splat(0.08126197f32) + x1724;
     x1795 = wide::f32x8::splat(0.00022130931f32) + x1721;
@@ -1152,71 +1880,111 @@ fn centroidal_map_part_0(
     x1801 = wide::f32x8::splat(0.0000028810045f32) + x1790;
     x1802 = wide::f32x8::splat(0.0070682922f32) + x1791;
     x1803 = wide::f32x8::splat(0.90630794f32) * x1793;
-    x1806 = crate::mul_add::f32x8(x413, wide::f32x8::splat(0.021146795f32), x1803);
-    x1808 = crate::mul_add::f32x8(x417, x1795, x1806);
+    x1806 = crate::mul_add::f32x8(
+        x413 * wide::f32x8::splat(0.021146795f32),
+        x413,
+        wide::f32x8::splat(0.021146795f32),
+        x1803,
+    );
+    x1808 = crate::mul_add::f32x8(x417 * x1795, x417, x1795, x1806);
     x1809 = x414 * wide::f32x8::splat(0.050037615f32);
-    x1812 = crate::mul_add::f32x8(-x413, x1795, x1809);
+    x1812 = crate::mul_add::f32x8(-x413 * x1795, -x413, x1795, x1809);
     x1813 = wide::f32x8::splat(0.42261797f32) * x1793;
-    x1817 = crate::mul_add::f32x8(x413, wide::f32x8::splat(0.045349486f32), -x1813);
-    x1819 = crate::mul_add::f32x8(x419, x1795, x1817);
+    x1817 = crate::mul_add::f32x8(
+        x413 * wide::f32x8::splat(0.045349486f32),
+        x413,
+        wide::f32x8::splat(0.045349486f32),
+        -x1813,
+    );
+    x1819 = crate::mul_add::f32x8(x419 * x1795, x419, x1795, x1817);
     x1823 = x1808 - wide::f32x8::splat(0.28860402f32);
     x1825 = x1819 - wide::f32x8::splat(0.33632347f32);
     x1826 = wide::f32x8::splat(0.90630794f32) * x1796;
-    x1828 = crate::mul_add::f32x8(x416, x1797, x1826);
-    x1830 = crate::mul_add::f32x8(x417, x1799, x1828);
+    x1828 = crate::mul_add::f32x8(x416 * x1797, x416, x1797, x1826);
+    x1830 = crate::mul_add::f32x8(x417 * x1799, x417, x1799, x1828);
     x1831 = wide::f32x8::splat(0.90630794f32) * x1797;
-    x1833 = crate::mul_add::f32x8(x416, x1800, x1831);
-    x1835 = crate::mul_add::f32x8(x417, x1801, x1833);
+    x1833 = crate::mul_add::f32x8(x416 * x1800, x416, x1800, x1831);
+    x1835 = crate::mul_add::f32x8(x417 * x1801, x417, x1801, x1833);
     x1836 = wide::f32x8::splat(0.90630794f32) * x1799;
-    x1838 = crate::mul_add::f32x8(x416, x1801, x1836);
-    x1840 = crate::mul_add::f32x8(x417, x1802, x1838);
+    x1838 = crate::mul_add::f32x8(x416 * x1801, x416, x1801, x1836);
+    x1840 = crate::mul_add::f32x8(x417 * x1802, x417, x1802, x1838);
     x1841 = x414 * x1797;
-    x1844 = crate::mul_add::f32x8(-x413, x1799, x1841);
+    x1844 = crate::mul_add::f32x8(-x413 * x1799, -x413, x1799, x1841);
     x1845 = x414 * x1800;
-    x1848 = crate::mul_add::f32x8(-x413, x1801, x1845);
+    x1848 = crate::mul_add::f32x8(-x413 * x1801, -x413, x1801, x1845);
     x1849 = x414 * x1801;
-    x1852 = crate::mul_add::f32x8(-x413, x1802, x1849);
+    x1852 = crate::mul_add::f32x8(-x413 * x1802, -x413, x1802, x1849);
     x1853 = wide::f32x8::splat(0.42261797f32) * x1796;
-    x1856 = crate::mul_add::f32x8(x418, x1797, -x1853);
-    x1858 = crate::mul_add::f32x8(x419, x1799, x1856);
+    x1856 = crate::mul_add::f32x8(x418 * x1797, x418, x1797, -x1853);
+    x1858 = crate::mul_add::f32x8(x419 * x1799, x419, x1799, x1856);
     x1859 = wide::f32x8::splat(0.42261797f32) * x1797;
-    x1862 = crate::mul_add::f32x8(x418, x1800, -x1859);
-    x1864 = crate::mul_add::f32x8(x419, x1801, x1862);
+    x1862 = crate::mul_add::f32x8(x418 * x1800, x418, x1800, -x1859);
+    x1864 = crate::mul_add::f32x8(x419 * x1801, x419, x1801, x1862);
     x1865 = wide::f32x8::splat(0.42261797f32) * x1799;
-    x1868 = crate::mul_add::f32x8(x418, x1801, -x1865);
-    x1870 = crate::mul_add::f32x8(x419, x1802, x1868);
+    x1868 = crate::mul_add::f32x8(x418 * x1801, x418, x1801, -x1865);
+    x1870 = crate::mul_add::f32x8(x419 * x1802, x419, x1802, x1868);
     x1871 = wide::f32x8::splat(0.90630794f32) * x1830;
-    x1873 = crate::mul_add::f32x8(x416, x1835, x1871);
-    x1875 = crate::mul_add::f32x8(x417, x1840, x1873);
+    x1873 = crate::mul_add::f32x8(x416 * x1835, x416, x1835, x1871);
+    x1875 = crate::mul_add::f32x8(x417 * x1840, x417, x1840, x1873);
     x1876 = x414 * x1835;
-    x1879 = crate::mul_add::f32x8(-x413, x1840, x1876);
+    x1879 = crate::mul_add::f32x8(-x413 * x1840, -x413, x1840, x1876);
     x1880 = wide::f32x8::splat(0.42261797f32) * x1830;
-    x1883 = crate::mul_add::f32x8(x418, x1835, -x1880);
-    x1885 = crate::mul_add::f32x8(x419, x1840, x1883);
+    x1883 = crate::mul_add::f32x8(x418 * x1835, x418, x1835, -x1880);
+    x1885 = crate::mul_add::f32x8(x419 * x1840, x419, x1840, x1883);
     x1886 = x414 * x1848;
-    x1889 = crate::mul_add::f32x8(-x413, x1852, x1886);
+    x1889 = crate::mul_add::f32x8(-x413 * x1852, -x413, x1852, x1886);
     x1890 = wide::f32x8::splat(0.42261797f32) * x1844;
-    x1893 = crate::mul_add::f32x8(x418, x1848, -x1890);
-    x1895 = crate::mul_add::f32x8(x419, x1852, x1893);
+    x1893 = crate::mul_add::f32x8(x418 * x1848, x418, x1848, -x1890);
+    x1895 = crate::mul_add::f32x8(x419 * x1852, x419, x1852, x1893);
     x1896 = wide::f32x8::splat(0.42261797f32) * x1858;
-    x1899 = crate::mul_add::f32x8(x418, x1864, -x1896);
-    x1901 = crate::mul_add::f32x8(x419, x1870, x1899);
+    x1899 = crate::mul_add::f32x8(x418 * x1864, x418, x1864, -x1896);
+    x1901 = crate::mul_add::f32x8(x419 * x1870, x419, x1870, x1899);
     x1911 = x1875 + wide::f32x8::splat(0.025220897f32);
     x1913 = x1885 - wide::f32x8::splat(0.021642415f32);
     x1914 = x1889 + wide::f32x8::splat(0.04379257f32);
     x1915 = x1901 + wide::f32x8::splat(0.01857167f32);
     x1916 = wide::f32x8::splat(0.06435f32) * x1808;
-    x1920 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x1819, x1916);
+    x1920 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x1819,
+        wide::f32x8::splat(0.07499f32),
+        x1819,
+        x1916,
+    );
     x1922 = wide::f32x8::splat(2f32) * x1920;
     x1929 = wide::f32x8::splat(0.06435f32) * x1819;
-    x1933 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x1808, x1929);
-    x1940 = crate::mul_add::f32x8(-x1808, wide::f32x8::splat(0.1287f32), x1922);
-    x1941 = crate::mul_add::f32x8(-x1819, wide::f32x8::splat(0.14998f32), x1922);
+    x1933 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x1808,
+        wide::f32x8::splat(0.07499f32),
+        x1808,
+        x1929,
+    );
+    x1940 = crate::mul_add::f32x8(
+        -x1808 * wide::f32x8::splat(0.1287f32),
+        -x1808,
+        wide::f32x8::splat(0.1287f32),
+        x1922,
+    );
+    x1941 = crate::mul_add::f32x8(
+        -x1819 * wide::f32x8::splat(0.14998f32),
+        -x1819,
+        wide::f32x8::splat(0.14998f32),
+        x1922,
+    );
     x1942 = x1911 - x1940;
-    x1943 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x1812, x1879);
+    x1943 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x1812,
+        wide::f32x8::splat(0.06435f32),
+        x1812,
+        x1879,
+    );
     x1944 = x1913 + x1933;
     x1945 = x1914 - x1922;
-    x1946 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x1812, x1895);
+    x1946 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x1812,
+        wide::f32x8::splat(0.07499f32),
+        x1812,
+        x1895,
+    );
     x1947 = x1915 - x1941;
     x1950 = x1823 - wide::f32x8::splat(0.05483234f32);
     x1951 = x1812 - wide::f32x8::splat(0.00003044268f32);
@@ -1228,56 +1996,116 @@ fn centroidal_map_part_0(
     x1959 = x1946 - wide::f32x8::splat(0.0000019206286f32);
     x1960 = wide::f32x8::splat(0.0044345427f32) + x1947;
     x1961 = x362 * x1950;
-    x1964 = crate::mul_add::f32x8(-x363, x1951, x1961);
-    x1967 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x1953, x1964);
+    x1964 = crate::mul_add::f32x8(-x363 * x1951, -x363, x1951, x1961);
+    x1967 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x1953,
+        -wide::f32x8::splat(0.17364825f32),
+        x1953,
+        x1964,
+    );
     x1968 = x359 * x1950;
-    x1970 = crate::mul_add::f32x8(x360, x1951, x1968);
+    x1970 = crate::mul_add::f32x8(x360 * x1951, x360, x1951, x1968);
     x1971 = x365 * x1950;
-    x1974 = crate::mul_add::f32x8(-x366, x1951, x1971);
-    x1976 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x1953, x1974);
+    x1974 = crate::mul_add::f32x8(-x366 * x1951, -x366, x1951, x1971);
+    x1976 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1953,
+        wide::f32x8::splat(0.9848077f32),
+        x1953,
+        x1974,
+    );
     x1981 = x1967 - wide::f32x8::splat(0.030117556f32);
     x1982 = x1970 + wide::f32x8::splat(0.43710437f32);
     x1984 = x1976 - wide::f32x8::splat(0.30570653f32);
     x1985 = x362 * x1954;
-    x1988 = crate::mul_add::f32x8(-x363, x1955, x1985);
-    x1991 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x1957, x1988);
+    x1988 = crate::mul_add::f32x8(-x363 * x1955, -x363, x1955, x1985);
+    x1991 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x1957,
+        -wide::f32x8::splat(0.17364825f32),
+        x1957,
+        x1988,
+    );
     x1992 = x362 * x1955;
-    x1995 = crate::mul_add::f32x8(-x363, x1958, x1992);
-    x1998 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x1959, x1995);
+    x1995 = crate::mul_add::f32x8(-x363 * x1958, -x363, x1958, x1992);
+    x1998 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x1959,
+        -wide::f32x8::splat(0.17364825f32),
+        x1959,
+        x1995,
+    );
     x1999 = x362 * x1957;
-    x2002 = crate::mul_add::f32x8(-x363, x1959, x1999);
-    x2005 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x1960, x2002);
+    x2002 = crate::mul_add::f32x8(-x363 * x1959, -x363, x1959, x1999);
+    x2005 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x1960,
+        -wide::f32x8::splat(0.17364825f32),
+        x1960,
+        x2002,
+    );
     x2006 = x359 * x1954;
-    x2008 = crate::mul_add::f32x8(x360, x1955, x2006);
+    x2008 = crate::mul_add::f32x8(x360 * x1955, x360, x1955, x2006);
     x2009 = x359 * x1955;
-    x2011 = crate::mul_add::f32x8(x360, x1958, x2009);
+    x2011 = crate::mul_add::f32x8(x360 * x1958, x360, x1958, x2009);
     x2012 = x359 * x1957;
-    x2014 = crate::mul_add::f32x8(x360, x1959, x2012);
+    x2014 = crate::mul_add::f32x8(x360 * x1959, x360, x1959, x2012);
     x2015 = x365 * x1954;
-    x2018 = crate::mul_add::f32x8(-x366, x1955, x2015);
-    x2020 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x1957, x2018);
+    x2018 = crate::mul_add::f32x8(-x366 * x1955, -x366, x1955, x2015);
+    x2020 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1957,
+        wide::f32x8::splat(0.9848077f32),
+        x1957,
+        x2018,
+    );
     x2021 = x365 * x1955;
-    x2024 = crate::mul_add::f32x8(-x366, x1958, x2021);
-    x2026 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x1959, x2024);
+    x2024 = crate::mul_add::f32x8(-x366 * x1958, -x366, x1958, x2021);
+    x2026 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1959,
+        wide::f32x8::splat(0.9848077f32),
+        x1959,
+        x2024,
+    );
     x2027 = x365 * x1957;
-    x2030 = crate::mul_add::f32x8(-x366, x1959, x2027);
-    x2032 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x1960, x2030);
+    x2030 = crate::mul_add::f32x8(-x366 * x1959, -x366, x1959, x2027);
+    x2032 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1960,
+        wide::f32x8::splat(0.9848077f32),
+        x1960,
+        x2030,
+    );
     x2033 = x362 * x1991;
-    x2036 = crate::mul_add::f32x8(-x363, x1998, x2033);
-    x2039 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2005, x2036);
+    x2036 = crate::mul_add::f32x8(-x363 * x1998, -x363, x1998, x2033);
+    x2039 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2005,
+        -wide::f32x8::splat(0.17364825f32),
+        x2005,
+        x2036,
+    );
     x2040 = x359 * x1991;
-    x2042 = crate::mul_add::f32x8(x360, x1998, x2040);
+    x2042 = crate::mul_add::f32x8(x360 * x1998, x360, x1998, x2040);
     x2043 = x365 * x1991;
-    x2046 = crate::mul_add::f32x8(-x366, x1998, x2043);
-    x2048 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2005, x2046);
+    x2046 = crate::mul_add::f32x8(-x366 * x1998, -x366, x1998, x2043);
+    x2048 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2005,
+        wide::f32x8::splat(0.9848077f32),
+        x2005,
+        x2046,
+    );
     x2049 = x359 * x2008;
-    x2051 = crate::mul_add::f32x8(x360, x2011, x2049);
+    x2051 = crate::mul_add::f32x8(x360 * x2011, x360, x2011, x2049);
     x2052 = x365 * x2008;
-    x2055 = crate::mul_add::f32x8(-x366, x2011, x2052);
-    x2057 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2014, x2055);
+    x2055 = crate::mul_add::f32x8(-x366 * x2011, -x366, x2011, x2052);
+    x2057 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2014,
+        wide::f32x8::splat(0.9848077f32),
+        x2014,
+        x2055,
+    );
     x2058 = x365 * x2020;
-    x2061 = crate::mul_add::f32x8(-x366, x2026, x2058);
-    x2063 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2032, x2061);
+    x2061 = crate::mul_add::f32x8(-x366 * x2026, -x366, x2026, x2058);
+    x2063 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2032,
+        wide::f32x8::splat(0.9848077f32),
+        x2032,
+        x2061,
+    );
     x2084 = x2039 + wide::f32x8::splat(0.053374827f32);
     x2085 = x2042 + wide::f32x8::splat(0.0024696398f32);
     x2087 = x2048 - wide::f32x8::splat(0.0017272419f32);
@@ -1285,18 +2113,58 @@ fn centroidal_map_part_0(
     x2089 = x2057 + wide::f32x8::splat(0.025067935f32);
     x2090 = x2063 + wide::f32x8::splat(0.03601272f32);
     x2091 = wide::f32x8::splat(0.00565f32) * x1967;
-    x2094 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x1970, -x2091);
-    x2097 = crate::mul_add::f32x8(-wide::f32x8::splat(0.05735f32), x1976, x2094);
+    x2094 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x1970,
+        wide::f32x8::splat(0.082f32),
+        x1970,
+        -x2091,
+    );
+    x2097 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.05735f32) * x1976,
+        -wide::f32x8::splat(0.05735f32),
+        x1976,
+        x2094,
+    );
     x2098 = wide::f32x8::splat(2f32) * x2097;
     x2101 = wide::f32x8::splat(0.00565f32) * x1970;
-    x2104 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x1967, -x2101);
+    x2104 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x1967,
+        wide::f32x8::splat(0.082f32),
+        x1967,
+        -x2101,
+    );
     x2105 = wide::f32x8::splat(0.00565f32) * x1976;
-    x2109 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x1967, x2105);
+    x2109 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x1967,
+        wide::f32x8::splat(0.05735f32),
+        x1967,
+        x2105,
+    );
     x2112 = wide::f32x8::splat(0.082f32) * x1976;
-    x2115 = crate::mul_add::f32x8(-wide::f32x8::splat(0.05735f32), x1970, x2112);
-    x2118 = crate::mul_add::f32x8(wide::f32x8::splat(0.0113f32), x1967, x2098);
-    x2120 = crate::mul_add::f32x8(wide::f32x8::splat(0.164f32), x1970, -x2098);
-    x2121 = crate::mul_add::f32x8(wide::f32x8::splat(0.1147f32), x1976, x2098);
+    x2115 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.05735f32) * x1970,
+        -wide::f32x8::splat(0.05735f32),
+        x1970,
+        x2112,
+    );
+    x2118 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0113f32) * x1967,
+        wide::f32x8::splat(0.0113f32),
+        x1967,
+        x2098,
+    );
+    x2120 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.164f32) * x1970,
+        wide::f32x8::splat(0.164f32),
+        x1970,
+        -x2098,
+    );
+    x2121 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1147f32) * x1976,
+        wide::f32x8::splat(0.1147f32),
+        x1976,
+        x2098,
+    );
     x2123 = x2084 + x2118;
     x2124 = x2085 - x2104;
     x2125 = x2087 + x2109;
@@ -2096,27 +2964,63 @@ fn centroidal_map_part_1(
     x857 = from_part_0[200];
     x860 = from_part_0[201];
     x2139 = x326 * wide::f32x8::splat(0.0063559543f32);
-    x2142 = crate::mul_add::f32x8(-x325, wide::f32x8::splat(0.0036034775f32), x2139);
+    x2142 = crate::mul_add::f32x8(
+        -x325 * wide::f32x8::splat(0.0036034775f32),
+        -x325,
+        wide::f32x8::splat(0.0036034775f32),
+        x2139,
+    );
     x2143 = x325 * wide::f32x8::splat(0.0063559543f32);
-    x2147 = crate::mul_add::f32x8(x326, wide::f32x8::splat(0.0036034775f32), x2143);
+    x2147 = crate::mul_add::f32x8(
+        x326 * wide::f32x8::splat(0.0036034775f32),
+        x326,
+        wide::f32x8::splat(0.0036034775f32),
+        x2143,
+    );
     x2149 = wide::f32x8::splat(0.07824485f32) + x2147;
     x2151 = x326 * wide::f32x8::splat(0.00012582098f32);
     x2152 = x325 * wide::f32x8::splat(0.00008152147f32);
     x2153 = x2151 + x2152;
     x2154 = x326 * wide::f32x8::splat(0.00008152147f32);
-    x2156 = crate::mul_add::f32x8(x325, wide::f32x8::splat(0.0007291053f32), x2154);
-    x2159 = crate::mul_add::f32x8(-x325, wide::f32x8::splat(0.00012582098f32), x2154);
-    x2162 = crate::mul_add::f32x8(x326, wide::f32x8::splat(0.0007291053f32), -x2152);
+    x2156 = crate::mul_add::f32x8(
+        x325 * wide::f32x8::splat(0.0007291053f32),
+        x325,
+        wide::f32x8::splat(0.0007291053f32),
+        x2154,
+    );
+    x2159 = crate::mul_add::f32x8(
+        -x325 * wide::f32x8::splat(0.00012582098f32),
+        -x325,
+        wide::f32x8::splat(0.00012582098f32),
+        x2154,
+    );
+    x2162 = crate::mul_add::f32x8(
+        x326 * wide::f32x8::splat(0.0007291053f32),
+        x326,
+        wide::f32x8::splat(0.0007291053f32),
+        -x2152,
+    );
     x2163 = x326 * x2153;
-    x2165 = crate::mul_add::f32x8(x325, x2156, x2163);
+    x2165 = crate::mul_add::f32x8(x325 * x2156, x325, x2156, x2163);
     x2166 = x325 * x2153;
-    x2169 = crate::mul_add::f32x8(x326, x2156, -x2166);
+    x2169 = crate::mul_add::f32x8(x326 * x2156, x326, x2156, -x2166);
     x2170 = x325 * x2159;
-    x2173 = crate::mul_add::f32x8(x326, x2162, -x2170);
+    x2173 = crate::mul_add::f32x8(x326 * x2162, x326, x2162, -x2170);
     x2174 = wide::f32x8::splat(0.021791192f32) + x2165;
-    x2180 = crate::mul_add::f32x8(wide::f32x8::splat(0.557f32), x2147, x2174);
-    x2181 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x2142, x2169);
+    x2180 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.557f32) * x2147,
+        wide::f32x8::splat(0.557f32),
+        x2147,
+        x2174,
+    );
+    x2181 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x2142,
+        wide::f32x8::splat(0.2785f32),
+        x2142,
+        x2169,
+    );
     x2182 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.557f32) * x2147,
         wide::f32x8::splat(0.557f32),
         x2147,
         wide::f32x8::splat(0.022529054f32),
@@ -2128,32 +3032,57 @@ fn centroidal_map_part_1(
     x2188 = wide::f32x8::splat(0.008583877f32) + x2182;
     x2189 = wide::f32x8::splat(0.00022769027f32) + x2173;
     x2190 = x291 * x2183;
-    x2193 = crate::mul_add::f32x8(-x290, x2184, x2190);
+    x2193 = crate::mul_add::f32x8(-x290 * x2184, -x290, x2184, x2190);
     x2194 = x290 * x2183;
-    x2198 = crate::mul_add::f32x8(x291, x2184, x2194);
+    x2198 = crate::mul_add::f32x8(x291 * x2184, x291, x2184, x2194);
     x2200 = wide::f32x8::splat(0.16962537f32) + x2198;
     x2202 = x291 * x2186;
     x2203 = x290 * x2187;
     x2204 = x2202 + x2203;
     x2205 = x291 * wide::f32x8::splat(0.000002761923f32);
-    x2208 = crate::mul_add::f32x8(-x290, wide::f32x8::splat(0.000069053305f32), x2205);
+    x2208 = crate::mul_add::f32x8(
+        -x290 * wide::f32x8::splat(0.000069053305f32),
+        -x290,
+        wide::f32x8::splat(0.000069053305f32),
+        x2205,
+    );
     x2209 = x291 * x2187;
-    x2211 = crate::mul_add::f32x8(x290, x2189, x2209);
-    x2214 = crate::mul_add::f32x8(-x290, x2186, x2209);
+    x2211 = crate::mul_add::f32x8(x290 * x2189, x290, x2189, x2209);
+    x2214 = crate::mul_add::f32x8(-x290 * x2186, -x290, x2186, x2209);
     x2215 = x290 * wide::f32x8::splat(0.000002761923f32);
-    x2219 = crate::mul_add::f32x8(x291, wide::f32x8::splat(0.000069053305f32), x2215);
-    x2223 = crate::mul_add::f32x8(x291, x2189, -x2203);
+    x2219 = crate::mul_add::f32x8(
+        x291 * wide::f32x8::splat(0.000069053305f32),
+        x291,
+        wide::f32x8::splat(0.000069053305f32),
+        x2215,
+    );
+    x2223 = crate::mul_add::f32x8(x291 * x2189, x291, x2189, -x2203);
     x2224 = x291 * x2204;
-    x2226 = crate::mul_add::f32x8(x290, x2211, x2224);
+    x2226 = crate::mul_add::f32x8(x290 * x2211, x290, x2211, x2224);
     x2227 = x290 * x2204;
-    x2230 = crate::mul_add::f32x8(x291, x2211, -x2227);
+    x2230 = crate::mul_add::f32x8(x291 * x2211, x291, x2211, -x2227);
     x2231 = x290 * x2214;
-    x2234 = crate::mul_add::f32x8(x291, x2223, -x2231);
+    x2234 = crate::mul_add::f32x8(x291 * x2223, x291, x2223, -x2231);
     x2235 = wide::f32x8::splat(0.045289975f32) + x2226;
     x2236 = wide::f32x8::splat(0.045289975f32) + x2188;
-    x2242 = crate::mul_add::f32x8(wide::f32x8::splat(0.534f32), x2198, x2235);
-    x2243 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x2193, x2230);
-    x2244 = crate::mul_add::f32x8(wide::f32x8::splat(0.534f32), x2198, x2236);
+    x2242 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.534f32) * x2198,
+        wide::f32x8::splat(0.534f32),
+        x2198,
+        x2235,
+    );
+    x2243 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x2193,
+        wide::f32x8::splat(0.267f32),
+        x2193,
+        x2230,
+    );
+    x2244 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.534f32) * x2198,
+        wide::f32x8::splat(0.534f32),
+        x2198,
+        x2236,
+    );
     x2245 = wide::f32x8::splat(0.00013966543f32) + x2219;
     x2247 = wide::f32x8::splat(0.034874536f32) + x2193;
     x2249 = wide::f32x8::splat(0.25358474f32) + x2200;
@@ -2164,49 +3093,66 @@ fn centroidal_map_part_1(
     x2255 = wide::f32x8::splat(0.006843339f32) + x2245;
     x2257 = wide::f32x8::splat(0.0050577726f32) + x2234;
     x2258 = x252 * x2247;
-    x2261 = crate::mul_add::f32x8(-x256, x2249, x2258);
+    x2261 = crate::mul_add::f32x8(-x256 * x2249, -x256, x2249, x2258);
     x2262 = x258 * x2247;
-    x2265 = crate::mul_add::f32x8(-x252, x2249, x2262);
+    x2265 = crate::mul_add::f32x8(-x252 * x2249, -x252, x2249, x2262);
     x2267 = wide::f32x8::splat(0.2326124f32) + x2261;
     x2269 = x252 * x2251;
-    x2271 = crate::mul_add::f32x8(x256, x2253, x2269);
+    x2271 = crate::mul_add::f32x8(x256 * x2253, x256, x2253, x2269);
     x2272 = x252 * x2252;
-    x2275 = crate::mul_add::f32x8(-x256, x2255, x2272);
+    x2275 = crate::mul_add::f32x8(-x256 * x2255, -x256, x2255, x2272);
     x2276 = x252 * x2253;
-    x2278 = crate::mul_add::f32x8(x256, x2257, x2276);
-    x2280 = crate::mul_add::f32x8(x258, x2251, x2276);
+    x2278 = crate::mul_add::f32x8(x256 * x2257, x256, x2257, x2276);
+    x2280 = crate::mul_add::f32x8(x258 * x2251, x258, x2251, x2276);
     x2281 = x258 * x2252;
-    x2284 = crate::mul_add::f32x8(-x252, x2255, x2281);
+    x2284 = crate::mul_add::f32x8(-x252 * x2255, -x252, x2255, x2281);
     x2285 = x258 * x2253;
-    x2287 = crate::mul_add::f32x8(x252, x2257, x2285);
+    x2287 = crate::mul_add::f32x8(x252 * x2257, x252, x2257, x2285);
     x2288 = x252 * x2271;
-    x2290 = crate::mul_add::f32x8(x256, x2278, x2288);
+    x2290 = crate::mul_add::f32x8(x256 * x2278, x256, x2278, x2288);
     x2291 = x258 * x2271;
-    x2293 = crate::mul_add::f32x8(x252, x2278, x2291);
+    x2293 = crate::mul_add::f32x8(x252 * x2278, x252, x2278, x2291);
     x2294 = x258 * x2280;
-    x2296 = crate::mul_add::f32x8(x252, x2287, x2294);
+    x2296 = crate::mul_add::f32x8(x252 * x2287, x252, x2287, x2294);
     x2298 = wide::f32x8::splat(0.000011061887f32) + x2290;
     x2299 = x2275 - wide::f32x8::splat(0.0004274253f32);
     x2300 = wide::f32x8::splat(0.01651548f32) + x2254;
     x2301 = wide::f32x8::splat(0.016526543f32) + x2296;
     x2303 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x2261,
         wide::f32x8::splat(0.071f32),
         x2261,
         -wide::f32x8::splat(0.00013191832f32),
     );
     x2304 = wide::f32x8::splat(2f32) * x2303;
     x2308 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x2261,
         wide::f32x8::splat(0.0018375f32),
         x2261,
         -wide::f32x8::splat(0.0050972523f32),
     );
-    x2311 = crate::mul_add::f32x8(wide::f32x8::splat(0.142f32), x2261, -x2304);
+    x2311 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.142f32) * x2261,
+        wide::f32x8::splat(0.142f32),
+        x2261,
+        -x2304,
+    );
     x2312 = wide::f32x8::splat(0.00026383664f32) + x2304;
     x2315 = x2298 - x2311;
     x2316 = x2299 - x2308;
-    x2317 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x2265, x2293);
+    x2317 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x2265,
+        -wide::f32x8::splat(0.071f32),
+        x2265,
+        x2293,
+    );
     x2318 = x2300 + x2312;
-    x2319 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x2265, x2284);
+    x2319 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x2265,
+        -wide::f32x8::splat(0.0018375f32),
+        x2265,
+        x2284,
+    );
     x2320 = x2301 + x2304;
     x2321 = wide::f32x8::splat(0.08126197f32) + x2267;
     x2323 = wide::f32x8::splat(0.00022130931f32) + x2265;
@@ -2217,71 +3163,111 @@ fn centroidal_map_part_1(
     x2328 = x2319 - wide::f32x8::splat(0.0000028810045f32);
     x2329 = wide::f32x8::splat(0.0070682922f32) + x2320;
     x2330 = wide::f32x8::splat(0.90630794f32) * x2321;
-    x2333 = crate::mul_add::f32x8(-x167, wide::f32x8::splat(0.021146795f32), x2330);
-    x2335 = crate::mul_add::f32x8(x171, x2323, x2333);
+    x2333 = crate::mul_add::f32x8(
+        -x167 * wide::f32x8::splat(0.021146795f32),
+        -x167,
+        wide::f32x8::splat(0.021146795f32),
+        x2330,
+    );
+    x2335 = crate::mul_add::f32x8(x171 * x2323, x171, x2323, x2333);
     x2336 = x168 * wide::f32x8::splat(0.050037615f32);
-    x2340 = crate::mul_add::f32x8(x167, x2323, x2336);
+    x2340 = crate::mul_add::f32x8(x167 * x2323, x167, x2323, x2336);
     x2342 = wide::f32x8::splat(0.42261797f32) * x2321;
-    x2346 = crate::mul_add::f32x8(x167, wide::f32x8::splat(0.045349486f32), x2342);
-    x2349 = crate::mul_add::f32x8(x173, x2323, -x2346);
+    x2346 = crate::mul_add::f32x8(
+        x167 * wide::f32x8::splat(0.045349486f32),
+        x167,
+        wide::f32x8::splat(0.045349486f32),
+        x2342,
+    );
+    x2349 = crate::mul_add::f32x8(x173 * x2323, x173, x2323, -x2346);
     x2350 = x2335 - wide::f32x8::splat(0.28860402f32);
     x2351 = x2349 - wide::f32x8::splat(0.33632347f32);
     x2352 = wide::f32x8::splat(0.90630794f32) * x2324;
-    x2354 = crate::mul_add::f32x8(x170, x2325, x2352);
-    x2356 = crate::mul_add::f32x8(x171, x2326, x2354);
+    x2354 = crate::mul_add::f32x8(x170 * x2325, x170, x2325, x2352);
+    x2356 = crate::mul_add::f32x8(x171 * x2326, x171, x2326, x2354);
     x2357 = wide::f32x8::splat(0.90630794f32) * x2325;
-    x2359 = crate::mul_add::f32x8(x170, x2327, x2357);
-    x2361 = crate::mul_add::f32x8(x171, x2328, x2359);
+    x2359 = crate::mul_add::f32x8(x170 * x2327, x170, x2327, x2357);
+    x2361 = crate::mul_add::f32x8(x171 * x2328, x171, x2328, x2359);
     x2362 = wide::f32x8::splat(0.90630794f32) * x2326;
-    x2364 = crate::mul_add::f32x8(x170, x2328, x2362);
-    x2366 = crate::mul_add::f32x8(x171, x2329, x2364);
+    x2364 = crate::mul_add::f32x8(x170 * x2328, x170, x2328, x2362);
+    x2366 = crate::mul_add::f32x8(x171 * x2329, x171, x2329, x2364);
     x2367 = x168 * x2325;
-    x2370 = crate::mul_add::f32x8(-x167, x2326, x2367);
+    x2370 = crate::mul_add::f32x8(-x167 * x2326, -x167, x2326, x2367);
     x2371 = x168 * x2327;
-    x2374 = crate::mul_add::f32x8(-x167, x2328, x2371);
+    x2374 = crate::mul_add::f32x8(-x167 * x2328, -x167, x2328, x2371);
     x2375 = x168 * x2328;
-    x2378 = crate::mul_add::f32x8(-x167, x2329, x2375);
+    x2378 = crate::mul_add::f32x8(-x167 * x2329, -x167, x2329, x2375);
     x2379 = wide::f32x8::splat(0.42261797f32) * x2324;
-    x2382 = crate::mul_add::f32x8(x172, x2325, -x2379);
-    x2384 = crate::mul_add::f32x8(x173, x2326, x2382);
+    x2382 = crate::mul_add::f32x8(x172 * x2325, x172, x2325, -x2379);
+    x2384 = crate::mul_add::f32x8(x173 * x2326, x173, x2326, x2382);
     x2385 = wide::f32x8::splat(0.42261797f32) * x2325;
-    x2388 = crate::mul_add::f32x8(x172, x2327, -x2385);
-    x2390 = crate::mul_add::f32x8(x173, x2328, x2388);
+    x2388 = crate::mul_add::f32x8(x172 * x2327, x172, x2327, -x2385);
+    x2390 = crate::mul_add::f32x8(x173 * x2328, x173, x2328, x2388);
     x2391 = wide::f32x8::splat(0.42261797f32) * x2326;
-    x2394 = crate::mul_add::f32x8(x172, x2328, -x2391);
-    x2396 = crate::mul_add::f32x8(x173, x2329, x2394);
+    x2394 = crate::mul_add::f32x8(x172 * x2328, x172, x2328, -x2391);
+    x2396 = crate::mul_add::f32x8(x173 * x2329, x173, x2329, x2394);
     x2397 = wide::f32x8::splat(0.90630794f32) * x2356;
-    x2399 = crate::mul_add::f32x8(x170, x2361, x2397);
-    x2401 = crate::mul_add::f32x8(x171, x2366, x2399);
+    x2399 = crate::mul_add::f32x8(x170 * x2361, x170, x2361, x2397);
+    x2401 = crate::mul_add::f32x8(x171 * x2366, x171, x2366, x2399);
     x2402 = x168 * x2361;
-    x2405 = crate::mul_add::f32x8(-x167, x2366, x2402);
+    x2405 = crate::mul_add::f32x8(-x167 * x2366, -x167, x2366, x2402);
     x2406 = wide::f32x8::splat(0.42261797f32) * x2356;
-    x2409 = crate::mul_add::f32x8(x172, x2361, -x2406);
-    x2411 = crate::mul_add::f32x8(x173, x2366, x2409);
+    x2409 = crate::mul_add::f32x8(x172 * x2361, x172, x2361, -x2406);
+    x2411 = crate::mul_add::f32x8(x173 * x2366, x173, x2366, x2409);
     x2412 = x168 * x2374;
-    x2415 = crate::mul_add::f32x8(-x167, x2378, x2412);
+    x2415 = crate::mul_add::f32x8(-x167 * x2378, -x167, x2378, x2412);
     x2416 = wide::f32x8::splat(0.42261797f32) * x2370;
-    x2419 = crate::mul_add::f32x8(x172, x2374, -x2416);
-    x2421 = crate::mul_add::f32x8(x173, x2378, x2419);
+    x2419 = crate::mul_add::f32x8(x172 * x2374, x172, x2374, -x2416);
+    x2421 = crate::mul_add::f32x8(x173 * x2378, x173, x2378, x2419);
     x2422 = wide::f32x8::splat(0.42261797f32) * x2384;
-    x2425 = crate::mul_add::f32x8(x172, x2390, -x2422);
-    x2427 = crate::mul_add::f32x8(x173, x2396, x2425);
+    x2425 = crate::mul_add::f32x8(x172 * x2390, x172, x2390, -x2422);
+    x2427 = crate::mul_add::f32x8(x173 * x2396, x173, x2396, x2425);
     x2428 = wide::f32x8::splat(0.025220897f32) + x2401;
     x2429 = x2411 - wide::f32x8::splat(0.021642415f32);
     x2430 = wide::f32x8::splat(0.04379257f32) + x2415;
     x2431 = wide::f32x8::splat(0.01857167f32) + x2427;
     x2432 = wide::f32x8::splat(0.06435f32) * x2335;
-    x2436 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x2349, x2432);
+    x2436 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x2349,
+        wide::f32x8::splat(0.07499f32),
+        x2349,
+        x2432,
+    );
     x2438 = wide::f32x8::splat(2f32) * x2436;
     x2443 = wide::f32x8::splat(0.06435f32) * x2349;
-    x2447 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x2335, x2443);
-    x2452 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1287f32), x2335, x2438);
-    x2453 = crate::mul_add::f32x8(-wide::f32x8::splat(0.14998f32), x2349, x2438);
+    x2447 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x2335,
+        wide::f32x8::splat(0.07499f32),
+        x2335,
+        x2443,
+    );
+    x2452 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1287f32) * x2335,
+        -wide::f32x8::splat(0.1287f32),
+        x2335,
+        x2438,
+    );
+    x2453 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.14998f32) * x2349,
+        -wide::f32x8::splat(0.14998f32),
+        x2349,
+        x2438,
+    );
     x2454 = x2428 - x2452;
-    x2455 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x2340, x2405);
+    x2455 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x2340,
+        -wide::f32x8::splat(0.06435f32),
+        x2340,
+        x2405,
+    );
     x2456 = x2429 + x2447;
     x2457 = x2430 - x2438;
-    x2458 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07499f32), x2340, x2421);
+    x2458 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07499f32) * x2340,
+        -wide::f32x8::splat(0.07499f32),
+        x2340,
+        x2421,
+    );
     x2459 = x2431 - x2453;
     x2460 = x2350 - wide::f32x8::splat(0.05483234f32);
     x2461 = wide::f32x8::splat(0.00003044268f32) - x2340;
@@ -2293,56 +3279,116 @@ fn centroidal_map_part_1(
     x2467 = wide::f32x8::splat(0.0000019206286f32) + x2458;
     x2468 = wide::f32x8::splat(0.0044345427f32) + x2459;
     x2469 = x67 * x2460;
-    x2472 = crate::mul_add::f32x8(-x68, x2461, x2469);
-    x2475 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2462, x2472);
+    x2472 = crate::mul_add::f32x8(-x68 * x2461, -x68, x2461, x2469);
+    x2475 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2462,
+        -wide::f32x8::splat(0.17364825f32),
+        x2462,
+        x2472,
+    );
     x2476 = x64 * x2460;
-    x2478 = crate::mul_add::f32x8(x65, x2461, x2476);
+    x2478 = crate::mul_add::f32x8(x65 * x2461, x65, x2461, x2476);
     x2479 = x70 * x2460;
-    x2482 = crate::mul_add::f32x8(-x71, x2461, x2479);
-    x2484 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2462, x2482);
+    x2482 = crate::mul_add::f32x8(-x71 * x2461, -x71, x2461, x2479);
+    x2484 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2462,
+        wide::f32x8::splat(0.9848077f32),
+        x2462,
+        x2482,
+    );
     x2486 = x2475 - wide::f32x8::splat(0.030117556f32);
     x2487 = x2478 - wide::f32x8::splat(0.43710437f32);
     x2488 = x2484 - wide::f32x8::splat(0.30570653f32);
     x2489 = x67 * x2463;
-    x2492 = crate::mul_add::f32x8(-x68, x2464, x2489);
-    x2495 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2465, x2492);
+    x2492 = crate::mul_add::f32x8(-x68 * x2464, -x68, x2464, x2489);
+    x2495 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2465,
+        -wide::f32x8::splat(0.17364825f32),
+        x2465,
+        x2492,
+    );
     x2496 = x67 * x2464;
-    x2499 = crate::mul_add::f32x8(-x68, x2466, x2496);
-    x2502 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2467, x2499);
+    x2499 = crate::mul_add::f32x8(-x68 * x2466, -x68, x2466, x2496);
+    x2502 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2467,
+        -wide::f32x8::splat(0.17364825f32),
+        x2467,
+        x2499,
+    );
     x2503 = x67 * x2465;
-    x2506 = crate::mul_add::f32x8(-x68, x2467, x2503);
-    x2509 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2468, x2506);
+    x2506 = crate::mul_add::f32x8(-x68 * x2467, -x68, x2467, x2503);
+    x2509 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2468,
+        -wide::f32x8::splat(0.17364825f32),
+        x2468,
+        x2506,
+    );
     x2510 = x64 * x2463;
-    x2512 = crate::mul_add::f32x8(x65, x2464, x2510);
+    x2512 = crate::mul_add::f32x8(x65 * x2464, x65, x2464, x2510);
     x2513 = x64 * x2464;
-    x2515 = crate::mul_add::f32x8(x65, x2466, x2513);
+    x2515 = crate::mul_add::f32x8(x65 * x2466, x65, x2466, x2513);
     x2516 = x64 * x2465;
-    x2518 = crate::mul_add::f32x8(x65, x2467, x2516);
+    x2518 = crate::mul_add::f32x8(x65 * x2467, x65, x2467, x2516);
     x2519 = x70 * x2463;
-    x2522 = crate::mul_add::f32x8(-x71, x2464, x2519);
-    x2524 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2465, x2522);
+    x2522 = crate::mul_add::f32x8(-x71 * x2464, -x71, x2464, x2519);
+    x2524 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2465,
+        wide::f32x8::splat(0.9848077f32),
+        x2465,
+        x2522,
+    );
     x2525 = x70 * x2464;
-    x2528 = crate::mul_add::f32x8(-x71, x2466, x2525);
-    x2530 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2467, x2528);
+    x2528 = crate::mul_add::f32x8(-x71 * x2466, -x71, x2466, x2525);
+    x2530 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2467,
+        wide::f32x8::splat(0.9848077f32),
+        x2467,
+        x2528,
+    );
     x2531 = x70 * x2465;
-    x2534 = crate::mul_add::f32x8(-x71, x2467, x2531);
-    x2536 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2468, x2534);
+    x2534 = crate::mul_add::f32x8(-x71 * x2467, -x71, x2467, x2531);
+    x2536 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2468,
+        wide::f32x8::splat(0.9848077f32),
+        x2468,
+        x2534,
+    );
     x2537 = x67 * x2495;
-    x2540 = crate::mul_add::f32x8(-x68, x2502, x2537);
-    x2543 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2509, x2540);
+    x2540 = crate::mul_add::f32x8(-x68 * x2502, -x68, x2502, x2537);
+    x2543 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2509,
+        -wide::f32x8::splat(0.17364825f32),
+        x2509,
+        x2540,
+    );
     x2544 = x64 * x2495;
-    x2546 = crate::mul_add::f32x8(x65, x2502, x2544);
+    x2546 = crate::mul_add::f32x8(x65 * x2502, x65, x2502, x2544);
     x2547 = x70 * x2495;
-    x2550 = crate::mul_add::f32x8(-x71, x2502, x2547);
-    x2552 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2509, x2550);
+    x2550 = crate::mul_add::f32x8(-x71 * x2502, -x71, x2502, x2547);
+    x2552 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2509,
+        wide::f32x8::splat(0.9848077f32),
+        x2509,
+        x2550,
+    );
     x2553 = x64 * x2512;
-    x2555 = crate::mul_add::f32x8(x65, x2515, x2553);
+    x2555 = crate::mul_add::f32x8(x65 * x2515, x65, x2515, x2553);
     x2556 = x70 * x2512;
-    x2559 = crate::mul_add::f32x8(-x71, x2515, x2556);
-    x2561 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2518, x2559);
+    x2559 = crate::mul_add::f32x8(-x71 * x2515, -x71, x2515, x2556);
+    x2561 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2518,
+        wide::f32x8::splat(0.9848077f32),
+        x2518,
+        x2559,
+    );
     x2562 = x70 * x2524;
-    x2565 = crate::mul_add::f32x8(-x71, x2530, x2562);
-    x2567 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2536, x2565);
+    x2565 = crate::mul_add::f32x8(-x71 * x2530, -x71, x2530, x2562);
+    x2567 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2536,
+        wide::f32x8::splat(0.9848077f32),
+        x2536,
+        x2565,
+    );
     x2570 = wide::f32x8::splat(0.053374827f32) + x2543;
     x2571 = x2546 - wide::f32x8::splat(0.0024696398f32);
     x2572 = x2552 - wide::f32x8::splat(0.0017272419f32);
@@ -2350,18 +3396,58 @@ fn centroidal_map_part_1(
     x2574 = x2561 - wide::f32x8::splat(0.025067935f32);
     x2575 = wide::f32x8::splat(0.03601272f32) + x2567;
     x2576 = wide::f32x8::splat(0.00565f32) * x2475;
-    x2580 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x2478, x2576);
-    x2584 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x2484, x2580);
+    x2580 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x2478,
+        wide::f32x8::splat(0.082f32),
+        x2478,
+        x2576,
+    );
+    x2584 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x2484,
+        wide::f32x8::splat(0.05735f32),
+        x2484,
+        x2580,
+    );
     x2586 = wide::f32x8::splat(2f32) * x2584;
     x2590 = wide::f32x8::splat(0.00565f32) * x2478;
-    x2594 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x2475, x2590);
+    x2594 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x2475,
+        wide::f32x8::splat(0.082f32),
+        x2475,
+        x2590,
+    );
     x2596 = wide::f32x8::splat(0.00565f32) * x2484;
-    x2600 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x2475, x2596);
+    x2600 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x2475,
+        wide::f32x8::splat(0.05735f32),
+        x2475,
+        x2596,
+    );
     x2604 = wide::f32x8::splat(0.082f32) * x2484;
-    x2608 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x2478, x2604);
-    x2612 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0113f32), x2475, x2586);
-    x2613 = crate::mul_add::f32x8(-wide::f32x8::splat(0.164f32), x2478, x2586);
-    x2614 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1147f32), x2484, x2586);
+    x2608 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x2478,
+        wide::f32x8::splat(0.05735f32),
+        x2478,
+        x2604,
+    );
+    x2612 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0113f32) * x2475,
+        -wide::f32x8::splat(0.0113f32),
+        x2475,
+        x2586,
+    );
+    x2613 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.164f32) * x2478,
+        -wide::f32x8::splat(0.164f32),
+        x2478,
+        x2586,
+    );
+    x2614 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1147f32) * x2484,
+        -wide::f32x8::splat(0.1147f32),
+        x2484,
+        x2586,
+    );
     x2615 = x2570 - x2612;
     x2616 = x2571 + x2594;
     x2617 = x2572 + x2600;
@@ -2378,17 +3464,32 @@ fn centroidal_map_part_1(
     x2629 = x2137 + x2619;
     x2630 = x2138 + x2620;
     x2631 = x38 * x2622;
-    x2633 = crate::mul_add::f32x8(x40, x2623, x2631);
-    x2635 = crate::mul_add::f32x8(x42, x2624, x2633);
+    x2633 = crate::mul_add::f32x8(x40 * x2623, x40, x2623, x2631);
+    x2635 = crate::mul_add::f32x8(x42 * x2624, x42, x2624, x2633);
     x2636 = x44 * x2622;
-    x2638 = crate::mul_add::f32x8(x47, x2623, x2636);
-    x2640 = crate::mul_add::f32x8(x49, x2624, x2638);
+    x2638 = crate::mul_add::f32x8(x47 * x2623, x47, x2623, x2636);
+    x2640 = crate::mul_add::f32x8(x49 * x2624, x49, x2624, x2638);
     x2641 = x51 * x2622;
-    x2643 = crate::mul_add::f32x8(x53, x2623, x2641);
-    x2645 = crate::mul_add::f32x8(x56, x2624, x2643);
-    x2650 = crate::mul_add::f32x8(x2635, wide::f32x8::splat(0.04017912f32), q[0]);
-    x2651 = crate::mul_add::f32x8(x2640, wide::f32x8::splat(0.04017912f32), q[1]);
-    x2652 = crate::mul_add::f32x8(x2645, wide::f32x8::splat(0.04017912f32), q[2]);
+    x2643 = crate::mul_add::f32x8(x53 * x2623, x53, x2623, x2641);
+    x2645 = crate::mul_add::f32x8(x56 * x2624, x56, x2624, x2643);
+    x2650 = crate::mul_add::f32x8(
+        x2635 * wide::f32x8::splat(0.04017912f32),
+        x2635,
+        wide::f32x8::splat(0.04017912f32),
+        q[0],
+    );
+    x2651 = crate::mul_add::f32x8(
+        x2640 * wide::f32x8::splat(0.04017912f32),
+        x2640,
+        wide::f32x8::splat(0.04017912f32),
+        q[1],
+    );
+    x2652 = crate::mul_add::f32x8(
+        x2645 * wide::f32x8::splat(0.04017912f32),
+        x2645,
+        wide::f32x8::splat(0.04017912f32),
+        q[2],
+    );
     x2653 = q[0] - x2650;
     x2654 = q[1] - x2651;
     x2655 = q[2] - x2652;
@@ -2399,17 +3500,17 @@ fn centroidal_map_part_1(
     x2660 = x50 * wide::f32x8::splat(49.7771f32);
     out[2][0] = x2660;
     x2661 = x40 * x2624;
-    x2664 = crate::mul_add::f32x8(-x42, x2623, x2661);
+    x2664 = crate::mul_add::f32x8(-x42 * x2623, -x42, x2623, x2661);
     x2665 = x47 * x2624;
-    x2668 = crate::mul_add::f32x8(-x49, x2623, x2665);
+    x2668 = crate::mul_add::f32x8(-x49 * x2623, -x49, x2623, x2665);
     x2669 = x53 * x2624;
-    x2672 = crate::mul_add::f32x8(-x56, x2623, x2669);
+    x2672 = crate::mul_add::f32x8(-x56 * x2623, -x56, x2623, x2669);
     x2673 = x2654 * x2660;
-    x2675 = crate::mul_add::f32x8(-x2655, x2659, x2673);
+    x2675 = crate::mul_add::f32x8(-x2655 * x2659, -x2655, x2659, x2673);
     x2676 = x2655 * x2657;
-    x2678 = crate::mul_add::f32x8(-x2653, x2660, x2676);
+    x2678 = crate::mul_add::f32x8(-x2653 * x2660, -x2653, x2660, x2676);
     x2679 = x2653 * x2659;
-    x2681 = crate::mul_add::f32x8(-x2654, x2657, x2679);
+    x2681 = crate::mul_add::f32x8(-x2654 * x2657, -x2654, x2657, x2679);
     x2682 = x2664 + x2675;
     out[3][0] = x2682;
     x2683 = x2668 + x2678;
@@ -2423,17 +3524,17 @@ fn centroidal_map_part_1(
     x2688 = x52 * wide::f32x8::splat(49.7771f32);
     out[2][1] = x2688;
     x2689 = x38 * x2624;
-    x2692 = crate::mul_add::f32x8(x42, x2622, -x2689);
+    x2692 = crate::mul_add::f32x8(x42 * x2622, x42, x2622, -x2689);
     x2693 = x44 * x2624;
-    x2696 = crate::mul_add::f32x8(x49, x2622, -x2693);
+    x2696 = crate::mul_add::f32x8(x49 * x2622, x49, x2622, -x2693);
     x2697 = x51 * x2624;
-    x2700 = crate::mul_add::f32x8(x56, x2622, -x2697);
+    x2700 = crate::mul_add::f32x8(x56 * x2622, x56, x2622, -x2697);
     x2701 = x2654 * x2688;
-    x2703 = crate::mul_add::f32x8(-x2655, x2687, x2701);
+    x2703 = crate::mul_add::f32x8(-x2655 * x2687, -x2655, x2687, x2701);
     x2704 = x2655 * x2686;
-    x2706 = crate::mul_add::f32x8(-x2653, x2688, x2704);
+    x2706 = crate::mul_add::f32x8(-x2653 * x2688, -x2653, x2688, x2704);
     x2707 = x2653 * x2687;
-    x2709 = crate::mul_add::f32x8(-x2654, x2686, x2707);
+    x2709 = crate::mul_add::f32x8(-x2654 * x2686, -x2654, x2686, x2707);
     x2710 = x2692 + x2703;
     out[3][1] = x2710;
     x2711 = x2696 + x2706;
@@ -2447,98 +3548,98 @@ fn centroidal_map_part_1(
     x2716 = x56 * wide::f32x8::splat(24.88855f32);
     out[2][2] = x2716;
     x2717 = x38 * x2623;
-    x2720 = crate::mul_add::f32x8(-x40, x2622, x2717);
+    x2720 = crate::mul_add::f32x8(-x40 * x2622, -x40, x2622, x2717);
     x2721 = x44 * x2623;
-    x2724 = crate::mul_add::f32x8(-x47, x2622, x2721);
+    x2724 = crate::mul_add::f32x8(-x47 * x2622, -x47, x2622, x2721);
     x2725 = x51 * x2623;
-    x2728 = crate::mul_add::f32x8(-x53, x2622, x2725);
+    x2728 = crate::mul_add::f32x8(-x53 * x2622, -x53, x2622, x2725);
     x2729 = x2654 * x2716;
-    x2731 = crate::mul_add::f32x8(-x2655, x2715, x2729);
+    x2731 = crate::mul_add::f32x8(-x2655 * x2715, -x2655, x2715, x2729);
     x2732 = x2655 * x2714;
-    x2734 = crate::mul_add::f32x8(-x2653, x2716, x2732);
+    x2734 = crate::mul_add::f32x8(-x2653 * x2716, -x2653, x2716, x2732);
     x2735 = x2653 * x2715;
-    x2737 = crate::mul_add::f32x8(-x2654, x2714, x2735);
+    x2737 = crate::mul_add::f32x8(-x2654 * x2714, -x2654, x2714, x2735);
     x2738 = x2720 + x2731;
     out[3][2] = x2738;
     x2739 = x2724 + x2734;
     out[4][2] = x2739;
     x2740 = x2728 + x2737;
     out[5][2] = x2740;
-    x2742 = crate::mul_add::f32x8(x42, x2623, -x2661);
+    x2742 = crate::mul_add::f32x8(x42 * x2623, x42, x2623, -x2661);
     out[0][3] = x2742;
-    x2744 = crate::mul_add::f32x8(x49, x2623, -x2665);
+    x2744 = crate::mul_add::f32x8(x49 * x2623, x49, x2623, -x2665);
     out[1][3] = x2744;
-    x2746 = crate::mul_add::f32x8(x56, x2623, -x2669);
+    x2746 = crate::mul_add::f32x8(x56 * x2623, x56, x2623, -x2669);
     out[2][3] = x2746;
     x2747 = x38 * x2625;
-    x2749 = crate::mul_add::f32x8(x40, x2626, x2747);
-    x2751 = crate::mul_add::f32x8(x42, x2627, x2749);
+    x2749 = crate::mul_add::f32x8(x40 * x2626, x40, x2626, x2747);
+    x2751 = crate::mul_add::f32x8(x42 * x2627, x42, x2627, x2749);
     x2752 = x44 * x2625;
-    x2754 = crate::mul_add::f32x8(x47, x2626, x2752);
-    x2756 = crate::mul_add::f32x8(x49, x2627, x2754);
+    x2754 = crate::mul_add::f32x8(x47 * x2626, x47, x2626, x2752);
+    x2756 = crate::mul_add::f32x8(x49 * x2627, x49, x2627, x2754);
     x2757 = x51 * x2625;
-    x2759 = crate::mul_add::f32x8(x53, x2626, x2757);
-    x2761 = crate::mul_add::f32x8(x56, x2627, x2759);
+    x2759 = crate::mul_add::f32x8(x53 * x2626, x53, x2626, x2757);
+    x2761 = crate::mul_add::f32x8(x56 * x2627, x56, x2627, x2759);
     x2762 = x2654 * x2746;
-    x2764 = crate::mul_add::f32x8(-x2655, x2744, x2762);
+    x2764 = crate::mul_add::f32x8(-x2655 * x2744, -x2655, x2744, x2762);
     x2765 = x2655 * x2742;
-    x2767 = crate::mul_add::f32x8(-x2653, x2746, x2765);
+    x2767 = crate::mul_add::f32x8(-x2653 * x2746, -x2653, x2746, x2765);
     x2768 = x2653 * x2744;
-    x2770 = crate::mul_add::f32x8(-x2654, x2742, x2768);
+    x2770 = crate::mul_add::f32x8(-x2654 * x2742, -x2654, x2742, x2768);
     x2771 = x2751 + x2764;
     out[3][3] = x2771;
     x2772 = x2756 + x2767;
     out[4][3] = x2772;
     x2773 = x2761 + x2770;
     out[5][3] = x2773;
-    x2775 = crate::mul_add::f32x8(-x42, x2622, x2689);
+    x2775 = crate::mul_add::f32x8(-x42 * x2622, -x42, x2622, x2689);
     out[0][4] = x2775;
-    x2777 = crate::mul_add::f32x8(-x49, x2622, x2693);
+    x2777 = crate::mul_add::f32x8(-x49 * x2622, -x49, x2622, x2693);
     out[1][4] = x2777;
-    x2779 = crate::mul_add::f32x8(-x56, x2622, x2697);
+    x2779 = crate::mul_add::f32x8(-x56 * x2622, -x56, x2622, x2697);
     out[2][4] = x2779;
     x2780 = x38 * x2626;
-    x2782 = crate::mul_add::f32x8(x40, x2628, x2780);
-    x2784 = crate::mul_add::f32x8(x42, x2629, x2782);
+    x2782 = crate::mul_add::f32x8(x40 * x2628, x40, x2628, x2780);
+    x2784 = crate::mul_add::f32x8(x42 * x2629, x42, x2629, x2782);
     x2785 = x44 * x2626;
-    x2787 = crate::mul_add::f32x8(x47, x2628, x2785);
-    x2789 = crate::mul_add::f32x8(x49, x2629, x2787);
+    x2787 = crate::mul_add::f32x8(x47 * x2628, x47, x2628, x2785);
+    x2789 = crate::mul_add::f32x8(x49 * x2629, x49, x2629, x2787);
     x2790 = x51 * x2626;
-    x2792 = crate::mul_add::f32x8(x53, x2628, x2790);
-    x2794 = crate::mul_add::f32x8(x56, x2629, x2792);
+    x2792 = crate::mul_add::f32x8(x53 * x2628, x53, x2628, x2790);
+    x2794 = crate::mul_add::f32x8(x56 * x2629, x56, x2629, x2792);
     x2795 = x2654 * x2779;
-    x2797 = crate::mul_add::f32x8(-x2655, x2777, x2795);
+    x2797 = crate::mul_add::f32x8(-x2655 * x2777, -x2655, x2777, x2795);
     x2798 = x2655 * x2775;
-    x2800 = crate::mul_add::f32x8(-x2653, x2779, x2798);
+    x2800 = crate::mul_add::f32x8(-x2653 * x2779, -x2653, x2779, x2798);
     x2801 = x2653 * x2777;
-    x2803 = crate::mul_add::f32x8(-x2654, x2775, x2801);
+    x2803 = crate::mul_add::f32x8(-x2654 * x2775, -x2654, x2775, x2801);
     x2804 = x2784 + x2797;
     out[3][4] = x2804;
     x2805 = x2789 + x2800;
     out[4][4] = x2805;
     x2806 = x2794 + x2803;
     out[5][4] = x2806;
-    x2808 = crate::mul_add::f32x8(x40, x2622, -x2717);
+    x2808 = crate::mul_add::f32x8(x40 * x2622, x40, x2622, -x2717);
     out[0][5] = x2808;
-    x2810 = crate::mul_add::f32x8(x47, x2622, -x2721);
+    x2810 = crate::mul_add::f32x8(x47 * x2622, x47, x2622, -x2721);
     out[1][5] = x2810;
-    x2812 = crate::mul_add::f32x8(x53, x2622, -x2725);
+    x2812 = crate::mul_add::f32x8(x53 * x2622, x53, x2622, -x2725);
     out[2][5] = x2812;
     x2813 = x38 * x2627;
-    x2815 = crate::mul_add::f32x8(x40, x2629, x2813);
-    x2817 = crate::mul_add::f32x8(x42, x2630, x2815);
+    x2815 = crate::mul_add::f32x8(x40 * x2629, x40, x2629, x2813);
+    x2817 = crate::mul_add::f32x8(x42 * x2630, x42, x2630, x2815);
     x2818 = x44 * x2627;
-    x2820 = crate::mul_add::f32x8(x47, x2629, x2818);
-    x2822 = crate::mul_add::f32x8(x49, x2630, x2820);
+    x2820 = crate::mul_add::f32x8(x47 * x2629, x47, x2629, x2818);
+    x2822 = crate::mul_add::f32x8(x49 * x2630, x49, x2630, x2820);
     x2823 = x51 * x2627;
-    x2825 = crate::mul_add::f32x8(x53, x2629, x2823);
-    x2827 = crate::mul_add::f32x8(x56, x2630, x2825);
+    x2825 = crate::mul_add::f32x8(x53 * x2629, x53, x2629, x2823);
+    x2827 = crate::mul_add::f32x8(x56 * x2630, x56, x2630, x2825);
     x2828 = x2654 * x2812;
-    x2830 = crate::mul_add::f32x8(-x2655, x2810, x2828);
+    x2830 = crate::mul_add::f32x8(-x2655 * x2810, -x2655, x2810, x2828);
     x2831 = x2655 * x2808;
-    x2833 = crate::mul_add::f32x8(-x2653, x2812, x2831);
+    x2833 = crate::mul_add::f32x8(-x2653 * x2812, -x2653, x2812, x2831);
     x2834 = x2653 * x2810;
-    x2836 = crate::mul_add::f32x8(-x2654, x2808, x2834);
+    x2836 = crate::mul_add::f32x8(-x2654 * x2808, -x2654, x2808, x2834);
     x2837 = x2817 + x2830;
     out[3][5] = x2837;
     x2838 = x2822 + x2833;
@@ -2550,29 +3651,29 @@ fn centroidal_map_part_1(
     x2842 = x161 - x2652;
     x2844 = x2340 - wide::f32x8::splat(0.00003044268f32);
     x2845 = x77 * x2844;
-    x2847 = crate::mul_add::f32x8(x84, x2460, x2845);
+    x2847 = crate::mul_add::f32x8(x84 * x2460, x84, x2460, x2845);
     out[0][6] = x2847;
     x2848 = x94 * x2844;
-    x2850 = crate::mul_add::f32x8(x101, x2460, x2848);
+    x2850 = crate::mul_add::f32x8(x101 * x2460, x101, x2460, x2848);
     out[1][6] = x2850;
     x2851 = x111 * x2844;
-    x2853 = crate::mul_add::f32x8(x118, x2460, x2851);
+    x2853 = crate::mul_add::f32x8(x118 * x2460, x118, x2460, x2851);
     out[2][6] = x2853;
     x2854 = x77 * x2465;
-    x2856 = crate::mul_add::f32x8(x84, x2467, x2854);
-    x2858 = crate::mul_add::f32x8(x89, x2468, x2856);
+    x2856 = crate::mul_add::f32x8(x84 * x2467, x84, x2467, x2854);
+    x2858 = crate::mul_add::f32x8(x89 * x2468, x89, x2468, x2856);
     x2859 = x94 * x2465;
-    x2861 = crate::mul_add::f32x8(x101, x2467, x2859);
-    x2863 = crate::mul_add::f32x8(x106, x2468, x2861);
+    x2861 = crate::mul_add::f32x8(x101 * x2467, x101, x2467, x2859);
+    x2863 = crate::mul_add::f32x8(x106 * x2468, x106, x2468, x2861);
     x2864 = x111 * x2465;
-    x2866 = crate::mul_add::f32x8(x118, x2467, x2864);
-    x2868 = crate::mul_add::f32x8(x122, x2468, x2866);
+    x2866 = crate::mul_add::f32x8(x118 * x2467, x118, x2467, x2864);
+    x2868 = crate::mul_add::f32x8(x122 * x2468, x122, x2468, x2866);
     x2869 = x2841 * x2853;
-    x2871 = crate::mul_add::f32x8(-x2842, x2850, x2869);
+    x2871 = crate::mul_add::f32x8(-x2842 * x2850, -x2842, x2850, x2869);
     x2872 = x2842 * x2847;
-    x2874 = crate::mul_add::f32x8(-x2840, x2853, x2872);
+    x2874 = crate::mul_add::f32x8(-x2840 * x2853, -x2840, x2853, x2872);
     x2875 = x2840 * x2850;
-    x2877 = crate::mul_add::f32x8(-x2841, x2847, x2875);
+    x2877 = crate::mul_add::f32x8(-x2841 * x2847, -x2841, x2847, x2875);
     x2878 = x2858 + x2871;
     out[3][6] = x2878;
     x2879 = x2863 + x2874;
@@ -2583,32 +3684,47 @@ fn centroidal_map_part_1(
     x2882 = x240 - x2651;
     x2883 = x241 - x2652;
     x2885 = x182 * x2323;
-    x2889 = crate::mul_add::f32x8(x188, wide::f32x8::splat(0.050037615f32), x2885);
+    x2889 = crate::mul_add::f32x8(
+        x188 * wide::f32x8::splat(0.050037615f32),
+        x188,
+        wide::f32x8::splat(0.050037615f32),
+        x2885,
+    );
     x2890 = -x2889;
     out[0][7] = x2890;
     x2891 = x197 * x2323;
-    x2895 = crate::mul_add::f32x8(x203, wide::f32x8::splat(0.050037615f32), x2891);
+    x2895 = crate::mul_add::f32x8(
+        x203 * wide::f32x8::splat(0.050037615f32),
+        x203,
+        wide::f32x8::splat(0.050037615f32),
+        x2891,
+    );
     x2896 = -x2895;
     out[1][7] = x2896;
     x2897 = x212 * x2323;
-    x2901 = crate::mul_add::f32x8(x218, wide::f32x8::splat(0.050037615f32), x2897);
+    x2901 = crate::mul_add::f32x8(
+        x218 * wide::f32x8::splat(0.050037615f32),
+        x218,
+        wide::f32x8::splat(0.050037615f32),
+        x2897,
+    );
     x2902 = -x2901;
     out[2][7] = x2902;
     x2903 = x177 * x2324;
-    x2905 = crate::mul_add::f32x8(x182, x2325, x2903);
-    x2907 = crate::mul_add::f32x8(x188, x2326, x2905);
+    x2905 = crate::mul_add::f32x8(x182 * x2325, x182, x2325, x2903);
+    x2907 = crate::mul_add::f32x8(x188 * x2326, x188, x2326, x2905);
     x2908 = x192 * x2324;
-    x2910 = crate::mul_add::f32x8(x197, x2325, x2908);
-    x2912 = crate::mul_add::f32x8(x203, x2326, x2910);
+    x2910 = crate::mul_add::f32x8(x197 * x2325, x197, x2325, x2908);
+    x2912 = crate::mul_add::f32x8(x203 * x2326, x203, x2326, x2910);
     x2913 = x207 * x2324;
-    x2915 = crate::mul_add::f32x8(x212, x2325, x2913);
-    x2917 = crate::mul_add::f32x8(x218, x2326, x2915);
+    x2915 = crate::mul_add::f32x8(x212 * x2325, x212, x2325, x2913);
+    x2917 = crate::mul_add::f32x8(x218 * x2326, x218, x2326, x2915);
     x2918 = x2882 * x2901;
-    x2922 = crate::mul_add::f32x8(x2883, x2895, -x2918);
+    x2922 = crate::mul_add::f32x8(x2883 * x2895, x2883, x2895, -x2918);
     x2923 = x2883 * x2889;
-    x2927 = crate::mul_add::f32x8(x2881, x2901, -x2923);
+    x2927 = crate::mul_add::f32x8(x2881 * x2901, x2881, x2901, -x2923);
     x2928 = x2881 * x2895;
-    x2932 = crate::mul_add::f32x8(x2882, x2889, -x2928);
+    x2932 = crate::mul_add::f32x8(x2882 * x2889, x2882, x2889, -x2928);
     x2933 = x2907 + x2922;
     out[3][7] = x2933;
     x2934 = x2912 + x2927;
@@ -2619,32 +3735,32 @@ fn centroidal_map_part_1(
     x2937 = x287 - x2651;
     x2938 = x288 - x2652;
     x2940 = x261 * x2249;
-    x2944 = crate::mul_add::f32x8(x264, x2247, x2940);
+    x2944 = crate::mul_add::f32x8(x264 * x2247, x264, x2247, x2940);
     x2945 = -x2944;
     out[0][8] = x2945;
     x2946 = x267 * x2249;
-    x2950 = crate::mul_add::f32x8(x270, x2247, x2946);
+    x2950 = crate::mul_add::f32x8(x270 * x2247, x270, x2247, x2946);
     x2951 = -x2950;
     out[1][8] = x2951;
     x2952 = x273 * x2249;
-    x2956 = crate::mul_add::f32x8(x276, x2247, x2952);
+    x2956 = crate::mul_add::f32x8(x276 * x2247, x276, x2247, x2952);
     x2957 = -x2956;
     out[2][8] = x2957;
     x2958 = x261 * x2252;
-    x2960 = crate::mul_add::f32x8(x182, x2254, x2958);
-    x2963 = crate::mul_add::f32x8(-x264, x2255, x2960);
+    x2960 = crate::mul_add::f32x8(x182 * x2254, x182, x2254, x2958);
+    x2963 = crate::mul_add::f32x8(-x264 * x2255, -x264, x2255, x2960);
     x2964 = x267 * x2252;
-    x2966 = crate::mul_add::f32x8(x197, x2254, x2964);
-    x2969 = crate::mul_add::f32x8(-x270, x2255, x2966);
+    x2966 = crate::mul_add::f32x8(x197 * x2254, x197, x2254, x2964);
+    x2969 = crate::mul_add::f32x8(-x270 * x2255, -x270, x2255, x2966);
     x2970 = x273 * x2252;
-    x2972 = crate::mul_add::f32x8(x212, x2254, x2970);
-    x2975 = crate::mul_add::f32x8(-x276, x2255, x2972);
+    x2972 = crate::mul_add::f32x8(x212 * x2254, x212, x2254, x2970);
+    x2975 = crate::mul_add::f32x8(-x276 * x2255, -x276, x2255, x2972);
     x2976 = x2937 * x2956;
-    x2980 = crate::mul_add::f32x8(x2938, x2950, -x2976);
+    x2980 = crate::mul_add::f32x8(x2938 * x2950, x2938, x2950, -x2976);
     x2981 = x2938 * x2944;
-    x2985 = crate::mul_add::f32x8(x2936, x2956, -x2981);
+    x2985 = crate::mul_add::f32x8(x2936 * x2956, x2936, x2956, -x2981);
     x2986 = x2936 * x2950;
-    x2990 = crate::mul_add::f32x8(x2937, x2944, -x2986);
+    x2990 = crate::mul_add::f32x8(x2937 * x2944, x2937, x2944, -x2986);
     x2991 = x2963 + x2980;
     out[3][8] = x2991;
     x2992 = x2969 + x2985;
@@ -2655,32 +3771,47 @@ fn centroidal_map_part_1(
     x2995 = x322 - x2651;
     x2996 = x323 - x2652;
     x2998 = x296 * x2184;
-    x3002 = crate::mul_add::f32x8(x299, x2183, x2998);
+    x3002 = crate::mul_add::f32x8(x299 * x2183, x299, x2183, x2998);
     x3003 = -x3002;
     out[0][9] = x3003;
     x3004 = x303 * x2184;
-    x3008 = crate::mul_add::f32x8(x306, x2183, x3004);
+    x3008 = crate::mul_add::f32x8(x306 * x2183, x306, x2183, x3004);
     x3009 = -x3008;
     out[1][9] = x3009;
     x3010 = x310 * x2184;
-    x3014 = crate::mul_add::f32x8(x313, x2183, x3010);
+    x3014 = crate::mul_add::f32x8(x313 * x2183, x313, x2183, x3010);
     x3015 = -x3014;
     out[2][9] = x3015;
     x3016 = x296 * wide::f32x8::splat(0.000002761923f32);
-    x3018 = crate::mul_add::f32x8(x182, x2188, x3016);
-    x3021 = crate::mul_add::f32x8(-x299, wide::f32x8::splat(0.000069053305f32), x3018);
+    x3018 = crate::mul_add::f32x8(x182 * x2188, x182, x2188, x3016);
+    x3021 = crate::mul_add::f32x8(
+        -x299 * wide::f32x8::splat(0.000069053305f32),
+        -x299,
+        wide::f32x8::splat(0.000069053305f32),
+        x3018,
+    );
     x3022 = x303 * wide::f32x8::splat(0.000002761923f32);
-    x3024 = crate::mul_add::f32x8(x197, x2188, x3022);
-    x3027 = crate::mul_add::f32x8(-x306, wide::f32x8::splat(0.000069053305f32), x3024);
+    x3024 = crate::mul_add::f32x8(x197 * x2188, x197, x2188, x3022);
+    x3027 = crate::mul_add::f32x8(
+        -x306 * wide::f32x8::splat(0.000069053305f32),
+        -x306,
+        wide::f32x8::splat(0.000069053305f32),
+        x3024,
+    );
     x3028 = x310 * wide::f32x8::splat(0.000002761923f32);
-    x3030 = crate::mul_add::f32x8(x212, x2188, x3028);
-    x3033 = crate::mul_add::f32x8(-x313, wide::f32x8::splat(0.000069053305f32), x3030);
+    x3030 = crate::mul_add::f32x8(x212 * x2188, x212, x2188, x3028);
+    x3033 = crate::mul_add::f32x8(
+        -x313 * wide::f32x8::splat(0.000069053305f32),
+        -x313,
+        wide::f32x8::splat(0.000069053305f32),
+        x3030,
+    );
     x3034 = x2995 * x3014;
-    x3038 = crate::mul_add::f32x8(x2996, x3008, -x3034);
+    x3038 = crate::mul_add::f32x8(x2996 * x3008, x2996, x3008, -x3034);
     x3039 = x2996 * x3002;
-    x3043 = crate::mul_add::f32x8(x2994, x3014, -x3039);
+    x3043 = crate::mul_add::f32x8(x2994 * x3014, x2994, x3014, -x3039);
     x3044 = x2994 * x3008;
-    x3048 = crate::mul_add::f32x8(x2995, x3002, -x3044);
+    x3048 = crate::mul_add::f32x8(x2995 * x3002, x2995, x3002, -x3044);
     x3049 = x3021 + x3038;
     out[3][9] = x3049;
     x3050 = x3027 + x3043;
@@ -2691,57 +3822,87 @@ fn centroidal_map_part_1(
     x3053 = x357 - x2651;
     x3054 = x358 - x2652;
     x3056 = x331 * wide::f32x8::splat(0.0036034775f32);
-    x3060 = crate::mul_add::f32x8(x334, wide::f32x8::splat(0.0063559543f32), x3056);
+    x3060 = crate::mul_add::f32x8(
+        x334 * wide::f32x8::splat(0.0063559543f32),
+        x334,
+        wide::f32x8::splat(0.0063559543f32),
+        x3056,
+    );
     x3061 = -x3060;
     out[0][10] = x3061;
     x3062 = x338 * wide::f32x8::splat(0.0036034775f32);
-    x3066 = crate::mul_add::f32x8(x341, wide::f32x8::splat(0.0063559543f32), x3062);
+    x3066 = crate::mul_add::f32x8(
+        x341 * wide::f32x8::splat(0.0063559543f32),
+        x341,
+        wide::f32x8::splat(0.0063559543f32),
+        x3062,
+    );
     x3067 = -x3066;
     out[1][10] = x3067;
     x3068 = x345 * wide::f32x8::splat(0.0036034775f32);
-    x3072 = crate::mul_add::f32x8(x348, wide::f32x8::splat(0.0063559543f32), x3068);
+    x3072 = crate::mul_add::f32x8(
+        x348 * wide::f32x8::splat(0.0063559543f32),
+        x348,
+        wide::f32x8::splat(0.0063559543f32),
+        x3068,
+    );
     x3073 = -x3072;
     out[2][10] = x3073;
     x3077 = x3053 * x3072;
-    x3081 = crate::mul_add::f32x8(x3054, x3066, -x3077);
+    x3081 = crate::mul_add::f32x8(x3054 * x3066, x3054, x3066, -x3077);
     x3082 = x3054 * x3060;
-    x3086 = crate::mul_add::f32x8(x3052, x3072, -x3082);
+    x3086 = crate::mul_add::f32x8(x3052 * x3072, x3052, x3072, -x3082);
     x3087 = x3052 * x3066;
-    x3091 = crate::mul_add::f32x8(x3053, x3060, -x3087);
-    x3092 = crate::mul_add::f32x8(x182, wide::f32x8::splat(0.0007378634f32), x3081);
+    x3091 = crate::mul_add::f32x8(x3053 * x3060, x3053, x3060, -x3087);
+    x3092 = crate::mul_add::f32x8(
+        x182 * wide::f32x8::splat(0.0007378634f32),
+        x182,
+        wide::f32x8::splat(0.0007378634f32),
+        x3081,
+    );
     out[3][10] = x3092;
-    x3093 = crate::mul_add::f32x8(x197, wide::f32x8::splat(0.0007378634f32), x3086);
+    x3093 = crate::mul_add::f32x8(
+        x197 * wide::f32x8::splat(0.0007378634f32),
+        x197,
+        wide::f32x8::splat(0.0007378634f32),
+        x3086,
+    );
     out[4][10] = x3093;
-    x3094 = crate::mul_add::f32x8(x212, wide::f32x8::splat(0.0007378634f32), x3091);
+    x3094 = crate::mul_add::f32x8(
+        x212 * wide::f32x8::splat(0.0007378634f32),
+        x212,
+        wide::f32x8::splat(0.0007378634f32),
+        x3091,
+    );
     out[5][10] = x3094;
     x3095 = x410 - x2650;
     x3096 = x411 - x2651;
     x3097 = x412 - x2652;
     x3099 = wide::f32x8::splat(0.00003044268f32) - x1812;
     x3100 = x372 * x3099;
-    x3102 = crate::mul_add::f32x8(x379, x1950, x3100);
+    x3102 = crate::mul_add::f32x8(x379 * x1950, x379, x1950, x3100);
     out[0][11] = x3102;
     x3103 = x384 * x3099;
-    x3105 = crate::mul_add::f32x8(x391, x1950, x3103);
+    x3105 = crate::mul_add::f32x8(x391 * x1950, x391, x1950, x3103);
     out[1][11] = x3105;
     x3106 = x396 * x3099;
-    x3108 = crate::mul_add::f32x8(x403, x1950, x3106);
+    x3108 = crate::mul_add::f32x8(x403 * x1950, x403, x1950, x3106);
     out[2][11] = x3108;
     x3109 = x372 * x1957;
-    x3111 = crate::mul_add::f32x8(x379, x1959, x3109);
-    x3113 = crate::mul_add::f32x8(x89, x1960, x3111);
+    x3111 = crate::mul_add::f32x8(x379 * x1959, x379, x1959, x3109);
+    x3113 = crate::mul_add::f32x8(x89 * x1960, x89, x1960, x3111);
     x3114 = x384 * x1957;
-    x3116 = crate::mul_add::f32x8(x391, x1959, x3114);
-    x3118 = crate::mul_add::f32x8(x106, x1960, x3116);
+    x3116 = crate::mul_add::f32x8(x391 * x1959, x391, x1959, x3114);
+    x3118 = crate::mul_add::f32x8(x106 * x1960, x106, x1960, x3116);
     x3119 = x396 * x1957;
-    x3121 = crate::mul_add::f32x8(x403, x1959, x3119);
-    x3123 = crate::mul_add::f32x8(x122, x1960, x3121);
+    x3121 = crate::mul_add::f32x8(x403 * x1959, x403, x1959, x3119);
+    x3123 = crate::mul_add::f32x8(x122 * x1960, x122, x1960, x3121);
     x3124 = x3096 * x3108;
-    x3126 = crate::mul_add::f32x8(-x3097, x3105, x3124);
+    x3126 = crate::mul_add::f32x8(-x3097 * x3105, -x3097, x3105, x3124);
     x3127 = x3097 * x3102;
-    x3129 = crate::mul_add::f32x8(-x3095, x3108, x3127);
+    x3129 = crate::mul_add::f32x8(-x3095 * x3108, -x3095, x3108, x3127);
     x3130 = x3095 * x3105;
-    x3132 = crate::mul_add::f32x8(-x3096, x3102, x3130);
+    x3132 = crate::mul_add::f32x8(-x3096 * x3102, -x3096, x3102, x3130);
     x3133 = x3113 + x3126;
     out[3][11] = x3133;
     x3134 = x3118 + x3129;
@@ -2752,29 +3913,44 @@ fn centroidal_map_part_1(
     x3137 = x472 - x2651;
     x3138 = x473 - x2652;
     x3140 = x426 * x1795;
-    x3143 = crate::mul_add::f32x8(x432, wide::f32x8::splat(0.050037615f32), -x3140);
+    x3143 = crate::mul_add::f32x8(
+        x432 * wide::f32x8::splat(0.050037615f32),
+        x432,
+        wide::f32x8::splat(0.050037615f32),
+        -x3140,
+    );
     out[0][12] = x3143;
     x3144 = x439 * x1795;
-    x3147 = crate::mul_add::f32x8(x445, wide::f32x8::splat(0.050037615f32), -x3144);
+    x3147 = crate::mul_add::f32x8(
+        x445 * wide::f32x8::splat(0.050037615f32),
+        x445,
+        wide::f32x8::splat(0.050037615f32),
+        -x3144,
+    );
     out[1][12] = x3147;
     x3148 = x452 * x1795;
-    x3151 = crate::mul_add::f32x8(x458, wide::f32x8::splat(0.050037615f32), -x3148);
+    x3151 = crate::mul_add::f32x8(
+        x458 * wide::f32x8::splat(0.050037615f32),
+        x458,
+        wide::f32x8::splat(0.050037615f32),
+        -x3148,
+    );
     out[2][12] = x3151;
     x3152 = x421 * x1796;
-    x3154 = crate::mul_add::f32x8(x426, x1797, x3152);
-    x3156 = crate::mul_add::f32x8(x432, x1799, x3154);
+    x3154 = crate::mul_add::f32x8(x426 * x1797, x426, x1797, x3152);
+    x3156 = crate::mul_add::f32x8(x432 * x1799, x432, x1799, x3154);
     x3157 = x434 * x1796;
-    x3159 = crate::mul_add::f32x8(x439, x1797, x3157);
-    x3161 = crate::mul_add::f32x8(x445, x1799, x3159);
+    x3159 = crate::mul_add::f32x8(x439 * x1797, x439, x1797, x3157);
+    x3161 = crate::mul_add::f32x8(x445 * x1799, x445, x1799, x3159);
     x3162 = x447 * x1796;
-    x3164 = crate::mul_add::f32x8(x452, x1797, x3162);
-    x3166 = crate::mul_add::f32x8(x458, x1799, x3164);
+    x3164 = crate::mul_add::f32x8(x452 * x1797, x452, x1797, x3162);
+    x3166 = crate::mul_add::f32x8(x458 * x1799, x458, x1799, x3164);
     x3167 = x3137 * x3151;
-    x3169 = crate::mul_add::f32x8(-x3138, x3147, x3167);
+    x3169 = crate::mul_add::f32x8(-x3138 * x3147, -x3138, x3147, x3167);
     x3170 = x3138 * x3143;
-    x3172 = crate::mul_add::f32x8(-x3136, x3151, x3170);
+    x3172 = crate::mul_add::f32x8(-x3136 * x3151, -x3136, x3151, x3170);
     x3173 = x3136 * x3147;
-    x3175 = crate::mul_add::f32x8(-x3137, x3143, x3173);
+    x3175 = crate::mul_add::f32x8(-x3137 * x3143, -x3137, x3143, x3173);
     x3176 = x3156 + x3169;
     out[3][12] = x3176;
     x3177 = x3161 + x3172;
@@ -2785,32 +3961,32 @@ fn centroidal_map_part_1(
     x3180 = x518 - x2651;
     x3181 = x519 - x2652;
     x3183 = x489 * x1706;
-    x3187 = crate::mul_add::f32x8(x492, x1703, x3183);
+    x3187 = crate::mul_add::f32x8(x492 * x1703, x492, x1703, x3183);
     x3188 = -x3187;
     out[0][13] = x3188;
     x3189 = x495 * x1706;
-    x3193 = crate::mul_add::f32x8(x498, x1703, x3189);
+    x3193 = crate::mul_add::f32x8(x498 * x1703, x498, x1703, x3189);
     x3194 = -x3193;
     out[1][13] = x3194;
     x3195 = x501 * x1706;
-    x3199 = crate::mul_add::f32x8(x504, x1703, x3195);
+    x3199 = crate::mul_add::f32x8(x504 * x1703, x504, x1703, x3195);
     x3200 = -x3199;
     out[2][13] = x3200;
     x3201 = x489 * x1709;
-    x3203 = crate::mul_add::f32x8(x426, x1711, x3201);
-    x3205 = crate::mul_add::f32x8(x492, x1712, x3203);
+    x3203 = crate::mul_add::f32x8(x426 * x1711, x426, x1711, x3201);
+    x3205 = crate::mul_add::f32x8(x492 * x1712, x492, x1712, x3203);
     x3206 = x495 * x1709;
-    x3208 = crate::mul_add::f32x8(x439, x1711, x3206);
-    x3210 = crate::mul_add::f32x8(x498, x1712, x3208);
+    x3208 = crate::mul_add::f32x8(x439 * x1711, x439, x1711, x3206);
+    x3210 = crate::mul_add::f32x8(x498 * x1712, x498, x1712, x3208);
     x3211 = x501 * x1709;
-    x3213 = crate::mul_add::f32x8(x452, x1711, x3211);
-    x3215 = crate::mul_add::f32x8(x504, x1712, x3213);
+    x3213 = crate::mul_add::f32x8(x452 * x1711, x452, x1711, x3211);
+    x3215 = crate::mul_add::f32x8(x504 * x1712, x504, x1712, x3213);
     x3216 = x3180 * x3199;
-    x3220 = crate::mul_add::f32x8(x3181, x3193, -x3216);
+    x3220 = crate::mul_add::f32x8(x3181 * x3193, x3181, x3193, -x3216);
     x3221 = x3181 * x3187;
-    x3225 = crate::mul_add::f32x8(x3179, x3199, -x3221);
+    x3225 = crate::mul_add::f32x8(x3179 * x3199, x3179, x3199, -x3221);
     x3226 = x3179 * x3193;
-    x3230 = crate::mul_add::f32x8(x3180, x3187, -x3226);
+    x3230 = crate::mul_add::f32x8(x3180 * x3187, x3180, x3187, -x3226);
     x3231 = x3205 + x3220;
     out[3][13] = x3231;
     x3232 = x3210 + x3225;
@@ -2821,32 +3997,47 @@ fn centroidal_map_part_1(
     x3235 = x551 - x2651;
     x3236 = x552 - x2652;
     x3238 = x526 * x1636;
-    x3242 = crate::mul_add::f32x8(x529, x1634, x3238);
+    x3242 = crate::mul_add::f32x8(x529 * x1634, x529, x1634, x3238);
     x3243 = -x3242;
     out[0][14] = x3243;
     x3244 = x533 * x1636;
-    x3248 = crate::mul_add::f32x8(x536, x1634, x3244);
+    x3248 = crate::mul_add::f32x8(x536 * x1634, x536, x1634, x3244);
     x3249 = -x3248;
     out[1][14] = x3249;
     x3250 = x540 * x1636;
-    x3254 = crate::mul_add::f32x8(x543, x1634, x3250);
+    x3254 = crate::mul_add::f32x8(x543 * x1634, x543, x1634, x3250);
     x3255 = -x3254;
     out[2][14] = x3255;
     x3256 = x526 * wide::f32x8::splat(0.000002761923f32);
-    x3259 = crate::mul_add::f32x8(x426, x1640, -x3256);
-    x3261 = crate::mul_add::f32x8(x529, wide::f32x8::splat(0.000069053305f32), x3259);
+    x3259 = crate::mul_add::f32x8(x426 * x1640, x426, x1640, -x3256);
+    x3261 = crate::mul_add::f32x8(
+        x529 * wide::f32x8::splat(0.000069053305f32),
+        x529,
+        wide::f32x8::splat(0.000069053305f32),
+        x3259,
+    );
     x3262 = x533 * wide::f32x8::splat(0.000002761923f32);
-    x3265 = crate::mul_add::f32x8(x439, x1640, -x3262);
-    x3267 = crate::mul_add::f32x8(x536, wide::f32x8::splat(0.000069053305f32), x3265);
+    x3265 = crate::mul_add::f32x8(x439 * x1640, x439, x1640, -x3262);
+    x3267 = crate::mul_add::f32x8(
+        x536 * wide::f32x8::splat(0.000069053305f32),
+        x536,
+        wide::f32x8::splat(0.000069053305f32),
+        x3265,
+    );
     x3268 = x540 * wide::f32x8::splat(0.000002761923f32);
-    x3271 = crate::mul_add::f32x8(x452, x1640, -x3268);
-    x3273 = crate::mul_add::f32x8(x543, wide::f32x8::splat(0.000069053305f32), x3271);
+    x3271 = crate::mul_add::f32x8(x452 * x1640, x452, x1640, -x3268);
+    x3273 = crate::mul_add::f32x8(
+        x543 * wide::f32x8::splat(0.000069053305f32),
+        x543,
+        wide::f32x8::splat(0.000069053305f32),
+        x3271,
+    );
     x3274 = x3235 * x3254;
-    x3278 = crate::mul_add::f32x8(x3236, x3248, -x3274);
+    x3278 = crate::mul_add::f32x8(x3236 * x3248, x3236, x3248, -x3274);
     x3279 = x3236 * x3242;
-    x3283 = crate::mul_add::f32x8(x3234, x3254, -x3279);
+    x3283 = crate::mul_add::f32x8(x3234 * x3254, x3234, x3254, -x3279);
     x3284 = x3234 * x3248;
-    x3288 = crate::mul_add::f32x8(x3235, x3242, -x3284);
+    x3288 = crate::mul_add::f32x8(x3235 * x3242, x3235, x3242, -x3284);
     x3289 = x3261 + x3278;
     out[3][14] = x3289;
     x3290 = x3267 + x3283;
@@ -2857,56 +4048,86 @@ fn centroidal_map_part_1(
     x3293 = x584 - x2651;
     x3294 = x585 - x2652;
     x3295 = x559 * wide::f32x8::splat(0.0036034775f32);
-    x3299 = crate::mul_add::f32x8(x562, wide::f32x8::splat(0.0063559543f32), x3295);
+    x3299 = crate::mul_add::f32x8(
+        x562 * wide::f32x8::splat(0.0063559543f32),
+        x562,
+        wide::f32x8::splat(0.0063559543f32),
+        x3295,
+    );
     x3300 = -x3299;
     out[0][15] = x3300;
     x3301 = x566 * wide::f32x8::splat(0.0036034775f32);
-    x3305 = crate::mul_add::f32x8(x569, wide::f32x8::splat(0.0063559543f32), x3301);
+    x3305 = crate::mul_add::f32x8(
+        x569 * wide::f32x8::splat(0.0063559543f32),
+        x569,
+        wide::f32x8::splat(0.0063559543f32),
+        x3301,
+    );
     x3306 = -x3305;
     out[1][15] = x3306;
     x3307 = x573 * wide::f32x8::splat(0.0036034775f32);
-    x3311 = crate::mul_add::f32x8(x576, wide::f32x8::splat(0.0063559543f32), x3307);
+    x3311 = crate::mul_add::f32x8(
+        x576 * wide::f32x8::splat(0.0063559543f32),
+        x576,
+        wide::f32x8::splat(0.0063559543f32),
+        x3307,
+    );
     x3312 = -x3311;
     out[2][15] = x3312;
     x3316 = x3293 * x3311;
-    x3320 = crate::mul_add::f32x8(x3294, x3305, -x3316);
+    x3320 = crate::mul_add::f32x8(x3294 * x3305, x3294, x3305, -x3316);
     x3321 = x3294 * x3299;
-    x3325 = crate::mul_add::f32x8(x3292, x3311, -x3321);
+    x3325 = crate::mul_add::f32x8(x3292 * x3311, x3292, x3311, -x3321);
     x3326 = x3292 * x3305;
-    x3330 = crate::mul_add::f32x8(x3293, x3299, -x3326);
-    x3331 = crate::mul_add::f32x8(x426, wide::f32x8::splat(0.0007378634f32), x3320);
+    x3330 = crate::mul_add::f32x8(x3293 * x3299, x3293, x3299, -x3326);
+    x3331 = crate::mul_add::f32x8(
+        x426 * wide::f32x8::splat(0.0007378634f32),
+        x426,
+        wide::f32x8::splat(0.0007378634f32),
+        x3320,
+    );
     out[3][15] = x3331;
-    x3332 = crate::mul_add::f32x8(x439, wide::f32x8::splat(0.0007378634f32), x3325);
+    x3332 = crate::mul_add::f32x8(
+        x439 * wide::f32x8::splat(0.0007378634f32),
+        x439,
+        wide::f32x8::splat(0.0007378634f32),
+        x3325,
+    );
     out[4][15] = x3332;
-    x3333 = crate::mul_add::f32x8(x452, wide::f32x8::splat(0.0007378634f32), x3330);
+    x3333 = crate::mul_add::f32x8(
+        x452 * wide::f32x8::splat(0.0007378634f32),
+        x452,
+        wide::f32x8::splat(0.0007378634f32),
+        x3330,
+    );
     out[5][15] = x3333;
     x3334 = x635 - x2650;
     x3335 = x636 - x2651;
     x3336 = x637 - x2652;
     x3339 = x595 * x1486;
-    x3342 = crate::mul_add::f32x8(-x598, x1484, x3339);
+    x3342 = crate::mul_add::f32x8(-x598 * x1484, -x598, x1484, x3339);
     out[0][16] = x3342;
     x3343 = x602 * x1486;
-    x3346 = crate::mul_add::f32x8(-x605, x1484, x3343);
+    x3346 = crate::mul_add::f32x8(-x605 * x1484, -x605, x1484, x3343);
     out[1][16] = x3346;
     x3347 = x609 * x1486;
-    x3350 = crate::mul_add::f32x8(-x612, x1484, x3347);
+    x3350 = crate::mul_add::f32x8(-x612 * x1484, -x612, x1484, x3347);
     out[2][16] = x3350;
     x3351 = x595 * x1488;
-    x3353 = crate::mul_add::f32x8(x40, x1490, x3351);
-    x3355 = crate::mul_add::f32x8(x598, x1491, x3353);
+    x3353 = crate::mul_add::f32x8(x40 * x1490, x40, x1490, x3351);
+    x3355 = crate::mul_add::f32x8(x598 * x1491, x598, x1491, x3353);
     x3356 = x602 * x1488;
-    x3358 = crate::mul_add::f32x8(x47, x1490, x3356);
-    x3360 = crate::mul_add::f32x8(x605, x1491, x3358);
+    x3358 = crate::mul_add::f32x8(x47 * x1490, x47, x1490, x3356);
+    x3360 = crate::mul_add::f32x8(x605 * x1491, x605, x1491, x3358);
     x3361 = x609 * x1488;
-    x3363 = crate::mul_add::f32x8(x53, x1490, x3361);
-    x3365 = crate::mul_add::f32x8(x612, x1491, x3363);
+    x3363 = crate::mul_add::f32x8(x53 * x1490, x53, x1490, x3361);
+    x3365 = crate::mul_add::f32x8(x612 * x1491, x612, x1491, x3363);
     x3366 = x3335 * x3350;
-    x3368 = crate::mul_add::f32x8(-x3336, x3346, x3366);
+    x3368 = crate::mul_add::f32x8(-x3336 * x3346, -x3336, x3346, x3366);
     x3369 = x3336 * x3342;
-    x3371 = crate::mul_add::f32x8(-x3334, x3350, x3369);
+    x3371 = crate::mul_add::f32x8(-x3334 * x3350, -x3334, x3350, x3369);
     x3372 = x3334 * x3346;
-    x3374 = crate::mul_add::f32x8(-x3335, x3342, x3372);
+    x3374 = crate::mul_add::f32x8(-x3335 * x3342, -x3335, x3342, x3372);
     x3375 = x3355 + x3368;
     out[3][16] = x3375;
     x3376 = x3360 + x3371;
@@ -2918,29 +4139,29 @@ fn centroidal_map_part_1(
     x3380 = x673 - x2652;
     x3382 = wide::f32x8::splat(0.06599175f32) - x1377;
     x3383 = x644 * x3382;
-    x3385 = crate::mul_add::f32x8(x648, x1424, x3383);
+    x3385 = crate::mul_add::f32x8(x648 * x1424, x648, x1424, x3383);
     out[0][17] = x3385;
     x3386 = x651 * x3382;
-    x3388 = crate::mul_add::f32x8(x655, x1424, x3386);
+    x3388 = crate::mul_add::f32x8(x655 * x1424, x655, x1424, x3386);
     out[1][17] = x3388;
     x3389 = x658 * x3382;
-    x3391 = crate::mul_add::f32x8(x662, x1424, x3389);
+    x3391 = crate::mul_add::f32x8(x662 * x1424, x662, x1424, x3389);
     out[2][17] = x3391;
     x3392 = x595 * x1426;
-    x3394 = crate::mul_add::f32x8(x644, x1427, x3392);
-    x3396 = crate::mul_add::f32x8(x648, x1428, x3394);
+    x3394 = crate::mul_add::f32x8(x644 * x1427, x644, x1427, x3392);
+    x3396 = crate::mul_add::f32x8(x648 * x1428, x648, x1428, x3394);
     x3397 = x602 * x1426;
-    x3399 = crate::mul_add::f32x8(x651, x1427, x3397);
-    x3401 = crate::mul_add::f32x8(x655, x1428, x3399);
+    x3399 = crate::mul_add::f32x8(x651 * x1427, x651, x1427, x3397);
+    x3401 = crate::mul_add::f32x8(x655 * x1428, x655, x1428, x3399);
     x3402 = x609 * x1426;
-    x3404 = crate::mul_add::f32x8(x658, x1427, x3402);
-    x3406 = crate::mul_add::f32x8(x662, x1428, x3404);
+    x3404 = crate::mul_add::f32x8(x658 * x1427, x658, x1427, x3402);
+    x3406 = crate::mul_add::f32x8(x662 * x1428, x662, x1428, x3404);
     x3407 = x3379 * x3391;
-    x3409 = crate::mul_add::f32x8(-x3380, x3388, x3407);
+    x3409 = crate::mul_add::f32x8(-x3380 * x3388, -x3380, x3388, x3407);
     x3410 = x3380 * x3385;
-    x3412 = crate::mul_add::f32x8(-x3378, x3391, x3410);
+    x3412 = crate::mul_add::f32x8(-x3378 * x3391, -x3378, x3391, x3410);
     x3413 = x3378 * x3388;
-    x3415 = crate::mul_add::f32x8(-x3379, x3385, x3413);
+    x3415 = crate::mul_add::f32x8(-x3379 * x3385, -x3379, x3385, x3413);
     x3416 = x3396 + x3409;
     out[3][17] = x3416;
     x3417 = x3401 + x3412;
@@ -2951,29 +4172,29 @@ fn centroidal_map_part_1(
     x3420 = x707 - x2651;
     x3421 = x708 - x2652;
     x3423 = x680 * wide::f32x8::splat(0.01517249f32);
-    x3426 = crate::mul_add::f32x8(x684, x1361, -x3423);
+    x3426 = crate::mul_add::f32x8(x684 * x1361, x684, x1361, -x3423);
     out[0][18] = x3426;
     x3427 = x687 * wide::f32x8::splat(0.01517249f32);
-    x3430 = crate::mul_add::f32x8(x691, x1361, -x3427);
+    x3430 = crate::mul_add::f32x8(x691 * x1361, x691, x1361, -x3427);
     out[1][18] = x3430;
     x3431 = x694 * wide::f32x8::splat(0.01517249f32);
-    x3434 = crate::mul_add::f32x8(x698, x1361, -x3431);
+    x3434 = crate::mul_add::f32x8(x698 * x1361, x698, x1361, -x3431);
     out[2][18] = x3434;
     x3435 = x680 * x1366;
-    x3437 = crate::mul_add::f32x8(x684, x1368, x3435);
-    x3439 = crate::mul_add::f32x8(x648, x1369, x3437);
+    x3437 = crate::mul_add::f32x8(x684 * x1368, x684, x1368, x3435);
+    x3439 = crate::mul_add::f32x8(x648 * x1369, x648, x1369, x3437);
     x3440 = x687 * x1366;
-    x3442 = crate::mul_add::f32x8(x691, x1368, x3440);
-    x3444 = crate::mul_add::f32x8(x655, x1369, x3442);
+    x3442 = crate::mul_add::f32x8(x691 * x1368, x691, x1368, x3440);
+    x3444 = crate::mul_add::f32x8(x655 * x1369, x655, x1369, x3442);
     x3445 = x694 * x1366;
-    x3447 = crate::mul_add::f32x8(x698, x1368, x3445);
-    x3449 = crate::mul_add::f32x8(x662, x1369, x3447);
+    x3447 = crate::mul_add::f32x8(x698 * x1368, x698, x1368, x3445);
+    x3449 = crate::mul_add::f32x8(x662 * x1369, x662, x1369, x3447);
     x3450 = x3420 * x3434;
-    x3452 = crate::mul_add::f32x8(-x3421, x3430, x3450);
+    x3452 = crate::mul_add::f32x8(-x3421 * x3430, -x3421, x3430, x3450);
     x3453 = x3421 * x3426;
-    x3455 = crate::mul_add::f32x8(-x3419, x3434, x3453);
+    x3455 = crate::mul_add::f32x8(-x3419 * x3434, -x3419, x3434, x3453);
     x3456 = x3419 * x3430;
-    x3458 = crate::mul_add::f32x8(-x3420, x3426, x3456);
+    x3458 = crate::mul_add::f32x8(-x3420 * x3426, -x3420, x3426, x3456);
     x3459 = x3439 + x3452;
     out[3][18] = x3459;
     x3460 = x3444 + x3455;
@@ -2984,29 +4205,74 @@ fn centroidal_map_part_1(
     x3463 = x742 - x2651;
     x3464 = x743 - x2652;
     x3465 = x716 * wide::f32x8::splat(0.02026702f32);
-    x3468 = crate::mul_add::f32x8(x719, wide::f32x8::splat(0.002075638f32), -x3465);
+    x3468 = crate::mul_add::f32x8(
+        x719 * wide::f32x8::splat(0.002075638f32),
+        x719,
+        wide::f32x8::splat(0.002075638f32),
+        -x3465,
+    );
     out[0][19] = x3468;
     x3469 = x723 * wide::f32x8::splat(0.02026702f32);
-    x3472 = crate::mul_add::f32x8(x726, wide::f32x8::splat(0.002075638f32), -x3469);
+    x3472 = crate::mul_add::f32x8(
+        x726 * wide::f32x8::splat(0.002075638f32),
+        x726,
+        wide::f32x8::splat(0.002075638f32),
+        -x3469,
+    );
     out[1][19] = x3472;
     x3473 = x730 * wide::f32x8::splat(0.02026702f32);
-    x3476 = crate::mul_add::f32x8(x733, wide::f32x8::splat(0.002075638f32), -x3473);
+    x3476 = crate::mul_add::f32x8(
+        x733 * wide::f32x8::splat(0.002075638f32),
+        x733,
+        wide::f32x8::splat(0.002075638f32),
+        -x3473,
+    );
     out[2][19] = x3476;
     x3477 = x716 * wide::f32x8::splat(0.00000023039581f32);
-    x3480 = crate::mul_add::f32x8(x684, wide::f32x8::splat(0.005736824f32), -x3477);
-    x3483 = crate::mul_add::f32x8(-x719, wide::f32x8::splat(0.0000016502393f32), x3480);
+    x3480 = crate::mul_add::f32x8(
+        x684 * wide::f32x8::splat(0.005736824f32),
+        x684,
+        wide::f32x8::splat(0.005736824f32),
+        -x3477,
+    );
+    x3483 = crate::mul_add::f32x8(
+        -x719 * wide::f32x8::splat(0.0000016502393f32),
+        -x719,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3480,
+    );
     x3484 = x723 * wide::f32x8::splat(0.00000023039581f32);
-    x3487 = crate::mul_add::f32x8(x691, wide::f32x8::splat(0.005736824f32), -x3484);
-    x3490 = crate::mul_add::f32x8(-x726, wide::f32x8::splat(0.0000016502393f32), x3487);
+    x3487 = crate::mul_add::f32x8(
+        x691 * wide::f32x8::splat(0.005736824f32),
+        x691,
+        wide::f32x8::splat(0.005736824f32),
+        -x3484,
+    );
+    x3490 = crate::mul_add::f32x8(
+        -x726 * wide::f32x8::splat(0.0000016502393f32),
+        -x726,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3487,
+    );
     x3491 = x730 * wide::f32x8::splat(0.00000023039581f32);
-    x3494 = crate::mul_add::f32x8(x698, wide::f32x8::splat(0.005736824f32), -x3491);
-    x3497 = crate::mul_add::f32x8(-x733, wide::f32x8::splat(0.0000016502393f32), x3494);
+    x3494 = crate::mul_add::f32x8(
+        x698 * wide::f32x8::splat(0.005736824f32),
+        x698,
+        wide::f32x8::splat(0.005736824f32),
+        -x3491,
+    );
+    x3497 = crate::mul_add::f32x8(
+        -x733 * wide::f32x8::splat(0.0000016502393f32),
+        -x733,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3494,
+    );
     x3498 = x3463 * x3476;
-    x3500 = crate::mul_add::f32x8(-x3464, x3472, x3498);
+    x3500 = crate::mul_add::f32x8(-x3464 * x3472, -x3464, x3472, x3498);
     x3501 = x3464 * x3468;
-    x3503 = crate::mul_add::f32x8(-x3462, x3476, x3501);
+    x3503 = crate::mul_add::f32x8(-x3462 * x3476, -x3462, x3476, x3501);
     x3504 = x3462 * x3472;
-    x3506 = crate::mul_add::f32x8(-x3463, x3468, x3504);
+    x3506 = crate::mul_add::f32x8(-x3463 * x3468, -x3463, x3468, x3504);
     x3507 = x3483 + x3500;
     out[3][19] = x3507;
     x3508 = x3490 + x3503;
@@ -3017,29 +4283,29 @@ fn centroidal_map_part_1(
     x3511 = x775 - x2651;
     x3512 = x776 - x2652;
     x3515 = x750 * x1188;
-    x3518 = crate::mul_add::f32x8(-x753, x1185, x3515);
+    x3518 = crate::mul_add::f32x8(-x753 * x1185, -x753, x1185, x3515);
     out[0][20] = x3518;
     x3519 = x757 * x1188;
-    x3522 = crate::mul_add::f32x8(-x760, x1185, x3519);
+    x3522 = crate::mul_add::f32x8(-x760 * x1185, -x760, x1185, x3519);
     out[1][20] = x3522;
     x3523 = x764 * x1188;
-    x3526 = crate::mul_add::f32x8(-x767, x1185, x3523);
+    x3526 = crate::mul_add::f32x8(-x767 * x1185, -x767, x1185, x3523);
     out[2][20] = x3526;
     x3527 = x750 * x1190;
-    x3529 = crate::mul_add::f32x8(x40, x1192, x3527);
-    x3531 = crate::mul_add::f32x8(x753, x1193, x3529);
+    x3529 = crate::mul_add::f32x8(x40 * x1192, x40, x1192, x3527);
+    x3531 = crate::mul_add::f32x8(x753 * x1193, x753, x1193, x3529);
     x3532 = x757 * x1190;
-    x3534 = crate::mul_add::f32x8(x47, x1192, x3532);
-    x3536 = crate::mul_add::f32x8(x760, x1193, x3534);
+    x3534 = crate::mul_add::f32x8(x47 * x1192, x47, x1192, x3532);
+    x3536 = crate::mul_add::f32x8(x760 * x1193, x760, x1193, x3534);
     x3537 = x764 * x1190;
-    x3539 = crate::mul_add::f32x8(x53, x1192, x3537);
-    x3541 = crate::mul_add::f32x8(x767, x1193, x3539);
+    x3539 = crate::mul_add::f32x8(x53 * x1192, x53, x1192, x3537);
+    x3541 = crate::mul_add::f32x8(x767 * x1193, x767, x1193, x3539);
     x3542 = x3511 * x3526;
-    x3544 = crate::mul_add::f32x8(-x3512, x3522, x3542);
+    x3544 = crate::mul_add::f32x8(-x3512 * x3522, -x3512, x3522, x3542);
     x3545 = x3512 * x3518;
-    x3547 = crate::mul_add::f32x8(-x3510, x3526, x3545);
+    x3547 = crate::mul_add::f32x8(-x3510 * x3526, -x3510, x3526, x3545);
     x3548 = x3510 * x3522;
-    x3550 = crate::mul_add::f32x8(-x3511, x3518, x3548);
+    x3550 = crate::mul_add::f32x8(-x3511 * x3518, -x3511, x3518, x3548);
     x3551 = x3531 + x3544;
     out[3][20] = x3551;
     x3552 = x3536 + x3547;
@@ -3051,29 +4317,29 @@ fn centroidal_map_part_1(
     x3556 = x803 - x2652;
     x3558 = wide::f32x8::splat(0.06599175f32) - x1075;
     x3559 = x782 * x3558;
-    x3561 = crate::mul_add::f32x8(x786, x1124, x3559);
+    x3561 = crate::mul_add::f32x8(x786 * x1124, x786, x1124, x3559);
     out[0][21] = x3561;
     x3562 = x789 * x3558;
-    x3564 = crate::mul_add::f32x8(x793, x1124, x3562);
+    x3564 = crate::mul_add::f32x8(x793 * x1124, x793, x1124, x3562);
     out[1][21] = x3564;
     x3565 = x796 * x3558;
-    x3567 = crate::mul_add::f32x8(x800, x1124, x3565);
+    x3567 = crate::mul_add::f32x8(x800 * x1124, x800, x1124, x3565);
     out[2][21] = x3567;
     x3568 = x750 * x1127;
-    x3570 = crate::mul_add::f32x8(x782, x1128, x3568);
-    x3572 = crate::mul_add::f32x8(x786, x1129, x3570);
+    x3570 = crate::mul_add::f32x8(x782 * x1128, x782, x1128, x3568);
+    x3572 = crate::mul_add::f32x8(x786 * x1129, x786, x1129, x3570);
     x3573 = x757 * x1127;
-    x3575 = crate::mul_add::f32x8(x789, x1128, x3573);
-    x3577 = crate::mul_add::f32x8(x793, x1129, x3575);
+    x3575 = crate::mul_add::f32x8(x789 * x1128, x789, x1128, x3573);
+    x3577 = crate::mul_add::f32x8(x793 * x1129, x793, x1129, x3575);
     x3578 = x764 * x1127;
-    x3580 = crate::mul_add::f32x8(x796, x1128, x3578);
-    x3582 = crate::mul_add::f32x8(x800, x1129, x3580);
+    x3580 = crate::mul_add::f32x8(x796 * x1128, x796, x1128, x3578);
+    x3582 = crate::mul_add::f32x8(x800 * x1129, x800, x1129, x3580);
     x3583 = x3555 * x3567;
-    x3585 = crate::mul_add::f32x8(-x3556, x3564, x3583);
+    x3585 = crate::mul_add::f32x8(-x3556 * x3564, -x3556, x3564, x3583);
     x3586 = x3556 * x3561;
-    x3588 = crate::mul_add::f32x8(-x3554, x3567, x3586);
+    x3588 = crate::mul_add::f32x8(-x3554 * x3567, -x3554, x3567, x3586);
     x3589 = x3554 * x3564;
-    x3591 = crate::mul_add::f32x8(-x3555, x3561, x3589);
+    x3591 = crate::mul_add::f32x8(-x3555 * x3561, -x3555, x3561, x3589);
     x3592 = x3572 + x3585;
     out[3][21] = x3592;
     x3593 = x3577 + x3588;
@@ -3084,29 +4350,29 @@ fn centroidal_map_part_1(
     x3596 = x835 - x2651;
     x3597 = x836 - x2652;
     x3599 = x809 * wide::f32x8::splat(0.01517249f32);
-    x3601 = crate::mul_add::f32x8(x813, x1055, x3599);
+    x3601 = crate::mul_add::f32x8(x813 * x1055, x813, x1055, x3599);
     out[0][22] = x3601;
     x3602 = x816 * wide::f32x8::splat(0.01517249f32);
-    x3604 = crate::mul_add::f32x8(x820, x1055, x3602);
+    x3604 = crate::mul_add::f32x8(x820 * x1055, x820, x1055, x3602);
     out[1][22] = x3604;
     x3605 = x823 * wide::f32x8::splat(0.01517249f32);
-    x3607 = crate::mul_add::f32x8(x827, x1055, x3605);
+    x3607 = crate::mul_add::f32x8(x827 * x1055, x827, x1055, x3605);
     out[2][22] = x3607;
     x3608 = x809 * x1061;
-    x3610 = crate::mul_add::f32x8(x813, x1063, x3608);
-    x3612 = crate::mul_add::f32x8(x786, x1064, x3610);
+    x3610 = crate::mul_add::f32x8(x813 * x1063, x813, x1063, x3608);
+    x3612 = crate::mul_add::f32x8(x786 * x1064, x786, x1064, x3610);
     x3613 = x816 * x1061;
-    x3615 = crate::mul_add::f32x8(x820, x1063, x3613);
-    x3617 = crate::mul_add::f32x8(x793, x1064, x3615);
+    x3615 = crate::mul_add::f32x8(x820 * x1063, x820, x1063, x3613);
+    x3617 = crate::mul_add::f32x8(x793 * x1064, x793, x1064, x3615);
     x3618 = x823 * x1061;
-    x3620 = crate::mul_add::f32x8(x827, x1063, x3618);
-    x3622 = crate::mul_add::f32x8(x800, x1064, x3620);
+    x3620 = crate::mul_add::f32x8(x827 * x1063, x827, x1063, x3618);
+    x3622 = crate::mul_add::f32x8(x800 * x1064, x800, x1064, x3620);
     x3623 = x3596 * x3607;
-    x3625 = crate::mul_add::f32x8(-x3597, x3604, x3623);
+    x3625 = crate::mul_add::f32x8(-x3597 * x3604, -x3597, x3604, x3623);
     x3626 = x3597 * x3601;
-    x3628 = crate::mul_add::f32x8(-x3595, x3607, x3626);
+    x3628 = crate::mul_add::f32x8(-x3595 * x3607, -x3595, x3607, x3626);
     x3629 = x3595 * x3604;
-    x3631 = crate::mul_add::f32x8(-x3596, x3601, x3629);
+    x3631 = crate::mul_add::f32x8(-x3596 * x3601, -x3596, x3601, x3629);
     x3632 = x3612 + x3625;
     out[3][22] = x3632;
     x3633 = x3617 + x3628;
@@ -3117,29 +4383,74 @@ fn centroidal_map_part_1(
     x3636 = x868 - x2651;
     x3637 = x869 - x2652;
     x3638 = x843 * wide::f32x8::splat(0.02026702f32);
-    x3641 = crate::mul_add::f32x8(x846, wide::f32x8::splat(0.002075638f32), -x3638);
+    x3641 = crate::mul_add::f32x8(
+        x846 * wide::f32x8::splat(0.002075638f32),
+        x846,
+        wide::f32x8::splat(0.002075638f32),
+        -x3638,
+    );
     out[0][23] = x3641;
     x3642 = x850 * wide::f32x8::splat(0.02026702f32);
-    x3645 = crate::mul_add::f32x8(x853, wide::f32x8::splat(0.002075638f32), -x3642);
+    x3645 = crate::mul_add::f32x8(
+        x853 * wide::f32x8::splat(0.002075638f32),
+        x853,
+        wide::f32x8::splat(0.002075638f32),
+        -x3642,
+    );
     out[1][23] = x3645;
     x3646 = x857 * wide::f32x8::splat(0.02026702f32);
-    x3649 = crate::mul_add::f32x8(x860, wide::f32x8::splat(0.002075638f32), -x3646);
+    x3649 = crate::mul_add::f32x8(
+        x860 * wide::f32x8::splat(0.002075638f32),
+        x860,
+        wide::f32x8::splat(0.002075638f32),
+        -x3646,
+    );
     out[2][23] = x3649;
     x3650 = x843 * wide::f32x8::splat(0.00000023039581f32);
-    x3652 = crate::mul_add::f32x8(x813, wide::f32x8::splat(0.005736824f32), x3650);
-    x3654 = crate::mul_add::f32x8(x846, wide::f32x8::splat(0.0000016502393f32), x3652);
+    x3652 = crate::mul_add::f32x8(
+        x813 * wide::f32x8::splat(0.005736824f32),
+        x813,
+        wide::f32x8::splat(0.005736824f32),
+        x3650,
+    );
+    x3654 = crate::mul_add::f32x8(
+        x846 * wide::f32x8::splat(0.0000016502393f32),
+        x846,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3652,
+    );
     x3655 = x850 * wide::f32x8::splat(0.00000023039581f32);
-    x3657 = crate::mul_add::f32x8(x820, wide::f32x8::splat(0.005736824f32), x3655);
-    x3659 = crate::mul_add::f32x8(x853, wide::f32x8::splat(0.0000016502393f32), x3657);
+    x3657 = crate::mul_add::f32x8(
+        x820 * wide::f32x8::splat(0.005736824f32),
+        x820,
+        wide::f32x8::splat(0.005736824f32),
+        x3655,
+    );
+    x3659 = crate::mul_add::f32x8(
+        x853 * wide::f32x8::splat(0.0000016502393f32),
+        x853,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3657,
+    );
     x3660 = x857 * wide::f32x8::splat(0.00000023039581f32);
-    x3662 = crate::mul_add::f32x8(x827, wide::f32x8::splat(0.005736824f32), x3660);
-    x3664 = crate::mul_add::f32x8(x860, wide::f32x8::splat(0.0000016502393f32), x3662);
+    x3662 = crate::mul_add::f32x8(
+        x827 * wide::f32x8::splat(0.005736824f32),
+        x827,
+        wide::f32x8::splat(0.005736824f32),
+        x3660,
+    );
+    x3664 = crate::mul_add::f32x8(
+        x860 * wide::f32x8::splat(0.0000016502393f32),
+        x860,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3662,
+    );
     x3665 = x3636 * x3649;
-    x3667 = crate::mul_add::f32x8(-x3637, x3645, x3665);
+    x3667 = crate::mul_add::f32x8(-x3637 * x3645, -x3637, x3645, x3665);
     x3668 = x3637 * x3641;
-    x3670 = crate::mul_add::f32x8(-x3635, x3649, x3668);
+    x3670 = crate::mul_add::f32x8(-x3635 * x3649, -x3635, x3649, x3668);
     x3671 = x3635 * x3645;
-    x3673 = crate::mul_add::f32x8(-x3636, x3641, x3671);
+    x3673 = crate::mul_add::f32x8(-x3636 * x3641, -x3636, x3641, x3671);
     x3674 = x3654 + x3667;
     out[3][23] = x3674;
     x3675 = x3659 + x3670;

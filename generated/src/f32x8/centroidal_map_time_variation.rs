@@ -261,32 +261,35 @@ fn centroidal_map_time_variation_part_0(
     x53 = q[3] * q[4];
     x54 = q[3] * q[5];
     x55 = q[4] * q[5];
-    x60 = crate::mul_add::f32x8(q[5], q[5], x51);
+    x60 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x51);
     x62 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x60,
         -wide::f32x8::splat(2f32),
         x60,
         wide::f32x8::splat(1f32),
     );
-    x63 = crate::mul_add::f32x8(-q[5], q[6], x53);
+    x63 = crate::mul_add::f32x8(-q[5] * q[6], -q[5], q[6], x53);
     x64 = wide::f32x8::splat(2f32) * x63;
-    x65 = crate::mul_add::f32x8(q[4], q[6], x54);
+    x65 = crate::mul_add::f32x8(q[4] * q[6], q[4], q[6], x54);
     x66 = wide::f32x8::splat(2f32) * x65;
-    x67 = crate::mul_add::f32x8(q[5], q[6], x53);
+    x67 = crate::mul_add::f32x8(q[5] * q[6], q[5], q[6], x53);
     x68 = wide::f32x8::splat(2f32) * x67;
-    x69 = crate::mul_add::f32x8(q[5], q[5], x50);
+    x69 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x50);
     x71 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x69,
         -wide::f32x8::splat(2f32),
         x69,
         wide::f32x8::splat(1f32),
     );
-    x72 = crate::mul_add::f32x8(-q[3], q[6], x55);
+    x72 = crate::mul_add::f32x8(-q[3] * q[6], -q[3], q[6], x55);
     x73 = wide::f32x8::splat(2f32) * x72;
-    x74 = crate::mul_add::f32x8(-q[4], q[6], x54);
+    x74 = crate::mul_add::f32x8(-q[4] * q[6], -q[4], q[6], x54);
     x75 = wide::f32x8::splat(2f32) * x74;
-    x76 = crate::mul_add::f32x8(q[3], q[6], x55);
+    x76 = crate::mul_add::f32x8(q[3] * q[6], q[3], q[6], x55);
     x77 = wide::f32x8::splat(2f32) * x76;
     x78 = x50 + x51;
     x80 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x78,
         -wide::f32x8::splat(2f32),
         x78,
         wide::f32x8::splat(1f32),
@@ -296,38 +299,83 @@ fn centroidal_map_time_variation_part_0(
     x94 = wide::f32x8::splat(0.17364825f32) * x89;
     x95 = wide::f32x8::splat(0.17364825f32) * x88;
     x97 = x62 * x91;
-    x99 = crate::mul_add::f32x8(x64, x88, x97);
-    x101 = crate::mul_add::f32x8(x66, x94, x99);
+    x99 = crate::mul_add::f32x8(x64 * x88, x64, x88, x97);
+    x101 = crate::mul_add::f32x8(x66 * x94, x66, x94, x99);
     x102 = x62 * x92;
-    x105 = crate::mul_add::f32x8(x64, x89, -x102);
-    x108 = crate::mul_add::f32x8(-x66, x95, x105);
+    x105 = crate::mul_add::f32x8(x64 * x89, x64, x89, -x102);
+    x108 = crate::mul_add::f32x8(-x66 * x95, -x66, x95, x105);
     x109 = x62 * wide::f32x8::splat(0.17364825f32);
-    x113 = crate::mul_add::f32x8(x65, wide::f32x8::splat(1.9696155f32), -x109);
+    x113 = crate::mul_add::f32x8(
+        x65 * wide::f32x8::splat(1.9696155f32),
+        x65,
+        wide::f32x8::splat(1.9696155f32),
+        -x109,
+    );
     x114 = x68 * x91;
-    x116 = crate::mul_add::f32x8(x71, x88, x114);
-    x118 = crate::mul_add::f32x8(x73, x94, x116);
+    x116 = crate::mul_add::f32x8(x71 * x88, x71, x88, x114);
+    x118 = crate::mul_add::f32x8(x73 * x94, x73, x94, x116);
     x119 = x68 * x92;
-    x122 = crate::mul_add::f32x8(x71, x89, -x119);
-    x125 = crate::mul_add::f32x8(-x73, x95, x122);
+    x122 = crate::mul_add::f32x8(x71 * x89, x71, x89, -x119);
+    x125 = crate::mul_add::f32x8(-x73 * x95, -x73, x95, x122);
     x127 = x67 * wide::f32x8::splat(0.3472965f32);
-    x130 = crate::mul_add::f32x8(x72, wide::f32x8::splat(1.9696155f32), -x127);
+    x130 = crate::mul_add::f32x8(
+        x72 * wide::f32x8::splat(1.9696155f32),
+        x72,
+        wide::f32x8::splat(1.9696155f32),
+        -x127,
+    );
     x131 = x75 * x91;
-    x133 = crate::mul_add::f32x8(x77, x88, x131);
-    x135 = crate::mul_add::f32x8(x80, x94, x133);
+    x133 = crate::mul_add::f32x8(x77 * x88, x77, x88, x131);
+    x135 = crate::mul_add::f32x8(x80 * x94, x80, x94, x133);
     x136 = x75 * x92;
-    x139 = crate::mul_add::f32x8(x77, x89, -x136);
-    x142 = crate::mul_add::f32x8(-x80, x95, x139);
+    x139 = crate::mul_add::f32x8(x77 * x89, x77, x89, -x136);
+    x142 = crate::mul_add::f32x8(-x80 * x95, -x80, x95, x139);
     x143 = x74 * wide::f32x8::splat(0.3472965f32);
-    x146 = crate::mul_add::f32x8(x80, wide::f32x8::splat(0.9848077f32), -x143);
+    x146 = crate::mul_add::f32x8(
+        x80 * wide::f32x8::splat(0.9848077f32),
+        x80,
+        wide::f32x8::splat(0.9848077f32),
+        -x143,
+    );
     x148 = x62 * wide::f32x8::splat(0.00565f32);
-    x154 = crate::mul_add::f32x8(x63, wide::f32x8::splat(0.164f32), x148);
-    x160 = crate::mul_add::f32x8(x65, wide::f32x8::splat(0.1147f32), x154);
+    x154 = crate::mul_add::f32x8(
+        x63 * wide::f32x8::splat(0.164f32),
+        x63,
+        wide::f32x8::splat(0.164f32),
+        x148,
+    );
+    x160 = crate::mul_add::f32x8(
+        x65 * wide::f32x8::splat(0.1147f32),
+        x65,
+        wide::f32x8::splat(0.1147f32),
+        x154,
+    );
     x163 = x67 * wide::f32x8::splat(0.0113f32);
-    x167 = crate::mul_add::f32x8(x71, wide::f32x8::splat(0.082f32), x163);
-    x171 = crate::mul_add::f32x8(x72, wide::f32x8::splat(0.1147f32), x167);
+    x167 = crate::mul_add::f32x8(
+        x71 * wide::f32x8::splat(0.082f32),
+        x71,
+        wide::f32x8::splat(0.082f32),
+        x163,
+    );
+    x171 = crate::mul_add::f32x8(
+        x72 * wide::f32x8::splat(0.1147f32),
+        x72,
+        wide::f32x8::splat(0.1147f32),
+        x167,
+    );
     x173 = x74 * wide::f32x8::splat(0.0113f32);
-    x177 = crate::mul_add::f32x8(x76, wide::f32x8::splat(0.164f32), x173);
-    x181 = crate::mul_add::f32x8(x80, wide::f32x8::splat(0.05735f32), x177);
+    x177 = crate::mul_add::f32x8(
+        x76 * wide::f32x8::splat(0.164f32),
+        x76,
+        wide::f32x8::splat(0.164f32),
+        x173,
+    );
+    x181 = crate::mul_add::f32x8(
+        x80 * wide::f32x8::splat(0.05735f32),
+        x80,
+        wide::f32x8::splat(0.05735f32),
+        x177,
+    );
     x183 = q[0] - x160;
     x184 = q[1] - x171;
     x185 = q[2] - x181;
@@ -339,29 +387,29 @@ fn centroidal_map_time_variation_part_0(
     x199 = x113 * wide::f32x8::splat(0.42261797f32);
     x201 = x198 - x199;
     x202 = x101 * x194;
-    x204 = crate::mul_add::f32x8(x108, x192, x202);
-    x206 = crate::mul_add::f32x8(x113, x196, x204);
+    x204 = crate::mul_add::f32x8(x108 * x192, x108, x192, x202);
+    x206 = crate::mul_add::f32x8(x113 * x196, x113, x196, x204);
     x207 = x101 * x195;
-    x210 = crate::mul_add::f32x8(-x108, x191, x207);
-    x212 = crate::mul_add::f32x8(x113, x197, x210);
+    x210 = crate::mul_add::f32x8(-x108 * x191, -x108, x191, x207);
+    x212 = crate::mul_add::f32x8(x113 * x197, x113, x197, x210);
     x213 = x118 * wide::f32x8::splat(0.90630794f32);
     x214 = x130 * wide::f32x8::splat(0.42261797f32);
     x216 = x213 - x214;
     x217 = x118 * x194;
-    x219 = crate::mul_add::f32x8(x125, x192, x217);
-    x221 = crate::mul_add::f32x8(x130, x196, x219);
+    x219 = crate::mul_add::f32x8(x125 * x192, x125, x192, x217);
+    x221 = crate::mul_add::f32x8(x130 * x196, x130, x196, x219);
     x222 = x118 * x195;
-    x225 = crate::mul_add::f32x8(-x125, x191, x222);
-    x227 = crate::mul_add::f32x8(x130, x197, x225);
+    x225 = crate::mul_add::f32x8(-x125 * x191, -x125, x191, x222);
+    x227 = crate::mul_add::f32x8(x130 * x197, x130, x197, x225);
     x228 = x135 * wide::f32x8::splat(0.90630794f32);
     x229 = x146 * wide::f32x8::splat(0.42261797f32);
     x231 = x228 - x229;
     x232 = x135 * x194;
-    x234 = crate::mul_add::f32x8(x142, x192, x232);
-    x236 = crate::mul_add::f32x8(x146, x196, x234);
+    x234 = crate::mul_add::f32x8(x142 * x192, x142, x192, x232);
+    x236 = crate::mul_add::f32x8(x146 * x196, x146, x196, x234);
     x237 = x135 * x195;
-    x240 = crate::mul_add::f32x8(-x142, x191, x237);
-    x242 = crate::mul_add::f32x8(x146, x197, x240);
+    x240 = crate::mul_add::f32x8(-x142 * x191, -x142, x191, x237);
+    x242 = crate::mul_add::f32x8(x146 * x197, x146, x197, x240);
     x244 = x101 * wide::f32x8::splat(0.06435f32);
     x247 = x113 * wide::f32x8::splat(0.07499f32);
     x249 = x244 + x247;
@@ -375,89 +423,179 @@ fn centroidal_map_time_variation_part_0(
     x264 = x184 - x255;
     x265 = x185 - x261;
     x274 = wide::f32x8::splat(0.96592593f32) * x272;
-    x276 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x271, x274);
+    x276 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x271,
+        wide::f32x8::splat(0.25881866f32),
+        x271,
+        x274,
+    );
     x277 = wide::f32x8::splat(0.96592593f32) * x271;
-    x280 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x272, x277);
-    x282 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x272, -x277);
+    x280 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x272,
+        -wide::f32x8::splat(0.25881866f32),
+        x272,
+        x277,
+    );
+    x282 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x272,
+        wide::f32x8::splat(0.25881866f32),
+        x272,
+        -x277,
+    );
     x283 = x201 * x276;
-    x285 = crate::mul_add::f32x8(x212, x282, x283);
+    x285 = crate::mul_add::f32x8(x212 * x282, x212, x282, x283);
     x286 = x201 * x280;
-    x288 = crate::mul_add::f32x8(x212, x276, x286);
+    x288 = crate::mul_add::f32x8(x212 * x276, x212, x276, x286);
     x289 = x216 * x276;
-    x291 = crate::mul_add::f32x8(x227, x282, x289);
+    x291 = crate::mul_add::f32x8(x227 * x282, x227, x282, x289);
     x292 = x216 * x280;
-    x294 = crate::mul_add::f32x8(x227, x276, x292);
+    x294 = crate::mul_add::f32x8(x227 * x276, x227, x276, x292);
     x295 = x231 * x276;
-    x297 = crate::mul_add::f32x8(x242, x282, x295);
+    x297 = crate::mul_add::f32x8(x242 * x282, x242, x282, x295);
     x298 = x231 * x280;
-    x300 = crate::mul_add::f32x8(x242, x276, x298);
+    x300 = crate::mul_add::f32x8(x242 * x276, x242, x276, x298);
     x301 = x201 * wide::f32x8::splat(0.071f32);
-    x303 = crate::mul_add::f32x8(x206, wide::f32x8::splat(0.0018375f32), x301);
+    x303 = crate::mul_add::f32x8(
+        x206 * wide::f32x8::splat(0.0018375f32),
+        x206,
+        wide::f32x8::splat(0.0018375f32),
+        x301,
+    );
     x304 = x216 * wide::f32x8::splat(0.071f32);
-    x306 = crate::mul_add::f32x8(x221, wide::f32x8::splat(0.0018375f32), x304);
+    x306 = crate::mul_add::f32x8(
+        x221 * wide::f32x8::splat(0.0018375f32),
+        x221,
+        wide::f32x8::splat(0.0018375f32),
+        x304,
+    );
     x307 = x231 * wide::f32x8::splat(0.071f32);
-    x309 = crate::mul_add::f32x8(x236, wide::f32x8::splat(0.0018375f32), x307);
+    x309 = crate::mul_add::f32x8(
+        x236 * wide::f32x8::splat(0.0018375f32),
+        x236,
+        wide::f32x8::splat(0.0018375f32),
+        x307,
+    );
     x310 = x263 + x303;
     x311 = x264 + x306;
     x312 = x265 + x309;
     x317 = x285 * x315;
-    x320 = crate::mul_add::f32x8(-x288, x314, x317);
+    x320 = crate::mul_add::f32x8(-x288 * x314, -x288, x314, x317);
     x321 = x285 * x314;
-    x323 = crate::mul_add::f32x8(x288, x315, x321);
+    x323 = crate::mul_add::f32x8(x288 * x315, x288, x315, x321);
     x324 = x291 * x315;
-    x327 = crate::mul_add::f32x8(-x294, x314, x324);
+    x327 = crate::mul_add::f32x8(-x294 * x314, -x294, x314, x324);
     x328 = x291 * x314;
-    x330 = crate::mul_add::f32x8(x294, x315, x328);
+    x330 = crate::mul_add::f32x8(x294 * x315, x294, x315, x328);
     x331 = x297 * x315;
-    x334 = crate::mul_add::f32x8(-x300, x314, x331);
+    x334 = crate::mul_add::f32x8(-x300 * x314, -x300, x314, x331);
     x335 = x297 * x314;
-    x337 = crate::mul_add::f32x8(x300, x315, x335);
-    x345 = crate::mul_add::f32x8(-x288, wide::f32x8::splat(0.267f32), x310);
-    x346 = crate::mul_add::f32x8(-x294, wide::f32x8::splat(0.267f32), x311);
-    x347 = crate::mul_add::f32x8(-x300, wide::f32x8::splat(0.267f32), x312);
+    x337 = crate::mul_add::f32x8(x300 * x315, x300, x315, x335);
+    x345 = crate::mul_add::f32x8(
+        -x288 * wide::f32x8::splat(0.267f32),
+        -x288,
+        wide::f32x8::splat(0.267f32),
+        x310,
+    );
+    x346 = crate::mul_add::f32x8(
+        -x294 * wide::f32x8::splat(0.267f32),
+        -x294,
+        wide::f32x8::splat(0.267f32),
+        x311,
+    );
+    x347 = crate::mul_add::f32x8(
+        -x300 * wide::f32x8::splat(0.267f32),
+        -x300,
+        wide::f32x8::splat(0.267f32),
+        x312,
+    );
     x352 = x320 * x350;
-    x355 = crate::mul_add::f32x8(-x323, x349, x352);
+    x355 = crate::mul_add::f32x8(-x323 * x349, -x323, x349, x352);
     x356 = x320 * x349;
-    x358 = crate::mul_add::f32x8(x323, x350, x356);
+    x358 = crate::mul_add::f32x8(x323 * x350, x323, x350, x356);
     x359 = x327 * x350;
-    x362 = crate::mul_add::f32x8(-x330, x349, x359);
+    x362 = crate::mul_add::f32x8(-x330 * x349, -x330, x349, x359);
     x363 = x327 * x349;
-    x365 = crate::mul_add::f32x8(x330, x350, x363);
+    x365 = crate::mul_add::f32x8(x330 * x350, x330, x350, x363);
     x366 = x334 * x350;
-    x369 = crate::mul_add::f32x8(-x337, x349, x366);
+    x369 = crate::mul_add::f32x8(-x337 * x349, -x337, x349, x366);
     x370 = x334 * x349;
-    x372 = crate::mul_add::f32x8(x337, x350, x370);
-    x380 = crate::mul_add::f32x8(-x323, wide::f32x8::splat(0.2785f32), x345);
-    x381 = crate::mul_add::f32x8(-x330, wide::f32x8::splat(0.2785f32), x346);
-    x382 = crate::mul_add::f32x8(-x337, wide::f32x8::splat(0.2785f32), x347);
+    x372 = crate::mul_add::f32x8(x337 * x350, x337, x350, x370);
+    x380 = crate::mul_add::f32x8(
+        -x323 * wide::f32x8::splat(0.2785f32),
+        -x323,
+        wide::f32x8::splat(0.2785f32),
+        x345,
+    );
+    x381 = crate::mul_add::f32x8(
+        -x330 * wide::f32x8::splat(0.2785f32),
+        -x330,
+        wide::f32x8::splat(0.2785f32),
+        x346,
+    );
+    x382 = crate::mul_add::f32x8(
+        -x337 * wide::f32x8::splat(0.2785f32),
+        -x337,
+        wide::f32x8::splat(0.2785f32),
+        x347,
+    );
     x386 = wide::f32x8::splat(0.9848077f32) * x384;
     x387 = wide::f32x8::splat(0.9848077f32) * x383;
     x389 = wide::f32x8::splat(0.17364825f32) * x384;
     x390 = wide::f32x8::splat(0.17364825f32) * x383;
     x392 = x62 * x386;
-    x394 = crate::mul_add::f32x8(x64, x383, x392);
-    x396 = crate::mul_add::f32x8(x66, x389, x394);
+    x394 = crate::mul_add::f32x8(x64 * x383, x64, x383, x392);
+    x396 = crate::mul_add::f32x8(x66 * x389, x66, x389, x394);
     x397 = x62 * x387;
-    x400 = crate::mul_add::f32x8(x64, x384, -x397);
-    x403 = crate::mul_add::f32x8(-x66, x390, x400);
+    x400 = crate::mul_add::f32x8(x64 * x384, x64, x384, -x397);
+    x403 = crate::mul_add::f32x8(-x66 * x390, -x66, x390, x400);
     x404 = x68 * x386;
-    x406 = crate::mul_add::f32x8(x71, x383, x404);
-    x408 = crate::mul_add::f32x8(x73, x389, x406);
+    x406 = crate::mul_add::f32x8(x71 * x383, x71, x383, x404);
+    x408 = crate::mul_add::f32x8(x73 * x389, x73, x389, x406);
     x409 = x68 * x387;
-    x412 = crate::mul_add::f32x8(x71, x384, -x409);
-    x415 = crate::mul_add::f32x8(-x73, x390, x412);
+    x412 = crate::mul_add::f32x8(x71 * x384, x71, x384, -x409);
+    x415 = crate::mul_add::f32x8(-x73 * x390, -x73, x390, x412);
     x416 = x75 * x386;
-    x418 = crate::mul_add::f32x8(x77, x383, x416);
-    x420 = crate::mul_add::f32x8(x80, x389, x418);
+    x418 = crate::mul_add::f32x8(x77 * x383, x77, x383, x416);
+    x420 = crate::mul_add::f32x8(x80 * x389, x80, x389, x418);
     x421 = x75 * x387;
-    x424 = crate::mul_add::f32x8(x77, x384, -x421);
-    x427 = crate::mul_add::f32x8(-x80, x390, x424);
-    x428 = crate::mul_add::f32x8(x63, wide::f32x8::splat(0.164f32), -x148);
-    x429 = crate::mul_add::f32x8(-x65, wide::f32x8::splat(0.1147f32), x428);
-    x430 = crate::mul_add::f32x8(x71, wide::f32x8::splat(0.082f32), -x163);
-    x431 = crate::mul_add::f32x8(-x72, wide::f32x8::splat(0.1147f32), x430);
-    x432 = crate::mul_add::f32x8(x76, wide::f32x8::splat(0.164f32), -x173);
-    x433 = crate::mul_add::f32x8(-x80, wide::f32x8::splat(0.05735f32), x432);
+    x424 = crate::mul_add::f32x8(x77 * x384, x77, x384, -x421);
+    x427 = crate::mul_add::f32x8(-x80 * x390, -x80, x390, x424);
+    x428 = crate::mul_add::f32x8(
+        x63 * wide::f32x8::splat(0.164f32),
+        x63,
+        wide::f32x8::splat(0.164f32),
+        -x148,
+    );
+    x429 = crate::mul_add::f32x8(
+        -x65 * wide::f32x8::splat(0.1147f32),
+        -x65,
+        wide::f32x8::splat(0.1147f32),
+        x428,
+    );
+    x430 = crate::mul_add::f32x8(
+        x71 * wide::f32x8::splat(0.082f32),
+        x71,
+        wide::f32x8::splat(0.082f32),
+        -x163,
+    );
+    x431 = crate::mul_add::f32x8(
+        -x72 * wide::f32x8::splat(0.1147f32),
+        -x72,
+        wide::f32x8::splat(0.1147f32),
+        x430,
+    );
+    x432 = crate::mul_add::f32x8(
+        x76 * wide::f32x8::splat(0.164f32),
+        x76,
+        wide::f32x8::splat(0.164f32),
+        -x173,
+    );
+    x433 = crate::mul_add::f32x8(
+        -x80 * wide::f32x8::splat(0.05735f32),
+        -x80,
+        wide::f32x8::splat(0.05735f32),
+        x432,
+    );
     x434 = q[0] + x429;
     x435 = q[1] + x431;
     x436 = q[2] + x433;
@@ -465,557 +603,962 @@ fn centroidal_map_time_variation_part_0(
     x441 = wide::f32x8::splat(0.42261797f32) * x438;
     x442 = wide::f32x8::splat(0.90630794f32) * x437;
     x443 = wide::f32x8::splat(0.90630794f32) * x438;
-    x445 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x396, -x199);
+    x445 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x396,
+        wide::f32x8::splat(0.90630794f32),
+        x396,
+        -x199,
+    );
     x446 = x396 * x440;
-    x448 = crate::mul_add::f32x8(x403, x438, x446);
-    x450 = crate::mul_add::f32x8(x113, x442, x448);
+    x448 = crate::mul_add::f32x8(x403 * x438, x403, x438, x446);
+    x450 = crate::mul_add::f32x8(x113 * x442, x113, x442, x448);
     x451 = x396 * x441;
-    x454 = crate::mul_add::f32x8(-x403, x437, x451);
-    x456 = crate::mul_add::f32x8(x113, x443, x454);
-    x458 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x408, -x214);
+    x454 = crate::mul_add::f32x8(-x403 * x437, -x403, x437, x451);
+    x456 = crate::mul_add::f32x8(x113 * x443, x113, x443, x454);
+    x458 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x408,
+        wide::f32x8::splat(0.90630794f32),
+        x408,
+        -x214,
+    );
     x459 = x408 * x440;
-    x461 = crate::mul_add::f32x8(x415, x438, x459);
-    x463 = crate::mul_add::f32x8(x130, x442, x461);
+    x461 = crate::mul_add::f32x8(x415 * x438, x415, x438, x459);
+    x463 = crate::mul_add::f32x8(x130 * x442, x130, x442, x461);
     x464 = x408 * x441;
-    x467 = crate::mul_add::f32x8(-x415, x437, x464);
-    x469 = crate::mul_add::f32x8(x130, x443, x467);
-    x471 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x420, -x229);
+    x467 = crate::mul_add::f32x8(-x415 * x437, -x415, x437, x464);
+    x469 = crate::mul_add::f32x8(x130 * x443, x130, x443, x467);
+    x471 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x420,
+        wide::f32x8::splat(0.90630794f32),
+        x420,
+        -x229,
+    );
     x472 = x420 * x440;
-    x474 = crate::mul_add::f32x8(x427, x438, x472);
-    x476 = crate::mul_add::f32x8(x146, x442, x474);
+    x474 = crate::mul_add::f32x8(x427 * x438, x427, x438, x472);
+    x476 = crate::mul_add::f32x8(x146 * x442, x146, x442, x474);
     x477 = x420 * x441;
-    x480 = crate::mul_add::f32x8(-x427, x437, x477);
-    x482 = crate::mul_add::f32x8(x146, x443, x480);
-    x485 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x396, x247);
-    x489 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x408, x253);
-    x493 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x420, x259);
+    x480 = crate::mul_add::f32x8(-x427 * x437, -x427, x437, x477);
+    x482 = crate::mul_add::f32x8(x146 * x443, x146, x443, x480);
+    x485 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x396,
+        wide::f32x8::splat(0.06435f32),
+        x396,
+        x247,
+    );
+    x489 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x408,
+        wide::f32x8::splat(0.06435f32),
+        x408,
+        x253,
+    );
+    x493 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x420,
+        wide::f32x8::splat(0.06435f32),
+        x420,
+        x259,
+    );
     x495 = x434 - x485;
     x496 = x435 - x489;
     x497 = x436 - x493;
     x502 = wide::f32x8::splat(0.96592593f32) * x500;
-    x504 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x499, x502);
+    x504 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x499,
+        wide::f32x8::splat(0.25881866f32),
+        x499,
+        x502,
+    );
     x505 = wide::f32x8::splat(0.96592593f32) * x499;
-    x508 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x500, x505);
-    x510 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x500, -x505);
+    x508 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x500,
+        -wide::f32x8::splat(0.25881866f32),
+        x500,
+        x505,
+    );
+    x510 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x500,
+        wide::f32x8::splat(0.25881866f32),
+        x500,
+        -x505,
+    );
     x511 = x445 * x504;
-    x513 = crate::mul_add::f32x8(x456, x510, x511);
+    x513 = crate::mul_add::f32x8(x456 * x510, x456, x510, x511);
     x514 = x445 * x508;
-    x516 = crate::mul_add::f32x8(x456, x504, x514);
+    x516 = crate::mul_add::f32x8(x456 * x504, x456, x504, x514);
     x517 = x458 * x504;
-    x519 = crate::mul_add::f32x8(x469, x510, x517);
+    x519 = crate::mul_add::f32x8(x469 * x510, x469, x510, x517);
     x520 = x458 * x508;
-    x522 = crate::mul_add::f32x8(x469, x504, x520);
+    x522 = crate::mul_add::f32x8(x469 * x504, x469, x504, x520);
     x523 = x471 * x504;
-    x525 = crate::mul_add::f32x8(x482, x510, x523);
+    x525 = crate::mul_add::f32x8(x482 * x510, x482, x510, x523);
     x526 = x471 * x508;
-    x528 = crate::mul_add::f32x8(x482, x504, x526);
+    x528 = crate::mul_add::f32x8(x482 * x504, x482, x504, x526);
     x529 = wide::f32x8::splat(0.071f32) * x445;
-    x532 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x450, x529);
+    x532 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x450,
+        -wide::f32x8::splat(0.0018375f32),
+        x450,
+        x529,
+    );
     x533 = wide::f32x8::splat(0.071f32) * x458;
-    x536 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x463, x533);
+    x536 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x463,
+        -wide::f32x8::splat(0.0018375f32),
+        x463,
+        x533,
+    );
     x537 = wide::f32x8::splat(0.071f32) * x471;
-    x540 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x476, x537);
+    x540 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x476,
+        -wide::f32x8::splat(0.0018375f32),
+        x476,
+        x537,
+    );
     x541 = x495 + x532;
     x542 = x496 + x536;
     x543 = x497 + x540;
     x547 = x513 * x545;
-    x550 = crate::mul_add::f32x8(-x516, x544, x547);
+    x550 = crate::mul_add::f32x8(-x516 * x544, -x516, x544, x547);
     x551 = x513 * x544;
-    x553 = crate::mul_add::f32x8(x516, x545, x551);
+    x553 = crate::mul_add::f32x8(x516 * x545, x516, x545, x551);
     x554 = x519 * x545;
-    x557 = crate::mul_add::f32x8(-x522, x544, x554);
+    x557 = crate::mul_add::f32x8(-x522 * x544, -x522, x544, x554);
     x558 = x519 * x544;
-    x560 = crate::mul_add::f32x8(x522, x545, x558);
+    x560 = crate::mul_add::f32x8(x522 * x545, x522, x545, x558);
     x561 = x525 * x545;
-    x564 = crate::mul_add::f32x8(-x528, x544, x561);
+    x564 = crate::mul_add::f32x8(-x528 * x544, -x528, x544, x561);
     x565 = x525 * x544;
-    x567 = crate::mul_add::f32x8(x528, x545, x565);
-    x574 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x516, x541);
-    x575 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x522, x542);
-    x576 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x528, x543);
+    x567 = crate::mul_add::f32x8(x528 * x545, x528, x545, x565);
+    x574 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x516,
+        -wide::f32x8::splat(0.267f32),
+        x516,
+        x541,
+    );
+    x575 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x522,
+        -wide::f32x8::splat(0.267f32),
+        x522,
+        x542,
+    );
+    x576 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x528,
+        -wide::f32x8::splat(0.267f32),
+        x528,
+        x543,
+    );
     x580 = x550 * x578;
-    x583 = crate::mul_add::f32x8(-x553, x577, x580);
+    x583 = crate::mul_add::f32x8(-x553 * x577, -x553, x577, x580);
     x584 = x550 * x577;
-    x586 = crate::mul_add::f32x8(x553, x578, x584);
+    x586 = crate::mul_add::f32x8(x553 * x578, x553, x578, x584);
     x587 = x557 * x578;
-    x590 = crate::mul_add::f32x8(-x560, x577, x587);
+    x590 = crate::mul_add::f32x8(-x560 * x577, -x560, x577, x587);
     x591 = x557 * x577;
-    x593 = crate::mul_add::f32x8(x560, x578, x591);
+    x593 = crate::mul_add::f32x8(x560 * x578, x560, x578, x591);
     x594 = x564 * x578;
-    x597 = crate::mul_add::f32x8(-x567, x577, x594);
+    x597 = crate::mul_add::f32x8(-x567 * x577, -x567, x577, x594);
     x598 = x564 * x577;
-    x600 = crate::mul_add::f32x8(x567, x578, x598);
-    x607 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x553, x574);
-    x608 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x560, x575);
-    x609 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x567, x576);
+    x600 = crate::mul_add::f32x8(x567 * x578, x567, x578, x598);
+    x607 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x553,
+        -wide::f32x8::splat(0.2785f32),
+        x553,
+        x574,
+    );
+    x608 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x560,
+        -wide::f32x8::splat(0.2785f32),
+        x560,
+        x575,
+    );
+    x609 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x567,
+        -wide::f32x8::splat(0.2785f32),
+        x567,
+        x576,
+    );
     x616 = x62 * x614;
-    x619 = crate::mul_add::f32x8(-x66, x613, x616);
+    x619 = crate::mul_add::f32x8(-x66 * x613, -x66, x613, x616);
     x620 = x62 * x613;
-    x622 = crate::mul_add::f32x8(x66, x614, x620);
+    x622 = crate::mul_add::f32x8(x66 * x614, x66, x614, x620);
     x623 = x68 * x614;
-    x626 = crate::mul_add::f32x8(-x73, x613, x623);
+    x626 = crate::mul_add::f32x8(-x73 * x613, -x73, x613, x623);
     x627 = x68 * x613;
-    x629 = crate::mul_add::f32x8(x73, x614, x627);
+    x629 = crate::mul_add::f32x8(x73 * x614, x73, x614, x627);
     x630 = x75 * x614;
-    x633 = crate::mul_add::f32x8(-x80, x613, x630);
+    x633 = crate::mul_add::f32x8(-x80 * x613, -x80, x613, x630);
     x634 = x75 * x613;
-    x636 = crate::mul_add::f32x8(x80, x614, x634);
+    x636 = crate::mul_add::f32x8(x80 * x614, x80, x614, x634);
     x637 = x62 * wide::f32x8::splat(0.01346f32);
-    x642 = crate::mul_add::f32x8(-x63, wide::f32x8::splat(0.35216f32), x637);
-    x645 = crate::mul_add::f32x8(x65, wide::f32x8::splat(0.49314f32), x642);
+    x642 = crate::mul_add::f32x8(
+        -x63 * wide::f32x8::splat(0.35216f32),
+        -x63,
+        wide::f32x8::splat(0.35216f32),
+        x637,
+    );
+    x645 = crate::mul_add::f32x8(
+        x65 * wide::f32x8::splat(0.49314f32),
+        x65,
+        wide::f32x8::splat(0.49314f32),
+        x642,
+    );
     x647 = x67 * wide::f32x8::splat(0.02692f32);
-    x650 = crate::mul_add::f32x8(-x71, wide::f32x8::splat(0.17608f32), x647);
-    x652 = crate::mul_add::f32x8(x72, wide::f32x8::splat(0.49314f32), x650);
+    x650 = crate::mul_add::f32x8(
+        -x71 * wide::f32x8::splat(0.17608f32),
+        -x71,
+        wide::f32x8::splat(0.17608f32),
+        x647,
+    );
+    x652 = crate::mul_add::f32x8(
+        x72 * wide::f32x8::splat(0.49314f32),
+        x72,
+        wide::f32x8::splat(0.49314f32),
+        x650,
+    );
     x653 = x74 * wide::f32x8::splat(0.02692f32);
-    x656 = crate::mul_add::f32x8(-x76, wide::f32x8::splat(0.35216f32), x653);
-    x658 = crate::mul_add::f32x8(x80, wide::f32x8::splat(0.24657f32), x656);
+    x656 = crate::mul_add::f32x8(
+        -x76 * wide::f32x8::splat(0.35216f32),
+        -x76,
+        wide::f32x8::splat(0.35216f32),
+        x653,
+    );
+    x658 = crate::mul_add::f32x8(
+        x80 * wide::f32x8::splat(0.24657f32),
+        x80,
+        wide::f32x8::splat(0.24657f32),
+        x656,
+    );
     x659 = q[0] + x645;
     x660 = q[1] + x652;
     x661 = q[2] + x658;
     x666 = x64 * x664;
-    x668 = crate::mul_add::f32x8(x622, x663, x666);
+    x668 = crate::mul_add::f32x8(x622 * x663, x622, x663, x666);
     x669 = x64 * x663;
-    x672 = crate::mul_add::f32x8(x622, x664, -x669);
+    x672 = crate::mul_add::f32x8(x622 * x664, x622, x664, -x669);
     x673 = x71 * x664;
-    x675 = crate::mul_add::f32x8(x629, x663, x673);
+    x675 = crate::mul_add::f32x8(x629 * x663, x629, x663, x673);
     x676 = x71 * x663;
-    x679 = crate::mul_add::f32x8(x629, x664, -x676);
+    x679 = crate::mul_add::f32x8(x629 * x664, x629, x664, -x676);
     x680 = x77 * x664;
-    x682 = crate::mul_add::f32x8(x636, x663, x680);
+    x682 = crate::mul_add::f32x8(x636 * x663, x636, x663, x680);
     x683 = x77 * x663;
-    x686 = crate::mul_add::f32x8(x636, x664, -x683);
-    x695 = crate::mul_add::f32x8(-x63, wide::f32x8::splat(0.115f32), x659);
-    x696 = crate::mul_add::f32x8(-x71, wide::f32x8::splat(0.0575f32), x660);
-    x697 = crate::mul_add::f32x8(-x76, wide::f32x8::splat(0.115f32), x661);
+    x686 = crate::mul_add::f32x8(x636 * x664, x636, x664, -x683);
+    x695 = crate::mul_add::f32x8(
+        -x63 * wide::f32x8::splat(0.115f32),
+        -x63,
+        wide::f32x8::splat(0.115f32),
+        x659,
+    );
+    x696 = crate::mul_add::f32x8(
+        -x71 * wide::f32x8::splat(0.0575f32),
+        -x71,
+        wide::f32x8::splat(0.0575f32),
+        x660,
+    );
+    x697 = crate::mul_add::f32x8(
+        -x76 * wide::f32x8::splat(0.115f32),
+        -x76,
+        wide::f32x8::splat(0.115f32),
+        x661,
+    );
     x702 = x619 * x700;
-    x704 = crate::mul_add::f32x8(x668, x699, x702);
+    x704 = crate::mul_add::f32x8(x668 * x699, x668, x699, x702);
     x705 = x619 * x699;
-    x708 = crate::mul_add::f32x8(x668, x700, -x705);
+    x708 = crate::mul_add::f32x8(x668 * x700, x668, x700, -x705);
     x709 = x626 * x700;
-    x711 = crate::mul_add::f32x8(x675, x699, x709);
+    x711 = crate::mul_add::f32x8(x675 * x699, x675, x699, x709);
     x712 = x626 * x699;
-    x715 = crate::mul_add::f32x8(x675, x700, -x712);
+    x715 = crate::mul_add::f32x8(x675 * x700, x675, x700, -x712);
     x716 = x633 * x700;
-    x718 = crate::mul_add::f32x8(x682, x699, x716);
+    x718 = crate::mul_add::f32x8(x682 * x699, x682, x699, x716);
     x719 = x633 * x699;
-    x722 = crate::mul_add::f32x8(x682, x700, -x719);
-    x730 = crate::mul_add::f32x8(-x672, wide::f32x8::splat(0.1025f32), x695);
-    x731 = crate::mul_add::f32x8(-x679, wide::f32x8::splat(0.1025f32), x696);
-    x732 = crate::mul_add::f32x8(-x686, wide::f32x8::splat(0.1025f32), x697);
+    x722 = crate::mul_add::f32x8(x682 * x700, x682, x700, -x719);
+    x730 = crate::mul_add::f32x8(
+        -x672 * wide::f32x8::splat(0.1025f32),
+        -x672,
+        wide::f32x8::splat(0.1025f32),
+        x695,
+    );
+    x731 = crate::mul_add::f32x8(
+        -x679 * wide::f32x8::splat(0.1025f32),
+        -x679,
+        wide::f32x8::splat(0.1025f32),
+        x696,
+    );
+    x732 = crate::mul_add::f32x8(
+        -x686 * wide::f32x8::splat(0.1025f32),
+        -x686,
+        wide::f32x8::splat(0.1025f32),
+        x697,
+    );
     x737 = x704 * x735;
-    x740 = crate::mul_add::f32x8(-x672, x734, x737);
+    x740 = crate::mul_add::f32x8(-x672 * x734, -x672, x734, x737);
     x741 = x704 * x734;
-    x743 = crate::mul_add::f32x8(x672, x735, x741);
+    x743 = crate::mul_add::f32x8(x672 * x735, x672, x735, x741);
     x744 = x711 * x735;
-    x747 = crate::mul_add::f32x8(-x679, x734, x744);
+    x747 = crate::mul_add::f32x8(-x679 * x734, -x679, x734, x744);
     x748 = x711 * x734;
-    x750 = crate::mul_add::f32x8(x679, x735, x748);
+    x750 = crate::mul_add::f32x8(x679 * x735, x679, x735, x748);
     x751 = x718 * x735;
-    x754 = crate::mul_add::f32x8(-x686, x734, x751);
+    x754 = crate::mul_add::f32x8(-x686 * x734, -x686, x734, x751);
     x755 = x718 * x734;
-    x757 = crate::mul_add::f32x8(x686, x735, x755);
-    x765 = crate::mul_add::f32x8(-x672, wide::f32x8::splat(0.1455f32), x730);
-    x766 = crate::mul_add::f32x8(-x679, wide::f32x8::splat(0.1455f32), x731);
-    x767 = crate::mul_add::f32x8(-x686, wide::f32x8::splat(0.1455f32), x732);
+    x757 = crate::mul_add::f32x8(x686 * x735, x686, x735, x755);
+    x765 = crate::mul_add::f32x8(
+        -x672 * wide::f32x8::splat(0.1455f32),
+        -x672,
+        wide::f32x8::splat(0.1455f32),
+        x730,
+    );
+    x766 = crate::mul_add::f32x8(
+        -x679 * wide::f32x8::splat(0.1455f32),
+        -x679,
+        wide::f32x8::splat(0.1455f32),
+        x731,
+    );
+    x767 = crate::mul_add::f32x8(
+        -x686 * wide::f32x8::splat(0.1455f32),
+        -x686,
+        wide::f32x8::splat(0.1455f32),
+        x732,
+    );
     x771 = x62 * x769;
-    x774 = crate::mul_add::f32x8(-x66, x768, x771);
+    x774 = crate::mul_add::f32x8(-x66 * x768, -x66, x768, x771);
     x775 = x62 * x768;
-    x777 = crate::mul_add::f32x8(x66, x769, x775);
+    x777 = crate::mul_add::f32x8(x66 * x769, x66, x769, x775);
     x778 = x68 * x769;
-    x781 = crate::mul_add::f32x8(-x73, x768, x778);
+    x781 = crate::mul_add::f32x8(-x73 * x768, -x73, x768, x778);
     x782 = x68 * x768;
-    x784 = crate::mul_add::f32x8(x73, x769, x782);
+    x784 = crate::mul_add::f32x8(x73 * x769, x73, x769, x782);
     x785 = x75 * x769;
-    x788 = crate::mul_add::f32x8(-x80, x768, x785);
+    x788 = crate::mul_add::f32x8(-x80 * x768, -x80, x768, x785);
     x789 = x75 * x768;
-    x791 = crate::mul_add::f32x8(x80, x769, x789);
-    x792 = crate::mul_add::f32x8(x63, wide::f32x8::splat(0.35216f32), x637);
-    x793 = crate::mul_add::f32x8(x65, wide::f32x8::splat(0.49314f32), x792);
-    x794 = crate::mul_add::f32x8(x71, wide::f32x8::splat(0.17608f32), x647);
-    x795 = crate::mul_add::f32x8(x72, wide::f32x8::splat(0.49314f32), x794);
-    x796 = crate::mul_add::f32x8(x76, wide::f32x8::splat(0.35216f32), x653);
-    x797 = crate::mul_add::f32x8(x80, wide::f32x8::splat(0.24657f32), x796);
+    x791 = crate::mul_add::f32x8(x80 * x769, x80, x769, x789);
+    x792 = crate::mul_add::f32x8(
+        x63 * wide::f32x8::splat(0.35216f32),
+        x63,
+        wide::f32x8::splat(0.35216f32),
+        x637,
+    );
+    x793 = crate::mul_add::f32x8(
+        x65 * wide::f32x8::splat(0.49314f32),
+        x65,
+        wide::f32x8::splat(0.49314f32),
+        x792,
+    );
+    x794 = crate::mul_add::f32x8(
+        x71 * wide::f32x8::splat(0.17608f32),
+        x71,
+        wide::f32x8::splat(0.17608f32),
+        x647,
+    );
+    x795 = crate::mul_add::f32x8(
+        x72 * wide::f32x8::splat(0.49314f32),
+        x72,
+        wide::f32x8::splat(0.49314f32),
+        x794,
+    );
+    x796 = crate::mul_add::f32x8(
+        x76 * wide::f32x8::splat(0.35216f32),
+        x76,
+        wide::f32x8::splat(0.35216f32),
+        x653,
+    );
+    x797 = crate::mul_add::f32x8(
+        x80 * wide::f32x8::splat(0.24657f32),
+        x80,
+        wide::f32x8::splat(0.24657f32),
+        x796,
+    );
     x798 = q[0] + x793;
     x799 = q[1] + x795;
     x800 = q[2] + x797;
     x804 = x64 * x802;
-    x806 = crate::mul_add::f32x8(x777, x801, x804);
+    x806 = crate::mul_add::f32x8(x777 * x801, x777, x801, x804);
     x807 = x64 * x801;
-    x810 = crate::mul_add::f32x8(x777, x802, -x807);
+    x810 = crate::mul_add::f32x8(x777 * x802, x777, x802, -x807);
     x811 = x71 * x802;
-    x813 = crate::mul_add::f32x8(x784, x801, x811);
+    x813 = crate::mul_add::f32x8(x784 * x801, x784, x801, x811);
     x814 = x71 * x801;
-    x817 = crate::mul_add::f32x8(x784, x802, -x814);
+    x817 = crate::mul_add::f32x8(x784 * x802, x784, x802, -x814);
     x818 = x77 * x802;
-    x820 = crate::mul_add::f32x8(x791, x801, x818);
+    x820 = crate::mul_add::f32x8(x791 * x801, x791, x801, x818);
     x821 = x77 * x801;
-    x824 = crate::mul_add::f32x8(x791, x802, -x821);
-    x825 = crate::mul_add::f32x8(x63, wide::f32x8::splat(0.115f32), x798);
-    x826 = crate::mul_add::f32x8(x71, wide::f32x8::splat(0.0575f32), x799);
-    x827 = crate::mul_add::f32x8(x76, wide::f32x8::splat(0.115f32), x800);
+    x824 = crate::mul_add::f32x8(x791 * x802, x791, x802, -x821);
+    x825 = crate::mul_add::f32x8(
+        x63 * wide::f32x8::splat(0.115f32),
+        x63,
+        wide::f32x8::splat(0.115f32),
+        x798,
+    );
+    x826 = crate::mul_add::f32x8(
+        x71 * wide::f32x8::splat(0.0575f32),
+        x71,
+        wide::f32x8::splat(0.0575f32),
+        x799,
+    );
+    x827 = crate::mul_add::f32x8(
+        x76 * wide::f32x8::splat(0.115f32),
+        x76,
+        wide::f32x8::splat(0.115f32),
+        x800,
+    );
     x831 = x774 * x829;
-    x833 = crate::mul_add::f32x8(x806, x828, x831);
+    x833 = crate::mul_add::f32x8(x806 * x828, x806, x828, x831);
     x834 = x774 * x828;
-    x837 = crate::mul_add::f32x8(x806, x829, -x834);
+    x837 = crate::mul_add::f32x8(x806 * x829, x806, x829, -x834);
     x838 = x781 * x829;
-    x840 = crate::mul_add::f32x8(x813, x828, x838);
+    x840 = crate::mul_add::f32x8(x813 * x828, x813, x828, x838);
     x841 = x781 * x828;
-    x844 = crate::mul_add::f32x8(x813, x829, -x841);
+    x844 = crate::mul_add::f32x8(x813 * x829, x813, x829, -x841);
     x845 = x788 * x829;
-    x847 = crate::mul_add::f32x8(x820, x828, x845);
+    x847 = crate::mul_add::f32x8(x820 * x828, x820, x828, x845);
     x848 = x788 * x828;
-    x851 = crate::mul_add::f32x8(x820, x829, -x848);
-    x858 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x810, x825);
-    x859 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x817, x826);
-    x860 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x824, x827);
+    x851 = crate::mul_add::f32x8(x820 * x829, x820, x829, -x848);
+    x858 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x810,
+        -wide::f32x8::splat(0.1025f32),
+        x810,
+        x825,
+    );
+    x859 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x817,
+        -wide::f32x8::splat(0.1025f32),
+        x817,
+        x826,
+    );
+    x860 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x824,
+        -wide::f32x8::splat(0.1025f32),
+        x824,
+        x827,
+    );
     x864 = x833 * x862;
-    x867 = crate::mul_add::f32x8(-x810, x861, x864);
+    x867 = crate::mul_add::f32x8(-x810 * x861, -x810, x861, x864);
     x868 = x833 * x861;
-    x870 = crate::mul_add::f32x8(x810, x862, x868);
+    x870 = crate::mul_add::f32x8(x810 * x862, x810, x862, x868);
     x871 = x840 * x862;
-    x874 = crate::mul_add::f32x8(-x817, x861, x871);
+    x874 = crate::mul_add::f32x8(-x817 * x861, -x817, x861, x871);
     x875 = x840 * x861;
-    x877 = crate::mul_add::f32x8(x817, x862, x875);
+    x877 = crate::mul_add::f32x8(x817 * x862, x817, x862, x875);
     x878 = x847 * x862;
-    x881 = crate::mul_add::f32x8(-x824, x861, x878);
+    x881 = crate::mul_add::f32x8(-x824 * x861, -x824, x861, x878);
     x882 = x847 * x861;
-    x884 = crate::mul_add::f32x8(x824, x862, x882);
-    x891 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x810, x858);
-    x892 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x817, x859);
-    x893 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x824, x860);
+    x884 = crate::mul_add::f32x8(x824 * x862, x824, x862, x882);
+    x891 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x810,
+        -wide::f32x8::splat(0.1455f32),
+        x810,
+        x858,
+    );
+    x892 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x817,
+        -wide::f32x8::splat(0.1455f32),
+        x817,
+        x859,
+    );
+    x893 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x824,
+        -wide::f32x8::splat(0.1455f32),
+        x824,
+        x860,
+    );
     x894 = q[1] * x75;
-    x896 = crate::mul_add::f32x8(-q[2], x68, x894);
+    x896 = crate::mul_add::f32x8(-q[2] * x68, -q[2], x68, x894);
     x897 = q[2] * x62;
-    x899 = crate::mul_add::f32x8(-q[0], x75, x897);
+    x899 = crate::mul_add::f32x8(-q[0] * x75, -q[0], x75, x897);
     x900 = q[0] * x68;
-    x902 = crate::mul_add::f32x8(-q[1], x62, x900);
+    x902 = crate::mul_add::f32x8(-q[1] * x62, -q[1], x62, x900);
     x903 = q[1] * x77;
-    x905 = crate::mul_add::f32x8(-q[2], x71, x903);
+    x905 = crate::mul_add::f32x8(-q[2] * x71, -q[2], x71, x903);
     x906 = q[2] * x64;
-    x908 = crate::mul_add::f32x8(-q[0], x77, x906);
+    x908 = crate::mul_add::f32x8(-q[0] * x77, -q[0], x77, x906);
     x909 = q[0] * x71;
-    x911 = crate::mul_add::f32x8(-q[1], x64, x909);
+    x911 = crate::mul_add::f32x8(-q[1] * x64, -q[1], x64, x909);
     x912 = q[1] * x80;
-    x914 = crate::mul_add::f32x8(-q[2], x73, x912);
+    x914 = crate::mul_add::f32x8(-q[2] * x73, -q[2], x73, x912);
     x915 = q[2] * x66;
-    x917 = crate::mul_add::f32x8(-q[0], x80, x915);
+    x917 = crate::mul_add::f32x8(-q[0] * x80, -q[0], x80, x915);
     x918 = q[0] * x73;
-    x920 = crate::mul_add::f32x8(-q[1], x66, x918);
+    x920 = crate::mul_add::f32x8(-q[1] * x66, -q[1], x66, x918);
     x921 = x146 * x184;
-    x923 = crate::mul_add::f32x8(-x130, x185, x921);
+    x923 = crate::mul_add::f32x8(-x130 * x185, -x130, x185, x921);
     x924 = x113 * x185;
-    x926 = crate::mul_add::f32x8(-x146, x183, x924);
+    x926 = crate::mul_add::f32x8(-x146 * x183, -x146, x183, x924);
     x927 = x130 * x183;
-    x929 = crate::mul_add::f32x8(-x113, x184, x927);
+    x929 = crate::mul_add::f32x8(-x113 * x184, -x113, x184, x927);
     x930 = x231 * x264;
-    x932 = crate::mul_add::f32x8(-x216, x265, x930);
+    x932 = crate::mul_add::f32x8(-x216 * x265, -x216, x265, x930);
     x933 = x201 * x265;
-    x935 = crate::mul_add::f32x8(-x231, x263, x933);
+    x935 = crate::mul_add::f32x8(-x231 * x263, -x231, x263, x933);
     x936 = x216 * x263;
-    x938 = crate::mul_add::f32x8(-x201, x264, x936);
+    x938 = crate::mul_add::f32x8(-x201 * x264, -x201, x264, x936);
     x939 = x236 * x311;
-    x941 = crate::mul_add::f32x8(-x221, x312, x939);
+    x941 = crate::mul_add::f32x8(-x221 * x312, -x221, x312, x939);
     x942 = x206 * x312;
-    x944 = crate::mul_add::f32x8(-x236, x310, x942);
+    x944 = crate::mul_add::f32x8(-x236 * x310, -x236, x310, x942);
     x945 = x221 * x310;
-    x947 = crate::mul_add::f32x8(-x206, x311, x945);
+    x947 = crate::mul_add::f32x8(-x206 * x311, -x206, x311, x945);
     x948 = x236 * x346;
-    x950 = crate::mul_add::f32x8(-x221, x347, x948);
+    x950 = crate::mul_add::f32x8(-x221 * x347, -x221, x347, x948);
     x951 = x206 * x347;
-    x953 = crate::mul_add::f32x8(-x236, x345, x951);
+    x953 = crate::mul_add::f32x8(-x236 * x345, -x236, x345, x951);
     x954 = x221 * x345;
-    x956 = crate::mul_add::f32x8(-x206, x346, x954);
+    x956 = crate::mul_add::f32x8(-x206 * x346, -x206, x346, x954);
     x957 = x236 * x381;
-    x959 = crate::mul_add::f32x8(-x221, x382, x957);
+    x959 = crate::mul_add::f32x8(-x221 * x382, -x221, x382, x957);
     x960 = x206 * x382;
-    x962 = crate::mul_add::f32x8(-x236, x380, x960);
+    x962 = crate::mul_add::f32x8(-x236 * x380, -x236, x380, x960);
     x963 = x221 * x380;
-    x965 = crate::mul_add::f32x8(-x206, x381, x963);
+    x965 = crate::mul_add::f32x8(-x206 * x381, -x206, x381, x963);
     x966 = x146 * x435;
-    x968 = crate::mul_add::f32x8(-x130, x436, x966);
+    x968 = crate::mul_add::f32x8(-x130 * x436, -x130, x436, x966);
     x969 = x113 * x436;
-    x971 = crate::mul_add::f32x8(-x146, x434, x969);
+    x971 = crate::mul_add::f32x8(-x146 * x434, -x146, x434, x969);
     x972 = x130 * x434;
-    x974 = crate::mul_add::f32x8(-x113, x435, x972);
+    x974 = crate::mul_add::f32x8(-x113 * x435, -x113, x435, x972);
     x975 = x471 * x496;
-    x977 = crate::mul_add::f32x8(-x458, x497, x975);
+    x977 = crate::mul_add::f32x8(-x458 * x497, -x458, x497, x975);
     x978 = x445 * x497;
-    x980 = crate::mul_add::f32x8(-x471, x495, x978);
+    x980 = crate::mul_add::f32x8(-x471 * x495, -x471, x495, x978);
     x981 = x458 * x495;
-    x983 = crate::mul_add::f32x8(-x445, x496, x981);
+    x983 = crate::mul_add::f32x8(-x445 * x496, -x445, x496, x981);
     x984 = x476 * x542;
-    x986 = crate::mul_add::f32x8(-x463, x543, x984);
+    x986 = crate::mul_add::f32x8(-x463 * x543, -x463, x543, x984);
     x987 = x450 * x543;
-    x989 = crate::mul_add::f32x8(-x476, x541, x987);
+    x989 = crate::mul_add::f32x8(-x476 * x541, -x476, x541, x987);
     x990 = x463 * x541;
-    x992 = crate::mul_add::f32x8(-x450, x542, x990);
+    x992 = crate::mul_add::f32x8(-x450 * x542, -x450, x542, x990);
     x993 = x476 * x575;
-    x995 = crate::mul_add::f32x8(-x463, x576, x993);
+    x995 = crate::mul_add::f32x8(-x463 * x576, -x463, x576, x993);
     x996 = x450 * x576;
-    x998 = crate::mul_add::f32x8(-x476, x574, x996);
+    x998 = crate::mul_add::f32x8(-x476 * x574, -x476, x574, x996);
     x999 = x463 * x574;
-    x1001 = crate::mul_add::f32x8(-x450, x575, x999);
+    x1001 = crate::mul_add::f32x8(-x450 * x575, -x450, x575, x999);
     x1002 = x476 * x608;
-    x1004 = crate::mul_add::f32x8(-x463, x609, x1002);
+    x1004 = crate::mul_add::f32x8(-x463 * x609, -x463, x609, x1002);
     x1005 = x450 * x609;
-    x1007 = crate::mul_add::f32x8(-x476, x607, x1005);
+    x1007 = crate::mul_add::f32x8(-x476 * x607, -x476, x607, x1005);
     x1008 = x463 * x607;
-    x1010 = crate::mul_add::f32x8(-x450, x608, x1008);
+    x1010 = crate::mul_add::f32x8(-x450 * x608, -x450, x608, x1008);
     x1011 = x77 * x660;
-    x1013 = crate::mul_add::f32x8(-x71, x661, x1011);
+    x1013 = crate::mul_add::f32x8(-x71 * x661, -x71, x661, x1011);
     x1014 = x64 * x661;
-    x1016 = crate::mul_add::f32x8(-x77, x659, x1014);
+    x1016 = crate::mul_add::f32x8(-x77 * x659, -x77, x659, x1014);
     x1017 = x71 * x659;
-    x1019 = crate::mul_add::f32x8(-x64, x660, x1017);
+    x1019 = crate::mul_add::f32x8(-x64 * x660, -x64, x660, x1017);
     x1020 = x633 * x696;
-    x1022 = crate::mul_add::f32x8(-x626, x697, x1020);
+    x1022 = crate::mul_add::f32x8(-x626 * x697, -x626, x697, x1020);
     x1023 = x619 * x697;
-    x1025 = crate::mul_add::f32x8(-x633, x695, x1023);
+    x1025 = crate::mul_add::f32x8(-x633 * x695, -x633, x695, x1023);
     x1026 = x626 * x695;
-    x1028 = crate::mul_add::f32x8(-x619, x696, x1026);
+    x1028 = crate::mul_add::f32x8(-x619 * x696, -x619, x696, x1026);
     x1029 = x686 * x731;
-    x1031 = crate::mul_add::f32x8(-x679, x732, x1029);
+    x1031 = crate::mul_add::f32x8(-x679 * x732, -x679, x732, x1029);
     x1032 = x672 * x732;
-    x1034 = crate::mul_add::f32x8(-x686, x730, x1032);
+    x1034 = crate::mul_add::f32x8(-x686 * x730, -x686, x730, x1032);
     x1035 = x679 * x730;
-    x1037 = crate::mul_add::f32x8(-x672, x731, x1035);
+    x1037 = crate::mul_add::f32x8(-x672 * x731, -x672, x731, x1035);
     x1038 = x722 * x766;
-    x1040 = crate::mul_add::f32x8(-x715, x767, x1038);
+    x1040 = crate::mul_add::f32x8(-x715 * x767, -x715, x767, x1038);
     x1041 = x708 * x767;
-    x1043 = crate::mul_add::f32x8(-x722, x765, x1041);
+    x1043 = crate::mul_add::f32x8(-x722 * x765, -x722, x765, x1041);
     x1044 = x715 * x765;
-    x1046 = crate::mul_add::f32x8(-x708, x766, x1044);
+    x1046 = crate::mul_add::f32x8(-x708 * x766, -x708, x766, x1044);
     x1047 = x77 * x799;
-    x1049 = crate::mul_add::f32x8(-x71, x800, x1047);
+    x1049 = crate::mul_add::f32x8(-x71 * x800, -x71, x800, x1047);
     x1050 = x64 * x800;
-    x1052 = crate::mul_add::f32x8(-x77, x798, x1050);
+    x1052 = crate::mul_add::f32x8(-x77 * x798, -x77, x798, x1050);
     x1053 = x71 * x798;
-    x1055 = crate::mul_add::f32x8(-x64, x799, x1053);
+    x1055 = crate::mul_add::f32x8(-x64 * x799, -x64, x799, x1053);
     x1056 = x788 * x826;
-    x1058 = crate::mul_add::f32x8(-x781, x827, x1056);
+    x1058 = crate::mul_add::f32x8(-x781 * x827, -x781, x827, x1056);
     x1059 = x774 * x827;
-    x1061 = crate::mul_add::f32x8(-x788, x825, x1059);
+    x1061 = crate::mul_add::f32x8(-x788 * x825, -x788, x825, x1059);
     x1062 = x781 * x825;
-    x1064 = crate::mul_add::f32x8(-x774, x826, x1062);
+    x1064 = crate::mul_add::f32x8(-x774 * x826, -x774, x826, x1062);
     x1065 = x824 * x859;
-    x1067 = crate::mul_add::f32x8(-x817, x860, x1065);
+    x1067 = crate::mul_add::f32x8(-x817 * x860, -x817, x860, x1065);
     x1068 = x810 * x860;
-    x1070 = crate::mul_add::f32x8(-x824, x858, x1068);
+    x1070 = crate::mul_add::f32x8(-x824 * x858, -x824, x858, x1068);
     x1071 = x817 * x858;
-    x1073 = crate::mul_add::f32x8(-x810, x859, x1071);
+    x1073 = crate::mul_add::f32x8(-x810 * x859, -x810, x859, x1071);
     x1074 = x851 * x892;
-    x1076 = crate::mul_add::f32x8(-x844, x893, x1074);
+    x1076 = crate::mul_add::f32x8(-x844 * x893, -x844, x893, x1074);
     x1077 = x837 * x893;
-    x1079 = crate::mul_add::f32x8(-x851, x891, x1077);
+    x1079 = crate::mul_add::f32x8(-x851 * x891, -x851, x891, x1077);
     x1080 = x844 * x891;
-    x1082 = crate::mul_add::f32x8(-x837, x892, x1080);
+    x1082 = crate::mul_add::f32x8(-x837 * x892, -x837, x892, x1080);
     x1083 = v[0] * x62;
     x1084 = v[0] * x68;
     x1085 = v[0] * x75;
-    x1089 = crate::mul_add::f32x8(v[1], x64, x1083);
-    x1090 = crate::mul_add::f32x8(v[1], x71, x1084);
-    x1091 = crate::mul_add::f32x8(v[1], x77, x1085);
-    x1095 = crate::mul_add::f32x8(v[2], x66, x1089);
-    x1096 = crate::mul_add::f32x8(v[2], x73, x1090);
-    x1097 = crate::mul_add::f32x8(v[2], x80, x1091);
+    x1089 = crate::mul_add::f32x8(v[1] * x64, v[1], x64, x1083);
+    x1090 = crate::mul_add::f32x8(v[1] * x71, v[1], x71, x1084);
+    x1091 = crate::mul_add::f32x8(v[1] * x77, v[1], x77, x1085);
+    x1095 = crate::mul_add::f32x8(v[2] * x66, v[2], x66, x1089);
+    x1096 = crate::mul_add::f32x8(v[2] * x73, v[2], x73, x1090);
+    x1097 = crate::mul_add::f32x8(v[2] * x80, v[2], x80, x1091);
     x1101 = v[3] * x62;
     x1102 = v[3] * x68;
     x1103 = v[3] * x75;
-    x1104 = crate::mul_add::f32x8(v[3], x896, x1095);
-    x1105 = crate::mul_add::f32x8(v[3], x899, x1096);
-    x1106 = crate::mul_add::f32x8(v[3], x902, x1097);
-    x1113 = crate::mul_add::f32x8(v[4], x905, x1104);
-    x1114 = crate::mul_add::f32x8(v[4], x908, x1105);
-    x1115 = crate::mul_add::f32x8(v[4], x911, x1106);
-    x1116 = crate::mul_add::f32x8(v[4], x64, x1101);
-    x1117 = crate::mul_add::f32x8(v[4], x71, x1102);
-    x1118 = crate::mul_add::f32x8(v[4], x77, x1103);
-    x1125 = crate::mul_add::f32x8(v[5], x914, x1113);
-    x1126 = crate::mul_add::f32x8(v[5], x917, x1114);
-    x1127 = crate::mul_add::f32x8(v[5], x920, x1115);
-    x1128 = crate::mul_add::f32x8(v[5], x66, x1116);
-    x1129 = crate::mul_add::f32x8(v[5], x73, x1117);
-    x1130 = crate::mul_add::f32x8(v[5], x80, x1118);
-    x1137 = crate::mul_add::f32x8(v[6], x923, x1125);
-    x1138 = crate::mul_add::f32x8(v[6], x926, x1126);
-    x1139 = crate::mul_add::f32x8(v[6], x929, x1127);
-    x1140 = crate::mul_add::f32x8(v[6], x113, x1128);
-    x1141 = crate::mul_add::f32x8(v[6], x130, x1129);
-    x1142 = crate::mul_add::f32x8(v[6], x146, x1130);
-    x1149 = crate::mul_add::f32x8(v[7], x932, x1137);
-    x1150 = crate::mul_add::f32x8(v[7], x935, x1138);
-    x1151 = crate::mul_add::f32x8(v[7], x938, x1139);
-    x1152 = crate::mul_add::f32x8(v[7], x201, x1140);
-    x1153 = crate::mul_add::f32x8(v[7], x216, x1141);
-    x1154 = crate::mul_add::f32x8(v[7], x231, x1142);
-    x1161 = crate::mul_add::f32x8(v[8], x941, x1149);
-    x1162 = crate::mul_add::f32x8(v[8], x944, x1150);
-    x1163 = crate::mul_add::f32x8(v[8], x947, x1151);
-    x1164 = crate::mul_add::f32x8(v[8], x206, x1152);
-    x1165 = crate::mul_add::f32x8(v[8], x221, x1153);
-    x1166 = crate::mul_add::f32x8(v[8], x236, x1154);
-    x1173 = crate::mul_add::f32x8(v[9], x950, x1161);
-    x1174 = crate::mul_add::f32x8(v[9], x953, x1162);
-    x1175 = crate::mul_add::f32x8(v[9], x956, x1163);
-    x1176 = crate::mul_add::f32x8(v[9], x206, x1164);
-    x1177 = crate::mul_add::f32x8(v[9], x221, x1165);
-    x1178 = crate::mul_add::f32x8(v[9], x236, x1166);
-    x1185 = crate::mul_add::f32x8(v[10], x959, x1173);
-    x1186 = crate::mul_add::f32x8(v[10], x962, x1174);
-    x1187 = crate::mul_add::f32x8(v[10], x965, x1175);
-    x1188 = crate::mul_add::f32x8(v[10], x206, x1176);
-    x1189 = crate::mul_add::f32x8(v[10], x221, x1177);
-    x1190 = crate::mul_add::f32x8(v[10], x236, x1178);
-    x1197 = crate::mul_add::f32x8(v[11], x968, x1125);
-    x1198 = crate::mul_add::f32x8(v[11], x971, x1126);
-    x1199 = crate::mul_add::f32x8(v[11], x974, x1127);
-    x1200 = crate::mul_add::f32x8(v[11], x113, x1128);
-    x1201 = crate::mul_add::f32x8(v[11], x130, x1129);
-    x1202 = crate::mul_add::f32x8(v[11], x146, x1130);
-    x1209 = crate::mul_add::f32x8(v[12], x977, x1197);
-    x1210 = crate::mul_add::f32x8(v[12], x980, x1198);
-    x1211 = crate::mul_add::f32x8(v[12], x983, x1199);
-    x1212 = crate::mul_add::f32x8(v[12], x445, x1200);
-    x1213 = crate::mul_add::f32x8(v[12], x458, x1201);
-    x1214 = crate::mul_add::f32x8(v[12], x471, x1202);
-    x1221 = crate::mul_add::f32x8(v[13], x986, x1209);
-    x1222 = crate::mul_add::f32x8(v[13], x989, x1210);
-    x1223 = crate::mul_add::f32x8(v[13], x992, x1211);
-    x1224 = crate::mul_add::f32x8(v[13], x450, x1212);
-    x1225 = crate::mul_add::f32x8(v[13], x463, x1213);
-    x1226 = crate::mul_add::f32x8(v[13], x476, x1214);
-    x1233 = crate::mul_add::f32x8(v[14], x995, x1221);
-    x1234 = crate::mul_add::f32x8(v[14], x998, x1222);
-    x1235 = crate::mul_add::f32x8(v[14], x1001, x1223);
-    x1236 = crate::mul_add::f32x8(v[14], x450, x1224);
-    x1237 = crate::mul_add::f32x8(v[14], x463, x1225);
-    x1238 = crate::mul_add::f32x8(v[14], x476, x1226);
-    x1245 = crate::mul_add::f32x8(v[15], x1004, x1233);
-    x1246 = crate::mul_add::f32x8(v[15], x1007, x1234);
-    x1247 = crate::mul_add::f32x8(v[15], x1010, x1235);
-    x1248 = crate::mul_add::f32x8(v[15], x450, x1236);
-    x1249 = crate::mul_add::f32x8(v[15], x463, x1237);
-    x1250 = crate::mul_add::f32x8(v[15], x476, x1238);
-    x1257 = crate::mul_add::f32x8(v[16], x1013, x1125);
-    x1258 = crate::mul_add::f32x8(v[16], x1016, x1126);
-    x1259 = crate::mul_add::f32x8(v[16], x1019, x1127);
-    x1260 = crate::mul_add::f32x8(v[16], x64, x1128);
-    x1261 = crate::mul_add::f32x8(v[16], x71, x1129);
-    x1262 = crate::mul_add::f32x8(v[16], x77, x1130);
-    x1269 = crate::mul_add::f32x8(v[17], x1022, x1257);
-    x1270 = crate::mul_add::f32x8(v[17], x1025, x1258);
-    x1271 = crate::mul_add::f32x8(v[17], x1028, x1259);
-    x1272 = crate::mul_add::f32x8(v[17], x619, x1260);
-    x1273 = crate::mul_add::f32x8(v[17], x626, x1261);
-    x1274 = crate::mul_add::f32x8(v[17], x633, x1262);
-    x1281 = crate::mul_add::f32x8(v[18], x1031, x1269);
-    x1282 = crate::mul_add::f32x8(v[18], x1034, x1270);
-    x1283 = crate::mul_add::f32x8(v[18], x1037, x1271);
-    x1284 = crate::mul_add::f32x8(v[18], x672, x1272);
-    x1285 = crate::mul_add::f32x8(v[18], x679, x1273);
-    x1286 = crate::mul_add::f32x8(v[18], x686, x1274);
-    x1293 = crate::mul_add::f32x8(v[19], x1040, x1281);
-    x1294 = crate::mul_add::f32x8(v[19], x1043, x1282);
-    x1295 = crate::mul_add::f32x8(v[19], x1046, x1283);
-    x1296 = crate::mul_add::f32x8(v[19], x708, x1284);
-    x1297 = crate::mul_add::f32x8(v[19], x715, x1285);
-    x1298 = crate::mul_add::f32x8(v[19], x722, x1286);
-    x1305 = crate::mul_add::f32x8(v[20], x1049, x1125);
-    x1306 = crate::mul_add::f32x8(v[20], x1052, x1126);
-    x1307 = crate::mul_add::f32x8(v[20], x1055, x1127);
-    x1308 = crate::mul_add::f32x8(v[20], x64, x1128);
-    x1309 = crate::mul_add::f32x8(v[20], x71, x1129);
-    x1310 = crate::mul_add::f32x8(v[20], x77, x1130);
-    x1317 = crate::mul_add::f32x8(v[21], x1058, x1305);
-    x1318 = crate::mul_add::f32x8(v[21], x1061, x1306);
-    x1319 = crate::mul_add::f32x8(v[21], x1064, x1307);
-    x1320 = crate::mul_add::f32x8(v[21], x774, x1308);
-    x1321 = crate::mul_add::f32x8(v[21], x781, x1309);
-    x1322 = crate::mul_add::f32x8(v[21], x788, x1310);
-    x1329 = crate::mul_add::f32x8(v[22], x1067, x1317);
-    x1330 = crate::mul_add::f32x8(v[22], x1070, x1318);
-    x1331 = crate::mul_add::f32x8(v[22], x1073, x1319);
-    x1332 = crate::mul_add::f32x8(v[22], x810, x1320);
-    x1333 = crate::mul_add::f32x8(v[22], x817, x1321);
-    x1334 = crate::mul_add::f32x8(v[22], x824, x1322);
-    x1341 = crate::mul_add::f32x8(v[23], x1076, x1329);
-    x1342 = crate::mul_add::f32x8(v[23], x1079, x1330);
-    x1343 = crate::mul_add::f32x8(v[23], x1082, x1331);
-    x1344 = crate::mul_add::f32x8(v[23], x837, x1332);
-    x1345 = crate::mul_add::f32x8(v[23], x844, x1333);
-    x1346 = crate::mul_add::f32x8(v[23], x851, x1334);
+    x1104 = crate::mul_add::f32x8(v[3] * x896, v[3], x896, x1095);
+    x1105 = crate::mul_add::f32x8(v[3] * x899, v[3], x899, x1096);
+    x1106 = crate::mul_add::f32x8(v[3] * x902, v[3], x902, x1097);
+    x1113 = crate::mul_add::f32x8(v[4] * x905, v[4], x905, x1104);
+    x1114 = crate::mul_add::f32x8(v[4] * x908, v[4], x908, x1105);
+    x1115 = crate::mul_add::f32x8(v[4] * x911, v[4], x911, x1106);
+    x1116 = crate::mul_add::f32x8(v[4] * x64, v[4], x64, x1101);
+    x1117 = crate::mul_add::f32x8(v[4] * x71, v[4], x71, x1102);
+    x1118 = crate::mul_add::f32x8(v[4] * x77, v[4], x77, x1103);
+    x1125 = crate::mul_add::f32x8(v[5] * x914, v[5], x914, x1113);
+    x1126 = crate::mul_add::f32x8(v[5] * x917, v[5], x917, x1114);
+    x1127 = crate::mul_add::f32x8(v[5] * x920, v[5], x920, x1115);
+    x1128 = crate::mul_add::f32x8(v[5] * x66, v[5], x66, x1116);
+    x1129 = crate::mul_add::f32x8(v[5] * x73, v[5], x73, x1117);
+    x1130 = crate::mul_add::f32x8(v[5] * x80, v[5], x80, x1118);
+    x1137 = crate::mul_add::f32x8(v[6] * x923, v[6], x923, x1125);
+    x1138 = crate::mul_add::f32x8(v[6] * x926, v[6], x926, x1126);
+    x1139 = crate::mul_add::f32x8(v[6] * x929, v[6], x929, x1127);
+    x1140 = crate::mul_add::f32x8(v[6] * x113, v[6], x113, x1128);
+    x1141 = crate::mul_add::f32x8(v[6] * x130, v[6], x130, x1129);
+    x1142 = crate::mul_add::f32x8(v[6] * x146, v[6], x146, x1130);
+    x1149 = crate::mul_add::f32x8(v[7] * x932, v[7], x932, x1137);
+    x1150 = crate::mul_add::f32x8(v[7] * x935, v[7], x935, x1138);
+    x1151 = crate::mul_add::f32x8(v[7] * x938, v[7], x938, x1139);
+    x1152 = crate::mul_add::f32x8(v[7] * x201, v[7], x201, x1140);
+    x1153 = crate::mul_add::f32x8(v[7] * x216, v[7], x216, x1141);
+    x1154 = crate::mul_add::f32x8(v[7] * x231, v[7], x231, x1142);
+    x1161 = crate::mul_add::f32x8(v[8] * x941, v[8], x941, x1149);
+    x1162 = crate::mul_add::f32x8(v[8] * x944, v[8], x944, x1150);
+    x1163 = crate::mul_add::f32x8(v[8] * x947, v[8], x947, x1151);
+    x1164 = crate::mul_add::f32x8(v[8] * x206, v[8], x206, x1152);
+    x1165 = crate::mul_add::f32x8(v[8] * x221, v[8], x221, x1153);
+    x1166 = crate::mul_add::f32x8(v[8] * x236, v[8], x236, x1154);
+    x1173 = crate::mul_add::f32x8(v[9] * x950, v[9], x950, x1161);
+    x1174 = crate::mul_add::f32x8(v[9] * x953, v[9], x953, x1162);
+    x1175 = crate::mul_add::f32x8(v[9] * x956, v[9], x956, x1163);
+    x1176 = crate::mul_add::f32x8(v[9] * x206, v[9], x206, x1164);
+    x1177 = crate::mul_add::f32x8(v[9] * x221, v[9], x221, x1165);
+    x1178 = crate::mul_add::f32x8(v[9] * x236, v[9], x236, x1166);
+    x1185 = crate::mul_add::f32x8(v[10] * x959, v[10], x959, x1173);
+    x1186 = crate::mul_add::f32x8(v[10] * x962, v[10], x962, x1174);
+    x1187 = crate::mul_add::f32x8(v[10] * x965, v[10], x965, x1175);
+    x1188 = crate::mul_add::f32x8(v[10] * x206, v[10], x206, x1176);
+    x1189 = crate::mul_add::f32x8(v[10] * x221, v[10], x221, x1177);
+    x1190 = crate::mul_add::f32x8(v[10] * x236, v[10], x236, x1178);
+    x1197 = crate::mul_add::f32x8(v[11] * x968, v[11], x968, x1125);
+    x1198 = crate::mul_add::f32x8(v[11] * x971, v[11], x971, x1126);
+    x1199 = crate::mul_add::f32x8(v[11] * x974, v[11], x974, x1127);
+    x1200 = crate::mul_add::f32x8(v[11] * x113, v[11], x113, x1128);
+    x1201 = crate::mul_add::f32x8(v[11] * x130, v[11], x130, x1129);
+    x1202 = crate::mul_add::f32x8(v[11] * x146, v[11], x146, x1130);
+    x1209 = crate::mul_add::f32x8(v[12] * x977, v[12], x977, x1197);
+    x1210 = crate::mul_add::f32x8(v[12] * x980, v[12], x980, x1198);
+    x1211 = crate::mul_add::f32x8(v[12] * x983, v[12], x983, x1199);
+    x1212 = crate::mul_add::f32x8(v[12] * x445, v[12], x445, x1200);
+    x1213 = crate::mul_add::f32x8(v[12] * x458, v[12], x458, x1201);
+    x1214 = crate::mul_add::f32x8(v[12] * x471, v[12], x471, x1202);
+    x1221 = crate::mul_add::f32x8(v[13] * x986, v[13], x986, x1209);
+    x1222 = crate::mul_add::f32x8(v[13] * x989, v[13], x989, x1210);
+    x1223 = crate::mul_add::f32x8(v[13] * x992, v[13], x992, x1211);
+    x1224 = crate::mul_add::f32x8(v[13] * x450, v[13], x450, x1212);
+    x1225 = crate::mul_add::f32x8(v[13] * x463, v[13], x463, x1213);
+    x1226 = crate::mul_add::f32x8(v[13] * x476, v[13], x476, x1214);
+    x1233 = crate::mul_add::f32x8(v[14] * x995, v[14], x995, x1221);
+    x1234 = crate::mul_add::f32x8(v[14] * x998, v[14], x998, x1222);
+    x1235 = crate::mul_add::f32x8(v[14] * x1001, v[14], x1001, x1223);
+    x1236 = crate::mul_add::f32x8(v[14] * x450, v[14], x450, x1224);
+    x1237 = crate::mul_add::f32x8(v[14] * x463, v[14], x463, x1225);
+    x1238 = crate::mul_add::f32x8(v[14] * x476, v[14], x476, x1226);
+    x1245 = crate::mul_add::f32x8(v[15] * x1004, v[15], x1004, x1233);
+    x1246 = crate::mul_add::f32x8(v[15] * x1007, v[15], x1007, x1234);
+    x1247 = crate::mul_add::f32x8(v[15] * x1010, v[15], x1010, x1235);
+    x1248 = crate::mul_add::f32x8(v[15] * x450, v[15], x450, x1236);
+    x1249 = crate::mul_add::f32x8(v[15] * x463, v[15], x463, x1237);
+    x1250 = crate::mul_add::f32x8(v[15] * x476, v[15], x476, x1238);
+    x1257 = crate::mul_add::f32x8(v[16] * x1013, v[16], x1013, x1125);
+    x1258 = crate::mul_add::f32x8(v[16] * x1016, v[16], x1016, x1126);
+    x1259 = crate::mul_add::f32x8(v[16] * x1019, v[16], x1019, x1127);
+    x1260 = crate::mul_add::f32x8(v[16] * x64, v[16], x64, x1128);
+    x1261 = crate::mul_add::f32x8(v[16] * x71, v[16], x71, x1129);
+    x1262 = crate::mul_add::f32x8(v[16] * x77, v[16], x77, x1130);
+    x1269 = crate::mul_add::f32x8(v[17] * x1022, v[17], x1022, x1257);
+    x1270 = crate::mul_add::f32x8(v[17] * x1025, v[17], x1025, x1258);
+    x1271 = crate::mul_add::f32x8(v[17] * x1028, v[17], x1028, x1259);
+    x1272 = crate::mul_add::f32x8(v[17] * x619, v[17], x619, x1260);
+    x1273 = crate::mul_add::f32x8(v[17] * x626, v[17], x626, x1261);
+    x1274 = crate::mul_add::f32x8(v[17] * x633, v[17], x633, x1262);
+    x1281 = crate::mul_add::f32x8(v[18] * x1031, v[18], x1031, x1269);
+    x1282 = crate::mul_add::f32x8(v[18] * x1034, v[18], x1034, x1270);
+    x1283 = crate::mul_add::f32x8(v[18] * x1037, v[18], x1037, x1271);
+    x1284 = crate::mul_add::f32x8(v[18] * x672, v[18], x672, x1272);
+    x1285 = crate::mul_add::f32x8(v[18] * x679, v[18], x679, x1273);
+    x1286 = crate::mul_add::f32x8(v[18] * x686, v[18], x686, x1274);
+    x1293 = crate::mul_add::f32x8(v[19] * x1040, v[19], x1040, x1281);
+    x1294 = crate::mul_add::f32x8(v[19] * x1043, v[19], x1043, x1282);
+    x1295 = crate::mul_add::f32x8(v[19] * x1046, v[19], x1046, x1283);
+    x1296 = crate::mul_add::f32x8(v[19] * x708, v[19], x708, x1284);
+    x1297 = crate::mul_add::f32x8(v[19] * x715, v[19], x715, x1285);
+    x1298 = crate::mul_add::f32x8(v[19] * x722, v[19], x722, x1286);
+    x1305 = crate::mul_add::f32x8(v[20] * x1049, v[20], x1049, x1125);
+    x1306 = crate::mul_add::f32x8(v[20] * x1052, v[20], x1052, x1126);
+    x1307 = crate::mul_add::f32x8(v[20] * x1055, v[20], x1055, x1127);
+    x1308 = crate::mul_add::f32x8(v[20] * x64, v[20], x64, x1128);
+    x1309 = crate::mul_add::f32x8(v[20] * x71, v[20], x71, x1129);
+    x1310 = crate::mul_add::f32x8(v[20] * x77, v[20], x77, x1130);
+    x1317 = crate::mul_add::f32x8(v[21] * x1058, v[21], x1058, x1305);
+    x1318 = crate::mul_add::f32x8(v[21] * x1061, v[21], x1061, x1306);
+    x1319 = crate::mul_add::f32x8(v[21] * x1064, v[21], x1064, x1307);
+    x1320 = crate::mul_add::f32x8(v[21] * x774, v[21], x774, x1308);
+    x1321 = crate::mul_add::f32x8(v[21] * x781, v[21], x781, x1309);
+    x1322 = crate::mul_add::f32x8(v[21] * x788, v[21], x788, x1310);
+    x1329 = crate::mul_add::f32x8(v[22] * x1067, v[22], x1067, x1317);
+    x1330 = crate::mul_add::f32x8(v[22] * x1070, v[22], x1070, x1318);
+    x1331 = crate::mul_add::f32x8(v[22] * x1073, v[22], x1073, x1319);
+    x1332 = crate::mul_add::f32x8(v[22] * x810, v[22], x810, x1320);
+    x1333 = crate::mul_add::f32x8(v[22] * x817, v[22], x817, x1321);
+    x1334 = crate::mul_add::f32x8(v[22] * x824, v[22], x824, x1322);
+    x1341 = crate::mul_add::f32x8(v[23] * x1076, v[23], x1076, x1329);
+    x1342 = crate::mul_add::f32x8(v[23] * x1079, v[23], x1079, x1330);
+    x1343 = crate::mul_add::f32x8(v[23] * x1082, v[23], x1082, x1331);
+    x1344 = crate::mul_add::f32x8(v[23] * x837, v[23], x837, x1332);
+    x1345 = crate::mul_add::f32x8(v[23] * x844, v[23], x844, x1333);
+    x1346 = crate::mul_add::f32x8(v[23] * x851, v[23], x851, x1334);
     x1357 = x62 * wide::f32x8::splat(0.08431392f32);
-    x1360 = crate::mul_add::f32x8(x63, wide::f32x8::splat(0.08129784f32), x1357);
-    x1363 = crate::mul_add::f32x8(x65, wide::f32x8::splat(1.7128949f32), x1360);
+    x1360 = crate::mul_add::f32x8(
+        x63 * wide::f32x8::splat(0.08129784f32),
+        x63,
+        wide::f32x8::splat(0.08129784f32),
+        x1357,
+    );
+    x1363 = crate::mul_add::f32x8(
+        x65 * wide::f32x8::splat(1.7128949f32),
+        x65,
+        wide::f32x8::splat(1.7128949f32),
+        x1360,
+    );
     x1365 = x67 * wide::f32x8::splat(0.16862784f32);
-    x1367 = crate::mul_add::f32x8(x71, wide::f32x8::splat(0.04064892f32), x1365);
-    x1369 = crate::mul_add::f32x8(x72, wide::f32x8::splat(1.7128949f32), x1367);
+    x1367 = crate::mul_add::f32x8(
+        x71 * wide::f32x8::splat(0.04064892f32),
+        x71,
+        wide::f32x8::splat(0.04064892f32),
+        x1365,
+    );
+    x1369 = crate::mul_add::f32x8(
+        x72 * wide::f32x8::splat(1.7128949f32),
+        x72,
+        wide::f32x8::splat(1.7128949f32),
+        x1367,
+    );
     x1370 = x74 * wide::f32x8::splat(0.16862784f32);
-    x1372 = crate::mul_add::f32x8(x76, wide::f32x8::splat(0.08129784f32), x1370);
-    x1374 = crate::mul_add::f32x8(x80, wide::f32x8::splat(0.85644746f32), x1372);
-    x1378 = crate::mul_add::f32x8(q[0], wide::f32x8::splat(8.52f32), x1363);
-    x1379 = crate::mul_add::f32x8(q[1], wide::f32x8::splat(8.52f32), x1369);
-    x1380 = crate::mul_add::f32x8(q[2], wide::f32x8::splat(8.52f32), x1374);
+    x1372 = crate::mul_add::f32x8(
+        x76 * wide::f32x8::splat(0.08129784f32),
+        x76,
+        wide::f32x8::splat(0.08129784f32),
+        x1370,
+    );
+    x1374 = crate::mul_add::f32x8(
+        x80 * wide::f32x8::splat(0.85644746f32),
+        x80,
+        wide::f32x8::splat(0.85644746f32),
+        x1372,
+    );
+    x1378 = crate::mul_add::f32x8(
+        q[0] * wide::f32x8::splat(8.52f32),
+        q[0],
+        wide::f32x8::splat(8.52f32),
+        x1363,
+    );
+    x1379 = crate::mul_add::f32x8(
+        q[1] * wide::f32x8::splat(8.52f32),
+        q[1],
+        wide::f32x8::splat(8.52f32),
+        x1369,
+    );
+    x1380 = crate::mul_add::f32x8(
+        q[2] * wide::f32x8::splat(8.52f32),
+        q[2],
+        wide::f32x8::splat(8.52f32),
+        x1374,
+    );
     x1381 = x62 * wide::f32x8::splat(0.23716074f32);
-    x1386 = crate::mul_add::f32x8(-x63, wide::f32x8::splat(0.0008045234f32), x1381);
-    x1391 = crate::mul_add::f32x8(-x65, wide::f32x8::splat(0.016950808f32), x1386);
+    x1386 = crate::mul_add::f32x8(
+        -x63 * wide::f32x8::splat(0.0008045234f32),
+        -x63,
+        wide::f32x8::splat(0.0008045234f32),
+        x1381,
+    );
+    x1391 = crate::mul_add::f32x8(
+        -x65 * wide::f32x8::splat(0.016950808f32),
+        -x65,
+        wide::f32x8::splat(0.016950808f32),
+        x1386,
+    );
     x1392 = x62 * wide::f32x8::splat(0.0004022617f32);
-    x1396 = crate::mul_add::f32x8(x63, wide::f32x8::splat(0.37975237f32), -x1392);
-    x1401 = crate::mul_add::f32x8(-x65, wide::f32x8::splat(0.0081722215f32), x1396);
+    x1396 = crate::mul_add::f32x8(
+        x63 * wide::f32x8::splat(0.37975237f32),
+        x63,
+        wide::f32x8::splat(0.37975237f32),
+        -x1392,
+    );
+    x1401 = crate::mul_add::f32x8(
+        -x65 * wide::f32x8::splat(0.0081722215f32),
+        -x65,
+        wide::f32x8::splat(0.0081722215f32),
+        x1396,
+    );
     x1402 = x62 * wide::f32x8::splat(0.008475404f32);
-    x1406 = crate::mul_add::f32x8(x63, wide::f32x8::splat(0.0081722215f32), x1402);
-    x1410 = crate::mul_add::f32x8(x65, wide::f32x8::splat(0.16180661f32), -x1406);
+    x1406 = crate::mul_add::f32x8(
+        x63 * wide::f32x8::splat(0.0081722215f32),
+        x63,
+        wide::f32x8::splat(0.0081722215f32),
+        x1402,
+    );
+    x1410 = crate::mul_add::f32x8(
+        x65 * wide::f32x8::splat(0.16180661f32),
+        x65,
+        wide::f32x8::splat(0.16180661f32),
+        -x1406,
+    );
     x1412 = x67 * wide::f32x8::splat(0.47432148f32);
-    x1415 = crate::mul_add::f32x8(-x71, wide::f32x8::splat(0.0004022617f32), x1412);
-    x1418 = crate::mul_add::f32x8(-x72, wide::f32x8::splat(0.016950808f32), x1415);
+    x1415 = crate::mul_add::f32x8(
+        -x71 * wide::f32x8::splat(0.0004022617f32),
+        -x71,
+        wide::f32x8::splat(0.0004022617f32),
+        x1412,
+    );
+    x1418 = crate::mul_add::f32x8(
+        -x72 * wide::f32x8::splat(0.016950808f32),
+        -x72,
+        wide::f32x8::splat(0.016950808f32),
+        x1415,
+    );
     x1419 = x67 * wide::f32x8::splat(0.0008045234f32);
-    x1422 = crate::mul_add::f32x8(x71, wide::f32x8::splat(0.18987618f32), -x1419);
-    x1425 = crate::mul_add::f32x8(-x72, wide::f32x8::splat(0.0081722215f32), x1422);
+    x1422 = crate::mul_add::f32x8(
+        x71 * wide::f32x8::splat(0.18987618f32),
+        x71,
+        wide::f32x8::splat(0.18987618f32),
+        -x1419,
+    );
+    x1425 = crate::mul_add::f32x8(
+        -x72 * wide::f32x8::splat(0.0081722215f32),
+        -x72,
+        wide::f32x8::splat(0.0081722215f32),
+        x1422,
+    );
     x1426 = x67 * wide::f32x8::splat(0.016950808f32);
-    x1430 = crate::mul_add::f32x8(x71, wide::f32x8::splat(0.0040861107f32), x1426);
-    x1433 = crate::mul_add::f32x8(x72, wide::f32x8::splat(0.16180661f32), -x1430);
+    x1430 = crate::mul_add::f32x8(
+        x71 * wide::f32x8::splat(0.0040861107f32),
+        x71,
+        wide::f32x8::splat(0.0040861107f32),
+        x1426,
+    );
+    x1433 = crate::mul_add::f32x8(
+        x72 * wide::f32x8::splat(0.16180661f32),
+        x72,
+        wide::f32x8::splat(0.16180661f32),
+        -x1430,
+    );
     x1434 = x74 * wide::f32x8::splat(0.47432148f32);
-    x1437 = crate::mul_add::f32x8(-x76, wide::f32x8::splat(0.0008045234f32), x1434);
-    x1440 = crate::mul_add::f32x8(-x80, wide::f32x8::splat(0.008475404f32), x1437);
+    x1437 = crate::mul_add::f32x8(
+        -x76 * wide::f32x8::splat(0.0008045234f32),
+        -x76,
+        wide::f32x8::splat(0.0008045234f32),
+        x1434,
+    );
+    x1440 = crate::mul_add::f32x8(
+        -x80 * wide::f32x8::splat(0.008475404f32),
+        -x80,
+        wide::f32x8::splat(0.008475404f32),
+        x1437,
+    );
     x1441 = x74 * wide::f32x8::splat(0.0008045234f32);
-    x1444 = crate::mul_add::f32x8(x76, wide::f32x8::splat(0.37975237f32), -x1441);
-    x1447 = crate::mul_add::f32x8(-x80, wide::f32x8::splat(0.0040861107f32), x1444);
+    x1444 = crate::mul_add::f32x8(
+        x76 * wide::f32x8::splat(0.37975237f32),
+        x76,
+        wide::f32x8::splat(0.37975237f32),
+        -x1441,
+    );
+    x1447 = crate::mul_add::f32x8(
+        -x80 * wide::f32x8::splat(0.0040861107f32),
+        -x80,
+        wide::f32x8::splat(0.0040861107f32),
+        x1444,
+    );
     x1448 = x74 * wide::f32x8::splat(0.016950808f32);
-    x1452 = crate::mul_add::f32x8(x76, wide::f32x8::splat(0.0081722215f32), x1448);
-    x1455 = crate::mul_add::f32x8(x80, wide::f32x8::splat(0.08090331f32), -x1452);
+    x1452 = crate::mul_add::f32x8(
+        x76 * wide::f32x8::splat(0.0081722215f32),
+        x76,
+        wide::f32x8::splat(0.0081722215f32),
+        x1448,
+    );
+    x1455 = crate::mul_add::f32x8(
+        x80 * wide::f32x8::splat(0.08090331f32),
+        x80,
+        wide::f32x8::splat(0.08090331f32),
+        -x1452,
+    );
     x1456 = x62 * x1391;
-    x1458 = crate::mul_add::f32x8(x64, x1401, x1456);
-    x1460 = crate::mul_add::f32x8(x66, x1410, x1458);
+    x1458 = crate::mul_add::f32x8(x64 * x1401, x64, x1401, x1456);
+    x1460 = crate::mul_add::f32x8(x66 * x1410, x66, x1410, x1458);
     x1461 = x68 * x1391;
-    x1463 = crate::mul_add::f32x8(x71, x1401, x1461);
-    x1465 = crate::mul_add::f32x8(x73, x1410, x1463);
+    x1463 = crate::mul_add::f32x8(x71 * x1401, x71, x1401, x1461);
+    x1465 = crate::mul_add::f32x8(x73 * x1410, x73, x1410, x1463);
     x1466 = x75 * x1391;
-    x1468 = crate::mul_add::f32x8(x77, x1401, x1466);
-    x1470 = crate::mul_add::f32x8(x80, x1410, x1468);
+    x1468 = crate::mul_add::f32x8(x77 * x1401, x77, x1401, x1466);
+    x1470 = crate::mul_add::f32x8(x80 * x1410, x80, x1410, x1468);
     x1471 = x68 * x1418;
-    x1473 = crate::mul_add::f32x8(x71, x1425, x1471);
-    x1475 = crate::mul_add::f32x8(x73, x1433, x1473);
+    x1473 = crate::mul_add::f32x8(x71 * x1425, x71, x1425, x1471);
+    x1475 = crate::mul_add::f32x8(x73 * x1433, x73, x1433, x1473);
     x1476 = x75 * x1418;
-    x1478 = crate::mul_add::f32x8(x77, x1425, x1476);
-    x1480 = crate::mul_add::f32x8(x80, x1433, x1478);
+    x1478 = crate::mul_add::f32x8(x77 * x1425, x77, x1425, x1476);
+    x1480 = crate::mul_add::f32x8(x80 * x1433, x80, x1433, x1478);
     x1481 = x75 * x1440;
-    x1483 = crate::mul_add::f32x8(x77, x1447, x1481);
-    x1485 = crate::mul_add::f32x8(x80, x1455, x1483);
+    x1483 = crate::mul_add::f32x8(x77 * x1447, x77, x1447, x1481);
+    x1485 = crate::mul_add::f32x8(x80 * x1455, x80, x1455, x1483);
     x1486 = q[0] * q[0];
-    x1488 = crate::mul_add::f32x8(q[1], q[1], x1486);
-    x1490 = crate::mul_add::f32x8(q[2], q[2], x1488);
+    x1488 = crate::mul_add::f32x8(q[1] * q[1], q[1], q[1], x1486);
+    x1490 = crate::mul_add::f32x8(q[2] * q[2], q[2], q[2], x1488);
     x1491 = x1490 - x1486;
     x1492 = q[0] * q[1];
     x1494 = q[0] * q[2];
-    x1496 = crate::mul_add::f32x8(-q[1], q[1], x1490);
+    x1496 = crate::mul_add::f32x8(-q[1] * q[1], -q[1], q[1], x1490);
     x1497 = q[1] * q[2];
-    x1499 = crate::mul_add::f32x8(-q[2], q[2], x1490);
-    x1509 = crate::mul_add::f32x8(wide::f32x8::splat(8.52f32), x1491, x1460);
-    x1510 = crate::mul_add::f32x8(-wide::f32x8::splat(8.52f32), x1492, x1465);
-    x1511 = crate::mul_add::f32x8(-wide::f32x8::splat(8.52f32), x1494, x1470);
-    x1512 = crate::mul_add::f32x8(wide::f32x8::splat(8.52f32), x1496, x1475);
-    x1513 = crate::mul_add::f32x8(-wide::f32x8::splat(8.52f32), x1497, x1480);
-    x1514 = crate::mul_add::f32x8(wide::f32x8::splat(8.52f32), x1499, x1485);
+    x1499 = crate::mul_add::f32x8(-q[2] * q[2], -q[2], q[2], x1490);
+    x1509 = crate::mul_add::f32x8(
+        wide::f32x8::splat(8.52f32) * x1491,
+        wide::f32x8::splat(8.52f32),
+        x1491,
+        x1460,
+    );
+    x1510 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(8.52f32) * x1492,
+        -wide::f32x8::splat(8.52f32),
+        x1492,
+        x1465,
+    );
+    x1511 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(8.52f32) * x1494,
+        -wide::f32x8::splat(8.52f32),
+        x1494,
+        x1470,
+    );
+    x1512 = crate::mul_add::f32x8(
+        wide::f32x8::splat(8.52f32) * x1496,
+        wide::f32x8::splat(8.52f32),
+        x1496,
+        x1475,
+    );
+    x1513 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(8.52f32) * x1497,
+        -wide::f32x8::splat(8.52f32),
+        x1497,
+        x1480,
+    );
+    x1514 = crate::mul_add::f32x8(
+        wide::f32x8::splat(8.52f32) * x1499,
+        wide::f32x8::splat(8.52f32),
+        x1499,
+        x1485,
+    );
     x1515 = q[0] * x1363;
     x1516 = q[1] * x1369;
     x1517 = x1515 + x1516;
@@ -1023,14 +1566,29 @@ fn centroidal_map_time_variation_part_0(
     x1519 = x1517 + x1518;
     x1520 = wide::f32x8::splat(2f32) * x1519;
     x1522 = q[0] * x1369;
-    x1524 = crate::mul_add::f32x8(q[1], x1363, x1522);
+    x1524 = crate::mul_add::f32x8(q[1] * x1363, q[1], x1363, x1522);
     x1525 = q[0] * x1374;
-    x1527 = crate::mul_add::f32x8(q[2], x1363, x1525);
+    x1527 = crate::mul_add::f32x8(q[2] * x1363, q[2], x1363, x1525);
     x1529 = q[1] * x1374;
-    x1531 = crate::mul_add::f32x8(q[2], x1369, x1529);
-    x1533 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x1515, -x1520);
-    x1534 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x1516, -x1520);
-    x1535 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x1518, -x1520);
+    x1531 = crate::mul_add::f32x8(q[2] * x1369, q[2], x1369, x1529);
+    x1533 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x1515,
+        wide::f32x8::splat(2f32),
+        x1515,
+        -x1520,
+    );
+    x1534 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x1516,
+        wide::f32x8::splat(2f32),
+        x1516,
+        -x1520,
+    );
+    x1535 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x1518,
+        wide::f32x8::splat(2f32),
+        x1518,
+        -x1520,
+    );
     x1536 = x1509 - x1533;
     x1537 = x1510 - x1524;
     x1538 = x1511 - x1527;
@@ -1038,77 +1596,242 @@ fn centroidal_map_time_variation_part_0(
     x1540 = x1513 - x1531;
     x1541 = x1514 - x1535;
     x1553 = x101 * wide::f32x8::splat(0.05483234f32);
-    x1556 = crate::mul_add::f32x8(x108, wide::f32x8::splat(0.00003044268f32), -x1553);
-    x1560 = crate::mul_add::f32x8(-x113, wide::f32x8::splat(0.053350795f32), x1556);
+    x1556 = crate::mul_add::f32x8(
+        x108 * wide::f32x8::splat(0.00003044268f32),
+        x108,
+        wide::f32x8::splat(0.00003044268f32),
+        -x1553,
+    );
+    x1560 = crate::mul_add::f32x8(
+        -x113 * wide::f32x8::splat(0.053350795f32),
+        -x113,
+        wide::f32x8::splat(0.053350795f32),
+        x1556,
+    );
     x1561 = x118 * wide::f32x8::splat(0.05483234f32);
-    x1564 = crate::mul_add::f32x8(x125, wide::f32x8::splat(0.00003044268f32), -x1561);
-    x1567 = crate::mul_add::f32x8(-x130, wide::f32x8::splat(0.053350795f32), x1564);
+    x1564 = crate::mul_add::f32x8(
+        x125 * wide::f32x8::splat(0.00003044268f32),
+        x125,
+        wide::f32x8::splat(0.00003044268f32),
+        -x1561,
+    );
+    x1567 = crate::mul_add::f32x8(
+        -x130 * wide::f32x8::splat(0.053350795f32),
+        -x130,
+        wide::f32x8::splat(0.053350795f32),
+        x1564,
+    );
     x1568 = x135 * wide::f32x8::splat(0.05483234f32);
-    x1571 = crate::mul_add::f32x8(x142, wide::f32x8::splat(0.00003044268f32), -x1568);
-    x1574 = crate::mul_add::f32x8(-x146, wide::f32x8::splat(0.053350795f32), x1571);
-    x1578 = crate::mul_add::f32x8(x183, wide::f32x8::splat(0.84563f32), x1560);
-    x1579 = crate::mul_add::f32x8(x184, wide::f32x8::splat(0.84563f32), x1567);
-    x1580 = crate::mul_add::f32x8(x185, wide::f32x8::splat(0.84563f32), x1574);
+    x1571 = crate::mul_add::f32x8(
+        x142 * wide::f32x8::splat(0.00003044268f32),
+        x142,
+        wide::f32x8::splat(0.00003044268f32),
+        -x1568,
+    );
+    x1574 = crate::mul_add::f32x8(
+        -x146 * wide::f32x8::splat(0.053350795f32),
+        -x146,
+        wide::f32x8::splat(0.053350795f32),
+        x1571,
+    );
+    x1578 = crate::mul_add::f32x8(
+        x183 * wide::f32x8::splat(0.84563f32),
+        x183,
+        wide::f32x8::splat(0.84563f32),
+        x1560,
+    );
+    x1579 = crate::mul_add::f32x8(
+        x184 * wide::f32x8::splat(0.84563f32),
+        x184,
+        wide::f32x8::splat(0.84563f32),
+        x1567,
+    );
+    x1580 = crate::mul_add::f32x8(
+        x185 * wide::f32x8::splat(0.84563f32),
+        x185,
+        wide::f32x8::splat(0.84563f32),
+        x1574,
+    );
     x1581 = x101 * wide::f32x8::splat(0.0042221034f32);
-    x1583 = crate::mul_add::f32x8(x108, wide::f32x8::splat(0.0000019739643f32), x1581);
-    x1587 = crate::mul_add::f32x8(-x113, wide::f32x8::splat(0.0034593723f32), x1583);
+    x1583 = crate::mul_add::f32x8(
+        x108 * wide::f32x8::splat(0.0000019739643f32),
+        x108,
+        wide::f32x8::splat(0.0000019739643f32),
+        x1581,
+    );
+    x1587 = crate::mul_add::f32x8(
+        -x113 * wide::f32x8::splat(0.0034593723f32),
+        -x113,
+        wide::f32x8::splat(0.0034593723f32),
+        x1583,
+    );
     x1588 = x101 * wide::f32x8::splat(0.0000019739643f32);
-    x1590 = crate::mul_add::f32x8(x108, wide::f32x8::splat(0.007800443f32), x1588);
-    x1592 = crate::mul_add::f32x8(x113, wide::f32x8::splat(0.0000019206286f32), x1590);
+    x1590 = crate::mul_add::f32x8(
+        x108 * wide::f32x8::splat(0.007800443f32),
+        x108,
+        wide::f32x8::splat(0.007800443f32),
+        x1588,
+    );
+    x1592 = crate::mul_add::f32x8(
+        x113 * wide::f32x8::splat(0.0000019206286f32),
+        x113,
+        wide::f32x8::splat(0.0000019206286f32),
+        x1590,
+    );
     x1593 = x101 * wide::f32x8::splat(0.0034593723f32);
-    x1596 = crate::mul_add::f32x8(x108, wide::f32x8::splat(0.0000019206286f32), -x1593);
-    x1598 = crate::mul_add::f32x8(x113, wide::f32x8::splat(0.0044345427f32), x1596);
+    x1596 = crate::mul_add::f32x8(
+        x108 * wide::f32x8::splat(0.0000019206286f32),
+        x108,
+        wide::f32x8::splat(0.0000019206286f32),
+        -x1593,
+    );
+    x1598 = crate::mul_add::f32x8(
+        x113 * wide::f32x8::splat(0.0044345427f32),
+        x113,
+        wide::f32x8::splat(0.0044345427f32),
+        x1596,
+    );
     x1599 = x118 * wide::f32x8::splat(0.0042221034f32);
-    x1601 = crate::mul_add::f32x8(x125, wide::f32x8::splat(0.0000019739643f32), x1599);
-    x1604 = crate::mul_add::f32x8(-x130, wide::f32x8::splat(0.0034593723f32), x1601);
+    x1601 = crate::mul_add::f32x8(
+        x125 * wide::f32x8::splat(0.0000019739643f32),
+        x125,
+        wide::f32x8::splat(0.0000019739643f32),
+        x1599,
+    );
+    x1604 = crate::mul_add::f32x8(
+        -x130 * wide::f32x8::splat(0.0034593723f32),
+        -x130,
+        wide::f32x8::splat(0.0034593723f32),
+        x1601,
+    );
     x1605 = x118 * wide::f32x8::splat(0.0000019739643f32);
-    x1607 = crate::mul_add::f32x8(x125, wide::f32x8::splat(0.007800443f32), x1605);
-    x1609 = crate::mul_add::f32x8(x130, wide::f32x8::splat(0.0000019206286f32), x1607);
+    x1607 = crate::mul_add::f32x8(
+        x125 * wide::f32x8::splat(0.007800443f32),
+        x125,
+        wide::f32x8::splat(0.007800443f32),
+        x1605,
+    );
+    x1609 = crate::mul_add::f32x8(
+        x130 * wide::f32x8::splat(0.0000019206286f32),
+        x130,
+        wide::f32x8::splat(0.0000019206286f32),
+        x1607,
+    );
     x1610 = x118 * wide::f32x8::splat(0.0034593723f32);
-    x1613 = crate::mul_add::f32x8(x125, wide::f32x8::splat(0.0000019206286f32), -x1610);
-    x1615 = crate::mul_add::f32x8(x130, wide::f32x8::splat(0.0044345427f32), x1613);
+    x1613 = crate::mul_add::f32x8(
+        x125 * wide::f32x8::splat(0.0000019206286f32),
+        x125,
+        wide::f32x8::splat(0.0000019206286f32),
+        -x1610,
+    );
+    x1615 = crate::mul_add::f32x8(
+        x130 * wide::f32x8::splat(0.0044345427f32),
+        x130,
+        wide::f32x8::splat(0.0044345427f32),
+        x1613,
+    );
     x1616 = x135 * wide::f32x8::splat(0.0042221034f32);
-    x1618 = crate::mul_add::f32x8(x142, wide::f32x8::splat(0.0000019739643f32), x1616);
-    x1621 = crate::mul_add::f32x8(-x146, wide::f32x8::splat(0.0034593723f32), x1618);
+    x1618 = crate::mul_add::f32x8(
+        x142 * wide::f32x8::splat(0.0000019739643f32),
+        x142,
+        wide::f32x8::splat(0.0000019739643f32),
+        x1616,
+    );
+    x1621 = crate::mul_add::f32x8(
+        -x146 * wide::f32x8::splat(0.0034593723f32),
+        -x146,
+        wide::f32x8::splat(0.0034593723f32),
+        x1618,
+    );
     x1622 = x135 * wide::f32x8::splat(0.0000019739643f32);
-    x1624 = crate::mul_add::f32x8(x142, wide::f32x8::splat(0.007800443f32), x1622);
-    x1626 = crate::mul_add::f32x8(x146, wide::f32x8::splat(0.0000019206286f32), x1624);
+    x1624 = crate::mul_add::f32x8(
+        x142 * wide::f32x8::splat(0.007800443f32),
+        x142,
+        wide::f32x8::splat(0.007800443f32),
+        x1622,
+    );
+    x1626 = crate::mul_add::f32x8(
+        x146 * wide::f32x8::splat(0.0000019206286f32),
+        x146,
+        wide::f32x8::splat(0.0000019206286f32),
+        x1624,
+    );
     x1627 = x135 * wide::f32x8::splat(0.0034593723f32);
-    x1630 = crate::mul_add::f32x8(x142, wide::f32x8::splat(0.0000019206286f32), -x1627);
-    x1632 = crate::mul_add::f32x8(x146, wide::f32x8::splat(0.0044345427f32), x1630);
+    x1630 = crate::mul_add::f32x8(
+        x142 * wide::f32x8::splat(0.0000019206286f32),
+        x142,
+        wide::f32x8::splat(0.0000019206286f32),
+        -x1627,
+    );
+    x1632 = crate::mul_add::f32x8(
+        x146 * wide::f32x8::splat(0.0044345427f32),
+        x146,
+        wide::f32x8::splat(0.0044345427f32),
+        x1630,
+    );
     x1633 = x101 * x1587;
-    x1635 = crate::mul_add::f32x8(x108, x1592, x1633);
-    x1637 = crate::mul_add::f32x8(x113, x1598, x1635);
+    x1635 = crate::mul_add::f32x8(x108 * x1592, x108, x1592, x1633);
+    x1637 = crate::mul_add::f32x8(x113 * x1598, x113, x1598, x1635);
     x1638 = x118 * x1587;
-    x1640 = crate::mul_add::f32x8(x125, x1592, x1638);
-    x1642 = crate::mul_add::f32x8(x130, x1598, x1640);
+    x1640 = crate::mul_add::f32x8(x125 * x1592, x125, x1592, x1638);
+    x1642 = crate::mul_add::f32x8(x130 * x1598, x130, x1598, x1640);
     x1643 = x135 * x1587;
-    x1645 = crate::mul_add::f32x8(x142, x1592, x1643);
-    x1647 = crate::mul_add::f32x8(x146, x1598, x1645);
+    x1645 = crate::mul_add::f32x8(x142 * x1592, x142, x1592, x1643);
+    x1647 = crate::mul_add::f32x8(x146 * x1598, x146, x1598, x1645);
     x1648 = x118 * x1604;
-    x1650 = crate::mul_add::f32x8(x125, x1609, x1648);
-    x1652 = crate::mul_add::f32x8(x130, x1615, x1650);
+    x1650 = crate::mul_add::f32x8(x125 * x1609, x125, x1609, x1648);
+    x1652 = crate::mul_add::f32x8(x130 * x1615, x130, x1615, x1650);
     x1653 = x135 * x1604;
-    x1655 = crate::mul_add::f32x8(x142, x1609, x1653);
-    x1657 = crate::mul_add::f32x8(x146, x1615, x1655);
+    x1655 = crate::mul_add::f32x8(x142 * x1609, x142, x1609, x1653);
+    x1657 = crate::mul_add::f32x8(x146 * x1615, x146, x1615, x1655);
     x1658 = x135 * x1621;
-    x1660 = crate::mul_add::f32x8(x142, x1626, x1658);
-    x1662 = crate::mul_add::f32x8(x146, x1632, x1660);
+    x1660 = crate::mul_add::f32x8(x142 * x1626, x142, x1626, x1658);
+    x1662 = crate::mul_add::f32x8(x146 * x1632, x146, x1632, x1660);
     x1663 = x183 * x183;
-    x1665 = crate::mul_add::f32x8(x184, x184, x1663);
-    x1667 = crate::mul_add::f32x8(x185, x185, x1665);
+    x1665 = crate::mul_add::f32x8(x184 * x184, x184, x184, x1663);
+    x1667 = crate::mul_add::f32x8(x185 * x185, x185, x185, x1665);
     x1668 = x1667 - x1663;
     x1669 = x183 * x184;
     x1671 = x183 * x185;
-    x1673 = crate::mul_add::f32x8(-x184, x184, x1667);
+    x1673 = crate::mul_add::f32x8(-x184 * x184, -x184, x184, x1667);
     x1674 = x184 * x185;
-    x1676 = crate::mul_add::f32x8(-x185, x185, x1667);
-    x1686 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x1668, x1637);
-    x1687 = crate::mul_add::f32x8(-wide::f32x8::splat(0.84563f32), x1669, x1642);
-    x1688 = crate::mul_add::f32x8(-wide::f32x8::splat(0.84563f32), x1671, x1647);
-    x1689 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x1673, x1652);
-    x1690 = crate::mul_add::f32x8(-wide::f32x8::splat(0.84563f32), x1674, x1657);
-    x1691 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x1676, x1662);
+    x1676 = crate::mul_add::f32x8(-x185 * x185, -x185, x185, x1667);
+    x1686 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x1668,
+        wide::f32x8::splat(0.84563f32),
+        x1668,
+        x1637,
+    );
+    x1687 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.84563f32) * x1669,
+        -wide::f32x8::splat(0.84563f32),
+        x1669,
+        x1642,
+    );
+    x1688 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.84563f32) * x1671,
+        -wide::f32x8::splat(0.84563f32),
+        x1671,
+        x1647,
+    );
+    x1689 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x1673,
+        wide::f32x8::splat(0.84563f32),
+        x1673,
+        x1652,
+    );
+    x1690 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.84563f32) * x1674,
+        -wide::f32x8::splat(0.84563f32),
+        x1674,
+        x1657,
+    );
+    x1691 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x1676,
+        wide::f32x8::splat(0.84563f32),
+        x1676,
+        x1662,
+    );
     x1692 = x183 * x1560;
     x1693 = x184 * x1567;
     x1694 = x1692 + x1693;
@@ -1116,14 +1839,29 @@ fn centroidal_map_time_variation_part_0(
     x1696 = x1694 + x1695;
     x1697 = wide::f32x8::splat(2f32) * x1696;
     x1699 = x183 * x1567;
-    x1701 = crate::mul_add::f32x8(x184, x1560, x1699);
+    x1701 = crate::mul_add::f32x8(x184 * x1560, x184, x1560, x1699);
     x1702 = x183 * x1574;
-    x1704 = crate::mul_add::f32x8(x185, x1560, x1702);
+    x1704 = crate::mul_add::f32x8(x185 * x1560, x185, x1560, x1702);
     x1706 = x184 * x1574;
-    x1708 = crate::mul_add::f32x8(x185, x1567, x1706);
-    x1710 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x1692, -x1697);
-    x1711 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x1693, -x1697);
-    x1712 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x1695, -x1697);
+    x1708 = crate::mul_add::f32x8(x185 * x1567, x185, x1567, x1706);
+    x1710 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x1692,
+        wide::f32x8::splat(2f32),
+        x1692,
+        -x1697,
+    );
+    x1711 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x1693,
+        wide::f32x8::splat(2f32),
+        x1693,
+        -x1697,
+    );
+    x1712 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x1695,
+        wide::f32x8::splat(2f32),
+        x1695,
+        -x1697,
+    );
     x1713 = x1686 - x1710;
     x1714 = x1687 - x1701;
     x1715 = x1688 - x1704;
@@ -1131,11 +1869,31 @@ fn centroidal_map_time_variation_part_0(
     x1717 = x1690 - x1708;
     x1718 = x1691 - x1712;
     x1729 = x201 * wide::f32x8::splat(0.08126197f32);
-    x1731 = crate::mul_add::f32x8(x206, wide::f32x8::splat(0.015734596f32), x1729);
-    x1733 = crate::mul_add::f32x8(x212, wide::f32x8::splat(0.00022130931f32), x1731);
+    x1731 = crate::mul_add::f32x8(
+        x206 * wide::f32x8::splat(0.015734596f32),
+        x206,
+        wide::f32x8::splat(0.015734596f32),
+        x1729,
+    );
+    x1733 = crate::mul_add::f32x8(
+        x212 * wide::f32x8::splat(0.00022130931f32),
+        x212,
+        wide::f32x8::splat(0.00022130931f32),
+        x1731,
+    );
     x1734 = x216 * wide::f32x8::splat(0.08126197f32);
-    x1736 = crate::mul_add::f32x8(x221, wide::f32x8::splat(0.015734596f32), x1734);
-    x1738 = crate::mul_add::f32x8(x227, wide::f32x8::splat(0.00022130931f32), x1736);
+    x1736 = crate::mul_add::f32x8(
+        x221 * wide::f32x8::splat(0.015734596f32),
+        x221,
+        wide::f32x8::splat(0.015734596f32),
+        x1734,
+    );
+    x1738 = crate::mul_add::f32x8(
+        x227 * wide::f32x8::splat(0.00022130931f32),
+        x227,
+        wide::f32x8::splat(0.00022130931f32),
+        x1736,
+    );
     [
         x62,
         x63,
@@ -1977,71 +2735,216 @@ fn centroidal_map_time_variation_part_1(
     x799 = from_part_0[148];
     x800 = from_part_0[149];
     x1739 = x231 * wide::f32x8::splat(0.08126197f32);
-    x1741 = crate::mul_add::f32x8(x236, wide::f32x8::splat(0.015734596f32), x1739);
-    x1743 = crate::mul_add::f32x8(x242, wide::f32x8::splat(0.00022130931f32), x1741);
-    x1747 = crate::mul_add::f32x8(x263, wide::f32x8::splat(1.20868f32), x1733);
-    x1748 = crate::mul_add::f32x8(x264, wide::f32x8::splat(1.20868f32), x1738);
-    x1749 = crate::mul_add::f32x8(x265, wide::f32x8::splat(1.20868f32), x1743);
+    x1741 = crate::mul_add::f32x8(
+        x236 * wide::f32x8::splat(0.015734596f32),
+        x236,
+        wide::f32x8::splat(0.015734596f32),
+        x1739,
+    );
+    x1743 = crate::mul_add::f32x8(
+        x242 * wide::f32x8::splat(0.00022130931f32),
+        x242,
+        wide::f32x8::splat(0.00022130931f32),
+        x1741,
+    );
+    x1747 = crate::mul_add::f32x8(
+        x263 * wide::f32x8::splat(1.20868f32),
+        x263,
+        wide::f32x8::splat(1.20868f32),
+        x1733,
+    );
+    x1748 = crate::mul_add::f32x8(
+        x264 * wide::f32x8::splat(1.20868f32),
+        x264,
+        wide::f32x8::splat(1.20868f32),
+        x1738,
+    );
+    x1749 = crate::mul_add::f32x8(
+        x265 * wide::f32x8::splat(1.20868f32),
+        x265,
+        wide::f32x8::splat(1.20868f32),
+        x1743,
+    );
     x1750 = x201 * wide::f32x8::splat(0.0016049278f32);
-    x1754 = crate::mul_add::f32x8(-x206, wide::f32x8::splat(0.0010578684f32), x1750);
-    x1758 = crate::mul_add::f32x8(-x212, wide::f32x8::splat(0.000014879068f32), x1754);
+    x1754 = crate::mul_add::f32x8(
+        -x206 * wide::f32x8::splat(0.0010578684f32),
+        -x206,
+        wide::f32x8::splat(0.0010578684f32),
+        x1750,
+    );
+    x1758 = crate::mul_add::f32x8(
+        -x212 * wide::f32x8::splat(0.000014879068f32),
+        -x212,
+        wide::f32x8::splat(0.000014879068f32),
+        x1754,
+    );
     x1759 = x201 * wide::f32x8::splat(0.0010578684f32);
-    x1762 = crate::mul_add::f32x8(x206, wide::f32x8::splat(0.0069742957f32), -x1759);
-    x1766 = crate::mul_add::f32x8(-x212, wide::f32x8::splat(0.0000028810045f32), x1762);
+    x1762 = crate::mul_add::f32x8(
+        x206 * wide::f32x8::splat(0.0069742957f32),
+        x206,
+        wide::f32x8::splat(0.0069742957f32),
+        -x1759,
+    );
+    x1766 = crate::mul_add::f32x8(
+        -x212 * wide::f32x8::splat(0.0000028810045f32),
+        -x212,
+        wide::f32x8::splat(0.0000028810045f32),
+        x1762,
+    );
     x1767 = x201 * wide::f32x8::splat(0.000014879068f32);
-    x1771 = crate::mul_add::f32x8(x206, wide::f32x8::splat(0.0000028810045f32), x1767);
-    x1774 = crate::mul_add::f32x8(x212, wide::f32x8::splat(0.0070682922f32), -x1771);
+    x1771 = crate::mul_add::f32x8(
+        x206 * wide::f32x8::splat(0.0000028810045f32),
+        x206,
+        wide::f32x8::splat(0.0000028810045f32),
+        x1767,
+    );
+    x1774 = crate::mul_add::f32x8(
+        x212 * wide::f32x8::splat(0.0070682922f32),
+        x212,
+        wide::f32x8::splat(0.0070682922f32),
+        -x1771,
+    );
     x1775 = x216 * wide::f32x8::splat(0.0016049278f32);
-    x1778 = crate::mul_add::f32x8(-x221, wide::f32x8::splat(0.0010578684f32), x1775);
-    x1781 = crate::mul_add::f32x8(-x227, wide::f32x8::splat(0.000014879068f32), x1778);
+    x1778 = crate::mul_add::f32x8(
+        -x221 * wide::f32x8::splat(0.0010578684f32),
+        -x221,
+        wide::f32x8::splat(0.0010578684f32),
+        x1775,
+    );
+    x1781 = crate::mul_add::f32x8(
+        -x227 * wide::f32x8::splat(0.000014879068f32),
+        -x227,
+        wide::f32x8::splat(0.000014879068f32),
+        x1778,
+    );
     x1782 = x216 * wide::f32x8::splat(0.0010578684f32);
-    x1785 = crate::mul_add::f32x8(x221, wide::f32x8::splat(0.0069742957f32), -x1782);
-    x1788 = crate::mul_add::f32x8(-x227, wide::f32x8::splat(0.0000028810045f32), x1785);
+    x1785 = crate::mul_add::f32x8(
+        x221 * wide::f32x8::splat(0.0069742957f32),
+        x221,
+        wide::f32x8::splat(0.0069742957f32),
+        -x1782,
+    );
+    x1788 = crate::mul_add::f32x8(
+        -x227 * wide::f32x8::splat(0.0000028810045f32),
+        -x227,
+        wide::f32x8::splat(0.0000028810045f32),
+        x1785,
+    );
     x1789 = x216 * wide::f32x8::splat(0.000014879068f32);
-    x1793 = crate::mul_add::f32x8(x221, wide::f32x8::splat(0.0000028810045f32), x1789);
-    x1796 = crate::mul_add::f32x8(x227, wide::f32x8::splat(0.0070682922f32), -x1793);
+    x1793 = crate::mul_add::f32x8(
+        x221 * wide::f32x8::splat(0.0000028810045f32),
+        x221,
+        wide::f32x8::splat(0.0000028810045f32),
+        x1789,
+    );
+    x1796 = crate::mul_add::f32x8(
+        x227 * wide::f32x8::splat(0.0070682922f32),
+        x227,
+        wide::f32x8::splat(0.0070682922f32),
+        -x1793,
+    );
     x1797 = x231 * wide::f32x8::splat(0.0016049278f32);
-    x1800 = crate::mul_add::f32x8(-x236, wide::f32x8::splat(0.0010578684f32), x1797);
-    x1803 = crate::mul_add::f32x8(-x242, wide::f32x8::splat(0.000014879068f32), x1800);
+    x1800 = crate::mul_add::f32x8(
+        -x236 * wide::f32x8::splat(0.0010578684f32),
+        -x236,
+        wide::f32x8::splat(0.0010578684f32),
+        x1797,
+    );
+    x1803 = crate::mul_add::f32x8(
+        -x242 * wide::f32x8::splat(0.000014879068f32),
+        -x242,
+        wide::f32x8::splat(0.000014879068f32),
+        x1800,
+    );
     x1804 = x231 * wide::f32x8::splat(0.0010578684f32);
-    x1807 = crate::mul_add::f32x8(x236, wide::f32x8::splat(0.0069742957f32), -x1804);
-    x1810 = crate::mul_add::f32x8(-x242, wide::f32x8::splat(0.0000028810045f32), x1807);
+    x1807 = crate::mul_add::f32x8(
+        x236 * wide::f32x8::splat(0.0069742957f32),
+        x236,
+        wide::f32x8::splat(0.0069742957f32),
+        -x1804,
+    );
+    x1810 = crate::mul_add::f32x8(
+        -x242 * wide::f32x8::splat(0.0000028810045f32),
+        -x242,
+        wide::f32x8::splat(0.0000028810045f32),
+        x1807,
+    );
     x1811 = x231 * wide::f32x8::splat(0.000014879068f32);
-    x1815 = crate::mul_add::f32x8(x236, wide::f32x8::splat(0.0000028810045f32), x1811);
-    x1818 = crate::mul_add::f32x8(x242, wide::f32x8::splat(0.0070682922f32), -x1815);
+    x1815 = crate::mul_add::f32x8(
+        x236 * wide::f32x8::splat(0.0000028810045f32),
+        x236,
+        wide::f32x8::splat(0.0000028810045f32),
+        x1811,
+    );
+    x1818 = crate::mul_add::f32x8(
+        x242 * wide::f32x8::splat(0.0070682922f32),
+        x242,
+        wide::f32x8::splat(0.0070682922f32),
+        -x1815,
+    );
     x1819 = x201 * x1758;
-    x1821 = crate::mul_add::f32x8(x206, x1766, x1819);
-    x1823 = crate::mul_add::f32x8(x212, x1774, x1821);
+    x1821 = crate::mul_add::f32x8(x206 * x1766, x206, x1766, x1819);
+    x1823 = crate::mul_add::f32x8(x212 * x1774, x212, x1774, x1821);
     x1824 = x216 * x1758;
-    x1826 = crate::mul_add::f32x8(x221, x1766, x1824);
-    x1828 = crate::mul_add::f32x8(x227, x1774, x1826);
+    x1826 = crate::mul_add::f32x8(x221 * x1766, x221, x1766, x1824);
+    x1828 = crate::mul_add::f32x8(x227 * x1774, x227, x1774, x1826);
     x1829 = x231 * x1758;
-    x1831 = crate::mul_add::f32x8(x236, x1766, x1829);
-    x1833 = crate::mul_add::f32x8(x242, x1774, x1831);
+    x1831 = crate::mul_add::f32x8(x236 * x1766, x236, x1766, x1829);
+    x1833 = crate::mul_add::f32x8(x242 * x1774, x242, x1774, x1831);
     x1834 = x216 * x1781;
-    x1836 = crate::mul_add::f32x8(x221, x1788, x1834);
-    x1838 = crate::mul_add::f32x8(x227, x1796, x1836);
+    x1836 = crate::mul_add::f32x8(x221 * x1788, x221, x1788, x1834);
+    x1838 = crate::mul_add::f32x8(x227 * x1796, x227, x1796, x1836);
     x1839 = x231 * x1781;
-    x1841 = crate::mul_add::f32x8(x236, x1788, x1839);
-    x1843 = crate::mul_add::f32x8(x242, x1796, x1841);
+    x1841 = crate::mul_add::f32x8(x236 * x1788, x236, x1788, x1839);
+    x1843 = crate::mul_add::f32x8(x242 * x1796, x242, x1796, x1841);
     x1844 = x231 * x1803;
-    x1846 = crate::mul_add::f32x8(x236, x1810, x1844);
-    x1848 = crate::mul_add::f32x8(x242, x1818, x1846);
+    x1846 = crate::mul_add::f32x8(x236 * x1810, x236, x1810, x1844);
+    x1848 = crate::mul_add::f32x8(x242 * x1818, x242, x1818, x1846);
     x1849 = x263 * x263;
-    x1851 = crate::mul_add::f32x8(x264, x264, x1849);
-    x1853 = crate::mul_add::f32x8(x265, x265, x1851);
+    x1851 = crate::mul_add::f32x8(x264 * x264, x264, x264, x1849);
+    x1853 = crate::mul_add::f32x8(x265 * x265, x265, x265, x1851);
     x1854 = x1853 - x1849;
     x1855 = x263 * x264;
     x1857 = x263 * x265;
-    x1859 = crate::mul_add::f32x8(-x264, x264, x1853);
+    x1859 = crate::mul_add::f32x8(-x264 * x264, -x264, x264, x1853);
     x1860 = x264 * x265;
-    x1862 = crate::mul_add::f32x8(-x265, x265, x1853);
-    x1872 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x1854, x1823);
-    x1873 = crate::mul_add::f32x8(-wide::f32x8::splat(1.20868f32), x1855, x1828);
-    x1874 = crate::mul_add::f32x8(-wide::f32x8::splat(1.20868f32), x1857, x1833);
-    x1875 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x1859, x1838);
-    x1876 = crate::mul_add::f32x8(-wide::f32x8::splat(1.20868f32), x1860, x1843);
-    x1877 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x1862, x1848);
+    x1862 = crate::mul_add::f32x8(-x265 * x265, -x265, x265, x1853);
+    x1872 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x1854,
+        wide::f32x8::splat(1.20868f32),
+        x1854,
+        x1823,
+    );
+    x1873 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(1.20868f32) * x1855,
+        -wide::f32x8::splat(1.20868f32),
+        x1855,
+        x1828,
+    );
+    x1874 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(1.20868f32) * x1857,
+        -wide::f32x8::splat(1.20868f32),
+        x1857,
+        x1833,
+    );
+    x1875 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x1859,
+        wide::f32x8::splat(1.20868f32),
+        x1859,
+        x1838,
+    );
+    x1876 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(1.20868f32) * x1860,
+        -wide::f32x8::splat(1.20868f32),
+        x1860,
+        x1843,
+    );
+    x1877 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x1862,
+        wide::f32x8::splat(1.20868f32),
+        x1862,
+        x1848,
+    );
     x1878 = x263 * x1733;
     x1879 = x264 * x1738;
     x1880 = x1878 + x1879;
@@ -2049,14 +2952,29 @@ fn centroidal_map_time_variation_part_1(
     x1882 = x1880 + x1881;
     x1883 = wide::f32x8::splat(2f32) * x1882;
     x1885 = x263 * x1738;
-    x1887 = crate::mul_add::f32x8(x264, x1733, x1885);
+    x1887 = crate::mul_add::f32x8(x264 * x1733, x264, x1733, x1885);
     x1888 = x263 * x1743;
-    x1890 = crate::mul_add::f32x8(x265, x1733, x1888);
+    x1890 = crate::mul_add::f32x8(x265 * x1733, x265, x1733, x1888);
     x1892 = x264 * x1743;
-    x1894 = crate::mul_add::f32x8(x265, x1738, x1892);
-    x1896 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x1878, -x1883);
-    x1897 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x1879, -x1883);
-    x1898 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x1881, -x1883);
+    x1894 = crate::mul_add::f32x8(x265 * x1738, x265, x1738, x1892);
+    x1896 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x1878,
+        wide::f32x8::splat(2f32),
+        x1878,
+        -x1883,
+    );
+    x1897 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x1879,
+        wide::f32x8::splat(2f32),
+        x1879,
+        -x1883,
+    );
+    x1898 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x1881,
+        wide::f32x8::splat(2f32),
+        x1881,
+        -x1883,
+    );
     x1899 = x1872 - x1896;
     x1900 = x1873 - x1887;
     x1901 = x1874 - x1890;
@@ -2064,77 +2982,242 @@ fn centroidal_map_time_variation_part_1(
     x1903 = x1876 - x1894;
     x1904 = x1877 - x1898;
     x1915 = x285 * wide::f32x8::splat(0.034874536f32);
-    x1919 = crate::mul_add::f32x8(-x206, wide::f32x8::splat(0.07126919f32), x1915);
-    x1923 = crate::mul_add::f32x8(-x288, wide::f32x8::splat(0.25358474f32), x1919);
+    x1919 = crate::mul_add::f32x8(
+        -x206 * wide::f32x8::splat(0.07126919f32),
+        -x206,
+        wide::f32x8::splat(0.07126919f32),
+        x1915,
+    );
+    x1923 = crate::mul_add::f32x8(
+        -x288 * wide::f32x8::splat(0.25358474f32),
+        -x288,
+        wide::f32x8::splat(0.25358474f32),
+        x1919,
+    );
     x1924 = x291 * wide::f32x8::splat(0.034874536f32);
-    x1927 = crate::mul_add::f32x8(-x221, wide::f32x8::splat(0.07126919f32), x1924);
-    x1930 = crate::mul_add::f32x8(-x294, wide::f32x8::splat(0.25358474f32), x1927);
+    x1927 = crate::mul_add::f32x8(
+        -x221 * wide::f32x8::splat(0.07126919f32),
+        -x221,
+        wide::f32x8::splat(0.07126919f32),
+        x1924,
+    );
+    x1930 = crate::mul_add::f32x8(
+        -x294 * wide::f32x8::splat(0.25358474f32),
+        -x294,
+        wide::f32x8::splat(0.25358474f32),
+        x1927,
+    );
     x1931 = x297 * wide::f32x8::splat(0.034874536f32);
-    x1934 = crate::mul_add::f32x8(-x236, wide::f32x8::splat(0.07126919f32), x1931);
-    x1937 = crate::mul_add::f32x8(-x300, wide::f32x8::splat(0.25358474f32), x1934);
-    x1941 = crate::mul_add::f32x8(x310, wide::f32x8::splat(2.64093f32), x1923);
-    x1942 = crate::mul_add::f32x8(x311, wide::f32x8::splat(2.64093f32), x1930);
-    x1943 = crate::mul_add::f32x8(x312, wide::f32x8::splat(2.64093f32), x1937);
+    x1934 = crate::mul_add::f32x8(
+        -x236 * wide::f32x8::splat(0.07126919f32),
+        -x236,
+        wide::f32x8::splat(0.07126919f32),
+        x1931,
+    );
+    x1937 = crate::mul_add::f32x8(
+        -x300 * wide::f32x8::splat(0.25358474f32),
+        -x300,
+        wide::f32x8::splat(0.25358474f32),
+        x1934,
+    );
+    x1941 = crate::mul_add::f32x8(
+        x310 * wide::f32x8::splat(2.64093f32),
+        x310,
+        wide::f32x8::splat(2.64093f32),
+        x1923,
+    );
+    x1942 = crate::mul_add::f32x8(
+        x311 * wide::f32x8::splat(2.64093f32),
+        x311,
+        wide::f32x8::splat(2.64093f32),
+        x1930,
+    );
+    x1943 = crate::mul_add::f32x8(
+        x312 * wide::f32x8::splat(2.64093f32),
+        x312,
+        wide::f32x8::splat(2.64093f32),
+        x1937,
+    );
     x1944 = x285 * wide::f32x8::splat(0.043298837f32);
-    x1946 = crate::mul_add::f32x8(x206, wide::f32x8::splat(0.0009411382f32), x1944);
-    x1948 = crate::mul_add::f32x8(x288, wide::f32x8::splat(0.003348688f32), x1946);
+    x1946 = crate::mul_add::f32x8(
+        x206 * wide::f32x8::splat(0.0009411382f32),
+        x206,
+        wide::f32x8::splat(0.0009411382f32),
+        x1944,
+    );
+    x1948 = crate::mul_add::f32x8(
+        x288 * wide::f32x8::splat(0.003348688f32),
+        x288,
+        wide::f32x8::splat(0.003348688f32),
+        x1946,
+    );
     x1949 = x285 * wide::f32x8::splat(0.0009411382f32);
-    x1951 = crate::mul_add::f32x8(x206, wide::f32x8::splat(0.041836068f32), x1949);
-    x1955 = crate::mul_add::f32x8(-x288, wide::f32x8::splat(0.006843339f32), x1951);
+    x1951 = crate::mul_add::f32x8(
+        x206 * wide::f32x8::splat(0.041836068f32),
+        x206,
+        wide::f32x8::splat(0.041836068f32),
+        x1949,
+    );
+    x1955 = crate::mul_add::f32x8(
+        -x288 * wide::f32x8::splat(0.006843339f32),
+        -x288,
+        wide::f32x8::splat(0.006843339f32),
+        x1951,
+    );
     x1956 = x285 * wide::f32x8::splat(0.003348688f32);
-    x1959 = crate::mul_add::f32x8(-x206, wide::f32x8::splat(0.006843339f32), x1956);
-    x1961 = crate::mul_add::f32x8(x288, wide::f32x8::splat(0.0050577726f32), x1959);
+    x1959 = crate::mul_add::f32x8(
+        -x206 * wide::f32x8::splat(0.006843339f32),
+        -x206,
+        wide::f32x8::splat(0.006843339f32),
+        x1956,
+    );
+    x1961 = crate::mul_add::f32x8(
+        x288 * wide::f32x8::splat(0.0050577726f32),
+        x288,
+        wide::f32x8::splat(0.0050577726f32),
+        x1959,
+    );
     x1962 = x291 * wide::f32x8::splat(0.043298837f32);
-    x1964 = crate::mul_add::f32x8(x221, wide::f32x8::splat(0.0009411382f32), x1962);
-    x1966 = crate::mul_add::f32x8(x294, wide::f32x8::splat(0.003348688f32), x1964);
+    x1964 = crate::mul_add::f32x8(
+        x221 * wide::f32x8::splat(0.0009411382f32),
+        x221,
+        wide::f32x8::splat(0.0009411382f32),
+        x1962,
+    );
+    x1966 = crate::mul_add::f32x8(
+        x294 * wide::f32x8::splat(0.003348688f32),
+        x294,
+        wide::f32x8::splat(0.003348688f32),
+        x1964,
+    );
     x1967 = x291 * wide::f32x8::splat(0.0009411382f32);
-    x1969 = crate::mul_add::f32x8(x221, wide::f32x8::splat(0.041836068f32), x1967);
-    x1972 = crate::mul_add::f32x8(-x294, wide::f32x8::splat(0.006843339f32), x1969);
+    x1969 = crate::mul_add::f32x8(
+        x221 * wide::f32x8::splat(0.041836068f32),
+        x221,
+        wide::f32x8::splat(0.041836068f32),
+        x1967,
+    );
+    x1972 = crate::mul_add::f32x8(
+        -x294 * wide::f32x8::splat(0.006843339f32),
+        -x294,
+        wide::f32x8::splat(0.006843339f32),
+        x1969,
+    );
     x1973 = x291 * wide::f32x8::splat(0.003348688f32);
-    x1976 = crate::mul_add::f32x8(-x221, wide::f32x8::splat(0.006843339f32), x1973);
-    x1978 = crate::mul_add::f32x8(x294, wide::f32x8::splat(0.0050577726f32), x1976);
+    x1976 = crate::mul_add::f32x8(
+        -x221 * wide::f32x8::splat(0.006843339f32),
+        -x221,
+        wide::f32x8::splat(0.006843339f32),
+        x1973,
+    );
+    x1978 = crate::mul_add::f32x8(
+        x294 * wide::f32x8::splat(0.0050577726f32),
+        x294,
+        wide::f32x8::splat(0.0050577726f32),
+        x1976,
+    );
     x1979 = x297 * wide::f32x8::splat(0.043298837f32);
-    x1981 = crate::mul_add::f32x8(x236, wide::f32x8::splat(0.0009411382f32), x1979);
-    x1983 = crate::mul_add::f32x8(x300, wide::f32x8::splat(0.003348688f32), x1981);
+    x1981 = crate::mul_add::f32x8(
+        x236 * wide::f32x8::splat(0.0009411382f32),
+        x236,
+        wide::f32x8::splat(0.0009411382f32),
+        x1979,
+    );
+    x1983 = crate::mul_add::f32x8(
+        x300 * wide::f32x8::splat(0.003348688f32),
+        x300,
+        wide::f32x8::splat(0.003348688f32),
+        x1981,
+    );
     x1984 = x297 * wide::f32x8::splat(0.0009411382f32);
-    x1986 = crate::mul_add::f32x8(x236, wide::f32x8::splat(0.041836068f32), x1984);
-    x1989 = crate::mul_add::f32x8(-x300, wide::f32x8::splat(0.006843339f32), x1986);
+    x1986 = crate::mul_add::f32x8(
+        x236 * wide::f32x8::splat(0.041836068f32),
+        x236,
+        wide::f32x8::splat(0.041836068f32),
+        x1984,
+    );
+    x1989 = crate::mul_add::f32x8(
+        -x300 * wide::f32x8::splat(0.006843339f32),
+        -x300,
+        wide::f32x8::splat(0.006843339f32),
+        x1986,
+    );
     x1990 = x297 * wide::f32x8::splat(0.003348688f32);
-    x1993 = crate::mul_add::f32x8(-x236, wide::f32x8::splat(0.006843339f32), x1990);
-    x1995 = crate::mul_add::f32x8(x300, wide::f32x8::splat(0.0050577726f32), x1993);
+    x1993 = crate::mul_add::f32x8(
+        -x236 * wide::f32x8::splat(0.006843339f32),
+        -x236,
+        wide::f32x8::splat(0.006843339f32),
+        x1990,
+    );
+    x1995 = crate::mul_add::f32x8(
+        x300 * wide::f32x8::splat(0.0050577726f32),
+        x300,
+        wide::f32x8::splat(0.0050577726f32),
+        x1993,
+    );
     x1996 = x285 * x1948;
-    x1998 = crate::mul_add::f32x8(x206, x1955, x1996);
-    x2000 = crate::mul_add::f32x8(x288, x1961, x1998);
+    x1998 = crate::mul_add::f32x8(x206 * x1955, x206, x1955, x1996);
+    x2000 = crate::mul_add::f32x8(x288 * x1961, x288, x1961, x1998);
     x2001 = x291 * x1948;
-    x2003 = crate::mul_add::f32x8(x221, x1955, x2001);
-    x2005 = crate::mul_add::f32x8(x294, x1961, x2003);
+    x2003 = crate::mul_add::f32x8(x221 * x1955, x221, x1955, x2001);
+    x2005 = crate::mul_add::f32x8(x294 * x1961, x294, x1961, x2003);
     x2006 = x297 * x1948;
-    x2008 = crate::mul_add::f32x8(x236, x1955, x2006);
-    x2010 = crate::mul_add::f32x8(x300, x1961, x2008);
+    x2008 = crate::mul_add::f32x8(x236 * x1955, x236, x1955, x2006);
+    x2010 = crate::mul_add::f32x8(x300 * x1961, x300, x1961, x2008);
     x2011 = x291 * x1966;
-    x2013 = crate::mul_add::f32x8(x221, x1972, x2011);
-    x2015 = crate::mul_add::f32x8(x294, x1978, x2013);
+    x2013 = crate::mul_add::f32x8(x221 * x1972, x221, x1972, x2011);
+    x2015 = crate::mul_add::f32x8(x294 * x1978, x294, x1978, x2013);
     x2016 = x297 * x1966;
-    x2018 = crate::mul_add::f32x8(x236, x1972, x2016);
-    x2020 = crate::mul_add::f32x8(x300, x1978, x2018);
+    x2018 = crate::mul_add::f32x8(x236 * x1972, x236, x1972, x2016);
+    x2020 = crate::mul_add::f32x8(x300 * x1978, x300, x1978, x2018);
     x2021 = x297 * x1983;
-    x2023 = crate::mul_add::f32x8(x236, x1989, x2021);
-    x2025 = crate::mul_add::f32x8(x300, x1995, x2023);
+    x2023 = crate::mul_add::f32x8(x236 * x1989, x236, x1989, x2021);
+    x2025 = crate::mul_add::f32x8(x300 * x1995, x300, x1995, x2023);
     x2026 = x310 * x310;
-    x2028 = crate::mul_add::f32x8(x311, x311, x2026);
-    x2030 = crate::mul_add::f32x8(x312, x312, x2028);
+    x2028 = crate::mul_add::f32x8(x311 * x311, x311, x311, x2026);
+    x2030 = crate::mul_add::f32x8(x312 * x312, x312, x312, x2028);
     x2031 = x2030 - x2026;
     x2032 = x310 * x311;
     x2034 = x310 * x312;
-    x2036 = crate::mul_add::f32x8(-x311, x311, x2030);
+    x2036 = crate::mul_add::f32x8(-x311 * x311, -x311, x311, x2030);
     x2037 = x311 * x312;
-    x2039 = crate::mul_add::f32x8(-x312, x312, x2030);
-    x2049 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x2031, x2000);
-    x2050 = crate::mul_add::f32x8(-wide::f32x8::splat(2.64093f32), x2032, x2005);
-    x2051 = crate::mul_add::f32x8(-wide::f32x8::splat(2.64093f32), x2034, x2010);
-    x2052 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x2036, x2015);
-    x2053 = crate::mul_add::f32x8(-wide::f32x8::splat(2.64093f32), x2037, x2020);
-    x2054 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x2039, x2025);
+    x2039 = crate::mul_add::f32x8(-x312 * x312, -x312, x312, x2030);
+    x2049 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x2031,
+        wide::f32x8::splat(2.64093f32),
+        x2031,
+        x2000,
+    );
+    x2050 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2.64093f32) * x2032,
+        -wide::f32x8::splat(2.64093f32),
+        x2032,
+        x2005,
+    );
+    x2051 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2.64093f32) * x2034,
+        -wide::f32x8::splat(2.64093f32),
+        x2034,
+        x2010,
+    );
+    x2052 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x2036,
+        wide::f32x8::splat(2.64093f32),
+        x2036,
+        x2015,
+    );
+    x2053 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2.64093f32) * x2037,
+        -wide::f32x8::splat(2.64093f32),
+        x2037,
+        x2020,
+    );
+    x2054 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x2039,
+        wide::f32x8::splat(2.64093f32),
+        x2039,
+        x2025,
+    );
     x2055 = x310 * x1923;
     x2056 = x311 * x1930;
     x2057 = x2055 + x2056;
@@ -2142,14 +3225,29 @@ fn centroidal_map_time_variation_part_1(
     x2059 = x2057 + x2058;
     x2060 = wide::f32x8::splat(2f32) * x2059;
     x2062 = x310 * x1930;
-    x2064 = crate::mul_add::f32x8(x311, x1923, x2062);
+    x2064 = crate::mul_add::f32x8(x311 * x1923, x311, x1923, x2062);
     x2065 = x310 * x1937;
-    x2067 = crate::mul_add::f32x8(x312, x1923, x2065);
+    x2067 = crate::mul_add::f32x8(x312 * x1923, x312, x1923, x2065);
     x2069 = x311 * x1937;
-    x2071 = crate::mul_add::f32x8(x312, x1930, x2069);
-    x2073 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x2055, -x2060);
-    x2074 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x2056, -x2060);
-    x2075 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x2058, -x2060);
+    x2071 = crate::mul_add::f32x8(x312 * x1930, x312, x1930, x2069);
+    x2073 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x2055,
+        wide::f32x8::splat(2f32),
+        x2055,
+        -x2060,
+    );
+    x2074 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x2056,
+        wide::f32x8::splat(2f32),
+        x2056,
+        -x2060,
+    );
+    x2075 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x2058,
+        wide::f32x8::splat(2f32),
+        x2058,
+        -x2060,
+    );
     x2076 = x2049 - x2073;
     x2077 = x2050 - x2064;
     x2078 = x2051 - x2067;
@@ -2157,77 +3255,242 @@ fn centroidal_map_time_variation_part_1(
     x2080 = x2053 - x2071;
     x2081 = x2054 - x2075;
     x2092 = x320 * wide::f32x8::splat(0.001870968f32);
-    x2096 = crate::mul_add::f32x8(-x206, wide::f32x8::splat(0.00052309147f32), x2092);
-    x2100 = crate::mul_add::f32x8(-x323, wide::f32x8::splat(0.046777744f32), x2096);
+    x2096 = crate::mul_add::f32x8(
+        -x206 * wide::f32x8::splat(0.00052309147f32),
+        -x206,
+        wide::f32x8::splat(0.00052309147f32),
+        x2092,
+    );
+    x2100 = crate::mul_add::f32x8(
+        -x323 * wide::f32x8::splat(0.046777744f32),
+        -x323,
+        wide::f32x8::splat(0.046777744f32),
+        x2096,
+    );
     x2101 = x327 * wide::f32x8::splat(0.001870968f32);
-    x2104 = crate::mul_add::f32x8(-x221, wide::f32x8::splat(0.00052309147f32), x2101);
-    x2107 = crate::mul_add::f32x8(-x330, wide::f32x8::splat(0.046777744f32), x2104);
+    x2104 = crate::mul_add::f32x8(
+        -x221 * wide::f32x8::splat(0.00052309147f32),
+        -x221,
+        wide::f32x8::splat(0.00052309147f32),
+        x2101,
+    );
+    x2107 = crate::mul_add::f32x8(
+        -x330 * wide::f32x8::splat(0.046777744f32),
+        -x330,
+        wide::f32x8::splat(0.046777744f32),
+        x2104,
+    );
     x2108 = x334 * wide::f32x8::splat(0.001870968f32);
-    x2111 = crate::mul_add::f32x8(-x236, wide::f32x8::splat(0.00052309147f32), x2108);
-    x2114 = crate::mul_add::f32x8(-x337, wide::f32x8::splat(0.046777744f32), x2111);
-    x2118 = crate::mul_add::f32x8(x345, wide::f32x8::splat(0.35435f32), x2100);
-    x2119 = crate::mul_add::f32x8(x346, wide::f32x8::splat(0.35435f32), x2107);
-    x2120 = crate::mul_add::f32x8(x347, wide::f32x8::splat(0.35435f32), x2114);
+    x2111 = crate::mul_add::f32x8(
+        -x236 * wide::f32x8::splat(0.00052309147f32),
+        -x236,
+        wide::f32x8::splat(0.00052309147f32),
+        x2108,
+    );
+    x2114 = crate::mul_add::f32x8(
+        -x337 * wide::f32x8::splat(0.046777744f32),
+        -x337,
+        wide::f32x8::splat(0.046777744f32),
+        x2111,
+    );
+    x2118 = crate::mul_add::f32x8(
+        x345 * wide::f32x8::splat(0.35435f32),
+        x345,
+        wide::f32x8::splat(0.35435f32),
+        x2100,
+    );
+    x2119 = crate::mul_add::f32x8(
+        x346 * wide::f32x8::splat(0.35435f32),
+        x346,
+        wide::f32x8::splat(0.35435f32),
+        x2107,
+    );
+    x2120 = crate::mul_add::f32x8(
+        x347 * wide::f32x8::splat(0.35435f32),
+        x347,
+        wide::f32x8::splat(0.35435f32),
+        x2114,
+    );
     x2121 = x320 * wide::f32x8::splat(0.008574771f32);
-    x2123 = crate::mul_add::f32x8(x206, wide::f32x8::splat(0.000002761923f32), x2121);
-    x2125 = crate::mul_add::f32x8(x323, wide::f32x8::splat(0.00024698648f32), x2123);
+    x2123 = crate::mul_add::f32x8(
+        x206 * wide::f32x8::splat(0.000002761923f32),
+        x206,
+        wide::f32x8::splat(0.000002761923f32),
+        x2121,
+    );
+    x2125 = crate::mul_add::f32x8(
+        x323 * wide::f32x8::splat(0.00024698648f32),
+        x323,
+        wide::f32x8::splat(0.00024698648f32),
+        x2123,
+    );
     x2126 = x320 * wide::f32x8::splat(0.000002761923f32);
-    x2128 = crate::mul_add::f32x8(x206, wide::f32x8::splat(0.008583877f32), x2126);
-    x2132 = crate::mul_add::f32x8(-x323, wide::f32x8::splat(0.000069053305f32), x2128);
+    x2128 = crate::mul_add::f32x8(
+        x206 * wide::f32x8::splat(0.008583877f32),
+        x206,
+        wide::f32x8::splat(0.008583877f32),
+        x2126,
+    );
+    x2132 = crate::mul_add::f32x8(
+        -x323 * wide::f32x8::splat(0.000069053305f32),
+        -x323,
+        wide::f32x8::splat(0.000069053305f32),
+        x2128,
+    );
     x2133 = x320 * wide::f32x8::splat(0.00024698648f32);
-    x2136 = crate::mul_add::f32x8(-x206, wide::f32x8::splat(0.000069053305f32), x2133);
-    x2138 = crate::mul_add::f32x8(x323, wide::f32x8::splat(0.00022769027f32), x2136);
+    x2136 = crate::mul_add::f32x8(
+        -x206 * wide::f32x8::splat(0.000069053305f32),
+        -x206,
+        wide::f32x8::splat(0.000069053305f32),
+        x2133,
+    );
+    x2138 = crate::mul_add::f32x8(
+        x323 * wide::f32x8::splat(0.00022769027f32),
+        x323,
+        wide::f32x8::splat(0.00022769027f32),
+        x2136,
+    );
     x2139 = x327 * wide::f32x8::splat(0.008574771f32);
-    x2141 = crate::mul_add::f32x8(x221, wide::f32x8::splat(0.000002761923f32), x2139);
-    x2143 = crate::mul_add::f32x8(x330, wide::f32x8::splat(0.00024698648f32), x2141);
+    x2141 = crate::mul_add::f32x8(
+        x221 * wide::f32x8::splat(0.000002761923f32),
+        x221,
+        wide::f32x8::splat(0.000002761923f32),
+        x2139,
+    );
+    x2143 = crate::mul_add::f32x8(
+        x330 * wide::f32x8::splat(0.00024698648f32),
+        x330,
+        wide::f32x8::splat(0.00024698648f32),
+        x2141,
+    );
     x2144 = x327 * wide::f32x8::splat(0.000002761923f32);
-    x2146 = crate::mul_add::f32x8(x221, wide::f32x8::splat(0.008583877f32), x2144);
-    x2149 = crate::mul_add::f32x8(-x330, wide::f32x8::splat(0.000069053305f32), x2146);
+    x2146 = crate::mul_add::f32x8(
+        x221 * wide::f32x8::splat(0.008583877f32),
+        x221,
+        wide::f32x8::splat(0.008583877f32),
+        x2144,
+    );
+    x2149 = crate::mul_add::f32x8(
+        -x330 * wide::f32x8::splat(0.000069053305f32),
+        -x330,
+        wide::f32x8::splat(0.000069053305f32),
+        x2146,
+    );
     x2150 = x327 * wide::f32x8::splat(0.00024698648f32);
-    x2153 = crate::mul_add::f32x8(-x221, wide::f32x8::splat(0.000069053305f32), x2150);
-    x2155 = crate::mul_add::f32x8(x330, wide::f32x8::splat(0.00022769027f32), x2153);
+    x2153 = crate::mul_add::f32x8(
+        -x221 * wide::f32x8::splat(0.000069053305f32),
+        -x221,
+        wide::f32x8::splat(0.000069053305f32),
+        x2150,
+    );
+    x2155 = crate::mul_add::f32x8(
+        x330 * wide::f32x8::splat(0.00022769027f32),
+        x330,
+        wide::f32x8::splat(0.00022769027f32),
+        x2153,
+    );
     x2156 = x334 * wide::f32x8::splat(0.008574771f32);
-    x2158 = crate::mul_add::f32x8(x236, wide::f32x8::splat(0.000002761923f32), x2156);
-    x2160 = crate::mul_add::f32x8(x337, wide::f32x8::splat(0.00024698648f32), x2158);
+    x2158 = crate::mul_add::f32x8(
+        x236 * wide::f32x8::splat(0.000002761923f32),
+        x236,
+        wide::f32x8::splat(0.000002761923f32),
+        x2156,
+    );
+    x2160 = crate::mul_add::f32x8(
+        x337 * wide::f32x8::splat(0.00024698648f32),
+        x337,
+        wide::f32x8::splat(0.00024698648f32),
+        x2158,
+    );
     x2161 = x334 * wide::f32x8::splat(0.000002761923f32);
-    x2163 = crate::mul_add::f32x8(x236, wide::f32x8::splat(0.008583877f32), x2161);
-    x2166 = crate::mul_add::f32x8(-x337, wide::f32x8::splat(0.000069053305f32), x2163);
+    x2163 = crate::mul_add::f32x8(
+        x236 * wide::f32x8::splat(0.008583877f32),
+        x236,
+        wide::f32x8::splat(0.008583877f32),
+        x2161,
+    );
+    x2166 = crate::mul_add::f32x8(
+        -x337 * wide::f32x8::splat(0.000069053305f32),
+        -x337,
+        wide::f32x8::splat(0.000069053305f32),
+        x2163,
+    );
     x2167 = x334 * wide::f32x8::splat(0.00024698648f32);
-    x2170 = crate::mul_add::f32x8(-x236, wide::f32x8::splat(0.000069053305f32), x2167);
-    x2172 = crate::mul_add::f32x8(x337, wide::f32x8::splat(0.00022769027f32), x2170);
+    x2170 = crate::mul_add::f32x8(
+        -x236 * wide::f32x8::splat(0.000069053305f32),
+        -x236,
+        wide::f32x8::splat(0.000069053305f32),
+        x2167,
+    );
+    x2172 = crate::mul_add::f32x8(
+        x337 * wide::f32x8::splat(0.00022769027f32),
+        x337,
+        wide::f32x8::splat(0.00022769027f32),
+        x2170,
+    );
     x2173 = x320 * x2125;
-    x2175 = crate::mul_add::f32x8(x206, x2132, x2173);
-    x2177 = crate::mul_add::f32x8(x323, x2138, x2175);
+    x2175 = crate::mul_add::f32x8(x206 * x2132, x206, x2132, x2173);
+    x2177 = crate::mul_add::f32x8(x323 * x2138, x323, x2138, x2175);
     x2178 = x327 * x2125;
-    x2180 = crate::mul_add::f32x8(x221, x2132, x2178);
-    x2182 = crate::mul_add::f32x8(x330, x2138, x2180);
+    x2180 = crate::mul_add::f32x8(x221 * x2132, x221, x2132, x2178);
+    x2182 = crate::mul_add::f32x8(x330 * x2138, x330, x2138, x2180);
     x2183 = x334 * x2125;
-    x2185 = crate::mul_add::f32x8(x236, x2132, x2183);
-    x2187 = crate::mul_add::f32x8(x337, x2138, x2185);
+    x2185 = crate::mul_add::f32x8(x236 * x2132, x236, x2132, x2183);
+    x2187 = crate::mul_add::f32x8(x337 * x2138, x337, x2138, x2185);
     x2188 = x327 * x2143;
-    x2190 = crate::mul_add::f32x8(x221, x2149, x2188);
-    x2192 = crate::mul_add::f32x8(x330, x2155, x2190);
+    x2190 = crate::mul_add::f32x8(x221 * x2149, x221, x2149, x2188);
+    x2192 = crate::mul_add::f32x8(x330 * x2155, x330, x2155, x2190);
     x2193 = x334 * x2143;
-    x2195 = crate::mul_add::f32x8(x236, x2149, x2193);
-    x2197 = crate::mul_add::f32x8(x337, x2155, x2195);
+    x2195 = crate::mul_add::f32x8(x236 * x2149, x236, x2149, x2193);
+    x2197 = crate::mul_add::f32x8(x337 * x2155, x337, x2155, x2195);
     x2198 = x334 * x2160;
-    x2200 = crate::mul_add::f32x8(x236, x2166, x2198);
-    x2202 = crate::mul_add::f32x8(x337, x2172, x2200);
+    x2200 = crate::mul_add::f32x8(x236 * x2166, x236, x2166, x2198);
+    x2202 = crate::mul_add::f32x8(x337 * x2172, x337, x2172, x2200);
     x2203 = x345 * x345;
-    x2205 = crate::mul_add::f32x8(x346, x346, x2203);
-    x2207 = crate::mul_add::f32x8(x347, x347, x2205);
+    x2205 = crate::mul_add::f32x8(x346 * x346, x346, x346, x2203);
+    x2207 = crate::mul_add::f32x8(x347 * x347, x347, x347, x2205);
     x2208 = x2207 - x2203;
     x2209 = x345 * x346;
     x2211 = x345 * x347;
-    x2213 = crate::mul_add::f32x8(-x346, x346, x2207);
+    x2213 = crate::mul_add::f32x8(-x346 * x346, -x346, x346, x2207);
     x2214 = x346 * x347;
-    x2216 = crate::mul_add::f32x8(-x347, x347, x2207);
-    x2226 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x2208, x2177);
-    x2227 = crate::mul_add::f32x8(-wide::f32x8::splat(0.35435f32), x2209, x2182);
-    x2228 = crate::mul_add::f32x8(-wide::f32x8::splat(0.35435f32), x2211, x2187);
-    x2229 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x2213, x2192);
-    x2230 = crate::mul_add::f32x8(-wide::f32x8::splat(0.35435f32), x2214, x2197);
-    x2231 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x2216, x2202);
+    x2216 = crate::mul_add::f32x8(-x347 * x347, -x347, x347, x2207);
+    x2226 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x2208,
+        wide::f32x8::splat(0.35435f32),
+        x2208,
+        x2177,
+    );
+    x2227 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.35435f32) * x2209,
+        -wide::f32x8::splat(0.35435f32),
+        x2209,
+        x2182,
+    );
+    x2228 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.35435f32) * x2211,
+        -wide::f32x8::splat(0.35435f32),
+        x2211,
+        x2187,
+    );
+    x2229 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x2213,
+        wide::f32x8::splat(0.35435f32),
+        x2213,
+        x2192,
+    );
+    x2230 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.35435f32) * x2214,
+        -wide::f32x8::splat(0.35435f32),
+        x2214,
+        x2197,
+    );
+    x2231 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x2216,
+        wide::f32x8::splat(0.35435f32),
+        x2216,
+        x2202,
+    );
     x2232 = x345 * x2100;
     x2233 = x346 * x2107;
     x2234 = x2232 + x2233;
@@ -2235,14 +3498,29 @@ fn centroidal_map_time_variation_part_1(
     x2236 = x2234 + x2235;
     x2237 = wide::f32x8::splat(2f32) * x2236;
     x2239 = x345 * x2107;
-    x2241 = crate::mul_add::f32x8(x346, x2100, x2239);
+    x2241 = crate::mul_add::f32x8(x346 * x2100, x346, x2100, x2239);
     x2242 = x345 * x2114;
-    x2244 = crate::mul_add::f32x8(x347, x2100, x2242);
+    x2244 = crate::mul_add::f32x8(x347 * x2100, x347, x2100, x2242);
     x2246 = x346 * x2114;
-    x2248 = crate::mul_add::f32x8(x347, x2107, x2246);
-    x2250 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x2232, -x2237);
-    x2251 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x2233, -x2237);
-    x2252 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x2235, -x2237);
+    x2248 = crate::mul_add::f32x8(x347 * x2107, x347, x2107, x2246);
+    x2250 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x2232,
+        wide::f32x8::splat(2f32),
+        x2232,
+        -x2237,
+    );
+    x2251 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x2233,
+        wide::f32x8::splat(2f32),
+        x2233,
+        -x2237,
+    );
+    x2252 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x2235,
+        wide::f32x8::splat(2f32),
+        x2235,
+        -x2237,
+    );
     x2253 = x2226 - x2250;
     x2254 = x2227 - x2241;
     x2255 = x2228 - x2244;
@@ -2250,62 +3528,152 @@ fn centroidal_map_time_variation_part_1(
     x2257 = x2230 - x2248;
     x2258 = x2231 - x2252;
     x2266 = x355 * wide::f32x8::splat(0.0063559543f32);
-    x2270 = crate::mul_add::f32x8(-x358, wide::f32x8::splat(0.0036034775f32), x2266);
+    x2270 = crate::mul_add::f32x8(
+        -x358 * wide::f32x8::splat(0.0036034775f32),
+        -x358,
+        wide::f32x8::splat(0.0036034775f32),
+        x2266,
+    );
     x2271 = x362 * wide::f32x8::splat(0.0063559543f32);
-    x2274 = crate::mul_add::f32x8(-x365, wide::f32x8::splat(0.0036034775f32), x2271);
+    x2274 = crate::mul_add::f32x8(
+        -x365 * wide::f32x8::splat(0.0036034775f32),
+        -x365,
+        wide::f32x8::splat(0.0036034775f32),
+        x2271,
+    );
     x2275 = x369 * wide::f32x8::splat(0.0063559543f32);
-    x2278 = crate::mul_add::f32x8(-x372, wide::f32x8::splat(0.0036034775f32), x2275);
-    x2282 = crate::mul_add::f32x8(x380, wide::f32x8::splat(0.280951f32), x2270);
-    x2283 = crate::mul_add::f32x8(x381, wide::f32x8::splat(0.280951f32), x2274);
-    x2284 = crate::mul_add::f32x8(x382, wide::f32x8::splat(0.280951f32), x2278);
+    x2278 = crate::mul_add::f32x8(
+        -x372 * wide::f32x8::splat(0.0036034775f32),
+        -x372,
+        wide::f32x8::splat(0.0036034775f32),
+        x2275,
+    );
+    x2282 = crate::mul_add::f32x8(
+        x380 * wide::f32x8::splat(0.280951f32),
+        x380,
+        wide::f32x8::splat(0.280951f32),
+        x2270,
+    );
+    x2283 = crate::mul_add::f32x8(
+        x381 * wide::f32x8::splat(0.280951f32),
+        x381,
+        wide::f32x8::splat(0.280951f32),
+        x2274,
+    );
+    x2284 = crate::mul_add::f32x8(
+        x382 * wide::f32x8::splat(0.280951f32),
+        x382,
+        wide::f32x8::splat(0.280951f32),
+        x2278,
+    );
     x2285 = x355 * wide::f32x8::splat(0.00012582098f32);
-    x2287 = crate::mul_add::f32x8(x358, wide::f32x8::splat(0.00008152147f32), x2285);
+    x2287 = crate::mul_add::f32x8(
+        x358 * wide::f32x8::splat(0.00008152147f32),
+        x358,
+        wide::f32x8::splat(0.00008152147f32),
+        x2285,
+    );
     x2288 = x206 * wide::f32x8::splat(0.0007378634f32);
     x2289 = x355 * wide::f32x8::splat(0.00008152147f32);
-    x2291 = crate::mul_add::f32x8(x358, wide::f32x8::splat(0.0007291053f32), x2289);
+    x2291 = crate::mul_add::f32x8(
+        x358 * wide::f32x8::splat(0.0007291053f32),
+        x358,
+        wide::f32x8::splat(0.0007291053f32),
+        x2289,
+    );
     x2292 = x362 * wide::f32x8::splat(0.00012582098f32);
-    x2294 = crate::mul_add::f32x8(x365, wide::f32x8::splat(0.00008152147f32), x2292);
+    x2294 = crate::mul_add::f32x8(
+        x365 * wide::f32x8::splat(0.00008152147f32),
+        x365,
+        wide::f32x8::splat(0.00008152147f32),
+        x2292,
+    );
     x2295 = x221 * wide::f32x8::splat(0.0007378634f32);
     x2296 = x362 * wide::f32x8::splat(0.00008152147f32);
-    x2298 = crate::mul_add::f32x8(x365, wide::f32x8::splat(0.0007291053f32), x2296);
+    x2298 = crate::mul_add::f32x8(
+        x365 * wide::f32x8::splat(0.0007291053f32),
+        x365,
+        wide::f32x8::splat(0.0007291053f32),
+        x2296,
+    );
     x2299 = x369 * wide::f32x8::splat(0.00012582098f32);
-    x2301 = crate::mul_add::f32x8(x372, wide::f32x8::splat(0.00008152147f32), x2299);
+    x2301 = crate::mul_add::f32x8(
+        x372 * wide::f32x8::splat(0.00008152147f32),
+        x372,
+        wide::f32x8::splat(0.00008152147f32),
+        x2299,
+    );
     x2302 = x236 * wide::f32x8::splat(0.0007378634f32);
     x2303 = x369 * wide::f32x8::splat(0.00008152147f32);
-    x2305 = crate::mul_add::f32x8(x372, wide::f32x8::splat(0.0007291053f32), x2303);
+    x2305 = crate::mul_add::f32x8(
+        x372 * wide::f32x8::splat(0.0007291053f32),
+        x372,
+        wide::f32x8::splat(0.0007291053f32),
+        x2303,
+    );
     x2306 = x355 * x2287;
-    x2308 = crate::mul_add::f32x8(x206, x2288, x2306);
-    x2310 = crate::mul_add::f32x8(x358, x2291, x2308);
+    x2308 = crate::mul_add::f32x8(x206 * x2288, x206, x2288, x2306);
+    x2310 = crate::mul_add::f32x8(x358 * x2291, x358, x2291, x2308);
     x2311 = x362 * x2287;
-    x2313 = crate::mul_add::f32x8(x221, x2288, x2311);
-    x2315 = crate::mul_add::f32x8(x365, x2291, x2313);
+    x2313 = crate::mul_add::f32x8(x221 * x2288, x221, x2288, x2311);
+    x2315 = crate::mul_add::f32x8(x365 * x2291, x365, x2291, x2313);
     x2316 = x369 * x2287;
-    x2318 = crate::mul_add::f32x8(x236, x2288, x2316);
-    x2320 = crate::mul_add::f32x8(x372, x2291, x2318);
+    x2318 = crate::mul_add::f32x8(x236 * x2288, x236, x2288, x2316);
+    x2320 = crate::mul_add::f32x8(x372 * x2291, x372, x2291, x2318);
     x2321 = x362 * x2294;
-    x2323 = crate::mul_add::f32x8(x221, x2295, x2321);
-    x2325 = crate::mul_add::f32x8(x365, x2298, x2323);
+    x2323 = crate::mul_add::f32x8(x221 * x2295, x221, x2295, x2321);
+    x2325 = crate::mul_add::f32x8(x365 * x2298, x365, x2298, x2323);
     x2326 = x369 * x2294;
-    x2328 = crate::mul_add::f32x8(x236, x2295, x2326);
-    x2330 = crate::mul_add::f32x8(x372, x2298, x2328);
+    x2328 = crate::mul_add::f32x8(x236 * x2295, x236, x2295, x2326);
+    x2330 = crate::mul_add::f32x8(x372 * x2298, x372, x2298, x2328);
     x2331 = x369 * x2301;
-    x2333 = crate::mul_add::f32x8(x236, x2302, x2331);
-    x2335 = crate::mul_add::f32x8(x372, x2305, x2333);
+    x2333 = crate::mul_add::f32x8(x236 * x2302, x236, x2302, x2331);
+    x2335 = crate::mul_add::f32x8(x372 * x2305, x372, x2305, x2333);
     x2336 = x380 * x380;
-    x2338 = crate::mul_add::f32x8(x381, x381, x2336);
-    x2340 = crate::mul_add::f32x8(x382, x382, x2338);
+    x2338 = crate::mul_add::f32x8(x381 * x381, x381, x381, x2336);
+    x2340 = crate::mul_add::f32x8(x382 * x382, x382, x382, x2338);
     x2341 = x2340 - x2336;
     x2342 = x380 * x381;
     x2344 = x380 * x382;
-    x2346 = crate::mul_add::f32x8(-x381, x381, x2340);
+    x2346 = crate::mul_add::f32x8(-x381 * x381, -x381, x381, x2340);
     x2347 = x381 * x382;
-    x2349 = crate::mul_add::f32x8(-x382, x382, x2340);
-    x2359 = crate::mul_add::f32x8(wide::f32x8::splat(0.280951f32), x2341, x2310);
-    x2360 = crate::mul_add::f32x8(-wide::f32x8::splat(0.280951f32), x2342, x2315);
-    x2361 = crate::mul_add::f32x8(-wide::f32x8::splat(0.280951f32), x2344, x2320);
-    x2362 = crate::mul_add::f32x8(wide::f32x8::splat(0.280951f32), x2346, x2325);
-    x2363 = crate::mul_add::f32x8(-wide::f32x8::splat(0.280951f32), x2347, x2330);
-    x2364 = crate::mul_add::f32x8(wide::f32x8::splat(0.280951f32), x2349, x2335);
+    x2349 = crate::mul_add::f32x8(-x382 * x382, -x382, x382, x2340);
+    x2359 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.280951f32) * x2341,
+        wide::f32x8::splat(0.280951f32),
+        x2341,
+        x2310,
+    );
+    x2360 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.280951f32) * x2342,
+        -wide::f32x8::splat(0.280951f32),
+        x2342,
+        x2315,
+    );
+    x2361 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.280951f32) * x2344,
+        -wide::f32x8::splat(0.280951f32),
+        x2344,
+        x2320,
+    );
+    x2362 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.280951f32) * x2346,
+        wide::f32x8::splat(0.280951f32),
+        x2346,
+        x2325,
+    );
+    x2363 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.280951f32) * x2347,
+        -wide::f32x8::splat(0.280951f32),
+        x2347,
+        x2330,
+    );
+    x2364 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.280951f32) * x2349,
+        wide::f32x8::splat(0.280951f32),
+        x2349,
+        x2335,
+    );
     x2365 = x380 * x2270;
     x2366 = x381 * x2274;
     x2367 = x2365 + x2366;
@@ -2313,14 +3681,29 @@ fn centroidal_map_time_variation_part_1(
     x2369 = x2367 + x2368;
     x2370 = wide::f32x8::splat(2f32) * x2369;
     x2372 = x380 * x2274;
-    x2374 = crate::mul_add::f32x8(x381, x2270, x2372);
+    x2374 = crate::mul_add::f32x8(x381 * x2270, x381, x2270, x2372);
     x2375 = x380 * x2278;
-    x2377 = crate::mul_add::f32x8(x382, x2270, x2375);
+    x2377 = crate::mul_add::f32x8(x382 * x2270, x382, x2270, x2375);
     x2379 = x381 * x2278;
-    x2381 = crate::mul_add::f32x8(x382, x2274, x2379);
-    x2383 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x2365, -x2370);
-    x2384 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x2366, -x2370);
-    x2385 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x2368, -x2370);
+    x2381 = crate::mul_add::f32x8(x382 * x2274, x382, x2274, x2379);
+    x2383 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x2365,
+        wide::f32x8::splat(2f32),
+        x2365,
+        -x2370,
+    );
+    x2384 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x2366,
+        wide::f32x8::splat(2f32),
+        x2366,
+        -x2370,
+    );
+    x2385 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x2368,
+        wide::f32x8::splat(2f32),
+        x2368,
+        -x2370,
+    );
     x2386 = x2359 - x2383;
     x2387 = x2360 - x2374;
     x2388 = x2361 - x2377;
@@ -2328,77 +3711,242 @@ fn centroidal_map_time_variation_part_1(
     x2390 = x2363 - x2381;
     x2391 = x2364 - x2385;
     x2395 = x396 * wide::f32x8::splat(0.05483234f32);
-    x2399 = crate::mul_add::f32x8(x403, wide::f32x8::splat(0.00003044268f32), x2395);
-    x2401 = crate::mul_add::f32x8(x113, wide::f32x8::splat(0.053350795f32), x2399);
+    x2399 = crate::mul_add::f32x8(
+        x403 * wide::f32x8::splat(0.00003044268f32),
+        x403,
+        wide::f32x8::splat(0.00003044268f32),
+        x2395,
+    );
+    x2401 = crate::mul_add::f32x8(
+        x113 * wide::f32x8::splat(0.053350795f32),
+        x113,
+        wide::f32x8::splat(0.053350795f32),
+        x2399,
+    );
     x2403 = x408 * wide::f32x8::splat(0.05483234f32);
-    x2407 = crate::mul_add::f32x8(x415, wide::f32x8::splat(0.00003044268f32), x2403);
-    x2409 = crate::mul_add::f32x8(x130, wide::f32x8::splat(0.053350795f32), x2407);
+    x2407 = crate::mul_add::f32x8(
+        x415 * wide::f32x8::splat(0.00003044268f32),
+        x415,
+        wide::f32x8::splat(0.00003044268f32),
+        x2403,
+    );
+    x2409 = crate::mul_add::f32x8(
+        x130 * wide::f32x8::splat(0.053350795f32),
+        x130,
+        wide::f32x8::splat(0.053350795f32),
+        x2407,
+    );
     x2411 = x420 * wide::f32x8::splat(0.05483234f32);
-    x2415 = crate::mul_add::f32x8(x427, wide::f32x8::splat(0.00003044268f32), x2411);
-    x2417 = crate::mul_add::f32x8(x146, wide::f32x8::splat(0.053350795f32), x2415);
-    x2422 = crate::mul_add::f32x8(x434, wide::f32x8::splat(0.84563f32), -x2401);
-    x2423 = crate::mul_add::f32x8(x435, wide::f32x8::splat(0.84563f32), -x2409);
-    x2424 = crate::mul_add::f32x8(x436, wide::f32x8::splat(0.84563f32), -x2417);
+    x2415 = crate::mul_add::f32x8(
+        x427 * wide::f32x8::splat(0.00003044268f32),
+        x427,
+        wide::f32x8::splat(0.00003044268f32),
+        x2411,
+    );
+    x2417 = crate::mul_add::f32x8(
+        x146 * wide::f32x8::splat(0.053350795f32),
+        x146,
+        wide::f32x8::splat(0.053350795f32),
+        x2415,
+    );
+    x2422 = crate::mul_add::f32x8(
+        x434 * wide::f32x8::splat(0.84563f32),
+        x434,
+        wide::f32x8::splat(0.84563f32),
+        -x2401,
+    );
+    x2423 = crate::mul_add::f32x8(
+        x435 * wide::f32x8::splat(0.84563f32),
+        x435,
+        wide::f32x8::splat(0.84563f32),
+        -x2409,
+    );
+    x2424 = crate::mul_add::f32x8(
+        x436 * wide::f32x8::splat(0.84563f32),
+        x436,
+        wide::f32x8::splat(0.84563f32),
+        -x2417,
+    );
     x2425 = x396 * wide::f32x8::splat(0.0042221034f32);
-    x2428 = crate::mul_add::f32x8(-x403, wide::f32x8::splat(0.0000019739643f32), x2425);
-    x2429 = crate::mul_add::f32x8(-x113, wide::f32x8::splat(0.0034593723f32), x2428);
+    x2428 = crate::mul_add::f32x8(
+        -x403 * wide::f32x8::splat(0.0000019739643f32),
+        -x403,
+        wide::f32x8::splat(0.0000019739643f32),
+        x2425,
+    );
+    x2429 = crate::mul_add::f32x8(
+        -x113 * wide::f32x8::splat(0.0034593723f32),
+        -x113,
+        wide::f32x8::splat(0.0034593723f32),
+        x2428,
+    );
     x2430 = x396 * wide::f32x8::splat(0.0000019739643f32);
-    x2433 = crate::mul_add::f32x8(x403, wide::f32x8::splat(0.007800443f32), -x2430);
-    x2435 = crate::mul_add::f32x8(-x113, wide::f32x8::splat(0.0000019206286f32), x2433);
+    x2433 = crate::mul_add::f32x8(
+        x403 * wide::f32x8::splat(0.007800443f32),
+        x403,
+        wide::f32x8::splat(0.007800443f32),
+        -x2430,
+    );
+    x2435 = crate::mul_add::f32x8(
+        -x113 * wide::f32x8::splat(0.0000019206286f32),
+        -x113,
+        wide::f32x8::splat(0.0000019206286f32),
+        x2433,
+    );
     x2436 = x396 * wide::f32x8::splat(0.0034593723f32);
-    x2440 = crate::mul_add::f32x8(x403, wide::f32x8::splat(0.0000019206286f32), x2436);
-    x2442 = crate::mul_add::f32x8(x113, wide::f32x8::splat(0.0044345427f32), -x2440);
+    x2440 = crate::mul_add::f32x8(
+        x403 * wide::f32x8::splat(0.0000019206286f32),
+        x403,
+        wide::f32x8::splat(0.0000019206286f32),
+        x2436,
+    );
+    x2442 = crate::mul_add::f32x8(
+        x113 * wide::f32x8::splat(0.0044345427f32),
+        x113,
+        wide::f32x8::splat(0.0044345427f32),
+        -x2440,
+    );
     x2443 = x408 * wide::f32x8::splat(0.0042221034f32);
-    x2446 = crate::mul_add::f32x8(-x415, wide::f32x8::splat(0.0000019739643f32), x2443);
-    x2447 = crate::mul_add::f32x8(-x130, wide::f32x8::splat(0.0034593723f32), x2446);
+    x2446 = crate::mul_add::f32x8(
+        -x415 * wide::f32x8::splat(0.0000019739643f32),
+        -x415,
+        wide::f32x8::splat(0.0000019739643f32),
+        x2443,
+    );
+    x2447 = crate::mul_add::f32x8(
+        -x130 * wide::f32x8::splat(0.0034593723f32),
+        -x130,
+        wide::f32x8::splat(0.0034593723f32),
+        x2446,
+    );
     x2448 = x408 * wide::f32x8::splat(0.0000019739643f32);
-    x2451 = crate::mul_add::f32x8(x415, wide::f32x8::splat(0.007800443f32), -x2448);
-    x2453 = crate::mul_add::f32x8(-x130, wide::f32x8::splat(0.0000019206286f32), x2451);
+    x2451 = crate::mul_add::f32x8(
+        x415 * wide::f32x8::splat(0.007800443f32),
+        x415,
+        wide::f32x8::splat(0.007800443f32),
+        -x2448,
+    );
+    x2453 = crate::mul_add::f32x8(
+        -x130 * wide::f32x8::splat(0.0000019206286f32),
+        -x130,
+        wide::f32x8::splat(0.0000019206286f32),
+        x2451,
+    );
     x2454 = x408 * wide::f32x8::splat(0.0034593723f32);
-    x2458 = crate::mul_add::f32x8(x415, wide::f32x8::splat(0.0000019206286f32), x2454);
-    x2460 = crate::mul_add::f32x8(x130, wide::f32x8::splat(0.0044345427f32), -x2458);
+    x2458 = crate::mul_add::f32x8(
+        x415 * wide::f32x8::splat(0.0000019206286f32),
+        x415,
+        wide::f32x8::splat(0.0000019206286f32),
+        x2454,
+    );
+    x2460 = crate::mul_add::f32x8(
+        x130 * wide::f32x8::splat(0.0044345427f32),
+        x130,
+        wide::f32x8::splat(0.0044345427f32),
+        -x2458,
+    );
     x2461 = x420 * wide::f32x8::splat(0.0042221034f32);
-    x2464 = crate::mul_add::f32x8(-x427, wide::f32x8::splat(0.0000019739643f32), x2461);
-    x2465 = crate::mul_add::f32x8(-x146, wide::f32x8::splat(0.0034593723f32), x2464);
+    x2464 = crate::mul_add::f32x8(
+        -x427 * wide::f32x8::splat(0.0000019739643f32),
+        -x427,
+        wide::f32x8::splat(0.0000019739643f32),
+        x2461,
+    );
+    x2465 = crate::mul_add::f32x8(
+        -x146 * wide::f32x8::splat(0.0034593723f32),
+        -x146,
+        wide::f32x8::splat(0.0034593723f32),
+        x2464,
+    );
     x2466 = x420 * wide::f32x8::splat(0.0000019739643f32);
-    x2469 = crate::mul_add::f32x8(x427, wide::f32x8::splat(0.007800443f32), -x2466);
-    x2471 = crate::mul_add::f32x8(-x146, wide::f32x8::splat(0.0000019206286f32), x2469);
+    x2469 = crate::mul_add::f32x8(
+        x427 * wide::f32x8::splat(0.007800443f32),
+        x427,
+        wide::f32x8::splat(0.007800443f32),
+        -x2466,
+    );
+    x2471 = crate::mul_add::f32x8(
+        -x146 * wide::f32x8::splat(0.0000019206286f32),
+        -x146,
+        wide::f32x8::splat(0.0000019206286f32),
+        x2469,
+    );
     x2472 = x420 * wide::f32x8::splat(0.0034593723f32);
-    x2476 = crate::mul_add::f32x8(x427, wide::f32x8::splat(0.0000019206286f32), x2472);
-    x2478 = crate::mul_add::f32x8(x146, wide::f32x8::splat(0.0044345427f32), -x2476);
+    x2476 = crate::mul_add::f32x8(
+        x427 * wide::f32x8::splat(0.0000019206286f32),
+        x427,
+        wide::f32x8::splat(0.0000019206286f32),
+        x2472,
+    );
+    x2478 = crate::mul_add::f32x8(
+        x146 * wide::f32x8::splat(0.0044345427f32),
+        x146,
+        wide::f32x8::splat(0.0044345427f32),
+        -x2476,
+    );
     x2479 = x396 * x2429;
-    x2481 = crate::mul_add::f32x8(x403, x2435, x2479);
-    x2483 = crate::mul_add::f32x8(x113, x2442, x2481);
+    x2481 = crate::mul_add::f32x8(x403 * x2435, x403, x2435, x2479);
+    x2483 = crate::mul_add::f32x8(x113 * x2442, x113, x2442, x2481);
     x2484 = x408 * x2429;
-    x2486 = crate::mul_add::f32x8(x415, x2435, x2484);
-    x2488 = crate::mul_add::f32x8(x130, x2442, x2486);
+    x2486 = crate::mul_add::f32x8(x415 * x2435, x415, x2435, x2484);
+    x2488 = crate::mul_add::f32x8(x130 * x2442, x130, x2442, x2486);
     x2489 = x420 * x2429;
-    x2491 = crate::mul_add::f32x8(x427, x2435, x2489);
-    x2493 = crate::mul_add::f32x8(x146, x2442, x2491);
+    x2491 = crate::mul_add::f32x8(x427 * x2435, x427, x2435, x2489);
+    x2493 = crate::mul_add::f32x8(x146 * x2442, x146, x2442, x2491);
     x2494 = x408 * x2447;
-    x2496 = crate::mul_add::f32x8(x415, x2453, x2494);
-    x2498 = crate::mul_add::f32x8(x130, x2460, x2496);
+    x2496 = crate::mul_add::f32x8(x415 * x2453, x415, x2453, x2494);
+    x2498 = crate::mul_add::f32x8(x130 * x2460, x130, x2460, x2496);
     x2499 = x420 * x2447;
-    x2501 = crate::mul_add::f32x8(x427, x2453, x2499);
-    x2503 = crate::mul_add::f32x8(x146, x2460, x2501);
+    x2501 = crate::mul_add::f32x8(x427 * x2453, x427, x2453, x2499);
+    x2503 = crate::mul_add::f32x8(x146 * x2460, x146, x2460, x2501);
     x2504 = x420 * x2465;
-    x2506 = crate::mul_add::f32x8(x427, x2471, x2504);
-    x2508 = crate::mul_add::f32x8(x146, x2478, x2506);
+    x2506 = crate::mul_add::f32x8(x427 * x2471, x427, x2471, x2504);
+    x2508 = crate::mul_add::f32x8(x146 * x2478, x146, x2478, x2506);
     x2509 = x434 * x434;
-    x2511 = crate::mul_add::f32x8(x435, x435, x2509);
-    x2513 = crate::mul_add::f32x8(x436, x436, x2511);
+    x2511 = crate::mul_add::f32x8(x435 * x435, x435, x435, x2509);
+    x2513 = crate::mul_add::f32x8(x436 * x436, x436, x436, x2511);
     x2514 = x2513 - x2509;
     x2515 = x434 * x435;
     x2517 = x434 * x436;
-    x2519 = crate::mul_add::f32x8(-x435, x435, x2513);
+    x2519 = crate::mul_add::f32x8(-x435 * x435, -x435, x435, x2513);
     x2520 = x435 * x436;
-    x2522 = crate::mul_add::f32x8(-x436, x436, x2513);
-    x2532 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x2514, x2483);
-    x2533 = crate::mul_add::f32x8(-wide::f32x8::splat(0.84563f32), x2515, x2488);
-    x2534 = crate::mul_add::f32x8(-wide::f32x8::splat(0.84563f32), x2517, x2493);
-    x2535 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x2519, x2498);
-    x2536 = crate::mul_add::f32x8(-wide::f32x8::splat(0.84563f32), x2520, x2503);
-    x2537 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x2522, x2508);
+    x2522 = crate::mul_add::f32x8(-x436 * x436, -x436, x436, x2513);
+    x2532 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x2514,
+        wide::f32x8::splat(0.84563f32),
+        x2514,
+        x2483,
+    );
+    x2533 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.84563f32) * x2515,
+        -wide::f32x8::splat(0.84563f32),
+        x2515,
+        x2488,
+    );
+    x2534 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.84563f32) * x2517,
+        -wide::f32x8::splat(0.84563f32),
+        x2517,
+        x2493,
+    );
+    x2535 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x2519,
+        wide::f32x8::splat(0.84563f32),
+        x2519,
+        x2498,
+    );
+    x2536 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.84563f32) * x2520,
+        -wide::f32x8::splat(0.84563f32),
+        x2520,
+        x2503,
+    );
+    x2537 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x2522,
+        wide::f32x8::splat(0.84563f32),
+        x2522,
+        x2508,
+    );
     x2538 = x434 * x2401;
     x2540 = x435 * x2409;
     x2542 = x2538 + x2540;
@@ -2406,14 +3954,29 @@ fn centroidal_map_time_variation_part_1(
     x2546 = x2542 + x2544;
     x2548 = wide::f32x8::splat(2f32) * x2546;
     x2552 = x434 * x2409;
-    x2556 = crate::mul_add::f32x8(x435, x2401, x2552);
+    x2556 = crate::mul_add::f32x8(x435 * x2401, x435, x2401, x2552);
     x2558 = x434 * x2417;
-    x2562 = crate::mul_add::f32x8(x436, x2401, x2558);
+    x2562 = crate::mul_add::f32x8(x436 * x2401, x436, x2401, x2558);
     x2566 = x435 * x2417;
-    x2570 = crate::mul_add::f32x8(x436, x2409, x2566);
-    x2574 = crate::mul_add::f32x8(-wide::f32x8::splat(2f32), x2538, x2548);
-    x2575 = crate::mul_add::f32x8(-wide::f32x8::splat(2f32), x2540, x2548);
-    x2576 = crate::mul_add::f32x8(-wide::f32x8::splat(2f32), x2544, x2548);
+    x2570 = crate::mul_add::f32x8(x436 * x2409, x436, x2409, x2566);
+    x2574 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x2538,
+        -wide::f32x8::splat(2f32),
+        x2538,
+        x2548,
+    );
+    x2575 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x2540,
+        -wide::f32x8::splat(2f32),
+        x2540,
+        x2548,
+    );
+    x2576 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x2544,
+        -wide::f32x8::splat(2f32),
+        x2544,
+        x2548,
+    );
     x2577 = x2532 - x2574;
     x2578 = x2533 + x2556;
     x2579 = x2534 + x2562;
@@ -2421,77 +3984,242 @@ fn centroidal_map_time_variation_part_1(
     x2581 = x2536 + x2570;
     x2582 = x2537 - x2576;
     x2584 = x445 * wide::f32x8::splat(0.08126197f32);
-    x2587 = crate::mul_add::f32x8(-x450, wide::f32x8::splat(0.015734596f32), x2584);
-    x2589 = crate::mul_add::f32x8(x456, wide::f32x8::splat(0.00022130931f32), x2587);
+    x2587 = crate::mul_add::f32x8(
+        -x450 * wide::f32x8::splat(0.015734596f32),
+        -x450,
+        wide::f32x8::splat(0.015734596f32),
+        x2584,
+    );
+    x2589 = crate::mul_add::f32x8(
+        x456 * wide::f32x8::splat(0.00022130931f32),
+        x456,
+        wide::f32x8::splat(0.00022130931f32),
+        x2587,
+    );
     x2590 = x458 * wide::f32x8::splat(0.08126197f32);
-    x2593 = crate::mul_add::f32x8(-x463, wide::f32x8::splat(0.015734596f32), x2590);
-    x2595 = crate::mul_add::f32x8(x469, wide::f32x8::splat(0.00022130931f32), x2593);
+    x2593 = crate::mul_add::f32x8(
+        -x463 * wide::f32x8::splat(0.015734596f32),
+        -x463,
+        wide::f32x8::splat(0.015734596f32),
+        x2590,
+    );
+    x2595 = crate::mul_add::f32x8(
+        x469 * wide::f32x8::splat(0.00022130931f32),
+        x469,
+        wide::f32x8::splat(0.00022130931f32),
+        x2593,
+    );
     x2596 = x471 * wide::f32x8::splat(0.08126197f32);
-    x2599 = crate::mul_add::f32x8(-x476, wide::f32x8::splat(0.015734596f32), x2596);
-    x2601 = crate::mul_add::f32x8(x482, wide::f32x8::splat(0.00022130931f32), x2599);
-    x2605 = crate::mul_add::f32x8(x495, wide::f32x8::splat(1.20868f32), x2589);
-    x2606 = crate::mul_add::f32x8(x496, wide::f32x8::splat(1.20868f32), x2595);
-    x2607 = crate::mul_add::f32x8(x497, wide::f32x8::splat(1.20868f32), x2601);
+    x2599 = crate::mul_add::f32x8(
+        -x476 * wide::f32x8::splat(0.015734596f32),
+        -x476,
+        wide::f32x8::splat(0.015734596f32),
+        x2596,
+    );
+    x2601 = crate::mul_add::f32x8(
+        x482 * wide::f32x8::splat(0.00022130931f32),
+        x482,
+        wide::f32x8::splat(0.00022130931f32),
+        x2599,
+    );
+    x2605 = crate::mul_add::f32x8(
+        x495 * wide::f32x8::splat(1.20868f32),
+        x495,
+        wide::f32x8::splat(1.20868f32),
+        x2589,
+    );
+    x2606 = crate::mul_add::f32x8(
+        x496 * wide::f32x8::splat(1.20868f32),
+        x496,
+        wide::f32x8::splat(1.20868f32),
+        x2595,
+    );
+    x2607 = crate::mul_add::f32x8(
+        x497 * wide::f32x8::splat(1.20868f32),
+        x497,
+        wide::f32x8::splat(1.20868f32),
+        x2601,
+    );
     x2608 = x445 * wide::f32x8::splat(0.0016049278f32);
-    x2610 = crate::mul_add::f32x8(x450, wide::f32x8::splat(0.0010578684f32), x2608);
-    x2613 = crate::mul_add::f32x8(-x456, wide::f32x8::splat(0.000014879068f32), x2610);
+    x2610 = crate::mul_add::f32x8(
+        x450 * wide::f32x8::splat(0.0010578684f32),
+        x450,
+        wide::f32x8::splat(0.0010578684f32),
+        x2608,
+    );
+    x2613 = crate::mul_add::f32x8(
+        -x456 * wide::f32x8::splat(0.000014879068f32),
+        -x456,
+        wide::f32x8::splat(0.000014879068f32),
+        x2610,
+    );
     x2614 = x445 * wide::f32x8::splat(0.0010578684f32);
-    x2616 = crate::mul_add::f32x8(x450, wide::f32x8::splat(0.0069742957f32), x2614);
-    x2618 = crate::mul_add::f32x8(x456, wide::f32x8::splat(0.0000028810045f32), x2616);
+    x2616 = crate::mul_add::f32x8(
+        x450 * wide::f32x8::splat(0.0069742957f32),
+        x450,
+        wide::f32x8::splat(0.0069742957f32),
+        x2614,
+    );
+    x2618 = crate::mul_add::f32x8(
+        x456 * wide::f32x8::splat(0.0000028810045f32),
+        x456,
+        wide::f32x8::splat(0.0000028810045f32),
+        x2616,
+    );
     x2619 = x445 * wide::f32x8::splat(0.000014879068f32);
-    x2622 = crate::mul_add::f32x8(x450, wide::f32x8::splat(0.0000028810045f32), -x2619);
-    x2624 = crate::mul_add::f32x8(x456, wide::f32x8::splat(0.0070682922f32), x2622);
+    x2622 = crate::mul_add::f32x8(
+        x450 * wide::f32x8::splat(0.0000028810045f32),
+        x450,
+        wide::f32x8::splat(0.0000028810045f32),
+        -x2619,
+    );
+    x2624 = crate::mul_add::f32x8(
+        x456 * wide::f32x8::splat(0.0070682922f32),
+        x456,
+        wide::f32x8::splat(0.0070682922f32),
+        x2622,
+    );
     x2625 = x458 * wide::f32x8::splat(0.0016049278f32);
-    x2627 = crate::mul_add::f32x8(x463, wide::f32x8::splat(0.0010578684f32), x2625);
-    x2630 = crate::mul_add::f32x8(-x469, wide::f32x8::splat(0.000014879068f32), x2627);
+    x2627 = crate::mul_add::f32x8(
+        x463 * wide::f32x8::splat(0.0010578684f32),
+        x463,
+        wide::f32x8::splat(0.0010578684f32),
+        x2625,
+    );
+    x2630 = crate::mul_add::f32x8(
+        -x469 * wide::f32x8::splat(0.000014879068f32),
+        -x469,
+        wide::f32x8::splat(0.000014879068f32),
+        x2627,
+    );
     x2631 = x458 * wide::f32x8::splat(0.0010578684f32);
-    x2633 = crate::mul_add::f32x8(x463, wide::f32x8::splat(0.0069742957f32), x2631);
-    x2635 = crate::mul_add::f32x8(x469, wide::f32x8::splat(0.0000028810045f32), x2633);
+    x2633 = crate::mul_add::f32x8(
+        x463 * wide::f32x8::splat(0.0069742957f32),
+        x463,
+        wide::f32x8::splat(0.0069742957f32),
+        x2631,
+    );
+    x2635 = crate::mul_add::f32x8(
+        x469 * wide::f32x8::splat(0.0000028810045f32),
+        x469,
+        wide::f32x8::splat(0.0000028810045f32),
+        x2633,
+    );
     x2636 = x458 * wide::f32x8::splat(0.000014879068f32);
-    x2639 = crate::mul_add::f32x8(x463, wide::f32x8::splat(0.0000028810045f32), -x2636);
-    x2641 = crate::mul_add::f32x8(x469, wide::f32x8::splat(0.0070682922f32), x2639);
+    x2639 = crate::mul_add::f32x8(
+        x463 * wide::f32x8::splat(0.0000028810045f32),
+        x463,
+        wide::f32x8::splat(0.0000028810045f32),
+        -x2636,
+    );
+    x2641 = crate::mul_add::f32x8(
+        x469 * wide::f32x8::splat(0.0070682922f32),
+        x469,
+        wide::f32x8::splat(0.0070682922f32),
+        x2639,
+    );
     x2642 = x471 * wide::f32x8::splat(0.0016049278f32);
-    x2644 = crate::mul_add::f32x8(x476, wide::f32x8::splat(0.0010578684f32), x2642);
-    x2647 = crate::mul_add::f32x8(-x482, wide::f32x8::splat(0.000014879068f32), x2644);
+    x2644 = crate::mul_add::f32x8(
+        x476 * wide::f32x8::splat(0.0010578684f32),
+        x476,
+        wide::f32x8::splat(0.0010578684f32),
+        x2642,
+    );
+    x2647 = crate::mul_add::f32x8(
+        -x482 * wide::f32x8::splat(0.000014879068f32),
+        -x482,
+        wide::f32x8::splat(0.000014879068f32),
+        x2644,
+    );
     x2648 = x471 * wide::f32x8::splat(0.0010578684f32);
-    x2650 = crate::mul_add::f32x8(x476, wide::f32x8::splat(0.0069742957f32), x2648);
-    x2652 = crate::mul_add::f32x8(x482, wide::f32x8::splat(0.0000028810045f32), x2650);
+    x2650 = crate::mul_add::f32x8(
+        x476 * wide::f32x8::splat(0.0069742957f32),
+        x476,
+        wide::f32x8::splat(0.0069742957f32),
+        x2648,
+    );
+    x2652 = crate::mul_add::f32x8(
+        x482 * wide::f32x8::splat(0.0000028810045f32),
+        x482,
+        wide::f32x8::splat(0.0000028810045f32),
+        x2650,
+    );
     x2653 = x471 * wide::f32x8::splat(0.000014879068f32);
-    x2656 = crate::mul_add::f32x8(x476, wide::f32x8::splat(0.0000028810045f32), -x2653);
-    x2658 = crate::mul_add::f32x8(x482, wide::f32x8::splat(0.0070682922f32), x2656);
+    x2656 = crate::mul_add::f32x8(
+        x476 * wide::f32x8::splat(0.0000028810045f32),
+        x476,
+        wide::f32x8::splat(0.0000028810045f32),
+        -x2653,
+    );
+    x2658 = crate::mul_add::f32x8(
+        x482 * wide::f32x8::splat(0.0070682922f32),
+        x482,
+        wide::f32x8::splat(0.0070682922f32),
+        x2656,
+    );
     x2659 = x445 * x2613;
-    x2661 = crate::mul_add::f32x8(x450, x2618, x2659);
-    x2663 = crate::mul_add::f32x8(x456, x2624, x2661);
+    x2661 = crate::mul_add::f32x8(x450 * x2618, x450, x2618, x2659);
+    x2663 = crate::mul_add::f32x8(x456 * x2624, x456, x2624, x2661);
     x2664 = x458 * x2613;
-    x2666 = crate::mul_add::f32x8(x463, x2618, x2664);
-    x2668 = crate::mul_add::f32x8(x469, x2624, x2666);
+    x2666 = crate::mul_add::f32x8(x463 * x2618, x463, x2618, x2664);
+    x2668 = crate::mul_add::f32x8(x469 * x2624, x469, x2624, x2666);
     x2669 = x471 * x2613;
-    x2671 = crate::mul_add::f32x8(x476, x2618, x2669);
-    x2673 = crate::mul_add::f32x8(x482, x2624, x2671);
+    x2671 = crate::mul_add::f32x8(x476 * x2618, x476, x2618, x2669);
+    x2673 = crate::mul_add::f32x8(x482 * x2624, x482, x2624, x2671);
     x2674 = x458 * x2630;
-    x2676 = crate::mul_add::f32x8(x463, x2635, x2674);
-    x2678 = crate::mul_add::f32x8(x469, x2641, x2676);
+    x2676 = crate::mul_add::f32x8(x463 * x2635, x463, x2635, x2674);
+    x2678 = crate::mul_add::f32x8(x469 * x2641, x469, x2641, x2676);
     x2679 = x471 * x2630;
-    x2681 = crate::mul_add::f32x8(x476, x2635, x2679);
-    x2683 = crate::mul_add::f32x8(x482, x2641, x2681);
+    x2681 = crate::mul_add::f32x8(x476 * x2635, x476, x2635, x2679);
+    x2683 = crate::mul_add::f32x8(x482 * x2641, x482, x2641, x2681);
     x2684 = x471 * x2647;
-    x2686 = crate::mul_add::f32x8(x476, x2652, x2684);
-    x2688 = crate::mul_add::f32x8(x482, x2658, x2686);
+    x2686 = crate::mul_add::f32x8(x476 * x2652, x476, x2652, x2684);
+    x2688 = crate::mul_add::f32x8(x482 * x2658, x482, x2658, x2686);
     x2689 = x495 * x495;
-    x2691 = crate::mul_add::f32x8(x496, x496, x2689);
-    x2693 = crate::mul_add::f32x8(x497, x497, x2691);
+    x2691 = crate::mul_add::f32x8(x496 * x496, x496, x496, x2689);
+    x2693 = crate::mul_add::f32x8(x497 * x497, x497, x497, x2691);
     x2694 = x2693 - x2689;
     x2695 = x495 * x496;
     x2697 = x495 * x497;
-    x2699 = crate::mul_add::f32x8(-x496, x496, x2693);
+    x2699 = crate::mul_add::f32x8(-x496 * x496, -x496, x496, x2693);
     x2700 = x496 * x497;
-    x2702 = crate::mul_add::f32x8(-x497, x497, x2693);
-    x2712 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x2694, x2663);
-    x2713 = crate::mul_add::f32x8(-wide::f32x8::splat(1.20868f32), x2695, x2668);
-    x2714 = crate::mul_add::f32x8(-wide::f32x8::splat(1.20868f32), x2697, x2673);
-    x2715 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x2699, x2678);
-    x2716 = crate::mul_add::f32x8(-wide::f32x8::splat(1.20868f32), x2700, x2683);
-    x2717 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x2702, x2688);
+    x2702 = crate::mul_add::f32x8(-x497 * x497, -x497, x497, x2693);
+    x2712 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x2694,
+        wide::f32x8::splat(1.20868f32),
+        x2694,
+        x2663,
+    );
+    x2713 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(1.20868f32) * x2695,
+        -wide::f32x8::splat(1.20868f32),
+        x2695,
+        x2668,
+    );
+    x2714 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(1.20868f32) * x2697,
+        -wide::f32x8::splat(1.20868f32),
+        x2697,
+        x2673,
+    );
+    x2715 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x2699,
+        wide::f32x8::splat(1.20868f32),
+        x2699,
+        x2678,
+    );
+    x2716 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(1.20868f32) * x2700,
+        -wide::f32x8::splat(1.20868f32),
+        x2700,
+        x2683,
+    );
+    x2717 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x2702,
+        wide::f32x8::splat(1.20868f32),
+        x2702,
+        x2688,
+    );
     x2718 = x495 * x2589;
     x2719 = x496 * x2595;
     x2720 = x2718 + x2719;
@@ -2499,14 +4227,29 @@ fn centroidal_map_time_variation_part_1(
     x2722 = x2720 + x2721;
     x2723 = wide::f32x8::splat(2f32) * x2722;
     x2725 = x495 * x2595;
-    x2727 = crate::mul_add::f32x8(x496, x2589, x2725);
+    x2727 = crate::mul_add::f32x8(x496 * x2589, x496, x2589, x2725);
     x2728 = x495 * x2601;
-    x2730 = crate::mul_add::f32x8(x497, x2589, x2728);
+    x2730 = crate::mul_add::f32x8(x497 * x2589, x497, x2589, x2728);
     x2732 = x496 * x2601;
-    x2734 = crate::mul_add::f32x8(x497, x2595, x2732);
-    x2736 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x2718, -x2723);
-    x2737 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x2719, -x2723);
-    x2738 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x2721, -x2723);
+    x2734 = crate::mul_add::f32x8(x497 * x2595, x497, x2595, x2732);
+    x2736 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x2718,
+        wide::f32x8::splat(2f32),
+        x2718,
+        -x2723,
+    );
+    x2737 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x2719,
+        wide::f32x8::splat(2f32),
+        x2719,
+        -x2723,
+    );
+    x2738 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x2721,
+        wide::f32x8::splat(2f32),
+        x2721,
+        -x2723,
+    );
     x2739 = x2712 - x2736;
     x2740 = x2713 - x2727;
     x2741 = x2714 - x2730;
@@ -2514,77 +4257,242 @@ fn centroidal_map_time_variation_part_1(
     x2743 = x2716 - x2734;
     x2744 = x2717 - x2738;
     x2746 = x513 * wide::f32x8::splat(0.034874536f32);
-    x2748 = crate::mul_add::f32x8(x450, wide::f32x8::splat(0.07126919f32), x2746);
-    x2751 = crate::mul_add::f32x8(-x516, wide::f32x8::splat(0.25358474f32), x2748);
+    x2748 = crate::mul_add::f32x8(
+        x450 * wide::f32x8::splat(0.07126919f32),
+        x450,
+        wide::f32x8::splat(0.07126919f32),
+        x2746,
+    );
+    x2751 = crate::mul_add::f32x8(
+        -x516 * wide::f32x8::splat(0.25358474f32),
+        -x516,
+        wide::f32x8::splat(0.25358474f32),
+        x2748,
+    );
     x2752 = x519 * wide::f32x8::splat(0.034874536f32);
-    x2754 = crate::mul_add::f32x8(x463, wide::f32x8::splat(0.07126919f32), x2752);
-    x2757 = crate::mul_add::f32x8(-x522, wide::f32x8::splat(0.25358474f32), x2754);
+    x2754 = crate::mul_add::f32x8(
+        x463 * wide::f32x8::splat(0.07126919f32),
+        x463,
+        wide::f32x8::splat(0.07126919f32),
+        x2752,
+    );
+    x2757 = crate::mul_add::f32x8(
+        -x522 * wide::f32x8::splat(0.25358474f32),
+        -x522,
+        wide::f32x8::splat(0.25358474f32),
+        x2754,
+    );
     x2758 = x525 * wide::f32x8::splat(0.034874536f32);
-    x2760 = crate::mul_add::f32x8(x476, wide::f32x8::splat(0.07126919f32), x2758);
-    x2763 = crate::mul_add::f32x8(-x528, wide::f32x8::splat(0.25358474f32), x2760);
-    x2767 = crate::mul_add::f32x8(x541, wide::f32x8::splat(2.64093f32), x2751);
-    x2768 = crate::mul_add::f32x8(x542, wide::f32x8::splat(2.64093f32), x2757);
-    x2769 = crate::mul_add::f32x8(x543, wide::f32x8::splat(2.64093f32), x2763);
+    x2760 = crate::mul_add::f32x8(
+        x476 * wide::f32x8::splat(0.07126919f32),
+        x476,
+        wide::f32x8::splat(0.07126919f32),
+        x2758,
+    );
+    x2763 = crate::mul_add::f32x8(
+        -x528 * wide::f32x8::splat(0.25358474f32),
+        -x528,
+        wide::f32x8::splat(0.25358474f32),
+        x2760,
+    );
+    x2767 = crate::mul_add::f32x8(
+        x541 * wide::f32x8::splat(2.64093f32),
+        x541,
+        wide::f32x8::splat(2.64093f32),
+        x2751,
+    );
+    x2768 = crate::mul_add::f32x8(
+        x542 * wide::f32x8::splat(2.64093f32),
+        x542,
+        wide::f32x8::splat(2.64093f32),
+        x2757,
+    );
+    x2769 = crate::mul_add::f32x8(
+        x543 * wide::f32x8::splat(2.64093f32),
+        x543,
+        wide::f32x8::splat(2.64093f32),
+        x2763,
+    );
     x2770 = x513 * wide::f32x8::splat(0.043298837f32);
-    x2773 = crate::mul_add::f32x8(-x450, wide::f32x8::splat(0.0009411382f32), x2770);
-    x2775 = crate::mul_add::f32x8(x516, wide::f32x8::splat(0.003348688f32), x2773);
+    x2773 = crate::mul_add::f32x8(
+        -x450 * wide::f32x8::splat(0.0009411382f32),
+        -x450,
+        wide::f32x8::splat(0.0009411382f32),
+        x2770,
+    );
+    x2775 = crate::mul_add::f32x8(
+        x516 * wide::f32x8::splat(0.003348688f32),
+        x516,
+        wide::f32x8::splat(0.003348688f32),
+        x2773,
+    );
     x2776 = x513 * wide::f32x8::splat(0.0009411382f32);
-    x2779 = crate::mul_add::f32x8(x450, wide::f32x8::splat(0.041836068f32), -x2776);
-    x2781 = crate::mul_add::f32x8(x516, wide::f32x8::splat(0.006843339f32), x2779);
+    x2779 = crate::mul_add::f32x8(
+        x450 * wide::f32x8::splat(0.041836068f32),
+        x450,
+        wide::f32x8::splat(0.041836068f32),
+        -x2776,
+    );
+    x2781 = crate::mul_add::f32x8(
+        x516 * wide::f32x8::splat(0.006843339f32),
+        x516,
+        wide::f32x8::splat(0.006843339f32),
+        x2779,
+    );
     x2782 = x513 * wide::f32x8::splat(0.003348688f32);
-    x2784 = crate::mul_add::f32x8(x450, wide::f32x8::splat(0.006843339f32), x2782);
-    x2786 = crate::mul_add::f32x8(x516, wide::f32x8::splat(0.0050577726f32), x2784);
+    x2784 = crate::mul_add::f32x8(
+        x450 * wide::f32x8::splat(0.006843339f32),
+        x450,
+        wide::f32x8::splat(0.006843339f32),
+        x2782,
+    );
+    x2786 = crate::mul_add::f32x8(
+        x516 * wide::f32x8::splat(0.0050577726f32),
+        x516,
+        wide::f32x8::splat(0.0050577726f32),
+        x2784,
+    );
     x2787 = x519 * wide::f32x8::splat(0.043298837f32);
-    x2790 = crate::mul_add::f32x8(-x463, wide::f32x8::splat(0.0009411382f32), x2787);
-    x2792 = crate::mul_add::f32x8(x522, wide::f32x8::splat(0.003348688f32), x2790);
+    x2790 = crate::mul_add::f32x8(
+        -x463 * wide::f32x8::splat(0.0009411382f32),
+        -x463,
+        wide::f32x8::splat(0.0009411382f32),
+        x2787,
+    );
+    x2792 = crate::mul_add::f32x8(
+        x522 * wide::f32x8::splat(0.003348688f32),
+        x522,
+        wide::f32x8::splat(0.003348688f32),
+        x2790,
+    );
     x2793 = x519 * wide::f32x8::splat(0.0009411382f32);
-    x2796 = crate::mul_add::f32x8(x463, wide::f32x8::splat(0.041836068f32), -x2793);
-    x2798 = crate::mul_add::f32x8(x522, wide::f32x8::splat(0.006843339f32), x2796);
+    x2796 = crate::mul_add::f32x8(
+        x463 * wide::f32x8::splat(0.041836068f32),
+        x463,
+        wide::f32x8::splat(0.041836068f32),
+        -x2793,
+    );
+    x2798 = crate::mul_add::f32x8(
+        x522 * wide::f32x8::splat(0.006843339f32),
+        x522,
+        wide::f32x8::splat(0.006843339f32),
+        x2796,
+    );
     x2799 = x519 * wide::f32x8::splat(0.003348688f32);
-    x2801 = crate::mul_add::f32x8(x463, wide::f32x8::splat(0.006843339f32), x2799);
-    x2803 = crate::mul_add::f32x8(x522, wide::f32x8::splat(0.0050577726f32), x2801);
+    x2801 = crate::mul_add::f32x8(
+        x463 * wide::f32x8::splat(0.006843339f32),
+        x463,
+        wide::f32x8::splat(0.006843339f32),
+        x2799,
+    );
+    x2803 = crate::mul_add::f32x8(
+        x522 * wide::f32x8::splat(0.0050577726f32),
+        x522,
+        wide::f32x8::splat(0.0050577726f32),
+        x2801,
+    );
     x2804 = x525 * wide::f32x8::splat(0.043298837f32);
-    x2807 = crate::mul_add::f32x8(-x476, wide::f32x8::splat(0.0009411382f32), x2804);
-    x2809 = crate::mul_add::f32x8(x528, wide::f32x8::splat(0.003348688f32), x2807);
+    x2807 = crate::mul_add::f32x8(
+        -x476 * wide::f32x8::splat(0.0009411382f32),
+        -x476,
+        wide::f32x8::splat(0.0009411382f32),
+        x2804,
+    );
+    x2809 = crate::mul_add::f32x8(
+        x528 * wide::f32x8::splat(0.003348688f32),
+        x528,
+        wide::f32x8::splat(0.003348688f32),
+        x2807,
+    );
     x2810 = x525 * wide::f32x8::splat(0.0009411382f32);
-    x2813 = crate::mul_add::f32x8(x476, wide::f32x8::splat(0.041836068f32), -x2810);
-    x2815 = crate::mul_add::f32x8(x528, wide::f32x8::splat(0.006843339f32), x2813);
+    x2813 = crate::mul_add::f32x8(
+        x476 * wide::f32x8::splat(0.041836068f32),
+        x476,
+        wide::f32x8::splat(0.041836068f32),
+        -x2810,
+    );
+    x2815 = crate::mul_add::f32x8(
+        x528 * wide::f32x8::splat(0.006843339f32),
+        x528,
+        wide::f32x8::splat(0.006843339f32),
+        x2813,
+    );
     x2816 = x525 * wide::f32x8::splat(0.003348688f32);
-    x2818 = crate::mul_add::f32x8(x476, wide::f32x8::splat(0.006843339f32), x2816);
-    x2820 = crate::mul_add::f32x8(x528, wide::f32x8::splat(0.0050577726f32), x2818);
+    x2818 = crate::mul_add::f32x8(
+        x476 * wide::f32x8::splat(0.006843339f32),
+        x476,
+        wide::f32x8::splat(0.006843339f32),
+        x2816,
+    );
+    x2820 = crate::mul_add::f32x8(
+        x528 * wide::f32x8::splat(0.0050577726f32),
+        x528,
+        wide::f32x8::splat(0.0050577726f32),
+        x2818,
+    );
     x2821 = x513 * x2775;
-    x2823 = crate::mul_add::f32x8(x450, x2781, x2821);
-    x2825 = crate::mul_add::f32x8(x516, x2786, x2823);
+    x2823 = crate::mul_add::f32x8(x450 * x2781, x450, x2781, x2821);
+    x2825 = crate::mul_add::f32x8(x516 * x2786, x516, x2786, x2823);
     x2826 = x519 * x2775;
-    x2828 = crate::mul_add::f32x8(x463, x2781, x2826);
-    x2830 = crate::mul_add::f32x8(x522, x2786, x2828);
+    x2828 = crate::mul_add::f32x8(x463 * x2781, x463, x2781, x2826);
+    x2830 = crate::mul_add::f32x8(x522 * x2786, x522, x2786, x2828);
     x2831 = x525 * x2775;
-    x2833 = crate::mul_add::f32x8(x476, x2781, x2831);
-    x2835 = crate::mul_add::f32x8(x528, x2786, x2833);
+    x2833 = crate::mul_add::f32x8(x476 * x2781, x476, x2781, x2831);
+    x2835 = crate::mul_add::f32x8(x528 * x2786, x528, x2786, x2833);
     x2836 = x519 * x2792;
-    x2838 = crate::mul_add::f32x8(x463, x2798, x2836);
-    x2840 = crate::mul_add::f32x8(x522, x2803, x2838);
+    x2838 = crate::mul_add::f32x8(x463 * x2798, x463, x2798, x2836);
+    x2840 = crate::mul_add::f32x8(x522 * x2803, x522, x2803, x2838);
     x2841 = x525 * x2792;
-    x2843 = crate::mul_add::f32x8(x476, x2798, x2841);
-    x2845 = crate::mul_add::f32x8(x528, x2803, x2843);
+    x2843 = crate::mul_add::f32x8(x476 * x2798, x476, x2798, x2841);
+    x2845 = crate::mul_add::f32x8(x528 * x2803, x528, x2803, x2843);
     x2846 = x525 * x2809;
-    x2848 = crate::mul_add::f32x8(x476, x2815, x2846);
-    x2850 = crate::mul_add::f32x8(x528, x2820, x2848);
+    x2848 = crate::mul_add::f32x8(x476 * x2815, x476, x2815, x2846);
+    x2850 = crate::mul_add::f32x8(x528 * x2820, x528, x2820, x2848);
     x2851 = x541 * x541;
-    x2853 = crate::mul_add::f32x8(x542, x542, x2851);
-    x2855 = crate::mul_add::f32x8(x543, x543, x2853);
+    x2853 = crate::mul_add::f32x8(x542 * x542, x542, x542, x2851);
+    x2855 = crate::mul_add::f32x8(x543 * x543, x543, x543, x2853);
     x2856 = x2855 - x2851;
     x2857 = x541 * x542;
     x2859 = x541 * x543;
-    x2861 = crate::mul_add::f32x8(-x542, x542, x2855);
+    x2861 = crate::mul_add::f32x8(-x542 * x542, -x542, x542, x2855);
     x2862 = x542 * x543;
-    x2864 = crate::mul_add::f32x8(-x543, x543, x2855);
-    x2874 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x2856, x2825);
-    x2875 = crate::mul_add::f32x8(-wide::f32x8::splat(2.64093f32), x2857, x2830);
-    x2876 = crate::mul_add::f32x8(-wide::f32x8::splat(2.64093f32), x2859, x2835);
-    x2877 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x2861, x2840);
-    x2878 = crate::mul_add::f32x8(-wide::f32x8::splat(2.64093f32), x2862, x2845);
-    x2879 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x2864, x2850);
+    x2864 = crate::mul_add::f32x8(-x543 * x543, -x543, x543, x2855);
+    x2874 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x2856,
+        wide::f32x8::splat(2.64093f32),
+        x2856,
+        x2825,
+    );
+    x2875 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2.64093f32) * x2857,
+        -wide::f32x8::splat(2.64093f32),
+        x2857,
+        x2830,
+    );
+    x2876 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2.64093f32) * x2859,
+        -wide::f32x8::splat(2.64093f32),
+        x2859,
+        x2835,
+    );
+    x2877 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x2861,
+        wide::f32x8::splat(2.64093f32),
+        x2861,
+        x2840,
+    );
+    x2878 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2.64093f32) * x2862,
+        -wide::f32x8::splat(2.64093f32),
+        x2862,
+        x2845,
+    );
+    x2879 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x2864,
+        wide::f32x8::splat(2.64093f32),
+        x2864,
+        x2850,
+    );
     x2880 = x541 * x2751;
     x2881 = x542 * x2757;
     x2882 = x2880 + x2881;
@@ -2592,14 +4500,29 @@ fn centroidal_map_time_variation_part_1(
     x2884 = x2882 + x2883;
     x2885 = wide::f32x8::splat(2f32) * x2884;
     x2887 = x541 * x2757;
-    x2889 = crate::mul_add::f32x8(x542, x2751, x2887);
+    x2889 = crate::mul_add::f32x8(x542 * x2751, x542, x2751, x2887);
     x2890 = x541 * x2763;
-    x2892 = crate::mul_add::f32x8(x543, x2751, x2890);
+    x2892 = crate::mul_add::f32x8(x543 * x2751, x543, x2751, x2890);
     x2894 = x542 * x2763;
-    x2896 = crate::mul_add::f32x8(x543, x2757, x2894);
-    x2898 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x2880, -x2885);
-    x2899 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x2881, -x2885);
-    x2900 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x2883, -x2885);
+    x2896 = crate::mul_add::f32x8(x543 * x2757, x543, x2757, x2894);
+    x2898 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x2880,
+        wide::f32x8::splat(2f32),
+        x2880,
+        -x2885,
+    );
+    x2899 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x2881,
+        wide::f32x8::splat(2f32),
+        x2881,
+        -x2885,
+    );
+    x2900 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x2883,
+        wide::f32x8::splat(2f32),
+        x2883,
+        -x2885,
+    );
     x2901 = x2874 - x2898;
     x2902 = x2875 - x2889;
     x2903 = x2876 - x2892;
@@ -2607,77 +4530,242 @@ fn centroidal_map_time_variation_part_1(
     x2905 = x2878 - x2896;
     x2906 = x2879 - x2900;
     x2908 = x550 * wide::f32x8::splat(0.001870968f32);
-    x2910 = crate::mul_add::f32x8(x450, wide::f32x8::splat(0.00052309147f32), x2908);
-    x2913 = crate::mul_add::f32x8(-x553, wide::f32x8::splat(0.046777744f32), x2910);
+    x2910 = crate::mul_add::f32x8(
+        x450 * wide::f32x8::splat(0.00052309147f32),
+        x450,
+        wide::f32x8::splat(0.00052309147f32),
+        x2908,
+    );
+    x2913 = crate::mul_add::f32x8(
+        -x553 * wide::f32x8::splat(0.046777744f32),
+        -x553,
+        wide::f32x8::splat(0.046777744f32),
+        x2910,
+    );
     x2914 = x557 * wide::f32x8::splat(0.001870968f32);
-    x2916 = crate::mul_add::f32x8(x463, wide::f32x8::splat(0.00052309147f32), x2914);
-    x2919 = crate::mul_add::f32x8(-x560, wide::f32x8::splat(0.046777744f32), x2916);
+    x2916 = crate::mul_add::f32x8(
+        x463 * wide::f32x8::splat(0.00052309147f32),
+        x463,
+        wide::f32x8::splat(0.00052309147f32),
+        x2914,
+    );
+    x2919 = crate::mul_add::f32x8(
+        -x560 * wide::f32x8::splat(0.046777744f32),
+        -x560,
+        wide::f32x8::splat(0.046777744f32),
+        x2916,
+    );
     x2920 = x564 * wide::f32x8::splat(0.001870968f32);
-    x2922 = crate::mul_add::f32x8(x476, wide::f32x8::splat(0.00052309147f32), x2920);
-    x2925 = crate::mul_add::f32x8(-x567, wide::f32x8::splat(0.046777744f32), x2922);
-    x2929 = crate::mul_add::f32x8(x574, wide::f32x8::splat(0.35435f32), x2913);
-    x2930 = crate::mul_add::f32x8(x575, wide::f32x8::splat(0.35435f32), x2919);
-    x2931 = crate::mul_add::f32x8(x576, wide::f32x8::splat(0.35435f32), x2925);
+    x2922 = crate::mul_add::f32x8(
+        x476 * wide::f32x8::splat(0.00052309147f32),
+        x476,
+        wide::f32x8::splat(0.00052309147f32),
+        x2920,
+    );
+    x2925 = crate::mul_add::f32x8(
+        -x567 * wide::f32x8::splat(0.046777744f32),
+        -x567,
+        wide::f32x8::splat(0.046777744f32),
+        x2922,
+    );
+    x2929 = crate::mul_add::f32x8(
+        x574 * wide::f32x8::splat(0.35435f32),
+        x574,
+        wide::f32x8::splat(0.35435f32),
+        x2913,
+    );
+    x2930 = crate::mul_add::f32x8(
+        x575 * wide::f32x8::splat(0.35435f32),
+        x575,
+        wide::f32x8::splat(0.35435f32),
+        x2919,
+    );
+    x2931 = crate::mul_add::f32x8(
+        x576 * wide::f32x8::splat(0.35435f32),
+        x576,
+        wide::f32x8::splat(0.35435f32),
+        x2925,
+    );
     x2932 = x550 * wide::f32x8::splat(0.008574771f32);
-    x2935 = crate::mul_add::f32x8(-x450, wide::f32x8::splat(0.000002761923f32), x2932);
-    x2937 = crate::mul_add::f32x8(x553, wide::f32x8::splat(0.00024698648f32), x2935);
+    x2935 = crate::mul_add::f32x8(
+        -x450 * wide::f32x8::splat(0.000002761923f32),
+        -x450,
+        wide::f32x8::splat(0.000002761923f32),
+        x2932,
+    );
+    x2937 = crate::mul_add::f32x8(
+        x553 * wide::f32x8::splat(0.00024698648f32),
+        x553,
+        wide::f32x8::splat(0.00024698648f32),
+        x2935,
+    );
     x2938 = x550 * wide::f32x8::splat(0.000002761923f32);
-    x2941 = crate::mul_add::f32x8(x450, wide::f32x8::splat(0.008583877f32), -x2938);
-    x2943 = crate::mul_add::f32x8(x553, wide::f32x8::splat(0.000069053305f32), x2941);
+    x2941 = crate::mul_add::f32x8(
+        x450 * wide::f32x8::splat(0.008583877f32),
+        x450,
+        wide::f32x8::splat(0.008583877f32),
+        -x2938,
+    );
+    x2943 = crate::mul_add::f32x8(
+        x553 * wide::f32x8::splat(0.000069053305f32),
+        x553,
+        wide::f32x8::splat(0.000069053305f32),
+        x2941,
+    );
     x2944 = x550 * wide::f32x8::splat(0.00024698648f32);
-    x2946 = crate::mul_add::f32x8(x450, wide::f32x8::splat(0.000069053305f32), x2944);
-    x2948 = crate::mul_add::f32x8(x553, wide::f32x8::splat(0.00022769027f32), x2946);
+    x2946 = crate::mul_add::f32x8(
+        x450 * wide::f32x8::splat(0.000069053305f32),
+        x450,
+        wide::f32x8::splat(0.000069053305f32),
+        x2944,
+    );
+    x2948 = crate::mul_add::f32x8(
+        x553 * wide::f32x8::splat(0.00022769027f32),
+        x553,
+        wide::f32x8::splat(0.00022769027f32),
+        x2946,
+    );
     x2949 = x557 * wide::f32x8::splat(0.008574771f32);
-    x2952 = crate::mul_add::f32x8(-x463, wide::f32x8::splat(0.000002761923f32), x2949);
-    x2954 = crate::mul_add::f32x8(x560, wide::f32x8::splat(0.00024698648f32), x2952);
+    x2952 = crate::mul_add::f32x8(
+        -x463 * wide::f32x8::splat(0.000002761923f32),
+        -x463,
+        wide::f32x8::splat(0.000002761923f32),
+        x2949,
+    );
+    x2954 = crate::mul_add::f32x8(
+        x560 * wide::f32x8::splat(0.00024698648f32),
+        x560,
+        wide::f32x8::splat(0.00024698648f32),
+        x2952,
+    );
     x2955 = x557 * wide::f32x8::splat(0.000002761923f32);
-    x2958 = crate::mul_add::f32x8(x463, wide::f32x8::splat(0.008583877f32), -x2955);
-    x2960 = crate::mul_add::f32x8(x560, wide::f32x8::splat(0.000069053305f32), x2958);
+    x2958 = crate::mul_add::f32x8(
+        x463 * wide::f32x8::splat(0.008583877f32),
+        x463,
+        wide::f32x8::splat(0.008583877f32),
+        -x2955,
+    );
+    x2960 = crate::mul_add::f32x8(
+        x560 * wide::f32x8::splat(0.000069053305f32),
+        x560,
+        wide::f32x8::splat(0.000069053305f32),
+        x2958,
+    );
     x2961 = x557 * wide::f32x8::splat(0.00024698648f32);
-    x2963 = crate::mul_add::f32x8(x463, wide::f32x8::splat(0.000069053305f32), x2961);
-    x2965 = crate::mul_add::f32x8(x560, wide::f32x8::splat(0.00022769027f32), x2963);
+    x2963 = crate::mul_add::f32x8(
+        x463 * wide::f32x8::splat(0.000069053305f32),
+        x463,
+        wide::f32x8::splat(0.000069053305f32),
+        x2961,
+    );
+    x2965 = crate::mul_add::f32x8(
+        x560 * wide::f32x8::splat(0.00022769027f32),
+        x560,
+        wide::f32x8::splat(0.00022769027f32),
+        x2963,
+    );
     x2966 = x564 * wide::f32x8::splat(0.008574771f32);
-    x2969 = crate::mul_add::f32x8(-x476, wide::f32x8::splat(0.000002761923f32), x2966);
-    x2971 = crate::mul_add::f32x8(x567, wide::f32x8::splat(0.00024698648f32), x2969);
+    x2969 = crate::mul_add::f32x8(
+        -x476 * wide::f32x8::splat(0.000002761923f32),
+        -x476,
+        wide::f32x8::splat(0.000002761923f32),
+        x2966,
+    );
+    x2971 = crate::mul_add::f32x8(
+        x567 * wide::f32x8::splat(0.00024698648f32),
+        x567,
+        wide::f32x8::splat(0.00024698648f32),
+        x2969,
+    );
     x2972 = x564 * wide::f32x8::splat(0.000002761923f32);
-    x2975 = crate::mul_add::f32x8(x476, wide::f32x8::splat(0.008583877f32), -x2972);
-    x2977 = crate::mul_add::f32x8(x567, wide::f32x8::splat(0.000069053305f32), x2975);
+    x2975 = crate::mul_add::f32x8(
+        x476 * wide::f32x8::splat(0.008583877f32),
+        x476,
+        wide::f32x8::splat(0.008583877f32),
+        -x2972,
+    );
+    x2977 = crate::mul_add::f32x8(
+        x567 * wide::f32x8::splat(0.000069053305f32),
+        x567,
+        wide::f32x8::splat(0.000069053305f32),
+        x2975,
+    );
     x2978 = x564 * wide::f32x8::splat(0.00024698648f32);
-    x2980 = crate::mul_add::f32x8(x476, wide::f32x8::splat(0.000069053305f32), x2978);
-    x2982 = crate::mul_add::f32x8(x567, wide::f32x8::splat(0.00022769027f32), x2980);
+    x2980 = crate::mul_add::f32x8(
+        x476 * wide::f32x8::splat(0.000069053305f32),
+        x476,
+        wide::f32x8::splat(0.000069053305f32),
+        x2978,
+    );
+    x2982 = crate::mul_add::f32x8(
+        x567 * wide::f32x8::splat(0.00022769027f32),
+        x567,
+        wide::f32x8::splat(0.00022769027f32),
+        x2980,
+    );
     x2983 = x550 * x2937;
-    x2985 = crate::mul_add::f32x8(x450, x2943, x2983);
-    x2987 = crate::mul_add::f32x8(x553, x2948, x2985);
+    x2985 = crate::mul_add::f32x8(x450 * x2943, x450, x2943, x2983);
+    x2987 = crate::mul_add::f32x8(x553 * x2948, x553, x2948, x2985);
     x2988 = x557 * x2937;
-    x2990 = crate::mul_add::f32x8(x463, x2943, x2988);
-    x2992 = crate::mul_add::f32x8(x560, x2948, x2990);
+    x2990 = crate::mul_add::f32x8(x463 * x2943, x463, x2943, x2988);
+    x2992 = crate::mul_add::f32x8(x560 * x2948, x560, x2948, x2990);
     x2993 = x564 * x2937;
-    x2995 = crate::mul_add::f32x8(x476, x2943, x2993);
-    x2997 = crate::mul_add::f32x8(x567, x2948, x2995);
+    x2995 = crate::mul_add::f32x8(x476 * x2943, x476, x2943, x2993);
+    x2997 = crate::mul_add::f32x8(x567 * x2948, x567, x2948, x2995);
     x2998 = x557 * x2954;
-    x3000 = crate::mul_add::f32x8(x463, x2960, x2998);
-    x3002 = crate::mul_add::f32x8(x560, x2965, x3000);
+    x3000 = crate::mul_add::f32x8(x463 * x2960, x463, x2960, x2998);
+    x3002 = crate::mul_add::f32x8(x560 * x2965, x560, x2965, x3000);
     x3003 = x564 * x2954;
-    x3005 = crate::mul_add::f32x8(x476, x2960, x3003);
-    x3007 = crate::mul_add::f32x8(x567, x2965, x3005);
+    x3005 = crate::mul_add::f32x8(x476 * x2960, x476, x2960, x3003);
+    x3007 = crate::mul_add::f32x8(x567 * x2965, x567, x2965, x3005);
     x3008 = x564 * x2971;
-    x3010 = crate::mul_add::f32x8(x476, x2977, x3008);
-    x3012 = crate::mul_add::f32x8(x567, x2982, x3010);
+    x3010 = crate::mul_add::f32x8(x476 * x2977, x476, x2977, x3008);
+    x3012 = crate::mul_add::f32x8(x567 * x2982, x567, x2982, x3010);
     x3013 = x574 * x574;
-    x3015 = crate::mul_add::f32x8(x575, x575, x3013);
-    x3017 = crate::mul_add::f32x8(x576, x576, x3015);
+    x3015 = crate::mul_add::f32x8(x575 * x575, x575, x575, x3013);
+    x3017 = crate::mul_add::f32x8(x576 * x576, x576, x576, x3015);
     x3018 = x3017 - x3013;
     x3019 = x574 * x575;
     x3021 = x574 * x576;
-    x3023 = crate::mul_add::f32x8(-x575, x575, x3017);
+    x3023 = crate::mul_add::f32x8(-x575 * x575, -x575, x575, x3017);
     x3024 = x575 * x576;
-    x3026 = crate::mul_add::f32x8(-x576, x576, x3017);
-    x3036 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x3018, x2987);
-    x3037 = crate::mul_add::f32x8(-wide::f32x8::splat(0.35435f32), x3019, x2992);
-    x3038 = crate::mul_add::f32x8(-wide::f32x8::splat(0.35435f32), x3021, x2997);
-    x3039 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x3023, x3002);
-    x3040 = crate::mul_add::f32x8(-wide::f32x8::splat(0.35435f32), x3024, x3007);
-    x3041 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x3026, x3012);
+    x3026 = crate::mul_add::f32x8(-x576 * x576, -x576, x576, x3017);
+    x3036 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x3018,
+        wide::f32x8::splat(0.35435f32),
+        x3018,
+        x2987,
+    );
+    x3037 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.35435f32) * x3019,
+        -wide::f32x8::splat(0.35435f32),
+        x3019,
+        x2992,
+    );
+    x3038 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.35435f32) * x3021,
+        -wide::f32x8::splat(0.35435f32),
+        x3021,
+        x2997,
+    );
+    x3039 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x3023,
+        wide::f32x8::splat(0.35435f32),
+        x3023,
+        x3002,
+    );
+    x3040 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.35435f32) * x3024,
+        -wide::f32x8::splat(0.35435f32),
+        x3024,
+        x3007,
+    );
+    x3041 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x3026,
+        wide::f32x8::splat(0.35435f32),
+        x3026,
+        x3012,
+    );
     x3042 = x574 * x2913;
     x3043 = x575 * x2919;
     x3044 = x3042 + x3043;
@@ -2685,14 +4773,29 @@ fn centroidal_map_time_variation_part_1(
     x3046 = x3044 + x3045;
     x3047 = wide::f32x8::splat(2f32) * x3046;
     x3049 = x574 * x2919;
-    x3051 = crate::mul_add::f32x8(x575, x2913, x3049);
+    x3051 = crate::mul_add::f32x8(x575 * x2913, x575, x2913, x3049);
     x3052 = x574 * x2925;
-    x3054 = crate::mul_add::f32x8(x576, x2913, x3052);
+    x3054 = crate::mul_add::f32x8(x576 * x2913, x576, x2913, x3052);
     x3056 = x575 * x2925;
-    x3058 = crate::mul_add::f32x8(x576, x2919, x3056);
-    x3060 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3042, -x3047);
-    x3061 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3043, -x3047);
-    x3062 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3045, -x3047);
+    x3058 = crate::mul_add::f32x8(x576 * x2919, x576, x2919, x3056);
+    x3060 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3042,
+        wide::f32x8::splat(2f32),
+        x3042,
+        -x3047,
+    );
+    x3061 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3043,
+        wide::f32x8::splat(2f32),
+        x3043,
+        -x3047,
+    );
+    x3062 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3045,
+        wide::f32x8::splat(2f32),
+        x3045,
+        -x3047,
+    );
     x3063 = x3036 - x3060;
     x3064 = x3037 - x3051;
     x3065 = x3038 - x3054;
@@ -2700,62 +4803,152 @@ fn centroidal_map_time_variation_part_1(
     x3067 = x3040 - x3058;
     x3068 = x3041 - x3062;
     x3069 = x583 * wide::f32x8::splat(0.0063559543f32);
-    x3072 = crate::mul_add::f32x8(-x586, wide::f32x8::splat(0.0036034775f32), x3069);
+    x3072 = crate::mul_add::f32x8(
+        -x586 * wide::f32x8::splat(0.0036034775f32),
+        -x586,
+        wide::f32x8::splat(0.0036034775f32),
+        x3069,
+    );
     x3073 = x590 * wide::f32x8::splat(0.0063559543f32);
-    x3076 = crate::mul_add::f32x8(-x593, wide::f32x8::splat(0.0036034775f32), x3073);
+    x3076 = crate::mul_add::f32x8(
+        -x593 * wide::f32x8::splat(0.0036034775f32),
+        -x593,
+        wide::f32x8::splat(0.0036034775f32),
+        x3073,
+    );
     x3077 = x597 * wide::f32x8::splat(0.0063559543f32);
-    x3080 = crate::mul_add::f32x8(-x600, wide::f32x8::splat(0.0036034775f32), x3077);
-    x3084 = crate::mul_add::f32x8(x607, wide::f32x8::splat(0.280951f32), x3072);
-    x3085 = crate::mul_add::f32x8(x608, wide::f32x8::splat(0.280951f32), x3076);
-    x3086 = crate::mul_add::f32x8(x609, wide::f32x8::splat(0.280951f32), x3080);
+    x3080 = crate::mul_add::f32x8(
+        -x600 * wide::f32x8::splat(0.0036034775f32),
+        -x600,
+        wide::f32x8::splat(0.0036034775f32),
+        x3077,
+    );
+    x3084 = crate::mul_add::f32x8(
+        x607 * wide::f32x8::splat(0.280951f32),
+        x607,
+        wide::f32x8::splat(0.280951f32),
+        x3072,
+    );
+    x3085 = crate::mul_add::f32x8(
+        x608 * wide::f32x8::splat(0.280951f32),
+        x608,
+        wide::f32x8::splat(0.280951f32),
+        x3076,
+    );
+    x3086 = crate::mul_add::f32x8(
+        x609 * wide::f32x8::splat(0.280951f32),
+        x609,
+        wide::f32x8::splat(0.280951f32),
+        x3080,
+    );
     x3087 = x583 * wide::f32x8::splat(0.00012582098f32);
-    x3089 = crate::mul_add::f32x8(x586, wide::f32x8::splat(0.00008152147f32), x3087);
+    x3089 = crate::mul_add::f32x8(
+        x586 * wide::f32x8::splat(0.00008152147f32),
+        x586,
+        wide::f32x8::splat(0.00008152147f32),
+        x3087,
+    );
     x3090 = x450 * wide::f32x8::splat(0.0007378634f32);
     x3091 = x583 * wide::f32x8::splat(0.00008152147f32);
-    x3093 = crate::mul_add::f32x8(x586, wide::f32x8::splat(0.0007291053f32), x3091);
+    x3093 = crate::mul_add::f32x8(
+        x586 * wide::f32x8::splat(0.0007291053f32),
+        x586,
+        wide::f32x8::splat(0.0007291053f32),
+        x3091,
+    );
     x3094 = x590 * wide::f32x8::splat(0.00012582098f32);
-    x3096 = crate::mul_add::f32x8(x593, wide::f32x8::splat(0.00008152147f32), x3094);
+    x3096 = crate::mul_add::f32x8(
+        x593 * wide::f32x8::splat(0.00008152147f32),
+        x593,
+        wide::f32x8::splat(0.00008152147f32),
+        x3094,
+    );
     x3097 = x463 * wide::f32x8::splat(0.0007378634f32);
     x3098 = x590 * wide::f32x8::splat(0.00008152147f32);
-    x3100 = crate::mul_add::f32x8(x593, wide::f32x8::splat(0.0007291053f32), x3098);
+    x3100 = crate::mul_add::f32x8(
+        x593 * wide::f32x8::splat(0.0007291053f32),
+        x593,
+        wide::f32x8::splat(0.0007291053f32),
+        x3098,
+    );
     x3101 = x597 * wide::f32x8::splat(0.00012582098f32);
-    x3103 = crate::mul_add::f32x8(x600, wide::f32x8::splat(0.00008152147f32), x3101);
+    x3103 = crate::mul_add::f32x8(
+        x600 * wide::f32x8::splat(0.00008152147f32),
+        x600,
+        wide::f32x8::splat(0.00008152147f32),
+        x3101,
+    );
     x3104 = x476 * wide::f32x8::splat(0.0007378634f32);
     x3105 = x597 * wide::f32x8::splat(0.00008152147f32);
-    x3107 = crate::mul_add::f32x8(x600, wide::f32x8::splat(0.0007291053f32), x3105);
+    x3107 = crate::mul_add::f32x8(
+        x600 * wide::f32x8::splat(0.0007291053f32),
+        x600,
+        wide::f32x8::splat(0.0007291053f32),
+        x3105,
+    );
     x3108 = x583 * x3089;
-    x3110 = crate::mul_add::f32x8(x450, x3090, x3108);
-    x3112 = crate::mul_add::f32x8(x586, x3093, x3110);
+    x3110 = crate::mul_add::f32x8(x450 * x3090, x450, x3090, x3108);
+    x3112 = crate::mul_add::f32x8(x586 * x3093, x586, x3093, x3110);
     x3113 = x590 * x3089;
-    x3115 = crate::mul_add::f32x8(x463, x3090, x3113);
-    x3117 = crate::mul_add::f32x8(x593, x3093, x3115);
+    x3115 = crate::mul_add::f32x8(x463 * x3090, x463, x3090, x3113);
+    x3117 = crate::mul_add::f32x8(x593 * x3093, x593, x3093, x3115);
     x3118 = x597 * x3089;
-    x3120 = crate::mul_add::f32x8(x476, x3090, x3118);
-    x3122 = crate::mul_add::f32x8(x600, x3093, x3120);
+    x3120 = crate::mul_add::f32x8(x476 * x3090, x476, x3090, x3118);
+    x3122 = crate::mul_add::f32x8(x600 * x3093, x600, x3093, x3120);
     x3123 = x590 * x3096;
-    x3125 = crate::mul_add::f32x8(x463, x3097, x3123);
-    x3127 = crate::mul_add::f32x8(x593, x3100, x3125);
+    x3125 = crate::mul_add::f32x8(x463 * x3097, x463, x3097, x3123);
+    x3127 = crate::mul_add::f32x8(x593 * x3100, x593, x3100, x3125);
     x3128 = x597 * x3096;
-    x3130 = crate::mul_add::f32x8(x476, x3097, x3128);
-    x3132 = crate::mul_add::f32x8(x600, x3100, x3130);
+    x3130 = crate::mul_add::f32x8(x476 * x3097, x476, x3097, x3128);
+    x3132 = crate::mul_add::f32x8(x600 * x3100, x600, x3100, x3130);
     x3133 = x597 * x3103;
-    x3135 = crate::mul_add::f32x8(x476, x3104, x3133);
-    x3137 = crate::mul_add::f32x8(x600, x3107, x3135);
+    x3135 = crate::mul_add::f32x8(x476 * x3104, x476, x3104, x3133);
+    x3137 = crate::mul_add::f32x8(x600 * x3107, x600, x3107, x3135);
     x3138 = x607 * x607;
-    x3140 = crate::mul_add::f32x8(x608, x608, x3138);
-    x3142 = crate::mul_add::f32x8(x609, x609, x3140);
+    x3140 = crate::mul_add::f32x8(x608 * x608, x608, x608, x3138);
+    x3142 = crate::mul_add::f32x8(x609 * x609, x609, x609, x3140);
     x3143 = x3142 - x3138;
     x3144 = x607 * x608;
     x3146 = x607 * x609;
-    x3148 = crate::mul_add::f32x8(-x608, x608, x3142);
+    x3148 = crate::mul_add::f32x8(-x608 * x608, -x608, x608, x3142);
     x3149 = x608 * x609;
-    x3151 = crate::mul_add::f32x8(-x609, x609, x3142);
-    x3161 = crate::mul_add::f32x8(wide::f32x8::splat(0.280951f32), x3143, x3112);
-    x3162 = crate::mul_add::f32x8(-wide::f32x8::splat(0.280951f32), x3144, x3117);
-    x3163 = crate::mul_add::f32x8(-wide::f32x8::splat(0.280951f32), x3146, x3122);
-    x3164 = crate::mul_add::f32x8(wide::f32x8::splat(0.280951f32), x3148, x3127);
-    x3165 = crate::mul_add::f32x8(-wide::f32x8::splat(0.280951f32), x3149, x3132);
-    x3166 = crate::mul_add::f32x8(wide::f32x8::splat(0.280951f32), x3151, x3137);
+    x3151 = crate::mul_add::f32x8(-x609 * x609, -x609, x609, x3142);
+    x3161 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.280951f32) * x3143,
+        wide::f32x8::splat(0.280951f32),
+        x3143,
+        x3112,
+    );
+    x3162 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.280951f32) * x3144,
+        -wide::f32x8::splat(0.280951f32),
+        x3144,
+        x3117,
+    );
+    x3163 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.280951f32) * x3146,
+        -wide::f32x8::splat(0.280951f32),
+        x3146,
+        x3122,
+    );
+    x3164 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.280951f32) * x3148,
+        wide::f32x8::splat(0.280951f32),
+        x3148,
+        x3127,
+    );
+    x3165 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.280951f32) * x3149,
+        -wide::f32x8::splat(0.280951f32),
+        x3149,
+        x3132,
+    );
+    x3166 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.280951f32) * x3151,
+        wide::f32x8::splat(0.280951f32),
+        x3151,
+        x3137,
+    );
     x3167 = x607 * x3072;
     x3168 = x608 * x3076;
     x3169 = x3167 + x3168;
@@ -2763,14 +4956,29 @@ fn centroidal_map_time_variation_part_1(
     x3171 = x3169 + x3170;
     x3172 = wide::f32x8::splat(2f32) * x3171;
     x3174 = x607 * x3076;
-    x3176 = crate::mul_add::f32x8(x608, x3072, x3174);
+    x3176 = crate::mul_add::f32x8(x608 * x3072, x608, x3072, x3174);
     x3177 = x607 * x3080;
-    x3179 = crate::mul_add::f32x8(x609, x3072, x3177);
+    x3179 = crate::mul_add::f32x8(x609 * x3072, x609, x3072, x3177);
     x3181 = x608 * x3080;
-    x3183 = crate::mul_add::f32x8(x609, x3076, x3181);
-    x3185 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3167, -x3172);
-    x3186 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3168, -x3172);
-    x3187 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3170, -x3172);
+    x3183 = crate::mul_add::f32x8(x609 * x3076, x609, x3076, x3181);
+    x3185 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3167,
+        wide::f32x8::splat(2f32),
+        x3167,
+        -x3172,
+    );
+    x3186 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3168,
+        wide::f32x8::splat(2f32),
+        x3168,
+        -x3172,
+    );
+    x3187 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3170,
+        wide::f32x8::splat(2f32),
+        x3170,
+        -x3172,
+    );
     x3188 = x3161 - x3185;
     x3189 = x3162 - x3176;
     x3190 = x3163 - x3179;
@@ -2780,87 +4988,192 @@ fn centroidal_map_time_variation_part_1(
     x3204 = x619 * wide::f32x8::splat(0.007305508f32);
     x3207 = x63 * wide::f32x8::splat(0.0829871f32);
     x3209 = x3204 - x3207;
-    x3213 = crate::mul_add::f32x8(-x622, wide::f32x8::splat(0.0000984844f32), x3209);
+    x3213 = crate::mul_add::f32x8(
+        -x622 * wide::f32x8::splat(0.0000984844f32),
+        -x622,
+        wide::f32x8::splat(0.0000984844f32),
+        x3209,
+    );
     x3214 = x626 * wide::f32x8::splat(0.007305508f32);
     x3215 = x71 * wide::f32x8::splat(0.04149355f32);
     x3217 = x3214 - x3215;
-    x3220 = crate::mul_add::f32x8(-x629, wide::f32x8::splat(0.0000984844f32), x3217);
+    x3220 = crate::mul_add::f32x8(
+        -x629 * wide::f32x8::splat(0.0000984844f32),
+        -x629,
+        wide::f32x8::splat(0.0000984844f32),
+        x3217,
+    );
     x3221 = x633 * wide::f32x8::splat(0.007305508f32);
     x3222 = x76 * wide::f32x8::splat(0.0829871f32);
     x3224 = x3221 - x3222;
-    x3227 = crate::mul_add::f32x8(-x636, wide::f32x8::splat(0.0000984844f32), x3224);
-    x3231 = crate::mul_add::f32x8(x659, wide::f32x8::splat(0.788506f32), x3213);
-    x3232 = crate::mul_add::f32x8(x660, wide::f32x8::splat(0.788506f32), x3220);
-    x3233 = crate::mul_add::f32x8(x661, wide::f32x8::splat(0.788506f32), x3227);
+    x3227 = crate::mul_add::f32x8(
+        -x636 * wide::f32x8::splat(0.0000984844f32),
+        -x636,
+        wide::f32x8::splat(0.0000984844f32),
+        x3224,
+    );
+    x3231 = crate::mul_add::f32x8(
+        x659 * wide::f32x8::splat(0.788506f32),
+        x659,
+        wide::f32x8::splat(0.788506f32),
+        x3213,
+    );
+    x3232 = crate::mul_add::f32x8(
+        x660 * wide::f32x8::splat(0.788506f32),
+        x660,
+        wide::f32x8::splat(0.788506f32),
+        x3220,
+    );
+    x3233 = crate::mul_add::f32x8(
+        x661 * wide::f32x8::splat(0.788506f32),
+        x661,
+        wide::f32x8::splat(0.788506f32),
+        x3227,
+    );
     x3234 = x619 * wide::f32x8::splat(0.0029818898f32);
     x3236 = x63 * wide::f32x8::splat(0.0007688755f32);
     x3237 = x3234 + x3236;
-    x3239 = crate::mul_add::f32x8(x622, wide::f32x8::splat(0.00000091245795f32), x3237);
+    x3239 = crate::mul_add::f32x8(
+        x622 * wide::f32x8::splat(0.00000091245795f32),
+        x622,
+        wide::f32x8::splat(0.00000091245795f32),
+        x3237,
+    );
     x3240 = x619 * wide::f32x8::splat(0.00038443776f32);
     x3242 = x63 * wide::f32x8::splat(0.0014068616f32);
     x3243 = x3240 + x3242;
-    x3247 = crate::mul_add::f32x8(-x622, wide::f32x8::splat(0.0000051825446f32), x3243);
+    x3247 = crate::mul_add::f32x8(
+        -x622 * wide::f32x8::splat(0.0000051825446f32),
+        -x622,
+        wide::f32x8::splat(0.0000051825446f32),
+        x3243,
+    );
     x3248 = x619 * wide::f32x8::splat(0.00000091245795f32);
     x3250 = x63 * wide::f32x8::splat(0.000010365089f32);
     x3252 = x3248 - x3250;
-    x3254 = crate::mul_add::f32x8(x622, wide::f32x8::splat(0.0028869337f32), x3252);
+    x3254 = crate::mul_add::f32x8(
+        x622 * wide::f32x8::splat(0.0028869337f32),
+        x622,
+        wide::f32x8::splat(0.0028869337f32),
+        x3252,
+    );
     x3255 = x626 * wide::f32x8::splat(0.0029818898f32);
     x3256 = x71 * wide::f32x8::splat(0.00038443776f32);
     x3257 = x3255 + x3256;
-    x3259 = crate::mul_add::f32x8(x629, wide::f32x8::splat(0.00000091245795f32), x3257);
+    x3259 = crate::mul_add::f32x8(
+        x629 * wide::f32x8::splat(0.00000091245795f32),
+        x629,
+        wide::f32x8::splat(0.00000091245795f32),
+        x3257,
+    );
     x3260 = x626 * wide::f32x8::splat(0.00038443776f32);
     x3261 = x71 * wide::f32x8::splat(0.0007034308f32);
     x3262 = x3260 + x3261;
-    x3265 = crate::mul_add::f32x8(-x629, wide::f32x8::splat(0.0000051825446f32), x3262);
+    x3265 = crate::mul_add::f32x8(
+        -x629 * wide::f32x8::splat(0.0000051825446f32),
+        -x629,
+        wide::f32x8::splat(0.0000051825446f32),
+        x3262,
+    );
     x3266 = x626 * wide::f32x8::splat(0.00000091245795f32);
     x3267 = x71 * wide::f32x8::splat(0.0000051825446f32);
     x3269 = x3266 - x3267;
-    x3271 = crate::mul_add::f32x8(x629, wide::f32x8::splat(0.0028869337f32), x3269);
+    x3271 = crate::mul_add::f32x8(
+        x629 * wide::f32x8::splat(0.0028869337f32),
+        x629,
+        wide::f32x8::splat(0.0028869337f32),
+        x3269,
+    );
     x3272 = x633 * wide::f32x8::splat(0.0029818898f32);
     x3273 = x76 * wide::f32x8::splat(0.0007688755f32);
     x3274 = x3272 + x3273;
-    x3276 = crate::mul_add::f32x8(x636, wide::f32x8::splat(0.00000091245795f32), x3274);
+    x3276 = crate::mul_add::f32x8(
+        x636 * wide::f32x8::splat(0.00000091245795f32),
+        x636,
+        wide::f32x8::splat(0.00000091245795f32),
+        x3274,
+    );
     x3277 = x633 * wide::f32x8::splat(0.00038443776f32);
     x3278 = x76 * wide::f32x8::splat(0.0014068616f32);
     x3279 = x3277 + x3278;
-    x3282 = crate::mul_add::f32x8(-x636, wide::f32x8::splat(0.0000051825446f32), x3279);
+    x3282 = crate::mul_add::f32x8(
+        -x636 * wide::f32x8::splat(0.0000051825446f32),
+        -x636,
+        wide::f32x8::splat(0.0000051825446f32),
+        x3279,
+    );
     x3283 = x633 * wide::f32x8::splat(0.00000091245795f32);
     x3284 = x76 * wide::f32x8::splat(0.000010365089f32);
     x3286 = x3283 - x3284;
-    x3288 = crate::mul_add::f32x8(x636, wide::f32x8::splat(0.0028869337f32), x3286);
+    x3288 = crate::mul_add::f32x8(
+        x636 * wide::f32x8::splat(0.0028869337f32),
+        x636,
+        wide::f32x8::splat(0.0028869337f32),
+        x3286,
+    );
     x3289 = x619 * x3239;
-    x3291 = crate::mul_add::f32x8(x64, x3247, x3289);
-    x3293 = crate::mul_add::f32x8(x622, x3254, x3291);
+    x3291 = crate::mul_add::f32x8(x64 * x3247, x64, x3247, x3289);
+    x3293 = crate::mul_add::f32x8(x622 * x3254, x622, x3254, x3291);
     x3294 = x626 * x3239;
-    x3296 = crate::mul_add::f32x8(x71, x3247, x3294);
-    x3298 = crate::mul_add::f32x8(x629, x3254, x3296);
+    x3296 = crate::mul_add::f32x8(x71 * x3247, x71, x3247, x3294);
+    x3298 = crate::mul_add::f32x8(x629 * x3254, x629, x3254, x3296);
     x3299 = x633 * x3239;
-    x3301 = crate::mul_add::f32x8(x77, x3247, x3299);
-    x3303 = crate::mul_add::f32x8(x636, x3254, x3301);
+    x3301 = crate::mul_add::f32x8(x77 * x3247, x77, x3247, x3299);
+    x3303 = crate::mul_add::f32x8(x636 * x3254, x636, x3254, x3301);
     x3304 = x626 * x3259;
-    x3306 = crate::mul_add::f32x8(x71, x3265, x3304);
-    x3308 = crate::mul_add::f32x8(x629, x3271, x3306);
+    x3306 = crate::mul_add::f32x8(x71 * x3265, x71, x3265, x3304);
+    x3308 = crate::mul_add::f32x8(x629 * x3271, x629, x3271, x3306);
     x3309 = x633 * x3259;
-    x3311 = crate::mul_add::f32x8(x77, x3265, x3309);
-    x3313 = crate::mul_add::f32x8(x636, x3271, x3311);
+    x3311 = crate::mul_add::f32x8(x77 * x3265, x77, x3265, x3309);
+    x3313 = crate::mul_add::f32x8(x636 * x3271, x636, x3271, x3311);
     x3314 = x633 * x3276;
-    x3316 = crate::mul_add::f32x8(x77, x3282, x3314);
-    x3318 = crate::mul_add::f32x8(x636, x3288, x3316);
+    x3316 = crate::mul_add::f32x8(x77 * x3282, x77, x3282, x3314);
+    x3318 = crate::mul_add::f32x8(x636 * x3288, x636, x3288, x3316);
     x3319 = x659 * x659;
-    x3321 = crate::mul_add::f32x8(x660, x660, x3319);
-    x3323 = crate::mul_add::f32x8(x661, x661, x3321);
+    x3321 = crate::mul_add::f32x8(x660 * x660, x660, x660, x3319);
+    x3323 = crate::mul_add::f32x8(x661 * x661, x661, x661, x3321);
     x3324 = x3323 - x3319;
     x3325 = x659 * x660;
     x3327 = x659 * x661;
-    x3329 = crate::mul_add::f32x8(-x660, x660, x3323);
+    x3329 = crate::mul_add::f32x8(-x660 * x660, -x660, x660, x3323);
     x3330 = x660 * x661;
-    x3332 = crate::mul_add::f32x8(-x661, x661, x3323);
-    x3342 = crate::mul_add::f32x8(wide::f32x8::splat(0.788506f32), x3324, x3293);
-    x3343 = crate::mul_add::f32x8(-wide::f32x8::splat(0.788506f32), x3325, x3298);
-    x3344 = crate::mul_add::f32x8(-wide::f32x8::splat(0.788506f32), x3327, x3303);
-    x3345 = crate::mul_add::f32x8(wide::f32x8::splat(0.788506f32), x3329, x3308);
-    x3346 = crate::mul_add::f32x8(-wide::f32x8::splat(0.788506f32), x3330, x3313);
-    x3347 = crate::mul_add::f32x8(wide::f32x8::splat(0.788506f32), x3332, x3318);
+    x3332 = crate::mul_add::f32x8(-x661 * x661, -x661, x661, x3323);
+    x3342 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.788506f32) * x3324,
+        wide::f32x8::splat(0.788506f32),
+        x3324,
+        x3293,
+    );
+    x3343 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.788506f32) * x3325,
+        -wide::f32x8::splat(0.788506f32),
+        x3325,
+        x3298,
+    );
+    x3344 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.788506f32) * x3327,
+        -wide::f32x8::splat(0.788506f32),
+        x3327,
+        x3303,
+    );
+    x3345 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.788506f32) * x3329,
+        wide::f32x8::splat(0.788506f32),
+        x3329,
+        x3308,
+    );
+    x3346 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.788506f32) * x3330,
+        -wide::f32x8::splat(0.788506f32),
+        x3330,
+        x3313,
+    );
+    x3347 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.788506f32) * x3332,
+        wide::f32x8::splat(0.788506f32),
+        x3332,
+        x3318,
+    );
     x3348 = x659 * x3213;
     x3349 = x660 * x3220;
     x3350 = x3348 + x3349;
@@ -2868,14 +5181,29 @@ fn centroidal_map_time_variation_part_1(
     x3352 = x3350 + x3351;
     x3353 = wide::f32x8::splat(2f32) * x3352;
     x3355 = x659 * x3220;
-    x3357 = crate::mul_add::f32x8(x660, x3213, x3355);
+    x3357 = crate::mul_add::f32x8(x660 * x3213, x660, x3213, x3355);
     x3358 = x659 * x3227;
-    x3360 = crate::mul_add::f32x8(x661, x3213, x3358);
+    x3360 = crate::mul_add::f32x8(x661 * x3213, x661, x3213, x3358);
     x3362 = x660 * x3227;
-    x3364 = crate::mul_add::f32x8(x661, x3220, x3362);
-    x3366 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3348, -x3353);
-    x3367 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3349, -x3353);
-    x3368 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3351, -x3353);
+    x3364 = crate::mul_add::f32x8(x661 * x3220, x661, x3220, x3362);
+    x3366 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3348,
+        wide::f32x8::splat(2f32),
+        x3348,
+        -x3353,
+    );
+    x3367 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3349,
+        wide::f32x8::splat(2f32),
+        x3349,
+        -x3353,
+    );
+    x3368 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3351,
+        wide::f32x8::splat(2f32),
+        x3351,
+        -x3353,
+    );
     x3369 = x3342 - x3366;
     x3370 = x3343 - x3357;
     x3371 = x3344 - x3360;
@@ -2883,77 +5211,242 @@ fn centroidal_map_time_variation_part_1(
     x3373 = x3346 - x3364;
     x3374 = x3347 - x3368;
     x3385 = x619 * wide::f32x8::splat(0.00048403512f32);
-    x3389 = crate::mul_add::f32x8(-x668, wide::f32x8::splat(0.00009783263f32), x3385);
-    x3393 = crate::mul_add::f32x8(-x672, wide::f32x8::splat(0.06599175f32), x3389);
+    x3389 = crate::mul_add::f32x8(
+        -x668 * wide::f32x8::splat(0.00009783263f32),
+        -x668,
+        wide::f32x8::splat(0.00009783263f32),
+        x3385,
+    );
+    x3393 = crate::mul_add::f32x8(
+        -x672 * wide::f32x8::splat(0.06599175f32),
+        -x672,
+        wide::f32x8::splat(0.06599175f32),
+        x3389,
+    );
     x3394 = x626 * wide::f32x8::splat(0.00048403512f32);
-    x3397 = crate::mul_add::f32x8(-x675, wide::f32x8::splat(0.00009783263f32), x3394);
-    x3400 = crate::mul_add::f32x8(-x679, wide::f32x8::splat(0.06599175f32), x3397);
+    x3397 = crate::mul_add::f32x8(
+        -x675 * wide::f32x8::splat(0.00009783263f32),
+        -x675,
+        wide::f32x8::splat(0.00009783263f32),
+        x3394,
+    );
+    x3400 = crate::mul_add::f32x8(
+        -x679 * wide::f32x8::splat(0.06599175f32),
+        -x679,
+        wide::f32x8::splat(0.06599175f32),
+        x3397,
+    );
     x3401 = x633 * wide::f32x8::splat(0.00048403512f32);
-    x3404 = crate::mul_add::f32x8(-x682, wide::f32x8::splat(0.00009783263f32), x3401);
-    x3407 = crate::mul_add::f32x8(-x686, wide::f32x8::splat(0.06599175f32), x3404);
-    x3411 = crate::mul_add::f32x8(x695, wide::f32x8::splat(0.80125f32), x3393);
-    x3412 = crate::mul_add::f32x8(x696, wide::f32x8::splat(0.80125f32), x3400);
-    x3413 = crate::mul_add::f32x8(x697, wide::f32x8::splat(0.80125f32), x3407);
+    x3404 = crate::mul_add::f32x8(
+        -x682 * wide::f32x8::splat(0.00009783263f32),
+        -x682,
+        wide::f32x8::splat(0.00009783263f32),
+        x3401,
+    );
+    x3407 = crate::mul_add::f32x8(
+        -x686 * wide::f32x8::splat(0.06599175f32),
+        -x686,
+        wide::f32x8::splat(0.06599175f32),
+        x3404,
+    );
+    x3411 = crate::mul_add::f32x8(
+        x695 * wide::f32x8::splat(0.80125f32),
+        x695,
+        wide::f32x8::splat(0.80125f32),
+        x3393,
+    );
+    x3412 = crate::mul_add::f32x8(
+        x696 * wide::f32x8::splat(0.80125f32),
+        x696,
+        wide::f32x8::splat(0.80125f32),
+        x3400,
+    );
+    x3413 = crate::mul_add::f32x8(
+        x697 * wide::f32x8::splat(0.80125f32),
+        x697,
+        wide::f32x8::splat(0.80125f32),
+        x3407,
+    );
     x3414 = x619 * wide::f32x8::splat(0.0064571695f32);
-    x3416 = crate::mul_add::f32x8(x668, wide::f32x8::splat(0.00000005910069f32), x3414);
-    x3418 = crate::mul_add::f32x8(x672, wide::f32x8::splat(0.000039865616f32), x3416);
+    x3416 = crate::mul_add::f32x8(
+        x668 * wide::f32x8::splat(0.00000005910069f32),
+        x668,
+        wide::f32x8::splat(0.00000005910069f32),
+        x3414,
+    );
+    x3418 = crate::mul_add::f32x8(
+        x672 * wide::f32x8::splat(0.000039865616f32),
+        x672,
+        wide::f32x8::splat(0.000039865616f32),
+        x3416,
+    );
     x3419 = x619 * wide::f32x8::splat(0.00000005910069f32);
-    x3421 = crate::mul_add::f32x8(x668, wide::f32x8::splat(0.00645745f32), x3419);
-    x3425 = crate::mul_add::f32x8(-x672, wide::f32x8::splat(0.000008057593f32), x3421);
+    x3421 = crate::mul_add::f32x8(
+        x668 * wide::f32x8::splat(0.00645745f32),
+        x668,
+        wide::f32x8::splat(0.00645745f32),
+        x3419,
+    );
+    x3425 = crate::mul_add::f32x8(
+        -x672 * wide::f32x8::splat(0.000008057593f32),
+        -x672,
+        wide::f32x8::splat(0.000008057593f32),
+        x3421,
+    );
     x3426 = x619 * wide::f32x8::splat(0.000039865616f32);
-    x3429 = crate::mul_add::f32x8(-x668, wide::f32x8::splat(0.000008057593f32), x3426);
-    x3431 = crate::mul_add::f32x8(x672, wide::f32x8::splat(0.00064130436f32), x3429);
+    x3429 = crate::mul_add::f32x8(
+        -x668 * wide::f32x8::splat(0.000008057593f32),
+        -x668,
+        wide::f32x8::splat(0.000008057593f32),
+        x3426,
+    );
+    x3431 = crate::mul_add::f32x8(
+        x672 * wide::f32x8::splat(0.00064130436f32),
+        x672,
+        wide::f32x8::splat(0.00064130436f32),
+        x3429,
+    );
     x3432 = x626 * wide::f32x8::splat(0.0064571695f32);
-    x3434 = crate::mul_add::f32x8(x675, wide::f32x8::splat(0.00000005910069f32), x3432);
-    x3436 = crate::mul_add::f32x8(x679, wide::f32x8::splat(0.000039865616f32), x3434);
+    x3434 = crate::mul_add::f32x8(
+        x675 * wide::f32x8::splat(0.00000005910069f32),
+        x675,
+        wide::f32x8::splat(0.00000005910069f32),
+        x3432,
+    );
+    x3436 = crate::mul_add::f32x8(
+        x679 * wide::f32x8::splat(0.000039865616f32),
+        x679,
+        wide::f32x8::splat(0.000039865616f32),
+        x3434,
+    );
     x3437 = x626 * wide::f32x8::splat(0.00000005910069f32);
-    x3439 = crate::mul_add::f32x8(x675, wide::f32x8::splat(0.00645745f32), x3437);
-    x3442 = crate::mul_add::f32x8(-x679, wide::f32x8::splat(0.000008057593f32), x3439);
+    x3439 = crate::mul_add::f32x8(
+        x675 * wide::f32x8::splat(0.00645745f32),
+        x675,
+        wide::f32x8::splat(0.00645745f32),
+        x3437,
+    );
+    x3442 = crate::mul_add::f32x8(
+        -x679 * wide::f32x8::splat(0.000008057593f32),
+        -x679,
+        wide::f32x8::splat(0.000008057593f32),
+        x3439,
+    );
     x3443 = x626 * wide::f32x8::splat(0.000039865616f32);
-    x3446 = crate::mul_add::f32x8(-x675, wide::f32x8::splat(0.000008057593f32), x3443);
-    x3448 = crate::mul_add::f32x8(x679, wide::f32x8::splat(0.00064130436f32), x3446);
+    x3446 = crate::mul_add::f32x8(
+        -x675 * wide::f32x8::splat(0.000008057593f32),
+        -x675,
+        wide::f32x8::splat(0.000008057593f32),
+        x3443,
+    );
+    x3448 = crate::mul_add::f32x8(
+        x679 * wide::f32x8::splat(0.00064130436f32),
+        x679,
+        wide::f32x8::splat(0.00064130436f32),
+        x3446,
+    );
     x3449 = x633 * wide::f32x8::splat(0.0064571695f32);
-    x3451 = crate::mul_add::f32x8(x682, wide::f32x8::splat(0.00000005910069f32), x3449);
-    x3453 = crate::mul_add::f32x8(x686, wide::f32x8::splat(0.000039865616f32), x3451);
+    x3451 = crate::mul_add::f32x8(
+        x682 * wide::f32x8::splat(0.00000005910069f32),
+        x682,
+        wide::f32x8::splat(0.00000005910069f32),
+        x3449,
+    );
+    x3453 = crate::mul_add::f32x8(
+        x686 * wide::f32x8::splat(0.000039865616f32),
+        x686,
+        wide::f32x8::splat(0.000039865616f32),
+        x3451,
+    );
     x3454 = x633 * wide::f32x8::splat(0.00000005910069f32);
-    x3456 = crate::mul_add::f32x8(x682, wide::f32x8::splat(0.00645745f32), x3454);
-    x3459 = crate::mul_add::f32x8(-x686, wide::f32x8::splat(0.000008057593f32), x3456);
+    x3456 = crate::mul_add::f32x8(
+        x682 * wide::f32x8::splat(0.00645745f32),
+        x682,
+        wide::f32x8::splat(0.00645745f32),
+        x3454,
+    );
+    x3459 = crate::mul_add::f32x8(
+        -x686 * wide::f32x8::splat(0.000008057593f32),
+        -x686,
+        wide::f32x8::splat(0.000008057593f32),
+        x3456,
+    );
     x3460 = x633 * wide::f32x8::splat(0.000039865616f32);
-    x3463 = crate::mul_add::f32x8(-x682, wide::f32x8::splat(0.000008057593f32), x3460);
-    x3465 = crate::mul_add::f32x8(x686, wide::f32x8::splat(0.00064130436f32), x3463);
+    x3463 = crate::mul_add::f32x8(
+        -x682 * wide::f32x8::splat(0.000008057593f32),
+        -x682,
+        wide::f32x8::splat(0.000008057593f32),
+        x3460,
+    );
+    x3465 = crate::mul_add::f32x8(
+        x686 * wide::f32x8::splat(0.00064130436f32),
+        x686,
+        wide::f32x8::splat(0.00064130436f32),
+        x3463,
+    );
     x3466 = x619 * x3418;
-    x3468 = crate::mul_add::f32x8(x668, x3425, x3466);
-    x3470 = crate::mul_add::f32x8(x672, x3431, x3468);
+    x3468 = crate::mul_add::f32x8(x668 * x3425, x668, x3425, x3466);
+    x3470 = crate::mul_add::f32x8(x672 * x3431, x672, x3431, x3468);
     x3471 = x626 * x3418;
-    x3473 = crate::mul_add::f32x8(x675, x3425, x3471);
-    x3475 = crate::mul_add::f32x8(x679, x3431, x3473);
+    x3473 = crate::mul_add::f32x8(x675 * x3425, x675, x3425, x3471);
+    x3475 = crate::mul_add::f32x8(x679 * x3431, x679, x3431, x3473);
     x3476 = x633 * x3418;
-    x3478 = crate::mul_add::f32x8(x682, x3425, x3476);
-    x3480 = crate::mul_add::f32x8(x686, x3431, x3478);
+    x3478 = crate::mul_add::f32x8(x682 * x3425, x682, x3425, x3476);
+    x3480 = crate::mul_add::f32x8(x686 * x3431, x686, x3431, x3478);
     x3481 = x626 * x3436;
-    x3483 = crate::mul_add::f32x8(x675, x3442, x3481);
-    x3485 = crate::mul_add::f32x8(x679, x3448, x3483);
+    x3483 = crate::mul_add::f32x8(x675 * x3442, x675, x3442, x3481);
+    x3485 = crate::mul_add::f32x8(x679 * x3448, x679, x3448, x3483);
     x3486 = x633 * x3436;
-    x3488 = crate::mul_add::f32x8(x682, x3442, x3486);
-    x3490 = crate::mul_add::f32x8(x686, x3448, x3488);
+    x3488 = crate::mul_add::f32x8(x682 * x3442, x682, x3442, x3486);
+    x3490 = crate::mul_add::f32x8(x686 * x3448, x686, x3448, x3488);
     x3491 = x633 * x3453;
-    x3493 = crate::mul_add::f32x8(x682, x3459, x3491);
-    x3495 = crate::mul_add::f32x8(x686, x3465, x3493);
+    x3493 = crate::mul_add::f32x8(x682 * x3459, x682, x3459, x3491);
+    x3495 = crate::mul_add::f32x8(x686 * x3465, x686, x3465, x3493);
     x3496 = x695 * x695;
-    x3498 = crate::mul_add::f32x8(x696, x696, x3496);
-    x3500 = crate::mul_add::f32x8(x697, x697, x3498);
+    x3498 = crate::mul_add::f32x8(x696 * x696, x696, x696, x3496);
+    x3500 = crate::mul_add::f32x8(x697 * x697, x697, x697, x3498);
     x3501 = x3500 - x3496;
     x3502 = x695 * x696;
     x3504 = x695 * x697;
-    x3506 = crate::mul_add::f32x8(-x696, x696, x3500);
+    x3506 = crate::mul_add::f32x8(-x696 * x696, -x696, x696, x3500);
     x3507 = x696 * x697;
-    x3509 = crate::mul_add::f32x8(-x697, x697, x3500);
-    x3519 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x3501, x3470);
-    x3520 = crate::mul_add::f32x8(-wide::f32x8::splat(0.80125f32), x3502, x3475);
-    x3521 = crate::mul_add::f32x8(-wide::f32x8::splat(0.80125f32), x3504, x3480);
-    x3522 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x3506, x3485);
-    x3523 = crate::mul_add::f32x8(-wide::f32x8::splat(0.80125f32), x3507, x3490);
-    x3524 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x3509, x3495);
+    x3509 = crate::mul_add::f32x8(-x697 * x697, -x697, x697, x3500);
+    x3519 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x3501,
+        wide::f32x8::splat(0.80125f32),
+        x3501,
+        x3470,
+    );
+    x3520 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.80125f32) * x3502,
+        -wide::f32x8::splat(0.80125f32),
+        x3502,
+        x3475,
+    );
+    x3521 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.80125f32) * x3504,
+        -wide::f32x8::splat(0.80125f32),
+        x3504,
+        x3480,
+    );
+    x3522 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x3506,
+        wide::f32x8::splat(0.80125f32),
+        x3506,
+        x3485,
+    );
+    x3523 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.80125f32) * x3507,
+        -wide::f32x8::splat(0.80125f32),
+        x3507,
+        x3490,
+    );
+    x3524 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x3509,
+        wide::f32x8::splat(0.80125f32),
+        x3509,
+        x3495,
+    );
     x3525 = x695 * x3393;
     x3526 = x696 * x3400;
     x3527 = x3525 + x3526;
@@ -2961,14 +5454,29 @@ fn centroidal_map_time_variation_part_1(
     x3529 = x3527 + x3528;
     x3530 = wide::f32x8::splat(2f32) * x3529;
     x3532 = x695 * x3400;
-    x3534 = crate::mul_add::f32x8(x696, x3393, x3532);
+    x3534 = crate::mul_add::f32x8(x696 * x3393, x696, x3393, x3532);
     x3535 = x695 * x3407;
-    x3537 = crate::mul_add::f32x8(x697, x3393, x3535);
+    x3537 = crate::mul_add::f32x8(x697 * x3393, x697, x3393, x3535);
     x3539 = x696 * x3407;
-    x3541 = crate::mul_add::f32x8(x697, x3400, x3539);
-    x3543 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3525, -x3530);
-    x3544 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3526, -x3530);
-    x3545 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3528, -x3530);
+    x3541 = crate::mul_add::f32x8(x697 * x3400, x697, x3400, x3539);
+    x3543 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3525,
+        wide::f32x8::splat(2f32),
+        x3525,
+        -x3530,
+    );
+    x3544 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3526,
+        wide::f32x8::splat(2f32),
+        x3526,
+        -x3530,
+    );
+    x3545 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3528,
+        wide::f32x8::splat(2f32),
+        x3528,
+        -x3530,
+    );
     x3546 = x3519 - x3543;
     x3547 = x3520 - x3534;
     x3548 = x3521 - x3537;
@@ -2976,77 +5484,242 @@ fn centroidal_map_time_variation_part_1(
     x3550 = x3523 - x3541;
     x3551 = x3524 - x3545;
     x3562 = x704 * wide::f32x8::splat(0.00015422163f32);
-    x3564 = crate::mul_add::f32x8(x708, wide::f32x8::splat(0.015211161f32), x3562);
-    x3568 = crate::mul_add::f32x8(-x672, wide::f32x8::splat(0.05433528f32), x3564);
+    x3564 = crate::mul_add::f32x8(
+        x708 * wide::f32x8::splat(0.015211161f32),
+        x708,
+        wide::f32x8::splat(0.015211161f32),
+        x3562,
+    );
+    x3568 = crate::mul_add::f32x8(
+        -x672 * wide::f32x8::splat(0.05433528f32),
+        -x672,
+        wide::f32x8::splat(0.05433528f32),
+        x3564,
+    );
     x3569 = x711 * wide::f32x8::splat(0.00015422163f32);
-    x3571 = crate::mul_add::f32x8(x715, wide::f32x8::splat(0.015211161f32), x3569);
-    x3574 = crate::mul_add::f32x8(-x679, wide::f32x8::splat(0.05433528f32), x3571);
+    x3571 = crate::mul_add::f32x8(
+        x715 * wide::f32x8::splat(0.015211161f32),
+        x715,
+        wide::f32x8::splat(0.015211161f32),
+        x3569,
+    );
+    x3574 = crate::mul_add::f32x8(
+        -x679 * wide::f32x8::splat(0.05433528f32),
+        -x679,
+        wide::f32x8::splat(0.05433528f32),
+        x3571,
+    );
     x3575 = x718 * wide::f32x8::splat(0.00015422163f32);
-    x3577 = crate::mul_add::f32x8(x722, wide::f32x8::splat(0.015211161f32), x3575);
-    x3580 = crate::mul_add::f32x8(-x686, wide::f32x8::splat(0.05433528f32), x3577);
-    x3584 = crate::mul_add::f32x8(x730, wide::f32x8::splat(0.905588f32), x3568);
-    x3585 = crate::mul_add::f32x8(x731, wide::f32x8::splat(0.905588f32), x3574);
-    x3586 = crate::mul_add::f32x8(x732, wide::f32x8::splat(0.905588f32), x3580);
+    x3577 = crate::mul_add::f32x8(
+        x722 * wide::f32x8::splat(0.015211161f32),
+        x722,
+        wide::f32x8::splat(0.015211161f32),
+        x3575,
+    );
+    x3580 = crate::mul_add::f32x8(
+        -x686 * wide::f32x8::splat(0.05433528f32),
+        -x686,
+        wide::f32x8::splat(0.05433528f32),
+        x3577,
+    );
+    x3584 = crate::mul_add::f32x8(
+        x730 * wide::f32x8::splat(0.905588f32),
+        x730,
+        wide::f32x8::splat(0.905588f32),
+        x3568,
+    );
+    x3585 = crate::mul_add::f32x8(
+        x731 * wide::f32x8::splat(0.905588f32),
+        x731,
+        wide::f32x8::splat(0.905588f32),
+        x3574,
+    );
+    x3586 = crate::mul_add::f32x8(
+        x732 * wide::f32x8::splat(0.905588f32),
+        x732,
+        wide::f32x8::splat(0.905588f32),
+        x3580,
+    );
     x3587 = x704 * wide::f32x8::splat(0.0057795886f32);
-    x3591 = crate::mul_add::f32x8(-x708, wide::f32x8::splat(0.0000025904608f32), x3587);
-    x3593 = crate::mul_add::f32x8(x672, wide::f32x8::splat(0.000009253298f32), x3591);
+    x3591 = crate::mul_add::f32x8(
+        -x708 * wide::f32x8::splat(0.0000025904608f32),
+        -x708,
+        wide::f32x8::splat(0.0000025904608f32),
+        x3587,
+    );
+    x3593 = crate::mul_add::f32x8(
+        x672 * wide::f32x8::splat(0.000009253298f32),
+        x672,
+        wide::f32x8::splat(0.000009253298f32),
+        x3591,
+    );
     x3594 = x704 * wide::f32x8::splat(0.0000025904608f32);
-    x3597 = crate::mul_add::f32x8(x708, wide::f32x8::splat(0.005524113f32), -x3594);
-    x3599 = crate::mul_add::f32x8(x672, wide::f32x8::splat(0.0009126697f32), x3597);
+    x3597 = crate::mul_add::f32x8(
+        x708 * wide::f32x8::splat(0.005524113f32),
+        x708,
+        wide::f32x8::splat(0.005524113f32),
+        -x3594,
+    );
+    x3599 = crate::mul_add::f32x8(
+        x672 * wide::f32x8::splat(0.0009126697f32),
+        x672,
+        wide::f32x8::splat(0.0009126697f32),
+        x3597,
+    );
     x3600 = x704 * wide::f32x8::splat(0.000009253298f32);
-    x3602 = crate::mul_add::f32x8(x708, wide::f32x8::splat(0.0009126697f32), x3600);
-    x3604 = crate::mul_add::f32x8(x672, wide::f32x8::splat(0.0013875131f32), x3602);
+    x3602 = crate::mul_add::f32x8(
+        x708 * wide::f32x8::splat(0.0009126697f32),
+        x708,
+        wide::f32x8::splat(0.0009126697f32),
+        x3600,
+    );
+    x3604 = crate::mul_add::f32x8(
+        x672 * wide::f32x8::splat(0.0013875131f32),
+        x672,
+        wide::f32x8::splat(0.0013875131f32),
+        x3602,
+    );
     x3605 = x711 * wide::f32x8::splat(0.0057795886f32);
-    x3608 = crate::mul_add::f32x8(-x715, wide::f32x8::splat(0.0000025904608f32), x3605);
-    x3610 = crate::mul_add::f32x8(x679, wide::f32x8::splat(0.000009253298f32), x3608);
+    x3608 = crate::mul_add::f32x8(
+        -x715 * wide::f32x8::splat(0.0000025904608f32),
+        -x715,
+        wide::f32x8::splat(0.0000025904608f32),
+        x3605,
+    );
+    x3610 = crate::mul_add::f32x8(
+        x679 * wide::f32x8::splat(0.000009253298f32),
+        x679,
+        wide::f32x8::splat(0.000009253298f32),
+        x3608,
+    );
     x3611 = x711 * wide::f32x8::splat(0.0000025904608f32);
-    x3614 = crate::mul_add::f32x8(x715, wide::f32x8::splat(0.005524113f32), -x3611);
-    x3616 = crate::mul_add::f32x8(x679, wide::f32x8::splat(0.0009126697f32), x3614);
+    x3614 = crate::mul_add::f32x8(
+        x715 * wide::f32x8::splat(0.005524113f32),
+        x715,
+        wide::f32x8::splat(0.005524113f32),
+        -x3611,
+    );
+    x3616 = crate::mul_add::f32x8(
+        x679 * wide::f32x8::splat(0.0009126697f32),
+        x679,
+        wide::f32x8::splat(0.0009126697f32),
+        x3614,
+    );
     x3617 = x711 * wide::f32x8::splat(0.000009253298f32);
-    x3619 = crate::mul_add::f32x8(x715, wide::f32x8::splat(0.0009126697f32), x3617);
-    x3621 = crate::mul_add::f32x8(x679, wide::f32x8::splat(0.0013875131f32), x3619);
+    x3619 = crate::mul_add::f32x8(
+        x715 * wide::f32x8::splat(0.0009126697f32),
+        x715,
+        wide::f32x8::splat(0.0009126697f32),
+        x3617,
+    );
+    x3621 = crate::mul_add::f32x8(
+        x679 * wide::f32x8::splat(0.0013875131f32),
+        x679,
+        wide::f32x8::splat(0.0013875131f32),
+        x3619,
+    );
     x3622 = x718 * wide::f32x8::splat(0.0057795886f32);
-    x3625 = crate::mul_add::f32x8(-x722, wide::f32x8::splat(0.0000025904608f32), x3622);
-    x3627 = crate::mul_add::f32x8(x686, wide::f32x8::splat(0.000009253298f32), x3625);
+    x3625 = crate::mul_add::f32x8(
+        -x722 * wide::f32x8::splat(0.0000025904608f32),
+        -x722,
+        wide::f32x8::splat(0.0000025904608f32),
+        x3622,
+    );
+    x3627 = crate::mul_add::f32x8(
+        x686 * wide::f32x8::splat(0.000009253298f32),
+        x686,
+        wide::f32x8::splat(0.000009253298f32),
+        x3625,
+    );
     x3628 = x718 * wide::f32x8::splat(0.0000025904608f32);
-    x3631 = crate::mul_add::f32x8(x722, wide::f32x8::splat(0.005524113f32), -x3628);
-    x3633 = crate::mul_add::f32x8(x686, wide::f32x8::splat(0.0009126697f32), x3631);
+    x3631 = crate::mul_add::f32x8(
+        x722 * wide::f32x8::splat(0.005524113f32),
+        x722,
+        wide::f32x8::splat(0.005524113f32),
+        -x3628,
+    );
+    x3633 = crate::mul_add::f32x8(
+        x686 * wide::f32x8::splat(0.0009126697f32),
+        x686,
+        wide::f32x8::splat(0.0009126697f32),
+        x3631,
+    );
     x3634 = x718 * wide::f32x8::splat(0.000009253298f32);
-    x3636 = crate::mul_add::f32x8(x722, wide::f32x8::splat(0.0009126697f32), x3634);
-    x3638 = crate::mul_add::f32x8(x686, wide::f32x8::splat(0.0013875131f32), x3636);
+    x3636 = crate::mul_add::f32x8(
+        x722 * wide::f32x8::splat(0.0009126697f32),
+        x722,
+        wide::f32x8::splat(0.0009126697f32),
+        x3634,
+    );
+    x3638 = crate::mul_add::f32x8(
+        x686 * wide::f32x8::splat(0.0013875131f32),
+        x686,
+        wide::f32x8::splat(0.0013875131f32),
+        x3636,
+    );
     x3639 = x704 * x3593;
-    x3641 = crate::mul_add::f32x8(x708, x3599, x3639);
-    x3643 = crate::mul_add::f32x8(x672, x3604, x3641);
+    x3641 = crate::mul_add::f32x8(x708 * x3599, x708, x3599, x3639);
+    x3643 = crate::mul_add::f32x8(x672 * x3604, x672, x3604, x3641);
     x3644 = x711 * x3593;
-    x3646 = crate::mul_add::f32x8(x715, x3599, x3644);
-    x3648 = crate::mul_add::f32x8(x679, x3604, x3646);
+    x3646 = crate::mul_add::f32x8(x715 * x3599, x715, x3599, x3644);
+    x3648 = crate::mul_add::f32x8(x679 * x3604, x679, x3604, x3646);
     x3649 = x718 * x3593;
-    x3651 = crate::mul_add::f32x8(x722, x3599, x3649);
-    x3653 = crate::mul_add::f32x8(x686, x3604, x3651);
+    x3651 = crate::mul_add::f32x8(x722 * x3599, x722, x3599, x3649);
+    x3653 = crate::mul_add::f32x8(x686 * x3604, x686, x3604, x3651);
     x3654 = x711 * x3610;
-    x3656 = crate::mul_add::f32x8(x715, x3616, x3654);
-    x3658 = crate::mul_add::f32x8(x679, x3621, x3656);
+    x3656 = crate::mul_add::f32x8(x715 * x3616, x715, x3616, x3654);
+    x3658 = crate::mul_add::f32x8(x679 * x3621, x679, x3621, x3656);
     x3659 = x718 * x3610;
-    x3661 = crate::mul_add::f32x8(x722, x3616, x3659);
-    x3663 = crate::mul_add::f32x8(x686, x3621, x3661);
+    x3661 = crate::mul_add::f32x8(x722 * x3616, x722, x3616, x3659);
+    x3663 = crate::mul_add::f32x8(x686 * x3621, x686, x3621, x3661);
     x3664 = x718 * x3627;
-    x3666 = crate::mul_add::f32x8(x722, x3633, x3664);
-    x3668 = crate::mul_add::f32x8(x686, x3638, x3666);
+    x3666 = crate::mul_add::f32x8(x722 * x3633, x722, x3633, x3664);
+    x3668 = crate::mul_add::f32x8(x686 * x3638, x686, x3638, x3666);
     x3669 = x730 * x730;
-    x3671 = crate::mul_add::f32x8(x731, x731, x3669);
-    x3673 = crate::mul_add::f32x8(x732, x732, x3671);
+    x3671 = crate::mul_add::f32x8(x731 * x731, x731, x731, x3669);
+    x3673 = crate::mul_add::f32x8(x732 * x732, x732, x732, x3671);
     x3674 = x3673 - x3669;
     x3675 = x730 * x731;
     x3677 = x730 * x732;
-    x3679 = crate::mul_add::f32x8(-x731, x731, x3673);
+    x3679 = crate::mul_add::f32x8(-x731 * x731, -x731, x731, x3673);
     x3680 = x731 * x732;
-    x3682 = crate::mul_add::f32x8(-x732, x732, x3673);
-    x3692 = crate::mul_add::f32x8(wide::f32x8::splat(0.905588f32), x3674, x3643);
-    x3693 = crate::mul_add::f32x8(-wide::f32x8::splat(0.905588f32), x3675, x3648);
-    x3694 = crate::mul_add::f32x8(-wide::f32x8::splat(0.905588f32), x3677, x3653);
-    x3695 = crate::mul_add::f32x8(wide::f32x8::splat(0.905588f32), x3679, x3658);
-    x3696 = crate::mul_add::f32x8(-wide::f32x8::splat(0.905588f32), x3680, x3663);
-    x3697 = crate::mul_add::f32x8(wide::f32x8::splat(0.905588f32), x3682, x3668);
+    x3682 = crate::mul_add::f32x8(-x732 * x732, -x732, x732, x3673);
+    x3692 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.905588f32) * x3674,
+        wide::f32x8::splat(0.905588f32),
+        x3674,
+        x3643,
+    );
+    x3693 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.905588f32) * x3675,
+        -wide::f32x8::splat(0.905588f32),
+        x3675,
+        x3648,
+    );
+    x3694 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.905588f32) * x3677,
+        -wide::f32x8::splat(0.905588f32),
+        x3677,
+        x3653,
+    );
+    x3695 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.905588f32) * x3679,
+        wide::f32x8::splat(0.905588f32),
+        x3679,
+        x3658,
+    );
+    x3696 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.905588f32) * x3680,
+        -wide::f32x8::splat(0.905588f32),
+        x3680,
+        x3663,
+    );
+    x3697 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.905588f32) * x3682,
+        wide::f32x8::splat(0.905588f32),
+        x3682,
+        x3668,
+    );
     x3698 = x730 * x3568;
     x3699 = x731 * x3574;
     x3700 = x3698 + x3699;
@@ -3054,14 +5727,29 @@ fn centroidal_map_time_variation_part_1(
     x3702 = x3700 + x3701;
     x3703 = wide::f32x8::splat(2f32) * x3702;
     x3705 = x730 * x3574;
-    x3707 = crate::mul_add::f32x8(x731, x3568, x3705);
+    x3707 = crate::mul_add::f32x8(x731 * x3568, x731, x3568, x3705);
     x3708 = x730 * x3580;
-    x3710 = crate::mul_add::f32x8(x732, x3568, x3708);
+    x3710 = crate::mul_add::f32x8(x732 * x3568, x732, x3568, x3708);
     x3712 = x731 * x3580;
-    x3714 = crate::mul_add::f32x8(x732, x3574, x3712);
-    x3716 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3698, -x3703);
-    x3717 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3699, -x3703);
-    x3718 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x3701, -x3703);
+    x3714 = crate::mul_add::f32x8(x732 * x3574, x732, x3574, x3712);
+    x3716 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3698,
+        wide::f32x8::splat(2f32),
+        x3698,
+        -x3703,
+    );
+    x3717 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3699,
+        wide::f32x8::splat(2f32),
+        x3699,
+        -x3703,
+    );
+    x3718 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x3701,
+        wide::f32x8::splat(2f32),
+        x3701,
+        -x3703,
+    );
     x3719 = x3692 - x3716;
     x3720 = x3693 - x3707;
     x3721 = x3694 - x3710;
@@ -3069,77 +5757,242 @@ fn centroidal_map_time_variation_part_1(
     x3723 = x3696 - x3714;
     x3724 = x3697 - x3718;
     x3736 = x740 * wide::f32x8::splat(0.002075638f32);
-    x3741 = crate::mul_add::f32x8(x708, wide::f32x8::splat(0.00003867129f32), x3736);
-    x3746 = crate::mul_add::f32x8(x743, wide::f32x8::splat(0.02026702f32), x3741);
+    x3741 = crate::mul_add::f32x8(
+        x708 * wide::f32x8::splat(0.00003867129f32),
+        x708,
+        wide::f32x8::splat(0.00003867129f32),
+        x3736,
+    );
+    x3746 = crate::mul_add::f32x8(
+        x743 * wide::f32x8::splat(0.02026702f32),
+        x743,
+        wide::f32x8::splat(0.02026702f32),
+        x3741,
+    );
     x3748 = x747 * wide::f32x8::splat(0.002075638f32);
-    x3752 = crate::mul_add::f32x8(x715, wide::f32x8::splat(0.00003867129f32), x3748);
-    x3756 = crate::mul_add::f32x8(x750, wide::f32x8::splat(0.02026702f32), x3752);
+    x3752 = crate::mul_add::f32x8(
+        x715 * wide::f32x8::splat(0.00003867129f32),
+        x715,
+        wide::f32x8::splat(0.00003867129f32),
+        x3748,
+    );
+    x3756 = crate::mul_add::f32x8(
+        x750 * wide::f32x8::splat(0.02026702f32),
+        x750,
+        wide::f32x8::splat(0.02026702f32),
+        x3752,
+    );
     x3758 = x754 * wide::f32x8::splat(0.002075638f32);
-    x3762 = crate::mul_add::f32x8(x722, wide::f32x8::splat(0.00003867129f32), x3758);
-    x3766 = crate::mul_add::f32x8(x757, wide::f32x8::splat(0.02026702f32), x3762);
-    x3771 = crate::mul_add::f32x8(x765, wide::f32x8::splat(0.35839f32), -x3746);
-    x3772 = crate::mul_add::f32x8(x766, wide::f32x8::splat(0.35839f32), -x3756);
-    x3773 = crate::mul_add::f32x8(x767, wide::f32x8::splat(0.35839f32), -x3766);
+    x3762 = crate::mul_add::f32x8(
+        x722 * wide::f32x8::splat(0.00003867129f32),
+        x722,
+        wide::f32x8::splat(0.00003867129f32),
+        x3758,
+    );
+    x3766 = crate::mul_add::f32x8(
+        x757 * wide::f32x8::splat(0.02026702f32),
+        x757,
+        wide::f32x8::splat(0.02026702f32),
+        x3762,
+    );
+    x3771 = crate::mul_add::f32x8(
+        x765 * wide::f32x8::splat(0.35839f32),
+        x765,
+        wide::f32x8::splat(0.35839f32),
+        -x3746,
+    );
+    x3772 = crate::mul_add::f32x8(
+        x766 * wide::f32x8::splat(0.35839f32),
+        x766,
+        wide::f32x8::splat(0.35839f32),
+        -x3756,
+    );
+    x3773 = crate::mul_add::f32x8(
+        x767 * wide::f32x8::splat(0.35839f32),
+        x767,
+        wide::f32x8::splat(0.35839f32),
+        -x3766,
+    );
     x3774 = x740 * wide::f32x8::splat(0.005723087f32);
-    x3778 = crate::mul_add::f32x8(-x708, wide::f32x8::splat(0.00000023039581f32), x3774);
-    x3782 = crate::mul_add::f32x8(-x743, wide::f32x8::splat(0.000088574736f32), x3778);
+    x3778 = crate::mul_add::f32x8(
+        -x708 * wide::f32x8::splat(0.00000023039581f32),
+        -x708,
+        wide::f32x8::splat(0.00000023039581f32),
+        x3774,
+    );
+    x3782 = crate::mul_add::f32x8(
+        -x743 * wide::f32x8::splat(0.000088574736f32),
+        -x743,
+        wide::f32x8::splat(0.000088574736f32),
+        x3778,
+    );
     x3783 = x740 * wide::f32x8::splat(0.00000023039581f32);
-    x3786 = crate::mul_add::f32x8(x708, wide::f32x8::splat(0.005736824f32), -x3783);
-    x3790 = crate::mul_add::f32x8(-x743, wide::f32x8::splat(0.0000016502393f32), x3786);
+    x3786 = crate::mul_add::f32x8(
+        x708 * wide::f32x8::splat(0.005736824f32),
+        x708,
+        wide::f32x8::splat(0.005736824f32),
+        -x3783,
+    );
+    x3790 = crate::mul_add::f32x8(
+        -x743 * wide::f32x8::splat(0.0000016502393f32),
+        -x743,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3786,
+    );
     x3791 = x740 * wide::f32x8::splat(0.000088574736f32);
-    x3795 = crate::mul_add::f32x8(x708, wide::f32x8::splat(0.0000016502393f32), x3791);
-    x3798 = crate::mul_add::f32x8(x743, wide::f32x8::splat(0.00012299241f32), -x3795);
+    x3795 = crate::mul_add::f32x8(
+        x708 * wide::f32x8::splat(0.0000016502393f32),
+        x708,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3791,
+    );
+    x3798 = crate::mul_add::f32x8(
+        x743 * wide::f32x8::splat(0.00012299241f32),
+        x743,
+        wide::f32x8::splat(0.00012299241f32),
+        -x3795,
+    );
     x3799 = x747 * wide::f32x8::splat(0.005723087f32);
-    x3802 = crate::mul_add::f32x8(-x715, wide::f32x8::splat(0.00000023039581f32), x3799);
-    x3805 = crate::mul_add::f32x8(-x750, wide::f32x8::splat(0.000088574736f32), x3802);
+    x3802 = crate::mul_add::f32x8(
+        -x715 * wide::f32x8::splat(0.00000023039581f32),
+        -x715,
+        wide::f32x8::splat(0.00000023039581f32),
+        x3799,
+    );
+    x3805 = crate::mul_add::f32x8(
+        -x750 * wide::f32x8::splat(0.000088574736f32),
+        -x750,
+        wide::f32x8::splat(0.000088574736f32),
+        x3802,
+    );
     x3806 = x747 * wide::f32x8::splat(0.00000023039581f32);
-    x3809 = crate::mul_add::f32x8(x715, wide::f32x8::splat(0.005736824f32), -x3806);
-    x3812 = crate::mul_add::f32x8(-x750, wide::f32x8::splat(0.0000016502393f32), x3809);
+    x3809 = crate::mul_add::f32x8(
+        x715 * wide::f32x8::splat(0.005736824f32),
+        x715,
+        wide::f32x8::splat(0.005736824f32),
+        -x3806,
+    );
+    x3812 = crate::mul_add::f32x8(
+        -x750 * wide::f32x8::splat(0.0000016502393f32),
+        -x750,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3809,
+    );
     x3813 = x747 * wide::f32x8::splat(0.000088574736f32);
-    x3817 = crate::mul_add::f32x8(x715, wide::f32x8::splat(0.0000016502393f32), x3813);
-    x3820 = crate::mul_add::f32x8(x750, wide::f32x8::splat(0.00012299241f32), -x3817);
+    x3817 = crate::mul_add::f32x8(
+        x715 * wide::f32x8::splat(0.0000016502393f32),
+        x715,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3813,
+    );
+    x3820 = crate::mul_add::f32x8(
+        x750 * wide::f32x8::splat(0.00012299241f32),
+        x750,
+        wide::f32x8::splat(0.00012299241f32),
+        -x3817,
+    );
     x3821 = x754 * wide::f32x8::splat(0.005723087f32);
-    x3824 = crate::mul_add::f32x8(-x722, wide::f32x8::splat(0.00000023039581f32), x3821);
-    x3827 = crate::mul_add::f32x8(-x757, wide::f32x8::splat(0.000088574736f32), x3824);
+    x3824 = crate::mul_add::f32x8(
+        -x722 * wide::f32x8::splat(0.00000023039581f32),
+        -x722,
+        wide::f32x8::splat(0.00000023039581f32),
+        x3821,
+    );
+    x3827 = crate::mul_add::f32x8(
+        -x757 * wide::f32x8::splat(0.000088574736f32),
+        -x757,
+        wide::f32x8::splat(0.000088574736f32),
+        x3824,
+    );
     x3828 = x754 * wide::f32x8::splat(0.00000023039581f32);
-    x3831 = crate::mul_add::f32x8(x722, wide::f32x8::splat(0.005736824f32), -x3828);
-    x3834 = crate::mul_add::f32x8(-x757, wide::f32x8::splat(0.0000016502393f32), x3831);
+    x3831 = crate::mul_add::f32x8(
+        x722 * wide::f32x8::splat(0.005736824f32),
+        x722,
+        wide::f32x8::splat(0.005736824f32),
+        -x3828,
+    );
+    x3834 = crate::mul_add::f32x8(
+        -x757 * wide::f32x8::splat(0.0000016502393f32),
+        -x757,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3831,
+    );
     x3835 = x754 * wide::f32x8::splat(0.000088574736f32);
-    x3839 = crate::mul_add::f32x8(x722, wide::f32x8::splat(0.0000016502393f32), x3835);
-    x3842 = crate::mul_add::f32x8(x757, wide::f32x8::splat(0.00012299241f32), -x3839);
+    x3839 = crate::mul_add::f32x8(
+        x722 * wide::f32x8::splat(0.0000016502393f32),
+        x722,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3835,
+    );
+    x3842 = crate::mul_add::f32x8(
+        x757 * wide::f32x8::splat(0.00012299241f32),
+        x757,
+        wide::f32x8::splat(0.00012299241f32),
+        -x3839,
+    );
     x3843 = x740 * x3782;
-    x3845 = crate::mul_add::f32x8(x708, x3790, x3843);
-    x3847 = crate::mul_add::f32x8(x743, x3798, x3845);
+    x3845 = crate::mul_add::f32x8(x708 * x3790, x708, x3790, x3843);
+    x3847 = crate::mul_add::f32x8(x743 * x3798, x743, x3798, x3845);
     x3848 = x747 * x3782;
-    x3850 = crate::mul_add::f32x8(x715, x3790, x3848);
-    x3852 = crate::mul_add::f32x8(x750, x3798, x3850);
+    x3850 = crate::mul_add::f32x8(x715 * x3790, x715, x3790, x3848);
+    x3852 = crate::mul_add::f32x8(x750 * x3798, x750, x3798, x3850);
     x3853 = x754 * x3782;
-    x3855 = crate::mul_add::f32x8(x722, x3790, x3853);
-    x3857 = crate::mul_add::f32x8(x757, x3798, x3855);
+    x3855 = crate::mul_add::f32x8(x722 * x3790, x722, x3790, x3853);
+    x3857 = crate::mul_add::f32x8(x757 * x3798, x757, x3798, x3855);
     x3858 = x747 * x3805;
-    x3860 = crate::mul_add::f32x8(x715, x3812, x3858);
-    x3862 = crate::mul_add::f32x8(x750, x3820, x3860);
+    x3860 = crate::mul_add::f32x8(x715 * x3812, x715, x3812, x3858);
+    x3862 = crate::mul_add::f32x8(x750 * x3820, x750, x3820, x3860);
     x3863 = x754 * x3805;
-    x3865 = crate::mul_add::f32x8(x722, x3812, x3863);
-    x3867 = crate::mul_add::f32x8(x757, x3820, x3865);
+    x3865 = crate::mul_add::f32x8(x722 * x3812, x722, x3812, x3863);
+    x3867 = crate::mul_add::f32x8(x757 * x3820, x757, x3820, x3865);
     x3868 = x754 * x3827;
-    x3870 = crate::mul_add::f32x8(x722, x3834, x3868);
-    x3872 = crate::mul_add::f32x8(x757, x3842, x3870);
+    x3870 = crate::mul_add::f32x8(x722 * x3834, x722, x3834, x3868);
+    x3872 = crate::mul_add::f32x8(x757 * x3842, x757, x3842, x3870);
     x3873 = x765 * x765;
-    x3875 = crate::mul_add::f32x8(x766, x766, x3873);
-    x3877 = crate::mul_add::f32x8(x767, x767, x3875);
+    x3875 = crate::mul_add::f32x8(x766 * x766, x766, x766, x3873);
+    x3877 = crate::mul_add::f32x8(x767 * x767, x767, x767, x3875);
     x3878 = x3877 - x3873;
     x3879 = x765 * x766;
     x3881 = x765 * x767;
-    x3883 = crate::mul_add::f32x8(-x766, x766, x3877);
+    x3883 = crate::mul_add::f32x8(-x766 * x766, -x766, x766, x3877);
     x3884 = x766 * x767;
-    x3886 = crate::mul_add::f32x8(-x767, x767, x3877);
-    x3896 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x3878, x3847);
-    x3897 = crate::mul_add::f32x8(-wide::f32x8::splat(0.35839f32), x3879, x3852);
-    x3898 = crate::mul_add::f32x8(-wide::f32x8::splat(0.35839f32), x3881, x3857);
-    x3899 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x3883, x3862);
-    x3900 = crate::mul_add::f32x8(-wide::f32x8::splat(0.35839f32), x3884, x3867);
-    x3901 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x3886, x3872);
+    x3886 = crate::mul_add::f32x8(-x767 * x767, -x767, x767, x3877);
+    x3896 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x3878,
+        wide::f32x8::splat(0.35839f32),
+        x3878,
+        x3847,
+    );
+    x3897 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.35839f32) * x3879,
+        -wide::f32x8::splat(0.35839f32),
+        x3879,
+        x3852,
+    );
+    x3898 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.35839f32) * x3881,
+        -wide::f32x8::splat(0.35839f32),
+        x3881,
+        x3857,
+    );
+    x3899 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x3883,
+        wide::f32x8::splat(0.35839f32),
+        x3883,
+        x3862,
+    );
+    x3900 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.35839f32) * x3884,
+        -wide::f32x8::splat(0.35839f32),
+        x3884,
+        x3867,
+    );
+    x3901 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x3886,
+        wide::f32x8::splat(0.35839f32),
+        x3886,
+        x3872,
+    );
     x3902 = x765 * x3746;
     x3904 = x766 * x3756;
     x3906 = x3902 + x3904;
@@ -3147,80 +6000,260 @@ fn centroidal_map_time_variation_part_1(
     x3910 = x3906 + x3908;
     x3912 = wide::f32x8::splat(2f32) * x3910;
     x3916 = x765 * x3756;
-    x3920 = crate::mul_add::f32x8(x766, x3746, x3916);
+    x3920 = crate::mul_add::f32x8(x766 * x3746, x766, x3746, x3916);
     x3922 = x765 * x3766;
-    x3926 = crate::mul_add::f32x8(x767, x3746, x3922);
+    x3926 = crate::mul_add::f32x8(x767 * x3746, x767, x3746, x3922);
     x3930 = x766 * x3766;
-    x3934 = crate::mul_add::f32x8(x767, x3756, x3930);
-    x3938 = crate::mul_add::f32x8(-wide::f32x8::splat(2f32), x3902, x3912);
-    x3939 = crate::mul_add::f32x8(-wide::f32x8::splat(2f32), x3904, x3912);
-    x3940 = crate::mul_add::f32x8(-wide::f32x8::splat(2f32), x3908, x3912);
+    x3934 = crate::mul_add::f32x8(x767 * x3756, x767, x3756, x3930);
+    x3938 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x3902,
+        -wide::f32x8::splat(2f32),
+        x3902,
+        x3912,
+    );
+    x3939 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x3904,
+        -wide::f32x8::splat(2f32),
+        x3904,
+        x3912,
+    );
+    x3940 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x3908,
+        -wide::f32x8::splat(2f32),
+        x3908,
+        x3912,
+    );
     x3941 = x3896 - x3938;
     x3942 = x3897 + x3920;
     x3943 = x3898 + x3926;
     x3944 = x3899 - x3939;
     x3945 = x3900 + x3934;
     x3946 = x3901 - x3940;
-    x3949 = crate::mul_add::f32x8(x774, wide::f32x8::splat(0.007305508f32), x3207);
-    x3952 = crate::mul_add::f32x8(-x777, wide::f32x8::splat(0.0000984844f32), x3949);
-    x3954 = crate::mul_add::f32x8(x781, wide::f32x8::splat(0.007305508f32), x3215);
-    x3957 = crate::mul_add::f32x8(-x784, wide::f32x8::splat(0.0000984844f32), x3954);
-    x3959 = crate::mul_add::f32x8(x788, wide::f32x8::splat(0.007305508f32), x3222);
-    x3962 = crate::mul_add::f32x8(-x791, wide::f32x8::splat(0.0000984844f32), x3959);
-    x3966 = crate::mul_add::f32x8(x798, wide::f32x8::splat(0.788506f32), x3952);
-    x3967 = crate::mul_add::f32x8(x799, wide::f32x8::splat(0.788506f32), x3957);
-    x3968 = crate::mul_add::f32x8(x800, wide::f32x8::splat(0.788506f32), x3962);
-    x3971 = crate::mul_add::f32x8(x774, wide::f32x8::splat(0.0029818898f32), -x3236);
-    x3973 = crate::mul_add::f32x8(x777, wide::f32x8::splat(0.00000091245795f32), x3971);
-    x3976 = crate::mul_add::f32x8(-x774, wide::f32x8::splat(0.00038443776f32), x3242);
-    x3978 = crate::mul_add::f32x8(x777, wide::f32x8::splat(0.0000051825446f32), x3976);
-    x3980 = crate::mul_add::f32x8(x774, wide::f32x8::splat(0.00000091245795f32), x3250);
-    x3982 = crate::mul_add::f32x8(x777, wide::f32x8::splat(0.0028869337f32), x3980);
-    x3985 = crate::mul_add::f32x8(x781, wide::f32x8::splat(0.0029818898f32), -x3256);
-    x3987 = crate::mul_add::f32x8(x784, wide::f32x8::splat(0.00000091245795f32), x3985);
-    x3990 = crate::mul_add::f32x8(-x781, wide::f32x8::splat(0.00038443776f32), x3261);
-    x3992 = crate::mul_add::f32x8(x784, wide::f32x8::splat(0.0000051825446f32), x3990);
-    x3994 = crate::mul_add::f32x8(x781, wide::f32x8::splat(0.00000091245795f32), x3267);
-    x3996 = crate::mul_add::f32x8(x784, wide::f32x8::splat(0.0028869337f32), x3994);
-    x3999 = crate::mul_add::f32x8(x788, wide::f32x8::splat(0.0029818898f32), -x3273);
-    x4001 = crate::mul_add::f32x8(x791, wide::f32x8::splat(0.00000091245795f32), x3999);
-    x4004 = crate::mul_add::f32x8(-x788, wide::f32x8::splat(0.00038443776f32), x3278);
-    x4006 = crate::mul_add::f32x8(x791, wide::f32x8::splat(0.0000051825446f32), x4004);
-    x4008 = crate::mul_add::f32x8(x788, wide::f32x8::splat(0.00000091245795f32), x3284);
-    x4010 = crate::mul_add::f32x8(x791, wide::f32x8::splat(0.0028869337f32), x4008);
+    x3949 = crate::mul_add::f32x8(
+        x774 * wide::f32x8::splat(0.007305508f32),
+        x774,
+        wide::f32x8::splat(0.007305508f32),
+        x3207,
+    );
+    x3952 = crate::mul_add::f32x8(
+        -x777 * wide::f32x8::splat(0.0000984844f32),
+        -x777,
+        wide::f32x8::splat(0.0000984844f32),
+        x3949,
+    );
+    x3954 = crate::mul_add::f32x8(
+        x781 * wide::f32x8::splat(0.007305508f32),
+        x781,
+        wide::f32x8::splat(0.007305508f32),
+        x3215,
+    );
+    x3957 = crate::mul_add::f32x8(
+        -x784 * wide::f32x8::splat(0.0000984844f32),
+        -x784,
+        wide::f32x8::splat(0.0000984844f32),
+        x3954,
+    );
+    x3959 = crate::mul_add::f32x8(
+        x788 * wide::f32x8::splat(0.007305508f32),
+        x788,
+        wide::f32x8::splat(0.007305508f32),
+        x3222,
+    );
+    x3962 = crate::mul_add::f32x8(
+        -x791 * wide::f32x8::splat(0.0000984844f32),
+        -x791,
+        wide::f32x8::splat(0.0000984844f32),
+        x3959,
+    );
+    x3966 = crate::mul_add::f32x8(
+        x798 * wide::f32x8::splat(0.788506f32),
+        x798,
+        wide::f32x8::splat(0.788506f32),
+        x3952,
+    );
+    x3967 = crate::mul_add::f32x8(
+        x799 * wide::f32x8::splat(0.788506f32),
+        x799,
+        wide::f32x8::splat(0.788506f32),
+        x3957,
+    );
+    x3968 = crate::mul_add::f32x8(
+        x800 * wide::f32x8::splat(0.788506f32),
+        x800,
+        wide::f32x8::splat(0.788506f32),
+        x3962,
+    );
+    x3971 = crate::mul_add::f32x8(
+        x774 * wide::f32x8::splat(0.0029818898f32),
+        x774,
+        wide::f32x8::splat(0.0029818898f32),
+        -x3236,
+    );
+    x3973 = crate::mul_add::f32x8(
+        x777 * wide::f32x8::splat(0.00000091245795f32),
+        x777,
+        wide::f32x8::splat(0.00000091245795f32),
+        x3971,
+    );
+    x3976 = crate::mul_add::f32x8(
+        -x774 * wide::f32x8::splat(0.00038443776f32),
+        -x774,
+        wide::f32x8::splat(0.00038443776f32),
+        x3242,
+    );
+    x3978 = crate::mul_add::f32x8(
+        x777 * wide::f32x8::splat(0.0000051825446f32),
+        x777,
+        wide::f32x8::splat(0.0000051825446f32),
+        x3976,
+    );
+    x3980 = crate::mul_add::f32x8(
+        x774 * wide::f32x8::splat(0.00000091245795f32),
+        x774,
+        wide::f32x8::splat(0.00000091245795f32),
+        x3250,
+    );
+    x3982 = crate::mul_add::f32x8(
+        x777 * wide::f32x8::splat(0.0028869337f32),
+        x777,
+        wide::f32x8::splat(0.0028869337f32),
+        x3980,
+    );
+    x3985 = crate::mul_add::f32x8(
+        x781 * wide::f32x8::splat(0.0029818898f32),
+        x781,
+        wide::f32x8::splat(0.0029818898f32),
+        -x3256,
+    );
+    x3987 = crate::mul_add::f32x8(
+        x784 * wide::f32x8::splat(0.00000091245795f32),
+        x784,
+        wide::f32x8::splat(0.00000091245795f32),
+        x3985,
+    );
+    x3990 = crate::mul_add::f32x8(
+        -x781 * wide::f32x8::splat(0.00038443776f32),
+        -x781,
+        wide::f32x8::splat(0.00038443776f32),
+        x3261,
+    );
+    x3992 = crate::mul_add::f32x8(
+        x784 * wide::f32x8::splat(0.0000051825446f32),
+        x784,
+        wide::f32x8::splat(0.0000051825446f32),
+        x3990,
+    );
+    x3994 = crate::mul_add::f32x8(
+        x781 * wide::f32x8::splat(0.00000091245795f32),
+        x781,
+        wide::f32x8::splat(0.00000091245795f32),
+        x3267,
+    );
+    x3996 = crate::mul_add::f32x8(
+        x784 * wide::f32x8::splat(0.0028869337f32),
+        x784,
+        wide::f32x8::splat(0.0028869337f32),
+        x3994,
+    );
+    x3999 = crate::mul_add::f32x8(
+        x788 * wide::f32x8::splat(0.0029818898f32),
+        x788,
+        wide::f32x8::splat(0.0029818898f32),
+        -x3273,
+    );
+    x4001 = crate::mul_add::f32x8(
+        x791 * wide::f32x8::splat(0.00000091245795f32),
+        x791,
+        wide::f32x8::splat(0.00000091245795f32),
+        x3999,
+    );
+    x4004 = crate::mul_add::f32x8(
+        -x788 * wide::f32x8::splat(0.00038443776f32),
+        -x788,
+        wide::f32x8::splat(0.00038443776f32),
+        x3278,
+    );
+    x4006 = crate::mul_add::f32x8(
+        x791 * wide::f32x8::splat(0.0000051825446f32),
+        x791,
+        wide::f32x8::splat(0.0000051825446f32),
+        x4004,
+    );
+    x4008 = crate::mul_add::f32x8(
+        x788 * wide::f32x8::splat(0.00000091245795f32),
+        x788,
+        wide::f32x8::splat(0.00000091245795f32),
+        x3284,
+    );
+    x4010 = crate::mul_add::f32x8(
+        x791 * wide::f32x8::splat(0.0028869337f32),
+        x791,
+        wide::f32x8::splat(0.0028869337f32),
+        x4008,
+    );
     x4011 = x774 * x3973;
-    x4013 = crate::mul_add::f32x8(x64, x3978, x4011);
-    x4015 = crate::mul_add::f32x8(x777, x3982, x4013);
+    x4013 = crate::mul_add::f32x8(x64 * x3978, x64, x3978, x4011);
+    x4015 = crate::mul_add::f32x8(x777 * x3982, x777, x3982, x4013);
     x4016 = x781 * x3973;
-    x4018 = crate::mul_add::f32x8(x71, x3978, x4016);
-    x4020 = crate::mul_add::f32x8(x784, x3982, x4018);
+    x4018 = crate::mul_add::f32x8(x71 * x3978, x71, x3978, x4016);
+    x4020 = crate::mul_add::f32x8(x784 * x3982, x784, x3982, x4018);
     x4021 = x788 * x3973;
-    x4023 = crate::mul_add::f32x8(x77, x3978, x4021);
-    x4025 = crate::mul_add::f32x8(x791, x3982, x4023);
+    x4023 = crate::mul_add::f32x8(x77 * x3978, x77, x3978, x4021);
+    x4025 = crate::mul_add::f32x8(x791 * x3982, x791, x3982, x4023);
     x4026 = x781 * x3987;
-    x4028 = crate::mul_add::f32x8(x71, x3992, x4026);
-    x4030 = crate::mul_add::f32x8(x784, x3996, x4028);
+    x4028 = crate::mul_add::f32x8(x71 * x3992, x71, x3992, x4026);
+    x4030 = crate::mul_add::f32x8(x784 * x3996, x784, x3996, x4028);
     x4031 = x788 * x3987;
-    x4033 = crate::mul_add::f32x8(x77, x3992, x4031);
-    x4035 = crate::mul_add::f32x8(x791, x3996, x4033);
+    x4033 = crate::mul_add::f32x8(x77 * x3992, x77, x3992, x4031);
+    x4035 = crate::mul_add::f32x8(x791 * x3996, x791, x3996, x4033);
     x4036 = x788 * x4001;
-    x4038 = crate::mul_add::f32x8(x77, x4006, x4036);
-    x4040 = crate::mul_add::f32x8(x791, x4010, x4038);
+    x4038 = crate::mul_add::f32x8(x77 * x4006, x77, x4006, x4036);
+    x4040 = crate::mul_add::f32x8(x791 * x4010, x791, x4010, x4038);
     x4041 = x798 * x798;
-    x4043 = crate::mul_add::f32x8(x799, x799, x4041);
-    x4045 = crate::mul_add::f32x8(x800, x800, x4043);
+    x4043 = crate::mul_add::f32x8(x799 * x799, x799, x799, x4041);
+    x4045 = crate::mul_add::f32x8(x800 * x800, x800, x800, x4043);
     x4046 = x4045 - x4041;
     x4047 = x798 * x799;
     x4049 = x798 * x800;
-    x4051 = crate::mul_add::f32x8(-x799, x799, x4045);
+    x4051 = crate::mul_add::f32x8(-x799 * x799, -x799, x799, x4045);
     x4052 = x799 * x800;
-    x4054 = crate::mul_add::f32x8(-x800, x800, x4045);
-    x4064 = crate::mul_add::f32x8(wide::f32x8::splat(0.788506f32), x4046, x4015);
-    x4065 = crate::mul_add::f32x8(-wide::f32x8::splat(0.788506f32), x4047, x4020);
-    x4066 = crate::mul_add::f32x8(-wide::f32x8::splat(0.788506f32), x4049, x4025);
-    x4067 = crate::mul_add::f32x8(wide::f32x8::splat(0.788506f32), x4051, x4030);
-    x4068 = crate::mul_add::f32x8(-wide::f32x8::splat(0.788506f32), x4052, x4035);
-    x4069 = crate::mul_add::f32x8(wide::f32x8::splat(0.788506f32), x4054, x4040);
+    x4054 = crate::mul_add::f32x8(-x800 * x800, -x800, x800, x4045);
+    x4064 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.788506f32) * x4046,
+        wide::f32x8::splat(0.788506f32),
+        x4046,
+        x4015,
+    );
+    x4065 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.788506f32) * x4047,
+        -wide::f32x8::splat(0.788506f32),
+        x4047,
+        x4020,
+    );
+    x4066 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.788506f32) * x4049,
+        -wide::f32x8::splat(0.788506f32),
+        x4049,
+        x4025,
+    );
+    x4067 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.788506f32) * x4051,
+        wide::f32x8::splat(0.788506f32),
+        x4051,
+        x4030,
+    );
+    x4068 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.788506f32) * x4052,
+        -wide::f32x8::splat(0.788506f32),
+        x4052,
+        x4035,
+    );
+    x4069 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.788506f32) * x4054,
+        wide::f32x8::splat(0.788506f32),
+        x4054,
+        x4040,
+    );
     x4070 = x798 * x3952;
     x4071 = x799 * x3957;
     x4072 = x4070 + x4071;
@@ -3228,14 +6261,29 @@ fn centroidal_map_time_variation_part_1(
     x4074 = x4072 + x4073;
     x4075 = wide::f32x8::splat(2f32) * x4074;
     x4077 = x798 * x3957;
-    x4079 = crate::mul_add::f32x8(x799, x3952, x4077);
+    x4079 = crate::mul_add::f32x8(x799 * x3952, x799, x3952, x4077);
     x4080 = x798 * x3962;
-    x4082 = crate::mul_add::f32x8(x800, x3952, x4080);
+    x4082 = crate::mul_add::f32x8(x800 * x3952, x800, x3952, x4080);
     x4084 = x799 * x3962;
-    x4086 = crate::mul_add::f32x8(x800, x3957, x4084);
-    x4088 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4070, -x4075);
-    x4089 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4071, -x4075);
-    x4090 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4073, -x4075);
+    x4086 = crate::mul_add::f32x8(x800 * x3957, x800, x3957, x4084);
+    x4088 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4070,
+        wide::f32x8::splat(2f32),
+        x4070,
+        -x4075,
+    );
+    x4089 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4071,
+        wide::f32x8::splat(2f32),
+        x4071,
+        -x4075,
+    );
+    x4090 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4073,
+        wide::f32x8::splat(2f32),
+        x4073,
+        -x4075,
+    );
     x4091 = x4064 - x4088;
     x4092 = x4065 - x4079;
     x4093 = x4066 - x4082;
@@ -4048,77 +7096,242 @@ fn centroidal_map_time_variation_part_2(
     x1249 = from_part_0[304];
     x1250 = from_part_0[305];
     x4098 = x774 * wide::f32x8::splat(0.00048403512f32);
-    x4100 = crate::mul_add::f32x8(x806, wide::f32x8::splat(0.00009783263f32), x4098);
-    x4103 = crate::mul_add::f32x8(-x810, wide::f32x8::splat(0.06599175f32), x4100);
+    x4100 = crate::mul_add::f32x8(
+        x806 * wide::f32x8::splat(0.00009783263f32),
+        x806,
+        wide::f32x8::splat(0.00009783263f32),
+        x4098,
+    );
+    x4103 = crate::mul_add::f32x8(
+        -x810 * wide::f32x8::splat(0.06599175f32),
+        -x810,
+        wide::f32x8::splat(0.06599175f32),
+        x4100,
+    );
     x4104 = x781 * wide::f32x8::splat(0.00048403512f32);
-    x4106 = crate::mul_add::f32x8(x813, wide::f32x8::splat(0.00009783263f32), x4104);
-    x4109 = crate::mul_add::f32x8(-x817, wide::f32x8::splat(0.06599175f32), x4106);
+    x4106 = crate::mul_add::f32x8(
+        x813 * wide::f32x8::splat(0.00009783263f32),
+        x813,
+        wide::f32x8::splat(0.00009783263f32),
+        x4104,
+    );
+    x4109 = crate::mul_add::f32x8(
+        -x817 * wide::f32x8::splat(0.06599175f32),
+        -x817,
+        wide::f32x8::splat(0.06599175f32),
+        x4106,
+    );
     x4110 = x788 * wide::f32x8::splat(0.00048403512f32);
-    x4112 = crate::mul_add::f32x8(x820, wide::f32x8::splat(0.00009783263f32), x4110);
-    x4115 = crate::mul_add::f32x8(-x824, wide::f32x8::splat(0.06599175f32), x4112);
-    x4119 = crate::mul_add::f32x8(x825, wide::f32x8::splat(0.80125f32), x4103);
-    x4120 = crate::mul_add::f32x8(x826, wide::f32x8::splat(0.80125f32), x4109);
-    x4121 = crate::mul_add::f32x8(x827, wide::f32x8::splat(0.80125f32), x4115);
+    x4112 = crate::mul_add::f32x8(
+        x820 * wide::f32x8::splat(0.00009783263f32),
+        x820,
+        wide::f32x8::splat(0.00009783263f32),
+        x4110,
+    );
+    x4115 = crate::mul_add::f32x8(
+        -x824 * wide::f32x8::splat(0.06599175f32),
+        -x824,
+        wide::f32x8::splat(0.06599175f32),
+        x4112,
+    );
+    x4119 = crate::mul_add::f32x8(
+        x825 * wide::f32x8::splat(0.80125f32),
+        x825,
+        wide::f32x8::splat(0.80125f32),
+        x4103,
+    );
+    x4120 = crate::mul_add::f32x8(
+        x826 * wide::f32x8::splat(0.80125f32),
+        x826,
+        wide::f32x8::splat(0.80125f32),
+        x4109,
+    );
+    x4121 = crate::mul_add::f32x8(
+        x827 * wide::f32x8::splat(0.80125f32),
+        x827,
+        wide::f32x8::splat(0.80125f32),
+        x4115,
+    );
     x4122 = x774 * wide::f32x8::splat(0.0064571695f32);
-    x4125 = crate::mul_add::f32x8(-x806, wide::f32x8::splat(0.00000005910069f32), x4122);
-    x4127 = crate::mul_add::f32x8(x810, wide::f32x8::splat(0.000039865616f32), x4125);
+    x4125 = crate::mul_add::f32x8(
+        -x806 * wide::f32x8::splat(0.00000005910069f32),
+        -x806,
+        wide::f32x8::splat(0.00000005910069f32),
+        x4122,
+    );
+    x4127 = crate::mul_add::f32x8(
+        x810 * wide::f32x8::splat(0.000039865616f32),
+        x810,
+        wide::f32x8::splat(0.000039865616f32),
+        x4125,
+    );
     x4128 = x774 * wide::f32x8::splat(0.00000005910069f32);
-    x4131 = crate::mul_add::f32x8(x806, wide::f32x8::splat(0.00645745f32), -x4128);
-    x4133 = crate::mul_add::f32x8(x810, wide::f32x8::splat(0.000008057593f32), x4131);
+    x4131 = crate::mul_add::f32x8(
+        x806 * wide::f32x8::splat(0.00645745f32),
+        x806,
+        wide::f32x8::splat(0.00645745f32),
+        -x4128,
+    );
+    x4133 = crate::mul_add::f32x8(
+        x810 * wide::f32x8::splat(0.000008057593f32),
+        x810,
+        wide::f32x8::splat(0.000008057593f32),
+        x4131,
+    );
     x4134 = x774 * wide::f32x8::splat(0.000039865616f32);
-    x4136 = crate::mul_add::f32x8(x806, wide::f32x8::splat(0.000008057593f32), x4134);
-    x4138 = crate::mul_add::f32x8(x810, wide::f32x8::splat(0.00064130436f32), x4136);
+    x4136 = crate::mul_add::f32x8(
+        x806 * wide::f32x8::splat(0.000008057593f32),
+        x806,
+        wide::f32x8::splat(0.000008057593f32),
+        x4134,
+    );
+    x4138 = crate::mul_add::f32x8(
+        x810 * wide::f32x8::splat(0.00064130436f32),
+        x810,
+        wide::f32x8::splat(0.00064130436f32),
+        x4136,
+    );
     x4139 = x781 * wide::f32x8::splat(0.0064571695f32);
-    x4142 = crate::mul_add::f32x8(-x813, wide::f32x8::splat(0.00000005910069f32), x4139);
-    x4144 = crate::mul_add::f32x8(x817, wide::f32x8::splat(0.000039865616f32), x4142);
+    x4142 = crate::mul_add::f32x8(
+        -x813 * wide::f32x8::splat(0.00000005910069f32),
+        -x813,
+        wide::f32x8::splat(0.00000005910069f32),
+        x4139,
+    );
+    x4144 = crate::mul_add::f32x8(
+        x817 * wide::f32x8::splat(0.000039865616f32),
+        x817,
+        wide::f32x8::splat(0.000039865616f32),
+        x4142,
+    );
     x4145 = x781 * wide::f32x8::splat(0.00000005910069f32);
-    x4148 = crate::mul_add::f32x8(x813, wide::f32x8::splat(0.00645745f32), -x4145);
-    x4150 = crate::mul_add::f32x8(x817, wide::f32x8::splat(0.000008057593f32), x4148);
+    x4148 = crate::mul_add::f32x8(
+        x813 * wide::f32x8::splat(0.00645745f32),
+        x813,
+        wide::f32x8::splat(0.00645745f32),
+        -x4145,
+    );
+    x4150 = crate::mul_add::f32x8(
+        x817 * wide::f32x8::splat(0.000008057593f32),
+        x817,
+        wide::f32x8::splat(0.000008057593f32),
+        x4148,
+    );
     x4151 = x781 * wide::f32x8::splat(0.000039865616f32);
-    x4153 = crate::mul_add::f32x8(x813, wide::f32x8::splat(0.000008057593f32), x4151);
-    x4155 = crate::mul_add::f32x8(x817, wide::f32x8::splat(0.00064130436f32), x4153);
+    x4153 = crate::mul_add::f32x8(
+        x813 * wide::f32x8::splat(0.000008057593f32),
+        x813,
+        wide::f32x8::splat(0.000008057593f32),
+        x4151,
+    );
+    x4155 = crate::mul_add::f32x8(
+        x817 * wide::f32x8::splat(0.00064130436f32),
+        x817,
+        wide::f32x8::splat(0.00064130436f32),
+        x4153,
+    );
     x4156 = x788 * wide::f32x8::splat(0.0064571695f32);
-    x4159 = crate::mul_add::f32x8(-x820, wide::f32x8::splat(0.00000005910069f32), x4156);
-    x4161 = crate::mul_add::f32x8(x824, wide::f32x8::splat(0.000039865616f32), x4159);
+    x4159 = crate::mul_add::f32x8(
+        -x820 * wide::f32x8::splat(0.00000005910069f32),
+        -x820,
+        wide::f32x8::splat(0.00000005910069f32),
+        x4156,
+    );
+    x4161 = crate::mul_add::f32x8(
+        x824 * wide::f32x8::splat(0.000039865616f32),
+        x824,
+        wide::f32x8::splat(0.000039865616f32),
+        x4159,
+    );
     x4162 = x788 * wide::f32x8::splat(0.00000005910069f32);
-    x4165 = crate::mul_add::f32x8(x820, wide::f32x8::splat(0.00645745f32), -x4162);
-    x4167 = crate::mul_add::f32x8(x824, wide::f32x8::splat(0.000008057593f32), x4165);
+    x4165 = crate::mul_add::f32x8(
+        x820 * wide::f32x8::splat(0.00645745f32),
+        x820,
+        wide::f32x8::splat(0.00645745f32),
+        -x4162,
+    );
+    x4167 = crate::mul_add::f32x8(
+        x824 * wide::f32x8::splat(0.000008057593f32),
+        x824,
+        wide::f32x8::splat(0.000008057593f32),
+        x4165,
+    );
     x4168 = x788 * wide::f32x8::splat(0.000039865616f32);
-    x4170 = crate::mul_add::f32x8(x820, wide::f32x8::splat(0.000008057593f32), x4168);
-    x4172 = crate::mul_add::f32x8(x824, wide::f32x8::splat(0.00064130436f32), x4170);
+    x4170 = crate::mul_add::f32x8(
+        x820 * wide::f32x8::splat(0.000008057593f32),
+        x820,
+        wide::f32x8::splat(0.000008057593f32),
+        x4168,
+    );
+    x4172 = crate::mul_add::f32x8(
+        x824 * wide::f32x8::splat(0.00064130436f32),
+        x824,
+        wide::f32x8::splat(0.00064130436f32),
+        x4170,
+    );
     x4173 = x774 * x4127;
-    x4175 = crate::mul_add::f32x8(x806, x4133, x4173);
-    x4177 = crate::mul_add::f32x8(x810, x4138, x4175);
+    x4175 = crate::mul_add::f32x8(x806 * x4133, x806, x4133, x4173);
+    x4177 = crate::mul_add::f32x8(x810 * x4138, x810, x4138, x4175);
     x4178 = x781 * x4127;
-    x4180 = crate::mul_add::f32x8(x813, x4133, x4178);
-    x4182 = crate::mul_add::f32x8(x817, x4138, x4180);
+    x4180 = crate::mul_add::f32x8(x813 * x4133, x813, x4133, x4178);
+    x4182 = crate::mul_add::f32x8(x817 * x4138, x817, x4138, x4180);
     x4183 = x788 * x4127;
-    x4185 = crate::mul_add::f32x8(x820, x4133, x4183);
-    x4187 = crate::mul_add::f32x8(x824, x4138, x4185);
+    x4185 = crate::mul_add::f32x8(x820 * x4133, x820, x4133, x4183);
+    x4187 = crate::mul_add::f32x8(x824 * x4138, x824, x4138, x4185);
     x4188 = x781 * x4144;
-    x4190 = crate::mul_add::f32x8(x813, x4150, x4188);
-    x4192 = crate::mul_add::f32x8(x817, x4155, x4190);
+    x4190 = crate::mul_add::f32x8(x813 * x4150, x813, x4150, x4188);
+    x4192 = crate::mul_add::f32x8(x817 * x4155, x817, x4155, x4190);
     x4193 = x788 * x4144;
-    x4195 = crate::mul_add::f32x8(x820, x4150, x4193);
-    x4197 = crate::mul_add::f32x8(x824, x4155, x4195);
+    x4195 = crate::mul_add::f32x8(x820 * x4150, x820, x4150, x4193);
+    x4197 = crate::mul_add::f32x8(x824 * x4155, x824, x4155, x4195);
     x4198 = x788 * x4161;
-    x4200 = crate::mul_add::f32x8(x820, x4167, x4198);
-    x4202 = crate::mul_add::f32x8(x824, x4172, x4200);
+    x4200 = crate::mul_add::f32x8(x820 * x4167, x820, x4167, x4198);
+    x4202 = crate::mul_add::f32x8(x824 * x4172, x824, x4172, x4200);
     x4203 = x825 * x825;
-    x4205 = crate::mul_add::f32x8(x826, x826, x4203);
-    x4207 = crate::mul_add::f32x8(x827, x827, x4205);
+    x4205 = crate::mul_add::f32x8(x826 * x826, x826, x826, x4203);
+    x4207 = crate::mul_add::f32x8(x827 * x827, x827, x827, x4205);
     x4208 = x4207 - x4203;
     x4209 = x825 * x826;
     x4211 = x825 * x827;
-    x4213 = crate::mul_add::f32x8(-x826, x826, x4207);
+    x4213 = crate::mul_add::f32x8(-x826 * x826, -x826, x826, x4207);
     x4214 = x826 * x827;
-    x4216 = crate::mul_add::f32x8(-x827, x827, x4207);
-    x4226 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x4208, x4177);
-    x4227 = crate::mul_add::f32x8(-wide::f32x8::splat(0.80125f32), x4209, x4182);
-    x4228 = crate::mul_add::f32x8(-wide::f32x8::splat(0.80125f32), x4211, x4187);
-    x4229 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x4213, x4192);
-    x4230 = crate::mul_add::f32x8(-wide::f32x8::splat(0.80125f32), x4214, x4197);
-    x4231 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x4216, x4202);
+    x4216 = crate::mul_add::f32x8(-x827 * x827, -x827, x827, x4207);
+    x4226 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x4208,
+        wide::f32x8::splat(0.80125f32),
+        x4208,
+        x4177,
+    );
+    x4227 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.80125f32) * x4209,
+        -wide::f32x8::splat(0.80125f32),
+        x4209,
+        x4182,
+    );
+    x4228 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.80125f32) * x4211,
+        -wide::f32x8::splat(0.80125f32),
+        x4211,
+        x4187,
+    );
+    x4229 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x4213,
+        wide::f32x8::splat(0.80125f32),
+        x4213,
+        x4192,
+    );
+    x4230 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.80125f32) * x4214,
+        -wide::f32x8::splat(0.80125f32),
+        x4214,
+        x4197,
+    );
+    x4231 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x4216,
+        wide::f32x8::splat(0.80125f32),
+        x4216,
+        x4202,
+    );
     x4232 = x825 * x4103;
     x4233 = x826 * x4109;
     x4234 = x4232 + x4233;
@@ -4126,14 +7339,29 @@ fn centroidal_map_time_variation_part_2(
     x4236 = x4234 + x4235;
     x4237 = wide::f32x8::splat(2f32) * x4236;
     x4239 = x825 * x4109;
-    x4241 = crate::mul_add::f32x8(x826, x4103, x4239);
+    x4241 = crate::mul_add::f32x8(x826 * x4103, x826, x4103, x4239);
     x4242 = x825 * x4115;
-    x4244 = crate::mul_add::f32x8(x827, x4103, x4242);
+    x4244 = crate::mul_add::f32x8(x827 * x4103, x827, x4103, x4242);
     x4246 = x826 * x4115;
-    x4248 = crate::mul_add::f32x8(x827, x4109, x4246);
-    x4250 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4232, -x4237);
-    x4251 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4233, -x4237);
-    x4252 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4235, -x4237);
+    x4248 = crate::mul_add::f32x8(x827 * x4109, x827, x4109, x4246);
+    x4250 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4232,
+        wide::f32x8::splat(2f32),
+        x4232,
+        -x4237,
+    );
+    x4251 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4233,
+        wide::f32x8::splat(2f32),
+        x4233,
+        -x4237,
+    );
+    x4252 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4235,
+        wide::f32x8::splat(2f32),
+        x4235,
+        -x4237,
+    );
     x4253 = x4226 - x4250;
     x4254 = x4227 - x4241;
     x4255 = x4228 - x4244;
@@ -4141,77 +7369,242 @@ fn centroidal_map_time_variation_part_2(
     x4257 = x4230 - x4248;
     x4258 = x4231 - x4252;
     x4261 = x833 * wide::f32x8::splat(0.00015422163f32);
-    x4264 = crate::mul_add::f32x8(-x837, wide::f32x8::splat(0.015211161f32), x4261);
-    x4267 = crate::mul_add::f32x8(-x810, wide::f32x8::splat(0.05433528f32), x4264);
+    x4264 = crate::mul_add::f32x8(
+        -x837 * wide::f32x8::splat(0.015211161f32),
+        -x837,
+        wide::f32x8::splat(0.015211161f32),
+        x4261,
+    );
+    x4267 = crate::mul_add::f32x8(
+        -x810 * wide::f32x8::splat(0.05433528f32),
+        -x810,
+        wide::f32x8::splat(0.05433528f32),
+        x4264,
+    );
     x4268 = x840 * wide::f32x8::splat(0.00015422163f32);
-    x4271 = crate::mul_add::f32x8(-x844, wide::f32x8::splat(0.015211161f32), x4268);
-    x4274 = crate::mul_add::f32x8(-x817, wide::f32x8::splat(0.05433528f32), x4271);
+    x4271 = crate::mul_add::f32x8(
+        -x844 * wide::f32x8::splat(0.015211161f32),
+        -x844,
+        wide::f32x8::splat(0.015211161f32),
+        x4268,
+    );
+    x4274 = crate::mul_add::f32x8(
+        -x817 * wide::f32x8::splat(0.05433528f32),
+        -x817,
+        wide::f32x8::splat(0.05433528f32),
+        x4271,
+    );
     x4275 = x847 * wide::f32x8::splat(0.00015422163f32);
-    x4278 = crate::mul_add::f32x8(-x851, wide::f32x8::splat(0.015211161f32), x4275);
-    x4281 = crate::mul_add::f32x8(-x824, wide::f32x8::splat(0.05433528f32), x4278);
-    x4285 = crate::mul_add::f32x8(x858, wide::f32x8::splat(0.905588f32), x4267);
-    x4286 = crate::mul_add::f32x8(x859, wide::f32x8::splat(0.905588f32), x4274);
-    x4287 = crate::mul_add::f32x8(x860, wide::f32x8::splat(0.905588f32), x4281);
+    x4278 = crate::mul_add::f32x8(
+        -x851 * wide::f32x8::splat(0.015211161f32),
+        -x851,
+        wide::f32x8::splat(0.015211161f32),
+        x4275,
+    );
+    x4281 = crate::mul_add::f32x8(
+        -x824 * wide::f32x8::splat(0.05433528f32),
+        -x824,
+        wide::f32x8::splat(0.05433528f32),
+        x4278,
+    );
+    x4285 = crate::mul_add::f32x8(
+        x858 * wide::f32x8::splat(0.905588f32),
+        x858,
+        wide::f32x8::splat(0.905588f32),
+        x4267,
+    );
+    x4286 = crate::mul_add::f32x8(
+        x859 * wide::f32x8::splat(0.905588f32),
+        x859,
+        wide::f32x8::splat(0.905588f32),
+        x4274,
+    );
+    x4287 = crate::mul_add::f32x8(
+        x860 * wide::f32x8::splat(0.905588f32),
+        x860,
+        wide::f32x8::splat(0.905588f32),
+        x4281,
+    );
     x4288 = x833 * wide::f32x8::splat(0.0057795886f32);
-    x4290 = crate::mul_add::f32x8(x837, wide::f32x8::splat(0.0000025904608f32), x4288);
-    x4292 = crate::mul_add::f32x8(x810, wide::f32x8::splat(0.000009253298f32), x4290);
+    x4290 = crate::mul_add::f32x8(
+        x837 * wide::f32x8::splat(0.0000025904608f32),
+        x837,
+        wide::f32x8::splat(0.0000025904608f32),
+        x4288,
+    );
+    x4292 = crate::mul_add::f32x8(
+        x810 * wide::f32x8::splat(0.000009253298f32),
+        x810,
+        wide::f32x8::splat(0.000009253298f32),
+        x4290,
+    );
     x4293 = x833 * wide::f32x8::splat(0.0000025904608f32);
-    x4295 = crate::mul_add::f32x8(x837, wide::f32x8::splat(0.005524113f32), x4293);
-    x4298 = crate::mul_add::f32x8(-x810, wide::f32x8::splat(0.0009126697f32), x4295);
+    x4295 = crate::mul_add::f32x8(
+        x837 * wide::f32x8::splat(0.005524113f32),
+        x837,
+        wide::f32x8::splat(0.005524113f32),
+        x4293,
+    );
+    x4298 = crate::mul_add::f32x8(
+        -x810 * wide::f32x8::splat(0.0009126697f32),
+        -x810,
+        wide::f32x8::splat(0.0009126697f32),
+        x4295,
+    );
     x4299 = x833 * wide::f32x8::splat(0.000009253298f32);
-    x4302 = crate::mul_add::f32x8(-x837, wide::f32x8::splat(0.0009126697f32), x4299);
-    x4304 = crate::mul_add::f32x8(x810, wide::f32x8::splat(0.0013875131f32), x4302);
+    x4302 = crate::mul_add::f32x8(
+        -x837 * wide::f32x8::splat(0.0009126697f32),
+        -x837,
+        wide::f32x8::splat(0.0009126697f32),
+        x4299,
+    );
+    x4304 = crate::mul_add::f32x8(
+        x810 * wide::f32x8::splat(0.0013875131f32),
+        x810,
+        wide::f32x8::splat(0.0013875131f32),
+        x4302,
+    );
     x4305 = x840 * wide::f32x8::splat(0.0057795886f32);
-    x4307 = crate::mul_add::f32x8(x844, wide::f32x8::splat(0.0000025904608f32), x4305);
-    x4309 = crate::mul_add::f32x8(x817, wide::f32x8::splat(0.000009253298f32), x4307);
+    x4307 = crate::mul_add::f32x8(
+        x844 * wide::f32x8::splat(0.0000025904608f32),
+        x844,
+        wide::f32x8::splat(0.0000025904608f32),
+        x4305,
+    );
+    x4309 = crate::mul_add::f32x8(
+        x817 * wide::f32x8::splat(0.000009253298f32),
+        x817,
+        wide::f32x8::splat(0.000009253298f32),
+        x4307,
+    );
     x4310 = x840 * wide::f32x8::splat(0.0000025904608f32);
-    x4312 = crate::mul_add::f32x8(x844, wide::f32x8::splat(0.005524113f32), x4310);
-    x4315 = crate::mul_add::f32x8(-x817, wide::f32x8::splat(0.0009126697f32), x4312);
+    x4312 = crate::mul_add::f32x8(
+        x844 * wide::f32x8::splat(0.005524113f32),
+        x844,
+        wide::f32x8::splat(0.005524113f32),
+        x4310,
+    );
+    x4315 = crate::mul_add::f32x8(
+        -x817 * wide::f32x8::splat(0.0009126697f32),
+        -x817,
+        wide::f32x8::splat(0.0009126697f32),
+        x4312,
+    );
     x4316 = x840 * wide::f32x8::splat(0.000009253298f32);
-    x4319 = crate::mul_add::f32x8(-x844, wide::f32x8::splat(0.0009126697f32), x4316);
-    x4321 = crate::mul_add::f32x8(x817, wide::f32x8::splat(0.0013875131f32), x4319);
+    x4319 = crate::mul_add::f32x8(
+        -x844 * wide::f32x8::splat(0.0009126697f32),
+        -x844,
+        wide::f32x8::splat(0.0009126697f32),
+        x4316,
+    );
+    x4321 = crate::mul_add::f32x8(
+        x817 * wide::f32x8::splat(0.0013875131f32),
+        x817,
+        wide::f32x8::splat(0.0013875131f32),
+        x4319,
+    );
     x4322 = x847 * wide::f32x8::splat(0.0057795886f32);
-    x4324 = crate::mul_add::f32x8(x851, wide::f32x8::splat(0.0000025904608f32), x4322);
-    x4326 = crate::mul_add::f32x8(x824, wide::f32x8::splat(0.000009253298f32), x4324);
+    x4324 = crate::mul_add::f32x8(
+        x851 * wide::f32x8::splat(0.0000025904608f32),
+        x851,
+        wide::f32x8::splat(0.0000025904608f32),
+        x4322,
+    );
+    x4326 = crate::mul_add::f32x8(
+        x824 * wide::f32x8::splat(0.000009253298f32),
+        x824,
+        wide::f32x8::splat(0.000009253298f32),
+        x4324,
+    );
     x4327 = x847 * wide::f32x8::splat(0.0000025904608f32);
-    x4329 = crate::mul_add::f32x8(x851, wide::f32x8::splat(0.005524113f32), x4327);
-    x4332 = crate::mul_add::f32x8(-x824, wide::f32x8::splat(0.0009126697f32), x4329);
+    x4329 = crate::mul_add::f32x8(
+        x851 * wide::f32x8::splat(0.005524113f32),
+        x851,
+        wide::f32x8::splat(0.005524113f32),
+        x4327,
+    );
+    x4332 = crate::mul_add::f32x8(
+        -x824 * wide::f32x8::splat(0.0009126697f32),
+        -x824,
+        wide::f32x8::splat(0.0009126697f32),
+        x4329,
+    );
     x4333 = x847 * wide::f32x8::splat(0.000009253298f32);
-    x4336 = crate::mul_add::f32x8(-x851, wide::f32x8::splat(0.0009126697f32), x4333);
-    x4338 = crate::mul_add::f32x8(x824, wide::f32x8::splat(0.0013875131f32), x4336);
+    x4336 = crate::mul_add::f32x8(
+        -x851 * wide::f32x8::splat(0.0009126697f32),
+        -x851,
+        wide::f32x8::splat(0.0009126697f32),
+        x4333,
+    );
+    x4338 = crate::mul_add::f32x8(
+        x824 * wide::f32x8::splat(0.0013875131f32),
+        x824,
+        wide::f32x8::splat(0.0013875131f32),
+        x4336,
+    );
     x4339 = x833 * x4292;
-    x4341 = crate::mul_add::f32x8(x837, x4298, x4339);
-    x4343 = crate::mul_add::f32x8(x810, x4304, x4341);
+    x4341 = crate::mul_add::f32x8(x837 * x4298, x837, x4298, x4339);
+    x4343 = crate::mul_add::f32x8(x810 * x4304, x810, x4304, x4341);
     x4344 = x840 * x4292;
-    x4346 = crate::mul_add::f32x8(x844, x4298, x4344);
-    x4348 = crate::mul_add::f32x8(x817, x4304, x4346);
+    x4346 = crate::mul_add::f32x8(x844 * x4298, x844, x4298, x4344);
+    x4348 = crate::mul_add::f32x8(x817 * x4304, x817, x4304, x4346);
     x4349 = x847 * x4292;
-    x4351 = crate::mul_add::f32x8(x851, x4298, x4349);
-    x4353 = crate::mul_add::f32x8(x824, x4304, x4351);
+    x4351 = crate::mul_add::f32x8(x851 * x4298, x851, x4298, x4349);
+    x4353 = crate::mul_add::f32x8(x824 * x4304, x824, x4304, x4351);
     x4354 = x840 * x4309;
-    x4356 = crate::mul_add::f32x8(x844, x4315, x4354);
-    x4358 = crate::mul_add::f32x8(x817, x4321, x4356);
+    x4356 = crate::mul_add::f32x8(x844 * x4315, x844, x4315, x4354);
+    x4358 = crate::mul_add::f32x8(x817 * x4321, x817, x4321, x4356);
     x4359 = x847 * x4309;
-    x4361 = crate::mul_add::f32x8(x851, x4315, x4359);
-    x4363 = crate::mul_add::f32x8(x824, x4321, x4361);
+    x4361 = crate::mul_add::f32x8(x851 * x4315, x851, x4315, x4359);
+    x4363 = crate::mul_add::f32x8(x824 * x4321, x824, x4321, x4361);
     x4364 = x847 * x4326;
-    x4366 = crate::mul_add::f32x8(x851, x4332, x4364);
-    x4368 = crate::mul_add::f32x8(x824, x4338, x4366);
+    x4366 = crate::mul_add::f32x8(x851 * x4332, x851, x4332, x4364);
+    x4368 = crate::mul_add::f32x8(x824 * x4338, x824, x4338, x4366);
     x4369 = x858 * x858;
-    x4371 = crate::mul_add::f32x8(x859, x859, x4369);
-    x4373 = crate::mul_add::f32x8(x860, x860, x4371);
+    x4371 = crate::mul_add::f32x8(x859 * x859, x859, x859, x4369);
+    x4373 = crate::mul_add::f32x8(x860 * x860, x860, x860, x4371);
     x4374 = x4373 - x4369;
     x4375 = x858 * x859;
     x4377 = x858 * x860;
-    x4379 = crate::mul_add::f32x8(-x859, x859, x4373);
+    x4379 = crate::mul_add::f32x8(-x859 * x859, -x859, x859, x4373);
     x4380 = x859 * x860;
-    x4382 = crate::mul_add::f32x8(-x860, x860, x4373);
-    x4392 = crate::mul_add::f32x8(wide::f32x8::splat(0.905588f32), x4374, x4343);
-    x4393 = crate::mul_add::f32x8(-wide::f32x8::splat(0.905588f32), x4375, x4348);
-    x4394 = crate::mul_add::f32x8(-wide::f32x8::splat(0.905588f32), x4377, x4353);
-    x4395 = crate::mul_add::f32x8(wide::f32x8::splat(0.905588f32), x4379, x4358);
-    x4396 = crate::mul_add::f32x8(-wide::f32x8::splat(0.905588f32), x4380, x4363);
-    x4397 = crate::mul_add::f32x8(wide::f32x8::splat(0.905588f32), x4382, x4368);
+    x4382 = crate::mul_add::f32x8(-x860 * x860, -x860, x860, x4373);
+    x4392 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.905588f32) * x4374,
+        wide::f32x8::splat(0.905588f32),
+        x4374,
+        x4343,
+    );
+    x4393 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.905588f32) * x4375,
+        -wide::f32x8::splat(0.905588f32),
+        x4375,
+        x4348,
+    );
+    x4394 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.905588f32) * x4377,
+        -wide::f32x8::splat(0.905588f32),
+        x4377,
+        x4353,
+    );
+    x4395 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.905588f32) * x4379,
+        wide::f32x8::splat(0.905588f32),
+        x4379,
+        x4358,
+    );
+    x4396 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.905588f32) * x4380,
+        -wide::f32x8::splat(0.905588f32),
+        x4380,
+        x4363,
+    );
+    x4397 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.905588f32) * x4382,
+        wide::f32x8::splat(0.905588f32),
+        x4382,
+        x4368,
+    );
     x4398 = x858 * x4267;
     x4399 = x859 * x4274;
     x4400 = x4398 + x4399;
@@ -4219,14 +7612,29 @@ fn centroidal_map_time_variation_part_2(
     x4402 = x4400 + x4401;
     x4403 = wide::f32x8::splat(2f32) * x4402;
     x4405 = x858 * x4274;
-    x4407 = crate::mul_add::f32x8(x859, x4267, x4405);
+    x4407 = crate::mul_add::f32x8(x859 * x4267, x859, x4267, x4405);
     x4408 = x858 * x4281;
-    x4410 = crate::mul_add::f32x8(x860, x4267, x4408);
+    x4410 = crate::mul_add::f32x8(x860 * x4267, x860, x4267, x4408);
     x4412 = x859 * x4281;
-    x4414 = crate::mul_add::f32x8(x860, x4274, x4412);
-    x4416 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4398, -x4403);
-    x4417 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4399, -x4403);
-    x4418 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4401, -x4403);
+    x4414 = crate::mul_add::f32x8(x860 * x4274, x860, x4274, x4412);
+    x4416 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4398,
+        wide::f32x8::splat(2f32),
+        x4398,
+        -x4403,
+    );
+    x4417 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4399,
+        wide::f32x8::splat(2f32),
+        x4399,
+        -x4403,
+    );
+    x4418 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4401,
+        wide::f32x8::splat(2f32),
+        x4401,
+        -x4403,
+    );
     x4419 = x4392 - x4416;
     x4420 = x4393 - x4407;
     x4421 = x4394 - x4410;
@@ -4234,77 +7642,242 @@ fn centroidal_map_time_variation_part_2(
     x4423 = x4396 - x4414;
     x4424 = x4397 - x4418;
     x4425 = x867 * wide::f32x8::splat(0.002075638f32);
-    x4428 = crate::mul_add::f32x8(x837, wide::f32x8::splat(0.00003867129f32), -x4425);
-    x4431 = crate::mul_add::f32x8(-x870, wide::f32x8::splat(0.02026702f32), x4428);
+    x4428 = crate::mul_add::f32x8(
+        x837 * wide::f32x8::splat(0.00003867129f32),
+        x837,
+        wide::f32x8::splat(0.00003867129f32),
+        -x4425,
+    );
+    x4431 = crate::mul_add::f32x8(
+        -x870 * wide::f32x8::splat(0.02026702f32),
+        -x870,
+        wide::f32x8::splat(0.02026702f32),
+        x4428,
+    );
     x4432 = x874 * wide::f32x8::splat(0.002075638f32);
-    x4435 = crate::mul_add::f32x8(x844, wide::f32x8::splat(0.00003867129f32), -x4432);
-    x4438 = crate::mul_add::f32x8(-x877, wide::f32x8::splat(0.02026702f32), x4435);
+    x4435 = crate::mul_add::f32x8(
+        x844 * wide::f32x8::splat(0.00003867129f32),
+        x844,
+        wide::f32x8::splat(0.00003867129f32),
+        -x4432,
+    );
+    x4438 = crate::mul_add::f32x8(
+        -x877 * wide::f32x8::splat(0.02026702f32),
+        -x877,
+        wide::f32x8::splat(0.02026702f32),
+        x4435,
+    );
     x4439 = x881 * wide::f32x8::splat(0.002075638f32);
-    x4442 = crate::mul_add::f32x8(x851, wide::f32x8::splat(0.00003867129f32), -x4439);
-    x4445 = crate::mul_add::f32x8(-x884, wide::f32x8::splat(0.02026702f32), x4442);
-    x4449 = crate::mul_add::f32x8(x891, wide::f32x8::splat(0.35839f32), x4431);
-    x4450 = crate::mul_add::f32x8(x892, wide::f32x8::splat(0.35839f32), x4438);
-    x4451 = crate::mul_add::f32x8(x893, wide::f32x8::splat(0.35839f32), x4445);
+    x4442 = crate::mul_add::f32x8(
+        x851 * wide::f32x8::splat(0.00003867129f32),
+        x851,
+        wide::f32x8::splat(0.00003867129f32),
+        -x4439,
+    );
+    x4445 = crate::mul_add::f32x8(
+        -x884 * wide::f32x8::splat(0.02026702f32),
+        -x884,
+        wide::f32x8::splat(0.02026702f32),
+        x4442,
+    );
+    x4449 = crate::mul_add::f32x8(
+        x891 * wide::f32x8::splat(0.35839f32),
+        x891,
+        wide::f32x8::splat(0.35839f32),
+        x4431,
+    );
+    x4450 = crate::mul_add::f32x8(
+        x892 * wide::f32x8::splat(0.35839f32),
+        x892,
+        wide::f32x8::splat(0.35839f32),
+        x4438,
+    );
+    x4451 = crate::mul_add::f32x8(
+        x893 * wide::f32x8::splat(0.35839f32),
+        x893,
+        wide::f32x8::splat(0.35839f32),
+        x4445,
+    );
     x4452 = x867 * wide::f32x8::splat(0.005723087f32);
-    x4454 = crate::mul_add::f32x8(x837, wide::f32x8::splat(0.00000023039581f32), x4452);
-    x4457 = crate::mul_add::f32x8(-x870, wide::f32x8::splat(0.000088574736f32), x4454);
+    x4454 = crate::mul_add::f32x8(
+        x837 * wide::f32x8::splat(0.00000023039581f32),
+        x837,
+        wide::f32x8::splat(0.00000023039581f32),
+        x4452,
+    );
+    x4457 = crate::mul_add::f32x8(
+        -x870 * wide::f32x8::splat(0.000088574736f32),
+        -x870,
+        wide::f32x8::splat(0.000088574736f32),
+        x4454,
+    );
     x4458 = x867 * wide::f32x8::splat(0.00000023039581f32);
-    x4460 = crate::mul_add::f32x8(x837, wide::f32x8::splat(0.005736824f32), x4458);
-    x4462 = crate::mul_add::f32x8(x870, wide::f32x8::splat(0.0000016502393f32), x4460);
+    x4460 = crate::mul_add::f32x8(
+        x837 * wide::f32x8::splat(0.005736824f32),
+        x837,
+        wide::f32x8::splat(0.005736824f32),
+        x4458,
+    );
+    x4462 = crate::mul_add::f32x8(
+        x870 * wide::f32x8::splat(0.0000016502393f32),
+        x870,
+        wide::f32x8::splat(0.0000016502393f32),
+        x4460,
+    );
     x4463 = x867 * wide::f32x8::splat(0.000088574736f32);
-    x4466 = crate::mul_add::f32x8(x837, wide::f32x8::splat(0.0000016502393f32), -x4463);
-    x4468 = crate::mul_add::f32x8(x870, wide::f32x8::splat(0.00012299241f32), x4466);
+    x4466 = crate::mul_add::f32x8(
+        x837 * wide::f32x8::splat(0.0000016502393f32),
+        x837,
+        wide::f32x8::splat(0.0000016502393f32),
+        -x4463,
+    );
+    x4468 = crate::mul_add::f32x8(
+        x870 * wide::f32x8::splat(0.00012299241f32),
+        x870,
+        wide::f32x8::splat(0.00012299241f32),
+        x4466,
+    );
     x4469 = x874 * wide::f32x8::splat(0.005723087f32);
-    x4471 = crate::mul_add::f32x8(x844, wide::f32x8::splat(0.00000023039581f32), x4469);
-    x4474 = crate::mul_add::f32x8(-x877, wide::f32x8::splat(0.000088574736f32), x4471);
+    x4471 = crate::mul_add::f32x8(
+        x844 * wide::f32x8::splat(0.00000023039581f32),
+        x844,
+        wide::f32x8::splat(0.00000023039581f32),
+        x4469,
+    );
+    x4474 = crate::mul_add::f32x8(
+        -x877 * wide::f32x8::splat(0.000088574736f32),
+        -x877,
+        wide::f32x8::splat(0.000088574736f32),
+        x4471,
+    );
     x4475 = x874 * wide::f32x8::splat(0.00000023039581f32);
-    x4477 = crate::mul_add::f32x8(x844, wide::f32x8::splat(0.005736824f32), x4475);
-    x4479 = crate::mul_add::f32x8(x877, wide::f32x8::splat(0.0000016502393f32), x4477);
+    x4477 = crate::mul_add::f32x8(
+        x844 * wide::f32x8::splat(0.005736824f32),
+        x844,
+        wide::f32x8::splat(0.005736824f32),
+        x4475,
+    );
+    x4479 = crate::mul_add::f32x8(
+        x877 * wide::f32x8::splat(0.0000016502393f32),
+        x877,
+        wide::f32x8::splat(0.0000016502393f32),
+        x4477,
+    );
     x4480 = x874 * wide::f32x8::splat(0.000088574736f32);
-    x4483 = crate::mul_add::f32x8(x844, wide::f32x8::splat(0.0000016502393f32), -x4480);
-    x4485 = crate::mul_add::f32x8(x877, wide::f32x8::splat(0.00012299241f32), x4483);
+    x4483 = crate::mul_add::f32x8(
+        x844 * wide::f32x8::splat(0.0000016502393f32),
+        x844,
+        wide::f32x8::splat(0.0000016502393f32),
+        -x4480,
+    );
+    x4485 = crate::mul_add::f32x8(
+        x877 * wide::f32x8::splat(0.00012299241f32),
+        x877,
+        wide::f32x8::splat(0.00012299241f32),
+        x4483,
+    );
     x4486 = x881 * wide::f32x8::splat(0.005723087f32);
-    x4488 = crate::mul_add::f32x8(x851, wide::f32x8::splat(0.00000023039581f32), x4486);
-    x4491 = crate::mul_add::f32x8(-x884, wide::f32x8::splat(0.000088574736f32), x4488);
+    x4488 = crate::mul_add::f32x8(
+        x851 * wide::f32x8::splat(0.00000023039581f32),
+        x851,
+        wide::f32x8::splat(0.00000023039581f32),
+        x4486,
+    );
+    x4491 = crate::mul_add::f32x8(
+        -x884 * wide::f32x8::splat(0.000088574736f32),
+        -x884,
+        wide::f32x8::splat(0.000088574736f32),
+        x4488,
+    );
     x4492 = x881 * wide::f32x8::splat(0.00000023039581f32);
-    x4494 = crate::mul_add::f32x8(x851, wide::f32x8::splat(0.005736824f32), x4492);
-    x4496 = crate::mul_add::f32x8(x884, wide::f32x8::splat(0.0000016502393f32), x4494);
+    x4494 = crate::mul_add::f32x8(
+        x851 * wide::f32x8::splat(0.005736824f32),
+        x851,
+        wide::f32x8::splat(0.005736824f32),
+        x4492,
+    );
+    x4496 = crate::mul_add::f32x8(
+        x884 * wide::f32x8::splat(0.0000016502393f32),
+        x884,
+        wide::f32x8::splat(0.0000016502393f32),
+        x4494,
+    );
     x4497 = x881 * wide::f32x8::splat(0.000088574736f32);
-    x4500 = crate::mul_add::f32x8(x851, wide::f32x8::splat(0.0000016502393f32), -x4497);
-    x4502 = crate::mul_add::f32x8(x884, wide::f32x8::splat(0.00012299241f32), x4500);
+    x4500 = crate::mul_add::f32x8(
+        x851 * wide::f32x8::splat(0.0000016502393f32),
+        x851,
+        wide::f32x8::splat(0.0000016502393f32),
+        -x4497,
+    );
+    x4502 = crate::mul_add::f32x8(
+        x884 * wide::f32x8::splat(0.00012299241f32),
+        x884,
+        wide::f32x8::splat(0.00012299241f32),
+        x4500,
+    );
     x4503 = x867 * x4457;
-    x4505 = crate::mul_add::f32x8(x837, x4462, x4503);
-    x4507 = crate::mul_add::f32x8(x870, x4468, x4505);
+    x4505 = crate::mul_add::f32x8(x837 * x4462, x837, x4462, x4503);
+    x4507 = crate::mul_add::f32x8(x870 * x4468, x870, x4468, x4505);
     x4508 = x874 * x4457;
-    x4510 = crate::mul_add::f32x8(x844, x4462, x4508);
-    x4512 = crate::mul_add::f32x8(x877, x4468, x4510);
+    x4510 = crate::mul_add::f32x8(x844 * x4462, x844, x4462, x4508);
+    x4512 = crate::mul_add::f32x8(x877 * x4468, x877, x4468, x4510);
     x4513 = x881 * x4457;
-    x4515 = crate::mul_add::f32x8(x851, x4462, x4513);
-    x4517 = crate::mul_add::f32x8(x884, x4468, x4515);
+    x4515 = crate::mul_add::f32x8(x851 * x4462, x851, x4462, x4513);
+    x4517 = crate::mul_add::f32x8(x884 * x4468, x884, x4468, x4515);
     x4518 = x874 * x4474;
-    x4520 = crate::mul_add::f32x8(x844, x4479, x4518);
-    x4522 = crate::mul_add::f32x8(x877, x4485, x4520);
+    x4520 = crate::mul_add::f32x8(x844 * x4479, x844, x4479, x4518);
+    x4522 = crate::mul_add::f32x8(x877 * x4485, x877, x4485, x4520);
     x4523 = x881 * x4474;
-    x4525 = crate::mul_add::f32x8(x851, x4479, x4523);
-    x4527 = crate::mul_add::f32x8(x884, x4485, x4525);
+    x4525 = crate::mul_add::f32x8(x851 * x4479, x851, x4479, x4523);
+    x4527 = crate::mul_add::f32x8(x884 * x4485, x884, x4485, x4525);
     x4528 = x881 * x4491;
-    x4530 = crate::mul_add::f32x8(x851, x4496, x4528);
-    x4532 = crate::mul_add::f32x8(x884, x4502, x4530);
+    x4530 = crate::mul_add::f32x8(x851 * x4496, x851, x4496, x4528);
+    x4532 = crate::mul_add::f32x8(x884 * x4502, x884, x4502, x4530);
     x4533 = x891 * x891;
-    x4535 = crate::mul_add::f32x8(x892, x892, x4533);
-    x4537 = crate::mul_add::f32x8(x893, x893, x4535);
+    x4535 = crate::mul_add::f32x8(x892 * x892, x892, x892, x4533);
+    x4537 = crate::mul_add::f32x8(x893 * x893, x893, x893, x4535);
     x4538 = x4537 - x4533;
     x4539 = x891 * x892;
     x4541 = x891 * x893;
-    x4543 = crate::mul_add::f32x8(-x892, x892, x4537);
+    x4543 = crate::mul_add::f32x8(-x892 * x892, -x892, x892, x4537);
     x4544 = x892 * x893;
-    x4546 = crate::mul_add::f32x8(-x893, x893, x4537);
-    x4556 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x4538, x4507);
-    x4557 = crate::mul_add::f32x8(-wide::f32x8::splat(0.35839f32), x4539, x4512);
-    x4558 = crate::mul_add::f32x8(-wide::f32x8::splat(0.35839f32), x4541, x4517);
-    x4559 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x4543, x4522);
-    x4560 = crate::mul_add::f32x8(-wide::f32x8::splat(0.35839f32), x4544, x4527);
-    x4561 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x4546, x4532);
+    x4546 = crate::mul_add::f32x8(-x893 * x893, -x893, x893, x4537);
+    x4556 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x4538,
+        wide::f32x8::splat(0.35839f32),
+        x4538,
+        x4507,
+    );
+    x4557 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.35839f32) * x4539,
+        -wide::f32x8::splat(0.35839f32),
+        x4539,
+        x4512,
+    );
+    x4558 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.35839f32) * x4541,
+        -wide::f32x8::splat(0.35839f32),
+        x4541,
+        x4517,
+    );
+    x4559 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x4543,
+        wide::f32x8::splat(0.35839f32),
+        x4543,
+        x4522,
+    );
+    x4560 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.35839f32) * x4544,
+        -wide::f32x8::splat(0.35839f32),
+        x4544,
+        x4527,
+    );
+    x4561 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x4546,
+        wide::f32x8::splat(0.35839f32),
+        x4546,
+        x4532,
+    );
     x4562 = x891 * x4431;
     x4563 = x892 * x4438;
     x4564 = x4562 + x4563;
@@ -4312,14 +7885,29 @@ fn centroidal_map_time_variation_part_2(
     x4566 = x4564 + x4565;
     x4567 = wide::f32x8::splat(2f32) * x4566;
     x4569 = x891 * x4438;
-    x4571 = crate::mul_add::f32x8(x892, x4431, x4569);
+    x4571 = crate::mul_add::f32x8(x892 * x4431, x892, x4431, x4569);
     x4572 = x891 * x4445;
-    x4574 = crate::mul_add::f32x8(x893, x4431, x4572);
+    x4574 = crate::mul_add::f32x8(x893 * x4431, x893, x4431, x4572);
     x4576 = x892 * x4445;
-    x4578 = crate::mul_add::f32x8(x893, x4438, x4576);
-    x4580 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4562, -x4567);
-    x4581 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4563, -x4567);
-    x4582 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x4565, -x4567);
+    x4578 = crate::mul_add::f32x8(x893 * x4438, x893, x4438, x4576);
+    x4580 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4562,
+        wide::f32x8::splat(2f32),
+        x4562,
+        -x4567,
+    );
+    x4581 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4563,
+        wide::f32x8::splat(2f32),
+        x4563,
+        -x4567,
+    );
+    x4582 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x4565,
+        wide::f32x8::splat(2f32),
+        x4565,
+        -x4567,
+    );
     x4583 = x4556 - x4580;
     x4584 = x4557 - x4571;
     x4585 = x4558 - x4574;
@@ -4495,226 +8083,556 @@ fn centroidal_map_time_variation_part_2(
     x4768 = x67 * wide::f32x8::splat(49.7771f32);
     x4769 = x74 * wide::f32x8::splat(49.7771f32);
     x4770 = x75 * x4754;
-    x4772 = crate::mul_add::f32x8(-x68, x4755, x4770);
+    x4772 = crate::mul_add::f32x8(-x68 * x4755, -x68, x4755, x4770);
     x4773 = x62 * x4755;
-    x4775 = crate::mul_add::f32x8(-x75, x4753, x4773);
+    x4775 = crate::mul_add::f32x8(-x75 * x4753, -x75, x4753, x4773);
     x4776 = x68 * x4753;
-    x4778 = crate::mul_add::f32x8(-x62, x4754, x4776);
+    x4778 = crate::mul_add::f32x8(-x62 * x4754, -x62, x4754, x4776);
     x4779 = x63 * wide::f32x8::splat(49.7771f32);
     x4780 = x71 * wide::f32x8::splat(24.88855f32);
     x4781 = x76 * wide::f32x8::splat(49.7771f32);
     x4782 = x77 * x4754;
-    x4784 = crate::mul_add::f32x8(-x71, x4755, x4782);
+    x4784 = crate::mul_add::f32x8(-x71 * x4755, -x71, x4755, x4782);
     x4785 = x64 * x4755;
-    x4787 = crate::mul_add::f32x8(-x77, x4753, x4785);
+    x4787 = crate::mul_add::f32x8(-x77 * x4753, -x77, x4753, x4785);
     x4788 = x71 * x4753;
-    x4790 = crate::mul_add::f32x8(-x64, x4754, x4788);
+    x4790 = crate::mul_add::f32x8(-x64 * x4754, -x64, x4754, x4788);
     x4791 = x65 * wide::f32x8::splat(49.7771f32);
     x4792 = x72 * wide::f32x8::splat(49.7771f32);
     x4793 = x80 * wide::f32x8::splat(24.88855f32);
     x4794 = x80 * x4754;
-    x4796 = crate::mul_add::f32x8(-x73, x4755, x4794);
+    x4796 = crate::mul_add::f32x8(-x73 * x4755, -x73, x4755, x4794);
     x4797 = x66 * x4755;
-    x4799 = crate::mul_add::f32x8(-x80, x4753, x4797);
+    x4799 = crate::mul_add::f32x8(-x80 * x4753, -x80, x4753, x4797);
     x4800 = x73 * x4753;
-    x4802 = crate::mul_add::f32x8(-x66, x4754, x4800);
-    x4806 = crate::mul_add::f32x8(x896, wide::f32x8::splat(24.88855f32), -x4772);
-    x4807 = crate::mul_add::f32x8(x899, wide::f32x8::splat(24.88855f32), -x4775);
-    x4808 = crate::mul_add::f32x8(x902, wide::f32x8::splat(24.88855f32), -x4778);
-    x4839 = crate::mul_add::f32x8(x905, wide::f32x8::splat(24.88855f32), -x4784);
-    x4840 = crate::mul_add::f32x8(x908, wide::f32x8::splat(24.88855f32), -x4787);
-    x4841 = crate::mul_add::f32x8(x911, wide::f32x8::splat(24.88855f32), -x4790);
-    x4872 = crate::mul_add::f32x8(x914, wide::f32x8::splat(24.88855f32), -x4796);
-    x4873 = crate::mul_add::f32x8(x917, wide::f32x8::splat(24.88855f32), -x4799);
-    x4874 = crate::mul_add::f32x8(x920, wide::f32x8::splat(24.88855f32), -x4802);
+    x4802 = crate::mul_add::f32x8(-x66 * x4754, -x66, x4754, x4800);
+    x4806 = crate::mul_add::f32x8(
+        x896 * wide::f32x8::splat(24.88855f32),
+        x896,
+        wide::f32x8::splat(24.88855f32),
+        -x4772,
+    );
+    x4807 = crate::mul_add::f32x8(
+        x899 * wide::f32x8::splat(24.88855f32),
+        x899,
+        wide::f32x8::splat(24.88855f32),
+        -x4775,
+    );
+    x4808 = crate::mul_add::f32x8(
+        x902 * wide::f32x8::splat(24.88855f32),
+        x902,
+        wide::f32x8::splat(24.88855f32),
+        -x4778,
+    );
+    x4839 = crate::mul_add::f32x8(
+        x905 * wide::f32x8::splat(24.88855f32),
+        x905,
+        wide::f32x8::splat(24.88855f32),
+        -x4784,
+    );
+    x4840 = crate::mul_add::f32x8(
+        x908 * wide::f32x8::splat(24.88855f32),
+        x908,
+        wide::f32x8::splat(24.88855f32),
+        -x4787,
+    );
+    x4841 = crate::mul_add::f32x8(
+        x911 * wide::f32x8::splat(24.88855f32),
+        x911,
+        wide::f32x8::splat(24.88855f32),
+        -x4790,
+    );
+    x4872 = crate::mul_add::f32x8(
+        x914 * wide::f32x8::splat(24.88855f32),
+        x914,
+        wide::f32x8::splat(24.88855f32),
+        -x4796,
+    );
+    x4873 = crate::mul_add::f32x8(
+        x917 * wide::f32x8::splat(24.88855f32),
+        x917,
+        wide::f32x8::splat(24.88855f32),
+        -x4799,
+    );
+    x4874 = crate::mul_add::f32x8(
+        x920 * wide::f32x8::splat(24.88855f32),
+        x920,
+        wide::f32x8::splat(24.88855f32),
+        -x4802,
+    );
     x4905 = x146 * x4744;
-    x4907 = crate::mul_add::f32x8(-x130, x4745, x4905);
+    x4907 = crate::mul_add::f32x8(-x130 * x4745, -x130, x4745, x4905);
     x4908 = x113 * x4745;
-    x4910 = crate::mul_add::f32x8(-x146, x4743, x4908);
+    x4910 = crate::mul_add::f32x8(-x146 * x4743, -x146, x4743, x4908);
     x4911 = x130 * x4743;
-    x4913 = crate::mul_add::f32x8(-x113, x4744, x4911);
-    x4914 = crate::mul_add::f32x8(x923, wide::f32x8::splat(5.330541f32), -x4907);
-    x4915 = crate::mul_add::f32x8(x926, wide::f32x8::splat(5.330541f32), -x4910);
-    x4916 = crate::mul_add::f32x8(x929, wide::f32x8::splat(5.330541f32), -x4913);
+    x4913 = crate::mul_add::f32x8(-x113 * x4744, -x113, x4744, x4911);
+    x4914 = crate::mul_add::f32x8(
+        x923 * wide::f32x8::splat(5.330541f32),
+        x923,
+        wide::f32x8::splat(5.330541f32),
+        -x4907,
+    );
+    x4915 = crate::mul_add::f32x8(
+        x926 * wide::f32x8::splat(5.330541f32),
+        x926,
+        wide::f32x8::splat(5.330541f32),
+        -x4910,
+    );
+    x4916 = crate::mul_add::f32x8(
+        x929 * wide::f32x8::splat(5.330541f32),
+        x929,
+        wide::f32x8::splat(5.330541f32),
+        -x4913,
+    );
     x4947 = x231 * x4735;
-    x4949 = crate::mul_add::f32x8(-x216, x4736, x4947);
+    x4949 = crate::mul_add::f32x8(-x216 * x4736, -x216, x4736, x4947);
     x4950 = x201 * x4736;
-    x4952 = crate::mul_add::f32x8(-x231, x4734, x4950);
+    x4952 = crate::mul_add::f32x8(-x231 * x4734, -x231, x4734, x4950);
     x4953 = x216 * x4734;
-    x4955 = crate::mul_add::f32x8(-x201, x4735, x4953);
-    x4956 = crate::mul_add::f32x8(x932, wide::f32x8::splat(4.484911f32), -x4949);
-    x4957 = crate::mul_add::f32x8(x935, wide::f32x8::splat(4.484911f32), -x4952);
-    x4958 = crate::mul_add::f32x8(x938, wide::f32x8::splat(4.484911f32), -x4955);
+    x4955 = crate::mul_add::f32x8(-x201 * x4735, -x201, x4735, x4953);
+    x4956 = crate::mul_add::f32x8(
+        x932 * wide::f32x8::splat(4.484911f32),
+        x932,
+        wide::f32x8::splat(4.484911f32),
+        -x4949,
+    );
+    x4957 = crate::mul_add::f32x8(
+        x935 * wide::f32x8::splat(4.484911f32),
+        x935,
+        wide::f32x8::splat(4.484911f32),
+        -x4952,
+    );
+    x4958 = crate::mul_add::f32x8(
+        x938 * wide::f32x8::splat(4.484911f32),
+        x938,
+        wide::f32x8::splat(4.484911f32),
+        -x4955,
+    );
     x4989 = x236 * x4726;
-    x4991 = crate::mul_add::f32x8(-x221, x4727, x4989);
+    x4991 = crate::mul_add::f32x8(-x221 * x4727, -x221, x4727, x4989);
     x4992 = x206 * x4727;
-    x4994 = crate::mul_add::f32x8(-x236, x4725, x4992);
+    x4994 = crate::mul_add::f32x8(-x236 * x4725, -x236, x4725, x4992);
     x4995 = x221 * x4725;
-    x4997 = crate::mul_add::f32x8(-x206, x4726, x4995);
-    x4998 = crate::mul_add::f32x8(x941, wide::f32x8::splat(3.276231f32), -x4991);
-    x4999 = crate::mul_add::f32x8(x944, wide::f32x8::splat(3.276231f32), -x4994);
-    x5000 = crate::mul_add::f32x8(x947, wide::f32x8::splat(3.276231f32), -x4997);
+    x4997 = crate::mul_add::f32x8(-x206 * x4726, -x206, x4726, x4995);
+    x4998 = crate::mul_add::f32x8(
+        x941 * wide::f32x8::splat(3.276231f32),
+        x941,
+        wide::f32x8::splat(3.276231f32),
+        -x4991,
+    );
+    x4999 = crate::mul_add::f32x8(
+        x944 * wide::f32x8::splat(3.276231f32),
+        x944,
+        wide::f32x8::splat(3.276231f32),
+        -x4994,
+    );
+    x5000 = crate::mul_add::f32x8(
+        x947 * wide::f32x8::splat(3.276231f32),
+        x947,
+        wide::f32x8::splat(3.276231f32),
+        -x4997,
+    );
     x5031 = x236 * x4717;
-    x5033 = crate::mul_add::f32x8(-x221, x4718, x5031);
+    x5033 = crate::mul_add::f32x8(-x221 * x4718, -x221, x4718, x5031);
     x5034 = x206 * x4718;
-    x5036 = crate::mul_add::f32x8(-x236, x4716, x5034);
+    x5036 = crate::mul_add::f32x8(-x236 * x4716, -x236, x4716, x5034);
     x5037 = x221 * x4716;
-    x5039 = crate::mul_add::f32x8(-x206, x4717, x5037);
-    x5040 = crate::mul_add::f32x8(x950, wide::f32x8::splat(0.635301f32), -x5033);
-    x5041 = crate::mul_add::f32x8(x953, wide::f32x8::splat(0.635301f32), -x5036);
-    x5042 = crate::mul_add::f32x8(x956, wide::f32x8::splat(0.635301f32), -x5039);
+    x5039 = crate::mul_add::f32x8(-x206 * x4717, -x206, x4717, x5037);
+    x5040 = crate::mul_add::f32x8(
+        x950 * wide::f32x8::splat(0.635301f32),
+        x950,
+        wide::f32x8::splat(0.635301f32),
+        -x5033,
+    );
+    x5041 = crate::mul_add::f32x8(
+        x953 * wide::f32x8::splat(0.635301f32),
+        x953,
+        wide::f32x8::splat(0.635301f32),
+        -x5036,
+    );
+    x5042 = crate::mul_add::f32x8(
+        x956 * wide::f32x8::splat(0.635301f32),
+        x956,
+        wide::f32x8::splat(0.635301f32),
+        -x5039,
+    );
     x5073 = x236 * x2283;
-    x5075 = crate::mul_add::f32x8(-x221, x2284, x5073);
+    x5075 = crate::mul_add::f32x8(-x221 * x2284, -x221, x2284, x5073);
     x5076 = x206 * x2284;
-    x5078 = crate::mul_add::f32x8(-x236, x2282, x5076);
+    x5078 = crate::mul_add::f32x8(-x236 * x2282, -x236, x2282, x5076);
     x5079 = x221 * x2282;
-    x5081 = crate::mul_add::f32x8(-x206, x2283, x5079);
-    x5082 = crate::mul_add::f32x8(x959, wide::f32x8::splat(0.280951f32), -x5075);
-    x5083 = crate::mul_add::f32x8(x962, wide::f32x8::splat(0.280951f32), -x5078);
-    x5084 = crate::mul_add::f32x8(x965, wide::f32x8::splat(0.280951f32), -x5081);
+    x5081 = crate::mul_add::f32x8(-x206 * x2283, -x206, x2283, x5079);
+    x5082 = crate::mul_add::f32x8(
+        x959 * wide::f32x8::splat(0.280951f32),
+        x959,
+        wide::f32x8::splat(0.280951f32),
+        -x5075,
+    );
+    x5083 = crate::mul_add::f32x8(
+        x962 * wide::f32x8::splat(0.280951f32),
+        x962,
+        wide::f32x8::splat(0.280951f32),
+        -x5078,
+    );
+    x5084 = crate::mul_add::f32x8(
+        x965 * wide::f32x8::splat(0.280951f32),
+        x965,
+        wide::f32x8::splat(0.280951f32),
+        -x5081,
+    );
     x5115 = x146 * x4698;
-    x5117 = crate::mul_add::f32x8(-x130, x4699, x5115);
+    x5117 = crate::mul_add::f32x8(-x130 * x4699, -x130, x4699, x5115);
     x5118 = x113 * x4699;
-    x5120 = crate::mul_add::f32x8(-x146, x4697, x5118);
+    x5120 = crate::mul_add::f32x8(-x146 * x4697, -x146, x4697, x5118);
     x5121 = x130 * x4697;
-    x5123 = crate::mul_add::f32x8(-x113, x4698, x5121);
-    x5124 = crate::mul_add::f32x8(x968, wide::f32x8::splat(5.330541f32), -x5117);
-    x5125 = crate::mul_add::f32x8(x971, wide::f32x8::splat(5.330541f32), -x5120);
-    x5126 = crate::mul_add::f32x8(x974, wide::f32x8::splat(5.330541f32), -x5123);
+    x5123 = crate::mul_add::f32x8(-x113 * x4698, -x113, x4698, x5121);
+    x5124 = crate::mul_add::f32x8(
+        x968 * wide::f32x8::splat(5.330541f32),
+        x968,
+        wide::f32x8::splat(5.330541f32),
+        -x5117,
+    );
+    x5125 = crate::mul_add::f32x8(
+        x971 * wide::f32x8::splat(5.330541f32),
+        x971,
+        wide::f32x8::splat(5.330541f32),
+        -x5120,
+    );
+    x5126 = crate::mul_add::f32x8(
+        x974 * wide::f32x8::splat(5.330541f32),
+        x974,
+        wide::f32x8::splat(5.330541f32),
+        -x5123,
+    );
     x5157 = x471 * x4688;
-    x5159 = crate::mul_add::f32x8(-x458, x4689, x5157);
+    x5159 = crate::mul_add::f32x8(-x458 * x4689, -x458, x4689, x5157);
     x5160 = x445 * x4689;
-    x5162 = crate::mul_add::f32x8(-x471, x4687, x5160);
+    x5162 = crate::mul_add::f32x8(-x471 * x4687, -x471, x4687, x5160);
     x5163 = x458 * x4687;
-    x5165 = crate::mul_add::f32x8(-x445, x4688, x5163);
-    x5166 = crate::mul_add::f32x8(x977, wide::f32x8::splat(4.484911f32), -x5159);
-    x5167 = crate::mul_add::f32x8(x980, wide::f32x8::splat(4.484911f32), -x5162);
-    x5168 = crate::mul_add::f32x8(x983, wide::f32x8::splat(4.484911f32), -x5165);
+    x5165 = crate::mul_add::f32x8(-x445 * x4688, -x445, x4688, x5163);
+    x5166 = crate::mul_add::f32x8(
+        x977 * wide::f32x8::splat(4.484911f32),
+        x977,
+        wide::f32x8::splat(4.484911f32),
+        -x5159,
+    );
+    x5167 = crate::mul_add::f32x8(
+        x980 * wide::f32x8::splat(4.484911f32),
+        x980,
+        wide::f32x8::splat(4.484911f32),
+        -x5162,
+    );
+    x5168 = crate::mul_add::f32x8(
+        x983 * wide::f32x8::splat(4.484911f32),
+        x983,
+        wide::f32x8::splat(4.484911f32),
+        -x5165,
+    );
     x5199 = x476 * x4678;
-    x5201 = crate::mul_add::f32x8(-x463, x4679, x5199);
+    x5201 = crate::mul_add::f32x8(-x463 * x4679, -x463, x4679, x5199);
     x5202 = x450 * x4679;
-    x5204 = crate::mul_add::f32x8(-x476, x4677, x5202);
+    x5204 = crate::mul_add::f32x8(-x476 * x4677, -x476, x4677, x5202);
     x5205 = x463 * x4677;
-    x5207 = crate::mul_add::f32x8(-x450, x4678, x5205);
-    x5208 = crate::mul_add::f32x8(x986, wide::f32x8::splat(3.276231f32), -x5201);
-    x5209 = crate::mul_add::f32x8(x989, wide::f32x8::splat(3.276231f32), -x5204);
-    x5210 = crate::mul_add::f32x8(x992, wide::f32x8::splat(3.276231f32), -x5207);
+    x5207 = crate::mul_add::f32x8(-x450 * x4678, -x450, x4678, x5205);
+    x5208 = crate::mul_add::f32x8(
+        x986 * wide::f32x8::splat(3.276231f32),
+        x986,
+        wide::f32x8::splat(3.276231f32),
+        -x5201,
+    );
+    x5209 = crate::mul_add::f32x8(
+        x989 * wide::f32x8::splat(3.276231f32),
+        x989,
+        wide::f32x8::splat(3.276231f32),
+        -x5204,
+    );
+    x5210 = crate::mul_add::f32x8(
+        x992 * wide::f32x8::splat(3.276231f32),
+        x992,
+        wide::f32x8::splat(3.276231f32),
+        -x5207,
+    );
     x5241 = x476 * x4668;
-    x5243 = crate::mul_add::f32x8(-x463, x4669, x5241);
+    x5243 = crate::mul_add::f32x8(-x463 * x4669, -x463, x4669, x5241);
     x5244 = x450 * x4669;
-    x5246 = crate::mul_add::f32x8(-x476, x4667, x5244);
+    x5246 = crate::mul_add::f32x8(-x476 * x4667, -x476, x4667, x5244);
     x5247 = x463 * x4667;
-    x5249 = crate::mul_add::f32x8(-x450, x4668, x5247);
-    x5250 = crate::mul_add::f32x8(x995, wide::f32x8::splat(0.635301f32), -x5243);
-    x5251 = crate::mul_add::f32x8(x998, wide::f32x8::splat(0.635301f32), -x5246);
-    x5252 = crate::mul_add::f32x8(x1001, wide::f32x8::splat(0.635301f32), -x5249);
+    x5249 = crate::mul_add::f32x8(-x450 * x4668, -x450, x4668, x5247);
+    x5250 = crate::mul_add::f32x8(
+        x995 * wide::f32x8::splat(0.635301f32),
+        x995,
+        wide::f32x8::splat(0.635301f32),
+        -x5243,
+    );
+    x5251 = crate::mul_add::f32x8(
+        x998 * wide::f32x8::splat(0.635301f32),
+        x998,
+        wide::f32x8::splat(0.635301f32),
+        -x5246,
+    );
+    x5252 = crate::mul_add::f32x8(
+        x1001 * wide::f32x8::splat(0.635301f32),
+        x1001,
+        wide::f32x8::splat(0.635301f32),
+        -x5249,
+    );
     x5283 = x476 * x3085;
-    x5285 = crate::mul_add::f32x8(-x463, x3086, x5283);
+    x5285 = crate::mul_add::f32x8(-x463 * x3086, -x463, x3086, x5283);
     x5286 = x450 * x3086;
-    x5288 = crate::mul_add::f32x8(-x476, x3084, x5286);
+    x5288 = crate::mul_add::f32x8(-x476 * x3084, -x476, x3084, x5286);
     x5289 = x463 * x3084;
-    x5291 = crate::mul_add::f32x8(-x450, x3085, x5289);
-    x5292 = crate::mul_add::f32x8(x1004, wide::f32x8::splat(0.280951f32), -x5285);
-    x5293 = crate::mul_add::f32x8(x1007, wide::f32x8::splat(0.280951f32), -x5288);
-    x5294 = crate::mul_add::f32x8(x1010, wide::f32x8::splat(0.280951f32), -x5291);
+    x5291 = crate::mul_add::f32x8(-x450 * x3085, -x450, x3085, x5289);
+    x5292 = crate::mul_add::f32x8(
+        x1004 * wide::f32x8::splat(0.280951f32),
+        x1004,
+        wide::f32x8::splat(0.280951f32),
+        -x5285,
+    );
+    x5293 = crate::mul_add::f32x8(
+        x1007 * wide::f32x8::splat(0.280951f32),
+        x1007,
+        wide::f32x8::splat(0.280951f32),
+        -x5288,
+    );
+    x5294 = crate::mul_add::f32x8(
+        x1010 * wide::f32x8::splat(0.280951f32),
+        x1010,
+        wide::f32x8::splat(0.280951f32),
+        -x5291,
+    );
     x5325 = x77 * x4648;
-    x5327 = crate::mul_add::f32x8(-x71, x4649, x5325);
+    x5327 = crate::mul_add::f32x8(-x71 * x4649, -x71, x4649, x5325);
     x5328 = x64 * x4649;
-    x5330 = crate::mul_add::f32x8(-x77, x4647, x5328);
+    x5330 = crate::mul_add::f32x8(-x77 * x4647, -x77, x4647, x5328);
     x5331 = x71 * x4647;
-    x5333 = crate::mul_add::f32x8(-x64, x4648, x5331);
-    x5334 = crate::mul_add::f32x8(x1013, wide::f32x8::splat(2.853734f32), -x5327);
-    x5335 = crate::mul_add::f32x8(x1016, wide::f32x8::splat(2.853734f32), -x5330);
-    x5336 = crate::mul_add::f32x8(x1019, wide::f32x8::splat(2.853734f32), -x5333);
+    x5333 = crate::mul_add::f32x8(-x64 * x4648, -x64, x4648, x5331);
+    x5334 = crate::mul_add::f32x8(
+        x1013 * wide::f32x8::splat(2.853734f32),
+        x1013,
+        wide::f32x8::splat(2.853734f32),
+        -x5327,
+    );
+    x5335 = crate::mul_add::f32x8(
+        x1016 * wide::f32x8::splat(2.853734f32),
+        x1016,
+        wide::f32x8::splat(2.853734f32),
+        -x5330,
+    );
+    x5336 = crate::mul_add::f32x8(
+        x1019 * wide::f32x8::splat(2.853734f32),
+        x1019,
+        wide::f32x8::splat(2.853734f32),
+        -x5333,
+    );
     x5367 = x633 * x4639;
-    x5369 = crate::mul_add::f32x8(-x626, x4640, x5367);
+    x5369 = crate::mul_add::f32x8(-x626 * x4640, -x626, x4640, x5367);
     x5370 = x619 * x4640;
-    x5372 = crate::mul_add::f32x8(-x633, x4638, x5370);
+    x5372 = crate::mul_add::f32x8(-x633 * x4638, -x633, x4638, x5370);
     x5373 = x626 * x4638;
-    x5375 = crate::mul_add::f32x8(-x619, x4639, x5373);
-    x5376 = crate::mul_add::f32x8(x1022, wide::f32x8::splat(2.065228f32), -x5369);
-    x5377 = crate::mul_add::f32x8(x1025, wide::f32x8::splat(2.065228f32), -x5372);
-    x5378 = crate::mul_add::f32x8(x1028, wide::f32x8::splat(2.065228f32), -x5375);
+    x5375 = crate::mul_add::f32x8(-x619 * x4639, -x619, x4639, x5373);
+    x5376 = crate::mul_add::f32x8(
+        x1022 * wide::f32x8::splat(2.065228f32),
+        x1022,
+        wide::f32x8::splat(2.065228f32),
+        -x5369,
+    );
+    x5377 = crate::mul_add::f32x8(
+        x1025 * wide::f32x8::splat(2.065228f32),
+        x1025,
+        wide::f32x8::splat(2.065228f32),
+        -x5372,
+    );
+    x5378 = crate::mul_add::f32x8(
+        x1028 * wide::f32x8::splat(2.065228f32),
+        x1028,
+        wide::f32x8::splat(2.065228f32),
+        -x5375,
+    );
     x5409 = x686 * x4630;
-    x5411 = crate::mul_add::f32x8(-x679, x4631, x5409);
+    x5411 = crate::mul_add::f32x8(-x679 * x4631, -x679, x4631, x5409);
     x5412 = x672 * x4631;
-    x5414 = crate::mul_add::f32x8(-x686, x4629, x5412);
+    x5414 = crate::mul_add::f32x8(-x686 * x4629, -x686, x4629, x5412);
     x5415 = x679 * x4629;
-    x5417 = crate::mul_add::f32x8(-x672, x4630, x5415);
-    x5418 = crate::mul_add::f32x8(x1031, wide::f32x8::splat(1.263978f32), -x5411);
-    x5419 = crate::mul_add::f32x8(x1034, wide::f32x8::splat(1.263978f32), -x5414);
-    x5420 = crate::mul_add::f32x8(x1037, wide::f32x8::splat(1.263978f32), -x5417);
+    x5417 = crate::mul_add::f32x8(-x672 * x4630, -x672, x4630, x5415);
+    x5418 = crate::mul_add::f32x8(
+        x1031 * wide::f32x8::splat(1.263978f32),
+        x1031,
+        wide::f32x8::splat(1.263978f32),
+        -x5411,
+    );
+    x5419 = crate::mul_add::f32x8(
+        x1034 * wide::f32x8::splat(1.263978f32),
+        x1034,
+        wide::f32x8::splat(1.263978f32),
+        -x5414,
+    );
+    x5420 = crate::mul_add::f32x8(
+        x1037 * wide::f32x8::splat(1.263978f32),
+        x1037,
+        wide::f32x8::splat(1.263978f32),
+        -x5417,
+    );
     x5451 = x722 * x3772;
-    x5453 = crate::mul_add::f32x8(-x715, x3773, x5451);
+    x5453 = crate::mul_add::f32x8(-x715 * x3773, -x715, x3773, x5451);
     x5454 = x708 * x3773;
-    x5456 = crate::mul_add::f32x8(-x722, x3771, x5454);
+    x5456 = crate::mul_add::f32x8(-x722 * x3771, -x722, x3771, x5454);
     x5457 = x715 * x3771;
-    x5459 = crate::mul_add::f32x8(-x708, x3772, x5457);
-    x5460 = crate::mul_add::f32x8(x1040, wide::f32x8::splat(0.35839f32), -x5453);
-    x5461 = crate::mul_add::f32x8(x1043, wide::f32x8::splat(0.35839f32), -x5456);
-    x5462 = crate::mul_add::f32x8(x1046, wide::f32x8::splat(0.35839f32), -x5459);
+    x5459 = crate::mul_add::f32x8(-x708 * x3772, -x708, x3772, x5457);
+    x5460 = crate::mul_add::f32x8(
+        x1040 * wide::f32x8::splat(0.35839f32),
+        x1040,
+        wide::f32x8::splat(0.35839f32),
+        -x5453,
+    );
+    x5461 = crate::mul_add::f32x8(
+        x1043 * wide::f32x8::splat(0.35839f32),
+        x1043,
+        wide::f32x8::splat(0.35839f32),
+        -x5456,
+    );
+    x5462 = crate::mul_add::f32x8(
+        x1046 * wide::f32x8::splat(0.35839f32),
+        x1046,
+        wide::f32x8::splat(0.35839f32),
+        -x5459,
+    );
     x5493 = x77 * x4611;
-    x5495 = crate::mul_add::f32x8(-x71, x4612, x5493);
+    x5495 = crate::mul_add::f32x8(-x71 * x4612, -x71, x4612, x5493);
     x5496 = x64 * x4612;
-    x5498 = crate::mul_add::f32x8(-x77, x4610, x5496);
+    x5498 = crate::mul_add::f32x8(-x77 * x4610, -x77, x4610, x5496);
     x5499 = x71 * x4610;
-    x5501 = crate::mul_add::f32x8(-x64, x4611, x5499);
-    x5502 = crate::mul_add::f32x8(x1049, wide::f32x8::splat(2.853734f32), -x5495);
-    x5503 = crate::mul_add::f32x8(x1052, wide::f32x8::splat(2.853734f32), -x5498);
-    x5504 = crate::mul_add::f32x8(x1055, wide::f32x8::splat(2.853734f32), -x5501);
+    x5501 = crate::mul_add::f32x8(-x64 * x4611, -x64, x4611, x5499);
+    x5502 = crate::mul_add::f32x8(
+        x1049 * wide::f32x8::splat(2.853734f32),
+        x1049,
+        wide::f32x8::splat(2.853734f32),
+        -x5495,
+    );
+    x5503 = crate::mul_add::f32x8(
+        x1052 * wide::f32x8::splat(2.853734f32),
+        x1052,
+        wide::f32x8::splat(2.853734f32),
+        -x5498,
+    );
+    x5504 = crate::mul_add::f32x8(
+        x1055 * wide::f32x8::splat(2.853734f32),
+        x1055,
+        wide::f32x8::splat(2.853734f32),
+        -x5501,
+    );
     x5535 = x788 * x4601;
-    x5537 = crate::mul_add::f32x8(-x781, x4602, x5535);
+    x5537 = crate::mul_add::f32x8(-x781 * x4602, -x781, x4602, x5535);
     x5538 = x774 * x4602;
-    x5540 = crate::mul_add::f32x8(-x788, x4600, x5538);
+    x5540 = crate::mul_add::f32x8(-x788 * x4600, -x788, x4600, x5538);
     x5541 = x781 * x4600;
-    x5543 = crate::mul_add::f32x8(-x774, x4601, x5541);
-    x5544 = crate::mul_add::f32x8(x1058, wide::f32x8::splat(2.065228f32), -x5537);
-    x5545 = crate::mul_add::f32x8(x1061, wide::f32x8::splat(2.065228f32), -x5540);
-    x5546 = crate::mul_add::f32x8(x1064, wide::f32x8::splat(2.065228f32), -x5543);
+    x5543 = crate::mul_add::f32x8(-x774 * x4601, -x774, x4601, x5541);
+    x5544 = crate::mul_add::f32x8(
+        x1058 * wide::f32x8::splat(2.065228f32),
+        x1058,
+        wide::f32x8::splat(2.065228f32),
+        -x5537,
+    );
+    x5545 = crate::mul_add::f32x8(
+        x1061 * wide::f32x8::splat(2.065228f32),
+        x1061,
+        wide::f32x8::splat(2.065228f32),
+        -x5540,
+    );
+    x5546 = crate::mul_add::f32x8(
+        x1064 * wide::f32x8::splat(2.065228f32),
+        x1064,
+        wide::f32x8::splat(2.065228f32),
+        -x5543,
+    );
     x5577 = x824 * x4591;
-    x5579 = crate::mul_add::f32x8(-x817, x4592, x5577);
+    x5579 = crate::mul_add::f32x8(-x817 * x4592, -x817, x4592, x5577);
     x5580 = x810 * x4592;
-    x5582 = crate::mul_add::f32x8(-x824, x4590, x5580);
+    x5582 = crate::mul_add::f32x8(-x824 * x4590, -x824, x4590, x5580);
     x5583 = x817 * x4590;
-    x5585 = crate::mul_add::f32x8(-x810, x4591, x5583);
-    x5586 = crate::mul_add::f32x8(x1067, wide::f32x8::splat(1.263978f32), -x5579);
-    x5587 = crate::mul_add::f32x8(x1070, wide::f32x8::splat(1.263978f32), -x5582);
-    x5588 = crate::mul_add::f32x8(x1073, wide::f32x8::splat(1.263978f32), -x5585);
+    x5585 = crate::mul_add::f32x8(-x810 * x4591, -x810, x4591, x5583);
+    x5586 = crate::mul_add::f32x8(
+        x1067 * wide::f32x8::splat(1.263978f32),
+        x1067,
+        wide::f32x8::splat(1.263978f32),
+        -x5579,
+    );
+    x5587 = crate::mul_add::f32x8(
+        x1070 * wide::f32x8::splat(1.263978f32),
+        x1070,
+        wide::f32x8::splat(1.263978f32),
+        -x5582,
+    );
+    x5588 = crate::mul_add::f32x8(
+        x1073 * wide::f32x8::splat(1.263978f32),
+        x1073,
+        wide::f32x8::splat(1.263978f32),
+        -x5585,
+    );
     x5619 = x851 * x4450;
-    x5621 = crate::mul_add::f32x8(-x844, x4451, x5619);
+    x5621 = crate::mul_add::f32x8(-x844 * x4451, -x844, x4451, x5619);
     x5622 = x837 * x4451;
-    x5624 = crate::mul_add::f32x8(-x851, x4449, x5622);
+    x5624 = crate::mul_add::f32x8(-x851 * x4449, -x851, x4449, x5622);
     x5625 = x844 * x4449;
-    x5627 = crate::mul_add::f32x8(-x837, x4450, x5625);
-    x5628 = crate::mul_add::f32x8(x1076, wide::f32x8::splat(0.35839f32), -x5621);
-    x5629 = crate::mul_add::f32x8(x1079, wide::f32x8::splat(0.35839f32), -x5624);
-    x5630 = crate::mul_add::f32x8(x1082, wide::f32x8::splat(0.35839f32), -x5627);
+    x5627 = crate::mul_add::f32x8(-x837 * x4450, -x837, x4450, x5625);
+    x5628 = crate::mul_add::f32x8(
+        x1076 * wide::f32x8::splat(0.35839f32),
+        x1076,
+        wide::f32x8::splat(0.35839f32),
+        -x5621,
+    );
+    x5629 = crate::mul_add::f32x8(
+        x1079 * wide::f32x8::splat(0.35839f32),
+        x1079,
+        wide::f32x8::splat(0.35839f32),
+        -x5624,
+    );
+    x5630 = crate::mul_add::f32x8(
+        x1082 * wide::f32x8::splat(0.35839f32),
+        x1082,
+        wide::f32x8::splat(0.35839f32),
+        -x5627,
+    );
     x5661 = x1129 * x1380;
-    x5663 = crate::mul_add::f32x8(-x1130, x1379, x5661);
+    x5663 = crate::mul_add::f32x8(-x1130 * x1379, -x1130, x1379, x5661);
     x5664 = x1130 * x1378;
-    x5666 = crate::mul_add::f32x8(-x1128, x1380, x5664);
+    x5666 = crate::mul_add::f32x8(-x1128 * x1380, -x1128, x1380, x5664);
     x5667 = x1128 * x1379;
-    x5669 = crate::mul_add::f32x8(-x1129, x1378, x5667);
-    x5670 = crate::mul_add::f32x8(x1125, wide::f32x8::splat(8.52f32), x5663);
-    x5671 = crate::mul_add::f32x8(x1126, wide::f32x8::splat(8.52f32), x5666);
-    x5672 = crate::mul_add::f32x8(x1127, wide::f32x8::splat(8.52f32), x5669);
+    x5669 = crate::mul_add::f32x8(-x1129 * x1378, -x1129, x1378, x5667);
+    x5670 = crate::mul_add::f32x8(
+        x1125 * wide::f32x8::splat(8.52f32),
+        x1125,
+        wide::f32x8::splat(8.52f32),
+        x5663,
+    );
+    x5671 = crate::mul_add::f32x8(
+        x1126 * wide::f32x8::splat(8.52f32),
+        x1126,
+        wide::f32x8::splat(8.52f32),
+        x5666,
+    );
+    x5672 = crate::mul_add::f32x8(
+        x1127 * wide::f32x8::splat(8.52f32),
+        x1127,
+        wide::f32x8::splat(8.52f32),
+        x5669,
+    );
     x5676 = x1130 * x1537;
     x5678 = x1129 * x1538;
     x5679 = x5678 - x5676;
     x5680 = x1130 * x1539;
-    x5683 = crate::mul_add::f32x8(x1129, x1540, -x5680);
+    x5683 = crate::mul_add::f32x8(x1129 * x1540, x1129, x1540, -x5680);
     x5684 = x1130 * x1540;
-    x5687 = crate::mul_add::f32x8(x1129, x1541, -x5684);
+    x5687 = crate::mul_add::f32x8(x1129 * x1541, x1129, x1541, -x5684);
     x5688 = x1130 * x1536;
-    x5691 = crate::mul_add::f32x8(-x1128, x1538, x5688);
-    x5694 = crate::mul_add::f32x8(-x1128, x1540, x5676);
+    x5691 = crate::mul_add::f32x8(-x1128 * x1538, -x1128, x1538, x5688);
+    x5694 = crate::mul_add::f32x8(-x1128 * x1540, -x1128, x1540, x5676);
     x5695 = x1130 * x1538;
-    x5698 = crate::mul_add::f32x8(-x1128, x1541, x5695);
+    x5698 = crate::mul_add::f32x8(-x1128 * x1541, -x1128, x1541, x5695);
     x5699 = x1129 * x1536;
-    x5702 = crate::mul_add::f32x8(x1128, x1537, -x5699);
+    x5702 = crate::mul_add::f32x8(x1128 * x1537, x1128, x1537, -x5699);
     x5703 = x1129 * x1537;
-    x5706 = crate::mul_add::f32x8(x1128, x1539, -x5703);
-    x5708 = crate::mul_add::f32x8(x1128, x1540, -x5678);
+    x5706 = crate::mul_add::f32x8(x1128 * x1539, x1128, x1539, -x5703);
+    x5708 = crate::mul_add::f32x8(x1128 * x1540, x1128, x1540, -x5678);
     x5710 = x5683 + x5691;
     x5711 = x5687 + x5702;
     x5713 = x5698 + x5706;
@@ -4725,46 +8643,91 @@ fn centroidal_map_time_variation_part_2(
     x5719 = x5717 + x5718;
     x5720 = wide::f32x8::splat(2f32) * x5719;
     x5722 = x1125 * x1379;
-    x5724 = crate::mul_add::f32x8(x1126, x1378, x5722);
+    x5724 = crate::mul_add::f32x8(x1126 * x1378, x1126, x1378, x5722);
     x5725 = x1125 * x1380;
-    x5727 = crate::mul_add::f32x8(x1127, x1378, x5725);
+    x5727 = crate::mul_add::f32x8(x1127 * x1378, x1127, x1378, x5725);
     x5729 = x1126 * x1380;
-    x5731 = crate::mul_add::f32x8(x1127, x1379, x5729);
-    x5733 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5715, -x5720);
-    x5734 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5716, -x5720);
-    x5735 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5718, -x5720);
-    x5736 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5679, -x5733);
+    x5731 = crate::mul_add::f32x8(x1127 * x1379, x1127, x1379, x5729);
+    x5733 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5715,
+        wide::f32x8::splat(2f32),
+        x5715,
+        -x5720,
+    );
+    x5734 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5716,
+        wide::f32x8::splat(2f32),
+        x5716,
+        -x5720,
+    );
+    x5735 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5718,
+        wide::f32x8::splat(2f32),
+        x5718,
+        -x5720,
+    );
+    x5736 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5679,
+        wide::f32x8::splat(2f32),
+        x5679,
+        -x5733,
+    );
     x5737 = x5710 - x5724;
     x5738 = x5711 - x5727;
-    x5739 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5694, -x5734);
+    x5739 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5694,
+        wide::f32x8::splat(2f32),
+        x5694,
+        -x5734,
+    );
     x5740 = x5713 - x5731;
-    x5741 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5708, -x5735);
+    x5741 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5708,
+        wide::f32x8::splat(2f32),
+        x5708,
+        -x5735,
+    );
     x5745 = x1141 * x1580;
-    x5747 = crate::mul_add::f32x8(-x1142, x1579, x5745);
+    x5747 = crate::mul_add::f32x8(-x1142 * x1579, -x1142, x1579, x5745);
     x5748 = x1142 * x1578;
-    x5750 = crate::mul_add::f32x8(-x1140, x1580, x5748);
+    x5750 = crate::mul_add::f32x8(-x1140 * x1580, -x1140, x1580, x5748);
     x5751 = x1140 * x1579;
-    x5753 = crate::mul_add::f32x8(-x1141, x1578, x5751);
-    x5754 = crate::mul_add::f32x8(x1137, wide::f32x8::splat(0.84563f32), x5747);
-    x5755 = crate::mul_add::f32x8(x1138, wide::f32x8::splat(0.84563f32), x5750);
-    x5756 = crate::mul_add::f32x8(x1139, wide::f32x8::splat(0.84563f32), x5753);
+    x5753 = crate::mul_add::f32x8(-x1141 * x1578, -x1141, x1578, x5751);
+    x5754 = crate::mul_add::f32x8(
+        x1137 * wide::f32x8::splat(0.84563f32),
+        x1137,
+        wide::f32x8::splat(0.84563f32),
+        x5747,
+    );
+    x5755 = crate::mul_add::f32x8(
+        x1138 * wide::f32x8::splat(0.84563f32),
+        x1138,
+        wide::f32x8::splat(0.84563f32),
+        x5750,
+    );
+    x5756 = crate::mul_add::f32x8(
+        x1139 * wide::f32x8::splat(0.84563f32),
+        x1139,
+        wide::f32x8::splat(0.84563f32),
+        x5753,
+    );
     x5760 = x1142 * x1714;
     x5762 = x1141 * x1715;
     x5763 = x5762 - x5760;
     x5764 = x1142 * x1716;
-    x5767 = crate::mul_add::f32x8(x1141, x1717, -x5764);
+    x5767 = crate::mul_add::f32x8(x1141 * x1717, x1141, x1717, -x5764);
     x5768 = x1142 * x1717;
-    x5771 = crate::mul_add::f32x8(x1141, x1718, -x5768);
+    x5771 = crate::mul_add::f32x8(x1141 * x1718, x1141, x1718, -x5768);
     x5772 = x1142 * x1713;
-    x5775 = crate::mul_add::f32x8(-x1140, x1715, x5772);
-    x5778 = crate::mul_add::f32x8(-x1140, x1717, x5760);
+    x5775 = crate::mul_add::f32x8(-x1140 * x1715, -x1140, x1715, x5772);
+    x5778 = crate::mul_add::f32x8(-x1140 * x1717, -x1140, x1717, x5760);
     x5779 = x1142 * x1715;
-    x5782 = crate::mul_add::f32x8(-x1140, x1718, x5779);
+    x5782 = crate::mul_add::f32x8(-x1140 * x1718, -x1140, x1718, x5779);
     x5783 = x1141 * x1713;
-    x5786 = crate::mul_add::f32x8(x1140, x1714, -x5783);
+    x5786 = crate::mul_add::f32x8(x1140 * x1714, x1140, x1714, -x5783);
     x5787 = x1141 * x1714;
-    x5790 = crate::mul_add::f32x8(x1140, x1716, -x5787);
-    x5792 = crate::mul_add::f32x8(x1140, x1717, -x5762);
+    x5790 = crate::mul_add::f32x8(x1140 * x1716, x1140, x1716, -x5787);
+    x5792 = crate::mul_add::f32x8(x1140 * x1717, x1140, x1717, -x5762);
     x5794 = x5767 + x5775;
     x5795 = x5771 + x5786;
     x5797 = x5782 + x5790;
@@ -4775,46 +8738,91 @@ fn centroidal_map_time_variation_part_2(
     x5803 = x5801 + x5802;
     x5804 = wide::f32x8::splat(2f32) * x5803;
     x5806 = x1137 * x1579;
-    x5808 = crate::mul_add::f32x8(x1138, x1578, x5806);
+    x5808 = crate::mul_add::f32x8(x1138 * x1578, x1138, x1578, x5806);
     x5809 = x1137 * x1580;
-    x5811 = crate::mul_add::f32x8(x1139, x1578, x5809);
+    x5811 = crate::mul_add::f32x8(x1139 * x1578, x1139, x1578, x5809);
     x5813 = x1138 * x1580;
-    x5815 = crate::mul_add::f32x8(x1139, x1579, x5813);
-    x5817 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5799, -x5804);
-    x5818 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5800, -x5804);
-    x5819 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5802, -x5804);
-    x5820 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5763, -x5817);
+    x5815 = crate::mul_add::f32x8(x1139 * x1579, x1139, x1579, x5813);
+    x5817 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5799,
+        wide::f32x8::splat(2f32),
+        x5799,
+        -x5804,
+    );
+    x5818 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5800,
+        wide::f32x8::splat(2f32),
+        x5800,
+        -x5804,
+    );
+    x5819 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5802,
+        wide::f32x8::splat(2f32),
+        x5802,
+        -x5804,
+    );
+    x5820 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5763,
+        wide::f32x8::splat(2f32),
+        x5763,
+        -x5817,
+    );
     x5821 = x5794 - x5808;
     x5822 = x5795 - x5811;
-    x5823 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5778, -x5818);
+    x5823 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5778,
+        wide::f32x8::splat(2f32),
+        x5778,
+        -x5818,
+    );
     x5824 = x5797 - x5815;
-    x5825 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5792, -x5819);
+    x5825 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5792,
+        wide::f32x8::splat(2f32),
+        x5792,
+        -x5819,
+    );
     x5829 = x1153 * x1749;
-    x5831 = crate::mul_add::f32x8(-x1154, x1748, x5829);
+    x5831 = crate::mul_add::f32x8(-x1154 * x1748, -x1154, x1748, x5829);
     x5832 = x1154 * x1747;
-    x5834 = crate::mul_add::f32x8(-x1152, x1749, x5832);
+    x5834 = crate::mul_add::f32x8(-x1152 * x1749, -x1152, x1749, x5832);
     x5835 = x1152 * x1748;
-    x5837 = crate::mul_add::f32x8(-x1153, x1747, x5835);
-    x5838 = crate::mul_add::f32x8(x1149, wide::f32x8::splat(1.20868f32), x5831);
-    x5839 = crate::mul_add::f32x8(x1150, wide::f32x8::splat(1.20868f32), x5834);
-    x5840 = crate::mul_add::f32x8(x1151, wide::f32x8::splat(1.20868f32), x5837);
+    x5837 = crate::mul_add::f32x8(-x1153 * x1747, -x1153, x1747, x5835);
+    x5838 = crate::mul_add::f32x8(
+        x1149 * wide::f32x8::splat(1.20868f32),
+        x1149,
+        wide::f32x8::splat(1.20868f32),
+        x5831,
+    );
+    x5839 = crate::mul_add::f32x8(
+        x1150 * wide::f32x8::splat(1.20868f32),
+        x1150,
+        wide::f32x8::splat(1.20868f32),
+        x5834,
+    );
+    x5840 = crate::mul_add::f32x8(
+        x1151 * wide::f32x8::splat(1.20868f32),
+        x1151,
+        wide::f32x8::splat(1.20868f32),
+        x5837,
+    );
     x5844 = x1154 * x1900;
     x5846 = x1153 * x1901;
     x5847 = x5846 - x5844;
     x5848 = x1154 * x1902;
-    x5851 = crate::mul_add::f32x8(x1153, x1903, -x5848);
+    x5851 = crate::mul_add::f32x8(x1153 * x1903, x1153, x1903, -x5848);
     x5852 = x1154 * x1903;
-    x5855 = crate::mul_add::f32x8(x1153, x1904, -x5852);
+    x5855 = crate::mul_add::f32x8(x1153 * x1904, x1153, x1904, -x5852);
     x5856 = x1154 * x1899;
-    x5859 = crate::mul_add::f32x8(-x1152, x1901, x5856);
-    x5862 = crate::mul_add::f32x8(-x1152, x1903, x5844);
+    x5859 = crate::mul_add::f32x8(-x1152 * x1901, -x1152, x1901, x5856);
+    x5862 = crate::mul_add::f32x8(-x1152 * x1903, -x1152, x1903, x5844);
     x5863 = x1154 * x1901;
-    x5866 = crate::mul_add::f32x8(-x1152, x1904, x5863);
+    x5866 = crate::mul_add::f32x8(-x1152 * x1904, -x1152, x1904, x5863);
     x5867 = x1153 * x1899;
-    x5870 = crate::mul_add::f32x8(x1152, x1900, -x5867);
+    x5870 = crate::mul_add::f32x8(x1152 * x1900, x1152, x1900, -x5867);
     x5871 = x1153 * x1900;
-    x5874 = crate::mul_add::f32x8(x1152, x1902, -x5871);
-    x5876 = crate::mul_add::f32x8(x1152, x1903, -x5846);
+    x5874 = crate::mul_add::f32x8(x1152 * x1902, x1152, x1902, -x5871);
+    x5876 = crate::mul_add::f32x8(x1152 * x1903, x1152, x1903, -x5846);
     x5878 = x5851 + x5859;
     x5879 = x5855 + x5870;
     x5881 = x5866 + x5874;
@@ -4825,46 +8833,91 @@ fn centroidal_map_time_variation_part_2(
     x5887 = x5885 + x5886;
     x5888 = wide::f32x8::splat(2f32) * x5887;
     x5890 = x1149 * x1748;
-    x5892 = crate::mul_add::f32x8(x1150, x1747, x5890);
+    x5892 = crate::mul_add::f32x8(x1150 * x1747, x1150, x1747, x5890);
     x5893 = x1149 * x1749;
-    x5895 = crate::mul_add::f32x8(x1151, x1747, x5893);
+    x5895 = crate::mul_add::f32x8(x1151 * x1747, x1151, x1747, x5893);
     x5897 = x1150 * x1749;
-    x5899 = crate::mul_add::f32x8(x1151, x1748, x5897);
-    x5901 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5883, -x5888);
-    x5902 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5884, -x5888);
-    x5903 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5886, -x5888);
-    x5904 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5847, -x5901);
+    x5899 = crate::mul_add::f32x8(x1151 * x1748, x1151, x1748, x5897);
+    x5901 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5883,
+        wide::f32x8::splat(2f32),
+        x5883,
+        -x5888,
+    );
+    x5902 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5884,
+        wide::f32x8::splat(2f32),
+        x5884,
+        -x5888,
+    );
+    x5903 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5886,
+        wide::f32x8::splat(2f32),
+        x5886,
+        -x5888,
+    );
+    x5904 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5847,
+        wide::f32x8::splat(2f32),
+        x5847,
+        -x5901,
+    );
     x5905 = x5878 - x5892;
     x5906 = x5879 - x5895;
-    x5907 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5862, -x5902);
+    x5907 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5862,
+        wide::f32x8::splat(2f32),
+        x5862,
+        -x5902,
+    );
     x5908 = x5881 - x5899;
-    x5909 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5876, -x5903);
+    x5909 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5876,
+        wide::f32x8::splat(2f32),
+        x5876,
+        -x5903,
+    );
     x5913 = x1165 * x1943;
-    x5915 = crate::mul_add::f32x8(-x1166, x1942, x5913);
+    x5915 = crate::mul_add::f32x8(-x1166 * x1942, -x1166, x1942, x5913);
     x5916 = x1166 * x1941;
-    x5918 = crate::mul_add::f32x8(-x1164, x1943, x5916);
+    x5918 = crate::mul_add::f32x8(-x1164 * x1943, -x1164, x1943, x5916);
     x5919 = x1164 * x1942;
-    x5921 = crate::mul_add::f32x8(-x1165, x1941, x5919);
-    x5922 = crate::mul_add::f32x8(x1161, wide::f32x8::splat(2.64093f32), x5915);
-    x5923 = crate::mul_add::f32x8(x1162, wide::f32x8::splat(2.64093f32), x5918);
-    x5924 = crate::mul_add::f32x8(x1163, wide::f32x8::splat(2.64093f32), x5921);
+    x5921 = crate::mul_add::f32x8(-x1165 * x1941, -x1165, x1941, x5919);
+    x5922 = crate::mul_add::f32x8(
+        x1161 * wide::f32x8::splat(2.64093f32),
+        x1161,
+        wide::f32x8::splat(2.64093f32),
+        x5915,
+    );
+    x5923 = crate::mul_add::f32x8(
+        x1162 * wide::f32x8::splat(2.64093f32),
+        x1162,
+        wide::f32x8::splat(2.64093f32),
+        x5918,
+    );
+    x5924 = crate::mul_add::f32x8(
+        x1163 * wide::f32x8::splat(2.64093f32),
+        x1163,
+        wide::f32x8::splat(2.64093f32),
+        x5921,
+    );
     x5928 = x1166 * x2077;
     x5930 = x1165 * x2078;
     x5931 = x5930 - x5928;
     x5932 = x1166 * x2079;
-    x5935 = crate::mul_add::f32x8(x1165, x2080, -x5932);
+    x5935 = crate::mul_add::f32x8(x1165 * x2080, x1165, x2080, -x5932);
     x5936 = x1166 * x2080;
-    x5939 = crate::mul_add::f32x8(x1165, x2081, -x5936);
+    x5939 = crate::mul_add::f32x8(x1165 * x2081, x1165, x2081, -x5936);
     x5940 = x1166 * x2076;
-    x5943 = crate::mul_add::f32x8(-x1164, x2078, x5940);
-    x5946 = crate::mul_add::f32x8(-x1164, x2080, x5928);
+    x5943 = crate::mul_add::f32x8(-x1164 * x2078, -x1164, x2078, x5940);
+    x5946 = crate::mul_add::f32x8(-x1164 * x2080, -x1164, x2080, x5928);
     x5947 = x1166 * x2078;
-    x5950 = crate::mul_add::f32x8(-x1164, x2081, x5947);
+    x5950 = crate::mul_add::f32x8(-x1164 * x2081, -x1164, x2081, x5947);
     x5951 = x1165 * x2076;
-    x5954 = crate::mul_add::f32x8(x1164, x2077, -x5951);
+    x5954 = crate::mul_add::f32x8(x1164 * x2077, x1164, x2077, -x5951);
     x5955 = x1165 * x2077;
-    x5958 = crate::mul_add::f32x8(x1164, x2079, -x5955);
-    x5960 = crate::mul_add::f32x8(x1164, x2080, -x5930);
+    x5958 = crate::mul_add::f32x8(x1164 * x2079, x1164, x2079, -x5955);
+    x5960 = crate::mul_add::f32x8(x1164 * x2080, x1164, x2080, -x5930);
     x5962 = x5935 + x5943;
     x5963 = x5939 + x5954;
     x5965 = x5950 + x5958;
@@ -4875,46 +8928,91 @@ fn centroidal_map_time_variation_part_2(
     x5971 = x5969 + x5970;
     x5972 = wide::f32x8::splat(2f32) * x5971;
     x5974 = x1161 * x1942;
-    x5976 = crate::mul_add::f32x8(x1162, x1941, x5974);
+    x5976 = crate::mul_add::f32x8(x1162 * x1941, x1162, x1941, x5974);
     x5977 = x1161 * x1943;
-    x5979 = crate::mul_add::f32x8(x1163, x1941, x5977);
+    x5979 = crate::mul_add::f32x8(x1163 * x1941, x1163, x1941, x5977);
     x5981 = x1162 * x1943;
-    x5983 = crate::mul_add::f32x8(x1163, x1942, x5981);
-    x5985 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5967, -x5972);
-    x5986 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5968, -x5972);
-    x5987 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5970, -x5972);
-    x5988 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5931, -x5985);
+    x5983 = crate::mul_add::f32x8(x1163 * x1942, x1163, x1942, x5981);
+    x5985 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5967,
+        wide::f32x8::splat(2f32),
+        x5967,
+        -x5972,
+    );
+    x5986 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5968,
+        wide::f32x8::splat(2f32),
+        x5968,
+        -x5972,
+    );
+    x5987 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5970,
+        wide::f32x8::splat(2f32),
+        x5970,
+        -x5972,
+    );
+    x5988 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5931,
+        wide::f32x8::splat(2f32),
+        x5931,
+        -x5985,
+    );
     x5989 = x5962 - x5976;
     x5990 = x5963 - x5979;
-    x5991 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5946, -x5986);
+    x5991 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5946,
+        wide::f32x8::splat(2f32),
+        x5946,
+        -x5986,
+    );
     x5992 = x5965 - x5983;
-    x5993 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x5960, -x5987);
+    x5993 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x5960,
+        wide::f32x8::splat(2f32),
+        x5960,
+        -x5987,
+    );
     x5997 = x1177 * x2120;
-    x5999 = crate::mul_add::f32x8(-x1178, x2119, x5997);
+    x5999 = crate::mul_add::f32x8(-x1178 * x2119, -x1178, x2119, x5997);
     x6000 = x1178 * x2118;
-    x6002 = crate::mul_add::f32x8(-x1176, x2120, x6000);
+    x6002 = crate::mul_add::f32x8(-x1176 * x2120, -x1176, x2120, x6000);
     x6003 = x1176 * x2119;
-    x6005 = crate::mul_add::f32x8(-x1177, x2118, x6003);
-    x6006 = crate::mul_add::f32x8(x1173, wide::f32x8::splat(0.35435f32), x5999);
-    x6007 = crate::mul_add::f32x8(x1174, wide::f32x8::splat(0.35435f32), x6002);
-    x6008 = crate::mul_add::f32x8(x1175, wide::f32x8::splat(0.35435f32), x6005);
+    x6005 = crate::mul_add::f32x8(-x1177 * x2118, -x1177, x2118, x6003);
+    x6006 = crate::mul_add::f32x8(
+        x1173 * wide::f32x8::splat(0.35435f32),
+        x1173,
+        wide::f32x8::splat(0.35435f32),
+        x5999,
+    );
+    x6007 = crate::mul_add::f32x8(
+        x1174 * wide::f32x8::splat(0.35435f32),
+        x1174,
+        wide::f32x8::splat(0.35435f32),
+        x6002,
+    );
+    x6008 = crate::mul_add::f32x8(
+        x1175 * wide::f32x8::splat(0.35435f32),
+        x1175,
+        wide::f32x8::splat(0.35435f32),
+        x6005,
+    );
     x6012 = x1178 * x2254;
     x6014 = x1177 * x2255;
     x6015 = x6014 - x6012;
     x6016 = x1178 * x2256;
-    x6019 = crate::mul_add::f32x8(x1177, x2257, -x6016);
+    x6019 = crate::mul_add::f32x8(x1177 * x2257, x1177, x2257, -x6016);
     x6020 = x1178 * x2257;
-    x6023 = crate::mul_add::f32x8(x1177, x2258, -x6020);
+    x6023 = crate::mul_add::f32x8(x1177 * x2258, x1177, x2258, -x6020);
     x6024 = x1178 * x2253;
-    x6027 = crate::mul_add::f32x8(-x1176, x2255, x6024);
-    x6030 = crate::mul_add::f32x8(-x1176, x2257, x6012);
+    x6027 = crate::mul_add::f32x8(-x1176 * x2255, -x1176, x2255, x6024);
+    x6030 = crate::mul_add::f32x8(-x1176 * x2257, -x1176, x2257, x6012);
     x6031 = x1178 * x2255;
-    x6034 = crate::mul_add::f32x8(-x1176, x2258, x6031);
+    x6034 = crate::mul_add::f32x8(-x1176 * x2258, -x1176, x2258, x6031);
     x6035 = x1177 * x2253;
-    x6038 = crate::mul_add::f32x8(x1176, x2254, -x6035);
+    x6038 = crate::mul_add::f32x8(x1176 * x2254, x1176, x2254, -x6035);
     x6039 = x1177 * x2254;
-    x6042 = crate::mul_add::f32x8(x1176, x2256, -x6039);
-    x6044 = crate::mul_add::f32x8(x1176, x2257, -x6014);
+    x6042 = crate::mul_add::f32x8(x1176 * x2256, x1176, x2256, -x6039);
+    x6044 = crate::mul_add::f32x8(x1176 * x2257, x1176, x2257, -x6014);
     x6046 = x6019 + x6027;
     x6047 = x6023 + x6038;
     x6049 = x6034 + x6042;
@@ -4925,46 +9023,91 @@ fn centroidal_map_time_variation_part_2(
     x6055 = x6053 + x6054;
     x6056 = wide::f32x8::splat(2f32) * x6055;
     x6058 = x1173 * x2119;
-    x6060 = crate::mul_add::f32x8(x1174, x2118, x6058);
+    x6060 = crate::mul_add::f32x8(x1174 * x2118, x1174, x2118, x6058);
     x6061 = x1173 * x2120;
-    x6063 = crate::mul_add::f32x8(x1175, x2118, x6061);
+    x6063 = crate::mul_add::f32x8(x1175 * x2118, x1175, x2118, x6061);
     x6065 = x1174 * x2120;
-    x6067 = crate::mul_add::f32x8(x1175, x2119, x6065);
-    x6069 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6051, -x6056);
-    x6070 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6052, -x6056);
-    x6071 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6054, -x6056);
-    x6072 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6015, -x6069);
+    x6067 = crate::mul_add::f32x8(x1175 * x2119, x1175, x2119, x6065);
+    x6069 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6051,
+        wide::f32x8::splat(2f32),
+        x6051,
+        -x6056,
+    );
+    x6070 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6052,
+        wide::f32x8::splat(2f32),
+        x6052,
+        -x6056,
+    );
+    x6071 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6054,
+        wide::f32x8::splat(2f32),
+        x6054,
+        -x6056,
+    );
+    x6072 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6015,
+        wide::f32x8::splat(2f32),
+        x6015,
+        -x6069,
+    );
     x6073 = x6046 - x6060;
     x6074 = x6047 - x6063;
-    x6075 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6030, -x6070);
+    x6075 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6030,
+        wide::f32x8::splat(2f32),
+        x6030,
+        -x6070,
+    );
     x6076 = x6049 - x6067;
-    x6077 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6044, -x6071);
+    x6077 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6044,
+        wide::f32x8::splat(2f32),
+        x6044,
+        -x6071,
+    );
     x6081 = x1189 * x2284;
-    x6083 = crate::mul_add::f32x8(-x1190, x2283, x6081);
+    x6083 = crate::mul_add::f32x8(-x1190 * x2283, -x1190, x2283, x6081);
     x6084 = x1190 * x2282;
-    x6086 = crate::mul_add::f32x8(-x1188, x2284, x6084);
+    x6086 = crate::mul_add::f32x8(-x1188 * x2284, -x1188, x2284, x6084);
     x6087 = x1188 * x2283;
-    x6089 = crate::mul_add::f32x8(-x1189, x2282, x6087);
-    x6090 = crate::mul_add::f32x8(x1185, wide::f32x8::splat(0.280951f32), x6083);
-    x6091 = crate::mul_add::f32x8(x1186, wide::f32x8::splat(0.280951f32), x6086);
-    x6092 = crate::mul_add::f32x8(x1187, wide::f32x8::splat(0.280951f32), x6089);
+    x6089 = crate::mul_add::f32x8(-x1189 * x2282, -x1189, x2282, x6087);
+    x6090 = crate::mul_add::f32x8(
+        x1185 * wide::f32x8::splat(0.280951f32),
+        x1185,
+        wide::f32x8::splat(0.280951f32),
+        x6083,
+    );
+    x6091 = crate::mul_add::f32x8(
+        x1186 * wide::f32x8::splat(0.280951f32),
+        x1186,
+        wide::f32x8::splat(0.280951f32),
+        x6086,
+    );
+    x6092 = crate::mul_add::f32x8(
+        x1187 * wide::f32x8::splat(0.280951f32),
+        x1187,
+        wide::f32x8::splat(0.280951f32),
+        x6089,
+    );
     x6096 = x1190 * x2387;
     x6098 = x1189 * x2388;
     x6099 = x6098 - x6096;
     x6100 = x1190 * x2389;
-    x6103 = crate::mul_add::f32x8(x1189, x2390, -x6100);
+    x6103 = crate::mul_add::f32x8(x1189 * x2390, x1189, x2390, -x6100);
     x6104 = x1190 * x2390;
-    x6107 = crate::mul_add::f32x8(x1189, x2391, -x6104);
+    x6107 = crate::mul_add::f32x8(x1189 * x2391, x1189, x2391, -x6104);
     x6108 = x1190 * x2386;
-    x6111 = crate::mul_add::f32x8(-x1188, x2388, x6108);
-    x6114 = crate::mul_add::f32x8(-x1188, x2390, x6096);
+    x6111 = crate::mul_add::f32x8(-x1188 * x2388, -x1188, x2388, x6108);
+    x6114 = crate::mul_add::f32x8(-x1188 * x2390, -x1188, x2390, x6096);
     x6115 = x1190 * x2388;
-    x6118 = crate::mul_add::f32x8(-x1188, x2391, x6115);
+    x6118 = crate::mul_add::f32x8(-x1188 * x2391, -x1188, x2391, x6115);
     x6119 = x1189 * x2386;
-    x6122 = crate::mul_add::f32x8(x1188, x2387, -x6119);
+    x6122 = crate::mul_add::f32x8(x1188 * x2387, x1188, x2387, -x6119);
     x6123 = x1189 * x2387;
-    x6126 = crate::mul_add::f32x8(x1188, x2389, -x6123);
-    x6128 = crate::mul_add::f32x8(x1188, x2390, -x6098);
+    x6126 = crate::mul_add::f32x8(x1188 * x2389, x1188, x2389, -x6123);
+    x6128 = crate::mul_add::f32x8(x1188 * x2390, x1188, x2390, -x6098);
     x6130 = x6103 + x6111;
     x6131 = x6107 + x6122;
     x6133 = x6118 + x6126;
@@ -4975,46 +9118,91 @@ fn centroidal_map_time_variation_part_2(
     x6139 = x6137 + x6138;
     x6140 = wide::f32x8::splat(2f32) * x6139;
     x6142 = x1185 * x2283;
-    x6144 = crate::mul_add::f32x8(x1186, x2282, x6142);
+    x6144 = crate::mul_add::f32x8(x1186 * x2282, x1186, x2282, x6142);
     x6145 = x1185 * x2284;
-    x6147 = crate::mul_add::f32x8(x1187, x2282, x6145);
+    x6147 = crate::mul_add::f32x8(x1187 * x2282, x1187, x2282, x6145);
     x6149 = x1186 * x2284;
-    x6151 = crate::mul_add::f32x8(x1187, x2283, x6149);
-    x6153 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6135, -x6140);
-    x6154 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6136, -x6140);
-    x6155 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6138, -x6140);
-    x6156 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6099, -x6153);
+    x6151 = crate::mul_add::f32x8(x1187 * x2283, x1187, x2283, x6149);
+    x6153 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6135,
+        wide::f32x8::splat(2f32),
+        x6135,
+        -x6140,
+    );
+    x6154 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6136,
+        wide::f32x8::splat(2f32),
+        x6136,
+        -x6140,
+    );
+    x6155 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6138,
+        wide::f32x8::splat(2f32),
+        x6138,
+        -x6140,
+    );
+    x6156 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6099,
+        wide::f32x8::splat(2f32),
+        x6099,
+        -x6153,
+    );
     x6157 = x6130 - x6144;
     x6158 = x6131 - x6147;
-    x6159 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6114, -x6154);
+    x6159 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6114,
+        wide::f32x8::splat(2f32),
+        x6114,
+        -x6154,
+    );
     x6160 = x6133 - x6151;
-    x6161 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6128, -x6155);
+    x6161 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6128,
+        wide::f32x8::splat(2f32),
+        x6128,
+        -x6155,
+    );
     x6165 = x1201 * x2424;
-    x6167 = crate::mul_add::f32x8(-x1202, x2423, x6165);
+    x6167 = crate::mul_add::f32x8(-x1202 * x2423, -x1202, x2423, x6165);
     x6168 = x1202 * x2422;
-    x6170 = crate::mul_add::f32x8(-x1200, x2424, x6168);
+    x6170 = crate::mul_add::f32x8(-x1200 * x2424, -x1200, x2424, x6168);
     x6171 = x1200 * x2423;
-    x6173 = crate::mul_add::f32x8(-x1201, x2422, x6171);
-    x6174 = crate::mul_add::f32x8(x1197, wide::f32x8::splat(0.84563f32), x6167);
-    x6175 = crate::mul_add::f32x8(x1198, wide::f32x8::splat(0.84563f32), x6170);
-    x6176 = crate::mul_add::f32x8(x1199, wide::f32x8::splat(0.84563f32), x6173);
+    x6173 = crate::mul_add::f32x8(-x1201 * x2422, -x1201, x2422, x6171);
+    x6174 = crate::mul_add::f32x8(
+        x1197 * wide::f32x8::splat(0.84563f32),
+        x1197,
+        wide::f32x8::splat(0.84563f32),
+        x6167,
+    );
+    x6175 = crate::mul_add::f32x8(
+        x1198 * wide::f32x8::splat(0.84563f32),
+        x1198,
+        wide::f32x8::splat(0.84563f32),
+        x6170,
+    );
+    x6176 = crate::mul_add::f32x8(
+        x1199 * wide::f32x8::splat(0.84563f32),
+        x1199,
+        wide::f32x8::splat(0.84563f32),
+        x6173,
+    );
     x6180 = x1202 * x2578;
     x6182 = x1201 * x2579;
     x6183 = x6182 - x6180;
     x6184 = x1202 * x2580;
-    x6187 = crate::mul_add::f32x8(x1201, x2581, -x6184);
+    x6187 = crate::mul_add::f32x8(x1201 * x2581, x1201, x2581, -x6184);
     x6188 = x1202 * x2581;
-    x6191 = crate::mul_add::f32x8(x1201, x2582, -x6188);
+    x6191 = crate::mul_add::f32x8(x1201 * x2582, x1201, x2582, -x6188);
     x6192 = x1202 * x2577;
-    x6195 = crate::mul_add::f32x8(-x1200, x2579, x6192);
-    x6198 = crate::mul_add::f32x8(-x1200, x2581, x6180);
+    x6195 = crate::mul_add::f32x8(-x1200 * x2579, -x1200, x2579, x6192);
+    x6198 = crate::mul_add::f32x8(-x1200 * x2581, -x1200, x2581, x6180);
     x6199 = x1202 * x2579;
-    x6202 = crate::mul_add::f32x8(-x1200, x2582, x6199);
+    x6202 = crate::mul_add::f32x8(-x1200 * x2582, -x1200, x2582, x6199);
     x6203 = x1201 * x2577;
-    x6206 = crate::mul_add::f32x8(x1200, x2578, -x6203);
+    x6206 = crate::mul_add::f32x8(x1200 * x2578, x1200, x2578, -x6203);
     x6207 = x1201 * x2578;
-    x6210 = crate::mul_add::f32x8(x1200, x2580, -x6207);
-    x6212 = crate::mul_add::f32x8(x1200, x2581, -x6182);
+    x6210 = crate::mul_add::f32x8(x1200 * x2580, x1200, x2580, -x6207);
+    x6212 = crate::mul_add::f32x8(x1200 * x2581, x1200, x2581, -x6182);
     x6214 = x6187 + x6195;
     x6215 = x6191 + x6206;
     x6217 = x6202 + x6210;
@@ -5025,46 +9213,91 @@ fn centroidal_map_time_variation_part_2(
     x6223 = x6221 + x6222;
     x6224 = wide::f32x8::splat(2f32) * x6223;
     x6226 = x1197 * x2423;
-    x6228 = crate::mul_add::f32x8(x1198, x2422, x6226);
+    x6228 = crate::mul_add::f32x8(x1198 * x2422, x1198, x2422, x6226);
     x6229 = x1197 * x2424;
-    x6231 = crate::mul_add::f32x8(x1199, x2422, x6229);
+    x6231 = crate::mul_add::f32x8(x1199 * x2422, x1199, x2422, x6229);
     x6233 = x1198 * x2424;
-    x6235 = crate::mul_add::f32x8(x1199, x2423, x6233);
-    x6237 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6219, -x6224);
-    x6238 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6220, -x6224);
-    x6239 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6222, -x6224);
-    x6240 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6183, -x6237);
+    x6235 = crate::mul_add::f32x8(x1199 * x2423, x1199, x2423, x6233);
+    x6237 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6219,
+        wide::f32x8::splat(2f32),
+        x6219,
+        -x6224,
+    );
+    x6238 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6220,
+        wide::f32x8::splat(2f32),
+        x6220,
+        -x6224,
+    );
+    x6239 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6222,
+        wide::f32x8::splat(2f32),
+        x6222,
+        -x6224,
+    );
+    x6240 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6183,
+        wide::f32x8::splat(2f32),
+        x6183,
+        -x6237,
+    );
     x6241 = x6214 - x6228;
     x6242 = x6215 - x6231;
-    x6243 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6198, -x6238);
+    x6243 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6198,
+        wide::f32x8::splat(2f32),
+        x6198,
+        -x6238,
+    );
     x6244 = x6217 - x6235;
-    x6245 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6212, -x6239);
+    x6245 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6212,
+        wide::f32x8::splat(2f32),
+        x6212,
+        -x6239,
+    );
     x6249 = x1213 * x2607;
-    x6251 = crate::mul_add::f32x8(-x1214, x2606, x6249);
+    x6251 = crate::mul_add::f32x8(-x1214 * x2606, -x1214, x2606, x6249);
     x6252 = x1214 * x2605;
-    x6254 = crate::mul_add::f32x8(-x1212, x2607, x6252);
+    x6254 = crate::mul_add::f32x8(-x1212 * x2607, -x1212, x2607, x6252);
     x6255 = x1212 * x2606;
-    x6257 = crate::mul_add::f32x8(-x1213, x2605, x6255);
-    x6258 = crate::mul_add::f32x8(x1209, wide::f32x8::splat(1.20868f32), x6251);
-    x6259 = crate::mul_add::f32x8(x1210, wide::f32x8::splat(1.20868f32), x6254);
-    x6260 = crate::mul_add::f32x8(x1211, wide::f32x8::splat(1.20868f32), x6257);
+    x6257 = crate::mul_add::f32x8(-x1213 * x2605, -x1213, x2605, x6255);
+    x6258 = crate::mul_add::f32x8(
+        x1209 * wide::f32x8::splat(1.20868f32),
+        x1209,
+        wide::f32x8::splat(1.20868f32),
+        x6251,
+    );
+    x6259 = crate::mul_add::f32x8(
+        x1210 * wide::f32x8::splat(1.20868f32),
+        x1210,
+        wide::f32x8::splat(1.20868f32),
+        x6254,
+    );
+    x6260 = crate::mul_add::f32x8(
+        x1211 * wide::f32x8::splat(1.20868f32),
+        x1211,
+        wide::f32x8::splat(1.20868f32),
+        x6257,
+    );
     x6264 = x1214 * x2740;
     x6266 = x1213 * x2741;
     x6267 = x6266 - x6264;
     x6268 = x1214 * x2742;
-    x6271 = crate::mul_add::f32x8(x1213, x2743, -x6268);
+    x6271 = crate::mul_add::f32x8(x1213 * x2743, x1213, x2743, -x6268);
     x6272 = x1214 * x2743;
-    x6275 = crate::mul_add::f32x8(x1213, x2744, -x6272);
+    x6275 = crate::mul_add::f32x8(x1213 * x2744, x1213, x2744, -x6272);
     x6276 = x1214 * x2739;
-    x6279 = crate::mul_add::f32x8(-x1212, x2741, x6276);
-    x6282 = crate::mul_add::f32x8(-x1212, x2743, x6264);
+    x6279 = crate::mul_add::f32x8(-x1212 * x2741, -x1212, x2741, x6276);
+    x6282 = crate::mul_add::f32x8(-x1212 * x2743, -x1212, x2743, x6264);
     x6283 = x1214 * x2741;
-    x6286 = crate::mul_add::f32x8(-x1212, x2744, x6283);
+    x6286 = crate::mul_add::f32x8(-x1212 * x2744, -x1212, x2744, x6283);
     x6287 = x1213 * x2739;
-    x6290 = crate::mul_add::f32x8(x1212, x2740, -x6287);
+    x6290 = crate::mul_add::f32x8(x1212 * x2740, x1212, x2740, -x6287);
     x6291 = x1213 * x2740;
-    x6294 = crate::mul_add::f32x8(x1212, x2742, -x6291);
-    x6296 = crate::mul_add::f32x8(x1212, x2743, -x6266);
+    x6294 = crate::mul_add::f32x8(x1212 * x2742, x1212, x2742, -x6291);
+    x6296 = crate::mul_add::f32x8(x1212 * x2743, x1212, x2743, -x6266);
     x6298 = x6271 + x6279;
     x6299 = x6275 + x6290;
     x6301 = x6286 + x6294;
@@ -5075,46 +9308,91 @@ fn centroidal_map_time_variation_part_2(
     x6307 = x6305 + x6306;
     x6308 = wide::f32x8::splat(2f32) * x6307;
     x6310 = x1209 * x2606;
-    x6312 = crate::mul_add::f32x8(x1210, x2605, x6310);
+    x6312 = crate::mul_add::f32x8(x1210 * x2605, x1210, x2605, x6310);
     x6313 = x1209 * x2607;
-    x6315 = crate::mul_add::f32x8(x1211, x2605, x6313);
+    x6315 = crate::mul_add::f32x8(x1211 * x2605, x1211, x2605, x6313);
     x6317 = x1210 * x2607;
-    x6319 = crate::mul_add::f32x8(x1211, x2606, x6317);
-    x6321 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6303, -x6308);
-    x6322 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6304, -x6308);
-    x6323 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6306, -x6308);
-    x6324 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6267, -x6321);
+    x6319 = crate::mul_add::f32x8(x1211 * x2606, x1211, x2606, x6317);
+    x6321 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6303,
+        wide::f32x8::splat(2f32),
+        x6303,
+        -x6308,
+    );
+    x6322 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6304,
+        wide::f32x8::splat(2f32),
+        x6304,
+        -x6308,
+    );
+    x6323 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6306,
+        wide::f32x8::splat(2f32),
+        x6306,
+        -x6308,
+    );
+    x6324 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6267,
+        wide::f32x8::splat(2f32),
+        x6267,
+        -x6321,
+    );
     x6325 = x6298 - x6312;
     x6326 = x6299 - x6315;
-    x6327 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6282, -x6322);
+    x6327 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6282,
+        wide::f32x8::splat(2f32),
+        x6282,
+        -x6322,
+    );
     x6328 = x6301 - x6319;
-    x6329 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6296, -x6323);
+    x6329 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6296,
+        wide::f32x8::splat(2f32),
+        x6296,
+        -x6323,
+    );
     x6333 = x1225 * x2769;
-    x6335 = crate::mul_add::f32x8(-x1226, x2768, x6333);
+    x6335 = crate::mul_add::f32x8(-x1226 * x2768, -x1226, x2768, x6333);
     x6336 = x1226 * x2767;
-    x6338 = crate::mul_add::f32x8(-x1224, x2769, x6336);
+    x6338 = crate::mul_add::f32x8(-x1224 * x2769, -x1224, x2769, x6336);
     x6339 = x1224 * x2768;
-    x6341 = crate::mul_add::f32x8(-x1225, x2767, x6339);
-    x6342 = crate::mul_add::f32x8(x1221, wide::f32x8::splat(2.64093f32), x6335);
-    x6343 = crate::mul_add::f32x8(x1222, wide::f32x8::splat(2.64093f32), x6338);
-    x6344 = crate::mul_add::f32x8(x1223, wide::f32x8::splat(2.64093f32), x6341);
+    x6341 = crate::mul_add::f32x8(-x1225 * x2767, -x1225, x2767, x6339);
+    x6342 = crate::mul_add::f32x8(
+        x1221 * wide::f32x8::splat(2.64093f32),
+        x1221,
+        wide::f32x8::splat(2.64093f32),
+        x6335,
+    );
+    x6343 = crate::mul_add::f32x8(
+        x1222 * wide::f32x8::splat(2.64093f32),
+        x1222,
+        wide::f32x8::splat(2.64093f32),
+        x6338,
+    );
+    x6344 = crate::mul_add::f32x8(
+        x1223 * wide::f32x8::splat(2.64093f32),
+        x1223,
+        wide::f32x8::splat(2.64093f32),
+        x6341,
+    );
     x6348 = x1226 * x2902;
     x6350 = x1225 * x2903;
     x6351 = x6350 - x6348;
     x6352 = x1226 * x2904;
-    x6355 = crate::mul_add::f32x8(x1225, x2905, -x6352);
+    x6355 = crate::mul_add::f32x8(x1225 * x2905, x1225, x2905, -x6352);
     x6356 = x1226 * x2905;
-    x6359 = crate::mul_add::f32x8(x1225, x2906, -x6356);
+    x6359 = crate::mul_add::f32x8(x1225 * x2906, x1225, x2906, -x6356);
     x6360 = x1226 * x2901;
-    x6363 = crate::mul_add::f32x8(-x1224, x2903, x6360);
-    x6366 = crate::mul_add::f32x8(-x1224, x2905, x6348);
+    x6363 = crate::mul_add::f32x8(-x1224 * x2903, -x1224, x2903, x6360);
+    x6366 = crate::mul_add::f32x8(-x1224 * x2905, -x1224, x2905, x6348);
     x6367 = x1226 * x2903;
-    x6370 = crate::mul_add::f32x8(-x1224, x2906, x6367);
+    x6370 = crate::mul_add::f32x8(-x1224 * x2906, -x1224, x2906, x6367);
     x6371 = x1225 * x2901;
-    x6374 = crate::mul_add::f32x8(x1224, x2902, -x6371);
+    x6374 = crate::mul_add::f32x8(x1224 * x2902, x1224, x2902, -x6371);
     x6375 = x1225 * x2902;
-    x6378 = crate::mul_add::f32x8(x1224, x2904, -x6375);
-    x6380 = crate::mul_add::f32x8(x1224, x2905, -x6350);
+    x6378 = crate::mul_add::f32x8(x1224 * x2904, x1224, x2904, -x6375);
+    x6380 = crate::mul_add::f32x8(x1224 * x2905, x1224, x2905, -x6350);
     x6382 = x6355 + x6363;
     x6383 = x6359 + x6374;
     x6385 = x6370 + x6378;
@@ -5125,46 +9403,91 @@ fn centroidal_map_time_variation_part_2(
     x6391 = x6389 + x6390;
     x6392 = wide::f32x8::splat(2f32) * x6391;
     x6394 = x1221 * x2768;
-    x6396 = crate::mul_add::f32x8(x1222, x2767, x6394);
+    x6396 = crate::mul_add::f32x8(x1222 * x2767, x1222, x2767, x6394);
     x6397 = x1221 * x2769;
-    x6399 = crate::mul_add::f32x8(x1223, x2767, x6397);
+    x6399 = crate::mul_add::f32x8(x1223 * x2767, x1223, x2767, x6397);
     x6401 = x1222 * x2769;
-    x6403 = crate::mul_add::f32x8(x1223, x2768, x6401);
-    x6405 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6387, -x6392);
-    x6406 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6388, -x6392);
-    x6407 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6390, -x6392);
-    x6408 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6351, -x6405);
+    x6403 = crate::mul_add::f32x8(x1223 * x2768, x1223, x2768, x6401);
+    x6405 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6387,
+        wide::f32x8::splat(2f32),
+        x6387,
+        -x6392,
+    );
+    x6406 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6388,
+        wide::f32x8::splat(2f32),
+        x6388,
+        -x6392,
+    );
+    x6407 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6390,
+        wide::f32x8::splat(2f32),
+        x6390,
+        -x6392,
+    );
+    x6408 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6351,
+        wide::f32x8::splat(2f32),
+        x6351,
+        -x6405,
+    );
     x6409 = x6382 - x6396;
     x6410 = x6383 - x6399;
-    x6411 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6366, -x6406);
+    x6411 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6366,
+        wide::f32x8::splat(2f32),
+        x6366,
+        -x6406,
+    );
     x6412 = x6385 - x6403;
-    x6413 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6380, -x6407);
+    x6413 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6380,
+        wide::f32x8::splat(2f32),
+        x6380,
+        -x6407,
+    );
     x6417 = x1237 * x2931;
-    x6419 = crate::mul_add::f32x8(-x1238, x2930, x6417);
+    x6419 = crate::mul_add::f32x8(-x1238 * x2930, -x1238, x2930, x6417);
     x6420 = x1238 * x2929;
-    x6422 = crate::mul_add::f32x8(-x1236, x2931, x6420);
+    x6422 = crate::mul_add::f32x8(-x1236 * x2931, -x1236, x2931, x6420);
     x6423 = x1236 * x2930;
-    x6425 = crate::mul_add::f32x8(-x1237, x2929, x6423);
-    x6426 = crate::mul_add::f32x8(x1233, wide::f32x8::splat(0.35435f32), x6419);
-    x6427 = crate::mul_add::f32x8(x1234, wide::f32x8::splat(0.35435f32), x6422);
-    x6428 = crate::mul_add::f32x8(x1235, wide::f32x8::splat(0.35435f32), x6425);
+    x6425 = crate::mul_add::f32x8(-x1237 * x2929, -x1237, x2929, x6423);
+    x6426 = crate::mul_add::f32x8(
+        x1233 * wide::f32x8::splat(0.35435f32),
+        x1233,
+        wide::f32x8::splat(0.35435f32),
+        x6419,
+    );
+    x6427 = crate::mul_add::f32x8(
+        x1234 * wide::f32x8::splat(0.35435f32),
+        x1234,
+        wide::f32x8::splat(0.35435f32),
+        x6422,
+    );
+    x6428 = crate::mul_add::f32x8(
+        x1235 * wide::f32x8::splat(0.35435f32),
+        x1235,
+        wide::f32x8::splat(0.35435f32),
+        x6425,
+    );
     x6432 = x1238 * x3064;
     x6434 = x1237 * x3065;
     x6435 = x6434 - x6432;
     x6436 = x1238 * x3066;
-    x6439 = crate::mul_add::f32x8(x1237, x3067, -x6436);
+    x6439 = crate::mul_add::f32x8(x1237 * x3067, x1237, x3067, -x6436);
     x6440 = x1238 * x3067;
-    x6443 = crate::mul_add::f32x8(x1237, x3068, -x6440);
+    x6443 = crate::mul_add::f32x8(x1237 * x3068, x1237, x3068, -x6440);
     x6444 = x1238 * x3063;
-    x6447 = crate::mul_add::f32x8(-x1236, x3065, x6444);
-    x6450 = crate::mul_add::f32x8(-x1236, x3067, x6432);
+    x6447 = crate::mul_add::f32x8(-x1236 * x3065, -x1236, x3065, x6444);
+    x6450 = crate::mul_add::f32x8(-x1236 * x3067, -x1236, x3067, x6432);
     x6451 = x1238 * x3065;
-    x6454 = crate::mul_add::f32x8(-x1236, x3068, x6451);
+    x6454 = crate::mul_add::f32x8(-x1236 * x3068, -x1236, x3068, x6451);
     x6455 = x1237 * x3063;
-    x6458 = crate::mul_add::f32x8(x1236, x3064, -x6455);
+    x6458 = crate::mul_add::f32x8(x1236 * x3064, x1236, x3064, -x6455);
     x6459 = x1237 * x3064;
-    x6462 = crate::mul_add::f32x8(x1236, x3066, -x6459);
-    x6464 = crate::mul_add::f32x8(x1236, x3067, -x6434);
+    x6462 = crate::mul_add::f32x8(x1236 * x3066, x1236, x3066, -x6459);
+    x6464 = crate::mul_add::f32x8(x1236 * x3067, x1236, x3067, -x6434);
     x6466 = x6439 + x6447;
     x6467 = x6443 + x6458;
     x6469 = x6454 + x6462;
@@ -5175,22 +9498,52 @@ fn centroidal_map_time_variation_part_2(
     x6475 = x6473 + x6474;
     x6476 = wide::f32x8::splat(2f32) * x6475;
     x6478 = x1233 * x2930;
-    x6480 = crate::mul_add::f32x8(x1234, x2929, x6478);
+    x6480 = crate::mul_add::f32x8(x1234 * x2929, x1234, x2929, x6478);
     x6481 = x1233 * x2931;
-    x6483 = crate::mul_add::f32x8(x1235, x2929, x6481);
+    x6483 = crate::mul_add::f32x8(x1235 * x2929, x1235, x2929, x6481);
     x6485 = x1234 * x2931;
-    x6487 = crate::mul_add::f32x8(x1235, x2930, x6485);
-    x6489 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6471, -x6476);
-    x6490 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6472, -x6476);
-    x6491 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6474, -x6476);
-    x6492 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6435, -x6489);
+    x6487 = crate::mul_add::f32x8(x1235 * x2930, x1235, x2930, x6485);
+    x6489 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6471,
+        wide::f32x8::splat(2f32),
+        x6471,
+        -x6476,
+    );
+    x6490 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6472,
+        wide::f32x8::splat(2f32),
+        x6472,
+        -x6476,
+    );
+    x6491 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6474,
+        wide::f32x8::splat(2f32),
+        x6474,
+        -x6476,
+    );
+    x6492 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6435,
+        wide::f32x8::splat(2f32),
+        x6435,
+        -x6489,
+    );
     x6493 = x6466 - x6480;
     x6494 = x6467 - x6483;
-    x6495 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6450, -x6490);
+    x6495 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6450,
+        wide::f32x8::splat(2f32),
+        x6450,
+        -x6490,
+    );
     x6496 = x6469 - x6487;
-    x6497 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6464, -x6491);
+    x6497 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6464,
+        wide::f32x8::splat(2f32),
+        x6464,
+        -x6491,
+    );
     x6501 = x1249 * x3086;
-    x6503 = crate::mul_add::f32x8(-x1250, x3085, x6501);
+    x6503 = crate::mul_add::f32x8(-x1250 * x3085, -x1250, x3085, x6501);
     [
         x4119,
         x4120,
@@ -6510,29 +10863,44 @@ fn centroidal_map_time_variation_part_3(
     x1235 = from_part_0[296];
     x1233 = from_part_0[294];
     x6504 = x1250 * x3084;
-    x6506 = crate::mul_add::f32x8(-x1248, x3086, x6504);
+    x6506 = crate::mul_add::f32x8(-x1248 * x3086, -x1248, x3086, x6504);
     x6507 = x1248 * x3085;
-    x6509 = crate::mul_add::f32x8(-x1249, x3084, x6507);
-    x6510 = crate::mul_add::f32x8(x1245, wide::f32x8::splat(0.280951f32), x6503);
-    x6511 = crate::mul_add::f32x8(x1246, wide::f32x8::splat(0.280951f32), x6506);
-    x6512 = crate::mul_add::f32x8(x1247, wide::f32x8::splat(0.280951f32), x6509);
+    x6509 = crate::mul_add::f32x8(-x1249 * x3084, -x1249, x3084, x6507);
+    x6510 = crate::mul_add::f32x8(
+        x1245 * wide::f32x8::splat(0.280951f32),
+        x1245,
+        wide::f32x8::splat(0.280951f32),
+        x6503,
+    );
+    x6511 = crate::mul_add::f32x8(
+        x1246 * wide::f32x8::splat(0.280951f32),
+        x1246,
+        wide::f32x8::splat(0.280951f32),
+        x6506,
+    );
+    x6512 = crate::mul_add::f32x8(
+        x1247 * wide::f32x8::splat(0.280951f32),
+        x1247,
+        wide::f32x8::splat(0.280951f32),
+        x6509,
+    );
     x6516 = x1250 * x3189;
     x6518 = x1249 * x3190;
     x6519 = x6518 - x6516;
     x6520 = x1250 * x3191;
-    x6523 = crate::mul_add::f32x8(x1249, x3192, -x6520);
+    x6523 = crate::mul_add::f32x8(x1249 * x3192, x1249, x3192, -x6520);
     x6524 = x1250 * x3192;
-    x6527 = crate::mul_add::f32x8(x1249, x3193, -x6524);
+    x6527 = crate::mul_add::f32x8(x1249 * x3193, x1249, x3193, -x6524);
     x6528 = x1250 * x3188;
-    x6531 = crate::mul_add::f32x8(-x1248, x3190, x6528);
-    x6534 = crate::mul_add::f32x8(-x1248, x3192, x6516);
+    x6531 = crate::mul_add::f32x8(-x1248 * x3190, -x1248, x3190, x6528);
+    x6534 = crate::mul_add::f32x8(-x1248 * x3192, -x1248, x3192, x6516);
     x6535 = x1250 * x3190;
-    x6538 = crate::mul_add::f32x8(-x1248, x3193, x6535);
+    x6538 = crate::mul_add::f32x8(-x1248 * x3193, -x1248, x3193, x6535);
     x6539 = x1249 * x3188;
-    x6542 = crate::mul_add::f32x8(x1248, x3189, -x6539);
+    x6542 = crate::mul_add::f32x8(x1248 * x3189, x1248, x3189, -x6539);
     x6543 = x1249 * x3189;
-    x6546 = crate::mul_add::f32x8(x1248, x3191, -x6543);
-    x6548 = crate::mul_add::f32x8(x1248, x3192, -x6518);
+    x6546 = crate::mul_add::f32x8(x1248 * x3191, x1248, x3191, -x6543);
+    x6548 = crate::mul_add::f32x8(x1248 * x3192, x1248, x3192, -x6518);
     x6550 = x6523 + x6531;
     x6551 = x6527 + x6542;
     x6553 = x6538 + x6546;
@@ -6543,46 +10911,91 @@ fn centroidal_map_time_variation_part_3(
     x6559 = x6557 + x6558;
     x6560 = wide::f32x8::splat(2f32) * x6559;
     x6562 = x1245 * x3085;
-    x6564 = crate::mul_add::f32x8(x1246, x3084, x6562);
+    x6564 = crate::mul_add::f32x8(x1246 * x3084, x1246, x3084, x6562);
     x6565 = x1245 * x3086;
-    x6567 = crate::mul_add::f32x8(x1247, x3084, x6565);
+    x6567 = crate::mul_add::f32x8(x1247 * x3084, x1247, x3084, x6565);
     x6569 = x1246 * x3086;
-    x6571 = crate::mul_add::f32x8(x1247, x3085, x6569);
-    x6573 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6555, -x6560);
-    x6574 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6556, -x6560);
-    x6575 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6558, -x6560);
-    x6576 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6519, -x6573);
+    x6571 = crate::mul_add::f32x8(x1247 * x3085, x1247, x3085, x6569);
+    x6573 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6555,
+        wide::f32x8::splat(2f32),
+        x6555,
+        -x6560,
+    );
+    x6574 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6556,
+        wide::f32x8::splat(2f32),
+        x6556,
+        -x6560,
+    );
+    x6575 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6558,
+        wide::f32x8::splat(2f32),
+        x6558,
+        -x6560,
+    );
+    x6576 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6519,
+        wide::f32x8::splat(2f32),
+        x6519,
+        -x6573,
+    );
     x6577 = x6550 - x6564;
     x6578 = x6551 - x6567;
-    x6579 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6534, -x6574);
+    x6579 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6534,
+        wide::f32x8::splat(2f32),
+        x6534,
+        -x6574,
+    );
     x6580 = x6553 - x6571;
-    x6581 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6548, -x6575);
+    x6581 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6548,
+        wide::f32x8::splat(2f32),
+        x6548,
+        -x6575,
+    );
     x6585 = x1261 * x3233;
-    x6587 = crate::mul_add::f32x8(-x1262, x3232, x6585);
+    x6587 = crate::mul_add::f32x8(-x1262 * x3232, -x1262, x3232, x6585);
     x6588 = x1262 * x3231;
-    x6590 = crate::mul_add::f32x8(-x1260, x3233, x6588);
+    x6590 = crate::mul_add::f32x8(-x1260 * x3233, -x1260, x3233, x6588);
     x6591 = x1260 * x3232;
-    x6593 = crate::mul_add::f32x8(-x1261, x3231, x6591);
-    x6594 = crate::mul_add::f32x8(x1257, wide::f32x8::splat(0.788506f32), x6587);
-    x6595 = crate::mul_add::f32x8(x1258, wide::f32x8::splat(0.788506f32), x6590);
-    x6596 = crate::mul_add::f32x8(x1259, wide::f32x8::splat(0.788506f32), x6593);
+    x6593 = crate::mul_add::f32x8(-x1261 * x3231, -x1261, x3231, x6591);
+    x6594 = crate::mul_add::f32x8(
+        x1257 * wide::f32x8::splat(0.788506f32),
+        x1257,
+        wide::f32x8::splat(0.788506f32),
+        x6587,
+    );
+    x6595 = crate::mul_add::f32x8(
+        x1258 * wide::f32x8::splat(0.788506f32),
+        x1258,
+        wide::f32x8::splat(0.788506f32),
+        x6590,
+    );
+    x6596 = crate::mul_add::f32x8(
+        x1259 * wide::f32x8::splat(0.788506f32),
+        x1259,
+        wide::f32x8::splat(0.788506f32),
+        x6593,
+    );
     x6600 = x1262 * x3370;
     x6602 = x1261 * x3371;
     x6603 = x6602 - x6600;
     x6604 = x1262 * x3372;
-    x6607 = crate::mul_add::f32x8(x1261, x3373, -x6604);
+    x6607 = crate::mul_add::f32x8(x1261 * x3373, x1261, x3373, -x6604);
     x6608 = x1262 * x3373;
-    x6611 = crate::mul_add::f32x8(x1261, x3374, -x6608);
+    x6611 = crate::mul_add::f32x8(x1261 * x3374, x1261, x3374, -x6608);
     x6612 = x1262 * x3369;
-    x6615 = crate::mul_add::f32x8(-x1260, x3371, x6612);
-    x6618 = crate::mul_add::f32x8(-x1260, x3373, x6600);
+    x6615 = crate::mul_add::f32x8(-x1260 * x3371, -x1260, x3371, x6612);
+    x6618 = crate::mul_add::f32x8(-x1260 * x3373, -x1260, x3373, x6600);
     x6619 = x1262 * x3371;
-    x6622 = crate::mul_add::f32x8(-x1260, x3374, x6619);
+    x6622 = crate::mul_add::f32x8(-x1260 * x3374, -x1260, x3374, x6619);
     x6623 = x1261 * x3369;
-    x6626 = crate::mul_add::f32x8(x1260, x3370, -x6623);
+    x6626 = crate::mul_add::f32x8(x1260 * x3370, x1260, x3370, -x6623);
     x6627 = x1261 * x3370;
-    x6630 = crate::mul_add::f32x8(x1260, x3372, -x6627);
-    x6632 = crate::mul_add::f32x8(x1260, x3373, -x6602);
+    x6630 = crate::mul_add::f32x8(x1260 * x3372, x1260, x3372, -x6627);
+    x6632 = crate::mul_add::f32x8(x1260 * x3373, x1260, x3373, -x6602);
     x6634 = x6607 + x6615;
     x6635 = x6611 + x6626;
     x6637 = x6622 + x6630;
@@ -6593,46 +11006,91 @@ fn centroidal_map_time_variation_part_3(
     x6643 = x6641 + x6642;
     x6644 = wide::f32x8::splat(2f32) * x6643;
     x6646 = x1257 * x3232;
-    x6648 = crate::mul_add::f32x8(x1258, x3231, x6646);
+    x6648 = crate::mul_add::f32x8(x1258 * x3231, x1258, x3231, x6646);
     x6649 = x1257 * x3233;
-    x6651 = crate::mul_add::f32x8(x1259, x3231, x6649);
+    x6651 = crate::mul_add::f32x8(x1259 * x3231, x1259, x3231, x6649);
     x6653 = x1258 * x3233;
-    x6655 = crate::mul_add::f32x8(x1259, x3232, x6653);
-    x6657 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6639, -x6644);
-    x6658 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6640, -x6644);
-    x6659 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6642, -x6644);
-    x6660 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6603, -x6657);
+    x6655 = crate::mul_add::f32x8(x1259 * x3232, x1259, x3232, x6653);
+    x6657 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6639,
+        wide::f32x8::splat(2f32),
+        x6639,
+        -x6644,
+    );
+    x6658 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6640,
+        wide::f32x8::splat(2f32),
+        x6640,
+        -x6644,
+    );
+    x6659 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6642,
+        wide::f32x8::splat(2f32),
+        x6642,
+        -x6644,
+    );
+    x6660 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6603,
+        wide::f32x8::splat(2f32),
+        x6603,
+        -x6657,
+    );
     x6661 = x6634 - x6648;
     x6662 = x6635 - x6651;
-    x6663 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6618, -x6658);
+    x6663 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6618,
+        wide::f32x8::splat(2f32),
+        x6618,
+        -x6658,
+    );
     x6664 = x6637 - x6655;
-    x6665 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6632, -x6659);
+    x6665 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6632,
+        wide::f32x8::splat(2f32),
+        x6632,
+        -x6659,
+    );
     x6669 = x1273 * x3413;
-    x6671 = crate::mul_add::f32x8(-x1274, x3412, x6669);
+    x6671 = crate::mul_add::f32x8(-x1274 * x3412, -x1274, x3412, x6669);
     x6672 = x1274 * x3411;
-    x6674 = crate::mul_add::f32x8(-x1272, x3413, x6672);
+    x6674 = crate::mul_add::f32x8(-x1272 * x3413, -x1272, x3413, x6672);
     x6675 = x1272 * x3412;
-    x6677 = crate::mul_add::f32x8(-x1273, x3411, x6675);
-    x6678 = crate::mul_add::f32x8(x1269, wide::f32x8::splat(0.80125f32), x6671);
-    x6679 = crate::mul_add::f32x8(x1270, wide::f32x8::splat(0.80125f32), x6674);
-    x6680 = crate::mul_add::f32x8(x1271, wide::f32x8::splat(0.80125f32), x6677);
+    x6677 = crate::mul_add::f32x8(-x1273 * x3411, -x1273, x3411, x6675);
+    x6678 = crate::mul_add::f32x8(
+        x1269 * wide::f32x8::splat(0.80125f32),
+        x1269,
+        wide::f32x8::splat(0.80125f32),
+        x6671,
+    );
+    x6679 = crate::mul_add::f32x8(
+        x1270 * wide::f32x8::splat(0.80125f32),
+        x1270,
+        wide::f32x8::splat(0.80125f32),
+        x6674,
+    );
+    x6680 = crate::mul_add::f32x8(
+        x1271 * wide::f32x8::splat(0.80125f32),
+        x1271,
+        wide::f32x8::splat(0.80125f32),
+        x6677,
+    );
     x6684 = x1274 * x3547;
     x6686 = x1273 * x3548;
     x6687 = x6686 - x6684;
     x6688 = x1274 * x3549;
-    x6691 = crate::mul_add::f32x8(x1273, x3550, -x6688);
+    x6691 = crate::mul_add::f32x8(x1273 * x3550, x1273, x3550, -x6688);
     x6692 = x1274 * x3550;
-    x6695 = crate::mul_add::f32x8(x1273, x3551, -x6692);
+    x6695 = crate::mul_add::f32x8(x1273 * x3551, x1273, x3551, -x6692);
     x6696 = x1274 * x3546;
-    x6699 = crate::mul_add::f32x8(-x1272, x3548, x6696);
-    x6702 = crate::mul_add::f32x8(-x1272, x3550, x6684);
+    x6699 = crate::mul_add::f32x8(-x1272 * x3548, -x1272, x3548, x6696);
+    x6702 = crate::mul_add::f32x8(-x1272 * x3550, -x1272, x3550, x6684);
     x6703 = x1274 * x3548;
-    x6706 = crate::mul_add::f32x8(-x1272, x3551, x6703);
+    x6706 = crate::mul_add::f32x8(-x1272 * x3551, -x1272, x3551, x6703);
     x6707 = x1273 * x3546;
-    x6710 = crate::mul_add::f32x8(x1272, x3547, -x6707);
+    x6710 = crate::mul_add::f32x8(x1272 * x3547, x1272, x3547, -x6707);
     x6711 = x1273 * x3547;
-    x6714 = crate::mul_add::f32x8(x1272, x3549, -x6711);
-    x6716 = crate::mul_add::f32x8(x1272, x3550, -x6686);
+    x6714 = crate::mul_add::f32x8(x1272 * x3549, x1272, x3549, -x6711);
+    x6716 = crate::mul_add::f32x8(x1272 * x3550, x1272, x3550, -x6686);
     x6718 = x6691 + x6699;
     x6719 = x6695 + x6710;
     x6721 = x6706 + x6714;
@@ -6643,46 +11101,91 @@ fn centroidal_map_time_variation_part_3(
     x6727 = x6725 + x6726;
     x6728 = wide::f32x8::splat(2f32) * x6727;
     x6730 = x1269 * x3412;
-    x6732 = crate::mul_add::f32x8(x1270, x3411, x6730);
+    x6732 = crate::mul_add::f32x8(x1270 * x3411, x1270, x3411, x6730);
     x6733 = x1269 * x3413;
-    x6735 = crate::mul_add::f32x8(x1271, x3411, x6733);
+    x6735 = crate::mul_add::f32x8(x1271 * x3411, x1271, x3411, x6733);
     x6737 = x1270 * x3413;
-    x6739 = crate::mul_add::f32x8(x1271, x3412, x6737);
-    x6741 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6723, -x6728);
-    x6742 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6724, -x6728);
-    x6743 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6726, -x6728);
-    x6744 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6687, -x6741);
+    x6739 = crate::mul_add::f32x8(x1271 * x3412, x1271, x3412, x6737);
+    x6741 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6723,
+        wide::f32x8::splat(2f32),
+        x6723,
+        -x6728,
+    );
+    x6742 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6724,
+        wide::f32x8::splat(2f32),
+        x6724,
+        -x6728,
+    );
+    x6743 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6726,
+        wide::f32x8::splat(2f32),
+        x6726,
+        -x6728,
+    );
+    x6744 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6687,
+        wide::f32x8::splat(2f32),
+        x6687,
+        -x6741,
+    );
     x6745 = x6718 - x6732;
     x6746 = x6719 - x6735;
-    x6747 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6702, -x6742);
+    x6747 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6702,
+        wide::f32x8::splat(2f32),
+        x6702,
+        -x6742,
+    );
     x6748 = x6721 - x6739;
-    x6749 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6716, -x6743);
+    x6749 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6716,
+        wide::f32x8::splat(2f32),
+        x6716,
+        -x6743,
+    );
     x6753 = x1285 * x3586;
-    x6755 = crate::mul_add::f32x8(-x1286, x3585, x6753);
+    x6755 = crate::mul_add::f32x8(-x1286 * x3585, -x1286, x3585, x6753);
     x6756 = x1286 * x3584;
-    x6758 = crate::mul_add::f32x8(-x1284, x3586, x6756);
+    x6758 = crate::mul_add::f32x8(-x1284 * x3586, -x1284, x3586, x6756);
     x6759 = x1284 * x3585;
-    x6761 = crate::mul_add::f32x8(-x1285, x3584, x6759);
-    x6762 = crate::mul_add::f32x8(x1281, wide::f32x8::splat(0.905588f32), x6755);
-    x6763 = crate::mul_add::f32x8(x1282, wide::f32x8::splat(0.905588f32), x6758);
-    x6764 = crate::mul_add::f32x8(x1283, wide::f32x8::splat(0.905588f32), x6761);
+    x6761 = crate::mul_add::f32x8(-x1285 * x3584, -x1285, x3584, x6759);
+    x6762 = crate::mul_add::f32x8(
+        x1281 * wide::f32x8::splat(0.905588f32),
+        x1281,
+        wide::f32x8::splat(0.905588f32),
+        x6755,
+    );
+    x6763 = crate::mul_add::f32x8(
+        x1282 * wide::f32x8::splat(0.905588f32),
+        x1282,
+        wide::f32x8::splat(0.905588f32),
+        x6758,
+    );
+    x6764 = crate::mul_add::f32x8(
+        x1283 * wide::f32x8::splat(0.905588f32),
+        x1283,
+        wide::f32x8::splat(0.905588f32),
+        x6761,
+    );
     x6768 = x1286 * x3720;
     x6770 = x1285 * x3721;
     x6771 = x6770 - x6768;
     x6772 = x1286 * x3722;
-    x6775 = crate::mul_add::f32x8(x1285, x3723, -x6772);
+    x6775 = crate::mul_add::f32x8(x1285 * x3723, x1285, x3723, -x6772);
     x6776 = x1286 * x3723;
-    x6779 = crate::mul_add::f32x8(x1285, x3724, -x6776);
+    x6779 = crate::mul_add::f32x8(x1285 * x3724, x1285, x3724, -x6776);
     x6780 = x1286 * x3719;
-    x6783 = crate::mul_add::f32x8(-x1284, x3721, x6780);
-    x6786 = crate::mul_add::f32x8(-x1284, x3723, x6768);
+    x6783 = crate::mul_add::f32x8(-x1284 * x3721, -x1284, x3721, x6780);
+    x6786 = crate::mul_add::f32x8(-x1284 * x3723, -x1284, x3723, x6768);
     x6787 = x1286 * x3721;
-    x6790 = crate::mul_add::f32x8(-x1284, x3724, x6787);
+    x6790 = crate::mul_add::f32x8(-x1284 * x3724, -x1284, x3724, x6787);
     x6791 = x1285 * x3719;
-    x6794 = crate::mul_add::f32x8(x1284, x3720, -x6791);
+    x6794 = crate::mul_add::f32x8(x1284 * x3720, x1284, x3720, -x6791);
     x6795 = x1285 * x3720;
-    x6798 = crate::mul_add::f32x8(x1284, x3722, -x6795);
-    x6800 = crate::mul_add::f32x8(x1284, x3723, -x6770);
+    x6798 = crate::mul_add::f32x8(x1284 * x3722, x1284, x3722, -x6795);
+    x6800 = crate::mul_add::f32x8(x1284 * x3723, x1284, x3723, -x6770);
     x6802 = x6775 + x6783;
     x6803 = x6779 + x6794;
     x6805 = x6790 + x6798;
@@ -6693,46 +11196,91 @@ fn centroidal_map_time_variation_part_3(
     x6811 = x6809 + x6810;
     x6812 = wide::f32x8::splat(2f32) * x6811;
     x6814 = x1281 * x3585;
-    x6816 = crate::mul_add::f32x8(x1282, x3584, x6814);
+    x6816 = crate::mul_add::f32x8(x1282 * x3584, x1282, x3584, x6814);
     x6817 = x1281 * x3586;
-    x6819 = crate::mul_add::f32x8(x1283, x3584, x6817);
+    x6819 = crate::mul_add::f32x8(x1283 * x3584, x1283, x3584, x6817);
     x6821 = x1282 * x3586;
-    x6823 = crate::mul_add::f32x8(x1283, x3585, x6821);
-    x6825 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6807, -x6812);
-    x6826 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6808, -x6812);
-    x6827 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6810, -x6812);
-    x6828 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6771, -x6825);
+    x6823 = crate::mul_add::f32x8(x1283 * x3585, x1283, x3585, x6821);
+    x6825 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6807,
+        wide::f32x8::splat(2f32),
+        x6807,
+        -x6812,
+    );
+    x6826 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6808,
+        wide::f32x8::splat(2f32),
+        x6808,
+        -x6812,
+    );
+    x6827 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6810,
+        wide::f32x8::splat(2f32),
+        x6810,
+        -x6812,
+    );
+    x6828 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6771,
+        wide::f32x8::splat(2f32),
+        x6771,
+        -x6825,
+    );
     x6829 = x6802 - x6816;
     x6830 = x6803 - x6819;
-    x6831 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6786, -x6826);
+    x6831 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6786,
+        wide::f32x8::splat(2f32),
+        x6786,
+        -x6826,
+    );
     x6832 = x6805 - x6823;
-    x6833 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6800, -x6827);
+    x6833 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6800,
+        wide::f32x8::splat(2f32),
+        x6800,
+        -x6827,
+    );
     x6837 = x1297 * x3773;
-    x6839 = crate::mul_add::f32x8(-x1298, x3772, x6837);
+    x6839 = crate::mul_add::f32x8(-x1298 * x3772, -x1298, x3772, x6837);
     x6840 = x1298 * x3771;
-    x6842 = crate::mul_add::f32x8(-x1296, x3773, x6840);
+    x6842 = crate::mul_add::f32x8(-x1296 * x3773, -x1296, x3773, x6840);
     x6843 = x1296 * x3772;
-    x6845 = crate::mul_add::f32x8(-x1297, x3771, x6843);
-    x6846 = crate::mul_add::f32x8(x1293, wide::f32x8::splat(0.35839f32), x6839);
-    x6847 = crate::mul_add::f32x8(x1294, wide::f32x8::splat(0.35839f32), x6842);
-    x6848 = crate::mul_add::f32x8(x1295, wide::f32x8::splat(0.35839f32), x6845);
+    x6845 = crate::mul_add::f32x8(-x1297 * x3771, -x1297, x3771, x6843);
+    x6846 = crate::mul_add::f32x8(
+        x1293 * wide::f32x8::splat(0.35839f32),
+        x1293,
+        wide::f32x8::splat(0.35839f32),
+        x6839,
+    );
+    x6847 = crate::mul_add::f32x8(
+        x1294 * wide::f32x8::splat(0.35839f32),
+        x1294,
+        wide::f32x8::splat(0.35839f32),
+        x6842,
+    );
+    x6848 = crate::mul_add::f32x8(
+        x1295 * wide::f32x8::splat(0.35839f32),
+        x1295,
+        wide::f32x8::splat(0.35839f32),
+        x6845,
+    );
     x6852 = x1298 * x3942;
     x6854 = x1297 * x3943;
     x6855 = x6854 - x6852;
     x6856 = x1298 * x3944;
-    x6859 = crate::mul_add::f32x8(x1297, x3945, -x6856);
+    x6859 = crate::mul_add::f32x8(x1297 * x3945, x1297, x3945, -x6856);
     x6860 = x1298 * x3945;
-    x6863 = crate::mul_add::f32x8(x1297, x3946, -x6860);
+    x6863 = crate::mul_add::f32x8(x1297 * x3946, x1297, x3946, -x6860);
     x6864 = x1298 * x3941;
-    x6867 = crate::mul_add::f32x8(-x1296, x3943, x6864);
-    x6870 = crate::mul_add::f32x8(-x1296, x3945, x6852);
+    x6867 = crate::mul_add::f32x8(-x1296 * x3943, -x1296, x3943, x6864);
+    x6870 = crate::mul_add::f32x8(-x1296 * x3945, -x1296, x3945, x6852);
     x6871 = x1298 * x3943;
-    x6874 = crate::mul_add::f32x8(-x1296, x3946, x6871);
+    x6874 = crate::mul_add::f32x8(-x1296 * x3946, -x1296, x3946, x6871);
     x6875 = x1297 * x3941;
-    x6878 = crate::mul_add::f32x8(x1296, x3942, -x6875);
+    x6878 = crate::mul_add::f32x8(x1296 * x3942, x1296, x3942, -x6875);
     x6879 = x1297 * x3942;
-    x6882 = crate::mul_add::f32x8(x1296, x3944, -x6879);
-    x6884 = crate::mul_add::f32x8(x1296, x3945, -x6854);
+    x6882 = crate::mul_add::f32x8(x1296 * x3944, x1296, x3944, -x6879);
+    x6884 = crate::mul_add::f32x8(x1296 * x3945, x1296, x3945, -x6854);
     x6886 = x6859 + x6867;
     x6887 = x6863 + x6878;
     x6889 = x6874 + x6882;
@@ -6743,46 +11291,91 @@ fn centroidal_map_time_variation_part_3(
     x6895 = x6893 + x6894;
     x6896 = wide::f32x8::splat(2f32) * x6895;
     x6898 = x1293 * x3772;
-    x6900 = crate::mul_add::f32x8(x1294, x3771, x6898);
+    x6900 = crate::mul_add::f32x8(x1294 * x3771, x1294, x3771, x6898);
     x6901 = x1293 * x3773;
-    x6903 = crate::mul_add::f32x8(x1295, x3771, x6901);
+    x6903 = crate::mul_add::f32x8(x1295 * x3771, x1295, x3771, x6901);
     x6905 = x1294 * x3773;
-    x6907 = crate::mul_add::f32x8(x1295, x3772, x6905);
-    x6909 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6891, -x6896);
-    x6910 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6892, -x6896);
-    x6911 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6894, -x6896);
-    x6912 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6855, -x6909);
+    x6907 = crate::mul_add::f32x8(x1295 * x3772, x1295, x3772, x6905);
+    x6909 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6891,
+        wide::f32x8::splat(2f32),
+        x6891,
+        -x6896,
+    );
+    x6910 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6892,
+        wide::f32x8::splat(2f32),
+        x6892,
+        -x6896,
+    );
+    x6911 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6894,
+        wide::f32x8::splat(2f32),
+        x6894,
+        -x6896,
+    );
+    x6912 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6855,
+        wide::f32x8::splat(2f32),
+        x6855,
+        -x6909,
+    );
     x6913 = x6886 - x6900;
     x6914 = x6887 - x6903;
-    x6915 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6870, -x6910);
+    x6915 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6870,
+        wide::f32x8::splat(2f32),
+        x6870,
+        -x6910,
+    );
     x6916 = x6889 - x6907;
-    x6917 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6884, -x6911);
+    x6917 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6884,
+        wide::f32x8::splat(2f32),
+        x6884,
+        -x6911,
+    );
     x6921 = x1309 * x3968;
-    x6923 = crate::mul_add::f32x8(-x1310, x3967, x6921);
+    x6923 = crate::mul_add::f32x8(-x1310 * x3967, -x1310, x3967, x6921);
     x6924 = x1310 * x3966;
-    x6926 = crate::mul_add::f32x8(-x1308, x3968, x6924);
+    x6926 = crate::mul_add::f32x8(-x1308 * x3968, -x1308, x3968, x6924);
     x6927 = x1308 * x3967;
-    x6929 = crate::mul_add::f32x8(-x1309, x3966, x6927);
-    x6930 = crate::mul_add::f32x8(x1305, wide::f32x8::splat(0.788506f32), x6923);
-    x6931 = crate::mul_add::f32x8(x1306, wide::f32x8::splat(0.788506f32), x6926);
-    x6932 = crate::mul_add::f32x8(x1307, wide::f32x8::splat(0.788506f32), x6929);
+    x6929 = crate::mul_add::f32x8(-x1309 * x3966, -x1309, x3966, x6927);
+    x6930 = crate::mul_add::f32x8(
+        x1305 * wide::f32x8::splat(0.788506f32),
+        x1305,
+        wide::f32x8::splat(0.788506f32),
+        x6923,
+    );
+    x6931 = crate::mul_add::f32x8(
+        x1306 * wide::f32x8::splat(0.788506f32),
+        x1306,
+        wide::f32x8::splat(0.788506f32),
+        x6926,
+    );
+    x6932 = crate::mul_add::f32x8(
+        x1307 * wide::f32x8::splat(0.788506f32),
+        x1307,
+        wide::f32x8::splat(0.788506f32),
+        x6929,
+    );
     x6936 = x1310 * x4092;
     x6938 = x1309 * x4093;
     x6939 = x6938 - x6936;
     x6940 = x1310 * x4094;
-    x6943 = crate::mul_add::f32x8(x1309, x4095, -x6940);
+    x6943 = crate::mul_add::f32x8(x1309 * x4095, x1309, x4095, -x6940);
     x6944 = x1310 * x4095;
-    x6947 = crate::mul_add::f32x8(x1309, x4096, -x6944);
+    x6947 = crate::mul_add::f32x8(x1309 * x4096, x1309, x4096, -x6944);
     x6948 = x1310 * x4091;
-    x6951 = crate::mul_add::f32x8(-x1308, x4093, x6948);
-    x6954 = crate::mul_add::f32x8(-x1308, x4095, x6936);
+    x6951 = crate::mul_add::f32x8(-x1308 * x4093, -x1308, x4093, x6948);
+    x6954 = crate::mul_add::f32x8(-x1308 * x4095, -x1308, x4095, x6936);
     x6955 = x1310 * x4093;
-    x6958 = crate::mul_add::f32x8(-x1308, x4096, x6955);
+    x6958 = crate::mul_add::f32x8(-x1308 * x4096, -x1308, x4096, x6955);
     x6959 = x1309 * x4091;
-    x6962 = crate::mul_add::f32x8(x1308, x4092, -x6959);
+    x6962 = crate::mul_add::f32x8(x1308 * x4092, x1308, x4092, -x6959);
     x6963 = x1309 * x4092;
-    x6966 = crate::mul_add::f32x8(x1308, x4094, -x6963);
-    x6968 = crate::mul_add::f32x8(x1308, x4095, -x6938);
+    x6966 = crate::mul_add::f32x8(x1308 * x4094, x1308, x4094, -x6963);
+    x6968 = crate::mul_add::f32x8(x1308 * x4095, x1308, x4095, -x6938);
     x6970 = x6943 + x6951;
     x6971 = x6947 + x6962;
     x6973 = x6958 + x6966;
@@ -6793,46 +11386,91 @@ fn centroidal_map_time_variation_part_3(
     x6979 = x6977 + x6978;
     x6980 = wide::f32x8::splat(2f32) * x6979;
     x6982 = x1305 * x3967;
-    x6984 = crate::mul_add::f32x8(x1306, x3966, x6982);
+    x6984 = crate::mul_add::f32x8(x1306 * x3966, x1306, x3966, x6982);
     x6985 = x1305 * x3968;
-    x6987 = crate::mul_add::f32x8(x1307, x3966, x6985);
+    x6987 = crate::mul_add::f32x8(x1307 * x3966, x1307, x3966, x6985);
     x6989 = x1306 * x3968;
-    x6991 = crate::mul_add::f32x8(x1307, x3967, x6989);
-    x6993 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6975, -x6980);
-    x6994 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6976, -x6980);
-    x6995 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6978, -x6980);
-    x6996 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6939, -x6993);
+    x6991 = crate::mul_add::f32x8(x1307 * x3967, x1307, x3967, x6989);
+    x6993 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6975,
+        wide::f32x8::splat(2f32),
+        x6975,
+        -x6980,
+    );
+    x6994 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6976,
+        wide::f32x8::splat(2f32),
+        x6976,
+        -x6980,
+    );
+    x6995 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6978,
+        wide::f32x8::splat(2f32),
+        x6978,
+        -x6980,
+    );
+    x6996 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6939,
+        wide::f32x8::splat(2f32),
+        x6939,
+        -x6993,
+    );
     x6997 = x6970 - x6984;
     x6998 = x6971 - x6987;
-    x6999 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6954, -x6994);
+    x6999 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6954,
+        wide::f32x8::splat(2f32),
+        x6954,
+        -x6994,
+    );
     x7000 = x6973 - x6991;
-    x7001 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x6968, -x6995);
+    x7001 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x6968,
+        wide::f32x8::splat(2f32),
+        x6968,
+        -x6995,
+    );
     x7005 = x1321 * x4121;
-    x7007 = crate::mul_add::f32x8(-x1322, x4120, x7005);
+    x7007 = crate::mul_add::f32x8(-x1322 * x4120, -x1322, x4120, x7005);
     x7008 = x1322 * x4119;
-    x7010 = crate::mul_add::f32x8(-x1320, x4121, x7008);
+    x7010 = crate::mul_add::f32x8(-x1320 * x4121, -x1320, x4121, x7008);
     x7011 = x1320 * x4120;
-    x7013 = crate::mul_add::f32x8(-x1321, x4119, x7011);
-    x7014 = crate::mul_add::f32x8(x1317, wide::f32x8::splat(0.80125f32), x7007);
-    x7015 = crate::mul_add::f32x8(x1318, wide::f32x8::splat(0.80125f32), x7010);
-    x7016 = crate::mul_add::f32x8(x1319, wide::f32x8::splat(0.80125f32), x7013);
+    x7013 = crate::mul_add::f32x8(-x1321 * x4119, -x1321, x4119, x7011);
+    x7014 = crate::mul_add::f32x8(
+        x1317 * wide::f32x8::splat(0.80125f32),
+        x1317,
+        wide::f32x8::splat(0.80125f32),
+        x7007,
+    );
+    x7015 = crate::mul_add::f32x8(
+        x1318 * wide::f32x8::splat(0.80125f32),
+        x1318,
+        wide::f32x8::splat(0.80125f32),
+        x7010,
+    );
+    x7016 = crate::mul_add::f32x8(
+        x1319 * wide::f32x8::splat(0.80125f32),
+        x1319,
+        wide::f32x8::splat(0.80125f32),
+        x7013,
+    );
     x7020 = x1322 * x4254;
     x7022 = x1321 * x4255;
     x7023 = x7022 - x7020;
     x7024 = x1322 * x4256;
-    x7027 = crate::mul_add::f32x8(x1321, x4257, -x7024);
+    x7027 = crate::mul_add::f32x8(x1321 * x4257, x1321, x4257, -x7024);
     x7028 = x1322 * x4257;
-    x7031 = crate::mul_add::f32x8(x1321, x4258, -x7028);
+    x7031 = crate::mul_add::f32x8(x1321 * x4258, x1321, x4258, -x7028);
     x7032 = x1322 * x4253;
-    x7035 = crate::mul_add::f32x8(-x1320, x4255, x7032);
-    x7038 = crate::mul_add::f32x8(-x1320, x4257, x7020);
+    x7035 = crate::mul_add::f32x8(-x1320 * x4255, -x1320, x4255, x7032);
+    x7038 = crate::mul_add::f32x8(-x1320 * x4257, -x1320, x4257, x7020);
     x7039 = x1322 * x4255;
-    x7042 = crate::mul_add::f32x8(-x1320, x4258, x7039);
+    x7042 = crate::mul_add::f32x8(-x1320 * x4258, -x1320, x4258, x7039);
     x7043 = x1321 * x4253;
-    x7046 = crate::mul_add::f32x8(x1320, x4254, -x7043);
+    x7046 = crate::mul_add::f32x8(x1320 * x4254, x1320, x4254, -x7043);
     x7047 = x1321 * x4254;
-    x7050 = crate::mul_add::f32x8(x1320, x4256, -x7047);
-    x7052 = crate::mul_add::f32x8(x1320, x4257, -x7022);
+    x7050 = crate::mul_add::f32x8(x1320 * x4256, x1320, x4256, -x7047);
+    x7052 = crate::mul_add::f32x8(x1320 * x4257, x1320, x4257, -x7022);
     x7054 = x7027 + x7035;
     x7055 = x7031 + x7046;
     x7057 = x7042 + x7050;
@@ -6843,46 +11481,91 @@ fn centroidal_map_time_variation_part_3(
     x7063 = x7061 + x7062;
     x7064 = wide::f32x8::splat(2f32) * x7063;
     x7066 = x1317 * x4120;
-    x7068 = crate::mul_add::f32x8(x1318, x4119, x7066);
+    x7068 = crate::mul_add::f32x8(x1318 * x4119, x1318, x4119, x7066);
     x7069 = x1317 * x4121;
-    x7071 = crate::mul_add::f32x8(x1319, x4119, x7069);
+    x7071 = crate::mul_add::f32x8(x1319 * x4119, x1319, x4119, x7069);
     x7073 = x1318 * x4121;
-    x7075 = crate::mul_add::f32x8(x1319, x4120, x7073);
-    x7077 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7059, -x7064);
-    x7078 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7060, -x7064);
-    x7079 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7062, -x7064);
-    x7080 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7023, -x7077);
+    x7075 = crate::mul_add::f32x8(x1319 * x4120, x1319, x4120, x7073);
+    x7077 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7059,
+        wide::f32x8::splat(2f32),
+        x7059,
+        -x7064,
+    );
+    x7078 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7060,
+        wide::f32x8::splat(2f32),
+        x7060,
+        -x7064,
+    );
+    x7079 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7062,
+        wide::f32x8::splat(2f32),
+        x7062,
+        -x7064,
+    );
+    x7080 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7023,
+        wide::f32x8::splat(2f32),
+        x7023,
+        -x7077,
+    );
     x7081 = x7054 - x7068;
     x7082 = x7055 - x7071;
-    x7083 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7038, -x7078);
+    x7083 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7038,
+        wide::f32x8::splat(2f32),
+        x7038,
+        -x7078,
+    );
     x7084 = x7057 - x7075;
-    x7085 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7052, -x7079);
+    x7085 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7052,
+        wide::f32x8::splat(2f32),
+        x7052,
+        -x7079,
+    );
     x7089 = x1333 * x4287;
-    x7091 = crate::mul_add::f32x8(-x1334, x4286, x7089);
+    x7091 = crate::mul_add::f32x8(-x1334 * x4286, -x1334, x4286, x7089);
     x7092 = x1334 * x4285;
-    x7094 = crate::mul_add::f32x8(-x1332, x4287, x7092);
+    x7094 = crate::mul_add::f32x8(-x1332 * x4287, -x1332, x4287, x7092);
     x7095 = x1332 * x4286;
-    x7097 = crate::mul_add::f32x8(-x1333, x4285, x7095);
-    x7098 = crate::mul_add::f32x8(x1329, wide::f32x8::splat(0.905588f32), x7091);
-    x7099 = crate::mul_add::f32x8(x1330, wide::f32x8::splat(0.905588f32), x7094);
-    x7100 = crate::mul_add::f32x8(x1331, wide::f32x8::splat(0.905588f32), x7097);
+    x7097 = crate::mul_add::f32x8(-x1333 * x4285, -x1333, x4285, x7095);
+    x7098 = crate::mul_add::f32x8(
+        x1329 * wide::f32x8::splat(0.905588f32),
+        x1329,
+        wide::f32x8::splat(0.905588f32),
+        x7091,
+    );
+    x7099 = crate::mul_add::f32x8(
+        x1330 * wide::f32x8::splat(0.905588f32),
+        x1330,
+        wide::f32x8::splat(0.905588f32),
+        x7094,
+    );
+    x7100 = crate::mul_add::f32x8(
+        x1331 * wide::f32x8::splat(0.905588f32),
+        x1331,
+        wide::f32x8::splat(0.905588f32),
+        x7097,
+    );
     x7104 = x1334 * x4420;
     x7106 = x1333 * x4421;
     x7107 = x7106 - x7104;
     x7108 = x1334 * x4422;
-    x7111 = crate::mul_add::f32x8(x1333, x4423, -x7108);
+    x7111 = crate::mul_add::f32x8(x1333 * x4423, x1333, x4423, -x7108);
     x7112 = x1334 * x4423;
-    x7115 = crate::mul_add::f32x8(x1333, x4424, -x7112);
+    x7115 = crate::mul_add::f32x8(x1333 * x4424, x1333, x4424, -x7112);
     x7116 = x1334 * x4419;
-    x7119 = crate::mul_add::f32x8(-x1332, x4421, x7116);
-    x7122 = crate::mul_add::f32x8(-x1332, x4423, x7104);
+    x7119 = crate::mul_add::f32x8(-x1332 * x4421, -x1332, x4421, x7116);
+    x7122 = crate::mul_add::f32x8(-x1332 * x4423, -x1332, x4423, x7104);
     x7123 = x1334 * x4421;
-    x7126 = crate::mul_add::f32x8(-x1332, x4424, x7123);
+    x7126 = crate::mul_add::f32x8(-x1332 * x4424, -x1332, x4424, x7123);
     x7127 = x1333 * x4419;
-    x7130 = crate::mul_add::f32x8(x1332, x4420, -x7127);
+    x7130 = crate::mul_add::f32x8(x1332 * x4420, x1332, x4420, -x7127);
     x7131 = x1333 * x4420;
-    x7134 = crate::mul_add::f32x8(x1332, x4422, -x7131);
-    x7136 = crate::mul_add::f32x8(x1332, x4423, -x7106);
+    x7134 = crate::mul_add::f32x8(x1332 * x4422, x1332, x4422, -x7131);
+    x7136 = crate::mul_add::f32x8(x1332 * x4423, x1332, x4423, -x7106);
     x7138 = x7111 + x7119;
     x7139 = x7115 + x7130;
     x7141 = x7126 + x7134;
@@ -6893,46 +11576,91 @@ fn centroidal_map_time_variation_part_3(
     x7147 = x7145 + x7146;
     x7148 = wide::f32x8::splat(2f32) * x7147;
     x7150 = x1329 * x4286;
-    x7152 = crate::mul_add::f32x8(x1330, x4285, x7150);
+    x7152 = crate::mul_add::f32x8(x1330 * x4285, x1330, x4285, x7150);
     x7153 = x1329 * x4287;
-    x7155 = crate::mul_add::f32x8(x1331, x4285, x7153);
+    x7155 = crate::mul_add::f32x8(x1331 * x4285, x1331, x4285, x7153);
     x7157 = x1330 * x4287;
-    x7159 = crate::mul_add::f32x8(x1331, x4286, x7157);
-    x7161 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7143, -x7148);
-    x7162 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7144, -x7148);
-    x7163 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7146, -x7148);
-    x7164 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7107, -x7161);
+    x7159 = crate::mul_add::f32x8(x1331 * x4286, x1331, x4286, x7157);
+    x7161 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7143,
+        wide::f32x8::splat(2f32),
+        x7143,
+        -x7148,
+    );
+    x7162 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7144,
+        wide::f32x8::splat(2f32),
+        x7144,
+        -x7148,
+    );
+    x7163 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7146,
+        wide::f32x8::splat(2f32),
+        x7146,
+        -x7148,
+    );
+    x7164 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7107,
+        wide::f32x8::splat(2f32),
+        x7107,
+        -x7161,
+    );
     x7165 = x7138 - x7152;
     x7166 = x7139 - x7155;
-    x7167 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7122, -x7162);
+    x7167 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7122,
+        wide::f32x8::splat(2f32),
+        x7122,
+        -x7162,
+    );
     x7168 = x7141 - x7159;
-    x7169 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7136, -x7163);
+    x7169 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7136,
+        wide::f32x8::splat(2f32),
+        x7136,
+        -x7163,
+    );
     x7173 = x1345 * x4451;
-    x7175 = crate::mul_add::f32x8(-x1346, x4450, x7173);
+    x7175 = crate::mul_add::f32x8(-x1346 * x4450, -x1346, x4450, x7173);
     x7176 = x1346 * x4449;
-    x7178 = crate::mul_add::f32x8(-x1344, x4451, x7176);
+    x7178 = crate::mul_add::f32x8(-x1344 * x4451, -x1344, x4451, x7176);
     x7179 = x1344 * x4450;
-    x7181 = crate::mul_add::f32x8(-x1345, x4449, x7179);
-    x7182 = crate::mul_add::f32x8(x1341, wide::f32x8::splat(0.35839f32), x7175);
-    x7183 = crate::mul_add::f32x8(x1342, wide::f32x8::splat(0.35839f32), x7178);
-    x7184 = crate::mul_add::f32x8(x1343, wide::f32x8::splat(0.35839f32), x7181);
+    x7181 = crate::mul_add::f32x8(-x1345 * x4449, -x1345, x4449, x7179);
+    x7182 = crate::mul_add::f32x8(
+        x1341 * wide::f32x8::splat(0.35839f32),
+        x1341,
+        wide::f32x8::splat(0.35839f32),
+        x7175,
+    );
+    x7183 = crate::mul_add::f32x8(
+        x1342 * wide::f32x8::splat(0.35839f32),
+        x1342,
+        wide::f32x8::splat(0.35839f32),
+        x7178,
+    );
+    x7184 = crate::mul_add::f32x8(
+        x1343 * wide::f32x8::splat(0.35839f32),
+        x1343,
+        wide::f32x8::splat(0.35839f32),
+        x7181,
+    );
     x7188 = x1346 * x4584;
     x7190 = x1345 * x4585;
     x7191 = x7190 - x7188;
     x7192 = x1346 * x4586;
-    x7195 = crate::mul_add::f32x8(x1345, x4587, -x7192);
+    x7195 = crate::mul_add::f32x8(x1345 * x4587, x1345, x4587, -x7192);
     x7196 = x1346 * x4587;
-    x7199 = crate::mul_add::f32x8(x1345, x4588, -x7196);
+    x7199 = crate::mul_add::f32x8(x1345 * x4588, x1345, x4588, -x7196);
     x7200 = x1346 * x4583;
-    x7203 = crate::mul_add::f32x8(-x1344, x4585, x7200);
-    x7206 = crate::mul_add::f32x8(-x1344, x4587, x7188);
+    x7203 = crate::mul_add::f32x8(-x1344 * x4585, -x1344, x4585, x7200);
+    x7206 = crate::mul_add::f32x8(-x1344 * x4587, -x1344, x4587, x7188);
     x7207 = x1346 * x4585;
-    x7210 = crate::mul_add::f32x8(-x1344, x4588, x7207);
+    x7210 = crate::mul_add::f32x8(-x1344 * x4588, -x1344, x4588, x7207);
     x7211 = x1345 * x4583;
-    x7214 = crate::mul_add::f32x8(x1344, x4584, -x7211);
+    x7214 = crate::mul_add::f32x8(x1344 * x4584, x1344, x4584, -x7211);
     x7215 = x1345 * x4584;
-    x7218 = crate::mul_add::f32x8(x1344, x4586, -x7215);
-    x7220 = crate::mul_add::f32x8(x1344, x4587, -x7190);
+    x7218 = crate::mul_add::f32x8(x1344 * x4586, x1344, x4586, -x7215);
+    x7220 = crate::mul_add::f32x8(x1344 * x4587, x1344, x4587, -x7190);
     x7222 = x7195 + x7203;
     x7223 = x7199 + x7214;
     x7225 = x7210 + x7218;
@@ -6943,20 +11671,50 @@ fn centroidal_map_time_variation_part_3(
     x7231 = x7229 + x7230;
     x7232 = wide::f32x8::splat(2f32) * x7231;
     x7234 = x1341 * x4450;
-    x7236 = crate::mul_add::f32x8(x1342, x4449, x7234);
+    x7236 = crate::mul_add::f32x8(x1342 * x4449, x1342, x4449, x7234);
     x7237 = x1341 * x4451;
-    x7239 = crate::mul_add::f32x8(x1343, x4449, x7237);
+    x7239 = crate::mul_add::f32x8(x1343 * x4449, x1343, x4449, x7237);
     x7241 = x1342 * x4451;
-    x7243 = crate::mul_add::f32x8(x1343, x4450, x7241);
-    x7245 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7227, -x7232);
-    x7246 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7228, -x7232);
-    x7247 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7230, -x7232);
-    x7248 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7191, -x7245);
+    x7243 = crate::mul_add::f32x8(x1343 * x4450, x1343, x4450, x7241);
+    x7245 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7227,
+        wide::f32x8::splat(2f32),
+        x7227,
+        -x7232,
+    );
+    x7246 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7228,
+        wide::f32x8::splat(2f32),
+        x7228,
+        -x7232,
+    );
+    x7247 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7230,
+        wide::f32x8::splat(2f32),
+        x7230,
+        -x7232,
+    );
+    x7248 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7191,
+        wide::f32x8::splat(2f32),
+        x7191,
+        -x7245,
+    );
     x7249 = x7222 - x7236;
     x7250 = x7223 - x7239;
-    x7251 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7206, -x7246);
+    x7251 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7206,
+        wide::f32x8::splat(2f32),
+        x7206,
+        -x7246,
+    );
     x7252 = x7225 - x7243;
-    x7253 = crate::mul_add::f32x8(wide::f32x8::splat(2f32), x7220, -x7247);
+    x7253 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2f32) * x7220,
+        wide::f32x8::splat(2f32),
+        x7220,
+        -x7247,
+    );
     x7254 = x7098 + x7182;
     x7255 = x7099 + x7183;
     x7256 = x7100 + x7184;
@@ -7123,17 +11881,17 @@ fn centroidal_map_time_variation_part_3(
     x7417 = wide::f32x8::splat(0.04017912f32) * x7408;
     x7418 = wide::f32x8::splat(0.04017912f32) * x7409;
     x7419 = x75 * x1129;
-    x7421 = crate::mul_add::f32x8(-x68, x1130, x7419);
+    x7421 = crate::mul_add::f32x8(-x68 * x1130, -x68, x1130, x7419);
     x7422 = x62 * x1130;
-    x7424 = crate::mul_add::f32x8(-x75, x1128, x7422);
+    x7424 = crate::mul_add::f32x8(-x75 * x1128, -x75, x1128, x7422);
     x7425 = x68 * x1128;
-    x7427 = crate::mul_add::f32x8(-x62, x1129, x7425);
+    x7427 = crate::mul_add::f32x8(-x62 * x1129, -x62, x1129, x7425);
     x7428 = x75 * x7408;
-    x7430 = crate::mul_add::f32x8(-x68, x7409, x7428);
+    x7430 = crate::mul_add::f32x8(-x68 * x7409, -x68, x7409, x7428);
     x7431 = x62 * x7409;
-    x7433 = crate::mul_add::f32x8(-x75, x7407, x7431);
+    x7433 = crate::mul_add::f32x8(-x75 * x7407, -x75, x7407, x7431);
     x7434 = x68 * x7407;
-    x7436 = crate::mul_add::f32x8(-x62, x7408, x7434);
+    x7436 = crate::mul_add::f32x8(-x62 * x7408, -x62, x7408, x7434);
     x7437 = wide::f32x8::splat(24.88855f32) * x7421;
     out[0][0] = x7437;
     x7438 = wide::f32x8::splat(24.88855f32) * x7424;
@@ -7141,29 +11899,29 @@ fn centroidal_map_time_variation_part_3(
     x7439 = wide::f32x8::splat(24.88855f32) * x7427;
     out[2][0] = x7439;
     x7440 = x4754 * x7427;
-    x7442 = crate::mul_add::f32x8(-x4755, x7424, x7440);
+    x7442 = crate::mul_add::f32x8(-x4755 * x7424, -x4755, x7424, x7440);
     x7443 = x4755 * x7421;
-    x7445 = crate::mul_add::f32x8(-x4753, x7427, x7443);
+    x7445 = crate::mul_add::f32x8(-x4753 * x7427, -x4753, x7427, x7443);
     x7446 = x4753 * x7424;
-    x7448 = crate::mul_add::f32x8(-x4754, x7421, x7446);
+    x7448 = crate::mul_add::f32x8(-x4754 * x7421, -x4754, x7421, x7446);
     x7449 = x7430 + x7442;
     x7450 = x7433 + x7445;
     x7451 = x7436 + x7448;
     x7452 = x4764 * x7439;
-    x7454 = crate::mul_add::f32x8(-x4765, x7438, x7452);
+    x7454 = crate::mul_add::f32x8(-x4765 * x7438, -x4765, x7438, x7452);
     x7455 = x4765 * x7437;
-    x7457 = crate::mul_add::f32x8(-x4763, x7439, x7455);
+    x7457 = crate::mul_add::f32x8(-x4763 * x7439, -x4763, x7439, x7455);
     x7458 = x4763 * x7438;
-    x7460 = crate::mul_add::f32x8(-x4764, x7437, x7458);
+    x7460 = crate::mul_add::f32x8(-x4764 * x7437, -x4764, x7437, x7458);
     x7461 = x7449 - x7454;
     x7462 = x7450 - x7457;
     x7463 = x7451 - x7460;
     x7464 = x4769 * x7417;
-    x7466 = crate::mul_add::f32x8(-x4768, x7418, x7464);
+    x7466 = crate::mul_add::f32x8(-x4768 * x7418, -x4768, x7418, x7464);
     x7467 = x4766 * x7418;
-    x7469 = crate::mul_add::f32x8(-x4769, x7416, x7467);
+    x7469 = crate::mul_add::f32x8(-x4769 * x7416, -x4769, x7416, x7467);
     x7470 = x4768 * x7416;
-    x7472 = crate::mul_add::f32x8(-x4766, x7417, x7470);
+    x7472 = crate::mul_add::f32x8(-x4766 * x7417, -x4766, x7417, x7470);
     x7473 = x7461 - x7466;
     out[3][0] = x7473;
     x7474 = x7462 - x7469;
@@ -7171,17 +11929,17 @@ fn centroidal_map_time_variation_part_3(
     x7475 = x7463 - x7472;
     out[5][0] = x7475;
     x7476 = x77 * x1129;
-    x7478 = crate::mul_add::f32x8(-x71, x1130, x7476);
+    x7478 = crate::mul_add::f32x8(-x71 * x1130, -x71, x1130, x7476);
     x7479 = x64 * x1130;
-    x7481 = crate::mul_add::f32x8(-x77, x1128, x7479);
+    x7481 = crate::mul_add::f32x8(-x77 * x1128, -x77, x1128, x7479);
     x7482 = x71 * x1128;
-    x7484 = crate::mul_add::f32x8(-x64, x1129, x7482);
+    x7484 = crate::mul_add::f32x8(-x64 * x1129, -x64, x1129, x7482);
     x7485 = x77 * x7408;
-    x7487 = crate::mul_add::f32x8(-x71, x7409, x7485);
+    x7487 = crate::mul_add::f32x8(-x71 * x7409, -x71, x7409, x7485);
     x7488 = x64 * x7409;
-    x7490 = crate::mul_add::f32x8(-x77, x7407, x7488);
+    x7490 = crate::mul_add::f32x8(-x77 * x7407, -x77, x7407, x7488);
     x7491 = x71 * x7407;
-    x7493 = crate::mul_add::f32x8(-x64, x7408, x7491);
+    x7493 = crate::mul_add::f32x8(-x64 * x7408, -x64, x7408, x7491);
     x7494 = wide::f32x8::splat(24.88855f32) * x7478;
     out[0][1] = x7494;
     x7495 = wide::f32x8::splat(24.88855f32) * x7481;
@@ -7189,29 +11947,29 @@ fn centroidal_map_time_variation_part_3(
     x7496 = wide::f32x8::splat(24.88855f32) * x7484;
     out[2][1] = x7496;
     x7497 = x4754 * x7484;
-    x7499 = crate::mul_add::f32x8(-x4755, x7481, x7497);
+    x7499 = crate::mul_add::f32x8(-x4755 * x7481, -x4755, x7481, x7497);
     x7500 = x4755 * x7478;
-    x7502 = crate::mul_add::f32x8(-x4753, x7484, x7500);
+    x7502 = crate::mul_add::f32x8(-x4753 * x7484, -x4753, x7484, x7500);
     x7503 = x4753 * x7481;
-    x7505 = crate::mul_add::f32x8(-x4754, x7478, x7503);
+    x7505 = crate::mul_add::f32x8(-x4754 * x7478, -x4754, x7478, x7503);
     x7506 = x7487 + x7499;
     x7507 = x7490 + x7502;
     x7508 = x7493 + x7505;
     x7509 = x4764 * x7496;
-    x7511 = crate::mul_add::f32x8(-x4765, x7495, x7509);
+    x7511 = crate::mul_add::f32x8(-x4765 * x7495, -x4765, x7495, x7509);
     x7512 = x4765 * x7494;
-    x7514 = crate::mul_add::f32x8(-x4763, x7496, x7512);
+    x7514 = crate::mul_add::f32x8(-x4763 * x7496, -x4763, x7496, x7512);
     x7515 = x4763 * x7495;
-    x7517 = crate::mul_add::f32x8(-x4764, x7494, x7515);
+    x7517 = crate::mul_add::f32x8(-x4764 * x7494, -x4764, x7494, x7515);
     x7518 = x7506 - x7511;
     x7519 = x7507 - x7514;
     x7520 = x7508 - x7517;
     x7521 = x4781 * x7417;
-    x7523 = crate::mul_add::f32x8(-x4780, x7418, x7521);
+    x7523 = crate::mul_add::f32x8(-x4780 * x7418, -x4780, x7418, x7521);
     x7524 = x4779 * x7418;
-    x7526 = crate::mul_add::f32x8(-x4781, x7416, x7524);
+    x7526 = crate::mul_add::f32x8(-x4781 * x7416, -x4781, x7416, x7524);
     x7527 = x4780 * x7416;
-    x7529 = crate::mul_add::f32x8(-x4779, x7417, x7527);
+    x7529 = crate::mul_add::f32x8(-x4779 * x7417, -x4779, x7417, x7527);
     x7530 = x7518 - x7523;
     out[3][1] = x7530;
     x7531 = x7519 - x7526;
@@ -7219,17 +11977,17 @@ fn centroidal_map_time_variation_part_3(
     x7532 = x7520 - x7529;
     out[5][1] = x7532;
     x7533 = x80 * x1129;
-    x7535 = crate::mul_add::f32x8(-x73, x1130, x7533);
+    x7535 = crate::mul_add::f32x8(-x73 * x1130, -x73, x1130, x7533);
     x7536 = x66 * x1130;
-    x7538 = crate::mul_add::f32x8(-x80, x1128, x7536);
+    x7538 = crate::mul_add::f32x8(-x80 * x1128, -x80, x1128, x7536);
     x7539 = x73 * x1128;
-    x7541 = crate::mul_add::f32x8(-x66, x1129, x7539);
+    x7541 = crate::mul_add::f32x8(-x66 * x1129, -x66, x1129, x7539);
     x7542 = x80 * x7408;
-    x7544 = crate::mul_add::f32x8(-x73, x7409, x7542);
+    x7544 = crate::mul_add::f32x8(-x73 * x7409, -x73, x7409, x7542);
     x7545 = x66 * x7409;
-    x7547 = crate::mul_add::f32x8(-x80, x7407, x7545);
+    x7547 = crate::mul_add::f32x8(-x80 * x7407, -x80, x7407, x7545);
     x7548 = x73 * x7407;
-    x7550 = crate::mul_add::f32x8(-x66, x7408, x7548);
+    x7550 = crate::mul_add::f32x8(-x66 * x7408, -x66, x7408, x7548);
     x7551 = wide::f32x8::splat(24.88855f32) * x7535;
     out[0][2] = x7551;
     x7552 = wide::f32x8::splat(24.88855f32) * x7538;
@@ -7237,29 +11995,29 @@ fn centroidal_map_time_variation_part_3(
     x7553 = wide::f32x8::splat(24.88855f32) * x7541;
     out[2][2] = x7553;
     x7554 = x4754 * x7541;
-    x7556 = crate::mul_add::f32x8(-x4755, x7538, x7554);
+    x7556 = crate::mul_add::f32x8(-x4755 * x7538, -x4755, x7538, x7554);
     x7557 = x4755 * x7535;
-    x7559 = crate::mul_add::f32x8(-x4753, x7541, x7557);
+    x7559 = crate::mul_add::f32x8(-x4753 * x7541, -x4753, x7541, x7557);
     x7560 = x4753 * x7538;
-    x7562 = crate::mul_add::f32x8(-x4754, x7535, x7560);
+    x7562 = crate::mul_add::f32x8(-x4754 * x7535, -x4754, x7535, x7560);
     x7563 = x7544 + x7556;
     x7564 = x7547 + x7559;
     x7565 = x7550 + x7562;
     x7566 = x4764 * x7553;
-    x7568 = crate::mul_add::f32x8(-x4765, x7552, x7566);
+    x7568 = crate::mul_add::f32x8(-x4765 * x7552, -x4765, x7552, x7566);
     x7569 = x4765 * x7551;
-    x7571 = crate::mul_add::f32x8(-x4763, x7553, x7569);
+    x7571 = crate::mul_add::f32x8(-x4763 * x7553, -x4763, x7553, x7569);
     x7572 = x4763 * x7552;
-    x7574 = crate::mul_add::f32x8(-x4764, x7551, x7572);
+    x7574 = crate::mul_add::f32x8(-x4764 * x7551, -x4764, x7551, x7572);
     x7575 = x7563 - x7568;
     x7576 = x7564 - x7571;
     x7577 = x7565 - x7574;
     x7578 = x4793 * x7417;
-    x7580 = crate::mul_add::f32x8(-x4792, x7418, x7578);
+    x7580 = crate::mul_add::f32x8(-x4792 * x7418, -x4792, x7418, x7578);
     x7581 = x4791 * x7418;
-    x7583 = crate::mul_add::f32x8(-x4793, x7416, x7581);
+    x7583 = crate::mul_add::f32x8(-x4793 * x7416, -x4793, x7416, x7581);
     x7584 = x4792 * x7416;
-    x7586 = crate::mul_add::f32x8(-x4791, x7417, x7584);
+    x7586 = crate::mul_add::f32x8(-x4791 * x7417, -x4791, x7417, x7584);
     x7587 = x7575 - x7580;
     out[3][2] = x7587;
     x7588 = x7576 - x7583;
@@ -7267,59 +12025,74 @@ fn centroidal_map_time_variation_part_3(
     x7589 = x7577 - x7586;
     out[5][2] = x7589;
     x7590 = x902 * x1129;
-    x7592 = crate::mul_add::f32x8(-x899, x1130, x7590);
+    x7592 = crate::mul_add::f32x8(-x899 * x1130, -x899, x1130, x7590);
     x7593 = x896 * x1130;
-    x7595 = crate::mul_add::f32x8(-x902, x1128, x7593);
+    x7595 = crate::mul_add::f32x8(-x902 * x1128, -x902, x1128, x7593);
     x7596 = x899 * x1128;
-    x7598 = crate::mul_add::f32x8(-x896, x1129, x7596);
+    x7598 = crate::mul_add::f32x8(-x896 * x1129, -x896, x1129, x7596);
     x7599 = x75 * x1126;
-    x7601 = crate::mul_add::f32x8(-x68, x1127, x7599);
+    x7601 = crate::mul_add::f32x8(-x68 * x1127, -x68, x1127, x7599);
     x7602 = x62 * x1127;
-    x7604 = crate::mul_add::f32x8(-x75, x1125, x7602);
+    x7604 = crate::mul_add::f32x8(-x75 * x1125, -x75, x1125, x7602);
     x7605 = x68 * x1125;
-    x7607 = crate::mul_add::f32x8(-x62, x1126, x7605);
+    x7607 = crate::mul_add::f32x8(-x62 * x1126, -x62, x1126, x7605);
     x7608 = x7592 + x7601;
     x7609 = x7595 + x7604;
     x7610 = x7598 + x7607;
-    x7611 = crate::mul_add::f32x8(x68, x7409, -x7428);
-    x7612 = crate::mul_add::f32x8(x75, x7407, -x7431);
-    x7613 = crate::mul_add::f32x8(x62, x7408, -x7434);
+    x7611 = crate::mul_add::f32x8(x68 * x7409, x68, x7409, -x7428);
+    x7612 = crate::mul_add::f32x8(x75 * x7407, x75, x7407, -x7431);
+    x7613 = crate::mul_add::f32x8(x62 * x7408, x62, x7408, -x7434);
     x7614 = x62 * x7410;
-    x7616 = crate::mul_add::f32x8(x68, x7411, x7614);
-    x7618 = crate::mul_add::f32x8(x75, x7412, x7616);
+    x7616 = crate::mul_add::f32x8(x68 * x7411, x68, x7411, x7614);
+    x7618 = crate::mul_add::f32x8(x75 * x7412, x75, x7412, x7616);
     x7619 = x62 * x7411;
-    x7621 = crate::mul_add::f32x8(x68, x7413, x7619);
-    x7623 = crate::mul_add::f32x8(x75, x7414, x7621);
+    x7621 = crate::mul_add::f32x8(x68 * x7413, x68, x7413, x7619);
+    x7623 = crate::mul_add::f32x8(x75 * x7414, x75, x7414, x7621);
     x7624 = x62 * x7412;
-    x7626 = crate::mul_add::f32x8(x68, x7414, x7624);
-    x7628 = crate::mul_add::f32x8(x75, x7415, x7626);
+    x7626 = crate::mul_add::f32x8(x68 * x7414, x68, x7414, x7624);
+    x7628 = crate::mul_add::f32x8(x75 * x7415, x75, x7415, x7626);
     x7629 = x902 * x7408;
-    x7631 = crate::mul_add::f32x8(-x899, x7409, x7629);
+    x7631 = crate::mul_add::f32x8(-x899 * x7409, -x899, x7409, x7629);
     x7632 = x896 * x7409;
-    x7634 = crate::mul_add::f32x8(-x902, x7407, x7632);
+    x7634 = crate::mul_add::f32x8(-x902 * x7407, -x902, x7407, x7632);
     x7635 = x899 * x7407;
-    x7637 = crate::mul_add::f32x8(-x896, x7408, x7635);
+    x7637 = crate::mul_add::f32x8(-x896 * x7408, -x896, x7408, x7635);
     x7638 = x7618 + x7631;
     x7639 = x7623 + x7634;
     x7640 = x7628 + x7637;
-    x7644 = crate::mul_add::f32x8(wide::f32x8::splat(24.88855f32), x7608, -x7442);
-    x7645 = crate::mul_add::f32x8(wide::f32x8::splat(24.88855f32), x7609, -x7445);
-    x7646 = crate::mul_add::f32x8(wide::f32x8::splat(24.88855f32), x7610, -x7448);
+    x7644 = crate::mul_add::f32x8(
+        wide::f32x8::splat(24.88855f32) * x7608,
+        wide::f32x8::splat(24.88855f32),
+        x7608,
+        -x7442,
+    );
+    x7645 = crate::mul_add::f32x8(
+        wide::f32x8::splat(24.88855f32) * x7609,
+        wide::f32x8::splat(24.88855f32),
+        x7609,
+        -x7445,
+    );
+    x7646 = crate::mul_add::f32x8(
+        wide::f32x8::splat(24.88855f32) * x7610,
+        wide::f32x8::splat(24.88855f32),
+        x7610,
+        -x7448,
+    );
     x7647 = x4756 * x7421;
-    x7649 = crate::mul_add::f32x8(x4757, x7424, x7647);
-    x7651 = crate::mul_add::f32x8(x4758, x7427, x7649);
+    x7649 = crate::mul_add::f32x8(x4757 * x7424, x4757, x7424, x7647);
+    x7651 = crate::mul_add::f32x8(x4758 * x7427, x4758, x7427, x7649);
     x7652 = x4757 * x7421;
-    x7654 = crate::mul_add::f32x8(x4759, x7424, x7652);
-    x7656 = crate::mul_add::f32x8(x4760, x7427, x7654);
+    x7654 = crate::mul_add::f32x8(x4759 * x7424, x4759, x7424, x7652);
+    x7656 = crate::mul_add::f32x8(x4760 * x7427, x4760, x7427, x7654);
     x7657 = x4758 * x7421;
-    x7659 = crate::mul_add::f32x8(x4760, x7424, x7657);
-    x7661 = crate::mul_add::f32x8(x4761, x7427, x7659);
+    x7659 = crate::mul_add::f32x8(x4760 * x7424, x4760, x7424, x7657);
+    x7661 = crate::mul_add::f32x8(x4761 * x7427, x4761, x7427, x7659);
     x7662 = x4754 * x7610;
-    x7664 = crate::mul_add::f32x8(-x4755, x7609, x7662);
+    x7664 = crate::mul_add::f32x8(-x4755 * x7609, -x4755, x7609, x7662);
     x7665 = x4755 * x7608;
-    x7667 = crate::mul_add::f32x8(-x4753, x7610, x7665);
+    x7667 = crate::mul_add::f32x8(-x4753 * x7610, -x4753, x7610, x7665);
     x7668 = x4753 * x7609;
-    x7670 = crate::mul_add::f32x8(-x4754, x7608, x7668);
+    x7670 = crate::mul_add::f32x8(-x4754 * x7608, -x4754, x7608, x7668);
     x7671 = x7651 + x7664;
     x7672 = x7656 + x7667;
     x7673 = x7661 + x7670;
@@ -7333,20 +12106,20 @@ fn centroidal_map_time_variation_part_3(
     x7678 = x7639 + x7672;
     x7679 = x7640 + x7673;
     x7680 = x4764 * x7676;
-    x7682 = crate::mul_add::f32x8(-x4765, x7675, x7680);
+    x7682 = crate::mul_add::f32x8(-x4765 * x7675, -x4765, x7675, x7680);
     x7683 = x4765 * x7674;
-    x7685 = crate::mul_add::f32x8(-x4763, x7676, x7683);
+    x7685 = crate::mul_add::f32x8(-x4763 * x7676, -x4763, x7676, x7683);
     x7686 = x4763 * x7675;
-    x7688 = crate::mul_add::f32x8(-x4764, x7674, x7686);
+    x7688 = crate::mul_add::f32x8(-x4764 * x7674, -x4764, x7674, x7686);
     x7689 = x7677 - x7682;
     x7690 = x7678 - x7685;
     x7691 = x7679 - x7688;
     x7692 = x4808 * x7417;
-    x7694 = crate::mul_add::f32x8(-x4807, x7418, x7692);
+    x7694 = crate::mul_add::f32x8(-x4807 * x7418, -x4807, x7418, x7692);
     x7695 = x4806 * x7418;
-    x7697 = crate::mul_add::f32x8(-x4808, x7416, x7695);
+    x7697 = crate::mul_add::f32x8(-x4808 * x7416, -x4808, x7416, x7695);
     x7698 = x4807 * x7416;
-    x7700 = crate::mul_add::f32x8(-x4806, x7417, x7698);
+    x7700 = crate::mul_add::f32x8(-x4806 * x7417, -x4806, x7417, x7698);
     x7701 = x7689 - x7694;
     out[3][3] = x7701;
     x7702 = x7690 - x7697;
@@ -7354,59 +12127,74 @@ fn centroidal_map_time_variation_part_3(
     x7703 = x7691 - x7700;
     out[5][3] = x7703;
     x7704 = x911 * x1129;
-    x7706 = crate::mul_add::f32x8(-x908, x1130, x7704);
+    x7706 = crate::mul_add::f32x8(-x908 * x1130, -x908, x1130, x7704);
     x7707 = x905 * x1130;
-    x7709 = crate::mul_add::f32x8(-x911, x1128, x7707);
+    x7709 = crate::mul_add::f32x8(-x911 * x1128, -x911, x1128, x7707);
     x7710 = x908 * x1128;
-    x7712 = crate::mul_add::f32x8(-x905, x1129, x7710);
+    x7712 = crate::mul_add::f32x8(-x905 * x1129, -x905, x1129, x7710);
     x7713 = x77 * x1126;
-    x7715 = crate::mul_add::f32x8(-x71, x1127, x7713);
+    x7715 = crate::mul_add::f32x8(-x71 * x1127, -x71, x1127, x7713);
     x7716 = x64 * x1127;
-    x7718 = crate::mul_add::f32x8(-x77, x1125, x7716);
+    x7718 = crate::mul_add::f32x8(-x77 * x1125, -x77, x1125, x7716);
     x7719 = x71 * x1125;
-    x7721 = crate::mul_add::f32x8(-x64, x1126, x7719);
+    x7721 = crate::mul_add::f32x8(-x64 * x1126, -x64, x1126, x7719);
     x7722 = x7706 + x7715;
     x7723 = x7709 + x7718;
     x7724 = x7712 + x7721;
-    x7725 = crate::mul_add::f32x8(x71, x7409, -x7485);
-    x7726 = crate::mul_add::f32x8(x77, x7407, -x7488);
-    x7727 = crate::mul_add::f32x8(x64, x7408, -x7491);
+    x7725 = crate::mul_add::f32x8(x71 * x7409, x71, x7409, -x7485);
+    x7726 = crate::mul_add::f32x8(x77 * x7407, x77, x7407, -x7488);
+    x7727 = crate::mul_add::f32x8(x64 * x7408, x64, x7408, -x7491);
     x7728 = x64 * x7410;
-    x7730 = crate::mul_add::f32x8(x71, x7411, x7728);
-    x7732 = crate::mul_add::f32x8(x77, x7412, x7730);
+    x7730 = crate::mul_add::f32x8(x71 * x7411, x71, x7411, x7728);
+    x7732 = crate::mul_add::f32x8(x77 * x7412, x77, x7412, x7730);
     x7733 = x64 * x7411;
-    x7735 = crate::mul_add::f32x8(x71, x7413, x7733);
-    x7737 = crate::mul_add::f32x8(x77, x7414, x7735);
+    x7735 = crate::mul_add::f32x8(x71 * x7413, x71, x7413, x7733);
+    x7737 = crate::mul_add::f32x8(x77 * x7414, x77, x7414, x7735);
     x7738 = x64 * x7412;
-    x7740 = crate::mul_add::f32x8(x71, x7414, x7738);
-    x7742 = crate::mul_add::f32x8(x77, x7415, x7740);
+    x7740 = crate::mul_add::f32x8(x71 * x7414, x71, x7414, x7738);
+    x7742 = crate::mul_add::f32x8(x77 * x7415, x77, x7415, x7740);
     x7743 = x911 * x7408;
-    x7745 = crate::mul_add::f32x8(-x908, x7409, x7743);
+    x7745 = crate::mul_add::f32x8(-x908 * x7409, -x908, x7409, x7743);
     x7746 = x905 * x7409;
-    x7748 = crate::mul_add::f32x8(-x911, x7407, x7746);
+    x7748 = crate::mul_add::f32x8(-x911 * x7407, -x911, x7407, x7746);
     x7749 = x908 * x7407;
-    x7751 = crate::mul_add::f32x8(-x905, x7408, x7749);
+    x7751 = crate::mul_add::f32x8(-x905 * x7408, -x905, x7408, x7749);
     x7752 = x7732 + x7745;
     x7753 = x7737 + x7748;
     x7754 = x7742 + x7751;
-    x7758 = crate::mul_add::f32x8(wide::f32x8::splat(24.88855f32), x7722, -x7499);
-    x7759 = crate::mul_add::f32x8(wide::f32x8::splat(24.88855f32), x7723, -x7502);
-    x7760 = crate::mul_add::f32x8(wide::f32x8::splat(24.88855f32), x7724, -x7505);
+    x7758 = crate::mul_add::f32x8(
+        wide::f32x8::splat(24.88855f32) * x7722,
+        wide::f32x8::splat(24.88855f32),
+        x7722,
+        -x7499,
+    );
+    x7759 = crate::mul_add::f32x8(
+        wide::f32x8::splat(24.88855f32) * x7723,
+        wide::f32x8::splat(24.88855f32),
+        x7723,
+        -x7502,
+    );
+    x7760 = crate::mul_add::f32x8(
+        wide::f32x8::splat(24.88855f32) * x7724,
+        wide::f32x8::splat(24.88855f32),
+        x7724,
+        -x7505,
+    );
     x7761 = x4756 * x7478;
-    x7763 = crate::mul_add::f32x8(x4757, x7481, x7761);
-    x7765 = crate::mul_add::f32x8(x4758, x7484, x7763);
+    x7763 = crate::mul_add::f32x8(x4757 * x7481, x4757, x7481, x7761);
+    x7765 = crate::mul_add::f32x8(x4758 * x7484, x4758, x7484, x7763);
     x7766 = x4757 * x7478;
-    x7768 = crate::mul_add::f32x8(x4759, x7481, x7766);
-    x7770 = crate::mul_add::f32x8(x4760, x7484, x7768);
+    x7768 = crate::mul_add::f32x8(x4759 * x7481, x4759, x7481, x7766);
+    x7770 = crate::mul_add::f32x8(x4760 * x7484, x4760, x7484, x7768);
     x7771 = x4758 * x7478;
-    x7773 = crate::mul_add::f32x8(x4760, x7481, x7771);
-    x7775 = crate::mul_add::f32x8(x4761, x7484, x7773);
+    x7773 = crate::mul_add::f32x8(x4760 * x7481, x4760, x7481, x7771);
+    x7775 = crate::mul_add::f32x8(x4761 * x7484, x4761, x7484, x7773);
     x7776 = x4754 * x7724;
-    x7778 = crate::mul_add::f32x8(-x4755, x7723, x7776);
+    x7778 = crate::mul_add::f32x8(-x4755 * x7723, -x4755, x7723, x7776);
     x7779 = x4755 * x7722;
-    x7781 = crate::mul_add::f32x8(-x4753, x7724, x7779);
+    x7781 = crate::mul_add::f32x8(-x4753 * x7724, -x4753, x7724, x7779);
     x7782 = x4753 * x7723;
-    x7784 = crate::mul_add::f32x8(-x4754, x7722, x7782);
+    x7784 = crate::mul_add::f32x8(-x4754 * x7722, -x4754, x7722, x7782);
     x7785 = x7765 + x7778;
     x7786 = x7770 + x7781;
     x7787 = x7775 + x7784;
@@ -7420,20 +12208,20 @@ fn centroidal_map_time_variation_part_3(
     x7792 = x7753 + x7786;
     x7793 = x7754 + x7787;
     x7794 = x4764 * x7790;
-    x7796 = crate::mul_add::f32x8(-x4765, x7789, x7794);
+    x7796 = crate::mul_add::f32x8(-x4765 * x7789, -x4765, x7789, x7794);
     x7797 = x4765 * x7788;
-    x7799 = crate::mul_add::f32x8(-x4763, x7790, x7797);
+    x7799 = crate::mul_add::f32x8(-x4763 * x7790, -x4763, x7790, x7797);
     x7800 = x4763 * x7789;
-    x7802 = crate::mul_add::f32x8(-x4764, x7788, x7800);
+    x7802 = crate::mul_add::f32x8(-x4764 * x7788, -x4764, x7788, x7800);
     x7803 = x7791 - x7796;
     x7804 = x7792 - x7799;
     x7805 = x7793 - x7802;
     x7806 = x4841 * x7417;
-    x7808 = crate::mul_add::f32x8(-x4840, x7418, x7806);
+    x7808 = crate::mul_add::f32x8(-x4840 * x7418, -x4840, x7418, x7806);
     x7809 = x4839 * x7418;
-    x7811 = crate::mul_add::f32x8(-x4841, x7416, x7809);
+    x7811 = crate::mul_add::f32x8(-x4841 * x7416, -x4841, x7416, x7809);
     x7812 = x4840 * x7416;
-    x7814 = crate::mul_add::f32x8(-x4839, x7417, x7812);
+    x7814 = crate::mul_add::f32x8(-x4839 * x7417, -x4839, x7417, x7812);
     x7815 = x7803 - x7808;
     out[3][4] = x7815;
     x7816 = x7804 - x7811;
@@ -7441,59 +12229,74 @@ fn centroidal_map_time_variation_part_3(
     x7817 = x7805 - x7814;
     out[5][4] = x7817;
     x7818 = x920 * x1129;
-    x7820 = crate::mul_add::f32x8(-x917, x1130, x7818);
+    x7820 = crate::mul_add::f32x8(-x917 * x1130, -x917, x1130, x7818);
     x7821 = x914 * x1130;
-    x7823 = crate::mul_add::f32x8(-x920, x1128, x7821);
+    x7823 = crate::mul_add::f32x8(-x920 * x1128, -x920, x1128, x7821);
     x7824 = x917 * x1128;
-    x7826 = crate::mul_add::f32x8(-x914, x1129, x7824);
+    x7826 = crate::mul_add::f32x8(-x914 * x1129, -x914, x1129, x7824);
     x7827 = x80 * x1126;
-    x7829 = crate::mul_add::f32x8(-x73, x1127, x7827);
+    x7829 = crate::mul_add::f32x8(-x73 * x1127, -x73, x1127, x7827);
     x7830 = x66 * x1127;
-    x7832 = crate::mul_add::f32x8(-x80, x1125, x7830);
+    x7832 = crate::mul_add::f32x8(-x80 * x1125, -x80, x1125, x7830);
     x7833 = x73 * x1125;
-    x7835 = crate::mul_add::f32x8(-x66, x1126, x7833);
+    x7835 = crate::mul_add::f32x8(-x66 * x1126, -x66, x1126, x7833);
     x7836 = x7820 + x7829;
     x7837 = x7823 + x7832;
     x7838 = x7826 + x7835;
-    x7839 = crate::mul_add::f32x8(x73, x7409, -x7542);
-    x7840 = crate::mul_add::f32x8(x80, x7407, -x7545);
-    x7841 = crate::mul_add::f32x8(x66, x7408, -x7548);
+    x7839 = crate::mul_add::f32x8(x73 * x7409, x73, x7409, -x7542);
+    x7840 = crate::mul_add::f32x8(x80 * x7407, x80, x7407, -x7545);
+    x7841 = crate::mul_add::f32x8(x66 * x7408, x66, x7408, -x7548);
     x7842 = x66 * x7410;
-    x7844 = crate::mul_add::f32x8(x73, x7411, x7842);
-    x7846 = crate::mul_add::f32x8(x80, x7412, x7844);
+    x7844 = crate::mul_add::f32x8(x73 * x7411, x73, x7411, x7842);
+    x7846 = crate::mul_add::f32x8(x80 * x7412, x80, x7412, x7844);
     x7847 = x66 * x7411;
-    x7849 = crate::mul_add::f32x8(x73, x7413, x7847);
-    x7851 = crate::mul_add::f32x8(x80, x7414, x7849);
+    x7849 = crate::mul_add::f32x8(x73 * x7413, x73, x7413, x7847);
+    x7851 = crate::mul_add::f32x8(x80 * x7414, x80, x7414, x7849);
     x7852 = x66 * x7412;
-    x7854 = crate::mul_add::f32x8(x73, x7414, x7852);
-    x7856 = crate::mul_add::f32x8(x80, x7415, x7854);
+    x7854 = crate::mul_add::f32x8(x73 * x7414, x73, x7414, x7852);
+    x7856 = crate::mul_add::f32x8(x80 * x7415, x80, x7415, x7854);
     x7857 = x920 * x7408;
-    x7859 = crate::mul_add::f32x8(-x917, x7409, x7857);
+    x7859 = crate::mul_add::f32x8(-x917 * x7409, -x917, x7409, x7857);
     x7860 = x914 * x7409;
-    x7862 = crate::mul_add::f32x8(-x920, x7407, x7860);
+    x7862 = crate::mul_add::f32x8(-x920 * x7407, -x920, x7407, x7860);
     x7863 = x917 * x7407;
-    x7865 = crate::mul_add::f32x8(-x914, x7408, x7863);
+    x7865 = crate::mul_add::f32x8(-x914 * x7408, -x914, x7408, x7863);
     x7866 = x7846 + x7859;
     x7867 = x7851 + x7862;
     x7868 = x7856 + x7865;
-    x7872 = crate::mul_add::f32x8(wide::f32x8::splat(24.88855f32), x7836, -x7556);
-    x7873 = crate::mul_add::f32x8(wide::f32x8::splat(24.88855f32), x7837, -x7559);
-    x7874 = crate::mul_add::f32x8(wide::f32x8::splat(24.88855f32), x7838, -x7562);
+    x7872 = crate::mul_add::f32x8(
+        wide::f32x8::splat(24.88855f32) * x7836,
+        wide::f32x8::splat(24.88855f32),
+        x7836,
+        -x7556,
+    );
+    x7873 = crate::mul_add::f32x8(
+        wide::f32x8::splat(24.88855f32) * x7837,
+        wide::f32x8::splat(24.88855f32),
+        x7837,
+        -x7559,
+    );
+    x7874 = crate::mul_add::f32x8(
+        wide::f32x8::splat(24.88855f32) * x7838,
+        wide::f32x8::splat(24.88855f32),
+        x7838,
+        -x7562,
+    );
     x7875 = x4756 * x7535;
-    x7877 = crate::mul_add::f32x8(x4757, x7538, x7875);
-    x7879 = crate::mul_add::f32x8(x4758, x7541, x7877);
+    x7877 = crate::mul_add::f32x8(x4757 * x7538, x4757, x7538, x7875);
+    x7879 = crate::mul_add::f32x8(x4758 * x7541, x4758, x7541, x7877);
     x7880 = x4757 * x7535;
-    x7882 = crate::mul_add::f32x8(x4759, x7538, x7880);
-    x7884 = crate::mul_add::f32x8(x4760, x7541, x7882);
+    x7882 = crate::mul_add::f32x8(x4759 * x7538, x4759, x7538, x7880);
+    x7884 = crate::mul_add::f32x8(x4760 * x7541, x4760, x7541, x7882);
     x7885 = x4758 * x7535;
-    x7887 = crate::mul_add::f32x8(x4760, x7538, x7885);
-    x7889 = crate::mul_add::f32x8(x4761, x7541, x7887);
+    x7887 = crate::mul_add::f32x8(x4760 * x7538, x4760, x7538, x7885);
+    x7889 = crate::mul_add::f32x8(x4761 * x7541, x4761, x7541, x7887);
     x7890 = x4754 * x7838;
-    x7892 = crate::mul_add::f32x8(-x4755, x7837, x7890);
+    x7892 = crate::mul_add::f32x8(-x4755 * x7837, -x4755, x7837, x7890);
     x7893 = x4755 * x7836;
-    x7895 = crate::mul_add::f32x8(-x4753, x7838, x7893);
+    x7895 = crate::mul_add::f32x8(-x4753 * x7838, -x4753, x7838, x7893);
     x7896 = x4753 * x7837;
-    x7898 = crate::mul_add::f32x8(-x4754, x7836, x7896);
+    x7898 = crate::mul_add::f32x8(-x4754 * x7836, -x4754, x7836, x7896);
     x7899 = x7879 + x7892;
     x7900 = x7884 + x7895;
     x7901 = x7889 + x7898;
@@ -7507,20 +12310,20 @@ fn centroidal_map_time_variation_part_3(
     x7906 = x7867 + x7900;
     x7907 = x7868 + x7901;
     x7908 = x4764 * x7904;
-    x7910 = crate::mul_add::f32x8(-x4765, x7903, x7908);
+    x7910 = crate::mul_add::f32x8(-x4765 * x7903, -x4765, x7903, x7908);
     x7911 = x4765 * x7902;
-    x7913 = crate::mul_add::f32x8(-x4763, x7904, x7911);
+    x7913 = crate::mul_add::f32x8(-x4763 * x7904, -x4763, x7904, x7911);
     x7914 = x4763 * x7903;
-    x7916 = crate::mul_add::f32x8(-x4764, x7902, x7914);
+    x7916 = crate::mul_add::f32x8(-x4764 * x7902, -x4764, x7902, x7914);
     x7917 = x7905 - x7910;
     x7918 = x7906 - x7913;
     x7919 = x7907 - x7916;
     x7920 = x4874 * x7417;
-    x7922 = crate::mul_add::f32x8(-x4873, x7418, x7920);
+    x7922 = crate::mul_add::f32x8(-x4873 * x7418, -x4873, x7418, x7920);
     x7923 = x4872 * x7418;
-    x7925 = crate::mul_add::f32x8(-x4874, x7416, x7923);
+    x7925 = crate::mul_add::f32x8(-x4874 * x7416, -x4874, x7416, x7923);
     x7926 = x4873 * x7416;
-    x7928 = crate::mul_add::f32x8(-x4872, x7417, x7926);
+    x7928 = crate::mul_add::f32x8(-x4872 * x7417, -x4872, x7417, x7926);
     x7929 = x7917 - x7922;
     out[3][5] = x7929;
     x7930 = x7918 - x7925;
@@ -7528,74 +12331,89 @@ fn centroidal_map_time_variation_part_3(
     x7931 = x7919 - x7928;
     out[5][5] = x7931;
     x7932 = x929 * x1141;
-    x7934 = crate::mul_add::f32x8(-x926, x1142, x7932);
+    x7934 = crate::mul_add::f32x8(-x926 * x1142, -x926, x1142, x7932);
     x7935 = x923 * x1142;
-    x7937 = crate::mul_add::f32x8(-x929, x1140, x7935);
+    x7937 = crate::mul_add::f32x8(-x929 * x1140, -x929, x1140, x7935);
     x7938 = x926 * x1140;
-    x7940 = crate::mul_add::f32x8(-x923, x1141, x7938);
+    x7940 = crate::mul_add::f32x8(-x923 * x1141, -x923, x1141, x7938);
     x7941 = x146 * x1138;
-    x7943 = crate::mul_add::f32x8(-x130, x1139, x7941);
+    x7943 = crate::mul_add::f32x8(-x130 * x1139, -x130, x1139, x7941);
     x7944 = x113 * x1139;
-    x7946 = crate::mul_add::f32x8(-x146, x1137, x7944);
+    x7946 = crate::mul_add::f32x8(-x146 * x1137, -x146, x1137, x7944);
     x7947 = x130 * x1137;
-    x7949 = crate::mul_add::f32x8(-x113, x1138, x7947);
+    x7949 = crate::mul_add::f32x8(-x113 * x1138, -x113, x1138, x7947);
     x7950 = x7934 + x7943;
     x7951 = x7937 + x7946;
     x7952 = x7940 + x7949;
     x7953 = x146 * x1141;
-    x7955 = crate::mul_add::f32x8(-x130, x1142, x7953);
+    x7955 = crate::mul_add::f32x8(-x130 * x1142, -x130, x1142, x7953);
     x7956 = x113 * x1142;
-    x7958 = crate::mul_add::f32x8(-x146, x1140, x7956);
+    x7958 = crate::mul_add::f32x8(-x146 * x1140, -x146, x1140, x7956);
     x7959 = x130 * x1140;
-    x7961 = crate::mul_add::f32x8(-x113, x1141, x7959);
+    x7961 = crate::mul_add::f32x8(-x113 * x1141, -x113, x1141, x7959);
     x7962 = x146 * x7399;
     x7965 = x113 * x7400;
     x7968 = x130 * x7398;
-    x7971 = crate::mul_add::f32x8(x130, x7400, -x7962);
-    x7972 = crate::mul_add::f32x8(x146, x7398, -x7965);
-    x7973 = crate::mul_add::f32x8(x113, x7399, -x7968);
+    x7971 = crate::mul_add::f32x8(x130 * x7400, x130, x7400, -x7962);
+    x7972 = crate::mul_add::f32x8(x146 * x7398, x146, x7398, -x7965);
+    x7973 = crate::mul_add::f32x8(x113 * x7399, x113, x7399, -x7968);
     x7974 = x113 * x7401;
-    x7976 = crate::mul_add::f32x8(x130, x7402, x7974);
-    x7978 = crate::mul_add::f32x8(x146, x7403, x7976);
+    x7976 = crate::mul_add::f32x8(x130 * x7402, x130, x7402, x7974);
+    x7978 = crate::mul_add::f32x8(x146 * x7403, x146, x7403, x7976);
     x7979 = x113 * x7402;
-    x7981 = crate::mul_add::f32x8(x130, x7404, x7979);
-    x7983 = crate::mul_add::f32x8(x146, x7405, x7981);
+    x7981 = crate::mul_add::f32x8(x130 * x7404, x130, x7404, x7979);
+    x7983 = crate::mul_add::f32x8(x146 * x7405, x146, x7405, x7981);
     x7984 = x113 * x7403;
-    x7986 = crate::mul_add::f32x8(x130, x7405, x7984);
-    x7988 = crate::mul_add::f32x8(x146, x7406, x7986);
+    x7986 = crate::mul_add::f32x8(x130 * x7405, x130, x7405, x7984);
+    x7988 = crate::mul_add::f32x8(x146 * x7406, x146, x7406, x7986);
     x7989 = x929 * x7399;
-    x7991 = crate::mul_add::f32x8(-x926, x7400, x7989);
+    x7991 = crate::mul_add::f32x8(-x926 * x7400, -x926, x7400, x7989);
     x7992 = x923 * x7400;
-    x7994 = crate::mul_add::f32x8(-x929, x7398, x7992);
+    x7994 = crate::mul_add::f32x8(-x929 * x7398, -x929, x7398, x7992);
     x7995 = x926 * x7398;
-    x7997 = crate::mul_add::f32x8(-x923, x7399, x7995);
+    x7997 = crate::mul_add::f32x8(-x923 * x7399, -x923, x7399, x7995);
     x7998 = x7978 + x7991;
     x7999 = x7983 + x7994;
     x8000 = x7988 + x7997;
     x8004 = x4744 * x7961;
-    x8006 = crate::mul_add::f32x8(-x4745, x7958, x8004);
+    x8006 = crate::mul_add::f32x8(-x4745 * x7958, -x4745, x7958, x8004);
     x8007 = x4745 * x7955;
-    x8009 = crate::mul_add::f32x8(-x4743, x7961, x8007);
+    x8009 = crate::mul_add::f32x8(-x4743 * x7961, -x4743, x7961, x8007);
     x8010 = x4743 * x7958;
-    x8012 = crate::mul_add::f32x8(-x4744, x7955, x8010);
-    x8013 = crate::mul_add::f32x8(wide::f32x8::splat(5.330541f32), x7950, -x8006);
-    x8014 = crate::mul_add::f32x8(wide::f32x8::splat(5.330541f32), x7951, -x8009);
-    x8015 = crate::mul_add::f32x8(wide::f32x8::splat(5.330541f32), x7952, -x8012);
+    x8012 = crate::mul_add::f32x8(-x4744 * x7955, -x4744, x7955, x8010);
+    x8013 = crate::mul_add::f32x8(
+        wide::f32x8::splat(5.330541f32) * x7950,
+        wide::f32x8::splat(5.330541f32),
+        x7950,
+        -x8006,
+    );
+    x8014 = crate::mul_add::f32x8(
+        wide::f32x8::splat(5.330541f32) * x7951,
+        wide::f32x8::splat(5.330541f32),
+        x7951,
+        -x8009,
+    );
+    x8015 = crate::mul_add::f32x8(
+        wide::f32x8::splat(5.330541f32) * x7952,
+        wide::f32x8::splat(5.330541f32),
+        x7952,
+        -x8012,
+    );
     x8016 = x4746 * x7955;
-    x8018 = crate::mul_add::f32x8(x4747, x7958, x8016);
-    x8020 = crate::mul_add::f32x8(x4748, x7961, x8018);
+    x8018 = crate::mul_add::f32x8(x4747 * x7958, x4747, x7958, x8016);
+    x8020 = crate::mul_add::f32x8(x4748 * x7961, x4748, x7961, x8018);
     x8021 = x4747 * x7955;
-    x8023 = crate::mul_add::f32x8(x4749, x7958, x8021);
-    x8025 = crate::mul_add::f32x8(x4750, x7961, x8023);
+    x8023 = crate::mul_add::f32x8(x4749 * x7958, x4749, x7958, x8021);
+    x8025 = crate::mul_add::f32x8(x4750 * x7961, x4750, x7961, x8023);
     x8026 = x4748 * x7955;
-    x8028 = crate::mul_add::f32x8(x4750, x7958, x8026);
-    x8030 = crate::mul_add::f32x8(x4751, x7961, x8028);
+    x8028 = crate::mul_add::f32x8(x4750 * x7958, x4750, x7958, x8026);
+    x8030 = crate::mul_add::f32x8(x4751 * x7961, x4751, x7961, x8028);
     x8031 = x4744 * x7952;
-    x8033 = crate::mul_add::f32x8(-x4745, x7951, x8031);
+    x8033 = crate::mul_add::f32x8(-x4745 * x7951, -x4745, x7951, x8031);
     x8034 = x4745 * x7950;
-    x8036 = crate::mul_add::f32x8(-x4743, x7952, x8034);
+    x8036 = crate::mul_add::f32x8(-x4743 * x7952, -x4743, x7952, x8034);
     x8037 = x4743 * x7951;
-    x8039 = crate::mul_add::f32x8(-x4744, x7950, x8037);
+    x8039 = crate::mul_add::f32x8(-x4744 * x7950, -x4744, x7950, x8037);
     x8040 = x8020 + x8033;
     x8041 = x8025 + x8036;
     x8042 = x8030 + x8039;
@@ -7609,20 +12427,20 @@ fn centroidal_map_time_variation_part_3(
     x8047 = x7999 + x8041;
     x8048 = x8000 + x8042;
     x8049 = x4764 * x8045;
-    x8051 = crate::mul_add::f32x8(-x4765, x8044, x8049);
+    x8051 = crate::mul_add::f32x8(-x4765 * x8044, -x4765, x8044, x8049);
     x8052 = x4765 * x8043;
-    x8054 = crate::mul_add::f32x8(-x4763, x8045, x8052);
+    x8054 = crate::mul_add::f32x8(-x4763 * x8045, -x4763, x8045, x8052);
     x8055 = x4763 * x8044;
-    x8057 = crate::mul_add::f32x8(-x4764, x8043, x8055);
+    x8057 = crate::mul_add::f32x8(-x4764 * x8043, -x4764, x8043, x8055);
     x8058 = x8046 - x8051;
     x8059 = x8047 - x8054;
     x8060 = x8048 - x8057;
     x8061 = x4916 * x7417;
-    x8063 = crate::mul_add::f32x8(-x4915, x7418, x8061);
+    x8063 = crate::mul_add::f32x8(-x4915 * x7418, -x4915, x7418, x8061);
     x8064 = x4914 * x7418;
-    x8066 = crate::mul_add::f32x8(-x4916, x7416, x8064);
+    x8066 = crate::mul_add::f32x8(-x4916 * x7416, -x4916, x7416, x8064);
     x8067 = x4915 * x7416;
-    x8069 = crate::mul_add::f32x8(-x4914, x7417, x8067);
+    x8069 = crate::mul_add::f32x8(-x4914 * x7417, -x4914, x7417, x8067);
     x8070 = x8058 - x8063;
     out[3][6] = x8070;
     x8071 = x8059 - x8066;
@@ -7630,74 +12448,89 @@ fn centroidal_map_time_variation_part_3(
     x8072 = x8060 - x8069;
     out[5][6] = x8072;
     x8073 = x938 * x1153;
-    x8075 = crate::mul_add::f32x8(-x935, x1154, x8073);
+    x8075 = crate::mul_add::f32x8(-x935 * x1154, -x935, x1154, x8073);
     x8076 = x932 * x1154;
-    x8078 = crate::mul_add::f32x8(-x938, x1152, x8076);
+    x8078 = crate::mul_add::f32x8(-x938 * x1152, -x938, x1152, x8076);
     x8079 = x935 * x1152;
-    x8081 = crate::mul_add::f32x8(-x932, x1153, x8079);
+    x8081 = crate::mul_add::f32x8(-x932 * x1153, -x932, x1153, x8079);
     x8082 = x231 * x1150;
-    x8084 = crate::mul_add::f32x8(-x216, x1151, x8082);
+    x8084 = crate::mul_add::f32x8(-x216 * x1151, -x216, x1151, x8082);
     x8085 = x201 * x1151;
-    x8087 = crate::mul_add::f32x8(-x231, x1149, x8085);
+    x8087 = crate::mul_add::f32x8(-x231 * x1149, -x231, x1149, x8085);
     x8088 = x216 * x1149;
-    x8090 = crate::mul_add::f32x8(-x201, x1150, x8088);
+    x8090 = crate::mul_add::f32x8(-x201 * x1150, -x201, x1150, x8088);
     x8091 = x8075 + x8084;
     x8092 = x8078 + x8087;
     x8093 = x8081 + x8090;
     x8094 = x231 * x1153;
-    x8096 = crate::mul_add::f32x8(-x216, x1154, x8094);
+    x8096 = crate::mul_add::f32x8(-x216 * x1154, -x216, x1154, x8094);
     x8097 = x201 * x1154;
-    x8099 = crate::mul_add::f32x8(-x231, x1152, x8097);
+    x8099 = crate::mul_add::f32x8(-x231 * x1152, -x231, x1152, x8097);
     x8100 = x216 * x1152;
-    x8102 = crate::mul_add::f32x8(-x201, x1153, x8100);
+    x8102 = crate::mul_add::f32x8(-x201 * x1153, -x201, x1153, x8100);
     x8103 = x231 * x7390;
     x8106 = x201 * x7391;
     x8109 = x216 * x7389;
-    x8112 = crate::mul_add::f32x8(x216, x7391, -x8103);
-    x8113 = crate::mul_add::f32x8(x231, x7389, -x8106);
-    x8114 = crate::mul_add::f32x8(x201, x7390, -x8109);
+    x8112 = crate::mul_add::f32x8(x216 * x7391, x216, x7391, -x8103);
+    x8113 = crate::mul_add::f32x8(x231 * x7389, x231, x7389, -x8106);
+    x8114 = crate::mul_add::f32x8(x201 * x7390, x201, x7390, -x8109);
     x8115 = x201 * x7392;
-    x8117 = crate::mul_add::f32x8(x216, x7393, x8115);
-    x8119 = crate::mul_add::f32x8(x231, x7394, x8117);
+    x8117 = crate::mul_add::f32x8(x216 * x7393, x216, x7393, x8115);
+    x8119 = crate::mul_add::f32x8(x231 * x7394, x231, x7394, x8117);
     x8120 = x201 * x7393;
-    x8122 = crate::mul_add::f32x8(x216, x7395, x8120);
-    x8124 = crate::mul_add::f32x8(x231, x7396, x8122);
+    x8122 = crate::mul_add::f32x8(x216 * x7395, x216, x7395, x8120);
+    x8124 = crate::mul_add::f32x8(x231 * x7396, x231, x7396, x8122);
     x8125 = x201 * x7394;
-    x8127 = crate::mul_add::f32x8(x216, x7396, x8125);
-    x8129 = crate::mul_add::f32x8(x231, x7397, x8127);
+    x8127 = crate::mul_add::f32x8(x216 * x7396, x216, x7396, x8125);
+    x8129 = crate::mul_add::f32x8(x231 * x7397, x231, x7397, x8127);
     x8130 = x938 * x7390;
-    x8132 = crate::mul_add::f32x8(-x935, x7391, x8130);
+    x8132 = crate::mul_add::f32x8(-x935 * x7391, -x935, x7391, x8130);
     x8133 = x932 * x7391;
-    x8135 = crate::mul_add::f32x8(-x938, x7389, x8133);
+    x8135 = crate::mul_add::f32x8(-x938 * x7389, -x938, x7389, x8133);
     x8136 = x935 * x7389;
-    x8138 = crate::mul_add::f32x8(-x932, x7390, x8136);
+    x8138 = crate::mul_add::f32x8(-x932 * x7390, -x932, x7390, x8136);
     x8139 = x8119 + x8132;
     x8140 = x8124 + x8135;
     x8141 = x8129 + x8138;
     x8145 = x4735 * x8102;
-    x8147 = crate::mul_add::f32x8(-x4736, x8099, x8145);
+    x8147 = crate::mul_add::f32x8(-x4736 * x8099, -x4736, x8099, x8145);
     x8148 = x4736 * x8096;
-    x8150 = crate::mul_add::f32x8(-x4734, x8102, x8148);
+    x8150 = crate::mul_add::f32x8(-x4734 * x8102, -x4734, x8102, x8148);
     x8151 = x4734 * x8099;
-    x8153 = crate::mul_add::f32x8(-x4735, x8096, x8151);
-    x8154 = crate::mul_add::f32x8(wide::f32x8::splat(4.484911f32), x8091, -x8147);
-    x8155 = crate::mul_add::f32x8(wide::f32x8::splat(4.484911f32), x8092, -x8150);
-    x8156 = crate::mul_add::f32x8(wide::f32x8::splat(4.484911f32), x8093, -x8153);
+    x8153 = crate::mul_add::f32x8(-x4735 * x8096, -x4735, x8096, x8151);
+    x8154 = crate::mul_add::f32x8(
+        wide::f32x8::splat(4.484911f32) * x8091,
+        wide::f32x8::splat(4.484911f32),
+        x8091,
+        -x8147,
+    );
+    x8155 = crate::mul_add::f32x8(
+        wide::f32x8::splat(4.484911f32) * x8092,
+        wide::f32x8::splat(4.484911f32),
+        x8092,
+        -x8150,
+    );
+    x8156 = crate::mul_add::f32x8(
+        wide::f32x8::splat(4.484911f32) * x8093,
+        wide::f32x8::splat(4.484911f32),
+        x8093,
+        -x8153,
+    );
     x8157 = x4737 * x8096;
-    x8159 = crate::mul_add::f32x8(x4738, x8099, x8157);
-    x8161 = crate::mul_add::f32x8(x4739, x8102, x8159);
+    x8159 = crate::mul_add::f32x8(x4738 * x8099, x4738, x8099, x8157);
+    x8161 = crate::mul_add::f32x8(x4739 * x8102, x4739, x8102, x8159);
     x8162 = x4738 * x8096;
-    x8164 = crate::mul_add::f32x8(x4740, x8099, x8162);
-    x8166 = crate::mul_add::f32x8(x4741, x8102, x8164);
+    x8164 = crate::mul_add::f32x8(x4740 * x8099, x4740, x8099, x8162);
+    x8166 = crate::mul_add::f32x8(x4741 * x8102, x4741, x8102, x8164);
     x8167 = x4739 * x8096;
-    x8169 = crate::mul_add::f32x8(x4741, x8099, x8167);
-    x8171 = crate::mul_add::f32x8(x4742, x8102, x8169);
+    x8169 = crate::mul_add::f32x8(x4741 * x8099, x4741, x8099, x8167);
+    x8171 = crate::mul_add::f32x8(x4742 * x8102, x4742, x8102, x8169);
     x8172 = x4735 * x8093;
-    x8174 = crate::mul_add::f32x8(-x4736, x8092, x8172);
+    x8174 = crate::mul_add::f32x8(-x4736 * x8092, -x4736, x8092, x8172);
     x8175 = x4736 * x8091;
-    x8177 = crate::mul_add::f32x8(-x4734, x8093, x8175);
+    x8177 = crate::mul_add::f32x8(-x4734 * x8093, -x4734, x8093, x8175);
     x8178 = x4734 * x8092;
-    x8180 = crate::mul_add::f32x8(-x4735, x8091, x8178);
+    x8180 = crate::mul_add::f32x8(-x4735 * x8091, -x4735, x8091, x8178);
     x8181 = x8161 + x8174;
     x8182 = x8166 + x8177;
     x8183 = x8171 + x8180;
@@ -7711,20 +12544,20 @@ fn centroidal_map_time_variation_part_3(
     x8188 = x8140 + x8182;
     x8189 = x8141 + x8183;
     x8190 = x4764 * x8186;
-    x8192 = crate::mul_add::f32x8(-x4765, x8185, x8190);
+    x8192 = crate::mul_add::f32x8(-x4765 * x8185, -x4765, x8185, x8190);
     x8193 = x4765 * x8184;
-    x8195 = crate::mul_add::f32x8(-x4763, x8186, x8193);
+    x8195 = crate::mul_add::f32x8(-x4763 * x8186, -x4763, x8186, x8193);
     x8196 = x4763 * x8185;
-    x8198 = crate::mul_add::f32x8(-x4764, x8184, x8196);
+    x8198 = crate::mul_add::f32x8(-x4764 * x8184, -x4764, x8184, x8196);
     x8199 = x8187 - x8192;
     x8200 = x8188 - x8195;
     x8201 = x8189 - x8198;
     x8202 = x4958 * x7417;
-    x8204 = crate::mul_add::f32x8(-x4957, x7418, x8202);
+    x8204 = crate::mul_add::f32x8(-x4957 * x7418, -x4957, x7418, x8202);
     x8205 = x4956 * x7418;
-    x8207 = crate::mul_add::f32x8(-x4958, x7416, x8205);
+    x8207 = crate::mul_add::f32x8(-x4958 * x7416, -x4958, x7416, x8205);
     x8208 = x4957 * x7416;
-    x8210 = crate::mul_add::f32x8(-x4956, x7417, x8208);
+    x8210 = crate::mul_add::f32x8(-x4956 * x7417, -x4956, x7417, x8208);
     x8211 = x8199 - x8204;
     out[3][7] = x8211;
     x8212 = x8200 - x8207;
@@ -7732,74 +12565,89 @@ fn centroidal_map_time_variation_part_3(
     x8213 = x8201 - x8210;
     out[5][7] = x8213;
     x8214 = x947 * x1165;
-    x8216 = crate::mul_add::f32x8(-x944, x1166, x8214);
+    x8216 = crate::mul_add::f32x8(-x944 * x1166, -x944, x1166, x8214);
     x8217 = x941 * x1166;
-    x8219 = crate::mul_add::f32x8(-x947, x1164, x8217);
+    x8219 = crate::mul_add::f32x8(-x947 * x1164, -x947, x1164, x8217);
     x8220 = x944 * x1164;
-    x8222 = crate::mul_add::f32x8(-x941, x1165, x8220);
+    x8222 = crate::mul_add::f32x8(-x941 * x1165, -x941, x1165, x8220);
     x8223 = x236 * x1162;
-    x8225 = crate::mul_add::f32x8(-x221, x1163, x8223);
+    x8225 = crate::mul_add::f32x8(-x221 * x1163, -x221, x1163, x8223);
     x8226 = x206 * x1163;
-    x8228 = crate::mul_add::f32x8(-x236, x1161, x8226);
+    x8228 = crate::mul_add::f32x8(-x236 * x1161, -x236, x1161, x8226);
     x8229 = x221 * x1161;
-    x8231 = crate::mul_add::f32x8(-x206, x1162, x8229);
+    x8231 = crate::mul_add::f32x8(-x206 * x1162, -x206, x1162, x8229);
     x8232 = x8216 + x8225;
     x8233 = x8219 + x8228;
     x8234 = x8222 + x8231;
     x8235 = x236 * x1165;
-    x8237 = crate::mul_add::f32x8(-x221, x1166, x8235);
+    x8237 = crate::mul_add::f32x8(-x221 * x1166, -x221, x1166, x8235);
     x8238 = x206 * x1166;
-    x8240 = crate::mul_add::f32x8(-x236, x1164, x8238);
+    x8240 = crate::mul_add::f32x8(-x236 * x1164, -x236, x1164, x8238);
     x8241 = x221 * x1164;
-    x8243 = crate::mul_add::f32x8(-x206, x1165, x8241);
+    x8243 = crate::mul_add::f32x8(-x206 * x1165, -x206, x1165, x8241);
     x8244 = x236 * x7381;
     x8247 = x206 * x7382;
     x8250 = x221 * x7380;
-    x8253 = crate::mul_add::f32x8(x221, x7382, -x8244);
-    x8254 = crate::mul_add::f32x8(x236, x7380, -x8247);
-    x8255 = crate::mul_add::f32x8(x206, x7381, -x8250);
+    x8253 = crate::mul_add::f32x8(x221 * x7382, x221, x7382, -x8244);
+    x8254 = crate::mul_add::f32x8(x236 * x7380, x236, x7380, -x8247);
+    x8255 = crate::mul_add::f32x8(x206 * x7381, x206, x7381, -x8250);
     x8256 = x206 * x7383;
-    x8258 = crate::mul_add::f32x8(x221, x7384, x8256);
-    x8260 = crate::mul_add::f32x8(x236, x7385, x8258);
+    x8258 = crate::mul_add::f32x8(x221 * x7384, x221, x7384, x8256);
+    x8260 = crate::mul_add::f32x8(x236 * x7385, x236, x7385, x8258);
     x8261 = x206 * x7384;
-    x8263 = crate::mul_add::f32x8(x221, x7386, x8261);
-    x8265 = crate::mul_add::f32x8(x236, x7387, x8263);
+    x8263 = crate::mul_add::f32x8(x221 * x7386, x221, x7386, x8261);
+    x8265 = crate::mul_add::f32x8(x236 * x7387, x236, x7387, x8263);
     x8266 = x206 * x7385;
-    x8268 = crate::mul_add::f32x8(x221, x7387, x8266);
-    x8270 = crate::mul_add::f32x8(x236, x7388, x8268);
+    x8268 = crate::mul_add::f32x8(x221 * x7387, x221, x7387, x8266);
+    x8270 = crate::mul_add::f32x8(x236 * x7388, x236, x7388, x8268);
     x8271 = x947 * x7381;
-    x8273 = crate::mul_add::f32x8(-x944, x7382, x8271);
+    x8273 = crate::mul_add::f32x8(-x944 * x7382, -x944, x7382, x8271);
     x8274 = x941 * x7382;
-    x8276 = crate::mul_add::f32x8(-x947, x7380, x8274);
+    x8276 = crate::mul_add::f32x8(-x947 * x7380, -x947, x7380, x8274);
     x8277 = x944 * x7380;
-    x8279 = crate::mul_add::f32x8(-x941, x7381, x8277);
+    x8279 = crate::mul_add::f32x8(-x941 * x7381, -x941, x7381, x8277);
     x8280 = x8260 + x8273;
     x8281 = x8265 + x8276;
     x8282 = x8270 + x8279;
     x8286 = x4726 * x8243;
-    x8288 = crate::mul_add::f32x8(-x4727, x8240, x8286);
+    x8288 = crate::mul_add::f32x8(-x4727 * x8240, -x4727, x8240, x8286);
     x8289 = x4727 * x8237;
-    x8291 = crate::mul_add::f32x8(-x4725, x8243, x8289);
+    x8291 = crate::mul_add::f32x8(-x4725 * x8243, -x4725, x8243, x8289);
     x8292 = x4725 * x8240;
-    x8294 = crate::mul_add::f32x8(-x4726, x8237, x8292);
-    x8295 = crate::mul_add::f32x8(wide::f32x8::splat(3.276231f32), x8232, -x8288);
-    x8296 = crate::mul_add::f32x8(wide::f32x8::splat(3.276231f32), x8233, -x8291);
-    x8297 = crate::mul_add::f32x8(wide::f32x8::splat(3.276231f32), x8234, -x8294);
+    x8294 = crate::mul_add::f32x8(-x4726 * x8237, -x4726, x8237, x8292);
+    x8295 = crate::mul_add::f32x8(
+        wide::f32x8::splat(3.276231f32) * x8232,
+        wide::f32x8::splat(3.276231f32),
+        x8232,
+        -x8288,
+    );
+    x8296 = crate::mul_add::f32x8(
+        wide::f32x8::splat(3.276231f32) * x8233,
+        wide::f32x8::splat(3.276231f32),
+        x8233,
+        -x8291,
+    );
+    x8297 = crate::mul_add::f32x8(
+        wide::f32x8::splat(3.276231f32) * x8234,
+        wide::f32x8::splat(3.276231f32),
+        x8234,
+        -x8294,
+    );
     x8298 = x4728 * x8237;
-    x8300 = crate::mul_add::f32x8(x4729, x8240, x8298);
-    x8302 = crate::mul_add::f32x8(x4730, x8243, x8300);
+    x8300 = crate::mul_add::f32x8(x4729 * x8240, x4729, x8240, x8298);
+    x8302 = crate::mul_add::f32x8(x4730 * x8243, x4730, x8243, x8300);
     x8303 = x4729 * x8237;
-    x8305 = crate::mul_add::f32x8(x4731, x8240, x8303);
-    x8307 = crate::mul_add::f32x8(x4732, x8243, x8305);
+    x8305 = crate::mul_add::f32x8(x4731 * x8240, x4731, x8240, x8303);
+    x8307 = crate::mul_add::f32x8(x4732 * x8243, x4732, x8243, x8305);
     x8308 = x4730 * x8237;
-    x8310 = crate::mul_add::f32x8(x4732, x8240, x8308);
-    x8312 = crate::mul_add::f32x8(x4733, x8243, x8310);
+    x8310 = crate::mul_add::f32x8(x4732 * x8240, x4732, x8240, x8308);
+    x8312 = crate::mul_add::f32x8(x4733 * x8243, x4733, x8243, x8310);
     x8313 = x4726 * x8234;
-    x8315 = crate::mul_add::f32x8(-x4727, x8233, x8313);
+    x8315 = crate::mul_add::f32x8(-x4727 * x8233, -x4727, x8233, x8313);
     x8316 = x4727 * x8232;
-    x8318 = crate::mul_add::f32x8(-x4725, x8234, x8316);
+    x8318 = crate::mul_add::f32x8(-x4725 * x8234, -x4725, x8234, x8316);
     x8319 = x4725 * x8233;
-    x8321 = crate::mul_add::f32x8(-x4726, x8232, x8319);
+    x8321 = crate::mul_add::f32x8(-x4726 * x8232, -x4726, x8232, x8319);
     x8322 = x8302 + x8315;
     x8323 = x8307 + x8318;
     x8324 = x8312 + x8321;
@@ -7813,20 +12661,20 @@ fn centroidal_map_time_variation_part_3(
     x8329 = x8281 + x8323;
     x8330 = x8282 + x8324;
     x8331 = x4764 * x8327;
-    x8333 = crate::mul_add::f32x8(-x4765, x8326, x8331);
+    x8333 = crate::mul_add::f32x8(-x4765 * x8326, -x4765, x8326, x8331);
     x8334 = x4765 * x8325;
-    x8336 = crate::mul_add::f32x8(-x4763, x8327, x8334);
+    x8336 = crate::mul_add::f32x8(-x4763 * x8327, -x4763, x8327, x8334);
     x8337 = x4763 * x8326;
-    x8339 = crate::mul_add::f32x8(-x4764, x8325, x8337);
+    x8339 = crate::mul_add::f32x8(-x4764 * x8325, -x4764, x8325, x8337);
     x8340 = x8328 - x8333;
     x8341 = x8329 - x8336;
     x8342 = x8330 - x8339;
     x8343 = x5000 * x7417;
-    x8345 = crate::mul_add::f32x8(-x4999, x7418, x8343);
+    x8345 = crate::mul_add::f32x8(-x4999 * x7418, -x4999, x7418, x8343);
     x8346 = x4998 * x7418;
-    x8348 = crate::mul_add::f32x8(-x5000, x7416, x8346);
+    x8348 = crate::mul_add::f32x8(-x5000 * x7416, -x5000, x7416, x8346);
     x8349 = x4999 * x7416;
-    x8351 = crate::mul_add::f32x8(-x4998, x7417, x8349);
+    x8351 = crate::mul_add::f32x8(-x4998 * x7417, -x4998, x7417, x8349);
     x8352 = x8340 - x8345;
     out[3][8] = x8352;
     x8353 = x8341 - x8348;
@@ -7834,74 +12682,89 @@ fn centroidal_map_time_variation_part_3(
     x8354 = x8342 - x8351;
     out[5][8] = x8354;
     x8355 = x956 * x1177;
-    x8357 = crate::mul_add::f32x8(-x953, x1178, x8355);
+    x8357 = crate::mul_add::f32x8(-x953 * x1178, -x953, x1178, x8355);
     x8358 = x950 * x1178;
-    x8360 = crate::mul_add::f32x8(-x956, x1176, x8358);
+    x8360 = crate::mul_add::f32x8(-x956 * x1176, -x956, x1176, x8358);
     x8361 = x953 * x1176;
-    x8363 = crate::mul_add::f32x8(-x950, x1177, x8361);
+    x8363 = crate::mul_add::f32x8(-x950 * x1177, -x950, x1177, x8361);
     x8364 = x236 * x1174;
-    x8366 = crate::mul_add::f32x8(-x221, x1175, x8364);
+    x8366 = crate::mul_add::f32x8(-x221 * x1175, -x221, x1175, x8364);
     x8367 = x206 * x1175;
-    x8369 = crate::mul_add::f32x8(-x236, x1173, x8367);
+    x8369 = crate::mul_add::f32x8(-x236 * x1173, -x236, x1173, x8367);
     x8370 = x221 * x1173;
-    x8372 = crate::mul_add::f32x8(-x206, x1174, x8370);
+    x8372 = crate::mul_add::f32x8(-x206 * x1174, -x206, x1174, x8370);
     x8373 = x8357 + x8366;
     x8374 = x8360 + x8369;
     x8375 = x8363 + x8372;
     x8376 = x236 * x1177;
-    x8378 = crate::mul_add::f32x8(-x221, x1178, x8376);
+    x8378 = crate::mul_add::f32x8(-x221 * x1178, -x221, x1178, x8376);
     x8379 = x206 * x1178;
-    x8381 = crate::mul_add::f32x8(-x236, x1176, x8379);
+    x8381 = crate::mul_add::f32x8(-x236 * x1176, -x236, x1176, x8379);
     x8382 = x221 * x1176;
-    x8384 = crate::mul_add::f32x8(-x206, x1177, x8382);
+    x8384 = crate::mul_add::f32x8(-x206 * x1177, -x206, x1177, x8382);
     x8385 = x236 * x7372;
     x8388 = x206 * x7373;
     x8391 = x221 * x7371;
-    x8394 = crate::mul_add::f32x8(x221, x7373, -x8385);
-    x8395 = crate::mul_add::f32x8(x236, x7371, -x8388);
-    x8396 = crate::mul_add::f32x8(x206, x7372, -x8391);
+    x8394 = crate::mul_add::f32x8(x221 * x7373, x221, x7373, -x8385);
+    x8395 = crate::mul_add::f32x8(x236 * x7371, x236, x7371, -x8388);
+    x8396 = crate::mul_add::f32x8(x206 * x7372, x206, x7372, -x8391);
     x8397 = x206 * x7374;
-    x8399 = crate::mul_add::f32x8(x221, x7375, x8397);
-    x8401 = crate::mul_add::f32x8(x236, x7376, x8399);
+    x8399 = crate::mul_add::f32x8(x221 * x7375, x221, x7375, x8397);
+    x8401 = crate::mul_add::f32x8(x236 * x7376, x236, x7376, x8399);
     x8402 = x206 * x7375;
-    x8404 = crate::mul_add::f32x8(x221, x7377, x8402);
-    x8406 = crate::mul_add::f32x8(x236, x7378, x8404);
+    x8404 = crate::mul_add::f32x8(x221 * x7377, x221, x7377, x8402);
+    x8406 = crate::mul_add::f32x8(x236 * x7378, x236, x7378, x8404);
     x8407 = x206 * x7376;
-    x8409 = crate::mul_add::f32x8(x221, x7378, x8407);
-    x8411 = crate::mul_add::f32x8(x236, x7379, x8409);
+    x8409 = crate::mul_add::f32x8(x221 * x7378, x221, x7378, x8407);
+    x8411 = crate::mul_add::f32x8(x236 * x7379, x236, x7379, x8409);
     x8412 = x956 * x7372;
-    x8414 = crate::mul_add::f32x8(-x953, x7373, x8412);
+    x8414 = crate::mul_add::f32x8(-x953 * x7373, -x953, x7373, x8412);
     x8415 = x950 * x7373;
-    x8417 = crate::mul_add::f32x8(-x956, x7371, x8415);
+    x8417 = crate::mul_add::f32x8(-x956 * x7371, -x956, x7371, x8415);
     x8418 = x953 * x7371;
-    x8420 = crate::mul_add::f32x8(-x950, x7372, x8418);
+    x8420 = crate::mul_add::f32x8(-x950 * x7372, -x950, x7372, x8418);
     x8421 = x8401 + x8414;
     x8422 = x8406 + x8417;
     x8423 = x8411 + x8420;
     x8427 = x4717 * x8384;
-    x8429 = crate::mul_add::f32x8(-x4718, x8381, x8427);
+    x8429 = crate::mul_add::f32x8(-x4718 * x8381, -x4718, x8381, x8427);
     x8430 = x4718 * x8378;
-    x8432 = crate::mul_add::f32x8(-x4716, x8384, x8430);
+    x8432 = crate::mul_add::f32x8(-x4716 * x8384, -x4716, x8384, x8430);
     x8433 = x4716 * x8381;
-    x8435 = crate::mul_add::f32x8(-x4717, x8378, x8433);
-    x8436 = crate::mul_add::f32x8(wide::f32x8::splat(0.635301f32), x8373, -x8429);
-    x8437 = crate::mul_add::f32x8(wide::f32x8::splat(0.635301f32), x8374, -x8432);
-    x8438 = crate::mul_add::f32x8(wide::f32x8::splat(0.635301f32), x8375, -x8435);
+    x8435 = crate::mul_add::f32x8(-x4717 * x8378, -x4717, x8378, x8433);
+    x8436 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.635301f32) * x8373,
+        wide::f32x8::splat(0.635301f32),
+        x8373,
+        -x8429,
+    );
+    x8437 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.635301f32) * x8374,
+        wide::f32x8::splat(0.635301f32),
+        x8374,
+        -x8432,
+    );
+    x8438 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.635301f32) * x8375,
+        wide::f32x8::splat(0.635301f32),
+        x8375,
+        -x8435,
+    );
     x8439 = x4719 * x8378;
-    x8441 = crate::mul_add::f32x8(x4720, x8381, x8439);
-    x8443 = crate::mul_add::f32x8(x4721, x8384, x8441);
+    x8441 = crate::mul_add::f32x8(x4720 * x8381, x4720, x8381, x8439);
+    x8443 = crate::mul_add::f32x8(x4721 * x8384, x4721, x8384, x8441);
     x8444 = x4720 * x8378;
-    x8446 = crate::mul_add::f32x8(x4722, x8381, x8444);
-    x8448 = crate::mul_add::f32x8(x4723, x8384, x8446);
+    x8446 = crate::mul_add::f32x8(x4722 * x8381, x4722, x8381, x8444);
+    x8448 = crate::mul_add::f32x8(x4723 * x8384, x4723, x8384, x8446);
     x8449 = x4721 * x8378;
-    x8451 = crate::mul_add::f32x8(x4723, x8381, x8449);
-    x8453 = crate::mul_add::f32x8(x4724, x8384, x8451);
+    x8451 = crate::mul_add::f32x8(x4723 * x8381, x4723, x8381, x8449);
+    x8453 = crate::mul_add::f32x8(x4724 * x8384, x4724, x8384, x8451);
     x8454 = x4717 * x8375;
-    x8456 = crate::mul_add::f32x8(-x4718, x8374, x8454);
+    x8456 = crate::mul_add::f32x8(-x4718 * x8374, -x4718, x8374, x8454);
     x8457 = x4718 * x8373;
-    x8459 = crate::mul_add::f32x8(-x4716, x8375, x8457);
+    x8459 = crate::mul_add::f32x8(-x4716 * x8375, -x4716, x8375, x8457);
     x8460 = x4716 * x8374;
-    x8462 = crate::mul_add::f32x8(-x4717, x8373, x8460);
+    x8462 = crate::mul_add::f32x8(-x4717 * x8373, -x4717, x8373, x8460);
     x8463 = x8443 + x8456;
     x8464 = x8448 + x8459;
     x8465 = x8453 + x8462;
@@ -7915,20 +12778,20 @@ fn centroidal_map_time_variation_part_3(
     x8470 = x8422 + x8464;
     x8471 = x8423 + x8465;
     x8472 = x4764 * x8468;
-    x8474 = crate::mul_add::f32x8(-x4765, x8467, x8472);
+    x8474 = crate::mul_add::f32x8(-x4765 * x8467, -x4765, x8467, x8472);
     x8475 = x4765 * x8466;
-    x8477 = crate::mul_add::f32x8(-x4763, x8468, x8475);
+    x8477 = crate::mul_add::f32x8(-x4763 * x8468, -x4763, x8468, x8475);
     x8478 = x4763 * x8467;
-    x8480 = crate::mul_add::f32x8(-x4764, x8466, x8478);
+    x8480 = crate::mul_add::f32x8(-x4764 * x8466, -x4764, x8466, x8478);
     x8481 = x8469 - x8474;
     x8482 = x8470 - x8477;
     x8483 = x8471 - x8480;
     x8484 = x5042 * x7417;
-    x8486 = crate::mul_add::f32x8(-x5041, x7418, x8484);
+    x8486 = crate::mul_add::f32x8(-x5041 * x7418, -x5041, x7418, x8484);
     x8487 = x5040 * x7418;
-    x8489 = crate::mul_add::f32x8(-x5042, x7416, x8487);
+    x8489 = crate::mul_add::f32x8(-x5042 * x7416, -x5042, x7416, x8487);
     x8490 = x5041 * x7416;
-    x8492 = crate::mul_add::f32x8(-x5040, x7417, x8490);
+    x8492 = crate::mul_add::f32x8(-x5040 * x7417, -x5040, x7417, x8490);
     x8493 = x8481 - x8486;
     out[3][9] = x8493;
     x8494 = x8482 - x8489;
@@ -7936,74 +12799,89 @@ fn centroidal_map_time_variation_part_3(
     x8495 = x8483 - x8492;
     out[5][9] = x8495;
     x8496 = x965 * x1189;
-    x8498 = crate::mul_add::f32x8(-x962, x1190, x8496);
+    x8498 = crate::mul_add::f32x8(-x962 * x1190, -x962, x1190, x8496);
     x8499 = x959 * x1190;
-    x8501 = crate::mul_add::f32x8(-x965, x1188, x8499);
+    x8501 = crate::mul_add::f32x8(-x965 * x1188, -x965, x1188, x8499);
     x8502 = x962 * x1188;
-    x8504 = crate::mul_add::f32x8(-x959, x1189, x8502);
+    x8504 = crate::mul_add::f32x8(-x959 * x1189, -x959, x1189, x8502);
     x8505 = x236 * x1186;
-    x8507 = crate::mul_add::f32x8(-x221, x1187, x8505);
+    x8507 = crate::mul_add::f32x8(-x221 * x1187, -x221, x1187, x8505);
     x8508 = x206 * x1187;
-    x8510 = crate::mul_add::f32x8(-x236, x1185, x8508);
+    x8510 = crate::mul_add::f32x8(-x236 * x1185, -x236, x1185, x8508);
     x8511 = x221 * x1185;
-    x8513 = crate::mul_add::f32x8(-x206, x1186, x8511);
+    x8513 = crate::mul_add::f32x8(-x206 * x1186, -x206, x1186, x8511);
     x8514 = x8498 + x8507;
     x8515 = x8501 + x8510;
     x8516 = x8504 + x8513;
     x8517 = x236 * x1189;
-    x8519 = crate::mul_add::f32x8(-x221, x1190, x8517);
+    x8519 = crate::mul_add::f32x8(-x221 * x1190, -x221, x1190, x8517);
     x8520 = x206 * x1190;
-    x8522 = crate::mul_add::f32x8(-x236, x1188, x8520);
+    x8522 = crate::mul_add::f32x8(-x236 * x1188, -x236, x1188, x8520);
     x8523 = x221 * x1188;
-    x8525 = crate::mul_add::f32x8(-x206, x1189, x8523);
+    x8525 = crate::mul_add::f32x8(-x206 * x1189, -x206, x1189, x8523);
     x8526 = x236 * x6091;
     x8529 = x206 * x6092;
     x8532 = x221 * x6090;
-    x8535 = crate::mul_add::f32x8(x221, x6092, -x8526);
-    x8536 = crate::mul_add::f32x8(x236, x6090, -x8529);
-    x8537 = crate::mul_add::f32x8(x206, x6091, -x8532);
+    x8535 = crate::mul_add::f32x8(x221 * x6092, x221, x6092, -x8526);
+    x8536 = crate::mul_add::f32x8(x236 * x6090, x236, x6090, -x8529);
+    x8537 = crate::mul_add::f32x8(x206 * x6091, x206, x6091, -x8532);
     x8538 = x206 * x6156;
-    x8540 = crate::mul_add::f32x8(x221, x6157, x8538);
-    x8542 = crate::mul_add::f32x8(x236, x6158, x8540);
+    x8540 = crate::mul_add::f32x8(x221 * x6157, x221, x6157, x8538);
+    x8542 = crate::mul_add::f32x8(x236 * x6158, x236, x6158, x8540);
     x8543 = x206 * x6157;
-    x8545 = crate::mul_add::f32x8(x221, x6159, x8543);
-    x8547 = crate::mul_add::f32x8(x236, x6160, x8545);
+    x8545 = crate::mul_add::f32x8(x221 * x6159, x221, x6159, x8543);
+    x8547 = crate::mul_add::f32x8(x236 * x6160, x236, x6160, x8545);
     x8548 = x206 * x6158;
-    x8550 = crate::mul_add::f32x8(x221, x6160, x8548);
-    x8552 = crate::mul_add::f32x8(x236, x6161, x8550);
+    x8550 = crate::mul_add::f32x8(x221 * x6160, x221, x6160, x8548);
+    x8552 = crate::mul_add::f32x8(x236 * x6161, x236, x6161, x8550);
     x8553 = x965 * x6091;
-    x8555 = crate::mul_add::f32x8(-x962, x6092, x8553);
+    x8555 = crate::mul_add::f32x8(-x962 * x6092, -x962, x6092, x8553);
     x8556 = x959 * x6092;
-    x8558 = crate::mul_add::f32x8(-x965, x6090, x8556);
+    x8558 = crate::mul_add::f32x8(-x965 * x6090, -x965, x6090, x8556);
     x8559 = x962 * x6090;
-    x8561 = crate::mul_add::f32x8(-x959, x6091, x8559);
+    x8561 = crate::mul_add::f32x8(-x959 * x6091, -x959, x6091, x8559);
     x8562 = x8542 + x8555;
     x8563 = x8547 + x8558;
     x8564 = x8552 + x8561;
     x8568 = x2283 * x8525;
-    x8570 = crate::mul_add::f32x8(-x2284, x8522, x8568);
+    x8570 = crate::mul_add::f32x8(-x2284 * x8522, -x2284, x8522, x8568);
     x8571 = x2284 * x8519;
-    x8573 = crate::mul_add::f32x8(-x2282, x8525, x8571);
+    x8573 = crate::mul_add::f32x8(-x2282 * x8525, -x2282, x8525, x8571);
     x8574 = x2282 * x8522;
-    x8576 = crate::mul_add::f32x8(-x2283, x8519, x8574);
-    x8577 = crate::mul_add::f32x8(wide::f32x8::splat(0.280951f32), x8514, -x8570);
-    x8578 = crate::mul_add::f32x8(wide::f32x8::splat(0.280951f32), x8515, -x8573);
-    x8579 = crate::mul_add::f32x8(wide::f32x8::splat(0.280951f32), x8516, -x8576);
+    x8576 = crate::mul_add::f32x8(-x2283 * x8519, -x2283, x8519, x8574);
+    x8577 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.280951f32) * x8514,
+        wide::f32x8::splat(0.280951f32),
+        x8514,
+        -x8570,
+    );
+    x8578 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.280951f32) * x8515,
+        wide::f32x8::splat(0.280951f32),
+        x8515,
+        -x8573,
+    );
+    x8579 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.280951f32) * x8516,
+        wide::f32x8::splat(0.280951f32),
+        x8516,
+        -x8576,
+    );
     x8580 = x2386 * x8519;
-    x8582 = crate::mul_add::f32x8(x2387, x8522, x8580);
-    x8584 = crate::mul_add::f32x8(x2388, x8525, x8582);
+    x8582 = crate::mul_add::f32x8(x2387 * x8522, x2387, x8522, x8580);
+    x8584 = crate::mul_add::f32x8(x2388 * x8525, x2388, x8525, x8582);
     x8585 = x2387 * x8519;
-    x8587 = crate::mul_add::f32x8(x2389, x8522, x8585);
-    x8589 = crate::mul_add::f32x8(x2390, x8525, x8587);
+    x8587 = crate::mul_add::f32x8(x2389 * x8522, x2389, x8522, x8585);
+    x8589 = crate::mul_add::f32x8(x2390 * x8525, x2390, x8525, x8587);
     x8590 = x2388 * x8519;
-    x8592 = crate::mul_add::f32x8(x2390, x8522, x8590);
-    x8594 = crate::mul_add::f32x8(x2391, x8525, x8592);
+    x8592 = crate::mul_add::f32x8(x2390 * x8522, x2390, x8522, x8590);
+    x8594 = crate::mul_add::f32x8(x2391 * x8525, x2391, x8525, x8592);
     x8595 = x2283 * x8516;
-    x8597 = crate::mul_add::f32x8(-x2284, x8515, x8595);
+    x8597 = crate::mul_add::f32x8(-x2284 * x8515, -x2284, x8515, x8595);
     x8598 = x2284 * x8514;
-    x8600 = crate::mul_add::f32x8(-x2282, x8516, x8598);
+    x8600 = crate::mul_add::f32x8(-x2282 * x8516, -x2282, x8516, x8598);
     x8601 = x2282 * x8515;
-    x8603 = crate::mul_add::f32x8(-x2283, x8514, x8601);
+    x8603 = crate::mul_add::f32x8(-x2283 * x8514, -x2283, x8514, x8601);
     x8604 = x8584 + x8597;
     x8605 = x8589 + x8600;
     x8606 = x8594 + x8603;
@@ -8017,20 +12895,20 @@ fn centroidal_map_time_variation_part_3(
     x8611 = x8563 + x8605;
     x8612 = x8564 + x8606;
     x8613 = x4764 * x8609;
-    x8615 = crate::mul_add::f32x8(-x4765, x8608, x8613);
+    x8615 = crate::mul_add::f32x8(-x4765 * x8608, -x4765, x8608, x8613);
     x8616 = x4765 * x8607;
-    x8618 = crate::mul_add::f32x8(-x4763, x8609, x8616);
+    x8618 = crate::mul_add::f32x8(-x4763 * x8609, -x4763, x8609, x8616);
     x8619 = x4763 * x8608;
-    x8621 = crate::mul_add::f32x8(-x4764, x8607, x8619);
+    x8621 = crate::mul_add::f32x8(-x4764 * x8607, -x4764, x8607, x8619);
     x8622 = x8610 - x8615;
     x8623 = x8611 - x8618;
     x8624 = x8612 - x8621;
     x8625 = x5084 * x7417;
-    x8627 = crate::mul_add::f32x8(-x5083, x7418, x8625);
+    x8627 = crate::mul_add::f32x8(-x5083 * x7418, -x5083, x7418, x8625);
     x8628 = x5082 * x7418;
-    x8630 = crate::mul_add::f32x8(-x5084, x7416, x8628);
+    x8630 = crate::mul_add::f32x8(-x5084 * x7416, -x5084, x7416, x8628);
     x8631 = x5083 * x7416;
-    x8633 = crate::mul_add::f32x8(-x5082, x7417, x8631);
+    x8633 = crate::mul_add::f32x8(-x5082 * x7417, -x5082, x7417, x8631);
     x8634 = x8622 - x8627;
     out[3][10] = x8634;
     x8635 = x8623 - x8630;
@@ -8038,74 +12916,89 @@ fn centroidal_map_time_variation_part_3(
     x8636 = x8624 - x8633;
     out[5][10] = x8636;
     x8637 = x974 * x1201;
-    x8639 = crate::mul_add::f32x8(-x971, x1202, x8637);
+    x8639 = crate::mul_add::f32x8(-x971 * x1202, -x971, x1202, x8637);
     x8640 = x968 * x1202;
-    x8642 = crate::mul_add::f32x8(-x974, x1200, x8640);
+    x8642 = crate::mul_add::f32x8(-x974 * x1200, -x974, x1200, x8640);
     x8643 = x971 * x1200;
-    x8645 = crate::mul_add::f32x8(-x968, x1201, x8643);
+    x8645 = crate::mul_add::f32x8(-x968 * x1201, -x968, x1201, x8643);
     x8646 = x146 * x1198;
-    x8648 = crate::mul_add::f32x8(-x130, x1199, x8646);
+    x8648 = crate::mul_add::f32x8(-x130 * x1199, -x130, x1199, x8646);
     x8649 = x113 * x1199;
-    x8651 = crate::mul_add::f32x8(-x146, x1197, x8649);
+    x8651 = crate::mul_add::f32x8(-x146 * x1197, -x146, x1197, x8649);
     x8652 = x130 * x1197;
-    x8654 = crate::mul_add::f32x8(-x113, x1198, x8652);
+    x8654 = crate::mul_add::f32x8(-x113 * x1198, -x113, x1198, x8652);
     x8655 = x8639 + x8648;
     x8656 = x8642 + x8651;
     x8657 = x8645 + x8654;
     x8658 = x146 * x1201;
-    x8660 = crate::mul_add::f32x8(-x130, x1202, x8658);
+    x8660 = crate::mul_add::f32x8(-x130 * x1202, -x130, x1202, x8658);
     x8661 = x113 * x1202;
-    x8663 = crate::mul_add::f32x8(-x146, x1200, x8661);
+    x8663 = crate::mul_add::f32x8(-x146 * x1200, -x146, x1200, x8661);
     x8664 = x130 * x1200;
-    x8666 = crate::mul_add::f32x8(-x113, x1201, x8664);
+    x8666 = crate::mul_add::f32x8(-x113 * x1201, -x113, x1201, x8664);
     x8667 = x146 * x7354;
     x8670 = x113 * x7355;
     x8673 = x130 * x7353;
-    x8676 = crate::mul_add::f32x8(x130, x7355, -x8667);
-    x8677 = crate::mul_add::f32x8(x146, x7353, -x8670);
-    x8678 = crate::mul_add::f32x8(x113, x7354, -x8673);
+    x8676 = crate::mul_add::f32x8(x130 * x7355, x130, x7355, -x8667);
+    x8677 = crate::mul_add::f32x8(x146 * x7353, x146, x7353, -x8670);
+    x8678 = crate::mul_add::f32x8(x113 * x7354, x113, x7354, -x8673);
     x8679 = x113 * x7356;
-    x8681 = crate::mul_add::f32x8(x130, x7357, x8679);
-    x8683 = crate::mul_add::f32x8(x146, x7358, x8681);
+    x8681 = crate::mul_add::f32x8(x130 * x7357, x130, x7357, x8679);
+    x8683 = crate::mul_add::f32x8(x146 * x7358, x146, x7358, x8681);
     x8684 = x113 * x7357;
-    x8686 = crate::mul_add::f32x8(x130, x7359, x8684);
-    x8688 = crate::mul_add::f32x8(x146, x7360, x8686);
+    x8686 = crate::mul_add::f32x8(x130 * x7359, x130, x7359, x8684);
+    x8688 = crate::mul_add::f32x8(x146 * x7360, x146, x7360, x8686);
     x8689 = x113 * x7358;
-    x8691 = crate::mul_add::f32x8(x130, x7360, x8689);
-    x8693 = crate::mul_add::f32x8(x146, x7361, x8691);
+    x8691 = crate::mul_add::f32x8(x130 * x7360, x130, x7360, x8689);
+    x8693 = crate::mul_add::f32x8(x146 * x7361, x146, x7361, x8691);
     x8694 = x974 * x7354;
-    x8696 = crate::mul_add::f32x8(-x971, x7355, x8694);
+    x8696 = crate::mul_add::f32x8(-x971 * x7355, -x971, x7355, x8694);
     x8697 = x968 * x7355;
-    x8699 = crate::mul_add::f32x8(-x974, x7353, x8697);
+    x8699 = crate::mul_add::f32x8(-x974 * x7353, -x974, x7353, x8697);
     x8700 = x971 * x7353;
-    x8702 = crate::mul_add::f32x8(-x968, x7354, x8700);
+    x8702 = crate::mul_add::f32x8(-x968 * x7354, -x968, x7354, x8700);
     x8703 = x8683 + x8696;
     x8704 = x8688 + x8699;
     x8705 = x8693 + x8702;
     x8709 = x4698 * x8666;
-    x8711 = crate::mul_add::f32x8(-x4699, x8663, x8709);
+    x8711 = crate::mul_add::f32x8(-x4699 * x8663, -x4699, x8663, x8709);
     x8712 = x4699 * x8660;
-    x8714 = crate::mul_add::f32x8(-x4697, x8666, x8712);
+    x8714 = crate::mul_add::f32x8(-x4697 * x8666, -x4697, x8666, x8712);
     x8715 = x4697 * x8663;
-    x8717 = crate::mul_add::f32x8(-x4698, x8660, x8715);
-    x8718 = crate::mul_add::f32x8(wide::f32x8::splat(5.330541f32), x8655, -x8711);
-    x8719 = crate::mul_add::f32x8(wide::f32x8::splat(5.330541f32), x8656, -x8714);
-    x8720 = crate::mul_add::f32x8(wide::f32x8::splat(5.330541f32), x8657, -x8717);
+    x8717 = crate::mul_add::f32x8(-x4698 * x8660, -x4698, x8660, x8715);
+    x8718 = crate::mul_add::f32x8(
+        wide::f32x8::splat(5.330541f32) * x8655,
+        wide::f32x8::splat(5.330541f32),
+        x8655,
+        -x8711,
+    );
+    x8719 = crate::mul_add::f32x8(
+        wide::f32x8::splat(5.330541f32) * x8656,
+        wide::f32x8::splat(5.330541f32),
+        x8656,
+        -x8714,
+    );
+    x8720 = crate::mul_add::f32x8(
+        wide::f32x8::splat(5.330541f32) * x8657,
+        wide::f32x8::splat(5.330541f32),
+        x8657,
+        -x8717,
+    );
     x8721 = x4700 * x8660;
-    x8723 = crate::mul_add::f32x8(x4701, x8663, x8721);
-    x8725 = crate::mul_add::f32x8(x4702, x8666, x8723);
+    x8723 = crate::mul_add::f32x8(x4701 * x8663, x4701, x8663, x8721);
+    x8725 = crate::mul_add::f32x8(x4702 * x8666, x4702, x8666, x8723);
     x8726 = x4701 * x8660;
-    x8728 = crate::mul_add::f32x8(x4703, x8663, x8726);
-    x8730 = crate::mul_add::f32x8(x4704, x8666, x8728);
+    x8728 = crate::mul_add::f32x8(x4703 * x8663, x4703, x8663, x8726);
+    x8730 = crate::mul_add::f32x8(x4704 * x8666, x4704, x8666, x8728);
     x8731 = x4702 * x8660;
-    x8733 = crate::mul_add::f32x8(x4704, x8663, x8731);
-    x8735 = crate::mul_add::f32x8(x4705, x8666, x8733);
+    x8733 = crate::mul_add::f32x8(x4704 * x8663, x4704, x8663, x8731);
+    x8735 = crate::mul_add::f32x8(x4705 * x8666, x4705, x8666, x8733);
     x8736 = x4698 * x8657;
-    x8738 = crate::mul_add::f32x8(-x4699, x8656, x8736);
+    x8738 = crate::mul_add::f32x8(-x4699 * x8656, -x4699, x8656, x8736);
     x8739 = x4699 * x8655;
-    x8741 = crate::mul_add::f32x8(-x4697, x8657, x8739);
+    x8741 = crate::mul_add::f32x8(-x4697 * x8657, -x4697, x8657, x8739);
     x8742 = x4697 * x8656;
-    x8744 = crate::mul_add::f32x8(-x4698, x8655, x8742);
+    x8744 = crate::mul_add::f32x8(-x4698 * x8655, -x4698, x8655, x8742);
     x8745 = x8725 + x8738;
     x8746 = x8730 + x8741;
     x8747 = x8735 + x8744;
@@ -8119,20 +13012,20 @@ fn centroidal_map_time_variation_part_3(
     x8752 = x8704 + x8746;
     x8753 = x8705 + x8747;
     x8754 = x4764 * x8750;
-    x8756 = crate::mul_add::f32x8(-x4765, x8749, x8754);
+    x8756 = crate::mul_add::f32x8(-x4765 * x8749, -x4765, x8749, x8754);
     x8757 = x4765 * x8748;
-    x8759 = crate::mul_add::f32x8(-x4763, x8750, x8757);
+    x8759 = crate::mul_add::f32x8(-x4763 * x8750, -x4763, x8750, x8757);
     x8760 = x4763 * x8749;
-    x8762 = crate::mul_add::f32x8(-x4764, x8748, x8760);
+    x8762 = crate::mul_add::f32x8(-x4764 * x8748, -x4764, x8748, x8760);
     x8763 = x8751 - x8756;
     x8764 = x8752 - x8759;
     x8765 = x8753 - x8762;
     x8766 = x5126 * x7417;
-    x8768 = crate::mul_add::f32x8(-x5125, x7418, x8766);
+    x8768 = crate::mul_add::f32x8(-x5125 * x7418, -x5125, x7418, x8766);
     x8769 = x5124 * x7418;
-    x8771 = crate::mul_add::f32x8(-x5126, x7416, x8769);
+    x8771 = crate::mul_add::f32x8(-x5126 * x7416, -x5126, x7416, x8769);
     x8772 = x5125 * x7416;
-    x8774 = crate::mul_add::f32x8(-x5124, x7417, x8772);
+    x8774 = crate::mul_add::f32x8(-x5124 * x7417, -x5124, x7417, x8772);
     x8775 = x8763 - x8768;
     out[3][11] = x8775;
     x8776 = x8764 - x8771;
@@ -8140,74 +13033,89 @@ fn centroidal_map_time_variation_part_3(
     x8777 = x8765 - x8774;
     out[5][11] = x8777;
     x8778 = x983 * x1213;
-    x8780 = crate::mul_add::f32x8(-x980, x1214, x8778);
+    x8780 = crate::mul_add::f32x8(-x980 * x1214, -x980, x1214, x8778);
     x8781 = x977 * x1214;
-    x8783 = crate::mul_add::f32x8(-x983, x1212, x8781);
+    x8783 = crate::mul_add::f32x8(-x983 * x1212, -x983, x1212, x8781);
     x8784 = x980 * x1212;
-    x8786 = crate::mul_add::f32x8(-x977, x1213, x8784);
+    x8786 = crate::mul_add::f32x8(-x977 * x1213, -x977, x1213, x8784);
     x8787 = x471 * x1210;
-    x8789 = crate::mul_add::f32x8(-x458, x1211, x8787);
+    x8789 = crate::mul_add::f32x8(-x458 * x1211, -x458, x1211, x8787);
     x8790 = x445 * x1211;
-    x8792 = crate::mul_add::f32x8(-x471, x1209, x8790);
+    x8792 = crate::mul_add::f32x8(-x471 * x1209, -x471, x1209, x8790);
     x8793 = x458 * x1209;
-    x8795 = crate::mul_add::f32x8(-x445, x1210, x8793);
+    x8795 = crate::mul_add::f32x8(-x445 * x1210, -x445, x1210, x8793);
     x8796 = x8780 + x8789;
     x8797 = x8783 + x8792;
     x8798 = x8786 + x8795;
     x8799 = x471 * x1213;
-    x8801 = crate::mul_add::f32x8(-x458, x1214, x8799);
+    x8801 = crate::mul_add::f32x8(-x458 * x1214, -x458, x1214, x8799);
     x8802 = x445 * x1214;
-    x8804 = crate::mul_add::f32x8(-x471, x1212, x8802);
+    x8804 = crate::mul_add::f32x8(-x471 * x1212, -x471, x1212, x8802);
     x8805 = x458 * x1212;
-    x8807 = crate::mul_add::f32x8(-x445, x1213, x8805);
+    x8807 = crate::mul_add::f32x8(-x445 * x1213, -x445, x1213, x8805);
     x8808 = x471 * x7345;
     x8811 = x445 * x7346;
     x8814 = x458 * x7344;
-    x8817 = crate::mul_add::f32x8(x458, x7346, -x8808);
-    x8818 = crate::mul_add::f32x8(x471, x7344, -x8811);
-    x8819 = crate::mul_add::f32x8(x445, x7345, -x8814);
+    x8817 = crate::mul_add::f32x8(x458 * x7346, x458, x7346, -x8808);
+    x8818 = crate::mul_add::f32x8(x471 * x7344, x471, x7344, -x8811);
+    x8819 = crate::mul_add::f32x8(x445 * x7345, x445, x7345, -x8814);
     x8820 = x445 * x7347;
-    x8822 = crate::mul_add::f32x8(x458, x7348, x8820);
-    x8824 = crate::mul_add::f32x8(x471, x7349, x8822);
+    x8822 = crate::mul_add::f32x8(x458 * x7348, x458, x7348, x8820);
+    x8824 = crate::mul_add::f32x8(x471 * x7349, x471, x7349, x8822);
     x8825 = x445 * x7348;
-    x8827 = crate::mul_add::f32x8(x458, x7350, x8825);
-    x8829 = crate::mul_add::f32x8(x471, x7351, x8827);
+    x8827 = crate::mul_add::f32x8(x458 * x7350, x458, x7350, x8825);
+    x8829 = crate::mul_add::f32x8(x471 * x7351, x471, x7351, x8827);
     x8830 = x445 * x7349;
-    x8832 = crate::mul_add::f32x8(x458, x7351, x8830);
-    x8834 = crate::mul_add::f32x8(x471, x7352, x8832);
+    x8832 = crate::mul_add::f32x8(x458 * x7351, x458, x7351, x8830);
+    x8834 = crate::mul_add::f32x8(x471 * x7352, x471, x7352, x8832);
     x8835 = x983 * x7345;
-    x8837 = crate::mul_add::f32x8(-x980, x7346, x8835);
+    x8837 = crate::mul_add::f32x8(-x980 * x7346, -x980, x7346, x8835);
     x8838 = x977 * x7346;
-    x8840 = crate::mul_add::f32x8(-x983, x7344, x8838);
+    x8840 = crate::mul_add::f32x8(-x983 * x7344, -x983, x7344, x8838);
     x8841 = x980 * x7344;
-    x8843 = crate::mul_add::f32x8(-x977, x7345, x8841);
+    x8843 = crate::mul_add::f32x8(-x977 * x7345, -x977, x7345, x8841);
     x8844 = x8824 + x8837;
     x8845 = x8829 + x8840;
     x8846 = x8834 + x8843;
     x8850 = x4688 * x8807;
-    x8852 = crate::mul_add::f32x8(-x4689, x8804, x8850);
+    x8852 = crate::mul_add::f32x8(-x4689 * x8804, -x4689, x8804, x8850);
     x8853 = x4689 * x8801;
-    x8855 = crate::mul_add::f32x8(-x4687, x8807, x8853);
+    x8855 = crate::mul_add::f32x8(-x4687 * x8807, -x4687, x8807, x8853);
     x8856 = x4687 * x8804;
-    x8858 = crate::mul_add::f32x8(-x4688, x8801, x8856);
-    x8859 = crate::mul_add::f32x8(wide::f32x8::splat(4.484911f32), x8796, -x8852);
-    x8860 = crate::mul_add::f32x8(wide::f32x8::splat(4.484911f32), x8797, -x8855);
-    x8861 = crate::mul_add::f32x8(wide::f32x8::splat(4.484911f32), x8798, -x8858);
+    x8858 = crate::mul_add::f32x8(-x4688 * x8801, -x4688, x8801, x8856);
+    x8859 = crate::mul_add::f32x8(
+        wide::f32x8::splat(4.484911f32) * x8796,
+        wide::f32x8::splat(4.484911f32),
+        x8796,
+        -x8852,
+    );
+    x8860 = crate::mul_add::f32x8(
+        wide::f32x8::splat(4.484911f32) * x8797,
+        wide::f32x8::splat(4.484911f32),
+        x8797,
+        -x8855,
+    );
+    x8861 = crate::mul_add::f32x8(
+        wide::f32x8::splat(4.484911f32) * x8798,
+        wide::f32x8::splat(4.484911f32),
+        x8798,
+        -x8858,
+    );
     x8862 = x4690 * x8801;
-    x8864 = crate::mul_add::f32x8(x4691, x8804, x8862);
-    x8866 = crate::mul_add::f32x8(x4692, x8807, x8864);
+    x8864 = crate::mul_add::f32x8(x4691 * x8804, x4691, x8804, x8862);
+    x8866 = crate::mul_add::f32x8(x4692 * x8807, x4692, x8807, x8864);
     x8867 = x4691 * x8801;
-    x8869 = crate::mul_add::f32x8(x4693, x8804, x8867);
-    x8871 = crate::mul_add::f32x8(x4694, x8807, x8869);
+    x8869 = crate::mul_add::f32x8(x4693 * x8804, x4693, x8804, x8867);
+    x8871 = crate::mul_add::f32x8(x4694 * x8807, x4694, x8807, x8869);
     x8872 = x4692 * x8801;
-    x8874 = crate::mul_add::f32x8(x4694, x8804, x8872);
-    x8876 = crate::mul_add::f32x8(x4695, x8807, x8874);
+    x8874 = crate::mul_add::f32x8(x4694 * x8804, x4694, x8804, x8872);
+    x8876 = crate::mul_add::f32x8(x4695 * x8807, x4695, x8807, x8874);
     x8877 = x4688 * x8798;
-    x8879 = crate::mul_add::f32x8(-x4689, x8797, x8877);
+    x8879 = crate::mul_add::f32x8(-x4689 * x8797, -x4689, x8797, x8877);
     x8880 = x4689 * x8796;
-    x8882 = crate::mul_add::f32x8(-x4687, x8798, x8880);
+    x8882 = crate::mul_add::f32x8(-x4687 * x8798, -x4687, x8798, x8880);
     x8883 = x4687 * x8797;
-    x8885 = crate::mul_add::f32x8(-x4688, x8796, x8883);
+    x8885 = crate::mul_add::f32x8(-x4688 * x8796, -x4688, x8796, x8883);
     x8886 = x8866 + x8879;
     x8887 = x8871 + x8882;
     x8888 = x8876 + x8885;
@@ -8221,20 +13129,20 @@ fn centroidal_map_time_variation_part_3(
     x8893 = x8845 + x8887;
     x8894 = x8846 + x8888;
     x8895 = x4764 * x8891;
-    x8897 = crate::mul_add::f32x8(-x4765, x8890, x8895);
+    x8897 = crate::mul_add::f32x8(-x4765 * x8890, -x4765, x8890, x8895);
     x8898 = x4765 * x8889;
-    x8900 = crate::mul_add::f32x8(-x4763, x8891, x8898);
+    x8900 = crate::mul_add::f32x8(-x4763 * x8891, -x4763, x8891, x8898);
     x8901 = x4763 * x8890;
-    x8903 = crate::mul_add::f32x8(-x4764, x8889, x8901);
+    x8903 = crate::mul_add::f32x8(-x4764 * x8889, -x4764, x8889, x8901);
     x8904 = x8892 - x8897;
     x8905 = x8893 - x8900;
     x8906 = x8894 - x8903;
     x8907 = x5168 * x7417;
-    x8909 = crate::mul_add::f32x8(-x5167, x7418, x8907);
+    x8909 = crate::mul_add::f32x8(-x5167 * x7418, -x5167, x7418, x8907);
     x8910 = x5166 * x7418;
-    x8912 = crate::mul_add::f32x8(-x5168, x7416, x8910);
+    x8912 = crate::mul_add::f32x8(-x5168 * x7416, -x5168, x7416, x8910);
     x8913 = x5167 * x7416;
-    x8915 = crate::mul_add::f32x8(-x5166, x7417, x8913);
+    x8915 = crate::mul_add::f32x8(-x5166 * x7417, -x5166, x7417, x8913);
     x8916 = x8904 - x8909;
     out[3][12] = x8916;
     x8917 = x8905 - x8912;
@@ -8242,74 +13150,89 @@ fn centroidal_map_time_variation_part_3(
     x8918 = x8906 - x8915;
     out[5][12] = x8918;
     x8919 = x992 * x1225;
-    x8921 = crate::mul_add::f32x8(-x989, x1226, x8919);
+    x8921 = crate::mul_add::f32x8(-x989 * x1226, -x989, x1226, x8919);
     x8922 = x986 * x1226;
-    x8924 = crate::mul_add::f32x8(-x992, x1224, x8922);
+    x8924 = crate::mul_add::f32x8(-x992 * x1224, -x992, x1224, x8922);
     x8925 = x989 * x1224;
-    x8927 = crate::mul_add::f32x8(-x986, x1225, x8925);
+    x8927 = crate::mul_add::f32x8(-x986 * x1225, -x986, x1225, x8925);
     x8928 = x476 * x1222;
-    x8930 = crate::mul_add::f32x8(-x463, x1223, x8928);
+    x8930 = crate::mul_add::f32x8(-x463 * x1223, -x463, x1223, x8928);
     x8931 = x450 * x1223;
-    x8933 = crate::mul_add::f32x8(-x476, x1221, x8931);
+    x8933 = crate::mul_add::f32x8(-x476 * x1221, -x476, x1221, x8931);
     x8934 = x463 * x1221;
-    x8936 = crate::mul_add::f32x8(-x450, x1222, x8934);
+    x8936 = crate::mul_add::f32x8(-x450 * x1222, -x450, x1222, x8934);
     x8937 = x8921 + x8930;
     x8938 = x8924 + x8933;
     x8939 = x8927 + x8936;
     x8940 = x476 * x1225;
-    x8942 = crate::mul_add::f32x8(-x463, x1226, x8940);
+    x8942 = crate::mul_add::f32x8(-x463 * x1226, -x463, x1226, x8940);
     x8943 = x450 * x1226;
-    x8945 = crate::mul_add::f32x8(-x476, x1224, x8943);
+    x8945 = crate::mul_add::f32x8(-x476 * x1224, -x476, x1224, x8943);
     x8946 = x463 * x1224;
-    x8948 = crate::mul_add::f32x8(-x450, x1225, x8946);
+    x8948 = crate::mul_add::f32x8(-x450 * x1225, -x450, x1225, x8946);
     x8949 = x476 * x7336;
     x8952 = x450 * x7337;
     x8955 = x463 * x7335;
-    x8958 = crate::mul_add::f32x8(x463, x7337, -x8949);
-    x8959 = crate::mul_add::f32x8(x476, x7335, -x8952);
-    x8960 = crate::mul_add::f32x8(x450, x7336, -x8955);
+    x8958 = crate::mul_add::f32x8(x463 * x7337, x463, x7337, -x8949);
+    x8959 = crate::mul_add::f32x8(x476 * x7335, x476, x7335, -x8952);
+    x8960 = crate::mul_add::f32x8(x450 * x7336, x450, x7336, -x8955);
     x8961 = x450 * x7338;
-    x8963 = crate::mul_add::f32x8(x463, x7339, x8961);
-    x8965 = crate::mul_add::f32x8(x476, x7340, x8963);
+    x8963 = crate::mul_add::f32x8(x463 * x7339, x463, x7339, x8961);
+    x8965 = crate::mul_add::f32x8(x476 * x7340, x476, x7340, x8963);
     x8966 = x450 * x7339;
-    x8968 = crate::mul_add::f32x8(x463, x7341, x8966);
-    x8970 = crate::mul_add::f32x8(x476, x7342, x8968);
+    x8968 = crate::mul_add::f32x8(x463 * x7341, x463, x7341, x8966);
+    x8970 = crate::mul_add::f32x8(x476 * x7342, x476, x7342, x8968);
     x8971 = x450 * x7340;
-    x8973 = crate::mul_add::f32x8(x463, x7342, x8971);
-    x8975 = crate::mul_add::f32x8(x476, x7343, x8973);
+    x8973 = crate::mul_add::f32x8(x463 * x7342, x463, x7342, x8971);
+    x8975 = crate::mul_add::f32x8(x476 * x7343, x476, x7343, x8973);
     x8976 = x992 * x7336;
-    x8978 = crate::mul_add::f32x8(-x989, x7337, x8976);
+    x8978 = crate::mul_add::f32x8(-x989 * x7337, -x989, x7337, x8976);
     x8979 = x986 * x7337;
-    x8981 = crate::mul_add::f32x8(-x992, x7335, x8979);
+    x8981 = crate::mul_add::f32x8(-x992 * x7335, -x992, x7335, x8979);
     x8982 = x989 * x7335;
-    x8984 = crate::mul_add::f32x8(-x986, x7336, x8982);
+    x8984 = crate::mul_add::f32x8(-x986 * x7336, -x986, x7336, x8982);
     x8985 = x8965 + x8978;
     x8986 = x8970 + x8981;
     x8987 = x8975 + x8984;
     x8991 = x4678 * x8948;
-    x8993 = crate::mul_add::f32x8(-x4679, x8945, x8991);
+    x8993 = crate::mul_add::f32x8(-x4679 * x8945, -x4679, x8945, x8991);
     x8994 = x4679 * x8942;
-    x8996 = crate::mul_add::f32x8(-x4677, x8948, x8994);
+    x8996 = crate::mul_add::f32x8(-x4677 * x8948, -x4677, x8948, x8994);
     x8997 = x4677 * x8945;
-    x8999 = crate::mul_add::f32x8(-x4678, x8942, x8997);
-    x9000 = crate::mul_add::f32x8(wide::f32x8::splat(3.276231f32), x8937, -x8993);
-    x9001 = crate::mul_add::f32x8(wide::f32x8::splat(3.276231f32), x8938, -x8996);
-    x9002 = crate::mul_add::f32x8(wide::f32x8::splat(3.276231f32), x8939, -x8999);
+    x8999 = crate::mul_add::f32x8(-x4678 * x8942, -x4678, x8942, x8997);
+    x9000 = crate::mul_add::f32x8(
+        wide::f32x8::splat(3.276231f32) * x8937,
+        wide::f32x8::splat(3.276231f32),
+        x8937,
+        -x8993,
+    );
+    x9001 = crate::mul_add::f32x8(
+        wide::f32x8::splat(3.276231f32) * x8938,
+        wide::f32x8::splat(3.276231f32),
+        x8938,
+        -x8996,
+    );
+    x9002 = crate::mul_add::f32x8(
+        wide::f32x8::splat(3.276231f32) * x8939,
+        wide::f32x8::splat(3.276231f32),
+        x8939,
+        -x8999,
+    );
     x9003 = x4680 * x8942;
-    x9005 = crate::mul_add::f32x8(x4681, x8945, x9003);
-    x9007 = crate::mul_add::f32x8(x4682, x8948, x9005);
+    x9005 = crate::mul_add::f32x8(x4681 * x8945, x4681, x8945, x9003);
+    x9007 = crate::mul_add::f32x8(x4682 * x8948, x4682, x8948, x9005);
     x9008 = x4681 * x8942;
-    x9010 = crate::mul_add::f32x8(x4683, x8945, x9008);
-    x9012 = crate::mul_add::f32x8(x4684, x8948, x9010);
+    x9010 = crate::mul_add::f32x8(x4683 * x8945, x4683, x8945, x9008);
+    x9012 = crate::mul_add::f32x8(x4684 * x8948, x4684, x8948, x9010);
     x9013 = x4682 * x8942;
-    x9015 = crate::mul_add::f32x8(x4684, x8945, x9013);
-    x9017 = crate::mul_add::f32x8(x4685, x8948, x9015);
+    x9015 = crate::mul_add::f32x8(x4684 * x8945, x4684, x8945, x9013);
+    x9017 = crate::mul_add::f32x8(x4685 * x8948, x4685, x8948, x9015);
     x9018 = x4678 * x8939;
-    x9020 = crate::mul_add::f32x8(-x4679, x8938, x9018);
+    x9020 = crate::mul_add::f32x8(-x4679 * x8938, -x4679, x8938, x9018);
     x9021 = x4679 * x8937;
-    x9023 = crate::mul_add::f32x8(-x4677, x8939, x9021);
+    x9023 = crate::mul_add::f32x8(-x4677 * x8939, -x4677, x8939, x9021);
     x9024 = x4677 * x8938;
-    x9026 = crate::mul_add::f32x8(-x4678, x8937, x9024);
+    x9026 = crate::mul_add::f32x8(-x4678 * x8937, -x4678, x8937, x9024);
     x9027 = x9007 + x9020;
     x9028 = x9012 + x9023;
     x9029 = x9017 + x9026;
@@ -8323,20 +13246,20 @@ fn centroidal_map_time_variation_part_3(
     x9034 = x8986 + x9028;
     x9035 = x8987 + x9029;
     x9036 = x4764 * x9032;
-    x9038 = crate::mul_add::f32x8(-x4765, x9031, x9036);
+    x9038 = crate::mul_add::f32x8(-x4765 * x9031, -x4765, x9031, x9036);
     x9039 = x4765 * x9030;
-    x9041 = crate::mul_add::f32x8(-x4763, x9032, x9039);
+    x9041 = crate::mul_add::f32x8(-x4763 * x9032, -x4763, x9032, x9039);
     x9042 = x4763 * x9031;
-    x9044 = crate::mul_add::f32x8(-x4764, x9030, x9042);
+    x9044 = crate::mul_add::f32x8(-x4764 * x9030, -x4764, x9030, x9042);
     x9045 = x9033 - x9038;
     x9046 = x9034 - x9041;
     x9047 = x9035 - x9044;
     x9048 = x5210 * x7417;
-    x9050 = crate::mul_add::f32x8(-x5209, x7418, x9048);
+    x9050 = crate::mul_add::f32x8(-x5209 * x7418, -x5209, x7418, x9048);
     x9051 = x5208 * x7418;
-    x9053 = crate::mul_add::f32x8(-x5210, x7416, x9051);
+    x9053 = crate::mul_add::f32x8(-x5210 * x7416, -x5210, x7416, x9051);
     x9054 = x5209 * x7416;
-    x9056 = crate::mul_add::f32x8(-x5208, x7417, x9054);
+    x9056 = crate::mul_add::f32x8(-x5208 * x7417, -x5208, x7417, x9054);
     x9057 = x9045 - x9050;
     out[3][13] = x9057;
     x9058 = x9046 - x9053;
@@ -8344,47 +13267,47 @@ fn centroidal_map_time_variation_part_3(
     x9059 = x9047 - x9056;
     out[5][13] = x9059;
     x9060 = x1001 * x1237;
-    x9062 = crate::mul_add::f32x8(-x998, x1238, x9060);
+    x9062 = crate::mul_add::f32x8(-x998 * x1238, -x998, x1238, x9060);
     x9063 = x995 * x1238;
-    x9065 = crate::mul_add::f32x8(-x1001, x1236, x9063);
+    x9065 = crate::mul_add::f32x8(-x1001 * x1236, -x1001, x1236, x9063);
     x9066 = x998 * x1236;
-    x9068 = crate::mul_add::f32x8(-x995, x1237, x9066);
+    x9068 = crate::mul_add::f32x8(-x995 * x1237, -x995, x1237, x9066);
     x9069 = x476 * x1234;
-    x9071 = crate::mul_add::f32x8(-x463, x1235, x9069);
+    x9071 = crate::mul_add::f32x8(-x463 * x1235, -x463, x1235, x9069);
     x9072 = x450 * x1235;
-    x9074 = crate::mul_add::f32x8(-x476, x1233, x9072);
+    x9074 = crate::mul_add::f32x8(-x476 * x1233, -x476, x1233, x9072);
     x9075 = x463 * x1233;
-    x9077 = crate::mul_add::f32x8(-x450, x1234, x9075);
+    x9077 = crate::mul_add::f32x8(-x450 * x1234, -x450, x1234, x9075);
     x9078 = x9062 + x9071;
     x9079 = x9065 + x9074;
     x9080 = x9068 + x9077;
     x9081 = x476 * x1237;
-    x9083 = crate::mul_add::f32x8(-x463, x1238, x9081);
+    x9083 = crate::mul_add::f32x8(-x463 * x1238, -x463, x1238, x9081);
     x9084 = x450 * x1238;
-    x9086 = crate::mul_add::f32x8(-x476, x1236, x9084);
+    x9086 = crate::mul_add::f32x8(-x476 * x1236, -x476, x1236, x9084);
     x9087 = x463 * x1236;
-    x9089 = crate::mul_add::f32x8(-x450, x1237, x9087);
+    x9089 = crate::mul_add::f32x8(-x450 * x1237, -x450, x1237, x9087);
     x9090 = x476 * x7327;
     x9093 = x450 * x7328;
     x9096 = x463 * x7326;
-    x9099 = crate::mul_add::f32x8(x463, x7328, -x9090);
-    x9100 = crate::mul_add::f32x8(x476, x7326, -x9093);
-    x9101 = crate::mul_add::f32x8(x450, x7327, -x9096);
+    x9099 = crate::mul_add::f32x8(x463 * x7328, x463, x7328, -x9090);
+    x9100 = crate::mul_add::f32x8(x476 * x7326, x476, x7326, -x9093);
+    x9101 = crate::mul_add::f32x8(x450 * x7327, x450, x7327, -x9096);
     x9102 = x450 * x7329;
-    x9104 = crate::mul_add::f32x8(x463, x7330, x9102);
-    x9106 = crate::mul_add::f32x8(x476, x7331, x9104);
+    x9104 = crate::mul_add::f32x8(x463 * x7330, x463, x7330, x9102);
+    x9106 = crate::mul_add::f32x8(x476 * x7331, x476, x7331, x9104);
     x9107 = x450 * x7330;
-    x9109 = crate::mul_add::f32x8(x463, x7332, x9107);
-    x9111 = crate::mul_add::f32x8(x476, x7333, x9109);
+    x9109 = crate::mul_add::f32x8(x463 * x7332, x463, x7332, x9107);
+    x9111 = crate::mul_add::f32x8(x476 * x7333, x476, x7333, x9109);
     x9112 = x450 * x7331;
-    x9114 = crate::mul_add::f32x8(x463, x7333, x9112);
-    x9116 = crate::mul_add::f32x8(x476, x7334, x9114);
+    x9114 = crate::mul_add::f32x8(x463 * x7333, x463, x7333, x9112);
+    x9116 = crate::mul_add::f32x8(x476 * x7334, x476, x7334, x9114);
     x9117 = x1001 * x7327;
-    x9119 = crate::mul_add::f32x8(-x998, x7328, x9117);
+    x9119 = crate::mul_add::f32x8(-x998 * x7328, -x998, x7328, x9117);
     x9120 = x995 * x7328;
-    x9122 = crate::mul_add::f32x8(-x1001, x7326, x9120);
+    x9122 = crate::mul_add::f32x8(-x1001 * x7326, -x1001, x7326, x9120);
     x9123 = x998 * x7326;
-    x9125 = crate::mul_add::f32x8(-x995, x7327, x9123);
+    x9125 = crate::mul_add::f32x8(-x995 * x7327, -x995, x7327, x9123);
     x9126 = x9106 + x9119;
     x9127 = x9111 + x9122;
     x9128 = x9116 + x9125;
@@ -9104,29 +14027,44 @@ fn centroidal_map_time_variation_part_4(
     x5629 = from_part_2[235];
     x5628 = from_part_2[234];
     x9132 = x4668 * x9089;
-    x9134 = crate::mul_add::f32x8(-x4669, x9086, x9132);
+    x9134 = crate::mul_add::f32x8(-x4669 * x9086, -x4669, x9086, x9132);
     x9135 = x4669 * x9083;
-    x9137 = crate::mul_add::f32x8(-x4667, x9089, x9135);
+    x9137 = crate::mul_add::f32x8(-x4667 * x9089, -x4667, x9089, x9135);
     x9138 = x4667 * x9086;
-    x9140 = crate::mul_add::f32x8(-x4668, x9083, x9138);
-    x9141 = crate::mul_add::f32x8(wide::f32x8::splat(0.635301f32), x9078, -x9134);
-    x9142 = crate::mul_add::f32x8(wide::f32x8::splat(0.635301f32), x9079, -x9137);
-    x9143 = crate::mul_add::f32x8(wide::f32x8::splat(0.635301f32), x9080, -x9140);
+    x9140 = crate::mul_add::f32x8(-x4668 * x9083, -x4668, x9083, x9138);
+    x9141 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.635301f32) * x9078,
+        wide::f32x8::splat(0.635301f32),
+        x9078,
+        -x9134,
+    );
+    x9142 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.635301f32) * x9079,
+        wide::f32x8::splat(0.635301f32),
+        x9079,
+        -x9137,
+    );
+    x9143 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.635301f32) * x9080,
+        wide::f32x8::splat(0.635301f32),
+        x9080,
+        -x9140,
+    );
     x9144 = x4670 * x9083;
-    x9146 = crate::mul_add::f32x8(x4671, x9086, x9144);
-    x9148 = crate::mul_add::f32x8(x4672, x9089, x9146);
+    x9146 = crate::mul_add::f32x8(x4671 * x9086, x4671, x9086, x9144);
+    x9148 = crate::mul_add::f32x8(x4672 * x9089, x4672, x9089, x9146);
     x9149 = x4671 * x9083;
-    x9151 = crate::mul_add::f32x8(x4673, x9086, x9149);
-    x9153 = crate::mul_add::f32x8(x4674, x9089, x9151);
+    x9151 = crate::mul_add::f32x8(x4673 * x9086, x4673, x9086, x9149);
+    x9153 = crate::mul_add::f32x8(x4674 * x9089, x4674, x9089, x9151);
     x9154 = x4672 * x9083;
-    x9156 = crate::mul_add::f32x8(x4674, x9086, x9154);
-    x9158 = crate::mul_add::f32x8(x4675, x9089, x9156);
+    x9156 = crate::mul_add::f32x8(x4674 * x9086, x4674, x9086, x9154);
+    x9158 = crate::mul_add::f32x8(x4675 * x9089, x4675, x9089, x9156);
     x9159 = x4668 * x9080;
-    x9161 = crate::mul_add::f32x8(-x4669, x9079, x9159);
+    x9161 = crate::mul_add::f32x8(-x4669 * x9079, -x4669, x9079, x9159);
     x9162 = x4669 * x9078;
-    x9164 = crate::mul_add::f32x8(-x4667, x9080, x9162);
+    x9164 = crate::mul_add::f32x8(-x4667 * x9080, -x4667, x9080, x9162);
     x9165 = x4667 * x9079;
-    x9167 = crate::mul_add::f32x8(-x4668, x9078, x9165);
+    x9167 = crate::mul_add::f32x8(-x4668 * x9078, -x4668, x9078, x9165);
     x9168 = x9148 + x9161;
     x9169 = x9153 + x9164;
     x9170 = x9158 + x9167;
@@ -9140,20 +14078,20 @@ fn centroidal_map_time_variation_part_4(
     x9175 = x9127 + x9169;
     x9176 = x9128 + x9170;
     x9177 = x4764 * x9173;
-    x9179 = crate::mul_add::f32x8(-x4765, x9172, x9177);
+    x9179 = crate::mul_add::f32x8(-x4765 * x9172, -x4765, x9172, x9177);
     x9180 = x4765 * x9171;
-    x9182 = crate::mul_add::f32x8(-x4763, x9173, x9180);
+    x9182 = crate::mul_add::f32x8(-x4763 * x9173, -x4763, x9173, x9180);
     x9183 = x4763 * x9172;
-    x9185 = crate::mul_add::f32x8(-x4764, x9171, x9183);
+    x9185 = crate::mul_add::f32x8(-x4764 * x9171, -x4764, x9171, x9183);
     x9186 = x9174 - x9179;
     x9187 = x9175 - x9182;
     x9188 = x9176 - x9185;
     x9189 = x5252 * x7417;
-    x9191 = crate::mul_add::f32x8(-x5251, x7418, x9189);
+    x9191 = crate::mul_add::f32x8(-x5251 * x7418, -x5251, x7418, x9189);
     x9192 = x5250 * x7418;
-    x9194 = crate::mul_add::f32x8(-x5252, x7416, x9192);
+    x9194 = crate::mul_add::f32x8(-x5252 * x7416, -x5252, x7416, x9192);
     x9195 = x5251 * x7416;
-    x9197 = crate::mul_add::f32x8(-x5250, x7417, x9195);
+    x9197 = crate::mul_add::f32x8(-x5250 * x7417, -x5250, x7417, x9195);
     x9198 = x9186 - x9191;
     out[3][14] = x9198;
     x9199 = x9187 - x9194;
@@ -9161,74 +14099,89 @@ fn centroidal_map_time_variation_part_4(
     x9200 = x9188 - x9197;
     out[5][14] = x9200;
     x9201 = x1010 * x1249;
-    x9203 = crate::mul_add::f32x8(-x1007, x1250, x9201);
+    x9203 = crate::mul_add::f32x8(-x1007 * x1250, -x1007, x1250, x9201);
     x9204 = x1004 * x1250;
-    x9206 = crate::mul_add::f32x8(-x1010, x1248, x9204);
+    x9206 = crate::mul_add::f32x8(-x1010 * x1248, -x1010, x1248, x9204);
     x9207 = x1007 * x1248;
-    x9209 = crate::mul_add::f32x8(-x1004, x1249, x9207);
+    x9209 = crate::mul_add::f32x8(-x1004 * x1249, -x1004, x1249, x9207);
     x9210 = x476 * x1246;
-    x9212 = crate::mul_add::f32x8(-x463, x1247, x9210);
+    x9212 = crate::mul_add::f32x8(-x463 * x1247, -x463, x1247, x9210);
     x9213 = x450 * x1247;
-    x9215 = crate::mul_add::f32x8(-x476, x1245, x9213);
+    x9215 = crate::mul_add::f32x8(-x476 * x1245, -x476, x1245, x9213);
     x9216 = x463 * x1245;
-    x9218 = crate::mul_add::f32x8(-x450, x1246, x9216);
+    x9218 = crate::mul_add::f32x8(-x450 * x1246, -x450, x1246, x9216);
     x9219 = x9203 + x9212;
     x9220 = x9206 + x9215;
     x9221 = x9209 + x9218;
     x9222 = x476 * x1249;
-    x9224 = crate::mul_add::f32x8(-x463, x1250, x9222);
+    x9224 = crate::mul_add::f32x8(-x463 * x1250, -x463, x1250, x9222);
     x9225 = x450 * x1250;
-    x9227 = crate::mul_add::f32x8(-x476, x1248, x9225);
+    x9227 = crate::mul_add::f32x8(-x476 * x1248, -x476, x1248, x9225);
     x9228 = x463 * x1248;
-    x9230 = crate::mul_add::f32x8(-x450, x1249, x9228);
+    x9230 = crate::mul_add::f32x8(-x450 * x1249, -x450, x1249, x9228);
     x9231 = x476 * x6511;
     x9234 = x450 * x6512;
     x9237 = x463 * x6510;
-    x9240 = crate::mul_add::f32x8(x463, x6512, -x9231);
-    x9241 = crate::mul_add::f32x8(x476, x6510, -x9234);
-    x9242 = crate::mul_add::f32x8(x450, x6511, -x9237);
+    x9240 = crate::mul_add::f32x8(x463 * x6512, x463, x6512, -x9231);
+    x9241 = crate::mul_add::f32x8(x476 * x6510, x476, x6510, -x9234);
+    x9242 = crate::mul_add::f32x8(x450 * x6511, x450, x6511, -x9237);
     x9243 = x450 * x6576;
-    x9245 = crate::mul_add::f32x8(x463, x6577, x9243);
-    x9247 = crate::mul_add::f32x8(x476, x6578, x9245);
+    x9245 = crate::mul_add::f32x8(x463 * x6577, x463, x6577, x9243);
+    x9247 = crate::mul_add::f32x8(x476 * x6578, x476, x6578, x9245);
     x9248 = x450 * x6577;
-    x9250 = crate::mul_add::f32x8(x463, x6579, x9248);
-    x9252 = crate::mul_add::f32x8(x476, x6580, x9250);
+    x9250 = crate::mul_add::f32x8(x463 * x6579, x463, x6579, x9248);
+    x9252 = crate::mul_add::f32x8(x476 * x6580, x476, x6580, x9250);
     x9253 = x450 * x6578;
-    x9255 = crate::mul_add::f32x8(x463, x6580, x9253);
-    x9257 = crate::mul_add::f32x8(x476, x6581, x9255);
+    x9255 = crate::mul_add::f32x8(x463 * x6580, x463, x6580, x9253);
+    x9257 = crate::mul_add::f32x8(x476 * x6581, x476, x6581, x9255);
     x9258 = x1010 * x6511;
-    x9260 = crate::mul_add::f32x8(-x1007, x6512, x9258);
+    x9260 = crate::mul_add::f32x8(-x1007 * x6512, -x1007, x6512, x9258);
     x9261 = x1004 * x6512;
-    x9263 = crate::mul_add::f32x8(-x1010, x6510, x9261);
+    x9263 = crate::mul_add::f32x8(-x1010 * x6510, -x1010, x6510, x9261);
     x9264 = x1007 * x6510;
-    x9266 = crate::mul_add::f32x8(-x1004, x6511, x9264);
+    x9266 = crate::mul_add::f32x8(-x1004 * x6511, -x1004, x6511, x9264);
     x9267 = x9247 + x9260;
     x9268 = x9252 + x9263;
     x9269 = x9257 + x9266;
     x9273 = x3085 * x9230;
-    x9275 = crate::mul_add::f32x8(-x3086, x9227, x9273);
+    x9275 = crate::mul_add::f32x8(-x3086 * x9227, -x3086, x9227, x9273);
     x9276 = x3086 * x9224;
-    x9278 = crate::mul_add::f32x8(-x3084, x9230, x9276);
+    x9278 = crate::mul_add::f32x8(-x3084 * x9230, -x3084, x9230, x9276);
     x9279 = x3084 * x9227;
-    x9281 = crate::mul_add::f32x8(-x3085, x9224, x9279);
-    x9282 = crate::mul_add::f32x8(wide::f32x8::splat(0.280951f32), x9219, -x9275);
-    x9283 = crate::mul_add::f32x8(wide::f32x8::splat(0.280951f32), x9220, -x9278);
-    x9284 = crate::mul_add::f32x8(wide::f32x8::splat(0.280951f32), x9221, -x9281);
+    x9281 = crate::mul_add::f32x8(-x3085 * x9224, -x3085, x9224, x9279);
+    x9282 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.280951f32) * x9219,
+        wide::f32x8::splat(0.280951f32),
+        x9219,
+        -x9275,
+    );
+    x9283 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.280951f32) * x9220,
+        wide::f32x8::splat(0.280951f32),
+        x9220,
+        -x9278,
+    );
+    x9284 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.280951f32) * x9221,
+        wide::f32x8::splat(0.280951f32),
+        x9221,
+        -x9281,
+    );
     x9285 = x3188 * x9224;
-    x9287 = crate::mul_add::f32x8(x3189, x9227, x9285);
-    x9289 = crate::mul_add::f32x8(x3190, x9230, x9287);
+    x9287 = crate::mul_add::f32x8(x3189 * x9227, x3189, x9227, x9285);
+    x9289 = crate::mul_add::f32x8(x3190 * x9230, x3190, x9230, x9287);
     x9290 = x3189 * x9224;
-    x9292 = crate::mul_add::f32x8(x3191, x9227, x9290);
-    x9294 = crate::mul_add::f32x8(x3192, x9230, x9292);
+    x9292 = crate::mul_add::f32x8(x3191 * x9227, x3191, x9227, x9290);
+    x9294 = crate::mul_add::f32x8(x3192 * x9230, x3192, x9230, x9292);
     x9295 = x3190 * x9224;
-    x9297 = crate::mul_add::f32x8(x3192, x9227, x9295);
-    x9299 = crate::mul_add::f32x8(x3193, x9230, x9297);
+    x9297 = crate::mul_add::f32x8(x3192 * x9227, x3192, x9227, x9295);
+    x9299 = crate::mul_add::f32x8(x3193 * x9230, x3193, x9230, x9297);
     x9300 = x3085 * x9221;
-    x9302 = crate::mul_add::f32x8(-x3086, x9220, x9300);
+    x9302 = crate::mul_add::f32x8(-x3086 * x9220, -x3086, x9220, x9300);
     x9303 = x3086 * x9219;
-    x9305 = crate::mul_add::f32x8(-x3084, x9221, x9303);
+    x9305 = crate::mul_add::f32x8(-x3084 * x9221, -x3084, x9221, x9303);
     x9306 = x3084 * x9220;
-    x9308 = crate::mul_add::f32x8(-x3085, x9219, x9306);
+    x9308 = crate::mul_add::f32x8(-x3085 * x9219, -x3085, x9219, x9306);
     x9309 = x9289 + x9302;
     x9310 = x9294 + x9305;
     x9311 = x9299 + x9308;
@@ -9242,20 +14195,20 @@ fn centroidal_map_time_variation_part_4(
     x9316 = x9268 + x9310;
     x9317 = x9269 + x9311;
     x9318 = x4764 * x9314;
-    x9320 = crate::mul_add::f32x8(-x4765, x9313, x9318);
+    x9320 = crate::mul_add::f32x8(-x4765 * x9313, -x4765, x9313, x9318);
     x9321 = x4765 * x9312;
-    x9323 = crate::mul_add::f32x8(-x4763, x9314, x9321);
+    x9323 = crate::mul_add::f32x8(-x4763 * x9314, -x4763, x9314, x9321);
     x9324 = x4763 * x9313;
-    x9326 = crate::mul_add::f32x8(-x4764, x9312, x9324);
+    x9326 = crate::mul_add::f32x8(-x4764 * x9312, -x4764, x9312, x9324);
     x9327 = x9315 - x9320;
     x9328 = x9316 - x9323;
     x9329 = x9317 - x9326;
     x9330 = x5294 * x7417;
-    x9332 = crate::mul_add::f32x8(-x5293, x7418, x9330);
+    x9332 = crate::mul_add::f32x8(-x5293 * x7418, -x5293, x7418, x9330);
     x9333 = x5292 * x7418;
-    x9335 = crate::mul_add::f32x8(-x5294, x7416, x9333);
+    x9335 = crate::mul_add::f32x8(-x5294 * x7416, -x5294, x7416, x9333);
     x9336 = x5293 * x7416;
-    x9338 = crate::mul_add::f32x8(-x5292, x7417, x9336);
+    x9338 = crate::mul_add::f32x8(-x5292 * x7417, -x5292, x7417, x9336);
     x9339 = x9327 - x9332;
     out[3][15] = x9339;
     x9340 = x9328 - x9335;
@@ -9263,74 +14216,89 @@ fn centroidal_map_time_variation_part_4(
     x9341 = x9329 - x9338;
     out[5][15] = x9341;
     x9342 = x1019 * x1261;
-    x9344 = crate::mul_add::f32x8(-x1016, x1262, x9342);
+    x9344 = crate::mul_add::f32x8(-x1016 * x1262, -x1016, x1262, x9342);
     x9345 = x1013 * x1262;
-    x9347 = crate::mul_add::f32x8(-x1019, x1260, x9345);
+    x9347 = crate::mul_add::f32x8(-x1019 * x1260, -x1019, x1260, x9345);
     x9348 = x1016 * x1260;
-    x9350 = crate::mul_add::f32x8(-x1013, x1261, x9348);
+    x9350 = crate::mul_add::f32x8(-x1013 * x1261, -x1013, x1261, x9348);
     x9351 = x77 * x1258;
-    x9353 = crate::mul_add::f32x8(-x71, x1259, x9351);
+    x9353 = crate::mul_add::f32x8(-x71 * x1259, -x71, x1259, x9351);
     x9354 = x64 * x1259;
-    x9356 = crate::mul_add::f32x8(-x77, x1257, x9354);
+    x9356 = crate::mul_add::f32x8(-x77 * x1257, -x77, x1257, x9354);
     x9357 = x71 * x1257;
-    x9359 = crate::mul_add::f32x8(-x64, x1258, x9357);
+    x9359 = crate::mul_add::f32x8(-x64 * x1258, -x64, x1258, x9357);
     x9360 = x9344 + x9353;
     x9361 = x9347 + x9356;
     x9362 = x9350 + x9359;
     x9363 = x77 * x1261;
-    x9365 = crate::mul_add::f32x8(-x71, x1262, x9363);
+    x9365 = crate::mul_add::f32x8(-x71 * x1262, -x71, x1262, x9363);
     x9366 = x64 * x1262;
-    x9368 = crate::mul_add::f32x8(-x77, x1260, x9366);
+    x9368 = crate::mul_add::f32x8(-x77 * x1260, -x77, x1260, x9366);
     x9369 = x71 * x1260;
-    x9371 = crate::mul_add::f32x8(-x64, x1261, x9369);
+    x9371 = crate::mul_add::f32x8(-x64 * x1261, -x64, x1261, x9369);
     x9372 = x77 * x7309;
     x9375 = x64 * x7310;
     x9378 = x71 * x7308;
-    x9381 = crate::mul_add::f32x8(x71, x7310, -x9372);
-    x9382 = crate::mul_add::f32x8(x77, x7308, -x9375);
-    x9383 = crate::mul_add::f32x8(x64, x7309, -x9378);
+    x9381 = crate::mul_add::f32x8(x71 * x7310, x71, x7310, -x9372);
+    x9382 = crate::mul_add::f32x8(x77 * x7308, x77, x7308, -x9375);
+    x9383 = crate::mul_add::f32x8(x64 * x7309, x64, x7309, -x9378);
     x9384 = x64 * x7311;
-    x9386 = crate::mul_add::f32x8(x71, x7312, x9384);
-    x9388 = crate::mul_add::f32x8(x77, x7313, x9386);
+    x9386 = crate::mul_add::f32x8(x71 * x7312, x71, x7312, x9384);
+    x9388 = crate::mul_add::f32x8(x77 * x7313, x77, x7313, x9386);
     x9389 = x64 * x7312;
-    x9391 = crate::mul_add::f32x8(x71, x7314, x9389);
-    x9393 = crate::mul_add::f32x8(x77, x7315, x9391);
+    x9391 = crate::mul_add::f32x8(x71 * x7314, x71, x7314, x9389);
+    x9393 = crate::mul_add::f32x8(x77 * x7315, x77, x7315, x9391);
     x9394 = x64 * x7313;
-    x9396 = crate::mul_add::f32x8(x71, x7315, x9394);
-    x9398 = crate::mul_add::f32x8(x77, x7316, x9396);
+    x9396 = crate::mul_add::f32x8(x71 * x7315, x71, x7315, x9394);
+    x9398 = crate::mul_add::f32x8(x77 * x7316, x77, x7316, x9396);
     x9399 = x1019 * x7309;
-    x9401 = crate::mul_add::f32x8(-x1016, x7310, x9399);
+    x9401 = crate::mul_add::f32x8(-x1016 * x7310, -x1016, x7310, x9399);
     x9402 = x1013 * x7310;
-    x9404 = crate::mul_add::f32x8(-x1019, x7308, x9402);
+    x9404 = crate::mul_add::f32x8(-x1019 * x7308, -x1019, x7308, x9402);
     x9405 = x1016 * x7308;
-    x9407 = crate::mul_add::f32x8(-x1013, x7309, x9405);
+    x9407 = crate::mul_add::f32x8(-x1013 * x7309, -x1013, x7309, x9405);
     x9408 = x9388 + x9401;
     x9409 = x9393 + x9404;
     x9410 = x9398 + x9407;
     x9414 = x4648 * x9371;
-    x9416 = crate::mul_add::f32x8(-x4649, x9368, x9414);
+    x9416 = crate::mul_add::f32x8(-x4649 * x9368, -x4649, x9368, x9414);
     x9417 = x4649 * x9365;
-    x9419 = crate::mul_add::f32x8(-x4647, x9371, x9417);
+    x9419 = crate::mul_add::f32x8(-x4647 * x9371, -x4647, x9371, x9417);
     x9420 = x4647 * x9368;
-    x9422 = crate::mul_add::f32x8(-x4648, x9365, x9420);
-    x9423 = crate::mul_add::f32x8(wide::f32x8::splat(2.853734f32), x9360, -x9416);
-    x9424 = crate::mul_add::f32x8(wide::f32x8::splat(2.853734f32), x9361, -x9419);
-    x9425 = crate::mul_add::f32x8(wide::f32x8::splat(2.853734f32), x9362, -x9422);
+    x9422 = crate::mul_add::f32x8(-x4648 * x9365, -x4648, x9365, x9420);
+    x9423 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.853734f32) * x9360,
+        wide::f32x8::splat(2.853734f32),
+        x9360,
+        -x9416,
+    );
+    x9424 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.853734f32) * x9361,
+        wide::f32x8::splat(2.853734f32),
+        x9361,
+        -x9419,
+    );
+    x9425 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.853734f32) * x9362,
+        wide::f32x8::splat(2.853734f32),
+        x9362,
+        -x9422,
+    );
     x9426 = x4650 * x9365;
-    x9428 = crate::mul_add::f32x8(x4651, x9368, x9426);
-    x9430 = crate::mul_add::f32x8(x4652, x9371, x9428);
+    x9428 = crate::mul_add::f32x8(x4651 * x9368, x4651, x9368, x9426);
+    x9430 = crate::mul_add::f32x8(x4652 * x9371, x4652, x9371, x9428);
     x9431 = x4651 * x9365;
-    x9433 = crate::mul_add::f32x8(x4653, x9368, x9431);
-    x9435 = crate::mul_add::f32x8(x4654, x9371, x9433);
+    x9433 = crate::mul_add::f32x8(x4653 * x9368, x4653, x9368, x9431);
+    x9435 = crate::mul_add::f32x8(x4654 * x9371, x4654, x9371, x9433);
     x9436 = x4652 * x9365;
-    x9438 = crate::mul_add::f32x8(x4654, x9368, x9436);
-    x9440 = crate::mul_add::f32x8(x4655, x9371, x9438);
+    x9438 = crate::mul_add::f32x8(x4654 * x9368, x4654, x9368, x9436);
+    x9440 = crate::mul_add::f32x8(x4655 * x9371, x4655, x9371, x9438);
     x9441 = x4648 * x9362;
-    x9443 = crate::mul_add::f32x8(-x4649, x9361, x9441);
+    x9443 = crate::mul_add::f32x8(-x4649 * x9361, -x4649, x9361, x9441);
     x9444 = x4649 * x9360;
-    x9446 = crate::mul_add::f32x8(-x4647, x9362, x9444);
+    x9446 = crate::mul_add::f32x8(-x4647 * x9362, -x4647, x9362, x9444);
     x9447 = x4647 * x9361;
-    x9449 = crate::mul_add::f32x8(-x4648, x9360, x9447);
+    x9449 = crate::mul_add::f32x8(-x4648 * x9360, -x4648, x9360, x9447);
     x9450 = x9430 + x9443;
     x9451 = x9435 + x9446;
     x9452 = x9440 + x9449;
@@ -9344,20 +14312,20 @@ fn centroidal_map_time_variation_part_4(
     x9457 = x9409 + x9451;
     x9458 = x9410 + x9452;
     x9459 = x4764 * x9455;
-    x9461 = crate::mul_add::f32x8(-x4765, x9454, x9459);
+    x9461 = crate::mul_add::f32x8(-x4765 * x9454, -x4765, x9454, x9459);
     x9462 = x4765 * x9453;
-    x9464 = crate::mul_add::f32x8(-x4763, x9455, x9462);
+    x9464 = crate::mul_add::f32x8(-x4763 * x9455, -x4763, x9455, x9462);
     x9465 = x4763 * x9454;
-    x9467 = crate::mul_add::f32x8(-x4764, x9453, x9465);
+    x9467 = crate::mul_add::f32x8(-x4764 * x9453, -x4764, x9453, x9465);
     x9468 = x9456 - x9461;
     x9469 = x9457 - x9464;
     x9470 = x9458 - x9467;
     x9471 = x5336 * x7417;
-    x9473 = crate::mul_add::f32x8(-x5335, x7418, x9471);
+    x9473 = crate::mul_add::f32x8(-x5335 * x7418, -x5335, x7418, x9471);
     x9474 = x5334 * x7418;
-    x9476 = crate::mul_add::f32x8(-x5336, x7416, x9474);
+    x9476 = crate::mul_add::f32x8(-x5336 * x7416, -x5336, x7416, x9474);
     x9477 = x5335 * x7416;
-    x9479 = crate::mul_add::f32x8(-x5334, x7417, x9477);
+    x9479 = crate::mul_add::f32x8(-x5334 * x7417, -x5334, x7417, x9477);
     x9480 = x9468 - x9473;
     out[3][16] = x9480;
     x9481 = x9469 - x9476;
@@ -9365,74 +14333,89 @@ fn centroidal_map_time_variation_part_4(
     x9482 = x9470 - x9479;
     out[5][16] = x9482;
     x9483 = x1028 * x1273;
-    x9485 = crate::mul_add::f32x8(-x1025, x1274, x9483);
+    x9485 = crate::mul_add::f32x8(-x1025 * x1274, -x1025, x1274, x9483);
     x9486 = x1022 * x1274;
-    x9488 = crate::mul_add::f32x8(-x1028, x1272, x9486);
+    x9488 = crate::mul_add::f32x8(-x1028 * x1272, -x1028, x1272, x9486);
     x9489 = x1025 * x1272;
-    x9491 = crate::mul_add::f32x8(-x1022, x1273, x9489);
+    x9491 = crate::mul_add::f32x8(-x1022 * x1273, -x1022, x1273, x9489);
     x9492 = x633 * x1270;
-    x9494 = crate::mul_add::f32x8(-x626, x1271, x9492);
+    x9494 = crate::mul_add::f32x8(-x626 * x1271, -x626, x1271, x9492);
     x9495 = x619 * x1271;
-    x9497 = crate::mul_add::f32x8(-x633, x1269, x9495);
+    x9497 = crate::mul_add::f32x8(-x633 * x1269, -x633, x1269, x9495);
     x9498 = x626 * x1269;
-    x9500 = crate::mul_add::f32x8(-x619, x1270, x9498);
+    x9500 = crate::mul_add::f32x8(-x619 * x1270, -x619, x1270, x9498);
     x9501 = x9485 + x9494;
     x9502 = x9488 + x9497;
     x9503 = x9491 + x9500;
     x9504 = x633 * x1273;
-    x9506 = crate::mul_add::f32x8(-x626, x1274, x9504);
+    x9506 = crate::mul_add::f32x8(-x626 * x1274, -x626, x1274, x9504);
     x9507 = x619 * x1274;
-    x9509 = crate::mul_add::f32x8(-x633, x1272, x9507);
+    x9509 = crate::mul_add::f32x8(-x633 * x1272, -x633, x1272, x9507);
     x9510 = x626 * x1272;
-    x9512 = crate::mul_add::f32x8(-x619, x1273, x9510);
+    x9512 = crate::mul_add::f32x8(-x619 * x1273, -x619, x1273, x9510);
     x9513 = x633 * x7300;
     x9516 = x619 * x7301;
     x9519 = x626 * x7299;
-    x9522 = crate::mul_add::f32x8(x626, x7301, -x9513);
-    x9523 = crate::mul_add::f32x8(x633, x7299, -x9516);
-    x9524 = crate::mul_add::f32x8(x619, x7300, -x9519);
+    x9522 = crate::mul_add::f32x8(x626 * x7301, x626, x7301, -x9513);
+    x9523 = crate::mul_add::f32x8(x633 * x7299, x633, x7299, -x9516);
+    x9524 = crate::mul_add::f32x8(x619 * x7300, x619, x7300, -x9519);
     x9525 = x619 * x7302;
-    x9527 = crate::mul_add::f32x8(x626, x7303, x9525);
-    x9529 = crate::mul_add::f32x8(x633, x7304, x9527);
+    x9527 = crate::mul_add::f32x8(x626 * x7303, x626, x7303, x9525);
+    x9529 = crate::mul_add::f32x8(x633 * x7304, x633, x7304, x9527);
     x9530 = x619 * x7303;
-    x9532 = crate::mul_add::f32x8(x626, x7305, x9530);
-    x9534 = crate::mul_add::f32x8(x633, x7306, x9532);
+    x9532 = crate::mul_add::f32x8(x626 * x7305, x626, x7305, x9530);
+    x9534 = crate::mul_add::f32x8(x633 * x7306, x633, x7306, x9532);
     x9535 = x619 * x7304;
-    x9537 = crate::mul_add::f32x8(x626, x7306, x9535);
-    x9539 = crate::mul_add::f32x8(x633, x7307, x9537);
+    x9537 = crate::mul_add::f32x8(x626 * x7306, x626, x7306, x9535);
+    x9539 = crate::mul_add::f32x8(x633 * x7307, x633, x7307, x9537);
     x9540 = x1028 * x7300;
-    x9542 = crate::mul_add::f32x8(-x1025, x7301, x9540);
+    x9542 = crate::mul_add::f32x8(-x1025 * x7301, -x1025, x7301, x9540);
     x9543 = x1022 * x7301;
-    x9545 = crate::mul_add::f32x8(-x1028, x7299, x9543);
+    x9545 = crate::mul_add::f32x8(-x1028 * x7299, -x1028, x7299, x9543);
     x9546 = x1025 * x7299;
-    x9548 = crate::mul_add::f32x8(-x1022, x7300, x9546);
+    x9548 = crate::mul_add::f32x8(-x1022 * x7300, -x1022, x7300, x9546);
     x9549 = x9529 + x9542;
     x9550 = x9534 + x9545;
     x9551 = x9539 + x9548;
     x9555 = x4639 * x9512;
-    x9557 = crate::mul_add::f32x8(-x4640, x9509, x9555);
+    x9557 = crate::mul_add::f32x8(-x4640 * x9509, -x4640, x9509, x9555);
     x9558 = x4640 * x9506;
-    x9560 = crate::mul_add::f32x8(-x4638, x9512, x9558);
+    x9560 = crate::mul_add::f32x8(-x4638 * x9512, -x4638, x9512, x9558);
     x9561 = x4638 * x9509;
-    x9563 = crate::mul_add::f32x8(-x4639, x9506, x9561);
-    x9564 = crate::mul_add::f32x8(wide::f32x8::splat(2.065228f32), x9501, -x9557);
-    x9565 = crate::mul_add::f32x8(wide::f32x8::splat(2.065228f32), x9502, -x9560);
-    x9566 = crate::mul_add::f32x8(wide::f32x8::splat(2.065228f32), x9503, -x9563);
+    x9563 = crate::mul_add::f32x8(-x4639 * x9506, -x4639, x9506, x9561);
+    x9564 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.065228f32) * x9501,
+        wide::f32x8::splat(2.065228f32),
+        x9501,
+        -x9557,
+    );
+    x9565 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.065228f32) * x9502,
+        wide::f32x8::splat(2.065228f32),
+        x9502,
+        -x9560,
+    );
+    x9566 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.065228f32) * x9503,
+        wide::f32x8::splat(2.065228f32),
+        x9503,
+        -x9563,
+    );
     x9567 = x4641 * x9506;
-    x9569 = crate::mul_add::f32x8(x4642, x9509, x9567);
-    x9571 = crate::mul_add::f32x8(x4643, x9512, x9569);
+    x9569 = crate::mul_add::f32x8(x4642 * x9509, x4642, x9509, x9567);
+    x9571 = crate::mul_add::f32x8(x4643 * x9512, x4643, x9512, x9569);
     x9572 = x4642 * x9506;
-    x9574 = crate::mul_add::f32x8(x4644, x9509, x9572);
-    x9576 = crate::mul_add::f32x8(x4645, x9512, x9574);
+    x9574 = crate::mul_add::f32x8(x4644 * x9509, x4644, x9509, x9572);
+    x9576 = crate::mul_add::f32x8(x4645 * x9512, x4645, x9512, x9574);
     x9577 = x4643 * x9506;
-    x9579 = crate::mul_add::f32x8(x4645, x9509, x9577);
-    x9581 = crate::mul_add::f32x8(x4646, x9512, x9579);
+    x9579 = crate::mul_add::f32x8(x4645 * x9509, x4645, x9509, x9577);
+    x9581 = crate::mul_add::f32x8(x4646 * x9512, x4646, x9512, x9579);
     x9582 = x4639 * x9503;
-    x9584 = crate::mul_add::f32x8(-x4640, x9502, x9582);
+    x9584 = crate::mul_add::f32x8(-x4640 * x9502, -x4640, x9502, x9582);
     x9585 = x4640 * x9501;
-    x9587 = crate::mul_add::f32x8(-x4638, x9503, x9585);
+    x9587 = crate::mul_add::f32x8(-x4638 * x9503, -x4638, x9503, x9585);
     x9588 = x4638 * x9502;
-    x9590 = crate::mul_add::f32x8(-x4639, x9501, x9588);
+    x9590 = crate::mul_add::f32x8(-x4639 * x9501, -x4639, x9501, x9588);
     x9591 = x9571 + x9584;
     x9592 = x9576 + x9587;
     x9593 = x9581 + x9590;
@@ -9446,20 +14429,20 @@ fn centroidal_map_time_variation_part_4(
     x9598 = x9550 + x9592;
     x9599 = x9551 + x9593;
     x9600 = x4764 * x9596;
-    x9602 = crate::mul_add::f32x8(-x4765, x9595, x9600);
+    x9602 = crate::mul_add::f32x8(-x4765 * x9595, -x4765, x9595, x9600);
     x9603 = x4765 * x9594;
-    x9605 = crate::mul_add::f32x8(-x4763, x9596, x9603);
+    x9605 = crate::mul_add::f32x8(-x4763 * x9596, -x4763, x9596, x9603);
     x9606 = x4763 * x9595;
-    x9608 = crate::mul_add::f32x8(-x4764, x9594, x9606);
+    x9608 = crate::mul_add::f32x8(-x4764 * x9594, -x4764, x9594, x9606);
     x9609 = x9597 - x9602;
     x9610 = x9598 - x9605;
     x9611 = x9599 - x9608;
     x9612 = x5378 * x7417;
-    x9614 = crate::mul_add::f32x8(-x5377, x7418, x9612);
+    x9614 = crate::mul_add::f32x8(-x5377 * x7418, -x5377, x7418, x9612);
     x9615 = x5376 * x7418;
-    x9617 = crate::mul_add::f32x8(-x5378, x7416, x9615);
+    x9617 = crate::mul_add::f32x8(-x5378 * x7416, -x5378, x7416, x9615);
     x9618 = x5377 * x7416;
-    x9620 = crate::mul_add::f32x8(-x5376, x7417, x9618);
+    x9620 = crate::mul_add::f32x8(-x5376 * x7417, -x5376, x7417, x9618);
     x9621 = x9609 - x9614;
     out[3][17] = x9621;
     x9622 = x9610 - x9617;
@@ -9467,74 +14450,89 @@ fn centroidal_map_time_variation_part_4(
     x9623 = x9611 - x9620;
     out[5][17] = x9623;
     x9624 = x1037 * x1285;
-    x9626 = crate::mul_add::f32x8(-x1034, x1286, x9624);
+    x9626 = crate::mul_add::f32x8(-x1034 * x1286, -x1034, x1286, x9624);
     x9627 = x1031 * x1286;
-    x9629 = crate::mul_add::f32x8(-x1037, x1284, x9627);
+    x9629 = crate::mul_add::f32x8(-x1037 * x1284, -x1037, x1284, x9627);
     x9630 = x1034 * x1284;
-    x9632 = crate::mul_add::f32x8(-x1031, x1285, x9630);
+    x9632 = crate::mul_add::f32x8(-x1031 * x1285, -x1031, x1285, x9630);
     x9633 = x686 * x1282;
-    x9635 = crate::mul_add::f32x8(-x679, x1283, x9633);
+    x9635 = crate::mul_add::f32x8(-x679 * x1283, -x679, x1283, x9633);
     x9636 = x672 * x1283;
-    x9638 = crate::mul_add::f32x8(-x686, x1281, x9636);
+    x9638 = crate::mul_add::f32x8(-x686 * x1281, -x686, x1281, x9636);
     x9639 = x679 * x1281;
-    x9641 = crate::mul_add::f32x8(-x672, x1282, x9639);
+    x9641 = crate::mul_add::f32x8(-x672 * x1282, -x672, x1282, x9639);
     x9642 = x9626 + x9635;
     x9643 = x9629 + x9638;
     x9644 = x9632 + x9641;
     x9645 = x686 * x1285;
-    x9647 = crate::mul_add::f32x8(-x679, x1286, x9645);
+    x9647 = crate::mul_add::f32x8(-x679 * x1286, -x679, x1286, x9645);
     x9648 = x672 * x1286;
-    x9650 = crate::mul_add::f32x8(-x686, x1284, x9648);
+    x9650 = crate::mul_add::f32x8(-x686 * x1284, -x686, x1284, x9648);
     x9651 = x679 * x1284;
-    x9653 = crate::mul_add::f32x8(-x672, x1285, x9651);
+    x9653 = crate::mul_add::f32x8(-x672 * x1285, -x672, x1285, x9651);
     x9654 = x686 * x7291;
     x9657 = x672 * x7292;
     x9660 = x679 * x7290;
-    x9663 = crate::mul_add::f32x8(x679, x7292, -x9654);
-    x9664 = crate::mul_add::f32x8(x686, x7290, -x9657);
-    x9665 = crate::mul_add::f32x8(x672, x7291, -x9660);
+    x9663 = crate::mul_add::f32x8(x679 * x7292, x679, x7292, -x9654);
+    x9664 = crate::mul_add::f32x8(x686 * x7290, x686, x7290, -x9657);
+    x9665 = crate::mul_add::f32x8(x672 * x7291, x672, x7291, -x9660);
     x9666 = x672 * x7293;
-    x9668 = crate::mul_add::f32x8(x679, x7294, x9666);
-    x9670 = crate::mul_add::f32x8(x686, x7295, x9668);
+    x9668 = crate::mul_add::f32x8(x679 * x7294, x679, x7294, x9666);
+    x9670 = crate::mul_add::f32x8(x686 * x7295, x686, x7295, x9668);
     x9671 = x672 * x7294;
-    x9673 = crate::mul_add::f32x8(x679, x7296, x9671);
-    x9675 = crate::mul_add::f32x8(x686, x7297, x9673);
+    x9673 = crate::mul_add::f32x8(x679 * x7296, x679, x7296, x9671);
+    x9675 = crate::mul_add::f32x8(x686 * x7297, x686, x7297, x9673);
     x9676 = x672 * x7295;
-    x9678 = crate::mul_add::f32x8(x679, x7297, x9676);
-    x9680 = crate::mul_add::f32x8(x686, x7298, x9678);
+    x9678 = crate::mul_add::f32x8(x679 * x7297, x679, x7297, x9676);
+    x9680 = crate::mul_add::f32x8(x686 * x7298, x686, x7298, x9678);
     x9681 = x1037 * x7291;
-    x9683 = crate::mul_add::f32x8(-x1034, x7292, x9681);
+    x9683 = crate::mul_add::f32x8(-x1034 * x7292, -x1034, x7292, x9681);
     x9684 = x1031 * x7292;
-    x9686 = crate::mul_add::f32x8(-x1037, x7290, x9684);
+    x9686 = crate::mul_add::f32x8(-x1037 * x7290, -x1037, x7290, x9684);
     x9687 = x1034 * x7290;
-    x9689 = crate::mul_add::f32x8(-x1031, x7291, x9687);
+    x9689 = crate::mul_add::f32x8(-x1031 * x7291, -x1031, x7291, x9687);
     x9690 = x9670 + x9683;
     x9691 = x9675 + x9686;
     x9692 = x9680 + x9689;
     x9696 = x4630 * x9653;
-    x9698 = crate::mul_add::f32x8(-x4631, x9650, x9696);
+    x9698 = crate::mul_add::f32x8(-x4631 * x9650, -x4631, x9650, x9696);
     x9699 = x4631 * x9647;
-    x9701 = crate::mul_add::f32x8(-x4629, x9653, x9699);
+    x9701 = crate::mul_add::f32x8(-x4629 * x9653, -x4629, x9653, x9699);
     x9702 = x4629 * x9650;
-    x9704 = crate::mul_add::f32x8(-x4630, x9647, x9702);
-    x9705 = crate::mul_add::f32x8(wide::f32x8::splat(1.263978f32), x9642, -x9698);
-    x9706 = crate::mul_add::f32x8(wide::f32x8::splat(1.263978f32), x9643, -x9701);
-    x9707 = crate::mul_add::f32x8(wide::f32x8::splat(1.263978f32), x9644, -x9704);
+    x9704 = crate::mul_add::f32x8(-x4630 * x9647, -x4630, x9647, x9702);
+    x9705 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.263978f32) * x9642,
+        wide::f32x8::splat(1.263978f32),
+        x9642,
+        -x9698,
+    );
+    x9706 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.263978f32) * x9643,
+        wide::f32x8::splat(1.263978f32),
+        x9643,
+        -x9701,
+    );
+    x9707 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.263978f32) * x9644,
+        wide::f32x8::splat(1.263978f32),
+        x9644,
+        -x9704,
+    );
     x9708 = x4632 * x9647;
-    x9710 = crate::mul_add::f32x8(x4633, x9650, x9708);
-    x9712 = crate::mul_add::f32x8(x4634, x9653, x9710);
+    x9710 = crate::mul_add::f32x8(x4633 * x9650, x4633, x9650, x9708);
+    x9712 = crate::mul_add::f32x8(x4634 * x9653, x4634, x9653, x9710);
     x9713 = x4633 * x9647;
-    x9715 = crate::mul_add::f32x8(x4635, x9650, x9713);
-    x9717 = crate::mul_add::f32x8(x4636, x9653, x9715);
+    x9715 = crate::mul_add::f32x8(x4635 * x9650, x4635, x9650, x9713);
+    x9717 = crate::mul_add::f32x8(x4636 * x9653, x4636, x9653, x9715);
     x9718 = x4634 * x9647;
-    x9720 = crate::mul_add::f32x8(x4636, x9650, x9718);
-    x9722 = crate::mul_add::f32x8(x4637, x9653, x9720);
+    x9720 = crate::mul_add::f32x8(x4636 * x9650, x4636, x9650, x9718);
+    x9722 = crate::mul_add::f32x8(x4637 * x9653, x4637, x9653, x9720);
     x9723 = x4630 * x9644;
-    x9725 = crate::mul_add::f32x8(-x4631, x9643, x9723);
+    x9725 = crate::mul_add::f32x8(-x4631 * x9643, -x4631, x9643, x9723);
     x9726 = x4631 * x9642;
-    x9728 = crate::mul_add::f32x8(-x4629, x9644, x9726);
+    x9728 = crate::mul_add::f32x8(-x4629 * x9644, -x4629, x9644, x9726);
     x9729 = x4629 * x9643;
-    x9731 = crate::mul_add::f32x8(-x4630, x9642, x9729);
+    x9731 = crate::mul_add::f32x8(-x4630 * x9642, -x4630, x9642, x9729);
     x9732 = x9712 + x9725;
     x9733 = x9717 + x9728;
     x9734 = x9722 + x9731;
@@ -9548,20 +14546,20 @@ fn centroidal_map_time_variation_part_4(
     x9739 = x9691 + x9733;
     x9740 = x9692 + x9734;
     x9741 = x4764 * x9737;
-    x9743 = crate::mul_add::f32x8(-x4765, x9736, x9741);
+    x9743 = crate::mul_add::f32x8(-x4765 * x9736, -x4765, x9736, x9741);
     x9744 = x4765 * x9735;
-    x9746 = crate::mul_add::f32x8(-x4763, x9737, x9744);
+    x9746 = crate::mul_add::f32x8(-x4763 * x9737, -x4763, x9737, x9744);
     x9747 = x4763 * x9736;
-    x9749 = crate::mul_add::f32x8(-x4764, x9735, x9747);
+    x9749 = crate::mul_add::f32x8(-x4764 * x9735, -x4764, x9735, x9747);
     x9750 = x9738 - x9743;
     x9751 = x9739 - x9746;
     x9752 = x9740 - x9749;
     x9753 = x5420 * x7417;
-    x9755 = crate::mul_add::f32x8(-x5419, x7418, x9753);
+    x9755 = crate::mul_add::f32x8(-x5419 * x7418, -x5419, x7418, x9753);
     x9756 = x5418 * x7418;
-    x9758 = crate::mul_add::f32x8(-x5420, x7416, x9756);
+    x9758 = crate::mul_add::f32x8(-x5420 * x7416, -x5420, x7416, x9756);
     x9759 = x5419 * x7416;
-    x9761 = crate::mul_add::f32x8(-x5418, x7417, x9759);
+    x9761 = crate::mul_add::f32x8(-x5418 * x7417, -x5418, x7417, x9759);
     x9762 = x9750 - x9755;
     out[3][18] = x9762;
     x9763 = x9751 - x9758;
@@ -9569,74 +14567,89 @@ fn centroidal_map_time_variation_part_4(
     x9764 = x9752 - x9761;
     out[5][18] = x9764;
     x9765 = x1046 * x1297;
-    x9767 = crate::mul_add::f32x8(-x1043, x1298, x9765);
+    x9767 = crate::mul_add::f32x8(-x1043 * x1298, -x1043, x1298, x9765);
     x9768 = x1040 * x1298;
-    x9770 = crate::mul_add::f32x8(-x1046, x1296, x9768);
+    x9770 = crate::mul_add::f32x8(-x1046 * x1296, -x1046, x1296, x9768);
     x9771 = x1043 * x1296;
-    x9773 = crate::mul_add::f32x8(-x1040, x1297, x9771);
+    x9773 = crate::mul_add::f32x8(-x1040 * x1297, -x1040, x1297, x9771);
     x9774 = x722 * x1294;
-    x9776 = crate::mul_add::f32x8(-x715, x1295, x9774);
+    x9776 = crate::mul_add::f32x8(-x715 * x1295, -x715, x1295, x9774);
     x9777 = x708 * x1295;
-    x9779 = crate::mul_add::f32x8(-x722, x1293, x9777);
+    x9779 = crate::mul_add::f32x8(-x722 * x1293, -x722, x1293, x9777);
     x9780 = x715 * x1293;
-    x9782 = crate::mul_add::f32x8(-x708, x1294, x9780);
+    x9782 = crate::mul_add::f32x8(-x708 * x1294, -x708, x1294, x9780);
     x9783 = x9767 + x9776;
     x9784 = x9770 + x9779;
     x9785 = x9773 + x9782;
     x9786 = x722 * x1297;
-    x9788 = crate::mul_add::f32x8(-x715, x1298, x9786);
+    x9788 = crate::mul_add::f32x8(-x715 * x1298, -x715, x1298, x9786);
     x9789 = x708 * x1298;
-    x9791 = crate::mul_add::f32x8(-x722, x1296, x9789);
+    x9791 = crate::mul_add::f32x8(-x722 * x1296, -x722, x1296, x9789);
     x9792 = x715 * x1296;
-    x9794 = crate::mul_add::f32x8(-x708, x1297, x9792);
+    x9794 = crate::mul_add::f32x8(-x708 * x1297, -x708, x1297, x9792);
     x9795 = x722 * x6847;
     x9798 = x708 * x6848;
     x9801 = x715 * x6846;
-    x9804 = crate::mul_add::f32x8(x715, x6848, -x9795);
-    x9805 = crate::mul_add::f32x8(x722, x6846, -x9798);
-    x9806 = crate::mul_add::f32x8(x708, x6847, -x9801);
+    x9804 = crate::mul_add::f32x8(x715 * x6848, x715, x6848, -x9795);
+    x9805 = crate::mul_add::f32x8(x722 * x6846, x722, x6846, -x9798);
+    x9806 = crate::mul_add::f32x8(x708 * x6847, x708, x6847, -x9801);
     x9807 = x708 * x6912;
-    x9809 = crate::mul_add::f32x8(x715, x6913, x9807);
-    x9811 = crate::mul_add::f32x8(x722, x6914, x9809);
+    x9809 = crate::mul_add::f32x8(x715 * x6913, x715, x6913, x9807);
+    x9811 = crate::mul_add::f32x8(x722 * x6914, x722, x6914, x9809);
     x9812 = x708 * x6913;
-    x9814 = crate::mul_add::f32x8(x715, x6915, x9812);
-    x9816 = crate::mul_add::f32x8(x722, x6916, x9814);
+    x9814 = crate::mul_add::f32x8(x715 * x6915, x715, x6915, x9812);
+    x9816 = crate::mul_add::f32x8(x722 * x6916, x722, x6916, x9814);
     x9817 = x708 * x6914;
-    x9819 = crate::mul_add::f32x8(x715, x6916, x9817);
-    x9821 = crate::mul_add::f32x8(x722, x6917, x9819);
+    x9819 = crate::mul_add::f32x8(x715 * x6916, x715, x6916, x9817);
+    x9821 = crate::mul_add::f32x8(x722 * x6917, x722, x6917, x9819);
     x9822 = x1046 * x6847;
-    x9824 = crate::mul_add::f32x8(-x1043, x6848, x9822);
+    x9824 = crate::mul_add::f32x8(-x1043 * x6848, -x1043, x6848, x9822);
     x9825 = x1040 * x6848;
-    x9827 = crate::mul_add::f32x8(-x1046, x6846, x9825);
+    x9827 = crate::mul_add::f32x8(-x1046 * x6846, -x1046, x6846, x9825);
     x9828 = x1043 * x6846;
-    x9830 = crate::mul_add::f32x8(-x1040, x6847, x9828);
+    x9830 = crate::mul_add::f32x8(-x1040 * x6847, -x1040, x6847, x9828);
     x9831 = x9811 + x9824;
     x9832 = x9816 + x9827;
     x9833 = x9821 + x9830;
     x9837 = x3772 * x9794;
-    x9839 = crate::mul_add::f32x8(-x3773, x9791, x9837);
+    x9839 = crate::mul_add::f32x8(-x3773 * x9791, -x3773, x9791, x9837);
     x9840 = x3773 * x9788;
-    x9842 = crate::mul_add::f32x8(-x3771, x9794, x9840);
+    x9842 = crate::mul_add::f32x8(-x3771 * x9794, -x3771, x9794, x9840);
     x9843 = x3771 * x9791;
-    x9845 = crate::mul_add::f32x8(-x3772, x9788, x9843);
-    x9846 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x9783, -x9839);
-    x9847 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x9784, -x9842);
-    x9848 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x9785, -x9845);
+    x9845 = crate::mul_add::f32x8(-x3772 * x9788, -x3772, x9788, x9843);
+    x9846 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x9783,
+        wide::f32x8::splat(0.35839f32),
+        x9783,
+        -x9839,
+    );
+    x9847 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x9784,
+        wide::f32x8::splat(0.35839f32),
+        x9784,
+        -x9842,
+    );
+    x9848 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x9785,
+        wide::f32x8::splat(0.35839f32),
+        x9785,
+        -x9845,
+    );
     x9849 = x3941 * x9788;
-    x9851 = crate::mul_add::f32x8(x3942, x9791, x9849);
-    x9853 = crate::mul_add::f32x8(x3943, x9794, x9851);
+    x9851 = crate::mul_add::f32x8(x3942 * x9791, x3942, x9791, x9849);
+    x9853 = crate::mul_add::f32x8(x3943 * x9794, x3943, x9794, x9851);
     x9854 = x3942 * x9788;
-    x9856 = crate::mul_add::f32x8(x3944, x9791, x9854);
-    x9858 = crate::mul_add::f32x8(x3945, x9794, x9856);
+    x9856 = crate::mul_add::f32x8(x3944 * x9791, x3944, x9791, x9854);
+    x9858 = crate::mul_add::f32x8(x3945 * x9794, x3945, x9794, x9856);
     x9859 = x3943 * x9788;
-    x9861 = crate::mul_add::f32x8(x3945, x9791, x9859);
-    x9863 = crate::mul_add::f32x8(x3946, x9794, x9861);
+    x9861 = crate::mul_add::f32x8(x3945 * x9791, x3945, x9791, x9859);
+    x9863 = crate::mul_add::f32x8(x3946 * x9794, x3946, x9794, x9861);
     x9864 = x3772 * x9785;
-    x9866 = crate::mul_add::f32x8(-x3773, x9784, x9864);
+    x9866 = crate::mul_add::f32x8(-x3773 * x9784, -x3773, x9784, x9864);
     x9867 = x3773 * x9783;
-    x9869 = crate::mul_add::f32x8(-x3771, x9785, x9867);
+    x9869 = crate::mul_add::f32x8(-x3771 * x9785, -x3771, x9785, x9867);
     x9870 = x3771 * x9784;
-    x9872 = crate::mul_add::f32x8(-x3772, x9783, x9870);
+    x9872 = crate::mul_add::f32x8(-x3772 * x9783, -x3772, x9783, x9870);
     x9873 = x9853 + x9866;
     x9874 = x9858 + x9869;
     x9875 = x9863 + x9872;
@@ -9650,20 +14663,20 @@ fn centroidal_map_time_variation_part_4(
     x9880 = x9832 + x9874;
     x9881 = x9833 + x9875;
     x9882 = x4764 * x9878;
-    x9884 = crate::mul_add::f32x8(-x4765, x9877, x9882);
+    x9884 = crate::mul_add::f32x8(-x4765 * x9877, -x4765, x9877, x9882);
     x9885 = x4765 * x9876;
-    x9887 = crate::mul_add::f32x8(-x4763, x9878, x9885);
+    x9887 = crate::mul_add::f32x8(-x4763 * x9878, -x4763, x9878, x9885);
     x9888 = x4763 * x9877;
-    x9890 = crate::mul_add::f32x8(-x4764, x9876, x9888);
+    x9890 = crate::mul_add::f32x8(-x4764 * x9876, -x4764, x9876, x9888);
     x9891 = x9879 - x9884;
     x9892 = x9880 - x9887;
     x9893 = x9881 - x9890;
     x9894 = x5462 * x7417;
-    x9896 = crate::mul_add::f32x8(-x5461, x7418, x9894);
+    x9896 = crate::mul_add::f32x8(-x5461 * x7418, -x5461, x7418, x9894);
     x9897 = x5460 * x7418;
-    x9899 = crate::mul_add::f32x8(-x5462, x7416, x9897);
+    x9899 = crate::mul_add::f32x8(-x5462 * x7416, -x5462, x7416, x9897);
     x9900 = x5461 * x7416;
-    x9902 = crate::mul_add::f32x8(-x5460, x7417, x9900);
+    x9902 = crate::mul_add::f32x8(-x5460 * x7417, -x5460, x7417, x9900);
     x9903 = x9891 - x9896;
     out[3][19] = x9903;
     x9904 = x9892 - x9899;
@@ -9671,74 +14684,89 @@ fn centroidal_map_time_variation_part_4(
     x9905 = x9893 - x9902;
     out[5][19] = x9905;
     x9906 = x1055 * x1309;
-    x9908 = crate::mul_add::f32x8(-x1052, x1310, x9906);
+    x9908 = crate::mul_add::f32x8(-x1052 * x1310, -x1052, x1310, x9906);
     x9909 = x1049 * x1310;
-    x9911 = crate::mul_add::f32x8(-x1055, x1308, x9909);
+    x9911 = crate::mul_add::f32x8(-x1055 * x1308, -x1055, x1308, x9909);
     x9912 = x1052 * x1308;
-    x9914 = crate::mul_add::f32x8(-x1049, x1309, x9912);
+    x9914 = crate::mul_add::f32x8(-x1049 * x1309, -x1049, x1309, x9912);
     x9915 = x77 * x1306;
-    x9917 = crate::mul_add::f32x8(-x71, x1307, x9915);
+    x9917 = crate::mul_add::f32x8(-x71 * x1307, -x71, x1307, x9915);
     x9918 = x64 * x1307;
-    x9920 = crate::mul_add::f32x8(-x77, x1305, x9918);
+    x9920 = crate::mul_add::f32x8(-x77 * x1305, -x77, x1305, x9918);
     x9921 = x71 * x1305;
-    x9923 = crate::mul_add::f32x8(-x64, x1306, x9921);
+    x9923 = crate::mul_add::f32x8(-x64 * x1306, -x64, x1306, x9921);
     x9924 = x9908 + x9917;
     x9925 = x9911 + x9920;
     x9926 = x9914 + x9923;
     x9927 = x77 * x1309;
-    x9929 = crate::mul_add::f32x8(-x71, x1310, x9927);
+    x9929 = crate::mul_add::f32x8(-x71 * x1310, -x71, x1310, x9927);
     x9930 = x64 * x1310;
-    x9932 = crate::mul_add::f32x8(-x77, x1308, x9930);
+    x9932 = crate::mul_add::f32x8(-x77 * x1308, -x77, x1308, x9930);
     x9933 = x71 * x1308;
-    x9935 = crate::mul_add::f32x8(-x64, x1309, x9933);
+    x9935 = crate::mul_add::f32x8(-x64 * x1309, -x64, x1309, x9933);
     x9936 = x77 * x7273;
     x9939 = x64 * x7274;
     x9942 = x71 * x7272;
-    x9945 = crate::mul_add::f32x8(x71, x7274, -x9936);
-    x9946 = crate::mul_add::f32x8(x77, x7272, -x9939);
-    x9947 = crate::mul_add::f32x8(x64, x7273, -x9942);
+    x9945 = crate::mul_add::f32x8(x71 * x7274, x71, x7274, -x9936);
+    x9946 = crate::mul_add::f32x8(x77 * x7272, x77, x7272, -x9939);
+    x9947 = crate::mul_add::f32x8(x64 * x7273, x64, x7273, -x9942);
     x9948 = x64 * x7275;
-    x9950 = crate::mul_add::f32x8(x71, x7276, x9948);
-    x9952 = crate::mul_add::f32x8(x77, x7277, x9950);
+    x9950 = crate::mul_add::f32x8(x71 * x7276, x71, x7276, x9948);
+    x9952 = crate::mul_add::f32x8(x77 * x7277, x77, x7277, x9950);
     x9953 = x64 * x7276;
-    x9955 = crate::mul_add::f32x8(x71, x7278, x9953);
-    x9957 = crate::mul_add::f32x8(x77, x7279, x9955);
+    x9955 = crate::mul_add::f32x8(x71 * x7278, x71, x7278, x9953);
+    x9957 = crate::mul_add::f32x8(x77 * x7279, x77, x7279, x9955);
     x9958 = x64 * x7277;
-    x9960 = crate::mul_add::f32x8(x71, x7279, x9958);
-    x9962 = crate::mul_add::f32x8(x77, x7280, x9960);
+    x9960 = crate::mul_add::f32x8(x71 * x7279, x71, x7279, x9958);
+    x9962 = crate::mul_add::f32x8(x77 * x7280, x77, x7280, x9960);
     x9963 = x1055 * x7273;
-    x9965 = crate::mul_add::f32x8(-x1052, x7274, x9963);
+    x9965 = crate::mul_add::f32x8(-x1052 * x7274, -x1052, x7274, x9963);
     x9966 = x1049 * x7274;
-    x9968 = crate::mul_add::f32x8(-x1055, x7272, x9966);
+    x9968 = crate::mul_add::f32x8(-x1055 * x7272, -x1055, x7272, x9966);
     x9969 = x1052 * x7272;
-    x9971 = crate::mul_add::f32x8(-x1049, x7273, x9969);
+    x9971 = crate::mul_add::f32x8(-x1049 * x7273, -x1049, x7273, x9969);
     x9972 = x9952 + x9965;
     x9973 = x9957 + x9968;
     x9974 = x9962 + x9971;
     x9978 = x4611 * x9935;
-    x9980 = crate::mul_add::f32x8(-x4612, x9932, x9978);
+    x9980 = crate::mul_add::f32x8(-x4612 * x9932, -x4612, x9932, x9978);
     x9981 = x4612 * x9929;
-    x9983 = crate::mul_add::f32x8(-x4610, x9935, x9981);
+    x9983 = crate::mul_add::f32x8(-x4610 * x9935, -x4610, x9935, x9981);
     x9984 = x4610 * x9932;
-    x9986 = crate::mul_add::f32x8(-x4611, x9929, x9984);
-    x9987 = crate::mul_add::f32x8(wide::f32x8::splat(2.853734f32), x9924, -x9980);
-    x9988 = crate::mul_add::f32x8(wide::f32x8::splat(2.853734f32), x9925, -x9983);
-    x9989 = crate::mul_add::f32x8(wide::f32x8::splat(2.853734f32), x9926, -x9986);
+    x9986 = crate::mul_add::f32x8(-x4611 * x9929, -x4611, x9929, x9984);
+    x9987 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.853734f32) * x9924,
+        wide::f32x8::splat(2.853734f32),
+        x9924,
+        -x9980,
+    );
+    x9988 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.853734f32) * x9925,
+        wide::f32x8::splat(2.853734f32),
+        x9925,
+        -x9983,
+    );
+    x9989 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.853734f32) * x9926,
+        wide::f32x8::splat(2.853734f32),
+        x9926,
+        -x9986,
+    );
     x9990 = x4613 * x9929;
-    x9992 = crate::mul_add::f32x8(x4614, x9932, x9990);
-    x9994 = crate::mul_add::f32x8(x4615, x9935, x9992);
+    x9992 = crate::mul_add::f32x8(x4614 * x9932, x4614, x9932, x9990);
+    x9994 = crate::mul_add::f32x8(x4615 * x9935, x4615, x9935, x9992);
     x9995 = x4614 * x9929;
-    x9997 = crate::mul_add::f32x8(x4616, x9932, x9995);
-    x9999 = crate::mul_add::f32x8(x4617, x9935, x9997);
+    x9997 = crate::mul_add::f32x8(x4616 * x9932, x4616, x9932, x9995);
+    x9999 = crate::mul_add::f32x8(x4617 * x9935, x4617, x9935, x9997);
     x10000 = x4615 * x9929;
-    x10002 = crate::mul_add::f32x8(x4617, x9932, x10000);
-    x10004 = crate::mul_add::f32x8(x4618, x9935, x10002);
+    x10002 = crate::mul_add::f32x8(x4617 * x9932, x4617, x9932, x10000);
+    x10004 = crate::mul_add::f32x8(x4618 * x9935, x4618, x9935, x10002);
     x10005 = x4611 * x9926;
-    x10007 = crate::mul_add::f32x8(-x4612, x9925, x10005);
+    x10007 = crate::mul_add::f32x8(-x4612 * x9925, -x4612, x9925, x10005);
     x10008 = x4612 * x9924;
-    x10010 = crate::mul_add::f32x8(-x4610, x9926, x10008);
+    x10010 = crate::mul_add::f32x8(-x4610 * x9926, -x4610, x9926, x10008);
     x10011 = x4610 * x9925;
-    x10013 = crate::mul_add::f32x8(-x4611, x9924, x10011);
+    x10013 = crate::mul_add::f32x8(-x4611 * x9924, -x4611, x9924, x10011);
     x10014 = x9994 + x10007;
     x10015 = x9999 + x10010;
     x10016 = x10004 + x10013;
@@ -9752,20 +14780,20 @@ fn centroidal_map_time_variation_part_4(
     x10021 = x9973 + x10015;
     x10022 = x9974 + x10016;
     x10023 = x4764 * x10019;
-    x10025 = crate::mul_add::f32x8(-x4765, x10018, x10023);
+    x10025 = crate::mul_add::f32x8(-x4765 * x10018, -x4765, x10018, x10023);
     x10026 = x4765 * x10017;
-    x10028 = crate::mul_add::f32x8(-x4763, x10019, x10026);
+    x10028 = crate::mul_add::f32x8(-x4763 * x10019, -x4763, x10019, x10026);
     x10029 = x4763 * x10018;
-    x10031 = crate::mul_add::f32x8(-x4764, x10017, x10029);
+    x10031 = crate::mul_add::f32x8(-x4764 * x10017, -x4764, x10017, x10029);
     x10032 = x10020 - x10025;
     x10033 = x10021 - x10028;
     x10034 = x10022 - x10031;
     x10035 = x5504 * x7417;
-    x10037 = crate::mul_add::f32x8(-x5503, x7418, x10035);
+    x10037 = crate::mul_add::f32x8(-x5503 * x7418, -x5503, x7418, x10035);
     x10038 = x5502 * x7418;
-    x10040 = crate::mul_add::f32x8(-x5504, x7416, x10038);
+    x10040 = crate::mul_add::f32x8(-x5504 * x7416, -x5504, x7416, x10038);
     x10041 = x5503 * x7416;
-    x10043 = crate::mul_add::f32x8(-x5502, x7417, x10041);
+    x10043 = crate::mul_add::f32x8(-x5502 * x7417, -x5502, x7417, x10041);
     x10044 = x10032 - x10037;
     out[3][20] = x10044;
     x10045 = x10033 - x10040;
@@ -9773,74 +14801,89 @@ fn centroidal_map_time_variation_part_4(
     x10046 = x10034 - x10043;
     out[5][20] = x10046;
     x10047 = x1064 * x1321;
-    x10049 = crate::mul_add::f32x8(-x1061, x1322, x10047);
+    x10049 = crate::mul_add::f32x8(-x1061 * x1322, -x1061, x1322, x10047);
     x10050 = x1058 * x1322;
-    x10052 = crate::mul_add::f32x8(-x1064, x1320, x10050);
+    x10052 = crate::mul_add::f32x8(-x1064 * x1320, -x1064, x1320, x10050);
     x10053 = x1061 * x1320;
-    x10055 = crate::mul_add::f32x8(-x1058, x1321, x10053);
+    x10055 = crate::mul_add::f32x8(-x1058 * x1321, -x1058, x1321, x10053);
     x10056 = x788 * x1318;
-    x10058 = crate::mul_add::f32x8(-x781, x1319, x10056);
+    x10058 = crate::mul_add::f32x8(-x781 * x1319, -x781, x1319, x10056);
     x10059 = x774 * x1319;
-    x10061 = crate::mul_add::f32x8(-x788, x1317, x10059);
+    x10061 = crate::mul_add::f32x8(-x788 * x1317, -x788, x1317, x10059);
     x10062 = x781 * x1317;
-    x10064 = crate::mul_add::f32x8(-x774, x1318, x10062);
+    x10064 = crate::mul_add::f32x8(-x774 * x1318, -x774, x1318, x10062);
     x10065 = x10049 + x10058;
     x10066 = x10052 + x10061;
     x10067 = x10055 + x10064;
     x10068 = x788 * x1321;
-    x10070 = crate::mul_add::f32x8(-x781, x1322, x10068);
+    x10070 = crate::mul_add::f32x8(-x781 * x1322, -x781, x1322, x10068);
     x10071 = x774 * x1322;
-    x10073 = crate::mul_add::f32x8(-x788, x1320, x10071);
+    x10073 = crate::mul_add::f32x8(-x788 * x1320, -x788, x1320, x10071);
     x10074 = x781 * x1320;
-    x10076 = crate::mul_add::f32x8(-x774, x1321, x10074);
+    x10076 = crate::mul_add::f32x8(-x774 * x1321, -x774, x1321, x10074);
     x10077 = x788 * x7264;
     x10080 = x774 * x7265;
     x10083 = x781 * x7263;
-    x10086 = crate::mul_add::f32x8(x781, x7265, -x10077);
-    x10087 = crate::mul_add::f32x8(x788, x7263, -x10080);
-    x10088 = crate::mul_add::f32x8(x774, x7264, -x10083);
+    x10086 = crate::mul_add::f32x8(x781 * x7265, x781, x7265, -x10077);
+    x10087 = crate::mul_add::f32x8(x788 * x7263, x788, x7263, -x10080);
+    x10088 = crate::mul_add::f32x8(x774 * x7264, x774, x7264, -x10083);
     x10089 = x774 * x7266;
-    x10091 = crate::mul_add::f32x8(x781, x7267, x10089);
-    x10093 = crate::mul_add::f32x8(x788, x7268, x10091);
+    x10091 = crate::mul_add::f32x8(x781 * x7267, x781, x7267, x10089);
+    x10093 = crate::mul_add::f32x8(x788 * x7268, x788, x7268, x10091);
     x10094 = x774 * x7267;
-    x10096 = crate::mul_add::f32x8(x781, x7269, x10094);
-    x10098 = crate::mul_add::f32x8(x788, x7270, x10096);
+    x10096 = crate::mul_add::f32x8(x781 * x7269, x781, x7269, x10094);
+    x10098 = crate::mul_add::f32x8(x788 * x7270, x788, x7270, x10096);
     x10099 = x774 * x7268;
-    x10101 = crate::mul_add::f32x8(x781, x7270, x10099);
-    x10103 = crate::mul_add::f32x8(x788, x7271, x10101);
+    x10101 = crate::mul_add::f32x8(x781 * x7270, x781, x7270, x10099);
+    x10103 = crate::mul_add::f32x8(x788 * x7271, x788, x7271, x10101);
     x10104 = x1064 * x7264;
-    x10106 = crate::mul_add::f32x8(-x1061, x7265, x10104);
+    x10106 = crate::mul_add::f32x8(-x1061 * x7265, -x1061, x7265, x10104);
     x10107 = x1058 * x7265;
-    x10109 = crate::mul_add::f32x8(-x1064, x7263, x10107);
+    x10109 = crate::mul_add::f32x8(-x1064 * x7263, -x1064, x7263, x10107);
     x10110 = x1061 * x7263;
-    x10112 = crate::mul_add::f32x8(-x1058, x7264, x10110);
+    x10112 = crate::mul_add::f32x8(-x1058 * x7264, -x1058, x7264, x10110);
     x10113 = x10093 + x10106;
     x10114 = x10098 + x10109;
     x10115 = x10103 + x10112;
     x10119 = x4601 * x10076;
-    x10121 = crate::mul_add::f32x8(-x4602, x10073, x10119);
+    x10121 = crate::mul_add::f32x8(-x4602 * x10073, -x4602, x10073, x10119);
     x10122 = x4602 * x10070;
-    x10124 = crate::mul_add::f32x8(-x4600, x10076, x10122);
+    x10124 = crate::mul_add::f32x8(-x4600 * x10076, -x4600, x10076, x10122);
     x10125 = x4600 * x10073;
-    x10127 = crate::mul_add::f32x8(-x4601, x10070, x10125);
-    x10128 = crate::mul_add::f32x8(wide::f32x8::splat(2.065228f32), x10065, -x10121);
-    x10129 = crate::mul_add::f32x8(wide::f32x8::splat(2.065228f32), x10066, -x10124);
-    x10130 = crate::mul_add::f32x8(wide::f32x8::splat(2.065228f32), x10067, -x10127);
+    x10127 = crate::mul_add::f32x8(-x4601 * x10070, -x4601, x10070, x10125);
+    x10128 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.065228f32) * x10065,
+        wide::f32x8::splat(2.065228f32),
+        x10065,
+        -x10121,
+    );
+    x10129 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.065228f32) * x10066,
+        wide::f32x8::splat(2.065228f32),
+        x10066,
+        -x10124,
+    );
+    x10130 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.065228f32) * x10067,
+        wide::f32x8::splat(2.065228f32),
+        x10067,
+        -x10127,
+    );
     x10131 = x4603 * x10070;
-    x10133 = crate::mul_add::f32x8(x4604, x10073, x10131);
-    x10135 = crate::mul_add::f32x8(x4605, x10076, x10133);
+    x10133 = crate::mul_add::f32x8(x4604 * x10073, x4604, x10073, x10131);
+    x10135 = crate::mul_add::f32x8(x4605 * x10076, x4605, x10076, x10133);
     x10136 = x4604 * x10070;
-    x10138 = crate::mul_add::f32x8(x4606, x10073, x10136);
-    x10140 = crate::mul_add::f32x8(x4607, x10076, x10138);
+    x10138 = crate::mul_add::f32x8(x4606 * x10073, x4606, x10073, x10136);
+    x10140 = crate::mul_add::f32x8(x4607 * x10076, x4607, x10076, x10138);
     x10141 = x4605 * x10070;
-    x10143 = crate::mul_add::f32x8(x4607, x10073, x10141);
-    x10145 = crate::mul_add::f32x8(x4608, x10076, x10143);
+    x10143 = crate::mul_add::f32x8(x4607 * x10073, x4607, x10073, x10141);
+    x10145 = crate::mul_add::f32x8(x4608 * x10076, x4608, x10076, x10143);
     x10146 = x4601 * x10067;
-    x10148 = crate::mul_add::f32x8(-x4602, x10066, x10146);
+    x10148 = crate::mul_add::f32x8(-x4602 * x10066, -x4602, x10066, x10146);
     x10149 = x4602 * x10065;
-    x10151 = crate::mul_add::f32x8(-x4600, x10067, x10149);
+    x10151 = crate::mul_add::f32x8(-x4600 * x10067, -x4600, x10067, x10149);
     x10152 = x4600 * x10066;
-    x10154 = crate::mul_add::f32x8(-x4601, x10065, x10152);
+    x10154 = crate::mul_add::f32x8(-x4601 * x10065, -x4601, x10065, x10152);
     x10155 = x10135 + x10148;
     x10156 = x10140 + x10151;
     x10157 = x10145 + x10154;
@@ -9854,20 +14897,20 @@ fn centroidal_map_time_variation_part_4(
     x10162 = x10114 + x10156;
     x10163 = x10115 + x10157;
     x10164 = x4764 * x10160;
-    x10166 = crate::mul_add::f32x8(-x4765, x10159, x10164);
+    x10166 = crate::mul_add::f32x8(-x4765 * x10159, -x4765, x10159, x10164);
     x10167 = x4765 * x10158;
-    x10169 = crate::mul_add::f32x8(-x4763, x10160, x10167);
+    x10169 = crate::mul_add::f32x8(-x4763 * x10160, -x4763, x10160, x10167);
     x10170 = x4763 * x10159;
-    x10172 = crate::mul_add::f32x8(-x4764, x10158, x10170);
+    x10172 = crate::mul_add::f32x8(-x4764 * x10158, -x4764, x10158, x10170);
     x10173 = x10161 - x10166;
     x10174 = x10162 - x10169;
     x10175 = x10163 - x10172;
     x10176 = x5546 * x7417;
-    x10178 = crate::mul_add::f32x8(-x5545, x7418, x10176);
+    x10178 = crate::mul_add::f32x8(-x5545 * x7418, -x5545, x7418, x10176);
     x10179 = x5544 * x7418;
-    x10181 = crate::mul_add::f32x8(-x5546, x7416, x10179);
+    x10181 = crate::mul_add::f32x8(-x5546 * x7416, -x5546, x7416, x10179);
     x10182 = x5545 * x7416;
-    x10184 = crate::mul_add::f32x8(-x5544, x7417, x10182);
+    x10184 = crate::mul_add::f32x8(-x5544 * x7417, -x5544, x7417, x10182);
     x10185 = x10173 - x10178;
     out[3][21] = x10185;
     x10186 = x10174 - x10181;
@@ -9875,74 +14918,89 @@ fn centroidal_map_time_variation_part_4(
     x10187 = x10175 - x10184;
     out[5][21] = x10187;
     x10188 = x1073 * x1333;
-    x10190 = crate::mul_add::f32x8(-x1070, x1334, x10188);
+    x10190 = crate::mul_add::f32x8(-x1070 * x1334, -x1070, x1334, x10188);
     x10191 = x1067 * x1334;
-    x10193 = crate::mul_add::f32x8(-x1073, x1332, x10191);
+    x10193 = crate::mul_add::f32x8(-x1073 * x1332, -x1073, x1332, x10191);
     x10194 = x1070 * x1332;
-    x10196 = crate::mul_add::f32x8(-x1067, x1333, x10194);
+    x10196 = crate::mul_add::f32x8(-x1067 * x1333, -x1067, x1333, x10194);
     x10197 = x824 * x1330;
-    x10199 = crate::mul_add::f32x8(-x817, x1331, x10197);
+    x10199 = crate::mul_add::f32x8(-x817 * x1331, -x817, x1331, x10197);
     x10200 = x810 * x1331;
-    x10202 = crate::mul_add::f32x8(-x824, x1329, x10200);
+    x10202 = crate::mul_add::f32x8(-x824 * x1329, -x824, x1329, x10200);
     x10203 = x817 * x1329;
-    x10205 = crate::mul_add::f32x8(-x810, x1330, x10203);
+    x10205 = crate::mul_add::f32x8(-x810 * x1330, -x810, x1330, x10203);
     x10206 = x10190 + x10199;
     x10207 = x10193 + x10202;
     x10208 = x10196 + x10205;
     x10209 = x824 * x1333;
-    x10211 = crate::mul_add::f32x8(-x817, x1334, x10209);
+    x10211 = crate::mul_add::f32x8(-x817 * x1334, -x817, x1334, x10209);
     x10212 = x810 * x1334;
-    x10214 = crate::mul_add::f32x8(-x824, x1332, x10212);
+    x10214 = crate::mul_add::f32x8(-x824 * x1332, -x824, x1332, x10212);
     x10215 = x817 * x1332;
-    x10217 = crate::mul_add::f32x8(-x810, x1333, x10215);
+    x10217 = crate::mul_add::f32x8(-x810 * x1333, -x810, x1333, x10215);
     x10218 = x824 * x7255;
     x10221 = x810 * x7256;
     x10224 = x817 * x7254;
-    x10227 = crate::mul_add::f32x8(x817, x7256, -x10218);
-    x10228 = crate::mul_add::f32x8(x824, x7254, -x10221);
-    x10229 = crate::mul_add::f32x8(x810, x7255, -x10224);
+    x10227 = crate::mul_add::f32x8(x817 * x7256, x817, x7256, -x10218);
+    x10228 = crate::mul_add::f32x8(x824 * x7254, x824, x7254, -x10221);
+    x10229 = crate::mul_add::f32x8(x810 * x7255, x810, x7255, -x10224);
     x10230 = x810 * x7257;
-    x10232 = crate::mul_add::f32x8(x817, x7258, x10230);
-    x10234 = crate::mul_add::f32x8(x824, x7259, x10232);
+    x10232 = crate::mul_add::f32x8(x817 * x7258, x817, x7258, x10230);
+    x10234 = crate::mul_add::f32x8(x824 * x7259, x824, x7259, x10232);
     x10235 = x810 * x7258;
-    x10237 = crate::mul_add::f32x8(x817, x7260, x10235);
-    x10239 = crate::mul_add::f32x8(x824, x7261, x10237);
+    x10237 = crate::mul_add::f32x8(x817 * x7260, x817, x7260, x10235);
+    x10239 = crate::mul_add::f32x8(x824 * x7261, x824, x7261, x10237);
     x10240 = x810 * x7259;
-    x10242 = crate::mul_add::f32x8(x817, x7261, x10240);
-    x10244 = crate::mul_add::f32x8(x824, x7262, x10242);
+    x10242 = crate::mul_add::f32x8(x817 * x7261, x817, x7261, x10240);
+    x10244 = crate::mul_add::f32x8(x824 * x7262, x824, x7262, x10242);
     x10245 = x1073 * x7255;
-    x10247 = crate::mul_add::f32x8(-x1070, x7256, x10245);
+    x10247 = crate::mul_add::f32x8(-x1070 * x7256, -x1070, x7256, x10245);
     x10248 = x1067 * x7256;
-    x10250 = crate::mul_add::f32x8(-x1073, x7254, x10248);
+    x10250 = crate::mul_add::f32x8(-x1073 * x7254, -x1073, x7254, x10248);
     x10251 = x1070 * x7254;
-    x10253 = crate::mul_add::f32x8(-x1067, x7255, x10251);
+    x10253 = crate::mul_add::f32x8(-x1067 * x7255, -x1067, x7255, x10251);
     x10254 = x10234 + x10247;
     x10255 = x10239 + x10250;
     x10256 = x10244 + x10253;
     x10260 = x4591 * x10217;
-    x10262 = crate::mul_add::f32x8(-x4592, x10214, x10260);
+    x10262 = crate::mul_add::f32x8(-x4592 * x10214, -x4592, x10214, x10260);
     x10263 = x4592 * x10211;
-    x10265 = crate::mul_add::f32x8(-x4590, x10217, x10263);
+    x10265 = crate::mul_add::f32x8(-x4590 * x10217, -x4590, x10217, x10263);
     x10266 = x4590 * x10214;
-    x10268 = crate::mul_add::f32x8(-x4591, x10211, x10266);
-    x10269 = crate::mul_add::f32x8(wide::f32x8::splat(1.263978f32), x10206, -x10262);
-    x10270 = crate::mul_add::f32x8(wide::f32x8::splat(1.263978f32), x10207, -x10265);
-    x10271 = crate::mul_add::f32x8(wide::f32x8::splat(1.263978f32), x10208, -x10268);
+    x10268 = crate::mul_add::f32x8(-x4591 * x10211, -x4591, x10211, x10266);
+    x10269 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.263978f32) * x10206,
+        wide::f32x8::splat(1.263978f32),
+        x10206,
+        -x10262,
+    );
+    x10270 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.263978f32) * x10207,
+        wide::f32x8::splat(1.263978f32),
+        x10207,
+        -x10265,
+    );
+    x10271 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.263978f32) * x10208,
+        wide::f32x8::splat(1.263978f32),
+        x10208,
+        -x10268,
+    );
     x10272 = x4593 * x10211;
-    x10274 = crate::mul_add::f32x8(x4594, x10214, x10272);
-    x10276 = crate::mul_add::f32x8(x4595, x10217, x10274);
+    x10274 = crate::mul_add::f32x8(x4594 * x10214, x4594, x10214, x10272);
+    x10276 = crate::mul_add::f32x8(x4595 * x10217, x4595, x10217, x10274);
     x10277 = x4594 * x10211;
-    x10279 = crate::mul_add::f32x8(x4596, x10214, x10277);
-    x10281 = crate::mul_add::f32x8(x4597, x10217, x10279);
+    x10279 = crate::mul_add::f32x8(x4596 * x10214, x4596, x10214, x10277);
+    x10281 = crate::mul_add::f32x8(x4597 * x10217, x4597, x10217, x10279);
     x10282 = x4595 * x10211;
-    x10284 = crate::mul_add::f32x8(x4597, x10214, x10282);
-    x10286 = crate::mul_add::f32x8(x4598, x10217, x10284);
+    x10284 = crate::mul_add::f32x8(x4597 * x10214, x4597, x10214, x10282);
+    x10286 = crate::mul_add::f32x8(x4598 * x10217, x4598, x10217, x10284);
     x10287 = x4591 * x10208;
-    x10289 = crate::mul_add::f32x8(-x4592, x10207, x10287);
+    x10289 = crate::mul_add::f32x8(-x4592 * x10207, -x4592, x10207, x10287);
     x10290 = x4592 * x10206;
-    x10292 = crate::mul_add::f32x8(-x4590, x10208, x10290);
+    x10292 = crate::mul_add::f32x8(-x4590 * x10208, -x4590, x10208, x10290);
     x10293 = x4590 * x10207;
-    x10295 = crate::mul_add::f32x8(-x4591, x10206, x10293);
+    x10295 = crate::mul_add::f32x8(-x4591 * x10206, -x4591, x10206, x10293);
     x10296 = x10276 + x10289;
     x10297 = x10281 + x10292;
     x10298 = x10286 + x10295;
@@ -9956,20 +15014,20 @@ fn centroidal_map_time_variation_part_4(
     x10303 = x10255 + x10297;
     x10304 = x10256 + x10298;
     x10305 = x4764 * x10301;
-    x10307 = crate::mul_add::f32x8(-x4765, x10300, x10305);
+    x10307 = crate::mul_add::f32x8(-x4765 * x10300, -x4765, x10300, x10305);
     x10308 = x4765 * x10299;
-    x10310 = crate::mul_add::f32x8(-x4763, x10301, x10308);
+    x10310 = crate::mul_add::f32x8(-x4763 * x10301, -x4763, x10301, x10308);
     x10311 = x4763 * x10300;
-    x10313 = crate::mul_add::f32x8(-x4764, x10299, x10311);
+    x10313 = crate::mul_add::f32x8(-x4764 * x10299, -x4764, x10299, x10311);
     x10314 = x10302 - x10307;
     x10315 = x10303 - x10310;
     x10316 = x10304 - x10313;
     x10317 = x5588 * x7417;
-    x10319 = crate::mul_add::f32x8(-x5587, x7418, x10317);
+    x10319 = crate::mul_add::f32x8(-x5587 * x7418, -x5587, x7418, x10317);
     x10320 = x5586 * x7418;
-    x10322 = crate::mul_add::f32x8(-x5588, x7416, x10320);
+    x10322 = crate::mul_add::f32x8(-x5588 * x7416, -x5588, x7416, x10320);
     x10323 = x5587 * x7416;
-    x10325 = crate::mul_add::f32x8(-x5586, x7417, x10323);
+    x10325 = crate::mul_add::f32x8(-x5586 * x7417, -x5586, x7417, x10323);
     x10326 = x10314 - x10319;
     out[3][22] = x10326;
     x10327 = x10315 - x10322;
@@ -9977,74 +15035,89 @@ fn centroidal_map_time_variation_part_4(
     x10328 = x10316 - x10325;
     out[5][22] = x10328;
     x10329 = x1082 * x1345;
-    x10331 = crate::mul_add::f32x8(-x1079, x1346, x10329);
+    x10331 = crate::mul_add::f32x8(-x1079 * x1346, -x1079, x1346, x10329);
     x10332 = x1076 * x1346;
-    x10334 = crate::mul_add::f32x8(-x1082, x1344, x10332);
+    x10334 = crate::mul_add::f32x8(-x1082 * x1344, -x1082, x1344, x10332);
     x10335 = x1079 * x1344;
-    x10337 = crate::mul_add::f32x8(-x1076, x1345, x10335);
+    x10337 = crate::mul_add::f32x8(-x1076 * x1345, -x1076, x1345, x10335);
     x10338 = x851 * x1342;
-    x10340 = crate::mul_add::f32x8(-x844, x1343, x10338);
+    x10340 = crate::mul_add::f32x8(-x844 * x1343, -x844, x1343, x10338);
     x10341 = x837 * x1343;
-    x10343 = crate::mul_add::f32x8(-x851, x1341, x10341);
+    x10343 = crate::mul_add::f32x8(-x851 * x1341, -x851, x1341, x10341);
     x10344 = x844 * x1341;
-    x10346 = crate::mul_add::f32x8(-x837, x1342, x10344);
+    x10346 = crate::mul_add::f32x8(-x837 * x1342, -x837, x1342, x10344);
     x10347 = x10331 + x10340;
     x10348 = x10334 + x10343;
     x10349 = x10337 + x10346;
     x10350 = x851 * x1345;
-    x10352 = crate::mul_add::f32x8(-x844, x1346, x10350);
+    x10352 = crate::mul_add::f32x8(-x844 * x1346, -x844, x1346, x10350);
     x10353 = x837 * x1346;
-    x10355 = crate::mul_add::f32x8(-x851, x1344, x10353);
+    x10355 = crate::mul_add::f32x8(-x851 * x1344, -x851, x1344, x10353);
     x10356 = x844 * x1344;
-    x10358 = crate::mul_add::f32x8(-x837, x1345, x10356);
+    x10358 = crate::mul_add::f32x8(-x837 * x1345, -x837, x1345, x10356);
     x10359 = x851 * x7183;
     x10362 = x837 * x7184;
     x10365 = x844 * x7182;
-    x10368 = crate::mul_add::f32x8(x844, x7184, -x10359);
-    x10369 = crate::mul_add::f32x8(x851, x7182, -x10362);
-    x10370 = crate::mul_add::f32x8(x837, x7183, -x10365);
+    x10368 = crate::mul_add::f32x8(x844 * x7184, x844, x7184, -x10359);
+    x10369 = crate::mul_add::f32x8(x851 * x7182, x851, x7182, -x10362);
+    x10370 = crate::mul_add::f32x8(x837 * x7183, x837, x7183, -x10365);
     x10371 = x837 * x7248;
-    x10373 = crate::mul_add::f32x8(x844, x7249, x10371);
-    x10375 = crate::mul_add::f32x8(x851, x7250, x10373);
+    x10373 = crate::mul_add::f32x8(x844 * x7249, x844, x7249, x10371);
+    x10375 = crate::mul_add::f32x8(x851 * x7250, x851, x7250, x10373);
     x10376 = x837 * x7249;
-    x10378 = crate::mul_add::f32x8(x844, x7251, x10376);
-    x10380 = crate::mul_add::f32x8(x851, x7252, x10378);
+    x10378 = crate::mul_add::f32x8(x844 * x7251, x844, x7251, x10376);
+    x10380 = crate::mul_add::f32x8(x851 * x7252, x851, x7252, x10378);
     x10381 = x837 * x7250;
-    x10383 = crate::mul_add::f32x8(x844, x7252, x10381);
-    x10385 = crate::mul_add::f32x8(x851, x7253, x10383);
+    x10383 = crate::mul_add::f32x8(x844 * x7252, x844, x7252, x10381);
+    x10385 = crate::mul_add::f32x8(x851 * x7253, x851, x7253, x10383);
     x10386 = x1082 * x7183;
-    x10388 = crate::mul_add::f32x8(-x1079, x7184, x10386);
+    x10388 = crate::mul_add::f32x8(-x1079 * x7184, -x1079, x7184, x10386);
     x10389 = x1076 * x7184;
-    x10391 = crate::mul_add::f32x8(-x1082, x7182, x10389);
+    x10391 = crate::mul_add::f32x8(-x1082 * x7182, -x1082, x7182, x10389);
     x10392 = x1079 * x7182;
-    x10394 = crate::mul_add::f32x8(-x1076, x7183, x10392);
+    x10394 = crate::mul_add::f32x8(-x1076 * x7183, -x1076, x7183, x10392);
     x10395 = x10375 + x10388;
     x10396 = x10380 + x10391;
     x10397 = x10385 + x10394;
     x10401 = x4450 * x10358;
-    x10403 = crate::mul_add::f32x8(-x4451, x10355, x10401);
+    x10403 = crate::mul_add::f32x8(-x4451 * x10355, -x4451, x10355, x10401);
     x10404 = x4451 * x10352;
-    x10406 = crate::mul_add::f32x8(-x4449, x10358, x10404);
+    x10406 = crate::mul_add::f32x8(-x4449 * x10358, -x4449, x10358, x10404);
     x10407 = x4449 * x10355;
-    x10409 = crate::mul_add::f32x8(-x4450, x10352, x10407);
-    x10410 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x10347, -x10403);
-    x10411 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x10348, -x10406);
-    x10412 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x10349, -x10409);
+    x10409 = crate::mul_add::f32x8(-x4450 * x10352, -x4450, x10352, x10407);
+    x10410 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x10347,
+        wide::f32x8::splat(0.35839f32),
+        x10347,
+        -x10403,
+    );
+    x10411 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x10348,
+        wide::f32x8::splat(0.35839f32),
+        x10348,
+        -x10406,
+    );
+    x10412 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x10349,
+        wide::f32x8::splat(0.35839f32),
+        x10349,
+        -x10409,
+    );
     x10413 = x4583 * x10352;
-    x10415 = crate::mul_add::f32x8(x4584, x10355, x10413);
-    x10417 = crate::mul_add::f32x8(x4585, x10358, x10415);
+    x10415 = crate::mul_add::f32x8(x4584 * x10355, x4584, x10355, x10413);
+    x10417 = crate::mul_add::f32x8(x4585 * x10358, x4585, x10358, x10415);
     x10418 = x4584 * x10352;
-    x10420 = crate::mul_add::f32x8(x4586, x10355, x10418);
-    x10422 = crate::mul_add::f32x8(x4587, x10358, x10420);
+    x10420 = crate::mul_add::f32x8(x4586 * x10355, x4586, x10355, x10418);
+    x10422 = crate::mul_add::f32x8(x4587 * x10358, x4587, x10358, x10420);
     x10423 = x4585 * x10352;
-    x10425 = crate::mul_add::f32x8(x4587, x10355, x10423);
-    x10427 = crate::mul_add::f32x8(x4588, x10358, x10425);
+    x10425 = crate::mul_add::f32x8(x4587 * x10355, x4587, x10355, x10423);
+    x10427 = crate::mul_add::f32x8(x4588 * x10358, x4588, x10358, x10425);
     x10428 = x4450 * x10349;
-    x10430 = crate::mul_add::f32x8(-x4451, x10348, x10428);
+    x10430 = crate::mul_add::f32x8(-x4451 * x10348, -x4451, x10348, x10428);
     x10431 = x4451 * x10347;
-    x10433 = crate::mul_add::f32x8(-x4449, x10349, x10431);
+    x10433 = crate::mul_add::f32x8(-x4449 * x10349, -x4449, x10349, x10431);
     x10434 = x4449 * x10348;
-    x10436 = crate::mul_add::f32x8(-x4450, x10347, x10434);
+    x10436 = crate::mul_add::f32x8(-x4450 * x10347, -x4450, x10347, x10434);
     x10437 = x10417 + x10430;
     x10438 = x10422 + x10433;
     x10439 = x10427 + x10436;
@@ -10058,20 +15131,20 @@ fn centroidal_map_time_variation_part_4(
     x10444 = x10396 + x10438;
     x10445 = x10397 + x10439;
     x10446 = x4764 * x10442;
-    x10448 = crate::mul_add::f32x8(-x4765, x10441, x10446);
+    x10448 = crate::mul_add::f32x8(-x4765 * x10441, -x4765, x10441, x10446);
     x10449 = x4765 * x10440;
-    x10451 = crate::mul_add::f32x8(-x4763, x10442, x10449);
+    x10451 = crate::mul_add::f32x8(-x4763 * x10442, -x4763, x10442, x10449);
     x10452 = x4763 * x10441;
-    x10454 = crate::mul_add::f32x8(-x4764, x10440, x10452);
+    x10454 = crate::mul_add::f32x8(-x4764 * x10440, -x4764, x10440, x10452);
     x10455 = x10443 - x10448;
     x10456 = x10444 - x10451;
     x10457 = x10445 - x10454;
     x10458 = x5630 * x7417;
-    x10460 = crate::mul_add::f32x8(-x5629, x7418, x10458);
+    x10460 = crate::mul_add::f32x8(-x5629 * x7418, -x5629, x7418, x10458);
     x10461 = x5628 * x7418;
-    x10463 = crate::mul_add::f32x8(-x5630, x7416, x10461);
+    x10463 = crate::mul_add::f32x8(-x5630 * x7416, -x5630, x7416, x10461);
     x10464 = x5629 * x7416;
-    x10466 = crate::mul_add::f32x8(-x5628, x7417, x10464);
+    x10466 = crate::mul_add::f32x8(-x5628 * x7417, -x5628, x7417, x10464);
     x10467 = x10455 - x10460;
     out[3][23] = x10467;
     x10468 = x10456 - x10463;

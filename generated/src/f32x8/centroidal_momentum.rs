@@ -339,32 +339,35 @@ pub fn centroidal_momentum(
     x53 = q[3] * q[4];
     x54 = q[3] * q[5];
     x55 = q[4] * q[5];
-    x60 = crate::mul_add::f32x8(q[5], q[5], x51);
+    x60 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x51);
     x62 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x60,
         -wide::f32x8::splat(2f32),
         x60,
         wide::f32x8::splat(1f32),
     );
-    x63 = crate::mul_add::f32x8(-q[5], q[6], x53);
+    x63 = crate::mul_add::f32x8(-q[5] * q[6], -q[5], q[6], x53);
     x64 = wide::f32x8::splat(2f32) * x63;
-    x65 = crate::mul_add::f32x8(q[4], q[6], x54);
+    x65 = crate::mul_add::f32x8(q[4] * q[6], q[4], q[6], x54);
     x66 = wide::f32x8::splat(2f32) * x65;
-    x67 = crate::mul_add::f32x8(q[5], q[6], x53);
+    x67 = crate::mul_add::f32x8(q[5] * q[6], q[5], q[6], x53);
     x68 = wide::f32x8::splat(2f32) * x67;
-    x69 = crate::mul_add::f32x8(q[5], q[5], x50);
+    x69 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x50);
     x71 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x69,
         -wide::f32x8::splat(2f32),
         x69,
         wide::f32x8::splat(1f32),
     );
-    x72 = crate::mul_add::f32x8(-q[3], q[6], x55);
+    x72 = crate::mul_add::f32x8(-q[3] * q[6], -q[3], q[6], x55);
     x73 = wide::f32x8::splat(2f32) * x72;
-    x74 = crate::mul_add::f32x8(-q[4], q[6], x54);
+    x74 = crate::mul_add::f32x8(-q[4] * q[6], -q[4], q[6], x54);
     x75 = wide::f32x8::splat(2f32) * x74;
-    x76 = crate::mul_add::f32x8(q[3], q[6], x55);
+    x76 = crate::mul_add::f32x8(q[3] * q[6], q[3], q[6], x55);
     x77 = wide::f32x8::splat(2f32) * x76;
     x78 = x50 + x51;
     x80 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x78,
         -wide::f32x8::splat(2f32),
         x78,
         wide::f32x8::splat(1f32),
@@ -378,10 +381,25 @@ pub fn centroidal_momentum(
     x196 = wide::f32x8::splat(0.90630794f32) * x191;
     x197 = wide::f32x8::splat(0.90630794f32) * x192;
     x274 = wide::f32x8::splat(0.96592593f32) * x272;
-    x276 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x271, x274);
+    x276 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x271,
+        wide::f32x8::splat(0.25881866f32),
+        x271,
+        x274,
+    );
     x277 = wide::f32x8::splat(0.96592593f32) * x271;
-    x280 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x272, x277);
-    x282 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x272, -x277);
+    x280 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x272,
+        -wide::f32x8::splat(0.25881866f32),
+        x272,
+        x277,
+    );
+    x282 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x272,
+        wide::f32x8::splat(0.25881866f32),
+        x272,
+        -x277,
+    );
     x386 = wide::f32x8::splat(0.9848077f32) * x384;
     x387 = wide::f32x8::splat(0.9848077f32) * x383;
     x389 = wide::f32x8::splat(0.17364825f32) * x384;
@@ -391,776 +409,2408 @@ pub fn centroidal_momentum(
     x442 = wide::f32x8::splat(0.90630794f32) * x437;
     x443 = wide::f32x8::splat(0.90630794f32) * x438;
     x502 = wide::f32x8::splat(0.96592593f32) * x500;
-    x504 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x499, x502);
+    x504 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x499,
+        wide::f32x8::splat(0.25881866f32),
+        x499,
+        x502,
+    );
     x505 = wide::f32x8::splat(0.96592593f32) * x499;
-    x508 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x500, x505);
-    x510 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x500, -x505);
+    x508 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x500,
+        -wide::f32x8::splat(0.25881866f32),
+        x500,
+        x505,
+    );
+    x510 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x500,
+        wide::f32x8::splat(0.25881866f32),
+        x500,
+        -x505,
+    );
     x894 = v[5] * wide::f32x8::splat(0.082f32);
-    x898 = crate::mul_add::f32x8(v[4], wide::f32x8::splat(0.05735f32), -x894);
+    x898 = crate::mul_add::f32x8(
+        v[4] * wide::f32x8::splat(0.05735f32),
+        v[4],
+        wide::f32x8::splat(0.05735f32),
+        -x894,
+    );
     x899 = v[3] * wide::f32x8::splat(0.05735f32);
-    x903 = crate::mul_add::f32x8(v[5], wide::f32x8::splat(0.00565f32), -x899);
+    x903 = crate::mul_add::f32x8(
+        v[5] * wide::f32x8::splat(0.00565f32),
+        v[5],
+        wide::f32x8::splat(0.00565f32),
+        -x899,
+    );
     x904 = v[4] * wide::f32x8::splat(0.00565f32);
-    x908 = crate::mul_add::f32x8(v[3], wide::f32x8::splat(0.082f32), -x904);
+    x908 = crate::mul_add::f32x8(
+        v[3] * wide::f32x8::splat(0.082f32),
+        v[3],
+        wide::f32x8::splat(0.082f32),
+        -x904,
+    );
     x909 = v[0] - x898;
     x910 = v[1] - x903;
     x911 = v[2] - x908;
     x912 = x91 * x909;
-    x914 = crate::mul_add::f32x8(x88, x910, x912);
-    x916 = crate::mul_add::f32x8(x94, x911, x914);
+    x914 = crate::mul_add::f32x8(x88 * x910, x88, x910, x912);
+    x916 = crate::mul_add::f32x8(x94 * x911, x94, x911, x914);
     x917 = x92 * x909;
-    x920 = crate::mul_add::f32x8(x89, x910, -x917);
-    x923 = crate::mul_add::f32x8(-x95, x911, x920);
+    x920 = crate::mul_add::f32x8(x89 * x910, x89, x910, -x917);
+    x923 = crate::mul_add::f32x8(-x95 * x911, -x95, x911, x920);
     x924 = wide::f32x8::splat(0.17364825f32) * x909;
-    x927 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x911, -x924);
+    x927 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x911,
+        wide::f32x8::splat(0.9848077f32),
+        x911,
+        -x924,
+    );
     x928 = v[3] * x91;
-    x930 = crate::mul_add::f32x8(v[4], x88, x928);
-    x932 = crate::mul_add::f32x8(v[5], x94, x930);
+    x930 = crate::mul_add::f32x8(v[4] * x88, v[4], x88, x928);
+    x932 = crate::mul_add::f32x8(v[5] * x94, v[5], x94, x930);
     x933 = v[3] * x92;
-    x936 = crate::mul_add::f32x8(v[4], x89, -x933);
-    x939 = crate::mul_add::f32x8(-v[5], x95, x936);
+    x936 = crate::mul_add::f32x8(v[4] * x89, v[4], x89, -x933);
+    x939 = crate::mul_add::f32x8(-v[5] * x95, -v[5], x95, x936);
     x940 = v[3] * wide::f32x8::splat(0.17364825f32);
-    x943 = crate::mul_add::f32x8(v[5], wide::f32x8::splat(0.9848077f32), -x940);
+    x943 = crate::mul_add::f32x8(
+        v[5] * wide::f32x8::splat(0.9848077f32),
+        v[5],
+        wide::f32x8::splat(0.9848077f32),
+        -x940,
+    );
     x944 = v[6] + x943;
     x947 = wide::f32x8::splat(0.07499f32) * x932;
-    x951 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x944, -x947);
-    x954 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07499f32), x939, x916);
+    x951 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x944,
+        wide::f32x8::splat(0.06435f32),
+        x944,
+        -x947,
+    );
+    x954 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07499f32) * x939,
+        -wide::f32x8::splat(0.07499f32),
+        x939,
+        x916,
+    );
     x955 = x923 - x951;
-    x956 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x939, x927);
+    x956 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x939,
+        wide::f32x8::splat(0.06435f32),
+        x939,
+        x927,
+    );
     x957 = wide::f32x8::splat(0.90630794f32) * x954;
-    x960 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x956, x957);
+    x960 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x956,
+        -wide::f32x8::splat(0.42261797f32),
+        x956,
+        x957,
+    );
     x961 = x194 * x954;
-    x963 = crate::mul_add::f32x8(x192, x955, x961);
-    x965 = crate::mul_add::f32x8(x196, x956, x963);
+    x963 = crate::mul_add::f32x8(x192 * x955, x192, x955, x961);
+    x965 = crate::mul_add::f32x8(x196 * x956, x196, x956, x963);
     x966 = x195 * x954;
-    x969 = crate::mul_add::f32x8(-x191, x955, x966);
-    x971 = crate::mul_add::f32x8(x197, x956, x969);
+    x969 = crate::mul_add::f32x8(-x191 * x955, -x191, x955, x966);
+    x971 = crate::mul_add::f32x8(x197 * x956, x197, x956, x969);
     x972 = wide::f32x8::splat(0.90630794f32) * x932;
-    x975 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x944, x972);
+    x975 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x944,
+        -wide::f32x8::splat(0.42261797f32),
+        x944,
+        x972,
+    );
     x976 = x194 * x932;
-    x978 = crate::mul_add::f32x8(x192, x939, x976);
-    x980 = crate::mul_add::f32x8(x196, x944, x978);
+    x978 = crate::mul_add::f32x8(x192 * x939, x192, x939, x976);
+    x980 = crate::mul_add::f32x8(x196 * x944, x196, x944, x978);
     x981 = x195 * x932;
-    x984 = crate::mul_add::f32x8(-x191, x939, x981);
-    x986 = crate::mul_add::f32x8(x197, x944, x984);
+    x984 = crate::mul_add::f32x8(-x191 * x939, -x191, x939, x981);
+    x986 = crate::mul_add::f32x8(x197 * x944, x197, x944, x984);
     x987 = v[7] + x975;
     x991 = wide::f32x8::splat(0.071f32) * x980;
-    x993 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x987, x991);
-    x994 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x986, x960);
-    x995 = crate::mul_add::f32x8(wide::f32x8::splat(0.071f32), x986, x965);
+    x993 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x987,
+        -wide::f32x8::splat(0.0018375f32),
+        x987,
+        x991,
+    );
+    x994 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x986,
+        -wide::f32x8::splat(0.0018375f32),
+        x986,
+        x960,
+    );
+    x995 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x986,
+        wide::f32x8::splat(0.071f32),
+        x986,
+        x965,
+    );
     x996 = x971 - x993;
     x997 = x276 * x994;
-    x999 = crate::mul_add::f32x8(x282, x996, x997);
+    x999 = crate::mul_add::f32x8(x282 * x996, x282, x996, x997);
     x1000 = x280 * x994;
-    x1002 = crate::mul_add::f32x8(x276, x996, x1000);
+    x1002 = crate::mul_add::f32x8(x276 * x996, x276, x996, x1000);
     x1003 = x276 * x987;
-    x1005 = crate::mul_add::f32x8(x282, x986, x1003);
+    x1005 = crate::mul_add::f32x8(x282 * x986, x282, x986, x1003);
     x1006 = x280 * x987;
-    x1008 = crate::mul_add::f32x8(x276, x986, x1006);
+    x1008 = crate::mul_add::f32x8(x276 * x986, x276, x986, x1006);
     x1009 = v[8] + x980;
-    x1014 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x1009, x999);
-    x1015 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x1005, x995);
+    x1014 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x1009,
+        -wide::f32x8::splat(0.267f32),
+        x1009,
+        x999,
+    );
+    x1015 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x1005,
+        wide::f32x8::splat(0.267f32),
+        x1005,
+        x995,
+    );
     x1016 = x315 * x1014;
-    x1019 = crate::mul_add::f32x8(-x314, x1002, x1016);
+    x1019 = crate::mul_add::f32x8(-x314 * x1002, -x314, x1002, x1016);
     x1020 = x314 * x1014;
-    x1022 = crate::mul_add::f32x8(x315, x1002, x1020);
+    x1022 = crate::mul_add::f32x8(x315 * x1002, x315, x1002, x1020);
     x1023 = x315 * x1005;
-    x1026 = crate::mul_add::f32x8(-x314, x1008, x1023);
+    x1026 = crate::mul_add::f32x8(-x314 * x1008, -x314, x1008, x1023);
     x1027 = x314 * x1005;
-    x1029 = crate::mul_add::f32x8(x315, x1008, x1027);
+    x1029 = crate::mul_add::f32x8(x315 * x1008, x315, x1008, x1027);
     x1030 = v[9] + x1009;
-    x1035 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x1030, x1019);
-    x1036 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x1026, x1015);
+    x1035 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x1030,
+        -wide::f32x8::splat(0.2785f32),
+        x1030,
+        x1019,
+    );
+    x1036 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x1026,
+        wide::f32x8::splat(0.2785f32),
+        x1026,
+        x1015,
+    );
     x1037 = x350 * x1035;
-    x1040 = crate::mul_add::f32x8(-x349, x1022, x1037);
+    x1040 = crate::mul_add::f32x8(-x349 * x1022, -x349, x1022, x1037);
     x1041 = x349 * x1035;
-    x1043 = crate::mul_add::f32x8(x350, x1022, x1041);
+    x1043 = crate::mul_add::f32x8(x350 * x1022, x350, x1022, x1041);
     x1044 = x350 * x1026;
-    x1047 = crate::mul_add::f32x8(-x349, x1029, x1044);
+    x1047 = crate::mul_add::f32x8(-x349 * x1029, -x349, x1029, x1044);
     x1048 = x349 * x1026;
-    x1050 = crate::mul_add::f32x8(x350, x1029, x1048);
+    x1050 = crate::mul_add::f32x8(x350 * x1029, x350, x1029, x1048);
     x1051 = v[10] + x1030;
-    x1052 = crate::mul_add::f32x8(v[4], wide::f32x8::splat(0.05735f32), x894);
-    x1053 = crate::mul_add::f32x8(v[3], wide::f32x8::splat(0.082f32), x904);
+    x1052 = crate::mul_add::f32x8(
+        v[4] * wide::f32x8::splat(0.05735f32),
+        v[4],
+        wide::f32x8::splat(0.05735f32),
+        x894,
+    );
+    x1053 = crate::mul_add::f32x8(
+        v[3] * wide::f32x8::splat(0.082f32),
+        v[3],
+        wide::f32x8::splat(0.082f32),
+        x904,
+    );
     x1055 = v[0] - x1052;
     x1056 = v[2] + x1053;
     x1057 = x386 * x1055;
-    x1059 = crate::mul_add::f32x8(x383, x910, x1057);
-    x1061 = crate::mul_add::f32x8(x389, x1056, x1059);
+    x1059 = crate::mul_add::f32x8(x383 * x910, x383, x910, x1057);
+    x1061 = crate::mul_add::f32x8(x389 * x1056, x389, x1056, x1059);
     x1062 = x387 * x1055;
-    x1065 = crate::mul_add::f32x8(x384, x910, -x1062);
-    x1068 = crate::mul_add::f32x8(-x390, x1056, x1065);
+    x1065 = crate::mul_add::f32x8(x384 * x910, x384, x910, -x1062);
+    x1068 = crate::mul_add::f32x8(-x390 * x1056, -x390, x1056, x1065);
     x1069 = wide::f32x8::splat(0.17364825f32) * x1055;
-    x1072 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x1056, -x1069);
+    x1072 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1056,
+        wide::f32x8::splat(0.9848077f32),
+        x1056,
+        -x1069,
+    );
     x1073 = v[3] * x386;
-    x1075 = crate::mul_add::f32x8(v[4], x383, x1073);
-    x1077 = crate::mul_add::f32x8(v[5], x389, x1075);
+    x1075 = crate::mul_add::f32x8(v[4] * x383, v[4], x383, x1073);
+    x1077 = crate::mul_add::f32x8(v[5] * x389, v[5], x389, x1075);
     x1078 = v[3] * x387;
-    x1081 = crate::mul_add::f32x8(v[4], x384, -x1078);
-    x1084 = crate::mul_add::f32x8(-v[5], x390, x1081);
+    x1081 = crate::mul_add::f32x8(v[4] * x384, v[4], x384, -x1078);
+    x1084 = crate::mul_add::f32x8(-v[5] * x390, -v[5], x390, x1081);
     x1085 = v[11] + x943;
     x1088 = wide::f32x8::splat(0.07499f32) * x1077;
-    x1092 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x1085, -x1088);
-    x1095 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07499f32), x1084, x1061);
+    x1092 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x1085,
+        wide::f32x8::splat(0.06435f32),
+        x1085,
+        -x1088,
+    );
+    x1095 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07499f32) * x1084,
+        -wide::f32x8::splat(0.07499f32),
+        x1084,
+        x1061,
+    );
     x1096 = x1068 - x1092;
-    x1097 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x1084, x1072);
+    x1097 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x1084,
+        wide::f32x8::splat(0.06435f32),
+        x1084,
+        x1072,
+    );
     x1098 = wide::f32x8::splat(0.90630794f32) * x1095;
-    x1101 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x1097, x1098);
+    x1101 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x1097,
+        -wide::f32x8::splat(0.42261797f32),
+        x1097,
+        x1098,
+    );
     x1102 = x440 * x1095;
-    x1104 = crate::mul_add::f32x8(x438, x1096, x1102);
-    x1106 = crate::mul_add::f32x8(x442, x1097, x1104);
+    x1104 = crate::mul_add::f32x8(x438 * x1096, x438, x1096, x1102);
+    x1106 = crate::mul_add::f32x8(x442 * x1097, x442, x1097, x1104);
     x1107 = x441 * x1095;
-    x1110 = crate::mul_add::f32x8(-x437, x1096, x1107);
-    x1112 = crate::mul_add::f32x8(x443, x1097, x1110);
+    x1110 = crate::mul_add::f32x8(-x437 * x1096, -x437, x1096, x1107);
+    x1112 = crate::mul_add::f32x8(x443 * x1097, x443, x1097, x1110);
     x1113 = wide::f32x8::splat(0.90630794f32) * x1077;
-    x1116 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x1085, x1113);
+    x1116 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x1085,
+        -wide::f32x8::splat(0.42261797f32),
+        x1085,
+        x1113,
+    );
     x1117 = x440 * x1077;
-    x1119 = crate::mul_add::f32x8(x438, x1084, x1117);
-    x1121 = crate::mul_add::f32x8(x442, x1085, x1119);
+    x1119 = crate::mul_add::f32x8(x438 * x1084, x438, x1084, x1117);
+    x1121 = crate::mul_add::f32x8(x442 * x1085, x442, x1085, x1119);
     x1122 = x441 * x1077;
-    x1125 = crate::mul_add::f32x8(-x437, x1084, x1122);
-    x1127 = crate::mul_add::f32x8(x443, x1085, x1125);
+    x1125 = crate::mul_add::f32x8(-x437 * x1084, -x437, x1084, x1122);
+    x1127 = crate::mul_add::f32x8(x443 * x1085, x443, x1085, x1125);
     x1128 = v[12] + x1116;
     x1133 = wide::f32x8::splat(0.071f32) * x1121;
-    x1136 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x1128, x1133);
-    x1137 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x1127, x1101);
-    x1138 = crate::mul_add::f32x8(wide::f32x8::splat(0.071f32), x1127, x1106);
+    x1136 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x1128,
+        wide::f32x8::splat(0.0018375f32),
+        x1128,
+        x1133,
+    );
+    x1137 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x1127,
+        wide::f32x8::splat(0.0018375f32),
+        x1127,
+        x1101,
+    );
+    x1138 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x1127,
+        wide::f32x8::splat(0.071f32),
+        x1127,
+        x1106,
+    );
     x1139 = x1112 - x1136;
     x1140 = x504 * x1137;
-    x1142 = crate::mul_add::f32x8(x510, x1139, x1140);
+    x1142 = crate::mul_add::f32x8(x510 * x1139, x510, x1139, x1140);
     x1143 = x508 * x1137;
-    x1145 = crate::mul_add::f32x8(x504, x1139, x1143);
+    x1145 = crate::mul_add::f32x8(x504 * x1139, x504, x1139, x1143);
     x1146 = x504 * x1128;
-    x1148 = crate::mul_add::f32x8(x510, x1127, x1146);
+    x1148 = crate::mul_add::f32x8(x510 * x1127, x510, x1127, x1146);
     x1149 = x508 * x1128;
-    x1151 = crate::mul_add::f32x8(x504, x1127, x1149);
+    x1151 = crate::mul_add::f32x8(x504 * x1127, x504, x1127, x1149);
     x1152 = v[13] + x1121;
-    x1157 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x1152, x1142);
-    x1158 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x1148, x1138);
+    x1157 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x1152,
+        -wide::f32x8::splat(0.267f32),
+        x1152,
+        x1142,
+    );
+    x1158 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x1148,
+        wide::f32x8::splat(0.267f32),
+        x1148,
+        x1138,
+    );
     x1159 = x545 * x1157;
-    x1162 = crate::mul_add::f32x8(-x544, x1145, x1159);
+    x1162 = crate::mul_add::f32x8(-x544 * x1145, -x544, x1145, x1159);
     x1163 = x544 * x1157;
-    x1165 = crate::mul_add::f32x8(x545, x1145, x1163);
+    x1165 = crate::mul_add::f32x8(x545 * x1145, x545, x1145, x1163);
     x1166 = x545 * x1148;
-    x1169 = crate::mul_add::f32x8(-x544, x1151, x1166);
+    x1169 = crate::mul_add::f32x8(-x544 * x1151, -x544, x1151, x1166);
     x1170 = x544 * x1148;
-    x1172 = crate::mul_add::f32x8(x545, x1151, x1170);
+    x1172 = crate::mul_add::f32x8(x545 * x1151, x545, x1151, x1170);
     x1173 = v[14] + x1152;
-    x1178 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x1173, x1162);
-    x1179 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x1169, x1158);
+    x1178 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x1173,
+        -wide::f32x8::splat(0.2785f32),
+        x1173,
+        x1162,
+    );
+    x1179 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x1169,
+        wide::f32x8::splat(0.2785f32),
+        x1169,
+        x1158,
+    );
     x1180 = x578 * x1178;
-    x1183 = crate::mul_add::f32x8(-x577, x1165, x1180);
+    x1183 = crate::mul_add::f32x8(-x577 * x1165, -x577, x1165, x1180);
     x1184 = x577 * x1178;
-    x1186 = crate::mul_add::f32x8(x578, x1165, x1184);
+    x1186 = crate::mul_add::f32x8(x578 * x1165, x578, x1165, x1184);
     x1187 = x578 * x1169;
-    x1190 = crate::mul_add::f32x8(-x577, x1172, x1187);
+    x1190 = crate::mul_add::f32x8(-x577 * x1172, -x577, x1172, x1187);
     x1191 = x577 * x1169;
-    x1193 = crate::mul_add::f32x8(x578, x1172, x1191);
+    x1193 = crate::mul_add::f32x8(x578 * x1172, x578, x1172, x1191);
     x1194 = v[15] + x1173;
     x1195 = v[5] * wide::f32x8::splat(0.17608f32);
-    x1198 = crate::mul_add::f32x8(v[4], wide::f32x8::splat(0.24657f32), x1195);
+    x1198 = crate::mul_add::f32x8(
+        v[4] * wide::f32x8::splat(0.24657f32),
+        v[4],
+        wide::f32x8::splat(0.24657f32),
+        x1195,
+    );
     x1200 = v[3] * wide::f32x8::splat(0.24657f32);
-    x1202 = crate::mul_add::f32x8(-v[5], wide::f32x8::splat(0.01346f32), x1200);
+    x1202 = crate::mul_add::f32x8(
+        -v[5] * wide::f32x8::splat(0.01346f32),
+        -v[5],
+        wide::f32x8::splat(0.01346f32),
+        x1200,
+    );
     x1203 = v[4] * wide::f32x8::splat(0.01346f32);
-    x1206 = crate::mul_add::f32x8(v[3], wide::f32x8::splat(0.17608f32), x1203);
+    x1206 = crate::mul_add::f32x8(
+        v[3] * wide::f32x8::splat(0.17608f32),
+        v[3],
+        wide::f32x8::splat(0.17608f32),
+        x1203,
+    );
     x1207 = v[0] + x1198;
     x1208 = v[1] - x1202;
     x1209 = v[2] - x1206;
     x1210 = x614 * x1207;
-    x1213 = crate::mul_add::f32x8(-x613, x1209, x1210);
+    x1213 = crate::mul_add::f32x8(-x613 * x1209, -x613, x1209, x1210);
     x1214 = x613 * x1207;
-    x1216 = crate::mul_add::f32x8(x614, x1209, x1214);
+    x1216 = crate::mul_add::f32x8(x614 * x1209, x614, x1209, x1214);
     x1217 = v[3] * x614;
-    x1220 = crate::mul_add::f32x8(-v[5], x613, x1217);
+    x1220 = crate::mul_add::f32x8(-v[5] * x613, -v[5], x613, x1217);
     x1221 = v[3] * x613;
-    x1223 = crate::mul_add::f32x8(v[5], x614, x1221);
+    x1223 = crate::mul_add::f32x8(v[5] * x614, v[5], x614, x1221);
     x1224 = v[4] + v[16];
-    x1229 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x1223, x1213);
-    x1230 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x1220, x1216);
+    x1229 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x1223,
+        wide::f32x8::splat(0.0575f32),
+        x1223,
+        x1213,
+    );
+    x1230 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x1220,
+        -wide::f32x8::splat(0.0575f32),
+        x1220,
+        x1216,
+    );
     x1231 = x664 * x1208;
-    x1233 = crate::mul_add::f32x8(x663, x1230, x1231);
+    x1233 = crate::mul_add::f32x8(x663 * x1230, x663, x1230, x1231);
     x1234 = x663 * x1208;
-    x1237 = crate::mul_add::f32x8(x664, x1230, -x1234);
+    x1237 = crate::mul_add::f32x8(x664 * x1230, x664, x1230, -x1234);
     x1238 = x664 * x1224;
-    x1240 = crate::mul_add::f32x8(x663, x1223, x1238);
+    x1240 = crate::mul_add::f32x8(x663 * x1223, x663, x1223, x1238);
     x1241 = x663 * x1224;
-    x1244 = crate::mul_add::f32x8(x664, x1223, -x1241);
+    x1244 = crate::mul_add::f32x8(x664 * x1223, x664, x1223, -x1241);
     x1245 = v[17] + x1220;
-    x1250 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x1240, x1229);
-    x1251 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x1245, x1233);
+    x1250 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x1240,
+        -wide::f32x8::splat(0.1025f32),
+        x1240,
+        x1229,
+    );
+    x1251 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x1245,
+        wide::f32x8::splat(0.1025f32),
+        x1245,
+        x1233,
+    );
     x1252 = x700 * x1250;
-    x1254 = crate::mul_add::f32x8(x699, x1251, x1252);
+    x1254 = crate::mul_add::f32x8(x699 * x1251, x699, x1251, x1252);
     x1255 = x699 * x1250;
-    x1258 = crate::mul_add::f32x8(x700, x1251, -x1255);
+    x1258 = crate::mul_add::f32x8(x700 * x1251, x700, x1251, -x1255);
     x1259 = x700 * x1245;
-    x1261 = crate::mul_add::f32x8(x699, x1240, x1259);
+    x1261 = crate::mul_add::f32x8(x699 * x1240, x699, x1240, x1259);
     x1262 = x699 * x1245;
-    x1265 = crate::mul_add::f32x8(x700, x1240, -x1262);
+    x1265 = crate::mul_add::f32x8(x700 * x1240, x700, x1240, -x1262);
     x1266 = v[18] + x1244;
-    x1271 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x1265, x1254);
-    x1272 = crate::mul_add::f32x8(wide::f32x8::splat(0.1455f32), x1261, x1258);
+    x1271 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x1265,
+        -wide::f32x8::splat(0.1455f32),
+        x1265,
+        x1254,
+    );
+    x1272 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x1261,
+        wide::f32x8::splat(0.1455f32),
+        x1261,
+        x1258,
+    );
     x1273 = x735 * x1271;
-    x1276 = crate::mul_add::f32x8(-x734, x1237, x1273);
+    x1276 = crate::mul_add::f32x8(-x734 * x1237, -x734, x1237, x1273);
     x1277 = x734 * x1271;
-    x1279 = crate::mul_add::f32x8(x735, x1237, x1277);
+    x1279 = crate::mul_add::f32x8(x735 * x1237, x735, x1237, x1277);
     x1280 = x735 * x1261;
-    x1283 = crate::mul_add::f32x8(-x734, x1266, x1280);
+    x1283 = crate::mul_add::f32x8(-x734 * x1266, -x734, x1266, x1280);
     x1284 = x734 * x1261;
-    x1286 = crate::mul_add::f32x8(x735, x1266, x1284);
+    x1286 = crate::mul_add::f32x8(x735 * x1266, x735, x1266, x1284);
     x1287 = v[19] + x1265;
-    x1288 = crate::mul_add::f32x8(-v[4], wide::f32x8::splat(0.24657f32), x1195);
-    x1289 = crate::mul_add::f32x8(-v[3], wide::f32x8::splat(0.17608f32), x1203);
+    x1288 = crate::mul_add::f32x8(
+        -v[4] * wide::f32x8::splat(0.24657f32),
+        -v[4],
+        wide::f32x8::splat(0.24657f32),
+        x1195,
+    );
+    x1289 = crate::mul_add::f32x8(
+        -v[3] * wide::f32x8::splat(0.17608f32),
+        -v[3],
+        wide::f32x8::splat(0.17608f32),
+        x1203,
+    );
     x1290 = v[0] - x1288;
     x1291 = v[2] - x1289;
     x1292 = x769 * x1290;
-    x1295 = crate::mul_add::f32x8(-x768, x1291, x1292);
+    x1295 = crate::mul_add::f32x8(-x768 * x1291, -x768, x1291, x1292);
     x1296 = x768 * x1290;
-    x1298 = crate::mul_add::f32x8(x769, x1291, x1296);
+    x1298 = crate::mul_add::f32x8(x769 * x1291, x769, x1291, x1296);
     x1299 = v[3] * x769;
-    x1302 = crate::mul_add::f32x8(-v[5], x768, x1299);
+    x1302 = crate::mul_add::f32x8(-v[5] * x768, -v[5], x768, x1299);
     x1303 = v[3] * x768;
-    x1305 = crate::mul_add::f32x8(v[5], x769, x1303);
+    x1305 = crate::mul_add::f32x8(v[5] * x769, v[5], x769, x1303);
     x1306 = v[4] + v[20];
-    x1310 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x1305, x1295);
-    x1311 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x1302, x1298);
+    x1310 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x1305,
+        -wide::f32x8::splat(0.0575f32),
+        x1305,
+        x1295,
+    );
+    x1311 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x1302,
+        wide::f32x8::splat(0.0575f32),
+        x1302,
+        x1298,
+    );
     x1312 = x802 * x1208;
-    x1314 = crate::mul_add::f32x8(x801, x1311, x1312);
+    x1314 = crate::mul_add::f32x8(x801 * x1311, x801, x1311, x1312);
     x1315 = x801 * x1208;
-    x1318 = crate::mul_add::f32x8(x802, x1311, -x1315);
+    x1318 = crate::mul_add::f32x8(x802 * x1311, x802, x1311, -x1315);
     x1319 = x802 * x1306;
-    x1321 = crate::mul_add::f32x8(x801, x1305, x1319);
+    x1321 = crate::mul_add::f32x8(x801 * x1305, x801, x1305, x1319);
     x1322 = x801 * x1306;
-    x1325 = crate::mul_add::f32x8(x802, x1305, -x1322);
+    x1325 = crate::mul_add::f32x8(x802 * x1305, x802, x1305, -x1322);
     x1326 = v[21] + x1302;
-    x1331 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x1321, x1310);
-    x1332 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x1326, x1314);
+    x1331 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x1321,
+        -wide::f32x8::splat(0.1025f32),
+        x1321,
+        x1310,
+    );
+    x1332 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x1326,
+        wide::f32x8::splat(0.1025f32),
+        x1326,
+        x1314,
+    );
     x1333 = x829 * x1331;
-    x1335 = crate::mul_add::f32x8(x828, x1332, x1333);
+    x1335 = crate::mul_add::f32x8(x828 * x1332, x828, x1332, x1333);
     x1336 = x828 * x1331;
-    x1339 = crate::mul_add::f32x8(x829, x1332, -x1336);
+    x1339 = crate::mul_add::f32x8(x829 * x1332, x829, x1332, -x1336);
     x1340 = x829 * x1326;
-    x1342 = crate::mul_add::f32x8(x828, x1321, x1340);
+    x1342 = crate::mul_add::f32x8(x828 * x1321, x828, x1321, x1340);
     x1343 = x828 * x1326;
-    x1346 = crate::mul_add::f32x8(x829, x1321, -x1343);
+    x1346 = crate::mul_add::f32x8(x829 * x1321, x829, x1321, -x1343);
     x1347 = v[22] + x1325;
-    x1352 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x1346, x1335);
-    x1353 = crate::mul_add::f32x8(wide::f32x8::splat(0.1455f32), x1342, x1339);
+    x1352 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x1346,
+        -wide::f32x8::splat(0.1455f32),
+        x1346,
+        x1335,
+    );
+    x1353 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x1342,
+        wide::f32x8::splat(0.1455f32),
+        x1342,
+        x1339,
+    );
     x1354 = x862 * x1352;
-    x1357 = crate::mul_add::f32x8(-x861, x1318, x1354);
+    x1357 = crate::mul_add::f32x8(-x861 * x1318, -x861, x1318, x1354);
     x1358 = x861 * x1352;
-    x1360 = crate::mul_add::f32x8(x862, x1318, x1358);
+    x1360 = crate::mul_add::f32x8(x862 * x1318, x862, x1318, x1358);
     x1361 = x862 * x1342;
-    x1364 = crate::mul_add::f32x8(-x861, x1347, x1361);
+    x1364 = crate::mul_add::f32x8(-x861 * x1347, -x861, x1347, x1361);
     x1365 = x861 * x1342;
-    x1367 = crate::mul_add::f32x8(x862, x1347, x1365);
+    x1367 = crate::mul_add::f32x8(x862 * x1347, x862, x1347, x1365);
     x1368 = v[23] + x1346;
     x1382 = v[5] * wide::f32x8::splat(0.04064892f32);
-    x1384 = crate::mul_add::f32x8(-v[4], wide::f32x8::splat(0.85644746f32), x1382);
+    x1384 = crate::mul_add::f32x8(
+        -v[4] * wide::f32x8::splat(0.85644746f32),
+        -v[4],
+        wide::f32x8::splat(0.85644746f32),
+        x1382,
+    );
     x1385 = v[3] * wide::f32x8::splat(0.85644746f32);
-    x1387 = crate::mul_add::f32x8(-v[5], wide::f32x8::splat(0.08431392f32), x1385);
+    x1387 = crate::mul_add::f32x8(
+        -v[5] * wide::f32x8::splat(0.08431392f32),
+        -v[5],
+        wide::f32x8::splat(0.08431392f32),
+        x1385,
+    );
     x1388 = v[4] * wide::f32x8::splat(0.08431392f32);
-    x1390 = crate::mul_add::f32x8(-v[3], wide::f32x8::splat(0.04064892f32), x1388);
-    x1391 = crate::mul_add::f32x8(v[0], wide::f32x8::splat(8.52f32), -x1384);
-    x1392 = crate::mul_add::f32x8(v[1], wide::f32x8::splat(8.52f32), -x1387);
-    x1393 = crate::mul_add::f32x8(v[2], wide::f32x8::splat(8.52f32), -x1390);
+    x1390 = crate::mul_add::f32x8(
+        -v[3] * wide::f32x8::splat(0.04064892f32),
+        -v[3],
+        wide::f32x8::splat(0.04064892f32),
+        x1388,
+    );
+    x1391 = crate::mul_add::f32x8(
+        v[0] * wide::f32x8::splat(8.52f32),
+        v[0],
+        wide::f32x8::splat(8.52f32),
+        -x1384,
+    );
+    x1392 = crate::mul_add::f32x8(
+        v[1] * wide::f32x8::splat(8.52f32),
+        v[1],
+        wide::f32x8::splat(8.52f32),
+        -x1387,
+    );
+    x1393 = crate::mul_add::f32x8(
+        v[2] * wide::f32x8::splat(8.52f32),
+        v[2],
+        wide::f32x8::splat(8.52f32),
+        -x1390,
+    );
     x1394 = v[3] * wide::f32x8::splat(0.23716074f32);
-    x1398 = crate::mul_add::f32x8(-v[4], wide::f32x8::splat(0.0004022617f32), x1394);
-    x1402 = crate::mul_add::f32x8(-v[5], wide::f32x8::splat(0.008475404f32), x1398);
+    x1398 = crate::mul_add::f32x8(
+        -v[4] * wide::f32x8::splat(0.0004022617f32),
+        -v[4],
+        wide::f32x8::splat(0.0004022617f32),
+        x1394,
+    );
+    x1402 = crate::mul_add::f32x8(
+        -v[5] * wide::f32x8::splat(0.008475404f32),
+        -v[5],
+        wide::f32x8::splat(0.008475404f32),
+        x1398,
+    );
     x1403 = v[3] * wide::f32x8::splat(0.0004022617f32);
-    x1406 = crate::mul_add::f32x8(v[4], wide::f32x8::splat(0.18987618f32), -x1403);
-    x1410 = crate::mul_add::f32x8(-v[5], wide::f32x8::splat(0.0040861107f32), x1406);
+    x1406 = crate::mul_add::f32x8(
+        v[4] * wide::f32x8::splat(0.18987618f32),
+        v[4],
+        wide::f32x8::splat(0.18987618f32),
+        -x1403,
+    );
+    x1410 = crate::mul_add::f32x8(
+        -v[5] * wide::f32x8::splat(0.0040861107f32),
+        -v[5],
+        wide::f32x8::splat(0.0040861107f32),
+        x1406,
+    );
     x1411 = v[3] * wide::f32x8::splat(0.008475404f32);
-    x1415 = crate::mul_add::f32x8(v[4], wide::f32x8::splat(0.0040861107f32), x1411);
-    x1418 = crate::mul_add::f32x8(v[5], wide::f32x8::splat(0.08090331f32), -x1415);
+    x1415 = crate::mul_add::f32x8(
+        v[4] * wide::f32x8::splat(0.0040861107f32),
+        v[4],
+        wide::f32x8::splat(0.0040861107f32),
+        x1411,
+    );
+    x1418 = crate::mul_add::f32x8(
+        v[5] * wide::f32x8::splat(0.08090331f32),
+        v[5],
+        wide::f32x8::splat(0.08090331f32),
+        -x1415,
+    );
     x1419 = v[2] * wide::f32x8::splat(0.04064892f32);
-    x1421 = crate::mul_add::f32x8(-v[1], wide::f32x8::splat(0.85644746f32), x1419);
+    x1421 = crate::mul_add::f32x8(
+        -v[1] * wide::f32x8::splat(0.85644746f32),
+        -v[1],
+        wide::f32x8::splat(0.85644746f32),
+        x1419,
+    );
     x1422 = v[0] * wide::f32x8::splat(0.85644746f32);
-    x1424 = crate::mul_add::f32x8(-v[2], wide::f32x8::splat(0.08431392f32), x1422);
+    x1424 = crate::mul_add::f32x8(
+        -v[2] * wide::f32x8::splat(0.08431392f32),
+        -v[2],
+        wide::f32x8::splat(0.08431392f32),
+        x1422,
+    );
     x1425 = v[1] * wide::f32x8::splat(0.08431392f32);
-    x1427 = crate::mul_add::f32x8(-v[0], wide::f32x8::splat(0.04064892f32), x1425);
+    x1427 = crate::mul_add::f32x8(
+        -v[0] * wide::f32x8::splat(0.04064892f32),
+        -v[0],
+        wide::f32x8::splat(0.04064892f32),
+        x1425,
+    );
     x1428 = x1402 + x1421;
     x1429 = x1410 + x1424;
     x1430 = x1418 + x1427;
     x1444 = x944 * wide::f32x8::splat(0.00003044268f32);
-    x1448 = crate::mul_add::f32x8(x939, wide::f32x8::splat(0.053350795f32), x1444);
+    x1448 = crate::mul_add::f32x8(
+        x939 * wide::f32x8::splat(0.053350795f32),
+        x939,
+        wide::f32x8::splat(0.053350795f32),
+        x1444,
+    );
     x1449 = x932 * wide::f32x8::splat(0.053350795f32);
-    x1454 = crate::mul_add::f32x8(x944, wide::f32x8::splat(0.05483234f32), -x1449);
+    x1454 = crate::mul_add::f32x8(
+        x944 * wide::f32x8::splat(0.05483234f32),
+        x944,
+        wide::f32x8::splat(0.05483234f32),
+        -x1449,
+    );
     x1455 = x939 * wide::f32x8::splat(0.05483234f32);
-    x1458 = crate::mul_add::f32x8(x932, wide::f32x8::splat(0.00003044268f32), x1455);
-    x1460 = crate::mul_add::f32x8(x916, wide::f32x8::splat(0.84563f32), -x1448);
-    x1461 = crate::mul_add::f32x8(x923, wide::f32x8::splat(0.84563f32), -x1454);
-    x1462 = crate::mul_add::f32x8(x927, wide::f32x8::splat(0.84563f32), x1458);
+    x1458 = crate::mul_add::f32x8(
+        x932 * wide::f32x8::splat(0.00003044268f32),
+        x932,
+        wide::f32x8::splat(0.00003044268f32),
+        x1455,
+    );
+    x1460 = crate::mul_add::f32x8(
+        x916 * wide::f32x8::splat(0.84563f32),
+        x916,
+        wide::f32x8::splat(0.84563f32),
+        -x1448,
+    );
+    x1461 = crate::mul_add::f32x8(
+        x923 * wide::f32x8::splat(0.84563f32),
+        x923,
+        wide::f32x8::splat(0.84563f32),
+        -x1454,
+    );
+    x1462 = crate::mul_add::f32x8(
+        x927 * wide::f32x8::splat(0.84563f32),
+        x927,
+        wide::f32x8::splat(0.84563f32),
+        x1458,
+    );
     x1463 = x932 * wide::f32x8::splat(0.0042221034f32);
-    x1465 = crate::mul_add::f32x8(x939, wide::f32x8::splat(0.0000019739643f32), x1463);
-    x1469 = crate::mul_add::f32x8(-x944, wide::f32x8::splat(0.0034593723f32), x1465);
+    x1465 = crate::mul_add::f32x8(
+        x939 * wide::f32x8::splat(0.0000019739643f32),
+        x939,
+        wide::f32x8::splat(0.0000019739643f32),
+        x1463,
+    );
+    x1469 = crate::mul_add::f32x8(
+        -x944 * wide::f32x8::splat(0.0034593723f32),
+        -x944,
+        wide::f32x8::splat(0.0034593723f32),
+        x1465,
+    );
     x1470 = x932 * wide::f32x8::splat(0.0000019739643f32);
-    x1472 = crate::mul_add::f32x8(x939, wide::f32x8::splat(0.007800443f32), x1470);
-    x1474 = crate::mul_add::f32x8(x944, wide::f32x8::splat(0.0000019206286f32), x1472);
+    x1472 = crate::mul_add::f32x8(
+        x939 * wide::f32x8::splat(0.007800443f32),
+        x939,
+        wide::f32x8::splat(0.007800443f32),
+        x1470,
+    );
+    x1474 = crate::mul_add::f32x8(
+        x944 * wide::f32x8::splat(0.0000019206286f32),
+        x944,
+        wide::f32x8::splat(0.0000019206286f32),
+        x1472,
+    );
     x1475 = x932 * wide::f32x8::splat(0.0034593723f32);
-    x1478 = crate::mul_add::f32x8(x939, wide::f32x8::splat(0.0000019206286f32), -x1475);
-    x1480 = crate::mul_add::f32x8(x944, wide::f32x8::splat(0.0044345427f32), x1478);
+    x1478 = crate::mul_add::f32x8(
+        x939 * wide::f32x8::splat(0.0000019206286f32),
+        x939,
+        wide::f32x8::splat(0.0000019206286f32),
+        -x1475,
+    );
+    x1480 = crate::mul_add::f32x8(
+        x944 * wide::f32x8::splat(0.0044345427f32),
+        x944,
+        wide::f32x8::splat(0.0044345427f32),
+        x1478,
+    );
     x1481 = x927 * wide::f32x8::splat(0.00003044268f32);
-    x1484 = crate::mul_add::f32x8(x923, wide::f32x8::splat(0.053350795f32), x1481);
+    x1484 = crate::mul_add::f32x8(
+        x923 * wide::f32x8::splat(0.053350795f32),
+        x923,
+        wide::f32x8::splat(0.053350795f32),
+        x1481,
+    );
     x1485 = x916 * wide::f32x8::splat(0.053350795f32);
-    x1489 = crate::mul_add::f32x8(x927, wide::f32x8::splat(0.05483234f32), -x1485);
+    x1489 = crate::mul_add::f32x8(
+        x927 * wide::f32x8::splat(0.05483234f32),
+        x927,
+        wide::f32x8::splat(0.05483234f32),
+        -x1485,
+    );
     x1490 = x923 * wide::f32x8::splat(0.05483234f32);
-    x1493 = crate::mul_add::f32x8(x916, wide::f32x8::splat(0.00003044268f32), x1490);
+    x1493 = crate::mul_add::f32x8(
+        x916 * wide::f32x8::splat(0.00003044268f32),
+        x916,
+        wide::f32x8::splat(0.00003044268f32),
+        x1490,
+    );
     x1495 = x1469 + x1484;
     x1496 = x1474 + x1489;
     x1497 = x1480 - x1493;
     x1511 = x986 * wide::f32x8::splat(0.015734596f32);
-    x1513 = crate::mul_add::f32x8(-x980, wide::f32x8::splat(0.00022130931f32), x1511);
+    x1513 = crate::mul_add::f32x8(
+        -x980 * wide::f32x8::splat(0.00022130931f32),
+        -x980,
+        wide::f32x8::splat(0.00022130931f32),
+        x1511,
+    );
     x1514 = x987 * wide::f32x8::splat(0.00022130931f32);
-    x1516 = crate::mul_add::f32x8(-x986, wide::f32x8::splat(0.08126197f32), x1514);
+    x1516 = crate::mul_add::f32x8(
+        -x986 * wide::f32x8::splat(0.08126197f32),
+        -x986,
+        wide::f32x8::splat(0.08126197f32),
+        x1514,
+    );
     x1517 = x980 * wide::f32x8::splat(0.08126197f32);
-    x1519 = crate::mul_add::f32x8(-x987, wide::f32x8::splat(0.015734596f32), x1517);
-    x1520 = crate::mul_add::f32x8(x960, wide::f32x8::splat(1.20868f32), -x1513);
-    x1521 = crate::mul_add::f32x8(x965, wide::f32x8::splat(1.20868f32), -x1516);
-    x1522 = crate::mul_add::f32x8(x971, wide::f32x8::splat(1.20868f32), -x1519);
+    x1519 = crate::mul_add::f32x8(
+        -x987 * wide::f32x8::splat(0.015734596f32),
+        -x987,
+        wide::f32x8::splat(0.015734596f32),
+        x1517,
+    );
+    x1520 = crate::mul_add::f32x8(
+        x960 * wide::f32x8::splat(1.20868f32),
+        x960,
+        wide::f32x8::splat(1.20868f32),
+        -x1513,
+    );
+    x1521 = crate::mul_add::f32x8(
+        x965 * wide::f32x8::splat(1.20868f32),
+        x965,
+        wide::f32x8::splat(1.20868f32),
+        -x1516,
+    );
+    x1522 = crate::mul_add::f32x8(
+        x971 * wide::f32x8::splat(1.20868f32),
+        x971,
+        wide::f32x8::splat(1.20868f32),
+        -x1519,
+    );
     x1523 = x987 * wide::f32x8::splat(0.0016049278f32);
-    x1527 = crate::mul_add::f32x8(-x980, wide::f32x8::splat(0.0010578684f32), x1523);
-    x1531 = crate::mul_add::f32x8(-x986, wide::f32x8::splat(0.000014879068f32), x1527);
+    x1527 = crate::mul_add::f32x8(
+        -x980 * wide::f32x8::splat(0.0010578684f32),
+        -x980,
+        wide::f32x8::splat(0.0010578684f32),
+        x1523,
+    );
+    x1531 = crate::mul_add::f32x8(
+        -x986 * wide::f32x8::splat(0.000014879068f32),
+        -x986,
+        wide::f32x8::splat(0.000014879068f32),
+        x1527,
+    );
     x1532 = x987 * wide::f32x8::splat(0.0010578684f32);
-    x1535 = crate::mul_add::f32x8(x980, wide::f32x8::splat(0.0069742957f32), -x1532);
-    x1539 = crate::mul_add::f32x8(-x986, wide::f32x8::splat(0.0000028810045f32), x1535);
+    x1535 = crate::mul_add::f32x8(
+        x980 * wide::f32x8::splat(0.0069742957f32),
+        x980,
+        wide::f32x8::splat(0.0069742957f32),
+        -x1532,
+    );
+    x1539 = crate::mul_add::f32x8(
+        -x986 * wide::f32x8::splat(0.0000028810045f32),
+        -x986,
+        wide::f32x8::splat(0.0000028810045f32),
+        x1535,
+    );
     x1540 = x987 * wide::f32x8::splat(0.000014879068f32);
-    x1544 = crate::mul_add::f32x8(x980, wide::f32x8::splat(0.0000028810045f32), x1540);
-    x1547 = crate::mul_add::f32x8(x986, wide::f32x8::splat(0.0070682922f32), -x1544);
+    x1544 = crate::mul_add::f32x8(
+        x980 * wide::f32x8::splat(0.0000028810045f32),
+        x980,
+        wide::f32x8::splat(0.0000028810045f32),
+        x1540,
+    );
+    x1547 = crate::mul_add::f32x8(
+        x986 * wide::f32x8::splat(0.0070682922f32),
+        x986,
+        wide::f32x8::splat(0.0070682922f32),
+        -x1544,
+    );
     x1548 = x971 * wide::f32x8::splat(0.015734596f32);
-    x1550 = crate::mul_add::f32x8(-x965, wide::f32x8::splat(0.00022130931f32), x1548);
+    x1550 = crate::mul_add::f32x8(
+        -x965 * wide::f32x8::splat(0.00022130931f32),
+        -x965,
+        wide::f32x8::splat(0.00022130931f32),
+        x1548,
+    );
     x1551 = x960 * wide::f32x8::splat(0.00022130931f32);
-    x1553 = crate::mul_add::f32x8(-x971, wide::f32x8::splat(0.08126197f32), x1551);
+    x1553 = crate::mul_add::f32x8(
+        -x971 * wide::f32x8::splat(0.08126197f32),
+        -x971,
+        wide::f32x8::splat(0.08126197f32),
+        x1551,
+    );
     x1554 = x965 * wide::f32x8::splat(0.08126197f32);
-    x1556 = crate::mul_add::f32x8(-x960, wide::f32x8::splat(0.015734596f32), x1554);
+    x1556 = crate::mul_add::f32x8(
+        -x960 * wide::f32x8::splat(0.015734596f32),
+        -x960,
+        wide::f32x8::splat(0.015734596f32),
+        x1554,
+    );
     x1557 = x1531 + x1550;
     x1558 = x1539 + x1553;
     x1559 = x1547 + x1556;
     x1574 = x1008 * wide::f32x8::splat(0.07126919f32);
-    x1579 = crate::mul_add::f32x8(x1009, wide::f32x8::splat(0.25358474f32), -x1574);
+    x1579 = crate::mul_add::f32x8(
+        x1009 * wide::f32x8::splat(0.25358474f32),
+        x1009,
+        wide::f32x8::splat(0.25358474f32),
+        -x1574,
+    );
     x1580 = x1005 * wide::f32x8::splat(0.25358474f32);
-    x1583 = crate::mul_add::f32x8(x1008, wide::f32x8::splat(0.034874536f32), x1580);
+    x1583 = crate::mul_add::f32x8(
+        x1008 * wide::f32x8::splat(0.034874536f32),
+        x1008,
+        wide::f32x8::splat(0.034874536f32),
+        x1580,
+    );
     x1585 = x1009 * wide::f32x8::splat(0.034874536f32);
-    x1588 = crate::mul_add::f32x8(x1005, wide::f32x8::splat(0.07126919f32), x1585);
-    x1589 = crate::mul_add::f32x8(x999, wide::f32x8::splat(2.64093f32), -x1579);
-    x1590 = crate::mul_add::f32x8(x995, wide::f32x8::splat(2.64093f32), x1583);
-    x1591 = crate::mul_add::f32x8(x1002, wide::f32x8::splat(2.64093f32), -x1588);
+    x1588 = crate::mul_add::f32x8(
+        x1005 * wide::f32x8::splat(0.07126919f32),
+        x1005,
+        wide::f32x8::splat(0.07126919f32),
+        x1585,
+    );
+    x1589 = crate::mul_add::f32x8(
+        x999 * wide::f32x8::splat(2.64093f32),
+        x999,
+        wide::f32x8::splat(2.64093f32),
+        -x1579,
+    );
+    x1590 = crate::mul_add::f32x8(
+        x995 * wide::f32x8::splat(2.64093f32),
+        x995,
+        wide::f32x8::splat(2.64093f32),
+        x1583,
+    );
+    x1591 = crate::mul_add::f32x8(
+        x1002 * wide::f32x8::splat(2.64093f32),
+        x1002,
+        wide::f32x8::splat(2.64093f32),
+        -x1588,
+    );
     x1592 = x1005 * wide::f32x8::splat(0.043298837f32);
-    x1594 = crate::mul_add::f32x8(x1009, wide::f32x8::splat(0.0009411382f32), x1592);
-    x1596 = crate::mul_add::f32x8(x1008, wide::f32x8::splat(0.003348688f32), x1594);
+    x1594 = crate::mul_add::f32x8(
+        x1009 * wide::f32x8::splat(0.0009411382f32),
+        x1009,
+        wide::f32x8::splat(0.0009411382f32),
+        x1592,
+    );
+    x1596 = crate::mul_add::f32x8(
+        x1008 * wide::f32x8::splat(0.003348688f32),
+        x1008,
+        wide::f32x8::splat(0.003348688f32),
+        x1594,
+    );
     x1597 = x1005 * wide::f32x8::splat(0.0009411382f32);
-    x1599 = crate::mul_add::f32x8(x1009, wide::f32x8::splat(0.041836068f32), x1597);
-    x1603 = crate::mul_add::f32x8(-x1008, wide::f32x8::splat(0.006843339f32), x1599);
+    x1599 = crate::mul_add::f32x8(
+        x1009 * wide::f32x8::splat(0.041836068f32),
+        x1009,
+        wide::f32x8::splat(0.041836068f32),
+        x1597,
+    );
+    x1603 = crate::mul_add::f32x8(
+        -x1008 * wide::f32x8::splat(0.006843339f32),
+        -x1008,
+        wide::f32x8::splat(0.006843339f32),
+        x1599,
+    );
     x1604 = x1005 * wide::f32x8::splat(0.003348688f32);
-    x1607 = crate::mul_add::f32x8(-x1009, wide::f32x8::splat(0.006843339f32), x1604);
-    x1609 = crate::mul_add::f32x8(x1008, wide::f32x8::splat(0.0050577726f32), x1607);
+    x1607 = crate::mul_add::f32x8(
+        -x1009 * wide::f32x8::splat(0.006843339f32),
+        -x1009,
+        wide::f32x8::splat(0.006843339f32),
+        x1604,
+    );
+    x1609 = crate::mul_add::f32x8(
+        x1008 * wide::f32x8::splat(0.0050577726f32),
+        x1008,
+        wide::f32x8::splat(0.0050577726f32),
+        x1607,
+    );
     x1610 = x1002 * wide::f32x8::splat(0.07126919f32);
-    x1614 = crate::mul_add::f32x8(x995, wide::f32x8::splat(0.25358474f32), -x1610);
+    x1614 = crate::mul_add::f32x8(
+        x995 * wide::f32x8::splat(0.25358474f32),
+        x995,
+        wide::f32x8::splat(0.25358474f32),
+        -x1610,
+    );
     x1615 = x999 * wide::f32x8::splat(0.25358474f32);
-    x1618 = crate::mul_add::f32x8(x1002, wide::f32x8::splat(0.034874536f32), x1615);
+    x1618 = crate::mul_add::f32x8(
+        x1002 * wide::f32x8::splat(0.034874536f32),
+        x1002,
+        wide::f32x8::splat(0.034874536f32),
+        x1615,
+    );
     x1620 = x995 * wide::f32x8::splat(0.034874536f32);
-    x1623 = crate::mul_add::f32x8(x999, wide::f32x8::splat(0.07126919f32), x1620);
+    x1623 = crate::mul_add::f32x8(
+        x999 * wide::f32x8::splat(0.07126919f32),
+        x999,
+        wide::f32x8::splat(0.07126919f32),
+        x1620,
+    );
     x1624 = x1596 + x1614;
     x1625 = x1603 - x1618;
     x1626 = x1609 + x1623;
     x1641 = x1029 * wide::f32x8::splat(0.00052309147f32);
-    x1646 = crate::mul_add::f32x8(x1030, wide::f32x8::splat(0.046777744f32), -x1641);
+    x1646 = crate::mul_add::f32x8(
+        x1030 * wide::f32x8::splat(0.046777744f32),
+        x1030,
+        wide::f32x8::splat(0.046777744f32),
+        -x1641,
+    );
     x1647 = x1026 * wide::f32x8::splat(0.046777744f32);
-    x1650 = crate::mul_add::f32x8(x1029, wide::f32x8::splat(0.001870968f32), x1647);
+    x1650 = crate::mul_add::f32x8(
+        x1029 * wide::f32x8::splat(0.001870968f32),
+        x1029,
+        wide::f32x8::splat(0.001870968f32),
+        x1647,
+    );
     x1652 = x1030 * wide::f32x8::splat(0.001870968f32);
-    x1655 = crate::mul_add::f32x8(x1026, wide::f32x8::splat(0.00052309147f32), x1652);
-    x1656 = crate::mul_add::f32x8(x1019, wide::f32x8::splat(0.35435f32), -x1646);
-    x1657 = crate::mul_add::f32x8(x1015, wide::f32x8::splat(0.35435f32), x1650);
-    x1658 = crate::mul_add::f32x8(x1022, wide::f32x8::splat(0.35435f32), -x1655);
+    x1655 = crate::mul_add::f32x8(
+        x1026 * wide::f32x8::splat(0.00052309147f32),
+        x1026,
+        wide::f32x8::splat(0.00052309147f32),
+        x1652,
+    );
+    x1656 = crate::mul_add::f32x8(
+        x1019 * wide::f32x8::splat(0.35435f32),
+        x1019,
+        wide::f32x8::splat(0.35435f32),
+        -x1646,
+    );
+    x1657 = crate::mul_add::f32x8(
+        x1015 * wide::f32x8::splat(0.35435f32),
+        x1015,
+        wide::f32x8::splat(0.35435f32),
+        x1650,
+    );
+    x1658 = crate::mul_add::f32x8(
+        x1022 * wide::f32x8::splat(0.35435f32),
+        x1022,
+        wide::f32x8::splat(0.35435f32),
+        -x1655,
+    );
     x1659 = x1026 * wide::f32x8::splat(0.008574771f32);
-    x1661 = crate::mul_add::f32x8(x1030, wide::f32x8::splat(0.000002761923f32), x1659);
-    x1663 = crate::mul_add::f32x8(x1029, wide::f32x8::splat(0.00024698648f32), x1661);
+    x1661 = crate::mul_add::f32x8(
+        x1030 * wide::f32x8::splat(0.000002761923f32),
+        x1030,
+        wide::f32x8::splat(0.000002761923f32),
+        x1659,
+    );
+    x1663 = crate::mul_add::f32x8(
+        x1029 * wide::f32x8::splat(0.00024698648f32),
+        x1029,
+        wide::f32x8::splat(0.00024698648f32),
+        x1661,
+    );
     x1664 = x1026 * wide::f32x8::splat(0.000002761923f32);
-    x1666 = crate::mul_add::f32x8(x1030, wide::f32x8::splat(0.008583877f32), x1664);
-    x1670 = crate::mul_add::f32x8(-x1029, wide::f32x8::splat(0.000069053305f32), x1666);
+    x1666 = crate::mul_add::f32x8(
+        x1030 * wide::f32x8::splat(0.008583877f32),
+        x1030,
+        wide::f32x8::splat(0.008583877f32),
+        x1664,
+    );
+    x1670 = crate::mul_add::f32x8(
+        -x1029 * wide::f32x8::splat(0.000069053305f32),
+        -x1029,
+        wide::f32x8::splat(0.000069053305f32),
+        x1666,
+    );
     x1671 = x1026 * wide::f32x8::splat(0.00024698648f32);
-    x1674 = crate::mul_add::f32x8(-x1030, wide::f32x8::splat(0.000069053305f32), x1671);
-    x1676 = crate::mul_add::f32x8(x1029, wide::f32x8::splat(0.00022769027f32), x1674);
+    x1674 = crate::mul_add::f32x8(
+        -x1030 * wide::f32x8::splat(0.000069053305f32),
+        -x1030,
+        wide::f32x8::splat(0.000069053305f32),
+        x1671,
+    );
+    x1676 = crate::mul_add::f32x8(
+        x1029 * wide::f32x8::splat(0.00022769027f32),
+        x1029,
+        wide::f32x8::splat(0.00022769027f32),
+        x1674,
+    );
     x1677 = x1022 * wide::f32x8::splat(0.00052309147f32);
-    x1681 = crate::mul_add::f32x8(x1015, wide::f32x8::splat(0.046777744f32), -x1677);
+    x1681 = crate::mul_add::f32x8(
+        x1015 * wide::f32x8::splat(0.046777744f32),
+        x1015,
+        wide::f32x8::splat(0.046777744f32),
+        -x1677,
+    );
     x1682 = x1019 * wide::f32x8::splat(0.046777744f32);
-    x1685 = crate::mul_add::f32x8(x1022, wide::f32x8::splat(0.001870968f32), x1682);
+    x1685 = crate::mul_add::f32x8(
+        x1022 * wide::f32x8::splat(0.001870968f32),
+        x1022,
+        wide::f32x8::splat(0.001870968f32),
+        x1682,
+    );
     x1687 = x1015 * wide::f32x8::splat(0.001870968f32);
-    x1690 = crate::mul_add::f32x8(x1019, wide::f32x8::splat(0.00052309147f32), x1687);
+    x1690 = crate::mul_add::f32x8(
+        x1019 * wide::f32x8::splat(0.00052309147f32),
+        x1019,
+        wide::f32x8::splat(0.00052309147f32),
+        x1687,
+    );
     x1691 = x1663 + x1681;
     x1692 = x1670 - x1685;
     x1693 = x1676 + x1690;
     x1701 = x1040 * wide::f32x8::splat(0.280951f32);
     x1703 = x1043 * wide::f32x8::splat(0.280951f32);
     x1707 = x1047 * wide::f32x8::splat(0.0036034775f32);
-    x1710 = crate::mul_add::f32x8(x1050, wide::f32x8::splat(0.0063559543f32), x1707);
-    x1713 = crate::mul_add::f32x8(-x1051, wide::f32x8::splat(0.0036034775f32), x1701);
-    x1714 = crate::mul_add::f32x8(x1036, wide::f32x8::splat(0.280951f32), x1710);
-    x1715 = crate::mul_add::f32x8(-x1051, wide::f32x8::splat(0.0063559543f32), x1703);
+    x1710 = crate::mul_add::f32x8(
+        x1050 * wide::f32x8::splat(0.0063559543f32),
+        x1050,
+        wide::f32x8::splat(0.0063559543f32),
+        x1707,
+    );
+    x1713 = crate::mul_add::f32x8(
+        -x1051 * wide::f32x8::splat(0.0036034775f32),
+        -x1051,
+        wide::f32x8::splat(0.0036034775f32),
+        x1701,
+    );
+    x1714 = crate::mul_add::f32x8(
+        x1036 * wide::f32x8::splat(0.280951f32),
+        x1036,
+        wide::f32x8::splat(0.280951f32),
+        x1710,
+    );
+    x1715 = crate::mul_add::f32x8(
+        -x1051 * wide::f32x8::splat(0.0063559543f32),
+        -x1051,
+        wide::f32x8::splat(0.0063559543f32),
+        x1703,
+    );
     x1716 = x1047 * wide::f32x8::splat(0.00012582098f32);
-    x1718 = crate::mul_add::f32x8(x1050, wide::f32x8::splat(0.00008152147f32), x1716);
+    x1718 = crate::mul_add::f32x8(
+        x1050 * wide::f32x8::splat(0.00008152147f32),
+        x1050,
+        wide::f32x8::splat(0.00008152147f32),
+        x1716,
+    );
     x1720 = x1047 * wide::f32x8::splat(0.00008152147f32);
-    x1722 = crate::mul_add::f32x8(x1050, wide::f32x8::splat(0.0007291053f32), x1720);
+    x1722 = crate::mul_add::f32x8(
+        x1050 * wide::f32x8::splat(0.0007291053f32),
+        x1050,
+        wide::f32x8::splat(0.0007291053f32),
+        x1720,
+    );
     x1725 = x1040 * wide::f32x8::splat(0.0036034775f32);
-    x1728 = crate::mul_add::f32x8(x1043, wide::f32x8::splat(0.0063559543f32), x1725);
-    x1731 = crate::mul_add::f32x8(x1036, wide::f32x8::splat(0.0036034775f32), x1718);
-    x1732 = crate::mul_add::f32x8(x1051, wide::f32x8::splat(0.0007378634f32), -x1728);
-    x1733 = crate::mul_add::f32x8(x1036, wide::f32x8::splat(0.0063559543f32), x1722);
+    x1728 = crate::mul_add::f32x8(
+        x1043 * wide::f32x8::splat(0.0063559543f32),
+        x1043,
+        wide::f32x8::splat(0.0063559543f32),
+        x1725,
+    );
+    x1731 = crate::mul_add::f32x8(
+        x1036 * wide::f32x8::splat(0.0036034775f32),
+        x1036,
+        wide::f32x8::splat(0.0036034775f32),
+        x1718,
+    );
+    x1732 = crate::mul_add::f32x8(
+        x1051 * wide::f32x8::splat(0.0007378634f32),
+        x1051,
+        wide::f32x8::splat(0.0007378634f32),
+        -x1728,
+    );
+    x1733 = crate::mul_add::f32x8(
+        x1036 * wide::f32x8::splat(0.0063559543f32),
+        x1036,
+        wide::f32x8::splat(0.0063559543f32),
+        x1722,
+    );
     x1740 = x1085 * wide::f32x8::splat(0.00003044268f32);
-    x1744 = crate::mul_add::f32x8(x1084, wide::f32x8::splat(0.053350795f32), -x1740);
+    x1744 = crate::mul_add::f32x8(
+        x1084 * wide::f32x8::splat(0.053350795f32),
+        x1084,
+        wide::f32x8::splat(0.053350795f32),
+        -x1740,
+    );
     x1745 = x1077 * wide::f32x8::splat(0.053350795f32);
-    x1749 = crate::mul_add::f32x8(x1085, wide::f32x8::splat(0.05483234f32), -x1745);
+    x1749 = crate::mul_add::f32x8(
+        x1085 * wide::f32x8::splat(0.05483234f32),
+        x1085,
+        wide::f32x8::splat(0.05483234f32),
+        -x1745,
+    );
     x1750 = x1084 * wide::f32x8::splat(0.05483234f32);
-    x1754 = crate::mul_add::f32x8(x1077, wide::f32x8::splat(0.00003044268f32), -x1750);
-    x1755 = crate::mul_add::f32x8(x1061, wide::f32x8::splat(0.84563f32), -x1744);
-    x1756 = crate::mul_add::f32x8(x1068, wide::f32x8::splat(0.84563f32), -x1749);
-    x1757 = crate::mul_add::f32x8(x1072, wide::f32x8::splat(0.84563f32), -x1754);
+    x1754 = crate::mul_add::f32x8(
+        x1077 * wide::f32x8::splat(0.00003044268f32),
+        x1077,
+        wide::f32x8::splat(0.00003044268f32),
+        -x1750,
+    );
+    x1755 = crate::mul_add::f32x8(
+        x1061 * wide::f32x8::splat(0.84563f32),
+        x1061,
+        wide::f32x8::splat(0.84563f32),
+        -x1744,
+    );
+    x1756 = crate::mul_add::f32x8(
+        x1068 * wide::f32x8::splat(0.84563f32),
+        x1068,
+        wide::f32x8::splat(0.84563f32),
+        -x1749,
+    );
+    x1757 = crate::mul_add::f32x8(
+        x1072 * wide::f32x8::splat(0.84563f32),
+        x1072,
+        wide::f32x8::splat(0.84563f32),
+        -x1754,
+    );
     x1758 = x1077 * wide::f32x8::splat(0.0042221034f32);
-    x1761 = crate::mul_add::f32x8(-x1084, wide::f32x8::splat(0.0000019739643f32), x1758);
-    x1764 = crate::mul_add::f32x8(-x1085, wide::f32x8::splat(0.0034593723f32), x1761);
+    x1761 = crate::mul_add::f32x8(
+        -x1084 * wide::f32x8::splat(0.0000019739643f32),
+        -x1084,
+        wide::f32x8::splat(0.0000019739643f32),
+        x1758,
+    );
+    x1764 = crate::mul_add::f32x8(
+        -x1085 * wide::f32x8::splat(0.0034593723f32),
+        -x1085,
+        wide::f32x8::splat(0.0034593723f32),
+        x1761,
+    );
     x1765 = x1077 * wide::f32x8::splat(0.0000019739643f32);
-    x1768 = crate::mul_add::f32x8(x1084, wide::f32x8::splat(0.007800443f32), -x1765);
-    x1771 = crate::mul_add::f32x8(-x1085, wide::f32x8::splat(0.0000019206286f32), x1768);
+    x1768 = crate::mul_add::f32x8(
+        x1084 * wide::f32x8::splat(0.007800443f32),
+        x1084,
+        wide::f32x8::splat(0.007800443f32),
+        -x1765,
+    );
+    x1771 = crate::mul_add::f32x8(
+        -x1085 * wide::f32x8::splat(0.0000019206286f32),
+        -x1085,
+        wide::f32x8::splat(0.0000019206286f32),
+        x1768,
+    );
     x1772 = x1077 * wide::f32x8::splat(0.0034593723f32);
-    x1776 = crate::mul_add::f32x8(x1084, wide::f32x8::splat(0.0000019206286f32), x1772);
-    x1779 = crate::mul_add::f32x8(x1085, wide::f32x8::splat(0.0044345427f32), -x1776);
+    x1776 = crate::mul_add::f32x8(
+        x1084 * wide::f32x8::splat(0.0000019206286f32),
+        x1084,
+        wide::f32x8::splat(0.0000019206286f32),
+        x1772,
+    );
+    x1779 = crate::mul_add::f32x8(
+        x1085 * wide::f32x8::splat(0.0044345427f32),
+        x1085,
+        wide::f32x8::splat(0.0044345427f32),
+        -x1776,
+    );
     x1780 = x1072 * wide::f32x8::splat(0.00003044268f32);
-    x1784 = crate::mul_add::f32x8(x1068, wide::f32x8::splat(0.053350795f32), -x1780);
+    x1784 = crate::mul_add::f32x8(
+        x1068 * wide::f32x8::splat(0.053350795f32),
+        x1068,
+        wide::f32x8::splat(0.053350795f32),
+        -x1780,
+    );
     x1785 = x1061 * wide::f32x8::splat(0.053350795f32);
-    x1789 = crate::mul_add::f32x8(x1072, wide::f32x8::splat(0.05483234f32), -x1785);
+    x1789 = crate::mul_add::f32x8(
+        x1072 * wide::f32x8::splat(0.05483234f32),
+        x1072,
+        wide::f32x8::splat(0.05483234f32),
+        -x1785,
+    );
     x1790 = x1068 * wide::f32x8::splat(0.05483234f32);
-    x1794 = crate::mul_add::f32x8(x1061, wide::f32x8::splat(0.00003044268f32), -x1790);
+    x1794 = crate::mul_add::f32x8(
+        x1061 * wide::f32x8::splat(0.00003044268f32),
+        x1061,
+        wide::f32x8::splat(0.00003044268f32),
+        -x1790,
+    );
     x1795 = x1764 + x1784;
     x1796 = x1771 + x1789;
     x1797 = x1779 + x1794;
     x1802 = x1127 * wide::f32x8::splat(0.015734596f32);
-    x1805 = crate::mul_add::f32x8(x1121, wide::f32x8::splat(0.00022130931f32), x1802);
+    x1805 = crate::mul_add::f32x8(
+        x1121 * wide::f32x8::splat(0.00022130931f32),
+        x1121,
+        wide::f32x8::splat(0.00022130931f32),
+        x1802,
+    );
     x1807 = x1128 * wide::f32x8::splat(0.00022130931f32);
-    x1809 = crate::mul_add::f32x8(-x1127, wide::f32x8::splat(0.08126197f32), x1807);
+    x1809 = crate::mul_add::f32x8(
+        -x1127 * wide::f32x8::splat(0.08126197f32),
+        -x1127,
+        wide::f32x8::splat(0.08126197f32),
+        x1807,
+    );
     x1810 = x1121 * wide::f32x8::splat(0.08126197f32);
-    x1813 = crate::mul_add::f32x8(x1128, wide::f32x8::splat(0.015734596f32), x1810);
-    x1814 = crate::mul_add::f32x8(x1101, wide::f32x8::splat(1.20868f32), x1805);
-    x1815 = crate::mul_add::f32x8(x1106, wide::f32x8::splat(1.20868f32), -x1809);
-    x1816 = crate::mul_add::f32x8(x1112, wide::f32x8::splat(1.20868f32), -x1813);
+    x1813 = crate::mul_add::f32x8(
+        x1128 * wide::f32x8::splat(0.015734596f32),
+        x1128,
+        wide::f32x8::splat(0.015734596f32),
+        x1810,
+    );
+    x1814 = crate::mul_add::f32x8(
+        x1101 * wide::f32x8::splat(1.20868f32),
+        x1101,
+        wide::f32x8::splat(1.20868f32),
+        x1805,
+    );
+    x1815 = crate::mul_add::f32x8(
+        x1106 * wide::f32x8::splat(1.20868f32),
+        x1106,
+        wide::f32x8::splat(1.20868f32),
+        -x1809,
+    );
+    x1816 = crate::mul_add::f32x8(
+        x1112 * wide::f32x8::splat(1.20868f32),
+        x1112,
+        wide::f32x8::splat(1.20868f32),
+        -x1813,
+    );
     x1817 = x1128 * wide::f32x8::splat(0.0016049278f32);
-    x1819 = crate::mul_add::f32x8(x1121, wide::f32x8::splat(0.0010578684f32), x1817);
-    x1822 = crate::mul_add::f32x8(-x1127, wide::f32x8::splat(0.000014879068f32), x1819);
+    x1819 = crate::mul_add::f32x8(
+        x1121 * wide::f32x8::splat(0.0010578684f32),
+        x1121,
+        wide::f32x8::splat(0.0010578684f32),
+        x1817,
+    );
+    x1822 = crate::mul_add::f32x8(
+        -x1127 * wide::f32x8::splat(0.000014879068f32),
+        -x1127,
+        wide::f32x8::splat(0.000014879068f32),
+        x1819,
+    );
     x1823 = x1128 * wide::f32x8::splat(0.0010578684f32);
-    x1825 = crate::mul_add::f32x8(x1121, wide::f32x8::splat(0.0069742957f32), x1823);
-    x1827 = crate::mul_add::f32x8(x1127, wide::f32x8::splat(0.0000028810045f32), x1825);
+    x1825 = crate::mul_add::f32x8(
+        x1121 * wide::f32x8::splat(0.0069742957f32),
+        x1121,
+        wide::f32x8::splat(0.0069742957f32),
+        x1823,
+    );
+    x1827 = crate::mul_add::f32x8(
+        x1127 * wide::f32x8::splat(0.0000028810045f32),
+        x1127,
+        wide::f32x8::splat(0.0000028810045f32),
+        x1825,
+    );
     x1828 = x1128 * wide::f32x8::splat(0.000014879068f32);
-    x1831 = crate::mul_add::f32x8(x1121, wide::f32x8::splat(0.0000028810045f32), -x1828);
-    x1833 = crate::mul_add::f32x8(x1127, wide::f32x8::splat(0.0070682922f32), x1831);
+    x1831 = crate::mul_add::f32x8(
+        x1121 * wide::f32x8::splat(0.0000028810045f32),
+        x1121,
+        wide::f32x8::splat(0.0000028810045f32),
+        -x1828,
+    );
+    x1833 = crate::mul_add::f32x8(
+        x1127 * wide::f32x8::splat(0.0070682922f32),
+        x1127,
+        wide::f32x8::splat(0.0070682922f32),
+        x1831,
+    );
     x1834 = x1112 * wide::f32x8::splat(0.015734596f32);
-    x1837 = crate::mul_add::f32x8(x1106, wide::f32x8::splat(0.00022130931f32), x1834);
+    x1837 = crate::mul_add::f32x8(
+        x1106 * wide::f32x8::splat(0.00022130931f32),
+        x1106,
+        wide::f32x8::splat(0.00022130931f32),
+        x1834,
+    );
     x1839 = x1101 * wide::f32x8::splat(0.00022130931f32);
-    x1841 = crate::mul_add::f32x8(-x1112, wide::f32x8::splat(0.08126197f32), x1839);
+    x1841 = crate::mul_add::f32x8(
+        -x1112 * wide::f32x8::splat(0.08126197f32),
+        -x1112,
+        wide::f32x8::splat(0.08126197f32),
+        x1839,
+    );
     x1842 = x1106 * wide::f32x8::splat(0.08126197f32);
-    x1845 = crate::mul_add::f32x8(x1101, wide::f32x8::splat(0.015734596f32), x1842);
+    x1845 = crate::mul_add::f32x8(
+        x1101 * wide::f32x8::splat(0.015734596f32),
+        x1101,
+        wide::f32x8::splat(0.015734596f32),
+        x1842,
+    );
     x1846 = x1822 - x1837;
     x1847 = x1827 + x1841;
     x1848 = x1833 + x1845;
     x1853 = x1151 * wide::f32x8::splat(0.07126919f32);
-    x1856 = crate::mul_add::f32x8(x1152, wide::f32x8::splat(0.25358474f32), x1853);
+    x1856 = crate::mul_add::f32x8(
+        x1152 * wide::f32x8::splat(0.25358474f32),
+        x1152,
+        wide::f32x8::splat(0.25358474f32),
+        x1853,
+    );
     x1857 = x1148 * wide::f32x8::splat(0.25358474f32);
-    x1860 = crate::mul_add::f32x8(x1151, wide::f32x8::splat(0.034874536f32), x1857);
+    x1860 = crate::mul_add::f32x8(
+        x1151 * wide::f32x8::splat(0.034874536f32),
+        x1151,
+        wide::f32x8::splat(0.034874536f32),
+        x1857,
+    );
     x1862 = x1152 * wide::f32x8::splat(0.034874536f32);
-    x1864 = crate::mul_add::f32x8(-x1148, wide::f32x8::splat(0.07126919f32), x1862);
-    x1865 = crate::mul_add::f32x8(x1142, wide::f32x8::splat(2.64093f32), -x1856);
-    x1866 = crate::mul_add::f32x8(x1138, wide::f32x8::splat(2.64093f32), x1860);
-    x1867 = crate::mul_add::f32x8(x1145, wide::f32x8::splat(2.64093f32), -x1864);
+    x1864 = crate::mul_add::f32x8(
+        -x1148 * wide::f32x8::splat(0.07126919f32),
+        -x1148,
+        wide::f32x8::splat(0.07126919f32),
+        x1862,
+    );
+    x1865 = crate::mul_add::f32x8(
+        x1142 * wide::f32x8::splat(2.64093f32),
+        x1142,
+        wide::f32x8::splat(2.64093f32),
+        -x1856,
+    );
+    x1866 = crate::mul_add::f32x8(
+        x1138 * wide::f32x8::splat(2.64093f32),
+        x1138,
+        wide::f32x8::splat(2.64093f32),
+        x1860,
+    );
+    x1867 = crate::mul_add::f32x8(
+        x1145 * wide::f32x8::splat(2.64093f32),
+        x1145,
+        wide::f32x8::splat(2.64093f32),
+        -x1864,
+    );
     x1868 = x1148 * wide::f32x8::splat(0.043298837f32);
-    x1871 = crate::mul_add::f32x8(-x1152, wide::f32x8::splat(0.0009411382f32), x1868);
-    x1873 = crate::mul_add::f32x8(x1151, wide::f32x8::splat(0.003348688f32), x1871);
+    x1871 = crate::mul_add::f32x8(
+        -x1152 * wide::f32x8::splat(0.0009411382f32),
+        -x1152,
+        wide::f32x8::splat(0.0009411382f32),
+        x1868,
+    );
+    x1873 = crate::mul_add::f32x8(
+        x1151 * wide::f32x8::splat(0.003348688f32),
+        x1151,
+        wide::f32x8::splat(0.003348688f32),
+        x1871,
+    );
     x1874 = x1148 * wide::f32x8::splat(0.0009411382f32);
-    x1877 = crate::mul_add::f32x8(x1152, wide::f32x8::splat(0.041836068f32), -x1874);
-    x1879 = crate::mul_add::f32x8(x1151, wide::f32x8::splat(0.006843339f32), x1877);
+    x1877 = crate::mul_add::f32x8(
+        x1152 * wide::f32x8::splat(0.041836068f32),
+        x1152,
+        wide::f32x8::splat(0.041836068f32),
+        -x1874,
+    );
+    x1879 = crate::mul_add::f32x8(
+        x1151 * wide::f32x8::splat(0.006843339f32),
+        x1151,
+        wide::f32x8::splat(0.006843339f32),
+        x1877,
+    );
     x1880 = x1148 * wide::f32x8::splat(0.003348688f32);
-    x1882 = crate::mul_add::f32x8(x1152, wide::f32x8::splat(0.006843339f32), x1880);
-    x1884 = crate::mul_add::f32x8(x1151, wide::f32x8::splat(0.0050577726f32), x1882);
+    x1882 = crate::mul_add::f32x8(
+        x1152 * wide::f32x8::splat(0.006843339f32),
+        x1152,
+        wide::f32x8::splat(0.006843339f32),
+        x1880,
+    );
+    x1884 = crate::mul_add::f32x8(
+        x1151 * wide::f32x8::splat(0.0050577726f32),
+        x1151,
+        wide::f32x8::splat(0.0050577726f32),
+        x1882,
+    );
     x1885 = x1145 * wide::f32x8::splat(0.07126919f32);
-    x1888 = crate::mul_add::f32x8(x1138, wide::f32x8::splat(0.25358474f32), x1885);
+    x1888 = crate::mul_add::f32x8(
+        x1138 * wide::f32x8::splat(0.25358474f32),
+        x1138,
+        wide::f32x8::splat(0.25358474f32),
+        x1885,
+    );
     x1889 = x1142 * wide::f32x8::splat(0.25358474f32);
-    x1892 = crate::mul_add::f32x8(x1145, wide::f32x8::splat(0.034874536f32), x1889);
+    x1892 = crate::mul_add::f32x8(
+        x1145 * wide::f32x8::splat(0.034874536f32),
+        x1145,
+        wide::f32x8::splat(0.034874536f32),
+        x1889,
+    );
     x1894 = x1138 * wide::f32x8::splat(0.034874536f32);
-    x1896 = crate::mul_add::f32x8(-x1142, wide::f32x8::splat(0.07126919f32), x1894);
+    x1896 = crate::mul_add::f32x8(
+        -x1142 * wide::f32x8::splat(0.07126919f32),
+        -x1142,
+        wide::f32x8::splat(0.07126919f32),
+        x1894,
+    );
     x1897 = x1873 + x1888;
     x1898 = x1879 - x1892;
     x1899 = x1884 + x1896;
     x1904 = x1172 * wide::f32x8::splat(0.00052309147f32);
-    x1907 = crate::mul_add::f32x8(x1173, wide::f32x8::splat(0.046777744f32), x1904);
+    x1907 = crate::mul_add::f32x8(
+        x1173 * wide::f32x8::splat(0.046777744f32),
+        x1173,
+        wide::f32x8::splat(0.046777744f32),
+        x1904,
+    );
     x1908 = x1169 * wide::f32x8::splat(0.046777744f32);
-    x1911 = crate::mul_add::f32x8(x1172, wide::f32x8::splat(0.001870968f32), x1908);
+    x1911 = crate::mul_add::f32x8(
+        x1172 * wide::f32x8::splat(0.001870968f32),
+        x1172,
+        wide::f32x8::splat(0.001870968f32),
+        x1908,
+    );
     x1913 = x1173 * wide::f32x8::splat(0.001870968f32);
-    x1915 = crate::mul_add::f32x8(-x1169, wide::f32x8::splat(0.00052309147f32), x1913);
-    x1916 = crate::mul_add::f32x8(x1162, wide::f32x8::splat(0.35435f32), -x1907);
-    x1917 = crate::mul_add::f32x8(x1158, wide::f32x8::splat(0.35435f32), x1911);
-    x1918 = crate::mul_add::f32x8(x1165, wide::f32x8::splat(0.35435f32), -x1915);
+    x1915 = crate::mul_add::f32x8(
+        -x1169 * wide::f32x8::splat(0.00052309147f32),
+        -x1169,
+        wide::f32x8::splat(0.00052309147f32),
+        x1913,
+    );
+    x1916 = crate::mul_add::f32x8(
+        x1162 * wide::f32x8::splat(0.35435f32),
+        x1162,
+        wide::f32x8::splat(0.35435f32),
+        -x1907,
+    );
+    x1917 = crate::mul_add::f32x8(
+        x1158 * wide::f32x8::splat(0.35435f32),
+        x1158,
+        wide::f32x8::splat(0.35435f32),
+        x1911,
+    );
+    x1918 = crate::mul_add::f32x8(
+        x1165 * wide::f32x8::splat(0.35435f32),
+        x1165,
+        wide::f32x8::splat(0.35435f32),
+        -x1915,
+    );
     x1919 = x1169 * wide::f32x8::splat(0.008574771f32);
-    x1922 = crate::mul_add::f32x8(-x1173, wide::f32x8::splat(0.000002761923f32), x1919);
-    x1924 = crate::mul_add::f32x8(x1172, wide::f32x8::splat(0.00024698648f32), x1922);
+    x1922 = crate::mul_add::f32x8(
+        -x1173 * wide::f32x8::splat(0.000002761923f32),
+        -x1173,
+        wide::f32x8::splat(0.000002761923f32),
+        x1919,
+    );
+    x1924 = crate::mul_add::f32x8(
+        x1172 * wide::f32x8::splat(0.00024698648f32),
+        x1172,
+        wide::f32x8::splat(0.00024698648f32),
+        x1922,
+    );
     x1925 = x1169 * wide::f32x8::splat(0.000002761923f32);
-    x1928 = crate::mul_add::f32x8(x1173, wide::f32x8::splat(0.008583877f32), -x1925);
-    x1930 = crate::mul_add::f32x8(x1172, wide::f32x8::splat(0.000069053305f32), x1928);
+    x1928 = crate::mul_add::f32x8(
+        x1173 * wide::f32x8::splat(0.008583877f32),
+        x1173,
+        wide::f32x8::splat(0.008583877f32),
+        -x1925,
+    );
+    x1930 = crate::mul_add::f32x8(
+        x1172 * wide::f32x8::splat(0.000069053305f32),
+        x1172,
+        wide::f32x8::splat(0.000069053305f32),
+        x1928,
+    );
     x1931 = x1169 * wide::f32x8::splat(0.00024698648f32);
-    x1933 = crate::mul_add::f32x8(x1173, wide::f32x8::splat(0.000069053305f32), x1931);
-    x1935 = crate::mul_add::f32x8(x1172, wide::f32x8::splat(0.00022769027f32), x1933);
+    x1933 = crate::mul_add::f32x8(
+        x1173 * wide::f32x8::splat(0.000069053305f32),
+        x1173,
+        wide::f32x8::splat(0.000069053305f32),
+        x1931,
+    );
+    x1935 = crate::mul_add::f32x8(
+        x1172 * wide::f32x8::splat(0.00022769027f32),
+        x1172,
+        wide::f32x8::splat(0.00022769027f32),
+        x1933,
+    );
     x1936 = x1165 * wide::f32x8::splat(0.00052309147f32);
-    x1939 = crate::mul_add::f32x8(x1158, wide::f32x8::splat(0.046777744f32), x1936);
+    x1939 = crate::mul_add::f32x8(
+        x1158 * wide::f32x8::splat(0.046777744f32),
+        x1158,
+        wide::f32x8::splat(0.046777744f32),
+        x1936,
+    );
     x1940 = x1162 * wide::f32x8::splat(0.046777744f32);
-    x1943 = crate::mul_add::f32x8(x1165, wide::f32x8::splat(0.001870968f32), x1940);
+    x1943 = crate::mul_add::f32x8(
+        x1165 * wide::f32x8::splat(0.001870968f32),
+        x1165,
+        wide::f32x8::splat(0.001870968f32),
+        x1940,
+    );
     x1945 = x1158 * wide::f32x8::splat(0.001870968f32);
-    x1947 = crate::mul_add::f32x8(-x1162, wide::f32x8::splat(0.00052309147f32), x1945);
+    x1947 = crate::mul_add::f32x8(
+        -x1162 * wide::f32x8::splat(0.00052309147f32),
+        -x1162,
+        wide::f32x8::splat(0.00052309147f32),
+        x1945,
+    );
     x1948 = x1924 + x1939;
     x1949 = x1930 - x1943;
     x1950 = x1935 + x1947;
     x1951 = x1183 * wide::f32x8::splat(0.280951f32);
     x1953 = x1186 * wide::f32x8::splat(0.280951f32);
     x1956 = x1190 * wide::f32x8::splat(0.0036034775f32);
-    x1959 = crate::mul_add::f32x8(x1193, wide::f32x8::splat(0.0063559543f32), x1956);
-    x1962 = crate::mul_add::f32x8(-x1194, wide::f32x8::splat(0.0036034775f32), x1951);
-    x1963 = crate::mul_add::f32x8(x1179, wide::f32x8::splat(0.280951f32), x1959);
-    x1964 = crate::mul_add::f32x8(-x1194, wide::f32x8::splat(0.0063559543f32), x1953);
+    x1959 = crate::mul_add::f32x8(
+        x1193 * wide::f32x8::splat(0.0063559543f32),
+        x1193,
+        wide::f32x8::splat(0.0063559543f32),
+        x1956,
+    );
+    x1962 = crate::mul_add::f32x8(
+        -x1194 * wide::f32x8::splat(0.0036034775f32),
+        -x1194,
+        wide::f32x8::splat(0.0036034775f32),
+        x1951,
+    );
+    x1963 = crate::mul_add::f32x8(
+        x1179 * wide::f32x8::splat(0.280951f32),
+        x1179,
+        wide::f32x8::splat(0.280951f32),
+        x1959,
+    );
+    x1964 = crate::mul_add::f32x8(
+        -x1194 * wide::f32x8::splat(0.0063559543f32),
+        -x1194,
+        wide::f32x8::splat(0.0063559543f32),
+        x1953,
+    );
     x1965 = x1190 * wide::f32x8::splat(0.00012582098f32);
-    x1967 = crate::mul_add::f32x8(x1193, wide::f32x8::splat(0.00008152147f32), x1965);
+    x1967 = crate::mul_add::f32x8(
+        x1193 * wide::f32x8::splat(0.00008152147f32),
+        x1193,
+        wide::f32x8::splat(0.00008152147f32),
+        x1965,
+    );
     x1969 = x1190 * wide::f32x8::splat(0.00008152147f32);
-    x1971 = crate::mul_add::f32x8(x1193, wide::f32x8::splat(0.0007291053f32), x1969);
+    x1971 = crate::mul_add::f32x8(
+        x1193 * wide::f32x8::splat(0.0007291053f32),
+        x1193,
+        wide::f32x8::splat(0.0007291053f32),
+        x1969,
+    );
     x1974 = x1183 * wide::f32x8::splat(0.0036034775f32);
-    x1977 = crate::mul_add::f32x8(x1186, wide::f32x8::splat(0.0063559543f32), x1974);
-    x1980 = crate::mul_add::f32x8(x1179, wide::f32x8::splat(0.0036034775f32), x1967);
-    x1981 = crate::mul_add::f32x8(x1194, wide::f32x8::splat(0.0007378634f32), -x1977);
-    x1982 = crate::mul_add::f32x8(x1179, wide::f32x8::splat(0.0063559543f32), x1971);
+    x1977 = crate::mul_add::f32x8(
+        x1186 * wide::f32x8::splat(0.0063559543f32),
+        x1186,
+        wide::f32x8::splat(0.0063559543f32),
+        x1974,
+    );
+    x1980 = crate::mul_add::f32x8(
+        x1179 * wide::f32x8::splat(0.0036034775f32),
+        x1179,
+        wide::f32x8::splat(0.0036034775f32),
+        x1967,
+    );
+    x1981 = crate::mul_add::f32x8(
+        x1194 * wide::f32x8::splat(0.0007378634f32),
+        x1194,
+        wide::f32x8::splat(0.0007378634f32),
+        -x1977,
+    );
+    x1982 = crate::mul_add::f32x8(
+        x1179 * wide::f32x8::splat(0.0063559543f32),
+        x1179,
+        wide::f32x8::splat(0.0063559543f32),
+        x1971,
+    );
     x1997 = x1223 * wide::f32x8::splat(0.04149355f32);
-    x2002 = crate::mul_add::f32x8(x1224, wide::f32x8::splat(0.0000984844f32), -x1997);
+    x2002 = crate::mul_add::f32x8(
+        x1224 * wide::f32x8::splat(0.0000984844f32),
+        x1224,
+        wide::f32x8::splat(0.0000984844f32),
+        -x1997,
+    );
     x2003 = x1220 * wide::f32x8::splat(0.0000984844f32);
-    x2006 = crate::mul_add::f32x8(x1223, wide::f32x8::splat(0.007305508f32), x2003);
+    x2006 = crate::mul_add::f32x8(
+        x1223 * wide::f32x8::splat(0.007305508f32),
+        x1223,
+        wide::f32x8::splat(0.007305508f32),
+        x2003,
+    );
     x2008 = x1224 * wide::f32x8::splat(0.007305508f32);
-    x2011 = crate::mul_add::f32x8(x1220, wide::f32x8::splat(0.04149355f32), x2008);
-    x2012 = crate::mul_add::f32x8(x1213, wide::f32x8::splat(0.788506f32), -x2002);
-    x2013 = crate::mul_add::f32x8(x1208, wide::f32x8::splat(0.788506f32), x2006);
-    x2014 = crate::mul_add::f32x8(x1216, wide::f32x8::splat(0.788506f32), -x2011);
+    x2011 = crate::mul_add::f32x8(
+        x1220 * wide::f32x8::splat(0.04149355f32),
+        x1220,
+        wide::f32x8::splat(0.04149355f32),
+        x2008,
+    );
+    x2012 = crate::mul_add::f32x8(
+        x1213 * wide::f32x8::splat(0.788506f32),
+        x1213,
+        wide::f32x8::splat(0.788506f32),
+        -x2002,
+    );
+    x2013 = crate::mul_add::f32x8(
+        x1208 * wide::f32x8::splat(0.788506f32),
+        x1208,
+        wide::f32x8::splat(0.788506f32),
+        x2006,
+    );
+    x2014 = crate::mul_add::f32x8(
+        x1216 * wide::f32x8::splat(0.788506f32),
+        x1216,
+        wide::f32x8::splat(0.788506f32),
+        -x2011,
+    );
     x2015 = x1220 * wide::f32x8::splat(0.0029818898f32);
-    x2017 = crate::mul_add::f32x8(x1224, wide::f32x8::splat(0.00038443776f32), x2015);
-    x2019 = crate::mul_add::f32x8(x1223, wide::f32x8::splat(0.00000091245795f32), x2017);
+    x2017 = crate::mul_add::f32x8(
+        x1224 * wide::f32x8::splat(0.00038443776f32),
+        x1224,
+        wide::f32x8::splat(0.00038443776f32),
+        x2015,
+    );
+    x2019 = crate::mul_add::f32x8(
+        x1223 * wide::f32x8::splat(0.00000091245795f32),
+        x1223,
+        wide::f32x8::splat(0.00000091245795f32),
+        x2017,
+    );
     x2020 = x1220 * wide::f32x8::splat(0.00038443776f32);
-    x2022 = crate::mul_add::f32x8(x1224, wide::f32x8::splat(0.0007034308f32), x2020);
-    x2026 = crate::mul_add::f32x8(-x1223, wide::f32x8::splat(0.0000051825446f32), x2022);
+    x2022 = crate::mul_add::f32x8(
+        x1224 * wide::f32x8::splat(0.0007034308f32),
+        x1224,
+        wide::f32x8::splat(0.0007034308f32),
+        x2020,
+    );
+    x2026 = crate::mul_add::f32x8(
+        -x1223 * wide::f32x8::splat(0.0000051825446f32),
+        -x1223,
+        wide::f32x8::splat(0.0000051825446f32),
+        x2022,
+    );
     x2027 = x1220 * wide::f32x8::splat(0.00000091245795f32);
-    x2030 = crate::mul_add::f32x8(-x1224, wide::f32x8::splat(0.0000051825446f32), x2027);
-    x2032 = crate::mul_add::f32x8(x1223, wide::f32x8::splat(0.0028869337f32), x2030);
+    x2030 = crate::mul_add::f32x8(
+        -x1224 * wide::f32x8::splat(0.0000051825446f32),
+        -x1224,
+        wide::f32x8::splat(0.0000051825446f32),
+        x2027,
+    );
+    x2032 = crate::mul_add::f32x8(
+        x1223 * wide::f32x8::splat(0.0028869337f32),
+        x1223,
+        wide::f32x8::splat(0.0028869337f32),
+        x2030,
+    );
     x2033 = x1216 * wide::f32x8::splat(0.04149355f32);
     x2035 = x1208 * wide::f32x8::splat(0.0000984844f32);
     x2037 = x2035 - x2033;
     x2038 = x1213 * wide::f32x8::splat(0.0000984844f32);
-    x2041 = crate::mul_add::f32x8(x1216, wide::f32x8::splat(0.007305508f32), x2038);
+    x2041 = crate::mul_add::f32x8(
+        x1216 * wide::f32x8::splat(0.007305508f32),
+        x1216,
+        wide::f32x8::splat(0.007305508f32),
+        x2038,
+    );
     x2043 = x1208 * wide::f32x8::splat(0.007305508f32);
-    x2046 = crate::mul_add::f32x8(x1213, wide::f32x8::splat(0.04149355f32), x2043);
+    x2046 = crate::mul_add::f32x8(
+        x1213 * wide::f32x8::splat(0.04149355f32),
+        x1213,
+        wide::f32x8::splat(0.04149355f32),
+        x2043,
+    );
     x2047 = x2019 + x2037;
     x2048 = x2026 - x2041;
     x2049 = x2032 + x2046;
     x2064 = x1244 * wide::f32x8::splat(0.00009783263f32);
-    x2069 = crate::mul_add::f32x8(x1240, wide::f32x8::splat(0.06599175f32), -x2064);
+    x2069 = crate::mul_add::f32x8(
+        x1240 * wide::f32x8::splat(0.06599175f32),
+        x1240,
+        wide::f32x8::splat(0.06599175f32),
+        -x2064,
+    );
     x2070 = x1245 * wide::f32x8::splat(0.06599175f32);
-    x2073 = crate::mul_add::f32x8(x1244, wide::f32x8::splat(0.00048403512f32), x2070);
+    x2073 = crate::mul_add::f32x8(
+        x1244 * wide::f32x8::splat(0.00048403512f32),
+        x1244,
+        wide::f32x8::splat(0.00048403512f32),
+        x2070,
+    );
     x2075 = x1240 * wide::f32x8::splat(0.00048403512f32);
-    x2078 = crate::mul_add::f32x8(x1245, wide::f32x8::splat(0.00009783263f32), x2075);
-    x2079 = crate::mul_add::f32x8(x1229, wide::f32x8::splat(0.80125f32), -x2069);
-    x2080 = crate::mul_add::f32x8(x1233, wide::f32x8::splat(0.80125f32), x2073);
-    x2081 = crate::mul_add::f32x8(x1237, wide::f32x8::splat(0.80125f32), -x2078);
+    x2078 = crate::mul_add::f32x8(
+        x1245 * wide::f32x8::splat(0.00009783263f32),
+        x1245,
+        wide::f32x8::splat(0.00009783263f32),
+        x2075,
+    );
+    x2079 = crate::mul_add::f32x8(
+        x1229 * wide::f32x8::splat(0.80125f32),
+        x1229,
+        wide::f32x8::splat(0.80125f32),
+        -x2069,
+    );
+    x2080 = crate::mul_add::f32x8(
+        x1233 * wide::f32x8::splat(0.80125f32),
+        x1233,
+        wide::f32x8::splat(0.80125f32),
+        x2073,
+    );
+    x2081 = crate::mul_add::f32x8(
+        x1237 * wide::f32x8::splat(0.80125f32),
+        x1237,
+        wide::f32x8::splat(0.80125f32),
+        -x2078,
+    );
     x2082 = x1245 * wide::f32x8::splat(0.0064571695f32);
-    x2084 = crate::mul_add::f32x8(x1240, wide::f32x8::splat(0.00000005910069f32), x2082);
-    x2086 = crate::mul_add::f32x8(x1244, wide::f32x8::splat(0.000039865616f32), x2084);
+    x2084 = crate::mul_add::f32x8(
+        x1240 * wide::f32x8::splat(0.00000005910069f32),
+        x1240,
+        wide::f32x8::splat(0.00000005910069f32),
+        x2082,
+    );
+    x2086 = crate::mul_add::f32x8(
+        x1244 * wide::f32x8::splat(0.000039865616f32),
+        x1244,
+        wide::f32x8::splat(0.000039865616f32),
+        x2084,
+    );
     x2087 = x1245 * wide::f32x8::splat(0.00000005910069f32);
-    x2089 = crate::mul_add::f32x8(x1240, wide::f32x8::splat(0.00645745f32), x2087);
-    x2093 = crate::mul_add::f32x8(-x1244, wide::f32x8::splat(0.000008057593f32), x2089);
+    x2089 = crate::mul_add::f32x8(
+        x1240 * wide::f32x8::splat(0.00645745f32),
+        x1240,
+        wide::f32x8::splat(0.00645745f32),
+        x2087,
+    );
+    x2093 = crate::mul_add::f32x8(
+        -x1244 * wide::f32x8::splat(0.000008057593f32),
+        -x1244,
+        wide::f32x8::splat(0.000008057593f32),
+        x2089,
+    );
     x2094 = x1245 * wide::f32x8::splat(0.000039865616f32);
-    x2097 = crate::mul_add::f32x8(-x1240, wide::f32x8::splat(0.000008057593f32), x2094);
-    x2099 = crate::mul_add::f32x8(x1244, wide::f32x8::splat(0.00064130436f32), x2097);
+    x2097 = crate::mul_add::f32x8(
+        -x1240 * wide::f32x8::splat(0.000008057593f32),
+        -x1240,
+        wide::f32x8::splat(0.000008057593f32),
+        x2094,
+    );
+    x2099 = crate::mul_add::f32x8(
+        x1244 * wide::f32x8::splat(0.00064130436f32),
+        x1244,
+        wide::f32x8::splat(0.00064130436f32),
+        x2097,
+    );
     x2100 = x1237 * wide::f32x8::splat(0.00009783263f32);
-    x2104 = crate::mul_add::f32x8(x1233, wide::f32x8::splat(0.06599175f32), -x2100);
+    x2104 = crate::mul_add::f32x8(
+        x1233 * wide::f32x8::splat(0.06599175f32),
+        x1233,
+        wide::f32x8::splat(0.06599175f32),
+        -x2100,
+    );
     x2105 = x1229 * wide::f32x8::splat(0.06599175f32);
-    x2108 = crate::mul_add::f32x8(x1237, wide::f32x8::splat(0.00048403512f32), x2105);
+    x2108 = crate::mul_add::f32x8(
+        x1237 * wide::f32x8::splat(0.00048403512f32),
+        x1237,
+        wide::f32x8::splat(0.00048403512f32),
+        x2105,
+    );
     x2110 = x1233 * wide::f32x8::splat(0.00048403512f32);
-    x2113 = crate::mul_add::f32x8(x1229, wide::f32x8::splat(0.00009783263f32), x2110);
+    x2113 = crate::mul_add::f32x8(
+        x1229 * wide::f32x8::splat(0.00009783263f32),
+        x1229,
+        wide::f32x8::splat(0.00009783263f32),
+        x2110,
+    );
     x2114 = x2086 + x2104;
     x2115 = x2093 - x2108;
     x2116 = x2099 + x2113;
     x2130 = x1266 * wide::f32x8::splat(0.015211161f32);
-    x2134 = crate::mul_add::f32x8(x1265, wide::f32x8::splat(0.05433528f32), x2130);
+    x2134 = crate::mul_add::f32x8(
+        x1265 * wide::f32x8::splat(0.05433528f32),
+        x1265,
+        wide::f32x8::splat(0.05433528f32),
+        x2130,
+    );
     x2135 = x1261 * wide::f32x8::splat(0.05433528f32);
-    x2138 = crate::mul_add::f32x8(x1266, wide::f32x8::splat(0.00015422163f32), x2135);
+    x2138 = crate::mul_add::f32x8(
+        x1266 * wide::f32x8::splat(0.00015422163f32),
+        x1266,
+        wide::f32x8::splat(0.00015422163f32),
+        x2135,
+    );
     x2140 = x1265 * wide::f32x8::splat(0.00015422163f32);
-    x2142 = crate::mul_add::f32x8(-x1261, wide::f32x8::splat(0.015211161f32), x2140);
-    x2143 = crate::mul_add::f32x8(x1254, wide::f32x8::splat(0.905588f32), -x2134);
-    x2144 = crate::mul_add::f32x8(x1258, wide::f32x8::splat(0.905588f32), x2138);
-    x2145 = crate::mul_add::f32x8(x1237, wide::f32x8::splat(0.905588f32), -x2142);
+    x2142 = crate::mul_add::f32x8(
+        -x1261 * wide::f32x8::splat(0.015211161f32),
+        -x1261,
+        wide::f32x8::splat(0.015211161f32),
+        x2140,
+    );
+    x2143 = crate::mul_add::f32x8(
+        x1254 * wide::f32x8::splat(0.905588f32),
+        x1254,
+        wide::f32x8::splat(0.905588f32),
+        -x2134,
+    );
+    x2144 = crate::mul_add::f32x8(
+        x1258 * wide::f32x8::splat(0.905588f32),
+        x1258,
+        wide::f32x8::splat(0.905588f32),
+        x2138,
+    );
+    x2145 = crate::mul_add::f32x8(
+        x1237 * wide::f32x8::splat(0.905588f32),
+        x1237,
+        wide::f32x8::splat(0.905588f32),
+        -x2142,
+    );
     x2146 = x1261 * wide::f32x8::splat(0.0057795886f32);
-    x2150 = crate::mul_add::f32x8(-x1265, wide::f32x8::splat(0.0000025904608f32), x2146);
-    x2152 = crate::mul_add::f32x8(x1266, wide::f32x8::splat(0.000009253298f32), x2150);
+    x2150 = crate::mul_add::f32x8(
+        -x1265 * wide::f32x8::splat(0.0000025904608f32),
+        -x1265,
+        wide::f32x8::splat(0.0000025904608f32),
+        x2146,
+    );
+    x2152 = crate::mul_add::f32x8(
+        x1266 * wide::f32x8::splat(0.000009253298f32),
+        x1266,
+        wide::f32x8::splat(0.000009253298f32),
+        x2150,
+    );
     x2153 = x1261 * wide::f32x8::splat(0.0000025904608f32);
-    x2156 = crate::mul_add::f32x8(x1265, wide::f32x8::splat(0.005524113f32), -x2153);
-    x2158 = crate::mul_add::f32x8(x1266, wide::f32x8::splat(0.0009126697f32), x2156);
+    x2156 = crate::mul_add::f32x8(
+        x1265 * wide::f32x8::splat(0.005524113f32),
+        x1265,
+        wide::f32x8::splat(0.005524113f32),
+        -x2153,
+    );
+    x2158 = crate::mul_add::f32x8(
+        x1266 * wide::f32x8::splat(0.0009126697f32),
+        x1266,
+        wide::f32x8::splat(0.0009126697f32),
+        x2156,
+    );
     x2159 = x1261 * wide::f32x8::splat(0.000009253298f32);
-    x2161 = crate::mul_add::f32x8(x1265, wide::f32x8::splat(0.0009126697f32), x2159);
-    x2163 = crate::mul_add::f32x8(x1266, wide::f32x8::splat(0.0013875131f32), x2161);
+    x2161 = crate::mul_add::f32x8(
+        x1265 * wide::f32x8::splat(0.0009126697f32),
+        x1265,
+        wide::f32x8::splat(0.0009126697f32),
+        x2159,
+    );
+    x2163 = crate::mul_add::f32x8(
+        x1266 * wide::f32x8::splat(0.0013875131f32),
+        x1266,
+        wide::f32x8::splat(0.0013875131f32),
+        x2161,
+    );
     x2164 = x1237 * wide::f32x8::splat(0.015211161f32);
-    x2167 = crate::mul_add::f32x8(x1258, wide::f32x8::splat(0.05433528f32), x2164);
+    x2167 = crate::mul_add::f32x8(
+        x1258 * wide::f32x8::splat(0.05433528f32),
+        x1258,
+        wide::f32x8::splat(0.05433528f32),
+        x2164,
+    );
     x2168 = x1254 * wide::f32x8::splat(0.05433528f32);
-    x2171 = crate::mul_add::f32x8(x1237, wide::f32x8::splat(0.00015422163f32), x2168);
+    x2171 = crate::mul_add::f32x8(
+        x1237 * wide::f32x8::splat(0.00015422163f32),
+        x1237,
+        wide::f32x8::splat(0.00015422163f32),
+        x2168,
+    );
     x2173 = x1258 * wide::f32x8::splat(0.00015422163f32);
-    x2175 = crate::mul_add::f32x8(-x1254, wide::f32x8::splat(0.015211161f32), x2173);
+    x2175 = crate::mul_add::f32x8(
+        -x1254 * wide::f32x8::splat(0.015211161f32),
+        -x1254,
+        wide::f32x8::splat(0.015211161f32),
+        x2173,
+    );
     x2176 = x2152 + x2167;
     x2177 = x2158 - x2171;
     x2178 = x2163 + x2175;
     x2193 = x1286 * wide::f32x8::splat(0.00003867129f32);
-    x2198 = crate::mul_add::f32x8(x1287, wide::f32x8::splat(0.02026702f32), -x2193);
+    x2198 = crate::mul_add::f32x8(
+        x1287 * wide::f32x8::splat(0.02026702f32),
+        x1287,
+        wide::f32x8::splat(0.02026702f32),
+        -x2193,
+    );
     x2199 = x1283 * wide::f32x8::splat(0.02026702f32);
-    x2204 = crate::mul_add::f32x8(x1286, wide::f32x8::splat(0.002075638f32), -x2199);
+    x2204 = crate::mul_add::f32x8(
+        x1286 * wide::f32x8::splat(0.002075638f32),
+        x1286,
+        wide::f32x8::splat(0.002075638f32),
+        -x2199,
+    );
     x2205 = x1287 * wide::f32x8::splat(0.002075638f32);
-    x2209 = crate::mul_add::f32x8(x1283, wide::f32x8::splat(0.00003867129f32), -x2205);
-    x2210 = crate::mul_add::f32x8(x1276, wide::f32x8::splat(0.35839f32), -x2198);
-    x2211 = crate::mul_add::f32x8(x1272, wide::f32x8::splat(0.35839f32), -x2204);
-    x2212 = crate::mul_add::f32x8(x1279, wide::f32x8::splat(0.35839f32), -x2209);
+    x2209 = crate::mul_add::f32x8(
+        x1283 * wide::f32x8::splat(0.00003867129f32),
+        x1283,
+        wide::f32x8::splat(0.00003867129f32),
+        -x2205,
+    );
+    x2210 = crate::mul_add::f32x8(
+        x1276 * wide::f32x8::splat(0.35839f32),
+        x1276,
+        wide::f32x8::splat(0.35839f32),
+        -x2198,
+    );
+    x2211 = crate::mul_add::f32x8(
+        x1272 * wide::f32x8::splat(0.35839f32),
+        x1272,
+        wide::f32x8::splat(0.35839f32),
+        -x2204,
+    );
+    x2212 = crate::mul_add::f32x8(
+        x1279 * wide::f32x8::splat(0.35839f32),
+        x1279,
+        wide::f32x8::splat(0.35839f32),
+        -x2209,
+    );
     x2213 = x1283 * wide::f32x8::splat(0.005723087f32);
     x2217 = crate::mul_add::f32x8(
+        -x1287 * wide::f32x8::splat(0.00000023039581f32),
         -x1287,
         wide::f32x8::splat(0.00000023039581f32),
         x2213,
     );
-    x2221 = crate::mul_add::f32x8(-x1286, wide::f32x8::splat(0.000088574736f32), x2217);
+    x2221 = crate::mul_add::f32x8(
+        -x1286 * wide::f32x8::splat(0.000088574736f32),
+        -x1286,
+        wide::f32x8::splat(0.000088574736f32),
+        x2217,
+    );
     x2222 = x1283 * wide::f32x8::splat(0.00000023039581f32);
-    x2225 = crate::mul_add::f32x8(x1287, wide::f32x8::splat(0.005736824f32), -x2222);
-    x2229 = crate::mul_add::f32x8(-x1286, wide::f32x8::splat(0.0000016502393f32), x2225);
+    x2225 = crate::mul_add::f32x8(
+        x1287 * wide::f32x8::splat(0.005736824f32),
+        x1287,
+        wide::f32x8::splat(0.005736824f32),
+        -x2222,
+    );
+    x2229 = crate::mul_add::f32x8(
+        -x1286 * wide::f32x8::splat(0.0000016502393f32),
+        -x1286,
+        wide::f32x8::splat(0.0000016502393f32),
+        x2225,
+    );
     x2230 = x1283 * wide::f32x8::splat(0.000088574736f32);
-    x2234 = crate::mul_add::f32x8(x1287, wide::f32x8::splat(0.0000016502393f32), x2230);
-    x2237 = crate::mul_add::f32x8(x1286, wide::f32x8::splat(0.00012299241f32), -x2234);
+    x2234 = crate::mul_add::f32x8(
+        x1287 * wide::f32x8::splat(0.0000016502393f32),
+        x1287,
+        wide::f32x8::splat(0.0000016502393f32),
+        x2230,
+    );
+    x2237 = crate::mul_add::f32x8(
+        x1286 * wide::f32x8::splat(0.00012299241f32),
+        x1286,
+        wide::f32x8::splat(0.00012299241f32),
+        -x2234,
+    );
     x2238 = x1279 * wide::f32x8::splat(0.00003867129f32);
-    x2242 = crate::mul_add::f32x8(x1272, wide::f32x8::splat(0.02026702f32), -x2238);
+    x2242 = crate::mul_add::f32x8(
+        x1272 * wide::f32x8::splat(0.02026702f32),
+        x1272,
+        wide::f32x8::splat(0.02026702f32),
+        -x2238,
+    );
     x2243 = x1276 * wide::f32x8::splat(0.02026702f32);
-    x2247 = crate::mul_add::f32x8(x1279, wide::f32x8::splat(0.002075638f32), -x2243);
+    x2247 = crate::mul_add::f32x8(
+        x1279 * wide::f32x8::splat(0.002075638f32),
+        x1279,
+        wide::f32x8::splat(0.002075638f32),
+        -x2243,
+    );
     x2248 = x1272 * wide::f32x8::splat(0.002075638f32);
-    x2252 = crate::mul_add::f32x8(x1276, wide::f32x8::splat(0.00003867129f32), -x2248);
+    x2252 = crate::mul_add::f32x8(
+        x1276 * wide::f32x8::splat(0.00003867129f32),
+        x1276,
+        wide::f32x8::splat(0.00003867129f32),
+        -x2248,
+    );
     x2253 = x2221 + x2242;
     x2254 = x2229 + x2247;
     x2255 = x2237 + x2252;
     x2259 = x1305 * wide::f32x8::splat(0.04149355f32);
-    x2262 = crate::mul_add::f32x8(x1306, wide::f32x8::splat(0.0000984844f32), x2259);
+    x2262 = crate::mul_add::f32x8(
+        x1306 * wide::f32x8::splat(0.0000984844f32),
+        x1306,
+        wide::f32x8::splat(0.0000984844f32),
+        x2259,
+    );
     x2263 = x1302 * wide::f32x8::splat(0.0000984844f32);
-    x2266 = crate::mul_add::f32x8(x1305, wide::f32x8::splat(0.007305508f32), x2263);
+    x2266 = crate::mul_add::f32x8(
+        x1305 * wide::f32x8::splat(0.007305508f32),
+        x1305,
+        wide::f32x8::splat(0.007305508f32),
+        x2263,
+    );
     x2268 = x1306 * wide::f32x8::splat(0.007305508f32);
-    x2270 = crate::mul_add::f32x8(-x1302, wide::f32x8::splat(0.04149355f32), x2268);
-    x2271 = crate::mul_add::f32x8(x1295, wide::f32x8::splat(0.788506f32), -x2262);
-    x2272 = crate::mul_add::f32x8(x1208, wide::f32x8::splat(0.788506f32), x2266);
-    x2273 = crate::mul_add::f32x8(x1298, wide::f32x8::splat(0.788506f32), -x2270);
+    x2270 = crate::mul_add::f32x8(
+        -x1302 * wide::f32x8::splat(0.04149355f32),
+        -x1302,
+        wide::f32x8::splat(0.04149355f32),
+        x2268,
+    );
+    x2271 = crate::mul_add::f32x8(
+        x1295 * wide::f32x8::splat(0.788506f32),
+        x1295,
+        wide::f32x8::splat(0.788506f32),
+        -x2262,
+    );
+    x2272 = crate::mul_add::f32x8(
+        x1208 * wide::f32x8::splat(0.788506f32),
+        x1208,
+        wide::f32x8::splat(0.788506f32),
+        x2266,
+    );
+    x2273 = crate::mul_add::f32x8(
+        x1298 * wide::f32x8::splat(0.788506f32),
+        x1298,
+        wide::f32x8::splat(0.788506f32),
+        -x2270,
+    );
     x2274 = x1302 * wide::f32x8::splat(0.0029818898f32);
-    x2277 = crate::mul_add::f32x8(-x1306, wide::f32x8::splat(0.00038443776f32), x2274);
-    x2279 = crate::mul_add::f32x8(x1305, wide::f32x8::splat(0.00000091245795f32), x2277);
+    x2277 = crate::mul_add::f32x8(
+        -x1306 * wide::f32x8::splat(0.00038443776f32),
+        -x1306,
+        wide::f32x8::splat(0.00038443776f32),
+        x2274,
+    );
+    x2279 = crate::mul_add::f32x8(
+        x1305 * wide::f32x8::splat(0.00000091245795f32),
+        x1305,
+        wide::f32x8::splat(0.00000091245795f32),
+        x2277,
+    );
     x2280 = x1302 * wide::f32x8::splat(0.00038443776f32);
-    x2283 = crate::mul_add::f32x8(x1306, wide::f32x8::splat(0.0007034308f32), -x2280);
-    x2285 = crate::mul_add::f32x8(x1305, wide::f32x8::splat(0.0000051825446f32), x2283);
+    x2283 = crate::mul_add::f32x8(
+        x1306 * wide::f32x8::splat(0.0007034308f32),
+        x1306,
+        wide::f32x8::splat(0.0007034308f32),
+        -x2280,
+    );
+    x2285 = crate::mul_add::f32x8(
+        x1305 * wide::f32x8::splat(0.0000051825446f32),
+        x1305,
+        wide::f32x8::splat(0.0000051825446f32),
+        x2283,
+    );
     x2286 = x1302 * wide::f32x8::splat(0.00000091245795f32);
-    x2288 = crate::mul_add::f32x8(x1306, wide::f32x8::splat(0.0000051825446f32), x2286);
-    x2290 = crate::mul_add::f32x8(x1305, wide::f32x8::splat(0.0028869337f32), x2288);
-    x2292 = crate::mul_add::f32x8(x1298, wide::f32x8::splat(0.04149355f32), x2035);
+    x2288 = crate::mul_add::f32x8(
+        x1306 * wide::f32x8::splat(0.0000051825446f32),
+        x1306,
+        wide::f32x8::splat(0.0000051825446f32),
+        x2286,
+    );
+    x2290 = crate::mul_add::f32x8(
+        x1305 * wide::f32x8::splat(0.0028869337f32),
+        x1305,
+        wide::f32x8::splat(0.0028869337f32),
+        x2288,
+    );
+    x2292 = crate::mul_add::f32x8(
+        x1298 * wide::f32x8::splat(0.04149355f32),
+        x1298,
+        wide::f32x8::splat(0.04149355f32),
+        x2035,
+    );
     x2293 = x1295 * wide::f32x8::splat(0.0000984844f32);
-    x2296 = crate::mul_add::f32x8(x1298, wide::f32x8::splat(0.007305508f32), x2293);
-    x2299 = crate::mul_add::f32x8(-x1295, wide::f32x8::splat(0.04149355f32), x2043);
+    x2296 = crate::mul_add::f32x8(
+        x1298 * wide::f32x8::splat(0.007305508f32),
+        x1298,
+        wide::f32x8::splat(0.007305508f32),
+        x2293,
+    );
+    x2299 = crate::mul_add::f32x8(
+        -x1295 * wide::f32x8::splat(0.04149355f32),
+        -x1295,
+        wide::f32x8::splat(0.04149355f32),
+        x2043,
+    );
     x2300 = x2279 + x2292;
     x2301 = x2285 - x2296;
     x2302 = x2290 + x2299;
     x2307 = x1325 * wide::f32x8::splat(0.00009783263f32);
-    x2310 = crate::mul_add::f32x8(x1321, wide::f32x8::splat(0.06599175f32), x2307);
+    x2310 = crate::mul_add::f32x8(
+        x1321 * wide::f32x8::splat(0.06599175f32),
+        x1321,
+        wide::f32x8::splat(0.06599175f32),
+        x2307,
+    );
     x2311 = x1326 * wide::f32x8::splat(0.06599175f32);
-    x2314 = crate::mul_add::f32x8(x1325, wide::f32x8::splat(0.00048403512f32), x2311);
+    x2314 = crate::mul_add::f32x8(
+        x1325 * wide::f32x8::splat(0.00048403512f32),
+        x1325,
+        wide::f32x8::splat(0.00048403512f32),
+        x2311,
+    );
     x2316 = x1321 * wide::f32x8::splat(0.00048403512f32);
-    x2318 = crate::mul_add::f32x8(-x1326, wide::f32x8::splat(0.00009783263f32), x2316);
-    x2319 = crate::mul_add::f32x8(x1310, wide::f32x8::splat(0.80125f32), -x2310);
-    x2320 = crate::mul_add::f32x8(x1314, wide::f32x8::splat(0.80125f32), x2314);
-    x2321 = crate::mul_add::f32x8(x1318, wide::f32x8::splat(0.80125f32), -x2318);
+    x2318 = crate::mul_add::f32x8(
+        -x1326 * wide::f32x8::splat(0.00009783263f32),
+        -x1326,
+        wide::f32x8::splat(0.00009783263f32),
+        x2316,
+    );
+    x2319 = crate::mul_add::f32x8(
+        x1310 * wide::f32x8::splat(0.80125f32),
+        x1310,
+        wide::f32x8::splat(0.80125f32),
+        -x2310,
+    );
+    x2320 = crate::mul_add::f32x8(
+        x1314 * wide::f32x8::splat(0.80125f32),
+        x1314,
+        wide::f32x8::splat(0.80125f32),
+        x2314,
+    );
+    x2321 = crate::mul_add::f32x8(
+        x1318 * wide::f32x8::splat(0.80125f32),
+        x1318,
+        wide::f32x8::splat(0.80125f32),
+        -x2318,
+    );
     x2322 = x1326 * wide::f32x8::splat(0.0064571695f32);
     x2325 = crate::mul_add::f32x8(
+        -x1321 * wide::f32x8::splat(0.00000005910069f32),
         -x1321,
         wide::f32x8::splat(0.00000005910069f32),
         x2322,
     );
-    x2327 = crate::mul_add::f32x8(x1325, wide::f32x8::splat(0.000039865616f32), x2325);
+    x2327 = crate::mul_add::f32x8(
+        x1325 * wide::f32x8::splat(0.000039865616f32),
+        x1325,
+        wide::f32x8::splat(0.000039865616f32),
+        x2325,
+    );
     x2328 = x1326 * wide::f32x8::splat(0.00000005910069f32);
-    x2331 = crate::mul_add::f32x8(x1321, wide::f32x8::splat(0.00645745f32), -x2328);
-    x2333 = crate::mul_add::f32x8(x1325, wide::f32x8::splat(0.000008057593f32), x2331);
+    x2331 = crate::mul_add::f32x8(
+        x1321 * wide::f32x8::splat(0.00645745f32),
+        x1321,
+        wide::f32x8::splat(0.00645745f32),
+        -x2328,
+    );
+    x2333 = crate::mul_add::f32x8(
+        x1325 * wide::f32x8::splat(0.000008057593f32),
+        x1325,
+        wide::f32x8::splat(0.000008057593f32),
+        x2331,
+    );
     x2334 = x1326 * wide::f32x8::splat(0.000039865616f32);
-    x2336 = crate::mul_add::f32x8(x1321, wide::f32x8::splat(0.000008057593f32), x2334);
-    x2338 = crate::mul_add::f32x8(x1325, wide::f32x8::splat(0.00064130436f32), x2336);
+    x2336 = crate::mul_add::f32x8(
+        x1321 * wide::f32x8::splat(0.000008057593f32),
+        x1321,
+        wide::f32x8::splat(0.000008057593f32),
+        x2334,
+    );
+    x2338 = crate::mul_add::f32x8(
+        x1325 * wide::f32x8::splat(0.00064130436f32),
+        x1325,
+        wide::f32x8::splat(0.00064130436f32),
+        x2336,
+    );
     x2339 = x1318 * wide::f32x8::splat(0.00009783263f32);
-    x2342 = crate::mul_add::f32x8(x1314, wide::f32x8::splat(0.06599175f32), x2339);
+    x2342 = crate::mul_add::f32x8(
+        x1314 * wide::f32x8::splat(0.06599175f32),
+        x1314,
+        wide::f32x8::splat(0.06599175f32),
+        x2339,
+    );
     x2343 = x1310 * wide::f32x8::splat(0.06599175f32);
-    x2346 = crate::mul_add::f32x8(x1318, wide::f32x8::splat(0.00048403512f32), x2343);
+    x2346 = crate::mul_add::f32x8(
+        x1318 * wide::f32x8::splat(0.00048403512f32),
+        x1318,
+        wide::f32x8::splat(0.00048403512f32),
+        x2343,
+    );
     x2348 = x1314 * wide::f32x8::splat(0.00048403512f32);
-    x2350 = crate::mul_add::f32x8(-x1310, wide::f32x8::splat(0.00009783263f32), x2348);
+    x2350 = crate::mul_add::f32x8(
+        -x1310 * wide::f32x8::splat(0.00009783263f32),
+        -x1310,
+        wide::f32x8::splat(0.00009783263f32),
+        x2348,
+    );
     x2351 = x2327 + x2342;
     x2352 = x2333 - x2346;
     x2353 = x2338 + x2350;
     x2359 = x1347 * wide::f32x8::splat(0.015211161f32);
-    x2363 = crate::mul_add::f32x8(x1346, wide::f32x8::splat(0.05433528f32), -x2359);
+    x2363 = crate::mul_add::f32x8(
+        x1346 * wide::f32x8::splat(0.05433528f32),
+        x1346,
+        wide::f32x8::splat(0.05433528f32),
+        -x2359,
+    );
     x2364 = x1342 * wide::f32x8::splat(0.05433528f32);
-    x2367 = crate::mul_add::f32x8(x1347, wide::f32x8::splat(0.00015422163f32), x2364);
+    x2367 = crate::mul_add::f32x8(
+        x1347 * wide::f32x8::splat(0.00015422163f32),
+        x1347,
+        wide::f32x8::splat(0.00015422163f32),
+        x2364,
+    );
     x2369 = x1346 * wide::f32x8::splat(0.00015422163f32);
-    x2372 = crate::mul_add::f32x8(x1342, wide::f32x8::splat(0.015211161f32), x2369);
-    x2373 = crate::mul_add::f32x8(x1335, wide::f32x8::splat(0.905588f32), -x2363);
-    x2374 = crate::mul_add::f32x8(x1339, wide::f32x8::splat(0.905588f32), x2367);
-    x2375 = crate::mul_add::f32x8(x1318, wide::f32x8::splat(0.905588f32), -x2372);
+    x2372 = crate::mul_add::f32x8(
+        x1342 * wide::f32x8::splat(0.015211161f32),
+        x1342,
+        wide::f32x8::splat(0.015211161f32),
+        x2369,
+    );
+    x2373 = crate::mul_add::f32x8(
+        x1335 * wide::f32x8::splat(0.905588f32),
+        x1335,
+        wide::f32x8::splat(0.905588f32),
+        -x2363,
+    );
+    x2374 = crate::mul_add::f32x8(
+        x1339 * wide::f32x8::splat(0.905588f32),
+        x1339,
+        wide::f32x8::splat(0.905588f32),
+        x2367,
+    );
+    x2375 = crate::mul_add::f32x8(
+        x1318 * wide::f32x8::splat(0.905588f32),
+        x1318,
+        wide::f32x8::splat(0.905588f32),
+        -x2372,
+    );
     x2376 = x1342 * wide::f32x8::splat(0.0057795886f32);
-    x2378 = crate::mul_add::f32x8(x1346, wide::f32x8::splat(0.0000025904608f32), x2376);
-    x2380 = crate::mul_add::f32x8(x1347, wide::f32x8::splat(0.000009253298f32), x2378);
+    x2378 = crate::mul_add::f32x8(
+        x1346 * wide::f32x8::splat(0.0000025904608f32),
+        x1346,
+        wide::f32x8::splat(0.0000025904608f32),
+        x2376,
+    );
+    x2380 = crate::mul_add::f32x8(
+        x1347 * wide::f32x8::splat(0.000009253298f32),
+        x1347,
+        wide::f32x8::splat(0.000009253298f32),
+        x2378,
+    );
     x2381 = x1342 * wide::f32x8::splat(0.0000025904608f32);
-    x2383 = crate::mul_add::f32x8(x1346, wide::f32x8::splat(0.005524113f32), x2381);
-    x2386 = crate::mul_add::f32x8(-x1347, wide::f32x8::splat(0.0009126697f32), x2383);
+    x2383 = crate::mul_add::f32x8(
+        x1346 * wide::f32x8::splat(0.005524113f32),
+        x1346,
+        wide::f32x8::splat(0.005524113f32),
+        x2381,
+    );
+    x2386 = crate::mul_add::f32x8(
+        -x1347 * wide::f32x8::splat(0.0009126697f32),
+        -x1347,
+        wide::f32x8::splat(0.0009126697f32),
+        x2383,
+    );
     x2387 = x1342 * wide::f32x8::splat(0.000009253298f32);
-    x2390 = crate::mul_add::f32x8(-x1346, wide::f32x8::splat(0.0009126697f32), x2387);
-    x2392 = crate::mul_add::f32x8(x1347, wide::f32x8::splat(0.0013875131f32), x2390);
+    x2390 = crate::mul_add::f32x8(
+        -x1346 * wide::f32x8::splat(0.0009126697f32),
+        -x1346,
+        wide::f32x8::splat(0.0009126697f32),
+        x2387,
+    );
+    x2392 = crate::mul_add::f32x8(
+        x1347 * wide::f32x8::splat(0.0013875131f32),
+        x1347,
+        wide::f32x8::splat(0.0013875131f32),
+        x2390,
+    );
     x2393 = x1318 * wide::f32x8::splat(0.015211161f32);
-    x2397 = crate::mul_add::f32x8(x1339, wide::f32x8::splat(0.05433528f32), -x2393);
+    x2397 = crate::mul_add::f32x8(
+        x1339 * wide::f32x8::splat(0.05433528f32),
+        x1339,
+        wide::f32x8::splat(0.05433528f32),
+        -x2393,
+    );
     x2398 = x1335 * wide::f32x8::splat(0.05433528f32);
-    x2401 = crate::mul_add::f32x8(x1318, wide::f32x8::splat(0.00015422163f32), x2398);
+    x2401 = crate::mul_add::f32x8(
+        x1318 * wide::f32x8::splat(0.00015422163f32),
+        x1318,
+        wide::f32x8::splat(0.00015422163f32),
+        x2398,
+    );
     x2403 = x1339 * wide::f32x8::splat(0.00015422163f32);
-    x2406 = crate::mul_add::f32x8(x1335, wide::f32x8::splat(0.015211161f32), x2403);
+    x2406 = crate::mul_add::f32x8(
+        x1335 * wide::f32x8::splat(0.015211161f32),
+        x1335,
+        wide::f32x8::splat(0.015211161f32),
+        x2403,
+    );
     x2407 = x2380 + x2397;
     x2408 = x2386 - x2401;
     x2409 = x2392 + x2406;
     x2413 = x1367 * wide::f32x8::splat(0.00003867129f32);
-    x2416 = crate::mul_add::f32x8(x1368, wide::f32x8::splat(0.02026702f32), x2413);
+    x2416 = crate::mul_add::f32x8(
+        x1368 * wide::f32x8::splat(0.02026702f32),
+        x1368,
+        wide::f32x8::splat(0.02026702f32),
+        x2413,
+    );
     x2417 = x1364 * wide::f32x8::splat(0.02026702f32);
-    x2421 = crate::mul_add::f32x8(x1367, wide::f32x8::splat(0.002075638f32), -x2417);
+    x2421 = crate::mul_add::f32x8(
+        x1367 * wide::f32x8::splat(0.002075638f32),
+        x1367,
+        wide::f32x8::splat(0.002075638f32),
+        -x2417,
+    );
     x2422 = x1368 * wide::f32x8::splat(0.002075638f32);
-    x2425 = crate::mul_add::f32x8(x1364, wide::f32x8::splat(0.00003867129f32), x2422);
-    x2427 = crate::mul_add::f32x8(x1357, wide::f32x8::splat(0.35839f32), -x2416);
-    x2428 = crate::mul_add::f32x8(x1353, wide::f32x8::splat(0.35839f32), -x2421);
-    x2429 = crate::mul_add::f32x8(x1360, wide::f32x8::splat(0.35839f32), x2425);
+    x2425 = crate::mul_add::f32x8(
+        x1364 * wide::f32x8::splat(0.00003867129f32),
+        x1364,
+        wide::f32x8::splat(0.00003867129f32),
+        x2422,
+    );
+    x2427 = crate::mul_add::f32x8(
+        x1357 * wide::f32x8::splat(0.35839f32),
+        x1357,
+        wide::f32x8::splat(0.35839f32),
+        -x2416,
+    );
+    x2428 = crate::mul_add::f32x8(
+        x1353 * wide::f32x8::splat(0.35839f32),
+        x1353,
+        wide::f32x8::splat(0.35839f32),
+        -x2421,
+    );
+    x2429 = crate::mul_add::f32x8(
+        x1360 * wide::f32x8::splat(0.35839f32),
+        x1360,
+        wide::f32x8::splat(0.35839f32),
+        x2425,
+    );
     x2430 = x1364 * wide::f32x8::splat(0.005723087f32);
-    x2432 = crate::mul_add::f32x8(x1368, wide::f32x8::splat(0.00000023039581f32), x2430);
-    x2435 = crate::mul_add::f32x8(-x1367, wide::f32x8::splat(0.000088574736f32), x2432);
+    x2432 = crate::mul_add::f32x8(
+        x1368 * wide::f32x8::splat(0.00000023039581f32),
+        x1368,
+        wide::f32x8::splat(0.00000023039581f32),
+        x2430,
+    );
+    x2435 = crate::mul_add::f32x8(
+        -x1367 * wide::f32x8::splat(0.000088574736f32),
+        -x1367,
+        wide::f32x8::splat(0.000088574736f32),
+        x2432,
+    );
     x2436 = x1364 * wide::f32x8::splat(0.00000023039581f32);
-    x2438 = crate::mul_add::f32x8(x1368, wide::f32x8::splat(0.005736824f32), x2436);
-    x2440 = crate::mul_add::f32x8(x1367, wide::f32x8::splat(0.0000016502393f32), x2438);
+    x2438 = crate::mul_add::f32x8(
+        x1368 * wide::f32x8::splat(0.005736824f32),
+        x1368,
+        wide::f32x8::splat(0.005736824f32),
+        x2436,
+    );
+    x2440 = crate::mul_add::f32x8(
+        x1367 * wide::f32x8::splat(0.0000016502393f32),
+        x1367,
+        wide::f32x8::splat(0.0000016502393f32),
+        x2438,
+    );
     x2441 = x1364 * wide::f32x8::splat(0.000088574736f32);
-    x2444 = crate::mul_add::f32x8(x1368, wide::f32x8::splat(0.0000016502393f32), -x2441);
-    x2446 = crate::mul_add::f32x8(x1367, wide::f32x8::splat(0.00012299241f32), x2444);
+    x2444 = crate::mul_add::f32x8(
+        x1368 * wide::f32x8::splat(0.0000016502393f32),
+        x1368,
+        wide::f32x8::splat(0.0000016502393f32),
+        -x2441,
+    );
+    x2446 = crate::mul_add::f32x8(
+        x1367 * wide::f32x8::splat(0.00012299241f32),
+        x1367,
+        wide::f32x8::splat(0.00012299241f32),
+        x2444,
+    );
     x2447 = x1360 * wide::f32x8::splat(0.00003867129f32);
-    x2450 = crate::mul_add::f32x8(x1353, wide::f32x8::splat(0.02026702f32), x2447);
+    x2450 = crate::mul_add::f32x8(
+        x1353 * wide::f32x8::splat(0.02026702f32),
+        x1353,
+        wide::f32x8::splat(0.02026702f32),
+        x2447,
+    );
     x2451 = x1357 * wide::f32x8::splat(0.02026702f32);
-    x2455 = crate::mul_add::f32x8(x1360, wide::f32x8::splat(0.002075638f32), -x2451);
+    x2455 = crate::mul_add::f32x8(
+        x1360 * wide::f32x8::splat(0.002075638f32),
+        x1360,
+        wide::f32x8::splat(0.002075638f32),
+        -x2451,
+    );
     x2456 = x1353 * wide::f32x8::splat(0.002075638f32);
-    x2459 = crate::mul_add::f32x8(x1357, wide::f32x8::splat(0.00003867129f32), x2456);
+    x2459 = crate::mul_add::f32x8(
+        x1357 * wide::f32x8::splat(0.00003867129f32),
+        x1357,
+        wide::f32x8::splat(0.00003867129f32),
+        x2456,
+    );
     x2461 = x2435 + x2450;
     x2462 = x2440 + x2455;
     x2463 = x2446 - x2459;
     x2464 = x862 * x2427;
-    x2466 = crate::mul_add::f32x8(x861, x2429, x2464);
+    x2466 = crate::mul_add::f32x8(x861 * x2429, x861, x2429, x2464);
     x2467 = x861 * x2427;
-    x2470 = crate::mul_add::f32x8(x862, x2429, -x2467);
+    x2470 = crate::mul_add::f32x8(x862 * x2429, x862, x2429, -x2467);
     x2471 = x862 * x2461;
-    x2473 = crate::mul_add::f32x8(x861, x2463, x2471);
+    x2473 = crate::mul_add::f32x8(x861 * x2463, x861, x2463, x2471);
     x2474 = x861 * x2461;
-    x2477 = crate::mul_add::f32x8(x862, x2463, -x2474);
-    x2482 = crate::mul_add::f32x8(wide::f32x8::splat(0.1455f32), x2428, x2473);
-    x2483 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x2466, x2462);
+    x2477 = crate::mul_add::f32x8(x862 * x2463, x862, x2463, -x2474);
+    x2482 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x2428,
+        wide::f32x8::splat(0.1455f32),
+        x2428,
+        x2473,
+    );
+    x2483 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x2466,
+        -wide::f32x8::splat(0.1455f32),
+        x2466,
+        x2462,
+    );
     x2484 = x2373 + x2466;
     x2485 = x2374 + x2428;
     x2486 = x2375 + x2470;
@@ -1168,15 +2818,25 @@ pub fn centroidal_momentum(
     x2488 = x2408 + x2483;
     x2489 = x2409 + x2477;
     x2490 = x829 * x2484;
-    x2493 = crate::mul_add::f32x8(-x828, x2485, x2490);
+    x2493 = crate::mul_add::f32x8(-x828 * x2485, -x828, x2485, x2490);
     x2494 = x828 * x2484;
-    x2496 = crate::mul_add::f32x8(x829, x2485, x2494);
+    x2496 = crate::mul_add::f32x8(x829 * x2485, x829, x2485, x2494);
     x2497 = x829 * x2487;
-    x2500 = crate::mul_add::f32x8(-x828, x2488, x2497);
+    x2500 = crate::mul_add::f32x8(-x828 * x2488, -x828, x2488, x2497);
     x2501 = x828 * x2487;
-    x2503 = crate::mul_add::f32x8(x829, x2488, x2501);
-    x2508 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x2496, x2500);
-    x2509 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x2493, x2503);
+    x2503 = crate::mul_add::f32x8(x829 * x2488, x829, x2488, x2501);
+    x2508 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x2496,
+        wide::f32x8::splat(0.1025f32),
+        x2496,
+        x2500,
+    );
+    x2509 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x2493,
+        -wide::f32x8::splat(0.1025f32),
+        x2493,
+        x2503,
+    );
     x2510 = x2319 + x2493;
     x2511 = x2320 + x2496;
     x2512 = x2321 + x2486;
@@ -1184,15 +2844,25 @@ pub fn centroidal_momentum(
     x2514 = x2352 + x2509;
     x2515 = x2353 + x2489;
     x2516 = x802 * x2511;
-    x2519 = crate::mul_add::f32x8(-x801, x2512, x2516);
+    x2519 = crate::mul_add::f32x8(-x801 * x2512, -x801, x2512, x2516);
     x2520 = x801 * x2511;
-    x2522 = crate::mul_add::f32x8(x802, x2512, x2520);
+    x2522 = crate::mul_add::f32x8(x802 * x2512, x802, x2512, x2520);
     x2523 = x802 * x2514;
-    x2526 = crate::mul_add::f32x8(-x801, x2515, x2523);
+    x2526 = crate::mul_add::f32x8(-x801 * x2515, -x801, x2515, x2523);
     x2527 = x801 * x2514;
-    x2529 = crate::mul_add::f32x8(x802, x2515, x2527);
-    x2533 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x2522, x2513);
-    x2534 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x2510, x2529);
+    x2529 = crate::mul_add::f32x8(x802 * x2515, x802, x2515, x2527);
+    x2533 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x2522,
+        wide::f32x8::splat(0.0575f32),
+        x2522,
+        x2513,
+    );
+    x2534 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x2510,
+        -wide::f32x8::splat(0.0575f32),
+        x2510,
+        x2529,
+    );
     x2535 = x2271 + x2510;
     x2536 = x2272 + x2519;
     x2537 = x2273 + x2522;
@@ -1200,19 +2870,34 @@ pub fn centroidal_momentum(
     x2539 = x2301 + x2526;
     x2540 = x2302 + x2534;
     x2541 = x769 * x2535;
-    x2543 = crate::mul_add::f32x8(x768, x2537, x2541);
+    x2543 = crate::mul_add::f32x8(x768 * x2537, x768, x2537, x2541);
     x2544 = x768 * x2535;
-    x2547 = crate::mul_add::f32x8(x769, x2537, -x2544);
+    x2547 = crate::mul_add::f32x8(x769 * x2537, x769, x2537, -x2544);
     x2548 = x769 * x2538;
-    x2550 = crate::mul_add::f32x8(x768, x2540, x2548);
+    x2550 = crate::mul_add::f32x8(x768 * x2540, x768, x2540, x2548);
     x2551 = x768 * x2538;
-    x2554 = crate::mul_add::f32x8(x769, x2540, -x2551);
+    x2554 = crate::mul_add::f32x8(x769 * x2540, x769, x2540, -x2551);
     x2555 = wide::f32x8::splat(0.17608f32) * x2547;
-    x2557 = crate::mul_add::f32x8(-wide::f32x8::splat(0.24657f32), x2536, x2555);
+    x2557 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.24657f32) * x2536,
+        -wide::f32x8::splat(0.24657f32),
+        x2536,
+        x2555,
+    );
     x2558 = wide::f32x8::splat(0.24657f32) * x2543;
-    x2560 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x2547, x2558);
+    x2560 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x2547,
+        -wide::f32x8::splat(0.01346f32),
+        x2547,
+        x2558,
+    );
     x2561 = wide::f32x8::splat(0.01346f32) * x2536;
-    x2563 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17608f32), x2543, x2561);
+    x2563 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17608f32) * x2543,
+        -wide::f32x8::splat(0.17608f32),
+        x2543,
+        x2561,
+    );
     x2564 = x2550 + x2557;
     x2565 = x2539 + x2560;
     x2566 = x2554 + x2563;
@@ -1223,15 +2908,25 @@ pub fn centroidal_momentum(
     x2571 = x1429 + x2565;
     x2572 = x1430 + x2566;
     x2573 = x735 * x2210;
-    x2575 = crate::mul_add::f32x8(x734, x2212, x2573);
+    x2575 = crate::mul_add::f32x8(x734 * x2212, x734, x2212, x2573);
     x2576 = x734 * x2210;
-    x2579 = crate::mul_add::f32x8(x735, x2212, -x2576);
+    x2579 = crate::mul_add::f32x8(x735 * x2212, x735, x2212, -x2576);
     x2580 = x735 * x2253;
-    x2582 = crate::mul_add::f32x8(x734, x2255, x2580);
+    x2582 = crate::mul_add::f32x8(x734 * x2255, x734, x2255, x2580);
     x2583 = x734 * x2253;
-    x2586 = crate::mul_add::f32x8(x735, x2255, -x2583);
-    x2591 = crate::mul_add::f32x8(wide::f32x8::splat(0.1455f32), x2211, x2582);
-    x2592 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x2575, x2254);
+    x2586 = crate::mul_add::f32x8(x735 * x2255, x735, x2255, -x2583);
+    x2591 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x2211,
+        wide::f32x8::splat(0.1455f32),
+        x2211,
+        x2582,
+    );
+    x2592 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x2575,
+        -wide::f32x8::splat(0.1455f32),
+        x2575,
+        x2254,
+    );
     x2593 = x2143 + x2575;
     x2594 = x2144 + x2211;
     x2595 = x2145 + x2579;
@@ -1239,15 +2934,25 @@ pub fn centroidal_momentum(
     x2597 = x2177 + x2592;
     x2598 = x2178 + x2586;
     x2599 = x700 * x2593;
-    x2602 = crate::mul_add::f32x8(-x699, x2594, x2599);
+    x2602 = crate::mul_add::f32x8(-x699 * x2594, -x699, x2594, x2599);
     x2603 = x699 * x2593;
-    x2605 = crate::mul_add::f32x8(x700, x2594, x2603);
+    x2605 = crate::mul_add::f32x8(x700 * x2594, x700, x2594, x2603);
     x2606 = x700 * x2596;
-    x2609 = crate::mul_add::f32x8(-x699, x2597, x2606);
+    x2609 = crate::mul_add::f32x8(-x699 * x2597, -x699, x2597, x2606);
     x2610 = x699 * x2596;
-    x2612 = crate::mul_add::f32x8(x700, x2597, x2610);
-    x2617 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x2605, x2609);
-    x2618 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x2602, x2612);
+    x2612 = crate::mul_add::f32x8(x700 * x2597, x700, x2597, x2610);
+    x2617 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x2605,
+        wide::f32x8::splat(0.1025f32),
+        x2605,
+        x2609,
+    );
+    x2618 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x2602,
+        -wide::f32x8::splat(0.1025f32),
+        x2602,
+        x2612,
+    );
     x2619 = x2079 + x2602;
     x2620 = x2080 + x2605;
     x2621 = x2081 + x2595;
@@ -1255,15 +2960,25 @@ pub fn centroidal_momentum(
     x2623 = x2115 + x2618;
     x2624 = x2116 + x2598;
     x2625 = x664 * x2620;
-    x2628 = crate::mul_add::f32x8(-x663, x2621, x2625);
+    x2628 = crate::mul_add::f32x8(-x663 * x2621, -x663, x2621, x2625);
     x2629 = x663 * x2620;
-    x2631 = crate::mul_add::f32x8(x664, x2621, x2629);
+    x2631 = crate::mul_add::f32x8(x664 * x2621, x664, x2621, x2629);
     x2632 = x664 * x2623;
-    x2635 = crate::mul_add::f32x8(-x663, x2624, x2632);
+    x2635 = crate::mul_add::f32x8(-x663 * x2624, -x663, x2624, x2632);
     x2636 = x663 * x2623;
-    x2638 = crate::mul_add::f32x8(x664, x2624, x2636);
-    x2643 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x2631, x2622);
-    x2644 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x2619, x2638);
+    x2638 = crate::mul_add::f32x8(x664 * x2624, x664, x2624, x2636);
+    x2643 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x2631,
+        -wide::f32x8::splat(0.0575f32),
+        x2631,
+        x2622,
+    );
+    x2644 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x2619,
+        wide::f32x8::splat(0.0575f32),
+        x2619,
+        x2638,
+    );
     x2645 = x2012 + x2619;
     x2646 = x2013 + x2628;
     x2647 = x2014 + x2631;
@@ -1271,19 +2986,34 @@ pub fn centroidal_momentum(
     x2649 = x2048 + x2635;
     x2650 = x2049 + x2644;
     x2651 = x614 * x2645;
-    x2653 = crate::mul_add::f32x8(x613, x2647, x2651);
+    x2653 = crate::mul_add::f32x8(x613 * x2647, x613, x2647, x2651);
     x2654 = x613 * x2645;
-    x2657 = crate::mul_add::f32x8(x614, x2647, -x2654);
+    x2657 = crate::mul_add::f32x8(x614 * x2647, x614, x2647, -x2654);
     x2658 = x614 * x2648;
-    x2660 = crate::mul_add::f32x8(x613, x2650, x2658);
+    x2660 = crate::mul_add::f32x8(x613 * x2650, x613, x2650, x2658);
     x2661 = x613 * x2648;
-    x2664 = crate::mul_add::f32x8(x614, x2650, -x2661);
+    x2664 = crate::mul_add::f32x8(x614 * x2650, x614, x2650, -x2661);
     x2665 = wide::f32x8::splat(0.17608f32) * x2657;
-    x2668 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x2646, x2665);
+    x2668 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x2646,
+        wide::f32x8::splat(0.24657f32),
+        x2646,
+        x2665,
+    );
     x2670 = wide::f32x8::splat(0.24657f32) * x2653;
-    x2672 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x2657, x2670);
+    x2672 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x2657,
+        -wide::f32x8::splat(0.01346f32),
+        x2657,
+        x2670,
+    );
     x2673 = wide::f32x8::splat(0.01346f32) * x2646;
-    x2676 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x2653, x2673);
+    x2676 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x2653,
+        wide::f32x8::splat(0.17608f32),
+        x2653,
+        x2673,
+    );
     x2677 = x2660 - x2668;
     x2678 = x2649 + x2672;
     x2679 = x2664 + x2676;
@@ -1294,15 +3024,25 @@ pub fn centroidal_momentum(
     x2684 = x2571 + x2678;
     x2685 = x2572 + x2679;
     x2686 = x578 * x1962;
-    x2688 = crate::mul_add::f32x8(x577, x1964, x2686);
+    x2688 = crate::mul_add::f32x8(x577 * x1964, x577, x1964, x2686);
     x2689 = x577 * x1962;
-    x2692 = crate::mul_add::f32x8(x578, x1964, -x2689);
+    x2692 = crate::mul_add::f32x8(x578 * x1964, x578, x1964, -x2689);
     x2693 = x578 * x1980;
-    x2695 = crate::mul_add::f32x8(x577, x1982, x2693);
+    x2695 = crate::mul_add::f32x8(x577 * x1982, x577, x1982, x2693);
     x2696 = x577 * x1980;
-    x2699 = crate::mul_add::f32x8(x578, x1982, -x2696);
-    x2704 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x1963, x2695);
-    x2705 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x2688, x1981);
+    x2699 = crate::mul_add::f32x8(x578 * x1982, x578, x1982, -x2696);
+    x2704 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x1963,
+        wide::f32x8::splat(0.2785f32),
+        x1963,
+        x2695,
+    );
+    x2705 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x2688,
+        -wide::f32x8::splat(0.2785f32),
+        x2688,
+        x1981,
+    );
     x2706 = x1916 + x2688;
     x2707 = x1917 + x1963;
     x2708 = x1918 + x2692;
@@ -1310,15 +3050,25 @@ pub fn centroidal_momentum(
     x2710 = x1949 + x2705;
     x2711 = x1950 + x2699;
     x2712 = x545 * x2706;
-    x2714 = crate::mul_add::f32x8(x544, x2708, x2712);
+    x2714 = crate::mul_add::f32x8(x544 * x2708, x544, x2708, x2712);
     x2715 = x544 * x2706;
-    x2718 = crate::mul_add::f32x8(x545, x2708, -x2715);
+    x2718 = crate::mul_add::f32x8(x545 * x2708, x545, x2708, -x2715);
     x2719 = x545 * x2709;
-    x2721 = crate::mul_add::f32x8(x544, x2711, x2719);
+    x2721 = crate::mul_add::f32x8(x544 * x2711, x544, x2711, x2719);
     x2722 = x544 * x2709;
-    x2725 = crate::mul_add::f32x8(x545, x2711, -x2722);
-    x2730 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x2707, x2721);
-    x2731 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x2714, x2710);
+    x2725 = crate::mul_add::f32x8(x545 * x2711, x545, x2711, -x2722);
+    x2730 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x2707,
+        wide::f32x8::splat(0.267f32),
+        x2707,
+        x2721,
+    );
+    x2731 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x2714,
+        -wide::f32x8::splat(0.267f32),
+        x2714,
+        x2710,
+    );
     x2732 = x1865 + x2714;
     x2733 = x1866 + x2707;
     x2734 = x1867 + x2718;
@@ -1326,17 +3076,32 @@ pub fn centroidal_momentum(
     x2736 = x1898 + x2731;
     x2737 = x1899 + x2725;
     x2738 = x504 * x2732;
-    x2740 = crate::mul_add::f32x8(x508, x2734, x2738);
+    x2740 = crate::mul_add::f32x8(x508 * x2734, x508, x2734, x2738);
     x2741 = x510 * x2732;
-    x2743 = crate::mul_add::f32x8(x504, x2734, x2741);
+    x2743 = crate::mul_add::f32x8(x504 * x2734, x504, x2734, x2741);
     x2744 = x504 * x2735;
-    x2746 = crate::mul_add::f32x8(x508, x2737, x2744);
+    x2746 = crate::mul_add::f32x8(x508 * x2737, x508, x2737, x2744);
     x2747 = x510 * x2735;
-    x2749 = crate::mul_add::f32x8(x504, x2737, x2747);
+    x2749 = crate::mul_add::f32x8(x504 * x2737, x504, x2737, x2747);
     x2754 = wide::f32x8::splat(0.071f32) * x2733;
-    x2757 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x2740, x2754);
-    x2758 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x2743, x2746);
-    x2759 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x2743, x2736);
+    x2757 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x2740,
+        wide::f32x8::splat(0.0018375f32),
+        x2740,
+        x2754,
+    );
+    x2758 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x2743,
+        -wide::f32x8::splat(0.0018375f32),
+        x2743,
+        x2746,
+    );
+    x2759 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x2743,
+        -wide::f32x8::splat(0.071f32),
+        x2743,
+        x2736,
+    );
     x2760 = x2749 + x2757;
     x2761 = x1814 + x2740;
     x2762 = x1815 + x2733;
@@ -1345,26 +3110,41 @@ pub fn centroidal_momentum(
     x2765 = x1847 + x2759;
     x2766 = x1848 + x2760;
     x2767 = wide::f32x8::splat(0.90630794f32) * x2761;
-    x2769 = crate::mul_add::f32x8(x440, x2762, x2767);
-    x2771 = crate::mul_add::f32x8(x441, x2763, x2769);
+    x2769 = crate::mul_add::f32x8(x440 * x2762, x440, x2762, x2767);
+    x2771 = crate::mul_add::f32x8(x441 * x2763, x441, x2763, x2769);
     x2772 = x438 * x2762;
-    x2775 = crate::mul_add::f32x8(-x437, x2763, x2772);
+    x2775 = crate::mul_add::f32x8(-x437 * x2763, -x437, x2763, x2772);
     x2776 = wide::f32x8::splat(0.42261797f32) * x2761;
-    x2779 = crate::mul_add::f32x8(x442, x2762, -x2776);
-    x2781 = crate::mul_add::f32x8(x443, x2763, x2779);
+    x2779 = crate::mul_add::f32x8(x442 * x2762, x442, x2762, -x2776);
+    x2781 = crate::mul_add::f32x8(x443 * x2763, x443, x2763, x2779);
     x2782 = wide::f32x8::splat(0.90630794f32) * x2764;
-    x2784 = crate::mul_add::f32x8(x440, x2765, x2782);
-    x2786 = crate::mul_add::f32x8(x441, x2766, x2784);
+    x2784 = crate::mul_add::f32x8(x440 * x2765, x440, x2765, x2782);
+    x2786 = crate::mul_add::f32x8(x441 * x2766, x441, x2766, x2784);
     x2787 = x438 * x2765;
-    x2790 = crate::mul_add::f32x8(-x437, x2766, x2787);
+    x2790 = crate::mul_add::f32x8(-x437 * x2766, -x437, x2766, x2787);
     x2791 = wide::f32x8::splat(0.42261797f32) * x2764;
-    x2794 = crate::mul_add::f32x8(x442, x2765, -x2791);
-    x2796 = crate::mul_add::f32x8(x443, x2766, x2794);
+    x2794 = crate::mul_add::f32x8(x442 * x2765, x442, x2765, -x2791);
+    x2796 = crate::mul_add::f32x8(x443 * x2766, x443, x2766, x2794);
     x2799 = wide::f32x8::splat(0.07499f32) * x2771;
-    x2803 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x2781, -x2799);
-    x2806 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x2775, x2786);
+    x2803 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x2781,
+        wide::f32x8::splat(0.06435f32),
+        x2781,
+        -x2799,
+    );
+    x2806 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x2775,
+        wide::f32x8::splat(0.07499f32),
+        x2775,
+        x2786,
+    );
     x2807 = x2790 + x2803;
-    x2808 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x2775, x2796);
+    x2808 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x2775,
+        -wide::f32x8::splat(0.06435f32),
+        x2775,
+        x2796,
+    );
     x2809 = x1755 + x2771;
     x2810 = x1756 + x2775;
     x2811 = x1757 + x2781;
@@ -1372,27 +3152,62 @@ pub fn centroidal_momentum(
     x2813 = x1796 + x2807;
     x2814 = x1797 + x2808;
     x2815 = x386 * x2809;
-    x2818 = crate::mul_add::f32x8(-x387, x2810, x2815);
-    x2821 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2811, x2818);
+    x2818 = crate::mul_add::f32x8(-x387 * x2810, -x387, x2810, x2815);
+    x2821 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2811,
+        -wide::f32x8::splat(0.17364825f32),
+        x2811,
+        x2818,
+    );
     x2822 = x383 * x2809;
-    x2824 = crate::mul_add::f32x8(x384, x2810, x2822);
+    x2824 = crate::mul_add::f32x8(x384 * x2810, x384, x2810, x2822);
     x2825 = x389 * x2809;
-    x2828 = crate::mul_add::f32x8(-x390, x2810, x2825);
-    x2830 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2811, x2828);
+    x2828 = crate::mul_add::f32x8(-x390 * x2810, -x390, x2810, x2825);
+    x2830 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2811,
+        wide::f32x8::splat(0.9848077f32),
+        x2811,
+        x2828,
+    );
     x2831 = x386 * x2812;
-    x2834 = crate::mul_add::f32x8(-x387, x2813, x2831);
-    x2837 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2814, x2834);
+    x2834 = crate::mul_add::f32x8(-x387 * x2813, -x387, x2813, x2831);
+    x2837 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2814,
+        -wide::f32x8::splat(0.17364825f32),
+        x2814,
+        x2834,
+    );
     x2838 = x383 * x2812;
-    x2840 = crate::mul_add::f32x8(x384, x2813, x2838);
+    x2840 = crate::mul_add::f32x8(x384 * x2813, x384, x2813, x2838);
     x2841 = x389 * x2812;
-    x2844 = crate::mul_add::f32x8(-x390, x2813, x2841);
-    x2846 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2814, x2844);
+    x2844 = crate::mul_add::f32x8(-x390 * x2813, -x390, x2813, x2841);
+    x2846 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2814,
+        wide::f32x8::splat(0.9848077f32),
+        x2814,
+        x2844,
+    );
     x2847 = wide::f32x8::splat(0.082f32) * x2830;
-    x2850 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x2824, x2847);
+    x2850 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x2824,
+        wide::f32x8::splat(0.05735f32),
+        x2824,
+        x2847,
+    );
     x2851 = wide::f32x8::splat(0.05735f32) * x2821;
-    x2855 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x2830, -x2851);
+    x2855 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x2830,
+        wide::f32x8::splat(0.00565f32),
+        x2830,
+        -x2851,
+    );
     x2856 = wide::f32x8::splat(0.00565f32) * x2824;
-    x2859 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x2821, x2856);
+    x2859 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x2821,
+        wide::f32x8::splat(0.082f32),
+        x2821,
+        x2856,
+    );
     x2861 = x2837 + x2850;
     x2862 = x2840 + x2855;
     x2863 = x2846 - x2859;
@@ -1403,15 +3218,25 @@ pub fn centroidal_momentum(
     x2868 = x2684 + x2862;
     x2869 = x2685 + x2863;
     x2870 = x350 * x1713;
-    x2872 = crate::mul_add::f32x8(x349, x1715, x2870);
+    x2872 = crate::mul_add::f32x8(x349 * x1715, x349, x1715, x2870);
     x2873 = x349 * x1713;
-    x2876 = crate::mul_add::f32x8(x350, x1715, -x2873);
+    x2876 = crate::mul_add::f32x8(x350 * x1715, x350, x1715, -x2873);
     x2877 = x350 * x1731;
-    x2879 = crate::mul_add::f32x8(x349, x1733, x2877);
+    x2879 = crate::mul_add::f32x8(x349 * x1733, x349, x1733, x2877);
     x2880 = x349 * x1731;
-    x2883 = crate::mul_add::f32x8(x350, x1733, -x2880);
-    x2888 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x1714, x2879);
-    x2889 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x2872, x1732);
+    x2883 = crate::mul_add::f32x8(x350 * x1733, x350, x1733, -x2880);
+    x2888 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x1714,
+        wide::f32x8::splat(0.2785f32),
+        x1714,
+        x2879,
+    );
+    x2889 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x2872,
+        -wide::f32x8::splat(0.2785f32),
+        x2872,
+        x1732,
+    );
     x2890 = x1656 + x2872;
     x2891 = x1657 + x1714;
     x2892 = x1658 + x2876;
@@ -1419,15 +3244,25 @@ pub fn centroidal_momentum(
     x2894 = x1692 + x2889;
     x2895 = x1693 + x2883;
     x2896 = x315 * x2890;
-    x2898 = crate::mul_add::f32x8(x314, x2892, x2896);
+    x2898 = crate::mul_add::f32x8(x314 * x2892, x314, x2892, x2896);
     x2899 = x314 * x2890;
-    x2902 = crate::mul_add::f32x8(x315, x2892, -x2899);
+    x2902 = crate::mul_add::f32x8(x315 * x2892, x315, x2892, -x2899);
     x2903 = x315 * x2893;
-    x2905 = crate::mul_add::f32x8(x314, x2895, x2903);
+    x2905 = crate::mul_add::f32x8(x314 * x2895, x314, x2895, x2903);
     x2906 = x314 * x2893;
-    x2909 = crate::mul_add::f32x8(x315, x2895, -x2906);
-    x2914 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x2891, x2905);
-    x2915 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x2898, x2894);
+    x2909 = crate::mul_add::f32x8(x315 * x2895, x315, x2895, -x2906);
+    x2914 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x2891,
+        wide::f32x8::splat(0.267f32),
+        x2891,
+        x2905,
+    );
+    x2915 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x2898,
+        -wide::f32x8::splat(0.267f32),
+        x2898,
+        x2894,
+    );
     x2916 = x1589 + x2898;
     x2917 = x1590 + x2891;
     x2918 = x1591 + x2902;
@@ -1435,17 +3270,32 @@ pub fn centroidal_momentum(
     x2920 = x1625 + x2915;
     x2921 = x1626 + x2909;
     x2922 = x276 * x2916;
-    x2924 = crate::mul_add::f32x8(x280, x2918, x2922);
+    x2924 = crate::mul_add::f32x8(x280 * x2918, x280, x2918, x2922);
     x2925 = x282 * x2916;
-    x2927 = crate::mul_add::f32x8(x276, x2918, x2925);
+    x2927 = crate::mul_add::f32x8(x276 * x2918, x276, x2918, x2925);
     x2928 = x276 * x2919;
-    x2930 = crate::mul_add::f32x8(x280, x2921, x2928);
+    x2930 = crate::mul_add::f32x8(x280 * x2921, x280, x2921, x2928);
     x2931 = x282 * x2919;
-    x2933 = crate::mul_add::f32x8(x276, x2921, x2931);
+    x2933 = crate::mul_add::f32x8(x276 * x2921, x276, x2921, x2931);
     x2937 = wide::f32x8::splat(0.071f32) * x2917;
-    x2939 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x2924, x2937);
-    x2940 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x2927, x2930);
-    x2941 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x2927, x2920);
+    x2939 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x2924,
+        -wide::f32x8::splat(0.0018375f32),
+        x2924,
+        x2937,
+    );
+    x2940 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x2927,
+        wide::f32x8::splat(0.0018375f32),
+        x2927,
+        x2930,
+    );
+    x2941 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x2927,
+        -wide::f32x8::splat(0.071f32),
+        x2927,
+        x2920,
+    );
     x2942 = x2933 + x2939;
     x2943 = x1520 + x2924;
     x2944 = x1521 + x2917;
@@ -1454,26 +3304,41 @@ pub fn centroidal_momentum(
     x2947 = x1558 + x2941;
     x2948 = x1559 + x2942;
     x2949 = wide::f32x8::splat(0.90630794f32) * x2943;
-    x2951 = crate::mul_add::f32x8(x194, x2944, x2949);
-    x2953 = crate::mul_add::f32x8(x195, x2945, x2951);
+    x2951 = crate::mul_add::f32x8(x194 * x2944, x194, x2944, x2949);
+    x2953 = crate::mul_add::f32x8(x195 * x2945, x195, x2945, x2951);
     x2954 = x192 * x2944;
-    x2957 = crate::mul_add::f32x8(-x191, x2945, x2954);
+    x2957 = crate::mul_add::f32x8(-x191 * x2945, -x191, x2945, x2954);
     x2958 = wide::f32x8::splat(0.42261797f32) * x2943;
-    x2961 = crate::mul_add::f32x8(x196, x2944, -x2958);
-    x2963 = crate::mul_add::f32x8(x197, x2945, x2961);
+    x2961 = crate::mul_add::f32x8(x196 * x2944, x196, x2944, -x2958);
+    x2963 = crate::mul_add::f32x8(x197 * x2945, x197, x2945, x2961);
     x2964 = wide::f32x8::splat(0.90630794f32) * x2946;
-    x2966 = crate::mul_add::f32x8(x194, x2947, x2964);
-    x2968 = crate::mul_add::f32x8(x195, x2948, x2966);
+    x2966 = crate::mul_add::f32x8(x194 * x2947, x194, x2947, x2964);
+    x2968 = crate::mul_add::f32x8(x195 * x2948, x195, x2948, x2966);
     x2969 = x192 * x2947;
-    x2972 = crate::mul_add::f32x8(-x191, x2948, x2969);
+    x2972 = crate::mul_add::f32x8(-x191 * x2948, -x191, x2948, x2969);
     x2973 = wide::f32x8::splat(0.42261797f32) * x2946;
-    x2976 = crate::mul_add::f32x8(x196, x2947, -x2973);
-    x2978 = crate::mul_add::f32x8(x197, x2948, x2976);
+    x2976 = crate::mul_add::f32x8(x196 * x2947, x196, x2947, -x2973);
+    x2978 = crate::mul_add::f32x8(x197 * x2948, x197, x2948, x2976);
     x2981 = wide::f32x8::splat(0.07499f32) * x2953;
-    x2985 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x2963, -x2981);
-    x2988 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x2957, x2968);
+    x2985 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x2963,
+        wide::f32x8::splat(0.06435f32),
+        x2963,
+        -x2981,
+    );
+    x2988 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x2957,
+        wide::f32x8::splat(0.07499f32),
+        x2957,
+        x2968,
+    );
     x2989 = x2972 + x2985;
-    x2990 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x2957, x2978);
+    x2990 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x2957,
+        -wide::f32x8::splat(0.06435f32),
+        x2957,
+        x2978,
+    );
     x2991 = x1460 + x2953;
     x2992 = x1461 + x2957;
     x2993 = x1462 + x2963;
@@ -1481,27 +3346,62 @@ pub fn centroidal_momentum(
     x2995 = x1496 + x2989;
     x2996 = x1497 + x2990;
     x2997 = x91 * x2991;
-    x3000 = crate::mul_add::f32x8(-x92, x2992, x2997);
-    x3003 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2993, x3000);
+    x3000 = crate::mul_add::f32x8(-x92 * x2992, -x92, x2992, x2997);
+    x3003 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2993,
+        -wide::f32x8::splat(0.17364825f32),
+        x2993,
+        x3000,
+    );
     x3004 = x88 * x2991;
-    x3006 = crate::mul_add::f32x8(x89, x2992, x3004);
+    x3006 = crate::mul_add::f32x8(x89 * x2992, x89, x2992, x3004);
     x3007 = x94 * x2991;
-    x3010 = crate::mul_add::f32x8(-x95, x2992, x3007);
-    x3012 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2993, x3010);
+    x3010 = crate::mul_add::f32x8(-x95 * x2992, -x95, x2992, x3007);
+    x3012 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2993,
+        wide::f32x8::splat(0.9848077f32),
+        x2993,
+        x3010,
+    );
     x3013 = x91 * x2994;
-    x3016 = crate::mul_add::f32x8(-x92, x2995, x3013);
-    x3019 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2996, x3016);
+    x3016 = crate::mul_add::f32x8(-x92 * x2995, -x92, x2995, x3013);
+    x3019 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2996,
+        -wide::f32x8::splat(0.17364825f32),
+        x2996,
+        x3016,
+    );
     x3020 = x88 * x2994;
-    x3022 = crate::mul_add::f32x8(x89, x2995, x3020);
+    x3022 = crate::mul_add::f32x8(x89 * x2995, x89, x2995, x3020);
     x3023 = x94 * x2994;
-    x3026 = crate::mul_add::f32x8(-x95, x2995, x3023);
-    x3028 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2996, x3026);
+    x3026 = crate::mul_add::f32x8(-x95 * x2995, -x95, x2995, x3023);
+    x3028 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2996,
+        wide::f32x8::splat(0.9848077f32),
+        x2996,
+        x3026,
+    );
     x3029 = wide::f32x8::splat(0.082f32) * x3012;
-    x3033 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x3006, -x3029);
+    x3033 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x3006,
+        wide::f32x8::splat(0.05735f32),
+        x3006,
+        -x3029,
+    );
     x3034 = wide::f32x8::splat(0.05735f32) * x3003;
-    x3038 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x3012, -x3034);
+    x3038 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x3012,
+        wide::f32x8::splat(0.00565f32),
+        x3012,
+        -x3034,
+    );
     x3039 = wide::f32x8::splat(0.00565f32) * x3006;
-    x3043 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x3003, -x3039);
+    x3043 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x3003,
+        wide::f32x8::splat(0.082f32),
+        x3003,
+        -x3039,
+    );
     x3044 = x3019 + x3033;
     x3045 = x3022 + x3038;
     x3046 = x3028 + x3043;
@@ -1512,32 +3412,52 @@ pub fn centroidal_momentum(
     x3051 = x2868 + x3045;
     x3052 = x2869 + x3046;
     x3053 = x862 * wide::f32x8::splat(0.002075638f32);
-    x3057 = crate::mul_add::f32x8(x861, wide::f32x8::splat(0.02026702f32), x3053);
+    x3057 = crate::mul_add::f32x8(
+        x861 * wide::f32x8::splat(0.02026702f32),
+        x861,
+        wide::f32x8::splat(0.02026702f32),
+        x3053,
+    );
     x3059 = x861 * wide::f32x8::splat(0.002075638f32);
-    x3062 = crate::mul_add::f32x8(-x862, wide::f32x8::splat(0.02026702f32), x3059);
+    x3062 = crate::mul_add::f32x8(
+        -x862 * wide::f32x8::splat(0.02026702f32),
+        -x862,
+        wide::f32x8::splat(0.02026702f32),
+        x3059,
+    );
     x3065 = x3062 - wide::f32x8::splat(0.052145746f32);
     x3066 = wide::f32x8::splat(0.00015422163f32) - x3057;
     x3068 = x3065 - wide::f32x8::splat(0.05433528f32);
     x3069 = x829 * x3066;
-    x3072 = crate::mul_add::f32x8(x828, wide::f32x8::splat(0.01517249f32), x3069);
+    x3072 = crate::mul_add::f32x8(
+        x828 * wide::f32x8::splat(0.01517249f32),
+        x828,
+        wide::f32x8::splat(0.01517249f32),
+        x3069,
+    );
     x3073 = x828 * x3066;
-    x3076 = crate::mul_add::f32x8(-x829, wide::f32x8::splat(0.01517249f32), x3073);
+    x3076 = crate::mul_add::f32x8(
+        -x829 * wide::f32x8::splat(0.01517249f32),
+        -x829,
+        wide::f32x8::splat(0.01517249f32),
+        x3073,
+    );
     x3080 = x3068 - wide::f32x8::splat(0.12955774f32);
     x3081 = wide::f32x8::splat(0.00048403512f32) + x3072;
     x3082 = wide::f32x8::splat(0.00009783263f32) + x3076;
     x3083 = x3080 - wide::f32x8::splat(0.06599175f32);
     x3084 = x802 * x3082;
-    x3087 = crate::mul_add::f32x8(-x801, x3083, x3084);
+    x3087 = crate::mul_add::f32x8(-x801 * x3083, -x801, x3083, x3084);
     x3088 = x801 * x3082;
-    x3090 = crate::mul_add::f32x8(x802, x3083, x3088);
+    x3090 = crate::mul_add::f32x8(x802 * x3083, x802, x3083, x3088);
     x3093 = x3087 + wide::f32x8::splat(0.11875061f32);
     x3094 = wide::f32x8::splat(0.007305508f32) + x3081;
     x3095 = wide::f32x8::splat(0.04149355f32) + x3093;
     x3096 = x3090 - wide::f32x8::splat(0.0000984844f32);
     x3097 = x769 * x3094;
-    x3099 = crate::mul_add::f32x8(x768, x3096, x3097);
+    x3099 = crate::mul_add::f32x8(x768 * x3096, x768, x3096, x3097);
     x3100 = x768 * x3094;
-    x3103 = crate::mul_add::f32x8(x769, x3096, -x3100);
+    x3103 = crate::mul_add::f32x8(x769 * x3096, x769, x3096, -x3100);
     x3108 = x3099 + wide::f32x8::splat(0.03841126f32);
     x3109 = x3095 + wide::f32x8::splat(0.50248545f32);
     x3110 = x3103 + wide::f32x8::splat(0.70364517f32);
@@ -1545,32 +3465,52 @@ pub fn centroidal_momentum(
     x3112 = wide::f32x8::splat(0.04064892f32) + x3109;
     x3113 = wide::f32x8::splat(0.85644746f32) + x3110;
     x3114 = x735 * wide::f32x8::splat(0.002075638f32);
-    x3118 = crate::mul_add::f32x8(x734, wide::f32x8::splat(0.02026702f32), x3114);
+    x3118 = crate::mul_add::f32x8(
+        x734 * wide::f32x8::splat(0.02026702f32),
+        x734,
+        wide::f32x8::splat(0.02026702f32),
+        x3114,
+    );
     x3120 = x734 * wide::f32x8::splat(0.002075638f32);
-    x3123 = crate::mul_add::f32x8(-x735, wide::f32x8::splat(0.02026702f32), x3120);
+    x3123 = crate::mul_add::f32x8(
+        -x735 * wide::f32x8::splat(0.02026702f32),
+        -x735,
+        wide::f32x8::splat(0.02026702f32),
+        x3120,
+    );
     x3124 = x3123 - wide::f32x8::splat(0.052145746f32);
     x3125 = wide::f32x8::splat(0.00015422163f32) - x3118;
     x3126 = x3124 - wide::f32x8::splat(0.05433528f32);
     x3127 = x700 * x3125;
-    x3130 = crate::mul_add::f32x8(-x699, wide::f32x8::splat(0.01517249f32), x3127);
+    x3130 = crate::mul_add::f32x8(
+        -x699 * wide::f32x8::splat(0.01517249f32),
+        -x699,
+        wide::f32x8::splat(0.01517249f32),
+        x3127,
+    );
     x3131 = x699 * x3125;
-    x3133 = crate::mul_add::f32x8(x700, wide::f32x8::splat(0.01517249f32), x3131);
+    x3133 = crate::mul_add::f32x8(
+        x700 * wide::f32x8::splat(0.01517249f32),
+        x700,
+        wide::f32x8::splat(0.01517249f32),
+        x3131,
+    );
     x3134 = x3126 - wide::f32x8::splat(0.12955774f32);
     x3135 = wide::f32x8::splat(0.00048403512f32) + x3130;
     x3136 = x3133 - wide::f32x8::splat(0.00009783263f32);
     x3137 = x3134 - wide::f32x8::splat(0.06599175f32);
     x3138 = x664 * x3136;
-    x3141 = crate::mul_add::f32x8(-x663, x3137, x3138);
+    x3141 = crate::mul_add::f32x8(-x663 * x3137, -x663, x3137, x3138);
     x3142 = x663 * x3136;
-    x3144 = crate::mul_add::f32x8(x664, x3137, x3142);
+    x3144 = crate::mul_add::f32x8(x664 * x3137, x664, x3137, x3142);
     x3146 = x3141 - wide::f32x8::splat(0.11875061f32);
     x3147 = wide::f32x8::splat(0.007305508f32) + x3135;
     x3148 = x3146 - wide::f32x8::splat(0.04149355f32);
     x3149 = x3144 - wide::f32x8::splat(0.0000984844f32);
     x3150 = x614 * x3147;
-    x3152 = crate::mul_add::f32x8(x613, x3149, x3150);
+    x3152 = crate::mul_add::f32x8(x613 * x3149, x613, x3149, x3150);
     x3153 = x613 * x3147;
-    x3156 = crate::mul_add::f32x8(x614, x3149, -x3153);
+    x3156 = crate::mul_add::f32x8(x614 * x3149, x614, x3149, -x3153);
     x3158 = wide::f32x8::splat(0.03841126f32) + x3152;
     x3159 = x3148 - wide::f32x8::splat(0.50248545f32);
     x3160 = wide::f32x8::splat(0.70364517f32) + x3156;
@@ -1578,47 +3518,77 @@ pub fn centroidal_momentum(
     x3162 = x3112 + x3159;
     x3163 = x3113 + x3160;
     x3164 = x578 * wide::f32x8::splat(0.0063559543f32);
-    x3167 = crate::mul_add::f32x8(-x577, wide::f32x8::splat(0.0036034775f32), x3164);
+    x3167 = crate::mul_add::f32x8(
+        -x577 * wide::f32x8::splat(0.0036034775f32),
+        -x577,
+        wide::f32x8::splat(0.0036034775f32),
+        x3164,
+    );
     x3168 = x577 * wide::f32x8::splat(0.0063559543f32);
-    x3172 = crate::mul_add::f32x8(x578, wide::f32x8::splat(0.0036034775f32), x3168);
+    x3172 = crate::mul_add::f32x8(
+        x578 * wide::f32x8::splat(0.0036034775f32),
+        x578,
+        wide::f32x8::splat(0.0036034775f32),
+        x3168,
+    );
     x3176 = x3172 + wide::f32x8::splat(0.07824485f32);
     x3178 = wide::f32x8::splat(0.001870968f32) + x3167;
     x3179 = wide::f32x8::splat(0.046777744f32) + x3176;
     x3181 = x545 * x3178;
-    x3184 = crate::mul_add::f32x8(-x544, x3179, x3181);
+    x3184 = crate::mul_add::f32x8(-x544 * x3179, -x544, x3179, x3181);
     x3185 = x544 * x3178;
-    x3189 = crate::mul_add::f32x8(x545, x3179, x3185);
+    x3189 = crate::mul_add::f32x8(x545 * x3179, x545, x3179, x3185);
     x3194 = x3189 + wide::f32x8::splat(0.16962537f32);
     x3196 = wide::f32x8::splat(0.034874536f32) + x3184;
     x3198 = wide::f32x8::splat(0.25358474f32) + x3194;
     x3200 = x504 * x3196;
-    x3203 = crate::mul_add::f32x8(-x508, x3198, x3200);
+    x3203 = crate::mul_add::f32x8(-x508 * x3198, -x508, x3198, x3200);
     x3204 = x510 * x3196;
-    x3207 = crate::mul_add::f32x8(-x504, x3198, x3204);
+    x3207 = crate::mul_add::f32x8(-x504 * x3198, -x504, x3198, x3204);
     x3211 = x3203 + wide::f32x8::splat(0.2326124f32);
     x3213 = wide::f32x8::splat(0.08126197f32) + x3211;
     x3215 = wide::f32x8::splat(0.00022130931f32) + x3207;
     x3216 = wide::f32x8::splat(0.90630794f32) * x3213;
-    x3219 = crate::mul_add::f32x8(x437, wide::f32x8::splat(0.021146795f32), x3216);
-    x3221 = crate::mul_add::f32x8(x441, x3215, x3219);
+    x3219 = crate::mul_add::f32x8(
+        x437 * wide::f32x8::splat(0.021146795f32),
+        x437,
+        wide::f32x8::splat(0.021146795f32),
+        x3216,
+    );
+    x3221 = crate::mul_add::f32x8(x441 * x3215, x441, x3215, x3219);
     x3222 = x438 * wide::f32x8::splat(0.050037615f32);
-    x3225 = crate::mul_add::f32x8(-x437, x3215, x3222);
+    x3225 = crate::mul_add::f32x8(-x437 * x3215, -x437, x3215, x3222);
     x3226 = wide::f32x8::splat(0.42261797f32) * x3213;
-    x3230 = crate::mul_add::f32x8(x437, wide::f32x8::splat(0.045349486f32), -x3226);
-    x3232 = crate::mul_add::f32x8(x443, x3215, x3230);
+    x3230 = crate::mul_add::f32x8(
+        x437 * wide::f32x8::splat(0.045349486f32),
+        x437,
+        wide::f32x8::splat(0.045349486f32),
+        -x3226,
+    );
+    x3232 = crate::mul_add::f32x8(x443 * x3215, x443, x3215, x3230);
     x3237 = x3221 - wide::f32x8::splat(0.28860402f32);
     x3239 = x3232 - wide::f32x8::splat(0.33632347f32);
     x3240 = x3237 - wide::f32x8::splat(0.05483234f32);
     x3241 = x3225 - wide::f32x8::splat(0.00003044268f32);
     x3242 = x3239 - wide::f32x8::splat(0.053350795f32);
     x3243 = x386 * x3240;
-    x3246 = crate::mul_add::f32x8(-x387, x3241, x3243);
-    x3249 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x3242, x3246);
+    x3246 = crate::mul_add::f32x8(-x387 * x3241, -x387, x3241, x3243);
+    x3249 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x3242,
+        -wide::f32x8::splat(0.17364825f32),
+        x3242,
+        x3246,
+    );
     x3250 = x383 * x3240;
-    x3252 = crate::mul_add::f32x8(x384, x3241, x3250);
+    x3252 = crate::mul_add::f32x8(x384 * x3241, x384, x3241, x3250);
     x3253 = x389 * x3240;
-    x3256 = crate::mul_add::f32x8(-x390, x3241, x3253);
-    x3258 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x3242, x3256);
+    x3256 = crate::mul_add::f32x8(-x390 * x3241, -x390, x3241, x3253);
+    x3258 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x3242,
+        wide::f32x8::splat(0.9848077f32),
+        x3242,
+        x3256,
+    );
     x3264 = x3249 - wide::f32x8::splat(0.030117556f32);
     x3265 = x3252 + wide::f32x8::splat(0.43710437f32);
     x3267 = x3258 - wide::f32x8::splat(0.30570653f32);
@@ -1626,47 +3596,77 @@ pub fn centroidal_momentum(
     x3269 = x3162 + x3265;
     x3270 = x3163 + x3267;
     x3271 = x350 * wide::f32x8::splat(0.0063559543f32);
-    x3274 = crate::mul_add::f32x8(-x349, wide::f32x8::splat(0.0036034775f32), x3271);
+    x3274 = crate::mul_add::f32x8(
+        -x349 * wide::f32x8::splat(0.0036034775f32),
+        -x349,
+        wide::f32x8::splat(0.0036034775f32),
+        x3271,
+    );
     x3275 = x349 * wide::f32x8::splat(0.0063559543f32);
-    x3279 = crate::mul_add::f32x8(x350, wide::f32x8::splat(0.0036034775f32), x3275);
+    x3279 = crate::mul_add::f32x8(
+        x350 * wide::f32x8::splat(0.0036034775f32),
+        x350,
+        wide::f32x8::splat(0.0036034775f32),
+        x3275,
+    );
     x3281 = wide::f32x8::splat(0.07824485f32) + x3279;
     x3283 = wide::f32x8::splat(0.001870968f32) + x3274;
     x3284 = wide::f32x8::splat(0.046777744f32) + x3281;
     x3286 = x315 * x3283;
-    x3289 = crate::mul_add::f32x8(-x314, x3284, x3286);
+    x3289 = crate::mul_add::f32x8(-x314 * x3284, -x314, x3284, x3286);
     x3290 = x314 * x3283;
-    x3294 = crate::mul_add::f32x8(x315, x3284, x3290);
+    x3294 = crate::mul_add::f32x8(x315 * x3284, x315, x3284, x3290);
     x3296 = wide::f32x8::splat(0.16962537f32) + x3294;
     x3298 = wide::f32x8::splat(0.034874536f32) + x3289;
     x3300 = wide::f32x8::splat(0.25358474f32) + x3296;
     x3302 = x276 * x3298;
-    x3305 = crate::mul_add::f32x8(-x280, x3300, x3302);
+    x3305 = crate::mul_add::f32x8(-x280 * x3300, -x280, x3300, x3302);
     x3306 = x282 * x3298;
-    x3309 = crate::mul_add::f32x8(-x276, x3300, x3306);
+    x3309 = crate::mul_add::f32x8(-x276 * x3300, -x276, x3300, x3306);
     x3311 = wide::f32x8::splat(0.2326124f32) + x3305;
     x3313 = wide::f32x8::splat(0.08126197f32) + x3311;
     x3315 = wide::f32x8::splat(0.00022130931f32) + x3309;
     x3316 = wide::f32x8::splat(0.90630794f32) * x3313;
-    x3319 = crate::mul_add::f32x8(-x191, wide::f32x8::splat(0.021146795f32), x3316);
-    x3321 = crate::mul_add::f32x8(x195, x3315, x3319);
+    x3319 = crate::mul_add::f32x8(
+        -x191 * wide::f32x8::splat(0.021146795f32),
+        -x191,
+        wide::f32x8::splat(0.021146795f32),
+        x3316,
+    );
+    x3321 = crate::mul_add::f32x8(x195 * x3315, x195, x3315, x3319);
     x3322 = x192 * wide::f32x8::splat(0.050037615f32);
-    x3326 = crate::mul_add::f32x8(x191, x3315, x3322);
+    x3326 = crate::mul_add::f32x8(x191 * x3315, x191, x3315, x3322);
     x3328 = wide::f32x8::splat(0.42261797f32) * x3313;
-    x3332 = crate::mul_add::f32x8(x191, wide::f32x8::splat(0.045349486f32), x3328);
-    x3335 = crate::mul_add::f32x8(x197, x3315, -x3332);
+    x3332 = crate::mul_add::f32x8(
+        x191 * wide::f32x8::splat(0.045349486f32),
+        x191,
+        wide::f32x8::splat(0.045349486f32),
+        x3328,
+    );
+    x3335 = crate::mul_add::f32x8(x197 * x3315, x197, x3315, -x3332);
     x3336 = x3321 - wide::f32x8::splat(0.28860402f32);
     x3337 = x3335 - wide::f32x8::splat(0.33632347f32);
     x3338 = x3336 - wide::f32x8::splat(0.05483234f32);
     x3339 = wide::f32x8::splat(0.00003044268f32) - x3326;
     x3340 = x3337 - wide::f32x8::splat(0.053350795f32);
     x3341 = x91 * x3338;
-    x3344 = crate::mul_add::f32x8(-x92, x3339, x3341);
-    x3347 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x3340, x3344);
+    x3344 = crate::mul_add::f32x8(-x92 * x3339, -x92, x3339, x3341);
+    x3347 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x3340,
+        -wide::f32x8::splat(0.17364825f32),
+        x3340,
+        x3344,
+    );
     x3348 = x88 * x3338;
-    x3350 = crate::mul_add::f32x8(x89, x3339, x3348);
+    x3350 = crate::mul_add::f32x8(x89 * x3339, x89, x3339, x3348);
     x3351 = x94 * x3338;
-    x3354 = crate::mul_add::f32x8(-x95, x3339, x3351);
-    x3356 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x3340, x3354);
+    x3354 = crate::mul_add::f32x8(-x95 * x3339, -x95, x3339, x3351);
+    x3356 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x3340,
+        wide::f32x8::splat(0.9848077f32),
+        x3340,
+        x3354,
+    );
     x3358 = x3347 - wide::f32x8::splat(0.030117556f32);
     x3359 = x3350 - wide::f32x8::splat(0.43710437f32);
     x3360 = x3356 - wide::f32x8::splat(0.30570653f32);
@@ -1674,44 +3674,44 @@ pub fn centroidal_momentum(
     x3362 = x3269 + x3359;
     x3363 = x3270 + x3360;
     x3364 = x62 * x3361;
-    x3366 = crate::mul_add::f32x8(x64, x3362, x3364);
-    x3368 = crate::mul_add::f32x8(x66, x3363, x3366);
+    x3366 = crate::mul_add::f32x8(x64 * x3362, x64, x3362, x3364);
+    x3368 = crate::mul_add::f32x8(x66 * x3363, x66, x3363, x3366);
     x3369 = x68 * x3361;
-    x3371 = crate::mul_add::f32x8(x71, x3362, x3369);
-    x3373 = crate::mul_add::f32x8(x73, x3363, x3371);
+    x3371 = crate::mul_add::f32x8(x71 * x3362, x71, x3362, x3369);
+    x3373 = crate::mul_add::f32x8(x73 * x3363, x73, x3363, x3371);
     x3374 = x75 * x3361;
-    x3376 = crate::mul_add::f32x8(x77, x3362, x3374);
-    x3378 = crate::mul_add::f32x8(x80, x3363, x3376);
+    x3376 = crate::mul_add::f32x8(x77 * x3362, x77, x3362, x3374);
+    x3378 = crate::mul_add::f32x8(x80 * x3363, x80, x3363, x3376);
     x3380 = x3368 * wide::f32x8::splat(0.04017912f32);
     x3381 = x3373 * wide::f32x8::splat(0.04017912f32);
     x3382 = x3378 * wide::f32x8::splat(0.04017912f32);
     x3383 = x62 * x3047;
-    x3385 = crate::mul_add::f32x8(x64, x3048, x3383);
-    x3387 = crate::mul_add::f32x8(x66, x3049, x3385);
+    x3385 = crate::mul_add::f32x8(x64 * x3048, x64, x3048, x3383);
+    x3387 = crate::mul_add::f32x8(x66 * x3049, x66, x3049, x3385);
     out[0] = x3387;
     x3388 = x68 * x3047;
-    x3390 = crate::mul_add::f32x8(x71, x3048, x3388);
-    x3392 = crate::mul_add::f32x8(x73, x3049, x3390);
+    x3390 = crate::mul_add::f32x8(x71 * x3048, x71, x3048, x3388);
+    x3392 = crate::mul_add::f32x8(x73 * x3049, x73, x3049, x3390);
     out[1] = x3392;
     x3393 = x75 * x3047;
-    x3395 = crate::mul_add::f32x8(x77, x3048, x3393);
-    x3397 = crate::mul_add::f32x8(x80, x3049, x3395);
+    x3395 = crate::mul_add::f32x8(x77 * x3048, x77, x3048, x3393);
+    x3397 = crate::mul_add::f32x8(x80 * x3049, x80, x3049, x3395);
     out[2] = x3397;
     x3398 = x62 * x3050;
-    x3400 = crate::mul_add::f32x8(x64, x3051, x3398);
-    x3402 = crate::mul_add::f32x8(x66, x3052, x3400);
+    x3400 = crate::mul_add::f32x8(x64 * x3051, x64, x3051, x3398);
+    x3402 = crate::mul_add::f32x8(x66 * x3052, x66, x3052, x3400);
     x3403 = x68 * x3050;
-    x3405 = crate::mul_add::f32x8(x71, x3051, x3403);
-    x3407 = crate::mul_add::f32x8(x73, x3052, x3405);
+    x3405 = crate::mul_add::f32x8(x71 * x3051, x71, x3051, x3403);
+    x3407 = crate::mul_add::f32x8(x73 * x3052, x73, x3052, x3405);
     x3408 = x75 * x3050;
-    x3410 = crate::mul_add::f32x8(x77, x3051, x3408);
-    x3412 = crate::mul_add::f32x8(x80, x3052, x3410);
+    x3410 = crate::mul_add::f32x8(x77 * x3051, x77, x3051, x3408);
+    x3412 = crate::mul_add::f32x8(x80 * x3052, x80, x3052, x3410);
     x3413 = x3381 * x3397;
-    x3415 = crate::mul_add::f32x8(-x3382, x3392, x3413);
+    x3415 = crate::mul_add::f32x8(-x3382 * x3392, -x3382, x3392, x3413);
     x3416 = x3382 * x3387;
-    x3418 = crate::mul_add::f32x8(-x3380, x3397, x3416);
+    x3418 = crate::mul_add::f32x8(-x3380 * x3397, -x3380, x3397, x3416);
     x3419 = x3380 * x3392;
-    x3421 = crate::mul_add::f32x8(-x3381, x3387, x3419);
+    x3421 = crate::mul_add::f32x8(-x3381 * x3387, -x3381, x3387, x3419);
     x3422 = x3402 - x3415;
     out[3] = x3422;
     x3423 = x3407 - x3418;

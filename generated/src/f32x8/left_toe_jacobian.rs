@@ -78,48 +78,51 @@ pub fn left_toe_jacobian(
     x29 = q[3] * q[4];
     x30 = q[3] * q[5];
     x31 = q[4] * q[5];
-    x36 = crate::mul_add::f32x8(q[5], q[5], x27);
+    x36 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x27);
     x38 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x36,
         -wide::f32x8::splat(2f32),
         x36,
         wide::f32x8::splat(1f32),
     );
     out[0][0] = x38;
     out[3][3] = x38;
-    x39 = crate::mul_add::f32x8(-q[5], q[6], x29);
+    x39 = crate::mul_add::f32x8(-q[5] * q[6], -q[5], q[6], x29);
     x40 = wide::f32x8::splat(2f32) * x39;
     out[0][1] = x40;
     out[3][4] = x40;
-    x41 = crate::mul_add::f32x8(q[4], q[6], x30);
+    x41 = crate::mul_add::f32x8(q[4] * q[6], q[4], q[6], x30);
     x42 = wide::f32x8::splat(2f32) * x41;
     out[0][2] = x42;
     out[3][5] = x42;
-    x43 = crate::mul_add::f32x8(q[5], q[6], x29);
+    x43 = crate::mul_add::f32x8(q[5] * q[6], q[5], q[6], x29);
     x44 = wide::f32x8::splat(2f32) * x43;
     out[1][0] = x44;
     out[4][3] = x44;
-    x45 = crate::mul_add::f32x8(q[5], q[5], x26);
+    x45 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x26);
     x47 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x45,
         -wide::f32x8::splat(2f32),
         x45,
         wide::f32x8::splat(1f32),
     );
     out[1][1] = x47;
     out[4][4] = x47;
-    x48 = crate::mul_add::f32x8(-q[3], q[6], x31);
+    x48 = crate::mul_add::f32x8(-q[3] * q[6], -q[3], q[6], x31);
     x49 = wide::f32x8::splat(2f32) * x48;
     out[1][2] = x49;
     out[4][5] = x49;
-    x50 = crate::mul_add::f32x8(-q[4], q[6], x30);
+    x50 = crate::mul_add::f32x8(-q[4] * q[6], -q[4], q[6], x30);
     x51 = wide::f32x8::splat(2f32) * x50;
     out[2][0] = x51;
     out[5][3] = x51;
-    x52 = crate::mul_add::f32x8(q[3], q[6], x31);
+    x52 = crate::mul_add::f32x8(q[3] * q[6], q[3], q[6], x31);
     x53 = wide::f32x8::splat(2f32) * x52;
     out[2][1] = x53;
     out[5][4] = x53;
     x54 = x26 + x27;
     x56 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x54,
         -wide::f32x8::splat(2f32),
         x54,
         wide::f32x8::splat(1f32),
@@ -127,13 +130,28 @@ pub fn left_toe_jacobian(
     out[2][2] = x56;
     out[5][5] = x56;
     x85 = x38 * wide::f32x8::splat(0.17364825f32);
-    x89 = crate::mul_add::f32x8(x41, wide::f32x8::splat(1.9696155f32), -x85);
+    x89 = crate::mul_add::f32x8(
+        x41 * wide::f32x8::splat(1.9696155f32),
+        x41,
+        wide::f32x8::splat(1.9696155f32),
+        -x85,
+    );
     out[3][11] = x89;
     x103 = x43 * wide::f32x8::splat(0.3472965f32);
-    x106 = crate::mul_add::f32x8(x48, wide::f32x8::splat(1.9696155f32), -x103);
+    x106 = crate::mul_add::f32x8(
+        x48 * wide::f32x8::splat(1.9696155f32),
+        x48,
+        wide::f32x8::splat(1.9696155f32),
+        -x103,
+    );
     out[4][11] = x106;
     x119 = x50 * wide::f32x8::splat(0.3472965f32);
-    x122 = crate::mul_add::f32x8(x56, wide::f32x8::splat(0.9848077f32), -x119);
+    x122 = crate::mul_add::f32x8(
+        x56 * wide::f32x8::splat(0.9848077f32),
+        x56,
+        wide::f32x8::splat(0.9848077f32),
+        -x119,
+    );
     out[5][11] = x122;
     x124 = x38 * wide::f32x8::splat(0.00565f32);
     x139 = x43 * wide::f32x8::splat(0.0113f32);
@@ -149,29 +167,59 @@ pub fn left_toe_jacobian(
     x365 = wide::f32x8::splat(0.17364825f32) * x360;
     x366 = wide::f32x8::splat(0.17364825f32) * x359;
     x368 = x38 * x362;
-    x370 = crate::mul_add::f32x8(x40, x359, x368);
-    x372 = crate::mul_add::f32x8(x42, x365, x370);
+    x370 = crate::mul_add::f32x8(x40 * x359, x40, x359, x368);
+    x372 = crate::mul_add::f32x8(x42 * x365, x42, x365, x370);
     x373 = x38 * x363;
-    x376 = crate::mul_add::f32x8(x40, x360, -x373);
-    x379 = crate::mul_add::f32x8(-x42, x366, x376);
+    x376 = crate::mul_add::f32x8(x40 * x360, x40, x360, -x373);
+    x379 = crate::mul_add::f32x8(-x42 * x366, -x42, x366, x376);
     x380 = x44 * x362;
-    x382 = crate::mul_add::f32x8(x47, x359, x380);
-    x384 = crate::mul_add::f32x8(x49, x365, x382);
+    x382 = crate::mul_add::f32x8(x47 * x359, x47, x359, x380);
+    x384 = crate::mul_add::f32x8(x49 * x365, x49, x365, x382);
     x385 = x44 * x363;
-    x388 = crate::mul_add::f32x8(x47, x360, -x385);
-    x391 = crate::mul_add::f32x8(-x49, x366, x388);
+    x388 = crate::mul_add::f32x8(x47 * x360, x47, x360, -x385);
+    x391 = crate::mul_add::f32x8(-x49 * x366, -x49, x366, x388);
     x392 = x51 * x362;
-    x394 = crate::mul_add::f32x8(x53, x359, x392);
-    x396 = crate::mul_add::f32x8(x56, x365, x394);
+    x394 = crate::mul_add::f32x8(x53 * x359, x53, x359, x392);
+    x396 = crate::mul_add::f32x8(x56 * x365, x56, x365, x394);
     x397 = x51 * x363;
-    x400 = crate::mul_add::f32x8(x53, x360, -x397);
-    x403 = crate::mul_add::f32x8(-x56, x366, x400);
-    x404 = crate::mul_add::f32x8(x39, wide::f32x8::splat(0.164f32), -x124);
-    x405 = crate::mul_add::f32x8(-x41, wide::f32x8::splat(0.1147f32), x404);
-    x406 = crate::mul_add::f32x8(x47, wide::f32x8::splat(0.082f32), -x139);
-    x407 = crate::mul_add::f32x8(-x48, wide::f32x8::splat(0.1147f32), x406);
-    x408 = crate::mul_add::f32x8(x52, wide::f32x8::splat(0.164f32), -x149);
-    x409 = crate::mul_add::f32x8(-x56, wide::f32x8::splat(0.05735f32), x408);
+    x400 = crate::mul_add::f32x8(x53 * x360, x53, x360, -x397);
+    x403 = crate::mul_add::f32x8(-x56 * x366, -x56, x366, x400);
+    x404 = crate::mul_add::f32x8(
+        x39 * wide::f32x8::splat(0.164f32),
+        x39,
+        wide::f32x8::splat(0.164f32),
+        -x124,
+    );
+    x405 = crate::mul_add::f32x8(
+        -x41 * wide::f32x8::splat(0.1147f32),
+        -x41,
+        wide::f32x8::splat(0.1147f32),
+        x404,
+    );
+    x406 = crate::mul_add::f32x8(
+        x47 * wide::f32x8::splat(0.082f32),
+        x47,
+        wide::f32x8::splat(0.082f32),
+        -x139,
+    );
+    x407 = crate::mul_add::f32x8(
+        -x48 * wide::f32x8::splat(0.1147f32),
+        -x48,
+        wide::f32x8::splat(0.1147f32),
+        x406,
+    );
+    x408 = crate::mul_add::f32x8(
+        x52 * wide::f32x8::splat(0.164f32),
+        x52,
+        wide::f32x8::splat(0.164f32),
+        -x149,
+    );
+    x409 = crate::mul_add::f32x8(
+        -x56 * wide::f32x8::splat(0.05735f32),
+        -x56,
+        wide::f32x8::splat(0.05735f32),
+        x408,
+    );
     x410 = q[0] + x405;
     x411 = q[1] + x407;
     x412 = q[2] + x409;
@@ -179,164 +227,269 @@ pub fn left_toe_jacobian(
     x417 = wide::f32x8::splat(0.42261797f32) * x414;
     x418 = wide::f32x8::splat(0.90630794f32) * x413;
     x419 = wide::f32x8::splat(0.90630794f32) * x414;
-    x421 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x372, -x175);
+    x421 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x372,
+        wide::f32x8::splat(0.90630794f32),
+        x372,
+        -x175,
+    );
     out[3][12] = x421;
     x422 = x372 * x416;
-    x424 = crate::mul_add::f32x8(x379, x414, x422);
-    x426 = crate::mul_add::f32x8(x89, x418, x424);
+    x424 = crate::mul_add::f32x8(x379 * x414, x379, x414, x422);
+    x426 = crate::mul_add::f32x8(x89 * x418, x89, x418, x424);
     out[3][13] = x426;
     out[3][14] = x426;
     out[3][15] = x426;
     x427 = x372 * x417;
-    x430 = crate::mul_add::f32x8(-x379, x413, x427);
-    x432 = crate::mul_add::f32x8(x89, x419, x430);
-    x434 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x384, -x190);
+    x430 = crate::mul_add::f32x8(-x379 * x413, -x379, x413, x427);
+    x432 = crate::mul_add::f32x8(x89 * x419, x89, x419, x430);
+    x434 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x384,
+        wide::f32x8::splat(0.90630794f32),
+        x384,
+        -x190,
+    );
     out[4][12] = x434;
     x435 = x384 * x416;
-    x437 = crate::mul_add::f32x8(x391, x414, x435);
-    x439 = crate::mul_add::f32x8(x106, x418, x437);
+    x437 = crate::mul_add::f32x8(x391 * x414, x391, x414, x435);
+    x439 = crate::mul_add::f32x8(x106 * x418, x106, x418, x437);
     out[4][13] = x439;
     out[4][14] = x439;
     out[4][15] = x439;
     x440 = x384 * x417;
-    x443 = crate::mul_add::f32x8(-x391, x413, x440);
-    x445 = crate::mul_add::f32x8(x106, x419, x443);
-    x447 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x396, -x205);
+    x443 = crate::mul_add::f32x8(-x391 * x413, -x391, x413, x440);
+    x445 = crate::mul_add::f32x8(x106 * x419, x106, x419, x443);
+    x447 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x396,
+        wide::f32x8::splat(0.90630794f32),
+        x396,
+        -x205,
+    );
     out[5][12] = x447;
     x448 = x396 * x416;
-    x450 = crate::mul_add::f32x8(x403, x414, x448);
-    x452 = crate::mul_add::f32x8(x122, x418, x450);
+    x450 = crate::mul_add::f32x8(x403 * x414, x403, x414, x448);
+    x452 = crate::mul_add::f32x8(x122 * x418, x122, x418, x450);
     out[5][13] = x452;
     out[5][14] = x452;
     out[5][15] = x452;
     x453 = x396 * x417;
-    x456 = crate::mul_add::f32x8(-x403, x413, x453);
-    x458 = crate::mul_add::f32x8(x122, x419, x456);
-    x461 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x372, x223);
-    x465 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x384, x229);
-    x469 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x396, x235);
+    x456 = crate::mul_add::f32x8(-x403 * x413, -x403, x413, x453);
+    x458 = crate::mul_add::f32x8(x122 * x419, x122, x419, x456);
+    x461 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x372,
+        wide::f32x8::splat(0.06435f32),
+        x372,
+        x223,
+    );
+    x465 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x384,
+        wide::f32x8::splat(0.06435f32),
+        x384,
+        x229,
+    );
+    x469 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x396,
+        wide::f32x8::splat(0.06435f32),
+        x396,
+        x235,
+    );
     x471 = x410 - x461;
     x472 = x411 - x465;
     x473 = x412 - x469;
     x478 = wide::f32x8::splat(0.96592593f32) * x476;
-    x480 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x475, x478);
+    x480 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x475,
+        wide::f32x8::splat(0.25881866f32),
+        x475,
+        x478,
+    );
     x481 = wide::f32x8::splat(0.96592593f32) * x475;
-    x484 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x476, x481);
-    x486 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x476, -x481);
+    x484 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x476,
+        -wide::f32x8::splat(0.25881866f32),
+        x476,
+        x481,
+    );
+    x486 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x476,
+        wide::f32x8::splat(0.25881866f32),
+        x476,
+        -x481,
+    );
     x487 = x421 * x480;
-    x489 = crate::mul_add::f32x8(x432, x486, x487);
+    x489 = crate::mul_add::f32x8(x432 * x486, x432, x486, x487);
     x490 = x421 * x484;
-    x492 = crate::mul_add::f32x8(x432, x480, x490);
+    x492 = crate::mul_add::f32x8(x432 * x480, x432, x480, x490);
     x493 = x434 * x480;
-    x495 = crate::mul_add::f32x8(x445, x486, x493);
+    x495 = crate::mul_add::f32x8(x445 * x486, x445, x486, x493);
     x496 = x434 * x484;
-    x498 = crate::mul_add::f32x8(x445, x480, x496);
+    x498 = crate::mul_add::f32x8(x445 * x480, x445, x480, x496);
     x499 = x447 * x480;
-    x501 = crate::mul_add::f32x8(x458, x486, x499);
+    x501 = crate::mul_add::f32x8(x458 * x486, x458, x486, x499);
     x502 = x447 * x484;
-    x504 = crate::mul_add::f32x8(x458, x480, x502);
+    x504 = crate::mul_add::f32x8(x458 * x480, x458, x480, x502);
     x505 = wide::f32x8::splat(0.071f32) * x421;
-    x508 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x426, x505);
+    x508 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x426,
+        -wide::f32x8::splat(0.0018375f32),
+        x426,
+        x505,
+    );
     x509 = wide::f32x8::splat(0.071f32) * x434;
-    x512 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x439, x509);
+    x512 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x439,
+        -wide::f32x8::splat(0.0018375f32),
+        x439,
+        x509,
+    );
     x513 = wide::f32x8::splat(0.071f32) * x447;
-    x516 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x452, x513);
+    x516 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x452,
+        -wide::f32x8::splat(0.0018375f32),
+        x452,
+        x513,
+    );
     x517 = x471 + x508;
     x518 = x472 + x512;
     x519 = x473 + x516;
     x523 = x489 * x521;
-    x526 = crate::mul_add::f32x8(-x492, x520, x523);
+    x526 = crate::mul_add::f32x8(-x492 * x520, -x492, x520, x523);
     x527 = x489 * x520;
-    x529 = crate::mul_add::f32x8(x492, x521, x527);
+    x529 = crate::mul_add::f32x8(x492 * x521, x492, x521, x527);
     x530 = x495 * x521;
-    x533 = crate::mul_add::f32x8(-x498, x520, x530);
+    x533 = crate::mul_add::f32x8(-x498 * x520, -x498, x520, x530);
     x534 = x495 * x520;
-    x536 = crate::mul_add::f32x8(x498, x521, x534);
+    x536 = crate::mul_add::f32x8(x498 * x521, x498, x521, x534);
     x537 = x501 * x521;
-    x540 = crate::mul_add::f32x8(-x504, x520, x537);
+    x540 = crate::mul_add::f32x8(-x504 * x520, -x504, x520, x537);
     x541 = x501 * x520;
-    x543 = crate::mul_add::f32x8(x504, x521, x541);
-    x550 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x492, x517);
-    x551 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x498, x518);
-    x552 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x504, x519);
+    x543 = crate::mul_add::f32x8(x504 * x521, x504, x521, x541);
+    x550 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x492,
+        -wide::f32x8::splat(0.267f32),
+        x492,
+        x517,
+    );
+    x551 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x498,
+        -wide::f32x8::splat(0.267f32),
+        x498,
+        x518,
+    );
+    x552 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x504,
+        -wide::f32x8::splat(0.267f32),
+        x504,
+        x519,
+    );
     x556 = x526 * x554;
-    x559 = crate::mul_add::f32x8(-x529, x553, x556);
+    x559 = crate::mul_add::f32x8(-x529 * x553, -x529, x553, x556);
     x560 = x526 * x553;
-    x562 = crate::mul_add::f32x8(x529, x554, x560);
+    x562 = crate::mul_add::f32x8(x529 * x554, x529, x554, x560);
     x563 = x533 * x554;
-    x566 = crate::mul_add::f32x8(-x536, x553, x563);
+    x566 = crate::mul_add::f32x8(-x536 * x553, -x536, x553, x563);
     x567 = x533 * x553;
-    x569 = crate::mul_add::f32x8(x536, x554, x567);
+    x569 = crate::mul_add::f32x8(x536 * x554, x536, x554, x567);
     x570 = x540 * x554;
-    x573 = crate::mul_add::f32x8(-x543, x553, x570);
+    x573 = crate::mul_add::f32x8(-x543 * x553, -x543, x553, x570);
     x574 = x540 * x553;
-    x576 = crate::mul_add::f32x8(x543, x554, x574);
-    x583 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x529, x550);
-    x584 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x536, x551);
-    x585 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x543, x552);
+    x576 = crate::mul_add::f32x8(x543 * x554, x543, x554, x574);
+    x583 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x529,
+        -wide::f32x8::splat(0.2785f32),
+        x529,
+        x550,
+    );
+    x584 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x536,
+        -wide::f32x8::splat(0.2785f32),
+        x536,
+        x551,
+    );
+    x585 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x543,
+        -wide::f32x8::splat(0.2785f32),
+        x543,
+        x552,
+    );
     x870 = q[1] * x51;
-    x872 = crate::mul_add::f32x8(-q[2], x44, x870);
+    x872 = crate::mul_add::f32x8(-q[2] * x44, -q[2], x44, x870);
     x873 = q[2] * x38;
-    x875 = crate::mul_add::f32x8(-q[0], x51, x873);
+    x875 = crate::mul_add::f32x8(-q[0] * x51, -q[0], x51, x873);
     x876 = q[0] * x44;
-    x878 = crate::mul_add::f32x8(-q[1], x38, x876);
+    x878 = crate::mul_add::f32x8(-q[1] * x38, -q[1], x38, x876);
     x879 = q[1] * x53;
-    x881 = crate::mul_add::f32x8(-q[2], x47, x879);
+    x881 = crate::mul_add::f32x8(-q[2] * x47, -q[2], x47, x879);
     x882 = q[2] * x40;
-    x884 = crate::mul_add::f32x8(-q[0], x53, x882);
+    x884 = crate::mul_add::f32x8(-q[0] * x53, -q[0], x53, x882);
     x885 = q[0] * x47;
-    x887 = crate::mul_add::f32x8(-q[1], x40, x885);
+    x887 = crate::mul_add::f32x8(-q[1] * x40, -q[1], x40, x885);
     x888 = q[1] * x56;
-    x890 = crate::mul_add::f32x8(-q[2], x49, x888);
+    x890 = crate::mul_add::f32x8(-q[2] * x49, -q[2], x49, x888);
     x891 = q[2] * x42;
-    x893 = crate::mul_add::f32x8(-q[0], x56, x891);
+    x893 = crate::mul_add::f32x8(-q[0] * x56, -q[0], x56, x891);
     x894 = q[0] * x49;
-    x896 = crate::mul_add::f32x8(-q[1], x42, x894);
+    x896 = crate::mul_add::f32x8(-q[1] * x42, -q[1], x42, x894);
     x942 = x122 * x411;
-    x944 = crate::mul_add::f32x8(-x106, x412, x942);
+    x944 = crate::mul_add::f32x8(-x106 * x412, -x106, x412, x942);
     x945 = x89 * x412;
-    x947 = crate::mul_add::f32x8(-x122, x410, x945);
+    x947 = crate::mul_add::f32x8(-x122 * x410, -x122, x410, x945);
     x948 = x106 * x410;
-    x950 = crate::mul_add::f32x8(-x89, x411, x948);
+    x950 = crate::mul_add::f32x8(-x89 * x411, -x89, x411, x948);
     x951 = x447 * x472;
-    x953 = crate::mul_add::f32x8(-x434, x473, x951);
+    x953 = crate::mul_add::f32x8(-x434 * x473, -x434, x473, x951);
     x954 = x421 * x473;
-    x956 = crate::mul_add::f32x8(-x447, x471, x954);
+    x956 = crate::mul_add::f32x8(-x447 * x471, -x447, x471, x954);
     x957 = x434 * x471;
-    x959 = crate::mul_add::f32x8(-x421, x472, x957);
+    x959 = crate::mul_add::f32x8(-x421 * x472, -x421, x472, x957);
     x960 = x452 * x518;
-    x962 = crate::mul_add::f32x8(-x439, x519, x960);
+    x962 = crate::mul_add::f32x8(-x439 * x519, -x439, x519, x960);
     x963 = x426 * x519;
-    x965 = crate::mul_add::f32x8(-x452, x517, x963);
+    x965 = crate::mul_add::f32x8(-x452 * x517, -x452, x517, x963);
     x966 = x439 * x517;
-    x968 = crate::mul_add::f32x8(-x426, x518, x966);
+    x968 = crate::mul_add::f32x8(-x426 * x518, -x426, x518, x966);
     x969 = x452 * x551;
-    x971 = crate::mul_add::f32x8(-x439, x552, x969);
+    x971 = crate::mul_add::f32x8(-x439 * x552, -x439, x552, x969);
     x972 = x426 * x552;
-    x974 = crate::mul_add::f32x8(-x452, x550, x972);
+    x974 = crate::mul_add::f32x8(-x452 * x550, -x452, x550, x972);
     x975 = x439 * x550;
-    x977 = crate::mul_add::f32x8(-x426, x551, x975);
+    x977 = crate::mul_add::f32x8(-x426 * x551, -x426, x551, x975);
     x978 = x452 * x584;
-    x980 = crate::mul_add::f32x8(-x439, x585, x978);
+    x980 = crate::mul_add::f32x8(-x439 * x585, -x439, x585, x978);
     x981 = x426 * x585;
-    x983 = crate::mul_add::f32x8(-x452, x583, x981);
+    x983 = crate::mul_add::f32x8(-x452 * x583, -x452, x583, x981);
     x984 = x439 * x583;
-    x986 = crate::mul_add::f32x8(-x426, x584, x984);
+    x986 = crate::mul_add::f32x8(-x426 * x584, -x426, x584, x984);
     x1061 = x559 * wide::f32x8::splat(0.105f32);
-    x1065 = crate::mul_add::f32x8(-x562, wide::f32x8::splat(0.04f32), x1061);
+    x1065 = crate::mul_add::f32x8(
+        -x562 * wide::f32x8::splat(0.04f32),
+        -x562,
+        wide::f32x8::splat(0.04f32),
+        x1061,
+    );
     x1066 = x566 * wide::f32x8::splat(0.105f32);
-    x1069 = crate::mul_add::f32x8(-x569, wide::f32x8::splat(0.04f32), x1066);
+    x1069 = crate::mul_add::f32x8(
+        -x569 * wide::f32x8::splat(0.04f32),
+        -x569,
+        wide::f32x8::splat(0.04f32),
+        x1066,
+    );
     x1070 = x573 * wide::f32x8::splat(0.105f32);
-    x1073 = crate::mul_add::f32x8(-x576, wide::f32x8::splat(0.04f32), x1070);
+    x1073 = crate::mul_add::f32x8(
+        -x576 * wide::f32x8::splat(0.04f32),
+        -x576,
+        wide::f32x8::splat(0.04f32),
+        x1070,
+    );
     x1074 = x583 + x1065;
     x1075 = x584 + x1069;
     x1076 = x585 + x1073;
     x1077 = x439 * x1076;
-    x1079 = crate::mul_add::f32x8(-x452, x1075, x1077);
+    x1079 = crate::mul_add::f32x8(-x452 * x1075, -x452, x1075, x1077);
     x1080 = x452 * x1074;
-    x1082 = crate::mul_add::f32x8(-x426, x1076, x1080);
+    x1082 = crate::mul_add::f32x8(-x426 * x1076, -x426, x1076, x1080);
     x1083 = x426 * x1075;
-    x1085 = crate::mul_add::f32x8(-x439, x1074, x1083);
+    x1085 = crate::mul_add::f32x8(-x439 * x1074, -x439, x1074, x1083);
     x1086 = x980 + x1079;
     out[0][15] = x1086;
     x1087 = x983 + x1082;
@@ -356,11 +509,11 @@ pub fn left_toe_jacobian(
     x1094 = x968 + x1085;
     out[2][13] = x1094;
     x1095 = x434 * x1076;
-    x1097 = crate::mul_add::f32x8(-x447, x1075, x1095);
+    x1097 = crate::mul_add::f32x8(-x447 * x1075, -x447, x1075, x1095);
     x1098 = x447 * x1074;
-    x1100 = crate::mul_add::f32x8(-x421, x1076, x1098);
+    x1100 = crate::mul_add::f32x8(-x421 * x1076, -x421, x1076, x1098);
     x1101 = x421 * x1075;
-    x1103 = crate::mul_add::f32x8(-x434, x1074, x1101);
+    x1103 = crate::mul_add::f32x8(-x434 * x1074, -x434, x1074, x1101);
     x1104 = x953 + x1097;
     out[0][12] = x1104;
     x1105 = x956 + x1100;
@@ -368,11 +521,11 @@ pub fn left_toe_jacobian(
     x1106 = x959 + x1103;
     out[2][12] = x1106;
     x1107 = x106 * x1076;
-    x1109 = crate::mul_add::f32x8(-x122, x1075, x1107);
+    x1109 = crate::mul_add::f32x8(-x122 * x1075, -x122, x1075, x1107);
     x1110 = x122 * x1074;
-    x1112 = crate::mul_add::f32x8(-x89, x1076, x1110);
+    x1112 = crate::mul_add::f32x8(-x89 * x1076, -x89, x1076, x1110);
     x1113 = x89 * x1075;
-    x1115 = crate::mul_add::f32x8(-x106, x1074, x1113);
+    x1115 = crate::mul_add::f32x8(-x106 * x1074, -x106, x1074, x1113);
     x1116 = x944 + x1109;
     out[0][11] = x1116;
     x1117 = x947 + x1112;
@@ -380,11 +533,11 @@ pub fn left_toe_jacobian(
     x1118 = x950 + x1115;
     out[2][11] = x1118;
     x1119 = x44 * x1076;
-    x1121 = crate::mul_add::f32x8(-x51, x1075, x1119);
+    x1121 = crate::mul_add::f32x8(-x51 * x1075, -x51, x1075, x1119);
     x1122 = x51 * x1074;
-    x1124 = crate::mul_add::f32x8(-x38, x1076, x1122);
+    x1124 = crate::mul_add::f32x8(-x38 * x1076, -x38, x1076, x1122);
     x1125 = x38 * x1075;
-    x1127 = crate::mul_add::f32x8(-x44, x1074, x1125);
+    x1127 = crate::mul_add::f32x8(-x44 * x1074, -x44, x1074, x1125);
     x1128 = x872 + x1121;
     out[0][3] = x1128;
     x1129 = x875 + x1124;
@@ -392,11 +545,11 @@ pub fn left_toe_jacobian(
     x1130 = x878 + x1127;
     out[2][3] = x1130;
     x1131 = x47 * x1076;
-    x1133 = crate::mul_add::f32x8(-x53, x1075, x1131);
+    x1133 = crate::mul_add::f32x8(-x53 * x1075, -x53, x1075, x1131);
     x1134 = x53 * x1074;
-    x1136 = crate::mul_add::f32x8(-x40, x1076, x1134);
+    x1136 = crate::mul_add::f32x8(-x40 * x1076, -x40, x1076, x1134);
     x1137 = x40 * x1075;
-    x1139 = crate::mul_add::f32x8(-x47, x1074, x1137);
+    x1139 = crate::mul_add::f32x8(-x47 * x1074, -x47, x1074, x1137);
     x1140 = x881 + x1133;
     out[0][4] = x1140;
     x1141 = x884 + x1136;
@@ -404,11 +557,11 @@ pub fn left_toe_jacobian(
     x1142 = x887 + x1139;
     out[2][4] = x1142;
     x1143 = x49 * x1076;
-    x1145 = crate::mul_add::f32x8(-x56, x1075, x1143);
+    x1145 = crate::mul_add::f32x8(-x56 * x1075, -x56, x1075, x1143);
     x1146 = x56 * x1074;
-    x1148 = crate::mul_add::f32x8(-x42, x1076, x1146);
+    x1148 = crate::mul_add::f32x8(-x42 * x1076, -x42, x1076, x1146);
     x1149 = x42 * x1075;
-    x1151 = crate::mul_add::f32x8(-x49, x1074, x1149);
+    x1151 = crate::mul_add::f32x8(-x49 * x1074, -x49, x1074, x1149);
     x1152 = x890 + x1145;
     out[0][5] = x1152;
     x1153 = x893 + x1148;

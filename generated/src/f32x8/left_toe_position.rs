@@ -50,42 +50,60 @@ pub fn left_toe_position(q: &[wide::f32x8; crate::NQ], out: &mut [wide::f32x8; 3
     x29 = q[3] * q[4];
     x30 = q[3] * q[5];
     x31 = q[4] * q[5];
-    x36 = crate::mul_add::f32x8(q[5], q[5], x27);
+    x36 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x27);
     x38 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x36,
         -wide::f32x8::splat(2f32),
         x36,
         wide::f32x8::splat(1f32),
     );
-    x39 = crate::mul_add::f32x8(-q[5], q[6], x29);
+    x39 = crate::mul_add::f32x8(-q[5] * q[6], -q[5], q[6], x29);
     x40 = wide::f32x8::splat(2f32) * x39;
-    x41 = crate::mul_add::f32x8(q[4], q[6], x30);
+    x41 = crate::mul_add::f32x8(q[4] * q[6], q[4], q[6], x30);
     x42 = wide::f32x8::splat(2f32) * x41;
-    x43 = crate::mul_add::f32x8(q[5], q[6], x29);
+    x43 = crate::mul_add::f32x8(q[5] * q[6], q[5], q[6], x29);
     x44 = wide::f32x8::splat(2f32) * x43;
-    x45 = crate::mul_add::f32x8(q[5], q[5], x26);
+    x45 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x26);
     x47 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x45,
         -wide::f32x8::splat(2f32),
         x45,
         wide::f32x8::splat(1f32),
     );
-    x48 = crate::mul_add::f32x8(-q[3], q[6], x31);
+    x48 = crate::mul_add::f32x8(-q[3] * q[6], -q[3], q[6], x31);
     x49 = wide::f32x8::splat(2f32) * x48;
-    x50 = crate::mul_add::f32x8(-q[4], q[6], x30);
+    x50 = crate::mul_add::f32x8(-q[4] * q[6], -q[4], q[6], x30);
     x51 = wide::f32x8::splat(2f32) * x50;
-    x52 = crate::mul_add::f32x8(q[3], q[6], x31);
+    x52 = crate::mul_add::f32x8(q[3] * q[6], q[3], q[6], x31);
     x53 = wide::f32x8::splat(2f32) * x52;
     x54 = x26 + x27;
     x56 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x54,
         -wide::f32x8::splat(2f32),
         x54,
         wide::f32x8::splat(1f32),
     );
     x85 = x38 * wide::f32x8::splat(0.17364825f32);
-    x89 = crate::mul_add::f32x8(x41, wide::f32x8::splat(1.9696155f32), -x85);
+    x89 = crate::mul_add::f32x8(
+        x41 * wide::f32x8::splat(1.9696155f32),
+        x41,
+        wide::f32x8::splat(1.9696155f32),
+        -x85,
+    );
     x103 = x43 * wide::f32x8::splat(0.3472965f32);
-    x106 = crate::mul_add::f32x8(x48, wide::f32x8::splat(1.9696155f32), -x103);
+    x106 = crate::mul_add::f32x8(
+        x48 * wide::f32x8::splat(1.9696155f32),
+        x48,
+        wide::f32x8::splat(1.9696155f32),
+        -x103,
+    );
     x119 = x50 * wide::f32x8::splat(0.3472965f32);
-    x122 = crate::mul_add::f32x8(x56, wide::f32x8::splat(0.9848077f32), -x119);
+    x122 = crate::mul_add::f32x8(
+        x56 * wide::f32x8::splat(0.9848077f32),
+        x56,
+        wide::f32x8::splat(0.9848077f32),
+        -x119,
+    );
     x124 = x38 * wide::f32x8::splat(0.00565f32);
     x139 = x43 * wide::f32x8::splat(0.0113f32);
     x149 = x50 * wide::f32x8::splat(0.0113f32);
@@ -100,29 +118,59 @@ pub fn left_toe_position(q: &[wide::f32x8; crate::NQ], out: &mut [wide::f32x8; 3
     x365 = wide::f32x8::splat(0.17364825f32) * x360;
     x366 = wide::f32x8::splat(0.17364825f32) * x359;
     x368 = x38 * x362;
-    x370 = crate::mul_add::f32x8(x40, x359, x368);
-    x372 = crate::mul_add::f32x8(x42, x365, x370);
+    x370 = crate::mul_add::f32x8(x40 * x359, x40, x359, x368);
+    x372 = crate::mul_add::f32x8(x42 * x365, x42, x365, x370);
     x373 = x38 * x363;
-    x376 = crate::mul_add::f32x8(x40, x360, -x373);
-    x379 = crate::mul_add::f32x8(-x42, x366, x376);
+    x376 = crate::mul_add::f32x8(x40 * x360, x40, x360, -x373);
+    x379 = crate::mul_add::f32x8(-x42 * x366, -x42, x366, x376);
     x380 = x44 * x362;
-    x382 = crate::mul_add::f32x8(x47, x359, x380);
-    x384 = crate::mul_add::f32x8(x49, x365, x382);
+    x382 = crate::mul_add::f32x8(x47 * x359, x47, x359, x380);
+    x384 = crate::mul_add::f32x8(x49 * x365, x49, x365, x382);
     x385 = x44 * x363;
-    x388 = crate::mul_add::f32x8(x47, x360, -x385);
-    x391 = crate::mul_add::f32x8(-x49, x366, x388);
+    x388 = crate::mul_add::f32x8(x47 * x360, x47, x360, -x385);
+    x391 = crate::mul_add::f32x8(-x49 * x366, -x49, x366, x388);
     x392 = x51 * x362;
-    x394 = crate::mul_add::f32x8(x53, x359, x392);
-    x396 = crate::mul_add::f32x8(x56, x365, x394);
+    x394 = crate::mul_add::f32x8(x53 * x359, x53, x359, x392);
+    x396 = crate::mul_add::f32x8(x56 * x365, x56, x365, x394);
     x397 = x51 * x363;
-    x400 = crate::mul_add::f32x8(x53, x360, -x397);
-    x403 = crate::mul_add::f32x8(-x56, x366, x400);
-    x404 = crate::mul_add::f32x8(x39, wide::f32x8::splat(0.164f32), -x124);
-    x405 = crate::mul_add::f32x8(-x41, wide::f32x8::splat(0.1147f32), x404);
-    x406 = crate::mul_add::f32x8(x47, wide::f32x8::splat(0.082f32), -x139);
-    x407 = crate::mul_add::f32x8(-x48, wide::f32x8::splat(0.1147f32), x406);
-    x408 = crate::mul_add::f32x8(x52, wide::f32x8::splat(0.164f32), -x149);
-    x409 = crate::mul_add::f32x8(-x56, wide::f32x8::splat(0.05735f32), x408);
+    x400 = crate::mul_add::f32x8(x53 * x360, x53, x360, -x397);
+    x403 = crate::mul_add::f32x8(-x56 * x366, -x56, x366, x400);
+    x404 = crate::mul_add::f32x8(
+        x39 * wide::f32x8::splat(0.164f32),
+        x39,
+        wide::f32x8::splat(0.164f32),
+        -x124,
+    );
+    x405 = crate::mul_add::f32x8(
+        -x41 * wide::f32x8::splat(0.1147f32),
+        -x41,
+        wide::f32x8::splat(0.1147f32),
+        x404,
+    );
+    x406 = crate::mul_add::f32x8(
+        x47 * wide::f32x8::splat(0.082f32),
+        x47,
+        wide::f32x8::splat(0.082f32),
+        -x139,
+    );
+    x407 = crate::mul_add::f32x8(
+        -x48 * wide::f32x8::splat(0.1147f32),
+        -x48,
+        wide::f32x8::splat(0.1147f32),
+        x406,
+    );
+    x408 = crate::mul_add::f32x8(
+        x52 * wide::f32x8::splat(0.164f32),
+        x52,
+        wide::f32x8::splat(0.164f32),
+        -x149,
+    );
+    x409 = crate::mul_add::f32x8(
+        -x56 * wide::f32x8::splat(0.05735f32),
+        -x56,
+        wide::f32x8::splat(0.05735f32),
+        x408,
+    );
     x410 = q[0] + x405;
     x411 = q[1] + x407;
     x412 = q[2] + x409;
@@ -130,95 +178,200 @@ pub fn left_toe_position(q: &[wide::f32x8; crate::NQ], out: &mut [wide::f32x8; 3
     x417 = wide::f32x8::splat(0.42261797f32) * x414;
     x418 = wide::f32x8::splat(0.90630794f32) * x413;
     x419 = wide::f32x8::splat(0.90630794f32) * x414;
-    x421 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x372, -x175);
+    x421 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x372,
+        wide::f32x8::splat(0.90630794f32),
+        x372,
+        -x175,
+    );
     x422 = x372 * x416;
-    x424 = crate::mul_add::f32x8(x379, x414, x422);
-    x426 = crate::mul_add::f32x8(x89, x418, x424);
+    x424 = crate::mul_add::f32x8(x379 * x414, x379, x414, x422);
+    x426 = crate::mul_add::f32x8(x89 * x418, x89, x418, x424);
     x427 = x372 * x417;
-    x430 = crate::mul_add::f32x8(-x379, x413, x427);
-    x432 = crate::mul_add::f32x8(x89, x419, x430);
-    x434 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x384, -x190);
+    x430 = crate::mul_add::f32x8(-x379 * x413, -x379, x413, x427);
+    x432 = crate::mul_add::f32x8(x89 * x419, x89, x419, x430);
+    x434 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x384,
+        wide::f32x8::splat(0.90630794f32),
+        x384,
+        -x190,
+    );
     x435 = x384 * x416;
-    x437 = crate::mul_add::f32x8(x391, x414, x435);
-    x439 = crate::mul_add::f32x8(x106, x418, x437);
+    x437 = crate::mul_add::f32x8(x391 * x414, x391, x414, x435);
+    x439 = crate::mul_add::f32x8(x106 * x418, x106, x418, x437);
     x440 = x384 * x417;
-    x443 = crate::mul_add::f32x8(-x391, x413, x440);
-    x445 = crate::mul_add::f32x8(x106, x419, x443);
-    x447 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x396, -x205);
+    x443 = crate::mul_add::f32x8(-x391 * x413, -x391, x413, x440);
+    x445 = crate::mul_add::f32x8(x106 * x419, x106, x419, x443);
+    x447 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x396,
+        wide::f32x8::splat(0.90630794f32),
+        x396,
+        -x205,
+    );
     x448 = x396 * x416;
-    x450 = crate::mul_add::f32x8(x403, x414, x448);
-    x452 = crate::mul_add::f32x8(x122, x418, x450);
+    x450 = crate::mul_add::f32x8(x403 * x414, x403, x414, x448);
+    x452 = crate::mul_add::f32x8(x122 * x418, x122, x418, x450);
     x453 = x396 * x417;
-    x456 = crate::mul_add::f32x8(-x403, x413, x453);
-    x458 = crate::mul_add::f32x8(x122, x419, x456);
-    x461 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x372, x223);
-    x465 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x384, x229);
-    x469 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x396, x235);
+    x456 = crate::mul_add::f32x8(-x403 * x413, -x403, x413, x453);
+    x458 = crate::mul_add::f32x8(x122 * x419, x122, x419, x456);
+    x461 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x372,
+        wide::f32x8::splat(0.06435f32),
+        x372,
+        x223,
+    );
+    x465 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x384,
+        wide::f32x8::splat(0.06435f32),
+        x384,
+        x229,
+    );
+    x469 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x396,
+        wide::f32x8::splat(0.06435f32),
+        x396,
+        x235,
+    );
     x471 = x410 - x461;
     x472 = x411 - x465;
     x473 = x412 - x469;
     x478 = wide::f32x8::splat(0.96592593f32) * x476;
-    x480 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x475, x478);
+    x480 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x475,
+        wide::f32x8::splat(0.25881866f32),
+        x475,
+        x478,
+    );
     x481 = wide::f32x8::splat(0.96592593f32) * x475;
-    x484 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x476, x481);
-    x486 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x476, -x481);
+    x484 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x476,
+        -wide::f32x8::splat(0.25881866f32),
+        x476,
+        x481,
+    );
+    x486 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x476,
+        wide::f32x8::splat(0.25881866f32),
+        x476,
+        -x481,
+    );
     x487 = x421 * x480;
-    x489 = crate::mul_add::f32x8(x432, x486, x487);
+    x489 = crate::mul_add::f32x8(x432 * x486, x432, x486, x487);
     x490 = x421 * x484;
-    x492 = crate::mul_add::f32x8(x432, x480, x490);
+    x492 = crate::mul_add::f32x8(x432 * x480, x432, x480, x490);
     x493 = x434 * x480;
-    x495 = crate::mul_add::f32x8(x445, x486, x493);
+    x495 = crate::mul_add::f32x8(x445 * x486, x445, x486, x493);
     x496 = x434 * x484;
-    x498 = crate::mul_add::f32x8(x445, x480, x496);
+    x498 = crate::mul_add::f32x8(x445 * x480, x445, x480, x496);
     x499 = x447 * x480;
-    x501 = crate::mul_add::f32x8(x458, x486, x499);
+    x501 = crate::mul_add::f32x8(x458 * x486, x458, x486, x499);
     x502 = x447 * x484;
-    x504 = crate::mul_add::f32x8(x458, x480, x502);
+    x504 = crate::mul_add::f32x8(x458 * x480, x458, x480, x502);
     x505 = wide::f32x8::splat(0.071f32) * x421;
-    x508 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x426, x505);
+    x508 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x426,
+        -wide::f32x8::splat(0.0018375f32),
+        x426,
+        x505,
+    );
     x509 = wide::f32x8::splat(0.071f32) * x434;
-    x512 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x439, x509);
+    x512 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x439,
+        -wide::f32x8::splat(0.0018375f32),
+        x439,
+        x509,
+    );
     x513 = wide::f32x8::splat(0.071f32) * x447;
-    x516 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x452, x513);
+    x516 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x452,
+        -wide::f32x8::splat(0.0018375f32),
+        x452,
+        x513,
+    );
     x517 = x471 + x508;
     x518 = x472 + x512;
     x519 = x473 + x516;
     x523 = x489 * x521;
-    x526 = crate::mul_add::f32x8(-x492, x520, x523);
+    x526 = crate::mul_add::f32x8(-x492 * x520, -x492, x520, x523);
     x527 = x489 * x520;
-    x529 = crate::mul_add::f32x8(x492, x521, x527);
+    x529 = crate::mul_add::f32x8(x492 * x521, x492, x521, x527);
     x530 = x495 * x521;
-    x533 = crate::mul_add::f32x8(-x498, x520, x530);
+    x533 = crate::mul_add::f32x8(-x498 * x520, -x498, x520, x530);
     x534 = x495 * x520;
-    x536 = crate::mul_add::f32x8(x498, x521, x534);
+    x536 = crate::mul_add::f32x8(x498 * x521, x498, x521, x534);
     x537 = x501 * x521;
-    x540 = crate::mul_add::f32x8(-x504, x520, x537);
+    x540 = crate::mul_add::f32x8(-x504 * x520, -x504, x520, x537);
     x541 = x501 * x520;
-    x543 = crate::mul_add::f32x8(x504, x521, x541);
-    x550 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x492, x517);
-    x551 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x498, x518);
-    x552 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x504, x519);
+    x543 = crate::mul_add::f32x8(x504 * x521, x504, x521, x541);
+    x550 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x492,
+        -wide::f32x8::splat(0.267f32),
+        x492,
+        x517,
+    );
+    x551 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x498,
+        -wide::f32x8::splat(0.267f32),
+        x498,
+        x518,
+    );
+    x552 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x504,
+        -wide::f32x8::splat(0.267f32),
+        x504,
+        x519,
+    );
     x556 = x526 * x554;
-    x559 = crate::mul_add::f32x8(-x529, x553, x556);
+    x559 = crate::mul_add::f32x8(-x529 * x553, -x529, x553, x556);
     x560 = x526 * x553;
-    x562 = crate::mul_add::f32x8(x529, x554, x560);
+    x562 = crate::mul_add::f32x8(x529 * x554, x529, x554, x560);
     x563 = x533 * x554;
-    x566 = crate::mul_add::f32x8(-x536, x553, x563);
+    x566 = crate::mul_add::f32x8(-x536 * x553, -x536, x553, x563);
     x567 = x533 * x553;
-    x569 = crate::mul_add::f32x8(x536, x554, x567);
+    x569 = crate::mul_add::f32x8(x536 * x554, x536, x554, x567);
     x570 = x540 * x554;
-    x573 = crate::mul_add::f32x8(-x543, x553, x570);
+    x573 = crate::mul_add::f32x8(-x543 * x553, -x543, x553, x570);
     x574 = x540 * x553;
-    x576 = crate::mul_add::f32x8(x543, x554, x574);
-    x583 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x529, x550);
-    x584 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x536, x551);
-    x585 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x543, x552);
+    x576 = crate::mul_add::f32x8(x543 * x554, x543, x554, x574);
+    x583 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x529,
+        -wide::f32x8::splat(0.2785f32),
+        x529,
+        x550,
+    );
+    x584 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x536,
+        -wide::f32x8::splat(0.2785f32),
+        x536,
+        x551,
+    );
+    x585 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x543,
+        -wide::f32x8::splat(0.2785f32),
+        x543,
+        x552,
+    );
     x872 = x559 * wide::f32x8::splat(0.105f32);
-    x876 = crate::mul_add::f32x8(-x562, wide::f32x8::splat(0.04f32), x872);
+    x876 = crate::mul_add::f32x8(
+        -x562 * wide::f32x8::splat(0.04f32),
+        -x562,
+        wide::f32x8::splat(0.04f32),
+        x872,
+    );
     x877 = x566 * wide::f32x8::splat(0.105f32);
-    x880 = crate::mul_add::f32x8(-x569, wide::f32x8::splat(0.04f32), x877);
+    x880 = crate::mul_add::f32x8(
+        -x569 * wide::f32x8::splat(0.04f32),
+        -x569,
+        wide::f32x8::splat(0.04f32),
+        x877,
+    );
     x881 = x573 * wide::f32x8::splat(0.105f32);
-    x884 = crate::mul_add::f32x8(-x576, wide::f32x8::splat(0.04f32), x881);
+    x884 = crate::mul_add::f32x8(
+        -x576 * wide::f32x8::splat(0.04f32),
+        -x576,
+        wide::f32x8::splat(0.04f32),
+        x881,
+    );
     x885 = x583 + x876;
     out[0] = x885;
     x886 = x584 + x880;

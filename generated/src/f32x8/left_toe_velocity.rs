@@ -80,42 +80,60 @@ pub fn left_toe_velocity(
     x53 = q[3] * q[4];
     x54 = q[3] * q[5];
     x55 = q[4] * q[5];
-    x60 = crate::mul_add::f32x8(q[5], q[5], x51);
+    x60 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x51);
     x62 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x60,
         -wide::f32x8::splat(2f32),
         x60,
         wide::f32x8::splat(1f32),
     );
-    x63 = crate::mul_add::f32x8(-q[5], q[6], x53);
+    x63 = crate::mul_add::f32x8(-q[5] * q[6], -q[5], q[6], x53);
     x64 = wide::f32x8::splat(2f32) * x63;
-    x65 = crate::mul_add::f32x8(q[4], q[6], x54);
+    x65 = crate::mul_add::f32x8(q[4] * q[6], q[4], q[6], x54);
     x66 = wide::f32x8::splat(2f32) * x65;
-    x67 = crate::mul_add::f32x8(q[5], q[6], x53);
+    x67 = crate::mul_add::f32x8(q[5] * q[6], q[5], q[6], x53);
     x68 = wide::f32x8::splat(2f32) * x67;
-    x69 = crate::mul_add::f32x8(q[5], q[5], x50);
+    x69 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x50);
     x71 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x69,
         -wide::f32x8::splat(2f32),
         x69,
         wide::f32x8::splat(1f32),
     );
-    x72 = crate::mul_add::f32x8(-q[3], q[6], x55);
+    x72 = crate::mul_add::f32x8(-q[3] * q[6], -q[3], q[6], x55);
     x73 = wide::f32x8::splat(2f32) * x72;
-    x74 = crate::mul_add::f32x8(-q[4], q[6], x54);
+    x74 = crate::mul_add::f32x8(-q[4] * q[6], -q[4], q[6], x54);
     x75 = wide::f32x8::splat(2f32) * x74;
-    x76 = crate::mul_add::f32x8(q[3], q[6], x55);
+    x76 = crate::mul_add::f32x8(q[3] * q[6], q[3], q[6], x55);
     x77 = wide::f32x8::splat(2f32) * x76;
     x78 = x50 + x51;
     x80 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x78,
         -wide::f32x8::splat(2f32),
         x78,
         wide::f32x8::splat(1f32),
     );
     x109 = x62 * wide::f32x8::splat(0.17364825f32);
-    x113 = crate::mul_add::f32x8(x65, wide::f32x8::splat(1.9696155f32), -x109);
+    x113 = crate::mul_add::f32x8(
+        x65 * wide::f32x8::splat(1.9696155f32),
+        x65,
+        wide::f32x8::splat(1.9696155f32),
+        -x109,
+    );
     x127 = x67 * wide::f32x8::splat(0.3472965f32);
-    x130 = crate::mul_add::f32x8(x72, wide::f32x8::splat(1.9696155f32), -x127);
+    x130 = crate::mul_add::f32x8(
+        x72 * wide::f32x8::splat(1.9696155f32),
+        x72,
+        wide::f32x8::splat(1.9696155f32),
+        -x127,
+    );
     x143 = x74 * wide::f32x8::splat(0.3472965f32);
-    x146 = crate::mul_add::f32x8(x80, wide::f32x8::splat(0.9848077f32), -x143);
+    x146 = crate::mul_add::f32x8(
+        x80 * wide::f32x8::splat(0.9848077f32),
+        x80,
+        wide::f32x8::splat(0.9848077f32),
+        -x143,
+    );
     x148 = x62 * wide::f32x8::splat(0.00565f32);
     x163 = x67 * wide::f32x8::splat(0.0113f32);
     x173 = x74 * wide::f32x8::splat(0.0113f32);
@@ -130,29 +148,59 @@ pub fn left_toe_velocity(
     x389 = wide::f32x8::splat(0.17364825f32) * x384;
     x390 = wide::f32x8::splat(0.17364825f32) * x383;
     x392 = x62 * x386;
-    x394 = crate::mul_add::f32x8(x64, x383, x392);
-    x396 = crate::mul_add::f32x8(x66, x389, x394);
+    x394 = crate::mul_add::f32x8(x64 * x383, x64, x383, x392);
+    x396 = crate::mul_add::f32x8(x66 * x389, x66, x389, x394);
     x397 = x62 * x387;
-    x400 = crate::mul_add::f32x8(x64, x384, -x397);
-    x403 = crate::mul_add::f32x8(-x66, x390, x400);
+    x400 = crate::mul_add::f32x8(x64 * x384, x64, x384, -x397);
+    x403 = crate::mul_add::f32x8(-x66 * x390, -x66, x390, x400);
     x404 = x68 * x386;
-    x406 = crate::mul_add::f32x8(x71, x383, x404);
-    x408 = crate::mul_add::f32x8(x73, x389, x406);
+    x406 = crate::mul_add::f32x8(x71 * x383, x71, x383, x404);
+    x408 = crate::mul_add::f32x8(x73 * x389, x73, x389, x406);
     x409 = x68 * x387;
-    x412 = crate::mul_add::f32x8(x71, x384, -x409);
-    x415 = crate::mul_add::f32x8(-x73, x390, x412);
+    x412 = crate::mul_add::f32x8(x71 * x384, x71, x384, -x409);
+    x415 = crate::mul_add::f32x8(-x73 * x390, -x73, x390, x412);
     x416 = x75 * x386;
-    x418 = crate::mul_add::f32x8(x77, x383, x416);
-    x420 = crate::mul_add::f32x8(x80, x389, x418);
+    x418 = crate::mul_add::f32x8(x77 * x383, x77, x383, x416);
+    x420 = crate::mul_add::f32x8(x80 * x389, x80, x389, x418);
     x421 = x75 * x387;
-    x424 = crate::mul_add::f32x8(x77, x384, -x421);
-    x427 = crate::mul_add::f32x8(-x80, x390, x424);
-    x428 = crate::mul_add::f32x8(x63, wide::f32x8::splat(0.164f32), -x148);
-    x429 = crate::mul_add::f32x8(-x65, wide::f32x8::splat(0.1147f32), x428);
-    x430 = crate::mul_add::f32x8(x71, wide::f32x8::splat(0.082f32), -x163);
-    x431 = crate::mul_add::f32x8(-x72, wide::f32x8::splat(0.1147f32), x430);
-    x432 = crate::mul_add::f32x8(x76, wide::f32x8::splat(0.164f32), -x173);
-    x433 = crate::mul_add::f32x8(-x80, wide::f32x8::splat(0.05735f32), x432);
+    x424 = crate::mul_add::f32x8(x77 * x384, x77, x384, -x421);
+    x427 = crate::mul_add::f32x8(-x80 * x390, -x80, x390, x424);
+    x428 = crate::mul_add::f32x8(
+        x63 * wide::f32x8::splat(0.164f32),
+        x63,
+        wide::f32x8::splat(0.164f32),
+        -x148,
+    );
+    x429 = crate::mul_add::f32x8(
+        -x65 * wide::f32x8::splat(0.1147f32),
+        -x65,
+        wide::f32x8::splat(0.1147f32),
+        x428,
+    );
+    x430 = crate::mul_add::f32x8(
+        x71 * wide::f32x8::splat(0.082f32),
+        x71,
+        wide::f32x8::splat(0.082f32),
+        -x163,
+    );
+    x431 = crate::mul_add::f32x8(
+        -x72 * wide::f32x8::splat(0.1147f32),
+        -x72,
+        wide::f32x8::splat(0.1147f32),
+        x430,
+    );
+    x432 = crate::mul_add::f32x8(
+        x76 * wide::f32x8::splat(0.164f32),
+        x76,
+        wide::f32x8::splat(0.164f32),
+        -x173,
+    );
+    x433 = crate::mul_add::f32x8(
+        -x80 * wide::f32x8::splat(0.05735f32),
+        -x80,
+        wide::f32x8::splat(0.05735f32),
+        x432,
+    );
     x434 = q[0] + x429;
     x435 = q[1] + x431;
     x436 = q[2] + x433;
@@ -160,212 +208,317 @@ pub fn left_toe_velocity(
     x441 = wide::f32x8::splat(0.42261797f32) * x438;
     x442 = wide::f32x8::splat(0.90630794f32) * x437;
     x443 = wide::f32x8::splat(0.90630794f32) * x438;
-    x445 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x396, -x199);
+    x445 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x396,
+        wide::f32x8::splat(0.90630794f32),
+        x396,
+        -x199,
+    );
     x446 = x396 * x440;
-    x448 = crate::mul_add::f32x8(x403, x438, x446);
-    x450 = crate::mul_add::f32x8(x113, x442, x448);
+    x448 = crate::mul_add::f32x8(x403 * x438, x403, x438, x446);
+    x450 = crate::mul_add::f32x8(x113 * x442, x113, x442, x448);
     x451 = x396 * x441;
-    x454 = crate::mul_add::f32x8(-x403, x437, x451);
-    x456 = crate::mul_add::f32x8(x113, x443, x454);
-    x458 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x408, -x214);
+    x454 = crate::mul_add::f32x8(-x403 * x437, -x403, x437, x451);
+    x456 = crate::mul_add::f32x8(x113 * x443, x113, x443, x454);
+    x458 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x408,
+        wide::f32x8::splat(0.90630794f32),
+        x408,
+        -x214,
+    );
     x459 = x408 * x440;
-    x461 = crate::mul_add::f32x8(x415, x438, x459);
-    x463 = crate::mul_add::f32x8(x130, x442, x461);
+    x461 = crate::mul_add::f32x8(x415 * x438, x415, x438, x459);
+    x463 = crate::mul_add::f32x8(x130 * x442, x130, x442, x461);
     x464 = x408 * x441;
-    x467 = crate::mul_add::f32x8(-x415, x437, x464);
-    x469 = crate::mul_add::f32x8(x130, x443, x467);
-    x471 = crate::mul_add::f32x8(wide::f32x8::splat(0.90630794f32), x420, -x229);
+    x467 = crate::mul_add::f32x8(-x415 * x437, -x415, x437, x464);
+    x469 = crate::mul_add::f32x8(x130 * x443, x130, x443, x467);
+    x471 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x420,
+        wide::f32x8::splat(0.90630794f32),
+        x420,
+        -x229,
+    );
     x472 = x420 * x440;
-    x474 = crate::mul_add::f32x8(x427, x438, x472);
-    x476 = crate::mul_add::f32x8(x146, x442, x474);
+    x474 = crate::mul_add::f32x8(x427 * x438, x427, x438, x472);
+    x476 = crate::mul_add::f32x8(x146 * x442, x146, x442, x474);
     x477 = x420 * x441;
-    x480 = crate::mul_add::f32x8(-x427, x437, x477);
-    x482 = crate::mul_add::f32x8(x146, x443, x480);
-    x485 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x396, x247);
-    x489 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x408, x253);
-    x493 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x420, x259);
+    x480 = crate::mul_add::f32x8(-x427 * x437, -x427, x437, x477);
+    x482 = crate::mul_add::f32x8(x146 * x443, x146, x443, x480);
+    x485 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x396,
+        wide::f32x8::splat(0.06435f32),
+        x396,
+        x247,
+    );
+    x489 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x408,
+        wide::f32x8::splat(0.06435f32),
+        x408,
+        x253,
+    );
+    x493 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x420,
+        wide::f32x8::splat(0.06435f32),
+        x420,
+        x259,
+    );
     x495 = x434 - x485;
     x496 = x435 - x489;
     x497 = x436 - x493;
     x502 = wide::f32x8::splat(0.96592593f32) * x500;
-    x504 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x499, x502);
+    x504 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x499,
+        wide::f32x8::splat(0.25881866f32),
+        x499,
+        x502,
+    );
     x505 = wide::f32x8::splat(0.96592593f32) * x499;
-    x508 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x500, x505);
-    x510 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x500, -x505);
+    x508 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x500,
+        -wide::f32x8::splat(0.25881866f32),
+        x500,
+        x505,
+    );
+    x510 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x500,
+        wide::f32x8::splat(0.25881866f32),
+        x500,
+        -x505,
+    );
     x511 = x445 * x504;
-    x513 = crate::mul_add::f32x8(x456, x510, x511);
+    x513 = crate::mul_add::f32x8(x456 * x510, x456, x510, x511);
     x514 = x445 * x508;
-    x516 = crate::mul_add::f32x8(x456, x504, x514);
+    x516 = crate::mul_add::f32x8(x456 * x504, x456, x504, x514);
     x517 = x458 * x504;
-    x519 = crate::mul_add::f32x8(x469, x510, x517);
+    x519 = crate::mul_add::f32x8(x469 * x510, x469, x510, x517);
     x520 = x458 * x508;
-    x522 = crate::mul_add::f32x8(x469, x504, x520);
+    x522 = crate::mul_add::f32x8(x469 * x504, x469, x504, x520);
     x523 = x471 * x504;
-    x525 = crate::mul_add::f32x8(x482, x510, x523);
+    x525 = crate::mul_add::f32x8(x482 * x510, x482, x510, x523);
     x526 = x471 * x508;
-    x528 = crate::mul_add::f32x8(x482, x504, x526);
+    x528 = crate::mul_add::f32x8(x482 * x504, x482, x504, x526);
     x529 = wide::f32x8::splat(0.071f32) * x445;
-    x532 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x450, x529);
+    x532 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x450,
+        -wide::f32x8::splat(0.0018375f32),
+        x450,
+        x529,
+    );
     x533 = wide::f32x8::splat(0.071f32) * x458;
-    x536 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x463, x533);
+    x536 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x463,
+        -wide::f32x8::splat(0.0018375f32),
+        x463,
+        x533,
+    );
     x537 = wide::f32x8::splat(0.071f32) * x471;
-    x540 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x476, x537);
+    x540 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x476,
+        -wide::f32x8::splat(0.0018375f32),
+        x476,
+        x537,
+    );
     x541 = x495 + x532;
     x542 = x496 + x536;
     x543 = x497 + x540;
     x547 = x513 * x545;
-    x550 = crate::mul_add::f32x8(-x516, x544, x547);
+    x550 = crate::mul_add::f32x8(-x516 * x544, -x516, x544, x547);
     x551 = x513 * x544;
-    x553 = crate::mul_add::f32x8(x516, x545, x551);
+    x553 = crate::mul_add::f32x8(x516 * x545, x516, x545, x551);
     x554 = x519 * x545;
-    x557 = crate::mul_add::f32x8(-x522, x544, x554);
+    x557 = crate::mul_add::f32x8(-x522 * x544, -x522, x544, x554);
     x558 = x519 * x544;
-    x560 = crate::mul_add::f32x8(x522, x545, x558);
+    x560 = crate::mul_add::f32x8(x522 * x545, x522, x545, x558);
     x561 = x525 * x545;
-    x564 = crate::mul_add::f32x8(-x528, x544, x561);
+    x564 = crate::mul_add::f32x8(-x528 * x544, -x528, x544, x561);
     x565 = x525 * x544;
-    x567 = crate::mul_add::f32x8(x528, x545, x565);
-    x574 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x516, x541);
-    x575 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x522, x542);
-    x576 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x528, x543);
+    x567 = crate::mul_add::f32x8(x528 * x545, x528, x545, x565);
+    x574 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x516,
+        -wide::f32x8::splat(0.267f32),
+        x516,
+        x541,
+    );
+    x575 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x522,
+        -wide::f32x8::splat(0.267f32),
+        x522,
+        x542,
+    );
+    x576 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x528,
+        -wide::f32x8::splat(0.267f32),
+        x528,
+        x543,
+    );
     x580 = x550 * x578;
-    x583 = crate::mul_add::f32x8(-x553, x577, x580);
+    x583 = crate::mul_add::f32x8(-x553 * x577, -x553, x577, x580);
     x584 = x550 * x577;
-    x586 = crate::mul_add::f32x8(x553, x578, x584);
+    x586 = crate::mul_add::f32x8(x553 * x578, x553, x578, x584);
     x587 = x557 * x578;
-    x590 = crate::mul_add::f32x8(-x560, x577, x587);
+    x590 = crate::mul_add::f32x8(-x560 * x577, -x560, x577, x587);
     x591 = x557 * x577;
-    x593 = crate::mul_add::f32x8(x560, x578, x591);
+    x593 = crate::mul_add::f32x8(x560 * x578, x560, x578, x591);
     x594 = x564 * x578;
-    x597 = crate::mul_add::f32x8(-x567, x577, x594);
+    x597 = crate::mul_add::f32x8(-x567 * x577, -x567, x577, x594);
     x598 = x564 * x577;
-    x600 = crate::mul_add::f32x8(x567, x578, x598);
-    x607 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x553, x574);
-    x608 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x560, x575);
-    x609 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x567, x576);
+    x600 = crate::mul_add::f32x8(x567 * x578, x567, x578, x598);
+    x607 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x553,
+        -wide::f32x8::splat(0.2785f32),
+        x553,
+        x574,
+    );
+    x608 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x560,
+        -wide::f32x8::splat(0.2785f32),
+        x560,
+        x575,
+    );
+    x609 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x567,
+        -wide::f32x8::splat(0.2785f32),
+        x567,
+        x576,
+    );
     x894 = q[1] * x75;
-    x896 = crate::mul_add::f32x8(-q[2], x68, x894);
+    x896 = crate::mul_add::f32x8(-q[2] * x68, -q[2], x68, x894);
     x897 = q[2] * x62;
-    x899 = crate::mul_add::f32x8(-q[0], x75, x897);
+    x899 = crate::mul_add::f32x8(-q[0] * x75, -q[0], x75, x897);
     x900 = q[0] * x68;
-    x902 = crate::mul_add::f32x8(-q[1], x62, x900);
+    x902 = crate::mul_add::f32x8(-q[1] * x62, -q[1], x62, x900);
     x903 = q[1] * x77;
-    x905 = crate::mul_add::f32x8(-q[2], x71, x903);
+    x905 = crate::mul_add::f32x8(-q[2] * x71, -q[2], x71, x903);
     x906 = q[2] * x64;
-    x908 = crate::mul_add::f32x8(-q[0], x77, x906);
+    x908 = crate::mul_add::f32x8(-q[0] * x77, -q[0], x77, x906);
     x909 = q[0] * x71;
-    x911 = crate::mul_add::f32x8(-q[1], x64, x909);
+    x911 = crate::mul_add::f32x8(-q[1] * x64, -q[1], x64, x909);
     x912 = q[1] * x80;
-    x914 = crate::mul_add::f32x8(-q[2], x73, x912);
+    x914 = crate::mul_add::f32x8(-q[2] * x73, -q[2], x73, x912);
     x915 = q[2] * x66;
-    x917 = crate::mul_add::f32x8(-q[0], x80, x915);
+    x917 = crate::mul_add::f32x8(-q[0] * x80, -q[0], x80, x915);
     x918 = q[0] * x73;
-    x920 = crate::mul_add::f32x8(-q[1], x66, x918);
+    x920 = crate::mul_add::f32x8(-q[1] * x66, -q[1], x66, x918);
     x966 = x146 * x435;
-    x968 = crate::mul_add::f32x8(-x130, x436, x966);
+    x968 = crate::mul_add::f32x8(-x130 * x436, -x130, x436, x966);
     x969 = x113 * x436;
-    x971 = crate::mul_add::f32x8(-x146, x434, x969);
+    x971 = crate::mul_add::f32x8(-x146 * x434, -x146, x434, x969);
     x972 = x130 * x434;
-    x974 = crate::mul_add::f32x8(-x113, x435, x972);
+    x974 = crate::mul_add::f32x8(-x113 * x435, -x113, x435, x972);
     x975 = x471 * x496;
-    x977 = crate::mul_add::f32x8(-x458, x497, x975);
+    x977 = crate::mul_add::f32x8(-x458 * x497, -x458, x497, x975);
     x978 = x445 * x497;
-    x980 = crate::mul_add::f32x8(-x471, x495, x978);
+    x980 = crate::mul_add::f32x8(-x471 * x495, -x471, x495, x978);
     x981 = x458 * x495;
-    x983 = crate::mul_add::f32x8(-x445, x496, x981);
+    x983 = crate::mul_add::f32x8(-x445 * x496, -x445, x496, x981);
     x984 = x476 * x542;
-    x986 = crate::mul_add::f32x8(-x463, x543, x984);
+    x986 = crate::mul_add::f32x8(-x463 * x543, -x463, x543, x984);
     x987 = x450 * x543;
-    x989 = crate::mul_add::f32x8(-x476, x541, x987);
+    x989 = crate::mul_add::f32x8(-x476 * x541, -x476, x541, x987);
     x990 = x463 * x541;
-    x992 = crate::mul_add::f32x8(-x450, x542, x990);
+    x992 = crate::mul_add::f32x8(-x450 * x542, -x450, x542, x990);
     x993 = x476 * x575;
-    x995 = crate::mul_add::f32x8(-x463, x576, x993);
+    x995 = crate::mul_add::f32x8(-x463 * x576, -x463, x576, x993);
     x996 = x450 * x576;
-    x998 = crate::mul_add::f32x8(-x476, x574, x996);
+    x998 = crate::mul_add::f32x8(-x476 * x574, -x476, x574, x996);
     x999 = x463 * x574;
-    x1001 = crate::mul_add::f32x8(-x450, x575, x999);
+    x1001 = crate::mul_add::f32x8(-x450 * x575, -x450, x575, x999);
     x1002 = x476 * x608;
-    x1004 = crate::mul_add::f32x8(-x463, x609, x1002);
+    x1004 = crate::mul_add::f32x8(-x463 * x609, -x463, x609, x1002);
     x1005 = x450 * x609;
-    x1007 = crate::mul_add::f32x8(-x476, x607, x1005);
+    x1007 = crate::mul_add::f32x8(-x476 * x607, -x476, x607, x1005);
     x1008 = x463 * x607;
-    x1010 = crate::mul_add::f32x8(-x450, x608, x1008);
+    x1010 = crate::mul_add::f32x8(-x450 * x608, -x450, x608, x1008);
     x1083 = v[0] * x62;
     x1084 = v[0] * x68;
     x1085 = v[0] * x75;
-    x1089 = crate::mul_add::f32x8(v[1], x64, x1083);
-    x1090 = crate::mul_add::f32x8(v[1], x71, x1084);
-    x1091 = crate::mul_add::f32x8(v[1], x77, x1085);
-    x1095 = crate::mul_add::f32x8(v[2], x66, x1089);
-    x1096 = crate::mul_add::f32x8(v[2], x73, x1090);
-    x1097 = crate::mul_add::f32x8(v[2], x80, x1091);
+    x1089 = crate::mul_add::f32x8(v[1] * x64, v[1], x64, x1083);
+    x1090 = crate::mul_add::f32x8(v[1] * x71, v[1], x71, x1084);
+    x1091 = crate::mul_add::f32x8(v[1] * x77, v[1], x77, x1085);
+    x1095 = crate::mul_add::f32x8(v[2] * x66, v[2], x66, x1089);
+    x1096 = crate::mul_add::f32x8(v[2] * x73, v[2], x73, x1090);
+    x1097 = crate::mul_add::f32x8(v[2] * x80, v[2], x80, x1091);
     x1101 = v[3] * x62;
     x1102 = v[3] * x68;
     x1103 = v[3] * x75;
-    x1104 = crate::mul_add::f32x8(v[3], x896, x1095);
-    x1105 = crate::mul_add::f32x8(v[3], x899, x1096);
-    x1106 = crate::mul_add::f32x8(v[3], x902, x1097);
-    x1113 = crate::mul_add::f32x8(v[4], x905, x1104);
-    x1114 = crate::mul_add::f32x8(v[4], x908, x1105);
-    x1115 = crate::mul_add::f32x8(v[4], x911, x1106);
-    x1116 = crate::mul_add::f32x8(v[4], x64, x1101);
-    x1117 = crate::mul_add::f32x8(v[4], x71, x1102);
-    x1118 = crate::mul_add::f32x8(v[4], x77, x1103);
-    x1125 = crate::mul_add::f32x8(v[5], x914, x1113);
-    x1126 = crate::mul_add::f32x8(v[5], x917, x1114);
-    x1127 = crate::mul_add::f32x8(v[5], x920, x1115);
-    x1128 = crate::mul_add::f32x8(v[5], x66, x1116);
-    x1129 = crate::mul_add::f32x8(v[5], x73, x1117);
-    x1130 = crate::mul_add::f32x8(v[5], x80, x1118);
-    x1197 = crate::mul_add::f32x8(v[11], x968, x1125);
-    x1198 = crate::mul_add::f32x8(v[11], x971, x1126);
-    x1199 = crate::mul_add::f32x8(v[11], x974, x1127);
-    x1200 = crate::mul_add::f32x8(v[11], x113, x1128);
-    x1201 = crate::mul_add::f32x8(v[11], x130, x1129);
-    x1202 = crate::mul_add::f32x8(v[11], x146, x1130);
-    x1209 = crate::mul_add::f32x8(v[12], x977, x1197);
-    x1210 = crate::mul_add::f32x8(v[12], x980, x1198);
-    x1211 = crate::mul_add::f32x8(v[12], x983, x1199);
-    x1212 = crate::mul_add::f32x8(v[12], x445, x1200);
-    x1213 = crate::mul_add::f32x8(v[12], x458, x1201);
-    x1214 = crate::mul_add::f32x8(v[12], x471, x1202);
-    x1221 = crate::mul_add::f32x8(v[13], x986, x1209);
-    x1222 = crate::mul_add::f32x8(v[13], x989, x1210);
-    x1223 = crate::mul_add::f32x8(v[13], x992, x1211);
-    x1224 = crate::mul_add::f32x8(v[13], x450, x1212);
-    x1225 = crate::mul_add::f32x8(v[13], x463, x1213);
-    x1226 = crate::mul_add::f32x8(v[13], x476, x1214);
-    x1233 = crate::mul_add::f32x8(v[14], x995, x1221);
-    x1234 = crate::mul_add::f32x8(v[14], x998, x1222);
-    x1235 = crate::mul_add::f32x8(v[14], x1001, x1223);
-    x1236 = crate::mul_add::f32x8(v[14], x450, x1224);
-    x1237 = crate::mul_add::f32x8(v[14], x463, x1225);
-    x1238 = crate::mul_add::f32x8(v[14], x476, x1226);
-    x1245 = crate::mul_add::f32x8(v[15], x1004, x1233);
-    x1246 = crate::mul_add::f32x8(v[15], x1007, x1234);
-    x1247 = crate::mul_add::f32x8(v[15], x1010, x1235);
-    x1248 = crate::mul_add::f32x8(v[15], x450, x1236);
+    x1104 = crate::mul_add::f32x8(v[3] * x896, v[3], x896, x1095);
+    x1105 = crate::mul_add::f32x8(v[3] * x899, v[3], x899, x1096);
+    x1106 = crate::mul_add::f32x8(v[3] * x902, v[3], x902, x1097);
+    x1113 = crate::mul_add::f32x8(v[4] * x905, v[4], x905, x1104);
+    x1114 = crate::mul_add::f32x8(v[4] * x908, v[4], x908, x1105);
+    x1115 = crate::mul_add::f32x8(v[4] * x911, v[4], x911, x1106);
+    x1116 = crate::mul_add::f32x8(v[4] * x64, v[4], x64, x1101);
+    x1117 = crate::mul_add::f32x8(v[4] * x71, v[4], x71, x1102);
+    x1118 = crate::mul_add::f32x8(v[4] * x77, v[4], x77, x1103);
+    x1125 = crate::mul_add::f32x8(v[5] * x914, v[5], x914, x1113);
+    x1126 = crate::mul_add::f32x8(v[5] * x917, v[5], x917, x1114);
+    x1127 = crate::mul_add::f32x8(v[5] * x920, v[5], x920, x1115);
+    x1128 = crate::mul_add::f32x8(v[5] * x66, v[5], x66, x1116);
+    x1129 = crate::mul_add::f32x8(v[5] * x73, v[5], x73, x1117);
+    x1130 = crate::mul_add::f32x8(v[5] * x80, v[5], x80, x1118);
+    x1197 = crate::mul_add::f32x8(v[11] * x968, v[11], x968, x1125);
+    x1198 = crate::mul_add::f32x8(v[11] * x971, v[11], x971, x1126);
+    x1199 = crate::mul_add::f32x8(v[11] * x974, v[11], x974, x1127);
+    x1200 = crate::mul_add::f32x8(v[11] * x113, v[11], x113, x1128);
+    x1201 = crate::mul_add::f32x8(v[11] * x130, v[11], x130, x1129);
+    x1202 = crate::mul_add::f32x8(v[11] * x146, v[11], x146, x1130);
+    x1209 = crate::mul_add::f32x8(v[12] * x977, v[12], x977, x1197);
+    x1210 = crate::mul_add::f32x8(v[12] * x980, v[12], x980, x1198);
+    x1211 = crate::mul_add::f32x8(v[12] * x983, v[12], x983, x1199);
+    x1212 = crate::mul_add::f32x8(v[12] * x445, v[12], x445, x1200);
+    x1213 = crate::mul_add::f32x8(v[12] * x458, v[12], x458, x1201);
+    x1214 = crate::mul_add::f32x8(v[12] * x471, v[12], x471, x1202);
+    x1221 = crate::mul_add::f32x8(v[13] * x986, v[13], x986, x1209);
+    x1222 = crate::mul_add::f32x8(v[13] * x989, v[13], x989, x1210);
+    x1223 = crate::mul_add::f32x8(v[13] * x992, v[13], x992, x1211);
+    x1224 = crate::mul_add::f32x8(v[13] * x450, v[13], x450, x1212);
+    x1225 = crate::mul_add::f32x8(v[13] * x463, v[13], x463, x1213);
+    x1226 = crate::mul_add::f32x8(v[13] * x476, v[13], x476, x1214);
+    x1233 = crate::mul_add::f32x8(v[14] * x995, v[14], x995, x1221);
+    x1234 = crate::mul_add::f32x8(v[14] * x998, v[14], x998, x1222);
+    x1235 = crate::mul_add::f32x8(v[14] * x1001, v[14], x1001, x1223);
+    x1236 = crate::mul_add::f32x8(v[14] * x450, v[14], x450, x1224);
+    x1237 = crate::mul_add::f32x8(v[14] * x463, v[14], x463, x1225);
+    x1238 = crate::mul_add::f32x8(v[14] * x476, v[14], x476, x1226);
+    x1245 = crate::mul_add::f32x8(v[15] * x1004, v[15], x1004, x1233);
+    x1246 = crate::mul_add::f32x8(v[15] * x1007, v[15], x1007, x1234);
+    x1247 = crate::mul_add::f32x8(v[15] * x1010, v[15], x1010, x1235);
+    x1248 = crate::mul_add::f32x8(v[15] * x450, v[15], x450, x1236);
     out[3] = x1248;
-    x1249 = crate::mul_add::f32x8(v[15], x463, x1237);
+    x1249 = crate::mul_add::f32x8(v[15] * x463, v[15], x463, x1237);
     out[4] = x1249;
-    x1250 = crate::mul_add::f32x8(v[15], x476, x1238);
+    x1250 = crate::mul_add::f32x8(v[15] * x476, v[15], x476, x1238);
     out[5] = x1250;
     x1349 = x583 * wide::f32x8::splat(0.105f32);
-    x1353 = crate::mul_add::f32x8(-x586, wide::f32x8::splat(0.04f32), x1349);
+    x1353 = crate::mul_add::f32x8(
+        -x586 * wide::f32x8::splat(0.04f32),
+        -x586,
+        wide::f32x8::splat(0.04f32),
+        x1349,
+    );
     x1354 = x590 * wide::f32x8::splat(0.105f32);
-    x1357 = crate::mul_add::f32x8(-x593, wide::f32x8::splat(0.04f32), x1354);
+    x1357 = crate::mul_add::f32x8(
+        -x593 * wide::f32x8::splat(0.04f32),
+        -x593,
+        wide::f32x8::splat(0.04f32),
+        x1354,
+    );
     x1358 = x597 * wide::f32x8::splat(0.105f32);
-    x1361 = crate::mul_add::f32x8(-x600, wide::f32x8::splat(0.04f32), x1358);
+    x1361 = crate::mul_add::f32x8(
+        -x600 * wide::f32x8::splat(0.04f32),
+        -x600,
+        wide::f32x8::splat(0.04f32),
+        x1358,
+    );
     x1362 = x607 + x1353;
     x1363 = x608 + x1357;
     x1364 = x609 + x1361;
     x1365 = x1249 * x1364;
-    x1367 = crate::mul_add::f32x8(-x1250, x1363, x1365);
+    x1367 = crate::mul_add::f32x8(-x1250 * x1363, -x1250, x1363, x1365);
     x1368 = x1250 * x1362;
-    x1370 = crate::mul_add::f32x8(-x1248, x1364, x1368);
+    x1370 = crate::mul_add::f32x8(-x1248 * x1364, -x1248, x1364, x1368);
     x1371 = x1248 * x1363;
-    x1373 = crate::mul_add::f32x8(-x1249, x1362, x1371);
+    x1373 = crate::mul_add::f32x8(-x1249 * x1362, -x1249, x1362, x1371);
     x1374 = x1245 + x1367;
     out[0] = x1374;
     x1375 = x1246 + x1370;

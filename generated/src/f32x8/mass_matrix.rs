@@ -452,10 +452,25 @@ fn mass_matrix_part_0(
     x172 = wide::f32x8::splat(0.90630794f32) * x167;
     x173 = wide::f32x8::splat(0.90630794f32) * x168;
     x250 = wide::f32x8::splat(0.96592593f32) * x248;
-    x252 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x247, x250);
+    x252 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x247,
+        wide::f32x8::splat(0.25881866f32),
+        x247,
+        x250,
+    );
     x253 = wide::f32x8::splat(0.96592593f32) * x247;
-    x256 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x248, x253);
-    x258 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x248, -x253);
+    x256 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x248,
+        -wide::f32x8::splat(0.25881866f32),
+        x248,
+        x253,
+    );
+    x258 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x248,
+        wide::f32x8::splat(0.25881866f32),
+        x248,
+        -x253,
+    );
     x362 = wide::f32x8::splat(0.9848077f32) * x360;
     x363 = wide::f32x8::splat(0.9848077f32) * x359;
     x365 = wide::f32x8::splat(0.17364825f32) * x360;
@@ -465,38 +480,99 @@ fn mass_matrix_part_0(
     x418 = wide::f32x8::splat(0.90630794f32) * x413;
     x419 = wide::f32x8::splat(0.90630794f32) * x414;
     x478 = wide::f32x8::splat(0.96592593f32) * x476;
-    x480 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x475, x478);
+    x480 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x475,
+        wide::f32x8::splat(0.25881866f32),
+        x475,
+        x478,
+    );
     x481 = wide::f32x8::splat(0.96592593f32) * x475;
-    x484 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x476, x481);
-    x486 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x476, -x481);
+    x484 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x476,
+        -wide::f32x8::splat(0.25881866f32),
+        x476,
+        x481,
+    );
+    x486 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x476,
+        wide::f32x8::splat(0.25881866f32),
+        x476,
+        -x481,
+    );
     x992 = x838 * wide::f32x8::splat(0.002075638f32);
-    x997 = crate::mul_add::f32x8(x837, wide::f32x8::splat(0.02026702f32), x992);
+    x997 = crate::mul_add::f32x8(
+        x837 * wide::f32x8::splat(0.02026702f32),
+        x837,
+        wide::f32x8::splat(0.02026702f32),
+        x992,
+    );
     x999 = x837 * wide::f32x8::splat(0.002075638f32);
-    x1002 = crate::mul_add::f32x8(-x838, wide::f32x8::splat(0.02026702f32), x999);
+    x1002 = crate::mul_add::f32x8(
+        -x838 * wide::f32x8::splat(0.02026702f32),
+        -x838,
+        wide::f32x8::splat(0.02026702f32),
+        x999,
+    );
     x1005 = x1002 - wide::f32x8::splat(0.052145746f32);
     x1006 = x838 * wide::f32x8::splat(0.005723087f32);
     x1008 = x837 * wide::f32x8::splat(0.000088574736f32);
     x1010 = x1006 - x1008;
     x1011 = x838 * wide::f32x8::splat(0.00000023039581f32);
-    x1013 = crate::mul_add::f32x8(x837, wide::f32x8::splat(0.0000016502393f32), x1011);
+    x1013 = crate::mul_add::f32x8(
+        x837 * wide::f32x8::splat(0.0000016502393f32),
+        x837,
+        wide::f32x8::splat(0.0000016502393f32),
+        x1011,
+    );
     x1014 = x838 * wide::f32x8::splat(0.000088574736f32);
-    x1017 = crate::mul_add::f32x8(x837, wide::f32x8::splat(0.00012299241f32), -x1014);
-    x1020 = crate::mul_add::f32x8(x837, wide::f32x8::splat(0.005723087f32), x1014);
+    x1017 = crate::mul_add::f32x8(
+        x837 * wide::f32x8::splat(0.00012299241f32),
+        x837,
+        wide::f32x8::splat(0.00012299241f32),
+        -x1014,
+    );
+    x1020 = crate::mul_add::f32x8(
+        x837 * wide::f32x8::splat(0.005723087f32),
+        x837,
+        wide::f32x8::splat(0.005723087f32),
+        x1014,
+    );
     x1022 = x837 * wide::f32x8::splat(0.00000023039581f32);
-    x1025 = crate::mul_add::f32x8(x838, wide::f32x8::splat(0.0000016502393f32), -x1022);
+    x1025 = crate::mul_add::f32x8(
+        x838 * wide::f32x8::splat(0.0000016502393f32),
+        x838,
+        wide::f32x8::splat(0.0000016502393f32),
+        -x1022,
+    );
     out[22][23] = x1025;
     out[23][22] = x1025;
-    x1027 = crate::mul_add::f32x8(x838, wide::f32x8::splat(0.00012299241f32), x1008);
+    x1027 = crate::mul_add::f32x8(
+        x838 * wide::f32x8::splat(0.00012299241f32),
+        x838,
+        wide::f32x8::splat(0.00012299241f32),
+        x1008,
+    );
     x1028 = x838 * x1010;
-    x1030 = crate::mul_add::f32x8(x837, x1017, x1028);
+    x1030 = crate::mul_add::f32x8(x837 * x1017, x837, x1017, x1028);
     x1031 = x837 * x1010;
-    x1034 = crate::mul_add::f32x8(x838, x1017, -x1031);
+    x1034 = crate::mul_add::f32x8(x838 * x1017, x838, x1017, -x1031);
     x1035 = x837 * x1020;
-    x1037 = crate::mul_add::f32x8(x838, x1027, x1035);
+    x1037 = crate::mul_add::f32x8(x838 * x1027, x838, x1027, x1035);
     x1040 = x1030 + wide::f32x8::splat(0.007587206f32);
-    x1049 = crate::mul_add::f32x8(-x1002, wide::f32x8::splat(0.291f32), x1040);
-    x1050 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x997, x1034);
+    x1049 = crate::mul_add::f32x8(
+        -x1002 * wide::f32x8::splat(0.291f32),
+        -x1002,
+        wide::f32x8::splat(0.291f32),
+        x1040,
+    );
+    x1050 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x997,
+        -wide::f32x8::splat(0.1455f32),
+        x997,
+        x1034,
+    );
     x1051 = crate::mul_add::f32x8(
+        -x1002 * wide::f32x8::splat(0.291f32),
         -x1002,
         wide::f32x8::splat(0.291f32),
         wide::f32x8::splat(0.01332403f32),
@@ -511,35 +587,65 @@ fn mass_matrix_part_0(
     x1063 = x1053 - wide::f32x8::splat(0.0009126697f32);
     x1064 = wide::f32x8::splat(0.0013875131f32) + x1037;
     x1065 = x805 * x1055;
-    x1068 = crate::mul_add::f32x8(x804, wide::f32x8::splat(0.01517249f32), x1065);
+    x1068 = crate::mul_add::f32x8(
+        x804 * wide::f32x8::splat(0.01517249f32),
+        x804,
+        wide::f32x8::splat(0.01517249f32),
+        x1065,
+    );
     x1069 = x804 * x1055;
-    x1072 = crate::mul_add::f32x8(-x805, wide::f32x8::splat(0.01517249f32), x1069);
+    x1072 = crate::mul_add::f32x8(
+        -x805 * wide::f32x8::splat(0.01517249f32),
+        -x805,
+        wide::f32x8::splat(0.01517249f32),
+        x1069,
+    );
     x1075 = x1058 - wide::f32x8::splat(0.12955774f32);
     x1076 = x805 * x1059;
     x1077 = x804 * x1060;
     x1079 = x1076 - x1077;
     x1080 = x805 * x1060;
-    x1083 = crate::mul_add::f32x8(-x804, x1062, x1080);
+    x1083 = crate::mul_add::f32x8(-x804 * x1062, -x804, x1062, x1080);
     x1084 = x805 * x1061;
-    x1087 = crate::mul_add::f32x8(-x804, x1063, x1084);
-    x1089 = crate::mul_add::f32x8(x804, x1059, x1080);
-    x1091 = crate::mul_add::f32x8(x805, x1062, x1077);
+    x1087 = crate::mul_add::f32x8(-x804 * x1063, -x804, x1063, x1084);
+    x1089 = crate::mul_add::f32x8(x804 * x1059, x804, x1059, x1080);
+    x1091 = crate::mul_add::f32x8(x805 * x1062, x805, x1062, x1077);
     x1092 = x804 * x1061;
-    x1094 = crate::mul_add::f32x8(x805, x1063, x1092);
+    x1094 = crate::mul_add::f32x8(x805 * x1063, x805, x1063, x1092);
     x1095 = x805 * x1079;
-    x1098 = crate::mul_add::f32x8(-x804, x1083, x1095);
+    x1098 = crate::mul_add::f32x8(-x804 * x1083, -x804, x1083, x1095);
     x1099 = x804 * x1079;
-    x1101 = crate::mul_add::f32x8(x805, x1083, x1099);
+    x1101 = crate::mul_add::f32x8(x805 * x1083, x805, x1083, x1099);
     x1102 = x804 * x1089;
-    x1104 = crate::mul_add::f32x8(x805, x1091, x1102);
+    x1104 = crate::mul_add::f32x8(x805 * x1091, x805, x1091, x1102);
     x1107 = x1098 + wide::f32x8::splat(0.013279669f32);
     x1108 = x1104 + wide::f32x8::splat(0.013279669f32);
-    x1118 = crate::mul_add::f32x8(-x1058, wide::f32x8::splat(0.205f32), x1107);
-    x1119 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x1068, x1087);
+    x1118 = crate::mul_add::f32x8(
+        -x1058 * wide::f32x8::splat(0.205f32),
+        -x1058,
+        wide::f32x8::splat(0.205f32),
+        x1107,
+    );
+    x1119 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x1068,
+        wide::f32x8::splat(0.1025f32),
+        x1068,
+        x1087,
+    );
     out[21][22] = x1119;
     out[22][21] = x1119;
-    x1120 = crate::mul_add::f32x8(-x1058, wide::f32x8::splat(0.205f32), x1108);
-    x1121 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x1072, x1094);
+    x1120 = crate::mul_add::f32x8(
+        -x1058 * wide::f32x8::splat(0.205f32),
+        -x1058,
+        wide::f32x8::splat(0.205f32),
+        x1108,
+    );
+    x1121 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x1072,
+        wide::f32x8::splat(0.1025f32),
+        x1072,
+        x1094,
+    );
     x1123 = wide::f32x8::splat(0.00048403512f32) + x1068;
     x1124 = wide::f32x8::splat(0.00009783263f32) + x1072;
     x1126 = x1075 - wide::f32x8::splat(0.06599175f32);
@@ -550,35 +656,55 @@ fn mass_matrix_part_0(
     x1131 = wide::f32x8::splat(0.000008057593f32) + x1121;
     x1132 = wide::f32x8::splat(0.00064130436f32) + x1064;
     x1133 = x778 * x1124;
-    x1136 = crate::mul_add::f32x8(-x777, x1126, x1133);
+    x1136 = crate::mul_add::f32x8(-x777 * x1126, -x777, x1126, x1133);
     x1137 = x777 * x1124;
-    x1139 = crate::mul_add::f32x8(x778, x1126, x1137);
+    x1139 = crate::mul_add::f32x8(x778 * x1126, x778, x1126, x1137);
     x1141 = x1136 + wide::f32x8::splat(0.11875061f32);
     x1142 = x778 * x1128;
-    x1145 = crate::mul_add::f32x8(-x777, x1129, x1142);
+    x1145 = crate::mul_add::f32x8(-x777 * x1129, -x777, x1129, x1142);
     out[20][21] = x1145;
     out[21][20] = x1145;
     x1146 = x778 * x1130;
     x1147 = x777 * x1131;
     x1149 = x1146 - x1147;
     x1150 = x778 * x1131;
-    x1153 = crate::mul_add::f32x8(-x777, x1132, x1150);
+    x1153 = crate::mul_add::f32x8(-x777 * x1132, -x777, x1132, x1150);
     x1154 = x777 * x1128;
-    x1156 = crate::mul_add::f32x8(x778, x1129, x1154);
-    x1158 = crate::mul_add::f32x8(x777, x1130, x1150);
-    x1160 = crate::mul_add::f32x8(x778, x1132, x1147);
+    x1156 = crate::mul_add::f32x8(x778 * x1129, x778, x1129, x1154);
+    x1158 = crate::mul_add::f32x8(x777 * x1130, x777, x1130, x1150);
+    x1160 = crate::mul_add::f32x8(x778 * x1132, x778, x1132, x1147);
     x1161 = x778 * x1149;
-    x1164 = crate::mul_add::f32x8(-x777, x1153, x1161);
+    x1164 = crate::mul_add::f32x8(-x777 * x1153, -x777, x1153, x1161);
     x1165 = x777 * x1149;
-    x1167 = crate::mul_add::f32x8(x778, x1153, x1165);
+    x1167 = crate::mul_add::f32x8(x778 * x1153, x778, x1153, x1165);
     x1168 = x777 * x1158;
-    x1170 = crate::mul_add::f32x8(x778, x1160, x1168);
+    x1170 = crate::mul_add::f32x8(x778 * x1160, x778, x1160, x1168);
     x1173 = x1127 + wide::f32x8::splat(0.00682816f32);
     x1174 = x1170 + wide::f32x8::splat(0.00682816f32);
-    x1180 = crate::mul_add::f32x8(wide::f32x8::splat(0.115f32), x1136, x1173);
-    x1181 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x1123, x1145);
-    x1182 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x1139, x1167);
-    x1183 = crate::mul_add::f32x8(wide::f32x8::splat(0.115f32), x1136, x1174);
+    x1180 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.115f32) * x1136,
+        wide::f32x8::splat(0.115f32),
+        x1136,
+        x1173,
+    );
+    x1181 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x1123,
+        -wide::f32x8::splat(0.0575f32),
+        x1123,
+        x1145,
+    );
+    x1182 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x1139,
+        -wide::f32x8::splat(0.0575f32),
+        x1139,
+        x1167,
+    );
+    x1183 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.115f32) * x1136,
+        wide::f32x8::splat(0.115f32),
+        x1136,
+        x1174,
+    );
     x1185 = wide::f32x8::splat(0.007305508f32) + x1123;
     x1186 = wide::f32x8::splat(0.04149355f32) + x1141;
     x1188 = x1139 - wide::f32x8::splat(0.0000984844f32);
@@ -589,9 +715,9 @@ fn mass_matrix_part_0(
     x1193 = wide::f32x8::splat(0.0000051825446f32) + x1182;
     x1194 = wide::f32x8::splat(0.0028869337f32) + x1183;
     x1195 = x745 * x1185;
-    x1197 = crate::mul_add::f32x8(x744, x1188, x1195);
+    x1197 = crate::mul_add::f32x8(x744 * x1188, x744, x1188, x1195);
     x1198 = x744 * x1185;
-    x1201 = crate::mul_add::f32x8(x745, x1188, -x1198);
+    x1201 = crate::mul_add::f32x8(x745 * x1188, x745, x1188, -x1198);
     out[0][20] = x1201;
     out[20][0] = x1201;
     x1205 = x1197 + wide::f32x8::splat(0.03841126f32);
@@ -601,19 +727,19 @@ fn mass_matrix_part_0(
     x1209 = x744 * x1191;
     x1210 = x1208 + x1209;
     x1211 = x745 * x1190;
-    x1213 = crate::mul_add::f32x8(x744, x1193, x1211);
+    x1213 = crate::mul_add::f32x8(x744 * x1193, x744, x1193, x1211);
     x1214 = x745 * x1191;
-    x1216 = crate::mul_add::f32x8(x744, x1194, x1214);
-    x1219 = crate::mul_add::f32x8(-x744, x1189, x1214);
+    x1216 = crate::mul_add::f32x8(x744 * x1194, x744, x1194, x1214);
+    x1219 = crate::mul_add::f32x8(-x744 * x1189, -x744, x1189, x1214);
     x1220 = x744 * x1190;
-    x1223 = crate::mul_add::f32x8(x745, x1193, -x1220);
-    x1226 = crate::mul_add::f32x8(x745, x1194, -x1209);
+    x1223 = crate::mul_add::f32x8(x745 * x1193, x745, x1193, -x1220);
+    x1226 = crate::mul_add::f32x8(x745 * x1194, x745, x1194, -x1209);
     x1227 = x745 * x1210;
-    x1229 = crate::mul_add::f32x8(x744, x1216, x1227);
+    x1229 = crate::mul_add::f32x8(x744 * x1216, x744, x1216, x1227);
     x1230 = x744 * x1210;
-    x1233 = crate::mul_add::f32x8(x745, x1216, -x1230);
+    x1233 = crate::mul_add::f32x8(x745 * x1216, x745, x1216, -x1230);
     x1234 = x744 * x1219;
-    x1237 = crate::mul_add::f32x8(x745, x1226, -x1234);
+    x1237 = crate::mul_add::f32x8(x745 * x1226, x745, x1226, -x1234);
     x1257 = x1229 + wide::f32x8::splat(0.26197544f32);
     x1259 = x1213 - wide::f32x8::splat(0.0067634545f32);
     x1261 = x1233 - wide::f32x8::splat(0.009471064f32);
@@ -621,18 +747,58 @@ fn mass_matrix_part_0(
     x1264 = x1223 - wide::f32x8::splat(0.12389784f32);
     x1265 = x1237 + wide::f32x8::splat(0.08899466f32);
     x1266 = wide::f32x8::splat(0.01346f32) * x1197;
-    x1268 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x1186, x1266);
-    x1270 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x1201, x1268);
+    x1268 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x1186,
+        wide::f32x8::splat(0.17608f32),
+        x1186,
+        x1266,
+    );
+    x1270 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x1201,
+        wide::f32x8::splat(0.24657f32),
+        x1201,
+        x1268,
+    );
     x1271 = wide::f32x8::splat(2f32) * x1270;
     x1273 = wide::f32x8::splat(0.01346f32) * x1186;
-    x1275 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x1197, x1273);
+    x1275 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x1197,
+        wide::f32x8::splat(0.17608f32),
+        x1197,
+        x1273,
+    );
     x1276 = wide::f32x8::splat(0.01346f32) * x1201;
-    x1278 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x1197, x1276);
+    x1278 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x1197,
+        wide::f32x8::splat(0.24657f32),
+        x1197,
+        x1276,
+    );
     x1280 = wide::f32x8::splat(0.17608f32) * x1201;
-    x1282 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x1186, x1280);
-    x1284 = crate::mul_add::f32x8(wide::f32x8::splat(0.02692f32), x1197, -x1271);
-    x1285 = crate::mul_add::f32x8(wide::f32x8::splat(0.35216f32), x1186, -x1271);
-    x1286 = crate::mul_add::f32x8(wide::f32x8::splat(0.49314f32), x1201, -x1271);
+    x1282 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x1186,
+        wide::f32x8::splat(0.24657f32),
+        x1186,
+        x1280,
+    );
+    x1284 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.02692f32) * x1197,
+        wide::f32x8::splat(0.02692f32),
+        x1197,
+        -x1271,
+    );
+    x1285 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35216f32) * x1186,
+        wide::f32x8::splat(0.35216f32),
+        x1186,
+        -x1271,
+    );
+    x1286 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.49314f32) * x1201,
+        wide::f32x8::splat(0.49314f32),
+        x1201,
+        -x1271,
+    );
     x1287 = x1257 - x1284;
     x1288 = x1259 - x1275;
     x1289 = x1261 - x1278;
@@ -649,33 +815,79 @@ fn mass_matrix_part_0(
     x1304 = x1291 - wide::f32x8::splat(0.0040861107f32);
     x1305 = wide::f32x8::splat(0.08090331f32) + x1292;
     x1306 = x711 * wide::f32x8::splat(0.002075638f32);
-    x1310 = crate::mul_add::f32x8(x710, wide::f32x8::splat(0.02026702f32), x1306);
+    x1310 = crate::mul_add::f32x8(
+        x710 * wide::f32x8::splat(0.02026702f32),
+        x710,
+        wide::f32x8::splat(0.02026702f32),
+        x1306,
+    );
     x1312 = x710 * wide::f32x8::splat(0.002075638f32);
-    x1315 = crate::mul_add::f32x8(-x711, wide::f32x8::splat(0.02026702f32), x1312);
+    x1315 = crate::mul_add::f32x8(
+        -x711 * wide::f32x8::splat(0.02026702f32),
+        -x711,
+        wide::f32x8::splat(0.02026702f32),
+        x1312,
+    );
     x1316 = x1315 - wide::f32x8::splat(0.052145746f32);
     x1317 = x711 * wide::f32x8::splat(0.005723087f32);
     x1318 = x710 * wide::f32x8::splat(0.000088574736f32);
     x1320 = x1317 - x1318;
     x1321 = x711 * wide::f32x8::splat(0.00000023039581f32);
-    x1325 = crate::mul_add::f32x8(x710, wide::f32x8::splat(0.0000016502393f32), x1321);
+    x1325 = crate::mul_add::f32x8(
+        x710 * wide::f32x8::splat(0.0000016502393f32),
+        x710,
+        wide::f32x8::splat(0.0000016502393f32),
+        x1321,
+    );
     x1327 = x711 * wide::f32x8::splat(0.000088574736f32);
-    x1330 = crate::mul_add::f32x8(x710, wide::f32x8::splat(0.00012299241f32), -x1327);
-    x1333 = crate::mul_add::f32x8(x710, wide::f32x8::splat(0.005723087f32), x1327);
+    x1330 = crate::mul_add::f32x8(
+        x710 * wide::f32x8::splat(0.00012299241f32),
+        x710,
+        wide::f32x8::splat(0.00012299241f32),
+        -x1327,
+    );
+    x1333 = crate::mul_add::f32x8(
+        x710 * wide::f32x8::splat(0.005723087f32),
+        x710,
+        wide::f32x8::splat(0.005723087f32),
+        x1327,
+    );
     x1335 = x710 * wide::f32x8::splat(0.00000023039581f32);
-    x1338 = crate::mul_add::f32x8(-x711, wide::f32x8::splat(0.0000016502393f32), x1335);
+    x1338 = crate::mul_add::f32x8(
+        -x711 * wide::f32x8::splat(0.0000016502393f32),
+        -x711,
+        wide::f32x8::splat(0.0000016502393f32),
+        x1335,
+    );
     out[18][19] = x1338;
     out[19][18] = x1338;
-    x1340 = crate::mul_add::f32x8(x711, wide::f32x8::splat(0.00012299241f32), x1318);
+    x1340 = crate::mul_add::f32x8(
+        x711 * wide::f32x8::splat(0.00012299241f32),
+        x711,
+        wide::f32x8::splat(0.00012299241f32),
+        x1318,
+    );
     x1341 = x711 * x1320;
-    x1343 = crate::mul_add::f32x8(x710, x1330, x1341);
+    x1343 = crate::mul_add::f32x8(x710 * x1330, x710, x1330, x1341);
     x1344 = x710 * x1320;
-    x1347 = crate::mul_add::f32x8(x711, x1330, -x1344);
+    x1347 = crate::mul_add::f32x8(x711 * x1330, x711, x1330, -x1344);
     x1348 = x710 * x1333;
-    x1350 = crate::mul_add::f32x8(x711, x1340, x1348);
+    x1350 = crate::mul_add::f32x8(x711 * x1340, x711, x1340, x1348);
     x1351 = wide::f32x8::splat(0.007587206f32) + x1343;
-    x1357 = crate::mul_add::f32x8(-wide::f32x8::splat(0.291f32), x1315, x1351);
-    x1358 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x1310, x1347);
+    x1357 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.291f32) * x1315,
+        -wide::f32x8::splat(0.291f32),
+        x1315,
+        x1351,
+    );
+    x1358 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x1310,
+        -wide::f32x8::splat(0.1455f32),
+        x1310,
+        x1347,
+    );
     x1359 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.291f32) * x1315,
         -wide::f32x8::splat(0.291f32),
         x1315,
         wide::f32x8::splat(0.01332403f32),
@@ -690,35 +902,65 @@ fn mass_matrix_part_0(
     x1368 = wide::f32x8::splat(0.0009126697f32) + x1360;
     x1369 = wide::f32x8::splat(0.0013875131f32) + x1350;
     x1370 = x676 * x1361;
-    x1373 = crate::mul_add::f32x8(-x675, wide::f32x8::splat(0.01517249f32), x1370);
+    x1373 = crate::mul_add::f32x8(
+        -x675 * wide::f32x8::splat(0.01517249f32),
+        -x675,
+        wide::f32x8::splat(0.01517249f32),
+        x1370,
+    );
     x1374 = x675 * x1361;
-    x1376 = crate::mul_add::f32x8(x676, wide::f32x8::splat(0.01517249f32), x1374);
+    x1376 = crate::mul_add::f32x8(
+        x676 * wide::f32x8::splat(0.01517249f32),
+        x676,
+        wide::f32x8::splat(0.01517249f32),
+        x1374,
+    );
     x1377 = x1362 - wide::f32x8::splat(0.12955774f32);
     x1378 = x676 * x1363;
     x1379 = x675 * x1364;
     x1380 = x1378 + x1379;
     x1381 = x676 * x1364;
-    x1385 = crate::mul_add::f32x8(x675, x1367, x1381);
+    x1385 = crate::mul_add::f32x8(x675 * x1367, x675, x1367, x1381);
     x1387 = x676 * x1366;
-    x1390 = crate::mul_add::f32x8(-x675, x1368, x1387);
-    x1392 = crate::mul_add::f32x8(x675, x1363, -x1381);
-    x1395 = crate::mul_add::f32x8(x676, x1367, -x1379);
+    x1390 = crate::mul_add::f32x8(-x675 * x1368, -x675, x1368, x1387);
+    x1392 = crate::mul_add::f32x8(x675 * x1363, x675, x1363, -x1381);
+    x1395 = crate::mul_add::f32x8(x676 * x1367, x676, x1367, -x1379);
     x1396 = x675 * x1366;
-    x1398 = crate::mul_add::f32x8(x676, x1368, x1396);
+    x1398 = crate::mul_add::f32x8(x676 * x1368, x676, x1368, x1396);
     x1399 = x676 * x1380;
-    x1401 = crate::mul_add::f32x8(x675, x1385, x1399);
+    x1401 = crate::mul_add::f32x8(x675 * x1385, x675, x1385, x1399);
     x1402 = x675 * x1380;
-    x1405 = crate::mul_add::f32x8(-x676, x1385, x1402);
+    x1405 = crate::mul_add::f32x8(-x676 * x1385, -x676, x1385, x1402);
     x1406 = x675 * x1392;
-    x1408 = crate::mul_add::f32x8(x676, x1395, x1406);
+    x1408 = crate::mul_add::f32x8(x676 * x1395, x676, x1395, x1406);
     x1409 = wide::f32x8::splat(0.013279669f32) + x1401;
     x1410 = wide::f32x8::splat(0.013279669f32) + x1408;
-    x1419 = crate::mul_add::f32x8(-wide::f32x8::splat(0.205f32), x1362, x1409);
-    x1420 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x1373, x1390);
+    x1419 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.205f32) * x1362,
+        -wide::f32x8::splat(0.205f32),
+        x1362,
+        x1409,
+    );
+    x1420 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x1373,
+        wide::f32x8::splat(0.1025f32),
+        x1373,
+        x1390,
+    );
     out[17][18] = x1420;
     out[18][17] = x1420;
-    x1421 = crate::mul_add::f32x8(-wide::f32x8::splat(0.205f32), x1362, x1410);
-    x1422 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x1376, x1398);
+    x1421 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.205f32) * x1362,
+        -wide::f32x8::splat(0.205f32),
+        x1362,
+        x1410,
+    );
+    x1422 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x1376,
+        wide::f32x8::splat(0.1025f32),
+        x1376,
+        x1398,
+    );
     x1423 = wide::f32x8::splat(0.00048403512f32) + x1373;
     x1424 = x1376 - wide::f32x8::splat(0.00009783263f32);
     x1425 = x1377 - wide::f32x8::splat(0.06599175f32);
@@ -729,35 +971,55 @@ fn mass_matrix_part_0(
     x1430 = x1422 - wide::f32x8::splat(0.000008057593f32);
     x1431 = wide::f32x8::splat(0.00064130436f32) + x1369;
     x1432 = x640 * x1424;
-    x1435 = crate::mul_add::f32x8(-x639, x1425, x1432);
+    x1435 = crate::mul_add::f32x8(-x639 * x1425, -x639, x1425, x1432);
     x1436 = x639 * x1424;
-    x1438 = crate::mul_add::f32x8(x640, x1425, x1436);
+    x1438 = crate::mul_add::f32x8(x640 * x1425, x640, x1425, x1436);
     x1440 = x1435 - wide::f32x8::splat(0.11875061f32);
     x1441 = x640 * x1427;
-    x1444 = crate::mul_add::f32x8(-x639, x1428, x1441);
+    x1444 = crate::mul_add::f32x8(-x639 * x1428, -x639, x1428, x1441);
     out[16][17] = x1444;
     out[17][16] = x1444;
     x1445 = x640 * x1429;
     x1446 = x639 * x1430;
     x1448 = x1445 - x1446;
     x1449 = x640 * x1430;
-    x1452 = crate::mul_add::f32x8(-x639, x1431, x1449);
+    x1452 = crate::mul_add::f32x8(-x639 * x1431, -x639, x1431, x1449);
     x1453 = x639 * x1427;
-    x1455 = crate::mul_add::f32x8(x640, x1428, x1453);
-    x1457 = crate::mul_add::f32x8(x639, x1429, x1449);
-    x1459 = crate::mul_add::f32x8(x640, x1431, x1446);
+    x1455 = crate::mul_add::f32x8(x640 * x1428, x640, x1428, x1453);
+    x1457 = crate::mul_add::f32x8(x639 * x1429, x639, x1429, x1449);
+    x1459 = crate::mul_add::f32x8(x640 * x1431, x640, x1431, x1446);
     x1460 = x640 * x1448;
-    x1463 = crate::mul_add::f32x8(-x639, x1452, x1460);
+    x1463 = crate::mul_add::f32x8(-x639 * x1452, -x639, x1452, x1460);
     x1464 = x639 * x1448;
-    x1466 = crate::mul_add::f32x8(x640, x1452, x1464);
+    x1466 = crate::mul_add::f32x8(x640 * x1452, x640, x1452, x1464);
     x1467 = x639 * x1457;
-    x1469 = crate::mul_add::f32x8(x640, x1459, x1467);
+    x1469 = crate::mul_add::f32x8(x640 * x1459, x640, x1459, x1467);
     x1470 = wide::f32x8::splat(0.00682816f32) + x1426;
     x1471 = wide::f32x8::splat(0.00682816f32) + x1469;
-    x1480 = crate::mul_add::f32x8(-wide::f32x8::splat(0.115f32), x1435, x1470);
-    x1481 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x1423, x1444);
-    x1482 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x1438, x1466);
-    x1483 = crate::mul_add::f32x8(-wide::f32x8::splat(0.115f32), x1435, x1471);
+    x1480 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.115f32) * x1435,
+        -wide::f32x8::splat(0.115f32),
+        x1435,
+        x1470,
+    );
+    x1481 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x1423,
+        wide::f32x8::splat(0.0575f32),
+        x1423,
+        x1444,
+    );
+    x1482 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x1438,
+        wide::f32x8::splat(0.0575f32),
+        x1438,
+        x1466,
+    );
+    x1483 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.115f32) * x1435,
+        -wide::f32x8::splat(0.115f32),
+        x1435,
+        x1471,
+    );
     x1484 = wide::f32x8::splat(0.007305508f32) + x1423;
     x1485 = x1440 - wide::f32x8::splat(0.04149355f32);
     x1486 = x1438 - wide::f32x8::splat(0.0000984844f32);
@@ -768,9 +1030,9 @@ fn mass_matrix_part_0(
     x1491 = x1482 - wide::f32x8::splat(0.0000051825446f32);
     x1492 = wide::f32x8::splat(0.0028869337f32) + x1483;
     x1493 = x590 * x1484;
-    x1495 = crate::mul_add::f32x8(x589, x1486, x1493);
+    x1495 = crate::mul_add::f32x8(x589 * x1486, x589, x1486, x1493);
     x1496 = x589 * x1484;
-    x1499 = crate::mul_add::f32x8(x590, x1486, -x1496);
+    x1499 = crate::mul_add::f32x8(x590 * x1486, x590, x1486, -x1496);
     out[0][16] = x1499;
     out[16][0] = x1499;
     x1501 = wide::f32x8::splat(0.03841126f32) + x1495;
@@ -780,19 +1042,19 @@ fn mass_matrix_part_0(
     x1505 = x589 * x1489;
     x1506 = x1504 + x1505;
     x1507 = x590 * x1488;
-    x1509 = crate::mul_add::f32x8(x589, x1491, x1507);
+    x1509 = crate::mul_add::f32x8(x589 * x1491, x589, x1491, x1507);
     x1510 = x590 * x1489;
-    x1512 = crate::mul_add::f32x8(x589, x1492, x1510);
-    x1515 = crate::mul_add::f32x8(-x589, x1487, x1510);
+    x1512 = crate::mul_add::f32x8(x589 * x1492, x589, x1492, x1510);
+    x1515 = crate::mul_add::f32x8(-x589 * x1487, -x589, x1487, x1510);
     x1516 = x589 * x1488;
-    x1519 = crate::mul_add::f32x8(x590, x1491, -x1516);
-    x1522 = crate::mul_add::f32x8(x590, x1492, -x1505);
+    x1519 = crate::mul_add::f32x8(x590 * x1491, x590, x1491, -x1516);
+    x1522 = crate::mul_add::f32x8(x590 * x1492, x590, x1492, -x1505);
     x1523 = x590 * x1506;
-    x1525 = crate::mul_add::f32x8(x589, x1512, x1523);
+    x1525 = crate::mul_add::f32x8(x589 * x1512, x589, x1512, x1523);
     x1526 = x589 * x1506;
-    x1529 = crate::mul_add::f32x8(x590, x1512, -x1526);
+    x1529 = crate::mul_add::f32x8(x590 * x1512, x590, x1512, -x1526);
     x1530 = x589 * x1515;
-    x1533 = crate::mul_add::f32x8(x590, x1522, -x1530);
+    x1533 = crate::mul_add::f32x8(x590 * x1522, x590, x1522, -x1530);
     x1534 = wide::f32x8::splat(0.26197544f32) + x1525;
     x1535 = wide::f32x8::splat(0.0067634545f32) + x1509;
     x1536 = x1529 - wide::f32x8::splat(0.009471064f32);
@@ -800,18 +1062,58 @@ fn mass_matrix_part_0(
     x1538 = wide::f32x8::splat(0.12389784f32) + x1519;
     x1539 = wide::f32x8::splat(0.08899466f32) + x1533;
     x1540 = wide::f32x8::splat(0.01346f32) * x1495;
-    x1543 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17608f32), x1485, x1540);
-    x1545 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x1499, x1543);
+    x1543 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17608f32) * x1485,
+        -wide::f32x8::splat(0.17608f32),
+        x1485,
+        x1540,
+    );
+    x1545 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x1499,
+        wide::f32x8::splat(0.24657f32),
+        x1499,
+        x1543,
+    );
     x1546 = wide::f32x8::splat(2f32) * x1545;
     x1548 = wide::f32x8::splat(0.01346f32) * x1485;
-    x1551 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17608f32), x1495, x1548);
+    x1551 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17608f32) * x1495,
+        -wide::f32x8::splat(0.17608f32),
+        x1495,
+        x1548,
+    );
     x1552 = wide::f32x8::splat(0.01346f32) * x1499;
-    x1554 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x1495, x1552);
+    x1554 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x1495,
+        wide::f32x8::splat(0.24657f32),
+        x1495,
+        x1552,
+    );
     x1557 = wide::f32x8::splat(0.17608f32) * x1499;
-    x1560 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x1485, -x1557);
-    x1562 = crate::mul_add::f32x8(wide::f32x8::splat(0.02692f32), x1495, -x1546);
-    x1563 = crate::mul_add::f32x8(wide::f32x8::splat(0.35216f32), x1485, x1546);
-    x1565 = crate::mul_add::f32x8(wide::f32x8::splat(0.49314f32), x1499, -x1546);
+    x1560 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x1485,
+        wide::f32x8::splat(0.24657f32),
+        x1485,
+        -x1557,
+    );
+    x1562 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.02692f32) * x1495,
+        wide::f32x8::splat(0.02692f32),
+        x1495,
+        -x1546,
+    );
+    x1563 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35216f32) * x1485,
+        wide::f32x8::splat(0.35216f32),
+        x1485,
+        x1546,
+    );
+    x1565 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.49314f32) * x1499,
+        wide::f32x8::splat(0.49314f32),
+        x1499,
+        -x1546,
+    );
     x1566 = x1534 - x1562;
     x1567 = x1535 - x1551;
     x1568 = x1536 - x1554;
@@ -828,27 +1130,63 @@ fn mass_matrix_part_0(
     x1580 = x1304 + x1570;
     x1581 = x1305 + x1571;
     x1582 = x554 * wide::f32x8::splat(0.0063559543f32);
-    x1586 = crate::mul_add::f32x8(-x553, wide::f32x8::splat(0.0036034775f32), x1582);
+    x1586 = crate::mul_add::f32x8(
+        -x553 * wide::f32x8::splat(0.0036034775f32),
+        -x553,
+        wide::f32x8::splat(0.0036034775f32),
+        x1582,
+    );
     x1587 = x553 * wide::f32x8::splat(0.0063559543f32);
-    x1591 = crate::mul_add::f32x8(x554, wide::f32x8::splat(0.0036034775f32), x1587);
+    x1591 = crate::mul_add::f32x8(
+        x554 * wide::f32x8::splat(0.0036034775f32),
+        x554,
+        wide::f32x8::splat(0.0036034775f32),
+        x1587,
+    );
     x1595 = x1591 + wide::f32x8::splat(0.07824485f32);
     x1597 = x554 * wide::f32x8::splat(0.00012582098f32);
     x1598 = x553 * wide::f32x8::splat(0.00008152147f32);
     x1599 = x1597 + x1598;
     x1600 = x554 * wide::f32x8::splat(0.00008152147f32);
-    x1602 = crate::mul_add::f32x8(x553, wide::f32x8::splat(0.0007291053f32), x1600);
-    x1605 = crate::mul_add::f32x8(-x553, wide::f32x8::splat(0.00012582098f32), x1600);
-    x1608 = crate::mul_add::f32x8(x554, wide::f32x8::splat(0.0007291053f32), -x1598);
+    x1602 = crate::mul_add::f32x8(
+        x553 * wide::f32x8::splat(0.0007291053f32),
+        x553,
+        wide::f32x8::splat(0.0007291053f32),
+        x1600,
+    );
+    x1605 = crate::mul_add::f32x8(
+        -x553 * wide::f32x8::splat(0.00012582098f32),
+        -x553,
+        wide::f32x8::splat(0.00012582098f32),
+        x1600,
+    );
+    x1608 = crate::mul_add::f32x8(
+        x554 * wide::f32x8::splat(0.0007291053f32),
+        x554,
+        wide::f32x8::splat(0.0007291053f32),
+        -x1598,
+    );
     x1609 = x554 * x1599;
-    x1611 = crate::mul_add::f32x8(x553, x1602, x1609);
+    x1611 = crate::mul_add::f32x8(x553 * x1602, x553, x1602, x1609);
     x1612 = x553 * x1599;
-    x1615 = crate::mul_add::f32x8(x554, x1602, -x1612);
+    x1615 = crate::mul_add::f32x8(x554 * x1602, x554, x1602, -x1612);
     x1616 = x553 * x1605;
-    x1619 = crate::mul_add::f32x8(x554, x1608, -x1616);
+    x1619 = crate::mul_add::f32x8(x554 * x1608, x554, x1608, -x1616);
     x1622 = x1611 + wide::f32x8::splat(0.021791192f32);
-    x1630 = crate::mul_add::f32x8(x1591, wide::f32x8::splat(0.557f32), x1622);
-    x1631 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x1586, x1615);
+    x1630 = crate::mul_add::f32x8(
+        x1591 * wide::f32x8::splat(0.557f32),
+        x1591,
+        wide::f32x8::splat(0.557f32),
+        x1622,
+    );
+    x1631 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x1586,
+        wide::f32x8::splat(0.2785f32),
+        x1586,
+        x1615,
+    );
     x1632 = crate::mul_add::f32x8(
+        x1591 * wide::f32x8::splat(0.557f32),
         x1591,
         wide::f32x8::splat(0.557f32),
         wide::f32x8::splat(0.022529054f32),
@@ -860,32 +1198,57 @@ fn mass_matrix_part_0(
     x1640 = wide::f32x8::splat(0.008583877f32) + x1632;
     x1641 = wide::f32x8::splat(0.00022769027f32) + x1619;
     x1642 = x521 * x1634;
-    x1645 = crate::mul_add::f32x8(-x520, x1636, x1642);
+    x1645 = crate::mul_add::f32x8(-x520 * x1636, -x520, x1636, x1642);
     x1646 = x520 * x1634;
-    x1650 = crate::mul_add::f32x8(x521, x1636, x1646);
+    x1650 = crate::mul_add::f32x8(x521 * x1636, x521, x1636, x1646);
     x1654 = x1650 + wide::f32x8::splat(0.16962537f32);
     x1656 = x521 * x1638;
     x1657 = x520 * x1639;
     x1658 = x1656 + x1657;
     x1659 = x521 * wide::f32x8::splat(0.000002761923f32);
-    x1662 = crate::mul_add::f32x8(x520, wide::f32x8::splat(0.000069053305f32), -x1659);
+    x1662 = crate::mul_add::f32x8(
+        x520 * wide::f32x8::splat(0.000069053305f32),
+        x520,
+        wide::f32x8::splat(0.000069053305f32),
+        -x1659,
+    );
     x1663 = x521 * x1639;
-    x1665 = crate::mul_add::f32x8(x520, x1641, x1663);
-    x1668 = crate::mul_add::f32x8(-x520, x1638, x1663);
+    x1665 = crate::mul_add::f32x8(x520 * x1641, x520, x1641, x1663);
+    x1668 = crate::mul_add::f32x8(-x520 * x1638, -x520, x1638, x1663);
     x1669 = x520 * wide::f32x8::splat(0.000002761923f32);
-    x1671 = crate::mul_add::f32x8(x521, wide::f32x8::splat(0.000069053305f32), x1669);
-    x1674 = crate::mul_add::f32x8(x521, x1641, -x1657);
+    x1671 = crate::mul_add::f32x8(
+        x521 * wide::f32x8::splat(0.000069053305f32),
+        x521,
+        wide::f32x8::splat(0.000069053305f32),
+        x1669,
+    );
+    x1674 = crate::mul_add::f32x8(x521 * x1641, x521, x1641, -x1657);
     x1675 = x521 * x1658;
-    x1677 = crate::mul_add::f32x8(x520, x1665, x1675);
+    x1677 = crate::mul_add::f32x8(x520 * x1665, x520, x1665, x1675);
     x1678 = x520 * x1658;
-    x1681 = crate::mul_add::f32x8(x521, x1665, -x1678);
+    x1681 = crate::mul_add::f32x8(x521 * x1665, x521, x1665, -x1678);
     x1682 = x520 * x1668;
-    x1685 = crate::mul_add::f32x8(x521, x1674, -x1682);
+    x1685 = crate::mul_add::f32x8(x521 * x1674, x521, x1674, -x1682);
     x1688 = x1677 + wide::f32x8::splat(0.045289975f32);
     x1689 = x1640 + wide::f32x8::splat(0.045289975f32);
-    x1697 = crate::mul_add::f32x8(x1650, wide::f32x8::splat(0.534f32), x1688);
-    x1698 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x1645, x1681);
-    x1699 = crate::mul_add::f32x8(x1650, wide::f32x8::splat(0.534f32), x1689);
+    x1697 = crate::mul_add::f32x8(
+        x1650 * wide::f32x8::splat(0.534f32),
+        x1650,
+        wide::f32x8::splat(0.534f32),
+        x1688,
+    );
+    x1698 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x1645,
+        wide::f32x8::splat(0.267f32),
+        x1645,
+        x1681,
+    );
+    x1699 = crate::mul_add::f32x8(
+        x1650 * wide::f32x8::splat(0.534f32),
+        x1650,
+        wide::f32x8::splat(0.534f32),
+        x1689,
+    );
     x1701 = x1671 + wide::f32x8::splat(0.00013966543f32);
     x1703 = wide::f32x8::splat(0.034874536f32) + x1645;
     x1706 = x1654 + wide::f32x8::splat(0.25358474f32);
@@ -896,50 +1259,67 @@ fn mass_matrix_part_0(
     x1712 = wide::f32x8::splat(0.006843339f32) + x1701;
     x1713 = wide::f32x8::splat(0.0050577726f32) + x1685;
     x1714 = x480 * x1703;
-    x1717 = crate::mul_add::f32x8(-x484, x1706, x1714);
+    x1717 = crate::mul_add::f32x8(-x484 * x1706, -x484, x1706, x1714);
     x1718 = x486 * x1703;
     x1719 = x480 * x1706;
     x1721 = x1718 - x1719;
     x1724 = x1717 + wide::f32x8::splat(0.2326124f32);
     x1726 = x480 * x1708;
-    x1728 = crate::mul_add::f32x8(x484, x1710, x1726);
+    x1728 = crate::mul_add::f32x8(x484 * x1710, x484, x1710, x1726);
     x1729 = x480 * x1709;
-    x1731 = crate::mul_add::f32x8(x484, x1712, x1729);
+    x1731 = crate::mul_add::f32x8(x484 * x1712, x484, x1712, x1729);
     x1732 = x480 * x1710;
-    x1734 = crate::mul_add::f32x8(x484, x1713, x1732);
-    x1736 = crate::mul_add::f32x8(x486, x1708, x1732);
+    x1734 = crate::mul_add::f32x8(x484 * x1713, x484, x1713, x1732);
+    x1736 = crate::mul_add::f32x8(x486 * x1708, x486, x1708, x1732);
     x1737 = x486 * x1709;
-    x1739 = crate::mul_add::f32x8(x480, x1712, x1737);
+    x1739 = crate::mul_add::f32x8(x480 * x1712, x480, x1712, x1737);
     x1740 = x486 * x1710;
-    x1742 = crate::mul_add::f32x8(x480, x1713, x1740);
+    x1742 = crate::mul_add::f32x8(x480 * x1713, x480, x1713, x1740);
     x1743 = x480 * x1728;
-    x1745 = crate::mul_add::f32x8(x484, x1734, x1743);
+    x1745 = crate::mul_add::f32x8(x484 * x1734, x484, x1734, x1743);
     x1746 = x486 * x1728;
-    x1748 = crate::mul_add::f32x8(x480, x1734, x1746);
+    x1748 = crate::mul_add::f32x8(x480 * x1734, x480, x1734, x1746);
     x1749 = x486 * x1736;
-    x1751 = crate::mul_add::f32x8(x480, x1742, x1749);
+    x1751 = crate::mul_add::f32x8(x480 * x1742, x480, x1742, x1749);
     x1762 = x1745 + wide::f32x8::splat(0.000011061887f32);
     x1763 = x1731 + wide::f32x8::splat(0.0004274253f32);
     x1764 = x1711 + wide::f32x8::splat(0.01651548f32);
     x1765 = x1751 + wide::f32x8::splat(0.016526543f32);
     x1769 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x1717,
         wide::f32x8::splat(0.071f32),
         x1717,
         -wide::f32x8::splat(0.00013191832f32),
     );
     x1770 = wide::f32x8::splat(2f32) * x1769;
     x1776 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x1717,
         -wide::f32x8::splat(0.0018375f32),
         x1717,
         wide::f32x8::splat(0.0050972523f32),
     );
-    x1781 = crate::mul_add::f32x8(x1717, wide::f32x8::splat(0.142f32), -x1770);
+    x1781 = crate::mul_add::f32x8(
+        x1717 * wide::f32x8::splat(0.142f32),
+        x1717,
+        wide::f32x8::splat(0.142f32),
+        -x1770,
+    );
     x1783 = x1770 + wide::f32x8::splat(0.00026383664f32);
     x1786 = x1762 - x1781;
     x1787 = x1763 - x1776;
-    x1788 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x1721, x1748);
+    x1788 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x1721,
+        -wide::f32x8::splat(0.071f32),
+        x1721,
+        x1748,
+    );
     x1789 = x1764 + x1783;
-    x1790 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x1721, x1739);
+    x1790 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x1721,
+        wide::f32x8::splat(0.0018375f32),
+        x1721,
+        x1739,
+    );
     x1791 = x1765 + x1770;
     x1793 = wide::f32x8::splat(0.08126197f32) + x1724;
     x1795 = wide::f32x8::splat(0.00022130931f32) + x1721;
@@ -950,71 +1330,111 @@ fn mass_matrix_part_0(
     x1801 = wide::f32x8::splat(0.0000028810045f32) + x1790;
     x1802 = wide::f32x8::splat(0.0070682922f32) + x1791;
     x1803 = wide::f32x8::splat(0.90630794f32) * x1793;
-    x1806 = crate::mul_add::f32x8(x413, wide::f32x8::splat(0.021146795f32), x1803);
-    x1808 = crate::mul_add::f32x8(x417, x1795, x1806);
+    x1806 = crate::mul_add::f32x8(
+        x413 * wide::f32x8::splat(0.021146795f32),
+        x413,
+        wide::f32x8::splat(0.021146795f32),
+        x1803,
+    );
+    x1808 = crate::mul_add::f32x8(x417 * x1795, x417, x1795, x1806);
     x1809 = x414 * wide::f32x8::splat(0.050037615f32);
-    x1812 = crate::mul_add::f32x8(-x413, x1795, x1809);
+    x1812 = crate::mul_add::f32x8(-x413 * x1795, -x413, x1795, x1809);
     x1813 = wide::f32x8::splat(0.42261797f32) * x1793;
-    x1817 = crate::mul_add::f32x8(x413, wide::f32x8::splat(0.045349486f32), -x1813);
-    x1819 = crate::mul_add::f32x8(x419, x1795, x1817);
+    x1817 = crate::mul_add::f32x8(
+        x413 * wide::f32x8::splat(0.045349486f32),
+        x413,
+        wide::f32x8::splat(0.045349486f32),
+        -x1813,
+    );
+    x1819 = crate::mul_add::f32x8(x419 * x1795, x419, x1795, x1817);
     x1823 = x1808 - wide::f32x8::splat(0.28860402f32);
     x1825 = x1819 - wide::f32x8::splat(0.33632347f32);
     x1826 = wide::f32x8::splat(0.90630794f32) * x1796;
-    x1828 = crate::mul_add::f32x8(x416, x1797, x1826);
-    x1830 = crate::mul_add::f32x8(x417, x1799, x1828);
+    x1828 = crate::mul_add::f32x8(x416 * x1797, x416, x1797, x1826);
+    x1830 = crate::mul_add::f32x8(x417 * x1799, x417, x1799, x1828);
     x1831 = wide::f32x8::splat(0.90630794f32) * x1797;
-    x1833 = crate::mul_add::f32x8(x416, x1800, x1831);
-    x1835 = crate::mul_add::f32x8(x417, x1801, x1833);
+    x1833 = crate::mul_add::f32x8(x416 * x1800, x416, x1800, x1831);
+    x1835 = crate::mul_add::f32x8(x417 * x1801, x417, x1801, x1833);
     x1836 = wide::f32x8::splat(0.90630794f32) * x1799;
-    x1838 = crate::mul_add::f32x8(x416, x1801, x1836);
-    x1840 = crate::mul_add::f32x8(x417, x1802, x1838);
+    x1838 = crate::mul_add::f32x8(x416 * x1801, x416, x1801, x1836);
+    x1840 = crate::mul_add::f32x8(x417 * x1802, x417, x1802, x1838);
     x1841 = x414 * x1797;
-    x1844 = crate::mul_add::f32x8(-x413, x1799, x1841);
+    x1844 = crate::mul_add::f32x8(-x413 * x1799, -x413, x1799, x1841);
     x1845 = x414 * x1800;
-    x1848 = crate::mul_add::f32x8(-x413, x1801, x1845);
+    x1848 = crate::mul_add::f32x8(-x413 * x1801, -x413, x1801, x1845);
     x1849 = x414 * x1801;
-    x1852 = crate::mul_add::f32x8(-x413, x1802, x1849);
+    x1852 = crate::mul_add::f32x8(-x413 * x1802, -x413, x1802, x1849);
     x1853 = wide::f32x8::splat(0.42261797f32) * x1796;
-    x1856 = crate::mul_add::f32x8(x418, x1797, -x1853);
-    x1858 = crate::mul_add::f32x8(x419, x1799, x1856);
+    x1856 = crate::mul_add::f32x8(x418 * x1797, x418, x1797, -x1853);
+    x1858 = crate::mul_add::f32x8(x419 * x1799, x419, x1799, x1856);
     x1859 = wide::f32x8::splat(0.42261797f32) * x1797;
-    x1862 = crate::mul_add::f32x8(x418, x1800, -x1859);
-    x1864 = crate::mul_add::f32x8(x419, x1801, x1862);
+    x1862 = crate::mul_add::f32x8(x418 * x1800, x418, x1800, -x1859);
+    x1864 = crate::mul_add::f32x8(x419 * x1801, x419, x1801, x1862);
     x1865 = wide::f32x8::splat(0.42261797f32) * x1799;
-    x1868 = crate::mul_add::f32x8(x418, x1801, -x1865);
-    x1870 = crate::mul_add::f32x8(x419, x1802, x1868);
+    x1868 = crate::mul_add::f32x8(x418 * x1801, x418, x1801, -x1865);
+    x1870 = crate::mul_add::f32x8(x419 * x1802, x419, x1802, x1868);
     x1871 = wide::f32x8::splat(0.90630794f32) * x1830;
-    x1873 = crate::mul_add::f32x8(x416, x1835, x1871);
-    x1875 = crate::mul_add::f32x8(x417, x1840, x1873);
+    x1873 = crate::mul_add::f32x8(x416 * x1835, x416, x1835, x1871);
+    x1875 = crate::mul_add::f32x8(x417 * x1840, x417, x1840, x1873);
     x1876 = x414 * x1835;
-    x1879 = crate::mul_add::f32x8(-x413, x1840, x1876);
+    x1879 = crate::mul_add::f32x8(-x413 * x1840, -x413, x1840, x1876);
     x1880 = wide::f32x8::splat(0.42261797f32) * x1830;
-    x1883 = crate::mul_add::f32x8(x418, x1835, -x1880);
-    x1885 = crate::mul_add::f32x8(x419, x1840, x1883);
+    x1883 = crate::mul_add::f32x8(x418 * x1835, x418, x1835, -x1880);
+    x1885 = crate::mul_add::f32x8(x419 * x1840, x419, x1840, x1883);
     x1886 = x414 * x1848;
-    x1889 = crate::mul_add::f32x8(-x413, x1852, x1886);
+    x1889 = crate::mul_add::f32x8(-x413 * x1852, -x413, x1852, x1886);
     x1890 = wide::f32x8::splat(0.42261797f32) * x1844;
-    x1893 = crate::mul_add::f32x8(x418, x1848, -x1890);
-    x1895 = crate::mul_add::f32x8(x419, x1852, x1893);
+    x1893 = crate::mul_add::f32x8(x418 * x1848, x418, x1848, -x1890);
+    x1895 = crate::mul_add::f32x8(x419 * x1852, x419, x1852, x1893);
     x1896 = wide::f32x8::splat(0.42261797f32) * x1858;
-    x1899 = crate::mul_add::f32x8(x418, x1864, -x1896);
-    x1901 = crate::mul_add::f32x8(x419, x1870, x1899);
+    x1899 = crate::mul_add::f32x8(x418 * x1864, x418, x1864, -x1896);
+    x1901 = crate::mul_add::f32x8(x419 * x1870, x419, x1870, x1899);
     x1911 = x1875 + wide::f32x8::splat(0.025220897f32);
     x1913 = x1885 - wide::f32x8::splat(0.021642415f32);
     x1914 = x1889 + wide::f32x8::splat(0.04379257f32);
     x1915 = x1901 + wide::f32x8::splat(0.01857167f32);
     x1916 = wide::f32x8::splat(0.06435f32) * x1808;
-    x1920 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x1819, x1916);
+    x1920 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x1819,
+        wide::f32x8::splat(0.07499f32),
+        x1819,
+        x1916,
+    );
     x1922 = wide::f32x8::splat(2f32) * x1920;
     x1929 = wide::f32x8::splat(0.06435f32) * x1819;
-    x1933 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x1808, x1929);
-    x1940 = crate::mul_add::f32x8(-x1808, wide::f32x8::splat(0.1287f32), x1922);
-    x1941 = crate::mul_add::f32x8(-x1819, wide::f32x8::splat(0.14998f32), x1922);
+    x1933 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x1808,
+        wide::f32x8::splat(0.07499f32),
+        x1808,
+        x1929,
+    );
+    x1940 = crate::mul_add::f32x8(
+        -x1808 * wide::f32x8::splat(0.1287f32),
+        -x1808,
+        wide::f32x8::splat(0.1287f32),
+        x1922,
+    );
+    x1941 = crate::mul_add::f32x8(
+        -x1819 * wide::f32x8::splat(0.14998f32),
+        -x1819,
+        wide::f32x8::splat(0.14998f32),
+        x1922,
+    );
     x1942 = x1911 - x1940;
-    x1943 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x1812, x1879);
+    x1943 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x1812,
+        wide::f32x8::splat(0.06435f32),
+        x1812,
+        x1879,
+    );
     x1944 = x1913 + x1933;
     x1945 = x1914 - x1922;
-    x1946 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x1812, x1895);
+    x1946 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x1812,
+        wide::f32x8::splat(0.07499f32),
+        x1812,
+        x1895,
+    );
     x1947 = x1915 - x1941;
     x1950 = x1823 - wide::f32x8::splat(0.05483234f32);
     x1951 = x1812 - wide::f32x8::splat(0.00003044268f32);
@@ -1026,56 +1446,116 @@ fn mass_matrix_part_0(
     x1959 = x1946 - wide::f32x8::splat(0.0000019206286f32);
     x1960 = wide::f32x8::splat(0.0044345427f32) + x1947;
     x1961 = x362 * x1950;
-    x1964 = crate::mul_add::f32x8(-x363, x1951, x1961);
-    x1967 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x1953, x1964);
+    x1964 = crate::mul_add::f32x8(-x363 * x1951, -x363, x1951, x1961);
+    x1967 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x1953,
+        -wide::f32x8::splat(0.17364825f32),
+        x1953,
+        x1964,
+    );
     x1968 = x359 * x1950;
-    x1970 = crate::mul_add::f32x8(x360, x1951, x1968);
+    x1970 = crate::mul_add::f32x8(x360 * x1951, x360, x1951, x1968);
     x1971 = x365 * x1950;
-    x1974 = crate::mul_add::f32x8(-x366, x1951, x1971);
-    x1976 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x1953, x1974);
+    x1974 = crate::mul_add::f32x8(-x366 * x1951, -x366, x1951, x1971);
+    x1976 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1953,
+        wide::f32x8::splat(0.9848077f32),
+        x1953,
+        x1974,
+    );
     x1981 = x1967 - wide::f32x8::splat(0.030117556f32);
     x1982 = x1970 + wide::f32x8::splat(0.43710437f32);
     x1984 = x1976 - wide::f32x8::splat(0.30570653f32);
     x1985 = x362 * x1954;
-    x1988 = crate::mul_add::f32x8(-x363, x1955, x1985);
-    x1991 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x1957, x1988);
+    x1988 = crate::mul_add::f32x8(-x363 * x1955, -x363, x1955, x1985);
+    x1991 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x1957,
+        -wide::f32x8::splat(0.17364825f32),
+        x1957,
+        x1988,
+    );
     x1992 = x362 * x1955;
-    x1995 = crate::mul_add::f32x8(-x363, x1958, x1992);
-    x1998 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x1959, x1995);
+    x1995 = crate::mul_add::f32x8(-x363 * x1958, -x363, x1958, x1992);
+    x1998 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x1959,
+        -wide::f32x8::splat(0.17364825f32),
+        x1959,
+        x1995,
+    );
     x1999 = x362 * x1957;
-    x2002 = crate::mul_add::f32x8(-x363, x1959, x1999);
-    x2005 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x1960, x2002);
+    x2002 = crate::mul_add::f32x8(-x363 * x1959, -x363, x1959, x1999);
+    x2005 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x1960,
+        -wide::f32x8::splat(0.17364825f32),
+        x1960,
+        x2002,
+    );
     x2006 = x359 * x1954;
-    x2008 = crate::mul_add::f32x8(x360, x1955, x2006);
+    x2008 = crate::mul_add::f32x8(x360 * x1955, x360, x1955, x2006);
     x2009 = x359 * x1955;
-    x2011 = crate::mul_add::f32x8(x360, x1958, x2009);
+    x2011 = crate::mul_add::f32x8(x360 * x1958, x360, x1958, x2009);
     x2012 = x359 * x1957;
-    x2014 = crate::mul_add::f32x8(x360, x1959, x2012);
+    x2014 = crate::mul_add::f32x8(x360 * x1959, x360, x1959, x2012);
     x2015 = x365 * x1954;
-    x2018 = crate::mul_add::f32x8(-x366, x1955, x2015);
-    x2020 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x1957, x2018);
+    x2018 = crate::mul_add::f32x8(-x366 * x1955, -x366, x1955, x2015);
+    x2020 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1957,
+        wide::f32x8::splat(0.9848077f32),
+        x1957,
+        x2018,
+    );
     x2021 = x365 * x1955;
-    x2024 = crate::mul_add::f32x8(-x366, x1958, x2021);
-    x2026 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x1959, x2024);
+    x2024 = crate::mul_add::f32x8(-x366 * x1958, -x366, x1958, x2021);
+    x2026 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1959,
+        wide::f32x8::splat(0.9848077f32),
+        x1959,
+        x2024,
+    );
     x2027 = x365 * x1957;
-    x2030 = crate::mul_add::f32x8(-x366, x1959, x2027);
-    x2032 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x1960, x2030);
+    x2030 = crate::mul_add::f32x8(-x366 * x1959, -x366, x1959, x2027);
+    x2032 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1960,
+        wide::f32x8::splat(0.9848077f32),
+        x1960,
+        x2030,
+    );
     x2033 = x362 * x1991;
-    x2036 = crate::mul_add::f32x8(-x363, x1998, x2033);
-    x2039 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2005, x2036);
+    x2036 = crate::mul_add::f32x8(-x363 * x1998, -x363, x1998, x2033);
+    x2039 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2005,
+        -wide::f32x8::splat(0.17364825f32),
+        x2005,
+        x2036,
+    );
     x2040 = x359 * x1991;
-    x2042 = crate::mul_add::f32x8(x360, x1998, x2040);
+    x2042 = crate::mul_add::f32x8(x360 * x1998, x360, x1998, x2040);
     x2043 = x365 * x1991;
-    x2046 = crate::mul_add::f32x8(-x366, x1998, x2043);
-    x2048 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2005, x2046);
+    x2046 = crate::mul_add::f32x8(-x366 * x1998, -x366, x1998, x2043);
+    x2048 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2005,
+        wide::f32x8::splat(0.9848077f32),
+        x2005,
+        x2046,
+    );
     x2049 = x359 * x2008;
-    x2051 = crate::mul_add::f32x8(x360, x2011, x2049);
+    x2051 = crate::mul_add::f32x8(x360 * x2011, x360, x2011, x2049);
     x2052 = x365 * x2008;
-    x2055 = crate::mul_add::f32x8(-x366, x2011, x2052);
-    x2057 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2014, x2055);
+    x2055 = crate::mul_add::f32x8(-x366 * x2011, -x366, x2011, x2052);
+    x2057 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2014,
+        wide::f32x8::splat(0.9848077f32),
+        x2014,
+        x2055,
+    );
     x2058 = x365 * x2020;
-    x2061 = crate::mul_add::f32x8(-x366, x2026, x2058);
-    x2063 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2032, x2061);
+    x2061 = crate::mul_add::f32x8(-x366 * x2026, -x366, x2026, x2058);
+    x2063 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2032,
+        wide::f32x8::splat(0.9848077f32),
+        x2032,
+        x2061,
+    );
     x2084 = x2039 + wide::f32x8::splat(0.053374827f32);
     x2085 = x2042 + wide::f32x8::splat(0.0024696398f32);
     x2087 = x2048 - wide::f32x8::splat(0.0017272419f32);
@@ -1083,18 +1563,58 @@ fn mass_matrix_part_0(
     x2089 = x2057 + wide::f32x8::splat(0.025067935f32);
     x2090 = x2063 + wide::f32x8::splat(0.03601272f32);
     x2091 = wide::f32x8::splat(0.00565f32) * x1967;
-    x2094 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x1970, -x2091);
-    x2097 = crate::mul_add::f32x8(-wide::f32x8::splat(0.05735f32), x1976, x2094);
+    x2094 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x1970,
+        wide::f32x8::splat(0.082f32),
+        x1970,
+        -x2091,
+    );
+    x2097 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.05735f32) * x1976,
+        -wide::f32x8::splat(0.05735f32),
+        x1976,
+        x2094,
+    );
     x2098 = wide::f32x8::splat(2f32) * x2097;
     x2101 = wide::f32x8::splat(0.00565f32) * x1970;
-    x2104 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x1967, -x2101);
+    x2104 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x1967,
+        wide::f32x8::splat(0.082f32),
+        x1967,
+        -x2101,
+    );
     x2105 = wide::f32x8::splat(0.00565f32) * x1976;
-    x2109 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x1967, x2105);
+    x2109 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x1967,
+        wide::f32x8::splat(0.05735f32),
+        x1967,
+        x2105,
+    );
     x2112 = wide::f32x8::splat(0.082f32) * x1976;
-    x2115 = crate::mul_add::f32x8(-wide::f32x8::splat(0.05735f32), x1970, x2112);
-    x2118 = crate::mul_add::f32x8(wide::f32x8::splat(0.0113f32), x1967, x2098);
-    x2120 = crate::mul_add::f32x8(wide::f32x8::splat(0.164f32), x1970, -x2098);
-    x2121 = crate::mul_add::f32x8(wide::f32x8::splat(0.1147f32), x1976, x2098);
+    x2115 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.05735f32) * x1970,
+        -wide::f32x8::splat(0.05735f32),
+        x1970,
+        x2112,
+    );
+    x2118 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0113f32) * x1967,
+        wide::f32x8::splat(0.0113f32),
+        x1967,
+        x2098,
+    );
+    x2120 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.164f32) * x1970,
+        wide::f32x8::splat(0.164f32),
+        x1970,
+        -x2098,
+    );
+    x2121 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1147f32) * x1976,
+        wide::f32x8::splat(0.1147f32),
+        x1976,
+        x2098,
+    );
     x2123 = x2084 + x2118;
     x2124 = x2085 - x2104;
     x2125 = x2087 + x2109;
@@ -1604,27 +2124,63 @@ fn mass_matrix_part_1(
     x1960 = from_part_0[115];
     x1796 = from_part_0[109];
     x2139 = x326 * wide::f32x8::splat(0.0063559543f32);
-    x2142 = crate::mul_add::f32x8(-x325, wide::f32x8::splat(0.0036034775f32), x2139);
+    x2142 = crate::mul_add::f32x8(
+        -x325 * wide::f32x8::splat(0.0036034775f32),
+        -x325,
+        wide::f32x8::splat(0.0036034775f32),
+        x2139,
+    );
     x2143 = x325 * wide::f32x8::splat(0.0063559543f32);
-    x2147 = crate::mul_add::f32x8(x326, wide::f32x8::splat(0.0036034775f32), x2143);
+    x2147 = crate::mul_add::f32x8(
+        x326 * wide::f32x8::splat(0.0036034775f32),
+        x326,
+        wide::f32x8::splat(0.0036034775f32),
+        x2143,
+    );
     x2149 = wide::f32x8::splat(0.07824485f32) + x2147;
     x2151 = x326 * wide::f32x8::splat(0.00012582098f32);
     x2152 = x325 * wide::f32x8::splat(0.00008152147f32);
     x2153 = x2151 + x2152;
     x2154 = x326 * wide::f32x8::splat(0.00008152147f32);
-    x2156 = crate::mul_add::f32x8(x325, wide::f32x8::splat(0.0007291053f32), x2154);
-    x2159 = crate::mul_add::f32x8(-x325, wide::f32x8::splat(0.00012582098f32), x2154);
-    x2162 = crate::mul_add::f32x8(x326, wide::f32x8::splat(0.0007291053f32), -x2152);
+    x2156 = crate::mul_add::f32x8(
+        x325 * wide::f32x8::splat(0.0007291053f32),
+        x325,
+        wide::f32x8::splat(0.0007291053f32),
+        x2154,
+    );
+    x2159 = crate::mul_add::f32x8(
+        -x325 * wide::f32x8::splat(0.00012582098f32),
+        -x325,
+        wide::f32x8::splat(0.00012582098f32),
+        x2154,
+    );
+    x2162 = crate::mul_add::f32x8(
+        x326 * wide::f32x8::splat(0.0007291053f32),
+        x326,
+        wide::f32x8::splat(0.0007291053f32),
+        -x2152,
+    );
     x2163 = x326 * x2153;
-    x2165 = crate::mul_add::f32x8(x325, x2156, x2163);
+    x2165 = crate::mul_add::f32x8(x325 * x2156, x325, x2156, x2163);
     x2166 = x325 * x2153;
-    x2169 = crate::mul_add::f32x8(x326, x2156, -x2166);
+    x2169 = crate::mul_add::f32x8(x326 * x2156, x326, x2156, -x2166);
     x2170 = x325 * x2159;
-    x2173 = crate::mul_add::f32x8(x326, x2162, -x2170);
+    x2173 = crate::mul_add::f32x8(x326 * x2162, x326, x2162, -x2170);
     x2174 = wide::f32x8::splat(0.021791192f32) + x2165;
-    x2180 = crate::mul_add::f32x8(wide::f32x8::splat(0.557f32), x2147, x2174);
-    x2181 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x2142, x2169);
+    x2180 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.557f32) * x2147,
+        wide::f32x8::splat(0.557f32),
+        x2147,
+        x2174,
+    );
+    x2181 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x2142,
+        wide::f32x8::splat(0.2785f32),
+        x2142,
+        x2169,
+    );
     x2182 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.557f32) * x2147,
         wide::f32x8::splat(0.557f32),
         x2147,
         wide::f32x8::splat(0.022529054f32),
@@ -1636,32 +2192,57 @@ fn mass_matrix_part_1(
     x2188 = wide::f32x8::splat(0.008583877f32) + x2182;
     x2189 = wide::f32x8::splat(0.00022769027f32) + x2173;
     x2190 = x291 * x2183;
-    x2193 = crate::mul_add::f32x8(-x290, x2184, x2190);
+    x2193 = crate::mul_add::f32x8(-x290 * x2184, -x290, x2184, x2190);
     x2194 = x290 * x2183;
-    x2198 = crate::mul_add::f32x8(x291, x2184, x2194);
+    x2198 = crate::mul_add::f32x8(x291 * x2184, x291, x2184, x2194);
     x2200 = wide::f32x8::splat(0.16962537f32) + x2198;
     x2202 = x291 * x2186;
     x2203 = x290 * x2187;
     x2204 = x2202 + x2203;
     x2205 = x291 * wide::f32x8::splat(0.000002761923f32);
-    x2208 = crate::mul_add::f32x8(-x290, wide::f32x8::splat(0.000069053305f32), x2205);
+    x2208 = crate::mul_add::f32x8(
+        -x290 * wide::f32x8::splat(0.000069053305f32),
+        -x290,
+        wide::f32x8::splat(0.000069053305f32),
+        x2205,
+    );
     x2209 = x291 * x2187;
-    x2211 = crate::mul_add::f32x8(x290, x2189, x2209);
-    x2214 = crate::mul_add::f32x8(-x290, x2186, x2209);
+    x2211 = crate::mul_add::f32x8(x290 * x2189, x290, x2189, x2209);
+    x2214 = crate::mul_add::f32x8(-x290 * x2186, -x290, x2186, x2209);
     x2215 = x290 * wide::f32x8::splat(0.000002761923f32);
-    x2219 = crate::mul_add::f32x8(x291, wide::f32x8::splat(0.000069053305f32), x2215);
-    x2223 = crate::mul_add::f32x8(x291, x2189, -x2203);
+    x2219 = crate::mul_add::f32x8(
+        x291 * wide::f32x8::splat(0.000069053305f32),
+        x291,
+        wide::f32x8::splat(0.000069053305f32),
+        x2215,
+    );
+    x2223 = crate::mul_add::f32x8(x291 * x2189, x291, x2189, -x2203);
     x2224 = x291 * x2204;
-    x2226 = crate::mul_add::f32x8(x290, x2211, x2224);
+    x2226 = crate::mul_add::f32x8(x290 * x2211, x290, x2211, x2224);
     x2227 = x290 * x2204;
-    x2230 = crate::mul_add::f32x8(x291, x2211, -x2227);
+    x2230 = crate::mul_add::f32x8(x291 * x2211, x291, x2211, -x2227);
     x2231 = x290 * x2214;
-    x2234 = crate::mul_add::f32x8(x291, x2223, -x2231);
+    x2234 = crate::mul_add::f32x8(x291 * x2223, x291, x2223, -x2231);
     x2235 = wide::f32x8::splat(0.045289975f32) + x2226;
     x2236 = wide::f32x8::splat(0.045289975f32) + x2188;
-    x2242 = crate::mul_add::f32x8(wide::f32x8::splat(0.534f32), x2198, x2235);
-    x2243 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x2193, x2230);
-    x2244 = crate::mul_add::f32x8(wide::f32x8::splat(0.534f32), x2198, x2236);
+    x2242 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.534f32) * x2198,
+        wide::f32x8::splat(0.534f32),
+        x2198,
+        x2235,
+    );
+    x2243 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x2193,
+        wide::f32x8::splat(0.267f32),
+        x2193,
+        x2230,
+    );
+    x2244 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.534f32) * x2198,
+        wide::f32x8::splat(0.534f32),
+        x2198,
+        x2236,
+    );
     x2245 = wide::f32x8::splat(0.00013966543f32) + x2219;
     x2247 = wide::f32x8::splat(0.034874536f32) + x2193;
     x2249 = wide::f32x8::splat(0.25358474f32) + x2200;
@@ -1672,50 +2253,67 @@ fn mass_matrix_part_1(
     x2255 = wide::f32x8::splat(0.006843339f32) + x2245;
     x2257 = wide::f32x8::splat(0.0050577726f32) + x2234;
     x2258 = x252 * x2247;
-    x2261 = crate::mul_add::f32x8(-x256, x2249, x2258);
+    x2261 = crate::mul_add::f32x8(-x256 * x2249, -x256, x2249, x2258);
     x2262 = x258 * x2247;
     x2263 = x252 * x2249;
     x2265 = x2262 - x2263;
     x2267 = wide::f32x8::splat(0.2326124f32) + x2261;
     x2269 = x252 * x2251;
-    x2271 = crate::mul_add::f32x8(x256, x2253, x2269);
+    x2271 = crate::mul_add::f32x8(x256 * x2253, x256, x2253, x2269);
     x2272 = x252 * x2252;
-    x2275 = crate::mul_add::f32x8(-x256, x2255, x2272);
+    x2275 = crate::mul_add::f32x8(-x256 * x2255, -x256, x2255, x2272);
     x2276 = x252 * x2253;
-    x2278 = crate::mul_add::f32x8(x256, x2257, x2276);
-    x2280 = crate::mul_add::f32x8(x258, x2251, x2276);
+    x2278 = crate::mul_add::f32x8(x256 * x2257, x256, x2257, x2276);
+    x2280 = crate::mul_add::f32x8(x258 * x2251, x258, x2251, x2276);
     x2281 = x258 * x2252;
-    x2284 = crate::mul_add::f32x8(-x252, x2255, x2281);
+    x2284 = crate::mul_add::f32x8(-x252 * x2255, -x252, x2255, x2281);
     x2285 = x258 * x2253;
-    x2287 = crate::mul_add::f32x8(x252, x2257, x2285);
+    x2287 = crate::mul_add::f32x8(x252 * x2257, x252, x2257, x2285);
     x2288 = x252 * x2271;
-    x2290 = crate::mul_add::f32x8(x256, x2278, x2288);
+    x2290 = crate::mul_add::f32x8(x256 * x2278, x256, x2278, x2288);
     x2291 = x258 * x2271;
-    x2293 = crate::mul_add::f32x8(x252, x2278, x2291);
+    x2293 = crate::mul_add::f32x8(x252 * x2278, x252, x2278, x2291);
     x2294 = x258 * x2280;
-    x2296 = crate::mul_add::f32x8(x252, x2287, x2294);
+    x2296 = crate::mul_add::f32x8(x252 * x2287, x252, x2287, x2294);
     x2298 = wide::f32x8::splat(0.000011061887f32) + x2290;
     x2299 = x2275 - wide::f32x8::splat(0.0004274253f32);
     x2300 = wide::f32x8::splat(0.01651548f32) + x2254;
     x2301 = wide::f32x8::splat(0.016526543f32) + x2296;
     x2303 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x2261,
         wide::f32x8::splat(0.071f32),
         x2261,
         -wide::f32x8::splat(0.00013191832f32),
     );
     x2304 = wide::f32x8::splat(2f32) * x2303;
     x2308 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x2261,
         wide::f32x8::splat(0.0018375f32),
         x2261,
         -wide::f32x8::splat(0.0050972523f32),
     );
-    x2311 = crate::mul_add::f32x8(wide::f32x8::splat(0.142f32), x2261, -x2304);
+    x2311 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.142f32) * x2261,
+        wide::f32x8::splat(0.142f32),
+        x2261,
+        -x2304,
+    );
     x2312 = wide::f32x8::splat(0.00026383664f32) + x2304;
     x2315 = x2298 - x2311;
     x2316 = x2299 - x2308;
-    x2317 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x2265, x2293);
+    x2317 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x2265,
+        -wide::f32x8::splat(0.071f32),
+        x2265,
+        x2293,
+    );
     x2318 = x2300 + x2312;
-    x2319 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x2265, x2284);
+    x2319 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x2265,
+        -wide::f32x8::splat(0.0018375f32),
+        x2265,
+        x2284,
+    );
     x2320 = x2301 + x2304;
     x2321 = wide::f32x8::splat(0.08126197f32) + x2267;
     x2323 = wide::f32x8::splat(0.00022130931f32) + x2265;
@@ -1726,71 +2324,111 @@ fn mass_matrix_part_1(
     x2328 = x2319 - wide::f32x8::splat(0.0000028810045f32);
     x2329 = wide::f32x8::splat(0.0070682922f32) + x2320;
     x2330 = wide::f32x8::splat(0.90630794f32) * x2321;
-    x2333 = crate::mul_add::f32x8(-x167, wide::f32x8::splat(0.021146795f32), x2330);
-    x2335 = crate::mul_add::f32x8(x171, x2323, x2333);
+    x2333 = crate::mul_add::f32x8(
+        -x167 * wide::f32x8::splat(0.021146795f32),
+        -x167,
+        wide::f32x8::splat(0.021146795f32),
+        x2330,
+    );
+    x2335 = crate::mul_add::f32x8(x171 * x2323, x171, x2323, x2333);
     x2336 = x168 * wide::f32x8::splat(0.050037615f32);
-    x2340 = crate::mul_add::f32x8(x167, x2323, x2336);
+    x2340 = crate::mul_add::f32x8(x167 * x2323, x167, x2323, x2336);
     x2342 = wide::f32x8::splat(0.42261797f32) * x2321;
-    x2346 = crate::mul_add::f32x8(x167, wide::f32x8::splat(0.045349486f32), x2342);
-    x2349 = crate::mul_add::f32x8(x173, x2323, -x2346);
+    x2346 = crate::mul_add::f32x8(
+        x167 * wide::f32x8::splat(0.045349486f32),
+        x167,
+        wide::f32x8::splat(0.045349486f32),
+        x2342,
+    );
+    x2349 = crate::mul_add::f32x8(x173 * x2323, x173, x2323, -x2346);
     x2350 = x2335 - wide::f32x8::splat(0.28860402f32);
     x2351 = x2349 - wide::f32x8::splat(0.33632347f32);
     x2352 = wide::f32x8::splat(0.90630794f32) * x2324;
-    x2354 = crate::mul_add::f32x8(x170, x2325, x2352);
-    x2356 = crate::mul_add::f32x8(x171, x2326, x2354);
+    x2354 = crate::mul_add::f32x8(x170 * x2325, x170, x2325, x2352);
+    x2356 = crate::mul_add::f32x8(x171 * x2326, x171, x2326, x2354);
     x2357 = wide::f32x8::splat(0.90630794f32) * x2325;
-    x2359 = crate::mul_add::f32x8(x170, x2327, x2357);
-    x2361 = crate::mul_add::f32x8(x171, x2328, x2359);
+    x2359 = crate::mul_add::f32x8(x170 * x2327, x170, x2327, x2357);
+    x2361 = crate::mul_add::f32x8(x171 * x2328, x171, x2328, x2359);
     x2362 = wide::f32x8::splat(0.90630794f32) * x2326;
-    x2364 = crate::mul_add::f32x8(x170, x2328, x2362);
-    x2366 = crate::mul_add::f32x8(x171, x2329, x2364);
+    x2364 = crate::mul_add::f32x8(x170 * x2328, x170, x2328, x2362);
+    x2366 = crate::mul_add::f32x8(x171 * x2329, x171, x2329, x2364);
     x2367 = x168 * x2325;
-    x2370 = crate::mul_add::f32x8(-x167, x2326, x2367);
+    x2370 = crate::mul_add::f32x8(-x167 * x2326, -x167, x2326, x2367);
     x2371 = x168 * x2327;
-    x2374 = crate::mul_add::f32x8(-x167, x2328, x2371);
+    x2374 = crate::mul_add::f32x8(-x167 * x2328, -x167, x2328, x2371);
     x2375 = x168 * x2328;
-    x2378 = crate::mul_add::f32x8(-x167, x2329, x2375);
+    x2378 = crate::mul_add::f32x8(-x167 * x2329, -x167, x2329, x2375);
     x2379 = wide::f32x8::splat(0.42261797f32) * x2324;
-    x2382 = crate::mul_add::f32x8(x172, x2325, -x2379);
-    x2384 = crate::mul_add::f32x8(x173, x2326, x2382);
+    x2382 = crate::mul_add::f32x8(x172 * x2325, x172, x2325, -x2379);
+    x2384 = crate::mul_add::f32x8(x173 * x2326, x173, x2326, x2382);
     x2385 = wide::f32x8::splat(0.42261797f32) * x2325;
-    x2388 = crate::mul_add::f32x8(x172, x2327, -x2385);
-    x2390 = crate::mul_add::f32x8(x173, x2328, x2388);
+    x2388 = crate::mul_add::f32x8(x172 * x2327, x172, x2327, -x2385);
+    x2390 = crate::mul_add::f32x8(x173 * x2328, x173, x2328, x2388);
     x2391 = wide::f32x8::splat(0.42261797f32) * x2326;
-    x2394 = crate::mul_add::f32x8(x172, x2328, -x2391);
-    x2396 = crate::mul_add::f32x8(x173, x2329, x2394);
+    x2394 = crate::mul_add::f32x8(x172 * x2328, x172, x2328, -x2391);
+    x2396 = crate::mul_add::f32x8(x173 * x2329, x173, x2329, x2394);
     x2397 = wide::f32x8::splat(0.90630794f32) * x2356;
-    x2399 = crate::mul_add::f32x8(x170, x2361, x2397);
-    x2401 = crate::mul_add::f32x8(x171, x2366, x2399);
+    x2399 = crate::mul_add::f32x8(x170 * x2361, x170, x2361, x2397);
+    x2401 = crate::mul_add::f32x8(x171 * x2366, x171, x2366, x2399);
     x2402 = x168 * x2361;
-    x2405 = crate::mul_add::f32x8(-x167, x2366, x2402);
+    x2405 = crate::mul_add::f32x8(-x167 * x2366, -x167, x2366, x2402);
     x2406 = wide::f32x8::splat(0.42261797f32) * x2356;
-    x2409 = crate::mul_add::f32x8(x172, x2361, -x2406);
-    x2411 = crate::mul_add::f32x8(x173, x2366, x2409);
+    x2409 = crate::mul_add::f32x8(x172 * x2361, x172, x2361, -x2406);
+    x2411 = crate::mul_add::f32x8(x173 * x2366, x173, x2366, x2409);
     x2412 = x168 * x2374;
-    x2415 = crate::mul_add::f32x8(-x167, x2378, x2412);
+    x2415 = crate::mul_add::f32x8(-x167 * x2378, -x167, x2378, x2412);
     x2416 = wide::f32x8::splat(0.42261797f32) * x2370;
-    x2419 = crate::mul_add::f32x8(x172, x2374, -x2416);
-    x2421 = crate::mul_add::f32x8(x173, x2378, x2419);
+    x2419 = crate::mul_add::f32x8(x172 * x2374, x172, x2374, -x2416);
+    x2421 = crate::mul_add::f32x8(x173 * x2378, x173, x2378, x2419);
     x2422 = wide::f32x8::splat(0.42261797f32) * x2384;
-    x2425 = crate::mul_add::f32x8(x172, x2390, -x2422);
-    x2427 = crate::mul_add::f32x8(x173, x2396, x2425);
+    x2425 = crate::mul_add::f32x8(x172 * x2390, x172, x2390, -x2422);
+    x2427 = crate::mul_add::f32x8(x173 * x2396, x173, x2396, x2425);
     x2428 = wide::f32x8::splat(0.025220897f32) + x2401;
     x2429 = x2411 - wide::f32x8::splat(0.021642415f32);
     x2430 = wide::f32x8::splat(0.04379257f32) + x2415;
     x2431 = wide::f32x8::splat(0.01857167f32) + x2427;
     x2432 = wide::f32x8::splat(0.06435f32) * x2335;
-    x2436 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x2349, x2432);
+    x2436 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x2349,
+        wide::f32x8::splat(0.07499f32),
+        x2349,
+        x2432,
+    );
     x2438 = wide::f32x8::splat(2f32) * x2436;
     x2443 = wide::f32x8::splat(0.06435f32) * x2349;
-    x2447 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x2335, x2443);
-    x2452 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1287f32), x2335, x2438);
-    x2453 = crate::mul_add::f32x8(-wide::f32x8::splat(0.14998f32), x2349, x2438);
+    x2447 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x2335,
+        wide::f32x8::splat(0.07499f32),
+        x2335,
+        x2443,
+    );
+    x2452 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1287f32) * x2335,
+        -wide::f32x8::splat(0.1287f32),
+        x2335,
+        x2438,
+    );
+    x2453 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.14998f32) * x2349,
+        -wide::f32x8::splat(0.14998f32),
+        x2349,
+        x2438,
+    );
     x2454 = x2428 - x2452;
-    x2455 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x2340, x2405);
+    x2455 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x2340,
+        -wide::f32x8::splat(0.06435f32),
+        x2340,
+        x2405,
+    );
     x2456 = x2429 + x2447;
     x2457 = x2430 - x2438;
-    x2458 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07499f32), x2340, x2421);
+    x2458 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07499f32) * x2340,
+        -wide::f32x8::splat(0.07499f32),
+        x2340,
+        x2421,
+    );
     x2459 = x2431 - x2453;
     x2460 = x2350 - wide::f32x8::splat(0.05483234f32);
     x2461 = wide::f32x8::splat(0.00003044268f32) - x2340;
@@ -1802,56 +2440,116 @@ fn mass_matrix_part_1(
     x2467 = wide::f32x8::splat(0.0000019206286f32) + x2458;
     x2468 = wide::f32x8::splat(0.0044345427f32) + x2459;
     x2469 = x67 * x2460;
-    x2472 = crate::mul_add::f32x8(-x68, x2461, x2469);
-    x2475 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2462, x2472);
+    x2472 = crate::mul_add::f32x8(-x68 * x2461, -x68, x2461, x2469);
+    x2475 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2462,
+        -wide::f32x8::splat(0.17364825f32),
+        x2462,
+        x2472,
+    );
     x2476 = x64 * x2460;
-    x2478 = crate::mul_add::f32x8(x65, x2461, x2476);
+    x2478 = crate::mul_add::f32x8(x65 * x2461, x65, x2461, x2476);
     x2479 = x70 * x2460;
-    x2482 = crate::mul_add::f32x8(-x71, x2461, x2479);
-    x2484 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2462, x2482);
+    x2482 = crate::mul_add::f32x8(-x71 * x2461, -x71, x2461, x2479);
+    x2484 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2462,
+        wide::f32x8::splat(0.9848077f32),
+        x2462,
+        x2482,
+    );
     x2486 = x2475 - wide::f32x8::splat(0.030117556f32);
     x2487 = x2478 - wide::f32x8::splat(0.43710437f32);
     x2488 = x2484 - wide::f32x8::splat(0.30570653f32);
     x2489 = x67 * x2463;
-    x2492 = crate::mul_add::f32x8(-x68, x2464, x2489);
-    x2495 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2465, x2492);
+    x2492 = crate::mul_add::f32x8(-x68 * x2464, -x68, x2464, x2489);
+    x2495 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2465,
+        -wide::f32x8::splat(0.17364825f32),
+        x2465,
+        x2492,
+    );
     x2496 = x67 * x2464;
-    x2499 = crate::mul_add::f32x8(-x68, x2466, x2496);
-    x2502 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2467, x2499);
+    x2499 = crate::mul_add::f32x8(-x68 * x2466, -x68, x2466, x2496);
+    x2502 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2467,
+        -wide::f32x8::splat(0.17364825f32),
+        x2467,
+        x2499,
+    );
     x2503 = x67 * x2465;
-    x2506 = crate::mul_add::f32x8(-x68, x2467, x2503);
-    x2509 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2468, x2506);
+    x2506 = crate::mul_add::f32x8(-x68 * x2467, -x68, x2467, x2503);
+    x2509 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2468,
+        -wide::f32x8::splat(0.17364825f32),
+        x2468,
+        x2506,
+    );
     x2510 = x64 * x2463;
-    x2512 = crate::mul_add::f32x8(x65, x2464, x2510);
+    x2512 = crate::mul_add::f32x8(x65 * x2464, x65, x2464, x2510);
     x2513 = x64 * x2464;
-    x2515 = crate::mul_add::f32x8(x65, x2466, x2513);
+    x2515 = crate::mul_add::f32x8(x65 * x2466, x65, x2466, x2513);
     x2516 = x64 * x2465;
-    x2518 = crate::mul_add::f32x8(x65, x2467, x2516);
+    x2518 = crate::mul_add::f32x8(x65 * x2467, x65, x2467, x2516);
     x2519 = x70 * x2463;
-    x2522 = crate::mul_add::f32x8(-x71, x2464, x2519);
-    x2524 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2465, x2522);
+    x2522 = crate::mul_add::f32x8(-x71 * x2464, -x71, x2464, x2519);
+    x2524 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2465,
+        wide::f32x8::splat(0.9848077f32),
+        x2465,
+        x2522,
+    );
     x2525 = x70 * x2464;
-    x2528 = crate::mul_add::f32x8(-x71, x2466, x2525);
-    x2530 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2467, x2528);
+    x2528 = crate::mul_add::f32x8(-x71 * x2466, -x71, x2466, x2525);
+    x2530 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2467,
+        wide::f32x8::splat(0.9848077f32),
+        x2467,
+        x2528,
+    );
     x2531 = x70 * x2465;
-    x2534 = crate::mul_add::f32x8(-x71, x2467, x2531);
-    x2536 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2468, x2534);
+    x2534 = crate::mul_add::f32x8(-x71 * x2467, -x71, x2467, x2531);
+    x2536 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2468,
+        wide::f32x8::splat(0.9848077f32),
+        x2468,
+        x2534,
+    );
     x2537 = x67 * x2495;
-    x2540 = crate::mul_add::f32x8(-x68, x2502, x2537);
-    x2543 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2509, x2540);
+    x2540 = crate::mul_add::f32x8(-x68 * x2502, -x68, x2502, x2537);
+    x2543 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2509,
+        -wide::f32x8::splat(0.17364825f32),
+        x2509,
+        x2540,
+    );
     x2544 = x64 * x2495;
-    x2546 = crate::mul_add::f32x8(x65, x2502, x2544);
+    x2546 = crate::mul_add::f32x8(x65 * x2502, x65, x2502, x2544);
     x2547 = x70 * x2495;
-    x2550 = crate::mul_add::f32x8(-x71, x2502, x2547);
-    x2552 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2509, x2550);
+    x2550 = crate::mul_add::f32x8(-x71 * x2502, -x71, x2502, x2547);
+    x2552 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2509,
+        wide::f32x8::splat(0.9848077f32),
+        x2509,
+        x2550,
+    );
     x2553 = x64 * x2512;
-    x2555 = crate::mul_add::f32x8(x65, x2515, x2553);
+    x2555 = crate::mul_add::f32x8(x65 * x2515, x65, x2515, x2553);
     x2556 = x70 * x2512;
-    x2559 = crate::mul_add::f32x8(-x71, x2515, x2556);
-    x2561 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2518, x2559);
+    x2559 = crate::mul_add::f32x8(-x71 * x2515, -x71, x2515, x2556);
+    x2561 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2518,
+        wide::f32x8::splat(0.9848077f32),
+        x2518,
+        x2559,
+    );
     x2562 = x70 * x2524;
-    x2565 = crate::mul_add::f32x8(-x71, x2530, x2562);
-    x2567 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2536, x2565);
+    x2565 = crate::mul_add::f32x8(-x71 * x2530, -x71, x2530, x2562);
+    x2567 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2536,
+        wide::f32x8::splat(0.9848077f32),
+        x2536,
+        x2565,
+    );
     x2570 = wide::f32x8::splat(0.053374827f32) + x2543;
     x2571 = x2546 - wide::f32x8::splat(0.0024696398f32);
     x2572 = x2552 - wide::f32x8::splat(0.0017272419f32);
@@ -1859,18 +2557,58 @@ fn mass_matrix_part_1(
     x2574 = x2561 - wide::f32x8::splat(0.025067935f32);
     x2575 = wide::f32x8::splat(0.03601272f32) + x2567;
     x2576 = wide::f32x8::splat(0.00565f32) * x2475;
-    x2580 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x2478, x2576);
-    x2584 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x2484, x2580);
+    x2580 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x2478,
+        wide::f32x8::splat(0.082f32),
+        x2478,
+        x2576,
+    );
+    x2584 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x2484,
+        wide::f32x8::splat(0.05735f32),
+        x2484,
+        x2580,
+    );
     x2586 = wide::f32x8::splat(2f32) * x2584;
     x2590 = wide::f32x8::splat(0.00565f32) * x2478;
-    x2594 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x2475, x2590);
+    x2594 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x2475,
+        wide::f32x8::splat(0.082f32),
+        x2475,
+        x2590,
+    );
     x2596 = wide::f32x8::splat(0.00565f32) * x2484;
-    x2600 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x2475, x2596);
+    x2600 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x2475,
+        wide::f32x8::splat(0.05735f32),
+        x2475,
+        x2596,
+    );
     x2604 = wide::f32x8::splat(0.082f32) * x2484;
-    x2608 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x2478, x2604);
-    x2612 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0113f32), x2475, x2586);
-    x2613 = crate::mul_add::f32x8(-wide::f32x8::splat(0.164f32), x2478, x2586);
-    x2614 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1147f32), x2484, x2586);
+    x2608 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x2478,
+        wide::f32x8::splat(0.05735f32),
+        x2478,
+        x2604,
+    );
+    x2612 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0113f32) * x2475,
+        -wide::f32x8::splat(0.0113f32),
+        x2475,
+        x2586,
+    );
+    x2613 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.164f32) * x2478,
+        -wide::f32x8::splat(0.164f32),
+        x2478,
+        x2586,
+    );
+    x2614 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1147f32) * x2484,
+        -wide::f32x8::splat(0.1147f32),
+        x2484,
+        x2586,
+    );
     x2615 = x2570 - x2612;
     x2616 = x2571 + x2594;
     x2617 = x2572 + x2600;
@@ -1912,23 +2650,38 @@ fn mass_matrix_part_1(
     out[4][2] = x2633;
     x2635 = x2340 - wide::f32x8::splat(0.00003044268f32);
     x2636 = x67 * x2635;
-    x2639 = crate::mul_add::f32x8(-x68, x2460, x2636);
+    x2639 = crate::mul_add::f32x8(-x68 * x2460, -x68, x2460, x2636);
     out[0][6] = x2639;
     out[6][0] = x2639;
     x2640 = x64 * x2635;
-    x2642 = crate::mul_add::f32x8(x65, x2460, x2640);
+    x2642 = crate::mul_add::f32x8(x65 * x2460, x65, x2460, x2640);
     out[1][6] = x2642;
     out[6][1] = x2642;
     x2643 = x70 * x2635;
-    x2646 = crate::mul_add::f32x8(-x71, x2460, x2643);
+    x2646 = crate::mul_add::f32x8(-x71 * x2460, -x71, x2460, x2643);
     out[2][6] = x2646;
     out[6][2] = x2646;
     x2647 = wide::f32x8::splat(0.082f32) * x2646;
-    x2651 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x2642, -x2647);
+    x2651 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x2642,
+        wide::f32x8::splat(0.05735f32),
+        x2642,
+        -x2647,
+    );
     x2652 = wide::f32x8::splat(0.05735f32) * x2639;
-    x2656 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x2646, -x2652);
+    x2656 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x2646,
+        wide::f32x8::splat(0.00565f32),
+        x2646,
+        -x2652,
+    );
     x2657 = wide::f32x8::splat(0.00565f32) * x2642;
-    x2661 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x2639, -x2657);
+    x2661 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x2639,
+        wide::f32x8::splat(0.082f32),
+        x2639,
+        -x2657,
+    );
     x2662 = x2509 + x2651;
     out[3][6] = x2662;
     out[6][3] = x2662;
@@ -1939,47 +2692,112 @@ fn mass_matrix_part_1(
     out[5][6] = x2664;
     out[6][5] = x2664;
     x2666 = x170 * x2323;
-    x2670 = crate::mul_add::f32x8(x168, wide::f32x8::splat(0.021146795f32), x2666);
+    x2670 = crate::mul_add::f32x8(
+        x168 * wide::f32x8::splat(0.021146795f32),
+        x168,
+        wide::f32x8::splat(0.021146795f32),
+        x2666,
+    );
     x2672 = x168 * x2323;
-    x2675 = crate::mul_add::f32x8(x167, wide::f32x8::splat(0.050037615f32), -x2672);
+    x2675 = crate::mul_add::f32x8(
+        x167 * wide::f32x8::splat(0.050037615f32),
+        x167,
+        wide::f32x8::splat(0.050037615f32),
+        -x2672,
+    );
     x2676 = x172 * x2323;
-    x2680 = crate::mul_add::f32x8(x168, wide::f32x8::splat(0.045349486f32), x2676);
+    x2680 = crate::mul_add::f32x8(
+        x168 * wide::f32x8::splat(0.045349486f32),
+        x168,
+        wide::f32x8::splat(0.045349486f32),
+        x2676,
+    );
     x2684 = wide::f32x8::splat(0.07499f32) * x2670;
-    x2686 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x2680, x2684);
-    x2689 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x2675, x2356);
+    x2686 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x2680,
+        -wide::f32x8::splat(0.06435f32),
+        x2680,
+        x2684,
+    );
+    x2689 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x2675,
+        wide::f32x8::splat(0.07499f32),
+        x2675,
+        x2356,
+    );
     x2690 = x2370 + x2686;
-    x2691 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x2675, x2384);
+    x2691 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x2675,
+        -wide::f32x8::splat(0.06435f32),
+        x2675,
+        x2384,
+    );
     out[6][7] = x2691;
     out[7][6] = x2691;
     x2692 = x67 * x2670;
-    x2696 = crate::mul_add::f32x8(x68, x2675, x2692);
-    x2699 = crate::mul_add::f32x8(wide::f32x8::splat(0.17364825f32), x2680, -x2696);
+    x2696 = crate::mul_add::f32x8(x68 * x2675, x68, x2675, x2692);
+    x2699 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17364825f32) * x2680,
+        wide::f32x8::splat(0.17364825f32),
+        x2680,
+        -x2696,
+    );
     out[0][7] = x2699;
     out[7][0] = x2699;
     x2700 = x64 * x2670;
-    x2703 = crate::mul_add::f32x8(x65, x2675, -x2700);
+    x2703 = crate::mul_add::f32x8(x65 * x2675, x65, x2675, -x2700);
     out[1][7] = x2703;
     out[7][1] = x2703;
     x2704 = x70 * x2670;
-    x2708 = crate::mul_add::f32x8(x71, x2675, x2704);
-    x2712 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2680, x2708);
+    x2708 = crate::mul_add::f32x8(x71 * x2675, x71, x2675, x2704);
+    x2712 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2680,
+        wide::f32x8::splat(0.9848077f32),
+        x2680,
+        x2708,
+    );
     x2713 = -x2712;
     out[2][7] = x2713;
     out[7][2] = x2713;
     x2714 = x67 * x2689;
-    x2717 = crate::mul_add::f32x8(-x68, x2690, x2714);
-    x2720 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2691, x2717);
+    x2717 = crate::mul_add::f32x8(-x68 * x2690, -x68, x2690, x2714);
+    x2720 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2691,
+        -wide::f32x8::splat(0.17364825f32),
+        x2691,
+        x2717,
+    );
     x2721 = x64 * x2689;
-    x2723 = crate::mul_add::f32x8(x65, x2690, x2721);
+    x2723 = crate::mul_add::f32x8(x65 * x2690, x65, x2690, x2721);
     x2724 = x70 * x2689;
-    x2727 = crate::mul_add::f32x8(-x71, x2690, x2724);
-    x2729 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2691, x2727);
+    x2727 = crate::mul_add::f32x8(-x71 * x2690, -x71, x2690, x2724);
+    x2729 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2691,
+        wide::f32x8::splat(0.9848077f32),
+        x2691,
+        x2727,
+    );
     x2730 = wide::f32x8::splat(0.082f32) * x2712;
-    x2733 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x2703, x2730);
+    x2733 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x2703,
+        wide::f32x8::splat(0.05735f32),
+        x2703,
+        x2730,
+    );
     x2734 = wide::f32x8::splat(0.05735f32) * x2699;
-    x2737 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x2712, x2734);
+    x2737 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x2712,
+        wide::f32x8::splat(0.00565f32),
+        x2712,
+        x2734,
+    );
     x2739 = wide::f32x8::splat(0.00565f32) * x2703;
-    x2743 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x2699, -x2739);
+    x2743 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x2699,
+        wide::f32x8::splat(0.082f32),
+        x2699,
+        -x2739,
+    );
     x2744 = x2720 + x2733;
     out[3][7] = x2744;
     out[7][3] = x2744;
@@ -1989,62 +2807,127 @@ fn mass_matrix_part_1(
     x2746 = x2729 + x2743;
     out[5][7] = x2746;
     out[7][5] = x2746;
-    x2750 = crate::mul_add::f32x8(x256, x2247, x2263);
-    x2755 = crate::mul_add::f32x8(x258, x2249, x2258);
-    x2763 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x2755, x2275);
+    x2750 = crate::mul_add::f32x8(x256 * x2247, x256, x2247, x2263);
+    x2755 = crate::mul_add::f32x8(x258 * x2249, x258, x2249, x2258);
+    x2763 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x2755,
+        -wide::f32x8::splat(0.0018375f32),
+        x2755,
+        x2275,
+    );
     out[7][8] = x2763;
     out[8][7] = x2763;
-    x2764 = crate::mul_add::f32x8(wide::f32x8::splat(0.071f32), x2755, x2254);
-    x2765 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x2750, x2284);
+    x2764 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x2755,
+        wide::f32x8::splat(0.071f32),
+        x2755,
+        x2254,
+    );
+    x2765 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x2750,
+        wide::f32x8::splat(0.0018375f32),
+        x2750,
+        x2284,
+    );
     x2766 = wide::f32x8::splat(0.90630794f32) * x2750;
-    x2770 = crate::mul_add::f32x8(x171, x2755, x2766);
+    x2770 = crate::mul_add::f32x8(x171 * x2755, x171, x2755, x2766);
     x2772 = x167 * x2755;
     x2773 = wide::f32x8::splat(0.42261797f32) * x2750;
-    x2776 = crate::mul_add::f32x8(-x173, x2755, x2773);
+    x2776 = crate::mul_add::f32x8(-x173 * x2755, -x173, x2755, x2773);
     x2777 = wide::f32x8::splat(0.90630794f32) * x2763;
-    x2779 = crate::mul_add::f32x8(x170, x2764, x2777);
-    x2781 = crate::mul_add::f32x8(x171, x2765, x2779);
+    x2779 = crate::mul_add::f32x8(x170 * x2764, x170, x2764, x2777);
+    x2781 = crate::mul_add::f32x8(x171 * x2765, x171, x2765, x2779);
     x2782 = x168 * x2764;
-    x2785 = crate::mul_add::f32x8(-x167, x2765, x2782);
+    x2785 = crate::mul_add::f32x8(-x167 * x2765, -x167, x2765, x2782);
     x2786 = wide::f32x8::splat(0.42261797f32) * x2763;
-    x2789 = crate::mul_add::f32x8(x172, x2764, -x2786);
-    x2791 = crate::mul_add::f32x8(x173, x2765, x2789);
+    x2789 = crate::mul_add::f32x8(x172 * x2764, x172, x2764, -x2786);
+    x2791 = crate::mul_add::f32x8(x173 * x2765, x173, x2765, x2789);
     x2794 = wide::f32x8::splat(0.07499f32) * x2770;
-    x2797 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x2776, x2794);
-    x2800 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x2772, x2781);
+    x2797 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x2776,
+        wide::f32x8::splat(0.06435f32),
+        x2776,
+        x2794,
+    );
+    x2800 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x2772,
+        wide::f32x8::splat(0.07499f32),
+        x2772,
+        x2781,
+    );
     x2801 = x2785 + x2797;
-    x2802 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x2772, x2791);
+    x2802 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x2772,
+        -wide::f32x8::splat(0.06435f32),
+        x2772,
+        x2791,
+    );
     out[6][8] = x2802;
     out[8][6] = x2802;
     x2803 = x67 * x2770;
-    x2807 = crate::mul_add::f32x8(x68, x2772, x2803);
-    x2811 = crate::mul_add::f32x8(wide::f32x8::splat(0.17364825f32), x2776, x2807);
+    x2807 = crate::mul_add::f32x8(x68 * x2772, x68, x2772, x2803);
+    x2811 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17364825f32) * x2776,
+        wide::f32x8::splat(0.17364825f32),
+        x2776,
+        x2807,
+    );
     x2812 = -x2811;
     out[0][8] = x2812;
     out[8][0] = x2812;
     x2813 = x64 * x2770;
-    x2816 = crate::mul_add::f32x8(x65, x2772, -x2813);
+    x2816 = crate::mul_add::f32x8(x65 * x2772, x65, x2772, -x2813);
     out[1][8] = x2816;
     out[8][1] = x2816;
     x2817 = x70 * x2770;
-    x2821 = crate::mul_add::f32x8(x71, x2772, x2817);
-    x2824 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2776, -x2821);
+    x2821 = crate::mul_add::f32x8(x71 * x2772, x71, x2772, x2817);
+    x2824 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2776,
+        wide::f32x8::splat(0.9848077f32),
+        x2776,
+        -x2821,
+    );
     out[2][8] = x2824;
     out[8][2] = x2824;
     x2825 = x67 * x2800;
-    x2828 = crate::mul_add::f32x8(-x68, x2801, x2825);
-    x2831 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2802, x2828);
+    x2828 = crate::mul_add::f32x8(-x68 * x2801, -x68, x2801, x2825);
+    x2831 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2802,
+        -wide::f32x8::splat(0.17364825f32),
+        x2802,
+        x2828,
+    );
     x2832 = x64 * x2800;
-    x2834 = crate::mul_add::f32x8(x65, x2801, x2832);
+    x2834 = crate::mul_add::f32x8(x65 * x2801, x65, x2801, x2832);
     x2835 = x70 * x2800;
-    x2838 = crate::mul_add::f32x8(-x71, x2801, x2835);
-    x2840 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2802, x2838);
+    x2838 = crate::mul_add::f32x8(-x71 * x2801, -x71, x2801, x2835);
+    x2840 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2802,
+        wide::f32x8::splat(0.9848077f32),
+        x2802,
+        x2838,
+    );
     x2841 = wide::f32x8::splat(0.082f32) * x2824;
-    x2845 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x2816, -x2841);
+    x2845 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x2816,
+        wide::f32x8::splat(0.05735f32),
+        x2816,
+        -x2841,
+    );
     x2846 = wide::f32x8::splat(0.05735f32) * x2811;
-    x2849 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x2824, x2846);
+    x2849 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x2824,
+        wide::f32x8::splat(0.00565f32),
+        x2824,
+        x2846,
+    );
     x2850 = wide::f32x8::splat(0.00565f32) * x2816;
-    x2853 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x2811, x2850);
+    x2853 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x2811,
+        wide::f32x8::splat(0.082f32),
+        x2811,
+        x2850,
+    );
     x2855 = x2831 + x2845;
     out[3][8] = x2855;
     out[8][3] = x2855;
@@ -2054,71 +2937,141 @@ fn mass_matrix_part_1(
     x2857 = x2840 - x2853;
     out[5][8] = x2857;
     out[8][5] = x2857;
-    x2860 = crate::mul_add::f32x8(x290, x2184, -x2190);
-    x2861 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x2198, x2188);
+    x2860 = crate::mul_add::f32x8(x290 * x2184, x290, x2184, -x2190);
+    x2861 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x2198,
+        wide::f32x8::splat(0.267f32),
+        x2198,
+        x2188,
+    );
     out[8][9] = x2861;
     out[9][8] = x2861;
     x2862 = x252 * x2198;
-    x2865 = crate::mul_add::f32x8(x256, x2860, -x2862);
+    x2865 = crate::mul_add::f32x8(x256 * x2860, x256, x2860, -x2862);
     x2866 = x258 * x2198;
-    x2869 = crate::mul_add::f32x8(x252, x2860, -x2866);
+    x2869 = crate::mul_add::f32x8(x252 * x2860, x252, x2860, -x2866);
     x2870 = x252 * x2208;
-    x2873 = crate::mul_add::f32x8(-x256, x2219, x2870);
+    x2873 = crate::mul_add::f32x8(-x256 * x2219, -x256, x2219, x2870);
     x2874 = x258 * x2208;
-    x2877 = crate::mul_add::f32x8(-x252, x2219, x2874);
-    x2883 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x2869, x2873);
+    x2877 = crate::mul_add::f32x8(-x252 * x2219, -x252, x2219, x2874);
+    x2883 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x2869,
+        wide::f32x8::splat(0.0018375f32),
+        x2869,
+        x2873,
+    );
     out[7][9] = x2883;
     out[9][7] = x2883;
-    x2884 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x2869, x2861);
-    x2885 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x2865, x2877);
+    x2884 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x2869,
+        -wide::f32x8::splat(0.071f32),
+        x2869,
+        x2861,
+    );
+    x2885 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x2865,
+        -wide::f32x8::splat(0.0018375f32),
+        x2865,
+        x2877,
+    );
     x2886 = wide::f32x8::splat(0.90630794f32) * x2865;
-    x2888 = crate::mul_add::f32x8(x171, x2869, x2886);
+    x2888 = crate::mul_add::f32x8(x171 * x2869, x171, x2869, x2886);
     x2889 = x167 * x2869;
     x2891 = wide::f32x8::splat(0.42261797f32) * x2865;
-    x2894 = crate::mul_add::f32x8(x173, x2869, -x2891);
+    x2894 = crate::mul_add::f32x8(x173 * x2869, x173, x2869, -x2891);
     x2895 = wide::f32x8::splat(0.90630794f32) * x2883;
-    x2897 = crate::mul_add::f32x8(x170, x2884, x2895);
-    x2899 = crate::mul_add::f32x8(x171, x2885, x2897);
+    x2897 = crate::mul_add::f32x8(x170 * x2884, x170, x2884, x2895);
+    x2899 = crate::mul_add::f32x8(x171 * x2885, x171, x2885, x2897);
     x2900 = x168 * x2884;
-    x2903 = crate::mul_add::f32x8(-x167, x2885, x2900);
+    x2903 = crate::mul_add::f32x8(-x167 * x2885, -x167, x2885, x2900);
     x2904 = wide::f32x8::splat(0.42261797f32) * x2883;
-    x2907 = crate::mul_add::f32x8(x172, x2884, -x2904);
-    x2909 = crate::mul_add::f32x8(x173, x2885, x2907);
+    x2907 = crate::mul_add::f32x8(x172 * x2884, x172, x2884, -x2904);
+    x2909 = crate::mul_add::f32x8(x173 * x2885, x173, x2885, x2907);
     x2912 = wide::f32x8::splat(0.07499f32) * x2888;
-    x2916 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x2894, -x2912);
-    x2918 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07499f32), x2889, x2899);
+    x2916 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x2894,
+        wide::f32x8::splat(0.06435f32),
+        x2894,
+        -x2912,
+    );
+    x2918 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07499f32) * x2889,
+        -wide::f32x8::splat(0.07499f32),
+        x2889,
+        x2899,
+    );
     x2919 = x2903 + x2916;
-    x2920 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x2889, x2909);
+    x2920 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x2889,
+        wide::f32x8::splat(0.06435f32),
+        x2889,
+        x2909,
+    );
     out[6][9] = x2920;
     out[9][6] = x2920;
     x2921 = x67 * x2888;
-    x2923 = crate::mul_add::f32x8(x68, x2889, x2921);
-    x2926 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2894, x2923);
+    x2923 = crate::mul_add::f32x8(x68 * x2889, x68, x2889, x2921);
+    x2926 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2894,
+        -wide::f32x8::splat(0.17364825f32),
+        x2894,
+        x2923,
+    );
     out[0][9] = x2926;
     out[9][0] = x2926;
     x2927 = x64 * x2888;
-    x2930 = crate::mul_add::f32x8(-x65, x2889, x2927);
+    x2930 = crate::mul_add::f32x8(-x65 * x2889, -x65, x2889, x2927);
     out[1][9] = x2930;
     out[9][1] = x2930;
     x2931 = x70 * x2888;
-    x2933 = crate::mul_add::f32x8(x71, x2889, x2931);
-    x2935 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2894, x2933);
+    x2933 = crate::mul_add::f32x8(x71 * x2889, x71, x2889, x2931);
+    x2935 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2894,
+        wide::f32x8::splat(0.9848077f32),
+        x2894,
+        x2933,
+    );
     out[2][9] = x2935;
     out[9][2] = x2935;
     x2936 = x67 * x2918;
-    x2939 = crate::mul_add::f32x8(-x68, x2919, x2936);
-    x2942 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x2920, x2939);
+    x2939 = crate::mul_add::f32x8(-x68 * x2919, -x68, x2919, x2936);
+    x2942 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x2920,
+        -wide::f32x8::splat(0.17364825f32),
+        x2920,
+        x2939,
+    );
     x2943 = x64 * x2918;
-    x2945 = crate::mul_add::f32x8(x65, x2919, x2943);
+    x2945 = crate::mul_add::f32x8(x65 * x2919, x65, x2919, x2943);
     x2946 = x70 * x2918;
-    x2949 = crate::mul_add::f32x8(-x71, x2919, x2946);
-    x2951 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2920, x2949);
+    x2949 = crate::mul_add::f32x8(-x71 * x2919, -x71, x2919, x2946);
+    x2951 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2920,
+        wide::f32x8::splat(0.9848077f32),
+        x2920,
+        x2949,
+    );
     x2952 = wide::f32x8::splat(0.082f32) * x2935;
-    x2956 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x2930, -x2952);
+    x2956 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x2930,
+        wide::f32x8::splat(0.05735f32),
+        x2930,
+        -x2952,
+    );
     x2957 = wide::f32x8::splat(0.05735f32) * x2926;
-    x2961 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x2935, -x2957);
+    x2961 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x2935,
+        wide::f32x8::splat(0.00565f32),
+        x2935,
+        -x2957,
+    );
     x2962 = wide::f32x8::splat(0.00565f32) * x2930;
-    x2966 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x2926, -x2962);
+    x2966 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x2926,
+        wide::f32x8::splat(0.082f32),
+        x2926,
+        -x2962,
+    );
     x2967 = x2942 + x2956;
     out[3][9] = x2967;
     out[9][3] = x2967;
@@ -2128,8 +3081,14 @@ fn mass_matrix_part_1(
     x2969 = x2951 + x2966;
     out[5][9] = x2969;
     out[9][5] = x2969;
-    x2972 = crate::mul_add::f32x8(x325, wide::f32x8::splat(0.0036034775f32), -x2139);
+    x2972 = crate::mul_add::f32x8(
+        x325 * wide::f32x8::splat(0.0036034775f32),
+        x325,
+        wide::f32x8::splat(0.0036034775f32),
+        -x2139,
+    );
     x2973 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x2147,
         wide::f32x8::splat(0.2785f32),
         x2147,
         wide::f32x8::splat(0.0007378634f32),
@@ -2137,69 +3096,129 @@ fn mass_matrix_part_1(
     out[9][10] = x2973;
     out[10][9] = x2973;
     x2974 = x291 * x2147;
-    x2977 = crate::mul_add::f32x8(x290, x2972, -x2974);
+    x2977 = crate::mul_add::f32x8(x290 * x2972, x290, x2972, -x2974);
     x2978 = x290 * x2147;
-    x2980 = crate::mul_add::f32x8(x291, x2972, x2978);
-    x2983 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x2977, x2973);
+    x2980 = crate::mul_add::f32x8(x291 * x2972, x291, x2972, x2978);
+    x2983 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x2977,
+        -wide::f32x8::splat(0.267f32),
+        x2977,
+        x2973,
+    );
     out[8][10] = x2983;
     out[10][8] = x2983;
     x2984 = x252 * x2977;
-    x2986 = crate::mul_add::f32x8(x256, x2980, x2984);
+    x2986 = crate::mul_add::f32x8(x256 * x2980, x256, x2980, x2984);
     x2987 = x258 * x2977;
-    x2989 = crate::mul_add::f32x8(x252, x2980, x2987);
+    x2989 = crate::mul_add::f32x8(x252 * x2980, x252, x2980, x2987);
     x2990 = wide::f32x8::splat(0.0018375f32) * x2989;
     out[7][10] = x2990;
     out[10][7] = x2990;
     x2993 = wide::f32x8::splat(0.0018375f32) * x2986;
-    x2995 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x2989, x2983);
+    x2995 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x2989,
+        -wide::f32x8::splat(0.071f32),
+        x2989,
+        x2983,
+    );
     x2996 = wide::f32x8::splat(0.90630794f32) * x2986;
-    x2998 = crate::mul_add::f32x8(x171, x2989, x2996);
+    x2998 = crate::mul_add::f32x8(x171 * x2989, x171, x2989, x2996);
     x2999 = x167 * x2989;
     x3001 = wide::f32x8::splat(0.42261797f32) * x2986;
-    x3004 = crate::mul_add::f32x8(x173, x2989, -x3001);
+    x3004 = crate::mul_add::f32x8(x173 * x2989, x173, x2989, -x3001);
     x3006 = x2989 * wide::f32x8::splat(0.0016653409f32);
-    x3008 = crate::mul_add::f32x8(x170, x2995, x3006);
-    x3011 = crate::mul_add::f32x8(-x171, x2993, x3008);
+    x3008 = crate::mul_add::f32x8(x170 * x2995, x170, x2995, x3006);
+    x3011 = crate::mul_add::f32x8(-x171 * x2993, -x171, x2993, x3008);
     x3012 = x168 * x2995;
-    x3014 = crate::mul_add::f32x8(x167, x2993, x3012);
+    x3014 = crate::mul_add::f32x8(x167 * x2993, x167, x2993, x3012);
     x3016 = x2989 * wide::f32x8::splat(0.0007765605f32);
-    x3019 = crate::mul_add::f32x8(x172, x2995, -x3016);
-    x3022 = crate::mul_add::f32x8(-x173, x2993, x3019);
+    x3019 = crate::mul_add::f32x8(x172 * x2995, x172, x2995, -x3016);
+    x3022 = crate::mul_add::f32x8(-x173 * x2993, -x173, x2993, x3019);
     x3025 = wide::f32x8::splat(0.07499f32) * x2998;
-    x3029 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x3004, -x3025);
-    x3031 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07499f32), x2999, x3011);
+    x3029 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x3004,
+        wide::f32x8::splat(0.06435f32),
+        x3004,
+        -x3025,
+    );
+    x3031 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07499f32) * x2999,
+        -wide::f32x8::splat(0.07499f32),
+        x2999,
+        x3011,
+    );
     x3032 = x3014 + x3029;
-    x3033 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x2999, x3022);
+    x3033 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x2999,
+        wide::f32x8::splat(0.06435f32),
+        x2999,
+        x3022,
+    );
     out[6][10] = x3033;
     out[10][6] = x3033;
     x3034 = x67 * x2998;
-    x3036 = crate::mul_add::f32x8(x68, x2999, x3034);
-    x3039 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x3004, x3036);
+    x3036 = crate::mul_add::f32x8(x68 * x2999, x68, x2999, x3034);
+    x3039 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x3004,
+        -wide::f32x8::splat(0.17364825f32),
+        x3004,
+        x3036,
+    );
     out[0][10] = x3039;
     out[10][0] = x3039;
     x3040 = x64 * x2998;
-    x3043 = crate::mul_add::f32x8(-x65, x2999, x3040);
+    x3043 = crate::mul_add::f32x8(-x65 * x2999, -x65, x2999, x3040);
     out[1][10] = x3043;
     out[10][1] = x3043;
     x3044 = x70 * x2998;
-    x3046 = crate::mul_add::f32x8(x71, x2999, x3044);
-    x3048 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x3004, x3046);
+    x3046 = crate::mul_add::f32x8(x71 * x2999, x71, x2999, x3044);
+    x3048 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x3004,
+        wide::f32x8::splat(0.9848077f32),
+        x3004,
+        x3046,
+    );
     out[2][10] = x3048;
     out[10][2] = x3048;
     x3049 = x67 * x3031;
-    x3052 = crate::mul_add::f32x8(-x68, x3032, x3049);
-    x3055 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x3033, x3052);
+    x3052 = crate::mul_add::f32x8(-x68 * x3032, -x68, x3032, x3049);
+    x3055 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x3033,
+        -wide::f32x8::splat(0.17364825f32),
+        x3033,
+        x3052,
+    );
     x3056 = x64 * x3031;
-    x3058 = crate::mul_add::f32x8(x65, x3032, x3056);
+    x3058 = crate::mul_add::f32x8(x65 * x3032, x65, x3032, x3056);
     x3059 = x70 * x3031;
-    x3062 = crate::mul_add::f32x8(-x71, x3032, x3059);
-    x3064 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x3033, x3062);
+    x3062 = crate::mul_add::f32x8(-x71 * x3032, -x71, x3032, x3059);
+    x3064 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x3033,
+        wide::f32x8::splat(0.9848077f32),
+        x3033,
+        x3062,
+    );
     x3065 = wide::f32x8::splat(0.082f32) * x3048;
-    x3069 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x3043, -x3065);
+    x3069 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x3043,
+        wide::f32x8::splat(0.05735f32),
+        x3043,
+        -x3065,
+    );
     x3070 = wide::f32x8::splat(0.05735f32) * x3039;
-    x3074 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x3048, -x3070);
+    x3074 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x3048,
+        wide::f32x8::splat(0.00565f32),
+        x3048,
+        -x3070,
+    );
     x3075 = wide::f32x8::splat(0.00565f32) * x3043;
-    x3079 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x3039, -x3075);
+    x3079 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x3039,
+        wide::f32x8::splat(0.082f32),
+        x3039,
+        -x3075,
+    );
     x3080 = x3055 + x3069;
     out[3][10] = x3080;
     out[10][3] = x3080;
@@ -2211,23 +3230,38 @@ fn mass_matrix_part_1(
     out[10][5] = x3082;
     x3084 = wide::f32x8::splat(0.00003044268f32) - x1812;
     x3085 = x362 * x3084;
-    x3088 = crate::mul_add::f32x8(-x363, x1950, x3085);
+    x3088 = crate::mul_add::f32x8(-x363 * x1950, -x363, x1950, x3085);
     out[0][11] = x3088;
     out[11][0] = x3088;
     x3089 = x359 * x3084;
-    x3091 = crate::mul_add::f32x8(x360, x1950, x3089);
+    x3091 = crate::mul_add::f32x8(x360 * x1950, x360, x1950, x3089);
     out[1][11] = x3091;
     out[11][1] = x3091;
     x3092 = x365 * x3084;
-    x3095 = crate::mul_add::f32x8(-x366, x1950, x3092);
+    x3095 = crate::mul_add::f32x8(-x366 * x1950, -x366, x1950, x3092);
     out[2][11] = x3095;
     out[11][2] = x3095;
     x3096 = wide::f32x8::splat(0.082f32) * x3095;
-    x3099 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x3091, x3096);
+    x3099 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x3091,
+        wide::f32x8::splat(0.05735f32),
+        x3091,
+        x3096,
+    );
     x3100 = wide::f32x8::splat(0.05735f32) * x3088;
-    x3104 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x3095, -x3100);
+    x3104 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x3095,
+        wide::f32x8::splat(0.00565f32),
+        x3095,
+        -x3100,
+    );
     x3105 = wide::f32x8::splat(0.00565f32) * x3091;
-    x3108 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x3088, x3105);
+    x3108 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x3088,
+        wide::f32x8::splat(0.082f32),
+        x3088,
+        x3105,
+    );
     x3110 = x2005 + x3099;
     out[3][11] = x3110;
     out[11][3] = x3110;
@@ -2238,46 +3272,111 @@ fn mass_matrix_part_1(
     out[5][11] = x3112;
     out[11][5] = x3112;
     x3114 = x416 * x1795;
-    x3117 = crate::mul_add::f32x8(x414, wide::f32x8::splat(0.021146795f32), -x3114);
+    x3117 = crate::mul_add::f32x8(
+        x414 * wide::f32x8::splat(0.021146795f32),
+        x414,
+        wide::f32x8::splat(0.021146795f32),
+        -x3114,
+    );
     x3118 = x414 * x1795;
-    x3122 = crate::mul_add::f32x8(x413, wide::f32x8::splat(0.050037615f32), x3118);
+    x3122 = crate::mul_add::f32x8(
+        x413 * wide::f32x8::splat(0.050037615f32),
+        x413,
+        wide::f32x8::splat(0.050037615f32),
+        x3118,
+    );
     x3124 = x418 * x1795;
-    x3127 = crate::mul_add::f32x8(x414, wide::f32x8::splat(0.045349486f32), -x3124);
+    x3127 = crate::mul_add::f32x8(
+        x414 * wide::f32x8::splat(0.045349486f32),
+        x414,
+        wide::f32x8::splat(0.045349486f32),
+        -x3124,
+    );
     x3130 = wide::f32x8::splat(0.07499f32) * x3117;
-    x3134 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x3127, -x3130);
-    x3136 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07499f32), x3122, x1830);
+    x3134 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x3127,
+        wide::f32x8::splat(0.06435f32),
+        x3127,
+        -x3130,
+    );
+    x3136 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07499f32) * x3122,
+        -wide::f32x8::splat(0.07499f32),
+        x3122,
+        x1830,
+    );
     x3137 = x1844 + x3134;
-    x3138 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x3122, x1858);
+    x3138 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x3122,
+        wide::f32x8::splat(0.06435f32),
+        x3122,
+        x1858,
+    );
     out[11][12] = x3138;
     out[12][11] = x3138;
     x3139 = x362 * x3117;
-    x3141 = crate::mul_add::f32x8(x363, x3122, x3139);
-    x3144 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x3127, x3141);
+    x3141 = crate::mul_add::f32x8(x363 * x3122, x363, x3122, x3139);
+    x3144 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x3127,
+        -wide::f32x8::splat(0.17364825f32),
+        x3127,
+        x3141,
+    );
     out[0][12] = x3144;
     out[12][0] = x3144;
     x3145 = x359 * x3117;
-    x3148 = crate::mul_add::f32x8(-x360, x3122, x3145);
+    x3148 = crate::mul_add::f32x8(-x360 * x3122, -x360, x3122, x3145);
     out[1][12] = x3148;
     out[12][1] = x3148;
     x3149 = x365 * x3117;
-    x3151 = crate::mul_add::f32x8(x366, x3122, x3149);
-    x3153 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x3127, x3151);
+    x3151 = crate::mul_add::f32x8(x366 * x3122, x366, x3122, x3149);
+    x3153 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x3127,
+        wide::f32x8::splat(0.9848077f32),
+        x3127,
+        x3151,
+    );
     out[2][12] = x3153;
     out[12][2] = x3153;
     x3154 = x362 * x3136;
-    x3157 = crate::mul_add::f32x8(-x363, x3137, x3154);
-    x3160 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x3138, x3157);
+    x3157 = crate::mul_add::f32x8(-x363 * x3137, -x363, x3137, x3154);
+    x3160 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x3138,
+        -wide::f32x8::splat(0.17364825f32),
+        x3138,
+        x3157,
+    );
     x3161 = x359 * x3136;
-    x3163 = crate::mul_add::f32x8(x360, x3137, x3161);
+    x3163 = crate::mul_add::f32x8(x360 * x3137, x360, x3137, x3161);
     x3164 = x365 * x3136;
-    x3167 = crate::mul_add::f32x8(-x366, x3137, x3164);
-    x3169 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x3138, x3167);
+    x3167 = crate::mul_add::f32x8(-x366 * x3137, -x366, x3137, x3164);
+    x3169 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x3138,
+        wide::f32x8::splat(0.9848077f32),
+        x3138,
+        x3167,
+    );
     x3170 = wide::f32x8::splat(0.082f32) * x3153;
-    x3173 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x3148, x3170);
+    x3173 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x3148,
+        wide::f32x8::splat(0.05735f32),
+        x3148,
+        x3170,
+    );
     x3174 = wide::f32x8::splat(0.05735f32) * x3144;
-    x3178 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x3153, -x3174);
+    x3178 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x3153,
+        wide::f32x8::splat(0.00565f32),
+        x3153,
+        -x3174,
+    );
     x3179 = wide::f32x8::splat(0.00565f32) * x3148;
-    x3182 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x3144, x3179);
+    x3182 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x3144,
+        wide::f32x8::splat(0.082f32),
+        x3144,
+        x3179,
+    );
     x3184 = x3160 + x3173;
     out[3][12] = x3184;
     out[12][3] = x3184;
@@ -2287,62 +3386,127 @@ fn mass_matrix_part_1(
     x3186 = x3169 - x3182;
     out[5][12] = x3186;
     out[12][5] = x3186;
-    x3190 = crate::mul_add::f32x8(x484, x1703, x1719);
-    x3195 = crate::mul_add::f32x8(x486, x1706, x1714);
-    x3202 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x3195, x1731);
+    x3190 = crate::mul_add::f32x8(x484 * x1703, x484, x1703, x1719);
+    x3195 = crate::mul_add::f32x8(x486 * x1706, x486, x1706, x1714);
+    x3202 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x3195,
+        wide::f32x8::splat(0.0018375f32),
+        x3195,
+        x1731,
+    );
     out[12][13] = x3202;
     out[13][12] = x3202;
-    x3203 = crate::mul_add::f32x8(wide::f32x8::splat(0.071f32), x3195, x1711);
-    x3204 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x3190, x1739);
+    x3203 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x3195,
+        wide::f32x8::splat(0.071f32),
+        x3195,
+        x1711,
+    );
+    x3204 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x3190,
+        -wide::f32x8::splat(0.0018375f32),
+        x3190,
+        x1739,
+    );
     x3205 = wide::f32x8::splat(0.90630794f32) * x3190;
-    x3209 = crate::mul_add::f32x8(x417, x3195, x3205);
+    x3209 = crate::mul_add::f32x8(x417 * x3195, x417, x3195, x3205);
     x3211 = x413 * x3195;
     x3212 = wide::f32x8::splat(0.42261797f32) * x3190;
-    x3215 = crate::mul_add::f32x8(-x419, x3195, x3212);
+    x3215 = crate::mul_add::f32x8(-x419 * x3195, -x419, x3195, x3212);
     x3216 = wide::f32x8::splat(0.90630794f32) * x3202;
-    x3218 = crate::mul_add::f32x8(x416, x3203, x3216);
-    x3220 = crate::mul_add::f32x8(x417, x3204, x3218);
+    x3218 = crate::mul_add::f32x8(x416 * x3203, x416, x3203, x3216);
+    x3220 = crate::mul_add::f32x8(x417 * x3204, x417, x3204, x3218);
     x3221 = x414 * x3203;
-    x3224 = crate::mul_add::f32x8(-x413, x3204, x3221);
+    x3224 = crate::mul_add::f32x8(-x413 * x3204, -x413, x3204, x3221);
     x3225 = wide::f32x8::splat(0.42261797f32) * x3202;
-    x3228 = crate::mul_add::f32x8(x418, x3203, -x3225);
-    x3230 = crate::mul_add::f32x8(x419, x3204, x3228);
+    x3228 = crate::mul_add::f32x8(x418 * x3203, x418, x3203, -x3225);
+    x3230 = crate::mul_add::f32x8(x419 * x3204, x419, x3204, x3228);
     x3233 = wide::f32x8::splat(0.07499f32) * x3209;
-    x3236 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x3215, x3233);
-    x3239 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x3211, x3220);
+    x3236 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x3215,
+        wide::f32x8::splat(0.06435f32),
+        x3215,
+        x3233,
+    );
+    x3239 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x3211,
+        wide::f32x8::splat(0.07499f32),
+        x3211,
+        x3220,
+    );
     x3240 = x3224 + x3236;
-    x3241 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x3211, x3230);
+    x3241 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x3211,
+        -wide::f32x8::splat(0.06435f32),
+        x3211,
+        x3230,
+    );
     out[11][13] = x3241;
     out[13][11] = x3241;
     x3242 = x362 * x3209;
-    x3246 = crate::mul_add::f32x8(x363, x3211, x3242);
-    x3250 = crate::mul_add::f32x8(wide::f32x8::splat(0.17364825f32), x3215, x3246);
+    x3246 = crate::mul_add::f32x8(x363 * x3211, x363, x3211, x3242);
+    x3250 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17364825f32) * x3215,
+        wide::f32x8::splat(0.17364825f32),
+        x3215,
+        x3246,
+    );
     x3251 = -x3250;
     out[0][13] = x3251;
     out[13][0] = x3251;
     x3252 = x359 * x3209;
-    x3255 = crate::mul_add::f32x8(x360, x3211, -x3252);
+    x3255 = crate::mul_add::f32x8(x360 * x3211, x360, x3211, -x3252);
     out[1][13] = x3255;
     out[13][1] = x3255;
     x3256 = x365 * x3209;
-    x3260 = crate::mul_add::f32x8(x366, x3211, x3256);
-    x3263 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x3215, -x3260);
+    x3260 = crate::mul_add::f32x8(x366 * x3211, x366, x3211, x3256);
+    x3263 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x3215,
+        wide::f32x8::splat(0.9848077f32),
+        x3215,
+        -x3260,
+    );
     out[2][13] = x3263;
     out[13][2] = x3263;
     x3264 = x362 * x3239;
-    x3267 = crate::mul_add::f32x8(-x363, x3240, x3264);
-    x3270 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x3241, x3267);
+    x3267 = crate::mul_add::f32x8(-x363 * x3240, -x363, x3240, x3264);
+    x3270 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x3241,
+        -wide::f32x8::splat(0.17364825f32),
+        x3241,
+        x3267,
+    );
     x3271 = x359 * x3239;
-    x3273 = crate::mul_add::f32x8(x360, x3240, x3271);
+    x3273 = crate::mul_add::f32x8(x360 * x3240, x360, x3240, x3271);
     x3274 = x365 * x3239;
-    x3277 = crate::mul_add::f32x8(-x366, x3240, x3274);
-    x3279 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x3241, x3277);
+    x3277 = crate::mul_add::f32x8(-x366 * x3240, -x366, x3240, x3274);
+    x3279 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x3241,
+        wide::f32x8::splat(0.9848077f32),
+        x3241,
+        x3277,
+    );
     x3280 = wide::f32x8::splat(0.082f32) * x3263;
-    x3283 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x3255, x3280);
+    x3283 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x3255,
+        wide::f32x8::splat(0.05735f32),
+        x3255,
+        x3280,
+    );
     x3284 = wide::f32x8::splat(0.05735f32) * x3250;
-    x3287 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x3263, x3284);
+    x3287 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x3263,
+        wide::f32x8::splat(0.00565f32),
+        x3263,
+        x3284,
+    );
     x3288 = wide::f32x8::splat(0.00565f32) * x3255;
-    x3292 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x3250, -x3288);
+    x3292 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x3250,
+        wide::f32x8::splat(0.082f32),
+        x3250,
+        -x3288,
+    );
     x3293 = x3270 + x3283;
     out[3][13] = x3293;
     out[13][3] = x3293;
@@ -2352,71 +3516,141 @@ fn mass_matrix_part_1(
     x3295 = x3279 + x3292;
     out[5][13] = x3295;
     out[13][5] = x3295;
-    x3298 = crate::mul_add::f32x8(x520, x1636, -x1642);
-    x3299 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x1650, x1640);
+    x3298 = crate::mul_add::f32x8(x520 * x1636, x520, x1636, -x1642);
+    x3299 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x1650,
+        wide::f32x8::splat(0.267f32),
+        x1650,
+        x1640,
+    );
     out[13][14] = x3299;
     out[14][13] = x3299;
     x3300 = x480 * x1650;
-    x3303 = crate::mul_add::f32x8(x484, x3298, -x3300);
+    x3303 = crate::mul_add::f32x8(x484 * x3298, x484, x3298, -x3300);
     x3304 = x486 * x1650;
-    x3307 = crate::mul_add::f32x8(x480, x3298, -x3304);
+    x3307 = crate::mul_add::f32x8(x480 * x3298, x480, x3298, -x3304);
     x3308 = x480 * x1662;
-    x3310 = crate::mul_add::f32x8(x484, x1671, x3308);
+    x3310 = crate::mul_add::f32x8(x484 * x1671, x484, x1671, x3308);
     x3311 = x486 * x1662;
-    x3313 = crate::mul_add::f32x8(x480, x1671, x3311);
-    x3320 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x3307, x3310);
+    x3313 = crate::mul_add::f32x8(x480 * x1671, x480, x1671, x3311);
+    x3320 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x3307,
+        -wide::f32x8::splat(0.0018375f32),
+        x3307,
+        x3310,
+    );
     out[12][14] = x3320;
     out[14][12] = x3320;
-    x3321 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x3307, x3299);
-    x3322 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x3303, x3313);
+    x3321 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x3307,
+        -wide::f32x8::splat(0.071f32),
+        x3307,
+        x3299,
+    );
+    x3322 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x3303,
+        wide::f32x8::splat(0.0018375f32),
+        x3303,
+        x3313,
+    );
     x3323 = wide::f32x8::splat(0.90630794f32) * x3303;
-    x3325 = crate::mul_add::f32x8(x417, x3307, x3323);
+    x3325 = crate::mul_add::f32x8(x417 * x3307, x417, x3307, x3323);
     x3326 = x413 * x3307;
     x3328 = wide::f32x8::splat(0.42261797f32) * x3303;
-    x3331 = crate::mul_add::f32x8(x419, x3307, -x3328);
+    x3331 = crate::mul_add::f32x8(x419 * x3307, x419, x3307, -x3328);
     x3332 = wide::f32x8::splat(0.90630794f32) * x3320;
-    x3334 = crate::mul_add::f32x8(x416, x3321, x3332);
-    x3336 = crate::mul_add::f32x8(x417, x3322, x3334);
+    x3334 = crate::mul_add::f32x8(x416 * x3321, x416, x3321, x3332);
+    x3336 = crate::mul_add::f32x8(x417 * x3322, x417, x3322, x3334);
     x3337 = x414 * x3321;
-    x3340 = crate::mul_add::f32x8(-x413, x3322, x3337);
+    x3340 = crate::mul_add::f32x8(-x413 * x3322, -x413, x3322, x3337);
     x3341 = wide::f32x8::splat(0.42261797f32) * x3320;
-    x3344 = crate::mul_add::f32x8(x418, x3321, -x3341);
-    x3346 = crate::mul_add::f32x8(x419, x3322, x3344);
+    x3344 = crate::mul_add::f32x8(x418 * x3321, x418, x3321, -x3341);
+    x3346 = crate::mul_add::f32x8(x419 * x3322, x419, x3322, x3344);
     x3349 = wide::f32x8::splat(0.07499f32) * x3325;
-    x3353 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x3331, -x3349);
-    x3355 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07499f32), x3326, x3336);
+    x3353 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x3331,
+        wide::f32x8::splat(0.06435f32),
+        x3331,
+        -x3349,
+    );
+    x3355 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07499f32) * x3326,
+        -wide::f32x8::splat(0.07499f32),
+        x3326,
+        x3336,
+    );
     x3356 = x3340 + x3353;
-    x3357 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x3326, x3346);
+    x3357 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x3326,
+        wide::f32x8::splat(0.06435f32),
+        x3326,
+        x3346,
+    );
     out[11][14] = x3357;
     out[14][11] = x3357;
     x3358 = x362 * x3325;
-    x3360 = crate::mul_add::f32x8(x363, x3326, x3358);
-    x3363 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x3331, x3360);
+    x3360 = crate::mul_add::f32x8(x363 * x3326, x363, x3326, x3358);
+    x3363 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x3331,
+        -wide::f32x8::splat(0.17364825f32),
+        x3331,
+        x3360,
+    );
     out[0][14] = x3363;
     out[14][0] = x3363;
     x3364 = x359 * x3325;
-    x3367 = crate::mul_add::f32x8(-x360, x3326, x3364);
+    x3367 = crate::mul_add::f32x8(-x360 * x3326, -x360, x3326, x3364);
     out[1][14] = x3367;
     out[14][1] = x3367;
     x3368 = x365 * x3325;
-    x3370 = crate::mul_add::f32x8(x366, x3326, x3368);
-    x3372 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x3331, x3370);
+    x3370 = crate::mul_add::f32x8(x366 * x3326, x366, x3326, x3368);
+    x3372 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x3331,
+        wide::f32x8::splat(0.9848077f32),
+        x3331,
+        x3370,
+    );
     out[2][14] = x3372;
     out[14][2] = x3372;
     x3373 = x362 * x3355;
-    x3376 = crate::mul_add::f32x8(-x363, x3356, x3373);
-    x3379 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x3357, x3376);
+    x3376 = crate::mul_add::f32x8(-x363 * x3356, -x363, x3356, x3373);
+    x3379 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x3357,
+        -wide::f32x8::splat(0.17364825f32),
+        x3357,
+        x3376,
+    );
     x3380 = x359 * x3355;
-    x3382 = crate::mul_add::f32x8(x360, x3356, x3380);
+    x3382 = crate::mul_add::f32x8(x360 * x3356, x360, x3356, x3380);
     x3383 = x365 * x3355;
-    x3386 = crate::mul_add::f32x8(-x366, x3356, x3383);
-    x3388 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x3357, x3386);
+    x3386 = crate::mul_add::f32x8(-x366 * x3356, -x366, x3356, x3383);
+    x3388 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x3357,
+        wide::f32x8::splat(0.9848077f32),
+        x3357,
+        x3386,
+    );
     x3389 = wide::f32x8::splat(0.082f32) * x3372;
-    x3392 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x3367, x3389);
+    x3392 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x3367,
+        wide::f32x8::splat(0.05735f32),
+        x3367,
+        x3389,
+    );
     x3393 = wide::f32x8::splat(0.05735f32) * x3363;
-    x3397 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x3372, -x3393);
+    x3397 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x3372,
+        wide::f32x8::splat(0.00565f32),
+        x3372,
+        -x3393,
+    );
     x3398 = wide::f32x8::splat(0.00565f32) * x3367;
-    x3401 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x3363, x3398);
+    x3401 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x3363,
+        wide::f32x8::splat(0.082f32),
+        x3363,
+        x3398,
+    );
     x3403 = x3379 + x3392;
     out[3][14] = x3403;
     out[14][3] = x3403;
@@ -2426,8 +3660,14 @@ fn mass_matrix_part_1(
     x3405 = x3388 - x3401;
     out[5][14] = x3405;
     out[14][5] = x3405;
-    x3407 = crate::mul_add::f32x8(x553, wide::f32x8::splat(0.0036034775f32), -x1582);
+    x3407 = crate::mul_add::f32x8(
+        x553 * wide::f32x8::splat(0.0036034775f32),
+        x553,
+        wide::f32x8::splat(0.0036034775f32),
+        -x1582,
+    );
     x3408 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x1591,
         wide::f32x8::splat(0.2785f32),
         x1591,
         wide::f32x8::splat(0.0007378634f32),
@@ -2435,70 +3675,130 @@ fn mass_matrix_part_1(
     out[14][15] = x3408;
     out[15][14] = x3408;
     x3409 = x521 * x1591;
-    x3412 = crate::mul_add::f32x8(x520, x3407, -x3409);
+    x3412 = crate::mul_add::f32x8(x520 * x3407, x520, x3407, -x3409);
     x3413 = x520 * x1591;
-    x3415 = crate::mul_add::f32x8(x521, x3407, x3413);
-    x3418 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x3412, x3408);
+    x3415 = crate::mul_add::f32x8(x521 * x3407, x521, x3407, x3413);
+    x3418 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x3412,
+        -wide::f32x8::splat(0.267f32),
+        x3412,
+        x3408,
+    );
     out[13][15] = x3418;
     out[15][13] = x3418;
     x3419 = x480 * x3412;
-    x3421 = crate::mul_add::f32x8(x484, x3415, x3419);
+    x3421 = crate::mul_add::f32x8(x484 * x3415, x484, x3415, x3419);
     x3422 = x486 * x3412;
-    x3424 = crate::mul_add::f32x8(x480, x3415, x3422);
+    x3424 = crate::mul_add::f32x8(x480 * x3415, x480, x3415, x3422);
     x3425 = wide::f32x8::splat(0.0018375f32) * x3424;
     x3426 = -x3425;
     out[12][15] = x3426;
     out[15][12] = x3426;
     x3429 = wide::f32x8::splat(0.0018375f32) * x3421;
-    x3431 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x3424, x3418);
+    x3431 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x3424,
+        -wide::f32x8::splat(0.071f32),
+        x3424,
+        x3418,
+    );
     x3432 = wide::f32x8::splat(0.90630794f32) * x3421;
-    x3434 = crate::mul_add::f32x8(x417, x3424, x3432);
+    x3434 = crate::mul_add::f32x8(x417 * x3424, x417, x3424, x3432);
     x3435 = x413 * x3424;
     x3437 = wide::f32x8::splat(0.42261797f32) * x3421;
-    x3440 = crate::mul_add::f32x8(x419, x3424, -x3437);
+    x3440 = crate::mul_add::f32x8(x419 * x3424, x419, x3424, -x3437);
     x3441 = wide::f32x8::splat(0.0016653409f32) * x3424;
-    x3444 = crate::mul_add::f32x8(x416, x3431, -x3441);
-    x3446 = crate::mul_add::f32x8(x417, x3429, x3444);
+    x3444 = crate::mul_add::f32x8(x416 * x3431, x416, x3431, -x3441);
+    x3446 = crate::mul_add::f32x8(x417 * x3429, x417, x3429, x3444);
     x3447 = x414 * x3431;
-    x3450 = crate::mul_add::f32x8(-x413, x3429, x3447);
+    x3450 = crate::mul_add::f32x8(-x413 * x3429, -x413, x3429, x3447);
     x3451 = wide::f32x8::splat(0.0007765605f32) * x3424;
-    x3453 = crate::mul_add::f32x8(x418, x3431, x3451);
-    x3455 = crate::mul_add::f32x8(x419, x3429, x3453);
+    x3453 = crate::mul_add::f32x8(x418 * x3431, x418, x3431, x3451);
+    x3455 = crate::mul_add::f32x8(x419 * x3429, x419, x3429, x3453);
     x3458 = wide::f32x8::splat(0.07499f32) * x3434;
-    x3462 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x3440, -x3458);
-    x3464 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07499f32), x3435, x3446);
+    x3462 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x3440,
+        wide::f32x8::splat(0.06435f32),
+        x3440,
+        -x3458,
+    );
+    x3464 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07499f32) * x3435,
+        -wide::f32x8::splat(0.07499f32),
+        x3435,
+        x3446,
+    );
     x3465 = x3450 + x3462;
-    x3466 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x3435, x3455);
+    x3466 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x3435,
+        wide::f32x8::splat(0.06435f32),
+        x3435,
+        x3455,
+    );
     out[11][15] = x3466;
     out[15][11] = x3466;
     x3467 = x362 * x3434;
-    x3469 = crate::mul_add::f32x8(x363, x3435, x3467);
-    x3472 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x3440, x3469);
+    x3469 = crate::mul_add::f32x8(x363 * x3435, x363, x3435, x3467);
+    x3472 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x3440,
+        -wide::f32x8::splat(0.17364825f32),
+        x3440,
+        x3469,
+    );
     out[0][15] = x3472;
     out[15][0] = x3472;
     x3473 = x359 * x3434;
-    x3476 = crate::mul_add::f32x8(-x360, x3435, x3473);
+    x3476 = crate::mul_add::f32x8(-x360 * x3435, -x360, x3435, x3473);
     out[1][15] = x3476;
     out[15][1] = x3476;
     x3477 = x365 * x3434;
-    x3479 = crate::mul_add::f32x8(x366, x3435, x3477);
-    x3481 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x3440, x3479);
+    x3479 = crate::mul_add::f32x8(x366 * x3435, x366, x3435, x3477);
+    x3481 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x3440,
+        wide::f32x8::splat(0.9848077f32),
+        x3440,
+        x3479,
+    );
     out[2][15] = x3481;
     out[15][2] = x3481;
     x3482 = x362 * x3464;
-    x3485 = crate::mul_add::f32x8(-x363, x3465, x3482);
-    x3488 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x3466, x3485);
+    x3485 = crate::mul_add::f32x8(-x363 * x3465, -x363, x3465, x3482);
+    x3488 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x3466,
+        -wide::f32x8::splat(0.17364825f32),
+        x3466,
+        x3485,
+    );
     x3489 = x359 * x3464;
-    x3491 = crate::mul_add::f32x8(x360, x3465, x3489);
+    x3491 = crate::mul_add::f32x8(x360 * x3465, x360, x3465, x3489);
     x3492 = x365 * x3464;
-    x3495 = crate::mul_add::f32x8(-x366, x3465, x3492);
-    x3497 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x3466, x3495);
+    x3495 = crate::mul_add::f32x8(-x366 * x3465, -x366, x3465, x3492);
+    x3497 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x3466,
+        wide::f32x8::splat(0.9848077f32),
+        x3466,
+        x3495,
+    );
     x3498 = wide::f32x8::splat(0.082f32) * x3481;
-    x3501 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x3476, x3498);
+    x3501 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x3476,
+        wide::f32x8::splat(0.05735f32),
+        x3476,
+        x3498,
+    );
     x3502 = wide::f32x8::splat(0.05735f32) * x3472;
-    x3506 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x3481, -x3502);
+    x3506 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x3481,
+        wide::f32x8::splat(0.00565f32),
+        x3481,
+        -x3502,
+    );
     x3507 = wide::f32x8::splat(0.00565f32) * x3476;
-    x3510 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x3472, x3507);
+    x3510 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x3472,
+        wide::f32x8::splat(0.082f32),
+        x3472,
+        x3507,
+    );
     x3512 = x3488 + x3501;
     out[3][15] = x3512;
     out[15][3] = x3512;
@@ -2511,8 +3811,18 @@ fn mass_matrix_part_1(
     x3519 = -x1495;
     out[2][16] = x3519;
     out[16][2] = x3519;
-    x3521 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x1499, x1540);
-    x3522 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x1495, x1509);
+    x3521 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x1499,
+        wide::f32x8::splat(0.24657f32),
+        x1499,
+        x1540,
+    );
+    x3522 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x1495,
+        wide::f32x8::splat(0.17608f32),
+        x1495,
+        x1509,
+    );
     out[3][16] = x3522;
     out[16][3] = x3522;
     x3523 = x1490 + x3521;
@@ -2522,11 +3832,16 @@ fn mass_matrix_part_1(
     out[5][16] = x3524;
     out[16][5] = x3524;
     x3526 = wide::f32x8::splat(0.06599175f32) - x1377;
-    x3529 = crate::mul_add::f32x8(x640, x3526, -x1436);
+    x3529 = crate::mul_add::f32x8(x640 * x3526, x640, x3526, -x1436);
     out[1][17] = x3529;
     out[17][1] = x3529;
-    x3531 = crate::mul_add::f32x8(x639, x3526, x1432);
-    x3534 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x3531, x1426);
+    x3531 = crate::mul_add::f32x8(x639 * x3526, x639, x3526, x1432);
+    x3534 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x3531,
+        -wide::f32x8::splat(0.0575f32),
+        x3531,
+        x1426,
+    );
     x3535 = x589 * x3531;
     out[0][17] = x3535;
     out[17][0] = x3535;
@@ -2534,15 +3849,30 @@ fn mass_matrix_part_1(
     out[2][17] = x3536;
     out[17][2] = x3536;
     x3537 = x590 * x3534;
-    x3539 = crate::mul_add::f32x8(x589, x1455, x3537);
+    x3539 = crate::mul_add::f32x8(x589 * x1455, x589, x1455, x3537);
     x3540 = x589 * x3534;
-    x3543 = crate::mul_add::f32x8(x590, x1455, -x3540);
+    x3543 = crate::mul_add::f32x8(x590 * x1455, x590, x1455, -x3540);
     x3544 = wide::f32x8::splat(0.17608f32) * x3536;
-    x3547 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x3529, x3544);
+    x3547 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x3529,
+        wide::f32x8::splat(0.24657f32),
+        x3529,
+        x3544,
+    );
     x3549 = wide::f32x8::splat(0.24657f32) * x3535;
-    x3551 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x3536, x3549);
+    x3551 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x3536,
+        -wide::f32x8::splat(0.01346f32),
+        x3536,
+        x3549,
+    );
     x3552 = wide::f32x8::splat(0.01346f32) * x3529;
-    x3555 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x3535, x3552);
+    x3555 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x3535,
+        wide::f32x8::splat(0.17608f32),
+        x3535,
+        x3552,
+    );
     x3556 = x3539 - x3547;
     out[3][17] = x3556;
     out[17][3] = x3556;
@@ -2557,31 +3887,56 @@ fn mass_matrix_part_1(
     out[18][1] = x3563;
     x3564 = x639 * x1373;
     x3565 = x640 * x1422;
-    x3568 = crate::mul_add::f32x8(-x639, x1369, x3565);
+    x3568 = crate::mul_add::f32x8(-x639 * x1369, -x639, x1369, x3565);
     out[16][18] = x3568;
     out[18][16] = x3568;
     x3569 = x639 * x1422;
-    x3571 = crate::mul_add::f32x8(x640, x1369, x3569);
-    x3576 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x3564, x1420);
-    x3577 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x1376, x3571);
+    x3571 = crate::mul_add::f32x8(x640 * x1369, x640, x1369, x3569);
+    x3576 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x3564,
+        -wide::f32x8::splat(0.0575f32),
+        x3564,
+        x1420,
+    );
+    x3577 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x1376,
+        -wide::f32x8::splat(0.0575f32),
+        x1376,
+        x3571,
+    );
     x3578 = x590 * x1376;
-    x3581 = crate::mul_add::f32x8(x589, x3564, -x3578);
+    x3581 = crate::mul_add::f32x8(x589 * x3564, x589, x3564, -x3578);
     out[0][18] = x3581;
     out[18][0] = x3581;
     x3582 = x589 * x1376;
-    x3584 = crate::mul_add::f32x8(x590, x3564, x3582);
+    x3584 = crate::mul_add::f32x8(x590 * x3564, x590, x3564, x3582);
     out[2][18] = x3584;
     out[18][2] = x3584;
     x3585 = x590 * x3576;
-    x3587 = crate::mul_add::f32x8(x589, x3577, x3585);
+    x3587 = crate::mul_add::f32x8(x589 * x3577, x589, x3577, x3585);
     x3588 = x589 * x3576;
-    x3591 = crate::mul_add::f32x8(x590, x3577, -x3588);
+    x3591 = crate::mul_add::f32x8(x590 * x3577, x590, x3577, -x3588);
     x3592 = wide::f32x8::splat(0.17608f32) * x3584;
-    x3595 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x3563, x3592);
+    x3595 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x3563,
+        wide::f32x8::splat(0.24657f32),
+        x3563,
+        x3592,
+    );
     x3597 = wide::f32x8::splat(0.24657f32) * x3581;
-    x3599 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x3584, x3597);
+    x3599 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x3584,
+        -wide::f32x8::splat(0.01346f32),
+        x3584,
+        x3597,
+    );
     x3600 = wide::f32x8::splat(0.01346f32) * x3563;
-    x3603 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x3581, x3600);
+    x3603 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x3581,
+        wide::f32x8::splat(0.17608f32),
+        x3581,
+        x3600,
+    );
     x3604 = x3587 - x3595;
     out[3][18] = x3604;
     out[18][3] = x3604;
@@ -2592,6 +3947,7 @@ fn mass_matrix_part_1(
     out[5][18] = x3606;
     out[18][5] = x3606;
     x3607 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x1315,
         -wide::f32x8::splat(0.1455f32),
         x1315,
         wide::f32x8::splat(0.005736824f32),
@@ -2599,45 +3955,80 @@ fn mass_matrix_part_1(
     x3608 = x676 * x1315;
     x3609 = x675 * x1315;
     x3610 = x676 * x1325;
-    x3614 = crate::mul_add::f32x8(x675, x3607, x3610);
+    x3614 = crate::mul_add::f32x8(x675 * x3607, x675, x3607, x3610);
     x3616 = x675 * x1325;
-    x3619 = crate::mul_add::f32x8(x676, x3607, -x3616);
-    x3624 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x3609, -x3614);
+    x3619 = crate::mul_add::f32x8(x676 * x3607, x676, x3607, -x3616);
+    x3624 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x3609,
+        wide::f32x8::splat(0.1025f32),
+        x3609,
+        -x3614,
+    );
     out[17][19] = x3624;
     out[19][17] = x3624;
-    x3625 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x3608, x3619);
+    x3625 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x3608,
+        -wide::f32x8::splat(0.1025f32),
+        x3608,
+        x3619,
+    );
     x3626 = x640 * x3609;
-    x3629 = crate::mul_add::f32x8(-x639, x1310, x3626);
+    x3629 = crate::mul_add::f32x8(-x639 * x1310, -x639, x1310, x3626);
     out[1][19] = x3629;
     out[19][1] = x3629;
     x3630 = x639 * x3609;
-    x3632 = crate::mul_add::f32x8(x640, x1310, x3630);
+    x3632 = crate::mul_add::f32x8(x640 * x1310, x640, x1310, x3630);
     x3633 = x640 * x3625;
-    x3636 = crate::mul_add::f32x8(-x639, x1338, x3633);
+    x3636 = crate::mul_add::f32x8(-x639 * x1338, -x639, x1338, x3633);
     out[16][19] = x3636;
     out[19][16] = x3636;
     x3637 = x639 * x3625;
-    x3639 = crate::mul_add::f32x8(x640, x1338, x3637);
-    x3644 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x3632, x3624);
-    x3645 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x3608, x3639);
+    x3639 = crate::mul_add::f32x8(x640 * x1338, x640, x1338, x3637);
+    x3644 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x3632,
+        -wide::f32x8::splat(0.0575f32),
+        x3632,
+        x3624,
+    );
+    x3645 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x3608,
+        wide::f32x8::splat(0.0575f32),
+        x3608,
+        x3639,
+    );
     x3646 = x590 * x3608;
-    x3648 = crate::mul_add::f32x8(x589, x3632, x3646);
+    x3648 = crate::mul_add::f32x8(x589 * x3632, x589, x3632, x3646);
     out[0][19] = x3648;
     out[19][0] = x3648;
     x3649 = x589 * x3608;
-    x3652 = crate::mul_add::f32x8(x590, x3632, -x3649);
+    x3652 = crate::mul_add::f32x8(x590 * x3632, x590, x3632, -x3649);
     out[2][19] = x3652;
     out[19][2] = x3652;
     x3653 = x590 * x3644;
-    x3655 = crate::mul_add::f32x8(x589, x3645, x3653);
+    x3655 = crate::mul_add::f32x8(x589 * x3645, x589, x3645, x3653);
     x3656 = x589 * x3644;
-    x3659 = crate::mul_add::f32x8(x590, x3645, -x3656);
+    x3659 = crate::mul_add::f32x8(x590 * x3645, x590, x3645, -x3656);
     x3660 = wide::f32x8::splat(0.17608f32) * x3652;
-    x3663 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x3629, x3660);
+    x3663 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x3629,
+        wide::f32x8::splat(0.24657f32),
+        x3629,
+        x3660,
+    );
     x3665 = wide::f32x8::splat(0.24657f32) * x3648;
-    x3667 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x3652, x3665);
+    x3667 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x3652,
+        -wide::f32x8::splat(0.01346f32),
+        x3652,
+        x3665,
+    );
     x3668 = wide::f32x8::splat(0.01346f32) * x3629;
-    x3671 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x3648, x3668);
+    x3671 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x3648,
+        wide::f32x8::splat(0.17608f32),
+        x3648,
+        x3668,
+    );
     x3672 = x3655 - x3663;
     out[3][19] = x3672;
     out[19][3] = x3672;
@@ -2650,8 +4041,18 @@ fn mass_matrix_part_1(
     x3679 = -x1197;
     out[2][20] = x3679;
     out[20][2] = x3679;
-    x3682 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x1201, x1266);
-    x3684 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17608f32), x1197, x1213);
+    x3682 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x1201,
+        wide::f32x8::splat(0.24657f32),
+        x1201,
+        x1266,
+    );
+    x3684 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17608f32) * x1197,
+        -wide::f32x8::splat(0.17608f32),
+        x1197,
+        x1213,
+    );
     out[3][20] = x3684;
     out[20][3] = x3684;
     x3685 = x1192 + x3682;
@@ -2661,11 +4062,16 @@ fn mass_matrix_part_1(
     out[5][20] = x3686;
     out[20][5] = x3686;
     x3688 = wide::f32x8::splat(0.06599175f32) - x1075;
-    x3691 = crate::mul_add::f32x8(x778, x3688, -x1137);
+    x3691 = crate::mul_add::f32x8(x778 * x3688, x778, x3688, -x1137);
     out[1][21] = x3691;
     out[21][1] = x3691;
-    x3693 = crate::mul_add::f32x8(x777, x3688, x1133);
-    x3695 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x3693, x1127);
+    x3693 = crate::mul_add::f32x8(x777 * x3688, x777, x3688, x1133);
+    x3695 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x3693,
+        wide::f32x8::splat(0.0575f32),
+        x3693,
+        x1127,
+    );
     x3696 = x744 * x3693;
     out[0][21] = x3696;
     out[21][0] = x3696;
@@ -2673,15 +4079,30 @@ fn mass_matrix_part_1(
     out[2][21] = x3697;
     out[21][2] = x3697;
     x3698 = x745 * x3695;
-    x3700 = crate::mul_add::f32x8(x744, x1156, x3698);
+    x3700 = crate::mul_add::f32x8(x744 * x1156, x744, x1156, x3698);
     x3701 = x744 * x3695;
-    x3704 = crate::mul_add::f32x8(x745, x1156, -x3701);
+    x3704 = crate::mul_add::f32x8(x745 * x1156, x745, x1156, -x3701);
     x3705 = wide::f32x8::splat(0.17608f32) * x3697;
-    x3707 = crate::mul_add::f32x8(-wide::f32x8::splat(0.24657f32), x3691, x3705);
+    x3707 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.24657f32) * x3691,
+        -wide::f32x8::splat(0.24657f32),
+        x3691,
+        x3705,
+    );
     x3708 = wide::f32x8::splat(0.24657f32) * x3696;
-    x3710 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x3697, x3708);
+    x3710 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x3697,
+        -wide::f32x8::splat(0.01346f32),
+        x3697,
+        x3708,
+    );
     x3711 = wide::f32x8::splat(0.01346f32) * x3691;
-    x3713 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17608f32), x3696, x3711);
+    x3713 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17608f32) * x3696,
+        -wide::f32x8::splat(0.17608f32),
+        x3696,
+        x3711,
+    );
     x3714 = x3700 + x3707;
     out[3][21] = x3714;
     out[21][3] = x3714;
@@ -2691,38 +4112,73 @@ fn mass_matrix_part_1(
     x3716 = x3704 + x3713;
     out[5][21] = x3716;
     out[21][5] = x3716;
-    x3719 = crate::mul_add::f32x8(x805, wide::f32x8::splat(0.01517249f32), -x1069);
-    x3722 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x3719, x1094);
+    x3719 = crate::mul_add::f32x8(
+        x805 * wide::f32x8::splat(0.01517249f32),
+        x805,
+        wide::f32x8::splat(0.01517249f32),
+        -x1069,
+    );
+    x3722 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x3719,
+        -wide::f32x8::splat(0.1025f32),
+        x3719,
+        x1094,
+    );
     x3723 = x778 * x1068;
     out[1][22] = x3723;
     out[22][1] = x3723;
     x3724 = x777 * x1068;
     x3725 = x778 * x3722;
-    x3728 = crate::mul_add::f32x8(-x777, x1064, x3725);
+    x3728 = crate::mul_add::f32x8(-x777 * x1064, -x777, x1064, x3725);
     out[20][22] = x3728;
     out[22][20] = x3728;
     x3729 = x777 * x3722;
-    x3731 = crate::mul_add::f32x8(x778, x1064, x3729);
-    x3735 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x3724, x1119);
-    x3736 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x3719, x3731);
+    x3731 = crate::mul_add::f32x8(x778 * x1064, x778, x1064, x3729);
+    x3735 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x3724,
+        wide::f32x8::splat(0.0575f32),
+        x3724,
+        x1119,
+    );
+    x3736 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x3719,
+        -wide::f32x8::splat(0.0575f32),
+        x3719,
+        x3731,
+    );
     x3737 = x745 * x3719;
-    x3739 = crate::mul_add::f32x8(x744, x3724, x3737);
+    x3739 = crate::mul_add::f32x8(x744 * x3724, x744, x3724, x3737);
     out[0][22] = x3739;
     out[22][0] = x3739;
     x3740 = x744 * x3719;
-    x3743 = crate::mul_add::f32x8(x745, x3724, -x3740);
+    x3743 = crate::mul_add::f32x8(x745 * x3724, x745, x3724, -x3740);
     out[2][22] = x3743;
     out[22][2] = x3743;
     x3744 = x745 * x3735;
-    x3746 = crate::mul_add::f32x8(x744, x3736, x3744);
+    x3746 = crate::mul_add::f32x8(x744 * x3736, x744, x3736, x3744);
     x3747 = x744 * x3735;
-    x3750 = crate::mul_add::f32x8(x745, x3736, -x3747);
+    x3750 = crate::mul_add::f32x8(x745 * x3736, x745, x3736, -x3747);
     x3751 = wide::f32x8::splat(0.17608f32) * x3743;
-    x3753 = crate::mul_add::f32x8(-wide::f32x8::splat(0.24657f32), x3723, x3751);
+    x3753 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.24657f32) * x3723,
+        -wide::f32x8::splat(0.24657f32),
+        x3723,
+        x3751,
+    );
     x3754 = wide::f32x8::splat(0.24657f32) * x3739;
-    x3756 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x3743, x3754);
+    x3756 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x3743,
+        -wide::f32x8::splat(0.01346f32),
+        x3743,
+        x3754,
+    );
     x3757 = wide::f32x8::splat(0.01346f32) * x3723;
-    x3759 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17608f32), x3739, x3757);
+    x3759 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17608f32) * x3739,
+        -wide::f32x8::splat(0.17608f32),
+        x3739,
+        x3757,
+    );
     x3760 = x3746 + x3753;
     out[3][22] = x3760;
     out[22][3] = x3760;
@@ -2733,6 +4189,7 @@ fn mass_matrix_part_1(
     out[5][22] = x3762;
     out[22][5] = x3762;
     x3763 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x1002,
         -wide::f32x8::splat(0.1455f32),
         x1002,
         wide::f32x8::splat(0.005736824f32),
@@ -2740,45 +4197,80 @@ fn mass_matrix_part_1(
     x3764 = x805 * x1002;
     x3765 = x804 * x1002;
     x3766 = x805 * x1013;
-    x3769 = crate::mul_add::f32x8(-x804, x3763, x3766);
+    x3769 = crate::mul_add::f32x8(-x804 * x3763, -x804, x3763, x3766);
     x3770 = x804 * x1013;
-    x3772 = crate::mul_add::f32x8(x805, x3763, x3770);
-    x3777 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x3765, x3769);
+    x3772 = crate::mul_add::f32x8(x805 * x3763, x805, x3763, x3770);
+    x3777 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x3765,
+        wide::f32x8::splat(0.1025f32),
+        x3765,
+        x3769,
+    );
     out[21][23] = x3777;
     out[23][21] = x3777;
-    x3778 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x3764, x3772);
+    x3778 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x3764,
+        -wide::f32x8::splat(0.1025f32),
+        x3764,
+        x3772,
+    );
     x3779 = x778 * x3765;
-    x3782 = crate::mul_add::f32x8(-x777, x997, x3779);
+    x3782 = crate::mul_add::f32x8(-x777 * x997, -x777, x997, x3779);
     out[1][23] = x3782;
     out[23][1] = x3782;
     x3783 = x777 * x3765;
-    x3785 = crate::mul_add::f32x8(x778, x997, x3783);
+    x3785 = crate::mul_add::f32x8(x778 * x997, x778, x997, x3783);
     x3786 = x778 * x3778;
-    x3789 = crate::mul_add::f32x8(-x777, x1025, x3786);
+    x3789 = crate::mul_add::f32x8(-x777 * x1025, -x777, x1025, x3786);
     out[20][23] = x3789;
     out[23][20] = x3789;
     x3790 = x777 * x3778;
-    x3792 = crate::mul_add::f32x8(x778, x1025, x3790);
-    x3796 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x3785, x3777);
-    x3797 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x3764, x3792);
+    x3792 = crate::mul_add::f32x8(x778 * x1025, x778, x1025, x3790);
+    x3796 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x3785,
+        wide::f32x8::splat(0.0575f32),
+        x3785,
+        x3777,
+    );
+    x3797 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x3764,
+        -wide::f32x8::splat(0.0575f32),
+        x3764,
+        x3792,
+    );
     x3798 = x745 * x3764;
-    x3800 = crate::mul_add::f32x8(x744, x3785, x3798);
+    x3800 = crate::mul_add::f32x8(x744 * x3785, x744, x3785, x3798);
     out[0][23] = x3800;
     out[23][0] = x3800;
     x3801 = x744 * x3764;
-    x3804 = crate::mul_add::f32x8(x745, x3785, -x3801);
+    x3804 = crate::mul_add::f32x8(x745 * x3785, x745, x3785, -x3801);
     out[2][23] = x3804;
     out[23][2] = x3804;
     x3805 = x745 * x3796;
-    x3807 = crate::mul_add::f32x8(x744, x3797, x3805);
+    x3807 = crate::mul_add::f32x8(x744 * x3797, x744, x3797, x3805);
     x3808 = x744 * x3796;
-    x3811 = crate::mul_add::f32x8(x745, x3797, -x3808);
+    x3811 = crate::mul_add::f32x8(x745 * x3797, x745, x3797, -x3808);
     x3812 = wide::f32x8::splat(0.17608f32) * x3804;
-    x3814 = crate::mul_add::f32x8(-wide::f32x8::splat(0.24657f32), x3782, x3812);
+    x3814 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.24657f32) * x3782,
+        -wide::f32x8::splat(0.24657f32),
+        x3782,
+        x3812,
+    );
     x3815 = wide::f32x8::splat(0.24657f32) * x3800;
-    x3817 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x3804, x3815);
+    x3817 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x3804,
+        -wide::f32x8::splat(0.01346f32),
+        x3804,
+        x3815,
+    );
     x3818 = wide::f32x8::splat(0.01346f32) * x3782;
-    x3820 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17608f32), x3800, x3818);
+    x3820 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17608f32) * x3800,
+        -wide::f32x8::splat(0.17608f32),
+        x3800,
+        x3818,
+    );
     x3821 = x3807 + x3814;
     out[3][23] = x3821;
     out[23][3] = x3821;

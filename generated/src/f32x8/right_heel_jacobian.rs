@@ -78,48 +78,51 @@ pub fn right_heel_jacobian(
     x29 = q[3] * q[4];
     x30 = q[3] * q[5];
     x31 = q[4] * q[5];
-    x36 = crate::mul_add::f32x8(q[5], q[5], x27);
+    x36 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x27);
     x38 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x36,
         -wide::f32x8::splat(2f32),
         x36,
         wide::f32x8::splat(1f32),
     );
     out[0][0] = x38;
     out[3][3] = x38;
-    x39 = crate::mul_add::f32x8(-q[5], q[6], x29);
+    x39 = crate::mul_add::f32x8(-q[5] * q[6], -q[5], q[6], x29);
     x40 = wide::f32x8::splat(2f32) * x39;
     out[0][1] = x40;
     out[3][4] = x40;
-    x41 = crate::mul_add::f32x8(q[4], q[6], x30);
+    x41 = crate::mul_add::f32x8(q[4] * q[6], q[4], q[6], x30);
     x42 = wide::f32x8::splat(2f32) * x41;
     out[0][2] = x42;
     out[3][5] = x42;
-    x43 = crate::mul_add::f32x8(q[5], q[6], x29);
+    x43 = crate::mul_add::f32x8(q[5] * q[6], q[5], q[6], x29);
     x44 = wide::f32x8::splat(2f32) * x43;
     out[1][0] = x44;
     out[4][3] = x44;
-    x45 = crate::mul_add::f32x8(q[5], q[5], x26);
+    x45 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x26);
     x47 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x45,
         -wide::f32x8::splat(2f32),
         x45,
         wide::f32x8::splat(1f32),
     );
     out[1][1] = x47;
     out[4][4] = x47;
-    x48 = crate::mul_add::f32x8(-q[3], q[6], x31);
+    x48 = crate::mul_add::f32x8(-q[3] * q[6], -q[3], q[6], x31);
     x49 = wide::f32x8::splat(2f32) * x48;
     out[1][2] = x49;
     out[4][5] = x49;
-    x50 = crate::mul_add::f32x8(-q[4], q[6], x30);
+    x50 = crate::mul_add::f32x8(-q[4] * q[6], -q[4], q[6], x30);
     x51 = wide::f32x8::splat(2f32) * x50;
     out[2][0] = x51;
     out[5][3] = x51;
-    x52 = crate::mul_add::f32x8(q[3], q[6], x31);
+    x52 = crate::mul_add::f32x8(q[3] * q[6], q[3], q[6], x31);
     x53 = wide::f32x8::splat(2f32) * x52;
     out[2][1] = x53;
     out[5][4] = x53;
     x54 = x26 + x27;
     x56 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x54,
         -wide::f32x8::splat(2f32),
         x54,
         wide::f32x8::splat(1f32),
@@ -131,41 +134,86 @@ pub fn right_heel_jacobian(
     x70 = wide::f32x8::splat(0.17364825f32) * x65;
     x71 = wide::f32x8::splat(0.17364825f32) * x64;
     x73 = x38 * x67;
-    x75 = crate::mul_add::f32x8(x40, x64, x73);
-    x77 = crate::mul_add::f32x8(x42, x70, x75);
+    x75 = crate::mul_add::f32x8(x40 * x64, x40, x64, x73);
+    x77 = crate::mul_add::f32x8(x42 * x70, x42, x70, x75);
     x78 = x38 * x68;
-    x81 = crate::mul_add::f32x8(x40, x65, -x78);
-    x84 = crate::mul_add::f32x8(-x42, x71, x81);
+    x81 = crate::mul_add::f32x8(x40 * x65, x40, x65, -x78);
+    x84 = crate::mul_add::f32x8(-x42 * x71, -x42, x71, x81);
     x85 = x38 * wide::f32x8::splat(0.17364825f32);
-    x89 = crate::mul_add::f32x8(x41, wide::f32x8::splat(1.9696155f32), -x85);
+    x89 = crate::mul_add::f32x8(
+        x41 * wide::f32x8::splat(1.9696155f32),
+        x41,
+        wide::f32x8::splat(1.9696155f32),
+        -x85,
+    );
     out[3][6] = x89;
     x90 = x44 * x67;
-    x92 = crate::mul_add::f32x8(x47, x64, x90);
-    x94 = crate::mul_add::f32x8(x49, x70, x92);
+    x92 = crate::mul_add::f32x8(x47 * x64, x47, x64, x90);
+    x94 = crate::mul_add::f32x8(x49 * x70, x49, x70, x92);
     x95 = x44 * x68;
-    x98 = crate::mul_add::f32x8(x47, x65, -x95);
-    x101 = crate::mul_add::f32x8(-x49, x71, x98);
+    x98 = crate::mul_add::f32x8(x47 * x65, x47, x65, -x95);
+    x101 = crate::mul_add::f32x8(-x49 * x71, -x49, x71, x98);
     x103 = x43 * wide::f32x8::splat(0.3472965f32);
-    x106 = crate::mul_add::f32x8(x48, wide::f32x8::splat(1.9696155f32), -x103);
+    x106 = crate::mul_add::f32x8(
+        x48 * wide::f32x8::splat(1.9696155f32),
+        x48,
+        wide::f32x8::splat(1.9696155f32),
+        -x103,
+    );
     out[4][6] = x106;
     x107 = x51 * x67;
-    x109 = crate::mul_add::f32x8(x53, x64, x107);
-    x111 = crate::mul_add::f32x8(x56, x70, x109);
+    x109 = crate::mul_add::f32x8(x53 * x64, x53, x64, x107);
+    x111 = crate::mul_add::f32x8(x56 * x70, x56, x70, x109);
     x112 = x51 * x68;
-    x115 = crate::mul_add::f32x8(x53, x65, -x112);
-    x118 = crate::mul_add::f32x8(-x56, x71, x115);
+    x115 = crate::mul_add::f32x8(x53 * x65, x53, x65, -x112);
+    x118 = crate::mul_add::f32x8(-x56 * x71, -x56, x71, x115);
     x119 = x50 * wide::f32x8::splat(0.3472965f32);
-    x122 = crate::mul_add::f32x8(x56, wide::f32x8::splat(0.9848077f32), -x119);
+    x122 = crate::mul_add::f32x8(
+        x56 * wide::f32x8::splat(0.9848077f32),
+        x56,
+        wide::f32x8::splat(0.9848077f32),
+        -x119,
+    );
     out[5][6] = x122;
     x124 = x38 * wide::f32x8::splat(0.00565f32);
-    x130 = crate::mul_add::f32x8(x39, wide::f32x8::splat(0.164f32), x124);
-    x136 = crate::mul_add::f32x8(x41, wide::f32x8::splat(0.1147f32), x130);
+    x130 = crate::mul_add::f32x8(
+        x39 * wide::f32x8::splat(0.164f32),
+        x39,
+        wide::f32x8::splat(0.164f32),
+        x124,
+    );
+    x136 = crate::mul_add::f32x8(
+        x41 * wide::f32x8::splat(0.1147f32),
+        x41,
+        wide::f32x8::splat(0.1147f32),
+        x130,
+    );
     x139 = x43 * wide::f32x8::splat(0.0113f32);
-    x143 = crate::mul_add::f32x8(x47, wide::f32x8::splat(0.082f32), x139);
-    x147 = crate::mul_add::f32x8(x48, wide::f32x8::splat(0.1147f32), x143);
+    x143 = crate::mul_add::f32x8(
+        x47 * wide::f32x8::splat(0.082f32),
+        x47,
+        wide::f32x8::splat(0.082f32),
+        x139,
+    );
+    x147 = crate::mul_add::f32x8(
+        x48 * wide::f32x8::splat(0.1147f32),
+        x48,
+        wide::f32x8::splat(0.1147f32),
+        x143,
+    );
     x149 = x50 * wide::f32x8::splat(0.0113f32);
-    x153 = crate::mul_add::f32x8(x52, wide::f32x8::splat(0.164f32), x149);
-    x157 = crate::mul_add::f32x8(x56, wide::f32x8::splat(0.05735f32), x153);
+    x153 = crate::mul_add::f32x8(
+        x52 * wide::f32x8::splat(0.164f32),
+        x52,
+        wide::f32x8::splat(0.164f32),
+        x149,
+    );
+    x157 = crate::mul_add::f32x8(
+        x56 * wide::f32x8::splat(0.05735f32),
+        x56,
+        wide::f32x8::splat(0.05735f32),
+        x153,
+    );
     x159 = q[0] - x136;
     x160 = q[1] - x147;
     x161 = q[2] - x157;
@@ -174,169 +222,274 @@ pub fn right_heel_jacobian(
     x172 = wide::f32x8::splat(0.90630794f32) * x167;
     x173 = wide::f32x8::splat(0.90630794f32) * x168;
     x174 = x77 * wide::f32x8::splat(0.90630794f32);
-    x177 = crate::mul_add::f32x8(-x89, wide::f32x8::splat(0.42261797f32), x174);
+    x177 = crate::mul_add::f32x8(
+        -x89 * wide::f32x8::splat(0.42261797f32),
+        -x89,
+        wide::f32x8::splat(0.42261797f32),
+        x174,
+    );
     out[3][7] = x177;
     x178 = x77 * x170;
-    x180 = crate::mul_add::f32x8(x84, x168, x178);
-    x182 = crate::mul_add::f32x8(x89, x172, x180);
+    x180 = crate::mul_add::f32x8(x84 * x168, x84, x168, x178);
+    x182 = crate::mul_add::f32x8(x89 * x172, x89, x172, x180);
     out[3][8] = x182;
     out[3][9] = x182;
     out[3][10] = x182;
     x183 = x77 * x171;
-    x186 = crate::mul_add::f32x8(-x84, x167, x183);
-    x188 = crate::mul_add::f32x8(x89, x173, x186);
+    x186 = crate::mul_add::f32x8(-x84 * x167, -x84, x167, x183);
+    x188 = crate::mul_add::f32x8(x89 * x173, x89, x173, x186);
     x189 = x94 * wide::f32x8::splat(0.90630794f32);
-    x192 = crate::mul_add::f32x8(-x106, wide::f32x8::splat(0.42261797f32), x189);
+    x192 = crate::mul_add::f32x8(
+        -x106 * wide::f32x8::splat(0.42261797f32),
+        -x106,
+        wide::f32x8::splat(0.42261797f32),
+        x189,
+    );
     out[4][7] = x192;
     x193 = x94 * x170;
-    x195 = crate::mul_add::f32x8(x101, x168, x193);
-    x197 = crate::mul_add::f32x8(x106, x172, x195);
+    x195 = crate::mul_add::f32x8(x101 * x168, x101, x168, x193);
+    x197 = crate::mul_add::f32x8(x106 * x172, x106, x172, x195);
     out[4][8] = x197;
     out[4][9] = x197;
     out[4][10] = x197;
     x198 = x94 * x171;
-    x201 = crate::mul_add::f32x8(-x101, x167, x198);
-    x203 = crate::mul_add::f32x8(x106, x173, x201);
+    x201 = crate::mul_add::f32x8(-x101 * x167, -x101, x167, x198);
+    x203 = crate::mul_add::f32x8(x106 * x173, x106, x173, x201);
     x204 = x111 * wide::f32x8::splat(0.90630794f32);
-    x207 = crate::mul_add::f32x8(-x122, wide::f32x8::splat(0.42261797f32), x204);
+    x207 = crate::mul_add::f32x8(
+        -x122 * wide::f32x8::splat(0.42261797f32),
+        -x122,
+        wide::f32x8::splat(0.42261797f32),
+        x204,
+    );
     out[5][7] = x207;
     x208 = x111 * x170;
-    x210 = crate::mul_add::f32x8(x118, x168, x208);
-    x212 = crate::mul_add::f32x8(x122, x172, x210);
+    x210 = crate::mul_add::f32x8(x118 * x168, x118, x168, x208);
+    x212 = crate::mul_add::f32x8(x122 * x172, x122, x172, x210);
     out[5][8] = x212;
     out[5][9] = x212;
     out[5][10] = x212;
     x213 = x111 * x171;
-    x216 = crate::mul_add::f32x8(-x118, x167, x213);
-    x218 = crate::mul_add::f32x8(x122, x173, x216);
+    x216 = crate::mul_add::f32x8(-x118 * x167, -x118, x167, x213);
+    x218 = crate::mul_add::f32x8(x122 * x173, x122, x173, x216);
     x220 = x77 * wide::f32x8::splat(0.06435f32);
-    x225 = crate::mul_add::f32x8(x89, wide::f32x8::splat(0.07499f32), x220);
+    x225 = crate::mul_add::f32x8(
+        x89 * wide::f32x8::splat(0.07499f32),
+        x89,
+        wide::f32x8::splat(0.07499f32),
+        x220,
+    );
     x227 = x94 * wide::f32x8::splat(0.06435f32);
-    x231 = crate::mul_add::f32x8(x106, wide::f32x8::splat(0.07499f32), x227);
+    x231 = crate::mul_add::f32x8(
+        x106 * wide::f32x8::splat(0.07499f32),
+        x106,
+        wide::f32x8::splat(0.07499f32),
+        x227,
+    );
     x233 = x111 * wide::f32x8::splat(0.06435f32);
-    x237 = crate::mul_add::f32x8(x122, wide::f32x8::splat(0.07499f32), x233);
+    x237 = crate::mul_add::f32x8(
+        x122 * wide::f32x8::splat(0.07499f32),
+        x122,
+        wide::f32x8::splat(0.07499f32),
+        x233,
+    );
     x239 = x159 - x225;
     x240 = x160 - x231;
     x241 = x161 - x237;
     x250 = wide::f32x8::splat(0.96592593f32) * x248;
-    x252 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x247, x250);
+    x252 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x247,
+        wide::f32x8::splat(0.25881866f32),
+        x247,
+        x250,
+    );
     x253 = wide::f32x8::splat(0.96592593f32) * x247;
-    x256 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x248, x253);
-    x258 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x248, -x253);
+    x256 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x248,
+        -wide::f32x8::splat(0.25881866f32),
+        x248,
+        x253,
+    );
+    x258 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x248,
+        wide::f32x8::splat(0.25881866f32),
+        x248,
+        -x253,
+    );
     x259 = x177 * x252;
-    x261 = crate::mul_add::f32x8(x188, x258, x259);
+    x261 = crate::mul_add::f32x8(x188 * x258, x188, x258, x259);
     x262 = x177 * x256;
-    x264 = crate::mul_add::f32x8(x188, x252, x262);
+    x264 = crate::mul_add::f32x8(x188 * x252, x188, x252, x262);
     x265 = x192 * x252;
-    x267 = crate::mul_add::f32x8(x203, x258, x265);
+    x267 = crate::mul_add::f32x8(x203 * x258, x203, x258, x265);
     x268 = x192 * x256;
-    x270 = crate::mul_add::f32x8(x203, x252, x268);
+    x270 = crate::mul_add::f32x8(x203 * x252, x203, x252, x268);
     x271 = x207 * x252;
-    x273 = crate::mul_add::f32x8(x218, x258, x271);
+    x273 = crate::mul_add::f32x8(x218 * x258, x218, x258, x271);
     x274 = x207 * x256;
-    x276 = crate::mul_add::f32x8(x218, x252, x274);
+    x276 = crate::mul_add::f32x8(x218 * x252, x218, x252, x274);
     x277 = x177 * wide::f32x8::splat(0.071f32);
-    x279 = crate::mul_add::f32x8(x182, wide::f32x8::splat(0.0018375f32), x277);
+    x279 = crate::mul_add::f32x8(
+        x182 * wide::f32x8::splat(0.0018375f32),
+        x182,
+        wide::f32x8::splat(0.0018375f32),
+        x277,
+    );
     x280 = x192 * wide::f32x8::splat(0.071f32);
-    x282 = crate::mul_add::f32x8(x197, wide::f32x8::splat(0.0018375f32), x280);
+    x282 = crate::mul_add::f32x8(
+        x197 * wide::f32x8::splat(0.0018375f32),
+        x197,
+        wide::f32x8::splat(0.0018375f32),
+        x280,
+    );
     x283 = x207 * wide::f32x8::splat(0.071f32);
-    x285 = crate::mul_add::f32x8(x212, wide::f32x8::splat(0.0018375f32), x283);
+    x285 = crate::mul_add::f32x8(
+        x212 * wide::f32x8::splat(0.0018375f32),
+        x212,
+        wide::f32x8::splat(0.0018375f32),
+        x283,
+    );
     x286 = x239 + x279;
     x287 = x240 + x282;
     x288 = x241 + x285;
     x293 = x261 * x291;
-    x296 = crate::mul_add::f32x8(-x264, x290, x293);
+    x296 = crate::mul_add::f32x8(-x264 * x290, -x264, x290, x293);
     x297 = x261 * x290;
-    x299 = crate::mul_add::f32x8(x264, x291, x297);
+    x299 = crate::mul_add::f32x8(x264 * x291, x264, x291, x297);
     x300 = x267 * x291;
-    x303 = crate::mul_add::f32x8(-x270, x290, x300);
+    x303 = crate::mul_add::f32x8(-x270 * x290, -x270, x290, x300);
     x304 = x267 * x290;
-    x306 = crate::mul_add::f32x8(x270, x291, x304);
+    x306 = crate::mul_add::f32x8(x270 * x291, x270, x291, x304);
     x307 = x273 * x291;
-    x310 = crate::mul_add::f32x8(-x276, x290, x307);
+    x310 = crate::mul_add::f32x8(-x276 * x290, -x276, x290, x307);
     x311 = x273 * x290;
-    x313 = crate::mul_add::f32x8(x276, x291, x311);
-    x321 = crate::mul_add::f32x8(-x264, wide::f32x8::splat(0.267f32), x286);
-    x322 = crate::mul_add::f32x8(-x270, wide::f32x8::splat(0.267f32), x287);
-    x323 = crate::mul_add::f32x8(-x276, wide::f32x8::splat(0.267f32), x288);
+    x313 = crate::mul_add::f32x8(x276 * x291, x276, x291, x311);
+    x321 = crate::mul_add::f32x8(
+        -x264 * wide::f32x8::splat(0.267f32),
+        -x264,
+        wide::f32x8::splat(0.267f32),
+        x286,
+    );
+    x322 = crate::mul_add::f32x8(
+        -x270 * wide::f32x8::splat(0.267f32),
+        -x270,
+        wide::f32x8::splat(0.267f32),
+        x287,
+    );
+    x323 = crate::mul_add::f32x8(
+        -x276 * wide::f32x8::splat(0.267f32),
+        -x276,
+        wide::f32x8::splat(0.267f32),
+        x288,
+    );
     x328 = x296 * x326;
-    x331 = crate::mul_add::f32x8(-x299, x325, x328);
+    x331 = crate::mul_add::f32x8(-x299 * x325, -x299, x325, x328);
     x332 = x296 * x325;
-    x334 = crate::mul_add::f32x8(x299, x326, x332);
+    x334 = crate::mul_add::f32x8(x299 * x326, x299, x326, x332);
     x335 = x303 * x326;
-    x338 = crate::mul_add::f32x8(-x306, x325, x335);
+    x338 = crate::mul_add::f32x8(-x306 * x325, -x306, x325, x335);
     x339 = x303 * x325;
-    x341 = crate::mul_add::f32x8(x306, x326, x339);
+    x341 = crate::mul_add::f32x8(x306 * x326, x306, x326, x339);
     x342 = x310 * x326;
-    x345 = crate::mul_add::f32x8(-x313, x325, x342);
+    x345 = crate::mul_add::f32x8(-x313 * x325, -x313, x325, x342);
     x346 = x310 * x325;
-    x348 = crate::mul_add::f32x8(x313, x326, x346);
-    x356 = crate::mul_add::f32x8(-x299, wide::f32x8::splat(0.2785f32), x321);
-    x357 = crate::mul_add::f32x8(-x306, wide::f32x8::splat(0.2785f32), x322);
-    x358 = crate::mul_add::f32x8(-x313, wide::f32x8::splat(0.2785f32), x323);
+    x348 = crate::mul_add::f32x8(x313 * x326, x313, x326, x346);
+    x356 = crate::mul_add::f32x8(
+        -x299 * wide::f32x8::splat(0.2785f32),
+        -x299,
+        wide::f32x8::splat(0.2785f32),
+        x321,
+    );
+    x357 = crate::mul_add::f32x8(
+        -x306 * wide::f32x8::splat(0.2785f32),
+        -x306,
+        wide::f32x8::splat(0.2785f32),
+        x322,
+    );
+    x358 = crate::mul_add::f32x8(
+        -x313 * wide::f32x8::splat(0.2785f32),
+        -x313,
+        wide::f32x8::splat(0.2785f32),
+        x323,
+    );
     x870 = q[1] * x51;
-    x872 = crate::mul_add::f32x8(-q[2], x44, x870);
+    x872 = crate::mul_add::f32x8(-q[2] * x44, -q[2], x44, x870);
     x873 = q[2] * x38;
-    x875 = crate::mul_add::f32x8(-q[0], x51, x873);
+    x875 = crate::mul_add::f32x8(-q[0] * x51, -q[0], x51, x873);
     x876 = q[0] * x44;
-    x878 = crate::mul_add::f32x8(-q[1], x38, x876);
+    x878 = crate::mul_add::f32x8(-q[1] * x38, -q[1], x38, x876);
     x879 = q[1] * x53;
-    x881 = crate::mul_add::f32x8(-q[2], x47, x879);
+    x881 = crate::mul_add::f32x8(-q[2] * x47, -q[2], x47, x879);
     x882 = q[2] * x40;
-    x884 = crate::mul_add::f32x8(-q[0], x53, x882);
+    x884 = crate::mul_add::f32x8(-q[0] * x53, -q[0], x53, x882);
     x885 = q[0] * x47;
-    x887 = crate::mul_add::f32x8(-q[1], x40, x885);
+    x887 = crate::mul_add::f32x8(-q[1] * x40, -q[1], x40, x885);
     x888 = q[1] * x56;
-    x890 = crate::mul_add::f32x8(-q[2], x49, x888);
+    x890 = crate::mul_add::f32x8(-q[2] * x49, -q[2], x49, x888);
     x891 = q[2] * x42;
-    x893 = crate::mul_add::f32x8(-q[0], x56, x891);
+    x893 = crate::mul_add::f32x8(-q[0] * x56, -q[0], x56, x891);
     x894 = q[0] * x49;
-    x896 = crate::mul_add::f32x8(-q[1], x42, x894);
+    x896 = crate::mul_add::f32x8(-q[1] * x42, -q[1], x42, x894);
     x897 = x122 * x160;
-    x899 = crate::mul_add::f32x8(-x106, x161, x897);
+    x899 = crate::mul_add::f32x8(-x106 * x161, -x106, x161, x897);
     x900 = x89 * x161;
-    x902 = crate::mul_add::f32x8(-x122, x159, x900);
+    x902 = crate::mul_add::f32x8(-x122 * x159, -x122, x159, x900);
     x903 = x106 * x159;
-    x905 = crate::mul_add::f32x8(-x89, x160, x903);
+    x905 = crate::mul_add::f32x8(-x89 * x160, -x89, x160, x903);
     x906 = x207 * x240;
-    x908 = crate::mul_add::f32x8(-x192, x241, x906);
+    x908 = crate::mul_add::f32x8(-x192 * x241, -x192, x241, x906);
     x909 = x177 * x241;
-    x911 = crate::mul_add::f32x8(-x207, x239, x909);
+    x911 = crate::mul_add::f32x8(-x207 * x239, -x207, x239, x909);
     x912 = x192 * x239;
-    x914 = crate::mul_add::f32x8(-x177, x240, x912);
+    x914 = crate::mul_add::f32x8(-x177 * x240, -x177, x240, x912);
     x915 = x212 * x287;
-    x917 = crate::mul_add::f32x8(-x197, x288, x915);
+    x917 = crate::mul_add::f32x8(-x197 * x288, -x197, x288, x915);
     x918 = x182 * x288;
-    x920 = crate::mul_add::f32x8(-x212, x286, x918);
+    x920 = crate::mul_add::f32x8(-x212 * x286, -x212, x286, x918);
     x921 = x197 * x286;
-    x923 = crate::mul_add::f32x8(-x182, x287, x921);
+    x923 = crate::mul_add::f32x8(-x182 * x287, -x182, x287, x921);
     x924 = x212 * x322;
-    x926 = crate::mul_add::f32x8(-x197, x323, x924);
+    x926 = crate::mul_add::f32x8(-x197 * x323, -x197, x323, x924);
     x927 = x182 * x323;
-    x929 = crate::mul_add::f32x8(-x212, x321, x927);
+    x929 = crate::mul_add::f32x8(-x212 * x321, -x212, x321, x927);
     x930 = x197 * x321;
-    x932 = crate::mul_add::f32x8(-x182, x322, x930);
+    x932 = crate::mul_add::f32x8(-x182 * x322, -x182, x322, x930);
     x933 = x212 * x357;
-    x935 = crate::mul_add::f32x8(-x197, x358, x933);
+    x935 = crate::mul_add::f32x8(-x197 * x358, -x197, x358, x933);
     x936 = x182 * x358;
-    x938 = crate::mul_add::f32x8(-x212, x356, x936);
+    x938 = crate::mul_add::f32x8(-x212 * x356, -x212, x356, x936);
     x939 = x197 * x356;
-    x941 = crate::mul_add::f32x8(-x182, x357, x939);
+    x941 = crate::mul_add::f32x8(-x182 * x357, -x182, x357, x939);
     x1062 = x331 * wide::f32x8::splat(0.045f32);
-    x1067 = crate::mul_add::f32x8(x334, wide::f32x8::splat(0.04f32), x1062);
+    x1067 = crate::mul_add::f32x8(
+        x334 * wide::f32x8::splat(0.04f32),
+        x334,
+        wide::f32x8::splat(0.04f32),
+        x1062,
+    );
     x1069 = x338 * wide::f32x8::splat(0.045f32);
-    x1073 = crate::mul_add::f32x8(x341, wide::f32x8::splat(0.04f32), x1069);
+    x1073 = crate::mul_add::f32x8(
+        x341 * wide::f32x8::splat(0.04f32),
+        x341,
+        wide::f32x8::splat(0.04f32),
+        x1069,
+    );
     x1075 = x345 * wide::f32x8::splat(0.045f32);
-    x1079 = crate::mul_add::f32x8(x348, wide::f32x8::splat(0.04f32), x1075);
+    x1079 = crate::mul_add::f32x8(
+        x348 * wide::f32x8::splat(0.04f32),
+        x348,
+        wide::f32x8::splat(0.04f32),
+        x1075,
+    );
     x1081 = x356 - x1067;
     x1082 = x357 - x1073;
     x1083 = x358 - x1079;
     x1084 = x197 * x1083;
-    x1086 = crate::mul_add::f32x8(-x212, x1082, x1084);
+    x1086 = crate::mul_add::f32x8(-x212 * x1082, -x212, x1082, x1084);
     x1087 = x212 * x1081;
-    x1089 = crate::mul_add::f32x8(-x182, x1083, x1087);
+    x1089 = crate::mul_add::f32x8(-x182 * x1083, -x182, x1083, x1087);
     x1090 = x182 * x1082;
-    x1092 = crate::mul_add::f32x8(-x197, x1081, x1090);
+    x1092 = crate::mul_add::f32x8(-x197 * x1081, -x197, x1081, x1090);
     x1093 = x935 + x1086;
     out[0][10] = x1093;
     x1094 = x938 + x1089;
@@ -356,11 +509,11 @@ pub fn right_heel_jacobian(
     x1101 = x923 + x1092;
     out[2][8] = x1101;
     x1102 = x192 * x1083;
-    x1104 = crate::mul_add::f32x8(-x207, x1082, x1102);
+    x1104 = crate::mul_add::f32x8(-x207 * x1082, -x207, x1082, x1102);
     x1105 = x207 * x1081;
-    x1107 = crate::mul_add::f32x8(-x177, x1083, x1105);
+    x1107 = crate::mul_add::f32x8(-x177 * x1083, -x177, x1083, x1105);
     x1108 = x177 * x1082;
-    x1110 = crate::mul_add::f32x8(-x192, x1081, x1108);
+    x1110 = crate::mul_add::f32x8(-x192 * x1081, -x192, x1081, x1108);
     x1111 = x908 + x1104;
     out[0][7] = x1111;
     x1112 = x911 + x1107;
@@ -368,11 +521,11 @@ pub fn right_heel_jacobian(
     x1113 = x914 + x1110;
     out[2][7] = x1113;
     x1114 = x106 * x1083;
-    x1116 = crate::mul_add::f32x8(-x122, x1082, x1114);
+    x1116 = crate::mul_add::f32x8(-x122 * x1082, -x122, x1082, x1114);
     x1117 = x122 * x1081;
-    x1119 = crate::mul_add::f32x8(-x89, x1083, x1117);
+    x1119 = crate::mul_add::f32x8(-x89 * x1083, -x89, x1083, x1117);
     x1120 = x89 * x1082;
-    x1122 = crate::mul_add::f32x8(-x106, x1081, x1120);
+    x1122 = crate::mul_add::f32x8(-x106 * x1081, -x106, x1081, x1120);
     x1123 = x899 + x1116;
     out[0][6] = x1123;
     x1124 = x902 + x1119;
@@ -380,11 +533,11 @@ pub fn right_heel_jacobian(
     x1125 = x905 + x1122;
     out[2][6] = x1125;
     x1126 = x44 * x1083;
-    x1128 = crate::mul_add::f32x8(-x51, x1082, x1126);
+    x1128 = crate::mul_add::f32x8(-x51 * x1082, -x51, x1082, x1126);
     x1129 = x51 * x1081;
-    x1131 = crate::mul_add::f32x8(-x38, x1083, x1129);
+    x1131 = crate::mul_add::f32x8(-x38 * x1083, -x38, x1083, x1129);
     x1132 = x38 * x1082;
-    x1134 = crate::mul_add::f32x8(-x44, x1081, x1132);
+    x1134 = crate::mul_add::f32x8(-x44 * x1081, -x44, x1081, x1132);
     x1135 = x872 + x1128;
     out[0][3] = x1135;
     x1136 = x875 + x1131;
@@ -392,11 +545,11 @@ pub fn right_heel_jacobian(
     x1137 = x878 + x1134;
     out[2][3] = x1137;
     x1138 = x47 * x1083;
-    x1140 = crate::mul_add::f32x8(-x53, x1082, x1138);
+    x1140 = crate::mul_add::f32x8(-x53 * x1082, -x53, x1082, x1138);
     x1141 = x53 * x1081;
-    x1143 = crate::mul_add::f32x8(-x40, x1083, x1141);
+    x1143 = crate::mul_add::f32x8(-x40 * x1083, -x40, x1083, x1141);
     x1144 = x40 * x1082;
-    x1146 = crate::mul_add::f32x8(-x47, x1081, x1144);
+    x1146 = crate::mul_add::f32x8(-x47 * x1081, -x47, x1081, x1144);
     x1147 = x881 + x1140;
     out[0][4] = x1147;
     x1148 = x884 + x1143;
@@ -404,11 +557,11 @@ pub fn right_heel_jacobian(
     x1149 = x887 + x1146;
     out[2][4] = x1149;
     x1150 = x49 * x1083;
-    x1152 = crate::mul_add::f32x8(-x56, x1082, x1150);
+    x1152 = crate::mul_add::f32x8(-x56 * x1082, -x56, x1082, x1150);
     x1153 = x56 * x1081;
-    x1155 = crate::mul_add::f32x8(-x42, x1083, x1153);
+    x1155 = crate::mul_add::f32x8(-x42 * x1083, -x42, x1083, x1153);
     x1156 = x42 * x1082;
-    x1158 = crate::mul_add::f32x8(-x49, x1081, x1156);
+    x1158 = crate::mul_add::f32x8(-x49 * x1081, -x49, x1081, x1156);
     x1159 = x890 + x1152;
     out[0][5] = x1159;
     x1160 = x893 + x1155;

@@ -50,32 +50,35 @@ pub fn right_heel_position(q: &[wide::f32x8; crate::NQ], out: &mut [wide::f32x8;
     x29 = q[3] * q[4];
     x30 = q[3] * q[5];
     x31 = q[4] * q[5];
-    x36 = crate::mul_add::f32x8(q[5], q[5], x27);
+    x36 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x27);
     x38 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x36,
         -wide::f32x8::splat(2f32),
         x36,
         wide::f32x8::splat(1f32),
     );
-    x39 = crate::mul_add::f32x8(-q[5], q[6], x29);
+    x39 = crate::mul_add::f32x8(-q[5] * q[6], -q[5], q[6], x29);
     x40 = wide::f32x8::splat(2f32) * x39;
-    x41 = crate::mul_add::f32x8(q[4], q[6], x30);
+    x41 = crate::mul_add::f32x8(q[4] * q[6], q[4], q[6], x30);
     x42 = wide::f32x8::splat(2f32) * x41;
-    x43 = crate::mul_add::f32x8(q[5], q[6], x29);
+    x43 = crate::mul_add::f32x8(q[5] * q[6], q[5], q[6], x29);
     x44 = wide::f32x8::splat(2f32) * x43;
-    x45 = crate::mul_add::f32x8(q[5], q[5], x26);
+    x45 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x26);
     x47 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x45,
         -wide::f32x8::splat(2f32),
         x45,
         wide::f32x8::splat(1f32),
     );
-    x48 = crate::mul_add::f32x8(-q[3], q[6], x31);
+    x48 = crate::mul_add::f32x8(-q[3] * q[6], -q[3], q[6], x31);
     x49 = wide::f32x8::splat(2f32) * x48;
-    x50 = crate::mul_add::f32x8(-q[4], q[6], x30);
+    x50 = crate::mul_add::f32x8(-q[4] * q[6], -q[4], q[6], x30);
     x51 = wide::f32x8::splat(2f32) * x50;
-    x52 = crate::mul_add::f32x8(q[3], q[6], x31);
+    x52 = crate::mul_add::f32x8(q[3] * q[6], q[3], q[6], x31);
     x53 = wide::f32x8::splat(2f32) * x52;
     x54 = x26 + x27;
     x56 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x54,
         -wide::f32x8::splat(2f32),
         x54,
         wide::f32x8::splat(1f32),
@@ -85,38 +88,83 @@ pub fn right_heel_position(q: &[wide::f32x8; crate::NQ], out: &mut [wide::f32x8;
     x70 = wide::f32x8::splat(0.17364825f32) * x65;
     x71 = wide::f32x8::splat(0.17364825f32) * x64;
     x73 = x38 * x67;
-    x75 = crate::mul_add::f32x8(x40, x64, x73);
-    x77 = crate::mul_add::f32x8(x42, x70, x75);
+    x75 = crate::mul_add::f32x8(x40 * x64, x40, x64, x73);
+    x77 = crate::mul_add::f32x8(x42 * x70, x42, x70, x75);
     x78 = x38 * x68;
-    x81 = crate::mul_add::f32x8(x40, x65, -x78);
-    x84 = crate::mul_add::f32x8(-x42, x71, x81);
+    x81 = crate::mul_add::f32x8(x40 * x65, x40, x65, -x78);
+    x84 = crate::mul_add::f32x8(-x42 * x71, -x42, x71, x81);
     x85 = x38 * wide::f32x8::splat(0.17364825f32);
-    x89 = crate::mul_add::f32x8(x41, wide::f32x8::splat(1.9696155f32), -x85);
+    x89 = crate::mul_add::f32x8(
+        x41 * wide::f32x8::splat(1.9696155f32),
+        x41,
+        wide::f32x8::splat(1.9696155f32),
+        -x85,
+    );
     x90 = x44 * x67;
-    x92 = crate::mul_add::f32x8(x47, x64, x90);
-    x94 = crate::mul_add::f32x8(x49, x70, x92);
+    x92 = crate::mul_add::f32x8(x47 * x64, x47, x64, x90);
+    x94 = crate::mul_add::f32x8(x49 * x70, x49, x70, x92);
     x95 = x44 * x68;
-    x98 = crate::mul_add::f32x8(x47, x65, -x95);
-    x101 = crate::mul_add::f32x8(-x49, x71, x98);
+    x98 = crate::mul_add::f32x8(x47 * x65, x47, x65, -x95);
+    x101 = crate::mul_add::f32x8(-x49 * x71, -x49, x71, x98);
     x103 = x43 * wide::f32x8::splat(0.3472965f32);
-    x106 = crate::mul_add::f32x8(x48, wide::f32x8::splat(1.9696155f32), -x103);
+    x106 = crate::mul_add::f32x8(
+        x48 * wide::f32x8::splat(1.9696155f32),
+        x48,
+        wide::f32x8::splat(1.9696155f32),
+        -x103,
+    );
     x107 = x51 * x67;
-    x109 = crate::mul_add::f32x8(x53, x64, x107);
-    x111 = crate::mul_add::f32x8(x56, x70, x109);
+    x109 = crate::mul_add::f32x8(x53 * x64, x53, x64, x107);
+    x111 = crate::mul_add::f32x8(x56 * x70, x56, x70, x109);
     x112 = x51 * x68;
-    x115 = crate::mul_add::f32x8(x53, x65, -x112);
-    x118 = crate::mul_add::f32x8(-x56, x71, x115);
+    x115 = crate::mul_add::f32x8(x53 * x65, x53, x65, -x112);
+    x118 = crate::mul_add::f32x8(-x56 * x71, -x56, x71, x115);
     x119 = x50 * wide::f32x8::splat(0.3472965f32);
-    x122 = crate::mul_add::f32x8(x56, wide::f32x8::splat(0.9848077f32), -x119);
+    x122 = crate::mul_add::f32x8(
+        x56 * wide::f32x8::splat(0.9848077f32),
+        x56,
+        wide::f32x8::splat(0.9848077f32),
+        -x119,
+    );
     x124 = x38 * wide::f32x8::splat(0.00565f32);
-    x130 = crate::mul_add::f32x8(x39, wide::f32x8::splat(0.164f32), x124);
-    x136 = crate::mul_add::f32x8(x41, wide::f32x8::splat(0.1147f32), x130);
+    x130 = crate::mul_add::f32x8(
+        x39 * wide::f32x8::splat(0.164f32),
+        x39,
+        wide::f32x8::splat(0.164f32),
+        x124,
+    );
+    x136 = crate::mul_add::f32x8(
+        x41 * wide::f32x8::splat(0.1147f32),
+        x41,
+        wide::f32x8::splat(0.1147f32),
+        x130,
+    );
     x139 = x43 * wide::f32x8::splat(0.0113f32);
-    x143 = crate::mul_add::f32x8(x47, wide::f32x8::splat(0.082f32), x139);
-    x147 = crate::mul_add::f32x8(x48, wide::f32x8::splat(0.1147f32), x143);
+    x143 = crate::mul_add::f32x8(
+        x47 * wide::f32x8::splat(0.082f32),
+        x47,
+        wide::f32x8::splat(0.082f32),
+        x139,
+    );
+    x147 = crate::mul_add::f32x8(
+        x48 * wide::f32x8::splat(0.1147f32),
+        x48,
+        wide::f32x8::splat(0.1147f32),
+        x143,
+    );
     x149 = x50 * wide::f32x8::splat(0.0113f32);
-    x153 = crate::mul_add::f32x8(x52, wide::f32x8::splat(0.164f32), x149);
-    x157 = crate::mul_add::f32x8(x56, wide::f32x8::splat(0.05735f32), x153);
+    x153 = crate::mul_add::f32x8(
+        x52 * wide::f32x8::splat(0.164f32),
+        x52,
+        wide::f32x8::splat(0.164f32),
+        x149,
+    );
+    x157 = crate::mul_add::f32x8(
+        x56 * wide::f32x8::splat(0.05735f32),
+        x56,
+        wide::f32x8::splat(0.05735f32),
+        x153,
+    );
     x159 = q[0] - x136;
     x160 = q[1] - x147;
     x161 = q[2] - x157;
@@ -125,100 +173,205 @@ pub fn right_heel_position(q: &[wide::f32x8; crate::NQ], out: &mut [wide::f32x8;
     x172 = wide::f32x8::splat(0.90630794f32) * x167;
     x173 = wide::f32x8::splat(0.90630794f32) * x168;
     x174 = x77 * wide::f32x8::splat(0.90630794f32);
-    x177 = crate::mul_add::f32x8(-x89, wide::f32x8::splat(0.42261797f32), x174);
+    x177 = crate::mul_add::f32x8(
+        -x89 * wide::f32x8::splat(0.42261797f32),
+        -x89,
+        wide::f32x8::splat(0.42261797f32),
+        x174,
+    );
     x178 = x77 * x170;
-    x180 = crate::mul_add::f32x8(x84, x168, x178);
-    x182 = crate::mul_add::f32x8(x89, x172, x180);
+    x180 = crate::mul_add::f32x8(x84 * x168, x84, x168, x178);
+    x182 = crate::mul_add::f32x8(x89 * x172, x89, x172, x180);
     x183 = x77 * x171;
-    x186 = crate::mul_add::f32x8(-x84, x167, x183);
-    x188 = crate::mul_add::f32x8(x89, x173, x186);
+    x186 = crate::mul_add::f32x8(-x84 * x167, -x84, x167, x183);
+    x188 = crate::mul_add::f32x8(x89 * x173, x89, x173, x186);
     x189 = x94 * wide::f32x8::splat(0.90630794f32);
-    x192 = crate::mul_add::f32x8(-x106, wide::f32x8::splat(0.42261797f32), x189);
+    x192 = crate::mul_add::f32x8(
+        -x106 * wide::f32x8::splat(0.42261797f32),
+        -x106,
+        wide::f32x8::splat(0.42261797f32),
+        x189,
+    );
     x193 = x94 * x170;
-    x195 = crate::mul_add::f32x8(x101, x168, x193);
-    x197 = crate::mul_add::f32x8(x106, x172, x195);
+    x195 = crate::mul_add::f32x8(x101 * x168, x101, x168, x193);
+    x197 = crate::mul_add::f32x8(x106 * x172, x106, x172, x195);
     x198 = x94 * x171;
-    x201 = crate::mul_add::f32x8(-x101, x167, x198);
-    x203 = crate::mul_add::f32x8(x106, x173, x201);
+    x201 = crate::mul_add::f32x8(-x101 * x167, -x101, x167, x198);
+    x203 = crate::mul_add::f32x8(x106 * x173, x106, x173, x201);
     x204 = x111 * wide::f32x8::splat(0.90630794f32);
-    x207 = crate::mul_add::f32x8(-x122, wide::f32x8::splat(0.42261797f32), x204);
+    x207 = crate::mul_add::f32x8(
+        -x122 * wide::f32x8::splat(0.42261797f32),
+        -x122,
+        wide::f32x8::splat(0.42261797f32),
+        x204,
+    );
     x208 = x111 * x170;
-    x210 = crate::mul_add::f32x8(x118, x168, x208);
-    x212 = crate::mul_add::f32x8(x122, x172, x210);
+    x210 = crate::mul_add::f32x8(x118 * x168, x118, x168, x208);
+    x212 = crate::mul_add::f32x8(x122 * x172, x122, x172, x210);
     x213 = x111 * x171;
-    x216 = crate::mul_add::f32x8(-x118, x167, x213);
-    x218 = crate::mul_add::f32x8(x122, x173, x216);
+    x216 = crate::mul_add::f32x8(-x118 * x167, -x118, x167, x213);
+    x218 = crate::mul_add::f32x8(x122 * x173, x122, x173, x216);
     x220 = x77 * wide::f32x8::splat(0.06435f32);
-    x225 = crate::mul_add::f32x8(x89, wide::f32x8::splat(0.07499f32), x220);
+    x225 = crate::mul_add::f32x8(
+        x89 * wide::f32x8::splat(0.07499f32),
+        x89,
+        wide::f32x8::splat(0.07499f32),
+        x220,
+    );
     x227 = x94 * wide::f32x8::splat(0.06435f32);
-    x231 = crate::mul_add::f32x8(x106, wide::f32x8::splat(0.07499f32), x227);
+    x231 = crate::mul_add::f32x8(
+        x106 * wide::f32x8::splat(0.07499f32),
+        x106,
+        wide::f32x8::splat(0.07499f32),
+        x227,
+    );
     x233 = x111 * wide::f32x8::splat(0.06435f32);
-    x237 = crate::mul_add::f32x8(x122, wide::f32x8::splat(0.07499f32), x233);
+    x237 = crate::mul_add::f32x8(
+        x122 * wide::f32x8::splat(0.07499f32),
+        x122,
+        wide::f32x8::splat(0.07499f32),
+        x233,
+    );
     x239 = x159 - x225;
     x240 = x160 - x231;
     x241 = x161 - x237;
     x250 = wide::f32x8::splat(0.96592593f32) * x248;
-    x252 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x247, x250);
+    x252 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x247,
+        wide::f32x8::splat(0.25881866f32),
+        x247,
+        x250,
+    );
     x253 = wide::f32x8::splat(0.96592593f32) * x247;
-    x256 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x248, x253);
-    x258 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x248, -x253);
+    x256 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x248,
+        -wide::f32x8::splat(0.25881866f32),
+        x248,
+        x253,
+    );
+    x258 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x248,
+        wide::f32x8::splat(0.25881866f32),
+        x248,
+        -x253,
+    );
     x259 = x177 * x252;
-    x261 = crate::mul_add::f32x8(x188, x258, x259);
+    x261 = crate::mul_add::f32x8(x188 * x258, x188, x258, x259);
     x262 = x177 * x256;
-    x264 = crate::mul_add::f32x8(x188, x252, x262);
+    x264 = crate::mul_add::f32x8(x188 * x252, x188, x252, x262);
     x265 = x192 * x252;
-    x267 = crate::mul_add::f32x8(x203, x258, x265);
+    x267 = crate::mul_add::f32x8(x203 * x258, x203, x258, x265);
     x268 = x192 * x256;
-    x270 = crate::mul_add::f32x8(x203, x252, x268);
+    x270 = crate::mul_add::f32x8(x203 * x252, x203, x252, x268);
     x271 = x207 * x252;
-    x273 = crate::mul_add::f32x8(x218, x258, x271);
+    x273 = crate::mul_add::f32x8(x218 * x258, x218, x258, x271);
     x274 = x207 * x256;
-    x276 = crate::mul_add::f32x8(x218, x252, x274);
+    x276 = crate::mul_add::f32x8(x218 * x252, x218, x252, x274);
     x277 = x177 * wide::f32x8::splat(0.071f32);
-    x279 = crate::mul_add::f32x8(x182, wide::f32x8::splat(0.0018375f32), x277);
+    x279 = crate::mul_add::f32x8(
+        x182 * wide::f32x8::splat(0.0018375f32),
+        x182,
+        wide::f32x8::splat(0.0018375f32),
+        x277,
+    );
     x280 = x192 * wide::f32x8::splat(0.071f32);
-    x282 = crate::mul_add::f32x8(x197, wide::f32x8::splat(0.0018375f32), x280);
+    x282 = crate::mul_add::f32x8(
+        x197 * wide::f32x8::splat(0.0018375f32),
+        x197,
+        wide::f32x8::splat(0.0018375f32),
+        x280,
+    );
     x283 = x207 * wide::f32x8::splat(0.071f32);
-    x285 = crate::mul_add::f32x8(x212, wide::f32x8::splat(0.0018375f32), x283);
+    x285 = crate::mul_add::f32x8(
+        x212 * wide::f32x8::splat(0.0018375f32),
+        x212,
+        wide::f32x8::splat(0.0018375f32),
+        x283,
+    );
     x286 = x239 + x279;
     x287 = x240 + x282;
     x288 = x241 + x285;
     x293 = x261 * x291;
-    x296 = crate::mul_add::f32x8(-x264, x290, x293);
+    x296 = crate::mul_add::f32x8(-x264 * x290, -x264, x290, x293);
     x297 = x261 * x290;
-    x299 = crate::mul_add::f32x8(x264, x291, x297);
+    x299 = crate::mul_add::f32x8(x264 * x291, x264, x291, x297);
     x300 = x267 * x291;
-    x303 = crate::mul_add::f32x8(-x270, x290, x300);
+    x303 = crate::mul_add::f32x8(-x270 * x290, -x270, x290, x300);
     x304 = x267 * x290;
-    x306 = crate::mul_add::f32x8(x270, x291, x304);
+    x306 = crate::mul_add::f32x8(x270 * x291, x270, x291, x304);
     x307 = x273 * x291;
-    x310 = crate::mul_add::f32x8(-x276, x290, x307);
+    x310 = crate::mul_add::f32x8(-x276 * x290, -x276, x290, x307);
     x311 = x273 * x290;
-    x313 = crate::mul_add::f32x8(x276, x291, x311);
-    x321 = crate::mul_add::f32x8(-x264, wide::f32x8::splat(0.267f32), x286);
-    x322 = crate::mul_add::f32x8(-x270, wide::f32x8::splat(0.267f32), x287);
-    x323 = crate::mul_add::f32x8(-x276, wide::f32x8::splat(0.267f32), x288);
+    x313 = crate::mul_add::f32x8(x276 * x291, x276, x291, x311);
+    x321 = crate::mul_add::f32x8(
+        -x264 * wide::f32x8::splat(0.267f32),
+        -x264,
+        wide::f32x8::splat(0.267f32),
+        x286,
+    );
+    x322 = crate::mul_add::f32x8(
+        -x270 * wide::f32x8::splat(0.267f32),
+        -x270,
+        wide::f32x8::splat(0.267f32),
+        x287,
+    );
+    x323 = crate::mul_add::f32x8(
+        -x276 * wide::f32x8::splat(0.267f32),
+        -x276,
+        wide::f32x8::splat(0.267f32),
+        x288,
+    );
     x328 = x296 * x326;
-    x331 = crate::mul_add::f32x8(-x299, x325, x328);
+    x331 = crate::mul_add::f32x8(-x299 * x325, -x299, x325, x328);
     x332 = x296 * x325;
-    x334 = crate::mul_add::f32x8(x299, x326, x332);
+    x334 = crate::mul_add::f32x8(x299 * x326, x299, x326, x332);
     x335 = x303 * x326;
-    x338 = crate::mul_add::f32x8(-x306, x325, x335);
+    x338 = crate::mul_add::f32x8(-x306 * x325, -x306, x325, x335);
     x339 = x303 * x325;
-    x341 = crate::mul_add::f32x8(x306, x326, x339);
+    x341 = crate::mul_add::f32x8(x306 * x326, x306, x326, x339);
     x342 = x310 * x326;
-    x345 = crate::mul_add::f32x8(-x313, x325, x342);
+    x345 = crate::mul_add::f32x8(-x313 * x325, -x313, x325, x342);
     x346 = x310 * x325;
-    x348 = crate::mul_add::f32x8(x313, x326, x346);
-    x356 = crate::mul_add::f32x8(-x299, wide::f32x8::splat(0.2785f32), x321);
-    x357 = crate::mul_add::f32x8(-x306, wide::f32x8::splat(0.2785f32), x322);
-    x358 = crate::mul_add::f32x8(-x313, wide::f32x8::splat(0.2785f32), x323);
+    x348 = crate::mul_add::f32x8(x313 * x326, x313, x326, x346);
+    x356 = crate::mul_add::f32x8(
+        -x299 * wide::f32x8::splat(0.2785f32),
+        -x299,
+        wide::f32x8::splat(0.2785f32),
+        x321,
+    );
+    x357 = crate::mul_add::f32x8(
+        -x306 * wide::f32x8::splat(0.2785f32),
+        -x306,
+        wide::f32x8::splat(0.2785f32),
+        x322,
+    );
+    x358 = crate::mul_add::f32x8(
+        -x313 * wide::f32x8::splat(0.2785f32),
+        -x313,
+        wide::f32x8::splat(0.2785f32),
+        x323,
+    );
     x873 = x331 * wide::f32x8::splat(0.045f32);
-    x878 = crate::mul_add::f32x8(x334, wide::f32x8::splat(0.04f32), x873);
+    x878 = crate::mul_add::f32x8(
+        x334 * wide::f32x8::splat(0.04f32),
+        x334,
+        wide::f32x8::splat(0.04f32),
+        x873,
+    );
     x880 = x338 * wide::f32x8::splat(0.045f32);
-    x884 = crate::mul_add::f32x8(x341, wide::f32x8::splat(0.04f32), x880);
+    x884 = crate::mul_add::f32x8(
+        x341 * wide::f32x8::splat(0.04f32),
+        x341,
+        wide::f32x8::splat(0.04f32),
+        x880,
+    );
     x886 = x345 * wide::f32x8::splat(0.045f32);
-    x890 = crate::mul_add::f32x8(x348, wide::f32x8::splat(0.04f32), x886);
+    x890 = crate::mul_add::f32x8(
+        x348 * wide::f32x8::splat(0.04f32),
+        x348,
+        wide::f32x8::splat(0.04f32),
+        x886,
+    );
     x892 = x356 - x878;
     out[0] = x892;
     x893 = x357 - x884;

@@ -80,32 +80,35 @@ pub fn right_heel_velocity(
     x53 = q[3] * q[4];
     x54 = q[3] * q[5];
     x55 = q[4] * q[5];
-    x60 = crate::mul_add::f32x8(q[5], q[5], x51);
+    x60 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x51);
     x62 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x60,
         -wide::f32x8::splat(2f32),
         x60,
         wide::f32x8::splat(1f32),
     );
-    x63 = crate::mul_add::f32x8(-q[5], q[6], x53);
+    x63 = crate::mul_add::f32x8(-q[5] * q[6], -q[5], q[6], x53);
     x64 = wide::f32x8::splat(2f32) * x63;
-    x65 = crate::mul_add::f32x8(q[4], q[6], x54);
+    x65 = crate::mul_add::f32x8(q[4] * q[6], q[4], q[6], x54);
     x66 = wide::f32x8::splat(2f32) * x65;
-    x67 = crate::mul_add::f32x8(q[5], q[6], x53);
+    x67 = crate::mul_add::f32x8(q[5] * q[6], q[5], q[6], x53);
     x68 = wide::f32x8::splat(2f32) * x67;
-    x69 = crate::mul_add::f32x8(q[5], q[5], x50);
+    x69 = crate::mul_add::f32x8(q[5] * q[5], q[5], q[5], x50);
     x71 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x69,
         -wide::f32x8::splat(2f32),
         x69,
         wide::f32x8::splat(1f32),
     );
-    x72 = crate::mul_add::f32x8(-q[3], q[6], x55);
+    x72 = crate::mul_add::f32x8(-q[3] * q[6], -q[3], q[6], x55);
     x73 = wide::f32x8::splat(2f32) * x72;
-    x74 = crate::mul_add::f32x8(-q[4], q[6], x54);
+    x74 = crate::mul_add::f32x8(-q[4] * q[6], -q[4], q[6], x54);
     x75 = wide::f32x8::splat(2f32) * x74;
-    x76 = crate::mul_add::f32x8(q[3], q[6], x55);
+    x76 = crate::mul_add::f32x8(q[3] * q[6], q[3], q[6], x55);
     x77 = wide::f32x8::splat(2f32) * x76;
     x78 = x50 + x51;
     x80 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x78,
         -wide::f32x8::splat(2f32),
         x78,
         wide::f32x8::splat(1f32),
@@ -115,38 +118,83 @@ pub fn right_heel_velocity(
     x94 = wide::f32x8::splat(0.17364825f32) * x89;
     x95 = wide::f32x8::splat(0.17364825f32) * x88;
     x97 = x62 * x91;
-    x99 = crate::mul_add::f32x8(x64, x88, x97);
-    x101 = crate::mul_add::f32x8(x66, x94, x99);
+    x99 = crate::mul_add::f32x8(x64 * x88, x64, x88, x97);
+    x101 = crate::mul_add::f32x8(x66 * x94, x66, x94, x99);
     x102 = x62 * x92;
-    x105 = crate::mul_add::f32x8(x64, x89, -x102);
-    x108 = crate::mul_add::f32x8(-x66, x95, x105);
+    x105 = crate::mul_add::f32x8(x64 * x89, x64, x89, -x102);
+    x108 = crate::mul_add::f32x8(-x66 * x95, -x66, x95, x105);
     x109 = x62 * wide::f32x8::splat(0.17364825f32);
-    x113 = crate::mul_add::f32x8(x65, wide::f32x8::splat(1.9696155f32), -x109);
+    x113 = crate::mul_add::f32x8(
+        x65 * wide::f32x8::splat(1.9696155f32),
+        x65,
+        wide::f32x8::splat(1.9696155f32),
+        -x109,
+    );
     x114 = x68 * x91;
-    x116 = crate::mul_add::f32x8(x71, x88, x114);
-    x118 = crate::mul_add::f32x8(x73, x94, x116);
+    x116 = crate::mul_add::f32x8(x71 * x88, x71, x88, x114);
+    x118 = crate::mul_add::f32x8(x73 * x94, x73, x94, x116);
     x119 = x68 * x92;
-    x122 = crate::mul_add::f32x8(x71, x89, -x119);
-    x125 = crate::mul_add::f32x8(-x73, x95, x122);
+    x122 = crate::mul_add::f32x8(x71 * x89, x71, x89, -x119);
+    x125 = crate::mul_add::f32x8(-x73 * x95, -x73, x95, x122);
     x127 = x67 * wide::f32x8::splat(0.3472965f32);
-    x130 = crate::mul_add::f32x8(x72, wide::f32x8::splat(1.9696155f32), -x127);
+    x130 = crate::mul_add::f32x8(
+        x72 * wide::f32x8::splat(1.9696155f32),
+        x72,
+        wide::f32x8::splat(1.9696155f32),
+        -x127,
+    );
     x131 = x75 * x91;
-    x133 = crate::mul_add::f32x8(x77, x88, x131);
-    x135 = crate::mul_add::f32x8(x80, x94, x133);
+    x133 = crate::mul_add::f32x8(x77 * x88, x77, x88, x131);
+    x135 = crate::mul_add::f32x8(x80 * x94, x80, x94, x133);
     x136 = x75 * x92;
-    x139 = crate::mul_add::f32x8(x77, x89, -x136);
-    x142 = crate::mul_add::f32x8(-x80, x95, x139);
+    x139 = crate::mul_add::f32x8(x77 * x89, x77, x89, -x136);
+    x142 = crate::mul_add::f32x8(-x80 * x95, -x80, x95, x139);
     x143 = x74 * wide::f32x8::splat(0.3472965f32);
-    x146 = crate::mul_add::f32x8(x80, wide::f32x8::splat(0.9848077f32), -x143);
+    x146 = crate::mul_add::f32x8(
+        x80 * wide::f32x8::splat(0.9848077f32),
+        x80,
+        wide::f32x8::splat(0.9848077f32),
+        -x143,
+    );
     x148 = x62 * wide::f32x8::splat(0.00565f32);
-    x154 = crate::mul_add::f32x8(x63, wide::f32x8::splat(0.164f32), x148);
-    x160 = crate::mul_add::f32x8(x65, wide::f32x8::splat(0.1147f32), x154);
+    x154 = crate::mul_add::f32x8(
+        x63 * wide::f32x8::splat(0.164f32),
+        x63,
+        wide::f32x8::splat(0.164f32),
+        x148,
+    );
+    x160 = crate::mul_add::f32x8(
+        x65 * wide::f32x8::splat(0.1147f32),
+        x65,
+        wide::f32x8::splat(0.1147f32),
+        x154,
+    );
     x163 = x67 * wide::f32x8::splat(0.0113f32);
-    x167 = crate::mul_add::f32x8(x71, wide::f32x8::splat(0.082f32), x163);
-    x171 = crate::mul_add::f32x8(x72, wide::f32x8::splat(0.1147f32), x167);
+    x167 = crate::mul_add::f32x8(
+        x71 * wide::f32x8::splat(0.082f32),
+        x71,
+        wide::f32x8::splat(0.082f32),
+        x163,
+    );
+    x171 = crate::mul_add::f32x8(
+        x72 * wide::f32x8::splat(0.1147f32),
+        x72,
+        wide::f32x8::splat(0.1147f32),
+        x167,
+    );
     x173 = x74 * wide::f32x8::splat(0.0113f32);
-    x177 = crate::mul_add::f32x8(x76, wide::f32x8::splat(0.164f32), x173);
-    x181 = crate::mul_add::f32x8(x80, wide::f32x8::splat(0.05735f32), x177);
+    x177 = crate::mul_add::f32x8(
+        x76 * wide::f32x8::splat(0.164f32),
+        x76,
+        wide::f32x8::splat(0.164f32),
+        x173,
+    );
+    x181 = crate::mul_add::f32x8(
+        x80 * wide::f32x8::splat(0.05735f32),
+        x80,
+        wide::f32x8::splat(0.05735f32),
+        x177,
+    );
     x183 = q[0] - x160;
     x184 = q[1] - x171;
     x185 = q[2] - x181;
@@ -155,217 +203,322 @@ pub fn right_heel_velocity(
     x196 = wide::f32x8::splat(0.90630794f32) * x191;
     x197 = wide::f32x8::splat(0.90630794f32) * x192;
     x198 = x101 * wide::f32x8::splat(0.90630794f32);
-    x201 = crate::mul_add::f32x8(-x113, wide::f32x8::splat(0.42261797f32), x198);
+    x201 = crate::mul_add::f32x8(
+        -x113 * wide::f32x8::splat(0.42261797f32),
+        -x113,
+        wide::f32x8::splat(0.42261797f32),
+        x198,
+    );
     x202 = x101 * x194;
-    x204 = crate::mul_add::f32x8(x108, x192, x202);
-    x206 = crate::mul_add::f32x8(x113, x196, x204);
+    x204 = crate::mul_add::f32x8(x108 * x192, x108, x192, x202);
+    x206 = crate::mul_add::f32x8(x113 * x196, x113, x196, x204);
     x207 = x101 * x195;
-    x210 = crate::mul_add::f32x8(-x108, x191, x207);
-    x212 = crate::mul_add::f32x8(x113, x197, x210);
+    x210 = crate::mul_add::f32x8(-x108 * x191, -x108, x191, x207);
+    x212 = crate::mul_add::f32x8(x113 * x197, x113, x197, x210);
     x213 = x118 * wide::f32x8::splat(0.90630794f32);
-    x216 = crate::mul_add::f32x8(-x130, wide::f32x8::splat(0.42261797f32), x213);
+    x216 = crate::mul_add::f32x8(
+        -x130 * wide::f32x8::splat(0.42261797f32),
+        -x130,
+        wide::f32x8::splat(0.42261797f32),
+        x213,
+    );
     x217 = x118 * x194;
-    x219 = crate::mul_add::f32x8(x125, x192, x217);
-    x221 = crate::mul_add::f32x8(x130, x196, x219);
+    x219 = crate::mul_add::f32x8(x125 * x192, x125, x192, x217);
+    x221 = crate::mul_add::f32x8(x130 * x196, x130, x196, x219);
     x222 = x118 * x195;
-    x225 = crate::mul_add::f32x8(-x125, x191, x222);
-    x227 = crate::mul_add::f32x8(x130, x197, x225);
+    x225 = crate::mul_add::f32x8(-x125 * x191, -x125, x191, x222);
+    x227 = crate::mul_add::f32x8(x130 * x197, x130, x197, x225);
     x228 = x135 * wide::f32x8::splat(0.90630794f32);
-    x231 = crate::mul_add::f32x8(-x146, wide::f32x8::splat(0.42261797f32), x228);
+    x231 = crate::mul_add::f32x8(
+        -x146 * wide::f32x8::splat(0.42261797f32),
+        -x146,
+        wide::f32x8::splat(0.42261797f32),
+        x228,
+    );
     x232 = x135 * x194;
-    x234 = crate::mul_add::f32x8(x142, x192, x232);
-    x236 = crate::mul_add::f32x8(x146, x196, x234);
+    x234 = crate::mul_add::f32x8(x142 * x192, x142, x192, x232);
+    x236 = crate::mul_add::f32x8(x146 * x196, x146, x196, x234);
     x237 = x135 * x195;
-    x240 = crate::mul_add::f32x8(-x142, x191, x237);
-    x242 = crate::mul_add::f32x8(x146, x197, x240);
+    x240 = crate::mul_add::f32x8(-x142 * x191, -x142, x191, x237);
+    x242 = crate::mul_add::f32x8(x146 * x197, x146, x197, x240);
     x244 = x101 * wide::f32x8::splat(0.06435f32);
-    x249 = crate::mul_add::f32x8(x113, wide::f32x8::splat(0.07499f32), x244);
+    x249 = crate::mul_add::f32x8(
+        x113 * wide::f32x8::splat(0.07499f32),
+        x113,
+        wide::f32x8::splat(0.07499f32),
+        x244,
+    );
     x251 = x118 * wide::f32x8::splat(0.06435f32);
-    x255 = crate::mul_add::f32x8(x130, wide::f32x8::splat(0.07499f32), x251);
+    x255 = crate::mul_add::f32x8(
+        x130 * wide::f32x8::splat(0.07499f32),
+        x130,
+        wide::f32x8::splat(0.07499f32),
+        x251,
+    );
     x257 = x135 * wide::f32x8::splat(0.06435f32);
-    x261 = crate::mul_add::f32x8(x146, wide::f32x8::splat(0.07499f32), x257);
+    x261 = crate::mul_add::f32x8(
+        x146 * wide::f32x8::splat(0.07499f32),
+        x146,
+        wide::f32x8::splat(0.07499f32),
+        x257,
+    );
     x263 = x183 - x249;
     x264 = x184 - x255;
     x265 = x185 - x261;
     x274 = wide::f32x8::splat(0.96592593f32) * x272;
-    x276 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x271, x274);
+    x276 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x271,
+        wide::f32x8::splat(0.25881866f32),
+        x271,
+        x274,
+    );
     x277 = wide::f32x8::splat(0.96592593f32) * x271;
-    x280 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x272, x277);
-    x282 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x272, -x277);
+    x280 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x272,
+        -wide::f32x8::splat(0.25881866f32),
+        x272,
+        x277,
+    );
+    x282 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x272,
+        wide::f32x8::splat(0.25881866f32),
+        x272,
+        -x277,
+    );
     x283 = x201 * x276;
-    x285 = crate::mul_add::f32x8(x212, x282, x283);
+    x285 = crate::mul_add::f32x8(x212 * x282, x212, x282, x283);
     x286 = x201 * x280;
-    x288 = crate::mul_add::f32x8(x212, x276, x286);
+    x288 = crate::mul_add::f32x8(x212 * x276, x212, x276, x286);
     x289 = x216 * x276;
-    x291 = crate::mul_add::f32x8(x227, x282, x289);
+    x291 = crate::mul_add::f32x8(x227 * x282, x227, x282, x289);
     x292 = x216 * x280;
-    x294 = crate::mul_add::f32x8(x227, x276, x292);
+    x294 = crate::mul_add::f32x8(x227 * x276, x227, x276, x292);
     x295 = x231 * x276;
-    x297 = crate::mul_add::f32x8(x242, x282, x295);
+    x297 = crate::mul_add::f32x8(x242 * x282, x242, x282, x295);
     x298 = x231 * x280;
-    x300 = crate::mul_add::f32x8(x242, x276, x298);
+    x300 = crate::mul_add::f32x8(x242 * x276, x242, x276, x298);
     x301 = x201 * wide::f32x8::splat(0.071f32);
-    x303 = crate::mul_add::f32x8(x206, wide::f32x8::splat(0.0018375f32), x301);
+    x303 = crate::mul_add::f32x8(
+        x206 * wide::f32x8::splat(0.0018375f32),
+        x206,
+        wide::f32x8::splat(0.0018375f32),
+        x301,
+    );
     x304 = x216 * wide::f32x8::splat(0.071f32);
-    x306 = crate::mul_add::f32x8(x221, wide::f32x8::splat(0.0018375f32), x304);
+    x306 = crate::mul_add::f32x8(
+        x221 * wide::f32x8::splat(0.0018375f32),
+        x221,
+        wide::f32x8::splat(0.0018375f32),
+        x304,
+    );
     x307 = x231 * wide::f32x8::splat(0.071f32);
-    x309 = crate::mul_add::f32x8(x236, wide::f32x8::splat(0.0018375f32), x307);
+    x309 = crate::mul_add::f32x8(
+        x236 * wide::f32x8::splat(0.0018375f32),
+        x236,
+        wide::f32x8::splat(0.0018375f32),
+        x307,
+    );
     x310 = x263 + x303;
     x311 = x264 + x306;
     x312 = x265 + x309;
     x317 = x285 * x315;
-    x320 = crate::mul_add::f32x8(-x288, x314, x317);
+    x320 = crate::mul_add::f32x8(-x288 * x314, -x288, x314, x317);
     x321 = x285 * x314;
-    x323 = crate::mul_add::f32x8(x288, x315, x321);
+    x323 = crate::mul_add::f32x8(x288 * x315, x288, x315, x321);
     x324 = x291 * x315;
-    x327 = crate::mul_add::f32x8(-x294, x314, x324);
+    x327 = crate::mul_add::f32x8(-x294 * x314, -x294, x314, x324);
     x328 = x291 * x314;
-    x330 = crate::mul_add::f32x8(x294, x315, x328);
+    x330 = crate::mul_add::f32x8(x294 * x315, x294, x315, x328);
     x331 = x297 * x315;
-    x334 = crate::mul_add::f32x8(-x300, x314, x331);
+    x334 = crate::mul_add::f32x8(-x300 * x314, -x300, x314, x331);
     x335 = x297 * x314;
-    x337 = crate::mul_add::f32x8(x300, x315, x335);
-    x345 = crate::mul_add::f32x8(-x288, wide::f32x8::splat(0.267f32), x310);
-    x346 = crate::mul_add::f32x8(-x294, wide::f32x8::splat(0.267f32), x311);
-    x347 = crate::mul_add::f32x8(-x300, wide::f32x8::splat(0.267f32), x312);
+    x337 = crate::mul_add::f32x8(x300 * x315, x300, x315, x335);
+    x345 = crate::mul_add::f32x8(
+        -x288 * wide::f32x8::splat(0.267f32),
+        -x288,
+        wide::f32x8::splat(0.267f32),
+        x310,
+    );
+    x346 = crate::mul_add::f32x8(
+        -x294 * wide::f32x8::splat(0.267f32),
+        -x294,
+        wide::f32x8::splat(0.267f32),
+        x311,
+    );
+    x347 = crate::mul_add::f32x8(
+        -x300 * wide::f32x8::splat(0.267f32),
+        -x300,
+        wide::f32x8::splat(0.267f32),
+        x312,
+    );
     x352 = x320 * x350;
-    x355 = crate::mul_add::f32x8(-x323, x349, x352);
+    x355 = crate::mul_add::f32x8(-x323 * x349, -x323, x349, x352);
     x356 = x320 * x349;
-    x358 = crate::mul_add::f32x8(x323, x350, x356);
+    x358 = crate::mul_add::f32x8(x323 * x350, x323, x350, x356);
     x359 = x327 * x350;
-    x362 = crate::mul_add::f32x8(-x330, x349, x359);
+    x362 = crate::mul_add::f32x8(-x330 * x349, -x330, x349, x359);
     x363 = x327 * x349;
-    x365 = crate::mul_add::f32x8(x330, x350, x363);
+    x365 = crate::mul_add::f32x8(x330 * x350, x330, x350, x363);
     x366 = x334 * x350;
-    x369 = crate::mul_add::f32x8(-x337, x349, x366);
+    x369 = crate::mul_add::f32x8(-x337 * x349, -x337, x349, x366);
     x370 = x334 * x349;
-    x372 = crate::mul_add::f32x8(x337, x350, x370);
-    x380 = crate::mul_add::f32x8(-x323, wide::f32x8::splat(0.2785f32), x345);
-    x381 = crate::mul_add::f32x8(-x330, wide::f32x8::splat(0.2785f32), x346);
-    x382 = crate::mul_add::f32x8(-x337, wide::f32x8::splat(0.2785f32), x347);
+    x372 = crate::mul_add::f32x8(x337 * x350, x337, x350, x370);
+    x380 = crate::mul_add::f32x8(
+        -x323 * wide::f32x8::splat(0.2785f32),
+        -x323,
+        wide::f32x8::splat(0.2785f32),
+        x345,
+    );
+    x381 = crate::mul_add::f32x8(
+        -x330 * wide::f32x8::splat(0.2785f32),
+        -x330,
+        wide::f32x8::splat(0.2785f32),
+        x346,
+    );
+    x382 = crate::mul_add::f32x8(
+        -x337 * wide::f32x8::splat(0.2785f32),
+        -x337,
+        wide::f32x8::splat(0.2785f32),
+        x347,
+    );
     x894 = q[1] * x75;
-    x896 = crate::mul_add::f32x8(-q[2], x68, x894);
+    x896 = crate::mul_add::f32x8(-q[2] * x68, -q[2], x68, x894);
     x897 = q[2] * x62;
-    x899 = crate::mul_add::f32x8(-q[0], x75, x897);
+    x899 = crate::mul_add::f32x8(-q[0] * x75, -q[0], x75, x897);
     x900 = q[0] * x68;
-    x902 = crate::mul_add::f32x8(-q[1], x62, x900);
+    x902 = crate::mul_add::f32x8(-q[1] * x62, -q[1], x62, x900);
     x903 = q[1] * x77;
-    x905 = crate::mul_add::f32x8(-q[2], x71, x903);
+    x905 = crate::mul_add::f32x8(-q[2] * x71, -q[2], x71, x903);
     x906 = q[2] * x64;
-    x908 = crate::mul_add::f32x8(-q[0], x77, x906);
+    x908 = crate::mul_add::f32x8(-q[0] * x77, -q[0], x77, x906);
     x909 = q[0] * x71;
-    x911 = crate::mul_add::f32x8(-q[1], x64, x909);
+    x911 = crate::mul_add::f32x8(-q[1] * x64, -q[1], x64, x909);
     x912 = q[1] * x80;
-    x914 = crate::mul_add::f32x8(-q[2], x73, x912);
+    x914 = crate::mul_add::f32x8(-q[2] * x73, -q[2], x73, x912);
     x915 = q[2] * x66;
-    x917 = crate::mul_add::f32x8(-q[0], x80, x915);
+    x917 = crate::mul_add::f32x8(-q[0] * x80, -q[0], x80, x915);
     x918 = q[0] * x73;
-    x920 = crate::mul_add::f32x8(-q[1], x66, x918);
+    x920 = crate::mul_add::f32x8(-q[1] * x66, -q[1], x66, x918);
     x921 = x146 * x184;
-    x923 = crate::mul_add::f32x8(-x130, x185, x921);
+    x923 = crate::mul_add::f32x8(-x130 * x185, -x130, x185, x921);
     x924 = x113 * x185;
-    x926 = crate::mul_add::f32x8(-x146, x183, x924);
+    x926 = crate::mul_add::f32x8(-x146 * x183, -x146, x183, x924);
     x927 = x130 * x183;
-    x929 = crate::mul_add::f32x8(-x113, x184, x927);
+    x929 = crate::mul_add::f32x8(-x113 * x184, -x113, x184, x927);
     x930 = x231 * x264;
-    x932 = crate::mul_add::f32x8(-x216, x265, x930);
+    x932 = crate::mul_add::f32x8(-x216 * x265, -x216, x265, x930);
     x933 = x201 * x265;
-    x935 = crate::mul_add::f32x8(-x231, x263, x933);
+    x935 = crate::mul_add::f32x8(-x231 * x263, -x231, x263, x933);
     x936 = x216 * x263;
-    x938 = crate::mul_add::f32x8(-x201, x264, x936);
+    x938 = crate::mul_add::f32x8(-x201 * x264, -x201, x264, x936);
     x939 = x236 * x311;
-    x941 = crate::mul_add::f32x8(-x221, x312, x939);
+    x941 = crate::mul_add::f32x8(-x221 * x312, -x221, x312, x939);
     x942 = x206 * x312;
-    x944 = crate::mul_add::f32x8(-x236, x310, x942);
+    x944 = crate::mul_add::f32x8(-x236 * x310, -x236, x310, x942);
     x945 = x221 * x310;
-    x947 = crate::mul_add::f32x8(-x206, x311, x945);
+    x947 = crate::mul_add::f32x8(-x206 * x311, -x206, x311, x945);
     x948 = x236 * x346;
-    x950 = crate::mul_add::f32x8(-x221, x347, x948);
+    x950 = crate::mul_add::f32x8(-x221 * x347, -x221, x347, x948);
     x951 = x206 * x347;
-    x953 = crate::mul_add::f32x8(-x236, x345, x951);
+    x953 = crate::mul_add::f32x8(-x236 * x345, -x236, x345, x951);
     x954 = x221 * x345;
-    x956 = crate::mul_add::f32x8(-x206, x346, x954);
+    x956 = crate::mul_add::f32x8(-x206 * x346, -x206, x346, x954);
     x957 = x236 * x381;
-    x959 = crate::mul_add::f32x8(-x221, x382, x957);
+    x959 = crate::mul_add::f32x8(-x221 * x382, -x221, x382, x957);
     x960 = x206 * x382;
-    x962 = crate::mul_add::f32x8(-x236, x380, x960);
+    x962 = crate::mul_add::f32x8(-x236 * x380, -x236, x380, x960);
     x963 = x221 * x380;
-    x965 = crate::mul_add::f32x8(-x206, x381, x963);
+    x965 = crate::mul_add::f32x8(-x206 * x381, -x206, x381, x963);
     x1083 = v[0] * x62;
     x1084 = v[0] * x68;
     x1085 = v[0] * x75;
-    x1089 = crate::mul_add::f32x8(v[1], x64, x1083);
-    x1090 = crate::mul_add::f32x8(v[1], x71, x1084);
-    x1091 = crate::mul_add::f32x8(v[1], x77, x1085);
-    x1095 = crate::mul_add::f32x8(v[2], x66, x1089);
-    x1096 = crate::mul_add::f32x8(v[2], x73, x1090);
-    x1097 = crate::mul_add::f32x8(v[2], x80, x1091);
+    x1089 = crate::mul_add::f32x8(v[1] * x64, v[1], x64, x1083);
+    x1090 = crate::mul_add::f32x8(v[1] * x71, v[1], x71, x1084);
+    x1091 = crate::mul_add::f32x8(v[1] * x77, v[1], x77, x1085);
+    x1095 = crate::mul_add::f32x8(v[2] * x66, v[2], x66, x1089);
+    x1096 = crate::mul_add::f32x8(v[2] * x73, v[2], x73, x1090);
+    x1097 = crate::mul_add::f32x8(v[2] * x80, v[2], x80, x1091);
     x1101 = v[3] * x62;
     x1102 = v[3] * x68;
     x1103 = v[3] * x75;
-    x1104 = crate::mul_add::f32x8(v[3], x896, x1095);
-    x1105 = crate::mul_add::f32x8(v[3], x899, x1096);
-    x1106 = crate::mul_add::f32x8(v[3], x902, x1097);
-    x1113 = crate::mul_add::f32x8(v[4], x905, x1104);
-    x1114 = crate::mul_add::f32x8(v[4], x908, x1105);
-    x1115 = crate::mul_add::f32x8(v[4], x911, x1106);
-    x1116 = crate::mul_add::f32x8(v[4], x64, x1101);
-    x1117 = crate::mul_add::f32x8(v[4], x71, x1102);
-    x1118 = crate::mul_add::f32x8(v[4], x77, x1103);
-    x1125 = crate::mul_add::f32x8(v[5], x914, x1113);
-    x1126 = crate::mul_add::f32x8(v[5], x917, x1114);
-    x1127 = crate::mul_add::f32x8(v[5], x920, x1115);
-    x1128 = crate::mul_add::f32x8(v[5], x66, x1116);
-    x1129 = crate::mul_add::f32x8(v[5], x73, x1117);
-    x1130 = crate::mul_add::f32x8(v[5], x80, x1118);
-    x1137 = crate::mul_add::f32x8(v[6], x923, x1125);
-    x1138 = crate::mul_add::f32x8(v[6], x926, x1126);
-    x1139 = crate::mul_add::f32x8(v[6], x929, x1127);
-    x1140 = crate::mul_add::f32x8(v[6], x113, x1128);
-    x1141 = crate::mul_add::f32x8(v[6], x130, x1129);
-    x1142 = crate::mul_add::f32x8(v[6], x146, x1130);
-    x1149 = crate::mul_add::f32x8(v[7], x932, x1137);
-    x1150 = crate::mul_add::f32x8(v[7], x935, x1138);
-    x1151 = crate::mul_add::f32x8(v[7], x938, x1139);
-    x1152 = crate::mul_add::f32x8(v[7], x201, x1140);
-    x1153 = crate::mul_add::f32x8(v[7], x216, x1141);
-    x1154 = crate::mul_add::f32x8(v[7], x231, x1142);
-    x1161 = crate::mul_add::f32x8(v[8], x941, x1149);
-    x1162 = crate::mul_add::f32x8(v[8], x944, x1150);
-    x1163 = crate::mul_add::f32x8(v[8], x947, x1151);
-    x1164 = crate::mul_add::f32x8(v[8], x206, x1152);
-    x1165 = crate::mul_add::f32x8(v[8], x221, x1153);
-    x1166 = crate::mul_add::f32x8(v[8], x236, x1154);
-    x1173 = crate::mul_add::f32x8(v[9], x950, x1161);
-    x1174 = crate::mul_add::f32x8(v[9], x953, x1162);
-    x1175 = crate::mul_add::f32x8(v[9], x956, x1163);
-    x1176 = crate::mul_add::f32x8(v[9], x206, x1164);
-    x1177 = crate::mul_add::f32x8(v[9], x221, x1165);
-    x1178 = crate::mul_add::f32x8(v[9], x236, x1166);
-    x1185 = crate::mul_add::f32x8(v[10], x959, x1173);
-    x1186 = crate::mul_add::f32x8(v[10], x962, x1174);
-    x1187 = crate::mul_add::f32x8(v[10], x965, x1175);
-    x1188 = crate::mul_add::f32x8(v[10], x206, x1176);
+    x1104 = crate::mul_add::f32x8(v[3] * x896, v[3], x896, x1095);
+    x1105 = crate::mul_add::f32x8(v[3] * x899, v[3], x899, x1096);
+    x1106 = crate::mul_add::f32x8(v[3] * x902, v[3], x902, x1097);
+    x1113 = crate::mul_add::f32x8(v[4] * x905, v[4], x905, x1104);
+    x1114 = crate::mul_add::f32x8(v[4] * x908, v[4], x908, x1105);
+    x1115 = crate::mul_add::f32x8(v[4] * x911, v[4], x911, x1106);
+    x1116 = crate::mul_add::f32x8(v[4] * x64, v[4], x64, x1101);
+    x1117 = crate::mul_add::f32x8(v[4] * x71, v[4], x71, x1102);
+    x1118 = crate::mul_add::f32x8(v[4] * x77, v[4], x77, x1103);
+    x1125 = crate::mul_add::f32x8(v[5] * x914, v[5], x914, x1113);
+    x1126 = crate::mul_add::f32x8(v[5] * x917, v[5], x917, x1114);
+    x1127 = crate::mul_add::f32x8(v[5] * x920, v[5], x920, x1115);
+    x1128 = crate::mul_add::f32x8(v[5] * x66, v[5], x66, x1116);
+    x1129 = crate::mul_add::f32x8(v[5] * x73, v[5], x73, x1117);
+    x1130 = crate::mul_add::f32x8(v[5] * x80, v[5], x80, x1118);
+    x1137 = crate::mul_add::f32x8(v[6] * x923, v[6], x923, x1125);
+    x1138 = crate::mul_add::f32x8(v[6] * x926, v[6], x926, x1126);
+    x1139 = crate::mul_add::f32x8(v[6] * x929, v[6], x929, x1127);
+    x1140 = crate::mul_add::f32x8(v[6] * x113, v[6], x113, x1128);
+    x1141 = crate::mul_add::f32x8(v[6] * x130, v[6], x130, x1129);
+    x1142 = crate::mul_add::f32x8(v[6] * x146, v[6], x146, x1130);
+    x1149 = crate::mul_add::f32x8(v[7] * x932, v[7], x932, x1137);
+    x1150 = crate::mul_add::f32x8(v[7] * x935, v[7], x935, x1138);
+    x1151 = crate::mul_add::f32x8(v[7] * x938, v[7], x938, x1139);
+    x1152 = crate::mul_add::f32x8(v[7] * x201, v[7], x201, x1140);
+    x1153 = crate::mul_add::f32x8(v[7] * x216, v[7], x216, x1141);
+    x1154 = crate::mul_add::f32x8(v[7] * x231, v[7], x231, x1142);
+    x1161 = crate::mul_add::f32x8(v[8] * x941, v[8], x941, x1149);
+    x1162 = crate::mul_add::f32x8(v[8] * x944, v[8], x944, x1150);
+    x1163 = crate::mul_add::f32x8(v[8] * x947, v[8], x947, x1151);
+    x1164 = crate::mul_add::f32x8(v[8] * x206, v[8], x206, x1152);
+    x1165 = crate::mul_add::f32x8(v[8] * x221, v[8], x221, x1153);
+    x1166 = crate::mul_add::f32x8(v[8] * x236, v[8], x236, x1154);
+    x1173 = crate::mul_add::f32x8(v[9] * x950, v[9], x950, x1161);
+    x1174 = crate::mul_add::f32x8(v[9] * x953, v[9], x953, x1162);
+    x1175 = crate::mul_add::f32x8(v[9] * x956, v[9], x956, x1163);
+    x1176 = crate::mul_add::f32x8(v[9] * x206, v[9], x206, x1164);
+    x1177 = crate::mul_add::f32x8(v[9] * x221, v[9], x221, x1165);
+    x1178 = crate::mul_add::f32x8(v[9] * x236, v[9], x236, x1166);
+    x1185 = crate::mul_add::f32x8(v[10] * x959, v[10], x959, x1173);
+    x1186 = crate::mul_add::f32x8(v[10] * x962, v[10], x962, x1174);
+    x1187 = crate::mul_add::f32x8(v[10] * x965, v[10], x965, x1175);
+    x1188 = crate::mul_add::f32x8(v[10] * x206, v[10], x206, x1176);
     out[3] = x1188;
-    x1189 = crate::mul_add::f32x8(v[10], x221, x1177);
+    x1189 = crate::mul_add::f32x8(v[10] * x221, v[10], x221, x1177);
     out[4] = x1189;
-    x1190 = crate::mul_add::f32x8(v[10], x236, x1178);
+    x1190 = crate::mul_add::f32x8(v[10] * x236, v[10], x236, x1178);
     out[5] = x1190;
     x1350 = x355 * wide::f32x8::splat(0.045f32);
-    x1355 = crate::mul_add::f32x8(x358, wide::f32x8::splat(0.04f32), x1350);
+    x1355 = crate::mul_add::f32x8(
+        x358 * wide::f32x8::splat(0.04f32),
+        x358,
+        wide::f32x8::splat(0.04f32),
+        x1350,
+    );
     x1357 = x362 * wide::f32x8::splat(0.045f32);
-    x1361 = crate::mul_add::f32x8(x365, wide::f32x8::splat(0.04f32), x1357);
+    x1361 = crate::mul_add::f32x8(
+        x365 * wide::f32x8::splat(0.04f32),
+        x365,
+        wide::f32x8::splat(0.04f32),
+        x1357,
+    );
     x1363 = x369 * wide::f32x8::splat(0.045f32);
-    x1367 = crate::mul_add::f32x8(x372, wide::f32x8::splat(0.04f32), x1363);
+    x1367 = crate::mul_add::f32x8(
+        x372 * wide::f32x8::splat(0.04f32),
+        x372,
+        wide::f32x8::splat(0.04f32),
+        x1363,
+    );
     x1369 = x380 - x1355;
     x1370 = x381 - x1361;
     x1371 = x382 - x1367;
     x1372 = x1189 * x1371;
-    x1374 = crate::mul_add::f32x8(-x1190, x1370, x1372);
+    x1374 = crate::mul_add::f32x8(-x1190 * x1370, -x1190, x1370, x1372);
     x1375 = x1190 * x1369;
-    x1377 = crate::mul_add::f32x8(-x1188, x1371, x1375);
+    x1377 = crate::mul_add::f32x8(-x1188 * x1371, -x1188, x1371, x1375);
     x1378 = x1188 * x1370;
-    x1380 = crate::mul_add::f32x8(-x1189, x1369, x1378);
+    x1380 = crate::mul_add::f32x8(-x1189 * x1369, -x1189, x1369, x1378);
     x1381 = x1185 + x1374;
     out[0] = x1381;
     x1382 = x1186 + x1377;

@@ -264,10 +264,11 @@ fn rnea_part_0(
     x74 = q[3] * q[3];
     x78 = q[3] * q[5];
     x79 = q[4] * q[5];
-    x98 = crate::mul_add::f32x8(-q[4], q[6], x78);
-    x100 = crate::mul_add::f32x8(q[3], q[6], x79);
-    x102 = crate::mul_add::f32x8(q[4], q[4], x74);
+    x98 = crate::mul_add::f32x8(-q[4] * q[6], -q[4], q[6], x78);
+    x100 = crate::mul_add::f32x8(q[3] * q[6], q[3], q[6], x79);
+    x102 = crate::mul_add::f32x8(q[4] * q[4], q[4], q[4], x74);
     x104 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(2f32) * x102,
         -wide::f32x8::splat(2f32),
         x102,
         wide::f32x8::splat(1f32),
@@ -281,10 +282,25 @@ fn rnea_part_0(
     x220 = wide::f32x8::splat(0.90630794f32) * x215;
     x221 = wide::f32x8::splat(0.90630794f32) * x216;
     x298 = wide::f32x8::splat(0.96592593f32) * x296;
-    x300 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x295, x298);
+    x300 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x295,
+        wide::f32x8::splat(0.25881866f32),
+        x295,
+        x298,
+    );
     x301 = wide::f32x8::splat(0.96592593f32) * x295;
-    x304 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x296, x301);
-    x306 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x296, -x301);
+    x304 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x296,
+        -wide::f32x8::splat(0.25881866f32),
+        x296,
+        x301,
+    );
+    x306 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x296,
+        wide::f32x8::splat(0.25881866f32),
+        x296,
+        -x301,
+    );
     x410 = wide::f32x8::splat(0.9848077f32) * x408;
     x411 = wide::f32x8::splat(0.9848077f32) * x407;
     x413 = wide::f32x8::splat(0.17364825f32) * x408;
@@ -294,85 +310,265 @@ fn rnea_part_0(
     x466 = wide::f32x8::splat(0.90630794f32) * x461;
     x467 = wide::f32x8::splat(0.90630794f32) * x462;
     x526 = wide::f32x8::splat(0.96592593f32) * x524;
-    x528 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x523, x526);
+    x528 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x523,
+        wide::f32x8::splat(0.25881866f32),
+        x523,
+        x526,
+    );
     x529 = wide::f32x8::splat(0.96592593f32) * x523;
-    x532 = crate::mul_add::f32x8(-wide::f32x8::splat(0.25881866f32), x524, x529);
-    x534 = crate::mul_add::f32x8(wide::f32x8::splat(0.25881866f32), x524, -x529);
-    x924 = crate::mul_add::f32x8(x98, wide::f32x8::splat(19.62f32), a[0]);
-    x925 = crate::mul_add::f32x8(x100, wide::f32x8::splat(19.62f32), a[1]);
-    x926 = crate::mul_add::f32x8(x104, wide::f32x8::splat(9.81f32), a[2]);
+    x532 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.25881866f32) * x524,
+        -wide::f32x8::splat(0.25881866f32),
+        x524,
+        x529,
+    );
+    x534 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25881866f32) * x524,
+        wide::f32x8::splat(0.25881866f32),
+        x524,
+        -x529,
+    );
+    x924 = crate::mul_add::f32x8(
+        x98 * wide::f32x8::splat(19.62f32),
+        x98,
+        wide::f32x8::splat(19.62f32),
+        a[0],
+    );
+    x925 = crate::mul_add::f32x8(
+        x100 * wide::f32x8::splat(19.62f32),
+        x100,
+        wide::f32x8::splat(19.62f32),
+        a[1],
+    );
+    x926 = crate::mul_add::f32x8(
+        x104 * wide::f32x8::splat(9.81f32),
+        x104,
+        wide::f32x8::splat(9.81f32),
+        a[2],
+    );
     x940 = v[5] * wide::f32x8::splat(0.04064892f32);
-    x942 = crate::mul_add::f32x8(-v[4], wide::f32x8::splat(0.85644746f32), x940);
+    x942 = crate::mul_add::f32x8(
+        -v[4] * wide::f32x8::splat(0.85644746f32),
+        -v[4],
+        wide::f32x8::splat(0.85644746f32),
+        x940,
+    );
     x943 = v[3] * wide::f32x8::splat(0.85644746f32);
-    x945 = crate::mul_add::f32x8(-v[5], wide::f32x8::splat(0.08431392f32), x943);
+    x945 = crate::mul_add::f32x8(
+        -v[5] * wide::f32x8::splat(0.08431392f32),
+        -v[5],
+        wide::f32x8::splat(0.08431392f32),
+        x943,
+    );
     x946 = v[4] * wide::f32x8::splat(0.08431392f32);
-    x948 = crate::mul_add::f32x8(-v[3], wide::f32x8::splat(0.04064892f32), x946);
-    x949 = crate::mul_add::f32x8(v[0], wide::f32x8::splat(8.52f32), -x942);
-    x950 = crate::mul_add::f32x8(v[1], wide::f32x8::splat(8.52f32), -x945);
-    x951 = crate::mul_add::f32x8(v[2], wide::f32x8::splat(8.52f32), -x948);
+    x948 = crate::mul_add::f32x8(
+        -v[3] * wide::f32x8::splat(0.04064892f32),
+        -v[3],
+        wide::f32x8::splat(0.04064892f32),
+        x946,
+    );
+    x949 = crate::mul_add::f32x8(
+        v[0] * wide::f32x8::splat(8.52f32),
+        v[0],
+        wide::f32x8::splat(8.52f32),
+        -x942,
+    );
+    x950 = crate::mul_add::f32x8(
+        v[1] * wide::f32x8::splat(8.52f32),
+        v[1],
+        wide::f32x8::splat(8.52f32),
+        -x945,
+    );
+    x951 = crate::mul_add::f32x8(
+        v[2] * wide::f32x8::splat(8.52f32),
+        v[2],
+        wide::f32x8::splat(8.52f32),
+        -x948,
+    );
     x952 = v[3] * wide::f32x8::splat(0.23716074f32);
-    x956 = crate::mul_add::f32x8(-v[4], wide::f32x8::splat(0.0004022617f32), x952);
-    x960 = crate::mul_add::f32x8(-v[5], wide::f32x8::splat(0.008475404f32), x956);
+    x956 = crate::mul_add::f32x8(
+        -v[4] * wide::f32x8::splat(0.0004022617f32),
+        -v[4],
+        wide::f32x8::splat(0.0004022617f32),
+        x952,
+    );
+    x960 = crate::mul_add::f32x8(
+        -v[5] * wide::f32x8::splat(0.008475404f32),
+        -v[5],
+        wide::f32x8::splat(0.008475404f32),
+        x956,
+    );
     x961 = v[3] * wide::f32x8::splat(0.0004022617f32);
-    x964 = crate::mul_add::f32x8(v[4], wide::f32x8::splat(0.18987618f32), -x961);
-    x968 = crate::mul_add::f32x8(-v[5], wide::f32x8::splat(0.0040861107f32), x964);
+    x964 = crate::mul_add::f32x8(
+        v[4] * wide::f32x8::splat(0.18987618f32),
+        v[4],
+        wide::f32x8::splat(0.18987618f32),
+        -x961,
+    );
+    x968 = crate::mul_add::f32x8(
+        -v[5] * wide::f32x8::splat(0.0040861107f32),
+        -v[5],
+        wide::f32x8::splat(0.0040861107f32),
+        x964,
+    );
     x969 = v[3] * wide::f32x8::splat(0.008475404f32);
-    x973 = crate::mul_add::f32x8(v[4], wide::f32x8::splat(0.0040861107f32), x969);
-    x976 = crate::mul_add::f32x8(v[5], wide::f32x8::splat(0.08090331f32), -x973);
+    x973 = crate::mul_add::f32x8(
+        v[4] * wide::f32x8::splat(0.0040861107f32),
+        v[4],
+        wide::f32x8::splat(0.0040861107f32),
+        x969,
+    );
+    x976 = crate::mul_add::f32x8(
+        v[5] * wide::f32x8::splat(0.08090331f32),
+        v[5],
+        wide::f32x8::splat(0.08090331f32),
+        -x973,
+    );
     x977 = v[2] * wide::f32x8::splat(0.04064892f32);
-    x979 = crate::mul_add::f32x8(-v[1], wide::f32x8::splat(0.85644746f32), x977);
+    x979 = crate::mul_add::f32x8(
+        -v[1] * wide::f32x8::splat(0.85644746f32),
+        -v[1],
+        wide::f32x8::splat(0.85644746f32),
+        x977,
+    );
     x980 = v[0] * wide::f32x8::splat(0.85644746f32);
-    x982 = crate::mul_add::f32x8(-v[2], wide::f32x8::splat(0.08431392f32), x980);
+    x982 = crate::mul_add::f32x8(
+        -v[2] * wide::f32x8::splat(0.08431392f32),
+        -v[2],
+        wide::f32x8::splat(0.08431392f32),
+        x980,
+    );
     x983 = v[1] * wide::f32x8::splat(0.08431392f32);
-    x985 = crate::mul_add::f32x8(-v[0], wide::f32x8::splat(0.04064892f32), x983);
+    x985 = crate::mul_add::f32x8(
+        -v[0] * wide::f32x8::splat(0.04064892f32),
+        -v[0],
+        wide::f32x8::splat(0.04064892f32),
+        x983,
+    );
     x986 = x960 + x979;
     x987 = x968 + x982;
     x988 = x976 + x985;
     x992 = a[5] * wide::f32x8::splat(0.04064892f32);
-    x994 = crate::mul_add::f32x8(-a[4], wide::f32x8::splat(0.85644746f32), x992);
+    x994 = crate::mul_add::f32x8(
+        -a[4] * wide::f32x8::splat(0.85644746f32),
+        -a[4],
+        wide::f32x8::splat(0.85644746f32),
+        x992,
+    );
     x995 = a[3] * wide::f32x8::splat(0.85644746f32);
-    x997 = crate::mul_add::f32x8(-a[5], wide::f32x8::splat(0.08431392f32), x995);
+    x997 = crate::mul_add::f32x8(
+        -a[5] * wide::f32x8::splat(0.08431392f32),
+        -a[5],
+        wide::f32x8::splat(0.08431392f32),
+        x995,
+    );
     x998 = a[4] * wide::f32x8::splat(0.08431392f32);
-    x1000 = crate::mul_add::f32x8(-a[3], wide::f32x8::splat(0.04064892f32), x998);
-    x1001 = crate::mul_add::f32x8(x924, wide::f32x8::splat(8.52f32), -x994);
-    x1002 = crate::mul_add::f32x8(x925, wide::f32x8::splat(8.52f32), -x997);
-    x1003 = crate::mul_add::f32x8(x926, wide::f32x8::splat(8.52f32), -x1000);
+    x1000 = crate::mul_add::f32x8(
+        -a[3] * wide::f32x8::splat(0.04064892f32),
+        -a[3],
+        wide::f32x8::splat(0.04064892f32),
+        x998,
+    );
+    x1001 = crate::mul_add::f32x8(
+        x924 * wide::f32x8::splat(8.52f32),
+        x924,
+        wide::f32x8::splat(8.52f32),
+        -x994,
+    );
+    x1002 = crate::mul_add::f32x8(
+        x925 * wide::f32x8::splat(8.52f32),
+        x925,
+        wide::f32x8::splat(8.52f32),
+        -x997,
+    );
+    x1003 = crate::mul_add::f32x8(
+        x926 * wide::f32x8::splat(8.52f32),
+        x926,
+        wide::f32x8::splat(8.52f32),
+        -x1000,
+    );
     x1004 = a[3] * wide::f32x8::splat(0.23716074f32);
-    x1007 = crate::mul_add::f32x8(-a[4], wide::f32x8::splat(0.0004022617f32), x1004);
-    x1010 = crate::mul_add::f32x8(-a[5], wide::f32x8::splat(0.008475404f32), x1007);
+    x1007 = crate::mul_add::f32x8(
+        -a[4] * wide::f32x8::splat(0.0004022617f32),
+        -a[4],
+        wide::f32x8::splat(0.0004022617f32),
+        x1004,
+    );
+    x1010 = crate::mul_add::f32x8(
+        -a[5] * wide::f32x8::splat(0.008475404f32),
+        -a[5],
+        wide::f32x8::splat(0.008475404f32),
+        x1007,
+    );
     x1011 = a[3] * wide::f32x8::splat(0.0004022617f32);
-    x1014 = crate::mul_add::f32x8(a[4], wide::f32x8::splat(0.18987618f32), -x1011);
-    x1017 = crate::mul_add::f32x8(-a[5], wide::f32x8::splat(0.0040861107f32), x1014);
+    x1014 = crate::mul_add::f32x8(
+        a[4] * wide::f32x8::splat(0.18987618f32),
+        a[4],
+        wide::f32x8::splat(0.18987618f32),
+        -x1011,
+    );
+    x1017 = crate::mul_add::f32x8(
+        -a[5] * wide::f32x8::splat(0.0040861107f32),
+        -a[5],
+        wide::f32x8::splat(0.0040861107f32),
+        x1014,
+    );
     x1018 = a[3] * wide::f32x8::splat(0.008475404f32);
-    x1022 = crate::mul_add::f32x8(a[4], wide::f32x8::splat(0.0040861107f32), x1018);
-    x1025 = crate::mul_add::f32x8(a[5], wide::f32x8::splat(0.08090331f32), -x1022);
+    x1022 = crate::mul_add::f32x8(
+        a[4] * wide::f32x8::splat(0.0040861107f32),
+        a[4],
+        wide::f32x8::splat(0.0040861107f32),
+        x1018,
+    );
+    x1025 = crate::mul_add::f32x8(
+        a[5] * wide::f32x8::splat(0.08090331f32),
+        a[5],
+        wide::f32x8::splat(0.08090331f32),
+        -x1022,
+    );
     x1026 = x926 * wide::f32x8::splat(0.04064892f32);
-    x1028 = crate::mul_add::f32x8(-x925, wide::f32x8::splat(0.85644746f32), x1026);
+    x1028 = crate::mul_add::f32x8(
+        -x925 * wide::f32x8::splat(0.85644746f32),
+        -x925,
+        wide::f32x8::splat(0.85644746f32),
+        x1026,
+    );
     x1029 = x924 * wide::f32x8::splat(0.85644746f32);
-    x1031 = crate::mul_add::f32x8(-x926, wide::f32x8::splat(0.08431392f32), x1029);
+    x1031 = crate::mul_add::f32x8(
+        -x926 * wide::f32x8::splat(0.08431392f32),
+        -x926,
+        wide::f32x8::splat(0.08431392f32),
+        x1029,
+    );
     x1032 = x925 * wide::f32x8::splat(0.08431392f32);
-    x1034 = crate::mul_add::f32x8(-x924, wide::f32x8::splat(0.04064892f32), x1032);
+    x1034 = crate::mul_add::f32x8(
+        -x924 * wide::f32x8::splat(0.04064892f32),
+        -x924,
+        wide::f32x8::splat(0.04064892f32),
+        x1032,
+    );
     x1035 = x1010 + x1028;
     x1036 = x1017 + x1031;
     x1037 = x1025 + x1034;
     x1038 = v[4] * x951;
-    x1040 = crate::mul_add::f32x8(-v[5], x950, x1038);
+    x1040 = crate::mul_add::f32x8(-v[5] * x950, -v[5], x950, x1038);
     x1041 = v[5] * x949;
-    x1043 = crate::mul_add::f32x8(-v[3], x951, x1041);
+    x1043 = crate::mul_add::f32x8(-v[3] * x951, -v[3], x951, x1041);
     x1044 = v[3] * x950;
-    x1046 = crate::mul_add::f32x8(-v[4], x949, x1044);
+    x1046 = crate::mul_add::f32x8(-v[4] * x949, -v[4], x949, x1044);
     x1047 = v[4] * x988;
-    x1049 = crate::mul_add::f32x8(-v[5], x987, x1047);
+    x1049 = crate::mul_add::f32x8(-v[5] * x987, -v[5], x987, x1047);
     x1050 = v[5] * x986;
-    x1052 = crate::mul_add::f32x8(-v[3], x988, x1050);
+    x1052 = crate::mul_add::f32x8(-v[3] * x988, -v[3], x988, x1050);
     x1053 = v[3] * x987;
-    x1055 = crate::mul_add::f32x8(-v[4], x986, x1053);
+    x1055 = crate::mul_add::f32x8(-v[4] * x986, -v[4], x986, x1053);
     x1056 = v[1] * x951;
-    x1058 = crate::mul_add::f32x8(-v[2], x950, x1056);
+    x1058 = crate::mul_add::f32x8(-v[2] * x950, -v[2], x950, x1056);
     x1059 = v[2] * x949;
-    x1061 = crate::mul_add::f32x8(-v[0], x951, x1059);
+    x1061 = crate::mul_add::f32x8(-v[0] * x951, -v[0], x951, x1059);
     x1062 = v[0] * x950;
-    x1064 = crate::mul_add::f32x8(-v[1], x949, x1062);
+    x1064 = crate::mul_add::f32x8(-v[1] * x949, -v[1], x949, x1062);
     x1065 = x1049 + x1058;
     x1066 = x1052 + x1061;
     x1067 = x1055 + x1064;
@@ -383,133 +579,333 @@ fn rnea_part_0(
     x1072 = x1036 + x1066;
     x1073 = x1037 + x1067;
     x1074 = v[5] * wide::f32x8::splat(0.082f32);
-    x1078 = crate::mul_add::f32x8(v[4], wide::f32x8::splat(0.05735f32), -x1074);
+    x1078 = crate::mul_add::f32x8(
+        v[4] * wide::f32x8::splat(0.05735f32),
+        v[4],
+        wide::f32x8::splat(0.05735f32),
+        -x1074,
+    );
     x1079 = v[3] * wide::f32x8::splat(0.05735f32);
-    x1083 = crate::mul_add::f32x8(v[5], wide::f32x8::splat(0.00565f32), -x1079);
+    x1083 = crate::mul_add::f32x8(
+        v[5] * wide::f32x8::splat(0.00565f32),
+        v[5],
+        wide::f32x8::splat(0.00565f32),
+        -x1079,
+    );
     x1084 = v[4] * wide::f32x8::splat(0.00565f32);
-    x1088 = crate::mul_add::f32x8(v[3], wide::f32x8::splat(0.082f32), -x1084);
+    x1088 = crate::mul_add::f32x8(
+        v[3] * wide::f32x8::splat(0.082f32),
+        v[3],
+        wide::f32x8::splat(0.082f32),
+        -x1084,
+    );
     x1089 = v[0] - x1078;
     x1090 = v[1] - x1083;
     x1091 = v[2] - x1088;
     x1092 = x115 * x1089;
-    x1094 = crate::mul_add::f32x8(x112, x1090, x1092);
-    x1096 = crate::mul_add::f32x8(x118, x1091, x1094);
+    x1094 = crate::mul_add::f32x8(x112 * x1090, x112, x1090, x1092);
+    x1096 = crate::mul_add::f32x8(x118 * x1091, x118, x1091, x1094);
     x1097 = x116 * x1089;
-    x1100 = crate::mul_add::f32x8(x113, x1090, -x1097);
-    x1103 = crate::mul_add::f32x8(-x119, x1091, x1100);
+    x1100 = crate::mul_add::f32x8(x113 * x1090, x113, x1090, -x1097);
+    x1103 = crate::mul_add::f32x8(-x119 * x1091, -x119, x1091, x1100);
     x1104 = wide::f32x8::splat(0.17364825f32) * x1089;
-    x1107 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x1091, -x1104);
+    x1107 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1091,
+        wide::f32x8::splat(0.9848077f32),
+        x1091,
+        -x1104,
+    );
     x1108 = v[3] * x115;
-    x1110 = crate::mul_add::f32x8(v[4], x112, x1108);
-    x1112 = crate::mul_add::f32x8(v[5], x118, x1110);
+    x1110 = crate::mul_add::f32x8(v[4] * x112, v[4], x112, x1108);
+    x1112 = crate::mul_add::f32x8(v[5] * x118, v[5], x118, x1110);
     x1113 = v[3] * x116;
-    x1116 = crate::mul_add::f32x8(v[4], x113, -x1113);
-    x1119 = crate::mul_add::f32x8(-v[5], x119, x1116);
+    x1116 = crate::mul_add::f32x8(v[4] * x113, v[4], x113, -x1113);
+    x1119 = crate::mul_add::f32x8(-v[5] * x119, -v[5], x119, x1116);
     x1120 = v[3] * wide::f32x8::splat(0.17364825f32);
-    x1123 = crate::mul_add::f32x8(v[5], wide::f32x8::splat(0.9848077f32), -x1120);
+    x1123 = crate::mul_add::f32x8(
+        v[5] * wide::f32x8::splat(0.9848077f32),
+        v[5],
+        wide::f32x8::splat(0.9848077f32),
+        -x1120,
+    );
     x1124 = v[6] + x1123;
     x1125 = a[5] * wide::f32x8::splat(0.082f32);
-    x1129 = crate::mul_add::f32x8(a[4], wide::f32x8::splat(0.05735f32), -x1125);
+    x1129 = crate::mul_add::f32x8(
+        a[4] * wide::f32x8::splat(0.05735f32),
+        a[4],
+        wide::f32x8::splat(0.05735f32),
+        -x1125,
+    );
     x1130 = a[3] * wide::f32x8::splat(0.05735f32);
-    x1134 = crate::mul_add::f32x8(a[5], wide::f32x8::splat(0.00565f32), -x1130);
+    x1134 = crate::mul_add::f32x8(
+        a[5] * wide::f32x8::splat(0.00565f32),
+        a[5],
+        wide::f32x8::splat(0.00565f32),
+        -x1130,
+    );
     x1135 = a[4] * wide::f32x8::splat(0.00565f32);
-    x1139 = crate::mul_add::f32x8(a[3], wide::f32x8::splat(0.082f32), -x1135);
+    x1139 = crate::mul_add::f32x8(
+        a[3] * wide::f32x8::splat(0.082f32),
+        a[3],
+        wide::f32x8::splat(0.082f32),
+        -x1135,
+    );
     x1140 = x924 - x1129;
     x1141 = x925 - x1134;
     x1142 = x926 - x1139;
     x1143 = x115 * x1140;
-    x1145 = crate::mul_add::f32x8(x112, x1141, x1143);
-    x1147 = crate::mul_add::f32x8(x118, x1142, x1145);
+    x1145 = crate::mul_add::f32x8(x112 * x1141, x112, x1141, x1143);
+    x1147 = crate::mul_add::f32x8(x118 * x1142, x118, x1142, x1145);
     x1148 = x116 * x1140;
-    x1151 = crate::mul_add::f32x8(x113, x1141, -x1148);
-    x1154 = crate::mul_add::f32x8(-x119, x1142, x1151);
+    x1151 = crate::mul_add::f32x8(x113 * x1141, x113, x1141, -x1148);
+    x1154 = crate::mul_add::f32x8(-x119 * x1142, -x119, x1142, x1151);
     x1155 = wide::f32x8::splat(0.17364825f32) * x1140;
-    x1158 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x1142, -x1155);
+    x1158 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1142,
+        wide::f32x8::splat(0.9848077f32),
+        x1142,
+        -x1155,
+    );
     x1159 = a[3] * x115;
-    x1161 = crate::mul_add::f32x8(a[4], x112, x1159);
-    x1163 = crate::mul_add::f32x8(a[5], x118, x1161);
+    x1161 = crate::mul_add::f32x8(a[4] * x112, a[4], x112, x1159);
+    x1163 = crate::mul_add::f32x8(a[5] * x118, a[5], x118, x1161);
     x1164 = a[3] * x116;
-    x1167 = crate::mul_add::f32x8(a[4], x113, -x1164);
-    x1170 = crate::mul_add::f32x8(-a[5], x119, x1167);
+    x1167 = crate::mul_add::f32x8(a[4] * x113, a[4], x113, -x1164);
+    x1170 = crate::mul_add::f32x8(-a[5] * x119, -a[5], x119, x1167);
     x1171 = a[3] * wide::f32x8::splat(0.17364825f32);
-    x1174 = crate::mul_add::f32x8(a[5], wide::f32x8::splat(0.9848077f32), -x1171);
+    x1174 = crate::mul_add::f32x8(
+        a[5] * wide::f32x8::splat(0.9848077f32),
+        a[5],
+        wide::f32x8::splat(0.9848077f32),
+        -x1171,
+    );
     x1175 = a[6] + x1174;
-    x1182 = crate::mul_add::f32x8(v[6], x1103, x1147);
-    x1183 = crate::mul_add::f32x8(-v[6], x1096, x1154);
-    x1184 = crate::mul_add::f32x8(v[6], x1119, x1163);
-    x1185 = crate::mul_add::f32x8(-v[6], x1112, x1170);
+    x1182 = crate::mul_add::f32x8(v[6] * x1103, v[6], x1103, x1147);
+    x1183 = crate::mul_add::f32x8(-v[6] * x1096, -v[6], x1096, x1154);
+    x1184 = crate::mul_add::f32x8(v[6] * x1119, v[6], x1119, x1163);
+    x1185 = crate::mul_add::f32x8(-v[6] * x1112, -v[6], x1112, x1170);
     x1199 = x1124 * wide::f32x8::splat(0.00003044268f32);
-    x1203 = crate::mul_add::f32x8(x1119, wide::f32x8::splat(0.053350795f32), x1199);
+    x1203 = crate::mul_add::f32x8(
+        x1119 * wide::f32x8::splat(0.053350795f32),
+        x1119,
+        wide::f32x8::splat(0.053350795f32),
+        x1199,
+    );
     x1204 = x1112 * wide::f32x8::splat(0.053350795f32);
-    x1209 = crate::mul_add::f32x8(x1124, wide::f32x8::splat(0.05483234f32), -x1204);
+    x1209 = crate::mul_add::f32x8(
+        x1124 * wide::f32x8::splat(0.05483234f32),
+        x1124,
+        wide::f32x8::splat(0.05483234f32),
+        -x1204,
+    );
     x1210 = x1119 * wide::f32x8::splat(0.05483234f32);
-    x1213 = crate::mul_add::f32x8(x1112, wide::f32x8::splat(0.00003044268f32), x1210);
-    x1215 = crate::mul_add::f32x8(x1096, wide::f32x8::splat(0.84563f32), -x1203);
-    x1216 = crate::mul_add::f32x8(x1103, wide::f32x8::splat(0.84563f32), -x1209);
-    x1217 = crate::mul_add::f32x8(x1107, wide::f32x8::splat(0.84563f32), x1213);
+    x1213 = crate::mul_add::f32x8(
+        x1112 * wide::f32x8::splat(0.00003044268f32),
+        x1112,
+        wide::f32x8::splat(0.00003044268f32),
+        x1210,
+    );
+    x1215 = crate::mul_add::f32x8(
+        x1096 * wide::f32x8::splat(0.84563f32),
+        x1096,
+        wide::f32x8::splat(0.84563f32),
+        -x1203,
+    );
+    x1216 = crate::mul_add::f32x8(
+        x1103 * wide::f32x8::splat(0.84563f32),
+        x1103,
+        wide::f32x8::splat(0.84563f32),
+        -x1209,
+    );
+    x1217 = crate::mul_add::f32x8(
+        x1107 * wide::f32x8::splat(0.84563f32),
+        x1107,
+        wide::f32x8::splat(0.84563f32),
+        x1213,
+    );
     x1218 = x1112 * wide::f32x8::splat(0.0042221034f32);
-    x1220 = crate::mul_add::f32x8(x1119, wide::f32x8::splat(0.0000019739643f32), x1218);
-    x1224 = crate::mul_add::f32x8(-x1124, wide::f32x8::splat(0.0034593723f32), x1220);
+    x1220 = crate::mul_add::f32x8(
+        x1119 * wide::f32x8::splat(0.0000019739643f32),
+        x1119,
+        wide::f32x8::splat(0.0000019739643f32),
+        x1218,
+    );
+    x1224 = crate::mul_add::f32x8(
+        -x1124 * wide::f32x8::splat(0.0034593723f32),
+        -x1124,
+        wide::f32x8::splat(0.0034593723f32),
+        x1220,
+    );
     x1225 = x1112 * wide::f32x8::splat(0.0000019739643f32);
-    x1227 = crate::mul_add::f32x8(x1119, wide::f32x8::splat(0.007800443f32), x1225);
-    x1229 = crate::mul_add::f32x8(x1124, wide::f32x8::splat(0.0000019206286f32), x1227);
+    x1227 = crate::mul_add::f32x8(
+        x1119 * wide::f32x8::splat(0.007800443f32),
+        x1119,
+        wide::f32x8::splat(0.007800443f32),
+        x1225,
+    );
+    x1229 = crate::mul_add::f32x8(
+        x1124 * wide::f32x8::splat(0.0000019206286f32),
+        x1124,
+        wide::f32x8::splat(0.0000019206286f32),
+        x1227,
+    );
     x1230 = x1112 * wide::f32x8::splat(0.0034593723f32);
-    x1233 = crate::mul_add::f32x8(x1119, wide::f32x8::splat(0.0000019206286f32), -x1230);
-    x1235 = crate::mul_add::f32x8(x1124, wide::f32x8::splat(0.0044345427f32), x1233);
+    x1233 = crate::mul_add::f32x8(
+        x1119 * wide::f32x8::splat(0.0000019206286f32),
+        x1119,
+        wide::f32x8::splat(0.0000019206286f32),
+        -x1230,
+    );
+    x1235 = crate::mul_add::f32x8(
+        x1124 * wide::f32x8::splat(0.0044345427f32),
+        x1124,
+        wide::f32x8::splat(0.0044345427f32),
+        x1233,
+    );
     x1236 = x1107 * wide::f32x8::splat(0.00003044268f32);
-    x1239 = crate::mul_add::f32x8(x1103, wide::f32x8::splat(0.053350795f32), x1236);
+    x1239 = crate::mul_add::f32x8(
+        x1103 * wide::f32x8::splat(0.053350795f32),
+        x1103,
+        wide::f32x8::splat(0.053350795f32),
+        x1236,
+    );
     x1240 = x1096 * wide::f32x8::splat(0.053350795f32);
-    x1244 = crate::mul_add::f32x8(x1107, wide::f32x8::splat(0.05483234f32), -x1240);
+    x1244 = crate::mul_add::f32x8(
+        x1107 * wide::f32x8::splat(0.05483234f32),
+        x1107,
+        wide::f32x8::splat(0.05483234f32),
+        -x1240,
+    );
     x1245 = x1103 * wide::f32x8::splat(0.05483234f32);
-    x1248 = crate::mul_add::f32x8(x1096, wide::f32x8::splat(0.00003044268f32), x1245);
+    x1248 = crate::mul_add::f32x8(
+        x1096 * wide::f32x8::splat(0.00003044268f32),
+        x1096,
+        wide::f32x8::splat(0.00003044268f32),
+        x1245,
+    );
     x1250 = x1224 + x1239;
     x1251 = x1229 + x1244;
     x1252 = x1235 - x1248;
     x1256 = x1175 * wide::f32x8::splat(0.00003044268f32);
-    x1259 = crate::mul_add::f32x8(x1185, wide::f32x8::splat(0.053350795f32), x1256);
+    x1259 = crate::mul_add::f32x8(
+        x1185 * wide::f32x8::splat(0.053350795f32),
+        x1185,
+        wide::f32x8::splat(0.053350795f32),
+        x1256,
+    );
     x1260 = x1184 * wide::f32x8::splat(0.053350795f32);
-    x1264 = crate::mul_add::f32x8(x1175, wide::f32x8::splat(0.05483234f32), -x1260);
+    x1264 = crate::mul_add::f32x8(
+        x1175 * wide::f32x8::splat(0.05483234f32),
+        x1175,
+        wide::f32x8::splat(0.05483234f32),
+        -x1260,
+    );
     x1265 = x1185 * wide::f32x8::splat(0.05483234f32);
-    x1268 = crate::mul_add::f32x8(x1184, wide::f32x8::splat(0.00003044268f32), x1265);
-    x1270 = crate::mul_add::f32x8(x1182, wide::f32x8::splat(0.84563f32), -x1259);
-    x1271 = crate::mul_add::f32x8(x1183, wide::f32x8::splat(0.84563f32), -x1264);
-    x1272 = crate::mul_add::f32x8(x1158, wide::f32x8::splat(0.84563f32), x1268);
+    x1268 = crate::mul_add::f32x8(
+        x1184 * wide::f32x8::splat(0.00003044268f32),
+        x1184,
+        wide::f32x8::splat(0.00003044268f32),
+        x1265,
+    );
+    x1270 = crate::mul_add::f32x8(
+        x1182 * wide::f32x8::splat(0.84563f32),
+        x1182,
+        wide::f32x8::splat(0.84563f32),
+        -x1259,
+    );
+    x1271 = crate::mul_add::f32x8(
+        x1183 * wide::f32x8::splat(0.84563f32),
+        x1183,
+        wide::f32x8::splat(0.84563f32),
+        -x1264,
+    );
+    x1272 = crate::mul_add::f32x8(
+        x1158 * wide::f32x8::splat(0.84563f32),
+        x1158,
+        wide::f32x8::splat(0.84563f32),
+        x1268,
+    );
     x1273 = x1184 * wide::f32x8::splat(0.0042221034f32);
-    x1275 = crate::mul_add::f32x8(x1185, wide::f32x8::splat(0.0000019739643f32), x1273);
-    x1278 = crate::mul_add::f32x8(-x1175, wide::f32x8::splat(0.0034593723f32), x1275);
+    x1275 = crate::mul_add::f32x8(
+        x1185 * wide::f32x8::splat(0.0000019739643f32),
+        x1185,
+        wide::f32x8::splat(0.0000019739643f32),
+        x1273,
+    );
+    x1278 = crate::mul_add::f32x8(
+        -x1175 * wide::f32x8::splat(0.0034593723f32),
+        -x1175,
+        wide::f32x8::splat(0.0034593723f32),
+        x1275,
+    );
     x1279 = x1184 * wide::f32x8::splat(0.0000019739643f32);
-    x1281 = crate::mul_add::f32x8(x1185, wide::f32x8::splat(0.007800443f32), x1279);
-    x1283 = crate::mul_add::f32x8(x1175, wide::f32x8::splat(0.0000019206286f32), x1281);
+    x1281 = crate::mul_add::f32x8(
+        x1185 * wide::f32x8::splat(0.007800443f32),
+        x1185,
+        wide::f32x8::splat(0.007800443f32),
+        x1279,
+    );
+    x1283 = crate::mul_add::f32x8(
+        x1175 * wide::f32x8::splat(0.0000019206286f32),
+        x1175,
+        wide::f32x8::splat(0.0000019206286f32),
+        x1281,
+    );
     x1284 = x1184 * wide::f32x8::splat(0.0034593723f32);
-    x1287 = crate::mul_add::f32x8(x1185, wide::f32x8::splat(0.0000019206286f32), -x1284);
-    x1289 = crate::mul_add::f32x8(x1175, wide::f32x8::splat(0.0044345427f32), x1287);
+    x1287 = crate::mul_add::f32x8(
+        x1185 * wide::f32x8::splat(0.0000019206286f32),
+        x1185,
+        wide::f32x8::splat(0.0000019206286f32),
+        -x1284,
+    );
+    x1289 = crate::mul_add::f32x8(
+        x1175 * wide::f32x8::splat(0.0044345427f32),
+        x1175,
+        wide::f32x8::splat(0.0044345427f32),
+        x1287,
+    );
     x1290 = x1158 * wide::f32x8::splat(0.00003044268f32);
-    x1293 = crate::mul_add::f32x8(x1183, wide::f32x8::splat(0.053350795f32), x1290);
+    x1293 = crate::mul_add::f32x8(
+        x1183 * wide::f32x8::splat(0.053350795f32),
+        x1183,
+        wide::f32x8::splat(0.053350795f32),
+        x1290,
+    );
     x1294 = x1182 * wide::f32x8::splat(0.053350795f32);
-    x1298 = crate::mul_add::f32x8(x1158, wide::f32x8::splat(0.05483234f32), -x1294);
+    x1298 = crate::mul_add::f32x8(
+        x1158 * wide::f32x8::splat(0.05483234f32),
+        x1158,
+        wide::f32x8::splat(0.05483234f32),
+        -x1294,
+    );
     x1299 = x1183 * wide::f32x8::splat(0.05483234f32);
-    x1302 = crate::mul_add::f32x8(x1182, wide::f32x8::splat(0.00003044268f32), x1299);
+    x1302 = crate::mul_add::f32x8(
+        x1182 * wide::f32x8::splat(0.00003044268f32),
+        x1182,
+        wide::f32x8::splat(0.00003044268f32),
+        x1299,
+    );
     x1304 = x1278 + x1293;
     x1305 = x1283 + x1298;
     x1306 = x1289 - x1302;
     x1307 = x1119 * x1217;
-    x1309 = crate::mul_add::f32x8(-x1124, x1216, x1307);
+    x1309 = crate::mul_add::f32x8(-x1124 * x1216, -x1124, x1216, x1307);
     x1310 = x1124 * x1215;
-    x1312 = crate::mul_add::f32x8(-x1112, x1217, x1310);
+    x1312 = crate::mul_add::f32x8(-x1112 * x1217, -x1112, x1217, x1310);
     x1313 = x1112 * x1216;
-    x1315 = crate::mul_add::f32x8(-x1119, x1215, x1313);
+    x1315 = crate::mul_add::f32x8(-x1119 * x1215, -x1119, x1215, x1313);
     x1316 = x1119 * x1252;
-    x1318 = crate::mul_add::f32x8(-x1124, x1251, x1316);
+    x1318 = crate::mul_add::f32x8(-x1124 * x1251, -x1124, x1251, x1316);
     x1319 = x1124 * x1250;
-    x1321 = crate::mul_add::f32x8(-x1112, x1252, x1319);
+    x1321 = crate::mul_add::f32x8(-x1112 * x1252, -x1112, x1252, x1319);
     x1322 = x1112 * x1251;
-    x1324 = crate::mul_add::f32x8(-x1119, x1250, x1322);
+    x1324 = crate::mul_add::f32x8(-x1119 * x1250, -x1119, x1250, x1322);
     x1325 = x1103 * x1217;
-    x1327 = crate::mul_add::f32x8(-x1107, x1216, x1325);
+    x1327 = crate::mul_add::f32x8(-x1107 * x1216, -x1107, x1216, x1325);
     x1328 = x1107 * x1215;
-    x1330 = crate::mul_add::f32x8(-x1096, x1217, x1328);
+    x1330 = crate::mul_add::f32x8(-x1096 * x1217, -x1096, x1217, x1328);
     x1331 = x1096 * x1216;
-    x1333 = crate::mul_add::f32x8(-x1103, x1215, x1331);
+    x1333 = crate::mul_add::f32x8(-x1103 * x1215, -x1103, x1215, x1331);
     x1334 = x1318 + x1327;
     x1335 = x1321 + x1330;
     x1336 = x1324 + x1333;
@@ -520,125 +916,325 @@ fn rnea_part_0(
     x1341 = x1305 + x1335;
     x1342 = x1306 + x1336;
     x1345 = wide::f32x8::splat(0.07499f32) * x1112;
-    x1349 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x1124, -x1345);
-    x1352 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07499f32), x1119, x1096);
+    x1349 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x1124,
+        wide::f32x8::splat(0.06435f32),
+        x1124,
+        -x1345,
+    );
+    x1352 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07499f32) * x1119,
+        -wide::f32x8::splat(0.07499f32),
+        x1119,
+        x1096,
+    );
     x1353 = x1103 - x1349;
-    x1354 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x1119, x1107);
+    x1354 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x1119,
+        wide::f32x8::splat(0.06435f32),
+        x1119,
+        x1107,
+    );
     x1355 = wide::f32x8::splat(0.90630794f32) * x1352;
-    x1358 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x1354, x1355);
+    x1358 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x1354,
+        -wide::f32x8::splat(0.42261797f32),
+        x1354,
+        x1355,
+    );
     x1359 = x218 * x1352;
-    x1361 = crate::mul_add::f32x8(x216, x1353, x1359);
-    x1363 = crate::mul_add::f32x8(x220, x1354, x1361);
+    x1361 = crate::mul_add::f32x8(x216 * x1353, x216, x1353, x1359);
+    x1363 = crate::mul_add::f32x8(x220 * x1354, x220, x1354, x1361);
     x1364 = x219 * x1352;
-    x1367 = crate::mul_add::f32x8(-x215, x1353, x1364);
-    x1369 = crate::mul_add::f32x8(x221, x1354, x1367);
+    x1367 = crate::mul_add::f32x8(-x215 * x1353, -x215, x1353, x1364);
+    x1369 = crate::mul_add::f32x8(x221 * x1354, x221, x1354, x1367);
     x1370 = wide::f32x8::splat(0.90630794f32) * x1112;
-    x1373 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x1124, x1370);
+    x1373 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x1124,
+        -wide::f32x8::splat(0.42261797f32),
+        x1124,
+        x1370,
+    );
     x1374 = x218 * x1112;
-    x1376 = crate::mul_add::f32x8(x216, x1119, x1374);
-    x1378 = crate::mul_add::f32x8(x220, x1124, x1376);
+    x1376 = crate::mul_add::f32x8(x216 * x1119, x216, x1119, x1374);
+    x1378 = crate::mul_add::f32x8(x220 * x1124, x220, x1124, x1376);
     x1379 = x219 * x1112;
-    x1382 = crate::mul_add::f32x8(-x215, x1119, x1379);
-    x1384 = crate::mul_add::f32x8(x221, x1124, x1382);
+    x1382 = crate::mul_add::f32x8(-x215 * x1119, -x215, x1119, x1379);
+    x1384 = crate::mul_add::f32x8(x221 * x1124, x221, x1124, x1382);
     x1385 = v[7] + x1373;
     x1388 = wide::f32x8::splat(0.07499f32) * x1184;
-    x1392 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x1175, -x1388);
-    x1395 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07499f32), x1185, x1182);
+    x1392 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x1175,
+        wide::f32x8::splat(0.06435f32),
+        x1175,
+        -x1388,
+    );
+    x1395 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07499f32) * x1185,
+        -wide::f32x8::splat(0.07499f32),
+        x1185,
+        x1182,
+    );
     x1396 = x1183 - x1392;
-    x1397 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x1185, x1158);
+    x1397 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x1185,
+        wide::f32x8::splat(0.06435f32),
+        x1185,
+        x1158,
+    );
     x1398 = wide::f32x8::splat(0.90630794f32) * x1395;
-    x1401 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x1397, x1398);
+    x1401 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x1397,
+        -wide::f32x8::splat(0.42261797f32),
+        x1397,
+        x1398,
+    );
     x1402 = x218 * x1395;
-    x1404 = crate::mul_add::f32x8(x216, x1396, x1402);
-    x1406 = crate::mul_add::f32x8(x220, x1397, x1404);
+    x1404 = crate::mul_add::f32x8(x216 * x1396, x216, x1396, x1402);
+    x1406 = crate::mul_add::f32x8(x220 * x1397, x220, x1397, x1404);
     x1407 = x219 * x1395;
-    x1410 = crate::mul_add::f32x8(-x215, x1396, x1407);
-    x1412 = crate::mul_add::f32x8(x221, x1397, x1410);
+    x1410 = crate::mul_add::f32x8(-x215 * x1396, -x215, x1396, x1407);
+    x1412 = crate::mul_add::f32x8(x221 * x1397, x221, x1397, x1410);
     x1413 = wide::f32x8::splat(0.90630794f32) * x1184;
-    x1416 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x1175, x1413);
+    x1416 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x1175,
+        -wide::f32x8::splat(0.42261797f32),
+        x1175,
+        x1413,
+    );
     x1417 = x218 * x1184;
-    x1419 = crate::mul_add::f32x8(x216, x1185, x1417);
-    x1421 = crate::mul_add::f32x8(x220, x1175, x1419);
+    x1419 = crate::mul_add::f32x8(x216 * x1185, x216, x1185, x1417);
+    x1421 = crate::mul_add::f32x8(x220 * x1175, x220, x1175, x1419);
     x1422 = x219 * x1184;
-    x1425 = crate::mul_add::f32x8(-x215, x1185, x1422);
-    x1427 = crate::mul_add::f32x8(x221, x1175, x1425);
+    x1425 = crate::mul_add::f32x8(-x215 * x1185, -x215, x1185, x1422);
+    x1427 = crate::mul_add::f32x8(x221 * x1175, x221, x1175, x1425);
     x1428 = a[7] + x1416;
-    x1435 = crate::mul_add::f32x8(v[7], x1369, x1406);
-    x1436 = crate::mul_add::f32x8(-v[7], x1363, x1412);
-    x1437 = crate::mul_add::f32x8(v[7], x1384, x1421);
-    x1438 = crate::mul_add::f32x8(-v[7], x1378, x1427);
+    x1435 = crate::mul_add::f32x8(v[7] * x1369, v[7], x1369, x1406);
+    x1436 = crate::mul_add::f32x8(-v[7] * x1363, -v[7], x1363, x1412);
+    x1437 = crate::mul_add::f32x8(v[7] * x1384, v[7], x1384, x1421);
+    x1438 = crate::mul_add::f32x8(-v[7] * x1378, -v[7], x1378, x1427);
     x1452 = x1384 * wide::f32x8::splat(0.015734596f32);
-    x1454 = crate::mul_add::f32x8(-x1378, wide::f32x8::splat(0.00022130931f32), x1452);
+    x1454 = crate::mul_add::f32x8(
+        -x1378 * wide::f32x8::splat(0.00022130931f32),
+        -x1378,
+        wide::f32x8::splat(0.00022130931f32),
+        x1452,
+    );
     x1455 = x1385 * wide::f32x8::splat(0.00022130931f32);
-    x1457 = crate::mul_add::f32x8(-x1384, wide::f32x8::splat(0.08126197f32), x1455);
+    x1457 = crate::mul_add::f32x8(
+        -x1384 * wide::f32x8::splat(0.08126197f32),
+        -x1384,
+        wide::f32x8::splat(0.08126197f32),
+        x1455,
+    );
     x1458 = x1378 * wide::f32x8::splat(0.08126197f32);
-    x1460 = crate::mul_add::f32x8(-x1385, wide::f32x8::splat(0.015734596f32), x1458);
-    x1461 = crate::mul_add::f32x8(x1358, wide::f32x8::splat(1.20868f32), -x1454);
-    x1462 = crate::mul_add::f32x8(x1363, wide::f32x8::splat(1.20868f32), -x1457);
-    x1463 = crate::mul_add::f32x8(x1369, wide::f32x8::splat(1.20868f32), -x1460);
+    x1460 = crate::mul_add::f32x8(
+        -x1385 * wide::f32x8::splat(0.015734596f32),
+        -x1385,
+        wide::f32x8::splat(0.015734596f32),
+        x1458,
+    );
+    x1461 = crate::mul_add::f32x8(
+        x1358 * wide::f32x8::splat(1.20868f32),
+        x1358,
+        wide::f32x8::splat(1.20868f32),
+        -x1454,
+    );
+    x1462 = crate::mul_add::f32x8(
+        x1363 * wide::f32x8::splat(1.20868f32),
+        x1363,
+        wide::f32x8::splat(1.20868f32),
+        -x1457,
+    );
+    x1463 = crate::mul_add::f32x8(
+        x1369 * wide::f32x8::splat(1.20868f32),
+        x1369,
+        wide::f32x8::splat(1.20868f32),
+        -x1460,
+    );
     x1464 = x1385 * wide::f32x8::splat(0.0016049278f32);
-    x1468 = crate::mul_add::f32x8(-x1378, wide::f32x8::splat(0.0010578684f32), x1464);
-    x1472 = crate::mul_add::f32x8(-x1384, wide::f32x8::splat(0.000014879068f32), x1468);
+    x1468 = crate::mul_add::f32x8(
+        -x1378 * wide::f32x8::splat(0.0010578684f32),
+        -x1378,
+        wide::f32x8::splat(0.0010578684f32),
+        x1464,
+    );
+    x1472 = crate::mul_add::f32x8(
+        -x1384 * wide::f32x8::splat(0.000014879068f32),
+        -x1384,
+        wide::f32x8::splat(0.000014879068f32),
+        x1468,
+    );
     x1473 = x1385 * wide::f32x8::splat(0.0010578684f32);
-    x1476 = crate::mul_add::f32x8(x1378, wide::f32x8::splat(0.0069742957f32), -x1473);
-    x1480 = crate::mul_add::f32x8(-x1384, wide::f32x8::splat(0.0000028810045f32), x1476);
+    x1476 = crate::mul_add::f32x8(
+        x1378 * wide::f32x8::splat(0.0069742957f32),
+        x1378,
+        wide::f32x8::splat(0.0069742957f32),
+        -x1473,
+    );
+    x1480 = crate::mul_add::f32x8(
+        -x1384 * wide::f32x8::splat(0.0000028810045f32),
+        -x1384,
+        wide::f32x8::splat(0.0000028810045f32),
+        x1476,
+    );
     x1481 = x1385 * wide::f32x8::splat(0.000014879068f32);
-    x1485 = crate::mul_add::f32x8(x1378, wide::f32x8::splat(0.0000028810045f32), x1481);
-    x1488 = crate::mul_add::f32x8(x1384, wide::f32x8::splat(0.0070682922f32), -x1485);
+    x1485 = crate::mul_add::f32x8(
+        x1378 * wide::f32x8::splat(0.0000028810045f32),
+        x1378,
+        wide::f32x8::splat(0.0000028810045f32),
+        x1481,
+    );
+    x1488 = crate::mul_add::f32x8(
+        x1384 * wide::f32x8::splat(0.0070682922f32),
+        x1384,
+        wide::f32x8::splat(0.0070682922f32),
+        -x1485,
+    );
     x1489 = x1369 * wide::f32x8::splat(0.015734596f32);
-    x1491 = crate::mul_add::f32x8(-x1363, wide::f32x8::splat(0.00022130931f32), x1489);
+    x1491 = crate::mul_add::f32x8(
+        -x1363 * wide::f32x8::splat(0.00022130931f32),
+        -x1363,
+        wide::f32x8::splat(0.00022130931f32),
+        x1489,
+    );
     x1492 = x1358 * wide::f32x8::splat(0.00022130931f32);
-    x1494 = crate::mul_add::f32x8(-x1369, wide::f32x8::splat(0.08126197f32), x1492);
+    x1494 = crate::mul_add::f32x8(
+        -x1369 * wide::f32x8::splat(0.08126197f32),
+        -x1369,
+        wide::f32x8::splat(0.08126197f32),
+        x1492,
+    );
     x1495 = x1363 * wide::f32x8::splat(0.08126197f32);
-    x1497 = crate::mul_add::f32x8(-x1358, wide::f32x8::splat(0.015734596f32), x1495);
+    x1497 = crate::mul_add::f32x8(
+        -x1358 * wide::f32x8::splat(0.015734596f32),
+        -x1358,
+        wide::f32x8::splat(0.015734596f32),
+        x1495,
+    );
     x1498 = x1472 + x1491;
     x1499 = x1480 + x1494;
     x1500 = x1488 + x1497;
     x1504 = x1438 * wide::f32x8::splat(0.015734596f32);
-    x1506 = crate::mul_add::f32x8(-x1437, wide::f32x8::splat(0.00022130931f32), x1504);
+    x1506 = crate::mul_add::f32x8(
+        -x1437 * wide::f32x8::splat(0.00022130931f32),
+        -x1437,
+        wide::f32x8::splat(0.00022130931f32),
+        x1504,
+    );
     x1507 = x1428 * wide::f32x8::splat(0.00022130931f32);
-    x1509 = crate::mul_add::f32x8(-x1438, wide::f32x8::splat(0.08126197f32), x1507);
+    x1509 = crate::mul_add::f32x8(
+        -x1438 * wide::f32x8::splat(0.08126197f32),
+        -x1438,
+        wide::f32x8::splat(0.08126197f32),
+        x1507,
+    );
     x1510 = x1437 * wide::f32x8::splat(0.08126197f32);
-    x1512 = crate::mul_add::f32x8(-x1428, wide::f32x8::splat(0.015734596f32), x1510);
-    x1513 = crate::mul_add::f32x8(x1401, wide::f32x8::splat(1.20868f32), -x1506);
-    x1514 = crate::mul_add::f32x8(x1435, wide::f32x8::splat(1.20868f32), -x1509);
-    x1515 = crate::mul_add::f32x8(x1436, wide::f32x8::splat(1.20868f32), -x1512);
+    x1512 = crate::mul_add::f32x8(
+        -x1428 * wide::f32x8::splat(0.015734596f32),
+        -x1428,
+        wide::f32x8::splat(0.015734596f32),
+        x1510,
+    );
+    x1513 = crate::mul_add::f32x8(
+        x1401 * wide::f32x8::splat(1.20868f32),
+        x1401,
+        wide::f32x8::splat(1.20868f32),
+        -x1506,
+    );
+    x1514 = crate::mul_add::f32x8(
+        x1435 * wide::f32x8::splat(1.20868f32),
+        x1435,
+        wide::f32x8::splat(1.20868f32),
+        -x1509,
+    );
+    x1515 = crate::mul_add::f32x8(
+        x1436 * wide::f32x8::splat(1.20868f32),
+        x1436,
+        wide::f32x8::splat(1.20868f32),
+        -x1512,
+    );
     x1516 = x1428 * wide::f32x8::splat(0.0016049278f32);
-    x1519 = crate::mul_add::f32x8(-x1437, wide::f32x8::splat(0.0010578684f32), x1516);
-    x1522 = crate::mul_add::f32x8(-x1438, wide::f32x8::splat(0.000014879068f32), x1519);
+    x1519 = crate::mul_add::f32x8(
+        -x1437 * wide::f32x8::splat(0.0010578684f32),
+        -x1437,
+        wide::f32x8::splat(0.0010578684f32),
+        x1516,
+    );
+    x1522 = crate::mul_add::f32x8(
+        -x1438 * wide::f32x8::splat(0.000014879068f32),
+        -x1438,
+        wide::f32x8::splat(0.000014879068f32),
+        x1519,
+    );
     x1523 = x1428 * wide::f32x8::splat(0.0010578684f32);
-    x1526 = crate::mul_add::f32x8(x1437, wide::f32x8::splat(0.0069742957f32), -x1523);
-    x1529 = crate::mul_add::f32x8(-x1438, wide::f32x8::splat(0.0000028810045f32), x1526);
+    x1526 = crate::mul_add::f32x8(
+        x1437 * wide::f32x8::splat(0.0069742957f32),
+        x1437,
+        wide::f32x8::splat(0.0069742957f32),
+        -x1523,
+    );
+    x1529 = crate::mul_add::f32x8(
+        -x1438 * wide::f32x8::splat(0.0000028810045f32),
+        -x1438,
+        wide::f32x8::splat(0.0000028810045f32),
+        x1526,
+    );
     x1530 = x1428 * wide::f32x8::splat(0.000014879068f32);
-    x1534 = crate::mul_add::f32x8(x1437, wide::f32x8::splat(0.0000028810045f32), x1530);
-    x1537 = crate::mul_add::f32x8(x1438, wide::f32x8::splat(0.0070682922f32), -x1534);
+    x1534 = crate::mul_add::f32x8(
+        x1437 * wide::f32x8::splat(0.0000028810045f32),
+        x1437,
+        wide::f32x8::splat(0.0000028810045f32),
+        x1530,
+    );
+    x1537 = crate::mul_add::f32x8(
+        x1438 * wide::f32x8::splat(0.0070682922f32),
+        x1438,
+        wide::f32x8::splat(0.0070682922f32),
+        -x1534,
+    );
     x1538 = x1436 * wide::f32x8::splat(0.015734596f32);
-    x1540 = crate::mul_add::f32x8(-x1435, wide::f32x8::splat(0.00022130931f32), x1538);
+    x1540 = crate::mul_add::f32x8(
+        -x1435 * wide::f32x8::splat(0.00022130931f32),
+        -x1435,
+        wide::f32x8::splat(0.00022130931f32),
+        x1538,
+    );
     x1541 = x1401 * wide::f32x8::splat(0.00022130931f32);
-    x1543 = crate::mul_add::f32x8(-x1436, wide::f32x8::splat(0.08126197f32), x1541);
+    x1543 = crate::mul_add::f32x8(
+        -x1436 * wide::f32x8::splat(0.08126197f32),
+        -x1436,
+        wide::f32x8::splat(0.08126197f32),
+        x1541,
+    );
     x1544 = x1435 * wide::f32x8::splat(0.08126197f32);
-    x1546 = crate::mul_add::f32x8(-x1401, wide::f32x8::splat(0.015734596f32), x1544);
+    x1546 = crate::mul_add::f32x8(
+        -x1401 * wide::f32x8::splat(0.015734596f32),
+        -x1401,
+        wide::f32x8::splat(0.015734596f32),
+        x1544,
+    );
     x1547 = x1522 + x1540;
     x1548 = x1529 + x1543;
     x1549 = x1537 + x1546;
     x1550 = x1378 * x1463;
-    x1552 = crate::mul_add::f32x8(-x1384, x1462, x1550);
+    x1552 = crate::mul_add::f32x8(-x1384 * x1462, -x1384, x1462, x1550);
     x1553 = x1384 * x1461;
-    x1555 = crate::mul_add::f32x8(-x1385, x1463, x1553);
+    x1555 = crate::mul_add::f32x8(-x1385 * x1463, -x1385, x1463, x1553);
     x1556 = x1385 * x1462;
-    x1558 = crate::mul_add::f32x8(-x1378, x1461, x1556);
+    x1558 = crate::mul_add::f32x8(-x1378 * x1461, -x1378, x1461, x1556);
     x1559 = x1378 * x1500;
-    x1561 = crate::mul_add::f32x8(-x1384, x1499, x1559);
+    x1561 = crate::mul_add::f32x8(-x1384 * x1499, -x1384, x1499, x1559);
     x1562 = x1384 * x1498;
-    x1564 = crate::mul_add::f32x8(-x1385, x1500, x1562);
+    x1564 = crate::mul_add::f32x8(-x1385 * x1500, -x1385, x1500, x1562);
     x1565 = x1385 * x1499;
-    x1567 = crate::mul_add::f32x8(-x1378, x1498, x1565);
+    x1567 = crate::mul_add::f32x8(-x1378 * x1498, -x1378, x1498, x1565);
     x1568 = x1363 * x1463;
-    x1570 = crate::mul_add::f32x8(-x1369, x1462, x1568);
+    x1570 = crate::mul_add::f32x8(-x1369 * x1462, -x1369, x1462, x1568);
     x1571 = x1369 * x1461;
-    x1573 = crate::mul_add::f32x8(-x1358, x1463, x1571);
+    x1573 = crate::mul_add::f32x8(-x1358 * x1463, -x1358, x1463, x1571);
     x1574 = x1358 * x1462;
-    x1576 = crate::mul_add::f32x8(-x1363, x1461, x1574);
+    x1576 = crate::mul_add::f32x8(-x1363 * x1461, -x1363, x1461, x1574);
     x1577 = x1561 + x1570;
     x1578 = x1564 + x1573;
     x1579 = x1567 + x1576;
@@ -649,109 +1245,289 @@ fn rnea_part_0(
     x1584 = x1548 + x1578;
     x1585 = x1549 + x1579;
     x1589 = wide::f32x8::splat(0.071f32) * x1378;
-    x1591 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x1385, x1589);
-    x1592 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x1384, x1358);
-    x1593 = crate::mul_add::f32x8(wide::f32x8::splat(0.071f32), x1384, x1363);
+    x1591 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x1385,
+        -wide::f32x8::splat(0.0018375f32),
+        x1385,
+        x1589,
+    );
+    x1592 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x1384,
+        -wide::f32x8::splat(0.0018375f32),
+        x1384,
+        x1358,
+    );
+    x1593 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x1384,
+        wide::f32x8::splat(0.071f32),
+        x1384,
+        x1363,
+    );
     x1594 = x1369 - x1591;
     x1595 = x300 * x1592;
-    x1597 = crate::mul_add::f32x8(x306, x1594, x1595);
+    x1597 = crate::mul_add::f32x8(x306 * x1594, x306, x1594, x1595);
     x1598 = x304 * x1592;
-    x1600 = crate::mul_add::f32x8(x300, x1594, x1598);
+    x1600 = crate::mul_add::f32x8(x300 * x1594, x300, x1594, x1598);
     x1601 = x300 * x1385;
-    x1603 = crate::mul_add::f32x8(x306, x1384, x1601);
+    x1603 = crate::mul_add::f32x8(x306 * x1384, x306, x1384, x1601);
     x1604 = x304 * x1385;
-    x1606 = crate::mul_add::f32x8(x300, x1384, x1604);
+    x1606 = crate::mul_add::f32x8(x300 * x1384, x300, x1384, x1604);
     x1607 = v[8] + x1378;
     x1611 = wide::f32x8::splat(0.071f32) * x1437;
-    x1613 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x1428, x1611);
-    x1614 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x1438, x1401);
-    x1615 = crate::mul_add::f32x8(wide::f32x8::splat(0.071f32), x1438, x1435);
+    x1613 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x1428,
+        -wide::f32x8::splat(0.0018375f32),
+        x1428,
+        x1611,
+    );
+    x1614 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x1438,
+        -wide::f32x8::splat(0.0018375f32),
+        x1438,
+        x1401,
+    );
+    x1615 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x1438,
+        wide::f32x8::splat(0.071f32),
+        x1438,
+        x1435,
+    );
     x1616 = x1436 - x1613;
     x1617 = x300 * x1614;
-    x1619 = crate::mul_add::f32x8(x306, x1616, x1617);
+    x1619 = crate::mul_add::f32x8(x306 * x1616, x306, x1616, x1617);
     x1620 = x304 * x1614;
-    x1622 = crate::mul_add::f32x8(x300, x1616, x1620);
+    x1622 = crate::mul_add::f32x8(x300 * x1616, x300, x1616, x1620);
     x1623 = x300 * x1428;
-    x1625 = crate::mul_add::f32x8(x306, x1438, x1623);
+    x1625 = crate::mul_add::f32x8(x306 * x1438, x306, x1438, x1623);
     x1626 = x304 * x1428;
-    x1628 = crate::mul_add::f32x8(x300, x1438, x1626);
+    x1628 = crate::mul_add::f32x8(x300 * x1438, x300, x1438, x1626);
     x1629 = a[8] + x1437;
-    x1636 = crate::mul_add::f32x8(-v[8], x1600, x1619);
-    x1637 = crate::mul_add::f32x8(v[8], x1597, x1622);
-    x1638 = crate::mul_add::f32x8(-v[8], x1606, x1625);
-    x1639 = crate::mul_add::f32x8(v[8], x1603, x1628);
+    x1636 = crate::mul_add::f32x8(-v[8] * x1600, -v[8], x1600, x1619);
+    x1637 = crate::mul_add::f32x8(v[8] * x1597, v[8], x1597, x1622);
+    x1638 = crate::mul_add::f32x8(-v[8] * x1606, -v[8], x1606, x1625);
+    x1639 = crate::mul_add::f32x8(v[8] * x1603, v[8], x1603, x1628);
     x1654 = x1606 * wide::f32x8::splat(0.07126919f32);
-    x1659 = crate::mul_add::f32x8(x1607, wide::f32x8::splat(0.25358474f32), -x1654);
+    x1659 = crate::mul_add::f32x8(
+        x1607 * wide::f32x8::splat(0.25358474f32),
+        x1607,
+        wide::f32x8::splat(0.25358474f32),
+        -x1654,
+    );
     x1660 = x1603 * wide::f32x8::splat(0.25358474f32);
-    x1663 = crate::mul_add::f32x8(x1606, wide::f32x8::splat(0.034874536f32), x1660);
+    x1663 = crate::mul_add::f32x8(
+        x1606 * wide::f32x8::splat(0.034874536f32),
+        x1606,
+        wide::f32x8::splat(0.034874536f32),
+        x1660,
+    );
     x1665 = x1607 * wide::f32x8::splat(0.034874536f32);
-    x1668 = crate::mul_add::f32x8(x1603, wide::f32x8::splat(0.07126919f32), x1665);
-    x1669 = crate::mul_add::f32x8(x1597, wide::f32x8::splat(2.64093f32), -x1659);
-    x1670 = crate::mul_add::f32x8(x1593, wide::f32x8::splat(2.64093f32), x1663);
-    x1671 = crate::mul_add::f32x8(x1600, wide::f32x8::splat(2.64093f32), -x1668);
+    x1668 = crate::mul_add::f32x8(
+        x1603 * wide::f32x8::splat(0.07126919f32),
+        x1603,
+        wide::f32x8::splat(0.07126919f32),
+        x1665,
+    );
+    x1669 = crate::mul_add::f32x8(
+        x1597 * wide::f32x8::splat(2.64093f32),
+        x1597,
+        wide::f32x8::splat(2.64093f32),
+        -x1659,
+    );
+    x1670 = crate::mul_add::f32x8(
+        x1593 * wide::f32x8::splat(2.64093f32),
+        x1593,
+        wide::f32x8::splat(2.64093f32),
+        x1663,
+    );
+    x1671 = crate::mul_add::f32x8(
+        x1600 * wide::f32x8::splat(2.64093f32),
+        x1600,
+        wide::f32x8::splat(2.64093f32),
+        -x1668,
+    );
     x1672 = x1603 * wide::f32x8::splat(0.043298837f32);
-    x1674 = crate::mul_add::f32x8(x1607, wide::f32x8::splat(0.0009411382f32), x1672);
-    x1676 = crate::mul_add::f32x8(x1606, wide::f32x8::splat(0.003348688f32), x1674);
+    x1674 = crate::mul_add::f32x8(
+        x1607 * wide::f32x8::splat(0.0009411382f32),
+        x1607,
+        wide::f32x8::splat(0.0009411382f32),
+        x1672,
+    );
+    x1676 = crate::mul_add::f32x8(
+        x1606 * wide::f32x8::splat(0.003348688f32),
+        x1606,
+        wide::f32x8::splat(0.003348688f32),
+        x1674,
+    );
     x1677 = x1603 * wide::f32x8::splat(0.0009411382f32);
-    x1679 = crate::mul_add::f32x8(x1607, wide::f32x8::splat(0.041836068f32), x1677);
-    x1683 = crate::mul_add::f32x8(-x1606, wide::f32x8::splat(0.006843339f32), x1679);
+    x1679 = crate::mul_add::f32x8(
+        x1607 * wide::f32x8::splat(0.041836068f32),
+        x1607,
+        wide::f32x8::splat(0.041836068f32),
+        x1677,
+    );
+    x1683 = crate::mul_add::f32x8(
+        -x1606 * wide::f32x8::splat(0.006843339f32),
+        -x1606,
+        wide::f32x8::splat(0.006843339f32),
+        x1679,
+    );
     x1684 = x1603 * wide::f32x8::splat(0.003348688f32);
-    x1687 = crate::mul_add::f32x8(-x1607, wide::f32x8::splat(0.006843339f32), x1684);
-    x1689 = crate::mul_add::f32x8(x1606, wide::f32x8::splat(0.0050577726f32), x1687);
+    x1687 = crate::mul_add::f32x8(
+        -x1607 * wide::f32x8::splat(0.006843339f32),
+        -x1607,
+        wide::f32x8::splat(0.006843339f32),
+        x1684,
+    );
+    x1689 = crate::mul_add::f32x8(
+        x1606 * wide::f32x8::splat(0.0050577726f32),
+        x1606,
+        wide::f32x8::splat(0.0050577726f32),
+        x1687,
+    );
     x1690 = x1600 * wide::f32x8::splat(0.07126919f32);
-    x1694 = crate::mul_add::f32x8(x1593, wide::f32x8::splat(0.25358474f32), -x1690);
+    x1694 = crate::mul_add::f32x8(
+        x1593 * wide::f32x8::splat(0.25358474f32),
+        x1593,
+        wide::f32x8::splat(0.25358474f32),
+        -x1690,
+    );
     x1695 = x1597 * wide::f32x8::splat(0.25358474f32);
-    x1698 = crate::mul_add::f32x8(x1600, wide::f32x8::splat(0.034874536f32), x1695);
+    x1698 = crate::mul_add::f32x8(
+        x1600 * wide::f32x8::splat(0.034874536f32),
+        x1600,
+        wide::f32x8::splat(0.034874536f32),
+        x1695,
+    );
     x1700 = x1593 * wide::f32x8::splat(0.034874536f32);
-    x1703 = crate::mul_add::f32x8(x1597, wide::f32x8::splat(0.07126919f32), x1700);
+    x1703 = crate::mul_add::f32x8(
+        x1597 * wide::f32x8::splat(0.07126919f32),
+        x1597,
+        wide::f32x8::splat(0.07126919f32),
+        x1700,
+    );
     x1704 = x1676 + x1694;
     x1705 = x1683 - x1698;
     x1706 = x1689 + x1703;
     x1710 = x1639 * wide::f32x8::splat(0.07126919f32);
-    x1714 = crate::mul_add::f32x8(x1629, wide::f32x8::splat(0.25358474f32), -x1710);
+    x1714 = crate::mul_add::f32x8(
+        x1629 * wide::f32x8::splat(0.25358474f32),
+        x1629,
+        wide::f32x8::splat(0.25358474f32),
+        -x1710,
+    );
     x1715 = x1638 * wide::f32x8::splat(0.25358474f32);
-    x1718 = crate::mul_add::f32x8(x1639, wide::f32x8::splat(0.034874536f32), x1715);
+    x1718 = crate::mul_add::f32x8(
+        x1639 * wide::f32x8::splat(0.034874536f32),
+        x1639,
+        wide::f32x8::splat(0.034874536f32),
+        x1715,
+    );
     x1720 = x1629 * wide::f32x8::splat(0.034874536f32);
-    x1723 = crate::mul_add::f32x8(x1638, wide::f32x8::splat(0.07126919f32), x1720);
-    x1724 = crate::mul_add::f32x8(x1636, wide::f32x8::splat(2.64093f32), -x1714);
-    x1725 = crate::mul_add::f32x8(x1615, wide::f32x8::splat(2.64093f32), x1718);
-    x1726 = crate::mul_add::f32x8(x1637, wide::f32x8::splat(2.64093f32), -x1723);
+    x1723 = crate::mul_add::f32x8(
+        x1638 * wide::f32x8::splat(0.07126919f32),
+        x1638,
+        wide::f32x8::splat(0.07126919f32),
+        x1720,
+    );
+    x1724 = crate::mul_add::f32x8(
+        x1636 * wide::f32x8::splat(2.64093f32),
+        x1636,
+        wide::f32x8::splat(2.64093f32),
+        -x1714,
+    );
+    x1725 = crate::mul_add::f32x8(
+        x1615 * wide::f32x8::splat(2.64093f32),
+        x1615,
+        wide::f32x8::splat(2.64093f32),
+        x1718,
+    );
+    x1726 = crate::mul_add::f32x8(
+        x1637 * wide::f32x8::splat(2.64093f32),
+        x1637,
+        wide::f32x8::splat(2.64093f32),
+        -x1723,
+    );
     x1727 = x1638 * wide::f32x8::splat(0.043298837f32);
-    x1729 = crate::mul_add::f32x8(x1629, wide::f32x8::splat(0.0009411382f32), x1727);
-    x1731 = crate::mul_add::f32x8(x1639, wide::f32x8::splat(0.003348688f32), x1729);
+    x1729 = crate::mul_add::f32x8(
+        x1629 * wide::f32x8::splat(0.0009411382f32),
+        x1629,
+        wide::f32x8::splat(0.0009411382f32),
+        x1727,
+    );
+    x1731 = crate::mul_add::f32x8(
+        x1639 * wide::f32x8::splat(0.003348688f32),
+        x1639,
+        wide::f32x8::splat(0.003348688f32),
+        x1729,
+    );
     x1732 = x1638 * wide::f32x8::splat(0.0009411382f32);
-    x1734 = crate::mul_add::f32x8(x1629, wide::f32x8::splat(0.041836068f32), x1732);
-    x1737 = crate::mul_add::f32x8(-x1639, wide::f32x8::splat(0.006843339f32), x1734);
+    x1734 = crate::mul_add::f32x8(
+        x1629 * wide::f32x8::splat(0.041836068f32),
+        x1629,
+        wide::f32x8::splat(0.041836068f32),
+        x1732,
+    );
+    x1737 = crate::mul_add::f32x8(
+        -x1639 * wide::f32x8::splat(0.006843339f32),
+        -x1639,
+        wide::f32x8::splat(0.006843339f32),
+        x1734,
+    );
     x1738 = x1638 * wide::f32x8::splat(0.003348688f32);
-    x1741 = crate::mul_add::f32x8(-x1629, wide::f32x8::splat(0.006843339f32), x1738);
-    x1743 = crate::mul_add::f32x8(x1639, wide::f32x8::splat(0.0050577726f32), x1741);
+    x1741 = crate::mul_add::f32x8(
+        -x1629 * wide::f32x8::splat(0.006843339f32),
+        -x1629,
+        wide::f32x8::splat(0.006843339f32),
+        x1738,
+    );
+    x1743 = crate::mul_add::f32x8(
+        x1639 * wide::f32x8::splat(0.0050577726f32),
+        x1639,
+        wide::f32x8::splat(0.0050577726f32),
+        x1741,
+    );
     x1744 = x1637 * wide::f32x8::splat(0.07126919f32);
-    x1748 = crate::mul_add::f32x8(x1615, wide::f32x8::splat(0.25358474f32), -x1744);
+    x1748 = crate::mul_add::f32x8(
+        x1615 * wide::f32x8::splat(0.25358474f32),
+        x1615,
+        wide::f32x8::splat(0.25358474f32),
+        -x1744,
+    );
     x1749 = x1636 * wide::f32x8::splat(0.25358474f32);
-    x1752 = crate::mul_add::f32x8(x1637, wide::f32x8::splat(0.034874536f32), x1749);
+    x1752 = crate::mul_add::f32x8(
+        x1637 * wide::f32x8::splat(0.034874536f32),
+        x1637,
+        wide::f32x8::splat(0.034874536f32),
+        x1749,
+    );
     x1754 = x1615 * wide::f32x8::splat(0.034874536f32);
-    x1757 = crate::mul_add::f32x8(x1636, wide::f32x8::splat(0.07126919f32), x1754);
+    x1757 = crate::mul_add::f32x8(
+        x1636 * wide::f32x8::splat(0.07126919f32),
+        x1636,
+        wide::f32x8::splat(0.07126919f32),
+        x1754,
+    );
     x1758 = x1731 + x1748;
     x1759 = x1737 - x1752;
     x1760 = x1743 + x1757;
     x1761 = x1607 * x1671;
-    x1763 = crate::mul_add::f32x8(-x1606, x1670, x1761);
+    x1763 = crate::mul_add::f32x8(-x1606 * x1670, -x1606, x1670, x1761);
     x1764 = x1606 * x1669;
-    x1766 = crate::mul_add::f32x8(-x1603, x1671, x1764);
+    x1766 = crate::mul_add::f32x8(-x1603 * x1671, -x1603, x1671, x1764);
     x1767 = x1603 * x1670;
-    x1769 = crate::mul_add::f32x8(-x1607, x1669, x1767);
+    x1769 = crate::mul_add::f32x8(-x1607 * x1669, -x1607, x1669, x1767);
     x1770 = x1607 * x1706;
-    x1772 = crate::mul_add::f32x8(-x1606, x1705, x1770);
+    x1772 = crate::mul_add::f32x8(-x1606 * x1705, -x1606, x1705, x1770);
     x1773 = x1606 * x1704;
-    x1775 = crate::mul_add::f32x8(-x1603, x1706, x1773);
+    x1775 = crate::mul_add::f32x8(-x1603 * x1706, -x1603, x1706, x1773);
     x1776 = x1603 * x1705;
-    x1778 = crate::mul_add::f32x8(-x1607, x1704, x1776);
+    x1778 = crate::mul_add::f32x8(-x1607 * x1704, -x1607, x1704, x1776);
     x1779 = x1593 * x1671;
-    x1781 = crate::mul_add::f32x8(-x1600, x1670, x1779);
+    x1781 = crate::mul_add::f32x8(-x1600 * x1670, -x1600, x1670, x1779);
     x1782 = x1600 * x1669;
-    x1784 = crate::mul_add::f32x8(-x1597, x1671, x1782);
+    x1784 = crate::mul_add::f32x8(-x1597 * x1671, -x1597, x1671, x1782);
     x1785 = x1597 * x1670;
-    x1787 = crate::mul_add::f32x8(-x1593, x1669, x1785);
+    x1787 = crate::mul_add::f32x8(-x1593 * x1669, -x1593, x1669, x1785);
     x1788 = x1772 + x1781;
     x1789 = x1775 + x1784;
     x1790 = x1778 + x1787;
@@ -761,104 +1537,274 @@ fn rnea_part_0(
     x1794 = x1758 + x1788;
     x1795 = x1759 + x1789;
     x1796 = x1760 + x1790;
-    x1801 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x1607, x1597);
-    x1802 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x1603, x1593);
+    x1801 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x1607,
+        -wide::f32x8::splat(0.267f32),
+        x1607,
+        x1597,
+    );
+    x1802 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x1603,
+        wide::f32x8::splat(0.267f32),
+        x1603,
+        x1593,
+    );
     x1803 = x339 * x1801;
-    x1806 = crate::mul_add::f32x8(-x338, x1600, x1803);
+    x1806 = crate::mul_add::f32x8(-x338 * x1600, -x338, x1600, x1803);
     x1807 = x338 * x1801;
-    x1809 = crate::mul_add::f32x8(x339, x1600, x1807);
+    x1809 = crate::mul_add::f32x8(x339 * x1600, x339, x1600, x1807);
     x1810 = x339 * x1603;
-    x1813 = crate::mul_add::f32x8(-x338, x1606, x1810);
+    x1813 = crate::mul_add::f32x8(-x338 * x1606, -x338, x1606, x1810);
     x1814 = x338 * x1603;
-    x1816 = crate::mul_add::f32x8(x339, x1606, x1814);
+    x1816 = crate::mul_add::f32x8(x339 * x1606, x339, x1606, x1814);
     x1817 = v[9] + x1607;
-    x1822 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x1629, x1636);
-    x1823 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x1638, x1615);
+    x1822 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x1629,
+        -wide::f32x8::splat(0.267f32),
+        x1629,
+        x1636,
+    );
+    x1823 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x1638,
+        wide::f32x8::splat(0.267f32),
+        x1638,
+        x1615,
+    );
     x1824 = x339 * x1822;
-    x1827 = crate::mul_add::f32x8(-x338, x1637, x1824);
+    x1827 = crate::mul_add::f32x8(-x338 * x1637, -x338, x1637, x1824);
     x1828 = x338 * x1822;
-    x1830 = crate::mul_add::f32x8(x339, x1637, x1828);
+    x1830 = crate::mul_add::f32x8(x339 * x1637, x339, x1637, x1828);
     x1831 = x339 * x1638;
-    x1834 = crate::mul_add::f32x8(-x338, x1639, x1831);
+    x1834 = crate::mul_add::f32x8(-x338 * x1639, -x338, x1639, x1831);
     x1835 = x338 * x1638;
-    x1837 = crate::mul_add::f32x8(x339, x1639, x1835);
+    x1837 = crate::mul_add::f32x8(x339 * x1639, x339, x1639, x1835);
     x1838 = a[9] + x1629;
-    x1845 = crate::mul_add::f32x8(-v[9], x1809, x1827);
-    x1846 = crate::mul_add::f32x8(v[9], x1806, x1830);
-    x1847 = crate::mul_add::f32x8(-v[9], x1816, x1834);
-    x1848 = crate::mul_add::f32x8(v[9], x1813, x1837);
+    x1845 = crate::mul_add::f32x8(-v[9] * x1809, -v[9], x1809, x1827);
+    x1846 = crate::mul_add::f32x8(v[9] * x1806, v[9], x1806, x1830);
+    x1847 = crate::mul_add::f32x8(-v[9] * x1816, -v[9], x1816, x1834);
+    x1848 = crate::mul_add::f32x8(v[9] * x1813, v[9], x1813, x1837);
     x1863 = x1816 * wide::f32x8::splat(0.00052309147f32);
-    x1868 = crate::mul_add::f32x8(x1817, wide::f32x8::splat(0.046777744f32), -x1863);
+    x1868 = crate::mul_add::f32x8(
+        x1817 * wide::f32x8::splat(0.046777744f32),
+        x1817,
+        wide::f32x8::splat(0.046777744f32),
+        -x1863,
+    );
     x1869 = x1813 * wide::f32x8::splat(0.046777744f32);
-    x1872 = crate::mul_add::f32x8(x1816, wide::f32x8::splat(0.001870968f32), x1869);
+    x1872 = crate::mul_add::f32x8(
+        x1816 * wide::f32x8::splat(0.001870968f32),
+        x1816,
+        wide::f32x8::splat(0.001870968f32),
+        x1869,
+    );
     x1874 = x1817 * wide::f32x8::splat(0.001870968f32);
-    x1877 = crate::mul_add::f32x8(x1813, wide::f32x8::splat(0.00052309147f32), x1874);
-    x1878 = crate::mul_add::f32x8(x1806, wide::f32x8::splat(0.35435f32), -x1868);
-    x1879 = crate::mul_add::f32x8(x1802, wide::f32x8::splat(0.35435f32), x1872);
-    x1880 = crate::mul_add::f32x8(x1809, wide::f32x8::splat(0.35435f32), -x1877);
+    x1877 = crate::mul_add::f32x8(
+        x1813 * wide::f32x8::splat(0.00052309147f32),
+        x1813,
+        wide::f32x8::splat(0.00052309147f32),
+        x1874,
+    );
+    x1878 = crate::mul_add::f32x8(
+        x1806 * wide::f32x8::splat(0.35435f32),
+        x1806,
+        wide::f32x8::splat(0.35435f32),
+        -x1868,
+    );
+    x1879 = crate::mul_add::f32x8(
+        x1802 * wide::f32x8::splat(0.35435f32),
+        x1802,
+        wide::f32x8::splat(0.35435f32),
+        x1872,
+    );
+    x1880 = crate::mul_add::f32x8(
+        x1809 * wide::f32x8::splat(0.35435f32),
+        x1809,
+        wide::f32x8::splat(0.35435f32),
+        -x1877,
+    );
     x1881 = x1813 * wide::f32x8::splat(0.008574771f32);
-    x1883 = crate::mul_add::f32x8(x1817, wide::f32x8::splat(0.000002761923f32), x1881);
-    x1885 = crate::mul_add::f32x8(x1816, wide::f32x8::splat(0.00024698648f32), x1883);
+    x1883 = crate::mul_add::f32x8(
+        x1817 * wide::f32x8::splat(0.000002761923f32),
+        x1817,
+        wide::f32x8::splat(0.000002761923f32),
+        x1881,
+    );
+    x1885 = crate::mul_add::f32x8(
+        x1816 * wide::f32x8::splat(0.00024698648f32),
+        x1816,
+        wide::f32x8::splat(0.00024698648f32),
+        x1883,
+    );
     x1886 = x1813 * wide::f32x8::splat(0.000002761923f32);
-    x1888 = crate::mul_add::f32x8(x1817, wide::f32x8::splat(0.008583877f32), x1886);
-    x1892 = crate::mul_add::f32x8(-x1816, wide::f32x8::splat(0.000069053305f32), x1888);
+    x1888 = crate::mul_add::f32x8(
+        x1817 * wide::f32x8::splat(0.008583877f32),
+        x1817,
+        wide::f32x8::splat(0.008583877f32),
+        x1886,
+    );
+    x1892 = crate::mul_add::f32x8(
+        -x1816 * wide::f32x8::splat(0.000069053305f32),
+        -x1816,
+        wide::f32x8::splat(0.000069053305f32),
+        x1888,
+    );
     x1893 = x1813 * wide::f32x8::splat(0.00024698648f32);
-    x1896 = crate::mul_add::f32x8(-x1817, wide::f32x8::splat(0.000069053305f32), x1893);
-    x1898 = crate::mul_add::f32x8(x1816, wide::f32x8::splat(0.00022769027f32), x1896);
+    x1896 = crate::mul_add::f32x8(
+        -x1817 * wide::f32x8::splat(0.000069053305f32),
+        -x1817,
+        wide::f32x8::splat(0.000069053305f32),
+        x1893,
+    );
+    x1898 = crate::mul_add::f32x8(
+        x1816 * wide::f32x8::splat(0.00022769027f32),
+        x1816,
+        wide::f32x8::splat(0.00022769027f32),
+        x1896,
+    );
     x1899 = x1809 * wide::f32x8::splat(0.00052309147f32);
-    x1903 = crate::mul_add::f32x8(x1802, wide::f32x8::splat(0.046777744f32), -x1899);
+    x1903 = crate::mul_add::f32x8(
+        x1802 * wide::f32x8::splat(0.046777744f32),
+        x1802,
+        wide::f32x8::splat(0.046777744f32),
+        -x1899,
+    );
     x1904 = x1806 * wide::f32x8::splat(0.046777744f32);
-    x1907 = crate::mul_add::f32x8(x1809, wide::f32x8::splat(0.001870968f32), x1904);
+    x1907 = crate::mul_add::f32x8(
+        x1809 * wide::f32x8::splat(0.001870968f32),
+        x1809,
+        wide::f32x8::splat(0.001870968f32),
+        x1904,
+    );
     x1909 = x1802 * wide::f32x8::splat(0.001870968f32);
-    x1912 = crate::mul_add::f32x8(x1806, wide::f32x8::splat(0.00052309147f32), x1909);
+    x1912 = crate::mul_add::f32x8(
+        x1806 * wide::f32x8::splat(0.00052309147f32),
+        x1806,
+        wide::f32x8::splat(0.00052309147f32),
+        x1909,
+    );
     x1913 = x1885 + x1903;
     x1914 = x1892 - x1907;
     x1915 = x1898 + x1912;
     x1919 = x1848 * wide::f32x8::splat(0.00052309147f32);
-    x1923 = crate::mul_add::f32x8(x1838, wide::f32x8::splat(0.046777744f32), -x1919);
+    x1923 = crate::mul_add::f32x8(
+        x1838 * wide::f32x8::splat(0.046777744f32),
+        x1838,
+        wide::f32x8::splat(0.046777744f32),
+        -x1919,
+    );
     x1924 = x1847 * wide::f32x8::splat(0.046777744f32);
-    x1927 = crate::mul_add::f32x8(x1848, wide::f32x8::splat(0.001870968f32), x1924);
+    x1927 = crate::mul_add::f32x8(
+        x1848 * wide::f32x8::splat(0.001870968f32),
+        x1848,
+        wide::f32x8::splat(0.001870968f32),
+        x1924,
+    );
     x1929 = x1838 * wide::f32x8::splat(0.001870968f32);
-    x1932 = crate::mul_add::f32x8(x1847, wide::f32x8::splat(0.00052309147f32), x1929);
-    x1933 = crate::mul_add::f32x8(x1845, wide::f32x8::splat(0.35435f32), -x1923);
-    x1934 = crate::mul_add::f32x8(x1823, wide::f32x8::splat(0.35435f32), x1927);
-    x1935 = crate::mul_add::f32x8(x1846, wide::f32x8::splat(0.35435f32), -x1932);
+    x1932 = crate::mul_add::f32x8(
+        x1847 * wide::f32x8::splat(0.00052309147f32),
+        x1847,
+        wide::f32x8::splat(0.00052309147f32),
+        x1929,
+    );
+    x1933 = crate::mul_add::f32x8(
+        x1845 * wide::f32x8::splat(0.35435f32),
+        x1845,
+        wide::f32x8::splat(0.35435f32),
+        -x1923,
+    );
+    x1934 = crate::mul_add::f32x8(
+        x1823 * wide::f32x8::splat(0.35435f32),
+        x1823,
+        wide::f32x8::splat(0.35435f32),
+        x1927,
+    );
+    x1935 = crate::mul_add::f32x8(
+        x1846 * wide::f32x8::splat(0.35435f32),
+        x1846,
+        wide::f32x8::splat(0.35435f32),
+        -x1932,
+    );
     x1936 = x1847 * wide::f32x8::splat(0.008574771f32);
-    x1938 = crate::mul_add::f32x8(x1838, wide::f32x8::splat(0.000002761923f32), x1936);
-    x1940 = crate::mul_add::f32x8(x1848, wide::f32x8::splat(0.00024698648f32), x1938);
+    x1938 = crate::mul_add::f32x8(
+        x1838 * wide::f32x8::splat(0.000002761923f32),
+        x1838,
+        wide::f32x8::splat(0.000002761923f32),
+        x1936,
+    );
+    x1940 = crate::mul_add::f32x8(
+        x1848 * wide::f32x8::splat(0.00024698648f32),
+        x1848,
+        wide::f32x8::splat(0.00024698648f32),
+        x1938,
+    );
     x1941 = x1847 * wide::f32x8::splat(0.000002761923f32);
-    x1943 = crate::mul_add::f32x8(x1838, wide::f32x8::splat(0.008583877f32), x1941);
-    x1946 = crate::mul_add::f32x8(-x1848, wide::f32x8::splat(0.000069053305f32), x1943);
+    x1943 = crate::mul_add::f32x8(
+        x1838 * wide::f32x8::splat(0.008583877f32),
+        x1838,
+        wide::f32x8::splat(0.008583877f32),
+        x1941,
+    );
+    x1946 = crate::mul_add::f32x8(
+        -x1848 * wide::f32x8::splat(0.000069053305f32),
+        -x1848,
+        wide::f32x8::splat(0.000069053305f32),
+        x1943,
+    );
     x1947 = x1847 * wide::f32x8::splat(0.00024698648f32);
-    x1950 = crate::mul_add::f32x8(-x1838, wide::f32x8::splat(0.000069053305f32), x1947);
-    x1952 = crate::mul_add::f32x8(x1848, wide::f32x8::splat(0.00022769027f32), x1950);
+    x1950 = crate::mul_add::f32x8(
+        -x1838 * wide::f32x8::splat(0.000069053305f32),
+        -x1838,
+        wide::f32x8::splat(0.000069053305f32),
+        x1947,
+    );
+    x1952 = crate::mul_add::f32x8(
+        x1848 * wide::f32x8::splat(0.00022769027f32),
+        x1848,
+        wide::f32x8::splat(0.00022769027f32),
+        x1950,
+    );
     x1953 = x1846 * wide::f32x8::splat(0.00052309147f32);
-    x1957 = crate::mul_add::f32x8(x1823, wide::f32x8::splat(0.046777744f32), -x1953);
+    x1957 = crate::mul_add::f32x8(
+        x1823 * wide::f32x8::splat(0.046777744f32),
+        x1823,
+        wide::f32x8::splat(0.046777744f32),
+        -x1953,
+    );
     x1958 = x1845 * wide::f32x8::splat(0.046777744f32);
-    x1961 = crate::mul_add::f32x8(x1846, wide::f32x8::splat(0.001870968f32), x1958);
+    x1961 = crate::mul_add::f32x8(
+        x1846 * wide::f32x8::splat(0.001870968f32),
+        x1846,
+        wide::f32x8::splat(0.001870968f32),
+        x1958,
+    );
     x1963 = x1823 * wide::f32x8::splat(0.001870968f32);
-    x1966 = crate::mul_add::f32x8(x1845, wide::f32x8::splat(0.00052309147f32), x1963);
+    x1966 = crate::mul_add::f32x8(
+        x1845 * wide::f32x8::splat(0.00052309147f32),
+        x1845,
+        wide::f32x8::splat(0.00052309147f32),
+        x1963,
+    );
     x1967 = x1940 + x1957;
     x1968 = x1946 - x1961;
     x1969 = x1952 + x1966;
     x1970 = x1817 * x1880;
-    x1972 = crate::mul_add::f32x8(-x1816, x1879, x1970);
+    x1972 = crate::mul_add::f32x8(-x1816 * x1879, -x1816, x1879, x1970);
     x1973 = x1816 * x1878;
-    x1975 = crate::mul_add::f32x8(-x1813, x1880, x1973);
+    x1975 = crate::mul_add::f32x8(-x1813 * x1880, -x1813, x1880, x1973);
     x1976 = x1813 * x1879;
-    x1978 = crate::mul_add::f32x8(-x1817, x1878, x1976);
+    x1978 = crate::mul_add::f32x8(-x1817 * x1878, -x1817, x1878, x1976);
     x1979 = x1817 * x1915;
-    x1981 = crate::mul_add::f32x8(-x1816, x1914, x1979);
+    x1981 = crate::mul_add::f32x8(-x1816 * x1914, -x1816, x1914, x1979);
     x1982 = x1816 * x1913;
-    x1984 = crate::mul_add::f32x8(-x1813, x1915, x1982);
+    x1984 = crate::mul_add::f32x8(-x1813 * x1915, -x1813, x1915, x1982);
     x1985 = x1813 * x1914;
-    x1987 = crate::mul_add::f32x8(-x1817, x1913, x1985);
+    x1987 = crate::mul_add::f32x8(-x1817 * x1913, -x1817, x1913, x1985);
     x1988 = x1802 * x1880;
-    x1990 = crate::mul_add::f32x8(-x1809, x1879, x1988);
+    x1990 = crate::mul_add::f32x8(-x1809 * x1879, -x1809, x1879, x1988);
     x1991 = x1809 * x1878;
-    x1993 = crate::mul_add::f32x8(-x1806, x1880, x1991);
+    x1993 = crate::mul_add::f32x8(-x1806 * x1880, -x1806, x1880, x1991);
     x1994 = x1806 * x1879;
-    x1996 = crate::mul_add::f32x8(-x1802, x1878, x1994);
+    x1996 = crate::mul_add::f32x8(-x1802 * x1878, -x1802, x1878, x1994);
     x1997 = x1981 + x1990;
     x1998 = x1984 + x1993;
     x1999 = x1987 + x1996;
@@ -868,82 +1814,202 @@ fn rnea_part_0(
     x2003 = x1967 + x1997;
     x2004 = x1968 + x1998;
     x2005 = x1969 + x1999;
-    x2010 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x1817, x1806);
-    x2011 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x1813, x1802);
+    x2010 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x1817,
+        -wide::f32x8::splat(0.2785f32),
+        x1817,
+        x1806,
+    );
+    x2011 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x1813,
+        wide::f32x8::splat(0.2785f32),
+        x1813,
+        x1802,
+    );
     x2012 = x374 * x2010;
-    x2015 = crate::mul_add::f32x8(-x373, x1809, x2012);
+    x2015 = crate::mul_add::f32x8(-x373 * x1809, -x373, x1809, x2012);
     x2016 = x373 * x2010;
-    x2018 = crate::mul_add::f32x8(x374, x1809, x2016);
+    x2018 = crate::mul_add::f32x8(x374 * x1809, x374, x1809, x2016);
     x2019 = x374 * x1813;
-    x2022 = crate::mul_add::f32x8(-x373, x1816, x2019);
+    x2022 = crate::mul_add::f32x8(-x373 * x1816, -x373, x1816, x2019);
     x2023 = x373 * x1813;
-    x2025 = crate::mul_add::f32x8(x374, x1816, x2023);
+    x2025 = crate::mul_add::f32x8(x374 * x1816, x374, x1816, x2023);
     x2026 = v[10] + x1817;
-    x2031 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x1838, x1845);
-    x2032 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x1847, x1823);
+    x2031 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x1838,
+        -wide::f32x8::splat(0.2785f32),
+        x1838,
+        x1845,
+    );
+    x2032 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x1847,
+        wide::f32x8::splat(0.2785f32),
+        x1847,
+        x1823,
+    );
     x2033 = x374 * x2031;
-    x2036 = crate::mul_add::f32x8(-x373, x1846, x2033);
+    x2036 = crate::mul_add::f32x8(-x373 * x1846, -x373, x1846, x2033);
     x2037 = x373 * x2031;
-    x2039 = crate::mul_add::f32x8(x374, x1846, x2037);
+    x2039 = crate::mul_add::f32x8(x374 * x1846, x374, x1846, x2037);
     x2040 = x374 * x1847;
-    x2043 = crate::mul_add::f32x8(-x373, x1848, x2040);
+    x2043 = crate::mul_add::f32x8(-x373 * x1848, -x373, x1848, x2040);
     x2044 = x373 * x1847;
-    x2046 = crate::mul_add::f32x8(x374, x1848, x2044);
+    x2046 = crate::mul_add::f32x8(x374 * x1848, x374, x1848, x2044);
     x2047 = a[10] + x1838;
-    x2054 = crate::mul_add::f32x8(-v[10], x2018, x2036);
-    x2055 = crate::mul_add::f32x8(v[10], x2015, x2039);
-    x2056 = crate::mul_add::f32x8(-v[10], x2025, x2043);
-    x2057 = crate::mul_add::f32x8(v[10], x2022, x2046);
+    x2054 = crate::mul_add::f32x8(-v[10] * x2018, -v[10], x2018, x2036);
+    x2055 = crate::mul_add::f32x8(v[10] * x2015, v[10], x2015, x2039);
+    x2056 = crate::mul_add::f32x8(-v[10] * x2025, -v[10], x2025, x2043);
+    x2057 = crate::mul_add::f32x8(v[10] * x2022, v[10], x2022, x2046);
     x2065 = x2015 * wide::f32x8::splat(0.280951f32);
     x2067 = x2018 * wide::f32x8::splat(0.280951f32);
     x2071 = x2022 * wide::f32x8::splat(0.0036034775f32);
-    x2074 = crate::mul_add::f32x8(x2025, wide::f32x8::splat(0.0063559543f32), x2071);
-    x2077 = crate::mul_add::f32x8(-x2026, wide::f32x8::splat(0.0036034775f32), x2065);
-    x2078 = crate::mul_add::f32x8(x2011, wide::f32x8::splat(0.280951f32), x2074);
-    x2079 = crate::mul_add::f32x8(-x2026, wide::f32x8::splat(0.0063559543f32), x2067);
+    x2074 = crate::mul_add::f32x8(
+        x2025 * wide::f32x8::splat(0.0063559543f32),
+        x2025,
+        wide::f32x8::splat(0.0063559543f32),
+        x2071,
+    );
+    x2077 = crate::mul_add::f32x8(
+        -x2026 * wide::f32x8::splat(0.0036034775f32),
+        -x2026,
+        wide::f32x8::splat(0.0036034775f32),
+        x2065,
+    );
+    x2078 = crate::mul_add::f32x8(
+        x2011 * wide::f32x8::splat(0.280951f32),
+        x2011,
+        wide::f32x8::splat(0.280951f32),
+        x2074,
+    );
+    x2079 = crate::mul_add::f32x8(
+        -x2026 * wide::f32x8::splat(0.0063559543f32),
+        -x2026,
+        wide::f32x8::splat(0.0063559543f32),
+        x2067,
+    );
     x2080 = x2022 * wide::f32x8::splat(0.00012582098f32);
-    x2082 = crate::mul_add::f32x8(x2025, wide::f32x8::splat(0.00008152147f32), x2080);
+    x2082 = crate::mul_add::f32x8(
+        x2025 * wide::f32x8::splat(0.00008152147f32),
+        x2025,
+        wide::f32x8::splat(0.00008152147f32),
+        x2080,
+    );
     x2084 = x2022 * wide::f32x8::splat(0.00008152147f32);
-    x2086 = crate::mul_add::f32x8(x2025, wide::f32x8::splat(0.0007291053f32), x2084);
+    x2086 = crate::mul_add::f32x8(
+        x2025 * wide::f32x8::splat(0.0007291053f32),
+        x2025,
+        wide::f32x8::splat(0.0007291053f32),
+        x2084,
+    );
     x2089 = x2015 * wide::f32x8::splat(0.0036034775f32);
-    x2092 = crate::mul_add::f32x8(x2018, wide::f32x8::splat(0.0063559543f32), x2089);
-    x2095 = crate::mul_add::f32x8(x2011, wide::f32x8::splat(0.0036034775f32), x2082);
-    x2096 = crate::mul_add::f32x8(x2026, wide::f32x8::splat(0.0007378634f32), -x2092);
-    x2097 = crate::mul_add::f32x8(x2011, wide::f32x8::splat(0.0063559543f32), x2086);
+    x2092 = crate::mul_add::f32x8(
+        x2018 * wide::f32x8::splat(0.0063559543f32),
+        x2018,
+        wide::f32x8::splat(0.0063559543f32),
+        x2089,
+    );
+    x2095 = crate::mul_add::f32x8(
+        x2011 * wide::f32x8::splat(0.0036034775f32),
+        x2011,
+        wide::f32x8::splat(0.0036034775f32),
+        x2082,
+    );
+    x2096 = crate::mul_add::f32x8(
+        x2026 * wide::f32x8::splat(0.0007378634f32),
+        x2026,
+        wide::f32x8::splat(0.0007378634f32),
+        -x2092,
+    );
+    x2097 = crate::mul_add::f32x8(
+        x2011 * wide::f32x8::splat(0.0063559543f32),
+        x2011,
+        wide::f32x8::splat(0.0063559543f32),
+        x2086,
+    );
     x2098 = x2054 * wide::f32x8::splat(0.280951f32);
     x2100 = x2055 * wide::f32x8::splat(0.280951f32);
     x2103 = x2056 * wide::f32x8::splat(0.0036034775f32);
-    x2106 = crate::mul_add::f32x8(x2057, wide::f32x8::splat(0.0063559543f32), x2103);
-    x2109 = crate::mul_add::f32x8(-x2047, wide::f32x8::splat(0.0036034775f32), x2098);
-    x2110 = crate::mul_add::f32x8(x2032, wide::f32x8::splat(0.280951f32), x2106);
-    x2111 = crate::mul_add::f32x8(-x2047, wide::f32x8::splat(0.0063559543f32), x2100);
+    x2106 = crate::mul_add::f32x8(
+        x2057 * wide::f32x8::splat(0.0063559543f32),
+        x2057,
+        wide::f32x8::splat(0.0063559543f32),
+        x2103,
+    );
+    x2109 = crate::mul_add::f32x8(
+        -x2047 * wide::f32x8::splat(0.0036034775f32),
+        -x2047,
+        wide::f32x8::splat(0.0036034775f32),
+        x2098,
+    );
+    x2110 = crate::mul_add::f32x8(
+        x2032 * wide::f32x8::splat(0.280951f32),
+        x2032,
+        wide::f32x8::splat(0.280951f32),
+        x2106,
+    );
+    x2111 = crate::mul_add::f32x8(
+        -x2047 * wide::f32x8::splat(0.0063559543f32),
+        -x2047,
+        wide::f32x8::splat(0.0063559543f32),
+        x2100,
+    );
     x2112 = x2056 * wide::f32x8::splat(0.00012582098f32);
-    x2114 = crate::mul_add::f32x8(x2057, wide::f32x8::splat(0.00008152147f32), x2112);
+    x2114 = crate::mul_add::f32x8(
+        x2057 * wide::f32x8::splat(0.00008152147f32),
+        x2057,
+        wide::f32x8::splat(0.00008152147f32),
+        x2112,
+    );
     x2116 = x2056 * wide::f32x8::splat(0.00008152147f32);
-    x2118 = crate::mul_add::f32x8(x2057, wide::f32x8::splat(0.0007291053f32), x2116);
+    x2118 = crate::mul_add::f32x8(
+        x2057 * wide::f32x8::splat(0.0007291053f32),
+        x2057,
+        wide::f32x8::splat(0.0007291053f32),
+        x2116,
+    );
     x2121 = x2054 * wide::f32x8::splat(0.0036034775f32);
-    x2124 = crate::mul_add::f32x8(x2055, wide::f32x8::splat(0.0063559543f32), x2121);
-    x2127 = crate::mul_add::f32x8(x2032, wide::f32x8::splat(0.0036034775f32), x2114);
-    x2128 = crate::mul_add::f32x8(x2047, wide::f32x8::splat(0.0007378634f32), -x2124);
-    x2129 = crate::mul_add::f32x8(x2032, wide::f32x8::splat(0.0063559543f32), x2118);
+    x2124 = crate::mul_add::f32x8(
+        x2055 * wide::f32x8::splat(0.0063559543f32),
+        x2055,
+        wide::f32x8::splat(0.0063559543f32),
+        x2121,
+    );
+    x2127 = crate::mul_add::f32x8(
+        x2032 * wide::f32x8::splat(0.0036034775f32),
+        x2032,
+        wide::f32x8::splat(0.0036034775f32),
+        x2114,
+    );
+    x2128 = crate::mul_add::f32x8(
+        x2047 * wide::f32x8::splat(0.0007378634f32),
+        x2047,
+        wide::f32x8::splat(0.0007378634f32),
+        -x2124,
+    );
+    x2129 = crate::mul_add::f32x8(
+        x2032 * wide::f32x8::splat(0.0063559543f32),
+        x2032,
+        wide::f32x8::splat(0.0063559543f32),
+        x2118,
+    );
     x2130 = x2026 * x2079;
-    x2132 = crate::mul_add::f32x8(-x2025, x2078, x2130);
+    x2132 = crate::mul_add::f32x8(-x2025 * x2078, -x2025, x2078, x2130);
     x2133 = x2025 * x2077;
-    x2135 = crate::mul_add::f32x8(-x2022, x2079, x2133);
+    x2135 = crate::mul_add::f32x8(-x2022 * x2079, -x2022, x2079, x2133);
     x2136 = x2022 * x2078;
-    x2138 = crate::mul_add::f32x8(-x2026, x2077, x2136);
+    x2138 = crate::mul_add::f32x8(-x2026 * x2077, -x2026, x2077, x2136);
     x2139 = x2026 * x2097;
-    x2141 = crate::mul_add::f32x8(-x2025, x2096, x2139);
+    x2141 = crate::mul_add::f32x8(-x2025 * x2096, -x2025, x2096, x2139);
     x2142 = x2025 * x2095;
-    x2144 = crate::mul_add::f32x8(-x2022, x2097, x2142);
+    x2144 = crate::mul_add::f32x8(-x2022 * x2097, -x2022, x2097, x2142);
     x2145 = x2022 * x2096;
-    x2147 = crate::mul_add::f32x8(-x2026, x2095, x2145);
+    x2147 = crate::mul_add::f32x8(-x2026 * x2095, -x2026, x2095, x2145);
     x2148 = x2011 * x2079;
-    x2150 = crate::mul_add::f32x8(-x2018, x2078, x2148);
+    x2150 = crate::mul_add::f32x8(-x2018 * x2078, -x2018, x2078, x2148);
     x2151 = x2018 * x2077;
-    x2153 = crate::mul_add::f32x8(-x2015, x2079, x2151);
+    x2153 = crate::mul_add::f32x8(-x2015 * x2079, -x2015, x2079, x2151);
     x2154 = x2015 * x2078;
-    x2156 = crate::mul_add::f32x8(-x2011, x2077, x2154);
+    x2156 = crate::mul_add::f32x8(-x2011 * x2077, -x2011, x2077, x2154);
     x2157 = x2141 + x2150;
     x2158 = x2144 + x2153;
     x2159 = x2147 + x2156;
@@ -953,120 +2019,300 @@ fn rnea_part_0(
     x2163 = x2127 + x2157;
     x2164 = x2128 + x2158;
     x2165 = x2129 + x2159;
-    x2166 = crate::mul_add::f32x8(v[4], wide::f32x8::splat(0.05735f32), x1074);
-    x2167 = crate::mul_add::f32x8(v[3], wide::f32x8::splat(0.082f32), x1084);
+    x2166 = crate::mul_add::f32x8(
+        v[4] * wide::f32x8::splat(0.05735f32),
+        v[4],
+        wide::f32x8::splat(0.05735f32),
+        x1074,
+    );
+    x2167 = crate::mul_add::f32x8(
+        v[3] * wide::f32x8::splat(0.082f32),
+        v[3],
+        wide::f32x8::splat(0.082f32),
+        x1084,
+    );
     x2169 = v[0] - x2166;
     x2170 = v[2] + x2167;
     x2171 = x410 * x2169;
-    x2173 = crate::mul_add::f32x8(x407, x1090, x2171);
-    x2175 = crate::mul_add::f32x8(x413, x2170, x2173);
+    x2173 = crate::mul_add::f32x8(x407 * x1090, x407, x1090, x2171);
+    x2175 = crate::mul_add::f32x8(x413 * x2170, x413, x2170, x2173);
     x2176 = x411 * x2169;
-    x2179 = crate::mul_add::f32x8(x408, x1090, -x2176);
-    x2182 = crate::mul_add::f32x8(-x414, x2170, x2179);
+    x2179 = crate::mul_add::f32x8(x408 * x1090, x408, x1090, -x2176);
+    x2182 = crate::mul_add::f32x8(-x414 * x2170, -x414, x2170, x2179);
     x2183 = wide::f32x8::splat(0.17364825f32) * x2169;
-    x2186 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2170, -x2183);
+    x2186 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2170,
+        wide::f32x8::splat(0.9848077f32),
+        x2170,
+        -x2183,
+    );
     x2187 = v[3] * x410;
-    x2189 = crate::mul_add::f32x8(v[4], x407, x2187);
-    x2191 = crate::mul_add::f32x8(v[5], x413, x2189);
+    x2189 = crate::mul_add::f32x8(v[4] * x407, v[4], x407, x2187);
+    x2191 = crate::mul_add::f32x8(v[5] * x413, v[5], x413, x2189);
     x2192 = v[3] * x411;
-    x2195 = crate::mul_add::f32x8(v[4], x408, -x2192);
-    x2198 = crate::mul_add::f32x8(-v[5], x414, x2195);
+    x2195 = crate::mul_add::f32x8(v[4] * x408, v[4], x408, -x2192);
+    x2198 = crate::mul_add::f32x8(-v[5] * x414, -v[5], x414, x2195);
     x2199 = v[11] + x1123;
-    x2200 = crate::mul_add::f32x8(a[4], wide::f32x8::splat(0.05735f32), x1125);
-    x2201 = crate::mul_add::f32x8(a[3], wide::f32x8::splat(0.082f32), x1135);
+    x2200 = crate::mul_add::f32x8(
+        a[4] * wide::f32x8::splat(0.05735f32),
+        a[4],
+        wide::f32x8::splat(0.05735f32),
+        x1125,
+    );
+    x2201 = crate::mul_add::f32x8(
+        a[3] * wide::f32x8::splat(0.082f32),
+        a[3],
+        wide::f32x8::splat(0.082f32),
+        x1135,
+    );
     x2203 = x924 - x2200;
     x2204 = x926 + x2201;
     x2205 = x410 * x2203;
-    x2207 = crate::mul_add::f32x8(x407, x1141, x2205);
-    x2209 = crate::mul_add::f32x8(x413, x2204, x2207);
+    x2207 = crate::mul_add::f32x8(x407 * x1141, x407, x1141, x2205);
+    x2209 = crate::mul_add::f32x8(x413 * x2204, x413, x2204, x2207);
     x2210 = x411 * x2203;
-    x2213 = crate::mul_add::f32x8(x408, x1141, -x2210);
-    x2216 = crate::mul_add::f32x8(-x414, x2204, x2213);
+    x2213 = crate::mul_add::f32x8(x408 * x1141, x408, x1141, -x2210);
+    x2216 = crate::mul_add::f32x8(-x414 * x2204, -x414, x2204, x2213);
     x2217 = wide::f32x8::splat(0.17364825f32) * x2203;
-    x2220 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x2204, -x2217);
+    x2220 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x2204,
+        wide::f32x8::splat(0.9848077f32),
+        x2204,
+        -x2217,
+    );
     x2221 = a[3] * x410;
-    x2223 = crate::mul_add::f32x8(a[4], x407, x2221);
-    x2225 = crate::mul_add::f32x8(a[5], x413, x2223);
+    x2223 = crate::mul_add::f32x8(a[4] * x407, a[4], x407, x2221);
+    x2225 = crate::mul_add::f32x8(a[5] * x413, a[5], x413, x2223);
     x2226 = a[3] * x411;
-    x2229 = crate::mul_add::f32x8(a[4], x408, -x2226);
-    x2232 = crate::mul_add::f32x8(-a[5], x414, x2229);
+    x2229 = crate::mul_add::f32x8(a[4] * x408, a[4], x408, -x2226);
+    x2232 = crate::mul_add::f32x8(-a[5] * x414, -a[5], x414, x2229);
     x2233 = a[11] + x1174;
-    x2240 = crate::mul_add::f32x8(v[11], x2182, x2209);
-    x2241 = crate::mul_add::f32x8(-v[11], x2175, x2216);
-    x2242 = crate::mul_add::f32x8(v[11], x2198, x2225);
-    x2243 = crate::mul_add::f32x8(-v[11], x2191, x2232);
+    x2240 = crate::mul_add::f32x8(v[11] * x2182, v[11], x2182, x2209);
+    x2241 = crate::mul_add::f32x8(-v[11] * x2175, -v[11], x2175, x2216);
+    x2242 = crate::mul_add::f32x8(v[11] * x2198, v[11], x2198, x2225);
+    x2243 = crate::mul_add::f32x8(-v[11] * x2191, -v[11], x2191, x2232);
     x2250 = wide::f32x8::splat(0.00003044268f32) * x2199;
-    x2254 = crate::mul_add::f32x8(wide::f32x8::splat(0.053350795f32), x2198, -x2250);
+    x2254 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.053350795f32) * x2198,
+        wide::f32x8::splat(0.053350795f32),
+        x2198,
+        -x2250,
+    );
     x2255 = wide::f32x8::splat(0.053350795f32) * x2191;
-    x2259 = crate::mul_add::f32x8(wide::f32x8::splat(0.05483234f32), x2199, -x2255);
+    x2259 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05483234f32) * x2199,
+        wide::f32x8::splat(0.05483234f32),
+        x2199,
+        -x2255,
+    );
     x2260 = wide::f32x8::splat(0.05483234f32) * x2198;
-    x2264 = crate::mul_add::f32x8(wide::f32x8::splat(0.00003044268f32), x2191, -x2260);
-    x2265 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x2175, -x2254);
-    x2266 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x2182, -x2259);
-    x2267 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x2186, -x2264);
+    x2264 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00003044268f32) * x2191,
+        wide::f32x8::splat(0.00003044268f32),
+        x2191,
+        -x2260,
+    );
+    x2265 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x2175,
+        wide::f32x8::splat(0.84563f32),
+        x2175,
+        -x2254,
+    );
+    x2266 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x2182,
+        wide::f32x8::splat(0.84563f32),
+        x2182,
+        -x2259,
+    );
+    x2267 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x2186,
+        wide::f32x8::splat(0.84563f32),
+        x2186,
+        -x2264,
+    );
     x2268 = wide::f32x8::splat(0.0042221034f32) * x2191;
-    x2271 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0000019739643f32), x2198, x2268);
-    x2274 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0034593723f32), x2199, x2271);
+    x2271 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0000019739643f32) * x2198,
+        -wide::f32x8::splat(0.0000019739643f32),
+        x2198,
+        x2268,
+    );
+    x2274 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0034593723f32) * x2199,
+        -wide::f32x8::splat(0.0034593723f32),
+        x2199,
+        x2271,
+    );
     x2275 = wide::f32x8::splat(0.0000019739643f32) * x2191;
-    x2278 = crate::mul_add::f32x8(wide::f32x8::splat(0.007800443f32), x2198, -x2275);
-    x2281 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0000019206286f32), x2199, x2278);
+    x2278 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.007800443f32) * x2198,
+        wide::f32x8::splat(0.007800443f32),
+        x2198,
+        -x2275,
+    );
+    x2281 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0000019206286f32) * x2199,
+        -wide::f32x8::splat(0.0000019206286f32),
+        x2199,
+        x2278,
+    );
     x2282 = wide::f32x8::splat(0.0034593723f32) * x2191;
-    x2286 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000019206286f32), x2198, x2282);
-    x2289 = crate::mul_add::f32x8(wide::f32x8::splat(0.0044345427f32), x2199, -x2286);
+    x2286 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000019206286f32) * x2198,
+        wide::f32x8::splat(0.0000019206286f32),
+        x2198,
+        x2282,
+    );
+    x2289 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0044345427f32) * x2199,
+        wide::f32x8::splat(0.0044345427f32),
+        x2199,
+        -x2286,
+    );
     x2290 = wide::f32x8::splat(0.00003044268f32) * x2186;
-    x2294 = crate::mul_add::f32x8(wide::f32x8::splat(0.053350795f32), x2182, -x2290);
+    x2294 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.053350795f32) * x2182,
+        wide::f32x8::splat(0.053350795f32),
+        x2182,
+        -x2290,
+    );
     x2295 = wide::f32x8::splat(0.053350795f32) * x2175;
-    x2299 = crate::mul_add::f32x8(wide::f32x8::splat(0.05483234f32), x2186, -x2295);
+    x2299 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05483234f32) * x2186,
+        wide::f32x8::splat(0.05483234f32),
+        x2186,
+        -x2295,
+    );
     x2300 = wide::f32x8::splat(0.05483234f32) * x2182;
-    x2304 = crate::mul_add::f32x8(wide::f32x8::splat(0.00003044268f32), x2175, -x2300);
+    x2304 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00003044268f32) * x2175,
+        wide::f32x8::splat(0.00003044268f32),
+        x2175,
+        -x2300,
+    );
     x2305 = x2274 + x2294;
     x2306 = x2281 + x2299;
     x2307 = x2289 + x2304;
     x2311 = wide::f32x8::splat(0.00003044268f32) * x2233;
-    x2315 = crate::mul_add::f32x8(wide::f32x8::splat(0.053350795f32), x2243, -x2311);
+    x2315 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.053350795f32) * x2243,
+        wide::f32x8::splat(0.053350795f32),
+        x2243,
+        -x2311,
+    );
     x2316 = wide::f32x8::splat(0.053350795f32) * x2242;
-    x2320 = crate::mul_add::f32x8(wide::f32x8::splat(0.05483234f32), x2233, -x2316);
+    x2320 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05483234f32) * x2233,
+        wide::f32x8::splat(0.05483234f32),
+        x2233,
+        -x2316,
+    );
     x2321 = wide::f32x8::splat(0.05483234f32) * x2243;
-    x2325 = crate::mul_add::f32x8(wide::f32x8::splat(0.00003044268f32), x2242, -x2321);
-    x2326 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x2240, -x2315);
-    x2327 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x2241, -x2320);
-    x2328 = crate::mul_add::f32x8(wide::f32x8::splat(0.84563f32), x2220, -x2325);
+    x2325 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00003044268f32) * x2242,
+        wide::f32x8::splat(0.00003044268f32),
+        x2242,
+        -x2321,
+    );
+    x2326 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x2240,
+        wide::f32x8::splat(0.84563f32),
+        x2240,
+        -x2315,
+    );
+    x2327 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x2241,
+        wide::f32x8::splat(0.84563f32),
+        x2241,
+        -x2320,
+    );
+    x2328 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.84563f32) * x2220,
+        wide::f32x8::splat(0.84563f32),
+        x2220,
+        -x2325,
+    );
     x2329 = wide::f32x8::splat(0.0042221034f32) * x2242;
-    x2332 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0000019739643f32), x2243, x2329);
-    x2335 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0034593723f32), x2233, x2332);
+    x2332 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0000019739643f32) * x2243,
+        -wide::f32x8::splat(0.0000019739643f32),
+        x2243,
+        x2329,
+    );
+    x2335 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0034593723f32) * x2233,
+        -wide::f32x8::splat(0.0034593723f32),
+        x2233,
+        x2332,
+    );
     x2336 = wide::f32x8::splat(0.0000019739643f32) * x2242;
-    x2339 = crate::mul_add::f32x8(wide::f32x8::splat(0.007800443f32), x2243, -x2336);
-    x2342 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0000019206286f32), x2233, x2339);
+    x2339 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.007800443f32) * x2243,
+        wide::f32x8::splat(0.007800443f32),
+        x2243,
+        -x2336,
+    );
+    x2342 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0000019206286f32) * x2233,
+        -wide::f32x8::splat(0.0000019206286f32),
+        x2233,
+        x2339,
+    );
     x2343 = wide::f32x8::splat(0.0034593723f32) * x2242;
-    x2347 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000019206286f32), x2243, x2343);
-    x2350 = crate::mul_add::f32x8(wide::f32x8::splat(0.0044345427f32), x2233, -x2347);
+    x2347 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000019206286f32) * x2243,
+        wide::f32x8::splat(0.0000019206286f32),
+        x2243,
+        x2343,
+    );
+    x2350 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0044345427f32) * x2233,
+        wide::f32x8::splat(0.0044345427f32),
+        x2233,
+        -x2347,
+    );
     x2351 = wide::f32x8::splat(0.00003044268f32) * x2220;
-    x2355 = crate::mul_add::f32x8(wide::f32x8::splat(0.053350795f32), x2241, -x2351);
+    x2355 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.053350795f32) * x2241,
+        wide::f32x8::splat(0.053350795f32),
+        x2241,
+        -x2351,
+    );
     x2356 = wide::f32x8::splat(0.053350795f32) * x2240;
-    x2360 = crate::mul_add::f32x8(wide::f32x8::splat(0.05483234f32), x2220, -x2356);
+    x2360 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05483234f32) * x2220,
+        wide::f32x8::splat(0.05483234f32),
+        x2220,
+        -x2356,
+    );
     x2361 = wide::f32x8::splat(0.05483234f32) * x2241;
-    x2365 = crate::mul_add::f32x8(wide::f32x8::splat(0.00003044268f32), x2240, -x2361);
+    x2365 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00003044268f32) * x2240,
+        wide::f32x8::splat(0.00003044268f32),
+        x2240,
+        -x2361,
+    );
     x2366 = x2335 + x2355;
     x2367 = x2342 + x2360;
     x2368 = x2350 + x2365;
     x2369 = x2198 * x2267;
-    x2371 = crate::mul_add::f32x8(-x2199, x2266, x2369);
+    x2371 = crate::mul_add::f32x8(-x2199 * x2266, -x2199, x2266, x2369);
     x2372 = x2199 * x2265;
-    x2374 = crate::mul_add::f32x8(-x2191, x2267, x2372);
+    x2374 = crate::mul_add::f32x8(-x2191 * x2267, -x2191, x2267, x2372);
     x2375 = x2191 * x2266;
-    x2377 = crate::mul_add::f32x8(-x2198, x2265, x2375);
+    x2377 = crate::mul_add::f32x8(-x2198 * x2265, -x2198, x2265, x2375);
     x2378 = x2198 * x2307;
-    x2380 = crate::mul_add::f32x8(-x2199, x2306, x2378);
+    x2380 = crate::mul_add::f32x8(-x2199 * x2306, -x2199, x2306, x2378);
     x2381 = x2199 * x2305;
-    x2383 = crate::mul_add::f32x8(-x2191, x2307, x2381);
+    x2383 = crate::mul_add::f32x8(-x2191 * x2307, -x2191, x2307, x2381);
     x2384 = x2191 * x2306;
-    x2386 = crate::mul_add::f32x8(-x2198, x2305, x2384);
+    x2386 = crate::mul_add::f32x8(-x2198 * x2305, -x2198, x2305, x2384);
     x2387 = x2182 * x2267;
-    x2389 = crate::mul_add::f32x8(-x2186, x2266, x2387);
+    x2389 = crate::mul_add::f32x8(-x2186 * x2266, -x2186, x2266, x2387);
     x2390 = x2186 * x2265;
-    x2392 = crate::mul_add::f32x8(-x2175, x2267, x2390);
+    x2392 = crate::mul_add::f32x8(-x2175 * x2267, -x2175, x2267, x2390);
     x2393 = x2175 * x2266;
-    x2395 = crate::mul_add::f32x8(-x2182, x2265, x2393);
+    x2395 = crate::mul_add::f32x8(-x2182 * x2265, -x2182, x2265, x2393);
     x2396 = x2380 + x2389;
     x2397 = x2383 + x2392;
     x2398 = x2386 + x2395;
@@ -1077,125 +2323,325 @@ fn rnea_part_0(
     x2403 = x2367 + x2397;
     x2404 = x2368 + x2398;
     x2407 = wide::f32x8::splat(0.07499f32) * x2191;
-    x2411 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x2199, -x2407);
-    x2414 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07499f32), x2198, x2175);
+    x2411 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x2199,
+        wide::f32x8::splat(0.06435f32),
+        x2199,
+        -x2407,
+    );
+    x2414 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07499f32) * x2198,
+        -wide::f32x8::splat(0.07499f32),
+        x2198,
+        x2175,
+    );
     x2415 = x2182 - x2411;
-    x2416 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x2198, x2186);
+    x2416 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x2198,
+        wide::f32x8::splat(0.06435f32),
+        x2198,
+        x2186,
+    );
     x2417 = wide::f32x8::splat(0.90630794f32) * x2414;
-    x2420 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x2416, x2417);
+    x2420 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x2416,
+        -wide::f32x8::splat(0.42261797f32),
+        x2416,
+        x2417,
+    );
     x2421 = x464 * x2414;
-    x2423 = crate::mul_add::f32x8(x462, x2415, x2421);
-    x2425 = crate::mul_add::f32x8(x466, x2416, x2423);
+    x2423 = crate::mul_add::f32x8(x462 * x2415, x462, x2415, x2421);
+    x2425 = crate::mul_add::f32x8(x466 * x2416, x466, x2416, x2423);
     x2426 = x465 * x2414;
-    x2429 = crate::mul_add::f32x8(-x461, x2415, x2426);
-    x2431 = crate::mul_add::f32x8(x467, x2416, x2429);
+    x2429 = crate::mul_add::f32x8(-x461 * x2415, -x461, x2415, x2426);
+    x2431 = crate::mul_add::f32x8(x467 * x2416, x467, x2416, x2429);
     x2432 = wide::f32x8::splat(0.90630794f32) * x2191;
-    x2435 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x2199, x2432);
+    x2435 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x2199,
+        -wide::f32x8::splat(0.42261797f32),
+        x2199,
+        x2432,
+    );
     x2436 = x464 * x2191;
-    x2438 = crate::mul_add::f32x8(x462, x2198, x2436);
-    x2440 = crate::mul_add::f32x8(x466, x2199, x2438);
+    x2438 = crate::mul_add::f32x8(x462 * x2198, x462, x2198, x2436);
+    x2440 = crate::mul_add::f32x8(x466 * x2199, x466, x2199, x2438);
     x2441 = x465 * x2191;
-    x2444 = crate::mul_add::f32x8(-x461, x2198, x2441);
-    x2446 = crate::mul_add::f32x8(x467, x2199, x2444);
+    x2444 = crate::mul_add::f32x8(-x461 * x2198, -x461, x2198, x2441);
+    x2446 = crate::mul_add::f32x8(x467 * x2199, x467, x2199, x2444);
     x2447 = v[12] + x2435;
     x2450 = wide::f32x8::splat(0.07499f32) * x2242;
-    x2454 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x2233, -x2450);
-    x2457 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07499f32), x2243, x2240);
+    x2454 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x2233,
+        wide::f32x8::splat(0.06435f32),
+        x2233,
+        -x2450,
+    );
+    x2457 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07499f32) * x2243,
+        -wide::f32x8::splat(0.07499f32),
+        x2243,
+        x2240,
+    );
     x2458 = x2241 - x2454;
-    x2459 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x2243, x2220);
+    x2459 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x2243,
+        wide::f32x8::splat(0.06435f32),
+        x2243,
+        x2220,
+    );
     x2460 = wide::f32x8::splat(0.90630794f32) * x2457;
-    x2463 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x2459, x2460);
+    x2463 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x2459,
+        -wide::f32x8::splat(0.42261797f32),
+        x2459,
+        x2460,
+    );
     x2464 = x464 * x2457;
-    x2466 = crate::mul_add::f32x8(x462, x2458, x2464);
-    x2468 = crate::mul_add::f32x8(x466, x2459, x2466);
+    x2466 = crate::mul_add::f32x8(x462 * x2458, x462, x2458, x2464);
+    x2468 = crate::mul_add::f32x8(x466 * x2459, x466, x2459, x2466);
     x2469 = x465 * x2457;
-    x2472 = crate::mul_add::f32x8(-x461, x2458, x2469);
-    x2474 = crate::mul_add::f32x8(x467, x2459, x2472);
+    x2472 = crate::mul_add::f32x8(-x461 * x2458, -x461, x2458, x2469);
+    x2474 = crate::mul_add::f32x8(x467 * x2459, x467, x2459, x2472);
     x2475 = wide::f32x8::splat(0.90630794f32) * x2242;
-    x2478 = crate::mul_add::f32x8(-wide::f32x8::splat(0.42261797f32), x2233, x2475);
+    x2478 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.42261797f32) * x2233,
+        -wide::f32x8::splat(0.42261797f32),
+        x2233,
+        x2475,
+    );
     x2479 = x464 * x2242;
-    x2481 = crate::mul_add::f32x8(x462, x2243, x2479);
-    x2483 = crate::mul_add::f32x8(x466, x2233, x2481);
+    x2481 = crate::mul_add::f32x8(x462 * x2243, x462, x2243, x2479);
+    x2483 = crate::mul_add::f32x8(x466 * x2233, x466, x2233, x2481);
     x2484 = x465 * x2242;
-    x2487 = crate::mul_add::f32x8(-x461, x2243, x2484);
-    x2489 = crate::mul_add::f32x8(x467, x2233, x2487);
+    x2487 = crate::mul_add::f32x8(-x461 * x2243, -x461, x2243, x2484);
+    x2489 = crate::mul_add::f32x8(x467 * x2233, x467, x2233, x2487);
     x2490 = a[12] + x2478;
-    x2497 = crate::mul_add::f32x8(v[12], x2431, x2468);
-    x2498 = crate::mul_add::f32x8(-v[12], x2425, x2474);
-    x2499 = crate::mul_add::f32x8(v[12], x2446, x2483);
-    x2500 = crate::mul_add::f32x8(-v[12], x2440, x2489);
+    x2497 = crate::mul_add::f32x8(v[12] * x2431, v[12], x2431, x2468);
+    x2498 = crate::mul_add::f32x8(-v[12] * x2425, -v[12], x2425, x2474);
+    x2499 = crate::mul_add::f32x8(v[12] * x2446, v[12], x2446, x2483);
+    x2500 = crate::mul_add::f32x8(-v[12] * x2440, -v[12], x2440, x2489);
     x2505 = wide::f32x8::splat(0.015734596f32) * x2446;
-    x2508 = crate::mul_add::f32x8(wide::f32x8::splat(0.00022130931f32), x2440, x2505);
+    x2508 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00022130931f32) * x2440,
+        wide::f32x8::splat(0.00022130931f32),
+        x2440,
+        x2505,
+    );
     x2510 = wide::f32x8::splat(0.00022130931f32) * x2447;
-    x2512 = crate::mul_add::f32x8(-wide::f32x8::splat(0.08126197f32), x2446, x2510);
+    x2512 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.08126197f32) * x2446,
+        -wide::f32x8::splat(0.08126197f32),
+        x2446,
+        x2510,
+    );
     x2513 = wide::f32x8::splat(0.08126197f32) * x2440;
-    x2516 = crate::mul_add::f32x8(wide::f32x8::splat(0.015734596f32), x2447, x2513);
-    x2517 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x2420, x2508);
-    x2518 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x2425, -x2512);
-    x2519 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x2431, -x2516);
+    x2516 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.015734596f32) * x2447,
+        wide::f32x8::splat(0.015734596f32),
+        x2447,
+        x2513,
+    );
+    x2517 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x2420,
+        wide::f32x8::splat(1.20868f32),
+        x2420,
+        x2508,
+    );
+    x2518 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x2425,
+        wide::f32x8::splat(1.20868f32),
+        x2425,
+        -x2512,
+    );
+    x2519 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x2431,
+        wide::f32x8::splat(1.20868f32),
+        x2431,
+        -x2516,
+    );
     x2520 = wide::f32x8::splat(0.0016049278f32) * x2447;
-    x2522 = crate::mul_add::f32x8(wide::f32x8::splat(0.0010578684f32), x2440, x2520);
-    x2525 = crate::mul_add::f32x8(-wide::f32x8::splat(0.000014879068f32), x2446, x2522);
+    x2522 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0010578684f32) * x2440,
+        wide::f32x8::splat(0.0010578684f32),
+        x2440,
+        x2520,
+    );
+    x2525 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000014879068f32) * x2446,
+        -wide::f32x8::splat(0.000014879068f32),
+        x2446,
+        x2522,
+    );
     x2526 = wide::f32x8::splat(0.0010578684f32) * x2447;
-    x2528 = crate::mul_add::f32x8(wide::f32x8::splat(0.0069742957f32), x2440, x2526);
-    x2530 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000028810045f32), x2446, x2528);
+    x2528 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0069742957f32) * x2440,
+        wide::f32x8::splat(0.0069742957f32),
+        x2440,
+        x2526,
+    );
+    x2530 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000028810045f32) * x2446,
+        wide::f32x8::splat(0.0000028810045f32),
+        x2446,
+        x2528,
+    );
     x2531 = wide::f32x8::splat(0.000014879068f32) * x2447;
-    x2534 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000028810045f32), x2440, -x2531);
-    x2536 = crate::mul_add::f32x8(wide::f32x8::splat(0.0070682922f32), x2446, x2534);
+    x2534 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000028810045f32) * x2440,
+        wide::f32x8::splat(0.0000028810045f32),
+        x2440,
+        -x2531,
+    );
+    x2536 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0070682922f32) * x2446,
+        wide::f32x8::splat(0.0070682922f32),
+        x2446,
+        x2534,
+    );
     x2537 = wide::f32x8::splat(0.015734596f32) * x2431;
-    x2540 = crate::mul_add::f32x8(wide::f32x8::splat(0.00022130931f32), x2425, x2537);
+    x2540 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00022130931f32) * x2425,
+        wide::f32x8::splat(0.00022130931f32),
+        x2425,
+        x2537,
+    );
     x2542 = wide::f32x8::splat(0.00022130931f32) * x2420;
-    x2544 = crate::mul_add::f32x8(-wide::f32x8::splat(0.08126197f32), x2431, x2542);
+    x2544 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.08126197f32) * x2431,
+        -wide::f32x8::splat(0.08126197f32),
+        x2431,
+        x2542,
+    );
     x2545 = wide::f32x8::splat(0.08126197f32) * x2425;
-    x2548 = crate::mul_add::f32x8(wide::f32x8::splat(0.015734596f32), x2420, x2545);
+    x2548 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.015734596f32) * x2420,
+        wide::f32x8::splat(0.015734596f32),
+        x2420,
+        x2545,
+    );
     x2549 = x2525 - x2540;
     x2550 = x2530 + x2544;
     x2551 = x2536 + x2548;
     x2555 = wide::f32x8::splat(0.015734596f32) * x2500;
-    x2558 = crate::mul_add::f32x8(wide::f32x8::splat(0.00022130931f32), x2499, x2555);
+    x2558 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00022130931f32) * x2499,
+        wide::f32x8::splat(0.00022130931f32),
+        x2499,
+        x2555,
+    );
     x2560 = wide::f32x8::splat(0.00022130931f32) * x2490;
-    x2562 = crate::mul_add::f32x8(-wide::f32x8::splat(0.08126197f32), x2500, x2560);
+    x2562 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.08126197f32) * x2500,
+        -wide::f32x8::splat(0.08126197f32),
+        x2500,
+        x2560,
+    );
     x2563 = wide::f32x8::splat(0.08126197f32) * x2499;
-    x2566 = crate::mul_add::f32x8(wide::f32x8::splat(0.015734596f32), x2490, x2563);
-    x2567 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x2463, x2558);
-    x2568 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x2497, -x2562);
-    x2569 = crate::mul_add::f32x8(wide::f32x8::splat(1.20868f32), x2498, -x2566);
+    x2566 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.015734596f32) * x2490,
+        wide::f32x8::splat(0.015734596f32),
+        x2490,
+        x2563,
+    );
+    x2567 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x2463,
+        wide::f32x8::splat(1.20868f32),
+        x2463,
+        x2558,
+    );
+    x2568 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x2497,
+        wide::f32x8::splat(1.20868f32),
+        x2497,
+        -x2562,
+    );
+    x2569 = crate::mul_add::f32x8(
+        wide::f32x8::splat(1.20868f32) * x2498,
+        wide::f32x8::splat(1.20868f32),
+        x2498,
+        -x2566,
+    );
     x2570 = wide::f32x8::splat(0.0016049278f32) * x2490;
-    x2572 = crate::mul_add::f32x8(wide::f32x8::splat(0.0010578684f32), x2499, x2570);
-    x2575 = crate::mul_add::f32x8(-wide::f32x8::splat(0.000014879068f32), x2500, x2572);
+    x2572 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0010578684f32) * x2499,
+        wide::f32x8::splat(0.0010578684f32),
+        x2499,
+        x2570,
+    );
+    x2575 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000014879068f32) * x2500,
+        -wide::f32x8::splat(0.000014879068f32),
+        x2500,
+        x2572,
+    );
     x2576 = wide::f32x8::splat(0.0010578684f32) * x2490;
-    x2578 = crate::mul_add::f32x8(wide::f32x8::splat(0.0069742957f32), x2499, x2576);
-    x2580 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000028810045f32), x2500, x2578);
+    x2578 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0069742957f32) * x2499,
+        wide::f32x8::splat(0.0069742957f32),
+        x2499,
+        x2576,
+    );
+    x2580 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000028810045f32) * x2500,
+        wide::f32x8::splat(0.0000028810045f32),
+        x2500,
+        x2578,
+    );
     x2581 = wide::f32x8::splat(0.000014879068f32) * x2490;
-    x2584 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000028810045f32), x2499, -x2581);
-    x2586 = crate::mul_add::f32x8(wide::f32x8::splat(0.0070682922f32), x2500, x2584);
+    x2584 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000028810045f32) * x2499,
+        wide::f32x8::splat(0.0000028810045f32),
+        x2499,
+        -x2581,
+    );
+    x2586 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0070682922f32) * x2500,
+        wide::f32x8::splat(0.0070682922f32),
+        x2500,
+        x2584,
+    );
     x2587 = wide::f32x8::splat(0.015734596f32) * x2498;
-    x2590 = crate::mul_add::f32x8(wide::f32x8::splat(0.00022130931f32), x2497, x2587);
+    x2590 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00022130931f32) * x2497,
+        wide::f32x8::splat(0.00022130931f32),
+        x2497,
+        x2587,
+    );
     x2592 = wide::f32x8::splat(0.00022130931f32) * x2463;
-    x2594 = crate::mul_add::f32x8(-wide::f32x8::splat(0.08126197f32), x2498, x2592);
+    x2594 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.08126197f32) * x2498,
+        -wide::f32x8::splat(0.08126197f32),
+        x2498,
+        x2592,
+    );
     x2595 = wide::f32x8::splat(0.08126197f32) * x2497;
-    x2598 = crate::mul_add::f32x8(wide::f32x8::splat(0.015734596f32), x2463, x2595);
+    x2598 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.015734596f32) * x2463,
+        wide::f32x8::splat(0.015734596f32),
+        x2463,
+        x2595,
+    );
     x2599 = x2575 - x2590;
     x2600 = x2580 + x2594;
     x2601 = x2586 + x2598;
     x2602 = x2440 * x2519;
-    x2604 = crate::mul_add::f32x8(-x2446, x2518, x2602);
+    x2604 = crate::mul_add::f32x8(-x2446 * x2518, -x2446, x2518, x2602);
     x2605 = x2446 * x2517;
-    x2607 = crate::mul_add::f32x8(-x2447, x2519, x2605);
+    x2607 = crate::mul_add::f32x8(-x2447 * x2519, -x2447, x2519, x2605);
     x2608 = x2447 * x2518;
-    x2610 = crate::mul_add::f32x8(-x2440, x2517, x2608);
+    x2610 = crate::mul_add::f32x8(-x2440 * x2517, -x2440, x2517, x2608);
     x2611 = x2440 * x2551;
-    x2613 = crate::mul_add::f32x8(-x2446, x2550, x2611);
+    x2613 = crate::mul_add::f32x8(-x2446 * x2550, -x2446, x2550, x2611);
     x2614 = x2446 * x2549;
-    x2616 = crate::mul_add::f32x8(-x2447, x2551, x2614);
+    x2616 = crate::mul_add::f32x8(-x2447 * x2551, -x2447, x2551, x2614);
     x2617 = x2447 * x2550;
-    x2619 = crate::mul_add::f32x8(-x2440, x2549, x2617);
+    x2619 = crate::mul_add::f32x8(-x2440 * x2549, -x2440, x2549, x2617);
     x2620 = x2425 * x2519;
-    x2622 = crate::mul_add::f32x8(-x2431, x2518, x2620);
+    x2622 = crate::mul_add::f32x8(-x2431 * x2518, -x2431, x2518, x2620);
     x2623 = x2431 * x2517;
-    x2625 = crate::mul_add::f32x8(-x2420, x2519, x2623);
+    x2625 = crate::mul_add::f32x8(-x2420 * x2519, -x2420, x2519, x2623);
     x2626 = x2420 * x2518;
-    x2628 = crate::mul_add::f32x8(-x2425, x2517, x2626);
+    x2628 = crate::mul_add::f32x8(-x2425 * x2517, -x2425, x2517, x2626);
     x2629 = x2613 + x2622;
     x2630 = x2616 + x2625;
     x2631 = x2619 + x2628;
@@ -1206,37 +2652,67 @@ fn rnea_part_0(
     x2636 = x2600 + x2630;
     x2637 = x2601 + x2631;
     x2642 = wide::f32x8::splat(0.071f32) * x2440;
-    x2645 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x2447, x2642);
-    x2646 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x2446, x2420);
-    x2647 = crate::mul_add::f32x8(wide::f32x8::splat(0.071f32), x2446, x2425);
+    x2645 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x2447,
+        wide::f32x8::splat(0.0018375f32),
+        x2447,
+        x2642,
+    );
+    x2646 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x2446,
+        wide::f32x8::splat(0.0018375f32),
+        x2446,
+        x2420,
+    );
+    x2647 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x2446,
+        wide::f32x8::splat(0.071f32),
+        x2446,
+        x2425,
+    );
     x2648 = x2431 - x2645;
     x2649 = x528 * x2646;
-    x2651 = crate::mul_add::f32x8(x534, x2648, x2649);
+    x2651 = crate::mul_add::f32x8(x534 * x2648, x534, x2648, x2649);
     x2652 = x532 * x2646;
-    x2654 = crate::mul_add::f32x8(x528, x2648, x2652);
+    x2654 = crate::mul_add::f32x8(x528 * x2648, x528, x2648, x2652);
     x2655 = x528 * x2447;
-    x2657 = crate::mul_add::f32x8(x534, x2446, x2655);
+    x2657 = crate::mul_add::f32x8(x534 * x2446, x534, x2446, x2655);
     x2658 = x532 * x2447;
-    x2660 = crate::mul_add::f32x8(x528, x2446, x2658);
+    x2660 = crate::mul_add::f32x8(x528 * x2446, x528, x2446, x2658);
     x2661 = v[13] + x2440;
     x2666 = wide::f32x8::splat(0.071f32) * x2499;
-    x2669 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x2490, x2666);
-    x2670 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x2500, x2463);
-    x2671 = crate::mul_add::f32x8(wide::f32x8::splat(0.071f32), x2500, x2497);
+    x2669 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x2490,
+        wide::f32x8::splat(0.0018375f32),
+        x2490,
+        x2666,
+    );
+    x2670 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x2500,
+        wide::f32x8::splat(0.0018375f32),
+        x2500,
+        x2463,
+    );
+    x2671 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.071f32) * x2500,
+        wide::f32x8::splat(0.071f32),
+        x2500,
+        x2497,
+    );
     x2672 = x2498 - x2669;
     x2673 = x528 * x2670;
-    x2675 = crate::mul_add::f32x8(x534, x2672, x2673);
+    x2675 = crate::mul_add::f32x8(x534 * x2672, x534, x2672, x2673);
     x2676 = x532 * x2670;
-    x2678 = crate::mul_add::f32x8(x528, x2672, x2676);
+    x2678 = crate::mul_add::f32x8(x528 * x2672, x528, x2672, x2676);
     x2679 = x528 * x2490;
-    x2681 = crate::mul_add::f32x8(x534, x2500, x2679);
+    x2681 = crate::mul_add::f32x8(x534 * x2500, x534, x2500, x2679);
     x2682 = x532 * x2490;
-    x2684 = crate::mul_add::f32x8(x528, x2500, x2682);
+    x2684 = crate::mul_add::f32x8(x528 * x2500, x528, x2500, x2682);
     x2685 = a[13] + x2499;
-    x2692 = crate::mul_add::f32x8(-v[13], x2654, x2675);
-    x2693 = crate::mul_add::f32x8(v[13], x2651, x2678);
-    x2694 = crate::mul_add::f32x8(-v[13], x2660, x2681);
-    x2695 = crate::mul_add::f32x8(v[13], x2657, x2684);
+    x2692 = crate::mul_add::f32x8(-v[13] * x2654, -v[13], x2654, x2675);
+    x2693 = crate::mul_add::f32x8(v[13] * x2651, v[13], x2651, x2678);
+    x2694 = crate::mul_add::f32x8(-v[13] * x2660, -v[13], x2660, x2681);
+    x2695 = crate::mul_add::f32x8(v[13] * x2657, v[13], x2657, x2684);
     [
         x112,
         x113,
@@ -1849,77 +3325,227 @@ fn rnea_part_1(
     x118 = from_part_0[34];
     x119 = from_part_0[35];
     x2700 = wide::f32x8::splat(0.07126919f32) * x2660;
-    x2703 = crate::mul_add::f32x8(wide::f32x8::splat(0.25358474f32), x2661, x2700);
+    x2703 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25358474f32) * x2661,
+        wide::f32x8::splat(0.25358474f32),
+        x2661,
+        x2700,
+    );
     x2704 = wide::f32x8::splat(0.25358474f32) * x2657;
-    x2707 = crate::mul_add::f32x8(wide::f32x8::splat(0.034874536f32), x2660, x2704);
+    x2707 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.034874536f32) * x2660,
+        wide::f32x8::splat(0.034874536f32),
+        x2660,
+        x2704,
+    );
     x2709 = wide::f32x8::splat(0.034874536f32) * x2661;
-    x2711 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07126919f32), x2657, x2709);
-    x2712 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x2651, -x2703);
-    x2713 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x2647, x2707);
-    x2714 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x2654, -x2711);
+    x2711 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07126919f32) * x2657,
+        -wide::f32x8::splat(0.07126919f32),
+        x2657,
+        x2709,
+    );
+    x2712 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x2651,
+        wide::f32x8::splat(2.64093f32),
+        x2651,
+        -x2703,
+    );
+    x2713 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x2647,
+        wide::f32x8::splat(2.64093f32),
+        x2647,
+        x2707,
+    );
+    x2714 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x2654,
+        wide::f32x8::splat(2.64093f32),
+        x2654,
+        -x2711,
+    );
     x2715 = wide::f32x8::splat(0.043298837f32) * x2657;
-    x2718 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0009411382f32), x2661, x2715);
-    x2720 = crate::mul_add::f32x8(wide::f32x8::splat(0.003348688f32), x2660, x2718);
+    x2718 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0009411382f32) * x2661,
+        -wide::f32x8::splat(0.0009411382f32),
+        x2661,
+        x2715,
+    );
+    x2720 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.003348688f32) * x2660,
+        wide::f32x8::splat(0.003348688f32),
+        x2660,
+        x2718,
+    );
     x2721 = wide::f32x8::splat(0.0009411382f32) * x2657;
-    x2724 = crate::mul_add::f32x8(wide::f32x8::splat(0.041836068f32), x2661, -x2721);
-    x2726 = crate::mul_add::f32x8(wide::f32x8::splat(0.006843339f32), x2660, x2724);
+    x2724 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.041836068f32) * x2661,
+        wide::f32x8::splat(0.041836068f32),
+        x2661,
+        -x2721,
+    );
+    x2726 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.006843339f32) * x2660,
+        wide::f32x8::splat(0.006843339f32),
+        x2660,
+        x2724,
+    );
     x2727 = wide::f32x8::splat(0.003348688f32) * x2657;
-    x2729 = crate::mul_add::f32x8(wide::f32x8::splat(0.006843339f32), x2661, x2727);
-    x2731 = crate::mul_add::f32x8(wide::f32x8::splat(0.0050577726f32), x2660, x2729);
+    x2729 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.006843339f32) * x2661,
+        wide::f32x8::splat(0.006843339f32),
+        x2661,
+        x2727,
+    );
+    x2731 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0050577726f32) * x2660,
+        wide::f32x8::splat(0.0050577726f32),
+        x2660,
+        x2729,
+    );
     x2732 = wide::f32x8::splat(0.07126919f32) * x2654;
-    x2735 = crate::mul_add::f32x8(wide::f32x8::splat(0.25358474f32), x2647, x2732);
+    x2735 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25358474f32) * x2647,
+        wide::f32x8::splat(0.25358474f32),
+        x2647,
+        x2732,
+    );
     x2736 = wide::f32x8::splat(0.25358474f32) * x2651;
-    x2739 = crate::mul_add::f32x8(wide::f32x8::splat(0.034874536f32), x2654, x2736);
+    x2739 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.034874536f32) * x2654,
+        wide::f32x8::splat(0.034874536f32),
+        x2654,
+        x2736,
+    );
     x2741 = wide::f32x8::splat(0.034874536f32) * x2647;
-    x2743 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07126919f32), x2651, x2741);
+    x2743 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07126919f32) * x2651,
+        -wide::f32x8::splat(0.07126919f32),
+        x2651,
+        x2741,
+    );
     x2744 = x2720 + x2735;
     x2745 = x2726 - x2739;
     x2746 = x2731 + x2743;
     x2750 = wide::f32x8::splat(0.07126919f32) * x2695;
-    x2753 = crate::mul_add::f32x8(wide::f32x8::splat(0.25358474f32), x2685, x2750);
+    x2753 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25358474f32) * x2685,
+        wide::f32x8::splat(0.25358474f32),
+        x2685,
+        x2750,
+    );
     x2754 = wide::f32x8::splat(0.25358474f32) * x2694;
-    x2757 = crate::mul_add::f32x8(wide::f32x8::splat(0.034874536f32), x2695, x2754);
+    x2757 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.034874536f32) * x2695,
+        wide::f32x8::splat(0.034874536f32),
+        x2695,
+        x2754,
+    );
     x2759 = wide::f32x8::splat(0.034874536f32) * x2685;
-    x2761 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07126919f32), x2694, x2759);
-    x2762 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x2692, -x2753);
-    x2763 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x2671, x2757);
-    x2764 = crate::mul_add::f32x8(wide::f32x8::splat(2.64093f32), x2693, -x2761);
+    x2761 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07126919f32) * x2694,
+        -wide::f32x8::splat(0.07126919f32),
+        x2694,
+        x2759,
+    );
+    x2762 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x2692,
+        wide::f32x8::splat(2.64093f32),
+        x2692,
+        -x2753,
+    );
+    x2763 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x2671,
+        wide::f32x8::splat(2.64093f32),
+        x2671,
+        x2757,
+    );
+    x2764 = crate::mul_add::f32x8(
+        wide::f32x8::splat(2.64093f32) * x2693,
+        wide::f32x8::splat(2.64093f32),
+        x2693,
+        -x2761,
+    );
     x2765 = wide::f32x8::splat(0.043298837f32) * x2694;
-    x2768 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0009411382f32), x2685, x2765);
-    x2770 = crate::mul_add::f32x8(wide::f32x8::splat(0.003348688f32), x2695, x2768);
+    x2768 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0009411382f32) * x2685,
+        -wide::f32x8::splat(0.0009411382f32),
+        x2685,
+        x2765,
+    );
+    x2770 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.003348688f32) * x2695,
+        wide::f32x8::splat(0.003348688f32),
+        x2695,
+        x2768,
+    );
     x2771 = wide::f32x8::splat(0.0009411382f32) * x2694;
-    x2774 = crate::mul_add::f32x8(wide::f32x8::splat(0.041836068f32), x2685, -x2771);
-    x2776 = crate::mul_add::f32x8(wide::f32x8::splat(0.006843339f32), x2695, x2774);
+    x2774 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.041836068f32) * x2685,
+        wide::f32x8::splat(0.041836068f32),
+        x2685,
+        -x2771,
+    );
+    x2776 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.006843339f32) * x2695,
+        wide::f32x8::splat(0.006843339f32),
+        x2695,
+        x2774,
+    );
     x2777 = wide::f32x8::splat(0.003348688f32) * x2694;
-    x2779 = crate::mul_add::f32x8(wide::f32x8::splat(0.006843339f32), x2685, x2777);
-    x2781 = crate::mul_add::f32x8(wide::f32x8::splat(0.0050577726f32), x2695, x2779);
+    x2779 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.006843339f32) * x2685,
+        wide::f32x8::splat(0.006843339f32),
+        x2685,
+        x2777,
+    );
+    x2781 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0050577726f32) * x2695,
+        wide::f32x8::splat(0.0050577726f32),
+        x2695,
+        x2779,
+    );
     x2782 = wide::f32x8::splat(0.07126919f32) * x2693;
-    x2785 = crate::mul_add::f32x8(wide::f32x8::splat(0.25358474f32), x2671, x2782);
+    x2785 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.25358474f32) * x2671,
+        wide::f32x8::splat(0.25358474f32),
+        x2671,
+        x2782,
+    );
     x2786 = wide::f32x8::splat(0.25358474f32) * x2692;
-    x2789 = crate::mul_add::f32x8(wide::f32x8::splat(0.034874536f32), x2693, x2786);
+    x2789 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.034874536f32) * x2693,
+        wide::f32x8::splat(0.034874536f32),
+        x2693,
+        x2786,
+    );
     x2791 = wide::f32x8::splat(0.034874536f32) * x2671;
-    x2793 = crate::mul_add::f32x8(-wide::f32x8::splat(0.07126919f32), x2692, x2791);
+    x2793 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.07126919f32) * x2692,
+        -wide::f32x8::splat(0.07126919f32),
+        x2692,
+        x2791,
+    );
     x2794 = x2770 + x2785;
     x2795 = x2776 - x2789;
     x2796 = x2781 + x2793;
     x2797 = x2661 * x2714;
-    x2799 = crate::mul_add::f32x8(-x2660, x2713, x2797);
+    x2799 = crate::mul_add::f32x8(-x2660 * x2713, -x2660, x2713, x2797);
     x2800 = x2660 * x2712;
-    x2802 = crate::mul_add::f32x8(-x2657, x2714, x2800);
+    x2802 = crate::mul_add::f32x8(-x2657 * x2714, -x2657, x2714, x2800);
     x2803 = x2657 * x2713;
-    x2805 = crate::mul_add::f32x8(-x2661, x2712, x2803);
+    x2805 = crate::mul_add::f32x8(-x2661 * x2712, -x2661, x2712, x2803);
     x2806 = x2661 * x2746;
-    x2808 = crate::mul_add::f32x8(-x2660, x2745, x2806);
+    x2808 = crate::mul_add::f32x8(-x2660 * x2745, -x2660, x2745, x2806);
     x2809 = x2660 * x2744;
-    x2811 = crate::mul_add::f32x8(-x2657, x2746, x2809);
+    x2811 = crate::mul_add::f32x8(-x2657 * x2746, -x2657, x2746, x2809);
     x2812 = x2657 * x2745;
-    x2814 = crate::mul_add::f32x8(-x2661, x2744, x2812);
+    x2814 = crate::mul_add::f32x8(-x2661 * x2744, -x2661, x2744, x2812);
     x2815 = x2647 * x2714;
-    x2817 = crate::mul_add::f32x8(-x2654, x2713, x2815);
+    x2817 = crate::mul_add::f32x8(-x2654 * x2713, -x2654, x2713, x2815);
     x2818 = x2654 * x2712;
-    x2820 = crate::mul_add::f32x8(-x2651, x2714, x2818);
+    x2820 = crate::mul_add::f32x8(-x2651 * x2714, -x2651, x2714, x2818);
     x2821 = x2651 * x2713;
-    x2823 = crate::mul_add::f32x8(-x2647, x2712, x2821);
+    x2823 = crate::mul_add::f32x8(-x2647 * x2712, -x2647, x2712, x2821);
     x2824 = x2808 + x2817;
     x2825 = x2811 + x2820;
     x2826 = x2814 + x2823;
@@ -1929,104 +3555,274 @@ fn rnea_part_1(
     x2830 = x2794 + x2824;
     x2831 = x2795 + x2825;
     x2832 = x2796 + x2826;
-    x2837 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x2661, x2651);
-    x2838 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x2657, x2647);
+    x2837 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x2661,
+        -wide::f32x8::splat(0.267f32),
+        x2661,
+        x2651,
+    );
+    x2838 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x2657,
+        wide::f32x8::splat(0.267f32),
+        x2657,
+        x2647,
+    );
     x2839 = x569 * x2837;
-    x2842 = crate::mul_add::f32x8(-x568, x2654, x2839);
+    x2842 = crate::mul_add::f32x8(-x568 * x2654, -x568, x2654, x2839);
     x2843 = x568 * x2837;
-    x2845 = crate::mul_add::f32x8(x569, x2654, x2843);
+    x2845 = crate::mul_add::f32x8(x569 * x2654, x569, x2654, x2843);
     x2846 = x569 * x2657;
-    x2849 = crate::mul_add::f32x8(-x568, x2660, x2846);
+    x2849 = crate::mul_add::f32x8(-x568 * x2660, -x568, x2660, x2846);
     x2850 = x568 * x2657;
-    x2852 = crate::mul_add::f32x8(x569, x2660, x2850);
+    x2852 = crate::mul_add::f32x8(x569 * x2660, x569, x2660, x2850);
     x2853 = v[14] + x2661;
-    x2858 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x2685, x2692);
-    x2859 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x2694, x2671);
+    x2858 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x2685,
+        -wide::f32x8::splat(0.267f32),
+        x2685,
+        x2692,
+    );
+    x2859 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x2694,
+        wide::f32x8::splat(0.267f32),
+        x2694,
+        x2671,
+    );
     x2860 = x569 * x2858;
-    x2863 = crate::mul_add::f32x8(-x568, x2693, x2860);
+    x2863 = crate::mul_add::f32x8(-x568 * x2693, -x568, x2693, x2860);
     x2864 = x568 * x2858;
-    x2866 = crate::mul_add::f32x8(x569, x2693, x2864);
+    x2866 = crate::mul_add::f32x8(x569 * x2693, x569, x2693, x2864);
     x2867 = x569 * x2694;
-    x2870 = crate::mul_add::f32x8(-x568, x2695, x2867);
+    x2870 = crate::mul_add::f32x8(-x568 * x2695, -x568, x2695, x2867);
     x2871 = x568 * x2694;
-    x2873 = crate::mul_add::f32x8(x569, x2695, x2871);
+    x2873 = crate::mul_add::f32x8(x569 * x2695, x569, x2695, x2871);
     x2874 = a[14] + x2685;
-    x2881 = crate::mul_add::f32x8(-v[14], x2845, x2863);
-    x2882 = crate::mul_add::f32x8(v[14], x2842, x2866);
-    x2883 = crate::mul_add::f32x8(-v[14], x2852, x2870);
-    x2884 = crate::mul_add::f32x8(v[14], x2849, x2873);
+    x2881 = crate::mul_add::f32x8(-v[14] * x2845, -v[14], x2845, x2863);
+    x2882 = crate::mul_add::f32x8(v[14] * x2842, v[14], x2842, x2866);
+    x2883 = crate::mul_add::f32x8(-v[14] * x2852, -v[14], x2852, x2870);
+    x2884 = crate::mul_add::f32x8(v[14] * x2849, v[14], x2849, x2873);
     x2889 = wide::f32x8::splat(0.00052309147f32) * x2852;
-    x2892 = crate::mul_add::f32x8(wide::f32x8::splat(0.046777744f32), x2853, x2889);
+    x2892 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.046777744f32) * x2853,
+        wide::f32x8::splat(0.046777744f32),
+        x2853,
+        x2889,
+    );
     x2893 = wide::f32x8::splat(0.046777744f32) * x2849;
-    x2896 = crate::mul_add::f32x8(wide::f32x8::splat(0.001870968f32), x2852, x2893);
+    x2896 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.001870968f32) * x2852,
+        wide::f32x8::splat(0.001870968f32),
+        x2852,
+        x2893,
+    );
     x2898 = wide::f32x8::splat(0.001870968f32) * x2853;
-    x2900 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00052309147f32), x2849, x2898);
-    x2901 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x2842, -x2892);
-    x2902 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x2838, x2896);
-    x2903 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x2845, -x2900);
+    x2900 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00052309147f32) * x2849,
+        -wide::f32x8::splat(0.00052309147f32),
+        x2849,
+        x2898,
+    );
+    x2901 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x2842,
+        wide::f32x8::splat(0.35435f32),
+        x2842,
+        -x2892,
+    );
+    x2902 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x2838,
+        wide::f32x8::splat(0.35435f32),
+        x2838,
+        x2896,
+    );
+    x2903 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x2845,
+        wide::f32x8::splat(0.35435f32),
+        x2845,
+        -x2900,
+    );
     x2904 = wide::f32x8::splat(0.008574771f32) * x2849;
-    x2907 = crate::mul_add::f32x8(-wide::f32x8::splat(0.000002761923f32), x2853, x2904);
-    x2909 = crate::mul_add::f32x8(wide::f32x8::splat(0.00024698648f32), x2852, x2907);
+    x2907 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000002761923f32) * x2853,
+        -wide::f32x8::splat(0.000002761923f32),
+        x2853,
+        x2904,
+    );
+    x2909 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00024698648f32) * x2852,
+        wide::f32x8::splat(0.00024698648f32),
+        x2852,
+        x2907,
+    );
     x2910 = wide::f32x8::splat(0.000002761923f32) * x2849;
-    x2913 = crate::mul_add::f32x8(wide::f32x8::splat(0.008583877f32), x2853, -x2910);
-    x2915 = crate::mul_add::f32x8(wide::f32x8::splat(0.000069053305f32), x2852, x2913);
+    x2913 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.008583877f32) * x2853,
+        wide::f32x8::splat(0.008583877f32),
+        x2853,
+        -x2910,
+    );
+    x2915 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000069053305f32) * x2852,
+        wide::f32x8::splat(0.000069053305f32),
+        x2852,
+        x2913,
+    );
     x2916 = wide::f32x8::splat(0.00024698648f32) * x2849;
-    x2918 = crate::mul_add::f32x8(wide::f32x8::splat(0.000069053305f32), x2853, x2916);
-    x2920 = crate::mul_add::f32x8(wide::f32x8::splat(0.00022769027f32), x2852, x2918);
+    x2918 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000069053305f32) * x2853,
+        wide::f32x8::splat(0.000069053305f32),
+        x2853,
+        x2916,
+    );
+    x2920 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00022769027f32) * x2852,
+        wide::f32x8::splat(0.00022769027f32),
+        x2852,
+        x2918,
+    );
     x2921 = wide::f32x8::splat(0.00052309147f32) * x2845;
-    x2924 = crate::mul_add::f32x8(wide::f32x8::splat(0.046777744f32), x2838, x2921);
+    x2924 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.046777744f32) * x2838,
+        wide::f32x8::splat(0.046777744f32),
+        x2838,
+        x2921,
+    );
     x2925 = wide::f32x8::splat(0.046777744f32) * x2842;
-    x2928 = crate::mul_add::f32x8(wide::f32x8::splat(0.001870968f32), x2845, x2925);
+    x2928 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.001870968f32) * x2845,
+        wide::f32x8::splat(0.001870968f32),
+        x2845,
+        x2925,
+    );
     x2930 = wide::f32x8::splat(0.001870968f32) * x2838;
-    x2932 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00052309147f32), x2842, x2930);
+    x2932 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00052309147f32) * x2842,
+        -wide::f32x8::splat(0.00052309147f32),
+        x2842,
+        x2930,
+    );
     x2933 = x2909 + x2924;
     x2934 = x2915 - x2928;
     x2935 = x2920 + x2932;
     x2939 = wide::f32x8::splat(0.00052309147f32) * x2884;
-    x2942 = crate::mul_add::f32x8(wide::f32x8::splat(0.046777744f32), x2874, x2939);
+    x2942 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.046777744f32) * x2874,
+        wide::f32x8::splat(0.046777744f32),
+        x2874,
+        x2939,
+    );
     x2943 = wide::f32x8::splat(0.046777744f32) * x2883;
-    x2946 = crate::mul_add::f32x8(wide::f32x8::splat(0.001870968f32), x2884, x2943);
+    x2946 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.001870968f32) * x2884,
+        wide::f32x8::splat(0.001870968f32),
+        x2884,
+        x2943,
+    );
     x2948 = wide::f32x8::splat(0.001870968f32) * x2874;
-    x2950 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00052309147f32), x2883, x2948);
-    x2951 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x2881, -x2942);
-    x2952 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x2859, x2946);
-    x2953 = crate::mul_add::f32x8(wide::f32x8::splat(0.35435f32), x2882, -x2950);
+    x2950 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00052309147f32) * x2883,
+        -wide::f32x8::splat(0.00052309147f32),
+        x2883,
+        x2948,
+    );
+    x2951 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x2881,
+        wide::f32x8::splat(0.35435f32),
+        x2881,
+        -x2942,
+    );
+    x2952 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x2859,
+        wide::f32x8::splat(0.35435f32),
+        x2859,
+        x2946,
+    );
+    x2953 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35435f32) * x2882,
+        wide::f32x8::splat(0.35435f32),
+        x2882,
+        -x2950,
+    );
     x2954 = wide::f32x8::splat(0.008574771f32) * x2883;
-    x2957 = crate::mul_add::f32x8(-wide::f32x8::splat(0.000002761923f32), x2874, x2954);
-    x2959 = crate::mul_add::f32x8(wide::f32x8::splat(0.00024698648f32), x2884, x2957);
+    x2957 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000002761923f32) * x2874,
+        -wide::f32x8::splat(0.000002761923f32),
+        x2874,
+        x2954,
+    );
+    x2959 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00024698648f32) * x2884,
+        wide::f32x8::splat(0.00024698648f32),
+        x2884,
+        x2957,
+    );
     x2960 = wide::f32x8::splat(0.000002761923f32) * x2883;
-    x2963 = crate::mul_add::f32x8(wide::f32x8::splat(0.008583877f32), x2874, -x2960);
-    x2965 = crate::mul_add::f32x8(wide::f32x8::splat(0.000069053305f32), x2884, x2963);
+    x2963 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.008583877f32) * x2874,
+        wide::f32x8::splat(0.008583877f32),
+        x2874,
+        -x2960,
+    );
+    x2965 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000069053305f32) * x2884,
+        wide::f32x8::splat(0.000069053305f32),
+        x2884,
+        x2963,
+    );
     x2966 = wide::f32x8::splat(0.00024698648f32) * x2883;
-    x2968 = crate::mul_add::f32x8(wide::f32x8::splat(0.000069053305f32), x2874, x2966);
-    x2970 = crate::mul_add::f32x8(wide::f32x8::splat(0.00022769027f32), x2884, x2968);
+    x2968 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000069053305f32) * x2874,
+        wide::f32x8::splat(0.000069053305f32),
+        x2874,
+        x2966,
+    );
+    x2970 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00022769027f32) * x2884,
+        wide::f32x8::splat(0.00022769027f32),
+        x2884,
+        x2968,
+    );
     x2971 = wide::f32x8::splat(0.00052309147f32) * x2882;
-    x2974 = crate::mul_add::f32x8(wide::f32x8::splat(0.046777744f32), x2859, x2971);
+    x2974 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.046777744f32) * x2859,
+        wide::f32x8::splat(0.046777744f32),
+        x2859,
+        x2971,
+    );
     x2975 = wide::f32x8::splat(0.046777744f32) * x2881;
-    x2978 = crate::mul_add::f32x8(wide::f32x8::splat(0.001870968f32), x2882, x2975);
+    x2978 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.001870968f32) * x2882,
+        wide::f32x8::splat(0.001870968f32),
+        x2882,
+        x2975,
+    );
     x2980 = wide::f32x8::splat(0.001870968f32) * x2859;
-    x2982 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00052309147f32), x2881, x2980);
+    x2982 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00052309147f32) * x2881,
+        -wide::f32x8::splat(0.00052309147f32),
+        x2881,
+        x2980,
+    );
     x2983 = x2959 + x2974;
     x2984 = x2965 - x2978;
     x2985 = x2970 + x2982;
     x2986 = x2853 * x2903;
-    x2988 = crate::mul_add::f32x8(-x2852, x2902, x2986);
+    x2988 = crate::mul_add::f32x8(-x2852 * x2902, -x2852, x2902, x2986);
     x2989 = x2852 * x2901;
-    x2991 = crate::mul_add::f32x8(-x2849, x2903, x2989);
+    x2991 = crate::mul_add::f32x8(-x2849 * x2903, -x2849, x2903, x2989);
     x2992 = x2849 * x2902;
-    x2994 = crate::mul_add::f32x8(-x2853, x2901, x2992);
+    x2994 = crate::mul_add::f32x8(-x2853 * x2901, -x2853, x2901, x2992);
     x2995 = x2853 * x2935;
-    x2997 = crate::mul_add::f32x8(-x2852, x2934, x2995);
+    x2997 = crate::mul_add::f32x8(-x2852 * x2934, -x2852, x2934, x2995);
     x2998 = x2852 * x2933;
-    x3000 = crate::mul_add::f32x8(-x2849, x2935, x2998);
+    x3000 = crate::mul_add::f32x8(-x2849 * x2935, -x2849, x2935, x2998);
     x3001 = x2849 * x2934;
-    x3003 = crate::mul_add::f32x8(-x2853, x2933, x3001);
+    x3003 = crate::mul_add::f32x8(-x2853 * x2933, -x2853, x2933, x3001);
     x3004 = x2838 * x2903;
-    x3006 = crate::mul_add::f32x8(-x2845, x2902, x3004);
+    x3006 = crate::mul_add::f32x8(-x2845 * x2902, -x2845, x2902, x3004);
     x3007 = x2845 * x2901;
-    x3009 = crate::mul_add::f32x8(-x2842, x2903, x3007);
+    x3009 = crate::mul_add::f32x8(-x2842 * x2903, -x2842, x2903, x3007);
     x3010 = x2842 * x2902;
-    x3012 = crate::mul_add::f32x8(-x2838, x2901, x3010);
+    x3012 = crate::mul_add::f32x8(-x2838 * x2901, -x2838, x2901, x3010);
     x3013 = x2997 + x3006;
     x3014 = x3000 + x3009;
     x3015 = x3003 + x3012;
@@ -2036,82 +3832,202 @@ fn rnea_part_1(
     x3019 = x2983 + x3013;
     x3020 = x2984 + x3014;
     x3021 = x2985 + x3015;
-    x3026 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x2853, x2842);
-    x3027 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x2849, x2838);
+    x3026 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x2853,
+        -wide::f32x8::splat(0.2785f32),
+        x2853,
+        x2842,
+    );
+    x3027 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x2849,
+        wide::f32x8::splat(0.2785f32),
+        x2849,
+        x2838,
+    );
     x3028 = x602 * x3026;
-    x3031 = crate::mul_add::f32x8(-x601, x2845, x3028);
+    x3031 = crate::mul_add::f32x8(-x601 * x2845, -x601, x2845, x3028);
     x3032 = x601 * x3026;
-    x3034 = crate::mul_add::f32x8(x602, x2845, x3032);
+    x3034 = crate::mul_add::f32x8(x602 * x2845, x602, x2845, x3032);
     x3035 = x602 * x2849;
-    x3038 = crate::mul_add::f32x8(-x601, x2852, x3035);
+    x3038 = crate::mul_add::f32x8(-x601 * x2852, -x601, x2852, x3035);
     x3039 = x601 * x2849;
-    x3041 = crate::mul_add::f32x8(x602, x2852, x3039);
+    x3041 = crate::mul_add::f32x8(x602 * x2852, x602, x2852, x3039);
     x3042 = v[15] + x2853;
-    x3047 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x2874, x2881);
-    x3048 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x2883, x2859);
+    x3047 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x2874,
+        -wide::f32x8::splat(0.2785f32),
+        x2874,
+        x2881,
+    );
+    x3048 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x2883,
+        wide::f32x8::splat(0.2785f32),
+        x2883,
+        x2859,
+    );
     x3049 = x602 * x3047;
-    x3052 = crate::mul_add::f32x8(-x601, x2882, x3049);
+    x3052 = crate::mul_add::f32x8(-x601 * x2882, -x601, x2882, x3049);
     x3053 = x601 * x3047;
-    x3055 = crate::mul_add::f32x8(x602, x2882, x3053);
+    x3055 = crate::mul_add::f32x8(x602 * x2882, x602, x2882, x3053);
     x3056 = x602 * x2883;
-    x3059 = crate::mul_add::f32x8(-x601, x2884, x3056);
+    x3059 = crate::mul_add::f32x8(-x601 * x2884, -x601, x2884, x3056);
     x3060 = x601 * x2883;
-    x3062 = crate::mul_add::f32x8(x602, x2884, x3060);
+    x3062 = crate::mul_add::f32x8(x602 * x2884, x602, x2884, x3060);
     x3063 = a[15] + x2874;
-    x3070 = crate::mul_add::f32x8(-v[15], x3034, x3052);
-    x3071 = crate::mul_add::f32x8(v[15], x3031, x3055);
-    x3072 = crate::mul_add::f32x8(-v[15], x3041, x3059);
-    x3073 = crate::mul_add::f32x8(v[15], x3038, x3062);
+    x3070 = crate::mul_add::f32x8(-v[15] * x3034, -v[15], x3034, x3052);
+    x3071 = crate::mul_add::f32x8(v[15] * x3031, v[15], x3031, x3055);
+    x3072 = crate::mul_add::f32x8(-v[15] * x3041, -v[15], x3041, x3059);
+    x3073 = crate::mul_add::f32x8(v[15] * x3038, v[15], x3038, x3062);
     x3074 = wide::f32x8::splat(0.280951f32) * x3031;
     x3076 = wide::f32x8::splat(0.280951f32) * x3034;
     x3079 = wide::f32x8::splat(0.0036034775f32) * x3038;
-    x3082 = crate::mul_add::f32x8(wide::f32x8::splat(0.0063559543f32), x3041, x3079);
-    x3085 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0036034775f32), x3042, x3074);
-    x3086 = crate::mul_add::f32x8(wide::f32x8::splat(0.280951f32), x3027, x3082);
-    x3087 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0063559543f32), x3042, x3076);
+    x3082 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x3041,
+        wide::f32x8::splat(0.0063559543f32),
+        x3041,
+        x3079,
+    );
+    x3085 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0036034775f32) * x3042,
+        -wide::f32x8::splat(0.0036034775f32),
+        x3042,
+        x3074,
+    );
+    x3086 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.280951f32) * x3027,
+        wide::f32x8::splat(0.280951f32),
+        x3027,
+        x3082,
+    );
+    x3087 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0063559543f32) * x3042,
+        -wide::f32x8::splat(0.0063559543f32),
+        x3042,
+        x3076,
+    );
     x3088 = wide::f32x8::splat(0.00012582098f32) * x3038;
-    x3090 = crate::mul_add::f32x8(wide::f32x8::splat(0.00008152147f32), x3041, x3088);
+    x3090 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00008152147f32) * x3041,
+        wide::f32x8::splat(0.00008152147f32),
+        x3041,
+        x3088,
+    );
     x3092 = wide::f32x8::splat(0.00008152147f32) * x3038;
-    x3094 = crate::mul_add::f32x8(wide::f32x8::splat(0.0007291053f32), x3041, x3092);
+    x3094 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0007291053f32) * x3041,
+        wide::f32x8::splat(0.0007291053f32),
+        x3041,
+        x3092,
+    );
     x3097 = wide::f32x8::splat(0.0036034775f32) * x3031;
-    x3100 = crate::mul_add::f32x8(wide::f32x8::splat(0.0063559543f32), x3034, x3097);
-    x3103 = crate::mul_add::f32x8(wide::f32x8::splat(0.0036034775f32), x3027, x3090);
-    x3104 = crate::mul_add::f32x8(wide::f32x8::splat(0.0007378634f32), x3042, -x3100);
-    x3105 = crate::mul_add::f32x8(wide::f32x8::splat(0.0063559543f32), x3027, x3094);
+    x3100 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x3034,
+        wide::f32x8::splat(0.0063559543f32),
+        x3034,
+        x3097,
+    );
+    x3103 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0036034775f32) * x3027,
+        wide::f32x8::splat(0.0036034775f32),
+        x3027,
+        x3090,
+    );
+    x3104 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0007378634f32) * x3042,
+        wide::f32x8::splat(0.0007378634f32),
+        x3042,
+        -x3100,
+    );
+    x3105 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x3027,
+        wide::f32x8::splat(0.0063559543f32),
+        x3027,
+        x3094,
+    );
     x3106 = wide::f32x8::splat(0.280951f32) * x3070;
     x3108 = wide::f32x8::splat(0.280951f32) * x3071;
     x3111 = wide::f32x8::splat(0.0036034775f32) * x3072;
-    x3114 = crate::mul_add::f32x8(wide::f32x8::splat(0.0063559543f32), x3073, x3111);
-    x3117 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0036034775f32), x3063, x3106);
-    x3118 = crate::mul_add::f32x8(wide::f32x8::splat(0.280951f32), x3048, x3114);
-    x3119 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0063559543f32), x3063, x3108);
+    x3114 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x3073,
+        wide::f32x8::splat(0.0063559543f32),
+        x3073,
+        x3111,
+    );
+    x3117 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0036034775f32) * x3063,
+        -wide::f32x8::splat(0.0036034775f32),
+        x3063,
+        x3106,
+    );
+    x3118 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.280951f32) * x3048,
+        wide::f32x8::splat(0.280951f32),
+        x3048,
+        x3114,
+    );
+    x3119 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0063559543f32) * x3063,
+        -wide::f32x8::splat(0.0063559543f32),
+        x3063,
+        x3108,
+    );
     x3120 = wide::f32x8::splat(0.00012582098f32) * x3072;
-    x3122 = crate::mul_add::f32x8(wide::f32x8::splat(0.00008152147f32), x3073, x3120);
+    x3122 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00008152147f32) * x3073,
+        wide::f32x8::splat(0.00008152147f32),
+        x3073,
+        x3120,
+    );
     x3124 = wide::f32x8::splat(0.00008152147f32) * x3072;
-    x3126 = crate::mul_add::f32x8(wide::f32x8::splat(0.0007291053f32), x3073, x3124);
+    x3126 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0007291053f32) * x3073,
+        wide::f32x8::splat(0.0007291053f32),
+        x3073,
+        x3124,
+    );
     x3129 = wide::f32x8::splat(0.0036034775f32) * x3070;
-    x3132 = crate::mul_add::f32x8(wide::f32x8::splat(0.0063559543f32), x3071, x3129);
-    x3135 = crate::mul_add::f32x8(wide::f32x8::splat(0.0036034775f32), x3048, x3122);
-    x3136 = crate::mul_add::f32x8(wide::f32x8::splat(0.0007378634f32), x3063, -x3132);
-    x3137 = crate::mul_add::f32x8(wide::f32x8::splat(0.0063559543f32), x3048, x3126);
+    x3132 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x3071,
+        wide::f32x8::splat(0.0063559543f32),
+        x3071,
+        x3129,
+    );
+    x3135 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0036034775f32) * x3048,
+        wide::f32x8::splat(0.0036034775f32),
+        x3048,
+        x3122,
+    );
+    x3136 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0007378634f32) * x3063,
+        wide::f32x8::splat(0.0007378634f32),
+        x3063,
+        -x3132,
+    );
+    x3137 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x3048,
+        wide::f32x8::splat(0.0063559543f32),
+        x3048,
+        x3126,
+    );
     x3138 = x3042 * x3087;
-    x3140 = crate::mul_add::f32x8(-x3041, x3086, x3138);
+    x3140 = crate::mul_add::f32x8(-x3041 * x3086, -x3041, x3086, x3138);
     x3141 = x3041 * x3085;
-    x3143 = crate::mul_add::f32x8(-x3038, x3087, x3141);
+    x3143 = crate::mul_add::f32x8(-x3038 * x3087, -x3038, x3087, x3141);
     x3144 = x3038 * x3086;
-    x3146 = crate::mul_add::f32x8(-x3042, x3085, x3144);
+    x3146 = crate::mul_add::f32x8(-x3042 * x3085, -x3042, x3085, x3144);
     x3147 = x3042 * x3105;
-    x3149 = crate::mul_add::f32x8(-x3041, x3104, x3147);
+    x3149 = crate::mul_add::f32x8(-x3041 * x3104, -x3041, x3104, x3147);
     x3150 = x3041 * x3103;
-    x3152 = crate::mul_add::f32x8(-x3038, x3105, x3150);
+    x3152 = crate::mul_add::f32x8(-x3038 * x3105, -x3038, x3105, x3150);
     x3153 = x3038 * x3104;
-    x3155 = crate::mul_add::f32x8(-x3042, x3103, x3153);
+    x3155 = crate::mul_add::f32x8(-x3042 * x3103, -x3042, x3103, x3153);
     x3156 = x3027 * x3087;
-    x3158 = crate::mul_add::f32x8(-x3034, x3086, x3156);
+    x3158 = crate::mul_add::f32x8(-x3034 * x3086, -x3034, x3086, x3156);
     x3159 = x3034 * x3085;
-    x3161 = crate::mul_add::f32x8(-x3031, x3087, x3159);
+    x3161 = crate::mul_add::f32x8(-x3031 * x3087, -x3031, x3087, x3159);
     x3162 = x3031 * x3086;
-    x3164 = crate::mul_add::f32x8(-x3027, x3085, x3162);
+    x3164 = crate::mul_add::f32x8(-x3027 * x3085, -x3027, x3085, x3162);
     x3165 = x3149 + x3158;
     x3166 = x3152 + x3161;
     x3167 = x3155 + x3164;
@@ -2122,119 +4038,289 @@ fn rnea_part_1(
     x3172 = x3136 + x3166;
     x3173 = x3137 + x3167;
     x3174 = v[5] * wide::f32x8::splat(0.17608f32);
-    x3177 = crate::mul_add::f32x8(v[4], wide::f32x8::splat(0.24657f32), x3174);
+    x3177 = crate::mul_add::f32x8(
+        v[4] * wide::f32x8::splat(0.24657f32),
+        v[4],
+        wide::f32x8::splat(0.24657f32),
+        x3174,
+    );
     x3179 = v[3] * wide::f32x8::splat(0.24657f32);
-    x3181 = crate::mul_add::f32x8(-v[5], wide::f32x8::splat(0.01346f32), x3179);
+    x3181 = crate::mul_add::f32x8(
+        -v[5] * wide::f32x8::splat(0.01346f32),
+        -v[5],
+        wide::f32x8::splat(0.01346f32),
+        x3179,
+    );
     x3182 = v[4] * wide::f32x8::splat(0.01346f32);
-    x3185 = crate::mul_add::f32x8(v[3], wide::f32x8::splat(0.17608f32), x3182);
+    x3185 = crate::mul_add::f32x8(
+        v[3] * wide::f32x8::splat(0.17608f32),
+        v[3],
+        wide::f32x8::splat(0.17608f32),
+        x3182,
+    );
     x3186 = v[0] + x3177;
     x3187 = v[1] - x3181;
     x3188 = v[2] - x3185;
     x3189 = x638 * x3186;
-    x3192 = crate::mul_add::f32x8(-x637, x3188, x3189);
+    x3192 = crate::mul_add::f32x8(-x637 * x3188, -x637, x3188, x3189);
     x3193 = x637 * x3186;
-    x3195 = crate::mul_add::f32x8(x638, x3188, x3193);
+    x3195 = crate::mul_add::f32x8(x638 * x3188, x638, x3188, x3193);
     x3196 = v[3] * x638;
-    x3199 = crate::mul_add::f32x8(-v[5], x637, x3196);
+    x3199 = crate::mul_add::f32x8(-v[5] * x637, -v[5], x637, x3196);
     x3200 = v[3] * x637;
-    x3202 = crate::mul_add::f32x8(v[5], x638, x3200);
+    x3202 = crate::mul_add::f32x8(v[5] * x638, v[5], x638, x3200);
     x3203 = v[4] + v[16];
     x3204 = a[5] * wide::f32x8::splat(0.17608f32);
-    x3207 = crate::mul_add::f32x8(a[4], wide::f32x8::splat(0.24657f32), x3204);
+    x3207 = crate::mul_add::f32x8(
+        a[4] * wide::f32x8::splat(0.24657f32),
+        a[4],
+        wide::f32x8::splat(0.24657f32),
+        x3204,
+    );
     x3209 = a[3] * wide::f32x8::splat(0.24657f32);
-    x3211 = crate::mul_add::f32x8(-a[5], wide::f32x8::splat(0.01346f32), x3209);
+    x3211 = crate::mul_add::f32x8(
+        -a[5] * wide::f32x8::splat(0.01346f32),
+        -a[5],
+        wide::f32x8::splat(0.01346f32),
+        x3209,
+    );
     x3212 = a[4] * wide::f32x8::splat(0.01346f32);
-    x3215 = crate::mul_add::f32x8(a[3], wide::f32x8::splat(0.17608f32), x3212);
+    x3215 = crate::mul_add::f32x8(
+        a[3] * wide::f32x8::splat(0.17608f32),
+        a[3],
+        wide::f32x8::splat(0.17608f32),
+        x3212,
+    );
     x3216 = x924 + x3207;
     x3217 = x925 - x3211;
     x3218 = x926 - x3215;
     x3219 = x638 * x3216;
-    x3222 = crate::mul_add::f32x8(-x637, x3218, x3219);
+    x3222 = crate::mul_add::f32x8(-x637 * x3218, -x637, x3218, x3219);
     x3223 = x637 * x3216;
-    x3225 = crate::mul_add::f32x8(x638, x3218, x3223);
+    x3225 = crate::mul_add::f32x8(x638 * x3218, x638, x3218, x3223);
     x3226 = a[3] * x638;
-    x3229 = crate::mul_add::f32x8(-a[5], x637, x3226);
+    x3229 = crate::mul_add::f32x8(-a[5] * x637, -a[5], x637, x3226);
     x3230 = a[3] * x637;
-    x3232 = crate::mul_add::f32x8(a[5], x638, x3230);
+    x3232 = crate::mul_add::f32x8(a[5] * x638, a[5], x638, x3230);
     x3233 = a[4] + a[16];
-    x3240 = crate::mul_add::f32x8(-v[16], x3195, x3222);
-    x3241 = crate::mul_add::f32x8(v[16], x3192, x3225);
-    x3242 = crate::mul_add::f32x8(-v[16], x3202, x3229);
-    x3243 = crate::mul_add::f32x8(v[16], x3199, x3232);
+    x3240 = crate::mul_add::f32x8(-v[16] * x3195, -v[16], x3195, x3222);
+    x3241 = crate::mul_add::f32x8(v[16] * x3192, v[16], x3192, x3225);
+    x3242 = crate::mul_add::f32x8(-v[16] * x3202, -v[16], x3202, x3229);
+    x3243 = crate::mul_add::f32x8(v[16] * x3199, v[16], x3199, x3232);
     x3258 = x3202 * wide::f32x8::splat(0.04149355f32);
-    x3263 = crate::mul_add::f32x8(x3203, wide::f32x8::splat(0.0000984844f32), -x3258);
+    x3263 = crate::mul_add::f32x8(
+        x3203 * wide::f32x8::splat(0.0000984844f32),
+        x3203,
+        wide::f32x8::splat(0.0000984844f32),
+        -x3258,
+    );
     x3264 = x3199 * wide::f32x8::splat(0.0000984844f32);
-    x3267 = crate::mul_add::f32x8(x3202, wide::f32x8::splat(0.007305508f32), x3264);
+    x3267 = crate::mul_add::f32x8(
+        x3202 * wide::f32x8::splat(0.007305508f32),
+        x3202,
+        wide::f32x8::splat(0.007305508f32),
+        x3264,
+    );
     x3269 = x3203 * wide::f32x8::splat(0.007305508f32);
-    x3272 = crate::mul_add::f32x8(x3199, wide::f32x8::splat(0.04149355f32), x3269);
-    x3273 = crate::mul_add::f32x8(x3192, wide::f32x8::splat(0.788506f32), -x3263);
-    x3274 = crate::mul_add::f32x8(x3187, wide::f32x8::splat(0.788506f32), x3267);
-    x3275 = crate::mul_add::f32x8(x3195, wide::f32x8::splat(0.788506f32), -x3272);
+    x3272 = crate::mul_add::f32x8(
+        x3199 * wide::f32x8::splat(0.04149355f32),
+        x3199,
+        wide::f32x8::splat(0.04149355f32),
+        x3269,
+    );
+    x3273 = crate::mul_add::f32x8(
+        x3192 * wide::f32x8::splat(0.788506f32),
+        x3192,
+        wide::f32x8::splat(0.788506f32),
+        -x3263,
+    );
+    x3274 = crate::mul_add::f32x8(
+        x3187 * wide::f32x8::splat(0.788506f32),
+        x3187,
+        wide::f32x8::splat(0.788506f32),
+        x3267,
+    );
+    x3275 = crate::mul_add::f32x8(
+        x3195 * wide::f32x8::splat(0.788506f32),
+        x3195,
+        wide::f32x8::splat(0.788506f32),
+        -x3272,
+    );
     x3276 = x3199 * wide::f32x8::splat(0.0029818898f32);
-    x3278 = crate::mul_add::f32x8(x3203, wide::f32x8::splat(0.00038443776f32), x3276);
-    x3280 = crate::mul_add::f32x8(x3202, wide::f32x8::splat(0.00000091245795f32), x3278);
+    x3278 = crate::mul_add::f32x8(
+        x3203 * wide::f32x8::splat(0.00038443776f32),
+        x3203,
+        wide::f32x8::splat(0.00038443776f32),
+        x3276,
+    );
+    x3280 = crate::mul_add::f32x8(
+        x3202 * wide::f32x8::splat(0.00000091245795f32),
+        x3202,
+        wide::f32x8::splat(0.00000091245795f32),
+        x3278,
+    );
     x3281 = x3199 * wide::f32x8::splat(0.00038443776f32);
-    x3283 = crate::mul_add::f32x8(x3203, wide::f32x8::splat(0.0007034308f32), x3281);
-    x3287 = crate::mul_add::f32x8(-x3202, wide::f32x8::splat(0.0000051825446f32), x3283);
+    x3283 = crate::mul_add::f32x8(
+        x3203 * wide::f32x8::splat(0.0007034308f32),
+        x3203,
+        wide::f32x8::splat(0.0007034308f32),
+        x3281,
+    );
+    x3287 = crate::mul_add::f32x8(
+        -x3202 * wide::f32x8::splat(0.0000051825446f32),
+        -x3202,
+        wide::f32x8::splat(0.0000051825446f32),
+        x3283,
+    );
     x3288 = x3199 * wide::f32x8::splat(0.00000091245795f32);
-    x3291 = crate::mul_add::f32x8(-x3203, wide::f32x8::splat(0.0000051825446f32), x3288);
-    x3293 = crate::mul_add::f32x8(x3202, wide::f32x8::splat(0.0028869337f32), x3291);
+    x3291 = crate::mul_add::f32x8(
+        -x3203 * wide::f32x8::splat(0.0000051825446f32),
+        -x3203,
+        wide::f32x8::splat(0.0000051825446f32),
+        x3288,
+    );
+    x3293 = crate::mul_add::f32x8(
+        x3202 * wide::f32x8::splat(0.0028869337f32),
+        x3202,
+        wide::f32x8::splat(0.0028869337f32),
+        x3291,
+    );
     x3294 = x3195 * wide::f32x8::splat(0.04149355f32);
     x3296 = x3187 * wide::f32x8::splat(0.0000984844f32);
     x3298 = x3296 - x3294;
     x3299 = x3192 * wide::f32x8::splat(0.0000984844f32);
-    x3302 = crate::mul_add::f32x8(x3195, wide::f32x8::splat(0.007305508f32), x3299);
+    x3302 = crate::mul_add::f32x8(
+        x3195 * wide::f32x8::splat(0.007305508f32),
+        x3195,
+        wide::f32x8::splat(0.007305508f32),
+        x3299,
+    );
     x3304 = x3187 * wide::f32x8::splat(0.007305508f32);
-    x3307 = crate::mul_add::f32x8(x3192, wide::f32x8::splat(0.04149355f32), x3304);
+    x3307 = crate::mul_add::f32x8(
+        x3192 * wide::f32x8::splat(0.04149355f32),
+        x3192,
+        wide::f32x8::splat(0.04149355f32),
+        x3304,
+    );
     x3308 = x3280 + x3298;
     x3309 = x3287 - x3302;
     x3310 = x3293 + x3307;
     x3314 = x3243 * wide::f32x8::splat(0.04149355f32);
-    x3318 = crate::mul_add::f32x8(x3233, wide::f32x8::splat(0.0000984844f32), -x3314);
+    x3318 = crate::mul_add::f32x8(
+        x3233 * wide::f32x8::splat(0.0000984844f32),
+        x3233,
+        wide::f32x8::splat(0.0000984844f32),
+        -x3314,
+    );
     x3319 = x3242 * wide::f32x8::splat(0.0000984844f32);
-    x3322 = crate::mul_add::f32x8(x3243, wide::f32x8::splat(0.007305508f32), x3319);
+    x3322 = crate::mul_add::f32x8(
+        x3243 * wide::f32x8::splat(0.007305508f32),
+        x3243,
+        wide::f32x8::splat(0.007305508f32),
+        x3319,
+    );
     x3324 = x3233 * wide::f32x8::splat(0.007305508f32);
-    x3327 = crate::mul_add::f32x8(x3242, wide::f32x8::splat(0.04149355f32), x3324);
-    x3328 = crate::mul_add::f32x8(x3240, wide::f32x8::splat(0.788506f32), -x3318);
-    x3329 = crate::mul_add::f32x8(x3217, wide::f32x8::splat(0.788506f32), x3322);
-    x3330 = crate::mul_add::f32x8(x3241, wide::f32x8::splat(0.788506f32), -x3327);
+    x3327 = crate::mul_add::f32x8(
+        x3242 * wide::f32x8::splat(0.04149355f32),
+        x3242,
+        wide::f32x8::splat(0.04149355f32),
+        x3324,
+    );
+    x3328 = crate::mul_add::f32x8(
+        x3240 * wide::f32x8::splat(0.788506f32),
+        x3240,
+        wide::f32x8::splat(0.788506f32),
+        -x3318,
+    );
+    x3329 = crate::mul_add::f32x8(
+        x3217 * wide::f32x8::splat(0.788506f32),
+        x3217,
+        wide::f32x8::splat(0.788506f32),
+        x3322,
+    );
+    x3330 = crate::mul_add::f32x8(
+        x3241 * wide::f32x8::splat(0.788506f32),
+        x3241,
+        wide::f32x8::splat(0.788506f32),
+        -x3327,
+    );
     x3331 = x3242 * wide::f32x8::splat(0.0029818898f32);
-    x3333 = crate::mul_add::f32x8(x3233, wide::f32x8::splat(0.00038443776f32), x3331);
-    x3335 = crate::mul_add::f32x8(x3243, wide::f32x8::splat(0.00000091245795f32), x3333);
+    x3333 = crate::mul_add::f32x8(
+        x3233 * wide::f32x8::splat(0.00038443776f32),
+        x3233,
+        wide::f32x8::splat(0.00038443776f32),
+        x3331,
+    );
+    x3335 = crate::mul_add::f32x8(
+        x3243 * wide::f32x8::splat(0.00000091245795f32),
+        x3243,
+        wide::f32x8::splat(0.00000091245795f32),
+        x3333,
+    );
     x3336 = x3242 * wide::f32x8::splat(0.00038443776f32);
-    x3338 = crate::mul_add::f32x8(x3233, wide::f32x8::splat(0.0007034308f32), x3336);
-    x3341 = crate::mul_add::f32x8(-x3243, wide::f32x8::splat(0.0000051825446f32), x3338);
+    x3338 = crate::mul_add::f32x8(
+        x3233 * wide::f32x8::splat(0.0007034308f32),
+        x3233,
+        wide::f32x8::splat(0.0007034308f32),
+        x3336,
+    );
+    x3341 = crate::mul_add::f32x8(
+        -x3243 * wide::f32x8::splat(0.0000051825446f32),
+        -x3243,
+        wide::f32x8::splat(0.0000051825446f32),
+        x3338,
+    );
     x3342 = x3242 * wide::f32x8::splat(0.00000091245795f32);
-    x3345 = crate::mul_add::f32x8(-x3233, wide::f32x8::splat(0.0000051825446f32), x3342);
-    x3347 = crate::mul_add::f32x8(x3243, wide::f32x8::splat(0.0028869337f32), x3345);
+    x3345 = crate::mul_add::f32x8(
+        -x3233 * wide::f32x8::splat(0.0000051825446f32),
+        -x3233,
+        wide::f32x8::splat(0.0000051825446f32),
+        x3342,
+    );
+    x3347 = crate::mul_add::f32x8(
+        x3243 * wide::f32x8::splat(0.0028869337f32),
+        x3243,
+        wide::f32x8::splat(0.0028869337f32),
+        x3345,
+    );
     x3348 = x3241 * wide::f32x8::splat(0.04149355f32);
     x3350 = x3217 * wide::f32x8::splat(0.0000984844f32);
     x3352 = x3350 - x3348;
     x3353 = x3240 * wide::f32x8::splat(0.0000984844f32);
-    x3356 = crate::mul_add::f32x8(x3241, wide::f32x8::splat(0.007305508f32), x3353);
+    x3356 = crate::mul_add::f32x8(
+        x3241 * wide::f32x8::splat(0.007305508f32),
+        x3241,
+        wide::f32x8::splat(0.007305508f32),
+        x3353,
+    );
     x3358 = x3217 * wide::f32x8::splat(0.007305508f32);
-    x3361 = crate::mul_add::f32x8(x3240, wide::f32x8::splat(0.04149355f32), x3358);
+    x3361 = crate::mul_add::f32x8(
+        x3240 * wide::f32x8::splat(0.04149355f32),
+        x3240,
+        wide::f32x8::splat(0.04149355f32),
+        x3358,
+    );
     x3362 = x3335 + x3352;
     x3363 = x3341 - x3356;
     x3364 = x3347 + x3361;
     x3365 = x3203 * x3275;
-    x3367 = crate::mul_add::f32x8(-x3202, x3274, x3365);
+    x3367 = crate::mul_add::f32x8(-x3202 * x3274, -x3202, x3274, x3365);
     x3368 = x3202 * x3273;
-    x3370 = crate::mul_add::f32x8(-x3199, x3275, x3368);
+    x3370 = crate::mul_add::f32x8(-x3199 * x3275, -x3199, x3275, x3368);
     x3371 = x3199 * x3274;
-    x3373 = crate::mul_add::f32x8(-x3203, x3273, x3371);
+    x3373 = crate::mul_add::f32x8(-x3203 * x3273, -x3203, x3273, x3371);
     x3374 = x3203 * x3310;
-    x3376 = crate::mul_add::f32x8(-x3202, x3309, x3374);
+    x3376 = crate::mul_add::f32x8(-x3202 * x3309, -x3202, x3309, x3374);
     x3377 = x3202 * x3308;
-    x3379 = crate::mul_add::f32x8(-x3199, x3310, x3377);
+    x3379 = crate::mul_add::f32x8(-x3199 * x3310, -x3199, x3310, x3377);
     x3380 = x3199 * x3309;
-    x3382 = crate::mul_add::f32x8(-x3203, x3308, x3380);
+    x3382 = crate::mul_add::f32x8(-x3203 * x3308, -x3203, x3308, x3380);
     x3383 = x3187 * x3275;
-    x3385 = crate::mul_add::f32x8(-x3195, x3274, x3383);
+    x3385 = crate::mul_add::f32x8(-x3195 * x3274, -x3195, x3274, x3383);
     x3386 = x3195 * x3273;
-    x3388 = crate::mul_add::f32x8(-x3192, x3275, x3386);
+    x3388 = crate::mul_add::f32x8(-x3192 * x3275, -x3192, x3275, x3386);
     x3389 = x3192 * x3274;
-    x3391 = crate::mul_add::f32x8(-x3187, x3273, x3389);
+    x3391 = crate::mul_add::f32x8(-x3187 * x3273, -x3187, x3273, x3389);
     x3392 = x3376 + x3385;
     x3393 = x3379 + x3388;
     x3394 = x3382 + x3391;
@@ -2244,104 +4330,274 @@ fn rnea_part_1(
     x3398 = x3362 + x3392;
     x3399 = x3363 + x3393;
     x3400 = x3364 + x3394;
-    x3405 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x3202, x3192);
-    x3406 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x3199, x3195);
+    x3405 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x3202,
+        wide::f32x8::splat(0.0575f32),
+        x3202,
+        x3192,
+    );
+    x3406 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x3199,
+        -wide::f32x8::splat(0.0575f32),
+        x3199,
+        x3195,
+    );
     x3407 = x688 * x3187;
-    x3409 = crate::mul_add::f32x8(x687, x3406, x3407);
+    x3409 = crate::mul_add::f32x8(x687 * x3406, x687, x3406, x3407);
     x3410 = x687 * x3187;
-    x3413 = crate::mul_add::f32x8(x688, x3406, -x3410);
+    x3413 = crate::mul_add::f32x8(x688 * x3406, x688, x3406, -x3410);
     x3414 = x688 * x3203;
-    x3416 = crate::mul_add::f32x8(x687, x3202, x3414);
+    x3416 = crate::mul_add::f32x8(x687 * x3202, x687, x3202, x3414);
     x3417 = x687 * x3203;
-    x3420 = crate::mul_add::f32x8(x688, x3202, -x3417);
+    x3420 = crate::mul_add::f32x8(x688 * x3202, x688, x3202, -x3417);
     x3421 = v[17] + x3199;
-    x3426 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x3243, x3240);
-    x3427 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x3242, x3241);
+    x3426 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x3243,
+        wide::f32x8::splat(0.0575f32),
+        x3243,
+        x3240,
+    );
+    x3427 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x3242,
+        -wide::f32x8::splat(0.0575f32),
+        x3242,
+        x3241,
+    );
     x3428 = x688 * x3217;
-    x3430 = crate::mul_add::f32x8(x687, x3427, x3428);
+    x3430 = crate::mul_add::f32x8(x687 * x3427, x687, x3427, x3428);
     x3431 = x687 * x3217;
-    x3434 = crate::mul_add::f32x8(x688, x3427, -x3431);
+    x3434 = crate::mul_add::f32x8(x688 * x3427, x688, x3427, -x3431);
     x3435 = x688 * x3233;
-    x3437 = crate::mul_add::f32x8(x687, x3243, x3435);
+    x3437 = crate::mul_add::f32x8(x687 * x3243, x687, x3243, x3435);
     x3438 = x687 * x3233;
-    x3441 = crate::mul_add::f32x8(x688, x3243, -x3438);
+    x3441 = crate::mul_add::f32x8(x688 * x3243, x688, x3243, -x3438);
     x3442 = a[17] + x3242;
-    x3449 = crate::mul_add::f32x8(v[17], x3413, x3430);
-    x3450 = crate::mul_add::f32x8(-v[17], x3409, x3434);
-    x3451 = crate::mul_add::f32x8(v[17], x3420, x3437);
-    x3452 = crate::mul_add::f32x8(-v[17], x3416, x3441);
+    x3449 = crate::mul_add::f32x8(v[17] * x3413, v[17], x3413, x3430);
+    x3450 = crate::mul_add::f32x8(-v[17] * x3409, -v[17], x3409, x3434);
+    x3451 = crate::mul_add::f32x8(v[17] * x3420, v[17], x3420, x3437);
+    x3452 = crate::mul_add::f32x8(-v[17] * x3416, -v[17], x3416, x3441);
     x3467 = x3420 * wide::f32x8::splat(0.00009783263f32);
-    x3472 = crate::mul_add::f32x8(x3416, wide::f32x8::splat(0.06599175f32), -x3467);
+    x3472 = crate::mul_add::f32x8(
+        x3416 * wide::f32x8::splat(0.06599175f32),
+        x3416,
+        wide::f32x8::splat(0.06599175f32),
+        -x3467,
+    );
     x3473 = x3421 * wide::f32x8::splat(0.06599175f32);
-    x3476 = crate::mul_add::f32x8(x3420, wide::f32x8::splat(0.00048403512f32), x3473);
+    x3476 = crate::mul_add::f32x8(
+        x3420 * wide::f32x8::splat(0.00048403512f32),
+        x3420,
+        wide::f32x8::splat(0.00048403512f32),
+        x3473,
+    );
     x3478 = x3416 * wide::f32x8::splat(0.00048403512f32);
-    x3481 = crate::mul_add::f32x8(x3421, wide::f32x8::splat(0.00009783263f32), x3478);
-    x3482 = crate::mul_add::f32x8(x3405, wide::f32x8::splat(0.80125f32), -x3472);
-    x3483 = crate::mul_add::f32x8(x3409, wide::f32x8::splat(0.80125f32), x3476);
-    x3484 = crate::mul_add::f32x8(x3413, wide::f32x8::splat(0.80125f32), -x3481);
+    x3481 = crate::mul_add::f32x8(
+        x3421 * wide::f32x8::splat(0.00009783263f32),
+        x3421,
+        wide::f32x8::splat(0.00009783263f32),
+        x3478,
+    );
+    x3482 = crate::mul_add::f32x8(
+        x3405 * wide::f32x8::splat(0.80125f32),
+        x3405,
+        wide::f32x8::splat(0.80125f32),
+        -x3472,
+    );
+    x3483 = crate::mul_add::f32x8(
+        x3409 * wide::f32x8::splat(0.80125f32),
+        x3409,
+        wide::f32x8::splat(0.80125f32),
+        x3476,
+    );
+    x3484 = crate::mul_add::f32x8(
+        x3413 * wide::f32x8::splat(0.80125f32),
+        x3413,
+        wide::f32x8::splat(0.80125f32),
+        -x3481,
+    );
     x3485 = x3421 * wide::f32x8::splat(0.0064571695f32);
-    x3487 = crate::mul_add::f32x8(x3416, wide::f32x8::splat(0.00000005910069f32), x3485);
-    x3489 = crate::mul_add::f32x8(x3420, wide::f32x8::splat(0.000039865616f32), x3487);
+    x3487 = crate::mul_add::f32x8(
+        x3416 * wide::f32x8::splat(0.00000005910069f32),
+        x3416,
+        wide::f32x8::splat(0.00000005910069f32),
+        x3485,
+    );
+    x3489 = crate::mul_add::f32x8(
+        x3420 * wide::f32x8::splat(0.000039865616f32),
+        x3420,
+        wide::f32x8::splat(0.000039865616f32),
+        x3487,
+    );
     x3490 = x3421 * wide::f32x8::splat(0.00000005910069f32);
-    x3492 = crate::mul_add::f32x8(x3416, wide::f32x8::splat(0.00645745f32), x3490);
-    x3496 = crate::mul_add::f32x8(-x3420, wide::f32x8::splat(0.000008057593f32), x3492);
+    x3492 = crate::mul_add::f32x8(
+        x3416 * wide::f32x8::splat(0.00645745f32),
+        x3416,
+        wide::f32x8::splat(0.00645745f32),
+        x3490,
+    );
+    x3496 = crate::mul_add::f32x8(
+        -x3420 * wide::f32x8::splat(0.000008057593f32),
+        -x3420,
+        wide::f32x8::splat(0.000008057593f32),
+        x3492,
+    );
     x3497 = x3421 * wide::f32x8::splat(0.000039865616f32);
-    x3500 = crate::mul_add::f32x8(-x3416, wide::f32x8::splat(0.000008057593f32), x3497);
-    x3502 = crate::mul_add::f32x8(x3420, wide::f32x8::splat(0.00064130436f32), x3500);
+    x3500 = crate::mul_add::f32x8(
+        -x3416 * wide::f32x8::splat(0.000008057593f32),
+        -x3416,
+        wide::f32x8::splat(0.000008057593f32),
+        x3497,
+    );
+    x3502 = crate::mul_add::f32x8(
+        x3420 * wide::f32x8::splat(0.00064130436f32),
+        x3420,
+        wide::f32x8::splat(0.00064130436f32),
+        x3500,
+    );
     x3503 = x3413 * wide::f32x8::splat(0.00009783263f32);
-    x3507 = crate::mul_add::f32x8(x3409, wide::f32x8::splat(0.06599175f32), -x3503);
+    x3507 = crate::mul_add::f32x8(
+        x3409 * wide::f32x8::splat(0.06599175f32),
+        x3409,
+        wide::f32x8::splat(0.06599175f32),
+        -x3503,
+    );
     x3508 = x3405 * wide::f32x8::splat(0.06599175f32);
-    x3511 = crate::mul_add::f32x8(x3413, wide::f32x8::splat(0.00048403512f32), x3508);
+    x3511 = crate::mul_add::f32x8(
+        x3413 * wide::f32x8::splat(0.00048403512f32),
+        x3413,
+        wide::f32x8::splat(0.00048403512f32),
+        x3508,
+    );
     x3513 = x3409 * wide::f32x8::splat(0.00048403512f32);
-    x3516 = crate::mul_add::f32x8(x3405, wide::f32x8::splat(0.00009783263f32), x3513);
+    x3516 = crate::mul_add::f32x8(
+        x3405 * wide::f32x8::splat(0.00009783263f32),
+        x3405,
+        wide::f32x8::splat(0.00009783263f32),
+        x3513,
+    );
     x3517 = x3489 + x3507;
     x3518 = x3496 - x3511;
     x3519 = x3502 + x3516;
     x3523 = x3452 * wide::f32x8::splat(0.00009783263f32);
-    x3527 = crate::mul_add::f32x8(x3451, wide::f32x8::splat(0.06599175f32), -x3523);
+    x3527 = crate::mul_add::f32x8(
+        x3451 * wide::f32x8::splat(0.06599175f32),
+        x3451,
+        wide::f32x8::splat(0.06599175f32),
+        -x3523,
+    );
     x3528 = x3442 * wide::f32x8::splat(0.06599175f32);
-    x3531 = crate::mul_add::f32x8(x3452, wide::f32x8::splat(0.00048403512f32), x3528);
+    x3531 = crate::mul_add::f32x8(
+        x3452 * wide::f32x8::splat(0.00048403512f32),
+        x3452,
+        wide::f32x8::splat(0.00048403512f32),
+        x3528,
+    );
     x3533 = x3451 * wide::f32x8::splat(0.00048403512f32);
-    x3536 = crate::mul_add::f32x8(x3442, wide::f32x8::splat(0.00009783263f32), x3533);
-    x3537 = crate::mul_add::f32x8(x3426, wide::f32x8::splat(0.80125f32), -x3527);
-    x3538 = crate::mul_add::f32x8(x3449, wide::f32x8::splat(0.80125f32), x3531);
-    x3539 = crate::mul_add::f32x8(x3450, wide::f32x8::splat(0.80125f32), -x3536);
+    x3536 = crate::mul_add::f32x8(
+        x3442 * wide::f32x8::splat(0.00009783263f32),
+        x3442,
+        wide::f32x8::splat(0.00009783263f32),
+        x3533,
+    );
+    x3537 = crate::mul_add::f32x8(
+        x3426 * wide::f32x8::splat(0.80125f32),
+        x3426,
+        wide::f32x8::splat(0.80125f32),
+        -x3527,
+    );
+    x3538 = crate::mul_add::f32x8(
+        x3449 * wide::f32x8::splat(0.80125f32),
+        x3449,
+        wide::f32x8::splat(0.80125f32),
+        x3531,
+    );
+    x3539 = crate::mul_add::f32x8(
+        x3450 * wide::f32x8::splat(0.80125f32),
+        x3450,
+        wide::f32x8::splat(0.80125f32),
+        -x3536,
+    );
     x3540 = x3442 * wide::f32x8::splat(0.0064571695f32);
-    x3542 = crate::mul_add::f32x8(x3451, wide::f32x8::splat(0.00000005910069f32), x3540);
-    x3544 = crate::mul_add::f32x8(x3452, wide::f32x8::splat(0.000039865616f32), x3542);
+    x3542 = crate::mul_add::f32x8(
+        x3451 * wide::f32x8::splat(0.00000005910069f32),
+        x3451,
+        wide::f32x8::splat(0.00000005910069f32),
+        x3540,
+    );
+    x3544 = crate::mul_add::f32x8(
+        x3452 * wide::f32x8::splat(0.000039865616f32),
+        x3452,
+        wide::f32x8::splat(0.000039865616f32),
+        x3542,
+    );
     x3545 = x3442 * wide::f32x8::splat(0.00000005910069f32);
-    x3547 = crate::mul_add::f32x8(x3451, wide::f32x8::splat(0.00645745f32), x3545);
-    x3550 = crate::mul_add::f32x8(-x3452, wide::f32x8::splat(0.000008057593f32), x3547);
+    x3547 = crate::mul_add::f32x8(
+        x3451 * wide::f32x8::splat(0.00645745f32),
+        x3451,
+        wide::f32x8::splat(0.00645745f32),
+        x3545,
+    );
+    x3550 = crate::mul_add::f32x8(
+        -x3452 * wide::f32x8::splat(0.000008057593f32),
+        -x3452,
+        wide::f32x8::splat(0.000008057593f32),
+        x3547,
+    );
     x3551 = x3442 * wide::f32x8::splat(0.000039865616f32);
-    x3554 = crate::mul_add::f32x8(-x3451, wide::f32x8::splat(0.000008057593f32), x3551);
-    x3556 = crate::mul_add::f32x8(x3452, wide::f32x8::splat(0.00064130436f32), x3554);
+    x3554 = crate::mul_add::f32x8(
+        -x3451 * wide::f32x8::splat(0.000008057593f32),
+        -x3451,
+        wide::f32x8::splat(0.000008057593f32),
+        x3551,
+    );
+    x3556 = crate::mul_add::f32x8(
+        x3452 * wide::f32x8::splat(0.00064130436f32),
+        x3452,
+        wide::f32x8::splat(0.00064130436f32),
+        x3554,
+    );
     x3557 = x3450 * wide::f32x8::splat(0.00009783263f32);
-    x3561 = crate::mul_add::f32x8(x3449, wide::f32x8::splat(0.06599175f32), -x3557);
+    x3561 = crate::mul_add::f32x8(
+        x3449 * wide::f32x8::splat(0.06599175f32),
+        x3449,
+        wide::f32x8::splat(0.06599175f32),
+        -x3557,
+    );
     x3562 = x3426 * wide::f32x8::splat(0.06599175f32);
-    x3565 = crate::mul_add::f32x8(x3450, wide::f32x8::splat(0.00048403512f32), x3562);
+    x3565 = crate::mul_add::f32x8(
+        x3450 * wide::f32x8::splat(0.00048403512f32),
+        x3450,
+        wide::f32x8::splat(0.00048403512f32),
+        x3562,
+    );
     x3567 = x3449 * wide::f32x8::splat(0.00048403512f32);
-    x3570 = crate::mul_add::f32x8(x3426, wide::f32x8::splat(0.00009783263f32), x3567);
+    x3570 = crate::mul_add::f32x8(
+        x3426 * wide::f32x8::splat(0.00009783263f32),
+        x3426,
+        wide::f32x8::splat(0.00009783263f32),
+        x3567,
+    );
     x3571 = x3544 + x3561;
     x3572 = x3550 - x3565;
     x3573 = x3556 + x3570;
     x3574 = x3416 * x3484;
-    x3576 = crate::mul_add::f32x8(-x3420, x3483, x3574);
+    x3576 = crate::mul_add::f32x8(-x3420 * x3483, -x3420, x3483, x3574);
     x3577 = x3420 * x3482;
-    x3579 = crate::mul_add::f32x8(-x3421, x3484, x3577);
+    x3579 = crate::mul_add::f32x8(-x3421 * x3484, -x3421, x3484, x3577);
     x3580 = x3421 * x3483;
-    x3582 = crate::mul_add::f32x8(-x3416, x3482, x3580);
+    x3582 = crate::mul_add::f32x8(-x3416 * x3482, -x3416, x3482, x3580);
     x3583 = x3416 * x3519;
-    x3585 = crate::mul_add::f32x8(-x3420, x3518, x3583);
+    x3585 = crate::mul_add::f32x8(-x3420 * x3518, -x3420, x3518, x3583);
     x3586 = x3420 * x3517;
-    x3588 = crate::mul_add::f32x8(-x3421, x3519, x3586);
+    x3588 = crate::mul_add::f32x8(-x3421 * x3519, -x3421, x3519, x3586);
     x3589 = x3421 * x3518;
-    x3591 = crate::mul_add::f32x8(-x3416, x3517, x3589);
+    x3591 = crate::mul_add::f32x8(-x3416 * x3517, -x3416, x3517, x3589);
     x3592 = x3409 * x3484;
-    x3594 = crate::mul_add::f32x8(-x3413, x3483, x3592);
+    x3594 = crate::mul_add::f32x8(-x3413 * x3483, -x3413, x3483, x3592);
     x3595 = x3413 * x3482;
-    x3597 = crate::mul_add::f32x8(-x3405, x3484, x3595);
+    x3597 = crate::mul_add::f32x8(-x3405 * x3484, -x3405, x3484, x3595);
     x3598 = x3405 * x3483;
-    x3600 = crate::mul_add::f32x8(-x3409, x3482, x3598);
+    x3600 = crate::mul_add::f32x8(-x3409 * x3482, -x3409, x3482, x3598);
     x3601 = x3585 + x3594;
     x3602 = x3588 + x3597;
     x3603 = x3591 + x3600;
@@ -2351,104 +4607,274 @@ fn rnea_part_1(
     x3607 = x3571 + x3601;
     x3608 = x3572 + x3602;
     x3609 = x3573 + x3603;
-    x3614 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x3416, x3405);
-    x3615 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x3421, x3409);
+    x3614 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x3416,
+        -wide::f32x8::splat(0.1025f32),
+        x3416,
+        x3405,
+    );
+    x3615 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x3421,
+        wide::f32x8::splat(0.1025f32),
+        x3421,
+        x3409,
+    );
     x3616 = x724 * x3614;
-    x3618 = crate::mul_add::f32x8(x723, x3615, x3616);
+    x3618 = crate::mul_add::f32x8(x723 * x3615, x723, x3615, x3616);
     x3619 = x723 * x3614;
-    x3622 = crate::mul_add::f32x8(x724, x3615, -x3619);
+    x3622 = crate::mul_add::f32x8(x724 * x3615, x724, x3615, -x3619);
     x3623 = x724 * x3421;
-    x3625 = crate::mul_add::f32x8(x723, x3416, x3623);
+    x3625 = crate::mul_add::f32x8(x723 * x3416, x723, x3416, x3623);
     x3626 = x723 * x3421;
-    x3629 = crate::mul_add::f32x8(x724, x3416, -x3626);
+    x3629 = crate::mul_add::f32x8(x724 * x3416, x724, x3416, -x3626);
     x3630 = v[18] + x3420;
-    x3635 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x3451, x3426);
-    x3636 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x3442, x3449);
+    x3635 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x3451,
+        -wide::f32x8::splat(0.1025f32),
+        x3451,
+        x3426,
+    );
+    x3636 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x3442,
+        wide::f32x8::splat(0.1025f32),
+        x3442,
+        x3449,
+    );
     x3637 = x724 * x3635;
-    x3639 = crate::mul_add::f32x8(x723, x3636, x3637);
+    x3639 = crate::mul_add::f32x8(x723 * x3636, x723, x3636, x3637);
     x3640 = x723 * x3635;
-    x3643 = crate::mul_add::f32x8(x724, x3636, -x3640);
+    x3643 = crate::mul_add::f32x8(x724 * x3636, x724, x3636, -x3640);
     x3644 = x724 * x3442;
-    x3646 = crate::mul_add::f32x8(x723, x3451, x3644);
+    x3646 = crate::mul_add::f32x8(x723 * x3451, x723, x3451, x3644);
     x3647 = x723 * x3442;
-    x3650 = crate::mul_add::f32x8(x724, x3451, -x3647);
+    x3650 = crate::mul_add::f32x8(x724 * x3451, x724, x3451, -x3647);
     x3651 = a[18] + x3452;
-    x3658 = crate::mul_add::f32x8(v[18], x3622, x3639);
-    x3659 = crate::mul_add::f32x8(-v[18], x3618, x3643);
-    x3660 = crate::mul_add::f32x8(v[18], x3629, x3646);
-    x3661 = crate::mul_add::f32x8(-v[18], x3625, x3650);
+    x3658 = crate::mul_add::f32x8(v[18] * x3622, v[18], x3622, x3639);
+    x3659 = crate::mul_add::f32x8(-v[18] * x3618, -v[18], x3618, x3643);
+    x3660 = crate::mul_add::f32x8(v[18] * x3629, v[18], x3629, x3646);
+    x3661 = crate::mul_add::f32x8(-v[18] * x3625, -v[18], x3625, x3650);
     x3675 = x3630 * wide::f32x8::splat(0.015211161f32);
-    x3679 = crate::mul_add::f32x8(x3629, wide::f32x8::splat(0.05433528f32), x3675);
+    x3679 = crate::mul_add::f32x8(
+        x3629 * wide::f32x8::splat(0.05433528f32),
+        x3629,
+        wide::f32x8::splat(0.05433528f32),
+        x3675,
+    );
     x3680 = x3625 * wide::f32x8::splat(0.05433528f32);
-    x3683 = crate::mul_add::f32x8(x3630, wide::f32x8::splat(0.00015422163f32), x3680);
+    x3683 = crate::mul_add::f32x8(
+        x3630 * wide::f32x8::splat(0.00015422163f32),
+        x3630,
+        wide::f32x8::splat(0.00015422163f32),
+        x3680,
+    );
     x3685 = x3629 * wide::f32x8::splat(0.00015422163f32);
-    x3687 = crate::mul_add::f32x8(-x3625, wide::f32x8::splat(0.015211161f32), x3685);
-    x3688 = crate::mul_add::f32x8(x3618, wide::f32x8::splat(0.905588f32), -x3679);
-    x3689 = crate::mul_add::f32x8(x3622, wide::f32x8::splat(0.905588f32), x3683);
-    x3690 = crate::mul_add::f32x8(x3413, wide::f32x8::splat(0.905588f32), -x3687);
+    x3687 = crate::mul_add::f32x8(
+        -x3625 * wide::f32x8::splat(0.015211161f32),
+        -x3625,
+        wide::f32x8::splat(0.015211161f32),
+        x3685,
+    );
+    x3688 = crate::mul_add::f32x8(
+        x3618 * wide::f32x8::splat(0.905588f32),
+        x3618,
+        wide::f32x8::splat(0.905588f32),
+        -x3679,
+    );
+    x3689 = crate::mul_add::f32x8(
+        x3622 * wide::f32x8::splat(0.905588f32),
+        x3622,
+        wide::f32x8::splat(0.905588f32),
+        x3683,
+    );
+    x3690 = crate::mul_add::f32x8(
+        x3413 * wide::f32x8::splat(0.905588f32),
+        x3413,
+        wide::f32x8::splat(0.905588f32),
+        -x3687,
+    );
     x3691 = x3625 * wide::f32x8::splat(0.0057795886f32);
-    x3695 = crate::mul_add::f32x8(-x3629, wide::f32x8::splat(0.0000025904608f32), x3691);
-    x3697 = crate::mul_add::f32x8(x3630, wide::f32x8::splat(0.000009253298f32), x3695);
+    x3695 = crate::mul_add::f32x8(
+        -x3629 * wide::f32x8::splat(0.0000025904608f32),
+        -x3629,
+        wide::f32x8::splat(0.0000025904608f32),
+        x3691,
+    );
+    x3697 = crate::mul_add::f32x8(
+        x3630 * wide::f32x8::splat(0.000009253298f32),
+        x3630,
+        wide::f32x8::splat(0.000009253298f32),
+        x3695,
+    );
     x3698 = x3625 * wide::f32x8::splat(0.0000025904608f32);
-    x3701 = crate::mul_add::f32x8(x3629, wide::f32x8::splat(0.005524113f32), -x3698);
-    x3703 = crate::mul_add::f32x8(x3630, wide::f32x8::splat(0.0009126697f32), x3701);
+    x3701 = crate::mul_add::f32x8(
+        x3629 * wide::f32x8::splat(0.005524113f32),
+        x3629,
+        wide::f32x8::splat(0.005524113f32),
+        -x3698,
+    );
+    x3703 = crate::mul_add::f32x8(
+        x3630 * wide::f32x8::splat(0.0009126697f32),
+        x3630,
+        wide::f32x8::splat(0.0009126697f32),
+        x3701,
+    );
     x3704 = x3625 * wide::f32x8::splat(0.000009253298f32);
-    x3706 = crate::mul_add::f32x8(x3629, wide::f32x8::splat(0.0009126697f32), x3704);
-    x3708 = crate::mul_add::f32x8(x3630, wide::f32x8::splat(0.0013875131f32), x3706);
+    x3706 = crate::mul_add::f32x8(
+        x3629 * wide::f32x8::splat(0.0009126697f32),
+        x3629,
+        wide::f32x8::splat(0.0009126697f32),
+        x3704,
+    );
+    x3708 = crate::mul_add::f32x8(
+        x3630 * wide::f32x8::splat(0.0013875131f32),
+        x3630,
+        wide::f32x8::splat(0.0013875131f32),
+        x3706,
+    );
     x3709 = x3413 * wide::f32x8::splat(0.015211161f32);
-    x3712 = crate::mul_add::f32x8(x3622, wide::f32x8::splat(0.05433528f32), x3709);
+    x3712 = crate::mul_add::f32x8(
+        x3622 * wide::f32x8::splat(0.05433528f32),
+        x3622,
+        wide::f32x8::splat(0.05433528f32),
+        x3709,
+    );
     x3713 = x3618 * wide::f32x8::splat(0.05433528f32);
-    x3716 = crate::mul_add::f32x8(x3413, wide::f32x8::splat(0.00015422163f32), x3713);
+    x3716 = crate::mul_add::f32x8(
+        x3413 * wide::f32x8::splat(0.00015422163f32),
+        x3413,
+        wide::f32x8::splat(0.00015422163f32),
+        x3713,
+    );
     x3718 = x3622 * wide::f32x8::splat(0.00015422163f32);
-    x3720 = crate::mul_add::f32x8(-x3618, wide::f32x8::splat(0.015211161f32), x3718);
+    x3720 = crate::mul_add::f32x8(
+        -x3618 * wide::f32x8::splat(0.015211161f32),
+        -x3618,
+        wide::f32x8::splat(0.015211161f32),
+        x3718,
+    );
     x3721 = x3697 + x3712;
     x3722 = x3703 - x3716;
     x3723 = x3708 + x3720;
     x3727 = x3651 * wide::f32x8::splat(0.015211161f32);
-    x3730 = crate::mul_add::f32x8(x3661, wide::f32x8::splat(0.05433528f32), x3727);
+    x3730 = crate::mul_add::f32x8(
+        x3661 * wide::f32x8::splat(0.05433528f32),
+        x3661,
+        wide::f32x8::splat(0.05433528f32),
+        x3727,
+    );
     x3731 = x3660 * wide::f32x8::splat(0.05433528f32);
-    x3734 = crate::mul_add::f32x8(x3651, wide::f32x8::splat(0.00015422163f32), x3731);
+    x3734 = crate::mul_add::f32x8(
+        x3651 * wide::f32x8::splat(0.00015422163f32),
+        x3651,
+        wide::f32x8::splat(0.00015422163f32),
+        x3731,
+    );
     x3736 = x3661 * wide::f32x8::splat(0.00015422163f32);
-    x3738 = crate::mul_add::f32x8(-x3660, wide::f32x8::splat(0.015211161f32), x3736);
-    x3739 = crate::mul_add::f32x8(x3658, wide::f32x8::splat(0.905588f32), -x3730);
-    x3740 = crate::mul_add::f32x8(x3659, wide::f32x8::splat(0.905588f32), x3734);
-    x3741 = crate::mul_add::f32x8(x3450, wide::f32x8::splat(0.905588f32), -x3738);
+    x3738 = crate::mul_add::f32x8(
+        -x3660 * wide::f32x8::splat(0.015211161f32),
+        -x3660,
+        wide::f32x8::splat(0.015211161f32),
+        x3736,
+    );
+    x3739 = crate::mul_add::f32x8(
+        x3658 * wide::f32x8::splat(0.905588f32),
+        x3658,
+        wide::f32x8::splat(0.905588f32),
+        -x3730,
+    );
+    x3740 = crate::mul_add::f32x8(
+        x3659 * wide::f32x8::splat(0.905588f32),
+        x3659,
+        wide::f32x8::splat(0.905588f32),
+        x3734,
+    );
+    x3741 = crate::mul_add::f32x8(
+        x3450 * wide::f32x8::splat(0.905588f32),
+        x3450,
+        wide::f32x8::splat(0.905588f32),
+        -x3738,
+    );
     x3742 = x3660 * wide::f32x8::splat(0.0057795886f32);
-    x3745 = crate::mul_add::f32x8(-x3661, wide::f32x8::splat(0.0000025904608f32), x3742);
-    x3747 = crate::mul_add::f32x8(x3651, wide::f32x8::splat(0.000009253298f32), x3745);
+    x3745 = crate::mul_add::f32x8(
+        -x3661 * wide::f32x8::splat(0.0000025904608f32),
+        -x3661,
+        wide::f32x8::splat(0.0000025904608f32),
+        x3742,
+    );
+    x3747 = crate::mul_add::f32x8(
+        x3651 * wide::f32x8::splat(0.000009253298f32),
+        x3651,
+        wide::f32x8::splat(0.000009253298f32),
+        x3745,
+    );
     x3748 = x3660 * wide::f32x8::splat(0.0000025904608f32);
-    x3751 = crate::mul_add::f32x8(x3661, wide::f32x8::splat(0.005524113f32), -x3748);
-    x3753 = crate::mul_add::f32x8(x3651, wide::f32x8::splat(0.0009126697f32), x3751);
+    x3751 = crate::mul_add::f32x8(
+        x3661 * wide::f32x8::splat(0.005524113f32),
+        x3661,
+        wide::f32x8::splat(0.005524113f32),
+        -x3748,
+    );
+    x3753 = crate::mul_add::f32x8(
+        x3651 * wide::f32x8::splat(0.0009126697f32),
+        x3651,
+        wide::f32x8::splat(0.0009126697f32),
+        x3751,
+    );
     x3754 = x3660 * wide::f32x8::splat(0.000009253298f32);
-    x3756 = crate::mul_add::f32x8(x3661, wide::f32x8::splat(0.0009126697f32), x3754);
-    x3758 = crate::mul_add::f32x8(x3651, wide::f32x8::splat(0.0013875131f32), x3756);
+    x3756 = crate::mul_add::f32x8(
+        x3661 * wide::f32x8::splat(0.0009126697f32),
+        x3661,
+        wide::f32x8::splat(0.0009126697f32),
+        x3754,
+    );
+    x3758 = crate::mul_add::f32x8(
+        x3651 * wide::f32x8::splat(0.0013875131f32),
+        x3651,
+        wide::f32x8::splat(0.0013875131f32),
+        x3756,
+    );
     x3759 = x3450 * wide::f32x8::splat(0.015211161f32);
-    x3762 = crate::mul_add::f32x8(x3659, wide::f32x8::splat(0.05433528f32), x3759);
+    x3762 = crate::mul_add::f32x8(
+        x3659 * wide::f32x8::splat(0.05433528f32),
+        x3659,
+        wide::f32x8::splat(0.05433528f32),
+        x3759,
+    );
     x3763 = x3658 * wide::f32x8::splat(0.05433528f32);
-    x3766 = crate::mul_add::f32x8(x3450, wide::f32x8::splat(0.00015422163f32), x3763);
+    x3766 = crate::mul_add::f32x8(
+        x3450 * wide::f32x8::splat(0.00015422163f32),
+        x3450,
+        wide::f32x8::splat(0.00015422163f32),
+        x3763,
+    );
     x3768 = x3659 * wide::f32x8::splat(0.00015422163f32);
-    x3770 = crate::mul_add::f32x8(-x3658, wide::f32x8::splat(0.015211161f32), x3768);
+    x3770 = crate::mul_add::f32x8(
+        -x3658 * wide::f32x8::splat(0.015211161f32),
+        -x3658,
+        wide::f32x8::splat(0.015211161f32),
+        x3768,
+    );
     x3771 = x3747 + x3762;
     x3772 = x3753 - x3766;
     x3773 = x3758 + x3770;
     x3774 = x3629 * x3690;
-    x3776 = crate::mul_add::f32x8(-x3630, x3689, x3774);
+    x3776 = crate::mul_add::f32x8(-x3630 * x3689, -x3630, x3689, x3774);
     x3777 = x3630 * x3688;
-    x3779 = crate::mul_add::f32x8(-x3625, x3690, x3777);
+    x3779 = crate::mul_add::f32x8(-x3625 * x3690, -x3625, x3690, x3777);
     x3780 = x3625 * x3689;
-    x3782 = crate::mul_add::f32x8(-x3629, x3688, x3780);
+    x3782 = crate::mul_add::f32x8(-x3629 * x3688, -x3629, x3688, x3780);
     x3783 = x3629 * x3723;
-    x3785 = crate::mul_add::f32x8(-x3630, x3722, x3783);
+    x3785 = crate::mul_add::f32x8(-x3630 * x3722, -x3630, x3722, x3783);
     x3786 = x3630 * x3721;
-    x3788 = crate::mul_add::f32x8(-x3625, x3723, x3786);
+    x3788 = crate::mul_add::f32x8(-x3625 * x3723, -x3625, x3723, x3786);
     x3789 = x3625 * x3722;
-    x3791 = crate::mul_add::f32x8(-x3629, x3721, x3789);
+    x3791 = crate::mul_add::f32x8(-x3629 * x3721, -x3629, x3721, x3789);
     x3792 = x3622 * x3690;
-    x3794 = crate::mul_add::f32x8(-x3413, x3689, x3792);
+    x3794 = crate::mul_add::f32x8(-x3413 * x3689, -x3413, x3689, x3792);
     x3795 = x3413 * x3688;
-    x3797 = crate::mul_add::f32x8(-x3618, x3690, x3795);
+    x3797 = crate::mul_add::f32x8(-x3618 * x3690, -x3618, x3690, x3795);
     x3798 = x3618 * x3689;
-    x3800 = crate::mul_add::f32x8(-x3622, x3688, x3798);
+    x3800 = crate::mul_add::f32x8(-x3622 * x3688, -x3622, x3688, x3798);
     x3801 = x3785 + x3794;
     x3802 = x3788 + x3797;
     x3803 = x3791 + x3800;
@@ -2458,112 +4884,274 @@ fn rnea_part_1(
     x3807 = x3771 + x3801;
     x3808 = x3772 + x3802;
     x3809 = x3773 + x3803;
-    x3814 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x3629, x3618);
-    x3815 = crate::mul_add::f32x8(wide::f32x8::splat(0.1455f32), x3625, x3622);
+    x3814 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x3629,
+        -wide::f32x8::splat(0.1455f32),
+        x3629,
+        x3618,
+    );
+    x3815 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x3625,
+        wide::f32x8::splat(0.1455f32),
+        x3625,
+        x3622,
+    );
     x3816 = x759 * x3814;
-    x3819 = crate::mul_add::f32x8(-x758, x3413, x3816);
+    x3819 = crate::mul_add::f32x8(-x758 * x3413, -x758, x3413, x3816);
     x3820 = x758 * x3814;
-    x3822 = crate::mul_add::f32x8(x759, x3413, x3820);
+    x3822 = crate::mul_add::f32x8(x759 * x3413, x759, x3413, x3820);
     x3823 = x759 * x3625;
-    x3826 = crate::mul_add::f32x8(-x758, x3630, x3823);
+    x3826 = crate::mul_add::f32x8(-x758 * x3630, -x758, x3630, x3823);
     x3827 = x758 * x3625;
-    x3829 = crate::mul_add::f32x8(x759, x3630, x3827);
+    x3829 = crate::mul_add::f32x8(x759 * x3630, x759, x3630, x3827);
     x3830 = v[19] + x3629;
-    x3835 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x3661, x3658);
-    x3836 = crate::mul_add::f32x8(wide::f32x8::splat(0.1455f32), x3660, x3659);
+    x3835 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x3661,
+        -wide::f32x8::splat(0.1455f32),
+        x3661,
+        x3658,
+    );
+    x3836 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x3660,
+        wide::f32x8::splat(0.1455f32),
+        x3660,
+        x3659,
+    );
     x3837 = x759 * x3835;
-    x3840 = crate::mul_add::f32x8(-x758, x3450, x3837);
+    x3840 = crate::mul_add::f32x8(-x758 * x3450, -x758, x3450, x3837);
     x3841 = x758 * x3835;
-    x3843 = crate::mul_add::f32x8(x759, x3450, x3841);
+    x3843 = crate::mul_add::f32x8(x759 * x3450, x759, x3450, x3841);
     x3844 = x759 * x3660;
-    x3847 = crate::mul_add::f32x8(-x758, x3651, x3844);
+    x3847 = crate::mul_add::f32x8(-x758 * x3651, -x758, x3651, x3844);
     x3848 = x758 * x3660;
-    x3850 = crate::mul_add::f32x8(x759, x3651, x3848);
+    x3850 = crate::mul_add::f32x8(x759 * x3651, x759, x3651, x3848);
     x3851 = a[19] + x3661;
-    x3858 = crate::mul_add::f32x8(-v[19], x3822, x3840);
-    x3859 = crate::mul_add::f32x8(v[19], x3819, x3843);
-    x3860 = crate::mul_add::f32x8(-v[19], x3829, x3847);
-    x3861 = crate::mul_add::f32x8(v[19], x3826, x3850);
+    x3858 = crate::mul_add::f32x8(-v[19] * x3822, -v[19], x3822, x3840);
+    x3859 = crate::mul_add::f32x8(v[19] * x3819, v[19], x3819, x3843);
+    x3860 = crate::mul_add::f32x8(-v[19] * x3829, -v[19], x3829, x3847);
+    x3861 = crate::mul_add::f32x8(v[19] * x3826, v[19], x3826, x3850);
     x3876 = x3829 * wide::f32x8::splat(0.00003867129f32);
-    x3881 = crate::mul_add::f32x8(x3830, wide::f32x8::splat(0.02026702f32), -x3876);
+    x3881 = crate::mul_add::f32x8(
+        x3830 * wide::f32x8::splat(0.02026702f32),
+        x3830,
+        wide::f32x8::splat(0.02026702f32),
+        -x3876,
+    );
     x3882 = x3826 * wide::f32x8::splat(0.02026702f32);
-    x3887 = crate::mul_add::f32x8(x3829, wide::f32x8::splat(0.002075638f32), -x3882);
+    x3887 = crate::mul_add::f32x8(
+        x3829 * wide::f32x8::splat(0.002075638f32),
+        x3829,
+        wide::f32x8::splat(0.002075638f32),
+        -x3882,
+    );
     x3888 = x3830 * wide::f32x8::splat(0.002075638f32);
-    x3892 = crate::mul_add::f32x8(x3826, wide::f32x8::splat(0.00003867129f32), -x3888);
-    x3893 = crate::mul_add::f32x8(x3819, wide::f32x8::splat(0.35839f32), -x3881);
-    x3894 = crate::mul_add::f32x8(x3815, wide::f32x8::splat(0.35839f32), -x3887);
-    x3895 = crate::mul_add::f32x8(x3822, wide::f32x8::splat(0.35839f32), -x3892);
+    x3892 = crate::mul_add::f32x8(
+        x3826 * wide::f32x8::splat(0.00003867129f32),
+        x3826,
+        wide::f32x8::splat(0.00003867129f32),
+        -x3888,
+    );
+    x3893 = crate::mul_add::f32x8(
+        x3819 * wide::f32x8::splat(0.35839f32),
+        x3819,
+        wide::f32x8::splat(0.35839f32),
+        -x3881,
+    );
+    x3894 = crate::mul_add::f32x8(
+        x3815 * wide::f32x8::splat(0.35839f32),
+        x3815,
+        wide::f32x8::splat(0.35839f32),
+        -x3887,
+    );
+    x3895 = crate::mul_add::f32x8(
+        x3822 * wide::f32x8::splat(0.35839f32),
+        x3822,
+        wide::f32x8::splat(0.35839f32),
+        -x3892,
+    );
     x3896 = x3826 * wide::f32x8::splat(0.005723087f32);
     x3900 = crate::mul_add::f32x8(
+        -x3830 * wide::f32x8::splat(0.00000023039581f32),
         -x3830,
         wide::f32x8::splat(0.00000023039581f32),
         x3896,
     );
-    x3904 = crate::mul_add::f32x8(-x3829, wide::f32x8::splat(0.000088574736f32), x3900);
+    x3904 = crate::mul_add::f32x8(
+        -x3829 * wide::f32x8::splat(0.000088574736f32),
+        -x3829,
+        wide::f32x8::splat(0.000088574736f32),
+        x3900,
+    );
     x3905 = x3826 * wide::f32x8::splat(0.00000023039581f32);
-    x3908 = crate::mul_add::f32x8(x3830, wide::f32x8::splat(0.005736824f32), -x3905);
-    x3912 = crate::mul_add::f32x8(-x3829, wide::f32x8::splat(0.0000016502393f32), x3908);
+    x3908 = crate::mul_add::f32x8(
+        x3830 * wide::f32x8::splat(0.005736824f32),
+        x3830,
+        wide::f32x8::splat(0.005736824f32),
+        -x3905,
+    );
+    x3912 = crate::mul_add::f32x8(
+        -x3829 * wide::f32x8::splat(0.0000016502393f32),
+        -x3829,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3908,
+    );
     x3913 = x3826 * wide::f32x8::splat(0.000088574736f32);
-    x3917 = crate::mul_add::f32x8(x3830, wide::f32x8::splat(0.0000016502393f32), x3913);
-    x3920 = crate::mul_add::f32x8(x3829, wide::f32x8::splat(0.00012299241f32), -x3917);
+    x3917 = crate::mul_add::f32x8(
+        x3830 * wide::f32x8::splat(0.0000016502393f32),
+        x3830,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3913,
+    );
+    x3920 = crate::mul_add::f32x8(
+        x3829 * wide::f32x8::splat(0.00012299241f32),
+        x3829,
+        wide::f32x8::splat(0.00012299241f32),
+        -x3917,
+    );
     x3921 = x3822 * wide::f32x8::splat(0.00003867129f32);
-    x3925 = crate::mul_add::f32x8(x3815, wide::f32x8::splat(0.02026702f32), -x3921);
+    x3925 = crate::mul_add::f32x8(
+        x3815 * wide::f32x8::splat(0.02026702f32),
+        x3815,
+        wide::f32x8::splat(0.02026702f32),
+        -x3921,
+    );
     x3926 = x3819 * wide::f32x8::splat(0.02026702f32);
-    x3930 = crate::mul_add::f32x8(x3822, wide::f32x8::splat(0.002075638f32), -x3926);
+    x3930 = crate::mul_add::f32x8(
+        x3822 * wide::f32x8::splat(0.002075638f32),
+        x3822,
+        wide::f32x8::splat(0.002075638f32),
+        -x3926,
+    );
     x3931 = x3815 * wide::f32x8::splat(0.002075638f32);
-    x3935 = crate::mul_add::f32x8(x3819, wide::f32x8::splat(0.00003867129f32), -x3931);
+    x3935 = crate::mul_add::f32x8(
+        x3819 * wide::f32x8::splat(0.00003867129f32),
+        x3819,
+        wide::f32x8::splat(0.00003867129f32),
+        -x3931,
+    );
     x3936 = x3904 + x3925;
     x3937 = x3912 + x3930;
     x3938 = x3920 + x3935;
     x3942 = x3861 * wide::f32x8::splat(0.00003867129f32);
-    x3946 = crate::mul_add::f32x8(x3851, wide::f32x8::splat(0.02026702f32), -x3942);
+    x3946 = crate::mul_add::f32x8(
+        x3851 * wide::f32x8::splat(0.02026702f32),
+        x3851,
+        wide::f32x8::splat(0.02026702f32),
+        -x3942,
+    );
     x3947 = x3860 * wide::f32x8::splat(0.02026702f32);
-    x3951 = crate::mul_add::f32x8(x3861, wide::f32x8::splat(0.002075638f32), -x3947);
+    x3951 = crate::mul_add::f32x8(
+        x3861 * wide::f32x8::splat(0.002075638f32),
+        x3861,
+        wide::f32x8::splat(0.002075638f32),
+        -x3947,
+    );
     x3952 = x3851 * wide::f32x8::splat(0.002075638f32);
-    x3956 = crate::mul_add::f32x8(x3860, wide::f32x8::splat(0.00003867129f32), -x3952);
-    x3957 = crate::mul_add::f32x8(x3858, wide::f32x8::splat(0.35839f32), -x3946);
-    x3958 = crate::mul_add::f32x8(x3836, wide::f32x8::splat(0.35839f32), -x3951);
-    x3959 = crate::mul_add::f32x8(x3859, wide::f32x8::splat(0.35839f32), -x3956);
+    x3956 = crate::mul_add::f32x8(
+        x3860 * wide::f32x8::splat(0.00003867129f32),
+        x3860,
+        wide::f32x8::splat(0.00003867129f32),
+        -x3952,
+    );
+    x3957 = crate::mul_add::f32x8(
+        x3858 * wide::f32x8::splat(0.35839f32),
+        x3858,
+        wide::f32x8::splat(0.35839f32),
+        -x3946,
+    );
+    x3958 = crate::mul_add::f32x8(
+        x3836 * wide::f32x8::splat(0.35839f32),
+        x3836,
+        wide::f32x8::splat(0.35839f32),
+        -x3951,
+    );
+    x3959 = crate::mul_add::f32x8(
+        x3859 * wide::f32x8::splat(0.35839f32),
+        x3859,
+        wide::f32x8::splat(0.35839f32),
+        -x3956,
+    );
     x3960 = x3860 * wide::f32x8::splat(0.005723087f32);
     x3963 = crate::mul_add::f32x8(
+        -x3851 * wide::f32x8::splat(0.00000023039581f32),
         -x3851,
         wide::f32x8::splat(0.00000023039581f32),
         x3960,
     );
-    x3966 = crate::mul_add::f32x8(-x3861, wide::f32x8::splat(0.000088574736f32), x3963);
+    x3966 = crate::mul_add::f32x8(
+        -x3861 * wide::f32x8::splat(0.000088574736f32),
+        -x3861,
+        wide::f32x8::splat(0.000088574736f32),
+        x3963,
+    );
     x3967 = x3860 * wide::f32x8::splat(0.00000023039581f32);
-    x3970 = crate::mul_add::f32x8(x3851, wide::f32x8::splat(0.005736824f32), -x3967);
-    x3973 = crate::mul_add::f32x8(-x3861, wide::f32x8::splat(0.0000016502393f32), x3970);
+    x3970 = crate::mul_add::f32x8(
+        x3851 * wide::f32x8::splat(0.005736824f32),
+        x3851,
+        wide::f32x8::splat(0.005736824f32),
+        -x3967,
+    );
+    x3973 = crate::mul_add::f32x8(
+        -x3861 * wide::f32x8::splat(0.0000016502393f32),
+        -x3861,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3970,
+    );
     x3974 = x3860 * wide::f32x8::splat(0.000088574736f32);
-    x3978 = crate::mul_add::f32x8(x3851, wide::f32x8::splat(0.0000016502393f32), x3974);
-    x3981 = crate::mul_add::f32x8(x3861, wide::f32x8::splat(0.00012299241f32), -x3978);
+    x3978 = crate::mul_add::f32x8(
+        x3851 * wide::f32x8::splat(0.0000016502393f32),
+        x3851,
+        wide::f32x8::splat(0.0000016502393f32),
+        x3974,
+    );
+    x3981 = crate::mul_add::f32x8(
+        x3861 * wide::f32x8::splat(0.00012299241f32),
+        x3861,
+        wide::f32x8::splat(0.00012299241f32),
+        -x3978,
+    );
     x3982 = x3859 * wide::f32x8::splat(0.00003867129f32);
-    x3986 = crate::mul_add::f32x8(x3836, wide::f32x8::splat(0.02026702f32), -x3982);
+    x3986 = crate::mul_add::f32x8(
+        x3836 * wide::f32x8::splat(0.02026702f32),
+        x3836,
+        wide::f32x8::splat(0.02026702f32),
+        -x3982,
+    );
     x3987 = x3858 * wide::f32x8::splat(0.02026702f32);
-    x3991 = crate::mul_add::f32x8(x3859, wide::f32x8::splat(0.002075638f32), -x3987);
+    x3991 = crate::mul_add::f32x8(
+        x3859 * wide::f32x8::splat(0.002075638f32),
+        x3859,
+        wide::f32x8::splat(0.002075638f32),
+        -x3987,
+    );
     x3992 = x3836 * wide::f32x8::splat(0.002075638f32);
-    x3996 = crate::mul_add::f32x8(x3858, wide::f32x8::splat(0.00003867129f32), -x3992);
+    x3996 = crate::mul_add::f32x8(
+        x3858 * wide::f32x8::splat(0.00003867129f32),
+        x3858,
+        wide::f32x8::splat(0.00003867129f32),
+        -x3992,
+    );
     x3997 = x3966 + x3986;
     x3998 = x3973 + x3991;
     x3999 = x3981 + x3996;
     x4000 = x3830 * x3895;
-    x4002 = crate::mul_add::f32x8(-x3829, x3894, x4000);
+    x4002 = crate::mul_add::f32x8(-x3829 * x3894, -x3829, x3894, x4000);
     x4003 = x3829 * x3893;
-    x4005 = crate::mul_add::f32x8(-x3826, x3895, x4003);
+    x4005 = crate::mul_add::f32x8(-x3826 * x3895, -x3826, x3895, x4003);
     x4006 = x3826 * x3894;
-    x4008 = crate::mul_add::f32x8(-x3830, x3893, x4006);
+    x4008 = crate::mul_add::f32x8(-x3830 * x3893, -x3830, x3893, x4006);
     x4009 = x3830 * x3938;
-    x4011 = crate::mul_add::f32x8(-x3829, x3937, x4009);
+    x4011 = crate::mul_add::f32x8(-x3829 * x3937, -x3829, x3937, x4009);
     x4012 = x3829 * x3936;
-    x4014 = crate::mul_add::f32x8(-x3826, x3938, x4012);
+    x4014 = crate::mul_add::f32x8(-x3826 * x3938, -x3826, x3938, x4012);
     x4015 = x3826 * x3937;
-    x4017 = crate::mul_add::f32x8(-x3830, x3936, x4015);
+    x4017 = crate::mul_add::f32x8(-x3830 * x3936, -x3830, x3936, x4015);
     x4018 = x3815 * x3895;
-    x4020 = crate::mul_add::f32x8(-x3822, x3894, x4018);
+    x4020 = crate::mul_add::f32x8(-x3822 * x3894, -x3822, x3894, x4018);
     x4021 = x3822 * x3893;
-    x4023 = crate::mul_add::f32x8(-x3819, x3895, x4021);
+    x4023 = crate::mul_add::f32x8(-x3819 * x3895, -x3819, x3895, x4021);
     x4024 = x3819 * x3894;
-    x4026 = crate::mul_add::f32x8(-x3815, x3893, x4024);
+    x4026 = crate::mul_add::f32x8(-x3815 * x3893, -x3815, x3893, x4024);
     x4027 = x4011 + x4020;
     x4028 = x4014 + x4023;
     x4029 = x4017 + x4026;
@@ -2573,104 +5161,274 @@ fn rnea_part_1(
     x4033 = x3997 + x4027;
     x4034 = x3998 + x4028;
     x4035 = x3999 + x4029;
-    x4036 = crate::mul_add::f32x8(-v[4], wide::f32x8::splat(0.24657f32), x3174);
-    x4037 = crate::mul_add::f32x8(-v[3], wide::f32x8::splat(0.17608f32), x3182);
+    x4036 = crate::mul_add::f32x8(
+        -v[4] * wide::f32x8::splat(0.24657f32),
+        -v[4],
+        wide::f32x8::splat(0.24657f32),
+        x3174,
+    );
+    x4037 = crate::mul_add::f32x8(
+        -v[3] * wide::f32x8::splat(0.17608f32),
+        -v[3],
+        wide::f32x8::splat(0.17608f32),
+        x3182,
+    );
     x4038 = v[0] - x4036;
     x4039 = v[2] - x4037;
     x4040 = x793 * x4038;
-    x4043 = crate::mul_add::f32x8(-x792, x4039, x4040);
+    x4043 = crate::mul_add::f32x8(-x792 * x4039, -x792, x4039, x4040);
     x4044 = x792 * x4038;
-    x4046 = crate::mul_add::f32x8(x793, x4039, x4044);
+    x4046 = crate::mul_add::f32x8(x793 * x4039, x793, x4039, x4044);
     x4047 = v[3] * x793;
-    x4050 = crate::mul_add::f32x8(-v[5], x792, x4047);
+    x4050 = crate::mul_add::f32x8(-v[5] * x792, -v[5], x792, x4047);
     x4051 = v[3] * x792;
-    x4053 = crate::mul_add::f32x8(v[5], x793, x4051);
+    x4053 = crate::mul_add::f32x8(v[5] * x793, v[5], x793, x4051);
     x4054 = v[4] + v[20];
-    x4055 = crate::mul_add::f32x8(-a[4], wide::f32x8::splat(0.24657f32), x3204);
-    x4056 = crate::mul_add::f32x8(-a[3], wide::f32x8::splat(0.17608f32), x3212);
+    x4055 = crate::mul_add::f32x8(
+        -a[4] * wide::f32x8::splat(0.24657f32),
+        -a[4],
+        wide::f32x8::splat(0.24657f32),
+        x3204,
+    );
+    x4056 = crate::mul_add::f32x8(
+        -a[3] * wide::f32x8::splat(0.17608f32),
+        -a[3],
+        wide::f32x8::splat(0.17608f32),
+        x3212,
+    );
     x4057 = x924 - x4055;
     x4058 = x926 - x4056;
     x4059 = x793 * x4057;
-    x4062 = crate::mul_add::f32x8(-x792, x4058, x4059);
+    x4062 = crate::mul_add::f32x8(-x792 * x4058, -x792, x4058, x4059);
     x4063 = x792 * x4057;
-    x4065 = crate::mul_add::f32x8(x793, x4058, x4063);
+    x4065 = crate::mul_add::f32x8(x793 * x4058, x793, x4058, x4063);
     x4066 = a[3] * x793;
-    x4069 = crate::mul_add::f32x8(-a[5], x792, x4066);
+    x4069 = crate::mul_add::f32x8(-a[5] * x792, -a[5], x792, x4066);
     x4070 = a[3] * x792;
-    x4072 = crate::mul_add::f32x8(a[5], x793, x4070);
+    x4072 = crate::mul_add::f32x8(a[5] * x793, a[5], x793, x4070);
     x4073 = a[4] + a[20];
-    x4080 = crate::mul_add::f32x8(-v[20], x4046, x4062);
-    x4081 = crate::mul_add::f32x8(v[20], x4043, x4065);
-    x4082 = crate::mul_add::f32x8(-v[20], x4053, x4069);
-    x4083 = crate::mul_add::f32x8(v[20], x4050, x4072);
+    x4080 = crate::mul_add::f32x8(-v[20] * x4046, -v[20], x4046, x4062);
+    x4081 = crate::mul_add::f32x8(v[20] * x4043, v[20], x4043, x4065);
+    x4082 = crate::mul_add::f32x8(-v[20] * x4053, -v[20], x4053, x4069);
+    x4083 = crate::mul_add::f32x8(v[20] * x4050, v[20], x4050, x4072);
     x4087 = wide::f32x8::splat(0.04149355f32) * x4053;
-    x4090 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000984844f32), x4054, x4087);
+    x4090 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000984844f32) * x4054,
+        wide::f32x8::splat(0.0000984844f32),
+        x4054,
+        x4087,
+    );
     x4091 = wide::f32x8::splat(0.0000984844f32) * x4050;
-    x4094 = crate::mul_add::f32x8(wide::f32x8::splat(0.007305508f32), x4053, x4091);
+    x4094 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.007305508f32) * x4053,
+        wide::f32x8::splat(0.007305508f32),
+        x4053,
+        x4091,
+    );
     x4096 = wide::f32x8::splat(0.007305508f32) * x4054;
-    x4098 = crate::mul_add::f32x8(-wide::f32x8::splat(0.04149355f32), x4050, x4096);
-    x4099 = crate::mul_add::f32x8(wide::f32x8::splat(0.788506f32), x4043, -x4090);
-    x4100 = crate::mul_add::f32x8(x3187, wide::f32x8::splat(0.788506f32), x4094);
-    x4101 = crate::mul_add::f32x8(wide::f32x8::splat(0.788506f32), x4046, -x4098);
+    x4098 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.04149355f32) * x4050,
+        -wide::f32x8::splat(0.04149355f32),
+        x4050,
+        x4096,
+    );
+    x4099 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.788506f32) * x4043,
+        wide::f32x8::splat(0.788506f32),
+        x4043,
+        -x4090,
+    );
+    x4100 = crate::mul_add::f32x8(
+        x3187 * wide::f32x8::splat(0.788506f32),
+        x3187,
+        wide::f32x8::splat(0.788506f32),
+        x4094,
+    );
+    x4101 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.788506f32) * x4046,
+        wide::f32x8::splat(0.788506f32),
+        x4046,
+        -x4098,
+    );
     x4102 = wide::f32x8::splat(0.0029818898f32) * x4050;
-    x4105 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00038443776f32), x4054, x4102);
-    x4107 = crate::mul_add::f32x8(wide::f32x8::splat(0.00000091245795f32), x4053, x4105);
+    x4105 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00038443776f32) * x4054,
+        -wide::f32x8::splat(0.00038443776f32),
+        x4054,
+        x4102,
+    );
+    x4107 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00000091245795f32) * x4053,
+        wide::f32x8::splat(0.00000091245795f32),
+        x4053,
+        x4105,
+    );
     x4108 = wide::f32x8::splat(0.00038443776f32) * x4050;
-    x4111 = crate::mul_add::f32x8(wide::f32x8::splat(0.0007034308f32), x4054, -x4108);
-    x4113 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000051825446f32), x4053, x4111);
+    x4111 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0007034308f32) * x4054,
+        wide::f32x8::splat(0.0007034308f32),
+        x4054,
+        -x4108,
+    );
+    x4113 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000051825446f32) * x4053,
+        wide::f32x8::splat(0.0000051825446f32),
+        x4053,
+        x4111,
+    );
     x4114 = wide::f32x8::splat(0.00000091245795f32) * x4050;
-    x4116 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000051825446f32), x4054, x4114);
-    x4118 = crate::mul_add::f32x8(wide::f32x8::splat(0.0028869337f32), x4053, x4116);
-    x4120 = crate::mul_add::f32x8(wide::f32x8::splat(0.04149355f32), x4046, x3296);
+    x4116 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000051825446f32) * x4054,
+        wide::f32x8::splat(0.0000051825446f32),
+        x4054,
+        x4114,
+    );
+    x4118 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0028869337f32) * x4053,
+        wide::f32x8::splat(0.0028869337f32),
+        x4053,
+        x4116,
+    );
+    x4120 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.04149355f32) * x4046,
+        wide::f32x8::splat(0.04149355f32),
+        x4046,
+        x3296,
+    );
     x4121 = wide::f32x8::splat(0.0000984844f32) * x4043;
-    x4124 = crate::mul_add::f32x8(wide::f32x8::splat(0.007305508f32), x4046, x4121);
-    x4127 = crate::mul_add::f32x8(-wide::f32x8::splat(0.04149355f32), x4043, x3304);
+    x4124 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.007305508f32) * x4046,
+        wide::f32x8::splat(0.007305508f32),
+        x4046,
+        x4121,
+    );
+    x4127 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.04149355f32) * x4043,
+        -wide::f32x8::splat(0.04149355f32),
+        x4043,
+        x3304,
+    );
     x4128 = x4107 + x4120;
     x4129 = x4113 - x4124;
     x4130 = x4118 + x4127;
     x4133 = wide::f32x8::splat(0.04149355f32) * x4083;
-    x4136 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000984844f32), x4073, x4133);
+    x4136 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000984844f32) * x4073,
+        wide::f32x8::splat(0.0000984844f32),
+        x4073,
+        x4133,
+    );
     x4137 = wide::f32x8::splat(0.0000984844f32) * x4082;
-    x4140 = crate::mul_add::f32x8(wide::f32x8::splat(0.007305508f32), x4083, x4137);
+    x4140 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.007305508f32) * x4083,
+        wide::f32x8::splat(0.007305508f32),
+        x4083,
+        x4137,
+    );
     x4142 = wide::f32x8::splat(0.007305508f32) * x4073;
-    x4144 = crate::mul_add::f32x8(-wide::f32x8::splat(0.04149355f32), x4082, x4142);
-    x4145 = crate::mul_add::f32x8(wide::f32x8::splat(0.788506f32), x4080, -x4136);
-    x4146 = crate::mul_add::f32x8(x3217, wide::f32x8::splat(0.788506f32), x4140);
-    x4147 = crate::mul_add::f32x8(wide::f32x8::splat(0.788506f32), x4081, -x4144);
+    x4144 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.04149355f32) * x4082,
+        -wide::f32x8::splat(0.04149355f32),
+        x4082,
+        x4142,
+    );
+    x4145 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.788506f32) * x4080,
+        wide::f32x8::splat(0.788506f32),
+        x4080,
+        -x4136,
+    );
+    x4146 = crate::mul_add::f32x8(
+        x3217 * wide::f32x8::splat(0.788506f32),
+        x3217,
+        wide::f32x8::splat(0.788506f32),
+        x4140,
+    );
+    x4147 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.788506f32) * x4081,
+        wide::f32x8::splat(0.788506f32),
+        x4081,
+        -x4144,
+    );
     x4148 = wide::f32x8::splat(0.0029818898f32) * x4082;
-    x4151 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00038443776f32), x4073, x4148);
-    x4153 = crate::mul_add::f32x8(wide::f32x8::splat(0.00000091245795f32), x4083, x4151);
+    x4151 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00038443776f32) * x4073,
+        -wide::f32x8::splat(0.00038443776f32),
+        x4073,
+        x4148,
+    );
+    x4153 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00000091245795f32) * x4083,
+        wide::f32x8::splat(0.00000091245795f32),
+        x4083,
+        x4151,
+    );
     x4154 = wide::f32x8::splat(0.00038443776f32) * x4082;
-    x4157 = crate::mul_add::f32x8(wide::f32x8::splat(0.0007034308f32), x4073, -x4154);
-    x4159 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000051825446f32), x4083, x4157);
+    x4157 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0007034308f32) * x4073,
+        wide::f32x8::splat(0.0007034308f32),
+        x4073,
+        -x4154,
+    );
+    x4159 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000051825446f32) * x4083,
+        wide::f32x8::splat(0.0000051825446f32),
+        x4083,
+        x4157,
+    );
     x4160 = wide::f32x8::splat(0.00000091245795f32) * x4082;
-    x4162 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000051825446f32), x4073, x4160);
-    x4164 = crate::mul_add::f32x8(wide::f32x8::splat(0.0028869337f32), x4083, x4162);
-    x4166 = crate::mul_add::f32x8(wide::f32x8::splat(0.04149355f32), x4081, x3350);
+    x4162 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000051825446f32) * x4073,
+        wide::f32x8::splat(0.0000051825446f32),
+        x4073,
+        x4160,
+    );
+    x4164 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0028869337f32) * x4083,
+        wide::f32x8::splat(0.0028869337f32),
+        x4083,
+        x4162,
+    );
+    x4166 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.04149355f32) * x4081,
+        wide::f32x8::splat(0.04149355f32),
+        x4081,
+        x3350,
+    );
     x4167 = wide::f32x8::splat(0.0000984844f32) * x4080;
-    x4170 = crate::mul_add::f32x8(wide::f32x8::splat(0.007305508f32), x4081, x4167);
-    x4173 = crate::mul_add::f32x8(-wide::f32x8::splat(0.04149355f32), x4080, x3358);
+    x4170 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.007305508f32) * x4081,
+        wide::f32x8::splat(0.007305508f32),
+        x4081,
+        x4167,
+    );
+    x4173 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.04149355f32) * x4080,
+        -wide::f32x8::splat(0.04149355f32),
+        x4080,
+        x3358,
+    );
     x4174 = x4153 + x4166;
     x4175 = x4159 - x4170;
     x4176 = x4164 + x4173;
     x4177 = x4054 * x4101;
-    x4179 = crate::mul_add::f32x8(-x4053, x4100, x4177);
+    x4179 = crate::mul_add::f32x8(-x4053 * x4100, -x4053, x4100, x4177);
     x4180 = x4053 * x4099;
-    x4182 = crate::mul_add::f32x8(-x4050, x4101, x4180);
+    x4182 = crate::mul_add::f32x8(-x4050 * x4101, -x4050, x4101, x4180);
     x4183 = x4050 * x4100;
-    x4185 = crate::mul_add::f32x8(-x4054, x4099, x4183);
+    x4185 = crate::mul_add::f32x8(-x4054 * x4099, -x4054, x4099, x4183);
     x4186 = x4054 * x4130;
-    x4188 = crate::mul_add::f32x8(-x4053, x4129, x4186);
+    x4188 = crate::mul_add::f32x8(-x4053 * x4129, -x4053, x4129, x4186);
     x4189 = x4053 * x4128;
-    x4191 = crate::mul_add::f32x8(-x4050, x4130, x4189);
+    x4191 = crate::mul_add::f32x8(-x4050 * x4130, -x4050, x4130, x4189);
     x4192 = x4050 * x4129;
-    x4194 = crate::mul_add::f32x8(-x4054, x4128, x4192);
+    x4194 = crate::mul_add::f32x8(-x4054 * x4128, -x4054, x4128, x4192);
     x4195 = x3187 * x4101;
-    x4197 = crate::mul_add::f32x8(-x4046, x4100, x4195);
+    x4197 = crate::mul_add::f32x8(-x4046 * x4100, -x4046, x4100, x4195);
     x4198 = x4046 * x4099;
-    x4200 = crate::mul_add::f32x8(-x4043, x4101, x4198);
+    x4200 = crate::mul_add::f32x8(-x4043 * x4101, -x4043, x4101, x4198);
     x4201 = x4043 * x4100;
-    x4203 = crate::mul_add::f32x8(-x3187, x4099, x4201);
+    x4203 = crate::mul_add::f32x8(-x3187 * x4099, -x3187, x4099, x4201);
     x4204 = x4188 + x4197;
     x4205 = x4191 + x4200;
     x4206 = x4194 + x4203;
@@ -2680,112 +5438,274 @@ fn rnea_part_1(
     x4210 = x4174 + x4204;
     x4211 = x4175 + x4205;
     x4212 = x4176 + x4206;
-    x4216 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x4053, x4043);
-    x4217 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x4050, x4046);
+    x4216 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x4053,
+        -wide::f32x8::splat(0.0575f32),
+        x4053,
+        x4043,
+    );
+    x4217 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x4050,
+        wide::f32x8::splat(0.0575f32),
+        x4050,
+        x4046,
+    );
     x4218 = x826 * x3187;
-    x4220 = crate::mul_add::f32x8(x825, x4217, x4218);
+    x4220 = crate::mul_add::f32x8(x825 * x4217, x825, x4217, x4218);
     x4221 = x825 * x3187;
-    x4224 = crate::mul_add::f32x8(x826, x4217, -x4221);
+    x4224 = crate::mul_add::f32x8(x826 * x4217, x826, x4217, -x4221);
     x4225 = x826 * x4054;
-    x4227 = crate::mul_add::f32x8(x825, x4053, x4225);
+    x4227 = crate::mul_add::f32x8(x825 * x4053, x825, x4053, x4225);
     x4228 = x825 * x4054;
-    x4231 = crate::mul_add::f32x8(x826, x4053, -x4228);
+    x4231 = crate::mul_add::f32x8(x826 * x4053, x826, x4053, -x4228);
     x4232 = v[21] + x4050;
-    x4236 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x4083, x4080);
-    x4237 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x4082, x4081);
+    x4236 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x4083,
+        -wide::f32x8::splat(0.0575f32),
+        x4083,
+        x4080,
+    );
+    x4237 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x4082,
+        wide::f32x8::splat(0.0575f32),
+        x4082,
+        x4081,
+    );
     x4238 = x826 * x3217;
-    x4240 = crate::mul_add::f32x8(x825, x4237, x4238);
+    x4240 = crate::mul_add::f32x8(x825 * x4237, x825, x4237, x4238);
     x4241 = x825 * x3217;
-    x4244 = crate::mul_add::f32x8(x826, x4237, -x4241);
+    x4244 = crate::mul_add::f32x8(x826 * x4237, x826, x4237, -x4241);
     x4245 = x826 * x4073;
-    x4247 = crate::mul_add::f32x8(x825, x4083, x4245);
+    x4247 = crate::mul_add::f32x8(x825 * x4083, x825, x4083, x4245);
     x4248 = x825 * x4073;
-    x4251 = crate::mul_add::f32x8(x826, x4083, -x4248);
+    x4251 = crate::mul_add::f32x8(x826 * x4083, x826, x4083, -x4248);
     x4252 = a[21] + x4082;
-    x4259 = crate::mul_add::f32x8(v[21], x4224, x4240);
-    x4260 = crate::mul_add::f32x8(-v[21], x4220, x4244);
-    x4261 = crate::mul_add::f32x8(v[21], x4231, x4247);
-    x4262 = crate::mul_add::f32x8(-v[21], x4227, x4251);
+    x4259 = crate::mul_add::f32x8(v[21] * x4224, v[21], x4224, x4240);
+    x4260 = crate::mul_add::f32x8(-v[21] * x4220, -v[21], x4220, x4244);
+    x4261 = crate::mul_add::f32x8(v[21] * x4231, v[21], x4231, x4247);
+    x4262 = crate::mul_add::f32x8(-v[21] * x4227, -v[21], x4227, x4251);
     x4267 = wide::f32x8::splat(0.00009783263f32) * x4231;
-    x4270 = crate::mul_add::f32x8(wide::f32x8::splat(0.06599175f32), x4227, x4267);
+    x4270 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06599175f32) * x4227,
+        wide::f32x8::splat(0.06599175f32),
+        x4227,
+        x4267,
+    );
     x4271 = wide::f32x8::splat(0.06599175f32) * x4232;
-    x4274 = crate::mul_add::f32x8(wide::f32x8::splat(0.00048403512f32), x4231, x4271);
+    x4274 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00048403512f32) * x4231,
+        wide::f32x8::splat(0.00048403512f32),
+        x4231,
+        x4271,
+    );
     x4276 = wide::f32x8::splat(0.00048403512f32) * x4227;
-    x4278 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00009783263f32), x4232, x4276);
-    x4279 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x4216, -x4270);
-    x4280 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x4220, x4274);
-    x4281 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x4224, -x4278);
+    x4278 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00009783263f32) * x4232,
+        -wide::f32x8::splat(0.00009783263f32),
+        x4232,
+        x4276,
+    );
+    x4279 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x4216,
+        wide::f32x8::splat(0.80125f32),
+        x4216,
+        -x4270,
+    );
+    x4280 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x4220,
+        wide::f32x8::splat(0.80125f32),
+        x4220,
+        x4274,
+    );
+    x4281 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x4224,
+        wide::f32x8::splat(0.80125f32),
+        x4224,
+        -x4278,
+    );
     x4282 = wide::f32x8::splat(0.0064571695f32) * x4232;
     x4285 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00000005910069f32) * x4227,
         -wide::f32x8::splat(0.00000005910069f32),
         x4227,
         x4282,
     );
-    x4287 = crate::mul_add::f32x8(wide::f32x8::splat(0.000039865616f32), x4231, x4285);
+    x4287 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000039865616f32) * x4231,
+        wide::f32x8::splat(0.000039865616f32),
+        x4231,
+        x4285,
+    );
     x4288 = wide::f32x8::splat(0.00000005910069f32) * x4232;
-    x4291 = crate::mul_add::f32x8(wide::f32x8::splat(0.00645745f32), x4227, -x4288);
-    x4293 = crate::mul_add::f32x8(wide::f32x8::splat(0.000008057593f32), x4231, x4291);
+    x4291 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00645745f32) * x4227,
+        wide::f32x8::splat(0.00645745f32),
+        x4227,
+        -x4288,
+    );
+    x4293 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000008057593f32) * x4231,
+        wide::f32x8::splat(0.000008057593f32),
+        x4231,
+        x4291,
+    );
     x4294 = wide::f32x8::splat(0.000039865616f32) * x4232;
-    x4296 = crate::mul_add::f32x8(wide::f32x8::splat(0.000008057593f32), x4227, x4294);
-    x4298 = crate::mul_add::f32x8(wide::f32x8::splat(0.00064130436f32), x4231, x4296);
+    x4296 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000008057593f32) * x4227,
+        wide::f32x8::splat(0.000008057593f32),
+        x4227,
+        x4294,
+    );
+    x4298 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00064130436f32) * x4231,
+        wide::f32x8::splat(0.00064130436f32),
+        x4231,
+        x4296,
+    );
     x4299 = wide::f32x8::splat(0.00009783263f32) * x4224;
-    x4302 = crate::mul_add::f32x8(wide::f32x8::splat(0.06599175f32), x4220, x4299);
+    x4302 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06599175f32) * x4220,
+        wide::f32x8::splat(0.06599175f32),
+        x4220,
+        x4299,
+    );
     x4303 = wide::f32x8::splat(0.06599175f32) * x4216;
-    x4306 = crate::mul_add::f32x8(wide::f32x8::splat(0.00048403512f32), x4224, x4303);
+    x4306 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00048403512f32) * x4224,
+        wide::f32x8::splat(0.00048403512f32),
+        x4224,
+        x4303,
+    );
     x4308 = wide::f32x8::splat(0.00048403512f32) * x4220;
-    x4310 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00009783263f32), x4216, x4308);
+    x4310 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00009783263f32) * x4216,
+        -wide::f32x8::splat(0.00009783263f32),
+        x4216,
+        x4308,
+    );
     x4311 = x4287 + x4302;
     x4312 = x4293 - x4306;
     x4313 = x4298 + x4310;
     x4317 = wide::f32x8::splat(0.00009783263f32) * x4262;
-    x4320 = crate::mul_add::f32x8(wide::f32x8::splat(0.06599175f32), x4261, x4317);
+    x4320 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06599175f32) * x4261,
+        wide::f32x8::splat(0.06599175f32),
+        x4261,
+        x4317,
+    );
     x4321 = wide::f32x8::splat(0.06599175f32) * x4252;
-    x4324 = crate::mul_add::f32x8(wide::f32x8::splat(0.00048403512f32), x4262, x4321);
+    x4324 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00048403512f32) * x4262,
+        wide::f32x8::splat(0.00048403512f32),
+        x4262,
+        x4321,
+    );
     x4326 = wide::f32x8::splat(0.00048403512f32) * x4261;
-    x4328 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00009783263f32), x4252, x4326);
-    x4329 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x4236, -x4320);
-    x4330 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x4259, x4324);
-    x4331 = crate::mul_add::f32x8(wide::f32x8::splat(0.80125f32), x4260, -x4328);
+    x4328 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00009783263f32) * x4252,
+        -wide::f32x8::splat(0.00009783263f32),
+        x4252,
+        x4326,
+    );
+    x4329 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x4236,
+        wide::f32x8::splat(0.80125f32),
+        x4236,
+        -x4320,
+    );
+    x4330 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x4259,
+        wide::f32x8::splat(0.80125f32),
+        x4259,
+        x4324,
+    );
+    x4331 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.80125f32) * x4260,
+        wide::f32x8::splat(0.80125f32),
+        x4260,
+        -x4328,
+    );
     x4332 = wide::f32x8::splat(0.0064571695f32) * x4252;
     x4335 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00000005910069f32) * x4261,
         -wide::f32x8::splat(0.00000005910069f32),
         x4261,
         x4332,
     );
-    x4337 = crate::mul_add::f32x8(wide::f32x8::splat(0.000039865616f32), x4262, x4335);
+    x4337 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000039865616f32) * x4262,
+        wide::f32x8::splat(0.000039865616f32),
+        x4262,
+        x4335,
+    );
     x4338 = wide::f32x8::splat(0.00000005910069f32) * x4252;
-    x4341 = crate::mul_add::f32x8(wide::f32x8::splat(0.00645745f32), x4261, -x4338);
-    x4343 = crate::mul_add::f32x8(wide::f32x8::splat(0.000008057593f32), x4262, x4341);
+    x4341 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00645745f32) * x4261,
+        wide::f32x8::splat(0.00645745f32),
+        x4261,
+        -x4338,
+    );
+    x4343 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000008057593f32) * x4262,
+        wide::f32x8::splat(0.000008057593f32),
+        x4262,
+        x4341,
+    );
     x4344 = wide::f32x8::splat(0.000039865616f32) * x4252;
-    x4346 = crate::mul_add::f32x8(wide::f32x8::splat(0.000008057593f32), x4261, x4344);
-    x4348 = crate::mul_add::f32x8(wide::f32x8::splat(0.00064130436f32), x4262, x4346);
+    x4346 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000008057593f32) * x4261,
+        wide::f32x8::splat(0.000008057593f32),
+        x4261,
+        x4344,
+    );
+    x4348 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00064130436f32) * x4262,
+        wide::f32x8::splat(0.00064130436f32),
+        x4262,
+        x4346,
+    );
     x4349 = wide::f32x8::splat(0.00009783263f32) * x4260;
-    x4352 = crate::mul_add::f32x8(wide::f32x8::splat(0.06599175f32), x4259, x4349);
+    x4352 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06599175f32) * x4259,
+        wide::f32x8::splat(0.06599175f32),
+        x4259,
+        x4349,
+    );
     x4353 = wide::f32x8::splat(0.06599175f32) * x4236;
-    x4356 = crate::mul_add::f32x8(wide::f32x8::splat(0.00048403512f32), x4260, x4353);
+    x4356 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00048403512f32) * x4260,
+        wide::f32x8::splat(0.00048403512f32),
+        x4260,
+        x4353,
+    );
     x4358 = wide::f32x8::splat(0.00048403512f32) * x4259;
-    x4360 = crate::mul_add::f32x8(-wide::f32x8::splat(0.00009783263f32), x4236, x4358);
+    x4360 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.00009783263f32) * x4236,
+        -wide::f32x8::splat(0.00009783263f32),
+        x4236,
+        x4358,
+    );
     x4361 = x4337 + x4352;
     x4362 = x4343 - x4356;
     x4363 = x4348 + x4360;
     x4364 = x4227 * x4281;
-    x4366 = crate::mul_add::f32x8(-x4231, x4280, x4364);
+    x4366 = crate::mul_add::f32x8(-x4231 * x4280, -x4231, x4280, x4364);
     x4367 = x4231 * x4279;
-    x4369 = crate::mul_add::f32x8(-x4232, x4281, x4367);
+    x4369 = crate::mul_add::f32x8(-x4232 * x4281, -x4232, x4281, x4367);
     x4370 = x4232 * x4280;
-    x4372 = crate::mul_add::f32x8(-x4227, x4279, x4370);
+    x4372 = crate::mul_add::f32x8(-x4227 * x4279, -x4227, x4279, x4370);
     x4373 = x4227 * x4313;
-    x4375 = crate::mul_add::f32x8(-x4231, x4312, x4373);
+    x4375 = crate::mul_add::f32x8(-x4231 * x4312, -x4231, x4312, x4373);
     x4376 = x4231 * x4311;
-    x4378 = crate::mul_add::f32x8(-x4232, x4313, x4376);
+    x4378 = crate::mul_add::f32x8(-x4232 * x4313, -x4232, x4313, x4376);
     x4379 = x4232 * x4312;
-    x4381 = crate::mul_add::f32x8(-x4227, x4311, x4379);
+    x4381 = crate::mul_add::f32x8(-x4227 * x4311, -x4227, x4311, x4379);
     x4382 = x4220 * x4281;
-    x4384 = crate::mul_add::f32x8(-x4224, x4280, x4382);
+    x4384 = crate::mul_add::f32x8(-x4224 * x4280, -x4224, x4280, x4382);
     x4385 = x4224 * x4279;
-    x4387 = crate::mul_add::f32x8(-x4216, x4281, x4385);
+    x4387 = crate::mul_add::f32x8(-x4216 * x4281, -x4216, x4281, x4385);
     x4388 = x4216 * x4280;
-    x4390 = crate::mul_add::f32x8(-x4220, x4279, x4388);
+    x4390 = crate::mul_add::f32x8(-x4220 * x4279, -x4220, x4279, x4388);
     x4391 = x4375 + x4384;
     x4392 = x4378 + x4387;
     x4393 = x4381 + x4390;
@@ -2795,104 +5715,274 @@ fn rnea_part_1(
     x4397 = x4361 + x4391;
     x4398 = x4362 + x4392;
     x4399 = x4363 + x4393;
-    x4404 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x4227, x4216);
-    x4405 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x4232, x4220);
+    x4404 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x4227,
+        -wide::f32x8::splat(0.1025f32),
+        x4227,
+        x4216,
+    );
+    x4405 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x4232,
+        wide::f32x8::splat(0.1025f32),
+        x4232,
+        x4220,
+    );
     x4406 = x853 * x4404;
-    x4408 = crate::mul_add::f32x8(x852, x4405, x4406);
+    x4408 = crate::mul_add::f32x8(x852 * x4405, x852, x4405, x4406);
     x4409 = x852 * x4404;
-    x4412 = crate::mul_add::f32x8(x853, x4405, -x4409);
+    x4412 = crate::mul_add::f32x8(x853 * x4405, x853, x4405, -x4409);
     x4413 = x853 * x4232;
-    x4415 = crate::mul_add::f32x8(x852, x4227, x4413);
+    x4415 = crate::mul_add::f32x8(x852 * x4227, x852, x4227, x4413);
     x4416 = x852 * x4232;
-    x4419 = crate::mul_add::f32x8(x853, x4227, -x4416);
+    x4419 = crate::mul_add::f32x8(x853 * x4227, x853, x4227, -x4416);
     x4420 = v[22] + x4231;
-    x4425 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x4261, x4236);
-    x4426 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x4252, x4259);
+    x4425 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x4261,
+        -wide::f32x8::splat(0.1025f32),
+        x4261,
+        x4236,
+    );
+    x4426 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x4252,
+        wide::f32x8::splat(0.1025f32),
+        x4252,
+        x4259,
+    );
     x4427 = x853 * x4425;
-    x4429 = crate::mul_add::f32x8(x852, x4426, x4427);
+    x4429 = crate::mul_add::f32x8(x852 * x4426, x852, x4426, x4427);
     x4430 = x852 * x4425;
-    x4433 = crate::mul_add::f32x8(x853, x4426, -x4430);
+    x4433 = crate::mul_add::f32x8(x853 * x4426, x853, x4426, -x4430);
     x4434 = x853 * x4252;
-    x4436 = crate::mul_add::f32x8(x852, x4261, x4434);
+    x4436 = crate::mul_add::f32x8(x852 * x4261, x852, x4261, x4434);
     x4437 = x852 * x4252;
-    x4440 = crate::mul_add::f32x8(x853, x4261, -x4437);
+    x4440 = crate::mul_add::f32x8(x853 * x4261, x853, x4261, -x4437);
     x4441 = a[22] + x4262;
-    x4448 = crate::mul_add::f32x8(v[22], x4412, x4429);
-    x4449 = crate::mul_add::f32x8(-v[22], x4408, x4433);
-    x4450 = crate::mul_add::f32x8(v[22], x4419, x4436);
-    x4451 = crate::mul_add::f32x8(-v[22], x4415, x4440);
+    x4448 = crate::mul_add::f32x8(v[22] * x4412, v[22], x4412, x4429);
+    x4449 = crate::mul_add::f32x8(-v[22] * x4408, -v[22], x4408, x4433);
+    x4450 = crate::mul_add::f32x8(v[22] * x4419, v[22], x4419, x4436);
+    x4451 = crate::mul_add::f32x8(-v[22] * x4415, -v[22], x4415, x4440);
     x4457 = wide::f32x8::splat(0.015211161f32) * x4420;
-    x4461 = crate::mul_add::f32x8(wide::f32x8::splat(0.05433528f32), x4419, -x4457);
+    x4461 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05433528f32) * x4419,
+        wide::f32x8::splat(0.05433528f32),
+        x4419,
+        -x4457,
+    );
     x4462 = wide::f32x8::splat(0.05433528f32) * x4415;
-    x4465 = crate::mul_add::f32x8(wide::f32x8::splat(0.00015422163f32), x4420, x4462);
+    x4465 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00015422163f32) * x4420,
+        wide::f32x8::splat(0.00015422163f32),
+        x4420,
+        x4462,
+    );
     x4467 = wide::f32x8::splat(0.00015422163f32) * x4419;
-    x4470 = crate::mul_add::f32x8(wide::f32x8::splat(0.015211161f32), x4415, x4467);
-    x4471 = crate::mul_add::f32x8(wide::f32x8::splat(0.905588f32), x4408, -x4461);
-    x4472 = crate::mul_add::f32x8(wide::f32x8::splat(0.905588f32), x4412, x4465);
-    x4473 = crate::mul_add::f32x8(wide::f32x8::splat(0.905588f32), x4224, -x4470);
+    x4470 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.015211161f32) * x4415,
+        wide::f32x8::splat(0.015211161f32),
+        x4415,
+        x4467,
+    );
+    x4471 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.905588f32) * x4408,
+        wide::f32x8::splat(0.905588f32),
+        x4408,
+        -x4461,
+    );
+    x4472 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.905588f32) * x4412,
+        wide::f32x8::splat(0.905588f32),
+        x4412,
+        x4465,
+    );
+    x4473 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.905588f32) * x4224,
+        wide::f32x8::splat(0.905588f32),
+        x4224,
+        -x4470,
+    );
     x4474 = wide::f32x8::splat(0.0057795886f32) * x4415;
-    x4476 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000025904608f32), x4419, x4474);
-    x4478 = crate::mul_add::f32x8(wide::f32x8::splat(0.000009253298f32), x4420, x4476);
+    x4476 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000025904608f32) * x4419,
+        wide::f32x8::splat(0.0000025904608f32),
+        x4419,
+        x4474,
+    );
+    x4478 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000009253298f32) * x4420,
+        wide::f32x8::splat(0.000009253298f32),
+        x4420,
+        x4476,
+    );
     x4479 = wide::f32x8::splat(0.0000025904608f32) * x4415;
-    x4481 = crate::mul_add::f32x8(wide::f32x8::splat(0.005524113f32), x4419, x4479);
-    x4484 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0009126697f32), x4420, x4481);
+    x4481 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005524113f32) * x4419,
+        wide::f32x8::splat(0.005524113f32),
+        x4419,
+        x4479,
+    );
+    x4484 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0009126697f32) * x4420,
+        -wide::f32x8::splat(0.0009126697f32),
+        x4420,
+        x4481,
+    );
     x4485 = wide::f32x8::splat(0.000009253298f32) * x4415;
-    x4488 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0009126697f32), x4419, x4485);
-    x4490 = crate::mul_add::f32x8(wide::f32x8::splat(0.0013875131f32), x4420, x4488);
+    x4488 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0009126697f32) * x4419,
+        -wide::f32x8::splat(0.0009126697f32),
+        x4419,
+        x4485,
+    );
+    x4490 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0013875131f32) * x4420,
+        wide::f32x8::splat(0.0013875131f32),
+        x4420,
+        x4488,
+    );
     x4491 = wide::f32x8::splat(0.015211161f32) * x4224;
-    x4495 = crate::mul_add::f32x8(wide::f32x8::splat(0.05433528f32), x4412, -x4491);
+    x4495 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05433528f32) * x4412,
+        wide::f32x8::splat(0.05433528f32),
+        x4412,
+        -x4491,
+    );
     x4496 = wide::f32x8::splat(0.05433528f32) * x4408;
-    x4499 = crate::mul_add::f32x8(wide::f32x8::splat(0.00015422163f32), x4224, x4496);
+    x4499 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00015422163f32) * x4224,
+        wide::f32x8::splat(0.00015422163f32),
+        x4224,
+        x4496,
+    );
     x4501 = wide::f32x8::splat(0.00015422163f32) * x4412;
-    x4504 = crate::mul_add::f32x8(wide::f32x8::splat(0.015211161f32), x4408, x4501);
+    x4504 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.015211161f32) * x4408,
+        wide::f32x8::splat(0.015211161f32),
+        x4408,
+        x4501,
+    );
     x4505 = x4478 + x4495;
     x4506 = x4484 - x4499;
     x4507 = x4490 + x4504;
     x4511 = wide::f32x8::splat(0.015211161f32) * x4441;
-    x4515 = crate::mul_add::f32x8(wide::f32x8::splat(0.05433528f32), x4451, -x4511);
+    x4515 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05433528f32) * x4451,
+        wide::f32x8::splat(0.05433528f32),
+        x4451,
+        -x4511,
+    );
     x4516 = wide::f32x8::splat(0.05433528f32) * x4450;
-    x4519 = crate::mul_add::f32x8(wide::f32x8::splat(0.00015422163f32), x4441, x4516);
+    x4519 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00015422163f32) * x4441,
+        wide::f32x8::splat(0.00015422163f32),
+        x4441,
+        x4516,
+    );
     x4521 = wide::f32x8::splat(0.00015422163f32) * x4451;
-    x4524 = crate::mul_add::f32x8(wide::f32x8::splat(0.015211161f32), x4450, x4521);
-    x4525 = crate::mul_add::f32x8(wide::f32x8::splat(0.905588f32), x4448, -x4515);
-    x4526 = crate::mul_add::f32x8(wide::f32x8::splat(0.905588f32), x4449, x4519);
-    x4527 = crate::mul_add::f32x8(wide::f32x8::splat(0.905588f32), x4260, -x4524);
+    x4524 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.015211161f32) * x4450,
+        wide::f32x8::splat(0.015211161f32),
+        x4450,
+        x4521,
+    );
+    x4525 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.905588f32) * x4448,
+        wide::f32x8::splat(0.905588f32),
+        x4448,
+        -x4515,
+    );
+    x4526 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.905588f32) * x4449,
+        wide::f32x8::splat(0.905588f32),
+        x4449,
+        x4519,
+    );
+    x4527 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.905588f32) * x4260,
+        wide::f32x8::splat(0.905588f32),
+        x4260,
+        -x4524,
+    );
     x4528 = wide::f32x8::splat(0.0057795886f32) * x4450;
-    x4530 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000025904608f32), x4451, x4528);
-    x4532 = crate::mul_add::f32x8(wide::f32x8::splat(0.000009253298f32), x4441, x4530);
+    x4530 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000025904608f32) * x4451,
+        wide::f32x8::splat(0.0000025904608f32),
+        x4451,
+        x4528,
+    );
+    x4532 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000009253298f32) * x4441,
+        wide::f32x8::splat(0.000009253298f32),
+        x4441,
+        x4530,
+    );
     x4533 = wide::f32x8::splat(0.0000025904608f32) * x4450;
-    x4535 = crate::mul_add::f32x8(wide::f32x8::splat(0.005524113f32), x4451, x4533);
-    x4538 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0009126697f32), x4441, x4535);
+    x4535 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005524113f32) * x4451,
+        wide::f32x8::splat(0.005524113f32),
+        x4451,
+        x4533,
+    );
+    x4538 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0009126697f32) * x4441,
+        -wide::f32x8::splat(0.0009126697f32),
+        x4441,
+        x4535,
+    );
     x4539 = wide::f32x8::splat(0.000009253298f32) * x4450;
-    x4542 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0009126697f32), x4451, x4539);
-    x4544 = crate::mul_add::f32x8(wide::f32x8::splat(0.0013875131f32), x4441, x4542);
+    x4542 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0009126697f32) * x4451,
+        -wide::f32x8::splat(0.0009126697f32),
+        x4451,
+        x4539,
+    );
+    x4544 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0013875131f32) * x4441,
+        wide::f32x8::splat(0.0013875131f32),
+        x4441,
+        x4542,
+    );
     x4545 = wide::f32x8::splat(0.015211161f32) * x4260;
-    x4549 = crate::mul_add::f32x8(wide::f32x8::splat(0.05433528f32), x4449, -x4545);
+    x4549 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05433528f32) * x4449,
+        wide::f32x8::splat(0.05433528f32),
+        x4449,
+        -x4545,
+    );
     x4550 = wide::f32x8::splat(0.05433528f32) * x4448;
-    x4553 = crate::mul_add::f32x8(wide::f32x8::splat(0.00015422163f32), x4260, x4550);
+    x4553 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00015422163f32) * x4260,
+        wide::f32x8::splat(0.00015422163f32),
+        x4260,
+        x4550,
+    );
     x4555 = wide::f32x8::splat(0.00015422163f32) * x4449;
-    x4558 = crate::mul_add::f32x8(wide::f32x8::splat(0.015211161f32), x4448, x4555);
+    x4558 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.015211161f32) * x4448,
+        wide::f32x8::splat(0.015211161f32),
+        x4448,
+        x4555,
+    );
     x4559 = x4532 + x4549;
     x4560 = x4538 - x4553;
     x4561 = x4544 + x4558;
     x4562 = x4419 * x4473;
-    x4564 = crate::mul_add::f32x8(-x4420, x4472, x4562);
+    x4564 = crate::mul_add::f32x8(-x4420 * x4472, -x4420, x4472, x4562);
     x4565 = x4420 * x4471;
-    x4567 = crate::mul_add::f32x8(-x4415, x4473, x4565);
+    x4567 = crate::mul_add::f32x8(-x4415 * x4473, -x4415, x4473, x4565);
     x4568 = x4415 * x4472;
-    x4570 = crate::mul_add::f32x8(-x4419, x4471, x4568);
+    x4570 = crate::mul_add::f32x8(-x4419 * x4471, -x4419, x4471, x4568);
     x4571 = x4419 * x4507;
-    x4573 = crate::mul_add::f32x8(-x4420, x4506, x4571);
+    x4573 = crate::mul_add::f32x8(-x4420 * x4506, -x4420, x4506, x4571);
     x4574 = x4420 * x4505;
-    x4576 = crate::mul_add::f32x8(-x4415, x4507, x4574);
+    x4576 = crate::mul_add::f32x8(-x4415 * x4507, -x4415, x4507, x4574);
     x4577 = x4415 * x4506;
-    x4579 = crate::mul_add::f32x8(-x4419, x4505, x4577);
+    x4579 = crate::mul_add::f32x8(-x4419 * x4505, -x4419, x4505, x4577);
     x4580 = x4412 * x4473;
-    x4582 = crate::mul_add::f32x8(-x4224, x4472, x4580);
+    x4582 = crate::mul_add::f32x8(-x4224 * x4472, -x4224, x4472, x4580);
     x4583 = x4224 * x4471;
-    x4585 = crate::mul_add::f32x8(-x4408, x4473, x4583);
+    x4585 = crate::mul_add::f32x8(-x4408 * x4473, -x4408, x4473, x4583);
     x4586 = x4408 * x4472;
-    x4588 = crate::mul_add::f32x8(-x4412, x4471, x4586);
+    x4588 = crate::mul_add::f32x8(-x4412 * x4471, -x4412, x4471, x4586);
     x4589 = x4573 + x4582;
     x4590 = x4576 + x4585;
     x4591 = x4579 + x4588;
@@ -2902,104 +5992,274 @@ fn rnea_part_1(
     x4595 = x4559 + x4589;
     x4596 = x4560 + x4590;
     x4597 = x4561 + x4591;
-    x4602 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x4419, x4408);
-    x4603 = crate::mul_add::f32x8(wide::f32x8::splat(0.1455f32), x4415, x4412);
+    x4602 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x4419,
+        -wide::f32x8::splat(0.1455f32),
+        x4419,
+        x4408,
+    );
+    x4603 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x4415,
+        wide::f32x8::splat(0.1455f32),
+        x4415,
+        x4412,
+    );
     x4604 = x886 * x4602;
-    x4607 = crate::mul_add::f32x8(-x885, x4224, x4604);
+    x4607 = crate::mul_add::f32x8(-x885 * x4224, -x885, x4224, x4604);
     x4608 = x885 * x4602;
-    x4610 = crate::mul_add::f32x8(x886, x4224, x4608);
+    x4610 = crate::mul_add::f32x8(x886 * x4224, x886, x4224, x4608);
     x4611 = x886 * x4415;
-    x4614 = crate::mul_add::f32x8(-x885, x4420, x4611);
+    x4614 = crate::mul_add::f32x8(-x885 * x4420, -x885, x4420, x4611);
     x4615 = x885 * x4415;
-    x4617 = crate::mul_add::f32x8(x886, x4420, x4615);
+    x4617 = crate::mul_add::f32x8(x886 * x4420, x886, x4420, x4615);
     x4618 = v[23] + x4419;
-    x4623 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x4451, x4448);
-    x4624 = crate::mul_add::f32x8(wide::f32x8::splat(0.1455f32), x4450, x4449);
+    x4623 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x4451,
+        -wide::f32x8::splat(0.1455f32),
+        x4451,
+        x4448,
+    );
+    x4624 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x4450,
+        wide::f32x8::splat(0.1455f32),
+        x4450,
+        x4449,
+    );
     x4625 = x886 * x4623;
-    x4628 = crate::mul_add::f32x8(-x885, x4260, x4625);
+    x4628 = crate::mul_add::f32x8(-x885 * x4260, -x885, x4260, x4625);
     x4629 = x885 * x4623;
-    x4631 = crate::mul_add::f32x8(x886, x4260, x4629);
+    x4631 = crate::mul_add::f32x8(x886 * x4260, x886, x4260, x4629);
     x4632 = x886 * x4450;
-    x4635 = crate::mul_add::f32x8(-x885, x4441, x4632);
+    x4635 = crate::mul_add::f32x8(-x885 * x4441, -x885, x4441, x4632);
     x4636 = x885 * x4450;
-    x4638 = crate::mul_add::f32x8(x886, x4441, x4636);
+    x4638 = crate::mul_add::f32x8(x886 * x4441, x886, x4441, x4636);
     x4639 = a[23] + x4451;
-    x4646 = crate::mul_add::f32x8(-v[23], x4610, x4628);
-    x4647 = crate::mul_add::f32x8(v[23], x4607, x4631);
-    x4648 = crate::mul_add::f32x8(-v[23], x4617, x4635);
-    x4649 = crate::mul_add::f32x8(v[23], x4614, x4638);
+    x4646 = crate::mul_add::f32x8(-v[23] * x4610, -v[23], x4610, x4628);
+    x4647 = crate::mul_add::f32x8(v[23] * x4607, v[23], x4607, x4631);
+    x4648 = crate::mul_add::f32x8(-v[23] * x4617, -v[23], x4617, x4635);
+    x4649 = crate::mul_add::f32x8(v[23] * x4614, v[23], x4614, x4638);
     x4653 = wide::f32x8::splat(0.00003867129f32) * x4617;
-    x4656 = crate::mul_add::f32x8(wide::f32x8::splat(0.02026702f32), x4618, x4653);
+    x4656 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.02026702f32) * x4618,
+        wide::f32x8::splat(0.02026702f32),
+        x4618,
+        x4653,
+    );
     x4657 = wide::f32x8::splat(0.02026702f32) * x4614;
-    x4661 = crate::mul_add::f32x8(wide::f32x8::splat(0.002075638f32), x4617, -x4657);
+    x4661 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.002075638f32) * x4617,
+        wide::f32x8::splat(0.002075638f32),
+        x4617,
+        -x4657,
+    );
     x4662 = wide::f32x8::splat(0.002075638f32) * x4618;
-    x4665 = crate::mul_add::f32x8(wide::f32x8::splat(0.00003867129f32), x4614, x4662);
-    x4667 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x4607, -x4656);
-    x4668 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x4603, -x4661);
-    x4669 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x4610, x4665);
+    x4665 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00003867129f32) * x4614,
+        wide::f32x8::splat(0.00003867129f32),
+        x4614,
+        x4662,
+    );
+    x4667 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x4607,
+        wide::f32x8::splat(0.35839f32),
+        x4607,
+        -x4656,
+    );
+    x4668 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x4603,
+        wide::f32x8::splat(0.35839f32),
+        x4603,
+        -x4661,
+    );
+    x4669 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x4610,
+        wide::f32x8::splat(0.35839f32),
+        x4610,
+        x4665,
+    );
     x4670 = wide::f32x8::splat(0.005723087f32) * x4614;
-    x4672 = crate::mul_add::f32x8(wide::f32x8::splat(0.00000023039581f32), x4618, x4670);
-    x4675 = crate::mul_add::f32x8(-wide::f32x8::splat(0.000088574736f32), x4617, x4672);
+    x4672 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00000023039581f32) * x4618,
+        wide::f32x8::splat(0.00000023039581f32),
+        x4618,
+        x4670,
+    );
+    x4675 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000088574736f32) * x4617,
+        -wide::f32x8::splat(0.000088574736f32),
+        x4617,
+        x4672,
+    );
     x4676 = wide::f32x8::splat(0.00000023039581f32) * x4614;
-    x4678 = crate::mul_add::f32x8(wide::f32x8::splat(0.005736824f32), x4618, x4676);
-    x4680 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000016502393f32), x4617, x4678);
+    x4678 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005736824f32) * x4618,
+        wide::f32x8::splat(0.005736824f32),
+        x4618,
+        x4676,
+    );
+    x4680 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000016502393f32) * x4617,
+        wide::f32x8::splat(0.0000016502393f32),
+        x4617,
+        x4678,
+    );
     x4681 = wide::f32x8::splat(0.000088574736f32) * x4614;
-    x4684 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000016502393f32), x4618, -x4681);
-    x4686 = crate::mul_add::f32x8(wide::f32x8::splat(0.00012299241f32), x4617, x4684);
+    x4684 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000016502393f32) * x4618,
+        wide::f32x8::splat(0.0000016502393f32),
+        x4618,
+        -x4681,
+    );
+    x4686 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00012299241f32) * x4617,
+        wide::f32x8::splat(0.00012299241f32),
+        x4617,
+        x4684,
+    );
     x4687 = wide::f32x8::splat(0.00003867129f32) * x4610;
-    x4690 = crate::mul_add::f32x8(wide::f32x8::splat(0.02026702f32), x4603, x4687);
+    x4690 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.02026702f32) * x4603,
+        wide::f32x8::splat(0.02026702f32),
+        x4603,
+        x4687,
+    );
     x4691 = wide::f32x8::splat(0.02026702f32) * x4607;
-    x4695 = crate::mul_add::f32x8(wide::f32x8::splat(0.002075638f32), x4610, -x4691);
+    x4695 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.002075638f32) * x4610,
+        wide::f32x8::splat(0.002075638f32),
+        x4610,
+        -x4691,
+    );
     x4696 = wide::f32x8::splat(0.002075638f32) * x4603;
-    x4699 = crate::mul_add::f32x8(wide::f32x8::splat(0.00003867129f32), x4607, x4696);
+    x4699 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00003867129f32) * x4607,
+        wide::f32x8::splat(0.00003867129f32),
+        x4607,
+        x4696,
+    );
     x4701 = x4675 + x4690;
     x4702 = x4680 + x4695;
     x4703 = x4686 - x4699;
     x4707 = wide::f32x8::splat(0.00003867129f32) * x4649;
-    x4710 = crate::mul_add::f32x8(wide::f32x8::splat(0.02026702f32), x4639, x4707);
+    x4710 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.02026702f32) * x4639,
+        wide::f32x8::splat(0.02026702f32),
+        x4639,
+        x4707,
+    );
     x4711 = wide::f32x8::splat(0.02026702f32) * x4648;
-    x4715 = crate::mul_add::f32x8(wide::f32x8::splat(0.002075638f32), x4649, -x4711);
+    x4715 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.002075638f32) * x4649,
+        wide::f32x8::splat(0.002075638f32),
+        x4649,
+        -x4711,
+    );
     x4716 = wide::f32x8::splat(0.002075638f32) * x4639;
-    x4719 = crate::mul_add::f32x8(wide::f32x8::splat(0.00003867129f32), x4648, x4716);
-    x4721 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x4646, -x4710);
-    x4722 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x4624, -x4715);
-    x4723 = crate::mul_add::f32x8(wide::f32x8::splat(0.35839f32), x4647, x4719);
+    x4719 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00003867129f32) * x4648,
+        wide::f32x8::splat(0.00003867129f32),
+        x4648,
+        x4716,
+    );
+    x4721 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x4646,
+        wide::f32x8::splat(0.35839f32),
+        x4646,
+        -x4710,
+    );
+    x4722 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x4624,
+        wide::f32x8::splat(0.35839f32),
+        x4624,
+        -x4715,
+    );
+    x4723 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.35839f32) * x4647,
+        wide::f32x8::splat(0.35839f32),
+        x4647,
+        x4719,
+    );
     x4724 = wide::f32x8::splat(0.005723087f32) * x4648;
-    x4726 = crate::mul_add::f32x8(wide::f32x8::splat(0.00000023039581f32), x4639, x4724);
-    x4729 = crate::mul_add::f32x8(-wide::f32x8::splat(0.000088574736f32), x4649, x4726);
+    x4726 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00000023039581f32) * x4639,
+        wide::f32x8::splat(0.00000023039581f32),
+        x4639,
+        x4724,
+    );
+    x4729 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000088574736f32) * x4649,
+        -wide::f32x8::splat(0.000088574736f32),
+        x4649,
+        x4726,
+    );
     x4730 = wide::f32x8::splat(0.00000023039581f32) * x4648;
-    x4732 = crate::mul_add::f32x8(wide::f32x8::splat(0.005736824f32), x4639, x4730);
-    x4734 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000016502393f32), x4649, x4732);
+    x4732 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005736824f32) * x4639,
+        wide::f32x8::splat(0.005736824f32),
+        x4639,
+        x4730,
+    );
+    x4734 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000016502393f32) * x4649,
+        wide::f32x8::splat(0.0000016502393f32),
+        x4649,
+        x4732,
+    );
     x4735 = wide::f32x8::splat(0.000088574736f32) * x4648;
-    x4738 = crate::mul_add::f32x8(wide::f32x8::splat(0.0000016502393f32), x4639, -x4735);
-    x4740 = crate::mul_add::f32x8(wide::f32x8::splat(0.00012299241f32), x4649, x4738);
+    x4738 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0000016502393f32) * x4639,
+        wide::f32x8::splat(0.0000016502393f32),
+        x4639,
+        -x4735,
+    );
+    x4740 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00012299241f32) * x4649,
+        wide::f32x8::splat(0.00012299241f32),
+        x4649,
+        x4738,
+    );
     x4741 = wide::f32x8::splat(0.00003867129f32) * x4647;
-    x4744 = crate::mul_add::f32x8(wide::f32x8::splat(0.02026702f32), x4624, x4741);
+    x4744 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.02026702f32) * x4624,
+        wide::f32x8::splat(0.02026702f32),
+        x4624,
+        x4741,
+    );
     x4745 = wide::f32x8::splat(0.02026702f32) * x4646;
-    x4749 = crate::mul_add::f32x8(wide::f32x8::splat(0.002075638f32), x4647, -x4745);
+    x4749 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.002075638f32) * x4647,
+        wide::f32x8::splat(0.002075638f32),
+        x4647,
+        -x4745,
+    );
     x4750 = wide::f32x8::splat(0.002075638f32) * x4624;
-    x4753 = crate::mul_add::f32x8(wide::f32x8::splat(0.00003867129f32), x4646, x4750);
+    x4753 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00003867129f32) * x4646,
+        wide::f32x8::splat(0.00003867129f32),
+        x4646,
+        x4750,
+    );
     x4755 = x4729 + x4744;
     x4756 = x4734 + x4749;
     x4757 = x4740 - x4753;
     x4758 = x4618 * x4669;
-    x4760 = crate::mul_add::f32x8(-x4617, x4668, x4758);
+    x4760 = crate::mul_add::f32x8(-x4617 * x4668, -x4617, x4668, x4758);
     x4761 = x4617 * x4667;
-    x4763 = crate::mul_add::f32x8(-x4614, x4669, x4761);
+    x4763 = crate::mul_add::f32x8(-x4614 * x4669, -x4614, x4669, x4761);
     x4764 = x4614 * x4668;
-    x4766 = crate::mul_add::f32x8(-x4618, x4667, x4764);
+    x4766 = crate::mul_add::f32x8(-x4618 * x4667, -x4618, x4667, x4764);
     x4767 = x4618 * x4703;
-    x4769 = crate::mul_add::f32x8(-x4617, x4702, x4767);
+    x4769 = crate::mul_add::f32x8(-x4617 * x4702, -x4617, x4702, x4767);
     x4770 = x4617 * x4701;
-    x4772 = crate::mul_add::f32x8(-x4614, x4703, x4770);
+    x4772 = crate::mul_add::f32x8(-x4614 * x4703, -x4614, x4703, x4770);
     x4773 = x4614 * x4702;
-    x4775 = crate::mul_add::f32x8(-x4618, x4701, x4773);
+    x4775 = crate::mul_add::f32x8(-x4618 * x4701, -x4618, x4701, x4773);
     x4776 = x4603 * x4669;
-    x4778 = crate::mul_add::f32x8(-x4610, x4668, x4776);
+    x4778 = crate::mul_add::f32x8(-x4610 * x4668, -x4610, x4668, x4776);
     x4779 = x4610 * x4667;
-    x4781 = crate::mul_add::f32x8(-x4607, x4669, x4779);
+    x4781 = crate::mul_add::f32x8(-x4607 * x4669, -x4607, x4669, x4779);
     x4782 = x4607 * x4668;
-    x4784 = crate::mul_add::f32x8(-x4603, x4667, x4782);
+    x4784 = crate::mul_add::f32x8(-x4603 * x4667, -x4603, x4667, x4782);
     x4785 = x4769 + x4778;
     x4786 = x4772 + x4781;
     x4787 = x4775 + x4784;
@@ -3010,15 +6270,25 @@ fn rnea_part_1(
     x4792 = x4756 + x4786;
     x4793 = x4757 + x4787;
     x4794 = x886 * x4788;
-    x4796 = crate::mul_add::f32x8(x885, x4790, x4794);
+    x4796 = crate::mul_add::f32x8(x885 * x4790, x885, x4790, x4794);
     x4797 = x885 * x4788;
-    x4800 = crate::mul_add::f32x8(x886, x4790, -x4797);
+    x4800 = crate::mul_add::f32x8(x886 * x4790, x886, x4790, -x4797);
     x4801 = x886 * x4791;
-    x4803 = crate::mul_add::f32x8(x885, x4793, x4801);
+    x4803 = crate::mul_add::f32x8(x885 * x4793, x885, x4793, x4801);
     x4804 = x885 * x4791;
-    x4807 = crate::mul_add::f32x8(x886, x4793, -x4804);
-    x4812 = crate::mul_add::f32x8(wide::f32x8::splat(0.1455f32), x4789, x4803);
-    x4813 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x4796, x4792);
+    x4807 = crate::mul_add::f32x8(x886 * x4793, x886, x4793, -x4804);
+    x4812 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x4789,
+        wide::f32x8::splat(0.1455f32),
+        x4789,
+        x4803,
+    );
+    x4813 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x4796,
+        -wide::f32x8::splat(0.1455f32),
+        x4796,
+        x4792,
+    );
     x4814 = x4592 + x4796;
     x4815 = x4593 + x4789;
     x4816 = x4594 + x4800;
@@ -3026,15 +6296,25 @@ fn rnea_part_1(
     x4818 = x4596 + x4813;
     x4819 = x4597 + x4807;
     x4820 = x853 * x4814;
-    x4823 = crate::mul_add::f32x8(-x852, x4815, x4820);
+    x4823 = crate::mul_add::f32x8(-x852 * x4815, -x852, x4815, x4820);
     x4824 = x852 * x4814;
-    x4826 = crate::mul_add::f32x8(x853, x4815, x4824);
+    x4826 = crate::mul_add::f32x8(x853 * x4815, x853, x4815, x4824);
     x4827 = x853 * x4817;
-    x4830 = crate::mul_add::f32x8(-x852, x4818, x4827);
+    x4830 = crate::mul_add::f32x8(-x852 * x4818, -x852, x4818, x4827);
     x4831 = x852 * x4817;
-    x4833 = crate::mul_add::f32x8(x853, x4818, x4831);
-    x4838 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x4826, x4830);
-    x4839 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x4823, x4833);
+    x4833 = crate::mul_add::f32x8(x853 * x4818, x853, x4818, x4831);
+    x4838 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x4826,
+        wide::f32x8::splat(0.1025f32),
+        x4826,
+        x4830,
+    );
+    x4839 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x4823,
+        -wide::f32x8::splat(0.1025f32),
+        x4823,
+        x4833,
+    );
     x4840 = x4394 + x4823;
     x4841 = x4395 + x4826;
     x4842 = x4396 + x4816;
@@ -3042,15 +6322,25 @@ fn rnea_part_1(
     x4844 = x4398 + x4839;
     x4845 = x4399 + x4819;
     x4846 = x826 * x4841;
-    x4849 = crate::mul_add::f32x8(-x825, x4842, x4846);
+    x4849 = crate::mul_add::f32x8(-x825 * x4842, -x825, x4842, x4846);
     x4850 = x825 * x4841;
-    x4852 = crate::mul_add::f32x8(x826, x4842, x4850);
+    x4852 = crate::mul_add::f32x8(x826 * x4842, x826, x4842, x4850);
     x4853 = x826 * x4844;
-    x4856 = crate::mul_add::f32x8(-x825, x4845, x4853);
+    x4856 = crate::mul_add::f32x8(-x825 * x4845, -x825, x4845, x4853);
     x4857 = x825 * x4844;
-    x4859 = crate::mul_add::f32x8(x826, x4845, x4857);
-    x4863 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x4852, x4843);
-    x4864 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x4840, x4859);
+    x4859 = crate::mul_add::f32x8(x826 * x4845, x826, x4845, x4857);
+    x4863 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x4852,
+        wide::f32x8::splat(0.0575f32),
+        x4852,
+        x4843,
+    );
+    x4864 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x4840,
+        -wide::f32x8::splat(0.0575f32),
+        x4840,
+        x4859,
+    );
     x4865 = x4207 + x4840;
     x4866 = x4208 + x4849;
     x4867 = x4209 + x4852;
@@ -3058,19 +6348,34 @@ fn rnea_part_1(
     x4869 = x4211 + x4856;
     x4870 = x4212 + x4864;
     x4871 = x793 * x4865;
-    x4873 = crate::mul_add::f32x8(x792, x4867, x4871);
+    x4873 = crate::mul_add::f32x8(x792 * x4867, x792, x4867, x4871);
     x4874 = x792 * x4865;
-    x4877 = crate::mul_add::f32x8(x793, x4867, -x4874);
+    x4877 = crate::mul_add::f32x8(x793 * x4867, x793, x4867, -x4874);
     x4878 = x793 * x4868;
-    x4880 = crate::mul_add::f32x8(x792, x4870, x4878);
+    x4880 = crate::mul_add::f32x8(x792 * x4870, x792, x4870, x4878);
     x4881 = x792 * x4868;
-    x4884 = crate::mul_add::f32x8(x793, x4870, -x4881);
+    x4884 = crate::mul_add::f32x8(x793 * x4870, x793, x4870, -x4881);
     x4885 = wide::f32x8::splat(0.17608f32) * x4877;
-    x4887 = crate::mul_add::f32x8(-wide::f32x8::splat(0.24657f32), x4866, x4885);
+    x4887 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.24657f32) * x4866,
+        -wide::f32x8::splat(0.24657f32),
+        x4866,
+        x4885,
+    );
     x4888 = wide::f32x8::splat(0.24657f32) * x4873;
-    x4890 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x4877, x4888);
+    x4890 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x4877,
+        -wide::f32x8::splat(0.01346f32),
+        x4877,
+        x4888,
+    );
     x4891 = wide::f32x8::splat(0.01346f32) * x4866;
-    x4893 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17608f32), x4873, x4891);
+    x4893 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17608f32) * x4873,
+        -wide::f32x8::splat(0.17608f32),
+        x4873,
+        x4891,
+    );
     x4894 = x4880 + x4887;
     x4895 = x4869 + x4890;
     x4896 = x4884 + x4893;
@@ -3081,15 +6386,25 @@ fn rnea_part_1(
     x4901 = x1072 + x4895;
     x4902 = x1073 + x4896;
     x4903 = x759 * x4030;
-    x4905 = crate::mul_add::f32x8(x758, x4032, x4903);
+    x4905 = crate::mul_add::f32x8(x758 * x4032, x758, x4032, x4903);
     x4906 = x758 * x4030;
-    x4909 = crate::mul_add::f32x8(x759, x4032, -x4906);
+    x4909 = crate::mul_add::f32x8(x759 * x4032, x759, x4032, -x4906);
     x4910 = x759 * x4033;
-    x4912 = crate::mul_add::f32x8(x758, x4035, x4910);
+    x4912 = crate::mul_add::f32x8(x758 * x4035, x758, x4035, x4910);
     x4913 = x758 * x4033;
-    x4916 = crate::mul_add::f32x8(x759, x4035, -x4913);
-    x4921 = crate::mul_add::f32x8(wide::f32x8::splat(0.1455f32), x4031, x4912);
-    x4922 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1455f32), x4905, x4034);
+    x4916 = crate::mul_add::f32x8(x759 * x4035, x759, x4035, -x4913);
+    x4921 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1455f32) * x4031,
+        wide::f32x8::splat(0.1455f32),
+        x4031,
+        x4912,
+    );
+    x4922 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x4905,
+        -wide::f32x8::splat(0.1455f32),
+        x4905,
+        x4034,
+    );
     x4923 = x3804 + x4905;
     x4924 = x3805 + x4031;
     x4925 = x3806 + x4909;
@@ -3097,15 +6412,25 @@ fn rnea_part_1(
     x4927 = x3808 + x4922;
     x4928 = x3809 + x4916;
     x4929 = x724 * x4923;
-    x4932 = crate::mul_add::f32x8(-x723, x4924, x4929);
+    x4932 = crate::mul_add::f32x8(-x723 * x4924, -x723, x4924, x4929);
     x4933 = x723 * x4923;
-    x4935 = crate::mul_add::f32x8(x724, x4924, x4933);
+    x4935 = crate::mul_add::f32x8(x724 * x4924, x724, x4924, x4933);
     x4936 = x724 * x4926;
-    x4939 = crate::mul_add::f32x8(-x723, x4927, x4936);
+    x4939 = crate::mul_add::f32x8(-x723 * x4927, -x723, x4927, x4936);
     x4940 = x723 * x4926;
-    x4942 = crate::mul_add::f32x8(x724, x4927, x4940);
-    x4947 = crate::mul_add::f32x8(wide::f32x8::splat(0.1025f32), x4935, x4939);
-    x4948 = crate::mul_add::f32x8(-wide::f32x8::splat(0.1025f32), x4932, x4942);
+    x4942 = crate::mul_add::f32x8(x724 * x4927, x724, x4927, x4940);
+    x4947 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.1025f32) * x4935,
+        wide::f32x8::splat(0.1025f32),
+        x4935,
+        x4939,
+    );
+    x4948 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x4932,
+        -wide::f32x8::splat(0.1025f32),
+        x4932,
+        x4942,
+    );
     x4949 = x3604 + x4932;
     x4950 = x3605 + x4935;
     x4951 = x3606 + x4925;
@@ -3113,15 +6438,25 @@ fn rnea_part_1(
     x4953 = x3608 + x4948;
     x4954 = x3609 + x4928;
     x4955 = x688 * x4950;
-    x4958 = crate::mul_add::f32x8(-x687, x4951, x4955);
+    x4958 = crate::mul_add::f32x8(-x687 * x4951, -x687, x4951, x4955);
     x4959 = x687 * x4950;
-    x4961 = crate::mul_add::f32x8(x688, x4951, x4959);
+    x4961 = crate::mul_add::f32x8(x688 * x4951, x688, x4951, x4959);
     x4962 = x688 * x4953;
-    x4965 = crate::mul_add::f32x8(-x687, x4954, x4962);
+    x4965 = crate::mul_add::f32x8(-x687 * x4954, -x687, x4954, x4962);
     x4966 = x687 * x4953;
-    x4968 = crate::mul_add::f32x8(x688, x4954, x4966);
-    x4973 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0575f32), x4961, x4952);
-    x4974 = crate::mul_add::f32x8(wide::f32x8::splat(0.0575f32), x4949, x4968);
+    x4968 = crate::mul_add::f32x8(x688 * x4954, x688, x4954, x4966);
+    x4973 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x4961,
+        -wide::f32x8::splat(0.0575f32),
+        x4961,
+        x4952,
+    );
+    x4974 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0575f32) * x4949,
+        wide::f32x8::splat(0.0575f32),
+        x4949,
+        x4968,
+    );
     x4975 = x3395 + x4949;
     x4976 = x3396 + x4958;
     x4977 = x3397 + x4961;
@@ -3129,19 +6464,34 @@ fn rnea_part_1(
     x4979 = x3399 + x4965;
     x4980 = x3400 + x4974;
     x4981 = x638 * x4975;
-    x4983 = crate::mul_add::f32x8(x637, x4977, x4981);
+    x4983 = crate::mul_add::f32x8(x637 * x4977, x637, x4977, x4981);
     x4984 = x637 * x4975;
-    x4987 = crate::mul_add::f32x8(x638, x4977, -x4984);
+    x4987 = crate::mul_add::f32x8(x638 * x4977, x638, x4977, -x4984);
     x4988 = x638 * x4978;
-    x4990 = crate::mul_add::f32x8(x637, x4980, x4988);
+    x4990 = crate::mul_add::f32x8(x637 * x4980, x637, x4980, x4988);
     x4991 = x637 * x4978;
-    x4994 = crate::mul_add::f32x8(x638, x4980, -x4991);
+    x4994 = crate::mul_add::f32x8(x638 * x4980, x638, x4980, -x4991);
     x4995 = wide::f32x8::splat(0.17608f32) * x4987;
-    x4998 = crate::mul_add::f32x8(wide::f32x8::splat(0.24657f32), x4976, x4995);
+    x4998 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x4976,
+        wide::f32x8::splat(0.24657f32),
+        x4976,
+        x4995,
+    );
     x5000 = wide::f32x8::splat(0.24657f32) * x4983;
-    x5002 = crate::mul_add::f32x8(-wide::f32x8::splat(0.01346f32), x4987, x5000);
+    x5002 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.01346f32) * x4987,
+        -wide::f32x8::splat(0.01346f32),
+        x4987,
+        x5000,
+    );
     x5003 = wide::f32x8::splat(0.01346f32) * x4976;
-    x5006 = crate::mul_add::f32x8(wide::f32x8::splat(0.17608f32), x4983, x5003);
+    x5006 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x4983,
+        wide::f32x8::splat(0.17608f32),
+        x4983,
+        x5003,
+    );
     x5007 = x4990 - x4998;
     x5008 = x4979 + x5002;
     x5009 = x4994 + x5006;
@@ -3152,15 +6502,25 @@ fn rnea_part_1(
     x5014 = x4901 + x5008;
     x5015 = x4902 + x5009;
     x5016 = x602 * x3168;
-    x5018 = crate::mul_add::f32x8(x601, x3170, x5016);
+    x5018 = crate::mul_add::f32x8(x601 * x3170, x601, x3170, x5016);
     x5019 = x601 * x3168;
-    x5022 = crate::mul_add::f32x8(x602, x3170, -x5019);
+    x5022 = crate::mul_add::f32x8(x602 * x3170, x602, x3170, -x5019);
     x5023 = x602 * x3171;
-    x5025 = crate::mul_add::f32x8(x601, x3173, x5023);
+    x5025 = crate::mul_add::f32x8(x601 * x3173, x601, x3173, x5023);
     x5026 = x601 * x3171;
-    x5029 = crate::mul_add::f32x8(x602, x3173, -x5026);
-    x5034 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x3169, x5025);
-    x5035 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x5018, x3172);
+    x5029 = crate::mul_add::f32x8(x602 * x3173, x602, x3173, -x5026);
+    x5034 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x3169,
+        wide::f32x8::splat(0.2785f32),
+        x3169,
+        x5025,
+    );
+    x5035 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x5018,
+        -wide::f32x8::splat(0.2785f32),
+        x5018,
+        x3172,
+    );
     x5036 = x3016 + x5018;
     x5037 = x3017 + x3169;
     x5038 = x3018 + x5022;
@@ -3168,15 +6528,25 @@ fn rnea_part_1(
     x5040 = x3020 + x5035;
     x5041 = x3021 + x5029;
     x5042 = x569 * x5036;
-    x5044 = crate::mul_add::f32x8(x568, x5038, x5042);
+    x5044 = crate::mul_add::f32x8(x568 * x5038, x568, x5038, x5042);
     x5045 = x568 * x5036;
-    x5048 = crate::mul_add::f32x8(x569, x5038, -x5045);
+    x5048 = crate::mul_add::f32x8(x569 * x5038, x569, x5038, -x5045);
     x5049 = x569 * x5039;
-    x5051 = crate::mul_add::f32x8(x568, x5041, x5049);
+    x5051 = crate::mul_add::f32x8(x568 * x5041, x568, x5041, x5049);
     x5052 = x568 * x5039;
-    x5055 = crate::mul_add::f32x8(x569, x5041, -x5052);
-    x5060 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x5037, x5051);
-    x5061 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x5044, x5040);
+    x5055 = crate::mul_add::f32x8(x569 * x5041, x569, x5041, -x5052);
+    x5060 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x5037,
+        wide::f32x8::splat(0.267f32),
+        x5037,
+        x5051,
+    );
+    x5061 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x5044,
+        -wide::f32x8::splat(0.267f32),
+        x5044,
+        x5040,
+    );
     x5062 = x2827 + x5044;
     x5063 = x2828 + x5037;
     x5064 = x2829 + x5048;
@@ -3184,17 +6554,32 @@ fn rnea_part_1(
     x5066 = x2831 + x5061;
     x5067 = x2832 + x5055;
     x5068 = x528 * x5062;
-    x5070 = crate::mul_add::f32x8(x532, x5064, x5068);
+    x5070 = crate::mul_add::f32x8(x532 * x5064, x532, x5064, x5068);
     x5071 = x534 * x5062;
-    x5073 = crate::mul_add::f32x8(x528, x5064, x5071);
+    x5073 = crate::mul_add::f32x8(x528 * x5064, x528, x5064, x5071);
     x5074 = x528 * x5065;
-    x5076 = crate::mul_add::f32x8(x532, x5067, x5074);
+    x5076 = crate::mul_add::f32x8(x532 * x5067, x532, x5067, x5074);
     x5077 = x534 * x5065;
-    x5079 = crate::mul_add::f32x8(x528, x5067, x5077);
+    x5079 = crate::mul_add::f32x8(x528 * x5067, x528, x5067, x5077);
     x5084 = wide::f32x8::splat(0.071f32) * x5063;
-    x5087 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x5070, x5084);
-    x5088 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x5073, x5076);
-    x5089 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x5073, x5066);
+    x5087 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x5070,
+        wide::f32x8::splat(0.0018375f32),
+        x5070,
+        x5084,
+    );
+    x5088 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x5073,
+        -wide::f32x8::splat(0.0018375f32),
+        x5073,
+        x5076,
+    );
+    x5089 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x5073,
+        -wide::f32x8::splat(0.071f32),
+        x5073,
+        x5066,
+    );
     x5090 = x5079 + x5087;
     x5091 = x2632 + x5070;
     x5092 = x2633 + x5063;
@@ -3203,26 +6588,41 @@ fn rnea_part_1(
     x5095 = x2636 + x5089;
     x5096 = x2637 + x5090;
     x5097 = wide::f32x8::splat(0.90630794f32) * x5091;
-    x5099 = crate::mul_add::f32x8(x464, x5092, x5097);
-    x5101 = crate::mul_add::f32x8(x465, x5093, x5099);
+    x5099 = crate::mul_add::f32x8(x464 * x5092, x464, x5092, x5097);
+    x5101 = crate::mul_add::f32x8(x465 * x5093, x465, x5093, x5099);
     x5102 = x462 * x5092;
-    x5105 = crate::mul_add::f32x8(-x461, x5093, x5102);
+    x5105 = crate::mul_add::f32x8(-x461 * x5093, -x461, x5093, x5102);
     x5106 = wide::f32x8::splat(0.42261797f32) * x5091;
-    x5109 = crate::mul_add::f32x8(x466, x5092, -x5106);
-    x5111 = crate::mul_add::f32x8(x467, x5093, x5109);
+    x5109 = crate::mul_add::f32x8(x466 * x5092, x466, x5092, -x5106);
+    x5111 = crate::mul_add::f32x8(x467 * x5093, x467, x5093, x5109);
     x5112 = wide::f32x8::splat(0.90630794f32) * x5094;
-    x5114 = crate::mul_add::f32x8(x464, x5095, x5112);
-    x5116 = crate::mul_add::f32x8(x465, x5096, x5114);
+    x5114 = crate::mul_add::f32x8(x464 * x5095, x464, x5095, x5112);
+    x5116 = crate::mul_add::f32x8(x465 * x5096, x465, x5096, x5114);
     x5117 = x462 * x5095;
-    x5120 = crate::mul_add::f32x8(-x461, x5096, x5117);
+    x5120 = crate::mul_add::f32x8(-x461 * x5096, -x461, x5096, x5117);
     x5121 = wide::f32x8::splat(0.42261797f32) * x5094;
-    x5124 = crate::mul_add::f32x8(x466, x5095, -x5121);
-    x5126 = crate::mul_add::f32x8(x467, x5096, x5124);
+    x5124 = crate::mul_add::f32x8(x466 * x5095, x466, x5095, -x5121);
+    x5126 = crate::mul_add::f32x8(x467 * x5096, x467, x5096, x5124);
     x5129 = wide::f32x8::splat(0.07499f32) * x5101;
-    x5133 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x5111, -x5129);
-    x5136 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x5105, x5116);
+    x5133 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x5111,
+        wide::f32x8::splat(0.06435f32),
+        x5111,
+        -x5129,
+    );
+    x5136 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x5105,
+        wide::f32x8::splat(0.07499f32),
+        x5105,
+        x5116,
+    );
     x5137 = x5120 + x5133;
-    x5138 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x5105, x5126);
+    x5138 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x5105,
+        -wide::f32x8::splat(0.06435f32),
+        x5105,
+        x5126,
+    );
     x5139 = x2399 + x5101;
     x5140 = x2400 + x5105;
     x5141 = x2401 + x5111;
@@ -3230,27 +6630,62 @@ fn rnea_part_1(
     x5143 = x2403 + x5137;
     x5144 = x2404 + x5138;
     x5145 = x410 * x5139;
-    x5148 = crate::mul_add::f32x8(-x411, x5140, x5145);
-    x5151 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x5141, x5148);
+    x5148 = crate::mul_add::f32x8(-x411 * x5140, -x411, x5140, x5145);
+    x5151 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x5141,
+        -wide::f32x8::splat(0.17364825f32),
+        x5141,
+        x5148,
+    );
     x5152 = x407 * x5139;
-    x5154 = crate::mul_add::f32x8(x408, x5140, x5152);
+    x5154 = crate::mul_add::f32x8(x408 * x5140, x408, x5140, x5152);
     x5155 = x413 * x5139;
-    x5158 = crate::mul_add::f32x8(-x414, x5140, x5155);
-    x5160 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x5141, x5158);
+    x5158 = crate::mul_add::f32x8(-x414 * x5140, -x414, x5140, x5155);
+    x5160 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x5141,
+        wide::f32x8::splat(0.9848077f32),
+        x5141,
+        x5158,
+    );
     x5161 = x410 * x5142;
-    x5164 = crate::mul_add::f32x8(-x411, x5143, x5161);
-    x5167 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x5144, x5164);
+    x5164 = crate::mul_add::f32x8(-x411 * x5143, -x411, x5143, x5161);
+    x5167 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x5144,
+        -wide::f32x8::splat(0.17364825f32),
+        x5144,
+        x5164,
+    );
     x5168 = x407 * x5142;
-    x5170 = crate::mul_add::f32x8(x408, x5143, x5168);
+    x5170 = crate::mul_add::f32x8(x408 * x5143, x408, x5143, x5168);
     x5171 = x413 * x5142;
-    x5174 = crate::mul_add::f32x8(-x414, x5143, x5171);
-    x5176 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x5144, x5174);
+    x5174 = crate::mul_add::f32x8(-x414 * x5143, -x414, x5143, x5171);
+    x5176 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x5144,
+        wide::f32x8::splat(0.9848077f32),
+        x5144,
+        x5174,
+    );
     x5177 = wide::f32x8::splat(0.082f32) * x5160;
-    x5180 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x5154, x5177);
+    x5180 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x5154,
+        wide::f32x8::splat(0.05735f32),
+        x5154,
+        x5177,
+    );
     x5181 = wide::f32x8::splat(0.05735f32) * x5151;
-    x5185 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x5160, -x5181);
+    x5185 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x5160,
+        wide::f32x8::splat(0.00565f32),
+        x5160,
+        -x5181,
+    );
     x5186 = wide::f32x8::splat(0.00565f32) * x5154;
-    x5189 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x5151, x5186);
+    x5189 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x5151,
+        wide::f32x8::splat(0.082f32),
+        x5151,
+        x5186,
+    );
     x5191 = x5167 + x5180;
     x5192 = x5170 + x5185;
     x5193 = x5176 - x5189;
@@ -3261,15 +6696,25 @@ fn rnea_part_1(
     x5198 = x5014 + x5192;
     x5199 = x5015 + x5193;
     x5200 = x374 * x2160;
-    x5202 = crate::mul_add::f32x8(x373, x2162, x5200);
+    x5202 = crate::mul_add::f32x8(x373 * x2162, x373, x2162, x5200);
     x5203 = x373 * x2160;
-    x5206 = crate::mul_add::f32x8(x374, x2162, -x5203);
+    x5206 = crate::mul_add::f32x8(x374 * x2162, x374, x2162, -x5203);
     x5207 = x374 * x2163;
-    x5209 = crate::mul_add::f32x8(x373, x2165, x5207);
+    x5209 = crate::mul_add::f32x8(x373 * x2165, x373, x2165, x5207);
     x5210 = x373 * x2163;
-    x5213 = crate::mul_add::f32x8(x374, x2165, -x5210);
-    x5218 = crate::mul_add::f32x8(wide::f32x8::splat(0.2785f32), x2161, x5209);
-    x5219 = crate::mul_add::f32x8(-wide::f32x8::splat(0.2785f32), x5202, x2164);
+    x5213 = crate::mul_add::f32x8(x374 * x2165, x374, x2165, -x5210);
+    x5218 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.2785f32) * x2161,
+        wide::f32x8::splat(0.2785f32),
+        x2161,
+        x5209,
+    );
+    x5219 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x5202,
+        -wide::f32x8::splat(0.2785f32),
+        x5202,
+        x2164,
+    );
     x5220 = x2000 + x5202;
     x5221 = x2001 + x2161;
     x5222 = x2002 + x5206;
@@ -3277,15 +6722,25 @@ fn rnea_part_1(
     x5224 = x2004 + x5219;
     x5225 = x2005 + x5213;
     x5226 = x339 * x5220;
-    x5228 = crate::mul_add::f32x8(x338, x5222, x5226);
+    x5228 = crate::mul_add::f32x8(x338 * x5222, x338, x5222, x5226);
     x5229 = x338 * x5220;
-    x5232 = crate::mul_add::f32x8(x339, x5222, -x5229);
+    x5232 = crate::mul_add::f32x8(x339 * x5222, x339, x5222, -x5229);
     x5233 = x339 * x5223;
-    x5235 = crate::mul_add::f32x8(x338, x5225, x5233);
+    x5235 = crate::mul_add::f32x8(x338 * x5225, x338, x5225, x5233);
     x5236 = x338 * x5223;
-    x5239 = crate::mul_add::f32x8(x339, x5225, -x5236);
-    x5244 = crate::mul_add::f32x8(wide::f32x8::splat(0.267f32), x5221, x5235);
-    x5245 = crate::mul_add::f32x8(-wide::f32x8::splat(0.267f32), x5228, x5224);
+    x5239 = crate::mul_add::f32x8(x339 * x5225, x339, x5225, -x5236);
+    x5244 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.267f32) * x5221,
+        wide::f32x8::splat(0.267f32),
+        x5221,
+        x5235,
+    );
+    x5245 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x5228,
+        -wide::f32x8::splat(0.267f32),
+        x5228,
+        x5224,
+    );
     x5246 = x1791 + x5228;
     x5247 = x1792 + x5221;
     x5248 = x1793 + x5232;
@@ -3293,17 +6748,32 @@ fn rnea_part_1(
     x5250 = x1795 + x5245;
     x5251 = x1796 + x5239;
     x5252 = x300 * x5246;
-    x5254 = crate::mul_add::f32x8(x304, x5248, x5252);
+    x5254 = crate::mul_add::f32x8(x304 * x5248, x304, x5248, x5252);
     x5255 = x306 * x5246;
-    x5257 = crate::mul_add::f32x8(x300, x5248, x5255);
+    x5257 = crate::mul_add::f32x8(x300 * x5248, x300, x5248, x5255);
     x5258 = x300 * x5249;
-    x5260 = crate::mul_add::f32x8(x304, x5251, x5258);
+    x5260 = crate::mul_add::f32x8(x304 * x5251, x304, x5251, x5258);
     x5261 = x306 * x5249;
-    x5263 = crate::mul_add::f32x8(x300, x5251, x5261);
+    x5263 = crate::mul_add::f32x8(x300 * x5251, x300, x5251, x5261);
     x5267 = wide::f32x8::splat(0.071f32) * x5247;
-    x5269 = crate::mul_add::f32x8(-wide::f32x8::splat(0.0018375f32), x5254, x5267);
-    x5270 = crate::mul_add::f32x8(wide::f32x8::splat(0.0018375f32), x5257, x5260);
-    x5271 = crate::mul_add::f32x8(-wide::f32x8::splat(0.071f32), x5257, x5250);
+    x5269 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x5254,
+        -wide::f32x8::splat(0.0018375f32),
+        x5254,
+        x5267,
+    );
+    x5270 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x5257,
+        wide::f32x8::splat(0.0018375f32),
+        x5257,
+        x5260,
+    );
+    x5271 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.071f32) * x5257,
+        -wide::f32x8::splat(0.071f32),
+        x5257,
+        x5250,
+    );
     x5272 = x5263 + x5269;
     x5273 = x1580 + x5254;
     x5274 = x1581 + x5247;
@@ -3312,26 +6782,41 @@ fn rnea_part_1(
     x5277 = x1584 + x5271;
     x5278 = x1585 + x5272;
     x5279 = wide::f32x8::splat(0.90630794f32) * x5273;
-    x5281 = crate::mul_add::f32x8(x218, x5274, x5279);
-    x5283 = crate::mul_add::f32x8(x219, x5275, x5281);
+    x5281 = crate::mul_add::f32x8(x218 * x5274, x218, x5274, x5279);
+    x5283 = crate::mul_add::f32x8(x219 * x5275, x219, x5275, x5281);
     x5284 = x216 * x5274;
-    x5287 = crate::mul_add::f32x8(-x215, x5275, x5284);
+    x5287 = crate::mul_add::f32x8(-x215 * x5275, -x215, x5275, x5284);
     x5288 = wide::f32x8::splat(0.42261797f32) * x5273;
-    x5291 = crate::mul_add::f32x8(x220, x5274, -x5288);
-    x5293 = crate::mul_add::f32x8(x221, x5275, x5291);
+    x5291 = crate::mul_add::f32x8(x220 * x5274, x220, x5274, -x5288);
+    x5293 = crate::mul_add::f32x8(x221 * x5275, x221, x5275, x5291);
     x5294 = wide::f32x8::splat(0.90630794f32) * x5276;
-    x5296 = crate::mul_add::f32x8(x218, x5277, x5294);
-    x5298 = crate::mul_add::f32x8(x219, x5278, x5296);
+    x5296 = crate::mul_add::f32x8(x218 * x5277, x218, x5277, x5294);
+    x5298 = crate::mul_add::f32x8(x219 * x5278, x219, x5278, x5296);
     x5299 = x216 * x5277;
-    x5302 = crate::mul_add::f32x8(-x215, x5278, x5299);
+    x5302 = crate::mul_add::f32x8(-x215 * x5278, -x215, x5278, x5299);
     x5303 = wide::f32x8::splat(0.42261797f32) * x5276;
-    x5306 = crate::mul_add::f32x8(x220, x5277, -x5303);
-    x5308 = crate::mul_add::f32x8(x221, x5278, x5306);
+    x5306 = crate::mul_add::f32x8(x220 * x5277, x220, x5277, -x5303);
+    x5308 = crate::mul_add::f32x8(x221 * x5278, x221, x5278, x5306);
     x5311 = wide::f32x8::splat(0.07499f32) * x5283;
-    x5315 = crate::mul_add::f32x8(wide::f32x8::splat(0.06435f32), x5293, -x5311);
-    x5318 = crate::mul_add::f32x8(wide::f32x8::splat(0.07499f32), x5287, x5298);
+    x5315 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x5293,
+        wide::f32x8::splat(0.06435f32),
+        x5293,
+        -x5311,
+    );
+    x5318 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.07499f32) * x5287,
+        wide::f32x8::splat(0.07499f32),
+        x5287,
+        x5298,
+    );
     x5319 = x5302 + x5315;
-    x5320 = crate::mul_add::f32x8(-wide::f32x8::splat(0.06435f32), x5287, x5308);
+    x5320 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.06435f32) * x5287,
+        -wide::f32x8::splat(0.06435f32),
+        x5287,
+        x5308,
+    );
     x5321 = x1337 + x5283;
     x5322 = x1338 + x5287;
     x5323 = x1339 + x5293;
@@ -3339,27 +6824,62 @@ fn rnea_part_1(
     x5325 = x1341 + x5319;
     x5326 = x1342 + x5320;
     x5327 = x115 * x5321;
-    x5330 = crate::mul_add::f32x8(-x116, x5322, x5327);
-    x5333 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x5323, x5330);
+    x5330 = crate::mul_add::f32x8(-x116 * x5322, -x116, x5322, x5327);
+    x5333 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x5323,
+        -wide::f32x8::splat(0.17364825f32),
+        x5323,
+        x5330,
+    );
     x5334 = x112 * x5321;
-    x5336 = crate::mul_add::f32x8(x113, x5322, x5334);
+    x5336 = crate::mul_add::f32x8(x113 * x5322, x113, x5322, x5334);
     x5337 = x118 * x5321;
-    x5340 = crate::mul_add::f32x8(-x119, x5322, x5337);
-    x5342 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x5323, x5340);
+    x5340 = crate::mul_add::f32x8(-x119 * x5322, -x119, x5322, x5337);
+    x5342 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x5323,
+        wide::f32x8::splat(0.9848077f32),
+        x5323,
+        x5340,
+    );
     x5343 = x115 * x5324;
-    x5346 = crate::mul_add::f32x8(-x116, x5325, x5343);
-    x5349 = crate::mul_add::f32x8(-wide::f32x8::splat(0.17364825f32), x5326, x5346);
+    x5346 = crate::mul_add::f32x8(-x116 * x5325, -x116, x5325, x5343);
+    x5349 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x5326,
+        -wide::f32x8::splat(0.17364825f32),
+        x5326,
+        x5346,
+    );
     x5350 = x112 * x5324;
-    x5352 = crate::mul_add::f32x8(x113, x5325, x5350);
+    x5352 = crate::mul_add::f32x8(x113 * x5325, x113, x5325, x5350);
     x5353 = x118 * x5324;
-    x5356 = crate::mul_add::f32x8(-x119, x5325, x5353);
-    x5358 = crate::mul_add::f32x8(wide::f32x8::splat(0.9848077f32), x5326, x5356);
+    x5356 = crate::mul_add::f32x8(-x119 * x5325, -x119, x5325, x5353);
+    x5358 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x5326,
+        wide::f32x8::splat(0.9848077f32),
+        x5326,
+        x5356,
+    );
     x5359 = wide::f32x8::splat(0.082f32) * x5342;
-    x5363 = crate::mul_add::f32x8(wide::f32x8::splat(0.05735f32), x5336, -x5359);
+    x5363 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x5336,
+        wide::f32x8::splat(0.05735f32),
+        x5336,
+        -x5359,
+    );
     x5364 = wide::f32x8::splat(0.05735f32) * x5333;
-    x5368 = crate::mul_add::f32x8(wide::f32x8::splat(0.00565f32), x5342, -x5364);
+    x5368 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.00565f32) * x5342,
+        wide::f32x8::splat(0.00565f32),
+        x5342,
+        -x5364,
+    );
     x5369 = wide::f32x8::splat(0.00565f32) * x5336;
-    x5373 = crate::mul_add::f32x8(wide::f32x8::splat(0.082f32), x5333, -x5369);
+    x5373 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x5333,
+        wide::f32x8::splat(0.082f32),
+        x5333,
+        -x5369,
+    );
     x5374 = x5349 + x5363;
     x5375 = x5352 + x5368;
     x5376 = x5358 + x5373;
@@ -3375,40 +6895,130 @@ fn rnea_part_1(
     out[4] = x5381;
     x5382 = x5199 + x5376;
     out[5] = x5382;
-    x5385 = crate::mul_add::f32x8(a[6], wide::f32x8::splat(0.00606276f32), x5326);
+    x5385 = crate::mul_add::f32x8(
+        a[6] * wide::f32x8::splat(0.00606276f32),
+        a[6],
+        wide::f32x8::splat(0.00606276f32),
+        x5326,
+    );
     out[6] = x5385;
-    x5387 = crate::mul_add::f32x8(a[7], wide::f32x8::splat(0.00606276f32), x5276);
+    x5387 = crate::mul_add::f32x8(
+        a[7] * wide::f32x8::splat(0.00606276f32),
+        a[7],
+        wide::f32x8::splat(0.00606276f32),
+        x5276,
+    );
     out[7] = x5387;
-    x5390 = crate::mul_add::f32x8(a[8], wide::f32x8::splat(0.0199728f32), x5250);
+    x5390 = crate::mul_add::f32x8(
+        a[8] * wide::f32x8::splat(0.0199728f32),
+        a[8],
+        wide::f32x8::splat(0.0199728f32),
+        x5250,
+    );
     out[8] = x5390;
-    x5393 = crate::mul_add::f32x8(a[9], wide::f32x8::splat(0.0798912f32), x5224);
+    x5393 = crate::mul_add::f32x8(
+        a[9] * wide::f32x8::splat(0.0798912f32),
+        a[9],
+        wide::f32x8::splat(0.0798912f32),
+        x5224,
+    );
     out[9] = x5393;
-    x5396 = crate::mul_add::f32x8(a[10], wide::f32x8::splat(0.02425104f32), x2164);
+    x5396 = crate::mul_add::f32x8(
+        a[10] * wide::f32x8::splat(0.02425104f32),
+        a[10],
+        wide::f32x8::splat(0.02425104f32),
+        x2164,
+    );
     out[10] = x5396;
-    x5398 = crate::mul_add::f32x8(a[11], wide::f32x8::splat(0.00606276f32), x5144);
+    x5398 = crate::mul_add::f32x8(
+        a[11] * wide::f32x8::splat(0.00606276f32),
+        a[11],
+        wide::f32x8::splat(0.00606276f32),
+        x5144,
+    );
     out[11] = x5398;
-    x5400 = crate::mul_add::f32x8(a[12], wide::f32x8::splat(0.00606276f32), x5094);
+    x5400 = crate::mul_add::f32x8(
+        a[12] * wide::f32x8::splat(0.00606276f32),
+        a[12],
+        wide::f32x8::splat(0.00606276f32),
+        x5094,
+    );
     out[12] = x5400;
-    x5402 = crate::mul_add::f32x8(a[13], wide::f32x8::splat(0.0199728f32), x5066);
+    x5402 = crate::mul_add::f32x8(
+        a[13] * wide::f32x8::splat(0.0199728f32),
+        a[13],
+        wide::f32x8::splat(0.0199728f32),
+        x5066,
+    );
     out[13] = x5402;
-    x5404 = crate::mul_add::f32x8(a[14], wide::f32x8::splat(0.0798912f32), x5040);
+    x5404 = crate::mul_add::f32x8(
+        a[14] * wide::f32x8::splat(0.0798912f32),
+        a[14],
+        wide::f32x8::splat(0.0798912f32),
+        x5040,
+    );
     out[14] = x5404;
-    x5406 = crate::mul_add::f32x8(a[15], wide::f32x8::splat(0.02425104f32), x3172);
+    x5406 = crate::mul_add::f32x8(
+        a[15] * wide::f32x8::splat(0.02425104f32),
+        a[15],
+        wide::f32x8::splat(0.02425104f32),
+        x3172,
+    );
     out[15] = x5406;
-    x5408 = crate::mul_add::f32x8(a[16], wide::f32x8::splat(0.00606276f32), x4979);
+    x5408 = crate::mul_add::f32x8(
+        a[16] * wide::f32x8::splat(0.00606276f32),
+        a[16],
+        wide::f32x8::splat(0.00606276f32),
+        x4979,
+    );
     out[16] = x5408;
-    x5410 = crate::mul_add::f32x8(a[17], wide::f32x8::splat(0.00606276f32), x4952);
+    x5410 = crate::mul_add::f32x8(
+        a[17] * wide::f32x8::splat(0.00606276f32),
+        a[17],
+        wide::f32x8::splat(0.00606276f32),
+        x4952,
+    );
     out[17] = x5410;
-    x5412 = crate::mul_add::f32x8(a[18], wide::f32x8::splat(0.00606276f32), x4928);
+    x5412 = crate::mul_add::f32x8(
+        a[18] * wide::f32x8::splat(0.00606276f32),
+        a[18],
+        wide::f32x8::splat(0.00606276f32),
+        x4928,
+    );
     out[18] = x5412;
-    x5415 = crate::mul_add::f32x8(a[19], wide::f32x8::splat(0.01364121f32), x4034);
+    x5415 = crate::mul_add::f32x8(
+        a[19] * wide::f32x8::splat(0.01364121f32),
+        a[19],
+        wide::f32x8::splat(0.01364121f32),
+        x4034,
+    );
     out[19] = x5415;
-    x5417 = crate::mul_add::f32x8(a[20], wide::f32x8::splat(0.00606276f32), x4869);
+    x5417 = crate::mul_add::f32x8(
+        a[20] * wide::f32x8::splat(0.00606276f32),
+        a[20],
+        wide::f32x8::splat(0.00606276f32),
+        x4869,
+    );
     out[20] = x5417;
-    x5419 = crate::mul_add::f32x8(a[21], wide::f32x8::splat(0.00606276f32), x4843);
+    x5419 = crate::mul_add::f32x8(
+        a[21] * wide::f32x8::splat(0.00606276f32),
+        a[21],
+        wide::f32x8::splat(0.00606276f32),
+        x4843,
+    );
     out[21] = x5419;
-    x5421 = crate::mul_add::f32x8(a[22], wide::f32x8::splat(0.00606276f32), x4819);
+    x5421 = crate::mul_add::f32x8(
+        a[22] * wide::f32x8::splat(0.00606276f32),
+        a[22],
+        wide::f32x8::splat(0.00606276f32),
+        x4819,
+    );
     out[22] = x5421;
-    x5423 = crate::mul_add::f32x8(a[23], wide::f32x8::splat(0.01364121f32), x4792);
+    x5423 = crate::mul_add::f32x8(
+        a[23] * wide::f32x8::splat(0.01364121f32),
+        a[23],
+        wide::f32x8::splat(0.01364121f32),
+        x4792,
+    );
     out[23] = x5423;
 }
