@@ -227,7 +227,13 @@ proptest! {
             let e64 = relative_error(&c.f64, &c.reference, 1e-300);
             prop_assert!(e64 <= 1e-12, "{} f64: {e64:e}", c.name);
             let e32 = relative_error(&c.f32, &c.reference, 1e-300);
-            let bound = if c.name == "aba" { aba_bound } else { 1e-5 };
+            // Ȧ_G sums products of two rates whose terms cancel; relative to its largest entry, f32 loses up to
+            // ~1e-5 in rare states (1.18e-5 seen once in CI; worst of 2000 seeds here 4.3e-6), hence 3e-5.
+            let bound = match c.name.as_str() {
+                "aba" => aba_bound,
+                "centroidal_map_time_variation" | "centroidal_map_and_time_variation" => 3e-5,
+                _ => 1e-5,
+            };
             prop_assert!(e32 <= bound, "{} f32: {e32:e} (bound {bound:e})", c.name);
         }
     }
