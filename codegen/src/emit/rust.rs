@@ -530,6 +530,12 @@ fn compact_declarations(source: &str) -> String {
             match item.trim() {
                 "): (" => in_types = true,
                 ");" => break,
+                // Short type lists stay on the closing line: `): (f64, f64, …);`.
+                x if !in_types && x.starts_with("): (") && x.ends_with(");") => {
+                    let inner = &x["): (".len()..x.len() - ");".len()];
+                    types.extend(inner.split(',').map(|t| t.trim().to_string()).filter(|t| !t.is_empty()));
+                    break;
+                }
                 x if in_types => types.push(x.trim_end_matches(',').to_string()),
                 x => names.push(x.trim_end_matches(',').to_string()),
             }
@@ -553,4 +559,23 @@ fn compact_declarations(source: &str) -> String {
         wrap(&types, "    ", ");", &mut out);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::compact_declarations;
+
+    #[test]
+    fn declarations_are_joined_in_both_of_prettypleases_layouts() {
+        let long = "fn f() {\n    let (\n        x1,\n        x2,\n    ): (\n        f64,\n        f64,\n    );\n    x1 = 1.0;\n}\n";
+        assert_eq!(
+            compact_declarations(long),
+            "fn f() {\n    let (x1, x2): (\n        f64, f64);\n    x1 = 1.0;\n}\n"
+        );
+        let short = "fn f() {\n    let (\n        x1,\n        x2,\n    ): (f32, f32);\n    x2 = 2.0;\n}\n";
+        assert_eq!(
+            compact_declarations(short),
+            "fn f() {\n    let (x1, x2): (\n        f32, f32);\n    x2 = 2.0;\n}\n"
+        );
+    }
 }
