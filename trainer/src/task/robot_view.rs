@@ -5,14 +5,10 @@ use super::view::RobotView;
 use crate::joint_order::NUM_JOINTS;
 use humanoid_sim::EnvState;
 
-/// Base rotation `R` (base → world) from a unit quaternion `(x, y, z, w)`.
+/// Base rotation `R` (base → world) from a unit quaternion `(x, y, z, w)` (the estimator's, so observations and
+/// the onboard code share one formula).
 pub fn rotation_from_quaternion(q: [f64; 4]) -> [[f64; 3]; 3] {
-    let [x, y, z, w] = q;
-    [
-        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - z * w), 2.0 * (x * z + y * w)],
-        [2.0 * (x * y + z * w), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - x * w)],
-        [2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y)],
-    ]
+    cam_estimator::rotation_matrix(q)
 }
 
 fn transpose_times(r: &[[f64; 3]; 3], x: [f64; 3]) -> [f64; 3] {
