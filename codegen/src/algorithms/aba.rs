@@ -35,7 +35,7 @@ pub fn aba<S: Scalar>(model: &Model, q: &[S], v: &[S], tau: &[S]) -> Vec<S> {
                 Motion::zero(),
             ),
         };
-        bias_force.push(vi.cross_force(&inertia.mul_motion(&vi)));
+        bias_force.push(vi.cross_force(&body.inertia.mul_motion_const(&vi)));
         articulated.push(ArticulatedInertia::from_rigid(&inertia));
         vel.push(vi);
         bias_acc.push(ci);

@@ -29,7 +29,7 @@ pub fn world_inertias<S: Scalar>(model: &Model, kin: &WorldKinematics<S>) -> Wor
         .bodies
         .iter()
         .zip(&kin.placements.world)
-        .map(|(b, x)| b.inertia.cast::<S>().transformed(x))
+        .map(|(b, x)| b.inertia.transformed_const(x))
         .collect();
     let mut composite = bodies.clone();
     for b in (1..model.bodies.len()).rev() {
@@ -116,7 +116,7 @@ pub fn centroidal_momentum<S: Scalar>(model: &Model, q: &[S], v: &[S]) -> Force<
         .bodies
         .iter()
         .zip(&velocities)
-        .map(|(b, twist)| b.inertia.cast::<S>().mul_motion(twist))
+        .map(|(b, twist)| b.inertia.mul_motion_const(twist))
         .collect();
     for b in (1..model.bodies.len()).rev() {
         let parent = model.bodies[b].parent.expect("non-root body has a parent");

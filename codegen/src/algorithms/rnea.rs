@@ -43,9 +43,8 @@ pub fn rnea<S: Scalar>(model: &Model, q: &[S], v: &[S], a: &[S]) -> Vec<S> {
                 )
             }
         };
-        let inertia = body.inertia.cast::<S>();
-        let momentum = inertia.mul_motion(&vi);
-        force.push(inertia.mul_motion(&ai) + vi.cross_force(&momentum));
+        let momentum = body.inertia.mul_motion_const(&vi);
+        force.push(body.inertia.mul_motion_const(&ai) + vi.cross_force(&momentum));
         vel.push(vi);
         acc.push(ai);
         subspaces.push(s);

@@ -3,15 +3,20 @@
 use super::fusion::fusions;
 use crate::symbolic::Function;
 
-/// Reference op counts of CasADi SX graphs built from Pinocchio's templates, humanoid
-/// (`shared/docs/anchors.md`, issue 3): shown next to ours when the robot is the humanoid.
-pub const CASADI_HUMANOID: [(&str, usize); 7] = [
-    ("centroidal_map", 4_099),
-    ("centroidal_map_time_variation", 11_928),
-    ("aba", 8_678),
-    ("mass_matrix", 2_663),
-    ("rnea", 3_777),
-    ("centroidal_momentum", 2_050),
+/// Operation counts of Pinocchio 4.1's algorithms on this repository's humanoid, run on CasADi 3.7
+/// `SX` (Pinocchio's templates, `pinocchio/autodiff/casadi.hpp`) and reduced by CasADi's `cse`,
+/// counted like ours (every instruction but inputs, outputs and constants). Measured by
+/// `benches/compare/pinocchio_casadi_gen.cpp` (`cargo xtask bench-compare`, `pincasadi_ops.tsv`);
+/// shown next to ours when the robot is the humanoid. (The anchors of issue 4, 4,099 for A_G …, were
+/// counted on another machine's model and before `cse`.)
+pub const CASADI_HUMANOID: [(&str, usize); 8] = [
+    ("centroidal_map", 3_501),
+    ("centroidal_map_time_variation", 10_766),
+    ("centroidal_map_and_time_variation", 11_648),
+    ("aba", 9_291),
+    ("mass_matrix", 2_562),
+    ("rnea", 3_423),
+    ("centroidal_momentum", 1_855),
     ("center_of_mass", 324),
 ];
 
@@ -21,7 +26,7 @@ pub const CASADI_HUMANOID: [(&str, usize); 7] = [
 pub fn table(functions: &[Function], casadi: Option<&[(&str, usize)]>) -> String {
     let mut s = String::from("| function | total | add/sub | mul | div | neg | sin/cos | sqrt | multiply-adds |");
     if casadi.is_some() {
-        s += " CasADi (Pinocchio templates) |";
+        s += " Pinocchio on CasADi SX, after cse |";
     }
     s += "\n|---|---:|---:|---:|---:|---:|---:|---:|---:|";
     if casadi.is_some() {
@@ -51,4 +56,24 @@ pub fn table(functions: &[Function], casadi: Option<&[(&str, usize)]>) -> String
         s += "\n";
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::CASADI_HUMANOID;
+    use crate::catalogue;
+    use crate::urdf::load_urdf_file;
+
+    /// Issue 4: fewer operations than CasADi's graphs of Pinocchio's algorithms, for every function.
+    #[test]
+    fn humanoid_has_fewer_operations_than_pinocchio_on_casadi() {
+        let urdf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../robots/humanoid.urdf");
+        let model = load_urdf_file(&urdf).expect("humanoid URDF loads");
+        let functions = catalogue::functions(&model, &[]).expect("catalogue");
+        for (name, theirs) in CASADI_HUMANOID {
+            let f = functions.iter().find(|f| f.name == name).expect("function in the catalogue");
+            let ours = f.op_counts().total();
+            assert!(ours < theirs, "{name}: {ours} operations, Pinocchio on CasADi {theirs}");
+        }
+    }
 }

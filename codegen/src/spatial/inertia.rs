@@ -87,7 +87,64 @@ impl<S: Scalar> Inertia<S> {
 }
 
 impl Inertia<f64> {
+    /// The same inertia in centre-of-mass form `(c, I_c)`: `c = h / m` and the rotational inertia
+    /// about the CoM, `I_c = I_o − m·(−[c]×²)`; `None` when massless.
+    ///
+    /// An off-diagonal entry of `I_c` is set to exactly 0 when it is at the level of the rounding of
+    /// that subtraction (≤ 8 ε of the magnitudes that produced it): a URDF tensor written diagonal
+    /// about its CoM stays diagonal, so that products with it cost 3 multiplications, not 15.
+    pub fn at_com(&self) -> Option<(Vector3<f64>, Symmetric3<f64>)> {
+        if self.mass <= 0.0 {
+            return None;
+        }
+        let c = self.first_moment.scale(1.0 / self.mass);
+        let shift = Symmetric3::minus_skew_squared(&c).scale(self.mass);
+        let mut ic = self.rotational - shift;
+        for k in [1, 2, 4] {
+            let size = self.rotational.0[k].abs() + shift.0[k].abs();
+            if ic.0[k].abs() <= 8.0 * f64::EPSILON * size {
+                ic.0[k] = 0.0;
+            }
+        }
+        Some((c, ic))
+    }
+
+    /// `Y · m` for this constant inertia, in centre-of-mass form (Pinocchio's):
+    /// `f_lin = m (v − c × ω)`, `f_ang = I_c ω + c × f_lin`. Equal to `self.cast().mul_motion(m)`
+    /// in real arithmetic; fewer operations whenever `I_c` has zero entries, never more.
+    pub fn mul_motion_const<S: Scalar>(&self, m: &Motion<S>) -> Force<S> {
+        match self.at_com() {
+            Some((c, ic)) => {
+                let c: Vector3<S> = c.cast();
+                let linear = (m.linear - c.cross(&m.angular)).scale(S::constant(self.mass));
+                let angular = ic.cast::<S>().mul_vec(&m.angular) + c.cross(&linear);
+                Force::new(linear, angular)
+            }
+            None => self.cast::<S>().mul_motion(m),
+        }
+    }
+
     /// Converts constants into any scalar.
+    /// This constant inertia moved by `x` (as [`Inertia::transformed`]), computed in
+    /// centre-of-mass form: `c' = R c + p`, `I_o' = R I_c Rᵀ + m·(−[c']×²)`. Equal in real
+    /// arithmetic; fewer operations whenever `I_c` has zero entries (a diagonal `I_c` makes
+    /// `R I_c Rᵀ` 39 operations instead of 75).
+    pub fn transformed_const<S: Scalar>(&self, x: &Transform<S>) -> Inertia<S> {
+        match self.at_com() {
+            Some((c, ic)) => {
+                let m = S::constant(self.mass);
+                let moved = x.act_point(&c.cast());
+                Inertia {
+                    mass: m,
+                    first_moment: moved.scale(m),
+                    rotational: ic.cast::<S>().rotate(&x.rotation)
+                        + Symmetric3::minus_skew_squared(&moved).scale(m),
+                }
+            }
+            None => self.cast::<S>().transformed(x),
+        }
+    }
+
     pub fn cast<T: Scalar>(&self) -> Inertia<T> {
         Inertia {
             mass: T::constant(self.mass),
