@@ -79,13 +79,16 @@ venv() {
         eigen=$sp/cmeel.prefix/include/eigen3
         [ -f "$eigen/Eigen/Core" ] || { echo "no Eigen headers after pip install cmeel-eigen"; exit 1; }
     fi
-    printf 'PIN_INC=%s\nEIGEN_INC=%s\n' "$sp/cmeel.prefix/include" "$eigen" > "$OUT/paths.env"
+    [ -f "$sp/casadi/include/casadi/casadi.hpp" ] && [ -f "$sp/casadi/libcasadi.so" ] ||
+        { echo "no CasADi C++ headers / libcasadi.so in $sp/casadi"; exit 1; }
+    printf 'PIN_INC=%s\nEIGEN_INC=%s\nCASADI_DIR=%s\n' "$sp/cmeel.prefix/include" "$eigen" "$sp/casadi" > "$OUT/paths.env"
     cat "$OUT/paths.env"
 }
 stage venv venv
-PIN_INC= EIGEN_INC=
+PIN_INC= EIGEN_INC= CASADI_DIR=
 if ok venv; then source "$OUT/paths.env"; fi
-MAKE=(make --no-print-directory -f "$ROOT/benches/compare/Makefile" "OUT=$OUT" "PIN_INC=$PIN_INC" "EIGEN_INC=$EIGEN_INC")
+MAKE=(make --no-print-directory -f "$ROOT/benches/compare/Makefile" "OUT=$OUT" "PIN_INC=$PIN_INC" "EIGEN_INC=$EIGEN_INC"
+    "CASADI_DIR=$CASADI_DIR")
 
 # 2. Pinocchio: the model as numbers (pin's URDF parser, in Python), then the C++ build in the
 #    background (minutes of g++ the first time; make reuses it afterwards).
@@ -93,30 +96,54 @@ pinocchio_model() {
     .venv/bin/python benches/compare/dump_model.py "$URDF" "$OUT/model.txt.new"
     if cmp -s "$OUT/model.txt.new" "$OUT/model.txt"; then rm "$OUT/model.txt.new"; else mv "$OUT/model.txt.new" "$OUT/model.txt"; fi
 }
-PIN_PID=
-if ok venv; then
-    stage pinocchio-model pinocchio_model
-    echo "== pinocchio-build (background: make -j$JOBS pinocchio-native pinocchio-v3; log $LOGS/pinocchio-build.log)"
-    PIN_T0=$SECONDS
+# Background builds: a make per job, so that one failing does not take the other with it.
+# pinocchio-build: the Pinocchio harness (native, v3); pincasadi-gen-build: the generator of CasADi C
+# from Pinocchio's templates on casadi::SX (pinocchio_casadi_gen.cpp, ≈ 3 min of g++).
+declare -A BG_PID BG_T0
+background() {
+    local name=$1
+    shift
+    echo "== $name (background: make $*; log $LOGS/$name.log)"
+    BG_T0[$name]=$SECONDS
     (
         t0=$SECONDS
         rc=0
-        "${MAKE[@]}" -j"$JOBS" pinocchio-native pinocchio-v3 > "$LOGS/pinocchio-build.log" 2>&1 || rc=$?
-        echo $((SECONDS - t0)) > "$OUT/pinocchio-build.seconds"
+        "${MAKE[@]}" "$@" > "$LOGS/$name.log" 2>&1 || rc=$?
+        echo $((SECONDS - t0)) > "$OUT/$name.seconds"
         exit $rc
     ) &
-    PIN_PID=$!
+    BG_PID[$name]=$!
+}
+# Waits for a background build; sets OK[name] like a stage.
+await() {
+    local name=$1 rc s why
+    [ -n "${BG_PID[$name]:-}" ] || return 0
+    echo "== $name: waiting for the background build"
+    set +e
+    wait "${BG_PID[$name]}"
+    rc=$?
+    set -e
+    s=$(cat "$OUT/$name.seconds" 2> /dev/null || echo $((SECONDS - ${BG_T0[$name]})))
+    if [ $rc -eq 0 ]; then
+        OK[$name]=1
+        note "$name" ok "$s" ""
+        echo "   ok ($s s, in the background)"
+    else
+        OK[$name]=
+        why=$(grep -E 'error|Error|Killed|fatal' "$LOGS/$name.log" | head -n 1 | cut -c1-200)
+        note "$name" failed "$s" "${why:-make exited $rc}"
+        echo "!! $name FAILED (exit $rc); first errors in $LOGS/$name.log:"
+        grep -E -m 10 'error|Error|Killed|fatal' "$LOGS/$name.log" | sed 's/^/   | /' || true
+    fi
+}
+if ok venv; then
+    stage pinocchio-model pinocchio_model
+    background pinocchio-build -j"$JOBS" pinocchio-native pinocchio-v3
+    background pincasadi-gen-build pinocchio-casadi-gen
 else
     skip pinocchio-model "no venv"
 fi
 
-# 3. Ours: the generated crate and the harness, with its feature `fma` (fused multiply-adds, as gcc
-#    contracts a*b + c in the CasADi C and Pinocchio by default), once with -C target-cpu=native
-#    (timing) and once with x86-64-v3 (callgrind); and once more without `fma` (x86-64-v3, the
-#    crate's default build, bit for bit the graph's operations) for the instruction counts only.
-#    By default only humanoid-dynamics is built with cargo and the example is compiled with rustc
-#    against it (the `benchmarks` package also pulls in the code generator and criterion, minutes of
-#    compiling per target-cpu, none of it in the timed code).
 rust_build() {
     local variant=$1 cpu=$2 features=$3 td=$OUT/rust-$1
     if [ -n "${BENCH_COMPARE_CARGO_EXAMPLE:-}" ]; then
@@ -179,39 +206,40 @@ casadi_build() {
 }
 if ok venv; then stage casadi casadi_build; else skip casadi "no venv"; fi
 
+await pinocchio-build
 PIN_OK=
-if [ -n "$PIN_PID" ]; then
-    echo "== pinocchio-build: waiting for the background build"
-    set +e
-    wait "$PIN_PID"
-    rc=$?
-    set -e
-    pin_s=$(cat "$OUT/pinocchio-build.seconds" 2> /dev/null || echo $((SECONDS - PIN_T0)))
-    if [ $rc -eq 0 ]; then
-        PIN_OK=1
-        note pinocchio-build ok "$pin_s" ""
-        echo "   ok ($pin_s s, in the background)"
-    else
-        why=$(grep -E 'error|Error|Killed|fatal' "$LOGS/pinocchio-build.log" | head -n 1 | cut -c1-200)
-        note pinocchio-build failed "$pin_s" "${why:-make exited $rc}"
-        echo "!! pinocchio-build FAILED (exit $rc); first errors in $LOGS/pinocchio-build.log:"
-        grep -E -m 10 'error|Error|Killed|fatal' "$LOGS/pinocchio-build.log" | sed 's/^/   | /' || true
-    fi
-fi
-ok pinocchio-model || PIN_OK=
+ok pinocchio-build && ok pinocchio-model && PIN_OK=1
 
-# Binaries per implementation and variant.
+# CasADi C of Pinocchio's algorithms (its templates on casadi::SX, then cse), same names, inputs
+# and outputs as the C of our graphs; timed by the same casadi_bench.c. ops.tsv: their flops.
+pincasadi_build() {
+    local new=$OUT/pin-casadi-c-new f
+    rm -rf "$new"
+    mkdir -p "$new" "$OUT/pin-casadi-c"
+    "$OUT/pinocchio-casadi-gen/pinocchio_casadi_gen" "$OUT/model.txt" "$new"
+    "${MAKE[@]}" "$OUT/pincasadi-native/flags" "$OUT/pincasadi-v3/flags"
+    for f in "${FUNCS[@]}"; do
+        cmp -s "$new/$f.c" "$OUT/pin-casadi-c/$f.c" || cp "$new/$f.c" "$new/$f.h" "$OUT/pin-casadi-c/"
+    done
+    cp "$new/ops.tsv" "$RES/pincasadi_ops.tsv"
+    "${MAKE[@]}" -j"$JOBS" pincasadi-native pincasadi-v3
+}
+await pincasadi-gen-build
+if ok pincasadi-gen-build && ok pinocchio-model; then stage pincasadi pincasadi_build; else skip pincasadi "no generator"; fi
+
 declare -A BIN
 ok rust-native && BIN[ours.native]="$OUT/rust-native/time_ours"
 ok rust-v3 && BIN[ours.v3]="$OUT/rust-v3/time_ours"
 ok rust-v3-plain && BIN[ours_plain.v3]="$OUT/rust-v3-plain/time_ours"
 ok casadi && BIN[casadi.native]="$OUT/casadi-native/casadi_bench" && BIN[casadi.v3]="$OUT/casadi-v3/casadi_bench"
+ok pincasadi && BIN[pincasadi.native]="$OUT/pincasadi-native/casadi_bench" &&
+    BIN[pincasadi.v3]="$OUT/pincasadi-v3/casadi_bench"
 if [ -n "$PIN_OK" ]; then
     BIN[pinocchio.native]="$OUT/pinocchio-native/pinocchio_bench $OUT/model.txt"
     BIN[pinocchio.v3]="$OUT/pinocchio-v3/pinocchio_bench $OUT/model.txt"
 fi
 IMPLS=()
-for impl in ours casadi pinocchio; do [ -n "${BIN[$impl.native]:-}" ] && IMPLS+=("$impl"); done
+for impl in ours casadi pincasadi pinocchio; do [ -n "${BIN[$impl.native]:-}" ] && IMPLS+=("$impl"); done
 
 # 5. Same values: outputs at state 0 of each harness (native builds), compared in table.py.
 check() {

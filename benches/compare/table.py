@@ -18,11 +18,13 @@ import subprocess
 import sys
 from pathlib import Path
 
-IMPLS = ("ours", "casadi", "pinocchio")
-LABEL = {"ours": "ours", "casadi": "CasADi-C", "pinocchio": "Pinocchio"}
+IMPLS = ("ours", "casadi", "pincasadi", "pinocchio")
+LABEL = {"ours": "ours", "casadi": "CasADi-C (our graphs)", "pincasadi": "CasADi-C (Pinocchio's graphs)",
+         "pinocchio": "Pinocchio"}
 
-# (row label, ours function, CasADi functions (summed), Pinocchio candidates (the fastest is
-#  shown), target for ours/CasADi-C or None)
+# (row label, ours function, CasADi functions of our graphs (summed), Pinocchio candidates (the
+#  fastest is shown), target for ours/CasADi-C or None). CasADi-C of Pinocchio's graphs has the same
+#  function names as ours (one function per row, the fused one included: dccrba gives both).
 ROWS = [
     ("CMM A_G", "centroidal_map", ["centroidal_map"], ["computeCentroidalMap", "ccrba"], 0.5),
     ("dCMM dA_G", "centroidal_map_time_variation", ["centroidal_map_time_variation"], ["dccrba"], 0.5),
@@ -114,7 +116,7 @@ def main() -> int:
     check_lines = []
     disagree = False
     if checks["ours"]:
-        for impl in ("casadi", "pinocchio"):
+        for impl in ("casadi", "pincasadi", "pinocchio"):
             c = checks[impl]
             if not c:
                 continue
@@ -156,29 +158,52 @@ def main() -> int:
     def sum_or_none(xs):
         return None if any(x is None for x in xs) else sum(xs)
 
-    header = ["function", "ours ns", "CasADi-C ns", "Pinocchio ns", "ours/CasADi", "ours/Pinocchio",
-              "ours instr", "CasADi instr", "Pinocchio instr", "instr ours/CasADi", "ours instr no FMA",
-              "target ≤", "met (time / instr)"]
-    rows = []
+    # operation counts: ours from generated/OPS.md (live operations), Pinocchio's graphs from the
+    # generator's ops.tsv (flops after CasADi's cse, as in the C that is timed)
+    ops_ours, ops_pin = {}, {}
+    ops_md = Path(__file__).resolve().parents[2] / "generated" / "OPS.md"
+    if ops_md.exists():
+        for line in ops_md.read_text().splitlines():
+            m = re.match(r"\| `(\w+)` \| (\d+) \|", line)
+            if m:
+                ops_ours[m.group(1)] = int(m.group(2))
+    if (res / "pincasadi_ops.tsv").exists():
+        for line in (res / "pincasadi_ops.tsv").read_text().splitlines()[1:]:
+            parts = line.split("\t")
+            if len(parts) == 3:
+                ops_pin[parts[0]] = int(parts[2])
+
+    def met(r, target):
+        return "n/a" if r is None else ("met" if r <= target else "missed")
+
+    header = ["function", "ours ns", "CasADi-C ns, Pinocchio's graphs", "CasADi-C ns, our graphs", "Pinocchio ns",
+              "ours / CasADi-C (Pinocchio's)", "ours / CasADi-C (ours)", "ours / Pinocchio", "target ≤",
+              "met vs CasADi-C (Pinocchio's / ours)"]
+    iheader = ["function", "ours instr", "CasADi-C instr, Pinocchio's graphs", "CasADi-C instr, our graphs",
+               "Pinocchio instr", "instr ours / CasADi-C (Pinocchio's / ours)", "ours instr no FMA",
+               "ours ops", "Pinocchio's graph ops (CasADi, after cse)", "fewer ops"]
+    rows, irows = [], []
     for label, ours_f, cas_fs, pin_cands, target in ROWS:
         o_ns = ns["ours"].get(ours_f)
         c_ns = sum_or_none([ns["casadi"].get(f) for f in cas_fs]) if ns["casadi"] else None
+        pc_ns = ns["pincasadi"].get(ours_f)
         pf = pick_pin(pin_cands)
         p_ns = ns["pinocchio"].get(pf) if pf else None
         o_i = instr["ours"].get(ours_f)
         c_i = sum_or_none([instr["casadi"].get(f) for f in cas_fs]) if instr["casadi"] else None
+        pc_i = instr["pincasadi"].get(ours_f)
         p_i = instr["pinocchio"].get(pf) if pf else None
-        r_t, r_i = div(o_ns, c_ns), div(o_i, c_i)
-        if target is None:
-            met = "—"
-        else:
-            met = " / ".join("n/a" if r is None else ("met" if r <= target else "missed") for r in (r_t, r_i))
+        r_pc, r_c = div(o_ns, pc_ns), div(o_ns, c_ns)
         name = f"{label} (`{ours_f}`)"
         pin_label = fmt_ns(p_ns) + (f" `{pf}`" if pf else "")
         cas_label = fmt_ns(c_ns) + (" (sum of 2)" if len(cas_fs) > 1 and c_ns is not None else "")
-        rows.append([name, fmt_ns(o_ns), cas_label, pin_label, fmt_r(r_t), fmt_r(div(o_ns, p_ns)),
-                     fmt_i(o_i), fmt_i(c_i), fmt_i(p_i), fmt_r(r_i), fmt_i(instr["ours_plain"].get(ours_f)),
-                     "—" if target is None else f"{target:.1f}", met])
+        rows.append([name, fmt_ns(o_ns), fmt_ns(pc_ns), cas_label, pin_label, fmt_r(r_pc), fmt_r(r_c),
+                     fmt_r(div(o_ns, p_ns)), "—" if target is None else f"{target:.1f}",
+                     "—" if target is None else f"{met(r_pc, target)} / {met(r_c, target)}"])
+        oo, op = ops_ours.get(ours_f), ops_pin.get(ours_f)
+        irows.append([name, fmt_i(o_i), fmt_i(pc_i), fmt_i(c_i), fmt_i(p_i),
+                      f"{fmt_r(div(o_i, pc_i))} / {fmt_r(div(o_i, c_i))}", fmt_i(instr["ours_plain"].get(ours_f)),
+                      fmt_i(oo), fmt_i(op), "n/a" if oo is None or op is None else ("yes" if oo < op else "NO")])
 
     def md_table(header, rows):
         widths = [max(len(str(r[i])) for r in [header] + rows) for i in range(len(header))]
@@ -201,8 +226,10 @@ def main() -> int:
         "(fused multiply-adds, as gcc contracts a*b + c by default); `ours instr no FMA`: the crate's default build",
     ]
     notes = [
-        "ratios < 1: ours is faster. `target ≤`: our goal for ours/CasADi-C; `met` judges the wall-clock ratio "
-        "and the (noise-free) instruction ratio separately.",
+        "ratios < 1: ours is faster. `target ≤`: issue 4's goal for ours/CasADi-C, judged against CasADi-C of "
+        "Pinocchio's graphs (the baseline of the issue's anchors: Pinocchio's templates on casadi::SX, cse, "
+        "CodeGenerator, gcc) and, stricter, against CasADi-C of our own graphs (same operations: what is left "
+        "is scheduling and compiling).",
         "fused row: ours `centroidal_map_and_time_variation` vs CasADi `centroidal_map` + `centroidal_map_time_variation` "
         "(two calls summed); Pinocchio's `dccrba` computes A_G and dA_G together, so it is the same number in the dCMM row.",
         "Pinocchio: `crba` fills the upper triangle only (ours and CasADi: full matrix); `centerOfMass(..., false)` "
@@ -232,12 +259,16 @@ def main() -> int:
                 return None, None
             return sum(a - b for a, b in vals), sum(b for _, b in vals)
         (o, ol), (c, cl), (p, pl) = excl("ours", [ours_f]), excl("casadi", cas_fs), excl("pinocchio", [pf] if pf else [])
-        xrows.append([f"{label}", fmt_i(o), fmt_i(c), fmt_i(p), fmt_r(div(o, c)), fmt_i(ol), fmt_i(cl), fmt_i(pl)])
-    xheader = ["function", "ours", "CasADi-C", "Pinocchio", "ours/CasADi", "ours libm", "CasADi libm", "Pinocchio libm"]
+        pc, pcl = excl("pincasadi", [ours_f])
+        xrows.append([f"{label}", fmt_i(o), fmt_i(pc), fmt_i(c), fmt_i(p), fmt_r(div(o, pc)), fmt_r(div(o, c)),
+                      fmt_i(ol), fmt_i(pcl), fmt_i(cl), fmt_i(pl)])
+    xheader = ["function", "ours", "CasADi-C (Pinocchio's)", "CasADi-C (ours)", "Pinocchio", "ours / CasADi-C (Pinocchio's)",
+               "ours / CasADi-C (ours)", "ours libm", "CasADi-C (Pinocchio's) libm", "CasADi-C (ours) libm", "Pinocchio libm"]
 
     table = md_table(header, rows)
     out = ["# bench-compare: generated Rust vs CasADi-C vs Pinocchio (humanoid, f64, one call)", ""]
     out += [f"- {m}" for m in meta] + [""] + [table, ""]
+    out += ["Instructions per call (callgrind) and operations per call:", "", md_table(iheader, irows), ""]
     out += [f"- {n}" for n in notes + check_lines] + [""]
     if any(instr_libm[i] for i in IMPLS):
         out += ["Instructions per call outside the maths library (sin/cos: glibc's libm for CasADi-C and Pinocchio, "
@@ -250,16 +281,20 @@ def main() -> int:
         c_two = sum_or_none([ns["casadi"].get(f) for f in ("centroidal_map", "centroidal_map_time_variation")]) \
             if ns["casadi"] else None
         c_fused = ns["casadi"].get(fused)
+        pc_fused = ns["pincasadi"].get(fused)
         brows = []
         for key, label in (("batch_f32x8", "ours, `batch::f32` (f32x8 lanes, features simd + fma)"),
                            ("scalar_f32", "ours, loop of `f32::centroidal_map_and_time_variation`"),
                            ("scalar_f64", "ours, loop of `f64::centroidal_map_and_time_variation`")):
             x = b.get(key)
-            brows.append([label, fmt_ns(x), fmt_r(div(c_two, x)), fmt_r(div(c_fused, x))])
-        brows.append(["CasADi-C, `centroidal_map` + `centroidal_map_time_variation` (f64, serial)", fmt_ns(c_two), "1.00",
-                      fmt_r(div(c_fused, c_two))])
+            brows.append([label, fmt_ns(x), fmt_r(div(pc_fused, x)), fmt_r(div(c_two, x)), fmt_r(div(c_fused, x))])
+        brows.append(["CasADi-C of Pinocchio's `dccrba` graph (A_G and dA_G, f64, serial)", fmt_ns(pc_fused), "1.00",
+                      fmt_r(div(c_two, pc_fused)), fmt_r(div(c_fused, pc_fused))])
+        brows.append(["CasADi-C of ours, `centroidal_map` + `centroidal_map_time_variation` (f64, serial)", fmt_ns(c_two),
+                      fmt_r(div(pc_fused, c_two)), "1.00", fmt_r(div(c_fused, c_two))])
         bheader = ["A_G + dA_G over 4096 environments, one core", "ns per environment",
-                   "throughput vs CasADi-C (2 calls)", "vs CasADi-C (fused graph)"]
+                   "throughput vs CasADi-C of Pinocchio's graph", "vs CasADi-C of ours (2 calls)",
+                   "vs CasADi-C of our fused graph"]
         out += [f"SIMD batch (median of {len(batch_rounds)} rounds; -C target-cpu=native; goal: ≥ 10× the "
                 "per-core throughput of CasADi-C serial):", "", md_table(bheader, brows), ""]
 
