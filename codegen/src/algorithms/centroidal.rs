@@ -2,65 +2,16 @@
 //!
 //! Both are about the whole-body centre of mass with axes aligned with the world frame,
 //! rows `[linear; angular]`, so that `h_G = A_G · v` (Orin & Goswami; Pinocchio's `ccrba`).
-//! [`world_inertias`] and [`momentum_columns`] are the world-frame pieces the time derivative uses.
 
-use super::com::base_frame_first_moment;
+use super::com::subtree_masses;
 use super::kinematics::{
-    forward_kinematics, joint_velocity_range, local_composite_inertias, local_motion_subspace,
-    local_velocities, WorldKinematics,
+    joint_velocity_range, local_composite_inertias, local_motion_subspace, local_placement,
+    local_placements,
 };
 use super::{zeros, Matrix};
 use crate::model::Model;
 use crate::scalar::Scalar;
-use crate::spatial::{Force, Inertia, Transform, Vector3};
-
-/// Body inertias and composite (subtree) inertias in world coordinates.
-#[derive(Clone, Debug)]
-pub struct WorldInertias<S> {
-    /// `oYᵢ`: body `i`'s inertia in world coordinates (about the world origin).
-    pub bodies: Vec<Inertia<S>>,
-    /// `oYᶜᵢ`: the inertia of the subtree rooted at body `i`; `composite[0]` is the whole robot.
-    pub composite: Vec<Inertia<S>>,
-}
-
-/// World-frame body and composite inertias for given placements.
-pub fn world_inertias<S: Scalar>(model: &Model, kin: &WorldKinematics<S>) -> WorldInertias<S> {
-    let bodies: Vec<Inertia<S>> = model
-        .bodies
-        .iter()
-        .zip(&kin.placements.world)
-        .map(|(b, x)| b.inertia.transformed_const(x))
-        .collect();
-    let mut composite = bodies.clone();
-    for b in (1..model.bodies.len()).rev() {
-        let parent = model.bodies[b].parent.expect("non-root body has a parent");
-        let child = composite[b];
-        composite[parent] += child;
-    }
-    WorldInertias { bodies, composite }
-}
-
-/// The whole-body centre of mass from the total composite inertia.
-pub fn com_from_inertias<S: Scalar>(model: &Model, inertias: &WorldInertias<S>) -> Vector3<S> {
-    inertias.composite[0]
-        .first_moment
-        .scale(S::constant(1.0 / model.total_mass()))
-}
-
-/// Column `k` of `A_G` before the shift to the CoM: `oYᶜ_body(k) · oS_k` (a momentum at the world origin).
-pub fn momentum_columns<S: Scalar>(
-    model: &Model,
-    kin: &WorldKinematics<S>,
-    inertias: &WorldInertias<S>,
-) -> Vec<Force<S>> {
-    let mut columns = vec![Force::zero(); model.nv];
-    for b in 0..model.bodies.len() {
-        for (s, k) in kin.subspaces[b].iter().zip(joint_velocity_range(model, b)) {
-            columns[k] = inertias.composite[b].mul_motion(s);
-        }
-    }
-    columns
-}
+use crate::spatial::{Force, Motion, Transform, Vector3};
 
 /// The centroidal momentum matrix `A_G(q)` (6 × nv, rows `[linear; angular]`).
 ///
@@ -70,17 +21,27 @@ pub fn momentum_columns<S: Scalar>(
 /// Pinocchio's `ccrba`: composite inertias in local frames ([`local_composite_inertias`]); column `k`
 /// of body `b` is `Yᶜ_b · S_k`, moved to the frame at the CoM with world axes by `(oR_b, op_b − c)`.
 pub fn centroidal_map<S: Scalar>(model: &Model, q: &[S]) -> Matrix<S> {
-    let placements = forward_kinematics(model, q);
-    let composite = local_composite_inertias(model, &placements);
-    let base = &placements.world[0];
+    // The order of the computation is the order of the generated code, and it decides how many
+    // values are live at once (what spills). Measured (callgrind, x86-64-v3 + FMA, humanoid,
+    // instructions per call): local placements, composite inertias, then the world placements root
+    // to leaves each followed by its body's columns: 4,391; all world placements first: 4,632; the
+    // local placements recorded leaves first: 4,507; one subtree of the root at a time: 4,655.
+    // `placement[b]` is `λX_b` until body `b` is reached below, then `oX_b` (bodies are numbered
+    // depth first: a parent comes before its children).
+    let mut placement = local_placements(model, q);
+    let composite = local_composite_inertias(model, &placement);
+    let base = placement[0];
     let com = base
         .rotation
         .mul_vec(&composite[0].first_moment)
         .scale(S::constant(1.0 / model.total_mass()))
         + base.translation;
     let mut columns = vec![Force::zero(); model.nv];
-    for b in 0..model.bodies.len() {
-        let x = &placements.world[b];
+    for (b, body) in model.bodies.iter().enumerate() {
+        let x = match body.parent {
+            Some(p) => placement[p].compose(&placement[b]),
+            None => base,
+        };
         let to_com = Transform::new(x.rotation, x.translation - com);
         for (s, k) in local_motion_subspace::<S>(model, b)
             .iter()
@@ -88,6 +49,7 @@ pub fn centroidal_map<S: Scalar>(model: &Model, q: &[S]) -> Matrix<S> {
         {
             columns[k] = to_com.act_force(&composite[b].mul_motion(s));
         }
+        placement[b] = x;
     }
     columns_to_matrix(columns.into_iter(), model.nv)
 }
@@ -110,25 +72,43 @@ pub fn columns_to_matrix<S: Scalar>(
 /// directly (not through `A_G`): body momenta `Yᵢ vᵢ` in local frames, summed leaves-to-root
 /// (`f_λ += λXᵢ* fᵢ`), then moved from the base frame to the CoM frame.
 pub fn centroidal_momentum<S: Scalar>(model: &Model, q: &[S], v: &[S]) -> Force<S> {
-    let placements = forward_kinematics(model, q);
-    let velocities = local_velocities(model, &placements, v);
-    let mut momentum: Vec<Force<S>> = model
+    assert_eq!(v.len(), model.nv, "v must have nv = {} entries", model.nv);
+    // One pass each way, everything of a body together (the order of the generated code).
+    let mut local: Vec<Transform<S>> = Vec::with_capacity(model.bodies.len());
+    let mut velocities: Vec<Motion<S>> = Vec::with_capacity(model.bodies.len());
+    let mut momentum: Vec<Force<S>> = Vec::with_capacity(model.bodies.len());
+    for (b, body) in model.bodies.iter().enumerate() {
+        local.push(local_placement(model, b, q));
+        let twist = match (&body.joint, body.parent) {
+            (Some(joint), Some(p)) => {
+                local[b].inverse_act_motion(&velocities[p])
+                    + joint.kind.motion_subspace().scale(v[joint.idx_v])
+            }
+            _ => Motion::from_array([v[0], v[1], v[2], v[3], v[4], v[5]]),
+        };
+        momentum.push(body.inertia.mul_motion_const(&twist));
+        velocities.push(twist);
+    }
+    // Leaves to root: momenta and first moments `hᵢ += λRⱼ hⱼ + mⱼ λpⱼ` in the parent's frame.
+    let masses = subtree_masses(model);
+    let mut first_moment: Vec<Vector3<S>> = model
         .bodies
         .iter()
-        .zip(&velocities)
-        .map(|(b, twist)| b.inertia.mul_motion_const(twist))
+        .map(|b| b.inertia.first_moment.cast())
         .collect();
     for b in (1..model.bodies.len()).rev() {
         let parent = model.bodies[b].parent.expect("non-root body has a parent");
-        let f = placements.local[b].act_force(&momentum[b]);
+        let x = &local[b];
+        let f = x.act_force(&momentum[b]);
         momentum[parent] += f;
+        let moved = x.rotation.mul_vec(&first_moment[b]) + x.translation.scale(S::constant(masses[b]));
+        first_moment[parent] += moved;
     }
-    let first_moment = base_frame_first_moment(model, &placements);
     // In the base frame: the CoM is at h₀ / m; the frame at the CoM with world axes is (R₀, R₀ h₀ / m).
-    let base = &placements.world[0];
+    let base = &local[0];
     let com_offset = base
         .rotation
-        .mul_vec(&first_moment)
+        .mul_vec(&first_moment[0])
         .scale(S::constant(1.0 / model.total_mass()));
     let rotated = Transform::new(base.rotation, Vector3::zero()).act_force(&momentum[0]);
     rotated.shift_to_point(&com_offset)

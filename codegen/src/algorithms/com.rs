@@ -1,9 +1,9 @@
 //! Centre of mass of the whole robot.
 
-use super::kinematics::{forward_kinematics, Placements};
+use super::kinematics::forward_kinematics;
 use crate::model::Model;
 use crate::scalar::Scalar;
-use crate::spatial::Vector3;
+use crate::spatial::{Transform, Vector3};
 
 /// Mass of each body's subtree [kg] (constants of the model).
 pub fn subtree_masses(model: &Model) -> Vec<f64> {
@@ -17,7 +17,7 @@ pub fn subtree_masses(model: &Model) -> Vec<f64> {
 
 /// The first moment `Σ mⱼ cⱼ` of the whole robot in the base frame [kg·m]: each subtree's
 /// accumulated leaves-to-root in local frames, `hᵢ += λRⱼ hⱼ + mⱼ λpⱼ` (Pinocchio's recursion).
-pub fn base_frame_first_moment<S: Scalar>(model: &Model, placements: &Placements<S>) -> Vector3<S> {
+pub fn base_frame_first_moment<S: Scalar>(model: &Model, local: &[Transform<S>]) -> Vector3<S> {
     let masses = subtree_masses(model);
     let mut first_moment: Vec<Vector3<S>> = model
         .bodies
@@ -26,7 +26,7 @@ pub fn base_frame_first_moment<S: Scalar>(model: &Model, placements: &Placements
         .collect();
     for b in (1..model.bodies.len()).rev() {
         let parent = model.bodies[b].parent.expect("non-root body has a parent");
-        let x = &placements.local[b];
+        let x = &local[b];
         let moved =
             x.rotation.mul_vec(&first_moment[b]) + x.translation.scale(S::constant(masses[b]));
         first_moment[parent] += moved;
@@ -41,6 +41,6 @@ pub fn base_frame_first_moment<S: Scalar>(model: &Model, placements: &Placements
 pub fn center_of_mass<S: Scalar>(model: &Model, q: &[S]) -> Vector3<S> {
     let placements = forward_kinematics(model, q);
     let rotated =
-        base_frame_first_moment(model, &placements).rotated_by_quaternion(q[3], q[4], q[5], q[6]);
+        base_frame_first_moment(model, &placements.local).rotated_by_quaternion(q[3], q[4], q[5], q[6]);
     rotated.scale(S::constant(1.0 / model.total_mass())) + Vector3([q[0], q[1], q[2]])
 }

@@ -21,7 +21,27 @@ pub fn base_placement<S: Scalar>(q: &[S]) -> Transform<S> {
     )
 }
 
-/// Forward kinematics: the placement of every body in its parent and in the world.
+/// Body `b`'s placement in its parent's frame, `λX_b` (for the root: in the world).
+pub fn local_placement<S: Scalar>(model: &Model, b: usize, q: &[S]) -> Transform<S> {
+    assert_eq!(q.len(), model.nq, "q must have nq = {} entries", model.nq);
+    let body = &model.bodies[b];
+    match (&body.joint, body.parent) {
+        (Some(joint), Some(_)) => body
+            .placement
+            .cast::<S>()
+            .compose(&joint.kind.transform(q[joint.idx_q])),
+        _ => base_placement(q),
+    }
+}
+
+/// Every body's placement in its parent's frame, `λXᵢ` (for the root: in the world).
+pub fn local_placements<S: Scalar>(model: &Model, q: &[S]) -> Vec<Transform<S>> {
+    (0..model.bodies.len()).map(|b| local_placement(model, b, q)).collect()
+}
+
+/// Forward kinematics: the placement of every body in its parent and in the world (recorded body
+/// by body, local then world: the order of the generated code; all local placements first costs
+/// the fused `A_G + Ȧ_G` 2 % more instructions).
 pub fn forward_kinematics<S: Scalar>(model: &Model, q: &[S]) -> Placements<S> {
     assert_eq!(q.len(), model.nq, "q must have nq = {} entries", model.nq);
     let n = model.bodies.len();
@@ -49,14 +69,11 @@ pub fn forward_kinematics<S: Scalar>(model: &Model, q: &[S]) -> Placements<S> {
 }
 
 /// Composite (subtree) inertias in local frames: `Yᶜᵢ = Yᵢ + Σ_children λXⱼ · Yᶜⱼ`, each in its body's frame.
-pub fn local_composite_inertias<S: Scalar>(
-    model: &Model,
-    placements: &Placements<S>,
-) -> Vec<Inertia<S>> {
+pub fn local_composite_inertias<S: Scalar>(model: &Model, local: &[Transform<S>]) -> Vec<Inertia<S>> {
     let mut composite: Vec<Inertia<S>> = model.bodies.iter().map(|b| b.inertia.cast()).collect();
     for b in (1..model.bodies.len()).rev() {
         let parent = model.bodies[b].parent.expect("non-root body has a parent");
-        let moved = composite[b].transformed(&placements.local[b]);
+        let moved = composite[b].transformed(&local[b]);
         composite[parent] += moved;
     }
     composite

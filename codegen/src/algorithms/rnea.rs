@@ -1,6 +1,6 @@
 //! Inverse dynamics `τ = RNEA(q, v, a) = M(q)·a + nle(q, v)` (recursive Newton–Euler, local frames).
 
-use super::kinematics::{forward_kinematics, joint_velocity_range, local_motion_subspace};
+use super::kinematics::{base_placement, joint_velocity_range, local_motion_subspace, local_placement};
 use crate::model::Model;
 use crate::scalar::Scalar;
 use crate::spatial::{Force, Motion, Vector3};
@@ -12,13 +12,16 @@ use crate::spatial::{Force, Motion, Vector3};
 pub fn rnea<S: Scalar>(model: &Model, q: &[S], v: &[S], a: &[S]) -> Vec<S> {
     assert_eq!(v.len(), model.nv, "v must have nv entries");
     assert_eq!(a.len(), model.nv, "a must have nv entries");
-    let placements = forward_kinematics(model, q);
     let n = model.bodies.len();
+    // Each body's placement is recorded where the forward pass reaches it (the order of the
+    // generated code).
+    let mut local = Vec::with_capacity(n);
     let mut vel: Vec<Motion<S>> = Vec::with_capacity(n);
     let mut acc: Vec<Motion<S>> = Vec::with_capacity(n);
     let mut force: Vec<Force<S>> = Vec::with_capacity(n);
     let mut subspaces = Vec::with_capacity(n);
     for (b, body) in model.bodies.iter().enumerate() {
+        local.push(local_placement(model, b, q));
         let s = local_motion_subspace::<S>(model, b);
         let mut joint_vel = Motion::zero();
         let mut joint_acc = Motion::zero();
@@ -28,7 +31,7 @@ pub fn rnea<S: Scalar>(model: &Model, q: &[S], v: &[S], a: &[S]) -> Vec<S> {
         }
         let (vi, ai) = match body.parent {
             Some(p) => {
-                let x = &placements.local[b];
+                let x = &local[b];
                 let vi = x.inverse_act_motion(&vel[p]) + joint_vel;
                 let ai = x.inverse_act_motion(&acc[p]) + joint_acc + vi.cross_motion(&joint_vel);
                 (vi, ai)
@@ -39,7 +42,7 @@ pub fn rnea<S: Scalar>(model: &Model, q: &[S], v: &[S], a: &[S]) -> Vec<S> {
                 let world_acc = Motion::new(-g, Vector3::zero());
                 (
                     joint_vel,
-                    joint_acc + placements.world[0].inverse_act_motion(&world_acc),
+                    joint_acc + base_placement(q).inverse_act_motion(&world_acc),
                 )
             }
         };
@@ -55,7 +58,7 @@ pub fn rnea<S: Scalar>(model: &Model, q: &[S], v: &[S], a: &[S]) -> Vec<S> {
             tau[k] = sk.dot(&force[b]);
         }
         if let Some(p) = model.bodies[b].parent {
-            let f = placements.local[b].act_force(&force[b]);
+            let f = local[b].act_force(&force[b]);
             force[p] += f;
         }
     }
