@@ -283,7 +283,8 @@ def main() -> int:
         c_fused = ns["casadi"].get(fused)
         pc_fused = ns["pincasadi"].get(fused)
         brows = []
-        for key, label in (("batch_f32x8", "ours, `batch::f32` (f32x8 lanes, features simd + fma)"),
+        for key, label in (("batch_f32x8", "ours, `batch::f32` (environments as arrays in and out; f32x8 lanes, features simd + fma)"),
+                           ("lanes_f32x8", "ours, `f32x8::` lane function (inputs and outputs kept as lanes, structure of arrays)"),
                            ("scalar_f32", "ours, loop of `f32::centroidal_map_and_time_variation`"),
                            ("scalar_f64", "ours, loop of `f64::centroidal_map_and_time_variation`")):
             x = b.get(key)

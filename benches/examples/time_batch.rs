@@ -4,13 +4,17 @@
 //! `batch`; needs the generated crate's feature `simd`) or by hand:
 //!
 //! * `time_batch time` — per variant: 11 passes over all 4096 environments, the median pass; prints
-//!   JSON `{variant: ns per environment}` for `batch_f32x8`, `scalar_f32`, `scalar_f64`;
+//!   JSON `{variant: ns per environment}` for `batch_f32x8` (the slice wrapper: environments in and
+//!   out as arrays, gathered into lanes and scattered back), `lanes_f32x8` (the lane function
+//!   `f32x8::centroidal_map_and_time_variation` on inputs and outputs kept as lanes, structure of
+//!   arrays), `scalar_f32`, `scalar_f64`;
 //! * `time_batch check` — the largest difference between the batch and the scalar `f32` results,
 //!   relative to the largest entry (JSON `{"max_rel_diff": x}`); exit status 1 above 1e-5.
 //!
 //! States: 4096 from splitmix64 (seed 12345; every coordinate uniform in [−1, 1), the quaternion
 //! normalised), the same generator as `time_ours.rs` and the C/C++ harnesses.
-use humanoid_dynamics::{batch, f32 as g32, f64 as g64, NQ, NV};
+use humanoid_dynamics::wide::f32x8;
+use humanoid_dynamics::{batch, f32 as g32, f32x8 as lanes, f64 as g64, NQ, NV};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -83,6 +87,31 @@ fn main() {
                 );
                 black_box((n, &map_b, &rate_b));
             });
+            // The same environments as lanes (8 per group), outputs as lanes.
+            let lane = |x: &[f32], k: usize, n: usize| -> f32x8 {
+                f32x8::from(core::array::from_fn::<f32, 8, _>(|l| x[l * n + k]))
+            };
+            let q_lanes: Vec<[f32x8; NQ]> = q32
+                .chunks(8)
+                .map(|g| core::array::from_fn(|k| lane(g.as_flattened(), k, NQ)))
+                .collect();
+            let v_lanes: Vec<[f32x8; NV]> = v32
+                .chunks(8)
+                .map(|g| core::array::from_fn(|k| lane(g.as_flattened(), k, NV)))
+                .collect();
+            let zero_lanes = [[f32x8::splat(0.0); NV]; 6];
+            let (mut map_l, mut rate_l) = (vec![zero_lanes; ENVS / 8], vec![zero_lanes; ENVS / 8]);
+            let lanes_ns = median_ns(|| {
+                for g in 0..ENVS / 8 {
+                    lanes::centroidal_map_and_time_variation(
+                        black_box(&q_lanes[g]),
+                        black_box(&v_lanes[g]),
+                        &mut map_l[g],
+                        &mut rate_l[g],
+                    );
+                }
+                black_box((&map_l, &rate_l));
+            });
             let scalar32 = median_ns(|| {
                 for k in 0..ENVS {
                     g32::centroidal_map_and_time_variation(
@@ -108,7 +137,7 @@ fn main() {
                 black_box((&map64, &rate64));
             });
             println!(
-                "{{\"batch_f32x8\": {batch:.1}, \"scalar_f32\": {scalar32:.1}, \"scalar_f64\": {scalar64:.1}}}"
+                "{{\"batch_f32x8\": {batch:.1}, \"lanes_f32x8\": {lanes_ns:.1}, \"scalar_f32\": {scalar32:.1}, \"scalar_f64\": {scalar64:.1}}}"
             );
         }
         "check" => {
@@ -126,7 +155,7 @@ fn main() {
                 }
             }
             println!("{{\"environments\": {n}, \"max_rel_diff\": {worst:e}}}");
-            if n != ENVS || !(worst <= 1e-5) {
+            if n != ENVS || worst.is_nan() || worst > 1e-5 {
                 std::process::exit(1);
             }
         }

@@ -58,6 +58,7 @@
     clippy::double_parens,
     clippy::identity_op,
     clippy::just_underscores_and_digits,
+    clippy::needless_late_init,
     clippy::too_many_arguments,
     clippy::type_complexity
 )]
@@ -74,6 +75,10 @@ pub mod trig;
 pub mod batch;
 #[cfg(feature = "simd")]
 pub mod f32x8;
+/// The SIMD crate of the lane functions (`wide::f32x8`), re-exported so that callers of
+/// [`f32x8`]'s functions build their structure-of-arrays inputs with the same version (feature `simd`).
+#[cfg(feature = "simd")]
+pub use wide;
 
 /// Robot name (URDF `<robot name>`).
 pub const ROBOT_NAME: &str = "humanoid";
