@@ -26,14 +26,14 @@
 //! # Functions (operation counts in `OPS.md`)
 //! | function | operations |
 //! |---|---:|
-//! | [`f64::centroidal_map`] | 2747 |
-//! | [`f64::centroidal_map_time_variation`] | 7733 |
-//! | [`f64::centroidal_map_and_time_variation`] | 8588 |
+//! | [`f64::centroidal_map`] | 2743 |
+//! | [`f64::centroidal_map_time_variation`] | 7715 |
+//! | [`f64::centroidal_map_and_time_variation`] | 8570 |
 //! | [`f64::centroidal_momentum`] | 1835 |
 //! | [`f64::center_of_mass`] | 308 |
-//! | [`f64::mass_matrix`] | 2198 |
+//! | [`f64::mass_matrix`] | 2235 |
 //! | [`f64::rnea`] | 3385 |
-//! | [`f64::aba`] | 7883 |
+//! | [`f64::aba`] | 7895 |
 //! | [`f64::body_placements`] | 648 |
 //! | [`f64::right_heel_position`] | 253 |
 //! | [`f64::right_heel_velocity`] | 445 |

@@ -23,24 +23,25 @@ use crate::spatial::{Force, Motion, Transform, Vector3};
 pub fn centroidal_map<S: Scalar>(model: &Model, q: &[S]) -> Matrix<S> {
     // The order of the computation is the order of the generated code, and it decides how many
     // values are live at once (what spills). Measured (callgrind, x86-64-v3 + FMA, humanoid,
-    // instructions per call): local placements, composite inertias, then the world placements root
-    // to leaves each followed by its body's columns: 4,391; all world placements first: 4,632; the
-    // local placements recorded leaves first: 4,507; one subtree of the root at a time: 4,655.
-    // `placement[b]` is `λX_b` until body `b` is reached below, then `oX_b` (bodies are numbered
-    // depth first: a parent comes before its children).
-    let mut placement = local_placements(model, q);
-    let composite = local_composite_inertias(model, &placement);
-    let base = placement[0];
+    // instructions per call, before the f64 sincos): composite inertias, then the world placements
+    // root to leaves each followed by its body's columns: 4,391; all world placements first: 4,632;
+    // the local placements recorded leaves first: 4,507; one subtree of the root at a time: 4,655.
+    // Composite inertias moved by the joint's rotation and then the constant placement (two steps):
+    // 4,300 → 4,245; the world placements composed that way too: 4,490.
+    let local = local_placements(model, q);
+    let composite = local_composite_inertias(model, q);
+    let base = local[0];
     let com = base
         .rotation
         .mul_vec(&composite[0].first_moment)
         .scale(S::constant(1.0 / model.total_mass()))
         + base.translation;
     let mut columns = vec![Force::zero(); model.nv];
+    let mut world: Vec<Transform<S>> = Vec::with_capacity(model.bodies.len());
     for (b, body) in model.bodies.iter().enumerate() {
-        let x = match body.parent {
-            Some(p) => placement[p].compose(&placement[b]),
-            None => base,
+        let x = match (&body.joint, body.parent) {
+            (Some(_), Some(p)) => world[p].compose(&local[b]),
+            _ => base,
         };
         let to_com = Transform::new(x.rotation, x.translation - com);
         for (s, k) in local_motion_subspace::<S>(model, b)
@@ -49,7 +50,7 @@ pub fn centroidal_map<S: Scalar>(model: &Model, q: &[S]) -> Matrix<S> {
         {
             columns[k] = to_com.act_force(&composite[b].mul_motion(s));
         }
-        placement[b] = x;
+        world.push(x);
     }
     columns_to_matrix(columns.into_iter(), model.nv)
 }

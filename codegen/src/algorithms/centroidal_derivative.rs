@@ -36,12 +36,9 @@ pub fn centroidal_map_and_time_variation<S: Scalar>(
     let mut rates: Vec<Inertia<S>> = Vec::with_capacity(n);
     for (b, body) in model.bodies.iter().enumerate() {
         let x = match (&body.joint, body.parent) {
-            (Some(joint), Some(p)) => world[p].compose(
-                &body
-                    .placement
-                    .cast::<S>()
-                    .compose(&joint.kind.transform(q[joint.idx_q])),
-            ),
+            (Some(joint), Some(p)) => world[p]
+                .compose(&body.placement.cast())
+                .compose(&joint.kind.transform(q[joint.idx_q])),
             _ => base_placement(q),
         };
         let s: Vec<Motion<S>> = local_motion_subspace::<S>(model, b)

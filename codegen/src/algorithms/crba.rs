@@ -14,7 +14,7 @@ use crate::scalar::Scalar;
 /// `M[j, k] = S_jᵀ F` at each ancestor. Unlike Pinocchio's C++ `crba`, both triangles are filled.
 pub fn mass_matrix<S: Scalar>(model: &Model, q: &[S]) -> Matrix<S> {
     let placements = forward_kinematics(model, q);
-    let composite = local_composite_inertias(model, &placements.local);
+    let composite = local_composite_inertias(model, q);
     let subspaces: Vec<_> = (0..model.bodies.len())
         .map(|b| local_motion_subspace::<S>(model, b))
         .collect();

@@ -69,11 +69,18 @@ pub fn forward_kinematics<S: Scalar>(model: &Model, q: &[S]) -> Placements<S> {
 }
 
 /// Composite (subtree) inertias in local frames: `Yᶜᵢ = Yᵢ + Σ_children λXⱼ · Yᶜⱼ`, each in its body's frame.
-pub fn local_composite_inertias<S: Scalar>(model: &Model, local: &[Transform<S>]) -> Vec<Inertia<S>> {
+///
+/// Each `λXⱼ = placement ∘ joint rotation` is applied in two steps, the joint's rotation about its
+/// axis and then the constant placement: fewer instructions in the generated code than with the
+/// composed transform (measured with callgrind on the humanoid's A_G and mass matrix).
+pub fn local_composite_inertias<S: Scalar>(model: &Model, q: &[S]) -> Vec<Inertia<S>> {
     let mut composite: Vec<Inertia<S>> = model.bodies.iter().map(|b| b.inertia.cast()).collect();
     for b in (1..model.bodies.len()).rev() {
         let parent = model.bodies[b].parent.expect("non-root body has a parent");
-        let moved = composite[b].transformed(&local[b]);
+        let joint = model.bodies[b].joint.as_ref().expect("non-root body has a joint");
+        let moved = composite[b]
+            .transformed(&joint.kind.transform(q[joint.idx_q]))
+            .transformed(&model.bodies[b].placement.cast());
         composite[parent] += moved;
     }
     composite
