@@ -1,8 +1,7 @@
 //! A [`Function`] as straight-line Rust: one `let` per live operation, no loops, no heap, no
-//! panics (constant indices into fixed-size arrays). `f64` uses the generated crate's
-//! `trig::sincos_f64` for the joint angles and `libm` for a lone `sin` or `cos` and for `sqrt`; `f32`
-//! uses the generated crate's own f32-only `trig` module for `sin`, `cos` (libm's f32 trig computes in
-//! f64, which is soft-float on an FPU without double precision, e.g. a Cortex-M4F) and `libm::sqrtf`.
+//! panics (constant indices into fixed-size arrays). `f64` uses `libm` for `sin`, `cos`, `sqrt`; `f32` uses the
+//! generated crate's own f32-only `trig` module for `sin`, `cos` (libm's f32 trig computes in f64, which is
+//! soft-float on an FPU without double precision, e.g. a Cortex-M4F) and `libm::sqrtf`.
 
 use super::fusion::{fusions, MulAdd};
 use super::schedule::{parts as split_parts, schedule};
@@ -13,7 +12,7 @@ use quote::quote;
 /// The number type of an emitted module.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Precision {
-    /// `f64`, `crate::trig::sincos_f64` and `libm::{sin, cos, sqrt}`.
+    /// `f64`, `libm::{sincos, sin, cos, sqrt}`.
     F64,
     /// `f32`, `crate::trig::{sincos_f32, sin_f32, cos_f32}` and `libm::sqrtf`; constants rounded to the
     /// nearest `f32`.
@@ -105,7 +104,7 @@ impl Precision {
     /// `(sin a, cos a)` from one argument reduction.
     fn sincos(&self, a: TokenStream) -> TokenStream {
         match self {
-            Precision::F64 => quote!(crate::trig::sincos_f64(#a)),
+            Precision::F64 => quote!(libm::sincos(#a)),
             Precision::F32 => quote!(crate::trig::sincos_f32(#a)),
             _ => quote!(#a.sin_cos()),
         }

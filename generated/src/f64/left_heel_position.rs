@@ -37,11 +37,11 @@ mod whole {
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64,
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64,
             f64, f64, f64, f64, f64);
-        (x359, x360) = crate::trig::sincos_f64(q[12]);
-        (x413, x414) = crate::trig::sincos_f64(q[13]);
-        (x475, x476) = crate::trig::sincos_f64(q[14]);
-        (x520, x521) = crate::trig::sincos_f64(q[15]);
-        (x553, x554) = crate::trig::sincos_f64(q[16]);
+        (x359, x360) = libm::sincos(q[12]);
+        (x413, x414) = libm::sincos(q[13]);
+        (x475, x476) = libm::sincos(q[14]);
+        (x520, x521) = libm::sincos(q[15]);
+        (x553, x554) = libm::sincos(q[16]);
         x26 = q[3] * q[3];
         x27 = q[4] * q[4];
         x29 = q[3] * q[4];
@@ -308,11 +308,11 @@ mod in_parts {
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64,
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64,
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64);
-        (x359, x360) = crate::trig::sincos_f64(q[12]);
-        (x413, x414) = crate::trig::sincos_f64(q[13]);
-        (x475, x476) = crate::trig::sincos_f64(q[14]);
-        (x520, x521) = crate::trig::sincos_f64(q[15]);
-        (x553, x554) = crate::trig::sincos_f64(q[16]);
+        (x359, x360) = libm::sincos(q[12]);
+        (x413, x414) = libm::sincos(q[13]);
+        (x475, x476) = libm::sincos(q[14]);
+        (x520, x521) = libm::sincos(q[15]);
+        (x553, x554) = libm::sincos(q[16]);
         x26 = q[3] * q[3];
         x27 = q[4] * q[4];
         x28 = q[5] * q[5];

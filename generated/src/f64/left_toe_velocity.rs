@@ -56,11 +56,11 @@ mod whole {
             x1365, x1367, x1368, x1370, x1371, x1373, x1374, x1375, x1376): (
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64,
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64);
-        (x383, x384) = crate::trig::sincos_f64(q[12]);
-        (x437, x438) = crate::trig::sincos_f64(q[13]);
-        (x499, x500) = crate::trig::sincos_f64(q[14]);
-        (x544, x545) = crate::trig::sincos_f64(q[15]);
-        (x577, x578) = crate::trig::sincos_f64(q[16]);
+        (x383, x384) = libm::sincos(q[12]);
+        (x437, x438) = libm::sincos(q[13]);
+        (x499, x500) = libm::sincos(q[14]);
+        (x544, x545) = libm::sincos(q[15]);
+        (x577, x578) = libm::sincos(q[16]);
         x50 = q[3] * q[3];
         x51 = q[4] * q[4];
         x53 = q[3] * q[4];
@@ -476,11 +476,11 @@ mod in_parts {
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64,
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64,
             f64, f64);
-        (x383, x384) = crate::trig::sincos_f64(q[12]);
-        (x437, x438) = crate::trig::sincos_f64(q[13]);
-        (x499, x500) = crate::trig::sincos_f64(q[14]);
-        (x544, x545) = crate::trig::sincos_f64(q[15]);
-        (x577, x578) = crate::trig::sincos_f64(q[16]);
+        (x383, x384) = libm::sincos(q[12]);
+        (x437, x438) = libm::sincos(q[13]);
+        (x499, x500) = libm::sincos(q[14]);
+        (x544, x545) = libm::sincos(q[15]);
+        (x577, x578) = libm::sincos(q[16]);
         x50 = q[3] * q[3];
         x51 = q[4] * q[4];
         x52 = q[5] * q[5];

@@ -36,11 +36,11 @@ mod whole {
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64,
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64,
             f64, f64, f64, f64, f64);
-        (x64, x65) = crate::trig::sincos_f64(q[7]);
-        (x167, x168) = crate::trig::sincos_f64(q[8]);
-        (x247, x248) = crate::trig::sincos_f64(q[9]);
-        (x290, x291) = crate::trig::sincos_f64(q[10]);
-        (x325, x326) = crate::trig::sincos_f64(q[11]);
+        (x64, x65) = libm::sincos(q[7]);
+        (x167, x168) = libm::sincos(q[8]);
+        (x247, x248) = libm::sincos(q[9]);
+        (x290, x291) = libm::sincos(q[10]);
+        (x325, x326) = libm::sincos(q[11]);
         x26 = q[3] * q[3];
         x27 = q[4] * q[4];
         x29 = q[3] * q[4];
@@ -307,11 +307,11 @@ mod in_parts {
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64,
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64,
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64);
-        (x64, x65) = crate::trig::sincos_f64(q[7]);
-        (x167, x168) = crate::trig::sincos_f64(q[8]);
-        (x247, x248) = crate::trig::sincos_f64(q[9]);
-        (x290, x291) = crate::trig::sincos_f64(q[10]);
-        (x325, x326) = crate::trig::sincos_f64(q[11]);
+        (x64, x65) = libm::sincos(q[7]);
+        (x167, x168) = libm::sincos(q[8]);
+        (x247, x248) = libm::sincos(q[9]);
+        (x290, x291) = libm::sincos(q[10]);
+        (x325, x326) = libm::sincos(q[11]);
         x26 = q[3] * q[3];
         x27 = q[4] * q[4];
         x28 = q[5] * q[5];

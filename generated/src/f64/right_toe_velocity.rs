@@ -56,11 +56,11 @@ mod whole {
             x1365, x1367, x1368, x1370, x1371, x1373, x1374, x1375, x1376): (
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64,
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64);
-        (x88, x89) = crate::trig::sincos_f64(q[7]);
-        (x191, x192) = crate::trig::sincos_f64(q[8]);
-        (x271, x272) = crate::trig::sincos_f64(q[9]);
-        (x314, x315) = crate::trig::sincos_f64(q[10]);
-        (x349, x350) = crate::trig::sincos_f64(q[11]);
+        (x88, x89) = libm::sincos(q[7]);
+        (x191, x192) = libm::sincos(q[8]);
+        (x271, x272) = libm::sincos(q[9]);
+        (x314, x315) = libm::sincos(q[10]);
+        (x349, x350) = libm::sincos(q[11]);
         x50 = q[3] * q[3];
         x51 = q[4] * q[4];
         x53 = q[3] * q[4];
@@ -476,11 +476,11 @@ mod in_parts {
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64,
             f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64, f64,
             f64, f64);
-        (x88, x89) = crate::trig::sincos_f64(q[7]);
-        (x191, x192) = crate::trig::sincos_f64(q[8]);
-        (x271, x272) = crate::trig::sincos_f64(q[9]);
-        (x314, x315) = crate::trig::sincos_f64(q[10]);
-        (x349, x350) = crate::trig::sincos_f64(q[11]);
+        (x88, x89) = libm::sincos(q[7]);
+        (x191, x192) = libm::sincos(q[8]);
+        (x271, x272) = libm::sincos(q[9]);
+        (x314, x315) = libm::sincos(q[10]);
+        (x349, x350) = libm::sincos(q[11]);
         x50 = q[3] * q[3];
         x51 = q[4] * q[4];
         x52 = q[5] * q[5];
