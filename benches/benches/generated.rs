@@ -1,4 +1,6 @@
-//! Criterion benchmarks of the generated humanoid functions, one call, f64 and f32.
+//! Criterion benchmarks of the generated humanoid functions: one call, f64 and f32; and every function
+//! batched (`batch::f32::*`, f32x8 lanes) over 4096 environments, with the fused A_G + Ȧ_G also as a
+//! scalar loop and on data kept as lanes.
 //! Run: `cargo bench -p benchmarks --bench generated`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
@@ -110,8 +112,78 @@ fn bench_batch(c: &mut Criterion) {
             )
         })
     });
+    // The lane function on data kept as lanes (structure of arrays): no gather, no scatter.
+    use humanoid_dynamics::wide::f32x8;
+    let lanes = |x: &[f32], n: usize| -> Vec<f32x8> {
+        (0..N / 8 * n)
+            .map(|i| {
+                let (group, k) = (i / n, i % n);
+                f32x8::from(core::array::from_fn::<f32, 8, _>(|l| x[(group * 8 + l) * n + k]))
+            })
+            .collect()
+    };
+    let q_lanes: Vec<[f32x8; NQ]> =
+        lanes(q.as_flattened(), NQ).chunks(NQ).map(|c| c.try_into().expect("NQ lanes")).collect();
+    let v_lanes: Vec<[f32x8; NV]> =
+        lanes(v.as_flattened(), NV).chunks(NV).map(|c| c.try_into().expect("NV lanes")).collect();
+    let zero = [[f32x8::splat(0.0); NV]; 6];
+    let (mut map_l, mut rate_l) = (vec![zero; N / 8], vec![zero; N / 8]);
+    g.bench_function("lanes_f32x8", |b| {
+        b.iter(|| {
+            for k in 0..N / 8 {
+                humanoid_dynamics::f32x8::centroidal_map_and_time_variation(
+                    black_box(&q_lanes[k]),
+                    &v_lanes[k],
+                    &mut map_l[k],
+                    &mut rate_l[k],
+                );
+            }
+        })
+    });
     g.finish();
 }
 
-criterion_group!(benches, bench, bench_batch);
+/// Every function through `batch::f32` over 4096 environments (environments as arrays in and out).
+fn bench_batch_all(c: &mut Criterion) {
+    use humanoid_dynamics::batch::f32 as batch;
+    const N: usize = 4096;
+    let (q, v, a) = state();
+    let q: Vec<[f32; NQ]> = (0..N)
+        .map(|k| {
+            let mut x = q.map(|e| e as f32);
+            x[7] += k as f32 * 1e-4;
+            x
+        })
+        .collect();
+    let v: Vec<[f32; NV]> = vec![v.map(|e| e as f32); N];
+    let a: Vec<[f32; NV]> = vec![a.map(|e| e as f32); N];
+    let mut mats = vec![[[0.0f32; NV]; 6]; N];
+    let mut mats2 = vec![[[0.0f32; NV]; 6]; N];
+    let mut vec6 = vec![[0.0f32; 6]; N];
+    let mut vec3 = vec![[0.0f32; 3]; N];
+    let mut square = vec![[[0.0f32; NV]; NV]; N];
+    let mut vecn = vec![[0.0f32; NV]; N];
+    let mut g = c.benchmark_group("batch_f32x8_4096_envs");
+    g.throughput(criterion::Throughput::Elements(N as u64));
+    g.bench_function("centroidal_map", |b| b.iter(|| batch::centroidal_map(black_box(&q), &mut mats)));
+    g.bench_function("centroidal_map_time_variation", |b| {
+        b.iter(|| batch::centroidal_map_time_variation(black_box(&q), &v, &mut mats))
+    });
+    g.bench_function("centroidal_map_and_time_variation", |b| {
+        b.iter(|| batch::centroidal_map_and_time_variation(black_box(&q), &v, &mut mats, &mut mats2))
+    });
+    g.bench_function("centroidal_momentum", |b| {
+        b.iter(|| batch::centroidal_momentum(black_box(&q), &v, &mut vec6))
+    });
+    g.bench_function("center_of_mass", |b| b.iter(|| batch::center_of_mass(black_box(&q), &mut vec3)));
+    g.bench_function("mass_matrix", |b| b.iter(|| batch::mass_matrix(black_box(&q), &mut square)));
+    g.bench_function("rnea", |b| b.iter(|| batch::rnea(black_box(&q), &v, &a, &mut vecn)));
+    g.bench_function("aba", |b| b.iter(|| batch::aba(black_box(&q), &v, &a, &mut vecn)));
+    g.bench_function("right_toe_jacobian", |b| {
+        b.iter(|| batch::right_toe_jacobian(black_box(&q), &mut mats))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench, bench_batch, bench_batch_all);
 criterion_main!(benches);
