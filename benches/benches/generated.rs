@@ -80,18 +80,24 @@ fn bench(c: &mut Criterion) {
     g.finish();
 }
 
-/// CMM + dCMM (fused) over 4096 environments, f32: a scalar loop against the `f32x8` batch.
-fn bench_batch(c: &mut Criterion) {
-    const N: usize = 4096;
-    let (q, v, _) = state();
-    let q: Vec<[f32; NQ]> = (0..N)
+/// `n` f32 environments: [`state`] with the first joint moved a little in each.
+#[allow(clippy::type_complexity)]
+fn batch_states(n: usize) -> (Vec<[f32; NQ]>, Vec<[f32; NV]>, Vec<[f32; NV]>) {
+    let (q, v, a) = state();
+    let q = (0..n)
         .map(|k| {
             let mut x = q.map(|e| e as f32);
             x[7] += k as f32 * 1e-4;
             x
         })
         .collect();
-    let v: Vec<[f32; NV]> = vec![v.map(|e| e as f32); N];
+    (q, vec![v.map(|e| e as f32); n], vec![a.map(|e| e as f32); n])
+}
+
+/// CMM + dCMM (fused) over 4096 environments, f32: a scalar loop against the `f32x8` batch.
+fn bench_batch(c: &mut Criterion) {
+    const N: usize = 4096;
+    let (q, v, _) = batch_states(N);
     let (mut map, mut rate) = (vec![[[0.0f32; NV]; 6]; N], vec![[[0.0f32; NV]; 6]; N]);
     let mut g = c.benchmark_group("cmm_and_dcmm_4096_envs_f32");
     g.throughput(criterion::Throughput::Elements(N as u64));
@@ -147,16 +153,7 @@ fn bench_batch(c: &mut Criterion) {
 fn bench_batch_all(c: &mut Criterion) {
     use humanoid_dynamics::batch::f32 as batch;
     const N: usize = 4096;
-    let (q, v, a) = state();
-    let q: Vec<[f32; NQ]> = (0..N)
-        .map(|k| {
-            let mut x = q.map(|e| e as f32);
-            x[7] += k as f32 * 1e-4;
-            x
-        })
-        .collect();
-    let v: Vec<[f32; NV]> = vec![v.map(|e| e as f32); N];
-    let a: Vec<[f32; NV]> = vec![a.map(|e| e as f32); N];
+    let (q, v, a) = batch_states(N);
     let mut mats = vec![[[0.0f32; NV]; 6]; N];
     let mut mats2 = vec![[[0.0f32; NV]; 6]; N];
     let mut vec6 = vec![[0.0f32; 6]; N];
