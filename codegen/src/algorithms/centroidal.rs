@@ -3,7 +3,7 @@
 //! Both are about the whole-body centre of mass with axes aligned with the world frame,
 //! rows `[linear; angular]`, so that `h_G = A_G · v` (Orin & Goswami; Pinocchio's `ccrba`).
 
-use super::com::subtree_masses;
+use super::com::{moved_first_moment, subtree_masses};
 use super::kinematics::{
     joint_velocity_range, local_composite_inertias, local_motion_subspace, local_placement,
     local_placements,
@@ -102,7 +102,7 @@ pub fn centroidal_momentum<S: Scalar>(model: &Model, q: &[S], v: &[S]) -> Force<
         let x = &local[b];
         let f = x.act_force(&momentum[b]);
         momentum[parent] += f;
-        let moved = x.rotation.mul_vec(&first_moment[b]) + x.translation.scale(S::constant(masses[b]));
+        let moved = moved_first_moment(x, &first_moment[b], masses[b]);
         first_moment[parent] += moved;
     }
     // In the base frame: the CoM is at h₀ / m; the frame at the CoM with world axes is (R₀, R₀ h₀ / m).

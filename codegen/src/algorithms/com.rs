@@ -15,6 +15,12 @@ pub fn subtree_masses(model: &Model) -> Vec<f64> {
     m
 }
 
+/// `λRⱼ hⱼ + mⱼ λpⱼ`: the first moment `h` of a subtree of mass `subtree_mass` moved by `x` (its
+/// placement in the parent's frame) into the parent's frame.
+pub fn moved_first_moment<S: Scalar>(x: &Transform<S>, h: &Vector3<S>, subtree_mass: f64) -> Vector3<S> {
+    x.rotation.mul_vec(h) + x.translation.scale(S::constant(subtree_mass))
+}
+
 /// The first moment `Σ mⱼ cⱼ` of the whole robot in the base frame [kg·m]: each subtree's
 /// accumulated leaves-to-root in local frames, `hᵢ += λRⱼ hⱼ + mⱼ λpⱼ` (Pinocchio's recursion).
 pub fn base_frame_first_moment<S: Scalar>(model: &Model, local: &[Transform<S>]) -> Vector3<S> {
@@ -26,9 +32,7 @@ pub fn base_frame_first_moment<S: Scalar>(model: &Model, local: &[Transform<S>])
         .collect();
     for b in (1..model.bodies.len()).rev() {
         let parent = model.bodies[b].parent.expect("non-root body has a parent");
-        let x = &local[b];
-        let moved =
-            x.rotation.mul_vec(&first_moment[b]) + x.translation.scale(S::constant(masses[b]));
+        let moved = moved_first_moment(&local[b], &first_moment[b], masses[b]);
         first_moment[parent] += moved;
     }
     first_moment[0]

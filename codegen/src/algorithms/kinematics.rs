@@ -86,27 +86,6 @@ pub fn local_composite_inertias<S: Scalar>(model: &Model, q: &[S]) -> Vec<Inerti
     composite
 }
 
-/// Body spatial velocities in their own frames: `vᵢ = λXᵢ⁻¹ v_λ + Sᵢ q̇ᵢ`, `v₀ = v[0..6]`.
-pub fn local_velocities<S: Scalar>(
-    model: &Model,
-    placements: &Placements<S>,
-    v: &[S],
-) -> Vec<Motion<S>> {
-    assert_eq!(v.len(), model.nv, "v must have nv = {} entries", model.nv);
-    let mut out: Vec<Motion<S>> = Vec::with_capacity(model.bodies.len());
-    for (b, body) in model.bodies.iter().enumerate() {
-        let twist = match (&body.joint, body.parent) {
-            (Some(joint), Some(p)) => {
-                placements.local[b].inverse_act_motion(&out[p])
-                    + joint.kind.motion_subspace().scale(v[joint.idx_v])
-            }
-            _ => Motion::from_array([v[0], v[1], v[2], v[3], v[4], v[5]]),
-        };
-        out.push(twist);
-    }
-    out
-}
-
 /// The velocity coordinates of body `b`'s joint: `idx_v .. idx_v + nv_joint`.
 pub fn joint_velocity_range(model: &Model, b: usize) -> std::ops::Range<usize> {
     match &model.bodies[b].joint {
