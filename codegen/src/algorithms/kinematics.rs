@@ -47,20 +47,11 @@ pub fn forward_kinematics<S: Scalar>(model: &Model, q: &[S]) -> Placements<S> {
     let n = model.bodies.len();
     let mut local = Vec::with_capacity(n);
     let mut world: Vec<Transform<S>> = Vec::with_capacity(n);
-    for body in &model.bodies {
-        let (l, w) = match (&body.joint, body.parent) {
-            (Some(joint), Some(parent)) => {
-                let l = body
-                    .placement
-                    .cast::<S>()
-                    .compose(&joint.kind.transform(q[joint.idx_q]));
-                let w = world[parent].compose(&l);
-                (l, w)
-            }
-            _ => {
-                let base = base_placement(q);
-                (base, base)
-            }
+    for (b, body) in model.bodies.iter().enumerate() {
+        let l = local_placement(model, b, q);
+        let w = match body.parent {
+            Some(parent) => world[parent].compose(&l),
+            None => l,
         };
         local.push(l);
         world.push(w);
