@@ -120,18 +120,13 @@ fn bench_batch(c: &mut Criterion) {
     });
     // The lane function on data kept as lanes (structure of arrays): no gather, no scatter.
     use humanoid_dynamics::wide::f32x8;
-    let lanes = |x: &[f32], n: usize| -> Vec<f32x8> {
-        (0..N / 8 * n)
-            .map(|i| {
-                let (group, k) = (i / n, i % n);
-                f32x8::from(core::array::from_fn::<f32, 8, _>(|l| x[(group * 8 + l) * n + k]))
-            })
-            .collect()
+    let lane = |x: &[f32], k: usize, n: usize| -> f32x8 {
+        f32x8::from(core::array::from_fn::<f32, 8, _>(|l| x[l * n + k]))
     };
     let q_lanes: Vec<[f32x8; NQ]> =
-        lanes(q.as_flattened(), NQ).chunks(NQ).map(|c| c.try_into().expect("NQ lanes")).collect();
+        q.chunks(8).map(|g| core::array::from_fn(|k| lane(g.as_flattened(), k, NQ))).collect();
     let v_lanes: Vec<[f32x8; NV]> =
-        lanes(v.as_flattened(), NV).chunks(NV).map(|c| c.try_into().expect("NV lanes")).collect();
+        v.chunks(8).map(|g| core::array::from_fn(|k| lane(g.as_flattened(), k, NV))).collect();
     let zero = [[f32x8::splat(0.0); NV]; 6];
     let (mut map_l, mut rate_l) = (vec![zero; N / 8], vec![zero; N / 8]);
     g.bench_function("lanes_f32x8", |b| {
