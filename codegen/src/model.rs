@@ -131,6 +131,47 @@ pub struct Frame {
     pub is_marker: bool,
 }
 
+/// The shape of a URDF `<collision>` element, in its own frame (URDF: a box is centred on the origin, a cylinder's
+/// axis is the frame's z axis, centred on the origin).
+#[derive(Clone, Debug, PartialEq)]
+pub enum CollisionGeometry {
+    /// `<box size="x y z">`: full side lengths [m].
+    Box {
+        /// Side lengths along x, y, z [m].
+        size: [f64; 3],
+    },
+    /// `<cylinder radius length>` [m], axis along z.
+    Cylinder {
+        /// Radius [m].
+        radius: f64,
+        /// Length along the axis [m].
+        length: f64,
+    },
+    /// `<sphere radius>` [m].
+    Sphere {
+        /// Radius [m].
+        radius: f64,
+    },
+    /// `<mesh filename>`: carried for completeness; the generated crate emits only the primitives.
+    Mesh {
+        /// The file the URDF names.
+        filename: String,
+    },
+}
+
+/// One `<collision>` element of a link, placed in the frame of the body the link is welded to.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Collision {
+    /// URDF name of the link that declares it.
+    pub link: String,
+    /// Index of the body the link belongs to (links welded by fixed joints belong to their parent's body).
+    pub body: usize,
+    /// Placement of the geometry's frame in the body frame (link placement ∘ `<collision><origin>`).
+    pub placement: Transform<f64>,
+    /// The shape.
+    pub geometry: CollisionGeometry,
+}
+
 /// An immutable kinematic tree with a free-flyer root.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Model {
@@ -140,6 +181,8 @@ pub struct Model {
     pub bodies: Vec<Body>,
     /// Named frames (one per URDF link).
     pub frames: Vec<Frame>,
+    /// Collision elements of every link, in file order of the links (then of their elements).
+    pub collisions: Vec<Collision>,
     /// Number of configuration coordinates: 7 + number of joints.
     pub nq: usize,
     /// Number of velocity coordinates: 6 + number of joints.

@@ -22,7 +22,7 @@
 //! the declaration order.
 
 use crate::model::{
-    Body, Frame, Joint, JointKind, JointLimits, Model, FREE_FLYER_NQ, FREE_FLYER_NV,
+    Body, Collision, CollisionGeometry, Frame, Joint, JointKind, JointLimits, Model, FREE_FLYER_NQ, FREE_FLYER_NV,
 };
 use crate::spatial::{Inertia, Symmetric3, Transform, Vector3};
 use std::collections::HashMap;
@@ -70,6 +70,8 @@ pub enum ErrorKind {
     MasslessSubtree,
     /// A negative `armature`.
     InvalidArmature,
+    /// A `<collision>` without a usable `<geometry>` (missing, unknown shape, a size that is not positive).
+    InvalidGeometry,
 }
 
 /// A URDF that cannot be turned into a model: where and why.
@@ -138,6 +140,8 @@ struct RawLink<'a> {
     node: roxmltree::Node<'a, 'a>,
     /// Inertia about the link frame's origin, in the link frame.
     inertia: Option<Inertia<f64>>,
+    /// `<collision>` elements: geometry frame in the link frame, shape.
+    collisions: Vec<(Transform<f64>, CollisionGeometry)>,
 }
 
 /// The type of a joint as read from the file.
@@ -217,10 +221,15 @@ impl<'a> Parser<'a> {
                 Some(inertial) => Some(self.read_inertial(inertial, &element)?),
                 None => None,
             };
+            let mut collisions = Vec::new();
+            for collision in node.children().filter(|n| n.has_tag_name("collision")) {
+                collisions.push(self.read_collision(collision, &element)?);
+            }
             links.push(RawLink {
                 name: link_name,
                 node,
                 inertia,
+                collisions,
             });
         }
         let mut joints = Vec::new();
@@ -343,6 +352,66 @@ impl<'a> Parser<'a> {
                 Ok(Transform::from_xyz_rpy(xyz, rpy))
             }
         }
+    }
+
+    /// `<collision>` → (geometry frame in the link frame, shape).
+    fn read_collision(
+        &self,
+        collision: roxmltree::Node<'a, 'a>,
+        link: &str,
+    ) -> Result<(Transform<f64>, CollisionGeometry), LoadError> {
+        let element = format!("{link} <collision>");
+        let origin = self.read_origin(collision, &element)?;
+        let geometry = child(collision, "geometry").ok_or_else(|| {
+            self.error(collision, element.as_str(), ErrorKind::InvalidGeometry, "<collision> has no <geometry>")
+        })?;
+        let shape = geometry.children().find(|n| n.is_element()).ok_or_else(|| {
+            self.error(geometry, element.as_str(), ErrorKind::InvalidGeometry, "<geometry> holds no shape")
+        })?;
+        let shape_element = format!("{element} <{}>", shape.tag_name().name());
+        let positive = |attr: &str| -> Result<f64, LoadError> {
+            let text = self.required_attribute(shape, &shape_element, attr)?;
+            let [x] = self.numbers::<1>(shape, &shape_element, attr, text)?;
+            if x > 0.0 {
+                Ok(x)
+            } else {
+                Err(self.error(
+                    shape,
+                    shape_element.as_str(),
+                    ErrorKind::InvalidGeometry,
+                    format!("`{attr}` must be positive, found {x} m"),
+                ))
+            }
+        };
+        let geometry = match shape.tag_name().name() {
+            "box" => {
+                let text = self.required_attribute(shape, &shape_element, "size")?;
+                let size = self.numbers::<3>(shape, &shape_element, "size", text)?;
+                if let Some(x) = size.iter().find(|x| **x <= 0.0) {
+                    return Err(self.error(
+                        shape,
+                        shape_element,
+                        ErrorKind::InvalidGeometry,
+                        format!("every side in `size` must be positive, found {x} m"),
+                    ));
+                }
+                CollisionGeometry::Box { size }
+            }
+            "cylinder" => CollisionGeometry::Cylinder { radius: positive("radius")?, length: positive("length")? },
+            "sphere" => CollisionGeometry::Sphere { radius: positive("radius")? },
+            "mesh" => CollisionGeometry::Mesh {
+                filename: self.required_attribute(shape, &shape_element, "filename")?.to_string(),
+            },
+            other => {
+                return Err(self.error(
+                    shape,
+                    shape_element.as_str(),
+                    ErrorKind::InvalidGeometry,
+                    format!("unknown shape <{other}> (URDF has box, cylinder, sphere and mesh)"),
+                ))
+            }
+        };
+        Ok((origin, geometry))
     }
 
     /// `<inertial>` → inertia about the link frame's origin, in the link frame.
@@ -694,6 +763,7 @@ fn build_model(p: &Parser, raw: RawRobot) -> Result<Model, LoadError> {
             inertia: Inertia::zero(),
         }],
         frames: Vec::new(),
+        collisions: Vec::new(),
         visited: vec![false; raw.links.len()],
     };
     builder.visit(root, 0, Transform::identity());
@@ -709,7 +779,10 @@ fn build_model(p: &Parser, raw: RawRobot) -> Result<Model, LoadError> {
             ),
         ));
     }
-    let TreeBuilder { bodies, frames, .. } = builder;
+    let TreeBuilder { bodies, frames, mut collisions, .. } = builder;
+    // File order of the links, then of their elements (the visit order is the tree's).
+    let link_order: HashMap<&str, usize> = raw.links.iter().enumerate().map(|(k, l)| (l.name.as_str(), k)).collect();
+    collisions.sort_by_key(|c| link_order[c.link.as_str()]);
 
     // Every movable joint must move some mass.
     let mut subtree_mass: Vec<f64> = bodies.iter().map(|b| b.inertia.mass).collect();
@@ -747,6 +820,7 @@ fn build_model(p: &Parser, raw: RawRobot) -> Result<Model, LoadError> {
         name: raw.name.clone(),
         bodies,
         frames,
+        collisions,
         nq: FREE_FLYER_NQ + n,
         nv: FREE_FLYER_NV + n,
         gravity: Vector3(Model::GRAVITY),
@@ -758,6 +832,7 @@ struct TreeBuilder<'r, 'a> {
     children: &'r [Vec<usize>],
     bodies: Vec<Body>,
     frames: Vec<Frame>,
+    collisions: Vec<Collision>,
     visited: Vec<bool>,
 }
 
@@ -775,6 +850,14 @@ impl TreeBuilder<'_, '_> {
         });
         if let Some(inertia) = &raw_link.inertia {
             self.bodies[body].inertia += inertia.transformed(&placement);
+        }
+        for (origin, geometry) in &raw_link.collisions {
+            self.collisions.push(Collision {
+                link: raw_link.name.clone(),
+                body,
+                placement: placement.compose(origin),
+                geometry: geometry.clone(),
+            });
         }
         for &k in &self.children[link] {
             let j = &self.raw.joints[k];

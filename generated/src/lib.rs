@@ -27,13 +27,13 @@
 //! | function | operations |
 //! |---|---:|
 //! | [`f64::centroidal_map`] | 2743 |
-//! | [`f64::centroidal_map_time_variation`] | 7715 |
-//! | [`f64::centroidal_map_and_time_variation`] | 8570 |
-//! | [`f64::centroidal_momentum`] | 1835 |
+//! | [`f64::centroidal_map_time_variation`] | 8255 |
+//! | [`f64::centroidal_map_and_time_variation`] | 9110 |
+//! | [`f64::centroidal_momentum`] | 2015 |
 //! | [`f64::center_of_mass`] | 308 |
 //! | [`f64::mass_matrix`] | 2235 |
-//! | [`f64::rnea`] | 3385 |
-//! | [`f64::aba`] | 7895 |
+//! | [`f64::rnea`] | 3745 |
+//! | [`f64::aba`] | 8075 |
 //! | [`f64::body_placements`] | 648 |
 //! | [`f64::right_heel_position`] | 253 |
 //! | [`f64::right_heel_velocity`] | 445 |
@@ -114,3 +114,52 @@ pub const BODY_PARENTS: [usize; NUM_BODIES] = [0, 0, 1, 2, 3, 4, 0, 6, 7, 8, 9, 
 pub const BODY_MASSES: [f64; NUM_BODIES] = [8.52, 0.84563, 1.20868, 2.64093, 0.35435, 0.280951, 0.84563, 1.20868, 2.64093, 0.35435, 0.280951, 0.788506, 0.80125, 0.905588, 0.35839, 0.788506, 0.80125, 0.905588, 0.35839];
 /// Centre of mass of each body (welded links included) in its own frame [m].
 pub const BODY_COMS: [[f64; 3]; NUM_BODIES] = [[0.009896, 0.004771, 0.100522], [-0.064842, 3.6e-5, -0.06309], [0.067232, 0.013018, 0.0001831], [0.0132054, -0.026986400000000004, -0.096021], [0.00528, -0.0014762, -0.13201], [0.022623, 0.0, -0.012826], [-0.064842, -3.6e-5, -0.06309], [0.067232, -0.013018, 0.0001831], [0.0132054, 0.026986400000000004, -0.096021], [0.00528, 0.0014762, -0.13201], [0.022623, 0.0, -0.012826], [0.009265, -0.052623, -0.0001249], [0.0006041, -0.0001221, -0.082361], [0.0001703, 0.016797, -0.06], [-0.005791562102737242, -0.00010790281536873238, -0.05655018461731633], [0.009265, 0.052623, -0.0001249], [0.0006041, 0.0001221, -0.082361], [0.0001703, -0.016797, -0.06], [-0.005791562102737242, 0.00010790281536873238, -0.05655018461731633]];
+/// Unit axis of each joint in its body's frame (the URDF joint frame): the rotation axis of a revolute joint, the
+/// translation axis of a prismatic one (see [`JOINT_IS_PRISMATIC`]). Body `k + 1` carries joint `k`.
+pub const JOINT_AXES: [[f64; 3]; NUM_JOINTS] = [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]];
+/// Whether each joint is prismatic (else revolute).
+pub const JOINT_IS_PRISMATIC: [bool; NUM_JOINTS] = [false, false, false, false, false, false, false, false, false, false, false, false, false, false, false, false, false, false];
+
+/// The shape of a URDF `<collision>` element in its own frame: centred on the frame's origin, a cylinder's axis
+/// along the frame's z axis (URDF conventions). Sizes in m.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CollisionGeometry {
+    /// A box with these half side lengths along x, y, z.
+    Box {
+        /// Half side lengths [m].
+        half_extents: [f64; 3],
+    },
+    /// A solid cylinder along z.
+    Cylinder {
+        /// Radius [m].
+        radius: f64,
+        /// Half the length [m].
+        half_length: f64,
+    },
+    /// A sphere.
+    Sphere {
+        /// Radius [m].
+        radius: f64,
+    },
+}
+
+/// One URDF `<collision>` element, placed on a body: a point `x` of the shape's frame is `rotation·x + translation`
+/// in the body frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CollisionShape {
+    /// The URDF link that declares it (a link welded by a fixed joint belongs to its parent's body).
+    pub link: &'static str,
+    /// Index into [`BODY_NAMES`].
+    pub body: usize,
+    /// Rotation of the shape frame in the body frame, row-major (`rotation[i][j]`: row `i`, column `j`).
+    pub rotation: [[f64; 3]; 3],
+    /// Origin of the shape frame in the body frame [m].
+    pub translation: [f64; 3],
+    /// The shape.
+    pub geometry: CollisionGeometry,
+}
+
+/// Number of primitive collision elements (boxes, cylinders, spheres) of the URDF.
+pub const NUM_COLLISION_SHAPES: usize = 13;
+/// The URDF's primitive collision elements, in file order of their links.
+pub const COLLISION_SHAPES: [CollisionShape; NUM_COLLISION_SHAPES] = [CollisionShape { link: "base", body: 0, rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], translation: [0.023, 0.0, 0.08], geometry: CollisionGeometry::Box { half_extents: [0.075, 0.15, 0.175] } }, CollisionShape { link: "right_upper_leg", body: 3, rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], translation: [0.0, 0.0, -0.16], geometry: CollisionGeometry::Cylinder { radius: 0.035, half_length: 0.09 } }, CollisionShape { link: "right_lower_leg", body: 4, rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], translation: [0.0, 0.0, -0.15], geometry: CollisionGeometry::Cylinder { radius: 0.035, half_length: 0.08 } }, CollisionShape { link: "right_foot", body: 5, rotation: [[6.326794896668469e-6, 0.0, 0.9999999999799858], [0.0, 1.0, 0.0], [-0.9999999999799858, 0.0, 6.326794896668469e-6]], translation: [0.03, 0.0, -0.03], geometry: CollisionGeometry::Cylinder { radius: 0.01, half_length: 0.075 } }, CollisionShape { link: "left_upper_leg", body: 8, rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], translation: [0.0, 0.0, -0.16], geometry: CollisionGeometry::Cylinder { radius: 0.035, half_length: 0.09 } }, CollisionShape { link: "left_lower_leg", body: 9, rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], translation: [0.0, 0.0, -0.15], geometry: CollisionGeometry::Cylinder { radius: 0.035, half_length: 0.08 } }, CollisionShape { link: "left_foot", body: 10, rotation: [[6.326794896668469e-6, 0.0, 0.9999999999799858], [0.0, 1.0, 0.0], [-0.9999999999799858, 0.0, 6.326794896668469e-6]], translation: [0.03, 0.0, -0.03], geometry: CollisionGeometry::Cylinder { radius: 0.01, half_length: 0.075 } }, CollisionShape { link: "right_upper_arm", body: 13, rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], translation: [0.0, -0.01, -0.035], geometry: CollisionGeometry::Cylinder { radius: 0.05, half_length: 0.075 } }, CollisionShape { link: "right_lower_arm", body: 14, rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], translation: [-0.01, 0.0, -0.15], geometry: CollisionGeometry::Cylinder { radius: 0.025, half_length: 0.075 } }, CollisionShape { link: "right_hand", body: 14, rotation: [[1.0, 0.0, 0.0], [0.0, 6.326794896668469e-6, -0.9999999999799858], [0.0, 0.9999999999799858, 6.326794896668469e-6]], translation: [0.0, 0.0, -0.27], geometry: CollisionGeometry::Cylinder { radius: 0.025, half_length: 0.0075 } }, CollisionShape { link: "left_upper_arm", body: 17, rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], translation: [0.0, -0.01, -0.035], geometry: CollisionGeometry::Cylinder { radius: 0.05, half_length: 0.075 } }, CollisionShape { link: "left_lower_arm", body: 18, rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], translation: [-0.01, 0.0, -0.15], geometry: CollisionGeometry::Cylinder { radius: 0.025, half_length: 0.075 } }, CollisionShape { link: "left_hand", body: 18, rotation: [[1.0, 0.0, 0.0], [0.0, 6.326794896668469e-6, -0.9999999999799858], [0.0, 0.9999999999799858, 6.326794896668469e-6]], translation: [0.0, 0.0, -0.27], geometry: CollisionGeometry::Cylinder { radius: 0.025, half_length: 0.0075 } }];

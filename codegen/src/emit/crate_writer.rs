@@ -217,6 +217,55 @@ pub const BODY_PARENTS: [usize; NUM_BODIES] = [{body_parents}];
 pub const BODY_MASSES: [f64; NUM_BODIES] = [{body_masses}];
 /// Centre of mass of each body (welded links included) in its own frame [m].
 pub const BODY_COMS: [[f64; 3]; NUM_BODIES] = [{body_coms}];
+/// Unit axis of each joint in its body's frame (the URDF joint frame): the rotation axis of a revolute joint, the
+/// translation axis of a prismatic one (see [`JOINT_IS_PRISMATIC`]). Body `k + 1` carries joint `k`.
+pub const JOINT_AXES: [[f64; 3]; NUM_JOINTS] = [{joint_axes}];
+/// Whether each joint is prismatic (else revolute).
+pub const JOINT_IS_PRISMATIC: [bool; NUM_JOINTS] = [{joint_prismatic}];
+
+/// The shape of a URDF `<collision>` element in its own frame: centred on the frame's origin, a cylinder's axis
+/// along the frame's z axis (URDF conventions). Sizes in m.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CollisionGeometry {{
+    /// A box with these half side lengths along x, y, z.
+    Box {{
+        /// Half side lengths [m].
+        half_extents: [f64; 3],
+    }},
+    /// A solid cylinder along z.
+    Cylinder {{
+        /// Radius [m].
+        radius: f64,
+        /// Half the length [m].
+        half_length: f64,
+    }},
+    /// A sphere.
+    Sphere {{
+        /// Radius [m].
+        radius: f64,
+    }},
+}}
+
+/// One URDF `<collision>` element, placed on a body: a point `x` of the shape's frame is `rotation·x + translation`
+/// in the body frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CollisionShape {{
+    /// The URDF link that declares it (a link welded by a fixed joint belongs to its parent's body).
+    pub link: &'static str,
+    /// Index into [`BODY_NAMES`].
+    pub body: usize,
+    /// Rotation of the shape frame in the body frame, row-major (`rotation[i][j]`: row `i`, column `j`).
+    pub rotation: [[f64; 3]; 3],
+    /// Origin of the shape frame in the body frame [m].
+    pub translation: [f64; 3],
+    /// The shape.
+    pub geometry: CollisionGeometry,
+}}
+
+/// Number of primitive collision elements (boxes, cylinders, spheres) of the URDF{mesh_note}.
+pub const NUM_COLLISION_SHAPES: usize = {ncollision};
+/// The URDF's primitive collision elements, in file order of their links.
+pub const COLLISION_SHAPES: [CollisionShape; NUM_COLLISION_SHAPES] = [{collision_shapes}];
 "#,
         robot = m.name,
         source = spec.source,
@@ -246,7 +295,56 @@ pub const BODY_COMS: [[f64; 3]; NUM_BODIES] = [{body_coms}];
             })
             .collect::<Vec<_>>()
             .join(", "),
+        joint_axes = m
+            .joints()
+            .map(|j| {
+                let a = j.kind.axis().0;
+                format!("[{:?}, {:?}, {:?}]", a[0], a[1], a[2])
+            })
+            .collect::<Vec<_>>()
+            .join(", "),
+        joint_prismatic = m
+            .joints()
+            .map(|j| matches!(j.kind, crate::model::JointKind::Prismatic { .. }).to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
+        ncollision = primitive_collisions(m).count(),
+        mesh_note = match m.collisions.len() - primitive_collisions(m).count() {
+            0 => String::new(),
+            n => format!(" ({n} mesh element(s) of the URDF are not included)"),
+        },
+        collision_shapes = m.collisions.iter().filter_map(collision_shape).collect::<Vec<_>>().join(", "),
     )
+}
+
+/// The collision elements that are primitives (meshes are left out of the generated crate).
+fn primitive_collisions(m: &crate::model::Model) -> impl Iterator<Item = &crate::model::Collision> {
+    m.collisions.iter().filter(|c| !matches!(c.geometry, crate::model::CollisionGeometry::Mesh { .. }))
+}
+
+/// One `CollisionShape` literal (`None` for a mesh).
+fn collision_shape(c: &crate::model::Collision) -> Option<String> {
+    use crate::model::CollisionGeometry as G;
+    let geometry = match &c.geometry {
+        G::Box { size } => format!(
+            "CollisionGeometry::Box {{ half_extents: [{:?}, {:?}, {:?}] }}",
+            size[0] / 2.0,
+            size[1] / 2.0,
+            size[2] / 2.0
+        ),
+        G::Cylinder { radius, length } => {
+            format!("CollisionGeometry::Cylinder {{ radius: {radius:?}, half_length: {:?} }}", length / 2.0)
+        }
+        G::Sphere { radius } => format!("CollisionGeometry::Sphere {{ radius: {radius:?} }}"),
+        G::Mesh { .. } => return None,
+    };
+    let r = &c.placement.rotation.0;
+    let t = &c.placement.translation.0;
+    Some(format!(
+        "CollisionShape {{ link: {:?}, body: {}, rotation: [[{:?}, {:?}, {:?}], [{:?}, {:?}, {:?}], [{:?}, {:?}, {:?}]], \
+         translation: [{:?}, {:?}, {:?}], geometry: {geometry} }}",
+        c.link, c.body, r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2], t[0], t[1], t[2]
+    ))
 }
 
 /// One URDF limit of every joint as a Rust array body, `missing` where the URDF has none.

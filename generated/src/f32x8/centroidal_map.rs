@@ -17,17 +17,17 @@ fn centroidal_map_part_0(
         x170, x172, x173, x175, x176, x26, x27, x29, x30, x31, x36, x38, x39, x40, x41, x42, x43,
         x44, x45, x47, x48, x49, x50, x51, x52, x53, x54, x56, x67, x68, x70, x71, x81, x82, x83,
         x84, x93, x95, x96, x99, x101, x114, x115, x117, x118, x123, x124, x125, x126, x131, x133,
-        x134, x137, x139, x300, x305, x307, x310, x311, x313, x315, x316, x318, x319, x322, x325,
-        x327, x330, x332, x333, x335, x336, x339, x340, x342, x345, x348, x358, x359, x360, x362,
-        x364, x367, x368, x369, x370, x371, x372, x373, x374, x377, x378, x381, x382, x383, x385,
-        x386, x389, x390, x393, x395, x397, x398, x400, x401, x404, x405, x407, x408, x410, x413,
-        x416, x417, x428, x429, x430, x431, x433, x434, x436, x437, x438, x439, x440, x441, x442,
-        x443, x446, x447, x449, x450, x453, x454, x455, x457, x458, x461, x462, x464, x466, x468,
-        x469, x472, x473, x475, x476, x478, x480, x483, x484, x491, x492, x493, x494, x496, x497,
-        x499, x500, x501, x502, x503, x504, x505, x506, x508, x509, x512, x513, x514, x515, x516,
-        x518, x519, x521, x524, x525, x528, x531, x532, x534, x535, x538, x539, x542, x546, x547,
-        x548, x568, x570, x572, x573, x575, x576, x577, x579, x581, x582, x585, x587, x588, x590,
-        x593, x595, x598, x599, x600, x601, x602, x603, x604, x605, x606, x608, x609, x610, x611,
+        x134, x137, x139, x301, x306, x308, x311, x312, x314, x316, x317, x319, x320, x323, x326,
+        x328, x331, x333, x334, x336, x337, x340, x341, x343, x346, x349, x359, x360, x361, x363,
+        x365, x368, x369, x370, x371, x372, x373, x374, x375, x378, x379, x382, x383, x384, x386,
+        x387, x390, x391, x394, x396, x398, x399, x401, x402, x405, x406, x408, x409, x411, x414,
+        x417, x418, x429, x430, x431, x432, x434, x435, x437, x438, x439, x440, x441, x442, x443,
+        x444, x447, x448, x450, x451, x454, x455, x456, x458, x459, x462, x463, x465, x467, x469,
+        x470, x473, x474, x476, x477, x479, x481, x484, x485, x492, x493, x494, x495, x497, x498,
+        x500, x501, x502, x503, x504, x505, x506, x507, x509, x510, x513, x514, x515, x516, x517,
+        x519, x520, x522, x525, x526, x529, x532, x533, x535, x536, x539, x540, x543, x547, x548,
+        x549, x569, x571, x573, x574, x576, x577, x578, x580, x582, x583, x586, x588, x589, x591,
+        x594, x596, x599, x600, x601, x602, x603, x604, x605, x606, x607, x609, x610, x611, x612,
         x613, x615, x616, x618, x619, x620, x624, x626, x629): (
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
@@ -187,17 +187,17 @@ fn centroidal_map_part_0(
         x1730, x1731, x1733, x1734, x1736, x1737, x1740, x1741, x1742, x1743, x1744, x1745, x1746,
         x1748, x1749, x1751, x1754, x1755, x1758, x1761, x1762, x1764, x1765, x1768, x1769, x1772,
         x1773, x1774, x1775, x1776, x1777, x1781, x1783, x1788, x1792, x1797, x1798, x1799, x1800,
-        x1801, x1802, x1803, x1804, x1805, x1806, x1807, x1808, x1809, x1810, x1811, x1812, x1813,
-        x1814, x1817, x1818, x1820, x1821, x1822, x1824, x1825, x1828, x1829, x1832, x1834, x1836,
-        x1837, x1839, x1840, x1843, x1844, x1846, x1847, x1849, x1850, x1853, x1854, x1856, x1858,
-        x1859, x1860, x1861, x1862, x1864, x1865, x1868, x1869, x1872, x1874, x1875, x1877, x1879,
-        x1880, x1883, x1884, x1886, x1887, x1889, x1892, x1893, x1894, x1895, x1896, x1897, x1898,
-        x1902, x1906, x1908, x1912, x1916, x1918, x1922, x1926, x1930, x1934, x1935, x1936, x1937,
-        x1938, x1939, x1940, x1941, x1942, x1944, x1945, x1946, x1947, x1948, x1949, x1950, x1951,
-        x1952, x1953, x1955, x1957, x1958, x1960, x1962, x1963, x1965, x1967, x1972, x1973, x1974,
-        x1975, x1976, x1977, x1979, x1981, x1982, x1983, x1986, x1987, x1990, x1991, x1994, x1995,
-        x1997, x1998, x2000, x2001, x2003, x2004, x2005, x2006, x2008, x2009, x2010, x2011, x2014,
-        x2015, x2018, x2019, x2022, x2023, x2025, x2026, x2028, x2029): (
+        x1801, x1802, x1803, x1804, x1805, x1806, x1807, x1808, x1809, x1811, x1812, x1813, x1814,
+        x1815, x1818, x1819, x1821, x1822, x1823, x1825, x1826, x1829, x1830, x1833, x1835, x1837,
+        x1838, x1840, x1841, x1844, x1845, x1847, x1848, x1850, x1851, x1854, x1855, x1857, x1859,
+        x1860, x1861, x1862, x1863, x1865, x1866, x1869, x1870, x1873, x1875, x1876, x1878, x1880,
+        x1881, x1884, x1885, x1887, x1888, x1890, x1893, x1894, x1895, x1896, x1897, x1898, x1899,
+        x1903, x1907, x1909, x1913, x1917, x1919, x1923, x1927, x1931, x1935, x1936, x1937, x1938,
+        x1939, x1940, x1941, x1942, x1943, x1945, x1946, x1947, x1948, x1949, x1950, x1951, x1952,
+        x1953, x1954, x1956, x1958, x1959, x1961, x1963, x1964, x1966, x1968, x1973, x1974, x1975,
+        x1976, x1977, x1978, x1980, x1982, x1983, x1984, x1987, x1988, x1991, x1992, x1995, x1996,
+        x1998, x1999, x2001, x2002, x2004, x2005, x2006, x2007, x2009, x2010, x2011, x2012, x2015,
+        x2016, x2019, x2020, x2023, x2024, x2026, x2027, x2029, x2030): (
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
@@ -235,13 +235,13 @@ fn centroidal_map_part_0(
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8);
-    let (x2031, x2032, x2033, x2034, x2036, x2037, x2038, x2039, x2042, x2043, x2046, x2047, x2050,
-        x2051, x2053, x2054, x2056, x2057, x2059, x2060, x2061, x2062, x2064, x2066, x2068, x2069,
-        x2071, x2073, x2074, x2076, x2078, x2079, x2081, x2083, x2084, x2086, x2087, x2089, x2090,
-        x2092, x2093, x2094, x2095, x2097, x2099, x2101, x2102, x2104, x2106, x2107, x2109, x2111,
-        x2112, x2114, x2116, x2117, x2119, x2120, x2122, x2123, x2125, x2126, x2127, x2128, x2130,
-        x2132, x2134, x2135, x2137, x2139, x2140, x2142, x2144, x2145, x2147, x2149, x2150, x2152,
-        x2153, x2155, x2156, x2158, x2159, x2160, x2161): (
+    let (x2032, x2033, x2034, x2035, x2037, x2038, x2039, x2040, x2043, x2044, x2047, x2048, x2051,
+        x2052, x2054, x2055, x2057, x2058, x2060, x2061, x2062, x2063, x2065, x2067, x2069, x2070,
+        x2072, x2074, x2075, x2077, x2079, x2080, x2082, x2084, x2085, x2087, x2088, x2090, x2091,
+        x2093, x2094, x2095, x2096, x2098, x2100, x2102, x2103, x2105, x2107, x2108, x2110, x2112,
+        x2113, x2115, x2117, x2118, x2120, x2121, x2123, x2124, x2126, x2127, x2128, x2129, x2131,
+        x2133, x2135, x2136, x2138, x2140, x2141, x2143, x2145, x2146, x2148, x2150, x2151, x2153,
+        x2154, x2156, x2157, x2159, x2160, x2161, x2162): (
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
@@ -367,313 +367,313 @@ fn centroidal_map_part_0(
         x129,
         -x134,
     );
-    x300 = x176 * wide::f32x8::splat(0.002075638f32);
-    x305 = crate::mul_add::f32x8(
+    x301 = x176 * wide::f32x8::splat(0.002075638f32);
+    x306 = crate::mul_add::f32x8(
         x175 * wide::f32x8::splat(0.02026702f32),
         x175,
         wide::f32x8::splat(0.02026702f32),
-        x300,
+        x301,
     );
-    x307 = x175 * wide::f32x8::splat(0.002075638f32);
-    x310 = crate::mul_add::f32x8(
+    x308 = x175 * wide::f32x8::splat(0.002075638f32);
+    x311 = crate::mul_add::f32x8(
         -x176 * wide::f32x8::splat(0.02026702f32),
         -x176,
         wide::f32x8::splat(0.02026702f32),
-        x307,
+        x308,
     );
-    x311 = x176 * wide::f32x8::splat(0.005723087f32);
-    x313 = x175 * wide::f32x8::splat(0.000088574736f32);
-    x315 = x311 - x313;
-    x316 = x176 * wide::f32x8::splat(0.00000023039581f32);
-    x318 = crate::mul_add::f32x8(
-        x175 * wide::f32x8::splat(0.0000016502393f32),
+    x312 = x176 * wide::f32x8::splat(0.005120432f32);
+    x314 = x175 * wide::f32x8::splat(0.000055074735f32);
+    x316 = x312 - x314;
+    x317 = x176 * wide::f32x8::splat(0.0000004303958f32);
+    x319 = crate::mul_add::f32x8(
+        x175 * wide::f32x8::splat(0.000004650239f32),
         x175,
-        wide::f32x8::splat(0.0000016502393f32),
-        x316,
+        wide::f32x8::splat(0.000004650239f32),
+        x317,
     );
-    x319 = x176 * wide::f32x8::splat(0.000088574736f32);
-    x322 = crate::mul_add::f32x8(
-        x175 * wide::f32x8::splat(0.00012299241f32),
+    x320 = x176 * wide::f32x8::splat(0.000055074735f32);
+    x323 = crate::mul_add::f32x8(
+        x175 * wide::f32x8::splat(0.00007427053f32),
         x175,
-        wide::f32x8::splat(0.00012299241f32),
-        -x319,
+        wide::f32x8::splat(0.00007427053f32),
+        -x320,
     );
-    x325 = crate::mul_add::f32x8(
-        x175 * wide::f32x8::splat(0.005723087f32),
+    x326 = crate::mul_add::f32x8(
+        x175 * wide::f32x8::splat(0.005120432f32),
         x175,
-        wide::f32x8::splat(0.005723087f32),
-        x319,
+        wide::f32x8::splat(0.005120432f32),
+        x320,
     );
-    x327 = x175 * wide::f32x8::splat(0.00000023039581f32);
-    x330 = crate::mul_add::f32x8(
-        x176 * wide::f32x8::splat(0.0000016502393f32),
+    x328 = x175 * wide::f32x8::splat(0.0000004303958f32);
+    x331 = crate::mul_add::f32x8(
+        x176 * wide::f32x8::splat(0.000004650239f32),
         x176,
-        wide::f32x8::splat(0.0000016502393f32),
-        -x327,
+        wide::f32x8::splat(0.000004650239f32),
+        -x328,
     );
-    x332 = crate::mul_add::f32x8(
-        x176 * wide::f32x8::splat(0.00012299241f32),
+    x333 = crate::mul_add::f32x8(
+        x176 * wide::f32x8::splat(0.00007427053f32),
         x176,
-        wide::f32x8::splat(0.00012299241f32),
-        x313,
+        wide::f32x8::splat(0.00007427053f32),
+        x314,
     );
-    x333 = x176 * x315;
-    x335 = crate::mul_add::f32x8(x175 * x322, x175, x322, x333);
-    x336 = x175 * x315;
-    x339 = crate::mul_add::f32x8(x176 * x322, x176, x322, -x336);
-    x340 = x175 * x325;
-    x342 = crate::mul_add::f32x8(x176 * x332, x176, x332, x340);
-    x345 = x310 - wide::f32x8::splat(0.052145746f32);
-    x348 = x335 + wide::f32x8::splat(0.007587206f32);
-    x358 = crate::mul_add::f32x8(
-        -x310 * wide::f32x8::splat(0.291f32),
-        -x310,
-        wide::f32x8::splat(0.291f32),
-        x348,
-    );
+    x334 = x176 * x316;
+    x336 = crate::mul_add::f32x8(x175 * x323, x175, x323, x334);
+    x337 = x175 * x316;
+    x340 = crate::mul_add::f32x8(x176 * x323, x176, x323, -x337);
+    x341 = x175 * x326;
+    x343 = crate::mul_add::f32x8(x176 * x333, x176, x333, x341);
+    x346 = x311 - wide::f32x8::splat(0.052145746f32);
+    x349 = x336 + wide::f32x8::splat(0.007587206f32);
     x359 = crate::mul_add::f32x8(
-        -x305 * wide::f32x8::splat(0.1455f32),
-        -x305,
-        wide::f32x8::splat(0.1455f32),
-        x339,
+        -x311 * wide::f32x8::splat(0.291f32),
+        -x311,
+        wide::f32x8::splat(0.291f32),
+        x349,
     );
     x360 = crate::mul_add::f32x8(
-        -x310 * wide::f32x8::splat(0.291f32),
-        -x310,
-        wide::f32x8::splat(0.291f32),
-        wide::f32x8::splat(0.01332403f32),
+        -x306 * wide::f32x8::splat(0.1455f32),
+        -x306,
+        wide::f32x8::splat(0.1455f32),
+        x340,
     );
-    x362 = x330 + wide::f32x8::splat(0.0000056266726f32);
-    x364 = wide::f32x8::splat(0.00015422163f32) - x305;
-    x367 = x345 - wide::f32x8::splat(0.05433528f32);
-    x368 = wide::f32x8::splat(0.0057795886f32) + x358;
-    x369 = wide::f32x8::splat(0.0000025904608f32) + x318;
-    x370 = wide::f32x8::splat(0.000009253298f32) + x359;
-    x371 = wide::f32x8::splat(0.005524113f32) + x360;
-    x372 = x362 - wide::f32x8::splat(0.0009126697f32);
-    x373 = wide::f32x8::splat(0.0013875131f32) + x342;
-    x374 = x173 * x364;
-    x377 = crate::mul_add::f32x8(
+    x361 = crate::mul_add::f32x8(
+        -x311 * wide::f32x8::splat(0.291f32),
+        -x311,
+        wide::f32x8::splat(0.291f32),
+        wide::f32x8::splat(0.0127667f32),
+    );
+    x363 = x331 + wide::f32x8::splat(0.0000056266726f32);
+    x365 = wide::f32x8::splat(0.00015422163f32) - x306;
+    x368 = x346 - wide::f32x8::splat(0.05433528f32);
+    x369 = wide::f32x8::splat(0.004786919f32) + x359;
+    x370 = wide::f32x8::splat(0.000003590461f32) + x319;
+    x371 = wide::f32x8::splat(0.0000012532981f32) + x360;
+    x372 = wide::f32x8::splat(0.005007843f32) + x361;
+    x373 = x363 - wide::f32x8::splat(0.0009351697f32);
+    x374 = wide::f32x8::splat(0.0010746281f32) + x343;
+    x375 = x173 * x365;
+    x378 = crate::mul_add::f32x8(
         x172 * wide::f32x8::splat(0.01517249f32),
         x172,
         wide::f32x8::splat(0.01517249f32),
-        x374,
+        x375,
     );
-    x378 = x172 * x364;
-    x381 = crate::mul_add::f32x8(
+    x379 = x172 * x365;
+    x382 = crate::mul_add::f32x8(
         -x173 * wide::f32x8::splat(0.01517249f32),
         -x173,
         wide::f32x8::splat(0.01517249f32),
-        x378,
+        x379,
     );
-    x382 = x173 * x368;
-    x383 = x172 * x369;
-    x385 = x382 - x383;
-    x386 = x173 * x369;
-    x389 = crate::mul_add::f32x8(-x172 * x371, -x172, x371, x386);
-    x390 = x173 * x370;
-    x393 = crate::mul_add::f32x8(-x172 * x372, -x172, x372, x390);
-    x395 = crate::mul_add::f32x8(x172 * x368, x172, x368, x386);
-    x397 = crate::mul_add::f32x8(x173 * x371, x173, x371, x383);
-    x398 = x172 * x370;
-    x400 = crate::mul_add::f32x8(x173 * x372, x173, x372, x398);
-    x401 = x173 * x385;
-    x404 = crate::mul_add::f32x8(-x172 * x389, -x172, x389, x401);
-    x405 = x172 * x385;
-    x407 = crate::mul_add::f32x8(x173 * x389, x173, x389, x405);
-    x408 = x172 * x395;
-    x410 = crate::mul_add::f32x8(x173 * x397, x173, x397, x408);
-    x413 = x367 - wide::f32x8::splat(0.12955774f32);
-    x416 = x404 + wide::f32x8::splat(0.013279669f32);
-    x417 = x410 + wide::f32x8::splat(0.013279669f32);
-    x428 = crate::mul_add::f32x8(
-        -x367 * wide::f32x8::splat(0.205f32),
-        -x367,
-        wide::f32x8::splat(0.205f32),
-        x416,
-    );
+    x383 = x173 * x369;
+    x384 = x172 * x370;
+    x386 = x383 - x384;
+    x387 = x173 * x370;
+    x390 = crate::mul_add::f32x8(-x172 * x372, -x172, x372, x387);
+    x391 = x173 * x371;
+    x394 = crate::mul_add::f32x8(-x172 * x373, -x172, x373, x391);
+    x396 = crate::mul_add::f32x8(x172 * x369, x172, x369, x387);
+    x398 = crate::mul_add::f32x8(x173 * x372, x173, x372, x384);
+    x399 = x172 * x371;
+    x401 = crate::mul_add::f32x8(x173 * x373, x173, x373, x399);
+    x402 = x173 * x386;
+    x405 = crate::mul_add::f32x8(-x172 * x390, -x172, x390, x402);
+    x406 = x172 * x386;
+    x408 = crate::mul_add::f32x8(x173 * x390, x173, x390, x406);
+    x409 = x172 * x396;
+    x411 = crate::mul_add::f32x8(x173 * x398, x173, x398, x409);
+    x414 = x368 - wide::f32x8::splat(0.12955774f32);
+    x417 = x405 + wide::f32x8::splat(0.013279669f32);
+    x418 = x411 + wide::f32x8::splat(0.013279669f32);
     x429 = crate::mul_add::f32x8(
-        x377 * wide::f32x8::splat(0.1025f32),
-        x377,
-        wide::f32x8::splat(0.1025f32),
-        x393,
-    );
-    x430 = crate::mul_add::f32x8(
-        -x367 * wide::f32x8::splat(0.205f32),
-        -x367,
+        -x368 * wide::f32x8::splat(0.205f32),
+        -x368,
         wide::f32x8::splat(0.205f32),
         x417,
     );
-    x431 = crate::mul_add::f32x8(
-        x381 * wide::f32x8::splat(0.1025f32),
-        x381,
+    x430 = crate::mul_add::f32x8(
+        x378 * wide::f32x8::splat(0.1025f32),
+        x378,
         wide::f32x8::splat(0.1025f32),
-        x400,
+        x394,
     );
-    x433 = wide::f32x8::splat(0.00048403512f32) + x377;
-    x434 = wide::f32x8::splat(0.00009783263f32) + x381;
-    x436 = x413 - wide::f32x8::splat(0.06599175f32);
-    x437 = wide::f32x8::splat(0.0064571695f32) + x428;
-    x438 = x407 - wide::f32x8::splat(0.00000005910069f32);
-    x439 = wide::f32x8::splat(0.000039865616f32) + x429;
-    x440 = wide::f32x8::splat(0.00645745f32) + x430;
-    x441 = wide::f32x8::splat(0.000008057593f32) + x431;
-    x442 = wide::f32x8::splat(0.00064130436f32) + x373;
-    x443 = x170 * x434;
-    x446 = crate::mul_add::f32x8(-x169 * x436, -x169, x436, x443);
-    x447 = x169 * x434;
-    x449 = crate::mul_add::f32x8(x170 * x436, x170, x436, x447);
-    x450 = x170 * x438;
-    x453 = crate::mul_add::f32x8(-x169 * x439, -x169, x439, x450);
-    x454 = x170 * x440;
-    x455 = x169 * x441;
-    x457 = x454 - x455;
-    x458 = x170 * x441;
-    x461 = crate::mul_add::f32x8(-x169 * x442, -x169, x442, x458);
-    x462 = x169 * x438;
-    x464 = crate::mul_add::f32x8(x170 * x439, x170, x439, x462);
-    x466 = crate::mul_add::f32x8(x169 * x440, x169, x440, x458);
-    x468 = crate::mul_add::f32x8(x170 * x442, x170, x442, x455);
-    x469 = x170 * x457;
-    x472 = crate::mul_add::f32x8(-x169 * x461, -x169, x461, x469);
-    x473 = x169 * x457;
-    x475 = crate::mul_add::f32x8(x170 * x461, x170, x461, x473);
-    x476 = x169 * x466;
-    x478 = crate::mul_add::f32x8(x170 * x468, x170, x468, x476);
-    x480 = x446 + wide::f32x8::splat(0.11875061f32);
-    x483 = x437 + wide::f32x8::splat(0.00682816f32);
-    x484 = x478 + wide::f32x8::splat(0.00682816f32);
-    x491 = crate::mul_add::f32x8(
-        x446 * wide::f32x8::splat(0.115f32),
-        x446,
-        wide::f32x8::splat(0.115f32),
-        x483,
+    x431 = crate::mul_add::f32x8(
+        -x368 * wide::f32x8::splat(0.205f32),
+        -x368,
+        wide::f32x8::splat(0.205f32),
+        x418,
     );
+    x432 = crate::mul_add::f32x8(
+        x382 * wide::f32x8::splat(0.1025f32),
+        x382,
+        wide::f32x8::splat(0.1025f32),
+        x401,
+    );
+    x434 = wide::f32x8::splat(0.00048403512f32) + x378;
+    x435 = wide::f32x8::splat(0.00009783263f32) + x382;
+    x437 = x414 - wide::f32x8::splat(0.06599175f32);
+    x438 = wide::f32x8::splat(0.0065875584f32) + x429;
+    x439 = wide::f32x8::splat(0.0000006408993f32) + x408;
+    x440 = wide::f32x8::splat(0.000079465615f32) + x430;
+    x441 = wide::f32x8::splat(0.006627539f32) + x431;
+    x442 = wide::f32x8::splat(0.000009457593f32) + x432;
+    x443 = wide::f32x8::splat(0.0012389043f32) + x374;
+    x444 = x170 * x435;
+    x447 = crate::mul_add::f32x8(-x169 * x437, -x169, x437, x444);
+    x448 = x169 * x435;
+    x450 = crate::mul_add::f32x8(x170 * x437, x170, x437, x448);
+    x451 = x170 * x439;
+    x454 = crate::mul_add::f32x8(-x169 * x440, -x169, x440, x451);
+    x455 = x170 * x441;
+    x456 = x169 * x442;
+    x458 = x455 - x456;
+    x459 = x170 * x442;
+    x462 = crate::mul_add::f32x8(-x169 * x443, -x169, x443, x459);
+    x463 = x169 * x439;
+    x465 = crate::mul_add::f32x8(x170 * x440, x170, x440, x463);
+    x467 = crate::mul_add::f32x8(x169 * x441, x169, x441, x459);
+    x469 = crate::mul_add::f32x8(x170 * x443, x170, x443, x456);
+    x470 = x170 * x458;
+    x473 = crate::mul_add::f32x8(-x169 * x462, -x169, x462, x470);
+    x474 = x169 * x458;
+    x476 = crate::mul_add::f32x8(x170 * x462, x170, x462, x474);
+    x477 = x169 * x467;
+    x479 = crate::mul_add::f32x8(x170 * x469, x170, x469, x477);
+    x481 = x447 + wide::f32x8::splat(0.11875061f32);
+    x484 = x438 + wide::f32x8::splat(0.00682816f32);
+    x485 = x479 + wide::f32x8::splat(0.00682816f32);
     x492 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.0575f32) * x433,
-        -wide::f32x8::splat(0.0575f32),
-        x433,
-        x453,
-    );
-    x493 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.0575f32) * x449,
-        -wide::f32x8::splat(0.0575f32),
-        x449,
-        x475,
-    );
-    x494 = crate::mul_add::f32x8(
-        x446 * wide::f32x8::splat(0.115f32),
-        x446,
+        x447 * wide::f32x8::splat(0.115f32),
+        x447,
         wide::f32x8::splat(0.115f32),
         x484,
     );
-    x496 = wide::f32x8::splat(0.007305508f32) + x433;
-    x497 = wide::f32x8::splat(0.04149355f32) + x480;
-    x499 = x449 - wide::f32x8::splat(0.0000984844f32);
-    x500 = wide::f32x8::splat(0.0029818898f32) + x491;
-    x501 = x492 - wide::f32x8::splat(0.00038443776f32);
-    x502 = wide::f32x8::splat(0.00000091245795f32) + x464;
-    x503 = wide::f32x8::splat(0.0007034308f32) + x472;
-    x504 = wide::f32x8::splat(0.0000051825446f32) + x493;
-    x505 = wide::f32x8::splat(0.0028869337f32) + x494;
-    x506 = x166 * x496;
-    x508 = crate::mul_add::f32x8(x165 * x499, x165, x499, x506);
-    x509 = x165 * x496;
-    x512 = crate::mul_add::f32x8(x166 * x499, x166, x499, -x509);
-    x513 = x166 * x500;
-    x514 = x165 * x502;
-    x515 = x513 + x514;
-    x516 = x166 * x501;
-    x518 = crate::mul_add::f32x8(x165 * x504, x165, x504, x516);
-    x519 = x166 * x502;
-    x521 = crate::mul_add::f32x8(x165 * x505, x165, x505, x519);
-    x524 = crate::mul_add::f32x8(-x165 * x500, -x165, x500, x519);
-    x525 = x165 * x501;
-    x528 = crate::mul_add::f32x8(x166 * x504, x166, x504, -x525);
-    x531 = crate::mul_add::f32x8(x166 * x505, x166, x505, -x514);
-    x532 = x166 * x515;
-    x534 = crate::mul_add::f32x8(x165 * x521, x165, x521, x532);
-    x535 = x165 * x515;
-    x538 = crate::mul_add::f32x8(x166 * x521, x166, x521, -x535);
-    x539 = x165 * x524;
-    x542 = crate::mul_add::f32x8(x166 * x531, x166, x531, -x539);
-    x546 = x508 + wide::f32x8::splat(0.03841126f32);
-    x547 = x497 + wide::f32x8::splat(0.50248545f32);
-    x548 = x512 + wide::f32x8::splat(0.70364517f32);
-    x568 = x534 + wide::f32x8::splat(0.26197544f32);
-    x570 = x518 - wide::f32x8::splat(0.0067634545f32);
-    x572 = x538 - wide::f32x8::splat(0.009471064f32);
-    x573 = x503 + wide::f32x8::splat(0.1740148f32);
-    x575 = x528 - wide::f32x8::splat(0.12389784f32);
-    x576 = x542 + wide::f32x8::splat(0.08899466f32);
-    x577 = wide::f32x8::splat(0.01346f32) * x508;
-    x579 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.17608f32) * x497,
+    x493 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x434,
+        -wide::f32x8::splat(0.0575f32),
+        x434,
+        x454,
+    );
+    x494 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0575f32) * x450,
+        -wide::f32x8::splat(0.0575f32),
+        x450,
+        x476,
+    );
+    x495 = crate::mul_add::f32x8(
+        x447 * wide::f32x8::splat(0.115f32),
+        x447,
+        wide::f32x8::splat(0.115f32),
+        x485,
+    );
+    x497 = wide::f32x8::splat(0.007305508f32) + x434;
+    x498 = wide::f32x8::splat(0.04149355f32) + x481;
+    x500 = x450 - wide::f32x8::splat(0.0000984844f32);
+    x501 = wide::f32x8::splat(0.0035513274f32) + x492;
+    x502 = x493 - wide::f32x8::splat(0.00035783777f32);
+    x503 = wide::f32x8::splat(0.000003012458f32) + x465;
+    x504 = wide::f32x8::splat(0.0008068978f32) + x473;
+    x505 = wide::f32x8::splat(0.0000039825445f32) + x494;
+    x506 = wide::f32x8::splat(0.0031352006f32) + x495;
+    x507 = x166 * x497;
+    x509 = crate::mul_add::f32x8(x165 * x500, x165, x500, x507);
+    x510 = x165 * x497;
+    x513 = crate::mul_add::f32x8(x166 * x500, x166, x500, -x510);
+    x514 = x166 * x501;
+    x515 = x165 * x503;
+    x516 = x514 + x515;
+    x517 = x166 * x502;
+    x519 = crate::mul_add::f32x8(x165 * x505, x165, x505, x517);
+    x520 = x166 * x503;
+    x522 = crate::mul_add::f32x8(x165 * x506, x165, x506, x520);
+    x525 = crate::mul_add::f32x8(-x165 * x501, -x165, x501, x520);
+    x526 = x165 * x502;
+    x529 = crate::mul_add::f32x8(x166 * x505, x166, x505, -x526);
+    x532 = crate::mul_add::f32x8(x166 * x506, x166, x506, -x515);
+    x533 = x166 * x516;
+    x535 = crate::mul_add::f32x8(x165 * x522, x165, x522, x533);
+    x536 = x165 * x516;
+    x539 = crate::mul_add::f32x8(x166 * x522, x166, x522, -x536);
+    x540 = x165 * x525;
+    x543 = crate::mul_add::f32x8(x166 * x532, x166, x532, -x540);
+    x547 = x509 + wide::f32x8::splat(0.03841126f32);
+    x548 = x498 + wide::f32x8::splat(0.50248545f32);
+    x549 = x513 + wide::f32x8::splat(0.70364517f32);
+    x569 = x535 + wide::f32x8::splat(0.26197544f32);
+    x571 = x519 - wide::f32x8::splat(0.0067634545f32);
+    x573 = x539 - wide::f32x8::splat(0.009471064f32);
+    x574 = x504 + wide::f32x8::splat(0.1740148f32);
+    x576 = x529 - wide::f32x8::splat(0.12389784f32);
+    x577 = x543 + wide::f32x8::splat(0.08899466f32);
+    x578 = wide::f32x8::splat(0.01346f32) * x509;
+    x580 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x498,
         wide::f32x8::splat(0.17608f32),
-        x497,
-        x577,
+        x498,
+        x578,
     );
-    x581 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.24657f32) * x512,
+    x582 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x513,
         wide::f32x8::splat(0.24657f32),
-        x512,
-        x579,
+        x513,
+        x580,
     );
-    x582 = wide::f32x8::splat(2f32) * x581;
-    x585 = wide::f32x8::splat(0.01346f32) * x497;
-    x587 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.17608f32) * x508,
+    x583 = wide::f32x8::splat(2f32) * x582;
+    x586 = wide::f32x8::splat(0.01346f32) * x498;
+    x588 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17608f32) * x509,
         wide::f32x8::splat(0.17608f32),
-        x508,
-        x585,
+        x509,
+        x586,
     );
-    x588 = wide::f32x8::splat(0.01346f32) * x512;
-    x590 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.24657f32) * x508,
+    x589 = wide::f32x8::splat(0.01346f32) * x513;
+    x591 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x509,
         wide::f32x8::splat(0.24657f32),
-        x508,
-        x588,
+        x509,
+        x589,
     );
-    x593 = wide::f32x8::splat(0.17608f32) * x512;
-    x595 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.24657f32) * x497,
+    x594 = wide::f32x8::splat(0.17608f32) * x513;
+    x596 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.24657f32) * x498,
         wide::f32x8::splat(0.24657f32),
-        x497,
-        x593,
-    );
-    x598 = crate::mul_add::f32x8(
-        x508 * wide::f32x8::splat(0.02692f32),
-        x508,
-        wide::f32x8::splat(0.02692f32),
-        -x582,
+        x498,
+        x594,
     );
     x599 = crate::mul_add::f32x8(
-        x497 * wide::f32x8::splat(0.35216f32),
-        x497,
-        wide::f32x8::splat(0.35216f32),
-        -x582,
+        x509 * wide::f32x8::splat(0.02692f32),
+        x509,
+        wide::f32x8::splat(0.02692f32),
+        -x583,
     );
     x600 = crate::mul_add::f32x8(
-        x512 * wide::f32x8::splat(0.49314f32),
-        x512,
-        wide::f32x8::splat(0.49314f32),
-        -x582,
+        x498 * wide::f32x8::splat(0.35216f32),
+        x498,
+        wide::f32x8::splat(0.35216f32),
+        -x583,
     );
-    x601 = x568 - x598;
-    x602 = x570 - x587;
-    x603 = x572 - x590;
-    x604 = x573 - x599;
-    x605 = x575 - x595;
-    x606 = x576 - x600;
-    x608 = wide::f32x8::splat(0.08431392f32) + x546;
-    x609 = wide::f32x8::splat(0.04064892f32) + x547;
-    x610 = wide::f32x8::splat(0.85644746f32) + x548;
-    x611 = wide::f32x8::splat(0.23716074f32) + x601;
-    x613 = x602 - wide::f32x8::splat(0.0004022617f32);
-    x615 = x603 - wide::f32x8::splat(0.008475404f32);
-    x616 = wide::f32x8::splat(0.18987618f32) + x604;
-    x618 = x605 - wide::f32x8::splat(0.0040861107f32);
-    x619 = wide::f32x8::splat(0.08090331f32) + x606;
+    x601 = crate::mul_add::f32x8(
+        x513 * wide::f32x8::splat(0.49314f32),
+        x513,
+        wide::f32x8::splat(0.49314f32),
+        -x583,
+    );
+    x602 = x569 - x599;
+    x603 = x571 - x588;
+    x604 = x573 - x591;
+    x605 = x574 - x600;
+    x606 = x576 - x596;
+    x607 = x577 - x601;
+    x609 = wide::f32x8::splat(0.08431392f32) + x547;
+    x610 = wide::f32x8::splat(0.04064892f32) + x548;
+    x611 = wide::f32x8::splat(0.85644746f32) + x549;
+    x612 = wide::f32x8::splat(0.25898474f32) + x602;
+    x613 = wide::f32x8::splat(0.0010167382f32) + x603;
+    x615 = x604 - wide::f32x8::splat(0.0044524036f32);
+    x616 = wide::f32x8::splat(0.19287518f32) + x605;
+    x618 = x606 - wide::f32x8::splat(0.005758111f32);
+    x619 = wide::f32x8::splat(0.0929343f32) + x607;
     x620 = x162 * wide::f32x8::splat(0.002075638f32);
     x624 = crate::mul_add::f32x8(
         x161 * wide::f32x8::splat(0.02026702f32),
@@ -688,40 +688,40 @@ fn centroidal_map_part_0(
         wide::f32x8::splat(0.02026702f32),
         x626,
     );
-    x630 = x162 * wide::f32x8::splat(0.005723087f32);
-    x631 = x161 * wide::f32x8::splat(0.000088574736f32);
+    x630 = x162 * wide::f32x8::splat(0.005120432f32);
+    x631 = x161 * wide::f32x8::splat(0.000055074735f32);
     x633 = x630 - x631;
-    x634 = x162 * wide::f32x8::splat(0.00000023039581f32);
+    x634 = x162 * wide::f32x8::splat(0.0000004303958f32);
     x638 = crate::mul_add::f32x8(
-        x161 * wide::f32x8::splat(0.0000016502393f32),
+        x161 * wide::f32x8::splat(0.000004650239f32),
         x161,
-        wide::f32x8::splat(0.0000016502393f32),
+        wide::f32x8::splat(0.000004650239f32),
         x634,
     );
-    x640 = x162 * wide::f32x8::splat(0.000088574736f32);
+    x640 = x162 * wide::f32x8::splat(0.000055074735f32);
     x643 = crate::mul_add::f32x8(
-        x161 * wide::f32x8::splat(0.00012299241f32),
+        x161 * wide::f32x8::splat(0.00007427053f32),
         x161,
-        wide::f32x8::splat(0.00012299241f32),
+        wide::f32x8::splat(0.00007427053f32),
         -x640,
     );
     x646 = crate::mul_add::f32x8(
-        x161 * wide::f32x8::splat(0.005723087f32),
+        x161 * wide::f32x8::splat(0.005120432f32),
         x161,
-        wide::f32x8::splat(0.005723087f32),
+        wide::f32x8::splat(0.005120432f32),
         x640,
     );
-    x648 = x161 * wide::f32x8::splat(0.00000023039581f32);
+    x648 = x161 * wide::f32x8::splat(0.0000004303958f32);
     x651 = crate::mul_add::f32x8(
-        -x162 * wide::f32x8::splat(0.0000016502393f32),
+        -x162 * wide::f32x8::splat(0.000004650239f32),
         -x162,
-        wide::f32x8::splat(0.0000016502393f32),
+        wide::f32x8::splat(0.000004650239f32),
         x648,
     );
     x653 = crate::mul_add::f32x8(
-        x162 * wide::f32x8::splat(0.00012299241f32),
+        x162 * wide::f32x8::splat(0.00007427053f32),
         x162,
-        wide::f32x8::splat(0.00012299241f32),
+        wide::f32x8::splat(0.00007427053f32),
         x631,
     );
     x654 = x162 * x633;
@@ -748,17 +748,17 @@ fn centroidal_map_part_0(
         -wide::f32x8::splat(0.291f32) * x629,
         -wide::f32x8::splat(0.291f32),
         x629,
-        wide::f32x8::splat(0.01332403f32),
+        wide::f32x8::splat(0.0127667f32),
     );
     x674 = x651 - wide::f32x8::splat(0.0000056266726f32);
     x675 = wide::f32x8::splat(0.00015422163f32) - x624;
     x676 = x664 - wide::f32x8::splat(0.05433528f32);
-    x677 = wide::f32x8::splat(0.0057795886f32) + x671;
-    x678 = wide::f32x8::splat(0.0000025904608f32) + x638;
-    x680 = wide::f32x8::splat(0.000009253298f32) + x672;
-    x681 = wide::f32x8::splat(0.005524113f32) + x673;
-    x682 = wide::f32x8::splat(0.0009126697f32) + x674;
-    x683 = wide::f32x8::splat(0.0013875131f32) + x663;
+    x677 = wide::f32x8::splat(0.004786919f32) + x671;
+    x678 = wide::f32x8::splat(0.000003590461f32) + x638;
+    x680 = wide::f32x8::splat(0.0000012532981f32) + x672;
+    x681 = wide::f32x8::splat(0.005007843f32) + x673;
+    x682 = wide::f32x8::splat(0.0009351697f32) + x674;
+    x683 = wide::f32x8::splat(0.0010746281f32) + x663;
     x684 = x158 * x675;
     x687 = crate::mul_add::f32x8(
         -x157 * wide::f32x8::splat(0.01517249f32),
@@ -820,12 +820,12 @@ fn centroidal_map_part_0(
     x737 = wide::f32x8::splat(0.00048403512f32) + x687;
     x738 = x690 - wide::f32x8::splat(0.00009783263f32);
     x739 = x722 - wide::f32x8::splat(0.06599175f32);
-    x740 = wide::f32x8::splat(0.0064571695f32) + x733;
-    x741 = wide::f32x8::splat(0.00000005910069f32) + x718;
-    x742 = wide::f32x8::splat(0.000039865616f32) + x734;
-    x743 = wide::f32x8::splat(0.00645745f32) + x735;
-    x744 = x736 - wide::f32x8::splat(0.000008057593f32);
-    x745 = wide::f32x8::splat(0.00064130436f32) + x683;
+    x740 = wide::f32x8::splat(0.0065875584f32) + x733;
+    x741 = x718 - wide::f32x8::splat(0.0000006408993f32);
+    x742 = wide::f32x8::splat(0.000079465615f32) + x734;
+    x743 = wide::f32x8::splat(0.006627539f32) + x735;
+    x744 = x736 - wide::f32x8::splat(0.000009457593f32);
+    x745 = wide::f32x8::splat(0.0012389043f32) + x683;
     x746 = x154 * x738;
     x749 = crate::mul_add::f32x8(-x153 * x739, -x153, x739, x746);
     x750 = x153 * x738;
@@ -877,12 +877,12 @@ fn centroidal_map_part_0(
     x798 = wide::f32x8::splat(0.007305508f32) + x737;
     x799 = x783 - wide::f32x8::splat(0.04149355f32);
     x800 = x752 - wide::f32x8::splat(0.0000984844f32);
-    x801 = wide::f32x8::splat(0.0029818898f32) + x794;
-    x802 = wide::f32x8::splat(0.00038443776f32) + x795;
-    x803 = wide::f32x8::splat(0.00000091245795f32) + x767;
-    x804 = wide::f32x8::splat(0.0007034308f32) + x775;
-    x805 = x796 - wide::f32x8::splat(0.0000051825446f32);
-    x806 = wide::f32x8::splat(0.0028869337f32) + x797;
+    x801 = wide::f32x8::splat(0.0035513274f32) + x794;
+    x802 = wide::f32x8::splat(0.00035783777f32) + x795;
+    x803 = wide::f32x8::splat(0.000003012458f32) + x767;
+    x804 = wide::f32x8::splat(0.0008068978f32) + x775;
+    x805 = x796 - wide::f32x8::splat(0.0000039825445f32);
+    x806 = wide::f32x8::splat(0.0031352006f32) + x797;
     x807 = x150 * x798;
     x809 = crate::mul_add::f32x8(x149 * x800, x149, x800, x807);
     x810 = x149 * x798;
@@ -972,10 +972,10 @@ fn centroidal_map_part_0(
     x883 = x851 + x877;
     x884 = x852 - x874;
     x885 = x853 - x879;
-    x887 = x608 + x845;
-    x888 = x609 + x846;
-    x889 = x610 + x847;
-    x890 = x611 + x880;
+    x887 = x609 + x845;
+    x888 = x610 + x846;
+    x889 = x611 + x847;
+    x890 = x612 + x880;
     x891 = x613 + x881;
     x892 = x615 + x882;
     x893 = x616 + x883;
@@ -995,26 +995,26 @@ fn centroidal_map_part_0(
         wide::f32x8::splat(0.0036034775f32),
         x901,
     );
-    x907 = x144 * wide::f32x8::splat(0.00012582098f32);
-    x908 = x143 * wide::f32x8::splat(0.00008152147f32);
+    x907 = x144 * wide::f32x8::splat(0.00013041821f32);
+    x908 = x143 * wide::f32x8::splat(0.000032721473f32);
     x909 = x907 + x908;
-    x910 = x144 * wide::f32x8::splat(0.00008152147f32);
+    x910 = x144 * wide::f32x8::splat(0.000032721473f32);
     x912 = crate::mul_add::f32x8(
-        x143 * wide::f32x8::splat(0.0007291053f32),
+        x143 * wide::f32x8::splat(0.00091189076f32),
         x143,
-        wide::f32x8::splat(0.0007291053f32),
+        wide::f32x8::splat(0.00091189076f32),
         x910,
     );
     x915 = crate::mul_add::f32x8(
-        -x143 * wide::f32x8::splat(0.00012582098f32),
+        -x143 * wide::f32x8::splat(0.00013041821f32),
         -x143,
-        wide::f32x8::splat(0.00012582098f32),
+        wide::f32x8::splat(0.00013041821f32),
         x910,
     );
     x918 = crate::mul_add::f32x8(
-        x144 * wide::f32x8::splat(0.0007291053f32),
+        x144 * wide::f32x8::splat(0.00091189076f32),
         x144,
-        wide::f32x8::splat(0.0007291053f32),
+        wide::f32x8::splat(0.00091189076f32),
         -x908,
     );
     x919 = x144 * x909;
@@ -1041,14 +1041,14 @@ fn centroidal_map_part_0(
         x905 * wide::f32x8::splat(0.557f32),
         x905,
         wide::f32x8::splat(0.557f32),
-        wide::f32x8::splat(0.022529054f32),
+        wide::f32x8::splat(0.022777101f32),
     );
     x949 = wide::f32x8::splat(0.001870968f32) + x900;
     x951 = x932 + wide::f32x8::splat(0.046777744f32);
-    x953 = wide::f32x8::splat(0.008574771f32) + x945;
-    x954 = wide::f32x8::splat(0.00024698648f32) + x946;
-    x955 = wide::f32x8::splat(0.008583877f32) + x947;
-    x956 = wide::f32x8::splat(0.00022769027f32) + x929;
+    x953 = wide::f32x8::splat(0.009226902f32) + x945;
+    x954 = wide::f32x8::splat(0.00033428648f32) + x946;
+    x955 = wide::f32x8::splat(0.009218008f32) + x947;
+    x956 = wide::f32x8::splat(0.0002635509f32) + x929;
     x957 = x141 * x949;
     x960 = crate::mul_add::f32x8(-x140 * x951, -x140, x951, x957);
     x961 = x140 * x949;
@@ -1058,9 +1058,9 @@ fn centroidal_map_part_0(
     x969 = x967 + x968;
     x970 = x141 * wide::f32x8::splat(0.000002761923f32);
     x973 = crate::mul_add::f32x8(
-        x140 * wide::f32x8::splat(0.000069053305f32),
+        x140 * wide::f32x8::splat(0.000108353306f32),
         x140,
-        wide::f32x8::splat(0.000069053305f32),
+        wide::f32x8::splat(0.000108353306f32),
         -x970,
     );
     x974 = x141 * x954;
@@ -1068,9 +1068,9 @@ fn centroidal_map_part_0(
     x979 = crate::mul_add::f32x8(-x140 * x953, -x140, x953, x974);
     x980 = x140 * wide::f32x8::splat(0.000002761923f32);
     x982 = crate::mul_add::f32x8(
-        x141 * wide::f32x8::splat(0.000069053305f32),
+        x141 * wide::f32x8::splat(0.000108353306f32),
         x141,
-        wide::f32x8::splat(0.000069053305f32),
+        wide::f32x8::splat(0.000108353306f32),
         x980,
     );
     x985 = crate::mul_add::f32x8(x141 * x956, x141, x956, -x968);
@@ -1104,12 +1104,12 @@ fn centroidal_map_part_0(
     x1017 = x982 + wide::f32x8::splat(0.00013966543f32);
     x1019 = wide::f32x8::splat(0.034874536f32) + x960;
     x1022 = x999 + wide::f32x8::splat(0.25358474f32);
-    x1024 = wide::f32x8::splat(0.043298837f32) + x1013;
-    x1025 = x973 - wide::f32x8::splat(0.0009411382f32);
-    x1026 = wide::f32x8::splat(0.003348688f32) + x1014;
-    x1027 = wide::f32x8::splat(0.041836068f32) + x1015;
-    x1028 = wide::f32x8::splat(0.006843339f32) + x1017;
-    x1029 = wide::f32x8::splat(0.0050577726f32) + x996;
+    x1024 = wide::f32x8::splat(0.05064886f32) + x1013;
+    x1025 = x973 - wide::f32x8::splat(0.0008415382f32);
+    x1026 = wide::f32x8::splat(0.004003488f32) + x1014;
+    x1027 = wide::f32x8::splat(0.050711494f32) + x1015;
+    x1028 = wide::f32x8::splat(0.009514639f32) + x1017;
+    x1029 = wide::f32x8::splat(0.0062767314f32) + x996;
     x1030 = x129 * x1019;
     x1033 = crate::mul_add::f32x8(-x128 * x1022, -x128, x1022, x1030);
     x1034 = x128 * x1019;
@@ -1245,12 +1245,12 @@ fn centroidal_map_part_0(
     x1149 = x1123 + x1128;
     x1151 = wide::f32x8::splat(0.08126197f32) + x1079;
     x1153 = wide::f32x8::splat(0.00022130931f32) + x1076;
-    x1154 = wide::f32x8::splat(0.0016049278f32) + x1144;
-    x1155 = wide::f32x8::splat(0.0010578684f32) + x1145;
-    x1157 = x1146 - wide::f32x8::splat(0.000014879068f32);
-    x1158 = wide::f32x8::splat(0.0069742957f32) + x1147;
-    x1159 = wide::f32x8::splat(0.0000028810045f32) + x1148;
-    x1160 = wide::f32x8::splat(0.0070682922f32) + x1149;
+    x1154 = wide::f32x8::splat(0.0019583735f32) + x1144;
+    x1155 = wide::f32x8::splat(0.0010515684f32) + x1145;
+    x1157 = x1146 - wide::f32x8::splat(0.00009487907f32);
+    x1158 = wide::f32x8::splat(0.008801445f32) + x1147;
+    x1159 = x1148 - wide::f32x8::splat(0.000010118995f32);
+    x1160 = wide::f32x8::splat(0.007660938f32) + x1149;
     x1161 = x121 * wide::f32x8::splat(0.050037615f32);
     x1164 = crate::mul_add::f32x8(-x120 * x1153, -x120, x1153, x1161);
     x1165 = x120 * wide::f32x8::splat(0.050037615f32);
@@ -1395,12 +1395,12 @@ fn centroidal_map_part_0(
     x1290 = x1207 - wide::f32x8::splat(0.05483234f32);
     x1291 = x1164 - wide::f32x8::splat(0.00003044268f32);
     x1293 = x1209 - wide::f32x8::splat(0.053350795f32);
-    x1294 = wide::f32x8::splat(0.0042221034f32) + x1282;
-    x1295 = x1283 - wide::f32x8::splat(0.0000019739643f32);
-    x1297 = x1284 - wide::f32x8::splat(0.0034593723f32);
-    x1298 = wide::f32x8::splat(0.007800443f32) + x1285;
-    x1299 = x1286 - wide::f32x8::splat(0.0000019206286f32);
-    x1300 = wide::f32x8::splat(0.0044345427f32) + x1287;
+    x1294 = wide::f32x8::splat(0.004903203f32) + x1282;
+    x1295 = x1283 - wide::f32x8::splat(0.00000087396427f32);
+    x1297 = x1284 - wide::f32x8::splat(0.0029015723f32);
+    x1298 = wide::f32x8::splat(0.00834654f32) + x1285;
+    x1299 = wide::f32x8::splat(0.0000004793713f32) + x1286;
+    x1300 = wide::f32x8::splat(0.0047582397f32) + x1287;
     x1301 = x112 * x1290;
     x1304 = crate::mul_add::f32x8(-x111 * x1291, -x111, x1291, x1301);
     x1305 = x111 * x1290;
@@ -1584,26 +1584,26 @@ fn centroidal_map_part_0(
         wide::f32x8::splat(0.0036034775f32),
         x1465,
     );
-    x1471 = x108 * wide::f32x8::splat(0.00012582098f32);
-    x1472 = x107 * wide::f32x8::splat(0.00008152147f32);
+    x1471 = x108 * wide::f32x8::splat(0.00013041821f32);
+    x1472 = x107 * wide::f32x8::splat(0.000032721473f32);
     x1473 = x1471 + x1472;
-    x1474 = x108 * wide::f32x8::splat(0.00008152147f32);
+    x1474 = x108 * wide::f32x8::splat(0.000032721473f32);
     x1476 = crate::mul_add::f32x8(
-        x107 * wide::f32x8::splat(0.0007291053f32),
+        x107 * wide::f32x8::splat(0.00091189076f32),
         x107,
-        wide::f32x8::splat(0.0007291053f32),
+        wide::f32x8::splat(0.00091189076f32),
         x1474,
     );
     x1479 = crate::mul_add::f32x8(
-        -x107 * wide::f32x8::splat(0.00012582098f32),
+        -x107 * wide::f32x8::splat(0.00013041821f32),
         -x107,
-        wide::f32x8::splat(0.00012582098f32),
+        wide::f32x8::splat(0.00013041821f32),
         x1474,
     );
     x1482 = crate::mul_add::f32x8(
-        x108 * wide::f32x8::splat(0.0007291053f32),
+        x108 * wide::f32x8::splat(0.00091189076f32),
         x108,
-        wide::f32x8::splat(0.0007291053f32),
+        wide::f32x8::splat(0.00091189076f32),
         -x1472,
     );
     x1483 = x108 * x1473;
@@ -1630,14 +1630,14 @@ fn centroidal_map_part_0(
         wide::f32x8::splat(0.557f32) * x1469,
         wide::f32x8::splat(0.557f32),
         x1469,
-        wide::f32x8::splat(0.022529054f32),
+        wide::f32x8::splat(0.022777101f32),
     );
     x1505 = wide::f32x8::splat(0.001870968f32) + x1464;
     x1506 = wide::f32x8::splat(0.046777744f32) + x1494;
-    x1508 = wide::f32x8::splat(0.008574771f32) + x1502;
-    x1509 = wide::f32x8::splat(0.00024698648f32) + x1503;
-    x1510 = wide::f32x8::splat(0.008583877f32) + x1504;
-    x1511 = wide::f32x8::splat(0.00022769027f32) + x1493;
+    x1508 = wide::f32x8::splat(0.009226902f32) + x1502;
+    x1509 = wide::f32x8::splat(0.00033428648f32) + x1503;
+    x1510 = wide::f32x8::splat(0.009218008f32) + x1504;
+    x1511 = wide::f32x8::splat(0.0002635509f32) + x1493;
     x1512 = x104 * x1505;
     x1515 = crate::mul_add::f32x8(-x103 * x1506, -x103, x1506, x1512);
     x1516 = x103 * x1505;
@@ -1647,9 +1647,9 @@ fn centroidal_map_part_0(
     x1524 = x1522 + x1523;
     x1525 = x104 * wide::f32x8::splat(0.000002761923f32);
     x1528 = crate::mul_add::f32x8(
-        -x103 * wide::f32x8::splat(0.000069053305f32),
+        -x103 * wide::f32x8::splat(0.000108353306f32),
         -x103,
-        wide::f32x8::splat(0.000069053305f32),
+        wide::f32x8::splat(0.000108353306f32),
         x1525,
     );
     x1529 = x104 * x1509;
@@ -1657,9 +1657,9 @@ fn centroidal_map_part_0(
     x1534 = crate::mul_add::f32x8(-x103 * x1508, -x103, x1508, x1529);
     x1535 = x103 * wide::f32x8::splat(0.000002761923f32);
     x1539 = crate::mul_add::f32x8(
-        x104 * wide::f32x8::splat(0.000069053305f32),
+        x104 * wide::f32x8::splat(0.000108353306f32),
         x104,
-        wide::f32x8::splat(0.000069053305f32),
+        wide::f32x8::splat(0.000108353306f32),
         x1535,
     );
     x1543 = crate::mul_add::f32x8(x104 * x1511, x104, x1511, -x1523);
@@ -1693,12 +1693,12 @@ fn centroidal_map_part_0(
     x1567 = wide::f32x8::splat(0.00013966543f32) + x1539;
     x1569 = wide::f32x8::splat(0.034874536f32) + x1515;
     x1571 = wide::f32x8::splat(0.25358474f32) + x1555;
-    x1573 = wide::f32x8::splat(0.043298837f32) + x1564;
-    x1574 = wide::f32x8::splat(0.0009411382f32) + x1528;
-    x1575 = wide::f32x8::splat(0.003348688f32) + x1565;
-    x1576 = wide::f32x8::splat(0.041836068f32) + x1566;
-    x1577 = wide::f32x8::splat(0.006843339f32) + x1567;
-    x1579 = wide::f32x8::splat(0.0050577726f32) + x1554;
+    x1573 = wide::f32x8::splat(0.05064886f32) + x1564;
+    x1574 = wide::f32x8::splat(0.0008415382f32) + x1528;
+    x1575 = wide::f32x8::splat(0.004003488f32) + x1565;
+    x1576 = wide::f32x8::splat(0.050711494f32) + x1566;
+    x1577 = wide::f32x8::splat(0.009514639f32) + x1567;
+    x1579 = wide::f32x8::splat(0.0062767314f32) + x1554;
     x1580 = x91 * x1569;
     x1583 = crate::mul_add::f32x8(-x90 * x1571, -x90, x1571, x1580);
     x1584 = x90 * x1569;
@@ -1834,12 +1834,12 @@ fn centroidal_map_part_0(
     x1685 = x1666 + x1669;
     x1686 = wide::f32x8::splat(0.08126197f32) + x1631;
     x1688 = wide::f32x8::splat(0.00022130931f32) + x1629;
-    x1689 = wide::f32x8::splat(0.0016049278f32) + x1680;
-    x1690 = x1681 - wide::f32x8::splat(0.0010578684f32);
-    x1691 = x1682 - wide::f32x8::splat(0.000014879068f32);
-    x1692 = wide::f32x8::splat(0.0069742957f32) + x1683;
-    x1693 = x1684 - wide::f32x8::splat(0.0000028810045f32);
-    x1694 = wide::f32x8::splat(0.0070682922f32) + x1685;
+    x1689 = wide::f32x8::splat(0.0019583735f32) + x1680;
+    x1690 = x1681 - wide::f32x8::splat(0.0010515684f32);
+    x1691 = x1682 - wide::f32x8::splat(0.00009487907f32);
+    x1692 = wide::f32x8::splat(0.008801445f32) + x1683;
+    x1693 = wide::f32x8::splat(0.000010118995f32) + x1684;
+    x1694 = wide::f32x8::splat(0.007660938f32) + x1685;
     x1695 = x79 * wide::f32x8::splat(0.050037615f32);
     x1699 = crate::mul_add::f32x8(x78 * x1688, x78, x1688, x1695);
     x1701 = x78 * wide::f32x8::splat(0.050037615f32);
@@ -1984,364 +1984,364 @@ fn centroidal_map_part_0(
     x1805 = x1741 - wide::f32x8::splat(0.05483234f32);
     x1806 = wide::f32x8::splat(0.00003044268f32) - x1699;
     x1807 = x1742 - wide::f32x8::splat(0.053350795f32);
-    x1808 = wide::f32x8::splat(0.0042221034f32) + x1799;
-    x1809 = wide::f32x8::splat(0.0000019739643f32) + x1800;
-    x1810 = x1801 - wide::f32x8::splat(0.0034593723f32);
-    x1811 = wide::f32x8::splat(0.007800443f32) + x1802;
-    x1812 = wide::f32x8::splat(0.0000019206286f32) + x1803;
-    x1813 = wide::f32x8::splat(0.0044345427f32) + x1804;
-    x1814 = x65 * x1805;
-    x1817 = crate::mul_add::f32x8(-x64 * x1806, -x64, x1806, x1814);
-    x1818 = x64 * x1805;
-    x1820 = crate::mul_add::f32x8(x65 * x1806, x65, x1806, x1818);
-    x1821 = x65 * x1808;
-    x1822 = x64 * x1809;
-    x1824 = x1821 - x1822;
-    x1825 = x65 * x1809;
-    x1828 = crate::mul_add::f32x8(-x64 * x1811, -x64, x1811, x1825);
-    x1829 = x65 * x1810;
-    x1832 = crate::mul_add::f32x8(-x64 * x1812, -x64, x1812, x1829);
-    x1834 = crate::mul_add::f32x8(x64 * x1808, x64, x1808, x1825);
-    x1836 = crate::mul_add::f32x8(x65 * x1811, x65, x1811, x1822);
-    x1837 = x64 * x1810;
-    x1839 = crate::mul_add::f32x8(x65 * x1812, x65, x1812, x1837);
-    x1840 = x65 * x1824;
-    x1843 = crate::mul_add::f32x8(-x64 * x1828, -x64, x1828, x1840);
-    x1844 = x64 * x1824;
-    x1846 = crate::mul_add::f32x8(x65 * x1828, x65, x1828, x1844);
-    x1847 = x64 * x1834;
-    x1849 = crate::mul_add::f32x8(x65 * x1836, x65, x1836, x1847);
-    x1850 = wide::f32x8::splat(0.9848077f32) * x1817;
-    x1853 = crate::mul_add::f32x8(
+    x1808 = wide::f32x8::splat(0.004903203f32) + x1799;
+    x1809 = wide::f32x8::splat(0.00000087396427f32) + x1800;
+    x1811 = x1801 - wide::f32x8::splat(0.0040171724f32);
+    x1812 = wide::f32x8::splat(0.00834654f32) + x1802;
+    x1813 = x1803 - wide::f32x8::splat(0.0000004793713f32);
+    x1814 = wide::f32x8::splat(0.0047582397f32) + x1804;
+    x1815 = x65 * x1805;
+    x1818 = crate::mul_add::f32x8(-x64 * x1806, -x64, x1806, x1815);
+    x1819 = x64 * x1805;
+    x1821 = crate::mul_add::f32x8(x65 * x1806, x65, x1806, x1819);
+    x1822 = x65 * x1808;
+    x1823 = x64 * x1809;
+    x1825 = x1822 - x1823;
+    x1826 = x65 * x1809;
+    x1829 = crate::mul_add::f32x8(-x64 * x1812, -x64, x1812, x1826);
+    x1830 = x65 * x1811;
+    x1833 = crate::mul_add::f32x8(-x64 * x1813, -x64, x1813, x1830);
+    x1835 = crate::mul_add::f32x8(x64 * x1808, x64, x1808, x1826);
+    x1837 = crate::mul_add::f32x8(x65 * x1812, x65, x1812, x1823);
+    x1838 = x64 * x1811;
+    x1840 = crate::mul_add::f32x8(x65 * x1813, x65, x1813, x1838);
+    x1841 = x65 * x1825;
+    x1844 = crate::mul_add::f32x8(-x64 * x1829, -x64, x1829, x1841);
+    x1845 = x64 * x1825;
+    x1847 = crate::mul_add::f32x8(x65 * x1829, x65, x1829, x1845);
+    x1848 = x64 * x1835;
+    x1850 = crate::mul_add::f32x8(x65 * x1837, x65, x1837, x1848);
+    x1851 = wide::f32x8::splat(0.9848077f32) * x1818;
+    x1854 = crate::mul_add::f32x8(
         -wide::f32x8::splat(0.17364825f32) * x1807,
         -wide::f32x8::splat(0.17364825f32),
         x1807,
-        x1850,
+        x1851,
     );
-    x1854 = wide::f32x8::splat(0.17364825f32) * x1817;
-    x1856 = crate::mul_add::f32x8(
+    x1855 = wide::f32x8::splat(0.17364825f32) * x1818;
+    x1857 = crate::mul_add::f32x8(
         wide::f32x8::splat(0.9848077f32) * x1807,
         wide::f32x8::splat(0.9848077f32),
         x1807,
-        x1854,
+        x1855,
     );
-    x1858 = x1853 - wide::f32x8::splat(0.030117556f32);
-    x1859 = x1820 - wide::f32x8::splat(0.43710437f32);
-    x1860 = x1856 - wide::f32x8::splat(0.30570653f32);
-    x1861 = wide::f32x8::splat(0.9848077f32) * x1843;
-    x1862 = wide::f32x8::splat(0.17364825f32) * x1832;
-    x1864 = x1861 - x1862;
-    x1865 = wide::f32x8::splat(0.9848077f32) * x1846;
-    x1868 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.17364825f32) * x1839,
+    x1859 = x1854 - wide::f32x8::splat(0.030117556f32);
+    x1860 = x1821 - wide::f32x8::splat(0.43710437f32);
+    x1861 = x1857 - wide::f32x8::splat(0.30570653f32);
+    x1862 = wide::f32x8::splat(0.9848077f32) * x1844;
+    x1863 = wide::f32x8::splat(0.17364825f32) * x1833;
+    x1865 = x1862 - x1863;
+    x1866 = wide::f32x8::splat(0.9848077f32) * x1847;
+    x1869 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x1840,
         -wide::f32x8::splat(0.17364825f32),
-        x1839,
-        x1865,
+        x1840,
+        x1866,
     );
-    x1869 = wide::f32x8::splat(0.9848077f32) * x1832;
-    x1872 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.17364825f32) * x1813,
+    x1870 = wide::f32x8::splat(0.9848077f32) * x1833;
+    x1873 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x1814,
         -wide::f32x8::splat(0.17364825f32),
-        x1813,
-        x1869,
+        x1814,
+        x1870,
     );
-    x1874 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.17364825f32) * x1843,
+    x1875 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.17364825f32) * x1844,
         wide::f32x8::splat(0.17364825f32),
-        x1843,
-        x1869,
+        x1844,
+        x1870,
     );
-    x1875 = wide::f32x8::splat(0.17364825f32) * x1846;
-    x1877 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.9848077f32) * x1839,
+    x1876 = wide::f32x8::splat(0.17364825f32) * x1847;
+    x1878 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1840,
         wide::f32x8::splat(0.9848077f32),
-        x1839,
-        x1875,
+        x1840,
+        x1876,
     );
-    x1879 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.9848077f32) * x1813,
+    x1880 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1814,
         wide::f32x8::splat(0.9848077f32),
-        x1813,
-        x1862,
+        x1814,
+        x1863,
     );
-    x1880 = wide::f32x8::splat(0.9848077f32) * x1864;
-    x1883 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.17364825f32) * x1872,
+    x1881 = wide::f32x8::splat(0.9848077f32) * x1865;
+    x1884 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.17364825f32) * x1873,
         -wide::f32x8::splat(0.17364825f32),
-        x1872,
+        x1873,
+        x1881,
+    );
+    x1885 = wide::f32x8::splat(0.17364825f32) * x1865;
+    x1887 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1873,
+        wide::f32x8::splat(0.9848077f32),
+        x1873,
+        x1885,
+    );
+    x1888 = wide::f32x8::splat(0.17364825f32) * x1875;
+    x1890 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.9848077f32) * x1880,
+        wide::f32x8::splat(0.9848077f32),
         x1880,
+        x1888,
     );
-    x1884 = wide::f32x8::splat(0.17364825f32) * x1864;
-    x1886 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.9848077f32) * x1872,
-        wide::f32x8::splat(0.9848077f32),
-        x1872,
-        x1884,
-    );
-    x1887 = wide::f32x8::splat(0.17364825f32) * x1874;
-    x1889 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.9848077f32) * x1879,
-        wide::f32x8::splat(0.9848077f32),
-        x1879,
-        x1887,
-    );
-    x1892 = wide::f32x8::splat(0.053374827f32) + x1883;
-    x1893 = x1868 - wide::f32x8::splat(0.0024696398f32);
-    x1894 = x1886 - wide::f32x8::splat(0.0017272419f32);
-    x1895 = wide::f32x8::splat(0.017702434f32) + x1849;
-    x1896 = x1877 - wide::f32x8::splat(0.025067935f32);
-    x1897 = wide::f32x8::splat(0.03601272f32) + x1889;
-    x1898 = wide::f32x8::splat(0.00565f32) * x1853;
-    x1902 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.082f32) * x1820,
+    x1893 = wide::f32x8::splat(0.053374827f32) + x1884;
+    x1894 = x1869 - wide::f32x8::splat(0.0024696398f32);
+    x1895 = x1887 - wide::f32x8::splat(0.0017272419f32);
+    x1896 = wide::f32x8::splat(0.017702434f32) + x1850;
+    x1897 = x1878 - wide::f32x8::splat(0.025067935f32);
+    x1898 = wide::f32x8::splat(0.03601272f32) + x1890;
+    x1899 = wide::f32x8::splat(0.00565f32) * x1854;
+    x1903 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x1821,
         wide::f32x8::splat(0.082f32),
-        x1820,
-        x1898,
+        x1821,
+        x1899,
     );
-    x1906 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.05735f32) * x1856,
+    x1907 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x1857,
         wide::f32x8::splat(0.05735f32),
-        x1856,
-        x1902,
+        x1857,
+        x1903,
     );
-    x1908 = wide::f32x8::splat(2f32) * x1906;
-    x1912 = wide::f32x8::splat(0.00565f32) * x1820;
-    x1916 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.082f32) * x1853,
+    x1909 = wide::f32x8::splat(2f32) * x1907;
+    x1913 = wide::f32x8::splat(0.00565f32) * x1821;
+    x1917 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.082f32) * x1854,
         wide::f32x8::splat(0.082f32),
-        x1853,
-        x1912,
+        x1854,
+        x1913,
     );
-    x1918 = wide::f32x8::splat(0.00565f32) * x1856;
-    x1922 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.05735f32) * x1853,
+    x1919 = wide::f32x8::splat(0.00565f32) * x1857;
+    x1923 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x1854,
         wide::f32x8::splat(0.05735f32),
-        x1853,
-        x1918,
+        x1854,
+        x1919,
     );
-    x1926 = wide::f32x8::splat(0.082f32) * x1856;
-    x1930 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.05735f32) * x1820,
+    x1927 = wide::f32x8::splat(0.082f32) * x1857;
+    x1931 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.05735f32) * x1821,
         wide::f32x8::splat(0.05735f32),
-        x1820,
-        x1926,
-    );
-    x1934 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.0113f32) * x1853,
-        -wide::f32x8::splat(0.0113f32),
-        x1853,
-        x1908,
+        x1821,
+        x1927,
     );
     x1935 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.164f32) * x1820,
-        -wide::f32x8::splat(0.164f32),
-        x1820,
-        x1908,
+        -wide::f32x8::splat(0.0113f32) * x1854,
+        -wide::f32x8::splat(0.0113f32),
+        x1854,
+        x1909,
     );
     x1936 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.1147f32) * x1856,
-        -wide::f32x8::splat(0.1147f32),
-        x1856,
-        x1908,
+        -wide::f32x8::splat(0.164f32) * x1821,
+        -wide::f32x8::splat(0.164f32),
+        x1821,
+        x1909,
     );
-    x1937 = x1892 - x1934;
-    x1938 = x1893 + x1916;
-    x1939 = x1894 + x1922;
-    x1940 = x1895 - x1935;
-    x1941 = x1896 + x1930;
-    x1942 = x1897 - x1936;
-    x1944 = x1452 + x1858;
-    x1945 = x1453 + x1859;
-    x1946 = x1454 + x1860;
-    x1947 = x1455 + x1937;
-    x1948 = x1456 + x1938;
-    x1949 = x1457 + x1939;
-    x1950 = x1458 + x1940;
-    x1951 = x1459 + x1941;
-    x1952 = x1460 + x1942;
-    x1953 = x38 * x1944;
-    x1955 = crate::mul_add::f32x8(x40 * x1945, x40, x1945, x1953);
-    x1957 = crate::mul_add::f32x8(x42 * x1946, x42, x1946, x1955);
-    x1958 = x44 * x1944;
-    x1960 = crate::mul_add::f32x8(x47 * x1945, x47, x1945, x1958);
-    x1962 = crate::mul_add::f32x8(x49 * x1946, x49, x1946, x1960);
-    x1963 = x51 * x1944;
-    x1965 = crate::mul_add::f32x8(x53 * x1945, x53, x1945, x1963);
-    x1967 = crate::mul_add::f32x8(x56 * x1946, x56, x1946, x1965);
-    x1972 = crate::mul_add::f32x8(
-        x1957 * wide::f32x8::splat(0.04017912f32),
-        x1957,
+    x1937 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1147f32) * x1857,
+        -wide::f32x8::splat(0.1147f32),
+        x1857,
+        x1909,
+    );
+    x1938 = x1893 - x1935;
+    x1939 = x1894 + x1917;
+    x1940 = x1895 + x1923;
+    x1941 = x1896 - x1936;
+    x1942 = x1897 + x1931;
+    x1943 = x1898 - x1937;
+    x1945 = x1452 + x1859;
+    x1946 = x1453 + x1860;
+    x1947 = x1454 + x1861;
+    x1948 = x1455 + x1938;
+    x1949 = x1456 + x1939;
+    x1950 = x1457 + x1940;
+    x1951 = x1458 + x1941;
+    x1952 = x1459 + x1942;
+    x1953 = x1460 + x1943;
+    x1954 = x38 * x1945;
+    x1956 = crate::mul_add::f32x8(x40 * x1946, x40, x1946, x1954);
+    x1958 = crate::mul_add::f32x8(x42 * x1947, x42, x1947, x1956);
+    x1959 = x44 * x1945;
+    x1961 = crate::mul_add::f32x8(x47 * x1946, x47, x1946, x1959);
+    x1963 = crate::mul_add::f32x8(x49 * x1947, x49, x1947, x1961);
+    x1964 = x51 * x1945;
+    x1966 = crate::mul_add::f32x8(x53 * x1946, x53, x1946, x1964);
+    x1968 = crate::mul_add::f32x8(x56 * x1947, x56, x1947, x1966);
+    x1973 = crate::mul_add::f32x8(
+        x1958 * wide::f32x8::splat(0.04017912f32),
+        x1958,
         wide::f32x8::splat(0.04017912f32),
         q[0],
     );
-    x1973 = crate::mul_add::f32x8(
-        x1962 * wide::f32x8::splat(0.04017912f32),
-        x1962,
+    x1974 = crate::mul_add::f32x8(
+        x1963 * wide::f32x8::splat(0.04017912f32),
+        x1963,
         wide::f32x8::splat(0.04017912f32),
         q[1],
     );
-    x1974 = crate::mul_add::f32x8(
-        x1967 * wide::f32x8::splat(0.04017912f32),
-        x1967,
+    x1975 = crate::mul_add::f32x8(
+        x1968 * wide::f32x8::splat(0.04017912f32),
+        x1968,
         wide::f32x8::splat(0.04017912f32),
         q[2],
     );
-    x1975 = q[0] - x1972;
-    x1976 = q[1] - x1973;
-    x1977 = q[2] - x1974;
-    x1979 = x38 * wide::f32x8::splat(24.88855f32);
-    out[0][0] = x1979;
-    x1981 = x43 * wide::f32x8::splat(49.7771f32);
-    out[1][0] = x1981;
-    x1982 = x50 * wide::f32x8::splat(49.7771f32);
-    out[2][0] = x1982;
-    x1983 = x40 * x1946;
-    x1986 = crate::mul_add::f32x8(-x42 * x1945, -x42, x1945, x1983);
-    x1987 = x47 * x1946;
-    x1990 = crate::mul_add::f32x8(-x49 * x1945, -x49, x1945, x1987);
-    x1991 = x53 * x1946;
-    x1994 = crate::mul_add::f32x8(-x56 * x1945, -x56, x1945, x1991);
-    x1995 = x1976 * x1982;
-    x1997 = crate::mul_add::f32x8(-x1977 * x1981, -x1977, x1981, x1995);
-    x1998 = x1977 * x1979;
-    x2000 = crate::mul_add::f32x8(-x1975 * x1982, -x1975, x1982, x1998);
-    x2001 = x1975 * x1981;
-    x2003 = crate::mul_add::f32x8(-x1976 * x1979, -x1976, x1979, x2001);
-    x2004 = x1986 + x1997;
-    out[3][0] = x2004;
-    x2005 = x1990 + x2000;
-    out[4][0] = x2005;
-    x2006 = x1994 + x2003;
-    out[5][0] = x2006;
-    x2008 = x39 * wide::f32x8::splat(49.7771f32);
-    out[0][1] = x2008;
-    x2009 = x47 * wide::f32x8::splat(24.88855f32);
-    out[1][1] = x2009;
-    x2010 = x52 * wide::f32x8::splat(49.7771f32);
-    out[2][1] = x2010;
-    x2011 = x38 * x1946;
-    x2014 = crate::mul_add::f32x8(x42 * x1944, x42, x1944, -x2011);
-    x2015 = x44 * x1946;
-    x2018 = crate::mul_add::f32x8(x49 * x1944, x49, x1944, -x2015);
-    x2019 = x51 * x1946;
-    x2022 = crate::mul_add::f32x8(x56 * x1944, x56, x1944, -x2019);
-    x2023 = x1976 * x2010;
-    x2025 = crate::mul_add::f32x8(-x1977 * x2009, -x1977, x2009, x2023);
-    x2026 = x1977 * x2008;
-    x2028 = crate::mul_add::f32x8(-x1975 * x2010, -x1975, x2010, x2026);
-    x2029 = x1975 * x2009;
-    x2031 = crate::mul_add::f32x8(-x1976 * x2008, -x1976, x2008, x2029);
-    x2032 = x2014 + x2025;
-    out[3][1] = x2032;
-    x2033 = x2018 + x2028;
-    out[4][1] = x2033;
-    x2034 = x2022 + x2031;
-    out[5][1] = x2034;
-    x2036 = x41 * wide::f32x8::splat(49.7771f32);
-    out[0][2] = x2036;
-    x2037 = x48 * wide::f32x8::splat(49.7771f32);
-    out[1][2] = x2037;
-    x2038 = x56 * wide::f32x8::splat(24.88855f32);
-    out[2][2] = x2038;
-    x2039 = x38 * x1945;
-    x2042 = crate::mul_add::f32x8(-x40 * x1944, -x40, x1944, x2039);
-    x2043 = x44 * x1945;
-    x2046 = crate::mul_add::f32x8(-x47 * x1944, -x47, x1944, x2043);
-    x2047 = x51 * x1945;
-    x2050 = crate::mul_add::f32x8(-x53 * x1944, -x53, x1944, x2047);
-    x2051 = x1976 * x2038;
-    x2053 = crate::mul_add::f32x8(-x1977 * x2037, -x1977, x2037, x2051);
-    x2054 = x1977 * x2036;
-    x2056 = crate::mul_add::f32x8(-x1975 * x2038, -x1975, x2038, x2054);
-    x2057 = x1975 * x2037;
-    x2059 = crate::mul_add::f32x8(-x1976 * x2036, -x1976, x2036, x2057);
-    x2060 = x2042 + x2053;
-    out[3][2] = x2060;
-    x2061 = x2046 + x2056;
-    out[4][2] = x2061;
-    x2062 = x2050 + x2059;
-    out[5][2] = x2062;
-    x2064 = crate::mul_add::f32x8(x42 * x1945, x42, x1945, -x1983);
-    out[0][3] = x2064;
-    x2066 = crate::mul_add::f32x8(x49 * x1945, x49, x1945, -x1987);
-    out[1][3] = x2066;
-    x2068 = crate::mul_add::f32x8(x56 * x1945, x56, x1945, -x1991);
-    out[2][3] = x2068;
-    x2069 = x38 * x1947;
-    x2071 = crate::mul_add::f32x8(x40 * x1948, x40, x1948, x2069);
-    x2073 = crate::mul_add::f32x8(x42 * x1949, x42, x1949, x2071);
-    x2074 = x44 * x1947;
-    x2076 = crate::mul_add::f32x8(x47 * x1948, x47, x1948, x2074);
-    x2078 = crate::mul_add::f32x8(x49 * x1949, x49, x1949, x2076);
-    x2079 = x51 * x1947;
-    x2081 = crate::mul_add::f32x8(x53 * x1948, x53, x1948, x2079);
-    x2083 = crate::mul_add::f32x8(x56 * x1949, x56, x1949, x2081);
-    x2084 = x1976 * x2068;
-    x2086 = crate::mul_add::f32x8(-x1977 * x2066, -x1977, x2066, x2084);
-    x2087 = x1977 * x2064;
-    x2089 = crate::mul_add::f32x8(-x1975 * x2068, -x1975, x2068, x2087);
-    x2090 = x1975 * x2066;
-    x2092 = crate::mul_add::f32x8(-x1976 * x2064, -x1976, x2064, x2090);
-    x2093 = x2073 + x2086;
-    out[3][3] = x2093;
-    x2094 = x2078 + x2089;
-    out[4][3] = x2094;
-    x2095 = x2083 + x2092;
-    out[5][3] = x2095;
-    x2097 = crate::mul_add::f32x8(-x42 * x1944, -x42, x1944, x2011);
-    out[0][4] = x2097;
-    x2099 = crate::mul_add::f32x8(-x49 * x1944, -x49, x1944, x2015);
-    out[1][4] = x2099;
-    x2101 = crate::mul_add::f32x8(-x56 * x1944, -x56, x1944, x2019);
-    out[2][4] = x2101;
-    x2102 = x38 * x1948;
-    x2104 = crate::mul_add::f32x8(x40 * x1950, x40, x1950, x2102);
-    x2106 = crate::mul_add::f32x8(x42 * x1951, x42, x1951, x2104);
-    x2107 = x44 * x1948;
-    x2109 = crate::mul_add::f32x8(x47 * x1950, x47, x1950, x2107);
-    x2111 = crate::mul_add::f32x8(x49 * x1951, x49, x1951, x2109);
-    x2112 = x51 * x1948;
-    x2114 = crate::mul_add::f32x8(x53 * x1950, x53, x1950, x2112);
-    x2116 = crate::mul_add::f32x8(x56 * x1951, x56, x1951, x2114);
-    x2117 = x1976 * x2101;
-    x2119 = crate::mul_add::f32x8(-x1977 * x2099, -x1977, x2099, x2117);
-    x2120 = x1977 * x2097;
-    x2122 = crate::mul_add::f32x8(-x1975 * x2101, -x1975, x2101, x2120);
-    x2123 = x1975 * x2099;
-    x2125 = crate::mul_add::f32x8(-x1976 * x2097, -x1976, x2097, x2123);
-    x2126 = x2106 + x2119;
-    out[3][4] = x2126;
-    x2127 = x2111 + x2122;
-    out[4][4] = x2127;
-    x2128 = x2116 + x2125;
-    out[5][4] = x2128;
-    x2130 = crate::mul_add::f32x8(x40 * x1944, x40, x1944, -x2039);
-    out[0][5] = x2130;
-    x2132 = crate::mul_add::f32x8(x47 * x1944, x47, x1944, -x2043);
-    out[1][5] = x2132;
-    x2134 = crate::mul_add::f32x8(x53 * x1944, x53, x1944, -x2047);
-    out[2][5] = x2134;
-    x2135 = x38 * x1949;
-    x2137 = crate::mul_add::f32x8(x40 * x1951, x40, x1951, x2135);
-    x2139 = crate::mul_add::f32x8(x42 * x1952, x42, x1952, x2137);
-    x2140 = x44 * x1949;
-    x2142 = crate::mul_add::f32x8(x47 * x1951, x47, x1951, x2140);
-    x2144 = crate::mul_add::f32x8(x49 * x1952, x49, x1952, x2142);
-    x2145 = x51 * x1949;
-    x2147 = crate::mul_add::f32x8(x53 * x1951, x53, x1951, x2145);
-    x2149 = crate::mul_add::f32x8(x56 * x1952, x56, x1952, x2147);
-    x2150 = x1976 * x2134;
-    x2152 = crate::mul_add::f32x8(-x1977 * x2132, -x1977, x2132, x2150);
-    x2153 = x1977 * x2130;
-    x2155 = crate::mul_add::f32x8(-x1975 * x2134, -x1975, x2134, x2153);
-    x2156 = x1975 * x2132;
-    x2158 = crate::mul_add::f32x8(-x1976 * x2130, -x1976, x2130, x2156);
-    x2159 = x2139 + x2152;
-    out[3][5] = x2159;
-    x2160 = x2144 + x2155;
-    out[4][5] = x2160;
-    x2161 = x2149 + x2158;
-    out[5][5] = x2161;
+    x1976 = q[0] - x1973;
+    x1977 = q[1] - x1974;
+    x1978 = q[2] - x1975;
+    x1980 = x38 * wide::f32x8::splat(24.88855f32);
+    out[0][0] = x1980;
+    x1982 = x43 * wide::f32x8::splat(49.7771f32);
+    out[1][0] = x1982;
+    x1983 = x50 * wide::f32x8::splat(49.7771f32);
+    out[2][0] = x1983;
+    x1984 = x40 * x1947;
+    x1987 = crate::mul_add::f32x8(-x42 * x1946, -x42, x1946, x1984);
+    x1988 = x47 * x1947;
+    x1991 = crate::mul_add::f32x8(-x49 * x1946, -x49, x1946, x1988);
+    x1992 = x53 * x1947;
+    x1995 = crate::mul_add::f32x8(-x56 * x1946, -x56, x1946, x1992);
+    x1996 = x1977 * x1983;
+    x1998 = crate::mul_add::f32x8(-x1978 * x1982, -x1978, x1982, x1996);
+    x1999 = x1978 * x1980;
+    x2001 = crate::mul_add::f32x8(-x1976 * x1983, -x1976, x1983, x1999);
+    x2002 = x1976 * x1982;
+    x2004 = crate::mul_add::f32x8(-x1977 * x1980, -x1977, x1980, x2002);
+    x2005 = x1987 + x1998;
+    out[3][0] = x2005;
+    x2006 = x1991 + x2001;
+    out[4][0] = x2006;
+    x2007 = x1995 + x2004;
+    out[5][0] = x2007;
+    x2009 = x39 * wide::f32x8::splat(49.7771f32);
+    out[0][1] = x2009;
+    x2010 = x47 * wide::f32x8::splat(24.88855f32);
+    out[1][1] = x2010;
+    x2011 = x52 * wide::f32x8::splat(49.7771f32);
+    out[2][1] = x2011;
+    x2012 = x38 * x1947;
+    x2015 = crate::mul_add::f32x8(x42 * x1945, x42, x1945, -x2012);
+    x2016 = x44 * x1947;
+    x2019 = crate::mul_add::f32x8(x49 * x1945, x49, x1945, -x2016);
+    x2020 = x51 * x1947;
+    x2023 = crate::mul_add::f32x8(x56 * x1945, x56, x1945, -x2020);
+    x2024 = x1977 * x2011;
+    x2026 = crate::mul_add::f32x8(-x1978 * x2010, -x1978, x2010, x2024);
+    x2027 = x1978 * x2009;
+    x2029 = crate::mul_add::f32x8(-x1976 * x2011, -x1976, x2011, x2027);
+    x2030 = x1976 * x2010;
+    x2032 = crate::mul_add::f32x8(-x1977 * x2009, -x1977, x2009, x2030);
+    x2033 = x2015 + x2026;
+    out[3][1] = x2033;
+    x2034 = x2019 + x2029;
+    out[4][1] = x2034;
+    x2035 = x2023 + x2032;
+    out[5][1] = x2035;
+    x2037 = x41 * wide::f32x8::splat(49.7771f32);
+    out[0][2] = x2037;
+    x2038 = x48 * wide::f32x8::splat(49.7771f32);
+    out[1][2] = x2038;
+    x2039 = x56 * wide::f32x8::splat(24.88855f32);
+    out[2][2] = x2039;
+    x2040 = x38 * x1946;
+    x2043 = crate::mul_add::f32x8(-x40 * x1945, -x40, x1945, x2040);
+    x2044 = x44 * x1946;
+    x2047 = crate::mul_add::f32x8(-x47 * x1945, -x47, x1945, x2044);
+    x2048 = x51 * x1946;
+    x2051 = crate::mul_add::f32x8(-x53 * x1945, -x53, x1945, x2048);
+    x2052 = x1977 * x2039;
+    x2054 = crate::mul_add::f32x8(-x1978 * x2038, -x1978, x2038, x2052);
+    x2055 = x1978 * x2037;
+    x2057 = crate::mul_add::f32x8(-x1976 * x2039, -x1976, x2039, x2055);
+    x2058 = x1976 * x2038;
+    x2060 = crate::mul_add::f32x8(-x1977 * x2037, -x1977, x2037, x2058);
+    x2061 = x2043 + x2054;
+    out[3][2] = x2061;
+    x2062 = x2047 + x2057;
+    out[4][2] = x2062;
+    x2063 = x2051 + x2060;
+    out[5][2] = x2063;
+    x2065 = crate::mul_add::f32x8(x42 * x1946, x42, x1946, -x1984);
+    out[0][3] = x2065;
+    x2067 = crate::mul_add::f32x8(x49 * x1946, x49, x1946, -x1988);
+    out[1][3] = x2067;
+    x2069 = crate::mul_add::f32x8(x56 * x1946, x56, x1946, -x1992);
+    out[2][3] = x2069;
+    x2070 = x38 * x1948;
+    x2072 = crate::mul_add::f32x8(x40 * x1949, x40, x1949, x2070);
+    x2074 = crate::mul_add::f32x8(x42 * x1950, x42, x1950, x2072);
+    x2075 = x44 * x1948;
+    x2077 = crate::mul_add::f32x8(x47 * x1949, x47, x1949, x2075);
+    x2079 = crate::mul_add::f32x8(x49 * x1950, x49, x1950, x2077);
+    x2080 = x51 * x1948;
+    x2082 = crate::mul_add::f32x8(x53 * x1949, x53, x1949, x2080);
+    x2084 = crate::mul_add::f32x8(x56 * x1950, x56, x1950, x2082);
+    x2085 = x1977 * x2069;
+    x2087 = crate::mul_add::f32x8(-x1978 * x2067, -x1978, x2067, x2085);
+    x2088 = x1978 * x2065;
+    x2090 = crate::mul_add::f32x8(-x1976 * x2069, -x1976, x2069, x2088);
+    x2091 = x1976 * x2067;
+    x2093 = crate::mul_add::f32x8(-x1977 * x2065, -x1977, x2065, x2091);
+    x2094 = x2074 + x2087;
+    out[3][3] = x2094;
+    x2095 = x2079 + x2090;
+    out[4][3] = x2095;
+    x2096 = x2084 + x2093;
+    out[5][3] = x2096;
+    x2098 = crate::mul_add::f32x8(-x42 * x1945, -x42, x1945, x2012);
+    out[0][4] = x2098;
+    x2100 = crate::mul_add::f32x8(-x49 * x1945, -x49, x1945, x2016);
+    out[1][4] = x2100;
+    x2102 = crate::mul_add::f32x8(-x56 * x1945, -x56, x1945, x2020);
+    out[2][4] = x2102;
+    x2103 = x38 * x1949;
+    x2105 = crate::mul_add::f32x8(x40 * x1951, x40, x1951, x2103);
+    x2107 = crate::mul_add::f32x8(x42 * x1952, x42, x1952, x2105);
+    x2108 = x44 * x1949;
+    x2110 = crate::mul_add::f32x8(x47 * x1951, x47, x1951, x2108);
+    x2112 = crate::mul_add::f32x8(x49 * x1952, x49, x1952, x2110);
+    x2113 = x51 * x1949;
+    x2115 = crate::mul_add::f32x8(x53 * x1951, x53, x1951, x2113);
+    x2117 = crate::mul_add::f32x8(x56 * x1952, x56, x1952, x2115);
+    x2118 = x1977 * x2102;
+    x2120 = crate::mul_add::f32x8(-x1978 * x2100, -x1978, x2100, x2118);
+    x2121 = x1978 * x2098;
+    x2123 = crate::mul_add::f32x8(-x1976 * x2102, -x1976, x2102, x2121);
+    x2124 = x1976 * x2100;
+    x2126 = crate::mul_add::f32x8(-x1977 * x2098, -x1977, x2098, x2124);
+    x2127 = x2107 + x2120;
+    out[3][4] = x2127;
+    x2128 = x2112 + x2123;
+    out[4][4] = x2128;
+    x2129 = x2117 + x2126;
+    out[5][4] = x2129;
+    x2131 = crate::mul_add::f32x8(x40 * x1945, x40, x1945, -x2040);
+    out[0][5] = x2131;
+    x2133 = crate::mul_add::f32x8(x47 * x1945, x47, x1945, -x2044);
+    out[1][5] = x2133;
+    x2135 = crate::mul_add::f32x8(x53 * x1945, x53, x1945, -x2048);
+    out[2][5] = x2135;
+    x2136 = x38 * x1950;
+    x2138 = crate::mul_add::f32x8(x40 * x1952, x40, x1952, x2136);
+    x2140 = crate::mul_add::f32x8(x42 * x1953, x42, x1953, x2138);
+    x2141 = x44 * x1950;
+    x2143 = crate::mul_add::f32x8(x47 * x1952, x47, x1952, x2141);
+    x2145 = crate::mul_add::f32x8(x49 * x1953, x49, x1953, x2143);
+    x2146 = x51 * x1950;
+    x2148 = crate::mul_add::f32x8(x53 * x1952, x53, x1952, x2146);
+    x2150 = crate::mul_add::f32x8(x56 * x1953, x56, x1953, x2148);
+    x2151 = x1977 * x2135;
+    x2153 = crate::mul_add::f32x8(-x1978 * x2133, -x1978, x2133, x2151);
+    x2154 = x1978 * x2131;
+    x2156 = crate::mul_add::f32x8(-x1976 * x2135, -x1976, x2135, x2154);
+    x2157 = x1976 * x2133;
+    x2159 = crate::mul_add::f32x8(-x1977 * x2131, -x1977, x2131, x2157);
+    x2160 = x2140 + x2153;
+    out[3][5] = x2160;
+    x2161 = x2145 + x2156;
+    out[4][5] = x2161;
+    x2162 = x2150 + x2159;
+    out[5][5] = x2162;
     [
         x64,
         x65,
@@ -2412,20 +2412,20 @@ fn centroidal_map_part_0(
         x133,
         x137,
         x139,
-        x364,
-        x370,
-        x372,
+        x365,
+        x371,
         x373,
-        x413,
-        x434,
-        x437,
+        x374,
+        x414,
+        x435,
         x438,
         x439,
-        x496,
-        x499,
-        x501,
-        x503,
+        x440,
+        x497,
+        x500,
+        x502,
         x504,
+        x505,
         x675,
         x680,
         x682,
@@ -2471,12 +2471,12 @@ fn centroidal_map_part_0(
         x1691,
         x1699,
         x1805,
-        x1810,
-        x1812,
+        x1811,
         x1813,
-        x1972,
+        x1814,
         x1973,
         x1974,
+        x1975,
     ]
 }
 #[inline(never)]
@@ -2487,24 +2487,24 @@ fn centroidal_map_part_1(
     from_part_0: &[wide::f32x8; 134],
 ) {
     let (x38, x67, x40, x64, x42, x70, x68, x65, x71, x41, x44, x47, x49, x43, x48, x51, x53, x56,
-        x50, x39, x52, x1972, x1973, x1974, x1699, x1805, x1810, x1812, x1813, x81, x79, x83, x82,
+        x50, x39, x52, x1973, x1974, x1975, x1699, x1805, x1811, x1813, x1814, x81, x79, x83, x82,
         x78, x84, x1688, x1689, x1690, x1691, x95, x101, x99, x1571, x1569, x1574, x1576, x1577,
         x104, x103, x1506, x1505, x1510, x108, x107, x114, x111, x117, x115, x112, x118, x1164,
         x1290, x1297, x1299, x1300, x123, x121, x125, x124, x120, x126, x1153, x1154, x1155, x1157,
         x133, x139, x137, x1022, x1019, x1025, x1027, x1028, x141, x140, x951, x949, x955, x144,
         x143, x150, x149, x800, x798, x802, x804, x805, x154, x153, x722, x738, x740, x741, x742,
-        x158, x157, x675, x680, x682, x683, x162, x161, x166, x165, x499, x496, x501, x503, x504,
-        x170, x169, x413, x434, x437, x438, x439, x173, x172, x364, x370, x372, x373, x176, x175,
-        x2162, x2164, x2166, x2167, x2170, x2173, x2174, x2178, x2179, x2181, x2183, x2184, x2187,
-        x2190, x2192, x2195, x2196, x2198, x2200, x2201, x2204, x2207, x2208, x2211, x2212, x2216,
-        x2220, x2222, x2226, x2230, x2232, x2236, x2240, x2242, x2243, x2244, x2245, x2246, x2247,
-        x2249, x2250, x2252, x2253, x2255, x2256, x2258, x2259, x2261, x2263, x2264, x2266, x2268,
-        x2269, x2271, x2273, x2274, x2276, x2277, x2279, x2280, x2282, x2283, x2284, x2285, x2286,
-        x2287, x2289, x2290, x2292, x2294, x2295, x2298, x2300, x2301, x2302, x2304, x2305, x2307,
-        x2309, x2310, x2313, x2315, x2316, x2317, x2319, x2320, x2322, x2324, x2325, x2328, x2330,
-        x2331, x2333, x2335, x2337, x2339, x2341, x2343, x2345, x2347, x2349, x2350, x2351, x2352,
-        x2353, x2354, x2356, x2360, x2361, x2362, x2366, x2367, x2368, x2372, x2373, x2374, x2376,
-        x2378, x2379, x2381, x2383, x2384): (
+        x158, x157, x675, x680, x682, x683, x162, x161, x166, x165, x500, x497, x502, x504, x505,
+        x170, x169, x414, x435, x438, x439, x440, x173, x172, x365, x371, x373, x374, x176, x175,
+        x2163, x2165, x2167, x2168, x2171, x2174, x2175, x2179, x2180, x2182, x2184, x2185, x2188,
+        x2191, x2193, x2196, x2197, x2199, x2201, x2202, x2205, x2208, x2209, x2212, x2213, x2217,
+        x2221, x2223, x2227, x2231, x2233, x2237, x2241, x2243, x2244, x2245, x2246, x2247, x2248,
+        x2250, x2251, x2253, x2254, x2256, x2257, x2259, x2260, x2262, x2264, x2265, x2267, x2269,
+        x2270, x2272, x2274, x2275, x2277, x2278, x2280, x2281, x2283, x2284, x2285, x2286, x2287,
+        x2288, x2290, x2291, x2293, x2295, x2296, x2299, x2301, x2302, x2303, x2305, x2306, x2308,
+        x2310, x2311, x2314, x2316, x2317, x2318, x2320, x2321, x2323, x2325, x2326, x2329, x2331,
+        x2332, x2334, x2336, x2338, x2340, x2342, x2344, x2346, x2348, x2350, x2351, x2352, x2353,
+        x2354, x2355, x2357, x2361, x2362, x2363, x2367, x2368, x2369, x2373, x2374, x2375, x2377,
+        x2379, x2380, x2382, x2384, x2385): (
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
@@ -2542,26 +2542,26 @@ fn centroidal_map_part_1(
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8);
-    let (x2386, x2388, x2389, x2393, x2394, x2398, x2399, x2403, x2404, x2405, x2406, x2407, x2409,
-        x2410, x2412, x2413, x2415, x2416, x2418, x2419, x2421, x2422, x2424, x2425, x2427, x2428,
-        x2430, x2431, x2433, x2434, x2435, x2436, x2437, x2438, x2439, x2441, x2445, x2446, x2447,
-        x2451, x2452, x2453, x2457, x2458, x2459, x2461, x2464, x2465, x2467, x2470, x2471, x2473,
-        x2476, x2477, x2481, x2482, x2486, x2487, x2491, x2492, x2493, x2494, x2495, x2498, x2499,
-        x2501, x2502, x2505, x2506, x2508, x2509, x2512, x2513, x2515, x2522, x2523, x2524, x2525,
-        x2526, x2527, x2529, x2533, x2534, x2535, x2539, x2540, x2541, x2545, x2546, x2547, x2549,
-        x2552, x2553, x2555, x2558, x2559, x2561, x2564, x2565, x2569, x2570, x2574, x2575, x2579,
-        x2580, x2581, x2582, x2583, x2586, x2587, x2589, x2590, x2593, x2594, x2596, x2597, x2600,
-        x2601, x2603, x2610, x2611, x2612, x2613, x2614, x2615, x2617, x2621, x2622, x2623, x2627,
-        x2628, x2629, x2633, x2634, x2638, x2642, x2643, x2647, x2648, x2652, x2653, x2654, x2655,
-        x2656, x2658, x2660, x2661, x2664, x2667, x2668, x2670, x2672, x2673, x2676, x2679, x2680,
-        x2682, x2684, x2685, x2688, x2691, x2692, x2693, x2694, x2695, x2696, x2697, x2698, x2699,
-        x2700, x2701, x2702, x2703, x2705, x2706, x2708, x2709, x2711, x2712, x2714, x2715, x2717,
-        x2719, x2720, x2722, x2724, x2725, x2727, x2729, x2730, x2732, x2733, x2735, x2736, x2738,
-        x2739, x2740, x2741, x2743, x2744, x2746, x2748, x2749, x2752, x2754, x2756, x2757, x2759,
-        x2761, x2762, x2765, x2767, x2769, x2770, x2772, x2774, x2775, x2778, x2780, x2783, x2787,
-        x2791, x2793, x2794, x2795, x2796, x2797, x2798, x2800, x2803, x2804, x2807, x2808, x2811,
-        x2812, x2814, x2816, x2817, x2819, x2821, x2822, x2824, x2826, x2827, x2829, x2830, x2832,
-        x2833, x2835, x2836, x2837, x2838, x2839, x2841, x2842, x2844): (
+    let (x2387, x2389, x2390, x2394, x2395, x2399, x2400, x2404, x2405, x2406, x2407, x2408, x2410,
+        x2411, x2413, x2414, x2416, x2417, x2419, x2420, x2422, x2423, x2425, x2426, x2428, x2429,
+        x2431, x2432, x2434, x2435, x2436, x2437, x2438, x2439, x2440, x2442, x2446, x2447, x2448,
+        x2452, x2453, x2454, x2458, x2459, x2460, x2462, x2465, x2466, x2468, x2471, x2472, x2474,
+        x2477, x2478, x2482, x2483, x2487, x2488, x2492, x2493, x2494, x2495, x2496, x2499, x2500,
+        x2502, x2503, x2506, x2507, x2509, x2510, x2513, x2514, x2516, x2523, x2524, x2525, x2526,
+        x2527, x2528, x2530, x2534, x2535, x2536, x2540, x2541, x2542, x2546, x2547, x2548, x2550,
+        x2553, x2554, x2556, x2559, x2560, x2562, x2565, x2566, x2570, x2571, x2575, x2576, x2580,
+        x2581, x2582, x2583, x2584, x2587, x2588, x2590, x2591, x2594, x2595, x2597, x2598, x2601,
+        x2602, x2604, x2611, x2612, x2613, x2614, x2615, x2616, x2618, x2622, x2623, x2624, x2628,
+        x2629, x2630, x2634, x2635, x2639, x2643, x2644, x2648, x2649, x2653, x2654, x2655, x2656,
+        x2657, x2659, x2661, x2662, x2665, x2668, x2669, x2671, x2673, x2674, x2677, x2680, x2681,
+        x2683, x2685, x2686, x2689, x2692, x2693, x2694, x2695, x2696, x2697, x2698, x2699, x2700,
+        x2701, x2702, x2703, x2704, x2706, x2707, x2709, x2710, x2712, x2713, x2715, x2716, x2718,
+        x2720, x2721, x2723, x2725, x2726, x2728, x2730, x2731, x2733, x2734, x2736, x2737, x2739,
+        x2740, x2741, x2742, x2744, x2745, x2747, x2749, x2750, x2753, x2755, x2757, x2758, x2760,
+        x2762, x2763, x2766, x2768, x2770, x2771, x2773, x2775, x2776, x2779, x2781, x2784, x2788,
+        x2792, x2794, x2795, x2796, x2797, x2798, x2799, x2801, x2804, x2805, x2808, x2809, x2812,
+        x2813, x2815, x2817, x2818, x2820, x2822, x2823, x2825, x2827, x2828, x2830, x2831, x2833,
+        x2834, x2836, x2837, x2838, x2839, x2840, x2842, x2843, x2845): (
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
@@ -2599,26 +2599,26 @@ fn centroidal_map_part_1(
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8);
-    let (x2845, x2847, x2848, x2850, x2851, x2853, x2854, x2856, x2857, x2860, x2861, x2864, x2865,
-        x2868, x2869, x2870, x2871, x2872, x2873, x2874, x2876, x2880, x2881, x2882, x2886, x2887,
-        x2888, x2892, x2893, x2894, x2896, x2898, x2899, x2901, x2903, x2904, x2906, x2908, x2909,
-        x2913, x2914, x2918, x2919, x2923, x2924, x2925, x2926, x2927, x2930, x2931, x2933, x2934,
-        x2937, x2938, x2940, x2941, x2944, x2945, x2947, x2954, x2955, x2956, x2957, x2958, x2959,
-        x2961, x2965, x2966, x2967, x2971, x2972, x2973, x2977, x2978, x2979, x2982, x2984, x2985,
-        x2988, x2990, x2991, x2994, x2996, x2997, x3001, x3002, x3006, x3007, x3011, x3012, x3013,
-        x3014, x3015, x3018, x3019, x3021, x3022, x3025, x3026, x3028, x3029, x3032, x3033, x3035,
-        x3042, x3043, x3044, x3045, x3046, x3047, x3048, x3052, x3053, x3054, x3058, x3059, x3060,
-        x3064, x3065, x3069, x3073, x3074, x3078, x3079, x3083, x3084, x3085, x3086, x3087, x3090,
-        x3091, x3093, x3094, x3097, x3098, x3100, x3101, x3104, x3105, x3107, x3108, x3111, x3113,
-        x3114, x3117, x3119, x3120, x3123, x3125, x3126, x3127, x3128, x3129, x3130, x3131, x3134,
-        x3137, x3138, x3141, x3142, x3145, x3146, x3148, x3150, x3151, x3153, x3155, x3156, x3158,
-        x3160, x3161, x3163, x3164, x3166, x3167, x3169, x3170, x3171, x3172, x3173, x3175, x3176,
-        x3179, x3180, x3182, x3183, x3186, x3187, x3189, x3190, x3193, x3200, x3201, x3202, x3203,
-        x3204, x3205, x3207, x3208, x3210, x3211, x3213, x3214, x3216, x3217, x3219, x3221, x3222,
-        x3224, x3226, x3227, x3229, x3231, x3232, x3234, x3235, x3237, x3238, x3240, x3241, x3242,
-        x3243, x3244, x3246, x3247, x3250, x3251, x3253, x3254, x3257, x3258, x3260, x3261, x3264,
-        x3271, x3272, x3273, x3274, x3275, x3276, x3278, x3281, x3282, x3285, x3286, x3289, x3290,
-        x3292, x3294, x3295, x3297, x3299, x3300, x3302, x3304, x3305): (
+    let (x2846, x2848, x2849, x2851, x2852, x2854, x2855, x2857, x2858, x2861, x2862, x2865, x2866,
+        x2869, x2870, x2871, x2872, x2873, x2874, x2875, x2877, x2881, x2882, x2883, x2887, x2888,
+        x2889, x2893, x2894, x2895, x2897, x2899, x2900, x2902, x2904, x2905, x2907, x2909, x2910,
+        x2914, x2915, x2919, x2920, x2924, x2925, x2926, x2927, x2928, x2931, x2932, x2934, x2935,
+        x2938, x2939, x2941, x2942, x2945, x2946, x2948, x2955, x2956, x2957, x2958, x2959, x2960,
+        x2962, x2966, x2967, x2968, x2972, x2973, x2974, x2978, x2979, x2980, x2983, x2985, x2986,
+        x2989, x2991, x2992, x2995, x2997, x2998, x3002, x3003, x3007, x3008, x3012, x3013, x3014,
+        x3015, x3016, x3019, x3020, x3022, x3023, x3026, x3027, x3029, x3030, x3033, x3034, x3036,
+        x3043, x3044, x3045, x3046, x3047, x3048, x3049, x3053, x3054, x3055, x3059, x3060, x3061,
+        x3065, x3066, x3070, x3074, x3075, x3079, x3080, x3084, x3085, x3086, x3087, x3088, x3091,
+        x3092, x3094, x3095, x3098, x3099, x3101, x3102, x3105, x3106, x3108, x3109, x3112, x3114,
+        x3115, x3118, x3120, x3121, x3124, x3126, x3127, x3128, x3129, x3130, x3131, x3132, x3135,
+        x3138, x3139, x3142, x3143, x3146, x3147, x3149, x3151, x3152, x3154, x3156, x3157, x3159,
+        x3161, x3162, x3164, x3165, x3167, x3168, x3170, x3171, x3172, x3173, x3174, x3176, x3177,
+        x3180, x3181, x3183, x3184, x3187, x3188, x3190, x3191, x3194, x3201, x3202, x3203, x3204,
+        x3205, x3206, x3208, x3209, x3211, x3212, x3214, x3215, x3217, x3218, x3220, x3222, x3223,
+        x3225, x3227, x3228, x3230, x3232, x3233, x3235, x3236, x3238, x3239, x3241, x3242, x3243,
+        x3244, x3245, x3247, x3248, x3251, x3252, x3254, x3255, x3258, x3259, x3261, x3262, x3265,
+        x3272, x3273, x3274, x3275, x3276, x3277, x3279, x3282, x3283, x3286, x3287, x3290, x3291,
+        x3293, x3295, x3296, x3298, x3300, x3301, x3303, x3305, x3306): (
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
@@ -2656,24 +2656,24 @@ fn centroidal_map_part_1(
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8);
-    let (x3307, x3308, x3310, x3311, x3313, x3314, x3315, x3316, x3317, x3320, x3321, x3323, x3324,
-        x3327, x3328, x3330, x3331, x3334, x3335, x3337, x3344, x3345, x3346, x3347, x3348, x3349,
-        x3350, x3353, x3354, x3357, x3358, x3361, x3362, x3365, x3368, x3369, x3372, x3375, x3376,
-        x3379, x3382, x3383, x3385, x3386, x3388, x3389, x3391, x3392, x3393, x3394, x3395, x3398,
-        x3399, x3401, x3402, x3405, x3406, x3408, x3409, x3412, x3413, x3415, x3416, x3417, x3418,
-        x3419, x3420, x3421, x3422, x3423, x3424, x3425, x3426, x3427, x3430, x3433, x3434, x3437,
-        x3438, x3441, x3442, x3444, x3446, x3447, x3449, x3451, x3452, x3454, x3456, x3457, x3459,
-        x3460, x3462, x3463, x3465, x3466, x3467, x3468, x3469, x3471, x3472, x3475, x3476, x3478,
-        x3479, x3482, x3483, x3485, x3486, x3489, x3490, x3491, x3492, x3493, x3494, x3495, x3497,
-        x3498, x3500, x3501, x3503, x3504, x3506, x3507, x3509, x3511, x3512, x3514, x3516, x3517,
-        x3519, x3521, x3522, x3524, x3525, x3527, x3528, x3530, x3531, x3532, x3533, x3534, x3536,
-        x3537, x3540, x3541, x3543, x3544, x3547, x3548, x3550, x3551, x3554, x3561, x3562, x3563,
-        x3564, x3565, x3566, x3568, x3570, x3571, x3573, x3574, x3576, x3577, x3579, x3581, x3582,
-        x3584, x3586, x3587, x3589, x3591, x3592, x3594, x3595, x3597, x3598, x3600, x3601, x3602,
-        x3603, x3604, x3607, x3608, x3610, x3611, x3614, x3615, x3617, x3618, x3621, x3622, x3624,
-        x3631, x3632, x3633, x3634, x3635, x3636, x3637, x3640, x3641, x3644, x3645, x3648, x3649,
-        x3651, x3653, x3654, x3656, x3658, x3659, x3661, x3663, x3664, x3666, x3667, x3669, x3670,
-        x3672, x3673, x3674, x3675): (
+    let (x3308, x3309, x3311, x3312, x3314, x3315, x3316, x3317, x3318, x3321, x3322, x3324, x3325,
+        x3328, x3329, x3331, x3332, x3335, x3336, x3338, x3345, x3346, x3347, x3348, x3349, x3350,
+        x3351, x3354, x3355, x3358, x3359, x3362, x3363, x3366, x3369, x3370, x3373, x3376, x3377,
+        x3380, x3383, x3384, x3386, x3387, x3389, x3390, x3392, x3393, x3394, x3395, x3396, x3399,
+        x3400, x3402, x3403, x3406, x3407, x3409, x3410, x3413, x3414, x3416, x3417, x3418, x3419,
+        x3420, x3421, x3422, x3423, x3424, x3425, x3426, x3427, x3428, x3431, x3434, x3435, x3438,
+        x3439, x3442, x3443, x3445, x3447, x3448, x3450, x3452, x3453, x3455, x3457, x3458, x3460,
+        x3461, x3463, x3464, x3466, x3467, x3468, x3469, x3470, x3472, x3473, x3476, x3477, x3479,
+        x3480, x3483, x3484, x3486, x3487, x3490, x3491, x3492, x3493, x3494, x3495, x3496, x3498,
+        x3499, x3501, x3502, x3504, x3505, x3507, x3508, x3510, x3512, x3513, x3515, x3517, x3518,
+        x3520, x3522, x3523, x3525, x3526, x3528, x3529, x3531, x3532, x3533, x3534, x3535, x3537,
+        x3538, x3541, x3542, x3544, x3545, x3548, x3549, x3551, x3552, x3555, x3562, x3563, x3564,
+        x3565, x3566, x3567, x3569, x3571, x3572, x3574, x3575, x3577, x3578, x3580, x3582, x3583,
+        x3585, x3587, x3588, x3590, x3592, x3593, x3595, x3596, x3598, x3599, x3601, x3602, x3603,
+        x3604, x3605, x3608, x3609, x3611, x3612, x3615, x3616, x3618, x3619, x3622, x3623, x3625,
+        x3632, x3633, x3634, x3635, x3636, x3637, x3638, x3641, x3642, x3645, x3646, x3649, x3650,
+        x3652, x3654, x3655, x3657, x3659, x3660, x3662, x3664, x3665, x3667, x3668, x3670, x3671,
+        x3673, x3674, x3675, x3676): (
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
         wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8, wide::f32x8,
@@ -2728,14 +2728,14 @@ fn centroidal_map_part_1(
     x50 = from_part_0[42];
     x39 = from_part_0[33];
     x52 = from_part_0[44];
-    x1972 = from_part_0[131];
-    x1973 = from_part_0[132];
-    x1974 = from_part_0[133];
+    x1973 = from_part_0[131];
+    x1974 = from_part_0[132];
+    x1975 = from_part_0[133];
     x1699 = from_part_0[126];
     x1805 = from_part_0[127];
-    x1810 = from_part_0[128];
-    x1812 = from_part_0[129];
-    x1813 = from_part_0[130];
+    x1811 = from_part_0[128];
+    x1813 = from_part_0[129];
+    x1814 = from_part_0[130];
     x81 = from_part_0[51];
     x79 = from_part_0[3];
     x83 = from_part_0[53];
@@ -2821,1546 +2821,1546 @@ fn centroidal_map_part_1(
     x161 = from_part_0[22];
     x166 = from_part_0[25];
     x165 = from_part_0[24];
-    x499 = from_part_0[79];
-    x496 = from_part_0[78];
-    x501 = from_part_0[80];
-    x503 = from_part_0[81];
-    x504 = from_part_0[82];
+    x500 = from_part_0[79];
+    x497 = from_part_0[78];
+    x502 = from_part_0[80];
+    x504 = from_part_0[81];
+    x505 = from_part_0[82];
     x170 = from_part_0[27];
     x169 = from_part_0[26];
-    x413 = from_part_0[73];
-    x434 = from_part_0[74];
-    x437 = from_part_0[75];
-    x438 = from_part_0[76];
-    x439 = from_part_0[77];
+    x414 = from_part_0[73];
+    x435 = from_part_0[74];
+    x438 = from_part_0[75];
+    x439 = from_part_0[76];
+    x440 = from_part_0[77];
     x173 = from_part_0[29];
     x172 = from_part_0[28];
-    x364 = from_part_0[69];
-    x370 = from_part_0[70];
-    x372 = from_part_0[71];
-    x373 = from_part_0[72];
+    x365 = from_part_0[69];
+    x371 = from_part_0[70];
+    x373 = from_part_0[71];
+    x374 = from_part_0[72];
     x176 = from_part_0[31];
     x175 = from_part_0[30];
-    x2162 = x38 * x67;
-    x2164 = crate::mul_add::f32x8(x40 * x64, x40, x64, x2162);
-    x2166 = crate::mul_add::f32x8(x42 * x70, x42, x70, x2164);
-    x2167 = x38 * x68;
-    x2170 = crate::mul_add::f32x8(x40 * x65, x40, x65, -x2167);
-    x2173 = crate::mul_add::f32x8(-x42 * x71, -x42, x71, x2170);
-    x2174 = x38 * wide::f32x8::splat(0.17364825f32);
-    x2178 = crate::mul_add::f32x8(
+    x2163 = x38 * x67;
+    x2165 = crate::mul_add::f32x8(x40 * x64, x40, x64, x2163);
+    x2167 = crate::mul_add::f32x8(x42 * x70, x42, x70, x2165);
+    x2168 = x38 * x68;
+    x2171 = crate::mul_add::f32x8(x40 * x65, x40, x65, -x2168);
+    x2174 = crate::mul_add::f32x8(-x42 * x71, -x42, x71, x2171);
+    x2175 = x38 * wide::f32x8::splat(0.17364825f32);
+    x2179 = crate::mul_add::f32x8(
         x41 * wide::f32x8::splat(1.9696155f32),
         x41,
         wide::f32x8::splat(1.9696155f32),
-        -x2174,
+        -x2175,
     );
-    x2179 = x44 * x67;
-    x2181 = crate::mul_add::f32x8(x47 * x64, x47, x64, x2179);
-    x2183 = crate::mul_add::f32x8(x49 * x70, x49, x70, x2181);
-    x2184 = x44 * x68;
-    x2187 = crate::mul_add::f32x8(x47 * x65, x47, x65, -x2184);
-    x2190 = crate::mul_add::f32x8(-x49 * x71, -x49, x71, x2187);
-    x2192 = x43 * wide::f32x8::splat(0.3472965f32);
-    x2195 = crate::mul_add::f32x8(
+    x2180 = x44 * x67;
+    x2182 = crate::mul_add::f32x8(x47 * x64, x47, x64, x2180);
+    x2184 = crate::mul_add::f32x8(x49 * x70, x49, x70, x2182);
+    x2185 = x44 * x68;
+    x2188 = crate::mul_add::f32x8(x47 * x65, x47, x65, -x2185);
+    x2191 = crate::mul_add::f32x8(-x49 * x71, -x49, x71, x2188);
+    x2193 = x43 * wide::f32x8::splat(0.3472965f32);
+    x2196 = crate::mul_add::f32x8(
         x48 * wide::f32x8::splat(1.9696155f32),
         x48,
         wide::f32x8::splat(1.9696155f32),
-        -x2192,
+        -x2193,
     );
-    x2196 = x51 * x67;
-    x2198 = crate::mul_add::f32x8(x53 * x64, x53, x64, x2196);
-    x2200 = crate::mul_add::f32x8(x56 * x70, x56, x70, x2198);
-    x2201 = x51 * x68;
-    x2204 = crate::mul_add::f32x8(x53 * x65, x53, x65, -x2201);
-    x2207 = crate::mul_add::f32x8(-x56 * x71, -x56, x71, x2204);
-    x2208 = x50 * wide::f32x8::splat(0.3472965f32);
-    x2211 = crate::mul_add::f32x8(
+    x2197 = x51 * x67;
+    x2199 = crate::mul_add::f32x8(x53 * x64, x53, x64, x2197);
+    x2201 = crate::mul_add::f32x8(x56 * x70, x56, x70, x2199);
+    x2202 = x51 * x68;
+    x2205 = crate::mul_add::f32x8(x53 * x65, x53, x65, -x2202);
+    x2208 = crate::mul_add::f32x8(-x56 * x71, -x56, x71, x2205);
+    x2209 = x50 * wide::f32x8::splat(0.3472965f32);
+    x2212 = crate::mul_add::f32x8(
         x56 * wide::f32x8::splat(0.9848077f32),
         x56,
         wide::f32x8::splat(0.9848077f32),
-        -x2208,
+        -x2209,
     );
-    x2212 = x38 * wide::f32x8::splat(0.00565f32);
-    x2216 = crate::mul_add::f32x8(
+    x2213 = x38 * wide::f32x8::splat(0.00565f32);
+    x2217 = crate::mul_add::f32x8(
         x39 * wide::f32x8::splat(0.164f32),
         x39,
         wide::f32x8::splat(0.164f32),
-        x2212,
+        x2213,
     );
-    x2220 = crate::mul_add::f32x8(
+    x2221 = crate::mul_add::f32x8(
         x41 * wide::f32x8::splat(0.1147f32),
         x41,
         wide::f32x8::splat(0.1147f32),
-        x2216,
+        x2217,
     );
-    x2222 = x43 * wide::f32x8::splat(0.0113f32);
-    x2226 = crate::mul_add::f32x8(
+    x2223 = x43 * wide::f32x8::splat(0.0113f32);
+    x2227 = crate::mul_add::f32x8(
         x47 * wide::f32x8::splat(0.082f32),
         x47,
         wide::f32x8::splat(0.082f32),
-        x2222,
+        x2223,
     );
-    x2230 = crate::mul_add::f32x8(
+    x2231 = crate::mul_add::f32x8(
         x48 * wide::f32x8::splat(0.1147f32),
         x48,
         wide::f32x8::splat(0.1147f32),
-        x2226,
+        x2227,
     );
-    x2232 = x50 * wide::f32x8::splat(0.0113f32);
-    x2236 = crate::mul_add::f32x8(
+    x2233 = x50 * wide::f32x8::splat(0.0113f32);
+    x2237 = crate::mul_add::f32x8(
         x52 * wide::f32x8::splat(0.164f32),
         x52,
         wide::f32x8::splat(0.164f32),
-        x2232,
+        x2233,
     );
-    x2240 = crate::mul_add::f32x8(
+    x2241 = crate::mul_add::f32x8(
         x56 * wide::f32x8::splat(0.05735f32),
         x56,
         wide::f32x8::splat(0.05735f32),
-        x2236,
+        x2237,
     );
-    x2242 = q[0] - x2220;
-    x2243 = q[1] - x2230;
-    x2244 = q[2] - x2240;
-    x2245 = x2242 - x1972;
+    x2243 = q[0] - x2221;
+    x2244 = q[1] - x2231;
+    x2245 = q[2] - x2241;
     x2246 = x2243 - x1973;
     x2247 = x2244 - x1974;
-    x2249 = x1699 - wide::f32x8::splat(0.00003044268f32);
-    x2250 = x2166 * x2249;
-    x2252 = crate::mul_add::f32x8(x1805 * x2173, x1805, x2173, x2250);
-    out[0][6] = x2252;
-    x2253 = x2183 * x2249;
-    x2255 = crate::mul_add::f32x8(x1805 * x2190, x1805, x2190, x2253);
-    out[1][6] = x2255;
-    x2256 = x2200 * x2249;
-    x2258 = crate::mul_add::f32x8(x1805 * x2207, x1805, x2207, x2256);
-    out[2][6] = x2258;
-    x2259 = x1810 * x2166;
-    x2261 = crate::mul_add::f32x8(x1812 * x2173, x1812, x2173, x2259);
-    x2263 = crate::mul_add::f32x8(x1813 * x2178, x1813, x2178, x2261);
-    x2264 = x1810 * x2183;
-    x2266 = crate::mul_add::f32x8(x1812 * x2190, x1812, x2190, x2264);
-    x2268 = crate::mul_add::f32x8(x1813 * x2195, x1813, x2195, x2266);
-    x2269 = x1810 * x2200;
-    x2271 = crate::mul_add::f32x8(x1812 * x2207, x1812, x2207, x2269);
-    x2273 = crate::mul_add::f32x8(x1813 * x2211, x1813, x2211, x2271);
-    x2274 = x2246 * x2258;
-    x2276 = crate::mul_add::f32x8(-x2247 * x2255, -x2247, x2255, x2274);
-    x2277 = x2247 * x2252;
-    x2279 = crate::mul_add::f32x8(-x2245 * x2258, -x2245, x2258, x2277);
-    x2280 = x2245 * x2255;
-    x2282 = crate::mul_add::f32x8(-x2246 * x2252, -x2246, x2252, x2280);
-    x2283 = x2263 + x2276;
-    out[3][6] = x2283;
-    x2284 = x2268 + x2279;
-    out[4][6] = x2284;
-    x2285 = x2273 + x2282;
-    out[5][6] = x2285;
-    x2286 = wide::f32x8::splat(0.90630794f32) * x2166;
-    x2287 = wide::f32x8::splat(0.42261797f32) * x2178;
-    x2289 = x2286 - x2287;
-    x2290 = x81 * x2166;
-    x2292 = crate::mul_add::f32x8(x79 * x2173, x79, x2173, x2290);
-    x2294 = crate::mul_add::f32x8(x83 * x2178, x83, x2178, x2292);
-    x2295 = x82 * x2166;
-    x2298 = crate::mul_add::f32x8(-x78 * x2173, -x78, x2173, x2295);
-    x2300 = crate::mul_add::f32x8(x84 * x2178, x84, x2178, x2298);
-    x2301 = wide::f32x8::splat(0.90630794f32) * x2183;
-    x2302 = wide::f32x8::splat(0.42261797f32) * x2195;
-    x2304 = x2301 - x2302;
-    x2305 = x81 * x2183;
-    x2307 = crate::mul_add::f32x8(x79 * x2190, x79, x2190, x2305);
-    x2309 = crate::mul_add::f32x8(x83 * x2195, x83, x2195, x2307);
-    x2310 = x82 * x2183;
-    x2313 = crate::mul_add::f32x8(-x78 * x2190, -x78, x2190, x2310);
-    x2315 = crate::mul_add::f32x8(x84 * x2195, x84, x2195, x2313);
-    x2316 = wide::f32x8::splat(0.90630794f32) * x2200;
-    x2317 = wide::f32x8::splat(0.42261797f32) * x2211;
-    x2319 = x2316 - x2317;
-    x2320 = x81 * x2200;
-    x2322 = crate::mul_add::f32x8(x79 * x2207, x79, x2207, x2320);
-    x2324 = crate::mul_add::f32x8(x83 * x2211, x83, x2211, x2322);
-    x2325 = x82 * x2200;
-    x2328 = crate::mul_add::f32x8(-x78 * x2207, -x78, x2207, x2325);
-    x2330 = crate::mul_add::f32x8(x84 * x2211, x84, x2211, x2328);
-    x2331 = wide::f32x8::splat(0.06435f32) * x2166;
-    x2333 = wide::f32x8::splat(0.07499f32) * x2178;
-    x2335 = x2331 + x2333;
-    x2337 = wide::f32x8::splat(0.06435f32) * x2183;
-    x2339 = wide::f32x8::splat(0.07499f32) * x2195;
-    x2341 = x2337 + x2339;
-    x2343 = wide::f32x8::splat(0.06435f32) * x2200;
-    x2345 = wide::f32x8::splat(0.07499f32) * x2211;
-    x2347 = x2343 + x2345;
-    x2349 = x2242 - x2335;
-    x2350 = x2243 - x2341;
-    x2351 = x2244 - x2347;
-    x2352 = x2349 - x1972;
+    x2248 = x2245 - x1975;
+    x2250 = x1699 - wide::f32x8::splat(0.00003044268f32);
+    x2251 = x2167 * x2250;
+    x2253 = crate::mul_add::f32x8(x1805 * x2174, x1805, x2174, x2251);
+    out[0][6] = x2253;
+    x2254 = x2184 * x2250;
+    x2256 = crate::mul_add::f32x8(x1805 * x2191, x1805, x2191, x2254);
+    out[1][6] = x2256;
+    x2257 = x2201 * x2250;
+    x2259 = crate::mul_add::f32x8(x1805 * x2208, x1805, x2208, x2257);
+    out[2][6] = x2259;
+    x2260 = x1811 * x2167;
+    x2262 = crate::mul_add::f32x8(x1813 * x2174, x1813, x2174, x2260);
+    x2264 = crate::mul_add::f32x8(x1814 * x2179, x1814, x2179, x2262);
+    x2265 = x1811 * x2184;
+    x2267 = crate::mul_add::f32x8(x1813 * x2191, x1813, x2191, x2265);
+    x2269 = crate::mul_add::f32x8(x1814 * x2196, x1814, x2196, x2267);
+    x2270 = x1811 * x2201;
+    x2272 = crate::mul_add::f32x8(x1813 * x2208, x1813, x2208, x2270);
+    x2274 = crate::mul_add::f32x8(x1814 * x2212, x1814, x2212, x2272);
+    x2275 = x2247 * x2259;
+    x2277 = crate::mul_add::f32x8(-x2248 * x2256, -x2248, x2256, x2275);
+    x2278 = x2248 * x2253;
+    x2280 = crate::mul_add::f32x8(-x2246 * x2259, -x2246, x2259, x2278);
+    x2281 = x2246 * x2256;
+    x2283 = crate::mul_add::f32x8(-x2247 * x2253, -x2247, x2253, x2281);
+    x2284 = x2264 + x2277;
+    out[3][6] = x2284;
+    x2285 = x2269 + x2280;
+    out[4][6] = x2285;
+    x2286 = x2274 + x2283;
+    out[5][6] = x2286;
+    x2287 = wide::f32x8::splat(0.90630794f32) * x2167;
+    x2288 = wide::f32x8::splat(0.42261797f32) * x2179;
+    x2290 = x2287 - x2288;
+    x2291 = x81 * x2167;
+    x2293 = crate::mul_add::f32x8(x79 * x2174, x79, x2174, x2291);
+    x2295 = crate::mul_add::f32x8(x83 * x2179, x83, x2179, x2293);
+    x2296 = x82 * x2167;
+    x2299 = crate::mul_add::f32x8(-x78 * x2174, -x78, x2174, x2296);
+    x2301 = crate::mul_add::f32x8(x84 * x2179, x84, x2179, x2299);
+    x2302 = wide::f32x8::splat(0.90630794f32) * x2184;
+    x2303 = wide::f32x8::splat(0.42261797f32) * x2196;
+    x2305 = x2302 - x2303;
+    x2306 = x81 * x2184;
+    x2308 = crate::mul_add::f32x8(x79 * x2191, x79, x2191, x2306);
+    x2310 = crate::mul_add::f32x8(x83 * x2196, x83, x2196, x2308);
+    x2311 = x82 * x2184;
+    x2314 = crate::mul_add::f32x8(-x78 * x2191, -x78, x2191, x2311);
+    x2316 = crate::mul_add::f32x8(x84 * x2196, x84, x2196, x2314);
+    x2317 = wide::f32x8::splat(0.90630794f32) * x2201;
+    x2318 = wide::f32x8::splat(0.42261797f32) * x2212;
+    x2320 = x2317 - x2318;
+    x2321 = x81 * x2201;
+    x2323 = crate::mul_add::f32x8(x79 * x2208, x79, x2208, x2321);
+    x2325 = crate::mul_add::f32x8(x83 * x2212, x83, x2212, x2323);
+    x2326 = x82 * x2201;
+    x2329 = crate::mul_add::f32x8(-x78 * x2208, -x78, x2208, x2326);
+    x2331 = crate::mul_add::f32x8(x84 * x2212, x84, x2212, x2329);
+    x2332 = wide::f32x8::splat(0.06435f32) * x2167;
+    x2334 = wide::f32x8::splat(0.07499f32) * x2179;
+    x2336 = x2332 + x2334;
+    x2338 = wide::f32x8::splat(0.06435f32) * x2184;
+    x2340 = wide::f32x8::splat(0.07499f32) * x2196;
+    x2342 = x2338 + x2340;
+    x2344 = wide::f32x8::splat(0.06435f32) * x2201;
+    x2346 = wide::f32x8::splat(0.07499f32) * x2212;
+    x2348 = x2344 + x2346;
+    x2350 = x2243 - x2336;
+    x2351 = x2244 - x2342;
+    x2352 = x2245 - x2348;
     x2353 = x2350 - x1973;
     x2354 = x2351 - x1974;
-    x2356 = x1688 * x2294;
-    x2360 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.050037615f32) * x2300,
+    x2355 = x2352 - x1975;
+    x2357 = x1688 * x2295;
+    x2361 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.050037615f32) * x2301,
         wide::f32x8::splat(0.050037615f32),
-        x2300,
-        x2356,
+        x2301,
+        x2357,
     );
-    x2361 = -x2360;
-    out[0][7] = x2361;
-    x2362 = x1688 * x2309;
-    x2366 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.050037615f32) * x2315,
+    x2362 = -x2361;
+    out[0][7] = x2362;
+    x2363 = x1688 * x2310;
+    x2367 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.050037615f32) * x2316,
         wide::f32x8::splat(0.050037615f32),
-        x2315,
-        x2362,
+        x2316,
+        x2363,
     );
-    x2367 = -x2366;
-    out[1][7] = x2367;
-    x2368 = x1688 * x2324;
-    x2372 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.050037615f32) * x2330,
+    x2368 = -x2367;
+    out[1][7] = x2368;
+    x2369 = x1688 * x2325;
+    x2373 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.050037615f32) * x2331,
         wide::f32x8::splat(0.050037615f32),
-        x2330,
-        x2368,
+        x2331,
+        x2369,
     );
-    x2373 = -x2372;
-    out[2][7] = x2373;
-    x2374 = x1689 * x2289;
-    x2376 = crate::mul_add::f32x8(x1690 * x2294, x1690, x2294, x2374);
-    x2378 = crate::mul_add::f32x8(x1691 * x2300, x1691, x2300, x2376);
-    x2379 = x1689 * x2304;
-    x2381 = crate::mul_add::f32x8(x1690 * x2309, x1690, x2309, x2379);
-    x2383 = crate::mul_add::f32x8(x1691 * x2315, x1691, x2315, x2381);
-    x2384 = x1689 * x2319;
-    x2386 = crate::mul_add::f32x8(x1690 * x2324, x1690, x2324, x2384);
-    x2388 = crate::mul_add::f32x8(x1691 * x2330, x1691, x2330, x2386);
-    x2389 = x2353 * x2372;
-    x2393 = crate::mul_add::f32x8(x2354 * x2366, x2354, x2366, -x2389);
-    x2394 = x2354 * x2360;
-    x2398 = crate::mul_add::f32x8(x2352 * x2372, x2352, x2372, -x2394);
-    x2399 = x2352 * x2366;
-    x2403 = crate::mul_add::f32x8(x2353 * x2360, x2353, x2360, -x2399);
-    x2404 = x2378 + x2393;
-    out[3][7] = x2404;
-    x2405 = x2383 + x2398;
-    out[4][7] = x2405;
-    x2406 = x2388 + x2403;
-    out[5][7] = x2406;
-    x2407 = x95 * x2289;
-    x2409 = crate::mul_add::f32x8(x101 * x2300, x101, x2300, x2407);
-    x2410 = x99 * x2289;
-    x2412 = crate::mul_add::f32x8(x95 * x2300, x95, x2300, x2410);
-    x2413 = x95 * x2304;
-    x2415 = crate::mul_add::f32x8(x101 * x2315, x101, x2315, x2413);
-    x2416 = x99 * x2304;
-    x2418 = crate::mul_add::f32x8(x95 * x2315, x95, x2315, x2416);
-    x2419 = x95 * x2319;
-    x2421 = crate::mul_add::f32x8(x101 * x2330, x101, x2330, x2419);
-    x2422 = x99 * x2319;
-    x2424 = crate::mul_add::f32x8(x95 * x2330, x95, x2330, x2422);
-    x2425 = wide::f32x8::splat(0.071f32) * x2289;
-    x2427 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0018375f32) * x2294,
+    x2374 = -x2373;
+    out[2][7] = x2374;
+    x2375 = x1689 * x2290;
+    x2377 = crate::mul_add::f32x8(x1690 * x2295, x1690, x2295, x2375);
+    x2379 = crate::mul_add::f32x8(x1691 * x2301, x1691, x2301, x2377);
+    x2380 = x1689 * x2305;
+    x2382 = crate::mul_add::f32x8(x1690 * x2310, x1690, x2310, x2380);
+    x2384 = crate::mul_add::f32x8(x1691 * x2316, x1691, x2316, x2382);
+    x2385 = x1689 * x2320;
+    x2387 = crate::mul_add::f32x8(x1690 * x2325, x1690, x2325, x2385);
+    x2389 = crate::mul_add::f32x8(x1691 * x2331, x1691, x2331, x2387);
+    x2390 = x2354 * x2373;
+    x2394 = crate::mul_add::f32x8(x2355 * x2367, x2355, x2367, -x2390);
+    x2395 = x2355 * x2361;
+    x2399 = crate::mul_add::f32x8(x2353 * x2373, x2353, x2373, -x2395);
+    x2400 = x2353 * x2367;
+    x2404 = crate::mul_add::f32x8(x2354 * x2361, x2354, x2361, -x2400);
+    x2405 = x2379 + x2394;
+    out[3][7] = x2405;
+    x2406 = x2384 + x2399;
+    out[4][7] = x2406;
+    x2407 = x2389 + x2404;
+    out[5][7] = x2407;
+    x2408 = x95 * x2290;
+    x2410 = crate::mul_add::f32x8(x101 * x2301, x101, x2301, x2408);
+    x2411 = x99 * x2290;
+    x2413 = crate::mul_add::f32x8(x95 * x2301, x95, x2301, x2411);
+    x2414 = x95 * x2305;
+    x2416 = crate::mul_add::f32x8(x101 * x2316, x101, x2316, x2414);
+    x2417 = x99 * x2305;
+    x2419 = crate::mul_add::f32x8(x95 * x2316, x95, x2316, x2417);
+    x2420 = x95 * x2320;
+    x2422 = crate::mul_add::f32x8(x101 * x2331, x101, x2331, x2420);
+    x2423 = x99 * x2320;
+    x2425 = crate::mul_add::f32x8(x95 * x2331, x95, x2331, x2423);
+    x2426 = wide::f32x8::splat(0.071f32) * x2290;
+    x2428 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x2295,
         wide::f32x8::splat(0.0018375f32),
-        x2294,
-        x2425,
+        x2295,
+        x2426,
     );
-    x2428 = wide::f32x8::splat(0.071f32) * x2304;
-    x2430 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0018375f32) * x2309,
+    x2429 = wide::f32x8::splat(0.071f32) * x2305;
+    x2431 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x2310,
         wide::f32x8::splat(0.0018375f32),
-        x2309,
-        x2428,
+        x2310,
+        x2429,
     );
-    x2431 = wide::f32x8::splat(0.071f32) * x2319;
-    x2433 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0018375f32) * x2324,
+    x2432 = wide::f32x8::splat(0.071f32) * x2320;
+    x2434 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0018375f32) * x2325,
         wide::f32x8::splat(0.0018375f32),
-        x2324,
-        x2431,
+        x2325,
+        x2432,
     );
-    x2434 = x2349 + x2427;
-    x2435 = x2350 + x2430;
-    x2436 = x2351 + x2433;
-    x2437 = x2434 - x1972;
+    x2435 = x2350 + x2428;
+    x2436 = x2351 + x2431;
+    x2437 = x2352 + x2434;
     x2438 = x2435 - x1973;
     x2439 = x2436 - x1974;
-    x2441 = x1571 * x2409;
-    x2445 = crate::mul_add::f32x8(x1569 * x2412, x1569, x2412, x2441);
-    x2446 = -x2445;
-    out[0][8] = x2446;
-    x2447 = x1571 * x2415;
-    x2451 = crate::mul_add::f32x8(x1569 * x2418, x1569, x2418, x2447);
-    x2452 = -x2451;
-    out[1][8] = x2452;
-    x2453 = x1571 * x2421;
-    x2457 = crate::mul_add::f32x8(x1569 * x2424, x1569, x2424, x2453);
-    x2458 = -x2457;
-    out[2][8] = x2458;
-    x2459 = x1574 * x2409;
-    x2461 = crate::mul_add::f32x8(x1576 * x2294, x1576, x2294, x2459);
-    x2464 = crate::mul_add::f32x8(-x1577 * x2412, -x1577, x2412, x2461);
-    x2465 = x1574 * x2415;
-    x2467 = crate::mul_add::f32x8(x1576 * x2309, x1576, x2309, x2465);
-    x2470 = crate::mul_add::f32x8(-x1577 * x2418, -x1577, x2418, x2467);
-    x2471 = x1574 * x2421;
-    x2473 = crate::mul_add::f32x8(x1576 * x2324, x1576, x2324, x2471);
-    x2476 = crate::mul_add::f32x8(-x1577 * x2424, -x1577, x2424, x2473);
-    x2477 = x2438 * x2457;
-    x2481 = crate::mul_add::f32x8(x2439 * x2451, x2439, x2451, -x2477);
-    x2482 = x2439 * x2445;
-    x2486 = crate::mul_add::f32x8(x2437 * x2457, x2437, x2457, -x2482);
-    x2487 = x2437 * x2451;
-    x2491 = crate::mul_add::f32x8(x2438 * x2445, x2438, x2445, -x2487);
-    x2492 = x2464 + x2481;
-    out[3][8] = x2492;
-    x2493 = x2470 + x2486;
-    out[4][8] = x2493;
-    x2494 = x2476 + x2491;
-    out[5][8] = x2494;
-    x2495 = x104 * x2409;
-    x2498 = crate::mul_add::f32x8(-x103 * x2412, -x103, x2412, x2495);
-    x2499 = x103 * x2409;
-    x2501 = crate::mul_add::f32x8(x104 * x2412, x104, x2412, x2499);
-    x2502 = x104 * x2415;
-    x2505 = crate::mul_add::f32x8(-x103 * x2418, -x103, x2418, x2502);
-    x2506 = x103 * x2415;
-    x2508 = crate::mul_add::f32x8(x104 * x2418, x104, x2418, x2506);
-    x2509 = x104 * x2421;
-    x2512 = crate::mul_add::f32x8(-x103 * x2424, -x103, x2424, x2509);
-    x2513 = x103 * x2421;
-    x2515 = crate::mul_add::f32x8(x104 * x2424, x104, x2424, x2513);
-    x2522 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.267f32) * x2412,
-        -wide::f32x8::splat(0.267f32),
-        x2412,
-        x2434,
-    );
+    x2440 = x2437 - x1975;
+    x2442 = x1571 * x2410;
+    x2446 = crate::mul_add::f32x8(x1569 * x2413, x1569, x2413, x2442);
+    x2447 = -x2446;
+    out[0][8] = x2447;
+    x2448 = x1571 * x2416;
+    x2452 = crate::mul_add::f32x8(x1569 * x2419, x1569, x2419, x2448);
+    x2453 = -x2452;
+    out[1][8] = x2453;
+    x2454 = x1571 * x2422;
+    x2458 = crate::mul_add::f32x8(x1569 * x2425, x1569, x2425, x2454);
+    x2459 = -x2458;
+    out[2][8] = x2459;
+    x2460 = x1574 * x2410;
+    x2462 = crate::mul_add::f32x8(x1576 * x2295, x1576, x2295, x2460);
+    x2465 = crate::mul_add::f32x8(-x1577 * x2413, -x1577, x2413, x2462);
+    x2466 = x1574 * x2416;
+    x2468 = crate::mul_add::f32x8(x1576 * x2310, x1576, x2310, x2466);
+    x2471 = crate::mul_add::f32x8(-x1577 * x2419, -x1577, x2419, x2468);
+    x2472 = x1574 * x2422;
+    x2474 = crate::mul_add::f32x8(x1576 * x2325, x1576, x2325, x2472);
+    x2477 = crate::mul_add::f32x8(-x1577 * x2425, -x1577, x2425, x2474);
+    x2478 = x2439 * x2458;
+    x2482 = crate::mul_add::f32x8(x2440 * x2452, x2440, x2452, -x2478);
+    x2483 = x2440 * x2446;
+    x2487 = crate::mul_add::f32x8(x2438 * x2458, x2438, x2458, -x2483);
+    x2488 = x2438 * x2452;
+    x2492 = crate::mul_add::f32x8(x2439 * x2446, x2439, x2446, -x2488);
+    x2493 = x2465 + x2482;
+    out[3][8] = x2493;
+    x2494 = x2471 + x2487;
+    out[4][8] = x2494;
+    x2495 = x2477 + x2492;
+    out[5][8] = x2495;
+    x2496 = x104 * x2410;
+    x2499 = crate::mul_add::f32x8(-x103 * x2413, -x103, x2413, x2496);
+    x2500 = x103 * x2410;
+    x2502 = crate::mul_add::f32x8(x104 * x2413, x104, x2413, x2500);
+    x2503 = x104 * x2416;
+    x2506 = crate::mul_add::f32x8(-x103 * x2419, -x103, x2419, x2503);
+    x2507 = x103 * x2416;
+    x2509 = crate::mul_add::f32x8(x104 * x2419, x104, x2419, x2507);
+    x2510 = x104 * x2422;
+    x2513 = crate::mul_add::f32x8(-x103 * x2425, -x103, x2425, x2510);
+    x2514 = x103 * x2422;
+    x2516 = crate::mul_add::f32x8(x104 * x2425, x104, x2425, x2514);
     x2523 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.267f32) * x2418,
+        -wide::f32x8::splat(0.267f32) * x2413,
         -wide::f32x8::splat(0.267f32),
-        x2418,
+        x2413,
         x2435,
     );
     x2524 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.267f32) * x2424,
+        -wide::f32x8::splat(0.267f32) * x2419,
         -wide::f32x8::splat(0.267f32),
-        x2424,
+        x2419,
         x2436,
     );
-    x2525 = x2522 - x1972;
+    x2525 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x2425,
+        -wide::f32x8::splat(0.267f32),
+        x2425,
+        x2437,
+    );
     x2526 = x2523 - x1973;
     x2527 = x2524 - x1974;
-    x2529 = x1506 * x2498;
-    x2533 = crate::mul_add::f32x8(x1505 * x2501, x1505, x2501, x2529);
-    x2534 = -x2533;
-    out[0][9] = x2534;
-    x2535 = x1506 * x2505;
-    x2539 = crate::mul_add::f32x8(x1505 * x2508, x1505, x2508, x2535);
-    x2540 = -x2539;
-    out[1][9] = x2540;
-    x2541 = x1506 * x2512;
-    x2545 = crate::mul_add::f32x8(x1505 * x2515, x1505, x2515, x2541);
-    x2546 = -x2545;
-    out[2][9] = x2546;
-    x2547 = wide::f32x8::splat(0.000002761923f32) * x2498;
-    x2549 = crate::mul_add::f32x8(x1510 * x2294, x1510, x2294, x2547);
-    x2552 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.000069053305f32) * x2501,
-        -wide::f32x8::splat(0.000069053305f32),
-        x2501,
-        x2549,
+    x2528 = x2525 - x1975;
+    x2530 = x1506 * x2499;
+    x2534 = crate::mul_add::f32x8(x1505 * x2502, x1505, x2502, x2530);
+    x2535 = -x2534;
+    out[0][9] = x2535;
+    x2536 = x1506 * x2506;
+    x2540 = crate::mul_add::f32x8(x1505 * x2509, x1505, x2509, x2536);
+    x2541 = -x2540;
+    out[1][9] = x2541;
+    x2542 = x1506 * x2513;
+    x2546 = crate::mul_add::f32x8(x1505 * x2516, x1505, x2516, x2542);
+    x2547 = -x2546;
+    out[2][9] = x2547;
+    x2548 = wide::f32x8::splat(0.000002761923f32) * x2499;
+    x2550 = crate::mul_add::f32x8(x1510 * x2295, x1510, x2295, x2548);
+    x2553 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000108353306f32) * x2502,
+        -wide::f32x8::splat(0.000108353306f32),
+        x2502,
+        x2550,
     );
-    x2553 = wide::f32x8::splat(0.000002761923f32) * x2505;
-    x2555 = crate::mul_add::f32x8(x1510 * x2309, x1510, x2309, x2553);
-    x2558 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.000069053305f32) * x2508,
-        -wide::f32x8::splat(0.000069053305f32),
-        x2508,
-        x2555,
+    x2554 = wide::f32x8::splat(0.000002761923f32) * x2506;
+    x2556 = crate::mul_add::f32x8(x1510 * x2310, x1510, x2310, x2554);
+    x2559 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000108353306f32) * x2509,
+        -wide::f32x8::splat(0.000108353306f32),
+        x2509,
+        x2556,
     );
-    x2559 = wide::f32x8::splat(0.000002761923f32) * x2512;
-    x2561 = crate::mul_add::f32x8(x1510 * x2324, x1510, x2324, x2559);
-    x2564 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.000069053305f32) * x2515,
-        -wide::f32x8::splat(0.000069053305f32),
-        x2515,
-        x2561,
+    x2560 = wide::f32x8::splat(0.000002761923f32) * x2513;
+    x2562 = crate::mul_add::f32x8(x1510 * x2325, x1510, x2325, x2560);
+    x2565 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000108353306f32) * x2516,
+        -wide::f32x8::splat(0.000108353306f32),
+        x2516,
+        x2562,
     );
-    x2565 = x2526 * x2545;
-    x2569 = crate::mul_add::f32x8(x2527 * x2539, x2527, x2539, -x2565);
-    x2570 = x2527 * x2533;
-    x2574 = crate::mul_add::f32x8(x2525 * x2545, x2525, x2545, -x2570);
-    x2575 = x2525 * x2539;
-    x2579 = crate::mul_add::f32x8(x2526 * x2533, x2526, x2533, -x2575);
-    x2580 = x2552 + x2569;
-    out[3][9] = x2580;
-    x2581 = x2558 + x2574;
-    out[4][9] = x2581;
-    x2582 = x2564 + x2579;
-    out[5][9] = x2582;
-    x2583 = x108 * x2498;
-    x2586 = crate::mul_add::f32x8(-x107 * x2501, -x107, x2501, x2583);
-    x2587 = x107 * x2498;
-    x2589 = crate::mul_add::f32x8(x108 * x2501, x108, x2501, x2587);
-    x2590 = x108 * x2505;
-    x2593 = crate::mul_add::f32x8(-x107 * x2508, -x107, x2508, x2590);
-    x2594 = x107 * x2505;
-    x2596 = crate::mul_add::f32x8(x108 * x2508, x108, x2508, x2594);
-    x2597 = x108 * x2512;
-    x2600 = crate::mul_add::f32x8(-x107 * x2515, -x107, x2515, x2597);
-    x2601 = x107 * x2512;
-    x2603 = crate::mul_add::f32x8(x108 * x2515, x108, x2515, x2601);
-    x2610 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.2785f32) * x2501,
-        -wide::f32x8::splat(0.2785f32),
-        x2501,
-        x2522,
-    );
+    x2566 = x2527 * x2546;
+    x2570 = crate::mul_add::f32x8(x2528 * x2540, x2528, x2540, -x2566);
+    x2571 = x2528 * x2534;
+    x2575 = crate::mul_add::f32x8(x2526 * x2546, x2526, x2546, -x2571);
+    x2576 = x2526 * x2540;
+    x2580 = crate::mul_add::f32x8(x2527 * x2534, x2527, x2534, -x2576);
+    x2581 = x2553 + x2570;
+    out[3][9] = x2581;
+    x2582 = x2559 + x2575;
+    out[4][9] = x2582;
+    x2583 = x2565 + x2580;
+    out[5][9] = x2583;
+    x2584 = x108 * x2499;
+    x2587 = crate::mul_add::f32x8(-x107 * x2502, -x107, x2502, x2584);
+    x2588 = x107 * x2499;
+    x2590 = crate::mul_add::f32x8(x108 * x2502, x108, x2502, x2588);
+    x2591 = x108 * x2506;
+    x2594 = crate::mul_add::f32x8(-x107 * x2509, -x107, x2509, x2591);
+    x2595 = x107 * x2506;
+    x2597 = crate::mul_add::f32x8(x108 * x2509, x108, x2509, x2595);
+    x2598 = x108 * x2513;
+    x2601 = crate::mul_add::f32x8(-x107 * x2516, -x107, x2516, x2598);
+    x2602 = x107 * x2513;
+    x2604 = crate::mul_add::f32x8(x108 * x2516, x108, x2516, x2602);
     x2611 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.2785f32) * x2508,
+        -wide::f32x8::splat(0.2785f32) * x2502,
         -wide::f32x8::splat(0.2785f32),
-        x2508,
+        x2502,
         x2523,
     );
     x2612 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.2785f32) * x2515,
+        -wide::f32x8::splat(0.2785f32) * x2509,
         -wide::f32x8::splat(0.2785f32),
-        x2515,
+        x2509,
         x2524,
     );
-    x2613 = x2610 - x1972;
+    x2613 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x2516,
+        -wide::f32x8::splat(0.2785f32),
+        x2516,
+        x2525,
+    );
     x2614 = x2611 - x1973;
     x2615 = x2612 - x1974;
-    x2617 = wide::f32x8::splat(0.0036034775f32) * x2586;
-    x2621 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0063559543f32) * x2589,
+    x2616 = x2613 - x1975;
+    x2618 = wide::f32x8::splat(0.0036034775f32) * x2587;
+    x2622 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x2590,
         wide::f32x8::splat(0.0063559543f32),
-        x2589,
-        x2617,
+        x2590,
+        x2618,
     );
-    x2622 = -x2621;
-    out[0][10] = x2622;
-    x2623 = wide::f32x8::splat(0.0036034775f32) * x2593;
-    x2627 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0063559543f32) * x2596,
+    x2623 = -x2622;
+    out[0][10] = x2623;
+    x2624 = wide::f32x8::splat(0.0036034775f32) * x2594;
+    x2628 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x2597,
         wide::f32x8::splat(0.0063559543f32),
-        x2596,
-        x2623,
+        x2597,
+        x2624,
     );
-    x2628 = -x2627;
-    out[1][10] = x2628;
-    x2629 = wide::f32x8::splat(0.0036034775f32) * x2600;
-    x2633 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0063559543f32) * x2603,
+    x2629 = -x2628;
+    out[1][10] = x2629;
+    x2630 = wide::f32x8::splat(0.0036034775f32) * x2601;
+    x2634 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x2604,
         wide::f32x8::splat(0.0063559543f32),
-        x2603,
-        x2629,
+        x2604,
+        x2630,
     );
-    x2634 = -x2633;
-    out[2][10] = x2634;
-    x2638 = x2614 * x2633;
-    x2642 = crate::mul_add::f32x8(x2615 * x2627, x2615, x2627, -x2638);
-    x2643 = x2615 * x2621;
-    x2647 = crate::mul_add::f32x8(x2613 * x2633, x2613, x2633, -x2643);
-    x2648 = x2613 * x2627;
-    x2652 = crate::mul_add::f32x8(x2614 * x2621, x2614, x2621, -x2648);
-    x2653 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0007378634f32) * x2294,
-        wide::f32x8::splat(0.0007378634f32),
-        x2294,
-        x2642,
-    );
-    out[3][10] = x2653;
+    x2635 = -x2634;
+    out[2][10] = x2635;
+    x2639 = x2615 * x2634;
+    x2643 = crate::mul_add::f32x8(x2616 * x2628, x2616, x2628, -x2639);
+    x2644 = x2616 * x2622;
+    x2648 = crate::mul_add::f32x8(x2614 * x2634, x2614, x2634, -x2644);
+    x2649 = x2614 * x2628;
+    x2653 = crate::mul_add::f32x8(x2615 * x2622, x2615, x2622, -x2649);
     x2654 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0007378634f32) * x2309,
-        wide::f32x8::splat(0.0007378634f32),
-        x2309,
-        x2647,
+        wide::f32x8::splat(0.0009859089f32) * x2295,
+        wide::f32x8::splat(0.0009859089f32),
+        x2295,
+        x2643,
     );
-    out[4][10] = x2654;
+    out[3][10] = x2654;
     x2655 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0007378634f32) * x2324,
-        wide::f32x8::splat(0.0007378634f32),
-        x2324,
-        x2652,
+        wide::f32x8::splat(0.0009859089f32) * x2310,
+        wide::f32x8::splat(0.0009859089f32),
+        x2310,
+        x2648,
     );
-    out[5][10] = x2655;
-    x2656 = x38 * x114;
-    x2658 = crate::mul_add::f32x8(x40 * x111, x40, x111, x2656);
-    x2660 = crate::mul_add::f32x8(x42 * x117, x42, x117, x2658);
-    x2661 = x38 * x115;
-    x2664 = crate::mul_add::f32x8(x40 * x112, x40, x112, -x2661);
-    x2667 = crate::mul_add::f32x8(-x42 * x118, -x42, x118, x2664);
-    x2668 = x44 * x114;
-    x2670 = crate::mul_add::f32x8(x47 * x111, x47, x111, x2668);
-    x2672 = crate::mul_add::f32x8(x49 * x117, x49, x117, x2670);
-    x2673 = x44 * x115;
-    x2676 = crate::mul_add::f32x8(x47 * x112, x47, x112, -x2673);
-    x2679 = crate::mul_add::f32x8(-x49 * x118, -x49, x118, x2676);
-    x2680 = x51 * x114;
-    x2682 = crate::mul_add::f32x8(x53 * x111, x53, x111, x2680);
-    x2684 = crate::mul_add::f32x8(x56 * x117, x56, x117, x2682);
-    x2685 = x51 * x115;
-    x2688 = crate::mul_add::f32x8(x53 * x112, x53, x112, -x2685);
-    x2691 = crate::mul_add::f32x8(-x56 * x118, -x56, x118, x2688);
-    x2692 = crate::mul_add::f32x8(
+    out[4][10] = x2655;
+    x2656 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0009859089f32) * x2325,
+        wide::f32x8::splat(0.0009859089f32),
+        x2325,
+        x2653,
+    );
+    out[5][10] = x2656;
+    x2657 = x38 * x114;
+    x2659 = crate::mul_add::f32x8(x40 * x111, x40, x111, x2657);
+    x2661 = crate::mul_add::f32x8(x42 * x117, x42, x117, x2659);
+    x2662 = x38 * x115;
+    x2665 = crate::mul_add::f32x8(x40 * x112, x40, x112, -x2662);
+    x2668 = crate::mul_add::f32x8(-x42 * x118, -x42, x118, x2665);
+    x2669 = x44 * x114;
+    x2671 = crate::mul_add::f32x8(x47 * x111, x47, x111, x2669);
+    x2673 = crate::mul_add::f32x8(x49 * x117, x49, x117, x2671);
+    x2674 = x44 * x115;
+    x2677 = crate::mul_add::f32x8(x47 * x112, x47, x112, -x2674);
+    x2680 = crate::mul_add::f32x8(-x49 * x118, -x49, x118, x2677);
+    x2681 = x51 * x114;
+    x2683 = crate::mul_add::f32x8(x53 * x111, x53, x111, x2681);
+    x2685 = crate::mul_add::f32x8(x56 * x117, x56, x117, x2683);
+    x2686 = x51 * x115;
+    x2689 = crate::mul_add::f32x8(x53 * x112, x53, x112, -x2686);
+    x2692 = crate::mul_add::f32x8(-x56 * x118, -x56, x118, x2689);
+    x2693 = crate::mul_add::f32x8(
         x39 * wide::f32x8::splat(0.164f32),
         x39,
         wide::f32x8::splat(0.164f32),
-        -x2212,
+        -x2213,
     );
-    x2693 = crate::mul_add::f32x8(
+    x2694 = crate::mul_add::f32x8(
         -x41 * wide::f32x8::splat(0.1147f32),
         -x41,
         wide::f32x8::splat(0.1147f32),
-        x2692,
+        x2693,
     );
-    x2694 = crate::mul_add::f32x8(
+    x2695 = crate::mul_add::f32x8(
         x47 * wide::f32x8::splat(0.082f32),
         x47,
         wide::f32x8::splat(0.082f32),
-        -x2222,
+        -x2223,
     );
-    x2695 = crate::mul_add::f32x8(
+    x2696 = crate::mul_add::f32x8(
         -x48 * wide::f32x8::splat(0.1147f32),
         -x48,
         wide::f32x8::splat(0.1147f32),
-        x2694,
+        x2695,
     );
-    x2696 = crate::mul_add::f32x8(
+    x2697 = crate::mul_add::f32x8(
         x52 * wide::f32x8::splat(0.164f32),
         x52,
         wide::f32x8::splat(0.164f32),
-        -x2232,
+        -x2233,
     );
-    x2697 = crate::mul_add::f32x8(
+    x2698 = crate::mul_add::f32x8(
         -x56 * wide::f32x8::splat(0.05735f32),
         -x56,
         wide::f32x8::splat(0.05735f32),
-        x2696,
+        x2697,
     );
-    x2698 = q[0] + x2693;
-    x2699 = q[1] + x2695;
-    x2700 = q[2] + x2697;
-    x2701 = x2698 - x1972;
+    x2699 = q[0] + x2694;
+    x2700 = q[1] + x2696;
+    x2701 = q[2] + x2698;
     x2702 = x2699 - x1973;
     x2703 = x2700 - x1974;
-    x2705 = wide::f32x8::splat(0.00003044268f32) - x1164;
-    x2706 = x2660 * x2705;
-    x2708 = crate::mul_add::f32x8(x1290 * x2667, x1290, x2667, x2706);
-    out[0][11] = x2708;
-    x2709 = x2672 * x2705;
-    x2711 = crate::mul_add::f32x8(x1290 * x2679, x1290, x2679, x2709);
-    out[1][11] = x2711;
-    x2712 = x2684 * x2705;
-    x2714 = crate::mul_add::f32x8(x1290 * x2691, x1290, x2691, x2712);
-    out[2][11] = x2714;
-    x2715 = x1297 * x2660;
-    x2717 = crate::mul_add::f32x8(x1299 * x2667, x1299, x2667, x2715);
-    x2719 = crate::mul_add::f32x8(x1300 * x2178, x1300, x2178, x2717);
-    x2720 = x1297 * x2672;
-    x2722 = crate::mul_add::f32x8(x1299 * x2679, x1299, x2679, x2720);
-    x2724 = crate::mul_add::f32x8(x1300 * x2195, x1300, x2195, x2722);
-    x2725 = x1297 * x2684;
-    x2727 = crate::mul_add::f32x8(x1299 * x2691, x1299, x2691, x2725);
-    x2729 = crate::mul_add::f32x8(x1300 * x2211, x1300, x2211, x2727);
-    x2730 = x2702 * x2714;
-    x2732 = crate::mul_add::f32x8(-x2703 * x2711, -x2703, x2711, x2730);
-    x2733 = x2703 * x2708;
-    x2735 = crate::mul_add::f32x8(-x2701 * x2714, -x2701, x2714, x2733);
-    x2736 = x2701 * x2711;
-    x2738 = crate::mul_add::f32x8(-x2702 * x2708, -x2702, x2708, x2736);
-    x2739 = x2719 + x2732;
-    out[3][11] = x2739;
-    x2740 = x2724 + x2735;
-    out[4][11] = x2740;
-    x2741 = x2729 + x2738;
-    out[5][11] = x2741;
-    x2743 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.90630794f32) * x2660,
+    x2704 = x2701 - x1975;
+    x2706 = wide::f32x8::splat(0.00003044268f32) - x1164;
+    x2707 = x2661 * x2706;
+    x2709 = crate::mul_add::f32x8(x1290 * x2668, x1290, x2668, x2707);
+    out[0][11] = x2709;
+    x2710 = x2673 * x2706;
+    x2712 = crate::mul_add::f32x8(x1290 * x2680, x1290, x2680, x2710);
+    out[1][11] = x2712;
+    x2713 = x2685 * x2706;
+    x2715 = crate::mul_add::f32x8(x1290 * x2692, x1290, x2692, x2713);
+    out[2][11] = x2715;
+    x2716 = x1297 * x2661;
+    x2718 = crate::mul_add::f32x8(x1299 * x2668, x1299, x2668, x2716);
+    x2720 = crate::mul_add::f32x8(x1300 * x2179, x1300, x2179, x2718);
+    x2721 = x1297 * x2673;
+    x2723 = crate::mul_add::f32x8(x1299 * x2680, x1299, x2680, x2721);
+    x2725 = crate::mul_add::f32x8(x1300 * x2196, x1300, x2196, x2723);
+    x2726 = x1297 * x2685;
+    x2728 = crate::mul_add::f32x8(x1299 * x2692, x1299, x2692, x2726);
+    x2730 = crate::mul_add::f32x8(x1300 * x2212, x1300, x2212, x2728);
+    x2731 = x2703 * x2715;
+    x2733 = crate::mul_add::f32x8(-x2704 * x2712, -x2704, x2712, x2731);
+    x2734 = x2704 * x2709;
+    x2736 = crate::mul_add::f32x8(-x2702 * x2715, -x2702, x2715, x2734);
+    x2737 = x2702 * x2712;
+    x2739 = crate::mul_add::f32x8(-x2703 * x2709, -x2703, x2709, x2737);
+    x2740 = x2720 + x2733;
+    out[3][11] = x2740;
+    x2741 = x2725 + x2736;
+    out[4][11] = x2741;
+    x2742 = x2730 + x2739;
+    out[5][11] = x2742;
+    x2744 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x2661,
         wide::f32x8::splat(0.90630794f32),
-        x2660,
-        -x2287,
+        x2661,
+        -x2288,
     );
-    x2744 = x123 * x2660;
-    x2746 = crate::mul_add::f32x8(x121 * x2667, x121, x2667, x2744);
-    x2748 = crate::mul_add::f32x8(x125 * x2178, x125, x2178, x2746);
-    x2749 = x124 * x2660;
-    x2752 = crate::mul_add::f32x8(-x120 * x2667, -x120, x2667, x2749);
-    x2754 = crate::mul_add::f32x8(x126 * x2178, x126, x2178, x2752);
-    x2756 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.90630794f32) * x2672,
+    x2745 = x123 * x2661;
+    x2747 = crate::mul_add::f32x8(x121 * x2668, x121, x2668, x2745);
+    x2749 = crate::mul_add::f32x8(x125 * x2179, x125, x2179, x2747);
+    x2750 = x124 * x2661;
+    x2753 = crate::mul_add::f32x8(-x120 * x2668, -x120, x2668, x2750);
+    x2755 = crate::mul_add::f32x8(x126 * x2179, x126, x2179, x2753);
+    x2757 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x2673,
         wide::f32x8::splat(0.90630794f32),
-        x2672,
-        -x2302,
+        x2673,
+        -x2303,
     );
-    x2757 = x123 * x2672;
-    x2759 = crate::mul_add::f32x8(x121 * x2679, x121, x2679, x2757);
-    x2761 = crate::mul_add::f32x8(x125 * x2195, x125, x2195, x2759);
-    x2762 = x124 * x2672;
-    x2765 = crate::mul_add::f32x8(-x120 * x2679, -x120, x2679, x2762);
-    x2767 = crate::mul_add::f32x8(x126 * x2195, x126, x2195, x2765);
-    x2769 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.90630794f32) * x2684,
+    x2758 = x123 * x2673;
+    x2760 = crate::mul_add::f32x8(x121 * x2680, x121, x2680, x2758);
+    x2762 = crate::mul_add::f32x8(x125 * x2196, x125, x2196, x2760);
+    x2763 = x124 * x2673;
+    x2766 = crate::mul_add::f32x8(-x120 * x2680, -x120, x2680, x2763);
+    x2768 = crate::mul_add::f32x8(x126 * x2196, x126, x2196, x2766);
+    x2770 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.90630794f32) * x2685,
         wide::f32x8::splat(0.90630794f32),
-        x2684,
-        -x2317,
+        x2685,
+        -x2318,
     );
-    x2770 = x123 * x2684;
-    x2772 = crate::mul_add::f32x8(x121 * x2691, x121, x2691, x2770);
-    x2774 = crate::mul_add::f32x8(x125 * x2211, x125, x2211, x2772);
-    x2775 = x124 * x2684;
-    x2778 = crate::mul_add::f32x8(-x120 * x2691, -x120, x2691, x2775);
-    x2780 = crate::mul_add::f32x8(x126 * x2211, x126, x2211, x2778);
-    x2783 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.06435f32) * x2660,
+    x2771 = x123 * x2685;
+    x2773 = crate::mul_add::f32x8(x121 * x2692, x121, x2692, x2771);
+    x2775 = crate::mul_add::f32x8(x125 * x2212, x125, x2212, x2773);
+    x2776 = x124 * x2685;
+    x2779 = crate::mul_add::f32x8(-x120 * x2692, -x120, x2692, x2776);
+    x2781 = crate::mul_add::f32x8(x126 * x2212, x126, x2212, x2779);
+    x2784 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x2661,
         wide::f32x8::splat(0.06435f32),
-        x2660,
-        x2333,
+        x2661,
+        x2334,
     );
-    x2787 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.06435f32) * x2672,
+    x2788 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x2673,
         wide::f32x8::splat(0.06435f32),
-        x2672,
-        x2339,
+        x2673,
+        x2340,
     );
-    x2791 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.06435f32) * x2684,
+    x2792 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.06435f32) * x2685,
         wide::f32x8::splat(0.06435f32),
-        x2684,
-        x2345,
+        x2685,
+        x2346,
     );
-    x2793 = x2698 - x2783;
-    x2794 = x2699 - x2787;
-    x2795 = x2700 - x2791;
-    x2796 = x2793 - x1972;
+    x2794 = x2699 - x2784;
+    x2795 = x2700 - x2788;
+    x2796 = x2701 - x2792;
     x2797 = x2794 - x1973;
     x2798 = x2795 - x1974;
-    x2800 = x1153 * x2748;
-    x2803 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.050037615f32) * x2754,
+    x2799 = x2796 - x1975;
+    x2801 = x1153 * x2749;
+    x2804 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.050037615f32) * x2755,
         wide::f32x8::splat(0.050037615f32),
-        x2754,
-        -x2800,
+        x2755,
+        -x2801,
     );
-    out[0][12] = x2803;
-    x2804 = x1153 * x2761;
-    x2807 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.050037615f32) * x2767,
+    out[0][12] = x2804;
+    x2805 = x1153 * x2762;
+    x2808 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.050037615f32) * x2768,
         wide::f32x8::splat(0.050037615f32),
-        x2767,
-        -x2804,
+        x2768,
+        -x2805,
     );
-    out[1][12] = x2807;
-    x2808 = x1153 * x2774;
-    x2811 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.050037615f32) * x2780,
+    out[1][12] = x2808;
+    x2809 = x1153 * x2775;
+    x2812 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.050037615f32) * x2781,
         wide::f32x8::splat(0.050037615f32),
-        x2780,
-        -x2808,
+        x2781,
+        -x2809,
     );
-    out[2][12] = x2811;
-    x2812 = x1154 * x2743;
-    x2814 = crate::mul_add::f32x8(x1155 * x2748, x1155, x2748, x2812);
-    x2816 = crate::mul_add::f32x8(x1157 * x2754, x1157, x2754, x2814);
-    x2817 = x1154 * x2756;
-    x2819 = crate::mul_add::f32x8(x1155 * x2761, x1155, x2761, x2817);
-    x2821 = crate::mul_add::f32x8(x1157 * x2767, x1157, x2767, x2819);
-    x2822 = x1154 * x2769;
-    x2824 = crate::mul_add::f32x8(x1155 * x2774, x1155, x2774, x2822);
-    x2826 = crate::mul_add::f32x8(x1157 * x2780, x1157, x2780, x2824);
-    x2827 = x2797 * x2811;
-    x2829 = crate::mul_add::f32x8(-x2798 * x2807, -x2798, x2807, x2827);
-    x2830 = x2798 * x2803;
-    x2832 = crate::mul_add::f32x8(-x2796 * x2811, -x2796, x2811, x2830);
-    x2833 = x2796 * x2807;
-    x2835 = crate::mul_add::f32x8(-x2797 * x2803, -x2797, x2803, x2833);
-    x2836 = x2816 + x2829;
-    out[3][12] = x2836;
-    x2837 = x2821 + x2832;
-    out[4][12] = x2837;
-    x2838 = x2826 + x2835;
-    out[5][12] = x2838;
-    x2839 = x133 * x2743;
-    x2841 = crate::mul_add::f32x8(x139 * x2754, x139, x2754, x2839);
-    x2842 = x137 * x2743;
-    x2844 = crate::mul_add::f32x8(x133 * x2754, x133, x2754, x2842);
-    x2845 = x133 * x2756;
-    x2847 = crate::mul_add::f32x8(x139 * x2767, x139, x2767, x2845);
-    x2848 = x137 * x2756;
-    x2850 = crate::mul_add::f32x8(x133 * x2767, x133, x2767, x2848);
-    x2851 = x133 * x2769;
-    x2853 = crate::mul_add::f32x8(x139 * x2780, x139, x2780, x2851);
-    x2854 = x137 * x2769;
-    x2856 = crate::mul_add::f32x8(x133 * x2780, x133, x2780, x2854);
-    x2857 = wide::f32x8::splat(0.071f32) * x2743;
-    x2860 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.0018375f32) * x2748,
+    out[2][12] = x2812;
+    x2813 = x1154 * x2744;
+    x2815 = crate::mul_add::f32x8(x1155 * x2749, x1155, x2749, x2813);
+    x2817 = crate::mul_add::f32x8(x1157 * x2755, x1157, x2755, x2815);
+    x2818 = x1154 * x2757;
+    x2820 = crate::mul_add::f32x8(x1155 * x2762, x1155, x2762, x2818);
+    x2822 = crate::mul_add::f32x8(x1157 * x2768, x1157, x2768, x2820);
+    x2823 = x1154 * x2770;
+    x2825 = crate::mul_add::f32x8(x1155 * x2775, x1155, x2775, x2823);
+    x2827 = crate::mul_add::f32x8(x1157 * x2781, x1157, x2781, x2825);
+    x2828 = x2798 * x2812;
+    x2830 = crate::mul_add::f32x8(-x2799 * x2808, -x2799, x2808, x2828);
+    x2831 = x2799 * x2804;
+    x2833 = crate::mul_add::f32x8(-x2797 * x2812, -x2797, x2812, x2831);
+    x2834 = x2797 * x2808;
+    x2836 = crate::mul_add::f32x8(-x2798 * x2804, -x2798, x2804, x2834);
+    x2837 = x2817 + x2830;
+    out[3][12] = x2837;
+    x2838 = x2822 + x2833;
+    out[4][12] = x2838;
+    x2839 = x2827 + x2836;
+    out[5][12] = x2839;
+    x2840 = x133 * x2744;
+    x2842 = crate::mul_add::f32x8(x139 * x2755, x139, x2755, x2840);
+    x2843 = x137 * x2744;
+    x2845 = crate::mul_add::f32x8(x133 * x2755, x133, x2755, x2843);
+    x2846 = x133 * x2757;
+    x2848 = crate::mul_add::f32x8(x139 * x2768, x139, x2768, x2846);
+    x2849 = x137 * x2757;
+    x2851 = crate::mul_add::f32x8(x133 * x2768, x133, x2768, x2849);
+    x2852 = x133 * x2770;
+    x2854 = crate::mul_add::f32x8(x139 * x2781, x139, x2781, x2852);
+    x2855 = x137 * x2770;
+    x2857 = crate::mul_add::f32x8(x133 * x2781, x133, x2781, x2855);
+    x2858 = wide::f32x8::splat(0.071f32) * x2744;
+    x2861 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x2749,
         -wide::f32x8::splat(0.0018375f32),
-        x2748,
-        x2857,
+        x2749,
+        x2858,
     );
-    x2861 = wide::f32x8::splat(0.071f32) * x2756;
-    x2864 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.0018375f32) * x2761,
+    x2862 = wide::f32x8::splat(0.071f32) * x2757;
+    x2865 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x2762,
         -wide::f32x8::splat(0.0018375f32),
-        x2761,
-        x2861,
+        x2762,
+        x2862,
     );
-    x2865 = wide::f32x8::splat(0.071f32) * x2769;
-    x2868 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.0018375f32) * x2774,
+    x2866 = wide::f32x8::splat(0.071f32) * x2770;
+    x2869 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.0018375f32) * x2775,
         -wide::f32x8::splat(0.0018375f32),
-        x2774,
-        x2865,
+        x2775,
+        x2866,
     );
-    x2869 = x2793 + x2860;
-    x2870 = x2794 + x2864;
-    x2871 = x2795 + x2868;
-    x2872 = x2869 - x1972;
+    x2870 = x2794 + x2861;
+    x2871 = x2795 + x2865;
+    x2872 = x2796 + x2869;
     x2873 = x2870 - x1973;
     x2874 = x2871 - x1974;
-    x2876 = x1022 * x2841;
-    x2880 = crate::mul_add::f32x8(x1019 * x2844, x1019, x2844, x2876);
-    x2881 = -x2880;
-    out[0][13] = x2881;
-    x2882 = x1022 * x2847;
-    x2886 = crate::mul_add::f32x8(x1019 * x2850, x1019, x2850, x2882);
-    x2887 = -x2886;
-    out[1][13] = x2887;
-    x2888 = x1022 * x2853;
-    x2892 = crate::mul_add::f32x8(x1019 * x2856, x1019, x2856, x2888);
-    x2893 = -x2892;
-    out[2][13] = x2893;
-    x2894 = x1025 * x2841;
-    x2896 = crate::mul_add::f32x8(x1027 * x2748, x1027, x2748, x2894);
-    x2898 = crate::mul_add::f32x8(x1028 * x2844, x1028, x2844, x2896);
-    x2899 = x1025 * x2847;
-    x2901 = crate::mul_add::f32x8(x1027 * x2761, x1027, x2761, x2899);
-    x2903 = crate::mul_add::f32x8(x1028 * x2850, x1028, x2850, x2901);
-    x2904 = x1025 * x2853;
-    x2906 = crate::mul_add::f32x8(x1027 * x2774, x1027, x2774, x2904);
-    x2908 = crate::mul_add::f32x8(x1028 * x2856, x1028, x2856, x2906);
-    x2909 = x2873 * x2892;
-    x2913 = crate::mul_add::f32x8(x2874 * x2886, x2874, x2886, -x2909);
-    x2914 = x2874 * x2880;
-    x2918 = crate::mul_add::f32x8(x2872 * x2892, x2872, x2892, -x2914);
-    x2919 = x2872 * x2886;
-    x2923 = crate::mul_add::f32x8(x2873 * x2880, x2873, x2880, -x2919);
-    x2924 = x2898 + x2913;
-    out[3][13] = x2924;
-    x2925 = x2903 + x2918;
-    out[4][13] = x2925;
-    x2926 = x2908 + x2923;
-    out[5][13] = x2926;
-    x2927 = x141 * x2841;
-    x2930 = crate::mul_add::f32x8(-x140 * x2844, -x140, x2844, x2927);
-    x2931 = x140 * x2841;
-    x2933 = crate::mul_add::f32x8(x141 * x2844, x141, x2844, x2931);
-    x2934 = x141 * x2847;
-    x2937 = crate::mul_add::f32x8(-x140 * x2850, -x140, x2850, x2934);
-    x2938 = x140 * x2847;
-    x2940 = crate::mul_add::f32x8(x141 * x2850, x141, x2850, x2938);
-    x2941 = x141 * x2853;
-    x2944 = crate::mul_add::f32x8(-x140 * x2856, -x140, x2856, x2941);
-    x2945 = x140 * x2853;
-    x2947 = crate::mul_add::f32x8(x141 * x2856, x141, x2856, x2945);
-    x2954 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.267f32) * x2844,
-        -wide::f32x8::splat(0.267f32),
-        x2844,
-        x2869,
-    );
+    x2875 = x2872 - x1975;
+    x2877 = x1022 * x2842;
+    x2881 = crate::mul_add::f32x8(x1019 * x2845, x1019, x2845, x2877);
+    x2882 = -x2881;
+    out[0][13] = x2882;
+    x2883 = x1022 * x2848;
+    x2887 = crate::mul_add::f32x8(x1019 * x2851, x1019, x2851, x2883);
+    x2888 = -x2887;
+    out[1][13] = x2888;
+    x2889 = x1022 * x2854;
+    x2893 = crate::mul_add::f32x8(x1019 * x2857, x1019, x2857, x2889);
+    x2894 = -x2893;
+    out[2][13] = x2894;
+    x2895 = x1025 * x2842;
+    x2897 = crate::mul_add::f32x8(x1027 * x2749, x1027, x2749, x2895);
+    x2899 = crate::mul_add::f32x8(x1028 * x2845, x1028, x2845, x2897);
+    x2900 = x1025 * x2848;
+    x2902 = crate::mul_add::f32x8(x1027 * x2762, x1027, x2762, x2900);
+    x2904 = crate::mul_add::f32x8(x1028 * x2851, x1028, x2851, x2902);
+    x2905 = x1025 * x2854;
+    x2907 = crate::mul_add::f32x8(x1027 * x2775, x1027, x2775, x2905);
+    x2909 = crate::mul_add::f32x8(x1028 * x2857, x1028, x2857, x2907);
+    x2910 = x2874 * x2893;
+    x2914 = crate::mul_add::f32x8(x2875 * x2887, x2875, x2887, -x2910);
+    x2915 = x2875 * x2881;
+    x2919 = crate::mul_add::f32x8(x2873 * x2893, x2873, x2893, -x2915);
+    x2920 = x2873 * x2887;
+    x2924 = crate::mul_add::f32x8(x2874 * x2881, x2874, x2881, -x2920);
+    x2925 = x2899 + x2914;
+    out[3][13] = x2925;
+    x2926 = x2904 + x2919;
+    out[4][13] = x2926;
+    x2927 = x2909 + x2924;
+    out[5][13] = x2927;
+    x2928 = x141 * x2842;
+    x2931 = crate::mul_add::f32x8(-x140 * x2845, -x140, x2845, x2928);
+    x2932 = x140 * x2842;
+    x2934 = crate::mul_add::f32x8(x141 * x2845, x141, x2845, x2932);
+    x2935 = x141 * x2848;
+    x2938 = crate::mul_add::f32x8(-x140 * x2851, -x140, x2851, x2935);
+    x2939 = x140 * x2848;
+    x2941 = crate::mul_add::f32x8(x141 * x2851, x141, x2851, x2939);
+    x2942 = x141 * x2854;
+    x2945 = crate::mul_add::f32x8(-x140 * x2857, -x140, x2857, x2942);
+    x2946 = x140 * x2854;
+    x2948 = crate::mul_add::f32x8(x141 * x2857, x141, x2857, x2946);
     x2955 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.267f32) * x2850,
+        -wide::f32x8::splat(0.267f32) * x2845,
         -wide::f32x8::splat(0.267f32),
-        x2850,
+        x2845,
         x2870,
     );
     x2956 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.267f32) * x2856,
+        -wide::f32x8::splat(0.267f32) * x2851,
         -wide::f32x8::splat(0.267f32),
-        x2856,
+        x2851,
         x2871,
     );
-    x2957 = x2954 - x1972;
+    x2957 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.267f32) * x2857,
+        -wide::f32x8::splat(0.267f32),
+        x2857,
+        x2872,
+    );
     x2958 = x2955 - x1973;
     x2959 = x2956 - x1974;
-    x2961 = x951 * x2930;
-    x2965 = crate::mul_add::f32x8(x949 * x2933, x949, x2933, x2961);
-    x2966 = -x2965;
-    out[0][14] = x2966;
-    x2967 = x951 * x2937;
-    x2971 = crate::mul_add::f32x8(x949 * x2940, x949, x2940, x2967);
-    x2972 = -x2971;
-    out[1][14] = x2972;
-    x2973 = x951 * x2944;
-    x2977 = crate::mul_add::f32x8(x949 * x2947, x949, x2947, x2973);
-    x2978 = -x2977;
-    out[2][14] = x2978;
-    x2979 = wide::f32x8::splat(0.000002761923f32) * x2930;
-    x2982 = crate::mul_add::f32x8(x955 * x2748, x955, x2748, -x2979);
-    x2984 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.000069053305f32) * x2933,
-        wide::f32x8::splat(0.000069053305f32),
-        x2933,
-        x2982,
+    x2960 = x2957 - x1975;
+    x2962 = x951 * x2931;
+    x2966 = crate::mul_add::f32x8(x949 * x2934, x949, x2934, x2962);
+    x2967 = -x2966;
+    out[0][14] = x2967;
+    x2968 = x951 * x2938;
+    x2972 = crate::mul_add::f32x8(x949 * x2941, x949, x2941, x2968);
+    x2973 = -x2972;
+    out[1][14] = x2973;
+    x2974 = x951 * x2945;
+    x2978 = crate::mul_add::f32x8(x949 * x2948, x949, x2948, x2974);
+    x2979 = -x2978;
+    out[2][14] = x2979;
+    x2980 = wide::f32x8::splat(0.000002761923f32) * x2931;
+    x2983 = crate::mul_add::f32x8(x955 * x2749, x955, x2749, -x2980);
+    x2985 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000108353306f32) * x2934,
+        wide::f32x8::splat(0.000108353306f32),
+        x2934,
+        x2983,
     );
-    x2985 = wide::f32x8::splat(0.000002761923f32) * x2937;
-    x2988 = crate::mul_add::f32x8(x955 * x2761, x955, x2761, -x2985);
-    x2990 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.000069053305f32) * x2940,
-        wide::f32x8::splat(0.000069053305f32),
-        x2940,
-        x2988,
+    x2986 = wide::f32x8::splat(0.000002761923f32) * x2938;
+    x2989 = crate::mul_add::f32x8(x955 * x2762, x955, x2762, -x2986);
+    x2991 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000108353306f32) * x2941,
+        wide::f32x8::splat(0.000108353306f32),
+        x2941,
+        x2989,
     );
-    x2991 = wide::f32x8::splat(0.000002761923f32) * x2944;
-    x2994 = crate::mul_add::f32x8(x955 * x2774, x955, x2774, -x2991);
-    x2996 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.000069053305f32) * x2947,
-        wide::f32x8::splat(0.000069053305f32),
-        x2947,
-        x2994,
+    x2992 = wide::f32x8::splat(0.000002761923f32) * x2945;
+    x2995 = crate::mul_add::f32x8(x955 * x2775, x955, x2775, -x2992);
+    x2997 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000108353306f32) * x2948,
+        wide::f32x8::splat(0.000108353306f32),
+        x2948,
+        x2995,
     );
-    x2997 = x2958 * x2977;
-    x3001 = crate::mul_add::f32x8(x2959 * x2971, x2959, x2971, -x2997);
-    x3002 = x2959 * x2965;
-    x3006 = crate::mul_add::f32x8(x2957 * x2977, x2957, x2977, -x3002);
-    x3007 = x2957 * x2971;
-    x3011 = crate::mul_add::f32x8(x2958 * x2965, x2958, x2965, -x3007);
-    x3012 = x2984 + x3001;
-    out[3][14] = x3012;
-    x3013 = x2990 + x3006;
-    out[4][14] = x3013;
-    x3014 = x2996 + x3011;
-    out[5][14] = x3014;
-    x3015 = x144 * x2930;
-    x3018 = crate::mul_add::f32x8(-x143 * x2933, -x143, x2933, x3015);
-    x3019 = x143 * x2930;
-    x3021 = crate::mul_add::f32x8(x144 * x2933, x144, x2933, x3019);
-    x3022 = x144 * x2937;
-    x3025 = crate::mul_add::f32x8(-x143 * x2940, -x143, x2940, x3022);
-    x3026 = x143 * x2937;
-    x3028 = crate::mul_add::f32x8(x144 * x2940, x144, x2940, x3026);
-    x3029 = x144 * x2944;
-    x3032 = crate::mul_add::f32x8(-x143 * x2947, -x143, x2947, x3029);
-    x3033 = x143 * x2944;
-    x3035 = crate::mul_add::f32x8(x144 * x2947, x144, x2947, x3033);
-    x3042 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.2785f32) * x2933,
-        -wide::f32x8::splat(0.2785f32),
-        x2933,
-        x2954,
-    );
+    x2998 = x2959 * x2978;
+    x3002 = crate::mul_add::f32x8(x2960 * x2972, x2960, x2972, -x2998);
+    x3003 = x2960 * x2966;
+    x3007 = crate::mul_add::f32x8(x2958 * x2978, x2958, x2978, -x3003);
+    x3008 = x2958 * x2972;
+    x3012 = crate::mul_add::f32x8(x2959 * x2966, x2959, x2966, -x3008);
+    x3013 = x2985 + x3002;
+    out[3][14] = x3013;
+    x3014 = x2991 + x3007;
+    out[4][14] = x3014;
+    x3015 = x2997 + x3012;
+    out[5][14] = x3015;
+    x3016 = x144 * x2931;
+    x3019 = crate::mul_add::f32x8(-x143 * x2934, -x143, x2934, x3016);
+    x3020 = x143 * x2931;
+    x3022 = crate::mul_add::f32x8(x144 * x2934, x144, x2934, x3020);
+    x3023 = x144 * x2938;
+    x3026 = crate::mul_add::f32x8(-x143 * x2941, -x143, x2941, x3023);
+    x3027 = x143 * x2938;
+    x3029 = crate::mul_add::f32x8(x144 * x2941, x144, x2941, x3027);
+    x3030 = x144 * x2945;
+    x3033 = crate::mul_add::f32x8(-x143 * x2948, -x143, x2948, x3030);
+    x3034 = x143 * x2945;
+    x3036 = crate::mul_add::f32x8(x144 * x2948, x144, x2948, x3034);
     x3043 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.2785f32) * x2940,
+        -wide::f32x8::splat(0.2785f32) * x2934,
         -wide::f32x8::splat(0.2785f32),
-        x2940,
+        x2934,
         x2955,
     );
     x3044 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.2785f32) * x2947,
+        -wide::f32x8::splat(0.2785f32) * x2941,
         -wide::f32x8::splat(0.2785f32),
-        x2947,
+        x2941,
         x2956,
     );
-    x3045 = x3042 - x1972;
+    x3045 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.2785f32) * x2948,
+        -wide::f32x8::splat(0.2785f32),
+        x2948,
+        x2957,
+    );
     x3046 = x3043 - x1973;
     x3047 = x3044 - x1974;
-    x3048 = wide::f32x8::splat(0.0036034775f32) * x3018;
-    x3052 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0063559543f32) * x3021,
+    x3048 = x3045 - x1975;
+    x3049 = wide::f32x8::splat(0.0036034775f32) * x3019;
+    x3053 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x3022,
         wide::f32x8::splat(0.0063559543f32),
-        x3021,
-        x3048,
+        x3022,
+        x3049,
     );
-    x3053 = -x3052;
-    out[0][15] = x3053;
-    x3054 = wide::f32x8::splat(0.0036034775f32) * x3025;
-    x3058 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0063559543f32) * x3028,
+    x3054 = -x3053;
+    out[0][15] = x3054;
+    x3055 = wide::f32x8::splat(0.0036034775f32) * x3026;
+    x3059 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x3029,
         wide::f32x8::splat(0.0063559543f32),
-        x3028,
-        x3054,
+        x3029,
+        x3055,
     );
-    x3059 = -x3058;
-    out[1][15] = x3059;
-    x3060 = wide::f32x8::splat(0.0036034775f32) * x3032;
-    x3064 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0063559543f32) * x3035,
+    x3060 = -x3059;
+    out[1][15] = x3060;
+    x3061 = wide::f32x8::splat(0.0036034775f32) * x3033;
+    x3065 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0063559543f32) * x3036,
         wide::f32x8::splat(0.0063559543f32),
-        x3035,
-        x3060,
+        x3036,
+        x3061,
     );
-    x3065 = -x3064;
-    out[2][15] = x3065;
-    x3069 = x3046 * x3064;
-    x3073 = crate::mul_add::f32x8(x3047 * x3058, x3047, x3058, -x3069);
-    x3074 = x3047 * x3052;
-    x3078 = crate::mul_add::f32x8(x3045 * x3064, x3045, x3064, -x3074);
-    x3079 = x3045 * x3058;
-    x3083 = crate::mul_add::f32x8(x3046 * x3052, x3046, x3052, -x3079);
-    x3084 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0007378634f32) * x2748,
-        wide::f32x8::splat(0.0007378634f32),
-        x2748,
-        x3073,
-    );
-    out[3][15] = x3084;
+    x3066 = -x3065;
+    out[2][15] = x3066;
+    x3070 = x3047 * x3065;
+    x3074 = crate::mul_add::f32x8(x3048 * x3059, x3048, x3059, -x3070);
+    x3075 = x3048 * x3053;
+    x3079 = crate::mul_add::f32x8(x3046 * x3065, x3046, x3065, -x3075);
+    x3080 = x3046 * x3059;
+    x3084 = crate::mul_add::f32x8(x3047 * x3053, x3047, x3053, -x3080);
     x3085 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0007378634f32) * x2761,
-        wide::f32x8::splat(0.0007378634f32),
-        x2761,
-        x3078,
+        wide::f32x8::splat(0.0009859089f32) * x2749,
+        wide::f32x8::splat(0.0009859089f32),
+        x2749,
+        x3074,
     );
-    out[4][15] = x3085;
+    out[3][15] = x3085;
     x3086 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0007378634f32) * x2774,
-        wide::f32x8::splat(0.0007378634f32),
-        x2774,
-        x3083,
+        wide::f32x8::splat(0.0009859089f32) * x2762,
+        wide::f32x8::splat(0.0009859089f32),
+        x2762,
+        x3079,
     );
-    out[5][15] = x3086;
-    x3087 = x38 * x150;
-    x3090 = crate::mul_add::f32x8(-x42 * x149, -x42, x149, x3087);
-    x3091 = x38 * x149;
-    x3093 = crate::mul_add::f32x8(x42 * x150, x42, x150, x3091);
-    x3094 = x44 * x150;
-    x3097 = crate::mul_add::f32x8(-x49 * x149, -x49, x149, x3094);
-    x3098 = x44 * x149;
-    x3100 = crate::mul_add::f32x8(x49 * x150, x49, x150, x3098);
-    x3101 = x51 * x150;
-    x3104 = crate::mul_add::f32x8(-x56 * x149, -x56, x149, x3101);
-    x3105 = x51 * x149;
-    x3107 = crate::mul_add::f32x8(x56 * x150, x56, x150, x3105);
-    x3108 = x38 * wide::f32x8::splat(0.01346f32);
-    x3111 = crate::mul_add::f32x8(
+    out[4][15] = x3086;
+    x3087 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.0009859089f32) * x2775,
+        wide::f32x8::splat(0.0009859089f32),
+        x2775,
+        x3084,
+    );
+    out[5][15] = x3087;
+    x3088 = x38 * x150;
+    x3091 = crate::mul_add::f32x8(-x42 * x149, -x42, x149, x3088);
+    x3092 = x38 * x149;
+    x3094 = crate::mul_add::f32x8(x42 * x150, x42, x150, x3092);
+    x3095 = x44 * x150;
+    x3098 = crate::mul_add::f32x8(-x49 * x149, -x49, x149, x3095);
+    x3099 = x44 * x149;
+    x3101 = crate::mul_add::f32x8(x49 * x150, x49, x150, x3099);
+    x3102 = x51 * x150;
+    x3105 = crate::mul_add::f32x8(-x56 * x149, -x56, x149, x3102);
+    x3106 = x51 * x149;
+    x3108 = crate::mul_add::f32x8(x56 * x150, x56, x150, x3106);
+    x3109 = x38 * wide::f32x8::splat(0.01346f32);
+    x3112 = crate::mul_add::f32x8(
         -x39 * wide::f32x8::splat(0.35216f32),
         -x39,
         wide::f32x8::splat(0.35216f32),
-        x3108,
+        x3109,
     );
-    x3113 = crate::mul_add::f32x8(
+    x3114 = crate::mul_add::f32x8(
         x41 * wide::f32x8::splat(0.49314f32),
         x41,
         wide::f32x8::splat(0.49314f32),
-        x3111,
+        x3112,
     );
-    x3114 = x43 * wide::f32x8::splat(0.02692f32);
-    x3117 = crate::mul_add::f32x8(
+    x3115 = x43 * wide::f32x8::splat(0.02692f32);
+    x3118 = crate::mul_add::f32x8(
         -x47 * wide::f32x8::splat(0.17608f32),
         -x47,
         wide::f32x8::splat(0.17608f32),
-        x3114,
+        x3115,
     );
-    x3119 = crate::mul_add::f32x8(
+    x3120 = crate::mul_add::f32x8(
         x48 * wide::f32x8::splat(0.49314f32),
         x48,
         wide::f32x8::splat(0.49314f32),
-        x3117,
+        x3118,
     );
-    x3120 = x50 * wide::f32x8::splat(0.02692f32);
-    x3123 = crate::mul_add::f32x8(
+    x3121 = x50 * wide::f32x8::splat(0.02692f32);
+    x3124 = crate::mul_add::f32x8(
         -x52 * wide::f32x8::splat(0.35216f32),
         -x52,
         wide::f32x8::splat(0.35216f32),
-        x3120,
+        x3121,
     );
-    x3125 = crate::mul_add::f32x8(
+    x3126 = crate::mul_add::f32x8(
         x56 * wide::f32x8::splat(0.24657f32),
         x56,
         wide::f32x8::splat(0.24657f32),
-        x3123,
+        x3124,
     );
-    x3126 = q[0] + x3113;
-    x3127 = q[1] + x3119;
-    x3128 = q[2] + x3125;
-    x3129 = x3126 - x1972;
+    x3127 = q[0] + x3114;
+    x3128 = q[1] + x3120;
+    x3129 = q[2] + x3126;
     x3130 = x3127 - x1973;
     x3131 = x3128 - x1974;
-    x3134 = x800 * x3090;
-    x3137 = crate::mul_add::f32x8(-x798 * x3093, -x798, x3093, x3134);
-    out[0][16] = x3137;
-    x3138 = x800 * x3097;
-    x3141 = crate::mul_add::f32x8(-x798 * x3100, -x798, x3100, x3138);
-    out[1][16] = x3141;
-    x3142 = x800 * x3104;
-    x3145 = crate::mul_add::f32x8(-x798 * x3107, -x798, x3107, x3142);
-    out[2][16] = x3145;
-    x3146 = x802 * x3090;
-    x3148 = crate::mul_add::f32x8(x40 * x804, x40, x804, x3146);
-    x3150 = crate::mul_add::f32x8(x805 * x3093, x805, x3093, x3148);
-    x3151 = x802 * x3097;
-    x3153 = crate::mul_add::f32x8(x47 * x804, x47, x804, x3151);
-    x3155 = crate::mul_add::f32x8(x805 * x3100, x805, x3100, x3153);
-    x3156 = x802 * x3104;
-    x3158 = crate::mul_add::f32x8(x53 * x804, x53, x804, x3156);
-    x3160 = crate::mul_add::f32x8(x805 * x3107, x805, x3107, x3158);
-    x3161 = x3130 * x3145;
-    x3163 = crate::mul_add::f32x8(-x3131 * x3141, -x3131, x3141, x3161);
-    x3164 = x3131 * x3137;
-    x3166 = crate::mul_add::f32x8(-x3129 * x3145, -x3129, x3145, x3164);
-    x3167 = x3129 * x3141;
-    x3169 = crate::mul_add::f32x8(-x3130 * x3137, -x3130, x3137, x3167);
-    x3170 = x3150 + x3163;
-    out[3][16] = x3170;
-    x3171 = x3155 + x3166;
-    out[4][16] = x3171;
-    x3172 = x3160 + x3169;
-    out[5][16] = x3172;
-    x3173 = x40 * x154;
-    x3175 = crate::mul_add::f32x8(x153 * x3093, x153, x3093, x3173);
-    x3176 = x40 * x153;
-    x3179 = crate::mul_add::f32x8(x154 * x3093, x154, x3093, -x3176);
-    x3180 = x47 * x154;
-    x3182 = crate::mul_add::f32x8(x153 * x3100, x153, x3100, x3180);
-    x3183 = x47 * x153;
-    x3186 = crate::mul_add::f32x8(x154 * x3100, x154, x3100, -x3183);
-    x3187 = x53 * x154;
-    x3189 = crate::mul_add::f32x8(x153 * x3107, x153, x3107, x3187);
-    x3190 = x53 * x153;
-    x3193 = crate::mul_add::f32x8(x154 * x3107, x154, x3107, -x3190);
-    x3200 = crate::mul_add::f32x8(
+    x3132 = x3129 - x1975;
+    x3135 = x800 * x3091;
+    x3138 = crate::mul_add::f32x8(-x798 * x3094, -x798, x3094, x3135);
+    out[0][16] = x3138;
+    x3139 = x800 * x3098;
+    x3142 = crate::mul_add::f32x8(-x798 * x3101, -x798, x3101, x3139);
+    out[1][16] = x3142;
+    x3143 = x800 * x3105;
+    x3146 = crate::mul_add::f32x8(-x798 * x3108, -x798, x3108, x3143);
+    out[2][16] = x3146;
+    x3147 = x802 * x3091;
+    x3149 = crate::mul_add::f32x8(x40 * x804, x40, x804, x3147);
+    x3151 = crate::mul_add::f32x8(x805 * x3094, x805, x3094, x3149);
+    x3152 = x802 * x3098;
+    x3154 = crate::mul_add::f32x8(x47 * x804, x47, x804, x3152);
+    x3156 = crate::mul_add::f32x8(x805 * x3101, x805, x3101, x3154);
+    x3157 = x802 * x3105;
+    x3159 = crate::mul_add::f32x8(x53 * x804, x53, x804, x3157);
+    x3161 = crate::mul_add::f32x8(x805 * x3108, x805, x3108, x3159);
+    x3162 = x3131 * x3146;
+    x3164 = crate::mul_add::f32x8(-x3132 * x3142, -x3132, x3142, x3162);
+    x3165 = x3132 * x3138;
+    x3167 = crate::mul_add::f32x8(-x3130 * x3146, -x3130, x3146, x3165);
+    x3168 = x3130 * x3142;
+    x3170 = crate::mul_add::f32x8(-x3131 * x3138, -x3131, x3138, x3168);
+    x3171 = x3151 + x3164;
+    out[3][16] = x3171;
+    x3172 = x3156 + x3167;
+    out[4][16] = x3172;
+    x3173 = x3161 + x3170;
+    out[5][16] = x3173;
+    x3174 = x40 * x154;
+    x3176 = crate::mul_add::f32x8(x153 * x3094, x153, x3094, x3174);
+    x3177 = x40 * x153;
+    x3180 = crate::mul_add::f32x8(x154 * x3094, x154, x3094, -x3177);
+    x3181 = x47 * x154;
+    x3183 = crate::mul_add::f32x8(x153 * x3101, x153, x3101, x3181);
+    x3184 = x47 * x153;
+    x3187 = crate::mul_add::f32x8(x154 * x3101, x154, x3101, -x3184);
+    x3188 = x53 * x154;
+    x3190 = crate::mul_add::f32x8(x153 * x3108, x153, x3108, x3188);
+    x3191 = x53 * x153;
+    x3194 = crate::mul_add::f32x8(x154 * x3108, x154, x3108, -x3191);
+    x3201 = crate::mul_add::f32x8(
         -x39 * wide::f32x8::splat(0.115f32),
         -x39,
         wide::f32x8::splat(0.115f32),
-        x3126,
-    );
-    x3201 = crate::mul_add::f32x8(
-        -x47 * wide::f32x8::splat(0.0575f32),
-        -x47,
-        wide::f32x8::splat(0.0575f32),
         x3127,
     );
     x3202 = crate::mul_add::f32x8(
+        -x47 * wide::f32x8::splat(0.0575f32),
+        -x47,
+        wide::f32x8::splat(0.0575f32),
+        x3128,
+    );
+    x3203 = crate::mul_add::f32x8(
         -x52 * wide::f32x8::splat(0.115f32),
         -x52,
         wide::f32x8::splat(0.115f32),
-        x3128,
+        x3129,
     );
-    x3203 = x3200 - x1972;
     x3204 = x3201 - x1973;
     x3205 = x3202 - x1974;
-    x3207 = wide::f32x8::splat(0.06599175f32) - x722;
-    x3208 = x3175 * x3207;
-    x3210 = crate::mul_add::f32x8(x738 * x3179, x738, x3179, x3208);
-    out[0][17] = x3210;
-    x3211 = x3182 * x3207;
-    x3213 = crate::mul_add::f32x8(x738 * x3186, x738, x3186, x3211);
-    out[1][17] = x3213;
-    x3214 = x3189 * x3207;
-    x3216 = crate::mul_add::f32x8(x738 * x3193, x738, x3193, x3214);
-    out[2][17] = x3216;
-    x3217 = x740 * x3090;
-    x3219 = crate::mul_add::f32x8(x741 * x3175, x741, x3175, x3217);
-    x3221 = crate::mul_add::f32x8(x742 * x3179, x742, x3179, x3219);
-    x3222 = x740 * x3097;
-    x3224 = crate::mul_add::f32x8(x741 * x3182, x741, x3182, x3222);
-    x3226 = crate::mul_add::f32x8(x742 * x3186, x742, x3186, x3224);
-    x3227 = x740 * x3104;
-    x3229 = crate::mul_add::f32x8(x741 * x3189, x741, x3189, x3227);
-    x3231 = crate::mul_add::f32x8(x742 * x3193, x742, x3193, x3229);
-    x3232 = x3204 * x3216;
-    x3234 = crate::mul_add::f32x8(-x3205 * x3213, -x3205, x3213, x3232);
-    x3235 = x3205 * x3210;
-    x3237 = crate::mul_add::f32x8(-x3203 * x3216, -x3203, x3216, x3235);
-    x3238 = x3203 * x3213;
-    x3240 = crate::mul_add::f32x8(-x3204 * x3210, -x3204, x3210, x3238);
-    x3241 = x3221 + x3234;
-    out[3][17] = x3241;
-    x3242 = x3226 + x3237;
-    out[4][17] = x3242;
-    x3243 = x3231 + x3240;
-    out[5][17] = x3243;
-    x3244 = x158 * x3090;
-    x3246 = crate::mul_add::f32x8(x157 * x3175, x157, x3175, x3244);
-    x3247 = x157 * x3090;
-    x3250 = crate::mul_add::f32x8(x158 * x3175, x158, x3175, -x3247);
-    x3251 = x158 * x3097;
-    x3253 = crate::mul_add::f32x8(x157 * x3182, x157, x3182, x3251);
-    x3254 = x157 * x3097;
-    x3257 = crate::mul_add::f32x8(x158 * x3182, x158, x3182, -x3254);
-    x3258 = x158 * x3104;
-    x3260 = crate::mul_add::f32x8(x157 * x3189, x157, x3189, x3258);
-    x3261 = x157 * x3104;
-    x3264 = crate::mul_add::f32x8(x158 * x3189, x158, x3189, -x3261);
-    x3271 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.1025f32) * x3179,
-        -wide::f32x8::splat(0.1025f32),
-        x3179,
-        x3200,
-    );
+    x3206 = x3203 - x1975;
+    x3208 = wide::f32x8::splat(0.06599175f32) - x722;
+    x3209 = x3176 * x3208;
+    x3211 = crate::mul_add::f32x8(x738 * x3180, x738, x3180, x3209);
+    out[0][17] = x3211;
+    x3212 = x3183 * x3208;
+    x3214 = crate::mul_add::f32x8(x738 * x3187, x738, x3187, x3212);
+    out[1][17] = x3214;
+    x3215 = x3190 * x3208;
+    x3217 = crate::mul_add::f32x8(x738 * x3194, x738, x3194, x3215);
+    out[2][17] = x3217;
+    x3218 = x740 * x3091;
+    x3220 = crate::mul_add::f32x8(x741 * x3176, x741, x3176, x3218);
+    x3222 = crate::mul_add::f32x8(x742 * x3180, x742, x3180, x3220);
+    x3223 = x740 * x3098;
+    x3225 = crate::mul_add::f32x8(x741 * x3183, x741, x3183, x3223);
+    x3227 = crate::mul_add::f32x8(x742 * x3187, x742, x3187, x3225);
+    x3228 = x740 * x3105;
+    x3230 = crate::mul_add::f32x8(x741 * x3190, x741, x3190, x3228);
+    x3232 = crate::mul_add::f32x8(x742 * x3194, x742, x3194, x3230);
+    x3233 = x3205 * x3217;
+    x3235 = crate::mul_add::f32x8(-x3206 * x3214, -x3206, x3214, x3233);
+    x3236 = x3206 * x3211;
+    x3238 = crate::mul_add::f32x8(-x3204 * x3217, -x3204, x3217, x3236);
+    x3239 = x3204 * x3214;
+    x3241 = crate::mul_add::f32x8(-x3205 * x3211, -x3205, x3211, x3239);
+    x3242 = x3222 + x3235;
+    out[3][17] = x3242;
+    x3243 = x3227 + x3238;
+    out[4][17] = x3243;
+    x3244 = x3232 + x3241;
+    out[5][17] = x3244;
+    x3245 = x158 * x3091;
+    x3247 = crate::mul_add::f32x8(x157 * x3176, x157, x3176, x3245);
+    x3248 = x157 * x3091;
+    x3251 = crate::mul_add::f32x8(x158 * x3176, x158, x3176, -x3248);
+    x3252 = x158 * x3098;
+    x3254 = crate::mul_add::f32x8(x157 * x3183, x157, x3183, x3252);
+    x3255 = x157 * x3098;
+    x3258 = crate::mul_add::f32x8(x158 * x3183, x158, x3183, -x3255);
+    x3259 = x158 * x3105;
+    x3261 = crate::mul_add::f32x8(x157 * x3190, x157, x3190, x3259);
+    x3262 = x157 * x3105;
+    x3265 = crate::mul_add::f32x8(x158 * x3190, x158, x3190, -x3262);
     x3272 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.1025f32) * x3186,
+        -wide::f32x8::splat(0.1025f32) * x3180,
         -wide::f32x8::splat(0.1025f32),
-        x3186,
+        x3180,
         x3201,
     );
     x3273 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.1025f32) * x3193,
+        -wide::f32x8::splat(0.1025f32) * x3187,
         -wide::f32x8::splat(0.1025f32),
-        x3193,
+        x3187,
         x3202,
     );
-    x3274 = x3271 - x1972;
+    x3274 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x3194,
+        -wide::f32x8::splat(0.1025f32),
+        x3194,
+        x3203,
+    );
     x3275 = x3272 - x1973;
     x3276 = x3273 - x1974;
-    x3278 = wide::f32x8::splat(0.01517249f32) * x3246;
-    x3281 = crate::mul_add::f32x8(x675 * x3250, x675, x3250, -x3278);
-    out[0][18] = x3281;
-    x3282 = wide::f32x8::splat(0.01517249f32) * x3253;
-    x3285 = crate::mul_add::f32x8(x675 * x3257, x675, x3257, -x3282);
-    out[1][18] = x3285;
-    x3286 = wide::f32x8::splat(0.01517249f32) * x3260;
-    x3289 = crate::mul_add::f32x8(x675 * x3264, x675, x3264, -x3286);
-    out[2][18] = x3289;
-    x3290 = x680 * x3246;
-    x3292 = crate::mul_add::f32x8(x682 * x3250, x682, x3250, x3290);
-    x3294 = crate::mul_add::f32x8(x683 * x3179, x683, x3179, x3292);
-    x3295 = x680 * x3253;
-    x3297 = crate::mul_add::f32x8(x682 * x3257, x682, x3257, x3295);
-    x3299 = crate::mul_add::f32x8(x683 * x3186, x683, x3186, x3297);
-    x3300 = x680 * x3260;
-    x3302 = crate::mul_add::f32x8(x682 * x3264, x682, x3264, x3300);
-    x3304 = crate::mul_add::f32x8(x683 * x3193, x683, x3193, x3302);
-    x3305 = x3275 * x3289;
-    x3307 = crate::mul_add::f32x8(-x3276 * x3285, -x3276, x3285, x3305);
-    x3308 = x3276 * x3281;
-    x3310 = crate::mul_add::f32x8(-x3274 * x3289, -x3274, x3289, x3308);
-    x3311 = x3274 * x3285;
-    x3313 = crate::mul_add::f32x8(-x3275 * x3281, -x3275, x3281, x3311);
-    x3314 = x3294 + x3307;
-    out[3][18] = x3314;
-    x3315 = x3299 + x3310;
-    out[4][18] = x3315;
-    x3316 = x3304 + x3313;
-    out[5][18] = x3316;
-    x3317 = x162 * x3246;
-    x3320 = crate::mul_add::f32x8(-x161 * x3179, -x161, x3179, x3317);
-    x3321 = x161 * x3246;
-    x3323 = crate::mul_add::f32x8(x162 * x3179, x162, x3179, x3321);
-    x3324 = x162 * x3253;
-    x3327 = crate::mul_add::f32x8(-x161 * x3186, -x161, x3186, x3324);
-    x3328 = x161 * x3253;
-    x3330 = crate::mul_add::f32x8(x162 * x3186, x162, x3186, x3328);
-    x3331 = x162 * x3260;
-    x3334 = crate::mul_add::f32x8(-x161 * x3193, -x161, x3193, x3331);
-    x3335 = x161 * x3260;
-    x3337 = crate::mul_add::f32x8(x162 * x3193, x162, x3193, x3335);
-    x3344 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.1455f32) * x3179,
-        -wide::f32x8::splat(0.1455f32),
-        x3179,
-        x3271,
-    );
+    x3277 = x3274 - x1975;
+    x3279 = wide::f32x8::splat(0.01517249f32) * x3247;
+    x3282 = crate::mul_add::f32x8(x675 * x3251, x675, x3251, -x3279);
+    out[0][18] = x3282;
+    x3283 = wide::f32x8::splat(0.01517249f32) * x3254;
+    x3286 = crate::mul_add::f32x8(x675 * x3258, x675, x3258, -x3283);
+    out[1][18] = x3286;
+    x3287 = wide::f32x8::splat(0.01517249f32) * x3261;
+    x3290 = crate::mul_add::f32x8(x675 * x3265, x675, x3265, -x3287);
+    out[2][18] = x3290;
+    x3291 = x680 * x3247;
+    x3293 = crate::mul_add::f32x8(x682 * x3251, x682, x3251, x3291);
+    x3295 = crate::mul_add::f32x8(x683 * x3180, x683, x3180, x3293);
+    x3296 = x680 * x3254;
+    x3298 = crate::mul_add::f32x8(x682 * x3258, x682, x3258, x3296);
+    x3300 = crate::mul_add::f32x8(x683 * x3187, x683, x3187, x3298);
+    x3301 = x680 * x3261;
+    x3303 = crate::mul_add::f32x8(x682 * x3265, x682, x3265, x3301);
+    x3305 = crate::mul_add::f32x8(x683 * x3194, x683, x3194, x3303);
+    x3306 = x3276 * x3290;
+    x3308 = crate::mul_add::f32x8(-x3277 * x3286, -x3277, x3286, x3306);
+    x3309 = x3277 * x3282;
+    x3311 = crate::mul_add::f32x8(-x3275 * x3290, -x3275, x3290, x3309);
+    x3312 = x3275 * x3286;
+    x3314 = crate::mul_add::f32x8(-x3276 * x3282, -x3276, x3282, x3312);
+    x3315 = x3295 + x3308;
+    out[3][18] = x3315;
+    x3316 = x3300 + x3311;
+    out[4][18] = x3316;
+    x3317 = x3305 + x3314;
+    out[5][18] = x3317;
+    x3318 = x162 * x3247;
+    x3321 = crate::mul_add::f32x8(-x161 * x3180, -x161, x3180, x3318);
+    x3322 = x161 * x3247;
+    x3324 = crate::mul_add::f32x8(x162 * x3180, x162, x3180, x3322);
+    x3325 = x162 * x3254;
+    x3328 = crate::mul_add::f32x8(-x161 * x3187, -x161, x3187, x3325);
+    x3329 = x161 * x3254;
+    x3331 = crate::mul_add::f32x8(x162 * x3187, x162, x3187, x3329);
+    x3332 = x162 * x3261;
+    x3335 = crate::mul_add::f32x8(-x161 * x3194, -x161, x3194, x3332);
+    x3336 = x161 * x3261;
+    x3338 = crate::mul_add::f32x8(x162 * x3194, x162, x3194, x3336);
     x3345 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.1455f32) * x3186,
+        -wide::f32x8::splat(0.1455f32) * x3180,
         -wide::f32x8::splat(0.1455f32),
-        x3186,
+        x3180,
         x3272,
     );
     x3346 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.1455f32) * x3193,
+        -wide::f32x8::splat(0.1455f32) * x3187,
         -wide::f32x8::splat(0.1455f32),
-        x3193,
+        x3187,
         x3273,
     );
-    x3347 = x3344 - x1972;
+    x3347 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x3194,
+        -wide::f32x8::splat(0.1455f32),
+        x3194,
+        x3274,
+    );
     x3348 = x3345 - x1973;
     x3349 = x3346 - x1974;
-    x3350 = wide::f32x8::splat(0.02026702f32) * x3320;
-    x3353 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.002075638f32) * x3323,
+    x3350 = x3347 - x1975;
+    x3351 = wide::f32x8::splat(0.02026702f32) * x3321;
+    x3354 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.002075638f32) * x3324,
         wide::f32x8::splat(0.002075638f32),
-        x3323,
-        -x3350,
+        x3324,
+        -x3351,
     );
-    out[0][19] = x3353;
-    x3354 = wide::f32x8::splat(0.02026702f32) * x3327;
-    x3357 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.002075638f32) * x3330,
+    out[0][19] = x3354;
+    x3355 = wide::f32x8::splat(0.02026702f32) * x3328;
+    x3358 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.002075638f32) * x3331,
         wide::f32x8::splat(0.002075638f32),
-        x3330,
-        -x3354,
+        x3331,
+        -x3355,
     );
-    out[1][19] = x3357;
-    x3358 = wide::f32x8::splat(0.02026702f32) * x3334;
-    x3361 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.002075638f32) * x3337,
+    out[1][19] = x3358;
+    x3359 = wide::f32x8::splat(0.02026702f32) * x3335;
+    x3362 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.002075638f32) * x3338,
         wide::f32x8::splat(0.002075638f32),
-        x3337,
-        -x3358,
+        x3338,
+        -x3359,
     );
-    out[2][19] = x3361;
-    x3362 = wide::f32x8::splat(0.00000023039581f32) * x3320;
-    x3365 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.005736824f32) * x3250,
-        wide::f32x8::splat(0.005736824f32),
-        x3250,
-        -x3362,
+    out[2][19] = x3362;
+    x3363 = wide::f32x8::splat(0.0000004303958f32) * x3321;
+    x3366 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005179494f32) * x3251,
+        wide::f32x8::splat(0.005179494f32),
+        x3251,
+        -x3363,
     );
-    x3368 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.0000016502393f32) * x3323,
-        -wide::f32x8::splat(0.0000016502393f32),
-        x3323,
-        x3365,
+    x3369 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000004650239f32) * x3324,
+        -wide::f32x8::splat(0.000004650239f32),
+        x3324,
+        x3366,
     );
-    x3369 = wide::f32x8::splat(0.00000023039581f32) * x3327;
-    x3372 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.005736824f32) * x3257,
-        wide::f32x8::splat(0.005736824f32),
-        x3257,
-        -x3369,
+    x3370 = wide::f32x8::splat(0.0000004303958f32) * x3328;
+    x3373 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005179494f32) * x3258,
+        wide::f32x8::splat(0.005179494f32),
+        x3258,
+        -x3370,
     );
-    x3375 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.0000016502393f32) * x3330,
-        -wide::f32x8::splat(0.0000016502393f32),
-        x3330,
-        x3372,
+    x3376 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000004650239f32) * x3331,
+        -wide::f32x8::splat(0.000004650239f32),
+        x3331,
+        x3373,
     );
-    x3376 = wide::f32x8::splat(0.00000023039581f32) * x3334;
-    x3379 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.005736824f32) * x3264,
-        wide::f32x8::splat(0.005736824f32),
-        x3264,
-        -x3376,
+    x3377 = wide::f32x8::splat(0.0000004303958f32) * x3335;
+    x3380 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005179494f32) * x3265,
+        wide::f32x8::splat(0.005179494f32),
+        x3265,
+        -x3377,
     );
-    x3382 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.0000016502393f32) * x3337,
-        -wide::f32x8::splat(0.0000016502393f32),
-        x3337,
-        x3379,
+    x3383 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.000004650239f32) * x3338,
+        -wide::f32x8::splat(0.000004650239f32),
+        x3338,
+        x3380,
     );
-    x3383 = x3348 * x3361;
-    x3385 = crate::mul_add::f32x8(-x3349 * x3357, -x3349, x3357, x3383);
-    x3386 = x3349 * x3353;
-    x3388 = crate::mul_add::f32x8(-x3347 * x3361, -x3347, x3361, x3386);
-    x3389 = x3347 * x3357;
-    x3391 = crate::mul_add::f32x8(-x3348 * x3353, -x3348, x3353, x3389);
-    x3392 = x3368 + x3385;
-    out[3][19] = x3392;
-    x3393 = x3375 + x3388;
-    out[4][19] = x3393;
-    x3394 = x3382 + x3391;
-    out[5][19] = x3394;
-    x3395 = x38 * x166;
-    x3398 = crate::mul_add::f32x8(-x42 * x165, -x42, x165, x3395);
-    x3399 = x38 * x165;
-    x3401 = crate::mul_add::f32x8(x42 * x166, x42, x166, x3399);
-    x3402 = x44 * x166;
-    x3405 = crate::mul_add::f32x8(-x49 * x165, -x49, x165, x3402);
-    x3406 = x44 * x165;
-    x3408 = crate::mul_add::f32x8(x49 * x166, x49, x166, x3406);
-    x3409 = x51 * x166;
-    x3412 = crate::mul_add::f32x8(-x56 * x165, -x56, x165, x3409);
-    x3413 = x51 * x165;
-    x3415 = crate::mul_add::f32x8(x56 * x166, x56, x166, x3413);
-    x3416 = crate::mul_add::f32x8(
+    x3384 = x3349 * x3362;
+    x3386 = crate::mul_add::f32x8(-x3350 * x3358, -x3350, x3358, x3384);
+    x3387 = x3350 * x3354;
+    x3389 = crate::mul_add::f32x8(-x3348 * x3362, -x3348, x3362, x3387);
+    x3390 = x3348 * x3358;
+    x3392 = crate::mul_add::f32x8(-x3349 * x3354, -x3349, x3354, x3390);
+    x3393 = x3369 + x3386;
+    out[3][19] = x3393;
+    x3394 = x3376 + x3389;
+    out[4][19] = x3394;
+    x3395 = x3383 + x3392;
+    out[5][19] = x3395;
+    x3396 = x38 * x166;
+    x3399 = crate::mul_add::f32x8(-x42 * x165, -x42, x165, x3396);
+    x3400 = x38 * x165;
+    x3402 = crate::mul_add::f32x8(x42 * x166, x42, x166, x3400);
+    x3403 = x44 * x166;
+    x3406 = crate::mul_add::f32x8(-x49 * x165, -x49, x165, x3403);
+    x3407 = x44 * x165;
+    x3409 = crate::mul_add::f32x8(x49 * x166, x49, x166, x3407);
+    x3410 = x51 * x166;
+    x3413 = crate::mul_add::f32x8(-x56 * x165, -x56, x165, x3410);
+    x3414 = x51 * x165;
+    x3416 = crate::mul_add::f32x8(x56 * x166, x56, x166, x3414);
+    x3417 = crate::mul_add::f32x8(
         x39 * wide::f32x8::splat(0.35216f32),
         x39,
         wide::f32x8::splat(0.35216f32),
-        x3108,
+        x3109,
     );
-    x3417 = crate::mul_add::f32x8(
+    x3418 = crate::mul_add::f32x8(
         x41 * wide::f32x8::splat(0.49314f32),
         x41,
         wide::f32x8::splat(0.49314f32),
-        x3416,
+        x3417,
     );
-    x3418 = crate::mul_add::f32x8(
+    x3419 = crate::mul_add::f32x8(
         x47 * wide::f32x8::splat(0.17608f32),
         x47,
         wide::f32x8::splat(0.17608f32),
-        x3114,
+        x3115,
     );
-    x3419 = crate::mul_add::f32x8(
+    x3420 = crate::mul_add::f32x8(
         x48 * wide::f32x8::splat(0.49314f32),
         x48,
         wide::f32x8::splat(0.49314f32),
-        x3418,
+        x3419,
     );
-    x3420 = crate::mul_add::f32x8(
+    x3421 = crate::mul_add::f32x8(
         x52 * wide::f32x8::splat(0.35216f32),
         x52,
         wide::f32x8::splat(0.35216f32),
-        x3120,
+        x3121,
     );
-    x3421 = crate::mul_add::f32x8(
+    x3422 = crate::mul_add::f32x8(
         x56 * wide::f32x8::splat(0.24657f32),
         x56,
         wide::f32x8::splat(0.24657f32),
-        x3420,
+        x3421,
     );
-    x3422 = q[0] + x3417;
-    x3423 = q[1] + x3419;
-    x3424 = q[2] + x3421;
-    x3425 = x3422 - x1972;
+    x3423 = q[0] + x3418;
+    x3424 = q[1] + x3420;
+    x3425 = q[2] + x3422;
     x3426 = x3423 - x1973;
     x3427 = x3424 - x1974;
-    x3430 = x499 * x3398;
-    x3433 = crate::mul_add::f32x8(-x496 * x3401, -x496, x3401, x3430);
-    out[0][20] = x3433;
-    x3434 = x499 * x3405;
-    x3437 = crate::mul_add::f32x8(-x496 * x3408, -x496, x3408, x3434);
-    out[1][20] = x3437;
-    x3438 = x499 * x3412;
-    x3441 = crate::mul_add::f32x8(-x496 * x3415, -x496, x3415, x3438);
-    out[2][20] = x3441;
-    x3442 = x501 * x3398;
-    x3444 = crate::mul_add::f32x8(x40 * x503, x40, x503, x3442);
-    x3446 = crate::mul_add::f32x8(x504 * x3401, x504, x3401, x3444);
-    x3447 = x501 * x3405;
-    x3449 = crate::mul_add::f32x8(x47 * x503, x47, x503, x3447);
-    x3451 = crate::mul_add::f32x8(x504 * x3408, x504, x3408, x3449);
-    x3452 = x501 * x3412;
-    x3454 = crate::mul_add::f32x8(x53 * x503, x53, x503, x3452);
-    x3456 = crate::mul_add::f32x8(x504 * x3415, x504, x3415, x3454);
-    x3457 = x3426 * x3441;
-    x3459 = crate::mul_add::f32x8(-x3427 * x3437, -x3427, x3437, x3457);
-    x3460 = x3427 * x3433;
-    x3462 = crate::mul_add::f32x8(-x3425 * x3441, -x3425, x3441, x3460);
-    x3463 = x3425 * x3437;
-    x3465 = crate::mul_add::f32x8(-x3426 * x3433, -x3426, x3433, x3463);
-    x3466 = x3446 + x3459;
-    out[3][20] = x3466;
-    x3467 = x3451 + x3462;
-    out[4][20] = x3467;
-    x3468 = x3456 + x3465;
-    out[5][20] = x3468;
-    x3469 = x40 * x170;
-    x3471 = crate::mul_add::f32x8(x169 * x3401, x169, x3401, x3469);
-    x3472 = x40 * x169;
-    x3475 = crate::mul_add::f32x8(x170 * x3401, x170, x3401, -x3472);
-    x3476 = x47 * x170;
-    x3478 = crate::mul_add::f32x8(x169 * x3408, x169, x3408, x3476);
-    x3479 = x47 * x169;
-    x3482 = crate::mul_add::f32x8(x170 * x3408, x170, x3408, -x3479);
-    x3483 = x53 * x170;
-    x3485 = crate::mul_add::f32x8(x169 * x3415, x169, x3415, x3483);
-    x3486 = x53 * x169;
-    x3489 = crate::mul_add::f32x8(x170 * x3415, x170, x3415, -x3486);
-    x3490 = crate::mul_add::f32x8(
+    x3428 = x3425 - x1975;
+    x3431 = x500 * x3399;
+    x3434 = crate::mul_add::f32x8(-x497 * x3402, -x497, x3402, x3431);
+    out[0][20] = x3434;
+    x3435 = x500 * x3406;
+    x3438 = crate::mul_add::f32x8(-x497 * x3409, -x497, x3409, x3435);
+    out[1][20] = x3438;
+    x3439 = x500 * x3413;
+    x3442 = crate::mul_add::f32x8(-x497 * x3416, -x497, x3416, x3439);
+    out[2][20] = x3442;
+    x3443 = x502 * x3399;
+    x3445 = crate::mul_add::f32x8(x40 * x504, x40, x504, x3443);
+    x3447 = crate::mul_add::f32x8(x505 * x3402, x505, x3402, x3445);
+    x3448 = x502 * x3406;
+    x3450 = crate::mul_add::f32x8(x47 * x504, x47, x504, x3448);
+    x3452 = crate::mul_add::f32x8(x505 * x3409, x505, x3409, x3450);
+    x3453 = x502 * x3413;
+    x3455 = crate::mul_add::f32x8(x53 * x504, x53, x504, x3453);
+    x3457 = crate::mul_add::f32x8(x505 * x3416, x505, x3416, x3455);
+    x3458 = x3427 * x3442;
+    x3460 = crate::mul_add::f32x8(-x3428 * x3438, -x3428, x3438, x3458);
+    x3461 = x3428 * x3434;
+    x3463 = crate::mul_add::f32x8(-x3426 * x3442, -x3426, x3442, x3461);
+    x3464 = x3426 * x3438;
+    x3466 = crate::mul_add::f32x8(-x3427 * x3434, -x3427, x3434, x3464);
+    x3467 = x3447 + x3460;
+    out[3][20] = x3467;
+    x3468 = x3452 + x3463;
+    out[4][20] = x3468;
+    x3469 = x3457 + x3466;
+    out[5][20] = x3469;
+    x3470 = x40 * x170;
+    x3472 = crate::mul_add::f32x8(x169 * x3402, x169, x3402, x3470);
+    x3473 = x40 * x169;
+    x3476 = crate::mul_add::f32x8(x170 * x3402, x170, x3402, -x3473);
+    x3477 = x47 * x170;
+    x3479 = crate::mul_add::f32x8(x169 * x3409, x169, x3409, x3477);
+    x3480 = x47 * x169;
+    x3483 = crate::mul_add::f32x8(x170 * x3409, x170, x3409, -x3480);
+    x3484 = x53 * x170;
+    x3486 = crate::mul_add::f32x8(x169 * x3416, x169, x3416, x3484);
+    x3487 = x53 * x169;
+    x3490 = crate::mul_add::f32x8(x170 * x3416, x170, x3416, -x3487);
+    x3491 = crate::mul_add::f32x8(
         x39 * wide::f32x8::splat(0.115f32),
         x39,
         wide::f32x8::splat(0.115f32),
-        x3422,
-    );
-    x3491 = crate::mul_add::f32x8(
-        x47 * wide::f32x8::splat(0.0575f32),
-        x47,
-        wide::f32x8::splat(0.0575f32),
         x3423,
     );
     x3492 = crate::mul_add::f32x8(
+        x47 * wide::f32x8::splat(0.0575f32),
+        x47,
+        wide::f32x8::splat(0.0575f32),
+        x3424,
+    );
+    x3493 = crate::mul_add::f32x8(
         x52 * wide::f32x8::splat(0.115f32),
         x52,
         wide::f32x8::splat(0.115f32),
-        x3424,
+        x3425,
     );
-    x3493 = x3490 - x1972;
     x3494 = x3491 - x1973;
     x3495 = x3492 - x1974;
-    x3497 = wide::f32x8::splat(0.06599175f32) - x413;
-    x3498 = x3471 * x3497;
-    x3500 = crate::mul_add::f32x8(x434 * x3475, x434, x3475, x3498);
-    out[0][21] = x3500;
-    x3501 = x3478 * x3497;
-    x3503 = crate::mul_add::f32x8(x434 * x3482, x434, x3482, x3501);
-    out[1][21] = x3503;
-    x3504 = x3485 * x3497;
-    x3506 = crate::mul_add::f32x8(x434 * x3489, x434, x3489, x3504);
-    out[2][21] = x3506;
-    x3507 = x437 * x3398;
-    x3509 = crate::mul_add::f32x8(x438 * x3471, x438, x3471, x3507);
-    x3511 = crate::mul_add::f32x8(x439 * x3475, x439, x3475, x3509);
-    x3512 = x437 * x3405;
-    x3514 = crate::mul_add::f32x8(x438 * x3478, x438, x3478, x3512);
-    x3516 = crate::mul_add::f32x8(x439 * x3482, x439, x3482, x3514);
-    x3517 = x437 * x3412;
-    x3519 = crate::mul_add::f32x8(x438 * x3485, x438, x3485, x3517);
-    x3521 = crate::mul_add::f32x8(x439 * x3489, x439, x3489, x3519);
-    x3522 = x3494 * x3506;
-    x3524 = crate::mul_add::f32x8(-x3495 * x3503, -x3495, x3503, x3522);
-    x3525 = x3495 * x3500;
-    x3527 = crate::mul_add::f32x8(-x3493 * x3506, -x3493, x3506, x3525);
-    x3528 = x3493 * x3503;
-    x3530 = crate::mul_add::f32x8(-x3494 * x3500, -x3494, x3500, x3528);
-    x3531 = x3511 + x3524;
-    out[3][21] = x3531;
-    x3532 = x3516 + x3527;
-    out[4][21] = x3532;
-    x3533 = x3521 + x3530;
-    out[5][21] = x3533;
-    x3534 = x173 * x3398;
-    x3536 = crate::mul_add::f32x8(x172 * x3471, x172, x3471, x3534);
-    x3537 = x172 * x3398;
-    x3540 = crate::mul_add::f32x8(x173 * x3471, x173, x3471, -x3537);
-    x3541 = x173 * x3405;
-    x3543 = crate::mul_add::f32x8(x172 * x3478, x172, x3478, x3541);
-    x3544 = x172 * x3405;
-    x3547 = crate::mul_add::f32x8(x173 * x3478, x173, x3478, -x3544);
-    x3548 = x173 * x3412;
-    x3550 = crate::mul_add::f32x8(x172 * x3485, x172, x3485, x3548);
-    x3551 = x172 * x3412;
-    x3554 = crate::mul_add::f32x8(x173 * x3485, x173, x3485, -x3551);
-    x3561 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.1025f32) * x3475,
-        -wide::f32x8::splat(0.1025f32),
-        x3475,
-        x3490,
-    );
+    x3496 = x3493 - x1975;
+    x3498 = wide::f32x8::splat(0.06599175f32) - x414;
+    x3499 = x3472 * x3498;
+    x3501 = crate::mul_add::f32x8(x435 * x3476, x435, x3476, x3499);
+    out[0][21] = x3501;
+    x3502 = x3479 * x3498;
+    x3504 = crate::mul_add::f32x8(x435 * x3483, x435, x3483, x3502);
+    out[1][21] = x3504;
+    x3505 = x3486 * x3498;
+    x3507 = crate::mul_add::f32x8(x435 * x3490, x435, x3490, x3505);
+    out[2][21] = x3507;
+    x3508 = x438 * x3399;
+    x3510 = crate::mul_add::f32x8(x439 * x3472, x439, x3472, x3508);
+    x3512 = crate::mul_add::f32x8(x440 * x3476, x440, x3476, x3510);
+    x3513 = x438 * x3406;
+    x3515 = crate::mul_add::f32x8(x439 * x3479, x439, x3479, x3513);
+    x3517 = crate::mul_add::f32x8(x440 * x3483, x440, x3483, x3515);
+    x3518 = x438 * x3413;
+    x3520 = crate::mul_add::f32x8(x439 * x3486, x439, x3486, x3518);
+    x3522 = crate::mul_add::f32x8(x440 * x3490, x440, x3490, x3520);
+    x3523 = x3495 * x3507;
+    x3525 = crate::mul_add::f32x8(-x3496 * x3504, -x3496, x3504, x3523);
+    x3526 = x3496 * x3501;
+    x3528 = crate::mul_add::f32x8(-x3494 * x3507, -x3494, x3507, x3526);
+    x3529 = x3494 * x3504;
+    x3531 = crate::mul_add::f32x8(-x3495 * x3501, -x3495, x3501, x3529);
+    x3532 = x3512 + x3525;
+    out[3][21] = x3532;
+    x3533 = x3517 + x3528;
+    out[4][21] = x3533;
+    x3534 = x3522 + x3531;
+    out[5][21] = x3534;
+    x3535 = x173 * x3399;
+    x3537 = crate::mul_add::f32x8(x172 * x3472, x172, x3472, x3535);
+    x3538 = x172 * x3399;
+    x3541 = crate::mul_add::f32x8(x173 * x3472, x173, x3472, -x3538);
+    x3542 = x173 * x3406;
+    x3544 = crate::mul_add::f32x8(x172 * x3479, x172, x3479, x3542);
+    x3545 = x172 * x3406;
+    x3548 = crate::mul_add::f32x8(x173 * x3479, x173, x3479, -x3545);
+    x3549 = x173 * x3413;
+    x3551 = crate::mul_add::f32x8(x172 * x3486, x172, x3486, x3549);
+    x3552 = x172 * x3413;
+    x3555 = crate::mul_add::f32x8(x173 * x3486, x173, x3486, -x3552);
     x3562 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.1025f32) * x3482,
+        -wide::f32x8::splat(0.1025f32) * x3476,
         -wide::f32x8::splat(0.1025f32),
-        x3482,
+        x3476,
         x3491,
     );
     x3563 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.1025f32) * x3489,
+        -wide::f32x8::splat(0.1025f32) * x3483,
         -wide::f32x8::splat(0.1025f32),
-        x3489,
+        x3483,
         x3492,
     );
-    x3564 = x3561 - x1972;
+    x3564 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1025f32) * x3490,
+        -wide::f32x8::splat(0.1025f32),
+        x3490,
+        x3493,
+    );
     x3565 = x3562 - x1973;
     x3566 = x3563 - x1974;
-    x3568 = wide::f32x8::splat(0.01517249f32) * x3536;
-    x3570 = crate::mul_add::f32x8(x364 * x3540, x364, x3540, x3568);
-    out[0][22] = x3570;
-    x3571 = wide::f32x8::splat(0.01517249f32) * x3543;
-    x3573 = crate::mul_add::f32x8(x364 * x3547, x364, x3547, x3571);
-    out[1][22] = x3573;
-    x3574 = wide::f32x8::splat(0.01517249f32) * x3550;
-    x3576 = crate::mul_add::f32x8(x364 * x3554, x364, x3554, x3574);
-    out[2][22] = x3576;
-    x3577 = x370 * x3536;
-    x3579 = crate::mul_add::f32x8(x372 * x3540, x372, x3540, x3577);
-    x3581 = crate::mul_add::f32x8(x373 * x3475, x373, x3475, x3579);
-    x3582 = x370 * x3543;
-    x3584 = crate::mul_add::f32x8(x372 * x3547, x372, x3547, x3582);
-    x3586 = crate::mul_add::f32x8(x373 * x3482, x373, x3482, x3584);
-    x3587 = x370 * x3550;
-    x3589 = crate::mul_add::f32x8(x372 * x3554, x372, x3554, x3587);
-    x3591 = crate::mul_add::f32x8(x373 * x3489, x373, x3489, x3589);
-    x3592 = x3565 * x3576;
-    x3594 = crate::mul_add::f32x8(-x3566 * x3573, -x3566, x3573, x3592);
-    x3595 = x3566 * x3570;
-    x3597 = crate::mul_add::f32x8(-x3564 * x3576, -x3564, x3576, x3595);
-    x3598 = x3564 * x3573;
-    x3600 = crate::mul_add::f32x8(-x3565 * x3570, -x3565, x3570, x3598);
-    x3601 = x3581 + x3594;
-    out[3][22] = x3601;
-    x3602 = x3586 + x3597;
-    out[4][22] = x3602;
-    x3603 = x3591 + x3600;
-    out[5][22] = x3603;
-    x3604 = x176 * x3536;
-    x3607 = crate::mul_add::f32x8(-x175 * x3475, -x175, x3475, x3604);
-    x3608 = x175 * x3536;
-    x3610 = crate::mul_add::f32x8(x176 * x3475, x176, x3475, x3608);
-    x3611 = x176 * x3543;
-    x3614 = crate::mul_add::f32x8(-x175 * x3482, -x175, x3482, x3611);
-    x3615 = x175 * x3543;
-    x3617 = crate::mul_add::f32x8(x176 * x3482, x176, x3482, x3615);
-    x3618 = x176 * x3550;
-    x3621 = crate::mul_add::f32x8(-x175 * x3489, -x175, x3489, x3618);
-    x3622 = x175 * x3550;
-    x3624 = crate::mul_add::f32x8(x176 * x3489, x176, x3489, x3622);
-    x3631 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.1455f32) * x3475,
-        -wide::f32x8::splat(0.1455f32),
-        x3475,
-        x3561,
-    );
+    x3567 = x3564 - x1975;
+    x3569 = wide::f32x8::splat(0.01517249f32) * x3537;
+    x3571 = crate::mul_add::f32x8(x365 * x3541, x365, x3541, x3569);
+    out[0][22] = x3571;
+    x3572 = wide::f32x8::splat(0.01517249f32) * x3544;
+    x3574 = crate::mul_add::f32x8(x365 * x3548, x365, x3548, x3572);
+    out[1][22] = x3574;
+    x3575 = wide::f32x8::splat(0.01517249f32) * x3551;
+    x3577 = crate::mul_add::f32x8(x365 * x3555, x365, x3555, x3575);
+    out[2][22] = x3577;
+    x3578 = x371 * x3537;
+    x3580 = crate::mul_add::f32x8(x373 * x3541, x373, x3541, x3578);
+    x3582 = crate::mul_add::f32x8(x374 * x3476, x374, x3476, x3580);
+    x3583 = x371 * x3544;
+    x3585 = crate::mul_add::f32x8(x373 * x3548, x373, x3548, x3583);
+    x3587 = crate::mul_add::f32x8(x374 * x3483, x374, x3483, x3585);
+    x3588 = x371 * x3551;
+    x3590 = crate::mul_add::f32x8(x373 * x3555, x373, x3555, x3588);
+    x3592 = crate::mul_add::f32x8(x374 * x3490, x374, x3490, x3590);
+    x3593 = x3566 * x3577;
+    x3595 = crate::mul_add::f32x8(-x3567 * x3574, -x3567, x3574, x3593);
+    x3596 = x3567 * x3571;
+    x3598 = crate::mul_add::f32x8(-x3565 * x3577, -x3565, x3577, x3596);
+    x3599 = x3565 * x3574;
+    x3601 = crate::mul_add::f32x8(-x3566 * x3571, -x3566, x3571, x3599);
+    x3602 = x3582 + x3595;
+    out[3][22] = x3602;
+    x3603 = x3587 + x3598;
+    out[4][22] = x3603;
+    x3604 = x3592 + x3601;
+    out[5][22] = x3604;
+    x3605 = x176 * x3537;
+    x3608 = crate::mul_add::f32x8(-x175 * x3476, -x175, x3476, x3605);
+    x3609 = x175 * x3537;
+    x3611 = crate::mul_add::f32x8(x176 * x3476, x176, x3476, x3609);
+    x3612 = x176 * x3544;
+    x3615 = crate::mul_add::f32x8(-x175 * x3483, -x175, x3483, x3612);
+    x3616 = x175 * x3544;
+    x3618 = crate::mul_add::f32x8(x176 * x3483, x176, x3483, x3616);
+    x3619 = x176 * x3551;
+    x3622 = crate::mul_add::f32x8(-x175 * x3490, -x175, x3490, x3619);
+    x3623 = x175 * x3551;
+    x3625 = crate::mul_add::f32x8(x176 * x3490, x176, x3490, x3623);
     x3632 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.1455f32) * x3482,
+        -wide::f32x8::splat(0.1455f32) * x3476,
         -wide::f32x8::splat(0.1455f32),
-        x3482,
+        x3476,
         x3562,
     );
     x3633 = crate::mul_add::f32x8(
-        -wide::f32x8::splat(0.1455f32) * x3489,
+        -wide::f32x8::splat(0.1455f32) * x3483,
         -wide::f32x8::splat(0.1455f32),
-        x3489,
+        x3483,
         x3563,
     );
-    x3634 = x3631 - x1972;
+    x3634 = crate::mul_add::f32x8(
+        -wide::f32x8::splat(0.1455f32) * x3490,
+        -wide::f32x8::splat(0.1455f32),
+        x3490,
+        x3564,
+    );
     x3635 = x3632 - x1973;
     x3636 = x3633 - x1974;
-    x3637 = wide::f32x8::splat(0.02026702f32) * x3607;
-    x3640 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.002075638f32) * x3610,
+    x3637 = x3634 - x1975;
+    x3638 = wide::f32x8::splat(0.02026702f32) * x3608;
+    x3641 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.002075638f32) * x3611,
         wide::f32x8::splat(0.002075638f32),
-        x3610,
-        -x3637,
+        x3611,
+        -x3638,
     );
-    out[0][23] = x3640;
-    x3641 = wide::f32x8::splat(0.02026702f32) * x3614;
-    x3644 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.002075638f32) * x3617,
+    out[0][23] = x3641;
+    x3642 = wide::f32x8::splat(0.02026702f32) * x3615;
+    x3645 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.002075638f32) * x3618,
         wide::f32x8::splat(0.002075638f32),
-        x3617,
-        -x3641,
+        x3618,
+        -x3642,
     );
-    out[1][23] = x3644;
-    x3645 = wide::f32x8::splat(0.02026702f32) * x3621;
-    x3648 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.002075638f32) * x3624,
+    out[1][23] = x3645;
+    x3646 = wide::f32x8::splat(0.02026702f32) * x3622;
+    x3649 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.002075638f32) * x3625,
         wide::f32x8::splat(0.002075638f32),
-        x3624,
-        -x3645,
+        x3625,
+        -x3646,
     );
-    out[2][23] = x3648;
-    x3649 = wide::f32x8::splat(0.00000023039581f32) * x3607;
-    x3651 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.005736824f32) * x3540,
-        wide::f32x8::splat(0.005736824f32),
-        x3540,
-        x3649,
+    out[2][23] = x3649;
+    x3650 = wide::f32x8::splat(0.0000004303958f32) * x3608;
+    x3652 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005179494f32) * x3541,
+        wide::f32x8::splat(0.005179494f32),
+        x3541,
+        x3650,
     );
-    x3653 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0000016502393f32) * x3610,
-        wide::f32x8::splat(0.0000016502393f32),
-        x3610,
-        x3651,
+    x3654 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000004650239f32) * x3611,
+        wide::f32x8::splat(0.000004650239f32),
+        x3611,
+        x3652,
     );
-    x3654 = wide::f32x8::splat(0.00000023039581f32) * x3614;
-    x3656 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.005736824f32) * x3547,
-        wide::f32x8::splat(0.005736824f32),
-        x3547,
-        x3654,
+    x3655 = wide::f32x8::splat(0.0000004303958f32) * x3615;
+    x3657 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005179494f32) * x3548,
+        wide::f32x8::splat(0.005179494f32),
+        x3548,
+        x3655,
     );
-    x3658 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0000016502393f32) * x3617,
-        wide::f32x8::splat(0.0000016502393f32),
-        x3617,
-        x3656,
+    x3659 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000004650239f32) * x3618,
+        wide::f32x8::splat(0.000004650239f32),
+        x3618,
+        x3657,
     );
-    x3659 = wide::f32x8::splat(0.00000023039581f32) * x3621;
-    x3661 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.005736824f32) * x3554,
-        wide::f32x8::splat(0.005736824f32),
-        x3554,
-        x3659,
+    x3660 = wide::f32x8::splat(0.0000004303958f32) * x3622;
+    x3662 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.005179494f32) * x3555,
+        wide::f32x8::splat(0.005179494f32),
+        x3555,
+        x3660,
     );
-    x3663 = crate::mul_add::f32x8(
-        wide::f32x8::splat(0.0000016502393f32) * x3624,
-        wide::f32x8::splat(0.0000016502393f32),
-        x3624,
-        x3661,
+    x3664 = crate::mul_add::f32x8(
+        wide::f32x8::splat(0.000004650239f32) * x3625,
+        wide::f32x8::splat(0.000004650239f32),
+        x3625,
+        x3662,
     );
-    x3664 = x3635 * x3648;
-    x3666 = crate::mul_add::f32x8(-x3636 * x3644, -x3636, x3644, x3664);
-    x3667 = x3636 * x3640;
-    x3669 = crate::mul_add::f32x8(-x3634 * x3648, -x3634, x3648, x3667);
-    x3670 = x3634 * x3644;
-    x3672 = crate::mul_add::f32x8(-x3635 * x3640, -x3635, x3640, x3670);
-    x3673 = x3653 + x3666;
-    out[3][23] = x3673;
-    x3674 = x3658 + x3669;
-    out[4][23] = x3674;
-    x3675 = x3663 + x3672;
-    out[5][23] = x3675;
+    x3665 = x3636 * x3649;
+    x3667 = crate::mul_add::f32x8(-x3637 * x3645, -x3637, x3645, x3665);
+    x3668 = x3637 * x3641;
+    x3670 = crate::mul_add::f32x8(-x3635 * x3649, -x3635, x3649, x3668);
+    x3671 = x3635 * x3645;
+    x3673 = crate::mul_add::f32x8(-x3636 * x3641, -x3636, x3641, x3671);
+    x3674 = x3654 + x3667;
+    out[3][23] = x3674;
+    x3675 = x3659 + x3670;
+    out[4][23] = x3675;
+    x3676 = x3664 + x3673;
+    out[5][23] = x3676;
 }
