@@ -3,20 +3,21 @@
 use super::fusion::fusions;
 use crate::symbolic::Function;
 
-/// Operation counts of Pinocchio 4.1's algorithms on this repository's humanoid, run on CasADi 3.7
-/// `SX` (Pinocchio's templates, `pinocchio/autodiff/casadi.hpp`) and reduced by CasADi's `cse`,
-/// counted like ours (every instruction but inputs, outputs and constants). Measured by
-/// `benches/compare/pinocchio_casadi_gen.cpp` (`cargo xtask bench-compare`, `pincasadi_ops.tsv`);
-/// shown next to ours when the robot is the humanoid. (The anchors of issue 4, 4,099 for A_G …, were
-/// counted on another machine's model and before `cse`.)
+/// Operation counts of Pinocchio 4.1's algorithms on this repository's humanoid (the released MIT
+/// Humanoid, `robots/humanoid.urdf`), run on CasADi 3.8 `SX` (Pinocchio's templates,
+/// `pinocchio/autodiff/casadi.hpp`) and reduced by CasADi's `cse`, counted like ours (every instruction
+/// but inputs, outputs and constants). Measured by `benches/compare/pinocchio_casadi_gen.cpp`
+/// (`cargo xtask bench-compare`, `pincasadi_ops.tsv`; 2026-12-17, pin 4.1.0, casadi 3.8.2); shown next
+/// to ours when the robot is the humanoid. Before `cse` the same pipeline counts 4,099 for A_G and
+/// 11,928 for Ȧ_G: issue 4's anchors, which were counted on this robot.
 pub const CASADI_HUMANOID: [(&str, usize); 8] = [
-    ("centroidal_map", 3_501),
-    ("centroidal_map_time_variation", 10_766),
-    ("centroidal_map_and_time_variation", 11_648),
-    ("aba", 9_291),
-    ("mass_matrix", 2_562),
-    ("rnea", 3_423),
-    ("centroidal_momentum", 1_855),
+    ("centroidal_map", 3_992),
+    ("centroidal_map_time_variation", 11_257),
+    ("centroidal_map_and_time_variation", 12_139),
+    ("aba", 9_471),
+    ("mass_matrix", 2_609),
+    ("rnea", 3_783),
+    ("centroidal_momentum", 2_035),
     ("center_of_mass", 324),
 ];
 
