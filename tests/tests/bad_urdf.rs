@@ -665,3 +665,38 @@ fn valid_control_loads() {
         Ok(Ok(_model)) => {}
     }
 }
+
+/// A point mass (positive mass, all-zero inertia tensor) is a valid rigid body: the released MIT
+/// Humanoid's hands are written that way (mass 0.01). Welded to its parent or alone on a revolute joint
+/// with its CoM off the axis, it loads, with the mass and the parallel-axis inertia it implies. A tensor
+/// just below zero on the same point mass is still rejected, naming the link.
+#[test]
+fn point_mass_is_valid_and_a_negative_tensor_is_not() {
+    let robot = |hand_inertia: &str| {
+        format!(
+            r#"<robot name="arm">
+  <link name="base"><inertial><mass value="2"/><inertia ixx="0.02" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.02"/></inertial></link>
+  <link name="forearm"><inertial><origin xyz="0 0 -0.1"/><mass value="0.5"/><inertia {hand_inertia}/></inertial></link>
+  <link name="hand"><inertial><origin xyz="0 0 -0.27"/><mass value="0.01"/><inertia {hand_inertia}/></inertial></link>
+  <joint name="elbow" type="revolute"><parent link="base"/><child link="forearm"/><axis xyz="0 1 0"/>
+    <limit lower="-1" upper="1" effort="10" velocity="10"/></joint>
+  <joint name="hand_link" type="fixed"><parent link="forearm"/><child link="hand"/><origin xyz="0 0 -0.27"/></joint>
+</robot>"#
+        )
+    };
+    let zero = r#"ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0""#;
+    let model = load_urdf_str(&robot(zero), "point_mass.urdf").expect("point masses load");
+    assert!((model.total_mass() - 2.51).abs() < 1e-15);
+    // One body on the elbow: 0.5 kg at 0.1 m and 0.01 kg at 0.54 m from the axis.
+    let b = model.joint_body_index("elbow").unwrap();
+    let inertia = &model.bodies[b].inertia;
+    assert!((inertia.mass - 0.51).abs() < 1e-15, "mass {}", inertia.mass);
+    let expected_iyy = 0.5 * 0.1 * 0.1 + 0.01 * 0.54 * 0.54;
+    let iyy = inertia.rotational.get(1, 1);
+    assert!((iyy - expected_iyy).abs() < 1e-15, "Iyy about the elbow {iyy}, expected {expected_iyy}");
+    assert!((inertia.first_moment[2] + (0.05 + 0.0054)).abs() < 1e-15, "first moment {:?}", inertia.first_moment);
+    let negative = r#"ixx="-1e-6" ixy="0" ixz="0" iyy="0" iyz="0" izz="0""#;
+    let err = load_urdf_str(&robot(negative), "negative.urdf").expect_err("a negative moment is rejected");
+    assert_eq!(err.kind, ErrorKind::NonPhysicalInertia, "{err}");
+    assert!(err.to_string().contains(r#"link "forearm""#), "{err}");
+}
