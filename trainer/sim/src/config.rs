@@ -7,7 +7,7 @@
 
 use crate::error::SimError;
 use crate::terrain::Terrain;
-use humanoid_dynamics::NUM_JOINTS;
+use humanoid_dynamics::{JOINT_EFFORT_LIMITS, JOINT_LOWER_LIMITS, JOINT_UPPER_LIMITS, JOINT_VELOCITY_LIMITS, NUM_JOINTS};
 
 /// Index of the right knee (a04) in joint order.
 pub const RIGHT_KNEE: usize = 3;
@@ -17,6 +17,17 @@ pub const RIGHT_ANKLE: usize = 4;
 pub const LEFT_KNEE: usize = 8;
 /// Index of the left ankle (a10) in joint order.
 pub const LEFT_ANKLE: usize = 9;
+
+/// Default joint positions \[rad\] of the paper's modular task (deployment branch, spec §1.6), the action offsets:
+/// hip yaw 0, hip ab/ad ∓0.1, hip pitch −0.724757, knee 1.412282, ankle −0.68752; shoulder pitch 0, shoulder
+/// ab/ad ∓0.1, shoulder yaw 0, elbow −0.1 (right side first). The one place this pose is written: the trainer's
+/// variants derive theirs from it.
+pub const DEFAULT_JOINT_POS: [f64; NUM_JOINTS] = [
+    0.0, -0.1, -0.724757, 1.412282, -0.68752, // right leg
+    0.0, 0.1, -0.724757, 1.412282, -0.68752, // left leg
+    0.0, -0.1, 0.0, -0.1, // right arm
+    0.0, 0.1, 0.0, -0.1, // left arm
+];
 
 /// Inertia added to a locked joint's diagonal of the mass matrix [kg·m²]: 10⁶ × the largest armature, enough
 /// that the joint's acceleration is ~10⁻⁶ of what it would be free (its rate is then zeroed exactly).
@@ -33,16 +44,22 @@ pub struct ActuatorConfig {
     /// `q_knee + q_ankle`; the PD law runs in motor space with the motor gains
     /// `diag(J⁻ᵀ·diag(K)·J⁻¹)` = (K_knee + K_ankle, K_ankle), then `τ_joint = Jᵀ·τ_motor` (spec §1.4). On by default.
     pub knee_ankle_coupling: bool,
-    /// Torque clip per joint [N·m], applied to the joint torque after the coupling.
+    /// Torque clip per joint [N·m], applied to the joint torque after the coupling (default: the URDF's
+    /// `effort`, [`humanoid_dynamics::JOINT_EFFORT_LIMITS`]).
     pub effort_limit: [f64; NUM_JOINTS],
-    /// Joint rate limit per joint [rad/s]; the rates are clamped to ±this after every physics step (PhysX behaviour).
+    /// Joint rate limit per joint [rad/s]; the rates are clamped to ±this after every physics step (PhysX behaviour)
+    /// (default: the URDF's `velocity`, [`humanoid_dynamics::JOINT_VELOCITY_LIMITS`]).
     pub velocity_limit: [f64; NUM_JOINTS],
-    /// Joint position limits `[lower, upper]` \[rad\] (URDF); used for the soft limits of the reset.
+    /// Joint position limits `[lower, upper]` \[rad\] (default: the URDF's, [`humanoid_dynamics::JOINT_LOWER_LIMITS`]
+    /// and [`humanoid_dynamics::JOINT_UPPER_LIMITS`]); the soft limits of the reset and the task's rewards come from them.
     pub position_limit: [[f64; 2]; NUM_JOINTS],
     /// Soft position limit factor: the soft range is this fraction of the range about its midpoint (0.9).
     pub soft_position_factor: f64,
     /// Soft velocity limit factor (0.9), used to clamp the reset joint rates.
     pub soft_velocity_factor: f64,
+    /// Soft torque limit factor (0.8): the task's `joint_torque_limits` penalty starts at this fraction of the
+    /// effort limit (IsaacLab's soft torque limits; the simulator itself does not use it).
+    pub soft_torque_factor: f64,
     /// Joint friction (on by default).
     pub friction: JointFriction,
 }
@@ -147,6 +164,48 @@ pub struct SimConfig {
     /// rotor inertia of [`LOCKED_JOINT_INERTIA`] added to their diagonal of `M` (so the rest of the robot moves as
     /// if they were rigid), their rate set to 0 after every step, and no reset noise. All `false` by default.
     pub locked_joints: [bool; NUM_JOINTS],
+    /// Contacts of the collision shapes (ground, self-collision) and the illegal-contact threshold.
+    pub collision: CollisionConfig,
+    /// Joint position limits as constraints.
+    pub joint_limits: JointLimitConfig,
+}
+
+/// Contacts of the URDF collision shapes ([`crate::collision`]); they use the solver settings of
+/// [`ContactConfig`] and the environment's friction coefficient.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CollisionConfig {
+    /// Contacts between the robot's own bodies (on: the released simulator enables self-collision).
+    pub self_collision: bool,
+    /// Contacts of the collision shapes other than the feet with the ground (on; the feet touch it through their
+    /// toe and heel points).
+    pub body_ground: bool,
+    /// A listed body is in illegal contact when the norm of its net contact force exceeds this \[N\] (1, the
+    /// released termination threshold).
+    pub illegal_contact_force: f64,
+}
+
+impl Default for CollisionConfig {
+    fn default() -> Self {
+        CollisionConfig { self_collision: true, body_ground: true, illegal_contact_force: 1.0 }
+    }
+}
+
+/// Joint position limits ([`ActuatorConfig::position_limit`]) enforced as hard velocity-level constraints (as
+/// PhysX's articulation limits are): a joint whose free rate would carry it closer than `margin` to a limit in this
+/// step gets a unilateral row `±q̇ ≥ target` with the target of a contact (land on the limit when apart, push back
+/// by `β·depth/dt` when past it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointLimitConfig {
+    /// Whether the limits are enforced (on).
+    pub enabled: bool,
+    /// Activation margin \[rad\] (0.01).
+    pub margin: f64,
+}
+
+impl Default for JointLimitConfig {
+    fn default() -> Self {
+        JointLimitConfig { enabled: true, margin: 0.01 }
+    }
 }
 
 /// Per-joint values `[hip_yaw, hip_abad, hip_pitch, knee, ankle]` and `[shoulder_pitch, shoulder_abad,
@@ -162,27 +221,52 @@ fn per_joint(leg: [f64; 5], arm: [f64; 4]) -> [f64; NUM_JOINTS] {
 
 impl Default for ActuatorConfig {
     fn default() -> Self {
-        let mut position_limit = [[0.0; 2]; NUM_JOINTS];
-        let leg = [[-1.0, 1.0], [-1.2, 1.2], [-1.5, 1.5], [0.0, 2.2], [-0.8, 0.8]];
-        position_limit[0..5].copy_from_slice(&leg);
-        position_limit[5..10].copy_from_slice(&leg);
-        position_limit[10..14].copy_from_slice(&[[-3.14, 3.14], [-3.14, 0.1], [-3.14, 3.14], [-2.3, 1.7]]);
-        position_limit[14..18].copy_from_slice(&[[-3.14, 3.14], [-0.1, 3.14], [-3.14, 3.14], [-2.3, 1.7]]);
+        // Hard limits from the URDF, through the generated model (one source for every user).
+        let position_limit = core::array::from_fn(|k| [JOINT_LOWER_LIMITS[k], JOINT_UPPER_LIMITS[k]]);
         ActuatorConfig {
             stiffness: per_joint([30.0; 5], [60.0; 4]),
             damping: per_joint([1.0; 5], [2.0; 4]),
             knee_ankle_coupling: true,
-            effort_limit: per_joint([34.0, 34.0, 72.0, 144.0, 68.0], [34.0, 34.0, 34.0, 55.0]),
-            velocity_limit: per_joint([48.0, 48.0, 40.0, 20.0, 24.0], [50.0; 4]),
+            effort_limit: JOINT_EFFORT_LIMITS,
+            velocity_limit: JOINT_VELOCITY_LIMITS,
             position_limit,
             soft_position_factor: 0.9,
             soft_velocity_factor: 0.9,
+            soft_torque_factor: 0.8,
             friction: JointFriction {
                 enabled: true,
                 coulomb_torque: per_joint([0.0, 0.0, 0.0, 0.2, 0.1], [0.0, 0.0, 0.0, 0.1]),
                 regularization_velocity: 0.1,
             },
         }
+    }
+}
+
+impl ActuatorConfig {
+    /// Soft position limits `(lower, upper)` \[rad\]: each joint's range shrunk to `soft_position_factor` of itself
+    /// about its midpoint (e.g. knee [0.11, 2.09] with the URDF's [0, 2.2] and 0.9). The one computation: the reset
+    /// clamps to it and the task's `joint_pos_limits` penalty reads it.
+    pub fn soft_position_limits(&self) -> ([f64; NUM_JOINTS], [f64; NUM_JOINTS]) {
+        let mut lower = [0.0; NUM_JOINTS];
+        let mut upper = [0.0; NUM_JOINTS];
+        for k in 0..NUM_JOINTS {
+            let [lo, hi] = self.position_limit[k];
+            let (mid, half) = (0.5 * (lo + hi), 0.5 * (hi - lo) * self.soft_position_factor);
+            lower[k] = mid - half;
+            upper[k] = mid + half;
+        }
+        (lower, upper)
+    }
+
+    /// Soft velocity limits \[rad/s\]: `soft_velocity_factor · velocity_limit`.
+    pub fn soft_velocity_limits(&self) -> [f64; NUM_JOINTS] {
+        core::array::from_fn(|k| self.soft_velocity_factor * self.velocity_limit[k])
+    }
+
+    /// Soft torque limits \[N·m\]: `soft_torque_factor · effort_limit` (27.2 / 27.2 / 57.6 / 115.2 / 54.4 for the legs,
+    /// 27.2 shoulders, 44 elbows with the paper's values).
+    pub fn soft_torque_limits(&self) -> [f64; NUM_JOINTS] {
+        core::array::from_fn(|k| self.soft_torque_factor * self.effort_limit[k])
     }
 }
 
@@ -194,15 +278,10 @@ impl Default for ContactConfig {
 
 impl Default for SimConfig {
     fn default() -> Self {
-        let mut default_joint_pos = [0.0; NUM_JOINTS];
-        default_joint_pos[0..5].copy_from_slice(&[0.0, -0.1, -0.724757, 1.412282, -0.68752]);
-        default_joint_pos[5..10].copy_from_slice(&[0.0, 0.1, -0.724757, 1.412282, -0.68752]);
-        default_joint_pos[10..14].copy_from_slice(&[0.0, -0.1, 0.0, -0.1]);
-        default_joint_pos[14..18].copy_from_slice(&[0.0, 0.1, 0.0, -0.1]);
         SimConfig {
             physics_dt: 0.005,
             decimation: 4,
-            default_joint_pos,
+            default_joint_pos: DEFAULT_JOINT_POS,
             action_scale: 1.0,
             actuators: ActuatorConfig::default(),
             contact: ContactConfig::default(),
@@ -222,6 +301,8 @@ impl Default for SimConfig {
             },
             terrain: Terrain::Plane,
             locked_joints: [false; NUM_JOINTS],
+            collision: CollisionConfig::default(),
+            joint_limits: JointLimitConfig::default(),
         }
     }
 }
@@ -287,8 +368,19 @@ impl SimConfig {
         if !(a.soft_velocity_factor > 0.0 && a.soft_velocity_factor <= 1.0) {
             return bad("actuators.soft_velocity_factor (must be in (0, 1])", a.soft_velocity_factor.to_string());
         }
+        if !(a.soft_torque_factor > 0.0 && a.soft_torque_factor <= 1.0) {
+            return bad("actuators.soft_torque_factor (must be in (0, 1])", a.soft_torque_factor.to_string());
+        }
         if !(a.friction.regularization_velocity.is_finite() && a.friction.regularization_velocity > 0.0) {
             return bad("actuators.friction.regularization_velocity (must be > 0)", a.friction.regularization_velocity.to_string());
+        }
+        let f = self.collision.illegal_contact_force;
+        if !(f.is_finite() && f >= 0.0) {
+            return bad("collision.illegal_contact_force (must be ≥ 0 N)", f.to_string());
+        }
+        let m = self.joint_limits.margin;
+        if !(m.is_finite() && m >= 0.0) {
+            return bad("joint_limits.margin (must be ≥ 0 rad)", m.to_string());
         }
         let c = &self.contact;
         if !(c.baumgarte >= 0.0 && c.baumgarte <= 1.0) {

@@ -1,79 +1,117 @@
-//! Velocity-level contact with Coulomb friction: projected Gauss–Seidel on the Delassus system of the active
-//! contact points.
+//! Velocity-level constraints: projected Gauss–Seidel on the Delassus system of the active contacts (with Coulomb
+//! friction) and joint-limit rows (unilateral, frictionless).
 //!
-//! Per physics step the unknowns are the contact impulses `λ_i = (λ_n, λ_t1, λ_t2)` [N·s] in each point's contact
-//! frame. The post-step contact velocity is `u = u_free + (W + R)·λ` with `W = J·M⁻¹·Jᵀ` (the Delassus matrix) and
-//! the compliance `R = r·diag(W)`. The conditions are, per point: `λ_n ≥ 0`, `u_n ≥ u_n*`, `λ_n·(u_n − u_n*) = 0`
-//! (Signorini with a target normal velocity), and maximal dissipation inside the disc `‖λ_t‖ ≤ μ·λ_n` (Coulomb
-//! cone). Gauss–Seidel sweeps the points; the normal impulse is projected on `λ_n ≥ 0`, then the tangential pair is
-//! solved with its 2×2 block and projected on the disc, so the cone holds exactly after every sweep.
+//! Per physics step the unknowns are the contact impulses `λ_i = (λ_n, λ_t1, λ_t2)` [N·s] in each contact's frame,
+//! then one impulse `λ_j ≥ 0` per active joint limit [N·m·s]. The post-step constraint velocity is
+//! `u = u_free + (W + R)·λ` with `W = J·M⁻¹·Jᵀ` (the Delassus matrix) and the compliance `R = r·diag(W)`. The
+//! conditions are, per contact: `λ_n ≥ 0`, `u_n ≥ u_n*`, `λ_n·(u_n − u_n*) = 0` (Signorini with a target normal
+//! velocity), and maximal dissipation inside the disc `‖λ_t‖ ≤ μ_i·λ_n` (Coulomb cone); per limit row the same
+//! Signorini condition alone. Gauss–Seidel sweeps the contacts, then the limit rows; a contact's normal impulse is
+//! projected on `λ_n ≥ 0`, then its tangential pair is solved with its 2×2 block and projected on the disc, so the
+//! cone holds exactly after every sweep.
 
-/// The most contact points the solver takes (toe and heel of each foot).
-pub const MAX_CONTACT_POINTS: usize = 4;
-/// Rows of the largest problem (3 per point).
-pub const MAX_ROWS: usize = 3 * MAX_CONTACT_POINTS;
+/// The most contacts the solver takes: the four toe/heel points and
+/// [`crate::collision::MAX_DETECTED_CONTACTS`] others.
+pub const MAX_CONTACT_POINTS: usize = 4 + crate::collision::MAX_DETECTED_CONTACTS;
+/// The most joint-limit rows (one per joint).
+pub const MAX_LIMIT_ROWS: usize = humanoid_dynamics::NUM_JOINTS;
+/// Rows of the largest problem (3 per contact, 1 per limit).
+pub const MAX_ROWS: usize = 3 * MAX_CONTACT_POINTS + MAX_LIMIT_ROWS;
 
-/// One contact problem; rows `3i..3i+3` are point `i`'s `(normal, tangent 1, tangent 2)`.
+/// One constraint problem; rows `3i..3i+3` are contact `i`'s `(normal, tangent 1, tangent 2)`, rows
+/// `3·count + j` are limit row `j`.
 #[derive(Debug, Clone)]
 pub struct ContactProblem {
-    /// Active points (≤ [`MAX_CONTACT_POINTS`]).
+    /// Active contacts (≤ [`MAX_CONTACT_POINTS`]).
     pub count: usize,
-    /// Delassus matrix `J·M⁻¹·Jᵀ` [m/s per N·s], upper-left `3·count` block used.
+    /// Active limit rows (≤ [`MAX_LIMIT_ROWS`]).
+    pub limit_count: usize,
+    /// Delassus matrix `J·M⁻¹·Jᵀ` [m/s per N·s], upper-left `rows()` block used.
     pub delassus: [[f64; MAX_ROWS]; MAX_ROWS],
-    /// Contact-frame velocities [m/s] without contact impulses.
+    /// Constraint velocities [m/s, rad/s] without the impulses.
     pub free_velocity: [f64; MAX_ROWS],
-    /// Target normal velocity `u_n*` per point [m/s].
+    /// Target normal velocity `u_n*` per contact [m/s].
     pub normal_target: [f64; MAX_CONTACT_POINTS],
+    /// Friction coefficient per contact.
+    pub friction: [f64; MAX_CONTACT_POINTS],
+    /// Target velocity per limit row [rad/s].
+    pub limit_target: [f64; MAX_LIMIT_ROWS],
 }
 
 impl Default for ContactProblem {
     fn default() -> Self {
         ContactProblem {
             count: 0,
+            limit_count: 0,
             delassus: [[0.0; MAX_ROWS]; MAX_ROWS],
             free_velocity: [0.0; MAX_ROWS],
             normal_target: [0.0; MAX_CONTACT_POINTS],
+            friction: [0.0; MAX_CONTACT_POINTS],
+            limit_target: [0.0; MAX_LIMIT_ROWS],
         }
     }
 }
 
-/// Solves `problem` for the impulses `lambda` (contact frame, N·s; its first `3·count` entries are the warm start on
-/// entry and the result on return) with friction coefficient `mu`, `iterations` Gauss–Seidel sweeps and relative
-/// compliance `regularization`; the sweeps stop early once no impulse changes a contact velocity by more than
-/// `tolerance` [m/s] (`Δλ_r·W_rr`). Returns the number of sweeps (0 when the direct sticking solve was taken).
+impl ContactProblem {
+    /// Number of rows in use.
+    pub fn rows(&self) -> usize {
+        3 * self.count + self.limit_count
+    }
+
+    /// Target velocity of row `r` (tangential rows: 0).
+    fn target(&self, r: usize) -> f64 {
+        let contact_rows = 3 * self.count;
+        if r >= contact_rows {
+            self.limit_target[r - contact_rows]
+        } else if r % 3 == 0 {
+            self.normal_target[r / 3]
+        } else {
+            0.0
+        }
+    }
+}
+
+/// Solves `problem` for the impulses `lambda` (its first `rows()` entries are the warm start on entry and the result
+/// on return) with `iterations` Gauss–Seidel sweeps and relative compliance `regularization`; the sweeps stop early
+/// once no impulse changes a constraint velocity by more than `tolerance` (`Δλ_r·W_rr`). Returns the number of
+/// sweeps (0 when the direct solve was taken).
 ///
-/// When the warm start had every point sticking, first tries that case again: the linear system `(W + R)·λ = u* − u_free` (target
-/// normal velocities, zero slip) by Cholesky. If its solution has `λ_n ≥ 0` and lies inside every cone, it is the
-/// exact solution of the complementarity problem and is returned (the common case of a robot standing or in
-/// stance). Otherwise projected Gauss–Seidel runs from the warm start.
+/// When the warm start had every contact sticking and every limit row pressing, first tries that case again: the
+/// linear system `(W + R)·λ = u* − u_free` (target normal velocities, zero slip, limits at their targets) by
+/// Cholesky. If its solution has `λ_n ≥ 0`, `λ_limit ≥ 0` and lies inside every cone, it is the exact solution of
+/// the complementarity problem and is returned (the common case of a robot standing or in stance). Otherwise
+/// projected Gauss–Seidel runs from the warm start.
 pub fn solve(
     problem: &ContactProblem,
-    mu: f64,
     iterations: usize,
     tolerance: f64,
     regularization: f64,
     lambda: &mut [f64; MAX_ROWS],
 ) -> usize {
-    let n = 3 * problem.count;
+    let n = problem.rows();
+    let contact_rows = 3 * problem.count;
     let w = &problem.delassus;
     let mut compliance = [0.0; MAX_ROWS];
     for r in 0..n {
         compliance[r] = regularization * w[r][r];
     }
-    // Only worth trying when the warm start (last step's impulses) had every point pressing and inside its cone.
+    // Only worth trying when the warm start (last step's impulses) had every contact pressing and inside its cone.
     let was_sticking = (0..problem.count).all(|i| {
-        let (ln, l1, l2) = (lambda[3 * i], lambda[3 * i + 1], lambda[3 * i + 2]);
+        let (ln, l1, l2, mu) = (lambda[3 * i], lambda[3 * i + 1], lambda[3 * i + 2], problem.friction[i]);
         ln > 0.0 && l1 * l1 + l2 * l2 < 0.98 * mu * mu * ln * ln
-    });
+    }) && (contact_rows..n).all(|r| lambda[r] > 0.0);
     if was_sticking {
-        if let Some(sticking) = all_sticking(problem, &compliance, mu) {
+        if let Some(sticking) = all_sticking(problem, &compliance) {
             lambda[..n].copy_from_slice(&sticking[..n]);
             return 0;
         }
     }
-    // Keep the warm start inside the cone.
+    // Keep the warm start feasible.
     for i in 0..problem.count {
-        project(&mut lambda[3 * i..3 * i + 3], mu);
+        project(&mut lambda[3 * i..3 * i + 3], problem.friction[i]);
+    }
+    for r in contact_rows..n {
+        lambda[r] = lambda[r].max(0.0);
     }
     // u = u_free + (W + R)·λ, kept up to date as λ changes.
     let mut u = [0.0; MAX_ROWS];
@@ -113,11 +151,21 @@ pub fn solve(
                 lambda[b + 1] -= (a22 * u1 - a12 * u2) / det;
                 lambda[b + 2] -= (a11 * u2 - a12 * u1) / det;
             }
-            project(&mut lambda[b..b + 3], mu);
+            project(&mut lambda[b..b + 3], problem.friction[i]);
             for d in 0..3 {
                 let delta = lambda[b + d] - old[d];
                 largest_change = largest_change.max((delta * w[b + d][b + d]).abs());
                 apply(&mut u, b + d, delta);
+            }
+        }
+        for r in contact_rows..n {
+            let diagonal = w[r][r] + compliance[r];
+            if diagonal > 0.0 {
+                let old = lambda[r];
+                lambda[r] = (old - (u[r] - problem.target(r)) / diagonal).max(0.0);
+                let delta = lambda[r] - old;
+                largest_change = largest_change.max((delta * w[r][r]).abs());
+                apply(&mut u, r, delta);
             }
         }
         if largest_change < tolerance {
@@ -127,16 +175,16 @@ pub fn solve(
     iterations
 }
 
-/// The solution of `(W + R)·λ = u* − u_free` if it is positive definite and the solution is inside every cone.
-fn all_sticking(problem: &ContactProblem, compliance: &[f64; MAX_ROWS], mu: f64) -> Option<[f64; MAX_ROWS]> {
-    let n = 3 * problem.count;
+/// The solution of `(W + R)·λ = u* − u_free` if it is positive definite and the solution is inside every cone and
+/// presses every limit.
+fn all_sticking(problem: &ContactProblem, compliance: &[f64; MAX_ROWS]) -> Option<[f64; MAX_ROWS]> {
+    let n = problem.rows();
     let mut a = [[0.0; MAX_ROWS]; MAX_ROWS];
     let mut x = [0.0; MAX_ROWS];
     for r in 0..n {
         a[r][..n].copy_from_slice(&problem.delassus[r][..n]);
         a[r][r] += compliance[r];
-        let target = if r % 3 == 0 { problem.normal_target[r / 3] } else { 0.0 };
-        x[r] = target - problem.free_velocity[r];
+        x[r] = problem.target(r) - problem.free_velocity[r];
     }
     // In-place Cholesky a = G·Gᵀ (lower triangle).
     for j in 0..n {
@@ -173,10 +221,13 @@ fn all_sticking(problem: &ContactProblem, compliance: &[f64; MAX_ROWS], mu: f64)
         x[i] = v / a[i][i];
     }
     for i in 0..problem.count {
-        let (ln, l1, l2) = (x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+        let (ln, l1, l2, mu) = (x[3 * i], x[3 * i + 1], x[3 * i + 2], problem.friction[i]);
         if !(ln >= 0.0) || l1 * l1 + l2 * l2 > mu * mu * ln * ln {
             return None;
         }
+    }
+    if !(3 * problem.count..n).all(|r| x[r] >= 0.0) {
+        return None;
     }
     Some(x)
 }
@@ -205,6 +256,7 @@ mod tests {
     /// A unit point mass on the ground: W = I. Pressing down and sideways.
     fn point_mass(free: [f64; 3]) -> ContactProblem {
         let mut p = ContactProblem { count: 1, ..Default::default() };
+        p.friction[0] = 0.5;
         for r in 0..3 {
             p.delassus[r][r] = 1.0;
         }
@@ -216,7 +268,7 @@ mod tests {
     fn sticking_inside_the_cone() {
         let p = point_mass([-1.0, 0.3, 0.0]);
         let mut lambda = [0.0; MAX_ROWS];
-        solve(&p, 0.5, 20, 1e-12, 0.0, &mut lambda);
+        solve(&p, 20, 1e-12, 0.0, &mut lambda);
         assert!((lambda[0] - 1.0).abs() < 1e-12);
         assert!((lambda[1] + 0.3).abs() < 1e-12);
     }
@@ -225,7 +277,7 @@ mod tests {
     fn sliding_on_the_cone_boundary() {
         let p = point_mass([-1.0, 2.0, 0.0]);
         let mut lambda = [0.0; MAX_ROWS];
-        solve(&p, 0.5, 20, 1e-12, 0.0, &mut lambda);
+        solve(&p, 20, 1e-12, 0.0, &mut lambda);
         assert!((lambda[0] - 1.0).abs() < 1e-12);
         assert!((lambda[1] + 0.5).abs() < 1e-12);
     }
@@ -235,6 +287,7 @@ mod tests {
     #[test]
     fn direct_sticking_solution_matches_gauss_seidel() {
         let mut p = ContactProblem { count: 2, ..Default::default() };
+        p.friction[..2].fill(1.0);
         let w = [
             [2.0, 0.1, 0.0, 0.8, 0.0, 0.1],
             [0.1, 1.5, 0.2, 0.0, 0.4, 0.0],
@@ -248,7 +301,7 @@ mod tests {
         }
         p.free_velocity[..6].copy_from_slice(&[-1.0, 0.1, -0.05, -0.8, -0.1, 0.02]);
         let compliance = [0.0; MAX_ROWS];
-        let direct = all_sticking(&p, &compliance, 1.0).expect("sticking");
+        let direct = all_sticking(&p, &compliance).expect("sticking");
         for r in 0..6 {
             let u: f64 = p.free_velocity[r] + (0..6).map(|c| w[r][c] * direct[c]).sum::<f64>();
             assert!(u.abs() < 1e-12, "row {r}: {u}");
@@ -269,14 +322,48 @@ mod tests {
             assert!((lambda[r] - direct[r]).abs() < 1e-9);
         }
         // With μ too small for sticking, the direct path is rejected.
-        assert!(all_sticking(&p, &compliance, 0.01).is_none());
+        p.friction[..2].fill(0.01);
+        assert!(all_sticking(&p, &compliance).is_none());
     }
 
     #[test]
     fn separating_point_gets_no_impulse() {
         let p = point_mass([0.5, 2.0, 1.0]);
-        let mut lambda = [3.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-        solve(&p, 0.5, 5, 1e-12, 0.0, &mut lambda);
+        let mut lambda = [0.0; MAX_ROWS];
+        lambda[..2].copy_from_slice(&[3.0, 1.0]);
+        solve(&p, 5, 1e-12, 0.0, &mut lambda);
         assert_eq!(&lambda[..3], &[0.0, 0.0, 0.0]);
+    }
+
+    /// A unit-inertia joint pushed into its limit (free rate −2 rad/s, target 0): the limit row takes exactly the
+    /// impulse that stops it, alone and next to a contact; a joint moving away gets none.
+    #[test]
+    fn limit_rows_stop_the_joint_and_release() {
+        let mut p = ContactProblem { count: 0, limit_count: 1, ..Default::default() };
+        p.delassus[0][0] = 1.0;
+        p.free_velocity[0] = -2.0;
+        let mut lambda = [0.0; MAX_ROWS];
+        solve(&p, 20, 1e-12, 0.0, &mut lambda);
+        assert!((lambda[0] - 2.0).abs() < 1e-12);
+        // Warm-started and pressing: the direct path gives the same.
+        assert_eq!(solve(&p, 20, 1e-12, 0.0, &mut lambda), 0);
+        assert!((lambda[0] - 2.0).abs() < 1e-12);
+        p.free_velocity[0] = 1.0;
+        solve(&p, 20, 1e-12, 0.0, &mut lambda);
+        assert_eq!(lambda[0], 0.0);
+        // With a contact coupled to it (W_nl = 0.5).
+        let mut p = point_mass([-1.0, 0.0, 0.0]);
+        p.limit_count = 1;
+        p.delassus[3][3] = 1.0;
+        p.delassus[0][3] = 0.5;
+        p.delassus[3][0] = 0.5;
+        p.free_velocity[3] = -2.0;
+        let mut lambda = [0.0; MAX_ROWS];
+        solve(&p, 200, 1e-14, 0.0, &mut lambda);
+        // λ_n + 0.5 λ_l = 1, 0.5 λ_n + λ_l = 2 → λ_n = 0, λ_l = 2 (λ_n ≥ 0 binds at 0: check u_n ≥ 0).
+        let u_n = -1.0 + lambda[0] + 0.5 * lambda[3];
+        let u_l = -2.0 + 0.5 * lambda[0] + lambda[3];
+        assert!(u_n >= -1e-10 && u_l.abs() < 1e-10 && lambda[0] >= 0.0, "{:?}", &lambda[..4]);
+        assert!((lambda[0] * u_n).abs() < 1e-10);
     }
 }

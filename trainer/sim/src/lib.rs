@@ -19,13 +19,16 @@
 #![allow(clippy::approx_constant, clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod actuation;
+pub mod collision;
 pub mod config;
+mod constraints;
 pub mod contact_solver;
 pub mod error;
 pub mod free_dynamics;
 pub mod illegal_contact;
 pub mod integrate;
 mod physics_step;
+mod point_jacobian;
 mod reset;
 pub mod rng;
 pub mod scenarios;
@@ -34,9 +37,9 @@ pub mod state;
 pub mod terrain;
 pub mod tree_factorization;
 
-pub use config::{ActuatorConfig, ContactConfig, FrictionRandomization, JointFriction, PushConfig, ResetConfig, SimConfig};
+pub use config::{ActuatorConfig, CollisionConfig, ContactConfig, JointLimitConfig, FrictionRandomization, JointFriction, PushConfig, ResetConfig, SimConfig};
 pub use error::SimError;
 pub use illegal_contact::{ILLEGAL_CONTACT_BODY_NAMES, NUM_ILLEGAL_CONTACT_BODIES};
 pub use simulator::Simulator;
 pub use state::{AppliedImpulse, EnvState, CONTACT_POINT_FOOT, CONTACT_POINT_NAMES, NUM_CONTACT_POINTS};
-pub use terrain::{Heightfield, Terrain};
+pub use terrain::{Heightfield, Pattern, Terrain};

@@ -112,3 +112,67 @@ pub fn slip_onset_force(config: SimConfig, mu: f64, settle: f64, ramp_rate: f64,
     }
     Ok(None)
 }
+
+/// Outcome of [`pressed_arm`]: the robot of [`stiff_standing_config`] standing with its right arm driven by PD
+/// targets, after `seconds`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PressedArm {
+    /// Right-arm joint positions (shoulder pitch, abad, yaw, elbow) \[rad\] at the end.
+    pub arm_positions: [f64; 4],
+    /// Right-arm joint-limit torques [N·m] of the last physics step.
+    pub arm_limit_torques: [f64; 4],
+    /// Norm of the net contact force on the torso \[N\] (last physics step): from the arm.
+    pub torso_contact_force: f64,
+    /// Norm of the net contact force on the right lower arm plus the right hand \[N\].
+    pub forearm_contact_force: f64,
+    /// Self-contacts that pushed in the last physics step.
+    pub self_contacts: usize,
+    /// Whether a listed body was in illegal contact at the end.
+    pub illegal_contact: bool,
+}
+
+/// Right-arm targets (shoulder pitch, abad, yaw, elbow) \[rad\] that fold the forearm across the torso: the
+/// shoulder turned in by 1.57 rad, the elbow bent by −1.5 rad. The forearm presses on the torso's front.
+pub const ARM_ON_TORSO_TARGETS: [f64; 4] = [0.0, 0.1, 1.57, -1.5];
+
+/// Right-arm targets that drive the elbow 0.5 rad past its lower limit (−2.3 rad), the arm hanging.
+pub const ELBOW_PAST_LIMIT_TARGETS: [f64; 4] = [0.0, -0.1, 0.0, -2.8];
+
+/// Runs [`stiff_standing_config`]-like `config` from [`place_on_ground`] for `seconds` with the right arm's targets
+/// set to `arm_targets` (the other joints at the default pose).
+pub fn pressed_arm(config: SimConfig, arm_targets: [f64; 4], seconds: f64) -> Result<PressedArm, SimError> {
+    let mut sim = Simulator::new(config, 1, 0)?;
+    sim.set_base_mass_offset(0, 0.0)?;
+    place_on_ground(&mut sim, 0, 0.0)?;
+    let shoulder = humanoid_dynamics::JOINT_NAMES
+        .iter()
+        .position(|j| j.ends_with("right_shoulder_pitch"))
+        .ok_or_else(|| SimError::InvalidConfig("no right_shoulder_pitch joint".into()))?;
+    let scale = sim.config().action_scale;
+    let mut actions = [0.0; 18];
+    for k in 0..4 {
+        actions[shoulder + k] = (arm_targets[k] - sim.config().default_joint_pos[shoulder + k]) / scale;
+    }
+    for _ in 0..(seconds / sim.config().policy_dt()).round() as usize {
+        sim.step(&actions)?;
+    }
+    let s = sim.state(0)?;
+    let norm = |f: &[f64; 3]| (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
+    let index = |name: &str| crate::ILLEGAL_CONTACT_BODY_NAMES.iter().position(|&b| b == name).unwrap_or(0);
+    let forearm = {
+        let (a, b) = (s.body_contact_forces[index("right_lower_arm")], s.body_contact_forces[index("right_hand")]);
+        norm(&[a[0] + b[0], a[1] + b[1], a[2] + b[2]])
+    };
+    let mut arm_positions = [0.0; 4];
+    arm_positions.copy_from_slice(&s.q[7 + shoulder..7 + shoulder + 4]);
+    let mut arm_limit_torques = [0.0; 4];
+    arm_limit_torques.copy_from_slice(&s.joint_limit_torques[shoulder..shoulder + 4]);
+    Ok(PressedArm {
+        arm_positions,
+        arm_limit_torques,
+        torso_contact_force: norm(&s.body_contact_forces[index("base")]),
+        forearm_contact_force: forearm,
+        self_contacts: s.self_contacts,
+        illegal_contact: s.any_illegal_contact(),
+    })
+}

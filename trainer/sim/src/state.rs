@@ -1,6 +1,5 @@
 //! What each environment holds between steps (compact: no scratch), and what it reports after a step.
 
-use crate::contact_solver::MAX_ROWS;
 use crate::illegal_contact::NUM_ILLEGAL_CONTACT_BODIES;
 use crate::rng::Rng;
 use humanoid_dynamics::{NQ, NUM_JOINTS, NV};
@@ -50,8 +49,17 @@ pub struct EnvState {
     /// Foot in contact (right, left): the normal force of one of its points was > 0 in the last physics step
     /// (audit D4).
     pub foot_contact: [bool; 2],
-    /// Collision proxy of each body in [`crate::ILLEGAL_CONTACT_BODY_NAMES`] penetrates the ground at `q`.
+    /// Illegal contact of each body in [`crate::ILLEGAL_CONTACT_BODY_NAMES`]: the norm of its net contact force in
+    /// the last physics step is above [`crate::config::CollisionConfig::illegal_contact_force`].
     pub illegal_contact: [bool; NUM_ILLEGAL_CONTACT_BODIES],
+    /// Net contact force \[N\], world frame, on each body in [`crate::ILLEGAL_CONTACT_BODY_NAMES`] in the last
+    /// physics step: from the ground and from the robot's other bodies.
+    pub body_contact_forces: [[f64; 3]; NUM_ILLEGAL_CONTACT_BODIES],
+    /// Self-contacts (between two of the robot's collision shapes) that pushed in the last physics step.
+    pub self_contacts: usize,
+    /// Torque of the joint-limit constraints on each joint [N·m] in the last physics step (positive: pushing the
+    /// joint up, away from its lower limit).
+    pub joint_limit_torques: [f64; NUM_JOINTS],
     /// Velocity of the base centre of mass [m/s] in the base frame: `v_lin + ω × c_base`.
     pub base_com_velocity: [f64; 3],
     /// Simulated time since the last reset \[s\].
@@ -78,12 +86,14 @@ pub struct EnvState {
     /// Persistent force and torque at the base centre of mass, base frame, `[N; N·m]` (see
     /// [`crate::Simulator::set_base_force`]).
     pub(crate) base_force: [f64; 6],
-    /// Contact impulses of the last physics step per point (contact frame), the solver's warm start.
-    pub(crate) warm_start: [f64; MAX_ROWS],
+    /// Contact impulses of the last physics step per toe/heel point (contact frame), the solver's warm start.
+    pub(crate) warm_start: [f64; 3 * NUM_CONTACT_POINTS],
+    /// Joint-limit impulses of the last physics step (signed as `joint_limit_torques`), their warm start.
+    pub(crate) limit_warm_start: [f64; NUM_JOINTS],
 }
 
 impl EnvState {
-    /// Whether any illegal-contact proxy touches the ground.
+    /// Whether any listed body is in illegal contact.
     pub fn any_illegal_contact(&self) -> bool {
         self.illegal_contact.iter().any(|&c| c)
     }
@@ -121,6 +131,9 @@ impl EnvState {
             contact_positions: [[0.0; 3]; NUM_CONTACT_POINTS],
             foot_contact: [false; 2],
             illegal_contact: [false; NUM_ILLEGAL_CONTACT_BODIES],
+            body_contact_forces: [[0.0; 3]; NUM_ILLEGAL_CONTACT_BODIES],
+            self_contacts: 0,
+            joint_limit_torques: [0.0; NUM_JOINTS],
             base_com_velocity: [0.0; 3],
             episode_time: 0.0,
             total_time: 0.0,
@@ -134,7 +147,8 @@ impl EnvState {
             pending_push: None,
             pending_external: None,
             base_force: [0.0; 6],
-            warm_start: [0.0; MAX_ROWS],
+            warm_start: [0.0; 3 * NUM_CONTACT_POINTS],
+            limit_warm_start: [0.0; NUM_JOINTS],
         }
     }
 }
