@@ -3,6 +3,7 @@
 //! are an error, and `key=value` overrides (dotted paths) apply on top.
 
 use crate::task::commands::CommandConfig;
+use crate::terrain::TerrainConfig;
 use multi_agent_ppo::PpoConfig;
 use serde::{Deserialize, Serialize};
 
@@ -110,6 +111,8 @@ pub struct TrainConfig {
     pub task: TaskConfig,
     /// Simulator options.
     pub sim: SimOptions,
+    /// The ground (plane by default, as the paper's released configs; see [`crate::terrain`]).
+    pub terrain: TerrainConfig,
     /// The leg agent's PPO (also the single-agent and fixed-arm baselines').
     pub leg: PpoConfig,
     /// The arm agent's PPO.
@@ -130,6 +133,7 @@ impl TrainConfig {
             threads: 0,
             task: TaskConfig::default(),
             sim: SimOptions::default(),
+            terrain: TerrainConfig::default(),
             leg: PpoConfig::paper_leg(),
             arm: PpoConfig::paper_arm(),
         }
@@ -169,6 +173,11 @@ impl TrainConfig {
                 serde_json::from_str(raw).unwrap_or_else(|_| serde_json::Value::String(raw.to_string()));
             set_path(&mut value, path, parsed).map_err(|e| format!("override \"{o}\": {e}"))?;
         }
+        if let Some(terrain) = value.get("terrain") {
+            if let Err(e) = serde_json::from_value::<TerrainConfig>(terrain.clone()) {
+                return Err(format!("config: {}", crate::terrain::locate_parse_error(terrain, e.to_string())));
+            }
+        }
         let config: TrainConfig = serde_json::from_value(value).map_err(|e| format!("config: {e}"))?;
         config.validate()?;
         Ok(config)
@@ -186,6 +195,7 @@ impl TrainConfig {
             return Err("task.episode_length_s must be > 0 and task.step_period ≥ 1".into());
         }
         self.task.commands.validate()?;
+        self.terrain.validate()?;
         self.leg.validate().map_err(|e| format!("leg: {e}"))?;
         self.arm.validate().map_err(|e| format!("arm: {e}"))?;
         Ok(())
@@ -256,6 +266,31 @@ mod tests {
         assert!(e.contains("variant"), "{e}");
         assert!(TrainConfig::from_json_with_overrides(None, &["num_envs=0".into()]).is_err());
         assert_eq!(Variant::parse("fixed_arms").unwrap(), Variant::FixedArms);
+        assert_eq!(c.terrain.kind, crate::terrain::TerrainKind::Plane, "plane by default");
+    }
+
+    #[test]
+    fn terrain_section_from_json_and_overrides() {
+        use crate::terrain::TerrainKind;
+        let c = TrainConfig::from_json_with_overrides(
+            Some(r#"{"terrain": {"kind": "rough", "random_rough": {"noise_range": [0.02, 0.05]}}}"#),
+            &["terrain.kind=stairs".into(), "terrain.stairs.step_width=0.25".into(), "terrain.stairs.inverted=true".into()],
+        )
+        .unwrap();
+        assert_eq!(c.terrain.kind, TerrainKind::Stairs);
+        assert_eq!(c.terrain.random_rough.noise_range, [0.02, 0.05]);
+        assert_eq!((c.terrain.stairs.step_width, c.terrain.stairs.inverted), (0.25, true));
+        assert_eq!(c.terrain.stairs.step_height_range, [0.05, 0.08]);
+        let e = TrainConfig::from_json_with_overrides(None, &["terrain.kind=lava".into()]).unwrap_err();
+        assert!(e.contains("terrain.kind: unknown kind \"lava\"") && e.contains("stairs"), "{e}");
+        let e = TrainConfig::from_json_with_overrides(None, &["terrain.stairs.step_width=deep".into()]).unwrap_err();
+        assert!(e.contains("terrain.stairs: invalid type"), "{e}");
+        let e = TrainConfig::from_json_with_overrides(None, &["terrain.stairs.step_width=-0.3".into()]).unwrap_err();
+        assert!(e.contains("terrain.stairs.step_width"), "{e}");
+        let e = TrainConfig::from_json_with_overrides(None, &["terrain.stairs.step_hight=0.1".into()]).unwrap_err();
+        assert!(e.contains("no setting \"terrain.stairs.step_hight\""), "{e}");
+        let e = TrainConfig::from_json_with_overrides(Some(r#"{"terrain": {"slopes": {"slope": 0.3}}}"#), &[]).unwrap_err();
+        assert!(e.contains("terrain.slopes: unknown field `slope`"), "{e}");
         assert!(Variant::parse("x").is_err());
     }
 }

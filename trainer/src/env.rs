@@ -12,9 +12,9 @@
 
 use crate::config::{TrainConfig, Variant};
 use crate::joint_order::{ARM_ORDER, LAB_ORDER, LEG_ORDER, NUM_JOINTS};
-use crate::robot::{soft_position_limits, soft_torque_limits, DEFAULT_JOINT_POSITIONS, SINGLE_AGENT_DEFAULT_JOINT_POSITIONS};
+use crate::robot::{DEFAULT_JOINT_POSITIONS, SINGLE_AGENT_DEFAULT_JOINT_POSITIONS};
 use crate::task::gait::phase;
-use crate::task::observations::{LayoutTerm, ObsTerm, ObservationLayout};
+use crate::task::observations::ObservationLayout;
 use crate::task::rewards::{RewardContext, RewardSet};
 use crate::task::robot_view::robot_view;
 use crate::task::terminations::{self, BaseLimits, Terminations};
@@ -56,24 +56,10 @@ impl Agent {
     }
 }
 
-/// The noise σ of a term in an actor (for centralised actors built from the critic's terms).
-fn actor_noise(term: ObsTerm) -> f64 {
-    match term {
-        ObsTerm::BaseHeight | ObsTerm::BaseLinVel | ObsTerm::BaseAngVel | ObsTerm::ProjectedGravity | ObsTerm::JointPos(_) => 0.05,
-        ObsTerm::BaseHeading => 0.01,
-        ObsTerm::JointVel(_) => 1.0,
-        ObsTerm::LastAction(_) | ObsTerm::Cam => 0.1,
-        ObsTerm::VelocityCommands | ObsTerm::Phase | ObsTerm::CamReference => 0.0,
-    }
-}
-
 /// The agents of `variant` (paper-system.md §2, §3, §5.5).
 pub fn agents(variant: Variant) -> Vec<Agent> {
     let critic = ObservationLayout::critic();
-    let centralised_actor = |name: &str| ObservationLayout {
-        name: name.into(),
-        terms: critic.terms.iter().map(|t| LayoutTerm { term: t.term, noise: actor_noise(t.term) }).collect(),
-    };
+    let centralised_actor = ObservationLayout::centralised_actor;
     let leg = |actor: ObservationLayout, critic: ObservationLayout| Agent {
         name: "leg".into(),
         actor,
@@ -151,6 +137,31 @@ pub fn default_pose(variant: Variant) -> [f64; NUM_JOINTS] {
     }
 }
 
+/// The simulator configuration of a training run: the paper's [`SimConfig::default`] with the variant's default
+/// pose, the run's options (pushes, randomisation, coupling), the arms locked for the fixed-arm baseline, and the
+/// configured terrain.
+pub fn sim_config(config: &TrainConfig) -> Result<SimConfig, String> {
+    let variant = config.variant;
+    let mut sim_config = SimConfig { default_joint_pos: default_pose(variant), ..SimConfig::default() };
+    sim_config.pushes.enabled = config.sim.pushes;
+    sim_config.actuators.knee_ankle_coupling = config.sim.knee_ankle_coupling;
+    if !config.sim.randomize_friction {
+        // The robot material at the top of its range: μ = 1.0 · 0.8 (ground, multiply).
+        sim_config.friction.robot_range = [1.0, 1.0];
+    }
+    if !config.sim.randomize_base_mass {
+        sim_config.base_mass_offset_range = [0.0, 0.0];
+    }
+    // Fixed arms: welded at 0 (the released baseline's URDF makes them fixed joints; the simulator locks them).
+    if variant == Variant::FixedArms {
+        for &k in &ARM_ORDER {
+            sim_config.locked_joints[k] = true;
+        }
+    }
+    sim_config.terrain = config.terrain.build()?;
+    Ok(sim_config)
+}
+
 /// One finished episode, for logging.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EpisodeRecord {
@@ -218,8 +229,6 @@ pub struct HumanoidEnv {
     states: Vec<TaskState>,
     config: TrainConfig,
     default_pose: [f64; NUM_JOINTS],
-    soft_limits: ([f64; NUM_JOINTS], [f64; NUM_JOINTS]),
-    soft_torque_limits: [f64; NUM_JOINTS],
     base_limits: BaseLimits,
     max_episode_steps: u32,
     policy_dt: f64,
@@ -228,28 +237,19 @@ pub struct HumanoidEnv {
 }
 
 impl HumanoidEnv {
-    /// Builds the simulator (`config.num_envs` robots, seed `config.seed`) and the task.
+    /// Builds the simulator (`config.num_envs` robots, seed `config.seed`) with [`sim_config`]`(config)` and the task.
     pub fn new(config: &TrainConfig) -> Result<Self, String> {
+        Self::with_sim_config(config, sim_config(config)?)
+    }
+
+    /// As [`HumanoidEnv::new`] with a simulator configuration of the caller's (e.g. [`sim_config`] with a
+    /// field overridden). Everything the task reads of the robot (default pose, soft position and torque
+    /// limits, policy step) comes from this configuration, so an override reaches the rewards too.
+    pub fn with_sim_config(config: &TrainConfig, sim_config: SimConfig) -> Result<Self, String> {
         config.validate()?;
         let variant = config.variant;
-        let default_pose = default_pose(variant);
-        let mut sim_config = SimConfig { default_joint_pos: default_pose, ..SimConfig::default() };
-        sim_config.pushes.enabled = config.sim.pushes;
-        sim_config.actuators.knee_ankle_coupling = config.sim.knee_ankle_coupling;
-        if !config.sim.randomize_friction {
-            // The robot material at the top of its range: μ = 1.0 · 0.8 (ground, multiply).
-            sim_config.friction.robot_range = [1.0, 1.0];
-        }
-        if !config.sim.randomize_base_mass {
-            sim_config.base_mass_offset_range = [0.0, 0.0];
-        }
-        // Fixed arms: welded at 0 (the released baseline's URDF makes them fixed joints; the simulator locks them).
-        if variant == Variant::FixedArms {
-            for &k in &ARM_ORDER {
-                sim_config.locked_joints[k] = true;
-            }
-        }
-        let policy_dt = sim_config.physics_dt * sim_config.decimation as f64;
+        let default_pose = sim_config.default_joint_pos;
+        let policy_dt = sim_config.policy_dt();
         let sim = Simulator::new(sim_config.clone(), config.num_envs, config.seed).map_err(|e| e.to_string())?;
         let agents = agents(variant);
         let max_episode_steps = (config.task.episode_length_s / policy_dt).round() as u32;
@@ -261,8 +261,6 @@ impl HumanoidEnv {
             states: Vec::new(),
             config: config.clone(),
             default_pose,
-            soft_limits: soft_position_limits(),
-            soft_torque_limits: soft_torque_limits(),
             base_limits: if variant.is_multi_agent() { BaseLimits::MODULAR } else { BaseLimits::BASELINE },
             max_episode_steps,
             policy_dt,
@@ -336,6 +334,16 @@ impl HumanoidEnv {
     /// The default pose (action offsets), Pinocchio order.
     pub fn default_pose(&self) -> &[f64; NUM_JOINTS] {
         &self.default_pose
+    }
+    /// The training configuration the environment was built with.
+    pub fn config(&self) -> &TrainConfig {
+        &self.config
+    }
+    /// The soft position limits `(lower, upper)` and soft torque limits the rewards use: computed by the
+    /// simulator's configuration (the same computation the reset clamps to).
+    pub fn soft_limits(&self) -> (([f64; NUM_JOINTS], [f64; NUM_JOINTS]), [f64; NUM_JOINTS]) {
+        let a = &self.sim.config().actuators;
+        (a.soft_position_limits(), a.soft_torque_limits())
     }
     /// The view of environment `env` after the last step.
     pub fn view(&self, env: usize) -> &RobotView {
@@ -456,7 +464,8 @@ impl HumanoidEnv {
         let (limits, base_termination, max_steps) =
             (self.base_limits, self.config.task.base_termination, self.max_episode_steps);
         let step_period = self.config.task.step_period;
-        let (default_pose, soft, torque) = (&self.default_pose, &self.soft_limits, &self.soft_torque_limits);
+        let (soft_position, soft_torque) = self.soft_limits();
+        let (default_pose, soft, torque) = (&self.default_pose, &soft_position, &soft_torque);
         let per_env: Vec<(Terminations, Vec<f32>)> = self
             .states
             .par_iter_mut()

@@ -48,7 +48,7 @@ pub fn metadata(env: &HumanoidEnv, agent: usize) -> PolicyMetadata {
             "observation_noise_in_training": noise,
             "frames": "base_lin_vel: base CoM velocity in the base frame; base_ang_vel: base frame; projected_gravity: R^T (0,0,-1); CAM: [(R^T k)_x, (R^T k)_y, k_z] about the whole-body CoM, k from cam_estimator (f32); CAM_des: the same for A_G(q) [c_vx, c_vy, 0, 0, 0, c_wz, 0...]",
             "joint_positions": "absolute (not relative to the default pose)",
-            "gait_step_period_steps": 18,
+            "gait_step_period_steps": env.config().task.step_period,
         }),
     }
 }

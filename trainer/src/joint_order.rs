@@ -16,8 +16,8 @@
 pub const NUM_LEG_JOINTS: usize = 10;
 /// Number of arm joints (the arm agent's actions).
 pub const NUM_ARM_JOINTS: usize = 8;
-/// Number of actuated joints.
-pub const NUM_JOINTS: usize = 18;
+/// Number of actuated joints (the generated model's).
+pub const NUM_JOINTS: usize = humanoid_dynamics::NUM_JOINTS;
 
 /// Lab (IsaacLab articulation) order of all 18 joints, as Pinocchio joint indices.
 pub const LAB_ORDER: [usize; NUM_JOINTS] = [0, 5, 10, 14, 1, 6, 11, 15, 2, 7, 12, 16, 3, 8, 13, 17, 4, 9];
@@ -27,9 +27,9 @@ pub const LEG_ORDER: [usize; NUM_LEG_JOINTS] = [0, 5, 1, 6, 2, 7, 3, 8, 4, 9];
 pub const ARM_ORDER: [usize; NUM_ARM_JOINTS] = [10, 14, 11, 15, 12, 16, 13, 17];
 
 /// Pinocchio indices of the right and left knee.
-pub const KNEES: [usize; 2] = [3, 8];
+pub const KNEES: [usize; 2] = [humanoid_sim::config::RIGHT_KNEE, humanoid_sim::config::LEFT_KNEE];
 /// Pinocchio indices of the right and left ankle.
-pub const ANKLES: [usize; 2] = [4, 9];
+pub const ANKLES: [usize; 2] = [humanoid_sim::config::RIGHT_ANKLE, humanoid_sim::config::LEFT_ANKLE];
 /// Pinocchio indices of the hip yaw and hip ab/ad joints (a01, a06, a02, a07), the leg agent's
 /// `joint_regularization` term (paper-system.md §3.2).
 pub const HIP_YAW_AND_ABAD: [usize; 4] = [0, 5, 1, 6];

@@ -9,5 +9,6 @@ pub mod joint_order;
 pub mod policy;
 pub mod robot;
 pub mod task;
+pub mod terrain;
 pub mod training;
 pub mod vec_env;

@@ -118,95 +118,123 @@ pub struct ObservationLayout {
 /// Where each term lies in the observation vector: `(name, start, length)`.
 pub type TermRanges = Vec<(String, usize, usize)>;
 
+impl ObsTerm {
+    /// The σ of this term's Gaussian noise in an actor group (paper-system.md §2.1, §2.2): 0.05 base height,
+    /// base velocities, projected gravity and joint positions; 0.01 heading; 1.0 joint velocities; 0.1 last
+    /// action and CAM; none on the command, the phase and CAM_des. The one table of noise levels: every actor
+    /// layout (and the centralised actors of CTCE) takes its σ from here.
+    pub fn actor_noise(self) -> f64 {
+        match self {
+            ObsTerm::BaseHeight | ObsTerm::BaseLinVel | ObsTerm::BaseAngVel | ObsTerm::ProjectedGravity | ObsTerm::JointPos(_) => 0.05,
+            ObsTerm::BaseHeading => 0.01,
+            ObsTerm::JointVel(_) => 1.0,
+            ObsTerm::LastAction(_) | ObsTerm::Cam => 0.1,
+            ObsTerm::VelocityCommands | ObsTerm::Phase | ObsTerm::CamReference => 0.0,
+        }
+    }
+}
+
 impl ObservationLayout {
-    fn new(name: &str, terms: &[(ObsTerm, f64)]) -> Self {
+    /// An actor group: `terms` in order, each with its [`ObsTerm::actor_noise`].
+    pub fn actor(name: &str, terms: &[ObsTerm]) -> Self {
         ObservationLayout {
             name: name.into(),
-            terms: terms.iter().map(|&(term, noise)| LayoutTerm { term, noise }).collect(),
+            terms: terms.iter().map(|&term| LayoutTerm { term, noise: term.actor_noise() }).collect(),
         }
     }
 
     /// The leg actor, 49 values (§2.1).
     pub fn leg_actor() -> Self {
         use ObsTerm::*;
-        Self::new(
+        Self::actor(
             "leg_actor",
             &[
-                (BaseHeight, 0.05),
-                (BaseLinVel, 0.05),
-                (BaseHeading, 0.01),
-                (BaseAngVel, 0.05),
-                (ProjectedGravity, 0.05),
-                (VelocityCommands, 0.0),
-                (Phase, 0.0),
-                (JointPos(Joints::Legs), 0.05),
-                (JointVel(Joints::Legs), 1.0),
-                (LastAction(Joints::Legs), 0.1),
-                (Cam, 0.1),
+                BaseHeight,
+                BaseLinVel,
+                BaseHeading,
+                BaseAngVel,
+                ProjectedGravity,
+                VelocityCommands,
+                Phase,
+                JointPos(Joints::Legs),
+                JointVel(Joints::Legs),
+                LastAction(Joints::Legs),
+                Cam,
             ],
         )
     }
     /// The arm actor, 41 values (§2.2): no command, no phase, no leg joints.
     pub fn arm_actor() -> Self {
         use ObsTerm::*;
-        Self::new(
+        Self::actor(
             "arm_actor",
             &[
-                (BaseHeight, 0.05),
-                (BaseLinVel, 0.05),
-                (BaseHeading, 0.01),
-                (BaseAngVel, 0.05),
-                (ProjectedGravity, 0.05),
-                (JointPos(Joints::Arms), 0.05),
-                (JointVel(Joints::Arms), 1.0),
-                (LastAction(Joints::Arms), 0.1),
-                (Cam, 0.1),
-                (CamReference, 0.0),
+                BaseHeight,
+                BaseLinVel,
+                BaseHeading,
+                BaseAngVel,
+                ProjectedGravity,
+                JointPos(Joints::Arms),
+                JointVel(Joints::Arms),
+                LastAction(Joints::Arms),
+                Cam,
+                CamReference,
             ],
         )
     }
     /// The centralised critic of both agents, 76 values (§2.3), clean.
     pub fn critic() -> Self {
+        Self::centralised_actor("critic").clean("critic")
+    }
+    /// The critic's 76 terms with actor noise: the CTCE actors (both see the centralised observation).
+    pub fn centralised_actor(name: &str) -> Self {
         use ObsTerm::*;
-        Self::new(
-            "critic",
+        Self::actor(
+            name,
             &[
-                (BaseHeight, 0.0),
-                (BaseLinVel, 0.0),
-                (BaseHeading, 0.0),
-                (BaseAngVel, 0.0),
-                (ProjectedGravity, 0.0),
-                (VelocityCommands, 0.0),
-                (Phase, 0.0),
-                (JointPos(Joints::All), 0.0),
-                (JointVel(Joints::All), 0.0),
-                (LastAction(Joints::Legs), 0.0),
-                (LastAction(Joints::Arms), 0.0),
-                (Cam, 0.0),
-                (CamReference, 0.0),
+                BaseHeight,
+                BaseLinVel,
+                BaseHeading,
+                BaseAngVel,
+                ProjectedGravity,
+                VelocityCommands,
+                Phase,
+                JointPos(Joints::All),
+                JointVel(Joints::All),
+                LastAction(Joints::Legs),
+                LastAction(Joints::Arms),
+                Cam,
+                CamReference,
             ],
         )
     }
-    /// The single-agent actor, 76 values (§2.4): terms 0–15, all joints, last action (18, no noise), CAM, CAM_des.
+    /// The single-agent actor, 76 values (§2.4): terms 0–15, all joints, last action (18, no noise: the released
+    /// single-agent config declares none on it), CAM, CAM_des.
     pub fn single_agent_actor() -> Self {
         use ObsTerm::*;
-        Self::new(
+        let mut layout = Self::actor(
             "actor",
             &[
-                (BaseHeight, 0.05),
-                (BaseLinVel, 0.05),
-                (BaseHeading, 0.01),
-                (BaseAngVel, 0.05),
-                (ProjectedGravity, 0.05),
-                (VelocityCommands, 0.0),
-                (Phase, 0.0),
-                (JointPos(Joints::All), 0.05),
-                (JointVel(Joints::All), 1.0),
-                (LastAction(Joints::All), 0.0),
-                (Cam, 0.1),
-                (CamReference, 0.0),
+                BaseHeight,
+                BaseLinVel,
+                BaseHeading,
+                BaseAngVel,
+                ProjectedGravity,
+                VelocityCommands,
+                Phase,
+                JointPos(Joints::All),
+                JointVel(Joints::All),
+                LastAction(Joints::All),
+                Cam,
+                CamReference,
             ],
-        )
+        );
+        for t in &mut layout.terms {
+            if t.term == LastAction(Joints::All) {
+                t.noise = 0.0;
+            }
+        }
+        layout
     }
     /// The fixed-arm actor, 49 values (§2.4): as the leg actor (no CAM_des).
     pub fn fixed_arms_actor() -> Self {
@@ -286,6 +314,21 @@ impl ObservationLayout {
 mod tests {
     use super::*;
     use crate::robot::DEFAULT_JOINT_POSITIONS;
+
+    #[test]
+    fn noise_levels_match_the_paper_tables() {
+        let sigma = |l: &ObservationLayout| l.terms.iter().map(|t| t.noise).collect::<Vec<f64>>();
+        // §2.1: base height, lin vel, heading, ang vel, gravity, command, phase, joint pos, joint vel, action, CAM
+        assert_eq!(sigma(&ObservationLayout::leg_actor()), [0.05, 0.05, 0.01, 0.05, 0.05, 0.0, 0.0, 0.05, 1.0, 0.1, 0.1]);
+        // §2.2: …, joint pos, joint vel, action, CAM, CAM_des
+        assert_eq!(sigma(&ObservationLayout::arm_actor()), [0.05, 0.05, 0.01, 0.05, 0.05, 0.05, 1.0, 0.1, 0.1, 0.0]);
+        assert!(sigma(&ObservationLayout::critic()).iter().all(|&s| s == 0.0));
+        let single = ObservationLayout::single_agent_actor();
+        assert_eq!(sigma(&single)[9], 0.0); // last action: no noise in the single-agent baseline
+        assert_eq!(sigma(&single)[10], 0.1);
+        let c = ObservationLayout::centralised_actor("x");
+        assert_eq!(c.terms.iter().map(|t| t.term).collect::<Vec<_>>(), ObservationLayout::critic().terms.iter().map(|t| t.term).collect::<Vec<_>>());
+    }
 
     #[test]
     fn sizes_match_the_paper() {

@@ -39,7 +39,7 @@ pub enum Term {
     BaseAngVelXy,
     /// `−Σ [max(0, q_lo − q) + max(0, q − q_hi)]` with the soft limits.
     JointPosLimits,
-    /// `−Σ max(0, |τ| − 0.8 τ_max)`.
+    /// `−Σ max(0, |τ| − 0.8 τ_max)` (the simulator configuration's soft torque limits).
     JointTorqueLimits,
     /// `¼ Σ_{a01, a06, a02, a07} negsqrd_exp(q − q₀, 1)`: hip yaw and ab/ad near the default.
     JointRegularization,
@@ -288,7 +288,14 @@ pub fn term_value(term: Term, joints: &[usize], view: &RobotView, ctx: &RewardCo
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::robot::{soft_position_limits, soft_torque_limits, DEFAULT_JOINT_POSITIONS};
+    use crate::robot::DEFAULT_JOINT_POSITIONS;
+
+    fn soft_position_limits() -> ([f64; NUM_JOINTS], [f64; NUM_JOINTS]) {
+        humanoid_sim::ActuatorConfig::default().soft_position_limits()
+    }
+    fn soft_torque_limits() -> [f64; NUM_JOINTS] {
+        humanoid_sim::ActuatorConfig::default().soft_torque_limits()
+    }
 
     const DT: f64 = 0.02;
 
