@@ -113,10 +113,16 @@ fn f32_estimates_match_f64() {
         let (r32, r64) = (reference_cam(&q32, &c32).unwrap(), reference_cam(&q64, &c64).unwrap());
         assert!(relative_error(&up(&r32.mixed_cam), &r64.mixed_cam, 1.0) < 1e-5);
         let (k32, k64) = (cam_rate(&q32, &v32, &a32).unwrap(), cam_rate(&q64, &v64, &a64).unwrap());
-        // k̇ = Ȧ_G v + A_G a sums terms larger than itself: 5e-5 (measured worst of 200 states: 1.0e-5).
+        // k̇ = Ȧ_G v + A_G a sums terms larger than itself: 5e-5 (measured worst of 200 states: 2.0e-5 on the
+        // released robot, 1.0e-5 on the earlier stand-in).
         let err = relative_error(&up(&k32.cam_rate_base), &k64.cam_rate_base, 1.0);
         assert!(err < 5e-5, "{err:e}");
-        assert!(relative_error(&up(&k32.cam_base), &k64.cam_base, 1.0) < 1e-5);
+        // k = A_G v in f32: A_G's angular-by-base-linear block is zero about the CoM but is formed from terms of
+        // size m·|p| (base position up to 1 m here), so it cancels in f32. Measured worst of 200 states 1.08e-5
+        // (mean 1.8e-6); the same states with the base at the origin and no base linear velocity: 4.4e-7. The
+        // estimator's own path (h_G from `centroidal_momentum`, above) stays below 1e-5 by far (2.1e-7).
+        let err = relative_error(&up(&k32.cam_base), &k64.cam_base, 1.0);
+        assert!(err < 2e-5, "{err:e}");
     }
 }
 
