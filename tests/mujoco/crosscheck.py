@@ -7,8 +7,15 @@
 2. Contact: the scenarios printed by `--example scenario_report` run again in MuJoCo (dt 5 ms, Euler, elliptic
    cone, default soft contact), with the same PD law (knee–ankle coupling, clipping) and joint friction applied as
    generalized forces: resting height within 5 mm, slip onset under a ramped horizontal force within 10 %.
+3. Collision shapes and joint limits (model.build(collision_shapes=True, joint_limits=True), stiff solref/solimp):
+   the shape pairs MuJoCo lets collide are ours; the two `pressed_arm` scenarios of `humanoid_sim::scenarios` on the
+   stiff standing robot: the elbow driven 0.5 rad past its lower limit (angle within 0.01 rad, limit torque within
+   5 %) and the right forearm folded onto the torso (final arm angles within 0.05 rad, torso contact force within
+   15 %); with a third file, the signed distances of our collision detection against mj_geomDistance to 1 µm.
+   Tolerances: see README.md.
 
-Usage: crosscheck.py REFERENCE_FILE SCENARIO_FILE. Prints one line per check and 'N passed, N failed'; exit code 1
+Usage: crosscheck.py REFERENCE_FILE SCENARIO_FILE [COLLISION_FILE]. With COLLISION_FILE (`--example
+collision_reference`), also our collision detection at random configurations against mj_geomDistance. Prints one line per check and 'N passed, N failed'; exit code 1
 on a failure.
 """
 
@@ -87,8 +94,12 @@ def no_contact(reference_file):
 class PdRobot:
     """MuJoCo model of the same robot with our actuation applied as generalized forces each 5 ms step."""
 
-    def __init__(self, stiffness, damping, mu):
-        self.model, self.info = humanoid.build(timestep=0.005)
+    def __init__(self, stiffness, damping, mu, targets=None, shapes=False, **build_options):
+        """`targets`: PD targets (18, our order; default: the default pose). `shapes`: the model with the collision
+        shapes and the joint limits (`build_options` go to model.build, e.g. solref/solimp)."""
+        self.model, self.info = humanoid.build(timestep=0.005, collision_shapes=shapes, joint_limits=shapes,
+                                               **build_options)
+        self.targets = DEFAULT_POSE.copy() if targets is None else np.asarray(targets, dtype=float)
         # MuJoCo's friction is a soft constraint that creeps below the Coulomb limit; impratio 10 (MuJoCo's advice
         # for elliptic cones) stiffens it towards hard Coulomb friction.
         self.model.opt.impratio = IMPRATIO
@@ -113,11 +124,12 @@ class PdRobot:
         """PD with the knee–ankle motor-space coupling, clipped, plus tanh joint friction (humanoid_sim::actuation)."""
         q = self.data.qpos[self.info["joint_qpos"]]
         qd = self.data.qvel[self.info["joint_dof"]]
-        tau = self.kp * (DEFAULT_POSE - q) - self.kd * qd
+        target = self.targets
+        tau = self.kp * (target - q) - self.kd * qd
         for knee, ankle in ((3, 4), (8, 9)):
             kk, ka, dk, da = self.kp[knee], self.kp[ankle], self.kd[knee], self.kd[ankle]
-            mk = (kk + ka) * (DEFAULT_POSE[knee] - q[knee]) - (dk + da) * qd[knee]
-            ma = ka * (DEFAULT_POSE[knee] + DEFAULT_POSE[ankle] - q[knee] - q[ankle]) - da * (qd[knee] + qd[ankle])
+            mk = (kk + ka) * (target[knee] - q[knee]) - (dk + da) * qd[knee]
+            ma = ka * (target[knee] + target[ankle] - q[knee] - q[ankle]) - da * (qd[knee] + qd[ankle])
             tau[knee], tau[ankle] = mk + ma, ma
         tau = np.clip(tau, -EFFORT, EFFORT)
         return tau - FRICTION * np.tanh(qd / 0.1)
@@ -136,11 +148,20 @@ class PdRobot:
         return np.mean([self.data.site_xpos[s][0] for s in self.info["contact_sites"]])
 
 
-def contact(scenario_file):
+def read_scenarios(scenario_file):
+    """`name value` lines; values that are not numbers are kept as strings."""
     ours = {}
     for line in open(scenario_file):
         name, value = line.split()
-        ours[name] = float(value)
+        try:
+            ours[name] = float(value)
+        except ValueError:
+            ours[name] = value
+    return ours
+
+
+def contact(scenario_file):
+    ours = read_scenarios(scenario_file)
     robot = PdRobot(STIFF_STIFFNESS, STIFF_DAMPING, 0.8)
     robot.place_on_ground()
     for _ in range(2000):
@@ -180,11 +201,194 @@ def contact(scenario_file):
           f"MuJoCo's base drops below 0.35 m at {fall:.2f} s")
 
 
+# humanoid_sim::scenarios::ARM_ON_TORSO_TARGETS / ELBOW_PAST_LIMIT_TARGETS (right shoulder pitch, abad, yaw, elbow)
+# and the duration of scenario_report's pressed-arm runs.
+ARM_ON_TORSO_TARGETS = [0.0, 0.1, 1.57, -1.5]
+ELBOW_PAST_LIMIT_TARGETS = [0.0, -0.1, 0.0, -2.8]
+PRESSED_ARM_SECONDS = 2.0
+RIGHT_ARM = slice(10, 14)  # right shoulder pitch .. right elbow in our joint order
+ELBOW = 13
+
+
+def shape_link(model, geom):
+    """The URDF link of a collision-shape geom (model.py names them shape_<k>_<link>)."""
+    return model.geom(geom).name.split("_", 2)[2]
+
+
+def mujoco_pairs():
+    """The shape pairs and the shapes on the ground that MuJoCo's filters let through, found by MuJoCo itself: every
+    shape gets a 10 m margin, so each pair that passes the filters (contype/conaffinity, same body, parent/child)
+    gives a contact in mj_collision (with the mid-phase, which bounds bodies without the margin, turned off)."""
+    model, info = humanoid.build(collision_shapes=True, joint_limits=True)
+    for g in info["shape_geoms"]:
+        model.geom_margin[g] = 10.0
+    model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_MIDPHASE
+    data = mujoco.MjData(model)
+    q = np.zeros(25)
+    q[2], q[6] = 1.0, 1.0
+    q[7:] = DEFAULT_POSE
+    data.qpos[:], data.qvel[:] = humanoid.to_mujoco_state(q, np.zeros(24), info, model)
+    mujoco.mj_forward(model, data)
+    shapes, floor = set(info["shape_geoms"]), model.geom("floor").id
+    pairs, ground = set(), set()
+    for c in data.contact[:data.ncon]:
+        g1, g2 = int(c.geom1), int(c.geom2)
+        if g1 in shapes and g2 in shapes:
+            pairs.add(frozenset((shape_link(model, g1), shape_link(model, g2))))
+        elif floor in (g1, g2) and (g1 in shapes or g2 in shapes):
+            ground.add(shape_link(model, g2 if g1 == floor else g1))
+    return pairs, ground
+
+
+def collision_geometry(collision_file, margin=0.05):
+    """Our collision detection (`--example collision_reference`: random configurations, every contact closer than
+    `margin`) against mj_geomDistance on the same geom pairs: the signed distances (self and ground), the normals and
+    points of the separated self-contacts; and no MuJoCo pair or ground shape closer than margin/2 missing from ours
+    (unless our list was full)."""
+    model, info = humanoid.build(collision_shapes=True, joint_limits=True)
+    data = mujoco.MjData(model)
+    geom_of = {shape_link(model, g): g for g in info["shape_geoms"]}
+    floor = model.geom("floor").id
+    cases = []
+    for line in open(collision_file):
+        t = line.split()
+        if t[0] == "q":
+            cases.append({"q": np.array([float(x) for x in t[1:]]), "contacts": [], "full": False})
+        elif t[0] == "full":
+            cases[-1]["full"] = True
+        else:
+            values = [float(x) for x in t[3:]]
+            cases[-1]["contacts"].append((t[1], t[2], values[0], np.array(values[1:4]), np.array(values[4:7])))
+    pairs, _ = mujoco_pairs()
+    pairs = [tuple(sorted(p)) for p in pairs]
+    fromto = np.zeros(6)
+    worst = {"gap": 0.0, "normal": 0.0, "point": 0.0}
+    counts = {"self": 0, "ground": 0}
+    missing = []
+    for case in cases:
+        data.qpos[:], data.qvel[:] = humanoid.to_mujoco_state(case["q"], np.zeros(24), info, model)
+        mujoco.mj_kinematics(model, data)
+        ground, found = {}, set()
+        for a, b, gap, normal, point in case["contacts"]:
+            if b == "ground":
+                ground[a] = min(ground.get(a, np.inf), gap)  # one contact per capsule end / box corner: the lowest
+                continue
+            found.add(tuple(sorted((a, b))))
+            counts["self"] += 1
+            distance = mujoco.mj_geomDistance(model, data, geom_of[a], geom_of[b], 1.0, fromto)
+            worst["gap"] = max(worst["gap"], abs(distance - gap))
+            if gap > 1e-3:  # fromto: from the surface of geom a to that of geom b
+                n = fromto[0:3] - fromto[3:6]
+                worst["normal"] = max(worst["normal"], np.linalg.norm(n / np.linalg.norm(n) - normal))
+                worst["point"] = max(worst["point"], np.linalg.norm(0.5 * (fromto[0:3] + fromto[3:6]) - point))
+        for a, gap in ground.items():
+            counts["ground"] += 1
+            distance = mujoco.mj_geomDistance(model, data, geom_of[a], floor, 1.0, fromto)
+            worst["gap"] = max(worst["gap"], abs(distance - gap))
+        if case["full"]:
+            continue
+        for a, b in pairs:
+            if (a, b) not in found and mujoco.mj_geomDistance(model, data, geom_of[a], geom_of[b], 1.0, fromto) < margin / 2:
+                missing.append(f"{a} & {b}")
+        for a, g in geom_of.items():
+            if a not in ("right_foot", "left_foot") and a not in ground and \
+                    mujoco.mj_geomDistance(model, data, g, floor, 1.0, fromto) < margin / 2:
+                missing.append(f"{a} & ground")
+    # 1 µm: our capsule–box distance comes from a golden-section search along the capsule's segment (0.618^30 of
+    # its length in the worst case, below 0.1 µm here); the rest is exact in both.
+    check("shapes, signed distances against mj_geomDistance", worst["gap"] < 1e-6 and not missing,
+          f"{counts['self']} self and {counts['ground']} ground contacts at {len(cases)} random configurations: "
+          f"largest distance error {worst['gap']:.1e} m (tolerance 1e-6), separated pairs' normal "
+          f"{worst['normal']:.1e}, point {worst['point']:.1e} m; missed by humanoid-sim: {missing or 'none'}")
+    # The search's position error (< 0.1 µm) over a gap of at least 1 mm bounds the normal's error by 1e-4.
+    check("shapes, contact normals and points", worst["normal"] < 1e-4 and worst["point"] < 1e-6,
+          f"largest normal difference {worst['normal']:.1e} (tolerance 1e-4), point {worst['point']:.1e} m "
+          f"(tolerance 1 µm)")
+
+
+def pressed_arm(arm_targets, seconds=PRESSED_ARM_SECONDS, **build_options):
+    """MuJoCo's run of humanoid_sim::scenarios::pressed_arm on the stiff standing robot with the collision shapes and
+    joint limits: the right arm's targets set to `arm_targets`. Returns (right-arm angles, elbow limit torque [N·m],
+    net contact force on the torso [N, world], number of pushing self-contacts), all at the last step."""
+    targets = DEFAULT_POSE.copy()
+    targets[RIGHT_ARM] = arm_targets
+    robot = PdRobot(STIFF_STIFFNESS, STIFF_DAMPING, 0.8, targets=targets, shapes=True, **build_options)
+    robot.place_on_ground()
+    for _ in range(round(seconds / 0.005)):
+        robot.step()
+    m, d = robot.model, robot.data
+    elbow_joint = m.joint(humanoid.JOINT_NAMES[ELBOW]).id
+    lower, upper = m.jnt_range[elbow_joint]
+    elbow_q = d.qpos[m.jnt_qposadr[elbow_joint]]
+    limit_torque = 0.0
+    for r in range(d.nefc):
+        if d.efc_type[r] == mujoco.mjtConstraint.mjCNSTR_LIMIT_JOINT and d.efc_id[r] == elbow_joint:
+            # The limit row pushes the joint away from the nearer end of its range (+ at the lower limit).
+            limit_torque += d.efc_force[r] if elbow_q - lower < upper - elbow_q else -d.efc_force[r]
+    base_geoms = {g for g in robot.info["shape_geoms"] if m.geom_bodyid[g] == robot.info["base_body"]}
+    shapes = set(robot.info["shape_geoms"])
+    torso_force, self_contacts = np.zeros(3), 0
+    f6 = np.zeros(6)
+    for i, c in enumerate(d.contact[:d.ncon]):
+        mujoco.mj_contactForce(m, d, i, f6)
+        # In the contact frame (rows of c.frame: normal from geom1 to geom2, tangents); the force on geom2.
+        force_on_2 = c.frame.reshape(3, 3).T @ f6[:3]
+        if c.geom1 in shapes and c.geom2 in shapes and f6[0] > 0.0:
+            self_contacts += 1
+        if c.geom2 in base_geoms:
+            torso_force += force_on_2
+        if c.geom1 in base_geoms:
+            torso_force -= force_on_2
+    return d.qpos[robot.info["joint_qpos"]][RIGHT_ARM].copy(), limit_torque, np.linalg.norm(torso_force), self_contacts
+
+
+def shapes_and_limits(scenario_file):
+    ours = read_scenarios(scenario_file)
+    pairs, ground = mujoco_pairs()
+    our_pairs = {frozenset(p.split(":")) for p in ours["collision_pairs"].split(",")}
+    only_ours = sorted(" & ".join(sorted(p)) for p in our_pairs - pairs)
+    only_mujoco = sorted(" & ".join(sorted(p)) for p in pairs - our_pairs)
+    check("shapes, colliding pairs", not only_ours and not only_mujoco,
+          f"humanoid-sim {len(our_pairs)}, MuJoCo {len(pairs)}; only humanoid-sim: {only_ours or 'none'}; "
+          f"only MuJoCo: {only_mujoco or 'none'}")
+    links = {link for p in our_pairs for link in p}
+    expected_ground = links - {"right_foot", "left_foot"}
+    check("shapes, ground contact", ground == expected_ground,
+          f"MuJoCo: {len(ground)} shapes touch the ground (all but the two foot capsules: "
+          f"{'yes' if ground == expected_ground else sorted(ground ^ expected_ground)})")
+
+    arm, torque, _, _ = pressed_arm(ELBOW_PAST_LIMIT_TARGETS)
+    theirs_q, theirs_torque = ours["elbow_limit_angle"], ours["elbow_limit_torque"]
+    check("limits, elbow held at its lower limit (target 0.5 rad past it)", abs(arm[3] - theirs_q) < 0.01,
+          f"humanoid-sim {theirs_q:.5f} rad, MuJoCo {arm[3]:.5f} rad (limit -2.3, tolerance 0.01 rad)")
+    check("limits, elbow limit torque", abs(torque - theirs_torque) < 0.05 * abs(theirs_torque),
+          f"humanoid-sim {theirs_torque:.3f} N·m, MuJoCo {torque:.3f} N·m (tolerance 5 %)")
+
+    arm, _, force, contacts = pressed_arm(ARM_ON_TORSO_TARGETS)
+    theirs_arm = np.array([ours[f"arm_on_torso_q{k}"] for k in range(4)])
+    error = np.abs(arm - theirs_arm).max()
+    check("self-contact, right forearm folded onto the torso: arm angles", error < 0.05,
+          f"humanoid-sim {np.round(theirs_arm, 4).tolist()}, MuJoCo {np.round(arm, 4).tolist()} rad "
+          f"(largest difference {error:.4f}, tolerance 0.05 rad)")
+    theirs_force = ours["arm_on_torso_force"]
+    check("self-contact, contact force on the torso", abs(force - theirs_force) < 0.15 * theirs_force,
+          f"humanoid-sim {theirs_force:.2f} N ({ours['arm_on_torso_self_contacts']:.0f} self-contact(s)), MuJoCo "
+          f"{force:.2f} N ({contacts} self-contact(s)) (tolerance 15 %)")
+    # Sensitivity: MuJoCo's default (softer) solref/solimp for the shapes and limits.
+    arm_d, torque_d, _, _ = pressed_arm(ELBOW_PAST_LIMIT_TARGETS, solref=(0.02, 1.0), solimp=(0.9, 0.95, 0.001, 0.5, 2.0))
+    arm_t, _, force_t, _ = pressed_arm(ARM_ON_TORSO_TARGETS, solref=(0.02, 1.0), solimp=(0.9, 0.95, 0.001, 0.5, 2.0))
+    print(f"INFO MuJoCo with its default solref (0.02, 1) / solimp (0.9, 0.95): elbow {arm_d[3]:.4f} rad, limit "
+          f"torque {torque_d:.2f} N·m; arm on torso {np.round(arm_t, 4).tolist()} rad, torso force {force_t:.2f} N")
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
+    if len(sys.argv) not in (3, 4):
         sys.exit(__doc__)
     no_contact(sys.argv[1])
     contact(sys.argv[2])
+    shapes_and_limits(sys.argv[2])
+    if len(sys.argv) == 4:
+        collision_geometry(sys.argv[3])
     passed = sum(results)
     print(f"{passed} passed, {len(results) - passed} failed")
     sys.exit(0 if passed == len(results) else 1)

@@ -3,8 +3,17 @@
 MuJoCo's URDF importer reads the kinematics, masses and inertias; this module adds what the URDF import leaves
 out: a free joint on the base (a `world` link with a floating joint), the armature from our `<dynamics armature>`
 extension, the four foot contact points (toe/heel of spec §1.3) as small spheres whose lowest point is the contact
-point, a ground plane, and the options (dt 5 ms, elliptic friction cone). Only the foot spheres collide with the
-ground, as in our simulator.
+point, a ground plane, and the options (dt 5 ms, elliptic friction cone). By default only the foot spheres collide
+with the ground and the joints are unlimited (the model of the resting-height and slip checks).
+
+`build(..., collision_shapes=True, joint_limits=True)` adds the rest of humanoid-sim's constraint model
+(trainer/sim/src/collision.rs, physics_step.rs): the URDF collision shapes with the simulator's approximation (a
+cylinder of radius r and length 2h becomes a capsule of radius r and half-length max(h − r, 0), i.e. the same overall
+length; the hand discs become spheres of radius 0.025 m; the torso box is exact), colliding with each other on
+different bodies except parent/child bodies (MuJoCo's default parent filter on the fused bodies, which are the
+generated model's bodies) and with the ground, except the foot capsules, which touch the ground only through the
+toe/heel spheres; and the URDF joint ranges as MuJoCo limits. Both use the stiff `STIFF_SOLREF` / `STIFF_SOLIMP`
+(our limits and self-contacts are hard constraints; MuJoCo's are always soft).
 
 Conventions differ from ours (see generated/src/lib.rs): MuJoCo's qpos has the quaternion (w, x, y, z) and its
 free-joint qvel has the linear velocity in the world frame (angular in the body frame); ours is [v_lin (base
@@ -35,6 +44,17 @@ CONTACT_POINTS = [
     ("left_foot", (0.105, 0.0, -0.04)),
 ]
 SPHERE_RADIUS = 0.005
+# Stiff MuJoCo constraints for the collision shapes and joint limits (build(collision_shapes/joint_limits=True)):
+# time constant 10 ms = 2·dt (the smallest MuJoCo accepts: it raises smaller ones to 2·dt), critical damping, and
+# impedance 0.99 at every depth (MuJoCo's default 0.9–0.95 lets a constraint give way 10 times as much under the
+# same load). At rest a constraint then yields by r = (1 − d)/(d·k)·a0 with k = 1/(d·τ)² and a0 the unconstrained
+# acceleration: 1 % of a0·τ², e.g. about 2 mrad for the elbow pressed by 30 N·m.
+STIFF_SOLREF = (0.01, 1.0)
+STIFF_SOLIMP = (0.99, 0.99, 0.001, 0.5, 2.0)
+# Collision bits with collision_shapes=True: bit 0 = the ground, bit 1 = the robot's shapes. The floor (type 1,
+# affinity 0) meets the toe/heel spheres (0, 1) and the non-foot shapes (2, 3); the foot capsules (2, 2) meet only
+# other shapes; the spheres meet only the floor.
+FOOT_BODIES = ("right_foot", "left_foot")
 
 
 def _urdf_with_free_base():
@@ -60,9 +80,15 @@ def _urdf_with_free_base():
     return ET.tostring(robot, encoding="unicode"), armature
 
 
-def build(timestep=0.005, actuators=None, contacts=True):
+def build(timestep=0.005, actuators=None, contacts=True, collision_shapes=False, joint_limits=False,
+          solref=STIFF_SOLREF, solimp=STIFF_SOLIMP):
     """Compiles the model. `actuators`: None, or (kp, kd, effort) arrays of 18 in our joint order to add position
-    servos (MuJoCo's `position` actuators, force-limited). Returns (model, info) where info holds the index maps."""
+    servos (MuJoCo's `position` actuators, force-limited). `collision_shapes` (needs `contacts`): the URDF collision
+    shapes as capsules/spheres/box for self-contact and body–ground contact; `joint_limits`: the URDF joint ranges as
+    limits; both with `solref`/`solimp`. Returns (model, info) where info holds the index maps and `shape_geoms`
+    (geom ids of the collision shapes)."""
+    if collision_shapes and not contacts:
+        raise ValueError("collision_shapes needs contacts (the ground)")
     text, armature = _urdf_with_free_base()
     with tempfile.NamedTemporaryFile("w", suffix=".urdf", delete=False) as f:
         f.write(text)
@@ -73,6 +99,7 @@ def build(timestep=0.005, actuators=None, contacts=True):
         os.unlink(path)
     spec.option.timestep = timestep
     spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    urdf_geoms = list(spec.geoms)
     for geom in spec.geoms:
         geom.contype = 0
         geom.conaffinity = 0
@@ -80,6 +107,10 @@ def build(timestep=0.005, actuators=None, contacts=True):
         if joint.name in armature:
             joint.armature = armature[joint.name]
         joint.limited = mujoco.mjtLimited.mjLIMITED_FALSE
+        if joint_limits and joint.name in JOINT_NAMES:
+            joint.limited = mujoco.mjtLimited.mjLIMITED_TRUE  # range: the URDF's, from the importer
+            joint.solref_limit = list(solref)
+            joint.solimp_limit = list(solimp)
     if contacts:
         floor = spec.worldbody.add_geom()
         floor.name = "floor"
@@ -103,6 +134,33 @@ def build(timestep=0.005, actuators=None, contacts=True):
             site = body.add_site()
             site.name = f"contact_point_{k}"
             site.pos = list(p)
+            if collision_shapes:
+                sphere.contype = 0
+    shape_names = []
+    if collision_shapes:
+        floor.conaffinity = 0
+        for k, geom in enumerate(urdf_geoms):
+            body_name = geom.parent.name
+            geom.name = f"shape_{k}_{body_name}"
+            shape_names.append(geom.name)
+            if geom.type == mujoco.mjtGeom.mjGEOM_CYLINDER:
+                radius, half = geom.size[0], geom.size[1]
+                if half > radius:
+                    geom.type = mujoco.mjtGeom.mjGEOM_CAPSULE
+                    geom.size = [radius, half - radius, 0.0]
+                else:
+                    geom.type = mujoco.mjtGeom.mjGEOM_SPHERE
+                    geom.size = [radius, 0.0, 0.0]
+            elif geom.type != mujoco.mjtGeom.mjGEOM_BOX:
+                raise RuntimeError(f"collision shape of {body_name}: unexpected geom type {geom.type}")
+            geom.contype = 2
+            geom.conaffinity = 2 if body_name in FOOT_BODIES else 3
+            geom.condim = 3
+            geom.solref = list(solref)
+            geom.solimp = list(solimp)
+            # The URDF collision geoms carry no mass (the inertias come from <inertial>).
+            geom.mass = 0
+            geom.density = 0
     if actuators is not None:
         kp, kd, effort = actuators
         for k, name in enumerate(JOINT_NAMES):
@@ -119,6 +177,7 @@ def build(timestep=0.005, actuators=None, contacts=True):
         "joint_dof": np.array([model.joint(n).dofadr[0] for n in JOINT_NAMES]),
         "base_body": model.body("base").id,
         "contact_sites": [model.site(f"contact_point_{k}").id for k in range(4)] if contacts else [],
+        "shape_geoms": [model.geom(n).id for n in shape_names],
     }
     if model.joint("root").type != mujoco.mjtJoint.mjJNT_FREE or model.joint("root").dofadr[0] != 0:
         raise RuntimeError("the base did not become a free joint at dof 0")
