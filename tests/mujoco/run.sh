@@ -2,7 +2,8 @@
 # MuJoCo cross-check and benchmark of humanoid-sim, from a fresh machine: makes the venv .venv (ignored by git) if
 # needed, installs the pinned Python packages (mujoco, numpy), builds the simulator's examples and runs
 #   run.sh crosscheck            the cross-check (no contact: M, bias, accelerations to 1e-9; contact: resting
-#                                height, slip onset), exit code 1 on a failure;
+#                                height, slip onset; collision shapes and joint limits: pairs, distances,
+#                                elbow at its limit, forearm on the torso), exit code 1 on a failure;
 #   run.sh bench [N] [STEPS]     env-steps/s of humanoid-sim and of MuJoCo for N environments (default 4096) on
 #                                2 threads, and the ratio.
 # Set CARGO_TARGET_DIR to build elsewhere (default: the workspace's target/).
@@ -16,12 +17,15 @@ target="${CARGO_TARGET_DIR:-target}"
 mode="${1:-crosscheck}"
 case "$mode" in
 crosscheck)
-    cargo build --quiet --release -p humanoid-sim --example mujoco_reference --example scenario_report
+    cargo build --quiet --release -p humanoid-sim --example mujoco_reference --example scenario_report \
+        --example collision_reference
     work="$(mktemp -d)"
     trap 'rm -rf "$work"' EXIT
     "$target/release/examples/mujoco_reference" 50 1 > "$work/reference.txt"
     "$target/release/examples/scenario_report" > "$work/scenarios.txt"
-    (cd tests/mujoco && ../../.venv/bin/python crosscheck.py "$work/reference.txt" "$work/scenarios.txt")
+    "$target/release/examples/collision_reference" 200 1 0.05 > "$work/collision.txt"
+    (cd tests/mujoco && ../../.venv/bin/python crosscheck.py "$work/reference.txt" "$work/scenarios.txt" \
+        "$work/collision.txt")
     ;;
 bench)
     envs="${2:-4096}"

@@ -1,7 +1,8 @@
 //! Env-steps per second of the batched simulator (one env-step = one 50 Hz policy step = 4 physics steps of 5 ms).
 //!
-//! `cargo run --release -p humanoid-sim --example throughput -- [num_envs] [policy_steps] [threads]`
-//! (defaults 4096, 100, 2). Actions are random offsets U(−0.3, 0.3) rad redrawn every step, random pushes on,
+//! `cargo run --release -p humanoid-sim --example throughput -- [num_envs] [policy_steps] [threads] [feet-only]`
+//! (defaults 4096, 100, 2; `feet-only` turns off self-collision, body–ground contact and joint limits, the
+//! simulator before they existed). Actions are random offsets U(−0.3, 0.3) rad redrawn every step, random pushes on,
 //! environments that fall or leave the episode (5 s) are reset, as in training. Prints one line with the figures:
 //! wall-clock env-steps/s (the benchmark figure, on an idle machine) and env-steps per CPU-second of the process
 //! (all threads; less sensitive to other load on the machine). The action generation and the reset selection are
@@ -41,7 +42,12 @@ fn main() {
         eprintln!("could not set up {threads} threads: {e}");
         std::process::exit(1)
     }
-    let config = SimConfig::default();
+    let mut config = SimConfig::default();
+    if args.get(4).map(String::as_str) == Some("feet-only") {
+        config.collision.self_collision = false;
+        config.collision.body_ground = false;
+        config.joint_limits.enabled = false;
+    }
     let decimation = config.decimation;
     let mut sim = match Simulator::new(config, num_envs, 42) {
         Ok(sim) => sim,

@@ -172,12 +172,14 @@ impl CollisionModel {
     }
 
     /// Every contact closer than `margin` \[m\] at the body placements `placements`
-    /// ([`humanoid_dynamics::f64::body_placements`]): shapes against the terrain (when `ground`), then the pairs
+    /// ([`humanoid_dynamics::f64::body_placements`]): shapes against the terrain (when `ground`; `terrain_top` is
+    /// the terrain's highest point, [`Terrain::highest`], so that shapes above it are skipped), then the pairs
     /// (when `self_collision`).
     pub fn detect(
         &self,
         placements: &[[f64; 12]; NUM_BODIES],
         terrain: &Terrain,
+        terrain_top: f64,
         margin: f64,
         ground: bool,
         self_collision: bool,
@@ -188,7 +190,7 @@ impl CollisionModel {
         }
         let mut out = Contacts::default();
         for (k, s) in self.shapes.iter().enumerate() {
-            if ground && s.ground {
+            if ground && s.ground && placed[k].center[2] - s.bounding_radius < terrain_top + margin {
                 ground_contacts(k, s, &placed[k], terrain, margin, &mut out);
             }
         }
@@ -201,7 +203,7 @@ impl CollisionModel {
                 if dot(&d, &d) > reach * reach {
                     continue;
                 }
-                if let Some(c) = pair_contact(a, sa, pa, b, sb, pb) {
+                if let Some(c) = pair_contact(a, sa, pa, b, sb, pb, margin) {
                     if c.gap < margin {
                         out.push(c);
                     }
@@ -273,8 +275,9 @@ fn ground_contacts(k: usize, s: &Shape, p: &Placed, terrain: &Terrain, margin: f
     }
 }
 
-/// The closest points of two shapes, as a contact pushing `a` away from `b` (`b` may be a box, `a` is a capsule).
-fn pair_contact(a: usize, sa: &Shape, pa: &Placed, b: usize, sb: &Shape, pb: &Placed) -> Option<Contact> {
+/// The closest points of two shapes, as a contact pushing `a` away from `b` (`b` may be a box, `a` is a capsule);
+/// `None` when a box face separates them by more than `margin`.
+fn pair_contact(a: usize, sa: &Shape, pa: &Placed, b: usize, sb: &Shape, pb: &Placed, margin: f64) -> Option<Contact> {
     let Primitive::Capsule { half_length: ha, radius: ra } = sa.primitive else { return None };
     let (a0, a1) = segment(pa, ha);
     match sb.primitive {
@@ -309,13 +312,20 @@ fn pair_contact(a: usize, sa: &Shape, pa: &Placed, b: usize, sb: &Shape, pb: &Pl
                 [dot(&pb.axes[0], &d), dot(&pb.axes[1], &d), dot(&pb.axes[2], &d)]
             };
             let (s0, s1) = (to_box(&a0), to_box(&a1));
+            // Separated along a face normal of the box: no contact within the margin.
+            for i in 0..3 {
+                let reach = half_extents[i] + ra + margin;
+                if s0[i].min(s1[i]) > reach || s0[i].max(s1[i]) < -reach {
+                    return None;
+                }
+            }
             let at = |t: f64| [s0[0] + t * (s1[0] - s0[0]), s0[1] + t * (s1[1] - s0[1]), s0[2] + t * (s1[2] - s0[2])];
             let f = |t: f64| box_signed_distance(&at(t), &half_extents).0;
             let (mut lo, mut hi) = (0.0_f64, 1.0_f64);
             let ratio = 0.5 * (5.0_f64.sqrt() - 1.0);
             let (mut x1, mut x2) = (hi - ratio * (hi - lo), lo + ratio * (hi - lo));
             let (mut f1, mut f2) = (f(x1), f(x2));
-            for _ in 0..40 {
+            for _ in 0..30 {
                 if f1 <= f2 {
                     hi = x2;
                     x2 = x1;
@@ -473,17 +483,17 @@ mod tests {
         let pb = place(&placement([0.0; 3]), &cube);
         // Vertical capsule 0.15 m from the box centre along x: 0.03 m gap from the face, normal +x.
         let pa = place(&placement([0.15, 0.0, 0.0]), &capsule);
-        let c = pair_contact(1, &capsule, &pa, 0, &cube, &pb).unwrap();
+        let c = pair_contact(1, &capsule, &pa, 0, &cube, &pb, 0.1).unwrap();
         assert!((c.gap - 0.03).abs() < 1e-9, "{c:?}");
         assert!((c.normal[0] - 1.0).abs() < 1e-9);
         assert!((c.point[0] - 0.115).abs() < 1e-9, "{c:?}");
         // Penetrating 0.01 m into the face.
         let pa = place(&placement([0.11, 0.0, 0.0]), &capsule);
-        let c = pair_contact(1, &capsule, &pa, 0, &cube, &pb).unwrap();
+        let c = pair_contact(1, &capsule, &pa, 0, &cube, &pb, 0.1).unwrap();
         assert!((c.gap + 0.01).abs() < 1e-9, "{c:?}");
         // Above the top face: the capsule's lower end is the closest point.
         let pa = place(&placement([0.0, 0.0, 0.25]), &capsule);
-        let c = pair_contact(1, &capsule, &pa, 0, &cube, &pb).unwrap();
+        let c = pair_contact(1, &capsule, &pa, 0, &cube, &pb, 0.1).unwrap();
         assert!((c.gap - 0.03).abs() < 1e-6 && (c.normal[2] - 1.0).abs() < 1e-9, "{c:?}");
     }
 
@@ -506,7 +516,7 @@ mod tests {
         q[6] = 1.0;
         let mut placements = [[0.0; 12]; NUM_BODIES];
         humanoid_dynamics::f64::body_placements(&q, &mut placements);
-        let contacts = model.detect(&placements, &Terrain::Plane, 0.01, true, true);
+        let contacts = model.detect(&placements, &Terrain::Plane, 0.0, 0.01, true, true);
         assert_eq!(contacts.count, 0, "{:?}", contacts.as_slice());
     }
 }

@@ -30,16 +30,23 @@ pub(crate) struct Piece {
 pub(crate) struct Row {
     pub count: usize,
     pub pieces: [Piece; 2],
+    /// `D⁻¹·Z` of each piece, written by [`assemble`].
+    scaled: [PathVector; 2],
 }
 
 impl Default for Row {
     fn default() -> Self {
         let empty = Piece { chain: (6, 6), values: [0.0; PATH_WIDTH] };
-        Row { count: 0, pieces: [empty; 2] }
+        Row { count: 0, pieces: [empty; 2], scaled: [[0.0; PATH_WIDTH]; 2] }
     }
 }
 
 impl Row {
+    /// Empties the row (its storage is reused: nothing is cleared).
+    pub fn clear(&mut self) {
+        self.count = 0;
+    }
+
     /// Adds `sign · values` on `chain`, merging with a piece on the same chain (the base-only chain merges into any).
     pub fn add(&mut self, chain: (usize, usize), values: &PathVector, sign: f64) {
         let base_only = chain.0 == chain.1;
@@ -92,10 +99,8 @@ pub(crate) fn assemble(
         *x = 1.0 / factor.pivot(k);
     }
     // Z, and D⁻¹·Z beside it.
-    let mut scaled = [[[0.0; PATH_WIDTH]; 2]; MAX_ROWS];
-    for r in 0..n {
-        let row = &mut rows[r];
-        for (piece, scaled) in row.pieces[..row.count].iter_mut().zip(scaled[r].iter_mut()) {
+    for row in rows[..n].iter_mut() {
+        for (piece, scaled) in row.pieces[..row.count].iter_mut().zip(row.scaled.iter_mut()) {
             factor.solve_lt_path(piece.chain, &mut piece.values);
             let d = gather(&inverse_pivots, piece.chain);
             for t in 0..PATH_WIDTH {
@@ -106,7 +111,7 @@ pub(crate) fn assemble(
     for r in 0..n {
         for c in r..n {
             let mut w = 0.0;
-            for (p, zp) in rows[r].pieces[..rows[r].count].iter().zip(&scaled[r]) {
+            for (p, zp) in rows[r].pieces[..rows[r].count].iter().zip(&rows[r].scaled) {
                 for q in &rows[c].pieces[..rows[c].count] {
                     let width = if p.chain == q.chain { PATH_WIDTH } else { 6 };
                     for t in 0..width {

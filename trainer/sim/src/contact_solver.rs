@@ -36,6 +36,8 @@ pub struct ContactProblem {
     pub friction: [f64; MAX_CONTACT_POINTS],
     /// Target velocity per limit row [rad/s].
     pub limit_target: [f64; MAX_LIMIT_ROWS],
+    /// Work space of the direct solve (its upper-left block is overwritten; kept to avoid clearing it every call).
+    work: [[f64; MAX_ROWS]; MAX_ROWS],
 }
 
 impl Default for ContactProblem {
@@ -48,6 +50,7 @@ impl Default for ContactProblem {
             normal_target: [0.0; MAX_CONTACT_POINTS],
             friction: [0.0; MAX_CONTACT_POINTS],
             limit_target: [0.0; MAX_LIMIT_ROWS],
+            work: [[0.0; MAX_ROWS]; MAX_ROWS],
         }
     }
 }
@@ -82,7 +85,7 @@ impl ContactProblem {
 /// the complementarity problem and is returned (the common case of a robot standing or in stance). Otherwise
 /// projected Gauss–Seidel runs from the warm start.
 pub fn solve(
-    problem: &ContactProblem,
+    problem: &mut ContactProblem,
     iterations: usize,
     tolerance: f64,
     regularization: f64,
@@ -90,10 +93,9 @@ pub fn solve(
 ) -> usize {
     let n = problem.rows();
     let contact_rows = 3 * problem.count;
-    let w = &problem.delassus;
     let mut compliance = [0.0; MAX_ROWS];
     for r in 0..n {
-        compliance[r] = regularization * w[r][r];
+        compliance[r] = regularization * problem.delassus[r][r];
     }
     // Only worth trying when the warm start (last step's impulses) had every contact pressing and inside its cone.
     let was_sticking = (0..problem.count).all(|i| {
@@ -101,11 +103,12 @@ pub fn solve(
         ln > 0.0 && l1 * l1 + l2 * l2 < 0.98 * mu * mu * ln * ln
     }) && (contact_rows..n).all(|r| lambda[r] > 0.0);
     if was_sticking {
-        if let Some(sticking) = all_sticking(problem, &compliance) {
-            lambda[..n].copy_from_slice(&sticking[..n]);
+        if all_sticking(problem, &compliance, lambda) {
             return 0;
         }
     }
+    let problem = &*problem;
+    let w = &problem.delassus;
     // Keep the warm start feasible.
     for i in 0..problem.count {
         project(&mut lambda[3 * i..3 * i + 3], problem.friction[i]);
@@ -175,16 +178,18 @@ pub fn solve(
     iterations
 }
 
-/// The solution of `(W + R)·λ = u* − u_free` if it is positive definite and the solution is inside every cone and
-/// presses every limit.
-fn all_sticking(problem: &ContactProblem, compliance: &[f64; MAX_ROWS]) -> Option<[f64; MAX_ROWS]> {
+/// Writes the solution of `(W + R)·λ = u* − u_free` into `lambda` and returns `true` if the system is positive
+/// definite and the solution is inside every cone and presses every limit (else `lambda` is unchanged).
+fn all_sticking(problem: &mut ContactProblem, compliance: &[f64; MAX_ROWS], lambda: &mut [f64; MAX_ROWS]) -> bool {
     let n = problem.rows();
-    let mut a = [[0.0; MAX_ROWS]; MAX_ROWS];
     let mut x = [0.0; MAX_ROWS];
+    for r in 0..n {
+        x[r] = problem.target(r) - problem.free_velocity[r];
+    }
+    let a = &mut problem.work;
     for r in 0..n {
         a[r][..n].copy_from_slice(&problem.delassus[r][..n]);
         a[r][r] += compliance[r];
-        x[r] = problem.target(r) - problem.free_velocity[r];
     }
     // In-place Cholesky a = G·Gᵀ (lower triangle).
     for j in 0..n {
@@ -193,7 +198,7 @@ fn all_sticking(problem: &ContactProblem, compliance: &[f64; MAX_ROWS]) -> Optio
             d -= a[j][k] * a[j][k];
         }
         if !(d > 0.0) {
-            return None;
+            return false;
         }
         let d = d.sqrt();
         a[j][j] = d;
@@ -223,13 +228,14 @@ fn all_sticking(problem: &ContactProblem, compliance: &[f64; MAX_ROWS]) -> Optio
     for i in 0..problem.count {
         let (ln, l1, l2, mu) = (x[3 * i], x[3 * i + 1], x[3 * i + 2], problem.friction[i]);
         if !(ln >= 0.0) || l1 * l1 + l2 * l2 > mu * mu * ln * ln {
-            return None;
+            return false;
         }
     }
     if !(3 * problem.count..n).all(|r| x[r] >= 0.0) {
-        return None;
+        return false;
     }
-    Some(x)
+    lambda[..n].copy_from_slice(&x[..n]);
+    true
 }
 
 /// Projects `(λ_n, λ_t1, λ_t2)` onto `λ_n ≥ 0`, `‖λ_t‖ ≤ μ·λ_n` (radial projection of the tangential part).
@@ -266,18 +272,18 @@ mod tests {
 
     #[test]
     fn sticking_inside_the_cone() {
-        let p = point_mass([-1.0, 0.3, 0.0]);
+        let mut p = point_mass([-1.0, 0.3, 0.0]);
         let mut lambda = [0.0; MAX_ROWS];
-        solve(&p, 20, 1e-12, 0.0, &mut lambda);
+        solve(&mut p, 20, 1e-12, 0.0, &mut lambda);
         assert!((lambda[0] - 1.0).abs() < 1e-12);
         assert!((lambda[1] + 0.3).abs() < 1e-12);
     }
 
     #[test]
     fn sliding_on_the_cone_boundary() {
-        let p = point_mass([-1.0, 2.0, 0.0]);
+        let mut p = point_mass([-1.0, 2.0, 0.0]);
         let mut lambda = [0.0; MAX_ROWS];
-        solve(&p, 20, 1e-12, 0.0, &mut lambda);
+        solve(&mut p, 20, 1e-12, 0.0, &mut lambda);
         assert!((lambda[0] - 1.0).abs() < 1e-12);
         assert!((lambda[1] + 0.5).abs() < 1e-12);
     }
@@ -301,7 +307,8 @@ mod tests {
         }
         p.free_velocity[..6].copy_from_slice(&[-1.0, 0.1, -0.05, -0.8, -0.1, 0.02]);
         let compliance = [0.0; MAX_ROWS];
-        let direct = all_sticking(&p, &compliance).expect("sticking");
+        let mut direct = [0.0; MAX_ROWS];
+        assert!(all_sticking(&mut p, &compliance, &mut direct), "sticking");
         for r in 0..6 {
             let u: f64 = p.free_velocity[r] + (0..6).map(|c| w[r][c] * direct[c]).sum::<f64>();
             assert!(u.abs() < 1e-12, "row {r}: {u}");
@@ -323,15 +330,15 @@ mod tests {
         }
         // With μ too small for sticking, the direct path is rejected.
         p.friction[..2].fill(0.01);
-        assert!(all_sticking(&p, &compliance).is_none());
+        assert!(!all_sticking(&mut p, &compliance, &mut [0.0; MAX_ROWS]));
     }
 
     #[test]
     fn separating_point_gets_no_impulse() {
-        let p = point_mass([0.5, 2.0, 1.0]);
+        let mut p = point_mass([0.5, 2.0, 1.0]);
         let mut lambda = [0.0; MAX_ROWS];
         lambda[..2].copy_from_slice(&[3.0, 1.0]);
-        solve(&p, 5, 1e-12, 0.0, &mut lambda);
+        solve(&mut p, 5, 1e-12, 0.0, &mut lambda);
         assert_eq!(&lambda[..3], &[0.0, 0.0, 0.0]);
     }
 
@@ -343,13 +350,13 @@ mod tests {
         p.delassus[0][0] = 1.0;
         p.free_velocity[0] = -2.0;
         let mut lambda = [0.0; MAX_ROWS];
-        solve(&p, 20, 1e-12, 0.0, &mut lambda);
+        solve(&mut p, 20, 1e-12, 0.0, &mut lambda);
         assert!((lambda[0] - 2.0).abs() < 1e-12);
         // Warm-started and pressing: the direct path gives the same.
-        assert_eq!(solve(&p, 20, 1e-12, 0.0, &mut lambda), 0);
+        assert_eq!(solve(&mut p, 20, 1e-12, 0.0, &mut lambda), 0);
         assert!((lambda[0] - 2.0).abs() < 1e-12);
         p.free_velocity[0] = 1.0;
-        solve(&p, 20, 1e-12, 0.0, &mut lambda);
+        solve(&mut p, 20, 1e-12, 0.0, &mut lambda);
         assert_eq!(lambda[0], 0.0);
         // With a contact coupled to it (W_nl = 0.5).
         let mut p = point_mass([-1.0, 0.0, 0.0]);
@@ -359,7 +366,7 @@ mod tests {
         p.delassus[3][0] = 0.5;
         p.free_velocity[3] = -2.0;
         let mut lambda = [0.0; MAX_ROWS];
-        solve(&p, 200, 1e-14, 0.0, &mut lambda);
+        solve(&mut p, 200, 1e-14, 0.0, &mut lambda);
         // λ_n + 0.5 λ_l = 1, 0.5 λ_n + λ_l = 2 → λ_n = 0, λ_l = 2 (λ_n ≥ 0 binds at 0: check u_n ≥ 0).
         let u_n = -1.0 + lambda[0] + 0.5 * lambda[3];
         let u_l = -2.0 + 0.5 * lambda[0] + lambda[3];

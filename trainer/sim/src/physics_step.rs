@@ -36,6 +36,8 @@ pub(crate) struct ModelData {
     pub collision: CollisionModel,
     /// Per collision shape, its index in [`crate::ILLEGAL_CONTACT_BODY_NAMES`] (if listed).
     pub report_of_shape: [Option<usize>; NUM_COLLISION_SHAPES],
+    /// The terrain's highest point \[m\] ([`crate::Terrain::highest`]; set by the simulator for its terrain).
+    pub terrain_top: f64,
 }
 
 impl ModelData {
@@ -56,7 +58,7 @@ impl ModelData {
         }
         let collision = CollisionModel::of_generated_model(&foot_bodies)?;
         let report_of_shape = report_index_of_shapes(&collision)?;
-        Ok(ModelData { shape, point_chain, base_com: BODY_COMS[0], collision, report_of_shape })
+        Ok(ModelData { shape, point_chain, base_com: BODY_COMS[0], collision, report_of_shape, terrain_top: 0.0 })
     }
 }
 
@@ -276,6 +278,7 @@ fn detect_collisions(
         detected.shapes = model.collision.detect(
             &scratch.placements,
             &config.terrain,
+            model.terrain_top,
             config.contact.margin,
             c.body_ground,
             c.self_collision,
@@ -326,7 +329,7 @@ fn assemble_constraints(
         let frame = contact_frame(&normal);
         for (d, direction) in frame.iter().enumerate() {
             let row = &mut scratch.rows[3 * count + d];
-            *row = Row::default();
+            row.clear();
             row.add(chain, &project_rows(direction, linear), 1.0);
             lambda[3 * count + d] = env.warm_start[3 * point + d];
         }
@@ -348,7 +351,7 @@ fn assemble_constraints(
         let jacobian_b = other.filter(|&b| b != 0).map(|b| point_jacobian(&scratch.placements, &model.shape, b, &contact.point, false));
         for (d, direction) in frame.iter().enumerate() {
             let row = &mut scratch.rows[3 * count + d];
-            *row = Row::default();
+            row.clear();
             if body_a != 0 || other.is_none() {
                 row.add(chain_a, &project_rows(direction, &jacobian_a), 1.0);
             }
@@ -370,7 +373,7 @@ fn assemble_constraints(
         let mut values = [0.0; PATH_WIDTH];
         values[6 + coordinate - chain.0] = sign;
         let row = &mut scratch.rows[contact_rows + j];
-        *row = Row::default();
+        row.clear();
         row.add(chain, &values, 1.0);
         scratch.problem.limit_target[j] = target_velocity(gap, beta, dt);
         scratch.limits[j] = LimitRow { joint, sign };
@@ -426,7 +429,7 @@ pub(crate) fn physics_step(
     };
     if n > 0 {
         env.contact_solver_sweeps += contact_solver::solve(
-            &scratch.problem,
+            &mut scratch.problem,
             config.contact.iterations,
             config.contact.tolerance,
             config.contact.regularization,

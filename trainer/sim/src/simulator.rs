@@ -40,7 +40,8 @@ impl Simulator {
         if num_envs == 0 {
             return Err(SimError::InvalidConfig("num_envs = 0 (need at least one environment)".into()));
         }
-        let model = ModelData::new()?;
+        let mut model = ModelData::new()?;
+        model.terrain_top = config.terrain.highest();
         let mut envs = Vec::with_capacity(num_envs);
         for i in 0..num_envs {
             let mut env = EnvState::blank(Rng::new(seed, i as u64));

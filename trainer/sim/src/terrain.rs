@@ -354,6 +354,14 @@ impl Terrain {
         self.height_and_normal(x, y).0
     }
 
+    /// The highest point of the ground \[m\] (0 for the plane).
+    pub fn highest(&self) -> f64 {
+        match self {
+            Terrain::Plane => 0.0,
+            Terrain::Heightfield(f) => f.heights.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+
     /// Checks a heightfield's dimensions and values.
     pub fn validate(&self) -> Result<(), SimError> {
         match self {
