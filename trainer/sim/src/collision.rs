@@ -52,6 +52,8 @@ pub struct CollisionModel {
     pub shapes: Vec<Shape>,
     /// Pairs `(a, b)` of shape indices that collide; when one is a box it is `b`.
     pub pairs: Vec<(usize, usize)>,
+    /// Per pair, the sum of the two bounding radii \[m\] (broad phase).
+    pair_reach: Vec<f64>,
 }
 
 /// A contact between shape `shape_a` and the ground (`shape_b` = `None`) or shape `shape_b`.
@@ -163,7 +165,8 @@ impl CollisionModel {
                 }
             }
         }
-        Ok(CollisionModel { shapes, pairs })
+        let pair_reach = pairs.iter().map(|&(a, b)| shapes[a].bounding_radius + shapes[b].bounding_radius).collect();
+        Ok(CollisionModel { shapes, pairs, pair_reach })
     }
 
     /// Index of the shape declared by `link`.
@@ -184,51 +187,86 @@ impl CollisionModel {
         ground: bool,
         self_collision: bool,
     ) -> Contacts {
-        let mut placed = [Placed { center: [0.0; 3], axes: [[0.0; 3]; 3] }; NUM_COLLISION_SHAPES];
-        for (p, s) in placed.iter_mut().zip(&self.shapes) {
-            *p = place(&placements[s.body], s);
-        }
         let mut out = Contacts::default();
+        self.detect_into(placements, terrain, terrain_top, margin, ground, self_collision, &mut out);
+        out
+    }
+
+    /// [`CollisionModel::detect`] writing into `out` (its previous contacts are dropped; nothing else is cleared).
+    #[allow(clippy::too_many_arguments)]
+    pub fn detect_into(
+        &self,
+        placements: &[[f64; 12]; NUM_BODIES],
+        terrain: &Terrain,
+        terrain_top: f64,
+        margin: f64,
+        ground: bool,
+        self_collision: bool,
+        out: &mut Contacts,
+    ) {
+        out.count = 0;
+        // Centres first (the broad phase needs no more); a shape's axes only once a test needs them.
+        let mut centers = [[0.0; 3]; NUM_COLLISION_SHAPES];
+        for (center, s) in centers.iter_mut().zip(&self.shapes) {
+            *center = shape_center(&placements[s.body], s);
+        }
+        let mut placed: [Option<Placed>; NUM_COLLISION_SHAPES] = [None; NUM_COLLISION_SHAPES];
+        let mut place = |k: usize| -> Placed {
+            *placed[k].get_or_insert_with(|| Placed {
+                center: centers[k],
+                axes: shape_axes(&placements[self.shapes[k].body], &self.shapes[k]),
+            })
+        };
         for (k, s) in self.shapes.iter().enumerate() {
-            if ground && s.ground && placed[k].center[2] - s.bounding_radius < terrain_top + margin {
-                ground_contacts(k, s, &placed[k], terrain, margin, &mut out);
+            if ground && s.ground && centers[k][2] - s.bounding_radius < terrain_top + margin {
+                ground_contacts(k, s, &place(k), terrain, margin, out);
             }
         }
         if self_collision {
-            for &(a, b) in &self.pairs {
-                let (sa, sb) = (&self.shapes[a], &self.shapes[b]);
-                let (pa, pb) = (&placed[a], &placed[b]);
-                let d = sub(&pa.center, &pb.center);
-                let reach = sa.bounding_radius + sb.bounding_radius + margin;
+            for (&(a, b), &radii) in self.pairs.iter().zip(&self.pair_reach) {
+                let d = sub(&centers[a], &centers[b]);
+                let reach = radii + margin;
                 if dot(&d, &d) > reach * reach {
                     continue;
                 }
-                if let Some(c) = pair_contact(a, sa, pa, b, sb, pb, margin) {
+                let (sa, sb) = (&self.shapes[a], &self.shapes[b]);
+                if let Some(c) = pair_contact(a, sa, &place(a), b, sb, &place(b), margin) {
                     if c.gap < margin {
                         out.push(c);
                     }
                 }
             }
         }
-        out
     }
 }
 
-fn place(body: &[f64; 12], s: &Shape) -> Placed {
-    let r = |i: usize, j: usize| body[3 * i + j];
+/// The centre of shape `s` on a body placed at `body` (see [`humanoid_dynamics::f64::body_placements`]).
+fn shape_center(body: &[f64; 12], s: &Shape) -> [f64; 3] {
     let mut center = [body[9], body[10], body[11]];
     for i in 0..3 {
         for j in 0..3 {
-            center[i] += r(i, j) * s.translation[j];
+            center[i] += body[3 * i + j] * s.translation[j];
         }
     }
+    center
+}
+
+/// The axes of shape `s` in the world (columns), on a body placed at `body`.
+fn shape_axes(body: &[f64; 12], s: &Shape) -> [[f64; 3]; 3] {
+    let r = |i: usize, j: usize| body[3 * i + j];
     let mut axes = [[0.0; 3]; 3];
     for (c, axis) in axes.iter_mut().enumerate() {
         for i in 0..3 {
             axis[i] = (0..3).map(|j| r(i, j) * s.rotation[j][c]).sum();
         }
     }
-    Placed { center, axes }
+    axes
+}
+
+/// Shape `s` placed by its body's placement `body`.
+#[cfg(test)]
+fn place(body: &[f64; 12], s: &Shape) -> Placed {
+    Placed { center: shape_center(body, s), axes: shape_axes(body, s) }
 }
 
 /// The two end points of a placed capsule's segment.

@@ -109,20 +109,45 @@ pub(crate) fn assemble(
         }
     }
     for r in 0..n {
+        let row = &rows[r];
         for c in r..n {
-            let mut w = 0.0;
-            for (p, zp) in rows[r].pieces[..rows[r].count].iter().zip(&rows[r].scaled) {
-                for q in &rows[c].pieces[..rows[c].count] {
-                    let width = if p.chain == q.chain { PATH_WIDTH } else { 6 };
-                    for t in 0..width {
-                        w += zp[t] * q.values[t];
+            let other = &rows[c];
+            let w = if row.count == 1 && other.count == 1 {
+                // The common case (a foot point or a limit against another): one piece each.
+                piece_product(0.0, &row.pieces[0], &row.scaled[0], &other.pieces[0])
+            } else {
+                let mut w = 0.0;
+                for (p, zp) in row.pieces[..row.count].iter().zip(&row.scaled) {
+                    for q in &other.pieces[..other.count] {
+                        w = piece_product(w, p, zp, q);
                     }
                 }
-            }
+                w
+            };
             problem.delassus[r][c] = w;
             problem.delassus[c][r] = w;
         }
     }
+}
+
+/// `w` plus the `D⁻¹`-weighted product of pieces `p` (whose `D⁻¹·Z` is `zp`) and `q`: on the whole path when they
+/// share the chain, else on the base coordinates.
+#[inline(always)]
+fn piece_product(w: f64, p: &Piece, zp: &PathVector, q: &Piece) -> f64 {
+    if p.chain == q.chain {
+        accumulate::<PATH_WIDTH>(w, zp, &q.values)
+    } else {
+        accumulate::<6>(w, zp, &q.values)
+    }
+}
+
+/// `w + Σ_{t < WIDTH} a_t·b_t`, added in order of `t` (a fixed width, so the loop is unrolled).
+#[inline(always)]
+fn accumulate<const WIDTH: usize>(mut w: f64, a: &PathVector, b: &PathVector) -> f64 {
+    for t in 0..WIDTH {
+        w += a[t] * b[t];
+    }
+    w
 }
 
 /// `M⁻¹·Jᵀ·λ` for the rows after [`assemble`] (which hold `Z`).

@@ -26,7 +26,8 @@ pub struct ContactProblem {
     pub count: usize,
     /// Active limit rows (≤ [`MAX_LIMIT_ROWS`]).
     pub limit_count: usize,
-    /// Delassus matrix `J·M⁻¹·Jᵀ` [m/s per N·s], upper-left `rows()` block used.
+    /// Delassus matrix `J·M⁻¹·Jᵀ` [m/s per N·s], upper-left `rows()` block used; symmetric (the solver reads a
+    /// column as the row of the same index).
     pub delassus: [[f64; MAX_ROWS]; MAX_ROWS],
     /// Constraint velocities [m/s, rad/s] without the impulses.
     pub free_velocity: [f64; MAX_ROWS],
@@ -125,10 +126,11 @@ pub fn solve(
         }
         u[r] = value;
     }
+    // Column `column` of W read as its row (W is symmetric, stored so exactly): contiguous, so it vectorises.
     let apply = |u: &mut [f64; MAX_ROWS], column: usize, delta: f64| {
         if delta != 0.0 {
-            for r in 0..n {
-                u[r] += w[r][column] * delta;
+            for (u, w) in u[..n].iter_mut().zip(&w[column][..n]) {
+                *u += w * delta;
             }
             u[column] += compliance[column] * delta;
         }

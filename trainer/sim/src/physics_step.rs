@@ -91,6 +91,8 @@ pub(crate) struct Scratch {
     factor: TreeFactor,
     jacobian: [[f64; NV]; 6],
     placements: [[f64; 12]; NUM_BODIES],
+    /// The collision shapes' contacts found by stage 3 (kept here: the list is large and reused).
+    contacts: Contacts,
     rows: [Row; MAX_ROWS],
     problem: ContactProblem,
     blocks: [Block; MAX_CONTACT_POINTS],
@@ -104,6 +106,7 @@ impl Default for Scratch {
             factor: TreeFactor::default(),
             jacobian: [[0.0; NV]; 6],
             placements: [[0.0; 12]; NUM_BODIES],
+            contacts: Contacts::default(),
             rows: [Row::default(); MAX_ROWS],
             problem: ContactProblem::default(),
             blocks: [Block { source: Source::FootPoint(0), frame: [[0.0; 3]; 3] }; MAX_CONTACT_POINTS],
@@ -241,14 +244,14 @@ struct Detected {
     /// Toe/heel points (index, normal, gap) closer than the margin.
     points: [(usize, [f64; 3], f64); NUM_CONTACT_POINTS],
     point_count: usize,
-    shapes: Contacts,
     /// Joints that would pass a limit: (joint, sign, gap \[rad\]).
     limits: [(usize, f64, f64); NUM_JOINTS],
     limit_count: usize,
 }
 
 /// Stage 3: toe/heel points and collision shapes within the margin, joints whose free rate would carry them within
-/// the limit margin. Writes the body placements into `scratch.placements` (stage 4 needs them).
+/// the limit margin. Writes the body placements into `scratch.placements` (stage 4 needs them) and the shapes'
+/// contacts into `scratch.contacts`.
 fn detect_collisions(
     config: &SimConfig,
     model: &ModelData,
@@ -260,7 +263,6 @@ fn detect_collisions(
     let mut detected = Detected {
         points: [(0, [0.0; 3], 0.0); NUM_CONTACT_POINTS],
         point_count: 0,
-        shapes: Contacts::default(),
         limits: [(0, 0.0, 0.0); NUM_JOINTS],
         limit_count: 0,
     };
@@ -273,15 +275,17 @@ fn detect_collisions(
         }
     }
     let c = &config.collision;
+    scratch.contacts.count = 0;
     if c.body_ground || c.self_collision {
         dynamics::body_placements(&env.q, &mut scratch.placements);
-        detected.shapes = model.collision.detect(
+        model.collision.detect_into(
             &scratch.placements,
             &config.terrain,
             model.terrain_top,
             config.contact.margin,
             c.body_ground,
             c.self_collision,
+            &mut scratch.contacts,
         );
     }
     if config.joint_limits.enabled {
@@ -340,7 +344,7 @@ fn assemble_constraints(
     }
     // Collision shapes: against the ground (base and chain columns), or the difference of two bodies' point
     // Jacobians at the contact point (the base columns cancel).
-    for contact in detected.shapes.as_slice() {
+    for contact in scratch.contacts.as_slice() {
         if count == MAX_CONTACT_POINTS {
             break;
         }
@@ -420,7 +424,7 @@ pub(crate) fn physics_step(
     let detected = detect_collisions(config, model, env, &positions, &v_free, scratch);
     // 4. Constraint assembly and 5. solve.
     let mut lambda = [0.0; MAX_ROWS];
-    let n = if detected.point_count + detected.shapes.count + detected.limit_count > 0 {
+    let n = if detected.point_count + scratch.contacts.count + detected.limit_count > 0 {
         assemble_constraints(config, model, env, &positions, &v_free, &detected, scratch, &mut lambda)
     } else {
         scratch.problem.count = 0;

@@ -103,8 +103,9 @@ impl Simulator {
             return Err(SimError::WrongLength { what: "actions", expected, got: actions.len() });
         }
         let (config, model) = (&self.config, &self.model);
+        // The work space is large (~100 kB): boxed, so that rayon moves a pointer rather than the whole of it.
         self.envs.par_chunks_mut(CHUNK).zip(actions.par_chunks(CHUNK * NUM_JOINTS)).for_each_init(
-            Scratch::default,
+            || Box::new(Scratch::default()),
             |scratch, (envs, actions)| {
                 for (env, action) in envs.iter_mut().zip(actions.chunks_exact(NUM_JOINTS)) {
                     step_env(config, model, env, action, scratch);
