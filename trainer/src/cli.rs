@@ -192,6 +192,14 @@ fn print_summary(s: &RolloutSummary) {
     println!("mean planar speed             {:.3} m/s", s.mean_speed);
     println!("arm vs leg swing correlation  {:.3} (negative: arms swing against the legs)", s.arm_leg_correlation);
     println!("arm vs leg CAM_z correlation  {:.3} (negative: arms cancel the legs' yaw momentum)", s.arm_leg_cam_correlation);
+    println!("-- over all robots (mean ± std across robots):");
+    println!("planar speed error            {:.3} m/s (mean over steps and robots of |v_xy - c_xy|)", s.mean_speed_error);
+    let ms = |m: &crate::evaluate::MeanStd| format!("{:.3} ± {:.3}", m.mean, m.std);
+    println!("shoulder pitch swing R / L    {} / {} rad (sqrt(2)·std per robot)", ms(&s.shoulder_swing[0]), ms(&s.shoulder_swing[1]));
+    println!("hip pitch swing R / L         {} / {} rad", ms(&s.hip_swing[0]), ms(&s.hip_swing[1]));
+    println!("arm-on-leg CAM_z slope        {} (-1: arms cancel the legs' yaw momentum, 0: not at all)", ms(&s.cam_cancellation_slope));
+    println!("arm vs leg CAM_z correlation  {}", ms(&s.cam_correlation_all));
+    println!("arm vs leg swing correlation  {}", ms(&s.swing_correlation_all));
 }
 
 fn play(args: &[String], many: bool) -> Result<(), String> {

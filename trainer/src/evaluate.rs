@@ -30,6 +30,67 @@ pub struct StepRecord {
     pub foot_contact: [bool; 2],
 }
 
+/// Mean and standard deviation over robots of a per-robot figure.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MeanStd {
+    /// Mean over robots.
+    pub mean: f64,
+    /// Standard deviation over robots (population).
+    pub std: f64,
+}
+
+impl MeanStd {
+    /// Of the finite values of `x` (NaN when there are none).
+    pub fn of(x: &[f64]) -> Self {
+        let finite: Vec<f64> = x.iter().copied().filter(|v| v.is_finite()).collect();
+        let n = finite.len() as f64;
+        if finite.is_empty() {
+            return MeanStd { mean: f64::NAN, std: f64::NAN };
+        }
+        let mean = finite.iter().sum::<f64>() / n;
+        let var = finite.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n;
+        MeanStd { mean, std: var.sqrt() }
+    }
+}
+
+/// Running sums of two series of one robot, for its standard deviations, correlation and regression slope.
+#[derive(Clone, Copy, Debug, Default)]
+struct PairSums {
+    n: f64,
+    x: f64,
+    y: f64,
+    xx: f64,
+    yy: f64,
+    xy: f64,
+}
+
+impl PairSums {
+    fn add(&mut self, x: f64, y: f64) {
+        self.n += 1.0;
+        self.x += x;
+        self.y += y;
+        self.xx += x * x;
+        self.yy += y * y;
+        self.xy += x * y;
+    }
+    fn var_x(&self) -> f64 {
+        (self.xx / self.n - (self.x / self.n).powi(2)).max(0.0)
+    }
+    fn var_y(&self) -> f64 {
+        (self.yy / self.n - (self.y / self.n).powi(2)).max(0.0)
+    }
+    fn cov(&self) -> f64 {
+        self.xy / self.n - (self.x / self.n) * (self.y / self.n)
+    }
+    fn correlation(&self) -> f64 {
+        self.cov() / (self.var_x() * self.var_y()).sqrt()
+    }
+    /// Slope of the least-squares line of `x` on `y`.
+    fn slope_x_on_y(&self) -> f64 {
+        self.cov() / self.var_y()
+    }
+}
+
 /// What a rollout measured.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RolloutSummary {
@@ -53,6 +114,22 @@ pub struct RolloutSummary {
     pub arm_leg_cam_correlation: f64,
     /// Mean speed (norm of the base's planar velocity) [m/s].
     pub mean_speed: f64,
+    /// Mean over steps and robots of the planar speed error `‖v_xy − c_xy‖` [m/s]: a robot that stands still at a
+    /// 0.5 m/s command scores 0.5 (unlike the tracking fraction, which gives it 82 %).
+    pub mean_speed_error: f64,
+    /// Per robot, the swing amplitude `√2·σ` of its shoulder pitch (right, left) over the rollout [rad] (the
+    /// amplitude of a sinusoid): mean and std over all robots.
+    pub shoulder_swing: [MeanStd; 2],
+    /// The same for the hip pitch.
+    pub hip_swing: [MeanStd; 2],
+    /// Per robot, the least-squares slope of the arms' world-z CAM on the legs': −1 when the arms cancel the legs'
+    /// yaw momentum, 0 when they do not move it (frozen arms score 0): mean and std over all robots.
+    pub cam_cancellation_slope: MeanStd,
+    /// Per robot, the correlation of the arms' world-z CAM with the legs': mean and std over all robots.
+    pub cam_correlation_all: MeanStd,
+    /// Per robot, the correlation of `(q_R − q_L)` shoulder pitch with `(q_R − q_L)` hip pitch: mean and std over
+    /// all robots.
+    pub swing_correlation_all: MeanStd,
     /// Environment 0's steps.
     pub trace: Vec<StepRecord>,
 }
@@ -79,7 +156,9 @@ pub fn rollout(env: &mut HumanoidEnv, policies: &mut Policies, seconds: f64) -> 
     let steps = (seconds / env.policy_dt()).round() as usize;
     let mut s = RolloutSummary { num_envs: n, seconds, ..Default::default() };
     let mut fell = vec![false; n];
-    let (mut track, mut yaw, mut speed) = (0.0, 0.0, 0.0);
+    let (mut track, mut yaw, mut speed, mut speed_error) = (0.0, 0.0, 0.0, 0.0);
+    // Per robot: (shoulder R, hip R), (shoulder L, hip L), (Δ shoulder, Δ hip), (CAM arms, CAM legs).
+    let mut sums = vec![[PairSums::default(); 4]; n];
     for k in 0..steps {
         let actions = policies.act(env)?;
         let out = env.step(&actions)?;
@@ -95,6 +174,15 @@ pub fn rollout(env: &mut HumanoidEnv, policies: &mut Policies, seconds: f64) -> 
             track += (0..2).map(|j| negsqrd_exp((c[j] - v.base_lin_vel[j]) / (1.0 + c[j].abs()), 1.0)).sum::<f64>() / 2.0;
             yaw += negsqrd_exp((c[2] - v.base_ang_vel[2]) / (1.0 + c[2].abs()), 1.0);
             speed += v.base_lin_vel[0].hypot(v.base_lin_vel[1]);
+            speed_error += (c[0] - v.base_lin_vel[0]).hypot(c[1] - v.base_lin_vel[1]);
+            let q = &v.joint_pos;
+            let st = &env.simulator().states()[i];
+            let parts = cam_decomposition(&st.q, &st.v);
+            let robot = &mut sums[i];
+            robot[0].add(q[SHOULDER_PITCH[0]], q[HIP_PITCH[0]]);
+            robot[1].add(q[SHOULDER_PITCH[1]], q[HIP_PITCH[1]]);
+            robot[2].add(q[SHOULDER_PITCH[0]] - q[SHOULDER_PITCH[1]], q[HIP_PITCH[0]] - q[HIP_PITCH[1]]);
+            robot[3].add(parts[2][2], parts[1][2]);
         }
         let st = &env.simulator().states()[0];
         let v = env.view(0);
@@ -113,6 +201,14 @@ pub fn rollout(env: &mut HumanoidEnv, policies: &mut Policies, seconds: f64) -> 
     s.tracking_fraction = track / samples;
     s.yaw_tracking_fraction = yaw / samples;
     s.mean_speed = speed / samples;
+    s.mean_speed_error = speed_error / samples;
+    let over_robots = |f: &dyn Fn(&[PairSums; 4]) -> f64| MeanStd::of(&sums.iter().map(f).collect::<Vec<_>>());
+    let amplitude = |v: f64| (2.0 * v).sqrt();
+    s.shoulder_swing = [over_robots(&|r| amplitude(r[0].var_x())), over_robots(&|r| amplitude(r[1].var_x()))];
+    s.hip_swing = [over_robots(&|r| amplitude(r[0].var_y())), over_robots(&|r| amplitude(r[1].var_y()))];
+    s.cam_cancellation_slope = over_robots(&|r| r[3].slope_x_on_y());
+    s.cam_correlation_all = over_robots(&|r| r[3].correlation());
+    s.swing_correlation_all = over_robots(&|r| r[2].correlation());
     s.survivors = fell.iter().filter(|&&f| !f).count();
     let diff = |idx: [usize; 2]| -> Vec<f64> { s.trace.iter().map(|r| r.joint_pos[idx[0]] - r.joint_pos[idx[1]]).collect() };
     s.arm_leg_correlation = correlation(&diff(SHOULDER_PITCH), &diff(HIP_PITCH));
@@ -192,6 +288,21 @@ pub fn plot_trace(path: &std::path::Path, trace: &[StepRecord]) -> Result<(), St
 #[cfg(test)]
 mod tests {
     use super::correlation;
+
+    #[test]
+    fn per_robot_sums_give_amplitude_slope_and_correlation() {
+        let mut p = super::PairSums::default();
+        for i in 0..1000 {
+            let y = (i as f64 * 0.05).sin();
+            p.add(-0.25 * y + 0.1, y);
+        }
+        assert!((p.slope_x_on_y() + 0.25).abs() < 1e-9);
+        assert!((p.correlation() + 1.0).abs() < 1e-9);
+        // √2·σ of a unit sinusoid is its amplitude 1 (over whole periods).
+        assert!(((2.0 * p.var_y()).sqrt() - 1.0).abs() < 0.02);
+        let m = super::MeanStd::of(&[1.0, 3.0, f64::NAN]);
+        assert_eq!((m.mean, m.std), (2.0, 1.0));
+    }
 
     #[test]
     fn correlation_signs() {
