@@ -194,6 +194,8 @@ fn print_summary(s: &RolloutSummary) {
     println!("arm vs leg CAM_z correlation  {:.3} (negative: arms cancel the legs' yaw momentum)", s.arm_leg_cam_correlation);
     println!("-- over all robots (mean ± std across robots):");
     println!("planar speed error            {:.3} m/s (mean over steps and robots of |v_xy - c_xy|)", s.mean_speed_error);
+    println!("commanded speed reached       {:.1} % (sum v·c / sum |c|^2; standing still: 0 %)", 100.0 * s.commanded_speed_fraction);
+    println!("CAM_z cancellation            {:.3} ± {:.3} (1 - std(legs + arms)/std(legs): 1 full, 0 frozen arms)", s.cam_cancellation.mean, s.cam_cancellation.std);
     let ms = |m: &crate::evaluate::MeanStd| format!("{:.3} ± {:.3}", m.mean, m.std);
     println!("shoulder pitch swing R / L    {} / {} rad (sqrt(2)·std per robot)", ms(&s.shoulder_swing[0]), ms(&s.shoulder_swing[1]));
     println!("hip pitch swing R / L         {} / {} rad", ms(&s.hip_swing[0]), ms(&s.hip_swing[1]));

@@ -85,6 +85,11 @@ impl PairSums {
     fn correlation(&self) -> f64 {
         self.cov() / (self.var_x() * self.var_y()).sqrt()
     }
+    /// `1 − std(x + y)/std(y)`: how much of `y`'s variation `x` removes (1: all, 0: none or frozen `x`, < 0: adds).
+    fn cancellation(&self) -> f64 {
+        let sum = (self.var_x() + self.var_y() + 2.0 * self.cov()).max(0.0);
+        1.0 - (sum / self.var_y()).sqrt()
+    }
     /// Slope of the least-squares line of `x` on `y`.
     fn slope_x_on_y(&self) -> f64 {
         self.cov() / self.var_y()
@@ -125,6 +130,12 @@ pub struct RolloutSummary {
     /// Per robot, the least-squares slope of the arms' world-z CAM on the legs': −1 when the arms cancel the legs'
     /// yaw momentum, 0 when they do not move it (frozen arms score 0): mean and std over all robots.
     pub cam_cancellation_slope: MeanStd,
+    /// Per robot, the CAM cancellation `1 − std(k_z,legs + k_z,arms) / std(k_z,legs)` (world z): 1 when the arms
+    /// cancel the legs' yaw momentum, 0 with frozen arms: mean and std over all robots.
+    pub cam_cancellation: MeanStd,
+    /// The fraction of the commanded planar speed reached: `Σ v_xy·c_xy / Σ |c_xy|²` over all steps and robots with
+    /// a non-zero planar command (standing still scores 0, walking as commanded 1).
+    pub commanded_speed_fraction: f64,
     /// Per robot, the correlation of the arms' world-z CAM with the legs': mean and std over all robots.
     pub cam_correlation_all: MeanStd,
     /// Per robot, the correlation of `(q_R − q_L)` shoulder pitch with `(q_R − q_L)` hip pitch: mean and std over
@@ -157,6 +168,7 @@ pub fn rollout(env: &mut HumanoidEnv, policies: &mut Policies, seconds: f64) -> 
     let mut s = RolloutSummary { num_envs: n, seconds, ..Default::default() };
     let mut fell = vec![false; n];
     let (mut track, mut yaw, mut speed, mut speed_error) = (0.0, 0.0, 0.0, 0.0);
+    let (mut along, mut commanded) = (0.0, 0.0);
     // Per robot: (shoulder R, hip R), (shoulder L, hip L), (Δ shoulder, Δ hip), (CAM arms, CAM legs).
     let mut sums = vec![[PairSums::default(); 4]; n];
     for k in 0..steps {
@@ -175,6 +187,8 @@ pub fn rollout(env: &mut HumanoidEnv, policies: &mut Policies, seconds: f64) -> 
             yaw += negsqrd_exp((c[2] - v.base_ang_vel[2]) / (1.0 + c[2].abs()), 1.0);
             speed += v.base_lin_vel[0].hypot(v.base_lin_vel[1]);
             speed_error += (c[0] - v.base_lin_vel[0]).hypot(c[1] - v.base_lin_vel[1]);
+            along += c[0] * v.base_lin_vel[0] + c[1] * v.base_lin_vel[1];
+            commanded += c[0] * c[0] + c[1] * c[1];
             let q = &v.joint_pos;
             let st = &env.simulator().states()[i];
             let parts = cam_decomposition(&st.q, &st.v);
@@ -207,6 +221,8 @@ pub fn rollout(env: &mut HumanoidEnv, policies: &mut Policies, seconds: f64) -> 
     s.shoulder_swing = [over_robots(&|r| amplitude(r[0].var_x())), over_robots(&|r| amplitude(r[1].var_x()))];
     s.hip_swing = [over_robots(&|r| amplitude(r[0].var_y())), over_robots(&|r| amplitude(r[1].var_y()))];
     s.cam_cancellation_slope = over_robots(&|r| r[3].slope_x_on_y());
+    s.cam_cancellation = over_robots(&|r| r[3].cancellation());
+    s.commanded_speed_fraction = if commanded > 0.0 { along / commanded } else { f64::NAN };
     s.cam_correlation_all = over_robots(&|r| r[3].correlation());
     s.swing_correlation_all = over_robots(&|r| r[2].correlation());
     s.survivors = fell.iter().filter(|&&f| !f).count();
@@ -297,6 +313,8 @@ mod tests {
             p.add(-0.25 * y + 0.1, y);
         }
         assert!((p.slope_x_on_y() + 0.25).abs() < 1e-9);
+        // x = −0.25·y removes a quarter of y's variation.
+        assert!((p.cancellation() - 0.25).abs() < 1e-9);
         assert!((p.correlation() + 1.0).abs() < 1e-9);
         // √2·σ of a unit sinusoid is its amplitude 1 (over whole periods).
         assert!(((2.0 * p.var_y()).sqrt() - 1.0).abs() < 0.02);
