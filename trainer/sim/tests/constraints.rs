@@ -67,3 +67,16 @@ fn a_fallen_robot_touches_the_ground_with_its_body_and_terminates() {
     assert!(lowest_base > 0.0, "{lowest_base}");
     assert!(s.body_contact_forces.iter().any(|f| f[2] > 1.0), "an upward ground force on a body");
 }
+
+#[test]
+fn resets_never_start_in_contact() {
+    // The reset distribution (default pose + U(±0.1) rad per joint, random yaw, mass and friction) must not place a
+    // robot in self-contact or with a body on the ground: its first half second at zero action has no illegal contact.
+    let mut sim = Simulator::new(SimConfig::default(), 256, 11).unwrap();
+    for _ in 0..25 {
+        sim.step(&vec![0.0; 256 * 18]).unwrap();
+        for (e, s) in sim.states().iter().enumerate() {
+            assert!(!s.any_illegal_contact() && s.self_contacts == 0, "env {e}: {:?}", s.body_contact_forces);
+        }
+    }
+}
