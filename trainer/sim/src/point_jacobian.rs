@@ -6,6 +6,7 @@
 //! one. A Jacobian lives on the root path of `b` ([`crate::tree_factorization`]'s path vectors): the base, then
 //! `b`'s limb chain up to `b` (zero beyond).
 
+use crate::integrate::cross;
 use crate::tree_factorization::{PathVector, TreeShape, PATH_WIDTH};
 use humanoid_dynamics::{JOINT_AXES, JOINT_IS_PRISMATIC, NUM_BODIES};
 
@@ -57,10 +58,6 @@ pub(crate) fn point_jacobian(
         }
     }
     (chain, rows)
-}
-
-fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 }
 
 #[cfg(test)]

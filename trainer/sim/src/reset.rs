@@ -41,7 +41,7 @@ pub(crate) fn reset_env(config: &SimConfig, model: &ModelData, env: &mut EnvStat
     env.joint_targets = config.default_joint_pos;
     clear_step_outputs(env);
     env.episode_time = 0.0;
-    update_observables(config, model, env);
+    update_observables(model, env);
 }
 
 /// Zeroes what a physics step reports (accelerations, torques, contact forces, illegal contact, warm starts).
@@ -61,7 +61,7 @@ pub(crate) fn clear_step_outputs(env: &mut EnvState) {
 
 /// Recomputes what depends on the state alone: the base CoM velocity (and, after a reset or a state write, the
 /// contact point positions). Illegal contact comes from the contact forces of the physics step.
-pub(crate) fn update_observables(_config: &SimConfig, model: &ModelData, env: &mut EnvState) {
+pub(crate) fn update_observables(model: &ModelData, env: &mut EnvState) {
     let omega = [env.v[3], env.v[4], env.v[5]];
     let wc = cross(&omega, &model.base_com);
     env.base_com_velocity = [env.v[0] + wc[0], env.v[1] + wc[1], env.v[2] + wc[2]];

@@ -228,7 +228,7 @@ impl Simulator {
         e.v = *v;
         clear_step_outputs(e);
         e.episode_time = 0.0;
-        update_observables(&self.config, &self.model, e);
+        update_observables(&self.model, e);
         Ok(())
     }
 
@@ -304,7 +304,7 @@ fn step_env(config: &SimConfig, model: &ModelData, env: &mut EnvState, action: &
         }
         if ok {
             env.episode_time += policy_dt;
-            update_observables(config, model, env);
+            update_observables(model, env);
         } else {
             reset_env(config, model, env);
             env.nan_reset = true;
