@@ -47,7 +47,7 @@ pub struct ActorCriticState {
 }
 
 /// An actor-critic model the PPO algorithm can drive. All arrays are row-major `f32`.
-pub trait ActorCriticBackend {
+pub trait ActorCriticBackend: Send {
     fn actor_obs_dim(&self) -> usize;
     fn critic_obs_dim(&self) -> usize;
     fn action_dim(&self) -> usize;

@@ -156,13 +156,9 @@ impl<T: Real> Mlp<T> {
                 let (w, b) = self.layer_slices(l);
                 let (before, after) = block.split_at_mut(l + 1);
                 let (x, y) = (&*before[l], &mut *after[0]);
-                for row in y.chunks_exact_mut(o) {
-                    row.copy_from_slice(b);
-                }
-                T::gemm(rows, i, o, T::ONE, x, false, w, true, T::ONE, y);
-                if l + 1 < layers {
-                    T::elu_in_place(y);
-                }
+                // y = x·Wᵀ, then bias and ELU in one pass over y (the output layer: bias only).
+                T::gemm(rows, i, o, T::ONE, x, false, w, true, T::ZERO, y);
+                T::bias_elu_in_place(y, b, l + 1 < layers);
             }
         };
         if blocks.len() == 1 {
@@ -233,10 +229,7 @@ impl<T: Real> Mlp<T> {
                     let (w, _) = self.layer_slices(l);
                     let dn = &mut next[..rows * i];
                     T::gemm(rows, o, i, T::ONE, d, false, w, false, T::ZERO, dn);
-                    for (g, &y) in dn.iter_mut().zip(x) {
-                        // Branch-free select so the loop vectorises.
-                        *g *= if y > T::ZERO { T::ONE } else { y + T::ONE };
-                    }
+                    T::elu_backward_in_place(dn, x);
                     std::mem::swap(&mut cur, &mut next);
                 }
             }
@@ -268,7 +261,7 @@ type BackwardTask<'a, T> = (Vec<&'a [T]>, &'a mut [T], &'a mut [T], &'a [T], &'a
 
 /// Rows per parallel task in [`Mlp::forward`] and [`Mlp::backward`]. Fixed, so results are independent of
 /// the number of threads.
-pub const ROWS_PER_TASK: usize = 1024;
+pub const ROWS_PER_TASK: usize = 256;
 
 /// Splits every layer buffer's first `batch` rows into blocks of [`ROWS_PER_TASK`] rows; returns, per
 /// block, one mutable slice per layer.

@@ -7,6 +7,7 @@ use std::collections::VecDeque;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::actor_critic::ActorCritic;
@@ -356,9 +357,12 @@ impl<E: MultiAgentVecEnv, B: ActorCriticBackend> Runner<E, B> {
         let mut term_steps = 0usize;
         let mut reward_sum = vec![0f64; agents];
         for _ in 0..self.config.steps_per_env {
-            for i in 0..agents {
-                self.learners[i].act(&self.actor_obs[i], &self.critic_obs[i], &mut self.actions[i])?;
-            }
+            // The agents act at once (each on its own rayon task; each learner's numbers do not depend on
+            // which thread runs it).
+            self.learners
+                .par_iter_mut()
+                .zip(self.actor_obs.par_iter().zip(&self.critic_obs).zip(self.actions.par_iter_mut()))
+                .try_for_each(|(learner, ((actor_obs, critic_obs), actions))| learner.act(actor_obs, critic_obs, actions))?;
             self.step_out.ended.clear();
             let refs: Vec<&[f32]> = self.actions.iter().map(Vec::as_slice).collect();
             self.env.step(&refs, &mut self.step_out)?;
@@ -402,14 +406,19 @@ impl<E: MultiAgentVecEnv, B: ActorCriticBackend> Runner<E, B> {
         }
         let collection_time = start.elapsed().as_secs_f64();
         let learn_start = Instant::now();
-        let mut updates = Vec::with_capacity(agents);
-        for i in 0..agents {
-            self.learners[i].compute_returns(&self.critic_obs[i])?;
-            updates.push(self.learners[i].update().map_err(|e| match e {
-                Error::NonFinite(m) => Error::NonFinite(format!("agent {:?}: {m}", self.specs[i].name)),
-                other => other,
-            })?);
-        }
+        // The agents learn at once, as independent rayon tasks (results as if one after the other).
+        let updates: Vec<UpdateStats> = self
+            .learners
+            .par_iter_mut()
+            .zip(self.critic_obs.par_iter().zip(&self.specs))
+            .map(|(learner, (critic_obs, spec))| {
+                learner.compute_returns(critic_obs)?;
+                learner.update().map_err(|e| match e {
+                    Error::NonFinite(m) => Error::NonFinite(format!("agent {:?}: {m}", spec.name)),
+                    other => other,
+                })
+            })
+            .collect::<Result<_, Error>>()?;
         let learning_time = learn_start.elapsed().as_secs_f64();
         let steps = (n * self.config.steps_per_env) as u64;
         self.total_env_steps += steps;
