@@ -3,7 +3,10 @@
 //!
 //! `cargo run --release -p trainer --example iteration_split -- [paper|cpu] [ITERATIONS]`
 //! (`paper`: 4096 envs × 24 steps, 3×256 networks; `cpu`: the 2-core default). Prints seconds per
-//! iteration of each part, measured in this run, after one warm-up iteration.
+//! iteration of each part, measured in this run, after one warm-up iteration, and the learning part's
+//! arithmetic rate (GFLOP/s: multiply-adds of the actors' and critics' forward and backward passes over
+//! every epoch's samples, counted from the layer sizes). `bash benches/iteration_compare.sh REV` runs this
+//! side by side with the same example at another commit.
 
 use multi_agent_ppo::runner::Runner;
 use std::time::Instant;
@@ -69,4 +72,20 @@ fn main() {
         println!("| {name} | {t:.3} | {:.0} % |", 100.0 * t / total);
     }
     println!("| iteration | {total:.3} | {:.0} env-steps/s |", (n * steps) as f64 / total);
+    // Learning arithmetic: per sample and epoch, forward 2·i·o per layer, backward 2·i·o for dW and 2·i·o
+    // for dX (none for the first layer's input).
+    let flops: f64 = runner
+        .learners
+        .iter()
+        .map(|l| {
+            let net = |sizes: &[usize]| -> f64 {
+                let layers: Vec<f64> = sizes.windows(2).map(|w| (w[0] * w[1]) as f64).collect();
+                6.0 * layers.iter().sum::<f64>() - 2.0 * layers[0]
+            };
+            let per_sample = net(l.model.actor.sizes()) + net(l.model.critic.sizes());
+            let samples = (l.config.num_learning_epochs * (n * steps / l.config.num_mini_batches) * l.config.num_mini_batches) as f64;
+            per_sample * samples
+        })
+        .sum();
+    println!("learning arithmetic: {:.1} GFLOP per iteration, {:.1} GFLOP/s", flops / 1e9, flops / 1e9 / learn);
 }
