@@ -117,8 +117,76 @@ pub fn load_urdf_file(path: &Path) -> Result<Model, LoadError> {
     load_urdf_str(&xml, &label)
 }
 
+/// The deepest element nesting [`load_urdf_str`] accepts. URDF needs about 5 levels; the XML parser
+/// (roxmltree) recurses once per level and overflows the stack at about 30,000, so deeper input is
+/// refused before it is parsed.
+pub const MAX_XML_DEPTH: usize = 1000;
+
+/// The 1-based line at which element nesting first exceeds `limit`, if it does. A conservative scan
+/// (comments, CDATA, processing instructions, declarations and quoted attribute values skipped): it may
+/// only overestimate the depth of malformed input, which the parser then rejects anyway.
+fn nesting_beyond(xml: &str, limit: usize) -> Option<u32> {
+    let b = xml.as_bytes();
+    let (mut i, mut depth) = (0usize, 0usize);
+    let skip_to = |from: usize, end: &[u8]| -> usize {
+        b[from..].windows(end.len()).position(|w| w == end).map_or(b.len(), |p| from + p + end.len())
+    };
+    while i < b.len() {
+        if b[i] != b'<' {
+            i += 1;
+            continue;
+        }
+        let rest = &b[i..];
+        if rest.starts_with(b"<!--") {
+            i = skip_to(i + 4, b"-->");
+        } else if rest.starts_with(b"<![CDATA[") {
+            i = skip_to(i + 9, b"]]>");
+        } else if rest.starts_with(b"<?") {
+            i = skip_to(i + 2, b"?>");
+        } else if rest.starts_with(b"<!") {
+            i = skip_to(i + 2, b">");
+        } else if rest.starts_with(b"</") {
+            depth = depth.saturating_sub(1);
+            i = skip_to(i + 2, b">");
+        } else {
+            // A start tag: up to its `>`, outside quotes; `/>` closes it at once.
+            let mut j = i + 1;
+            let mut quote = None;
+            while j < b.len() {
+                match (quote, b[j]) {
+                    (None, b'"' | b'\'') => quote = Some(b[j]),
+                    (Some(q), c) if c == q => quote = None,
+                    (None, b'>') => break,
+                    _ => {}
+                }
+                j += 1;
+            }
+            if !(j < b.len() && b[j - 1] == b'/') {
+                depth += 1;
+                if depth > limit {
+                    return Some(1 + b[..i].iter().filter(|&&c| c == b'\n').count() as u32);
+                }
+            }
+            i = j + 1;
+        }
+    }
+    None
+}
+
 /// Parses and validates URDF text; `file_label` names it in errors.
 pub fn load_urdf_str(xml: &str, file_label: &str) -> Result<Model, LoadError> {
+    if let Some(line) = nesting_beyond(xml, MAX_XML_DEPTH) {
+        return Err(LoadError {
+            file: file_label.into(),
+            line: Some(line),
+            element: "xml".into(),
+            kind: ErrorKind::MalformedXml,
+            reason: format!(
+                "elements nested more than {MAX_XML_DEPTH} deep (a URDF needs about 5 levels; deeper input is refused \
+                 before parsing, since the XML parser recurses once per level)"
+            ),
+        });
+    }
     let doc = roxmltree::Document::parse(xml).map_err(|e| LoadError {
         file: file_label.into(),
         line: Some(e.pos().row),
@@ -519,8 +587,12 @@ impl<'a> Parser<'a> {
             Some(a) => {
                 let axis_element = format!("{element} <axis>");
                 let xyz = self.numbers_or::<3>(a, &axis_element, "xyz", [1.0, 0.0, 0.0])?;
-                let norm = (xyz[0] * xyz[0] + xyz[1] * xyz[1] + xyz[2] * xyz[2]).sqrt();
-                if norm < 1e-12 {
+                // Scaled by the largest component first: the squares of `1e308 1e308 0` overflow to
+                // infinity, and dividing by an infinite norm would give the zero vector.
+                let scale = xyz.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                let unit = xyz.map(|x| if scale > 0.0 { x / scale } else { 0.0 });
+                let scaled_norm = (unit[0] * unit[0] + unit[1] * unit[1] + unit[2] * unit[2]).sqrt();
+                if scale * scaled_norm < 1e-12 {
                     return Err(self.error(
                         a,
                         axis_element,
@@ -528,7 +600,7 @@ impl<'a> Parser<'a> {
                         "the joint axis has zero length",
                     ));
                 }
-                Vector3(xyz.map(|x| x / norm))
+                Vector3(unit.map(|x| x / scaled_norm))
             }
         };
         let kind = match type_name {
@@ -766,7 +838,7 @@ fn build_model(p: &Parser, raw: RawRobot) -> Result<Model, LoadError> {
         collisions: Vec::new(),
         visited: vec![false; raw.links.len()],
     };
-    builder.visit(root, 0, Transform::identity());
+    builder.visit(root);
     if let Some(l) = builder.visited.iter().position(|v| !v) {
         let j = parent_joint[l].expect("a non-root link has a parent joint");
         return Err(p.error(
@@ -815,6 +887,17 @@ fn build_model(p: &Parser, raw: RawRobot) -> Result<Model, LoadError> {
             "the robot has no mass",
         ));
     }
+    // Every number is finite on its own (checked when read), but products and sums of large ones
+    // (a mass of 1e300 at 1e10 m, placements composed along a chain) can overflow.
+    if let Some((link, what)) = first_overflow(&bodies, &frames, &collisions, &subtree_mass) {
+        let node = raw.links.iter().find(|l| l.name == link).map_or(raw.node, |l| l.node);
+        return Err(p.error(
+            node,
+            format!("link \"{link}\""),
+            ErrorKind::NonFiniteNumber,
+            format!("{what} overflows to a non-finite value: the numbers of this link or of the joints above it are too large"),
+        ));
+    }
     let n = bodies.len() - 1;
     Ok(Model {
         name: raw.name.clone(),
@@ -827,6 +910,31 @@ fn build_model(p: &Parser, raw: RawRobot) -> Result<Model, LoadError> {
     })
 }
 
+/// The first link (name) whose derived quantities are not finite, and which quantity.
+fn first_overflow(bodies: &[Body], frames: &[Frame], collisions: &[Collision], subtree_mass: &[f64]) -> Option<(String, &'static str)> {
+    let finite = |xs: &[f64]| xs.iter().all(|x| x.is_finite());
+    let transform = |t: &Transform<f64>| t.rotation.0.iter().all(|r| finite(r)) && finite(&t.translation.0);
+    for (b, body) in bodies.iter().enumerate() {
+        let i = &body.inertia;
+        if !transform(&body.placement) {
+            return Some((body.name.clone(), "the joint placement"));
+        }
+        if !(i.mass.is_finite() && finite(&i.first_moment.0) && finite(&i.rotational.0)) {
+            return Some((body.name.clone(), "the body's inertia"));
+        }
+        if !subtree_mass[b].is_finite() {
+            return Some((body.name.clone(), "the mass of the subtree"));
+        }
+    }
+    if let Some(f) = frames.iter().find(|f| !transform(&f.placement)) {
+        return Some((f.name.clone(), "the frame placement"));
+    }
+    if let Some(c) = collisions.iter().find(|c| !transform(&c.placement)) {
+        return Some((c.link.clone(), "the collision shape's placement"));
+    }
+    None
+}
+
 struct TreeBuilder<'r, 'a> {
     raw: &'r RawRobot<'a>,
     children: &'r [Vec<usize>],
@@ -837,53 +945,72 @@ struct TreeBuilder<'r, 'a> {
 }
 
 impl TreeBuilder<'_, '_> {
-    /// Visits `link`, welded to `body` at `placement` (link frame in body frame).
-    fn visit(&mut self, link: usize, body: usize, placement: Transform<f64>) {
-        self.visited[link] = true;
-        let raw_link = &self.raw.links[link];
-        let is_marker = raw_link.inertia.is_none() && self.children[link].is_empty();
-        self.frames.push(Frame {
-            name: raw_link.name.clone(),
-            body,
-            placement,
-            is_marker,
-        });
-        if let Some(inertia) = &raw_link.inertia {
-            self.bodies[body].inertia += inertia.transformed(&placement);
+    /// Visits the tree from `root` depth-first, in the order a recursion would (a link, then the
+    /// subtree of each child joint in turn), with an explicit stack: a chain of 100,000 joints must
+    /// not overflow the thread's stack.
+    fn visit(&mut self, root: usize) {
+        enum Step {
+            /// A link welded to `body` at `placement` (link frame in body frame).
+            Link { link: usize, body: usize, placement: Transform<f64> },
+            /// Joint `joint`, whose parent link sits in `body` at `placement`.
+            Joint { joint: usize, body: usize, placement: Transform<f64> },
         }
-        for (origin, geometry) in &raw_link.collisions {
-            self.collisions.push(Collision {
-                link: raw_link.name.clone(),
-                body,
-                placement: placement.compose(origin),
-                geometry: geometry.clone(),
-            });
-        }
-        for &k in &self.children[link] {
-            let j = &self.raw.joints[k];
-            let joint_placement = placement.compose(&j.origin);
-            match &j.kind {
-                RawJointType::Fixed => self.visit(j.child, body, joint_placement),
-                RawJointType::Movable(kind) => {
-                    let index = self.bodies.len();
-                    let dof = index - 1;
-                    self.bodies.push(Body {
-                        name: self.raw.links[j.child].name.clone(),
-                        parent: Some(body),
-                        joint: Some(Joint {
-                            name: j.name.clone(),
-                            kind: *kind,
-                            idx_q: FREE_FLYER_NQ + dof,
-                            idx_v: FREE_FLYER_NV + dof,
-                            armature: j.armature,
-                            limits: j.limits,
-                            damping: j.damping,
-                            friction: j.friction,
-                        }),
-                        placement: joint_placement,
-                        inertia: Inertia::zero(),
+        let mut stack = vec![Step::Link { link: root, body: 0, placement: Transform::identity() }];
+        while let Some(step) = stack.pop() {
+            match step {
+                Step::Link { link, body, placement } => {
+                    self.visited[link] = true;
+                    let raw_link = &self.raw.links[link];
+                    let is_marker = raw_link.inertia.is_none() && self.children[link].is_empty();
+                    self.frames.push(Frame {
+                        name: raw_link.name.clone(),
+                        body,
+                        placement,
+                        is_marker,
                     });
-                    self.visit(j.child, index, Transform::identity());
+                    if let Some(inertia) = &raw_link.inertia {
+                        self.bodies[body].inertia += inertia.transformed(&placement);
+                    }
+                    for (origin, geometry) in &raw_link.collisions {
+                        self.collisions.push(Collision {
+                            link: raw_link.name.clone(),
+                            body,
+                            placement: placement.compose(origin),
+                            geometry: geometry.clone(),
+                        });
+                    }
+                    // Reversed: the first child is popped (and its whole subtree done) first.
+                    for &joint in self.children[link].iter().rev() {
+                        stack.push(Step::Joint { joint, body, placement });
+                    }
+                }
+                Step::Joint { joint, body, placement } => {
+                    let j = &self.raw.joints[joint];
+                    let joint_placement = placement.compose(&j.origin);
+                    match &j.kind {
+                        RawJointType::Fixed => stack.push(Step::Link { link: j.child, body, placement: joint_placement }),
+                        RawJointType::Movable(kind) => {
+                            let index = self.bodies.len();
+                            let dof = index - 1;
+                            self.bodies.push(Body {
+                                name: self.raw.links[j.child].name.clone(),
+                                parent: Some(body),
+                                joint: Some(Joint {
+                                    name: j.name.clone(),
+                                    kind: *kind,
+                                    idx_q: FREE_FLYER_NQ + dof,
+                                    idx_v: FREE_FLYER_NV + dof,
+                                    armature: j.armature,
+                                    limits: j.limits,
+                                    damping: j.damping,
+                                    friction: j.friction,
+                                }),
+                                placement: joint_placement,
+                                inertia: Inertia::zero(),
+                            });
+                            stack.push(Step::Link { link: j.child, body: index, placement: Transform::identity() });
+                        }
+                    }
                 }
             }
         }
