@@ -67,12 +67,101 @@ const STATE_DOC: &str = "`q` = `[p_base (world, m), quaternion (x, y, z, w), joi
 
 /// The contact frames emitted by default: marker links (no inertia, no children), e.g. toe and heel.
 pub fn default_contact_frames(model: &Model) -> Vec<String> {
-    model
-        .frames
+    choose_contact_frames(model).0
+}
+
+/// Words that name a foot in link names (`l_foot`, `right_sole`, `toe_link`, `LeftAnkle`, …).
+const FOOT_WORDS: [&str; 6] = ["foot", "feet", "toe", "heel", "sole", "ankle"];
+
+/// The default contact frames and why they were chosen, in words:
+/// 1. the marker links (no inertia, no children: the toe and heel points of the humanoid), if any;
+/// 2. else the links named like a foot (`foot`, `toe`, `heel`, `sole`, `ankle`), the lowest of each
+///    chain (a foot below an ankle gives the foot);
+/// 3. else the last link of every chain (the end effectors).
+pub fn choose_contact_frames(model: &Model) -> (Vec<String>, &'static str) {
+    let markers: Vec<String> = model.frames.iter().filter(|f| f.is_marker).map(|f| f.name.clone()).collect();
+    if !markers.is_empty() {
+        return (markers, "the marker links (no inertia, no children)");
+    }
+    // Bodies below each body (a body's subtree, itself excluded).
+    let below = |ancestor: usize, b: usize| b != ancestor && model.ancestors(b).contains(&ancestor);
+    let foot_like = |name: &str| {
+        let lower = name.to_ascii_lowercase();
+        FOOT_WORDS.iter().any(|w| lower.contains(w))
+    };
+    let feet: Vec<&crate::model::Frame> = model.frames.iter().filter(|f| foot_like(&f.name)).collect();
+    let lowest: Vec<String> = feet
         .iter()
-        .filter(|f| f.is_marker)
+        .filter(|f| !feet.iter().any(|g| below(f.body, g.body)))
         .map(|f| f.name.clone())
-        .collect()
+        .collect();
+    if !lowest.is_empty() {
+        return (lowest, "the robot has no marker links; the lowest links named like a foot (foot, toe, heel, sole, ankle)");
+    }
+    let leaves: Vec<String> = (1..model.bodies.len())
+        .filter(|&b| !model.bodies.iter().any(|c| c.parent == Some(b)))
+        .map(|b| model.bodies[b].name.clone())
+        .collect();
+    (leaves, "the robot has no marker links and no link named like a foot; the last link of every chain")
+}
+
+/// Checks contact frame names for a generated crate: each must exist, appear once, and give a Rust
+/// identifier no other frame gives (`l-foot` and `l_foot` would both be `l_foot_position`).
+pub fn check_contact_frames(model: &Model, frames: &[String]) -> Result<(), String> {
+    let mut idents: Vec<(String, &str)> = Vec::new();
+    for name in frames {
+        if model.frame_index(name).is_none() {
+            let known: Vec<&str> = model.frames.iter().map(|f| f.name.as_str()).collect();
+            return Err(format!("--frames: no frame named \"{name}\" (the robot's frames are its links: {})", known.join(", ")));
+        }
+        if name.chars().any(char::is_control) {
+            return Err(format!("--frames: the frame name {name:?} holds a control character"));
+        }
+        let ident = rust_identifier(name);
+        if let Some((_, other)) = idents.iter().find(|(i, _)| *i == ident) {
+            return Err(if *other == name.as_str() {
+                format!("--frames: \"{name}\" is listed twice")
+            } else {
+                format!("--frames: \"{other}\" and \"{name}\" would both be the functions `{ident}_position`, …")
+            });
+        }
+        idents.push((ident, name));
+    }
+    Ok(())
+}
+
+/// Checks a crate (package) name as cargo and rustc will: ASCII letters, digits, `-` and `_`, a
+/// letter first, at most 64 characters, not a Rust keyword nor a standard library crate.
+pub fn check_crate_name(name: &str) -> Result<(), String> {
+    const KEYWORDS: [&str; 51] = [
+        "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn", "for", "if", "impl", "in",
+        "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "self", "Self", "static", "struct", "super",
+        "trait", "true", "type", "unsafe", "use", "where", "while", "async", "await", "dyn", "abstract", "become", "box",
+        "do", "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "try",
+    ];
+    const STD: [&str; 5] = ["std", "core", "alloc", "proc_macro", "test"];
+    let why = if name.is_empty() {
+        Some("it is empty".to_string())
+    } else if name.len() > 64 {
+        Some(format!("it has {} characters, at most 64", name.len()))
+    } else if let Some(c) = name.chars().find(|c| !(c.is_ascii_alphanumeric() || *c == '-' || *c == '_')) {
+        Some(format!("{c:?} is not allowed (ASCII letters, digits, `-` and `_` only)"))
+    } else if !name.starts_with(|c: char| c.is_ascii_alphabetic()) {
+        Some("it must start with a letter".to_string())
+    } else {
+        let lib = name.replace('-', "_");
+        if KEYWORDS.contains(&lib.as_str()) {
+            Some(format!("`{lib}` is a Rust keyword"))
+        } else if STD.contains(&lib.as_str()) {
+            Some(format!("`{lib}` is a crate of Rust's standard library"))
+        } else {
+            None
+        }
+    };
+    match why {
+        Some(why) => Err(format!("--name \"{name}\" is not a valid crate name: {why}")),
+        None => Ok(()),
+    }
 }
 
 /// Every function of the generated crate, for `model` and the named contact frames.

@@ -1,12 +1,13 @@
 //! The command line shared by the `codegen` binary and `cargo xtask`.
 //!
 //! ```text
-//! codegen ROBOT.urdf [--out DIR] [--name CRATE] [--frames F1,F2,...]   write the generated crate
+//! codegen ROBOT.urdf [--out DIR] [--name CRATE] [--frames F1,F2,...] [--force]   write the generated crate
 //! export-graphs ROBOT.urdf --out DIR [--frames ...] the expression graphs as JSON (CasADi cross-check)
 //! bench-compare [ARGS...]                           ours vs CasADi-C vs Pinocchio (benches/compare/run.sh)
 //! model ROBOT.urdf                                  describe the model (JSON)
 //! eval  ROBOT.urdf --states STATES.json|-           evaluate the reference algorithms (JSON)
 //!       [--armature on|off] [--armature-values a1,a2,...]
+//! fuzz [--minutes M | --seconds S] [--corpus DIR]    mutation-fuzz the loader and eval's JSON
 //! ```
 
 use crate::catalogue;
@@ -21,11 +22,14 @@ use std::process::ExitCode;
 
 const USAGE: &str = "\
 usage:
-  codegen ROBOT.urdf [--out DIR] [--name CRATE] [--frames F1,F2,...]
+  codegen ROBOT.urdf [--out DIR] [--name CRATE] [--frames F1,F2,...] [--force]
       Generate the no_std dynamics crate for the robot into DIR (default: the repository's generated/,
       crate name ROBOT-dynamics) and print its operation-count table. --frames: the contact frames that
       get position / velocity / Jacobian functions (default: every marker link, i.e. a link without
-      inertia and without children, such as toe and heel points).
+      inertia and without children, such as toe and heel points; without marker links, the lowest
+      links named like a foot, else the last link of every chain; the choice is printed). DIR may be
+      new, empty, or hold the crate of the same name generated for the same robot; anything else
+      (another robot's crate, the checked-in generated/ for another robot) needs --force.
   export-graphs ROBOT.urdf --out DIR [--frames F1,F2,...]
       Write each function's expression graph as JSON (DIR/NAME.json), for tests/casadi/.
   bench-compare [ARGS...]
@@ -41,7 +45,11 @@ usage:
       STATES.json: {\"q\": [[..nq..], ...], \"v\": [[..nv..], ...], \"a\": [...], \"tau\": [...]}
       (v, a, tau optional: zeros). `-` reads the states from standard input.
       --armature on (default) uses the armature of the URDF (<dynamics armature=...>), off uses none;
-      --armature-values sets one value per joint, in joint order.";
+      --armature-values sets one value per joint, in joint order.
+  fuzz [--minutes M | --seconds S] [--corpus DIR] [--seed N]
+      Mutation-fuzz the URDF loader and eval's states JSON for M minutes (default 1); print the inputs
+      tried, crashes, hangs and the corpus grown (DIR, default target/fuzz-corpus; failing inputs in
+      DIR/crashes/). Fails if anything crashed or hung.";
 
 /// Runs a command; errors go to standard error with a non-zero exit code.
 pub fn run(args: Vec<String>) -> ExitCode {
@@ -76,6 +84,8 @@ fn dispatch(args: &[String]) -> Result<String, String> {
         Some("codegen") => codegen_command(&args[1..]),
         Some("export-graphs") => export_command(&args[1..]),
         Some("bench-compare") => bench_compare_command(&args[1..]),
+        Some("fuzz") => crate::fuzz::command(&args[1..]),
+        Some("fuzz-worker") => crate::fuzz::worker(&args[1..]),
         Some("help") | Some("--help") | Some("-h") | None => Ok(USAGE.to_string()),
         Some(other) => Err(format!("unknown command `{other}`\n{USAGE}")),
     }
@@ -98,6 +108,9 @@ fn eval_command(args: &[String]) -> Result<String, String> {
             ("--states", Some(v)) => states_path = Some(v),
             ("--armature", Some("on")) => armature_on = true,
             ("--armature", Some("off")) => armature_on = false,
+            ("--armature", Some(other)) => {
+                return Err(format!("--armature \"{other}\": expected `on` (the URDF's armature) or `off` (none)"))
+            }
             ("--armature-values", Some(v)) => {
                 let parsed: Result<Vec<f64>, _> =
                     v.split(',').map(|x| x.trim().parse::<f64>()).collect();
@@ -156,35 +169,104 @@ fn flags<'a>(args: &'a [String], allowed: &[&str]) -> Result<Vec<(&'a str, &'a s
     Ok(out)
 }
 
-fn frames_flag(model: &Model, value: Option<&str>) -> Vec<String> {
+fn frames_flag(model: &Model, value: Option<&str>) -> Result<(Vec<String>, Option<&'static str>), String> {
     match value {
-        Some(list) => list
-            .split(',')
-            .map(|s| s.trim().to_string())
-            .filter(|s| !s.is_empty())
-            .collect(),
-        None => catalogue::default_contact_frames(model),
+        Some(list) => {
+            let frames: Vec<String> = list.split(',').map(|s| s.trim().to_string()).filter(|s| !s.is_empty()).collect();
+            catalogue::check_contact_frames(model, &frames)?;
+            Ok((frames, None))
+        }
+        None => {
+            let (frames, why) = catalogue::choose_contact_frames(model);
+            catalogue::check_contact_frames(model, &frames).map_err(|e| format!("{e} (chosen as {why}: pass --frames)"))?;
+            Ok((frames, Some(why)))
+        }
+    }
+}
+
+/// The most joints `codegen` and `export-graphs` take.
+pub const MAX_CODEGEN_JOINTS: usize = 512;
+
+/// The checked-in crate that the trainer and the firmware build on.
+fn checked_in_crate() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("codegen/ has a parent").join("generated")
+}
+
+/// The (crate name, robot name) of a crate that `codegen` wrote into `dir`, if it holds one.
+fn generated_crate_in(dir: &Path) -> Option<(String, String)> {
+    let toml = std::fs::read_to_string(dir.join("Cargo.toml")).ok()?;
+    if !toml.starts_with("# Generated by `cargo xtask codegen") {
+        return None;
+    }
+    let name = toml.lines().find_map(|l| l.strip_prefix("name = \""))?.trim_end_matches('"').to_string();
+    let lib = std::fs::read_to_string(dir.join("src/lib.rs")).ok()?;
+    let robot = lib.lines().find_map(|l| l.strip_prefix("pub const ROBOT_NAME: &str = "))?;
+    let robot: String = serde_json::from_str(robot.trim_end_matches(';')).ok()?;
+    Some((name, robot))
+}
+
+/// Refuses to write the crate `name` of `robot` into `out` when that would replace something else: a
+/// folder holding another robot's (or another name's) generated crate, the checked-in `generated/`
+/// included, or a non-empty folder that is no generated crate. `--force` writes anyway.
+fn check_output_folder(out: &Path, name: &str, robot: &str, force: bool) -> Result<(), String> {
+    if force || !out.exists() {
+        return Ok(());
+    }
+    if !out.is_dir() {
+        return Err(format!("--out {}: exists and is not a folder", out.display()));
+    }
+    let checked_in = std::fs::canonicalize(out).ok() == std::fs::canonicalize(checked_in_crate()).ok();
+    let what = if checked_in { " (the repository's checked-in generated/, which the trainer and the firmware build on)" } else { "" };
+    match generated_crate_in(out) {
+        Some((n, r)) if n == name && r == robot => Ok(()),
+        Some((n, r)) => Err(format!(
+            "{}{what} holds the crate `{n}` generated for robot \"{r}\"; writing `{name}` for robot \"{robot}\" would replace it. \
+             Pass --out NEW_DIR, or --force to replace it",
+            out.display()
+        )),
+        None => match std::fs::read_dir(out).map(|mut entries| entries.next().is_none()) {
+            Ok(true) => Ok(()),
+            Ok(false) => Err(format!(
+                "{}{what} is not empty and holds no crate written by codegen; pass --out NEW_DIR, or --force to write into it",
+                out.display()
+            )),
+            Err(e) => Err(format!("{}: {e}", out.display())),
+        },
+    }
+}
+
+/// The crate name for a robot: its name as a crate name (`my_robot` → `my-robot-dynamics`).
+fn default_crate_name(robot: &str) -> String {
+    let base = catalogue::rust_identifier(robot).replace('_', "-");
+    let base = base.trim_start_matches(|c: char| !c.is_ascii_alphabetic());
+    let base = base.trim_end_matches('-');
+    if base.is_empty() {
+        "robot-dynamics".to_string()
+    } else {
+        format!("{base}-dynamics")
     }
 }
 
 fn codegen_command(args: &[String]) -> Result<String, String> {
+    let force = args.iter().any(|a| a == "--force");
+    let args: Vec<String> = args.iter().filter(|a| *a != "--force").cloned().collect();
     let model = load(args.first())?;
-    let flags = flags(args, &["--out", "--name", "--frames"])?;
+    if model.num_joints() > MAX_CODEGEN_JOINTS {
+        return Err(format!(
+            "the robot has {} joints; codegen handles at most {MAX_CODEGEN_JOINTS} (the generated code grows with the square of the joints)",
+            model.num_joints()
+        ));
+    }
+    let flags = flags(&args, &["--out", "--name", "--frames"])?;
     let get = |f: &str| flags.iter().find(|(k, _)| *k == f).map(|(_, v)| *v);
     let out = match get("--out") {
         Some(dir) => std::path::PathBuf::from(dir),
-        None => Path::new(env!("CARGO_MANIFEST_DIR"))
-            .parent()
-            .expect("codegen/ has a parent")
-            .join("generated"),
+        None => checked_in_crate(),
     };
-    let name = get("--name").map(str::to_string).unwrap_or_else(|| {
-        format!(
-            "{}-dynamics",
-            catalogue::rust_identifier(&model.name).replace('_', "-")
-        )
-    });
-    let frames = frames_flag(&model, get("--frames"));
+    let name = get("--name").map(str::to_string).unwrap_or_else(|| default_crate_name(&model.name));
+    catalogue::check_crate_name(&name)?;
+    let (frames, chosen) = frames_flag(&model, get("--frames"))?;
+    check_output_folder(&out, &name, &model.name, force)?;
     let functions = catalogue::functions(&model, &frames)?;
     let spec = CrateSpec {
         name: &name,
@@ -195,6 +277,12 @@ fn codegen_command(args: &[String]) -> Result<String, String> {
         libm_dependency: "libm = \"0.2\"",
     };
     write_crate(&out, &spec).map_err(|e| format!("{}: {e}", out.display()))?;
+    if let Some(why) = chosen {
+        eprintln!(
+            "contact frames: {} ({why}; choose others with --frames)",
+            if frames.is_empty() { "none".to_string() } else { frames.join(", ") }
+        );
+    }
     let casadi = (model.name == "humanoid").then_some(&ops::CASADI_HUMANOID[..]);
     Ok(format!(
         "wrote crate `{name}` to {}\n\n{}",
@@ -205,11 +293,14 @@ fn codegen_command(args: &[String]) -> Result<String, String> {
 
 fn export_command(args: &[String]) -> Result<String, String> {
     let model = load(args.first())?;
+    if model.num_joints() > MAX_CODEGEN_JOINTS {
+        return Err(format!("the robot has {} joints; export-graphs handles at most {MAX_CODEGEN_JOINTS}", model.num_joints()));
+    }
     let flags = flags(args, &["--out", "--frames"])?;
     let get = |f: &str| flags.iter().find(|(k, _)| *k == f).map(|(_, v)| *v);
     let out =
         std::path::PathBuf::from(get("--out").ok_or_else(|| format!("missing --out\n{USAGE}"))?);
-    let frames = frames_flag(&model, get("--frames"));
+    let (frames, _) = frames_flag(&model, get("--frames"))?;
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let functions = catalogue::functions(&model, &frames)?;
     for f in &functions {

@@ -43,9 +43,27 @@ pub struct Evaluation {
     pub aba: Vec<f64>,
 }
 
+/// The most velocity coordinates `eval` takes: the mass matrix alone is `nv²` numbers per state.
+pub const MAX_NV: usize = 2048;
+/// The most output numbers of one `eval` (states × nv², about 1 GiB as f64, more as JSON text).
+pub const MAX_OUTPUT_NUMBERS: usize = 1 << 27;
+
 /// Checks the shapes and values of the states; returns the number of states.
 pub fn validate(model: &Model, s: &States) -> Result<usize, String> {
     let n = s.q.len();
+    if model.nv > MAX_NV {
+        return Err(format!(
+            "the model has {} velocity coordinates, at most {MAX_NV} are evaluated (the mass matrix alone is nv² = {} numbers per state)",
+            model.nv,
+            model.nv * model.nv
+        ));
+    }
+    let per_state = model.nv * (model.nv + 14) + 9;
+    if n.saturating_mul(per_state) > MAX_OUTPUT_NUMBERS {
+        return Err(format!(
+            "{n} states × {per_state} output numbers each is more than {MAX_OUTPUT_NUMBERS}: split the states into several files"
+        ));
+    }
     for (name, list, len) in [
         ("q", &s.q, model.nq),
         ("v", &s.v, model.nv),
@@ -79,14 +97,16 @@ pub fn validate(model: &Model, s: &States) -> Result<usize, String> {
     Ok(n)
 }
 
-/// Evaluates every reference algorithm at every state.
+/// Evaluates every reference algorithm at every state. A result that is not finite (finite inputs
+/// so large that the dynamics overflow, e.g. `v = 1e300`) is an error naming the state and the
+/// output, never a `null` in the JSON.
 pub fn evaluate(model: &Model, s: &States) -> Result<Vec<Evaluation>, String> {
     let n = validate(model, s)?;
     let zeros = vec![0.0; model.nv];
     let pick = |list: &Vec<Vec<f64>>, i: usize| -> Vec<f64> {
         list.get(i).cloned().unwrap_or_else(|| zeros.clone())
     };
-    Ok((0..n)
+    let out: Vec<Evaluation> = (0..n)
         .map(|i| {
             let q = &s.q[i];
             let (v, a, tau) = (pick(&s.v, i), pick(&s.a, i), pick(&s.tau, i));
@@ -103,7 +123,35 @@ pub fn evaluate(model: &Model, s: &States) -> Result<Vec<Evaluation>, String> {
                 aba: aba(model, q, &v, &tau),
             }
         })
-        .collect())
+        .collect();
+    for (i, e) in out.iter().enumerate() {
+        if let Some(name) = e.first_non_finite() {
+            return Err(format!(
+                "state {i}: `{name}` is not finite (the state's values are finite but so large that the dynamics overflow)"
+            ));
+        }
+    }
+    Ok(out)
+}
+
+impl Evaluation {
+    /// The name of the first output holding NaN or an infinity.
+    pub fn first_non_finite(&self) -> Option<&'static str> {
+        let all = |xs: &[f64]| xs.iter().all(|x| x.is_finite());
+        let matrix = |m: &Matrix<f64>| m.iter().all(|row| all(row));
+        [
+            ("centroidal_map", matrix(&self.centroidal_map)),
+            ("centroidal_map_time_variation", matrix(&self.centroidal_map_time_variation)),
+            ("centroidal_momentum", all(&self.centroidal_momentum)),
+            ("center_of_mass", all(&self.center_of_mass)),
+            ("mass_matrix", matrix(&self.mass_matrix)),
+            ("rnea", all(&self.rnea)),
+            ("aba", all(&self.aba)),
+        ]
+        .into_iter()
+        .find(|(_, ok)| !ok)
+        .map(|(name, _)| name)
+    }
 }
 
 /// A joint as described by `cargo xtask model`.

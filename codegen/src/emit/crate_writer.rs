@@ -99,11 +99,21 @@ fn cargo_toml(spec: &CrateSpec) -> String {
          [dependencies]\n\
          {libm}\n\
          wide = {{ version = \"1\", default-features = false, optional = true }}\n",
-        source = spec.source,
+        source = one_line(spec.source),
         name = spec.name,
-        robot = spec.model.name,
+        robot = toml_escaped(&one_line(&spec.model.name)),
         libm = spec.libm_dependency,
     )
+}
+
+/// `text` with control characters (a newline in a URDF attribute, `&#10;`) as spaces, for comments.
+fn one_line(text: &str) -> String {
+    text.chars().map(|c| if c.is_control() { ' ' } else { c }).collect()
+}
+
+/// `text` inside a TOML basic string (`"…"`): quotes and backslashes escaped.
+fn toml_escaped(text: &str) -> String {
+    text.replace('\\', "\\\\").replace('"', "\\\"")
 }
 
 fn string_array(items: &[String]) -> String {
@@ -267,8 +277,8 @@ pub const NUM_COLLISION_SHAPES: usize = {ncollision};
 /// The URDF's primitive collision elements, in file order of their links.
 pub const COLLISION_SHAPES: [CollisionShape; NUM_COLLISION_SHAPES] = [{collision_shapes}];
 "#,
-        robot = m.name,
-        source = spec.source,
+        robot = one_line(&m.name),
+        source = one_line(spec.source),
         functions = functions.trim_end(),
         nq = m.nq,
         nv = m.nv,
