@@ -18,8 +18,18 @@ use crate::normalizer::EmpiricalNormalizer;
 use crate::ppo::PpoState;
 use crate::Error;
 
-/// Format identifier written into every checkpoint.
-pub const FORMAT: &str = "multi-agent-ppo checkpoint v1";
+/// Format identifier written into every checkpoint. Version 2 files start with a CRC-32 of the rest of
+/// the file (see [`Checkpoint::write`]), verified on every read.
+pub const FORMAT: &str = "multi-agent-ppo checkpoint v2";
+
+/// Checkpoints written before the checksum (e.g. the committed `trainer/results/*/model_*.json`): read
+/// as before, unverified.
+pub const FORMAT_V1: &str = "multi-agent-ppo checkpoint v1";
+
+/// How a version 2 file starts: this, 8 hex digits of the CRC-32 (IEEE) of every byte after the header,
+/// then `",` (the header is the first member of the JSON object, so the file stays one JSON document).
+const CHECKSUM_PREFIX: &[u8] = b"{\"checksum\":\"crc32:";
+const CHECKSUM_HEADER_LEN: usize = CHECKSUM_PREFIX.len() + 8 + 2;
 
 /// A `Vec<f32>` serialised as a hex string of its little-endian bit patterns (8 digits per value).
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -208,21 +218,60 @@ pub struct Checkpoint {
 }
 
 impl Checkpoint {
-    /// Writes the checkpoint to `path` atomically (temporary file + rename in the same folder).
+    /// Writes the checkpoint to `path` atomically (temporary file + rename in the same folder), with the
+    /// CRC-32 of its contents first: `{"checksum":"crc32:1a2b3c4d","format":…}`.
     pub fn write(&self, path: &Path) -> Result<(), Error> {
-        let text = serde_json::to_vec(self).map_err(|e| Error::Format(format!("serialising checkpoint: {e}")))?;
+        let body = serde_json::to_vec(self).map_err(|e| Error::Format(format!("serialising checkpoint: {e}")))?;
+        debug_assert_eq!(body.first(), Some(&b'{'));
+        let rest = &body[1..];
+        let mut text = Vec::with_capacity(CHECKSUM_HEADER_LEN + rest.len());
+        text.extend_from_slice(CHECKSUM_PREFIX);
+        text.extend_from_slice(format!("{:08x}\",", crc32fast::hash(rest)).as_bytes());
+        text.extend_from_slice(rest);
         write_atomically(path, &text)
     }
 
-    /// Reads and checks a checkpoint written by [`Checkpoint::write`].
+    /// Reads and checks a checkpoint written by [`Checkpoint::write`]: a version 2 file must carry its
+    /// checksum and match it (a changed bit is an error, never a silently changed weight); a version 1
+    /// file (written before checksums) is read unverified.
     pub fn read(path: &Path) -> Result<Self, Error> {
         let bytes = fs::read(path).map_err(|e| Error::Io(format!("reading {}: {e}", path.display())))?;
+        let verified = verify_checksum(&bytes).map_err(|e| Error::Format(format!("{}: {e}", path.display())))?;
         let c: Self = serde_json::from_slice(&bytes).map_err(|e| Error::Format(format!("{}: {e}", path.display())))?;
-        if c.format != FORMAT {
-            return Err(Error::Format(format!("{}: format {:?}, expected {FORMAT:?}", path.display(), c.format)));
+        match c.format.as_str() {
+            FORMAT if !verified => Err(Error::Format(format!(
+                "{}: a {FORMAT:?} file must start with its checksum header {{\"checksum\":\"crc32:…\", and this one does not: \
+                 the file was changed or is corrupt",
+                path.display()
+            ))),
+            FORMAT | FORMAT_V1 => Ok(c),
+            other => Err(Error::Format(format!("{}: format {other:?}, expected {FORMAT:?} (or {FORMAT_V1:?})", path.display()))),
         }
-        Ok(c)
     }
+}
+
+/// `Ok(true)` when `bytes` start with a checksum header that matches the rest, `Ok(false)` when they have
+/// no such header, an error when the header is damaged or does not match.
+pub fn verify_checksum(bytes: &[u8]) -> Result<bool, String> {
+    if !bytes.starts_with(CHECKSUM_PREFIX) {
+        return Ok(false);
+    }
+    let damaged = || "the checksum header is damaged: the file is corrupt".to_string();
+    let header = bytes.get(..CHECKSUM_HEADER_LEN).ok_or_else(damaged)?;
+    let digits = std::str::from_utf8(&header[CHECKSUM_PREFIX.len()..CHECKSUM_PREFIX.len() + 8]).map_err(|_| damaged())?;
+    // Lower case only, as written: `A` and `a` differ by one bit but read as the same digit.
+    if !digits.bytes().all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b)) || &header[CHECKSUM_PREFIX.len() + 8..] != b"\"," {
+        return Err(damaged());
+    }
+    let expected = u32::from_str_radix(digits, 16).map_err(|_| damaged())?;
+    let actual = crc32fast::hash(&bytes[CHECKSUM_HEADER_LEN..]);
+    if expected != actual {
+        return Err(format!(
+            "checksum mismatch (the file says crc32 {expected:08x}, its contents give {actual:08x}): the file is corrupt \
+             (a changed byte or bit); use another checkpoint"
+        ));
+    }
+    Ok(true)
 }
 
 /// Writes `bytes` to `path` through `path` + ".tmp": write, flush, fsync, rename. Readers never see a
@@ -246,6 +295,64 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), Error> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn small() -> Checkpoint {
+        Checkpoint {
+            format: FORMAT.into(),
+            iteration: 3,
+            total_env_steps: 12,
+            num_envs: 2,
+            runner: serde_json::json!({"seed": 1}),
+            agents: Vec::new(),
+            current_episode_length: vec![1, 2],
+            recent_episode_lengths: vec![7],
+            env_state: Some(HexBytes(vec![1, 2, 3])),
+        }
+    }
+
+    #[test]
+    fn every_single_bit_flip_is_an_error() {
+        let dir = std::env::temp_dir().join(format!("ppo-checksum-{}", std::process::id()));
+        let path = dir.join("model_3.json");
+        let ck = small();
+        ck.write(&path).unwrap();
+        assert_eq!(Checkpoint::read(&path).unwrap(), ck);
+        let good = fs::read(&path).unwrap();
+        assert!(good.starts_with(b"{\"checksum\":\"crc32:"));
+        let flipped = dir.join("flipped.json");
+        for byte in 0..good.len() {
+            for bit in 0..8 {
+                let mut bad = good.clone();
+                bad[byte] ^= 1 << bit;
+                fs::write(&flipped, &bad).unwrap();
+                assert!(Checkpoint::read(&flipped).is_err(), "flipping bit {bit} of byte {byte} went unnoticed");
+            }
+        }
+        let mut bad = good.clone();
+        let at = bad.len() - 5;
+        bad[at] ^= 1;
+        fs::write(&flipped, &bad).unwrap();
+        let e = Checkpoint::read(&flipped).unwrap_err().to_string();
+        assert!(e.contains("checksum mismatch") && e.contains("flipped.json"), "{e}");
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn version_1_files_without_checksum_still_load() {
+        let dir = std::env::temp_dir().join(format!("ppo-v1-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        let mut ck = small();
+        ck.format = FORMAT_V1.into();
+        let path = dir.join("old.json");
+        fs::write(&path, serde_json::to_vec(&ck).unwrap()).unwrap();
+        assert_eq!(Checkpoint::read(&path).unwrap(), ck);
+        // A version 2 file without its header (hand-edited, or header damaged) is refused.
+        ck.format = FORMAT.into();
+        fs::write(&path, serde_json::to_vec(&ck).unwrap()).unwrap();
+        let e = Checkpoint::read(&path).unwrap_err().to_string();
+        assert!(e.contains("must start with its checksum header"), "{e}");
+        let _ = fs::remove_dir_all(&dir);
+    }
 
     #[test]
     fn exact_floats_round_trip_bitwise() {
