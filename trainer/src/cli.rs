@@ -12,16 +12,22 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 const USAGE: &str = "usage:
-  trainer train  [--config FILE.json] [--paper] [--out DIR] [--resume CHECKPOINT] [--minutes M] [KEY=VALUE ...]
-                 train from scratch (or continue a checkpoint exactly), for max_iterations or M minutes of
-                 wall-clock time, whichever comes first; KEY=VALUE overrides any setting,
+  trainer train  [--config FILE.json] [--paper] [--out DIR] [--resume CHECKPOINT|RUN_DIR] [--minutes M] [--overwrite] [KEY=VALUE ...]
+                 train from scratch (or continue a checkpoint exactly, on its run's config.json, by default in its
+                 folder), for max_iterations
+                 or M minutes of wall-clock time, whichever comes first; KEY=VALUE overrides any setting,
                  e.g. variant=single_agent num_envs=256 max_iterations=100 leg.learning_rate=1e-3
-  trainer play   --checkpoint FILE [--command VX,VY,WZ] [--seconds S] [--out DIR]
+                 (a resumed run keeps its checkpoint's leg.* and arm.* settings: overriding them is an error).
+                 Saves model_N.json and model_latest.json every save_interval iterations and at the end;
+                 Ctrl-C (SIGINT) or SIGTERM finishes the iteration, saves and exits 0 (a second one exits at once).
+                 A DIR holding another run is refused unless --overwrite.
+  CHECKPOINT below is a checkpoint file or a run folder (its model_latest.json, else its newest model_N.json).
+  trainer play   --checkpoint CHECKPOINT [--command VX,VY,WZ] [--seconds S] [--out DIR]
                  one robot, deterministic policy, no noise or pushes; writes play.csv and play.png
                  (CAM decomposition, velocity, arm and leg swing) and prints the summary
-  trainer eval   --checkpoint FILE [--envs N] [--seconds S] [--command VX,VY,WZ]
+  trainer eval   --checkpoint CHECKPOINT [--envs N] [--seconds S] [--command VX,VY,WZ]
                  many robots (training commands unless --command), deterministic; prints the summary
-  trainer export --checkpoint FILE [--out DIR]
+  trainer export --checkpoint CHECKPOINT [--out DIR]
                  each actor as ONNX (normaliser inside, output = policy mean) + a JSON sidecar
                  (observation/action layout, joint order, gains, default pose); default DIR: <checkpoint dir>/onnx
 variants: ctde (the paper's), dtde, ctce, single_agent, fixed_arms, no_cam";
@@ -85,6 +91,129 @@ fn read(path: &Path) -> Result<String, String> {
     std::fs::read_to_string(path).map_err(|e| format!("reading {}: {e}", path.display()))
 }
 
+/// The checkpoint a `--checkpoint`/`--resume` argument names: the file itself, or in a run folder its
+/// `model_latest.json`, else its `model_N.json` with the largest N.
+pub fn resolve_checkpoint(arg: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(arg);
+    if path.is_dir() {
+        let latest = path.join("model_latest.json");
+        if latest.is_file() {
+            return Ok(latest);
+        }
+        return newest_checkpoint(&path).ok_or_else(|| {
+            format!("{}: a folder without a checkpoint (no model_latest.json nor model_N.json)", path.display())
+        });
+    }
+    if !path.exists() {
+        return Err(format!("checkpoint {}: no such file or folder", path.display()));
+    }
+    Ok(path)
+}
+
+/// The `model_N.json` of `dir` with the largest N.
+fn newest_checkpoint(dir: &Path) -> Option<PathBuf> {
+    std::fs::read_dir(dir)
+        .ok()?
+        .filter_map(Result::ok)
+        .filter_map(|e| {
+            let name = e.file_name().into_string().ok()?;
+            let n: usize = name.strip_prefix("model_")?.strip_suffix(".json")?.parse().ok()?;
+            Some((n, e.path()))
+        })
+        .max_by_key(|(n, _)| *n)
+        .map(|(_, p)| p)
+}
+
+/// A `--config` file's text, checked to be one JSON object of settings.
+fn read_config_file(path: &Path) -> Result<String, String> {
+    let text = read(path)?;
+    let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("--config {}: {e}", path.display()))?;
+    if !value.is_object() {
+        let kind = match value {
+            serde_json::Value::Array(_) => "an array",
+            serde_json::Value::String(_) => "a string",
+            serde_json::Value::Number(_) => "a number",
+            serde_json::Value::Bool(_) => "a boolean",
+            _ => "null",
+        };
+        return Err(format!(
+            "--config {}: the top level is {kind}; it must be an object of settings, e.g. {{\"num_envs\": 256}}",
+            path.display()
+        ));
+    }
+    Ok(text)
+}
+
+/// The most worker threads per core: rayon's workers are CPU-bound, so more threads than cores only add
+/// switching (100,000 once spawned more than 15,000 threads and a load average past 2,000).
+pub const MAX_THREADS_PER_CORE: usize = 4;
+
+fn check_threads(threads: usize) -> Result<(), String> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let max = MAX_THREADS_PER_CORE * cores;
+    if threads > max {
+        return Err(format!(
+            "threads={threads}: at most {max} ({MAX_THREADS_PER_CORE} × this machine's {cores} cores): the workers are CPU-bound, \
+             so more threads only slow the run (threads=0 uses every core)"
+        ));
+    }
+    Ok(())
+}
+
+/// Whether `dir` holds a training run (its settings or a checkpoint).
+fn holds_a_run(dir: &Path) -> bool {
+    dir.join("config.json").exists() || dir.join("model_latest.json").exists() || newest_checkpoint(dir).is_some()
+}
+
+/// `leg.*`/`arm.*` settings that differ between `given` and a checkpoint's agents: a resumed run keeps the
+/// checkpoint's (its networks and optimiser state are those), so an override of them would be dropped.
+fn resume_conflicts(checkpoint: &Path, env: &HumanoidEnv, given: &[multi_agent_ppo::PpoConfig]) -> Result<(), String> {
+    let ck = multi_agent_ppo::checkpoint::Checkpoint::read(checkpoint).map_err(|e| e.to_string())?;
+    let mut diffs = Vec::new();
+    for ((rec, cfg), spec) in ck.agents.iter().zip(given).zip(env.agents()) {
+        let section = if spec.name == "arm" { "arm" } else { "leg" };
+        let (a, b) = (serde_json::to_value(cfg).map_err(|e| e.to_string())?, serde_json::to_value(&rec.config).map_err(|e| e.to_string())?);
+        if let (Some(a), Some(b)) = (a.as_object(), b.as_object()) {
+            for (k, v) in a {
+                if b.get(k) != Some(v) {
+                    diffs.push(format!("{section}.{k} = {v} (the checkpoint has {})", b.get(k).map_or("nothing".into(), |x| x.to_string())));
+                }
+            }
+        }
+    }
+    if diffs.is_empty() {
+        Ok(())
+    } else {
+        Err(format!(
+            "--resume {}: a resumed run continues with the checkpoint's agent settings, so these would be ignored: {}. \
+             Drop them, or train a new run",
+            checkpoint.display(),
+            diffs.join("; ")
+        ))
+    }
+}
+
+/// Replaces `dir/model_latest.json` by a copy of `checkpoint` (atomically).
+fn update_latest(dir: &Path, checkpoint: &Path) -> Result<PathBuf, String> {
+    let latest = dir.join("model_latest.json");
+    let bytes = std::fs::read(checkpoint).map_err(|e| format!("reading {}: {e}", checkpoint.display()))?;
+    multi_agent_ppo::checkpoint::write_atomically(&latest, &bytes).map_err(|e| e.to_string())?;
+    Ok(latest)
+}
+
+/// Set by SIGINT and SIGTERM while `train` runs; a second signal exits at once (code 1).
+fn stop_on_signals() -> Result<std::sync::Arc<std::sync::atomic::AtomicBool>, String> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    for signal in [SIGINT, SIGTERM] {
+        // In this order: the conditional exit sees the flag of an earlier signal, then the flag is set.
+        signal_hook::flag::register_conditional_shutdown(signal, 1, std::sync::Arc::clone(&stop))
+            .and_then(|_| signal_hook::flag::register(signal, std::sync::Arc::clone(&stop)))
+            .map_err(|e| format!("installing the signal handler: {e}"))?;
+    }
+    Ok(stop)
+}
+
 fn parse_command(text: &str) -> Result<[f64; 3], String> {
     let parts: Vec<f64> = text
         .split(',')
@@ -105,24 +234,45 @@ fn set_threads(threads: usize) {
 }
 
 fn train(args: &[String]) -> Result<(), String> {
-    let o = Options::parse(args, &["config", "out", "resume", "minutes"], &["paper"])?;
+    let o = Options::parse(args, &["config", "out", "resume", "minutes"], &["paper", "overwrite"])?;
     let minutes: f64 = match o.value("minutes") {
         Some(m) => m.parse().ok().filter(|m: &f64| *m > 0.0).ok_or_else(|| format!("--minutes \"{m}\": expected a number > 0"))?,
         None => f64::INFINITY,
     };
-    let text = o.value("config").map(|p| read(Path::new(p))).transpose()?;
-    let base = if o.has("paper") { TrainConfig::paper() } else { TrainConfig::cpu() };
+    let resume = o.value("resume").map(resolve_checkpoint).transpose()?;
+    let text = o.value("config").map(|p| read_config_file(Path::new(p))).transpose()?;
+    // A resumed run starts from its own settings (config.json beside the checkpoint), when it has them.
+    let base = match &resume {
+        _ if o.has("paper") => TrainConfig::paper(),
+        Some(ck) if ck.parent().unwrap_or(Path::new(".")).join("config.json").is_file() => config_beside(ck)?,
+        _ => TrainConfig::cpu(),
+    };
     let config = TrainConfig::from_json_with_overrides_on(base, text.as_deref(), &o.overrides)?;
+    check_threads(config.threads)?;
     set_threads(config.threads);
-    let out = o.value("out").map(PathBuf::from).unwrap_or_else(|| {
+    // A resumed run goes on in its own folder unless told otherwise.
+    let resume_dir = resume.as_ref().and_then(|ck| ck.parent()).filter(|d| !d.as_os_str().is_empty()).map(Path::to_path_buf);
+    let out = o.value("out").map(PathBuf::from).or(resume_dir).unwrap_or_else(|| {
         PathBuf::from(format!("runs/{}_seed{}", serde_json::to_value(config.variant).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default(), config.seed))
     });
-    std::fs::create_dir_all(&out).map_err(|e| format!("creating {}: {e}", out.display()))?;
-    let config_path = out.join("config.json");
-    let pretty = serde_json::to_string_pretty(&config).map_err(|e| e.to_string())?;
-    multi_agent_ppo::checkpoint::write_atomically(&config_path, pretty.as_bytes()).map_err(|e| e.to_string())?;
+    let same_folder = |ck: &Path| {
+        let dir = ck.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        std::fs::canonicalize(dir).ok() == std::fs::canonicalize(&out).ok()
+    };
+    if holds_a_run(&out) && !o.has("overwrite") && !resume.as_deref().is_some_and(same_folder) {
+        return Err(format!(
+            "{} holds another run (config.json or checkpoints) that this one would overwrite: choose another --out, \
+             continue it with --resume {}, or pass --overwrite",
+            out.display(),
+            out.display()
+        ));
+    }
+    // Everything that can fail is checked before the first write into the run folder.
     let env = HumanoidEnv::new(&config)?;
     let agent_cfgs = agent_configs(&env, &config);
+    if let Some(ck) = &resume {
+        resume_conflicts(ck, &env, &agent_cfgs)?;
+    }
     eprintln!(
         "training {:?}: {} envs × {} steps, {} iterations, agents {:?}; logs in {}",
         config.variant,
@@ -134,14 +284,25 @@ fn train(args: &[String]) -> Result<(), String> {
     );
     let vec_env = HumanoidVecEnv::new(env);
     let rc = runner_config(&config, Some(&out));
-    let mut runner = match o.value("resume") {
-        Some(ck) => Runner::resume(vec_env, rc, Path::new(ck)).map_err(|e| e.to_string())?,
+    let mut runner = match &resume {
+        Some(ck) => Runner::resume(vec_env, rc, ck).map_err(|e| e.to_string())?,
         None => Runner::new(vec_env, rc, agent_cfgs).map_err(|e| e.to_string())?,
     };
+    let config_path = out.join("config.json");
+    let pretty = serde_json::to_string_pretty(&config).map_err(|e| e.to_string())?;
+    multi_agent_ppo::checkpoint::write_atomically(&config_path, pretty.as_bytes()).map_err(|e| e.to_string())?;
+    let stop = stop_on_signals()?;
     let start = Instant::now();
     let first = runner.iteration;
-    while runner.iteration < config.max_iterations && start.elapsed().as_secs_f64() < 60.0 * minutes {
+    while runner.iteration < config.max_iterations
+        && start.elapsed().as_secs_f64() < 60.0 * minutes
+        && !stop.load(std::sync::atomic::Ordering::SeqCst)
+    {
         let stats = runner.learn(1).map_err(|e| e.to_string())?;
+        if runner.iteration % config.save_interval == 0 {
+            // The runner has just written model_<iteration>.json.
+            update_latest(&out, &out.join(format!("model_{}.json", runner.iteration)))?;
+        }
         let done = runner.iteration - first;
         let left = config.max_iterations - runner.iteration;
         let eta = start.elapsed().as_secs_f64() / done as f64 * left as f64;
@@ -166,21 +327,29 @@ fn train(args: &[String]) -> Result<(), String> {
             eta
         );
     }
+    if stop.load(std::sync::atomic::Ordering::SeqCst) {
+        eprintln!("stopping on a signal after iteration {}: saving", runner.iteration);
+    }
     let last = out.join(format!("model_{}.json", runner.iteration));
     runner.save_checkpoint(&last).map_err(|e| e.to_string())?;
-    let latest = out.join("model_latest.json");
-    runner.save_checkpoint(&latest).map_err(|e| e.to_string())?;
+    let latest = update_latest(&out, &last)?;
     eprintln!("saved {} (= {}) after {:.0} s", last.display(), latest.display(), start.elapsed().as_secs_f64());
     Ok(())
 }
 
 /// The training config next to a checkpoint (`config.json` in its folder).
 fn config_beside(checkpoint: &Path) -> Result<TrainConfig, String> {
-    let dir = checkpoint.parent().unwrap_or(Path::new("."));
+    let dir = checkpoint.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let path = dir.join("config.json");
-    let text = read(&path)?;
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        format!("{}: the run's settings beside the checkpoint {}: {e}", path.display(), checkpoint.display())
+    })?;
     TrainConfig::from_json_with_overrides(Some(&text), &[]).map_err(|e| format!("{}: {e}", path.display()))
 }
+
+/// The shortest and longest `--seconds` of `play` and `eval`: the correlations and swing amplitudes need
+/// many steps (under one policy step there is none, and every statistic was NaN); a day bounds the run.
+pub const SECONDS_RANGE: (f64, f64) = (1.0, 86_400.0);
 
 fn print_summary(s: &RolloutSummary) {
     println!("robots                        {}", s.num_envs);
@@ -209,17 +378,21 @@ fn play(args: &[String], many: bool) -> Result<(), String> {
     if !o.overrides.is_empty() {
         return Err(format!("unexpected arguments {:?}", o.overrides));
     }
-    let checkpoint = PathBuf::from(o.value("checkpoint").ok_or("--checkpoint FILE is required")?);
+    let checkpoint = resolve_checkpoint(o.value("checkpoint").ok_or("--checkpoint FILE|RUN_DIR is required")?)?;
     let mut config = config_beside(&checkpoint)?;
     if let Some(v) = o.value("variant") {
         config.variant = Variant::parse(v)?;
     }
     let seconds: f64 = o.value("seconds").map_or(Ok(20.0), |s| s.parse().map_err(|_| format!("--seconds \"{s}\": not a number")))?;
-    if !(seconds.is_finite() && seconds > 0.0) {
-        return Err("--seconds must be > 0".into());
+    let (shortest, longest) = SECONDS_RANGE;
+    if !(shortest..=longest).contains(&seconds) {
+        return Err(format!(
+            "--seconds {seconds}: expected {shortest} to {longest} s (the statistics need at least {} policy steps)",
+            (shortest / 0.02) as usize
+        ));
     }
     let command = o.value("command").map(parse_command).transpose()?;
-    config.num_envs = if many { o.value("envs").map_or(Ok(64), |s| s.parse().map_err(|_| format!("--envs \"{s}\"")))? } else { 1 };
+    config.num_envs = if many { o.value("envs").map_or(Ok(64), |s| s.parse().map_err(|_| format!("--envs \"{s}\": expected a whole number")))? } else { 1 };
     config.task.observation_noise = false;
     config.task.random_initial_episode_step = false;
     config.task.episode_length_s = seconds + 1.0;
@@ -231,6 +404,7 @@ fn play(args: &[String], many: bool) -> Result<(), String> {
         None if !many => config.task.commands = CommandConfig::fixed(0.5, 0.0, 0.0),
         None => {}
     }
+    config.validate().map_err(|e| if many { format!("--envs: {e}") } else { e })?;
     let mut env = HumanoidEnv::new(&config)?;
     let mut policies = Policies::load(&checkpoint, &env)?;
     let summary = rollout(&mut env, &mut policies, seconds)?;
@@ -253,7 +427,7 @@ fn export(args: &[String]) -> Result<(), String> {
     if !o.overrides.is_empty() {
         return Err(format!("unexpected arguments {:?}", o.overrides));
     }
-    let checkpoint = PathBuf::from(o.value("checkpoint").ok_or("--checkpoint FILE is required")?);
+    let checkpoint = resolve_checkpoint(o.value("checkpoint").ok_or("--checkpoint FILE|RUN_DIR is required")?)?;
     let mut config = config_beside(&checkpoint)?;
     config.num_envs = 1;
     let env = HumanoidEnv::new(&config)?;

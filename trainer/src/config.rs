@@ -188,6 +188,29 @@ impl TrainConfig {
         if self.num_envs == 0 || self.steps_per_env == 0 {
             return Err("num_envs and steps_per_env must be ≥ 1".into());
         }
+        if self.num_envs > MAX_ENVS {
+            return Err(format!(
+                "num_envs = {}: at most {MAX_ENVS} (16 × the paper's 4096): each environment holds a simulator state and \
+                 its rollout storage, and 50,000,000 ran out of memory",
+                self.num_envs
+            ));
+        }
+        if self.steps_per_env > MAX_STEPS_PER_ENV || self.num_envs * self.steps_per_env > MAX_SAMPLES {
+            return Err(format!(
+                "num_envs × steps_per_env = {} × {}: at most {MAX_STEPS_PER_ENV} steps and {MAX_SAMPLES} samples per \
+                 iteration (the paper's 4096 × 24 = 98,304), which the rollout storage holds in memory",
+                self.num_envs, self.steps_per_env
+            ));
+        }
+        for (name, p) in [("leg", &self.leg), ("arm", &self.arm)] {
+            for (what, dims) in [("actor_hidden_dims", &p.actor_hidden_dims), ("critic_hidden_dims", &p.critic_hidden_dims)] {
+                if let Some(d) = dims.iter().find(|&&d| d > MAX_HIDDEN_WIDTH) {
+                    return Err(format!(
+                        "{name}.{what}: a layer of {d} units, at most {MAX_HIDDEN_WIDTH} (the paper's are 256; the weights grow as its square)"
+                    ));
+                }
+            }
+        }
         if self.save_interval == 0 {
             return Err("save_interval must be ≥ 1".into());
         }
@@ -201,6 +224,15 @@ impl TrainConfig {
         Ok(())
     }
 }
+
+/// The most parallel environments a run takes.
+pub const MAX_ENVS: usize = 65_536;
+/// The most policy steps per environment and iteration.
+pub const MAX_STEPS_PER_ENV: usize = 1_000;
+/// The most samples (environments × steps) per iteration.
+pub const MAX_SAMPLES: usize = 1 << 21;
+/// The widest hidden layer.
+pub const MAX_HIDDEN_WIDTH: usize = 8_192;
 
 impl Default for TrainConfig {
     fn default() -> Self {
