@@ -2,9 +2,8 @@
 
 use crate::config::{TrainConfig, Variant};
 use crate::env::HumanoidEnv;
-use crate::evaluate::{plot_trace, rollout, trace_csv, RolloutSummary};
+use crate::evaluate::{play_config, plot_trace, rollout, trace_csv, RolloutSummary};
 use crate::policy::Policies;
-use crate::task::commands::CommandConfig;
 use crate::vec_env::HumanoidVecEnv;
 use crate::training::{agent_configs, runner_config};
 use multi_agent_ppo::runner::{progress_line, Runner};
@@ -27,10 +26,19 @@ const USAGE: &str = "usage:
                  (CAM decomposition, velocity, arm and leg swing) and prints the summary
   trainer eval   --checkpoint CHECKPOINT [--envs N] [--seconds S] [--command VX,VY,WZ]
                  many robots (training commands unless --command), deterministic; prints the summary
+  trainer render --checkpoint CHECKPOINT [--compare CHECKPOINT|zero] [--gif FILE.gif] [--rerun FILE.rrd] [--fps N]
+                 [--command VX,VY,WZ] [--seconds S] [--width PX]
+                 an animated GIF of the robot (URDF collision shapes) with command, time and the world-z CAM of
+                 base / legs / arms, falls marked; --compare draws a second checkpoint (or the zero-action
+                 baseline) beside it; --rerun writes a recording for Rerun's viewer (build with --features rerun);
+                 `trainer play ... --gif FILE` / `--rerun FILE` is the same command
   trainer export --checkpoint CHECKPOINT [--out DIR]
                  each actor as ONNX (normaliser inside, output = policy mean) + a JSON sidecar
                  (observation/action layout, joint order, gains, default pose); default DIR: <checkpoint dir>/onnx
 variants: ctde (the paper's), dtde, ctce, single_agent, fixed_arms, no_cam";
+
+/// The command of `play` without `--command` (m/s forward).
+pub(crate) const DEFAULT_PLAY_COMMAND: [f64; 3] = [0.5, 0.0, 0.0];
 
 /// Runs the command line `args` (without the program name); the error is the message to print.
 pub fn run(args: &[String]) -> Result<(), String> {
@@ -39,7 +47,9 @@ pub fn run(args: &[String]) -> Result<(), String> {
     };
     match command.as_str() {
         "train" => train(rest),
+        "play" if crate::render::command::wanted(rest) => crate::render::command::run(rest),
         "play" => play(rest, false),
+        "render" => crate::render::command::run(rest),
         "eval" => play(rest, true),
         "export" => export(rest),
         "help" | "--help" | "-h" => {
@@ -51,13 +61,13 @@ pub fn run(args: &[String]) -> Result<(), String> {
 }
 
 /// `--flag value` options and positional `KEY=VALUE` overrides.
-struct Options {
+pub(crate) struct Options {
     flags: Vec<(String, Option<String>)>,
-    overrides: Vec<String>,
+    pub(crate) overrides: Vec<String>,
 }
 
 impl Options {
-    fn parse(args: &[String], with_value: &[&str], switches: &[&str]) -> Result<Self, String> {
+    pub(crate) fn parse(args: &[String], with_value: &[&str], switches: &[&str]) -> Result<Self, String> {
         let mut flags = Vec::new();
         let mut overrides = Vec::new();
         let mut it = args.iter();
@@ -79,10 +89,10 @@ impl Options {
         }
         Ok(Options { flags, overrides })
     }
-    fn value(&self, name: &str) -> Option<&str> {
+    pub(crate) fn value(&self, name: &str) -> Option<&str> {
         self.flags.iter().rev().find(|(n, _)| n == name).and_then(|(_, v)| v.as_deref())
     }
-    fn has(&self, name: &str) -> bool {
+    pub(crate) fn has(&self, name: &str) -> bool {
         self.flags.iter().any(|(n, _)| n == name)
     }
 }
@@ -214,7 +224,7 @@ fn stop_on_signals() -> Result<std::sync::Arc<std::sync::atomic::AtomicBool>, St
     Ok(stop)
 }
 
-fn parse_command(text: &str) -> Result<[f64; 3], String> {
+pub(crate) fn parse_command(text: &str) -> Result<[f64; 3], String> {
     let parts: Vec<f64> = text
         .split(',')
         .map(|p| p.trim().parse::<f64>())
@@ -338,7 +348,7 @@ fn train(args: &[String]) -> Result<(), String> {
 }
 
 /// The training config next to a checkpoint (`config.json` in its folder).
-fn config_beside(checkpoint: &Path) -> Result<TrainConfig, String> {
+pub(crate) fn config_beside(checkpoint: &Path) -> Result<TrainConfig, String> {
     let dir = checkpoint.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let path = dir.join("config.json");
     let text = std::fs::read_to_string(&path).map_err(|e| {
@@ -392,18 +402,9 @@ fn play(args: &[String], many: bool) -> Result<(), String> {
         ));
     }
     let command = o.value("command").map(parse_command).transpose()?;
-    config.num_envs = if many { o.value("envs").map_or(Ok(64), |s| s.parse().map_err(|_| format!("--envs \"{s}\": expected a whole number")))? } else { 1 };
-    config.task.observation_noise = false;
-    config.task.random_initial_episode_step = false;
-    config.task.episode_length_s = seconds + 1.0;
-    config.sim.pushes = false;
-    config.sim.randomize_friction = false;
-    config.sim.randomize_base_mass = false;
-    match command {
-        Some(c) => config.task.commands = CommandConfig::fixed(c[0], c[1], c[2]),
-        None if !many => config.task.commands = CommandConfig::fixed(0.5, 0.0, 0.0),
-        None => {}
-    }
+    let num_envs = if many { o.value("envs").map_or(Ok(64), |s| s.parse().map_err(|_| format!("--envs \"{s}\": expected a whole number")))? } else { 1 };
+    let command = if many { command } else { Some(command.unwrap_or(DEFAULT_PLAY_COMMAND)) };
+    play_config(&mut config, num_envs, seconds, command);
     config.validate().map_err(|e| if many { format!("--envs: {e}") } else { e })?;
     let mut env = HumanoidEnv::new(&config)?;
     let mut policies = Policies::load(&checkpoint, &env)?;

@@ -1,9 +1,12 @@
 //! Deterministic rollouts of trained policies and what they are judged by: velocity tracking, falls,
 //! the CAM split by limbs, and whether the arms swing against the legs.
 
+use crate::config::TrainConfig;
 use crate::env::HumanoidEnv;
 use crate::joint_order::NUM_JOINTS;
 use crate::policy::Policies;
+use crate::task::commands::CommandConfig;
+use humanoid_dynamics::NQ;
 use crate::task::momentum::cam_decomposition;
 use crate::task::rewards::negsqrd_exp;
 
@@ -28,6 +31,50 @@ pub struct StepRecord {
     pub joint_pos: [f64; NUM_JOINTS],
     /// Foot contacts (right, left).
     pub foot_contact: [bool; 2],
+    /// Configuration `q` after the step (generated-crate order; after the reset when the step ended in a fall).
+    pub q: [f64; NQ],
+    /// Whether this step ended the episode by a termination (a fall or illegal contact): the robot was reset, and
+    /// `q` is its reset pose.
+    pub fell: bool,
+}
+
+/// What drives a rollout: deterministic actions of every agent for the current observations of `env`.
+pub trait Actor {
+    /// The actions of every agent (`num_envs × num_actions` each, environment-major).
+    fn act(&mut self, env: &mut HumanoidEnv) -> Result<Vec<Vec<f32>>, String>;
+}
+
+impl Actor for Policies {
+    fn act(&mut self, env: &mut HumanoidEnv) -> Result<Vec<Vec<f32>>, String> {
+        Policies::act(self, env)
+    }
+}
+
+/// The zero-action baseline: every joint held at the default pose by the PD (no policy).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ZeroAction;
+
+impl Actor for ZeroAction {
+    fn act(&mut self, env: &mut HumanoidEnv) -> Result<Vec<Vec<f32>>, String> {
+        let n = env.num_envs();
+        Ok(env.agents().iter().map(|a| vec![0.0; n * a.num_actions()]).collect())
+    }
+}
+
+/// Turns a training configuration into the deterministic play setup of `play`, `eval` and `render`:
+/// `num_envs` robots, no observation noise, no pushes, no randomised friction or mass, episodes longer than the
+/// rollout (no time-outs), and the fixed `command` (all robots; `None`: the training commands).
+pub fn play_config(config: &mut TrainConfig, num_envs: usize, seconds: f64, command: Option<[f64; 3]>) {
+    config.num_envs = num_envs;
+    config.task.observation_noise = false;
+    config.task.random_initial_episode_step = false;
+    config.task.episode_length_s = seconds + 1.0;
+    config.sim.pushes = false;
+    config.sim.randomize_friction = false;
+    config.sim.randomize_base_mass = false;
+    if let Some(c) = command {
+        config.task.commands = CommandConfig::fixed(c[0], c[1], c[2]);
+    }
 }
 
 /// Mean and standard deviation over robots of a per-robot figure.
@@ -162,7 +209,18 @@ fn correlation(x: &[f64], y: &[f64]) -> f64 {
 
 /// Runs `policies` deterministically in `env` for `seconds`, counting falls (environments that fall are
 /// reset by the environment and keep going).
-pub fn rollout(env: &mut HumanoidEnv, policies: &mut Policies, seconds: f64) -> Result<RolloutSummary, String> {
+pub fn rollout(env: &mut HumanoidEnv, policies: &mut dyn Actor, seconds: f64) -> Result<RolloutSummary, String> {
+    rollout_observed(env, policies, seconds, &mut |_, _| {})
+}
+
+/// [`rollout`], calling `observe` after every step with the environment and environment 0's new record (for
+/// recorders that need more of the simulator's state than the trace keeps).
+pub fn rollout_observed(
+    env: &mut HumanoidEnv,
+    policies: &mut dyn Actor,
+    seconds: f64,
+    observe: &mut dyn FnMut(&HumanoidEnv, &StepRecord),
+) -> Result<RolloutSummary, String> {
     let n = env.num_envs();
     let steps = (seconds / env.policy_dt()).round() as usize;
     let mut s = RolloutSummary { num_envs: n, seconds, ..Default::default() };
@@ -209,7 +267,10 @@ pub fn rollout(env: &mut HumanoidEnv, policies: &mut Policies, seconds: f64) -> 
             cam_z: [parts[0][2], parts[1][2], parts[2][2]],
             joint_pos: v.joint_pos,
             foot_contact: v.foot_contact,
+            q: st.q,
+            fell: out.dones[0] && !out.time_outs[0],
         });
+        observe(env, s.trace.last().expect("just pushed"));
     }
     let samples = (steps * n).max(1) as f64;
     s.tracking_fraction = track / samples;
