@@ -7,6 +7,7 @@ pub mod evaluate;
 pub mod export;
 pub mod joint_order;
 pub mod policy;
+pub mod render;
 pub mod robot;
 pub mod task;
 pub mod terrain;
