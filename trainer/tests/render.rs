@@ -79,6 +79,21 @@ fn the_gif_decodes_with_the_expected_frames_size_and_frame_time() {
 }
 
 #[test]
+fn two_checkpoints_side_by_side() {
+    // Any second checkpoint: here the same one again, which must replay exactly the same steps.
+    let path = out("render_two.gif");
+    let mut req = request(0.2);
+    req.compare = Some(Source::Checkpoint(checkpoint()));
+    req.gif = Some(path.clone());
+    req.width = 64;
+    let rollouts = render(&req).unwrap();
+    assert_eq!(rollouts.len(), 2);
+    assert_eq!(rollouts[0].summary.trace, rollouts[1].summary.trace);
+    let decoder = gif::DecodeOptions::new().read_info(std::fs::File::open(&path).unwrap()).unwrap();
+    assert_eq!((decoder.width() as u32, decoder.height() as u32), (2 * 64, panel_height(64)));
+}
+
+#[test]
 fn bad_input_is_a_clear_error() {
     let run = |a: &[&str]| trainer::cli::run(&args(a)).unwrap_err();
     let ck = checkpoint();
