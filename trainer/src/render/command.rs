@@ -2,7 +2,7 @@
 //! checkpoints (or the zero-action baseline), drawn as an animated GIF and/or recorded for Rerun's viewer.
 
 use super::gif::{write_gif, Clip, GifOptions};
-use crate::cli::{config_beside, parse_command, Options, DEFAULT_PLAY_COMMAND};
+use crate::cli::{config_beside, parse_command, resolve_checkpoint, Options, DEFAULT_PLAY_COMMAND, SECONDS_RANGE};
 use crate::env::HumanoidEnv;
 use crate::evaluate::{play_config, rollout_observed, Actor, RolloutSummary, StepRecord, ZeroAction};
 use crate::policy::Policies;
@@ -55,14 +55,18 @@ impl RenderRequest {
         if !o.overrides.is_empty() {
             return Err(format!("unexpected arguments {:?}", o.overrides));
         }
-        let checkpoint = PathBuf::from(o.value("checkpoint").ok_or("--checkpoint FILE is required")?);
-        let compare = o.value("compare").map(|c| if c == "zero" { Source::ZeroAction } else { Source::Checkpoint(PathBuf::from(c)) });
+        let checkpoint = resolve_checkpoint(o.value("checkpoint").ok_or("--checkpoint FILE|RUN_DIR is required")?)?;
+        let compare = match o.value("compare") {
+            None => None,
+            Some("zero") => Some(Source::ZeroAction),
+            Some(c) => Some(Source::Checkpoint(resolve_checkpoint(c)?)),
+        };
         let seconds: f64 = match o.value("seconds") {
             Some(s) => s.parse().map_err(|_| format!("--seconds \"{s}\": not a number"))?,
             None => 10.0,
         };
-        if !(seconds.is_finite() && seconds > 0.0) {
-            return Err(format!("--seconds {seconds}: must be > 0"));
+        if !(seconds > 0.0 && seconds <= SECONDS_RANGE.1) {
+            return Err(format!("--seconds {seconds}: expected more than 0 and at most {} s", SECONDS_RANGE.1));
         }
         let command = o.value("command").map(parse_command).transpose()?.unwrap_or(DEFAULT_PLAY_COMMAND);
         let positive = |name: &str, default: u32| -> Result<u32, String> {
@@ -115,9 +119,6 @@ pub fn roll_out(source: &Source, setup: &Path, request: &RenderRequest, record: 
         Source::Checkpoint(p) => p.as_path(),
         Source::ZeroAction => setup,
     };
-    if !config_path.is_file() {
-        return Err(format!("checkpoint {}: no such file", config_path.display()));
-    }
     let mut config = config_beside(config_path)?;
     play_config(&mut config, 1, request.seconds, Some(request.command));
     let mut env = HumanoidEnv::new(&config)?;
