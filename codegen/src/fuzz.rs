@@ -119,6 +119,15 @@ fn element_lines(text: &[u8]) -> Vec<(usize, usize)> {
     out
 }
 
+/// Byte offsets of every occurrence of `needle` in `data` (on bytes: a lossy UTF-8 copy of input that is not
+/// UTF-8 has other offsets).
+fn find_all(data: &[u8], needle: &[u8]) -> Vec<usize> {
+    if needle.is_empty() || needle.len() > data.len() {
+        return Vec::new();
+    }
+    data.windows(needle.len()).enumerate().filter(|(_, w)| *w == needle).map(|(i, _)| i).collect()
+}
+
 fn splice(data: &mut Vec<u8>, (a, b): (usize, usize), with: &[u8]) {
     data.splice(a..b, with.iter().copied());
 }
@@ -165,8 +174,7 @@ fn mutate(rng: &mut Rng, target: Target, data: &mut Vec<u8>, other: &[u8]) {
             // Rename a tag or a keyword.
             let from = if rng.below(2) == 0 { *rng.pick(&TAGS) } else { *rng.pick(&WORDS) };
             let to = if rng.below(2) == 0 { *rng.pick(&TAGS) } else { *rng.pick(&WORDS) };
-            let text = String::from_utf8_lossy(data).into_owned();
-            let hits: Vec<usize> = text.match_indices(from).map(|(i, _)| i).collect();
+            let hits = find_all(data, from.as_bytes());
             if !hits.is_empty() {
                 let at = *rng.pick(&hits);
                 splice(data, (at, at + from.len()), to.as_bytes());
@@ -204,11 +212,13 @@ fn mutate(rng: &mut Rng, target: Target, data: &mut Vec<u8>, other: &[u8]) {
             // A long chain of links and joints before `</robot>`.
             let most = if rng.below(4) == 0 { 4_000 } else { 50 };
             let n = 1 + rng.below(most);
-            let text = String::from_utf8_lossy(data).into_owned();
-            if let Some(end) = text.rfind("</robot>") {
-                let first = text.find("<link name=\"").map(|i| &text[i + 12..]).and_then(|s| s.split('"').next()).unwrap_or("base");
+            if let Some(&end) = find_all(data, b"</robot>").last() {
+                let first = find_all(data, b"<link name=\"")
+                    .first()
+                    .map(|&i| String::from_utf8_lossy(data[i + 12..].split(|&c| c == b'"').next().unwrap_or(b"base")).into_owned())
+                    .unwrap_or_else(|| "base".to_string());
                 let mut chain = String::new();
-                let mut parent = first.to_string();
+                let mut parent = first;
                 let axis = rng.pick(&["1 0 0", "0 0 1", "1e308 1e308 0", "0 0 0", "1e-300 0 0"]);
                 for k in 0..n {
                     let child = format!("fz{k}");
@@ -222,15 +232,14 @@ fn mutate(rng: &mut Rng, target: Target, data: &mut Vec<u8>, other: &[u8]) {
         }
         14 if target == Target::States => {
             // Lengthen or shorten an array.
-            let text = String::from_utf8_lossy(data).into_owned();
-            let hits: Vec<usize> = text.match_indices(',').map(|(i, _)| i).collect();
+            let hits = find_all(data, b",");
             if !hits.is_empty() {
                 let at = *rng.pick(&hits);
                 if rng.below(2) == 0 {
                     let with = format!(",{}", rng.pick(&NUMBERS));
                     splice(data, (at, at), with.repeat(1 + rng.below(30)).as_bytes());
                 } else {
-                    let end = text[at + 1..].find([',', ']']).map_or(at + 1, |e| at + 1 + e);
+                    let end = data[at + 1..].iter().position(|&c| c == b',' || c == b']').map_or(at + 1, |e| at + 1 + e);
                     data.drain(at..end);
                 }
             }
@@ -537,5 +546,32 @@ pub fn command(args: &[String]) -> Result<String, String> {
         Err(summary)
     } else {
         Ok(summary)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The mutator itself never panics, also on input that is not UTF-8 (it once took offsets from a lossy
+    /// UTF-8 copy, where an invalid byte becomes three, and sliced past the end: CI's bounded run reported the
+    /// worker's death as a crash).
+    #[test]
+    fn mutations_of_non_utf8_input_never_panic() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("codegen/ has a parent");
+        let mut urdf = std::fs::read(root.join("robots/humanoid.urdf")).expect("the humanoid URDF");
+        // Invalid UTF-8 early in the file, so that every later offset differs in a lossy copy.
+        urdf.splice(10..10, [0xff, 0xfe, 0xc3, 0x28, 0xff].iter().copied());
+        let states = b"{\"q\": [[0, 0, 0, 0, 0, 0, 1]], \xff\xfe \"v\": [[1, 2, 3, 4, 5, 6]]}".to_vec();
+        let mut rng = Rng(0x1234_5678_9abc_def1);
+        for round in 0..4000 {
+            for (target, seed) in [(Target::Urdf, &urdf), (Target::States, &states)] {
+                let mut data = seed.clone();
+                for _ in 0..3 {
+                    mutate(&mut rng, target, &mut data, seed);
+                }
+                assert!(data.len() <= MAX_INPUT, "round {round}: input grew past the limit");
+            }
+        }
     }
 }
