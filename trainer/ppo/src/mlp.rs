@@ -260,7 +260,9 @@ impl<T: Real> Mlp<T> {
 type BackwardTask<'a, T> = (Vec<&'a [T]>, &'a mut [T], &'a mut [T], &'a [T], &'a mut Vec<T>);
 
 /// Rows per parallel task in [`Mlp::forward`] and [`Mlp::backward`]. Fixed, so results are independent of
-/// the number of threads.
+/// the number of threads. 256: a block's activations of a 3×128 network (≈ 0.45 MB with the input and output)
+/// stay in a core's L2 through the forward and backward passes, and a rollout batch of 1024 environments is 4
+/// tasks (1024 gave one task, so inference ran on one core).
 pub const ROWS_PER_TASK: usize = 256;
 
 /// Splits every layer buffer's first `batch` rows into blocks of [`ROWS_PER_TASK`] rows; returns, per
