@@ -35,6 +35,9 @@ const USAGE: &str = "usage:
   trainer export --checkpoint CHECKPOINT [--out DIR]
                  each actor as ONNX (normaliser inside, output = policy mean) + a JSON sidecar
                  (observation/action layout, joint order, gains, default pose); default DIR: <checkpoint dir>/onnx
+  trainer experiment list | NAME [--only RUN] [--shard I/N] [--train-only|--eval-only] [--partial] [--status]
+                 trains (resumably) and evaluates one of the paper's experiments into trainer/results/NAME
+                 (`trainer experiment --help` for the options)
 variants: ctde (the paper's), dtde, ctce, single_agent, fixed_arms, no_cam";
 
 /// The command of `play` without `--command` (m/s forward).
@@ -52,6 +55,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
         "render" => crate::render::command::run(rest),
         "eval" => play(rest, true),
         "export" => export(rest),
+        "experiment" => crate::experiment::run(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())
@@ -121,7 +125,7 @@ pub fn resolve_checkpoint(arg: &str) -> Result<PathBuf, String> {
 }
 
 /// The `model_N.json` of `dir` with the largest N.
-fn newest_checkpoint(dir: &Path) -> Option<PathBuf> {
+pub(crate) fn newest_checkpoint(dir: &Path) -> Option<PathBuf> {
     std::fs::read_dir(dir)
         .ok()?
         .filter_map(Result::ok)
@@ -211,9 +215,16 @@ fn update_latest(dir: &Path, checkpoint: &Path) -> Result<PathBuf, String> {
     Ok(latest)
 }
 
-/// Set by SIGINT and SIGTERM while `train` runs; a second signal exits at once (code 1).
+/// The flag SIGINT and SIGTERM set once `train` has run in this process.
+static STOP: std::sync::OnceLock<std::sync::Arc<std::sync::atomic::AtomicBool>> = std::sync::OnceLock::new();
+
+/// Set by SIGINT and SIGTERM while `train` runs; a second signal exits at once (code 1). The handlers are
+/// installed once per process (an experiment trains several runs in one process), and the flag stays set.
 fn stop_on_signals() -> Result<std::sync::Arc<std::sync::atomic::AtomicBool>, String> {
     use signal_hook::consts::{SIGINT, SIGTERM};
+    if let Some(stop) = STOP.get() {
+        return Ok(std::sync::Arc::clone(stop));
+    }
     let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     for signal in [SIGINT, SIGTERM] {
         // In this order: the conditional exit sees the flag of an earlier signal, then the flag is set.
@@ -221,7 +232,12 @@ fn stop_on_signals() -> Result<std::sync::Arc<std::sync::atomic::AtomicBool>, St
             .and_then(|_| signal_hook::flag::register(signal, std::sync::Arc::clone(&stop)))
             .map_err(|e| format!("installing the signal handler: {e}"))?;
     }
-    Ok(stop)
+    Ok(std::sync::Arc::clone(STOP.get_or_init(|| stop)))
+}
+
+/// Whether a SIGINT or SIGTERM arrived while `train` ran in this process.
+pub fn stop_requested() -> bool {
+    STOP.get().is_some_and(|s| s.load(std::sync::atomic::Ordering::SeqCst))
 }
 
 pub(crate) fn parse_command(text: &str) -> Result<[f64; 3], String> {

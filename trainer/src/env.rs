@@ -234,6 +234,9 @@ pub struct HumanoidEnv {
     policy_dt: f64,
     sim_actions: Vec<f64>,
     nan_resets_total: u64,
+    /// Per agent: noise on its actor's observations (all `config.task.observation_noise` unless changed by
+    /// [`HumanoidEnv::set_actor_noise`]).
+    actor_noise: Vec<bool>,
 }
 
 impl HumanoidEnv {
@@ -266,7 +269,9 @@ impl HumanoidEnv {
             policy_dt,
             sim_actions: vec![0.0; config.num_envs * NUM_JOINTS],
             nan_resets_total: 0,
+            actor_noise: Vec::new(),
         };
+        env.actor_noise = vec![config.task.observation_noise; env.agents.len()];
         env.init_task_states(config.seed);
         Ok(env)
     }
@@ -409,6 +414,14 @@ impl HumanoidEnv {
         Ok(())
     }
 
+    /// Turns the observation noise of agent `name`'s actor on or off (e.g. the released survival experiment
+    /// re-enables it for the leg actor only); an unknown name is an error.
+    pub fn set_actor_noise(&mut self, name: &str, on: bool) -> Result<(), String> {
+        let k = self.agents.iter().position(|a| a.name == name).ok_or_else(|| format!("no agent \"{name}\""))?;
+        self.actor_noise[k] = on;
+        Ok(())
+    }
+
     /// Total environments reset for non-finite values since construction.
     pub fn nan_resets_total(&self) -> u64 {
         self.nan_resets_total
@@ -421,7 +434,7 @@ impl HumanoidEnv {
         let a = &self.agents[agent];
         let layout = if critic { &a.critic } else { &a.actor };
         let dim = layout.dim();
-        let noisy = !critic && self.config.task.observation_noise;
+        let noisy = !critic && self.actor_noise[agent];
         let step_period = self.config.task.step_period;
         out.par_chunks_mut(dim).zip(self.states.par_iter_mut()).for_each(|(o, s)| {
             let phi = phase(s.episode_step, step_period);

@@ -4,6 +4,7 @@ pub mod cli;
 pub mod config;
 pub mod env;
 pub mod evaluate;
+pub mod experiment;
 pub mod export;
 pub mod joint_order;
 pub mod policy;

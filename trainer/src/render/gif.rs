@@ -15,7 +15,7 @@ use std::path::Path;
 
 /// The embedded font (printable ASCII and `± ² · × ω → −` of DejaVu Sans; see `font/README.md`).
 static FONT: &[u8] = include_bytes!("font/DejaVuSans-subset.ttf");
-const FONT_NAME: &str = "sans-serif";
+pub(crate) const FONT_NAME: &str = "sans-serif";
 
 /// Colours of base, legs and arms: the bodies and their CAM series.
 const LIMB_COLOURS: [RGBColor; 3] = [RGBColor(70, 100, 160), RGBColor(225, 115, 25), RGBColor(40, 150, 60)];
@@ -89,7 +89,7 @@ fn strip_height(w: u32) -> u32 {
 }
 
 /// Registers the embedded font with plotters (once).
-fn register_font() -> Result<(), String> {
+pub(crate) fn register_font() -> Result<(), String> {
     static DONE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
     let ok = *DONE.get_or_init(|| plotters::style::register_font(FONT_NAME, FontStyle::Normal, FONT).is_ok());
     if ok {

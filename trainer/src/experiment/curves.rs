@@ -1,0 +1,172 @@
+//! Learning curves from the runs' `progress.csv`: per condition, mean ± std over seeds at each iteration
+//! (every run of a condition has the same samples per iteration, so iterations line up at equal environment
+//! steps), and each metric's mean over the last iterations per run, then mean ± std over seeds.
+
+use super::figures::{save, Line, LineFigure, LinePanel};
+use super::RunState;
+use crate::evaluate::MeanStd;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// One run's `progress.csv`: header → column of values.
+#[derive(Clone, Debug, Default)]
+pub struct Progress {
+    /// Column name → values, one per iteration.
+    pub columns: BTreeMap<String, Vec<f64>>,
+}
+
+impl Progress {
+    /// Parses a `progress.csv` (empty fields read as NaN).
+    pub fn parse(text: &str, origin: &str) -> Result<Self, String> {
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().ok_or_else(|| format!("{origin}: empty"))?.split(',').collect();
+        let mut columns: Vec<Vec<f64>> = vec![Vec::new(); header.len()];
+        for (k, line) in lines.enumerate() {
+            let fields: Vec<&str> = line.split(',').collect();
+            if fields.len() != header.len() {
+                return Err(format!("{origin}: line {} has {} fields, the header {}", k + 2, fields.len(), header.len()));
+            }
+            for (c, f) in columns.iter_mut().zip(fields) {
+                c.push(f.trim().parse().unwrap_or(f64::NAN));
+            }
+        }
+        Ok(Progress { columns: header.into_iter().map(String::from).zip(columns).collect() })
+    }
+
+    /// Reads `path`.
+    pub fn read(path: &Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("reading {}: {e}", path.display()))?;
+        Self::parse(&text, &path.display().to_string())
+    }
+
+    /// The column `agent/metric`, if present.
+    pub fn agent_metric(&self, agent: &str, metric: &str) -> Option<&[f64]> {
+        self.columns.get(&format!("{agent}/{metric}")).map(Vec::as_slice)
+    }
+}
+
+/// The agent whose column stands for "the legs": `leg`, or `single` for the single-agent baseline.
+const LEG_AGENTS: [&str; 2] = ["leg", "single"];
+
+/// Mean of the finite values of the last `window` entries.
+fn tail_mean(v: &[f64], window: usize) -> f64 {
+    let tail = &v[v.len().saturating_sub(window.max(1))..];
+    let finite: Vec<f64> = tail.iter().copied().filter(|x| x.is_finite()).collect();
+    if finite.is_empty() {
+        f64::NAN
+    } else {
+        finite.iter().sum::<f64>() / finite.len() as f64
+    }
+}
+
+/// The learning-curve evaluation: figures under `out/curves/`, and the JSON of final values:
+/// `{metric: {"leg"|"arm": {condition: {"mean", "std", "per_seed": [...], "iterations"}}}}`.
+pub fn evaluate(
+    experiment: &super::Experiment,
+    runs: &[RunState],
+    metrics: &[String],
+    final_window: usize,
+    out: &Path,
+) -> Result<(serde_json::Value, String), String> {
+    let mut progress: BTreeMap<String, Progress> = BTreeMap::new();
+    for r in runs {
+        progress.insert(r.run.name.clone(), Progress::read(&r.dir.join("progress.csv"))?);
+    }
+    let mut json = serde_json::Map::new();
+    let mut md = String::new();
+    for metric in metrics {
+        let mut per_role = serde_json::Map::new();
+        let mut panels = Vec::new();
+        for role in ["leg", "arm"] {
+            let mut lines = Vec::new();
+            let mut table = serde_json::Map::new();
+            for (ci, c) in experiment.conditions.iter().enumerate() {
+                let mine: Vec<&RunState> = runs.iter().filter(|r| r.run.condition == c.name).collect();
+                let mut series: Vec<(&[f64], &[f64])> = Vec::new();
+                for r in &mine {
+                    let p = &progress[&r.run.name];
+                    let col = if role == "leg" {
+                        LEG_AGENTS.iter().find_map(|a| p.agent_metric(a, metric))
+                    } else {
+                        p.agent_metric("arm", metric)
+                    };
+                    if let (Some(col), Some(steps)) = (col, p.columns.get("total_env_steps")) {
+                        series.push((steps.as_slice(), col));
+                    }
+                }
+                if series.is_empty() {
+                    continue;
+                }
+                let len = series.iter().map(|s| s.1.len()).min().unwrap_or(0);
+                let mut points = Vec::new();
+                let mut band = Vec::new();
+                for i in 0..len {
+                    let v: Vec<f64> = series.iter().map(|s| s.1[i]).collect();
+                    let m = MeanStd::of(&v);
+                    let x = series[0].0[i];
+                    points.push((x, m.mean));
+                    if series.len() > 1 {
+                        band.push((x, m.mean - m.std, m.mean + m.std));
+                    }
+                }
+                let finals: Vec<f64> = series.iter().map(|s| tail_mean(s.1, final_window)).collect();
+                let m = MeanStd::of(&finals);
+                table.insert(
+                    c.name.clone(),
+                    serde_json::json!({"mean": m.mean, "std": m.std, "per_seed": finals, "seeds": series.len(), "iterations": len}),
+                );
+                lines.push(Line { label: format!("{} ({} seeds)", c.label, series.len()), colour: ci, points, band, dashed: false });
+            }
+            if lines.is_empty() {
+                continue;
+            }
+            let who = if role == "leg" { "leg agent (single agent: its only agent)" } else { "arm agent" };
+            panels.push(LinePanel {
+                title: format!("{metric}, {who}: mean ± std over seeds"),
+                x_label: "environment steps".into(),
+                y_label: metric.clone(),
+                lines,
+                markers: Vec::new(),
+            });
+            md.push_str(&format!("\n**{metric}**, {who}, mean of the last {final_window} iterations (mean ± std over seeds):\n\n"));
+            md.push_str("| condition | value | seeds | iterations |\n|---|---:|---:|---:|\n");
+            for c in &experiment.conditions {
+                if let Some(v) = table.get(&c.name) {
+                    md.push_str(&format!(
+                        "| {} | {:.4} ± {:.4} | {} | {} |\n",
+                        c.label,
+                        v["mean"].as_f64().unwrap_or(f64::NAN),
+                        v["std"].as_f64().unwrap_or(f64::NAN),
+                        v["seeds"],
+                        v["iterations"]
+                    ));
+                }
+            }
+            per_role.insert(role.into(), serde_json::Value::Object(table));
+        }
+        if !panels.is_empty() {
+            let stem = out.join("curves").join(metric.replace('/', "_"));
+            let figure = LineFigure { panels, width: 900, panel_height: 340 };
+            save(&figure, &stem)?;
+            let rel = format!("curves/{}.png", metric.replace('/', "_"));
+            md.push_str(&format!("\n![{metric}]({rel})\n"));
+        }
+        json.insert(metric.clone(), serde_json::Value::Object(per_role));
+    }
+    Ok((serde_json::Value::Object(json), md))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn progress_parses_and_tail_mean_skips_nan() {
+        let p = Progress::parse("iteration,total_env_steps,leg/x\n1,10,1.0\n2,20,\n3,30,3.0\n", "t").unwrap();
+        assert_eq!(p.agent_metric("leg", "x").unwrap().len(), 3);
+        assert!(p.agent_metric("leg", "x").unwrap()[1].is_nan());
+        assert_eq!(tail_mean(p.agent_metric("leg", "x").unwrap(), 2), 3.0);
+        assert_eq!(tail_mean(p.agent_metric("leg", "x").unwrap(), 3), 2.0);
+        assert!(Progress::parse("a,b\n1\n", "t").unwrap_err().contains("line 2"));
+    }
+}

@@ -1,0 +1,122 @@
+//! `trainer experiment` end to end on a tiny experiment: it trains every run, skips finished ones and resumes
+//! interrupted ones, writes the results folder (figures as PNG and SVG, summary, README, compact checkpoints,
+//! ONNX), and re-evaluates from the results folder alone to the same numbers.
+
+use std::path::{Path, PathBuf};
+
+fn args(list: &[&str]) -> Vec<String> {
+    list.iter().map(|s| s.to_string()).collect()
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let p = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&p);
+    std::fs::create_dir_all(&p).unwrap();
+    p
+}
+
+const TINY: &str = r#"{
+  "name": "tiny",
+  "description": "A test experiment.",
+  "base": ["max_iterations=2", "save_interval=1", "num_envs=8", "steps_per_env=8"],
+  "seeds": [3],
+  "conditions": [
+    {"name": "ctde", "label": "CTDE", "overrides": ["variant=ctde"]},
+    {"name": "fixed_arms", "label": "Fixed arms", "overrides": ["variant=fixed_arms"]}
+  ],
+  "evaluations": [
+    {"kind": "learning_curves", "metrics": ["term/tracking_lin_vel_xy", "advantage_variance"], "final_window": 2},
+    {"kind": "policy_metrics", "envs": 2, "seconds": 1.0, "commands": [[0.5, 0.0, 0.0], null]},
+    {"kind": "cam_trace", "envs": 2, "seconds": 1.0, "command": [0.5, 0.0, 0.0]},
+    {"kind": "grm", "envs": 2, "seconds": 0.5, "warmup": 0.2, "command": [0.5, 0.0, 0.0]},
+    {"kind": "push_response", "envs": 2, "seconds": 1.0, "push_time": 0.5, "impulse": [-3.0, -3.0, -3.0], "command": [0.5, 0.0, 0.0]},
+    {"kind": "survival", "grid": 2, "max": 15.0, "impulse": "angular", "cycles": 1, "steps": 10, "push_step": 5, "condition": "ctde", "baseline": "fixed_arms"}
+  ]
+}"#;
+
+fn summary_without_time(dir: &Path) -> serde_json::Value {
+    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v.as_object_mut().unwrap().remove("evaluated_unix_time");
+    v
+}
+
+#[test]
+fn an_experiment_trains_resumes_evaluates_and_re_evaluates_from_its_results_alone() {
+    let root = tmp("experiment_tiny");
+    let file = root.join("tiny.json");
+    std::fs::write(&file, TINY).unwrap();
+    let (runs, results) = (root.join("runs"), root.join("results"));
+    let base = ["experiment", file.to_str().unwrap(), "--runs", runs.to_str().unwrap(), "--results", results.to_str().unwrap()];
+    let with = |extra: &[&str]| -> Vec<String> { args(&[&base[..], extra].concat()) };
+
+    // Train one run only, then evaluation is refused while the other is missing.
+    trainer::cli::run(&with(&["--only", "ctde", "--train-only", "threads=1"])).unwrap();
+    assert!(runs.join("tiny/ctde_seed3/model_2.json").is_file());
+    assert!(!runs.join("tiny/fixed_arms_seed3").exists());
+    let err = trainer::cli::run(&with(&["--eval-only"])).unwrap_err();
+    assert!(err.contains("fixed_arms_seed3 (no checkpoint)"), "{err}");
+
+    // An interrupted run (only its first checkpoint left) resumes; a finished one is skipped.
+    trainer::cli::run(&with(&["--only", "fixed_arms", "--train-only"])).unwrap();
+    let fixed = runs.join("tiny/fixed_arms_seed3");
+    std::fs::remove_file(fixed.join("model_2.json")).unwrap();
+    std::fs::remove_file(fixed.join("model_latest.json")).unwrap();
+    let before = std::fs::metadata(runs.join("tiny/ctde_seed3/model_2.json")).unwrap().modified().unwrap();
+    trainer::cli::run(&with(&[])).unwrap();
+    assert!(fixed.join("model_2.json").is_file(), "the interrupted run resumed to its target");
+    assert_eq!(std::fs::metadata(runs.join("tiny/ctde_seed3/model_2.json")).unwrap().modified().unwrap(), before, "finished run untouched");
+
+    // The results folder.
+    let out = results.join("tiny");
+    for f in [
+        "README.md",
+        "summary.json",
+        "runs.csv",
+        "experiment.json",
+        "curves/term_tracking_lin_vel_xy.png",
+        "curves/advantage_variance.svg",
+        "cam_whole_body.png",
+        "cam_by_limbs.svg",
+        "grm.png",
+        "push_response.svg",
+        "survival_angular.png",
+        "policies/ctde_seed3/model.json",
+        "policies/ctde_seed3/config.json",
+        "policies/ctde_seed3/progress.csv",
+        "policies/ctde_seed3/onnx/leg_actor.onnx",
+        "policies/ctde_seed3/onnx/arm_actor.onnx",
+        "policies/fixed_arms_seed3/onnx/leg_actor.onnx",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let png = std::fs::read(out.join("grm.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    for section in ["## Learning curves", "## Policy metrics", "## Vertical ground-reaction moment", "## Push response", "## Survival grid", "Success-set ratio"] {
+        assert!(readme.contains(section), "README lacks {section}");
+    }
+    // The compact checkpoint has no simulator state and plays like the run's own.
+    let compact = multi_agent_ppo::checkpoint::Checkpoint::read(&out.join("policies/ctde_seed3/model.json")).unwrap();
+    assert!(compact.env_state.is_none());
+    assert_eq!(compact.iteration, 2);
+    let first = summary_without_time(&out);
+    assert_eq!(first["runs"].as_array().unwrap().len(), 2);
+
+    // Without the runs, --eval-only rebuilds everything from the results folder to the same numbers.
+    std::fs::remove_dir_all(&runs).unwrap();
+    trainer::cli::run(&with(&["--eval-only"])).unwrap();
+    assert_eq!(summary_without_time(&out), first);
+}
+
+#[test]
+fn experiment_arguments_are_checked() {
+    let err = trainer::cli::run(&args(&["experiment", "no_such_experiment"])).unwrap_err();
+    assert!(err.contains("marl_comparison") && err.contains("cam_claims"), "{err}");
+    let err = trainer::cli::run(&args(&["experiment", "cam_claims", "num_envs=4", "--status"])).unwrap_err();
+    assert!(err.contains("only threads=N"), "{err}");
+    let err = trainer::cli::run(&args(&["experiment", "cam_claims", "--train-only", "--eval-only"])).unwrap_err();
+    assert!(err.contains("exclude"), "{err}");
+    let err = trainer::cli::run(&args(&["experiment", "cam_claims", "--shard", "3/2", "--status"])).unwrap_err();
+    assert!(err.contains("--shard"), "{err}");
+}
