@@ -4,6 +4,8 @@
 #   run.sh crosscheck            the cross-check (no contact: M, bias, accelerations to 1e-9; contact: resting
 #                                height, slip onset; collision shapes and joint limits: pairs, distances,
 #                                elbow at its limit, forearm on the torso), exit code 1 on a failure;
+#   run.sh sim2sim POLICY [...]  an exported policy (ONNX actors + sidecars, `trainer export`) walking in MuJoCo,
+#                                judged by `trainer eval`'s metrics (options: see tests/mujoco/sim2sim.py);
 #   run.sh bench [N] [STEPS]     env-steps/s of humanoid-sim and of MuJoCo for N environments (default 4096) on
 #                                2 threads, and the ratio.
 # Set CARGO_TARGET_DIR to build elsewhere (default: the workspace's target/).
@@ -27,6 +29,13 @@ crosscheck)
     (cd tests/mujoco && ../../.venv/bin/python crosscheck.py "$work/reference.txt" "$work/scenarios.txt" \
         "$work/collision.txt")
     ;;
+sim2sim)
+    shift
+    if ! .venv/bin/python -c "import onnxruntime" 2>/dev/null; then
+        .venv/bin/pip install --quiet --disable-pip-version-check -r tests/onnx/requirements.txt
+    fi
+    .venv/bin/python tests/mujoco/sim2sim.py "$@"
+    ;;
 bench)
     envs="${2:-4096}"
     steps="${3:-100}"
@@ -40,7 +49,7 @@ bench)
     python3 -c "print(f'ratio humanoid-sim / MuJoCo: {$a / $b:.2f}x (goal >= 4x)')"
     ;;
 *)
-    echo "usage: $0 [crosscheck | bench [num_envs] [policy_steps]]" >&2
+    echo "usage: $0 [crosscheck | sim2sim POLICY_DIR [options] | bench [num_envs] [policy_steps]]" >&2
     exit 2
     ;;
 esac
