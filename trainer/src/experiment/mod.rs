@@ -20,8 +20,8 @@ pub use definition::{Condition, Evaluation, Experiment, Run};
 use std::path::{Path, PathBuf};
 
 const USAGE: &str = "usage:
-  trainer experiment list
-                 the built-in experiments and their runs
+  trainer experiment list [NAME|FILE.json]
+                 the built-in experiments and their runs (with NAME: its run names, one per line)
   trainer experiment NAME|FILE.json [--only RUN,...|CONDITION,...] [--shard I/N] [--runs DIR] [--results DIR]
                  [--minutes M] [--train-only|--eval-only] [--partial] [--status] [threads=N]
                  trains every run of the experiment that is not finished (resuming interrupted ones from their
@@ -70,11 +70,23 @@ fn checkpoint_iteration(path: &Path) -> Option<usize> {
 /// Runs `trainer experiment ARGS`.
 pub fn run(args: &[String]) -> Result<(), String> {
     if args.first().map(String::as_str) == Some("list") {
+        use std::io::Write;
+        // A closed pipe (`| head`) ends the listing quietly.
+        let mut out = std::io::stdout().lock();
+        if let Some(name) = args.get(1) {
+            // One experiment's run names, one per line (for a scheduler).
+            for r in Experiment::load(name)?.runs() {
+                if writeln!(out, "{}", r.name).is_err() {
+                    break;
+                }
+            }
+            return Ok(());
+        }
         for (name, _) in definition::BUILT_IN {
             let e = Experiment::load(name)?;
-            println!("{name}: {} runs", e.runs().len());
+            let _ = writeln!(out, "{name}: {} runs", e.runs().len());
             for r in e.runs() {
-                println!("  {}", r.name);
+                let _ = writeln!(out, "  {}", r.name);
             }
         }
         return Ok(());
