@@ -62,7 +62,7 @@ pub fn cam_trace(
     let mut reference_line = None;
     let mut limb_panels = Vec::new();
     let mut per_run = serde_json::Map::new();
-    let mut per_condition: Vec<(String, [f64; 4])> = Vec::new();
+    let mut per_condition: Vec<(String, [f64; 7])> = Vec::new();
     for (k, p) in policies.iter().enumerate() {
         eprintln!("cam trace: {} ({envs} robots × {seconds} s)", p.state.run.name);
         let (rec, dt) = record_cam(p, envs, seconds, command)?;
@@ -116,10 +116,38 @@ pub fn cam_trace(
         let reference = &rec.reference0[warmup_steps.min(rec.reference0.len())..];
         let total = rms(after.iter().flat_map(|s| s.iter().map(|r| r[0] + r[1] + r[2])));
         let error = rms(after.iter().zip(reference).flat_map(|(s, &k)| s.iter().map(move |r| r[0] + r[1] + r[2] - k)));
+        // The arm agent's CAM-tracking reward as a fraction of its maximum (exp(−16 e²), e = (k̂ − k)/(1 + |k̂|)).
+        let tracking = {
+            let all: Vec<f64> = after
+                .iter()
+                .zip(reference)
+                .flat_map(|(s, &k)| s.iter().map(move |r| crate::task::rewards::negsqrd_exp((k - (r[0] + r[1] + r[2])) / (1.0 + k.abs()), 0.5)))
+                .collect();
+            all.iter().sum::<f64>() / all.len().max(1) as f64
+        };
         let legs = rms(after.iter().flat_map(|s| s.iter().map(|r| r[1])));
         let arms = rms(after.iter().flat_map(|s| s.iter().map(|r| r[2])));
-        per_run.insert(p.state.run.name.clone(), json!({"rms_total": total, "rms_error_to_reference": error, "rms_legs": legs, "rms_arms": arms}));
-        per_condition.push((p.state.run.condition.clone(), [total, error, legs, arms]));
+        // Where the legs' yaw momentum goes: per robot, the least-squares slopes of the base's and the arms' k_z
+        // on the legs' (−1: that part alone cancels the legs), mean over robots.
+        let slope_on_legs = |part: usize| -> f64 {
+            let per_robot: Vec<f64> = (0..envs)
+                .map(|i| {
+                    let (x, y): (Vec<f64>, Vec<f64>) = after.iter().map(|s| (s[i][1], s[i][part])).unzip();
+                    let n = x.len() as f64;
+                    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+                    let cov = x.iter().zip(&y).map(|(a, b)| (a - mx) * (b - my)).sum::<f64>();
+                    let var = x.iter().map(|a| (a - mx) * (a - mx)).sum::<f64>();
+                    cov / var
+                })
+                .collect();
+            MeanStd::of(&per_robot).mean
+        };
+        let (base_slope, arm_slope) = (slope_on_legs(0), slope_on_legs(2));
+        per_run.insert(
+            p.state.run.name.clone(),
+            json!({"rms_total": total, "rms_error_to_reference": error, "rms_legs": legs, "rms_arms": arms, "base_on_legs_slope": base_slope, "arms_on_legs_slope": arm_slope, "tracking_cam_fraction": tracking}),
+        );
+        per_condition.push((p.state.run.condition.clone(), [total, error, legs, arms, base_slope, arm_slope, tracking]));
     }
     let mut lines = whole;
     if let Some(r) = reference_line {
@@ -141,19 +169,25 @@ pub fn cam_trace(
     let mut md = format!(
         "\n{envs} robots × {seconds} s at {command:?}, play conditions; RMS over robots and steps after the first second \
          (mean ± std over seeds). The reference is `A_G·v̂` with `v̂` the commanded base velocity (the arm agent's \
-         tracking_CAM target).\n\n| condition | RMS k_z whole body | RMS (k_z − k_z,ref) | RMS k_z legs | RMS k_z arms |\n|---|---:|---:|---:|---:|\n"
+         tracking_CAM target). The slopes say where the legs' yaw momentum goes: per robot, the least-squares slope \
+         of the base's (the floating base's velocity columns of A_G: mostly the torso's counter-yaw) and of the arms' \
+         k_z on the legs' (−1: that part alone cancels the legs), mean over robots; the last column is the arm \
+         agent's CAM-tracking reward `exp(−16 e²)` as a fraction of its maximum.\n\n\
+         | condition | RMS k_z whole body | RMS (k_z − k_z,ref) | RMS k_z legs | RMS k_z arms | base-on-legs slope | arms-on-legs slope | tracking_CAM |\n\
+         |---|---:|---:|---:|---:|---:|---:|---:|\n"
     );
     let mut cond_json = serde_json::Map::new();
     for c in &experiment.conditions {
-        let mine: Vec<&[f64; 4]> = per_condition.iter().filter(|(n, _)| *n == c.name).map(|(_, v)| v).collect();
+        let mine: Vec<&[f64; 7]> = per_condition.iter().filter(|(n, _)| *n == c.name).map(|(_, v)| v).collect();
         if mine.is_empty() {
             continue;
         }
-        let col: Vec<MeanStd> = (0..4).map(|k| MeanStd::of(&mine.iter().map(|v| v[k]).collect::<Vec<_>>())).collect();
-        md.push_str(&format!("| {} | {} | {} | {} | {} |\n", c.label, fmt_ms(&col[0], mine.len()), fmt_ms(&col[1], mine.len()), fmt_ms(&col[2], mine.len()), fmt_ms(&col[3], mine.len())));
+        let col: Vec<MeanStd> = (0..7).map(|k| MeanStd::of(&mine.iter().map(|v| v[k]).collect::<Vec<_>>())).collect();
+        let cells: Vec<String> = col.iter().map(|m| fmt_ms(m, mine.len())).collect();
+        md.push_str(&format!("| {} | {} |\n", c.label, cells.join(" | ")));
         cond_json.insert(
             c.name.clone(),
-            json!({"rms_total": col[0].mean, "rms_total_std": col[0].std, "rms_error_to_reference": col[1].mean, "rms_legs": col[2].mean, "rms_arms": col[3].mean}),
+            json!({"rms_total": col[0].mean, "rms_total_std": col[0].std, "rms_error_to_reference": col[1].mean, "rms_legs": col[2].mean, "rms_arms": col[3].mean, "base_on_legs_slope": col[4].mean, "arms_on_legs_slope": col[5].mean, "tracking_cam_fraction": col[6].mean}),
         );
     }
     md.push_str("\n![whole-body CAM](cam_whole_body.png)\n\n![CAM by limbs](cam_by_limbs.png)\n");
