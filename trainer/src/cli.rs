@@ -331,7 +331,9 @@ fn train(args: &[String]) -> Result<(), String> {
         }
         let done = runner.iteration - first;
         let left = config.max_iterations - runner.iteration;
-        let eta = start.elapsed().as_secs_f64() / done as f64 * left as f64;
+        // The run ends at max_iterations or when --minutes are used up, whichever comes first.
+        let elapsed = start.elapsed().as_secs_f64();
+        let eta = (elapsed / done as f64 * left as f64).min((60.0 * minutes - elapsed).max(0.0));
         let s = &stats[0];
         let terms: Vec<String> = s
             .agents

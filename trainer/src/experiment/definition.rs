@@ -184,7 +184,15 @@ impl Experiment {
         if seeds.len() != self.seeds.len() {
             return Err("a seed appears twice".into());
         }
+        let mut kinds = std::collections::BTreeSet::new();
         for e in &self.evaluations {
+            let kind = serde_json::to_value(e).ok().and_then(|v| v.get("kind").and_then(|k| k.as_str().map(String::from))).unwrap_or_default();
+            if !kinds.insert(kind.clone()) {
+                return Err(format!(
+                    "evaluation \"{kind}\" appears twice: each kind writes its own figures and section, so an experiment has at \
+                     most one of each (policy_metrics takes several commands)"
+                ));
+            }
             if let Evaluation::Survival { condition, baseline, grid, cycles, steps, push_step, max, .. } = e {
                 for c in [condition, baseline] {
                     if !seen.contains(c.as_str()) {
@@ -308,6 +316,11 @@ mod tests {
         assert!(Experiment::parse(&dup, "t").unwrap_err().contains("seed appears twice"));
         let bad_override = ok.replace(r#""label":"A""#, r#""label":"A","overrides":["num_envs=lots"]"#);
         assert!(Experiment::parse(&bad_override, "t").unwrap_err().contains("run a_seed1"));
+        let twice = ok.replace(
+            r#""conditions""#,
+            r#""evaluations":[{"kind":"grm","envs":1,"seconds":1,"warmup":0,"command":[0,0,0]},{"kind":"grm","envs":1,"seconds":1,"warmup":0,"command":[1,0,0]}],"conditions""#,
+        );
+        assert!(Experiment::parse(&twice, "t").unwrap_err().contains("appears twice"));
         let bad_name = ok.replace(r#""name":"x""#, r#""name":"../x""#);
         assert!(Experiment::parse(&bad_name, "t").unwrap_err().contains("letters"));
     }
