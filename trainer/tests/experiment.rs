@@ -120,3 +120,33 @@ fn experiment_arguments_are_checked() {
     let err = trainer::cli::run(&args(&["experiment", "cam_claims", "--shard", "3/2", "--status"])).unwrap_err();
     assert!(err.contains("--shard"), "{err}");
 }
+
+#[test]
+fn an_unfinished_run_gathered_into_the_results_resumes_in_a_fresh_clone() {
+    let root = tmp("experiment_resume_from_results");
+    let file = root.join("tiny.json");
+    // One condition, no evaluations: this test is about where training continues from.
+    let one = r#"{"name": "tiny", "description": "d", "base": ["max_iterations=2", "save_interval=1", "num_envs=8", "steps_per_env=8"],
+                  "seeds": [5], "conditions": [{"name": "fixed_arms", "label": "F", "overrides": ["variant=fixed_arms"]}]}"#;
+    std::fs::write(&file, one).unwrap();
+    let (runs, results) = (root.join("runs"), root.join("results"));
+    let base = ["experiment", file.to_str().unwrap(), "--runs", runs.to_str().unwrap(), "--results", results.to_str().unwrap()];
+    let with = |extra: &[&str]| -> Vec<String> { args(&[&base[..], extra].concat()) };
+    trainer::cli::run(&with(&["--train-only"])).unwrap();
+    // Interrupted after iteration 1.
+    let run = runs.join("tiny/fixed_arms_seed5");
+    std::fs::remove_file(run.join("model_2.json")).unwrap();
+    std::fs::remove_file(run.join("model_latest.json")).unwrap();
+    assert!(trainer::cli::run(&with(&["--eval-only"])).unwrap_err().contains("fixed_arms_seed5 (1/2)"));
+    trainer::cli::run(&with(&["--eval-only", "--partial"])).unwrap();
+    let kept = results.join("tiny/policies/fixed_arms_seed5");
+    assert!(kept.join("resume.json").is_file(), "an unfinished run keeps its full checkpoint");
+    assert!(std::fs::read_to_string(results.join("tiny/README.md")).unwrap().contains("unfinished"));
+    // A fresh clone has the results but no runs: training continues from the results' checkpoint, exactly.
+    std::fs::remove_dir_all(&runs).unwrap();
+    trainer::cli::run(&with(&["--train-only"])).unwrap();
+    let resumed = multi_agent_ppo::checkpoint::Checkpoint::read(&run.join("model_2.json")).unwrap();
+    assert_eq!(resumed.iteration, 2);
+    trainer::cli::run(&with(&["--eval-only"])).unwrap();
+    assert!(!kept.join("resume.json").exists(), "a finished run keeps only the compact checkpoint");
+}

@@ -133,7 +133,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
         return Ok(());
     }
     if !o.has("eval-only") {
-        train_runs(&selected, &runs_dir, minutes, &extra)?;
+        train_runs(&selected, &runs_dir, &results_dir, minutes, &extra)?;
     }
     if o.has("train-only") {
         return Ok(());
@@ -163,10 +163,13 @@ pub fn run(args: &[String]) -> Result<(), String> {
     report::evaluate_all(&experiment, &policies, &results_dir)
 }
 
-/// Trains each run to its target (skipping finished ones), within `minutes` in all.
-fn train_runs(runs: &[Run], runs_dir: &Path, minutes: f64, extra: &[String]) -> Result<(), String> {
+/// Trains each run to its target (skipping finished ones), within `minutes` in all. A run the results folder
+/// holds further than the runs folder (an unfinished run gathered on another machine, with its full checkpoint)
+/// continues from there.
+fn train_runs(runs: &[Run], runs_dir: &Path, results_dir: &Path, minutes: f64, extra: &[String]) -> Result<(), String> {
     let start = std::time::Instant::now();
     for r in runs {
+        report::seed_from_results(r, runs_dir, results_dir)?;
         let s = RunState::of(r, runs_dir)?;
         if s.finished() {
             eprintln!("{}: finished ({} iterations), skipped", r.name, s.iterations);

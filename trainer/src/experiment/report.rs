@@ -80,6 +80,31 @@ fn copy(src: &Path, dst: &Path) -> Result<(), String> {
     std::fs::copy(src, dst).map(|_| ()).map_err(|e| format!("copying {} to {}: {e}", src.display(), dst.display()))
 }
 
+/// The full checkpoint (simulator state included) an unfinished run keeps in the results folder, so that a
+/// fresh clone resumes it exactly.
+pub const RESUME_FILE: &str = "resume.json";
+
+/// Where the results folder holds a run further than `runs_dir` does (an unfinished run with its full
+/// checkpoint, e.g. gathered on another machine or in an earlier session), copies it into `runs_dir` as the
+/// run's newest checkpoint with its settings and log, so training resumes it exactly.
+pub fn seed_from_results(run: &super::Run, runs_dir: &Path, results_dir: &Path) -> Result<(), String> {
+    let kept = results_dir.join("policies").join(&run.name);
+    let resume = kept.join(RESUME_FILE);
+    let Some(meta) = std::fs::read_to_string(kept.join("run.json")).ok().and_then(|t| serde_json::from_str::<RunMeta>(&t).ok()) else {
+        return Ok(());
+    };
+    let here = RunState::of(run, runs_dir)?;
+    if !resume.is_file() || meta.iterations <= here.iterations {
+        return Ok(());
+    }
+    eprintln!("{}: continuing from the results folder's iteration {} ({})", run.name, meta.iterations, resume.display());
+    std::fs::create_dir_all(&here.dir).map_err(|e| format!("creating {}: {e}", here.dir.display()))?;
+    copy(&resume, &here.dir.join(format!("model_{}.json", meta.iterations)))?;
+    copy(&resume, &here.dir.join("model_latest.json"))?;
+    copy(&kept.join("config.json"), &here.dir.join("config.json"))?;
+    copy(&kept.join("progress.csv"), &here.dir.join("progress.csv"))
+}
+
 /// Brings `results/policies/RUN/` up to date with each run's newest checkpoint in `runs_dir` (where it is
 /// newer), and returns the runs the results folder holds.
 pub fn gather(experiment: &Experiment, runs_dir: &Path, results_dir: &Path) -> Result<Vec<PolicyRun>, String> {
@@ -101,6 +126,15 @@ pub fn gather(experiment: &Experiment, runs_dir: &Path, results_dir: &Path) -> R
             config.num_envs = 1;
             let env = HumanoidEnv::new(&config)?;
             crate::export::export_actors(&model, &env, &dir.join("onnx"))?;
+            // An unfinished run also keeps its full checkpoint, so that it can be resumed from here.
+            let resume = dir.join(RESUME_FILE);
+            if src.finished() {
+                if resume.exists() {
+                    std::fs::remove_file(&resume).map_err(|e| format!("removing {}: {e}", resume.display()))?;
+                }
+            } else {
+                copy(ck, &resume)?;
+            }
             let m = RunMeta { iterations: src.iterations, target: src.target, total_env_steps: compact.total_env_steps };
             let text = serde_json::to_string_pretty(&m).map_err(|e| e.to_string())?;
             std::fs::write(&meta_path, text).map_err(|e| format!("writing {}: {e}", meta_path.display()))?;
@@ -143,7 +177,10 @@ pub fn evaluate_all(experiment: &Experiment, policies: &[PolicyRun], results_dir
          `cargo run --release -p trainer -- experiment {0} --eval-only`.\n\n",
         experiment.name
     ));
-    md.push_str("## Runs\n\nEach run's compact final checkpoint, settings, training log and ONNX actors are in `policies/RUN/`.\n\n");
+    md.push_str(
+        "## Runs\n\nEach run's compact final checkpoint, settings, training log and ONNX actors are in `policies/RUN/`; an \
+         unfinished run also keeps its full checkpoint there (`resume.json`), from which the command above continues it.\n\n",
+    );
     md.push_str(&runs_md);
     if policies.iter().any(|p| !p.state.finished()) {
         md.push_str("\nUnfinished runs are evaluated at their newest checkpoint (`--partial`); their numbers are not final.\n");
