@@ -8,8 +8,8 @@
  * and one line  total insns=N  for the whole run. Single vCPU (the mps2 boards). No glib needed: only the
  * plugin header of the matching QEMU source (include/qemu/qemu-plugin.h).
  *
- * Based on the measured recipe in shared/docs/embedded-notes.md (appendix region.c), extended to several
- * regions and written without glib.
+ * It grew from a single-region, glib-based plugin tried out when the firmware check was planned; this version
+ * counts several regions and needs no glib.
  */
 #include <inttypes.h>
 #include <stdio.h>

@@ -2,7 +2,7 @@
 
 MuJoCo's URDF importer reads the kinematics, masses and inertias; this module adds what the URDF import leaves
 out: a free joint on the base (a `world` link with a floating joint), the armature from our `<dynamics armature>`
-extension, the four foot contact points (toe/heel of spec §1.3) as small spheres whose lowest point is the contact
+extension, the four foot contact points (toe/heel of docs/paper.md §1.3) as small spheres whose lowest point is the contact
 point, a ground plane, and the options (dt 5 ms, elliptic friction cone). By default only the foot spheres collide
 with the ground and the joints are unlimited (the model of the resting-height and slip checks).
 
@@ -36,7 +36,7 @@ JOINT_NAMES = [
     "a11_right_shoulder_pitch", "a12_right_shoulder_abad", "a13_right_shoulder_yaw", "a14_right_elbow",
     "a15_left_shoulder_pitch", "a16_left_shoulder_abad", "a17_left_shoulder_yaw", "a18_left_elbow",
 ]
-# Contact points in the foot frames (spec §1.3), in our order: right heel, right toe, left heel, left toe.
+# Contact points in the foot frames (docs/paper.md §1.3), in our order: right heel, right toe, left heel, left toe.
 CONTACT_POINTS = [
     ("right_foot", (-0.045, 0.0, -0.04)),
     ("right_foot", (0.105, 0.0, -0.04)),

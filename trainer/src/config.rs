@@ -7,7 +7,7 @@ use crate::terrain::TerrainConfig;
 use multi_agent_ppo::PpoConfig;
 use serde::{Deserialize, Serialize};
 
-/// Which system is trained (paper-system.md §5.5).
+/// Which system is trained (docs/paper.md §5.5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Variant {
@@ -17,7 +17,7 @@ pub enum Variant {
     Dtde,
     /// Centralised actors and critics: both actors see the 76-value observation.
     Ctce,
-    /// One agent for all 18 joints (76 → 18), the combined reward of §3.5, limits 10 / 5 / 0.7.
+    /// One agent for all 18 joints (76 → 18), the combined reward of docs/paper.md §3.5, limits 10 / 5 / 0.7.
     SingleAgent,
     /// Legs only (49 → 10), arms locked at 0, leg rewards only, limits 10 / 5 / 0.7.
     FixedArms,
@@ -44,7 +44,7 @@ impl Variant {
 pub struct TaskConfig {
     /// Velocity commands.
     pub commands: CommandConfig,
-    /// Episode length [s] (5; the time-out fires after `round(5/0.02) = 250` steps, on the 251st, audit D1).
+    /// Episode length [s] (5; the time-out fires after `round(5/0.02) = 250` steps, on the 251st, docs/paper.md, D20).
     pub episode_length_s: f64,
     /// Policy steps per footstep (18).
     pub step_period: u32,
@@ -73,13 +73,13 @@ impl Default for TaskConfig {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SimOptions {
-    /// Random base pushes every 2–4 s (§4.3).
+    /// Random base pushes every 2–4 s (docs/paper.md §4.3).
     pub pushes: bool,
     /// Friction drawn per environment (U(0.6, 1.0)·0.8); off: 0.8·0.8.
     pub randomize_friction: bool,
     /// Base mass offset U(−2, 2) kg per environment.
     pub randomize_base_mass: bool,
-    /// The legs' knee–ankle motor-space coupling (§1.4).
+    /// The legs' knee–ankle motor-space coupling (docs/paper.md §1.4).
     pub knee_ankle_coupling: bool,
 }
 
@@ -121,7 +121,7 @@ pub struct TrainConfig {
 
 impl TrainConfig {
     /// The paper's run: 4096 environments × 24 steps, 1000 iterations, checkpoints every 200, seed 42,
-    /// [256, 256, 256] networks (paper-system.md §5.1).
+    /// [256, 256, 256] networks (docs/paper.md §5.1).
     pub fn paper() -> Self {
         TrainConfig {
             variant: Variant::Ctde,

@@ -1,14 +1,14 @@
 //! The humanoid environment: the simulator plus the task, vectorised over N robots, for one or two
 //! agents (the variant decides).
 //!
-//! Step order per policy step (audit D1): store the actions (history shift) → the simulator's
+//! Step order per policy step (docs/paper.md, D21): store the actions (history shift) → the simulator's
 //! `decimation` physics steps (PD each step) → episode counter + 1 → the robot views (phase, contacts,
 //! CAM) → terminations → rewards (on the pre-reset state) → resets of finished environments (new
 //! command, zeroed action history, fresh view) → observations on request.
 //!
 //! Deviation from the released code, on purpose: after a reset the view (and so the CAM and CAM_des the
-//! first observation carries) is recomputed; the released code keeps the previous episode's (audit D2,
-//! "stale CAM after reset").
+//! first observation carries) is recomputed; the released code keeps the previous episode's (docs/paper.md,
+//! D22 and P1, "stale CAM after reset").
 
 use crate::config::{TrainConfig, Variant};
 use crate::joint_order::{ARM_ORDER, LAB_ORDER, LEG_ORDER, NUM_JOINTS};
@@ -56,7 +56,7 @@ impl Agent {
     }
 }
 
-/// The agents of `variant` (paper-system.md §2, §3, §5.5).
+/// The agents of `variant` (docs/paper.md §2, §3, §5.5).
 pub fn agents(variant: Variant) -> Vec<Agent> {
     let critic = ObservationLayout::critic();
     let centralised_actor = ObservationLayout::centralised_actor;
@@ -332,7 +332,7 @@ impl HumanoidEnv {
     pub fn policy_dt(&self) -> f64 {
         self.policy_dt
     }
-    /// Episode length in policy steps (the time-out fires one step later, audit D1).
+    /// Episode length in policy steps (the time-out fires one step later, docs/paper.md, D20).
     pub fn max_episode_steps(&self) -> u32 {
         self.max_episode_steps
     }
@@ -429,7 +429,7 @@ impl HumanoidEnv {
 
     /// Writes agent `agent`'s actor (or critic) observations of every environment into `out`
     /// (`num_envs × dim`, environment-major). Actor noise is drawn anew on every call when the task's
-    /// `observation_noise` is on (audit D7).
+    /// `observation_noise` is on (docs/paper.md, D27).
     pub fn observations(&mut self, agent: usize, critic: bool, out: &mut [f32]) {
         let a = &self.agents[agent];
         let layout = if critic { &a.critic } else { &a.actor };

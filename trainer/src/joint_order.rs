@@ -3,7 +3,7 @@
 //! The simulator and the generated dynamics number the 18 joints in Pinocchio order
 //! ([`humanoid_dynamics::JOINT_NAMES`]: right leg a01–a05, left leg a06–a10, right arm a11–a14,
 //! left arm a15–a18). The paper's policies were trained in IsaacLab, whose articulation orders joints
-//! breadth-first by depth (paper-system.md §1.2); observations and actions follow that order:
+//! breadth-first by depth (docs/paper.md §1.2); observations and actions follow that order:
 //! - all 18 joints ("Lab order"): a01, a06, a11, a15, a02, a07, a12, a16, a03, a08, a13, a17, a04, a09,
 //!   a14, a18, a05, a10;
 //! - leg agent (10): a01, a06, a02, a07, a03, a08, a04, a09, a05, a10;
@@ -31,7 +31,7 @@ pub const KNEES: [usize; 2] = [humanoid_sim::config::RIGHT_KNEE, humanoid_sim::c
 /// Pinocchio indices of the right and left ankle.
 pub const ANKLES: [usize; 2] = [humanoid_sim::config::RIGHT_ANKLE, humanoid_sim::config::LEFT_ANKLE];
 /// Pinocchio indices of the hip yaw and hip ab/ad joints (a01, a06, a02, a07), the leg agent's
-/// `joint_regularization` term (paper-system.md §3.2).
+/// `joint_regularization` term (docs/paper.md §3.2).
 pub const HIP_YAW_AND_ABAD: [usize; 4] = [0, 5, 1, 6];
 
 /// `out[i] = pinocchio[order[i]]`: a Pinocchio-ordered joint vector in a policy order.

@@ -1,4 +1,4 @@
-//! The task's robot constants: the default poses of the variants (paper-system.md §1.6).
+//! The task's robot constants: the default poses of the variants (docs/paper.md §1.6).
 //!
 //! Every robot fact has one source. Hard joint limits come from the URDF through the generated crate
 //! ([`humanoid_dynamics::JOINT_LOWER_LIMITS`] and friends) into the simulator's
@@ -18,7 +18,7 @@ pub const DEFAULT_JOINT_POSITIONS: [f64; NUM_JOINTS] = humanoid_sim::config::DEF
 pub const ELBOWS: [usize; 2] = [13, 17];
 
 /// Default joint positions of the single-agent baseline: as [`DEFAULT_JOINT_POSITIONS`] but elbows 0
-/// (paper-system.md §1.6).
+/// (docs/paper.md §1.6).
 pub const SINGLE_AGENT_DEFAULT_JOINT_POSITIONS: [f64; NUM_JOINTS] = {
     let mut p = DEFAULT_JOINT_POSITIONS;
     p[ELBOWS[0]] = 0.0;
@@ -35,7 +35,7 @@ mod tests {
     fn soft_limits_match_the_paper() {
         let a = ActuatorConfig::default();
         let (lo, hi) = a.soft_position_limits();
-        // knee [0.11, 2.09], ankle [−0.72, 0.72], hip pitch [−1.35, 1.35] (paper-system.md §1.4)
+        // knee [0.11, 2.09], ankle [−0.72, 0.72], hip pitch [−1.35, 1.35] (docs/paper.md §1.4)
         assert!((lo[3] - 0.11).abs() < 1e-12 && (hi[3] - 2.09).abs() < 1e-12);
         assert!((lo[4] + 0.72).abs() < 1e-12 && (hi[4] - 0.72).abs() < 1e-12);
         assert!((lo[2] + 1.35).abs() < 1e-12 && (hi[2] - 1.35).abs() < 1e-12);

@@ -10,7 +10,7 @@
 //! (tested in `tests/resume.rs`).
 //!
 //! Episode logs report, per reward term, the episodic sum of `w·f·dt` divided by the episode length in
-//! seconds (5 s) whatever the episode's actual length, as the paper's logger does (audit D16).
+//! seconds (5 s) whatever the episode's actual length, as the paper's logger does (docs/paper.md, D37).
 
 use crate::env::HumanoidEnv;
 use multi_agent_ppo::env::{AgentSpec, EndedEpisode, MultiAgentVecEnv, ObservationKind, StepOutput};

@@ -1,6 +1,6 @@
 //! The rigid-body algorithms, written once, generic over the scalar (one algorithm per file).
 //!
-//! Inputs follow Pinocchio's conventions (the README's "Conventions" table):
+//! Inputs follow Pinocchio's conventions (the table in docs/conventions.md):
 //! `q = [p_base (world), quaternion (x, y, z, w), joint coordinates]` (length `nq`),
 //! `v = [v_lin, ω (both in the base frame), joint rates]` (length `nv`), `a = v̇`,
 //! gravity `(0, 0, −9.81)` in the world frame. Matrices are returned row-major as

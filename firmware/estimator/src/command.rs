@@ -17,7 +17,7 @@ pub struct VelocityCommand<T> {
 
 impl<T: Scalar> VelocityCommand<T> {
     /// `v̂ = [c_vx, c_vy, 0, 0, 0, c_ωz, 0, …, 0]`: the command as a base twist (base frame) with every
-    /// joint at rest (paper §6.4).
+    /// joint at rest (docs/paper.md §6.4).
     pub fn generalized_velocity(&self) -> [T; NV] {
         let mut v = [T::ZERO; NV];
         v[0] = self.vx;

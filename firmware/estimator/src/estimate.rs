@@ -13,7 +13,7 @@ pub struct CamEstimate<T> {
     /// `h_G = [m·v_com (kg·m/s); k_G (kg·m²/s)]` about the whole-body centre of mass, world-aligned axes.
     pub h_g: [T; 6],
     /// `[(Rᵀk)_x, (Rᵀk)_y, k_z]` (kg·m²/s) with `k = h_G[3..6]` and `R` the base rotation (base → world):
-    /// x, y in the base frame, z in the world frame (paper §6.4).
+    /// x, y in the base frame, z in the world frame (docs/paper.md §6.4).
     pub mixed_cam: [T; 3],
 }
 

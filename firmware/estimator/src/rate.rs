@@ -16,12 +16,12 @@ pub struct CamRate<T> {
     pub cam_base: [T; 3],
     /// `k̇ = (Ȧ_G v + A_G a)[3..6]` (kg·m²/s²), world-aligned axes.
     pub cam_rate_world: [T; 3],
-    /// `Rᵀk̇` (kg·m²/s²): the world rate rotated into base axes (not `d/dt(Rᵀk)`; audit D2).
+    /// `Rᵀk̇` (kg·m²/s²): the world rate rotated into base axes (not `d/dt(Rᵀk)`; docs/paper.md, D2).
     pub cam_rate_base: [T; 3],
 }
 
 impl<T: Scalar> CamRate<T> {
-    /// `Σ_{i∈{x,y}} (Rᵀk)_i·(Rᵀk̇)_i` (kg²·m⁴/s³): the dCAM reward is `−max(0, ·)` of it (audit D2, T2).
+    /// `Σ_{i∈{x,y}} (Rᵀk)_i·(Rᵀk̇)_i` (kg²·m⁴/s³): the dCAM reward is `−max(0, ·)` of it (docs/paper.md, D2).
     pub fn damping_product(&self) -> T {
         self.cam_base[0] * self.cam_rate_base[0] + self.cam_base[1] * self.cam_rate_base[1]
     }

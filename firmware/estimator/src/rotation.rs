@@ -38,7 +38,7 @@ pub fn rotation_matrix<T: Scalar>(quat: [T; 4]) -> [[T; 3]; 3] {
 }
 
 /// The observation's "mixed" CAM of a world-frame angular momentum `k`: `[(Rᵀk)_x, (Rᵀk)_y, k_z]`
-/// (paper §6.4: k^b_x, k^b_y in the base frame, k^w_z in the world frame).
+/// (docs/paper.md §6.4: k^b_x, k^b_y in the base frame, k^w_z in the world frame).
 pub fn mixed_frame<T: Scalar>(quat: [T; 4], k: [T; 3]) -> [T; 3] {
     let r = rotation_matrix(quat);
     [

@@ -1,5 +1,5 @@
 //! Per-agent PPO hyper-parameters (serde; JSON files via [`PpoConfig::from_json_str`]), with the paper's
-//! leg and arm presets (fact sheet §5.1, from RAL `humanoid_full_modular_runner_cfg.py` and rsl_rl `dev`).
+//! leg and arm presets (docs/paper.md §5.1, from RAL `humanoid_full_modular_runner_cfg.py` and rsl_rl `dev`).
 //! Missing fields in a file take the [`Default`] value, which is the leg preset (also the single-agent
 //! baselines' configuration).
 

@@ -324,7 +324,7 @@ mod tests {
             let dones = [t == 1, t == 2, false, false];
             ppo.process_env_step(&[1.0, 2.0, 3.0, 4.0], &dones, &time_outs).unwrap();
         }
-        // D15: r + γ·V(s_t) on the time-out step only, with the value computed in act.
+        // docs/paper.md, D36: r + γ·V(s_t) on the time-out step only, with the value computed in act.
         let s = &ppo.storage;
         let gamma = ppo.config.gamma as f32;
         assert_eq!(s.rewards[n], 1.0 + gamma * s.values[n]);
@@ -334,11 +334,11 @@ mod tests {
         ppo.compute_returns(&cobs).unwrap();
         let before = Rng::from_state(ppo.state().rng).unwrap();
         ppo.update().unwrap();
-        // D12: the update draws exactly one permutation of the T·N transitions.
+        // docs/paper.md, D33: the update draws exactly one permutation of the T·N transitions.
         let mut expect = before;
         expect.permutation(n * steps);
         assert_eq!(ppo.state().rng, expect.state());
-        // D13: actor normaliser = rollout (T·N) + every minibatch of every epoch (epochs·T·N);
+        // docs/paper.md, D34: actor normaliser = rollout (T·N) + every minibatch of every epoch (epochs·T·N);
         // critic additionally the bootstrap pass (N).
         let tn = (n * steps) as u64;
         assert_eq!(ppo.model.actor_normalizer.count, tn + 3 * tn);

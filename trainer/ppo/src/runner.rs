@@ -1,4 +1,4 @@
-//! The generic multi-agent on-policy runner (rsl_rl's `modular_on_policy_runner.py`, fact sheet §5.4):
+//! The generic multi-agent on-policy runner (rsl_rl's `modular_on_policy_runner.py`, docs/paper.md §5.4):
 //! one fully independent PPO learner per agent (own actor, critic, optimiser, storage, learning rate),
 //! shared `dones`/`time_outs`, per-agent rewards, returns computed per agent with its own critic, updates
 //! one agent after the other on the same rollout. One agent gives the single-agent baselines.

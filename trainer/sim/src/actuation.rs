@@ -5,7 +5,7 @@ use humanoid_dynamics::NUM_JOINTS;
 
 /// The PD torques [N·m] for joint positions `q` \[rad\], rates `qd` [rad/s] and position targets `target` \[rad\]
 /// (target rates 0), clipped to the effort limits. Without coupling: `τ = K·(q* − q) − D·q̇`. With the knee–ankle
-/// coupling (spec §1.4), per leg the motor coordinates are `m = J·q` with `m_knee = q_knee`,
+/// coupling (docs/paper.md §1.4), per leg the motor coordinates are `m = J·q` with `m_knee = q_knee`,
 /// `m_ankle = q_knee + q_ankle`; the PD runs on `m` with the motor gains `(K_knee + K_ankle, K_ankle)` and
 /// `(D_knee + D_ankle, D_ankle)`, and the joint torques are `Jᵀ·τ_m`: `τ_knee = τ_m,knee + τ_m,ankle`,
 /// `τ_ankle = τ_m,ankle` (so `τ_knee = 90·Δq_knee + 30·Δq_ankle − …` with the default gains).

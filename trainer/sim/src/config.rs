@@ -1,5 +1,5 @@
-//! Simulator configuration. [`SimConfig::default`] is the paper's released setup (spec §1.4–§1.6, §4.3, audit
-//! D6/D8/D9); every number below cites where it comes from.
+//! Simulator configuration. [`SimConfig::default`] is the paper's released setup (docs/paper.md §1.4–§1.6, §4.3,
+//! D28–D30); every number below cites where it comes from.
 //!
 //! Joint arrays are in Pinocchio order ([`humanoid_dynamics::JOINT_NAMES`]): right leg a01..a05 (hip yaw,
 //! hip abad, hip pitch, knee, ankle), left leg a06..a10, right arm a11..a14 (shoulder pitch, shoulder abad,
@@ -18,7 +18,7 @@ pub const LEFT_KNEE: usize = 8;
 /// Index of the left ankle (a10) in joint order.
 pub const LEFT_ANKLE: usize = 9;
 
-/// Default joint positions \[rad\] of the paper's modular task (deployment branch, spec §1.6), the action offsets:
+/// Default joint positions \[rad\] of the paper's modular task (deployment branch, docs/paper.md §1.6), the action offsets:
 /// hip yaw 0, hip ab/ad ∓0.1, hip pitch −0.724757, knee 1.412282, ankle −0.68752; shoulder pitch 0, shoulder
 /// ab/ad ∓0.1, shoulder yaw 0, elbow −0.1 (right side first). The one place this pose is written: the trainer's
 /// variants derive theirs from it.
@@ -33,7 +33,7 @@ pub const DEFAULT_JOINT_POS: [f64; NUM_JOINTS] = [
 /// that the joint's acceleration is ~10⁻⁶ of what it would be free (its rate is then zeroed exactly).
 pub const LOCKED_JOINT_INERTIA: f64 = 1.0e6;
 
-/// Joint-space PD gains, limits and friction of the actuators (spec §1.4).
+/// Joint-space PD gains, limits and friction of the actuators (docs/paper.md §1.4).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ActuatorConfig {
     /// Proportional gain per joint [N·m/rad] (legs 30, arms 60).
@@ -42,7 +42,7 @@ pub struct ActuatorConfig {
     pub damping: [f64; NUM_JOINTS],
     /// Knee–ankle motor-space coupling of the legs (`apply_humanoid_jacobian`): the ankle motor drives
     /// `q_knee + q_ankle`; the PD law runs in motor space with the motor gains
-    /// `diag(J⁻ᵀ·diag(K)·J⁻¹)` = (K_knee + K_ankle, K_ankle), then `τ_joint = Jᵀ·τ_motor` (spec §1.4). On by default.
+    /// `diag(J⁻ᵀ·diag(K)·J⁻¹)` = (K_knee + K_ankle, K_ankle), then `τ_joint = Jᵀ·τ_motor` (docs/paper.md §1.4). On by default.
     pub knee_ankle_coupling: bool,
     /// Torque clip per joint [N·m], applied to the joint torque after the coupling (default: the URDF's
     /// `effort`, [`humanoid_dynamics::JOINT_EFFORT_LIMITS`]).
@@ -66,7 +66,7 @@ pub struct ActuatorConfig {
 
 /// Regularised Coulomb joint friction: `τ_f = −τ_c·tanh(q̇ / ω_s)` per joint.
 ///
-/// PhysX's joint friction *coefficient* (0.2 knee, 0.1 ankle and elbow, spec §1.4) scales the joint's constraint
+/// PhysX's joint friction *coefficient* (0.2 knee, 0.1 ankle and elbow, docs/paper.md §1.4) scales the joint's constraint
 /// force inside PhysX's solver and has no closed form outside it. We take the same numbers as Coulomb torques
 /// `τ_c` in N·m (a documented choice, not a copy of PhysX), regularised over `ω_s` so the explicit term stays
 /// stable at 5 ms (`τ_c/ω_s·dt/I ≪ 1` for the joint inertias, armature included).
@@ -97,7 +97,7 @@ pub struct ContactConfig {
 }
 
 /// Friction coefficient of each environment: `μ = U(robot_low, robot_high) · ground` (PhysX combine mode
-/// *multiply*, audit D9), drawn once per environment at construction.
+/// *multiply*, docs/paper.md, D30), drawn once per environment at construction.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FrictionRandomization {
     /// Ground material friction (0.8).
@@ -106,7 +106,7 @@ pub struct FrictionRandomization {
     pub robot_range: [f64; 2],
 }
 
-/// The reset distribution (spec §4.3, `EventsDeployCfg`).
+/// The reset distribution (docs/paper.md §4.3, `EventsDeployCfg`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ResetConfig {
     /// Base origin height above the terrain at the spawn point \[m\] (0.65).
@@ -119,9 +119,9 @@ pub struct ResetConfig {
     pub joint_velocity_noise: f64,
 }
 
-/// Random base pushes (spec §4.3): every U(interval) seconds of simulated time per environment (timers are not
-/// reset at episode resets, audit D8), an impulse drawn per axis in the **base frame** at the base centre of mass,
-/// delivered as `impulse/dt` over one physics step (audit D6: all three axes, force and torque).
+/// Random base pushes (docs/paper.md §4.3): every U(interval) seconds of simulated time per environment (timers are not
+/// reset at episode resets, docs/paper.md, D28), an impulse drawn per axis in the **base frame** at the base centre of mass,
+/// delivered as `impulse/dt` over one physics step (docs/paper.md, D29: all three axes, force and torque).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PushConfig {
     /// Whether random pushes happen.
@@ -141,9 +141,9 @@ pub struct SimConfig {
     pub physics_dt: f64,
     /// Physics steps per policy step (4 → 50 Hz policy).
     pub decimation: usize,
-    /// Default joint pose \[rad\] = the action offset (modular task, deployment branch, spec §1.6).
+    /// Default joint pose \[rad\] = the action offset (modular task, deployment branch, docs/paper.md §1.6).
     pub default_joint_pos: [f64; NUM_JOINTS],
-    /// Action scale: target = default + scale·action (1.0, spec §1.5).
+    /// Action scale: target = default + scale·action (1.0, docs/paper.md §1.5).
     pub action_scale: f64,
     /// Actuators (gains, coupling, limits, friction).
     pub actuators: ActuatorConfig,
@@ -308,7 +308,7 @@ impl Default for SimConfig {
 }
 
 impl SimConfig {
-    /// The paper's play / evaluation setup (used by the survival experiment, spec §4.4): no material or mass
+    /// The paper's play / evaluation setup (used by the survival experiment, docs/paper.md §4.4): no material or mass
     /// randomisation (μ = 0.8, Δm = 0), no random pushes, zero reset noise and yaw 0.
     pub fn evaluation() -> Self {
         let mut config = SimConfig::default();

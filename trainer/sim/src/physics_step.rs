@@ -490,7 +490,7 @@ fn report(config: &SimConfig, model: &ModelData, env: &mut EnvState, scratch: &S
             Source::FootPoint(point) => {
                 env.contact_forces[point] = force;
                 env.warm_start[3 * point..3 * point + 3].copy_from_slice(&l);
-                // Normal force > 0 on one of the foot's points (audit D4).
+                // Normal force > 0 on one of the foot's points (docs/paper.md, D24).
                 if l[0] > 0.0 {
                     env.foot_contact[CONTACT_POINT_FOOT[point]] = true;
                 }

@@ -1,4 +1,4 @@
-//! Episode resets with the randomisation of spec §4.3, and the per-environment draws made once at construction.
+//! Episode resets with the randomisation of docs/paper.md §4.3, and the per-environment draws made once at construction.
 
 use crate::config::SimConfig;
 use crate::illegal_contact::NUM_ILLEGAL_CONTACT_BODIES;
@@ -15,10 +15,10 @@ pub(crate) fn draw_environment_constants(config: &SimConfig, env: &mut EnvState)
     env.push_timer = env.rng.uniform(config.pushes.interval[0], config.pushes.interval[1]);
 }
 
-/// Resets `env` (spec §4.3): base at the spawn point `(0, 0)` at `base_height` above the terrain under the feet
+/// Resets `env` (docs/paper.md §4.3): base at the spawn point `(0, 0)` at `base_height` above the terrain under the feet
 /// ([`crate::Terrain::spawn_height`]), roll = pitch = 0,
 /// yaw U(±yaw_range), base velocity 0; joints default + U(±noise) clamped to the soft limits, rates U(±noise)
-/// clamped to the soft velocity limits; targets = default pose. Push timers, μ and Δm are kept (audit D8).
+/// clamped to the soft velocity limits; targets = default pose. Push timers, μ and Δm are kept (docs/paper.md, D28).
 pub(crate) fn reset_env(config: &SimConfig, model: &ModelData, env: &mut EnvState) {
     let r = &config.reset;
     let yaw = env.rng.uniform(-r.yaw_range, r.yaw_range);

@@ -34,7 +34,7 @@ pub struct Simulator {
 
 impl Simulator {
     /// `num_envs` environments (≥ 1) with `config` (validated) and run seed `seed`. Each environment draws its
-    /// friction coefficient, base mass offset and first push timer, then is reset (spec §4.3).
+    /// friction coefficient, base mass offset and first push timer, then is reset (docs/paper.md §4.3).
     pub fn new(config: SimConfig, num_envs: usize, seed: u64) -> Result<Self, SimError> {
         config.validate()?;
         if num_envs == 0 {
@@ -70,7 +70,7 @@ impl Simulator {
         }
     }
 
-    /// Resets the listed environments with the randomisation of spec §4.3 (push timers keep running, μ and Δm are
+    /// Resets the listed environments with the randomisation of docs/paper.md §4.3 (push timers keep running, μ and Δm are
     /// kept). Checks every index first: on an error nothing is reset.
     pub fn reset(&mut self, env_ids: &[usize]) -> Result<(), SimError> {
         for &id in env_ids {
@@ -133,7 +133,7 @@ impl Simulator {
     }
 
     /// Queues an impulse on the base of `env`, delivered during the first physics step of the next policy step as
-    /// `impulse / physics_dt` (the paper's one-step application, spec §4.3–§4.4): `linear` [N·s] at the base centre
+    /// `impulse / physics_dt` (the paper's one-step application, docs/paper.md §4.3–§4.4): `linear` [N·s] at the base centre
     /// of mass and `angular` [N·m·s], both in the **base frame**. Impulses queued before one step add up.
     pub fn apply_impulse(&mut self, env: usize, linear: [f64; 3], angular: [f64; 3]) -> Result<(), SimError> {
         self.check_index(env)?;

@@ -5,7 +5,7 @@ use crate::rng::Rng;
 use humanoid_dynamics::{NQ, NUM_JOINTS, NV};
 
 /// Contact points, in [`humanoid_dynamics::CONTACT_FRAMES`] order: right heel, right toe, left heel, left toe
-/// (foot frame `(−0.045, 0, −0.04)` and `(0.105, 0, −0.04)`, spec §1.3).
+/// (foot frame `(−0.045, 0, −0.04)` and `(0.105, 0, −0.04)`, docs/paper.md §1.3).
 pub const NUM_CONTACT_POINTS: usize = 4;
 /// Names of the contact points, in order.
 pub const CONTACT_POINT_NAMES: [&str; NUM_CONTACT_POINTS] = humanoid_dynamics::CONTACT_FRAMES;
@@ -19,7 +19,7 @@ pub struct AppliedImpulse {
     pub linear: [f64; 3],
     /// Angular impulse [N·m·s], base frame.
     pub angular: [f64; 3],
-    /// Whether a random push (spec §4.3) contributed.
+    /// Whether a random push (docs/paper.md §4.3) contributed.
     pub random_push: bool,
     /// Whether an impulse from [`crate::Simulator::apply_impulse`] contributed.
     pub external: bool,
@@ -47,7 +47,7 @@ pub struct EnvState {
     /// World position of each contact point \[m\] at the start of the last physics step.
     pub contact_positions: [[f64; 3]; NUM_CONTACT_POINTS],
     /// Foot in contact (right, left): the normal force of one of its points was > 0 in the last physics step
-    /// (audit D4).
+    /// (docs/paper.md, D24).
     pub foot_contact: [bool; 2],
     /// Illegal contact of each body in [`crate::ILLEGAL_CONTACT_BODY_NAMES`]: the norm of its net contact force in
     /// the last physics step is above [`crate::config::CollisionConfig::illegal_contact_force`].

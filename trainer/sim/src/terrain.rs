@@ -103,7 +103,7 @@ impl Heightfield {
 pub const SPAWN_FOOTPRINT_HALF_WIDTH: f64 = 0.3;
 
 /// A procedural ground pattern on a square centred on the spawn point `(0, 0)`, after the sub-terrains of
-/// IsaacLab's terrain generator that the paper's released code configures (spec §4.2). Distances from the spawn
+/// IsaacLab's terrain generator that the paper's released code configures (docs/paper.md §4.2). Distances from the spawn
 /// point are Chebyshev distances `d = max(|x|, |y|)` (square rings, as the generator's pyramids). Where a pattern
 /// takes a range, one value is drawn from it per pattern instance (IsaacLab: per tile, by its difficulty).
 #[derive(Debug, Clone, PartialEq)]

@@ -245,7 +245,7 @@ fn a_million_random_physics_steps_give_no_nan() {
 
 #[test]
 fn the_survival_experiments_largest_impulses_stay_finite() {
-    // Spec §4.4: forces up to ±70 (x, y) or torques up to ±15 (x, y), divided by dt, for one physics step, at t ≈ 1 s.
+    // docs/paper.md §4.4: forces up to ±70 (x, y) or torques up to ±15 (x, y), divided by dt, for one physics step, at t ≈ 1 s.
     let grid = [-70.0, 0.0, 70.0];
     let torques = [-15.0, 0.0, 15.0];
     let mut sim = Simulator::new(SimConfig::evaluation(), 18, 0).unwrap();

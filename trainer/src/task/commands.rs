@@ -1,4 +1,4 @@
-//! Velocity commands (paper-system.md §4.1).
+//! Velocity commands (docs/paper.md §4.1).
 //!
 //! A command is a body-frame base twist `(v_x, v_y, ω_z)` [m/s, m/s, rad/s], drawn uniformly from
 //! its ranges; a planar speed `‖(v_x, v_y)‖ ≤ 0.2` is zeroed, and `|ω_z| ≤ 0.1` is zeroed. The paper

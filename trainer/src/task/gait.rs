@@ -1,4 +1,4 @@
-//! Gait phase and the contact-schedule wave (paper-system.md §3.3).
+//! Gait phase and the contact-schedule wave (docs/paper.md §3.3).
 //!
 //! The phase is `φ = (episode_step mod 2·step_period) / (2·step_period)` with a step period of 18
 //! policy steps (0.36 s at 50 Hz; a stride of 0.72 s). The reward's target wave is the smooth square

@@ -1,4 +1,4 @@
-//! The CAM terms of the observations and rewards (paper-system.md §6.4, audit D2), from the generated
+//! The CAM terms of the observations and rewards (docs/paper.md §6.4, D2), from the generated
 //! f32 code — the same function and precision the firmware's onboard estimate runs.
 
 use humanoid_dynamics::{NQ, NV};
@@ -32,7 +32,7 @@ pub fn cam_terms(q: &[f64; NQ], v: &[f64; NV], v_dot: &[f64; NV], command: &[f64
     }
 }
 
-/// The centroidal angular momentum split by the column blocks of `A_G` (paper-system.md §6.4, item 4):
+/// The centroidal angular momentum split by the column blocks of `A_G` (docs/paper.md §6.4, item 4):
 /// `[base (columns 0–5), legs (6–15), arms (16–23)]`, each `A_G[3..6, block]·v[block]`, world-aligned
 /// axes about the whole-body CoM [kg·m²/s]. The three add up to `k`. For plots and evaluations.
 pub fn cam_decomposition(q: &[f64; NQ], v: &[f64; NV]) -> [[f64; 3]; 3] {

@@ -1,4 +1,4 @@
-//! Observation layouts (paper-system.md §2): which terms, in which order, with which noise.
+//! Observation layouts (docs/paper.md §2): which terms, in which order, with which noise.
 //!
 //! Terms are concatenated in order, unscaled and unclipped (normalisation happens in the networks).
 //! Actor groups add zero-mean Gaussian noise per element and step with the listed σ; critics are clean.
@@ -119,7 +119,7 @@ pub struct ObservationLayout {
 pub type TermRanges = Vec<(String, usize, usize)>;
 
 impl ObsTerm {
-    /// The σ of this term's Gaussian noise in an actor group (paper-system.md §2.1, §2.2): 0.05 base height,
+    /// The σ of this term's Gaussian noise in an actor group (docs/paper.md §2.1, §2.2): 0.05 base height,
     /// base velocities, projected gravity and joint positions; 0.01 heading; 1.0 joint velocities; 0.1 last
     /// action and CAM; none on the command, the phase and CAM_des. The one table of noise levels: every actor
     /// layout (and the centralised actors of CTCE) takes its σ from here.

@@ -1,4 +1,4 @@
-//! Reward terms and the paper's reward sets (paper-system.md §3.1–§3.5, audit D2).
+//! Reward terms and the paper's reward sets (docs/paper.md §3.1–§3.5, D2).
 //!
 //! A group's reward per policy step is `r = Σ_i w_i · f_i · dt` with `dt` = the policy step (0.02 s).
 //! Kernels: `negsqrd_exp(x, s) = exp(−(x/s)²/0.25)`. Joint sums run over the group's joints; actions are
@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 /// The `σ²`-like constant inside every tracking kernel (rsl `REWARD_TRACKING_SIGMA`).
 pub const TRACKING_SIGMA: f64 = 0.25;
 /// Divisor of the action-smoothness terms: `(step_dt · decimation)² = (0.02 · 4)²` — the released code
-/// counts the decimation twice (paper-system.md §8.5); kept for the same reward scale.
+/// counts the decimation twice (docs/paper.md, D41); kept for the same reward scale.
 pub const SMOOTHNESS_DIVISOR: f64 = 0.0064;
 
 /// `exp(−(x/s)² / 0.25)`.
@@ -55,7 +55,7 @@ pub enum Term {
     Termination,
     /// `−Σ_arm (q − q₀)² · exp(−‖ω_xy‖² / 0.25)`: arms to the default pose, relaxed when the base rocks.
     ArmJointPosition,
-    /// `−max(0, Σ_{x,y} (Rᵀk)_i (Rᵀk̇)_i)`: CAM damping, one-sided (audit T2, D2).
+    /// `−max(0, Σ_{x,y} (Rᵀk)_i (Rᵀk̇)_i)`: CAM damping, one-sided (docs/paper.md, D2).
     DcamXy,
     /// `negsqrd_exp((k̂_z − k_z)/(1 + |k̂_z|), 0.5) = exp(−16 e²)`: CAM tracking, world z.
     TrackingCam,
@@ -147,7 +147,7 @@ fn leg_terms() -> Vec<WeightedTerm> {
 }
 
 impl RewardSet {
-    /// The leg agent of the modular task (paper-system.md §3.2), over the 10 leg joints.
+    /// The leg agent of the modular task (docs/paper.md §3.2), over the 10 leg joints.
     pub fn leg() -> Self {
         RewardSet { terms: leg_terms(), joints: LEG_ORDER.to_vec() }
     }

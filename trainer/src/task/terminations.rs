@@ -1,4 +1,4 @@
-//! Terminations (paper-system.md §3.6, audit D1, D19).
+//! Terminations (docs/paper.md §3.6, D20, D40).
 //!
 //! - leg group: illegal contact, or the base termination (‖v‖ > v_max, ‖ω‖ > ω_max, |g_x| or |g_y| > g_max,
 //!   with `g` the projected gravity);

@@ -25,13 +25,13 @@ pub struct RobotView {
     pub joint_torque: [f64; NUM_JOINTS],
     /// Foot in contact (normal force > 0 in the last substep): `[right, left]`.
     pub foot_contact: [bool; 2],
-    /// A body of the illegal-contact list touches the ground (paper-system.md §3.6).
+    /// A body of the illegal-contact list touches the ground (docs/paper.md §3.6).
     pub illegal_contact: bool,
     /// Centroidal angular momentum as the policies observe it: `[(Rᵀk)_x, (Rᵀk)_y, k_z]` [kg·m²/s].
     pub cam: [f64; 3],
     /// The reference CAM for the command, same mixed frame: `A_G·v̂`, `v̂ = [c_vx, c_vy, 0, 0, 0, c_ωz, 0…]`.
     pub cam_reference: [f64; 3],
-    /// `Σ_{i∈{x,y}} (Rᵀk)_i·(Rᵀk̇)_i` [kg²·m⁴/s³]: the CAM-damping term's argument (audit D2).
+    /// `Σ_{i∈{x,y}} (Rᵀk)_i·(Rᵀk̇)_i` [kg²·m⁴/s³]: the CAM-damping term's argument (docs/paper.md, D2).
     pub cam_xy_growth: f64,
 }
 
@@ -55,7 +55,7 @@ impl RobotView {
 
 /// The last three raw actions of the whole robot, scattered into Pinocchio joint order (zeros for joints
 /// no agent drives): `current` = a_t, `previous` = a_{t−1}, `before_previous` = a_{t−2}. Zeroed at
-/// reset (audit D3).
+/// reset (docs/paper.md, D23).
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ActionHistory {
     /// a_t.

@@ -2,7 +2,7 @@
 //! central `[p (2), v (2), g (2)]`; action: force direction `[2]` in [−1, 1] (clipped). Per-step reward
 //! terms: `tracking` = exp(−‖p − g‖²/0.05), `effort` = −0.05‖a‖². Episodes time out after
 //! `max_episode_steps`, and terminate when ‖p‖∞ > 3 with a reward term `out_of_bounds` of −5. Episode term values are the episodic sums divided by the maximal episode duration in
-//! seconds (the paper's logging normalisation, audit D16).
+//! seconds (the paper's logging normalisation, docs/paper.md, D37).
 
 use super::{action_force, check_actions, sq_dist, Body, StateReader, StateWriter, DT};
 use crate::env::{AgentSpec, EndedEpisode, MultiAgentVecEnv, ObservationKind, StepOutput};
