@@ -20,9 +20,12 @@ const USAGE: &str = "usage:
                  Saves model_N.json and model_latest.json every save_interval iterations and at the end;
                  Ctrl-C (SIGINT) or SIGTERM finishes the iteration, saves and exits 0 (a second one exits at once).
                  A DIR holding another run is refused unless --overwrite.
+                 rewards.png/.svg (per agent: mean return and every reward term) is redrawn every 10 iterations.
+  trainer plot   RUN_DIR
+                 redraws a run's rewards.png/.svg from its progress.csv
   CHECKPOINT below is a checkpoint file or a run folder (its model_latest.json, else its newest model_N.json).
   trainer play   --checkpoint CHECKPOINT [--command VX,VY,WZ] [--seconds S] [--out DIR]
-                 one robot, deterministic policy, no noise or pushes; writes play.csv and play.png
+                 one robot, deterministic policy, no noise or pushes; writes play.csv and play.png/.svg
                  (CAM decomposition, velocity, arm and leg swing) and prints the summary
   trainer eval   --checkpoint CHECKPOINT [--envs N] [--seconds S] [--command VX,VY,WZ]
                  many robots (training commands unless --command), deterministic; prints the summary
@@ -56,6 +59,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
         "eval" => play(rest, true),
         "export" => export(rest),
         "experiment" => crate::experiment::run(rest),
+        "plot" => plot(rest),
         "help" | "--help" | "-h" => {
             println!("{USAGE}");
             Ok(())
@@ -325,6 +329,9 @@ fn train(args: &[String]) -> Result<(), String> {
         && !stop.load(std::sync::atomic::Ordering::SeqCst)
     {
         let stats = runner.learn(1).map_err(|e| e.to_string())?;
+        if runner.iteration % REWARDS_PLOT_INTERVAL == 0 {
+            redraw_rewards(&out);
+        }
         if runner.iteration % config.save_interval == 0 {
             // The runner has just written model_<iteration>.json.
             update_latest(&out, &out.join(format!("model_{}.json", runner.iteration)))?;
@@ -361,7 +368,29 @@ fn train(args: &[String]) -> Result<(), String> {
     let last = out.join(format!("model_{}.json", runner.iteration));
     runner.save_checkpoint(&last).map_err(|e| e.to_string())?;
     let latest = update_latest(&out, &last)?;
+    redraw_rewards(&out);
     eprintln!("saved {} (= {}) after {:.0} s", last.display(), latest.display(), start.elapsed().as_secs_f64());
+    Ok(())
+}
+
+/// `train` redraws `rewards.png`/`.svg` every this many iterations (and at the end).
+pub const REWARDS_PLOT_INTERVAL: usize = 10;
+
+/// Redraws the run's training curves; a failure is reported, not fatal (the log and checkpoints are what count).
+fn redraw_rewards(dir: &Path) {
+    if let Err(e) = crate::progress::plot_rewards(dir) {
+        eprintln!("warning: rewards figure not drawn: {e}");
+    }
+}
+
+/// `trainer plot RUN_DIR`: redraws the run's `rewards.png`/`.svg` from its `progress.csv`.
+fn plot(args: &[String]) -> Result<(), String> {
+    let [dir] = args else {
+        return Err("usage: trainer plot RUN_DIR (a folder with progress.csv)".into());
+    };
+    for p in crate::progress::plot_rewards(Path::new(dir))? {
+        println!("wrote {}", p.display());
+    }
     Ok(())
 }
 
@@ -434,9 +463,8 @@ fn play(args: &[String], many: bool) -> Result<(), String> {
         std::fs::create_dir_all(&out).map_err(|e| format!("creating {}: {e}", out.display()))?;
         let csv = out.join("play.csv");
         std::fs::write(&csv, trace_csv(&summary.trace)).map_err(|e| format!("writing {}: {e}", csv.display()))?;
-        let png = out.join("play.png");
-        plot_trace(&png, &summary.trace)?;
-        println!("wrote {} and {}", csv.display(), png.display());
+        let [png, svg] = plot_trace(&out.join("play"), &summary.trace)?;
+        println!("wrote {}, {} and {}", csv.display(), png.display(), svg.display());
     }
     Ok(())
 }

@@ -325,41 +325,56 @@ pub fn trace_csv(trace: &[StepRecord]) -> String {
     out
 }
 
-/// The CAM decomposition plot of a trace (PNG): world-z CAM of base, legs, arms and their sum; planar
-/// velocity against the command; hip and shoulder pitch.
-pub fn plot_trace(path: &std::path::Path, trace: &[StepRecord]) -> Result<(), String> {
-    use multi_agent_ppo::plot::{render_png, Panel, Series};
-    let series = |label: &str, f: &dyn Fn(&StepRecord) -> f64| Series {
+/// The figure of a trace, `stem.png` and `stem.svg`: world-z CAM of base, legs, arms and their sum; forward
+/// velocity against the command; right-minus-left hip and shoulder pitch; base height. Falls (the robot was
+/// reset) are marked on every chart, so a reset is not mistaken for a motion.
+pub fn plot_trace(stem: &std::path::Path, trace: &[StepRecord]) -> Result<[std::path::PathBuf; 2], String> {
+    use crate::figures::{save, Line, LineFigure, LinePanel};
+    let line = |label: &str, colour: usize, f: &dyn Fn(&StepRecord) -> f64| Line {
         label: label.into(),
+        colour,
         points: trace.iter().map(|r| (r.time, f(r))).collect(),
+        ..Default::default()
     };
-    let panels = vec![
-        Panel {
-            title: "CAM z (world) by limbs".into(),
-            series: vec![
-                series("base", &|r| r.cam_z[0]),
-                series("legs", &|r| r.cam_z[1]),
-                series("arms", &|r| r.cam_z[2]),
-                series("total", &|r| r.cam_z.iter().sum()),
-            ],
-        },
-        Panel {
-            title: "forward velocity".into(),
-            series: vec![series("command", &|r| r.command[0]), series("vx", &|r| r.velocity[0])],
-        },
-        Panel {
-            title: "pitch angles (r - l)".into(),
-            series: vec![
-                series("hip", &|r| r.joint_pos[HIP_PITCH[0]] - r.joint_pos[HIP_PITCH[1]]),
-                series("shoulder", &|r| r.joint_pos[SHOULDER_PITCH[0]] - r.joint_pos[SHOULDER_PITCH[1]]),
-            ],
-        },
-        Panel {
-            title: "base height".into(),
-            series: vec![series("height", &|r| r.base_height)],
-        },
-    ];
-    render_png(path, &panels, 2, 640, 360).map_err(|e| e.to_string())
+    let falls: Vec<(f64, String)> = trace.iter().filter(|r| r.fell).map(|r| (r.time, "fall".to_string())).collect();
+    let panel = |title: &str, y_label: &str, lines: Vec<Line>| LinePanel {
+        title: title.into(),
+        x_label: "time [s]".into(),
+        y_label: y_label.into(),
+        lines,
+        markers: falls.clone(),
+    };
+    let figure = LineFigure {
+        panels: vec![
+            panel(
+                "world-z CAM by limbs (columns of A_G), robot 0",
+                "k_z [kg·m²/s]",
+                vec![
+                    line("base", 0, &|r| r.cam_z[0]),
+                    line("legs", 1, &|r| r.cam_z[1]),
+                    line("arms", 2, &|r| r.cam_z[2]),
+                    Line { dashed: true, ..line("total", 3, &|r| r.cam_z.iter().sum()) },
+                ],
+            ),
+            panel(
+                "forward velocity (base CoM, base frame)",
+                "v_x [m/s]",
+                vec![Line { dashed: true, ..line("command", 7, &|r| r.command[0]) }, line("v_x", 0, &|r| r.velocity[0])],
+            ),
+            panel(
+                "pitch, right minus left",
+                "angle [rad]",
+                vec![
+                    line("hip", 1, &|r| r.joint_pos[HIP_PITCH[0]] - r.joint_pos[HIP_PITCH[1]]),
+                    line("shoulder", 2, &|r| r.joint_pos[SHOULDER_PITCH[0]] - r.joint_pos[SHOULDER_PITCH[1]]),
+                ],
+            ),
+            panel("base height", "z [m]", vec![line("height", 0, &|r| r.base_height)]),
+        ],
+        width: 1000,
+        panel_height: 280,
+    };
+    save(&figure, stem)
 }
 
 #[cfg(test)]

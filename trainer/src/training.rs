@@ -17,7 +17,6 @@ pub fn runner_config(config: &TrainConfig, log_dir: Option<&Path>) -> RunnerConf
         information: InformationStructure::Ctde,
         save_interval: if log_dir.is_some() { config.save_interval } else { 0 },
         log_dir: log_dir.map(Path::to_path_buf),
-        plot_interval: 10,
         progress: false,
         episode_buffer_len: 100,
     }

@@ -19,7 +19,6 @@ pub mod fast_exp;
 pub mod mlp;
 pub mod normalizer;
 pub mod onnx;
-pub mod plot;
 pub mod ppo;
 pub mod ppo_loss;
 pub mod real;

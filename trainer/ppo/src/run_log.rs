@@ -1,13 +1,12 @@
 //! Training logs in a folder: `progress.csv` (one row per iteration, one column per statistic, per-term
-//! rewards included; empty cells where a value does not exist yet) and `rewards.png` (per agent: mean
-//! episode return and the per-term episode rewards against the iteration).
+//! rewards included; empty cells where a value does not exist yet). Figures of it are drawn by whoever runs the
+//! learner (the trainer draws `rewards.png`/`.svg` with plotters); this crate has no plotting.
 
 use std::fs::{self, File, OpenOptions};
 use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 
 use crate::env::AgentSpec;
-use crate::plot::{render_png, Panel, Series};
 use crate::runner::IterationStats;
 use crate::Error;
 
@@ -32,10 +31,8 @@ pub const RUN_COLUMNS: [&str; 6] =
 /// An open log folder.
 pub struct RunLog {
     csv_path: PathBuf,
-    png_path: PathBuf,
     header: Vec<String>,
-    specs: Vec<AgentSpec>,
-    /// Every row written so far (including those found on resume), for the plot.
+    /// Every row written so far (including those found on resume), for truncation on resume.
     rows: Vec<Vec<f64>>,
 }
 
@@ -75,7 +72,7 @@ impl RunLog {
             let mut f = File::create(&csv_path).map_err(|e| io_err(&csv_path, e))?;
             writeln!(f, "{}", header.join(",")).map_err(|e| io_err(&csv_path, e))?;
         }
-        Ok(Self { csv_path, png_path: dir.join("rewards.png"), header, specs: specs.to_vec(), rows })
+        Ok(Self { csv_path, header, rows })
     }
 
     /// Drops rows after `iteration` (a resumed run repeats them), rewriting the CSV atomically.
@@ -130,36 +127,9 @@ impl RunLog {
         Ok(())
     }
 
-    /// Redraws `rewards.png`: per agent one panel with the mean episode return and one with the terms.
-    pub fn plot(&self) -> Result<(), Error> {
-        let col = |name: &str| self.header.iter().position(|h| h == name);
-        let series = |label: &str, column: &str| Series {
-            label: label.to_string(),
-            points: col(column).map_or(Vec::new(), |c| self.rows.iter().map(|r| (r[0], r.get(c).copied().unwrap_or(f64::NAN))).collect()),
-        };
-        let mut panels = Vec::new();
-        for s in &self.specs {
-            panels.push(Panel {
-                title: format!("{} MEAN EPISODE RETURN", s.name),
-                series: vec![series("mean return", &format!("{}/mean_return", s.name))],
-            });
-            if !s.reward_terms.is_empty() {
-                panels.push(Panel {
-                    title: format!("{} EPISODE REWARD TERMS", s.name),
-                    series: s.reward_terms.iter().map(|t| series(t, &format!("{}/term/{t}", s.name))).collect(),
-                });
-            }
-        }
-        render_png(&self.png_path, &panels, 2, 560, 300 + 14 * self.specs.iter().map(|s| s.reward_terms.len()).max().unwrap_or(0))
-    }
-
     /// `<log_dir>/progress.csv`.
     pub fn csv_path(&self) -> &Path {
         &self.csv_path
-    }
-    /// `<log_dir>/rewards.png`.
-    pub fn png_path(&self) -> &Path {
-        &self.png_path
     }
 }
 

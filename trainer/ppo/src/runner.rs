@@ -62,10 +62,8 @@ pub struct RunnerConfig {
     pub information: InformationStructure,
     /// Write `model_<iteration>.json` into `log_dir` every this many iterations (0: never).
     pub save_interval: usize,
-    /// Folder for `progress.csv`, `rewards.png` and checkpoints; `None` writes nothing.
+    /// Folder for `progress.csv` and checkpoints; `None` writes nothing.
     pub log_dir: Option<PathBuf>,
-    /// Redraw `rewards.png` every this many iterations (and after the last one); 0: never.
-    pub plot_interval: usize,
     /// Print one line per iteration on stderr.
     pub progress: bool,
     /// Completed episodes kept for the mean return and length (rsl_rl: 100).
@@ -80,7 +78,6 @@ impl Default for RunnerConfig {
             information: InformationStructure::Ctde,
             save_interval: 200,
             log_dir: None,
-            plot_interval: 10,
             progress: true,
             episode_buffer_len: 100,
         }
@@ -323,15 +320,10 @@ impl<E: MultiAgentVecEnv, B: ActorCriticBackend> Runner<E, B> {
     /// returns their statistics.
     pub fn learn(&mut self, iterations: usize) -> Result<Vec<IterationStats>, Error> {
         let mut all = Vec::with_capacity(iterations);
-        for k in 0..iterations {
+        for _ in 0..iterations {
             let stats = self.run_iteration()?;
-            let last = k + 1 == iterations;
             if let Some(log) = self.log.as_mut() {
                 log.record(&stats)?;
-                let pi = self.config.plot_interval;
-                if pi > 0 && (stats.iteration % pi == 0 || last) {
-                    log.plot()?;
-                }
             }
             if self.config.progress {
                 eprintln!("{}", progress_line(&stats));

@@ -123,10 +123,10 @@ fn information_structures_choose_the_observations() {
 #[test]
 fn logs_and_periodic_checkpoints() {
     let dir = temp_dir("logs");
-    let cfg = RunnerConfig { log_dir: Some(dir.clone()), save_interval: 2, plot_interval: 2, ..quiet(8) };
+    let cfg = RunnerConfig { log_dir: Some(dir.clone()), save_interval: 2, ..quiet(8) };
     let mut r = Runner::new(CoupledMasses::new(16, 12).unwrap(), cfg.clone(), vec![small(PpoConfig::default()); 2]).unwrap();
     r.learn(4).unwrap();
-    for f in ["model_2.json", "model_4.json", "progress.csv", "rewards.png"] {
+    for f in ["model_2.json", "model_4.json", "progress.csv"] {
         assert!(dir.join(f).is_file(), "{f} missing");
     }
     assert!(std::fs::read_dir(&dir).unwrap().all(|e| !e.unwrap().file_name().to_string_lossy().ends_with(".tmp")));

@@ -2,48 +2,12 @@
 //! (every run of a condition has the same samples per iteration, so iterations line up at equal environment
 //! steps), and each metric's mean over the last iterations per run, then mean ± std over seeds.
 
-use super::figures::{save, Line, LineFigure, LinePanel};
+use crate::figures::{save, Line, LineFigure, LinePanel};
 use super::RunState;
 use crate::evaluate::MeanStd;
+use crate::progress::Progress;
 use std::collections::BTreeMap;
 use std::path::Path;
-
-/// One run's `progress.csv`: header → column of values.
-#[derive(Clone, Debug, Default)]
-pub struct Progress {
-    /// Column name → values, one per iteration.
-    pub columns: BTreeMap<String, Vec<f64>>,
-}
-
-impl Progress {
-    /// Parses a `progress.csv` (empty fields read as NaN).
-    pub fn parse(text: &str, origin: &str) -> Result<Self, String> {
-        let mut lines = text.lines();
-        let header: Vec<&str> = lines.next().ok_or_else(|| format!("{origin}: empty"))?.split(',').collect();
-        let mut columns: Vec<Vec<f64>> = vec![Vec::new(); header.len()];
-        for (k, line) in lines.enumerate() {
-            let fields: Vec<&str> = line.split(',').collect();
-            if fields.len() != header.len() {
-                return Err(format!("{origin}: line {} has {} fields, the header {}", k + 2, fields.len(), header.len()));
-            }
-            for (c, f) in columns.iter_mut().zip(fields) {
-                c.push(f.trim().parse().unwrap_or(f64::NAN));
-            }
-        }
-        Ok(Progress { columns: header.into_iter().map(String::from).zip(columns).collect() })
-    }
-
-    /// Reads `path`.
-    pub fn read(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("reading {}: {e}", path.display()))?;
-        Self::parse(&text, &path.display().to_string())
-    }
-
-    /// The column `agent/metric`, if present.
-    pub fn agent_metric(&self, agent: &str, metric: &str) -> Option<&[f64]> {
-        self.columns.get(&format!("{agent}/{metric}")).map(Vec::as_slice)
-    }
-}
 
 /// The agent whose column stands for "the legs": `leg`, or `single` for the single-agent baseline.
 const LEG_AGENTS: [&str; 2] = ["leg", "single"];
@@ -161,12 +125,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn progress_parses_and_tail_mean_skips_nan() {
+    fn tail_mean_skips_nan() {
         let p = Progress::parse("iteration,total_env_steps,leg/x\n1,10,1.0\n2,20,\n3,30,3.0\n", "t").unwrap();
-        assert_eq!(p.agent_metric("leg", "x").unwrap().len(), 3);
-        assert!(p.agent_metric("leg", "x").unwrap()[1].is_nan());
         assert_eq!(tail_mean(p.agent_metric("leg", "x").unwrap(), 2), 3.0);
         assert_eq!(tail_mean(p.agent_metric("leg", "x").unwrap(), 3), 2.0);
-        assert!(Progress::parse("a,b\n1\n", "t").unwrap_err().contains("line 2"));
     }
 }

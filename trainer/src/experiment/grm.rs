@@ -7,7 +7,7 @@
 //! before summing the two (so the summed samples are no longer from the same instants); here the sum is taken
 //! per instant and the distribution reported whole, with its quantiles.
 
-use super::figures::{quantile, save, ViolinFigure};
+use crate::figures::{quantile, save, ViolinFigure};
 use super::report::{fmt_ms, play_env, PolicyRun};
 use crate::evaluate::MeanStd;
 use humanoid_sim::state::EnvState;

@@ -8,7 +8,6 @@
 
 pub mod curves;
 pub mod definition;
-pub mod figures;
 pub mod grm;
 pub mod metrics;
 pub mod push;

@@ -2,7 +2,7 @@
 //! its split into base, legs and arms while walking; and the response to an angular impulse on the base
 //! (per-limb `k̇_z`, the joints' deviation from the same robots undisturbed, the time to get back on that gait).
 
-use super::figures::{save, Line, LineFigure, LinePanel};
+use crate::figures::{save, Line, LineFigure, LinePanel};
 use super::report::{fmt_ms, play_env, PolicyRun};
 use crate::evaluate::{Actor, MeanStd};
 use crate::task::momentum::cam_decomposition;

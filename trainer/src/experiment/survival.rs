@@ -10,7 +10,7 @@
 //! `100·|ours only| / (|ours only| + |both|)`; the plain survival rates and success-set areas are reported too.
 
 use super::definition::{Evaluation, ImpulseKind};
-use super::figures::{save, HeatMap, HeatMapFigure};
+use crate::figures::{save, HeatMap, HeatMapFigure};
 use super::report::{play_env_with, PolicyRun};
 use crate::evaluate::play_config;
 use serde_json::json;

@@ -1,4 +1,4 @@
-//! The experiments' figures, drawn with `plotters` into a PNG and an SVG of the same drawing: line charts with
+//! The trainer's figures (training curves, play traces, the experiments' figures), drawn with `plotters` into a PNG and an SVG of the same drawing: line charts with
 //! mean ± std bands, heat maps and violins. Axis labels carry units; colours are the Tableau 10 palette, so up
 //! to ten series stay distinguishable. Text is limited to the embedded font's characters (printable ASCII and
 //! `± ² · × ω → −`).
