@@ -70,6 +70,21 @@ pub struct RunnerConfig {
     pub episode_buffer_len: usize,
 }
 
+/// Settings earlier versions wrote into a checkpoint's runner settings that no longer exist; none affected the
+/// learning (`plot_interval`: how often the log figure was redrawn), so a checkpoint carrying them resumes.
+const RETIRED_RUNNER_SETTINGS: [&str; 1] = ["plot_interval"];
+
+/// The runner settings a checkpoint was trained with, without the retired ones.
+fn saved_runner_config(value: &serde_json::Value) -> Result<RunnerConfig, Error> {
+    let mut value = value.clone();
+    if let Some(map) = value.as_object_mut() {
+        for key in RETIRED_RUNNER_SETTINGS {
+            map.remove(key);
+        }
+    }
+    serde_json::from_value(value).map_err(|e| Error::Format(format!("checkpoint runner settings: {e}")))
+}
+
 impl Default for RunnerConfig {
     fn default() -> Self {
         Self {
@@ -185,7 +200,7 @@ impl<E: MultiAgentVecEnv> Runner<E, ActorCritic<f32>> {
     pub fn resume(mut env: E, config: RunnerConfig, checkpoint_path: &Path) -> Result<Self, Error> {
         check_runner_config(&config)?;
         let ck = Checkpoint::read(checkpoint_path)?;
-        let saved: RunnerConfig = serde_json::from_value(ck.runner.clone()).map_err(|e| Error::Format(format!("checkpoint runner settings: {e}")))?;
+        let saved = saved_runner_config(&ck.runner)?;
         if (saved.steps_per_env, saved.seed, saved.information) != (config.steps_per_env, config.seed, config.information) {
             return Err(Error::InvalidConfig(format!(
                 "checkpoint was trained with steps_per_env {}, seed {}, {:?}; the given settings differ",
@@ -507,4 +522,22 @@ pub fn progress_line(s: &IterationStats) -> String {
         ));
     }
     line
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn checkpoints_with_retired_runner_settings_still_resume() {
+        // Written before plot_interval was retired (the plots moved out of this crate).
+        let old = serde_json::json!({"steps_per_env": 24, "seed": 7, "information": "ctde", "save_interval": 50,
+                                     "log_dir": null, "plot_interval": 10, "progress": false, "episode_buffer_len": 100});
+        let cfg = saved_runner_config(&old).unwrap();
+        assert_eq!((cfg.steps_per_env, cfg.seed, cfg.save_interval), (24, 7, 50));
+        // Other unknown settings are still errors.
+        let mut bad = old.clone();
+        bad["nonsense"] = serde_json::json!(1);
+        assert!(saved_runner_config(&bad).unwrap_err().to_string().contains("nonsense"));
+    }
 }
