@@ -209,7 +209,7 @@ pub struct PushSetup {
     pub command: [f64; 3],
 }
 
-/// Joint deviation [rad RMS over joints] under which a robot counts as back on its undisturbed gait.
+/// Leg-joint deviation [rad RMS over the 10 leg joints] under which a robot counts as back on its undisturbed gait.
 pub const RECOVERED_BELOW: f64 = 0.05;
 
 /// One policy's push response.
@@ -226,8 +226,14 @@ struct Response {
 }
 
 fn respond(p: &PolicyRun, s: &PushSetup) -> Result<(Response, f64), String> {
-    let (mut pushed, mut pushed_actor) = play_env(p, s.envs, s.seconds, Some(s.command))?;
-    let (mut calm, mut calm_actor) = play_env(p, s.envs, s.seconds, Some(s.command))?;
+    // Only a physical fall (illegal contact) ends a robot's rollout, as in the survival grid: the base
+    // termination's limits differ between variants (the fixed-arm baseline's 5 rad/s against the modular task's
+    // 10 rad/s), and a yaw impulse passes the lower one without the robot falling.
+    let mut config = p.config.clone();
+    crate::evaluate::play_config(&mut config, s.envs, s.seconds, Some(s.command));
+    config.task.base_termination = false;
+    let (mut pushed, mut pushed_actor) = super::report::play_env_with(p, &config)?;
+    let (mut calm, mut calm_actor) = super::report::play_env_with(p, &config)?;
     let dt = pushed.policy_dt();
     let steps = (s.seconds / dt).round() as usize;
     let push_step = (s.push_time / dt).round() as usize;
@@ -259,7 +265,9 @@ fn respond(p: &PolicyRun, s: &PushSetup) -> Result<(Response, f64), String> {
                 sum[j] += d[j][2] / n as f64;
             }
             let (qp, qc) = (pushed.view(i).joint_pos, calm.view(i).joint_pos);
-            let e = (qp.iter().zip(&qc).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() / qp.len() as f64).sqrt();
+            // Over the leg joints, which every variant has (the fixed-arm baseline's arms cannot deviate).
+            let legs = crate::joint_order::LEG_ORDER;
+            let e = (legs.iter().map(|&j| (qp[j] - qc[j]) * (qp[j] - qc[j])).sum::<f64>() / legs.len() as f64).sqrt();
             dev.push(e);
             if k >= push_step {
                 r.peak_deviation[i] = r.peak_deviation[i].max(e);
@@ -327,7 +335,7 @@ pub fn evaluate(experiment: &super::Experiment, policies: &[PolicyRun], s: &Push
         per_condition.push((p.state.run.condition.clone(), [rec.mean, fall_rate, peak.mean]));
     }
     panels.push(LinePanel {
-        title: format!("joint deviation from the undisturbed rollout (RMS over joints), mean ± std over robots; recovered below {RECOVERED_BELOW} rad"),
+        title: format!("leg-joint deviation from the undisturbed rollout (RMS), mean ± std over robots; recovered below {RECOVERED_BELOW} rad"),
         x_label: "time [s]".into(),
         y_label: "deviation [rad]".into(),
         lines: deviation_lines,
@@ -336,10 +344,11 @@ pub fn evaluate(experiment: &super::Experiment, policies: &[PolicyRun], s: &Push
     save(&LineFigure { panels, width: 900, panel_height: 300 }, &out.join("push_response"))?;
     let mut md = format!(
         "\n{} robots walking at {:?}; an angular impulse {:?} N·m·s (base frame) at t = {} s. Each robot is compared \
-         with itself undisturbed (same seed, same start): recovery = seconds from the push until its joints stay \
-         within {RECOVERED_BELOW} rad RMS of the undisturbed gait (robots that fell excluded, counted as falls). \
+         with itself undisturbed (same seed, same start): recovery = seconds from the push until its leg joints stay \
+         within {RECOVERED_BELOW} rad RMS (over the 10 leg joints, which every variant has) of the undisturbed gait (robots that fell excluded, counted as falls; \
+         a fall is illegal contact — the base termination is off, since its limits differ between variants). \
          Per condition mean ± std over seeds of the per-run means over robots.\n\n\
-         | condition | recovery [s] | fall fraction | peak joint deviation [rad] |\n|---|---:|---:|---:|\n",
+         | condition | recovery [s] | fall fraction | peak leg-joint deviation [rad] |\n|---|---:|---:|---:|\n",
         s.envs, s.command, s.impulse, s.push_time
     );
     let mut cond_json = serde_json::Map::new();
