@@ -10,7 +10,8 @@ with the commanded base velocity. The model is tests/mujoco/model.py's (contact 
 μ = 0.8, elliptic cone, impratio 10); joint friction and the velocity clip as in crosscheck.py.
 
 A robot falls when its base drops below 0.3 m or tilts past 60°; it is then put back standing (counted as a fall).
-Fixed-arm policies (no arm actor) hold the arms at 0 with 10× the arm PD gains (MuJoCo stand-in for welded arms).
+Fixed-arm policies (no arm actor) have the arms locked at 0 by MuJoCo joint-limit constraints on the range [0, 0]
+(the trainer welds them).
 Policies whose actors observe all 18 joints in an order the sidecar does not give (CTCE) are refused.
 
 Usage: sim2sim.py POLICY_DIR [--envs N] [--seconds S] [--command VX,VY,WZ] [--seed K] [--json FILE] [--check-walks]
@@ -93,10 +94,14 @@ class Robot:
                 self.kp[j], self.kd[j], self.effort[j], self.default[j] = a.kp[k], a.kd[k], a.effort[k], a.default[k]
                 self.driven[j] = True
         if not self.driven.all():
-            # Fixed arms: hold the undriven joints at 0, stiffly (the trainer welds them).
-            arm_kp, arm_kd = 60.0, 2.0
-            self.kp[~self.driven], self.kd[~self.driven] = 10 * arm_kp, 10 * arm_kd
-            self.effort[~self.driven] = 1e3
+            # Fixed arms: the trainer welds the undriven joints at 0. Here they are locked by MuJoCo's own joint-limit
+            # constraint on the range [0, 0] (stiff and implicit, so stable at 5 ms, which a stiff explicit PD is not).
+            for k in np.flatnonzero(~self.driven):
+                j = self.model.joint(humanoid.JOINT_NAMES[k]).id
+                self.model.jnt_limited[j] = 1
+                self.model.jnt_range[j] = [0.0, 0.0]
+                self.model.jnt_solref[j] = humanoid.STIFF_SOLREF
+                self.model.jnt_solimp[j] = humanoid.STIFF_SOLIMP
         self.coupling = all(a.meta["extra"].get("knee_ankle_coupling", False) for a in actors.values() if any(j in (3, 8) for j in a.joints))
         self.last = {name: np.zeros(a.action_dim) for name, a in actors.items()}
         self.targets = self.default.copy()
