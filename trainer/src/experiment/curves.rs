@@ -96,14 +96,9 @@ pub fn evaluate(
             md.push_str("| condition | value | seeds | iterations |\n|---|---:|---:|---:|\n");
             for c in &experiment.conditions {
                 if let Some(v) = table.get(&c.name) {
-                    md.push_str(&format!(
-                        "| {} | {:.4} ± {:.4} | {} | {} |\n",
-                        c.label,
-                        v["mean"].as_f64().unwrap_or(f64::NAN),
-                        v["std"].as_f64().unwrap_or(f64::NAN),
-                        v["seeds"],
-                        v["iterations"]
-                    ));
+                    let seeds = v["seeds"].as_u64().unwrap_or(0) as usize;
+                    let m = MeanStd { mean: v["mean"].as_f64().unwrap_or(f64::NAN), std: v["std"].as_f64().unwrap_or(f64::NAN) };
+                    md.push_str(&format!("| {} | {} | {seeds} | {} |\n", c.label, super::report::fmt_ms(&m, seeds), v["iterations"]));
                 }
             }
             per_role.insert(role.into(), serde_json::Value::Object(table));

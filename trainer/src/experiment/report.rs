@@ -182,6 +182,14 @@ pub fn evaluate_all(experiment: &Experiment, policies: &[PolicyRun], results_dir
          unfinished run also keeps its full checkpoint there (`resume.json`), from which the command above continues it.\n\n",
     );
     md.push_str(&runs_md);
+    let absent: Vec<String> = experiment.runs().into_iter().filter(|r| !policies.iter().any(|p| p.state.run.name == r.name)).map(|r| r.name).collect();
+    if !absent.is_empty() {
+        md.push_str(&format!(
+            "\nNot trained yet, so missing from every table and figure below: {} (`trainer experiment {} --only RUN` trains one).\n",
+            absent.join(", "),
+            experiment.name
+        ));
+    }
     if policies.iter().any(|p| !p.state.finished()) {
         md.push_str("\nUnfinished runs are evaluated at their newest checkpoint (`--partial`); their numbers are not final.\n");
     }
