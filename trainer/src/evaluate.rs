@@ -102,7 +102,7 @@ impl MeanStd {
 
 /// Running sums of two series of one robot, for its standard deviations, correlation and regression slope.
 #[derive(Clone, Copy, Debug, Default)]
-struct PairSums {
+pub(crate) struct PairSums {
     n: f64,
     x: f64,
     y: f64,
@@ -112,7 +112,7 @@ struct PairSums {
 }
 
 impl PairSums {
-    fn add(&mut self, x: f64, y: f64) {
+    pub(crate) fn add(&mut self, x: f64, y: f64) {
         self.n += 1.0;
         self.x += x;
         self.y += y;
@@ -138,7 +138,7 @@ impl PairSums {
         1.0 - (sum / self.var_y()).sqrt()
     }
     /// Slope of the least-squares line of `x` on `y`.
-    fn slope_x_on_y(&self) -> f64 {
+    pub(crate) fn slope_x_on_y(&self) -> f64 {
         self.cov() / self.var_y()
     }
 }

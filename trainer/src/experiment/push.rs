@@ -132,12 +132,9 @@ pub fn cam_trace(
         let slope_on_legs = |part: usize| -> f64 {
             let per_robot: Vec<f64> = (0..envs)
                 .map(|i| {
-                    let (x, y): (Vec<f64>, Vec<f64>) = after.iter().map(|s| (s[i][1], s[i][part])).unzip();
-                    let n = x.len() as f64;
-                    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
-                    let cov = x.iter().zip(&y).map(|(a, b)| (a - mx) * (b - my)).sum::<f64>();
-                    let var = x.iter().map(|a| (a - mx) * (a - mx)).sum::<f64>();
-                    cov / var
+                    let mut sums = crate::evaluate::PairSums::default();
+                    after.iter().for_each(|s| sums.add(s[i][part], s[i][1]));
+                    sums.slope_x_on_y()
                 })
                 .collect();
             MeanStd::of(&per_robot).mean
