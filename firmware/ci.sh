@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# CI for the firmware: the host writes the golden outputs (and fails if the committed file is stale), the
+# CI for the firmware: the host writes the golden outputs (and fails if the committed file is stale; the control
+# step's golden walk is checked by `cargo test -p trainer --test control_step`), the
 # firmware (release, and a debug build with overflow checks) runs under QEMU on the Cortex-M4F (mps2-an386)
 # and the Cortex-M7 (mps2-an500) and must exit 0, i.e. every output bit-identical to the host's. Every QEMU
 # run is under `timeout`: a hang fails. Then the instruction-count benchmark (skipped with a message where
@@ -21,8 +22,12 @@ qemu-system-arm --version | head -1
 echo "== firmware: host tests of cam-estimator (golden file up to date, estimator against the reference)"
 cargo test -p cam-estimator --locked
 
-echo "== firmware: the estimator alone builds for thumbv7em (no_std, no alloc)"
-cargo build -p cam-estimator --release --target thumbv7em-none-eabihf --locked
+echo "== firmware: host tests of humanoid-control (packed actor = plain network bit for bit, layouts, refusals)"
+cargo test -p humanoid-control --locked
+echo "   (the control step against the trainer and the golden walk's freshness: cargo test -p trainer --test control_step)"
+
+echo "== firmware: the estimator, the control step and the policy crate build for thumbv7em (no_std, no alloc)"
+cargo build -p cam-estimator -p humanoid-control -p humanoid-policy --release --target thumbv7em-none-eabihf --locked
 
 run_qemu() {  # elf, machine, extra args
     local out status
@@ -31,7 +36,7 @@ run_qemu() {  # elf, machine, extra args
         -kernel "$1" 2>&1)
     status=$?
     set -e
-    echo "$out" | grep -E '^(case|refusals|stack|PASS|FAIL|MISMATCH|HardFault)' || true
+    echo "$out" | grep -E '^(case|refusals|control|stack|PASS|FAIL|MISMATCH|HardFault)' || true
     if [ "$status" = 124 ]; then echo "firmware: QEMU $2 timed out (hang)"; return 1; fi
     if [ "$status" != 0 ]; then echo "firmware: QEMU $2 exited $status"; echo "$out" | tail -20; return 1; fi
     echo "$out" | grep -q '^PASS' || { echo "firmware: no PASS line on $2"; return 1; }

@@ -61,7 +61,8 @@ iters_b=$(grep -o 'ITERS_B: u32 = [0-9]*' src/bench.rs | grep -o '[0-9]*$')
 # kernel name in the report -> marker stem in src/bench.rs
 kernels=(cam_estimate:cam_estimate centroidal_map:centroidal_map reference_cam:reference_cam
          cam_estimate_and_reference:joint cam_rate:cam_rate
-         generated::centroidal_momentum:gen_momentum generated::centroidal_map:gen_map)
+         generated::centroidal_momentum:gen_momentum generated::centroidal_map:gen_map
+         control_step:control_step "control_step: observe":observe "control_step: leg actor":leg_actor)
 region_args() {  # elf -> the plugin's arguments, one region per marker pair
     local args="" k stem r s e
     for k in "${kernels[@]}"; do
@@ -75,12 +76,12 @@ region_args() {  # elf -> the plugin's arguments, one region per marker pair
     echo "$args"
 }
 
-run_board() {  # board, cpu args, label, ELF
+run_board() {  # board, cpu args, label, ELF [, "nocheck": the image's golden check is expected to fail]
     local log=$PLUGIN_DIR/region-$1.log out=$PLUGIN_DIR/stdout-$1.txt ELF=$4 args
     args=$(region_args "$ELF")
     rm -f "$log"
     timeout 120 qemu-system-arm -machine "$1" $2 -nographic -semihosting-config enable=on,target=native \
-        -plugin "$PLUGIN_DIR/libregion.so$args" -d plugin -D "$log" -kernel "$ELF" > "$out"
+        -plugin "$PLUGIN_DIR/libregion.so$args" -d plugin -D "$log" -kernel "$ELF" > "$out" || [ "${5:-}" = nocheck ]
     echo
     echo "### $3 (QEMU $1), f32, release: guest instructions per call"
     echo
@@ -97,7 +98,7 @@ run_board() {  # board, cpu args, label, ELF
     echo
     echo "stack high-water mark per call (bytes, painted):"
     grep '^stack ' "$out" | sed 's/^stack /  /'
-    grep -q '^PASS' "$out" || { echo "bench: the firmware's bit-exact check failed on $1"; cat "$out"; exit 1; }
+    [ "${5:-}" = nocheck ] || grep -q '^PASS' "$out" || { echo "bench: the firmware's bit-exact check failed on $1"; cat "$out"; exit 1; }
 }
 run_board mps2-an386 "-cpu cortex-m4" "Cortex-M4F" "$ELF"
 run_board mps2-an500 "" "Cortex-M7, the same ELF" "$ELF"
@@ -106,6 +107,32 @@ run_board mps2-an500 "" "Cortex-M7, the same ELF" "$ELF"
 RUSTFLAGS="-C link-arg=-Tlink.x -C target-cpu=cortex-m7" CARGO_TARGET_DIR=$FW/target/m7 \
     cargo build --release --locked --quiet
 run_board mps2-an500 "" "Cortex-M7, built with -C target-cpu=cortex-m7" "$FW/target/m7/thumbv7em-none-eabihf/release/cam-firmware"
+flash_report() {  # ELF
+    echo
+    echo "flash (bytes) of the policy's weights, from the symbol table:"
+    nm -S -t d --size-sort "$1" | awk '/humanoid_policy/ { n = $2 + 0; total += n } END { print "  weights " total }'
+    size -A "$1" | awk '$1 == ".text" || $1 == ".rodata" { print "  image " $1 " " $2 }'
+}
+flash_report "$ELF"
+
+# The paper's network size (both actors 3×256) with pseudo-random weights: a copy of the firmware linked against
+# that policy crate, 4 MiB of flash (the mps2 boards' code RAM; no 1 MiB part holds it). Its golden check fails by
+# construction (other weights); only the counts, the stack and the sizes are read.
+if [ "${FIRMWARE_BENCH_PAPER:-0}" = 1 ]; then
+    P=$FW/target/paper-size
+    rm -rf "$P" && mkdir -p "$P/fw"
+    bash ../scripts/paper_size_policy.sh "$P/policy"
+    cp -r Cargo.toml Cargo.lock build.rs .cargo src "$P/fw/"
+    sed 's/LENGTH = 1024K/LENGTH = 4096K/' memory.x > "$P/fw/memory.x"
+    root=$(cd .. && pwd)
+    sed -i -e "s|path = \"../estimator\"|path = \"$root/estimator\"|" -e "s|path = \"../control\"|path = \"$root/control\"|" \
+        -e "s|path = \"../policy\"|path = \"$P/policy\"|" -e "s|path = \"../../generated\"|path = \"$root/../generated\"|" "$P/fw/Cargo.toml"
+    (cd "$P/fw" && CARGO_TARGET_DIR=$P/target cargo build --release --quiet)
+    PELF=$P/target/thumbv7em-none-eabihf/release/cam-firmware
+    run_board mps2-an386 "-cpu cortex-m4" "Cortex-M4F, paper-size actors (3×256, random weights)" "$PELF" nocheck
+    flash_report "$PELF"
+fi
+
 echo
-echo "Goals (M4F, f32): cam_estimate <= 4000, centroidal_map (A_G) <= 8000 instructions; stack <= 4096 bytes."
-echo "The first two tables run one ELF (generic thumbv7em-none-eabihf code, single-precision FPU) on both boards."
+echo "Goals (M4F, f32): cam_estimate <= 4000, centroidal_map (A_G) <= 8000 instructions; stack <= 4096 bytes;"
+echo "control_step (CPU-preset networks) <= 300000 instructions, stack <= 8192 bytes."

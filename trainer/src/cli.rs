@@ -38,6 +38,9 @@ const USAGE: &str = "usage:
   trainer export --checkpoint CHECKPOINT [--out DIR]
                  each actor as ONNX (normaliser inside, output = policy mean) + a JSON sidecar
                  (observation/action layout, joint order, gains, default pose); default DIR: <checkpoint dir>/onnx
+  trainer export --checkpoint CHECKPOINT --firmware DIR [--name PACKAGE]
+                 the actors as a no_std crate of f32 constants for the firmware's control step
+                 (humanoid-control); default PACKAGE: humanoid-policy
   trainer experiment list | NAME [--only RUN] [--shard I/N] [--train-only|--eval-only] [--partial] [--status]
                  trains (resumably) and evaluates one of the paper's experiments into trainer/results/NAME
                  (`trainer experiment --help` for the options)
@@ -470,14 +473,29 @@ fn play(args: &[String], many: bool) -> Result<(), String> {
 }
 
 fn export(args: &[String]) -> Result<(), String> {
-    let o = Options::parse(args, &["checkpoint", "out"], &[])?;
+    let o = Options::parse(args, &["checkpoint", "out", "firmware", "name"], &[])?;
     if !o.overrides.is_empty() {
         return Err(format!("unexpected arguments {:?}", o.overrides));
     }
-    let checkpoint = resolve_checkpoint(o.value("checkpoint").ok_or("--checkpoint FILE|RUN_DIR is required")?)?;
+    let given = o.value("checkpoint").ok_or("--checkpoint FILE|RUN_DIR is required")?;
+    let checkpoint = resolve_checkpoint(given)?;
     let mut config = config_beside(&checkpoint)?;
     config.num_envs = 1;
     let env = HumanoidEnv::new(&config)?;
+    if let Some(dir) = o.value("firmware") {
+        if o.value("out").is_some() {
+            return Err("--out (ONNX) and --firmware (crate) are separate exports: give one".into());
+        }
+        let name = o.value("name").unwrap_or(crate::firmware_export::DEFAULT_CRATE_NAME);
+        let label = checkpoint.display().to_string();
+        for w in crate::firmware_export::write_firmware_crate(&checkpoint, &label, &env, Path::new(dir), name)? {
+            println!("wrote {}", w.display());
+        }
+        return Ok(());
+    }
+    if o.value("name").is_some() {
+        return Err("--name names the --firmware crate".into());
+    }
     let out = o
         .value("out")
         .map(PathBuf::from)

@@ -437,8 +437,7 @@ impl HumanoidEnv {
         let noisy = !critic && self.actor_noise[agent];
         let step_period = self.config.task.step_period;
         out.par_chunks_mut(dim).zip(self.states.par_iter_mut()).for_each(|(o, s)| {
-            let phi = phase(s.episode_step, step_period);
-            layout.fill(&s.view, &s.command, phi, &s.actions, noisy, &mut s.rng, o);
+            layout.fill(&s.view, &s.command, s.episode_step, step_period, &s.actions, noisy, &mut s.rng, o);
         });
     }
 

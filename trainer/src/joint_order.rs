@@ -12,19 +12,8 @@
 //! Each table maps a position in the policy's order to the Pinocchio joint index (0-based, joint `k` is
 //! `q[7 + k]`, `v[6 + k]`).
 
-/// Number of leg joints (the leg agent's actions).
-pub const NUM_LEG_JOINTS: usize = 10;
-/// Number of arm joints (the arm agent's actions).
-pub const NUM_ARM_JOINTS: usize = 8;
-/// Number of actuated joints (the generated model's).
-pub const NUM_JOINTS: usize = humanoid_dynamics::NUM_JOINTS;
-
-/// Lab (IsaacLab articulation) order of all 18 joints, as Pinocchio joint indices.
-pub const LAB_ORDER: [usize; NUM_JOINTS] = [0, 5, 10, 14, 1, 6, 11, 15, 2, 7, 12, 16, 3, 8, 13, 17, 4, 9];
-/// The leg agent's joints in its action/observation order, as Pinocchio joint indices.
-pub const LEG_ORDER: [usize; NUM_LEG_JOINTS] = [0, 5, 1, 6, 2, 7, 3, 8, 4, 9];
-/// The arm agent's joints in its action/observation order, as Pinocchio joint indices.
-pub const ARM_ORDER: [usize; NUM_ARM_JOINTS] = [10, 14, 11, 15, 12, 16, 13, 17];
+// The tables themselves live in the control step's crate (the firmware builds the same observations).
+pub use humanoid_control::{ARM_ORDER, LAB_ORDER, LEG_ORDER, NUM_ARM_JOINTS, NUM_JOINTS, NUM_LEG_JOINTS};
 
 /// Pinocchio indices of the right and left knee.
 pub const KNEES: [usize; 2] = [humanoid_sim::config::RIGHT_KNEE, humanoid_sim::config::LEFT_KNEE];

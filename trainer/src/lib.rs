@@ -7,6 +7,7 @@ pub mod evaluate;
 pub mod experiment;
 pub mod export;
 pub mod figures;
+pub mod firmware_export;
 pub mod joint_order;
 pub mod policy;
 pub mod progress;

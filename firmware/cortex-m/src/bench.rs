@@ -5,7 +5,9 @@
 //! instructions in each region; `(b − a) / (ITERS_B − ITERS_A)` is the cost of one call, loop and
 //! `black_box` overhead included (a handful of instructions), marker overhead excluded.
 
+use crate::control::{command, policy, sensors};
 use crate::state::STATES;
+use humanoid_control::{control_step, observe, ControlState};
 use cam_estimator::{cam_estimate, cam_estimate_and_reference, cam_rate, centroidal_map, reference_cam};
 use core::hint::black_box;
 
@@ -50,6 +52,14 @@ macro_rules! kernels {
     };
 }
 
+/// The control step's inputs for the benchmark: the committed policy, tick 100 of the golden walk.
+fn control_inputs() -> (humanoid_control::Policy<'static>, humanoid_control::Sensors, humanoid_control::VelocityCommand<f32>) {
+    match policy() {
+        Ok(p) => (p, sensors(100), command()),
+        Err(_) => loop {},
+    }
+}
+
 kernels! {
     cam_estimate: bench_cam_estimate_a_start bench_cam_estimate_a_end bench_cam_estimate_b_start bench_cam_estimate_b_end (10)
         => |s| cam_estimate(black_box(&s.q), black_box(&s.v));
@@ -65,4 +75,10 @@ kernels! {
         => |s| { let mut h = [0.0f32; 6]; humanoid_dynamics::f32::centroidal_momentum(black_box(&s.q), black_box(&s.v), &mut h); black_box(h) };
     generated_centroidal_map: bench_gen_map_a_start bench_gen_map_a_end bench_gen_map_b_start bench_gen_map_b_end (70)
         => |s| { let mut m = [[0.0f32; 24]; 6]; humanoid_dynamics::f32::centroidal_map(black_box(&s.q), &mut m); black_box(m) };
+    control_step: bench_control_step_a_start bench_control_step_a_end bench_control_step_b_start bench_control_step_b_end (80)
+        => |_s| { let (p, x, c) = black_box(control_inputs()); let mut st = black_box(ControlState::default()); control_step(&p, &x, &c, &mut st) };
+    observe: bench_observe_a_start bench_observe_a_end bench_observe_b_start bench_observe_b_end (90)
+        => |_s| { let (_, x, c) = black_box(control_inputs()); observe(&x, &c) };
+    leg_actor: bench_leg_actor_a_start bench_leg_actor_a_end bench_leg_actor_b_start bench_leg_actor_b_end (100)
+        => |_s| { let (p, _, _) = black_box(control_inputs()); let o = black_box([0.1f32; 49]); let mut a = [0.0f32; 10]; (p.leg.forward(&o, &mut a), black_box(a)) };
 }

@@ -1,6 +1,7 @@
 //! Firmware for a Cortex-M4F (QEMU `mps2-an386`) or Cortex-M7 (`mps2-an500`): runs the onboard CAM
-//! estimator (`cam-estimator`, f32) on the golden states the host computed, compares every output bit
-//! for bit, checks the refusals of bad input, runs the benchmark regions for the instruction-count
+//! estimator (`cam-estimator`, f32) on the golden states the host computed and the whole control step
+//! (`humanoid-control` with the committed policy) over the host's golden walking sequence, compares every
+//! output bit for bit, checks the refusals of bad input, runs the benchmark regions for the instruction-count
 //! plugin and reports the stack high-water mark of each call. Output goes over semihosting; QEMU exits
 //! 0 only when every output is bit-identical to the host's and every refusal is as documented.
 #![no_std]
@@ -8,6 +9,9 @@
 
 mod bench;
 mod check;
+mod control;
+#[rustfmt::skip]
+mod control_golden;
 #[rustfmt::skip]
 mod golden;
 mod stack;
@@ -20,7 +24,7 @@ use panic_semihosting as _;
 #[entry]
 fn main() -> ! {
     hprintln!("cam-firmware: {} golden cases", golden::CASES.len());
-    let failures = check::golden_cases() + check::refusals();
+    let failures = check::golden_cases() + check::refusals() + control::golden_sequence();
     bench::run();
     hprintln!(
         "bench: {} kernels, regions of {} and {} calls",

@@ -1,5 +1,6 @@
 //! Stack high-water mark of one call, by painting the stack below the current stack pointer.
 
+use crate::control::{command, policy, sensors};
 use crate::state::STATES;
 use cam_estimator::{cam_estimate, cam_estimate_and_reference, cam_rate, centroidal_map, reference_cam};
 use core::hint::black_box;
@@ -58,5 +59,12 @@ pub const CALLS: &[(&str, fn())] = &[
     ("cam_rate", || {
         let s = black_box(&STATES[2]);
         let _ = black_box(cam_rate(&s.q, &s.v, &s.a));
+    }),
+    ("control_step", || {
+        if let Ok(p) = policy() {
+            let (x, c) = (black_box(sensors(100)), black_box(command()));
+            let mut state = humanoid_control::ControlState::default();
+            let _ = black_box(humanoid_control::control_step(black_box(&p), &x, &c, &mut state));
+        }
     }),
 ];

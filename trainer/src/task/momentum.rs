@@ -3,32 +3,18 @@
 
 use humanoid_dynamics::{NQ, NV};
 
-/// CAM quantities of one robot.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct CamTerms {
-    /// `[(Rᵀk)_x, (Rᵀk)_y, k_z]` [kg·m²/s]: k the centroidal angular momentum (world-aligned axes).
-    pub cam: [f64; 3],
-    /// The reference CAM `A_G·v̂` (`v̂ = [c_vx, c_vy, 0, 0, 0, c_ωz, 0…]`) in the same mixed frame.
-    pub cam_reference: [f64; 3],
-    /// `Σ_{i∈{x,y}} (Rᵀk)_i·(Rᵀk̇)_i`, `k̇ = (Ȧ_G·v + A_G·v̇)_angular`.
-    pub cam_xy_growth: f64,
-}
-
-/// Computes [`CamTerms`] at `(q, v, v̇)` for `command` with the onboard estimator ([`cam_estimator`],
-/// f32: the firmware's code and precision). Inputs the estimator refuses (non-finite, non-unit
-/// quaternion) give NaN terms, which the environment treats as a non-finite state.
-pub fn cam_terms(q: &[f64; NQ], v: &[f64; NV], v_dot: &[f64; NV], command: &[f64; 3]) -> CamTerms {
+/// `Σ_{i∈{x,y}} (Rᵀk)_i·(Rᵀk̇)_i` at `(q, v, v̇)`, `k̇ = (Ȧ_G·v + A_G·v̇)_angular` (the CAM-damping reward's
+/// argument, docs/paper.md D2), from the onboard estimator's [`cam_estimator::cam_rate`] in f32. A state the
+/// estimator refuses (non-finite, non-unit quaternion) gives NaN, which the environment treats as a
+/// non-finite state. (The observed CAM terms come from [`humanoid_control::observe`], see
+/// [`crate::task::robot_view`].)
+pub fn cam_xy_growth(q: &[f64; NQ], v: &[f64; NV], v_dot: &[f64; NV]) -> f64 {
     let q32: [f32; NQ] = core::array::from_fn(|i| q[i] as f32);
     let v32: [f32; NV] = core::array::from_fn(|i| v[i] as f32);
     let a32: [f32; NV] = core::array::from_fn(|i| v_dot[i] as f32);
-    let c = cam_estimator::VelocityCommand { vx: command[0] as f32, vy: command[1] as f32, wz: command[2] as f32 };
-    match (cam_estimator::cam_rate(&q32, &v32, &a32), cam_estimator::reference_cam(&q32, &c)) {
-        (Ok(rate), Ok(reference)) => CamTerms {
-            cam: [rate.cam_base[0].into(), rate.cam_base[1].into(), rate.cam_world[2].into()],
-            cam_reference: reference.mixed_cam.map(f64::from),
-            cam_xy_growth: rate.damping_product().into(),
-        },
-        _ => CamTerms { cam: [f64::NAN; 3], cam_reference: [f64::NAN; 3], cam_xy_growth: f64::NAN },
+    match cam_estimator::cam_rate(&q32, &v32, &a32) {
+        Ok(rate) => rate.damping_product().into(),
+        Err(_) => f64::NAN,
     }
 }
 
@@ -79,10 +65,26 @@ mod tests {
 
     #[test]
     fn cam_terms_match_f64_within_f32_precision() {
-        let (q, v) = state();
+        let (mut q, v) = state();
+        q[0] = 3.0; // far from the origin, walking: the observed CAM does not depend on the base position
+        q[1] = -2.0;
         let a: [f64; NV] = core::array::from_fn(|i| 0.5 * ((i as f64) * 0.4).sin());
         let command = [0.5, -0.2, 0.8];
-        let t = cam_terms(&q, &v, &a, &command);
+        // The sensors a robot in (q, v) reads; base CoM velocity and height do not enter the CAM.
+        let mut sensors = humanoid_control::Sensors {
+            base_quaternion: [q[3] as f32, q[4] as f32, q[5] as f32, q[6] as f32],
+            base_ang_vel: [v[3] as f32, v[4] as f32, v[5] as f32],
+            ..Default::default()
+        };
+        for k in 0..18 {
+            sensors.joint_pos[k] = q[7 + k] as f32;
+            sensors.joint_vel[k] = v[6 + k] as f32;
+        }
+        let c32 = humanoid_control::VelocityCommand { vx: 0.5, vy: -0.2, wz: 0.8 };
+        let observed = humanoid_control::observe(&sensors, &c32).unwrap();
+        let cam = observed.cam.map(f64::from);
+        let cam_reference = observed.cam_reference.map(f64::from);
+        let cam_xy_growth = cam_xy_growth(&q, &v, &a);
         // f64 reference: h = A v, k in world; mixed frame = (Rᵀk)_xy, k_z.
         let (mut map, mut rate) = ([[0.0; NV]; 6], [[0.0; NV]; 6]);
         humanoid_dynamics::f64::centroidal_map_and_time_variation(&q, &v, &mut map, &mut rate);
@@ -97,10 +99,10 @@ mod tests {
         let expected_cam = [kb[0], kb[1], k[2]];
         let expected_ref = [krb[0], krb[1], kref[2]];
         for i in 0..3 {
-            assert!((t.cam[i] - expected_cam[i]).abs() < 1e-5 * (1.0 + expected_cam[i].abs()), "cam {i}");
-            assert!((t.cam_reference[i] - expected_ref[i]).abs() < 1e-5 * (1.0 + expected_ref[i].abs()), "ref {i}");
+            assert!((cam[i] - expected_cam[i]).abs() < 1e-5 * (1.0 + expected_cam[i].abs()), "cam {i}");
+            assert!((cam_reference[i] - expected_ref[i]).abs() < 1e-5 * (1.0 + expected_ref[i].abs()), "ref {i}");
         }
         let growth = kb[0] * kdb[0] + kb[1] * kdb[1];
-        assert!((t.cam_xy_growth - growth).abs() < 1e-4 * (1.0 + growth.abs()), "{} vs {growth}", t.cam_xy_growth);
+        assert!((cam_xy_growth - growth).abs() < 1e-4 * (1.0 + growth.abs()), "{cam_xy_growth} vs {growth}");
     }
 }

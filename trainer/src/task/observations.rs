@@ -1,101 +1,16 @@
 //! Observation layouts (docs/paper.md §2): which terms, in which order, with which noise.
 //!
-//! Terms are concatenated in order, unscaled and unclipped (normalisation happens in the networks).
+//! The terms, their sizes, names and noise levels, and the arithmetic that turns a robot's state into them are
+//! the control step's ([`humanoid_control`]: the firmware computes the same observations, bit for bit); this
+//! module adds the layouts of every variant (critics, centralised and single-agent actors) and the training
+//! noise. Terms are concatenated in order, unscaled and unclipped (normalisation happens in the networks).
 //! Actor groups add zero-mean Gaussian noise per element and step with the listed σ; critics are clean.
-//! Joint terms use the policies' joint orders ([`crate::joint_order`]).
 
-use super::gait::phase_features;
 use super::view::{ActionHistory, RobotView};
-use crate::joint_order::{ARM_ORDER, LAB_ORDER, LEG_ORDER};
+pub use humanoid_control::{Joints, ObsTerm};
+use humanoid_control::{phase_features, write_observation, ObservationInputs, ARM_ACTOR_TERMS, LEG_ACTOR_TERMS};
 use multi_agent_ppo::Rng;
 use serde::Serialize;
-
-/// A set of joints in a policy order.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Joints {
-    /// The 10 leg joints, leg-agent order.
-    Legs,
-    /// The 8 arm joints, arm-agent order.
-    Arms,
-    /// All 18 joints, Lab order.
-    All,
-}
-
-impl Joints {
-    /// Pinocchio indices in this order.
-    pub fn order(self) -> &'static [usize] {
-        match self {
-            Joints::Legs => &LEG_ORDER,
-            Joints::Arms => &ARM_ORDER,
-            Joints::All => &LAB_ORDER,
-        }
-    }
-}
-
-/// One observation term.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum ObsTerm {
-    /// World z of the base [m] (1).
-    BaseHeight,
-    /// Base CoM velocity, base frame [m/s] (3).
-    BaseLinVel,
-    /// Base yaw [rad] (1).
-    BaseHeading,
-    /// Base angular velocity, base frame [rad/s] (3).
-    BaseAngVel,
-    /// Gravity direction in the base frame (3).
-    ProjectedGravity,
-    /// Command `(v_x, v_y, ω_z)` (3).
-    VelocityCommands,
-    /// `(sin 2πφ, cos 2πφ)` (2).
-    Phase,
-    /// Absolute joint positions [rad].
-    JointPos(Joints),
-    /// Joint velocities [rad/s].
-    JointVel(Joints),
-    /// The previous raw action on these joints.
-    LastAction(Joints),
-    /// Mixed-frame CAM `[(Rᵀk)_x, (Rᵀk)_y, k_z]` (3).
-    Cam,
-    /// Mixed-frame reference CAM (3).
-    CamReference,
-}
-
-impl ObsTerm {
-    /// Number of values.
-    pub fn dim(self) -> usize {
-        match self {
-            ObsTerm::BaseHeight | ObsTerm::BaseHeading => 1,
-            ObsTerm::Phase => 2,
-            ObsTerm::JointPos(j) | ObsTerm::JointVel(j) | ObsTerm::LastAction(j) => j.order().len(),
-            _ => 3,
-        }
-    }
-    /// The term's name (the paper's).
-    pub fn name(self) -> String {
-        let joints = |j: Joints| match j {
-            Joints::Legs => "leg_",
-            Joints::Arms => "arm_",
-            Joints::All => "",
-        };
-        match self {
-            ObsTerm::BaseHeight => "base_height".into(),
-            ObsTerm::BaseLinVel => "base_lin_vel".into(),
-            ObsTerm::BaseHeading => "base_heading".into(),
-            ObsTerm::BaseAngVel => "base_ang_vel".into(),
-            ObsTerm::ProjectedGravity => "projected_gravity".into(),
-            ObsTerm::VelocityCommands => "velocity_commands".into(),
-            ObsTerm::Phase => "phase_sin_cos".into(),
-            ObsTerm::JointPos(j) => format!("{}joint_pos", joints(j)),
-            ObsTerm::JointVel(j) => format!("{}joint_vel", joints(j)),
-            ObsTerm::LastAction(j) => format!("last_{}action", joints(j)),
-            ObsTerm::Cam => "CAM".into(),
-            ObsTerm::CamReference => "CAM_des".into(),
-        }
-    }
-}
 
 /// A term with its noise σ (0 = none).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -118,22 +33,6 @@ pub struct ObservationLayout {
 /// Where each term lies in the observation vector: `(name, start, length)`.
 pub type TermRanges = Vec<(String, usize, usize)>;
 
-impl ObsTerm {
-    /// The σ of this term's Gaussian noise in an actor group (docs/paper.md §2.1, §2.2): 0.05 base height,
-    /// base velocities, projected gravity and joint positions; 0.01 heading; 1.0 joint velocities; 0.1 last
-    /// action and CAM; none on the command, the phase and CAM_des. The one table of noise levels: every actor
-    /// layout (and the centralised actors of CTCE) takes its σ from here.
-    pub fn actor_noise(self) -> f64 {
-        match self {
-            ObsTerm::BaseHeight | ObsTerm::BaseLinVel | ObsTerm::BaseAngVel | ObsTerm::ProjectedGravity | ObsTerm::JointPos(_) => 0.05,
-            ObsTerm::BaseHeading => 0.01,
-            ObsTerm::JointVel(_) => 1.0,
-            ObsTerm::LastAction(_) | ObsTerm::Cam => 0.1,
-            ObsTerm::VelocityCommands | ObsTerm::Phase | ObsTerm::CamReference => 0.0,
-        }
-    }
-}
-
 impl ObservationLayout {
     /// An actor group: `terms` in order, each with its [`ObsTerm::actor_noise`].
     pub fn actor(name: &str, terms: &[ObsTerm]) -> Self {
@@ -143,44 +42,14 @@ impl ObservationLayout {
         }
     }
 
-    /// The leg actor, 49 values (§2.1).
+    /// The leg actor, 49 values (§2.1): [`humanoid_control::LEG_ACTOR_TERMS`].
     pub fn leg_actor() -> Self {
-        use ObsTerm::*;
-        Self::actor(
-            "leg_actor",
-            &[
-                BaseHeight,
-                BaseLinVel,
-                BaseHeading,
-                BaseAngVel,
-                ProjectedGravity,
-                VelocityCommands,
-                Phase,
-                JointPos(Joints::Legs),
-                JointVel(Joints::Legs),
-                LastAction(Joints::Legs),
-                Cam,
-            ],
-        )
+        Self::actor("leg_actor", &LEG_ACTOR_TERMS)
     }
-    /// The arm actor, 41 values (§2.2): no command, no phase, no leg joints.
+    /// The arm actor, 41 values (§2.2): [`humanoid_control::ARM_ACTOR_TERMS`] (no command, no phase, no leg
+    /// joints).
     pub fn arm_actor() -> Self {
-        use ObsTerm::*;
-        Self::actor(
-            "arm_actor",
-            &[
-                BaseHeight,
-                BaseLinVel,
-                BaseHeading,
-                BaseAngVel,
-                ProjectedGravity,
-                JointPos(Joints::Arms),
-                JointVel(Joints::Arms),
-                LastAction(Joints::Arms),
-                Cam,
-                CamReference,
-            ],
-        )
+        Self::actor("arm_actor", &ARM_ACTOR_TERMS)
     }
     /// The centralised critic of both agents, 76 values (§2.3), clean.
     pub fn critic() -> Self {
@@ -260,53 +129,51 @@ impl ObservationLayout {
         self.terms
             .iter()
             .map(|t| {
-                let r = (t.term.name(), start, t.term.dim());
+                let r = (t.term.name().to_string(), start, t.term.dim());
                 start += t.term.dim();
                 r
             })
             .collect()
     }
 
-    /// Writes the observation into `out` (length [`Self::dim`]); adds noise from `rng` when `noisy`.
+    /// Writes the observation into `out` (length [`Self::dim`]) with the control step's
+    /// [`humanoid_control::write_observation`] from the view's [`humanoid_control::Observed`]; the phase is that of
+    /// `episode_step` policy steps; adds noise from `rng` when `noisy` (term by term, element by element).
+    #[allow(clippy::too_many_arguments)]
     pub fn fill(
         &self,
         view: &RobotView,
         command: &[f64; 3],
-        phase: f64,
+        episode_step: u32,
+        step_period: u32,
         actions: &ActionHistory,
         noisy: bool,
         rng: &mut Rng,
         out: &mut [f32],
     ) {
-        let mut k = 0;
-        for t in &self.terms {
-            let start = k;
-            let mut push = |x: f64| {
-                out[k] = x as f32;
-                k += 1;
-            };
-            match t.term {
-                ObsTerm::BaseHeight => push(view.base_height),
-                ObsTerm::BaseLinVel => view.base_lin_vel.iter().for_each(|&x| push(x)),
-                ObsTerm::BaseHeading => push(view.heading),
-                ObsTerm::BaseAngVel => view.base_ang_vel.iter().for_each(|&x| push(x)),
-                ObsTerm::ProjectedGravity => view.projected_gravity.iter().for_each(|&x| push(x)),
-                ObsTerm::VelocityCommands => command.iter().for_each(|&x| push(x)),
-                ObsTerm::Phase => phase_features(phase).iter().for_each(|&x| push(x)),
-                ObsTerm::JointPos(j) => j.order().iter().for_each(|&i| push(view.joint_pos[i])),
-                ObsTerm::JointVel(j) => j.order().iter().for_each(|&i| push(view.joint_vel[i])),
-                // `current` is the action of the step just simulated: the "last action" of the next decision.
-                ObsTerm::LastAction(j) => j.order().iter().for_each(|&i| push(actions.current[i])),
-                ObsTerm::Cam => view.cam.iter().for_each(|&x| push(x)),
-                ObsTerm::CamReference => view.cam_reference.iter().for_each(|&x| push(x)),
-            }
-            if noisy && t.noise > 0.0 {
-                for o in &mut out[start..k] {
-                    *o += (t.noise * rng.standard_normal()) as f32;
+        let last_action = actions.current.map(|a| a as f32); // exact: the actions are f32 widened to f64
+        let inputs = ObservationInputs {
+            observed: &view.observed,
+            command: command.map(|c| c as f32),
+            phase: phase_features(episode_step, step_period),
+            last_action: &last_action,
+        };
+        let terms: Vec<ObsTerm> = self.terms.iter().map(|t| t.term).collect();
+        if let Err(e) = write_observation(&terms, &inputs, out) {
+            panic!("observation layout {}: {e}", self.name);
+        }
+        if noisy {
+            let mut start = 0;
+            for t in &self.terms {
+                let end = start + t.term.dim();
+                if t.noise > 0.0 {
+                    for o in &mut out[start..end] {
+                        *o += (t.noise * rng.standard_normal()) as f32;
+                    }
                 }
+                start = end;
             }
         }
-        debug_assert_eq!(k, self.dim());
     }
 }
 
@@ -360,9 +227,11 @@ mod tests {
 
     #[test]
     fn values_land_where_the_layout_says_and_noise_only_in_actors() {
-        let mut view = RobotView { base_height: 0.6, joint_pos: DEFAULT_JOINT_POSITIONS, ..Default::default() };
-        view.joint_vel[3] = 2.5; // right knee: leg order index 6, Lab index 12
-        view.cam = [1.0, 2.0, 3.0];
+        let mut view = RobotView::default();
+        view.observed.sensors.base_height = 0.6;
+        view.observed.sensors.joint_pos = DEFAULT_JOINT_POSITIONS.map(|x| x as f32);
+        view.observed.sensors.joint_vel[3] = 2.5; // right knee: leg order index 6, Lab index 12
+        view.observed.cam = [1.0, 2.0, 3.0];
         let mut actions = ActionHistory::default();
         let mut a = [0.0; 18];
         a[14] = 0.7; // left shoulder pitch: arm order index 1
@@ -370,7 +239,7 @@ mod tests {
         let mut rng = Rng::seed_stream(0, 0);
         let critic = ObservationLayout::critic();
         let mut out = vec![0.0f32; critic.dim()];
-        critic.fill(&view, &[0.5, 0.0, 0.1], 0.25, &actions, true, &mut rng, &mut out);
+        critic.fill(&view, &[0.5, 0.0, 0.1], 9, 18, &actions, true, &mut rng, &mut out);
         assert_eq!(out[0], 0.6);
         assert_eq!(out[11..14], [0.5, 0.0, 0.1]);
         assert!((out[14] - 1.0).abs() < 1e-7 && out[15].abs() < 1e-7);
@@ -380,8 +249,8 @@ mod tests {
         let leg = ObservationLayout::leg_actor();
         let mut clean = vec![0.0f32; 49];
         let mut noisy = vec![0.0f32; 49];
-        leg.fill(&view, &[0.5, 0.0, 0.1], 0.25, &actions, false, &mut rng, &mut clean);
-        leg.fill(&view, &[0.5, 0.0, 0.1], 0.25, &actions, true, &mut rng, &mut noisy);
+        leg.fill(&view, &[0.5, 0.0, 0.1], 9, 18, &actions, false, &mut rng, &mut clean);
+        leg.fill(&view, &[0.5, 0.0, 0.1], 9, 18, &actions, true, &mut rng, &mut noisy);
         assert_eq!(clean[26 + 6], 2.5);
         assert_ne!(clean[0], noisy[0]);
         assert_eq!(clean[11..16], noisy[11..16]); // command and phase carry no noise

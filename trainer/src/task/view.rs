@@ -33,6 +33,10 @@ pub struct RobotView {
     pub cam_reference: [f64; 3],
     /// `Σ_{i∈{x,y}} (Rᵀk)_i·(Rᵀk̇)_i` [kg²·m⁴/s³]: the CAM-damping term's argument (docs/paper.md, D2).
     pub cam_xy_growth: f64,
+    /// What the policies observe, as the robot would compute it: the state as `f32` sensor values and the
+    /// control step's [`humanoid_control::observe`] (heading, projected gravity, CAM, reference CAM in `f32`).
+    /// Every observation is written from this; the `f64` fields above serve rewards and terminations.
+    pub observed: humanoid_control::Observed,
 }
 
 impl RobotView {
@@ -50,6 +54,7 @@ impl RobotView {
             .chain(&self.cam)
             .chain(&self.cam_reference)
             .all(|x| x.is_finite())
+            && self.observed.heading.is_finite()
     }
 }
 
