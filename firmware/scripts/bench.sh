@@ -122,7 +122,8 @@ if [ "${FIRMWARE_BENCH_PAPER:-0}" = 1 ]; then
     P=$FW/target/paper-size
     rm -rf "$P" && mkdir -p "$P/fw"
     bash ../scripts/paper_size_policy.sh "$P/policy"
-    cp -r Cargo.toml Cargo.lock build.rs .cargo src "$P/fw/"
+    # (no .cargo copy: $P lies under this folder, whose .cargo/config.toml applies to it as well)
+    cp -r Cargo.toml Cargo.lock build.rs src "$P/fw/"
     sed 's/LENGTH = 1024K/LENGTH = 4096K/' memory.x > "$P/fw/memory.x"
     root=$(cd .. && pwd)
     sed -i -e "s|path = \"../estimator\"|path = \"$root/estimator\"|" -e "s|path = \"../control\"|path = \"$root/control\"|" \
