@@ -192,7 +192,7 @@ pub struct RolloutSummary {
     pub trace: Vec<StepRecord>,
 }
 
-fn correlation(x: &[f64], y: &[f64]) -> f64 {
+pub(crate) fn correlation(x: &[f64], y: &[f64]) -> f64 {
     let n = x.len().min(y.len()) as f64;
     if n < 2.0 {
         return f64::NAN;

@@ -206,8 +206,11 @@ pub struct PushSetup {
     pub command: [f64; 3],
 }
 
-/// Leg-joint deviation [rad RMS over the 10 leg joints] under which a robot counts as back on its undisturbed gait.
+/// Leg-joint deviation [rad RMS over the 10 leg joints] drawn as the joint-space threshold in the figure.
 pub const RECOVERED_BELOW: f64 = 0.05;
+/// Stride-averaged horizontal base velocity difference [m/s] under which a pushed robot counts as back on its
+/// undisturbed gait (heading- and phase-free: see [`Response::velocity_recovery`]).
+pub const VELOCITY_RECOVERED_BELOW: f64 = 0.1;
 
 /// One policy's push response.
 struct Response {
@@ -217,6 +220,25 @@ struct Response {
     deviation: Vec<MeanStd>,
     /// Per robot: seconds from the push until the deviation stays below [`RECOVERED_BELOW`] (NaN: fell).
     recovery: Vec<f64>,
+    /// Per robot: seconds from the push until the pushed robot's base-frame horizontal velocity, averaged over one
+    /// stride (2 steps of the gait clock), stays within [`VELOCITY_RECOVERED_BELOW`] of the same average of the
+    /// undisturbed robot (NaN: fell). Base-frame velocity does not depend on the heading, and a stride average
+    /// not on where in the stride the robot is, so neither a heading change the push leaves behind nor a shifted
+    /// step counts as "not recovered". (The joint-space criterion cannot be met: two undisturbed robots differ
+    /// by about as much as a pushed robot from itself undisturbed; see `between_robots`.)
+    velocity_recovery: Vec<f64>,
+    /// Per robot: the heading change the push left at the end of the rollout [rad], pushed minus undisturbed.
+    heading_change: Vec<f64>,
+    /// Per robot: the leg-joint deviation over the last stride of the rollout [rad RMS].
+    final_deviation: Vec<f64>,
+    /// Per robot: the same after shifting the undisturbed trajectory in time by the best of ±1 stride
+    /// ([`Response::best_shift`]): what remains when a phase shift is allowed.
+    shifted_deviation: Vec<f64>,
+    /// Per robot: that best shift [policy steps; positive: the pushed robot lags].
+    best_shift: Vec<f64>,
+    /// Per robot: the last-stride deviation between this undisturbed robot and the next one (undisturbed, other
+    /// start): how far apart two robots walking the same command are anyway — the floor of "back on the gait".
+    between_robots: Vec<f64>,
     falls: usize,
     /// Per robot: the largest deviation after the push.
     peak_deviation: Vec<f64>,
@@ -235,9 +257,26 @@ fn respond(p: &PolicyRun, s: &PushSetup) -> Result<(Response, f64), String> {
     let steps = (s.seconds / dt).round() as usize;
     let push_step = (s.push_time / dt).round() as usize;
     let n = s.envs;
-    let mut r = Response { mean_parts: Vec::new(), deviation: Vec::new(), recovery: vec![0.0; n], falls: 0, peak_deviation: vec![0.0; n] };
+    let mut r = Response {
+        mean_parts: Vec::new(),
+        deviation: Vec::new(),
+        recovery: vec![0.0; n],
+        velocity_recovery: vec![0.0; n],
+        heading_change: vec![0.0; n],
+        final_deviation: vec![0.0; n],
+        shifted_deviation: vec![0.0; n],
+        best_shift: vec![0.0; n],
+        between_robots: vec![0.0; n],
+        falls: 0,
+        peak_deviation: vec![0.0; n],
+    };
     let mut fell = vec![false; n];
     let mut last_above = vec![f64::NAN; n];
+    // Per step, per robot: pushed minus undisturbed base-frame horizontal velocity; both robots' leg joints.
+    let mut velocity_difference: Vec<Vec<[f64; 2]>> = Vec::with_capacity(steps);
+    let legs = crate::joint_order::LEG_ORDER;
+    let mut legs_pushed: Vec<Vec<[f64; 10]>> = Vec::with_capacity(steps);
+    let mut legs_calm: Vec<Vec<[f64; 10]>> = Vec::with_capacity(steps);
     for k in 0..steps {
         if k == push_step {
             for i in 0..n {
@@ -263,9 +302,21 @@ fn respond(p: &PolicyRun, s: &PushSetup) -> Result<(Response, f64), String> {
             }
             let (qp, qc) = (pushed.view(i).joint_pos, calm.view(i).joint_pos);
             // Over the leg joints, which every variant has (the fixed-arm baseline's arms cannot deviate).
-            let legs = crate::joint_order::LEG_ORDER;
             let e = (legs.iter().map(|&j| (qp[j] - qc[j]) * (qp[j] - qc[j])).sum::<f64>() / legs.len() as f64).sqrt();
             dev.push(e);
+            let (vp, vc) = (pushed.view(i).base_lin_vel, calm.view(i).base_lin_vel);
+            if i == 0 {
+                velocity_difference.push(Vec::with_capacity(n));
+                legs_pushed.push(Vec::with_capacity(n));
+                legs_calm.push(Vec::with_capacity(n));
+            }
+            velocity_difference[k].push([vp[0] - vc[0], vp[1] - vc[1]]);
+            legs_pushed[k].push(core::array::from_fn(|j| qp[legs[j]]));
+            legs_calm[k].push(core::array::from_fn(|j| qc[legs[j]]));
+            if k + 1 == steps {
+                let dh = pushed.view(i).heading - calm.view(i).heading;
+                r.heading_change[i] = dh.sin().atan2(dh.cos());
+            }
             if k >= push_step {
                 r.peak_deviation[i] = r.peak_deviation[i].max(e);
                 if e >= RECOVERED_BELOW {
@@ -277,6 +328,58 @@ fn respond(p: &PolicyRun, s: &PushSetup) -> Result<(Response, f64), String> {
         r.deviation.push(MeanStd::of(&dev));
     }
     let push_t = push_step as f64 * dt;
+    let stride = (2 * p.config.task.step_period.max(1)) as usize;
+    // The last stride, compared with the undisturbed one shifted by −stride..=stride steps.
+    let last = steps.saturating_sub(stride)..steps;
+    let deviation_over_last_stride = |i: usize, shift: isize| -> f64 {
+        let (mut sum, mut count) = (0.0, 0.0);
+        for k in last.clone() {
+            let kc = k as isize + shift;
+            if kc < 0 || kc as usize >= steps {
+                continue;
+            }
+            let (a, b) = (&legs_pushed[k][i], &legs_calm[kc as usize][i]);
+            sum += a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>() / a.len() as f64;
+            count += 1.0;
+        }
+        (sum / count).sqrt()
+    };
+    for i in 0..n {
+        r.final_deviation[i] = deviation_over_last_stride(i, 0);
+        let s = stride as isize;
+        let (best, shift) = (-s..=s).map(|d| (deviation_over_last_stride(i, d), d)).fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a });
+        r.shifted_deviation[i] = best;
+        r.best_shift[i] = shift as f64;
+        let j = (i + 1) % n;
+        let (mut sum, mut count) = (0.0, 0.0);
+        for k in last.clone() {
+            let (a, b) = (&legs_calm[k][i], &legs_calm[k][j]);
+            sum += a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>() / a.len() as f64;
+            count += 1.0;
+        }
+        r.between_robots[i] = (sum / count).sqrt();
+    }
+    for i in 0..n {
+        let mut last_above = f64::NAN;
+        for k in push_step..steps {
+            let from = (k + 1).saturating_sub(stride);
+            let mut mean = [0.0; 2];
+            for row in &velocity_difference[from..=k] {
+                mean[0] += row[i][0] / (k + 1 - from) as f64;
+                mean[1] += row[i][1] / (k + 1 - from) as f64;
+            }
+            if mean[0].hypot(mean[1]) >= VELOCITY_RECOVERED_BELOW {
+                last_above = (k + 1) as f64 * dt;
+            }
+        }
+        r.velocity_recovery[i] = if fell[i] {
+            f64::NAN
+        } else if last_above.is_nan() {
+            0.0
+        } else {
+            last_above - push_t
+        };
+    }
     for i in 0..n {
         r.recovery[i] = if fell[i] {
             f64::NAN
@@ -294,7 +397,7 @@ pub fn evaluate(experiment: &super::Experiment, policies: &[PolicyRun], s: &Push
     let mut panels = Vec::new();
     let mut deviation_lines = Vec::new();
     let mut per_run = serde_json::Map::new();
-    let mut per_condition: Vec<(String, [f64; 3])> = Vec::new();
+    let mut per_condition: Vec<(String, [f64; 10])> = Vec::new();
     let window = (s.push_time - 0.5, s.push_time + 2.5);
     for (k, p) in policies.iter().enumerate() {
         eprintln!("push response: {} ({} robots, {:?} N·m·s at {} s)", p.state.run.name, s.envs, s.impulse, s.push_time);
@@ -321,15 +424,33 @@ pub fn evaluate(experiment: &super::Experiment, policies: &[PolicyRun], s: &Push
             band: r.deviation.iter().enumerate().filter(|(i, _)| in_window(i)).map(|(i, m)| (t(i), m.mean - m.std, m.mean + m.std)).collect(),
             dashed: false,
         });
-        let recovered: Vec<f64> = r.recovery.iter().copied().filter(|x| x.is_finite()).collect();
-        let rec = MeanStd::of(&recovered);
+        let finite = |x: &[f64]| x.iter().copied().filter(|x| x.is_finite()).collect::<Vec<f64>>();
+        let rec = MeanStd::of(&finite(&r.recovery));
+        let vel = MeanStd::of(&finite(&r.velocity_recovery));
         let peak = MeanStd::of(&r.peak_deviation);
+        let abs_heading: Vec<f64> = r.heading_change.iter().map(|h| h.abs()).collect();
+        let heading = MeanStd::of(&abs_heading);
+        let final_dev = MeanStd::of(&r.final_deviation);
+        let shifted = MeanStd::of(&r.shifted_deviation);
+        let abs_shift: Vec<f64> = r.best_shift.iter().map(|s| s.abs()).collect();
+        let shift = MeanStd::of(&abs_shift);
+        let between = MeanStd::of(&r.between_robots);
+        // Does the joint deviation the push leaves behind go with the heading change? (Across robots.)
+        let corr = crate::evaluate::correlation(&abs_heading, &r.final_deviation);
         let fall_rate = r.falls as f64 / s.envs as f64;
         per_run.insert(
             p.state.run.name.clone(),
-            json!({"recovery_s": rec.mean, "recovery_s_std_over_robots": rec.std, "falls": r.falls, "robots": s.envs, "peak_deviation_rad": peak.mean}),
+            json!({"velocity_recovery_s": vel.mean, "velocity_recovery_s_std_over_robots": vel.std,
+                   "joint_recovery_s": rec.mean, "joint_recovery_s_std_over_robots": rec.std, "falls": r.falls,
+                   "robots": s.envs, "peak_deviation_rad": peak.mean, "heading_change_rad": heading.mean,
+                   "final_deviation_rad": final_dev.mean, "final_deviation_vs_heading_change_correlation": corr,
+                   "phase_shifted_final_deviation_rad": shifted.mean, "best_phase_shift_steps": shift.mean,
+                   "undisturbed_between_robots_rad": between.mean}),
         );
-        per_condition.push((p.state.run.condition.clone(), [rec.mean, fall_rate, peak.mean]));
+        per_condition.push((
+            p.state.run.condition.clone(),
+            [vel.mean, fall_rate, peak.mean, heading.mean, final_dev.mean, corr, rec.mean, shifted.mean, shift.mean, between.mean],
+        ));
     }
     panels.push(LinePanel {
         title: format!("leg-joint deviation from the undisturbed rollout (RMS), mean ± std over robots; recovered below {RECOVERED_BELOW} rad"),
@@ -341,22 +462,42 @@ pub fn evaluate(experiment: &super::Experiment, policies: &[PolicyRun], s: &Push
     save(&LineFigure { panels, width: 900, panel_height: 300 }, &out.join("push_response"))?;
     let mut md = format!(
         "\n{} robots walking at {:?}; an angular impulse {:?} N·m·s (base frame) at t = {} s. Each robot is compared \
-         with itself undisturbed (same seed, same start): recovery = seconds from the push until its leg joints stay \
-         within {RECOVERED_BELOW} rad RMS (over the 10 leg joints, which every variant has) of the undisturbed gait (robots that fell excluded, counted as falls; \
-         a fall is illegal contact — the base termination is off, since its limits differ between variants). \
-         Per condition mean ± std over seeds of the per-run means over robots.\n\n\
-         | condition | recovery [s] | fall fraction | peak leg-joint deviation [rad] |\n|---|---:|---:|---:|\n",
+         with itself undisturbed (same seed, same start). **Recovery** = seconds from the push until its base-frame \
+         horizontal velocity, averaged over one stride, stays within {VELOCITY_RECOVERED_BELOW} m/s of the undisturbed \
+         robot's (free of the heading and of the place in the stride); robots that fell are excluded and counted as \
+         falls (a fall is illegal contact — the base termination is off, since its limits differ between variants). \
+         Why not the joints: the leg joints (RMS over the 10 leg joints, which every variant has) do not come back \
+         onto the same robot's undisturbed trajectory, and need not — two undisturbed robots walking the same \
+         command differ by about as much (last column), so the gait is a band, not one trajectory, and a 0.05 rad \
+         joint-space threshold sits on that band's edge. The columns after the fall fraction show the heading change the push \
+         leaves, the joint deviation over the last stride, its correlation with the heading change across robots, \
+         the joint-space recovery time (deviation below {RECOVERED_BELOW} rad for good; the rollout's end when it never \
+         is), and the last-stride deviation after shifting the undisturbed trajectory by the best of ±1 stride with \
+         that shift's size (a gait that came back a few steps out of phase); the last column is the same last-stride \
+         deviation between two undisturbed robots (each against the next, other starts): the spread of the gait \
+         itself, the floor any \"back on the gait\" in joint space can reach. Per condition mean ± std over seeds \
+         of the per-run means over robots.\n\n\
+         | condition | recovery [s] | fall fraction | peak leg-joint deviation [rad] | heading change [rad] | final joint deviation [rad] | corr(final deviation, heading change) | joint-space recovery [s] | final deviation, best phase shift [rad] | best shift [steps] | two undisturbed robots [rad] |\n\
+         |---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
         s.envs, s.command, s.impulse, s.push_time
     );
     let mut cond_json = serde_json::Map::new();
     for c in &experiment.conditions {
-        let mine: Vec<&[f64; 3]> = per_condition.iter().filter(|(n, _)| *n == c.name).map(|(_, v)| v).collect();
+        let mine: Vec<&[f64; 10]> = per_condition.iter().filter(|(n, _)| *n == c.name).map(|(_, v)| v).collect();
         if mine.is_empty() {
             continue;
         }
-        let col: Vec<MeanStd> = (0..3).map(|k| MeanStd::of(&mine.iter().map(|v| v[k]).collect::<Vec<_>>())).collect();
-        md.push_str(&format!("| {} | {} | {} | {} |\n", c.label, fmt_ms(&col[0], mine.len()), fmt_ms(&col[1], mine.len()), fmt_ms(&col[2], mine.len())));
-        cond_json.insert(c.name.clone(), json!({"recovery_s": col[0].mean, "recovery_s_std": col[0].std, "fall_fraction": col[1].mean, "peak_deviation_rad": col[2].mean}));
+        let col: Vec<MeanStd> = (0..10).map(|k| MeanStd::of(&mine.iter().map(|v| v[k]).collect::<Vec<_>>())).collect();
+        let cells: Vec<String> = col.iter().map(|m| fmt_ms(m, mine.len())).collect();
+        md.push_str(&format!("| {} | {} |\n", c.label, cells.join(" | ")));
+        cond_json.insert(
+            c.name.clone(),
+            json!({"recovery_s": col[0].mean, "recovery_s_std": col[0].std, "fall_fraction": col[1].mean,
+                   "peak_deviation_rad": col[2].mean, "heading_change_rad": col[3].mean, "final_deviation_rad": col[4].mean,
+                   "final_deviation_vs_heading_change_correlation": col[5].mean, "joint_recovery_s": col[6].mean,
+                   "phase_shifted_final_deviation_rad": col[7].mean, "best_phase_shift_steps": col[8].mean,
+                   "undisturbed_between_robots_rad": col[9].mean}),
+        );
     }
     md.push_str("\n![push response](push_response.png)\n");
     Ok((json!({"per_run": per_run, "per_condition": cond_json}), md))
