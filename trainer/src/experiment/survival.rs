@@ -25,7 +25,8 @@ fn lattice(k: usize, max: f64, i: usize) -> f64 {
 pub fn survival_map(p: &PolicyRun, grid: usize, max: f64, kind: ImpulseKind, cycles: usize, steps: usize, push_step: usize) -> Result<Vec<Vec<f64>>, String> {
     let mut config = p.config.clone();
     let n = grid * grid;
-    play_config(&mut config, n, steps as f64 * 0.02, Some([0.0, 0.0, 0.0]));
+    let dt = crate::env::sim_config(&config)?.policy_dt();
+    play_config(&mut config, n, steps as f64 * dt, Some([0.0, 0.0, 0.0]));
     config.task.base_termination = false;
     let (mut env, mut actor) = play_env_with(p, &config)?;
     let leg = env.agents().iter().any(|a| a.name == "leg");
@@ -166,7 +167,7 @@ pub fn evaluate(experiment: &super::Experiment, policies: &[PolicyRun], e: &Eval
         "\n{grid} × {grid} cells over ±{max} {unit} ({axis}_x along x, {axis}_y along y, base frame), {cycles} cycles of {steps} \
          policy steps per cell, the impulse after {push_step} steps (t ≈ {:.2} s), standing; only illegal contact ends a \
          cycle; leg actor noise on.\n\n| run | condition | mean survival | cells surviving ≥ 50 % |\n|---|---|---:|---:|\n",
-        *push_step as f64 * 0.02
+        *push_step as f64 * maps.first().map_or(Ok(0.02), |m| crate::env::sim_config(&m.0.config).map(|s| s.policy_dt()))?
     );
     for (p, _, mean, area) in &maps {
         md.push_str(&format!("| {} | {} | {:.3} | {:.1} % |\n", p.state.run.name, p.state.run.condition, mean, 100.0 * area));
