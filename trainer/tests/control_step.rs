@@ -157,3 +157,22 @@ fn the_firmware_activation_is_the_learner_s_bit_for_bit() {
         x += 0.00731;
     }
 }
+
+#[test]
+fn a_fixed_arms_policy_exports_without_an_arm_actor() {
+    let ck = repo().join("trainer/results/cam_claims/policies/fixed_arms_seed42/model.json");
+    let text = std::fs::read_to_string(ck.parent().unwrap().join("config.json")).unwrap();
+    let mut config = TrainConfig::from_json_with_overrides(Some(&text), &[]).unwrap();
+    config.num_envs = 1;
+    let e = HumanoidEnv::new(&config).unwrap();
+    let source = trainer::firmware_export::firmware_crate_source(&ck, "fixed", &e).unwrap();
+    assert!(source.contains("pub const VARIANT: &str = \"fixed_arms\";"), "{}", &source[..600]);
+    let arm = &source[source.find("pub mod arm").unwrap()..];
+    assert!(arm.contains("pub const PRESENT: bool = false;") && arm.contains("pub const SIZES: [usize; 0] = [];"));
+    assert!(source[..source.find("pub mod arm").unwrap()].contains("pub const SIZES: [usize; 5] = [49, 128, 128, 128, 10];"));
+    // A bad package name is refused before anything is written.
+    let dir = std::env::temp_dir().join("trainer-firmware-export-name-test");
+    let err = trainer::firmware_export::write_firmware_crate(&ck, "fixed", &e, &dir, "no spaces").unwrap_err();
+    assert!(err.contains("package name"), "{err}");
+    assert!(!dir.exists());
+}

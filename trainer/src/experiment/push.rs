@@ -218,6 +218,9 @@ struct Response {
     mean_parts: Vec<[f64; 3]>,
     /// Per step: mean and std over robots of the joint deviation.
     deviation: Vec<MeanStd>,
+    /// Per step from the push: mean and std over the robots that did not fall of the stride-averaged horizontal
+    /// base velocity difference [m/s] (what [`Response::velocity_recovery`] thresholds).
+    velocity_deviation: Vec<MeanStd>,
     /// Per robot: seconds from the push until the deviation stays below [`RECOVERED_BELOW`] (NaN: fell).
     recovery: Vec<f64>,
     /// Per robot: seconds from the push until the pushed robot's base-frame horizontal velocity, averaged over one
@@ -260,6 +263,7 @@ fn respond(p: &PolicyRun, s: &PushSetup) -> Result<(Response, f64), String> {
     let mut r = Response {
         mean_parts: Vec::new(),
         deviation: Vec::new(),
+        velocity_deviation: vec![MeanStd::default(); steps],
         recovery: vec![0.0; n],
         velocity_recovery: vec![0.0; n],
         heading_change: vec![0.0; n],
@@ -359,6 +363,7 @@ fn respond(p: &PolicyRun, s: &PushSetup) -> Result<(Response, f64), String> {
         }
         r.between_robots[i] = (sum / count).sqrt();
     }
+    let mut averaged = vec![vec![f64::NAN; n]; steps];
     for i in 0..n {
         let mut last_above = f64::NAN;
         for k in push_step..steps {
@@ -368,7 +373,11 @@ fn respond(p: &PolicyRun, s: &PushSetup) -> Result<(Response, f64), String> {
                 mean[0] += row[i][0] / (k + 1 - from) as f64;
                 mean[1] += row[i][1] / (k + 1 - from) as f64;
             }
-            if mean[0].hypot(mean[1]) >= VELOCITY_RECOVERED_BELOW {
+            let size = mean[0].hypot(mean[1]);
+            if !fell[i] {
+                averaged[k][i] = size;
+            }
+            if size >= VELOCITY_RECOVERED_BELOW {
                 last_above = (k + 1) as f64 * dt;
             }
         }
@@ -379,6 +388,9 @@ fn respond(p: &PolicyRun, s: &PushSetup) -> Result<(Response, f64), String> {
         } else {
             last_above - push_t
         };
+    }
+    for (k, row) in averaged.iter().enumerate().skip(push_step) {
+        r.velocity_deviation[k] = MeanStd::of(row);
     }
     for i in 0..n {
         r.recovery[i] = if fell[i] {
@@ -396,6 +408,7 @@ fn respond(p: &PolicyRun, s: &PushSetup) -> Result<(Response, f64), String> {
 pub fn evaluate(experiment: &super::Experiment, policies: &[PolicyRun], s: &PushSetup, out: &Path) -> Result<(serde_json::Value, String), String> {
     let mut panels = Vec::new();
     let mut deviation_lines = Vec::new();
+    let mut velocity_lines = Vec::new();
     let mut per_run = serde_json::Map::new();
     let mut per_condition: Vec<(String, [f64; 10])> = Vec::new();
     let window = (s.push_time - 0.5, s.push_time + 2.5);
@@ -416,6 +429,14 @@ pub fn evaluate(experiment: &super::Experiment, policies: &[PolicyRun], s: &Push
             y_label: "dk_z/dt [N·m]".into(),
             lines: (0..3).map(|j| Line { label: names[j].into(), colour: j, points: rate(j), ..Default::default() }).collect(),
             markers: vec![(s.push_time, "push".into())],
+        });
+        let from_push = |i: &usize| in_window(i) && t(*i) > s.push_time;
+        velocity_lines.push(Line {
+            label: format!("{label} ({})", p.state.run.name),
+            colour: ci,
+            points: r.velocity_deviation.iter().enumerate().filter(|(i, _)| from_push(i)).map(|(i, m)| (t(i), m.mean)).collect(),
+            band: r.velocity_deviation.iter().enumerate().filter(|(i, _)| from_push(i)).map(|(i, m)| (t(i), m.mean - m.std, m.mean + m.std)).collect(),
+            dashed: false,
         });
         deviation_lines.push(Line {
             label: format!("{label} ({})", p.state.run.name),
@@ -453,7 +474,14 @@ pub fn evaluate(experiment: &super::Experiment, policies: &[PolicyRun], s: &Push
         ));
     }
     panels.push(LinePanel {
-        title: format!("leg-joint deviation from the undisturbed rollout (RMS), mean ± std over robots; recovered below {RECOVERED_BELOW} rad"),
+        title: format!("recovery: |v pushed − v undisturbed|, stride average, mean ± std; threshold {VELOCITY_RECOVERED_BELOW} m/s"),
+        x_label: "time [s]".into(),
+        y_label: "velocity difference [m/s]".into(),
+        lines: velocity_lines,
+        markers: vec![(s.push_time, "push".into())],
+    });
+    panels.push(LinePanel {
+        title: "leg-joint deviation from the same robot undisturbed (RMS), mean ± std over robots".into(),
         x_label: "time [s]".into(),
         y_label: "deviation [rad]".into(),
         lines: deviation_lines,
