@@ -91,8 +91,8 @@ pub fn actor_observations(
     };
     let mut leg = [0.0f32; LEG_ACTOR_DIM];
     let mut arm = [0.0f32; ARM_ACTOR_DIM];
-    write_observation(&LEG_ACTOR_TERMS, &inputs, &mut leg)?;
-    write_observation(&ARM_ACTOR_TERMS, &inputs, &mut arm)?;
+    write_observation(LEG_ACTOR_TERMS, &inputs, &mut leg)?;
+    write_observation(ARM_ACTOR_TERMS, &inputs, &mut arm)?;
     Ok((leg, arm))
 }
 

@@ -213,8 +213,11 @@ pub struct ObservationInputs<'a> {
 }
 
 /// Writes the terms `terms` in order into `out`, which must hold exactly their total size.
-pub fn write_observation(terms: &[ObsTerm], inputs: &ObservationInputs, out: &mut [f32]) -> Result<(), ControlError> {
-    let dim: usize = terms.iter().map(|t| t.dim()).sum();
+pub fn write_observation<T>(terms: T, inputs: &ObservationInputs, out: &mut [f32]) -> Result<(), ControlError>
+where
+    T: IntoIterator<Item = ObsTerm> + Clone,
+{
+    let dim: usize = terms.clone().into_iter().map(|t| t.dim()).sum();
     if out.len() != dim {
         return Err(ControlError::ObservationLength { expected: dim, got: out.len() });
     }
@@ -227,7 +230,7 @@ pub fn write_observation(terms: &[ObsTerm], inputs: &ObservationInputs, out: &mu
             *slot = x;
         }
     };
-    for &term in terms {
+    for term in terms {
         match term {
             ObsTerm::BaseHeight => push(&mut [s.base_height].into_iter()),
             ObsTerm::BaseLinVel => push(&mut s.base_lin_vel.into_iter()),

@@ -139,7 +139,7 @@ fn observations_land_where_the_layouts_say() {
     assert_eq!(arm[38..41], o.cam_reference);
     let inputs = ObservationInputs { observed: &o, command: [0.0; 3], phase: [0.0; 2], last_action: &last };
     assert_eq!(
-        write_observation(&LEG_ACTOR_TERMS, &inputs, &mut [0.0; 48]),
+        write_observation(LEG_ACTOR_TERMS, &inputs, &mut [0.0; 48]),
         Err(ControlError::ObservationLength { expected: 49, got: 48 })
     );
 }

@@ -158,8 +158,8 @@ impl ObservationLayout {
             phase: phase_features(episode_step, step_period),
             last_action: &last_action,
         };
-        let terms: Vec<ObsTerm> = self.terms.iter().map(|t| t.term).collect();
-        if let Err(e) = write_observation(&terms, &inputs, out) {
+        // No allocation: this runs for every robot, agent and step.
+        if let Err(e) = write_observation(self.terms.iter().map(|t| t.term), &inputs, out) {
             panic!("observation layout {}: {e}", self.name);
         }
         if noisy {
