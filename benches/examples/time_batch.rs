@@ -22,6 +22,8 @@ const ENVS: usize = 4096;
 const PASSES: usize = 11;
 
 /// splitmix64; `uniform` is in [-1, 1).
+// Its own copy of SplitMix64 (the workspace has `deterministic-rng`): `cargo xtask bench-compare` compiles this
+// file with rustc against the generated crate alone.
 struct Rng(u64);
 impl Rng {
     fn next(&mut self) -> u64 {

@@ -40,6 +40,8 @@ struct State {
 }
 
 /// splitmix64; `uniform` is in [-1, 1). Same sequence as `bench_states` in the C/C++ harnesses.
+// Its own copy of SplitMix64 (the workspace has `deterministic-rng`): `cargo xtask bench-compare` compiles this
+// file with rustc against the generated crate alone.
 struct Rng(u64);
 impl Rng {
     fn next(&mut self) -> u64 {

@@ -4,22 +4,18 @@ use codegen::algorithms::Matrix;
 use codegen::model::{JointKind, Model};
 use std::path::PathBuf;
 
-/// A small deterministic generator (SplitMix64): proptest draws the seed, this draws the state,
-/// so a failing case is reproduced by its seed.
-pub struct Rng(u64);
+/// A small deterministic generator ([`deterministic_rng::SplitMix64`]): proptest draws the seed, this draws
+/// the state, so a failing case is reproduced by its seed.
+pub struct Rng(deterministic_rng::SplitMix64);
 
 impl Rng {
     /// A generator from a seed.
     pub fn new(seed: u64) -> Self {
-        Rng(seed)
+        Rng(deterministic_rng::SplitMix64(seed))
     }
     /// Next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        self.0.next_u64()
     }
     /// Uniform in `[lo, hi)`.
     pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {

@@ -40,9 +40,10 @@ fn main() {
     let actions: Vec<Vec<f32>> = env.agents().iter().map(|a| vec![0.0; n * a.num_actions()]).collect();
     let mut obs: Vec<(Vec<f32>, Vec<f32>)> =
         env.agents().iter().map(|a| (vec![0.0; n * a.actor.dim()], vec![0.0; n * a.critic.dim()])).collect();
+    let mut out = env.step_output();
     let t = Instant::now();
     for _ in 0..steps {
-        env.step(&actions).expect("step");
+        env.step(&actions, &mut out).expect("step");
         for (i, (a, c)) in obs.iter_mut().enumerate() {
             env.observations(i, false, a);
             env.observations(i, true, c);

@@ -44,9 +44,10 @@ fn main() {
     trainer::export::export_actors(&checkpoint, &env, &dir).expect("export");
     let mut policies = Policies::load(&checkpoint, &env).expect("policies");
     // A few steps so the robots are in varied states, then the observations and our actions.
+    let mut out = env.step_output();
     for _ in 0..10 {
         let a = policies.act(&mut env).expect("act");
-        env.step(&a).expect("step");
+        env.step(&a, &mut out).expect("step");
     }
     let actions = policies.act(&mut env).expect("act");
     let n = env.num_envs();

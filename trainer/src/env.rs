@@ -20,6 +20,7 @@ use crate::task::robot_view::robot_view;
 use crate::task::terminations::{self, BaseLimits, Terminations};
 use crate::task::view::{ActionHistory, RobotView};
 use humanoid_sim::{SimConfig, Simulator};
+use multi_agent_ppo::env::{EndedEpisode, StepOutput};
 use multi_agent_ppo::Rng;
 use rayon::prelude::*;
 
@@ -160,34 +161,6 @@ pub fn sim_config(config: &TrainConfig) -> Result<SimConfig, String> {
     }
     sim_config.terrain = config.terrain.build()?;
     Ok(sim_config)
-}
-
-/// One finished episode, for logging.
-#[derive(Clone, Debug, PartialEq)]
-pub struct EpisodeRecord {
-    /// The environment.
-    pub env: usize,
-    /// Policy steps it lasted.
-    pub length: u32,
-    /// Per agent, per reward term: the episode's sum of `w · f · dt`.
-    pub reward_sums: Vec<Vec<f64>>,
-    /// It ended by time-out (not by a termination).
-    pub time_out: bool,
-}
-
-/// The outcome of one step for every environment.
-#[derive(Clone, Debug, Default)]
-pub struct StepOutcome {
-    /// Per agent, per environment: the reward.
-    pub rewards: Vec<Vec<f32>>,
-    /// Per environment: the episode ended (any reason).
-    pub dones: Vec<bool>,
-    /// Per environment: it ended by time-out.
-    pub time_outs: Vec<bool>,
-    /// Episodes that ended in this step.
-    pub finished: Vec<EpisodeRecord>,
-    /// Environments the simulator reset because of a non-finite action or state, this step.
-    pub nan_resets: usize,
 }
 
 /// Per-environment task state (the simulator holds the physical state).
@@ -441,16 +414,29 @@ impl HumanoidEnv {
         });
     }
 
+    /// A [`StepOutput`] shaped for this environment, for [`HumanoidEnv::step`].
+    pub fn step_output(&self) -> StepOutput {
+        StepOutput::new(self.agents.len(), self.num_envs())
+    }
+
     /// One policy step. `actions[agent]` holds `num_envs × num_actions` raw actions (environment-major).
-    pub fn step(&mut self, actions: &[Vec<f32>]) -> Result<StepOutcome, String> {
+    /// Writes the step's rewards (before any reset), `dones`, `time_outs` and one [`EndedEpisode`] per robot
+    /// that reset into `out` (from [`HumanoidEnv::step_output`]); an ended episode's `term_sums` are its sums
+    /// of `w · f · dt` divided by the episode length in seconds whatever the episode's actual length, as the
+    /// paper's logger does ([D37](../../docs/paper.md#d37)). Robots the simulator reset for a non-finite state
+    /// end their episode as a time-out and are counted in [`HumanoidEnv::nan_resets_total`].
+    pub fn step<A: AsRef<[f32]> + Sync>(&mut self, actions: &[A], out: &mut StepOutput) -> Result<(), String> {
         let n = self.num_envs();
         if actions.len() != self.agents.len() {
             return Err(format!("{} action sets for {} agents", actions.len(), self.agents.len()));
         }
         for (a, agent) in actions.iter().zip(&self.agents) {
-            if a.len() != n * agent.num_actions() {
-                return Err(format!("agent {}: {} actions, expected {}", agent.name, a.len(), n * agent.num_actions()));
+            if a.as_ref().len() != n * agent.num_actions() {
+                return Err(format!("agent {}: {} actions, expected {}", agent.name, a.as_ref().len(), n * agent.num_actions()));
             }
+        }
+        if out.rewards.len() != self.agents.len() || out.rewards.iter().any(|r| r.len() != n) || out.dones.len() != n || out.time_outs.len() != n {
+            return Err(format!("step output not shaped for {} agents × {n} robots (use HumanoidEnv::step_output)", self.agents.len()));
         }
         // Actions → history and simulator offsets (Pinocchio order).
         let agents = &self.agents;
@@ -458,7 +444,7 @@ impl HumanoidEnv {
             |(i, (offsets, s))| {
                 let mut full = [0.0; NUM_JOINTS];
                 for (agent, a) in agents.iter().zip(actions) {
-                    let m = agent.num_actions();
+                    let (a, m) = (a.as_ref(), agent.num_actions());
                     for (j, &k) in agent.action_joints.iter().enumerate() {
                         full[k] = f64::from(a[i * m + j]);
                     }
@@ -468,8 +454,7 @@ impl HumanoidEnv {
             },
         );
         self.sim.step(&self.sim_actions).map_err(|e| e.to_string())?;
-        let nan_resets = self.sim.take_nan_resets().len();
-        self.nan_resets_total += nan_resets as u64;
+        self.nan_resets_total += self.sim.take_nan_resets().len() as u64;
 
         // Views, terminations and rewards.
         let (sim_states, dt) = (self.sim.states(), self.policy_dt);
@@ -516,34 +501,29 @@ impl HumanoidEnv {
             })
             .collect();
 
-        let mut outcome = StepOutcome {
-            rewards: vec![vec![0.0; n]; self.agents.len()],
-            dones: vec![false; n],
-            time_outs: vec![false; n],
-            finished: Vec::new(),
-            nan_resets,
-        };
+        out.ended.clear();
         let mut done_ids = Vec::new();
         for (i, (t, r)) in per_env.into_iter().enumerate() {
             for (a, x) in r.into_iter().enumerate() {
-                outcome.rewards[a][i] = x;
+                out.rewards[a][i] = x;
             }
+            out.dones[i] = t.done();
+            out.time_outs[i] = t.done() && t.time_out;
             if t.done() {
-                outcome.dones[i] = true;
-                outcome.time_outs[i] = t.time_out;
                 done_ids.push(i);
             }
         }
         // Resets.
         self.sim.reset(&done_ids).map_err(|e| e.to_string())?;
         let commands = self.config.task.commands.clone();
+        let seconds = self.max_episode_steps as f64 * self.policy_dt;
         for &i in &done_ids {
             let s = &mut self.states[i];
-            outcome.finished.push(EpisodeRecord {
+            out.ended.push(EndedEpisode {
                 env: i,
                 length: s.episode_step,
-                reward_sums: s.sums.clone(),
-                time_out: outcome.time_outs[i],
+                time_out: out.time_outs[i],
+                term_sums: s.sums.iter().map(|terms| terms.iter().map(|&x| (x / seconds) as f32).collect()).collect(),
             });
             s.sums.iter_mut().for_each(|v| v.iter_mut().for_each(|x| *x = 0.0));
             s.episode_step = 0;
@@ -551,6 +531,6 @@ impl HumanoidEnv {
             s.command = commands.sample(&mut s.rng);
             s.view = robot_view(&self.sim.states()[i], &s.command);
         }
-        Ok(outcome)
+        Ok(())
     }
 }

@@ -229,9 +229,10 @@ pub fn rollout_observed(
     let (mut along, mut commanded) = (0.0, 0.0);
     // Per robot: (shoulder R, hip R), (shoulder L, hip L), (Δ shoulder, Δ hip), (CAM arms, CAM legs).
     let mut sums = vec![[PairSums::default(); 4]; n];
+    let mut out = env.step_output();
     for k in 0..steps {
         let actions = policies.act(env)?;
-        let out = env.step(&actions)?;
+        env.step(&actions, &mut out)?;
         for i in 0..n {
             if out.dones[i] && !out.time_outs[i] {
                 s.falls += 1;

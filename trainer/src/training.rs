@@ -3,18 +3,16 @@
 
 use crate::config::TrainConfig;
 use crate::env::HumanoidEnv;
-use multi_agent_ppo::runner::{InformationStructure, RunnerConfig};
+use multi_agent_ppo::runner::RunnerConfig;
 use multi_agent_ppo::PpoConfig;
 use std::path::Path;
 
 /// The runner settings of `config`, logging into `log_dir` (none: no files). The variant lives in the
-/// environment's observation layouts, so the runner always pairs actor ← local, critic ← central (CTDE);
-/// see [`crate::vec_env`].
+/// environment's observation layouts (see [`crate::vec_env`]).
 pub fn runner_config(config: &TrainConfig, log_dir: Option<&Path>) -> RunnerConfig {
     RunnerConfig {
         steps_per_env: config.steps_per_env,
         seed: config.seed,
-        information: InformationStructure::Ctde,
         save_interval: if log_dir.is_some() { config.save_interval } else { 0 },
         log_dir: log_dir.map(Path::to_path_buf),
         progress: false,

@@ -1,26 +1,23 @@
 //! [`HumanoidEnv`] as the PPO runner's [`MultiAgentVecEnv`].
 //!
-//! The variant (CTDE, DTDE, CTCE, …) is decided by the environment's layouts: an agent's "local"
-//! observation is its actor's layout and its "central" observation its critic's layout, so the runner
-//! always runs with [`multi_agent_ppo::runner::InformationStructure::Ctde`] (actor ← local, critic ←
-//! central). This keeps DTDE critics noise-free (the paper's DTDE critic is a clean copy of its actor's
-//! terms) and CTCE actors noisy.
+//! The variant (CTDE, DTDE, CTCE, …) is decided by the environment's layouts: an agent's actor observation is
+//! its actor's layout and its critic observation its critic's layout. This keeps DTDE critics noise-free (the
+//! paper's DTDE critic is a clean copy of its actor's terms) and CTCE actors noisy.
 //!
 //! `save_state`/`load_state` carry the simulator and task state, so `--resume` continues bit for bit
 //! (tested in `tests/resume.rs`).
 //!
 //! Episode logs report, per reward term, the episodic sum of `w·f·dt` divided by the episode length in
-//! seconds (5 s) whatever the episode's actual length, as the paper's logger does (docs/paper.md, D37).
+//! seconds (5 s) whatever the episode's actual length, as the paper's logger does (docs/paper.md, D37); [`HumanoidEnv::step`] writes them.
 
 use crate::env::HumanoidEnv;
-use multi_agent_ppo::env::{AgentSpec, EndedEpisode, MultiAgentVecEnv, ObservationKind, StepOutput};
+use multi_agent_ppo::env::{AgentSpec, MultiAgentVecEnv, ObservationKind, StepOutput};
 use multi_agent_ppo::Error;
 
 /// The environment plus the buffers the runner's interface needs.
 pub struct HumanoidVecEnv {
     /// The wrapped environment.
     pub env: HumanoidEnv,
-    actions: Vec<Vec<f32>>,
     /// Non-finite resets seen so far (for the logs).
     pub nan_resets: u64,
 }
@@ -28,8 +25,7 @@ pub struct HumanoidVecEnv {
 impl HumanoidVecEnv {
     /// Wraps `env`.
     pub fn new(env: HumanoidEnv) -> Self {
-        let actions = env.agents().iter().map(|a| vec![0.0; env.num_envs() * a.num_actions()]).collect();
-        HumanoidVecEnv { env, actions, nan_resets: 0 }
+        HumanoidVecEnv { env, nan_resets: 0 }
     }
 }
 
@@ -44,8 +40,8 @@ impl MultiAgentVecEnv for HumanoidVecEnv {
             .iter()
             .map(|a| AgentSpec {
                 name: a.name.clone(),
-                local_obs_dim: a.actor.dim(),
-                central_obs_dim: a.critic.dim(),
+                actor_obs_dim: a.actor.dim(),
+                critic_obs_dim: a.critic.dim(),
                 action_dim: a.num_actions(),
                 reward_terms: a.reward.terms.iter().map(|t| t.term.name().to_string()).collect(),
             })
@@ -62,7 +58,7 @@ impl MultiAgentVecEnv for HumanoidVecEnv {
             .agents()
             .get(agent)
             .ok_or_else(|| Error::Env(format!("no agent {agent}")))?;
-        let critic = kind == ObservationKind::Central;
+        let critic = kind == ObservationKind::Critic;
         let dim = if critic { a.critic.dim() } else { a.actor.dim() };
         if out.len() != dim * self.env.num_envs() {
             return Err(Error::Shape(format!("observation buffer of {} for {} × {dim}", out.len(), self.env.num_envs())));
@@ -72,36 +68,9 @@ impl MultiAgentVecEnv for HumanoidVecEnv {
     }
 
     fn step(&mut self, actions: &[&[f32]], out: &mut StepOutput) -> Result<(), Error> {
-        if actions.len() != self.actions.len() {
-            return Err(Error::Shape(format!("{} action sets for {} agents", actions.len(), self.actions.len())));
-        }
-        for (dst, src) in self.actions.iter_mut().zip(actions) {
-            if dst.len() != src.len() {
-                return Err(Error::Shape(format!("{} actions, expected {}", src.len(), dst.len())));
-            }
-            dst.copy_from_slice(src);
-        }
-        let outcome = self.env.step(&self.actions).map_err(Error::Env)?;
-        self.nan_resets += outcome.nan_resets as u64;
-        for (dst, src) in out.rewards.iter_mut().zip(&outcome.rewards) {
-            dst.copy_from_slice(src);
-        }
-        out.dones.copy_from_slice(&outcome.dones);
-        out.time_outs.copy_from_slice(&outcome.time_outs);
-        let seconds = self.env.max_episode_steps() as f64 * self.env.policy_dt();
-        out.ended = outcome
-            .finished
-            .iter()
-            .map(|e| EndedEpisode {
-                env: e.env,
-                length: e.length,
-                term_sums: e
-                    .reward_sums
-                    .iter()
-                    .map(|terms| terms.iter().map(|&s| (s / seconds) as f32).collect())
-                    .collect(),
-            })
-            .collect();
+        let before = self.env.nan_resets_total();
+        self.env.step(actions, out).map_err(Error::Env)?;
+        self.nan_resets += self.env.nan_resets_total() - before;
         Ok(())
     }
 

@@ -91,6 +91,7 @@ fn control_step_observes_as_training_and_writes_the_firmware_goldens() {
     let (mut sensor_rows, mut target_rows) = (Vec::new(), Vec::new());
     let mut worst_action_difference = 0.0f32;
     let start = e.simulator().state(0).unwrap().q;
+    let mut step_out = e.step_output();
     for step in 0..STEPS {
         let s = sensors(e.simulator().state(0).unwrap());
         // The trainer's observations and the control step's, from the same state: the same bits.
@@ -112,8 +113,8 @@ fn control_step_observes_as_training_and_writes_the_firmware_goldens() {
         sensor_rows.push(bits_row(&sensor_values(&s)));
         target_rows.push(bits_row(&out.targets));
         // The robot runs the control step's actions.
-        let outcome = e.step(&[leg_actions, arm_actions]).unwrap();
-        assert!(!outcome.dones[0], "step {step}: the policy fell");
+        e.step(&[leg_actions, arm_actions], &mut step_out).unwrap();
+        assert!(!step_out.dones[0], "step {step}: the policy fell");
     }
     // Summation order (one dot product at a time vs the trainer's blocked GEMM) moves the last bits only.
     assert!(worst_action_difference < 1e-4, "actions differ by up to {worst_action_difference}");

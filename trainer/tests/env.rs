@@ -44,9 +44,9 @@ fn zero_actions_give_finite_rewards_and_runs_are_deterministic() {
         let mut env = HumanoidEnv::new(c).unwrap();
         let actions = zero_actions(&env);
         let mut total = vec![0.0f64; 2];
-        let mut dones = 0;
+        let (mut dones, mut out) = (0, env.step_output());
         for _ in 0..100 {
-            let out = env.step(&actions).unwrap();
+            env.step(&actions, &mut out).unwrap();
             for (a, r) in out.rewards.iter().enumerate() {
                 assert!(r.iter().all(|x| x.is_finite()));
                 total[a] += r.iter().map(|&x| x as f64).sum::<f64>();
@@ -76,11 +76,12 @@ fn time_out_on_the_251st_step_and_reset() {
     c.task.random_initial_episode_step = false;
     let mut env = HumanoidEnv::new(&c).unwrap();
     let actions = zero_actions(&env);
-    let mut first_done = None;
+    let (mut first_done, mut out) = (None, env.step_output());
     for step in 1..=260 {
-        let out = env.step(&actions).unwrap();
+        env.step(&actions, &mut out).unwrap();
         if out.dones[0] && first_done.is_none() {
-            first_done = Some((step, out.time_outs[0], out.finished[0].length));
+            assert_eq!(out.ended[0].time_out, out.time_outs[0]);
+            first_done = Some((step, out.time_outs[0], out.ended[0].length));
         }
     }
     // a standing robot either falls (terminated) or times out on the 251st step
@@ -95,12 +96,14 @@ fn time_out_on_the_251st_step_and_reset() {
 #[test]
 fn wrong_action_sizes_are_errors_and_nan_actions_reset() {
     let mut env = HumanoidEnv::new(&config(Variant::Ctde, 4)).unwrap();
-    assert!(env.step(&[vec![0.0; 40]]).is_err());
-    assert!(env.step(&[vec![0.0; 39], vec![0.0; 32]]).is_err());
+    let mut out = env.step_output();
+    assert!(env.step(&[vec![0.0; 40]], &mut out).is_err());
+    assert!(env.step(&[vec![0.0; 39], vec![0.0; 32]], &mut out).is_err());
+    let mut wrong = multi_agent_ppo::env::StepOutput::new(2, 3);
+    assert!(env.step(&zero_actions(&env), &mut wrong).unwrap_err().contains("step_output"));
     let mut actions = zero_actions(&env);
     actions[1][5] = f32::NAN; // env 0's arm
-    let out = env.step(&actions).unwrap();
-    assert_eq!(out.nan_resets, 1);
+    env.step(&actions, &mut out).unwrap();
     assert!(out.dones[0] && !out.dones[1]);
     assert_eq!(env.nan_resets_total(), 1);
 }
@@ -108,9 +111,9 @@ fn wrong_action_sizes_are_errors_and_nan_actions_reset() {
 #[test]
 fn fixed_arms_are_welded_at_zero() {
     let mut env = HumanoidEnv::new(&config(Variant::FixedArms, 3)).unwrap();
-    let actions = vec![vec![0.3f32; 30]];
+    let (actions, mut out) = (vec![vec![0.3f32; 30]], env.step_output());
     for _ in 0..20 {
-        env.step(&actions).unwrap();
+        env.step(&actions, &mut out).unwrap();
         for i in 0..3 {
             let v = env.view(i);
             assert!(trainer::joint_order::ARM_ORDER.iter().all(|&k| v.joint_pos[k] == 0.0 && v.joint_vel[k] == 0.0));

@@ -27,10 +27,13 @@ fn joint_limit_penalty(c: &TrainConfig, soft_position_factor: f64) -> (HumanoidE
     let mut env = HumanoidEnv::with_sim_config(c, sim).unwrap();
     let term = env.agents()[0].reward.terms.iter().position(|t| t.term == Term::JointPosLimits).unwrap();
     let actions: Vec<Vec<f32>> = env.agents().iter().map(|a| vec![0.0; env.num_envs() * a.num_actions()]).collect();
-    let mut penalty = 0.0;
+    let (mut penalty, mut out) = (0.0, env.step_output());
+    // The ended episodes' term values are sums per episode second (the paper's logger): back to sums.
+    let seconds = env.max_episode_steps() as f64 * env.policy_dt();
     for _ in 0..6 {
-        for e in env.step(&actions).unwrap().finished {
-            penalty += e.reward_sums[0][term];
+        env.step(&actions, &mut out).unwrap();
+        for e in &out.ended {
+            penalty += f64::from(e.term_sums[0][term]) * seconds;
         }
     }
     (env, penalty)
@@ -122,10 +125,11 @@ fn rough_terrain_config_builds_a_rough_simulator_and_spawns_on_it() {
     // and stepping on it stays finite
     let mut env = env;
     let actions: Vec<Vec<f32>> = env.agents().iter().map(|a| vec![0.0; env.num_envs() * a.num_actions()]).collect();
+    let mut out = env.step_output();
     for _ in 0..5 {
-        let out = env.step(&actions).unwrap();
-        assert_eq!(out.nan_resets, 0);
+        env.step(&actions, &mut out).unwrap();
     }
+    assert_eq!(env.nan_resets_total(), 0);
     // the default stays the plane
     assert_eq!(sim_config(&small(Variant::Ctde, 1)).unwrap().terrain, Terrain::Plane);
 }

@@ -10,8 +10,8 @@ use crate::mlp::{Mlp, MlpInit, MlpWorkspace};
 use crate::normalizer::{check_batch, EmpiricalNormalizer};
 use crate::ppo_loss::{mean_kl, ppo_loss, LossCoefficients, LossGradients, LossInputs};
 use crate::real::Real;
-use crate::rng::Rng;
-use crate::Error;
+use deterministic_rng::Rng;
+use crate::error::Error;
 
 /// Actor, critic, std, normalisers, optimiser state and reusable buffers.
 #[derive(Clone, Debug)]

@@ -32,12 +32,12 @@ impl<T: Real> Adam<T> {
     /// One step with learning rate `lr`: m ← β₁m + (1−β₁)g, v ← β₂v + (1−β₂)g²,
     /// p ← p − lr/(1−β₁ᵗ) · m / (√v/√(1−β₂ᵗ) + eps). Errors (and changes nothing) unless the groups
     /// match the lengths given to `new`.
-    pub fn step(&mut self, params: &mut [&mut [T]], grads: &[&[T]], lr: f64) -> Result<(), crate::Error> {
+    pub fn step(&mut self, params: &mut [&mut [T]], grads: &[&[T]], lr: f64) -> Result<(), crate::error::Error> {
         let lens_ok = params.len() == self.exp_avg.len()
             && grads.len() == params.len()
             && params.iter().zip(grads).zip(&self.exp_avg).all(|((p, g), m)| p.len() == g.len() && p.len() == m.len());
         if !lens_ok {
-            return Err(crate::Error::Shape("Adam: parameter, gradient and moment groups differ in number or length".into()));
+            return Err(crate::error::Error::Shape("Adam: parameter, gradient and moment groups differ in number or length".into()));
         }
         self.step += 1;
         let t = self.step as i32;

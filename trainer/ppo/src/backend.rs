@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use crate::adam::Adam;
 use crate::normalizer::EmpiricalNormalizer;
 use crate::ppo_loss::{LossCoefficients, LossParts};
-use crate::Error;
+use crate::error::Error;
 
 /// One minibatch gathered from the rollout storage (`batch` rows; dims as in the model).
 pub struct Minibatch<'a> {

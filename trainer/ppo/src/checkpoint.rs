@@ -16,7 +16,7 @@ use crate::backend::ActorCriticState;
 use crate::config::PpoConfig;
 use crate::normalizer::EmpiricalNormalizer;
 use crate::ppo::PpoState;
-use crate::Error;
+use crate::error::Error;
 
 /// Format identifier written into every checkpoint. Version 2 files start with a CRC-32 of the rest of
 /// the file (see [`Checkpoint::write`]), verified on every read.

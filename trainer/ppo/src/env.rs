@@ -1,19 +1,20 @@
 //! The interface a vectorised multi-agent environment implements for the [`crate::runner::Runner`].
 //!
-//! Every agent has its own actor observation ("local"), and the environment also provides, per agent, the
-//! centralised observation ("central", e.g. the paper's 76-dim critic observation, which may be the same
-//! for all agents). The runner picks which kind feeds each actor and critic ([`crate::runner::InformationStructure`]).
-//! Actions are given per agent; rewards come back per agent; `dones` and `time_outs` are shared.
+//! Every agent has an actor observation and a critic observation. The environment decides what each is, and so
+//! the training scheme: the paper's CTDE gives each actor its local terms and each critic the centralised
+//! 76-value observation; DTDE gives the critic the actor's terms, CTCE gives the actor the centralised ones
+//! (the trainer's variants; [`crate::toy::Information`] for the toy). Actions are given per agent; rewards come
+//! back per agent; `dones` and `time_outs` are shared.
 
-use crate::Error;
+use crate::error::Error;
 
-/// Which observation an actor or critic receives.
+/// Which of an agent's two observations to write.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ObservationKind {
-    /// The agent's own (decentralised) observation.
-    Local,
-    /// The centralised observation the environment provides for that agent.
-    Central,
+    /// What the agent's actor (its policy) receives.
+    Actor,
+    /// What the agent's critic (value function, training only) receives.
+    Critic,
 }
 
 /// One agent's interface.
@@ -21,8 +22,8 @@ pub enum ObservationKind {
 pub struct AgentSpec {
     /// Name used in logs and checkpoints (e.g. "leg", "arm").
     pub name: String,
-    pub local_obs_dim: usize,
-    pub central_obs_dim: usize,
+    pub actor_obs_dim: usize,
+    pub critic_obs_dim: usize,
     pub action_dim: usize,
     /// Names of the reward terms reported in [`EndedEpisode::term_sums`] for this agent.
     pub reward_terms: Vec<String>,
@@ -34,6 +35,8 @@ pub struct EndedEpisode {
     pub env: usize,
     /// Episode length in policy steps as the environment counts it.
     pub length: u32,
+    /// The step's `time_outs[env]`: the episode reached its time limit (bootstrapped, not a failure).
+    pub time_out: bool,
     /// Per agent, per reward term, the value to log for this episode (the paper logs the episodic sum of
     /// w·f·dt divided by the maximal episode duration in seconds; the environment chooses and documents).
     pub term_sums: Vec<Vec<f32>>,

@@ -9,8 +9,8 @@
 use rayon::prelude::*;
 
 use crate::real::Real;
-use crate::rng::Rng;
-use crate::Error;
+use deterministic_rng::Rng;
+use crate::error::Error;
 
 /// How the layers start.
 #[derive(Clone, Copy, Debug, PartialEq)]

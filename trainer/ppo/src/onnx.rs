@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::mlp::Mlp;
 use crate::normalizer::EmpiricalNormalizer;
-use crate::Error;
+use crate::error::Error;
 
 /// ONNX IR version written.
 pub const IR_VERSION: u64 = 8;

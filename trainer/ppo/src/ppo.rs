@@ -6,9 +6,9 @@ use serde::{Deserialize, Serialize};
 use crate::backend::{ActorCriticBackend, Minibatch};
 use crate::config::{LearningRateSchedule, PpoConfig};
 use crate::ppo_loss::{gaussian_log_prob, LossCoefficients};
-use crate::rng::Rng;
+use deterministic_rng::Rng;
 use crate::storage::{AdvantageStats, RolloutStorage};
-use crate::Error;
+use crate::error::Error;
 
 /// Means over all minibatch updates of one [`Ppo::update`], plus the state after it.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]

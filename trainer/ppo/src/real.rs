@@ -338,7 +338,7 @@ mod tests {
     /// The vectorised ELU paths (AVX-512 or AVX2, whichever this CPU has) give the portable loop's bits.
     #[test]
     fn dispatched_elu_matches_portable_bit_for_bit() {
-        let mut rng = crate::rng::Rng::seed_from_u64(3);
+        let mut rng = deterministic_rng::Rng::seed_from_u64(3);
         let mut x = vec![0f32; 4099];
         rng.fill_standard_normal(&mut x);
         x.iter_mut().for_each(|v| *v *= 4.0);

@@ -7,8 +7,8 @@ use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 
 use crate::env::AgentSpec;
-use crate::runner::IterationStats;
-use crate::Error;
+use crate::iteration_stats::IterationStats;
+use crate::error::Error;
 
 /// Per-agent statistic columns, in CSV order (the per-term columns follow as `<agent>/term/<name>`).
 pub const AGENT_COLUMNS: [&str; 10] = [

@@ -16,41 +16,12 @@ use crate::checkpoint::{AgentRecord, Checkpoint, ExactF32s, HexBytes, ModelRecor
 use crate::config::PpoConfig;
 use crate::env::{AgentSpec, MultiAgentVecEnv, ObservationKind, StepOutput};
 use crate::ppo::{Ppo, UpdateStats};
-use crate::rng::Rng;
+use deterministic_rng::Rng;
 use crate::run_log::RunLog;
-use crate::Error;
+pub use crate::iteration_stats::{AgentIterationStats, IterationStats};
+use crate::error::Error;
 
-/// Which observations feed actors and critics (the paper's baselines, §5.5).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum InformationStructure {
-    /// Centralised training, decentralised execution (the paper's method): actors get their local
-    /// observation, critics the centralised one.
-    Ctde,
-    /// Decentralised training and execution: actor and critic both get the agent's local observation.
-    Dtde,
-    /// Centralised training and execution: actor and critic both get the centralised observation.
-    Ctce,
-}
-
-impl InformationStructure {
-    /// The observation kind the actors receive.
-    pub fn actor_kind(self) -> ObservationKind {
-        match self {
-            Self::Ctde | Self::Dtde => ObservationKind::Local,
-            Self::Ctce => ObservationKind::Central,
-        }
-    }
-    /// The observation kind the critics receive.
-    pub fn critic_kind(self) -> ObservationKind {
-        match self {
-            Self::Ctde | Self::Ctce => ObservationKind::Central,
-            Self::Dtde => ObservationKind::Local,
-        }
-    }
-}
-
-/// Runner settings (paper: 24 steps per env, save every 200 iterations, seed 42, CTDE).
+/// Runner settings (paper: 24 steps per env, save every 200 iterations, seed 42).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct RunnerConfig {
@@ -59,7 +30,6 @@ pub struct RunnerConfig {
     /// Seeds the networks' initialisation (agent i: stream 2i), the learners' noise and permutations
     /// (stream 2i + 1) and the environment's `reset`.
     pub seed: u64,
-    pub information: InformationStructure,
     /// Write `model_<iteration>.json` into `log_dir` every this many iterations (0: never).
     pub save_interval: usize,
     /// Folder for `progress.csv` and checkpoints; `None` writes nothing.
@@ -74,12 +44,28 @@ pub struct RunnerConfig {
 /// learning (`plot_interval`: how often the log figure was redrawn), so a checkpoint carrying them resumes.
 const RETIRED_RUNNER_SETTINGS: [&str; 1] = ["plot_interval"];
 
+/// The runner once chose which of two observations fed actors and critics (`information`: `ctde`, `dtde`,
+/// `ctce`); the environment decides now ([`crate::env::ObservationKind`]). `ctde` (actor ← the first, critic
+/// ← the second) is what the runner does today, so a checkpoint saying so resumes; the others are refused.
+const RETIRED_INFORMATION_SETTING: &str = "information";
+
 /// The runner settings a checkpoint was trained with, without the retired ones.
 fn saved_runner_config(value: &serde_json::Value) -> Result<RunnerConfig, Error> {
     let mut value = value.clone();
     if let Some(map) = value.as_object_mut() {
         for key in RETIRED_RUNNER_SETTINGS {
             map.remove(key);
+        }
+        match map.remove(RETIRED_INFORMATION_SETTING) {
+            None => {}
+            Some(v) if v == "ctde" => {}
+            Some(v) => {
+                return Err(Error::InvalidConfig(format!(
+                    "checkpoint runner settings: information structure {v} was the runner's choice in earlier \
+                     versions; the environment chooses the actor and critic observations now, so this checkpoint \
+                     cannot resume with today's runner"
+                )))
+            }
         }
     }
     serde_json::from_value(value).map_err(|e| Error::Format(format!("checkpoint runner settings: {e}")))
@@ -90,45 +76,12 @@ impl Default for RunnerConfig {
         Self {
             steps_per_env: 24,
             seed: 42,
-            information: InformationStructure::Ctde,
             save_interval: 200,
             log_dir: None,
             progress: true,
             episode_buffer_len: 100,
         }
     }
-}
-
-/// One agent's part of [`IterationStats`].
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct AgentIterationStats {
-    pub name: String,
-    pub update: UpdateStats,
-    /// Mean undiscounted return of the last `episode_buffer_len` completed episodes (rsl_rl's
-    /// "Mean reward"), `None` before the first episode ends.
-    pub mean_return: Option<f64>,
-    /// Mean per-step reward over this iteration's rollout (all envs and steps, before bootstrapping).
-    pub mean_step_reward: f64,
-    /// Per reward term: the env-reported episode values averaged rsl_rl's way (mean over the envs that
-    /// reset at a step, then mean over the steps with resets); `None` when no episode ended.
-    pub terms: Vec<(String, Option<f64>)>,
-}
-
-/// What one iteration reports.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct IterationStats {
-    /// 1-based number of this iteration.
-    pub iteration: usize,
-    /// Rollout wall time (acting and env stepping), seconds.
-    pub collection_time: f64,
-    /// Return computation and updates of all agents, seconds.
-    pub learning_time: f64,
-    /// Environment steps (envs × steps) per second of collection + learning.
-    pub env_steps_per_second: f64,
-    pub total_env_steps: u64,
-    /// Mean length of the last completed episodes as the runner counts them (rsl_rl), in policy steps.
-    pub mean_episode_length: Option<f64>,
-    pub agents: Vec<AgentIterationStats>,
 }
 
 /// Holds the environment, one learner per agent, observation and action buffers, episode bookkeeping and
@@ -152,13 +105,6 @@ pub struct Runner<E: MultiAgentVecEnv, B: ActorCriticBackend = ActorCritic<f32>>
     log: Option<RunLog>,
 }
 
-fn obs_dim(spec: &AgentSpec, kind: ObservationKind) -> usize {
-    match kind {
-        ObservationKind::Local => spec.local_obs_dim,
-        ObservationKind::Central => spec.central_obs_dim,
-    }
-}
-
 fn check_runner_config(c: &RunnerConfig) -> Result<(), Error> {
     if c.steps_per_env == 0 || c.episode_buffer_len == 0 {
         return Err(Error::InvalidConfig("steps_per_env and episode_buffer_len must be ≥ 1".into()));
@@ -178,8 +124,8 @@ impl<E: MultiAgentVecEnv> Runner<E, ActorCritic<f32>> {
         let n = env.num_envs();
         let mut learners = Vec::with_capacity(specs.len());
         for (i, (spec, cfg)) in specs.iter().zip(agent_configs).enumerate() {
-            let ad = obs_dim(spec, config.information.actor_kind());
-            let cd = obs_dim(spec, config.information.critic_kind());
+            let ad = spec.actor_obs_dim;
+            let cd = spec.critic_obs_dim;
             let mut init_rng = Rng::seed_stream(config.seed, 2 * i as u64);
             let model = ActorCritic::<f32>::new(&cfg, ad, cd, spec.action_dim, &mut init_rng)
                 .map_err(|e| Error::InvalidConfig(format!("agent {:?}: {e}", spec.name)))?;
@@ -194,17 +140,17 @@ impl<E: MultiAgentVecEnv> Runner<E, ActorCritic<f32>> {
     }
 
     /// Continues the run saved in `checkpoint_path`. The learners are rebuilt from the checkpoint's own
-    /// configs; `config` gives the logging settings, and its `steps_per_env`, `seed` and `information` must
+    /// configs; `config` gives the logging settings, and its `steps_per_env` and `seed` must
     /// equal the checkpoint's. The environment state is restored if the checkpoint has one (exact resume);
     /// otherwise the environment is reset with seed + iteration and a warning is printed.
     pub fn resume(mut env: E, config: RunnerConfig, checkpoint_path: &Path) -> Result<Self, Error> {
         check_runner_config(&config)?;
         let ck = Checkpoint::read(checkpoint_path)?;
         let saved = saved_runner_config(&ck.runner)?;
-        if (saved.steps_per_env, saved.seed, saved.information) != (config.steps_per_env, config.seed, config.information) {
+        if (saved.steps_per_env, saved.seed) != (config.steps_per_env, config.seed) {
             return Err(Error::InvalidConfig(format!(
-                "checkpoint was trained with steps_per_env {}, seed {}, {:?}; the given settings differ",
-                saved.steps_per_env, saved.seed, saved.information
+                "checkpoint was trained with steps_per_env {}, seed {}; the given settings differ",
+                saved.steps_per_env, saved.seed
             )));
         }
         let specs = env.agents();
@@ -219,8 +165,8 @@ impl<E: MultiAgentVecEnv> Runner<E, ActorCritic<f32>> {
         }
         let mut learners = Vec::with_capacity(specs.len());
         for (spec, rec) in specs.iter().zip(&ck.agents) {
-            let ad = obs_dim(spec, config.information.actor_kind());
-            let cd = obs_dim(spec, config.information.critic_kind());
+            let ad = spec.actor_obs_dim;
+            let cd = spec.critic_obs_dim;
             let mut model = ActorCritic::<f32>::new(&rec.config, ad, cd, spec.action_dim, &mut Rng::seed_from_u64(0))?;
             model.load_state(&(&rec.model).into())?;
             let mut ppo = Ppo::new(rec.config.clone(), model, n, config.steps_per_env, Rng::seed_from_u64(0))?;
@@ -278,8 +224,8 @@ impl<E: MultiAgentVecEnv, B: ActorCriticBackend> Runner<E, B> {
             return Err(Error::InvalidConfig(format!("{} learners for {} agents and {n} envs", learners.len(), specs.len())));
         }
         for (spec, l) in specs.iter().zip(&learners) {
-            let ad = obs_dim(spec, config.information.actor_kind());
-            let cd = obs_dim(spec, config.information.critic_kind());
+            let ad = spec.actor_obs_dim;
+            let cd = spec.critic_obs_dim;
             let s = &l.storage;
             if (s.actor_obs_dim, s.critic_obs_dim, s.action_dim, s.num_envs, s.num_steps) != (ad, cd, spec.action_dim, n, config.steps_per_env) {
                 return Err(Error::Shape(format!("learner for agent {:?} does not match the environment and runner settings", spec.name)));
@@ -287,8 +233,8 @@ impl<E: MultiAgentVecEnv, B: ActorCriticBackend> Runner<E, B> {
         }
         let agents = specs.len();
         Ok(Self {
-            actor_obs: specs.iter().map(|s| vec![0.0; n * obs_dim(s, config.information.actor_kind())]).collect(),
-            critic_obs: specs.iter().map(|s| vec![0.0; n * obs_dim(s, config.information.critic_kind())]).collect(),
+            actor_obs: specs.iter().map(|s| vec![0.0; n * s.actor_obs_dim]).collect(),
+            critic_obs: specs.iter().map(|s| vec![0.0; n * s.critic_obs_dim]).collect(),
             actions: specs.iter().map(|s| vec![0.0; n * s.action_dim]).collect(),
             step_out: StepOutput::new(agents, n),
             current_return: vec![vec![0.0; n]; agents],
@@ -320,10 +266,9 @@ impl<E: MultiAgentVecEnv, B: ActorCriticBackend> Runner<E, B> {
     }
 
     fn observe_all(&mut self) -> Result<(), Error> {
-        let (ak, ck) = (self.config.information.actor_kind(), self.config.information.critic_kind());
         for i in 0..self.specs.len() {
-            self.env.observe(i, ak, &mut self.actor_obs[i])?;
-            self.env.observe(i, ck, &mut self.critic_obs[i])?;
+            self.env.observe(i, ObservationKind::Actor, &mut self.actor_obs[i])?;
+            self.env.observe(i, ObservationKind::Critic, &mut self.critic_obs[i])?;
             if self.actor_obs[i].iter().chain(&self.critic_obs[i]).any(|x| !x.is_finite()) {
                 return Err(Error::NonFinite(format!("observation of agent {:?} contains NaN or infinity", self.specs[i].name)));
             }
@@ -539,5 +484,12 @@ mod tests {
         let mut bad = old.clone();
         bad["nonsense"] = serde_json::json!(1);
         assert!(saved_runner_config(&bad).unwrap_err().to_string().contains("nonsense"));
+        // The retired information structure: CTDE (what the runner does) resumes, the others are refused.
+        let mut dtde = old.clone();
+        dtde["information"] = serde_json::json!("dtde");
+        assert!(saved_runner_config(&dtde).unwrap_err().to_string().contains("environment chooses"));
+        let mut without = old;
+        without.as_object_mut().unwrap().remove("information");
+        assert_eq!(saved_runner_config(&without).unwrap().seed, 7);
     }
 }

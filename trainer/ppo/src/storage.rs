@@ -1,7 +1,7 @@
 //! Rollout storage of one agent (rsl_rl `storage/rollout_storage.py`): `num_steps × num_envs` transitions,
 //! flattened step-major (index `t·num_envs + e`, rsl_rl's `flatten(0, 1)`), and the GAE return computation.
 
-use crate::Error;
+use crate::error::Error;
 
 /// All transitions of one rollout for one agent.
 #[derive(Clone, Debug)]

@@ -5,8 +5,8 @@ use std::path::PathBuf;
 
 use multi_agent_ppo::backend::ActorCriticBackend;
 use multi_agent_ppo::env::{AgentSpec, MultiAgentVecEnv, ObservationKind, StepOutput};
-use multi_agent_ppo::runner::{InformationStructure, IterationStats, Runner, RunnerConfig};
-use multi_agent_ppo::toy::{CoupledMasses, PointMass};
+use multi_agent_ppo::runner::{IterationStats, Runner, RunnerConfig};
+use multi_agent_ppo::toy::{CoupledMasses, Information, PointMass};
 use multi_agent_ppo::{Error, PpoConfig};
 
 fn temp_dir(name: &str) -> PathBuf {
@@ -106,13 +106,9 @@ fn two_plus_two_iterations_after_resume_equal_four_bitwise() {
 
 #[test]
 fn information_structures_choose_the_observations() {
-    for (info, actor, critic) in [
-        (InformationStructure::Ctde, 6, 10),
-        (InformationStructure::Dtde, 6, 6),
-        (InformationStructure::Ctce, 10, 10),
-    ] {
-        let cfg = RunnerConfig { information: info, ..quiet(4) };
-        let mut r = Runner::new(CoupledMasses::new(8, 20).unwrap(), cfg, vec![small(PpoConfig::default()); 2]).unwrap();
+    for (info, actor, critic) in [(Information::Ctde, 6, 10), (Information::Dtde, 6, 6), (Information::Ctce, 10, 10)] {
+        let env = CoupledMasses::new(8, 20).unwrap().with_information(info);
+        let mut r = Runner::new(env, quiet(4), vec![small(PpoConfig::default()); 2]).unwrap();
         for l in &r.learners {
             assert_eq!((l.model.actor_obs_dim(), l.model.critic_obs_dim(), l.model.action_dim()), (actor, critic, 2), "{info:?}");
         }

@@ -12,7 +12,7 @@
 
 use humanoid_dynamics::{BODY_NAMES, JOINT_LOWER_LIMITS, JOINT_UPPER_LIMITS, NQ, NUM_BODIES};
 use humanoid_sim::collision::{CollisionModel, MAX_DETECTED_CONTACTS};
-use humanoid_sim::rng::Rng;
+use humanoid_sim::Rng;
 use humanoid_sim::Terrain;
 
 fn main() -> Result<(), humanoid_sim::SimError> {
@@ -22,18 +22,18 @@ fn main() -> Result<(), humanoid_sim::SimError> {
     let margin: f64 = args.get(3).and_then(|a| a.parse().ok()).unwrap_or(0.05);
     let feet: Vec<usize> = ["right_foot", "left_foot"].iter().filter_map(|f| BODY_NAMES.iter().position(|b| b == f)).collect();
     let model = CollisionModel::of_generated_model(&feet)?;
-    let mut rng = Rng::new(seed, 0);
+    let mut rng = Rng::direct_stream(seed, 0);
     let fmt = |x: &[f64]| x.iter().map(|v| format!("{v:.17e}")).collect::<Vec<_>>().join(" ");
     for _ in 0..count {
         let mut q = [0.0; NQ];
-        q[2] = rng.uniform(0.1, 0.8);
+        q[2] = rng.uniform_range_f64(0.1, 0.8);
         // Tilt up to about ±0.6 rad about x and y, any yaw: a quaternion from a random small rotation vector.
-        let axis = [rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6), rng.uniform(-3.0, 3.0)];
+        let axis = [rng.uniform_range_f64(-0.6, 0.6), rng.uniform_range_f64(-0.6, 0.6), rng.uniform_range_f64(-3.0, 3.0)];
         let angle = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
         let s = (0.5 * angle).sin() / angle.max(1e-12);
         q[3..7].copy_from_slice(&[axis[0] * s, axis[1] * s, axis[2] * s, (0.5 * angle).cos()]);
         for k in 0..18 {
-            q[7 + k] = rng.uniform(JOINT_LOWER_LIMITS[k], JOINT_UPPER_LIMITS[k]);
+            q[7 + k] = rng.uniform_range_f64(JOINT_LOWER_LIMITS[k], JOINT_UPPER_LIMITS[k]);
         }
         let mut placements = [[0.0; 12]; NUM_BODIES];
         humanoid_dynamics::f64::body_placements(&q, &mut placements);

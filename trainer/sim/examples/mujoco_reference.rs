@@ -7,37 +7,37 @@
 
 use humanoid_dynamics::{NQ, NV};
 use humanoid_sim::free_dynamics::{forward_dynamics, mass_matrix_and_bias};
-use humanoid_sim::rng::Rng;
+use humanoid_sim::Rng;
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let count: usize = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(50);
     let seed: u64 = args.get(2).and_then(|a| a.parse().ok()).unwrap_or(1);
-    let mut rng = Rng::new(seed, 0);
+    let mut rng = Rng::direct_stream(seed, 0);
     for case in 0..count {
         let mut q = [0.0; NQ];
         for x in q[..3].iter_mut() {
-            *x = rng.uniform(-1.0, 1.0);
+            *x = rng.uniform_range_f64(-1.0, 1.0);
         }
         let mut quat = [0.0; 4];
         for x in quat.iter_mut() {
-            *x = rng.uniform(-1.0, 1.0);
+            *x = rng.uniform_range_f64(-1.0, 1.0);
         }
         let norm = quat.iter().map(|x| x * x).sum::<f64>().sqrt();
         for (k, x) in quat.iter().enumerate() {
             q[3 + k] = x / norm;
         }
         for x in q[7..].iter_mut() {
-            *x = rng.uniform(-1.2, 1.2);
+            *x = rng.uniform_range_f64(-1.2, 1.2);
         }
         let mut v = [0.0; NV];
         let mut tau = [0.0; NV];
         for k in 0..NV {
-            v[k] = rng.uniform(-2.0, 2.0);
-            tau[k] = rng.uniform(-20.0, 20.0);
+            v[k] = rng.uniform_range_f64(-2.0, 2.0);
+            tau[k] = rng.uniform_range_f64(-20.0, 20.0);
         }
         // Every third state without a mass offset.
-        let dm = if case % 3 == 0 { 0.0 } else { rng.uniform(-2.0, 2.0) };
+        let dm = if case % 3 == 0 { 0.0 } else { rng.uniform_range_f64(-2.0, 2.0) };
         let mut mass = [[0.0; NV]; NV];
         let mut bias = [0.0; NV];
         mass_matrix_and_bias(&q, &v, dm, &mut mass, &mut bias);

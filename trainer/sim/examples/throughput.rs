@@ -8,7 +8,7 @@
 //! (all threads; less sensitive to other load on the machine). The action generation and the reset selection are
 //! outside the timed part of the wall-clock figure but inside the CPU-time figure.
 
-use humanoid_sim::rng::Rng;
+use humanoid_sim::Rng;
 use humanoid_sim::{SimConfig, Simulator};
 use std::time::Instant;
 
@@ -56,7 +56,7 @@ fn main() {
             std::process::exit(1)
         }
     };
-    let mut rng = Rng::new(7, 0);
+    let mut rng = Rng::direct_stream(7, 0);
     let mut actions = vec![0.0; num_envs * 18];
     let mut sweeps = 0usize;
     let mut run = |sim: &mut Simulator, steps: usize| -> (f64, usize) {
@@ -65,7 +65,7 @@ fn main() {
         sweeps = 0;
         for _ in 0..steps {
             for a in actions.iter_mut() {
-                *a = rng.uniform(-0.3, 0.3);
+                *a = rng.uniform_range_f64(-0.3, 0.3);
             }
             let start = Instant::now();
             sim.step(&actions).expect("actions have the right length");

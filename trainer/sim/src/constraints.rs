@@ -188,13 +188,13 @@ mod tests {
     fn delassus_and_velocity_change_match_the_dense_computation() {
         let shape = TreeShape::of_generated_model().unwrap();
         let chains = shape.chains().to_vec();
-        let mut rng = crate::rng::Rng::new(3, 9);
+        let mut rng = deterministic_rng::Rng::direct_stream(3, 9);
         let mut q = [0.0; NQ];
         for x in q.iter_mut() {
-            *x = rng.uniform(-0.5, 0.5);
+            *x = rng.uniform_range_f64(-0.5, 0.5);
         }
         q[3..7].copy_from_slice(&[0.0, 0.0, 0.0, 1.0]);
-        let v: [f64; NV] = core::array::from_fn(|_| rng.uniform(-1.0, 1.0));
+        let v: [f64; NV] = core::array::from_fn(|_| rng.uniform_range_f64(-1.0, 1.0));
         let mut mass = [[0.0; NV]; NV];
         let mut bias = [0.0; NV];
         crate::free_dynamics::mass_matrix_and_bias(&q, &v, 0.0, &mut mass, &mut bias);
@@ -203,16 +203,16 @@ mod tests {
         // Dense rows: base + chain 0; chain 1 and chain 3 without base; a limit on chain 2; base only.
         let mut dense = [[0.0; NV]; 4];
         let mut rows = [Row::default(); MAX_ROWS];
-        let fill = |dense: &mut [f64; NV], row: &mut Row, chain: (usize, usize), with_base: bool, rng: &mut crate::rng::Rng| {
+        let fill = |dense: &mut [f64; NV], row: &mut Row, chain: (usize, usize), with_base: bool, rng: &mut deterministic_rng::Rng| {
             let mut values = [0.0; PATH_WIDTH];
             if with_base {
                 for t in 0..6 {
-                    values[t] = rng.uniform(-1.0, 1.0);
+                    values[t] = rng.uniform_range_f64(-1.0, 1.0);
                     dense[t] += values[t];
                 }
             }
             for (t, k) in (chain.0..chain.1).enumerate() {
-                values[6 + t] = rng.uniform(-1.0, 1.0);
+                values[6 + t] = rng.uniform_range_f64(-1.0, 1.0);
                 dense[k] += values[6 + t];
             }
             row.add(chain, &values, 1.0);

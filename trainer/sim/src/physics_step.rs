@@ -535,11 +535,11 @@ mod tests {
     #[test]
     fn heel_jacobian_from_the_toe_matches_the_generated_one() {
         let model = ModelData::new().unwrap();
-        let mut rng = crate::rng::Rng::new(4, 4);
+        let mut rng = deterministic_rng::Rng::direct_stream(4, 4);
         for _ in 0..10 {
             let mut q = [0.0; NQ];
             for x in q.iter_mut() {
-                *x = rng.uniform(-1.0, 1.0);
+                *x = rng.uniform_range_f64(-1.0, 1.0);
             }
             let n = (q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6]).sqrt();
             for x in &mut q[3..7] {

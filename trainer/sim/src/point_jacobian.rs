@@ -70,11 +70,11 @@ mod tests {
     #[test]
     fn point_jacobian_matches_the_generated_toe_jacobian() {
         let shape = TreeShape::of_generated_model().unwrap();
-        let mut rng = crate::rng::Rng::new(7, 7);
+        let mut rng = deterministic_rng::Rng::direct_stream(7, 7);
         for _ in 0..10 {
             let mut q = [0.0; NQ];
             for x in q.iter_mut() {
-                *x = rng.uniform(-1.0, 1.0);
+                *x = rng.uniform_range_f64(-1.0, 1.0);
             }
             let n = (q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6]).sqrt();
             for x in &mut q[3..7] {

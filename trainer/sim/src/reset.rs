@@ -10,9 +10,9 @@ use humanoid_dynamics::{NUM_JOINTS, NV};
 /// Draws the per-environment constants: friction `μ = U(robot range)·ground`, base mass offset, first push timer.
 pub(crate) fn draw_environment_constants(config: &SimConfig, env: &mut EnvState) {
     let f = &config.friction;
-    env.friction_coefficient = env.rng.uniform(f.robot_range[0], f.robot_range[1]) * f.ground;
-    env.base_mass_offset = env.rng.uniform(config.base_mass_offset_range[0], config.base_mass_offset_range[1]);
-    env.push_timer = env.rng.uniform(config.pushes.interval[0], config.pushes.interval[1]);
+    env.friction_coefficient = env.rng.uniform_range_f64(f.robot_range[0], f.robot_range[1]) * f.ground;
+    env.base_mass_offset = env.rng.uniform_range_f64(config.base_mass_offset_range[0], config.base_mass_offset_range[1]);
+    env.push_timer = env.rng.uniform_range_f64(config.pushes.interval[0], config.pushes.interval[1]);
 }
 
 /// Resets `env` (docs/paper.md §4.3): base at the spawn point `(0, 0)` at `base_height` above the terrain under the feet
@@ -21,7 +21,7 @@ pub(crate) fn draw_environment_constants(config: &SimConfig, env: &mut EnvState)
 /// clamped to the soft velocity limits; targets = default pose. Push timers, μ and Δm are kept (docs/paper.md, D28).
 pub(crate) fn reset_env(config: &SimConfig, model: &ModelData, env: &mut EnvState) {
     let r = &config.reset;
-    let yaw = env.rng.uniform(-r.yaw_range, r.yaw_range);
+    let yaw = env.rng.uniform_range_f64(-r.yaw_range, r.yaw_range);
     env.q = [0.0; humanoid_dynamics::NQ];
     env.q[2] = config.terrain.spawn_height(0.0, 0.0) + r.base_height;
     env.q[5] = (0.5 * yaw).sin();
@@ -31,11 +31,11 @@ pub(crate) fn reset_env(config: &SimConfig, model: &ModelData, env: &mut EnvStat
     let soft_velocity = config.actuators.soft_velocity_limits();
     for k in 0..NUM_JOINTS {
         let (lo, hi) = (soft_lower[k], soft_upper[k]);
-        let noise = env.rng.uniform(-r.joint_position_noise, r.joint_position_noise);
+        let noise = env.rng.uniform_range_f64(-r.joint_position_noise, r.joint_position_noise);
         let noise = if config.locked_joints[k] { 0.0 } else { noise };
         env.q[7 + k] = if config.locked_joints[k] { config.default_joint_pos[k] } else { (config.default_joint_pos[k] + noise).clamp(lo, hi) };
         let v_limit = soft_velocity[k];
-        let rate = env.rng.uniform(-r.joint_velocity_noise, r.joint_velocity_noise).clamp(-v_limit, v_limit);
+        let rate = env.rng.uniform_range_f64(-r.joint_velocity_noise, r.joint_velocity_noise).clamp(-v_limit, v_limit);
         env.v[6 + k] = if config.locked_joints[k] { 0.0 } else { rate };
     }
     env.joint_targets = config.default_joint_pos;

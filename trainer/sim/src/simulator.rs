@@ -4,7 +4,7 @@ use crate::config::SimConfig;
 use crate::error::SimError;
 use crate::physics_step::{physics_step, ModelData, Scratch};
 use crate::reset::{clear_step_outputs, draw_environment_constants, reset_env, update_observables};
-use crate::rng::Rng;
+use deterministic_rng::Rng;
 use crate::state::{AppliedImpulse, EnvState};
 use humanoid_dynamics::{NQ, NUM_JOINTS, NV};
 use rayon::prelude::*;
@@ -44,7 +44,7 @@ impl Simulator {
         model.terrain_top = config.terrain.highest();
         let mut envs = Vec::with_capacity(num_envs);
         for i in 0..num_envs {
-            let mut env = EnvState::blank(Rng::new(seed, i as u64));
+            let mut env = EnvState::blank(Rng::direct_stream(seed, i as u64));
             draw_environment_constants(&config, &mut env);
             reset_env(&config, &model, &mut env);
             envs.push(env);
@@ -319,11 +319,11 @@ fn step_env(config: &SimConfig, model: &ModelData, env: &mut EnvState, action: &
             let p = &config.pushes;
             let mut push = [0.0; 6];
             for i in 0..3 {
-                push[i] = env.rng.uniform(-p.max_linear_impulse[i], p.max_linear_impulse[i]);
-                push[3 + i] = env.rng.uniform(-p.max_angular_impulse[i], p.max_angular_impulse[i]);
+                push[i] = env.rng.uniform_range_f64(-p.max_linear_impulse[i], p.max_linear_impulse[i]);
+                push[3 + i] = env.rng.uniform_range_f64(-p.max_angular_impulse[i], p.max_angular_impulse[i]);
             }
             env.pending_push = Some(push);
-            env.push_timer = env.rng.uniform(p.interval[0], p.interval[1]);
+            env.push_timer = env.rng.uniform_range_f64(p.interval[0], p.interval[1]);
         }
     }
 }

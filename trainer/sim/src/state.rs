@@ -1,7 +1,7 @@
 //! What each environment holds between steps (compact: no scratch), and what it reports after a step.
 
 use crate::illegal_contact::NUM_ILLEGAL_CONTACT_BODIES;
-use crate::rng::Rng;
+use deterministic_rng::Rng;
 use humanoid_dynamics::{NQ, NUM_JOINTS, NV};
 
 /// Contact points, in [`humanoid_dynamics::CONTACT_FRAMES`] order: right heel, right toe, left heel, left toe

@@ -1,7 +1,7 @@
 //! The ground: a flat plane `z = 0` (default) or a heightfield (rough ground, stairs).
 
 use crate::error::SimError;
-use crate::rng::Rng;
+use deterministic_rng::Rng;
 
 /// The ground the robots stand on. World frame, z up, metres.
 #[derive(Debug, Clone, PartialEq)]
@@ -36,8 +36,8 @@ impl Heightfield {
         if !(amplitude.is_finite() && amplitude >= 0.0) {
             return Err(SimError::InvalidConfig(format!("rough terrain amplitude = {amplitude}")));
         }
-        let mut rng = Rng::new(seed, u64::MAX);
-        let heights = (0..n * n).map(|_| rng.uniform(0.0, amplitude)).collect();
+        let mut rng = Rng::direct_stream(seed, u64::MAX);
+        let heights = (0..n * n).map(|_| rng.uniform_range_f64(0.0, amplitude)).collect();
         Ok(Heightfield { origin: [-size / 2.0, -size / 2.0], cell_size, num_x: n, num_y: n, heights })
     }
 
@@ -219,21 +219,21 @@ impl Pattern {
             Pattern::RandomUniform { noise_range: [lo, hi], noise_step } => {
                 let count = ((hi - lo) / noise_step + 1e-9).floor() as usize + 1;
                 let levels = (0..count.min(1_000_000)).map(|k| lo + k as f64 * noise_step).collect();
-                Drawn::Levels { levels, rng: Rng::new(rng.next_u64(), 0) }
+                Drawn::Levels { levels, rng: Rng::direct_stream(rng.next_u64(), 0) }
             }
             Pattern::PyramidStairs { step_height_range: [lo, hi], step_width, platform_width, inverted } => {
                 let rings = ((half_size / step_width).ceil() as usize + 2).min(1_000_000);
-                let rises = (0..rings).map(|_| rng.uniform(lo, hi)).collect();
+                let rises = (0..rings).map(|_| rng.uniform_range_f64(lo, hi)).collect();
                 Drawn::Stairs { rises, step_width, half_platform: 0.5 * platform_width, sign: if inverted { 1.0 } else { -1.0 } }
             }
             Pattern::RandomGrid { grid_width, grid_height_range: [lo, hi], platform_width } => {
-                let h = rng.uniform(lo, hi);
+                let h = rng.uniform_range_f64(lo, hi);
                 let cells = ((size / grid_width).ceil() as usize + 2).min(20_000);
-                let heights = (0..cells * cells).map(|_| rng.uniform(-h, h)).collect();
+                let heights = (0..cells * cells).map(|_| rng.uniform_range_f64(-h, h)).collect();
                 Drawn::Boxes { heights, cells, grid_width, half_size, half_platform: 0.5 * platform_width }
             }
             Pattern::PyramidSlope { slope_range: [lo, hi], platform_width, inverted } => {
-                let s = rng.uniform(lo, hi);
+                let s = rng.uniform_range_f64(lo, hi);
                 Drawn::Slope { slope: if inverted { s } else { -s }, half_platform: 0.5 * platform_width }
             }
         }
@@ -245,7 +245,7 @@ impl Drawn {
         let d = x.abs().max(y.abs());
         match self {
             Drawn::Flat => 0.0,
-            Drawn::Levels { levels, rng } => levels[((rng.unit() * levels.len() as f64) as usize).min(levels.len() - 1)],
+            Drawn::Levels { levels, rng } => levels[((rng.uniform_f64() * levels.len() as f64) as usize).min(levels.len() - 1)],
             Drawn::Stairs { rises, step_width, half_platform, sign } => {
                 if d < *half_platform {
                     return 0.0;
@@ -285,7 +285,7 @@ impl Heightfield {
             p.validate()?;
         }
         let mut drawn: Vec<Drawn> =
-            patterns.iter().enumerate().map(|(s, p)| p.draw(size, &mut Rng::new(seed, s as u64))).collect();
+            patterns.iter().enumerate().map(|(s, p)| p.draw(size, &mut Rng::direct_stream(seed, s as u64))).collect();
         let origin = [-size / 2.0, -size / 2.0];
         let sectors = patterns.len();
         let mut heights = vec![0.0; n * n];

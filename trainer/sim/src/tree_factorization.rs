@@ -306,10 +306,10 @@ mod tests {
     use humanoid_dynamics::{f64 as dynamics, NQ};
 
     fn random_configuration(seed: u64) -> [f64; NQ] {
-        let mut rng = crate::rng::Rng::new(seed, 0);
+        let mut rng = deterministic_rng::Rng::direct_stream(seed, 0);
         let mut q = [0.0; NQ];
         for x in q.iter_mut() {
-            *x = rng.uniform(-1.0, 1.0);
+            *x = rng.uniform_range_f64(-1.0, 1.0);
         }
         let norm = (q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6]).sqrt();
         for x in &mut q[3..7] {
@@ -342,10 +342,10 @@ mod tests {
             let mut m = [[0.0; NV]; NV];
             dynamics::mass_matrix(&random_configuration(seed), &mut m);
             assert!(factor.factorize(&shape, &m));
-            let mut rng = crate::rng::Rng::new(seed, 9);
+            let mut rng = deterministic_rng::Rng::direct_stream(seed, 9);
             let mut b = [0.0; NV];
             for x in b.iter_mut() {
-                *x = rng.uniform(-10.0, 10.0);
+                *x = rng.uniform_range_f64(-10.0, 10.0);
             }
             let mut x = b;
             factor.solve(&shape, &mut x);

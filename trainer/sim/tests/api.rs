@@ -33,9 +33,9 @@ fn same_seed_same_trajectory_whatever_the_thread_count() {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
         pool.install(|| {
             let mut sim = Simulator::new(SimConfig::default(), 200, 99).unwrap();
-            let mut rng = humanoid_sim::rng::Rng::new(5, 5);
+            let mut rng = humanoid_sim::Rng::direct_stream(5, 5);
             for _ in 0..60 {
-                let a: Vec<f64> = (0..200 * 18).map(|_| rng.uniform(-0.5, 0.5)).collect();
+                let a: Vec<f64> = (0..200 * 18).map(|_| rng.uniform_range_f64(-0.5, 0.5)).collect();
                 sim.step(&a).unwrap();
                 let done: Vec<usize> = (0..200).filter(|&i| sim.states()[i].any_illegal_contact()).collect();
                 sim.reset(&done).unwrap();

@@ -3,7 +3,7 @@
 //! the friction cone, slip onset, terrain, and a million random physics steps without NaN.
 
 use humanoid_dynamics::{f64 as dynamics, NQ, NUM_JOINTS, NV, TOTAL_MASS};
-use humanoid_sim::rng::Rng;
+use humanoid_sim::Rng;
 use humanoid_sim::scenarios::{place_on_ground, slip_onset_force, stand, stiff_standing_config};
 use humanoid_sim::{Heightfield, SimConfig, Simulator, Terrain};
 
@@ -27,10 +27,10 @@ fn free_flight_drift(dt: f64) -> (f64, f64, f64) {
     v[..6].copy_from_slice(&[0.5, -0.3, 1.0, 0.4, -0.6, 0.3]);
     sim.set_state(0, &q, &v).unwrap();
     let h0 = momentum(&q, &v);
-    let mut rng = Rng::new(3, 3);
+    let mut rng = Rng::direct_stream(3, 3);
     let (mut angular, mut linear, mut scale): (f64, f64, f64) = (0.0, 0.0, 0.0);
     for _ in 0..100 {
-        let a: Vec<f64> = (0..NUM_JOINTS).map(|_| rng.uniform(-0.3, 0.3)).collect();
+        let a: Vec<f64> = (0..NUM_JOINTS).map(|_| rng.uniform_range_f64(-0.3, 0.3)).collect();
         sim.step(&a).unwrap();
         let s = sim.state(0).unwrap();
         assert!(s.contact_forces.iter().all(|f| *f == [0.0; 3]), "no contact in flight");
@@ -160,10 +160,10 @@ fn the_friction_cone_holds_at_every_contact() {
         let mut config = SimConfig { terrain: terrain.clone(), ..SimConfig::default() };
         config.pushes.interval = [0.2, 0.4];
         let mut sim = Simulator::new(config, 64, 8).unwrap();
-        let mut rng = Rng::new(1, 1);
+        let mut rng = Rng::direct_stream(1, 1);
         let (mut worst, mut contacts) = (0.0, 0);
         for _ in 0..250 {
-            let a: Vec<f64> = (0..64 * NUM_JOINTS).map(|_| rng.uniform(-0.5, 0.5)).collect();
+            let a: Vec<f64> = (0..64 * NUM_JOINTS).map(|_| rng.uniform_range_f64(-0.5, 0.5)).collect();
             sim.step(&a).unwrap();
             check_cone(&sim, &terrain, &mut worst, &mut contacts);
             let done: Vec<usize> = (0..64).filter(|&i| sim.states()[i].any_illegal_contact()).collect();
@@ -223,12 +223,12 @@ fn a_million_random_physics_steps_give_no_nan() {
     let mut config = SimConfig::default();
     config.pushes.interval = [0.5, 1.0];
     let mut sim = Simulator::new(config, num_envs, 21).unwrap();
-    let mut rng = Rng::new(9, 9);
+    let mut rng = Rng::direct_stream(9, 9);
     let mut actions = vec![0.0; num_envs * NUM_JOINTS];
     let mut resets = 0;
     for _ in 0..1000 {
         for a in actions.iter_mut() {
-            *a = rng.uniform(-1.0, 1.0);
+            *a = rng.uniform_range_f64(-1.0, 1.0);
         }
         sim.step(&actions).unwrap();
         let done: Vec<usize> =

@@ -57,9 +57,10 @@ pub fn evaluate(
         let dt = env.policy_dt();
         let (skip, steps) = ((warmup / dt).round() as usize, (total / dt).round() as usize);
         let mut samples = Vec::with_capacity((steps - skip.min(steps)) * envs);
+        let mut o = env.step_output();
         for k in 0..steps {
             let a = crate::evaluate::Actor::act(&mut actor, &mut env)?;
-            let o = env.step(&a)?;
+            env.step(&a, &mut o)?;
             if k >= skip {
                 for (i, st) in env.simulator().states().iter().enumerate() {
                     if !o.dones[i] {

@@ -21,9 +21,10 @@ fn record_cam(p: &PolicyRun, envs: usize, seconds: f64, command: [f64; 3]) -> Re
     let (mut env, mut policies) = play_env(p, envs, seconds, Some(command))?;
     let steps = (seconds / env.policy_dt()).round() as usize;
     let mut rec = CamRecord { parts: Vec::with_capacity(steps), reference0: Vec::with_capacity(steps) };
+    let mut out = env.step_output();
     for _ in 0..steps {
         let actions = policies.act(&mut env)?;
-        env.step(&actions)?;
+        env.step(&actions, &mut out)?;
         let states = env.simulator().states();
         rec.parts.push(
             states
@@ -281,6 +282,7 @@ fn respond(p: &PolicyRun, s: &PushSetup) -> Result<(Response, f64), String> {
     let legs = crate::joint_order::LEG_ORDER;
     let mut legs_pushed: Vec<Vec<[f64; 10]>> = Vec::with_capacity(steps);
     let mut legs_calm: Vec<Vec<[f64; 10]>> = Vec::with_capacity(steps);
+    let (mut out, mut calm_out) = (pushed.step_output(), calm.step_output());
     for k in 0..steps {
         if k == push_step {
             for i in 0..n {
@@ -288,9 +290,9 @@ fn respond(p: &PolicyRun, s: &PushSetup) -> Result<(Response, f64), String> {
             }
         }
         let a = Actor::act(&mut pushed_actor, &mut pushed)?;
-        let out = pushed.step(&a)?;
+        pushed.step(&a, &mut out)?;
         let b = Actor::act(&mut calm_actor, &mut calm)?;
-        calm.step(&b)?;
+        calm.step(&b, &mut calm_out)?;
         let t = (k + 1) as f64 * dt;
         let mut sum = [0.0; 3];
         let mut dev = Vec::with_capacity(n);

@@ -32,6 +32,7 @@ pub fn survival_map(p: &PolicyRun, grid: usize, max: f64, kind: ImpulseKind, cyc
     let leg = env.agents().iter().any(|a| a.name == "leg");
     env.set_actor_noise(if leg { "leg" } else { "single" }, true)?;
     let mut survived = vec![0usize; n];
+    let mut o = env.step_output();
     for cycle in 0..cycles {
         env.restart(config.seed.wrapping_add(cycle as u64))?;
         let mut alive = vec![true; n];
@@ -48,7 +49,7 @@ pub fn survival_map(p: &PolicyRun, grid: usize, max: f64, kind: ImpulseKind, cyc
                 }
             }
             let a = crate::evaluate::Actor::act(&mut actor, &mut env)?;
-            let o = env.step(&a)?;
+            env.step(&a, &mut o)?;
             for i in 0..n {
                 if o.dones[i] {
                     alive[i] = false;

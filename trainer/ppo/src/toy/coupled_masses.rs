@@ -5,17 +5,44 @@
 //! both when either mass leaves ‖p‖∞ ≤ 3 (termination). Time-out after `max_episode_steps`.
 //!
 //! Local observation of agent i (6): `[p_i − g_i, v_i, p_other − p_i]`; central observation (10, the same
-//! for both): `[p_A − g_A, v_A, p_B − g_B, v_B, p_B − p_A]`. Episode term values are episodic sums divided
-//! by the maximal episode duration in seconds.
+//! for both): `[p_A − g_A, v_A, p_B − g_B, v_B, p_B − p_A]`. Which of the two feeds the actors and which the
+//! critics is the environment's [`Information`] (CTDE by default), as the trainer's variants decide it for the
+//! humanoid. Episode term values are episodic sums divided by the maximal episode duration in seconds.
 
 use super::{action_force, check_actions, sq_dist, Body, StateReader, StateWriter, DT};
 use crate::env::{AgentSpec, EndedEpisode, MultiAgentVecEnv, ObservationKind, StepOutput};
-use crate::rng::Rng;
-use crate::Error;
+use deterministic_rng::Rng;
+use crate::error::Error;
 
 const TERMS: [&str; 4] = ["tracking", "effort", "spring", "out_of_bounds"];
 const SPRING_K: f32 = 2.0;
 const REST: f32 = 0.5;
+
+/// Which observation feeds the actors and which the critics (the paper's training schemes).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Information {
+    /// Centralised training, decentralised execution: actors local, critics central.
+    #[default]
+    Ctde,
+    /// Decentralised training and execution: both local.
+    Dtde,
+    /// Centralised training and execution: both central.
+    Ctce,
+}
+
+impl Information {
+    /// Whether the observation for `kind` is the central one.
+    fn central(self, kind: ObservationKind) -> bool {
+        match (self, kind) {
+            (Self::Ctde, ObservationKind::Actor) | (Self::Dtde, _) => false,
+            (Self::Ctde, ObservationKind::Critic) | (Self::Ctce, _) => true,
+        }
+    }
+}
+
+/// Observation sizes, local and central.
+const LOCAL_DIM: usize = 6;
+const CENTRAL_DIM: usize = 10;
 
 /// The vectorised two-agent task.
 #[derive(Clone, Debug, PartialEq)]
@@ -23,6 +50,8 @@ pub struct CoupledMasses {
     pub num_envs: usize,
     pub max_episode_steps: u32,
     pub random_initial_counters: bool,
+    /// Which observations the actors and critics get.
+    pub information: Information,
     bodies: Vec<[Body; 2]>,
     goals: Vec<[[f32; 2]; 2]>,
     steps: Vec<u32>,
@@ -41,12 +70,27 @@ impl CoupledMasses {
             num_envs,
             max_episode_steps,
             random_initial_counters: true,
+            information: Information::Ctde,
             bodies: vec![[Body::default(); 2]; num_envs],
             goals: vec![[[0.0; 2]; 2]; num_envs],
             steps: vec![0; num_envs],
             term_sums: vec![[[0.0; 4]; 2]; num_envs],
             rng: Rng::seed_from_u64(0),
         })
+    }
+
+    /// The same task with `information` choosing the actors' and critics' observations.
+    pub fn with_information(mut self, information: Information) -> Self {
+        self.information = information;
+        self
+    }
+
+    fn dim(&self, kind: ObservationKind) -> usize {
+        if self.information.central(kind) {
+            CENTRAL_DIM
+        } else {
+            LOCAL_DIM
+        }
     }
 
     fn reset_env(&mut self, e: usize) {
@@ -69,8 +113,8 @@ impl MultiAgentVecEnv for CoupledMasses {
             .iter()
             .map(|n| AgentSpec {
                 name: n.to_string(),
-                local_obs_dim: 6,
-                central_obs_dim: 10,
+                actor_obs_dim: self.dim(ObservationKind::Actor),
+                critic_obs_dim: self.dim(ObservationKind::Critic),
                 action_dim: 2,
                 reward_terms: TERMS.iter().map(|s| s.to_string()).collect(),
             })
@@ -89,22 +133,19 @@ impl MultiAgentVecEnv for CoupledMasses {
     }
 
     fn observe(&mut self, agent: usize, kind: ObservationKind, out: &mut [f32]) -> Result<(), Error> {
-        let dim = match kind {
-            ObservationKind::Local => 6,
-            ObservationKind::Central => 10,
-        };
+        let (dim, central) = (self.dim(kind), self.information.central(kind));
         if agent > 1 || out.len() != self.num_envs * dim {
             return Err(Error::Shape(format!("CoupledMasses observe: agent {agent}, {} slots for {}×{dim}", out.len(), self.num_envs)));
         }
         for (e, row) in out.chunks_exact_mut(dim).enumerate() {
             let [ba, bb] = self.bodies[e];
             let [ga, gb] = self.goals[e];
-            match kind {
-                ObservationKind::Local => {
+            match central {
+                false => {
                     let (me, other, g) = if agent == 0 { (ba, bb, ga) } else { (bb, ba, gb) };
                     row.copy_from_slice(&[me.p[0] - g[0], me.p[1] - g[1], me.v[0], me.v[1], other.p[0] - me.p[0], other.p[1] - me.p[1]]);
                 }
-                ObservationKind::Central => row.copy_from_slice(&[
+                true => row.copy_from_slice(&[
                     ba.p[0] - ga[0],
                     ba.p[1] - ga[1],
                     ba.v[0],
@@ -158,6 +199,7 @@ impl MultiAgentVecEnv for CoupledMasses {
                 out.ended.push(EndedEpisode {
                     env: e,
                     length: self.steps[e],
+                    time_out,
                     term_sums: self.term_sums[e].iter().map(|t| t.iter().map(|s| s / max_s).collect()).collect(),
                 });
                 self.reset_env(e);

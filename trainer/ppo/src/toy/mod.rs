@@ -4,11 +4,11 @@
 pub mod coupled_masses;
 pub mod point_mass;
 
-pub use coupled_masses::CoupledMasses;
+pub use coupled_masses::{CoupledMasses, Information};
 pub use point_mass::PointMass;
 
-use crate::rng::Rng;
-use crate::Error;
+use deterministic_rng::Rng;
+use crate::error::Error;
 
 /// A planar point mass: position and velocity in metres and m/s.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -43,12 +43,12 @@ pub(crate) fn sq_dist(a: [f32; 2], b: [f32; 2]) -> f32 {
     (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)
 }
 
-pub(crate) fn check_actions(actions: &[&[f32]], dims: &[usize], n: usize) -> Result<(), crate::Error> {
+pub(crate) fn check_actions(actions: &[&[f32]], dims: &[usize], n: usize) -> Result<(), crate::error::Error> {
     if actions.len() != dims.len() || actions.iter().zip(dims).any(|(a, &d)| a.len() != n * d) {
-        return Err(crate::Error::Shape(format!("expected {} action arrays of {n}×{dims:?}", dims.len())));
+        return Err(crate::error::Error::Shape(format!("expected {} action arrays of {n}×{dims:?}", dims.len())));
     }
     if actions.iter().any(|a| a.iter().any(|x| !x.is_finite())) {
-        return Err(crate::Error::NonFinite("action contains NaN or infinity".into()));
+        return Err(crate::error::Error::NonFinite("action contains NaN or infinity".into()));
     }
     Ok(())
 }

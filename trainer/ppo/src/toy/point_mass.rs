@@ -6,8 +6,8 @@
 
 use super::{action_force, check_actions, sq_dist, Body, StateReader, StateWriter, DT};
 use crate::env::{AgentSpec, EndedEpisode, MultiAgentVecEnv, ObservationKind, StepOutput};
-use crate::rng::Rng;
-use crate::Error;
+use deterministic_rng::Rng;
+use crate::error::Error;
 
 /// The vectorised point-mass task.
 #[derive(Clone, Debug, PartialEq)]
@@ -61,8 +61,8 @@ impl MultiAgentVecEnv for PointMass {
     fn agents(&self) -> Vec<AgentSpec> {
         vec![AgentSpec {
             name: "mass".into(),
-            local_obs_dim: 4,
-            central_obs_dim: 6,
+            actor_obs_dim: 4,
+            critic_obs_dim: 6,
             action_dim: 2,
             reward_terms: TERMS.iter().map(|s| s.to_string()).collect(),
         }]
@@ -81,8 +81,8 @@ impl MultiAgentVecEnv for PointMass {
 
     fn observe(&mut self, agent: usize, kind: ObservationKind, out: &mut [f32]) -> Result<(), Error> {
         let dim = match kind {
-            ObservationKind::Local => 4,
-            ObservationKind::Central => 6,
+            ObservationKind::Actor => 4,
+            ObservationKind::Critic => 6,
         };
         if agent != 0 || out.len() != self.num_envs * dim {
             return Err(Error::Shape(format!("PointMass observe: agent {agent}, {} slots for {}×{dim}", out.len(), self.num_envs)));
@@ -90,8 +90,8 @@ impl MultiAgentVecEnv for PointMass {
         for (e, row) in out.chunks_exact_mut(dim).enumerate() {
             let (b, g) = (self.bodies[e], self.goals[e]);
             match kind {
-                ObservationKind::Local => row.copy_from_slice(&[b.p[0] - g[0], b.p[1] - g[1], b.v[0], b.v[1]]),
-                ObservationKind::Central => row.copy_from_slice(&[b.p[0], b.p[1], b.v[0], b.v[1], g[0], g[1]]),
+                ObservationKind::Actor => row.copy_from_slice(&[b.p[0] - g[0], b.p[1] - g[1], b.v[0], b.v[1]]),
+                ObservationKind::Critic => row.copy_from_slice(&[b.p[0], b.p[1], b.v[0], b.v[1], g[0], g[1]]),
             }
         }
         Ok(())
@@ -122,6 +122,7 @@ impl MultiAgentVecEnv for PointMass {
                 out.ended.push(EndedEpisode {
                     env: e,
                     length: self.steps[e],
+                    time_out,
                     term_sums: vec![self.term_sums[e].iter().map(|s| s / max_s).collect()],
                 });
                 self.reset_env(e);
