@@ -9,25 +9,33 @@ use crate::symbolic::{record, Function, Output, Sym};
 const Q: (&str, &str) = ("q", "NQ");
 const V: (&str, &str) = ("v", "NV");
 
-fn matrix_output(name: &str, m: &Matrix<Sym>) -> Output {
+/// A matrix output; `rows` and `cols` name the generated crate's size constants (`None`: a fixed size).
+fn matrix_output(name: &str, m: &Matrix<Sym>, rows: Option<&'static str>, cols: Option<&'static str>) -> Output {
     Output {
         name: name.into(),
         rows: m.len(),
         cols: m[0].len(),
         is_matrix: true,
+        size_names: [rows, cols],
         nodes: m.iter().flatten().map(|s| s.0).collect(),
     }
 }
 
-fn vector_output(name: &str, v: &[Sym]) -> Output {
+/// A vector output; `len` names its size constant (`None`: a fixed size).
+fn vector_output(name: &str, v: &[Sym], len: Option<&'static str>) -> Output {
     Output {
         name: name.into(),
         rows: 1,
         cols: v.len(),
         is_matrix: false,
+        size_names: [None, len],
         nodes: v.iter().map(|s| s.0).collect(),
     }
 }
+
+/// The size constants of the generated crate the outputs use.
+const NV: Option<&str> = Some("NV");
+const NUM_BODIES: Option<&str> = Some("NUM_BODIES");
 
 /// Records `body` on symbolic inputs `args` (name, size constant) and wraps it as a [`Function`].
 fn function(
@@ -176,7 +184,7 @@ pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Functio
                  (kg·m/s, kg·m²/s). {STATE_DOC}"
             ),
             &[Q],
-            |i| vec![matrix_output("out", &centroidal::centroidal_map(model, &i[0]))],
+            |i| vec![matrix_output("out", &centroidal::centroidal_map(model, &i[0]), None, NV)],
         ),
         function(
             model,
@@ -187,7 +195,7 @@ pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Functio
                  `Ȧ_G(q, 0) = 0` (Pinocchio's `dccrba`). {STATE_DOC}"
             ),
             &[Q, V],
-            |i| vec![matrix_output("out", &centroidal_derivative::centroidal_map_time_variation(model, &i[0], &i[1]))],
+            |i| vec![matrix_output("out", &centroidal_derivative::centroidal_map_time_variation(model, &i[0], &i[1]), None, NV)],
         ),
         function(
             model,
@@ -199,7 +207,7 @@ pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Functio
             &[Q, V],
             |i| {
                 let (map, rate) = centroidal_derivative::centroidal_map_and_time_variation(model, &i[0], &i[1]);
-                vec![matrix_output("map", &map), matrix_output("rate", &rate)]
+                vec![matrix_output("map", &map, None, NV), matrix_output("rate", &rate, None, NV)]
             },
         ),
         function(
@@ -210,14 +218,14 @@ pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Functio
                  mass, axes aligned with the world frame. {STATE_DOC}"
             ),
             &[Q, V],
-            |i| vec![vector_output("out", &centroidal::centroidal_momentum(model, &i[0], &i[1]).to_array())],
+            |i| vec![vector_output("out", &centroidal::centroidal_momentum(model, &i[0], &i[1]).to_array(), None)],
         ),
         function(
             model,
             "center_of_mass",
             format!("Whole-body centre of mass in the world frame (m). {STATE_DOC}"),
             &[Q],
-            |i| vec![vector_output("out", &com::center_of_mass(model, &i[0]).0)],
+            |i| vec![vector_output("out", &com::center_of_mass(model, &i[0]).0, None)],
         ),
         function(
             model,
@@ -227,7 +235,7 @@ pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Functio
                  kg, kg·m, kg·m²). {STATE_DOC}"
             ),
             &[Q],
-            |i| vec![matrix_output("out", &crba::mass_matrix(model, &i[0]))],
+            |i| vec![matrix_output("out", &crba::mass_matrix(model, &i[0]), NV, NV)],
         ),
         function(
             model,
@@ -239,7 +247,7 @@ pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Functio
                  {STATE_DOC}"
             ),
             &[Q, V, ("a", "NV")],
-            |i| vec![vector_output("out", &rnea(model, &i[0], &i[1], &i[2]))],
+            |i| vec![vector_output("out", &rnea(model, &i[0], &i[1], &i[2]), NV)],
         ),
         function(
             model,
@@ -250,7 +258,7 @@ pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Functio
                  spatial acceleration in the base frame. {STATE_DOC}"
             ),
             &[Q, V, ("tau", "NV")],
-            |i| vec![vector_output("out", &aba(model, &i[0], &i[1], &i[2]))],
+            |i| vec![vector_output("out", &aba(model, &i[0], &i[1], &i[2]), NV)],
         ),
         function(
             model,
@@ -272,7 +280,7 @@ pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Functio
                         row
                     })
                     .collect();
-                vec![matrix_output("out", &rows)]
+                vec![matrix_output("out", &rows, NUM_BODIES, None)]
             },
         ),
     ];
@@ -290,6 +298,7 @@ pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Functio
                 vec![vector_output(
                     "out",
                     &frames::frame_placement(model, &i[0], f).translation.0,
+                    None,
                 )]
             },
         ));
@@ -301,7 +310,7 @@ pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Functio
                  (rad/s)]`, world coordinates. {STATE_DOC}"
             ),
             &[Q, V],
-            |i| vec![vector_output("out", &frames::frame_velocity(model, &i[0], &i[1], f).to_array())],
+            |i| vec![vector_output("out", &frames::frame_velocity(model, &i[0], &i[1], f).to_array(), None)],
         ));
         out.push(function(
             model,
@@ -310,7 +319,7 @@ pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Functio
                 "Jacobian of frame `{name}` (6 × NV, LOCAL_WORLD_ALIGNED): `{ident}_velocity = J · v`. {STATE_DOC}"
             ),
             &[Q],
-            |i| vec![matrix_output("out", &frames::frame_jacobian(model, &i[0], f))],
+            |i| vec![matrix_output("out", &frames::frame_jacobian(model, &i[0], f), None, NV)],
         ));
     }
     Ok(out)

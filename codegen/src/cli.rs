@@ -1,9 +1,10 @@
-//! The command line shared by the `codegen` binary and `cargo xtask`.
+//! The command line of the `codegen` binary, which `cargo xtask` extends with the repository's own facts
+//! ([`Options`]: where the checked-in crate lives, operation counts measured on the repository's robot) and
+//! chores (`bench-compare`).
 //!
 //! ```text
-//! codegen ROBOT.urdf [--out DIR] [--name CRATE] [--frames F1,F2,...] [--force]   write the generated crate
+//! codegen ROBOT.urdf --out DIR [--name CRATE] [--frames F1,F2,...] [--force]   write the generated crate
 //! export-graphs ROBOT.urdf --out DIR [--frames ...] the expression graphs as JSON (CasADi cross-check)
-//! bench-compare [ARGS...]                           ours vs CasADi-C vs Pinocchio (benches/compare/run.sh)
 //! model ROBOT.urdf                                  describe the model (JSON)
 //! eval  ROBOT.urdf --states STATES.json|-           evaluate the reference algorithms (JSON)
 //!       [--armature on|off] [--armature-values a1,a2,...]
@@ -12,30 +13,52 @@
 
 use crate::catalogue;
 use crate::emit::crate_writer::{write_crate, CrateSpec};
-use crate::emit::{casadi, ops};
+use crate::emit::graph_json;
+use crate::emit::ops::{self, ReferenceCounts};
 use crate::eval::{evaluate, summarize, States};
 use crate::model::Model;
 use crate::urdf::load_urdf_file;
 use std::io::Read;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+/// What a front end (the repository's `cargo xtask`) knows beyond the generator: all empty for the plain
+/// `codegen` binary.
+#[derive(Clone, Debug, Default)]
+pub struct Options {
+    /// The folder `codegen` writes to without `--out` (`None`: `--out` is required).
+    pub default_out: Option<PathBuf>,
+    /// A crate other code builds on (the repository's `generated/`), named in the refusal to overwrite it
+    /// with another robot's crate.
+    pub protected_crate: Option<PathBuf>,
+    /// Operation counts of another implementation measured on one URDF: shown beside ours when the given
+    /// URDF's contents are byte for byte that file's.
+    pub reference_counts: Option<(PathBuf, ReferenceCounts)>,
+    /// Extra lines for the usage text (the front end's own commands).
+    pub extra_usage: &'static str,
+}
+
+impl Options {
+    /// The reference counts that apply to the robot read from `urdf`: only for the URDF they were measured on.
+    fn reference_for(&self, urdf: &Path) -> Option<&ReferenceCounts> {
+        let (measured_on, counts) = self.reference_counts.as_ref()?;
+        let same = matches!((std::fs::read(urdf), std::fs::read(measured_on)), (Ok(a), Ok(b)) if a == b);
+        same.then_some(counts)
+    }
+}
 
 const USAGE: &str = "\
 usage:
-  codegen ROBOT.urdf [--out DIR] [--name CRATE] [--frames F1,F2,...] [--force]
-      Generate the no_std dynamics crate for the robot into DIR (default: the repository's generated/,
-      crate name ROBOT-dynamics) and print its operation-count table. --frames: the contact frames that
+  codegen ROBOT.urdf --out DIR [--name CRATE] [--frames F1,F2,...] [--force]
+      Generate the no_std dynamics crate for the robot into DIR (crate name ROBOT-dynamics by default)
+      and print its operation-count table. --frames: the contact frames that
       get position / velocity / Jacobian functions (default: every marker link, i.e. a link without
       inertia and without children, such as toe and heel points; without marker links, the lowest
       links named like a foot, else the last link of every chain; the choice is printed). DIR may be
       new, empty, or hold the crate of the same name generated for the same robot; anything else
-      (another robot's crate, the checked-in generated/ for another robot) needs --force.
+      (another robot's crate) needs --force.
   export-graphs ROBOT.urdf --out DIR [--frames F1,F2,...]
       Write each function's expression graph as JSON (DIR/NAME.json), for tests/casadi/.
-  bench-compare [ARGS...]
-      Build and time, in one run, the generated code, CasADi-generated C of the same graphs and
-      Pinocchio C++ on the humanoid; print ns/call, ratios and callgrind instruction counts
-      (benches/compare/run.sh; see benches/compare/README.md).
   model ROBOT.urdf
       Print the model as JSON: nq, nv, total mass, joints (order, axes, limits, armature), frames.
   eval ROBOT.urdf --states STATES.json [--armature on|off] [--armature-values A1,A2,...]
@@ -51,9 +74,19 @@ usage:
       tried, crashes, hangs and the corpus grown (DIR, default target/fuzz-corpus; failing inputs in
       DIR/crashes/). Fails if anything crashed or hung.";
 
-/// Runs a command; errors go to standard error with a non-zero exit code.
+/// Runs a command of the plain `codegen` binary; errors go to standard error with a non-zero exit code.
 pub fn run(args: Vec<String>) -> ExitCode {
-    match dispatch(&args) {
+    run_with(args, &Options::default())
+}
+
+/// Runs a command with a front end's [`Options`].
+pub fn run_with(args: Vec<String>, options: &Options) -> ExitCode {
+    report(dispatch(&args, options))
+}
+
+/// Prints a command's output, or its error on standard error with a non-zero exit code.
+pub fn report(result: Result<String, String>) -> ExitCode {
+    match result {
         Ok(output) => {
             use std::io::Write;
             let mut stdout = std::io::stdout().lock();
@@ -74,20 +107,20 @@ pub fn run(args: Vec<String>) -> ExitCode {
     }
 }
 
-fn dispatch(args: &[String]) -> Result<String, String> {
+fn dispatch(args: &[String], options: &Options) -> Result<String, String> {
+    let usage = || format!("{USAGE}{}", options.extra_usage);
     match args.first().map(String::as_str) {
         Some("model") => {
             let model = load(args.get(1))?;
             serde_json::to_string_pretty(&summarize(&model)).map_err(|e| e.to_string())
         }
         Some("eval") => eval_command(&args[1..]),
-        Some("codegen") => codegen_command(&args[1..]),
+        Some("codegen") => codegen_command(&args[1..], options),
         Some("export-graphs") => export_command(&args[1..]),
-        Some("bench-compare") => bench_compare_command(&args[1..]),
         Some("fuzz") => crate::fuzz::command(&args[1..]),
         Some("fuzz-worker") => crate::fuzz::worker(&args[1..]),
-        Some("help") | Some("--help") | Some("-h") | None => Ok(USAGE.to_string()),
-        Some(other) => Err(format!("unknown command `{other}`\n{USAGE}")),
+        Some("help") | Some("--help") | Some("-h") | None => Ok(usage()),
+        Some(other) => Err(format!("unknown command `{other}`\n{}", usage())),
     }
 }
 
@@ -187,11 +220,6 @@ fn frames_flag(model: &Model, value: Option<&str>) -> Result<(Vec<String>, Optio
 /// The most joints `codegen` and `export-graphs` take.
 pub const MAX_CODEGEN_JOINTS: usize = 512;
 
-/// The checked-in crate that the trainer and the firmware build on.
-fn checked_in_crate() -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("codegen/ has a parent").join("generated")
-}
-
 /// The (crate name, robot name) of a crate that `codegen` wrote into `dir`, if it holds one.
 fn generated_crate_in(dir: &Path) -> Option<(String, String)> {
     let toml = std::fs::read_to_string(dir.join("Cargo.toml")).ok()?;
@@ -206,16 +234,16 @@ fn generated_crate_in(dir: &Path) -> Option<(String, String)> {
 }
 
 /// Refuses to write the crate `name` of `robot` into `out` when that would replace something else: a
-/// folder holding another robot's (or another name's) generated crate, the checked-in `generated/`
-/// included, or a non-empty folder that is no generated crate. `--force` writes anyway.
-fn check_output_folder(out: &Path, name: &str, robot: &str, force: bool) -> Result<(), String> {
+/// folder holding another robot's (or another name's) generated crate (the front end's protected crate
+/// named as such), or a non-empty folder that is no generated crate. `--force` writes anyway.
+fn check_output_folder(out: &Path, name: &str, robot: &str, force: bool, protected: Option<&Path>) -> Result<(), String> {
     if force || !out.exists() {
         return Ok(());
     }
     if !out.is_dir() {
         return Err(format!("--out {}: exists and is not a folder", out.display()));
     }
-    let checked_in = std::fs::canonicalize(out).ok() == std::fs::canonicalize(checked_in_crate()).ok();
+    let checked_in = protected.is_some_and(|p| std::fs::canonicalize(out).ok() == std::fs::canonicalize(p).ok());
     let what = if checked_in { " (the repository's checked-in generated/, which the trainer and the firmware build on)" } else { "" };
     match generated_crate_in(out) {
         Some((n, r)) if n == name && r == robot => Ok(()),
@@ -247,7 +275,7 @@ fn default_crate_name(robot: &str) -> String {
     }
 }
 
-fn codegen_command(args: &[String]) -> Result<String, String> {
+fn codegen_command(args: &[String], options: &Options) -> Result<String, String> {
     let force = args.iter().any(|a| a == "--force");
     let args: Vec<String> = args.iter().filter(|a| *a != "--force").cloned().collect();
     let model = load(args.first())?;
@@ -259,14 +287,16 @@ fn codegen_command(args: &[String]) -> Result<String, String> {
     }
     let flags = flags(&args, &["--out", "--name", "--frames"])?;
     let get = |f: &str| flags.iter().find(|(k, _)| *k == f).map(|(_, v)| *v);
-    let out = match get("--out") {
-        Some(dir) => std::path::PathBuf::from(dir),
-        None => checked_in_crate(),
+    let out = match (get("--out"), &options.default_out) {
+        (Some(dir), _) => PathBuf::from(dir),
+        (None, Some(dir)) => dir.clone(),
+        (None, None) => return Err(format!("missing --out DIR\n{USAGE}")),
     };
     let name = get("--name").map(str::to_string).unwrap_or_else(|| default_crate_name(&model.name));
     catalogue::check_crate_name(&name)?;
     let (frames, chosen) = frames_flag(&model, get("--frames"))?;
-    check_output_folder(&out, &name, &model.name, force)?;
+    check_output_folder(&out, &name, &model.name, force, options.protected_crate.as_deref())?;
+    let reference = options.reference_for(Path::new(&args[0]));
     let functions = catalogue::functions(&model, &frames)?;
     let spec = CrateSpec {
         name: &name,
@@ -275,6 +305,7 @@ fn codegen_command(args: &[String]) -> Result<String, String> {
         functions: &functions,
         contact_frames: &frames,
         libm_dependency: "libm = \"0.2\"",
+        reference_counts: reference,
     };
     write_crate(&out, &spec).map_err(|e| format!("{}: {e}", out.display()))?;
     if let Some(why) = chosen {
@@ -283,12 +314,7 @@ fn codegen_command(args: &[String]) -> Result<String, String> {
             if frames.is_empty() { "none".to_string() } else { frames.join(", ") }
         );
     }
-    let casadi = (model.name == "humanoid").then_some(&ops::CASADI_HUMANOID[..]);
-    Ok(format!(
-        "wrote crate `{name}` to {}\n\n{}",
-        out.display(),
-        ops::table(&functions, casadi)
-    ))
+    Ok(format!("wrote crate `{name}` to {}\n\n{}", out.display(), ops::table(&functions, reference)))
 }
 
 fn export_command(args: &[String]) -> Result<String, String> {
@@ -305,7 +331,7 @@ fn export_command(args: &[String]) -> Result<String, String> {
     let functions = catalogue::functions(&model, &frames)?;
     for f in &functions {
         let path = out.join(format!("{}.json", f.name));
-        std::fs::write(&path, casadi::function_json(f).to_string())
+        std::fs::write(&path, graph_json::function_json(f).to_string())
             .map_err(|e| format!("{}: {e}", path.display()))?;
     }
     Ok(format!(
@@ -315,19 +341,27 @@ fn export_command(args: &[String]) -> Result<String, String> {
     ))
 }
 
-fn bench_compare_command(args: &[String]) -> Result<String, String> {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("codegen/ has a parent");
-    let status = std::process::Command::new("bash")
-        .arg(root.join("benches/compare/run.sh"))
-        .args(args)
-        .current_dir(root)
-        .status()
-        .map_err(|e| format!("bash benches/compare/run.sh: {e}"))?;
-    if status.success() {
-        Ok(String::new())
-    } else {
-        Err(format!("benches/compare/run.sh failed ({status})"))
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reference_counts_apply_only_to_the_urdf_they_were_measured_on() {
+        let d = std::env::temp_dir().join(format!("codegen-reference-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        let (measured, same, other) = (d.join("robot.urdf"), d.join("copy.urdf"), d.join("renamed.urdf"));
+        std::fs::write(&measured, "<robot name=\"humanoid\"/>").unwrap();
+        std::fs::write(&same, "<robot name=\"humanoid\"/>").unwrap();
+        // Another robot with the same name: its counts were never measured.
+        std::fs::write(&other, "<robot name=\"humanoid\"> </robot>").unwrap();
+        let options = Options {
+            reference_counts: Some((measured.clone(), ReferenceCounts { label: "theirs", counts: &[("f", 1)] })),
+            ..Options::default()
+        };
+        assert!(options.reference_for(&same).is_some());
+        assert!(options.reference_for(&other).is_none());
+        assert!(options.reference_for(&d.join("missing.urdf")).is_none());
+        assert!(Options::default().reference_for(&measured).is_none());
+        let _ = std::fs::remove_dir_all(&d);
     }
 }

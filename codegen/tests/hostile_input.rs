@@ -230,13 +230,14 @@ fn codegen_does_not_overwrite_another_robots_crate_unless_forced() {
 }
 
 #[test]
-fn codegen_without_out_never_replaces_the_checked_in_crate_with_another_robot() {
-    let d = tmp("checked-in");
+fn the_codegen_binary_needs_an_output_folder() {
+    // The plain generator knows no repository: without --out it refuses (cargo xtask writes generated/).
+    let d = tmp("no-out");
     let urdf = d.join("two.urdf");
     std::fs::write(&urdf, two_links("")).unwrap();
     let before = std::fs::read_to_string("../generated/src/lib.rs").unwrap();
     let (ok, _, err) = codegen(&["codegen", urdf.to_str().unwrap()]);
-    assert!(!ok && err.contains("checked-in generated/"), "{err}");
+    assert!(!ok && err.contains("missing --out DIR"), "{err}");
     assert_eq!(std::fs::read_to_string("../generated/src/lib.rs").unwrap(), before);
     let _ = std::fs::remove_dir_all(&d);
 }

@@ -74,7 +74,7 @@ pub mod f32 {
     use super::lanes_f32::{gather, scatter_matrix, scatter_vector};
     use crate::{NQ, NV};
     /// Centroidal momentum matrix `A_G(q)` (6 × NV, rows `[linear; angular]`): `h_G = A_G · v`, momentum about the whole-body centre of mass, axes aligned with the world frame (kg·m/s, kg·m²/s), for every environment (see [`crate::f32x8::centroidal_map`]); returns the number computed.
-    pub fn centroidal_map(q: &[[f32; NQ]], out: &mut [[[f32; 24]; 6]]) -> usize {
+    pub fn centroidal_map(q: &[[f32; NQ]], out: &mut [[[f32; crate::NV]; 6]]) -> usize {
         let n = [q.len(), out.len()].into_iter().min().unwrap_or(0);
         let q = q.get(..n).unwrap_or(&[]);
         let out = match out.get_mut(..n) {
@@ -93,7 +93,7 @@ pub mod f32 {
     pub fn centroidal_map_time_variation(
         q: &[[f32; NQ]],
         v: &[[f32; NV]],
-        out: &mut [[[f32; NV]; 6]],
+        out: &mut [[[f32; crate::NV]; 6]],
     ) -> usize {
         let n = [q.len(), v.len(), out.len()].into_iter().min().unwrap_or(0);
         let q = q.get(..n).unwrap_or(&[]);
@@ -119,8 +119,8 @@ pub mod f32 {
     pub fn centroidal_map_and_time_variation(
         q: &[[f32; NQ]],
         v: &[[f32; NV]],
-        map: &mut [[[f32; NV]; 6]],
-        rate: &mut [[[f32; NV]; 6]],
+        map: &mut [[[f32; crate::NV]; 6]],
+        rate: &mut [[[f32; crate::NV]; 6]],
     ) -> usize {
         let n = [q.len(), v.len(), map.len(), rate.len()].into_iter().min().unwrap_or(0);
         let q = q.get(..n).unwrap_or(&[]);
@@ -193,7 +193,10 @@ pub mod f32 {
         n
     }
     /// Joint-space mass matrix `M(q)` (NV × NV, both triangles filled, armature on the joint diagonal; kg, kg·m, kg·m²), for every environment (see [`crate::f32x8::mass_matrix`]); returns the number computed.
-    pub fn mass_matrix(q: &[[f32; NQ]], out: &mut [[[f32; 24]; 24]]) -> usize {
+    pub fn mass_matrix(
+        q: &[[f32; NQ]],
+        out: &mut [[[f32; crate::NV]; crate::NV]],
+    ) -> usize {
         let n = [q.len(), out.len()].into_iter().min().unwrap_or(0);
         let q = q.get(..n).unwrap_or(&[]);
         let out = match out.get_mut(..n) {
@@ -213,7 +216,7 @@ pub mod f32 {
         q: &[[f32; NQ]],
         v: &[[f32; NV]],
         a: &[[f32; NV]],
-        out: &mut [[f32; NV]],
+        out: &mut [[f32; crate::NV]],
     ) -> usize {
         let n = [q.len(), v.len(), a.len(), out.len()].into_iter().min().unwrap_or(0);
         let q = q.get(..n).unwrap_or(&[]);
@@ -243,7 +246,7 @@ pub mod f32 {
         q: &[[f32; NQ]],
         v: &[[f32; NV]],
         tau: &[[f32; NV]],
-        out: &mut [[f32; NV]],
+        out: &mut [[f32; crate::NV]],
     ) -> usize {
         let n = [q.len(), v.len(), tau.len(), out.len()].into_iter().min().unwrap_or(0);
         let q = q.get(..n).unwrap_or(&[]);
@@ -269,7 +272,10 @@ pub mod f32 {
         n
     }
     /// World placement of every body (row `b` = body `b` of `BODY_NAMES`): `[R (body → world, row-major, 9 values), origin position in the world frame (m, 3 values)]`; a point `p_b` in body `b`'s frame is at `R·p_b + origin` in the world, for every environment (see [`crate::f32x8::body_placements`]); returns the number computed.
-    pub fn body_placements(q: &[[f32; NQ]], out: &mut [[[f32; 12]; 19]]) -> usize {
+    pub fn body_placements(
+        q: &[[f32; NQ]],
+        out: &mut [[[f32; 12]; crate::NUM_BODIES]],
+    ) -> usize {
         let n = [q.len(), out.len()].into_iter().min().unwrap_or(0);
         let q = q.get(..n).unwrap_or(&[]);
         let out = match out.get_mut(..n) {
@@ -323,7 +329,10 @@ pub mod f32 {
         n
     }
     /// Jacobian of frame `right_heel` (6 × NV, LOCAL_WORLD_ALIGNED): `right_heel_velocity = J · v`, for every environment (see [`crate::f32x8::right_heel_jacobian`]); returns the number computed.
-    pub fn right_heel_jacobian(q: &[[f32; NQ]], out: &mut [[[f32; 24]; 6]]) -> usize {
+    pub fn right_heel_jacobian(
+        q: &[[f32; NQ]],
+        out: &mut [[[f32; crate::NV]; 6]],
+    ) -> usize {
         let n = [q.len(), out.len()].into_iter().min().unwrap_or(0);
         let q = q.get(..n).unwrap_or(&[]);
         let out = match out.get_mut(..n) {
@@ -377,7 +386,10 @@ pub mod f32 {
         n
     }
     /// Jacobian of frame `right_toe` (6 × NV, LOCAL_WORLD_ALIGNED): `right_toe_velocity = J · v`, for every environment (see [`crate::f32x8::right_toe_jacobian`]); returns the number computed.
-    pub fn right_toe_jacobian(q: &[[f32; NQ]], out: &mut [[[f32; 24]; 6]]) -> usize {
+    pub fn right_toe_jacobian(
+        q: &[[f32; NQ]],
+        out: &mut [[[f32; crate::NV]; 6]],
+    ) -> usize {
         let n = [q.len(), out.len()].into_iter().min().unwrap_or(0);
         let q = q.get(..n).unwrap_or(&[]);
         let out = match out.get_mut(..n) {
@@ -431,7 +443,10 @@ pub mod f32 {
         n
     }
     /// Jacobian of frame `left_heel` (6 × NV, LOCAL_WORLD_ALIGNED): `left_heel_velocity = J · v`, for every environment (see [`crate::f32x8::left_heel_jacobian`]); returns the number computed.
-    pub fn left_heel_jacobian(q: &[[f32; NQ]], out: &mut [[[f32; 24]; 6]]) -> usize {
+    pub fn left_heel_jacobian(
+        q: &[[f32; NQ]],
+        out: &mut [[[f32; crate::NV]; 6]],
+    ) -> usize {
         let n = [q.len(), out.len()].into_iter().min().unwrap_or(0);
         let q = q.get(..n).unwrap_or(&[]);
         let out = match out.get_mut(..n) {
@@ -485,7 +500,10 @@ pub mod f32 {
         n
     }
     /// Jacobian of frame `left_toe` (6 × NV, LOCAL_WORLD_ALIGNED): `left_toe_velocity = J · v`, for every environment (see [`crate::f32x8::left_toe_jacobian`]); returns the number computed.
-    pub fn left_toe_jacobian(q: &[[f32; NQ]], out: &mut [[[f32; 24]; 6]]) -> usize {
+    pub fn left_toe_jacobian(
+        q: &[[f32; NQ]],
+        out: &mut [[[f32; crate::NV]; 6]],
+    ) -> usize {
         let n = [q.len(), out.len()].into_iter().min().unwrap_or(0);
         let q = q.get(..n).unwrap_or(&[]);
         let out = match out.get_mut(..n) {

@@ -82,6 +82,7 @@ fn generated_crate_of_a_second_robot_matches_the_reference() {
         functions: &functions,
         contact_frames: &frames,
         libm_dependency: "libm = \"0.2\"",
+        reference_counts: None,
     };
     write_crate(&crate_dir, &spec).unwrap();
     let harness = dir.join("harness");

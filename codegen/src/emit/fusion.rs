@@ -175,6 +175,7 @@ mod tests {
                 rows: 1,
                 cols: outputs.len(),
                 is_matrix: false,
+                size_names: [None, None],
                 nodes: outputs.iter().map(|s| s.0).collect(),
             }],
             graph,

@@ -1,6 +1,6 @@
 //! From recorded functions to source: Rust (the generated crate) and, for the cross-check, CasADi.
 
-pub mod casadi;
+pub mod graph_json;
 pub mod crate_writer;
 pub mod fusion;
 pub mod ops;

@@ -221,45 +221,48 @@ fn output_write(out: &crate::symbolic::Output, k: usize, value: TokenStream) -> 
 
 /// The function as Rust items: the public function and, when it is long, its parts.
 ///
-/// Scalar functions longer than [`MAX_STATEMENTS_PER_PART_SSE`] come twice, selected by `cfg`: whole
-/// (up to [`MAX_STATEMENTS_PER_PART`]) for every target but x86 without AVX, and in parts of
-/// [`MAX_STATEMENTS_PER_PART_SSE`] for x86 without AVX (the default `x86_64` target: 16 registers
-/// and two-operand SSE instructions, where LLVM spills more in the long functions). Measured with
-/// callgrind, default x86-64 target: whole Ȧ_G 20 231 instructions per call against 17 662 in parts,
-/// the fused A_G + Ȧ_G 22 494 against 20 692, A_G 6 830 against 6 585; with `-C target-cpu=x86-64-v3`
-/// and `fma` the other way round (A_G 4 632 whole against 5 355 in parts, Ȧ_G 12 505 against 13 501,
-/// ABA 9 311 against 10 820). Only one of the two is compiled.
+/// A scalar function longer than [`MAX_STATEMENTS_PER_PART_SSE`] is emitted once, in parts of that size, and
+/// the target decides how they are compiled: for x86 without AVX (the default `x86_64` target: 16 registers and
+/// two-operand SSE instructions, where LLVM spills more in the long functions) each part stays a function of
+/// its own (`#[inline(never)]`); for every other target (x86 with AVX, Arm, …) every part is inlined
+/// (`#[inline(always)]`), so the compiler sees the function whole and keeps the values the parts hand on in
+/// registers. Functions longer than [`MAX_STATEMENTS_PER_PART`] keep their parts on every target. Measured
+/// (callgrind, instructions per call, humanoid) when both variants were emitted as separate copies: default
+/// x86-64 target, whole Ȧ_G 20 231 against 17 662 in parts, the fused A_G + Ȧ_G 22 494 against 20 692, A_G
+/// 6 830 against 6 585; `-C target-cpu=x86-64-v3` and `fma` the other way round (A_G 4 632 whole against 5 355
+/// in parts, Ȧ_G 12 505 against 13 501, ABA 9 311 against 10 820). The inlined parts match the whole copy:
+/// see `docs/performance.md`.
 pub fn function_item(f: &Function, p: Precision) -> TokenStream {
     if p.is_simd() {
-        return split_item(f, p, MAX_STATEMENTS_PER_PART_SIMD, false);
+        return split_item(f, p, MAX_STATEMENTS_PER_PART_SIMD, false, PartInlining::Never);
     }
-    let whole = split_item(f, p, MAX_STATEMENTS_PER_PART, false);
-    let parts = split_item(f, p, MAX_STATEMENTS_PER_PART_SSE, true);
-    if whole.to_string() == parts.to_string() {
-        return whole;
-    }
-    let name = ident(&f.name);
-    quote! {
-        /// The function whole (every target but x86 without AVX).
-        #[cfg(not(all(any(target_arch = "x86", target_arch = "x86_64"), not(target_feature = "avx"))))]
-        mod whole {
-            #whole
-        }
-        #[cfg(not(all(any(target_arch = "x86", target_arch = "x86_64"), not(target_feature = "avx"))))]
-        pub use whole::#name;
-        /// The function in parts (x86 without AVX: fewer spills there).
-        #[cfg(all(any(target_arch = "x86", target_arch = "x86_64"), not(target_feature = "avx")))]
-        mod in_parts {
-            #parts
-        }
-        #[cfg(all(any(target_arch = "x86", target_arch = "x86_64"), not(target_feature = "avx")))]
-        pub use in_parts::#name;
-    }
+    let inlining = if statement_count(f) <= MAX_STATEMENTS_PER_PART {
+        PartInlining::UnlessSse
+    } else {
+        PartInlining::Never
+    };
+    split_item(f, p, MAX_STATEMENTS_PER_PART_SSE, true, inlining)
+}
+
+/// How the parts of a split function are compiled.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum PartInlining {
+    /// Each part a function of its own on every target.
+    Never,
+    /// Parts of their own on x86 without AVX, inlined into the public function everywhere else.
+    UnlessSse,
+}
+
+/// The number of statements (emitted operations) of `f` unsplit.
+fn statement_count(f: &Function) -> usize {
+    let live = f.live();
+    let fusion = fusions(f, &live, false);
+    schedule(f, &live, &fusion).len()
 }
 
 /// [`function_item`] with at most `max_per_part` statements per emitted function; `keep_products`:
-/// see [`super::fusion::fusions`].
-fn split_item(f: &Function, p: Precision, max_per_part: usize, keep_products: bool) -> TokenStream {
+/// see [`super::fusion::fusions`]; `inlining`: how the parts are compiled.
+fn split_item(f: &Function, p: Precision, max_per_part: usize, keep_products: bool, inlining: PartInlining) -> TokenStream {
     let t = p.type_tokens();
     let live = f.live();
     let nodes = f.graph.nodes();
@@ -333,9 +336,9 @@ fn split_item(f: &Function, p: Precision, max_per_part: usize, keep_products: bo
     }
     for out in &f.outputs {
         let name = ident(&out.name);
-        let cols = size_tokens(out.cols, f);
+        let cols = size_tokens(out.cols, out.size_names[1]);
         if out.is_matrix {
-            let rows = size_tokens(out.rows, f);
+            let rows = size_tokens(out.rows, out.size_names[0]);
             args.push(quote!(#name: &mut [[#t; #cols]; #rows]));
         } else {
             args.push(quote!(#name: &mut [#t; #cols]));
@@ -457,8 +460,15 @@ fn split_item(f: &Function, p: Precision, max_per_part: usize, keep_products: bo
             quote!(#from: &[#t; #len])
         });
         let returns = (!carried[k].is_empty()).then(|| quote!(-> [#t; #len]));
+        let attributes = match inlining {
+            PartInlining::Never => quote!(#[inline(never)]),
+            PartInlining::UnlessSse => quote! {
+                #[cfg_attr(all(any(target_arch = "x86", target_arch = "x86_64"), not(target_feature = "avx")), inline(never))]
+                #[cfg_attr(not(all(any(target_arch = "x86", target_arch = "x86_64"), not(target_feature = "avx"))), inline(always))]
+            },
+        };
         quote! {
-            #[inline(never)]
+            #attributes
             #[allow(unused_variables)]
             fn #part(#(#args),*, #(#inputs),*) #returns {
                 #(#body)*
@@ -487,16 +497,18 @@ fn split_item(f: &Function, p: Precision, max_per_part: usize, keep_products: bo
     }
 }
 
-/// `NV` / `NQ` where the size is one of them, else the number.
-fn size_tokens(n: usize, f: &Function) -> TokenStream {
-    for (_, len, size) in &f.inputs {
-        if *len == n {
-            let size = ident(size);
-            return quote!(crate::#size);
+/// The size as the crate's constant where the output names one (`crate::NV`), else the number.
+fn size_tokens(n: usize, name: Option<&str>) -> TokenStream {
+    match name {
+        Some(name) => {
+            let name = ident(name);
+            quote!(crate::#name)
+        }
+        None => {
+            let n = Literal::usize_unsuffixed(n);
+            quote!(#n)
         }
     }
-    let n = Literal::usize_unsuffixed(n);
-    quote!(#n)
 }
 
 /// A whole source file holding one function, formatted by prettyplease.

@@ -14,6 +14,9 @@ pub struct Output {
     pub cols: usize,
     /// Whether it is written as a matrix `[[T; cols]; rows]` (else a vector `[T; cols]`).
     pub is_matrix: bool,
+    /// The generated crate's constant naming `rows` and `cols` (e.g. `NV`, `NUM_BODIES`); `None`: a fixed
+    /// size, written as the number.
+    pub size_names: [Option<&'static str>; 2],
     /// The nodes, row-major.
     pub nodes: Vec<NodeId>,
 }

@@ -2,7 +2,10 @@
 /// World placement of every body (row `b` = body `b` of `BODY_NAMES`): `[R (body → world, row-major, 9 values), origin position in the world frame (m, 3 values)]`; a point `p_b` in body `b`'s frame is at `R·p_b + origin` in the world. `q` = `[p_base (world, m), quaternion (x, y, z, w), joint positions]`; `v` = `[v_lin (base frame, m/s), ω (base frame, rad/s), joint rates]`.
 ///
 /// Generated straight-line code: 648 operations (249 add/sub, 363 mul, 0 div, 0 neg, 36 sin/cos, 0 sqrt), 218 of them as multiply-adds `a·b ± c` (fused, one rounding, with the crate feature `fma`).
-pub fn body_placements(q: &[wide::f32x8; crate::NQ], out: &mut [[wide::f32x8; 12]; 19]) {
+pub fn body_placements(
+    q: &[wide::f32x8; crate::NQ],
+    out: &mut [[wide::f32x8; 12]; crate::NUM_BODIES],
+) {
     let (x64, x65, x167, x168, x247, x248, x290, x291, x325, x326, x359, x360, x413, x414, x475,
         x476, x520, x521, x553, x554, x589, x590, x639, x640, x675, x676, x710, x711, x744, x745,
         x777, x778, x804, x805, x837, x838, x26, x27, x29, x30, x31, x36, x38, x39, x40, x41, x42,

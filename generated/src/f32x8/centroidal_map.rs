@@ -2,7 +2,10 @@
 /// Centroidal momentum matrix `A_G(q)` (6 × NV, rows `[linear; angular]`): `h_G = A_G · v`, momentum about the whole-body centre of mass, axes aligned with the world frame (kg·m/s, kg·m²/s). `q` = `[p_base (world, m), quaternion (x, y, z, w), joint positions]`; `v` = `[v_lin (base frame, m/s), ω (base frame, rad/s), joint rates]`.
 ///
 /// Generated straight-line code: 2743 operations (1277 add/sub, 1409 mul, 0 div, 21 neg, 36 sin/cos, 0 sqrt), 815 of them as multiply-adds `a·b ± c` (fused, one rounding, with the crate feature `fma`).
-pub fn centroidal_map(q: &[wide::f32x8; crate::NQ], out: &mut [[wide::f32x8; 24]; 6]) {
+pub fn centroidal_map(
+    q: &[wide::f32x8; crate::NQ],
+    out: &mut [[wide::f32x8; crate::NV]; 6],
+) {
     let from_part_0 = centroidal_map_part_0(q, out);
     centroidal_map_part_1(q, out, &from_part_0);
 }
@@ -10,7 +13,7 @@ pub fn centroidal_map(q: &[wide::f32x8; crate::NQ], out: &mut [[wide::f32x8; 24]
 #[allow(unused_variables)]
 fn centroidal_map_part_0(
     q: &[wide::f32x8; crate::NQ],
-    out: &mut [[wide::f32x8; 24]; 6],
+    out: &mut [[wide::f32x8; crate::NV]; 6],
 ) -> [wide::f32x8; 134] {
     let (x64, x65, x78, x79, x90, x91, x103, x104, x107, x108, x111, x112, x120, x121, x128, x129,
         x140, x141, x143, x144, x149, x150, x153, x154, x157, x158, x161, x162, x165, x166, x169,
@@ -2483,7 +2486,7 @@ fn centroidal_map_part_0(
 #[allow(unused_variables)]
 fn centroidal_map_part_1(
     q: &[wide::f32x8; crate::NQ],
-    out: &mut [[wide::f32x8; 24]; 6],
+    out: &mut [[wide::f32x8; crate::NV]; 6],
     from_part_0: &[wide::f32x8; 134],
 ) {
     let (x38, x67, x40, x64, x42, x70, x68, x65, x71, x41, x44, x47, x49, x43, x48, x51, x53, x56,

@@ -2,7 +2,10 @@
 /// Joint-space mass matrix `M(q)` (NV × NV, both triangles filled, armature on the joint diagonal; kg, kg·m, kg·m²). `q` = `[p_base (world, m), quaternion (x, y, z, w), joint positions]`; `v` = `[v_lin (base frame, m/s), ω (base frame, rad/s), joint rates]`.
 ///
 /// Generated straight-line code: 2235 operations (1043 add/sub, 1147 mul, 0 div, 9 neg, 36 sin/cos, 0 sqrt), 659 of them as multiply-adds `a·b ± c` (fused, one rounding, with the crate feature `fma`).
-pub fn mass_matrix(q: &[wide::f32x8; crate::NQ], out: &mut [[wide::f32x8; 24]; 24]) {
+pub fn mass_matrix(
+    q: &[wide::f32x8; crate::NQ],
+    out: &mut [[wide::f32x8; crate::NV]; crate::NV],
+) {
     let from_part_0 = mass_matrix_part_0(q, out);
     mass_matrix_part_1(q, out, &from_part_0);
     out[0][0] = wide::f32x8::splat(24.88855f32);
@@ -275,7 +278,7 @@ pub fn mass_matrix(q: &[wide::f32x8; crate::NQ], out: &mut [[wide::f32x8; 24]; 2
 #[allow(unused_variables)]
 fn mass_matrix_part_0(
     q: &[wide::f32x8; crate::NQ],
-    out: &mut [[wide::f32x8; 24]; 24],
+    out: &mut [[wide::f32x8; crate::NV]; crate::NV],
 ) -> [wide::f32x8; 132] {
     let (x64, x65, x167, x168, x247, x248, x290, x291, x325, x326, x359, x360, x413, x414, x475,
         x476, x520, x521, x553, x554, x589, x590, x639, x640, x675, x676, x710, x711, x744, x745,
@@ -1855,7 +1858,7 @@ fn mass_matrix_part_0(
 #[allow(unused_variables)]
 fn mass_matrix_part_1(
     q: &[wide::f32x8; crate::NQ],
-    out: &mut [[wide::f32x8; 24]; 24],
+    out: &mut [[wide::f32x8; crate::NV]; crate::NV],
     from_part_0: &[wide::f32x8; 132],
 ) {
     let (x326, x325, x291, x290, x248, x247, x168, x167, x65, x64, x2129, x2130, x2131, x2132,

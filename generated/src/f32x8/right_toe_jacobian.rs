@@ -4,7 +4,7 @@
 /// Generated straight-line code: 403 operations (162 add/sub, 231 mul, 0 div, 0 neg, 10 sin/cos, 0 sqrt), 125 of them as multiply-adds `a·b ± c` (fused, one rounding, with the crate feature `fma`).
 pub fn right_toe_jacobian(
     q: &[wide::f32x8; crate::NQ],
-    out: &mut [[wide::f32x8; 24]; 6],
+    out: &mut [[wide::f32x8; crate::NV]; 6],
 ) {
     let (x64, x65, x167, x168, x247, x248, x290, x291, x325, x326, x26, x27, x29, x30, x31, x36,
         x38, x39, x40, x41, x42, x43, x44, x45, x47, x48, x49, x50, x51, x52, x53, x54, x56, x67,
