@@ -32,9 +32,7 @@ macro_rules! bench_all {
         });
         g.bench_function("centroidal_map_and_time_variation", |b| {
             let (mut m, mut r) = ([[0.0; NV]; 6], [[0.0; NV]; 6]);
-            b.iter(|| {
-                $m::centroidal_map_and_time_variation(black_box(&q), black_box(&v), &mut m, &mut r)
-            })
+            b.iter(|| $m::centroidal_map_and_time_variation(black_box(&q), black_box(&v), &mut m, &mut r))
         });
         g.bench_function("centroidal_momentum", |b| {
             let mut o = [0.0; 6];
@@ -69,14 +67,7 @@ fn bench(c: &mut Criterion) {
     bench_all!(g, g64, f64, q, v, a);
     g.finish();
     let mut g = c.benchmark_group("generated_f32");
-    bench_all!(
-        g,
-        g32,
-        f32,
-        q.map(|x| x as f32),
-        v.map(|x| x as f32),
-        a.map(|x| x as f32)
-    );
+    bench_all!(g, g32, f32, q.map(|x| x as f32), v.map(|x| x as f32), a.map(|x| x as f32));
     g.finish();
 }
 
@@ -110,19 +101,13 @@ fn bench_batch(c: &mut Criterion) {
     });
     g.bench_function("batch_f32x8", |b| {
         b.iter(|| {
-            humanoid_dynamics::batch::f32::centroidal_map_and_time_variation(
-                black_box(&q),
-                &v,
-                &mut map,
-                &mut rate,
-            )
+            humanoid_dynamics::batch::f32::centroidal_map_and_time_variation(black_box(&q), &v, &mut map, &mut rate)
         })
     });
     // The lane function on data kept as lanes (structure of arrays): no gather, no scatter.
     use humanoid_dynamics::wide::f32x8;
-    let lane = |x: &[f32], k: usize, n: usize| -> f32x8 {
-        f32x8::from(core::array::from_fn::<f32, 8, _>(|l| x[l * n + k]))
-    };
+    let lane =
+        |x: &[f32], k: usize, n: usize| -> f32x8 { f32x8::from(core::array::from_fn::<f32, 8, _>(|l| x[l * n + k])) };
     let q_lanes: Vec<[f32x8; NQ]> =
         q.chunks(8).map(|g| core::array::from_fn(|k| lane(g.as_flattened(), k, NQ))).collect();
     let v_lanes: Vec<[f32x8; NV]> =
@@ -164,16 +149,12 @@ fn bench_batch_all(c: &mut Criterion) {
     g.bench_function("centroidal_map_and_time_variation", |b| {
         b.iter(|| batch::centroidal_map_and_time_variation(black_box(&q), &v, &mut mats, &mut mats2))
     });
-    g.bench_function("centroidal_momentum", |b| {
-        b.iter(|| batch::centroidal_momentum(black_box(&q), &v, &mut vec6))
-    });
+    g.bench_function("centroidal_momentum", |b| b.iter(|| batch::centroidal_momentum(black_box(&q), &v, &mut vec6)));
     g.bench_function("center_of_mass", |b| b.iter(|| batch::center_of_mass(black_box(&q), &mut vec3)));
     g.bench_function("mass_matrix", |b| b.iter(|| batch::mass_matrix(black_box(&q), &mut square)));
     g.bench_function("rnea", |b| b.iter(|| batch::rnea(black_box(&q), &v, &a, &mut vecn)));
     g.bench_function("aba", |b| b.iter(|| batch::aba(black_box(&q), &v, &a, &mut vecn)));
-    g.bench_function("right_toe_jacobian", |b| {
-        b.iter(|| batch::right_toe_jacobian(black_box(&q), &mut mats))
-    });
+    g.bench_function("right_toe_jacobian", |b| b.iter(|| batch::right_toe_jacobian(black_box(&q), &mut mats)));
     g.finish();
 }
 

@@ -14,9 +14,7 @@ fn state(model: &codegen::Model) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     for (k, x) in q.iter_mut().enumerate().skip(7) {
         *x = 0.1 * (k as f64).sin();
     }
-    let v: Vec<f64> = (0..model.nv)
-        .map(|k| 0.5 * (k as f64 * 1.3).cos())
-        .collect();
+    let v: Vec<f64> = (0..model.nv).map(|k| 0.5 * (k as f64 * 1.3).cos()).collect();
     let a: Vec<f64> = (0..model.nv).map(|k| (k as f64 * 0.7).sin()).collect();
     (q, v, a)
 }
@@ -26,33 +24,17 @@ fn bench(c: &mut Criterion) {
     let model = codegen::urdf::load_urdf_file(&path).expect("humanoid loads");
     let (q, v, a) = state(&model);
     let mut g = c.benchmark_group("reference_f64");
-    g.bench_function("centroidal_map", |b| {
-        b.iter(|| centroidal::centroidal_map(&model, black_box(&q)))
-    });
+    g.bench_function("centroidal_map", |b| b.iter(|| centroidal::centroidal_map(&model, black_box(&q))));
     g.bench_function("centroidal_map_and_time_variation", |b| {
-        b.iter(|| {
-            centroidal_derivative::centroidal_map_and_time_variation(
-                &model,
-                black_box(&q),
-                black_box(&v),
-            )
-        })
+        b.iter(|| centroidal_derivative::centroidal_map_and_time_variation(&model, black_box(&q), black_box(&v)))
     });
     g.bench_function("centroidal_momentum", |b| {
         b.iter(|| centroidal::centroidal_momentum(&model, black_box(&q), black_box(&v)))
     });
-    g.bench_function("center_of_mass", |b| {
-        b.iter(|| com::center_of_mass(&model, black_box(&q)))
-    });
-    g.bench_function("mass_matrix", |b| {
-        b.iter(|| crba::mass_matrix(&model, black_box(&q)))
-    });
-    g.bench_function("rnea", |b| {
-        b.iter(|| rnea::rnea(&model, black_box(&q), black_box(&v), black_box(&a)))
-    });
-    g.bench_function("aba", |b| {
-        b.iter(|| aba::aba(&model, black_box(&q), black_box(&v), black_box(&a)))
-    });
+    g.bench_function("center_of_mass", |b| b.iter(|| com::center_of_mass(&model, black_box(&q))));
+    g.bench_function("mass_matrix", |b| b.iter(|| crba::mass_matrix(&model, black_box(&q))));
+    g.bench_function("rnea", |b| b.iter(|| rnea::rnea(&model, black_box(&q), black_box(&v), black_box(&a))));
+    g.bench_function("aba", |b| b.iter(|| aba::aba(&model, black_box(&q), black_box(&v), black_box(&a))));
     g.finish();
 }
 

@@ -93,14 +93,10 @@ fn main() {
             let lane = |x: &[f32], k: usize, n: usize| -> f32x8 {
                 f32x8::from(core::array::from_fn::<f32, 8, _>(|l| x[l * n + k]))
             };
-            let q_lanes: Vec<[f32x8; NQ]> = q32
-                .chunks(8)
-                .map(|g| core::array::from_fn(|k| lane(g.as_flattened(), k, NQ)))
-                .collect();
-            let v_lanes: Vec<[f32x8; NV]> = v32
-                .chunks(8)
-                .map(|g| core::array::from_fn(|k| lane(g.as_flattened(), k, NV)))
-                .collect();
+            let q_lanes: Vec<[f32x8; NQ]> =
+                q32.chunks(8).map(|g| core::array::from_fn(|k| lane(g.as_flattened(), k, NQ))).collect();
+            let v_lanes: Vec<[f32x8; NV]> =
+                v32.chunks(8).map(|g| core::array::from_fn(|k| lane(g.as_flattened(), k, NV))).collect();
             let zero_lanes = [[f32x8::splat(0.0); NV]; 6];
             let (mut map_l, mut rate_l) = (vec![zero_lanes; ENVS / 8], vec![zero_lanes; ENVS / 8]);
             let lanes_ns = median_ns(|| {

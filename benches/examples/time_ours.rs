@@ -60,11 +60,7 @@ fn states() -> Vec<State> {
     let mut rng = Rng(12345);
     (0..NSTATES)
         .map(|_| {
-            let mut s = State {
-                q: [0.0; NQ],
-                v: [0.0; NV],
-                a: [0.0; NV],
-            };
+            let mut s = State { q: [0.0; NQ], v: [0.0; NV], a: [0.0; NV] };
             for x in s.q.iter_mut() {
                 *x = rng.uniform();
             }
@@ -94,14 +90,7 @@ struct Out {
 
 impl Out {
     fn new() -> Self {
-        Out {
-            m6: [[0.0; NV]; 6],
-            r6: [[0.0; NV]; 6],
-            mm: [[0.0; NV]; NV],
-            h: [0.0; 6],
-            c: [0.0; 3],
-            t: [0.0; NV],
-        }
+        Out { m6: [[0.0; NV]; 6], r6: [[0.0; NV]; 6], mm: [[0.0; NV]; NV], h: [0.0; 6], c: [0.0; 3], t: [0.0; NV] }
     }
 }
 
@@ -174,24 +163,16 @@ fn time_fn(f: usize, st: &[State], o: &mut Out, sink: &mut f64) -> f64 {
         dt = dt.min(run_loop(f, st, o, k, sink));
     }
     let k = ((k as f64 * TARGET_NS / dt).round() as usize).max(1);
-    let mut per_call: Vec<f64> = (0..REPS)
-        .map(|_| run_loop(f, st, o, k, sink) / k as f64)
-        .collect();
+    let mut per_call: Vec<f64> = (0..REPS).map(|_| run_loop(f, st, o, k, sink) / k as f64).collect();
     per_call.sort_by(|a, b| a.partial_cmp(b).unwrap());
     per_call[REPS / 2]
 }
 
 fn index(name: &str) -> usize {
-    FUNCTIONS
-        .iter()
-        .position(|f| *f == name)
-        .unwrap_or_else(|| {
-            eprintln!(
-                "time_ours: unknown function {name}; known: {}",
-                FUNCTIONS.join(" ")
-            );
-            std::process::exit(2)
-        })
+    FUNCTIONS.iter().position(|f| *f == name).unwrap_or_else(|| {
+        eprintln!("time_ours: unknown function {name}; known: {}", FUNCTIONS.join(" "));
+        std::process::exit(2)
+    })
 }
 
 fn json_list(v: impl IntoIterator<Item = f64>) -> String {
@@ -206,11 +187,8 @@ fn main() {
     let mut sink = 0.0;
     match args.get(1).map(String::as_str) {
         Some("time") => {
-            let names: Vec<&str> = if args.len() > 2 {
-                args[2..].iter().map(String::as_str).collect()
-            } else {
-                FUNCTIONS.to_vec()
-            };
+            let names: Vec<&str> =
+                if args.len() > 2 { args[2..].iter().map(String::as_str).collect() } else { FUNCTIONS.to_vec() };
             let mut parts = Vec::new();
             for name in names {
                 let ns = time_fn(index(name), &st, &mut o, &mut sink);
@@ -234,13 +212,7 @@ fn main() {
                 call(f, s, &mut o);
                 let vals: Vec<f64> = match f {
                     0 | 1 => o.m6.iter().flatten().copied().collect(),
-                    2 => {
-                        o.m6.iter()
-                            .flatten()
-                            .chain(o.r6.iter().flatten())
-                            .copied()
-                            .collect()
-                    }
+                    2 => o.m6.iter().flatten().chain(o.r6.iter().flatten()).copied().collect(),
                     3 => o.h.to_vec(),
                     4 => o.c.to_vec(),
                     5 => o.mm.iter().flatten().copied().collect(),

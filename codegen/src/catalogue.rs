@@ -45,26 +45,15 @@ fn function(
     args: &[(&str, &str)],
     body: impl FnOnce(&[Vec<Sym>]) -> Vec<Output>,
 ) -> Function {
-    let sizes: Vec<usize> = args
-        .iter()
-        .map(|(_, n)| if *n == "NQ" { model.nq } else { model.nv })
-        .collect();
+    let sizes: Vec<usize> = args.iter().map(|(_, n)| if *n == "NQ" { model.nq } else { model.nv }).collect();
     let (graph, outputs) = record(|| {
-        let inputs: Vec<Vec<Sym>> = sizes
-            .iter()
-            .enumerate()
-            .map(|(k, &len)| Sym::inputs(k as u16, len))
-            .collect();
+        let inputs: Vec<Vec<Sym>> = sizes.iter().enumerate().map(|(k, &len)| Sym::inputs(k as u16, len)).collect();
         body(&inputs)
     });
     Function {
         name: name.into(),
         doc,
-        inputs: args
-            .iter()
-            .zip(&sizes)
-            .map(|((a, n), &len)| (a.to_string(), len, n.to_string()))
-            .collect(),
+        inputs: args.iter().zip(&sizes).map(|((a, n), &len)| (a.to_string(), len, n.to_string())).collect(),
         outputs,
         graph,
     }
@@ -98,13 +87,13 @@ pub fn choose_contact_frames(model: &Model) -> (Vec<String>, &'static str) {
         FOOT_WORDS.iter().any(|w| lower.contains(w))
     };
     let feet: Vec<&crate::model::Frame> = model.frames.iter().filter(|f| foot_like(&f.name)).collect();
-    let lowest: Vec<String> = feet
-        .iter()
-        .filter(|f| !feet.iter().any(|g| below(f.body, g.body)))
-        .map(|f| f.name.clone())
-        .collect();
+    let lowest: Vec<String> =
+        feet.iter().filter(|f| !feet.iter().any(|g| below(f.body, g.body))).map(|f| f.name.clone()).collect();
     if !lowest.is_empty() {
-        return (lowest, "the robot has no marker links; the lowest links named like a foot (foot, toe, heel, sole, ankle)");
+        return (
+            lowest,
+            "the robot has no marker links; the lowest links named like a foot (foot, toe, heel, sole, ankle)",
+        );
     }
     let leaves: Vec<String> = (1..model.bodies.len())
         .filter(|&b| !model.bodies.iter().any(|c| c.parent == Some(b)))
@@ -120,7 +109,10 @@ pub fn check_contact_frames(model: &Model, frames: &[String]) -> Result<(), Stri
     for name in frames {
         if model.frame_index(name).is_none() {
             let known: Vec<&str> = model.frames.iter().map(|f| f.name.as_str()).collect();
-            return Err(format!("--frames: no frame named \"{name}\" (the robot's frames are its links: {})", known.join(", ")));
+            return Err(format!(
+                "--frames: no frame named \"{name}\" (the robot's frames are its links: {})",
+                known.join(", ")
+            ));
         }
         if name.chars().any(char::is_control) {
             return Err(format!("--frames: the frame name {name:?} holds a control character"));
@@ -142,10 +134,10 @@ pub fn check_contact_frames(model: &Model, frames: &[String]) -> Result<(), Stri
 /// letter first, at most 64 characters, not a Rust keyword nor a standard library crate.
 pub fn check_crate_name(name: &str) -> Result<(), String> {
     const KEYWORDS: [&str; 51] = [
-        "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn", "for", "if", "impl", "in",
-        "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "self", "Self", "static", "struct", "super",
-        "trait", "true", "type", "unsafe", "use", "where", "while", "async", "await", "dyn", "abstract", "become", "box",
-        "do", "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "try",
+        "as", "break", "const", "continue", "crate", "else", "enum", "extern", "false", "fn", "for", "if", "impl",
+        "in", "let", "loop", "match", "mod", "move", "mut", "pub", "ref", "return", "self", "Self", "static", "struct",
+        "super", "trait", "true", "type", "unsafe", "use", "where", "while", "async", "await", "dyn", "abstract",
+        "become", "box", "do", "final", "macro", "override", "priv", "typeof", "unsized", "virtual", "yield", "try",
     ];
     const STD: [&str; 5] = ["std", "core", "alloc", "proc_macro", "test"];
     let why = if name.is_empty() {
@@ -195,7 +187,14 @@ pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Functio
                  `Ȧ_G(q, 0) = 0` (Pinocchio's `dccrba`). {STATE_DOC}"
             ),
             &[Q, V],
-            |i| vec![matrix_output("out", &centroidal_derivative::centroidal_map_time_variation(model, &i[0], &i[1]), None, NV)],
+            |i| {
+                vec![matrix_output(
+                    "out",
+                    &centroidal_derivative::centroidal_map_time_variation(model, &i[0], &i[1]),
+                    None,
+                    NV,
+                )]
+            },
         ),
         function(
             model,
@@ -285,22 +284,14 @@ pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Functio
         ),
     ];
     for name in contact_frames {
-        let f = model
-            .frame_index(name)
-            .ok_or_else(|| format!("no frame named \"{name}\""))?;
+        let f = model.frame_index(name).ok_or_else(|| format!("no frame named \"{name}\""))?;
         let ident = rust_identifier(name);
         out.push(function(
             model,
             &format!("{ident}_position"),
             format!("Position of frame `{name}` in the world frame (m). {STATE_DOC}"),
             &[Q],
-            |i| {
-                vec![vector_output(
-                    "out",
-                    &frames::frame_placement(model, &i[0], f).translation.0,
-                    None,
-                )]
-            },
+            |i| vec![vector_output("out", &frames::frame_placement(model, &i[0], f).translation.0, None)],
         ));
         out.push(function(
             model,
@@ -327,16 +318,8 @@ pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Functio
 
 /// A URDF name as a Rust identifier (lower case, non-alphanumerics as `_`).
 pub fn rust_identifier(name: &str) -> String {
-    let mut s: String = name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() {
-                c.to_ascii_lowercase()
-            } else {
-                '_'
-            }
-        })
-        .collect();
+    let mut s: String =
+        name.chars().map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' }).collect();
     if s.starts_with(|c: char| c.is_ascii_digit()) {
         s.insert(0, '_');
     }

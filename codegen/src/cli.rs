@@ -145,36 +145,24 @@ fn eval_command(args: &[String]) -> Result<String, String> {
                 return Err(format!("--armature \"{other}\": expected `on` (the URDF's armature) or `off` (none)"))
             }
             ("--armature-values", Some(v)) => {
-                let parsed: Result<Vec<f64>, _> =
-                    v.split(',').map(|x| x.trim().parse::<f64>()).collect();
+                let parsed: Result<Vec<f64>, _> = v.split(',').map(|x| x.trim().parse::<f64>()).collect();
                 armature_values = Some(parsed.map_err(|e| format!("--armature-values: {e}"))?);
             }
-            (flag, _) => {
-                return Err(format!(
-                    "unexpected argument `{flag}` (or missing value)\n{USAGE}"
-                ))
-            }
+            (flag, _) => return Err(format!("unexpected argument `{flag}` (or missing value)\n{USAGE}")),
         }
         i += 2;
     }
     let states_path = states_path.ok_or_else(|| format!("missing --states\n{USAGE}"))?;
     if let Some(values) = armature_values {
         model = model.with_armature(&values).ok_or_else(|| {
-            format!(
-                "--armature-values needs {} finite non-negative values, one per joint",
-                model.num_joints()
-            )
+            format!("--armature-values needs {} finite non-negative values, one per joint", model.num_joints())
         })?;
     } else if !armature_on {
-        model = model
-            .with_armature(&vec![0.0; model.num_joints()])
-            .expect("zeros are valid");
+        model = model.with_armature(&vec![0.0; model.num_joints()]).expect("zeros are valid");
     }
     let text = if states_path == "-" {
         let mut s = String::new();
-        std::io::stdin()
-            .read_to_string(&mut s)
-            .map_err(|e| format!("stdin: {e}"))?;
+        std::io::stdin().read_to_string(&mut s).map_err(|e| format!("stdin: {e}"))?;
         s
     } else {
         std::fs::read_to_string(states_path).map_err(|e| format!("{states_path}: {e}"))?
@@ -191,11 +179,7 @@ fn flags<'a>(args: &'a [String], allowed: &[&str]) -> Result<Vec<(&'a str, &'a s
     while i < args.len() {
         match (args[i].as_str(), args.get(i + 1)) {
             (flag, Some(value)) if allowed.contains(&flag) => out.push((flag, value.as_str())),
-            (flag, _) => {
-                return Err(format!(
-                    "unexpected argument `{flag}` (or missing value)\n{USAGE}"
-                ))
-            }
+            (flag, _) => return Err(format!("unexpected argument `{flag}` (or missing value)\n{USAGE}")),
         }
         i += 2;
     }
@@ -211,7 +195,8 @@ fn frames_flag(model: &Model, value: Option<&str>) -> Result<(Vec<String>, Optio
         }
         None => {
             let (frames, why) = catalogue::choose_contact_frames(model);
-            catalogue::check_contact_frames(model, &frames).map_err(|e| format!("{e} (chosen as {why}: pass --frames)"))?;
+            catalogue::check_contact_frames(model, &frames)
+                .map_err(|e| format!("{e} (chosen as {why}: pass --frames)"))?;
             Ok((frames, Some(why)))
         }
     }
@@ -236,7 +221,13 @@ fn generated_crate_in(dir: &Path) -> Option<(String, String)> {
 /// Refuses to write the crate `name` of `robot` into `out` when that would replace something else: a
 /// folder holding another robot's (or another name's) generated crate (the front end's protected crate
 /// named as such), or a non-empty folder that is no generated crate. `--force` writes anyway.
-fn check_output_folder(out: &Path, name: &str, robot: &str, force: bool, protected: Option<&Path>) -> Result<(), String> {
+fn check_output_folder(
+    out: &Path,
+    name: &str,
+    robot: &str,
+    force: bool,
+    protected: Option<&Path>,
+) -> Result<(), String> {
     if force || !out.exists() {
         return Ok(());
     }
@@ -244,7 +235,11 @@ fn check_output_folder(out: &Path, name: &str, robot: &str, force: bool, protect
         return Err(format!("--out {}: exists and is not a folder", out.display()));
     }
     let checked_in = protected.is_some_and(|p| std::fs::canonicalize(out).ok() == std::fs::canonicalize(p).ok());
-    let what = if checked_in { " (the repository's checked-in generated/, which the trainer and the firmware build on)" } else { "" };
+    let what = if checked_in {
+        " (the repository's checked-in generated/, which the trainer and the firmware build on)"
+    } else {
+        ""
+    };
     match generated_crate_in(out) {
         Some((n, r)) if n == name && r == robot => Ok(()),
         Some((n, r)) => Err(format!(
@@ -320,12 +315,14 @@ fn codegen_command(args: &[String], options: &Options) -> Result<String, String>
 fn export_command(args: &[String]) -> Result<String, String> {
     let model = load(args.first())?;
     if model.num_joints() > MAX_CODEGEN_JOINTS {
-        return Err(format!("the robot has {} joints; export-graphs handles at most {MAX_CODEGEN_JOINTS}", model.num_joints()));
+        return Err(format!(
+            "the robot has {} joints; export-graphs handles at most {MAX_CODEGEN_JOINTS}",
+            model.num_joints()
+        ));
     }
     let flags = flags(args, &["--out", "--frames"])?;
     let get = |f: &str| flags.iter().find(|(k, _)| *k == f).map(|(_, v)| *v);
-    let out =
-        std::path::PathBuf::from(get("--out").ok_or_else(|| format!("missing --out\n{USAGE}"))?);
+    let out = std::path::PathBuf::from(get("--out").ok_or_else(|| format!("missing --out\n{USAGE}"))?);
     let (frames, _) = frames_flag(&model, get("--frames"))?;
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
     let functions = catalogue::functions(&model, &frames)?;
@@ -334,11 +331,7 @@ fn export_command(args: &[String]) -> Result<String, String> {
         std::fs::write(&path, graph_json::function_json(f).to_string())
             .map_err(|e| format!("{}: {e}", path.display()))?;
     }
-    Ok(format!(
-        "wrote {} graphs to {}",
-        functions.len(),
-        out.display()
-    ))
+    Ok(format!("wrote {} graphs to {}", functions.len(), out.display()))
 }
 
 #[cfg(test)]

@@ -1,9 +1,7 @@
 //! Evaluate the reference algorithms on states given as JSON (`cargo xtask eval`), and describe a model
 //! (`cargo xtask model`). Used by people debugging a robot and by the Pinocchio cross-check.
 
-use crate::algorithms::{
-    aba::aba, centroidal, centroidal_derivative, com, crba, rnea::rnea, Matrix,
-};
+use crate::algorithms::{aba::aba, centroidal, centroidal_derivative, com, crba, rnea::rnea, Matrix};
 use crate::model::Model;
 use serde::{Deserialize, Serialize};
 
@@ -64,24 +62,15 @@ pub fn validate(model: &Model, s: &States) -> Result<usize, String> {
             "{n} states × {per_state} output numbers each is more than {MAX_OUTPUT_NUMBERS}: split the states into several files"
         ));
     }
-    for (name, list, len) in [
-        ("q", &s.q, model.nq),
-        ("v", &s.v, model.nv),
-        ("a", &s.a, model.nv),
-        ("tau", &s.tau, model.nv),
-    ] {
+    for (name, list, len) in
+        [("q", &s.q, model.nq), ("v", &s.v, model.nv), ("a", &s.a, model.nv), ("tau", &s.tau, model.nv)]
+    {
         if name != "q" && !list.is_empty() && list.len() != n {
-            return Err(format!(
-                "\"{name}\" has {} states but \"q\" has {n}",
-                list.len()
-            ));
+            return Err(format!("\"{name}\" has {} states but \"q\" has {n}", list.len()));
         }
         for (i, x) in list.iter().enumerate() {
             if x.len() != len {
-                return Err(format!(
-                    "\"{name}\"[{i}] has {} entries, the model needs {len}",
-                    x.len()
-                ));
+                return Err(format!("\"{name}\"[{i}] has {} entries, the model needs {len}", x.len()));
             }
             if let Some(k) = x.iter().position(|e| !e.is_finite()) {
                 return Err(format!("\"{name}\"[{i}][{k}] is not a finite number"));
@@ -91,7 +80,9 @@ pub fn validate(model: &Model, s: &States) -> Result<usize, String> {
     for (i, q) in s.q.iter().enumerate() {
         let norm = (q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6]).sqrt();
         if (norm - 1.0).abs() > 1e-9 {
-            return Err(format!("\"q\"[{i}]: the base quaternion q[3..7] has norm {norm}, it must be a unit quaternion"));
+            return Err(format!(
+                "\"q\"[{i}]: the base quaternion q[3..7] has norm {norm}, it must be a unit quaternion"
+            ));
         }
     }
     Ok(n)
@@ -103,15 +94,12 @@ pub fn validate(model: &Model, s: &States) -> Result<usize, String> {
 pub fn evaluate(model: &Model, s: &States) -> Result<Vec<Evaluation>, String> {
     let n = validate(model, s)?;
     let zeros = vec![0.0; model.nv];
-    let pick = |list: &Vec<Vec<f64>>, i: usize| -> Vec<f64> {
-        list.get(i).cloned().unwrap_or_else(|| zeros.clone())
-    };
+    let pick = |list: &Vec<Vec<f64>>, i: usize| -> Vec<f64> { list.get(i).cloned().unwrap_or_else(|| zeros.clone()) };
     let out: Vec<Evaluation> = (0..n)
         .map(|i| {
             let q = &s.q[i];
             let (v, a, tau) = (pick(&s.v, i), pick(&s.a, i), pick(&s.tau, i));
-            let (map, rate) =
-                centroidal_derivative::centroidal_map_and_time_variation(model, q, &v);
+            let (map, rate) = centroidal_derivative::centroidal_map_and_time_variation(model, q, &v);
             let h = centroidal::centroidal_momentum(model, q, &v);
             Evaluation {
                 centroidal_map: map,

@@ -71,15 +71,66 @@ impl Target {
 }
 
 const NUMBERS: [&str; 24] = [
-    "1e308", "-1e308", "1.7976931348623157e308", "1e309", "NaN", "nan", "inf", "-inf", "-0", "0", "1e-320", "5e-324",
-    "1e300", "-1e300", "-1", "1", "4294967296", "18446744073709551616", "", "1 2", "abc", "0x10", "1e", "+.5",
+    "1e308",
+    "-1e308",
+    "1.7976931348623157e308",
+    "1e309",
+    "NaN",
+    "nan",
+    "inf",
+    "-inf",
+    "-0",
+    "0",
+    "1e-320",
+    "5e-324",
+    "1e300",
+    "-1e300",
+    "-1",
+    "1",
+    "4294967296",
+    "18446744073709551616",
+    "",
+    "1 2",
+    "abc",
+    "0x10",
+    "1e",
+    "+.5",
 ];
 const TAGS: [&str; 20] = [
-    "robot", "link", "joint", "inertial", "mass", "inertia", "origin", "axis", "limit", "dynamics", "collision",
-    "geometry", "box", "cylinder", "sphere", "mesh", "parent", "child", "visual", "mimic",
+    "robot",
+    "link",
+    "joint",
+    "inertial",
+    "mass",
+    "inertia",
+    "origin",
+    "axis",
+    "limit",
+    "dynamics",
+    "collision",
+    "geometry",
+    "box",
+    "cylinder",
+    "sphere",
+    "mesh",
+    "parent",
+    "child",
+    "visual",
+    "mimic",
 ];
 const WORDS: [&str; 12] = [
-    "revolute", "continuous", "prismatic", "fixed", "floating", "planar", "base", "xyz", "rpy", "value", "name", "type",
+    "revolute",
+    "continuous",
+    "prismatic",
+    "fixed",
+    "floating",
+    "planar",
+    "base",
+    "xyz",
+    "rpy",
+    "value",
+    "name",
+    "type",
 ];
 
 /// Byte ranges of the numbers in `text` (as a URDF or JSON writes them).
@@ -88,7 +139,8 @@ fn number_spans(text: &[u8]) -> Vec<(usize, usize)> {
     let mut i = 0;
     while i < text.len() {
         let c = text[i];
-        let starts = c.is_ascii_digit() || ((c == b'-' || c == b'.') && text.get(i + 1).is_some_and(|d| d.is_ascii_digit()));
+        let starts =
+            c.is_ascii_digit() || ((c == b'-' || c == b'.') && text.get(i + 1).is_some_and(|d| d.is_ascii_digit()));
         if starts && (i == 0 || !text[i - 1].is_ascii_alphanumeric()) {
             let mut j = i + 1;
             while j < text.len() && (text[j].is_ascii_digit() || matches!(text[j], b'.' | b'e' | b'E' | b'-' | b'+')) {
@@ -110,7 +162,7 @@ fn element_lines(text: &[u8]) -> Vec<(usize, usize)> {
     for (i, &c) in text.iter().enumerate() {
         if c == b'\n' {
             let line = &text[start..i];
-            if line.iter().any(|&b| b == b'<') {
+            if line.contains(&b'<') {
                 out.push((start, i + 1));
             }
             start = i + 1;
@@ -215,7 +267,10 @@ fn mutate(rng: &mut Rng, target: Target, data: &mut Vec<u8>, other: &[u8]) {
             if let Some(&end) = find_all(data, b"</robot>").last() {
                 let first = find_all(data, b"<link name=\"")
                     .first()
-                    .map(|&i| String::from_utf8_lossy(data[i + 12..].split(|&c| c == b'"').next().unwrap_or(b"base")).into_owned())
+                    .map(|&i| {
+                        String::from_utf8_lossy(data[i + 12..].split(|&c| c == b'"').next().unwrap_or(b"base"))
+                            .into_owned()
+                    })
                     .unwrap_or_else(|| "base".to_string());
                 let mut chain = String::new();
                 let mut parent = first;
@@ -239,7 +294,8 @@ fn mutate(rng: &mut Rng, target: Target, data: &mut Vec<u8>, other: &[u8]) {
                     let with = format!(",{}", rng.pick(&NUMBERS));
                     splice(data, (at, at), with.repeat(1 + rng.below(30)).as_bytes());
                 } else {
-                    let end = data[at + 1..].iter().position(|&c| c == b',' || c == b']').map_or(at + 1, |e| at + 1 + e);
+                    let end =
+                        data[at + 1..].iter().position(|&c| c == b',' || c == b']').map_or(at + 1, |e| at + 1 + e);
                     data.drain(at..end);
                 }
             }
@@ -258,16 +314,32 @@ fn check_model(model: &Model) {
     let finite = |xs: &[f64]| xs.iter().all(|x| x.is_finite());
     for b in &model.bodies {
         let t = &b.placement;
-        assert!(t.rotation.0.iter().all(|r| finite(r)) && finite(&t.translation.0), "body {}: non-finite placement", b.name);
+        assert!(
+            t.rotation.0.iter().all(|r| finite(r)) && finite(&t.translation.0),
+            "body {}: non-finite placement",
+            b.name
+        );
         let i = &b.inertia;
-        assert!(i.mass.is_finite() && finite(&i.first_moment.0) && finite(&i.rotational.0), "body {}: non-finite inertia", b.name);
+        assert!(
+            i.mass.is_finite() && finite(&i.first_moment.0) && finite(&i.rotational.0),
+            "body {}: non-finite inertia",
+            b.name
+        );
         if let Some(j) = &b.joint {
-            assert!(finite(&j.kind.axis().0) && j.kind.axis().0.iter().any(|x| *x != 0.0), "joint {}: bad axis", j.name);
+            assert!(
+                finite(&j.kind.axis().0) && j.kind.axis().0.iter().any(|x| *x != 0.0),
+                "joint {}: bad axis",
+                j.name
+            );
             assert!(j.armature.is_finite() && j.damping.is_finite() && j.friction.is_finite(), "joint {}", j.name);
         }
     }
     for f in &model.frames {
-        assert!(f.placement.rotation.0.iter().all(|r| finite(r)) && finite(&f.placement.translation.0), "frame {}", f.name);
+        assert!(
+            f.placement.rotation.0.iter().all(|r| finite(r)) && finite(&f.placement.translation.0),
+            "frame {}",
+            f.name
+        );
     }
     assert!(model.total_mass().is_finite() && model.total_mass() > 0.0, "total mass {}", model.total_mass());
 }
@@ -296,12 +368,21 @@ fn execute(target: Target, input: &[u8], models: &[Model]) -> String {
                 Ok(model) => {
                     check_model(&model);
                     if model.nv <= 64 {
-                        let states = States { q: vec![model.neutral_configuration()], v: vec![], a: vec![], tau: vec![] };
+                        let states =
+                            States { q: vec![model.neutral_configuration()], v: vec![], a: vec![], tau: vec![] };
                         if let Ok(out) = evaluate(&model, &states) {
-                            assert!(out.iter().all(|e| e.first_non_finite().is_none()), "eval returned non-finite output");
+                            assert!(
+                                out.iter().all(|e| e.first_non_finite().is_none()),
+                                "eval returned non-finite output"
+                            );
                         }
                     }
-                    format!("urdf ok nv{} frames{} shapes{}", model.nv.min(40), model.frames.len().min(40), model.collisions.len().min(20))
+                    format!(
+                        "urdf ok nv{} frames{} shapes{}",
+                        model.nv.min(40),
+                        model.frames.len().min(40),
+                        model.collisions.len().min(20)
+                    )
                 }
             }
         }
@@ -353,7 +434,8 @@ fn seeds(root: &Path) -> Vec<(Target, Vec<u8>)> {
 }
 
 fn corpus_entries(dir: &Path) -> Vec<(Target, Vec<u8>)> {
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir).map_or(Vec::new(), |e| e.filter_map(Result::ok).map(|e| e.path()).collect());
+    let mut paths: Vec<PathBuf> =
+        std::fs::read_dir(dir).map_or(Vec::new(), |e| e.filter_map(Result::ok).map(|e| e.path()).collect());
     paths.sort();
     paths
         .into_iter()
@@ -399,7 +481,10 @@ pub fn worker(args: &[String]) -> Result<String, String> {
         match std::panic::catch_unwind(|| execute(target, input, &models)) {
             Ok(signature) => Ok(Some(seen.insert(signature))),
             Err(payload) => {
-                let why = payload.downcast_ref::<String>().cloned().or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()));
+                let why = payload
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()));
                 let name = format!("crash-{:016x}.{}", fnv1a(input), target.extension());
                 std::fs::write(work.join(&name), input).map_err(|e| e.to_string())?;
                 writeln!(std::io::stdout(), "crash {name} {}", why.unwrap_or_default().replace('\n', " ")).ok();
@@ -442,20 +527,29 @@ pub fn worker(args: &[String]) -> Result<String, String> {
 /// if anything crashed or hung; the inputs are kept in `DIR/crashes/`.
 pub fn command(args: &[String]) -> Result<String, String> {
     let mut seconds = 60.0;
-    let mut corpus_dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).parent().expect("codegen/ has a parent").join("target/fuzz-corpus");
+    let mut corpus_dir =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).parent().expect("codegen/ has a parent").join("target/fuzz-corpus");
     let mut seed: u64 = 1;
     let mut i = 0;
     while i < args.len() {
         let value = args.get(i + 1).ok_or_else(|| format!("{} needs a value", args[i]))?;
         let number = |what: &str| -> Result<f64, String> {
-            value.parse::<f64>().ok().filter(|x| x.is_finite() && *x > 0.0).ok_or_else(|| format!("{what} \"{value}\": expected a number > 0"))
+            value
+                .parse::<f64>()
+                .ok()
+                .filter(|x| x.is_finite() && *x > 0.0)
+                .ok_or_else(|| format!("{what} \"{value}\": expected a number > 0"))
         };
         match args[i].as_str() {
             "--minutes" => seconds = 60.0 * number("--minutes")?,
             "--seconds" => seconds = number("--seconds")?,
             "--corpus" => corpus_dir = PathBuf::from(value),
             "--seed" => seed = value.parse().map_err(|_| format!("--seed \"{value}\": expected a whole number"))?,
-            other => return Err(format!("fuzz: unexpected argument `{other}` (--minutes M, --seconds S, --corpus DIR, --seed N)")),
+            other => {
+                return Err(format!(
+                    "fuzz: unexpected argument `{other}` (--minutes M, --seconds S, --corpus DIR, --seed N)"
+                ))
+            }
         }
         i += 2;
     }
@@ -464,7 +558,9 @@ pub fn command(args: &[String]) -> Result<String, String> {
     for d in [&corpus_dir, &crashes_dir, &work] {
         std::fs::create_dir_all(d).map_err(|e| format!("{}: {e}", d.display()))?;
     }
-    let count = |dir: &Path| std::fs::read_dir(dir).map_or(0, |e| e.filter_map(Result::ok).filter(|e| e.path().is_file()).count());
+    let count = |dir: &Path| {
+        std::fs::read_dir(dir).map_or(0, |e| e.filter_map(Result::ok).filter(|e| e.path().is_file()).count())
+    };
     let corpus_before = count(&corpus_dir);
     let exe = std::env::current_exe().map_err(|e| e.to_string())?;
     let start = Instant::now();

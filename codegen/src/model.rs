@@ -34,9 +34,7 @@ impl JointKind {
     /// URDF name of the joint type.
     pub fn urdf_name(&self) -> &'static str {
         match self {
-            JointKind::Revolute {
-                continuous: true, ..
-            } => "continuous",
+            JointKind::Revolute { continuous: true, .. } => "continuous",
             JointKind::Revolute { .. } => "revolute",
             JointKind::Prismatic { .. } => "prismatic",
         }
@@ -53,9 +51,7 @@ impl JointKind {
             JointKind::Revolute { axis, .. } => {
                 Transform::new(Matrix3::axis_angle(axis, q.sin(), q.cos()), Vector3::zero())
             }
-            JointKind::Prismatic { axis } => {
-                Transform::new(Matrix3::identity(), axis.cast::<S>().scale(q))
-            }
+            JointKind::Prismatic { axis } => Transform::new(Matrix3::identity(), axis.cast::<S>().scale(q)),
         }
     }
     /// The motion subspace `S` (a unit twist in the child frame): `(0, k)` or `(k, 0)`.
@@ -223,9 +219,7 @@ impl Model {
     ///
     /// Returns `None` if the length differs from the number of joints or a value is negative or not finite.
     pub fn with_armature(&self, per_joint: &[f64]) -> Option<Model> {
-        if per_joint.len() != self.num_joints()
-            || per_joint.iter().any(|a| !a.is_finite() || *a < 0.0)
-        {
+        if per_joint.len() != self.num_joints() || per_joint.iter().any(|a| !a.is_finite() || *a < 0.0) {
             return None;
         }
         let mut m = self.clone();
@@ -242,9 +236,7 @@ impl Model {
     }
     /// Index of the body whose joint has this name.
     pub fn joint_body_index(&self, name: &str) -> Option<usize> {
-        self.bodies
-            .iter()
-            .position(|b| b.joint.as_ref().is_some_and(|j| j.name == name))
+        self.bodies.iter().position(|b| b.joint.as_ref().is_some_and(|j| j.name == name))
     }
     /// The chain of body indices from `body` up to the root (inclusive, `body` first).
     pub fn ancestors(&self, body: usize) -> Vec<usize> {

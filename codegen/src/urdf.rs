@@ -92,11 +92,7 @@ pub struct LoadError {
 impl fmt::Display for LoadError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self.line {
-            Some(line) => write!(
-                f,
-                "{}:{}: {}: {}",
-                self.file, line, self.element, self.reason
-            ),
+            Some(line) => write!(f, "{}:{}: {}: {}", self.file, line, self.element, self.reason),
             None => write!(f, "{}: {}: {}", self.file, self.element, self.reason),
         }
     }
@@ -194,10 +190,7 @@ pub fn load_urdf_str(xml: &str, file_label: &str) -> Result<Model, LoadError> {
         kind: ErrorKind::MalformedXml,
         reason: format!("malformed XML: {e}"),
     })?;
-    let parser = Parser {
-        doc: &doc,
-        file: file_label,
-    };
+    let parser = Parser { doc: &doc, file: file_label };
     let raw = parser.read_robot()?;
     build_model(&parser, raw)
 }
@@ -293,12 +286,7 @@ impl<'a> Parser<'a> {
             for collision in node.children().filter(|n| n.has_tag_name("collision")) {
                 collisions.push(self.read_collision(collision, &element)?);
             }
-            links.push(RawLink {
-                name: link_name,
-                node,
-                inertia,
-                collisions,
-            });
+            links.push(RawLink { name: link_name, node, inertia, collisions });
         }
         let mut joints = Vec::new();
         let mut joint_names: HashMap<String, ()> = HashMap::new();
@@ -315,12 +303,7 @@ impl<'a> Parser<'a> {
             }
             joints.push(self.read_joint(node, joint_name, &link_index)?);
         }
-        Ok(RawRobot {
-            name,
-            node: root,
-            links,
-            joints,
-        })
+        Ok(RawRobot { name, node: root, links, joints })
     }
 
     fn required_attribute(
@@ -329,14 +312,8 @@ impl<'a> Parser<'a> {
         element: &str,
         attr: &str,
     ) -> Result<&'a str, LoadError> {
-        node.attribute(attr).ok_or_else(|| {
-            self.error(
-                node,
-                element,
-                ErrorKind::MissingElement,
-                format!("missing attribute `{attr}`"),
-            )
-        })
+        node.attribute(attr)
+            .ok_or_else(|| self.error(node, element, ErrorKind::MissingElement, format!("missing attribute `{attr}`")))
     }
 
     /// A strictly parsed list of `N` finite numbers.
@@ -353,21 +330,13 @@ impl<'a> Parser<'a> {
                 node,
                 element,
                 ErrorKind::InvalidNumber,
-                format!(
-                    "`{attr}` must hold {N} number(s), found {} in \"{text}\"",
-                    tokens.len()
-                ),
+                format!("`{attr}` must hold {N} number(s), found {} in \"{text}\"", tokens.len()),
             ));
         }
         let mut out = [0.0; N];
         for (o, t) in out.iter_mut().zip(&tokens) {
             let x: f64 = t.parse().map_err(|_| {
-                self.error(
-                    node,
-                    element,
-                    ErrorKind::InvalidNumber,
-                    format!("`{attr}`: \"{t}\" is not a number"),
-                )
+                self.error(node, element, ErrorKind::InvalidNumber, format!("`{attr}`: \"{t}\" is not a number"))
             })?;
             if !x.is_finite() {
                 return Err(self.error(
@@ -396,21 +365,11 @@ impl<'a> Parser<'a> {
         }
     }
 
-    fn number_or(
-        &self,
-        node: roxmltree::Node,
-        element: &str,
-        attr: &str,
-        default: f64,
-    ) -> Result<f64, LoadError> {
+    fn number_or(&self, node: roxmltree::Node, element: &str, attr: &str, default: f64) -> Result<f64, LoadError> {
         Ok(self.numbers_or::<1>(node, element, attr, [default])?[0])
     }
 
-    fn read_origin(
-        &self,
-        parent: roxmltree::Node,
-        element: &str,
-    ) -> Result<Transform<f64>, LoadError> {
+    fn read_origin(&self, parent: roxmltree::Node, element: &str) -> Result<Transform<f64>, LoadError> {
         match child(parent, "origin") {
             None => Ok(Transform::identity()),
             Some(o) => {
@@ -483,44 +442,22 @@ impl<'a> Parser<'a> {
     }
 
     /// `<inertial>` → inertia about the link frame's origin, in the link frame.
-    fn read_inertial(
-        &self,
-        inertial: roxmltree::Node,
-        link: &str,
-    ) -> Result<Inertia<f64>, LoadError> {
+    fn read_inertial(&self, inertial: roxmltree::Node, link: &str) -> Result<Inertia<f64>, LoadError> {
         let origin = self.read_origin(inertial, &format!("{link} <inertial>"))?;
         let mass_node = child(inertial, "mass").ok_or_else(|| {
-            self.error(
-                inertial,
-                format!("{link} <inertial>"),
-                ErrorKind::MissingMass,
-                "<inertial> has no <mass>",
-            )
+            self.error(inertial, format!("{link} <inertial>"), ErrorKind::MissingMass, "<inertial> has no <mass>")
         })?;
         let mass_element = format!("{link} <mass>");
-        let mass_text = mass_node.attribute("value").ok_or_else(|| {
-            self.error(
-                mass_node,
-                &mass_element,
-                ErrorKind::MissingMass,
-                "<mass> has no `value`",
-            )
-        })?;
+        let mass_text = mass_node
+            .attribute("value")
+            .ok_or_else(|| self.error(mass_node, &mass_element, ErrorKind::MissingMass, "<mass> has no `value`"))?;
         let [mass] = self.numbers::<1>(mass_node, &mass_element, "value", mass_text)?;
         let inertia_element = format!("{link} <inertia>");
         let node = child(inertial, "inertia").ok_or_else(|| {
-            self.error(
-                inertial,
-                format!("{link} <inertial>"),
-                ErrorKind::MissingElement,
-                "<inertial> has no <inertia>",
-            )
+            self.error(inertial, format!("{link} <inertial>"), ErrorKind::MissingElement, "<inertial> has no <inertia>")
         })?;
         let mut c = [0.0; 6];
-        for (k, attr) in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"]
-            .iter()
-            .enumerate()
-        {
+        for (k, attr) in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"].iter().enumerate() {
             let text = self.required_attribute(node, &inertia_element, attr)?;
             c[k] = self.numbers::<1>(node, &inertia_element, attr, text)?[0];
         }
@@ -538,16 +475,11 @@ impl<'a> Parser<'a> {
             ));
         }
         let tensor = Symmetric3(c);
-        check_physical_inertia(&tensor).map_err(|why| {
-            self.error(node, &inertia_element, ErrorKind::NonPhysicalInertia, why)
-        })?;
+        check_physical_inertia(&tensor)
+            .map_err(|why| self.error(node, &inertia_element, ErrorKind::NonPhysicalInertia, why))?;
         // Inertia about the CoM in the inertial frame → link frame, then about the link origin.
         let at_com = tensor.rotate(&origin.rotation);
-        Ok(Inertia::from_mass_com_inertia(
-            mass,
-            origin.translation,
-            at_com,
-        ))
+        Ok(Inertia::from_mass_com_inertia(mass, origin.translation, at_com))
     }
 
     fn read_joint(
@@ -559,22 +491,11 @@ impl<'a> Parser<'a> {
         let element = format!("joint \"{name}\"");
         let type_name = self.required_attribute(node, &element, "type")?;
         let link_of = |tag: &str| -> Result<usize, LoadError> {
-            let n = child(node, tag).ok_or_else(|| {
-                self.error(
-                    node,
-                    &element,
-                    ErrorKind::MissingElement,
-                    format!("missing <{tag}>"),
-                )
-            })?;
+            let n = child(node, tag)
+                .ok_or_else(|| self.error(node, &element, ErrorKind::MissingElement, format!("missing <{tag}>")))?;
             let link = self.required_attribute(n, &format!("{element} <{tag}>"), "link")?;
             links.get(link).copied().ok_or_else(|| {
-                self.error(
-                    n,
-                    format!("{element} <{tag}>"),
-                    ErrorKind::UnknownLink,
-                    format!("no link named \"{link}\""),
-                )
+                self.error(n, format!("{element} <{tag}>"), ErrorKind::UnknownLink, format!("no link named \"{link}\""))
             })
         };
         let parent = link_of("parent")?;
@@ -593,12 +514,7 @@ impl<'a> Parser<'a> {
                 let unit = xyz.map(|x| if scale > 0.0 { x / scale } else { 0.0 });
                 let scaled_norm = (unit[0] * unit[0] + unit[1] * unit[1] + unit[2] * unit[2]).sqrt();
                 if scale * scaled_norm < 1e-12 {
-                    return Err(self.error(
-                        a,
-                        axis_element,
-                        ErrorKind::ZeroAxis,
-                        "the joint axis has zero length",
-                    ));
+                    return Err(self.error(a, axis_element, ErrorKind::ZeroAxis, "the joint axis has zero length"));
                 }
                 Vector3(unit.map(|x| x / scaled_norm))
             }
@@ -613,7 +529,9 @@ impl<'a> Parser<'a> {
                     node,
                     element,
                     ErrorKind::UnsupportedJoint,
-                    format!("`{type_name}` joints are not supported inside the tree (the root gets a free-flyer joint)"),
+                    format!(
+                        "`{type_name}` joints are not supported inside the tree (the root gets a free-flyer joint)"
+                    ),
                 ))
             }
             other => {
@@ -641,26 +559,10 @@ impl<'a> Parser<'a> {
                 ));
             }
         }
-        Ok(RawJoint {
-            name,
-            node,
-            kind,
-            parent,
-            child: child_link,
-            origin,
-            limits,
-            damping,
-            friction,
-            armature,
-        })
+        Ok(RawJoint { name, node, kind, parent, child: child_link, origin, limits, damping, friction, armature })
     }
 
-    fn read_limits(
-        &self,
-        joint: roxmltree::Node,
-        element: &str,
-        type_name: &str,
-    ) -> Result<JointLimits, LoadError> {
+    fn read_limits(&self, joint: roxmltree::Node, element: &str, type_name: &str) -> Result<JointLimits, LoadError> {
         let needs_limit = matches!(type_name, "revolute" | "prismatic");
         let Some(l) = child(joint, "limit") else {
             if needs_limit {
@@ -723,12 +625,7 @@ impl<'a> Parser<'a> {
                 }
             }
         }
-        Ok(JointLimits {
-            lower,
-            upper,
-            velocity,
-            effort,
-        })
+        Ok(JointLimits { lower, upper, velocity, effort })
     }
 }
 
@@ -764,12 +661,7 @@ fn check_physical_inertia(i: &Symmetric3<f64>) -> Result<(), String> {
 fn build_model(p: &Parser, raw: RawRobot) -> Result<Model, LoadError> {
     let robot_element = format!("robot \"{}\"", raw.name);
     if raw.links.is_empty() {
-        return Err(p.error(
-            raw.node,
-            robot_element,
-            ErrorKind::NoRoot,
-            "the robot has no links",
-        ));
+        return Err(p.error(raw.node, robot_element, ErrorKind::NoRoot, "the robot has no links"));
     }
     // One parent per link.
     let mut parent_joint: Vec<Option<usize>> = vec![None; raw.links.len()];
@@ -787,9 +679,7 @@ fn build_model(p: &Parser, raw: RawRobot) -> Result<Model, LoadError> {
         }
         parent_joint[j.child] = Some(k);
     }
-    let roots: Vec<usize> = (0..raw.links.len())
-        .filter(|&l| parent_joint[l].is_none())
-        .collect();
+    let roots: Vec<usize> = (0..raw.links.len()).filter(|&l| parent_joint[l].is_none()).collect();
     let root = match roots.as_slice() {
         [] => {
             return Err(p.error(
@@ -816,12 +706,7 @@ fn build_model(p: &Parser, raw: RawRobot) -> Result<Model, LoadError> {
         children[j.parent].push(k);
     }
     for c in &mut children {
-        c.sort_by(|&a, &b| {
-            raw.joints[a]
-                .name
-                .as_bytes()
-                .cmp(raw.joints[b].name.as_bytes())
-        });
+        c.sort_by(|&a, &b| raw.joints[a].name.as_bytes().cmp(raw.joints[b].name.as_bytes()));
     }
 
     let mut builder = TreeBuilder {
@@ -865,12 +750,7 @@ fn build_model(p: &Parser, raw: RawRobot) -> Result<Model, LoadError> {
     for (b, body) in bodies.iter().enumerate().skip(1) {
         if subtree_mass[b] <= 0.0 {
             let joint = body.joint.as_ref().expect("non-root body has a joint");
-            let node = raw
-                .joints
-                .iter()
-                .find(|j| j.name == joint.name)
-                .expect("joint exists")
-                .node;
+            let node = raw.joints.iter().find(|j| j.name == joint.name).expect("joint exists").node;
             return Err(p.error(
                 node,
                 format!("joint \"{}\"", joint.name),
@@ -880,12 +760,7 @@ fn build_model(p: &Parser, raw: RawRobot) -> Result<Model, LoadError> {
         }
     }
     if subtree_mass[0] <= 0.0 {
-        return Err(p.error(
-            raw.node,
-            robot_element,
-            ErrorKind::MasslessSubtree,
-            "the robot has no mass",
-        ));
+        return Err(p.error(raw.node, robot_element, ErrorKind::MasslessSubtree, "the robot has no mass"));
     }
     // Every number is finite on its own (checked when read), but products and sums of large ones
     // (a mass of 1e300 at 1e10 m, placements composed along a chain) can overflow.
@@ -911,7 +786,12 @@ fn build_model(p: &Parser, raw: RawRobot) -> Result<Model, LoadError> {
 }
 
 /// The first link (name) whose derived quantities are not finite, and which quantity.
-fn first_overflow(bodies: &[Body], frames: &[Frame], collisions: &[Collision], subtree_mass: &[f64]) -> Option<(String, &'static str)> {
+fn first_overflow(
+    bodies: &[Body],
+    frames: &[Frame],
+    collisions: &[Collision],
+    subtree_mass: &[f64],
+) -> Option<(String, &'static str)> {
     let finite = |xs: &[f64]| xs.iter().all(|x| x.is_finite());
     let transform = |t: &Transform<f64>| t.rotation.0.iter().all(|r| finite(r)) && finite(&t.translation.0);
     for (b, body) in bodies.iter().enumerate() {
@@ -962,12 +842,7 @@ impl TreeBuilder<'_, '_> {
                     self.visited[link] = true;
                     let raw_link = &self.raw.links[link];
                     let is_marker = raw_link.inertia.is_none() && self.children[link].is_empty();
-                    self.frames.push(Frame {
-                        name: raw_link.name.clone(),
-                        body,
-                        placement,
-                        is_marker,
-                    });
+                    self.frames.push(Frame { name: raw_link.name.clone(), body, placement, is_marker });
                     if let Some(inertia) = &raw_link.inertia {
                         self.bodies[body].inertia += inertia.transformed(&placement);
                     }
@@ -988,7 +863,9 @@ impl TreeBuilder<'_, '_> {
                     let j = &self.raw.joints[joint];
                     let joint_placement = placement.compose(&j.origin);
                     match &j.kind {
-                        RawJointType::Fixed => stack.push(Step::Link { link: j.child, body, placement: joint_placement }),
+                        RawJointType::Fixed => {
+                            stack.push(Step::Link { link: j.child, body, placement: joint_placement })
+                        }
                         RawJointType::Movable(kind) => {
                             let index = self.bodies.len();
                             let dof = index - 1;

@@ -36,15 +36,12 @@ impl Rng {
 
 /// Path of a file in the repository.
 pub fn repo_path(relative: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("..")
-        .join(relative)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..").join(relative)
 }
 
 /// Our humanoid (`robots/humanoid.urdf`), armature as the file says.
 pub fn humanoid() -> Model {
-    codegen::urdf::load_urdf_file(&repo_path("robots/humanoid.urdf"))
-        .expect("robots/humanoid.urdf loads")
+    codegen::urdf::load_urdf_file(&repo_path("robots/humanoid.urdf")).expect("robots/humanoid.urdf loads")
 }
 
 /// A random state `(q, v, a)`: base anywhere in [−1, 1]³ with a uniformly random orientation,
@@ -80,25 +77,13 @@ pub fn random_urdf(rng: &mut Rng) -> String {
     let links = 2 + rng.below(8);
     let mut xml = String::from("<robot name=\"random\">\n");
     let vec3 = |rng: &mut Rng, s: f64| {
-        format!(
-            "{:.6} {:.6} {:.6}",
-            rng.uniform(-s, s),
-            rng.uniform(-s, s),
-            rng.uniform(-s, s)
-        )
+        format!("{:.6} {:.6} {:.6}", rng.uniform(-s, s), rng.uniform(-s, s), rng.uniform(-s, s))
     };
     for l in 0..links {
         let mass = rng.uniform(0.2, 5.0);
-        let (x, y, z) = (
-            rng.uniform(0.05, 0.5),
-            rng.uniform(0.05, 0.5),
-            rng.uniform(0.05, 0.5),
-        );
-        let (ixx, iyy, izz) = (
-            mass * (y * y + z * z) / 12.0,
-            mass * (x * x + z * z) / 12.0,
-            mass * (x * x + y * y) / 12.0,
-        );
+        let (x, y, z) = (rng.uniform(0.05, 0.5), rng.uniform(0.05, 0.5), rng.uniform(0.05, 0.5));
+        let (ixx, iyy, izz) =
+            (mass * (y * y + z * z) / 12.0, mass * (x * x + z * z) / 12.0, mass * (x * x + y * y) / 12.0);
         xml += &format!(
             "  <link name=\"l{l}\"><inertial><origin xyz=\"{}\" rpy=\"{}\"/><mass value=\"{mass:.6}\"/>\
              <inertia ixx=\"{ixx:.8}\" ixy=\"0\" ixz=\"0\" iyy=\"{iyy:.8}\" iyz=\"0\" izz=\"{izz:.8}\"/></inertial></link>\n",
@@ -146,10 +131,7 @@ pub fn random_robot(rng: &mut Rng) -> Model {
 pub fn relative_error(a: &[f64], b: &[f64], floor: f64) -> f64 {
     assert_eq!(a.len(), b.len());
     let scale = b.iter().fold(floor, |m, x| m.max(x.abs()));
-    a.iter()
-        .zip(b)
-        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
-        / scale
+    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
 }
 
 /// A matrix flattened row by row.
@@ -159,36 +141,21 @@ pub fn flat(m: &Matrix<f64>) -> Vec<f64> {
 
 /// `m · x`.
 pub fn mat_vec(m: &Matrix<f64>, x: &[f64]) -> Vec<f64> {
-    m.iter()
-        .map(|row| row.iter().zip(x).map(|(a, b)| a * b).sum())
-        .collect()
+    m.iter().map(|row| row.iter().zip(x).map(|(a, b)| a * b).sum()).collect()
 }
 
 /// The reference value of the catalogue function `name` (flattened row-major, outputs concatenated),
 /// for `cargo xtask codegen`'s function names; `a` feeds RNEA, `tau` feeds ABA.
-pub fn reference_output(
-    model: &Model,
-    name: &str,
-    q: &[f64],
-    v: &[f64],
-    a: &[f64],
-    tau: &[f64],
-) -> Vec<f64> {
-    use codegen::algorithms::{
-        aba::aba, centroidal, centroidal_derivative, com, crba, frames, rnea::rnea,
-    };
+pub fn reference_output(model: &Model, name: &str, q: &[f64], v: &[f64], a: &[f64], tau: &[f64]) -> Vec<f64> {
+    use codegen::algorithms::{aba::aba, centroidal, centroidal_derivative, com, crba, frames, rnea::rnea};
     match name {
         "centroidal_map" => flat(&centroidal::centroidal_map(model, q)),
-        "centroidal_map_time_variation" => flat(
-            &centroidal_derivative::centroidal_map_time_variation(model, q, v),
-        ),
+        "centroidal_map_time_variation" => flat(&centroidal_derivative::centroidal_map_time_variation(model, q, v)),
         "centroidal_map_and_time_variation" => {
             let (m, r) = centroidal_derivative::centroidal_map_and_time_variation(model, q, v);
             [flat(&m), flat(&r)].concat()
         }
-        "centroidal_momentum" => centroidal::centroidal_momentum(model, q, v)
-            .to_array()
-            .to_vec(),
+        "centroidal_momentum" => centroidal::centroidal_momentum(model, q, v).to_array().to_vec(),
         "center_of_mass" => com::center_of_mass(model, q).0.to_vec(),
         "mass_matrix" => flat(&crba::mass_matrix(model, q)),
         "rnea" => rnea(model, q, v, a),
@@ -210,19 +177,12 @@ pub fn reference_output(
                 .find_map(|(k, f)| {
                     let prefix = format!("{}_", codegen::catalogue::rust_identifier(&f.name));
                     let kind = name.strip_prefix(&prefix)?;
-                    ["position", "velocity", "jacobian"]
-                        .contains(&kind)
-                        .then_some((k, kind))
+                    ["position", "velocity", "jacobian"].contains(&kind).then_some((k, kind))
                 })
                 .unwrap_or_else(|| panic!("no reference for function {name}"));
             match kind {
-                "position" => frames::frame_placement(model, q, frame)
-                    .translation
-                    .0
-                    .to_vec(),
-                "velocity" => frames::frame_velocity(model, q, v, frame)
-                    .to_array()
-                    .to_vec(),
+                "position" => frames::frame_placement(model, q, frame).translation.0.to_vec(),
+                "velocity" => frames::frame_velocity(model, q, v, frame).to_array().to_vec(),
                 _ => flat(&frames::frame_jacobian(model, q, frame)),
             }
         }

@@ -61,11 +61,7 @@ fn bad_path(file: &str) -> PathBuf {
 /// Fails the test if the loader panics or accepts the file.
 fn load_err(file: &str) -> LoadError {
     let path = bad_path(file);
-    assert!(
-        path.is_file(),
-        "corpus file {} does not exist",
-        path.display()
-    );
+    assert!(path.is_file(), "corpus file {} does not exist", path.display());
     let result = catch_unwind(AssertUnwindSafe(|| load_urdf_file(&path)));
     match result {
         Err(_) => panic!("{file}: load_urdf_file panicked instead of returning Err"),
@@ -86,14 +82,8 @@ fn check_display_contract(ctx: &str, err: &LoadError) {
         shown.starts_with(&prefix),
         "{ctx}: Display {shown:?} does not start with {prefix:?} (file/line/element contract)"
     );
-    assert!(
-        !err.element.trim().is_empty(),
-        "{ctx}: empty element in {shown:?}"
-    );
-    assert!(
-        !err.reason.trim().is_empty(),
-        "{ctx}: empty reason in {shown:?}"
-    );
+    assert!(!err.element.trim().is_empty(), "{ctx}: empty element in {shown:?}");
+    assert!(!err.reason.trim().is_empty(), "{ctx}: empty reason in {shown:?}");
     if let Some(l) = err.line {
         assert!(l >= 1, "{ctx}: line numbers are 1-based, got {l}");
     }
@@ -110,11 +100,7 @@ fn expect_error(file: &str, kind: ErrorKind, element: &str) -> LoadError {
 fn expect_error_any(file: &str, kinds: &[ErrorKind], elements: &[&str]) -> LoadError {
     let err = load_err(file);
     let shown = err.to_string();
-    assert!(
-        kinds.contains(&err.kind),
-        "{file}: expected kind {kinds:?}, got {:?}; message: {shown}",
-        err.kind
-    );
+    assert!(kinds.contains(&err.kind), "{file}: expected kind {kinds:?}, got {:?}; message: {shown}", err.kind);
     assert!(
         err.file.contains(file) && shown.contains(file),
         "{file}: message does not name the file (file field {:?}); message: {shown}",
@@ -137,22 +123,10 @@ fn expect_error_any(file: &str, kinds: &[ErrorKind], elements: &[&str]) -> LoadE
         Err(_) => panic!("{file}: load_urdf_str panicked instead of returning Err"),
         Ok(Ok(_)) => panic!("{file}: load_urdf_str accepted what load_urdf_file rejected"),
         Ok(Err(e2)) => {
-            assert_eq!(
-                e2.kind, err.kind,
-                "{file}: load_urdf_str and load_urdf_file disagree on the kind ({e2})"
-            );
-            assert_eq!(
-                e2.file, label,
-                "{file}: load_urdf_str must report the given label"
-            );
-            assert_eq!(
-                e2.line, err.line,
-                "{file}: load_urdf_str and load_urdf_file disagree on the line"
-            );
-            assert_eq!(
-                e2.element, err.element,
-                "{file}: entry points disagree on the element"
-            );
+            assert_eq!(e2.kind, err.kind, "{file}: load_urdf_str and load_urdf_file disagree on the kind ({e2})");
+            assert_eq!(e2.file, label, "{file}: load_urdf_str must report the given label");
+            assert_eq!(e2.line, err.line, "{file}: load_urdf_str and load_urdf_file disagree on the line");
+            assert_eq!(e2.element, err.element, "{file}: entry points disagree on the element");
             check_display_contract(&format!("{file} (str)"), &e2);
         }
     }
@@ -163,10 +137,7 @@ fn expect_error_any(file: &str, kinds: &[ErrorKind], elements: &[&str]) -> LoadE
 fn assert_mentions(file: &str, err: &LoadError, what: &str) {
     let shown = err.to_string();
     let after_file = &shown[err.file.len()..];
-    assert!(
-        after_file.contains(what),
-        "{file}: message should mention {what:?}; message: {shown}"
-    );
+    assert!(after_file.contains(what), "{file}: message should mention {what:?}; message: {shown}");
 }
 
 // ---------------------------------------------------------------------------
@@ -176,118 +147,65 @@ fn assert_mentions(file: &str, err: &LoadError, what: &str) {
 #[test]
 fn malformed_unclosed_tag() {
     // `<inertial>` of link "shin" opened on line 19, mismatch detected at `</link>` on line 23.
-    let err = expect_error(
-        "malformed_unclosed_tag.urdf",
-        ErrorKind::MalformedXml,
-        "inertial",
-    );
-    let line = err
-        .line
-        .expect("malformed XML errors must carry the parser's line");
-    assert!(
-        (19..=23).contains(&line),
-        "line {line} should point at the unclosed tag or its mismatch"
-    );
+    let err = expect_error("malformed_unclosed_tag.urdf", ErrorKind::MalformedXml, "inertial");
+    let line = err.line.expect("malformed XML errors must carry the parser's line");
+    assert!((19..=23).contains(&line), "line {line} should point at the unclosed tag or its mismatch");
 }
 
 #[test]
 fn wrong_root_element() {
-    expect_error_any(
-        "wrong_root_element.urdf",
-        &[ErrorKind::MalformedXml],
-        &["robot", "model"],
-    );
+    expect_error_any("wrong_root_element.urdf", &[ErrorKind::MalformedXml], &["robot", "model"]);
 }
 
 #[test]
 fn inertial_missing_mass() {
-    let err = expect_error(
-        "inertial_missing_mass.urdf",
-        ErrorKind::MissingMass,
-        r#"link "thigh""#,
-    );
+    let err = expect_error("inertial_missing_mass.urdf", ErrorKind::MissingMass, r#"link "thigh""#);
     assert_mentions("inertial_missing_mass.urdf", &err, "mass");
 }
 
 #[test]
 fn mass_zero() {
-    expect_error(
-        "mass_zero.urdf",
-        ErrorKind::NonPositiveMass,
-        r#"link "thigh""#,
-    );
+    expect_error("mass_zero.urdf", ErrorKind::NonPositiveMass, r#"link "thigh""#);
 }
 
 #[test]
 fn mass_negative() {
-    expect_error(
-        "mass_negative.urdf",
-        ErrorKind::NonPositiveMass,
-        r#"link "thigh""#,
-    );
+    expect_error("mass_negative.urdf", ErrorKind::NonPositiveMass, r#"link "thigh""#);
 }
 
 #[test]
 fn mass_non_numeric() {
-    expect_error(
-        "mass_non_numeric.urdf",
-        ErrorKind::InvalidNumber,
-        r#"link "thigh""#,
-    );
+    expect_error("mass_non_numeric.urdf", ErrorKind::InvalidNumber, r#"link "thigh""#);
 }
 
 #[test]
 fn mass_inf() {
-    expect_error(
-        "mass_inf.urdf",
-        ErrorKind::NonFiniteNumber,
-        r#"link "thigh""#,
-    );
+    expect_error("mass_inf.urdf", ErrorKind::NonFiniteNumber, r#"link "thigh""#);
 }
 
 #[test]
 fn inertia_negative_moment() {
-    expect_error(
-        "inertia_negative_moment.urdf",
-        ErrorKind::NonPhysicalInertia,
-        r#"link "thigh""#,
-    );
+    expect_error("inertia_negative_moment.urdf", ErrorKind::NonPhysicalInertia, r#"link "thigh""#);
 }
 
 #[test]
 fn inertia_triangle_violated() {
-    expect_error(
-        "inertia_triangle_violated.urdf",
-        ErrorKind::NonPhysicalInertia,
-        r#"link "thigh""#,
-    );
+    expect_error("inertia_triangle_violated.urdf", ErrorKind::NonPhysicalInertia, r#"link "thigh""#);
 }
 
 #[test]
 fn inertia_not_psd() {
-    expect_error(
-        "inertia_not_psd.urdf",
-        ErrorKind::NonPhysicalInertia,
-        r#"link "thigh""#,
-    );
+    expect_error("inertia_not_psd.urdf", ErrorKind::NonPhysicalInertia, r#"link "thigh""#);
 }
 
 #[test]
 fn origin_xyz_nan() {
-    expect_error(
-        "origin_xyz_nan.urdf",
-        ErrorKind::NonFiniteNumber,
-        r#"joint "knee""#,
-    );
+    expect_error("origin_xyz_nan.urdf", ErrorKind::NonFiniteNumber, r#"joint "knee""#);
 }
 
 #[test]
 fn axis_nan() {
-    expect_error(
-        "axis_nan.urdf",
-        ErrorKind::NonFiniteNumber,
-        r#"joint "knee""#,
-    );
+    expect_error("axis_nan.urdf", ErrorKind::NonFiniteNumber, r#"joint "knee""#);
 }
 
 #[test]
@@ -297,21 +215,13 @@ fn axis_zero() {
 
 #[test]
 fn joint_unknown_parent() {
-    let err = expect_error(
-        "joint_unknown_parent.urdf",
-        ErrorKind::UnknownLink,
-        r#"joint "knee""#,
-    );
+    let err = expect_error("joint_unknown_parent.urdf", ErrorKind::UnknownLink, r#"joint "knee""#);
     assert_mentions("joint_unknown_parent.urdf", &err, "femur");
 }
 
 #[test]
 fn joint_unknown_child() {
-    let err = expect_error(
-        "joint_unknown_child.urdf",
-        ErrorKind::UnknownLink,
-        r#"joint "knee""#,
-    );
+    let err = expect_error("joint_unknown_child.urdf", ErrorKind::UnknownLink, r#"joint "knee""#);
     assert_mentions("joint_unknown_child.urdf", &err, "calf");
 }
 
@@ -373,106 +283,62 @@ fn no_links() {
 
 #[test]
 fn duplicate_link_name() {
-    expect_error(
-        "duplicate_link_name.urdf",
-        ErrorKind::DuplicateName,
-        r#"link "shin""#,
-    );
+    expect_error("duplicate_link_name.urdf", ErrorKind::DuplicateName, r#"link "shin""#);
 }
 
 #[test]
 fn duplicate_joint_name() {
-    expect_error(
-        "duplicate_joint_name.urdf",
-        ErrorKind::DuplicateName,
-        r#"joint "knee""#,
-    );
+    expect_error("duplicate_joint_name.urdf", ErrorKind::DuplicateName, r#"joint "knee""#);
 }
 
 #[test]
 fn joint_floating() {
-    let err = expect_error(
-        "joint_floating.urdf",
-        ErrorKind::UnsupportedJoint,
-        r#"joint "knee""#,
-    );
+    let err = expect_error("joint_floating.urdf", ErrorKind::UnsupportedJoint, r#"joint "knee""#);
     assert_mentions("joint_floating.urdf", &err, "floating");
 }
 
 #[test]
 fn joint_planar() {
-    let err = expect_error(
-        "joint_planar.urdf",
-        ErrorKind::UnsupportedJoint,
-        r#"joint "knee""#,
-    );
+    let err = expect_error("joint_planar.urdf", ErrorKind::UnsupportedJoint, r#"joint "knee""#);
     assert_mentions("joint_planar.urdf", &err, "planar");
 }
 
 #[test]
 fn joint_unknown_type() {
-    let err = expect_error(
-        "joint_unknown_type.urdf",
-        ErrorKind::UnsupportedJoint,
-        r#"joint "knee""#,
-    );
+    let err = expect_error("joint_unknown_type.urdf", ErrorKind::UnsupportedJoint, r#"joint "knee""#);
     assert_mentions("joint_unknown_type.urdf", &err, "hinge");
 }
 
 #[test]
 fn revolute_missing_limit() {
-    let err = expect_error(
-        "revolute_missing_limit.urdf",
-        ErrorKind::MissingElement,
-        r#"joint "knee""#,
-    );
+    let err = expect_error("revolute_missing_limit.urdf", ErrorKind::MissingElement, r#"joint "knee""#);
     assert_mentions("revolute_missing_limit.urdf", &err, "limit");
 }
 
 #[test]
 fn prismatic_missing_limit() {
-    let err = expect_error(
-        "prismatic_missing_limit.urdf",
-        ErrorKind::MissingElement,
-        r#"joint "knee""#,
-    );
+    let err = expect_error("prismatic_missing_limit.urdf", ErrorKind::MissingElement, r#"joint "knee""#);
     assert_mentions("prismatic_missing_limit.urdf", &err, "limit");
 }
 
 #[test]
 fn limit_lower_above_upper() {
-    expect_error(
-        "limit_lower_above_upper.urdf",
-        ErrorKind::InvalidLimit,
-        r#"joint "knee""#,
-    );
+    expect_error("limit_lower_above_upper.urdf", ErrorKind::InvalidLimit, r#"joint "knee""#);
 }
 
 #[test]
 fn massless_subtree() {
-    expect_error_any(
-        "massless_subtree.urdf",
-        &[ErrorKind::MasslessSubtree],
-        &[r#"joint "knee""#, r#"link "shin""#],
-    );
+    expect_error_any("massless_subtree.urdf", &[ErrorKind::MasslessSubtree], &[r#"joint "knee""#, r#"link "shin""#]);
 }
 
 #[test]
 fn armature_negative() {
-    expect_error(
-        "armature_negative.urdf",
-        ErrorKind::InvalidArmature,
-        r#"joint "knee""#,
-    );
+    expect_error("armature_negative.urdf", ErrorKind::InvalidArmature, r#"joint "knee""#);
 }
 
 #[test]
 fn armature_non_numeric() {
-    let err = expect_error(
-        "armature_non_numeric.urdf",
-        ErrorKind::InvalidNumber,
-        r#"joint "knee""#,
-    );
+    let err = expect_error("armature_non_numeric.urdf", ErrorKind::InvalidNumber, r#"joint "knee""#);
     assert_mentions("armature_non_numeric.urdf", &err, "armature");
 }
 
@@ -486,60 +352,35 @@ fn armature_non_numeric() {
 fn every_corpus_file_has_a_test() {
     let on_disk: BTreeSet<String> = std::fs::read_dir(BAD_DIR)
         .expect("read tests/data/bad")
-        .map(|e| {
-            e.expect("dir entry")
-                .file_name()
-                .to_string_lossy()
-                .into_owned()
-        })
+        .map(|e| e.expect("dir entry").file_name().to_string_lossy().into_owned())
         .filter(|n| n.ends_with(".urdf"))
         .collect();
     let listed: BTreeSet<String> = CORPUS.iter().map(|s| s.to_string()).collect();
     assert_eq!(listed.len(), CORPUS.len(), "CORPUS lists a file twice");
     let untested: Vec<_> = on_disk.difference(&listed).collect();
     let missing: Vec<_> = listed.difference(&on_disk).collect();
-    assert!(
-        untested.is_empty(),
-        "corpus files without a test (add to CORPUS + a #[test]): {untested:?}"
-    );
-    assert!(
-        missing.is_empty(),
-        "CORPUS lists files that do not exist: {missing:?}"
-    );
+    assert!(untested.is_empty(), "corpus files without a test (add to CORPUS + a #[test]): {untested:?}");
+    assert!(missing.is_empty(), "CORPUS lists files that do not exist: {missing:?}");
 
     let source = include_str!("bad_urdf.rs");
     for file in &on_disk {
         let stem = file.trim_end_matches(".urdf");
         let header = format!("#[test]\nfn {stem}() {{");
-        let start = source
-            .find(&header)
-            .unwrap_or_else(|| panic!("no `#[test] fn {stem}()` for corpus file {file}"));
+        let start = source.find(&header).unwrap_or_else(|| panic!("no `#[test] fn {stem}()` for corpus file {file}"));
         let body_start = start + header.len();
-        let body_end = source[body_start..]
-            .find("#[test]")
-            .map_or(source.len(), |i| body_start + i);
-        assert!(
-            source[body_start..body_end].contains(&format!("\"{file}\"")),
-            "test fn {stem}() does not load {file}"
-        );
+        let body_end = source[body_start..].find("#[test]").map_or(source.len(), |i| body_start + i);
+        assert!(source[body_start..body_end].contains(&format!("\"{file}\"")), "test fn {stem}() does not load {file}");
     }
 }
 
 /// Every corpus file carries a `<!-- DEFECT: ... -->` comment and a row in README.md.
 #[test]
 fn every_corpus_file_is_documented() {
-    let readme =
-        std::fs::read_to_string(Path::new(BAD_DIR).join("README.md")).expect("read README.md");
+    let readme = std::fs::read_to_string(Path::new(BAD_DIR).join("README.md")).expect("read README.md");
     for file in CORPUS {
         let xml = std::fs::read_to_string(bad_path(file)).expect("read corpus file");
-        assert!(
-            xml.contains("<!-- DEFECT:"),
-            "{file} lacks a `<!-- DEFECT: ... -->` comment"
-        );
-        assert!(
-            readme.contains(&format!("`{file}`")),
-            "README.md has no row for {file}"
-        );
+        assert!(xml.contains("<!-- DEFECT:"), "{file} lacks a `<!-- DEFECT: ... -->` comment");
+        assert!(readme.contains(&format!("`{file}`")), "README.md has no row for {file}");
     }
 }
 
@@ -552,10 +393,7 @@ fn missing_file_is_io_error() {
         Ok(Ok(_)) => panic!("load_urdf_file returned Ok for a missing file"),
         Ok(Err(e)) => {
             assert_eq!(e.kind, ErrorKind::Io, "missing file: wrong kind ({e})");
-            assert!(
-                e.to_string().contains(file),
-                "missing file: message does not name it ({e})"
-            );
+            assert!(e.to_string().contains(file), "missing file: message does not name it ({e})");
         }
     }
 }
@@ -645,10 +483,7 @@ const VALID_URDF: &str = r#"<?xml version="1.0"?>
 
 #[test]
 fn valid_control_loads() {
-    let path = std::env::temp_dir().join(format!(
-        "bad_urdf_valid_control_{}.urdf",
-        std::process::id()
-    ));
+    let path = std::env::temp_dir().join(format!("bad_urdf_valid_control_{}.urdf", std::process::id()));
     std::fs::write(&path, VALID_URDF).expect("write temp URDF");
     let from_file = catch_unwind(AssertUnwindSafe(|| load_urdf_file(&path)));
     let _ = std::fs::remove_file(&path);
@@ -657,9 +492,7 @@ fn valid_control_loads() {
         Ok(Err(e)) => panic!("valid control rejected by load_urdf_file: {e}"),
         Ok(Ok(_model)) => {}
     }
-    match catch_unwind(AssertUnwindSafe(|| {
-        load_urdf_str(VALID_URDF, "valid_control.urdf")
-    })) {
+    match catch_unwind(AssertUnwindSafe(|| load_urdf_str(VALID_URDF, "valid_control.urdf"))) {
         Err(_) => panic!("load_urdf_str panicked on the valid control"),
         Ok(Err(e)) => panic!("valid control rejected by load_urdf_str: {e}"),
         Ok(Ok(_model)) => {}

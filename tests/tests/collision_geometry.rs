@@ -23,9 +23,11 @@ fn robot(collision: &str) -> String {
 
 #[test]
 fn collisions_are_read_and_placed_in_their_body_frame() {
-    let xml = robot(r#"<collision><origin xyz="0.1 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.05" length="0.3"/></geometry></collision>
+    let xml = robot(
+        r#"<collision><origin xyz="0.1 0 0" rpy="0 1.5707963267948966 0"/><geometry><cylinder radius="0.05" length="0.3"/></geometry></collision>
       <collision><geometry><sphere radius="0.02"/></geometry></collision>
-      <collision><geometry><mesh filename="tool.stl"/></geometry></collision>"#);
+      <collision><geometry><mesh filename="tool.stl"/></geometry></collision>"#,
+    );
     let model = load_urdf_str(&xml, "r.urdf").unwrap();
     assert_eq!(model.collisions.len(), 4);
     let base = &model.collisions[0];
@@ -47,7 +49,10 @@ fn collisions_are_read_and_placed_in_their_body_frame() {
 #[test]
 fn bad_collision_geometry_is_a_clear_error() {
     for (collision, needle) in [
-        (r#"<collision><geometry><cylinder radius="-0.05" length="0.3"/></geometry></collision>"#, "`radius` must be positive"),
+        (
+            r#"<collision><geometry><cylinder radius="-0.05" length="0.3"/></geometry></collision>"#,
+            "`radius` must be positive",
+        ),
         (r#"<collision><geometry><box size="0.1 0 0.1"/></geometry></collision>"#, "must be positive"),
         (r#"<collision><geometry><cone radius="0.1"/></geometry></collision>"#, "unknown shape <cone>"),
         (r#"<collision><origin xyz="0 0 0"/></collision>"#, "no <geometry>"),

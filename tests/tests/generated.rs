@@ -3,9 +3,7 @@
 //! generated Ȧ_G against a finite difference of the generated A_G. The states are rounded to f32
 //! first, so that both precisions see the same inputs and the f32 error is that of its arithmetic.
 
-use codegen::algorithms::{
-    aba::aba, centroidal, centroidal_derivative, com, crba, frames, kinematics, rnea::rnea,
-};
+use codegen::algorithms::{aba::aba, centroidal, centroidal_derivative, com, crba, frames, kinematics, rnea::rnea};
 use humanoid_dynamics::{f32 as g32, f64 as g64, CONTACT_FRAMES, NQ, NV};
 use oracle_tests::{flat, humanoid, random_state, relative_error, Rng};
 use proptest::prelude::*;
@@ -39,10 +37,7 @@ fn cases(q: &[f64], v: &[f64], a: &[f64]) -> Vec<Case> {
     let model = humanoid();
     let (q64, v64, a64) = (arr::<NQ>(q), arr::<NV>(v), arr::<NV>(a));
     let (q32, v32, a32) = (arr32::<NQ>(q), arr32::<NV>(v), arr32::<NV>(a));
-    let tau: Vec<f64> = rnea(&model, q, v, a)
-        .iter()
-        .map(|&e| e as f32 as f64)
-        .collect();
+    let tau: Vec<f64> = rnea(&model, q, v, a).iter().map(|&e| e as f32 as f64).collect();
     let (t64, t32) = (arr::<NV>(&tau), arr32::<NV>(&tau));
     let mut out = Vec::new();
     macro_rules! matrix {
@@ -73,12 +68,8 @@ fn cases(q: &[f64], v: &[f64], a: &[f64]) -> Vec<Case> {
     matrix!(mass_matrix, NV, crba::mass_matrix(&model, q), qq);
     {
         let (map, rate) = centroidal_derivative::centroidal_map_and_time_variation(&model, q, v);
-        let (mut m64, mut r64, mut m32, mut r32) = (
-            [[0.0; NV]; 6],
-            [[0.0; NV]; 6],
-            [[0.0f32; NV]; 6],
-            [[0.0f32; NV]; 6],
-        );
+        let (mut m64, mut r64, mut m32, mut r32) =
+            ([[0.0; NV]; 6], [[0.0; NV]; 6], [[0.0f32; NV]; 6], [[0.0f32; NV]; 6]);
         g64::centroidal_map_and_time_variation(&q64, &v64, &mut m64, &mut r64);
         g32::centroidal_map_and_time_variation(&q32, &v32, &mut m32, &mut r32);
         let reference = [flat(&map), flat(&rate)].concat();
@@ -94,9 +85,7 @@ fn cases(q: &[f64], v: &[f64], a: &[f64]) -> Vec<Case> {
         g64::centroidal_momentum,
         g32::centroidal_momentum,
         6,
-        centroidal::centroidal_momentum(&model, q, v)
-            .to_array()
-            .to_vec(),
+        centroidal::centroidal_momentum(&model, q, v).to_array().to_vec(),
         qq,
         vv
     );
@@ -108,32 +97,12 @@ fn cases(q: &[f64], v: &[f64], a: &[f64]) -> Vec<Case> {
         com::center_of_mass(&model, q).0.to_vec(),
         qq
     );
-    vector!(
-        "rnea",
-        g64::rnea,
-        g32::rnea,
-        NV,
-        rnea(&model, q, v, a),
-        qq,
-        vv,
-        aa
-    );
-    vector!(
-        "aba",
-        g64::aba,
-        g32::aba,
-        NV,
-        aba(&model, q, v, &tau),
-        qq,
-        vv,
-        tt
-    );
+    vector!("rnea", g64::rnea, g32::rnea, NV, rnea(&model, q, v, a), qq, vv, aa);
+    vector!("aba", g64::aba, g32::aba, NV, aba(&model, q, v, &tau), qq, vv, tt);
     {
         // Body placements: rotation and origin of every body, against the reference forward kinematics.
-        let (mut o64, mut o32) = (
-            [[0.0f64; 12]; humanoid_dynamics::NUM_BODIES],
-            [[0.0f32; 12]; humanoid_dynamics::NUM_BODIES],
-        );
+        let (mut o64, mut o32) =
+            ([[0.0f64; 12]; humanoid_dynamics::NUM_BODIES], [[0.0f32; 12]; humanoid_dynamics::NUM_BODIES]);
         g64::body_placements(&q64, &mut o64);
         g32::body_placements(&q32, &mut o32);
         out.push(Case {
@@ -202,10 +171,7 @@ fn cases(q: &[f64], v: &[f64], a: &[f64]) -> Vec<Case> {
 
 #[test]
 fn contact_frames_are_toe_and_heel() {
-    assert_eq!(
-        CONTACT_FRAMES,
-        ["right_heel", "right_toe", "left_heel", "left_toe"]
-    );
+    assert_eq!(CONTACT_FRAMES, ["right_heel", "right_toe", "left_heel", "left_toe"]);
 }
 
 proptest! {
@@ -272,10 +238,7 @@ fn print_f32_error_distribution() {
                 let m = codegen::algorithms::crba::mass_matrix(&model, &q);
                 let dense = nalgebra::DMatrix::from_fn(NV, NV, |i, j| m[i][j]);
                 let ev = dense.symmetric_eigenvalues();
-                println!(
-                    "seed {seed}: aba f32 {e:.2e}, cond(M) {:.2e}",
-                    ev.max() / ev.min()
-                );
+                println!("seed {seed}: aba f32 {e:.2e}, cond(M) {:.2e}", ev.max() / ev.min());
             }
             let w = worst.entry(c.name).or_insert(0.0);
             *w = w.max(e);
@@ -294,7 +257,9 @@ fn simd_batches_match_reference() {
     let model = humanoid();
     let mut rng = Rng::new(42);
     let round = |x: Vec<f64>| -> Vec<f64> { x.iter().map(|&e| e as f32 as f64).collect() };
-    let states: Vec<(Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>)> = (0..13)
+    // (q, v, a, τ) of one environment.
+    type State = (Vec<f64>, Vec<f64>, Vec<f64>, Vec<f64>);
+    let states: Vec<State> = (0..13)
         .map(|_| {
             let (q, v, a) = random_state(&model, &mut rng);
             let (q, v, a) = (round(q), round(v), round(a));
@@ -319,21 +284,11 @@ fn simd_batches_match_reference() {
     assert_eq!(b::centroidal_map(&q, &mut m6), n);
     check("centroidal_map", m6.iter().map(up_m).collect(), 1e-5);
     assert_eq!(b::centroidal_map_time_variation(&q, &v, &mut m6), n);
-    check(
-        "centroidal_map_time_variation",
-        m6.iter().map(up_m).collect(),
-        1e-5,
-    );
-    assert_eq!(
-        b::centroidal_map_and_time_variation(&q, &v, &mut m6, &mut m6b),
-        n
-    );
+    check("centroidal_map_time_variation", m6.iter().map(up_m).collect(), 1e-5);
+    assert_eq!(b::centroidal_map_and_time_variation(&q, &v, &mut m6, &mut m6b), n);
     check(
         "centroidal_map_and_time_variation",
-        m6.iter()
-            .zip(&m6b)
-            .map(|(x, y)| [up_m(x), up_m(y)].concat())
-            .collect(),
+        m6.iter().zip(&m6b).map(|(x, y)| [up_m(x), up_m(y)].concat()).collect(),
         1e-5,
     );
     let mut v6 = vec![[0.0f32; 6]; n];

@@ -3,9 +3,10 @@
 //! random states of the humanoid and at 1000 random states of random URDF trees (revolute,
 //! continuous, prismatic and fixed joints, arbitrary origins and axes, armature).
 
-use codegen::algorithms::{
-    aba::aba, centroidal, centroidal_derivative, com, crba, frames, kinematics, rnea::rnea,
-};
+// Index loops over matrix rows and columns read like the maths here.
+#![allow(clippy::needless_range_loop)]
+
+use codegen::algorithms::{aba::aba, centroidal, centroidal_derivative, com, crba, frames, kinematics, rnea::rnea};
 use codegen::model::Model;
 use codegen::spatial::{Force, Matrix3, Transform, Vector3};
 use oracle_tests::{flat, humanoid, mat_vec, random_robot, random_state, relative_error, Rng};
@@ -39,22 +40,14 @@ fn momentum_is_map_times_velocity(model: &Model, rng: &mut Rng) {
 fn map_is_transformed_mass_matrix_rows(model: &Model, rng: &mut Rng) {
     let (q, _, _) = random_state(model, rng);
     let ag = centroidal::centroidal_map(model, &q);
-    let m = crba::mass_matrix(
-        &model.with_armature(&vec![0.0; model.num_joints()]).unwrap(),
-        &q,
-    );
+    let m = crba::mass_matrix(&model.with_armature(&vec![0.0; model.num_joints()]).unwrap(), &q);
     let base = kinematics::base_placement(&q);
     let com = com::center_of_mass(model, &q);
     let base_in_g = Transform::new(base.rotation, base.translation - com);
     let mut expected = vec![vec![0.0; model.nv]; 6];
     for k in 0..model.nv {
         let column = Force::from_array([m[0][k], m[1][k], m[2][k], m[3][k], m[4][k], m[5][k]]);
-        for (r, x) in base_in_g
-            .act_force(&column)
-            .to_array()
-            .into_iter()
-            .enumerate()
-        {
+        for (r, x) in base_in_g.act_force(&column).to_array().into_iter().enumerate() {
             expected[r][k] = x;
         }
     }
@@ -69,11 +62,7 @@ fn map_rate_is_finite_difference(model: &Model, rng: &mut Rng) {
     let eps = 1e-6;
     let plus = centroidal::centroidal_map(model, &kinematics::integrate(model, &q, &v, eps));
     let minus = centroidal::centroidal_map(model, &kinematics::integrate(model, &q, &v, -eps));
-    let fd: Vec<f64> = flat(&plus)
-        .iter()
-        .zip(flat(&minus))
-        .map(|(p, m)| (p - m) / (2.0 * eps))
-        .collect();
+    let fd: Vec<f64> = flat(&plus).iter().zip(flat(&minus)).map(|(p, m)| (p - m) / (2.0 * eps)).collect();
     let e = relative_error(&flat(&rate), &fd, 1.0);
     assert!(e < 1e-7, "dA_G vs finite difference: {e:e}");
 }
@@ -81,12 +70,8 @@ fn map_rate_is_finite_difference(model: &Model, rng: &mut Rng) {
 /// Ȧ_G(q, 0) = 0.
 fn map_rate_vanishes_at_rest(model: &Model, rng: &mut Rng) {
     let (q, _, _) = random_state(model, rng);
-    let rate =
-        centroidal_derivative::centroidal_map_time_variation(model, &q, &vec![0.0; model.nv]);
-    assert!(
-        flat(&rate).iter().all(|x| *x == 0.0),
-        "dA_G(q, 0) is not zero"
-    );
+    let rate = centroidal_derivative::centroidal_map_time_variation(model, &q, &vec![0.0; model.nv]);
+    assert!(flat(&rate).iter().all(|x| *x == 0.0), "dA_G(q, 0) is not zero");
 }
 
 /// ABA(q, v, RNEA(q, v, a)) = a, with armature.
@@ -125,15 +110,8 @@ fn map_base_block_is_mass_times_rotation(model: &Model, rng: &mut Rng) {
     let m = model.total_mass();
     for i in 0..3 {
         for j in 0..3 {
-            assert!(
-                (ag[i][j] - m * r.0[i][j]).abs() < 1e-12 * m,
-                "A_G[{i}][{j}]"
-            );
-            assert!(
-                ag[3 + i][j].abs() < 1e-12 * m,
-                "A_G[{}][{j}] not zero",
-                3 + i
-            );
+            assert!((ag[i][j] - m * r.0[i][j]).abs() < 1e-12 * m, "A_G[{i}][{j}]");
+            assert!(ag[3 + i][j].abs() < 1e-12 * m, "A_G[{}][{j}] not zero", 3 + i);
         }
     }
 }
@@ -143,19 +121,13 @@ fn map_base_block_is_mass_times_rotation(model: &Model, rng: &mut Rng) {
 fn momentum_rate_is_external_wrench(model: &Model, rng: &mut Rng) {
     let (q, v, a) = random_state(model, rng);
     let (ag, rate) = centroidal_derivative::centroidal_map_and_time_variation(model, &q, &v);
-    let hdot: Vec<f64> = mat_vec(&rate, &v)
-        .iter()
-        .zip(mat_vec(&ag, &a))
-        .map(|(x, y)| x + y)
-        .collect();
+    let hdot: Vec<f64> = mat_vec(&rate, &v).iter().zip(mat_vec(&ag, &a)).map(|(x, y)| x + y).collect();
     let no_armature = model.with_armature(&vec![0.0; model.num_joints()]).unwrap();
     let tau = rnea(&no_armature, &q, &v, &a);
     let base = kinematics::base_placement(&q);
     let com = com::center_of_mass(model, &q);
     let base_in_g = Transform::new(base.rotation, base.translation - com);
-    let mut wrench = base_in_g.act_force(&Force::from_array([
-        tau[0], tau[1], tau[2], tau[3], tau[4], tau[5],
-    ]));
+    let mut wrench = base_in_g.act_force(&Force::from_array([tau[0], tau[1], tau[2], tau[3], tau[4], tau[5]]));
     wrench.linear += Vector3(model.gravity.0).scale(model.total_mass());
     let e = relative_error(&hdot, &wrench.to_array(), 1.0);
     assert!(e < 1e-11, "dh_G vs external wrench: {e:e}");
@@ -184,24 +156,11 @@ fn frame_jacobians_match_velocities(model: &Model, rng: &mut Rng) {
         let jv = mat_vec(&frames::frame_jacobian(model, &q, f), &v);
         let vel = frames::frame_velocity(model, &q, &v, f).to_array();
         let e = relative_error(&jv, &vel, 1.0);
-        assert!(
-            e < 1e-12,
-            "frame {}: J v vs velocity: {e:e}",
-            model.frames[f].name
-        );
-        let (p, m) = (
-            frames::frame_placement(model, &q_plus, f),
-            frames::frame_placement(model, &q_minus, f),
-        );
-        let fd: Vec<f64> = (0..3)
-            .map(|k| (p.translation[k] - m.translation[k]) / (2.0 * eps))
-            .collect();
+        assert!(e < 1e-12, "frame {}: J v vs velocity: {e:e}", model.frames[f].name);
+        let (p, m) = (frames::frame_placement(model, &q_plus, f), frames::frame_placement(model, &q_minus, f));
+        let fd: Vec<f64> = (0..3).map(|k| (p.translation[k] - m.translation[k]) / (2.0 * eps)).collect();
         let e = relative_error(&fd, &vel[0..3], 1.0);
-        assert!(
-            e < 1e-7,
-            "frame {}: position rate vs velocity: {e:e}",
-            model.frames[f].name
-        );
+        assert!(e < 1e-7, "frame {}: position rate vs velocity: {e:e}", model.frames[f].name);
     }
 }
 
@@ -214,16 +173,10 @@ fn armature_enters_the_mass_matrix_only(model: &Model, rng: &mut Rng) {
     for i in 0..model.nv {
         for j in 0..model.nv {
             let expected = if i == j { armature[i] } else { 0.0 };
-            assert!(
-                (m1[i][j] - m0[i][j] - expected).abs() < 1e-12,
-                "M armature at ({i}, {j})"
-            );
+            assert!((m1[i][j] - m0[i][j] - expected).abs() < 1e-12, "M armature at ({i}, {j})");
         }
     }
-    assert_eq!(
-        centroidal::centroidal_map(model, &q),
-        centroidal::centroidal_map(&bare, &q)
-    );
+    assert_eq!(centroidal::centroidal_map(model, &q), centroidal::centroidal_map(&bare, &q));
 }
 
 /// Free flight (no gravity, no torque) conserves h_G along a trajectory integrated with ABA:
@@ -261,9 +214,7 @@ fn free_flight_conserves_momentum(model: &Model, rng: &mut Rng) {
     y0.extend(base.rotation.0.iter().flatten());
     y0.extend_from_slice(&q[7..]);
     y0.extend_from_slice(&v);
-    let axpy = |x: &[f64], s: f64, d: &[f64]| -> Vec<f64> {
-        x.iter().zip(d).map(|(a, b)| a + s * b).collect()
-    };
+    let axpy = |x: &[f64], s: f64, d: &[f64]| -> Vec<f64> { x.iter().zip(d).map(|(a, b)| a + s * b).collect() };
     let drift = |steps: usize| -> f64 {
         let dt = 0.1 / steps as f64;
         let mut y = y0.clone();

@@ -44,9 +44,7 @@ fn read(path: &str) -> urdf_rs::Robot {
 }
 
 fn pose(p: &urdf_rs::Pose) -> [f64; 6] {
-    [
-        p.xyz.0[0], p.xyz.0[1], p.xyz.0[2], p.rpy.0[0], p.rpy.0[1], p.rpy.0[2],
-    ]
+    [p.xyz.0[0], p.xyz.0[1], p.xyz.0[2], p.rpy.0[0], p.rpy.0[1], p.rpy.0[2]]
 }
 
 fn geometry(g: &urdf_rs::Geometry) -> String {
@@ -58,13 +56,10 @@ fn geometry(g: &urdf_rs::Geometry) -> String {
 fn links_are_the_released_links_plus_the_markers() {
     let released = read(RELEASED);
     let derived = read(DERIVED);
-    let ours: BTreeMap<&str, &urdf_rs::Link> =
-        derived.links.iter().map(|l| (l.name.as_str(), l)).collect();
+    let ours: BTreeMap<&str, &urdf_rs::Link> = derived.links.iter().map(|l| (l.name.as_str(), l)).collect();
     assert_eq!(derived.links.len(), released.links.len() + MARKERS.len());
     for link in &released.links {
-        let d = ours
-            .get(link.name.as_str())
-            .unwrap_or_else(|| panic!("released link {} missing", link.name));
+        let d = ours.get(link.name.as_str()).unwrap_or_else(|| panic!("released link {} missing", link.name));
         let (a, b) = (&link.inertial, &d.inertial);
         assert_eq!(a.mass.value, b.mass.value, "{} mass", link.name);
         assert_eq!(pose(&a.origin), pose(&b.origin), "{} CoM origin", link.name);
@@ -91,15 +86,12 @@ fn links_are_the_released_links_plus_the_markers() {
 fn joints_are_the_released_joints_plus_armature_and_markers() {
     let released = read(RELEASED);
     let derived = read(DERIVED);
-    let ours: BTreeMap<&str, &urdf_rs::Joint> =
-        derived.joints.iter().map(|j| (j.name.as_str(), j)).collect();
+    let ours: BTreeMap<&str, &urdf_rs::Joint> = derived.joints.iter().map(|j| (j.name.as_str(), j)).collect();
     assert_eq!(derived.joints.len(), released.joints.len() + MARKERS.len());
     let armature: BTreeMap<&str, f64> = ARMATURE.into_iter().collect();
     let model: Model = codegen::urdf::load_urdf_file(&repo_path(DERIVED)).unwrap();
     for j in &released.joints {
-        let d = ours
-            .get(j.name.as_str())
-            .unwrap_or_else(|| panic!("released joint {} missing", j.name));
+        let d = ours.get(j.name.as_str()).unwrap_or_else(|| panic!("released joint {} missing", j.name));
         assert_eq!(format!("{:?}", j.joint_type), format!("{:?}", d.joint_type), "{} type", j.name);
         assert_eq!(j.parent.link, d.parent.link, "{} parent", j.name);
         assert_eq!(j.child.link, d.child.link, "{} child", j.name);

@@ -30,30 +30,25 @@ fn harness_main(functions: &[Function]) -> String {
     );
     for f in functions {
         for (t, suffix) in [("f64", ""), ("f32", "32")] {
-            let mut args: Vec<String> = f
-                .inputs
-                .iter()
-                .map(|(n, _, _)| format!("&{n}{suffix}"))
-                .collect();
+            let mut args: Vec<String> = f.inputs.iter().map(|(n, _, _)| format!("&{n}{suffix}")).collect();
             let mut decls = String::new();
             let mut shows = String::new();
             for (k, o) in f.outputs.iter().enumerate() {
                 if o.is_matrix {
                     writeln!(decls, "let mut o{k} = [[0.0{t}; {}]; {}];", o.cols, o.rows).unwrap();
-                    writeln!(shows, "let f{k}: Vec<f64> = o{k}.iter().flatten().map(|&x| x as f64).collect(); show(&f{k});").unwrap();
+                    writeln!(
+                        shows,
+                        "let f{k}: Vec<f64> = o{k}.iter().flatten().map(|&x| x as f64).collect(); show(&f{k});"
+                    )
+                    .unwrap();
                 } else {
                     writeln!(decls, "let mut o{k} = [0.0{t}; {}];", o.cols).unwrap();
-                    writeln!(shows, "let f{k}: Vec<f64> = o{k}.iter().map(|&x| x as f64).collect(); show(&f{k});").unwrap();
+                    writeln!(shows, "let f{k}: Vec<f64> = o{k}.iter().map(|&x| x as f64).collect(); show(&f{k});")
+                        .unwrap();
                 }
                 args.push(format!("&mut o{k}"));
             }
-            writeln!(
-                s,
-                "{{ {decls} random_dynamics::{t}::{}({}); {shows} }}",
-                f.name,
-                args.join(", ")
-            )
-            .unwrap();
+            writeln!(s, "{{ {decls} random_dynamics::{t}::{}({}); {shows} }}", f.name, args.join(", ")).unwrap();
         }
     }
     s + "}\n}\n"
@@ -64,12 +59,8 @@ fn generated_crate_of_a_second_robot_matches_the_reference() {
     let urdf = repo_path("tests/data/random_tree.urdf");
     let model = codegen::urdf::load_urdf_file(&urdf).unwrap();
     // Frames of links merged by fixed joints.
-    let frames: Vec<String> = model
-        .frames
-        .iter()
-        .filter(|f| f.name != model.bodies[f.body].name)
-        .map(|f| f.name.clone())
-        .collect();
+    let frames: Vec<String> =
+        model.frames.iter().filter(|f| f.name != model.bodies[f.body].name).map(|f| f.name.clone()).collect();
     assert!(!frames.is_empty());
     let functions = catalogue::functions(&model, &frames).unwrap();
 
@@ -95,22 +86,13 @@ fn generated_crate_of_a_second_robot_matches_the_reference() {
     std::fs::write(harness.join("src/main.rs"), harness_main(&functions)).unwrap();
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let status = Command::new(&cargo)
-        .args([
-            "build",
-            "--release",
-            "--offline",
-            "--quiet",
-            "--manifest-path",
-        ])
+        .args(["build", "--release", "--offline", "--quiet", "--manifest-path"])
         .arg(harness.join("Cargo.toml"))
         .arg("--target-dir")
         .arg(dir.join("target"))
         .status()
         .unwrap();
-    assert!(
-        status.success(),
-        "the generated crate and its harness build"
-    );
+    assert!(status.success(), "the generated crate and its harness build");
 
     let mut rng = Rng::new(7);
     let mut states = Vec::new();
@@ -119,47 +101,30 @@ fn generated_crate_of_a_second_robot_matches_the_reference() {
         let (q, v, a) = oracle_tests::random_state(&model, &mut rng);
         let round = |x: Vec<f64>| -> Vec<f64> { x.iter().map(|&e| e as f32 as f64).collect() };
         let (q, v, a) = (round(q), round(v), round(a));
-        let tau: Vec<f64> = codegen::algorithms::rnea::rnea(&model, &q, &v, &a)
-            .iter()
-            .map(|&e| e as f32 as f64)
-            .collect();
+        let tau: Vec<f64> =
+            codegen::algorithms::rnea::rnea(&model, &q, &v, &a).iter().map(|&e| e as f32 as f64).collect();
         for x in q.iter().chain(&v).chain(&a).chain(&tau) {
             write!(input, "{x:e} ").unwrap();
         }
         states.push((q, v, a, tau));
     }
-    let mut child = Command::new(dir.join("target/release/harness"))
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
+    let mut child =
+        Command::new(dir.join("target/release/harness")).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().unwrap();
+    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
     let output = child.wait_with_output().unwrap();
     assert!(output.status.success());
     let text = String::from_utf8(output.stdout).unwrap();
     let mut lines = text.lines();
-    let parse =
-        |l: &str| -> Vec<f64> { l.split_whitespace().map(|t| t.parse().unwrap()).collect() };
+    let parse = |l: &str| -> Vec<f64> { l.split_whitespace().map(|t| t.parse().unwrap()).collect() };
     for (q, v, a, tau) in &states {
         // ABA in f32: rounding amplified by cond(M), as in tests/tests/generated.rs.
         let m = codegen::algorithms::crba::mass_matrix(&model, q);
-        let eigenvalues =
-            nalgebra::DMatrix::from_fn(model.nv, model.nv, |i, j| m[i][j]).symmetric_eigenvalues();
-        let aba_bound =
-            (eigenvalues.max() / eigenvalues.min() * f32::EPSILON as f64 / 2.0).max(1e-5);
+        let eigenvalues = nalgebra::DMatrix::from_fn(model.nv, model.nv, |i, j| m[i][j]).symmetric_eigenvalues();
+        let aba_bound = (eigenvalues.max() / eigenvalues.min() * f32::EPSILON as f64 / 2.0).max(1e-5);
         for f in &functions {
             let expected = reference_output(&model, &f.name, q, v, a, tau);
             for precision in ["f64", "f32"] {
-                let got: Vec<f64> = f
-                    .outputs
-                    .iter()
-                    .flat_map(|_| parse(lines.next().unwrap()))
-                    .collect();
+                let got: Vec<f64> = f.outputs.iter().flat_map(|_| parse(lines.next().unwrap())).collect();
                 let e = relative_error(&got, &expected, 1e-300);
                 let bound = if precision == "f64" {
                     1e-12

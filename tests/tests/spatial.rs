@@ -2,9 +2,7 @@
 //! rigid-body and articulated inertias, and the rate of a moving inertia (finite differences).
 
 use codegen::algorithms::kinematics::{quaternion_from_rotation, se3_exp};
-use codegen::spatial::{
-    ArticulatedInertia, Force, Inertia, Matrix3, Motion, Symmetric3, Transform, Vector3,
-};
+use codegen::spatial::{ArticulatedInertia, Force, Inertia, Matrix3, Motion, Symmetric3, Transform, Vector3};
 use nalgebra::{Matrix3 as NMatrix3, Matrix6, Vector6};
 use oracle_tests::Rng;
 use proptest::prelude::*;
@@ -16,19 +14,9 @@ fn random_transform(rng: &mut Rng) -> Transform<f64> {
 
 fn random_inertia(rng: &mut Rng) -> Inertia<f64> {
     let m = rng.uniform(0.1, 5.0);
-    let (x, y, z) = (
-        rng.uniform(0.05, 0.5),
-        rng.uniform(0.05, 0.5),
-        rng.uniform(0.05, 0.5),
-    );
-    let box_inertia = Symmetric3([
-        m * (y * y + z * z) / 12.0,
-        0.0,
-        0.0,
-        m * (x * x + z * z) / 12.0,
-        0.0,
-        m * (x * x + y * y) / 12.0,
-    ]);
+    let (x, y, z) = (rng.uniform(0.05, 0.5), rng.uniform(0.05, 0.5), rng.uniform(0.05, 0.5));
+    let box_inertia =
+        Symmetric3([m * (y * y + z * z) / 12.0, 0.0, 0.0, m * (x * x + z * z) / 12.0, 0.0, m * (x * x + y * y) / 12.0]);
     let r = random_transform(rng).rotation;
     let com = Vector3([(); 3].map(|_| rng.uniform(-0.3, 0.3)));
     Inertia::from_mass_com_inertia(m, com, box_inertia.rotate(&r))
@@ -47,8 +35,7 @@ fn motion_matrix(x: &Transform<f64>) -> Matrix6<f64> {
     let r = n3(&x.rotation);
     let mut m = Matrix6::zeros();
     m.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
-    m.fixed_view_mut::<3, 3>(0, 3)
-        .copy_from(&(skew(&x.translation) * r));
+    m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(skew(&x.translation) * r));
     m.fixed_view_mut::<3, 3>(3, 3).copy_from(&r);
     m
 }

@@ -13,11 +13,9 @@ fn worst_error(lo: f64, hi: f64, n: usize) -> (f64, f32) {
         let x = (lo + (hi - lo) * i as f64 / n as f64) as f32;
         let (s, c) = sincos_f32(x);
         let xd = f64::from(x);
-        let e = (f64::from(s) - xd.sin())
-            .abs()
-            .max((f64::from(c) - xd.cos()).abs());
-        // `!(e <= worst)` so that a NaN result is the worst error, not skipped.
-        if !(e <= worst.0) {
+        let e = (f64::from(s) - xd.sin()).abs().max((f64::from(c) - xd.cos()).abs());
+        // A NaN result is the worst error, not skipped.
+        if e.is_nan() || e > worst.0 {
             worst = (e, x);
         }
     }
@@ -40,16 +38,10 @@ fn every_f32_near_the_quadrant_boundaries_is_within_1e_7() {
         while x <= centre + 1e-3 {
             let (s, c) = sincos_f32(x);
             let xd = f64::from(x);
-            let e = (f64::from(s) - xd.sin())
-                .abs()
-                .max((f64::from(c) - xd.cos()).abs());
+            let e = (f64::from(s) - xd.sin()).abs().max((f64::from(c) - xd.cos()).abs());
             assert!(e <= 1e-7, "error {e:e} at x = {x:e} (near {k}·π/4)");
             // The next f32 up: a larger magnitude above zero, a smaller one below.
-            x = f32::from_bits(if x > 0.0 {
-                x.to_bits() + 1
-            } else {
-                x.to_bits() - 1
-            });
+            x = f32::from_bits(if x > 0.0 { x.to_bits() + 1 } else { x.to_bits() - 1 });
         }
     }
 }

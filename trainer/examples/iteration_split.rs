@@ -66,10 +66,19 @@ fn main() {
     let task = env_and_task - sim;
     let inference = (collect - env_and_task).max(0.0);
     let total = collect + learn;
-    println!("preset {preset}: {n} envs × {steps} steps = {} samples per iteration, {} threads", n * steps, rayon::current_num_threads());
+    println!(
+        "preset {preset}: {n} envs × {steps} steps = {} samples per iteration, {} threads",
+        n * steps,
+        rayon::current_num_threads()
+    );
     println!("| part | s / iteration | share |");
     println!("|---|---:|---:|");
-    for (name, t) in [("simulation (physics)", sim), ("task (views + CAM, rewards, observations)", task), ("policy inference + storage", inference), ("learning (GAE + PPO updates)", learn)] {
+    for (name, t) in [
+        ("simulation (physics)", sim),
+        ("task (views + CAM, rewards, observations)", task),
+        ("policy inference + storage", inference),
+        ("learning (GAE + PPO updates)", learn),
+    ] {
         println!("| {name} | {t:.3} | {:.0} % |", 100.0 * t / total);
     }
     println!("| iteration | {total:.3} | {:.0} env-steps/s |", (n * steps) as f64 / total);
@@ -84,7 +93,9 @@ fn main() {
                 6.0 * layers.iter().sum::<f64>() - 2.0 * layers[0]
             };
             let per_sample = net(l.model.actor.sizes()) + net(l.model.critic.sizes());
-            let samples = (l.config.num_learning_epochs * (n * steps / l.config.num_mini_batches) * l.config.num_mini_batches) as f64;
+            let samples = (l.config.num_learning_epochs
+                * (n * steps / l.config.num_mini_batches)
+                * l.config.num_mini_batches) as f64;
             per_sample * samples
         })
         .sum();

@@ -4,9 +4,9 @@ use crate::config::{TrainConfig, Variant};
 use crate::env::HumanoidEnv;
 use crate::evaluate::{play_config, plot_trace, rollout, trace_csv, RolloutSummary};
 use crate::policy::Policies;
-use crate::vec_env::HumanoidVecEnv;
 use crate::training::{agent_configs, runner_config};
-use multi_agent_ppo::runner::{progress_line, Runner};
+use crate::vec_env::HumanoidVecEnv;
+use multi_agent_ppo::runner::{IterationStats, Runner};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -148,7 +148,8 @@ pub(crate) fn newest_checkpoint(dir: &Path) -> Option<PathBuf> {
 /// A `--config` file's text, checked to be one JSON object of settings.
 fn read_config_file(path: &Path) -> Result<String, String> {
     let text = read(path)?;
-    let value: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("--config {}: {e}", path.display()))?;
+    let value: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| format!("--config {}: {e}", path.display()))?;
     if !value.is_object() {
         let kind = match value {
             serde_json::Value::Array(_) => "an array",
@@ -193,11 +194,17 @@ fn resume_conflicts(checkpoint: &Path, env: &HumanoidEnv, given: &[multi_agent_p
     let mut diffs = Vec::new();
     for ((rec, cfg), spec) in ck.agents.iter().zip(given).zip(env.agents()) {
         let section = if spec.name == "arm" { "arm" } else { "leg" };
-        let (a, b) = (serde_json::to_value(cfg).map_err(|e| e.to_string())?, serde_json::to_value(&rec.config).map_err(|e| e.to_string())?);
+        let (a, b) = (
+            serde_json::to_value(cfg).map_err(|e| e.to_string())?,
+            serde_json::to_value(&rec.config).map_err(|e| e.to_string())?,
+        );
         if let (Some(a), Some(b)) = (a.as_object(), b.as_object()) {
             for (k, v) in a {
                 if b.get(k) != Some(v) {
-                    diffs.push(format!("{section}.{k} = {v} (the checkpoint has {})", b.get(k).map_or("nothing".into(), |x| x.to_string())));
+                    diffs.push(format!(
+                        "{section}.{k} = {v} (the checkpoint has {})",
+                        b.get(k).map_or("nothing".into(), |x| x.to_string())
+                    ));
                 }
             }
         }
@@ -269,7 +276,11 @@ fn set_threads(threads: usize) {
 fn train(args: &[String]) -> Result<(), String> {
     let o = Options::parse(args, &["config", "out", "resume", "minutes"], &["paper", "overwrite"])?;
     let minutes: f64 = match o.value("minutes") {
-        Some(m) => m.parse().ok().filter(|m: &f64| *m > 0.0).ok_or_else(|| format!("--minutes \"{m}\": expected a number > 0"))?,
+        Some(m) => m
+            .parse()
+            .ok()
+            .filter(|m: &f64| *m > 0.0)
+            .ok_or_else(|| format!("--minutes \"{m}\": expected a number > 0"))?,
         None => f64::INFINITY,
     };
     let resume = o.value("resume").map(resolve_checkpoint).transpose()?;
@@ -284,9 +295,14 @@ fn train(args: &[String]) -> Result<(), String> {
     check_threads(config.threads)?;
     set_threads(config.threads);
     // A resumed run goes on in its own folder unless told otherwise.
-    let resume_dir = resume.as_ref().and_then(|ck| ck.parent()).filter(|d| !d.as_os_str().is_empty()).map(Path::to_path_buf);
+    let resume_dir =
+        resume.as_ref().and_then(|ck| ck.parent()).filter(|d| !d.as_os_str().is_empty()).map(Path::to_path_buf);
     let out = o.value("out").map(PathBuf::from).or(resume_dir).unwrap_or_else(|| {
-        PathBuf::from(format!("runs/{}_seed{}", serde_json::to_value(config.variant).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default(), config.seed))
+        PathBuf::from(format!(
+            "runs/{}_seed{}",
+            serde_json::to_value(config.variant).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default(),
+            config.seed
+        ))
     });
     let same_folder = |ck: &Path| {
         let dir = ck.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
@@ -344,26 +360,7 @@ fn train(args: &[String]) -> Result<(), String> {
         // The run ends at max_iterations or when --minutes are used up, whichever comes first.
         let elapsed = start.elapsed().as_secs_f64();
         let eta = (elapsed / done as f64 * left as f64).min((60.0 * minutes - elapsed).max(0.0));
-        let s = &stats[0];
-        let terms: Vec<String> = s
-            .agents
-            .iter()
-            .flat_map(|a| {
-                a.terms
-                    .iter()
-                    .filter(|(n, _)| n.starts_with("tracking"))
-                    .map(move |(n, v)| format!("{}/{n} {}", a.name, v.map_or("-".into(), |v| format!("{v:.3}"))))
-            })
-            .collect();
-        eprintln!(
-            "[{:>5}/{}] {} | {} | nan resets {} | eta {:.0}s",
-            runner.iteration,
-            config.max_iterations,
-            progress_line(s),
-            terms.join(" "),
-            runner.env.nan_resets,
-            eta
-        );
+        eprintln!("{}", progress_row(&stats[0], config.max_iterations, runner.env.nan_resets, eta));
     }
     if stop.load(std::sync::atomic::Ordering::SeqCst) {
         eprintln!("stopping on a signal after iteration {}: saving", runner.iteration);
@@ -374,6 +371,45 @@ fn train(args: &[String]) -> Result<(), String> {
     redraw_rewards(&out);
     eprintln!("saved {} (= {}) after {:.0} s", last.display(), latest.display(), start.elapsed().as_secs_f64());
     Ok(())
+}
+
+/// The line `train` prints per iteration, at most 120 columns for the paper's two agents (every number of it,
+/// and more, is a column of `progress.csv`): iteration, environment steps per second, mean episode length, per
+/// agent its mean return, action std and tracking terms (`v` linear velocity, `yaw`, `cam`), non-finite resets
+/// when there were any, and the time left (bounded by `--minutes`).
+pub fn progress_row(s: &IterationStats, max_iterations: usize, nan_resets: u64, eta_s: f64) -> String {
+    let mut line = format!(
+        "[{:>5}/{max_iterations}] {:.1}k/s ep {}",
+        s.iteration,
+        s.env_steps_per_second / 1000.0,
+        s.mean_episode_length.map_or("-".into(), |l| format!("{l:.1}")),
+    );
+    for a in &s.agents {
+        line += &format!(
+            " | {} R {} std {:.2}",
+            a.name,
+            a.mean_return.map_or("-".into(), |r| format!("{r:.1}")),
+            a.update.action_std
+        );
+        for (name, value) in a.terms.iter().filter(|(n, _)| n.starts_with("tracking")) {
+            let short = match name.as_str() {
+                "tracking_lin_vel_xy" => "v",
+                "tracking_yaw_vel" => "yaw",
+                "tracking_CAM" => "cam",
+                other => other.trim_start_matches("tracking_"),
+            };
+            line += &format!(" {short} {}", value.map_or("-".into(), |v| format!("{v:.2}")));
+        }
+    }
+    if nan_resets > 0 {
+        line += &format!(" | nan {nan_resets}");
+    }
+    let eta = eta_s.max(0.0).round() as u64;
+    line + &match eta {
+        0..=99 => format!(" | eta {eta}s"),
+        100..=5999 => format!(" | eta {}m{:02}s", eta / 60, eta % 60),
+        _ => format!(" | eta {}h{:02}m", eta / 3600, eta / 60 % 60),
+    }
 }
 
 /// `train` redraws `rewards.png`/`.svg` every this many iterations (and at the end).
@@ -420,15 +456,34 @@ fn print_summary(s: &RolloutSummary) {
     println!("yaw-rate tracking             {:.1} %", 100.0 * s.yaw_tracking_fraction);
     println!("mean planar speed             {:.3} m/s", s.mean_speed);
     println!("arm vs leg swing correlation  {:.3} (negative: arms swing against the legs)", s.arm_leg_correlation);
-    println!("arm vs leg CAM_z correlation  {:.3} (negative: arms cancel the legs' yaw momentum)", s.arm_leg_cam_correlation);
+    println!(
+        "arm vs leg CAM_z correlation  {:.3} (negative: arms cancel the legs' yaw momentum)",
+        s.arm_leg_cam_correlation
+    );
     println!("-- over all robots (mean ± std across robots):");
-    println!("planar speed error            {:.3} m/s (mean over steps and robots of |v_xy - c_xy|)", s.mean_speed_error);
-    println!("commanded speed reached       {:.1} % (sum v·c / sum |c|^2; standing still: 0 %)", 100.0 * s.commanded_speed_fraction);
-    println!("CAM_z cancellation            {:.3} ± {:.3} (1 - std(legs + arms)/std(legs): 1 full, 0 frozen arms)", s.cam_cancellation.mean, s.cam_cancellation.std);
+    println!(
+        "planar speed error            {:.3} m/s (mean over steps and robots of |v_xy - c_xy|)",
+        s.mean_speed_error
+    );
+    println!(
+        "commanded speed reached       {:.1} % (sum v·c / sum |c|^2; standing still: 0 %)",
+        100.0 * s.commanded_speed_fraction
+    );
+    println!(
+        "CAM_z cancellation            {:.3} ± {:.3} (1 - std(legs + arms)/std(legs): 1 full, 0 frozen arms)",
+        s.cam_cancellation.mean, s.cam_cancellation.std
+    );
     let ms = |m: &crate::evaluate::MeanStd| format!("{:.3} ± {:.3}", m.mean, m.std);
-    println!("shoulder pitch swing R / L    {} / {} rad (sqrt(2)·std per robot)", ms(&s.shoulder_swing[0]), ms(&s.shoulder_swing[1]));
+    println!(
+        "shoulder pitch swing R / L    {} / {} rad (sqrt(2)·std per robot)",
+        ms(&s.shoulder_swing[0]),
+        ms(&s.shoulder_swing[1])
+    );
     println!("hip pitch swing R / L         {} / {} rad", ms(&s.hip_swing[0]), ms(&s.hip_swing[1]));
-    println!("arm-on-leg CAM_z slope        {} (-1: arms cancel the legs' yaw momentum, 0: not at all)", ms(&s.cam_cancellation_slope));
+    println!(
+        "arm-on-leg CAM_z slope        {} (-1: arms cancel the legs' yaw momentum, 0: not at all)",
+        ms(&s.cam_cancellation_slope)
+    );
     println!("arm vs leg CAM_z correlation  {}", ms(&s.cam_correlation_all));
     println!("arm vs leg swing correlation  {}", ms(&s.swing_correlation_all));
 }
@@ -443,7 +498,8 @@ fn play(args: &[String], many: bool) -> Result<(), String> {
     if let Some(v) = o.value("variant") {
         config.variant = Variant::parse(v)?;
     }
-    let seconds: f64 = o.value("seconds").map_or(Ok(20.0), |s| s.parse().map_err(|_| format!("--seconds \"{s}\": not a number")))?;
+    let seconds: f64 =
+        o.value("seconds").map_or(Ok(20.0), |s| s.parse().map_err(|_| format!("--seconds \"{s}\": not a number")))?;
     let (shortest, longest) = SECONDS_RANGE;
     if !(shortest..=longest).contains(&seconds) {
         return Err(format!(
@@ -452,7 +508,11 @@ fn play(args: &[String], many: bool) -> Result<(), String> {
         ));
     }
     let command = o.value("command").map(parse_command).transpose()?;
-    let num_envs = if many { o.value("envs").map_or(Ok(64), |s| s.parse().map_err(|_| format!("--envs \"{s}\": expected a whole number")))? } else { 1 };
+    let num_envs = if many {
+        o.value("envs").map_or(Ok(64), |s| s.parse().map_err(|_| format!("--envs \"{s}\": expected a whole number")))?
+    } else {
+        1
+    };
     let command = if many { command } else { Some(command.unwrap_or(DEFAULT_PLAY_COMMAND)) };
     play_config(&mut config, num_envs, seconds, command);
     config.validate().map_err(|e| if many { format!("--envs: {e}") } else { e })?;
@@ -462,7 +522,10 @@ fn play(args: &[String], many: bool) -> Result<(), String> {
     println!("checkpoint                    {} (iteration {})", checkpoint.display(), policies.iteration);
     print_summary(&summary);
     if !many {
-        let out = o.value("out").map(PathBuf::from).unwrap_or_else(|| checkpoint.parent().unwrap_or(Path::new(".")).to_path_buf());
+        let out = o
+            .value("out")
+            .map(PathBuf::from)
+            .unwrap_or_else(|| checkpoint.parent().unwrap_or(Path::new(".")).to_path_buf());
         std::fs::create_dir_all(&out).map_err(|e| format!("creating {}: {e}", out.display()))?;
         let csv = out.join("play.csv");
         std::fs::write(&csv, trace_csv(&summary.trace)).map_err(|e| format!("writing {}: {e}", csv.display()))?;
@@ -496,12 +559,51 @@ fn export(args: &[String]) -> Result<(), String> {
     if o.value("name").is_some() {
         return Err("--name names the --firmware crate".into());
     }
-    let out = o
-        .value("out")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| checkpoint.parent().unwrap_or(Path::new(".")).join("onnx"));
+    let out =
+        o.value("out").map(PathBuf::from).unwrap_or_else(|| checkpoint.parent().unwrap_or(Path::new(".")).join("onnx"));
     for w in crate::export::export_actors(&checkpoint, &env, &out)? {
         println!("wrote {}", w.display());
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::progress_row;
+    use multi_agent_ppo::iteration_stats::{AgentIterationStats, IterationStats};
+    use multi_agent_ppo::ppo::UpdateStats;
+
+    #[test]
+    fn the_progress_row_fits_120_columns_with_both_agents() {
+        let agent = |name: &str, terms: &[&str]| AgentIterationStats {
+            name: name.into(),
+            update: UpdateStats { kl: 0.0139, action_std: 0.947, ..Default::default() },
+            mean_return: Some(-123.45),
+            mean_step_reward: 0.0,
+            terms: terms
+                .iter()
+                .map(|t| (t.to_string(), Some(-12.345)))
+                .chain([("feet_air_time".into(), None)])
+                .collect(),
+        };
+        let s = IterationStats {
+            iteration: 10_000,
+            collection_time: 12.3,
+            learning_time: 45.6,
+            env_steps_per_second: 123_456.0,
+            total_env_steps: 1 << 40,
+            mean_episode_length: Some(250.0),
+            agents: vec![agent("leg", &["tracking_lin_vel_xy", "tracking_yaw_vel"]), agent("arm", &["tracking_CAM"])],
+        };
+        let line = progress_row(&s, 10_000, 0, 86_399.0);
+        assert!(line.chars().count() <= 120, "{} columns: {line}", line.chars().count());
+        for part in
+            ["[10000/10000] 123.5k/s ep 250.0", "leg R -123.5 std 0.95 v -12.35 yaw -12.35", "cam -12.35", "eta 23h59m"]
+        {
+            assert!(line.contains(part), "{part:?} missing: {line}");
+        }
+        assert!(!line.contains("nan") && !line.contains("feet_air_time"), "{line}");
+        assert!(progress_row(&s, 10_000, 3, 42.0).ends_with(" | nan 3 | eta 42s"));
+        assert!(progress_row(&s, 10_000, 0, 754.0).ends_with(" | eta 12m34s"));
+    }
 }

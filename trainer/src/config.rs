@@ -28,9 +28,8 @@ pub enum Variant {
 impl Variant {
     /// Parses the snake_case name.
     pub fn parse(name: &str) -> Result<Self, String> {
-        serde_json::from_value(serde_json::Value::String(name.into())).map_err(|_| {
-            format!("unknown variant \"{name}\" (ctde, dtde, ctce, single_agent, fixed_arms, no_cam)")
-        })
+        serde_json::from_value(serde_json::Value::String(name.into()))
+            .map_err(|_| format!("unknown variant \"{name}\" (ctde, dtde, ctce, single_agent, fixed_arms, no_cam)"))
     }
     /// Whether the variant has separate leg and arm agents.
     pub fn is_multi_agent(self) -> bool {
@@ -166,9 +165,8 @@ impl TrainConfig {
             merge(&mut value, file);
         }
         for o in overrides {
-            let (path, raw) = o
-                .split_once('=')
-                .ok_or_else(|| format!("override \"{o}\": expected key=value (e.g. num_envs=256)"))?;
+            let (path, raw) =
+                o.split_once('=').ok_or_else(|| format!("override \"{o}\": expected key=value (e.g. num_envs=256)"))?;
             let parsed: serde_json::Value =
                 serde_json::from_str(raw).unwrap_or_else(|_| serde_json::Value::String(raw.to_string()));
             set_path(&mut value, path, parsed).map_err(|e| format!("override \"{o}\": {e}"))?;
@@ -203,7 +201,9 @@ impl TrainConfig {
             ));
         }
         for (name, p) in [("leg", &self.leg), ("arm", &self.arm)] {
-            for (what, dims) in [("actor_hidden_dims", &p.actor_hidden_dims), ("critic_hidden_dims", &p.critic_hidden_dims)] {
+            for (what, dims) in
+                [("actor_hidden_dims", &p.actor_hidden_dims), ("critic_hidden_dims", &p.critic_hidden_dims)]
+            {
                 if let Some(d) = dims.iter().find(|&&d| d > MAX_HIDDEN_WIDTH) {
                     return Err(format!(
                         "{name}.{what}: a layer of {d} units, at most {MAX_HIDDEN_WIDTH} (the paper's are 256; the weights grow as its square)"
@@ -306,7 +306,11 @@ mod tests {
         use crate::terrain::TerrainKind;
         let c = TrainConfig::from_json_with_overrides(
             Some(r#"{"terrain": {"kind": "rough", "random_rough": {"noise_range": [0.02, 0.05]}}}"#),
-            &["terrain.kind=stairs".into(), "terrain.stairs.step_width=0.25".into(), "terrain.stairs.inverted=true".into()],
+            &[
+                "terrain.kind=stairs".into(),
+                "terrain.stairs.step_width=0.25".into(),
+                "terrain.stairs.inverted=true".into(),
+            ],
         )
         .unwrap();
         assert_eq!(c.terrain.kind, TerrainKind::Stairs);
@@ -321,7 +325,8 @@ mod tests {
         assert!(e.contains("terrain.stairs.step_width"), "{e}");
         let e = TrainConfig::from_json_with_overrides(None, &["terrain.stairs.step_hight=0.1".into()]).unwrap_err();
         assert!(e.contains("no setting \"terrain.stairs.step_hight\""), "{e}");
-        let e = TrainConfig::from_json_with_overrides(Some(r#"{"terrain": {"slopes": {"slope": 0.3}}}"#), &[]).unwrap_err();
+        let e =
+            TrainConfig::from_json_with_overrides(Some(r#"{"terrain": {"slopes": {"slope": 0.3}}}"#), &[]).unwrap_err();
         assert!(e.contains("terrain.slopes: unknown field `slope`"), "{e}");
         assert!(Variant::parse("x").is_err());
     }

@@ -362,10 +362,9 @@ impl HumanoidEnv {
 
     /// Restores a state from [`HumanoidEnv::save_state`] (same configuration and number of environments).
     pub fn load_state(&mut self, bytes: &[u8]) -> Result<(), String> {
-        let saved: SavedEnv = serde_json::from_slice(bytes).map_err(|e| format!("environment state does not parse: {e}"))?;
-        if saved.tasks.len() != self.states.len()
-            || saved.tasks.iter().any(|t| t.sums.len() != self.agents.len())
-        {
+        let saved: SavedEnv =
+            serde_json::from_slice(bytes).map_err(|e| format!("environment state does not parse: {e}"))?;
+        if saved.tasks.len() != self.states.len() || saved.tasks.iter().any(|t| t.sums.len() != self.agents.len()) {
             return Err(format!(
                 "the saved environment has {} robots / other agents; this one {} robots, {} agents",
                 saved.tasks.len(),
@@ -432,11 +431,23 @@ impl HumanoidEnv {
         }
         for (a, agent) in actions.iter().zip(&self.agents) {
             if a.as_ref().len() != n * agent.num_actions() {
-                return Err(format!("agent {}: {} actions, expected {}", agent.name, a.as_ref().len(), n * agent.num_actions()));
+                return Err(format!(
+                    "agent {}: {} actions, expected {}",
+                    agent.name,
+                    a.as_ref().len(),
+                    n * agent.num_actions()
+                ));
             }
         }
-        if out.rewards.len() != self.agents.len() || out.rewards.iter().any(|r| r.len() != n) || out.dones.len() != n || out.time_outs.len() != n {
-            return Err(format!("step output not shaped for {} agents × {n} robots (use HumanoidEnv::step_output)", self.agents.len()));
+        if out.rewards.len() != self.agents.len()
+            || out.rewards.iter().any(|r| r.len() != n)
+            || out.dones.len() != n
+            || out.time_outs.len() != n
+        {
+            return Err(format!(
+                "step output not shaped for {} agents × {n} robots (use HumanoidEnv::step_output)",
+                self.agents.len()
+            ));
         }
         // Actions → history and simulator offsets (Pinocchio order).
         let agents = &self.agents;

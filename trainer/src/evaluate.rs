@@ -6,9 +6,9 @@ use crate::env::HumanoidEnv;
 use crate::joint_order::NUM_JOINTS;
 use crate::policy::Policies;
 use crate::task::commands::CommandConfig;
-use humanoid_dynamics::NQ;
 use crate::task::momentum::cam_decomposition;
 use crate::task::rewards::negsqrd_exp;
+use humanoid_dynamics::NQ;
 
 /// Pinocchio indices of the right and left hip pitch and shoulder pitch.
 const HIP_PITCH: [usize; 2] = [2, 7];
@@ -242,7 +242,8 @@ pub fn rollout_observed(
         for i in 0..n {
             let v = env.view(i);
             let c = env.command(i);
-            track += (0..2).map(|j| negsqrd_exp((c[j] - v.base_lin_vel[j]) / (1.0 + c[j].abs()), 1.0)).sum::<f64>() / 2.0;
+            track +=
+                (0..2).map(|j| negsqrd_exp((c[j] - v.base_lin_vel[j]) / (1.0 + c[j].abs()), 1.0)).sum::<f64>() / 2.0;
             yaw += negsqrd_exp((c[2] - v.base_ang_vel[2]) / (1.0 + c[2].abs()), 1.0);
             speed += v.base_lin_vel[0].hypot(v.base_lin_vel[1]);
             speed_error += (c[0] - v.base_lin_vel[0]).hypot(c[1] - v.base_lin_vel[1]);
@@ -288,7 +289,8 @@ pub fn rollout_observed(
     s.cam_correlation_all = over_robots(&|r| r[3].correlation());
     s.swing_correlation_all = over_robots(&|r| r[2].correlation());
     s.survivors = fell.iter().filter(|&&f| !f).count();
-    let diff = |idx: [usize; 2]| -> Vec<f64> { s.trace.iter().map(|r| r.joint_pos[idx[0]] - r.joint_pos[idx[1]]).collect() };
+    let diff =
+        |idx: [usize; 2]| -> Vec<f64> { s.trace.iter().map(|r| r.joint_pos[idx[0]] - r.joint_pos[idx[1]]).collect() };
     s.arm_leg_correlation = correlation(&diff(SHOULDER_PITCH), &diff(HIP_PITCH));
     let legs: Vec<f64> = s.trace.iter().map(|r| r.cam_z[1]).collect();
     let arms: Vec<f64> = s.trace.iter().map(|r| r.cam_z[2]).collect();
@@ -360,7 +362,10 @@ pub fn plot_trace(stem: &std::path::Path, trace: &[StepRecord]) -> Result<[std::
             panel(
                 "forward velocity (base CoM, base frame)",
                 "v_x [m/s]",
-                vec![Line { dashed: true, ..line("command", 7, &|r| r.command[0]) }, line("v_x", 0, &|r| r.velocity[0])],
+                vec![
+                    Line { dashed: true, ..line("command", 7, &|r| r.command[0]) },
+                    line("v_x", 0, &|r| r.velocity[0]),
+                ],
             ),
             panel(
                 "pitch, right minus left",

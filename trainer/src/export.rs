@@ -22,12 +22,8 @@ pub fn metadata(env: &HumanoidEnv, agent: usize) -> PolicyMetadata {
         .map(|(i, &k)| LayoutEntry { name: JOINT_NAMES[k].to_string(), start: i, len: 1 })
         .collect();
     let pick = |values: &[f64]| a.action_joints.iter().map(|&k| values[k]).collect::<Vec<f64>>();
-    let noise: Vec<serde_json::Value> = a
-        .actor
-        .terms
-        .iter()
-        .map(|t| serde_json::json!({"term": t.term.name(), "sigma": t.noise}))
-        .collect();
+    let noise: Vec<serde_json::Value> =
+        a.actor.terms.iter().map(|t| serde_json::json!({"term": t.term.name(), "sigma": t.noise})).collect();
     PolicyMetadata {
         policy_name: format!("{}_actor", a.name),
         observation_layout,

@@ -137,7 +137,10 @@ impl Figure for LineFigure {
         for (panel, a) in self.panels.iter().zip(areas) {
             let xs = panel.lines.iter().flat_map(|l| l.points.iter().map(|p| p.0).chain(l.band.iter().map(|b| b.0)));
             let (x0, x1) = range_of(xs);
-            let ys = panel.lines.iter().flat_map(|l| l.points.iter().map(|p| p.1).chain(l.band.iter().flat_map(|b| [b.1, b.2])));
+            let ys = panel
+                .lines
+                .iter()
+                .flat_map(|l| l.points.iter().map(|p| p.1).chain(l.band.iter().flat_map(|b| [b.1, b.2])));
             let (y0, y1) = range_of(ys);
             let mut chart = ChartBuilder::on(&a)
                 .caption(&panel.title, (FONT_NAME, 18))
@@ -160,10 +163,13 @@ impl Figure for LineFigure {
                 if !l.band.is_empty() {
                     let mut polygon: Vec<(f64, f64)> = l.band.iter().map(|b| (b.0, b.2)).collect();
                     polygon.extend(l.band.iter().rev().map(|b| (b.0, b.1)));
-                    chart.draw_series(std::iter::once(Polygon::new(polygon, colour.mix(0.18).filled()))).map_err(draw_error)?;
+                    chart
+                        .draw_series(std::iter::once(Polygon::new(polygon, colour.mix(0.18).filled())))
+                        .map_err(draw_error)?;
                 }
                 let style = ShapeStyle::from(&colour).stroke_width(2);
-                let pts: Vec<(f64, f64)> = l.points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+                let pts: Vec<(f64, f64)> =
+                    l.points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
                 if l.dashed {
                     chart
                         .draw_series(DashedLineSeries::new(pts, 6, 4, style))
@@ -275,7 +281,10 @@ impl Figure for HeatMapFigure {
             let cells = m.values.iter().enumerate().flat_map(|(iy, row)| {
                 row.iter().enumerate().map(move |(ix, &v)| {
                     let (cx, cy) = (m.x_range.0 + ix as f64 * dx, m.y_range.0 + iy as f64 * dy);
-                    Rectangle::new([(cx - dx / 2.0, cy - dy / 2.0), (cx + dx / 2.0, cy + dy / 2.0)], scale_colour(v).filled())
+                    Rectangle::new(
+                        [(cx - dx / 2.0, cy - dy / 2.0), (cx + dx / 2.0, cy + dy / 2.0)],
+                        scale_colour(v).filled(),
+                    )
                 })
             });
             chart.draw_series(cells).map_err(draw_error)?;
@@ -288,7 +297,14 @@ impl Figure for HeatMapFigure {
             .y_label_area_size(44)
             .build_cartesian_2d(0.0..1.0, 0.0..1.0)
             .map_err(draw_error)?;
-        bar.configure_mesh().disable_mesh().disable_x_axis().label_style((FONT_NAME, 12)).y_desc("survival").axis_desc_style((FONT_NAME, 13)).draw().map_err(draw_error)?;
+        bar.configure_mesh()
+            .disable_mesh()
+            .disable_x_axis()
+            .label_style((FONT_NAME, 12))
+            .y_desc("survival")
+            .axis_desc_style((FONT_NAME, 13))
+            .draw()
+            .map_err(draw_error)?;
         bar.draw_series((0..100).map(|k| {
             let v = k as f64 / 100.0;
             Rectangle::new([(0.0, v), (1.0, v + 0.01)], scale_colour(v + 0.005).filled())
@@ -363,7 +379,11 @@ impl Figure for ViolinFigure {
             .x_labels(n)
             .x_label_formatter(&|x| {
                 let k = x.round();
-                if (x - k).abs() < 1e-6 && k >= 0.0 && (k as usize) < labels.len() { labels[k as usize].clone() } else { String::new() }
+                if (x - k).abs() < 1e-6 && k >= 0.0 && (k as usize) < labels.len() {
+                    labels[k as usize].clone()
+                } else {
+                    String::new()
+                }
             })
             .y_desc(&self.y_label)
             .label_style((FONT_NAME, 13))
@@ -392,10 +412,16 @@ impl Figure for ViolinFigure {
             chart.draw_series(std::iter::once(Polygon::new(poly, colour.mix(0.45).filled()))).map_err(draw_error)?;
             let (q1, med, q3) = (quantile(s, 0.25), quantile(s, 0.5), quantile(s, 0.75));
             chart
-                .draw_series(std::iter::once(Rectangle::new([(x - 0.04, q1), (x + 0.04, q3)], BLACK.mix(0.75).filled())))
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(x - 0.04, q1), (x + 0.04, q3)],
+                    BLACK.mix(0.75).filled(),
+                )))
                 .map_err(draw_error)?;
             chart
-                .draw_series(std::iter::once(PathElement::new(vec![(x - 0.12, med), (x + 0.12, med)], ShapeStyle::from(&WHITE).stroke_width(3))))
+                .draw_series(std::iter::once(PathElement::new(
+                    vec![(x - 0.12, med), (x + 0.12, med)],
+                    ShapeStyle::from(&WHITE).stroke_width(3),
+                )))
                 .map_err(draw_error)?;
         }
         Ok(())
@@ -436,7 +462,12 @@ mod tests {
             panel_height: 200,
         };
         let heat = HeatMapFigure {
-            maps: vec![HeatMap { title: "m".into(), values: vec![vec![0.0, 1.0], vec![0.5, 0.25]], x_range: (-1.0, 1.0), y_range: (-1.0, 1.0) }],
+            maps: vec![HeatMap {
+                title: "m".into(),
+                values: vec![vec![0.0, 1.0], vec![0.5, 0.25]],
+                x_range: (-1.0, 1.0),
+                y_range: (-1.0, 1.0),
+            }],
             x_label: "x".into(),
             y_label: "y".into(),
             panel_size: 200,

@@ -28,7 +28,11 @@ fn control_step_actors(policies: &Policies, env: &HumanoidEnv) -> Result<(ActorE
             "variant {:?}: the control step runs a leg actor (49 → 10) and an optional arm actor (41 → 8) — \
              ctde, dtde, no_cam or fixed_arms; this policy's actors are {}",
             env.variant(),
-            agents.iter().map(|a| format!("{} ({} → {})", a.name, a.actor.dim(), a.num_actions())).collect::<Vec<_>>().join(", ")
+            agents
+                .iter()
+                .map(|a| format!("{} ({} → {})", a.name, a.actor.dim(), a.num_actions()))
+                .collect::<Vec<_>>()
+                .join(", ")
         )),
     }
 }
@@ -139,7 +143,13 @@ pub fn firmware_crate_source(checkpoint: &Path, label: &str, env: &HumanoidEnv) 
 }
 
 /// Writes the crate (`Cargo.toml`, `src/lib.rs`) into `dir`, package `name`; returns the files written.
-pub fn write_firmware_crate(checkpoint: &Path, label: &str, env: &HumanoidEnv, dir: &Path, name: &str) -> Result<Vec<PathBuf>, String> {
+pub fn write_firmware_crate(
+    checkpoint: &Path,
+    label: &str,
+    env: &HumanoidEnv,
+    dir: &Path,
+    name: &str,
+) -> Result<Vec<PathBuf>, String> {
     let valid = !name.is_empty() && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
     if !valid {
         return Err(format!("--name {name:?}: a package name is ASCII letters, digits, '-' and '_'"));

@@ -52,7 +52,10 @@ mod tests {
         let lab: Vec<&str> = LAB_ORDER.iter().map(|&k| &name(k)[..3]).collect();
         assert_eq!(
             lab,
-            ["a01", "a06", "a11", "a15", "a02", "a07", "a12", "a16", "a03", "a08", "a13", "a17", "a04", "a09", "a14", "a18", "a05", "a10"]
+            [
+                "a01", "a06", "a11", "a15", "a02", "a07", "a12", "a16", "a03", "a08", "a13", "a17", "a04", "a09",
+                "a14", "a18", "a05", "a10"
+            ]
         );
         let leg: Vec<&str> = LEG_ORDER.iter().map(|&k| &name(k)[..3]).collect();
         assert_eq!(leg, ["a01", "a06", "a02", "a07", "a03", "a08", "a04", "a09", "a05", "a10"]);

@@ -1,5 +1,8 @@
 //! The humanoid task of the paper (observations, rewards, terminations, commands) and its multi-agent training.
 
+// Index loops over parallel per-robot arrays (dones, falls, sums) read more plainly than zipped iterators here.
+#![allow(clippy::needless_range_loop)]
+
 pub mod cli;
 pub mod config;
 pub mod env;

@@ -33,9 +33,16 @@ impl Policies {
         }
         let mut models = Vec::new();
         for (rec, a) in ck.agents.iter().zip(agents) {
-            let mut m = ActorCritic::<f32>::new(&rec.config, a.actor.dim(), a.critic.dim(), a.num_actions(), &mut Rng::seed_from_u64(0))
-                .map_err(|e| format!("agent {}: {e}", a.name))?;
-            m.load_state(&(&rec.model).into()).map_err(|e| format!("{}: agent {}: {e}", checkpoint.display(), a.name))?;
+            let mut m = ActorCritic::<f32>::new(
+                &rec.config,
+                a.actor.dim(),
+                a.critic.dim(),
+                a.num_actions(),
+                &mut Rng::seed_from_u64(0),
+            )
+            .map_err(|e| format!("agent {}: {e}", a.name))?;
+            m.load_state(&(&rec.model).into())
+                .map_err(|e| format!("{}: agent {}: {e}", checkpoint.display(), a.name))?;
             models.push(m);
         }
         Ok(Policies {

@@ -22,7 +22,12 @@ impl Progress {
         for (k, line) in lines.enumerate() {
             let fields: Vec<&str> = line.split(',').collect();
             if fields.len() != header.len() {
-                return Err(format!("{origin}: line {} has {} fields, the header {}", k + 2, fields.len(), header.len()));
+                return Err(format!(
+                    "{origin}: line {} has {} fields, the header {}",
+                    k + 2,
+                    fields.len(),
+                    header.len()
+                ));
             }
             for (c, f) in columns.iter_mut().zip(fields) {
                 c.push(f.trim().parse().unwrap_or(f64::NAN));
@@ -60,7 +65,9 @@ pub fn plot_rewards(dir: &Path) -> Result<[PathBuf; 2], String> {
     if agents.is_empty() {
         return Err(format!("{}: no <agent>/mean_return column", dir.join("progress.csv").display()));
     }
-    let series = |col: &[f64]| -> Vec<(f64, f64)> { iterations.iter().copied().zip(col.iter().copied()).filter(|(_, y)| y.is_finite()).collect() };
+    let series = |col: &[f64]| -> Vec<(f64, f64)> {
+        iterations.iter().copied().zip(col.iter().copied()).filter(|(_, y)| y.is_finite()).collect()
+    };
     let mut panels = Vec::new();
     for agent in &agents {
         let ret = p.agent_metric(agent, "mean_return").unwrap_or(&[]);

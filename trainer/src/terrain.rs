@@ -289,11 +289,20 @@ impl TerrainConfig {
     }
     fn stairs(&self, inverted: bool) -> Pattern {
         let s = &self.stairs;
-        Pattern::PyramidStairs { step_height_range: s.step_height_range, step_width: s.step_width, platform_width: s.platform_width, inverted }
+        Pattern::PyramidStairs {
+            step_height_range: s.step_height_range,
+            step_width: s.step_width,
+            platform_width: s.platform_width,
+            inverted,
+        }
     }
     fn boxes(&self) -> Pattern {
         let b = &self.boxes;
-        Pattern::RandomGrid { grid_width: b.grid_width, grid_height_range: b.grid_height_range, platform_width: b.platform_width }
+        Pattern::RandomGrid {
+            grid_width: b.grid_width,
+            grid_height_range: b.grid_height_range,
+            platform_width: b.platform_width,
+        }
     }
     fn slopes(&self, inverted: bool) -> Pattern {
         let s = &self.slopes;
@@ -314,7 +323,10 @@ impl TerrainConfig {
             return bad("horizontal_scale", format!("{} (must be in (0, size] m)", self.horizontal_scale));
         }
         if (self.size / self.horizontal_scale).round() > 10_000.0 {
-            return bad("horizontal_scale", format!("{} gives more than 10 000 samples along the side of {} m", self.horizontal_scale, self.size));
+            return bad(
+                "horizontal_scale",
+                format!("{} gives more than 10 000 samples along the side of {} m", self.horizontal_scale, self.size),
+            );
         }
         if !(1..=360).contains(&self.num_sectors) {
             return bad("num_sectors", format!("{} (must be in 1..=360)", self.num_sectors));
@@ -368,8 +380,22 @@ impl TerrainConfig {
             }
             TerrainKind::Mixed => {
                 let m = &self.mixed;
-                let kinds = [self.stairs(false), self.stairs(true), self.boxes(), self.rough(), self.slopes(false), self.slopes(true)];
-                let weights = [m.pyramid_stairs, m.pyramid_stairs_inv, m.boxes, m.random_rough, m.hf_pyramid_slope, m.hf_pyramid_slope_inv];
+                let kinds = [
+                    self.stairs(false),
+                    self.stairs(true),
+                    self.boxes(),
+                    self.rough(),
+                    self.slopes(false),
+                    self.slopes(true),
+                ];
+                let weights = [
+                    m.pyramid_stairs,
+                    m.pyramid_stairs_inv,
+                    m.boxes,
+                    m.random_rough,
+                    m.hf_pyramid_slope,
+                    m.hf_pyramid_slope_inv,
+                ];
                 interleave(&apportion(&weights, self.num_sectors)).into_iter().map(|k| kinds[k].clone()).collect()
             }
         }
@@ -403,7 +429,14 @@ mod tests {
     fn plane_is_the_default_and_each_kind_builds() {
         let c = TerrainConfig::default();
         assert_eq!(c.build().unwrap(), Terrain::Plane);
-        for kind in [TerrainKind::Rough, TerrainKind::Stairs, TerrainKind::Boxes, TerrainKind::Slopes, TerrainKind::Cobblestone, TerrainKind::Mixed] {
+        for kind in [
+            TerrainKind::Rough,
+            TerrainKind::Stairs,
+            TerrainKind::Boxes,
+            TerrainKind::Slopes,
+            TerrainKind::Cobblestone,
+            TerrainKind::Mixed,
+        ] {
             let c = TerrainConfig { kind, size: 6.0, ..TerrainConfig::default() };
             let Terrain::Heightfield(f) = c.build().unwrap() else { panic!("{kind:?}: not a heightfield") };
             assert_eq!(f.num_x, 61);

@@ -53,15 +53,15 @@ impl MultiAgentVecEnv for HumanoidVecEnv {
     }
 
     fn observe(&mut self, agent: usize, kind: ObservationKind, out: &mut [f32]) -> Result<(), Error> {
-        let a = self
-            .env
-            .agents()
-            .get(agent)
-            .ok_or_else(|| Error::Env(format!("no agent {agent}")))?;
+        let a = self.env.agents().get(agent).ok_or_else(|| Error::Env(format!("no agent {agent}")))?;
         let critic = kind == ObservationKind::Critic;
         let dim = if critic { a.critic.dim() } else { a.actor.dim() };
         if out.len() != dim * self.env.num_envs() {
-            return Err(Error::Shape(format!("observation buffer of {} for {} × {dim}", out.len(), self.env.num_envs())));
+            return Err(Error::Shape(format!(
+                "observation buffer of {} for {} × {dim}",
+                out.len(),
+                self.env.num_envs()
+            )));
         }
         self.env.observations(agent, critic, out);
         Ok(())

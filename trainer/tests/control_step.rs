@@ -37,8 +37,12 @@ fn env(num_envs: usize) -> HumanoidEnv {
 }
 
 fn policy() -> Policy<'static> {
-    let leg = Actor::new(&weights::leg::SIZES, &weights::leg::OBS_MEAN, &weights::leg::OBS_SCALE, &weights::leg::PARAMS).unwrap();
-    let arm = Actor::new(&weights::arm::SIZES, &weights::arm::OBS_MEAN, &weights::arm::OBS_SCALE, &weights::arm::PARAMS).unwrap();
+    let leg =
+        Actor::new(&weights::leg::SIZES, &weights::leg::OBS_MEAN, &weights::leg::OBS_SCALE, &weights::leg::PARAMS)
+            .unwrap();
+    let arm =
+        Actor::new(&weights::arm::SIZES, &weights::arm::OBS_MEAN, &weights::arm::OBS_SCALE, &weights::arm::PARAMS)
+            .unwrap();
     Policy::new(leg, Some(arm), weights::DEFAULT_JOINT_POS, weights::ACTION_SCALE, weights::STEP_PERIOD).unwrap()
 }
 
@@ -170,7 +174,8 @@ fn a_fixed_arms_policy_exports_without_an_arm_actor() {
     assert!(source.contains("pub const VARIANT: &str = \"fixed_arms\";"), "{}", &source[..600]);
     let arm = &source[source.find("pub mod arm").unwrap()..];
     assert!(arm.contains("pub const PRESENT: bool = false;") && arm.contains("pub const SIZES: [usize; 0] = [];"));
-    assert!(source[..source.find("pub mod arm").unwrap()].contains("pub const SIZES: [usize; 5] = [49, 128, 128, 128, 10];"));
+    assert!(source[..source.find("pub mod arm").unwrap()]
+        .contains("pub const SIZES: [usize; 5] = [49, 128, 128, 128, 10];"));
     // A bad package name is refused before anything is written.
     let dir = std::env::temp_dir().join("trainer-firmware-export-name-test");
     let err = trainer::firmware_export::write_firmware_crate(&ck, "fixed", &e, &dir, "no spaces").unwrap_err();

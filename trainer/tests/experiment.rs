@@ -47,7 +47,14 @@ fn an_experiment_trains_resumes_evaluates_and_re_evaluates_from_its_results_alon
     let file = root.join("tiny.json");
     std::fs::write(&file, TINY).unwrap();
     let (runs, results) = (root.join("runs"), root.join("results"));
-    let base = ["experiment", file.to_str().unwrap(), "--runs", runs.to_str().unwrap(), "--results", results.to_str().unwrap()];
+    let base = [
+        "experiment",
+        file.to_str().unwrap(),
+        "--runs",
+        runs.to_str().unwrap(),
+        "--results",
+        results.to_str().unwrap(),
+    ];
     let with = |extra: &[&str]| -> Vec<String> { args(&[&base[..], extra].concat()) };
 
     // Train one run only, then evaluation is refused while the other is missing.
@@ -65,7 +72,11 @@ fn an_experiment_trains_resumes_evaluates_and_re_evaluates_from_its_results_alon
     let before = std::fs::metadata(runs.join("tiny/ctde_seed3/model_2.json")).unwrap().modified().unwrap();
     trainer::cli::run(&with(&[])).unwrap();
     assert!(fixed.join("model_2.json").is_file(), "the interrupted run resumed to its target");
-    assert_eq!(std::fs::metadata(runs.join("tiny/ctde_seed3/model_2.json")).unwrap().modified().unwrap(), before, "finished run untouched");
+    assert_eq!(
+        std::fs::metadata(runs.join("tiny/ctde_seed3/model_2.json")).unwrap().modified().unwrap(),
+        before,
+        "finished run untouched"
+    );
 
     // The results folder.
     let out = results.join("tiny");
@@ -93,7 +104,14 @@ fn an_experiment_trains_resumes_evaluates_and_re_evaluates_from_its_results_alon
     let png = std::fs::read(out.join("grm.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");
     let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
-    for section in ["## Learning curves", "## Policy metrics", "## Vertical ground-reaction moment", "## Push response", "## Survival grid", "Success-set ratio"] {
+    for section in [
+        "## Learning curves",
+        "## Policy metrics",
+        "## Vertical ground-reaction moment",
+        "## Push response",
+        "## Survival grid",
+        "Success-set ratio",
+    ] {
         assert!(readme.contains(section), "README lacks {section}");
     }
     // The compact checkpoint has no simulator state and plays like the run's own.
@@ -130,7 +148,14 @@ fn an_unfinished_run_gathered_into_the_results_resumes_in_a_fresh_clone() {
                   "seeds": [5], "conditions": [{"name": "fixed_arms", "label": "F", "overrides": ["variant=fixed_arms"]}]}"#;
     std::fs::write(&file, one).unwrap();
     let (runs, results) = (root.join("runs"), root.join("results"));
-    let base = ["experiment", file.to_str().unwrap(), "--runs", runs.to_str().unwrap(), "--results", results.to_str().unwrap()];
+    let base = [
+        "experiment",
+        file.to_str().unwrap(),
+        "--runs",
+        runs.to_str().unwrap(),
+        "--results",
+        results.to_str().unwrap(),
+    ];
     let with = |extra: &[&str]| -> Vec<String> { args(&[&base[..], extra].concat()) };
     trainer::cli::run(&with(&["--train-only"])).unwrap();
     // Interrupted after iteration 1.

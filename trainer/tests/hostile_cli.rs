@@ -91,7 +91,8 @@ fn a_failed_train_never_overwrites_a_run() {
     let progress = std::fs::read_to_string(run_dir.join("progress.csv")).unwrap();
     let out = run_dir.to_str().unwrap();
     // A bad --resume path.
-    let e = run(&["train", "--out", out, "--resume", d.join("nowhere.json").to_str().unwrap(), "num_envs=4"]).unwrap_err();
+    let e =
+        run(&["train", "--out", out, "--resume", d.join("nowhere.json").to_str().unwrap(), "num_envs=4"]).unwrap_err();
     assert!(e.contains("nowhere.json: no such file or folder"), "{e}");
     // A corrupt checkpoint in the run itself.
     let bad = run_dir.join("model_7.json");
@@ -106,7 +107,8 @@ fn a_failed_train_never_overwrites_a_run() {
     assert_eq!(std::fs::read_to_string(run_dir.join("progress.csv")).unwrap(), progress, "progress.csv changed");
     // A resume that would silently drop an agent setting.
     let latest = run_dir.join("model_latest.json");
-    let e = run(&["train", "--out", out, "--resume", latest.to_str().unwrap(), "leg.actor_hidden_dims=[32]"]).unwrap_err();
+    let e =
+        run(&["train", "--out", out, "--resume", latest.to_str().unwrap(), "leg.actor_hidden_dims=[32]"]).unwrap_err();
     assert!(e.contains("leg.actor_hidden_dims = [32] (the checkpoint has [8])"), "{e}");
     // Resuming from the run folder itself works, on the run's own settings.
     run(&["train", "--out", out, "--resume", out, "max_iterations=2"]).unwrap();

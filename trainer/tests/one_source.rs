@@ -52,7 +52,10 @@ fn the_simulators_soft_factor_reaches_the_rewards_and_the_reset() {
     // and the PD pulls the joint back out, which the reward must see.
     let (env, narrow) = check_limits(&c, 0.05);
     eprintln!("joint_pos_limits over the episodes: {paper} (factor 0.9), {narrow} (factor 0.05)");
-    assert!(narrow < 10.0 * paper - 0.1, "penalty {narrow} with a 5 % soft range vs {paper}: the reward did not follow the simulator");
+    assert!(
+        narrow < 10.0 * paper - 0.1,
+        "penalty {narrow} with a 5 % soft range vs {paper}: the reward did not follow the simulator"
+    );
     let ((lo, hi), torque) = env.soft_limits();
     assert!((lo[3] - 1.045).abs() < 1e-12 && (hi[3] - 1.155).abs() < 1e-12);
     assert_eq!(torque, env.simulator().config().actuators.soft_torque_limits());
@@ -67,7 +70,13 @@ fn check_limits(c: &TrainConfig, factor: f64) -> (HumanoidEnv, f64) {
     for i in ids {
         let q = &env.simulator().state(i).unwrap().q;
         for k in 0..18 {
-            assert!(lo[k] - 1e-12 <= q[7 + k] && q[7 + k] <= hi[k] + 1e-12, "env {i} joint {k}: {} outside [{}, {}]", q[7 + k], lo[k], hi[k]);
+            assert!(
+                lo[k] - 1e-12 <= q[7 + k] && q[7 + k] <= hi[k] + 1e-12,
+                "env {i} joint {k}: {} outside [{}, {}]",
+                q[7 + k],
+                lo[k],
+                hi[k]
+            );
         }
     }
     (env, penalty)
@@ -79,7 +88,10 @@ fn default_poses_and_limits_come_from_the_model() {
     assert_eq!(sim.actuators.effort_limit, humanoid_dynamics::JOINT_EFFORT_LIMITS);
     assert_eq!(sim.actuators.velocity_limit, humanoid_dynamics::JOINT_VELOCITY_LIMITS);
     for k in 0..18 {
-        assert_eq!(sim.actuators.position_limit[k], [humanoid_dynamics::JOINT_LOWER_LIMITS[k], humanoid_dynamics::JOINT_UPPER_LIMITS[k]]);
+        assert_eq!(
+            sim.actuators.position_limit[k],
+            [humanoid_dynamics::JOINT_LOWER_LIMITS[k], humanoid_dynamics::JOINT_UPPER_LIMITS[k]]
+        );
     }
     for variant in [Variant::Ctde, Variant::SingleAgent, Variant::FixedArms] {
         let c = small(variant, 1);
@@ -98,7 +110,12 @@ fn export_sidecar_takes_the_gait_period_from_the_task() {
     for agent in 0..2 {
         let m = trainer::export::metadata(&env, agent);
         assert_eq!(m.extra["gait_step_period_steps"], 20);
-        let sigma: Vec<f64> = m.extra["observation_noise_in_training"].as_array().unwrap().iter().map(|t| t["sigma"].as_f64().unwrap()).collect();
+        let sigma: Vec<f64> = m.extra["observation_noise_in_training"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|t| t["sigma"].as_f64().unwrap())
+            .collect();
         let layout: Vec<f64> = env.agents()[agent].actor.terms.iter().map(|t| t.term.actor_noise()).collect();
         assert_eq!(sigma, layout);
     }
@@ -139,21 +156,35 @@ fn train_command_line_takes_a_terrain_override() {
     let dir = std::env::temp_dir().join(format!("trainer_terrain_cli_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let config = dir.join("x.json");
-    std::fs::write(&config, r#"{"num_envs": 2, "steps_per_env": 2, "max_iterations": 0, "terrain": {"kind": "rough"}}"#).unwrap();
+    std::fs::write(
+        &config,
+        r#"{"num_envs": 2, "steps_per_env": 2, "max_iterations": 0, "terrain": {"kind": "rough"}}"#,
+    )
+    .unwrap();
     let out = dir.join("run");
-    let args: Vec<String> = ["train", "--config", config.to_str().unwrap(), "--out", out.to_str().unwrap(), "terrain.kind=stairs", "terrain.size=8"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let args: Vec<String> = [
+        "train",
+        "--config",
+        config.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "terrain.kind=stairs",
+        "terrain.size=8",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
     trainer::cli::run(&args).unwrap();
     let saved: TrainConfig =
-        TrainConfig::from_json_with_overrides(Some(&std::fs::read_to_string(out.join("config.json")).unwrap()), &[]).unwrap();
+        TrainConfig::from_json_with_overrides(Some(&std::fs::read_to_string(out.join("config.json")).unwrap()), &[])
+            .unwrap();
     assert_eq!(saved.terrain.kind, TerrainKind::Stairs);
     assert_eq!(saved.terrain.size, 8.0);
-    let bad: Vec<String> = ["train", "--config", config.to_str().unwrap(), "--out", out.to_str().unwrap(), "terrain.kind=lava"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let bad: Vec<String> =
+        ["train", "--config", config.to_str().unwrap(), "--out", out.to_str().unwrap(), "terrain.kind=lava"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
     let e = trainer::cli::run(&bad).unwrap_err();
     assert!(e.contains("terrain.kind"), "{e}");
     std::fs::remove_dir_all(&dir).ok();

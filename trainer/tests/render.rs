@@ -51,7 +51,8 @@ fn the_gif_decodes_with_the_expected_frames_size_and_frame_time() {
     let mut frames = Vec::new();
     while let Some(frame) = decoder.read_next_frame().unwrap() {
         assert_eq!(frame.delay, 4, "25 frames/s: 4 hundredths of a second per frame");
-        let (left, top, fw, fh) = (frame.left as usize, frame.top as usize, frame.width as usize, frame.height as usize);
+        let (left, top, fw, fh) =
+            (frame.left as usize, frame.top as usize, frame.width as usize, frame.height as usize);
         assert!(left + fw <= w && top + fh <= h);
         if frames.is_empty() {
             assert_eq!((fw, fh), (w, h), "the first frame is whole");
@@ -143,11 +144,20 @@ fn the_rerun_recording_reads_back_with_the_expected_entities() {
     for clip in ["ctde_released_60min_model_580", "zero_action"] {
         for body in humanoid_dynamics::BODY_NAMES {
             let e = format!("{clip}/robot/{body}");
-            assert_eq!(contents.step_rows.get(&e), Some(&steps), "{e}: {:?}", contents.step_rows.keys().take(5).collect::<Vec<_>>());
+            assert_eq!(
+                contents.step_rows.get(&e),
+                Some(&steps),
+                "{e}: {:?}",
+                contents.step_rows.keys().take(5).collect::<Vec<_>>()
+            );
             assert!(contents.archetypes[&e].iter().any(|a| a.ends_with("Transform3D")), "{e}");
         }
         let torso = format!("{clip}/robot/base/base");
-        assert!(contents.archetypes[&torso].iter().any(|a| a.ends_with("Boxes3D")), "{torso}: {:?}", contents.archetypes[&torso]);
+        assert!(
+            contents.archetypes[&torso].iter().any(|a| a.ends_with("Boxes3D")),
+            "{torso}: {:?}",
+            contents.archetypes[&torso]
+        );
         let shin = format!("{clip}/robot/right_lower_leg/right_lower_leg");
         assert!(contents.archetypes[&shin].iter().any(|a| a.ends_with("Cylinders3D")), "{shin}");
         for e in ["contacts/feet", "contacts/bodies"] {

@@ -56,11 +56,16 @@ fn two_plus_two_iterations_equal_four() {
     first.learn(2).unwrap();
     first.save_checkpoint(&ck).unwrap();
     let env = HumanoidEnv::new(&c).unwrap();
-    let mut resumed = Runner::resume(HumanoidVecEnv::new(env), trainer::training::runner_config(&c, None), &ck).unwrap();
+    let mut resumed =
+        Runner::resume(HumanoidVecEnv::new(env), trainer::training::runner_config(&c, None), &ck).unwrap();
     resumed.learn(2).unwrap();
 
     assert_eq!(params(&resumed), params(&straight), "learners differ after resume");
-    assert_eq!(resumed.env.save_state().unwrap(), straight.env.save_state().unwrap(), "environment differs after resume");
+    assert_eq!(
+        resumed.env.save_state().unwrap(),
+        straight.env.save_state().unwrap(),
+        "environment differs after resume"
+    );
     assert_ne!(params(&runner(&c)), params(&straight), "training changed nothing");
     let _ = std::fs::remove_dir_all(&dir);
 }

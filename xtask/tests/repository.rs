@@ -13,7 +13,8 @@ fn codegen_without_out_never_replaces_the_checked_in_crate_with_another_robot() 
     let d = std::env::temp_dir().join(format!("xtask-checked-in-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     let urdf = d.join("two.urdf");
-    let inertial = r#"<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>"#;
+    let inertial =
+        r#"<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>"#;
     std::fs::write(
         &urdf,
         format!(

@@ -30,10 +30,7 @@ pub fn aba<S: Scalar>(model: &Model, q: &[S], v: &[S], tau: &[S]) -> Vec<S> {
                 let vi = placements.local[b].inverse_act_motion(&vel[p]) + joint_vel;
                 (vi, vi.cross_motion(&joint_vel))
             }
-            _ => (
-                Motion::from_array([v[0], v[1], v[2], v[3], v[4], v[5]]),
-                Motion::zero(),
-            ),
+            _ => (Motion::from_array([v[0], v[1], v[2], v[3], v[4], v[5]]), Motion::zero()),
         };
         bias_force.push(vi.cross_force(&body.inertia.mul_motion_const(&vi)));
         articulated.push(ArticulatedInertia::from_rigid(&inertia));
@@ -76,10 +73,7 @@ pub fn aba<S: Scalar>(model: &Model, q: &[S], v: &[S], tau: &[S]) -> Vec<S> {
     let g: Vector3<S> = model.gravity.cast();
     let gravity_acc = placements.world[0].inverse_act_motion(&Motion::new(-g, Vector3::zero()));
     let rhs = Force::from_array([tau[0], tau[1], tau[2], tau[3], tau[4], tau[5]]) - bias_force[0];
-    let a0 = Motion::from_array(solve_symmetric(
-        &articulated[0].to_matrix(),
-        &rhs.to_array(),
-    ));
+    let a0 = Motion::from_array(solve_symmetric(&articulated[0].to_matrix(), &rhs.to_array()));
     let mut out = vec![S::zero(); model.nv];
     out[..FREE_FLYER_NV].copy_from_slice(&(a0 - gravity_acc).to_array());
 

@@ -5,8 +5,7 @@
 
 use super::com::{moved_first_moment, subtree_masses};
 use super::kinematics::{
-    joint_velocity_range, local_composite_inertias, local_motion_subspace, local_placement,
-    local_placements,
+    joint_velocity_range, local_composite_inertias, local_motion_subspace, local_placement, local_placements,
 };
 use super::{zeros, Matrix};
 use crate::model::Model;
@@ -31,10 +30,7 @@ pub fn centroidal_map<S: Scalar>(model: &Model, q: &[S]) -> Matrix<S> {
     let local = local_placements(model, q);
     let composite = local_composite_inertias(model, q);
     let base = local[0];
-    let com = base
-        .rotation
-        .mul_vec(&composite[0].first_moment)
-        .scale(S::constant(1.0 / model.total_mass()))
+    let com = base.rotation.mul_vec(&composite[0].first_moment).scale(S::constant(1.0 / model.total_mass()))
         + base.translation;
     let mut columns = vec![Force::zero(); model.nv];
     let mut world: Vec<Transform<S>> = Vec::with_capacity(model.bodies.len());
@@ -44,10 +40,7 @@ pub fn centroidal_map<S: Scalar>(model: &Model, q: &[S]) -> Matrix<S> {
             _ => base,
         };
         let to_com = Transform::new(x.rotation, x.translation - com);
-        for (s, k) in local_motion_subspace::<S>(model, b)
-            .iter()
-            .zip(joint_velocity_range(model, b))
-        {
+        for (s, k) in local_motion_subspace::<S>(model, b).iter().zip(joint_velocity_range(model, b)) {
             columns[k] = to_com.act_force(&composite[b].mul_motion(s));
         }
         world.push(x);
@@ -56,10 +49,7 @@ pub fn centroidal_map<S: Scalar>(model: &Model, q: &[S]) -> Matrix<S> {
 }
 
 /// Writes momentum columns as a 6 × nv row-major matrix.
-pub fn columns_to_matrix<S: Scalar>(
-    columns: impl Iterator<Item = Force<S>>,
-    nv: usize,
-) -> Matrix<S> {
+pub fn columns_to_matrix<S: Scalar>(columns: impl Iterator<Item = Force<S>>, nv: usize) -> Matrix<S> {
     let mut m = zeros(6, nv);
     for (k, f) in columns.enumerate() {
         for (r, x) in f.to_array().into_iter().enumerate() {
@@ -82,8 +72,7 @@ pub fn centroidal_momentum<S: Scalar>(model: &Model, q: &[S], v: &[S]) -> Force<
         local.push(local_placement(model, b, q));
         let twist = match (&body.joint, body.parent) {
             (Some(joint), Some(p)) => {
-                local[b].inverse_act_motion(&velocities[p])
-                    + joint.kind.motion_subspace().scale(v[joint.idx_v])
+                local[b].inverse_act_motion(&velocities[p]) + joint.kind.motion_subspace().scale(v[joint.idx_v])
             }
             _ => Motion::from_array([v[0], v[1], v[2], v[3], v[4], v[5]]),
         };
@@ -92,11 +81,7 @@ pub fn centroidal_momentum<S: Scalar>(model: &Model, q: &[S], v: &[S]) -> Force<
     }
     // Leaves to root: momenta and first moments `hᵢ += λRⱼ hⱼ + mⱼ λpⱼ` in the parent's frame.
     let masses = subtree_masses(model);
-    let mut first_moment: Vec<Vector3<S>> = model
-        .bodies
-        .iter()
-        .map(|b| b.inertia.first_moment.cast())
-        .collect();
+    let mut first_moment: Vec<Vector3<S>> = model.bodies.iter().map(|b| b.inertia.first_moment.cast()).collect();
     for b in (1..model.bodies.len()).rev() {
         let parent = model.bodies[b].parent.expect("non-root body has a parent");
         let x = &local[b];
@@ -107,10 +92,7 @@ pub fn centroidal_momentum<S: Scalar>(model: &Model, q: &[S], v: &[S]) -> Force<
     }
     // In the base frame: the CoM is at h₀ / m; the frame at the CoM with world axes is (R₀, R₀ h₀ / m).
     let base = &local[0];
-    let com_offset = base
-        .rotation
-        .mul_vec(&first_moment[0])
-        .scale(S::constant(1.0 / model.total_mass()));
+    let com_offset = base.rotation.mul_vec(&first_moment[0]).scale(S::constant(1.0 / model.total_mass()));
     let rotated = Transform::new(base.rotation, Vector3::zero()).act_force(&momentum[0]);
     rotated.shift_to_point(&com_offset)
 }

@@ -18,11 +18,7 @@ use crate::scalar::Scalar;
 use crate::spatial::{Force, Inertia, Motion, Transform, Vector3};
 
 /// `A_G(q)` and `Ȧ_G(q, v)` computed together, sharing kinematics and composite inertias.
-pub fn centroidal_map_and_time_variation<S: Scalar>(
-    model: &Model,
-    q: &[S],
-    v: &[S],
-) -> (Matrix<S>, Matrix<S>) {
+pub fn centroidal_map_and_time_variation<S: Scalar>(model: &Model, q: &[S], v: &[S]) -> (Matrix<S>, Matrix<S>) {
     assert_eq!(v.len(), model.nv, "v must have nv = {} entries", model.nv);
     let n = model.bodies.len();
     // The order of the computation is the order of the generated code (it decides what spills):
@@ -36,15 +32,12 @@ pub fn centroidal_map_and_time_variation<S: Scalar>(
     let mut rates: Vec<Inertia<S>> = Vec::with_capacity(n);
     for (b, body) in model.bodies.iter().enumerate() {
         let x = match (&body.joint, body.parent) {
-            (Some(joint), Some(p)) => world[p]
-                .compose(&body.placement.cast())
-                .compose(&joint.kind.transform(q[joint.idx_q])),
+            (Some(joint), Some(p)) => {
+                world[p].compose(&body.placement.cast()).compose(&joint.kind.transform(q[joint.idx_q]))
+            }
             _ => base_placement(q),
         };
-        let s: Vec<Motion<S>> = local_motion_subspace::<S>(model, b)
-            .iter()
-            .map(|s| x.act_motion(s))
-            .collect();
+        let s: Vec<Motion<S>> = local_motion_subspace::<S>(model, b).iter().map(|s| x.act_motion(s)).collect();
         let mut twist = body.parent.map_or_else(Motion::zero, |p| velocities[p]);
         for (sk, k) in s.iter().zip(joint_velocity_range(model, b)) {
             twist += sk.scale(v[k]);
@@ -79,10 +72,7 @@ pub fn centroidal_map_and_time_variation<S: Scalar>(
             let axis_rate = velocities[b].cross_motion(s);
             let f_rate = rates[b].mul_motion(s) + composite[b].mul_motion(&axis_rate);
             let shifted = f_rate.shift_to_point(&com);
-            rate[k] = Force::new(
-                shifted.linear,
-                shifted.angular - com_rate.cross(&column.linear),
-            );
+            rate[k] = Force::new(shifted.linear, shifted.angular - com_rate.cross(&column.linear));
             map[k] = column.shift_to_point(&com);
         }
         if let Some(parent) = model.bodies[b].parent {

@@ -25,11 +25,7 @@ pub fn moved_first_moment<S: Scalar>(x: &Transform<S>, h: &Vector3<S>, subtree_m
 /// accumulated leaves-to-root in local frames, `hᵢ += λRⱼ hⱼ + mⱼ λpⱼ` (Pinocchio's recursion).
 pub fn base_frame_first_moment<S: Scalar>(model: &Model, local: &[Transform<S>]) -> Vector3<S> {
     let masses = subtree_masses(model);
-    let mut first_moment: Vec<Vector3<S>> = model
-        .bodies
-        .iter()
-        .map(|b| b.inertia.first_moment.cast())
-        .collect();
+    let mut first_moment: Vec<Vector3<S>> = model.bodies.iter().map(|b| b.inertia.first_moment.cast()).collect();
     for b in (1..model.bodies.len()).rev() {
         let parent = model.bodies[b].parent.expect("non-root body has a parent");
         let moved = moved_first_moment(&local[b], &first_moment[b], masses[b]);
@@ -44,7 +40,6 @@ pub fn base_frame_first_moment<S: Scalar>(model: &Model, local: &[Transform<S>])
 /// quaternion directly: no world rotations are composed.
 pub fn center_of_mass<S: Scalar>(model: &Model, q: &[S]) -> Vector3<S> {
     let placements = forward_kinematics(model, q);
-    let rotated =
-        base_frame_first_moment(model, &placements.local).rotated_by_quaternion(q[3], q[4], q[5], q[6]);
+    let rotated = base_frame_first_moment(model, &placements.local).rotated_by_quaternion(q[3], q[4], q[5], q[6]);
     rotated.scale(S::constant(1.0 / model.total_mass())) + Vector3([q[0], q[1], q[2]])
 }

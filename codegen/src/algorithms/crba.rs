@@ -1,8 +1,6 @@
 //! Joint-space mass matrix `M(q)` (composite rigid-body algorithm), full and symmetric.
 
-use super::kinematics::{
-    forward_kinematics, joint_velocity_range, local_composite_inertias, local_motion_subspace,
-};
+use super::kinematics::{forward_kinematics, joint_velocity_range, local_composite_inertias, local_motion_subspace};
 use super::{zeros, Matrix};
 use crate::model::Model;
 use crate::scalar::Scalar;
@@ -15,9 +13,7 @@ use crate::scalar::Scalar;
 pub fn mass_matrix<S: Scalar>(model: &Model, q: &[S]) -> Matrix<S> {
     let placements = forward_kinematics(model, q);
     let composite = local_composite_inertias(model, q);
-    let subspaces: Vec<_> = (0..model.bodies.len())
-        .map(|b| local_motion_subspace::<S>(model, b))
-        .collect();
+    let subspaces: Vec<_> = (0..model.bodies.len()).map(|b| local_motion_subspace::<S>(model, b)).collect();
     let mut m = zeros(model.nv, model.nv);
     for b in 0..model.bodies.len() {
         for (s_k, k) in subspaces[b].iter().zip(joint_velocity_range(model, b)) {

@@ -15,10 +15,7 @@ pub struct Placements<S> {
 
 /// The free-flyer placement from `q[0..7] = [x, y, z, qx, qy, qz, qw]` (a unit quaternion).
 pub fn base_placement<S: Scalar>(q: &[S]) -> Transform<S> {
-    Transform::new(
-        Matrix3::from_quaternion(q[3], q[4], q[5], q[6]),
-        Vector3([q[0], q[1], q[2]]),
-    )
+    Transform::new(Matrix3::from_quaternion(q[3], q[4], q[5], q[6]), Vector3([q[0], q[1], q[2]]))
 }
 
 /// Body `b`'s placement in its parent's frame, `λX_b` (for the root: in the world).
@@ -26,10 +23,7 @@ pub fn local_placement<S: Scalar>(model: &Model, b: usize, q: &[S]) -> Transform
     assert_eq!(q.len(), model.nq, "q must have nq = {} entries", model.nq);
     let body = &model.bodies[b];
     match (&body.joint, body.parent) {
-        (Some(joint), Some(_)) => body
-            .placement
-            .cast::<S>()
-            .compose(&joint.kind.transform(q[joint.idx_q])),
+        (Some(joint), Some(_)) => body.placement.cast::<S>().compose(&joint.kind.transform(q[joint.idx_q])),
         _ => base_placement(q),
     }
 }
@@ -109,12 +103,7 @@ pub struct WorldKinematics<S> {
 pub fn world_kinematics<S: Scalar>(model: &Model, q: &[S], v: Option<&[S]>) -> WorldKinematics<S> {
     let placements = forward_kinematics(model, q);
     let subspaces: Vec<Vec<Motion<S>>> = (0..model.bodies.len())
-        .map(|b| {
-            local_motion_subspace::<S>(model, b)
-                .iter()
-                .map(|s| placements.world[b].act_motion(s))
-                .collect()
-        })
+        .map(|b| local_motion_subspace::<S>(model, b).iter().map(|s| placements.world[b].act_motion(s)).collect())
         .collect();
     let velocities = v.map(|v| {
         assert_eq!(v.len(), model.nv, "v must have nv = {} entries", model.nv);
@@ -128,11 +117,7 @@ pub fn world_kinematics<S: Scalar>(model: &Model, q: &[S], v: Option<&[S]>) -> W
         }
         out
     });
-    WorldKinematics {
-        placements,
-        subspaces,
-        velocities,
-    }
+    WorldKinematics { placements, subspaces, velocities }
 }
 
 /// Integrates a configuration on the manifold: `q ⊕ v·dt` with the base moved along the SE(3)
@@ -165,11 +150,7 @@ pub fn se3_exp(m: &Motion<f64>) -> Transform<f64> {
         (1.0 - t2 / 6.0, 0.5 - t2 / 24.0, 1.0 / 6.0 - t2 / 120.0)
     } else {
         let (s, co) = theta.sin_cos();
-        (
-            s / theta,
-            (1.0 - co) / (theta * theta),
-            (theta - s) / (theta * theta * theta),
-        )
+        (s / theta, (1.0 - co) / (theta * theta), (theta - s) / (theta * theta * theta))
     };
     let id = Matrix3::<f64>::identity();
     let rot = id + wx.scale(a) + wx2.scale(b);
@@ -183,36 +164,16 @@ pub fn quaternion_from_rotation(r: &Matrix3<f64>) -> [f64; 4] {
     let trace = m[0][0] + m[1][1] + m[2][2];
     let q = if trace > 0.0 {
         let s = (trace + 1.0).sqrt() * 2.0;
-        [
-            (m[2][1] - m[1][2]) / s,
-            (m[0][2] - m[2][0]) / s,
-            (m[1][0] - m[0][1]) / s,
-            0.25 * s,
-        ]
+        [(m[2][1] - m[1][2]) / s, (m[0][2] - m[2][0]) / s, (m[1][0] - m[0][1]) / s, 0.25 * s]
     } else if m[0][0] > m[1][1] && m[0][0] > m[2][2] {
         let s = (1.0 + m[0][0] - m[1][1] - m[2][2]).sqrt() * 2.0;
-        [
-            0.25 * s,
-            (m[0][1] + m[1][0]) / s,
-            (m[0][2] + m[2][0]) / s,
-            (m[2][1] - m[1][2]) / s,
-        ]
+        [0.25 * s, (m[0][1] + m[1][0]) / s, (m[0][2] + m[2][0]) / s, (m[2][1] - m[1][2]) / s]
     } else if m[1][1] > m[2][2] {
         let s = (1.0 + m[1][1] - m[0][0] - m[2][2]).sqrt() * 2.0;
-        [
-            (m[0][1] + m[1][0]) / s,
-            0.25 * s,
-            (m[1][2] + m[2][1]) / s,
-            (m[0][2] - m[2][0]) / s,
-        ]
+        [(m[0][1] + m[1][0]) / s, 0.25 * s, (m[1][2] + m[2][1]) / s, (m[0][2] - m[2][0]) / s]
     } else {
         let s = (1.0 + m[2][2] - m[0][0] - m[1][1]).sqrt() * 2.0;
-        [
-            (m[0][2] + m[2][0]) / s,
-            (m[1][2] + m[2][1]) / s,
-            0.25 * s,
-            (m[1][0] - m[0][1]) / s,
-        ]
+        [(m[0][2] + m[2][0]) / s, (m[1][2] + m[2][1]) / s, 0.25 * s, (m[1][0] - m[0][1]) / s]
     };
     let n = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt();
     let sign = if q[3] < 0.0 { -1.0 } else { 1.0 };

@@ -40,10 +40,7 @@ pub fn rnea<S: Scalar>(model: &Model, q: &[S], v: &[S], a: &[S]) -> Vec<S> {
                 // Gravity as a fictitious upward acceleration of the world, seen in the base frame.
                 let g: Vector3<S> = model.gravity.cast();
                 let world_acc = Motion::new(-g, Vector3::zero());
-                (
-                    joint_vel,
-                    joint_acc + base_placement(q).inverse_act_motion(&world_acc),
-                )
+                (joint_vel, joint_acc + base_placement(q).inverse_act_motion(&world_acc))
             }
         };
         let momentum = body.inertia.mul_motion_const(&vi);

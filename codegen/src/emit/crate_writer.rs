@@ -43,16 +43,12 @@ pub fn write_crate(dir: &Path, spec: &CrateSpec) -> std::io::Result<()> {
             t = p.type_name()
         );
         for f in spec.functions {
-            std::fs::write(
-                module_dir.join(format!("{}.rs", f.name)),
-                function_file(f, p),
-            )?;
+            std::fs::write(module_dir.join(format!("{}.rs", f.name)), function_file(f, p))?;
             writeln!(module, "mod {0};\npub use {0}::{0};", f.name).expect("string");
         }
         std::fs::write(module_dir.join("mod.rs"), module)?;
     }
-    let batch: syn::File =
-        syn::parse_str(&batch_rs(spec.functions)).expect("the batch wrappers are valid Rust");
+    let batch: syn::File = syn::parse_str(&batch_rs(spec.functions)).expect("the batch wrappers are valid Rust");
     std::fs::write(src.join("batch.rs"), prettyplease::unparse(&batch))?;
     std::fs::write(dir.join("Cargo.toml"), cargo_toml(spec))?;
     // The emitter's formatting (prettyplease) is the canonical one: `cargo fmt` must not touch it,
@@ -365,10 +361,7 @@ fn limit_list(
     pick: impl Fn(&crate::model::JointLimits) -> Option<f64>,
     missing: &str,
 ) -> String {
-    m.joints()
-        .map(|j| pick(&j.limits).map_or(missing.to_string(), |x| format!("{x:?}")))
-        .collect::<Vec<_>>()
-        .join(", ")
+    m.joints().map(|j| pick(&j.limits).map_or(missing.to_string(), |x| format!("{x:?}"))).collect::<Vec<_>>().join(", ")
 }
 
 /// `h / m` of a body's inertia, or the origin for a massless body.
@@ -389,7 +382,11 @@ fn batch_rs(functions: &[Function]) -> String {
     let mut s = String::from(BATCH_LANES_RS);
     for (module, scalar, simd, lanes) in [("f32", "f32", "f32x8", 8)] {
         writeln!(s, "\n/// Batched `{simd}` evaluation, {lanes} environments per call of the lane functions.\npub mod {module} {{").unwrap();
-        writeln!(s, "    use super::lanes_{module}::{{gather, scatter_matrix, scatter_vector}};\n    use crate::{{NQ, NV}};").unwrap();
+        writeln!(
+            s,
+            "    use super::lanes_{module}::{{gather, scatter_matrix, scatter_vector}};\n    use crate::{{NQ, NV}};"
+        )
+        .unwrap();
         for f in functions {
             let summary = f.doc.split(". ").next().unwrap_or(&f.name);
             let mut params = Vec::new();
@@ -407,21 +404,15 @@ fn batch_rs(functions: &[Function]) -> String {
                 }
                 names.push(o.name.clone());
             }
-            writeln!(s, "\n    /// {summary}, for every environment (see [`crate::{simd}::{}`]); returns the number computed.", f.name).unwrap();
             writeln!(
                 s,
-                "    pub fn {}({}) -> usize {{",
-                f.name,
-                params.join(", ")
+                "\n    /// {summary}, for every environment (see [`crate::{simd}::{}`]); returns the number computed.",
+                f.name
             )
             .unwrap();
+            writeln!(s, "    pub fn {}({}) -> usize {{", f.name, params.join(", ")).unwrap();
             let lens: Vec<String> = names.iter().map(|n| format!("{n}.len()")).collect();
-            writeln!(
-                s,
-                "        let n = [{}].into_iter().min().unwrap_or(0);",
-                lens.join(", ")
-            )
-            .unwrap();
+            writeln!(s, "        let n = [{}].into_iter().min().unwrap_or(0);", lens.join(", ")).unwrap();
             let mut chunk_iter = String::new();
             for (k, n) in names.iter().enumerate() {
                 let is_out = k >= f.inputs.len();
@@ -431,16 +422,8 @@ fn batch_rs(functions: &[Function]) -> String {
                     format!("{n}.get(..n).unwrap_or(&[])")
                 };
                 writeln!(s, "        let {n} = {slice};").unwrap();
-                let chunks = if is_out {
-                    format!("{n}.chunks_mut({lanes})")
-                } else {
-                    format!("{n}.chunks({lanes})")
-                };
-                chunk_iter = if k == 0 {
-                    chunks
-                } else {
-                    format!("{chunk_iter}.zip({chunks})")
-                };
+                let chunks = if is_out { format!("{n}.chunks_mut({lanes})") } else { format!("{n}.chunks({lanes})") };
+                chunk_iter = if k == 0 { chunks } else { format!("{chunk_iter}.zip({chunks})") };
             }
             let mut pattern = names[0].clone();
             for n in &names[1..] {
@@ -455,35 +438,15 @@ fn batch_rs(functions: &[Function]) -> String {
             for o in &f.outputs {
                 let zero = format!("wide::{simd}::splat(0.0)");
                 if o.is_matrix {
-                    writeln!(
-                        s,
-                        "            let mut {}_lanes = [[{zero}; {}]; {}];",
-                        o.name, o.cols, o.rows
-                    )
-                    .unwrap();
+                    writeln!(s, "            let mut {}_lanes = [[{zero}; {}]; {}];", o.name, o.cols, o.rows).unwrap();
                 } else {
-                    writeln!(
-                        s,
-                        "            let mut {}_lanes = [{zero}; {}];",
-                        o.name, o.cols
-                    )
-                    .unwrap();
+                    writeln!(s, "            let mut {}_lanes = [{zero}; {}];", o.name, o.cols).unwrap();
                 }
                 call.push(format!("&mut {}_lanes", o.name));
             }
-            writeln!(
-                s,
-                "            crate::{simd}::{}({});",
-                f.name,
-                call.join(", ")
-            )
-            .unwrap();
+            writeln!(s, "            crate::{simd}::{}({});", f.name, call.join(", ")).unwrap();
             for o in &f.outputs {
-                let scatter = if o.is_matrix {
-                    "scatter_matrix"
-                } else {
-                    "scatter_vector"
-                };
+                let scatter = if o.is_matrix { "scatter_matrix" } else { "scatter_vector" };
                 writeln!(s, "            {scatter}(&{0}_lanes, {0});", o.name).unwrap();
             }
             writeln!(s, "        }}\n        n\n    }}").unwrap();

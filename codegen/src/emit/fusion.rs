@@ -63,11 +63,8 @@ pub fn fusions(f: &Function, live: &[bool], keep_products: bool) -> Fusions {
     let n = nodes.len();
     let is_sum = |node: &Node| matches!(node, Node::Add(..) | Node::Sub(..));
     // A product is a candidate while every one of its uses is a sum.
-    let mut candidate: Vec<bool> = nodes
-        .iter()
-        .zip(live)
-        .map(|(node, &l)| l && matches!(node, Node::Mul(..)))
-        .collect();
+    let mut candidate: Vec<bool> =
+        nodes.iter().zip(live).map(|(node, &l)| l && matches!(node, Node::Mul(..))).collect();
     for o in &f.outputs {
         for &id in &o.nodes {
             candidate[id as usize] = false;
@@ -94,11 +91,7 @@ pub fn fusions(f: &Function, live: &[bool], keep_products: bool) -> Fusions {
             if !live[i] || !is_sum(node) {
                 continue;
             }
-            choice[i] = node
-                .operands()
-                .map(|a| a as usize)
-                .filter(|&a| candidate[a])
-                .max();
+            choice[i] = node.operands().map(|a| a as usize).filter(|&a| candidate[a]).max();
         }
         let mut changed = false;
         for m in 0..n {
@@ -114,46 +107,21 @@ pub fn fusions(f: &Function, live: &[bool], keep_products: bool) -> Fusions {
     let mut mul_add = vec![None; n];
     for (i, node) in nodes.iter().enumerate() {
         let Some(m) = choice[i] else { continue };
-        let Node::Mul(a, b) = nodes[m] else {
-            unreachable!("only products are candidates")
-        };
+        let Node::Mul(a, b) = nodes[m] else { unreachable!("only products are candidates") };
         let m = m as NodeId;
         mul_add[i] = Some(match *node {
-            Node::Add(x, y) => MulAdd {
-                product: m,
-                a,
-                b,
-                c: if x == m { y } else { x },
-                negate_product: false,
-                negate_addend: false,
-            },
-            Node::Sub(x, y) if x == m => MulAdd {
-                product: m,
-                a,
-                b,
-                c: y,
-                negate_product: false,
-                negate_addend: true,
-            },
-            Node::Sub(x, _) => MulAdd {
-                product: m,
-                a,
-                b,
-                c: x,
-                negate_product: true,
-                negate_addend: false,
-            },
+            Node::Add(x, y) => {
+                MulAdd { product: m, a, b, c: if x == m { y } else { x }, negate_product: false, negate_addend: false }
+            }
+            Node::Sub(x, y) if x == m => MulAdd { product: m, a, b, c: y, negate_product: false, negate_addend: true },
+            Node::Sub(x, _) => MulAdd { product: m, a, b, c: x, negate_product: true, negate_addend: false },
             _ => unreachable!("only sums choose a product"),
         });
     }
     if keep_products {
         candidate.iter_mut().for_each(|c| *c = false);
     }
-    Fusions {
-        mul_add,
-        fused_away: candidate,
-        keep_products,
-    }
+    Fusions { mul_add, fused_away: candidate, keep_products }
 }
 
 #[cfg(test)]

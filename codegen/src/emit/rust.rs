@@ -62,11 +62,7 @@ impl Precision {
             Precision::F64 => Literal::f64_suffixed(x.abs()),
             _ => Literal::f32_suffixed((x as f32).abs()),
         };
-        let lit = if x.is_sign_negative() {
-            quote!((-#lit))
-        } else {
-            quote!(#lit)
-        };
+        let lit = if x.is_sign_negative() { quote!((-#lit)) } else { quote!(#lit) };
         if self.is_simd() {
             let t = self.type_tokens();
             quote!(#t::splat(#lit))
@@ -208,10 +204,7 @@ fn is_operation(node: &Node) -> bool {
 fn output_write(out: &crate::symbolic::Output, k: usize, value: TokenStream) -> TokenStream {
     let name = ident(&out.name);
     if out.is_matrix {
-        let (r, c) = (
-            Literal::usize_unsuffixed(k / out.cols),
-            Literal::usize_unsuffixed(k % out.cols),
-        );
+        let (r, c) = (Literal::usize_unsuffixed(k / out.cols), Literal::usize_unsuffixed(k % out.cols));
         quote!(#name[#r][#c] = #value;)
     } else {
         let k = Literal::usize_unsuffixed(k);
@@ -236,11 +229,8 @@ pub fn function_item(f: &Function, p: Precision) -> TokenStream {
     if p.is_simd() {
         return split_item(f, p, MAX_STATEMENTS_PER_PART_SIMD, false, PartInlining::Never);
     }
-    let inlining = if statement_count(f) <= MAX_STATEMENTS_PER_PART {
-        PartInlining::UnlessSse
-    } else {
-        PartInlining::Never
-    };
+    let inlining =
+        if statement_count(f) <= MAX_STATEMENTS_PER_PART { PartInlining::UnlessSse } else { PartInlining::Never };
     split_item(f, p, MAX_STATEMENTS_PER_PART_SSE, true, inlining)
 }
 
@@ -262,7 +252,13 @@ fn statement_count(f: &Function) -> usize {
 
 /// [`function_item`] with at most `max_per_part` statements per emitted function; `keep_products`:
 /// see [`super::fusion::fusions`]; `inlining`: how the parts are compiled.
-fn split_item(f: &Function, p: Precision, max_per_part: usize, keep_products: bool, inlining: PartInlining) -> TokenStream {
+fn split_item(
+    f: &Function,
+    p: Precision,
+    max_per_part: usize,
+    keep_products: bool,
+    inlining: PartInlining,
+) -> TokenStream {
     let t = p.type_tokens();
     let live = f.live();
     let nodes = f.graph.nodes();
@@ -276,8 +272,7 @@ fn split_item(f: &Function, p: Precision, max_per_part: usize, keep_products: bo
     }
     // sin and cos of the same angle come from one `sincos` call (one argument reduction), emitted
     // where the first of the two is; the second lives in the same part.
-    let mut trig_of: std::collections::HashMap<NodeId, (Option<usize>, Option<usize>)> =
-        Default::default();
+    let mut trig_of: std::collections::HashMap<NodeId, (Option<usize>, Option<usize>)> = Default::default();
     for &i in &operations {
         match nodes[i] {
             Node::Sin(a) => trig_of.entry(a).or_default().0 = Some(i),
@@ -293,11 +288,7 @@ fn split_item(f: &Function, p: Precision, max_per_part: usize, keep_products: bo
     }
     for (&_, &(sin, cos)) in &trig_of {
         if let (Some(s), Some(c)) = (sin, cos) {
-            let (first, second) = if position[s] < position[c] {
-                (s, c)
-            } else {
-                (c, s)
-            };
+            let (first, second) = if position[s] < position[c] { (s, c) } else { (c, s) };
             sincos_pair.insert(first, (s, c));
             second_of_pair[second] = true;
             part_of[second] = part_of[first];
@@ -310,11 +301,7 @@ fn split_item(f: &Function, p: Precision, max_per_part: usize, keep_products: bo
         for a in fusion.operands(f, i) {
             let a = a as usize;
             if is_operation(&nodes[a]) && part_of[a] != part_of[i] {
-                last_use[a] = if last_use[a] == usize::MAX {
-                    part_of[i]
-                } else {
-                    last_use[a].max(part_of[i])
-                };
+                last_use[a] = if last_use[a] == usize::MAX { part_of[i] } else { last_use[a].max(part_of[i]) };
             }
         }
     }
@@ -389,9 +376,7 @@ fn split_item(f: &Function, p: Precision, max_per_part: usize, keep_products: bo
                 }
                 if let Some(&(s, c)) = sincos_pair.get(&i) {
                     let (vs, vc) = (ident(&format!("x{s}")), ident(&format!("x{c}")));
-                    let Node::Sin(angle) = nodes[s] else {
-                        unreachable!("sin node")
-                    };
+                    let Node::Sin(angle) = nodes[s] else { unreachable!("sin node") };
                     let call = p.sincos(operand(f, angle, p));
                     statements.push(quote!((#vs, #vc) = #call;));
                     declared.push(vs);
@@ -429,7 +414,8 @@ fn split_item(f: &Function, p: Precision, max_per_part: usize, keep_products: bo
 
     let name = ident(&f.name);
     let counts = f.op_counts();
-    let doc = format!(
+    let doc =
+        format!(
         "{}\n\nGenerated straight-line code: {} operations ({} add/sub, {} mul, {} div, {} neg, {} sin/cos, {} sqrt), \
          {} of them as multiply-adds `a·b ± c` (fused, one rounding, with the crate feature `fma`).",
         f.doc, counts.total(), counts.add, counts.mul, counts.div, counts.neg, counts.trig, counts.sqrt,
@@ -446,9 +432,7 @@ fn split_item(f: &Function, p: Precision, max_per_part: usize, keep_products: bo
             }
         };
     }
-    let part_names: Vec<Ident> = (0..parts)
-        .map(|k| ident(&format!("{}_part_{k}", f.name)))
-        .collect();
+    let part_names: Vec<Ident> = (0..parts).map(|k| ident(&format!("{}_part_{k}", f.name))).collect();
     let part_items = (0..parts).map(|k| {
         let part = &part_names[k];
         let body = &bodies[k];
@@ -580,10 +564,7 @@ mod tests {
     #[test]
     fn declarations_are_joined_in_both_of_prettypleases_layouts() {
         let long = "fn f() {\n    let (\n        x1,\n        x2,\n    ): (\n        f64,\n        f64,\n    );\n    x1 = 1.0;\n}\n";
-        assert_eq!(
-            compact_declarations(long),
-            "fn f() {\n    let (x1, x2): (\n        f64, f64);\n    x1 = 1.0;\n}\n"
-        );
+        assert_eq!(compact_declarations(long), "fn f() {\n    let (x1, x2): (\n        f64, f64);\n    x1 = 1.0;\n}\n");
         let short = "fn f() {\n    let (\n        x1,\n        x2,\n    ): (f32, f32);\n    x2 = 2.0;\n}\n";
         assert_eq!(
             compact_declarations(short),

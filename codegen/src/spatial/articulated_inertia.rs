@@ -56,11 +56,7 @@ impl<S: Scalar> ArticulatedInertia<S> {
         let half = S::constant(0.5);
         let t = px.mul_mat(&b) - px.mul_mat(&a_px).scale(half);
         let d_new = d + Symmetric3::from_fn(|i, j| t.0[i][j] + t.0[j][i]);
-        ArticulatedInertia {
-            a,
-            b: b_new,
-            d: d_new,
-        }
+        ArticulatedInertia { a, b: b_new, d: d_new }
     }
     /// As a full 6×6 matrix.
     pub fn to_matrix(&self) -> [[S; 6]; 6] {

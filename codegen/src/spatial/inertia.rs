@@ -23,11 +23,7 @@ pub struct Inertia<S> {
 impl<S: Scalar> Inertia<S> {
     /// The zero inertia.
     pub fn zero() -> Self {
-        Inertia {
-            mass: S::zero(),
-            first_moment: Vector3::zero(),
-            rotational: Symmetric3::zero(),
-        }
+        Inertia { mass: S::zero(), first_moment: Vector3::zero(), rotational: Symmetric3::zero() }
     }
     /// From mass, centre of mass `c` and rotational inertia `I_c` about the centre of mass
     /// (both in this frame): `I_o = I_c + m (|c|² I − c cᵀ)`.
@@ -54,8 +50,7 @@ impl<S: Scalar> Inertia<S> {
         Inertia {
             mass: self.mass,
             first_moment: rh + p.scale(self.mass),
-            rotational: self.rotational.rotate(&x.rotation)
-                + Symmetric3::minus_skew_squared(p).scale(self.mass)
+            rotational: self.rotational.rotate(&x.rotation) + Symmetric3::minus_skew_squared(p).scale(self.mass)
                 - Symmetric3::skew_product_sum(p, &rh),
         }
     }
@@ -137,8 +132,7 @@ impl Inertia<f64> {
                 Inertia {
                     mass: m,
                     first_moment: moved.scale(m),
-                    rotational: ic.cast::<S>().rotate(&x.rotation)
-                        + Symmetric3::minus_skew_squared(&moved).scale(m),
+                    rotational: ic.cast::<S>().rotate(&x.rotation) + Symmetric3::minus_skew_squared(&moved).scale(m),
                 }
             }
             None => self.cast::<S>().transformed(x),

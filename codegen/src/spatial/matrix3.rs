@@ -39,11 +39,7 @@ impl<S: Scalar> Matrix3<S> {
     /// Transpose.
     pub fn transpose(&self) -> Self {
         let m = &self.0;
-        Matrix3([
-            [m[0][0], m[1][0], m[2][0]],
-            [m[0][1], m[1][1], m[2][1]],
-            [m[0][2], m[1][2], m[2][2]],
-        ])
+        Matrix3([[m[0][0], m[1][0], m[2][0]], [m[0][1], m[1][1], m[2][1]], [m[0][2], m[1][2], m[2][2]]])
     }
     /// `self · x`.
     pub fn mul_vec(&self, x: &Vector3<S>) -> Vector3<S> {
@@ -51,19 +47,14 @@ impl<S: Scalar> Matrix3<S> {
     }
     /// `selfᵀ · x`.
     pub fn transpose_mul_vec(&self, x: &Vector3<S>) -> Vector3<S> {
-        Vector3([
-            self.column(0).dot(x),
-            self.column(1).dot(x),
-            self.column(2).dot(x),
-        ])
+        Vector3([self.column(0).dot(x), self.column(1).dot(x), self.column(2).dot(x)])
     }
     /// `self · o`.
     pub fn mul_mat(&self, o: &Self) -> Self {
         let mut r = Self::zero();
         for i in 0..3 {
             for j in 0..3 {
-                r.0[i][j] =
-                    self.0[i][0] * o.0[0][j] + self.0[i][1] * o.0[1][j] + self.0[i][2] * o.0[2][j];
+                r.0[i][j] = self.0[i][0] * o.0[0][j] + self.0[i][1] * o.0[1][j] + self.0[i][2] * o.0[2][j];
             }
         }
         r

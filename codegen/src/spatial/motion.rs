@@ -44,17 +44,11 @@ impl<S: Scalar> Motion<S> {
     }
     /// Motion cross product `self × m` (the rate of a motion carried by a frame moving at `self`).
     pub fn cross_motion(&self, m: &Motion<S>) -> Motion<S> {
-        Motion::new(
-            self.angular.cross(&m.linear) + self.linear.cross(&m.angular),
-            self.angular.cross(&m.angular),
-        )
+        Motion::new(self.angular.cross(&m.linear) + self.linear.cross(&m.angular), self.angular.cross(&m.angular))
     }
     /// Force cross product `self ×* f`.
     pub fn cross_force(&self, f: &Force<S>) -> Force<S> {
-        Force::new(
-            self.angular.cross(&f.linear),
-            self.angular.cross(&f.angular) + self.linear.cross(&f.linear),
-        )
+        Force::new(self.angular.cross(&f.linear), self.angular.cross(&f.angular) + self.linear.cross(&f.linear))
     }
     /// Power `self · f`.
     pub fn dot(&self, f: &Force<S>) -> S {

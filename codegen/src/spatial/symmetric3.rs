@@ -65,9 +65,7 @@ impl<S: Scalar> Symmetric3<S> {
         let mut t = Matrix3::zero();
         for i in 0..3 {
             for j in 0..3 {
-                t.0[i][j] = r.0[i][0] * self.get(0, j)
-                    + r.0[i][1] * self.get(1, j)
-                    + r.0[i][2] * self.get(2, j);
+                t.0[i][j] = r.0[i][0] * self.get(0, j) + r.0[i][1] * self.get(1, j) + r.0[i][2] * self.get(2, j);
             }
         }
         Self::from_fn(|i, j| t.0[i][0] * r.0[j][0] + t.0[i][1] * r.0[j][1] + t.0[i][2] * r.0[j][2])

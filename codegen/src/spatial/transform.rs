@@ -16,10 +16,7 @@ pub struct Transform<S> {
 impl<S: Scalar> Transform<S> {
     /// `(rotation, translation)`.
     pub fn new(rotation: Matrix3<S>, translation: Vector3<S>) -> Self {
-        Transform {
-            rotation,
-            translation,
-        }
+        Transform { rotation, translation }
     }
     /// The identity.
     pub fn identity() -> Self {
@@ -27,10 +24,7 @@ impl<S: Scalar> Transform<S> {
     }
     /// `aXb · bXc = aXc`.
     pub fn compose(&self, o: &Transform<S>) -> Transform<S> {
-        Transform::new(
-            self.rotation.mul_mat(&o.rotation),
-            self.act_point(&o.translation),
-        )
+        Transform::new(self.rotation.mul_mat(&o.rotation), self.act_point(&o.translation))
     }
     /// The inverse `bXa`.
     pub fn inverse(&self) -> Transform<S> {
@@ -44,33 +38,25 @@ impl<S: Scalar> Transform<S> {
     /// A motion from `b` to `a`: `(R v + p × R ω, R ω)`.
     pub fn act_motion(&self, m: &Motion<S>) -> Motion<S> {
         let w = self.rotation.mul_vec(&m.angular);
-        Motion::new(
-            self.rotation.mul_vec(&m.linear) + self.translation.cross(&w),
-            w,
-        )
+        Motion::new(self.rotation.mul_vec(&m.linear) + self.translation.cross(&w), w)
     }
     /// A motion from `a` to `b`: `(Rᵀ (v − p × ω), Rᵀ ω)`.
     pub fn inverse_act_motion(&self, m: &Motion<S>) -> Motion<S> {
         Motion::new(
-            self.rotation
-                .transpose_mul_vec(&(m.linear - self.translation.cross(&m.angular))),
+            self.rotation.transpose_mul_vec(&(m.linear - self.translation.cross(&m.angular))),
             self.rotation.transpose_mul_vec(&m.angular),
         )
     }
     /// A force from `b` to `a`: `(R f, R n + p × R f)`.
     pub fn act_force(&self, f: &Force<S>) -> Force<S> {
         let lin = self.rotation.mul_vec(&f.linear);
-        Force::new(
-            lin,
-            self.rotation.mul_vec(&f.angular) + self.translation.cross(&lin),
-        )
+        Force::new(lin, self.rotation.mul_vec(&f.angular) + self.translation.cross(&lin))
     }
     /// A force from `a` to `b`: `(Rᵀ f, Rᵀ (n − p × f))`.
     pub fn inverse_act_force(&self, f: &Force<S>) -> Force<S> {
         Force::new(
             self.rotation.transpose_mul_vec(&f.linear),
-            self.rotation
-                .transpose_mul_vec(&(f.angular - self.translation.cross(&f.linear))),
+            self.rotation.transpose_mul_vec(&(f.angular - self.translation.cross(&f.linear))),
         )
     }
 }

@@ -100,9 +100,6 @@ impl Function {
     }
     /// Evaluates the outputs on `f64` inputs with the graph interpreter (row-major, per output).
     pub fn evaluate(&self, inputs: &[&[f64]]) -> Vec<Vec<f64>> {
-        self.outputs
-            .iter()
-            .map(|o| self.graph.evaluate(inputs, &o.nodes))
-            .collect()
+        self.outputs.iter().map(|o| self.graph.evaluate(inputs, &o.nodes)).collect()
     }
 }

@@ -48,9 +48,7 @@ impl Node {
         let (a, b) = match *self {
             Node::Const(_) | Node::Input { .. } => (None, None),
             Node::Neg(a) | Node::Sin(a) | Node::Cos(a) | Node::Sqrt(a) => (Some(a), None),
-            Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
-                (Some(a), Some(b))
-            }
+            Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => (Some(a), Some(b)),
         };
         a.into_iter().chain(b)
     }

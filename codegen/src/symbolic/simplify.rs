@@ -114,12 +114,7 @@ pub fn mul(g: &mut Graph, a: NodeId, b: NodeId) -> NodeId {
     let (a_abs, a_neg) = strip_sign(g, a);
     let (b_abs, b_neg) = strip_sign(g, b);
     // c₁·(c₂·y) = (c₁c₂)·y.
-    let folded = match (
-        g.constant_value(a_abs),
-        g.node(b_abs),
-        g.constant_value(b_abs),
-        g.node(a_abs),
-    ) {
+    let folded = match (g.constant_value(a_abs), g.node(b_abs), g.constant_value(b_abs), g.node(a_abs)) {
         (Some(c1), Node::Mul(p, r), _, _) | (_, _, Some(c1), Node::Mul(p, r)) => {
             match (g.constant_value(p), g.constant_value(r)) {
                 (Some(c2), None) => Some((c1 * c2, r)),
@@ -132,11 +127,7 @@ pub fn mul(g: &mut Graph, a: NodeId, b: NodeId) -> NodeId {
     if let Some((c, y)) = folded {
         let c = g.constant(c);
         let product = mul(g, c, y);
-        return if a_neg != b_neg {
-            neg(g, product)
-        } else {
-            product
-        };
+        return if a_neg != b_neg { neg(g, product) } else { product };
     }
     let (x, y) = ordered(a_abs, b_abs);
     let product = g.intern(Node::Mul(x, y));

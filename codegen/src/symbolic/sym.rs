@@ -15,11 +15,7 @@ thread_local! {
 pub struct Sym(pub NodeId);
 
 fn with_graph<R>(f: impl FnOnce(&mut Graph) -> R) -> R {
-    GRAPH.with(|g| {
-        f(g.borrow_mut()
-            .as_mut()
-            .expect("Sym used outside symbolic::record"))
-    })
+    GRAPH.with(|g| f(g.borrow_mut().as_mut().expect("Sym used outside symbolic::record")))
 }
 
 /// Records a computation on symbols: runs `body` with a fresh graph on this thread and returns the

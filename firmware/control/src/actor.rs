@@ -54,7 +54,12 @@ pub struct Actor<'a> {
 impl<'a> Actor<'a> {
     /// Checks the shapes: at least one layer, at most [`MAX_LAYERS`], every width in `1..=MAX_WIDTH`,
     /// normaliser and parameter lengths as the sizes say.
-    pub fn new(sizes: &'a [usize], obs_mean: &'a [f32], obs_scale: &'a [f32], params: &'a [f32]) -> Result<Self, ActorError> {
+    pub fn new(
+        sizes: &'a [usize],
+        obs_mean: &'a [f32],
+        obs_scale: &'a [f32],
+        params: &'a [f32],
+    ) -> Result<Self, ActorError> {
         if sizes.len() < 2 || sizes.len() > MAX_LAYERS + 1 {
             return Err(ActorError::LayerCount { layers: sizes.len().saturating_sub(1) });
         }
@@ -127,7 +132,9 @@ fn layer(x: &[f32], weights: &[f32], bias: &[f32], y: &mut [f32], hidden: bool) 
     let (blocks, rows) = weights.split_at(full * inputs);
     let (y_blocks, y_rows) = y.split_at_mut(full);
     let (b_blocks, b_rows) = bias.split_at(full);
-    for ((block, out), b) in blocks.chunks_exact(BLOCK * inputs).zip(y_blocks.chunks_exact_mut(BLOCK)).zip(b_blocks.chunks_exact(BLOCK)) {
+    for ((block, out), b) in
+        blocks.chunks_exact(BLOCK * inputs).zip(y_blocks.chunks_exact_mut(BLOCK)).zip(b_blocks.chunks_exact(BLOCK))
+    {
         let mut acc = [0.0f32; BLOCK];
         let (columns, _) = block.as_chunks::<BLOCK>();
         for (w, &xi) in columns.iter().zip(x) {

@@ -73,7 +73,9 @@ impl fmt::Display for ControlError {
             ControlError::Estimate(e) => write!(f, "sensors refused by the CAM estimator: {e}"),
             ControlError::NonFiniteSensor => write!(f, "non-finite base velocity or height"),
             ControlError::Actor(e) => write!(f, "policy: {e}"),
-            ControlError::ObservationLength { expected, got } => write!(f, "observation buffer of {got} values for {expected}"),
+            ControlError::ObservationLength { expected, got } => {
+                write!(f, "observation buffer of {got} values for {expected}")
+            }
             ControlError::NonFiniteAction { joint } => write!(f, "non-finite action for joint {joint}"),
         }
     }

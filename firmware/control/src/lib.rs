@@ -36,7 +36,7 @@ pub use control_step::{actor_observations, control_step, ControlOutput, ControlS
 pub use error::{ActorError, ControlError};
 pub use joints::{ARM_ORDER, LAB_ORDER, LEG_ORDER, NUM_ARM_JOINTS, NUM_JOINTS, NUM_LEG_JOINTS};
 pub use observation::{
-    observe, write_observation, Joints, ObsTerm, Observed, ObservationInputs, ARM_ACTOR_TERMS, ARM_ACTOR_DIM,
+    observe, write_observation, Joints, ObsTerm, ObservationInputs, Observed, ARM_ACTOR_DIM, ARM_ACTOR_TERMS,
     LEG_ACTOR_DIM, LEG_ACTOR_TERMS,
 };
 pub use phase::phase_features;

@@ -15,8 +15,18 @@ fn network(sizes: &[usize]) -> (Vec<f32>, Vec<f32>) {
     let mut k = 0;
     for w in sizes.windows(2) {
         let (i, o) = (w[0], w[1]);
-        let weight: Vec<f32> = (0..i * o).map(|_| { k += 1; value(k) * 0.4 }).collect();
-        let bias: Vec<f32> = (0..o).map(|_| { k += 1; value(k) * 0.1 }).collect();
+        let weight: Vec<f32> = (0..i * o)
+            .map(|_| {
+                k += 1;
+                value(k) * 0.4
+            })
+            .collect();
+        let bias: Vec<f32> = (0..o)
+            .map(|_| {
+                k += 1;
+                value(k) * 0.1
+            })
+            .collect();
         let mut p = vec![0.0; i * o];
         pack_weights(&weight, i, o, &mut p).unwrap();
         torch.extend_from_slice(&weight);
@@ -41,13 +51,22 @@ fn reference(sizes: &[usize], torch: &[f32], mean: &[f32], scale: &[f32], obs: &
         let y: Vec<f32> = (0..o)
             .map(|r| {
                 let s = w[r * i..(r + 1) * i].iter().zip(&x).fold(0.0f32, |a, (&w, &x)| a + w * x) + b[r];
-                if l + 1 < layers { elu(s) } else { s }
+                if l + 1 < layers {
+                    elu(s)
+                } else {
+                    s
+                }
             })
             .collect();
         let y64: Vec<f64> = (0..o)
             .map(|r| {
-                let s: f64 = w[r * i..(r + 1) * i].iter().zip(&x64).map(|(&w, &x)| w as f64 * x).sum::<f64>() + b[r] as f64;
-                if l + 1 < layers && s <= 0.0 { s.exp() - 1.0 } else { s }
+                let s: f64 =
+                    w[r * i..(r + 1) * i].iter().zip(&x64).map(|(&w, &x)| w as f64 * x).sum::<f64>() + b[r] as f64;
+                if l + 1 < layers && s <= 0.0 {
+                    s.exp() - 1.0
+                } else {
+                    s
+                }
             })
             .collect();
         x = y;
@@ -81,7 +100,10 @@ fn inconsistent_actors_are_refused() {
     let (_, p) = network(&sizes);
     let m = [0.0f32; 4];
     assert!(Actor::new(&sizes, &m, &m, &p).is_ok());
-    assert_eq!(Actor::new(&sizes, &m, &m, &p[1..]).unwrap_err(), ActorError::ParameterCount { expected: p.len(), got: p.len() - 1 });
+    assert_eq!(
+        Actor::new(&sizes, &m, &m, &p[1..]).unwrap_err(),
+        ActorError::ParameterCount { expected: p.len(), got: p.len() - 1 }
+    );
     assert_eq!(Actor::new(&[4], &m, &m, &[]).unwrap_err(), ActorError::LayerCount { layers: 0 });
     assert_eq!(Actor::new(&[4, 0, 2], &m, &m, &p).unwrap_err(), ActorError::Width { width: 0 });
     assert_eq!(Actor::new(&[4, MAX_WIDTH + 1, 2], &m, &m, &p).unwrap_err(), ActorError::Width { width: MAX_WIDTH + 1 });
@@ -91,7 +113,10 @@ fn inconsistent_actors_are_refused() {
     assert!(matches!(actor.forward(&[0.0; 4], &mut [0.0; 3]), Err(ActorError::OutputLength { expected: 2, got: 3 })));
     // The wrong agent's widths.
     let e = Policy::new(actor, None, [0.0; 18], 1.0, 18).unwrap_err();
-    assert!(matches!(e, ActorError::Shape { agent: "leg", inputs: 4, outputs: 2, expected_inputs: 49, expected_outputs: 10 }));
+    assert!(matches!(
+        e,
+        ActorError::Shape { agent: "leg", inputs: 4, outputs: 2, expected_inputs: 49, expected_outputs: 10 }
+    ));
     assert!(e.to_string().contains("leg actor maps 4 → 2"), "{e}");
 }
 
@@ -199,7 +224,8 @@ fn a_fixed_arms_policy_holds_the_arms_at_the_default_pose() {
     let (zeros, ones) = ([0.0f32; 49], [1.0f32; 49]);
     let p = policy(&leg, None, &zeros, &ones);
     let mut state = ControlState::default();
-    let out = control_step(&p, &yawed_sensors(0.0), &VelocityCommand { vx: 0.5, vy: 0.0, wz: 0.0 }, &mut state).unwrap();
+    let out =
+        control_step(&p, &yawed_sensors(0.0), &VelocityCommand { vx: 0.5, vy: 0.0, wz: 0.0 }, &mut state).unwrap();
     for &k in &ARM_ORDER {
         assert_eq!(out.actions[k], 0.0);
         assert_eq!(out.targets[k], p.default_joint_pos[k]);

@@ -46,15 +46,12 @@ impl core::fmt::Display for EstimateError {
             EstimateError::NonFinite { argument, index } => {
                 write!(f, "{argument:?}[{index}] is not finite")
             }
-            EstimateError::QuaternionNotUnit { norm_squared } => write!(
-                f,
-                "the base quaternion q[3..7] is not unit: squared norm {norm_squared}"
-            ),
-            EstimateError::JointAngleOutOfRange { joint, angle } => write!(
-                f,
-                "joint {joint} (q[{}]) = {angle} rad is outside [-8192, 8192]",
-                7 + joint
-            ),
+            EstimateError::QuaternionNotUnit { norm_squared } => {
+                write!(f, "the base quaternion q[3..7] is not unit: squared norm {norm_squared}")
+            }
+            EstimateError::JointAngleOutOfRange { joint, angle } => {
+                write!(f, "joint {joint} (q[{}]) = {angle} rad is outside [-8192, 8192]", 7 + joint)
+            }
             EstimateError::NonFiniteResult => {
                 write!(f, "the result overflowed (inputs far outside a robot's range)")
             }

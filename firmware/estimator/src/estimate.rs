@@ -39,10 +39,7 @@ pub fn cam_estimate<T: Scalar>(q: &[T; NQ], v: &[T; NV]) -> Result<CamEstimate<T
     let mut h_g = [T::ZERO; 6];
     T::centroidal_momentum(q, v, &mut h_g);
     check_result(&h_g)?;
-    Ok(CamEstimate {
-        h_g,
-        mixed_cam: mixed_frame(quaternion(q), [h_g[3], h_g[4], h_g[5]]),
-    })
+    Ok(CamEstimate { h_g, mixed_cam: mixed_frame(quaternion(q), [h_g[3], h_g[4], h_g[5]]) })
 }
 
 /// The centroidal momentum matrix `A_G(q)` into `out` (6×24, rows `[linear; angular]`, world-aligned axes
@@ -56,19 +53,13 @@ pub fn centroidal_map<T: Scalar>(q: &[T; NQ], out: &mut [[T; NV]; 6]) -> Result<
 /// The reference CAM of a command: `ĥ = A_G(q)·v̂` and its mixed-frame angular part (one
 /// `centroidal_momentum(q, v̂)` call, which computes `A_G·v̂` without forming A_G).
 /// Errors as [`cam_estimate`], and for a non-finite command.
-pub fn reference_cam<T: Scalar>(
-    q: &[T; NQ],
-    command: &VelocityCommand<T>,
-) -> Result<ReferenceCam<T>, EstimateError> {
+pub fn reference_cam<T: Scalar>(q: &[T; NQ], command: &VelocityCommand<T>) -> Result<ReferenceCam<T>, EstimateError> {
     check_configuration(q)?;
     check_finite(&[command.vx, command.vy, command.wz], Argument::Command)?;
     let mut h_ref = [T::ZERO; 6];
     T::centroidal_momentum(q, &command.generalized_velocity(), &mut h_ref);
     check_result(&h_ref)?;
-    Ok(ReferenceCam {
-        h_ref,
-        mixed_cam: mixed_frame(quaternion(q), [h_ref[3], h_ref[4], h_ref[5]]),
-    })
+    Ok(ReferenceCam { h_ref, mixed_cam: mixed_frame(quaternion(q), [h_ref[3], h_ref[4], h_ref[5]]) })
 }
 
 /// The estimate and the reference CAM together from one `A_G(q)` (`h_G = A_G·v`, `ĥ = A_G·v̂`), and
@@ -90,14 +81,8 @@ pub fn cam_estimate_and_reference<T: Scalar>(
     check_result(&h_ref)?;
     let quat = quaternion(q);
     Ok((
-        CamEstimate {
-            h_g,
-            mixed_cam: mixed_frame(quat, [h_g[3], h_g[4], h_g[5]]),
-        },
-        ReferenceCam {
-            h_ref,
-            mixed_cam: mixed_frame(quat, [h_ref[3], h_ref[4], h_ref[5]]),
-        },
+        CamEstimate { h_g, mixed_cam: mixed_frame(quat, [h_g[3], h_g[4], h_g[5]]) },
+        ReferenceCam { h_ref, mixed_cam: mixed_frame(quat, [h_ref[3], h_ref[4], h_ref[5]]) },
     ))
 }
 
@@ -105,10 +90,7 @@ pub fn cam_estimate_and_reference<T: Scalar>(
 pub(crate) fn mat_vec<T: Scalar>(m: &[[T; NV]; 6], x: &[T; NV]) -> [T; 6] {
     let mut y = [T::ZERO; 6];
     for (yi, row) in y.iter_mut().zip(m.iter()) {
-        *yi = row
-            .iter()
-            .zip(x.iter())
-            .fold(T::ZERO, |acc, (&a, &b)| acc + a * b);
+        *yi = row.iter().zip(x.iter()).fold(T::ZERO, |acc, (&a, &b)| acc + a * b);
     }
     y
 }

@@ -69,17 +69,12 @@ fn check_configuration_exactly<T: Scalar>(q: &[T; NQ]) -> Result<(), EstimateErr
     let n2 = quaternion_norm_squared(q);
     let unit = (n2 - T::ONE).abs() <= T::QUATERNION_TOLERANCE; // false for NaN
     if !unit {
-        return Err(EstimateError::QuaternionNotUnit {
-            norm_squared: n2.to_f64(),
-        });
+        return Err(EstimateError::QuaternionNotUnit { norm_squared: n2.to_f64() });
     }
     for (joint, &angle) in q[7..].iter().enumerate() {
         let in_range = angle.abs() <= T::MAX_JOINT_ANGLE; // false for NaN
         if !in_range {
-            return Err(EstimateError::JointAngleOutOfRange {
-                joint,
-                angle: angle.to_f64(),
-            });
+            return Err(EstimateError::JointAngleOutOfRange { joint, angle: angle.to_f64() });
         }
     }
     Ok(())

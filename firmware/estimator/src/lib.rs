@@ -29,8 +29,7 @@ mod scalar;
 pub use command::VelocityCommand;
 pub use error::{Argument, EstimateError};
 pub use estimate::{
-    cam_estimate, cam_estimate_and_reference, centroidal_map, reference_cam, CamEstimate,
-    ReferenceCam,
+    cam_estimate, cam_estimate_and_reference, centroidal_map, reference_cam, CamEstimate, ReferenceCam,
 };
 pub use humanoid_dynamics::{NQ, NV};
 pub use rate::{cam_rate, CamRate};

@@ -30,11 +30,7 @@ impl<T: Scalar> CamRate<T> {
 /// `k`, `k̇ = Ȧ_G(q, v)·v + A_G(q)·a` and both in base axes, from one
 /// `centroidal_map_and_time_variation` call. `a = v̇` componentwise (Pinocchio's convention). Errors as
 /// [`crate::cam_estimate`], and for a non-finite `a`.
-pub fn cam_rate<T: Scalar>(
-    q: &[T; NQ],
-    v: &[T; NV],
-    a: &[T; NV],
-) -> Result<CamRate<T>, EstimateError> {
+pub fn cam_rate<T: Scalar>(q: &[T; NQ], v: &[T; NV], a: &[T; NV]) -> Result<CamRate<T>, EstimateError> {
     check_configuration(q)?;
     check_rates(v, Argument::V)?;
     check_rates(a, Argument::A)?;

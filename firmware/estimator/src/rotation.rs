@@ -19,21 +19,9 @@ pub fn rotation_matrix<T: Scalar>(quat: [T; 4]) -> [[T; 3]; 3] {
     let [x, y, z, w] = quat;
     let two = T::ONE + T::ONE;
     [
-        [
-            T::ONE - two * (y * y + z * z),
-            two * (x * y - z * w),
-            two * (x * z + y * w),
-        ],
-        [
-            two * (x * y + z * w),
-            T::ONE - two * (x * x + z * z),
-            two * (y * z - x * w),
-        ],
-        [
-            two * (x * z - y * w),
-            two * (y * z + x * w),
-            T::ONE - two * (x * x + y * y),
-        ],
+        [T::ONE - two * (y * y + z * z), two * (x * y - z * w), two * (x * z + y * w)],
+        [two * (x * y + z * w), T::ONE - two * (x * x + z * z), two * (y * z - x * w)],
+        [two * (x * z - y * w), two * (y * z + x * w), T::ONE - two * (x * x + y * y)],
     ]
 }
 
@@ -41,9 +29,5 @@ pub fn rotation_matrix<T: Scalar>(quat: [T; 4]) -> [[T; 3]; 3] {
 /// (docs/paper.md §6.4: k^b_x, k^b_y in the base frame, k^w_z in the world frame).
 pub fn mixed_frame<T: Scalar>(quat: [T; 4], k: [T; 3]) -> [T; 3] {
     let r = rotation_matrix(quat);
-    [
-        r[0][0] * k[0] + r[1][0] * k[1] + r[2][0] * k[2],
-        r[0][1] * k[0] + r[1][1] * k[1] + r[2][1] * k[2],
-        k[2],
-    ]
+    [r[0][0] * k[0] + r[1][0] * k[1] + r[2][0] * k[2], r[0][1] * k[0] + r[1][1] * k[1] + r[2][1] * k[2], k[2]]
 }

@@ -2,8 +2,8 @@
 //! under a rigid yaw rotation of the whole robot, and its refusals of bad input.
 
 use cam_estimator::{
-    cam_estimate, cam_estimate_and_reference, cam_rate, centroidal_map, mixed_frame, reference_cam,
-    Argument, EstimateError, Scalar, VelocityCommand, NQ, NV,
+    cam_estimate, cam_estimate_and_reference, cam_rate, centroidal_map, mixed_frame, reference_cam, Argument,
+    EstimateError, VelocityCommand, NQ, NV,
 };
 use codegen::algorithms::{centroidal, centroidal_derivative};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
@@ -25,11 +25,7 @@ fn base_from_world(q: &[f64], x: &[f64]) -> [f64; 3] {
 }
 
 fn random_command(rng: &mut Rng) -> VelocityCommand<f64> {
-    VelocityCommand {
-        vx: rng.uniform(-1.0, 1.0),
-        vy: rng.uniform(-0.5, 0.5),
-        wz: rng.uniform(-1.0, 1.0),
-    }
+    VelocityCommand { vx: rng.uniform(-1.0, 1.0), vy: rng.uniform(-0.5, 0.5), wz: rng.uniform(-1.0, 1.0) }
 }
 
 #[test]
@@ -67,8 +63,7 @@ fn f64_estimates_match_the_reference_algorithms() {
         }
 
         let mut map2 = [[0.0; NV]; 6];
-        let (joint_est, joint_ref) =
-            cam_estimate_and_reference(&q64, &v64, &command, &mut map2).expect("valid state");
+        let (joint_est, joint_ref) = cam_estimate_and_reference(&q64, &v64, &command, &mut map2).expect("valid state");
         assert_eq!(map2, map);
         assert!(relative_error(&joint_est.h_g, &est.h_g, 1.0) < 1e-12);
         assert!(relative_error(&joint_ref.h_ref, &reference.h_ref, 1.0) < 1e-12);
@@ -219,10 +214,7 @@ fn non_finite_entries_are_named() {
         assert_eq!(cam_rate(&q, &v, &a2), Err(EstimateError::NonFinite { argument: Argument::A, index }));
     }
     let bad = VelocityCommand { vx: 0.1f32, vy: f32::NAN, wz: 0.2 };
-    assert_eq!(
-        reference_cam(&q, &bad),
-        Err(EstimateError::NonFinite { argument: Argument::Command, index: 1 })
-    );
+    assert_eq!(reference_cam(&q, &bad), Err(EstimateError::NonFinite { argument: Argument::Command, index: 1 }));
     let mut map = [[0.0f32; NV]; 6];
     assert_eq!(
         cam_estimate_and_reference(&q, &v, &bad, &mut map),
@@ -247,7 +239,6 @@ fn a_quaternion_that_is_not_unit_is_refused() {
     let mut q2 = q;
     q2[3..7].iter_mut().for_each(|x| *x *= 1.00002);
     assert!(cam_estimate(&q2, &v).is_ok());
-    assert!(f32::QUATERNION_TOLERANCE > 0.0);
 }
 
 #[test]
@@ -255,10 +246,7 @@ fn joint_angles_out_of_range_are_refused_and_large_valid_ones_accepted() {
     let (q, v, _) = valid_state();
     let mut q2 = q;
     q2[7 + 12] = -8192.5;
-    assert_eq!(
-        cam_estimate(&q2, &v),
-        Err(EstimateError::JointAngleOutOfRange { joint: 12, angle: -8192.5 })
-    );
+    assert_eq!(cam_estimate(&q2, &v), Err(EstimateError::JointAngleOutOfRange { joint: 12, angle: -8192.5 }));
     // Every joint at 5000 rad: the fast test (sum of squares) fails, the exact check accepts.
     let mut q3 = q;
     q3[7..].iter_mut().for_each(|x| *x = 5000.0);

@@ -4,8 +4,7 @@
 //! what the host computes now; `UPDATE_GOLDEN=1 cargo test -p cam-estimator --test golden` rewrites it.
 
 use cam_estimator::{
-    cam_estimate, cam_estimate_and_reference, cam_rate, centroidal_map, reference_cam,
-    VelocityCommand, NQ, NV,
+    cam_estimate, cam_estimate_and_reference, cam_rate, centroidal_map, reference_cam, VelocityCommand, NQ, NV,
 };
 use oracle_tests::{humanoid, random_state, Rng};
 use std::fmt::Write as _;
@@ -53,24 +52,14 @@ fn states() -> Vec<State> {
     let mut rng = Rng::new(0x5EED_F1A7);
     for k in 0..6 {
         let (q, v, a) = random_state(&model, &mut rng);
-        let command = [
-            rng.uniform(-1.0, 1.0) as f32,
-            rng.uniform(-0.5, 0.5) as f32,
-            rng.uniform(-1.0, 1.0) as f32,
-        ];
+        let command = [rng.uniform(-1.0, 1.0) as f32, rng.uniform(-0.5, 0.5) as f32, rng.uniform(-1.0, 1.0) as f32];
         let mut q: [f32; NQ] = to_f32(&q);
         // Renormalise the quaternion in f32 so that it passes the unit check at f32 precision.
         let n = (q[3..7].iter().map(|x| x * x).sum::<f32>()).sqrt();
         for x in &mut q[3..7] {
             *x /= n;
         }
-        states.push(State {
-            label: format!("random state {k}"),
-            q,
-            v: to_f32(&v),
-            a: to_f32(&a),
-            command,
-        });
+        states.push(State { label: format!("random state {k}"), q, v: to_f32(&v), a: to_f32(&a), command });
     }
     states
 }
@@ -104,18 +93,13 @@ fn render() -> String {
     let states = states();
     writeln!(s, "/// The cases.\npub const CASES: [GoldenCase; {}] = [", states.len()).unwrap();
     for st in &states {
-        let command = VelocityCommand {
-            vx: st.command[0],
-            vy: st.command[1],
-            wz: st.command[2],
-        };
+        let command = VelocityCommand { vx: st.command[0], vy: st.command[1], wz: st.command[2] };
         let est = cam_estimate(&st.q, &st.v).expect("valid state");
         let reference = reference_cam(&st.q, &command).expect("valid state");
         let mut map = [[0.0f32; NV]; 6];
         centroidal_map(&st.q, &mut map).expect("valid state");
         let mut map2 = [[0.0f32; NV]; 6];
-        let (jest, jref) =
-            cam_estimate_and_reference(&st.q, &st.v, &command, &mut map2).expect("valid state");
+        let (jest, jref) = cam_estimate_and_reference(&st.q, &st.v, &command, &mut map2).expect("valid state");
         assert_eq!(map, map2);
         let rate = cam_rate(&st.q, &st.v, &st.a).expect("valid state");
         let map_rows: Vec<String> = map.iter().map(|r| format!("        {},", bits(r))).collect();

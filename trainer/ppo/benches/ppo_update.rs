@@ -24,7 +24,11 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("ppo");
     group.sample_size(10);
     for case in cases {
-        let config = PpoConfig { actor_hidden_dims: case.hidden.clone(), critic_hidden_dims: case.hidden.clone(), ..PpoConfig::paper_leg() };
+        let config = PpoConfig {
+            actor_hidden_dims: case.hidden.clone(),
+            critic_hidden_dims: case.hidden.clone(),
+            ..PpoConfig::paper_leg()
+        };
         let mut rng = Rng::seed_from_u64(1);
         let mut model = ActorCritic::<f32>::new(&config, ao_dim, co_dim, a_dim, &mut rng).unwrap();
         let b = case.minibatch;
@@ -36,7 +40,8 @@ fn bench(c: &mut Criterion) {
         let (ao, co, act, mean) = (fill(b * ao_dim), fill(b * co_dim), fill(b * a_dim), fill(b * a_dim));
         let (logp, adv, vals, rets) = (fill(b), fill(b), fill(b), fill(b));
         let std = vec![1.0f32; a_dim];
-        let coef = LossCoefficients { clip: 0.2, value_loss_coef: 1.0, entropy_coef: 0.01, use_clipped_value_loss: true };
+        let coef =
+            LossCoefficients { clip: 0.2, value_loss_coef: 1.0, entropy_coef: 0.01, use_clipped_value_loss: true };
         group.bench_function(format!("{}_minibatch_update_{b}", case.name), |bench| {
             bench.iter(|| {
                 let mb = Minibatch {

@@ -25,8 +25,18 @@ fn time_best<F: FnMut()>(repeats: usize, mut f: F) -> f64 {
 }
 
 #[allow(clippy::too_many_arguments)]
-fn case(name: &str, hidden: &[usize], actor_obs: usize, critic_obs: usize, actions: usize, minibatch: usize, infer_batch: usize, repeats: usize) {
-    let config = PpoConfig { actor_hidden_dims: hidden.to_vec(), critic_hidden_dims: hidden.to_vec(), ..PpoConfig::paper_leg() };
+fn case(
+    name: &str,
+    hidden: &[usize],
+    actor_obs: usize,
+    critic_obs: usize,
+    actions: usize,
+    minibatch: usize,
+    infer_batch: usize,
+    repeats: usize,
+) {
+    let config =
+        PpoConfig { actor_hidden_dims: hidden.to_vec(), critic_hidden_dims: hidden.to_vec(), ..PpoConfig::paper_leg() };
     let mut rng = Rng::seed_from_u64(1);
     let mut model = ActorCritic::<f32>::new(&config, actor_obs, critic_obs, actions, &mut rng).unwrap();
     let mut fill = |n: usize| {
@@ -57,7 +67,9 @@ fn case(name: &str, hidden: &[usize], actor_obs: usize, critic_obs: usize, actio
     });
     let mut out = vec![0f32; infer_batch * actions];
     let mut vout = vec![0f32; infer_batch];
-    let actor_ms = time_best(repeats * 4, || model.actor_mean(&ao[..infer_batch * actor_obs], infer_batch, false, &mut out).unwrap());
+    let actor_ms = time_best(repeats * 4, || {
+        model.actor_mean(&ao[..infer_batch * actor_obs], infer_batch, false, &mut out).unwrap()
+    });
     let both_ms = time_best(repeats * 4, || {
         model.actor_mean(&ao[..infer_batch * actor_obs], infer_batch, true, &mut out).unwrap();
         model.values(&co[..infer_batch * critic_obs], infer_batch, true, &mut vout).unwrap();

@@ -26,7 +26,24 @@ fn matrixmultiply_gemm(m: usize, k: usize, n: usize, a: &[f32], ta: bool, b: &[f
     let (rsa, csa) = if ta { (1, m as isize) } else { (k as isize, 1) };
     let (rsb, csb) = if tb { (1, k as isize) } else { (n as isize, 1) };
     // SAFETY: the assert above bounds every index the strides reach; `c` is a unique borrow.
-    unsafe { matrixmultiply::sgemm(m, k, n, 1.0, a.as_ptr(), rsa, csa, b.as_ptr(), rsb, csb, 0.0, c.as_mut_ptr(), n as isize, 1) }
+    unsafe {
+        matrixmultiply::sgemm(
+            m,
+            k,
+            n,
+            1.0,
+            a.as_ptr(),
+            rsa,
+            csa,
+            b.as_ptr(),
+            rsb,
+            csb,
+            0.0,
+            c.as_mut_ptr(),
+            n as isize,
+            1,
+        )
+    }
 }
 
 fn main() {
@@ -34,7 +51,15 @@ fn main() {
     println!("single thread, GFLOP/s (best of {rounds} alternating rounds); matrixmultiply | gemm");
     println!("| rows × in → out | forward mm | forward gemm | dW mm | dW gemm | dX mm | dX gemm |");
     println!("|---|---:|---:|---:|---:|---:|---:|");
-    for &(rows, i, o) in &[(256, 49, 128), (256, 128, 128), (256, 128, 10), (256, 76, 256), (256, 256, 256), (6144, 128, 128), (4096, 256, 256)] {
+    for &(rows, i, o) in &[
+        (256, 49, 128),
+        (256, 128, 128),
+        (256, 128, 10),
+        (256, 76, 256),
+        (256, 256, 256),
+        (6144, 128, 128),
+        (4096, 256, 256),
+    ] {
         let x = vec![0.5f32; rows * i];
         let w = vec![0.25f32; o * i];
         let d = vec![0.1f32; rows * o];

@@ -20,7 +20,14 @@ fn write_f32(path: &Path, v: &[f32]) -> std::io::Result<()> {
     std::fs::write(path, v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>())
 }
 
-fn dump(model: &mut ActorCritic<f32>, meta: &PolicyMetadata, dir: &Path, stem: &str, batch: usize, seed: u64) -> Result<(), Box<dyn std::error::Error>> {
+fn dump(
+    model: &mut ActorCritic<f32>,
+    meta: &PolicyMetadata,
+    dir: &Path,
+    stem: &str,
+    batch: usize,
+    seed: u64,
+) -> Result<(), Box<dyn std::error::Error>> {
     export_actor(&model.actor_export(), meta, dir, stem)?;
     let obs_dim = model.actor_obs_dim();
     let mut rng = Rng::seed_from_u64(seed);
@@ -46,7 +53,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = Path::new(&dir);
     std::fs::create_dir_all(dir)?;
 
-    let config = PpoConfig { actor_hidden_dims: vec![32, 32], critic_hidden_dims: vec![32, 32], learning_rate: 1e-3, ..PpoConfig::paper_leg() };
+    let config = PpoConfig {
+        actor_hidden_dims: vec![32, 32],
+        critic_hidden_dims: vec![32, 32],
+        learning_rate: 1e-3,
+        ..PpoConfig::paper_leg()
+    };
     let runner_cfg = RunnerConfig { steps_per_env: 16, progress: false, save_interval: 0, ..RunnerConfig::default() };
     let mut runner = Runner::new(PointMass::new(64, 64)?, runner_cfg, vec![config])?;
     runner.learn(3)?;

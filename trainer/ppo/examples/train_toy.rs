@@ -40,7 +40,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             r.learn(iterations)?;
         }
         "coupled" => {
-            let mut r = Runner::new(CoupledMasses::new(256, 64)?.with_information(information), config, vec![toy_config(), toy_config()])?;
+            let mut r = Runner::new(
+                CoupledMasses::new(256, 64)?.with_information(information),
+                config,
+                vec![toy_config(), toy_config()],
+            )?;
             r.learn(iterations)?;
         }
         other => return Err(format!("unknown task {other:?} (point_mass, coupled)").into()),

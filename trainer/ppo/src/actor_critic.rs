@@ -6,12 +6,12 @@
 use crate::adam::{clip_grad_norm, Adam};
 use crate::backend::{ActorCriticBackend, ActorCriticState, Minibatch, MinibatchForward};
 use crate::config::{ActorOutputInit, PpoConfig};
+use crate::error::Error;
 use crate::mlp::{Mlp, MlpInit, MlpWorkspace};
 use crate::normalizer::{check_batch, EmpiricalNormalizer};
 use crate::ppo_loss::{mean_kl, ppo_loss, LossCoefficients, LossGradients, LossInputs};
 use crate::real::Real;
 use deterministic_rng::Rng;
-use crate::error::Error;
 
 /// Actor, critic, std, normalisers, optimiser state and reusable buffers.
 #[derive(Clone, Debug)]
@@ -38,7 +38,13 @@ impl<T: Real> ActorCritic<T> {
     /// Builds actor `actor_obs_dim → hidden… → action_dim` and critic `critic_obs_dim → hidden… → 1` from
     /// `config` (hidden widths, output init, init std, normaliser settings), drawing the initial weights from
     /// `rng` (actor first, then critic).
-    pub fn new(config: &PpoConfig, actor_obs_dim: usize, critic_obs_dim: usize, action_dim: usize, rng: &mut Rng) -> Result<Self, Error> {
+    pub fn new(
+        config: &PpoConfig,
+        actor_obs_dim: usize,
+        critic_obs_dim: usize,
+        action_dim: usize,
+        rng: &mut Rng,
+    ) -> Result<Self, Error> {
         config.validate()?;
         if actor_obs_dim == 0 || critic_obs_dim == 0 || action_dim == 0 {
             return Err(Error::InvalidConfig(format!(
@@ -58,7 +64,8 @@ impl<T: Real> ActorCritic<T> {
         let actor = Mlp::new(&actor_sizes, init, rng)?;
         let critic = Mlp::new(&critic_sizes, MlpInit::PyTorchDefault, rng)?;
         let std = vec![T::from_f64(config.init_noise_std); action_dim];
-        let norm = |dim, enabled| EmpiricalNormalizer::new(dim, config.normalizer_eps, config.normalizer_until, enabled);
+        let norm =
+            |dim, enabled| EmpiricalNormalizer::new(dim, config.normalizer_eps, config.normalizer_until, enabled);
         let adam = Adam::new(&[actor.params().len(), critic.params().len(), action_dim]);
         Ok(Self {
             actor_grad: vec![T::ZERO; actor.params().len()],
@@ -113,7 +120,12 @@ impl<T: Real> ActorCritic<T> {
 
     /// Forward pass, loss, KL and loss gradients (into `actor_grad`, `critic_grad`, `std_grad`) for one
     /// minibatch. `update_normalizers` is rsl_rl's training mode; the gradient checks turn it off.
-    pub fn loss_and_gradients(&mut self, mb: &Minibatch<'_>, coef: &LossCoefficients, update_normalizers: bool) -> Result<MinibatchForward, Error> {
+    pub fn loss_and_gradients(
+        &mut self,
+        mb: &Minibatch<'_>,
+        coef: &LossCoefficients,
+        update_normalizers: bool,
+    ) -> Result<MinibatchForward, Error> {
         let (b, a) = (mb.batch, self.std.len());
         check_minibatch(mb, a)?;
         self.check_std()?;
@@ -156,7 +168,8 @@ impl<T: Real> ActorCritic<T> {
         if self.pending_batch.take().is_none() {
             return Err(Error::Shape("minibatch_step without a pending minibatch_forward".into()));
         }
-        let norm = clip_grad_norm(&mut [&mut self.actor_grad, &mut self.critic_grad, &mut self.std_grad], max_grad_norm);
+        let norm =
+            clip_grad_norm(&mut [&mut self.actor_grad, &mut self.critic_grad, &mut self.std_grad], max_grad_norm);
         if !norm.is_finite() {
             return Err(Error::NonFinite("gradient norm is not finite".into()));
         }
@@ -176,7 +189,9 @@ impl ActorCritic<f32> {
         let actor = Mlp::from_params(&state.actor_sizes, state.actor_params.clone())?;
         let critic = Mlp::from_params(&state.critic_sizes, state.critic_params.clone())?;
         if *state.critic_sizes.last().unwrap_or(&0) != 1 || state.action_std.len() != actor.output_dim() {
-            return Err(Error::Shape("saved critic must end in 1 output and the std must match the actor output".into()));
+            return Err(Error::Shape(
+                "saved critic must end in 1 output and the std must match the actor output".into(),
+            ));
         }
         let mut model = Self {
             actor_grad: vec![0.0; actor.params().len()],
@@ -232,7 +247,13 @@ impl ActorCriticBackend for ActorCritic<f32> {
         self.std.len()
     }
 
-    fn actor_mean(&mut self, actor_obs: &[f32], batch: usize, training: bool, mean_out: &mut [f32]) -> Result<(), Error> {
+    fn actor_mean(
+        &mut self,
+        actor_obs: &[f32],
+        batch: usize,
+        training: bool,
+        mean_out: &mut [f32],
+    ) -> Result<(), Error> {
         let a = self.std.len();
         if mean_out.len() < batch * a {
             return Err(Error::Shape(format!("mean_out holds {} < {}", mean_out.len(), batch * a)));
@@ -246,7 +267,13 @@ impl ActorCriticBackend for ActorCritic<f32> {
         self.std.clone()
     }
 
-    fn values(&mut self, critic_obs: &[f32], batch: usize, training: bool, values_out: &mut [f32]) -> Result<(), Error> {
+    fn values(
+        &mut self,
+        critic_obs: &[f32],
+        batch: usize,
+        training: bool,
+        values_out: &mut [f32],
+    ) -> Result<(), Error> {
         if values_out.len() < batch {
             return Err(Error::Shape(format!("values_out holds {} < {batch}", values_out.len())));
         }
@@ -255,7 +282,11 @@ impl ActorCriticBackend for ActorCritic<f32> {
         Ok(())
     }
 
-    fn minibatch_forward(&mut self, minibatch: &Minibatch<'_>, coef: &LossCoefficients) -> Result<MinibatchForward, Error> {
+    fn minibatch_forward(
+        &mut self,
+        minibatch: &Minibatch<'_>,
+        coef: &LossCoefficients,
+    ) -> Result<MinibatchForward, Error> {
         self.loss_and_gradients(minibatch, coef, true)
     }
 
@@ -279,7 +310,10 @@ impl ActorCriticBackend for ActorCritic<f32> {
     }
 
     fn load_state(&mut self, s: &ActorCriticState) -> Result<(), Error> {
-        if s.actor_sizes != self.actor.sizes() || s.critic_sizes != self.critic.sizes() || s.action_std.len() != self.std.len() {
+        if s.actor_sizes != self.actor.sizes()
+            || s.critic_sizes != self.critic.sizes()
+            || s.action_std.len() != self.std.len()
+        {
             return Err(Error::Shape(format!(
                 "checkpoint networks actor {:?} critic {:?} do not match the configured actor {:?} critic {:?}",
                 s.actor_sizes,
@@ -290,7 +324,10 @@ impl ActorCriticBackend for ActorCritic<f32> {
         }
         let lens = [s.actor_params.len(), s.critic_params.len(), s.action_std.len()];
         let adam_ok = s.adam.exp_avg.iter().map(Vec::len).eq(lens) && s.adam.exp_avg_sq.iter().map(Vec::len).eq(lens);
-        if !adam_ok || s.actor_normalizer.dim() != self.actor.input_dim() || s.critic_normalizer.dim() != self.critic.input_dim() {
+        if !adam_ok
+            || s.actor_normalizer.dim() != self.actor.input_dim()
+            || s.critic_normalizer.dim() != self.critic.input_dim()
+        {
             return Err(Error::Shape("checkpoint optimiser or normaliser shapes do not match the model".into()));
         }
         self.actor = Mlp::from_params(&s.actor_sizes, s.actor_params.clone())?;

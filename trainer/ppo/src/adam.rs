@@ -37,7 +37,9 @@ impl<T: Real> Adam<T> {
             && grads.len() == params.len()
             && params.iter().zip(grads).zip(&self.exp_avg).all(|((p, g), m)| p.len() == g.len() && p.len() == m.len());
         if !lens_ok {
-            return Err(crate::error::Error::Shape("Adam: parameter, gradient and moment groups differ in number or length".into()));
+            return Err(crate::error::Error::Shape(
+                "Adam: parameter, gradient and moment groups differ in number or length".into(),
+            ));
         }
         self.step += 1;
         let t = self.step as i32;

@@ -5,9 +5,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::adam::Adam;
+use crate::error::Error;
 use crate::normalizer::EmpiricalNormalizer;
 use crate::ppo_loss::{LossCoefficients, LossParts};
-use crate::error::Error;
 
 /// One minibatch gathered from the rollout storage (`batch` rows; dims as in the model).
 pub struct Minibatch<'a> {
@@ -55,17 +55,28 @@ pub trait ActorCriticBackend: Send {
     /// Deterministic action mean μ(normalise(obs)) `[batch, action_dim]` into `mean_out`. `training`
     /// updates the actor normaliser with this batch first (rsl_rl's training-mode forward); inference
     /// (`false`) leaves all state unchanged.
-    fn actor_mean(&mut self, actor_obs: &[f32], batch: usize, training: bool, mean_out: &mut [f32]) -> Result<(), Error>;
+    fn actor_mean(
+        &mut self,
+        actor_obs: &[f32],
+        batch: usize,
+        training: bool,
+        mean_out: &mut [f32],
+    ) -> Result<(), Error>;
 
     /// The current per-dimension action std σ `[action_dim]`.
     fn action_std(&self) -> Vec<f32>;
 
     /// V(normalise(critic_obs)) `[batch]` into `values_out`; `training` updates the critic normaliser.
-    fn values(&mut self, critic_obs: &[f32], batch: usize, training: bool, values_out: &mut [f32]) -> Result<(), Error>;
+    fn values(&mut self, critic_obs: &[f32], batch: usize, training: bool, values_out: &mut [f32])
+        -> Result<(), Error>;
 
     /// Training-mode forward pass of one minibatch (both normalisers updated), the PPO loss and the KL to
     /// the rollout policy. Keeps what [`ActorCriticBackend::minibatch_step`] needs.
-    fn minibatch_forward(&mut self, minibatch: &Minibatch<'_>, coef: &LossCoefficients) -> Result<MinibatchForward, Error>;
+    fn minibatch_forward(
+        &mut self,
+        minibatch: &Minibatch<'_>,
+        coef: &LossCoefficients,
+    ) -> Result<MinibatchForward, Error>;
 
     /// Backward pass of the last `minibatch_forward`, gradient-norm clipping over all parameters (actor,
     /// critic, std) to `max_grad_norm`, one Adam step at `learning_rate`. Returns the gradient norm before

@@ -14,9 +14,9 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 use crate::adam::Adam;
 use crate::backend::ActorCriticState;
 use crate::config::PpoConfig;
+use crate::error::Error;
 use crate::normalizer::EmpiricalNormalizer;
 use crate::ppo::PpoState;
-use crate::error::Error;
 
 /// Format identifier written into every checkpoint. Version 2 files start with a CRC-32 of the rest of
 /// the file (see [`Checkpoint::write`]), verified on every read.
@@ -48,7 +48,9 @@ impl Serialize for ExactF32s {
 impl<'de> Deserialize<'de> for ExactF32s {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let text = String::deserialize(d)?;
-        decode_hex_words(&text).map(|w| ExactF32s(w.into_iter().map(f32::from_bits).collect())).map_err(serde::de::Error::custom)
+        decode_hex_words(&text)
+            .map(|w| ExactF32s(w.into_iter().map(f32::from_bits).collect()))
+            .map_err(serde::de::Error::custom)
     }
 }
 
@@ -56,7 +58,9 @@ fn decode_hex_words(text: &str) -> Result<Vec<u32>, String> {
     if !text.len().is_multiple_of(8) || !text.is_ascii() {
         return Err("hex float string length is not a multiple of 8".into());
     }
-    (0..text.len() / 8).map(|i| u32::from_str_radix(&text[i * 8..i * 8 + 8], 16).map_err(|e| format!("bad hex float: {e}"))).collect()
+    (0..text.len() / 8)
+        .map(|i| u32::from_str_radix(&text[i * 8..i * 8 + 8], 16).map_err(|e| format!("bad hex float: {e}")))
+        .collect()
 }
 
 /// Bytes serialised as a hex string.
@@ -258,9 +262,12 @@ pub fn verify_checksum(bytes: &[u8]) -> Result<bool, String> {
     }
     let damaged = || "the checksum header is damaged: the file is corrupt".to_string();
     let header = bytes.get(..CHECKSUM_HEADER_LEN).ok_or_else(damaged)?;
-    let digits = std::str::from_utf8(&header[CHECKSUM_PREFIX.len()..CHECKSUM_PREFIX.len() + 8]).map_err(|_| damaged())?;
+    let digits =
+        std::str::from_utf8(&header[CHECKSUM_PREFIX.len()..CHECKSUM_PREFIX.len() + 8]).map_err(|_| damaged())?;
     // Lower case only, as written: `A` and `a` differ by one bit but read as the same digit.
-    if !digits.bytes().all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b)) || &header[CHECKSUM_PREFIX.len() + 8..] != b"\"," {
+    if !digits.bytes().all(|b| b.is_ascii_digit() || (b'a'..=b'f').contains(&b))
+        || &header[CHECKSUM_PREFIX.len() + 8..] != b"\","
+    {
         return Err(damaged());
     }
     let expected = u32::from_str_radix(digits, 16).map_err(|_| damaged())?;

@@ -122,7 +122,10 @@ impl PpoConfig {
         if !pos(self.learning_rate) {
             return bad("learning_rate must be finite and > 0");
         }
-        if !(pos(self.min_learning_rate) && self.max_learning_rate >= self.min_learning_rate && self.max_learning_rate.is_finite()) {
+        if !(pos(self.min_learning_rate)
+            && self.max_learning_rate >= self.min_learning_rate
+            && self.max_learning_rate.is_finite())
+        {
             return bad("need 0 < min_learning_rate ≤ max_learning_rate < ∞");
         }
         if !(self.learning_rate_factor.is_finite() && self.learning_rate_factor > 1.0) {

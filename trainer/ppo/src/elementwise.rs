@@ -27,10 +27,7 @@ pub fn for_each_row<T: Send, F: Fn(usize, &mut [T]) + Sync>(data: &mut [T], widt
     } else {
         let rows_per_task = (CHUNK / width).max(1);
         data.par_chunks_mut(rows_per_task * width).enumerate().for_each(|(t, block)| {
-            block
-                .chunks_exact_mut(width)
-                .enumerate()
-                .for_each(|(i, r)| f(t * rows_per_task + i, r))
+            block.chunks_exact_mut(width).enumerate().for_each(|(i, r)| f(t * rows_per_task + i, r))
         });
     }
 }

@@ -58,7 +58,12 @@ pub struct StepOutput {
 impl StepOutput {
     /// Zero rewards and `false` flags for `num_agents` agents × `num_envs` envs, no ended episodes.
     pub fn new(num_agents: usize, num_envs: usize) -> Self {
-        Self { rewards: vec![vec![0.0; num_envs]; num_agents], dones: vec![false; num_envs], time_outs: vec![false; num_envs], ended: Vec::new() }
+        Self {
+            rewards: vec![vec![0.0; num_envs]; num_agents],
+            dones: vec![false; num_envs],
+            time_outs: vec![false; num_envs],
+            ended: Vec::new(),
+        }
     }
 }
 

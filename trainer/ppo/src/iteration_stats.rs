@@ -35,4 +35,3 @@ pub struct IterationStats {
     pub mean_episode_length: Option<f64>,
     pub agents: Vec<AgentIterationStats>,
 }
-

@@ -32,6 +32,6 @@ pub mod toy;
 pub use actor_critic::ActorCritic;
 pub use backend::ActorCriticBackend;
 pub use config::PpoConfig;
+pub use deterministic_rng::Rng;
 pub use error::Error;
 pub use ppo::Ppo;
-pub use deterministic_rng::Rng;

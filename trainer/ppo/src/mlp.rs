@@ -8,9 +8,9 @@
 
 use rayon::prelude::*;
 
+use crate::error::Error;
 use crate::real::Real;
 use deterministic_rng::Rng;
-use crate::error::Error;
 
 /// How the layers start.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -75,10 +75,7 @@ impl<T: Real> Mlp<T> {
         }
         let total: usize = sizes.windows(2).map(|w| w[0] * w[1] + w[1]).sum();
         if params.len() != total {
-            return Err(Error::Shape(format!(
-                "MLP {sizes:?} needs {total} parameters, got {}",
-                params.len()
-            )));
+            return Err(Error::Shape(format!("MLP {sizes:?} needs {total} parameters, got {}", params.len())));
         }
         Ok(Self { sizes: sizes.to_vec(), params })
     }
@@ -174,8 +171,18 @@ impl<T: Real> Mlp<T> {
     /// [`Mlp::params`]). The input gradient is not computed. Row blocks run as parallel tasks, each
     /// producing partial weight gradients that are then summed in block order (deterministic).
     /// Errors on buffer lengths that do not match the network, the batch or the workspace.
-    pub fn backward(&self, ws: &mut MlpWorkspace<T>, batch: usize, grad_output: &[T], grads: &mut [T]) -> Result<(), Error> {
-        if grads.len() != self.params.len() || grad_output.len() < batch * self.output_dim() || batch > ws.capacity || ws.activations.len() != self.sizes.len() {
+    pub fn backward(
+        &self,
+        ws: &mut MlpWorkspace<T>,
+        batch: usize,
+        grad_output: &[T],
+        grads: &mut [T],
+    ) -> Result<(), Error> {
+        if grads.len() != self.params.len()
+            || grad_output.len() < batch * self.output_dim()
+            || batch > ws.capacity
+            || ws.activations.len() != self.sizes.len()
+        {
             return Err(Error::Shape(format!(
                 "MLP backward: {} gradient slots for {} parameters, {} output gradients for batch {batch} × {}, workspace capacity {}",
                 grads.len(),

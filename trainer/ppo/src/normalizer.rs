@@ -7,8 +7,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::real::Real;
 use crate::error::Error;
+use crate::real::Real;
 
 /// rsl_rl's default epsilon added to σ.
 pub const DEFAULT_EPS: f32 = 1e-2;

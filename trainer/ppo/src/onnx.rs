@@ -10,9 +10,9 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
+use crate::error::Error;
 use crate::mlp::Mlp;
 use crate::normalizer::EmpiricalNormalizer;
-use crate::error::Error;
 
 /// ONNX IR version written.
 pub const IR_VERSION: u64 = 8;
@@ -159,7 +159,11 @@ pub fn actor_onnx_bytes(actor: &ActorExport, graph_name: &str) -> Result<Vec<u8>
     if norm.enabled {
         let scale: Vec<f32> = norm.std.iter().map(|s| 1.0 / (s + norm.eps)).collect();
         field_bytes(&mut graph, 1, &node("Sub", "normalize_sub", &["obs", "obs_mean"], "obs_centered", &[]));
-        field_bytes(&mut graph, 1, &node("Mul", "normalize_mul", &["obs_centered", "obs_scale"], "obs_normalized", &[]));
+        field_bytes(
+            &mut graph,
+            1,
+            &node("Mul", "normalize_mul", &["obs_centered", "obs_scale"], "obs_normalized", &[]),
+        );
         field_bytes(&mut graph, 5, &tensor("obs_mean", &[norm.dim()], &norm.mean));
         field_bytes(&mut graph, 5, &tensor("obs_scale", &[norm.dim()], &scale));
         current = "obs_normalized".into();
@@ -173,7 +177,11 @@ pub fn actor_onnx_bytes(actor: &ActorExport, graph_name: &str) -> Result<Vec<u8>
         field_bytes(&mut graph, 5, &tensor(&bn, &[o], b));
         let last = l + 1 == layers;
         let gemm_out = if last { "actions".to_string() } else { format!("layer{l}.linear") };
-        field_bytes(&mut graph, 1, &node("Gemm", &format!("layer{l}.gemm"), &[&current, &wn, &bn], &gemm_out, &[Attr::Int("transB", 1)]));
+        field_bytes(
+            &mut graph,
+            1,
+            &node("Gemm", &format!("layer{l}.gemm"), &[&current, &wn, &bn], &gemm_out, &[Attr::Int("transB", 1)]),
+        );
         current = gemm_out;
         if !last {
             let act = format!("layer{l}.elu");
@@ -242,7 +250,12 @@ fn check_layout(layout: &[LayoutEntry], dim: usize, what: &str) -> Result<(), Er
     let mut covered = vec![false; dim];
     for e in layout {
         if e.len == 0 || e.start + e.len > dim {
-            return Err(Error::InvalidConfig(format!("{what} entry {:?} [{}, {}) outside 0..{dim}", e.name, e.start, e.start + e.len)));
+            return Err(Error::InvalidConfig(format!(
+                "{what} entry {:?} [{}, {}) outside 0..{dim}",
+                e.name,
+                e.start,
+                e.start + e.len
+            )));
         }
         for c in &mut covered[e.start..e.start + e.len] {
             if *c {
@@ -259,16 +272,26 @@ fn check_layout(layout: &[LayoutEntry], dim: usize, what: &str) -> Result<(), Er
 
 /// Writes `<stem>.onnx` and `<stem>.json` (the sidecar) into `dir`. The layouts, if given, must tile the
 /// observation and action vectors exactly; per-joint lists, if given, must have one entry per joint name.
-pub fn export_actor(actor: &ActorExport, metadata: &PolicyMetadata, dir: &Path, stem: &str) -> Result<PolicySidecar, Error> {
+pub fn export_actor(
+    actor: &ActorExport,
+    metadata: &PolicyMetadata,
+    dir: &Path,
+    stem: &str,
+) -> Result<PolicySidecar, Error> {
     check_layout(&metadata.observation_layout, actor.obs_dim(), "observation_layout")?;
     check_layout(&metadata.action_layout, actor.action_dim(), "action_layout")?;
     let joints = metadata.joint_order.len();
-    for (name, list) in [("stiffness", &metadata.stiffness), ("damping", &metadata.damping), ("default_joint_pos", &metadata.default_joint_pos)] {
+    for (name, list) in [
+        ("stiffness", &metadata.stiffness),
+        ("damping", &metadata.damping),
+        ("default_joint_pos", &metadata.default_joint_pos),
+    ] {
         if !list.is_empty() && list.len() != joints {
             return Err(Error::InvalidConfig(format!("{name} has {} entries for {joints} joints", list.len())));
         }
     }
-    let bytes = actor_onnx_bytes(actor, if metadata.policy_name.is_empty() { "policy" } else { &metadata.policy_name })?;
+    let bytes =
+        actor_onnx_bytes(actor, if metadata.policy_name.is_empty() { "policy" } else { &metadata.policy_name })?;
     let onnx_file = format!("{stem}.onnx");
     crate::checkpoint::write_atomically(&dir.join(&onnx_file), &bytes)?;
     let sidecar = PolicySidecar {

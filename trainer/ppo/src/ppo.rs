@@ -5,10 +5,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::backend::{ActorCriticBackend, Minibatch};
 use crate::config::{LearningRateSchedule, PpoConfig};
-use crate::ppo_loss::{gaussian_log_prob, LossCoefficients};
-use deterministic_rng::Rng;
-use crate::storage::{AdvantageStats, RolloutStorage};
 use crate::error::Error;
+use crate::ppo_loss::{gaussian_log_prob, LossCoefficients};
+use crate::storage::{AdvantageStats, RolloutStorage};
+use deterministic_rng::Rng;
 
 /// Means over all minibatch updates of one [`Ppo::update`], plus the state after it.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -88,7 +88,8 @@ impl<B: ActorCriticBackend> Ppo<B> {
                 config.num_mini_batches
             )));
         }
-        let storage = RolloutStorage::new(num_steps, num_envs, model.actor_obs_dim(), model.critic_obs_dim(), model.action_dim());
+        let storage =
+            RolloutStorage::new(num_steps, num_envs, model.actor_obs_dim(), model.critic_obs_dim(), model.action_dim());
         Ok(Self {
             learning_rate: config.learning_rate,
             config,
@@ -117,7 +118,10 @@ impl<B: ActorCriticBackend> Ppo<B> {
         if s.step >= s.num_steps {
             return Err(Error::Shape("rollout storage is full: call update() first".into()));
         }
-        if actor_obs.len() != n * s.actor_obs_dim || critic_obs.len() != n * s.critic_obs_dim || actions_out.len() != n * a {
+        if actor_obs.len() != n * s.actor_obs_dim
+            || critic_obs.len() != n * s.critic_obs_dim
+            || actions_out.len() != n * a
+        {
             return Err(Error::Shape(format!(
                 "act: got {} actor obs, {} critic obs, {} action slots for {n} envs of dims {}, {}, {a}",
                 actor_obs.len(),
@@ -303,7 +307,13 @@ mod tests {
     }
 
     fn learner(n: usize, steps: usize) -> Ppo<ActorCritic<f32>> {
-        let config = PpoConfig { actor_hidden_dims: vec![8], critic_hidden_dims: vec![8], num_learning_epochs: 3, num_mini_batches: 2, ..PpoConfig::paper_leg() };
+        let config = PpoConfig {
+            actor_hidden_dims: vec![8],
+            critic_hidden_dims: vec![8],
+            num_learning_epochs: 3,
+            num_mini_batches: 2,
+            ..PpoConfig::paper_leg()
+        };
         let model = ActorCritic::new(&config, 3, 4, 2, &mut Rng::seed_from_u64(1)).unwrap();
         Ppo::new(config, model, n, steps, Rng::seed_from_u64(2)).unwrap()
     }

@@ -79,7 +79,11 @@ fn max_grad_weight(a: f64, b: f64) -> f64 {
 
 /// Computes the loss and, if `grads` is given, its gradient with respect to μ, σ and v. The caller has
 /// checked the shapes and that σ > 0.
-pub fn ppo_loss<T: Real>(input: &LossInputs<'_, T>, coef: &LossCoefficients, grads: Option<LossGradients<'_, T>>) -> LossParts {
+pub fn ppo_loss<T: Real>(
+    input: &LossInputs<'_, T>,
+    coef: &LossCoefficients,
+    grads: Option<LossGradients<'_, T>>,
+) -> LossParts {
     let (b, a_dim) = (input.batch, input.action_dim);
     let inv_b = 1.0 / b as f64;
     let std: Vec<f64> = input.std.iter().map(|s| s.to_f64()).collect();
@@ -141,7 +145,12 @@ pub fn ppo_loss<T: Real>(input: &LossInputs<'_, T>, coef: &LossCoefficients, gra
     }
     let surrogate = surrogate_sum * inv_b;
     let value = value_sum * inv_b;
-    LossParts { surrogate, value, entropy, total: surrogate + coef.value_loss_coef * value - coef.entropy_coef * entropy }
+    LossParts {
+        surrogate,
+        value,
+        entropy,
+        total: surrogate + coef.value_loss_coef * value - coef.entropy_coef * entropy,
+    }
 }
 
 /// log π(a | μ, σ) summed over dimensions, for one sample.

@@ -7,8 +7,8 @@ use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 
 use crate::env::AgentSpec;
-use crate::iteration_stats::IterationStats;
 use crate::error::Error;
+use crate::iteration_stats::IterationStats;
 
 /// Per-agent statistic columns, in CSV order (the per-term columns follow as `<agent>/term/<name>`).
 pub const AGENT_COLUMNS: [&str; 10] = [
@@ -62,7 +62,10 @@ impl RunLog {
             let mut lines = BufReader::new(f).lines();
             let first = lines.next().transpose().map_err(|e| io_err(&csv_path, e))?.unwrap_or_default();
             if first.split(',').map(str::to_string).collect::<Vec<_>>() != header {
-                return Err(Error::Format(format!("{}: columns differ from this run's; use another log_dir", csv_path.display())));
+                return Err(Error::Format(format!(
+                    "{}: columns differ from this run's; use another log_dir",
+                    csv_path.display()
+                )));
             }
             for line in lines {
                 let line = line.map_err(|e| io_err(&csv_path, e))?;
@@ -122,7 +125,8 @@ impl RunLog {
             return Err(Error::Shape(format!("{} values for {} CSV columns", row.len(), self.header.len())));
         }
         let mut f = OpenOptions::new().append(true).open(&self.csv_path).map_err(|e| io_err(&self.csv_path, e))?;
-        writeln!(f, "{}", row.iter().map(|v| cell(*v)).collect::<Vec<_>>().join(",")).map_err(|e| io_err(&self.csv_path, e))?;
+        writeln!(f, "{}", row.iter().map(|v| cell(*v)).collect::<Vec<_>>().join(","))
+            .map_err(|e| io_err(&self.csv_path, e))?;
         self.rows.push(row);
         Ok(())
     }

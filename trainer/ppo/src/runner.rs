@@ -15,11 +15,11 @@ use crate::backend::ActorCriticBackend;
 use crate::checkpoint::{AgentRecord, Checkpoint, ExactF32s, HexBytes, ModelRecord, FORMAT};
 use crate::config::PpoConfig;
 use crate::env::{AgentSpec, MultiAgentVecEnv, ObservationKind, StepOutput};
-use crate::ppo::{Ppo, UpdateStats};
-use deterministic_rng::Rng;
-use crate::run_log::RunLog;
-pub use crate::iteration_stats::{AgentIterationStats, IterationStats};
 use crate::error::Error;
+pub use crate::iteration_stats::{AgentIterationStats, IterationStats};
+use crate::ppo::{Ppo, UpdateStats};
+use crate::run_log::RunLog;
+use deterministic_rng::Rng;
 
 /// Runner settings (paper: 24 steps per env, save every 200 iterations, seed 42).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -73,14 +73,7 @@ fn saved_runner_config(value: &serde_json::Value) -> Result<RunnerConfig, Error>
 
 impl Default for RunnerConfig {
     fn default() -> Self {
-        Self {
-            steps_per_env: 24,
-            seed: 42,
-            save_interval: 200,
-            log_dir: None,
-            progress: true,
-            episode_buffer_len: 100,
-        }
+        Self { steps_per_env: 24, seed: 42, save_interval: 200, log_dir: None, progress: true, episode_buffer_len: 100 }
     }
 }
 
@@ -119,7 +112,11 @@ impl<E: MultiAgentVecEnv> Runner<E, ActorCritic<f32>> {
         check_runner_config(&config)?;
         let specs = env.agents();
         if agent_configs.len() != specs.len() {
-            return Err(Error::InvalidConfig(format!("{} agent configs for {} agents", agent_configs.len(), specs.len())));
+            return Err(Error::InvalidConfig(format!(
+                "{} agent configs for {} agents",
+                agent_configs.len(),
+                specs.len()
+            )));
         }
         let n = env.num_envs();
         let mut learners = Vec::with_capacity(specs.len());
@@ -129,7 +126,13 @@ impl<E: MultiAgentVecEnv> Runner<E, ActorCritic<f32>> {
             let mut init_rng = Rng::seed_stream(config.seed, 2 * i as u64);
             let model = ActorCritic::<f32>::new(&cfg, ad, cd, spec.action_dim, &mut init_rng)
                 .map_err(|e| Error::InvalidConfig(format!("agent {:?}: {e}", spec.name)))?;
-            learners.push(Ppo::new(cfg, model, n, config.steps_per_env, Rng::seed_stream(config.seed, 2 * i as u64 + 1))?);
+            learners.push(Ppo::new(
+                cfg,
+                model,
+                n,
+                config.steps_per_env,
+                Rng::seed_stream(config.seed, 2 * i as u64 + 1),
+            )?);
         }
         let mut runner = Self::from_learners(env, config, learners)?;
         let seed = runner.config.seed;
@@ -155,7 +158,10 @@ impl<E: MultiAgentVecEnv> Runner<E, ActorCritic<f32>> {
         }
         let specs = env.agents();
         let n = env.num_envs();
-        if ck.num_envs != n || ck.agents.len() != specs.len() || ck.agents.iter().zip(&specs).any(|(a, s)| a.name != s.name) {
+        if ck.num_envs != n
+            || ck.agents.len() != specs.len()
+            || ck.agents.iter().zip(&specs).any(|(a, s)| a.name != s.name)
+        {
             return Err(Error::InvalidConfig(format!(
                 "checkpoint has {} envs and agents {:?}; the environment has {n} envs and agents {:?}",
                 ck.num_envs,
@@ -190,7 +196,9 @@ impl<E: MultiAgentVecEnv> Runner<E, ActorCritic<f32>> {
         let cap = runner.config.episode_buffer_len;
         for (i, rec) in ck.agents.iter().enumerate() {
             if exact {
-                if rec.pending_actor_obs.0.len() != runner.actor_obs[i].len() || rec.pending_critic_obs.0.len() != runner.critic_obs[i].len() {
+                if rec.pending_actor_obs.0.len() != runner.actor_obs[i].len()
+                    || rec.pending_critic_obs.0.len() != runner.critic_obs[i].len()
+                {
                     return Err(Error::Format("checkpoint observation buffers do not match the environment".into()));
                 }
                 runner.actor_obs[i].copy_from_slice(&rec.pending_actor_obs.0);
@@ -221,14 +229,23 @@ impl<E: MultiAgentVecEnv, B: ActorCriticBackend> Runner<E, B> {
         let specs = env.agents();
         let n = env.num_envs();
         if n == 0 || specs.is_empty() || learners.len() != specs.len() {
-            return Err(Error::InvalidConfig(format!("{} learners for {} agents and {n} envs", learners.len(), specs.len())));
+            return Err(Error::InvalidConfig(format!(
+                "{} learners for {} agents and {n} envs",
+                learners.len(),
+                specs.len()
+            )));
         }
         for (spec, l) in specs.iter().zip(&learners) {
             let ad = spec.actor_obs_dim;
             let cd = spec.critic_obs_dim;
             let s = &l.storage;
-            if (s.actor_obs_dim, s.critic_obs_dim, s.action_dim, s.num_envs, s.num_steps) != (ad, cd, spec.action_dim, n, config.steps_per_env) {
-                return Err(Error::Shape(format!("learner for agent {:?} does not match the environment and runner settings", spec.name)));
+            if (s.actor_obs_dim, s.critic_obs_dim, s.action_dim, s.num_envs, s.num_steps)
+                != (ad, cd, spec.action_dim, n, config.steps_per_env)
+            {
+                return Err(Error::Shape(format!(
+                    "learner for agent {:?} does not match the environment and runner settings",
+                    spec.name
+                )));
             }
         }
         let agents = specs.len();
@@ -270,7 +287,10 @@ impl<E: MultiAgentVecEnv, B: ActorCriticBackend> Runner<E, B> {
             self.env.observe(i, ObservationKind::Actor, &mut self.actor_obs[i])?;
             self.env.observe(i, ObservationKind::Critic, &mut self.critic_obs[i])?;
             if self.actor_obs[i].iter().chain(&self.critic_obs[i]).any(|x| !x.is_finite()) {
-                return Err(Error::NonFinite(format!("observation of agent {:?} contains NaN or infinity", self.specs[i].name)));
+                return Err(Error::NonFinite(format!(
+                    "observation of agent {:?} contains NaN or infinity",
+                    self.specs[i].name
+                )));
             }
         }
         Ok(())
@@ -314,12 +334,18 @@ impl<E: MultiAgentVecEnv, B: ActorCriticBackend> Runner<E, B> {
             self.learners
                 .par_iter_mut()
                 .zip(self.actor_obs.par_iter().zip(&self.critic_obs).zip(self.actions.par_iter_mut()))
-                .try_for_each(|(learner, ((actor_obs, critic_obs), actions))| learner.act(actor_obs, critic_obs, actions))?;
+                .try_for_each(|(learner, ((actor_obs, critic_obs), actions))| {
+                    learner.act(actor_obs, critic_obs, actions)
+                })?;
             self.step_out.ended.clear();
             let refs: Vec<&[f32]> = self.actions.iter().map(Vec::as_slice).collect();
             self.env.step(&refs, &mut self.step_out)?;
             let out = &self.step_out;
-            if out.rewards.len() != agents || out.rewards.iter().any(|r| r.len() != n) || out.dones.len() != n || out.time_outs.len() != n {
+            if out.rewards.len() != agents
+                || out.rewards.iter().any(|r| r.len() != n)
+                || out.dones.len() != n
+                || out.time_outs.len() != n
+            {
                 return Err(Error::Env("step() wrote rewards, dones or time_outs of the wrong length".into()));
             }
             for i in 0..agents {
@@ -336,7 +362,11 @@ impl<E: MultiAgentVecEnv, B: ActorCriticBackend> Runner<E, B> {
                     push_capped(&mut self.recent_lengths, self.current_length[e], self.config.episode_buffer_len);
                     self.current_length[e] = 0;
                     for i in 0..agents {
-                        push_capped(&mut self.recent_returns[i], self.current_return[i][e], self.config.episode_buffer_len);
+                        push_capped(
+                            &mut self.recent_returns[i],
+                            self.current_return[i][e],
+                            self.config.episode_buffer_len,
+                        );
                         self.current_return[i][e] = 0.0;
                     }
                 }
@@ -375,7 +405,13 @@ impl<E: MultiAgentVecEnv, B: ActorCriticBackend> Runner<E, B> {
         let steps = (n * self.config.steps_per_env) as u64;
         self.total_env_steps += steps;
         self.iteration += 1;
-        let mean = |it: &mut dyn Iterator<Item = f64>, len: usize| if len == 0 { None } else { Some(it.sum::<f64>() / len as f64) };
+        let mean = |it: &mut dyn Iterator<Item = f64>, len: usize| {
+            if len == 0 {
+                None
+            } else {
+                Some(it.sum::<f64>() / len as f64)
+            }
+        };
         let agents_stats = (0..agents)
             .map(|i| AgentIterationStats {
                 name: self.specs[i].name.clone(),

@@ -48,7 +48,13 @@ pub struct AdvantageStats {
 
 impl RolloutStorage {
     /// Zeroed buffers for `num_steps × num_envs` transitions of the given dimensions.
-    pub fn new(num_steps: usize, num_envs: usize, actor_obs_dim: usize, critic_obs_dim: usize, action_dim: usize) -> Self {
+    pub fn new(
+        num_steps: usize,
+        num_envs: usize,
+        actor_obs_dim: usize,
+        critic_obs_dim: usize,
+        action_dim: usize,
+    ) -> Self {
         let n = num_steps * num_envs;
         Self {
             num_steps,
@@ -82,10 +88,17 @@ impl RolloutStorage {
     /// Errors unless the rollout is full.
     pub fn compute_returns(&mut self, last_values: &[f32], gamma: f64, lam: f64) -> Result<AdvantageStats, Error> {
         if self.step != self.num_steps {
-            return Err(Error::Shape(format!("compute_returns on a rollout with {} of {} steps", self.step, self.num_steps)));
+            return Err(Error::Shape(format!(
+                "compute_returns on a rollout with {} of {} steps",
+                self.step, self.num_steps
+            )));
         }
         if last_values.len() != self.num_envs {
-            return Err(Error::Shape(format!("last_values has {} entries for {} envs", last_values.len(), self.num_envs)));
+            return Err(Error::Shape(format!(
+                "last_values has {} entries for {} envs",
+                last_values.len(),
+                self.num_envs
+            )));
         }
         let n = self.num_envs;
         let (gamma, lam) = (gamma as f32, lam as f32);

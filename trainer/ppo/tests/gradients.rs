@@ -75,7 +75,11 @@ fn setup(init: ActorOutputInit) -> (ActorCritic<f64>, Data, LossCoefficients) {
     let logp_shift = normals(&mut rng, b, 0.4, 0.0);
     let old_log_prob: Vec<f32> = (0..b)
         .map(|i| {
-            let lp = multi_agent_ppo::ppo_loss::gaussian_log_prob(&actions[i * a..(i + 1) * a], &mean32[i * a..(i + 1) * a], &std32);
+            let lp = multi_agent_ppo::ppo_loss::gaussian_log_prob(
+                &actions[i * a..(i + 1) * a],
+                &mean32[i * a..(i + 1) * a],
+                &std32,
+            );
             lp as f32 + logp_shift[i]
         })
         .collect();
@@ -91,7 +95,18 @@ fn setup(init: ActorOutputInit) -> (ActorCritic<f64>, Data, LossCoefficients) {
     assert!(ratios_out > 2 && ratios_out < b - 2, "ratio clip coverage {ratios_out}");
     assert!(values_out > 2 && values_out < b - 2, "value clip coverage {values_out}");
     let coef = LossCoefficients { clip: 0.2, value_loss_coef: 1.0, entropy_coef: 0.01, use_clipped_value_loss: true };
-    let data = Data { batch: b, actor_obs, critic_obs, actions, old_log_prob, old_mean, old_std, advantages, old_values, returns };
+    let data = Data {
+        batch: b,
+        actor_obs,
+        critic_obs,
+        actions,
+        old_log_prob,
+        old_mean,
+        old_std,
+        advantages,
+        old_values,
+        returns,
+    };
     (model, data, coef)
 }
 

@@ -63,7 +63,8 @@ fn without_times(s: &[IterationStats]) -> Vec<IterationStats> {
 
 #[test]
 fn two_plus_two_iterations_after_resume_equal_four_bitwise() {
-    let configs = || vec![small(PpoConfig::paper_leg()), small(PpoConfig { learning_rate: 1e-3, ..PpoConfig::paper_arm() })];
+    let configs =
+        || vec![small(PpoConfig::paper_leg()), small(PpoConfig { learning_rate: 1e-3, ..PpoConfig::paper_arm() })];
     let env = || CoupledMasses::new(16, 20).unwrap();
     let mut straight = Runner::new(env(), quiet(8), configs()).unwrap();
     let all = straight.learn(4).unwrap();
@@ -110,7 +111,11 @@ fn information_structures_choose_the_observations() {
         let env = CoupledMasses::new(8, 20).unwrap().with_information(info);
         let mut r = Runner::new(env, quiet(4), vec![small(PpoConfig::default()); 2]).unwrap();
         for l in &r.learners {
-            assert_eq!((l.model.actor_obs_dim(), l.model.critic_obs_dim(), l.model.action_dim()), (actor, critic, 2), "{info:?}");
+            assert_eq!(
+                (l.model.actor_obs_dim(), l.model.critic_obs_dim(), l.model.action_dim()),
+                (actor, critic, 2),
+                "{info:?}"
+            );
         }
         r.learn(1).unwrap();
     }
@@ -120,7 +125,8 @@ fn information_structures_choose_the_observations() {
 fn logs_and_periodic_checkpoints() {
     let dir = temp_dir("logs");
     let cfg = RunnerConfig { log_dir: Some(dir.clone()), save_interval: 2, ..quiet(8) };
-    let mut r = Runner::new(CoupledMasses::new(16, 12).unwrap(), cfg.clone(), vec![small(PpoConfig::default()); 2]).unwrap();
+    let mut r =
+        Runner::new(CoupledMasses::new(16, 12).unwrap(), cfg.clone(), vec![small(PpoConfig::default()); 2]).unwrap();
     r.learn(4).unwrap();
     for f in ["model_2.json", "model_4.json", "progress.csv"] {
         assert!(dir.join(f).is_file(), "{f} missing");
@@ -141,7 +147,11 @@ fn logs_and_periodic_checkpoints() {
     let its: Vec<&str> = csv2.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
     assert_eq!(its, ["1", "2", "3", "4"]);
     let untimed = |text: &str| -> Vec<Vec<String>> {
-        text.lines().map(|l| l.split(',').enumerate().filter(|(i, _)| !(1..=3).contains(i)).map(|(_, c)| c.to_string()).collect()).collect()
+        text.lines()
+            .map(|l| {
+                l.split(',').enumerate().filter(|(i, _)| !(1..=3).contains(i)).map(|(_, c)| c.to_string()).collect()
+            })
+            .collect()
     };
     assert_eq!(untimed(&csv2), untimed(&csv), "the resumed log must equal the uninterrupted one apart from timings");
     std::fs::remove_dir_all(&dir).unwrap();
@@ -183,13 +193,20 @@ fn bad_inputs_are_errors() {
     assert!(matches!(Runner::new(env(), quiet(0), vec![PpoConfig::default()]), Err(Error::InvalidConfig(_))));
     let bad = PpoConfig { gamma: 0.0, ..PpoConfig::default() };
     assert!(matches!(Runner::new(env(), quiet(4), vec![bad]), Err(Error::InvalidConfig(_))));
-    let mut r = Runner::new(NanAfter { inner: env(), countdown: 5 }, quiet(4), vec![small(PpoConfig::default())]).unwrap();
+    let mut r =
+        Runner::new(NanAfter { inner: env(), countdown: 5 }, quiet(4), vec![small(PpoConfig::default())]).unwrap();
     r.learn(1).unwrap();
     assert!(matches!(r.learn(1), Err(Error::NonFinite(_))));
 }
 
 fn toy_config() -> PpoConfig {
-    PpoConfig { learning_rate: 1e-3, gamma: 0.95, actor_hidden_dims: vec![64, 64], critic_hidden_dims: vec![64, 64], ..PpoConfig::paper_leg() }
+    PpoConfig {
+        learning_rate: 1e-3,
+        gamma: 0.95,
+        actor_hidden_dims: vec![64, 64],
+        critic_hidden_dims: vec![64, 64],
+        ..PpoConfig::paper_leg()
+    }
 }
 
 #[test]
@@ -214,6 +231,11 @@ fn two_agents_learn_coupled_masses() {
     let (first, last) = (&stats[1], stats.last().unwrap());
     eprintln!("coupled: a {:.2} → {:.2}, b {:.2} → {:.2}", ret(first, 0), ret(last, 0), ret(first, 1), ret(last, 1));
     for i in 0..2 {
-        assert!(ret(last, i) > ret(first, i) + 15.0, "agent {i} did not improve: {:.2} → {:.2}", ret(first, i), ret(last, i));
+        assert!(
+            ret(last, i) > ret(first, i) + 15.0,
+            "agent {i} did not improve: {:.2} → {:.2}",
+            ret(first, i),
+            ret(last, i)
+        );
     }
 }

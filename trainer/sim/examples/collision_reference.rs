@@ -20,7 +20,8 @@ fn main() -> Result<(), humanoid_sim::SimError> {
     let count: usize = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(200);
     let seed: u64 = args.get(2).and_then(|a| a.parse().ok()).unwrap_or(1);
     let margin: f64 = args.get(3).and_then(|a| a.parse().ok()).unwrap_or(0.05);
-    let feet: Vec<usize> = ["right_foot", "left_foot"].iter().filter_map(|f| BODY_NAMES.iter().position(|b| b == f)).collect();
+    let feet: Vec<usize> =
+        ["right_foot", "left_foot"].iter().filter_map(|f| BODY_NAMES.iter().position(|b| b == f)).collect();
     let model = CollisionModel::of_generated_model(&feet)?;
     let mut rng = Rng::direct_stream(seed, 0);
     let fmt = |x: &[f64]| x.iter().map(|v| format!("{v:.17e}")).collect::<Vec<_>>().join(" ");
@@ -28,7 +29,8 @@ fn main() -> Result<(), humanoid_sim::SimError> {
         let mut q = [0.0; NQ];
         q[2] = rng.uniform_range_f64(0.1, 0.8);
         // Tilt up to about ±0.6 rad about x and y, any yaw: a quaternion from a random small rotation vector.
-        let axis = [rng.uniform_range_f64(-0.6, 0.6), rng.uniform_range_f64(-0.6, 0.6), rng.uniform_range_f64(-3.0, 3.0)];
+        let axis =
+            [rng.uniform_range_f64(-0.6, 0.6), rng.uniform_range_f64(-0.6, 0.6), rng.uniform_range_f64(-3.0, 3.0)];
         let angle = (axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]).sqrt();
         let s = (0.5 * angle).sin() / angle.max(1e-12);
         q[3..7].copy_from_slice(&[axis[0] * s, axis[1] * s, axis[2] * s, (0.5 * angle).cos()]);
@@ -42,7 +44,14 @@ fn main() -> Result<(), humanoid_sim::SimError> {
         println!("q {}", fmt(&q));
         for c in contacts.as_slice() {
             let b = c.shape_b.map_or("ground", |b| model.shapes[b].link);
-            println!("contact {} {} {:.17e} {} {}", model.shapes[c.shape_a].link, b, c.gap, fmt(&c.normal), fmt(&c.point));
+            println!(
+                "contact {} {} {:.17e} {} {}",
+                model.shapes[c.shape_a].link,
+                b,
+                c.gap,
+                fmt(&c.normal),
+                fmt(&c.point)
+            );
         }
         if contacts.count == MAX_DETECTED_CONTACTS {
             println!("full");

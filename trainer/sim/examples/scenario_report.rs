@@ -12,10 +12,10 @@
 //!
 //! `cargo run --release -p humanoid-sim --example scenario_report`
 
+use humanoid_sim::collision::CollisionModel;
 use humanoid_sim::scenarios::{
     pressed_arm, slip_onset_force, stand, stiff_standing_config, ARM_ON_TORSO_TARGETS, ELBOW_PAST_LIMIT_TARGETS,
 };
-use humanoid_sim::collision::CollisionModel;
 use humanoid_sim::SimConfig;
 
 /// Duration \[s\] of the two pressed-arm scenarios (the arm is at rest well before).
@@ -40,10 +40,14 @@ fn main() -> Result<(), humanoid_sim::SimError> {
     println!("arm_on_torso_force {:.4}", torso.torso_contact_force);
     println!("arm_on_torso_self_contacts {}", torso.self_contacts);
     let names = humanoid_dynamics::BODY_NAMES;
-    let feet: Vec<usize> = ["right_foot", "left_foot"].iter().filter_map(|f| names.iter().position(|b| b == f)).collect();
+    let feet: Vec<usize> =
+        ["right_foot", "left_foot"].iter().filter_map(|f| names.iter().position(|b| b == f)).collect();
     let collision = CollisionModel::of_generated_model(&feet)?;
-    let pairs: Vec<String> =
-        collision.pairs.iter().map(|&(a, b)| format!("{}:{}", collision.shapes[a].link, collision.shapes[b].link)).collect();
+    let pairs: Vec<String> = collision
+        .pairs
+        .iter()
+        .map(|&(a, b)| format!("{}:{}", collision.shapes[a].link, collision.shapes[b].link))
+        .collect();
     println!("collision_pairs {}", pairs.join(","));
     Ok(())
 }

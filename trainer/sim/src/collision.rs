@@ -95,8 +95,12 @@ impl Contacts {
             return;
         }
         // Full: replace the shallowest if this one is deeper.
-        let (shallowest, gap) =
-            self.list.iter().enumerate().map(|(k, c)| (k, c.gap)).fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
+        let (shallowest, gap) = self
+            .list
+            .iter()
+            .enumerate()
+            .map(|(k, c)| (k, c.gap))
+            .fold((0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a });
         if contact.gap < gap {
             self.list[shallowest] = contact;
         }
@@ -330,7 +334,11 @@ fn pair_contact(a: usize, sa: &Shape, pa: &Placed, b: usize, sb: &Shape, pb: &Pl
             } else {
                 let c = sub(&pa.center, &pb.center);
                 let l = dot(&c, &c).sqrt();
-                if l > 1e-12 { scale(&c, 1.0 / l) } else { [0.0, 0.0, 1.0] }
+                if l > 1e-12 {
+                    scale(&c, 1.0 / l)
+                } else {
+                    [0.0, 0.0, 1.0]
+                }
             };
             let surface_a = sub(&ca, &scale(&normal, ra));
             let surface_b = add(&cb, &scale(&normal, rb));
@@ -421,7 +429,13 @@ fn box_signed_distance(x: &[f64; 3], h: &[f64; 3]) -> (f64, [f64; 3]) {
         let l = dot(&outside, &outside).sqrt();
         (l, scale(&outside, 1.0 / l))
     } else {
-        let i = if q[0] >= q[1] && q[0] >= q[2] { 0 } else if q[1] >= q[2] { 1 } else { 2 };
+        let i = if q[0] >= q[1] && q[0] >= q[2] {
+            0
+        } else if q[1] >= q[2] {
+            1
+        } else {
+            2
+        };
         let mut n = [0.0; 3];
         n[i] = if x[i] >= 0.0 { 1.0 } else { -1.0 };
         (q[i], n)
@@ -480,7 +494,8 @@ mod tests {
 
     #[test]
     fn closest_points_of_crossing_and_parallel_segments() {
-        let (a, b) = closest_points_of_segments(&[-1.0, 0.0, 0.0], &[1.0, 0.0, 0.0], &[0.0, -1.0, 0.5], &[0.0, 1.0, 0.5]);
+        let (a, b) =
+            closest_points_of_segments(&[-1.0, 0.0, 0.0], &[1.0, 0.0, 0.0], &[0.0, -1.0, 0.5], &[0.0, 1.0, 0.5]);
         assert_eq!((a, b), ([0.0, 0.0, 0.0], [0.0, 0.0, 0.5]));
         // Parallel, overlapping: the distance is the offset whatever points are chosen.
         let (a, b) = closest_points_of_segments(&[0.0, 0.0, 0.0], &[1.0, 0.0, 0.0], &[0.5, 0.2, 0.0], &[2.0, 0.2, 0.0]);
@@ -517,7 +532,8 @@ mod tests {
             bounding_radius: 0.2,
             ground: true,
         };
-        let capsule = Shape { primitive: Primitive::Capsule { half_length: 0.1, radius: 0.02 }, link: "capsule", ..cube };
+        let capsule =
+            Shape { primitive: Primitive::Capsule { half_length: 0.1, radius: 0.02 }, link: "capsule", ..cube };
         let pb = place(&placement([0.0; 3]), &cube);
         // Vertical capsule 0.15 m from the box centre along x: 0.03 m gap from the face, normal +x.
         let pa = place(&placement([0.15, 0.0, 0.0]), &capsule);
@@ -538,10 +554,13 @@ mod tests {
     #[test]
     fn the_humanoid_standing_has_no_self_contact_and_filters_adjacent_bodies() {
         let names = humanoid_dynamics::BODY_NAMES;
-        let feet: Vec<usize> = ["right_foot", "left_foot"].iter().map(|f| names.iter().position(|b| b == f).unwrap()).collect();
+        let feet: Vec<usize> =
+            ["right_foot", "left_foot"].iter().map(|f| names.iter().position(|b| b == f).unwrap()).collect();
         let model = CollisionModel::of_generated_model(&feet).unwrap();
         let link = |l: &str| model.shape_of_link(l).unwrap();
-        let has = |a: &str, b: &str| model.pairs.iter().any(|&(x, y)| (x, y) == (link(a), link(b)) || (y, x) == (link(a), link(b)));
+        let has = |a: &str, b: &str| {
+            model.pairs.iter().any(|&(x, y)| (x, y) == (link(a), link(b)) || (y, x) == (link(a), link(b)))
+        };
         assert!(has("right_upper_arm", "base"));
         assert!(has("right_hand", "right_upper_leg"));
         assert!(has("right_lower_leg", "left_lower_leg"));

@@ -7,7 +7,9 @@
 
 use crate::error::SimError;
 use crate::terrain::Terrain;
-use humanoid_dynamics::{JOINT_EFFORT_LIMITS, JOINT_LOWER_LIMITS, JOINT_UPPER_LIMITS, JOINT_VELOCITY_LIMITS, NUM_JOINTS};
+use humanoid_dynamics::{
+    JOINT_EFFORT_LIMITS, JOINT_LOWER_LIMITS, JOINT_UPPER_LIMITS, JOINT_VELOCITY_LIMITS, NUM_JOINTS,
+};
 
 /// Index of the right knee (a04) in joint order.
 pub const RIGHT_KNEE: usize = 3;
@@ -346,7 +348,10 @@ impl SimConfig {
                 return bad(&format!("default_joint_pos[{k}] ({name})"), self.default_joint_pos[k].to_string());
             }
             if !finite_nonneg(a.stiffness[k]) || !finite_nonneg(a.damping[k]) {
-                return bad(&format!("stiffness/damping[{k}] ({name})"), format!("{} / {}", a.stiffness[k], a.damping[k]));
+                return bad(
+                    &format!("stiffness/damping[{k}] ({name})"),
+                    format!("{} / {}", a.stiffness[k], a.damping[k]),
+                );
             }
             if !(a.effort_limit[k] > 0.0) || a.effort_limit[k].is_nan() {
                 return bad(&format!("effort_limit[{k}] ({name})"), a.effort_limit[k].to_string());
@@ -359,7 +364,10 @@ impl SimConfig {
                 return bad(&format!("position_limit[{k}] ({name})"), format!("[{lo}, {hi}]"));
             }
             if !finite_nonneg(a.friction.coulomb_torque[k]) {
-                return bad(&format!("friction.coulomb_torque[{k}] ({name})"), a.friction.coulomb_torque[k].to_string());
+                return bad(
+                    &format!("friction.coulomb_torque[{k}] ({name})"),
+                    a.friction.coulomb_torque[k].to_string(),
+                );
             }
         }
         if !(a.soft_position_factor > 0.0 && a.soft_position_factor <= 1.0) {
@@ -372,7 +380,10 @@ impl SimConfig {
             return bad("actuators.soft_torque_factor (must be in (0, 1])", a.soft_torque_factor.to_string());
         }
         if !(a.friction.regularization_velocity.is_finite() && a.friction.regularization_velocity > 0.0) {
-            return bad("actuators.friction.regularization_velocity (must be > 0)", a.friction.regularization_velocity.to_string());
+            return bad(
+                "actuators.friction.regularization_velocity (must be > 0)",
+                a.friction.regularization_velocity.to_string(),
+            );
         }
         let f = self.collision.illegal_contact_force;
         if !(f.is_finite() && f >= 0.0) {
@@ -399,7 +410,11 @@ impl SimConfig {
             return bad("contact.regularization (must be in [0, 1))", c.regularization.to_string());
         }
         let f = &self.friction;
-        if !finite_nonneg(f.ground) || !finite_nonneg(f.robot_range[0]) || !(f.robot_range[0] <= f.robot_range[1]) || !f.robot_range[1].is_finite() {
+        if !finite_nonneg(f.ground)
+            || !finite_nonneg(f.robot_range[0])
+            || !(f.robot_range[0] <= f.robot_range[1])
+            || !f.robot_range[1].is_finite()
+        {
             return bad("friction (ground ≥ 0, 0 ≤ robot_range[0] ≤ robot_range[1])", format!("{f:?}"));
         }
         let [m_lo, m_hi] = self.base_mass_offset_range;
@@ -408,15 +423,26 @@ impl SimConfig {
             return bad("base_mass_offset_range (finite, low ≤ high, low > −base mass)", format!("[{m_lo}, {m_hi}]"));
         }
         let r = &self.reset;
-        if !(r.base_height.is_finite() && finite_nonneg(r.yaw_range) && finite_nonneg(r.joint_position_noise) && finite_nonneg(r.joint_velocity_noise)) {
+        if !(r.base_height.is_finite()
+            && finite_nonneg(r.yaw_range)
+            && finite_nonneg(r.joint_position_noise)
+            && finite_nonneg(r.joint_velocity_noise))
+        {
             return bad("reset (finite height, non-negative ranges)", format!("{r:?}"));
         }
         let p = &self.pushes;
-        if !(finite_nonneg(p.interval[0]) && p.interval[0] <= p.interval[1] && p.interval[1].is_finite() && (!p.enabled || p.interval[1] > 0.0)) {
+        if !(finite_nonneg(p.interval[0])
+            && p.interval[0] <= p.interval[1]
+            && p.interval[1].is_finite()
+            && (!p.enabled || p.interval[1] > 0.0))
+        {
             return bad("pushes.interval (0 ≤ low ≤ high, high > 0)", format!("{:?}", p.interval));
         }
         if !p.max_linear_impulse.iter().chain(p.max_angular_impulse.iter()).all(|&x| finite_nonneg(x)) {
-            return bad("pushes.max_*_impulse (finite, ≥ 0)", format!("{:?} / {:?}", p.max_linear_impulse, p.max_angular_impulse));
+            return bad(
+                "pushes.max_*_impulse (finite, ≥ 0)",
+                format!("{:?} / {:?}", p.max_linear_impulse, p.max_angular_impulse),
+            );
         }
         self.terrain.validate()
     }

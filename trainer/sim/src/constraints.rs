@@ -203,7 +203,11 @@ mod tests {
         // Dense rows: base + chain 0; chain 1 and chain 3 without base; a limit on chain 2; base only.
         let mut dense = [[0.0; NV]; 4];
         let mut rows = [Row::default(); MAX_ROWS];
-        let fill = |dense: &mut [f64; NV], row: &mut Row, chain: (usize, usize), with_base: bool, rng: &mut deterministic_rng::Rng| {
+        let fill = |dense: &mut [f64; NV],
+                    row: &mut Row,
+                    chain: (usize, usize),
+                    with_base: bool,
+                    rng: &mut deterministic_rng::Rng| {
             let mut values = [0.0; PATH_WIDTH];
             if with_base {
                 for t in 0..6 {
@@ -241,7 +245,11 @@ mod tests {
             assert!((problem.free_velocity[r] - u).abs() < 1e-12, "u {r}");
             for c in 0..n {
                 let w: f64 = (0..NV).map(|k| dense[r][k] * minv_jt[c][k]).sum();
-                assert!((problem.delassus[r][c] - w).abs() < 1e-9 * (1.0 + w.abs()), "W {r} {c}: {} vs {w}", problem.delassus[r][c]);
+                assert!(
+                    (problem.delassus[r][c] - w).abs() < 1e-9 * (1.0 + w.abs()),
+                    "W {r} {c}: {} vs {w}",
+                    problem.delassus[r][c]
+                );
             }
         }
         let mut lambda = [0.0; MAX_ROWS];

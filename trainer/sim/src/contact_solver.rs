@@ -67,7 +67,7 @@ impl ContactProblem {
         let contact_rows = 3 * self.count;
         if r >= contact_rows {
             self.limit_target[r - contact_rows]
-        } else if r % 3 == 0 {
+        } else if r.is_multiple_of(3) {
             self.normal_target[r / 3]
         } else {
             0.0
@@ -103,10 +103,8 @@ pub fn solve(
         let (ln, l1, l2, mu) = (lambda[3 * i], lambda[3 * i + 1], lambda[3 * i + 2], problem.friction[i]);
         ln > 0.0 && l1 * l1 + l2 * l2 < 0.98 * mu * mu * ln * ln
     }) && (contact_rows..n).all(|r| lambda[r] > 0.0);
-    if was_sticking {
-        if all_sticking(problem, &compliance, lambda) {
-            return 0;
-        }
+    if was_sticking && all_sticking(problem, &compliance, lambda) {
+        return 0;
     }
     let problem = &*problem;
     let w = &problem.delassus;

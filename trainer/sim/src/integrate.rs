@@ -25,7 +25,11 @@ pub fn integrate(q: &mut [f64; NQ], v: &[f64; NV], dt: f64) {
     q[1] += world[1];
     q[2] += world[2];
     // Δq = (sin(θ/2)·w/θ, cos(θ/2)); q⁺ = q ⊗ Δq.
-    let (s, c) = if theta < 1e-4 { (0.5 - theta2 / 48.0, 1.0 - theta2 / 8.0) } else { ((theta / 2.0).sin() / theta, (theta / 2.0).cos()) };
+    let (s, c) = if theta < 1e-4 {
+        (0.5 - theta2 / 48.0, 1.0 - theta2 / 8.0)
+    } else {
+        ((theta / 2.0).sin() / theta, (theta / 2.0).cos())
+    };
     let d = [w[0] * s, w[1] * s, w[2] * s, c];
     let mut r = quaternion_multiply(&quat, &d);
     let norm = (r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]).sqrt();

@@ -36,10 +36,13 @@ pub mod state;
 pub mod terrain;
 pub mod tree_factorization;
 
-pub use config::{ActuatorConfig, CollisionConfig, ContactConfig, JointLimitConfig, FrictionRandomization, JointFriction, PushConfig, ResetConfig, SimConfig};
+pub use config::{
+    ActuatorConfig, CollisionConfig, ContactConfig, FrictionRandomization, JointFriction, JointLimitConfig, PushConfig,
+    ResetConfig, SimConfig,
+};
+pub use deterministic_rng::Rng;
 pub use error::SimError;
 pub use illegal_contact::{ILLEGAL_CONTACT_BODY_NAMES, NUM_ILLEGAL_CONTACT_BODIES};
-pub use deterministic_rng::Rng;
 pub use simulator::Simulator;
 pub use state::{AppliedImpulse, EnvState, CONTACT_POINT_FOOT, CONTACT_POINT_NAMES, NUM_CONTACT_POINTS};
 pub use terrain::{Heightfield, Pattern, Terrain};

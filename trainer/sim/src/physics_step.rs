@@ -149,7 +149,11 @@ pub(crate) fn foot_point_jacobians(
         dynamics::left_toe_jacobian(q, work);
     }
     let rows: [PathVector; 6] = core::array::from_fn(|r| gather(&work[r], chain));
-    let d = [positions[heel][0] - positions[toe][0], positions[heel][1] - positions[toe][1], positions[heel][2] - positions[toe][2]];
+    let d = [
+        positions[heel][0] - positions[toe][0],
+        positions[heel][1] - positions[toe][1],
+        positions[heel][2] - positions[toe][2],
+    ];
     let mut heel_rows = [[0.0; PATH_WIDTH]; 3];
     for t in 0..PATH_WIDTH {
         let w = [rows[3][t], rows[4][t], rows[5][t]];
@@ -309,6 +313,9 @@ fn detect_collisions(
 }
 
 /// Stage 4: the rows, targets, friction and warm start of every detected contact and limit; returns the rows used.
+// The stage's inputs and outputs, each a separate borrow of the environment's scratch: one struct would need
+// splitting again at every call.
+#[allow(clippy::too_many_arguments)]
 fn assemble_constraints(
     config: &SimConfig,
     model: &ModelData,
@@ -351,8 +358,11 @@ fn assemble_constraints(
         let frame = contact_frame(&contact.normal);
         let body_a = model.collision.shapes[contact.shape_a].body;
         let other = contact.shape_b.map(|b| model.collision.shapes[b].body);
-        let (chain_a, jacobian_a) = point_jacobian(&scratch.placements, &model.shape, body_a, &contact.point, other.is_none());
-        let jacobian_b = other.filter(|&b| b != 0).map(|b| point_jacobian(&scratch.placements, &model.shape, b, &contact.point, false));
+        let (chain_a, jacobian_a) =
+            point_jacobian(&scratch.placements, &model.shape, body_a, &contact.point, other.is_none());
+        let jacobian_b = other
+            .filter(|&b| b != 0)
+            .map(|b| point_jacobian(&scratch.placements, &model.shape, b, &contact.point, false));
         for (d, direction) in frame.iter().enumerate() {
             let row = &mut scratch.rows[3 * count + d];
             row.clear();
@@ -381,7 +391,8 @@ fn assemble_constraints(
         row.add(chain, &values, 1.0);
         scratch.problem.limit_target[j] = target_velocity(gap, beta, dt);
         scratch.limits[j] = LimitRow { joint, sign };
-        lambda[contact_rows + j] = if env.limit_warm_start[joint] * sign > 0.0 { env.limit_warm_start[joint].abs() } else { 0.0 };
+        lambda[contact_rows + j] =
+            if env.limit_warm_start[joint] * sign > 0.0 { env.limit_warm_start[joint].abs() } else { 0.0 };
     }
     scratch.problem.count = count;
     scratch.problem.limit_count = detected.limit_count;
@@ -526,7 +537,6 @@ fn report(config: &SimConfig, model: &ModelData, env: &mut EnvState, scratch: &S
 
 /// A base or joint speed above this [m/s, rad/s] counts as a diverged simulation (reset and reported like NaN).
 pub(crate) const DIVERGED_VELOCITY: f64 = 1.0e4;
-
 
 #[cfg(test)]
 mod tests {

@@ -11,7 +11,8 @@ use humanoid_dynamics::{NUM_JOINTS, NV};
 pub(crate) fn draw_environment_constants(config: &SimConfig, env: &mut EnvState) {
     let f = &config.friction;
     env.friction_coefficient = env.rng.uniform_range_f64(f.robot_range[0], f.robot_range[1]) * f.ground;
-    env.base_mass_offset = env.rng.uniform_range_f64(config.base_mass_offset_range[0], config.base_mass_offset_range[1]);
+    env.base_mass_offset =
+        env.rng.uniform_range_f64(config.base_mass_offset_range[0], config.base_mass_offset_range[1]);
     env.push_timer = env.rng.uniform_range_f64(config.pushes.interval[0], config.pushes.interval[1]);
 }
 
@@ -33,7 +34,11 @@ pub(crate) fn reset_env(config: &SimConfig, model: &ModelData, env: &mut EnvStat
         let (lo, hi) = (soft_lower[k], soft_upper[k]);
         let noise = env.rng.uniform_range_f64(-r.joint_position_noise, r.joint_position_noise);
         let noise = if config.locked_joints[k] { 0.0 } else { noise };
-        env.q[7 + k] = if config.locked_joints[k] { config.default_joint_pos[k] } else { (config.default_joint_pos[k] + noise).clamp(lo, hi) };
+        env.q[7 + k] = if config.locked_joints[k] {
+            config.default_joint_pos[k]
+        } else {
+            (config.default_joint_pos[k] + noise).clamp(lo, hi)
+        };
         let v_limit = soft_velocity[k];
         let rate = env.rng.uniform_range_f64(-r.joint_velocity_noise, r.joint_velocity_noise).clamp(-v_limit, v_limit);
         env.v[6 + k] = if config.locked_joints[k] { 0.0 } else { rate };

@@ -86,7 +86,13 @@ pub fn stand(config: SimConfig, seconds: f64) -> Result<StandingResult, SimError
 /// the onset is when the contact points have moved 5 mm along x on average. `None` if it never slides within
 /// `max_force`. (For the Coulomb model the onset is near `μ·m·g` as long as the robot does not tip first; choose a
 /// small `mu`.)
-pub fn slip_onset_force(config: SimConfig, mu: f64, settle: f64, ramp_rate: f64, max_force: f64) -> Result<Option<f64>, SimError> {
+pub fn slip_onset_force(
+    config: SimConfig,
+    mu: f64,
+    settle: f64,
+    ramp_rate: f64,
+    max_force: f64,
+) -> Result<Option<f64>, SimError> {
     let mut sim = Simulator::new(config, 1, 0)?;
     sim.set_base_mass_offset(0, 0.0)?;
     sim.set_friction_coefficient(0, mu)?;

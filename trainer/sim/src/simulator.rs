@@ -4,8 +4,8 @@ use crate::config::SimConfig;
 use crate::error::SimError;
 use crate::physics_step::{physics_step, ModelData, Scratch};
 use crate::reset::{clear_step_outputs, draw_environment_constants, reset_env, update_observables};
-use deterministic_rng::Rng;
 use crate::state::{AppliedImpulse, EnvState};
+use deterministic_rng::Rng;
 use humanoid_dynamics::{NQ, NUM_JOINTS, NV};
 use rayon::prelude::*;
 

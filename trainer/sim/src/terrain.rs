@@ -44,7 +44,13 @@ impl Heightfield {
     /// Stairs going up along +x: flat (height 0) for `x < start_x`, then a step of `step_height` \[m\] every
     /// `step_depth` \[m\]. A square of side `size` centred on the origin, samples every `cell_size` \[m\] (the edges of
     /// the steps are ramps one cell wide, from the bilinear interpolation).
-    pub fn stairs(size: f64, cell_size: f64, start_x: f64, step_depth: f64, step_height: f64) -> Result<Self, SimError> {
+    pub fn stairs(
+        size: f64,
+        cell_size: f64,
+        start_x: f64,
+        step_depth: f64,
+        step_height: f64,
+    ) -> Result<Self, SimError> {
         let n = Self::samples(size, cell_size)?;
         if !(step_depth.is_finite() && step_depth > 0.0 && step_height.is_finite() && start_x.is_finite()) {
             return Err(SimError::InvalidConfig(format!(
@@ -166,7 +172,10 @@ fn check_range(what: &str, r: [f64; 2], nonneg: bool) -> Result<(), SimError> {
     if r[0].is_finite() && r[1].is_finite() && r[0] <= r[1] && (!nonneg || r[0] >= 0.0) {
         Ok(())
     } else {
-        Err(SimError::InvalidConfig(format!("{what} = {r:?} (finite, low ≤ high{})", if nonneg { ", low ≥ 0" } else { "" })))
+        Err(SimError::InvalidConfig(format!(
+            "{what} = {r:?} (finite, low ≤ high{})",
+            if nonneg { ", low ≥ 0" } else { "" }
+        )))
     }
 }
 
@@ -224,7 +233,12 @@ impl Pattern {
             Pattern::PyramidStairs { step_height_range: [lo, hi], step_width, platform_width, inverted } => {
                 let rings = ((half_size / step_width).ceil() as usize + 2).min(1_000_000);
                 let rises = (0..rings).map(|_| rng.uniform_range_f64(lo, hi)).collect();
-                Drawn::Stairs { rises, step_width, half_platform: 0.5 * platform_width, sign: if inverted { 1.0 } else { -1.0 } }
+                Drawn::Stairs {
+                    rises,
+                    step_width,
+                    half_platform: 0.5 * platform_width,
+                    sign: if inverted { 1.0 } else { -1.0 },
+                }
             }
             Pattern::RandomGrid { grid_width, grid_height_range: [lo, hi], platform_width } => {
                 let h = rng.uniform_range_f64(lo, hi);
@@ -245,7 +259,9 @@ impl Drawn {
         let d = x.abs().max(y.abs());
         match self {
             Drawn::Flat => 0.0,
-            Drawn::Levels { levels, rng } => levels[((rng.uniform_f64() * levels.len() as f64) as usize).min(levels.len() - 1)],
+            Drawn::Levels { levels, rng } => {
+                levels[((rng.uniform_f64() * levels.len() as f64) as usize).min(levels.len() - 1)]
+            }
             Drawn::Stairs { rises, step_width, half_platform, sign } => {
                 if d < *half_platform {
                     return 0.0;
@@ -317,8 +333,14 @@ impl Heightfield {
             h = h.max(self.height_and_normal(x + dx * half_width, y + dy * half_width).0);
         }
         let index = |c: f64, o: f64, n: usize| ((c - o) / self.cell_size).clamp(0.0, (n - 1) as f64);
-        let (i0, i1) = (index(x - half_width, self.origin[0], self.num_x).ceil() as usize, index(x + half_width, self.origin[0], self.num_x).floor() as usize);
-        let (j0, j1) = (index(y - half_width, self.origin[1], self.num_y).ceil() as usize, index(y + half_width, self.origin[1], self.num_y).floor() as usize);
+        let (i0, i1) = (
+            index(x - half_width, self.origin[0], self.num_x).ceil() as usize,
+            index(x + half_width, self.origin[0], self.num_x).floor() as usize,
+        );
+        let (j0, j1) = (
+            index(y - half_width, self.origin[1], self.num_y).ceil() as usize,
+            index(y + half_width, self.origin[1], self.num_y).floor() as usize,
+        );
         for j in j0..=j1.max(j0).min(self.num_y - 1) {
             for i in i0..=i1.max(i0).min(self.num_x - 1) {
                 h = h.max(self.heights[j * self.num_x + i]);
@@ -377,7 +399,10 @@ impl Terrain {
                     )));
                 }
                 if !(f.cell_size.is_finite() && f.cell_size > 0.0 && f.origin.iter().all(|x| x.is_finite())) {
-                    return Err(SimError::InvalidConfig(format!("heightfield cell_size = {}, origin = {:?}", f.cell_size, f.origin)));
+                    return Err(SimError::InvalidConfig(format!(
+                        "heightfield cell_size = {}, origin = {:?}",
+                        f.cell_size, f.origin
+                    )));
                 }
                 if let Some(k) = f.heights.iter().position(|h| !h.is_finite()) {
                     return Err(SimError::InvalidConfig(format!("heightfield height {k} = {}", f.heights[k])));
@@ -430,18 +455,31 @@ mod tests {
         assert!(seen.iter().all(|&s| s), "every level drawn");
         assert_eq!(field, Heightfield::from_pattern(4.0, 0.1, &p, 7).unwrap(), "deterministic for a seed");
         assert!(field.max_height_within(0.0, 0.0, 0.3) >= field.height(0.0, 0.0));
-        assert!((Terrain::Heightfield(field).spawn_height(0.0, 0.0) - 0.06).abs() < 1e-12, "highest level under the feet");
+        assert!(
+            (Terrain::Heightfield(field).spawn_height(0.0, 0.0) - 0.06).abs() < 1e-12,
+            "highest level under the feet"
+        );
     }
 
     #[test]
     fn pyramid_stairs_step_down_from_the_platform() {
-        let p = Pattern::PyramidStairs { step_height_range: [0.05, 0.05], step_width: 0.3, platform_width: 3.0, inverted: false };
+        let p = Pattern::PyramidStairs {
+            step_height_range: [0.05, 0.05],
+            step_width: 0.3,
+            platform_width: 3.0,
+            inverted: false,
+        };
         let field = Heightfield::from_pattern(10.0, 0.05, &p, 1).unwrap();
         assert_eq!(field.height(0.0, 0.0), 0.0);
         assert_eq!(field.height(1.4, -1.4), 0.0);
         assert!((field.height(1.6, 0.3) + 0.05).abs() < 1e-12);
         assert!((field.height(-0.2, -2.2) + 0.15).abs() < 1e-12);
-        let pit = Pattern::PyramidStairs { step_height_range: [0.05, 0.08], step_width: 0.3, platform_width: 3.0, inverted: true };
+        let pit = Pattern::PyramidStairs {
+            step_height_range: [0.05, 0.08],
+            step_width: 0.3,
+            platform_width: 3.0,
+            inverted: true,
+        };
         let field = Heightfield::from_pattern(10.0, 0.05, &pit, 1).unwrap();
         let h = field.height(2.2, 0.0);
         assert!((0.15..=0.24).contains(&h), "{h}");
@@ -462,12 +500,21 @@ mod tests {
         let field = Heightfield::sectors(8.0, 0.1, &[Pattern::Flat, slope], 3).unwrap();
         assert_eq!(field.height(0.05, -3.0), 0.0);
         assert!((field.height(0.05, 3.0) + 0.4).abs() < 1e-12);
-        assert!(Pattern::RandomUniform { noise_range: [0.05, 0.02], noise_step: 0.02 }.validate().unwrap_err().to_string().contains("noise_range"));
-        assert!(Pattern::PyramidStairs { step_height_range: [0.05, 0.08], step_width: 0.0, platform_width: 3.0, inverted: false }
+        assert!(Pattern::RandomUniform { noise_range: [0.05, 0.02], noise_step: 0.02 }
             .validate()
             .unwrap_err()
             .to_string()
-            .contains("step_width"));
+            .contains("noise_range"));
+        assert!(Pattern::PyramidStairs {
+            step_height_range: [0.05, 0.08],
+            step_width: 0.0,
+            platform_width: 3.0,
+            inverted: false
+        }
+        .validate()
+        .unwrap_err()
+        .to_string()
+        .contains("step_width"));
     }
 
     #[test]

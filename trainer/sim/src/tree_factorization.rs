@@ -55,7 +55,10 @@ impl TreeShape {
             }
         }
         if let Some(&(s, e)) = chains.iter().find(|(s, e)| 6 + (e - s) > PATH_WIDTH) {
-            return Err(SimError::InvalidConfig(format!("a limb of {} joints is longer than the simulator supports", e - s)));
+            return Err(SimError::InvalidConfig(format!(
+                "a limb of {} joints is longer than the simulator supports",
+                e - s
+            )));
         }
         Ok(TreeShape { chain_start, chains })
     }

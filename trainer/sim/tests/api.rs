@@ -144,11 +144,8 @@ fn an_impulse_changes_the_momentum_by_its_value() {
     let local = humanoid_dynamics::BODY_COMS[0];
     let base_com = [q0[0] + c * local[0] - sn * local[1], q0[1] + sn * local[0] + c * local[1], q0[2] + local[2]];
     let r = [base_com[0] - com[0], base_com[1] - com[1], base_com[2] - com[2]];
-    let expected = [
-        r[1] * world[2] - r[2] * world[1],
-        r[2] * world[0] - r[0] * world[2],
-        r[0] * world[1] - r[1] * world[0] + 0.5,
-    ];
+    let expected =
+        [r[1] * world[2] - r[2] * world[1], r[2] * world[0] - r[0] * world[2], r[0] * world[1] - r[1] * world[0] + 0.5];
     for k in 0..3 {
         assert!((h[3 + k] - expected[k]).abs() < 1e-9, "angular {k}: {} vs {}", h[3 + k], expected[k]);
     }
@@ -184,7 +181,10 @@ fn random_pushes_come_every_two_to_four_seconds_and_survive_resets() {
 
 #[test]
 fn a_saved_state_resumes_exactly() {
-    let config = SimConfig { pushes: humanoid_sim::PushConfig { interval: [0.1, 0.2], ..SimConfig::default().pushes }, ..SimConfig::default() };
+    let config = SimConfig {
+        pushes: humanoid_sim::PushConfig { interval: [0.1, 0.2], ..SimConfig::default().pushes },
+        ..SimConfig::default()
+    };
     let mut a = Simulator::new(config.clone(), 6, 11).unwrap();
     let actions: Vec<f64> = (0..6 * 18).map(|i| 0.2 * ((i as f64) * 0.37).sin()).collect();
     for _ in 0..7 {
@@ -200,8 +200,7 @@ fn a_saved_state_resumes_exactly() {
     }
     assert_eq!(a.states(), b.states());
     // another configuration or size is refused, and leaves the simulator as it was
-    let mut other = SimConfig::default();
-    other.physics_dt = 0.004;
+    let other = SimConfig { physics_dt: 0.004, ..SimConfig::default() };
     let mut c = Simulator::new(other, 6, 1).unwrap();
     let before = c.states().to_vec();
     assert!(c.load_state(&bytes).is_err());

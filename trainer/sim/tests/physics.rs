@@ -3,8 +3,8 @@
 //! the friction cone, slip onset, terrain, and a million random physics steps without NaN.
 
 use humanoid_dynamics::{f64 as dynamics, NQ, NUM_JOINTS, NV, TOTAL_MASS};
-use humanoid_sim::Rng;
 use humanoid_sim::scenarios::{place_on_ground, slip_onset_force, stand, stiff_standing_config};
+use humanoid_sim::Rng;
 use humanoid_sim::{Heightfield, SimConfig, Simulator, Terrain};
 
 fn momentum(q: &[f64; NQ], v: &[f64; NV]) -> [f64; 6] {
@@ -187,10 +187,8 @@ fn slip_starts_near_mu_m_g() {
 
 #[test]
 fn standing_on_rough_ground_and_stairs_follows_the_field() {
-    let fields = [
-        Heightfield::rough(4.0, 0.05, 0.03, 2).unwrap(),
-        Heightfield::stairs(4.0, 0.02, -0.05, 0.3, 0.05).unwrap(),
-    ];
+    let fields =
+        [Heightfield::rough(4.0, 0.05, 0.03, 2).unwrap(), Heightfield::stairs(4.0, 0.02, -0.05, 0.3, 0.05).unwrap()];
     for field in fields {
         let terrain = Terrain::Heightfield(field);
         let mut config = stiff_standing_config();
@@ -231,8 +229,9 @@ fn a_million_random_physics_steps_give_no_nan() {
             *a = rng.uniform_range_f64(-1.0, 1.0);
         }
         sim.step(&actions).unwrap();
-        let done: Vec<usize> =
-            (0..num_envs).filter(|&i| sim.states()[i].any_illegal_contact() || sim.states()[i].episode_time >= 5.0).collect();
+        let done: Vec<usize> = (0..num_envs)
+            .filter(|&i| sim.states()[i].any_illegal_contact() || sim.states()[i].episode_time >= 5.0)
+            .collect();
         resets += done.len();
         sim.reset(&done).unwrap();
     }

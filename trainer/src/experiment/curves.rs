@@ -2,9 +2,9 @@
 //! (every run of a condition has the same samples per iteration, so iterations line up at equal environment
 //! steps), and each metric's mean over the last iterations per run, then mean ± std over seeds.
 
-use crate::figures::{save, Line, LineFigure, LinePanel};
 use super::RunState;
 use crate::evaluate::MeanStd;
+use crate::figures::{save, Line, LineFigure, LinePanel};
 use crate::progress::Progress;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -79,7 +79,13 @@ pub fn evaluate(
                     c.name.clone(),
                     serde_json::json!({"mean": m.mean, "std": m.std, "per_seed": finals, "seeds": series.len(), "iterations": len}),
                 );
-                lines.push(Line { label: format!("{} ({} seeds)", c.label, series.len()), colour: ci, points, band, dashed: false });
+                lines.push(Line {
+                    label: format!("{} ({} seeds)", c.label, series.len()),
+                    colour: ci,
+                    points,
+                    band,
+                    dashed: false,
+                });
             }
             if lines.is_empty() {
                 continue;
@@ -92,13 +98,23 @@ pub fn evaluate(
                 lines,
                 markers: Vec::new(),
             });
-            md.push_str(&format!("\n**{metric}**, {who}, mean of the last {final_window} iterations (mean ± std over seeds):\n\n"));
+            md.push_str(&format!(
+                "\n**{metric}**, {who}, mean of the last {final_window} iterations (mean ± std over seeds):\n\n"
+            ));
             md.push_str("| condition | value | seeds | iterations |\n|---|---:|---:|---:|\n");
             for c in &experiment.conditions {
                 if let Some(v) = table.get(&c.name) {
                     let seeds = v["seeds"].as_u64().unwrap_or(0) as usize;
-                    let m = MeanStd { mean: v["mean"].as_f64().unwrap_or(f64::NAN), std: v["std"].as_f64().unwrap_or(f64::NAN) };
-                    md.push_str(&format!("| {} | {} | {seeds} | {} |\n", c.label, super::report::fmt_ms(&m, seeds), v["iterations"]));
+                    let m = MeanStd {
+                        mean: v["mean"].as_f64().unwrap_or(f64::NAN),
+                        std: v["std"].as_f64().unwrap_or(f64::NAN),
+                    };
+                    md.push_str(&format!(
+                        "| {} | {} | {seeds} | {} |\n",
+                        c.label,
+                        super::report::fmt_ms(&m, seeds),
+                        v["iterations"]
+                    ));
                 }
             }
             per_role.insert(role.into(), serde_json::Value::Object(table));

@@ -186,7 +186,10 @@ impl Experiment {
         }
         let mut kinds = std::collections::BTreeSet::new();
         for e in &self.evaluations {
-            let kind = serde_json::to_value(e).ok().and_then(|v| v.get("kind").and_then(|k| k.as_str().map(String::from))).unwrap_or_default();
+            let kind = serde_json::to_value(e)
+                .ok()
+                .and_then(|v| v.get("kind").and_then(|k| k.as_str().map(String::from)))
+                .unwrap_or_default();
             if !kinds.insert(kind.clone()) {
                 return Err(format!(
                     "evaluation \"{kind}\" appears twice: each kind writes its own figures and section, so an experiment has at \
@@ -206,8 +209,12 @@ impl Experiment {
         }
         // Every run's settings must parse.
         for run in self.runs() {
-            crate::config::TrainConfig::from_json_with_overrides_on(crate::config::TrainConfig::cpu(), None, &run.overrides)
-                .map_err(|err| format!("run {}: {err}", run.name))?;
+            crate::config::TrainConfig::from_json_with_overrides_on(
+                crate::config::TrainConfig::cpu(),
+                None,
+                &run.overrides,
+            )
+            .map_err(|err| format!("run {}: {err}", run.name))?;
         }
         Ok(())
     }
@@ -262,7 +269,9 @@ pub fn select(runs: Vec<Run>, only: Option<&str>, shard: Option<&str>) -> Result
         runs.retain(|r| wanted.iter().any(|w| r.name == *w || r.condition == *w));
     }
     if let Some(shard) = shard {
-        let parsed = shard.split_once('/').and_then(|(i, n)| Some((i.trim().parse::<usize>().ok()?, n.trim().parse::<usize>().ok()?)));
+        let parsed = shard
+            .split_once('/')
+            .and_then(|(i, n)| Some((i.trim().parse::<usize>().ok()?, n.trim().parse::<usize>().ok()?)));
         let Some((i, n)) = parsed.filter(|(i, n)| *n >= 1 && (1..=*n).contains(i)) else {
             return Err(format!("--shard \"{shard}\": expected I/N with 1 ≤ I ≤ N, e.g. 2/4"));
         };

@@ -7,9 +7,9 @@
 //! before summing the two (so the summed samples are no longer from the same instants); here the sum is taken
 //! per instant and the distribution reported whole, with its quantiles.
 
-use crate::figures::{quantile, save, ViolinFigure};
 use super::report::{fmt_ms, play_env, PolicyRun};
 use crate::evaluate::MeanStd;
+use crate::figures::{quantile, save, ViolinFigure};
 use humanoid_sim::state::EnvState;
 use serde_json::json;
 use std::path::Path;
@@ -47,7 +47,8 @@ pub fn evaluate(
     command: [f64; 3],
     out: &Path,
 ) -> Result<(serde_json::Value, String), String> {
-    let mut pooled: Vec<(String, Vec<f64>)> = experiment.conditions.iter().map(|c| (c.name.clone(), Vec::new())).collect();
+    let mut pooled: Vec<(String, Vec<f64>)> =
+        experiment.conditions.iter().map(|c| (c.name.clone(), Vec::new())).collect();
     let mut per_run = serde_json::Map::new();
     let mut per_condition: Vec<(String, [f64; 4])> = Vec::new();
     for p in policies {
@@ -88,7 +89,10 @@ pub fn evaluate(
         .map(|(n, s)| (experiment.condition(&n).map_or(n.clone(), |c| c.label.clone()), s))
         .collect();
     let figure = ViolinFigure {
-        title: format!("|M_z,R + M_z,L| about p_ref while walking at {:.1} m/s ({envs} robots × {seconds} s per policy)", command[0]),
+        title: format!(
+            "|M_z,R + M_z,L| about p_ref while walking at {:.1} m/s ({envs} robots × {seconds} s per policy)",
+            command[0]
+        ),
         y_label: "vertical GRM [N·m]".into(),
         groups,
         size: (820, 460),
@@ -106,7 +110,14 @@ pub fn evaluate(
             continue;
         }
         let col: Vec<MeanStd> = (0..4).map(|k| MeanStd::of(&mine.iter().map(|v| v[k]).collect::<Vec<_>>())).collect();
-        md.push_str(&format!("| {} | {} | {} | {} | {} |\n", c.label, fmt_ms(&col[0], mine.len()), fmt_ms(&col[1], mine.len()), fmt_ms(&col[2], mine.len()), fmt_ms(&col[3], mine.len())));
+        md.push_str(&format!(
+            "| {} | {} | {} | {} | {} |\n",
+            c.label,
+            fmt_ms(&col[0], mine.len()),
+            fmt_ms(&col[1], mine.len()),
+            fmt_ms(&col[2], mine.len()),
+            fmt_ms(&col[3], mine.len())
+        ));
         cond_json.insert(c.name.clone(), json!({"mean": col[0].mean, "std": col[1].mean, "median": col[2].mean, "p95": col[3].mean, "p95_std_over_seeds": col[3].std}));
     }
     md.push_str("\n![vertical GRM](grm.png)\n");
@@ -121,7 +132,8 @@ mod tests {
     fn moment_about_the_sole_point() {
         // Right foot along x: heel at x = 0, toe at x = 0.15, so p_ref at x = 0.045. A lateral force of 10 N on
         // the toe (0.105 m ahead of p_ref) gives +1.05 N·m about z; the left foot carries nothing.
-        let mut st: EnvState = humanoid_sim::Simulator::new(humanoid_sim::SimConfig::default(), 1, 0).unwrap().states()[0].clone();
+        let mut st: EnvState =
+            humanoid_sim::Simulator::new(humanoid_sim::SimConfig::default(), 1, 0).unwrap().states()[0].clone();
         st.contact_positions = [[0.0, 0.0, 0.0], [0.15, 0.0, 0.0], [0.0, 0.3, 0.0], [0.15, 0.3, 0.0]];
         st.contact_forces = [[0.0; 3]; 4];
         st.contact_forces[1] = [0.0, 10.0, 100.0];

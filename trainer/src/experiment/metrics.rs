@@ -60,7 +60,8 @@ pub fn evaluate(
             "\n**{name}**, {envs} robots × {seconds} s per policy, deterministic, no noise or pushes; per condition mean ± std over \
              seeds of the per-run means over robots:\n\n| metric |"
         ));
-        let present: Vec<&super::Condition> = experiment.conditions.iter().filter(|c| values.iter().any(|v| v.0 == c.name)).collect();
+        let present: Vec<&super::Condition> =
+            experiment.conditions.iter().filter(|c| values.iter().any(|v| v.0 == c.name)).collect();
         for c in &present {
             md.push_str(&format!(" {} |", c.label));
         }
@@ -70,11 +71,16 @@ pub fn evaluate(
         let mut stats: Vec<(Vec<MeanStd>, usize)> = Vec::new();
         for c in &present {
             let mine: Vec<&Vec<f64>> = values.iter().filter(|v| v.0 == c.name).map(|v| &v.1).collect();
-            let col: Vec<MeanStd> = (0..METRICS.len()).map(|k| MeanStd::of(&mine.iter().map(|v| v[k]).collect::<Vec<_>>())).collect();
+            let col: Vec<MeanStd> =
+                (0..METRICS.len()).map(|k| MeanStd::of(&mine.iter().map(|v| v[k]).collect::<Vec<_>>())).collect();
             per_condition.insert(
                 c.name.clone(),
                 serde_json::Value::Object(
-                    METRICS.iter().zip(&col).map(|(m, s)| (m.0.to_string(), json!({"mean": s.mean, "std": s.std, "seeds": mine.len()}))).collect(),
+                    METRICS
+                        .iter()
+                        .zip(&col)
+                        .map(|(m, s)| (m.0.to_string(), json!({"mean": s.mean, "std": s.std, "seeds": mine.len()})))
+                        .collect(),
                 ),
             );
             stats.push((col, mine.len()));

@@ -54,7 +54,11 @@ impl RunState {
 
     fn of(run: &Run, runs_dir: &Path) -> Result<Self, String> {
         let dir = runs_dir.join(&run.name);
-        let config = crate::config::TrainConfig::from_json_with_overrides_on(crate::config::TrainConfig::cpu(), None, &run.overrides)?;
+        let config = crate::config::TrainConfig::from_json_with_overrides_on(
+            crate::config::TrainConfig::cpu(),
+            None,
+            &run.overrides,
+        )?;
         let checkpoint = crate::cli::newest_checkpoint(&dir);
         let iterations = checkpoint.as_deref().and_then(checkpoint_iteration).unwrap_or(0);
         Ok(RunState { run: run.clone(), dir, iterations, target: config.max_iterations, checkpoint })
@@ -96,7 +100,11 @@ pub fn run(args: &[String]) -> Result<(), String> {
     if name.starts_with("--") || name == "help" {
         return Err(USAGE.into());
     }
-    let o = Options::parse(rest, &["only", "shard", "runs", "results", "minutes"], &["train-only", "eval-only", "partial", "status"])?;
+    let o = Options::parse(
+        rest,
+        &["only", "shard", "runs", "results", "minutes"],
+        &["train-only", "eval-only", "partial", "status"],
+    )?;
     let mut extra = Vec::new();
     for kv in &o.overrides {
         if !kv.starts_with("threads=") {
@@ -108,11 +116,17 @@ pub fn run(args: &[String]) -> Result<(), String> {
         extra.push(kv.clone());
     }
     let experiment = Experiment::load(name)?;
-    let runs_dir = o.value("runs").map_or_else(|| PathBuf::from("runs/experiments"), PathBuf::from).join(&experiment.name);
-    let results_dir = o.value("results").map_or_else(|| PathBuf::from("trainer/results"), PathBuf::from).join(&experiment.name);
+    let runs_dir =
+        o.value("runs").map_or_else(|| PathBuf::from("runs/experiments"), PathBuf::from).join(&experiment.name);
+    let results_dir =
+        o.value("results").map_or_else(|| PathBuf::from("trainer/results"), PathBuf::from).join(&experiment.name);
     let selected = definition::select(experiment.runs(), o.value("only"), o.value("shard"))?;
     let minutes: f64 = match o.value("minutes") {
-        Some(m) => m.parse().ok().filter(|m: &f64| *m > 0.0).ok_or_else(|| format!("--minutes \"{m}\": expected a number > 0"))?,
+        Some(m) => m
+            .parse()
+            .ok()
+            .filter(|m: &f64| *m > 0.0)
+            .ok_or_else(|| format!("--minutes \"{m}\": expected a number > 0"))?,
         None => f64::INFINITY,
     };
     if o.has("train-only") && o.has("eval-only") {
@@ -126,7 +140,13 @@ pub fn run(args: &[String]) -> Result<(), String> {
                 r.name,
                 s.iterations,
                 s.target,
-                if s.finished() { "finished" } else if s.iterations > 0 { "interrupted (resumes)" } else { "not started" }
+                if s.finished() {
+                    "finished"
+                } else if s.iterations > 0 {
+                    "interrupted (resumes)"
+                } else {
+                    "not started"
+                }
             );
         }
         return Ok(());
@@ -157,7 +177,12 @@ pub fn run(args: &[String]) -> Result<(), String> {
         ));
     }
     if policies.is_empty() {
-        return Err(format!("no run of {} has a checkpoint in {} or {}", experiment.name, runs_dir.display(), results_dir.display()));
+        return Err(format!(
+            "no run of {} has a checkpoint in {} or {}",
+            experiment.name,
+            runs_dir.display(),
+            results_dir.display()
+        ));
     }
     report::evaluate_all(&experiment, &policies, &results_dir)
 }
@@ -201,7 +226,10 @@ fn train_runs(runs: &[Run], runs_dir: &Path, results_dir: &Path, minutes: f64, e
         args.extend(extra.iter().cloned());
         crate::cli::run(&args).map_err(|e| format!("run {}: {e}", r.name))?;
         if crate::cli::stop_requested() {
-            return Err(format!("stopped by a signal during {}: its newest checkpoint is saved; rerun to resume", r.name));
+            return Err(format!(
+                "stopped by a signal during {}: its newest checkpoint is saved; rerun to resume",
+                r.name
+            ));
         }
     }
     Ok(())

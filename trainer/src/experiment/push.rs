@@ -2,9 +2,9 @@
 //! its split into base, legs and arms while walking; and the response to an angular impulse on the base
 //! (per-limb `k̇_z`, the joints' deviation from the same robots undisturbed, the time to get back on that gait).
 
-use crate::figures::{save, Line, LineFigure, LinePanel};
 use super::report::{fmt_ms, play_env, PolicyRun};
 use crate::evaluate::{Actor, MeanStd};
+use crate::figures::{save, Line, LineFigure, LinePanel};
 use crate::task::momentum::cam_decomposition;
 use serde_json::json;
 use std::path::Path;
@@ -71,19 +71,33 @@ pub fn cam_trace(
         let shown = (seconds - 4.0).max(0.0);
         let ci = experiment.conditions.iter().position(|c| c.name == p.state.run.condition).unwrap_or(k);
         let label = experiment.condition(&p.state.run.condition).map_or(p.state.run.name.clone(), |c| c.label.clone());
-        let first_seed = policies.iter().find(|q| q.state.run.condition == p.state.run.condition).map(|q| q.state.run.seed) == Some(p.state.run.seed);
+        let first_seed =
+            policies.iter().find(|q| q.state.run.condition == p.state.run.condition).map(|q| q.state.run.seed)
+                == Some(p.state.run.seed);
         if first_seed {
             whole.push(Line {
                 label: format!("{label}: k_z"),
                 colour: ci,
-                points: rec.parts.iter().enumerate().filter(|(i, _)| t(*i) >= shown).map(|(i, r)| (t(i), r[0].iter().sum())).collect(),
+                points: rec
+                    .parts
+                    .iter()
+                    .enumerate()
+                    .filter(|(i, _)| t(*i) >= shown)
+                    .map(|(i, r)| (t(i), r[0].iter().sum()))
+                    .collect(),
                 ..Default::default()
             });
             if reference_line.is_none() && p.config.variant.is_multi_agent() {
                 reference_line = Some(Line {
                     label: "reference k_z (A_G v_cmd)".into(),
                     colour: 7,
-                    points: rec.reference0.iter().enumerate().filter(|(i, _)| t(*i) >= shown).map(|(i, &r)| (t(i), r)).collect(),
+                    points: rec
+                        .reference0
+                        .iter()
+                        .enumerate()
+                        .filter(|(i, _)| t(*i) >= shown)
+                        .map(|(i, &r)| (t(i), r))
+                        .collect(),
                     dashed: true,
                     ..Default::default()
                 });
@@ -97,13 +111,25 @@ pub fn cam_trace(
                     .map(|j| Line {
                         label: names[j].into(),
                         colour: [0, 1, 2][j],
-                        points: rec.parts.iter().enumerate().filter(|(i, _)| t(*i) >= shown).map(|(i, r)| (t(i), r[0][j])).collect(),
+                        points: rec
+                            .parts
+                            .iter()
+                            .enumerate()
+                            .filter(|(i, _)| t(*i) >= shown)
+                            .map(|(i, r)| (t(i), r[0][j]))
+                            .collect(),
                         ..Default::default()
                     })
                     .chain(std::iter::once(Line {
                         label: "legs + arms".into(),
                         colour: 3,
-                        points: rec.parts.iter().enumerate().filter(|(i, _)| t(*i) >= shown).map(|(i, r)| (t(i), r[0][1] + r[0][2])).collect(),
+                        points: rec
+                            .parts
+                            .iter()
+                            .enumerate()
+                            .filter(|(i, _)| t(*i) >= shown)
+                            .map(|(i, r)| (t(i), r[0][1] + r[0][2]))
+                            .collect(),
                         dashed: true,
                         ..Default::default()
                     }))
@@ -122,7 +148,11 @@ pub fn cam_trace(
             let all: Vec<f64> = after
                 .iter()
                 .zip(reference)
-                .flat_map(|(s, &k)| s.iter().map(move |r| crate::task::rewards::negsqrd_exp((k - (r[0] + r[1] + r[2])) / (1.0 + k.abs()), 0.5)))
+                .flat_map(|(s, &k)| {
+                    s.iter().map(move |r| {
+                        crate::task::rewards::negsqrd_exp((k - (r[0] + r[1] + r[2])) / (1.0 + k.abs()), 0.5)
+                    })
+                })
                 .collect();
             all.iter().sum::<f64>() / all.len().max(1) as f64
         };
@@ -145,7 +175,8 @@ pub fn cam_trace(
             p.state.run.name.clone(),
             json!({"rms_total": total, "rms_error_to_reference": error, "rms_legs": legs, "rms_arms": arms, "base_on_legs_slope": base_slope, "arms_on_legs_slope": arm_slope, "tracking_cam_fraction": tracking}),
         );
-        per_condition.push((p.state.run.condition.clone(), [total, error, legs, arms, base_slope, arm_slope, tracking]));
+        per_condition
+            .push((p.state.run.condition.clone(), [total, error, legs, arms, base_slope, arm_slope, tracking]));
     }
     let mut lines = whole;
     if let Some(r) = reference_line {
@@ -353,7 +384,13 @@ fn respond(p: &PolicyRun, s: &PushSetup) -> Result<(Response, f64), String> {
     for i in 0..n {
         r.final_deviation[i] = deviation_over_last_stride(i, 0);
         let s = stride as isize;
-        let (best, shift) = (-s..=s).map(|d| (deviation_over_last_stride(i, d), d)).fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a });
+        let (best, shift) = (-s..=s).map(|d| (deviation_over_last_stride(i, d), d)).fold((f64::INFINITY, 0), |a, b| {
+            if b.0 < a.0 {
+                b
+            } else {
+                a
+            }
+        });
         r.shifted_deviation[i] = best;
         r.best_shift[i] = shift as f64;
         let j = (i + 1) % n;
@@ -407,7 +444,12 @@ fn respond(p: &PolicyRun, s: &PushSetup) -> Result<(Response, f64), String> {
 }
 
 /// The push-response evaluation (figure `push_response`).
-pub fn evaluate(experiment: &super::Experiment, policies: &[PolicyRun], s: &PushSetup, out: &Path) -> Result<(serde_json::Value, String), String> {
+pub fn evaluate(
+    experiment: &super::Experiment,
+    policies: &[PolicyRun],
+    s: &PushSetup,
+    out: &Path,
+) -> Result<(serde_json::Value, String), String> {
     let mut panels = Vec::new();
     let mut deviation_lines = Vec::new();
     let mut velocity_lines = Vec::new();
@@ -415,36 +457,62 @@ pub fn evaluate(experiment: &super::Experiment, policies: &[PolicyRun], s: &Push
     let mut per_condition: Vec<(String, [f64; 10])> = Vec::new();
     let window = (s.push_time - 0.5, s.push_time + 2.5);
     for (k, p) in policies.iter().enumerate() {
-        eprintln!("push response: {} ({} robots, {:?} N·m·s at {} s)", p.state.run.name, s.envs, s.impulse, s.push_time);
+        eprintln!(
+            "push response: {} ({} robots, {:?} N·m·s at {} s)",
+            p.state.run.name, s.envs, s.impulse, s.push_time
+        );
         let (r, dt) = respond(p, s)?;
         let t = |i: usize| (i + 1) as f64 * dt;
         let in_window = |i: &usize| (window.0..=window.1).contains(&t(*i));
         let ci = experiment.conditions.iter().position(|c| c.name == p.state.run.condition).unwrap_or(k);
         let label = experiment.condition(&p.state.run.condition).map_or(p.state.run.name.clone(), |c| c.label.clone());
         let rate = |j: usize| -> Vec<(f64, f64)> {
-            (1..r.mean_parts.len()).filter(in_window).map(|i| (t(i), (r.mean_parts[i][j] - r.mean_parts[i - 1][j]) / dt)).collect()
+            (1..r.mean_parts.len())
+                .filter(in_window)
+                .map(|i| (t(i), (r.mean_parts[i][j] - r.mean_parts[i - 1][j]) / dt))
+                .collect()
         };
         let names = ["base", "legs", "arms"];
         panels.push(LinePanel {
             title: format!("{label} ({}): per-limb rate of world-z CAM, mean over {} robots", p.state.run.name, s.envs),
             x_label: "time [s]".into(),
             y_label: "dk_z/dt [N·m]".into(),
-            lines: (0..3).map(|j| Line { label: names[j].into(), colour: j, points: rate(j), ..Default::default() }).collect(),
+            lines: (0..3)
+                .map(|j| Line { label: names[j].into(), colour: j, points: rate(j), ..Default::default() })
+                .collect(),
             markers: vec![(s.push_time, "push".into())],
         });
         let from_push = |i: &usize| in_window(i) && t(*i) > s.push_time;
         velocity_lines.push(Line {
             label: format!("{label} ({})", p.state.run.name),
             colour: ci,
-            points: r.velocity_deviation.iter().enumerate().filter(|(i, _)| from_push(i)).map(|(i, m)| (t(i), m.mean)).collect(),
-            band: r.velocity_deviation.iter().enumerate().filter(|(i, _)| from_push(i)).map(|(i, m)| (t(i), m.mean - m.std, m.mean + m.std)).collect(),
+            points: r
+                .velocity_deviation
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| from_push(i))
+                .map(|(i, m)| (t(i), m.mean))
+                .collect(),
+            band: r
+                .velocity_deviation
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| from_push(i))
+                .map(|(i, m)| (t(i), m.mean - m.std, m.mean + m.std))
+                .collect(),
             dashed: false,
         });
         deviation_lines.push(Line {
             label: format!("{label} ({})", p.state.run.name),
             colour: ci,
             points: r.deviation.iter().enumerate().filter(|(i, _)| in_window(i)).map(|(i, m)| (t(i), m.mean)).collect(),
-            band: r.deviation.iter().enumerate().filter(|(i, _)| in_window(i)).map(|(i, m)| (t(i), m.mean - m.std, m.mean + m.std)).collect(),
+            band: r
+                .deviation
+                .iter()
+                .enumerate()
+                .filter(|(i, _)| in_window(i))
+                .map(|(i, m)| (t(i), m.mean - m.std, m.mean + m.std))
+                .collect(),
             dashed: false,
         });
         let finite = |x: &[f64]| x.iter().copied().filter(|x| x.is_finite()).collect::<Vec<f64>>();
@@ -472,7 +540,18 @@ pub fn evaluate(experiment: &super::Experiment, policies: &[PolicyRun], s: &Push
         );
         per_condition.push((
             p.state.run.condition.clone(),
-            [vel.mean, fall_rate, peak.mean, heading.mean, final_dev.mean, corr, rec.mean, shifted.mean, shift.mean, between.mean],
+            [
+                vel.mean,
+                fall_rate,
+                peak.mean,
+                heading.mean,
+                final_dev.mean,
+                corr,
+                rec.mean,
+                shifted.mean,
+                shift.mean,
+                between.mean,
+            ],
         ));
     }
     panels.push(LinePanel {

@@ -37,7 +37,12 @@ pub fn fmt_ms(m: &MeanStd, seeds: usize) -> String {
 
 /// The play-condition environment (no noise, pushes or randomisation; see [`play_config`]) of `envs` robots
 /// for `seconds` at `command` (`None`: the training commands), with the run's policies loaded.
-pub fn play_env(p: &PolicyRun, envs: usize, seconds: f64, command: Option<[f64; 3]>) -> Result<(HumanoidEnv, Policies), String> {
+pub fn play_env(
+    p: &PolicyRun,
+    envs: usize,
+    seconds: f64,
+    command: Option<[f64; 3]>,
+) -> Result<(HumanoidEnv, Policies), String> {
     let mut config = p.config.clone();
     play_config(&mut config, envs, seconds, command);
     play_env_with(p, &config)
@@ -90,14 +95,21 @@ pub const RESUME_FILE: &str = "resume.json";
 pub fn seed_from_results(run: &super::Run, runs_dir: &Path, results_dir: &Path) -> Result<(), String> {
     let kept = results_dir.join("policies").join(&run.name);
     let resume = kept.join(RESUME_FILE);
-    let Some(meta) = std::fs::read_to_string(kept.join("run.json")).ok().and_then(|t| serde_json::from_str::<RunMeta>(&t).ok()) else {
+    let Some(meta) =
+        std::fs::read_to_string(kept.join("run.json")).ok().and_then(|t| serde_json::from_str::<RunMeta>(&t).ok())
+    else {
         return Ok(());
     };
     let here = RunState::of(run, runs_dir)?;
     if !resume.is_file() || meta.iterations <= here.iterations {
         return Ok(());
     }
-    eprintln!("{}: continuing from the results folder's iteration {} ({})", run.name, meta.iterations, resume.display());
+    eprintln!(
+        "{}: continuing from the results folder's iteration {} ({})",
+        run.name,
+        meta.iterations,
+        resume.display()
+    );
     std::fs::create_dir_all(&here.dir).map_err(|e| format!("creating {}: {e}", here.dir.display()))?;
     copy(&resume, &here.dir.join(format!("model_{}.json", meta.iterations)))?;
     copy(&resume, &here.dir.join("model_latest.json"))?;
@@ -113,7 +125,8 @@ pub fn gather(experiment: &Experiment, runs_dir: &Path, results_dir: &Path) -> R
         let src = RunState::of(&run, runs_dir)?;
         let dir = results_dir.join("policies").join(&run.name);
         let meta_path = dir.join("run.json");
-        let meta: Option<RunMeta> = std::fs::read_to_string(&meta_path).ok().and_then(|t| serde_json::from_str(&t).ok());
+        let meta: Option<RunMeta> =
+            std::fs::read_to_string(&meta_path).ok().and_then(|t| serde_json::from_str(&t).ok());
         let kept = meta.as_ref().map_or(0, |m| m.iterations);
         if let Some(ck) = src.checkpoint.as_ref().filter(|_| src.iterations > kept) {
             eprintln!("{}: keeping iteration {} in {}", run.name, src.iterations, dir.display());
@@ -135,17 +148,26 @@ pub fn gather(experiment: &Experiment, runs_dir: &Path, results_dir: &Path) -> R
             } else {
                 copy(ck, &resume)?;
             }
-            let m = RunMeta { iterations: src.iterations, target: src.target, total_env_steps: compact.total_env_steps };
+            let m =
+                RunMeta { iterations: src.iterations, target: src.target, total_env_steps: compact.total_env_steps };
             let text = serde_json::to_string_pretty(&m).map_err(|e| e.to_string())?;
             std::fs::write(&meta_path, text).map_err(|e| format!("writing {}: {e}", meta_path.display()))?;
         }
-        let Some(meta) = std::fs::read_to_string(&meta_path).ok().and_then(|t| serde_json::from_str::<RunMeta>(&t).ok()) else {
+        let Some(meta) =
+            std::fs::read_to_string(&meta_path).ok().and_then(|t| serde_json::from_str::<RunMeta>(&t).ok())
+        else {
             continue;
         };
         let checkpoint = dir.join("model.json");
         let config = crate::cli::config_beside(&checkpoint)?;
         out.push(PolicyRun {
-            state: RunState { run, dir, iterations: meta.iterations, target: meta.target.max(src.target), checkpoint: Some(checkpoint.clone()) },
+            state: RunState {
+                run,
+                dir,
+                iterations: meta.iterations,
+                target: meta.target.max(src.target),
+                checkpoint: Some(checkpoint.clone()),
+            },
             config,
             checkpoint,
         });
@@ -157,16 +179,34 @@ pub fn gather(experiment: &Experiment, runs_dir: &Path, results_dir: &Path) -> R
 pub fn evaluate_all(experiment: &Experiment, policies: &[PolicyRun], results_dir: &Path) -> Result<(), String> {
     std::fs::create_dir_all(results_dir).map_err(|e| format!("creating {}: {e}", results_dir.display()))?;
     let definition = serde_json::to_string_pretty(experiment).map_err(|e| e.to_string())?;
-    std::fs::write(results_dir.join("experiment.json"), definition + "\n").map_err(|e| format!("writing experiment.json: {e}"))?;
+    std::fs::write(results_dir.join("experiment.json"), definition + "\n")
+        .map_err(|e| format!("writing experiment.json: {e}"))?;
     let mut runs_csv = String::from("run,condition,seed,iterations,target,finished,total_env_steps\n");
-    let mut runs_md = String::from("| run | condition | seed | iterations | environment steps |\n|---|---|---:|---:|---:|\n");
+    let mut runs_md =
+        String::from("| run | condition | seed | iterations | environment steps |\n|---|---|---:|---:|---:|\n");
     let mut runs_json = Vec::new();
     for p in policies {
         let s = &p.state;
         let steps = p.config.num_envs as u64 * p.config.steps_per_env as u64 * s.iterations as u64;
-        runs_csv.push_str(&format!("{},{},{},{},{},{},{}\n", s.run.name, s.run.condition, s.run.seed, s.iterations, s.target, s.finished(), steps));
+        runs_csv.push_str(&format!(
+            "{},{},{},{},{},{},{}\n",
+            s.run.name,
+            s.run.condition,
+            s.run.seed,
+            s.iterations,
+            s.target,
+            s.finished(),
+            steps
+        ));
         let mark = if s.finished() { String::new() } else { format!(" of {} (**unfinished**)", s.target) };
-        runs_md.push_str(&format!("| {} | {} | {} | {}{mark} | {:.1} M |\n", s.run.name, s.run.condition, s.run.seed, s.iterations, steps as f64 / 1e6));
+        runs_md.push_str(&format!(
+            "| {} | {} | {} | {}{mark} | {:.1} M |\n",
+            s.run.name,
+            s.run.condition,
+            s.run.seed,
+            s.iterations,
+            steps as f64 / 1e6
+        ));
         runs_json.push(json!({"run": s.run.name, "condition": s.run.condition, "seed": s.run.seed, "iterations": s.iterations, "target": s.target, "finished": s.finished(), "env_steps": steps}));
     }
     std::fs::write(results_dir.join("runs.csv"), runs_csv).map_err(|e| format!("writing runs.csv: {e}"))?;
@@ -182,7 +222,12 @@ pub fn evaluate_all(experiment: &Experiment, policies: &[PolicyRun], results_dir
          unfinished run also keeps its full checkpoint there (`resume.json`), from which the command above continues it.\n\n",
     );
     md.push_str(&runs_md);
-    let absent: Vec<String> = experiment.runs().into_iter().filter(|r| !policies.iter().any(|p| p.state.run.name == r.name)).map(|r| r.name).collect();
+    let absent: Vec<String> = experiment
+        .runs()
+        .into_iter()
+        .filter(|r| !policies.iter().any(|p| p.state.run.name == r.name))
+        .map(|r| r.name)
+        .collect();
     if !absent.is_empty() {
         md.push_str(&format!(
             "\nNot trained yet, so missing from every table and figure below: {} (`trainer experiment {} --only RUN` trains one).\n",
@@ -191,7 +236,9 @@ pub fn evaluate_all(experiment: &Experiment, policies: &[PolicyRun], results_dir
         ));
     }
     if policies.iter().any(|p| !p.state.finished()) {
-        md.push_str("\nUnfinished runs are evaluated at their newest checkpoint (`--partial`); their numbers are not final.\n");
+        md.push_str(
+            "\nUnfinished runs are evaluated at their newest checkpoint (`--partial`); their numbers are not final.\n",
+        );
     }
     let mut evaluations = Vec::new();
     for e in &experiment.evaluations {
@@ -200,20 +247,36 @@ pub fn evaluate_all(experiment: &Experiment, policies: &[PolicyRun], results_dir
                 let states: Vec<RunState> = policies.iter().map(|p| p.state.clone()).collect();
                 ("Learning curves", super::curves::evaluate(experiment, &states, metrics, *final_window, results_dir)?)
             }
-            Evaluation::PolicyMetrics { envs, seconds, commands } => {
-                ("Policy metrics over all robots", super::metrics::evaluate(experiment, policies, *envs, *seconds, commands)?)
-            }
-            Evaluation::CamTrace { envs, seconds, command } => {
-                ("Vertical CAM: whole body against the reference, and by limbs", super::push::cam_trace(experiment, policies, *envs, *seconds, *command, results_dir)?)
-            }
-            Evaluation::Grm { envs, seconds, warmup, command } => {
-                ("Vertical ground-reaction moment", super::grm::evaluate(experiment, policies, *envs, *seconds, *warmup, *command, results_dir)?)
-            }
+            Evaluation::PolicyMetrics { envs, seconds, commands } => (
+                "Policy metrics over all robots",
+                super::metrics::evaluate(experiment, policies, *envs, *seconds, commands)?,
+            ),
+            Evaluation::CamTrace { envs, seconds, command } => (
+                "Vertical CAM: whole body against the reference, and by limbs",
+                super::push::cam_trace(experiment, policies, *envs, *seconds, *command, results_dir)?,
+            ),
+            Evaluation::Grm { envs, seconds, warmup, command } => (
+                "Vertical ground-reaction moment",
+                super::grm::evaluate(experiment, policies, *envs, *seconds, *warmup, *command, results_dir)?,
+            ),
             Evaluation::PushResponse { envs, seconds, push_time, impulse, command } => (
                 "Push response",
-                super::push::evaluate(experiment, policies, &super::push::PushSetup { envs: *envs, seconds: *seconds, push_time: *push_time, impulse: *impulse, command: *command }, results_dir)?,
+                super::push::evaluate(
+                    experiment,
+                    policies,
+                    &super::push::PushSetup {
+                        envs: *envs,
+                        seconds: *seconds,
+                        push_time: *push_time,
+                        impulse: *impulse,
+                        command: *command,
+                    },
+                    results_dir,
+                )?,
             ),
-            Evaluation::Survival { .. } => ("Survival grid", super::survival::evaluate(experiment, policies, e, results_dir)?),
+            Evaluation::Survival { .. } => {
+                ("Survival grid", super::survival::evaluate(experiment, policies, e, results_dir)?)
+            }
         };
         md.push_str(&format!("\n## {title}\n{}\n", result.1));
         evaluations.push(json!({"evaluation": e, "result": result.0}));

@@ -10,9 +10,9 @@
 //! `100·|ours only| / (|ours only| + |both|)`; the plain survival rates and success-set areas are reported too.
 
 use super::definition::{Evaluation, ImpulseKind};
-use crate::figures::{save, HeatMap, HeatMapFigure};
 use super::report::{play_env_with, PolicyRun};
 use crate::evaluate::play_config;
+use crate::figures::{save, HeatMap, HeatMapFigure};
 use serde_json::json;
 use std::path::Path;
 
@@ -22,7 +22,15 @@ fn lattice(k: usize, max: f64, i: usize) -> f64 {
 }
 
 /// Survival rate per cell, `rates[iy][ix]`.
-pub fn survival_map(p: &PolicyRun, grid: usize, max: f64, kind: ImpulseKind, cycles: usize, steps: usize, push_step: usize) -> Result<Vec<Vec<f64>>, String> {
+pub fn survival_map(
+    p: &PolicyRun,
+    grid: usize,
+    max: f64,
+    kind: ImpulseKind,
+    cycles: usize,
+    steps: usize,
+    push_step: usize,
+) -> Result<Vec<Vec<f64>>, String> {
     let mut config = p.config.clone();
     let n = grid * grid;
     let dt = crate::env::sim_config(&config)?.policy_dt();
@@ -59,7 +67,12 @@ pub fn survival_map(p: &PolicyRun, grid: usize, max: f64, kind: ImpulseKind, cyc
         for i in 0..n {
             survived[i] += usize::from(alive[i]);
         }
-        eprintln!("survival {}: cycle {}/{cycles}: {} of {n} survived", p.state.run.name, cycle + 1, alive.iter().filter(|&&a| a).count());
+        eprintln!(
+            "survival {}: cycle {}/{cycles}: {} of {n} survived",
+            p.state.run.name,
+            cycle + 1,
+            alive.iter().filter(|&&a| a).count()
+        );
     }
     Ok((0..grid).map(|iy| (0..grid).map(|ix| survived[iy * grid + ix] as f64 / cycles as f64).collect()).collect())
 }
@@ -83,10 +96,24 @@ pub fn blur(map: &[Vec<f64>], sigma: f64) -> Vec<Vec<f64>> {
     };
     let (ny, nx) = (map.len() as isize, map.first().map_or(0, Vec::len) as isize);
     let along_x: Vec<Vec<f64>> = (0..ny)
-        .map(|y| (0..nx).map(|x| (-radius..=radius).zip(&w).map(|(d, wd)| wd * map[y as usize][reflect(x + d, nx)]).sum::<f64>() / total).collect())
+        .map(|y| {
+            (0..nx)
+                .map(|x| {
+                    (-radius..=radius).zip(&w).map(|(d, wd)| wd * map[y as usize][reflect(x + d, nx)]).sum::<f64>()
+                        / total
+                })
+                .collect()
+        })
         .collect();
     (0..ny)
-        .map(|y| (0..nx).map(|x| (-radius..=radius).zip(&w).map(|(d, wd)| wd * along_x[reflect(y + d, ny)][x as usize]).sum::<f64>() / total).collect())
+        .map(|y| {
+            (0..nx)
+                .map(|x| {
+                    (-radius..=radius).zip(&w).map(|(d, wd)| wd * along_x[reflect(y + d, ny)][x as usize]).sum::<f64>()
+                        / total
+                })
+                .collect()
+        })
         .collect()
 }
 
@@ -120,7 +147,8 @@ pub fn upsample(map: &[Vec<f64>], factor: usize) -> Vec<Vec<f64>> {
 /// The released success-set comparison of `ours` against `baseline`: `(ratio %, |ours only|, |both|,
 /// |baseline only|)` in upsampled cells.
 pub fn success_set_ratio(ours: &[Vec<f64>], baseline: &[Vec<f64>]) -> (f64, usize, usize, usize) {
-    let set = |m: &[Vec<f64>]| -> Vec<bool> { upsample(&blur(m, 0.7), 2).into_iter().flatten().map(|v| v > 0.45).collect() };
+    let set =
+        |m: &[Vec<f64>]| -> Vec<bool> { upsample(&blur(m, 0.7), 2).into_iter().flatten().map(|v| v > 0.45).collect() };
     let (a, b) = (set(ours), set(baseline));
     let only_a = a.iter().zip(&b).filter(|(x, y)| **x && !**y).count();
     let both = a.iter().zip(&b).filter(|(x, y)| **x && **y).count();
@@ -130,7 +158,12 @@ pub fn success_set_ratio(ours: &[Vec<f64>], baseline: &[Vec<f64>]) -> (f64, usiz
 }
 
 /// The survival evaluation (figure `survival_<kind>`).
-pub fn evaluate(experiment: &super::Experiment, policies: &[PolicyRun], e: &Evaluation, out: &Path) -> Result<(serde_json::Value, String), String> {
+pub fn evaluate(
+    experiment: &super::Experiment,
+    policies: &[PolicyRun],
+    e: &Evaluation,
+    out: &Path,
+) -> Result<(serde_json::Value, String), String> {
     let Evaluation::Survival { grid, max, impulse, cycles, steps, push_step, condition, baseline } = e else {
         return Err("survival::evaluate needs a survival evaluation".into());
     };
@@ -145,14 +178,22 @@ pub fn evaluate(experiment: &super::Experiment, policies: &[PolicyRun], e: &Eval
         let m = survival_map(p, *grid, *max, *impulse, *cycles, *steps, *push_step)?;
         let mean = m.iter().flatten().sum::<f64>() / (grid * grid) as f64;
         let area = m.iter().flatten().filter(|&&v| v >= 0.5).count() as f64 / (grid * grid) as f64;
-        per_run.insert(p.state.run.name.clone(), json!({"mean_survival": mean, "area_survival_at_least_half": area, "map": m}));
+        per_run.insert(
+            p.state.run.name.clone(),
+            json!({"mean_survival": mean, "area_survival_at_least_half": area, "map": m}),
+        );
         maps.push((p, m, mean, area));
     }
     let figure = HeatMapFigure {
         maps: maps
             .iter()
             .map(|(p, m, mean, _)| HeatMap {
-                title: format!("{} ({}): mean {:.2}", experiment.condition(&p.state.run.condition).map_or("?", |c| c.label.as_str()), p.state.run.name, mean),
+                title: format!(
+                    "{} ({}): mean {:.2}",
+                    experiment.condition(&p.state.run.condition).map_or("?", |c| c.label.as_str()),
+                    p.state.run.name,
+                    mean
+                ),
                 values: m.clone(),
                 x_range: (-max, *max),
                 y_range: (-max, *max),
@@ -171,11 +212,19 @@ pub fn evaluate(experiment: &super::Experiment, policies: &[PolicyRun], e: &Eval
         *push_step as f64 * maps.first().map_or(Ok(0.02), |m| crate::env::sim_config(&m.0.config).map(|s| s.policy_dt()))?
     );
     for (p, _, mean, area) in &maps {
-        md.push_str(&format!("| {} | {} | {:.3} | {:.1} % |\n", p.state.run.name, p.state.run.condition, mean, 100.0 * area));
+        md.push_str(&format!(
+            "| {} | {} | {:.3} | {:.1} % |\n",
+            p.state.run.name,
+            p.state.run.condition,
+            mean,
+            100.0 * area
+        ));
     }
     let mut pairs = Vec::new();
     for (po, mo, _, ao) in maps.iter().filter(|m| m.0.state.run.condition == *condition) {
-        for (pb, mb, _, ab) in maps.iter().filter(|m| m.0.state.run.condition == *baseline && m.0.state.run.seed == po.state.run.seed) {
+        for (pb, mb, _, ab) in
+            maps.iter().filter(|m| m.0.state.run.condition == *baseline && m.0.state.run.seed == po.state.run.seed)
+        {
             let (ratio, only_ours, both, only_base) = success_set_ratio(mo, mb);
             md.push_str(&format!(
                 "\nSuccess-set ratio {} vs {} (seed {}): **{ratio:.1} %** (upsampled cells: ours only {only_ours}, both {both}, \

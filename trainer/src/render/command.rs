@@ -72,7 +72,11 @@ impl RenderRequest {
         let positive = |name: &str, default: u32| -> Result<u32, String> {
             match o.value(name) {
                 None => Ok(default),
-                Some(v) => v.parse::<u32>().ok().filter(|&x| x > 0).ok_or_else(|| format!("--{name} \"{v}\": expected a whole number > 0")),
+                Some(v) => v
+                    .parse::<u32>()
+                    .ok()
+                    .filter(|&x| x > 0)
+                    .ok_or_else(|| format!("--{name} \"{v}\": expected a whole number > 0")),
             }
         };
         let fps = positive("fps", 25)?;
@@ -83,9 +87,22 @@ impl RenderRequest {
             return Err("nothing to write: give --gif FILE.gif and/or --rerun FILE.rrd".into());
         }
         if rerun.is_some() && !cfg!(feature = "rerun") {
-            return Err("--rerun needs the optional feature: cargo run --release -p trainer --features rerun -- render ...".into());
+            return Err(
+                "--rerun needs the optional feature: cargo run --release -p trainer --features rerun -- render ..."
+                    .into(),
+            );
         }
-        Ok(RenderRequest { checkpoint, compare, seconds, command, gif, rerun, fps, width, label: o.value("label").map(String::from) })
+        Ok(RenderRequest {
+            checkpoint,
+            compare,
+            seconds,
+            command,
+            gif,
+            rerun,
+            fps,
+            width,
+            label: o.value("label").map(String::from),
+        })
     }
 }
 
@@ -128,7 +145,9 @@ pub fn roll_out(source: &Source, setup: &Path, request: &RenderRequest, record: 
             let label = format!("{} (it. {})", label_of(p), policies.iteration);
             (Box::new(policies), label, label_of(p))
         }
-        Source::ZeroAction => (Box::new(ZeroAction), "zero action (default pose)".to_string(), "zero_action".to_string()),
+        Source::ZeroAction => {
+            (Box::new(ZeroAction), "zero action (default pose)".to_string(), "zero_action".to_string())
+        }
     };
     #[cfg(feature = "rerun")]
     let mut recorded = super::rerun::RecordedSteps::default();
@@ -186,7 +205,8 @@ pub fn render(request: &RenderRequest) -> Result<Vec<Rollout>, String> {
     }
     if let Some(path) = &request.gif {
         create_parent(path)?;
-        let clips: Vec<Clip> = rollouts.iter().map(|r| Clip { label: r.label.clone(), trace: r.summary.trace.clone() }).collect();
+        let clips: Vec<Clip> =
+            rollouts.iter().map(|r| Clip { label: r.label.clone(), trace: r.summary.trace.clone() }).collect();
         let info = write_gif(path, &clips, &GifOptions { fps: request.fps, panel_width: request.width, policy_dt })?;
         let bytes = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
         println!(
@@ -213,7 +233,9 @@ pub fn render(request: &RenderRequest) -> Result<Vec<Rollout>, String> {
 
 fn create_parent(path: &Path) -> Result<(), String> {
     match path.parent() {
-        Some(dir) if !dir.as_os_str().is_empty() => std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display())),
+        Some(dir) if !dir.as_os_str().is_empty() => {
+            std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))
+        }
         _ => Ok(()),
     }
 }

@@ -64,12 +64,12 @@ pub fn frame_stride(fps: u32, policy_dt: f64) -> Result<usize, String> {
     let rate = 1.0 / policy_dt;
     let rate_hz = rate.round() as u32;
     let allowed: Vec<String> =
-        (1..=rate_hz.min(100)).filter(|f| rate_hz % f == 0 && 100 % f == 0).map(|f| f.to_string()).collect();
+        (1..=rate_hz.min(100)).filter(|f| rate_hz.is_multiple_of(*f) && 100 % f == 0).map(|f| f.to_string()).collect();
     let why = format!(
         "--fps {fps}: must divide the policy rate {rate_hz} Hz and 100 (GIF frame times are hundredths of a second): {}",
         allowed.join(", ")
     );
-    if fps == 0 || (rate - rate_hz as f64).abs() > 1e-9 || rate_hz % fps != 0 || 100 % fps != 0 {
+    if fps == 0 || (rate - rate_hz as f64).abs() > 1e-9 || !rate_hz.is_multiple_of(fps) || 100 % fps != 0 {
         return Err(why);
     }
     Ok((rate_hz / fps) as usize)
@@ -133,7 +133,8 @@ pub fn write_gif(path: &Path, clips: &[Clip], options: &GifOptions) -> Result<Gi
             let root = BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area();
             let step = (k + 1) * stride - 1;
             for (i, clip) in clips.iter().enumerate() {
-                let panel = root.clone().shrink(((i as u32 * options.panel_width) as i32, 0), (options.panel_width, height));
+                let panel =
+                    root.clone().shrink(((i as u32 * options.panel_width) as i32, 0), (options.panel_width, height));
                 draw_panel(&panel, clip, step, options.policy_dt, seconds, cam_range)?;
             }
             root.present().map_err(draw_error)?;
@@ -152,7 +153,8 @@ pub fn write_gif(path: &Path, clips: &[Clip], options: &GifOptions) -> Result<Gi
     palette.extend_from_slice(&[255, 255, 255]); // the transparent entry
     let file = std::fs::File::create(path).map_err(|e| format!("writing {}: {e}", path.display()))?;
     let write_error = |e: gif::EncodingError| format!("writing {}: {e}", path.display());
-    let mut encoder = gif::Encoder::new(std::io::BufWriter::new(file), width as u16, height as u16, &palette).map_err(write_error)?;
+    let mut encoder =
+        gif::Encoder::new(std::io::BufWriter::new(file), width as u16, height as u16, &palette).map_err(write_error)?;
     encoder.set_repeat(gif::Repeat::Infinite).map_err(write_error)?;
     let delay = (100 / options.fps) as u16;
     let mut cache = std::collections::HashMap::new();
@@ -161,10 +163,17 @@ pub fn write_gif(path: &Path, clips: &[Clip], options: &GifOptions) -> Result<Gi
         let rgb = draw(k)?;
         let indices: Vec<u8> = rgb
             .chunks_exact(3)
-            .map(|px| *cache.entry([px[0], px[1], px[2]]).or_insert_with(|| quant.index_of(&[px[0], px[1], px[2], 255]) as u8))
+            .map(|px| {
+                *cache.entry([px[0], px[1], px[2]]).or_insert_with(|| quant.index_of(&[px[0], px[1], px[2], 255]) as u8)
+            })
             .collect();
         let frame = match &previous {
-            None => gif::Frame { width: width as u16, height: height as u16, buffer: indices.clone().into(), ..Default::default() },
+            None => gif::Frame {
+                width: width as u16,
+                height: height as u16,
+                buffer: indices.clone().into(),
+                ..Default::default()
+            },
             Some(prev) => changed_rectangle(prev, &indices, width as usize, height as usize),
         };
         let frame = gif::Frame { delay, dispose: gif::DisposalMethod::Keep, ..frame };
@@ -191,7 +200,13 @@ fn changed_rectangle(prev: &[u8], next: &[u8], width: usize, height: usize) -> g
         }
     }
     if x0 > x1 {
-        return gif::Frame { width: 1, height: 1, buffer: vec![TRANSPARENT].into(), transparent: Some(TRANSPARENT), ..Default::default() };
+        return gif::Frame {
+            width: 1,
+            height: 1,
+            buffer: vec![TRANSPARENT].into(),
+            transparent: Some(TRANSPARENT),
+            ..Default::default()
+        };
     }
     let mut buffer = Vec::with_capacity((x1 - x0 + 1) * (y1 - y0 + 1));
     for y in y0..=y1 {
@@ -217,7 +232,11 @@ fn draw_error<E: std::fmt::Debug>(e: E) -> String {
 
 /// The symmetric y range of the CAM strips: the largest |CAM z| of any limb in any clip.
 fn cam_range(clips: &[Clip]) -> f64 {
-    let m = clips.iter().flat_map(|c| c.trace.iter().flat_map(|r| r.cam_z)).filter(|x| x.is_finite()).fold(0.0, |m: f64, x| m.max(x.abs()));
+    let m = clips
+        .iter()
+        .flat_map(|c| c.trace.iter().flat_map(|r| r.cam_z))
+        .filter(|x| x.is_finite())
+        .fold(0.0, |m: f64, x| m.max(x.abs()));
     if m > 0.0 {
         1.1 * m
     } else {
@@ -251,9 +270,20 @@ impl Camera {
             let n = (r[0] * r[0] + r[1] * r[1]).sqrt();
             [r[0] / n, r[1] / n, 0.0]
         };
-        let up = [eye[1] * right[2] - eye[2] * right[1], eye[2] * right[0] - eye[0] * right[2], eye[0] * right[1] - eye[1] * right[0]];
+        let up = [
+            eye[1] * right[2] - eye[2] * right[1],
+            eye[2] * right[0] - eye[0] * right[2],
+            eye[0] * right[1] - eye[1] * right[0],
+        ];
         // 1.3 m of height in the view, the target a little below the middle (room for the text above).
-        Camera { target: [base[0], base[1], 0.45], right, up, eye, scale: height / 1.3, center: (width / 2.0, height * 0.56) }
+        Camera {
+            target: [base[0], base[1], 0.45],
+            right,
+            up,
+            eye,
+            scale: height / 1.3,
+            center: (width / 2.0, height * 0.56),
+        }
     }
 
     fn project(&self, p: &[f64; 3]) -> (f64, f64) {
@@ -277,7 +307,8 @@ fn convex_hull(mut points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
     let mut hull: Vec<(f64, f64)> = Vec::with_capacity(2 * points.len());
     for pass in 0..2 {
         let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &(f64, f64)>> = if pass == 0 { Box::new(points.iter()) } else { Box::new(points.iter().rev()) };
+        let iter: Box<dyn Iterator<Item = &(f64, f64)>> =
+            if pass == 0 { Box::new(points.iter()) } else { Box::new(points.iter().rev()) };
         for &p in iter {
             while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0 {
                 hull.pop();
@@ -371,8 +402,10 @@ fn draw_view(view: &Area, clip: &Clip, step: usize, dt: f64) -> Result<(), Strin
     // Ground: a square around the target, then grid lines every 0.5 m (they slide as the robot walks).
     let (tx, ty) = (camera.target[0], camera.target[1]);
     let reach = 1.5;
-    let ground: Vec<(f64, f64)> =
-        [[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]].iter().map(|s| camera.project(&[tx + s[0] * reach, ty + s[1] * reach, 0.0])).collect();
+    let ground: Vec<(f64, f64)> = [[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]]
+        .iter()
+        .map(|s| camera.project(&[tx + s[0] * reach, ty + s[1] * reach, 0.0]))
+        .collect();
     fill_polygon(view, &ground, GROUND)?;
     // Markers every 0.5 m on the ground (they slide as the robot walks; lines would change ten times the pixels).
     let spacing = 0.5;
@@ -381,7 +414,12 @@ fn draw_view(view: &Area, clip: &Clip, step: usize, dt: f64) -> Result<(), Strin
         let mut gy = ((ty - reach) / spacing).ceil() * spacing;
         while gy <= ty + reach {
             let (x, y) = camera.project(&[gx, gy, 0.0]);
-            let cross = [(x - 2.0 * dot, y - dot), (x + 2.0 * dot, y - dot), (x + 2.0 * dot, y + dot), (x - 2.0 * dot, y + dot)];
+            let cross = [
+                (x - 2.0 * dot, y - dot),
+                (x + 2.0 * dot, y - dot),
+                (x + 2.0 * dot, y + dot),
+                (x - 2.0 * dot, y + dot),
+            ];
             fill_polygon(view, &cross, GRID)?;
             gy += spacing;
         }
@@ -390,11 +428,14 @@ fn draw_view(view: &Area, clip: &Clip, step: usize, dt: f64) -> Result<(), Strin
     // Shadows straight down, then the shapes far to near.
     let shapes = placed_shapes(&record.q);
     for p in &shapes {
-        let shadow: Vec<(f64, f64)> = outline_points(p, 16).iter().map(|x| camera.project(&[x[0], x[1], 0.0])).collect();
+        let shadow: Vec<(f64, f64)> =
+            outline_points(p, 16).iter().map(|x| camera.project(&[x[0], x[1], 0.0])).collect();
         fill_polygon(view, &convex_hull(shadow), SHADOW)?;
     }
     let mut order: Vec<&PlacedShape> = shapes.iter().collect();
-    order.sort_by(|a, b| camera.depth(&a.center).partial_cmp(&camera.depth(&b.center)).unwrap_or(std::cmp::Ordering::Equal));
+    order.sort_by(|a, b| {
+        camera.depth(&a.center).partial_cmp(&camera.depth(&b.center)).unwrap_or(std::cmp::Ordering::Equal)
+    });
     for p in order {
         draw_shape(view, &camera, p)?;
     }
@@ -415,9 +456,19 @@ fn draw_view(view: &Area, clip: &Clip, step: usize, dt: f64) -> Result<(), Strin
     }
     let recent = (0..=step).rev().take_while(|&k| (step - k) as f64 * dt < 0.5).any(|k| clip.trace[k].fell);
     if recent {
-        let banner = [(0.0, h as f64 - 4.0 - 1.8 * size as f64), (w as f64, h as f64 - 4.0 - 1.8 * size as f64), (w as f64, h as f64 - 2.0), (0.0, h as f64 - 2.0)];
+        let banner = [
+            (0.0, h as f64 - 4.0 - 1.8 * size as f64),
+            (w as f64, h as f64 - 4.0 - 1.8 * size as f64),
+            (w as f64, h as f64 - 2.0),
+            (0.0, h as f64 - 2.0),
+        ];
         fill_polygon(view, &banner, FALL_COLOUR)?;
-        view.draw_text("FALL: terminated, robot reset", &font(size + 1, &WHITE), (6, h as i32 - 2 - (1.6 * size as f64) as i32)).map_err(draw_error)?;
+        view.draw_text(
+            "FALL: terminated, robot reset",
+            &font(size + 1, &WHITE),
+            (6, h as i32 - 2 - (1.6 * size as f64) as i32),
+        )
+        .map_err(draw_error)?;
     }
     Ok(())
 }
@@ -501,20 +552,26 @@ fn draw_strip(strip: &Area, clip: &Clip, step: usize, seconds: f64, range: f64) 
         .draw()
         .map_err(draw_error)?;
     for r in clip.trace.iter().filter(|r| r.fell) {
-        chart.draw_series(std::iter::once(PathElement::new(vec![(r.time, -range), (r.time, range)], FALL_COLOUR))).map_err(draw_error)?;
+        chart
+            .draw_series(std::iter::once(PathElement::new(vec![(r.time, -range), (r.time, range)], FALL_COLOUR)))
+            .map_err(draw_error)?;
     }
     for limb in [Limb::Base, Limb::Legs, Limb::Arms] {
         let points = clip.trace.iter().map(|r| (r.time, r.cam_z[limb.index()])).filter(|p| p.1.is_finite());
         chart.draw_series(LineSeries::new(points, LIMB_COLOURS[limb.index()].stroke_width(1))).map_err(draw_error)?;
     }
     let now = clip.trace[step].time.min(seconds);
-    chart.draw_series(std::iter::once(PathElement::new(vec![(now, -range), (now, range)], BLACK.stroke_width(1)))).map_err(draw_error)?;
+    chart
+        .draw_series(std::iter::once(PathElement::new(vec![(now, -range), (now, range)], BLACK.stroke_width(1))))
+        .map_err(draw_error)?;
     // Title with a colour key.
     let title = TextStyle::from(font).color(&BLACK);
     strip.draw_text("CAM z [kg·m²/s]:", &title, (4, 2)).map_err(draw_error)?;
     let mut x = 4 + (size as i32) * 8;
     for (name, colour) in ["base", "legs", "arms"].iter().zip(LIMB_COLOURS) {
-        strip.draw_text(name, &TextStyle::from((FONT_NAME, size).into_font()).color(&colour), (x, 2)).map_err(draw_error)?;
+        strip
+            .draw_text(name, &TextStyle::from((FONT_NAME, size).into_font()).color(&colour), (x, 2))
+            .map_err(draw_error)?;
         x += (size as i32) * 3;
     }
     Ok(())
@@ -543,7 +600,8 @@ mod tests {
         assert!(!hull.contains(&(1.0, 1.0)));
         let clipped = clip_polygon(&hull, 1.0, 1.0);
         let area = |p: &[(f64, f64)]| {
-            (0..p.len()).map(|i| p[i].0 * p[(i + 1) % p.len()].1 - p[(i + 1) % p.len()].0 * p[i].1).sum::<f64>().abs() / 2.0
+            (0..p.len()).map(|i| p[i].0 * p[(i + 1) % p.len()].1 - p[(i + 1) % p.len()].0 * p[i].1).sum::<f64>().abs()
+                / 2.0
         };
         assert!((area(&clipped) - 1.0).abs() < 1e-12, "{clipped:?}");
         assert!(clip_polygon(&[(5.0, 5.0), (6.0, 5.0), (6.0, 6.0)], 1.0, 1.0).is_empty());

@@ -97,7 +97,11 @@ pub fn write_recording(path: &Path, clips: &[(&str, &RecordedSteps)]) -> Result<
             name.push_str("_2");
         }
         log_robot(&rec, &name).map_err(|e| err(&e))?;
-        rec.log_static(format!("{name}/description"), &rerun::TextDocument::new(format!("{label}: one robot, deterministic policy, one row per policy step"))).map_err(|e| err(&e))?;
+        rec.log_static(
+            format!("{name}/description"),
+            &rerun::TextDocument::new(format!("{label}: one robot, deterministic policy, one row per policy step")),
+        )
+        .map_err(|e| err(&e))?;
         for (k, step) in steps.steps.iter().enumerate() {
             rec.set_time_sequence("step", k as i64);
             rec.set_duration_secs("sim_time", step.record.time);
@@ -113,14 +117,21 @@ fn log_robot(rec: &rerun::RecordingStream, clip: &str) -> Result<(), rerun::Reco
     for s in COLLISION_SHAPES.iter() {
         let entity = format!("{clip}/robot/{}/{}", BODY_NAMES[s.body], entity_name(s.link));
         let c = colour(Limb::of_body(s.body));
-        rec.log_static(entity.as_str(), &rerun::Transform3D::from_translation_mat3x3(f32x3(s.translation), columns(&s.rotation)))?;
+        rec.log_static(
+            entity.as_str(),
+            &rerun::Transform3D::from_translation_mat3x3(f32x3(s.translation), columns(&s.rotation)),
+        )?;
         match s.geometry {
-            CollisionGeometry::Box { half_extents } => {
-                rec.log_static(entity.as_str(), &rerun::Boxes3D::from_half_sizes([f32x3(half_extents)]).with_colors([c]).with_fill_mode(rerun::FillMode::Solid))?
-            }
+            CollisionGeometry::Box { half_extents } => rec.log_static(
+                entity.as_str(),
+                &rerun::Boxes3D::from_half_sizes([f32x3(half_extents)])
+                    .with_colors([c])
+                    .with_fill_mode(rerun::FillMode::Solid),
+            )?,
             CollisionGeometry::Cylinder { radius, half_length } => rec.log_static(
                 entity.as_str(),
-                &rerun::Cylinders3D::from_lengths_and_radii([2.0 * half_length as f32], [radius as f32]).with_colors([c]),
+                &rerun::Cylinders3D::from_lengths_and_radii([2.0 * half_length as f32], [radius as f32])
+                    .with_colors([c]),
             )?,
             CollisionGeometry::Sphere { radius } => {
                 rec.log_static(entity.as_str(), &rerun::Ellipsoids3D::from_radii([radius as f32]).with_colors([c]))?
@@ -135,7 +146,10 @@ fn log_step(rec: &rerun::RecordingStream, clip: &str, step: &RecordedStep) -> Re
     let placements = body_placements(&r.q);
     for (b, p) in placements.iter().enumerate() {
         let rotation = [[p[0], p[1], p[2]], [p[3], p[4], p[5]], [p[6], p[7], p[8]]];
-        rec.log(format!("{clip}/robot/{}", BODY_NAMES[b]), &rerun::Transform3D::from_translation_mat3x3(f32x3([p[9], p[10], p[11]]), columns(&rotation)))?;
+        rec.log(
+            format!("{clip}/robot/{}", BODY_NAMES[b]),
+            &rerun::Transform3D::from_translation_mat3x3(f32x3([p[9], p[10], p[11]]), columns(&rotation)),
+        )?;
     }
     let scaled = |f: &[f64; 3]| f32x3(f.map(|x| x * FORCE_SCALE));
     rec.log(
@@ -147,13 +161,18 @@ fn log_step(rec: &rerun::RecordingStream, clip: &str, step: &RecordedStep) -> Re
     let centres: Vec<[f32; 3]> = ILLEGAL_CONTACT_BODY_NAMES
         .iter()
         .map(|link| {
-            let s = COLLISION_SHAPES.iter().find(|s| s.link == *link).expect("every listed body has a collision shape (the simulator checks)");
+            let s = COLLISION_SHAPES
+                .iter()
+                .find(|s| s.link == *link)
+                .expect("every listed body has a collision shape (the simulator checks)");
             f32x3(place(s, &placements[s.body]).center)
         })
         .collect();
     rec.log(
         format!("{clip}/contacts/bodies"),
-        &rerun::Arrows3D::from_vectors(step.body_contact_forces.iter().map(scaled)).with_origins(centres).with_labels(ILLEGAL_CONTACT_BODY_NAMES),
+        &rerun::Arrows3D::from_vectors(step.body_contact_forces.iter().map(scaled))
+            .with_origins(centres)
+            .with_labels(ILLEGAL_CONTACT_BODY_NAMES),
     )?;
     let total: f64 = r.cam_z.iter().sum();
     for (name, v) in ["base", "legs", "arms", "total"].iter().zip([r.cam_z[0], r.cam_z[1], r.cam_z[2], total]) {
@@ -164,7 +183,10 @@ fn log_step(rec: &rerun::RecordingStream, clip: &str, step: &RecordedStep) -> Re
         rec.log(format!("{clip}/velocity/{name}"), &rerun::Scalars::new([r.velocity[i]]))?;
     }
     if r.fell {
-        rec.log(format!("{clip}/events"), &rerun::TextLog::new("fall: terminated, robot reset").with_level(rerun::TextLogLevel::WARN))?;
+        rec.log(
+            format!("{clip}/events"),
+            &rerun::TextLog::new("fall: terminated, robot reset").with_level(rerun::TextLogLevel::WARN),
+        )?;
     }
     Ok(())
 }
@@ -189,7 +211,8 @@ pub fn read_recording(path: &Path) -> Result<RecordingContents, String> {
     for msg in DecoderApp::decode_lazy(std::io::BufReader::new(file)) {
         let msg = msg.map_err(|e| format!("decoding {}: {e}", path.display()))?;
         if let rerun::log::LogMsg::ArrowMsg(_, arrow) = msg {
-            let chunk = rerun::log::Chunk::from_arrow_msg(&arrow).map_err(|e| format!("decoding {}: {e}", path.display()))?;
+            let chunk =
+                rerun::log::Chunk::from_arrow_msg(&arrow).map_err(|e| format!("decoding {}: {e}", path.display()))?;
             let entity = chunk.entity_path().to_string();
             let entity = entity.trim_start_matches('/').to_string();
             let names = out.archetypes.entry(entity.clone()).or_default();

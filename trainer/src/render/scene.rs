@@ -130,7 +130,9 @@ mod tests {
         let moved = placed_shapes(&q);
         assert_eq!(at_origin.len(), humanoid_dynamics::NUM_COLLISION_SHAPES);
         for (a, b) in at_origin.iter().zip(&moved) {
-            assert!((b.center[0] - a.center[0] - 1.5).abs() < 1e-12 && (b.center[2] - a.center[2] - 0.65).abs() < 1e-12);
+            assert!(
+                (b.center[0] - a.center[0] - 1.5).abs() < 1e-12 && (b.center[2] - a.center[2] - 0.65).abs() < 1e-12
+            );
         }
         // The torso box is on the base; thighs and shins on the legs; forearms and hands on the arms.
         for p in &moved {

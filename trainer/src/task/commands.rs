@@ -78,11 +78,7 @@ impl CommandConfig {
 
     /// Draws a command `[v_x, v_y, ω_z]`.
     pub fn sample(&self, rng: &mut Rng) -> [f64; 3] {
-        let mut c = [
-            uniform(rng, self.lin_vel_x),
-            uniform(rng, self.lin_vel_y),
-            uniform(rng, self.ang_vel_z),
-        ];
+        let mut c = [uniform(rng, self.lin_vel_x), uniform(rng, self.lin_vel_y), uniform(rng, self.ang_vel_z)];
         if c[0].hypot(c[1]) <= self.lin_vel_threshold {
             c[0] = 0.0;
             c[1] = 0.0;

@@ -91,10 +91,13 @@ mod tests {
         let k: [f64; 3] = core::array::from_fn(|r| (0..NV).map(|c| map[3 + r][c] * v[c]).sum());
         let kdot: [f64; 3] =
             core::array::from_fn(|r| (0..NV).map(|c| rate[3 + r][c] * v[c] + map[3 + r][c] * a[c]).sum());
-        let kref: [f64; 3] =
-            core::array::from_fn(|r| map[3 + r][0] * command[0] + map[3 + r][1] * command[1] + map[3 + r][5] * command[2]);
+        let kref: [f64; 3] = core::array::from_fn(|r| {
+            map[3 + r][0] * command[0] + map[3 + r][1] * command[1] + map[3 + r][5] * command[2]
+        });
         let rot = crate::task::robot_view::rotation_from_quaternion([q[3], q[4], q[5], q[6]]);
-        let base = |x: [f64; 3]| -> [f64; 3] { core::array::from_fn(|i| rot[0][i] * x[0] + rot[1][i] * x[1] + rot[2][i] * x[2]) };
+        let base = |x: [f64; 3]| -> [f64; 3] {
+            core::array::from_fn(|i| rot[0][i] * x[0] + rot[1][i] * x[1] + rot[2][i] * x[2])
+        };
         let (kb, kdb, krb) = (base(k), base(kdot), base(kref));
         let expected_cam = [kb[0], kb[1], k[2]];
         let expected_ref = [krb[0], krb[1], kref[2]];

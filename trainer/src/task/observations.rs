@@ -7,8 +7,8 @@
 //! Actor groups add zero-mean Gaussian noise per element and step with the listed σ; critics are clean.
 
 use super::view::{ActionHistory, RobotView};
-pub use humanoid_control::{Joints, ObsTerm};
 use humanoid_control::{phase_features, write_observation, ObservationInputs, ARM_ACTOR_TERMS, LEG_ACTOR_TERMS};
+pub use humanoid_control::{Joints, ObsTerm};
 use multi_agent_ppo::Rng;
 use serde::Serialize;
 
@@ -186,7 +186,10 @@ mod tests {
     fn noise_levels_match_the_paper_tables() {
         let sigma = |l: &ObservationLayout| l.terms.iter().map(|t| t.noise).collect::<Vec<f64>>();
         // §2.1: base height, lin vel, heading, ang vel, gravity, command, phase, joint pos, joint vel, action, CAM
-        assert_eq!(sigma(&ObservationLayout::leg_actor()), [0.05, 0.05, 0.01, 0.05, 0.05, 0.0, 0.0, 0.05, 1.0, 0.1, 0.1]);
+        assert_eq!(
+            sigma(&ObservationLayout::leg_actor()),
+            [0.05, 0.05, 0.01, 0.05, 0.05, 0.0, 0.0, 0.05, 1.0, 0.1, 0.1]
+        );
         // §2.2: …, joint pos, joint vel, action, CAM, CAM_des
         assert_eq!(sigma(&ObservationLayout::arm_actor()), [0.05, 0.05, 0.01, 0.05, 0.05, 0.05, 1.0, 0.1, 0.1, 0.0]);
         assert!(sigma(&ObservationLayout::critic()).iter().all(|&s| s == 0.0));
@@ -194,7 +197,10 @@ mod tests {
         assert_eq!(sigma(&single)[9], 0.0); // last action: no noise in the single-agent baseline
         assert_eq!(sigma(&single)[10], 0.1);
         let c = ObservationLayout::centralised_actor("x");
-        assert_eq!(c.terms.iter().map(|t| t.term).collect::<Vec<_>>(), ObservationLayout::critic().terms.iter().map(|t| t.term).collect::<Vec<_>>());
+        assert_eq!(
+            c.terms.iter().map(|t| t.term).collect::<Vec<_>>(),
+            ObservationLayout::critic().terms.iter().map(|t| t.term).collect::<Vec<_>>()
+        );
     }
 
     #[test]

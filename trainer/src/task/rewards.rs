@@ -223,9 +223,7 @@ pub fn term_value(term: Term, joints: &[usize], view: &RobotView, ctx: &RewardCo
     let a = ctx.actions;
     let c = ctx.command;
     match term {
-        Term::ActionSmoothness1 => {
-            -sum_over(joints, |k| (a.current[k] - a.previous[k]).powi(2)) / SMOOTHNESS_DIVISOR
-        }
+        Term::ActionSmoothness1 => -sum_over(joints, |k| (a.current[k] - a.previous[k]).powi(2)) / SMOOTHNESS_DIVISOR,
         Term::ActionSmoothness2 => {
             -sum_over(joints, |k| (a.current[k] - 2.0 * a.previous[k] + a.before_previous[k]).powi(2))
                 / SMOOTHNESS_DIVISOR
@@ -236,9 +234,7 @@ pub fn term_value(term: Term, joints: &[usize], view: &RobotView, ctx: &RewardCo
         Term::BaseAngVelXy => -(view.base_ang_vel[0].powi(2) + view.base_ang_vel[1].powi(2)),
         Term::JointPosLimits => {
             let (lo, hi) = ctx.soft_limits;
-            -sum_over(joints, |k| {
-                (lo[k] - view.joint_pos[k]).max(0.0) + (view.joint_pos[k] - hi[k]).max(0.0)
-            })
+            -sum_over(joints, |k| (lo[k] - view.joint_pos[k]).max(0.0) + (view.joint_pos[k] - hi[k]).max(0.0))
         }
         Term::JointTorqueLimits => {
             -sum_over(joints, |k| (view.joint_torque[k].abs() - ctx.soft_torque_limits[k]).max(0.0))
@@ -253,9 +249,9 @@ pub fn term_value(term: Term, joints: &[usize], view: &RobotView, ctx: &RewardCo
             let g = view.projected_gravity;
             negsqrd_exp(g[0].hypot(g[1]), 0.2)
         }
-        Term::TrackingLinVelXy => (0..2)
-            .map(|i| negsqrd_exp((c[i] - view.base_lin_vel[i]) / (1.0 + c[i].abs()), 1.0))
-            .sum(),
+        Term::TrackingLinVelXy => {
+            (0..2).map(|i| negsqrd_exp((c[i] - view.base_lin_vel[i]) / (1.0 + c[i].abs()), 1.0)).sum()
+        }
         Term::TrackingYawVel => negsqrd_exp((c[2] - view.base_ang_vel[2]) / (1.0 + c[2].abs()), 1.0),
         Term::ContactSchedule => {
             let contact = view.foot_contact[0] as i32 as f64 - view.foot_contact[1] as i32 as f64;
@@ -271,11 +267,7 @@ pub fn term_value(term: Term, joints: &[usize], view: &RobotView, ctx: &RewardCo
         Term::ArmJointPosition => {
             let w = view.base_ang_vel;
             let relax = (-(w[0] * w[0] + w[1] * w[1]) / TRACKING_SIGMA).exp();
-            -ARM_ORDER
-                .iter()
-                .map(|&k| (view.joint_pos[k] - ctx.default_joint_pos[k]).powi(2))
-                .sum::<f64>()
-                * relax
+            -ARM_ORDER.iter().map(|&k| (view.joint_pos[k] - ctx.default_joint_pos[k]).powi(2)).sum::<f64>() * relax
         }
         Term::DcamXy => -view.cam_xy_growth.max(0.0),
         Term::TrackingCam => {
@@ -299,7 +291,15 @@ mod tests {
 
     const DT: f64 = 0.02;
 
-    fn eval(term: Term, joints: &[usize], view: &RobotView, actions: &ActionHistory, command: [f64; 3], phase: f64, terminated: bool) -> f64 {
+    fn eval(
+        term: Term,
+        joints: &[usize],
+        view: &RobotView,
+        actions: &ActionHistory,
+        command: [f64; 3],
+        phase: f64,
+        terminated: bool,
+    ) -> f64 {
         let limits = soft_position_limits();
         let torque = soft_torque_limits();
         let ctx = RewardContext {
@@ -346,7 +346,15 @@ mod tests {
         let set = RewardSet { terms: vec![wt(Term::Termination, 1.0)], joints: legs.clone() };
         let limits = soft_position_limits();
         let torque = soft_torque_limits();
-        let ctx = RewardContext { command: [0.0; 3], phase: 0.0, actions: &h, terminated: true, default_joint_pos: &DEFAULT_JOINT_POSITIONS, soft_limits: &limits, soft_torque_limits: &torque };
+        let ctx = RewardContext {
+            command: [0.0; 3],
+            phase: 0.0,
+            actions: &h,
+            terminated: true,
+            default_joint_pos: &DEFAULT_JOINT_POSITIONS,
+            soft_limits: &limits,
+            soft_torque_limits: &torque,
+        };
         let mut out = [0.0];
         assert!((set.evaluate(&v, &ctx, DT, &mut out) + 1.0).abs() < 1e-15);
     }

@@ -11,8 +11,8 @@
 
 use super::{action_force, check_actions, sq_dist, Body, StateReader, StateWriter, DT};
 use crate::env::{AgentSpec, EndedEpisode, MultiAgentVecEnv, ObservationKind, StepOutput};
-use deterministic_rng::Rng;
 use crate::error::Error;
+use deterministic_rng::Rng;
 
 const TERMS: [&str; 4] = ["tracking", "effort", "spring", "out_of_bounds"];
 const SPRING_K: f32 = 2.0;
@@ -135,7 +135,11 @@ impl MultiAgentVecEnv for CoupledMasses {
     fn observe(&mut self, agent: usize, kind: ObservationKind, out: &mut [f32]) -> Result<(), Error> {
         let (dim, central) = (self.dim(kind), self.information.central(kind));
         if agent > 1 || out.len() != self.num_envs * dim {
-            return Err(Error::Shape(format!("CoupledMasses observe: agent {agent}, {} slots for {}×{dim}", out.len(), self.num_envs)));
+            return Err(Error::Shape(format!(
+                "CoupledMasses observe: agent {agent}, {} slots for {}×{dim}",
+                out.len(),
+                self.num_envs
+            )));
         }
         for (e, row) in out.chunks_exact_mut(dim).enumerate() {
             let [ba, bb] = self.bodies[e];
@@ -143,7 +147,14 @@ impl MultiAgentVecEnv for CoupledMasses {
             match central {
                 false => {
                     let (me, other, g) = if agent == 0 { (ba, bb, ga) } else { (bb, ba, gb) };
-                    row.copy_from_slice(&[me.p[0] - g[0], me.p[1] - g[1], me.v[0], me.v[1], other.p[0] - me.p[0], other.p[1] - me.p[1]]);
+                    row.copy_from_slice(&[
+                        me.p[0] - g[0],
+                        me.p[1] - g[1],
+                        me.v[0],
+                        me.v[1],
+                        other.p[0] - me.p[0],
+                        other.p[1] - me.p[1],
+                    ]);
                 }
                 true => row.copy_from_slice(&[
                     ba.p[0] - ga[0],

@@ -7,8 +7,8 @@ pub mod point_mass;
 pub use coupled_masses::{CoupledMasses, Information};
 pub use point_mass::PointMass;
 
-use deterministic_rng::Rng;
 use crate::error::Error;
+use deterministic_rng::Rng;
 
 /// A planar point mass: position and velocity in metres and m/s.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -88,7 +88,10 @@ impl<'a> StateReader<'a> {
         Self { bytes, at: 0 }
     }
     fn take(&mut self, n: usize) -> Result<&'a [u8], Error> {
-        let s = self.bytes.get(self.at..self.at + n).ok_or_else(|| Error::Format("toy environment state is truncated".into()))?;
+        let s = self
+            .bytes
+            .get(self.at..self.at + n)
+            .ok_or_else(|| Error::Format("toy environment state is truncated".into()))?;
         self.at += n;
         Ok(s)
     }

@@ -6,8 +6,8 @@
 
 use super::{action_force, check_actions, sq_dist, Body, StateReader, StateWriter, DT};
 use crate::env::{AgentSpec, EndedEpisode, MultiAgentVecEnv, ObservationKind, StepOutput};
-use deterministic_rng::Rng;
 use crate::error::Error;
+use deterministic_rng::Rng;
 
 /// The vectorised point-mass task.
 #[derive(Clone, Debug, PartialEq)]
@@ -85,7 +85,11 @@ impl MultiAgentVecEnv for PointMass {
             ObservationKind::Critic => 6,
         };
         if agent != 0 || out.len() != self.num_envs * dim {
-            return Err(Error::Shape(format!("PointMass observe: agent {agent}, {} slots for {}×{dim}", out.len(), self.num_envs)));
+            return Err(Error::Shape(format!(
+                "PointMass observe: agent {agent}, {} slots for {}×{dim}",
+                out.len(),
+                self.num_envs
+            )));
         }
         for (e, row) in out.chunks_exact_mut(dim).enumerate() {
             let (b, g) = (self.bodies[e], self.goals[e]);
