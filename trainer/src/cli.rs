@@ -375,18 +375,18 @@ fn train(args: &[String]) -> Result<(), String> {
 
 /// The line `train` prints per iteration, at most 120 columns for the paper's two agents (every number of it,
 /// and more, is a column of `progress.csv`): iteration, environment steps per second, mean episode length, per
-/// agent its mean return, action std and tracking terms (`v` linear velocity, `yaw`, `cam`), non-finite resets
+/// agent its mean return, action std (σ) and tracking terms (`v` linear velocity, `yaw`, `cam`), non-finite resets
 /// when there were any, and the time left (bounded by `--minutes`).
 pub fn progress_row(s: &IterationStats, max_iterations: usize, nan_resets: u64, eta_s: f64) -> String {
     let mut line = format!(
         "[{:>5}/{max_iterations}] {:.1}k/s ep {}",
         s.iteration,
         s.env_steps_per_second / 1000.0,
-        s.mean_episode_length.map_or("-".into(), |l| format!("{l:.1}")),
+        s.mean_episode_length.map_or("-".into(), |l| format!("{l:.0}")),
     );
     for a in &s.agents {
         line += &format!(
-            " | {} R {} std {:.2}",
+            " | {} R {} σ {:.2}",
             a.name,
             a.mean_return.map_or("-".into(), |r| format!("{r:.1}")),
             a.update.action_std
@@ -598,7 +598,7 @@ mod tests {
         let line = progress_row(&s, 10_000, 0, 86_399.0);
         assert!(line.chars().count() <= 120, "{} columns: {line}", line.chars().count());
         for part in
-            ["[10000/10000] 123.5k/s ep 250.0", "leg R -123.5 std 0.95 v -12.35 yaw -12.35", "cam -12.35", "eta 23h59m"]
+            ["[10000/10000] 123.5k/s ep 250", "leg R -123.5 σ 0.95 v -12.35 yaw -12.35", "cam -12.35", "eta 23h59m"]
         {
             assert!(line.contains(part), "{part:?} missing: {line}");
         }

@@ -114,6 +114,8 @@ fn an_experiment_trains_resumes_evaluates_and_re_evaluates_from_its_results_alon
     ] {
         assert!(readme.contains(section), "README lacks {section}");
     }
+    // Final values at the same environment steps for every condition (both runs have 2 iterations).
+    assert!(readme.contains("mean over iterations 1–2, the same environment steps for every condition"), "{readme}");
     // The compact checkpoint has no simulator state and plays like the run's own.
     let compact = multi_agent_ppo::checkpoint::Checkpoint::read(&out.join("policies/ctde_seed3/model.json")).unwrap();
     assert!(compact.env_state.is_none());

@@ -1,6 +1,8 @@
 //! Learning curves from the runs' `progress.csv`: per condition, mean ± std over seeds at each iteration
 //! (every run of a condition has the same samples per iteration, so iterations line up at equal environment
-//! steps), and each metric's mean over the last iterations per run, then mean ± std over seeds.
+//! steps), and each metric's mean over the last iterations per run, then mean ± std over seeds. The final
+//! window ends at the shortest run's last iteration, so that while runs are unfinished (`--partial`) every
+//! condition is compared at the same environment steps.
 
 use super::RunState;
 use crate::evaluate::MeanStd;
@@ -44,6 +46,7 @@ pub fn evaluate(
         for role in ["leg", "arm"] {
             let mut lines = Vec::new();
             let mut table = serde_json::Map::new();
+            let mut per_condition = Vec::new();
             for (ci, c) in experiment.conditions.iter().enumerate() {
                 let mine: Vec<&RunState> = runs.iter().filter(|r| r.run.condition == c.name).collect();
                 let mut series: Vec<(&[f64], &[f64])> = Vec::new();
@@ -58,9 +61,14 @@ pub fn evaluate(
                         series.push((steps.as_slice(), col));
                     }
                 }
-                if series.is_empty() {
-                    continue;
+                if !series.is_empty() {
+                    per_condition.push((ci, c, series));
                 }
+            }
+            // Every condition's final values end at the same iteration: the shortest run's.
+            let common =
+                per_condition.iter().flat_map(|(_, _, series)| series.iter().map(|s| s.1.len())).min().unwrap_or(0);
+            for (ci, c, series) in per_condition {
                 let len = series.iter().map(|s| s.1.len()).min().unwrap_or(0);
                 let mut points = Vec::new();
                 let mut band = Vec::new();
@@ -73,11 +81,11 @@ pub fn evaluate(
                         band.push((x, m.mean - m.std, m.mean + m.std));
                     }
                 }
-                let finals: Vec<f64> = series.iter().map(|s| tail_mean(s.1, final_window)).collect();
+                let finals: Vec<f64> = series.iter().map(|s| tail_mean(&s.1[..common], final_window)).collect();
                 let m = MeanStd::of(&finals);
                 table.insert(
                     c.name.clone(),
-                    serde_json::json!({"mean": m.mean, "std": m.std, "per_seed": finals, "seeds": series.len(), "iterations": len}),
+                    serde_json::json!({"mean": m.mean, "std": m.std, "per_seed": finals, "seeds": series.len(), "iterations": len, "final_window_end": common}),
                 );
                 lines.push(Line {
                     label: format!("{} ({} seeds)", c.label, series.len()),
@@ -98,10 +106,12 @@ pub fn evaluate(
                 lines,
                 markers: Vec::new(),
             });
+            let first = common.saturating_sub(final_window.max(1)) + 1;
             md.push_str(&format!(
-                "\n**{metric}**, {who}, mean of the last {final_window} iterations (mean ± std over seeds):\n\n"
+                "\n**{metric}**, {who}, mean over iterations {first}–{common}, the same environment steps for every \
+                 condition (the shortest run's last {final_window}), mean ± std over seeds:\n\n"
             ));
-            md.push_str("| condition | value | seeds | iterations |\n|---|---:|---:|---:|\n");
+            md.push_str("| condition | value | seeds | iterations trained |\n|---|---:|---:|---:|\n");
             for c in &experiment.conditions {
                 if let Some(v) = table.get(&c.name) {
                     let seeds = v["seeds"].as_u64().unwrap_or(0) as usize;
