@@ -28,9 +28,9 @@ use std::process::ExitCode;
 pub struct Options {
     /// The folder `codegen` writes to without `--out` (`None`: `--out` is required).
     pub default_out: Option<PathBuf>,
-    /// A crate other code builds on (the repository's `generated/`), named in the refusal to overwrite it
-    /// with another robot's crate.
-    pub protected_crate: Option<PathBuf>,
+    /// A crate other code builds on (the repository's `generated/`) and the words that name it in the refusal
+    /// to overwrite it with another robot's crate.
+    pub protected_crate: Option<(PathBuf, &'static str)>,
     /// Operation counts of another implementation measured on one URDF: shown beside ours when the given
     /// URDF's contents are byte for byte that file's.
     pub reference_counts: Option<(PathBuf, ReferenceCounts)>,
@@ -226,7 +226,7 @@ fn check_output_folder(
     name: &str,
     robot: &str,
     force: bool,
-    protected: Option<&Path>,
+    protected: Option<&(PathBuf, &'static str)>,
 ) -> Result<(), String> {
     if force || !out.exists() {
         return Ok(());
@@ -234,11 +234,9 @@ fn check_output_folder(
     if !out.is_dir() {
         return Err(format!("--out {}: exists and is not a folder", out.display()));
     }
-    let checked_in = protected.is_some_and(|p| std::fs::canonicalize(out).ok() == std::fs::canonicalize(p).ok());
-    let what = if checked_in {
-        " (the repository's checked-in generated/, which the trainer and the firmware build on)"
-    } else {
-        ""
+    let what = match protected {
+        Some((p, words)) if std::fs::canonicalize(out).ok() == std::fs::canonicalize(p).ok() => format!(" ({words})"),
+        _ => String::new(),
     };
     match generated_crate_in(out) {
         Some((n, r)) if n == name && r == robot => Ok(()),
@@ -290,7 +288,7 @@ fn codegen_command(args: &[String], options: &Options) -> Result<String, String>
     let name = get("--name").map(str::to_string).unwrap_or_else(|| default_crate_name(&model.name));
     catalogue::check_crate_name(&name)?;
     let (frames, chosen) = frames_flag(&model, get("--frames"))?;
-    check_output_folder(&out, &name, &model.name, force, options.protected_crate.as_deref())?;
+    check_output_folder(&out, &name, &model.name, force, options.protected_crate.as_ref())?;
     let reference = options.reference_for(Path::new(&args[0]));
     let functions = catalogue::functions(&model, &frames)?;
     let spec = CrateSpec {

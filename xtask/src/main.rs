@@ -23,7 +23,10 @@ fn options() -> codegen::cli::Options {
     let root = root();
     codegen::cli::Options {
         default_out: Some(root.join("generated")),
-        protected_crate: Some(root.join("generated")),
+        protected_crate: Some((
+            root.join("generated"),
+            "the repository's checked-in generated/, which the trainer and the firmware build on",
+        )),
         reference_counts: Some((root.join(reference_counts::MEASURED_ON), reference_counts::pinocchio_on_casadi())),
         extra_usage: EXTRA_USAGE,
     }

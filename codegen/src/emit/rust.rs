@@ -224,7 +224,7 @@ fn output_write(out: &crate::symbolic::Output, k: usize, value: TokenStream) -> 
 /// x86-64 target, whole Ȧ_G 20 231 against 17 662 in parts, the fused A_G + Ȧ_G 22 494 against 20 692, A_G
 /// 6 830 against 6 585; `-C target-cpu=x86-64-v3` and `fma` the other way round (A_G 4 632 whole against 5 355
 /// in parts, Ȧ_G 12 505 against 13 501, ABA 9 311 against 10 820). The inlined parts match the whole copy:
-/// see `docs/performance.md`.
+/// see `docs/codegen.md`.
 pub fn function_item(f: &Function, p: Precision) -> TokenStream {
     if p.is_simd() {
         return split_item(f, p, MAX_STATEMENTS_PER_PART_SIMD, false, PartInlining::Never);
