@@ -162,18 +162,27 @@ fn an_unfinished_run_gathered_into_the_results_resumes_in_a_fresh_clone() {
     trainer::cli::run(&with(&["--train-only"])).unwrap();
     // Interrupted after iteration 1.
     let run = runs.join("tiny/fixed_arms_seed5");
+    let uninterrupted = multi_agent_ppo::checkpoint::Checkpoint::read(&run.join("model_2.json")).unwrap();
     std::fs::remove_file(run.join("model_2.json")).unwrap();
     std::fs::remove_file(run.join("model_latest.json")).unwrap();
     assert!(trainer::cli::run(&with(&["--eval-only"])).unwrap_err().contains("fixed_arms_seed5 (1/2)"));
     trainer::cli::run(&with(&["--eval-only", "--partial"])).unwrap();
     let kept = results.join("tiny/policies/fixed_arms_seed5");
-    assert!(kept.join("resume.json").is_file(), "an unfinished run keeps its full checkpoint");
+    assert!(kept.join("resume.json.gz").is_file(), "an unfinished run keeps its full checkpoint, compressed");
+    assert!(std::fs::read(kept.join("resume.json.gz")).unwrap().starts_with(&[0x1f, 0x8b]));
     assert!(std::fs::read_to_string(results.join("tiny/README.md")).unwrap().contains("unfinished"));
+    // Results folders written before compression hold `resume.json`: still read (here: the same checkpoint).
+    let full = multi_agent_ppo::checkpoint::Checkpoint::read(&kept.join("resume.json.gz")).unwrap();
+    full.write(&kept.join("resume.json")).unwrap();
+    std::fs::remove_file(kept.join("resume.json.gz")).unwrap();
     // A fresh clone has the results but no runs: training continues from the results' checkpoint, exactly.
     std::fs::remove_dir_all(&runs).unwrap();
     trainer::cli::run(&with(&["--train-only"])).unwrap();
     let resumed = multi_agent_ppo::checkpoint::Checkpoint::read(&run.join("model_2.json")).unwrap();
     assert_eq!(resumed.iteration, 2);
+    assert_eq!(resumed.agents, uninterrupted.agents, "resumed through the results folder, bit for bit");
+    assert_eq!(resumed.env_state, uninterrupted.env_state);
     trainer::cli::run(&with(&["--eval-only"])).unwrap();
-    assert!(!kept.join("resume.json").exists(), "a finished run keeps only the compact checkpoint");
+    assert!(!kept.join("resume.json.gz").exists(), "a finished run keeps only the compact checkpoint");
+    assert!(!kept.join("resume.json").exists(), "and the old uncompressed name is gone too");
 }

@@ -4,9 +4,12 @@
 //! is stored as the 8 hex digits of its bit pattern, so a reload is bitwise exact (decimal JSON floats go
 //! through `f64` when parsed into `f32`, which is not guaranteed to round-trip). Files are written
 //! atomically: a temporary file in the same folder, flushed and synced, then renamed over the target.
+//! A path ending in `.gz` is written gzip-compressed (the same JSON document inside, checksum included; a
+//! full checkpoint of 1024 humanoids shrinks about 3×), and every read recognises a gzip stream by its magic
+//! bytes whatever the file is called.
 
 use std::fs;
-use std::io::Write;
+use std::io::{Read, Write};
 use std::path::Path;
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -30,6 +33,9 @@ pub const FORMAT_V1: &str = "multi-agent-ppo checkpoint v1";
 /// then `",` (the header is the first member of the JSON object, so the file stays one JSON document).
 const CHECKSUM_PREFIX: &[u8] = b"{\"checksum\":\"crc32:";
 const CHECKSUM_HEADER_LEN: usize = CHECKSUM_PREFIX.len() + 8 + 2;
+
+/// The first two bytes of every gzip stream (RFC 1952); a JSON checkpoint starts with `{`.
+const GZIP_MAGIC: [u8; 2] = [0x1f, 0x8b];
 
 /// A `Vec<f32>` serialised as a hex string of its little-endian bit patterns (8 digits per value).
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -232,6 +238,12 @@ impl Checkpoint {
         text.extend_from_slice(CHECKSUM_PREFIX);
         text.extend_from_slice(format!("{:08x}\",", crc32fast::hash(rest)).as_bytes());
         text.extend_from_slice(rest);
+        if path.extension().is_some_and(|e| e == "gz") {
+            let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::default());
+            let io = |e: std::io::Error| Error::Io(format!("compressing {}: {e}", path.display()));
+            gz.write_all(&text).map_err(io)?;
+            text = gz.finish().map_err(io)?;
+        }
         write_atomically(path, &text)
     }
 
@@ -239,7 +251,14 @@ impl Checkpoint {
     /// checksum and match it (a changed bit is an error, never a silently changed weight); a version 1
     /// file (written before checksums) is read unverified.
     pub fn read(path: &Path) -> Result<Self, Error> {
-        let bytes = fs::read(path).map_err(|e| Error::Io(format!("reading {}: {e}", path.display())))?;
+        let mut bytes = fs::read(path).map_err(|e| Error::Io(format!("reading {}: {e}", path.display())))?;
+        if bytes.starts_with(&GZIP_MAGIC) {
+            let mut text = Vec::with_capacity(bytes.len() * 4);
+            flate2::read::GzDecoder::new(&bytes[..]).read_to_end(&mut text).map_err(|e| {
+                Error::Format(format!("{}: the gzip-compressed checkpoint does not decompress: {e}", path.display()))
+            })?;
+            bytes = text;
+        }
         let verified = verify_checksum(&bytes).map_err(|e| Error::Format(format!("{}: {e}", path.display())))?;
         let c: Self = serde_json::from_slice(&bytes).map_err(|e| Error::Format(format!("{}: {e}", path.display())))?;
         match c.format.as_str() {
@@ -341,6 +360,32 @@ mod tests {
         fs::write(&flipped, &bad).unwrap();
         let e = Checkpoint::read(&flipped).unwrap_err().to_string();
         assert!(e.contains("checksum mismatch") && e.contains("flipped.json"), "{e}");
+        let _ = fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn gz_paths_are_compressed_and_read_back_whatever_their_name() {
+        let dir = std::env::temp_dir().join(format!("ppo-gz-{}", std::process::id()));
+        let mut ck = small();
+        ck.env_state = Some(HexBytes(b"0123456789".repeat(1000)));
+        let (plain, packed) = (dir.join("model_3.json"), dir.join("resume.json.gz"));
+        ck.write(&plain).unwrap();
+        ck.write(&packed).unwrap();
+        let bytes = fs::read(&packed).unwrap();
+        assert!(bytes.starts_with(&GZIP_MAGIC), "a .gz path is written compressed");
+        assert!(
+            bytes.len() * 10 < fs::metadata(&plain).unwrap().len() as usize,
+            "compression pays on repetitive state"
+        );
+        assert_eq!(Checkpoint::read(&packed).unwrap(), ck);
+        // Recognised by content, not by name (a compressed file copied to model_N.json still loads).
+        let renamed = dir.join("model_4.json");
+        fs::copy(&packed, &renamed).unwrap();
+        assert_eq!(Checkpoint::read(&renamed).unwrap(), ck);
+        // A truncated stream is an error naming the file, never a partial checkpoint.
+        fs::write(&renamed, &bytes[..bytes.len() / 2]).unwrap();
+        let e = Checkpoint::read(&renamed).unwrap_err().to_string();
+        assert!(e.contains("does not decompress") && e.contains("model_4.json"), "{e}");
         let _ = fs::remove_dir_all(&dir);
     }
 

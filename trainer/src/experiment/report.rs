@@ -86,24 +86,39 @@ fn copy(src: &Path, dst: &Path) -> Result<(), String> {
 }
 
 /// The full checkpoint (simulator state included) an unfinished run keeps in the results folder, so that a
-/// fresh clone resumes it exactly.
-pub const RESUME_FILE: &str = "resume.json";
+/// fresh clone resumes it exactly; gzip-compressed (≈ 6 MB instead of ≈ 17 MB for 1024 robots), since every
+/// update of it is a new blob in the repository.
+pub const RESUME_FILE: &str = "resume.json.gz";
+
+/// The uncompressed name results folders used before: still read, and replaced by [`RESUME_FILE`] at the
+/// run's next gather.
+pub const LEGACY_RESUME_FILE: &str = "resume.json";
+
+/// The full checkpoint a results folder keeps for `kept` (a `policies/RUN/` folder), if any.
+fn resume_file(kept: &Path) -> Option<PathBuf> {
+    [RESUME_FILE, LEGACY_RESUME_FILE].iter().map(|f| kept.join(f)).find(|p| p.is_file())
+}
+
+/// Re-writes the checkpoint `src` at `dst` (compressed when `dst` ends in `.gz`), checksum verified on the way.
+fn rewrite(src: &Path, dst: &Path) -> Result<(), String> {
+    let ck = Checkpoint::read(src).map_err(|e| format!("{}: {e}", src.display()))?;
+    ck.write(dst).map_err(|e| e.to_string())
+}
 
 /// Where the results folder holds a run further than `runs_dir` does (an unfinished run with its full
 /// checkpoint, e.g. gathered on another machine or in an earlier session), copies it into `runs_dir` as the
 /// run's newest checkpoint with its settings and log, so training resumes it exactly.
 pub fn seed_from_results(run: &super::Run, runs_dir: &Path, results_dir: &Path) -> Result<(), String> {
     let kept = results_dir.join("policies").join(&run.name);
-    let resume = kept.join(RESUME_FILE);
     let Some(meta) =
         std::fs::read_to_string(kept.join("run.json")).ok().and_then(|t| serde_json::from_str::<RunMeta>(&t).ok())
     else {
         return Ok(());
     };
     let here = RunState::of(run, runs_dir)?;
-    if !resume.is_file() || meta.iterations <= here.iterations {
+    let Some(resume) = resume_file(&kept).filter(|_| meta.iterations > here.iterations) else {
         return Ok(());
-    }
+    };
     eprintln!(
         "{}: continuing from the results folder's iteration {} ({})",
         run.name,
@@ -111,8 +126,8 @@ pub fn seed_from_results(run: &super::Run, runs_dir: &Path, results_dir: &Path) 
         resume.display()
     );
     std::fs::create_dir_all(&here.dir).map_err(|e| format!("creating {}: {e}", here.dir.display()))?;
-    copy(&resume, &here.dir.join(format!("model_{}.json", meta.iterations)))?;
-    copy(&resume, &here.dir.join("model_latest.json"))?;
+    rewrite(&resume, &here.dir.join(format!("model_{}.json", meta.iterations)))?;
+    copy(&here.dir.join(format!("model_{}.json", meta.iterations)), &here.dir.join("model_latest.json"))?;
     copy(&kept.join("config.json"), &here.dir.join("config.json"))?;
     copy(&kept.join("progress.csv"), &here.dir.join("progress.csv"))
 }
@@ -140,13 +155,14 @@ pub fn gather(experiment: &Experiment, runs_dir: &Path, results_dir: &Path) -> R
             let env = HumanoidEnv::new(&config)?;
             crate::export::export_actors(&model, &env, &dir.join("onnx"))?;
             // An unfinished run also keeps its full checkpoint, so that it can be resumed from here.
-            let resume = dir.join(RESUME_FILE);
-            if src.finished() {
-                if resume.exists() {
-                    std::fs::remove_file(&resume).map_err(|e| format!("removing {}: {e}", resume.display()))?;
+            if !src.finished() {
+                rewrite(ck, &dir.join(RESUME_FILE))?;
+            }
+            for stale in [LEGACY_RESUME_FILE].into_iter().chain(src.finished().then_some(RESUME_FILE)) {
+                let stale = dir.join(stale);
+                if stale.exists() {
+                    std::fs::remove_file(&stale).map_err(|e| format!("removing {}: {e}", stale.display()))?;
                 }
-            } else {
-                copy(ck, &resume)?;
             }
             let m =
                 RunMeta { iterations: src.iterations, target: src.target, total_env_steps: compact.total_env_steps };
@@ -219,7 +235,7 @@ pub fn evaluate_all(experiment: &Experiment, policies: &[PolicyRun], results_dir
     ));
     md.push_str(
         "## Runs\n\nEach run's compact final checkpoint, settings, training log and ONNX actors are in `policies/RUN/`; an \
-         unfinished run also keeps its full checkpoint there (`resume.json`), from which the command above continues it.\n\n",
+         unfinished run also keeps its full checkpoint there (`resume.json.gz`, gzip-compressed), from which the command above continues it.\n\n",
     );
     md.push_str(&runs_md);
     let absent: Vec<String> = experiment
