@@ -3,7 +3,7 @@
 use crate::config::{TrainConfig, Variant};
 use crate::env::HumanoidEnv;
 use crate::evaluate::{play_config, plot_trace, rollout, trace_csv, RolloutSummary};
-use crate::policy::Policies;
+use crate::policy::{Policies, SampledPolicies};
 use crate::training::{agent_configs, runner_config};
 use crate::vec_env::HumanoidVecEnv;
 use multi_agent_ppo::runner::{IterationStats, Runner};
@@ -24,11 +24,12 @@ const USAGE: &str = "usage:
   trainer plot   RUN_DIR
                  redraws a run's rewards.png/.svg from its progress.csv
   CHECKPOINT below is a checkpoint file or a run folder (its model_latest.json, else its newest model_N.json).
-  trainer play   --checkpoint CHECKPOINT [--command VX,VY,WZ] [--seconds S] [--out DIR]
+  trainer play   --checkpoint CHECKPOINT [--command VX,VY,WZ] [--seconds S] [--out DIR] [--sample SEED]
                  one robot, deterministic policy, no noise or pushes; writes play.csv and play.png/.svg
                  (CAM decomposition, velocity, arm and leg swing) and prints the summary
-  trainer eval   --checkpoint CHECKPOINT [--envs N] [--seconds S] [--command VX,VY,WZ]
+  trainer eval   --checkpoint CHECKPOINT [--envs N] [--seconds S] [--command VX,VY,WZ] [--sample SEED]
                  many robots (training commands unless --command), deterministic; prints the summary
+                 --sample SEED: actions drawn as in training (policy mean + learned σ times normal noise)
   trainer render --checkpoint CHECKPOINT [--compare CHECKPOINT|zero] [--gif FILE.gif] [--rerun FILE.rrd] [--fps N]
                  [--command VX,VY,WZ] [--seconds S] [--width PX]
                  an animated GIF of the robot (URDF collision shapes) with command, time and the world-z CAM of
@@ -434,7 +435,7 @@ fn plot(args: &[String]) -> Result<(), String> {
 }
 
 /// The training config next to a checkpoint (`config.json` in its folder).
-pub(crate) fn config_beside(checkpoint: &Path) -> Result<TrainConfig, String> {
+pub fn config_beside(checkpoint: &Path) -> Result<TrainConfig, String> {
     let dir = checkpoint.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let path = dir.join("config.json");
     let text = std::fs::read_to_string(&path).map_err(|e| {
@@ -486,10 +487,13 @@ fn print_summary(s: &RolloutSummary) {
     );
     println!("arm vs leg CAM_z correlation  {}", ms(&s.cam_correlation_all));
     println!("arm vs leg swing correlation  {}", ms(&s.swing_correlation_all));
+    let [body, base, legs, arms] = &s.cam_z_std;
+    println!("CAM_z std body / base        {} / {} kg·m²/s (per robot over its rollout)", ms(body), ms(base));
+    println!("CAM_z std legs / arms         {} / {} kg·m²/s", ms(legs), ms(arms));
 }
 
 fn play(args: &[String], many: bool) -> Result<(), String> {
-    let o = Options::parse(args, &["checkpoint", "command", "seconds", "out", "envs", "variant"], &[])?;
+    let o = Options::parse(args, &["checkpoint", "command", "seconds", "out", "envs", "variant", "sample"], &[])?;
     if !o.overrides.is_empty() {
         return Err(format!("unexpected arguments {:?}", o.overrides));
     }
@@ -517,9 +521,21 @@ fn play(args: &[String], many: bool) -> Result<(), String> {
     play_config(&mut config, num_envs, seconds, command);
     config.validate().map_err(|e| if many { format!("--envs: {e}") } else { e })?;
     let mut env = HumanoidEnv::new(&config)?;
-    let mut policies = Policies::load(&checkpoint, &env)?;
-    let summary = rollout(&mut env, &mut policies, seconds)?;
-    println!("checkpoint                    {} (iteration {})", checkpoint.display(), policies.iteration);
+    let sample = o
+        .value("sample")
+        .map(|s| s.parse::<u64>().map_err(|_| format!("--sample \"{s}\": expected a whole number (the noise's seed)")))
+        .transpose()?;
+    let policies = Policies::load(&checkpoint, &env)?;
+    let iteration = policies.iteration;
+    let summary = match sample {
+        None => rollout(&mut env, &mut { policies }, seconds)?,
+        Some(seed) => rollout(&mut env, &mut SampledPolicies::new(policies, seed), seconds)?,
+    };
+    println!("checkpoint                    {} (iteration {iteration})", checkpoint.display());
+    match sample {
+        None => println!("actions                       the policy means (deterministic)"),
+        Some(seed) => println!("actions                       sampled as in training, mean + σ·N(0, 1) (seed {seed})"),
+    }
     print_summary(&summary);
     if !many {
         let out = o

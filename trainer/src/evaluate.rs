@@ -4,7 +4,7 @@
 use crate::config::TrainConfig;
 use crate::env::HumanoidEnv;
 use crate::joint_order::NUM_JOINTS;
-use crate::policy::Policies;
+use crate::policy::{Policies, SampledPolicies};
 use crate::task::commands::CommandConfig;
 use crate::task::momentum::cam_decomposition;
 use crate::task::rewards::negsqrd_exp;
@@ -47,6 +47,12 @@ pub trait Actor {
 impl Actor for Policies {
     fn act(&mut self, env: &mut HumanoidEnv) -> Result<Vec<Vec<f32>>, String> {
         Policies::act(self, env)
+    }
+}
+
+impl Actor for SampledPolicies {
+    fn act(&mut self, env: &mut HumanoidEnv) -> Result<Vec<Vec<f32>>, String> {
+        SampledPolicies::act(self, env)
     }
 }
 
@@ -188,6 +194,10 @@ pub struct RolloutSummary {
     /// Per robot, the correlation of `(q_R − q_L)` shoulder pitch with `(q_R − q_L)` hip pitch: mean and std over
     /// all robots.
     pub swing_correlation_all: MeanStd,
+    /// Per robot, the standard deviation over its rollout of the world-z CAM of the whole body, the base, the legs
+    /// and the arms [kg·m²/s] (how much yaw momentum each carries; the whole body's is what the arm agent's CAM
+    /// reward sees): mean and std over all robots.
+    pub cam_z_std: [MeanStd; 4],
     /// Environment 0's steps.
     pub trace: Vec<StepRecord>,
 }
@@ -227,8 +237,9 @@ pub fn rollout_observed(
     let mut fell = vec![false; n];
     let (mut track, mut yaw, mut speed, mut speed_error) = (0.0, 0.0, 0.0, 0.0);
     let (mut along, mut commanded) = (0.0, 0.0);
-    // Per robot: (shoulder R, hip R), (shoulder L, hip L), (Δ shoulder, Δ hip), (CAM arms, CAM legs).
-    let mut sums = vec![[PairSums::default(); 4]; n];
+    // Per robot: (shoulder R, hip R), (shoulder L, hip L), (Δ shoulder, Δ hip), (CAM arms, CAM legs),
+    // (CAM whole body, CAM base).
+    let mut sums = vec![[PairSums::default(); 5]; n];
     let mut out = env.step_output();
     for k in 0..steps {
         let actions = policies.act(env)?;
@@ -257,6 +268,7 @@ pub fn rollout_observed(
             robot[1].add(q[SHOULDER_PITCH[1]], q[HIP_PITCH[1]]);
             robot[2].add(q[SHOULDER_PITCH[0]] - q[SHOULDER_PITCH[1]], q[HIP_PITCH[0]] - q[HIP_PITCH[1]]);
             robot[3].add(parts[2][2], parts[1][2]);
+            robot[4].add(parts[0][2] + parts[1][2] + parts[2][2], parts[0][2]);
         }
         let st = &env.simulator().states()[0];
         let v = env.view(0);
@@ -279,7 +291,7 @@ pub fn rollout_observed(
     s.yaw_tracking_fraction = yaw / samples;
     s.mean_speed = speed / samples;
     s.mean_speed_error = speed_error / samples;
-    let over_robots = |f: &dyn Fn(&[PairSums; 4]) -> f64| MeanStd::of(&sums.iter().map(f).collect::<Vec<_>>());
+    let over_robots = |f: &dyn Fn(&[PairSums; 5]) -> f64| MeanStd::of(&sums.iter().map(f).collect::<Vec<_>>());
     let amplitude = |v: f64| (2.0 * v).sqrt();
     s.shoulder_swing = [over_robots(&|r| amplitude(r[0].var_x())), over_robots(&|r| amplitude(r[1].var_x()))];
     s.hip_swing = [over_robots(&|r| amplitude(r[0].var_y())), over_robots(&|r| amplitude(r[1].var_y()))];
@@ -288,6 +300,12 @@ pub fn rollout_observed(
     s.commanded_speed_fraction = if commanded > 0.0 { along / commanded } else { f64::NAN };
     s.cam_correlation_all = over_robots(&|r| r[3].correlation());
     s.swing_correlation_all = over_robots(&|r| r[2].correlation());
+    s.cam_z_std = [
+        over_robots(&|r| r[4].var_x().sqrt()),
+        over_robots(&|r| r[4].var_y().sqrt()),
+        over_robots(&|r| r[3].var_y().sqrt()),
+        over_robots(&|r| r[3].var_x().sqrt()),
+    ];
     s.survivors = fell.iter().filter(|&&f| !f).count();
     let diff =
         |idx: [usize; 2]| -> Vec<f64> { s.trace.iter().map(|r| r.joint_pos[idx[0]] - r.joint_pos[idx[1]]).collect() };

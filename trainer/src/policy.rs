@@ -1,5 +1,6 @@
 //! Trained actors read back from a checkpoint, run deterministically (the Gaussian's mean), as `play`,
-//! `eval` and the ONNX export use them.
+//! `eval` and the ONNX export use them, or with the exploration noise they were trained with
+//! ([`SampledPolicies`], `eval --sample SEED`).
 
 use crate::env::HumanoidEnv;
 use multi_agent_ppo::checkpoint::Checkpoint;
@@ -61,6 +62,41 @@ impl Policies {
             env.observations(i, false, &mut self.obs[i]);
             let mean = model.forward_actor(&self.obs[i], n, false).map_err(|e| e.to_string())?;
             out.push(mean.to_vec());
+        }
+        Ok(out)
+    }
+}
+
+/// The policies as they act during training: each action drawn from its actor's Gaussian, `mean + σ·ε` with the
+/// learned per-dimension σ and `ε ~ N(0, 1)` (as the learner's rollouts), from one random stream per agent seeded
+/// by `seed`, so a sampled rollout replays exactly. What the training signal sees, where [`Policies`] shows the
+/// mean motion a deployed policy makes.
+pub struct SampledPolicies {
+    /// The loaded policies (their means).
+    pub policies: Policies,
+    rngs: Vec<Rng>,
+    noise: Vec<f32>,
+}
+
+impl SampledPolicies {
+    /// Samples around `policies`' means with streams derived from `seed`.
+    pub fn new(policies: Policies, seed: u64) -> Self {
+        let rngs = (0..policies.models.len()).map(|i| Rng::seed_stream(seed, i as u64)).collect();
+        SampledPolicies { policies, rngs, noise: Vec::new() }
+    }
+
+    /// The actions of every agent: each policy mean plus its σ times a standard normal draw.
+    pub fn act(&mut self, env: &mut HumanoidEnv) -> Result<Vec<Vec<f32>>, String> {
+        let mut out = self.policies.act(env)?;
+        for ((actions, model), rng) in out.iter_mut().zip(&self.policies.models).zip(&mut self.rngs) {
+            self.noise.resize(actions.len(), 0.0);
+            rng.fill_standard_normal(&mut self.noise);
+            for (row, noise) in actions.chunks_exact_mut(model.std.len()).zip(self.noise.chunks_exact(model.std.len()))
+            {
+                for ((a, sigma), e) in row.iter_mut().zip(&model.std).zip(noise) {
+                    *a += sigma * e;
+                }
+            }
         }
         Ok(out)
     }
