@@ -121,9 +121,11 @@ pub struct Rollout {
     pub recording: Option<super::rerun::RecordedSteps>,
 }
 
+/// `RUN_DIR/model_N` for a run's checkpoint; just `RUN` for an experiment's compact `policies/RUN/model.json`.
 fn label_of(path: &Path) -> String {
     let file = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     match path.parent().and_then(|p| p.file_name()) {
+        Some(dir) if file == "model" => dir.to_string_lossy().into_owned(),
         Some(dir) => format!("{}/{file}", dir.to_string_lossy()),
         None => file,
     }
@@ -237,5 +239,18 @@ fn create_parent(path: &Path) -> Result<(), String> {
             std::fs::create_dir_all(dir).map_err(|e| format!("creating {}: {e}", dir.display()))
         }
         _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::label_of;
+    use std::path::Path;
+
+    #[test]
+    fn panels_are_labelled_by_run() {
+        assert_eq!(label_of(Path::new("trainer/results/cam_claims/policies/ctde_seed42/model.json")), "ctde_seed42");
+        assert_eq!(label_of(Path::new("runs/ctde/model_580.json")), "ctde/model_580");
+        assert_eq!(label_of(Path::new("model_3.json")), "model_3");
     }
 }
