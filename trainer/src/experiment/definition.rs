@@ -6,9 +6,10 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// The experiments that come with the trainer: (name, JSON text).
-pub const BUILT_IN: [(&str, &str); 2] = [
+pub const BUILT_IN: [(&str, &str); 3] = [
     ("marl_comparison", include_str!("../../experiments/marl_comparison.json")),
     ("cam_claims", include_str!("../../experiments/cam_claims.json")),
+    ("arm_noise", include_str!("../../experiments/arm_noise.json")),
 ];
 
 /// One experiment.
