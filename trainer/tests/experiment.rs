@@ -26,7 +26,7 @@ const TINY: &str = r#"{
   ],
   "evaluations": [
     {"kind": "learning_curves", "metrics": ["term/tracking_lin_vel_xy", "advantage_variance"], "final_window": 2},
-    {"kind": "policy_metrics", "envs": 2, "seconds": 1.0, "commands": [[0.5, 0.0, 0.0], null]},
+    {"kind": "policy_metrics", "envs": 2, "seconds": 1.0, "commands": [[0.5, 0.0, 0.0], null], "sample_seed": 1},
     {"kind": "cam_trace", "envs": 2, "seconds": 1.0, "command": [0.5, 0.0, 0.0]},
     {"kind": "grm", "envs": 2, "seconds": 0.5, "warmup": 0.2, "command": [0.5, 0.0, 0.0]},
     {"kind": "push_response", "envs": 2, "seconds": 1.0, "push_time": 0.5, "impulse": [-3.0, -3.0, -3.0], "command": [0.5, 0.0, 0.0]},
@@ -114,6 +114,10 @@ fn an_experiment_trains_resumes_evaluates_and_re_evaluates_from_its_results_alon
     ] {
         assert!(readme.contains(section), "README lacks {section}");
     }
+    // With a sample seed, every command is also evaluated with the actions sampled as in training.
+    assert!(readme.contains("**cmd 0.50,0.00,0.00, sampled actions**"), "{readme}");
+    assert!(readme.contains("**training commands, sampled actions**") && readme.contains("noise seed 1"), "{readme}");
+    assert!(readme.contains("| arms' CAM_z std [kg·m²/s] |"), "{readme}");
     // Final values at the same environment steps for every condition (both runs have 2 iterations).
     assert!(readme.contains("mean over iterations 1–2, the same environment steps for every condition"), "{readme}");
     // The compact checkpoint has no simulator state and plays like the run's own.

@@ -66,6 +66,10 @@ pub enum Evaluation {
         seconds: f64,
         /// Commands `[v_x, v_y, ω_z]`, or `null` for commands drawn from the training distribution.
         commands: Vec<Option<[f64; 3]>>,
+        /// When given, every command is also rolled out with the actions sampled as in training (policy mean +
+        /// learned σ·N(0, 1), noise streams from this seed): what the training signal sees.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        sample_seed: Option<u64>,
     },
     /// The world-z CAM of one robot walking (whole body against the reference `k̂_z`, and split into base, legs
     /// and arms) for every condition, plus the same statistics over `envs` robots.

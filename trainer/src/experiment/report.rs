@@ -263,9 +263,9 @@ pub fn evaluate_all(experiment: &Experiment, policies: &[PolicyRun], results_dir
                 let states: Vec<RunState> = policies.iter().map(|p| p.state.clone()).collect();
                 ("Learning curves", super::curves::evaluate(experiment, &states, metrics, *final_window, results_dir)?)
             }
-            Evaluation::PolicyMetrics { envs, seconds, commands } => (
+            Evaluation::PolicyMetrics { envs, seconds, commands, sample_seed } => (
                 "Policy metrics over all robots",
-                super::metrics::evaluate(experiment, policies, *envs, *seconds, commands)?,
+                super::metrics::evaluate(experiment, policies, *envs, *seconds, commands, *sample_seed)?,
             ),
             Evaluation::CamTrace { envs, seconds, command } => (
                 "Vertical CAM: whole body against the reference, and by limbs",
