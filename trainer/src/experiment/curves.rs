@@ -15,6 +15,9 @@ use std::path::Path;
 const LEG_AGENTS: [&str; 2] = ["leg", "single"];
 
 /// Mean of the finite values of the last `window` entries.
+/// Iterations of each seed's trailing mean in the figures (the tables' final values have their own window).
+const CURVE_SMOOTHING: usize = 10;
+
 fn tail_mean(v: &[f64], window: usize) -> f64 {
     let tail = &v[v.len().saturating_sub(window.max(1))..];
     let finite: Vec<f64> = tail.iter().copied().filter(|x| x.is_finite()).collect();
@@ -73,9 +76,10 @@ pub fn evaluate(
                 let mut points = Vec::new();
                 let mut band = Vec::new();
                 for i in 0..len {
-                    let v: Vec<f64> = series.iter().map(|s| s.1[i]).collect();
+                    // Each seed's trailing mean (PPO's per-iteration values are noisy), then mean ± std over seeds.
+                    let v: Vec<f64> = series.iter().map(|s| tail_mean(&s.1[..=i], CURVE_SMOOTHING)).collect();
                     let m = MeanStd::of(&v);
-                    let x = series[0].0[i];
+                    let x = series[0].0[i] / 1e6;
                     points.push((x, m.mean));
                     if series.len() > 1 {
                         band.push((x, m.mean - m.std, m.mean + m.std));
@@ -100,8 +104,8 @@ pub fn evaluate(
             }
             let who = if role == "leg" { "leg agent (single agent: its only agent)" } else { "arm agent" };
             panels.push(LinePanel {
-                title: format!("{metric}, {who}: mean ± std over seeds"),
-                x_label: "environment steps".into(),
+                title: format!("{metric}, {who}: {CURVE_SMOOTHING}-iteration trailing mean, mean ± std over seeds"),
+                x_label: "environment steps [millions]".into(),
                 y_label: metric.clone(),
                 lines,
                 markers: Vec::new(),
