@@ -189,4 +189,8 @@ fn an_unfinished_run_gathered_into_the_results_resumes_in_a_fresh_clone() {
     trainer::cli::run(&with(&["--eval-only"])).unwrap();
     assert!(!kept.join("resume.json.gz").exists(), "a finished run keeps only the compact checkpoint");
     assert!(!kept.join("resume.json").exists(), "and the old uncompressed name is gone too");
+    // A fresh clone of a finished experiment trains nothing again: the results folder says the run is done.
+    std::fs::remove_dir_all(&runs).unwrap();
+    trainer::cli::run(&with(&["--train-only"])).unwrap();
+    assert!(!run.exists(), "a run finished in the results folder was trained again");
 }

@@ -187,7 +187,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     report::evaluate_all(&experiment, &policies, &results_dir)
 }
 
-/// Trains each run to its target (skipping finished ones), within `minutes` in all. A run the results folder
+/// Trains each run to its target (skipping finished ones, in the runs or the results folder), within `minutes` in all. A run the results folder
 /// holds further than the runs folder (an unfinished run gathered on another machine, with its full checkpoint)
 /// continues from there.
 fn train_runs(runs: &[Run], runs_dir: &Path, results_dir: &Path, minutes: f64, extra: &[String]) -> Result<(), String> {
@@ -197,6 +197,11 @@ fn train_runs(runs: &[Run], runs_dir: &Path, results_dir: &Path, minutes: f64, e
         let s = RunState::of(r, runs_dir)?;
         if s.finished() {
             eprintln!("{}: finished ({} iterations), skipped", r.name, s.iterations);
+            continue;
+        }
+        // A fresh clone has no runs folder: a run whose results are committed finished is not trained again.
+        if let Some(kept) = report::kept_iterations(r, results_dir).filter(|&k| k >= s.target) {
+            eprintln!("{}: finished in {} ({kept} iterations), skipped", r.name, results_dir.display());
             continue;
         }
         let left = minutes - start.elapsed().as_secs_f64() / 60.0;

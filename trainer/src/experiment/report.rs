@@ -105,6 +105,12 @@ fn rewrite(src: &Path, dst: &Path) -> Result<(), String> {
     ck.write(dst).map_err(|e| e.to_string())
 }
 
+/// Iterations of `run` that the results folder holds (its `policies/RUN/run.json`), if any.
+pub fn kept_iterations(run: &super::Run, results_dir: &Path) -> Option<usize> {
+    let meta = results_dir.join("policies").join(&run.name).join("run.json");
+    std::fs::read_to_string(meta).ok().and_then(|t| serde_json::from_str::<RunMeta>(&t).ok()).map(|m| m.iterations)
+}
+
 /// Where the results folder holds a run further than `runs_dir` does (an unfinished run with its full
 /// checkpoint, e.g. gathered on another machine or in an earlier session), copies it into `runs_dir` as the
 /// run's newest checkpoint with its settings and log, so training resumes it exactly.
