@@ -2,8 +2,8 @@
 
 use crate::config::{TrainConfig, Variant};
 use crate::env::HumanoidEnv;
-use crate::evaluate::{play_config, plot_trace, rollout, trace_csv, RolloutSummary};
-use crate::policy::{Policies, SampledPolicies};
+use crate::evaluate::{actor, play_config, plot_trace, rollout, trace_csv, RolloutSummary};
+use crate::policy::Policies;
 use crate::training::{agent_configs, runner_config};
 use crate::vec_env::HumanoidVecEnv;
 use multi_agent_ppo::runner::{IterationStats, Runner};
@@ -527,10 +527,7 @@ fn play(args: &[String], many: bool) -> Result<(), String> {
         .transpose()?;
     let policies = Policies::load(&checkpoint, &env)?;
     let iteration = policies.iteration;
-    let summary = match sample {
-        None => rollout(&mut env, &mut { policies }, seconds)?,
-        Some(seed) => rollout(&mut env, &mut SampledPolicies::new(policies, seed), seconds)?,
-    };
+    let summary = rollout(&mut env, actor(policies, sample).as_mut(), seconds)?;
     println!("checkpoint                    {} (iteration {iteration})", checkpoint.display());
     match sample {
         None => println!("actions                       the policy means (deterministic)"),

@@ -50,6 +50,14 @@ impl Actor for Policies {
     }
 }
 
+/// `policies` acting on their means (`sample: None`) or sampled as in training with the noise seed `sample`.
+pub fn actor(policies: Policies, sample: Option<u64>) -> Box<dyn Actor> {
+    match sample {
+        None => Box::new(policies),
+        Some(seed) => Box::new(SampledPolicies::new(policies, seed)),
+    }
+}
+
 impl Actor for SampledPolicies {
     fn act(&mut self, env: &mut HumanoidEnv) -> Result<Vec<Vec<f32>>, String> {
         SampledPolicies::act(self, env)

@@ -2,8 +2,7 @@
 //! mean ± std over seeds of the per-run values (each itself a mean over all robots).
 
 use super::report::{fmt_ms, play_env, PolicyRun};
-use crate::evaluate::{rollout, MeanStd, RolloutSummary};
-use crate::policy::SampledPolicies;
+use crate::evaluate::{actor, rollout, MeanStd, RolloutSummary};
 use serde_json::json;
 
 /// The metrics reported, as (key, label, value of a summary).
@@ -60,11 +59,8 @@ pub fn evaluate(
         let mut per_run = serde_json::Map::new();
         let mut values: Vec<(String, Vec<f64>)> = Vec::new();
         for p in policies {
-            let (mut env, actor) = play_env(p, envs, seconds, *command)?;
-            let s = match sample {
-                None => rollout(&mut env, &mut { actor }, seconds)?,
-                Some(seed) => rollout(&mut env, &mut SampledPolicies::new(actor, seed), seconds)?,
-            };
+            let (mut env, policies) = play_env(p, envs, seconds, *command)?;
+            let s = rollout(&mut env, actor(policies, sample).as_mut(), seconds)?;
             let v: Vec<f64> = METRICS.iter().map(|m| (m.2)(&s)).collect();
             per_run.insert(
                 p.state.run.name.clone(),

@@ -135,19 +135,19 @@ pub fn run(args: &[String]) -> Result<(), String> {
     if o.has("status") {
         for r in &selected {
             let s = RunState::of(r, &runs_dir)?;
-            println!(
-                "{:<28} {:>5} / {:<5} {}",
-                r.name,
-                s.iterations,
-                s.target,
-                if s.finished() {
-                    "finished"
-                } else if s.iterations > 0 {
-                    "interrupted (resumes)"
-                } else {
-                    "not started"
-                }
-            );
+            let kept = report::kept_iterations(r, &results_dir).unwrap_or(0);
+            let (done, state) = if s.finished() {
+                (s.iterations, "finished")
+            } else if kept >= s.target {
+                (kept, "finished (results folder)")
+            } else if s.iterations >= kept && s.iterations > 0 {
+                (s.iterations, "interrupted (resumes)")
+            } else if kept > 0 {
+                (kept, "unfinished (resumes from the results folder)")
+            } else {
+                (0, "not started")
+            };
+            println!("{:<28} {:>5} / {:<5} {state}", r.name, done, s.target);
         }
         return Ok(());
     }
