@@ -116,24 +116,18 @@ pub fn kept_iterations(run: &super::Run, results_dir: &Path) -> Option<usize> {
 /// run's newest checkpoint with its settings and log, so training resumes it exactly.
 pub fn seed_from_results(run: &super::Run, runs_dir: &Path, results_dir: &Path) -> Result<(), String> {
     let kept = results_dir.join("policies").join(&run.name);
-    let Some(meta) =
-        std::fs::read_to_string(kept.join("run.json")).ok().and_then(|t| serde_json::from_str::<RunMeta>(&t).ok())
-    else {
+    let Some(iterations) = kept_iterations(run, results_dir) else {
         return Ok(());
     };
     let here = RunState::of(run, runs_dir)?;
-    let Some(resume) = resume_file(&kept).filter(|_| meta.iterations > here.iterations) else {
+    let Some(resume) = resume_file(&kept).filter(|_| iterations > here.iterations) else {
         return Ok(());
     };
-    eprintln!(
-        "{}: continuing from the results folder's iteration {} ({})",
-        run.name,
-        meta.iterations,
-        resume.display()
-    );
+    eprintln!("{}: continuing from the results folder's iteration {iterations} ({})", run.name, resume.display());
     std::fs::create_dir_all(&here.dir).map_err(|e| format!("creating {}: {e}", here.dir.display()))?;
-    rewrite(&resume, &here.dir.join(format!("model_{}.json", meta.iterations)))?;
-    copy(&here.dir.join(format!("model_{}.json", meta.iterations)), &here.dir.join("model_latest.json"))?;
+    let newest = here.dir.join(format!("model_{iterations}.json"));
+    rewrite(&resume, &newest)?;
+    copy(&newest, &here.dir.join("model_latest.json"))?;
     copy(&kept.join("config.json"), &here.dir.join("config.json"))?;
     copy(&kept.join("progress.csv"), &here.dir.join("progress.csv"))
 }
