@@ -20,6 +20,8 @@ pub struct ActorCritic<T: Real> {
     pub critic: Mlp<T>,
     /// σ, one learned value per action dimension (not a log-std, as in rsl_rl's `Actor.std`).
     pub std: Vec<T>,
+    /// `false`: σ is held where it is (its gradient is zeroed; [`PpoConfig::learn_noise_std`]).
+    pub learn_std: bool,
     pub actor_normalizer: EmpiricalNormalizer,
     pub critic_normalizer: EmpiricalNormalizer,
     pub adam: Adam<T>,
@@ -76,6 +78,7 @@ impl<T: Real> ActorCritic<T> {
             actor,
             critic,
             std,
+            learn_std: config.learn_noise_std,
             actor_normalizer: norm(actor_obs_dim, config.normalize_actor_obs),
             critic_normalizer: norm(critic_obs_dim, config.normalize_critic_obs),
             adam,
@@ -152,6 +155,9 @@ impl<T: Real> ActorCritic<T> {
             coef,
             Some(LossGradients { mean: &mut self.mean_grad, std: &mut self.std_grad, values: &mut self.value_grad }),
         );
+        if !self.learn_std {
+            self.std_grad.fill(T::ZERO);
+        }
         let kl = mean_kl(b, mb.old_mean, mb.old_std, mean, &self.std);
         if !loss.total.is_finite() {
             return Err(Error::NonFinite(format!("PPO loss is not finite: {loss:?}")));
@@ -203,6 +209,7 @@ impl ActorCritic<f32> {
             actor,
             critic,
             std: state.action_std.clone(),
+            learn_std: true,
             actor_normalizer: state.actor_normalizer.clone(),
             critic_normalizer: state.critic_normalizer.clone(),
             mean_grad: Vec::new(),

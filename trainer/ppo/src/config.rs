@@ -53,6 +53,11 @@ pub struct PpoConfig {
     pub max_grad_norm: f64,
     /// Initial value of the learned per-dimension action std (a std, not a log-std).
     pub init_noise_std: f64,
+    /// Whether σ is learned (rsl_rl: always). `false` holds σ at `init_noise_std` for the whole run: its
+    /// gradient is zeroed before clipping and Adam, so it stays bit for bit, and the entropy bonus (a
+    /// function of σ alone) no longer acts. Not a released setting: a diagnosis of how the exploration noise
+    /// shapes what the mean learns.
+    pub learn_noise_std: bool,
     pub actor_hidden_dims: Vec<usize>,
     pub critic_hidden_dims: Vec<usize>,
     pub actor_output_init: ActorOutputInit,
@@ -85,6 +90,7 @@ impl PpoConfig {
             num_mini_batches: 4,
             max_grad_norm: 1.0,
             init_noise_std: 1.0,
+            learn_noise_std: true,
             actor_hidden_dims: vec![256, 256, 256],
             critic_hidden_dims: vec![256, 256, 256],
             actor_output_init: ActorOutputInit::PyTorchDefault,

@@ -307,15 +307,51 @@ mod tests {
     }
 
     fn learner(n: usize, steps: usize) -> Ppo<ActorCritic<f32>> {
+        learner_with(n, steps, true)
+    }
+
+    fn learner_with(n: usize, steps: usize, learn_noise_std: bool) -> Ppo<ActorCritic<f32>> {
         let config = PpoConfig {
             actor_hidden_dims: vec![8],
             critic_hidden_dims: vec![8],
             num_learning_epochs: 3,
             num_mini_batches: 2,
+            init_noise_std: 0.3,
+            learn_noise_std,
             ..PpoConfig::paper_leg()
         };
         let model = ActorCritic::new(&config, 3, 4, 2, &mut Rng::seed_from_u64(1)).unwrap();
         Ppo::new(config, model, n, steps, Rng::seed_from_u64(2)).unwrap()
+    }
+
+    /// Two updates on random transitions; returns σ and the actor's parameters after them.
+    fn two_updates(ppo: &mut Ppo<ActorCritic<f32>>) -> (Vec<f32>, Vec<f32>) {
+        let (n, steps) = (8, 4);
+        let mut rng = Rng::seed_from_u64(7);
+        let (mut obs, mut cobs, mut actions) = (vec![0f32; n * 3], vec![0f32; n * 4], vec![0f32; n * 2]);
+        for _ in 0..2 {
+            for _ in 0..steps {
+                rng.fill_standard_normal(&mut obs);
+                rng.fill_standard_normal(&mut cobs);
+                ppo.act(&obs, &cobs, &mut actions).unwrap();
+                // A reward that favours large actions, so a learned σ has a reason to move.
+                let rewards: Vec<f32> = actions.chunks(2).map(|a| a[0] * a[0] + a[1].abs()).collect();
+                ppo.process_env_step(&rewards, &[false; 8], &[false; 8]).unwrap();
+            }
+            ppo.compute_returns(&cobs).unwrap();
+            ppo.update().unwrap();
+        }
+        (ppo.model.std.clone(), ppo.model.actor.params().to_vec())
+    }
+
+    #[test]
+    fn a_held_noise_std_stays_bit_for_bit_while_the_actor_learns() {
+        let initial_actor = learner_with(8, 4, false).model.actor.params().to_vec();
+        let (held_std, held_actor) = two_updates(&mut learner_with(8, 4, false));
+        assert_eq!(held_std, vec![0.3f32; 2], "σ must not move when learn_noise_std is false");
+        assert_ne!(held_actor, initial_actor, "the actor's mean must still learn");
+        let (learned_std, _) = two_updates(&mut learner_with(8, 4, true));
+        assert!(learned_std.iter().all(|&s| s != 0.3), "with learn_noise_std σ moves: {learned_std:?}");
     }
 
     #[test]
