@@ -30,7 +30,8 @@ const TINY: &str = r#"{
     {"kind": "cam_trace", "envs": 2, "seconds": 1.0, "command": [0.5, 0.0, 0.0]},
     {"kind": "grm", "envs": 2, "seconds": 0.5, "warmup": 0.2, "command": [0.5, 0.0, 0.0]},
     {"kind": "push_response", "envs": 2, "seconds": 1.0, "push_time": 0.5, "impulse": [-3.0, -3.0, -3.0], "command": [0.5, 0.0, 0.0]},
-    {"kind": "survival", "grid": 2, "max": 15.0, "impulse": "angular", "cycles": 1, "steps": 10, "push_step": 5, "condition": "ctde", "baseline": "fixed_arms"}
+    {"kind": "survival", "grid": 2, "max": 15.0, "impulse": "angular", "cycles": 1, "steps": 10, "push_step": 5, "condition": "ctde", "baseline": "fixed_arms"},
+    {"kind": "checkpoint_sweep", "envs": 2, "seconds": 0.5, "command": [0.5, 0.0, 0.0], "from": 1, "every": 1}
   ]
 }"#;
 
@@ -92,6 +93,8 @@ fn an_experiment_trains_resumes_evaluates_and_re_evaluates_from_its_results_alon
         "grm.png",
         "push_response.svg",
         "survival_angular.png",
+        "checkpoint_sweep.csv",
+        "checkpoint_sweep.png",
         "policies/ctde_seed3/model.json",
         "policies/ctde_seed3/config.json",
         "policies/ctde_seed3/progress.csv",
@@ -111,6 +114,7 @@ fn an_experiment_trains_resumes_evaluates_and_re_evaluates_from_its_results_alon
         "## Push response",
         "## Survival grid",
         "Success-set ratio",
+        "## CAM cancellation over checkpoints",
     ] {
         assert!(readme.contains(section), "README lacks {section}");
     }
@@ -126,11 +130,21 @@ fn an_experiment_trains_resumes_evaluates_and_re_evaluates_from_its_results_alon
     assert_eq!(compact.iteration, 2);
     let first = summary_without_time(&out);
     assert_eq!(first["runs"].as_array().unwrap().len(), 2);
+    // The sweep measured both checkpoints of both runs.
+    let sweep = |out: &Path| std::fs::read_to_string(out.join("checkpoint_sweep.csv")).unwrap();
+    let swept = sweep(&out);
+    let iterations: Vec<&str> = swept.lines().skip(1).map(|l| l.split(',').nth(1).unwrap()).collect();
+    assert_eq!(iterations, ["1", "2", "1", "2"], "{swept}");
+    assert!(readme.contains("4 checkpoints measured in this gather, 0 rows carried over"), "{readme}");
 
-    // Without the runs, --eval-only rebuilds everything from the results folder to the same numbers.
+    // Without the runs, --eval-only rebuilds everything from the results folder to the same numbers (the
+    // sweep's intermediate checkpoints are gone: their rows are carried over from the CSV).
     std::fs::remove_dir_all(&runs).unwrap();
     trainer::cli::run(&with(&["--eval-only"])).unwrap();
     assert_eq!(summary_without_time(&out), first);
+    assert_eq!(sweep(&out), swept);
+    let readme = std::fs::read_to_string(out.join("README.md")).unwrap();
+    assert!(readme.contains("2 checkpoints measured in this gather, 2 rows carried over"), "{readme}");
 }
 
 #[test]

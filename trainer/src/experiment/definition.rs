@@ -130,6 +130,21 @@ pub enum Evaluation {
         /// … with this one's.
         baseline: String,
     },
+    /// The CAM metrics at every `every`-th checkpoint from iteration `from` on (policy means, play conditions,
+    /// `envs` robots × `seconds` at `command`): how much the effect moves during training. Needs the runs'
+    /// intermediate checkpoints (the runs folder); rows measured earlier are kept in `checkpoint_sweep.csv`.
+    CheckpointSweep {
+        /// Robots.
+        envs: usize,
+        /// Seconds.
+        seconds: f64,
+        /// Command.
+        command: [f64; 3],
+        /// First iteration swept.
+        from: usize,
+        /// Iterations between swept checkpoints (a multiple of the runs' `save_interval`).
+        every: usize,
+    },
 }
 
 /// What a survival grid pushes with.
@@ -209,6 +224,11 @@ impl Experiment {
                 }
                 if *grid < 2 || *cycles == 0 || push_step >= steps || !(max.is_finite() && *max > 0.0) {
                     return Err("survival: needs grid ≥ 2, cycles ≥ 1, push_step < steps and a finite max > 0".into());
+                }
+            }
+            if let Evaluation::CheckpointSweep { envs, seconds, every, .. } = e {
+                if *envs == 0 || *every == 0 || !(seconds.is_finite() && *seconds > 0.0) {
+                    return Err("checkpoint_sweep: needs envs ≥ 1, every ≥ 1 and a finite seconds > 0".into());
                 }
             }
         }

@@ -13,6 +13,7 @@ pub mod metrics;
 pub mod push;
 pub mod report;
 pub mod survival;
+pub mod sweep;
 
 use crate::cli::Options;
 pub use definition::{Condition, Evaluation, Experiment, Run};
@@ -184,7 +185,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
             results_dir.display()
         ));
     }
-    report::evaluate_all(&experiment, &policies, &results_dir)
+    report::evaluate_all(&experiment, &policies, &runs_dir, &results_dir)
 }
 
 /// Trains each run to its target (skipping finished ones, in the runs or the results folder), within `minutes` in all. A run the results folder

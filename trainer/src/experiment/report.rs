@@ -192,7 +192,12 @@ pub fn gather(experiment: &Experiment, runs_dir: &Path, results_dir: &Path) -> R
 }
 
 /// Runs every evaluation of `experiment` on `policies` and writes `results_dir`.
-pub fn evaluate_all(experiment: &Experiment, policies: &[PolicyRun], results_dir: &Path) -> Result<(), String> {
+pub fn evaluate_all(
+    experiment: &Experiment,
+    policies: &[PolicyRun],
+    runs_dir: &Path,
+    results_dir: &Path,
+) -> Result<(), String> {
     std::fs::create_dir_all(results_dir).map_err(|e| format!("creating {}: {e}", results_dir.display()))?;
     let definition = serde_json::to_string_pretty(experiment).map_err(|e| e.to_string())?;
     std::fs::write(results_dir.join("experiment.json"), definition + "\n")
@@ -293,6 +298,20 @@ pub fn evaluate_all(experiment: &Experiment, policies: &[PolicyRun], results_dir
             Evaluation::Survival { .. } => {
                 ("Survival grid", super::survival::evaluate(experiment, policies, e, results_dir)?)
             }
+            Evaluation::CheckpointSweep { envs, seconds, command, from, every } => (
+                "CAM cancellation over checkpoints",
+                super::sweep::evaluate(
+                    experiment,
+                    policies,
+                    runs_dir,
+                    *envs,
+                    *seconds,
+                    *command,
+                    *from,
+                    *every,
+                    results_dir,
+                )?,
+            ),
         };
         md.push_str(&format!("\n## {title}\n{}\n", result.1));
         evaluations.push(json!({"evaluation": e, "result": result.0}));
