@@ -170,7 +170,7 @@ pub fn evaluate(
          | run | condition | checkpoints | cancellation | min | max | arms' k_z std |\n|---|---|---:|---:|---:|---:|---:|\n"
     );
     let mut per_run = serde_json::Map::new();
-    let mut by_condition: BTreeMap<String, Vec<f64>> = BTreeMap::new();
+    let mut by_condition: BTreeMap<String, Vec<(f64, usize)>> = BTreeMap::new();
     let mut lines = Vec::new();
     for p in policies {
         let name = &p.state.run.name;
@@ -193,7 +193,7 @@ pub fn evaluate(
             name.clone(),
             json!({"condition": p.state.run.condition, "checkpoints": c.len(), "mean": m.mean, "std": m.std, "min": lo, "max": hi}),
         );
-        by_condition.entry(p.state.run.condition.clone()).or_default().push(m.mean);
+        by_condition.entry(p.state.run.condition.clone()).or_default().push((m.mean, c.len()));
         let colour = experiment.conditions.iter().position(|k| k.name == p.state.run.condition).unwrap_or(0);
         lines.push(Line {
             label: name.clone(),
@@ -204,13 +204,21 @@ pub fn evaluate(
         });
     }
     let mut per_condition = serde_json::Map::new();
-    md.push_str("\nPer condition, mean ± std over runs of each run's mean over its checkpoints:\n\n");
-    md.push_str("| condition | cancellation | runs |\n|---|---:|---:|\n");
+    md.push_str(
+        "\nPer condition, mean ± std over runs of each run's mean over its checkpoints. Runs with different numbers of \
+         checkpoints (e.g. one whose intermediate checkpoints are gone, measured at its final one only) are not \
+         compared like for like: the last column says how many each run has.\n\n",
+    );
+    md.push_str("| condition | cancellation | runs | checkpoints per run |\n|---|---:|---:|---:|\n");
     for c in &experiment.conditions {
         if let Some(v) = by_condition.get(&c.name) {
-            let m = MeanStd::of(v);
-            md.push_str(&format!("| {} | {} | {} |\n", c.label, fmt_ms(&m, v.len()), v.len()));
-            per_condition.insert(c.name.clone(), json!({"mean": m.mean, "std": m.std, "runs": v.len()}));
+            let m = MeanStd::of(&v.iter().map(|x| x.0).collect::<Vec<_>>());
+            let counts: Vec<String> = v.iter().map(|x| x.1.to_string()).collect();
+            md.push_str(&format!("| {} | {} | {} | {} |\n", c.label, fmt_ms(&m, v.len()), v.len(), counts.join(", ")));
+            per_condition.insert(
+                c.name.clone(),
+                json!({"mean": m.mean, "std": m.std, "runs": v.len(), "checkpoints_per_run": v.iter().map(|x| x.1).collect::<Vec<_>>()}),
+            );
         }
     }
     if !lines.is_empty() {
