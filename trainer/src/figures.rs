@@ -170,6 +170,10 @@ impl Figure for LineFigure {
                 let style = ShapeStyle::from(&colour).stroke_width(2);
                 let pts: Vec<(f64, f64)> =
                     l.points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+                if pts.len() == 1 {
+                    // A line needs two points: a lone one is drawn as a dot, so that its legend entry shows.
+                    chart.draw_series(std::iter::once(Circle::new(pts[0], 4, colour.filled()))).map_err(draw_error)?;
+                }
                 if l.dashed {
                     chart
                         .draw_series(DashedLineSeries::new(pts, 6, 4, style))

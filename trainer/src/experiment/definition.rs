@@ -6,10 +6,11 @@ use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 /// The experiments that come with the trainer: (name, JSON text).
-pub const BUILT_IN: [(&str, &str); 3] = [
+pub const BUILT_IN: [(&str, &str); 4] = [
     ("marl_comparison", include_str!("../../experiments/marl_comparison.json")),
     ("cam_claims", include_str!("../../experiments/cam_claims.json")),
     ("arm_noise", include_str!("../../experiments/arm_noise.json")),
+    ("batch_size", include_str!("../../experiments/batch_size.json")),
 ];
 
 /// One experiment.
@@ -130,7 +131,7 @@ pub enum Evaluation {
         /// … with this one's.
         baseline: String,
     },
-    /// The CAM metrics at every `every`-th checkpoint from iteration `from` on (policy means, play conditions,
+    /// The CAM metrics at every `every`-th checkpoint from `from` on (policy means, play conditions,
     /// `envs` robots × `seconds` at `command`): how much the effect moves during training. Needs the runs'
     /// intermediate checkpoints (the runs folder); rows measured earlier are kept in `checkpoint_sweep.csv`.
     CheckpointSweep {
@@ -140,11 +141,33 @@ pub enum Evaluation {
         seconds: f64,
         /// Command.
         command: [f64; 3],
-        /// First iteration swept.
+        /// First checkpoint swept, in `unit`s.
         from: usize,
-        /// Iterations between swept checkpoints (a multiple of the runs' `save_interval`).
+        /// Distance between swept checkpoints, in `unit`s (a multiple of the runs' `save_interval`).
         every: usize,
+        /// What `from` and `every` count: iterations (the default), or environment steps, which compares
+        /// conditions with different samples per iteration at the same points of training.
+        #[serde(default, skip_serializing_if = "SweepUnit::is_iterations")]
+        unit: SweepUnit,
     },
+}
+
+/// What a checkpoint sweep's `from` and `every` count.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SweepUnit {
+    /// Training iterations.
+    #[default]
+    Iterations,
+    /// Environment steps (iterations × robots × steps per robot); each run's must be a whole number of its
+    /// iterations.
+    EnvSteps,
+}
+
+impl SweepUnit {
+    fn is_iterations(&self) -> bool {
+        *self == SweepUnit::Iterations
+    }
 }
 
 /// What a survival grid pushes with.
@@ -226,9 +249,27 @@ impl Experiment {
                     return Err("survival: needs grid ≥ 2, cycles ≥ 1, push_step < steps and a finite max > 0".into());
                 }
             }
-            if let Evaluation::CheckpointSweep { envs, seconds, every, .. } = e {
+            if let Evaluation::CheckpointSweep { envs, seconds, every, from, unit, .. } = e {
                 if *envs == 0 || *every == 0 || !(seconds.is_finite() && *seconds > 0.0) {
                     return Err("checkpoint_sweep: needs envs ≥ 1, every ≥ 1 and a finite seconds > 0".into());
+                }
+                if *unit == SweepUnit::EnvSteps {
+                    for run in self.runs() {
+                        let c = crate::config::TrainConfig::from_json_with_overrides_on(
+                            crate::config::TrainConfig::cpu(),
+                            None,
+                            &run.overrides,
+                        )
+                        .map_err(|m| format!("run {}: {m}", run.name))?;
+                        let batch = c.num_envs * c.steps_per_env;
+                        if from % batch != 0 || every % batch != 0 {
+                            return Err(format!(
+                                "checkpoint_sweep: from = {from} and every = {every} environment steps must be whole \
+                                 iterations of run {} ({} robots × {} steps = {batch} per iteration)",
+                                run.name, c.num_envs, c.steps_per_env
+                            ));
+                        }
+                    }
                 }
             }
         }
@@ -357,5 +398,32 @@ mod tests {
         assert!(Experiment::parse(&twice, "t").unwrap_err().contains("appears twice"));
         let bad_name = ok.replace(r#""name":"x""#, r#""name":"../x""#);
         assert!(Experiment::parse(&bad_name, "t").unwrap_err().contains("letters"));
+        // A sweep in environment steps must land on whole iterations of every run (CPU preset: 1024 × 24).
+        let sweep = |from: usize| {
+            ok.replace(
+                r#""conditions""#,
+                &format!(
+                    r#""evaluations":[{{"kind":"checkpoint_sweep","envs":1,"seconds":1,"command":[0,0,0],"from":{from},"every":49152,"unit":"env_steps"}}],"conditions""#
+                ),
+            )
+        };
+        assert!(Experiment::parse(&sweep(24576 * 3), "t").is_ok());
+        let e = Experiment::parse(&sweep(24576 * 3 + 1), "t").unwrap_err();
+        assert!(e.contains("whole iterations of run a_seed1") && e.contains("24576 per iteration"), "{e}");
+    }
+
+    #[test]
+    fn the_batch_experiment_sweeps_both_batches_at_the_same_environment_steps() {
+        let e = Experiment::load("batch_size").unwrap();
+        let Some(Evaluation::CheckpointSweep { from, every, unit, .. }) =
+            e.evaluations.iter().find(|v| matches!(v, Evaluation::CheckpointSweep { .. }))
+        else {
+            panic!("batch_size has a checkpoint sweep");
+        };
+        assert_eq!(*unit, SweepUnit::EnvSteps);
+        // 1024 robots: iterations 500, 600, …, 1000; 4096 robots: 125, 150, …, 250. Six checkpoints each.
+        assert_eq!((from / 24_576, every / 24_576, from / 98_304, every / 98_304), (500, 100, 125, 25));
+        let round_trip: Experiment = serde_json::from_value(serde_json::to_value(&e).unwrap()).unwrap();
+        assert_eq!(round_trip, e);
     }
 }

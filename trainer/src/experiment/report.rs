@@ -298,19 +298,9 @@ pub fn evaluate_all(
             Evaluation::Survival { .. } => {
                 ("Survival grid", super::survival::evaluate(experiment, policies, e, results_dir)?)
             }
-            Evaluation::CheckpointSweep { envs, seconds, command, from, every } => (
+            Evaluation::CheckpointSweep { .. } => (
                 "CAM cancellation over checkpoints",
-                super::sweep::evaluate(
-                    experiment,
-                    policies,
-                    runs_dir,
-                    *envs,
-                    *seconds,
-                    *command,
-                    *from,
-                    *every,
-                    results_dir,
-                )?,
+                super::sweep::evaluate(experiment, policies, e, runs_dir, results_dir)?,
             ),
         };
         md.push_str(&format!("\n## {title}\n{}\n", result.1));

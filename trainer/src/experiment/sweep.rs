@@ -7,7 +7,9 @@
 //! checkpoint is always the results folder's own compact one. The tables come from the CSV's rounded values,
 //! so a re-evaluation from the results folder alone reproduces them.
 
+use super::definition::SweepUnit;
 use super::report::{fmt_ms, PolicyRun};
+use super::Evaluation;
 use crate::evaluate::{actor, rollout, MeanStd, RolloutSummary};
 use crate::figures::{save, Line, LineFigure, LinePanel};
 use serde_json::json;
@@ -108,18 +110,21 @@ pub fn swept_iterations(from: usize, every: usize, iterations: usize) -> Vec<usi
 
 /// The sweep evaluation: `checkpoint_sweep.csv` and `checkpoint_sweep.{png,svg}` in `out`, the JSON and the
 /// Markdown (per run and per condition: mean ± std of the cancellation over the checkpoints, its range).
-#[allow(clippy::too_many_arguments)]
 pub fn evaluate(
     experiment: &super::Experiment,
     policies: &[PolicyRun],
+    e: &Evaluation,
     runs_dir: &Path,
-    envs: usize,
-    seconds: f64,
-    command: [f64; 3],
-    from: usize,
-    every: usize,
     out: &Path,
 ) -> Result<(serde_json::Value, String), String> {
+    let Evaluation::CheckpointSweep { envs, seconds, command, from, every, unit } = *e else {
+        return Err("sweep::evaluate needs a checkpoint_sweep evaluation".into());
+    };
+    // Environment steps per `unit` of each run: 1 for iterations, its batch for environment steps.
+    let per_unit = |p: &PolicyRun| match unit {
+        SweepUnit::Iterations => 1,
+        SweepUnit::EnvSteps => p.config.num_envs * p.config.steps_per_env,
+    };
     let csv_path = out.join(SWEEP_CSV);
     let kept = match std::fs::read_to_string(&csv_path) {
         Ok(text) => parse_csv(&text, &csv_path.display().to_string())?,
@@ -129,7 +134,8 @@ pub fn evaluate(
     let (mut measured, mut carried) = (0usize, 0usize);
     for p in policies {
         let name = &p.state.run.name;
-        for n in swept_iterations(from, every, p.state.iterations) {
+        let k = per_unit(p).max(1);
+        for n in swept_iterations(from / k, every / k, p.state.iterations) {
             let here = runs_dir.join(name).join(format!("model_{n}.json"));
             let checkpoint =
                 if n == p.state.iterations { Some(p.checkpoint.clone()) } else { here.is_file().then_some(here) };
@@ -162,9 +168,18 @@ pub fn evaluate(
     // over gives the same numbers as the one that measured them.
     let rows = parse_csv(&csv, &csv_path.display().to_string())?;
 
+    let when = match unit {
+        SweepUnit::Iterations => format!("at every {every}th checkpoint from iteration {from} on"),
+        SweepUnit::EnvSteps => format!(
+            "every {:.3} M environment steps from {:.3} M on (the same points of training for runs with different \
+             samples per iteration)",
+            every as f64 / 1e6,
+            from as f64 / 1e6
+        ),
+    };
     let mut md = format!(
-        "\nThe CAM_z cancellation (and the other columns of `{SWEEP_CSV}`) at every {every}th checkpoint from iteration \
-         {from} on, {envs} robots × {seconds} s at command {command:?}, policy means, play conditions. {measured} \
+        "\nThe CAM_z cancellation (and the other columns of `{SWEEP_CSV}`) {when}, {envs} robots × {seconds} s at \
+         command {command:?}, policy means, play conditions. {measured} \
          checkpoints measured in this gather, {carried} rows carried over from the committed CSV (their \
          intermediate checkpoints are not on this machine). Per run: mean ± std over its checkpoints, and the range.\n\n\
          | run | condition | checkpoints | cancellation | min | max | arms' k_z std |\n|---|---|---:|---:|---:|---:|---:|\n"
@@ -195,12 +210,17 @@ pub fn evaluate(
         );
         by_condition.entry(p.state.run.condition.clone()).or_default().push((m.mean, c.len()));
         let colour = experiment.conditions.iter().position(|k| k.name == p.state.run.condition).unwrap_or(0);
+        let x = |r: &Row| match unit {
+            SweepUnit::Iterations => r.iteration as f64,
+            SweepUnit::EnvSteps => (r.iteration * per_unit(p)) as f64 / 1e6,
+        };
         lines.push(Line {
             label: name.clone(),
             colour,
-            points: mine.iter().map(|r| (r.iteration as f64, r.cancellation)).collect(),
+            points: mine.iter().map(|r| (x(r), r.cancellation)).collect(),
             band: Vec::new(),
-            dashed: p.state.run.seed % 2 == 1,
+            // The first run of a condition solid, the others dashed in the same colour.
+            dashed: by_condition.get(&p.state.run.condition).is_some_and(|v| v.len() > 1),
         });
     }
     let mut per_condition = serde_json::Map::new();
@@ -225,7 +245,10 @@ pub fn evaluate(
         let figure = LineFigure {
             panels: vec![LinePanel {
                 title: format!("CAM_z cancellation over checkpoints, {envs} robots × {seconds} s, policy means"),
-                x_label: "iteration".into(),
+                x_label: match unit {
+                    SweepUnit::Iterations => "iteration".into(),
+                    SweepUnit::EnvSteps => "environment steps [millions]".into(),
+                },
                 y_label: "CAM_z cancellation".into(),
                 lines,
                 markers: Vec::new(),
