@@ -164,6 +164,19 @@ pub fn check_crate_name(name: &str) -> Result<(), String> {
     }
 }
 
+/// Every body's world placement as a row `[R (row-major, 9 values), origin (3 values)]`.
+fn body_placement_rows(model: &Model, q: &[Sym]) -> Matrix<Sym> {
+    kinematics::forward_kinematics(model, q)
+        .world
+        .iter()
+        .map(|t| {
+            let mut row: Vec<Sym> = t.rotation.0.iter().flatten().copied().collect();
+            row.extend_from_slice(&t.translation.0);
+            row
+        })
+        .collect()
+}
+
 /// Every function of the generated crate, for `model` and the named contact frames.
 pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Function>, String> {
     let mut out = vec![
@@ -268,23 +281,46 @@ pub fn functions(model: &Model, contact_frames: &[String]) -> Result<Vec<Functio
                  body `b`'s frame is at `R·p_b + origin` in the world. {STATE_DOC}"
             ),
             &[Q],
-            |i| {
-                let placements = kinematics::forward_kinematics(model, &i[0]);
-                let rows: Matrix<Sym> = placements
-                    .world
-                    .iter()
-                    .map(|t| {
-                        let mut row: Vec<Sym> = t.rotation.0.iter().flatten().copied().collect();
-                        row.extend_from_slice(&t.translation.0);
-                        row
-                    })
-                    .collect();
-                vec![matrix_output("out", &rows, NUM_BODIES, None)]
-            },
+            |i| vec![matrix_output("out", &body_placement_rows(model, &i[0]), NUM_BODIES, None)],
         ),
     ];
-    for name in contact_frames {
-        let f = model.frame_index(name).ok_or_else(|| format!("no frame named \"{name}\""))?;
+    let frame_ids = contact_frames
+        .iter()
+        .map(|name| model.frame_index(name).ok_or_else(|| format!("no frame named \"{name}\"")))
+        .collect::<Result<Vec<usize>, String>>()?;
+    out.push(function(
+        model,
+        "physics_terms",
+        format!(
+            "What one physics step of a simulator needs at one state, computed together: the joint sines and \
+             cosines once, the forward kinematics shared. `mass` = `M(q)` as `mass_matrix`; `tau` = \
+             `rnea(q, v, a)` (with `a = 0` the bias `nle(q, v)`: gravity, Coriolis, centrifugal; `a` is an \
+             input, not a constant zero, so that this graph is `rnea`'s own: folding the zeros in would round \
+             differently); `placements` as `body_placements`; `contact_positions` = the world position (m) of \
+             each frame of `CONTACT_FRAMES`, in that order, as the `*_position` functions. Without the crate \
+             feature `fma` every output is bit for bit the separate function's (the same nodes). {STATE_DOC}"
+        ),
+        &[Q, V, ("a", "NV")],
+        |i| {
+            let tau = rnea(model, &i[0], &i[1], &i[2]);
+            let mass = crba::mass_matrix(model, &i[0]);
+            let placements = body_placement_rows(model, &i[0]);
+            let mut outputs = vec![
+                matrix_output("mass", &mass, NV, NV),
+                vector_output("tau", &tau, NV),
+                matrix_output("placements", &placements, NUM_BODIES, None),
+            ];
+            if !frame_ids.is_empty() {
+                let positions: Matrix<Sym> = frame_ids
+                    .iter()
+                    .map(|&f| frames::frame_placement(model, &i[0], f).translation.0.to_vec())
+                    .collect();
+                outputs.push(matrix_output("contact_positions", &positions, None, None));
+            }
+            outputs
+        },
+    ));
+    for (name, &f) in contact_frames.iter().zip(&frame_ids) {
         let ident = rust_identifier(name);
         out.push(function(
             model,

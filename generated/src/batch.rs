@@ -290,6 +290,79 @@ pub mod f32 {
         }
         n
     }
+    /// What one physics step of a simulator needs at one state, computed together: the joint sines and cosines once, the forward kinematics shared, for every environment (see [`crate::f32x8::physics_terms`]); returns the number computed.
+    pub fn physics_terms(
+        q: &[[f32; NQ]],
+        v: &[[f32; NV]],
+        a: &[[f32; NV]],
+        mass: &mut [[[f32; crate::NV]; crate::NV]],
+        tau: &mut [[f32; crate::NV]],
+        placements: &mut [[[f32; 12]; crate::NUM_BODIES]],
+        contact_positions: &mut [[[f32; 3]; 4]],
+    ) -> usize {
+        let n = [
+            q.len(),
+            v.len(),
+            a.len(),
+            mass.len(),
+            tau.len(),
+            placements.len(),
+            contact_positions.len(),
+        ]
+            .into_iter()
+            .min()
+            .unwrap_or(0);
+        let q = q.get(..n).unwrap_or(&[]);
+        let v = v.get(..n).unwrap_or(&[]);
+        let a = a.get(..n).unwrap_or(&[]);
+        let mass = match mass.get_mut(..n) {
+            Some(s) => s,
+            None => return 0,
+        };
+        let tau = match tau.get_mut(..n) {
+            Some(s) => s,
+            None => return 0,
+        };
+        let placements = match placements.get_mut(..n) {
+            Some(s) => s,
+            None => return 0,
+        };
+        let contact_positions = match contact_positions.get_mut(..n) {
+            Some(s) => s,
+            None => return 0,
+        };
+        for ((((((q, v), a), mass), tau), placements), contact_positions) in q
+            .chunks(8)
+            .zip(v.chunks(8))
+            .zip(a.chunks(8))
+            .zip(mass.chunks_mut(8))
+            .zip(tau.chunks_mut(8))
+            .zip(placements.chunks_mut(8))
+            .zip(contact_positions.chunks_mut(8))
+        {
+            let q_lanes = gather(q);
+            let v_lanes = gather(v);
+            let a_lanes = gather(a);
+            let mut mass_lanes = [[wide::f32x8::splat(0.0); 24]; 24];
+            let mut tau_lanes = [wide::f32x8::splat(0.0); 24];
+            let mut placements_lanes = [[wide::f32x8::splat(0.0); 12]; 19];
+            let mut contact_positions_lanes = [[wide::f32x8::splat(0.0); 3]; 4];
+            crate::f32x8::physics_terms(
+                &q_lanes,
+                &v_lanes,
+                &a_lanes,
+                &mut mass_lanes,
+                &mut tau_lanes,
+                &mut placements_lanes,
+                &mut contact_positions_lanes,
+            );
+            scatter_matrix(&mass_lanes, mass);
+            scatter_vector(&tau_lanes, tau);
+            scatter_matrix(&placements_lanes, placements);
+            scatter_matrix(&contact_positions_lanes, contact_positions);
+        }
+        n
+    }
     /// Position of frame `right_heel` in the world frame (m), for every environment (see [`crate::f32x8::right_heel_position`]); returns the number computed.
     pub fn right_heel_position(q: &[[f32; NQ]], out: &mut [[f32; 3]]) -> usize {
         let n = [q.len(), out.len()].into_iter().min().unwrap_or(0);

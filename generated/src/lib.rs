@@ -35,6 +35,7 @@
 //! | [`f64::rnea`] | 3745 |
 //! | [`f64::aba`] | 8075 |
 //! | [`f64::body_placements`] | 648 |
+//! | [`f64::physics_terms`] | 6527 |
 //! | [`f64::right_heel_position`] | 253 |
 //! | [`f64::right_heel_velocity`] | 445 |
 //! | [`f64::right_heel_jacobian`] | 403 |
@@ -79,6 +80,10 @@ pub mod f32x8;
 /// [`f32x8`]'s functions build their structure-of-arrays inputs with the same version (feature `simd`).
 #[cfg(feature = "simd")]
 pub use wide;
+
+/// Whether this build computes the multiply-adds fused (the feature `fma`): then results differ from the
+/// default build, and functions that share a subexpression fuse it as each one's uses decide, in the last bits.
+pub const FUSED_MULTIPLY_ADD: bool = cfg!(feature = "fma");
 
 /// Robot name (URDF `<robot name>`).
 pub const ROBOT_NAME: &str = "humanoid";

@@ -4,7 +4,7 @@
 //! first, so that both precisions see the same inputs and the f32 error is that of its arithmetic.
 
 use codegen::algorithms::{aba::aba, centroidal, centroidal_derivative, com, crba, frames, kinematics, rnea::rnea};
-use humanoid_dynamics::{f32 as g32, f64 as g64, CONTACT_FRAMES, NQ, NV};
+use humanoid_dynamics::{f32 as g32, f64 as g64, CONTACT_FRAMES, NQ, NUM_BODIES, NV};
 use oracle_tests::{flat, humanoid, random_state, relative_error, Rng};
 use proptest::prelude::*;
 
@@ -167,6 +167,48 @@ fn cases(q: &[f64], v: &[f64], a: &[f64]) -> Vec<Case> {
         });
     }
     out
+}
+
+/// `physics_terms` computes what the simulator took from seven calls (RNEA at zero acceleration, CRBA, the body
+/// placements, the contact positions) in one graph. Without `fma` its outputs are those calls' bit for bit (the
+/// same nodes: the acceleration stays an input, as folding constant zeros in would change roundings), so that
+/// moving the simulator onto it changed no result; with `fma` a product shared between them may be fused
+/// differently, within 1e-12.
+#[test]
+fn physics_terms_are_the_separate_functions() {
+    let model = humanoid();
+    let exact = !humanoid_dynamics::FUSED_MULTIPLY_ADD;
+    for seed in 0..200u64 {
+        let (q, v, _) = random_state(&model, &mut Rng::new(seed));
+        let (q, v) = (arr::<NQ>(&q), arr::<NV>(&v));
+        let (mut mass, mut bias, mut placements, mut positions) =
+            ([[0.0; NV]; NV], [0.0; NV], [[0.0; 12]; NUM_BODIES], [[0.0; 3]; 4]);
+        g64::physics_terms(&q, &v, &[0.0; NV], &mut mass, &mut bias, &mut placements, &mut positions);
+        let (mut mass_1, mut bias_1, mut placements_1, mut positions_1) =
+            ([[0.0; NV]; NV], [0.0; NV], [[0.0; 12]; NUM_BODIES], [[0.0; 3]; 4]);
+        g64::mass_matrix(&q, &mut mass_1);
+        g64::rnea(&q, &v, &[0.0; NV], &mut bias_1);
+        g64::body_placements(&q, &mut placements_1);
+        g64::right_heel_position(&q, &mut positions_1[0]);
+        g64::right_toe_position(&q, &mut positions_1[1]);
+        g64::left_heel_position(&q, &mut positions_1[2]);
+        g64::left_toe_position(&q, &mut positions_1[3]);
+        let pairs = [
+            ("mass", flat_m(&mass), flat_m(&mass_1)),
+            ("bias", bias.to_vec(), bias_1.to_vec()),
+            ("placements", flat_m(&placements), flat_m(&placements_1)),
+            ("contact_positions", flat_m(&positions), flat_m(&positions_1)),
+        ];
+        for (name, fused, separate) in pairs {
+            if exact {
+                // `==`: equal values.
+                assert!(fused.iter().zip(&separate).all(|(a, b)| a == b), "{name}, seed {seed}: not bit for bit");
+            } else {
+                let e = relative_error(&fused, &separate, 1e-300);
+                assert!(e <= 1e-12, "{name}, seed {seed}: {e:e}");
+            }
+        }
+    }
 }
 
 #[test]

@@ -191,6 +191,10 @@ pub mod f32x8;
 #[cfg(feature = "simd")]
 pub use wide;
 
+/// Whether this build computes the multiply-adds fused (the feature `fma`): then results differ from the
+/// default build, and functions that share a subexpression fuse it as each one's uses decide, in the last bits.
+pub const FUSED_MULTIPLY_ADD: bool = cfg!(feature = "fma");
+
 /// Robot name (URDF `<robot name>`).
 pub const ROBOT_NAME: &str = {robot:?};
 /// Number of configuration coordinates: 7 (base position + quaternion) + joints.

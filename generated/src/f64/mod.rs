@@ -18,6 +18,8 @@ mod aba;
 pub use aba::aba;
 mod body_placements;
 pub use body_placements::body_placements;
+mod physics_terms;
+pub use physics_terms::physics_terms;
 mod right_heel_position;
 pub use right_heel_position::right_heel_position;
 mod right_heel_velocity;

@@ -3,7 +3,8 @@
 use crate::error::SimError;
 use crate::integrate::{cross, rotate_inverse};
 use crate::tree_factorization::{TreeFactor, TreeShape};
-use humanoid_dynamics::{f64 as dynamics, BODY_COMS, NQ, NV};
+use crate::state::NUM_CONTACT_POINTS;
+use humanoid_dynamics::{f64 as dynamics, BODY_COMS, NQ, NUM_BODIES, NV};
 
 /// Adds the mass matrix and bias of a point mass `dm` \[kg\] rigidly attached at `c` (base frame) to `mass` and
 /// `bias`, exactly: with `J_c = [I, −[c]×]`, `ΔM = dm·J_cᵀJ_c` (base 6×6 block) and
@@ -46,6 +47,24 @@ pub fn add_base_point_mass(
     }
 }
 
+/// What a physics step needs at one state, from one generated call ([`dynamics::physics_terms`] at zero
+/// acceleration: the joint sines and cosines once, the forward kinematics shared): `mass` and `bias` as [`mass_matrix_and_bias`], every body's
+/// world placement (as `body_placements`) and the contact points' world positions (`CONTACT_FRAMES` order).
+pub fn physics_terms(
+    q: &[f64; NQ],
+    v: &[f64; NV],
+    base_mass_offset: f64,
+    mass: &mut [[f64; NV]; NV],
+    bias: &mut [f64; NV],
+    placements: &mut [[f64; 12]; NUM_BODIES],
+    contact_positions: &mut [[f64; 3]; NUM_CONTACT_POINTS],
+) {
+    dynamics::physics_terms(q, v, &[0.0; NV], mass, bias, placements, contact_positions);
+    if base_mass_offset != 0.0 {
+        add_base_point_mass(base_mass_offset, &BODY_COMS[0], q, v, mass, bias);
+    }
+}
+
 /// Mass matrix `M` (armature included) and bias `b = nle(q, v)` (gravity, Coriolis, centrifugal) of the robot with a
 /// point mass `base_mass_offset` \[kg\] at the base centre of mass, so that `M·v̇ + b = τ` (`τ[0..6]`: wrench on the
 /// base about its origin in the base frame). Conventions of the generated crate.
@@ -56,11 +75,9 @@ pub fn mass_matrix_and_bias(
     mass: &mut [[f64; NV]; NV],
     bias: &mut [f64; NV],
 ) {
-    dynamics::rnea(q, v, &[0.0; NV], bias);
-    dynamics::mass_matrix(q, mass);
-    if base_mass_offset != 0.0 {
-        add_base_point_mass(base_mass_offset, &BODY_COMS[0], q, v, mass, bias);
-    }
+    let mut placements = [[0.0; 12]; NUM_BODIES];
+    let mut positions = [[0.0; 3]; NUM_CONTACT_POINTS];
+    physics_terms(q, v, base_mass_offset, mass, bias, &mut placements, &mut positions);
 }
 
 /// Forward dynamics `v̇ = M⁻¹(τ − b)` through the simulator's tree factorisation (see [`mass_matrix_and_bias`]).

@@ -2,8 +2,9 @@
 //!
 //! 1. **actuation** — `τ` = PD (coupled, clipped) + joint friction at the current state, zero on locked joints;
 //! 2. **smooth dynamics** — `M(q)` (generated CRBA, armature included) and `b(q, v) = rnea(q, v, 0)` plus the exact
-//!    terms of the base mass offset; `M = LᵀDL` along the tree ([`crate::tree_factorization`]); the free velocity
-//!    `v_f = v + dt·M⁻¹(τ − b + f_ext)`;
+//!    terms of the base mass offset, with every body's placement and the contact points' positions, from one
+//!    generated call (`physics_terms`: one `sincos` per joint); `M = LᵀDL` along the tree
+//!    ([`crate::tree_factorization`]); the free velocity `v_f = v + dt·M⁻¹(τ − b + f_ext)`;
 //! 3. **collision detection** — the toe/heel points against the terrain (closer than the margin), the URDF collision
 //!    shapes against the terrain and against each other ([`crate::collision`]), the joints that would pass a
 //!    position limit;
@@ -204,7 +205,8 @@ fn actuation(config: &SimConfig, env: &EnvState) -> ([f64; NUM_JOINTS], [f64; NU
 }
 
 /// Stage 2: factorises `M` into `scratch.factor` and returns the free velocity `v + dt·M⁻¹(τ − b + f_ext)`;
-/// `None` when `M` is not positive definite.
+/// `None` when `M` is not positive definite. The same generated call gives the body placements (into
+/// `scratch.placements`, for stages 3 and 4) and the contact points' positions (into `positions`).
 fn smooth_dynamics(
     config: &SimConfig,
     model: &ModelData,
@@ -212,9 +214,18 @@ fn smooth_dynamics(
     scratch: &mut Scratch,
     joint_torques: &[f64; NUM_JOINTS],
     base_wrench: Option<&[f64; 6]>,
+    positions: &mut [[f64; 3]; NUM_CONTACT_POINTS],
 ) -> Option<[f64; NV]> {
     let mut bias = [0.0; NV];
-    crate::free_dynamics::mass_matrix_and_bias(&env.q, &env.v, env.base_mass_offset, &mut scratch.mass, &mut bias);
+    crate::free_dynamics::physics_terms(
+        &env.q,
+        &env.v,
+        env.base_mass_offset,
+        &mut scratch.mass,
+        &mut bias,
+        &mut scratch.placements,
+        positions,
+    );
     let mut force = [0.0; NV];
     for i in 0..NV {
         force[i] = -bias[i];
@@ -254,8 +265,8 @@ struct Detected {
 }
 
 /// Stage 3: toe/heel points and collision shapes within the margin, joints whose free rate would carry them within
-/// the limit margin. Writes the body placements into `scratch.placements` (stage 4 needs them) and the shapes'
-/// contacts into `scratch.contacts`.
+/// the limit margin, from the body placements stage 2 left in `scratch.placements`. Writes the shapes' contacts
+/// into `scratch.contacts`.
 fn detect_collisions(
     config: &SimConfig,
     model: &ModelData,
@@ -281,7 +292,6 @@ fn detect_collisions(
     let c = &config.collision;
     scratch.contacts.count = 0;
     if c.body_ground || c.self_collision {
-        dynamics::body_placements(&env.q, &mut scratch.placements);
         model.collision.detect_into(
             &scratch.placements,
             &config.terrain,
@@ -429,9 +439,11 @@ pub(crate) fn physics_step(
         joint_torques[k] += tau_friction[k];
     }
     // 2. Smooth dynamics.
-    let Some(v_free) = smooth_dynamics(config, model, env, scratch, &joint_torques, base_wrench) else { return false };
+    let mut positions = [[0.0; 3]; NUM_CONTACT_POINTS];
+    let Some(v_free) = smooth_dynamics(config, model, env, scratch, &joint_torques, base_wrench, &mut positions) else {
+        return false;
+    };
     // 3. Collision detection.
-    let positions = contact_positions(&env.q);
     let detected = detect_collisions(config, model, env, &positions, &v_free, scratch);
     // 4. Constraint assembly and 5. solve.
     let mut lambda = [0.0; MAX_ROWS];
