@@ -2,8 +2,8 @@
 
 use crate::error::SimError;
 use crate::integrate::{cross, rotate_inverse};
-use crate::tree_factorization::{TreeFactor, TreeShape};
 use crate::state::NUM_CONTACT_POINTS;
+use crate::tree_factorization::{TreeFactor, TreeShape};
 use humanoid_dynamics::{f64 as dynamics, BODY_COMS, NQ, NUM_BODIES, NV};
 
 /// Adds the mass matrix and bias of a point mass `dm` \[kg\] rigidly attached at `c` (base frame) to `mass` and
