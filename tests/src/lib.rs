@@ -145,8 +145,17 @@ pub fn mat_vec(m: &Matrix<f64>, x: &[f64]) -> Vec<f64> {
 }
 
 /// The reference value of the catalogue function `name` (flattened row-major, outputs concatenated),
-/// for `cargo xtask codegen`'s function names; `a` feeds RNEA, `tau` feeds ABA.
-pub fn reference_output(model: &Model, name: &str, q: &[f64], v: &[f64], a: &[f64], tau: &[f64]) -> Vec<f64> {
+/// for `cargo xtask codegen`'s function names; `a` feeds RNEA, `tau` feeds ABA; `contact_frames` are the frames
+/// the crate was generated for (`physics_terms` gives their positions).
+pub fn reference_output(
+    model: &Model,
+    contact_frames: &[String],
+    name: &str,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    tau: &[f64],
+) -> Vec<f64> {
     use codegen::algorithms::{aba::aba, centroidal, centroidal_derivative, com, crba, frames, rnea::rnea};
     match name {
         "centroidal_map" => flat(&centroidal::centroidal_map(model, q)),
@@ -169,6 +178,16 @@ pub fn reference_output(model: &Model, name: &str, q: &[f64], v: &[f64], a: &[f6
                 row
             })
             .collect(),
+        "physics_terms" => {
+            let mut out = flat(&crba::mass_matrix(model, q));
+            out.extend(rnea(model, q, v, a));
+            out.extend(reference_output(model, contact_frames, "body_placements", q, v, a, tau));
+            for name in contact_frames {
+                let frame = model.frame_index(name).unwrap_or_else(|| panic!("no frame named {name}"));
+                out.extend_from_slice(&frames::frame_placement(model, q, frame).translation.0);
+            }
+            out
+        }
         _ => {
             let (frame, kind) = model
                 .frames

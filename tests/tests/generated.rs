@@ -107,7 +107,7 @@ fn cases(q: &[f64], v: &[f64], a: &[f64]) -> Vec<Case> {
         g32::body_placements(&q32, &mut o32);
         out.push(Case {
             name: "body_placements".into(),
-            reference: oracle_tests::reference_output(&model, "body_placements", q, v, a, &tau),
+            reference: oracle_tests::reference_output(&model, &[], "body_placements", q, v, a, &tau),
             f64: flat_m(&o64),
             f32: up_m(&o32),
         });
@@ -316,7 +316,7 @@ fn simd_batches_match_reference() {
     let n = states.len();
     let check = |name: &str, got: Vec<Vec<f64>>, bound: f64| {
         for (k, (qs, vs, as_, ts)) in states.iter().enumerate() {
-            let expected = oracle_tests::reference_output(&model, name, qs, vs, as_, ts);
+            let expected = oracle_tests::reference_output(&model, &[], name, qs, vs, as_, ts);
             let e = relative_error(&got[k], &expected, 1e-300);
             assert!(e <= bound, "batch {name}, environment {k}: {e:e}");
         }

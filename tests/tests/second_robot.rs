@@ -122,7 +122,7 @@ fn generated_crate_of_a_second_robot_matches_the_reference() {
         let eigenvalues = nalgebra::DMatrix::from_fn(model.nv, model.nv, |i, j| m[i][j]).symmetric_eigenvalues();
         let aba_bound = (eigenvalues.max() / eigenvalues.min() * f32::EPSILON as f64 / 2.0).max(1e-5);
         for f in &functions {
-            let expected = reference_output(&model, &f.name, q, v, a, tau);
+            let expected = reference_output(&model, &frames, &f.name, q, v, a, tau);
             for precision in ["f64", "f32"] {
                 let got: Vec<f64> = f.outputs.iter().flat_map(|_| parse(lines.next().unwrap())).collect();
                 let e = relative_error(&got, &expected, 1e-300);

@@ -24,7 +24,7 @@ proptest! {
             let third: &[f64] = if f.inputs.get(2).is_some_and(|i| i.0 == "tau") { &tau } else { &a };
             let inputs: Vec<&[f64]> = [&q[..], &v[..], third][..f.inputs.len()].to_vec();
             let got: Vec<f64> = f.evaluate(&inputs).concat();
-            let expected = reference_output(&model, &f.name, &q, &v, &a, &tau);
+            let expected = reference_output(&model, &contact, &f.name, &q, &v, &a, &tau);
             let e = relative_error(&got, &expected, 1e-300);
             prop_assert!(e <= 1e-12, "{}: {e:e}", f.name);
         }
