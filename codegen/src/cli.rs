@@ -326,8 +326,10 @@ fn export_command(args: &[String]) -> Result<String, String> {
     let functions = catalogue::functions(&model, &frames)?;
     for f in &functions {
         let path = out.join(format!("{}.json", f.name));
-        std::fs::write(&path, graph_json::function_json(f).to_string())
-            .map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut json = graph_json::function_json(f);
+        // The frames behind `physics_terms`' contact positions, in its row order.
+        json["contact_frames"] = serde_json::json!(frames);
+        std::fs::write(&path, json.to_string()).map_err(|e| format!("{}: {e}", path.display()))?;
     }
     Ok(format!("wrote {} graphs to {}", functions.len(), out.display()))
 }

@@ -374,6 +374,28 @@ def references(g: dict, states: dict, ours: list[dict], pinf: PinFrames | None):
                 row.append(y.reshape(rows, cols) if rows > 1 and cols > 1 else y.ravel())
             refs.append(row)
         return refs, "xtask eval"
+    if name == "physics_terms":
+        # M and RNEA from xtask eval (the reference algorithms), placements and contact positions from Pinocchio.
+        if pinf is None:
+            raise CheckError(f"{name}: needs Pinocchio (not importable)")
+        frames = g.get("contact_frames")
+        if frames is None:
+            raise CheckError(f"{name}: the graph does not list its contact_frames")
+        refs = []
+        for s in range(n):
+            q, v = states["q"][s], states["v"][s]
+            parts = {"mass": np.array(ours[s]["mass_matrix"], dtype=float),
+                     "tau": np.array(ours[s]["rnea"], dtype=float).ravel(),
+                     "placements": pinf.body_placements(q)}
+            if frames:
+                parts["contact_positions"] = np.array([pinf.value("position", f, q, v) for f in frames])
+            row = []
+            for oname, rows, cols, _ in g["outputs"]:
+                if oname not in parts:
+                    raise CheckError(f"{name}: unexpected output `{oname}`")
+                row.append(parts[oname])
+            refs.append(row)
+        return refs, "xtask eval + pinocchio"
     if name == "body_placements":
         if pinf is None:
             raise CheckError(f"{name}: needs Pinocchio (not importable)")
