@@ -11,10 +11,11 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 const USAGE: &str = "usage:
-  trainer train  [--config FILE.json] [--paper] [--out DIR] [--resume CHECKPOINT|RUN_DIR] [--minutes M] [--overwrite] [KEY=VALUE ...]
+  trainer train  [--config FILE.json] [--paper] [--out DIR] [--resume CHECKPOINT|RUN_DIR] [--minutes M] [--until N]
+                 [--overwrite] [KEY=VALUE ...]
                  train from scratch (or continue a checkpoint exactly, on its run's config.json, by default in its
-                 folder), for max_iterations
-                 or M minutes of wall-clock time, whichever comes first; KEY=VALUE overrides any setting,
+                 folder), for max_iterations, or M minutes of wall-clock time, or up to iteration N (a pause: the
+                 run resumes later to max_iterations), whichever comes first; KEY=VALUE overrides any setting,
                  e.g. variant=single_agent num_envs=256 max_iterations=100 leg.learning_rate=1e-3
                  (a resumed run keeps its checkpoint's leg.* and arm.* settings: overriding them is an error).
                  Saves model_N.json and model_latest.json every save_interval iterations and at the end;
@@ -267,6 +268,18 @@ pub(crate) fn parse_command(text: &str) -> Result<[f64; 3], String> {
     }
 }
 
+/// `--until N`: the iteration a run pauses at (none: it trains to max_iterations).
+pub(crate) fn parse_until(value: Option<&str>) -> Result<usize, String> {
+    match value {
+        Some(n) => n
+            .parse()
+            .ok()
+            .filter(|n: &usize| *n > 0)
+            .ok_or_else(|| format!("--until \"{n}\": expected a whole number of iterations > 0")),
+        None => Ok(usize::MAX),
+    }
+}
+
 fn set_threads(threads: usize) {
     if threads > 0 {
         // Fails only when a global pool exists already, which then stays in use.
@@ -275,7 +288,7 @@ fn set_threads(threads: usize) {
 }
 
 fn train(args: &[String]) -> Result<(), String> {
-    let o = Options::parse(args, &["config", "out", "resume", "minutes"], &["paper", "overwrite"])?;
+    let o = Options::parse(args, &["config", "out", "resume", "minutes", "until"], &["paper", "overwrite"])?;
     let minutes: f64 = match o.value("minutes") {
         Some(m) => m
             .parse()
@@ -284,6 +297,7 @@ fn train(args: &[String]) -> Result<(), String> {
             .ok_or_else(|| format!("--minutes \"{m}\": expected a number > 0"))?,
         None => f64::INFINITY,
     };
+    let until = parse_until(o.value("until"))?;
     let resume = o.value("resume").map(resolve_checkpoint).transpose()?;
     let text = o.value("config").map(|p| read_config_file(Path::new(p))).transpose()?;
     // A resumed run starts from its own settings (config.json beside the checkpoint), when it has them.
@@ -344,7 +358,12 @@ fn train(args: &[String]) -> Result<(), String> {
     let stop = stop_on_signals()?;
     let start = Instant::now();
     let first = runner.iteration;
-    while runner.iteration < config.max_iterations
+    if runner.iteration >= until {
+        eprintln!("{}: already at iteration {} (--until {until}): nothing to train", out.display(), runner.iteration);
+        return Ok(());
+    }
+    let end = config.max_iterations.min(until);
+    while runner.iteration < end
         && start.elapsed().as_secs_f64() < 60.0 * minutes
         && !stop.load(std::sync::atomic::Ordering::SeqCst)
     {
@@ -357,11 +376,11 @@ fn train(args: &[String]) -> Result<(), String> {
             update_latest(&out, &out.join(format!("model_{}.json", runner.iteration)))?;
         }
         let done = runner.iteration - first;
-        let left = config.max_iterations - runner.iteration;
-        // The run ends at max_iterations or when --minutes are used up, whichever comes first.
+        let left = end - runner.iteration;
+        // The run ends at max_iterations (or --until) or when --minutes are used up, whichever comes first.
         let elapsed = start.elapsed().as_secs_f64();
         let eta = (elapsed / done as f64 * left as f64).min((60.0 * minutes - elapsed).max(0.0));
-        eprintln!("{}", progress_row(&stats[0], config.max_iterations, runner.env.nan_resets, eta));
+        eprintln!("{}", progress_row(&stats[0], end, runner.env.nan_resets, eta));
     }
     if stop.load(std::sync::atomic::Ordering::SeqCst) {
         eprintln!("stopping on a signal after iteration {}: saving", runner.iteration);

@@ -208,3 +208,34 @@ fn an_unfinished_run_gathered_into_the_results_resumes_in_a_fresh_clone() {
     trainer::cli::run(&with(&["--train-only"])).unwrap();
     assert!(!run.exists(), "a run finished in the results folder was trained again");
 }
+
+#[test]
+fn until_pauses_every_selected_run_at_a_common_iteration_and_a_later_command_goes_on() {
+    let root = tmp("experiment_until");
+    let file = root.join("tiny.json");
+    let one = r#"{"name": "tiny", "description": "d", "base": ["max_iterations=3", "save_interval=10", "num_envs=8", "steps_per_env=8"],
+                  "seeds": [5], "conditions": [{"name": "fixed_arms", "label": "F", "overrides": ["variant=fixed_arms"]}]}"#;
+    std::fs::write(&file, one).unwrap();
+    let runs = root.join("runs");
+    let base = ["experiment", file.to_str().unwrap(), "--runs", runs.to_str().unwrap(), "--train-only"];
+    let with = |extra: &[&str]| -> Vec<String> { args(&[&base[..], extra].concat()) };
+    let run = runs.join("tiny/fixed_arms_seed5");
+    trainer::cli::run(&with(&["--until", "2"])).unwrap();
+    assert!(run.join("model_2.json").is_file(), "the run pauses at iteration 2 and saves");
+    assert!(!run.join("model_3.json").exists());
+    // Already there: nothing is trained again.
+    let saved = std::fs::metadata(run.join("model_2.json")).unwrap().modified().unwrap();
+    trainer::cli::run(&with(&["--until", "2"])).unwrap();
+    assert_eq!(std::fs::metadata(run.join("model_2.json")).unwrap().modified().unwrap(), saved);
+    assert!(!run.join("model_3.json").exists());
+    // Without --until the run goes on to its target.
+    trainer::cli::run(&with(&[])).unwrap();
+    let last = multi_agent_ppo::checkpoint::Checkpoint::read(&run.join("model_3.json")).unwrap();
+    assert_eq!(last.iteration, 3);
+    for bad in ["0", "-1", "two"] {
+        let err = trainer::cli::run(&with(&["--until", bad])).unwrap_err();
+        assert!(err.contains("--until") && err.contains(bad), "{err}");
+    }
+    let err = trainer::cli::run(&args(&["train", "--until", "x"])).unwrap_err();
+    assert!(err.contains("--until \"x\""), "{err}");
+}

@@ -23,12 +23,14 @@ const USAGE: &str = "usage:
   trainer experiment list [NAME|FILE.json]
                  the built-in experiments and their runs (with NAME: its run names, one per line)
   trainer experiment NAME|FILE.json [--only RUN,...|CONDITION,...] [--shard I/N] [--runs DIR] [--results DIR]
-                 [--minutes M] [--train-only|--eval-only] [--partial] [--status] [threads=N]
+                 [--minutes M] [--until N] [--train-only|--eval-only] [--partial] [--status] [threads=N]
                  trains every run of the experiment that is not finished (resuming interrupted ones from their
                  newest checkpoint) in DIR/NAME/RUN (default runs/experiments), then evaluates all of them into
                  the results folder (default trainer/results/NAME). --only/--shard select runs (a Slurm array task
                  runs `--shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT --train-only`; one last `--eval-only`
-                 gathers). --minutes bounds this command's training time (runs stop and save, and resume later).
+                 gathers). --minutes bounds this command's training time (runs stop and save, and resume later);
+                 --until N trains each selected run to iteration N at most (e.g. every seed to a common length
+                 first), and a later command without it goes on to the target.
                  --partial evaluates unfinished runs at their newest checkpoint (marked as such).
                  --status prints each run's progress and exits.";
 
@@ -103,7 +105,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     }
     let o = Options::parse(
         rest,
-        &["only", "shard", "runs", "results", "minutes"],
+        &["only", "shard", "runs", "results", "minutes", "until"],
         &["train-only", "eval-only", "partial", "status"],
     )?;
     let mut extra = Vec::new();
@@ -130,6 +132,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
             .ok_or_else(|| format!("--minutes \"{m}\": expected a number > 0"))?,
         None => f64::INFINITY,
     };
+    let until = crate::cli::parse_until(o.value("until"))?;
     if o.has("train-only") && o.has("eval-only") {
         return Err("--train-only and --eval-only exclude each other".into());
     }
@@ -153,7 +156,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
         return Ok(());
     }
     if !o.has("eval-only") {
-        train_runs(&selected, &runs_dir, &results_dir, minutes, &extra)?;
+        train_runs(&selected, &runs_dir, &results_dir, minutes, until, &extra)?;
     }
     if o.has("train-only") {
         return Ok(());
@@ -191,7 +194,14 @@ pub fn run(args: &[String]) -> Result<(), String> {
 /// Trains each run to its target (skipping finished ones, in the runs or the results folder), within `minutes` in all. A run the results folder
 /// holds further than the runs folder (an unfinished run gathered on another machine, with its full checkpoint)
 /// continues from there.
-fn train_runs(runs: &[Run], runs_dir: &Path, results_dir: &Path, minutes: f64, extra: &[String]) -> Result<(), String> {
+fn train_runs(
+    runs: &[Run],
+    runs_dir: &Path,
+    results_dir: &Path,
+    minutes: f64,
+    until: usize,
+    extra: &[String],
+) -> Result<(), String> {
     let start = std::time::Instant::now();
     for r in runs {
         report::seed_from_results(r, runs_dir, results_dir)?;
@@ -203,6 +213,10 @@ fn train_runs(runs: &[Run], runs_dir: &Path, results_dir: &Path, minutes: f64, e
         // A fresh clone has no runs folder: a run whose results are committed finished is not trained again.
         if let Some(kept) = report::kept_iterations(r, results_dir).filter(|&k| k >= s.target) {
             eprintln!("{}: finished in {} ({kept} iterations), skipped", r.name, results_dir.display());
+            continue;
+        }
+        if s.iterations >= until {
+            eprintln!("{}: at iteration {} (--until {until}), skipped", r.name, s.iterations);
             continue;
         }
         let left = minutes - start.elapsed().as_secs_f64() / 60.0;
@@ -227,6 +241,9 @@ fn train_runs(runs: &[Run], runs_dir: &Path, results_dir: &Path, minutes: f64, e
         }
         if left.is_finite() {
             args.extend(["--minutes".into(), format!("{left}")]);
+        }
+        if until < usize::MAX {
+            args.extend(["--until".into(), until.to_string()]);
         }
         args.extend(r.overrides.iter().cloned());
         args.extend(extra.iter().cloned());
