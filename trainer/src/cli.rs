@@ -268,6 +268,16 @@ pub(crate) fn parse_command(text: &str) -> Result<[f64; 3], String> {
     }
 }
 
+/// `--minutes M`: the wall-clock budget of a command's training (none: unbounded).
+pub(crate) fn parse_minutes(value: Option<&str>) -> Result<f64, String> {
+    match value {
+        Some(m) => {
+            m.parse().ok().filter(|m: &f64| *m > 0.0).ok_or_else(|| format!("--minutes \"{m}\": expected a number > 0"))
+        }
+        None => Ok(f64::INFINITY),
+    }
+}
+
 /// `--until N`: the iteration a run pauses at (none: it trains to max_iterations).
 pub(crate) fn parse_until(value: Option<&str>) -> Result<usize, String> {
     match value {
@@ -289,14 +299,7 @@ fn set_threads(threads: usize) {
 
 fn train(args: &[String]) -> Result<(), String> {
     let o = Options::parse(args, &["config", "out", "resume", "minutes", "until"], &["paper", "overwrite"])?;
-    let minutes: f64 = match o.value("minutes") {
-        Some(m) => m
-            .parse()
-            .ok()
-            .filter(|m: &f64| *m > 0.0)
-            .ok_or_else(|| format!("--minutes \"{m}\": expected a number > 0"))?,
-        None => f64::INFINITY,
-    };
+    let minutes = parse_minutes(o.value("minutes"))?;
     let until = parse_until(o.value("until"))?;
     let resume = o.value("resume").map(resolve_checkpoint).transpose()?;
     let text = o.value("config").map(|p| read_config_file(Path::new(p))).transpose()?;

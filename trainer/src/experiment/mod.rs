@@ -124,14 +124,7 @@ pub fn run(args: &[String]) -> Result<(), String> {
     let results_dir =
         o.value("results").map_or_else(|| PathBuf::from("trainer/results"), PathBuf::from).join(&experiment.name);
     let selected = definition::select(experiment.runs(), o.value("only"), o.value("shard"))?;
-    let minutes: f64 = match o.value("minutes") {
-        Some(m) => m
-            .parse()
-            .ok()
-            .filter(|m: &f64| *m > 0.0)
-            .ok_or_else(|| format!("--minutes \"{m}\": expected a number > 0"))?,
-        None => f64::INFINITY,
-    };
+    let minutes = crate::cli::parse_minutes(o.value("minutes"))?;
     let until = crate::cli::parse_until(o.value("until"))?;
     if o.has("train-only") && o.has("eval-only") {
         return Err("--train-only and --eval-only exclude each other".into());
