@@ -102,6 +102,11 @@ static const function* find(const char* name) {
 int main(int argc, char** argv) {
     static bench_state st[BENCH_NSTATES];
     bench_states(st);
+    /* BENCH_OUT_PAD bytes on the heap before the outputs and work arrays (setup's callocs): the placement
+       stage moves them through a page with it, as time_ours.rs does its outputs. */
+    const char* pad_env = getenv("BENCH_OUT_PAD");
+    volatile char* pad = malloc(pad_env ? (size_t)atol(pad_env) + 1 : 1);
+    pad[0] = 1;
     double sink = 0;
     if (argc >= 2 && !strcmp(argv[1], "time")) {
         int n = argc > 2 ? argc - 2 : NFUN;

@@ -8,7 +8,8 @@
 # Environment: BENCH_COMPARE_ROUNDS (timing rounds, default 5), BENCH_COMPARE_JOBS (parallel builds
 # and callgrind runs, default nproc), BENCH_COMPARE_NO_CALLGRIND=1 (skip the counts),
 # BENCH_COMPARE_CARGO_EXAMPLE=1 (build time_ours with `cargo build -p benchmarks --example`),
-# BENCH_COMPARE_NO_BATCH=1 (skip the SIMD batch: its build takes about a minute).
+# BENCH_COMPARE_NO_BATCH=1 (skip the SIMD batch: its build takes about a minute), BENCH_COMPARE_NO_PLACEMENT=1 (skip
+# the spread over output positions), BENCH_COMPARE_PLACEMENT_STEP (its step in bytes, default 128).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 ROOT=$PWD
@@ -282,6 +283,27 @@ timing() {
     exit $bad
 }
 stage timing timing
+
+# 6b. Placement: the same native builds, one fresh process per position of the outputs on the heap
+#     (BENCH_OUT_PAD = 0, STEP, …, < 4096 bytes allocated just before them), the implementations alternated.
+#     table.py reports each function's spread over the positions. Pinocchio (outputs in its Data) is left out.
+placement() {
+    local n impl bad=0 step=${BENCH_COMPARE_PLACEMENT_STEP:-128}
+    for n in $(seq 0 "$step" 4095); do
+        for impl in ours casadi pincasadi; do
+            [ -n "${BIN[$impl.native]:-}" ] || continue
+            if BENCH_OUT_PAD=$n ${BIN[$impl.native]} time > "$RES/placement_${impl}_p$n.json"; then
+                echo "pad $n $impl: $(cat "$RES/placement_${impl}_p$n.json")"
+            else
+                echo "placement run failed: $impl, pad $n"
+                rm -f "$RES/placement_${impl}_p$n.json"
+                bad=1
+            fi
+        done
+    done
+    exit $bad
+}
+if [ -n "${BENCH_COMPARE_NO_PLACEMENT:-}" ]; then skip placement "BENCH_COMPARE_NO_PLACEMENT set"; else stage placement placement; fi
 
 # 7. Instructions per call: callgrind on the x86-64-v3 builds, N = 1000 and 2000 calls.
 callgrind_runs() {

@@ -7,7 +7,8 @@ Exit status 3 if an implementation's outputs disagree with ours (the table says 
 
 Inputs: time_<impl>_r<k>.json ({function: median ns per call} per timing round), callgrind.tsv
 (impl, function, N, Ir of the whole run, Ir in libm), check_<impl>.json (outputs at state 0), status.tsv
-(stage, ok|failed|skipped, seconds, reason), load_before.txt / load_after.txt.
+(stage, ok|failed|skipped, seconds, reason), load_before.txt / load_after.txt, placement_<impl>_p<bytes>.json
+({function: median ns per call} of one process per position of the outputs, BENCH_OUT_PAD).
 """
 import datetime
 import json
@@ -298,6 +299,36 @@ def main() -> int:
                    "vs CasADi-C of our fused graph"]
         out += [f"SIMD batch (median of {len(batch_rounds)} rounds; -C target-cpu=native; goal: ≥ 10× the "
                 "per-core throughput of CasADi-C serial):", "", md_table(bheader, brows), ""]
+
+    # placement (stage `placement`): one process per position of the outputs; per function the spread over them
+    placement = {impl: {} for impl in IMPLS}
+    for impl in IMPLS:
+        for pth in res.glob(f"placement_{impl}_p*.json"):
+            d = load_json(pth)
+            if d:
+                placement[impl][int(pth.stem.split("_p")[-1])] = d
+    if any(placement.values()):
+        prow = []
+        for label, ours_f, cas_fs, pin_cands, _ in ROWS:
+            cells = [f"{label} (`{ours_f}`)"]
+            for impl, fs in (("ours", [ours_f]), ("pincasadi", [ours_f]), ("casadi", [ours_f] if ours_f in
+                             {f for d in placement["casadi"].values() for f in d} else cas_fs)):
+                runs = [sum(d[f] for f in fs) for d in placement[impl].values() if all(f in d for f in fs)]
+                if not runs:
+                    cells += ["n/a", "n/a"]
+                    continue
+                lo, med, hi = min(runs), statistics.median(runs), max(runs)
+                slow = sum(1 for x in runs if x > 1.3 * lo)
+                cells += [f"{lo:.0f} / {med:.0f} / {hi:.0f}", f"{hi / lo:.2f} ({slow} of {len(runs)})"]
+            prow.append(cells)
+        pheader = ["function", "ours min / median / max ns", "ours max / min (runs > 1.3 × min)",
+                   "CasADi-C (Pinocchio's)", "max / min", "CasADi-C (ours)", "max / min"]
+        pads = sorted({n for v in placement.values() for n in v})
+        step = pads[1] - pads[0] if len(pads) > 1 else 0
+        out += [f"Placement spread: one fresh process per position of the outputs on the heap ({len(pads)} positions: "
+                f"{pads[0]}–{pads[-1]} bytes allocated just before them, step {step}; `BENCH_OUT_PAD`), the "
+                "implementations alternated; each number is the harness's median of 31 loops. Goal for ours: max / min "
+                "≤ 1.10.", "", md_table(pheader, prow), ""]
 
     # details
     det = ["## Details", "", "Per-round medians (ns per call):", ""]

@@ -12,6 +12,8 @@
 //!
 //! Inputs cycle through 64 pseudo-random states (splitmix64, bit-identical in the three harnesses),
 //! and every call feeds one output element into a sink, so nothing can be hoisted or dropped.
+//! The outputs live on the heap, as the C harness's (`calloc`), after `BENCH_OUT_PAD` bytes
+//! (default 0) allocated just before them: the placement stage moves them through a page with it.
 use humanoid_dynamics::{f64 as g, NQ, NV};
 use std::hint::black_box;
 use std::time::Instant;
@@ -183,7 +185,10 @@ fn json_list(v: impl IntoIterator<Item = f64>) -> String {
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let st = states();
-    let mut o = Out::new();
+    // The outputs on the heap after a pad (kept alive): `BENCH_OUT_PAD` moves them.
+    let pad_bytes: usize = std::env::var("BENCH_OUT_PAD").ok().and_then(|v| v.parse().ok()).unwrap_or(0);
+    let pad = black_box(vec![1u8; pad_bytes]);
+    let mut o = Box::new(Out::new());
     let mut sink = 0.0;
     match args.get(1).map(String::as_str) {
         Some("time") => {
@@ -195,7 +200,7 @@ fn main() {
                 parts.push(format!("\"{name}\": {ns:.2}"));
             }
             println!("{{{}}}", parts.join(", "));
-            eprintln!("sink {sink}");
+            eprintln!("sink {sink} (pad {} bytes)", pad.len());
         }
         Some("count") if args.len() == 4 => {
             let f = index(&args[2]);
