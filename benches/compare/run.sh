@@ -254,29 +254,31 @@ stage check check
 
 # 6. Timing: nothing else of ours runs now; ROUNDS rounds, the three harnesses interleaved (one
 #    that fails is reported and the others go on).
+# measure FILE LABEL COMMAND...: COMMAND's output into FILE, echoed after LABEL; when it fails, says so, removes
+# FILE and returns 1 (the caller goes on with the next measurement).
+measure() {
+    local file=$1 label=$2
+    shift 2
+    if "$@" > "$file"; then
+        echo "$label: $(cat "$file")"
+    else
+        echo "$label: FAILED"
+        rm -f "$file"
+        return 1
+    fi
+}
 timing() {
     local r impl bad=0
     cat /proc/loadavg > "$RES/load_before.txt"
     for r in $(seq 1 "$ROUNDS"); do
         for impl in "${IMPLS[@]}"; do
-            if ${BIN[$impl.native]} time > "$RES/time_${impl}_r$r.json"; then
-                echo "round $r $impl: $(cat "$RES/time_${impl}_r$r.json")"
-            else
-                echo "timing failed: $impl, round $r"
-                rm -f "$RES/time_${impl}_r$r.json"
-                bad=1
-            fi
+            # shellcheck disable=SC2086 # BIN[…] is a command line (Pinocchio's takes the model file)
+            measure "$RES/time_${impl}_r$r.json" "round $r $impl" ${BIN[$impl.native]} time || bad=1
         done
     done
     if ok batch-build; then
         for r in $(seq 1 "$ROUNDS"); do
-            if "$OUT/rust-batch/time_batch" time > "$RES/batch_r$r.json"; then
-                echo "round $r batch: $(cat "$RES/batch_r$r.json")"
-            else
-                echo "timing failed: batch, round $r"
-                rm -f "$RES/batch_r$r.json"
-                bad=1
-            fi
+            measure "$RES/batch_r$r.json" "round $r batch" "$OUT/rust-batch/time_batch" time || bad=1
         done
     fi
     cat /proc/loadavg > "$RES/load_after.txt"
@@ -292,13 +294,8 @@ placement() {
     for n in $(seq 0 "$step" 4095); do
         for impl in ours casadi pincasadi; do
             [ -n "${BIN[$impl.native]:-}" ] || continue
-            if BENCH_OUT_PAD=$n ${BIN[$impl.native]} time > "$RES/placement_${impl}_p$n.json"; then
-                echo "pad $n $impl: $(cat "$RES/placement_${impl}_p$n.json")"
-            else
-                echo "placement run failed: $impl, pad $n"
-                rm -f "$RES/placement_${impl}_p$n.json"
+            measure "$RES/placement_${impl}_p$n.json" "pad $n $impl" env BENCH_OUT_PAD="$n" ${BIN[$impl.native]} time ||
                 bad=1
-            fi
         done
     done
     exit $bad
