@@ -309,11 +309,11 @@ def main() -> int:
                 placement[impl][int(pth.stem.split("_p")[-1])] = d
     if any(placement.values()):
         prow = []
-        for label, ours_f, cas_fs, pin_cands, _ in ROWS:
+        # every harness times the same function names here (CasADi-C of ours includes the fused graph)
+        for label, ours_f, _, _, _ in ROWS:
             cells = [f"{label} (`{ours_f}`)"]
-            for impl, fs in (("ours", [ours_f]), ("pincasadi", [ours_f]), ("casadi", [ours_f] if ours_f in
-                             {f for d in placement["casadi"].values() for f in d} else cas_fs)):
-                runs = [sum(d[f] for f in fs) for d in placement[impl].values() if all(f in d for f in fs)]
+            for impl in ("ours", "pincasadi", "casadi"):
+                runs = [d[ours_f] for d in placement[impl].values() if ours_f in d]
                 if not runs:
                     cells += ["n/a", "n/a"]
                     continue
@@ -322,7 +322,7 @@ def main() -> int:
                 cells += [f"{lo:.0f} / {med:.0f} / {hi:.0f}", f"{hi / lo:.2f} ({slow} of {len(runs)})"]
             prow.append(cells)
         pheader = ["function", "ours min / median / max ns", "ours max / min (runs > 1.3 × min)",
-                   "CasADi-C (Pinocchio's)", "max / min", "CasADi-C (ours)", "max / min"]
+                   "CasADi-C (Pinocchio's)", "max / min (slow)", "CasADi-C (ours)", "max / min (slow)"]
         pads = sorted({n for v in placement.values() for n in v})
         step = pads[1] - pads[0] if len(pads) > 1 else 0
         out += [f"Placement spread: one fresh process per position of the outputs on the heap ({len(pads)} positions: "
