@@ -2,26 +2,29 @@
  * method, kept identical to benches/examples/time_ours.rs (see README.md next to this file).
  *
  *  - 64 states, splitmix64 seeded 12345, every coordinate uniform in [-1, 1), the quaternion
- *    q[3..7] normalised; per state the draws are q (NQ), then v (NV), then a / tau (NV);
+ *    q[3..7] normalised; per state the draws are q (nq), then v (nv), then a / tau (nv); nq and nv
+ *    are the robot's, known at run time (from the model or the CasADi functions' input sizes), so
+ *    one build of the Pinocchio harness serves every robot;
  *  - bench_time(): K doubled until one loop of K calls takes >= 0.5 ms, then K scaled so that a loop
  *    takes ~2 ms (from the fastest of 3 loops, robust to preemption), then 31 loops; the result is
  *    the median of the 31 per-call times, in ns. */
 #ifndef BENCH_COMMON_H
 #define BENCH_COMMON_H
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <math.h>
 #include <time.h>
 
-#define BENCH_NQ 25
-#define BENCH_NV 24
+/* Room for nq, nv up to this; bench_states() refuses larger robots. */
+#define BENCH_MAXN 256
 #define BENCH_NSTATES 64
 #define BENCH_REPS 31
 #define BENCH_TARGET_NS 2.0e6
 #define BENCH_CAL_NS 0.5e6
 
 typedef struct {
-    double q[BENCH_NQ], v[BENCH_NV], a[BENCH_NV];
+    double q[BENCH_MAXN], v[BENCH_MAXN], a[BENCH_MAXN];
 } bench_state;
 
 static uint64_t bench_rng_state;
@@ -34,15 +37,20 @@ static uint64_t bench_next(void) {
 static double bench_uniform(void) {
     return (double)(bench_next() >> 11) * (1.0 / 9007199254740992.0) * 2.0 - 1.0;
 }
-static void bench_states(bench_state* st) {
+static void bench_states(bench_state* st, int nq, int nv) {
+    if (nq < 9 || nq > BENCH_MAXN || nv < 8 || nv > BENCH_MAXN) {
+        fprintf(stderr, "bench_states: nq = %d, nv = %d: need a free-flyer root, two joints or more and nq, nv <= %d\n",
+                nq, nv, BENCH_MAXN);
+        exit(2);
+    }
     bench_rng_state = 12345;
     for (int k = 0; k < BENCH_NSTATES; ++k) {
         bench_state* s = &st[k];
-        for (int i = 0; i < BENCH_NQ; ++i) s->q[i] = bench_uniform();
+        for (int i = 0; i < nq; ++i) s->q[i] = bench_uniform();
         double n = sqrt(s->q[3] * s->q[3] + s->q[4] * s->q[4] + s->q[5] * s->q[5] + s->q[6] * s->q[6]);
         for (int i = 3; i < 7; ++i) s->q[i] /= n;
-        for (int i = 0; i < BENCH_NV; ++i) s->v[i] = bench_uniform();
-        for (int i = 0; i < BENCH_NV; ++i) s->a[i] = bench_uniform();
+        for (int i = 0; i < nv; ++i) s->v[i] = bench_uniform();
+        for (int i = 0; i < nv; ++i) s->a[i] = bench_uniform();
     }
 }
 

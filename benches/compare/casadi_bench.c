@@ -28,10 +28,10 @@ typedef struct {
     eval_fn eval;
     work_fn work;
     count_fn n_in, n_out;
-    sp_fn sparsity_out;
+    sp_fn sparsity_in, sparsity_out;
 } function;
 
-#define F(n) {#n, n, n##_work, n##_n_in, n##_n_out, n##_sparsity_out}
+#define F(n) {#n, n, n##_work, n##_n_in, n##_n_out, n##_sparsity_in, n##_sparsity_out}
 static const function FUNCTIONS[] = {
     F(centroidal_map), F(centroidal_map_time_variation), F(centroidal_map_and_time_variation),
     F(centroidal_momentum), F(center_of_mass), F(mass_matrix), F(rnea), F(aba),
@@ -101,7 +101,8 @@ static const function* find(const char* name) {
 
 int main(int argc, char** argv) {
     static bench_state st[BENCH_NSTATES];
-    bench_states(st);
+    /* the robot's nq and nv: the sizes of rnea's inputs q and v */
+    bench_states(st, (int)rnea_sparsity_in(0)[0], (int)rnea_sparsity_in(1)[0]);
     /* BENCH_OUT_PAD bytes on the heap before the outputs and work arrays (setup's callocs): the placement
        stage moves them through a page with it, as time_ours.rs does its outputs. */
     const char* pad_env = getenv("BENCH_OUT_PAD");

@@ -36,9 +36,9 @@ struct Bench {
   double sink = 0;
   Bench(const pin::Model& m, const bench_state* st) : model(m), data(m) {
     for (int k = 0; k < BENCH_NSTATES; ++k) {
-      q.push_back(Eigen::Map<const Eigen::VectorXd>(st[k].q, BENCH_NQ));
-      v.push_back(Eigen::Map<const Eigen::VectorXd>(st[k].v, BENCH_NV));
-      a.push_back(Eigen::Map<const Eigen::VectorXd>(st[k].a, BENCH_NV));
+      q.push_back(Eigen::Map<const Eigen::VectorXd>(st[k].q, m.nq));
+      v.push_back(Eigen::Map<const Eigen::VectorXd>(st[k].v, m.nv));
+      a.push_back(Eigen::Map<const Eigen::VectorXd>(st[k].a, m.nv));
     }
   }
 };
@@ -124,9 +124,9 @@ int main(int argc, char** argv) {
                  "usage: pinocchio_bench MODEL.txt time [FUNCTION...] | count FUNCTION N | check | list\n");
     return 2;
   }
-  static bench_state st[BENCH_NSTATES];
-  bench_states(st);
   const pin::Model model = load_model(argv[1]);
+  static bench_state st[BENCH_NSTATES];
+  bench_states(st, model.nq, model.nv);
   Bench b(model, st);
   const std::string mode = argv[2];
   if (mode == "time") {

@@ -1,4 +1,4 @@
-// The humanoid as a Pinocchio model, rebuilt from dump_model.py's plain-number file with addJoint /
+// The robot as a Pinocchio model, rebuilt from dump_model.py's plain-number file with addJoint /
 // appendBodyToJoint (nothing of the `pin` wheel is linked); shared by pinocchio_bench.cpp and
 // pinocchio_casadi_gen.cpp. Include after the Pinocchio headers.
 #ifndef PINOCCHIO_MODEL_HPP
@@ -60,7 +60,7 @@ static pinocchio::Model load_model(const char* path) {
   }
   for (int k = 0; k < model.nv; ++k) in >> model.armature[k];
   if (!in) fail("truncated armature");
-  if (model.nq != nq || model.nv != nv || nq != BENCH_NQ || nv != BENCH_NV) fail("nq / nv mismatch");
+  if (model.nq != nq || model.nv != nv) fail("nq / nv mismatch");
   return model;
 }
 

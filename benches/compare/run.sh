@@ -1,31 +1,32 @@
 #!/usr/bin/env bash
-# bench-compare: our generated Rust vs the CasADi C of our exported graphs vs Pinocchio 4.1, on the
-# humanoid, f64, one call: median ns per call and callgrind instructions per call, in one table
-# (printed, and written to target/bench-compare/table.md). See benches/compare/README.md.
+# bench-compare: our generated Rust vs the CasADi C of our exported graphs vs Pinocchio 4.1, on one
+# robot (the humanoid by default), f64, one call: median ns per call and callgrind instructions per
+# call, in one table (printed, and written to TABLE = target/bench-compare/table.md for the humanoid,
+# target/bench-compare/robots/NAME/table.md for another robot). See benches/compare/README.md.
 #
-#   bash benches/compare/run.sh
+#   bash benches/compare/run.sh [ROBOT.urdf | NAME]
 #
+# NAME: a robot of the Pinocchio cross-check's list (tests/pinocchio/crosscheck.py: g1, talos, alexander, …),
+# whose URDF comes from the example-robot-data wheel in .venv.
 # Environment: BENCH_COMPARE_ROUNDS (timing rounds, default 5), BENCH_COMPARE_JOBS (parallel builds
 # and callgrind runs, default nproc), BENCH_COMPARE_NO_CALLGRIND=1 (skip the counts),
-# BENCH_COMPARE_CARGO_EXAMPLE=1 (build time_ours with `cargo build -p benchmarks --example`),
+# BENCH_COMPARE_CARGO_EXAMPLE=1 (build time_ours with `cargo build -p benchmarks --example`; the humanoid only),
 # BENCH_COMPARE_NO_BATCH=1 (skip the SIMD batch: its build takes about a minute), BENCH_COMPARE_NO_PLACEMENT=1 (skip
 # the spread over output positions), BENCH_COMPARE_PLACEMENT_STEP (its step in bytes, default 128).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 ROOT=$PWD
+# OUT: what every robot shares (the venv's paths, the Pinocchio builds, the generator of CasADi C from Pinocchio's
+# templates: all of them read the robot at run time); R: this robot's model, crates, C, builds, results and logs.
 OUT=$ROOT/target/bench-compare
-RES=$OUT/results
-LOGS=$OUT/logs
-URDF=robots/humanoid.urdf
+if [ $# -gt 1 ]; then echo "usage: bash benches/compare/run.sh [ROBOT.urdf | NAME]" >&2; exit 2; fi
+ROBOT_ARG=${1:-robots/humanoid.urdf}
 ROUNDS=${BENCH_COMPARE_ROUNDS:-5}
 JOBS=${BENCH_COMPARE_JOBS:-$(nproc)}
 FUNCS=(centroidal_map centroidal_map_time_variation centroidal_map_and_time_variation
     centroidal_momentum center_of_mass mass_matrix rnea aba)
 T_START=$SECONDS
-mkdir -p "$OUT" "$LOGS"
-rm -rf "$RES"
-mkdir -p "$RES"
-: > "$RES/status.tsv"
+mkdir -p "$OUT"
 
 # ---------------------------------------------------------------------------------------------
 # Stages run in a subshell with `set -e` (which is not in force inside `if` / `||`), log to
@@ -85,17 +86,54 @@ venv() {
     printf 'PIN_INC=%s\nEIGEN_INC=%s\nCASADI_DIR=%s\n' "$sp/cmeel.prefix/include" "$eigen" "$sp/casadi" > "$OUT/paths.env"
     cat "$OUT/paths.env"
 }
+
+# The robot: a URDF path, or a name of the Pinocchio cross-check's list (resolved in the venv, made first if
+# missing). The humanoid of robots/ uses the checked-in generated/ crate and writes to $OUT itself (as before
+# other robots could be measured); another robot gets its crate generated into $R/crate and writes to
+# $OUT/robots/NAME.
+if [ -f "$ROBOT_ARG" ]; then
+    URDF=$ROBOT_ARG
+else
+    case $ROBOT_ARG in
+        */* | *.urdf) echo "bench-compare: $ROBOT_ARG: no such file" >&2; exit 2 ;;
+    esac
+    [ -x .venv/bin/python ] || { echo "== making .venv to look up the robot $ROBOT_ARG"; (venv) > "$OUT/venv.log" 2>&1 ||
+        { echo "bench-compare: making .venv failed; see $OUT/venv.log" >&2; exit 1; }; }
+    URDF=$(.venv/bin/python tests/pinocchio/crosscheck.py --print-urdf "$ROBOT_ARG") ||
+        { echo "bench-compare: no robot named $ROBOT_ARG (a URDF path or a name of tests/pinocchio/crosscheck.py's list)" >&2; exit 2; }
+fi
+URDF=$(realpath "$URDF")
+if [ "$URDF" = "$(realpath robots/humanoid.urdf)" ]; then
+    ROBOT=humanoid R=$OUT
+else
+    ROBOT=$(basename "$URDF" .urdf)
+    ROBOT=${ROBOT//[^A-Za-z0-9_-]/_}
+    [ "$ROBOT" != humanoid ] || ROBOT=humanoid-other
+    R=$OUT/robots/$ROBOT
+fi
+RES=$R/results
+LOGS=$R/logs
+mkdir -p "$R" "$LOGS"
+rm -rf "$RES"
+mkdir -p "$RES"
+: > "$RES/status.tsv"
+printf 'robot\t%s\nurdf\t%s\n' "$ROBOT" "${URDF#"$ROOT"/}" > "$RES/robot.tsv"
+echo "bench-compare: robot $ROBOT ($URDF); results in $R"
+
 stage venv venv
 PIN_INC= EIGEN_INC= CASADI_DIR=
 if ok venv; then source "$OUT/paths.env"; fi
-MAKE=(make --no-print-directory -f "$ROOT/benches/compare/Makefile" "OUT=$OUT" "PIN_INC=$PIN_INC" "EIGEN_INC=$EIGEN_INC"
+# MAKE_SHARED builds what every robot shares (under $OUT), MAKE this robot's C (under $R).
+MAKE_SHARED=(make --no-print-directory -f "$ROOT/benches/compare/Makefile" "OUT=$OUT" "PIN_INC=$PIN_INC"
+    "EIGEN_INC=$EIGEN_INC" "CASADI_DIR=$CASADI_DIR")
+MAKE=(make --no-print-directory -f "$ROOT/benches/compare/Makefile" "OUT=$R" "PIN_INC=$PIN_INC" "EIGEN_INC=$EIGEN_INC"
     "CASADI_DIR=$CASADI_DIR")
 
 # 2. Pinocchio: the model as numbers (pin's URDF parser, in Python), then the C++ build in the
 #    background (minutes of g++ the first time; make reuses it afterwards).
 pinocchio_model() {
-    .venv/bin/python benches/compare/dump_model.py "$URDF" "$OUT/model.txt.new"
-    if cmp -s "$OUT/model.txt.new" "$OUT/model.txt"; then rm "$OUT/model.txt.new"; else mv "$OUT/model.txt.new" "$OUT/model.txt"; fi
+    .venv/bin/python benches/compare/dump_model.py "$URDF" "$R/model.txt.new"
+    if cmp -s "$R/model.txt.new" "$R/model.txt"; then rm "$R/model.txt.new"; else mv "$R/model.txt.new" "$R/model.txt"; fi
 }
 # Background builds: a make per job, so that one failing does not take the other with it.
 # pinocchio-build: the Pinocchio harness (native, v3); pincasadi-gen-build: the generator of CasADi C
@@ -109,8 +147,8 @@ background() {
     (
         t0=$SECONDS
         rc=0
-        "${MAKE[@]}" "$@" > "$LOGS/$name.log" 2>&1 || rc=$?
-        echo $((SECONDS - t0)) > "$OUT/$name.seconds"
+        "${MAKE_SHARED[@]}" "$@" > "$LOGS/$name.log" 2>&1 || rc=$?
+        echo $((SECONDS - t0)) > "$R/$name.seconds"
         exit $rc
     ) &
     BG_PID[$name]=$!
@@ -124,7 +162,7 @@ await() {
     wait "${BG_PID[$name]}"
     rc=$?
     set -e
-    s=$(cat "$OUT/$name.seconds" 2> /dev/null || echo $((SECONDS - ${BG_T0[$name]})))
+    s=$(cat "$R/$name.seconds" 2> /dev/null || echo $((SECONDS - ${BG_T0[$name]})))
     if [ $rc -eq 0 ]; then
         OK[$name]=1
         note "$name" ok "$s" ""
@@ -145,16 +183,30 @@ else
     skip pinocchio-model "no venv"
 fi
 
+# 3. The generated crate: generated/ for the humanoid; for another robot `cargo xtask codegen` writes it to
+#    $R/crate (package robot-dynamics; the workspace excludes target/, so it builds on its own, with the
+#    workspace's Cargo.lock copied in so that libm and wide are the versions the project uses).
+CRATE=(-p humanoid-dynamics) CRATE_LIB=humanoid_dynamics
+robot_crate() {
+    cargo xtask codegen "$URDF" --out "$R/crate" --name robot-dynamics
+    [ -f "$R/crate/Cargo.lock" ] || cp Cargo.lock "$R/crate/Cargo.lock"
+}
+if [ "$ROBOT" != humanoid ]; then
+    CRATE=(--manifest-path "$R/crate/Cargo.toml") CRATE_LIB=robot_dynamics
+    stage crate robot_crate
+fi
+# The time_ours / time_batch harnesses name the crate humanoid_dynamics: --extern gives them this robot's under
+# that name.
 rust_build() {
-    local variant=$1 cpu=$2 features=$3 td=$OUT/rust-$1
-    if [ -n "${BENCH_COMPARE_CARGO_EXAMPLE:-}" ]; then
+    local variant=$1 cpu=$2 features=$3 td=$R/rust-$1
+    if [ -n "${BENCH_COMPARE_CARGO_EXAMPLE:-}" ] && [ "$ROBOT" = humanoid ]; then
         RUSTFLAGS="-C target-cpu=$cpu" cargo build --release -p benchmarks --example time_ours --target-dir "$td" \
             ${features:+--features "humanoid-dynamics/$features"}
         cp "$td/release/examples/time_ours" "$td/time_ours"
     else
-        RUSTFLAGS="-C target-cpu=$cpu" cargo build --release -p humanoid-dynamics --target-dir "$td" \
+        RUSTFLAGS="-C target-cpu=$cpu" cargo build --release "${CRATE[@]}" --target-dir "$td" \
             ${features:+--features "$features"}
-        local rlib=$td/release/libhumanoid_dynamics.rlib
+        local rlib=$td/release/lib$CRATE_LIB.rlib
         if [ ! -x "$td/time_ours" ] || [ "$rlib" -nt "$td/time_ours" ] ||
             [ benches/examples/time_ours.rs -nt "$td/time_ours" ]; then
             rustc --edition 2021 --crate-type bin --crate-name time_ours -C opt-level=3 -C codegen-units=16 \
@@ -171,9 +223,9 @@ if [ -z "${BENCH_COMPARE_NO_CALLGRIND:-}" ]; then stage rust-v3-plain rust_build
 # 3b. The SIMD batch (features simd + fma, -C target-cpu=native: AVX2 f32x8 lanes where the CPU has
 #     them): benches/examples/time_batch.rs, A_G + dA_G over 4096 environments, f32, one core.
 batch_build() {
-    local td=$OUT/rust-batch
-    RUSTFLAGS="-C target-cpu=native" cargo build --release -p humanoid-dynamics --target-dir "$td" --features simd,fma
-    local rlib=$td/release/libhumanoid_dynamics.rlib
+    local td=$R/rust-batch
+    RUSTFLAGS="-C target-cpu=native" cargo build --release "${CRATE[@]}" --target-dir "$td" --features simd,fma
+    local rlib=$td/release/lib$CRATE_LIB.rlib
     if [ ! -x "$td/time_batch" ] || [ "$rlib" -nt "$td/time_batch" ] ||
         [ benches/examples/time_batch.rs -nt "$td/time_batch" ]; then
         rustc --edition 2021 --crate-type bin --crate-name time_batch -C opt-level=3 -C codegen-units=16 \
@@ -188,18 +240,18 @@ if [ -z "${BENCH_COMPARE_NO_BATCH:-}" ]; then stage batch-build batch_build; els
 #    it with gcc -O3 -march=native -c); copied to casadi-c only where it changed, so that make
 #    recompiles only that.
 casadi_build() {
-    local new=$OUT/casadi-c-new
+    local new=$R/casadi-c-new
     rm -rf "$new"
-    bash tests/casadi/run.sh --c-out "$new" --functions "$(IFS=,; echo "${FUNCS[*]}")"
-    mkdir -p "$OUT/casadi-c"
-    "${MAKE[@]}" "$OUT/casadi-native/flags" "$OUT/casadi-v3/flags"
+    bash tests/casadi/run.sh --urdf "$URDF" --c-out "$new" --functions "$(IFS=,; echo "${FUNCS[*]}")"
+    mkdir -p "$R/casadi-c"
+    "${MAKE[@]}" "$R/casadi-native/flags" "$R/casadi-v3/flags"
     local f
     for f in "${FUNCS[@]}"; do
-        if ! cmp -s "$new/$f.c" "$OUT/casadi-c/$f.c"; then
-            cp "$new/$f.c" "$new/$f.h" "$OUT/casadi-c/"
+        if ! cmp -s "$new/$f.c" "$R/casadi-c/$f.c"; then
+            cp "$new/$f.c" "$new/$f.h" "$R/casadi-c/"
             # the check's object is `gcc -O3 -march=native -c`: the native build's, reuse it
             if [ "$(${CC:-gcc} --version | head -n 1)" = "$(gcc --version | head -n 1)" ]; then
-                cp "$new/$f.o" "$OUT/casadi-native/$f.o"
+                cp "$new/$f.o" "$R/casadi-native/$f.o"
             fi
         fi
     done
@@ -214,13 +266,13 @@ ok pinocchio-build && ok pinocchio-model && PIN_OK=1
 # CasADi C of Pinocchio's algorithms (its templates on casadi::SX, then cse), same names, inputs
 # and outputs as the C of our graphs; timed by the same casadi_bench.c. ops.tsv: their flops.
 pincasadi_build() {
-    local new=$OUT/pin-casadi-c-new f
+    local new=$R/pin-casadi-c-new f
     rm -rf "$new"
-    mkdir -p "$new" "$OUT/pin-casadi-c"
-    "$OUT/pinocchio-casadi-gen/pinocchio_casadi_gen" "$OUT/model.txt" "$new"
-    "${MAKE[@]}" "$OUT/pincasadi-native/flags" "$OUT/pincasadi-v3/flags"
+    mkdir -p "$new" "$R/pin-casadi-c"
+    "$OUT/pinocchio-casadi-gen/pinocchio_casadi_gen" "$R/model.txt" "$new"
+    "${MAKE[@]}" "$R/pincasadi-native/flags" "$R/pincasadi-v3/flags"
     for f in "${FUNCS[@]}"; do
-        cmp -s "$new/$f.c" "$OUT/pin-casadi-c/$f.c" || cp "$new/$f.c" "$new/$f.h" "$OUT/pin-casadi-c/"
+        cmp -s "$new/$f.c" "$R/pin-casadi-c/$f.c" || cp "$new/$f.c" "$new/$f.h" "$R/pin-casadi-c/"
     done
     cp "$new/ops.tsv" "$RES/pincasadi_ops.tsv"
     "${MAKE[@]}" -j"$JOBS" pincasadi-native pincasadi-v3
@@ -229,15 +281,15 @@ await pincasadi-gen-build
 if ok pincasadi-gen-build && ok pinocchio-model; then stage pincasadi pincasadi_build; else skip pincasadi "no generator"; fi
 
 declare -A BIN
-ok rust-native && BIN[ours.native]="$OUT/rust-native/time_ours"
-ok rust-v3 && BIN[ours.v3]="$OUT/rust-v3/time_ours"
-ok rust-v3-plain && BIN[ours_plain.v3]="$OUT/rust-v3-plain/time_ours"
-ok casadi && BIN[casadi.native]="$OUT/casadi-native/casadi_bench" && BIN[casadi.v3]="$OUT/casadi-v3/casadi_bench"
-ok pincasadi && BIN[pincasadi.native]="$OUT/pincasadi-native/casadi_bench" &&
-    BIN[pincasadi.v3]="$OUT/pincasadi-v3/casadi_bench"
+ok rust-native && BIN[ours.native]="$R/rust-native/time_ours"
+ok rust-v3 && BIN[ours.v3]="$R/rust-v3/time_ours"
+ok rust-v3-plain && BIN[ours_plain.v3]="$R/rust-v3-plain/time_ours"
+ok casadi && BIN[casadi.native]="$R/casadi-native/casadi_bench" && BIN[casadi.v3]="$R/casadi-v3/casadi_bench"
+ok pincasadi && BIN[pincasadi.native]="$R/pincasadi-native/casadi_bench" &&
+    BIN[pincasadi.v3]="$R/pincasadi-v3/casadi_bench"
 if [ -n "$PIN_OK" ]; then
-    BIN[pinocchio.native]="$OUT/pinocchio-native/pinocchio_bench $OUT/model.txt"
-    BIN[pinocchio.v3]="$OUT/pinocchio-v3/pinocchio_bench $OUT/model.txt"
+    BIN[pinocchio.native]="$OUT/pinocchio-native/pinocchio_bench $R/model.txt"
+    BIN[pinocchio.v3]="$OUT/pinocchio-v3/pinocchio_bench $R/model.txt"
 fi
 IMPLS=()
 for impl in ours casadi pincasadi pinocchio; do [ -n "${BIN[$impl.native]:-}" ] && IMPLS+=("$impl"); done
@@ -278,7 +330,7 @@ timing() {
     done
     if ok batch-build; then
         for r in $(seq 1 "$ROUNDS"); do
-            measure "$RES/batch_r$r.json" "round $r batch" "$OUT/rust-batch/time_batch" time || bad=1
+            measure "$RES/batch_r$r.json" "round $r batch" "$R/rust-batch/time_batch" time || bad=1
         done
     fi
     cat /proc/loadavg > "$RES/load_after.txt"
@@ -316,10 +368,10 @@ callgrind_runs() {
         done
     done
     : > "$RES/callgrind.tsv"
-    rm -rf "$OUT/callgrind"
-    mkdir -p "$OUT/callgrind"
+    rm -rf "$R/callgrind"
+    mkdir -p "$R/callgrind"
     # each job line: impl function N binary [args]
-    xargs -P "$JOBS" -L 1 bash benches/compare/callgrind_one.sh "$RES/callgrind.tsv" "$OUT/callgrind" < "$jobs"
+    xargs -P "$JOBS" -L 1 bash benches/compare/callgrind_one.sh "$RES/callgrind.tsv" "$R/callgrind" < "$jobs"
     wc -l < "$RES/callgrind.tsv"
 }
 if [ -n "${BENCH_COMPARE_NO_CALLGRIND:-}" ]; then skip callgrind "BENCH_COMPARE_NO_CALLGRIND set"; else stage callgrind callgrind_runs; fi
@@ -327,10 +379,10 @@ if [ -n "${BENCH_COMPARE_NO_CALLGRIND:-}" ]; then skip callgrind "BENCH_COMPARE_
 # 8. The table.
 note total ok $((SECONDS - T_START)) ""
 table_rc=0
-python3 benches/compare/table.py "$RES" "$OUT/table.md" || table_rc=$?
+python3 benches/compare/table.py "$RES" "$R/table.md" || table_rc=$?
 [ $table_rc -eq 0 ] || note table failed 0 "table.py exited $table_rc (3: outputs disagree with ours)"
 echo
-echo "table: $OUT/table.md; logs: $LOGS; total $((SECONDS - T_START)) s"
+echo "table: $R/table.md; logs: $LOGS; total $((SECONDS - T_START)) s"
 # exit status 1 if any stage failed (the table above says which and why)
 if grep -q $'\tfailed\t' "$RES/status.tsv"; then
     echo "bench-compare: failed stages: $(awk -F '\t' '$2 == "failed" { printf "%s ", $1 }' "$RES/status.tsv")"

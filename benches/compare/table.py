@@ -26,15 +26,17 @@ LABEL = {"ours": "ours", "casadi": "CasADi-C (our graphs)", "pincasadi": "CasADi
 # (row label, ours function, CasADi functions of our graphs (summed), Pinocchio candidates (the
 #  fastest is shown), target for ours/CasADi-C or None). CasADi-C of Pinocchio's graphs has the same
 #  function names as ours (one function per row, the fused one included: dccrba gives both).
+# The targets: half of CasADi-C's time on every function and every robot (issue 4 had asked for 0.6 on CRBA and
+# h_G and 0.7 on RNEA and CoM; the stricter goal replaced it).
 ROWS = [
     ("CMM A_G", "centroidal_map", ["centroidal_map"], ["computeCentroidalMap", "ccrba"], 0.5),
     ("dCMM dA_G", "centroidal_map_time_variation", ["centroidal_map_time_variation"], ["dccrba"], 0.5),
     ("fused A_G + dA_G", "centroidal_map_and_time_variation",
      ["centroidal_map", "centroidal_map_time_variation"], ["dccrba"], None),
-    ("h_G", "centroidal_momentum", ["centroidal_momentum"], ["computeCentroidalMomentum"], 0.6),
-    ("CoM", "center_of_mass", ["center_of_mass"], ["centerOfMass"], 0.7),
-    ("CRBA M", "mass_matrix", ["mass_matrix"], ["crba"], 0.6),
-    ("RNEA", "rnea", ["rnea"], ["rnea"], 0.7),
+    ("h_G", "centroidal_momentum", ["centroidal_momentum"], ["computeCentroidalMomentum"], 0.5),
+    ("CoM", "center_of_mass", ["center_of_mass"], ["centerOfMass"], 0.5),
+    ("CRBA M", "mass_matrix", ["mass_matrix"], ["crba"], 0.5),
+    ("RNEA", "rnea", ["rnea"], ["rnea"], 0.5),
     ("ABA", "aba", ["aba"], ["aba"], 0.5),
 ]
 # Pinocchio output -> ours, for the value check (dccrba gives [A_G; dA_G], like ours fused)
@@ -79,6 +81,23 @@ def load_json(p: Path):
 
 def main() -> int:
     res, table_path = Path(sys.argv[1]), Path(sys.argv[2])
+
+    # the robot (robot.tsv, written by run.sh): its name, URDF; the humanoid's crate is generated/, another
+    # robot's is RESULTS_DIR/../crate
+    robot = {}
+    for line in (res / "robot.tsv").read_text().splitlines() if (res / "robot.tsv").exists() else []:
+        k, _, v = line.partition("\t")
+        robot[k] = v
+    robot_name = robot.get("robot", "humanoid")
+    repo = Path(__file__).resolve().parents[2]
+    crate_dir = repo / "generated" if robot_name == "humanoid" else res.parent / "crate"
+    # nq, nv: the second and third numbers of the Pinocchio model file (dump_model.py)
+    model_words = (res.parent / "model.txt").read_text().split()[:4] if (res.parent / "model.txt").exists() else []
+    nq, nv = (model_words[2], model_words[3]) if len(model_words) == 4 else ("?", "?")
+    try:
+        crate_label = str(crate_dir.resolve().relative_to(repo))
+    except ValueError:
+        crate_label = str(crate_dir)
 
     status = {}
     for line in (res / "status.tsv").read_text().splitlines() if (res / "status.tsv").exists() else []:
@@ -162,7 +181,7 @@ def main() -> int:
     # operation counts: ours from generated/OPS.md (live operations), Pinocchio's graphs from the
     # generator's ops.tsv (flops after CasADi's cse, as in the C that is timed)
     ops_ours, ops_pin = {}, {}
-    ops_md = Path(__file__).resolve().parents[2] / "generated" / "OPS.md"
+    ops_md = crate_dir / "OPS.md"
     if ops_md.exists():
         for line in ops_md.read_text().splitlines():
             m = re.match(r"\| `(\w+)` \| (\d+) \|", line)
@@ -216,6 +235,8 @@ def main() -> int:
     load_a = (res / "load_after.txt").read_text().split()[:3] if (res / "load_after.txt").exists() else ["?"]
     now = datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC")
     meta = [
+        f"robot: {robot_name} (`{robot.get('urdf', 'robots/humanoid.urdf')}`, nq = {nq}, nv = {nv}; ours: the crate "
+        f"in `{crate_label}/`)",
         f"date: {now}; machine: {cpu_model()}, {sh('nproc')} CPUs; kernel {platform.release()}",
         f"compilers: {first_line('gcc', '--version')}; {first_line('g++', '--version')}; {first_line('rustc', '--version')}; "
         f"{first_line('valgrind', '--version')}",
@@ -227,7 +248,7 @@ def main() -> int:
         "(fused multiply-adds, as gcc contracts a*b + c by default); `ours instr no FMA`: the crate's default build",
     ]
     notes = [
-        "ratios < 1: ours is faster. `target ≤`: issue 4's goal for ours/CasADi-C, judged against CasADi-C of "
+        "ratios < 1: ours is faster. `target ≤`: the goal for ours/CasADi-C (half its time), judged against CasADi-C of "
         "Pinocchio's graphs (the baseline of the issue's anchors: Pinocchio's templates on casadi::SX, cse, "
         "CodeGenerator, gcc) and, stricter, against CasADi-C of our own graphs (same operations: what is left "
         "is scheduling and compiling).",
@@ -267,7 +288,7 @@ def main() -> int:
                "ours / CasADi-C (ours)", "ours libm", "CasADi-C (Pinocchio's) libm", "CasADi-C (ours) libm", "Pinocchio libm"]
 
     table = md_table(header, rows)
-    out = ["# bench-compare: generated Rust vs CasADi-C vs Pinocchio (humanoid, f64, one call)", ""]
+    out = [f"# bench-compare: generated Rust vs CasADi-C vs Pinocchio ({robot_name}, f64, one call)", ""]
     out += [f"- {m}" for m in meta] + [""] + [table, ""]
     out += ["Instructions per call (callgrind) and operations per call:", "", md_table(iheader, irows), ""]
     out += [f"- {n}" for n in notes + check_lines] + [""]

@@ -121,6 +121,8 @@ ROBOTS = {
     "talos": (lambda: erd_path("talos_data/robots/talos_reduced.urdf"),
               "humanoid: 32 revolute, many fixed joints, fixed joints with zero axes"),
     "ur5": (lambda: erd_path("ur_description/urdf/ur5_robot.urdf"), "arm: 6 revolute"),
+    "alexander": (lambda: erd_path("alexander_description/urdf/alexander_v1.lowerBodyOnly.urdf"),
+                  "humanoid (Boardwalk Robotics' Alexander, lower body): 13 revolute, full inertia tensors"),
     # Not in the default set, selectable with --robots:
     "human": (lambda: erd_path("human_description/robots/human.urdf"),
               "human model: 36 revolute, 13 of them with unaligned axes"),
@@ -130,7 +132,7 @@ ROBOTS = {
                  "g1 with hands: 43 revolute, light fingers"),
     "z1": (lambda: erd_path("z1_description/urdf/z1.urdf"), "arm: 7 revolute"),
 }
-DEFAULT_ROBOTS = ["humanoid", "solo12", "baxter", "g1", "double_pendulum", "panda", "talos", "ur5"]
+DEFAULT_ROBOTS = ["humanoid", "solo12", "baxter", "g1", "double_pendulum", "panda", "talos", "ur5", "alexander"]
 
 # (JSON key of `cargo xtask eval`, short column header)
 QUANTITIES = [
@@ -621,7 +623,14 @@ def main() -> int:
     p.add_argument("--pinocchio-only", action="store_true",
                    help="no cargo: check Pinocchio against its own identities "
                         "(finite differences included; use e.g. --threshold 1e-6)")
+    p.add_argument("--print-urdf", metavar="NAME",
+                   help="print the path of robot NAME's URDF and exit (benches/compare/run.sh uses it)")
     args = p.parse_args()
+    if args.print_urdf is not None:
+        if args.print_urdf not in ROBOTS:
+            p.error(f"unknown robot {args.print_urdf!r}; known: {list(ROBOTS)}")
+        print(ROBOTS[args.print_urdf][0]())
+        return 0
     robots = [r.strip() for r in args.robots.split(",") if r.strip()]
     unknown = [r for r in robots if r not in ROBOTS]
     if unknown:
