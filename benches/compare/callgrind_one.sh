@@ -9,12 +9,18 @@ set -euo pipefail
 tsv=$1 work=$2 impl=$3 f=$4 n=$5
 shift 5
 out=$work/$impl.$f.$n.callgrind
-ir=$(valgrind --tool=callgrind --callgrind-out-file="$out" "$@" count "$f" "$n" 2>&1 >/dev/null |
-    sed -n 's/.*Collected : *\([0-9]*\).*/\1/p')
-if [ -z "$ir" ]; then
-    echo "callgrind failed: $impl $f $n ($*)" >&2
+log=$out.log
+rc=0
+valgrind --tool=callgrind --callgrind-out-file="$out" "$@" count "$f" "$n" > /dev/null 2> "$log" || rc=$?
+ir=$(sed -n 's/.*Collected : *\([0-9]*\).*/\1/p' "$log")
+if [ $rc -ne 0 ] || [ -z "$ir" ]; then
+    # valgrind's own diagnosis (e.g. "unhandled instruction bytes", "Illegal opcode") and its exit status
+    why=$(grep -m 1 -E 'unhandled instruction|Illegal|signal|error' "$log" || tail -n 1 "$log")
+    echo "callgrind failed: $impl $f $n ($*): exit $rc: $why" >&2
+    rm -f "$out"
     exit 1
 fi
+rm -f "$log"
 lm=$(callgrind_annotate --threshold=100 "$out" 2>/dev/null |
     awk '/\.\/math\/|libm\.so|libm::/ { gsub(/,/, "", $1); s += $1 } END { print s + 0 }')
 rm -f "$out"

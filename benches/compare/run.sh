@@ -49,7 +49,9 @@ stage() {
     else
         OK[$name]=
         local why
-        why=$(grep -v '^\s*$' "$LOGS/$name.log" | tail -n 1 | cut -c1-200)
+        # (`|| true`: an empty log must not end the whole run under pipefail)
+        why=$(grep -v '^\s*$' "$LOGS/$name.log" | tail -n 1 | cut -c1-200 || true)
+        [ -n "$why" ] || why="exit $rc, empty log"
         note "$name" failed $((SECONDS - t0)) "$why"
         echo "!! $name FAILED (exit $rc, $((SECONDS - t0)) s); last lines of $LOGS/$name.log:"
         tail -n 15 "$LOGS/$name.log" | sed 's/^/   | /'
@@ -169,7 +171,7 @@ await() {
         echo "   ok ($s s, in the background)"
     else
         OK[$name]=
-        why=$(grep -E 'error|Error|Killed|fatal' "$LOGS/$name.log" | head -n 1 | cut -c1-200)
+        why=$(grep -E 'error|Error|Killed|fatal' "$LOGS/$name.log" | head -n 1 | cut -c1-200 || true)
         note "$name" failed "$s" "${why:-make exited $rc}"
         echo "!! $name FAILED (exit $rc); first errors in $LOGS/$name.log:"
         grep -E -m 10 'error|Error|Killed|fatal' "$LOGS/$name.log" | sed 's/^/   | /' || true
@@ -357,13 +359,15 @@ if [ -n "${BENCH_COMPARE_NO_PLACEMENT:-}" ]; then skip placement "BENCH_COMPARE_
 # 7. Instructions per call: callgrind on the x86-64-v3 builds, N = 1000 and 2000 calls.
 callgrind_runs() {
     command -v valgrind > /dev/null || { echo "valgrind not found (apt-get install valgrind)"; exit 1; }
-    local jobs=$RES/callgrind_jobs.txt impl f n
+    local jobs=$RES/callgrind_jobs.txt extra=$RES/callgrind_jobs_no_fma.txt impl f n
     : > "$jobs"
+    : > "$extra"
     for impl in "${IMPLS[@]}" ours_plain; do
         [ -n "${BIN[$impl.v3]:-}" ] || continue
         for f in $(${BIN[$impl.v3]} list); do
             for n in 1000 2000; do
-                echo "$impl $f $n ${BIN[$impl.v3]}" >> "$jobs"
+                if [ "$impl" = ours_plain ]; then echo "$impl $f $n ${BIN[$impl.v3]}" >> "$extra"
+                else echo "$impl $f $n ${BIN[$impl.v3]}" >> "$jobs"; fi
             done
         done
     done
@@ -372,6 +376,11 @@ callgrind_runs() {
     mkdir -p "$R/callgrind"
     # each job line: impl function N binary [args]
     xargs -P "$JOBS" -L 1 bash benches/compare/callgrind_one.sh "$RES/callgrind.tsv" "$R/callgrind" < "$jobs"
+    # The `ours instr no FMA` column is informational: a count valgrind cannot take there (valgrind 3.19 stops at
+    # the register form of VEX `vmovq` that LLVM emits in some long functions without FMA) is reported and left
+    # out of the table, and the stage still passes.
+    xargs -P "$JOBS" -L 1 bash benches/compare/callgrind_one.sh "$RES/callgrind.tsv" "$R/callgrind" < "$extra" ||
+        echo "some counts of the build without fma failed (above): left out of the table"
     wc -l < "$RES/callgrind.tsv"
 }
 if [ -n "${BENCH_COMPARE_NO_CALLGRIND:-}" ]; then skip callgrind "BENCH_COMPARE_NO_CALLGRIND set"; else stage callgrind callgrind_runs; fi

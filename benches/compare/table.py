@@ -331,25 +331,34 @@ def main() -> int:
     if any(placement.values()):
         prow = []
         # every harness times the same function names here (CasADi-C of ours includes the fused graph)
-        for label, ours_f, _, _, _ in ROWS:
+        for label, ours_f, _, _, target in ROWS:
             cells = [f"{label} (`{ours_f}`)"]
+            stats = {}
             for impl in ("ours", "pincasadi", "casadi"):
                 runs = [d[ours_f] for d in placement[impl].values() if ours_f in d]
                 if not runs:
                     cells += ["n/a", "n/a"]
                     continue
                 lo, med, hi = min(runs), statistics.median(runs), max(runs)
+                stats[impl] = (lo, med)
                 slow = sum(1 for x in runs if x > 1.3 * lo)
                 cells += [f"{lo:.0f} / {med:.0f} / {hi:.0f}", f"{hi / lo:.2f} ({slow} of {len(runs)})"]
+            # ours / CasADi-C of Pinocchio's graphs over the processes: robust where single processes are not
+            o, c = stats.get("ours"), stats.get("pincasadi")
+            cells += [f"{fmt_r(div(o[1], c[1]))} / {fmt_r(div(o[0], c[0]))}" if o and c else "n/a",
+                      "—" if target is None or not (o and c) else met(div(o[0], c[0]), target)]
             prow.append(cells)
         pheader = ["function", "ours min / median / max ns", "ours max / min (runs > 1.3 × min)",
-                   "CasADi-C (Pinocchio's)", "max / min (slow)", "CasADi-C (ours)", "max / min (slow)"]
+                   "CasADi-C (Pinocchio's)", "max / min (slow)", "CasADi-C (ours)", "max / min (slow)",
+                   "ours / CasADi-C (Pinocchio's): medians / fastest", "goal 0.5 (fastest)"]
         pads = sorted({n for v in placement.values() for n in v})
         step = pads[1] - pads[0] if len(pads) > 1 else 0
         out += [f"Placement spread: one fresh process per position of the outputs on the heap ({len(pads)} positions: "
                 f"{pads[0]}–{pads[-1]} bytes allocated just before them, step {step}; `BENCH_OUT_PAD`), the "
                 "implementations alternated; each number is the harness's median of 31 loops. Goal for ours: max / min "
-                "≤ 1.10.", "", md_table(pheader, prow), ""]
+                "≤ 1.10. The last columns compare ours with CasADi-C of Pinocchio's graphs over these processes (the "
+                "ratio of the medians and of the fastest processes): on a VM where some processes run slow as a whole, "
+                "steadier than the timing rounds above.", "", md_table(pheader, prow), ""]
 
     # details
     det = ["## Details", "", "Per-round medians (ns per call):", ""]
