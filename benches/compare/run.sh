@@ -189,8 +189,23 @@ fi
 #    $R/crate (package robot-dynamics; the workspace excludes target/, so it builds on its own, with the
 #    workspace's Cargo.lock copied in so that libm and wide are the versions the project uses).
 CRATE=(-p humanoid-dynamics) CRATE_LIB=humanoid_dynamics
+# Generated into crate-new, then copied over crate file by file where a file changed, so that an unchanged
+# crate keeps its files' times and cargo does not rebuild it (four builds of ≈ 40 s each on a 35-dof robot).
 robot_crate() {
-    cargo xtask codegen "$URDF" --out "$R/crate" --name robot-dynamics
+    rm -rf "$R/crate-new"
+    cargo xtask codegen "$URDF" --out "$R/crate-new" --name robot-dynamics
+    local f
+    (cd "$R/crate-new" && find . -type f) | while read -r f; do
+        if ! cmp -s "$R/crate-new/$f" "$R/crate/$f"; then
+            mkdir -p "$(dirname "$R/crate/$f")"
+            cp "$R/crate-new/$f" "$R/crate/$f"
+        fi
+    done
+    # files the generator no longer writes (the workspace's Cargo.lock, copied in below, stays)
+    (cd "$R/crate" && find . -type f ! -name Cargo.lock) | while read -r f; do
+        [ -f "$R/crate-new/$f" ] || rm "$R/crate/$f"
+    done
+    rm -rf "$R/crate-new"
     [ -f "$R/crate/Cargo.lock" ] || cp Cargo.lock "$R/crate/Cargo.lock"
 }
 if [ "$ROBOT" != humanoid ]; then
