@@ -9,9 +9,10 @@ use std::path::{Path, PathBuf};
 const EXTRA_USAGE: &str = "
   (cargo xtask) codegen without --out writes the repository's generated/; on robots/humanoid.urdf the table
       shows Pinocchio-on-CasADi counts measured on that file.
-  bench-compare [ARGS...]
+  bench-compare [ROBOT.urdf | NAME]
       Build and time, in one run, the generated code, CasADi-generated C of the same graphs and
-      Pinocchio C++ on the humanoid; print ns/call, ratios and callgrind instruction counts
+      Pinocchio C++ on the humanoid (or on ROBOT.urdf, or on a robot of the Pinocchio cross-check
+      such as g1, talos, alexander); print ns/call, ratios and callgrind instruction counts
       (benches/compare/run.sh; see benches/compare/README.md).";
 
 /// The repository's root (xtask/ is one of its folders).
