@@ -91,7 +91,7 @@ def main() -> int:
     robot_name = robot.get("robot", "humanoid")
     repo = Path(__file__).resolve().parents[2]
     crate_dir = repo / "generated" if robot_name == "humanoid" else res.parent / "crate"
-    # nq, nv: the second and third numbers of the Pinocchio model file (dump_model.py)
+    # nq, nv: the two numbers after the Pinocchio model file's magic and version (dump_model.py)
     model_words = (res.parent / "model.txt").read_text().split()[:4] if (res.parent / "model.txt").exists() else []
     nq, nv = (model_words[2], model_words[3]) if len(model_words) == 4 else ("?", "?")
     try:
